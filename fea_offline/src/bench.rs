@@ -1,0 +1,153 @@
+//! Benchmarks: the cost of one Newton iteration (assembly of residual and tangent, sparse
+//! factorization, solve) on tire-like hex shells (~23k and ~61k DOFs, Mooney–Rivlin F-bar,
+//! follower inflation pressure) and on a soil box (J2, AMD vs nested dissection).
+
+use crate::error::Result;
+use crate::material::{J2Plastic, MooneyRivlin, SolidMaterial};
+use crate::mesh::{Block, Dim, ElementKind, Mesh, linspace};
+use crate::model::{Amplitude, Model, Section};
+use crate::simulation::{Coeffs, Simulation, SolverOptions};
+use crate::sparse::Ordering;
+use std::time::Instant;
+
+/// A toroidal hex shell like a tire carcass: `nc` elements around, `ns` across the section,
+/// `nt` through the thickness; beads (both section ends) fixed, inflation on the inside.
+pub fn tire_shell_model(nc: usize, ns: usize, nt: usize) -> Result<Model> {
+    let (rc, rs, t) = (0.40, 0.14, 0.02);
+    let psi_max = 100f64.to_radians();
+    let mut mesh = Mesh::new(Dim::ThreeD);
+    let id = |i: usize, j: usize, k: usize| (i % nc) + nc * (j + (ns + 1) * k);
+    for k in 0..=nt {
+        for j in 0..=ns {
+            for i in 0..nc {
+                let phi = 2.0 * std::f64::consts::PI * i as f64 / nc as f64;
+                let psi = -psi_max + 2.0 * psi_max * j as f64 / ns as f64;
+                let r = rs + t * k as f64 / nt as f64;
+                let rho = rc + r * psi.cos();
+                mesh.nodes.push([rho * phi.cos(), r * psi.sin(), rho * phi.sin()]);
+            }
+        }
+    }
+    let mut b = Block::new("rubber", ElementKind::Hex8);
+    let mut inner = Vec::new();
+    for k in 0..nt {
+        for j in 0..ns {
+            for i in 0..nc {
+                // (i, j, k) → (φ, ψ, r): e_φ × e_ψ points inwards, so order (i, j) reversed
+                let el = [id(i, j, k), id(i, j + 1, k), id(i + 1, j + 1, k), id(i + 1, j, k), id(i, j, k + 1), id(i, j + 1, k + 1), id(i + 1, j + 1, k + 1), id(i + 1, j, k + 1)];
+                b.push(&el);
+                if k == 0 {
+                    inner.push(vec![el[0], el[3], el[2], el[1]]);
+                }
+            }
+        }
+    }
+    mesh.blocks.push(b);
+    mesh.surfaces.insert("inner".into(), inner);
+    let beads: Vec<usize> = (0..=nt).flat_map(|k| (0..nc).flat_map(move |i| [id(i, 0, k), id(i, ns, k)])).collect();
+    mesh.node_sets.insert("beads".into(), beads);
+    let mut model = Model::new(mesh);
+    model.add_section(Section::solid("rubber", SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 693.3))));
+    model.fix("beads", &[0, 1, 2])?;
+    model.pressure("inner", 586_054.0, Amplitude::Constant)?;
+    Ok(model)
+}
+
+/// Soil box `nx × ny × nz` (J2, the thesis's dense sand), bottom fixed, a pressure patch on top.
+pub fn soil_box_model(nx: usize, ny: usize, nz: usize) -> Result<Model> {
+    let mut mesh = Mesh::hex_grid(&linspace(0.0, 1.2, nx), &linspace(0.0, 0.5, ny), &linspace(-0.3, 0.0, nz), "soil");
+    let top: Vec<Vec<usize>> = mesh.surfaces["zmax"].iter().filter(|f| f.iter().all(|&n| mesh.nodes[n][0] < 0.4 && mesh.nodes[n][1] < 0.2)).cloned().collect();
+    mesh.surfaces.insert("patch".into(), top);
+    let mut model = Model::new(mesh);
+    model.add_section(Section::solid("soil", SolidMaterial::J2Plastic(J2Plastic { young: 22e6, poisson: 0.22, yield_stress: 16e3, hardening: 0.0, density: 1600.0 })));
+    model.fix("zmin", &[0, 1, 2])?;
+    model.pressure("patch", 5e3, Amplitude::Constant)?;
+    Ok(model)
+}
+
+/// Timing of one Newton iteration.
+#[derive(Clone, Debug)]
+pub struct IterationTiming {
+    pub equations: usize,
+    pub elements: usize,
+    pub assembly_s: f64,
+    pub factor_s: f64,
+    pub solve_s: f64,
+    pub symbolic_s: f64,
+    pub factor_entries: usize,
+    pub matrix_mb: f64,
+}
+
+impl IterationTiming {
+    pub fn total(&self) -> f64 {
+        self.assembly_s + self.factor_s + self.solve_s
+    }
+}
+
+/// Builds the simulation (symbolic factorization timed) and times `iters` Newton
+/// iterations; returns the best (least-disturbed) one.
+pub fn time_newton_iteration(model: Model, ordering: Ordering, iters: usize) -> Result<IterationTiming> {
+    let t0 = Instant::now();
+    let mut sim = Simulation::new(model, SolverOptions { ordering, ..Default::default() })?;
+    let symbolic_s = t0.elapsed().as_secs_f64();
+    let mut best: Option<IterationTiming> = None;
+    let mut st = sim.state.clone();
+    st.time = 1.0;
+    for _ in 0..iters.max(1) {
+        let t = Instant::now();
+        let asm = sim.assemble(&st, Coeffs::stat(), true, None, None)?;
+        let ta = t.elapsed().as_secs_f64();
+        let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
+        let t = Instant::now();
+        {
+            let sym = sim.symbolic.as_ref().unwrap();
+            sim.numeric.as_mut().unwrap().factor(sym, &sim.kmat, false)?;
+        }
+        let tf = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        {
+            let sym = sim.symbolic.as_ref().unwrap();
+            sim.numeric.as_mut().unwrap().solve_in_place(sym, &mut du);
+        }
+        let ts = t.elapsed().as_secs_f64();
+        sim.add_increment(&mut st, &du, 1.0);
+        sim.update_dependent(&mut st);
+        let it = IterationTiming {
+            equations: sim.n_equations(),
+            elements: sim.model.mesh.n_elements(),
+            assembly_s: ta,
+            factor_s: tf,
+            solve_s: ts,
+            symbolic_s,
+            factor_entries: sim.symbolic.as_ref().unwrap().factor_nnz(),
+            matrix_mb: sim.matrix_bytes() as f64 / 1e6,
+        };
+        if best.as_ref().map(|b| it.total() < b.total()).unwrap_or(true) {
+            best = Some(it);
+        }
+    }
+    Ok(best.unwrap())
+}
+
+/// Peak resident memory of this process [MB] (Linux `VmHWM`), if available.
+pub fn peak_memory_mb() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Named benchmark cases.
+pub fn case_model(name: &str) -> Option<(Model, Ordering)> {
+    match name {
+        "tire20k" => tire_shell_model(100, 20, 3).ok().map(|m| (m, Ordering::Amd)),
+        "tire60k" => tire_shell_model(150, 28, 4).ok().map(|m| (m, Ordering::Amd)),
+        "soil55k-amd" => soil_box_model(60, 24, 12).ok().map(|m| (m, Ordering::Amd)),
+        "soil55k-nd" => soil_box_model(60, 24, 12).ok().map(|m| (m, Ordering::NestedDissection)),
+        "tire20k-nd" => tire_shell_model(100, 20, 3).ok().map(|m| (m, Ordering::NestedDissection)),
+        _ => None,
+    }
+}
+
+/// All benchmark case names.
+pub const CASES: [&str; 5] = ["tire20k", "tire20k-nd", "tire60k", "soil55k-amd", "soil55k-nd"];

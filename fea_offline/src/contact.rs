@@ -1,0 +1,383 @@
+//! Contact: penalty node-to-surface against analytic rigid surfaces (plane, cylinder/drum,
+//! both movable), and node-to-segment against a deformable surface; regularized Coulomb
+//! friction.
+//!
+//! **Normal law** (penalty, per slave node of tributary area `A`): with the signed gap `g`
+//! (negative in penetration), the contact energy is `Π = ½ ε_N A ⟨−g⟩²`, so the node gets
+//! the force `−ε_N A g n` and the tangent `ε_N A (n⊗n + g ∂²g)`, the exact Hessian
+//! (symmetric). `ε_N` is a pressure per unit penetration [Pa/m].
+//!
+//! **Friction** (elastic-slip regularization of Coulomb, return mapping, per time increment):
+//! the tangential slip increment since the last converged state is
+//! `Δs = P [(x − xₙ) − (motion of the surface material point under the node)]`,
+//! `P = I − n⊗n`; trial traction `t* = P tₙ + ε_T Δs`; stick if `|t*| ≤ μ p_N`
+//! (`p_N = ε_N ⟨−g⟩`), else slip with `t = μ p_N t*/|t*|`. The node carries `A t`
+//! (internal-force sign). Tangent: `ε_T A P` in stick (exact for a plane), and the symmetric
+//! part `ε_T A (μ p_N/|t*|)(P − t̂⊗t̂)` in slip — the non-symmetric coupling `μ ε_N t̂⊗n` is
+//! dropped to keep the system symmetric (Newton then converges linearly while slipping).
+
+use nalgebra::{Matrix3, Vector3};
+
+/// An analytic rigid surface.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RigidSurface {
+    /// Plane through `point + velocity·t` with unit `normal` pointing to the allowed side.
+    Plane { point: [f64; 3], normal: [f64; 3], velocity: [f64; 3] },
+    /// Cylinder (a drum): axis through `center + velocity·t` along unit `axis`, radius
+    /// `radius`; `outside = true` keeps nodes outside (a drum under a tire), `false` inside.
+    /// `omega` is the spin about `axis` [rad/s] that moves the surface material (friction).
+    Cylinder { center: [f64; 3], axis: [f64; 3], radius: f64, velocity: [f64; 3], omega: f64, outside: bool },
+}
+
+impl RigidSurface {
+    /// Gap `g`, unit normal `n` (pointing to the allowed side) and Hessian `∂²g/∂x²` at `x`, time `t`.
+    pub fn gap(&self, x: &Vector3<f64>, t: f64) -> (f64, Vector3<f64>, Matrix3<f64>) {
+        match self {
+            RigidSurface::Plane { point, normal, velocity } => {
+                let n = Vector3::from(*normal).normalize();
+                let p = Vector3::from(*point) + Vector3::from(*velocity) * t;
+                ((x - p).dot(&n), n, Matrix3::zeros())
+            }
+            RigidSurface::Cylinder { center, axis, radius, velocity, outside, .. } => {
+                let a = Vector3::from(*axis).normalize();
+                let c = Vector3::from(*center) + Vector3::from(*velocity) * t;
+                let d = x - c;
+                let dp = d - a * a.dot(&d);
+                let rho = dp.norm().max(1e-300);
+                let e = dp / rho;
+                let h = (Matrix3::identity() - a * a.transpose() - e * e.transpose()) / rho;
+                if *outside { (rho - radius, e, h) } else { (radius - rho, -e, -h) }
+            }
+        }
+    }
+
+    /// Displacement over `[t0, t1]` of the surface material point located at `x0` at `t0`.
+    pub fn material_motion(&self, x0: &Vector3<f64>, t0: f64, t1: f64) -> Vector3<f64> {
+        match self {
+            RigidSurface::Plane { velocity, .. } => Vector3::from(*velocity) * (t1 - t0),
+            RigidSurface::Cylinder { center, axis, velocity, omega, .. } => {
+                let a = Vector3::from(*axis).normalize();
+                let c0 = Vector3::from(*center) + Vector3::from(*velocity) * t0;
+                let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(a), omega * (t1 - t0));
+                Vector3::from(*velocity) * (t1 - t0) + (rot * (x0 - c0) - (x0 - c0))
+            }
+        }
+    }
+}
+
+/// Penalty and friction parameters of a contact pair.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactLaw {
+    /// Normal penalty ε_N [Pa/m] (pressure per unit penetration).
+    pub penalty_normal: f64,
+    /// Tangential penalty ε_T [Pa/m] (shear traction per unit elastic slip).
+    pub penalty_tangent: f64,
+    /// Coulomb friction coefficient μ.
+    pub friction: f64,
+}
+
+/// State of one slave node (committed and trial tangential traction).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SlaveState {
+    pub traction: [f64; 3],
+    pub trial: [f64; 3],
+    /// Normal pressure `p_N` of the last evaluation.
+    pub pressure: f64,
+    pub active: bool,
+    pub sliding: bool,
+}
+
+/// Result of one node-to-rigid-surface evaluation.
+pub struct NodeContact {
+    /// Force on the node (internal-force sign: residual contribution).
+    pub f: Vector3<f64>,
+    /// Tangent (∂f/∂x).
+    pub k: Matrix3<f64>,
+}
+
+/// Evaluates a slave node of area `area` against a rigid surface.
+/// `x`: current position at time `t`; `x_old`: position at the last converged time `t_old`.
+pub fn node_rigid(surf: &RigidSurface, law: &ContactLaw, area: f64, x: &Vector3<f64>, x_old: &Vector3<f64>, t: f64, t_old: f64, st: &mut SlaveState) -> Option<NodeContact> {
+    let (g, n, h) = surf.gap(x, t);
+    if g >= 0.0 {
+        st.active = false;
+        st.sliding = false;
+        st.pressure = 0.0;
+        st.trial = [0.0; 3];
+        return None;
+    }
+    let eps = law.penalty_normal * area;
+    let mut f = n * (eps * g);
+    let mut k = (n * n.transpose() + h * g) * eps;
+    let pn = -law.penalty_normal * g;
+    st.active = true;
+    st.pressure = pn;
+    if law.friction > 0.0 && law.penalty_tangent > 0.0 {
+        let p = Matrix3::identity() - n * n.transpose();
+        let ds = p * ((x - x_old) - surf.material_motion(x_old, t_old, t));
+        let tn = Vector3::from(st.traction);
+        let ttr = p * tn + ds * law.penalty_tangent;
+        let lim = law.friction * pn;
+        let tnorm = ttr.norm();
+        if tnorm <= lim {
+            st.sliding = false;
+            st.trial = [ttr[0], ttr[1], ttr[2]];
+            f += ttr * area;
+            k += p * (law.penalty_tangent * area);
+        } else {
+            st.sliding = true;
+            let that = ttr / tnorm;
+            let t = that * lim;
+            st.trial = [t[0], t[1], t[2]];
+            f += t * area;
+            k += (p - that * that.transpose()) * (law.penalty_tangent * area * lim / tnorm);
+        }
+    } else {
+        st.trial = [0.0; 3];
+    }
+    Some(NodeContact { f, k })
+}
+
+/// Second-order forward-mode dual number over 12 variables (value, gradient, Hessian),
+/// used for the exact derivatives of the node-to-segment gap.
+#[derive(Clone, Copy)]
+struct Hd {
+    v: f64,
+    g: [f64; 12],
+    h: [[f64; 12]; 12],
+}
+
+impl Hd {
+    fn var(v: f64, i: usize) -> Self {
+        let mut g = [0.0; 12];
+        g[i] = 1.0;
+        Hd { v, g, h: [[0.0; 12]; 12] }
+    }
+    fn add(&self, o: &Hd) -> Hd {
+        let mut r = *self;
+        r.v += o.v;
+        for i in 0..12 {
+            r.g[i] += o.g[i];
+            for j in 0..12 {
+                r.h[i][j] += o.h[i][j];
+            }
+        }
+        r
+    }
+    fn sub(&self, o: &Hd) -> Hd {
+        let mut r = *self;
+        r.v -= o.v;
+        for i in 0..12 {
+            r.g[i] -= o.g[i];
+            for j in 0..12 {
+                r.h[i][j] -= o.h[i][j];
+            }
+        }
+        r
+    }
+    fn mul(&self, o: &Hd) -> Hd {
+        let mut r = Hd { v: self.v * o.v, g: [0.0; 12], h: [[0.0; 12]; 12] };
+        for i in 0..12 {
+            r.g[i] = self.g[i] * o.v + self.v * o.g[i];
+            for j in 0..12 {
+                r.h[i][j] = self.h[i][j] * o.v + self.v * o.h[i][j] + self.g[i] * o.g[j] + o.g[i] * self.g[j];
+            }
+        }
+        r
+    }
+    /// f(self) for a scalar function with f, f', f''.
+    fn chain(&self, f: f64, d1: f64, d2: f64) -> Hd {
+        let mut r = Hd { v: f, g: [0.0; 12], h: [[0.0; 12]; 12] };
+        for i in 0..12 {
+            r.g[i] = d1 * self.g[i];
+            for j in 0..12 {
+                r.h[i][j] = d1 * self.h[i][j] + d2 * self.g[i] * self.g[j];
+            }
+        }
+        r
+    }
+}
+
+/// Signed distance of `xs` to the plane of triangle `(x1, x2, x3)` (normal by the right-hand
+/// rule), with gradient and Hessian over the 12 coordinates `[xs, x1, x2, x3]`.
+pub fn triangle_gap(xs: &Vector3<f64>, x1: &Vector3<f64>, x2: &Vector3<f64>, x3: &Vector3<f64>) -> (f64, [f64; 12], [[f64; 12]; 12]) {
+    let v = |p: &Vector3<f64>, off: usize| [Hd::var(p[0], off), Hd::var(p[1], off + 1), Hd::var(p[2], off + 2)];
+    let s = v(xs, 0);
+    let a = v(x1, 3);
+    let b = v(x2, 6);
+    let c = v(x3, 9);
+    let e1 = [b[0].sub(&a[0]), b[1].sub(&a[1]), b[2].sub(&a[2])];
+    let e2 = [c[0].sub(&a[0]), c[1].sub(&a[1]), c[2].sub(&a[2])];
+    let cr = [
+        e1[1].mul(&e2[2]).sub(&e1[2].mul(&e2[1])),
+        e1[2].mul(&e2[0]).sub(&e1[0].mul(&e2[2])),
+        e1[0].mul(&e2[1]).sub(&e1[1].mul(&e2[0])),
+    ];
+    let d = [s[0].sub(&a[0]), s[1].sub(&a[1]), s[2].sub(&a[2])];
+    let num = d[0].mul(&cr[0]).add(&d[1].mul(&cr[1])).add(&d[2].mul(&cr[2]));
+    let nn = cr[0].mul(&cr[0]).add(&cr[1].mul(&cr[1])).add(&cr[2].mul(&cr[2]));
+    // 1/sqrt(nn)
+    let q = nn.v;
+    let inv = nn.chain(q.powf(-0.5), -0.5 * q.powf(-1.5), 0.75 * q.powf(-2.5));
+    let g = num.mul(&inv);
+    (g.v, g.g, g.h)
+}
+
+/// A deformable master surface, split in triangles (quads are cut along a diagonal).
+#[derive(Clone, Debug)]
+pub struct MasterSurface {
+    pub triangles: Vec<[usize; 3]>,
+}
+
+impl MasterSurface {
+    pub fn from_faces(faces: &[Vec<usize>]) -> Self {
+        let mut triangles = Vec::new();
+        for f in faces {
+            match f.len() {
+                3 => triangles.push([f[0], f[1], f[2]]),
+                4 => {
+                    triangles.push([f[0], f[1], f[2]]);
+                    triangles.push([f[0], f[2], f[3]]);
+                }
+                _ => {}
+            }
+        }
+        Self { triangles }
+    }
+}
+
+/// Result of a node-to-segment evaluation: nodes `[slave, m1, m2, m3]`, force (12) and
+/// tangent (12×12 row-major).
+pub struct SegmentContact {
+    pub nodes: [usize; 4],
+    pub f: [f64; 12],
+    pub k: Vec<f64>,
+}
+
+/// Finds the master triangle under a slave node: the projection must fall inside (with a
+/// small tolerance) and the gap lie within `[-depth, 0)`; the most "inside" triangle wins.
+pub fn closest_triangle(xs: &Vector3<f64>, tris: &[[usize; 3]], pos: &dyn Fn(usize) -> Vector3<f64>, candidates: &[usize], depth: f64) -> Option<(usize, f64, [f64; 3])> {
+    let mut best: Option<(usize, f64, [f64; 3])> = None;
+    let mut best_score = f64::NEG_INFINITY;
+    for &ti in candidates {
+        let t = tris[ti];
+        let (x1, x2, x3) = (pos(t[0]), pos(t[1]), pos(t[2]));
+        let e1 = x2 - x1;
+        let e2 = x3 - x1;
+        let n = e1.cross(&e2);
+        let nn = n.norm();
+        if nn == 0.0 {
+            continue;
+        }
+        let n = n / nn;
+        let d = xs - x1;
+        let g = d.dot(&n);
+        if g >= 0.0 || g < -depth {
+            continue;
+        }
+        let p = d - n * g;
+        let (a11, a12, a22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
+        let (b1, b2) = (p.dot(&e1), p.dot(&e2));
+        let det = a11 * a22 - a12 * a12;
+        let l2 = (a22 * b1 - a12 * b2) / det;
+        let l3 = (a11 * b2 - a12 * b1) / det;
+        let l1 = 1.0 - l2 - l3;
+        let score = l1.min(l2).min(l3);
+        if score >= -1e-6 && score > best_score {
+            best_score = score;
+            best = Some((ti, g, [l1, l2, l3]));
+        }
+    }
+    best
+}
+
+/// Node-to-segment penalty contact with friction for one slave node on triangle `tri`.
+/// `pos`/`pos_old`: current and converged node positions.
+#[allow(clippy::too_many_arguments)]
+pub fn node_segment(slave: usize, tri: [usize; 3], bary: [f64; 3], law: &ContactLaw, area: f64, pos: &dyn Fn(usize) -> Vector3<f64>, pos_old: &dyn Fn(usize) -> Vector3<f64>, st: &mut SlaveState) -> Option<SegmentContact> {
+    let xs = pos(slave);
+    let (g, dg, hg) = triangle_gap(&xs, &pos(tri[0]), &pos(tri[1]), &pos(tri[2]));
+    if g >= 0.0 {
+        st.active = false;
+        st.pressure = 0.0;
+        st.trial = [0.0; 3];
+        return None;
+    }
+    let eps = law.penalty_normal * area;
+    let mut f = [0.0; 12];
+    let mut k = vec![0.0; 144];
+    for i in 0..12 {
+        f[i] = eps * g * dg[i];
+        for j in 0..12 {
+            k[i * 12 + j] = eps * (dg[i] * dg[j] + g * hg[i][j]);
+        }
+    }
+    let pn = -law.penalty_normal * g;
+    st.active = true;
+    st.pressure = pn;
+    if law.friction > 0.0 && law.penalty_tangent > 0.0 {
+        let n = Vector3::new(dg[0], dg[1], dg[2]).normalize();
+        let p = Matrix3::identity() - n * n.transpose();
+        let wts = [1.0, -bary[0], -bary[1], -bary[2]];
+        let nodes = [slave, tri[0], tri[1], tri[2]];
+        let mut rel = Vector3::zeros();
+        for (w, &nd) in wts.iter().zip(&nodes) {
+            rel += (pos(nd) - pos_old(nd)) * *w;
+        }
+        let ttr = p * Vector3::from(st.traction) + p * rel * law.penalty_tangent;
+        let lim = law.friction * pn;
+        let tnorm = ttr.norm();
+        let (t, kt) = if tnorm <= lim {
+            st.sliding = false;
+            (ttr, p * law.penalty_tangent)
+        } else {
+            st.sliding = true;
+            let th = ttr / tnorm;
+            (th * lim, (p - th * th.transpose()) * (law.penalty_tangent * lim / tnorm))
+        };
+        st.trial = [t[0], t[1], t[2]];
+        for a in 0..4 {
+            for i in 0..3 {
+                f[3 * a + i] += wts[a] * area * t[i];
+                for b in 0..4 {
+                    for j in 0..3 {
+                        k[(3 * a + i) * 12 + 3 * b + j] += wts[a] * wts[b] * area * kt[(i, j)];
+                    }
+                }
+            }
+        }
+    } else {
+        st.trial = [0.0; 3];
+    }
+    Some(SegmentContact { nodes: [slave, tri[0], tri[1], tri[2]], f, k })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn triangle_gap_derivatives_match_fd() {
+        let p = [
+            Vector3::new(0.3, 0.2, -0.05),
+            Vector3::new(0.0, 0.0, 0.01),
+            Vector3::new(1.0, 0.1, 0.0),
+            Vector3::new(0.1, 0.9, 0.03),
+        ];
+        let (g0, dg, hg) = triangle_gap(&p[0], &p[1], &p[2], &p[3]);
+        assert!(g0 < 0.0);
+        let h = 1e-6;
+        for j in 0..12 {
+            let mut pp = p;
+            let mut pm = p;
+            pp[j / 3][j % 3] += h;
+            pm[j / 3][j % 3] -= h;
+            let (gp, dgp, _) = triangle_gap(&pp[0], &pp[1], &pp[2], &pp[3]);
+            let (gm, dgm, _) = triangle_gap(&pm[0], &pm[1], &pm[2], &pm[3]);
+            assert!(((gp - gm) / (2.0 * h) - dg[j]).abs() < 1e-8);
+            for i in 0..12 {
+                assert!(((dgp[i] - dgm[i]) / (2.0 * h) - hg[i][j]).abs() < 1e-6, "{i} {j}");
+            }
+        }
+    }
+}

@@ -1,0 +1,117 @@
+//! Implicit dynamics: the HHT-α method (Hilber–Hughes–Taylor).
+//!
+//! Equilibrium at `tₙ₊₁` with the α-weighted forces
+//! `M aₙ₊₁ + (1+α) g(uₙ₊₁, vₙ₊₁, tₙ₊₁) − α g(uₙ, vₙ, tₙ) = 0`,
+//! `g = f_int + f_contact + C v − f_ext`, `C = α_R M + Σ_blocks β K_e`
+//! (Rayleigh; β from a loss factor η at ω: `β = η/ω`),
+//! with the Newmark updates `aₙ₊₁ = (uₙ₊₁ − uₙ − Δt vₙ)/(βΔt²) − (1/(2β) − 1) aₙ`,
+//! `vₙ₊₁ = vₙ + Δt((1−γ)aₙ + γ aₙ₊₁)`, `β = (1−α)²/4`, `γ = ½ − α`, `α ∈ [−⅓, 0]`.
+//! `α = 0` is the trapezoidal rule (no numerical damping); the default `α = −0.05` damps the
+//! unresolved high modes with a second-order error on the resolved ones.
+//! Effective tangent (symmetric): `M/(βΔt²) + (1+α)(K + γ/(βΔt) C)`.
+
+use crate::error::{FeError, Result};
+use crate::simulation::{Coeffs, DofKind, Simulation};
+use crate::solver::{IncrementReport, Newmark};
+
+/// Dynamic step control.
+#[derive(Clone, Debug)]
+pub struct DynamicStep {
+    pub t_end: f64,
+    pub dt: f64,
+    pub dt_min: f64,
+    /// HHT α in [−1/3, 0].
+    pub alpha: f64,
+    pub max_iterations: usize,
+    pub tolerance: f64,
+    /// Compute the initial acceleration from `M a₀ = −g₀` (otherwise keep the state's).
+    pub initial_acceleration: bool,
+}
+
+impl Default for DynamicStep {
+    fn default() -> Self {
+        DynamicStep { t_end: 1.0, dt: 1e-3, dt_min: 1e-8, alpha: -0.05, max_iterations: 20, tolerance: 1e-8, initial_acceleration: true }
+    }
+}
+
+impl Simulation {
+    /// Transient solution from the current state to `step.t_end`.
+    pub fn solve_dynamic(&mut self, step: &DynamicStep, mut on_increment: impl FnMut(&Simulation) -> Result<()>) -> Result<Vec<IncrementReport>> {
+        if !(step.alpha >= -1.0 / 3.0 - 1e-12 && step.alpha <= 0.0) {
+            return Err(FeError::InvalidModel(format!("HHT alpha = {} must lie in [-1/3, 0]", step.alpha)));
+        }
+        let alpha = step.alpha;
+        let beta = (1.0 - alpha).powi(2) / 4.0;
+        let gamma = 0.5 - alpha;
+        // g at the initial state (dynamic: includes damping forces)
+        let st0 = self.state.clone();
+        for b in self.blocks.iter_mut() {
+            b.hist_trial.copy_from_slice(&b.hist);
+        }
+        let init = self.assemble(&st0, Coeffs { cm: 0.0, ck: 1.0, cc: 0.0, dynamic: true }, false, None, None)?;
+        self.g_committed = init.g_node.clone();
+        if step.initial_acceleration {
+            let mut st = self.state.clone();
+            st.a.iter_mut().for_each(|a| *a = 0.0);
+            st.qa.iter_mut().for_each(|a| *a = [0.0; 4]);
+            self.update_dependent(&mut st);
+            // r = M·0 + 0·g + g₀, K = M  ⇒  a₀ = −M⁻¹ g₀
+            let g0 = self.g_committed.clone();
+            let asm = self.assemble(&st, Coeffs { cm: 1.0, ck: 0.0, cc: 0.0, dynamic: true }, true, None, Some(&g0))?;
+            let mut rhs: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
+            self.factor_and_solve(&mut rhs)?;
+            for d in 0..st.u.len() {
+                if let DofKind::Free(e) = self.kinds[d] {
+                    st.a[d] = rhs[e];
+                }
+            }
+            for (b, eqs) in self.rigid_eq.iter().enumerate() {
+                for k in 0..4 {
+                    if let Some(e) = eqs[k] {
+                        st.qa[b][k] = rhs[e];
+                    }
+                }
+            }
+            self.update_dependent(&mut st);
+            self.state = st;
+        }
+        let mut reports = Vec::new();
+        let mut dt = step.dt;
+        let eps = 1e-9 * step.dt;
+        let mut inc = 0;
+        while self.state.time < step.t_end - eps {
+            inc += 1;
+            let t0 = self.state.time;
+            let h = dt.min(step.t_end - t0);
+            let nm = Newmark { dt: h, beta, gamma };
+            let co = Coeffs { cm: 1.0 / (beta * h * h), ck: 1.0 + alpha, cc: gamma / (beta * h), dynamic: true };
+            let mut st = self.state.clone();
+            st.time = t0 + h;
+            for b in self.blocks.iter_mut() {
+                b.hist_trial.copy_from_slice(&b.hist);
+            }
+            let g_old = self.g_committed.clone();
+            match self.newton(&mut st, co, Some(&g_old), Some(nm), step.max_iterations, step.tolerance, true) {
+                Ok((its, res, asm)) => {
+                    self.stats.increments += 1;
+                    self.commit(st);
+                    self.g_committed = asm.g_node;
+                    reports.push(IncrementReport { increment: inc, time: self.state.time, dt: h, iterations: its, residual: res });
+                    on_increment(self)?;
+                    // return towards the requested step after a cutback
+                    dt = (h * 2.0).min(step.dt);
+                }
+                Err(f) => {
+                    self.stats.cutbacks += 1;
+                    self.reset_trial();
+                    let nh = h * 0.5;
+                    if nh < step.dt_min {
+                        return Err(FeError::NonConvergence { increment: inc, time: t0 + h, dt: h, iterations: f.iterations, residual: f.residual, tolerance: step.tolerance, reason: f.reason });
+                    }
+                    dt = nh;
+                }
+            }
+        }
+        Ok(reports)
+    }
+}

@@ -1,0 +1,38 @@
+//! `fea_offline`: an implicit finite element engine for the FE truck tire and soils
+//! (total Lagrangian, large deformation), with its verification suite.
+//!
+//! Module split (see `ENGINE.md`):
+//! - [`mesh`]: nodes, element blocks, sets, surfaces, builders, TOML mesh files;
+//! - [`material`]: Mooney–Rivlin, linear elastic, J2 and Drucker–Prager plasticity,
+//!   layered orthotropic membranes;
+//! - [`element`]: Hex8 / axisymmetric Quad4 (standard or mean-dilatation F-bar), membranes,
+//!   follower pressure, mass matrices;
+//! - [`contact`]: penalty node-to-surface (plane, drum) and node-to-segment, friction;
+//! - [`model`]: the model definition (sections, BCs, rigid bodies, loads, contact);
+//! - [`simulation`]: DOF map and parallel assembly; [`sparse`]: faer sparse Cholesky;
+//! - [`solver`]: static Newton with line search and cutback; [`dynamics`]: HHT-α;
+//!   [`eigen`]: shift-invert Lanczos; [`output`]: VTK `.vtu`; [`input`]: TOML materials;
+//!   [`verify`]: the verification suite; [`bench`]: Newton-iteration benchmark.
+
+pub mod bench;
+pub mod contact;
+pub mod dynamics;
+pub mod eigen;
+pub mod element;
+pub mod error;
+pub mod input;
+pub mod material;
+pub mod mesh;
+pub mod model;
+pub mod output;
+pub mod simulation;
+pub mod solver;
+pub mod sparse;
+pub mod verify;
+
+pub use dynamics::DynamicStep;
+pub use eigen::{EigenOptions, Modes};
+pub use error::{FeError, Result};
+pub use model::Model;
+pub use simulation::{MassKind, Simulation, SolverOptions, State};
+pub use solver::{IncrementReport, StaticStep};

@@ -1,0 +1,120 @@
+//! `fea_offline` command line: `verify` (verification table), `bench` (Newton-iteration cost
+//! and memory), `check` (validate mesh/material files).
+
+use clap::{Parser, Subcommand};
+use fea_offline::bench;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "fea_offline", about = "Offline FE pipeline: implicit FE engine, verification, benchmarks")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Runs the verification suite and prints one row per check; exits 1 if any fails.
+    Verify {
+        /// Only the cases whose name contains this string (patch, tangents, cantilever,
+        /// thick_cylinder, inflated_cylinder, hertz, beam_modes, free_vibration, plasticity,
+        /// strip_footing, friction_block).
+        #[arg(long)]
+        only: Option<String>,
+    },
+    /// Times one Newton iteration (assembly + factorization + solve) at ~23k and ~61k DOFs
+    /// and on a soil box (AMD vs nested dissection); each case runs in its own process so
+    /// the peak memory is per case.
+    Bench {
+        /// Run a single case in this process (tire20k, tire20k-nd, tire60k, soil55k-amd, soil55k-nd).
+        #[arg(long)]
+        case: Option<String>,
+        /// Newton iterations per case (the fastest is reported).
+        #[arg(long, default_value_t = 3)]
+        iterations: usize,
+    },
+    /// Reads and validates a mesh file and/or a material file.
+    Check {
+        #[arg(long)]
+        mesh: Option<std::path::PathBuf>,
+        #[arg(long)]
+        materials: Option<std::path::PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.cmd) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    match cmd {
+        Cmd::Verify { only } => {
+            let t0 = std::time::Instant::now();
+            let rows = fea_offline::verify::run(only.as_deref());
+            println!("{:<20} {:<72} {:>13} {:>13} {:>10} {:>8}  result", "case", "quantity", "FE", "reference", "error", "tol");
+            let mut failed = 0;
+            for r in &rows {
+                let tol = r.tolerance.map(|t| format!("{t:.0e}")).unwrap_or_else(|| "info".into());
+                let ok = r.pass();
+                if !ok {
+                    failed += 1;
+                }
+                println!(
+                    "{:<20} {:<72} {:>13.6e} {:>13.6e} {:>10.3e} {:>8}  {}",
+                    r.case,
+                    r.quantity,
+                    r.fe,
+                    r.reference,
+                    r.error,
+                    tol,
+                    if r.tolerance.is_none() { "info" } else if ok { "pass" } else { "FAIL" }
+                );
+            }
+            println!("{} passed, {} failed ({:.1} s)", rows.iter().filter(|r| r.tolerance.is_some() && r.pass()).count(), failed, t0.elapsed().as_secs_f64());
+            Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+        }
+        Cmd::Bench { case: Some(name), iterations } => {
+            let (model, ord) = bench::case_model(&name).ok_or_else(|| format!("unknown bench case `{name}` (known: {})", bench::CASES.join(", ")))?;
+            let t = bench::time_newton_iteration(model, ord, iterations)?;
+            let mem = bench::peak_memory_mb().unwrap_or(f64::NAN);
+            println!(
+                "{:<12} {:>8} {:>7} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>10.1} {:>9.0}",
+                name, t.equations, t.elements, t.assembly_s, t.factor_s, t.solve_s, t.total(), t.symbolic_s, t.factor_entries as f64 * 8.0 / 1e6, mem
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Bench { case: None, iterations } => {
+            println!("{:<12} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}", "case", "DOFs", "elems", "assemble", "factor", "solve", "iter [s]", "symb [s]", "L [MB]", "peak MB");
+            let exe = std::env::current_exe()?;
+            for c in bench::CASES {
+                let out = std::process::Command::new(&exe).args(["bench", "--case", c, "--iterations", &iterations.to_string()]).output()?;
+                if !out.status.success() {
+                    return Err(format!("bench case {c} failed: {}", String::from_utf8_lossy(&out.stderr).trim()).into());
+                }
+                print!("{}", String::from_utf8_lossy(&out.stdout));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Check { mesh, materials } => {
+            if mesh.is_none() && materials.is_none() {
+                return Err("give --mesh and/or --materials".into());
+            }
+            if let Some(p) = mesh {
+                let m = fea_offline::mesh::Mesh::from_toml_file(&p)?;
+                println!("{}: {} nodes, {} elements in {} blocks, ok", p.display(), m.n_nodes(), m.n_elements(), m.blocks.len());
+            }
+            if let Some(p) = materials {
+                let m = fea_offline::input::read_materials(&p)?;
+                println!("{}: {} materials ({}), ok", p.display(), m.len(), m.keys().cloned().collect::<Vec<_>>().join(", "));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

@@ -1,0 +1,704 @@
+//! Constitutive models, written in the total Lagrangian setting: each solid material maps
+//! the deformation gradient `F` (through the right Cauchy–Green tensor `C = FᵀF` or the
+//! Green–Lagrange strain `E = ½(C − I)`) to the second Piola–Kirchhoff stress `S` and the
+//! material tangent `ℂ = ∂S/∂E` (Voigt 6×6, engineering shear strains, so that the Voigt
+//! entries equal the tensor components `ℂ_IJKL`).
+//!
+//! Voigt order: `[11, 22, 33, 12, 23, 13]`.
+//!
+//! The element kernels convert `(S, ℂ)` to the first Piola–Kirchhoff stress `P = F S` and
+//! the first elasticity tensor `𝔸_iJkL = δ_ik S_JL + F_iI ℂ_IJKL F_kK` ([`first_pk`]).
+
+use crate::error::{FeError, Result};
+use nalgebra::{Matrix3, Matrix6};
+
+/// Number of history values stored per integration point (plastic strain, 6 Voigt
+/// components with tensor shear, plus the accumulated equivalent plastic strain).
+pub const N_HIST: usize = 7;
+
+/// History variables of one integration point.
+pub type History = [f64; N_HIST];
+
+const VOIGT: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
+
+/// Voigt index of the tensor component `(i, j)`.
+#[inline]
+pub fn voigt(i: usize, j: usize) -> usize {
+    match (i.min(j), i.max(j)) {
+        (0, 0) => 0,
+        (1, 1) => 1,
+        (2, 2) => 2,
+        (0, 1) => 3,
+        (1, 2) => 4,
+        _ => 5,
+    }
+}
+
+/// Symmetric tensor → Voigt vector of its tensor components.
+pub fn sym_to_voigt(a: &Matrix3<f64>) -> [f64; 6] {
+    let mut v = [0.0; 6];
+    for (k, &(i, j)) in VOIGT.iter().enumerate() {
+        v[k] = a[(i, j)];
+    }
+    v
+}
+
+/// Voigt vector of tensor components → symmetric tensor.
+pub fn voigt_to_sym(v: &[f64; 6]) -> Matrix3<f64> {
+    let mut a = Matrix3::zeros();
+    for (k, &(i, j)) in VOIGT.iter().enumerate() {
+        a[(i, j)] = v[k];
+        a[(j, i)] = v[k];
+    }
+    a
+}
+
+/// Isotropic elasticity tensor `λ I⊗I + 2μ 𝕀` in Voigt form (engineering shear strain).
+pub fn isotropic_tangent(lambda: f64, mu: f64) -> Matrix6<f64> {
+    let mut c = Matrix6::zeros();
+    for i in 0..3 {
+        for j in 0..3 {
+            c[(i, j)] = lambda;
+        }
+        c[(i, i)] += 2.0 * mu;
+        c[(i + 3, i + 3)] = mu;
+    }
+    c
+}
+
+/// Lamé constants from Young's modulus and Poisson's ratio.
+pub fn lame(e: f64, nu: f64) -> (f64, f64) {
+    let mu = e / (2.0 * (1.0 + nu));
+    let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    (lambda, mu)
+}
+
+fn check_positive(mat: &str, key: &str, v: f64) -> Result<()> {
+    if !(v > 0.0) || !v.is_finite() {
+        return Err(FeError::InvalidMaterial {
+            material: mat.into(),
+            key: key.into(),
+            value: v,
+            reason: "must be positive and finite".into(),
+        });
+    }
+    Ok(())
+}
+
+fn check_nonneg(mat: &str, key: &str, v: f64) -> Result<()> {
+    if !(v >= 0.0) || !v.is_finite() {
+        return Err(FeError::InvalidMaterial {
+            material: mat.into(),
+            key: key.into(),
+            value: v,
+            reason: "must be non-negative and finite".into(),
+        });
+    }
+    Ok(())
+}
+
+fn check_poisson(mat: &str, nu: f64) -> Result<()> {
+    if !(nu > -1.0 && nu < 0.5) {
+        return Err(FeError::InvalidMaterial {
+            material: mat.into(),
+            key: "poisson".into(),
+            value: nu,
+            reason: "must lie in (-1, 0.5)".into(),
+        });
+    }
+    Ok(())
+}
+
+/// Linear elastic material in the Saint Venant–Kirchhoff form
+/// `S = λ tr(E) I + 2μ E`, `ℂ = λ I⊗I + 2μ 𝕀`.
+/// For small strains this is Hooke's law; it is frame-invariant for large rotations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearElastic {
+    /// Young's modulus E [Pa].
+    pub young: f64,
+    /// Poisson's ratio ν [-].
+    pub poisson: f64,
+    /// Mass density ρ [kg/m³].
+    pub density: f64,
+}
+
+/// Compressible Mooney–Rivlin rubber with the isochoric/volumetric split
+/// `W = C10 (Ī1 − 3) + C01 (Ī2 − 3) + K/2 (J − 1)²`, with `Ī1 = J^(-2/3) I1`,
+/// `Ī2 = J^(-4/3) I2`, `J = det F`. Small-strain shear modulus `μ = 2 (C10 + C01)`.
+///
+/// Written as `W(I1, I2, I3)` of the invariants of `C`:
+/// `S = 2 (W1 I + W2 (I1 I − C) + W3 I3 C⁻¹)` and
+/// `ℂ = 4 Σ_ab W_ab ∂I_a⊗∂I_b + 4 W2 (I⊗I − 𝕀) + 4 W3 I3 (C⁻¹⊗C⁻¹ − C⁻¹⊙C⁻¹)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MooneyRivlin {
+    /// C10 [Pa].
+    pub c10: f64,
+    /// C01 [Pa].
+    pub c01: f64,
+    /// Bulk modulus K [Pa].
+    pub bulk: f64,
+    /// Mass density ρ [kg/m³].
+    pub density: f64,
+}
+
+impl MooneyRivlin {
+    /// Mooney–Rivlin with the bulk modulus from a small-strain Poisson ratio:
+    /// `K = 2μ(1+ν) / (3(1−2ν))`, `μ = 2 (C10 + C01)` (how the thesis's Table 2.2 gives it).
+    pub fn from_poisson(c10: f64, c01: f64, poisson: f64, density: f64) -> Self {
+        let mu = 2.0 * (c10 + c01);
+        let bulk = 2.0 * mu * (1.0 + poisson) / (3.0 * (1.0 - 2.0 * poisson));
+        Self { c10, c01, bulk, density }
+    }
+}
+
+/// Elastic–plastic J2 (von Mises) material with linear isotropic hardening `H`
+/// (`H = 0`: elastic–perfectly plastic, the thesis's soil material).
+///
+/// Additive split of the Green–Lagrange strain `E = Eᵉ + Eᵖ`, `S = ℂᵉ : (E − Eᵖ)`
+/// (valid for large rotations and moderate strains). Yield function
+/// `f = q − (σy + H ᾱ)`, `q = √(3/2 |dev S|²)`; radial return
+/// `Δγ = f_trial / (3μ + H)`, `dev S = (1 − 3μΔγ/q_trial) dev S_trial`,
+/// `Eᵖ += Δγ (3/2) dev S / q`. Consistent tangent
+/// `ℂ = K I⊗I + 2μ θ 𝕀_dev − 2μ θ̄ n⊗n`, `θ = 1 − 3μΔγ/q_trial`,
+/// `θ̄ = 1/(1 + H/3μ) − (1 − θ)`, `n = dev S_trial / |dev S_trial|`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct J2Plastic {
+    pub young: f64,
+    pub poisson: f64,
+    /// Initial yield stress σy [Pa] (uniaxial).
+    pub yield_stress: f64,
+    /// Linear isotropic hardening modulus H [Pa].
+    pub hardening: f64,
+    pub density: f64,
+}
+
+/// How the Drucker–Prager cone is matched to Mohr–Coulomb's `(c, φ)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DpMatch {
+    /// Plane-strain match: `η = 3 tanφ / √(9 + 12 tan²φ)`, `ξ = 3 / √(9 + 12 tan²φ)`.
+    PlaneStrain,
+    /// Outer cone (triaxial compression): `η = 6 sinφ / (√3 (3 − sinφ))`, `ξ = 6 cosφ / (√3 (3 − sinφ))`.
+    OuterCone,
+    /// Inner cone (triaxial extension): as the outer with `3 + sinφ`.
+    InnerCone,
+}
+
+/// Associative, elastic–perfectly plastic Drucker–Prager material:
+/// `Φ = √J2(S) + η p − ξ c ≤ 0`, `p = tr S / 3` (tension positive).
+/// Same kinematics as [`J2Plastic`]. Return to the cone:
+/// `Δγ = Φ_trial / (G + K η²)`, `√J2 = √J2_trial − G Δγ`, `p = p_trial − K η Δγ`;
+/// to the apex (when `√J2_trial − GΔγ < 0`): `p = ξ c / η`, `dev S = 0`.
+/// Consistent cone tangent (`A = 1/(G + Kη²)`, `θ = 1 − GΔγ/√J2_trial`, `n = dev S_trial/|dev S_trial|`):
+/// `ℂ = 2Gθ 𝕀_dev + 2G((1−θ) − G A) n⊗n − √2 G A K η (n⊗I + I⊗n) + K(1 − K η² A) I⊗I`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DruckerPrager {
+    pub young: f64,
+    pub poisson: f64,
+    /// Cohesion c [Pa].
+    pub cohesion: f64,
+    /// Friction angle φ [rad].
+    pub friction_angle: f64,
+    pub matching: DpMatch,
+    pub density: f64,
+}
+
+impl DruckerPrager {
+    /// Cone parameters `(η, ξ)`.
+    pub fn eta_xi(&self) -> (f64, f64) {
+        let phi = self.friction_angle;
+        match self.matching {
+            DpMatch::PlaneStrain => {
+                let t = phi.tan();
+                let d = (9.0 + 12.0 * t * t).sqrt();
+                (3.0 * t / d, 3.0 / d)
+            }
+            DpMatch::OuterCone => {
+                let s = phi.sin();
+                let d = 3f64.sqrt() * (3.0 - s);
+                (6.0 * s / d, 6.0 * phi.cos() / d)
+            }
+            DpMatch::InnerCone => {
+                let s = phi.sin();
+                let d = 3f64.sqrt() * (3.0 + s);
+                (6.0 * s / d, 6.0 * phi.cos() / d)
+            }
+        }
+    }
+}
+
+/// A solid (3D or axisymmetric) material.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SolidMaterial {
+    LinearElastic(LinearElastic),
+    MooneyRivlin(MooneyRivlin),
+    J2Plastic(J2Plastic),
+    DruckerPrager(DruckerPrager),
+}
+
+impl SolidMaterial {
+    /// Mass density [kg/m³].
+    pub fn density(&self) -> f64 {
+        match self {
+            SolidMaterial::LinearElastic(m) => m.density,
+            SolidMaterial::MooneyRivlin(m) => m.density,
+            SolidMaterial::J2Plastic(m) => m.density,
+            SolidMaterial::DruckerPrager(m) => m.density,
+        }
+    }
+
+    /// True when the material carries history (plasticity).
+    pub fn has_history(&self) -> bool {
+        matches!(self, SolidMaterial::J2Plastic(_) | SolidMaterial::DruckerPrager(_))
+    }
+
+    /// Small-strain (shear modulus, bulk modulus), used for penalty and time-step estimates.
+    pub fn small_strain_moduli(&self) -> (f64, f64) {
+        match self {
+            SolidMaterial::LinearElastic(m) => moduli(m.young, m.poisson),
+            SolidMaterial::MooneyRivlin(m) => (2.0 * (m.c10 + m.c01), m.bulk),
+            SolidMaterial::J2Plastic(m) => moduli(m.young, m.poisson),
+            SolidMaterial::DruckerPrager(m) => moduli(m.young, m.poisson),
+        }
+    }
+
+    /// Checks parameters; `name` is used in the error.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        match self {
+            SolidMaterial::LinearElastic(m) => {
+                check_positive(name, "young", m.young)?;
+                check_poisson(name, m.poisson)?;
+                check_nonneg(name, "density", m.density)
+            }
+            SolidMaterial::MooneyRivlin(m) => {
+                check_nonneg(name, "c10", m.c10)?;
+                check_nonneg(name, "c01", m.c01)?;
+                check_positive(name, "c10 + c01", m.c10 + m.c01)?;
+                check_positive(name, "bulk", m.bulk)?;
+                check_nonneg(name, "density", m.density)
+            }
+            SolidMaterial::J2Plastic(m) => {
+                check_positive(name, "young", m.young)?;
+                check_poisson(name, m.poisson)?;
+                check_positive(name, "yield_stress", m.yield_stress)?;
+                check_nonneg(name, "hardening", m.hardening)?;
+                check_nonneg(name, "density", m.density)
+            }
+            SolidMaterial::DruckerPrager(m) => {
+                check_positive(name, "young", m.young)?;
+                check_poisson(name, m.poisson)?;
+                check_nonneg(name, "cohesion", m.cohesion)?;
+                if !(m.friction_angle >= 0.0 && m.friction_angle < std::f64::consts::FRAC_PI_2) {
+                    return Err(FeError::InvalidMaterial {
+                        material: name.into(),
+                        key: "friction_angle".into(),
+                        value: m.friction_angle,
+                        reason: "must lie in [0, 90) degrees".into(),
+                    });
+                }
+                check_nonneg(name, "density", m.density)
+            }
+        }
+    }
+
+    /// Second Piola–Kirchhoff stress and material tangent at deformation gradient `f`.
+    /// `hist_old` is the converged history, `hist_new` receives the updated one.
+    pub fn stress(&self, f: &Matrix3<f64>, hist_old: &History, hist_new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
+        match self {
+            SolidMaterial::LinearElastic(m) => {
+                let e = green_lagrange(f);
+                let (l, mu) = lame(m.young, m.poisson);
+                let s = Matrix3::identity() * (l * e.trace()) + e * (2.0 * mu);
+                *hist_new = *hist_old;
+                (s, isotropic_tangent(l, mu))
+            }
+            SolidMaterial::MooneyRivlin(m) => {
+                *hist_new = *hist_old;
+                mooney_rivlin(m, &(f.transpose() * f))
+            }
+            SolidMaterial::J2Plastic(m) => j2_return(m, &green_lagrange(f), hist_old, hist_new),
+            SolidMaterial::DruckerPrager(m) => dp_return(m, &green_lagrange(f), hist_old, hist_new),
+        }
+    }
+}
+
+fn moduli(e: f64, nu: f64) -> (f64, f64) {
+    (e / (2.0 * (1.0 + nu)), e / (3.0 * (1.0 - 2.0 * nu)))
+}
+
+/// Green–Lagrange strain `E = ½(FᵀF − I)`.
+pub fn green_lagrange(f: &Matrix3<f64>) -> Matrix3<f64> {
+    (f.transpose() * f - Matrix3::identity()) * 0.5
+}
+
+/// `ℂ += c · (A⊗B)` in Voigt form, `A`, `B` symmetric.
+fn add_dyad(cv: &mut Matrix6<f64>, c: f64, a: &Matrix3<f64>, b: &Matrix3<f64>) {
+    let av = sym_to_voigt(a);
+    let bv = sym_to_voigt(b);
+    for i in 0..6 {
+        for j in 0..6 {
+            cv[(i, j)] += c * av[i] * bv[j];
+        }
+    }
+}
+
+/// `ℂ += c · (A⊙A)`, `(A⊙A)_IJKL = ½ (A_IK A_JL + A_IL A_JK)`.
+fn add_odot(cv: &mut Matrix6<f64>, c: f64, a: &Matrix3<f64>) {
+    for (p, &(i, j)) in VOIGT.iter().enumerate() {
+        for (q, &(k, l)) in VOIGT.iter().enumerate() {
+            cv[(p, q)] += c * 0.5 * (a[(i, k)] * a[(j, l)] + a[(i, l)] * a[(j, k)]);
+        }
+    }
+}
+
+fn mooney_rivlin(m: &MooneyRivlin, c: &Matrix3<f64>) -> (Matrix3<f64>, Matrix6<f64>) {
+    let id = Matrix3::identity();
+    let i1 = c.trace();
+    let i2 = 0.5 * (i1 * i1 - (c * c).trace());
+    let i3 = c.determinant();
+    let j = i3.sqrt();
+    let cinv = c.try_inverse().unwrap_or_else(Matrix3::identity);
+    let (c10, c01, k) = (m.c10, m.c01, m.bulk);
+    let w1 = c10 * i3.powf(-1.0 / 3.0);
+    let w2 = c01 * i3.powf(-2.0 / 3.0);
+    let w3 = -c10 / 3.0 * i1 * i3.powf(-4.0 / 3.0) - 2.0 / 3.0 * c01 * i2 * i3.powf(-5.0 / 3.0)
+        + k * (j - 1.0) / (2.0 * j);
+    let w13 = -c10 / 3.0 * i3.powf(-4.0 / 3.0);
+    let w23 = -2.0 / 3.0 * c01 * i3.powf(-5.0 / 3.0);
+    let w33 = 4.0 / 9.0 * c10 * i1 * i3.powf(-7.0 / 3.0)
+        + 10.0 / 9.0 * c01 * i2 * i3.powf(-8.0 / 3.0)
+        + k / (4.0 * j * j * j);
+    let di1 = id;
+    let di2 = id * i1 - c;
+    let di3 = cinv * i3;
+    let s = (di1 * w1 + di2 * w2 + di3 * w3) * 2.0;
+    let mut cv = Matrix6::zeros();
+    add_dyad(&mut cv, 4.0 * w13, &di1, &di3);
+    add_dyad(&mut cv, 4.0 * w13, &di3, &di1);
+    add_dyad(&mut cv, 4.0 * w23, &di2, &di3);
+    add_dyad(&mut cv, 4.0 * w23, &di3, &di2);
+    add_dyad(&mut cv, 4.0 * w33, &di3, &di3);
+    // W2 (I⊗I − 𝕀)
+    add_dyad(&mut cv, 4.0 * w2, &id, &id);
+    add_odot(&mut cv, -4.0 * w2, &id);
+    // W3 I3 (C⁻¹⊗C⁻¹ − C⁻¹⊙C⁻¹)
+    add_dyad(&mut cv, 4.0 * w3 * i3, &cinv, &cinv);
+    add_odot(&mut cv, -4.0 * w3 * i3, &cinv);
+    (s, cv)
+}
+
+fn dev(a: &Matrix3<f64>) -> Matrix3<f64> {
+    a - Matrix3::identity() * (a.trace() / 3.0)
+}
+
+/// `𝕀_dev = 𝕀 − ⅓ I⊗I` in Voigt form.
+fn idev() -> Matrix6<f64> {
+    let mut c = Matrix6::zeros();
+    for i in 0..3 {
+        for j in 0..3 {
+            c[(i, j)] = -1.0 / 3.0;
+        }
+        c[(i, i)] += 1.0;
+        c[(i + 3, i + 3)] = 0.5;
+    }
+    c
+}
+
+fn hist_ep(h: &History) -> Matrix3<f64> {
+    voigt_to_sym(&[h[0], h[1], h[2], h[3], h[4], h[5]])
+}
+
+fn store_ep(h: &mut History, ep: &Matrix3<f64>, alpha: f64) {
+    let v = sym_to_voigt(ep);
+    h[..6].copy_from_slice(&v);
+    h[6] = alpha;
+}
+
+fn j2_return(m: &J2Plastic, e: &Matrix3<f64>, old: &History, new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
+    let (lambda, mu) = lame(m.young, m.poisson);
+    let kb = lambda + 2.0 * mu / 3.0;
+    let ep = hist_ep(old);
+    let alpha = old[6];
+    let ee = e - ep;
+    let s_tr = Matrix3::identity() * (lambda * ee.trace()) + ee * (2.0 * mu);
+    let d_tr = dev(&s_tr);
+    let norm = d_tr.norm();
+    let q_tr = (1.5f64).sqrt() * norm;
+    let sy = m.yield_stress + m.hardening * alpha;
+    let f = q_tr - sy;
+    if f <= 0.0 || norm == 0.0 {
+        *new = *old;
+        return (s_tr, isotropic_tangent(lambda, mu));
+    }
+    let dg = f / (3.0 * mu + m.hardening);
+    let theta = 1.0 - 3.0 * mu * dg / q_tr;
+    let n = d_tr / norm;
+    let s = Matrix3::identity() * s_tr.trace() / 3.0 + d_tr * theta;
+    let ep_new = ep + n * (dg * (1.5f64).sqrt());
+    store_ep(new, &ep_new, alpha + dg);
+    let theta_bar = 1.0 / (1.0 + m.hardening / (3.0 * mu)) - (1.0 - theta);
+    let mut c = idev() * (2.0 * mu * theta);
+    add_dyad(&mut c, kb, &Matrix3::identity(), &Matrix3::identity());
+    add_dyad(&mut c, -2.0 * mu * theta_bar, &n, &n);
+    (s, c)
+}
+
+fn dp_return(m: &DruckerPrager, e: &Matrix3<f64>, old: &History, new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
+    let (lambda, g) = lame(m.young, m.poisson);
+    let kb = lambda + 2.0 * g / 3.0;
+    let (eta, xi) = m.eta_xi();
+    let id = Matrix3::identity();
+    let ep = hist_ep(old);
+    let alpha = old[6];
+    let ee = e - ep;
+    let s_tr = id * (lambda * ee.trace()) + ee * (2.0 * g);
+    let p_tr = s_tr.trace() / 3.0;
+    let d_tr = dev(&s_tr);
+    let norm = d_tr.norm();
+    let sj2 = norm / 2f64.sqrt();
+    let phi = sj2 + eta * p_tr - xi * m.cohesion;
+    if phi <= 0.0 {
+        *new = *old;
+        return (s_tr, isotropic_tangent(lambda, g));
+    }
+    let a = 1.0 / (g + kb * eta * eta);
+    let dg = phi * a;
+    if sj2 - g * dg >= 0.0 && norm > 0.0 {
+        let theta = 1.0 - g * dg / sj2;
+        let n = d_tr / norm;
+        let p = p_tr - kb * eta * dg;
+        let s = id * p + d_tr * theta;
+        // plastic strain increment: Δγ (n/√2 + η/3 I)
+        let ep_new = ep + (n / 2f64.sqrt() + id * (eta / 3.0)) * dg;
+        store_ep(new, &ep_new, alpha + dg);
+        let mut c = idev() * (2.0 * g * theta);
+        add_dyad(&mut c, 2.0 * g * ((1.0 - theta) - g * a), &n, &n);
+        add_dyad(&mut c, -(2f64).sqrt() * g * a * kb * eta, &n, &id);
+        add_dyad(&mut c, -(2f64).sqrt() * g * a * kb * eta, &id, &n);
+        add_dyad(&mut c, kb * (1.0 - kb * eta * eta * a), &id, &id);
+        (s, c)
+    } else {
+        // apex return (only reachable with η > 0)
+        let p = if eta > 0.0 { xi * m.cohesion / eta } else { p_tr };
+        let s = id * p;
+        // elastic strain = S / (3K) on the diagonal
+        let ee_new = id * (p / (3.0 * kb));
+        let ep_new = e - ee_new;
+        let dgv = (ee.trace() - ee_new.trace()).abs();
+        store_ep(new, &ep_new, alpha + dgv);
+        // the exact tangent is zero; a tiny elastic fraction keeps the matrix regular
+        (s, isotropic_tangent(lambda, g) * 1e-6)
+    }
+}
+
+/// One fibre (rebar) layer of a layered membrane, orthotropic in its own axes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MembraneLayer {
+    /// Fibre angle θ from the element's reference direction [rad].
+    pub angle: f64,
+    /// Modulus along the fibre E1 [Pa].
+    pub e1: f64,
+    /// Modulus across the fibre E2 [Pa].
+    pub e2: f64,
+    /// In-plane shear modulus G12 [Pa].
+    pub g12: f64,
+    /// Layer thickness [m] (the thesis's layers span the membrane thickness).
+    pub thickness: f64,
+}
+
+/// Layered orthotropic membrane (rubber parent sheet plus fibre layers), plane stress,
+/// Saint Venant–Kirchhoff in the membrane Green–Lagrange strain `E_αβ` (2×2).
+/// Stress resultant (force per unit reference length):
+/// `N = t Q_parent E + Σ_k t_k T(θ_k)ᵀ Q_k T(θ_k) E`,
+/// `Q_parent = E/(1−ν²) [[1, ν, 0], [ν, 1, 0], [0, 0, (1−ν)/2]]`,
+/// `Q_k = [[E1, 0, 0], [0, E2, 0], [0, 0, G12]]` in the fibre axes (no layer Poisson coupling),
+/// rotated by the fibre angle θ_k measured from the reference direction (Voigt `[11, 22, 12]`,
+/// engineering shear strain).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayeredMembrane {
+    /// Parent sheet Young's modulus [Pa].
+    pub parent_young: f64,
+    /// Parent sheet Poisson ratio.
+    pub parent_poisson: f64,
+    /// Membrane thickness t [m].
+    pub thickness: f64,
+    /// Mass density [kg/m³] (mass per area = ρ t).
+    pub density: f64,
+    pub layers: Vec<MembraneLayer>,
+}
+
+impl LayeredMembrane {
+    /// Parameter check; `name` is used in the error.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        check_nonneg(name, "parent_young", self.parent_young)?;
+        check_poisson(name, self.parent_poisson)?;
+        check_positive(name, "thickness", self.thickness)?;
+        check_nonneg(name, "density", self.density)?;
+        for (k, l) in self.layers.iter().enumerate() {
+            check_nonneg(name, &format!("layers[{k}].e1"), l.e1)?;
+            check_nonneg(name, &format!("layers[{k}].e2"), l.e2)?;
+            check_nonneg(name, &format!("layers[{k}].g12"), l.g12)?;
+            check_nonneg(name, &format!("layers[{k}].thickness"), l.thickness)?;
+        }
+        let d = self.resultant_tangent();
+        if !(d[(0, 0)] > 0.0 && d[(1, 1)] > 0.0 && d[(2, 2)] > 0.0) {
+            return Err(FeError::InvalidMaterial {
+                material: name.into(),
+                key: "membrane stiffness".into(),
+                value: d[(0, 0)].min(d[(1, 1)]).min(d[(2, 2)]),
+                reason: "the layered membrane has no stiffness in some direction".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Resultant tangent `D` (3×3, Voigt `[11, 22, 12]`, engineering shear): `N = D E`.
+    pub fn resultant_tangent(&self) -> nalgebra::Matrix3<f64> {
+        let (e, nu, t) = (self.parent_young, self.parent_poisson, self.thickness);
+        let f = e / (1.0 - nu * nu) * t;
+        let mut d = nalgebra::Matrix3::new(f, f * nu, 0.0, f * nu, f, 0.0, 0.0, 0.0, f * (1.0 - nu) / 2.0);
+        for l in &self.layers {
+            let (c, s) = (l.angle.cos(), l.angle.sin());
+            // strain transformation to fibre axes: e' = T e (engineering shear)
+            let tm = nalgebra::Matrix3::new(
+                c * c,
+                s * s,
+                c * s,
+                s * s,
+                c * c,
+                -c * s,
+                -2.0 * c * s,
+                2.0 * c * s,
+                c * c - s * s,
+            );
+            let q = nalgebra::Matrix3::new(l.e1, 0.0, 0.0, 0.0, l.e2, 0.0, 0.0, 0.0, l.g12);
+            d += tm.transpose() * q * tm * l.thickness;
+        }
+        d
+    }
+
+    /// Membrane stress resultant `N` (2×2 PK2 per unit reference length) for the
+    /// membrane right Cauchy–Green tensor `C` (2×2).
+    pub fn resultant(&self, c: &nalgebra::Matrix2<f64>) -> (nalgebra::Matrix2<f64>, nalgebra::Matrix3<f64>) {
+        let d = self.resultant_tangent();
+        let e = [0.5 * (c[(0, 0)] - 1.0), 0.5 * (c[(1, 1)] - 1.0), c[(0, 1)]];
+        let n = d * nalgebra::Vector3::new(e[0], e[1], e[2]);
+        (nalgebra::Matrix2::new(n[0], n[2], n[2], n[1]), d)
+    }
+}
+
+/// First Piola–Kirchhoff stress `P = F S` (row-major 9-vector, index `3i + J`) and the first
+/// elasticity tensor `𝔸_(iJ)(kL) = δ_ik S_JL + Σ F_iI ℂ_IJKL F_kK` (9×9, row-major).
+pub fn first_pk(f: &Matrix3<f64>, s: &Matrix3<f64>, cv: &Matrix6<f64>, p: &mut [f64; 9], a: &mut [[f64; 9]; 9]) {
+    let fs = f * s;
+    for i in 0..3 {
+        for jj in 0..3 {
+            p[3 * i + jj] = fs[(i, jj)];
+        }
+    }
+    // T[(i,J)][(K,L)] = Σ_I F_iI ℂ_IJKL
+    let mut t = [[0.0f64; 9]; 9];
+    for i in 0..3 {
+        for jj in 0..3 {
+            for kk in 0..3 {
+                for ll in 0..3 {
+                    let col = voigt(kk, ll);
+                    let mut sum = 0.0;
+                    for ii in 0..3 {
+                        sum += f[(i, ii)] * cv[(voigt(ii, jj), col)];
+                    }
+                    t[3 * i + jj][3 * kk + ll] = sum;
+                }
+            }
+        }
+    }
+    for r in 0..9 {
+        let (i, jj) = (r / 3, r % 3);
+        for k in 0..3 {
+            for ll in 0..3 {
+                let mut sum = 0.0;
+                for kk in 0..3 {
+                    sum += t[r][3 * kk + ll] * f[(k, kk)];
+                }
+                if i == k {
+                    sum += s[(jj, ll)];
+                }
+                a[r][3 * k + ll] = sum;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fd_check(mat: &SolidMaterial, f: &Matrix3<f64>, hist: &History) -> f64 {
+        // ℂ vs central differences of S(E): perturb C symmetric components through F = U.
+        let mut h_new = [0.0; N_HIST];
+        let (_, cv) = mat.stress(f, hist, &mut h_new);
+        // work in terms of E: build F from C via F' = F + δ, use S(E) numerically through
+        // the polar-free route: perturb E directly using F = sqrt(2E + I) (symmetric).
+        let e0 = green_lagrange(f);
+        let h = 1e-7;
+        let mut err: f64 = 0.0;
+        let scale = cv.abs().max();
+        for q in 0..6 {
+            let (i, j) = VOIGT[q];
+            let mut ep = e0;
+            let mut em = e0;
+            let d = if i == j { h } else { h / 2.0 };
+            ep[(i, j)] += d;
+            em[(i, j)] -= d;
+            if i != j {
+                ep[(j, i)] += d;
+                em[(j, i)] -= d;
+            }
+            let fp = sqrt_spd(&(ep * 2.0 + Matrix3::identity()));
+            let fm = sqrt_spd(&(em * 2.0 + Matrix3::identity()));
+            let (sp, _) = mat.stress(&fp, hist, &mut h_new);
+            let (sm, _) = mat.stress(&fm, hist, &mut h_new);
+            let col = (sym_to_voigt(&sp).iter().zip(sym_to_voigt(&sm).iter()).map(|(a, b)| (a - b) / (2.0 * h)).collect::<Vec<_>>());
+            for p in 0..6 {
+                err = err.max((col[p] - cv[(p, q)]).abs() / scale);
+            }
+        }
+        err
+    }
+
+    fn sqrt_spd(c: &Matrix3<f64>) -> Matrix3<f64> {
+        let eig = c.symmetric_eigen();
+        let d = Matrix3::from_diagonal(&eig.eigenvalues.map(|x| x.sqrt()));
+        eig.eigenvectors * d * eig.eigenvectors.transpose()
+    }
+
+    #[test]
+    fn mooney_rivlin_small_strain_limit() {
+        // at F = I + ε (small), S ≈ λ tr ε I + 2με with μ = 2(C10 + C01), λ = K − 2μ/3
+        let m = MooneyRivlin { c10: 0.67e6, c01: 2.46e6, bulk: 100e6, density: 1.0 };
+        let (_, cv) = mooney_rivlin(&m, &Matrix3::identity());
+        let mu = 2.0 * (m.c10 + m.c01);
+        let lam = m.bulk - 2.0 * mu / 3.0;
+        let ci = isotropic_tangent(lam, mu);
+        assert!((cv - ci).abs().max() / ci.abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn material_tangents_match_finite_differences() {
+        let f = Matrix3::new(1.05, 0.02, -0.01, 0.03, 0.97, 0.015, -0.02, 0.01, 1.02);
+        let mr = SolidMaterial::MooneyRivlin(MooneyRivlin { c10: 0.67e6, c01: 2.46e6, bulk: 500e6, density: 1.0 });
+        assert!(fd_check(&mr, &f, &[0.0; N_HIST]) < 1e-6);
+        let j2 = SolidMaterial::J2Plastic(J2Plastic { young: 20e6, poisson: 0.25, yield_stress: 16e3, hardening: 1e5, density: 1.0 });
+        assert!(fd_check(&j2, &f, &[0.0; N_HIST]) < 1e-6);
+        let dp = SolidMaterial::DruckerPrager(DruckerPrager {
+            young: 20e6,
+            poisson: 0.25,
+            cohesion: 5e3,
+            friction_angle: 0.5,
+            matching: DpMatch::PlaneStrain,
+            density: 1.0,
+        });
+        let fc = Matrix3::new(0.98, 0.02, -0.01, 0.03, 0.97, 0.015, -0.02, 0.01, 0.985);
+        assert!(fd_check(&dp, &fc, &[0.0; N_HIST]) < 1e-6);
+    }
+}

@@ -1,0 +1,371 @@
+//! Model definition: a mesh plus sections (material per element block), boundary
+//! conditions, constraints (prescribed motion, rigid bodies, ties), loads, discrete
+//! springs/masses and contact pairs. Everything here is plain data; [`crate::Simulation`]
+//! turns it into equations.
+
+use crate::contact::{ContactLaw, MasterSurface, RigidSurface};
+use crate::element::{Formulation, face_nodal_areas};
+use crate::error::{FeError, Result};
+use crate::material::{LayeredMembrane, SolidMaterial};
+use crate::mesh::{Dim, Mesh};
+use std::sync::Arc;
+
+/// Time (or load-factor) function scaling a load or a prescribed value.
+#[derive(Clone)]
+pub enum Amplitude {
+    /// Always 1.
+    Constant,
+    /// 0 before `t0`, linear to 1 at `t1`, 1 after.
+    Ramp { t0: f64, t1: f64 },
+    /// Piecewise linear table `(t, value)` (sorted by t), constant outside.
+    Table(Vec<(f64, f64)>),
+    /// Any function of time.
+    Function(Arc<dyn Fn(f64) -> f64 + Send + Sync>),
+}
+
+impl std::fmt::Debug for Amplitude {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Amplitude::Constant => write!(f, "Constant"),
+            Amplitude::Ramp { t0, t1 } => write!(f, "Ramp({t0}, {t1})"),
+            Amplitude::Table(t) => write!(f, "Table({t:?})"),
+            Amplitude::Function(_) => write!(f, "Function"),
+        }
+    }
+}
+
+impl Amplitude {
+    /// Linear ramp from 0 at t = 0 to 1 at t = 1 (the usual static load factor).
+    pub fn ramp() -> Self {
+        Amplitude::Ramp { t0: 0.0, t1: 1.0 }
+    }
+
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            Amplitude::Constant => 1.0,
+            Amplitude::Ramp { t0, t1 } => {
+                if t <= *t0 {
+                    0.0
+                } else if t >= *t1 {
+                    1.0
+                } else {
+                    (t - t0) / (t1 - t0)
+                }
+            }
+            Amplitude::Table(tab) => {
+                if tab.is_empty() {
+                    return 0.0;
+                }
+                if t <= tab[0].0 {
+                    return tab[0].1;
+                }
+                for w in tab.windows(2) {
+                    if t <= w[1].0 {
+                        let s = (t - w[0].0) / (w[1].0 - w[0].0);
+                        return w[0].1 + s * (w[1].1 - w[0].1);
+                    }
+                }
+                tab[tab.len() - 1].1
+            }
+            Amplitude::Function(f) => f(t),
+        }
+    }
+}
+
+/// What a section gives to its block.
+#[derive(Clone, Debug)]
+pub enum SectionKind {
+    Solid { material: SolidMaterial, formulation: Formulation },
+    /// Membrane; fibre angles are measured from `direction` projected on the surface
+    /// (the thesis's "R-axis"); for axisymmetric membranes from the meridian.
+    Membrane { material: LayeredMembrane, direction: [f64; 3] },
+}
+
+/// Material and formulation of one element block.
+#[derive(Clone, Debug)]
+pub struct Section {
+    pub block: String,
+    pub kind: SectionKind,
+    /// Stiffness-proportional (Rayleigh β) damping [s]: element damping `C = β K`.
+    /// For a loss factor η at the circular frequency ω: `β = η / ω`.
+    pub beta: f64,
+}
+
+impl Section {
+    pub fn solid(block: &str, material: SolidMaterial) -> Self {
+        Section { block: block.into(), kind: SectionKind::Solid { material, formulation: Formulation::FBar }, beta: 0.0 }
+    }
+    pub fn membrane(block: &str, material: LayeredMembrane, direction: [f64; 3]) -> Self {
+        Section { block: block.into(), kind: SectionKind::Membrane { material, direction }, beta: 0.0 }
+    }
+    pub fn with_formulation(mut self, f: Formulation) -> Self {
+        if let SectionKind::Solid { formulation, .. } = &mut self.kind {
+            *formulation = f;
+        }
+        self
+    }
+    /// Damping from a loss factor η at frequency `freq_hz`: `β = η / (2π f)`.
+    pub fn with_loss_factor(mut self, eta: f64, freq_hz: f64) -> Self {
+        self.beta = eta / (2.0 * std::f64::consts::PI * freq_hz);
+        self
+    }
+    pub fn density(&self) -> f64 {
+        match &self.kind {
+            SectionKind::Solid { material, .. } => material.density(),
+            SectionKind::Membrane { material, .. } => material.density,
+        }
+    }
+}
+
+/// Prescribed displacement component on nodes: `u_c = value · amplitude(t)`.
+#[derive(Clone, Debug)]
+pub struct Dirichlet {
+    pub nodes: Vec<usize>,
+    pub component: usize,
+    pub value: f64,
+    pub amplitude: Amplitude,
+}
+
+/// Prescribed rigid motion of a node set (a rigid rim, a footing):
+/// `u = T amp_T(t) + (R(a, θ amp_θ(t)) − I)(X − c)`.
+#[derive(Clone, Debug)]
+pub struct PrescribedMotion {
+    pub nodes: Vec<usize>,
+    pub center: [f64; 3],
+    pub translation: [f64; 3],
+    pub translation_amplitude: Amplitude,
+    pub axis: [f64; 3],
+    pub angle: f64,
+    pub angle_amplitude: Amplitude,
+}
+
+/// Rigid-body constraint on a node set: the nodes move as a rigid body with generalized
+/// coordinates `q = (T_x, T_y, T_z, θ)`: `u_i = T + (R(a, θ) − I)(X_i − c)`. Only the listed
+/// freedoms are unknowns; the others stay zero. At most one rotation (about the fixed axis
+/// `rotation_axis` through `center`) is supported, which is exact for finite angles.
+/// `mass` and `inertia` (about the axis) are added to the body (e.g. rim mass).
+#[derive(Clone, Debug)]
+pub struct RigidBody {
+    pub name: String,
+    pub nodes: Vec<usize>,
+    pub center: [f64; 3],
+    pub free_translation: [bool; 3],
+    pub rotation_axis: Option<[f64; 3]>,
+    pub mass: f64,
+    pub inertia: f64,
+}
+
+/// Loads.
+#[derive(Clone, Debug)]
+pub enum Load {
+    /// Dead force `force` on each node of `nodes`.
+    Nodal { nodes: Vec<usize>, force: [f64; 3], amplitude: Amplitude },
+    /// Follower pressure on faces (positive pushes against the face normal).
+    Pressure { faces: Vec<Vec<usize>>, pressure: f64, amplitude: Amplitude },
+    /// Body force from a gravitational acceleration.
+    Gravity { acceleration: [f64; 3], amplitude: Amplitude },
+    /// Generalized force on a rigid body `(F_x, F_y, F_z, M_axis)`.
+    RigidBody { body: usize, force: [f64; 4], amplitude: Amplitude },
+}
+
+/// Linear spring/dashpot between node `a` and node `b` (or the ground), per global component.
+#[derive(Clone, Debug)]
+pub struct Spring {
+    pub a: usize,
+    pub b: Option<usize>,
+    pub stiffness: [f64; 3],
+    pub damping: [f64; 3],
+}
+
+/// Lumped point mass.
+#[derive(Clone, Debug)]
+pub struct PointMass {
+    pub node: usize,
+    pub mass: f64,
+}
+
+/// What the slave nodes of a contact pair touch.
+#[derive(Clone, Debug)]
+pub enum ContactTarget {
+    Rigid(RigidSurface),
+    /// A deformable master surface (node-to-segment).
+    Deformable(MasterSurface),
+}
+
+/// Contact pair.
+#[derive(Clone, Debug)]
+pub struct Contact {
+    pub name: String,
+    pub slave_nodes: Vec<usize>,
+    /// Tributary area of each slave node [m²] (full ring for axisymmetric).
+    pub slave_areas: Vec<f64>,
+    pub target: ContactTarget,
+    pub law: ContactLaw,
+    /// Deepest penetration still recognized for node-to-segment search [m].
+    pub search_depth: f64,
+}
+
+/// The model.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub mesh: Mesh,
+    pub sections: Vec<Section>,
+    pub dirichlet: Vec<Dirichlet>,
+    pub motions: Vec<PrescribedMotion>,
+    pub rigid_bodies: Vec<RigidBody>,
+    /// `(slave, master)` node pairs whose displacements are equal.
+    pub ties: Vec<(usize, usize)>,
+    pub loads: Vec<Load>,
+    pub springs: Vec<Spring>,
+    pub point_masses: Vec<PointMass>,
+    pub contacts: Vec<Contact>,
+    /// Mass-proportional (Rayleigh α) damping [1/s]: `C += α M`.
+    pub alpha_damping: f64,
+}
+
+impl Model {
+    pub fn new(mesh: Mesh) -> Self {
+        Model {
+            mesh,
+            sections: Vec::new(),
+            dirichlet: Vec::new(),
+            motions: Vec::new(),
+            rigid_bodies: Vec::new(),
+            ties: Vec::new(),
+            loads: Vec::new(),
+            springs: Vec::new(),
+            point_masses: Vec::new(),
+            contacts: Vec::new(),
+            alpha_damping: 0.0,
+        }
+    }
+
+    pub fn ndf(&self) -> usize {
+        self.mesh.dim.ndf()
+    }
+
+    pub fn add_section(&mut self, s: Section) -> &mut Self {
+        self.sections.push(s);
+        self
+    }
+
+    /// Fixes components `comps` of a node set.
+    pub fn fix(&mut self, set: &str, comps: &[usize]) -> Result<&mut Self> {
+        let nodes = self.mesh.node_set(set)?.to_vec();
+        for &c in comps {
+            self.dirichlet.push(Dirichlet { nodes: nodes.clone(), component: c, value: 0.0, amplitude: Amplitude::Constant });
+        }
+        Ok(self)
+    }
+
+    /// Prescribes `u_c = value · amp(t)` on a node set.
+    pub fn prescribe(&mut self, set: &str, comp: usize, value: f64, amplitude: Amplitude) -> Result<&mut Self> {
+        let nodes = self.mesh.node_set(set)?.to_vec();
+        self.dirichlet.push(Dirichlet { nodes, component: comp, value, amplitude });
+        Ok(self)
+    }
+
+    /// Follower pressure on a named surface.
+    pub fn pressure(&mut self, surface: &str, p: f64, amplitude: Amplitude) -> Result<&mut Self> {
+        let faces = self.mesh.surface(surface)?.to_vec();
+        self.loads.push(Load::Pressure { faces, pressure: p, amplitude });
+        Ok(self)
+    }
+
+    /// Total force `total` spread equally on the nodes of a set.
+    pub fn nodal_force_total(&mut self, set: &str, total: [f64; 3], amplitude: Amplitude) -> Result<&mut Self> {
+        let nodes = self.mesh.node_set(set)?.to_vec();
+        let n = nodes.len() as f64;
+        self.loads.push(Load::Nodal { nodes, force: [total[0] / n, total[1] / n, total[2] / n], amplitude });
+        Ok(self)
+    }
+
+    /// Adds a rigid body on a node set; returns its index.
+    pub fn rigid_body(&mut self, name: &str, set: &str, center: [f64; 3], free_translation: [bool; 3], rotation_axis: Option<[f64; 3]>) -> Result<usize> {
+        let nodes = self.mesh.node_set(set)?.to_vec();
+        self.rigid_bodies.push(RigidBody { name: name.into(), nodes, center, free_translation, rotation_axis, mass: 0.0, inertia: 0.0 });
+        Ok(self.rigid_bodies.len() - 1)
+    }
+
+    /// Contact of the nodes of `slave_surface` (tributary areas from its faces) against a
+    /// rigid surface.
+    pub fn contact_rigid(&mut self, name: &str, slave_surface: &str, surface: RigidSurface, law: ContactLaw) -> Result<&mut Self> {
+        let (nodes, areas) = self.slave_areas(slave_surface)?;
+        self.contacts.push(Contact { name: name.into(), slave_nodes: nodes, slave_areas: areas, target: ContactTarget::Rigid(surface), law, search_depth: f64::INFINITY });
+        Ok(self)
+    }
+
+    /// Node-to-segment contact of `slave_surface` nodes against the faces of `master_surface`.
+    pub fn contact_deformable(&mut self, name: &str, slave_surface: &str, master_surface: &str, law: ContactLaw, search_depth: f64) -> Result<&mut Self> {
+        let (nodes, areas) = self.slave_areas(slave_surface)?;
+        let master = MasterSurface::from_faces(self.mesh.surface(master_surface)?);
+        if self.mesh.dim != Dim::ThreeD {
+            return Err(FeError::InvalidModel("node-to-segment contact is implemented for 3D meshes".into()));
+        }
+        self.contacts.push(Contact { name: name.into(), slave_nodes: nodes, slave_areas: areas, target: ContactTarget::Deformable(master), law, search_depth });
+        Ok(self)
+    }
+
+    /// Slave nodes of a surface and their tributary areas.
+    pub fn slave_areas(&self, surface: &str) -> Result<(Vec<usize>, Vec<f64>)> {
+        let faces = self.mesh.surface(surface)?;
+        let mut area = std::collections::BTreeMap::<usize, f64>::new();
+        let axi = self.mesh.dim == Dim::Axisymmetric;
+        for f in faces {
+            let x: Vec<[f64; 3]> = f.iter().map(|&n| self.mesh.nodes[n]).collect();
+            let a = face_nodal_areas(&x, axi);
+            for (k, &n) in f.iter().enumerate() {
+                *area.entry(n).or_insert(0.0) += a[k];
+            }
+        }
+        Ok((area.keys().copied().collect(), area.values().copied().collect()))
+    }
+
+    /// Checks the model (sections cover blocks, materials valid, sets in range).
+    pub fn validate(&self) -> Result<()> {
+        self.mesh.validate()?;
+        for b in &self.mesh.blocks {
+            let n = self.sections.iter().filter(|s| s.block == b.name).count();
+            if n != 1 {
+                return Err(FeError::InvalidModel(format!("block `{}` has {n} sections (needs exactly one)", b.name)));
+            }
+        }
+        for s in &self.sections {
+            let bi = self.mesh.block_index(&s.block)?;
+            let kind = self.mesh.blocks[bi].kind;
+            match &s.kind {
+                SectionKind::Solid { material, .. } => {
+                    if kind.is_membrane() {
+                        return Err(FeError::InvalidModel(format!("block `{}` holds membranes but has a solid section", s.block)));
+                    }
+                    material.validate(&s.block)?;
+                }
+                SectionKind::Membrane { material, .. } => {
+                    if !kind.is_membrane() {
+                        return Err(FeError::InvalidModel(format!("block `{}` holds solids but has a membrane section", s.block)));
+                    }
+                    material.validate(&s.block)?;
+                }
+            }
+            if !(s.beta >= 0.0) {
+                return Err(FeError::InvalidModel(format!("section `{}`: damping beta = {} must be >= 0", s.block, s.beta)));
+            }
+        }
+        let nn = self.mesh.n_nodes();
+        let ndf = self.ndf();
+        for d in &self.dirichlet {
+            if d.component >= ndf {
+                return Err(FeError::InvalidModel(format!("prescribed component {} but nodes have {ndf} DOFs", d.component)));
+            }
+            if let Some(&n) = d.nodes.iter().find(|&&n| n >= nn) {
+                return Err(FeError::InvalidModel(format!("prescribed node {n} does not exist")));
+            }
+        }
+        for c in &self.contacts {
+            if c.law.penalty_normal <= 0.0 || c.law.penalty_tangent < 0.0 || c.law.friction < 0.0 {
+                return Err(FeError::InvalidModel(format!("contact `{}`: penalties must be positive and μ ≥ 0", c.name)));
+            }
+        }
+        Ok(())
+    }
+}

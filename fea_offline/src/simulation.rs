@@ -1,0 +1,1246 @@
+//! The simulation: DOF map (free, prescribed, rigid-body, tied), state, sparse pattern and
+//! the parallel assembly of residual and tangent. The solvers ([`crate::solver`],
+//! [`crate::dynamics`], [`crate::eigen`]) drive it.
+//!
+//! Equations: the free node DOFs, then the free generalized coordinates of the rigid bodies.
+//! A node DOF `d` is tied to the equations by its *links* `u_d = Σ c_k q_k + ...`: one link
+//! `(eq, 1)` for a free DOF; for a rigid-body node `∂u/∂T = I`, `∂u/∂θ = a × R(θ)(X − c)`;
+//! none for a prescribed DOF. Element quantities are assembled through these links:
+//! `R = Tᵀ r`, `K = Tᵀ k T + Σ_i r_i · ∂²u_i/∂θ²` (the last term exact for one fixed axis).
+
+use crate::contact::{SlaveState, node_rigid, node_segment, closest_triangle};
+use crate::element::{GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidScratch, membrane_element, membrane_mass, pressure_face, solid_element, solid_mass};
+use crate::error::{FeError, Result};
+use crate::material::{History, N_HIST};
+use crate::mesh::{Dim, ElementKind};
+use crate::model::{ContactTarget, Load, Model, SectionKind};
+use crate::sparse::{NumericFactor, Ordering, SparsePattern, SymMatrix, SymbolicFactor};
+use nalgebra::{Rotation3, Unit, Vector3};
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// Mass matrix type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MassKind {
+    #[default]
+    Consistent,
+    /// Row-sum lumped.
+    Lumped,
+}
+
+/// Options of the linear algebra and assembly.
+#[derive(Clone, Debug, Default)]
+pub struct SolverOptions {
+    pub ordering: Ordering,
+    pub mass: MassKind,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum DofKind {
+    Free(usize),
+    Prescribed,
+    Rigid(usize),
+    Tied(usize),
+}
+
+#[derive(Clone, Copy, Debug)]
+enum PrescSrc {
+    Dirichlet(usize),
+    Motion(usize),
+}
+
+/// Links of a node DOF to the equations (at most 4: a rigid body's coordinates).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Links {
+    pub n: u8,
+    pub eq: [u32; 4],
+    pub c: [f64; 4],
+}
+
+impl Links {
+    fn one(eq: usize) -> Self {
+        Links { n: 1, eq: [eq as u32, 0, 0, 0], c: [1.0, 0.0, 0.0, 0.0] }
+    }
+}
+
+pub(crate) enum ElemGeom {
+    Solid(SolidGeom),
+    Membrane(MembraneGeom),
+}
+
+pub(crate) struct BlockData {
+    pub section: usize,
+    pub nd: usize,
+    pub ngp: usize,
+    pub geoms: Vec<ElemGeom>,
+    /// Element node-DOF indices, `nd` per element.
+    pub dofs: Vec<usize>,
+    pub fe: Vec<f64>,
+    pub ke: Vec<f64>,
+    pub me: Vec<f64>,
+    pub hist: Vec<History>,
+    pub hist_trial: Vec<History>,
+}
+
+/// Kinematic state (node-DOF vectors and rigid-body coordinates).
+#[derive(Clone, Debug)]
+pub struct State {
+    pub time: f64,
+    /// Displacements, node-major (`ndf` per node).
+    pub u: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    /// Rigid-body coordinates `(T_x, T_y, T_z, θ)` and their rates.
+    pub q: Vec<[f64; 4]>,
+    pub qv: Vec<[f64; 4]>,
+    pub qa: Vec<[f64; 4]>,
+}
+
+/// Coefficients of the effective system `cm M + ck (K + cc C)` and the residual
+/// `M a + ck g(u, v, t) − (ck − 1) g_n`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Coeffs {
+    pub cm: f64,
+    pub ck: f64,
+    pub cc: f64,
+    pub dynamic: bool,
+}
+
+impl Coeffs {
+    pub fn stat() -> Self {
+        Coeffs { cm: 0.0, ck: 1.0, cc: 0.0, dynamic: false }
+    }
+}
+
+/// Output of an assembly.
+pub(crate) struct Assembled {
+    /// Residual in equation space.
+    pub r_eq: Vec<f64>,
+    /// `g = f_int + f_contact + C v − f_ext` (node space).
+    pub g_node: Vec<f64>,
+    /// Scale of the forces (for relative convergence).
+    pub force_scale: f64,
+    /// `K_fp · Δu_p` when asked.
+    pub kp: Option<Vec<f64>>,
+}
+
+/// The simulation object: model, equations, state, matrices and factorization.
+pub struct Simulation {
+    pub model: Model,
+    pub options: SolverOptions,
+    pub(crate) ndf: usize,
+    pub(crate) kinds: Vec<DofKind>,
+    presc: Vec<(usize, PrescSrc)>,
+    pub(crate) rigid_eq: Vec<[Option<usize>; 4]>,
+    pub(crate) n_eq: usize,
+    pub(crate) n_free: usize,
+    pub(crate) blocks: Vec<BlockData>,
+    /// Converged state.
+    pub state: State,
+    pub(crate) trial: State,
+    pub(crate) contact_state: Vec<Vec<SlaveState>>,
+    pub(crate) pattern: Arc<SparsePattern>,
+    pub(crate) symbolic: Option<SymbolicFactor>,
+    pub(crate) numeric: Option<NumericFactor>,
+    pub(crate) kmat: SymMatrix,
+    pub(crate) links: Vec<Links>,
+    /// Node-space residual of the last converged state (reactions at prescribed DOFs).
+    pub residual: Vec<f64>,
+    /// Last converged `g` (HHT history term).
+    pub(crate) g_committed: Vec<f64>,
+    base_groups: Vec<Vec<usize>>,
+    extra_pairs: Vec<(usize, usize)>,
+    /// Counters: assemblies, factorizations, symbolic factorizations.
+    pub stats: Stats,
+}
+
+/// Work counters.
+#[derive(Clone, Debug, Default)]
+pub struct Stats {
+    pub assemblies: usize,
+    pub factorizations: usize,
+    pub symbolic: usize,
+    pub newton_iterations: usize,
+    pub increments: usize,
+    pub cutbacks: usize,
+}
+
+impl Simulation {
+    /// Validates the model, numbers the equations and computes the sparsity pattern and the
+    /// symbolic factorization.
+    pub fn new(model: Model, options: SolverOptions) -> Result<Self> {
+        model.validate()?;
+        let ndf = model.ndf();
+        let nn = model.mesh.n_nodes();
+        let ndof = nn * ndf;
+        let mut kinds = vec![DofKind::Free(usize::MAX); ndof];
+        let mut presc = Vec::new();
+        let mut owner: Vec<Option<String>> = vec![None; ndof];
+        let claim = |d: usize, what: String, owner: &mut Vec<Option<String>>| -> Result<()> {
+            if let Some(o) = &owner[d] {
+                if *o != what {
+                    return Err(FeError::InvalidModel(format!("node {} component {} is constrained twice ({o} and {what})", d / ndf, d % ndf)));
+                }
+            }
+            owner[d] = Some(what);
+            Ok(())
+        };
+        for (i, dbc) in model.dirichlet.iter().enumerate() {
+            for &n in &dbc.nodes {
+                let d = n * ndf + dbc.component;
+                if matches!(kinds[d], DofKind::Prescribed) {
+                    // a later prescription overrides an earlier one on the same DOF
+                    presc.retain(|(pd, _)| *pd != d);
+                }
+                claim(d, "prescribed".into(), &mut owner)?;
+                kinds[d] = DofKind::Prescribed;
+                presc.push((d, PrescSrc::Dirichlet(i)));
+            }
+        }
+        for (i, m) in model.motions.iter().enumerate() {
+            for &n in &m.nodes {
+                for c in 0..ndf {
+                    let d = n * ndf + c;
+                    claim(d, format!("prescribed motion {i}"), &mut owner)?;
+                    kinds[d] = DofKind::Prescribed;
+                    presc.push((d, PrescSrc::Motion(i)));
+                }
+            }
+        }
+        for (b, rb) in model.rigid_bodies.iter().enumerate() {
+            if ndf != 3 && rb.rotation_axis.is_some() {
+                return Err(FeError::InvalidModel(format!("rigid body `{}`: rotations need a 3D model", rb.name)));
+            }
+            for &n in &rb.nodes {
+                if n >= nn {
+                    return Err(FeError::InvalidModel(format!("rigid body `{}`: node {n} does not exist", rb.name)));
+                }
+                for c in 0..ndf {
+                    let d = n * ndf + c;
+                    claim(d, format!("rigid body `{}`", rb.name), &mut owner)?;
+                    kinds[d] = DofKind::Rigid(b);
+                }
+            }
+        }
+        for &(s, m) in &model.ties {
+            if s >= nn || m >= nn {
+                return Err(FeError::InvalidModel(format!("tie ({s}, {m}): node does not exist")));
+            }
+            for c in 0..ndf {
+                let d = s * ndf + c;
+                claim(d, "tie".into(), &mut owner)?;
+                kinds[d] = DofKind::Tied(m * ndf + c);
+            }
+        }
+        for d in 0..ndof {
+            if let DofKind::Tied(t) = kinds[d] {
+                if matches!(kinds[t], DofKind::Tied(_)) {
+                    return Err(FeError::InvalidModel(format!("tie chain at node {}: a tie master is itself tied", d / ndf)));
+                }
+            }
+        }
+        // number equations
+        let mut n_eq = 0;
+        for k in kinds.iter_mut() {
+            if let DofKind::Free(e) = k {
+                *e = n_eq;
+                n_eq += 1;
+            }
+        }
+        let n_free = n_eq;
+        let mut rigid_eq = Vec::new();
+        for rb in &model.rigid_bodies {
+            let mut e = [None; 4];
+            for k in 0..3 {
+                if rb.free_translation[k] && k < ndf {
+                    e[k] = Some(n_eq);
+                    n_eq += 1;
+                }
+            }
+            if rb.rotation_axis.is_some() {
+                e[3] = Some(n_eq);
+                n_eq += 1;
+            }
+            rigid_eq.push(e);
+        }
+        if n_eq == 0 {
+            return Err(FeError::InvalidModel("the model has no unknowns".into()));
+        }
+        // element blocks
+        let mut blocks = Vec::new();
+        for (bi, b) in model.mesh.blocks.iter().enumerate() {
+            let si = model.sections.iter().position(|s| s.block == b.name).unwrap();
+            let sec = &model.sections[si];
+            let mut geoms = Vec::with_capacity(b.len());
+            let nd = b.kind.nodes() * ndf;
+            let mut dofs = Vec::with_capacity(b.len() * nd);
+            for e in 0..b.len() {
+                let el = b.element(e);
+                let x: Vec<[f64; 3]> = el.iter().map(|&n| model.mesh.nodes[n]).collect();
+                let g = match &sec.kind {
+                    SectionKind::Solid { .. } => SolidGeom::new(b.kind, &x).map(ElemGeom::Solid),
+                    SectionKind::Membrane { direction, .. } => MembraneGeom::new(b.kind, &x, *direction).map(ElemGeom::Membrane),
+                };
+                let g = g.map_err(|Inverted { det }| FeError::InvalidMesh(format!("block `{}` element {e}: degenerate or inverted (Jacobian {det:.3e})", b.name)))?;
+                geoms.push(g);
+                for &n in el {
+                    for c in 0..ndf {
+                        dofs.push(n * ndf + c);
+                    }
+                }
+            }
+            let ngp = match geoms.first() {
+                Some(ElemGeom::Solid(g)) => g.n_gp,
+                Some(ElemGeom::Membrane(g)) => g.n_gp,
+                None => 0,
+            };
+            let ne = b.len();
+            let _ = bi;
+            blocks.push(BlockData {
+                section: si,
+                nd,
+                ngp,
+                geoms,
+                dofs,
+                fe: vec![0.0; ne * nd],
+                ke: vec![0.0; ne * nd * nd],
+                me: Vec::new(),
+                hist: vec![[0.0; N_HIST]; ne * ngp],
+                hist_trial: vec![[0.0; N_HIST]; ne * ngp],
+            });
+        }
+        let nb = model.rigid_bodies.len();
+        let state = State {
+            time: 0.0,
+            u: vec![0.0; ndof],
+            v: vec![0.0; ndof],
+            a: vec![0.0; ndof],
+            q: vec![[0.0; 4]; nb],
+            qv: vec![[0.0; 4]; nb],
+            qa: vec![[0.0; 4]; nb],
+        };
+        let contact_state = model.contacts.iter().map(|c| vec![SlaveState::default(); c.slave_nodes.len()]).collect();
+        let mut sim = Simulation {
+            options,
+            ndf,
+            kinds,
+            presc,
+            rigid_eq,
+            n_eq,
+            n_free,
+            blocks,
+            trial: state.clone(),
+            state,
+            contact_state,
+            pattern: Arc::new(SparsePattern { n: 0, col_ptr: vec![0], row_idx: vec![] }),
+            symbolic: None,
+            numeric: None,
+            kmat: SymMatrix { pattern: Arc::new(SparsePattern { n: 0, col_ptr: vec![0], row_idx: vec![] }), values: vec![] },
+            links: vec![Links::default(); ndof],
+            residual: vec![0.0; ndof],
+            g_committed: vec![0.0; ndof + 4 * nb],
+            base_groups: Vec::new(),
+            extra_pairs: Vec::new(),
+            stats: Stats::default(),
+            model,
+        };
+        sim.build_base_groups();
+        sim.rebuild_pattern()?;
+        // the initial state satisfies the prescribed values at t = 0
+        let mut u = sim.state.u.clone();
+        sim.apply_prescribed(0.0, &mut u);
+        sim.state.u = u;
+        let mut st = sim.state.clone();
+        sim.update_dependent(&mut st);
+        sim.state = st;
+        sim.trial = sim.state.clone();
+        Ok(sim)
+    }
+
+    /// Number of equations.
+    pub fn n_equations(&self) -> usize {
+        self.n_eq
+    }
+
+    /// Equation-space tangent from the last assembly.
+    pub fn tangent(&self) -> &SymMatrix {
+        &self.kmat
+    }
+
+    /// Nodes DOFs per node.
+    pub fn ndf(&self) -> usize {
+        self.ndf
+    }
+
+    /// Equations each node DOF of a rigid body may link to.
+    fn static_eqs(&self, d: usize) -> Vec<usize> {
+        match self.kinds[d] {
+            DofKind::Free(e) => vec![e],
+            DofKind::Prescribed => vec![],
+            DofKind::Rigid(b) => self.rigid_eq[b].iter().flatten().copied().collect(),
+            DofKind::Tied(t) => self.static_eqs(t),
+        }
+    }
+
+    fn build_base_groups(&mut self) {
+        let mut groups = Vec::new();
+        for b in &self.blocks {
+            for e in 0..b.geoms.len() {
+                let mut g: Vec<usize> = b.dofs[e * b.nd..(e + 1) * b.nd].iter().flat_map(|&d| self.static_eqs(d)).collect();
+                g.sort_unstable();
+                g.dedup();
+                groups.push(g);
+            }
+        }
+        let ndf = self.ndf;
+        for n in 0..self.model.mesh.n_nodes() {
+            let mut g: Vec<usize> = (0..ndf).flat_map(|c| self.static_eqs(n * ndf + c)).collect();
+            g.sort_unstable();
+            g.dedup();
+            groups.push(g);
+        }
+        for s in &self.model.springs {
+            let mut g: Vec<usize> = (0..ndf).flat_map(|c| self.static_eqs(s.a * ndf + c)).collect();
+            if let Some(b) = s.b {
+                g.extend((0..ndf).flat_map(|c| self.static_eqs(b * ndf + c)));
+            }
+            g.sort_unstable();
+            g.dedup();
+            groups.push(g);
+        }
+        for r in &self.rigid_eq {
+            groups.push(r.iter().flatten().copied().collect());
+        }
+        self.base_groups = groups;
+    }
+
+    pub(crate) fn rebuild_pattern(&mut self) -> Result<()> {
+        let p = SparsePattern::from_groups(self.n_eq, self.base_groups.iter().map(|g| g.as_slice()), &self.extra_pairs);
+        self.pattern = Arc::new(p);
+        self.kmat = SymMatrix::zeros(self.pattern.clone());
+        let sym = SymbolicFactor::new(self.pattern.clone(), &self.options.ordering)?;
+        self.numeric = Some(NumericFactor::new(&sym));
+        self.symbolic = Some(sym);
+        self.stats.symbolic += 1;
+        Ok(())
+    }
+
+    /// Prescribed values at time `t` written into `u`.
+    pub(crate) fn apply_prescribed(&self, t: f64, u: &mut [f64]) {
+        let ndf = self.ndf;
+        for &(d, src) in &self.presc {
+            let n = d / ndf;
+            let c = d % ndf;
+            u[d] = match src {
+                PrescSrc::Dirichlet(i) => {
+                    let b = &self.model.dirichlet[i];
+                    b.value * b.amplitude.at(t)
+                }
+                PrescSrc::Motion(i) => {
+                    let m = &self.model.motions[i];
+                    let s = m.translation_amplitude.at(t);
+                    let ang = m.angle * m.angle_amplitude.at(t);
+                    let x = self.model.mesh.nodes[n];
+                    let r0 = Vector3::new(x[0] - m.center[0], x[1] - m.center[1], x[2] - m.center[2]);
+                    let ax = Vector3::from(m.axis);
+                    let rot = if ax.norm() > 0.0 && ang != 0.0 { Rotation3::from_axis_angle(&Unit::new_normalize(ax), ang) * r0 - r0 } else { Vector3::zeros() };
+                    m.translation[c] * s + rot[c]
+                }
+            };
+        }
+    }
+
+    /// Rotated arm `R(θ)(X − c)` of a rigid node.
+    fn rigid_arm(&self, b: usize, node: usize, theta: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let rb = &self.model.rigid_bodies[b];
+        let x = self.model.mesh.nodes[node];
+        let r0 = Vector3::new(x[0] - rb.center[0], x[1] - rb.center[1], x[2] - rb.center[2]);
+        match rb.rotation_axis {
+            Some(a) => {
+                let ax = Unit::new_normalize(Vector3::from(a));
+                (Rotation3::from_axis_angle(&ax, theta) * r0, ax.into_inner())
+            }
+            None => (r0, Vector3::zeros()),
+        }
+    }
+
+    /// Recomputes rigid-body and tied node DOFs (u, v, a) from the independent ones.
+    pub(crate) fn update_dependent(&self, st: &mut State) {
+        let ndf = self.ndf;
+        for (b, rb) in self.model.rigid_bodies.iter().enumerate() {
+            let q = st.q[b];
+            let qv = st.qv[b];
+            let qa = st.qa[b];
+            for &n in &rb.nodes {
+                let (arm, ax) = self.rigid_arm(b, n, q[3]);
+                let x = self.model.mesh.nodes[n];
+                let r0 = Vector3::new(x[0] - rb.center[0], x[1] - rb.center[1], x[2] - rb.center[2]);
+                let t1 = ax.cross(&arm);
+                let t2 = ax.cross(&t1);
+                for c in 0..ndf {
+                    st.u[n * ndf + c] = q[c] + arm[c] - r0[c];
+                    st.v[n * ndf + c] = qv[c] + t1[c] * qv[3];
+                    st.a[n * ndf + c] = qa[c] + t1[c] * qa[3] + t2[c] * qv[3] * qv[3];
+                }
+            }
+        }
+        for d in 0..self.kinds.len() {
+            if let DofKind::Tied(t) = self.kinds[d] {
+                st.u[d] = st.u[t];
+                st.v[d] = st.v[t];
+                st.a[d] = st.a[t];
+            }
+        }
+    }
+
+    /// Adds an equation-space increment to the independent unknowns of `st`.
+    pub(crate) fn add_increment(&self, st: &mut State, du: &[f64], s: f64) {
+        for d in 0..self.kinds.len() {
+            if let DofKind::Free(e) = self.kinds[d] {
+                st.u[d] += s * du[e];
+            }
+        }
+        for (b, eqs) in self.rigid_eq.iter().enumerate() {
+            for k in 0..4 {
+                if let Some(e) = eqs[k] {
+                    st.q[b][k] += s * du[e];
+                }
+            }
+        }
+    }
+
+    fn compute_links(&mut self, st: &State) {
+        let ndf = self.ndf;
+        for d in 0..self.kinds.len() {
+            self.links[d] = match self.kinds[d] {
+                DofKind::Free(e) => Links::one(e),
+                DofKind::Prescribed => Links::default(),
+                DofKind::Tied(_) => Links::default(), // resolved below
+                DofKind::Rigid(b) => {
+                    let n = d / ndf;
+                    let c = d % ndf;
+                    let (arm, ax) = self.rigid_arm(b, n, st.q[b][3]);
+                    let t1 = ax.cross(&arm);
+                    let mut l = Links::default();
+                    for k in 0..3 {
+                        if let Some(e) = self.rigid_eq[b][k] {
+                            if k == c {
+                                l.eq[l.n as usize] = e as u32;
+                                l.c[l.n as usize] = 1.0;
+                                l.n += 1;
+                            }
+                        }
+                    }
+                    if let Some(e) = self.rigid_eq[b][3] {
+                        l.eq[l.n as usize] = e as u32;
+                        l.c[l.n as usize] = t1[c];
+                        l.n += 1;
+                    }
+                    l
+                }
+            };
+        }
+        for d in 0..self.kinds.len() {
+            if let DofKind::Tied(t) = self.kinds[d] {
+                self.links[d] = self.links[t];
+            }
+        }
+    }
+
+    pub(crate) fn compute_links_public(&mut self, st: &State) {
+        self.compute_links(st);
+    }
+
+    /// Maps an equation-space vector to node DOFs through the current links.
+    pub(crate) fn eq_to_node(&self, x: &[f64]) -> Vec<f64> {
+        self.links
+            .iter()
+            .map(|l| (0..l.n as usize).map(|k| l.c[k] * x[l.eq[k] as usize]).sum())
+            .collect()
+    }
+
+    /// Assembles the residual (and the tangent into `self.kmat` if `need_k`) at state `st`.
+    /// `du_p`: prescribed increments for the predictor product `K_fp Δu_p`.
+    pub(crate) fn assemble(&mut self, st: &State, co: Coeffs, need_k: bool, du_p: Option<&[f64]>, g_old: Option<&[f64]>) -> Result<Assembled> {
+        self.stats.assemblies += 1;
+        let t = st.time;
+        let ndf = self.ndf;
+        let ndof = self.kinds.len();
+        let axi = self.model.mesh.dim == Dim::Axisymmetric;
+        self.compute_links(st);
+        let want_k_elem = need_k || (co.dynamic && co.cc != 0.0) || du_p.is_some();
+        let dynamic = co.dynamic;
+        if dynamic || co.cm != 0.0 || self.model.loads.iter().any(|l| matches!(l, Load::Gravity { .. })) {
+            self.ensure_mass();
+        }
+        // ---- element loop (parallel) ----
+        let nodes = &self.model.mesh.nodes;
+        for (bi, b) in self.blocks.iter_mut().enumerate() {
+            let sec = &self.model.sections[b.section];
+            let nd = b.nd;
+            let ngp = b.ngp.max(1);
+            let BlockData { geoms, dofs, fe, ke, hist, hist_trial, .. } = b;
+            let res: std::result::Result<(), (usize, f64)> = fe
+                .par_chunks_mut(nd)
+                .zip(ke.par_chunks_mut(nd * nd))
+                .zip(hist_trial.par_chunks_mut(ngp))
+                .enumerate()
+                .try_for_each_init(
+                    || (SolidScratch::default(), vec![0.0; nd]),
+                    |(sc, ue), (e, ((fe, ke), hn))| {
+                        let ed = &dofs[e * nd..(e + 1) * nd];
+                        for i in 0..nd {
+                            ue[i] = st.u[ed[i]];
+                        }
+                        fe.iter_mut().for_each(|v| *v = 0.0);
+                        if want_k_elem {
+                            ke.iter_mut().for_each(|v| *v = 0.0);
+                        }
+                        let kopt = if want_k_elem { Some(&mut ke[..]) } else { None };
+                        let r = match (&geoms[e], &sec.kind) {
+                            (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => {
+                                let ho = &hist[e * ngp..(e + 1) * ngp];
+                                solid_element(g, ue, material, *formulation, ho, hn, fe, kopt, None, sc)
+                            }
+                            (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
+                                let nn = g.n_nodes();
+                                let mut x = [[0.0; 3]; 4];
+                                for a in 0..nn {
+                                    x[a] = nodes[ed[a * ndf] / ndf];
+                                }
+                                membrane_element(g, &x[..nn], ue, material, fe, kopt, None)
+                            }
+                            _ => Ok(()),
+                        };
+                        r.map_err(|i| (e, i.det))
+                    },
+                );
+            if let Err((e, det)) = res {
+                return Err(FeError::ElementInverted { block: self.model.mesh.blocks[bi].name.clone(), element: e, det, time: t });
+            }
+        }
+        // ---- scatter ----
+        let mut r_node = vec![0.0; ndof];
+        let mut g_node = vec![0.0; ndof];
+        let mut kp = du_p.map(|_| vec![0.0; self.n_eq]);
+        if need_k {
+            self.kmat.fill_zero();
+        }
+        let mut fscale = 0.0f64;
+        let mut missing = false;
+        let alpha_m = self.model.alpha_damping;
+        for b in &self.blocks {
+            let nd = b.nd;
+            let beta = self.model.sections[b.section].beta;
+            let mut kel = vec![0.0; nd * nd];
+            let mut fel = vec![0.0; nd];
+            let mut gel = vec![0.0; nd];
+            for e in 0..b.geoms.len() {
+                let ed = &b.dofs[e * nd..(e + 1) * nd];
+                let fe = &b.fe[e * nd..(e + 1) * nd];
+                let ke = &b.ke[e * nd * nd..(e + 1) * nd * nd];
+                for i in 0..nd {
+                    fscale = fscale.max(fe[i].abs());
+                }
+                // g_e = f + C v ; r_e = M a + ck g_e
+                gel.copy_from_slice(fe);
+                if dynamic {
+                    let me = &b.me[e * nd * nd..(e + 1) * nd * nd];
+                    for i in 0..nd {
+                        let mut cv = 0.0;
+                        let mut ma = 0.0;
+                        for j in 0..nd {
+                            let vj = st.v[ed[j]];
+                            cv += (beta * ke[i * nd + j] + alpha_m * me[i * nd + j]) * vj;
+                            ma += me[i * nd + j] * st.a[ed[j]];
+                        }
+                        gel[i] += cv;
+                        fel[i] = ma + co.ck * gel[i];
+                    }
+                } else {
+                    fel.copy_from_slice(&gel);
+                }
+                for i in 0..nd {
+                    r_node[ed[i]] += fel[i];
+                    g_node[ed[i]] += gel[i];
+                }
+                if need_k || kp.is_some() {
+                    if dynamic || co.cm != 0.0 {
+                        let me = &b.me[e * nd * nd..(e + 1) * nd * nd];
+                        for k in 0..nd * nd {
+                            kel[k] = co.cm * me[k] + co.ck * (ke[k] * (1.0 + co.cc * beta) + co.cc * alpha_m * me[k]);
+                        }
+                    } else {
+                        for k in 0..nd * nd {
+                            kel[k] = co.ck * ke[k];
+                        }
+                    }
+                    missing |= scatter(&self.links, &mut self.kmat, need_k, ed, &kel, kp.as_deref_mut(), du_p);
+                }
+            }
+        }
+        // ---- springs and point masses ----
+        for s in &self.model.springs {
+            let mut ed = vec![];
+            for c in 0..ndf {
+                ed.push(s.a * ndf + c);
+            }
+            if let Some(bn) = s.b {
+                for c in 0..ndf {
+                    ed.push(bn * ndf + c);
+                }
+            }
+            let nd = ed.len();
+            let mut kel = vec![0.0; nd * nd];
+            let two = s.b.is_some();
+            for c in 0..ndf {
+                let du = st.u[ed[c]] - if two { st.u[ed[ndf + c]] } else { 0.0 };
+                let dv = st.v[ed[c]] - if two { st.v[ed[ndf + c]] } else { 0.0 };
+                let f = s.stiffness[c] * du + if dynamic { s.damping[c] * dv } else { 0.0 };
+                let kk = co.ck * (s.stiffness[c] + co.cc * s.damping[c]);
+                r_node[ed[c]] += co.ck * f;
+                g_node[ed[c]] += f;
+                kel[c * nd + c] += kk;
+                if two {
+                    r_node[ed[ndf + c]] -= co.ck * f;
+                    g_node[ed[ndf + c]] -= f;
+                    kel[(ndf + c) * nd + ndf + c] += kk;
+                    kel[c * nd + ndf + c] -= kk;
+                    kel[(ndf + c) * nd + c] -= kk;
+                }
+                fscale = fscale.max(f.abs());
+            }
+            if need_k || kp.is_some() {
+                missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p);
+            }
+        }
+        if dynamic || co.cm != 0.0 {
+            for pm in &self.model.point_masses {
+                let ed: Vec<usize> = (0..ndf).map(|c| pm.node * ndf + c).collect();
+                let mut kel = vec![0.0; ndf * ndf];
+                for c in 0..ndf {
+                    let ma = pm.mass * st.a[ed[c]];
+                    let cv = alpha_m * pm.mass * st.v[ed[c]];
+                    r_node[ed[c]] += ma + co.ck * cv;
+                    g_node[ed[c]] += cv;
+                    kel[c * ndf + c] = co.cm * pm.mass + co.ck * co.cc * alpha_m * pm.mass;
+                }
+                if need_k || kp.is_some() {
+                    missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p);
+                }
+            }
+        }
+        // ---- external loads ----
+        let mut fext_norm = 0.0f64;
+        for load in &self.model.loads {
+            match load {
+                Load::Nodal { nodes, force, amplitude } => {
+                    let s = amplitude.at(t);
+                    for &n in nodes {
+                        for c in 0..ndf {
+                            let f = force[c] * s;
+                            r_node[n * ndf + c] -= co.ck * f;
+                            g_node[n * ndf + c] -= f;
+                            fext_norm = fext_norm.max(f.abs());
+                        }
+                    }
+                }
+                Load::Gravity { acceleration, amplitude } => {
+                    let s = amplitude.at(t);
+                    for b in &self.blocks {
+                        let nd = b.nd;
+                        for e in 0..b.geoms.len() {
+                            let ed = &b.dofs[e * nd..(e + 1) * nd];
+                            let me = &b.me[e * nd * nd..(e + 1) * nd * nd];
+                            for i in 0..nd {
+                                let rs: f64 = (0..nd).filter(|j| j % ndf == i % ndf).map(|j| me[i * nd + j]).sum();
+                                let f = rs * acceleration[i % ndf] * s;
+                                r_node[ed[i]] -= co.ck * f;
+                                g_node[ed[i]] -= f;
+                                fext_norm = fext_norm.max(f.abs());
+                            }
+                        }
+                    }
+                    for pm in &self.model.point_masses {
+                        for c in 0..ndf {
+                            let f = pm.mass * acceleration[c] * s;
+                            r_node[pm.node * ndf + c] -= co.ck * f;
+                            g_node[pm.node * ndf + c] -= f;
+                        }
+                    }
+                }
+                Load::Pressure { faces, pressure, amplitude } => {
+                    let p = pressure * amplitude.at(t);
+                    if p == 0.0 {
+                        continue;
+                    }
+                    for f in faces {
+                        let nn = f.len();
+                        let mut x = [[0.0; 3]; 4];
+                        let mut ed = Vec::with_capacity(nn * ndf);
+                        for (a, &n) in f.iter().enumerate() {
+                            x[a] = nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf);
+                            for c in 0..ndf {
+                                ed.push(n * ndf + c);
+                            }
+                        }
+                        let nd = nn * ndf;
+                        let mut fe = vec![0.0; nd];
+                        let mut ke = vec![0.0; nd * nd];
+                        pressure_face(&x[..nn], axi, p, &mut fe, if need_k || kp.is_some() { Some(&mut ke) } else { None });
+                        for i in 0..nd {
+                            r_node[ed[i]] -= co.ck * fe[i];
+                            g_node[ed[i]] -= fe[i];
+                            fext_norm = fext_norm.max(fe[i].abs());
+                        }
+                        if need_k || kp.is_some() {
+                            // stiffness −∂f_ext/∂u, symmetric part
+                            let mut ks = vec![0.0; nd * nd];
+                            for i in 0..nd {
+                                for j in 0..nd {
+                                    ks[i * nd + j] = -0.5 * co.ck * (ke[i * nd + j] + ke[j * nd + i]);
+                                }
+                            }
+                            missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &ks, kp.as_deref_mut(), du_p);
+                        }
+                    }
+                }
+                Load::RigidBody { .. } => {}
+            }
+        }
+        // ---- contact ----
+        let t_old = self.state.time;
+        let mut new_pairs: Vec<(usize, usize)> = Vec::new();
+        for (ci, c) in self.model.contacts.iter().enumerate() {
+            let states = &mut self.contact_state[ci];
+            let committed = &self.state;
+            match &c.target {
+                ContactTarget::Rigid(surf) => {
+                    for (k, &n) in c.slave_nodes.iter().enumerate() {
+                        let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
+                        let xo = Vector3::from(nodes_pos(&self.model.mesh.nodes, &committed.u, n, ndf));
+                        if let Some(nc) = node_rigid(surf, &c.law, c.slave_areas[k], &x, &xo, t, t_old, &mut states[k]) {
+                            let ed: Vec<usize> = (0..ndf).map(|cc| n * ndf + cc).collect();
+                            let mut kel = vec![0.0; ndf * ndf];
+                            for i in 0..ndf {
+                                r_node[ed[i]] += co.ck * nc.f[i];
+                                g_node[ed[i]] += nc.f[i];
+                                fscale = fscale.max(nc.f[i].abs());
+                                for j in 0..ndf {
+                                    kel[i * ndf + j] = co.ck * nc.k[(i, j)];
+                                }
+                            }
+                            if need_k || kp.is_some() {
+                                missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p);
+                            }
+                        }
+                    }
+                }
+                ContactTarget::Deformable(master) => {
+                    let mesh_nodes = &self.model.mesh.nodes;
+                    let pos = |n: usize| Vector3::from(nodes_pos(mesh_nodes, &st.u, n, 3));
+                    let pos_old = |n: usize| Vector3::from(nodes_pos(mesh_nodes, &committed.u, n, 3));
+                    let grid = TriGrid::new(&master.triangles, &pos);
+                    for (k, &n) in c.slave_nodes.iter().enumerate() {
+                        let xs = pos(n);
+                        let cand = grid.candidates(&xs);
+                        let found = closest_triangle(&xs, &master.triangles, &pos, &cand, c.search_depth);
+                        let Some((ti, _g, bary)) = found else {
+                            states[k].active = false;
+                            states[k].pressure = 0.0;
+                            states[k].trial = [0.0; 3];
+                            continue;
+                        };
+                        let tri = master.triangles[ti];
+                        if let Some(sc) = node_segment(n, tri, bary, &c.law, c.slave_areas[k], &pos, &pos_old, &mut states[k]) {
+                            let ed: Vec<usize> = sc.nodes.iter().flat_map(|&m| (0..3).map(move |cc| m * 3 + cc)).collect();
+                            let mut kel = vec![0.0; 144];
+                            for i in 0..12 {
+                                r_node[ed[i]] += co.ck * sc.f[i];
+                                g_node[ed[i]] += sc.f[i];
+                                fscale = fscale.max(sc.f[i].abs());
+                                for j in 0..12 {
+                                    kel[i * 12 + j] = co.ck * sc.k[i * 12 + j];
+                                }
+                            }
+                            if need_k || kp.is_some() {
+                                if scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p) {
+                                    missing = true;
+                                    for &a in &ed {
+                                        for &bb in &ed {
+                                            let la = self.links[a];
+                                            let lb = self.links[bb];
+                                            for x in 0..la.n as usize {
+                                                for y in 0..lb.n as usize {
+                                                    new_pairs.push((la.eq[x] as usize, lb.eq[y] as usize));
+                                                }
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // HHT history term (node space)
+        if let Some(go) = g_old {
+            for d in 0..ndof {
+                r_node[d] -= (co.ck - 1.0) * go[d];
+            }
+        }
+        // ---- to equation space ----
+        let mut r_eq = vec![0.0; self.n_eq];
+        for d in 0..ndof {
+            let l = self.links[d];
+            for k in 0..l.n as usize {
+                r_eq[l.eq[k] as usize] += l.c[k] * r_node[d];
+            }
+        }
+        // rigid bodies: own inertia and damping, generalized loads (stored after the node
+        // DOFs in g), geometric stiffness of the rotation
+        g_node.resize(ndof + 4 * self.model.rigid_bodies.len(), 0.0);
+        for (b, rb) in self.model.rigid_bodies.iter().enumerate() {
+            let eqs = self.rigid_eq[b];
+            for k in 0..4 {
+                let Some(e) = eqs[k] else { continue };
+                let m = if k < 3 { rb.mass } else { rb.inertia };
+                let mut g = if dynamic { alpha_m * m * st.qv[b][k] } else { 0.0 };
+                for load in &self.model.loads {
+                    if let Load::RigidBody { body, force, amplitude } = load {
+                        if *body == b {
+                            let f = force[k] * amplitude.at(t);
+                            g -= f;
+                            fext_norm = fext_norm.max(f.abs());
+                        }
+                    }
+                }
+                g_node[ndof + 4 * b + k] = g;
+                let mut r = co.ck * g;
+                if dynamic || co.cm != 0.0 {
+                    r += m * st.qa[b][k];
+                    if need_k {
+                        self.kmat.add(e, e, co.cm * m + co.ck * co.cc * alpha_m * m);
+                    }
+                }
+                if let Some(go) = g_old {
+                    r -= (co.ck - 1.0) * go.get(ndof + 4 * b + k).copied().unwrap_or(0.0);
+                }
+                r_eq[e] += r;
+            }
+            if let Some(e) = eqs[3] {
+                if need_k {
+                    let mut kg = 0.0;
+                    for &n in &rb.nodes {
+                        let (arm, ax) = self.rigid_arm(b, n, st.q[b][3]);
+                        let t2 = ax.cross(&ax.cross(&arm));
+                        for c in 0..ndf {
+                            kg += r_node[n * ndf + c] * t2[c];
+                        }
+                    }
+                    self.kmat.add(e, e, kg);
+                }
+            }
+        }
+        if missing {
+            // the contact connectivity grew: enlarge the pattern and assemble again
+            self.extra_pairs.extend(new_pairs);
+            self.extra_pairs.sort_unstable();
+            self.extra_pairs.dedup();
+            self.rebuild_pattern()?;
+            return self.assemble(st, co, need_k, du_p, g_old);
+        }
+        self.residual.copy_from_slice(&r_node);
+        Ok(Assembled { r_eq, g_node, force_scale: fscale.max(fext_norm), kp })
+    }
+
+    /// Computes and caches element mass matrices.
+    pub(crate) fn ensure_mass(&mut self) {
+        let lumped = self.options.mass == MassKind::Lumped;
+        for b in self.blocks.iter_mut() {
+            if !b.me.is_empty() || b.geoms.is_empty() {
+                continue;
+            }
+            let nd = b.nd;
+            let sec = &self.model.sections[b.section];
+            let mut me = vec![0.0; b.geoms.len() * nd * nd];
+            me.par_chunks_mut(nd * nd).zip(b.geoms.par_iter()).for_each(|(m, g)| {
+                match (g, &sec.kind) {
+                    (ElemGeom::Solid(g), SectionKind::Solid { material, .. }) => solid_mass(g, material.density(), m),
+                    (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => membrane_mass(g, material.density * material.thickness, m),
+                    _ => {}
+                }
+                if lumped {
+                    for i in 0..nd {
+                        let s: f64 = (0..nd).map(|j| m[i * nd + j]).sum();
+                        for j in 0..nd {
+                            m[i * nd + j] = 0.0;
+                        }
+                        m[i * nd + i] = s;
+                    }
+                }
+            });
+            b.me = me;
+        }
+    }
+
+    /// Solves `K x = b` with the current tangent (factorizing it).
+    pub(crate) fn factor_and_solve(&mut self, rhs: &mut [f64]) -> Result<()> {
+        let sym = self.symbolic.as_ref().expect("symbolic factor");
+        let num = self.numeric.as_mut().expect("numeric factor");
+        num.factor(sym, &self.kmat, false)?;
+        self.stats.factorizations += 1;
+        num.solve_in_place(sym, rhs);
+        Ok(())
+    }
+
+    /// Commits the trial state (history, contact tractions).
+    pub(crate) fn commit(&mut self, st: State) {
+        for b in self.blocks.iter_mut() {
+            b.hist.copy_from_slice(&b.hist_trial);
+        }
+        for cs in self.contact_state.iter_mut() {
+            for s in cs.iter_mut() {
+                s.traction = s.trial;
+            }
+        }
+        self.state = st;
+    }
+
+    /// Reaction (sum of residual forces) on component `c` of a node set.
+    pub fn reaction(&self, nodes: &[usize], c: usize) -> f64 {
+        nodes.iter().map(|&n| self.residual[n * self.ndf + c]).sum()
+    }
+
+    /// Total contact force on the slave nodes of contact pair `ci` (force the surface exerts).
+    pub fn contact_force(&self, ci: usize) -> [f64; 3] {
+        let c = &self.model.contacts[ci];
+        let mut f = [0.0; 3];
+        let ndf = self.ndf;
+        let st = &self.state;
+        match &c.target {
+            ContactTarget::Rigid(surf) => {
+                for (k, &n) in c.slave_nodes.iter().enumerate() {
+                    let s = &self.contact_state[ci][k];
+                    if !s.active {
+                        continue;
+                    }
+                    let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
+                    let (_, nrm, _) = surf.gap(&x, st.time);
+                    for i in 0..3 {
+                        f[i] += c.slave_areas[k] * (s.pressure * nrm[i] - s.traction[i]);
+                    }
+                }
+            }
+            ContactTarget::Deformable(_) => {
+                for (k, _) in c.slave_nodes.iter().enumerate() {
+                    let s = &self.contact_state[ci][k];
+                    if s.active {
+                        f[2] += c.slave_areas[k] * s.pressure;
+                    }
+                }
+            }
+        }
+        f
+    }
+
+    /// Contact pressure at each slave node of pair `ci` (0 when open).
+    pub fn contact_pressures(&self, ci: usize) -> Vec<f64> {
+        self.contact_state[ci].iter().map(|s| if s.active { s.pressure } else { 0.0 }).collect()
+    }
+
+    /// True when the slave node `k` of contact `ci` is sliding.
+    pub fn contact_sliding(&self, ci: usize) -> Vec<bool> {
+        self.contact_state[ci].iter().map(|s| s.active && s.sliding).collect()
+    }
+
+    /// Current position of a node.
+    pub fn position(&self, n: usize) -> [f64; 3] {
+        nodes_pos(&self.model.mesh.nodes, &self.state.u, n, self.ndf)
+    }
+
+    /// Displacement of a node (3 components; the third is 0 for axisymmetric).
+    pub fn displacement(&self, n: usize) -> [f64; 3] {
+        let mut d = [0.0; 3];
+        for c in 0..self.ndf {
+            d[c] = self.state.u[n * self.ndf + c];
+        }
+        d
+    }
+
+    /// Per-element averages over the Gauss points for block `bi`: Cauchy stress (Voigt
+    /// `[xx, yy, zz, xy, yz, xz]`; axisymmetric `[rr, zz, θθ, rz, 0, 0]`) and the
+    /// equivalent plastic strain. For membranes: the Cauchy stress resultant per unit length.
+    pub fn element_stress(&self, bi: usize) -> Vec<([f64; 6], f64)> {
+        let b = &self.blocks[bi];
+        let sec = &self.model.sections[b.section];
+        let nd = b.nd;
+        let ndf = self.ndf;
+        let ngp = b.ngp;
+        (0..b.geoms.len())
+            .into_par_iter()
+            .map_init(SolidScratch::default, |sc, e| {
+                let ed = &b.dofs[e * nd..(e + 1) * nd];
+                let ue: Vec<f64> = ed.iter().map(|&d| self.state.u[d]).collect();
+                let mut fe = vec![0.0; nd];
+                let mut s = [0.0; 6];
+                let mut eps = 0.0;
+                match (&b.geoms[e], &sec.kind) {
+                    (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => {
+                        let ho = &b.hist[e * ngp..(e + 1) * ngp];
+                        let mut hn = ho.to_vec();
+                        let mut out = vec![GaussStress::default(); ngp];
+                        if solid_element(g, &ue, material, *formulation, ho, &mut hn, &mut fe, None, Some(&mut out), sc).is_ok() {
+                            for o in &out {
+                                let v = crate::material::sym_to_voigt(&o.cauchy);
+                                for k in 0..6 {
+                                    s[k] += v[k] / ngp as f64;
+                                }
+                            }
+                        }
+                        eps = ho.iter().map(|h| h[6]).sum::<f64>() / ngp as f64;
+                    }
+                    (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
+                        let nn = g.n_nodes();
+                        let x: Vec<[f64; 3]> = (0..nn).map(|a| self.model.mesh.nodes[ed[a * ndf] / ndf]).collect();
+                        let mut out = vec![MembraneStress::default(); g.n_gp];
+                        if membrane_element(g, &x, &ue, material, &mut fe, None, Some(&mut out)).is_ok() {
+                            for o in &out {
+                                let v = crate::material::sym_to_voigt(&o.resultant);
+                                for k in 0..6 {
+                                    s[k] += v[k] / g.n_gp as f64;
+                                }
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+                (s, eps)
+            })
+            .collect()
+    }
+
+    /// Kind of element block `bi`.
+    pub fn block_kind(&self, bi: usize) -> ElementKind {
+        self.model.mesh.blocks[bi].kind
+    }
+
+    /// Memory held by the matrices and factor (bytes, approximate).
+    pub fn matrix_bytes(&self) -> usize {
+        let f = self.numeric.as_ref().map(|n| n.bytes()).unwrap_or(0);
+        let k = self.kmat.values.len() * 8 + self.pattern.row_idx.len() * 8;
+        let e: usize = self.blocks.iter().map(|b| (b.ke.len() + b.me.len() + b.fe.len()) * 8).sum();
+        f + k + e
+    }
+}
+
+/// Current position of node `n`.
+pub(crate) fn nodes_pos(x0: &[[f64; 3]], u: &[f64], n: usize, ndf: usize) -> [f64; 3] {
+    let mut p = x0[n];
+    for c in 0..ndf {
+        p[c] += u[n * ndf + c];
+    }
+    p
+}
+
+/// Scatters an element matrix through the DOF links. Returns true if an entry was missing
+/// from the pattern.
+fn scatter(links: &[Links], k: &mut SymMatrix, need_k: bool, ed: &[usize], kel: &[f64], kp: Option<&mut [f64]>, du_p: Option<&[f64]>) -> bool {
+    let nd = ed.len();
+    let mut missing = false;
+    if need_k {
+        for i in 0..nd {
+            let li = links[ed[i]];
+            if li.n == 0 {
+                continue;
+            }
+            for j in 0..nd {
+                let lj = links[ed[j]];
+                let v = kel[i * nd + j];
+                if v == 0.0 {
+                    continue;
+                }
+                for a in 0..li.n as usize {
+                    for b in 0..lj.n as usize {
+                        let (ea, eb) = (li.eq[a] as usize, lj.eq[b] as usize);
+                        if ea <= eb && !k.add(ea, eb, li.c[a] * lj.c[b] * v) {
+                            missing = true;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if let (Some(kp), Some(dp)) = (kp, du_p) {
+        for j in 0..nd {
+            let dj = dp[ed[j]];
+            if dj == 0.0 || links[ed[j]].n != 0 {
+                continue;
+            }
+            for i in 0..nd {
+                let li = links[ed[i]];
+                for a in 0..li.n as usize {
+                    kp[li.eq[a] as usize] += li.c[a] * kel[i * nd + j] * dj;
+                }
+            }
+        }
+    }
+    missing
+}
+
+/// Uniform grid of triangle bounding boxes for the node-to-segment search.
+struct TriGrid {
+    h: f64,
+    cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>>,
+}
+
+impl TriGrid {
+    fn new(tris: &[[usize; 3]], pos: &dyn Fn(usize) -> Vector3<f64>) -> Self {
+        let mut h: f64 = 0.0;
+        for t in tris {
+            let (a, b, c) = (pos(t[0]), pos(t[1]), pos(t[2]));
+            h = h.max((b - a).norm()).max((c - a).norm()).max((c - b).norm());
+        }
+        let h = h.max(1e-12);
+        let mut cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>> = std::collections::HashMap::new();
+        for (i, t) in tris.iter().enumerate() {
+            let ps = [pos(t[0]), pos(t[1]), pos(t[2])];
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for p in &ps {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+            let c = |v: f64| (v / h).floor() as i64;
+            for x in c(lo[0])..=c(hi[0]) {
+                for y in c(lo[1])..=c(hi[1]) {
+                    for z in c(lo[2])..=c(hi[2]) {
+                        cells.entry((x, y, z)).or_default().push(i);
+                    }
+                }
+            }
+        }
+        TriGrid { h, cells }
+    }
+
+    fn candidates(&self, x: &Vector3<f64>) -> Vec<usize> {
+        let c = |v: f64| (v / self.h).floor() as i64;
+        let (cx, cy, cz) = (c(x[0]), c(x[1]), c(x[2]));
+        let mut v = Vec::new();
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(l) = self.cells.get(&(cx + dx, cy + dy, cz + dz)) {
+                        v.extend_from_slice(l);
+                    }
+                }
+            }
+        }
+        v.sort_unstable();
+        v.dedup();
+        v
+    }
+}

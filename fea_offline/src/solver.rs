@@ -1,0 +1,317 @@
+//! Implicit static solution: incremental Newton–Raphson with line search and automatic
+//! load-step cutback.
+//!
+//! Each increment `tₙ → tₙ₊₁` (pseudo-time = load factor through the amplitudes):
+//! 1. predictor: `K Δu = −(R(uₙ, tₙ₊₁) + K_fp Δu_p)`, which carries the prescribed increments
+//!    `Δu_p` into the free DOFs (no element distortion at the constrained boundary);
+//! 2. Newton iterations `K Δu = −R`, with a line search on `s ↦ Δu·R(u + sΔu)` (secant,
+//!    accepted when `|Δu·R(s)| ≤ 0.8 |Δu·R(0)|` or the residual norm decreased);
+//! 3. convergence when `‖R‖∞ ≤ tol · F` (`F` = largest element/contact/external nodal force),
+//!    or when the Newton correction falls below 1e-11 of the displacements while
+//!    `‖R‖∞ < 1e-4 F` (the residual floor of the total Lagrangian forces is `≈ E ε_mach h²`,
+//!    which can exceed `tol · F` for very small loads).
+//!
+//! A failed increment (no convergence in `max_iterations`, an inverted element, a singular
+//! tangent) is restarted from the last converged state with a quarter of the step; below
+//! `dt_min` the solve stops with [`FeError::NonConvergence`] naming the increment, time and
+//! residual. After an easy increment (≤ 5 iterations) the step grows by 1.5 up to `dt_max`.
+
+use crate::error::{FeError, Result};
+use crate::simulation::{Assembled, Coeffs, DofKind, Simulation, State};
+
+/// Static step control.
+#[derive(Clone, Debug)]
+pub struct StaticStep {
+    /// End of the step (pseudo-time; amplitudes are evaluated at it).
+    pub t_end: f64,
+    /// First increment.
+    pub dt: f64,
+    pub dt_min: f64,
+    pub dt_max: f64,
+    pub max_iterations: usize,
+    /// Relative residual tolerance.
+    pub tolerance: f64,
+    pub line_search: bool,
+}
+
+impl Default for StaticStep {
+    fn default() -> Self {
+        StaticStep { t_end: 1.0, dt: 0.1, dt_min: 1e-5, dt_max: 0.25, max_iterations: 25, tolerance: 1e-8, line_search: true }
+    }
+}
+
+impl StaticStep {
+    /// One step `0 → t_end` in `n` equal increments.
+    pub fn increments(t_end: f64, n: usize) -> Self {
+        let dt = t_end / n as f64;
+        StaticStep { t_end, dt, dt_min: dt * 1e-4, dt_max: dt, ..Default::default() }
+    }
+}
+
+/// Summary of one converged increment.
+#[derive(Clone, Debug)]
+pub struct IncrementReport {
+    pub increment: usize,
+    pub time: f64,
+    pub dt: f64,
+    pub iterations: usize,
+    /// Final relative residual.
+    pub residual: f64,
+}
+
+/// Why an increment failed.
+#[derive(Clone, Debug)]
+pub(crate) struct IncFail {
+    pub iterations: usize,
+    pub residual: f64,
+    pub reason: String,
+}
+
+/// Newmark data for the dynamic kinematic update.
+#[derive(Clone, Copy)]
+pub(crate) struct Newmark {
+    pub dt: f64,
+    pub beta: f64,
+    pub gamma: f64,
+}
+
+impl Simulation {
+    /// Newmark update of velocities/accelerations of `st` from the converged state.
+    pub(crate) fn newmark(&self, st: &mut State, nm: Newmark) {
+        let old = &self.state;
+        let (dt, b, g) = (nm.dt, nm.beta, nm.gamma);
+        for d in 0..st.u.len() {
+            if matches!(self.kinds[d], DofKind::Rigid(_) | DofKind::Tied(_)) {
+                continue;
+            }
+            let a = (st.u[d] - old.u[d] - dt * old.v[d]) / (b * dt * dt) - (0.5 / b - 1.0) * old.a[d];
+            st.a[d] = a;
+            st.v[d] = old.v[d] + dt * ((1.0 - g) * old.a[d] + g * a);
+        }
+        for k in 0..st.q.len() {
+            for c in 0..4 {
+                let a = (st.q[k][c] - old.q[k][c] - dt * old.qv[k][c]) / (b * dt * dt) - (0.5 / b - 1.0) * old.qa[k][c];
+                st.qa[k][c] = a;
+                st.qv[k][c] = old.qv[k][c] + dt * ((1.0 - g) * old.qa[k][c] + g * a);
+            }
+        }
+        self.update_dependent(st);
+    }
+
+    fn refresh(&self, st: &mut State, nm: Option<Newmark>) {
+        match nm {
+            Some(nm) => self.newmark(st, nm),
+            None => self.update_dependent(st),
+        }
+    }
+
+    /// Newton iterations for one increment; `st.time` is the target time.
+    pub(crate) fn newton(&mut self, st: &mut State, co: Coeffs, g_old: Option<&[f64]>, nm: Option<Newmark>, max_iter: usize, tol: f64, line_search: bool) -> std::result::Result<(usize, f64, Assembled), IncFail> {
+        let fail = |it: usize, r: f64, reason: String| IncFail { iterations: it, residual: r, reason };
+        // predictor with the prescribed increments
+        let mut up = st.u.clone();
+        self.apply_prescribed(st.time, &mut up);
+        let mut du_p = vec![0.0; up.len()];
+        let mut any_p = false;
+        for d in 0..up.len() {
+            if matches!(self.kinds[d], DofKind::Prescribed) {
+                du_p[d] = up[d] - st.u[d];
+                any_p |= du_p[d] != 0.0;
+            }
+        }
+        self.refresh(st, nm);
+        let mut asm = self.assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old).map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+        if any_p {
+            let kp = asm.kp.take().unwrap();
+            let mut rhs: Vec<f64> = asm.r_eq.iter().zip(&kp).map(|(r, k)| -(r + k)).collect();
+            self.factor_and_solve(&mut rhs).map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+            self.add_increment(st, &rhs, 1.0);
+            for d in 0..up.len() {
+                if matches!(self.kinds[d], DofKind::Prescribed) {
+                    st.u[d] = up[d];
+                }
+            }
+            self.refresh(st, nm);
+            asm = self.assemble(st, co, true, None, g_old).map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+        }
+        let mut rel = f64::NAN;
+        for it in 0..=max_iter {
+            let rn = inf_norm(&asm.r_eq);
+            let scale = asm.force_scale.max(1e-300);
+            rel = rn / scale;
+            if log_enabled() {
+                eprintln!("  t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e}", st.time);
+            }
+            if !rel.is_finite() {
+                return Err(fail(it, rel, "the residual is not finite".into()));
+            }
+            if rn <= tol * scale || rn == 0.0 {
+                return Ok((it, rel, asm));
+            }
+            if it == max_iter {
+                break;
+            }
+            self.stats.newton_iterations += 1;
+            let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
+            self.factor_and_solve(&mut du).map_err(|e| fail(it, rel, e.to_string()))?;
+            let phi0: f64 = du.iter().zip(&asm.r_eq).map(|(a, b)| a * b).sum();
+            // round-off stagnation: a correction below 1e-11 of the displacement level
+            let tiny_step = inf_norm(&du) <= 1e-11 * inf_norm(&st.u).max(inf_norm(&du).min(0.0) + 1e-300) && rel < 1e-4;
+            let base = st.clone();
+            let hist_base: Vec<_> = self.blocks.iter().map(|b| b.hist_trial.clone()).collect();
+            let _ = hist_base;
+            self.add_increment(st, &du, 1.0);
+            self.refresh(st, nm);
+            let a1 = self.assemble(st, co, true, None, g_old);
+            let mut accepted = None;
+            let mut bad = false;
+            match a1 {
+                Ok(a1) => {
+                    let phi1: f64 = du.iter().zip(&a1.r_eq).map(|(a, b)| a * b).sum();
+                    let rn1 = inf_norm(&a1.r_eq);
+                    if !line_search || phi1.abs() <= 0.8 * phi0.abs() || rn1 < rn {
+                        accepted = Some(a1);
+                    } else if !phi1.is_finite() {
+                        bad = true;
+                    } else {
+                        // secant line search on φ(s) = Δu·R(u + sΔu)
+                        let (mut s0, mut f0, mut s1, mut f1) = (0.0, phi0, 1.0, phi1);
+                        let mut best = (1.0, phi1.abs());
+                        for _ in 0..4 {
+                            let mut s = if (f1 - f0).abs() > 0.0 { s1 - f1 * (s1 - s0) / (f1 - f0) } else { 0.5 * s1 };
+                            if !(s > 0.05 && s < 1.0) || !s.is_finite() {
+                                s = 0.5 * best.0;
+                            }
+                            let mut trial = base.clone();
+                            self.add_increment(&mut trial, &du, s);
+                            self.refresh(&mut trial, nm);
+                            match self.assemble(&trial, co, false, None, g_old) {
+                                Ok(a) => {
+                                    let f: f64 = du.iter().zip(&a.r_eq).map(|(x, y)| x * y).sum();
+                                    if f.abs() < best.1 {
+                                        best = (s, f.abs());
+                                    }
+                                    if f.abs() <= 0.8 * phi0.abs() {
+                                        break;
+                                    }
+                                    s0 = s1;
+                                    f0 = f1;
+                                    s1 = s;
+                                    f1 = f;
+                                }
+                                Err(_) => {
+                                    s1 = s;
+                                    f1 = f64::INFINITY;
+                                    let _ = (s0, f0);
+                                }
+                            }
+                        }
+                        *st = base.clone();
+                        self.add_increment(st, &du, best.0);
+                        self.refresh(st, nm);
+                    }
+                }
+                Err(_) => {
+                    bad = true;
+                }
+            }
+            if bad {
+                // halve until the elements are valid again
+                let mut s = 0.5;
+                let mut ok = None;
+                for _ in 0..6 {
+                    *st = base.clone();
+                    self.add_increment(st, &du, s);
+                    self.refresh(st, nm);
+                    if let Ok(a) = self.assemble(st, co, true, None, g_old) {
+                        ok = Some(a);
+                        break;
+                    }
+                    s *= 0.5;
+                }
+                match ok {
+                    Some(a) => accepted = Some(a),
+                    None => return Err(fail(it, rel, "an element inverted along the Newton direction".into())),
+                }
+            }
+            asm = match accepted {
+                Some(a) => a,
+                None => self.assemble(st, co, true, None, g_old).map_err(|e| fail(it, rel, e.to_string()))?,
+            };
+            if tiny_step {
+                let r = inf_norm(&asm.r_eq) / asm.force_scale.max(1e-300);
+                if log_enabled() {
+                    eprintln!("  t = {:.6e}: converged to round-off (relative correction < 1e-11, residual {r:.3e})", st.time);
+                }
+                return Ok((it + 1, r, asm));
+            }
+        }
+        Err(fail(max_iter, rel, format!("residual still above tolerance after {max_iter} iterations")))
+    }
+
+    /// Static solution from the current (converged) time to `step.t_end`; `on_increment`
+    /// is called after each converged increment.
+    pub fn solve_static(&mut self, step: &StaticStep, mut on_increment: impl FnMut(&Simulation) -> Result<()>) -> Result<Vec<IncrementReport>> {
+        let mut reports = Vec::new();
+        let mut dt = step.dt.min(step.dt_max.max(step.dt));
+        let t_end = step.t_end;
+        let eps = 1e-12 * t_end.abs().max(1.0);
+        let mut inc = 0;
+        while self.state.time < t_end - eps {
+            inc += 1;
+            let t0 = self.state.time;
+            let h = dt.min(t_end - t0);
+            let mut st = self.state.clone();
+            st.time = t0 + h;
+            for b in self.blocks.iter_mut() {
+                b.hist_trial.copy_from_slice(&b.hist);
+            }
+            match self.newton(&mut st, Coeffs::stat(), None, None, step.max_iterations, step.tolerance, step.line_search) {
+                Ok((its, res, asm)) => {
+                    self.stats.increments += 1;
+                    self.commit(st);
+                    self.g_committed = asm.g_node;
+                    reports.push(IncrementReport { increment: inc, time: self.state.time, dt: h, iterations: its, residual: res });
+                    on_increment(self)?;
+                    if its <= 5 {
+                        dt = (h * 1.5).min(step.dt_max);
+                    } else {
+                        dt = h;
+                    }
+                }
+                Err(f) => {
+                    self.stats.cutbacks += 1;
+                    self.reset_trial();
+                    let nh = h * 0.25;
+                    if nh < step.dt_min {
+                        return Err(FeError::NonConvergence { increment: inc, time: t0 + h, dt: h, iterations: f.iterations, residual: f.residual, tolerance: step.tolerance, reason: f.reason });
+                    }
+                    dt = nh;
+                }
+            }
+        }
+        Ok(reports)
+    }
+
+    /// Restores trial history and contact state from the converged state.
+    pub(crate) fn reset_trial(&mut self) {
+        for b in self.blocks.iter_mut() {
+            b.hist_trial.copy_from_slice(&b.hist);
+        }
+        for cs in self.contact_state.iter_mut() {
+            for s in cs.iter_mut() {
+                s.trial = s.traction;
+            }
+        }
+    }
+}
+
+/// Iteration log on stderr when the environment variable `FEA_LOG` is set.
+pub(crate) fn log_enabled() -> bool {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ON.get_or_init(|| std::env::var_os("FEA_LOG").is_some())
+}
+
+pub(crate) fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, b| a.max(b.abs()))
+}

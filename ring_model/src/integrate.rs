@@ -1,0 +1,127 @@
+//! Fixed-step integration.
+//!
+//! The stiffest parts of the model are the belt on the residual spring (kvr/m_b: ≈ 480 rad/s)
+//! and the sidewall twist with a free rim (≈ 400 rad/s); the contact relaxation rates |V|/σ stay
+//! below ≈ 200 s⁻¹ at 30 m/s. Classical RK4 with sub-steps of at most [`DEFAULT_INTERNAL_STEP`]
+//! keeps ωh ≤ 0.25, where its amplitude and phase errors per cycle are below 1e-5, at four
+//! derivative evaluations per sub-step and no heap allocation. The non-smooth events (contact
+//! loss, friction limit) lower the local order but not the stability. Everything is evaluated in
+//! a fixed order, so runs are bit-for-bit deterministic.
+
+use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput};
+use crate::terrain::Terrain;
+
+/// Default internal step, s.
+pub const DEFAULT_INTERNAL_STEP: f64 = 5e-4;
+
+/// A state that RK4 can combine.
+pub trait OdeState: Copy {
+    /// `self + h d`.
+    fn axpy(&self, h: f64, d: &Self) -> Self;
+}
+
+impl OdeState for BeltState {
+    #[inline]
+    fn axpy(&self, h: f64, d: &Self) -> Self {
+        BeltState::axpy(self, h, d)
+    }
+}
+
+/// Number of equal sub-steps of at most `max_step` that cover `dt`.
+#[inline]
+pub fn substeps(dt: f64, max_step: f64) -> usize {
+    let n = (dt / max_step * (1.0 - 1e-12)).ceil();
+    if n.is_finite() && n >= 1.0 { n as usize } else { 1 }
+}
+
+/// One classical Runge–Kutta step of `h` from `(t, s)`; `f(t, s)` gives the rate.
+#[inline]
+pub fn rk4<S: OdeState>(t: f64, s: &S, h: f64, mut f: impl FnMut(f64, &S) -> S) -> S {
+    let k1 = f(t, s);
+    rk4_with_k1(t, s, h, &k1, f)
+}
+
+/// RK4 when the first stage `k1 = f(t, s)` is already known.
+#[inline]
+pub fn rk4_with_k1<S: OdeState>(t: f64, s: &S, h: f64, k1: &S, mut f: impl FnMut(f64, &S) -> S) -> S {
+    let half = 0.5 * h;
+    let k2 = f(t + half, &s.axpy(half, k1));
+    let k3 = f(t + half, &s.axpy(half, &k2));
+    let k4 = f(t + h, &s.axpy(h, &k3));
+    s.axpy(h / 6.0, k1).axpy(h / 3.0, &k2).axpy(h / 3.0, &k3).axpy(h / 6.0, &k4)
+}
+
+impl TireModel {
+    /// Advance the belt over `dt` with the rim moving at constant velocity from `rim`
+    /// (a host's zero-order hold), in sub-steps of at most `max_step`; returns the outputs at the
+    /// end of the step. Allocation-free.
+    #[allow(clippy::too_many_arguments)]
+    pub fn advance<T: Terrain + ?Sized>(
+        &self,
+        s: &mut BeltState,
+        rim: &RimState,
+        terrain: &T,
+        ext: &BeltLoads,
+        cons: &Constraints,
+        dt: f64,
+        max_step: f64,
+    ) -> TireOutput {
+        let n = substeps(dt, max_step);
+        let h = dt / n as f64;
+        for i in 0..n {
+            let t0 = i as f64 * h;
+            let (k1, o1) = self.rates(s, &rim.advanced(t0), terrain, ext, cons);
+            let mut next = rk4_with_k1(t0, s, h, &k1, |t, x| self.rates(x, &rim.advanced(t), terrain, ext, cons).0);
+            self.post_step(&mut next, &o1, h);
+            *s = next;
+        }
+        self.rates(s, &rim.advanced(dt), terrain, ext, cons).1
+    }
+
+    /// Outputs for the current state (no time advance).
+    pub fn output<T: Terrain + ?Sized>(&self, s: &BeltState, rim: &RimState, terrain: &T) -> TireOutput {
+        self.rates(s, rim, terrain, &BeltLoads::default(), &Constraints::FREE).1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Clone, Copy)]
+    struct Osc {
+        x: f64,
+        v: f64,
+    }
+    impl OdeState for Osc {
+        fn axpy(&self, h: f64, d: &Self) -> Self {
+            Osc { x: self.x + h * d.x, v: self.v + h * d.v }
+        }
+    }
+
+    #[test]
+    fn rk4_is_fourth_order_on_an_oscillator() {
+        // x'' = −ω² x from x = 1: exact x(T) = cos ωT
+        let w = 400.0;
+        let err = |h: f64| {
+            let n = (0.05 / h).round() as usize;
+            let mut s = Osc { x: 1.0, v: 0.0 };
+            for i in 0..n {
+                s = rk4(i as f64 * h, &s, h, |_, s| Osc { x: s.v, v: -w * w * s.x });
+            }
+            (s.x - (w * 0.05f64).cos()).abs()
+        };
+        let (e1, e2) = (err(5e-4), err(2.5e-4));
+        let order = (e1 / e2).log2();
+        assert!((order - 4.0).abs() < 0.3, "observed order {order}");
+    }
+
+    #[test]
+    fn substeps_cover_the_step() {
+        assert_eq!(substeps(1e-3, 5e-4), 2);
+        assert_eq!(substeps(1e-3, 1e-3), 1);
+        assert_eq!(substeps(1e-5, 5e-4), 1);
+        assert_eq!(substeps(1.0000000001e-3, 5e-4), 2);
+        assert_eq!(substeps(1.01e-3, 5e-4), 3);
+    }
+}

@@ -1,0 +1,35 @@
+//! # ring_model
+//!
+//! The off-road rigid ring tire model for truck tires after J. Slade's 2009 Penn State MS thesis:
+//! the Zegelaar–Pacejka in-plane rigid ring, Maurice's out-of-plane extension and the thesis's
+//! soil springs, with saturating slip characteristics (Magic-Formula-type on rigid road,
+//! Janosi–Hanamoto on soil) and an optional plastic Bekker soil.
+//!
+//! - [`params`]: the one parameter table (every parameter defined once);
+//!   [`paramfile`]: TOML parameter sets, validation, built-in sets, interpolation over load.
+//! - [`model`]: the equations ([`model::TireModel::rates`]); [`integrate`]: fixed-step RK4 with
+//!   sub-steps; [`equilibrium`]: steady states to start runs from.
+//! - [`host`]: what a host (the FMU, a vehicle model) drives: global-frame kinematics in,
+//!   wheel-centre forces and moments out.
+//! - [`identify`]: the thesis's identification formulas (corrected) and time-history tools,
+//!   shared with the FE pipeline; [`rig`] and [`virtual_tests`]: the thesis's virtual tests run
+//!   on the model (used by `ringsim`).
+//!
+//! SI units and ISO 8855 axes throughout (x forward, y left, z up).
+
+pub mod curves;
+pub mod equilibrium;
+pub mod host;
+pub mod identify;
+pub mod integrate;
+pub mod model;
+pub mod paramfile;
+pub mod params;
+pub mod rig;
+pub mod slip;
+pub mod terrain;
+pub mod units;
+pub mod virtual_tests;
+
+pub use model::{BeltLoads, BeltState, Constraints, ModelError, ModelOptions, Resistance, RimState, TireModel, TireOutput};
+pub use paramfile::{ParamError, ParamSet, Resolved};

@@ -1,0 +1,755 @@
+//! The rigid ring tire model: equations of motion of the belt and the contact patch.
+//!
+//! Formulation (`shared/spec/ring_model.md`; Zegelaar–Pacejka in-plane, Maurice out-of-plane,
+//! Slade's soil springs). Frame C: x along the wheel heading, y left, z up (ISO 8855 / TYDEX W),
+//! moving and yawing with the wheel centre but not spinning. SI units.
+//!
+//! **Sidewall** (forces on the belt, the rim gets the opposite):
+//! `F_s = −k_b Δ − c_b (v_b − v_a)` for x, y, z with (kbx, kby, kbz); `M_sθ = −kbθ φ − cbθ (Ω_b − Ω_a)`;
+//! `M_sγ = −kbγ (γ_b − γ_a) − cbγ (γ̇_b − γ̇_a)`. The skew terms that rotating-frame sidewall
+//! damping adds (∝ c Ω) are below 3 % for a truck tire at 20 m/s and are left out.
+//!
+//! **Residual spring**: belt-centre height above the surface plane h, deflection ρ = R0 − h,
+//! `F_n = max(0, k ρ + c ρ̇)`, with (kvr, cvr) on a rigid road and, on soil, the quasi-static series
+//! combination `k_c = kvr ksoil/(kvr + ksoil)`, `c_c = cvr (ksoil/(kvr + ksoil))²` (or the plastic
+//! Bekker law). Moment arm of the contact forces about the belt centre: `R_l = R0 − ρ_tread`.
+//!
+//! **Longitudinal slip**: `V_sx = V_bx − R_e Ω_b`; `du/dt = −V_sx − (|V_x|/σκ) u`, `σκ = kk/kcx`;
+//! `κ' = u/σκ`; `F_x = F(κ')` (linear: kk κ'; saturating: [`crate::curves`]) plus a low-speed
+//! damper that fades out above `low_speed` so the standstill spring does not ring.
+//!
+//! **Lateral slip**: `V_sy = V_by + R_l γ̇_b`; `dv/dt = −V_sy − (|V_x|/σ_c) v`, `σ_c = kf/k_cy`;
+//! `α' = v/σ_c`; `F_y = F(α') + c_cy dv/dt`; `M_z = −t(α') F_y` with `t(0) = kM/kf`.
+//! The contact's own spring and damper come from the measured spindle values (kl, cl):
+//! `k_cy = (1/kl − 1/kby − R_l²/kbγ)⁻¹`, `c_cy = k_cy² (cl/kl² − cby/kby² − cbγ R_l²/kbγ²)`
+//! (quasi-static series rule `c = k² Σ cᵢ/kᵢ²`, the same rule that gives c_c on soil).
+//!
+//! **Belt**: `m_b v̇_b = F_s + F_c + F_ext − m_b g ẑ`; `I_by Ω̇_b = M_sθ − R_l F_x + M_rr`;
+//! `I_bx γ̈_b = M_sγ + R_l F_y`; `M_rr = −fr F_n R_l tanh(Ω_b R_e / v_rr)`.
+//!
+//! Outputs on the rim at the wheel centre: `F = −F_s`, `M_x = −M_sγ`, `M_y = −M_sθ`, `M_z` of the contact.
+
+use crate::curves::{MfShape, trail_factor};
+use crate::slip::{SlipShape, mf_shape, soil_shape};
+use crate::paramfile::{Resolved, SoilModel, SurfaceParams};
+use crate::params::{BekkerParams, GRAVITY, TireParams};
+use crate::terrain::Terrain;
+
+/// Errors of building a model from a parameter set.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// The set's measured and internal stiffnesses cannot be reconciled.
+    #[error("inconsistent parameter set: {0}")]
+    Inconsistent(String),
+    /// An option is out of range.
+    #[error("invalid model option `{name}` = {value}: {rule}")]
+    Option {
+        /// Option name.
+        name: &'static str,
+        /// Value.
+        value: f64,
+        /// Rule.
+        rule: &'static str,
+    },
+}
+
+/// How the motion resistance acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Resistance {
+    /// The thesis's (and Zegelaar's) rolling resistance moment `−fr F_z R_l` on the belt: the
+    /// contact must slip to balance it, so a towed tire runs at negative slip.
+    Moment,
+    /// Terramechanics view for soil: a horizontal force `−fr F_z` through the belt centre
+    /// (compaction/bulldozing), with no moment; a towed tire runs near zero slip.
+    CentreForce,
+}
+
+/// Model options (the defaults reproduce the thesis's model plus saturation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelOptions {
+    /// Saturating slip characteristics (`false`: the thesis's linear contact).
+    pub saturation: bool,
+    /// Speed below which the low-speed contact damping fades in, m/s.
+    pub low_speed: f64,
+    /// Speed scale smoothing sign(Ω) in the rolling resistance, m/s.
+    pub rr_speed: f64,
+    /// How motion resistance acts on soil (on rigid road it is always the moment). Default:
+    /// [`Resistance::CentreForce`], which reproduces the thesis's FE traction test (a released
+    /// tire on soil rolls on at slip → 0 while Fx/Fz = −fr,soil); [`Resistance::Moment`] is the
+    /// thesis's rigid ring model taken literally (a towed tire then runs at κ ≈ −0.5 on sand).
+    pub soil_resistance: Resistance,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        Self { saturation: true, low_speed: 1.0, rr_speed: 0.1, soil_resistance: Resistance::CentreForce }
+    }
+}
+
+/// The rim (wheel centre) as the model sees it, in the C frame at the current time.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RimState {
+    /// Position along the heading, m (terrain lookup).
+    pub x: f64,
+    /// Lateral position, m (terrain lookup).
+    pub y: f64,
+    /// Height of the wheel centre, m.
+    pub z: f64,
+    /// Velocity along the heading, m/s.
+    pub vx: f64,
+    /// Lateral velocity, m/s.
+    pub vy: f64,
+    /// Vertical velocity, m/s.
+    pub vz: f64,
+    /// Spin Ω_a about the axle (+ for forward rolling), rad/s.
+    pub spin: f64,
+    /// Camber (tilt about x), rad.
+    pub camber: f64,
+    /// Camber rate, rad/s.
+    pub camber_rate: f64,
+}
+
+impl RimState {
+    /// The rim after moving for `tau` at constant velocity and camber rate.
+    #[inline]
+    pub fn advanced(&self, tau: f64) -> Self {
+        Self {
+            x: self.x + self.vx * tau,
+            y: self.y + self.vy * tau,
+            z: self.z + self.vz * tau,
+            camber: self.camber + self.camber_rate * tau,
+            ..*self
+        }
+    }
+}
+
+macro_rules! state_struct {
+    ($(#[$meta:meta])* $name:ident { $( $(#[$fm:meta])* $f:ident ),* $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub struct $name { $( $(#[$fm])* pub $f: f64, )* }
+        impl $name {
+            /// Number of scalar states.
+            pub const LEN: usize = [$(stringify!($f)),*].len();
+            /// State names, in order.
+            pub const NAMES: [&'static str; Self::LEN] = [$(stringify!($f)),*];
+            /// `self + h d`.
+            #[inline]
+            pub fn axpy(&self, h: f64, d: &Self) -> Self { Self { $( $f: self.$f + h * d.$f, )* } }
+            /// Values in order.
+            pub fn to_array(&self) -> [f64; Self::LEN] { [$(self.$f),*] }
+            /// From values in order.
+            pub fn from_array(a: [f64; Self::LEN]) -> Self {
+                let mut it = a.into_iter();
+                Self { $( $f: it.next().unwrap_or(0.0), )* }
+            }
+        }
+    };
+}
+pub(crate) use state_struct;
+
+state_struct! {
+    /// State of the belt and contact, relative to the rim where that is natural.
+    BeltState {
+        /// Belt centre minus rim centre along x (C frame), m.
+        dx,
+        /// Belt centre minus rim centre along y, m.
+        dy,
+        /// Belt centre minus rim centre along z, m.
+        dz,
+        /// Belt centre absolute velocity along x, m/s.
+        vx,
+        /// Belt centre absolute velocity along y, m/s.
+        vy,
+        /// Belt centre absolute velocity along z, m/s.
+        vz,
+        /// Sidewall twist φ = θ_b − θ_a, rad.
+        twist,
+        /// Belt spin Ω_b, rad/s.
+        spin,
+        /// Belt tilt relative to the rim γ_b − γ_a, rad.
+        dtilt,
+        /// Belt tilt rate γ̇_b (absolute), rad/s.
+        tilt_rate,
+        /// Longitudinal tread deflection u, m.
+        u,
+        /// Lateral tread deflection v, m.
+        v,
+        /// Largest plastic soil sinkage under the patch (Bekker soil), m; not integrated.
+        soil_zmax,
+    }
+}
+
+/// External loads applied to the belt by a test rig (C frame).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BeltLoads {
+    /// Force along x, N.
+    pub fx: f64,
+    /// Force along y, N.
+    pub fy: f64,
+    /// Force along z, N.
+    pub fz: f64,
+    /// Moment about x (tilt), N m.
+    pub mx: f64,
+    /// Moment about y (spin), N m.
+    pub my: f64,
+}
+
+/// Belt degrees of freedom a rig may lock ("tread made rigid, free only to …").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Constraints {
+    /// Belt may translate along x relative to the rim.
+    pub x: bool,
+    /// … along y.
+    pub y: bool,
+    /// … along z.
+    pub z: bool,
+    /// Belt may twist relative to the rim.
+    pub spin: bool,
+    /// Belt may tilt relative to the rim.
+    pub tilt: bool,
+    /// The belt touches the terrain.
+    pub contact: bool,
+}
+
+impl Constraints {
+    /// Everything free, contact on.
+    pub const FREE: Self = Self { x: true, y: true, z: true, spin: true, tilt: true, contact: true };
+    /// Only the given freedom, no contact (the thesis's sidewall tests).
+    pub const fn only(x: bool, y: bool, z: bool, spin: bool, tilt: bool) -> Self {
+        Self { x, y, z, spin, tilt, contact: false }
+    }
+}
+
+/// Everything the model reports at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TireOutput {
+    /// Force of the tire on the rim at the wheel centre, C frame, N.
+    pub force: [f64; 3],
+    /// Moment of the tire on the rim (x: overturning, y: spin axis, z: aligning), N m.
+    pub moment: [f64; 3],
+    /// Normal contact force, N.
+    pub fz_contact: f64,
+    /// Longitudinal contact force, N.
+    pub fx_contact: f64,
+    /// Lateral contact force, N.
+    pub fy_contact: f64,
+    /// Aligning moment of the contact, N m.
+    pub mz_contact: f64,
+    /// Kinematic slip ratio −V_sx/|V_x| (|V_x| floored at `low_speed`).
+    pub kappa: f64,
+    /// Kinematic slip angle atan(−V_sy/|V_x|), rad.
+    pub alpha: f64,
+    /// Friction force available at the contact (μ F_z, or the soil's shear limit), N.
+    pub friction_limit: f64,
+    /// Transient slip ratio κ': the sliding slip of the contact's slip damper (= κ when steady).
+    pub kappa_transient: f64,
+    /// Transient slip angle α', rad (= α when steady).
+    pub alpha_transient: f64,
+    /// Forward speed of the wheel centre over the surface, m/s.
+    pub forward_speed: f64,
+    /// Soil sinkage, m (0 on rigid road).
+    pub sinkage: f64,
+    /// Wheel-centre height above the (sunk) contact surface along its normal, m.
+    pub loaded_radius: f64,
+    /// Belt-centre distance to the contact (moment arm R_l), m.
+    pub belt_radius: f64,
+    /// Effective rolling radius R_e, m.
+    pub rolling_radius: f64,
+    /// Residual (tread) deflection, m.
+    pub tread_deflection: f64,
+    /// Total deflection under the belt ρ = R0 − h (tread + soil), m.
+    pub rho: f64,
+    /// Longitudinal tread deflection u, m.
+    pub u: f64,
+    /// Lateral tread deflection v, m.
+    pub v: f64,
+    /// Sidewall deflection belt − rim, C frame, m.
+    pub sidewall: [f64; 3],
+    /// Contact exists.
+    pub in_contact: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Vertical {
+    Rigid,
+    SoilLinear { k_c: f64, c_c: f64, split: f64 },
+    SoilBekker { b: BekkerParams, area: f64, ksoil: f64, csoil: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SoilShear {
+    area: f64,
+    cohesion: f64,
+    tan_phi: f64,
+}
+
+/// A built model: parameters resolved, internal springs derived. Cheap to copy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TireModel {
+    /// Tire parameters.
+    pub tire: TireParams,
+    /// Options.
+    pub options: ModelOptions,
+    /// Static load the set was resolved at, N.
+    pub static_load: f64,
+    /// Derived contact values.
+    pub contact: ContactConstants,
+    vertical: Vertical,
+    soil: Option<SoilShear>,
+    mf_x: MfShape,
+    mf_y: MfShape,
+    shape_x: SlipShape,
+    shape_y: SlipShape,
+}
+
+/// The contact constants the equations use (after the mapping of `ring_model.md`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactConstants {
+    /// Longitudinal slip stiffness, N.
+    pub kk: f64,
+    /// Longitudinal tread stiffness, N/m.
+    pub kcx: f64,
+    /// σκ = kk/kcx, m.
+    pub sigma_kappa: f64,
+    /// Cornering stiffness, N/rad.
+    pub kf: f64,
+    /// Aligning stiffness, N m/rad.
+    pub km: f64,
+    /// Contact lateral spring k_cy, N/m.
+    pub k_cy: f64,
+    /// Contact lateral damper c_cy, N s/m.
+    pub c_cy: f64,
+    /// σ_c = kf/k_cy, m.
+    pub sigma_c: f64,
+    /// Rolling resistance coefficient.
+    pub fr: f64,
+    /// Effective rolling radius, m.
+    pub rr: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Half contact length, m.
+    pub a: f64,
+    /// Camber stiffness, N/rad.
+    pub kgamma: f64,
+    /// Peak slip ratio (rigid road).
+    pub kappa_peak: f64,
+    /// Peak slip angle, rad.
+    pub alpha_peak: f64,
+    /// Low-speed longitudinal damper, N s/m.
+    pub c_low: f64,
+    /// Moment arm R_l at the static load, m (used for k_cy).
+    pub arm_static: f64,
+    /// Whole-tire lateral stiffness the mapping reproduces (kl or kl,tot,soil), N/m.
+    pub kl_target: f64,
+    /// Whole-tire lateral damping the mapping reproduces (cl or cl,soil), N s/m.
+    pub cl_target: f64,
+    /// Motion resistance mode in use.
+    pub resistance: Resistance,
+    /// Soil spring (0 on rigid road), N/m.
+    pub ksoil: f64,
+}
+
+impl TireModel {
+    /// Build the model from a resolved set.
+    pub fn new(set: &Resolved, options: ModelOptions) -> Result<Self, ModelError> {
+        for (name, value) in [("low_speed", options.low_speed), ("rr_speed", options.rr_speed)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ModelError::Option { name, value, rule: "must be a positive number" });
+            }
+        }
+        let t = set.tire;
+        let load = set.load;
+        // static contact force and tread deflection at the static load
+        let fz0 = load + t.mb * GRAVITY;
+        let tread0 = fz0 / t.kvr;
+        let arm = t.r0 - tread0;
+        let (vertical, soil, base) = match set.surface {
+            SurfaceParams::Rigid(r) => (
+                Vertical::Rigid,
+                None,
+                (r.mu, r.kk, r.kcx, r.a, r.fr, r.rr, r.kl, r.cl, r.kf, r.km, r.kappa_peak, r.alpha_peak, r.slide_ratio, r.kgamma, 0.0),
+            ),
+            SurfaceParams::Soil(s, model, bekker) => {
+                let area = 2.0 * s.a_soil * t.b;
+                let vertical = match (model, bekker) {
+                    (SoilModel::Linear, _) => {
+                        let split = s.ksoil / (t.kvr + s.ksoil);
+                        let c_c = t.cvr * split * split + s.csoil * (1.0 - split) * (1.0 - split);
+                        Vertical::SoilLinear { k_c: t.kvr * split, c_c, split }
+                    }
+                    (SoilModel::Bekker, Some(b)) => Vertical::SoilBekker { b, area, ksoil: s.ksoil, csoil: s.csoil },
+                    (SoilModel::Bekker, None) => {
+                        return Err(ModelError::Inconsistent(format!(
+                            "surface `{}` uses soil_model = \"bekker\" but gives no n, kc, kphi",
+                            set.surface_name
+                        )));
+                    }
+                };
+                let shear = SoilShear { area, cohesion: s.cohesion, tan_phi: s.friction_angle.tan() };
+                (
+                    vertical,
+                    Some(shear),
+                    (
+                        s.mu,
+                        s.kk_soil,
+                        s.kcx_soil,
+                        s.a_soil,
+                        s.fr_soil,
+                        s.rr_soil,
+                        s.kl_tot_soil,
+                        s.cl_soil,
+                        s.kf_soil,
+                        s.km_soil,
+                        0.2,
+                        0.15,
+                        1.0,
+                        0.0,
+                        s.ksoil,
+                    ),
+                )
+            }
+        };
+        let (mu, kk, kcx, a, fr, rr, kl, cl, kf, km, kappa_peak, alpha_peak, slide, kgamma, ksoil) = base;
+        let compliance = 1.0 / kl - 1.0 / t.kby - arm * arm / t.kbgamma;
+        if compliance <= 0.0 {
+            return Err(ModelError::Inconsistent(format!(
+                "spindle lateral stiffness {:.1} kN/m is stiffer than the sidewall alone allows (kby {:.1} kN/m and kbγ {:.1} kN m/rad in series give {:.1} kN/m): no contact spring k_cy can reproduce it",
+                kl / 1e3,
+                t.kby / 1e3,
+                t.kbgamma / 1e3,
+                1.0 / (1.0 / t.kby + arm * arm / t.kbgamma) / 1e3
+            )));
+        }
+        let k_cy = 1.0 / compliance;
+        let c_share = cl / (kl * kl) - t.cby / (t.kby * t.kby) - t.cbgamma * arm * arm / (t.kbgamma * t.kbgamma);
+        // A negative share means the sidewall dampers alone already give more than cl; the
+        // contact then gets no damper of its own.
+        let c_cy = (k_cy * k_cy * c_share).max(0.0);
+        let resistance = if soil.is_some() { options.soil_resistance } else { Resistance::Moment };
+        let d0 = mu * fz0;
+        let mf_x = MfShape::fit(kk, d0, kappa_peak, slide);
+        let mf_y = MfShape::fit(kf, d0, alpha_peak, slide);
+        let (shape_x, shape_y) = if !options.saturation {
+            (SlipShape::linear(), SlipShape::linear())
+        } else if soil.is_some() {
+            let soil = soil_shape();
+            (soil, soil)
+        } else {
+            (mf_shape(mf_x.c, mf_x.e), mf_shape(mf_y.c, mf_y.e))
+        };
+        let contact = ContactConstants {
+            kk,
+            kcx,
+            sigma_kappa: kk / kcx,
+            kf,
+            km,
+            k_cy,
+            c_cy,
+            sigma_c: kf / k_cy,
+            fr,
+            rr,
+            mu,
+            a,
+            kgamma,
+            kappa_peak,
+            alpha_peak,
+            c_low: (kcx * t.mb).sqrt(),
+            arm_static: arm,
+            kl_target: kl,
+            cl_target: cl,
+            resistance,
+            ksoil,
+        };
+        Ok(Self {
+            tire: t,
+            options,
+            static_load: load,
+            contact,
+            vertical,
+            soil,
+            mf_x,
+            mf_y,
+            shape_x,
+            shape_y,
+        })
+    }
+
+    /// Whether the model runs on soil.
+    pub fn on_soil(&self) -> bool {
+        self.soil.is_some()
+    }
+
+    /// Quasi-static vertical stiffness of the contact under the belt (kvr, or kvr with ksoil in
+    /// series), N/m, ignoring the Bekker nonlinearity.
+    pub fn contact_vertical_stiffness(&self) -> f64 {
+        match self.vertical {
+            Vertical::Rigid => self.tire.kvr,
+            Vertical::SoilLinear { k_c, .. } => k_c,
+            Vertical::SoilBekker { ksoil, .. } => self.tire.kvr * ksoil / (self.tire.kvr + ksoil),
+        }
+    }
+
+    /// Normal force, tread deflection and sinkage for deflection `rho` (tread + soil), its rate,
+    /// and the remembered plastic sinkage `zmax`.
+    #[inline]
+    pub(crate) fn normal_force(&self, rho: f64, rho_dot: f64, zmax: f64) -> (f64, f64, f64) {
+        if rho <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let t = &self.tire;
+        match self.vertical {
+            Vertical::Rigid => ((t.kvr * rho + t.cvr * rho_dot).max(0.0), rho, 0.0),
+            Vertical::SoilLinear { k_c, c_c, split } => ((k_c * rho + c_c * rho_dot).max(0.0), rho * split, rho * (1.0 - split)),
+            Vertical::SoilBekker { b, area, ksoil, csoil } => {
+                let (s, ks) = bekker_sinkage(rho, t.kvr, zmax, &b, area, ksoil, t.b);
+                let f_static = t.kvr * (rho - s);
+                let split = ks / (t.kvr + ks);
+                let c_c = t.cvr * split * split + csoil * (1.0 - split) * (1.0 - split);
+                let f = (f_static + c_c * rho_dot).max(0.0);
+                (f, rho - s, s)
+            }
+        }
+    }
+
+    /// Time derivative of the state and the outputs at this instant.
+    #[inline]
+    pub fn rates<T: Terrain + ?Sized>(
+        &self,
+        s: &BeltState,
+        rim: &RimState,
+        terrain: &T,
+        ext: &BeltLoads,
+        cons: &Constraints,
+    ) -> (BeltState, TireOutput) {
+        let t = &self.tire;
+        let c = &self.contact;
+        // sidewall
+        let fsx = -t.kbx * s.dx - t.cbx * (s.vx - rim.vx);
+        let fsy = -t.kby * s.dy - t.cby * (s.vy - rim.vy);
+        let fsz = -t.kbz * s.dz - t.cbz * (s.vz - rim.vz);
+        let msth = -t.kbtheta * s.twist - t.cbtheta * (s.spin - rim.spin);
+        let msg = -t.kbgamma * s.dtilt - t.cbgamma * (s.tilt_rate - rim.camber_rate);
+
+        let (xb, yb, zb) = (rim.x + s.dx, rim.y + s.dy, rim.z + s.dz);
+        let mut out = TireOutput {
+            force: [-fsx, -fsy, -fsz],
+            moment: [-msg, -msth, 0.0],
+            rolling_radius: c.rr,
+            u: s.u,
+            v: s.v,
+            sidewall: [s.dx, s.dy, s.dz],
+            belt_radius: t.r0,
+            ..TireOutput::default()
+        };
+        let mut fc = [0.0; 3];
+        let (mut mc_x, mut mc_y) = (0.0, 0.0);
+        let mut du = 0.0;
+        let mut dv = 0.0;
+
+        if cons.contact {
+            let ts = terrain.sample(xb, yb);
+            let inv_n = 1.0 / (1.0 + ts.slope_x * ts.slope_x + ts.slope_y * ts.slope_y).sqrt();
+            let n = [-ts.slope_x * inv_n, -ts.slope_y * inv_n, inv_n];
+            let h = (zb - ts.height) * n[2];
+            let hdot = (s.vz - ts.slope_x * s.vx - ts.slope_y * s.vy) * n[2];
+            let rho = t.r0 - h;
+            let (fn_, tread, sinkage) = self.normal_force(rho, -hdot, s.soil_zmax);
+            let arm = t.r0 - tread;
+            // contact frame: tangent along the heading projected on the plane, lateral = n × t_x
+            let txr = [1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]];
+            let inv_t = 1.0 / (txr[0] * txr[0] + txr[1] * txr[1] + txr[2] * txr[2]).sqrt();
+            let tx = [txr[0] * inv_t, txr[1] * inv_t, txr[2] * inv_t];
+            let ty = [n[1] * tx[2] - n[2] * tx[1], n[2] * tx[0] - n[0] * tx[2], n[0] * tx[1] - n[1] * tx[0]];
+            let sv = ts.surface_velocity;
+            let vrel = [s.vx - sv[0], s.vy - sv[1], s.vz - sv[2]];
+            let vrim = [rim.vx - sv[0], rim.vy - sv[1], rim.vz - sv[2]];
+            let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            let v_x = dot(vrim, tx);
+            let vabs = v_x.abs();
+            let vsx = dot(vrel, tx) - c.rr * s.spin;
+            let vsy = dot(vrel, ty) + arm * s.tilt_rate;
+            let vfloor = vabs.max(self.options.low_speed);
+            out.kappa = -vsx / vfloor;
+            out.alpha = (-vsy / vfloor).atan();
+            out.forward_speed = v_x;
+            out.rho = rho.max(0.0);
+
+            let in_contact = fn_ > 0.0;
+            if in_contact {
+                let sat = self.options.saturation;
+                let fade = (1.0 - vabs / self.options.low_speed).max(0.0);
+                // friction available: μ F_n on the road, the soil's shear limit on soil
+                let cap0 = if !sat {
+                    f64::INFINITY
+                } else if let Some(sh) = self.soil {
+                    (c.mu * ts.mu_scale * fn_).min(sh.area * sh.cohesion + fn_ * sh.tan_phi)
+                } else {
+                    c.mu * ts.mu_scale * fn_
+                };
+                // beyond the peak the force stays at the cap (see crate::slip)
+                let (cap_x, cap_y) = (cap0, cap0);
+                let fex = c.kcx * s.u;
+                let fey = c.k_cy * s.v;
+                // sliding slips of the contact's slip dampers (crate::slip)
+                let (sx, sy) = if !sat {
+                    (fex / c.kk, fey / c.kf)
+                } else {
+                    let (nx, ny) = (fex / cap_x, fey / cap_y);
+                    let y = (nx * nx + ny * ny).sqrt();
+                    if y > 0.0 {
+                        (cap_x / c.kk * self.shape_x.psi(y) * nx / y, cap_y / c.kf * self.shape_y.psi(y) * ny / y)
+                    } else {
+                        (0.0, 0.0)
+                    }
+                };
+                du = -vsx - vabs * sx;
+                dv = -vsy - vabs * sy;
+                let mut fx = fex + c.c_low * fade * du;
+                let mut fy = fey + c.c_cy * dv + c.kgamma * (rim.camber + s.dtilt);
+                let e = ((fx / cap_x).powi(2) + (fy / cap_y).powi(2)).sqrt();
+                if e > 1.0 {
+                    fx /= e;
+                    fy /= e;
+                }
+                let mz = -(c.km / c.kf) * trail_factor(sy, c.alpha_peak) * fy;
+                let spin_sign = (s.spin * c.rr / self.options.rr_speed).tanh();
+                let (m_rr, f_rr) = match c.resistance {
+                    Resistance::Moment => (-c.fr * fn_ * arm * spin_sign, 0.0),
+                    Resistance::CentreForce => (0.0, -c.fr * fn_ * (v_x / self.options.rr_speed).tanh()),
+                };
+                // contact force on the belt and its moment about the belt centre (r = −R_l n)
+                for i in 0..3 {
+                    fc[i] = fn_ * n[i] + fx * tx[i] + fy * ty[i] + f_rr * tx[i];
+                }
+                // r × F with r = −arm n: −arm (fx ty − fy tx)
+                mc_x = -arm * (fx * ty[0] - fy * tx[0]);
+                mc_y = -arm * (fx * ty[1] - fy * tx[1]) + m_rr;
+                out.fx_contact = fx + f_rr;
+                out.fy_contact = fy;
+                out.mz_contact = mz;
+                out.moment[2] = mz;
+                out.kappa_transient = sx;
+                out.alpha_transient = sy.atan();
+                out.friction_limit = cap0;
+            } else {
+                // airborne: the tread springs back
+                let relax = vabs / c.sigma_kappa + 1.0 / AIR_RELAX_TIME;
+                du = -relax * s.u;
+                dv = -(vabs / c.sigma_c + 1.0 / AIR_RELAX_TIME) * s.v;
+            }
+            out.fz_contact = fn_;
+            out.in_contact = in_contact;
+            out.sinkage = sinkage;
+            out.tread_deflection = tread;
+            out.belt_radius = arm;
+            out.loaded_radius = (rim.z - ts.height) * n[2] + sinkage;
+        }
+
+        let inv_mb = 1.0 / t.mb;
+        let mut d = BeltState {
+            dx: s.vx - rim.vx,
+            dy: s.vy - rim.vy,
+            dz: s.vz - rim.vz,
+            vx: (fsx + fc[0] + ext.fx) * inv_mb,
+            vy: (fsy + fc[1] + ext.fy) * inv_mb,
+            vz: (fsz + fc[2] + ext.fz) * inv_mb - GRAVITY,
+            twist: s.spin - rim.spin,
+            spin: (msth + mc_y + ext.my) / t.iby,
+            dtilt: s.tilt_rate - rim.camber_rate,
+            tilt_rate: (msg + mc_x + ext.mx) / t.ibx,
+            u: du,
+            v: dv,
+            soil_zmax: 0.0,
+        };
+        if !cons.x {
+            d.dx = 0.0;
+            d.vx = 0.0;
+        }
+        if !cons.y {
+            d.dy = 0.0;
+            d.vy = 0.0;
+        }
+        if !cons.z {
+            d.dz = 0.0;
+            d.vz = 0.0;
+        }
+        if !cons.spin {
+            d.twist = 0.0;
+            d.spin = 0.0;
+        }
+        if !cons.tilt {
+            d.dtilt = 0.0;
+            d.tilt_rate = 0.0;
+        }
+        (d, out)
+    }
+
+    /// Work done after each integration step that is not a time derivative: at standstill the
+    /// tread sticks until the friction cap and then slides (Coulomb), and the Bekker soil's
+    /// plastic memory is updated. `out` is the output at the start of the step.
+    #[inline]
+    pub(crate) fn post_step(&self, s: &mut BeltState, out: &TireOutput, dt: f64) {
+        let c = &self.contact;
+        if self.options.saturation && out.in_contact && out.forward_speed.abs() < self.options.low_speed {
+            let (fex, fey) = (c.kcx * s.u, c.k_cy * s.v);
+            let e = (fex * fex + fey * fey).sqrt() / out.friction_limit;
+            if e > 1.0 {
+                s.u /= e;
+                s.v /= e;
+            }
+        }
+        if let Vertical::SoilBekker { .. } = self.vertical {
+            // fresh soil enters the patch as the tire rolls: the memory decays over one contact length
+            let decay = (-out.forward_speed.abs() * dt / (2.0 * c.a)).exp();
+            s.soil_zmax = (s.soil_zmax * decay).max(out.sinkage);
+        }
+    }
+}
+
+/// Time constant with which the tread deflections relax when the tire leaves the ground, s.
+pub const AIR_RELAX_TIME: f64 = 0.005;
+
+/// Sinkage `s` and soil tangent stiffness under Bekker loading: solves `kvr (ρ − s) = F_soil(s)` with
+/// `F_soil(s) = A (kc/b + kφ) sⁿ` on the loading branch (`s ≥ zmax`) and the elastic branch
+/// `max(0, F_B(zmax) − ksoil (zmax − s))` below it. `F_soil` is monotone, the left side decreasing,
+/// so the root in `[0, ρ]` is unique; safeguarded Newton, at most 40 iterations.
+fn bekker_sinkage(rho: f64, kvr: f64, zmax: f64, b: &BekkerParams, area: f64, ksoil: f64, width: f64) -> (f64, f64) {
+    let kb = area * (b.kc / width + b.kphi);
+    let f_b = |z: f64| kb * z.max(0.0).powf(b.n);
+    let fb_zmax = f_b(zmax);
+    let soil = |z: f64| -> (f64, f64) {
+        if z >= zmax {
+            let f = f_b(z);
+            let df = if z > 0.0 { b.n * f / z } else { f64::INFINITY };
+            (f, df)
+        } else {
+            let f = fb_zmax - ksoil * (zmax - z);
+            if f > 0.0 { (f, ksoil) } else { (0.0, 0.0) }
+        }
+    };
+    let (mut lo, mut hi) = (0.0, rho);
+    let mut z = (rho * 0.5).min(zmax.max(rho * 0.5));
+    for _ in 0..40 {
+        let (f, df) = soil(z);
+        let g = kvr * (rho - z) - f;
+        if g > 0.0 {
+            lo = z;
+        } else {
+            hi = z;
+        }
+        let step = g / (kvr + df.min(1e12));
+        let mut zn = z + step;
+        if !(zn > lo && zn < hi) {
+            zn = 0.5 * (lo + hi);
+        }
+        if (zn - z).abs() < 1e-12 {
+            z = zn;
+            break;
+        }
+        z = zn;
+    }
+    let (_, df) = soil(z);
+    (z, df.min(1e12))
+}

@@ -1,0 +1,315 @@
+//! `ringsim`: the thesis's virtual tests, a quarter car over cleats and rough roads, and brake
+//! and traction runs, on the rigid ring tire model. CSV out, summaries, JSON, plots.
+
+mod bench;
+mod output;
+
+use clap::{Parser, ValueEnum};
+use ring_model::model::{ModelOptions, Resistance};
+use ring_model::paramfile::{ParamSet, SurfaceTable};
+use ring_model::virtual_tests::{self as vt, Context, Report, ScenarioConfig};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// What to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Scenario {
+    /// Drop test: tire held 20 mm above the surface, loaded, released (ktot, ξtot, Ctot)
+    Drop,
+    /// Rotation test: rim fixed, tread rigid, free to rotate (kbθ, cbθ)
+    Rotation,
+    /// Lateral test: rim fixed, tread rigid, free laterally (kby, cby)
+    Lateral,
+    /// Tilt test: rim fixed, tread rigid, free to tilt (kbγ, cbγ)
+    Tilt,
+    /// Spindle lateral test on the surface (kl or kl,tot,soil, cl)
+    SpindleLateral,
+    /// Drum slip test: 3.4 m drum, 10 km/h (kk)
+    DrumSlip,
+    /// Traction test: spun up to 20 km/h and released (kk on the surface, motion resistance)
+    Traction,
+    /// Steady-state steering at 8 km/h, 0–20° (Fy(α), Mz(α); kf, kM, σ)
+    Steer,
+    /// Quarter car over a cleat (spindle forces, spectrum peaks, model modes)
+    Cleat,
+    /// Quarter car over an ISO 8608 road or a CSV profile (RMS acceleration, dynamic load coefficient)
+    Road,
+    /// Quarter car, brake-torque step (Fx(t), κ(t), peak)
+    Brake,
+    /// Every virtual test: parameter / set value / identified value / relative difference
+    Identify,
+    /// Benchmark of the model step (ns per step, per simulated 1 ms, real-time factor)
+    Bench,
+    /// Print the parameter table (every parameter, its unit, range and meaning)
+    Params,
+    /// Print the scenario settings with their defaults (a scenario file to edit)
+    Defaults,
+}
+
+impl Scenario {
+    fn name(self) -> &'static str {
+        match self {
+            Scenario::Drop => "drop",
+            Scenario::Rotation => "rotation",
+            Scenario::Lateral => "lateral",
+            Scenario::Tilt => "tilt",
+            Scenario::SpindleLateral => "spindle-lateral",
+            Scenario::DrumSlip => "drum-slip",
+            Scenario::Traction => "traction",
+            Scenario::Steer => "steer",
+            Scenario::Cleat => "cleat",
+            Scenario::Road => "road",
+            Scenario::Brake => "brake",
+            Scenario::Identify => "identify",
+            Scenario::Bench => "bench",
+            Scenario::Params => "params",
+            Scenario::Defaults => "defaults",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SoilResistance {
+    /// A horizontal force through the belt centre (a towed tire rolls at slip ≈ 0)
+    Force,
+    /// The thesis's rolling resistance moment on the belt
+    Moment,
+}
+
+/// Rigid ring tire test rig (Slade 2009 off-road rigid ring model).
+///
+/// Runs on the embedded default parameter set (rhd_315_80r22_5_corrected) unless --params is
+/// given. The quarter car is a truck drive-axle corner carrying the static load: unsprung mass
+/// 250 kg (sprung mass = load/g − 250 kg), suspension 200 kN/m and 12 kN s/m, hub spin inertia
+/// 7 kg m² on top of the rim's Iay; `ringsim defaults` prints every setting, `--scenario FILE`
+/// changes them. SI units throughout (N, m, s, kg, rad).
+#[derive(Debug, Parser)]
+#[command(name = "ringsim", version, about, long_about = None, after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis")]
+struct Cli {
+    /// What to run.
+    #[arg(value_enum)]
+    scenario: Scenario,
+    /// Parameter set: a built-in name or a .toml file [default: rhd_315_80r22_5_corrected].
+    #[arg(long, value_name = "FILE|NAME")]
+    params: Option<String>,
+    /// Surface of the set [default: rigid_road; identify: rigid_road and every soil].
+    #[arg(long, value_name = "NAME")]
+    surface: Option<String>,
+    /// Static vertical load, N [default: the set's nominal load].
+    #[arg(long, value_name = "N")]
+    load: Option<f64>,
+    /// Speed of the scenario, m/s (cleat, road, brake, steer, drum-slip, traction).
+    #[arg(long, value_name = "M/S")]
+    speed: Option<f64>,
+    /// Output (host) time step, s.
+    #[arg(long, value_name = "S", default_value_t = 1e-3)]
+    dt: f64,
+    /// Largest internal integration step, s.
+    #[arg(long, value_name = "S", default_value_t = ring_model::integrate::DEFAULT_INTERNAL_STEP)]
+    internal_step: f64,
+    /// Length of the run, s (for the sidewall tests: the whole test).
+    #[arg(long, value_name = "S")]
+    duration: Option<f64>,
+    /// Scenario settings (TOML; `ringsim defaults` prints the keys).
+    #[arg(long, value_name = "FILE")]
+    scenario_file: Option<PathBuf>,
+    /// Write the time history as CSV (header row with units).
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    /// Write a figure of the main curve (SVG).
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+    /// Print one flat JSON object (SI, snake_case keys) instead of the summary.
+    #[arg(long)]
+    json: bool,
+    /// The thesis's linear contact (no saturation).
+    #[arg(long)]
+    linear: bool,
+    /// How motion resistance acts on soil.
+    #[arg(long, value_enum, default_value_t = SoilResistance::Force)]
+    soil_resistance: SoilResistance,
+}
+
+/// A failure, printed as one line.
+struct Failure(String);
+
+impl<E: std::fmt::Display> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info.payload().downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| info.payload().downcast_ref::<String>().cloned()).unwrap_or_default();
+        eprintln!("ringsim: internal error: {msg} ({})", info.location().map(|l| l.to_string()).unwrap_or_default());
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            }
+            let text = e.to_string();
+            let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments").trim_start_matches("error: ");
+            eprintln!("ringsim: error: {first} (see ringsim --help)");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure(msg)) => {
+            eprintln!("ringsim: error: {}", msg.replace('\n', " "));
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<(), Failure> {
+    match cli.scenario {
+        Scenario::Params => {
+            output::print_params();
+            return Ok(());
+        }
+        Scenario::Defaults => {
+            print!("{}", ScenarioConfig::defaults_toml());
+            return Ok(());
+        }
+        _ => {}
+    }
+    let set = match &cli.params {
+        Some(p) => ParamSet::load(p)?,
+        None => ParamSet::default_set(),
+    };
+    let mut config = match &cli.scenario_file {
+        Some(f) => ScenarioConfig::from_file(f)?,
+        None => ScenarioConfig::default(),
+    };
+    apply_overrides(cli, &mut config)?;
+    config.validate("command line")?;
+    let load = cli.load.unwrap_or_else(|| set.nominal_load());
+    if !(load.is_finite() && load > 0.0) {
+        return Err(Failure(format!("--load {load}: must be a positive number of newtons")));
+    }
+    let options = ModelOptions {
+        saturation: !cli.linear,
+        soil_resistance: match cli.soil_resistance {
+            SoilResistance::Force => Resistance::CentreForce,
+            SoilResistance::Moment => Resistance::Moment,
+        },
+        ..ModelOptions::default()
+    };
+    let context = |surface: &str| Context::new(&set, surface, load, options, config.clone(), cli.dt, cli.internal_step);
+    let default_surface = set.surfaces.iter().find(|s| matches!(s.table, SurfaceTable::Rigid(_))).map(|s| s.name.clone()).unwrap_or_else(|| set.surfaces[0].name.clone());
+    let surface = cli.surface.clone().unwrap_or(default_surface.clone());
+    let meta = output::Meta { scenario: cli.scenario.name(), set: &set, load, dt: cli.dt, surface: &surface };
+    match cli.scenario {
+        Scenario::Identify => {
+            if cli.out.is_some() || cli.plot.is_some() {
+                return Err(Failure("identify writes no history: run a single test for --out/--plot".into()));
+            }
+            let mut surfaces = vec![default_surface.clone()];
+            match &cli.surface {
+                Some(s) if *s != default_surface => surfaces.push(s.clone()),
+                Some(_) => {}
+                None => surfaces.extend(set.surfaces.iter().filter(|s| matches!(s.table, SurfaceTable::Soil { .. })).map(|s| s.name.clone())),
+            }
+            let contexts = surfaces.iter().map(|s| context(s)).collect::<Result<Vec<_>, _>>()?;
+            let reports = vt::identify_all(&contexts)?;
+            if cli.json {
+                output::print_json(&meta, &reports);
+            } else {
+                output::print_identify(&meta, &reports);
+            }
+        }
+        Scenario::Bench => {
+            let ctx = context(&surface)?;
+            let result = bench::run(&ctx);
+            if cli.json {
+                bench::print_json(&meta, &result);
+            } else {
+                bench::print(&meta, &result);
+            }
+        }
+        s => {
+            let ctx = context(&surface)?;
+            let report: Report = match s {
+                Scenario::Drop => vt::drop(&ctx)?,
+                Scenario::Rotation => vt::rotation(&ctx)?,
+                Scenario::Lateral => vt::lateral(&ctx)?,
+                Scenario::Tilt => vt::tilt(&ctx)?,
+                Scenario::SpindleLateral => vt::spindle_lateral(&ctx)?,
+                Scenario::DrumSlip => vt::drum_slip(&ctx)?,
+                Scenario::Traction => vt::traction(&ctx)?,
+                Scenario::Steer => vt::steer(&ctx, None)?,
+                Scenario::Cleat => vt::cleat(&ctx)?,
+                Scenario::Road => vt::road(&ctx)?,
+                Scenario::Brake => vt::brake(&ctx)?,
+                _ => unreachable!("handled above"),
+            };
+            if let Some(path) = &cli.out {
+                output::write_csv(path, &report)?;
+            }
+            if let Some(path) = &cli.plot {
+                output::write_plot(path, &report)?;
+            }
+            if cli.json {
+                output::print_json(&meta, std::slice::from_ref(&report));
+            } else {
+                output::print_report(&meta, &report);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Apply --speed and --duration to the scenario's settings.
+fn apply_overrides(cli: &Cli, c: &mut ScenarioConfig) -> Result<(), Failure> {
+    let name = cli.scenario.name();
+    if let Some(v) = cli.speed {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Failure(format!("--speed {v}: must be a positive number of m/s")));
+        }
+        match cli.scenario {
+            Scenario::Cleat => c.cleat.speed = v,
+            Scenario::Road => c.road.speed = v,
+            Scenario::Brake => c.brake.speed = v,
+            Scenario::Steer => c.steer.speed = v,
+            Scenario::DrumSlip => c.drum.speed = v,
+            Scenario::Traction => c.traction.speed = v,
+            _ => return Err(Failure(format!("--speed does not apply to `{name}`"))),
+        }
+    }
+    if let Some(d) = cli.duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(Failure(format!("--duration {d}: must be a positive number of seconds")));
+        }
+        match cli.scenario {
+            Scenario::Drop => c.drop.duration = d,
+            Scenario::Rotation | Scenario::Lateral | Scenario::Tilt => {
+                let free = d - c.sidewall.ramp - c.sidewall.hold;
+                if free <= 0.0 {
+                    return Err(Failure(format!("--duration {d}: the {name} test needs more than ramp + hold = {} s", c.sidewall.ramp + c.sidewall.hold)));
+                }
+                c.sidewall.free = free;
+            }
+            Scenario::SpindleLateral => {
+                let free = d - c.spindle.ramp - c.spindle.hold;
+                if free <= 0.0 {
+                    return Err(Failure(format!("--duration {d}: the spindle test needs more than ramp + hold = {} s", c.spindle.ramp + c.spindle.hold)));
+                }
+                c.spindle.free = free;
+            }
+            Scenario::DrumSlip => c.drum.duration = d,
+            Scenario::Traction => c.traction.duration = d,
+            Scenario::Steer => c.steer.settle = d,
+            Scenario::Cleat => c.cleat.duration = d,
+            Scenario::Road => c.road.duration = d,
+            Scenario::Brake => c.brake.duration = d,
+            _ => return Err(Failure(format!("--duration does not apply to `{name}`"))),
+        }
+    }
+    Ok(())
+}
