@@ -293,7 +293,8 @@ mod tests {
         assert!((f.heading - 0.3).abs() < 1e-14);
         let r = f.rim_state(&k);
         assert!((r.camber - 0.05).abs() < 1e-14);
-        assert!((r.spin - 12.0).abs() < 1e-12);
+        // the yaw rate has a component r sin γ along a cambered spin axis
+        assert!((r.spin - (12.0 + 0.1 * 0.05f64.sin())).abs() < 1e-12);
         assert!((r.camber_rate - 0.2).abs() < 1e-12);
         let v = f.to_global(f.to_local(k.velocity));
         for i in 0..3 {

@@ -300,7 +300,7 @@ mod tests {
     #[test]
     fn peaks_of_a_sampled_damped_sine() {
         // x = e^{−ζωt} cos(ωd t): the identified ξ and ωn match the analytic ones
-        let (wn, zeta) = (150.0f64, 0.02);
+        let (wn, zeta): (f64, f64) = (150.0, 0.02);
         let wd = wn * (1.0 - zeta * zeta).sqrt();
         let dt = 2e-4;
         let t: Vec<f64> = (0..5000).map(|i| i as f64 * dt).collect();

@@ -30,7 +30,8 @@ impl OdeState for BeltState {
 /// Number of equal sub-steps of at most `max_step` that cover `dt`.
 #[inline]
 pub fn substeps(dt: f64, max_step: f64) -> usize {
-    let n = (dt / max_step * (1.0 - 1e-12)).ceil();
+    // a relative excess of 1e-6 over max_step is rounding noise in dt, not a reason for another step
+    let n = (dt / max_step - 1e-6).ceil();
     if n.is_finite() && n >= 1.0 { n as usize } else { 1 }
 }
 
@@ -70,8 +71,8 @@ impl TireModel {
         let h = dt / n as f64;
         for i in 0..n {
             let t0 = i as f64 * h;
-            let (k1, o1) = self.rates(s, &rim.advanced(t0), terrain, ext, cons);
-            let mut next = rk4_with_k1(t0, s, h, &k1, |t, x| self.rates(x, &rim.advanced(t), terrain, ext, cons).0);
+            let (k1, o1) = self.stage_rates(s, &rim.advanced(t0), terrain, ext, cons);
+            let mut next = rk4_with_k1(t0, s, h, &k1, |t, x| self.stage_rates(x, &rim.advanced(t), terrain, ext, cons).0);
             self.post_step(&mut next, &o1, h);
             *s = next;
         }

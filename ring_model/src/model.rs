@@ -14,18 +14,25 @@
 //! combination `k_c = kvr ksoil/(kvr + ksoil)`, `c_c = cvr (ksoil/(kvr + ksoil))²` (or the plastic
 //! Bekker law). Moment arm of the contact forces about the belt centre: `R_l = R0 − ρ_tread`.
 //!
-//! **Longitudinal slip**: `V_sx = V_bx − R_e Ω_b`; `du/dt = −V_sx − (|V_x|/σκ) u`, `σκ = kk/kcx`;
-//! `κ' = u/σκ`; `F_x = F(κ')` (linear: kk κ'; saturating: [`crate::curves`]) plus a low-speed
-//! damper that fades out above `low_speed` so the standstill spring does not ring.
-//!
-//! **Lateral slip**: `V_sy = V_by + R_l γ̇_b`; `dv/dt = −V_sy − (|V_x|/σ_c) v`, `σ_c = kf/k_cy`;
-//! `α' = v/σ_c`; `F_y = F(α') + c_cy dv/dt`; `M_z = −t(α') F_y` with `t(0) = kM/kf`.
+//! **Contact patch** (one element per direction, [`crate::slip`]): a tread spring in series with
+//! a slip damper — the thesis's contact element. Longitudinal: `F_e = kcx u`,
+//! `V_sx = V_bx − R_e Ω_b`, `du/dt = −V_sx − |V_x| s_x`; the damper's sliding slip is
+//! `s_x = F_e/kk` in the thesis's linear model (so `du/dt = −V_sx − (|V_x|/σκ) u`, σκ = kk/kcx),
+//! and `s_x = (F_cap/kk) ψ(|F|/F_cap)` with saturation, ψ the inverse of the steady characteristic
+//! ([`crate::curves`]): steady rolling gives `F_x = F(κ)`; at standstill the tread is a spring up
+//! to the friction cap (Coulomb), which also bounds the deflection (no wind-up). A low-speed damper
+//! `c_low = sqrt(kcx m_b)` fades in below `low_speed` so the standstill spring does not ring.
+//! Lateral likewise with `F_e = k_cy v`, `V_sy = V_by + R_l γ̇_b`, kf, plus the contact damper
+//! `c_cy dv/dt`; `M_z = −t(α') F_y` with `t(0) = kM/kf`. Combined slip: the sliding slips share
+//! one utilisation `|F_e|/F_cap` (isotropic friction) and the force vector is clipped at F_cap.
 //! The contact's own spring and damper come from the measured spindle values (kl, cl):
 //! `k_cy = (1/kl − 1/kby − R_l²/kbγ)⁻¹`, `c_cy = k_cy² (cl/kl² − cby/kby² − cbγ R_l²/kbγ²)`
-//! (quasi-static series rule `c = k² Σ cᵢ/kᵢ²`, the same rule that gives c_c on soil).
+//! (quasi-static series rule `c = k² Σ cᵢ/kᵢ²`, the same rule that gives c_c on soil), with R_l the
+//! belt-centre height at the static load (the belt tilts about its own centre).
 //!
 //! **Belt**: `m_b v̇_b = F_s + F_c + F_ext − m_b g ẑ`; `I_by Ω̇_b = M_sθ − R_l F_x + M_rr`;
-//! `I_bx γ̈_b = M_sγ + R_l F_y`; `M_rr = −fr F_n R_l tanh(Ω_b R_e / v_rr)`.
+//! `I_bx γ̈_b = M_sγ + R_l F_y`; `M_rr = −fr F_n R_l tanh(Ω_b R_e / v_rr)` (on soil by default a
+//! horizontal force `−fr F_n` through the belt centre instead, see [`Resistance`]).
 //!
 //! Outputs on the rim at the wheel centre: `F = −F_s`, `M_x = −M_sγ`, `M_y = −M_sθ`, `M_z` of the contact.
 
@@ -302,6 +309,15 @@ pub struct TireModel {
     mf_y: MfShape,
     shape_x: SlipShape,
     shape_y: SlipShape,
+    // reciprocals and ratios used every evaluation
+    inv_mb: f64,
+    inv_iby: f64,
+    inv_ibx: f64,
+    inv_kk: f64,
+    inv_kf: f64,
+    inv_low_speed: f64,
+    inv_rr_speed: f64,
+    trail0: f64,
 }
 
 /// The contact constants the equations use (after the mapping of `ring_model.md`).
@@ -473,6 +489,14 @@ impl TireModel {
             mf_y,
             shape_x,
             shape_y,
+            inv_mb: 1.0 / t.mb,
+            inv_iby: 1.0 / t.iby,
+            inv_ibx: 1.0 / t.ibx,
+            inv_kk: 1.0 / kk,
+            inv_kf: 1.0 / kf,
+            inv_low_speed: 1.0 / options.low_speed,
+            inv_rr_speed: 1.0 / options.rr_speed,
+            trail0: km / kf,
         })
     }
 
@@ -516,6 +540,32 @@ impl TireModel {
     /// Time derivative of the state and the outputs at this instant.
     #[inline]
     pub fn rates<T: Terrain + ?Sized>(
+        &self,
+        s: &BeltState,
+        rim: &RimState,
+        terrain: &T,
+        ext: &BeltLoads,
+        cons: &Constraints,
+    ) -> (BeltState, TireOutput) {
+        self.rates_impl::<true, T>(s, rim, terrain, ext, cons)
+    }
+
+    /// [`TireModel::rates`] for an integrator stage: the slip angles of the outputs (two
+    /// arctangents, a third of the cost of an evaluation) are left at zero.
+    #[inline]
+    pub(crate) fn stage_rates<T: Terrain + ?Sized>(
+        &self,
+        s: &BeltState,
+        rim: &RimState,
+        terrain: &T,
+        ext: &BeltLoads,
+        cons: &Constraints,
+    ) -> (BeltState, TireOutput) {
+        self.rates_impl::<false, T>(s, rim, terrain, ext, cons)
+    }
+
+    #[inline(always)]
+    fn rates_impl<const ANGLES: bool, T: Terrain + ?Sized>(
         &self,
         s: &BeltState,
         rim: &RimState,
@@ -572,14 +622,16 @@ impl TireModel {
             let vsy = dot(vrel, ty) + arm * s.tilt_rate;
             let vfloor = vabs.max(self.options.low_speed);
             out.kappa = -vsx / vfloor;
-            out.alpha = (-vsy / vfloor).atan();
+            if ANGLES {
+                out.alpha = (-vsy / vfloor).atan();
+            }
             out.forward_speed = v_x;
             out.rho = rho.max(0.0);
 
             let in_contact = fn_ > 0.0;
             if in_contact {
                 let sat = self.options.saturation;
-                let fade = (1.0 - vabs / self.options.low_speed).max(0.0);
+                let fade = (1.0 - vabs * self.inv_low_speed).max(0.0);
                 // friction available: μ F_n on the road, the soil's shear limit on soil
                 let cap0 = if !sat {
                     f64::INFINITY
@@ -589,17 +641,18 @@ impl TireModel {
                     c.mu * ts.mu_scale * fn_
                 };
                 // beyond the peak the force stays at the cap (see crate::slip)
-                let (cap_x, cap_y) = (cap0, cap0);
                 let fex = c.kcx * s.u;
                 let fey = c.k_cy * s.v;
                 // sliding slips of the contact's slip dampers (crate::slip)
                 let (sx, sy) = if !sat {
                     (fex / c.kk, fey / c.kf)
                 } else {
-                    let (nx, ny) = (fex / cap_x, fey / cap_y);
+                    let inv_cap = 1.0 / cap0;
+                    let (nx, ny) = (fex * inv_cap, fey * inv_cap);
                     let y = (nx * nx + ny * ny).sqrt();
                     if y > 0.0 {
-                        (cap_x / c.kk * self.shape_x.psi(y) * nx / y, cap_y / c.kf * self.shape_y.psi(y) * ny / y)
+                        let q = cap0 / y;
+                        (q * self.inv_kk * self.shape_x.psi(y) * nx, q * self.inv_kf * self.shape_y.psi(y) * ny)
                     } else {
                         (0.0, 0.0)
                     }
@@ -608,16 +661,17 @@ impl TireModel {
                 dv = -vsy - vabs * sy;
                 let mut fx = fex + c.c_low * fade * du;
                 let mut fy = fey + c.c_cy * dv + c.kgamma * (rim.camber + s.dtilt);
-                let e = ((fx / cap_x).powi(2) + (fy / cap_y).powi(2)).sqrt();
-                if e > 1.0 {
-                    fx /= e;
-                    fy /= e;
+                let e2 = fx * fx + fy * fy;
+                if e2 > cap0 * cap0 {
+                    let r = cap0 / e2.sqrt();
+                    fx *= r;
+                    fy *= r;
                 }
-                let mz = -(c.km / c.kf) * trail_factor(sy, c.alpha_peak) * fy;
-                let spin_sign = (s.spin * c.rr / self.options.rr_speed).tanh();
+                let mz = -self.trail0 * trail_factor(sy, c.alpha_peak) * fy;
+                let spin_sign = (s.spin * c.rr * self.inv_rr_speed).tanh();
                 let (m_rr, f_rr) = match c.resistance {
                     Resistance::Moment => (-c.fr * fn_ * arm * spin_sign, 0.0),
-                    Resistance::CentreForce => (0.0, -c.fr * fn_ * (v_x / self.options.rr_speed).tanh()),
+                    Resistance::CentreForce => (0.0, -c.fr * fn_ * (v_x * self.inv_rr_speed).tanh()),
                 };
                 // contact force on the belt and its moment about the belt centre (r = −R_l n)
                 for i in 0..3 {
@@ -631,7 +685,9 @@ impl TireModel {
                 out.mz_contact = mz;
                 out.moment[2] = mz;
                 out.kappa_transient = sx;
-                out.alpha_transient = sy.atan();
+                if ANGLES {
+                    out.alpha_transient = sy.atan();
+                }
                 out.friction_limit = cap0;
             } else {
                 // airborne: the tread springs back
@@ -647,7 +703,7 @@ impl TireModel {
             out.loaded_radius = (rim.z - ts.height) * n[2] + sinkage;
         }
 
-        let inv_mb = 1.0 / t.mb;
+        let inv_mb = self.inv_mb;
         let mut d = BeltState {
             dx: s.vx - rim.vx,
             dy: s.vy - rim.vy,
@@ -656,9 +712,9 @@ impl TireModel {
             vy: (fsy + fc[1] + ext.fy) * inv_mb,
             vz: (fsz + fc[2] + ext.fz) * inv_mb - GRAVITY,
             twist: s.spin - rim.spin,
-            spin: (msth + mc_y + ext.my) / t.iby,
+            spin: (msth + mc_y + ext.my) * self.inv_iby,
             dtilt: s.tilt_rate - rim.camber_rate,
-            tilt_rate: (msg + mc_x + ext.mx) / t.ibx,
+            tilt_rate: (msg + mc_x + ext.mx) * self.inv_ibx,
             u: du,
             v: dv,
             soil_zmax: 0.0,

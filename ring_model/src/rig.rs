@@ -202,11 +202,20 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
     /// Rates of the whole rig, the tire outputs and the sprung-mass acceleration.
     #[inline]
     pub fn rates(&self, s: &RigState, loads: &RigLoads) -> (RigState, TireOutput, f64) {
+        self.rates_impl::<true>(s, loads)
+    }
+
+    #[inline(always)]
+    fn rates_impl<const FULL: bool>(&self, s: &RigState, loads: &RigLoads) -> (RigState, TireOutput, f64) {
         let c = &self.config;
         let r = &s.rim;
         let rim = self.rim_state(r);
         let ground = self.ground(r);
-        let (db, out) = self.model.rates(&s.belt, &rim, &ground, &loads.belt, &c.constraints);
+        let (db, out) = if FULL {
+            self.model.rates(&s.belt, &rim, &ground, &loads.belt, &c.constraints)
+        } else {
+            self.model.stage_rates(&s.belt, &rim, &ground, &loads.belt, &c.constraints)
+        };
         let accel = |dof: Dof, f: f64, prescribed: f64| match dof {
             Dof::Free(m) => f / m,
             Dof::Velocity(_) => prescribed,
@@ -256,8 +265,8 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
             if let Spin::Prescribed = self.config.spin {
                 s.rim.spin = l0.spin_target;
             }
-            let (k1, o1, _) = self.rates(s, &l0);
-            let mut next = rk4_with_k1(t0, s, h, &k1, |tt, x| self.rates(x, &loads(tt, x)).0);
+            let (k1, o1, _) = self.rates_impl::<false>(s, &l0);
+            let mut next = rk4_with_k1(t0, s, h, &k1, |tt, x| self.rates_impl::<false>(x, &loads(tt, x)).0);
             self.model.post_step(&mut next.belt, &o1, h);
             *s = next;
         }

@@ -145,7 +145,17 @@ impl Profile {
     /// `h(x) = ∫ z(x + ξ) w(ξ) dξ`, slope `h'(x)` by central differences of `h`.
     pub fn enveloped(raw: impl Fn(f64) -> f64, x_start: f64, x_end: f64, dx: f64, half_length: f64) -> Self {
         let n = (((x_end - x_start) / dx).ceil() as usize).max(2) + 1;
-        let m = if half_length > 0.0 { ((half_length / dx).ceil() as usize).max(4) } else { 0 };
+        // midpoint quadrature of the window on sub-intervals of dx/8, so that steps in the raw
+        // profile (a cleat's edges) are resolved to an eighth of the grid
+        const SUB: usize = 8;
+        let dq = dx / SUB as f64;
+        let m = if half_length > 0.0 { ((half_length / dq).ceil() as usize).max(8) } else { 0 };
+        let l = m as f64 * dq;
+        let weights: Vec<f64> = (0..2 * m).map(|k| {
+            let xi = (k as f64 + 0.5 - m as f64) * dq;
+            0.5 * (1.0 + (std::f64::consts::PI * xi / l).cos())
+        }).collect();
+        let wsum: f64 = weights.iter().sum();
         let mut height = Vec::with_capacity(n);
         for i in 0..n {
             let x = x_start + i as f64 * dx;
@@ -153,15 +163,7 @@ impl Profile {
                 height.push(raw(x));
                 continue;
             }
-            // trapezoidal quadrature of the window on 2m+1 points (weights normalised to 1)
-            let l = m as f64 * dx;
-            let (mut acc, mut wsum) = (0.0, 0.0);
-            for k in 0..=(2 * m) {
-                let xi = (k as f64 - m as f64) * dx;
-                let w = 0.5 * (1.0 + (std::f64::consts::PI * xi / l).cos());
-                acc += w * raw(x + xi);
-                wsum += w;
-            }
+            let acc: f64 = weights.iter().enumerate().map(|(k, w)| w * raw(x + (k as f64 + 0.5 - m as f64) * dq)).sum();
             height.push(acc / wsum);
         }
         let slope = (0..n)

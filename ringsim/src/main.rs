@@ -84,7 +84,7 @@ enum SoilResistance {
 /// 7 kg m² on top of the rim's Iay; `ringsim defaults` prints every setting, `--scenario FILE`
 /// changes them. SI units throughout (N, m, s, kg, rad).
 #[derive(Debug, Parser)]
-#[command(name = "ringsim", version, about, long_about = None, after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis")]
+#[command(name = "ringsim", version, allow_negative_numbers = true, after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis")]
 struct Cli {
     /// What to run.
     #[arg(value_enum)]

@@ -99,15 +99,20 @@ pub fn print_identify(meta: &Meta, reports: &[Report]) {
     }
 }
 
-fn unique_key(map: &serde_json::Map<String, serde_json::Value>, key: &str, test: &str, surface: &str) -> String {
+/// The JSON key of a quantity: the plain key where it is free; a second surface's repeat of a
+/// key gets the surface as prefix (`dense_sand_xi_tot`), a repeat on the same surface the test
+/// (`traction_kk_N`: kk comes first from the drum).
+fn unique_key(map: &serde_json::Map<String, serde_json::Value>, key: &str, test: &str, surface: &str, first_surface: &str) -> String {
     if !map.contains_key(key) {
         return key.to_string();
     }
-    let k2 = format!("{}_{}", test.replace('-', "_"), key);
-    if !map.contains_key(&k2) {
-        return k2;
-    }
-    format!("{surface}_{k2}")
+    let test = test.replace('-', "_");
+    let candidates = if surface != first_surface {
+        [format!("{surface}_{key}"), format!("{surface}_{test}_{key}")]
+    } else {
+        [format!("{test}_{key}"), format!("{surface}_{test}_{key}")]
+    };
+    candidates.iter().find(|k| !map.contains_key(k.as_str())).cloned().unwrap_or_else(|| candidates[1].clone())
 }
 
 /// One flat JSON object: identified values under their keys, set values under `set_<key>`.
@@ -120,16 +125,17 @@ pub fn print_json(meta: &Meta, reports: &[Report]) {
     m.insert("load_N".into(), json!(meta.load));
     m.insert("dt_s".into(), json!(meta.dt));
     let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+    let first = reports.first().map(|r| r.surface.clone()).unwrap_or_default();
     for r in reports {
         for q in &r.quantities {
-            let key = unique_key(&m, &q.key, &r.test, &r.surface);
+            let key = unique_key(&m, &q.key, &r.test, &r.surface, &first);
             m.insert(key.clone(), num(q.value));
             if let Some(s) = q.set_value {
                 m.insert(format!("set_{key}"), num(s));
             }
         }
         for (k, v) in &r.lists {
-            let key = unique_key(&m, k, &r.test, &r.surface);
+            let key = unique_key(&m, k, &r.test, &r.surface, &first);
             m.insert(key, Value::Array(v.iter().map(|x| num(*x)).collect()));
         }
     }
@@ -173,45 +179,80 @@ pub fn write_csv(path: &Path, r: &Report) -> Result<(), String> {
     })
 }
 
-/// A line plot of the report's main curve, SVG.
+fn range<'a>(cols: impl Iterator<Item = &'a [f64]>) -> (f64, f64) {
+    let (lo, hi) = cols.flat_map(|c| c.iter()).filter(|v| v.is_finite()).fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { 1.0f64.max(lo.abs() * 0.1) };
+    (lo - pad, hi + pad)
+}
+
+/// A line plot of the report's main curve, SVG; `ys_right` on a second axis.
 pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
     use plotters::prelude::*;
     let h = &r.history;
-    let x = h.column(&r.plot.x).ok_or_else(|| format!("{}: the {} test has no curve to plot", path.display(), r.test))?;
-    let ys: Vec<(&str, &[f64])> = r.plot.ys.iter().filter_map(|n| h.column(n).map(|c| (n.as_str(), c))).collect();
-    if x.is_empty() || ys.is_empty() {
-        return Err(format!("{}: the {} test has no curve to plot", path.display(), r.test));
+    let none = || format!("{}: the {} test has no curve to plot", path.display(), r.test);
+    let x = h.column(&r.plot.x).ok_or_else(none)?;
+    let cols = |names: &[String]| -> Vec<(String, Vec<(f64, f64)>)> {
+        let stride = (x.len() / 4000).max(1);
+        names
+            .iter()
+            .filter_map(|n| h.column(n).map(|c| (n.clone(), x.iter().zip(c).step_by(stride).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| (*a, *b)).collect())))
+            .collect()
+    };
+    let left = cols(&r.plot.ys);
+    let right = cols(&r.plot.ys_right);
+    if x.is_empty() || left.is_empty() {
+        return Err(none());
     }
-    let stride = (x.len() / 4000).max(1);
-    let finite = |v: &&f64| v.is_finite();
-    let (xmin, xmax) = x.iter().filter(finite).fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
-    let (ymin, ymax) = ys.iter().flat_map(|(_, c)| c.iter()).filter(finite).fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
-    let pad = |a: f64, b: f64| if b > a { 0.05 * (b - a) } else { 1.0f64.max(a.abs() * 0.1) };
-    let (py, px) = (pad(ymin, ymax), pad(xmin, xmax).min(if xmax > xmin { 0.0 } else { 1.0 }));
+    let (x0, x1) = range(std::iter::once(x));
+    let (x0, x1) = if r.plot.points { (x0, x1) } else { (x.iter().copied().fold(f64::MAX, f64::min), x.iter().copied().fold(f64::MIN, f64::max).max(x0 + 1e-12)) };
+    let (l0, l1) = range(r.plot.ys.iter().filter_map(|n| h.column(n)));
+    let (r0, r1) = range(r.plot.ys_right.iter().filter_map(|n| h.column(n)));
     let title = r.plot.title.clone();
+    let points = r.plot.points;
     write_atomic(path, |tmp| {
-        let root = SVGBackend::new(tmp, (900, 560)).into_drawing_area();
         let e = |e: &dyn std::fmt::Display| format!("{}: cannot draw: {e}", path.display());
+        let root = SVGBackend::new(tmp, (960, 580)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(&x))?;
         let mut chart = ChartBuilder::on(&root)
             .caption(&title, ("sans-serif", 20))
             .margin(15)
             .x_label_area_size(45)
-            .y_label_area_size(75)
-            .build_cartesian_2d((xmin - px)..(xmax + px), (ymin - py)..(ymax + py))
-            .map_err(|x| e(&x))?;
-        chart.configure_mesh().x_desc(r.plot.x.as_str()).y_desc(ys.iter().map(|y| y.0).collect::<Vec<_>>().join(", ")).draw().map_err(|x| e(&x))?;
+            .y_label_area_size(80)
+            .right_y_label_area_size(if right.is_empty() { 0 } else { 80 })
+            .build_cartesian_2d(x0..x1, l0..l1)
+            .map_err(|x| e(&x))?
+            .set_secondary_coord(x0..x1, r0..r1);
+        chart.configure_mesh().x_desc(r.plot.x.as_str()).y_desc(r.plot.ys.join(", ")).draw().map_err(|x| e(&x))?;
         let colors = [BLUE, RED, GREEN, MAGENTA, BLACK];
-        for (i, (name, col)) in ys.iter().enumerate() {
+        for (i, (name, pts)) in left.iter().enumerate() {
             let color = colors[i % colors.len()];
-            let pts: Vec<(f64, f64)> = x.iter().zip(col.iter()).step_by(stride).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| (*a, *b)).collect();
             chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
                 .map_err(|x| e(&x))?
-                .label(*name)
+                .label(name.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            if points {
+                chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled()))).map_err(|x| e(&x))?;
+            }
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|x| e(&x))?;
+        if !right.is_empty() {
+            chart.configure_secondary_axes().y_desc(format!("{} (right)", r.plot.ys_right.join(", "))).draw().map_err(|x| e(&x))?;
+            for (i, (name, pts)) in right.iter().enumerate() {
+                let color = colors[(left.len() + i) % colors.len()];
+                chart
+                    .draw_secondary_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                    .map_err(|x| e(&x))?
+                    .label(format!("{name} (right)"))
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+                if points {
+                    chart.draw_secondary_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled()))).map_err(|x| e(&x))?;
+                }
+            }
+        }
+        chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|x| e(&x))?;
         root.present().map_err(|x| e(&x))
     })
 }

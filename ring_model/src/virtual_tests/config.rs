@@ -18,15 +18,35 @@ macro_rules! section {
         impl $name {
             /// (key, value) of every numeric setting, for validation and listing.
             pub fn numbers(&self) -> Vec<(&'static str, f64)> {
-                #[allow(unused_mut)]
-                let mut v = Vec::new();
-                $( section!(@num v, $key, self.$field, $ty); )*
-                v
+                [$( ($key, AsNumber::as_number(&self.$field)) ),*].into_iter().filter_map(|(k, v)| v.map(|v| (k, v))).collect()
             }
         }
     };
-    (@num $v:ident, $key:literal, $val:expr, f64) => { $v.push(($key, $val)); };
-    (@num $v:ident, $key:literal, $val:expr, $other:ty) => { let _ = &$val; };
+}
+
+/// The numeric settings (validated and listed); text, integers and lists are handled apart.
+trait AsNumber {
+    fn as_number(&self) -> Option<f64>;
+}
+impl AsNumber for f64 {
+    fn as_number(&self) -> Option<f64> {
+        Some(*self)
+    }
+}
+impl AsNumber for String {
+    fn as_number(&self) -> Option<f64> {
+        None
+    }
+}
+impl AsNumber for u64 {
+    fn as_number(&self) -> Option<f64> {
+        None
+    }
+}
+impl AsNumber for Vec<f64> {
+    fn as_number(&self) -> Option<f64> {
+        None
+    }
 }
 
 section! {

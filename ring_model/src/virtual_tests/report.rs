@@ -158,14 +158,18 @@ impl History {
 }
 
 /// The figure of a test's main curve.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Plot {
     /// Title.
     pub title: String,
     /// Abscissa column.
     pub x: String,
-    /// Ordinate columns.
+    /// Ordinate columns (left axis).
     pub ys: Vec<String>,
+    /// Ordinate columns on a right-hand axis.
+    pub ys_right: Vec<String>,
+    /// Mark the points (a curve of a few steady states rather than a history).
+    pub points: bool,
 }
 
 /// A test's result.

@@ -140,7 +140,7 @@ pub fn drop(ctx: &Context) -> Result<Report, TestError> {
     if m.on_soil() {
         notes.push("On soil the tread damper acts through the soil spring with weight (ksoil/(kvr + ksoil))² ≈ 4e-4 and the thesis gives the soil spring no damper (csoil = 0): the bounce on soil is practically undamped. Set csoil, or use soil_model = \"bekker\", for a dissipative soil.".to_string());
     }
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Drop test on {}", ctx.surface()), x: "time_s".into(), ys: vec!["deflection_m".into()] }, notes))
+    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Drop test on {}", ctx.surface()), x: "time_s".into(), ys: vec!["deflection_m".into()], ..Plot::default() }, notes))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -203,7 +203,7 @@ fn sidewall(ctx: &Context, which: Sidewall) -> Result<Report, TestError> {
         Quantity::param(ckey, fv.damping(inertia), &ctx.resolved, Kind::Damping, &format!("{test}: {cn}")),
         Quantity::other(&format!("{test}_frequency_Hz"), "f", "Hz", fv.frequency_hz(), None, Kind::Info, &format!("{test}: damped frequency")),
     ];
-    Ok(finish(ctx, test, q, h, Plot { title: format!("{test} test (rim fixed, tread rigid)"), x: "time_s".into(), ys: vec![column.into()] }, Vec::new()))
+    Ok(finish(ctx, test, q, h, Plot { title: format!("{test} test (rim fixed, tread rigid)"), x: "time_s".into(), ys: vec![column.into()], ..Plot::default() }, Vec::new()))
 }
 
 fn test_name(w: Sidewall) -> &'static str {
@@ -262,7 +262,7 @@ pub fn spindle_lateral(ctx: &Context) -> Result<Report, TestError> {
         Quantity::other("spindle_frequency_Hz", "f", "Hz", fv.frequency_hz(), None, Kind::Info, "spindle: damped frequency"),
     ];
     let notes = vec!["The rim's lateral free vibration involves the sidewall, the belt tilt and the contact in series with three masses; the single-mass formula with mtot is biased, see README.".to_string()];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Spindle lateral test on {}", ctx.surface()), x: "time_s".into(), ys: vec!["rim_y_m".into()] }, notes))
+    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Spindle lateral test on {}", ctx.surface()), x: "time_s".into(), ys: vec!["rim_y_m".into()], ..Plot::default() }, notes))
 }
 
 /// Steady-state steering at the configured speed and slip angles: Fy(α), Mz(α); kf and kM as
@@ -328,7 +328,7 @@ pub fn steer(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
             if kl.is_some() { "σ = kf / kl (both identified)" } else { "σ = kf / kl (kl of the set)" },
         ),
     ];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Steady-state steering on {}", ctx.surface()), x: "alpha_deg".into(), ys: vec!["fy_N".into(), "mz_Nm".into()] }, Vec::new()))
+    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Steady-state steering on {}", ctx.surface()), x: "alpha_deg".into(), ys: vec!["fy_N".into()], ys_right: vec!["mz_Nm".into()], points: true }, Vec::new()))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -373,7 +373,7 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
         Quantity::param(k.kk, kk, &ctx.resolved, Kind::Stiffness, &format!("drum: slope of Fx(κ) at zero, quadratic fit over 0 < κ ≤ {}", cfg.slip_band)),
         Quantity::other("drum_final_slip", "κ", "-", *col(&h, "kappa").last().unwrap_or(&f64::NAN), None, Kind::Info, "drum: slip at the end of the run"),
     ];
-    Ok(finish(ctx, TEST, q, h, Plot { title: "Drum slip test: Fx against slip".into(), x: "slip".into(), ys: vec!["fx_N".into()] }, Vec::new()))
+    Ok(finish(ctx, TEST, q, h, Plot { title: "Drum slip test: Fx against slip".into(), x: "slip".into(), ys: vec!["fx_N".into()], ..Plot::default() }, Vec::new()))
 }
 
 /// (κ, Fx) pairs after the speed column exceeds `v_min` (κ is only meaningful above it).
@@ -446,7 +446,7 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
         Quantity::other("traction_coefficient_at_50pct", "Fx/Fz(κ=0.5)", "-", mu_at(0.5), None, Kind::Info, "traction: Fx/Fz where the sweep passes κ = 0.5"),
         Quantity::other("free_rolling_slip", "κ", "-", final_kappa, None, Kind::Info, "traction: slip rolling freely at the end"),
     ];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Traction test on {}: Fx against slip", ctx.surface()), x: "slip".into(), ys: vec!["fx_N".into()] }, Vec::new()))
+    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Traction test on {}: Fx against slip", ctx.surface()), x: "slip".into(), ys: vec!["fx_N".into()], ..Plot::default() }, Vec::new()))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -568,7 +568,7 @@ pub fn cleat(ctx: &Context) -> Result<Report, TestError> {
         Quantity::other("max_wheel_fx_N", "max Fx", "N", fxs.iter().copied().fold(f64::MIN, f64::max), None, Kind::Info, "cleat: largest spindle longitudinal force"),
         Quantity::other("static_wheel_fz_N", "Fz0", "N", fz0, None, Kind::Info, "cleat: static wheel load"),
     ];
-    let mut r = finish(ctx, TEST, q, h, Plot { title: format!("Cleat {:.0} x {:.0} mm at {:.1} m/s", cfg.height * 1e3, cfg.length * 1e3, v), x: "time_s".into(), ys: vec!["wheel_fx_N".into(), "wheel_fz_N".into()] }, Vec::new());
+    let mut r = finish(ctx, TEST, q, h, Plot { title: format!("Cleat {:.0} x {:.0} mm at {:.1} m/s", cfg.height * 1e3, cfg.length * 1e3, v), x: "time_s".into(), ys: vec!["wheel_fz_N".into()], ys_right: vec!["wheel_fx_N".into()], ..Plot::default() }, Vec::new());
     r.lists.push(("peak_frequencies_Hz".into(), all));
     r.lists.push(("fx_peak_frequencies_Hz".into(), px));
     r.lists.push(("fz_peak_frequencies_Hz".into(), pz));
@@ -621,7 +621,7 @@ pub fn road(ctx: &Context) -> Result<Report, TestError> {
         Quantity::other("road_rms_m", "z_rms", "m", road_std, None, Kind::Info, "road: RMS of the enveloped profile"),
     ];
     let notes = vec![format!("profile: {source}, speed {v} m/s")];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Quarter car on {source}"), x: "time_s".into(), ys: vec!["wheel_fz_N".into()] }, notes))
+    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Quarter car on {source}"), x: "time_s".into(), ys: vec!["wheel_fz_N".into()], ..Plot::default() }, notes))
 }
 
 fn interp_samples_grid(z: &[f64], dx: f64, x: f64) -> f64 {
@@ -666,7 +666,7 @@ pub fn brake(ctx: &Context) -> Result<Report, TestError> {
         Quantity::other("peak_kappa", "κ", "-", kap[imin], None, Kind::Info, "brake: slip at the peak"),
         Quantity::other("final_kappa", "κ", "-", mean_between(time, kap, 0.9 * t_end, f64::INFINITY), None, Kind::Info, "brake: slip at the end"),
     ];
-    Ok(finish(ctx, TEST, qv, h, Plot { title: format!("Brake torque step {:.0} N m at {:.1} m/s", cfg.torque, cfg.speed), x: "time_s".into(), ys: vec!["fx_contact_N".into()] }, Vec::new()))
+    Ok(finish(ctx, TEST, qv, h, Plot { title: format!("Brake torque step {:.0} N m at {:.1} m/s", cfg.torque, cfg.speed), x: "time_s".into(), ys: vec!["fx_contact_N".into()], ys_right: vec!["kappa".into()], ..Plot::default() }, Vec::new()))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -714,7 +714,7 @@ pub fn identify_all(contexts: &[Context]) -> Result<Vec<Report>, TestError> {
                 quantities: derived,
                 lists: Vec::new(),
                 history: History::default(),
-                plot: Plot { title: String::new(), x: String::new(), ys: Vec::new() },
+                plot: Plot::default(),
                 notes: Vec::new(),
             });
         }

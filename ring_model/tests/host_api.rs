@@ -1,0 +1,82 @@
+//! The host interface: initialization at rest, save/restore, and the frames.
+
+use ring_model::host::{TerrainInput, Tire, WheelKinematics};
+use ring_model::model::{ModelOptions, TireModel};
+use ring_model::paramfile::ParamSet;
+use ring_model::params::GRAVITY;
+
+fn tire(surface: &str) -> Tire {
+    let set = ParamSet::default_set();
+    let m = TireModel::new(&set.resolve(surface, 18911.0).unwrap(), ModelOptions::default()).unwrap();
+    Tire::new(m, 5e-4)
+}
+
+fn kin(t: f64, z: f64, v: f64, heading: f64) -> WheelKinematics {
+    let (s, c) = heading.sin_cos();
+    WheelKinematics::from_heading([v * t * c, v * t * s, z], [v * c, v * s, 0.0], heading, 0.0, v / 0.502, 0.0, 0.0)
+}
+
+#[test]
+fn a_rim_held_at_the_static_height_carries_the_static_load() {
+    // rim height for 18.911 kN: R0 − F/kbz − (F + mb g)/kvr on rigid road
+    let mut t = tire("rigid_road");
+    let p = t.model.tire;
+    let z = p.r0 - 18911.0 / p.kbz - (18911.0 + p.mb * GRAVITY) / p.kvr;
+    let out = t.initialize(&kin(0.0, z, 0.0, 0.0), &TerrainInput::level(0.0)).unwrap();
+    assert!((out.force[2] / 18911.0 - 1.0).abs() < 1e-9, "Fz {}", out.force[2]);
+    // and keeps carrying it when stepped
+    for i in 0..200 {
+        let out = t.step(&kin(i as f64 * 1e-3, z, 0.0, 0.0), &TerrainInput::level(0.0), 1e-3).unwrap();
+        assert!((out.force[2] / 18911.0 - 1.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn restore_reproduces_the_run_bit_for_bit() {
+    let mut t = tire("dense_sand");
+    let z = 0.46;
+    t.initialize(&kin(0.0, z, 8.0, 0.3), &TerrainInput::level(0.0)).unwrap();
+    for i in 0..100 {
+        t.step(&kin(i as f64 * 1e-3, z, 8.0, 0.3), &TerrainInput::level(0.0), 1e-3).unwrap();
+    }
+    let snap = t.snapshot();
+    let run = |t: &mut Tire| (100..300).map(|i| t.step(&kin(i as f64 * 1e-3, z + 0.01 * (i as f64 * 0.05).sin(), 8.0, 0.3), &TerrainInput::level(0.0), 1e-3).unwrap().force).collect::<Vec<_>>();
+    let a = run(&mut t);
+    t.restore(snap);
+    let b = run(&mut t);
+    assert_eq!(a, b);
+    // the flat form round-trips exactly
+    assert_eq!(ring_model::host::Snapshot::from_array(snap.to_array()), snap);
+}
+
+#[test]
+fn forces_turn_with_the_heading() {
+    // the same run headed 0 and headed 90°: global forces rotate, magnitudes agree
+    let z = 0.52;
+    let mut a = tire("rigid_road");
+    let mut b = tire("rigid_road");
+    let h = std::f64::consts::FRAC_PI_2;
+    a.initialize(&kin(0.0, z, 10.0, 0.0), &TerrainInput::level(0.0)).unwrap();
+    b.initialize(&kin(0.0, z, 10.0, h), &TerrainInput::level(0.0)).unwrap();
+    for i in 0..50 {
+        let t = i as f64 * 1e-3;
+        let fa = a.step(&kin(t, z, 10.0, 0.0), &TerrainInput::level(0.0), 1e-3).unwrap().force;
+        let fb = b.step(&kin(t, z, 10.0, h), &TerrainInput::level(0.0), 1e-3).unwrap().force;
+        assert!((fa[0] - fb[1]).abs() < 1e-6 * fa[2].abs() && (fa[2] - fb[2]).abs() < 1e-6 * fa[2].abs());
+    }
+}
+
+#[test]
+fn bad_inputs_are_errors_not_panics() {
+    let mut t = tire("rigid_road");
+    let good = kin(0.0, 0.52, 5.0, 0.0);
+    t.initialize(&good, &TerrainInput::level(0.0)).unwrap();
+    let mut bad = good;
+    bad.velocity[0] = f64::NAN;
+    assert!(t.step(&bad, &TerrainInput::level(0.0), 1e-3).is_err());
+    assert!(t.step(&good, &TerrainInput::level(f64::INFINITY), 1e-3).is_err());
+    assert!(t.step(&good, &TerrainInput::level(0.0), 0.0).is_err());
+    assert!(t.step(&good, &TerrainInput::level(0.0), -1e-3).is_err());
+    // the tire is still usable
+    assert!(t.step(&good, &TerrainInput::level(0.0), 1e-3).is_ok());
+}

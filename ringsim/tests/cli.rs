@@ -1,0 +1,132 @@
+//! The command line: JSON keys are an interface, files have units in their headers, bad input
+//! gives one readable line and a non-zero exit.
+
+use std::process::{Command, Output};
+
+fn ringsim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ringsim")).args(args).output().expect("ringsim runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let o = ringsim(args);
+    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("one JSON object")
+}
+
+fn num(v: &serde_json::Value, k: &str) -> f64 {
+    v.get(k).and_then(|x| x.as_f64()).unwrap_or_else(|| panic!("no number `{k}` in {v}"))
+}
+
+#[test]
+fn identify_json_has_the_documented_keys() {
+    let v = json(&["identify", "--json"]);
+    for k in [
+        "ktot_N_per_m",
+        "kbtheta_Nm_per_rad",
+        "cbtheta_Nms_per_rad",
+        "kby_N_per_m",
+        "cby_Ns_per_m",
+        "kbgamma_Nm_per_rad",
+        "cbgamma_Nms_per_rad",
+        "kl_N_per_m",
+        "cl_Ns_per_m",
+        "kk_N",
+        "fr",
+        "kf_N_per_rad",
+        "km_Nm_per_rad",
+        "sigma_m",
+        "ktot_soil_N_per_m",
+        "kl_tot_soil_N_per_m",
+        "kk_soil_N",
+        "fr_soil",
+        "kf_soil_N_per_rad",
+        "kl_soil_N_per_m",
+    ] {
+        let (a, b) = (num(&v, k), num(&v, &format!("set_{k}")));
+        if !k.starts_with("c") {
+            assert!((a / b - 1.0).abs() < 0.03, "{k}: {a} vs set {b}");
+        }
+    }
+    assert_eq!(v["parameter_set"], "rhd_315_80r22_5_corrected");
+}
+
+#[test]
+fn single_tests_write_csv_with_units_and_an_svg() {
+    let dir = std::env::temp_dir().join(format!("ringsim-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("drop.csv");
+    let svg = dir.join("drop.svg");
+    let o = ringsim(&["drop", "--out", csv.to_str().unwrap(), "--plot", svg.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert_eq!(header, "time_s,rim_z_m,deflection_m,fz_contact_N,wheel_fz_N");
+    // 1 s at 1 ms plus the initial row
+    assert_eq!(text.lines().count(), 1 + 1001);
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert!(plot.starts_with("<svg") && plot.contains("deflection_m"));
+    // summary names the identified quantity and the set's value
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("ktot") && s.contains("765.85"), "{s}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn cleat_json_has_spectrum_peaks() {
+    let v = json(&["cleat", "--json", "--speed", "12"]);
+    let peaks = v["peak_frequencies_Hz"].as_array().expect("peaks");
+    assert!(!peaks.is_empty());
+    assert!(v["mode_frequencies_Hz"].as_array().unwrap().len() >= 3);
+    assert!(num(&v, "max_wheel_fz_N") > 18911.0);
+}
+
+#[test]
+fn traction_on_sand_and_road_json() {
+    let road = json(&["traction", "--json"]);
+    let sand = json(&["traction", "--surface", "dense_sand", "--json"]);
+    assert!((num(&road, "kk_N") / num(&sand, "kk_soil_N") - 4.26).abs() < 0.3);
+    assert!(num(&sand, "fr_soil") / num(&road, "fr") > 3.0);
+}
+
+fn fails_with_one_line(args: &[&str], needle: &str) {
+    let o = ringsim(args);
+    assert!(!o.status.success(), "{args:?} should fail");
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: expected one line, got:\n{err}");
+    assert!(lines[0].starts_with("ringsim: error:") && lines[0].contains(needle), "{args:?}: {err}");
+    assert!(!err.contains("panicked"));
+}
+
+#[test]
+fn bad_input_is_one_readable_line() {
+    fails_with_one_line(&["nonsense"], "nonsense");
+    fails_with_one_line(&["drop", "--load", "-5"], "--load");
+    fails_with_one_line(&["drop", "--load", "abc"], "abc");
+    fails_with_one_line(&["drop", "--params", "missing.toml"], "missing.toml");
+    fails_with_one_line(&["drop", "--surface", "mud"], "mud");
+    fails_with_one_line(&["drop", "--speed", "10"], "--speed");
+    fails_with_one_line(&["drop", "--dt", "0"], "time step");
+    let dir = std::env::temp_dir().join(format!("ringsim-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    let text = ring_model::paramfile::BUILTIN[0].2.replace("kvr = { value = 16910.0", "kvr = { value = nan");
+    std::fs::write(&bad, text).unwrap();
+    fails_with_one_line(&["drop", "--params", bad.to_str().unwrap()], "kvr");
+    let sc = dir.join("scenario.toml");
+    std::fs::write(&sc, "[quarter_car]\nunsprung_mass_kg = -1.0\n").unwrap();
+    fails_with_one_line(&["cleat", "--scenario-file", sc.to_str().unwrap()], "unsprung_mass_kg");
+    // an output file that cannot be written is an error, and nothing half-written is left
+    fails_with_one_line(&["drop", "--out", dir.join("no/such/dir/x.csv").to_str().unwrap()], "x.csv");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn params_lists_every_parameter_once() {
+    let o = ringsim(&["params"]);
+    assert!(o.status.success());
+    let s = String::from_utf8_lossy(&o.stdout);
+    for k in ["kbtheta", "kvr", "kl_tot_soil", "ksoil", "kphi"] {
+        assert_eq!(s.lines().filter(|l| l.split_whitespace().next() == Some(k)).count(), 1, "{k}");
+    }
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The whole test suite, on a fresh machine: installs what it needs, builds in release mode and
+# runs every Rust and Python test. Usage: ./run_tests.sh
+set -euo pipefail
+cd "$(dirname "$0")"
+
+echo "== toolchain"
+cargo --version
+python3 --version
+
+echo "== Python environment for the FMU tests (.venv: fmpy, pytest, numpy, matplotlib)"
+if [ ! -x .venv/bin/python ]; then
+    python3 -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
+
+echo "== Rust: build and test the workspace (release)"
+cargo build --release --workspace --all-targets
+cargo test --release --workspace
+
+if [ -x fmu/build_and_test.sh ]; then
+    echo "== FMU: package, load from Rust, fmpy tests"
+    fmu/build_and_test.sh
+fi
+
+echo "== all tests passed"
