@@ -19,6 +19,7 @@
 
 pub mod curves;
 pub mod equilibrium;
+pub mod fit;
 pub mod host;
 pub mod identify;
 pub mod integrate;

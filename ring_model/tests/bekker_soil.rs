@@ -6,7 +6,7 @@ use ring_model::equilibrium::Targets;
 use ring_model::model::{ModelOptions, RimState, TireModel};
 use ring_model::terrain::Flat;
 use ring_model::paramfile::{BUILTIN, ParamSet, SurfaceParams};
-use ring_model::params::GRAVITY;
+use ring_model::params::{BekkerParams, GRAVITY, SoilParams};
 
 fn bekker_set() -> ParamSet {
     // Wong's sandy loam: n 0.7, kc 5.27 kN/m^1.7, kφ 1515.04 kN/m^2.7
@@ -17,18 +17,24 @@ fn bekker_set() -> ParamSet {
     ParamSet::from_toml_str(&text, "bekker").unwrap()
 }
 
+/// The model on the Bekker soil, its soil and Bekker constants, and the Bekker force factor
+/// `A (kc/b + kφ)` with the contact area A = 2 a_soil b.
+fn bekker_model() -> (TireModel, SoilParams, BekkerParams, f64) {
+    let r = bekker_set().resolve("dense_sand", 18911.0).unwrap();
+    let SurfaceParams::Soil(s, _, Some(b)) = r.surface else { panic!("bekker soil expected") };
+    let m = TireModel::new(&r, ModelOptions::default()).unwrap();
+    let k_b = 2.0 * s.a_soil * m.tire.b * (b.kc / m.tire.b + b.kphi);
+    (m, s, b, k_b)
+}
+
 fn kin(z: f64, v: f64, t: f64) -> WheelKinematics {
     WheelKinematics::from_heading([v * t, 0.0, z], [v, 0.0, 0.0], 0.0, 0.0, v / 0.458, 0.0, 0.0)
 }
 
 #[test]
 fn sinkage_follows_bekker_then_unloads_elastically() {
-    let set = bekker_set();
-    let r = set.resolve("dense_sand", 18911.0).unwrap();
-    let SurfaceParams::Soil(s, _, Some(b)) = r.surface else { panic!("bekker soil expected") };
-    let m = TireModel::new(&r, ModelOptions::default()).unwrap();
+    let (m, s, b, k_b) = bekker_model();
     let t = m.tire;
-    let k_b = 2.0 * s.a_soil * t.b * (b.kc / t.b + b.kphi);
     // static load on virgin soil: the normal force is the Bekker force of the sinkage
     let (state, rim) = m.equilibrium(&RimState::default(), &Flat::GROUND, Targets { wheel_load: Some(18911.0), drive_torque: None }).unwrap();
     let o = m.output(&state, &rim, &Flat::GROUND);
@@ -51,12 +57,8 @@ fn sinkage_follows_bekker_then_unloads_elastically() {
 
 #[test]
 fn rolling_on_bekker_soil_sinks_to_the_loading_curve() {
-    let set = bekker_set();
-    let r = set.resolve("dense_sand", 18911.0).unwrap();
-    let SurfaceParams::Soil(s, _, Some(b)) = r.surface else { panic!("bekker soil expected") };
-    let m = TireModel::new(&r, ModelOptions::default()).unwrap();
+    let (m, s, b, k_b) = bekker_model();
     let t = m.tire;
-    let k_b = 2.0 * s.a_soil * t.b * (b.kc / t.b + b.kphi);
     // the rim carries 18.911 kN: steady sinkage s with k_b sⁿ = F + mb g
     let fz = 18911.0 + t.mb * GRAVITY;
     let sink = (fz / k_b).powf(1.0 / b.n);

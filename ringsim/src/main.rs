@@ -2,6 +2,7 @@
 //! and traction runs, on the rigid ring tire model. CSV out, summaries, JSON, plots.
 
 mod bench;
+mod fit;
 mod output;
 
 use clap::{Parser, ValueEnum};
@@ -16,6 +17,8 @@ use std::process::ExitCode;
 enum Scenario {
     /// Drop test: tire held 20 mm above the surface, loaded, released (ktot, ξtot, Ctot)
     Drop,
+    /// Tread drop: the tread alone on the residual spring, loaded, released (kvr, cvr)
+    TreadDrop,
     /// Rotation test: rim fixed, tread rigid, free to rotate (kbθ, cbθ)
     Rotation,
     /// Lateral test: rim fixed, tread rigid, free laterally (kby, cby)
@@ -50,6 +53,7 @@ impl Scenario {
     fn name(self) -> &'static str {
         match self {
             Scenario::Drop => "drop",
+            Scenario::TreadDrop => "tread-drop",
             Scenario::Rotation => "rotation",
             Scenario::Lateral => "lateral",
             Scenario::Tilt => "tilt",
@@ -122,6 +126,15 @@ struct Cli {
     /// Print one flat JSON object (SI, snake_case keys) instead of the summary.
     #[arg(long)]
     json: bool,
+    /// identify: also fit the dampers so the model reproduces the responses (model-based fit).
+    #[arg(long)]
+    fit: bool,
+    /// identify --fit: responses to fit (`<surface>_<test>.csv`: time_s,<channel>); default: the set's own model.
+    #[arg(long, value_name = "DIR", requires = "fit")]
+    targets: Option<PathBuf>,
+    /// identify --fit: write one SVG per test (target, thesis-method model, fitted model) here.
+    #[arg(long, value_name = "DIR", requires = "fit")]
+    plot_dir: Option<PathBuf>,
     /// The thesis's linear contact (no saturation).
     #[arg(long)]
     linear: bool,
@@ -218,10 +231,14 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             }
             let contexts = surfaces.iter().map(|s| context(s)).collect::<Result<Vec<_>, _>>()?;
             let reports = vt::identify_all(&contexts)?;
+            let fitted = if cli.fit { Some(fit::run(&set, &contexts, cli.targets.as_deref(), cli.plot_dir.as_deref())?) } else { None };
             if cli.json {
-                output::print_json(&meta, &reports);
+                output::print_json_with(&meta, &reports, fitted.as_ref().map(|f| fit::json_entries(f)).unwrap_or_default());
             } else {
                 output::print_identify(&meta, &reports);
+                if let Some(f) = &fitted {
+                    fit::print(f);
+                }
             }
         }
         Scenario::Bench => {
@@ -237,6 +254,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             let ctx = context(&surface)?;
             let report: Report = match s {
                 Scenario::Drop => vt::drop(&ctx)?,
+                Scenario::TreadDrop => vt::tread_drop(&ctx)?,
                 Scenario::Rotation => vt::rotation(&ctx)?,
                 Scenario::Lateral => vt::lateral(&ctx)?,
                 Scenario::Tilt => vt::tilt(&ctx)?,
@@ -287,7 +305,7 @@ fn apply_overrides(cli: &Cli, c: &mut ScenarioConfig) -> Result<(), Failure> {
             return Err(Failure(format!("--duration {d}: must be a positive number of seconds")));
         }
         match cli.scenario {
-            Scenario::Drop => c.drop.duration = d,
+            Scenario::Drop | Scenario::TreadDrop => c.drop.duration = d,
             Scenario::Rotation | Scenario::Lateral | Scenario::Tilt => {
                 let free = d - c.sidewall.ramp - c.sidewall.hold;
                 if free <= 0.0 {

@@ -117,6 +117,11 @@ fn unique_key(map: &serde_json::Map<String, serde_json::Value>, key: &str, test:
 
 /// One flat JSON object: identified values under their keys, set values under `set_<key>`.
 pub fn print_json(meta: &Meta, reports: &[Report]) {
+    print_json_with(meta, reports, Vec::new());
+}
+
+/// [`print_json`] with extra entries appended.
+pub fn print_json_with(meta: &Meta, reports: &[Report], extra: Vec<(String, f64)>) {
     use serde_json::{Map, Value, json};
     let mut m = Map::new();
     m.insert("scenario".into(), json!(meta.scenario));
@@ -138,6 +143,9 @@ pub fn print_json(meta: &Meta, reports: &[Report]) {
             let key = unique_key(&m, k, &r.test, &r.surface, &first);
             m.insert(key, Value::Array(v.iter().map(|x| num(*x)).collect()));
         }
+    }
+    for (k, v) in extra {
+        m.insert(k, num(v));
     }
     println!("{}", Value::Object(m));
 }

@@ -130,3 +130,20 @@ fn params_lists_every_parameter_once() {
         assert_eq!(s.lines().filter(|l| l.split_whitespace().next() == Some(k)).count(), 1, "{k}");
     }
 }
+
+#[test]
+fn identify_fit_returns_the_set_where_the_thesis_method_is_biased() {
+    let dir = std::env::temp_dir().join(format!("ringsim-fit-{}", std::process::id()));
+    let v = json(&["identify", "--fit", "--json", "--plot-dir", dir.to_str().unwrap()]);
+    // the model's own responses: the fit returns the set's dampers …
+    assert!((num(&v, "fit_cbz_Ns_per_m") / 491.0965 - 1.0).abs() < 0.02);
+    assert!((num(&v, "fit_cl_Ns_per_m") / num(&v, "set_cl_Ns_per_m") - 1.0).abs() < 0.02);
+    assert!((num(&v, "fit_cl_soil_Ns_per_m") / num(&v, "set_cl_soil_Ns_per_m") - 1.0).abs() < 0.02);
+    // … where the single-mass formulas are far off, and the fitted model matches the responses better
+    assert!(num(&v, "thesis_method_cl_Ns_per_m") / num(&v, "fit_cl_Ns_per_m") > 1.3);
+    assert!(num(&v, "fit_residual_rigid_road_drop") < 0.01 && num(&v, "thesis_method_residual_rigid_road_drop") > 0.1);
+    for t in ["drop", "tread-drop", "rotation", "lateral", "tilt", "spindle-lateral"] {
+        assert!(dir.join(format!("fit_rigid_road_{t}.svg")).is_file(), "{t}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

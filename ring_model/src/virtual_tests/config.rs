@@ -129,6 +129,10 @@ section! {
     Drop {
         /// Height of the tread's lowest point above the road, m.
         height: f64 = 0.02, "height_m";
+        /// Drop height of the tread-alone test, m. 0: the tread touches the surface and the load
+        /// is applied at once; from the whole tire's 20 mm the stiff tread (kvr) bounces off the
+        /// surface between impacts, and neither a log decrement nor a fit can use that.
+        tread_height: f64 = 0.0, "tread_height_m";
         /// Run length, s.
         duration: f64 = 1.0, "duration_s";
     }
@@ -311,7 +315,7 @@ impl ScenarioConfig {
             ("traction", self.traction.numbers()),
             ("steer", self.steer.numbers()),
         ];
-        let may_be_zero = ["hub_spin_inertia_kg_m2", "rotation_force_N", "flywheel_inertia_kg_m2", "time_to_cleat_s", "torque_Nm", "t_apply_s", "height_m"];
+        let may_be_zero = ["hub_spin_inertia_kg_m2", "rotation_force_N", "flywheel_inertia_kg_m2", "time_to_cleat_s", "torque_Nm", "t_apply_s", "height_m", "tread_height_m"];
         for (section, nums) in sections {
             for (key, value) in nums {
                 let ok = value.is_finite() && (value > 0.0 || (value == 0.0 && may_be_zero.contains(&key)));

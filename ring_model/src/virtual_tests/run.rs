@@ -143,6 +143,72 @@ pub fn drop(ctx: &Context) -> Result<Report, TestError> {
     Ok(finish(ctx, TEST, q, h, Plot { title: format!("Drop test on {}", ctx.surface()), x: "time_s".into(), ys: vec!["deflection_m".into()], ..Plot::default() }, notes))
 }
 
+/// Tread drop test: the tread band alone (mass mtread, its inside held rigid) on the residual
+/// spring kvr/cvr, held `tread_height` above the surface (default 0: touching) with the test load
+/// applied, released.
+/// kvr from the static deflection, ξtread from the log decrement, `cvr = 2 ξ √(kvr m_tread)`.
+pub fn tread_drop(ctx: &Context) -> Result<Report, TestError> {
+    const TEST: &str = "tread-drop";
+    #[derive(Clone, Copy)]
+    struct Tread {
+        z: f64,
+        v: f64,
+    }
+    impl crate::integrate::OdeState for Tread {
+        fn axpy(&self, h: f64, d: &Self) -> Self {
+            Tread { z: self.z + h * d.z, v: self.v + h * d.v }
+        }
+    }
+    let m = &ctx.model;
+    let t = &m.tire;
+    let load = ctx.load();
+    let cfg = &ctx.config.drop;
+    let mass = t.mtread;
+    // static: F_n(ρ) = load + m g; the quasi-static vertical stiffness under the tread
+    let k = m.contact_vertical_stiffness();
+    let force = |s: &Tread| m.normal_force(t.r0 - s.z, -s.v, 0.0).0;
+    let rates = |s: &Tread| Tread { z: s.v, v: (force(s) - load) / mass - GRAVITY };
+    let z_eq = t.r0 - (load + mass * GRAVITY) / k;
+    let z0 = t.r0 - mass * GRAVITY / k;
+    let mut s = Tread { z: t.r0 + cfg.tread_height, v: 0.0 };
+    let mut h = History::new(&["time_s", "tread_z_m", "deflection_m", "fz_contact_N"]);
+    let n = (cfg.duration / ctx.dt).round() as usize;
+    let sub = crate::integrate::substeps(ctx.dt, ctx.max_step);
+    let hh = ctx.dt / sub as f64;
+    h.push(&[0.0, s.z, z0 - s.z, force(&s)]);
+    for i in 0..n {
+        for j in 0..sub {
+            let tt = i as f64 * ctx.dt + j as f64 * hh;
+            s = crate::integrate::rk4(tt, &s, hh, |_, x| rates(x));
+        }
+        h.push(&[(i + 1) as f64 * ctx.dt, s.z, z0 - s.z, force(&s)]);
+    }
+    let time = col(&h, "time_s");
+    let t_contact = time.iter().zip(col(&h, "fz_contact_N")).find(|(_, f)| **f > 0.0).map(|(t, _)| *t).unwrap_or(0.0);
+    let compression: Vec<f64> = col(&h, "tread_z_m").iter().map(|z| z_eq - z).collect();
+    let fv = free_vibration(time, &compression, 0.0, t_contact).ok_or_else(|| no_result(TEST, "fewer than two peaks after impact; lengthen the run"))?;
+    let kvr = load / (z0 - z_eq);
+    let cvr = damping_from_ratio(fv.xi, kvr, mass);
+    let kkey = if m.on_soil() { "kvr_soil" } else { "kvr" };
+    let mut q = vec![
+        Quantity::param("kvr", kvr, &ctx.resolved, Kind::Stiffness, "tread drop: static load over static deflection"),
+        Quantity::param("cvr", cvr, &ctx.resolved, Kind::Damping, "tread drop: cvr = 2 ξtread sqrt(kvr mtread)"),
+        Quantity::other("xi_tread", "ξtread", "-", fv.xi, Some(t.cvr / (2.0 * (t.kvr * mass).sqrt())), Kind::Damping, "tread drop: log decrement of the first two peaks"),
+        Quantity::other("tread_frequency_Hz", "f", "Hz", fv.frequency_hz(), None, Kind::Info, "tread drop: damped frequency"),
+    ];
+    if m.on_soil() {
+        // on soil the spring under the tread is kvr ⊕ ksoil: report it as such
+        q[0] = Quantity::other(kkey, "kvr⊕ksoil", "N/m", kvr, Some(k), Kind::Stiffness, "tread drop on soil: kvr and ksoil in series");
+        q.remove(1);
+    }
+    let notes = if cfg.tread_height > 0.0 {
+        vec!["Dropped from a height the stiff tread bounces off the surface between contacts; the log decrement of a bouncing response is not the damping ratio of its spring.".to_string()]
+    } else {
+        Vec::new()
+    };
+    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Tread drop on {}", ctx.surface()), x: "time_s".into(), ys: vec!["deflection_m".into()], ..Plot::default() }, notes))
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sidewall tests
 
@@ -682,6 +748,7 @@ pub fn identify_all(contexts: &[Context]) -> Result<Vec<Report>, TestError> {
         let mut ctx = ctx.clone();
         ctx.keep_history = false;
         if i == 0 {
+            reports.push(tread_drop(&ctx)?);
             reports.push(rotation(&ctx)?);
             reports.push(lateral(&ctx)?);
             reports.push(tilt(&ctx)?);
