@@ -1,0 +1,74 @@
+//! Packaging: the `.fmu` zip (`modelDescription.xml`, `binaries/linux64/<id>.so`, `resources/`).
+
+use crate::model::Model;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The FMI platform folder of this build.
+pub fn platform() -> &'static str {
+    if cfg!(all(target_os = "linux", target_pointer_width = "64")) {
+        "linux64"
+    } else if cfg!(all(target_os = "windows", target_pointer_width = "64")) {
+        "win64"
+    } else if cfg!(target_os = "macos") {
+        "darwin64"
+    } else {
+        "linux32"
+    }
+}
+
+/// The shared-library file name cargo gives the cdylib of crate `crate_name`.
+pub fn cdylib_file_name(crate_name: &str) -> String {
+    format!("{}{}{}", std::env::consts::DLL_PREFIX, crate_name.replace('-', "_"), std::env::consts::DLL_SUFFIX)
+}
+
+/// Find a build artifact next to the running executable (`target/<profile>/` for a binary,
+/// its parent for a test in `target/<profile>/deps/`).
+pub fn find_artifact(file_name: &str) -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let mut dir = exe.parent()?.to_path_buf();
+    for _ in 0..2 {
+        let p = dir.join(file_name);
+        if p.is_file() {
+            return Some(p);
+        }
+        dir = dir.parent()?.to_path_buf();
+    }
+    None
+}
+
+/// The cargo target folder of the running executable (`target/` above `target/<profile>/`).
+pub fn target_dir() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let mut dir = exe.parent()?;
+    if dir.file_name().is_some_and(|n| n == "deps") {
+        dir = dir.parent()?;
+    }
+    Some(dir.parent()?.to_path_buf())
+}
+
+/// Write `<out>` as an FMU of model `M` from the shared library `so` and resource files
+/// (path inside `resources/`, contents).
+pub fn write_fmu<M: Model>(out: &Path, so: &Path, resources: &[(String, Vec<u8>)]) -> Result<(), String> {
+    let info = M::info();
+    let binary = std::fs::read(so).map_err(|e| format!("{}: cannot read the FMU binary: {e}", so.display()))?;
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+    let add = |zip: &mut zip::ZipWriter<std::fs::File>, name: &str, data: &[u8], mode: u32| -> Result<(), String> {
+        zip.start_file(name, opts.unix_permissions(mode)).map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(data).map_err(|e| format!("{name}: {e}"))
+    };
+    add(&mut zip, "modelDescription.xml", crate::xml::model_description::<M>(&crate::xml::generation_time()).as_bytes(), 0o644)?;
+    let so_name = format!("binaries/{}/{}{}", platform(), info.model_identifier, std::env::consts::DLL_SUFFIX);
+    add(&mut zip, &so_name, &binary, 0o755)?;
+    zip.add_directory("resources/", opts).map_err(|e| e.to_string())?;
+    for (name, data) in resources {
+        add(&mut zip, &format!("resources/{name}"), data, 0o644)?;
+    }
+    zip.finish().map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(())
+}

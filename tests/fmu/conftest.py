@@ -1,0 +1,77 @@
+"""Shared fixtures of the FMU tests (run after packaging: see fmu/build_and_test.sh).
+
+Paths (environment variables override the defaults, relative to the repository root):
+  RING_FMU         target/fmu/RigidRingTire.fmu   the packaged tire FMU
+  PASSTHROUGH_FMU  target/fmu/PassThrough.fmu     the pass-through FMU (benchmark floor)
+  RING_DIRECT      target/release/ring_direct     ring_model run directly (no FMI)
+"""
+import ctypes
+import os
+import pathlib
+import shutil
+import tempfile
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def _path(var, default):
+    p = pathlib.Path(os.environ.get(var, ROOT / default))
+    if not p.exists():
+        pytest.fail(f"{p} not found: build and package first (bash fmu/build_and_test.sh) or set {var}")
+    return p
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    return _path("RING_FMU", "target/fmu/RigidRingTire.fmu")
+
+
+@pytest.fixture(scope="session")
+def direct_exe():
+    return _path("RING_DIRECT", "target/release/ring_direct")
+
+
+@pytest.fixture(scope="session")
+def unzipdir(fmu_path):
+    import fmpy
+    d = tempfile.mkdtemp(prefix="ring_fmu_pytest_")
+    fmpy.extract(str(fmu_path), d)
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def md(unzipdir):
+    import fmpy
+    return fmpy.read_model_description(unzipdir)
+
+
+class Log:
+    """fmi2CallbackFunctions whose logger records (instance, status, category, message)."""
+
+    def __init__(self):
+        from fmpy import calloc, free
+        from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                               fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE)
+        self.messages = []
+
+        def logger(env, name, status, category, message):
+            text = message.decode("utf-8", "replace").replace("%%", "%")
+            self.messages.append((name.decode(), status, category.decode(), text))
+
+        self._logger = fmi2CallbackLoggerTYPE(logger)  # keep the ctypes callback alive
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = self._logger
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+
+    def take(self):
+        m, self.messages = self.messages, []
+        return m
+
+
+@pytest.fixture
+def log():
+    return Log()
