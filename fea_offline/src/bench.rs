@@ -3,7 +3,7 @@
 //! follower inflation pressure) and on a soil box (J2, AMD vs nested dissection).
 
 use crate::error::Result;
-use crate::material::{J2Plastic, MooneyRivlin, SolidMaterial};
+use crate::material::{J2Plastic, MooneyRivlin, SolidMaterial, StrainMeasure};
 use crate::mesh::{Block, Dim, ElementKind, Mesh, linspace};
 use crate::model::{Amplitude, Model, Section};
 use crate::simulation::{Coeffs, Simulation, SolverOptions};
@@ -24,7 +24,8 @@ pub fn tire_shell_model(nc: usize, ns: usize, nt: usize) -> Result<Model> {
                 let psi = -psi_max + 2.0 * psi_max * j as f64 / ns as f64;
                 let r = rs + t * k as f64 / nt as f64;
                 let rho = rc + r * psi.cos();
-                mesh.nodes.push([rho * phi.cos(), r * psi.sin(), rho * phi.sin()]);
+                mesh.nodes
+                    .push([rho * phi.cos(), r * psi.sin(), rho * phi.sin()]);
             }
         }
     }
@@ -34,7 +35,16 @@ pub fn tire_shell_model(nc: usize, ns: usize, nt: usize) -> Result<Model> {
         for j in 0..ns {
             for i in 0..nc {
                 // (i, j, k) → (φ, ψ, r): e_φ × e_ψ points inwards, so order (i, j) reversed
-                let el = [id(i, j, k), id(i, j + 1, k), id(i + 1, j + 1, k), id(i + 1, j, k), id(i, j, k + 1), id(i, j + 1, k + 1), id(i + 1, j + 1, k + 1), id(i + 1, j, k + 1)];
+                let el = [
+                    id(i, j, k),
+                    id(i, j + 1, k),
+                    id(i + 1, j + 1, k),
+                    id(i + 1, j, k),
+                    id(i, j, k + 1),
+                    id(i, j + 1, k + 1),
+                    id(i + 1, j + 1, k + 1),
+                    id(i + 1, j, k + 1),
+                ];
                 b.push(&el);
                 if k == 0 {
                     inner.push(vec![el[0], el[3], el[2], el[1]]);
@@ -44,10 +54,15 @@ pub fn tire_shell_model(nc: usize, ns: usize, nt: usize) -> Result<Model> {
     }
     mesh.blocks.push(b);
     mesh.surfaces.insert("inner".into(), inner);
-    let beads: Vec<usize> = (0..=nt).flat_map(|k| (0..nc).flat_map(move |i| [id(i, 0, k), id(i, ns, k)])).collect();
+    let beads: Vec<usize> = (0..=nt)
+        .flat_map(|k| (0..nc).flat_map(move |i| [id(i, 0, k), id(i, ns, k)]))
+        .collect();
     mesh.node_sets.insert("beads".into(), beads);
     let mut model = Model::new(mesh);
-    model.add_section(Section::solid("rubber", SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 693.3))));
+    model.add_section(Section::solid(
+        "rubber",
+        SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 693.3)),
+    ));
     model.fix("beads", &[0, 1, 2])?;
     model.pressure("inner", 586_054.0, Amplitude::Constant)?;
     Ok(model)
@@ -55,11 +70,33 @@ pub fn tire_shell_model(nc: usize, ns: usize, nt: usize) -> Result<Model> {
 
 /// Soil box `nx × ny × nz` (J2, the thesis's dense sand), bottom fixed, a pressure patch on top.
 pub fn soil_box_model(nx: usize, ny: usize, nz: usize) -> Result<Model> {
-    let mut mesh = Mesh::hex_grid(&linspace(0.0, 1.2, nx), &linspace(0.0, 0.5, ny), &linspace(-0.3, 0.0, nz), "soil");
-    let top: Vec<Vec<usize>> = mesh.surfaces["zmax"].iter().filter(|f| f.iter().all(|&n| mesh.nodes[n][0] < 0.4 && mesh.nodes[n][1] < 0.2)).cloned().collect();
+    let mut mesh = Mesh::hex_grid(
+        &linspace(0.0, 1.2, nx),
+        &linspace(0.0, 0.5, ny),
+        &linspace(-0.3, 0.0, nz),
+        "soil",
+    );
+    let top: Vec<Vec<usize>> = mesh.surfaces["zmax"]
+        .iter()
+        .filter(|f| {
+            f.iter()
+                .all(|&n| mesh.nodes[n][0] < 0.4 && mesh.nodes[n][1] < 0.2)
+        })
+        .cloned()
+        .collect();
     mesh.surfaces.insert("patch".into(), top);
     let mut model = Model::new(mesh);
-    model.add_section(Section::solid("soil", SolidMaterial::J2Plastic(J2Plastic { young: 22e6, poisson: 0.22, yield_stress: 16e3, hardening: 0.0, density: 1600.0 })));
+    model.add_section(Section::solid(
+        "soil",
+        SolidMaterial::J2Plastic(J2Plastic {
+            young: 22e6,
+            poisson: 0.22,
+            yield_stress: 16e3,
+            hardening: 0.0,
+            density: 1600.0,
+            strain: StrainMeasure::Logarithmic,
+        }),
+    ));
     model.fix("zmin", &[0, 1, 2])?;
     model.pressure("patch", 5e3, Amplitude::Constant)?;
     Ok(model)
@@ -84,24 +121,47 @@ impl IterationTiming {
     }
 }
 
-/// Builds the simulation (symbolic factorization timed) and times `iters` Newton
-/// iterations; returns the best (least-disturbed) one.
-pub fn time_newton_iteration(model: Model, ordering: Ordering, iters: usize) -> Result<IterationTiming> {
-    let t0 = Instant::now();
-    let mut sim = Simulation::new(model, SolverOptions { ordering, ..Default::default() })?;
-    let symbolic_s = t0.elapsed().as_secs_f64();
-    let mut best: Option<IterationTiming> = None;
-    let mut st = sim.state.clone();
-    st.time = 1.0;
-    for _ in 0..iters.max(1) {
+/// A model prepared for repeated Newton iterations (symbolic factorization done).
+pub struct NewtonBench {
+    sim: Simulation,
+    st: crate::simulation::State,
+    pub symbolic_s: f64,
+}
+
+impl NewtonBench {
+    pub fn new(model: Model, ordering: Ordering) -> Result<Self> {
+        let t0 = Instant::now();
+        let sim = Simulation::new(
+            model,
+            SolverOptions {
+                ordering,
+                ..Default::default()
+            },
+        )?;
+        let symbolic_s = t0.elapsed().as_secs_f64();
+        let mut st = sim.state.clone();
+        st.time = 1.0;
+        Ok(NewtonBench {
+            sim,
+            st,
+            symbolic_s,
+        })
+    }
+
+    /// One Newton iteration: assembly (residual + tangent), numeric factorization, solve, update.
+    pub fn iterate(&mut self) -> Result<IterationTiming> {
+        let sim = &mut self.sim;
         let t = Instant::now();
-        let asm = sim.assemble(&st, Coeffs::stat(), true, None, None)?;
+        let asm = sim.assemble(&self.st, Coeffs::stat(), true, None, None)?;
         let ta = t.elapsed().as_secs_f64();
         let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
         let t = Instant::now();
         {
             let sym = sim.symbolic.as_ref().unwrap();
-            sim.numeric.as_mut().unwrap().factor(sym, &sim.kmat, false)?;
+            sim.numeric
+                .as_mut()
+                .unwrap()
+                .factor(sym, &sim.kmat, false)?;
         }
         let tf = t.elapsed().as_secs_f64();
         let t = Instant::now();
@@ -110,19 +170,37 @@ pub fn time_newton_iteration(model: Model, ordering: Ordering, iters: usize) -> 
             sim.numeric.as_mut().unwrap().solve_in_place(sym, &mut du);
         }
         let ts = t.elapsed().as_secs_f64();
-        sim.add_increment(&mut st, &du, 1.0);
-        sim.update_dependent(&mut st);
-        let it = IterationTiming {
+        sim.add_increment(&mut self.st, &du, 1.0);
+        sim.update_dependent(&mut self.st);
+        Ok(IterationTiming {
             equations: sim.n_equations(),
             elements: sim.model.mesh.n_elements(),
             assembly_s: ta,
             factor_s: tf,
             solve_s: ts,
-            symbolic_s,
+            symbolic_s: self.symbolic_s,
             factor_entries: sim.symbolic.as_ref().unwrap().factor_nnz(),
             matrix_mb: sim.matrix_bytes() as f64 / 1e6,
-        };
-        if best.as_ref().map(|b| it.total() < b.total()).unwrap_or(true) {
+        })
+    }
+}
+
+/// Builds the simulation (symbolic factorization timed) and times `iters` Newton
+/// iterations; returns the fastest one.
+pub fn time_newton_iteration(
+    model: Model,
+    ordering: Ordering,
+    iters: usize,
+) -> Result<IterationTiming> {
+    let mut nb = NewtonBench::new(model, ordering)?;
+    let mut best: Option<IterationTiming> = None;
+    for _ in 0..iters.max(1) {
+        let it = nb.iterate()?;
+        if best
+            .as_ref()
+            .map(|b| it.total() < b.total())
+            .unwrap_or(true)
+        {
             best = Some(it);
         }
     }
@@ -140,14 +218,28 @@ pub fn peak_memory_mb() -> Option<f64> {
 /// Named benchmark cases.
 pub fn case_model(name: &str) -> Option<(Model, Ordering)> {
     match name {
-        "tire20k" => tire_shell_model(100, 20, 3).ok().map(|m| (m, Ordering::Amd)),
-        "tire60k" => tire_shell_model(150, 28, 4).ok().map(|m| (m, Ordering::Amd)),
+        "tire20k" => tire_shell_model(100, 20, 3)
+            .ok()
+            .map(|m| (m, Ordering::Amd)),
+        "tire60k" => tire_shell_model(150, 28, 4)
+            .ok()
+            .map(|m| (m, Ordering::Amd)),
         "soil55k-amd" => soil_box_model(60, 24, 12).ok().map(|m| (m, Ordering::Amd)),
-        "soil55k-nd" => soil_box_model(60, 24, 12).ok().map(|m| (m, Ordering::NestedDissection)),
-        "tire20k-nd" => tire_shell_model(100, 20, 3).ok().map(|m| (m, Ordering::NestedDissection)),
+        "soil55k-nd" => soil_box_model(60, 24, 12)
+            .ok()
+            .map(|m| (m, Ordering::NestedDissection)),
+        "tire20k-nd" => tire_shell_model(100, 20, 3)
+            .ok()
+            .map(|m| (m, Ordering::NestedDissection)),
         _ => None,
     }
 }
 
 /// All benchmark case names.
-pub const CASES: [&str; 5] = ["tire20k", "tire20k-nd", "tire60k", "soil55k-amd", "soil55k-nd"];
+pub const CASES: [&str; 5] = [
+    "tire20k",
+    "tire20k-nd",
+    "tire60k",
+    "soil55k-amd",
+    "soil55k-nd",
+];

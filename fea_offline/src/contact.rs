@@ -22,23 +22,45 @@ use nalgebra::{Matrix3, Vector3};
 #[derive(Clone, Debug, PartialEq)]
 pub enum RigidSurface {
     /// Plane through `point + velocity·t` with unit `normal` pointing to the allowed side.
-    Plane { point: [f64; 3], normal: [f64; 3], velocity: [f64; 3] },
+    Plane {
+        point: [f64; 3],
+        normal: [f64; 3],
+        velocity: [f64; 3],
+    },
     /// Cylinder (a drum): axis through `center + velocity·t` along unit `axis`, radius
     /// `radius`; `outside = true` keeps nodes outside (a drum under a tire), `false` inside.
     /// `omega` is the spin about `axis` [rad/s] that moves the surface material (friction).
-    Cylinder { center: [f64; 3], axis: [f64; 3], radius: f64, velocity: [f64; 3], omega: f64, outside: bool },
+    Cylinder {
+        center: [f64; 3],
+        axis: [f64; 3],
+        radius: f64,
+        velocity: [f64; 3],
+        omega: f64,
+        outside: bool,
+    },
 }
 
 impl RigidSurface {
     /// Gap `g`, unit normal `n` (pointing to the allowed side) and Hessian `∂²g/∂x²` at `x`, time `t`.
     pub fn gap(&self, x: &Vector3<f64>, t: f64) -> (f64, Vector3<f64>, Matrix3<f64>) {
         match self {
-            RigidSurface::Plane { point, normal, velocity } => {
+            RigidSurface::Plane {
+                point,
+                normal,
+                velocity,
+            } => {
                 let n = Vector3::from(*normal).normalize();
                 let p = Vector3::from(*point) + Vector3::from(*velocity) * t;
                 ((x - p).dot(&n), n, Matrix3::zeros())
             }
-            RigidSurface::Cylinder { center, axis, radius, velocity, outside, .. } => {
+            RigidSurface::Cylinder {
+                center,
+                axis,
+                radius,
+                velocity,
+                outside,
+                ..
+            } => {
                 let a = Vector3::from(*axis).normalize();
                 let c = Vector3::from(*center) + Vector3::from(*velocity) * t;
                 let d = x - c;
@@ -46,7 +68,11 @@ impl RigidSurface {
                 let rho = dp.norm().max(1e-300);
                 let e = dp / rho;
                 let h = (Matrix3::identity() - a * a.transpose() - e * e.transpose()) / rho;
-                if *outside { (rho - radius, e, h) } else { (radius - rho, -e, -h) }
+                if *outside {
+                    (rho - radius, e, h)
+                } else {
+                    (radius - rho, -e, -h)
+                }
             }
         }
     }
@@ -55,10 +81,19 @@ impl RigidSurface {
     pub fn material_motion(&self, x0: &Vector3<f64>, t0: f64, t1: f64) -> Vector3<f64> {
         match self {
             RigidSurface::Plane { velocity, .. } => Vector3::from(*velocity) * (t1 - t0),
-            RigidSurface::Cylinder { center, axis, velocity, omega, .. } => {
+            RigidSurface::Cylinder {
+                center,
+                axis,
+                velocity,
+                omega,
+                ..
+            } => {
                 let a = Vector3::from(*axis).normalize();
                 let c0 = Vector3::from(*center) + Vector3::from(*velocity) * t0;
-                let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(a), omega * (t1 - t0));
+                let rot = nalgebra::Rotation3::from_axis_angle(
+                    &nalgebra::Unit::new_normalize(a),
+                    omega * (t1 - t0),
+                );
                 Vector3::from(*velocity) * (t1 - t0) + (rot * (x0 - c0) - (x0 - c0))
             }
         }
@@ -85,6 +120,11 @@ pub struct SlaveState {
     pub pressure: f64,
     pub active: bool,
     pub sliding: bool,
+    /// Master triangle used last (node-to-segment): kept while the node stays over it, which
+    /// avoids flip-flopping between the two sides of an edge of a non-flat master surface.
+    pub segment: Option<usize>,
+    /// Contact normal of the last evaluation (towards the slave side).
+    pub normal: [f64; 3],
 }
 
 /// Result of one node-to-rigid-surface evaluation.
@@ -97,7 +137,16 @@ pub struct NodeContact {
 
 /// Evaluates a slave node of area `area` against a rigid surface.
 /// `x`: current position at time `t`; `x_old`: position at the last converged time `t_old`.
-pub fn node_rigid(surf: &RigidSurface, law: &ContactLaw, area: f64, x: &Vector3<f64>, x_old: &Vector3<f64>, t: f64, t_old: f64, st: &mut SlaveState) -> Option<NodeContact> {
+pub fn node_rigid(
+    surf: &RigidSurface,
+    law: &ContactLaw,
+    area: f64,
+    x: &Vector3<f64>,
+    x_old: &Vector3<f64>,
+    t: f64,
+    t_old: f64,
+    st: &mut SlaveState,
+) -> Option<NodeContact> {
     let (g, n, h) = surf.gap(x, t);
     if g >= 0.0 {
         st.active = false;
@@ -112,6 +161,7 @@ pub fn node_rigid(surf: &RigidSurface, law: &ContactLaw, area: f64, x: &Vector3<
     let pn = -law.penalty_normal * g;
     st.active = true;
     st.pressure = pn;
+    st.normal = [n[0], n[1], n[2]];
     if law.friction > 0.0 && law.penalty_tangent > 0.0 {
         let p = Matrix3::identity() - n * n.transpose();
         let ds = p * ((x - x_old) - surf.material_motion(x_old, t_old, t));
@@ -151,7 +201,11 @@ impl Hd {
     fn var(v: f64, i: usize) -> Self {
         let mut g = [0.0; 12];
         g[i] = 1.0;
-        Hd { v, g, h: [[0.0; 12]; 12] }
+        Hd {
+            v,
+            g,
+            h: [[0.0; 12]; 12],
+        }
     }
     fn add(&self, o: &Hd) -> Hd {
         let mut r = *self;
@@ -176,18 +230,29 @@ impl Hd {
         r
     }
     fn mul(&self, o: &Hd) -> Hd {
-        let mut r = Hd { v: self.v * o.v, g: [0.0; 12], h: [[0.0; 12]; 12] };
+        let mut r = Hd {
+            v: self.v * o.v,
+            g: [0.0; 12],
+            h: [[0.0; 12]; 12],
+        };
         for i in 0..12 {
             r.g[i] = self.g[i] * o.v + self.v * o.g[i];
             for j in 0..12 {
-                r.h[i][j] = self.h[i][j] * o.v + self.v * o.h[i][j] + self.g[i] * o.g[j] + o.g[i] * self.g[j];
+                r.h[i][j] = self.h[i][j] * o.v
+                    + self.v * o.h[i][j]
+                    + self.g[i] * o.g[j]
+                    + o.g[i] * self.g[j];
             }
         }
         r
     }
     /// f(self) for a scalar function with f, f', f''.
     fn chain(&self, f: f64, d1: f64, d2: f64) -> Hd {
-        let mut r = Hd { v: f, g: [0.0; 12], h: [[0.0; 12]; 12] };
+        let mut r = Hd {
+            v: f,
+            g: [0.0; 12],
+            h: [[0.0; 12]; 12],
+        };
         for i in 0..12 {
             r.g[i] = d1 * self.g[i];
             for j in 0..12 {
@@ -200,8 +265,19 @@ impl Hd {
 
 /// Signed distance of `xs` to the plane of triangle `(x1, x2, x3)` (normal by the right-hand
 /// rule), with gradient and Hessian over the 12 coordinates `[xs, x1, x2, x3]`.
-pub fn triangle_gap(xs: &Vector3<f64>, x1: &Vector3<f64>, x2: &Vector3<f64>, x3: &Vector3<f64>) -> (f64, [f64; 12], [[f64; 12]; 12]) {
-    let v = |p: &Vector3<f64>, off: usize| [Hd::var(p[0], off), Hd::var(p[1], off + 1), Hd::var(p[2], off + 2)];
+pub fn triangle_gap(
+    xs: &Vector3<f64>,
+    x1: &Vector3<f64>,
+    x2: &Vector3<f64>,
+    x3: &Vector3<f64>,
+) -> (f64, [f64; 12], [[f64; 12]; 12]) {
+    let v = |p: &Vector3<f64>, off: usize| {
+        [
+            Hd::var(p[0], off),
+            Hd::var(p[1], off + 1),
+            Hd::var(p[2], off + 2),
+        ]
+    };
     let s = v(xs, 0);
     let a = v(x1, 3);
     let b = v(x2, 6);
@@ -214,8 +290,14 @@ pub fn triangle_gap(xs: &Vector3<f64>, x1: &Vector3<f64>, x2: &Vector3<f64>, x3:
         e1[0].mul(&e2[1]).sub(&e1[1].mul(&e2[0])),
     ];
     let d = [s[0].sub(&a[0]), s[1].sub(&a[1]), s[2].sub(&a[2])];
-    let num = d[0].mul(&cr[0]).add(&d[1].mul(&cr[1])).add(&d[2].mul(&cr[2]));
-    let nn = cr[0].mul(&cr[0]).add(&cr[1].mul(&cr[1])).add(&cr[2].mul(&cr[2]));
+    let num = d[0]
+        .mul(&cr[0])
+        .add(&d[1].mul(&cr[1]))
+        .add(&d[2].mul(&cr[2]));
+    let nn = cr[0]
+        .mul(&cr[0])
+        .add(&cr[1].mul(&cr[1]))
+        .add(&cr[2].mul(&cr[2]));
     // 1/sqrt(nn)
     let q = nn.v;
     let inv = nn.chain(q.powf(-0.5), -0.5 * q.powf(-1.5), 0.75 * q.powf(-2.5));
@@ -256,36 +338,49 @@ pub struct SegmentContact {
 
 /// Finds the master triangle under a slave node: the projection must fall inside (with a
 /// small tolerance) and the gap lie within `[-depth, 0)`; the most "inside" triangle wins.
-pub fn closest_triangle(xs: &Vector3<f64>, tris: &[[usize; 3]], pos: &dyn Fn(usize) -> Vector3<f64>, candidates: &[usize], depth: f64) -> Option<(usize, f64, [f64; 3])> {
+pub fn closest_triangle(
+    xs: &Vector3<f64>,
+    tris: &[[usize; 3]],
+    pos: &dyn Fn(usize) -> Vector3<f64>,
+    candidates: &[usize],
+    depth: f64,
+    prefer: Option<usize>,
+) -> Option<(usize, f64, [f64; 3])> {
     let mut best: Option<(usize, f64, [f64; 3])> = None;
     let mut best_score = f64::NEG_INFINITY;
-    for &ti in candidates {
-        let t = tris[ti];
-        let (x1, x2, x3) = (pos(t[0]), pos(t[1]), pos(t[2]));
-        let e1 = x2 - x1;
-        let e2 = x3 - x1;
-        let n = e1.cross(&e2);
-        let nn = n.norm();
-        if nn == 0.0 {
-            continue;
+    let pref: Vec<usize> = prefer.into_iter().collect();
+    for (pass, list) in [&pref[..], candidates].into_iter().enumerate() {
+        if pass == 1 && best.is_some() {
+            break;
         }
-        let n = n / nn;
-        let d = xs - x1;
-        let g = d.dot(&n);
-        if g >= 0.0 || g < -depth {
-            continue;
-        }
-        let p = d - n * g;
-        let (a11, a12, a22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
-        let (b1, b2) = (p.dot(&e1), p.dot(&e2));
-        let det = a11 * a22 - a12 * a12;
-        let l2 = (a22 * b1 - a12 * b2) / det;
-        let l3 = (a11 * b2 - a12 * b1) / det;
-        let l1 = 1.0 - l2 - l3;
-        let score = l1.min(l2).min(l3);
-        if score >= -1e-6 && score > best_score {
-            best_score = score;
-            best = Some((ti, g, [l1, l2, l3]));
+        for &ti in list {
+            let t = tris[ti];
+            let (x1, x2, x3) = (pos(t[0]), pos(t[1]), pos(t[2]));
+            let e1 = x2 - x1;
+            let e2 = x3 - x1;
+            let n = e1.cross(&e2);
+            let nn = n.norm();
+            if nn == 0.0 {
+                continue;
+            }
+            let n = n / nn;
+            let d = xs - x1;
+            let g = d.dot(&n);
+            if g >= 0.0 || g < -depth {
+                continue;
+            }
+            let p = d - n * g;
+            let (a11, a12, a22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
+            let (b1, b2) = (p.dot(&e1), p.dot(&e2));
+            let det = a11 * a22 - a12 * a12;
+            let l2 = (a22 * b1 - a12 * b2) / det;
+            let l3 = (a11 * b2 - a12 * b1) / det;
+            let l1 = 1.0 - l2 - l3;
+            let score = l1.min(l2).min(l3);
+            if score >= -1e-3 && score > best_score {
+                best_score = score;
+                best = Some((ti, g, [l1, l2, l3]));
+            }
         }
     }
     best
@@ -294,7 +389,16 @@ pub fn closest_triangle(xs: &Vector3<f64>, tris: &[[usize; 3]], pos: &dyn Fn(usi
 /// Node-to-segment penalty contact with friction for one slave node on triangle `tri`.
 /// `pos`/`pos_old`: current and converged node positions.
 #[allow(clippy::too_many_arguments)]
-pub fn node_segment(slave: usize, tri: [usize; 3], bary: [f64; 3], law: &ContactLaw, area: f64, pos: &dyn Fn(usize) -> Vector3<f64>, pos_old: &dyn Fn(usize) -> Vector3<f64>, st: &mut SlaveState) -> Option<SegmentContact> {
+pub fn node_segment(
+    slave: usize,
+    tri: [usize; 3],
+    bary: [f64; 3],
+    law: &ContactLaw,
+    area: f64,
+    pos: &dyn Fn(usize) -> Vector3<f64>,
+    pos_old: &dyn Fn(usize) -> Vector3<f64>,
+    st: &mut SlaveState,
+) -> Option<SegmentContact> {
     let xs = pos(slave);
     let (g, dg, hg) = triangle_gap(&xs, &pos(tri[0]), &pos(tri[1]), &pos(tri[2]));
     if g >= 0.0 {
@@ -315,8 +419,10 @@ pub fn node_segment(slave: usize, tri: [usize; 3], bary: [f64; 3], law: &Contact
     let pn = -law.penalty_normal * g;
     st.active = true;
     st.pressure = pn;
+    let nrm = Vector3::new(dg[0], dg[1], dg[2]).normalize();
+    st.normal = [nrm[0], nrm[1], nrm[2]];
     if law.friction > 0.0 && law.penalty_tangent > 0.0 {
-        let n = Vector3::new(dg[0], dg[1], dg[2]).normalize();
+        let n = nrm;
         let p = Matrix3::identity() - n * n.transpose();
         let wts = [1.0, -bary[0], -bary[1], -bary[2]];
         let nodes = [slave, tri[0], tri[1], tri[2]];
@@ -333,7 +439,10 @@ pub fn node_segment(slave: usize, tri: [usize; 3], bary: [f64; 3], law: &Contact
         } else {
             st.sliding = true;
             let th = ttr / tnorm;
-            (th * lim, (p - th * th.transpose()) * (law.penalty_tangent * lim / tnorm))
+            (
+                th * lim,
+                (p - th * th.transpose()) * (law.penalty_tangent * lim / tnorm),
+            )
         };
         st.trial = [t[0], t[1], t[2]];
         for a in 0..4 {
@@ -349,7 +458,11 @@ pub fn node_segment(slave: usize, tri: [usize; 3], bary: [f64; 3], law: &Contact
     } else {
         st.trial = [0.0; 3];
     }
-    Some(SegmentContact { nodes: [slave, tri[0], tri[1], tri[2]], f, k })
+    Some(SegmentContact {
+        nodes: [slave, tri[0], tri[1], tri[2]],
+        f,
+        k,
+    })
 }
 
 #[cfg(test)]
@@ -376,7 +489,10 @@ mod tests {
             let (gm, dgm, _) = triangle_gap(&pm[0], &pm[1], &pm[2], &pm[3]);
             assert!(((gp - gm) / (2.0 * h) - dg[j]).abs() < 1e-8);
             for i in 0..12 {
-                assert!(((dgp[i] - dgm[i]) / (2.0 * h) - hg[i][j]).abs() < 1e-6, "{i} {j}");
+                assert!(
+                    ((dgp[i] - dgm[i]) / (2.0 * h) - hg[i][j]).abs() < 1e-6,
+                    "{i} {j}"
+                );
             }
         }
     }

@@ -30,15 +30,30 @@ pub struct DynamicStep {
 
 impl Default for DynamicStep {
     fn default() -> Self {
-        DynamicStep { t_end: 1.0, dt: 1e-3, dt_min: 1e-8, alpha: -0.05, max_iterations: 20, tolerance: 1e-8, initial_acceleration: true }
+        DynamicStep {
+            t_end: 1.0,
+            dt: 1e-3,
+            dt_min: 1e-8,
+            alpha: -0.05,
+            max_iterations: 20,
+            tolerance: 1e-8,
+            initial_acceleration: true,
+        }
     }
 }
 
 impl Simulation {
     /// Transient solution from the current state to `step.t_end`.
-    pub fn solve_dynamic(&mut self, step: &DynamicStep, mut on_increment: impl FnMut(&Simulation) -> Result<()>) -> Result<Vec<IncrementReport>> {
+    pub fn solve_dynamic(
+        &mut self,
+        step: &DynamicStep,
+        mut on_increment: impl FnMut(&Simulation) -> Result<()>,
+    ) -> Result<Vec<IncrementReport>> {
         if !(step.alpha >= -1.0 / 3.0 - 1e-12 && step.alpha <= 0.0) {
-            return Err(FeError::InvalidModel(format!("HHT alpha = {} must lie in [-1/3, 0]", step.alpha)));
+            return Err(FeError::InvalidModel(format!(
+                "HHT alpha = {} must lie in [-1/3, 0]",
+                step.alpha
+            )));
         }
         let alpha = step.alpha;
         let beta = (1.0 - alpha).powi(2) / 4.0;
@@ -48,7 +63,18 @@ impl Simulation {
         for b in self.blocks.iter_mut() {
             b.hist_trial.copy_from_slice(&b.hist);
         }
-        let init = self.assemble(&st0, Coeffs { cm: 0.0, ck: 1.0, cc: 0.0, dynamic: true }, false, None, None)?;
+        let init = self.assemble(
+            &st0,
+            Coeffs {
+                cm: 0.0,
+                ck: 1.0,
+                cc: 0.0,
+                dynamic: true,
+            },
+            false,
+            None,
+            None,
+        )?;
         self.g_committed = init.g_node.clone();
         if step.initial_acceleration {
             let mut st = self.state.clone();
@@ -57,7 +83,18 @@ impl Simulation {
             self.update_dependent(&mut st);
             // r = M·0 + 0·g + g₀, K = M  ⇒  a₀ = −M⁻¹ g₀
             let g0 = self.g_committed.clone();
-            let asm = self.assemble(&st, Coeffs { cm: 1.0, ck: 0.0, cc: 0.0, dynamic: true }, true, None, Some(&g0))?;
+            let asm = self.assemble(
+                &st,
+                Coeffs {
+                    cm: 1.0,
+                    ck: 0.0,
+                    cc: 0.0,
+                    dynamic: true,
+                },
+                true,
+                None,
+                Some(&g0),
+            )?;
             let mut rhs: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
             self.factor_and_solve(&mut rhs)?;
             for d in 0..st.u.len() {
@@ -84,19 +121,38 @@ impl Simulation {
             let t0 = self.state.time;
             let h = dt.min(step.t_end - t0);
             let nm = Newmark { dt: h, beta, gamma };
-            let co = Coeffs { cm: 1.0 / (beta * h * h), ck: 1.0 + alpha, cc: gamma / (beta * h), dynamic: true };
+            let co = Coeffs {
+                cm: 1.0 / (beta * h * h),
+                ck: 1.0 + alpha,
+                cc: gamma / (beta * h),
+                dynamic: true,
+            };
             let mut st = self.state.clone();
             st.time = t0 + h;
             for b in self.blocks.iter_mut() {
                 b.hist_trial.copy_from_slice(&b.hist);
             }
             let g_old = self.g_committed.clone();
-            match self.newton(&mut st, co, Some(&g_old), Some(nm), step.max_iterations, step.tolerance, true) {
+            match self.newton(
+                &mut st,
+                co,
+                Some(&g_old),
+                Some(nm),
+                step.max_iterations,
+                step.tolerance,
+                true,
+            ) {
                 Ok((its, res, asm)) => {
                     self.stats.increments += 1;
                     self.commit(st);
                     self.g_committed = asm.g_node;
-                    reports.push(IncrementReport { increment: inc, time: self.state.time, dt: h, iterations: its, residual: res });
+                    reports.push(IncrementReport {
+                        increment: inc,
+                        time: self.state.time,
+                        dt: h,
+                        iterations: its,
+                        residual: res,
+                    });
                     on_increment(self)?;
                     // return towards the requested step after a cutback
                     dt = (h * 2.0).min(step.dt);
@@ -106,7 +162,15 @@ impl Simulation {
                     self.reset_trial();
                     let nh = h * 0.5;
                     if nh < step.dt_min {
-                        return Err(FeError::NonConvergence { increment: inc, time: t0 + h, dt: h, iterations: f.iterations, residual: f.residual, tolerance: step.tolerance, reason: f.reason });
+                        return Err(FeError::NonConvergence {
+                            increment: inc,
+                            time: t0 + h,
+                            dt: h,
+                            iterations: f.iterations,
+                            residual: f.residual,
+                            tolerance: step.tolerance,
+                            reason: format!("{}{}", f.reason, self.indefinite_note()),
+                        });
                     }
                     dt = nh;
                 }

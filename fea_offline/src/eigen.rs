@@ -26,7 +26,11 @@ pub struct EigenOptions {
 
 impl Default for EigenOptions {
     fn default() -> Self {
-        EigenOptions { n_modes: 10, shift: 0.0, tolerance: 1e-8 }
+        EigenOptions {
+            n_modes: 10,
+            shift: 0.0,
+            tolerance: 1e-8,
+        }
     }
 }
 
@@ -59,7 +63,18 @@ impl Simulation {
         let mut st_m = st.clone();
         st_m.a.iter_mut().for_each(|x| *x = 0.0);
         st_m.v.iter_mut().for_each(|x| *x = 0.0);
-        self.assemble(&st_m, Coeffs { cm: 1.0, ck: 0.0, cc: 0.0, dynamic: true }, true, None, None)?;
+        self.assemble(
+            &st_m,
+            Coeffs {
+                cm: 1.0,
+                ck: 0.0,
+                cc: 0.0,
+                dynamic: true,
+            },
+            true,
+            None,
+            None,
+        )?;
         let m = self.kmat.clone();
         // the pattern may have been rebuilt between the two assemblies (contact growth)
         let k = if k.values.len() == m.values.len() {
@@ -82,7 +97,9 @@ impl Simulation {
             let (vals, vecs, conv) = self.lanczos(&m, basis, nev, opts)?;
             if conv || basis == n {
                 if !conv {
-                    return Err(FeError::Eigen(format!("{nev} modes did not converge with a basis of {basis} vectors")));
+                    return Err(FeError::Eigen(format!(
+                        "{nev} modes did not converge with a basis of {basis} vectors"
+                    )));
                 }
                 // map to node space
                 self.compute_links_public(&st);
@@ -90,15 +107,29 @@ impl Simulation {
                 for v in &vecs {
                     shapes.push(self.eq_to_node(v));
                 }
-                let frequency = vals.iter().map(|&w2: &f64| w2.signum() * w2.abs().sqrt() / (2.0 * std::f64::consts::PI)).collect();
+                let frequency = vals
+                    .iter()
+                    .map(|&w2: &f64| w2.signum() * w2.abs().sqrt() / (2.0 * std::f64::consts::PI))
+                    .collect();
                 self.kmat = k;
-                return Ok(Modes { omega2: vals, frequency, shapes, eq_shapes: vecs });
+                return Ok(Modes {
+                    omega2: vals,
+                    frequency,
+                    shapes,
+                    eq_shapes: vecs,
+                });
             }
             basis = (basis * 2).min(n);
         }
     }
 
-    fn lanczos(&mut self, m: &SymMatrix, basis: usize, nev: usize, opts: &EigenOptions) -> Result<(Vec<f64>, Vec<Vec<f64>>, bool)> {
+    fn lanczos(
+        &mut self,
+        m: &SymMatrix,
+        basis: usize,
+        nev: usize,
+        opts: &EigenOptions,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>, bool)> {
         let n = self.n_eq;
         let mut seed = 0x2545F4914F6CDD1Du64;
         let mut rnd = || {
@@ -126,7 +157,9 @@ impl Simulation {
         m.mul_vec(&r, &mut mr);
         let mut beta = dotm(&r, &mr).sqrt();
         if !(beta > 0.0) {
-            return Err(FeError::Eigen("the mass matrix is zero on the free DOFs".into()));
+            return Err(FeError::Eigen(
+                "the mass matrix is zero on the free DOFs".into(),
+            ));
         }
         for _j in 0..basis {
             let q: Vec<f64> = r.iter().map(|x| x / beta).collect();
@@ -172,7 +205,12 @@ impl Simulation {
         }
         let eig = nalgebra::SymmetricEigen::new(t);
         let mut idx: Vec<usize> = (0..kdim).collect();
-        idx.sort_by(|&a, &b| eig.eigenvalues[b].abs().partial_cmp(&eig.eigenvalues[a].abs()).unwrap());
+        idx.sort_by(|&a, &b| {
+            eig.eigenvalues[b]
+                .abs()
+                .partial_cmp(&eig.eigenvalues[a].abs())
+                .unwrap()
+        });
         let bm = *betas.last().unwrap();
         let mut vals = Vec::new();
         let mut vecs = Vec::new();

@@ -79,15 +79,30 @@ impl SolidGeom {
     pub fn new(kind: ElementKind, x: &[[f64; 3]]) -> Result<Self, Inverted> {
         match kind {
             ElementKind::Hex8 => {
-                let mut g = SolidGeom { kind, n_gp: 8, n: vec![0.0; 64], dndx: vec![0.0; 8 * 8 * 3], w: vec![0.0; 8], r: vec![0.0; 8] };
+                let mut g = SolidGeom {
+                    kind,
+                    n_gp: 8,
+                    n: vec![0.0; 64],
+                    dndx: vec![0.0; 8 * 8 * 3],
+                    w: vec![0.0; 8],
+                    r: vec![0.0; 8],
+                };
                 for gi in 0..8 {
-                    let p = [HEX_NODES[gi][0] * GP, HEX_NODES[gi][1] * GP, HEX_NODES[gi][2] * GP];
+                    let p = [
+                        HEX_NODES[gi][0] * GP,
+                        HEX_NODES[gi][1] * GP,
+                        HEX_NODES[gi][2] * GP,
+                    ];
                     let mut dn = [[0.0; 3]; 8];
                     for a in 0..8 {
                         let c = HEX_NODES[a];
                         let (s, t, u) = (1.0 + c[0] * p[0], 1.0 + c[1] * p[1], 1.0 + c[2] * p[2]);
                         g.n[gi * 8 + a] = 0.125 * s * t * u;
-                        dn[a] = [0.125 * c[0] * t * u, 0.125 * c[1] * s * u, 0.125 * c[2] * s * t];
+                        dn[a] = [
+                            0.125 * c[0] * t * u,
+                            0.125 * c[1] * s * u,
+                            0.125 * c[2] * s * t,
+                        ];
                     }
                     let mut jac = Matrix3::zeros(); // J_ij = ∂X_i/∂ξ_j
                     for a in 0..8 {
@@ -117,7 +132,14 @@ impl SolidGeom {
                 Ok(g)
             }
             ElementKind::Quad4Axi => {
-                let mut g = SolidGeom { kind, n_gp: 4, n: vec![0.0; 16], dndx: vec![0.0; 4 * 4 * 3], w: vec![0.0; 4], r: vec![0.0; 4] };
+                let mut g = SolidGeom {
+                    kind,
+                    n_gp: 4,
+                    n: vec![0.0; 16],
+                    dndx: vec![0.0; 4 * 4 * 3],
+                    w: vec![0.0; 4],
+                    r: vec![0.0; 4],
+                };
                 for gi in 0..4 {
                     let p = [QUAD_NODES[gi][0] * GP, QUAD_NODES[gi][1] * GP];
                     let mut dn = [[0.0; 2]; 4];
@@ -144,7 +166,8 @@ impl SolidGeom {
                     let jinv = jac.try_inverse().ok_or(Inverted { det })?;
                     for a in 0..4 {
                         for jj in 0..2 {
-                            g.dndx[(gi * 4 + a) * 3 + jj] = dn[a][0] * jinv[(0, jj)] + dn[a][1] * jinv[(1, jj)];
+                            g.dndx[(gi * 4 + a) * 3 + jj] =
+                                dn[a][0] * jinv[(0, jj)] + dn[a][1] * jinv[(1, jj)];
                         }
                     }
                     g.r[gi] = rr;
@@ -355,12 +378,25 @@ pub fn solid_element(
         let (s, cv) = mat.stress(&fb, &hist_old[g], &mut hist_new[g]);
         if let Some(so) = stress_out.as_deref_mut() {
             let jb = fb.determinant();
-            so[g] = GaussStress { cauchy: fb * s * fb.transpose() / jb, jbar: jb };
+            so[g] = GaussStress {
+                cauchy: fb * s * fb.transpose() / jb,
+                jbar: jb,
+            };
         }
         first_pk(&fb, &s, &cv, &mut p9, &mut a9);
         let dfs = &sc.dfs[g * nd..(g + 1) * nd];
         if fbar {
-            let fv = [f[(0, 0)], f[(0, 1)], f[(0, 2)], f[(1, 0)], f[(1, 1)], f[(1, 2)], f[(2, 0)], f[(2, 1)], f[(2, 2)]];
+            let fv = [
+                f[(0, 0)],
+                f[(0, 1)],
+                f[(0, 2)],
+                f[(1, 0)],
+                f[(1, 1)],
+                f[(1, 2)],
+                f[(2, 0)],
+                f[(2, 1)],
+                f[(2, 2)],
+            ];
             let ssc: f64 = (0..9).map(|k| p9[k] * fv[k]).sum();
             for i in 0..nd {
                 let da = (sc.dtheta[i] / theta - sc.g[g * nd + i]) / 3.0;
@@ -393,8 +429,14 @@ pub fn solid_element(
                         for k in 0..9 {
                             m += sc.gbar[i][k] * sc.ag[jx][k];
                         }
-                        let d2a = (sc.d2theta[i * nd + jx] / theta - sc.dtheta[i] * sc.dtheta[jx] / (theta * theta) + hg[i * nd + jx]) / 3.0;
-                        let geo = phi * (ssc * (sc.da[i] * sc.da[jx] + d2a) + sc.da[jx] * sc.pi[i] + sc.da[i] * sc.pi[jx]);
+                        let d2a = (sc.d2theta[i * nd + jx] / theta
+                            - sc.dtheta[i] * sc.dtheta[jx] / (theta * theta)
+                            + hg[i * nd + jx])
+                            / 3.0;
+                        let geo = phi
+                            * (ssc * (sc.da[i] * sc.da[jx] + d2a)
+                                + sc.da[jx] * sc.pi[i]
+                                + sc.da[i] * sc.pi[jx]);
                         let v = w * (m + geo);
                         ke[i * nd + jx] += v;
                         if jx != i {
@@ -480,13 +522,26 @@ impl MembraneGeom {
     pub fn new(kind: ElementKind, x: &[[f64; 3]], dir: [f64; 3]) -> Result<Self, Inverted> {
         match kind {
             ElementKind::Membrane4 | ElementKind::Membrane3 => {
-                let (pts, wts, nn): (Vec<[f64; 2]>, Vec<f64>, usize) = if kind == ElementKind::Membrane4 {
-                    (QUAD_NODES.iter().map(|c| [c[0] * GP, c[1] * GP]).collect(), vec![1.0; 4], 4)
-                } else {
-                    (vec![[1.0 / 3.0, 1.0 / 3.0]], vec![0.5], 3)
-                };
+                let (pts, wts, nn): (Vec<[f64; 2]>, Vec<f64>, usize) =
+                    if kind == ElementKind::Membrane4 {
+                        (
+                            QUAD_NODES.iter().map(|c| [c[0] * GP, c[1] * GP]).collect(),
+                            vec![1.0; 4],
+                            4,
+                        )
+                    } else {
+                        (vec![[1.0 / 3.0, 1.0 / 3.0]], vec![0.5], 3)
+                    };
                 let ng = pts.len();
-                let mut m = MembraneGeom { kind, n_gp: ng, n: vec![0.0; ng * nn], dnds: vec![0.0; ng * nn * 2], w: vec![0.0; ng], r: vec![0.0; ng], t1: vec![[0.0; 3]; ng] };
+                let mut m = MembraneGeom {
+                    kind,
+                    n_gp: ng,
+                    n: vec![0.0; ng * nn],
+                    dnds: vec![0.0; ng * nn * 2],
+                    w: vec![0.0; ng],
+                    r: vec![0.0; ng],
+                    t1: vec![[0.0; 3]; ng],
+                };
                 for (g, p) in pts.iter().enumerate() {
                     let mut dn = vec![[0.0; 2]; nn];
                     if nn == 4 {
@@ -529,7 +584,8 @@ impl MembraneGeom {
                     for a in 0..nn {
                         // dN/ds_α = Σ_β dN/dξ_β (j⁻¹)_βα
                         for al in 0..2 {
-                            m.dnds[(g * nn + a) * 2 + al] = dn[a][0] * jinv[(0, al)] + dn[a][1] * jinv[(1, al)];
+                            m.dnds[(g * nn + a) * 2 + al] =
+                                dn[a][0] * jinv[(0, al)] + dn[a][1] * jinv[(1, al)];
                         }
                     }
                     m.w[g] = wts[g] * det.abs();
@@ -539,7 +595,15 @@ impl MembraneGeom {
             }
             ElementKind::MembraneAxi2 => {
                 let ng = 2;
-                let mut m = MembraneGeom { kind, n_gp: ng, n: vec![0.0; 4], dnds: vec![0.0; 8], w: vec![0.0; 2], r: vec![0.0; 2], t1: vec![[0.0; 3]; 2] };
+                let mut m = MembraneGeom {
+                    kind,
+                    n_gp: ng,
+                    n: vec![0.0; 4],
+                    dnds: vec![0.0; 8],
+                    w: vec![0.0; 2],
+                    r: vec![0.0; 2],
+                    t1: vec![[0.0; 3]; 2],
+                };
                 let dx = [x[1][0] - x[0][0], x[1][1] - x[0][1]];
                 let len = (dx[0] * dx[0] + dx[1] * dx[1]).sqrt();
                 if !(len > 0.0) {
@@ -657,7 +721,10 @@ pub fn membrane_element(
         let p = fm * n; // 3×2
         if let Some(o) = out.as_deref_mut() {
             let j = det.sqrt();
-            o[g] = MembraneStress { resultant: p * fm.transpose() / j, area_ratio: j };
+            o[g] = MembraneStress {
+                resultant: p * fm.transpose() / j,
+                area_ratio: j,
+            };
         }
         let w = geom.w[g];
         for i in 0..nd {
@@ -730,7 +797,13 @@ pub fn membrane_mass(geom: &MembraneGeom, mass_per_area: f64, me: &mut [f64]) {
 /// components per node; axisymmetric edge: `(r, z)`). Returns the external force
 /// `f_a = −p ∫ N_a n da` in `fe` (accumulated) and its derivative `∂f/∂x` in `ke`
 /// (row-major, **not** symmetrized, accumulated) when asked.
-pub fn pressure_face(x: &[[f64; 3]], axisym: bool, p: f64, fe: &mut [f64], mut ke: Option<&mut [f64]>) {
+pub fn pressure_face(
+    x: &[[f64; 3]],
+    axisym: bool,
+    p: f64,
+    fe: &mut [f64],
+    mut ke: Option<&mut [f64]>,
+) {
     if axisym {
         // 2-node edge, 2-point Gauss; n ds = (z_ξ, −r_ξ) dξ; full ring: 2π r
         let tp = 2.0 * std::f64::consts::PI;
@@ -764,9 +837,19 @@ pub fn pressure_face(x: &[[f64; 3]], axisym: bool, p: f64, fe: &mut [f64], mut k
     let nn = x.len();
     let nd = 3 * nn;
     let (pts, wts): (Vec<[f64; 2]>, Vec<f64>) = if nn == 4 {
-        (QUAD_NODES.iter().map(|c| [c[0] * GP, c[1] * GP]).collect(), vec![1.0; 4])
+        (
+            QUAD_NODES.iter().map(|c| [c[0] * GP, c[1] * GP]).collect(),
+            vec![1.0; 4],
+        )
     } else {
-        (vec![[1.0 / 6.0, 1.0 / 6.0], [2.0 / 3.0, 1.0 / 6.0], [1.0 / 6.0, 2.0 / 3.0]], vec![1.0 / 6.0; 3])
+        (
+            vec![
+                [1.0 / 6.0, 1.0 / 6.0],
+                [2.0 / 3.0, 1.0 / 6.0],
+                [1.0 / 6.0, 2.0 / 3.0],
+            ],
+            vec![1.0 / 6.0; 3],
+        )
     };
     for (g, pt) in pts.iter().enumerate() {
         let mut nv = [0.0; 4];
@@ -796,7 +879,9 @@ pub fn pressure_face(x: &[[f64; 3]], axisym: bool, p: f64, fe: &mut [f64], mut k
             }
         }
         if let Some(km) = ke.as_deref_mut() {
-            let skew = |v: &Vector3<f64>| Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0);
+            let skew = |v: &Vector3<f64>| {
+                Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
+            };
             let s1 = skew(&a1);
             let s2 = skew(&a2);
             for a in 0..nn {
@@ -820,9 +905,13 @@ pub fn face_nodal_areas(x: &[[f64; 3]], axisym: bool) -> Vec<f64> {
     let mut fe = vec![0.0; if axisym { 4 } else { 3 * nn }];
     pressure_face(x, axisym, -1.0, &mut fe, None);
     if axisym {
-        (0..2).map(|a| (fe[2 * a].powi(2) + fe[2 * a + 1].powi(2)).sqrt()).collect()
+        (0..2)
+            .map(|a| (fe[2 * a].powi(2) + fe[2 * a + 1].powi(2)).sqrt())
+            .collect()
     } else {
-        (0..nn).map(|a| (fe[3 * a].powi(2) + fe[3 * a + 1].powi(2) + fe[3 * a + 2].powi(2)).sqrt()).collect()
+        (0..nn)
+            .map(|a| (fe[3 * a].powi(2) + fe[3 * a + 1].powi(2) + fe[3 * a + 2].powi(2)).sqrt())
+            .collect()
     }
 }
 
@@ -842,19 +931,42 @@ mod tests {
             .enumerate()
             .map(|(a, c)| {
                 let s = distort * ((a as f64) * 1.7).sin();
-                [0.5 * (c[0] + 1.0) + s * 0.1, 0.5 * (c[1] + 1.0) - s * 0.05, 0.5 * (c[2] + 1.0) + s * 0.07]
+                [
+                    0.5 * (c[0] + 1.0) + s * 0.1,
+                    0.5 * (c[1] + 1.0) - s * 0.05,
+                    0.5 * (c[2] + 1.0) + s * 0.07,
+                ]
             })
             .collect()
     }
 
-    fn fd_solid(kind: ElementKind, x: &[[f64; 3]], u: &[f64], mat: &SolidMaterial, form: Formulation, hist: &[History]) -> f64 {
+    fn fd_solid(
+        kind: ElementKind,
+        x: &[[f64; 3]],
+        u: &[f64],
+        mat: &SolidMaterial,
+        form: Formulation,
+        hist: &[History],
+    ) -> f64 {
         let g = SolidGeom::new(kind, x).unwrap();
         let nd = g.n_dof();
         let mut sc = SolidScratch::default();
         let mut hn = hist.to_vec();
         let mut f0 = vec![0.0; nd];
         let mut k = vec![0.0; nd * nd];
-        solid_element(&g, u, mat, form, hist, &mut hn, &mut f0, Some(&mut k), None, &mut sc).unwrap();
+        solid_element(
+            &g,
+            u,
+            mat,
+            form,
+            hist,
+            &mut hn,
+            &mut f0,
+            Some(&mut k),
+            None,
+            &mut sc,
+        )
+        .unwrap();
         let h = 1e-7;
         let kmax = k.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         let mut err: f64 = 0.0;
@@ -865,8 +977,14 @@ mod tests {
             um[j] -= h;
             let mut fp = vec![0.0; nd];
             let mut fm = vec![0.0; nd];
-            solid_element(&g, &up, mat, form, hist, &mut hn, &mut fp, None, None, &mut sc).unwrap();
-            solid_element(&g, &um, mat, form, hist, &mut hn, &mut fm, None, None, &mut sc).unwrap();
+            solid_element(
+                &g, &up, mat, form, hist, &mut hn, &mut fp, None, None, &mut sc,
+            )
+            .unwrap();
+            solid_element(
+                &g, &um, mat, form, hist, &mut hn, &mut fm, None, None, &mut sc,
+            )
+            .unwrap();
             for i in 0..nd {
                 err = err.max(((fp[i] - fm[i]) / (2.0 * h) - k[i * nd + j]).abs() / kmax);
             }
@@ -878,19 +996,47 @@ mod tests {
     fn hex_tangent_fd_mooney_fbar() {
         let x = unit_hex(1.0);
         let u: Vec<f64> = (0..24).map(|i| 0.03 * ((i as f64) * 0.9).sin()).collect();
-        let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 1000.0));
-        let e = fd_solid(ElementKind::Hex8, &x, &u, &mat, Formulation::FBar, &zero_history(8));
+        let mat =
+            SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 1000.0));
+        let e = fd_solid(
+            ElementKind::Hex8,
+            &x,
+            &u,
+            &mat,
+            Formulation::FBar,
+            &zero_history(8),
+        );
         assert!(e < 1e-6, "{e}");
-        let e = fd_solid(ElementKind::Hex8, &x, &u, &mat, Formulation::Standard, &zero_history(8));
+        let e = fd_solid(
+            ElementKind::Hex8,
+            &x,
+            &u,
+            &mat,
+            Formulation::Standard,
+            &zero_history(8),
+        );
         assert!(e < 1e-6, "{e}");
     }
 
     #[test]
     fn axi_tangent_fd() {
-        let x = vec![[0.5, 0.0, 0.0], [0.8, 0.05, 0.0], [0.85, 0.3, 0.0], [0.45, 0.25, 0.0]];
+        let x = vec![
+            [0.5, 0.0, 0.0],
+            [0.8, 0.05, 0.0],
+            [0.85, 0.3, 0.0],
+            [0.45, 0.25, 0.0],
+        ];
         let u: Vec<f64> = (0..8).map(|i| 0.02 * ((i as f64) * 1.3).cos()).collect();
-        let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1000.0));
-        let e = fd_solid(ElementKind::Quad4Axi, &x, &u, &mat, Formulation::FBar, &zero_history(4));
+        let mat =
+            SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1000.0));
+        let e = fd_solid(
+            ElementKind::Quad4Axi,
+            &x,
+            &u,
+            &mat,
+            Formulation::FBar,
+            &zero_history(4),
+        );
         assert!(e < 1e-6, "{e}");
     }
 }

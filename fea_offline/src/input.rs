@@ -9,7 +9,8 @@
 //! density = 693.3
 //!
 //! [materials.soil]
-//! type = "j2"                 # young, poisson, yield_stress, hardening (optional), density
+//! type = "j2"                 # young, poisson, yield_stress, hardening (optional), density,
+//!                             # strain = "logarithmic" (default) | "green_lagrange"
 //! young = 22e6
 //! poisson = 0.25
 //! yield_stress = 16e3
@@ -61,6 +62,8 @@ enum Raw {
         #[serde(default)]
         hardening: f64,
         density: f64,
+        #[serde(default)]
+        strain: Option<String>,
     },
     DruckerPrager {
         young: f64,
@@ -70,6 +73,8 @@ enum Raw {
         #[serde(default)]
         matching: Option<String>,
         density: f64,
+        #[serde(default)]
+        strain: Option<String>,
     },
     LayeredMembrane {
         parent_young: f64,
@@ -99,55 +104,169 @@ struct MaterialFile {
 
 /// Parses a material file; `file` names it in errors. Every material is validated.
 pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, MaterialDef>> {
-    let err = |m: String| FeError::Input { file: file.into(), message: m };
-    let mf: MaterialFile = toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
+    let err = |m: String| FeError::Input {
+        file: file.into(),
+        message: m,
+    };
+    let mf: MaterialFile =
+        toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
     let mut out = BTreeMap::new();
     for (name, value) in mf.materials {
-        let raw: Raw = value.clone().try_into().map_err(|e: toml::de::Error| err(format!("material `{name}`: {}", e.to_string().replace('\n', " "))))?;
+        let raw: Raw = value.clone().try_into().map_err(|e: toml::de::Error| {
+            err(format!(
+                "material `{name}`: {}",
+                e.to_string().replace('\n', " ")
+            ))
+        })?;
         // reject unknown keys (serde's deny_unknown_fields does not combine with the tag)
         let known: &[&str] = match &raw {
             Raw::LinearElastic { .. } => &["type", "young", "poisson", "density"],
             Raw::MooneyRivlin { .. } => &["type", "c10", "c01", "bulk", "poisson", "density"],
-            Raw::J2 { .. } => &["type", "young", "poisson", "yield_stress", "hardening", "density"],
-            Raw::DruckerPrager { .. } => &["type", "young", "poisson", "cohesion", "friction_angle_deg", "matching", "density"],
-            Raw::LayeredMembrane { .. } => &["type", "parent_young", "parent_poisson", "thickness", "density", "layers"],
+            Raw::J2 { .. } => &[
+                "type",
+                "young",
+                "poisson",
+                "yield_stress",
+                "hardening",
+                "density",
+                "strain",
+            ],
+            Raw::DruckerPrager { .. } => &[
+                "type",
+                "young",
+                "poisson",
+                "cohesion",
+                "friction_angle_deg",
+                "matching",
+                "density",
+                "strain",
+            ],
+            Raw::LayeredMembrane { .. } => &[
+                "type",
+                "parent_young",
+                "parent_poisson",
+                "thickness",
+                "density",
+                "layers",
+            ],
         };
-        if let Some(t) = value.as_table() {
-            if let Some(k) = t.keys().find(|k| !known.contains(&k.as_str())) {
-                return Err(err(format!("material `{name}`: unknown key `{k}`")));
-            }
+        if let Some(t) = value.as_table()
+            && let Some(k) = t.keys().find(|k| !known.contains(&k.as_str()))
+        {
+            return Err(err(format!("material `{name}`: unknown key `{k}`")));
         }
         let def = match raw {
-            Raw::LinearElastic { young, poisson, density } => MaterialDef::Solid(SolidMaterial::LinearElastic(LinearElastic { young, poisson, density })),
-            Raw::MooneyRivlin { c10, c01, bulk, poisson, density } => {
+            Raw::LinearElastic {
+                young,
+                poisson,
+                density,
+            } => MaterialDef::Solid(SolidMaterial::LinearElastic(LinearElastic {
+                young,
+                poisson,
+                density,
+            })),
+            Raw::MooneyRivlin {
+                c10,
+                c01,
+                bulk,
+                poisson,
+                density,
+            } => {
                 let m = match (bulk, poisson) {
-                    (Some(k), None) => MooneyRivlin { c10, c01, bulk: k, density },
+                    (Some(k), None) => MooneyRivlin {
+                        c10,
+                        c01,
+                        bulk: k,
+                        density,
+                    },
                     (None, Some(nu)) => {
                         if !(nu > -1.0 && nu < 0.5) {
-                            return Err(FeError::InvalidMaterial { material: name.clone(), key: "poisson".into(), value: nu, reason: format!("must lie in (-1, 0.5) (file `{file}`)") });
+                            return Err(FeError::InvalidMaterial {
+                                material: name.clone(),
+                                key: "poisson".into(),
+                                value: nu,
+                                reason: format!("must lie in (-1, 0.5) (file `{file}`)"),
+                            });
                         }
                         MooneyRivlin::from_poisson(c10, c01, nu, density)
                     }
-                    _ => return Err(err(format!("material `{name}`: give exactly one of `bulk` and `poisson`"))),
+                    _ => {
+                        return Err(err(format!(
+                            "material `{name}`: give exactly one of `bulk` and `poisson`"
+                        )));
+                    }
                 };
                 MaterialDef::Solid(SolidMaterial::MooneyRivlin(m))
             }
-            Raw::J2 { young, poisson, yield_stress, hardening, density } => MaterialDef::Solid(SolidMaterial::J2Plastic(J2Plastic { young, poisson, yield_stress, hardening, density })),
-            Raw::DruckerPrager { young, poisson, cohesion, friction_angle_deg, matching, density } => {
+            Raw::J2 {
+                young,
+                poisson,
+                yield_stress,
+                hardening,
+                density,
+                strain,
+            } => {
+                let strain = strain_measure(strain.as_deref(), &name).map_err(err)?;
+                MaterialDef::Solid(SolidMaterial::J2Plastic(J2Plastic {
+                    young,
+                    poisson,
+                    yield_stress,
+                    hardening,
+                    density,
+                    strain,
+                }))
+            }
+            Raw::DruckerPrager {
+                young,
+                poisson,
+                cohesion,
+                friction_angle_deg,
+                matching,
+                density,
+                strain,
+            } => {
+                let strain = strain_measure(strain.as_deref(), &name).map_err(err)?;
                 let matching = match matching.as_deref().unwrap_or("plane_strain") {
                     "plane_strain" => DpMatch::PlaneStrain,
                     "outer_cone" => DpMatch::OuterCone,
                     "inner_cone" => DpMatch::InnerCone,
-                    other => return Err(err(format!("material `{name}`: unknown matching `{other}`"))),
+                    other => {
+                        return Err(err(format!(
+                            "material `{name}`: unknown matching `{other}`"
+                        )));
+                    }
                 };
-                MaterialDef::Solid(SolidMaterial::DruckerPrager(DruckerPrager { young, poisson, cohesion, friction_angle: friction_angle_deg.to_radians(), matching, density }))
+                MaterialDef::Solid(SolidMaterial::DruckerPrager(DruckerPrager {
+                    young,
+                    poisson,
+                    cohesion,
+                    friction_angle: friction_angle_deg.to_radians(),
+                    matching,
+                    density,
+                    strain,
+                }))
             }
-            Raw::LayeredMembrane { parent_young, parent_poisson, thickness, density, layers } => MaterialDef::Membrane(LayeredMembrane {
+            Raw::LayeredMembrane {
                 parent_young,
                 parent_poisson,
                 thickness,
                 density,
-                layers: layers.into_iter().map(|l| MembraneLayer { angle: l.angle_deg.to_radians(), e1: l.e1, e2: l.e2, g12: l.g12, thickness: l.thickness.unwrap_or(thickness) }).collect(),
+                layers,
+            } => MaterialDef::Membrane(LayeredMembrane {
+                parent_young,
+                parent_poisson,
+                thickness,
+                density,
+                layers: layers
+                    .into_iter()
+                    .map(|l| MembraneLayer {
+                        angle: l.angle_deg.to_radians(),
+                        e1: l.e1,
+                        e2: l.e2,
+                        g12: l.g12,
+                        thickness: l.thickness.unwrap_or(thickness),
+                    })
+                    .collect(),
             }),
         };
         let v = match &def {
@@ -155,7 +274,17 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
             MaterialDef::Membrane(m) => m.validate(&name),
         };
         v.map_err(|e| match e {
-            FeError::InvalidMaterial { material, key, value, reason } => FeError::InvalidMaterial { material, key, value, reason: format!("{reason}; file `{file}`") },
+            FeError::InvalidMaterial {
+                material,
+                key,
+                value,
+                reason,
+            } => FeError::InvalidMaterial {
+                material,
+                key,
+                value,
+                reason: format!("{reason}; file `{file}`"),
+            },
             other => other,
         })?;
         out.insert(name, def);
@@ -163,9 +292,22 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
     Ok(out)
 }
 
+fn strain_measure(s: Option<&str>, name: &str) -> std::result::Result<StrainMeasure, String> {
+    match s.unwrap_or("logarithmic") {
+        "logarithmic" => Ok(StrainMeasure::Logarithmic),
+        "green_lagrange" => Ok(StrainMeasure::GreenLagrange),
+        other => Err(format!(
+            "material `{name}`: unknown strain measure `{other}` (logarithmic | green_lagrange)"
+        )),
+    }
+}
+
 /// Reads a material file.
 pub fn read_materials(path: &std::path::Path) -> Result<BTreeMap<String, MaterialDef>> {
-    let text = std::fs::read_to_string(path).map_err(|e| FeError::Input { file: path.display().to_string(), message: e.to_string() })?;
+    let text = std::fs::read_to_string(path).map_err(|e| FeError::Input {
+        file: path.display().to_string(),
+        message: e.to_string(),
+    })?;
     parse_materials(&text, &path.display().to_string())
 }
 
@@ -210,7 +352,9 @@ layers = [ { angle_deg = 0.0, e1 = 20.2e6, e2 = 300.0, g12 = 100.0 }, { angle_de
             _ => panic!("wrong type"),
         }
         match &m["belt"] {
-            MaterialDef::Membrane(b) => assert!((b.layers[1].angle - std::f64::consts::FRAC_PI_2).abs() < 1e-15),
+            MaterialDef::Membrane(b) => {
+                assert!((b.layers[1].angle - std::f64::consts::FRAC_PI_2).abs() < 1e-15)
+            }
             _ => panic!("wrong type"),
         }
     }
@@ -219,7 +363,13 @@ layers = [ { angle_deg = 0.0, e1 = 20.2e6, e2 = 300.0, g12 = 100.0 }, { angle_de
     fn bad_material_files_name_the_cause() {
         let neg = GOOD.replace("young = 22e6", "young = -22e6");
         let e = parse_materials(&neg, "neg.toml").unwrap_err().to_string();
-        assert!(e.contains("soil") && e.contains("young") && e.contains("-22000000") && e.contains("neg.toml"), "{e}");
+        assert!(
+            e.contains("soil")
+                && e.contains("young")
+                && e.contains("-22000000")
+                && e.contains("neg.toml"),
+            "{e}"
+        );
         let typo = GOOD.replace("yield_stress", "yield_stres");
         let e = parse_materials(&typo, "typo.toml").unwrap_err().to_string();
         assert!(e.contains("soil") && e.contains("typo.toml"), "{e}");

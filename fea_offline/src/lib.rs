@@ -14,6 +14,14 @@
 //!   [`eigen`]: shift-invert Lanczos; [`output`]: VTK `.vtu`; [`input`]: TOML materials;
 //!   [`verify`]: the verification suite; [`bench`]: Newton-iteration benchmark.
 
+// Numerical kernels index several arrays with the same loop variable, and negated float
+// comparisons (`!(x > 0.0)`) are used on purpose so that NaN is rejected.
+#![allow(
+    clippy::needless_range_loop,
+    clippy::neg_cmp_op_on_partial_ord,
+    clippy::too_many_arguments
+)]
+
 pub mod bench;
 pub mod contact;
 pub mod dynamics;

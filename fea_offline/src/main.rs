@@ -6,7 +6,10 @@ use fea_offline::bench;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "fea_offline", about = "Offline FE pipeline: implicit FE engine, verification, benchmarks")]
+#[command(
+    name = "fea_offline",
+    about = "Offline FE pipeline: implicit FE engine, verification, benchmarks"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -58,10 +61,16 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
         Cmd::Verify { only } => {
             let t0 = std::time::Instant::now();
             let rows = fea_offline::verify::run(only.as_deref());
-            println!("{:<20} {:<72} {:>13} {:>13} {:>10} {:>8}  result", "case", "quantity", "FE", "reference", "error", "tol");
+            println!(
+                "{:<20} {:<72} {:>13} {:>13} {:>10} {:>8}  result",
+                "case", "quantity", "FE", "reference", "error", "tol"
+            );
             let mut failed = 0;
             for r in &rows {
-                let tol = r.tolerance.map(|t| format!("{t:.0e}")).unwrap_or_else(|| "info".into());
+                let tol = r
+                    .tolerance
+                    .map(|t| format!("{t:.0e}"))
+                    .unwrap_or_else(|| "info".into());
                 let ok = r.pass();
                 if !ok {
                     failed += 1;
@@ -74,29 +83,90 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     r.reference,
                     r.error,
                     tol,
-                    if r.tolerance.is_none() { "info" } else if ok { "pass" } else { "FAIL" }
+                    if r.tolerance.is_none() {
+                        "info"
+                    } else if ok {
+                        "pass"
+                    } else {
+                        "FAIL"
+                    }
                 );
             }
-            println!("{} passed, {} failed ({:.1} s)", rows.iter().filter(|r| r.tolerance.is_some() && r.pass()).count(), failed, t0.elapsed().as_secs_f64());
-            Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+            println!(
+                "{} passed, {} failed ({:.1} s)",
+                rows.iter()
+                    .filter(|r| r.tolerance.is_some() && r.pass())
+                    .count(),
+                failed,
+                t0.elapsed().as_secs_f64()
+            );
+            Ok(if failed == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
         }
-        Cmd::Bench { case: Some(name), iterations } => {
-            let (model, ord) = bench::case_model(&name).ok_or_else(|| format!("unknown bench case `{name}` (known: {})", bench::CASES.join(", ")))?;
+        Cmd::Bench {
+            case: Some(name),
+            iterations,
+        } => {
+            let (model, ord) = bench::case_model(&name).ok_or_else(|| {
+                format!(
+                    "unknown bench case `{name}` (known: {})",
+                    bench::CASES.join(", ")
+                )
+            })?;
             let t = bench::time_newton_iteration(model, ord, iterations)?;
             let mem = bench::peak_memory_mb().unwrap_or(f64::NAN);
             println!(
                 "{:<12} {:>8} {:>7} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>10.1} {:>9.0}",
-                name, t.equations, t.elements, t.assembly_s, t.factor_s, t.solve_s, t.total(), t.symbolic_s, t.factor_entries as f64 * 8.0 / 1e6, mem
+                name,
+                t.equations,
+                t.elements,
+                t.assembly_s,
+                t.factor_s,
+                t.solve_s,
+                t.total(),
+                t.symbolic_s,
+                t.factor_entries as f64 * 8.0 / 1e6,
+                mem
             );
             Ok(ExitCode::SUCCESS)
         }
-        Cmd::Bench { case: None, iterations } => {
-            println!("{:<12} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}", "case", "DOFs", "elems", "assemble", "factor", "solve", "iter [s]", "symb [s]", "L [MB]", "peak MB");
+        Cmd::Bench {
+            case: None,
+            iterations,
+        } => {
+            println!(
+                "{:<12} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
+                "case",
+                "DOFs",
+                "elems",
+                "assemble",
+                "factor",
+                "solve",
+                "iter [s]",
+                "symb [s]",
+                "L [MB]",
+                "peak MB"
+            );
             let exe = std::env::current_exe()?;
             for c in bench::CASES {
-                let out = std::process::Command::new(&exe).args(["bench", "--case", c, "--iterations", &iterations.to_string()]).output()?;
+                let out = std::process::Command::new(&exe)
+                    .args([
+                        "bench",
+                        "--case",
+                        c,
+                        "--iterations",
+                        &iterations.to_string(),
+                    ])
+                    .output()?;
                 if !out.status.success() {
-                    return Err(format!("bench case {c} failed: {}", String::from_utf8_lossy(&out.stderr).trim()).into());
+                    return Err(format!(
+                        "bench case {c} failed: {}",
+                        String::from_utf8_lossy(&out.stderr).trim()
+                    )
+                    .into());
                 }
                 print!("{}", String::from_utf8_lossy(&out.stdout));
             }
@@ -108,11 +178,22 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             }
             if let Some(p) = mesh {
                 let m = fea_offline::mesh::Mesh::from_toml_file(&p)?;
-                println!("{}: {} nodes, {} elements in {} blocks, ok", p.display(), m.n_nodes(), m.n_elements(), m.blocks.len());
+                println!(
+                    "{}: {} nodes, {} elements in {} blocks, ok",
+                    p.display(),
+                    m.n_nodes(),
+                    m.n_elements(),
+                    m.blocks.len()
+                );
             }
             if let Some(p) = materials {
                 let m = fea_offline::input::read_materials(&p)?;
-                println!("{}: {} materials ({}), ok", p.display(), m.len(), m.keys().cloned().collect::<Vec<_>>().join(", "));
+                println!(
+                    "{}: {} materials ({}), ok",
+                    p.display(),
+                    m.len(),
+                    m.keys().cloned().collect::<Vec<_>>().join(", ")
+                );
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -147,15 +147,37 @@ impl MooneyRivlin {
     pub fn from_poisson(c10: f64, c01: f64, poisson: f64, density: f64) -> Self {
         let mu = 2.0 * (c10 + c01);
         let bulk = 2.0 * mu * (1.0 + poisson) / (3.0 * (1.0 - 2.0 * poisson));
-        Self { c10, c01, bulk, density }
+        Self {
+            c10,
+            c01,
+            bulk,
+            density,
+        }
     }
+}
+
+/// Strain measure in which the plasticity models split elastic and plastic strain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum StrainMeasure {
+    /// Additive split of the Green–Lagrange strain `E = ½(C − I)`, stress = PK2 `S`.
+    /// Exact for large rotations, but only for moderate strains (≲ a few %).
+    GreenLagrange,
+    /// Additive split of the material Hencky strain `E_H = ½ ln C` (Miehe–Apel–Lambrecht):
+    /// the return mapping acts on `E_H` and its conjugate stress `T` (the rotated Kirchhoff
+    /// stress for isotropy); valid for large strains with small elastic strains. The PK2 stress
+    /// and tangent follow from the Daleckii–Krein formulas:
+    /// `S = 2 Dℓ(C)[T]`, `ℂ[H] = 4 Dℓ(C)[ℂ_T : Dℓ(C)[H]] + 4 D²ℓ(C)[T, H]`, `ℓ = ½ ln`,
+    /// `Dℓ(C)[H] = Q (ℓ^[1] ∘ QᵀHQ) Qᵀ`, `D²ℓ(C)[H, K]_ab = Σ_c ℓ^[2](λ_a, λ_c, λ_b)(Ĥ_ac K̂_cb + K̂_ac Ĥ_cb)`
+    /// (first and second divided differences of ℓ on the eigenvalues λ of C).
+    #[default]
+    Logarithmic,
 }
 
 /// Elastic–plastic J2 (von Mises) material with linear isotropic hardening `H`
 /// (`H = 0`: elastic–perfectly plastic, the thesis's soil material).
 ///
-/// Additive split of the Green–Lagrange strain `E = Eᵉ + Eᵖ`, `S = ℂᵉ : (E − Eᵖ)`
-/// (valid for large rotations and moderate strains). Yield function
+/// Additive split `ε = εᵉ + εᵖ` of the strain measure chosen by `strain` (Hencky by
+/// default, see [`StrainMeasure`]), stress `σ = ℂᵉ : (ε − εᵖ)` conjugate to it. Yield function
 /// `f = q − (σy + H ᾱ)`, `q = √(3/2 |dev S|²)`; radial return
 /// `Δγ = f_trial / (3μ + H)`, `dev S = (1 − 3μΔγ/q_trial) dev S_trial`,
 /// `Eᵖ += Δγ (3/2) dev S / q`. Consistent tangent
@@ -170,6 +192,7 @@ pub struct J2Plastic {
     /// Linear isotropic hardening modulus H [Pa].
     pub hardening: f64,
     pub density: f64,
+    pub strain: StrainMeasure,
 }
 
 /// How the Drucker–Prager cone is matched to Mohr–Coulomb's `(c, φ)`.
@@ -200,6 +223,7 @@ pub struct DruckerPrager {
     pub friction_angle: f64,
     pub matching: DpMatch,
     pub density: f64,
+    pub strain: StrainMeasure,
 }
 
 impl DruckerPrager {
@@ -249,7 +273,10 @@ impl SolidMaterial {
 
     /// True when the material carries history (plasticity).
     pub fn has_history(&self) -> bool {
-        matches!(self, SolidMaterial::J2Plastic(_) | SolidMaterial::DruckerPrager(_))
+        matches!(
+            self,
+            SolidMaterial::J2Plastic(_) | SolidMaterial::DruckerPrager(_)
+        )
     }
 
     /// Small-strain (shear modulus, bulk modulus), used for penalty and time-step estimates.
@@ -303,7 +330,12 @@ impl SolidMaterial {
 
     /// Second Piola–Kirchhoff stress and material tangent at deformation gradient `f`.
     /// `hist_old` is the converged history, `hist_new` receives the updated one.
-    pub fn stress(&self, f: &Matrix3<f64>, hist_old: &History, hist_new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
+    pub fn stress(
+        &self,
+        f: &Matrix3<f64>,
+        hist_old: &History,
+        hist_new: &mut History,
+    ) -> (Matrix3<f64>, Matrix6<f64>) {
         match self {
             SolidMaterial::LinearElastic(m) => {
                 let e = green_lagrange(f);
@@ -316,10 +348,121 @@ impl SolidMaterial {
                 *hist_new = *hist_old;
                 mooney_rivlin(m, &(f.transpose() * f))
             }
-            SolidMaterial::J2Plastic(m) => j2_return(m, &green_lagrange(f), hist_old, hist_new),
-            SolidMaterial::DruckerPrager(m) => dp_return(m, &green_lagrange(f), hist_old, hist_new),
+            SolidMaterial::J2Plastic(m) => match m.strain {
+                StrainMeasure::GreenLagrange => {
+                    j2_return(m, &green_lagrange(f), hist_old, hist_new)
+                }
+                StrainMeasure::Logarithmic => log_strain(&(f.transpose() * f), |e| {
+                    j2_return(m, e, hist_old, hist_new)
+                }),
+            },
+            SolidMaterial::DruckerPrager(m) => match m.strain {
+                StrainMeasure::GreenLagrange => {
+                    dp_return(m, &green_lagrange(f), hist_old, hist_new)
+                }
+                StrainMeasure::Logarithmic => log_strain(&(f.transpose() * f), |e| {
+                    dp_return(m, e, hist_old, hist_new)
+                }),
+            },
         }
     }
+}
+
+/// First divided difference of `ℓ(x) = ½ ln x` (stable for close arguments).
+fn l1(a: f64, b: f64) -> f64 {
+    let d = a - b;
+    if d.abs() <= 1e-12 * a.abs().max(b.abs()) {
+        0.5 / (0.5 * (a + b))
+    } else {
+        0.5 * (d / b).ln_1p() / d
+    }
+}
+
+/// Second divided difference of `ℓ(x) = ½ ln x` (symmetric in its arguments).
+fn l2(x: f64, y: f64, z: f64) -> f64 {
+    let mut v = [x, y, z];
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    let gap = v[2] - v[0];
+    if gap <= 1e-4 * v[1] {
+        // Taylor about the mean: ℓ''/2 + ℓ'''/6 · Σ(v − c), ℓ'' = −1/(2c²), ℓ''' = 1/c³
+        let c = (v[0] + v[1] + v[2]) / 3.0;
+        -0.25 / (c * c) + (v[0] + v[1] + v[2] - 3.0 * c) / (6.0 * c * c * c)
+    } else {
+        (l1(v[0], v[1]) - l1(v[1], v[2])) / (v[0] - v[2])
+    }
+}
+
+/// Wraps a small-strain constitutive update `ε ↦ (σ, ℂ_σ)` into the Hencky-strain
+/// formulation of [`StrainMeasure::Logarithmic`]; returns `(S, ℂ)` for the right Cauchy–Green `c`.
+fn log_strain(
+    c: &Matrix3<f64>,
+    inner: impl FnOnce(&Matrix3<f64>) -> (Matrix3<f64>, Matrix6<f64>),
+) -> (Matrix3<f64>, Matrix6<f64>) {
+    let eig = c.symmetric_eigen();
+    let q = eig.eigenvectors;
+    let lam = eig.eigenvalues;
+    let mut f1 = Matrix3::zeros();
+    for a in 0..3 {
+        for b in 0..3 {
+            f1[(a, b)] = l1(lam[a], lam[b]);
+        }
+    }
+    let eh = q * Matrix3::from_diagonal(&lam.map(|x| 0.5 * x.ln())) * q.transpose();
+    let (t, ct) = inner(&eh);
+    let th = q.transpose() * t * q;
+    let df = |h: &Matrix3<f64>| -> Matrix3<f64> {
+        let hh = q.transpose() * h * q;
+        q * f1.component_mul(&hh) * q.transpose()
+    };
+    let s = df(&t) * 2.0;
+    let mut cv = Matrix6::zeros();
+    for col in 0..6 {
+        let (i, j) = VOIGT[col];
+        let mut h = Matrix3::zeros();
+        if i == j {
+            h[(i, i)] = 1.0;
+        } else {
+            h[(i, j)] = 0.5;
+            h[(j, i)] = 0.5;
+        }
+        // dE_H = Dℓ(C)[2H]; dT = ℂ_T : dE_H (engineering shear in Voigt)
+        let de = df(&(h * 2.0));
+        let dev = sym_to_voigt(&de);
+        let dv = [
+            dev[0],
+            dev[1],
+            dev[2],
+            2.0 * dev[3],
+            2.0 * dev[4],
+            2.0 * dev[5],
+        ];
+        let mut dt = [0.0; 6];
+        for r in 0..6 {
+            dt[r] = (0..6).map(|k| ct[(r, k)] * dv[k]).sum();
+        }
+        let term1 = df(&voigt_to_sym(&dt)) * 2.0;
+        // 2 D²ℓ(C)[T, 2H]
+        let hh = q.transpose() * (h * 2.0) * q;
+        let mut g = Matrix3::zeros();
+        for a in 0..3 {
+            for b in 0..3 {
+                let mut sum = 0.0;
+                for cc in 0..3 {
+                    sum += l2(lam[a], lam[cc], lam[b])
+                        * (th[(a, cc)] * hh[(cc, b)] + hh[(a, cc)] * th[(cc, b)]);
+                }
+                g[(a, b)] = sum;
+            }
+        }
+        let term2 = q * g * q.transpose() * 2.0;
+        let colv = sym_to_voigt(&(term1 + term2));
+        for r in 0..6 {
+            cv[(r, col)] = colv[r];
+        }
+    }
+    // symmetrize the round-off
+    let cs = (cv + cv.transpose()) * 0.5;
+    (s, cs)
 }
 
 fn moduli(e: f64, nu: f64) -> (f64, f64) {
@@ -414,7 +557,12 @@ fn store_ep(h: &mut History, ep: &Matrix3<f64>, alpha: f64) {
     h[6] = alpha;
 }
 
-fn j2_return(m: &J2Plastic, e: &Matrix3<f64>, old: &History, new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
+fn j2_return(
+    m: &J2Plastic,
+    e: &Matrix3<f64>,
+    old: &History,
+    new: &mut History,
+) -> (Matrix3<f64>, Matrix6<f64>) {
     let (lambda, mu) = lame(m.young, m.poisson);
     let kb = lambda + 2.0 * mu / 3.0;
     let ep = hist_ep(old);
@@ -443,7 +591,12 @@ fn j2_return(m: &J2Plastic, e: &Matrix3<f64>, old: &History, new: &mut History) 
     (s, c)
 }
 
-fn dp_return(m: &DruckerPrager, e: &Matrix3<f64>, old: &History, new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
+fn dp_return(
+    m: &DruckerPrager,
+    e: &Matrix3<f64>,
+    old: &History,
+    new: &mut History,
+) -> (Matrix3<f64>, Matrix6<f64>) {
     let (lambda, g) = lame(m.young, m.poisson);
     let kb = lambda + 2.0 * g / 3.0;
     let (eta, xi) = m.eta_xi();
@@ -479,7 +632,11 @@ fn dp_return(m: &DruckerPrager, e: &Matrix3<f64>, old: &History, new: &mut Histo
         (s, c)
     } else {
         // apex return (only reachable with η > 0)
-        let p = if eta > 0.0 { xi * m.cohesion / eta } else { p_tr };
+        let p = if eta > 0.0 {
+            xi * m.cohesion / eta
+        } else {
+            p_tr
+        };
         let s = id * p;
         // elastic strain = S / (3K) on the diagonal
         let ee_new = id * (p / (3.0 * kb));
@@ -556,7 +713,17 @@ impl LayeredMembrane {
     pub fn resultant_tangent(&self) -> nalgebra::Matrix3<f64> {
         let (e, nu, t) = (self.parent_young, self.parent_poisson, self.thickness);
         let f = e / (1.0 - nu * nu) * t;
-        let mut d = nalgebra::Matrix3::new(f, f * nu, 0.0, f * nu, f, 0.0, 0.0, 0.0, f * (1.0 - nu) / 2.0);
+        let mut d = nalgebra::Matrix3::new(
+            f,
+            f * nu,
+            0.0,
+            f * nu,
+            f,
+            0.0,
+            0.0,
+            0.0,
+            f * (1.0 - nu) / 2.0,
+        );
         for l in &self.layers {
             let (c, s) = (l.angle.cos(), l.angle.sin());
             // strain transformation to fibre axes: e' = T e (engineering shear)
@@ -579,7 +746,10 @@ impl LayeredMembrane {
 
     /// Membrane stress resultant `N` (2×2 PK2 per unit reference length) for the
     /// membrane right Cauchy–Green tensor `C` (2×2).
-    pub fn resultant(&self, c: &nalgebra::Matrix2<f64>) -> (nalgebra::Matrix2<f64>, nalgebra::Matrix3<f64>) {
+    pub fn resultant(
+        &self,
+        c: &nalgebra::Matrix2<f64>,
+    ) -> (nalgebra::Matrix2<f64>, nalgebra::Matrix3<f64>) {
         let d = self.resultant_tangent();
         let e = [0.5 * (c[(0, 0)] - 1.0), 0.5 * (c[(1, 1)] - 1.0), c[(0, 1)]];
         let n = d * nalgebra::Vector3::new(e[0], e[1], e[2]);
@@ -589,7 +759,13 @@ impl LayeredMembrane {
 
 /// First Piola–Kirchhoff stress `P = F S` (row-major 9-vector, index `3i + J`) and the first
 /// elasticity tensor `𝔸_(iJ)(kL) = δ_ik S_JL + Σ F_iI ℂ_IJKL F_kK` (9×9, row-major).
-pub fn first_pk(f: &Matrix3<f64>, s: &Matrix3<f64>, cv: &Matrix6<f64>, p: &mut [f64; 9], a: &mut [[f64; 9]; 9]) {
+pub fn first_pk(
+    f: &Matrix3<f64>,
+    s: &Matrix3<f64>,
+    cv: &Matrix6<f64>,
+    p: &mut [f64; 9],
+    a: &mut [[f64; 9]; 9],
+) {
     let fs = f * s;
     for i in 0..3 {
         for jj in 0..3 {
@@ -658,7 +834,11 @@ mod tests {
             let fm = sqrt_spd(&(em * 2.0 + Matrix3::identity()));
             let (sp, _) = mat.stress(&fp, hist, &mut h_new);
             let (sm, _) = mat.stress(&fm, hist, &mut h_new);
-            let col = (sym_to_voigt(&sp).iter().zip(sym_to_voigt(&sm).iter()).map(|(a, b)| (a - b) / (2.0 * h)).collect::<Vec<_>>());
+            let col: Vec<f64> = sym_to_voigt(&sp)
+                .iter()
+                .zip(sym_to_voigt(&sm).iter())
+                .map(|(a, b)| (a - b) / (2.0 * h))
+                .collect();
             for p in 0..6 {
                 err = err.max((col[p] - cv[(p, q)]).abs() / scale);
             }
@@ -675,7 +855,12 @@ mod tests {
     #[test]
     fn mooney_rivlin_small_strain_limit() {
         // at F = I + ε (small), S ≈ λ tr ε I + 2με with μ = 2(C10 + C01), λ = K − 2μ/3
-        let m = MooneyRivlin { c10: 0.67e6, c01: 2.46e6, bulk: 100e6, density: 1.0 };
+        let m = MooneyRivlin {
+            c10: 0.67e6,
+            c01: 2.46e6,
+            bulk: 100e6,
+            density: 1.0,
+        };
         let (_, cv) = mooney_rivlin(&m, &Matrix3::identity());
         let mu = 2.0 * (m.c10 + m.c01);
         let lam = m.bulk - 2.0 * mu / 3.0;
@@ -686,10 +871,48 @@ mod tests {
     #[test]
     fn material_tangents_match_finite_differences() {
         let f = Matrix3::new(1.05, 0.02, -0.01, 0.03, 0.97, 0.015, -0.02, 0.01, 1.02);
-        let mr = SolidMaterial::MooneyRivlin(MooneyRivlin { c10: 0.67e6, c01: 2.46e6, bulk: 500e6, density: 1.0 });
+        let mr = SolidMaterial::MooneyRivlin(MooneyRivlin {
+            c10: 0.67e6,
+            c01: 2.46e6,
+            bulk: 500e6,
+            density: 1.0,
+        });
         assert!(fd_check(&mr, &f, &[0.0; N_HIST]) < 1e-6);
-        let j2 = SolidMaterial::J2Plastic(J2Plastic { young: 20e6, poisson: 0.25, yield_stress: 16e3, hardening: 1e5, density: 1.0 });
-        assert!(fd_check(&j2, &f, &[0.0; N_HIST]) < 1e-6);
+        for strain in [StrainMeasure::GreenLagrange, StrainMeasure::Logarithmic] {
+            let j2 = SolidMaterial::J2Plastic(J2Plastic {
+                young: 20e6,
+                poisson: 0.25,
+                yield_stress: 16e3,
+                hardening: 1e5,
+                density: 1.0,
+                strain,
+            });
+            assert!(fd_check(&j2, &f, &[0.0; N_HIST]) < 1e-6, "{strain:?}");
+            // large strain
+            let fl = Matrix3::new(1.4, 0.2, -0.1, 0.1, 0.8, 0.15, -0.2, 0.1, 1.1);
+            assert!(
+                fd_check(&j2, &fl, &[0.0; N_HIST]) < 1e-6,
+                "{strain:?} large"
+            );
+            // coincident stretches (uniaxial): the divided differences take their limits
+            let fu = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.3, 0.9, 0.9));
+            assert!(
+                fd_check(&j2, &fu, &[0.0; N_HIST]) < 1e-6,
+                "{strain:?} uniaxial"
+            );
+        }
+        let le = SolidMaterial::J2Plastic(J2Plastic {
+            young: 20e6,
+            poisson: 0.25,
+            yield_stress: 1e12,
+            hardening: 0.0,
+            density: 1.0,
+            strain: StrainMeasure::Logarithmic,
+        });
+        assert!(
+            fd_check(&le, &Matrix3::identity(), &[0.0; N_HIST]) < 1e-6,
+            "identity"
+        );
         let dp = SolidMaterial::DruckerPrager(DruckerPrager {
             young: 20e6,
             poisson: 0.25,
@@ -697,6 +920,7 @@ mod tests {
             friction_angle: 0.5,
             matching: DpMatch::PlaneStrain,
             density: 1.0,
+            strain: StrainMeasure::Logarithmic,
         });
         let fc = Matrix3::new(0.98, 0.02, -0.01, 0.03, 0.97, 0.015, -0.02, 0.01, 0.985);
         assert!(fd_check(&dp, &fc, &[0.0; N_HIST]) < 1e-6);

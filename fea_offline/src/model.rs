@@ -75,10 +75,16 @@ impl Amplitude {
 /// What a section gives to its block.
 #[derive(Clone, Debug)]
 pub enum SectionKind {
-    Solid { material: SolidMaterial, formulation: Formulation },
+    Solid {
+        material: SolidMaterial,
+        formulation: Formulation,
+    },
     /// Membrane; fibre angles are measured from `direction` projected on the surface
     /// (the thesis's "R-axis"); for axisymmetric membranes from the meridian.
-    Membrane { material: LayeredMembrane, direction: [f64; 3] },
+    Membrane {
+        material: LayeredMembrane,
+        direction: [f64; 3],
+    },
 }
 
 /// Material and formulation of one element block.
@@ -93,10 +99,24 @@ pub struct Section {
 
 impl Section {
     pub fn solid(block: &str, material: SolidMaterial) -> Self {
-        Section { block: block.into(), kind: SectionKind::Solid { material, formulation: Formulation::FBar }, beta: 0.0 }
+        Section {
+            block: block.into(),
+            kind: SectionKind::Solid {
+                material,
+                formulation: Formulation::FBar,
+            },
+            beta: 0.0,
+        }
     }
     pub fn membrane(block: &str, material: LayeredMembrane, direction: [f64; 3]) -> Self {
-        Section { block: block.into(), kind: SectionKind::Membrane { material, direction }, beta: 0.0 }
+        Section {
+            block: block.into(),
+            kind: SectionKind::Membrane {
+                material,
+                direction,
+            },
+            beta: 0.0,
+        }
     }
     pub fn with_formulation(mut self, f: Formulation) -> Self {
         if let SectionKind::Solid { formulation, .. } = &mut self.kind {
@@ -159,13 +179,28 @@ pub struct RigidBody {
 #[derive(Clone, Debug)]
 pub enum Load {
     /// Dead force `force` on each node of `nodes`.
-    Nodal { nodes: Vec<usize>, force: [f64; 3], amplitude: Amplitude },
+    Nodal {
+        nodes: Vec<usize>,
+        force: [f64; 3],
+        amplitude: Amplitude,
+    },
     /// Follower pressure on faces (positive pushes against the face normal).
-    Pressure { faces: Vec<Vec<usize>>, pressure: f64, amplitude: Amplitude },
+    Pressure {
+        faces: Vec<Vec<usize>>,
+        pressure: f64,
+        amplitude: Amplitude,
+    },
     /// Body force from a gravitational acceleration.
-    Gravity { acceleration: [f64; 3], amplitude: Amplitude },
+    Gravity {
+        acceleration: [f64; 3],
+        amplitude: Amplitude,
+    },
     /// Generalized force on a rigid body `(F_x, F_y, F_z, M_axis)`.
-    RigidBody { body: usize, force: [f64; 4], amplitude: Amplitude },
+    RigidBody {
+        body: usize,
+        force: [f64; 4],
+        amplitude: Amplitude,
+    },
 }
 
 /// Linear spring/dashpot between node `a` and node `b` (or the ground), per global component.
@@ -253,56 +288,129 @@ impl Model {
     pub fn fix(&mut self, set: &str, comps: &[usize]) -> Result<&mut Self> {
         let nodes = self.mesh.node_set(set)?.to_vec();
         for &c in comps {
-            self.dirichlet.push(Dirichlet { nodes: nodes.clone(), component: c, value: 0.0, amplitude: Amplitude::Constant });
+            self.dirichlet.push(Dirichlet {
+                nodes: nodes.clone(),
+                component: c,
+                value: 0.0,
+                amplitude: Amplitude::Constant,
+            });
         }
         Ok(self)
     }
 
     /// Prescribes `u_c = value · amp(t)` on a node set.
-    pub fn prescribe(&mut self, set: &str, comp: usize, value: f64, amplitude: Amplitude) -> Result<&mut Self> {
+    pub fn prescribe(
+        &mut self,
+        set: &str,
+        comp: usize,
+        value: f64,
+        amplitude: Amplitude,
+    ) -> Result<&mut Self> {
         let nodes = self.mesh.node_set(set)?.to_vec();
-        self.dirichlet.push(Dirichlet { nodes, component: comp, value, amplitude });
+        self.dirichlet.push(Dirichlet {
+            nodes,
+            component: comp,
+            value,
+            amplitude,
+        });
         Ok(self)
     }
 
     /// Follower pressure on a named surface.
     pub fn pressure(&mut self, surface: &str, p: f64, amplitude: Amplitude) -> Result<&mut Self> {
         let faces = self.mesh.surface(surface)?.to_vec();
-        self.loads.push(Load::Pressure { faces, pressure: p, amplitude });
+        self.loads.push(Load::Pressure {
+            faces,
+            pressure: p,
+            amplitude,
+        });
         Ok(self)
     }
 
     /// Total force `total` spread equally on the nodes of a set.
-    pub fn nodal_force_total(&mut self, set: &str, total: [f64; 3], amplitude: Amplitude) -> Result<&mut Self> {
+    pub fn nodal_force_total(
+        &mut self,
+        set: &str,
+        total: [f64; 3],
+        amplitude: Amplitude,
+    ) -> Result<&mut Self> {
         let nodes = self.mesh.node_set(set)?.to_vec();
         let n = nodes.len() as f64;
-        self.loads.push(Load::Nodal { nodes, force: [total[0] / n, total[1] / n, total[2] / n], amplitude });
+        self.loads.push(Load::Nodal {
+            nodes,
+            force: [total[0] / n, total[1] / n, total[2] / n],
+            amplitude,
+        });
         Ok(self)
     }
 
     /// Adds a rigid body on a node set; returns its index.
-    pub fn rigid_body(&mut self, name: &str, set: &str, center: [f64; 3], free_translation: [bool; 3], rotation_axis: Option<[f64; 3]>) -> Result<usize> {
+    pub fn rigid_body(
+        &mut self,
+        name: &str,
+        set: &str,
+        center: [f64; 3],
+        free_translation: [bool; 3],
+        rotation_axis: Option<[f64; 3]>,
+    ) -> Result<usize> {
         let nodes = self.mesh.node_set(set)?.to_vec();
-        self.rigid_bodies.push(RigidBody { name: name.into(), nodes, center, free_translation, rotation_axis, mass: 0.0, inertia: 0.0 });
+        self.rigid_bodies.push(RigidBody {
+            name: name.into(),
+            nodes,
+            center,
+            free_translation,
+            rotation_axis,
+            mass: 0.0,
+            inertia: 0.0,
+        });
         Ok(self.rigid_bodies.len() - 1)
     }
 
     /// Contact of the nodes of `slave_surface` (tributary areas from its faces) against a
     /// rigid surface.
-    pub fn contact_rigid(&mut self, name: &str, slave_surface: &str, surface: RigidSurface, law: ContactLaw) -> Result<&mut Self> {
+    pub fn contact_rigid(
+        &mut self,
+        name: &str,
+        slave_surface: &str,
+        surface: RigidSurface,
+        law: ContactLaw,
+    ) -> Result<&mut Self> {
         let (nodes, areas) = self.slave_areas(slave_surface)?;
-        self.contacts.push(Contact { name: name.into(), slave_nodes: nodes, slave_areas: areas, target: ContactTarget::Rigid(surface), law, search_depth: f64::INFINITY });
+        self.contacts.push(Contact {
+            name: name.into(),
+            slave_nodes: nodes,
+            slave_areas: areas,
+            target: ContactTarget::Rigid(surface),
+            law,
+            search_depth: f64::INFINITY,
+        });
         Ok(self)
     }
 
     /// Node-to-segment contact of `slave_surface` nodes against the faces of `master_surface`.
-    pub fn contact_deformable(&mut self, name: &str, slave_surface: &str, master_surface: &str, law: ContactLaw, search_depth: f64) -> Result<&mut Self> {
+    pub fn contact_deformable(
+        &mut self,
+        name: &str,
+        slave_surface: &str,
+        master_surface: &str,
+        law: ContactLaw,
+        search_depth: f64,
+    ) -> Result<&mut Self> {
         let (nodes, areas) = self.slave_areas(slave_surface)?;
         let master = MasterSurface::from_faces(self.mesh.surface(master_surface)?);
         if self.mesh.dim != Dim::ThreeD {
-            return Err(FeError::InvalidModel("node-to-segment contact is implemented for 3D meshes".into()));
+            return Err(FeError::InvalidModel(
+                "node-to-segment contact is implemented for 3D meshes".into(),
+            ));
         }
-        self.contacts.push(Contact { name: name.into(), slave_nodes: nodes, slave_areas: areas, target: ContactTarget::Deformable(master), law, search_depth });
+        self.contacts.push(Contact {
+            name: name.into(),
+            slave_nodes: nodes,
+            slave_areas: areas,
+            target: ContactTarget::Deformable(master),
+            law,
+            search_depth,
+        });
         Ok(self)
     }
 
@@ -318,7 +426,10 @@ impl Model {
                 *area.entry(n).or_insert(0.0) += a[k];
             }
         }
-        Ok((area.keys().copied().collect(), area.values().copied().collect()))
+        Ok((
+            area.keys().copied().collect(),
+            area.values().copied().collect(),
+        ))
     }
 
     /// Checks the model (sections cover blocks, materials valid, sets in range).
@@ -327,7 +438,10 @@ impl Model {
         for b in &self.mesh.blocks {
             let n = self.sections.iter().filter(|s| s.block == b.name).count();
             if n != 1 {
-                return Err(FeError::InvalidModel(format!("block `{}` has {n} sections (needs exactly one)", b.name)));
+                return Err(FeError::InvalidModel(format!(
+                    "block `{}` has {n} sections (needs exactly one)",
+                    b.name
+                )));
             }
         }
         for s in &self.sections {
@@ -336,34 +450,51 @@ impl Model {
             match &s.kind {
                 SectionKind::Solid { material, .. } => {
                     if kind.is_membrane() {
-                        return Err(FeError::InvalidModel(format!("block `{}` holds membranes but has a solid section", s.block)));
+                        return Err(FeError::InvalidModel(format!(
+                            "block `{}` holds membranes but has a solid section",
+                            s.block
+                        )));
                     }
                     material.validate(&s.block)?;
                 }
                 SectionKind::Membrane { material, .. } => {
                     if !kind.is_membrane() {
-                        return Err(FeError::InvalidModel(format!("block `{}` holds solids but has a membrane section", s.block)));
+                        return Err(FeError::InvalidModel(format!(
+                            "block `{}` holds solids but has a membrane section",
+                            s.block
+                        )));
                     }
                     material.validate(&s.block)?;
                 }
             }
             if !(s.beta >= 0.0) {
-                return Err(FeError::InvalidModel(format!("section `{}`: damping beta = {} must be >= 0", s.block, s.beta)));
+                return Err(FeError::InvalidModel(format!(
+                    "section `{}`: damping beta = {} must be >= 0",
+                    s.block, s.beta
+                )));
             }
         }
         let nn = self.mesh.n_nodes();
         let ndf = self.ndf();
         for d in &self.dirichlet {
             if d.component >= ndf {
-                return Err(FeError::InvalidModel(format!("prescribed component {} but nodes have {ndf} DOFs", d.component)));
+                return Err(FeError::InvalidModel(format!(
+                    "prescribed component {} but nodes have {ndf} DOFs",
+                    d.component
+                )));
             }
             if let Some(&n) = d.nodes.iter().find(|&&n| n >= nn) {
-                return Err(FeError::InvalidModel(format!("prescribed node {n} does not exist")));
+                return Err(FeError::InvalidModel(format!(
+                    "prescribed node {n} does not exist"
+                )));
             }
         }
         for c in &self.contacts {
             if c.law.penalty_normal <= 0.0 || c.law.penalty_tangent < 0.0 || c.law.friction < 0.0 {
-                return Err(FeError::InvalidModel(format!("contact `{}`: penalties must be positive and μ ≥ 0", c.name)));
+                return Err(FeError::InvalidModel(format!(
+                    "contact `{}`: penalties must be positive and μ ≥ 0",
+                    c.name
+                )));
             }
         }
         Ok(())

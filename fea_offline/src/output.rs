@@ -23,7 +23,10 @@ fn vtk_type(k: ElementKind) -> u8 {
 }
 
 fn io_err(path: &Path, e: std::io::Error) -> FeError {
-    FeError::Io { path: path.display().to_string(), source: e }
+    FeError::Io {
+        path: path.display().to_string(),
+        source: e,
+    }
 }
 
 /// Extra point field: name, components, values (`n_nodes × components`).
@@ -41,7 +44,9 @@ pub fn write_vtu(path: &Path, sim: &Simulation, extra: &[PointField<'_>]) -> Res
     let mut s = String::with_capacity(64 * (nn + ne));
     s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
     let _ = writeln!(s, "<Piece NumberOfPoints=\"{nn}\" NumberOfCells=\"{ne}\">");
-    s.push_str("<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+    s.push_str(
+        "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+    );
     for x in &mesh.nodes {
         let _ = writeln!(s, "{:e} {:e} {:e}", x[0], x[1], x[2]);
     }
@@ -70,7 +75,10 @@ pub fn write_vtu(path: &Path, sim: &Simulation, extra: &[PointField<'_>]) -> Res
     }
     s.push_str("\n</DataArray>\n</Cells>\n<PointData Vectors=\"displacement\">\n");
     let vec3 = |s: &mut String, name: &str, v: &[f64], ndf: usize| {
-        let _ = writeln!(s, "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"3\" format=\"ascii\">");
+        let _ = writeln!(
+            s,
+            "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"3\" format=\"ascii\">"
+        );
         for n in 0..nn {
             let mut c = [0.0; 3];
             c[..ndf].copy_from_slice(&v[n * ndf..n * ndf + ndf]);
@@ -83,7 +91,11 @@ pub fn write_vtu(path: &Path, sim: &Simulation, extra: &[PointField<'_>]) -> Res
     vec3(&mut s, "velocity", &sim.state.v, ndf);
     vec3(&mut s, "residual_force", &sim.residual, ndf);
     for f in extra {
-        let _ = writeln!(s, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">", f.name, f.components);
+        let _ = writeln!(
+            s,
+            "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">",
+            f.name, f.components
+        );
         for v in f.values {
             let _ = write!(s, "{v:e} ");
         }
@@ -99,29 +111,56 @@ pub fn write_vtu(path: &Path, sim: &Simulation, extra: &[PointField<'_>]) -> Res
         let st = sim.element_stress(bi);
         for (sv, eps) in st.iter().take(b.len()) {
             let _ = write!(block, "{bi} ");
-            let _ = writeln!(stress, "{:e} {:e} {:e} {:e} {:e} {:e}", sv[0], sv[1], sv[2], sv[3], sv[4], sv[5]);
+            let _ = writeln!(
+                stress,
+                "{:e} {:e} {:e} {:e} {:e} {:e}",
+                sv[0], sv[1], sv[2], sv[3], sv[4], sv[5]
+            );
             let p = (sv[0] + sv[1] + sv[2]) / 3.0;
             let d = [sv[0] - p, sv[1] - p, sv[2] - p];
-            let j2 = 0.5 * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) + sv[3] * sv[3] + sv[4] * sv[4] + sv[5] * sv[5];
+            let j2 = 0.5 * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+                + sv[3] * sv[3]
+                + sv[4] * sv[4]
+                + sv[5] * sv[5];
             let _ = write!(vm, "{:e} ", (3.0 * j2).sqrt());
             let _ = write!(pr, "{:e} ", -p);
             let _ = write!(ep, "{eps:e} ");
         }
     }
-    let _ = write!(s, "<DataArray type=\"Int32\" Name=\"block\" format=\"ascii\">\n{block}\n</DataArray>\n");
-    let _ = write!(s, "<DataArray type=\"Float64\" Name=\"stress\" NumberOfComponents=\"6\" format=\"ascii\">\n{stress}</DataArray>\n");
-    let _ = write!(s, "<DataArray type=\"Float64\" Name=\"von_mises\" format=\"ascii\">\n{vm}\n</DataArray>\n");
-    let _ = write!(s, "<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n{pr}\n</DataArray>\n");
-    let _ = write!(s, "<DataArray type=\"Float64\" Name=\"eq_plastic_strain\" format=\"ascii\">\n{ep}\n</DataArray>\n");
+    let _ = write!(
+        s,
+        "<DataArray type=\"Int32\" Name=\"block\" format=\"ascii\">\n{block}\n</DataArray>\n"
+    );
+    let _ = write!(
+        s,
+        "<DataArray type=\"Float64\" Name=\"stress\" NumberOfComponents=\"6\" format=\"ascii\">\n{stress}</DataArray>\n"
+    );
+    let _ = write!(
+        s,
+        "<DataArray type=\"Float64\" Name=\"von_mises\" format=\"ascii\">\n{vm}\n</DataArray>\n"
+    );
+    let _ = write!(
+        s,
+        "<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n{pr}\n</DataArray>\n"
+    );
+    let _ = write!(
+        s,
+        "<DataArray type=\"Float64\" Name=\"eq_plastic_strain\" format=\"ascii\">\n{ep}\n</DataArray>\n"
+    );
     s.push_str("</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
     std::fs::write(path, s).map_err(|e| io_err(path, e))
 }
 
 /// Writes a ParaView collection (`.pvd`) of `(time, file)` entries.
 pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<()> {
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
+    );
     for (t, f) in entries {
-        let _ = writeln!(s, "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{f}\"/>");
+        let _ = writeln!(
+            s,
+            "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{f}\"/>"
+        );
     }
     s.push_str("</Collection>\n</VTKFile>\n");
     std::fs::write(path, s).map_err(|e| io_err(path, e))
@@ -140,7 +179,14 @@ mod tests {
         let l = linspace(0.0, 1.0, 2);
         let mesh = Mesh::hex_grid(&l, &l, &l, "b");
         let mut model = Model::new(mesh);
-        model.add_section(Section::solid("b", SolidMaterial::LinearElastic(LinearElastic { young: 1e6, poisson: 0.3, density: 1.0 })));
+        model.add_section(Section::solid(
+            "b",
+            SolidMaterial::LinearElastic(LinearElastic {
+                young: 1e6,
+                poisson: 0.3,
+                density: 1.0,
+            }),
+        ));
         model.fix("xmin", &[0, 1, 2]).unwrap();
         let sim = crate::Simulation::new(model, SolverOptions::default()).unwrap();
         let dir = std::env::temp_dir().join(format!("fea_vtu_{}", std::process::id()));
@@ -150,9 +196,21 @@ mod tests {
         let text = std::fs::read_to_string(&p).unwrap();
         assert!(text.contains("NumberOfPoints=\"27\" NumberOfCells=\"8\""));
         // 8 hex cells of type 12
-        let types = text.split("Name=\"types\" format=\"ascii\">").nth(1).unwrap().split("</DataArray>").next().unwrap();
+        let types = text
+            .split("Name=\"types\" format=\"ascii\">")
+            .nth(1)
+            .unwrap()
+            .split("</DataArray>")
+            .next()
+            .unwrap();
         assert_eq!(types.split_whitespace().filter(|t| *t == "12").count(), 8);
-        let offs = text.split("Name=\"offsets\" format=\"ascii\">").nth(1).unwrap().split("</DataArray>").next().unwrap();
+        let offs = text
+            .split("Name=\"offsets\" format=\"ascii\">")
+            .nth(1)
+            .unwrap()
+            .split("</DataArray>")
+            .next()
+            .unwrap();
         assert_eq!(offs.split_whitespace().last().unwrap(), "64");
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -8,8 +8,11 @@
 //! none for a prescribed DOF. Element quantities are assembled through these links:
 //! `R = Tᵀ r`, `K = Tᵀ k T + Σ_i r_i · ∂²u_i/∂θ²` (the last term exact for one fixed axis).
 
-use crate::contact::{SlaveState, node_rigid, node_segment, closest_triangle};
-use crate::element::{GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidScratch, membrane_element, membrane_mass, pressure_face, solid_element, solid_mass};
+use crate::contact::{SlaveState, closest_triangle, node_rigid, node_segment};
+use crate::element::{
+    GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidScratch, membrane_element,
+    membrane_mass, pressure_face, solid_element, solid_mass,
+};
 use crate::error::{FeError, Result};
 use crate::material::{History, N_HIST};
 use crate::mesh::{Dim, ElementKind};
@@ -59,7 +62,11 @@ pub(crate) struct Links {
 
 impl Links {
     fn one(eq: usize) -> Self {
-        Links { n: 1, eq: [eq as u32, 0, 0, 0], c: [1.0, 0.0, 0.0, 0.0] }
+        Links {
+            n: 1,
+            eq: [eq as u32, 0, 0, 0],
+            c: [1.0, 0.0, 0.0, 0.0],
+        }
     }
 }
 
@@ -108,7 +115,12 @@ pub(crate) struct Coeffs {
 
 impl Coeffs {
     pub fn stat() -> Self {
-        Coeffs { cm: 0.0, ck: 1.0, cc: 0.0, dynamic: false }
+        Coeffs {
+            cm: 0.0,
+            ck: 1.0,
+            cc: 0.0,
+            dynamic: false,
+        }
     }
 }
 
@@ -133,7 +145,6 @@ pub struct Simulation {
     presc: Vec<(usize, PrescSrc)>,
     pub(crate) rigid_eq: Vec<[Option<usize>; 4]>,
     pub(crate) n_eq: usize,
-    pub(crate) n_free: usize,
     pub(crate) blocks: Vec<BlockData>,
     /// Converged state.
     pub state: State,
@@ -152,6 +163,9 @@ pub struct Simulation {
     extra_pairs: Vec<(usize, usize)>,
     /// Counters: assemblies, factorizations, symbolic factorizations.
     pub stats: Stats,
+    /// Round-off level of the internal forces, `10³ ε_mach · max(modulus · element area)`:
+    /// residuals below it count as converged whatever the load level.
+    pub(crate) force_floor: f64,
 }
 
 /// Work counters.
@@ -177,10 +191,14 @@ impl Simulation {
         let mut presc = Vec::new();
         let mut owner: Vec<Option<String>> = vec![None; ndof];
         let claim = |d: usize, what: String, owner: &mut Vec<Option<String>>| -> Result<()> {
-            if let Some(o) = &owner[d] {
-                if *o != what {
-                    return Err(FeError::InvalidModel(format!("node {} component {} is constrained twice ({o} and {what})", d / ndf, d % ndf)));
-                }
+            if let Some(o) = &owner[d]
+                && *o != what
+            {
+                return Err(FeError::InvalidModel(format!(
+                    "node {} component {} is constrained twice ({o} and {what})",
+                    d / ndf,
+                    d % ndf
+                )));
             }
             owner[d] = Some(what);
             Ok(())
@@ -209,11 +227,17 @@ impl Simulation {
         }
         for (b, rb) in model.rigid_bodies.iter().enumerate() {
             if ndf != 3 && rb.rotation_axis.is_some() {
-                return Err(FeError::InvalidModel(format!("rigid body `{}`: rotations need a 3D model", rb.name)));
+                return Err(FeError::InvalidModel(format!(
+                    "rigid body `{}`: rotations need a 3D model",
+                    rb.name
+                )));
             }
             for &n in &rb.nodes {
                 if n >= nn {
-                    return Err(FeError::InvalidModel(format!("rigid body `{}`: node {n} does not exist", rb.name)));
+                    return Err(FeError::InvalidModel(format!(
+                        "rigid body `{}`: node {n} does not exist",
+                        rb.name
+                    )));
                 }
                 for c in 0..ndf {
                     let d = n * ndf + c;
@@ -224,7 +248,9 @@ impl Simulation {
         }
         for &(s, m) in &model.ties {
             if s >= nn || m >= nn {
-                return Err(FeError::InvalidModel(format!("tie ({s}, {m}): node does not exist")));
+                return Err(FeError::InvalidModel(format!(
+                    "tie ({s}, {m}): node does not exist"
+                )));
             }
             for c in 0..ndf {
                 let d = s * ndf + c;
@@ -233,10 +259,13 @@ impl Simulation {
             }
         }
         for d in 0..ndof {
-            if let DofKind::Tied(t) = kinds[d] {
-                if matches!(kinds[t], DofKind::Tied(_)) {
-                    return Err(FeError::InvalidModel(format!("tie chain at node {}: a tie master is itself tied", d / ndf)));
-                }
+            if let DofKind::Tied(t) = kinds[d]
+                && matches!(kinds[t], DofKind::Tied(_))
+            {
+                return Err(FeError::InvalidModel(format!(
+                    "tie chain at node {}: a tie master is itself tied",
+                    d / ndf
+                )));
             }
         }
         // number equations
@@ -247,7 +276,6 @@ impl Simulation {
                 n_eq += 1;
             }
         }
-        let n_free = n_eq;
         let mut rigid_eq = Vec::new();
         for rb in &model.rigid_bodies {
             let mut e = [None; 4];
@@ -269,7 +297,11 @@ impl Simulation {
         // element blocks
         let mut blocks = Vec::new();
         for (bi, b) in model.mesh.blocks.iter().enumerate() {
-            let si = model.sections.iter().position(|s| s.block == b.name).unwrap();
+            let si = model
+                .sections
+                .iter()
+                .position(|s| s.block == b.name)
+                .unwrap();
             let sec = &model.sections[si];
             let mut geoms = Vec::with_capacity(b.len());
             let nd = b.kind.nodes() * ndf;
@@ -279,9 +311,16 @@ impl Simulation {
                 let x: Vec<[f64; 3]> = el.iter().map(|&n| model.mesh.nodes[n]).collect();
                 let g = match &sec.kind {
                     SectionKind::Solid { .. } => SolidGeom::new(b.kind, &x).map(ElemGeom::Solid),
-                    SectionKind::Membrane { direction, .. } => MembraneGeom::new(b.kind, &x, *direction).map(ElemGeom::Membrane),
+                    SectionKind::Membrane { direction, .. } => {
+                        MembraneGeom::new(b.kind, &x, *direction).map(ElemGeom::Membrane)
+                    }
                 };
-                let g = g.map_err(|Inverted { det }| FeError::InvalidMesh(format!("block `{}` element {e}: degenerate or inverted (Jacobian {det:.3e})", b.name)))?;
+                let g = g.map_err(|Inverted { det }| {
+                    FeError::InvalidMesh(format!(
+                        "block `{}` element {e}: degenerate or inverted (Jacobian {det:.3e})",
+                        b.name
+                    ))
+                })?;
                 geoms.push(g);
                 for &n in el {
                     for c in 0..ndf {
@@ -319,7 +358,11 @@ impl Simulation {
             qv: vec![[0.0; 4]; nb],
             qa: vec![[0.0; 4]; nb],
         };
-        let contact_state = model.contacts.iter().map(|c| vec![SlaveState::default(); c.slave_nodes.len()]).collect();
+        let contact_state = model
+            .contacts
+            .iter()
+            .map(|c| vec![SlaveState::default(); c.slave_nodes.len()])
+            .collect();
         let mut sim = Simulation {
             options,
             ndf,
@@ -327,23 +370,35 @@ impl Simulation {
             presc,
             rigid_eq,
             n_eq,
-            n_free,
             blocks,
             trial: state.clone(),
             state,
             contact_state,
-            pattern: Arc::new(SparsePattern { n: 0, col_ptr: vec![0], row_idx: vec![] }),
+            pattern: Arc::new(SparsePattern {
+                n: 0,
+                col_ptr: vec![0],
+                row_idx: vec![],
+            }),
             symbolic: None,
             numeric: None,
-            kmat: SymMatrix { pattern: Arc::new(SparsePattern { n: 0, col_ptr: vec![0], row_idx: vec![] }), values: vec![] },
+            kmat: SymMatrix {
+                pattern: Arc::new(SparsePattern {
+                    n: 0,
+                    col_ptr: vec![0],
+                    row_idx: vec![],
+                }),
+                values: vec![],
+            },
             links: vec![Links::default(); ndof],
             residual: vec![0.0; ndof],
             g_committed: vec![0.0; ndof + 4 * nb],
             base_groups: Vec::new(),
             extra_pairs: Vec::new(),
             stats: Stats::default(),
+            force_floor: 0.0,
             model,
         };
+        sim.force_floor = sim.compute_force_floor();
         sim.build_base_groups();
         sim.rebuild_pattern()?;
         // the initial state satisfies the prescribed values at t = 0
@@ -355,6 +410,28 @@ impl Simulation {
         sim.state = st;
         sim.trial = sim.state.clone();
         Ok(sim)
+    }
+
+    fn compute_force_floor(&self) -> f64 {
+        let mut f: f64 = 0.0;
+        for b in &self.blocks {
+            let sec = &self.model.sections[b.section];
+            for g in &b.geoms {
+                let v = match (g, &sec.kind) {
+                    (ElemGeom::Solid(g), SectionKind::Solid { material, .. }) => {
+                        let (mu, k) = material.small_strain_moduli();
+                        (3.0 * k).max(2.0 * mu) * g.volume().abs().powf(2.0 / 3.0)
+                    }
+                    (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
+                        let d = material.resultant_tangent();
+                        d[(0, 0)].max(d[(1, 1)]) * g.area().abs().sqrt()
+                    }
+                    _ => 0.0,
+                };
+                f = f.max(v);
+            }
+        }
+        1e3 * f64::EPSILON * f
     }
 
     /// Number of equations.
@@ -372,6 +449,38 @@ impl Simulation {
         self.ndf
     }
 
+    /// Human-readable name of equation `eq` (node and component, or rigid-body coordinate).
+    pub fn equation_name(&self, eq: usize) -> String {
+        for (d, k) in self.kinds.iter().enumerate() {
+            if *k == DofKind::Free(eq) {
+                return format!("node {} component {}", d / self.ndf, d % self.ndf);
+            }
+        }
+        for (b, eqs) in self.rigid_eq.iter().enumerate() {
+            for (k, e) in eqs.iter().enumerate() {
+                if *e == Some(eq) {
+                    return format!(
+                        "rigid body `{}` coordinate {}",
+                        self.model.rigid_bodies[b].name,
+                        ["T_x", "T_y", "T_z", "θ"][k]
+                    );
+                }
+            }
+        }
+        format!("equation {eq}")
+    }
+
+    /// Explanation appended to a failure when the tangent was not positive definite.
+    pub(crate) fn indefinite_note(&self) -> String {
+        match self.numeric.as_ref().and_then(|n| n.non_positive_pivot()) {
+            Some(eq) => format!(
+                "; the tangent is not positive definite (first non-positive pivot at {}): an unsupported rigid-body mode, buckling or a material instability",
+                self.equation_name(eq)
+            ),
+            None => String::new(),
+        }
+    }
+
     /// Equations each node DOF of a rigid body may link to.
     fn static_eqs(&self, d: usize) -> Vec<usize> {
         match self.kinds[d] {
@@ -386,7 +495,10 @@ impl Simulation {
         let mut groups = Vec::new();
         for b in &self.blocks {
             for e in 0..b.geoms.len() {
-                let mut g: Vec<usize> = b.dofs[e * b.nd..(e + 1) * b.nd].iter().flat_map(|&d| self.static_eqs(d)).collect();
+                let mut g: Vec<usize> = b.dofs[e * b.nd..(e + 1) * b.nd]
+                    .iter()
+                    .flat_map(|&d| self.static_eqs(d))
+                    .collect();
                 g.sort_unstable();
                 g.dedup();
                 groups.push(g);
@@ -394,13 +506,17 @@ impl Simulation {
         }
         let ndf = self.ndf;
         for n in 0..self.model.mesh.n_nodes() {
-            let mut g: Vec<usize> = (0..ndf).flat_map(|c| self.static_eqs(n * ndf + c)).collect();
+            let mut g: Vec<usize> = (0..ndf)
+                .flat_map(|c| self.static_eqs(n * ndf + c))
+                .collect();
             g.sort_unstable();
             g.dedup();
             groups.push(g);
         }
         for s in &self.model.springs {
-            let mut g: Vec<usize> = (0..ndf).flat_map(|c| self.static_eqs(s.a * ndf + c)).collect();
+            let mut g: Vec<usize> = (0..ndf)
+                .flat_map(|c| self.static_eqs(s.a * ndf + c))
+                .collect();
             if let Some(b) = s.b {
                 g.extend((0..ndf).flat_map(|c| self.static_eqs(b * ndf + c)));
             }
@@ -415,7 +531,11 @@ impl Simulation {
     }
 
     pub(crate) fn rebuild_pattern(&mut self) -> Result<()> {
-        let p = SparsePattern::from_groups(self.n_eq, self.base_groups.iter().map(|g| g.as_slice()), &self.extra_pairs);
+        let p = SparsePattern::from_groups(
+            self.n_eq,
+            self.base_groups.iter().map(|g| g.as_slice()),
+            &self.extra_pairs,
+        );
         self.pattern = Arc::new(p);
         self.kmat = SymMatrix::zeros(self.pattern.clone());
         let sym = SymbolicFactor::new(self.pattern.clone(), &self.options.ordering)?;
@@ -441,9 +561,14 @@ impl Simulation {
                     let s = m.translation_amplitude.at(t);
                     let ang = m.angle * m.angle_amplitude.at(t);
                     let x = self.model.mesh.nodes[n];
-                    let r0 = Vector3::new(x[0] - m.center[0], x[1] - m.center[1], x[2] - m.center[2]);
+                    let r0 =
+                        Vector3::new(x[0] - m.center[0], x[1] - m.center[1], x[2] - m.center[2]);
                     let ax = Vector3::from(m.axis);
-                    let rot = if ax.norm() > 0.0 && ang != 0.0 { Rotation3::from_axis_angle(&Unit::new_normalize(ax), ang) * r0 - r0 } else { Vector3::zeros() };
+                    let rot = if ax.norm() > 0.0 && ang != 0.0 {
+                        Rotation3::from_axis_angle(&Unit::new_normalize(ax), ang) * r0 - r0
+                    } else {
+                        Vector3::zeros()
+                    };
                     m.translation[c] * s + rot[c]
                 }
             };
@@ -454,7 +579,11 @@ impl Simulation {
     fn rigid_arm(&self, b: usize, node: usize, theta: f64) -> (Vector3<f64>, Vector3<f64>) {
         let rb = &self.model.rigid_bodies[b];
         let x = self.model.mesh.nodes[node];
-        let r0 = Vector3::new(x[0] - rb.center[0], x[1] - rb.center[1], x[2] - rb.center[2]);
+        let r0 = Vector3::new(
+            x[0] - rb.center[0],
+            x[1] - rb.center[1],
+            x[2] - rb.center[2],
+        );
         match rb.rotation_axis {
             Some(a) => {
                 let ax = Unit::new_normalize(Vector3::from(a));
@@ -474,7 +603,11 @@ impl Simulation {
             for &n in &rb.nodes {
                 let (arm, ax) = self.rigid_arm(b, n, q[3]);
                 let x = self.model.mesh.nodes[n];
-                let r0 = Vector3::new(x[0] - rb.center[0], x[1] - rb.center[1], x[2] - rb.center[2]);
+                let r0 = Vector3::new(
+                    x[0] - rb.center[0],
+                    x[1] - rb.center[1],
+                    x[2] - rb.center[2],
+                );
                 let t1 = ax.cross(&arm);
                 let t2 = ax.cross(&t1);
                 for c in 0..ndf {
@@ -523,12 +656,12 @@ impl Simulation {
                     let t1 = ax.cross(&arm);
                     let mut l = Links::default();
                     for k in 0..3 {
-                        if let Some(e) = self.rigid_eq[b][k] {
-                            if k == c {
-                                l.eq[l.n as usize] = e as u32;
-                                l.c[l.n as usize] = 1.0;
-                                l.n += 1;
-                            }
+                        if let Some(e) = self.rigid_eq[b][k]
+                            && k == c
+                        {
+                            l.eq[l.n as usize] = e as u32;
+                            l.c[l.n as usize] = 1.0;
+                            l.n += 1;
                         }
                     }
                     if let Some(e) = self.rigid_eq[b][3] {
@@ -555,22 +688,42 @@ impl Simulation {
     pub(crate) fn eq_to_node(&self, x: &[f64]) -> Vec<f64> {
         self.links
             .iter()
-            .map(|l| (0..l.n as usize).map(|k| l.c[k] * x[l.eq[k] as usize]).sum())
+            .map(|l| {
+                (0..l.n as usize)
+                    .map(|k| l.c[k] * x[l.eq[k] as usize])
+                    .sum()
+            })
             .collect()
     }
 
     /// Assembles the residual (and the tangent into `self.kmat` if `need_k`) at state `st`.
     /// `du_p`: prescribed increments for the predictor product `K_fp Δu_p`.
-    pub(crate) fn assemble(&mut self, st: &State, co: Coeffs, need_k: bool, du_p: Option<&[f64]>, g_old: Option<&[f64]>) -> Result<Assembled> {
+    pub(crate) fn assemble(
+        &mut self,
+        st: &State,
+        co: Coeffs,
+        need_k: bool,
+        du_p: Option<&[f64]>,
+        g_old: Option<&[f64]>,
+    ) -> Result<Assembled> {
         self.stats.assemblies += 1;
         let t = st.time;
         let ndf = self.ndf;
         let ndof = self.kinds.len();
         let axi = self.model.mesh.dim == Dim::Axisymmetric;
         self.compute_links(st);
-        let want_k_elem = need_k || (co.dynamic && co.cc != 0.0) || du_p.is_some();
+        // element tangents are also needed for the β-damping forces C v = β K v
+        let any_beta = self.model.sections.iter().any(|s| s.beta != 0.0);
+        let want_k_elem = need_k || (co.dynamic && any_beta) || du_p.is_some();
         let dynamic = co.dynamic;
-        if dynamic || co.cm != 0.0 || self.model.loads.iter().any(|l| matches!(l, Load::Gravity { .. })) {
+        if dynamic
+            || co.cm != 0.0
+            || self
+                .model
+                .loads
+                .iter()
+                .any(|l| matches!(l, Load::Gravity { .. }))
+        {
             self.ensure_mass();
         }
         // ---- element loop (parallel) ----
@@ -579,7 +732,15 @@ impl Simulation {
             let sec = &self.model.sections[b.section];
             let nd = b.nd;
             let ngp = b.ngp.max(1);
-            let BlockData { geoms, dofs, fe, ke, hist, hist_trial, .. } = b;
+            let BlockData {
+                geoms,
+                dofs,
+                fe,
+                ke,
+                hist,
+                hist_trial,
+                ..
+            } = b;
             let res: std::result::Result<(), (usize, f64)> = fe
                 .par_chunks_mut(nd)
                 .zip(ke.par_chunks_mut(nd * nd))
@@ -598,9 +759,26 @@ impl Simulation {
                         }
                         let kopt = if want_k_elem { Some(&mut ke[..]) } else { None };
                         let r = match (&geoms[e], &sec.kind) {
-                            (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => {
+                            (
+                                ElemGeom::Solid(g),
+                                SectionKind::Solid {
+                                    material,
+                                    formulation,
+                                },
+                            ) => {
                                 let ho = &hist[e * ngp..(e + 1) * ngp];
-                                solid_element(g, ue, material, *formulation, ho, hn, fe, kopt, None, sc)
+                                solid_element(
+                                    g,
+                                    ue,
+                                    material,
+                                    *formulation,
+                                    ho,
+                                    hn,
+                                    fe,
+                                    kopt,
+                                    None,
+                                    sc,
+                                )
                             }
                             (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
                                 let nn = g.n_nodes();
@@ -616,7 +794,12 @@ impl Simulation {
                     },
                 );
             if let Err((e, det)) = res {
-                return Err(FeError::ElementInverted { block: self.model.mesh.blocks[bi].name.clone(), element: e, det, time: t });
+                return Err(FeError::ElementInverted {
+                    block: self.model.mesh.blocks[bi].name.clone(),
+                    element: e,
+                    det,
+                    time: t,
+                });
             }
         }
         // ---- scatter ----
@@ -668,14 +851,23 @@ impl Simulation {
                     if dynamic || co.cm != 0.0 {
                         let me = &b.me[e * nd * nd..(e + 1) * nd * nd];
                         for k in 0..nd * nd {
-                            kel[k] = co.cm * me[k] + co.ck * (ke[k] * (1.0 + co.cc * beta) + co.cc * alpha_m * me[k]);
+                            kel[k] = co.cm * me[k]
+                                + co.ck * (ke[k] * (1.0 + co.cc * beta) + co.cc * alpha_m * me[k]);
                         }
                     } else {
                         for k in 0..nd * nd {
                             kel[k] = co.ck * ke[k];
                         }
                     }
-                    missing |= scatter(&self.links, &mut self.kmat, need_k, ed, &kel, kp.as_deref_mut(), du_p);
+                    missing |= scatter(
+                        &self.links,
+                        &mut self.kmat,
+                        need_k,
+                        ed,
+                        &kel,
+                        kp.as_deref_mut(),
+                        du_p,
+                    );
                 }
             }
         }
@@ -711,7 +903,15 @@ impl Simulation {
                 fscale = fscale.max(f.abs());
             }
             if need_k || kp.is_some() {
-                missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p);
+                missing |= scatter(
+                    &self.links,
+                    &mut self.kmat,
+                    need_k,
+                    &ed,
+                    &kel,
+                    kp.as_deref_mut(),
+                    du_p,
+                );
             }
         }
         if dynamic || co.cm != 0.0 {
@@ -726,7 +926,15 @@ impl Simulation {
                     kel[c * ndf + c] = co.cm * pm.mass + co.ck * co.cc * alpha_m * pm.mass;
                 }
                 if need_k || kp.is_some() {
-                    missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p);
+                    missing |= scatter(
+                        &self.links,
+                        &mut self.kmat,
+                        need_k,
+                        &ed,
+                        &kel,
+                        kp.as_deref_mut(),
+                        du_p,
+                    );
                 }
             }
         }
@@ -734,7 +942,11 @@ impl Simulation {
         let mut fext_norm = 0.0f64;
         for load in &self.model.loads {
             match load {
-                Load::Nodal { nodes, force, amplitude } => {
+                Load::Nodal {
+                    nodes,
+                    force,
+                    amplitude,
+                } => {
                     let s = amplitude.at(t);
                     for &n in nodes {
                         for c in 0..ndf {
@@ -745,7 +957,10 @@ impl Simulation {
                         }
                     }
                 }
-                Load::Gravity { acceleration, amplitude } => {
+                Load::Gravity {
+                    acceleration,
+                    amplitude,
+                } => {
                     let s = amplitude.at(t);
                     for b in &self.blocks {
                         let nd = b.nd;
@@ -753,7 +968,10 @@ impl Simulation {
                             let ed = &b.dofs[e * nd..(e + 1) * nd];
                             let me = &b.me[e * nd * nd..(e + 1) * nd * nd];
                             for i in 0..nd {
-                                let rs: f64 = (0..nd).filter(|j| j % ndf == i % ndf).map(|j| me[i * nd + j]).sum();
+                                let rs: f64 = (0..nd)
+                                    .filter(|j| j % ndf == i % ndf)
+                                    .map(|j| me[i * nd + j])
+                                    .sum();
                                 let f = rs * acceleration[i % ndf] * s;
                                 r_node[ed[i]] -= co.ck * f;
                                 g_node[ed[i]] -= f;
@@ -769,7 +987,11 @@ impl Simulation {
                         }
                     }
                 }
-                Load::Pressure { faces, pressure, amplitude } => {
+                Load::Pressure {
+                    faces,
+                    pressure,
+                    amplitude,
+                } => {
                     let p = pressure * amplitude.at(t);
                     if p == 0.0 {
                         continue;
@@ -787,7 +1009,17 @@ impl Simulation {
                         let nd = nn * ndf;
                         let mut fe = vec![0.0; nd];
                         let mut ke = vec![0.0; nd * nd];
-                        pressure_face(&x[..nn], axi, p, &mut fe, if need_k || kp.is_some() { Some(&mut ke) } else { None });
+                        pressure_face(
+                            &x[..nn],
+                            axi,
+                            p,
+                            &mut fe,
+                            if need_k || kp.is_some() {
+                                Some(&mut ke)
+                            } else {
+                                None
+                            },
+                        );
                         for i in 0..nd {
                             r_node[ed[i]] -= co.ck * fe[i];
                             g_node[ed[i]] -= fe[i];
@@ -798,10 +1030,19 @@ impl Simulation {
                             let mut ks = vec![0.0; nd * nd];
                             for i in 0..nd {
                                 for j in 0..nd {
-                                    ks[i * nd + j] = -0.5 * co.ck * (ke[i * nd + j] + ke[j * nd + i]);
+                                    ks[i * nd + j] =
+                                        -0.5 * co.ck * (ke[i * nd + j] + ke[j * nd + i]);
                                 }
                             }
-                            missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &ks, kp.as_deref_mut(), du_p);
+                            missing |= scatter(
+                                &self.links,
+                                &mut self.kmat,
+                                need_k,
+                                &ed,
+                                &ks,
+                                kp.as_deref_mut(),
+                                du_p,
+                            );
                         }
                     }
                 }
@@ -818,8 +1059,18 @@ impl Simulation {
                 ContactTarget::Rigid(surf) => {
                     for (k, &n) in c.slave_nodes.iter().enumerate() {
                         let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
-                        let xo = Vector3::from(nodes_pos(&self.model.mesh.nodes, &committed.u, n, ndf));
-                        if let Some(nc) = node_rigid(surf, &c.law, c.slave_areas[k], &x, &xo, t, t_old, &mut states[k]) {
+                        let xo =
+                            Vector3::from(nodes_pos(&self.model.mesh.nodes, &committed.u, n, ndf));
+                        if let Some(nc) = node_rigid(
+                            surf,
+                            &c.law,
+                            c.slave_areas[k],
+                            &x,
+                            &xo,
+                            t,
+                            t_old,
+                            &mut states[k],
+                        ) {
                             let ed: Vec<usize> = (0..ndf).map(|cc| n * ndf + cc).collect();
                             let mut kel = vec![0.0; ndf * ndf];
                             for i in 0..ndf {
@@ -831,7 +1082,15 @@ impl Simulation {
                                 }
                             }
                             if need_k || kp.is_some() {
-                                missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p);
+                                missing |= scatter(
+                                    &self.links,
+                                    &mut self.kmat,
+                                    need_k,
+                                    &ed,
+                                    &kel,
+                                    kp.as_deref_mut(),
+                                    du_p,
+                                );
                             }
                         }
                     }
@@ -839,21 +1098,44 @@ impl Simulation {
                 ContactTarget::Deformable(master) => {
                     let mesh_nodes = &self.model.mesh.nodes;
                     let pos = |n: usize| Vector3::from(nodes_pos(mesh_nodes, &st.u, n, 3));
-                    let pos_old = |n: usize| Vector3::from(nodes_pos(mesh_nodes, &committed.u, n, 3));
+                    let pos_old =
+                        |n: usize| Vector3::from(nodes_pos(mesh_nodes, &committed.u, n, 3));
                     let grid = TriGrid::new(&master.triangles, &pos);
                     for (k, &n) in c.slave_nodes.iter().enumerate() {
                         let xs = pos(n);
                         let cand = grid.candidates(&xs);
-                        let found = closest_triangle(&xs, &master.triangles, &pos, &cand, c.search_depth);
+                        let found = closest_triangle(
+                            &xs,
+                            &master.triangles,
+                            &pos,
+                            &cand,
+                            c.search_depth,
+                            states[k].segment,
+                        );
                         let Some((ti, _g, bary)) = found else {
+                            states[k].segment = None;
                             states[k].active = false;
                             states[k].pressure = 0.0;
                             states[k].trial = [0.0; 3];
                             continue;
                         };
                         let tri = master.triangles[ti];
-                        if let Some(sc) = node_segment(n, tri, bary, &c.law, c.slave_areas[k], &pos, &pos_old, &mut states[k]) {
-                            let ed: Vec<usize> = sc.nodes.iter().flat_map(|&m| (0..3).map(move |cc| m * 3 + cc)).collect();
+                        states[k].segment = Some(ti);
+                        if let Some(sc) = node_segment(
+                            n,
+                            tri,
+                            bary,
+                            &c.law,
+                            c.slave_areas[k],
+                            &pos,
+                            &pos_old,
+                            &mut states[k],
+                        ) {
+                            let ed: Vec<usize> = sc
+                                .nodes
+                                .iter()
+                                .flat_map(|&m| (0..3).map(move |cc| m * 3 + cc))
+                                .collect();
                             let mut kel = vec![0.0; 144];
                             for i in 0..12 {
                                 r_node[ed[i]] += co.ck * sc.f[i];
@@ -863,17 +1145,26 @@ impl Simulation {
                                     kel[i * 12 + j] = co.ck * sc.k[i * 12 + j];
                                 }
                             }
-                            if need_k || kp.is_some() {
-                                if scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p) {
-                                    missing = true;
-                                    for &a in &ed {
-                                        for &bb in &ed {
-                                            let la = self.links[a];
-                                            let lb = self.links[bb];
-                                            for x in 0..la.n as usize {
-                                                for y in 0..lb.n as usize {
-                                                    new_pairs.push((la.eq[x] as usize, lb.eq[y] as usize));
-                                                }
+                            if (need_k || kp.is_some())
+                                && scatter(
+                                    &self.links,
+                                    &mut self.kmat,
+                                    need_k,
+                                    &ed,
+                                    &kel,
+                                    kp.as_deref_mut(),
+                                    du_p,
+                                )
+                            {
+                                missing = true;
+                                for &a in &ed {
+                                    for &bb in &ed {
+                                        let la = self.links[a];
+                                        let lb = self.links[bb];
+                                        for x in 0..la.n as usize {
+                                            for y in 0..lb.n as usize {
+                                                new_pairs
+                                                    .push((la.eq[x] as usize, lb.eq[y] as usize));
                                             }
                                         }
                                     }
@@ -906,14 +1197,22 @@ impl Simulation {
             for k in 0..4 {
                 let Some(e) = eqs[k] else { continue };
                 let m = if k < 3 { rb.mass } else { rb.inertia };
-                let mut g = if dynamic { alpha_m * m * st.qv[b][k] } else { 0.0 };
+                let mut g = if dynamic {
+                    alpha_m * m * st.qv[b][k]
+                } else {
+                    0.0
+                };
                 for load in &self.model.loads {
-                    if let Load::RigidBody { body, force, amplitude } = load {
-                        if *body == b {
-                            let f = force[k] * amplitude.at(t);
-                            g -= f;
-                            fext_norm = fext_norm.max(f.abs());
-                        }
+                    if let Load::RigidBody {
+                        body,
+                        force,
+                        amplitude,
+                    } = load
+                        && *body == b
+                    {
+                        let f = force[k] * amplitude.at(t);
+                        g -= f;
+                        fext_norm = fext_norm.max(f.abs());
                     }
                 }
                 g_node[ndof + 4 * b + k] = g;
@@ -929,18 +1228,18 @@ impl Simulation {
                 }
                 r_eq[e] += r;
             }
-            if let Some(e) = eqs[3] {
-                if need_k {
-                    let mut kg = 0.0;
-                    for &n in &rb.nodes {
-                        let (arm, ax) = self.rigid_arm(b, n, st.q[b][3]);
-                        let t2 = ax.cross(&ax.cross(&arm));
-                        for c in 0..ndf {
-                            kg += r_node[n * ndf + c] * t2[c];
-                        }
+            if let Some(e) = eqs[3]
+                && need_k
+            {
+                let mut kg = 0.0;
+                for &n in &rb.nodes {
+                    let (arm, ax) = self.rigid_arm(b, n, st.q[b][3]);
+                    let t2 = ax.cross(&ax.cross(&arm));
+                    for c in 0..ndf {
+                        kg += r_node[n * ndf + c] * t2[c];
                     }
-                    self.kmat.add(e, e, kg);
                 }
+                self.kmat.add(e, e, kg);
             }
         }
         if missing {
@@ -952,7 +1251,12 @@ impl Simulation {
             return self.assemble(st, co, need_k, du_p, g_old);
         }
         self.residual.copy_from_slice(&r_node);
-        Ok(Assembled { r_eq, g_node, force_scale: fscale.max(fext_norm), kp })
+        Ok(Assembled {
+            r_eq,
+            g_node,
+            force_scale: fscale.max(fext_norm),
+            kp,
+        })
     }
 
     /// Computes and caches element mass matrices.
@@ -965,22 +1269,28 @@ impl Simulation {
             let nd = b.nd;
             let sec = &self.model.sections[b.section];
             let mut me = vec![0.0; b.geoms.len() * nd * nd];
-            me.par_chunks_mut(nd * nd).zip(b.geoms.par_iter()).for_each(|(m, g)| {
-                match (g, &sec.kind) {
-                    (ElemGeom::Solid(g), SectionKind::Solid { material, .. }) => solid_mass(g, material.density(), m),
-                    (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => membrane_mass(g, material.density * material.thickness, m),
-                    _ => {}
-                }
-                if lumped {
-                    for i in 0..nd {
-                        let s: f64 = (0..nd).map(|j| m[i * nd + j]).sum();
-                        for j in 0..nd {
-                            m[i * nd + j] = 0.0;
+            me.par_chunks_mut(nd * nd)
+                .zip(b.geoms.par_iter())
+                .for_each(|(m, g)| {
+                    match (g, &sec.kind) {
+                        (ElemGeom::Solid(g), SectionKind::Solid { material, .. }) => {
+                            solid_mass(g, material.density(), m)
                         }
-                        m[i * nd + i] = s;
+                        (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
+                            membrane_mass(g, material.density * material.thickness, m)
+                        }
+                        _ => {}
                     }
-                }
-            });
+                    if lumped {
+                        for i in 0..nd {
+                            let s: f64 = (0..nd).map(|j| m[i * nd + j]).sum();
+                            for j in 0..nd {
+                                m[i * nd + j] = 0.0;
+                            }
+                            m[i * nd + i] = s;
+                        }
+                    }
+                });
             b.me = me;
         }
     }
@@ -1013,33 +1323,17 @@ impl Simulation {
         nodes.iter().map(|&n| self.residual[n * self.ndf + c]).sum()
     }
 
-    /// Total contact force on the slave nodes of contact pair `ci` (force the surface exerts).
+    /// Total force that the contact surface of pair `ci` exerts on its slave nodes
+    /// (`Σ A (p n − t)`, normal pressure plus friction) at the converged state.
     pub fn contact_force(&self, ci: usize) -> [f64; 3] {
         let c = &self.model.contacts[ci];
         let mut f = [0.0; 3];
-        let ndf = self.ndf;
-        let st = &self.state;
-        match &c.target {
-            ContactTarget::Rigid(surf) => {
-                for (k, &n) in c.slave_nodes.iter().enumerate() {
-                    let s = &self.contact_state[ci][k];
-                    if !s.active {
-                        continue;
-                    }
-                    let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
-                    let (_, nrm, _) = surf.gap(&x, st.time);
-                    for i in 0..3 {
-                        f[i] += c.slave_areas[k] * (s.pressure * nrm[i] - s.traction[i]);
-                    }
-                }
+        for (k, s) in self.contact_state[ci].iter().enumerate() {
+            if !s.active {
+                continue;
             }
-            ContactTarget::Deformable(_) => {
-                for (k, _) in c.slave_nodes.iter().enumerate() {
-                    let s = &self.contact_state[ci][k];
-                    if s.active {
-                        f[2] += c.slave_areas[k] * s.pressure;
-                    }
-                }
+            for i in 0..3 {
+                f[i] += c.slave_areas[k] * (s.pressure * s.normal[i] - s.traction[i]);
             }
         }
         f
@@ -1047,12 +1341,18 @@ impl Simulation {
 
     /// Contact pressure at each slave node of pair `ci` (0 when open).
     pub fn contact_pressures(&self, ci: usize) -> Vec<f64> {
-        self.contact_state[ci].iter().map(|s| if s.active { s.pressure } else { 0.0 }).collect()
+        self.contact_state[ci]
+            .iter()
+            .map(|s| if s.active { s.pressure } else { 0.0 })
+            .collect()
     }
 
     /// True when the slave node `k` of contact `ci` is sliding.
     pub fn contact_sliding(&self, ci: usize) -> Vec<bool> {
-        self.contact_state[ci].iter().map(|s| s.active && s.sliding).collect()
+        self.contact_state[ci]
+            .iter()
+            .map(|s| s.active && s.sliding)
+            .collect()
     }
 
     /// Current position of a node.
@@ -1087,11 +1387,30 @@ impl Simulation {
                 let mut s = [0.0; 6];
                 let mut eps = 0.0;
                 match (&b.geoms[e], &sec.kind) {
-                    (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => {
+                    (
+                        ElemGeom::Solid(g),
+                        SectionKind::Solid {
+                            material,
+                            formulation,
+                        },
+                    ) => {
                         let ho = &b.hist[e * ngp..(e + 1) * ngp];
                         let mut hn = ho.to_vec();
                         let mut out = vec![GaussStress::default(); ngp];
-                        if solid_element(g, &ue, material, *formulation, ho, &mut hn, &mut fe, None, Some(&mut out), sc).is_ok() {
+                        if solid_element(
+                            g,
+                            &ue,
+                            material,
+                            *formulation,
+                            ho,
+                            &mut hn,
+                            &mut fe,
+                            None,
+                            Some(&mut out),
+                            sc,
+                        )
+                        .is_ok()
+                        {
                             for o in &out {
                                 let v = crate::material::sym_to_voigt(&o.cauchy);
                                 for k in 0..6 {
@@ -1103,9 +1422,13 @@ impl Simulation {
                     }
                     (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
                         let nn = g.n_nodes();
-                        let x: Vec<[f64; 3]> = (0..nn).map(|a| self.model.mesh.nodes[ed[a * ndf] / ndf]).collect();
+                        let x: Vec<[f64; 3]> = (0..nn)
+                            .map(|a| self.model.mesh.nodes[ed[a * ndf] / ndf])
+                            .collect();
                         let mut out = vec![MembraneStress::default(); g.n_gp];
-                        if membrane_element(g, &x, &ue, material, &mut fe, None, Some(&mut out)).is_ok() {
+                        if membrane_element(g, &x, &ue, material, &mut fe, None, Some(&mut out))
+                            .is_ok()
+                        {
                             for o in &out {
                                 let v = crate::material::sym_to_voigt(&o.resultant);
                                 for k in 0..6 {
@@ -1121,6 +1444,49 @@ impl Simulation {
             .collect()
     }
 
+    /// Debugging aid: compares the assembled static tangent with central differences of the
+    /// assembled residual at the converged state, for the equations `cols` (all if empty).
+    /// Returns `max |K − K_FD| / max |K|` over the checked columns.
+    pub fn check_tangent(&mut self, h: f64, cols: &[usize]) -> Result<f64> {
+        let st = self.state.clone();
+        self.assemble(&st, Coeffs::stat(), true, None, None)?;
+        let k = self.kmat.clone();
+        let kmax = k.values.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let cols: Vec<usize> = if cols.is_empty() {
+            (0..self.n_eq).collect()
+        } else {
+            cols.to_vec()
+        };
+        let mut err: f64 = 0.0;
+        for &j in &cols {
+            let mut e = vec![0.0; self.n_eq];
+            e[j] = h;
+            let mut sp = st.clone();
+            self.add_increment(&mut sp, &e, 1.0);
+            self.update_dependent(&mut sp);
+            let rp = self.assemble(&sp, Coeffs::stat(), false, None, None)?.r_eq;
+            let mut sm = st.clone();
+            self.add_increment(&mut sm, &e, -1.0);
+            self.update_dependent(&mut sm);
+            let rm = self.assemble(&sm, Coeffs::stat(), false, None, None)?.r_eq;
+            for i in 0..self.n_eq {
+                let fd = (rp[i] - rm[i]) / (2.0 * h);
+                let d = (fd - k.get(i, j)).abs() / kmax;
+                if d > err {
+                    err = d;
+                    if log_enabled_sim() {
+                        eprintln!(
+                            "check_tangent: K[{i},{j}] = {:.6e}, FD = {fd:.6e}",
+                            k.get(i, j)
+                        );
+                    }
+                }
+            }
+        }
+        self.reset_trial();
+        Ok(err)
+    }
+
     /// Kind of element block `bi`.
     pub fn block_kind(&self, bi: usize) -> ElementKind {
         self.model.mesh.blocks[bi].kind
@@ -1130,9 +1496,17 @@ impl Simulation {
     pub fn matrix_bytes(&self) -> usize {
         let f = self.numeric.as_ref().map(|n| n.bytes()).unwrap_or(0);
         let k = self.kmat.values.len() * 8 + self.pattern.row_idx.len() * 8;
-        let e: usize = self.blocks.iter().map(|b| (b.ke.len() + b.me.len() + b.fe.len()) * 8).sum();
+        let e: usize = self
+            .blocks
+            .iter()
+            .map(|b| (b.ke.len() + b.me.len() + b.fe.len()) * 8)
+            .sum();
         f + k + e
     }
+}
+
+fn log_enabled_sim() -> bool {
+    std::env::var_os("FEA_LOG").is_some_and(|v| !v.is_empty() && v != "0")
 }
 
 /// Current position of node `n`.
@@ -1146,7 +1520,15 @@ pub(crate) fn nodes_pos(x0: &[[f64; 3]], u: &[f64], n: usize, ndf: usize) -> [f6
 
 /// Scatters an element matrix through the DOF links. Returns true if an entry was missing
 /// from the pattern.
-fn scatter(links: &[Links], k: &mut SymMatrix, need_k: bool, ed: &[usize], kel: &[f64], kp: Option<&mut [f64]>, du_p: Option<&[f64]>) -> bool {
+fn scatter(
+    links: &[Links],
+    k: &mut SymMatrix,
+    need_k: bool,
+    ed: &[usize],
+    kel: &[f64],
+    kp: Option<&mut [f64]>,
+    du_p: Option<&[f64]>,
+) -> bool {
     let nd = ed.len();
     let mut missing = false;
     if need_k {
@@ -1200,10 +1582,14 @@ impl TriGrid {
         let mut h: f64 = 0.0;
         for t in tris {
             let (a, b, c) = (pos(t[0]), pos(t[1]), pos(t[2]));
-            h = h.max((b - a).norm()).max((c - a).norm()).max((c - b).norm());
+            h = h
+                .max((b - a).norm())
+                .max((c - a).norm())
+                .max((c - b).norm());
         }
         let h = h.max(1e-12);
-        let mut cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>> = std::collections::HashMap::new();
+        let mut cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>> =
+            std::collections::HashMap::new();
         for (i, t) in tris.iter().enumerate() {
             let ps = [pos(t[0]), pos(t[1]), pos(t[2])];
             let mut lo = [f64::INFINITY; 3];

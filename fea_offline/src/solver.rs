@@ -6,7 +6,9 @@
 //!    `Δu_p` into the free DOFs (no element distortion at the constrained boundary);
 //! 2. Newton iterations `K Δu = −R`, with a line search on `s ↦ Δu·R(u + sΔu)` (secant,
 //!    accepted when `|Δu·R(s)| ≤ 0.8 |Δu·R(0)|` or the residual norm decreased);
-//! 3. convergence when `‖R‖∞ ≤ tol · F` (`F` = largest element/contact/external nodal force),
+//! 3. convergence when `‖R‖∞ ≤ max(tol · F, F_floor)` (`F` = largest element/contact/external
+//!    nodal force; `F_floor = 10³ ε_mach · max(modulus · element area)`, the round-off level
+//!    of the internal forces),
 //!    or when the Newton correction falls below 1e-11 of the displacements while
 //!    `‖R‖∞ < 1e-4 F` (the residual floor of the total Lagrangian forces is `≈ E ε_mach h²`,
 //!    which can exceed `tol · F` for very small loads).
@@ -36,7 +38,15 @@ pub struct StaticStep {
 
 impl Default for StaticStep {
     fn default() -> Self {
-        StaticStep { t_end: 1.0, dt: 0.1, dt_min: 1e-5, dt_max: 0.25, max_iterations: 25, tolerance: 1e-8, line_search: true }
+        StaticStep {
+            t_end: 1.0,
+            dt: 0.1,
+            dt_min: 1e-5,
+            dt_max: 0.25,
+            max_iterations: 25,
+            tolerance: 1e-8,
+            line_search: true,
+        }
     }
 }
 
@@ -44,7 +54,13 @@ impl StaticStep {
     /// One step `0 → t_end` in `n` equal increments.
     pub fn increments(t_end: f64, n: usize) -> Self {
         let dt = t_end / n as f64;
-        StaticStep { t_end, dt, dt_min: dt * 1e-4, dt_max: dt, ..Default::default() }
+        StaticStep {
+            t_end,
+            dt,
+            dt_min: dt * 1e-4,
+            dt_max: dt,
+            ..Default::default()
+        }
     }
 }
 
@@ -84,13 +100,15 @@ impl Simulation {
             if matches!(self.kinds[d], DofKind::Rigid(_) | DofKind::Tied(_)) {
                 continue;
             }
-            let a = (st.u[d] - old.u[d] - dt * old.v[d]) / (b * dt * dt) - (0.5 / b - 1.0) * old.a[d];
+            let a =
+                (st.u[d] - old.u[d] - dt * old.v[d]) / (b * dt * dt) - (0.5 / b - 1.0) * old.a[d];
             st.a[d] = a;
             st.v[d] = old.v[d] + dt * ((1.0 - g) * old.a[d] + g * a);
         }
         for k in 0..st.q.len() {
             for c in 0..4 {
-                let a = (st.q[k][c] - old.q[k][c] - dt * old.qv[k][c]) / (b * dt * dt) - (0.5 / b - 1.0) * old.qa[k][c];
+                let a = (st.q[k][c] - old.q[k][c] - dt * old.qv[k][c]) / (b * dt * dt)
+                    - (0.5 / b - 1.0) * old.qa[k][c];
                 st.qa[k][c] = a;
                 st.qv[k][c] = old.qv[k][c] + dt * ((1.0 - g) * old.qa[k][c] + g * a);
             }
@@ -106,8 +124,21 @@ impl Simulation {
     }
 
     /// Newton iterations for one increment; `st.time` is the target time.
-    pub(crate) fn newton(&mut self, st: &mut State, co: Coeffs, g_old: Option<&[f64]>, nm: Option<Newmark>, max_iter: usize, tol: f64, line_search: bool) -> std::result::Result<(usize, f64, Assembled), IncFail> {
-        let fail = |it: usize, r: f64, reason: String| IncFail { iterations: it, residual: r, reason };
+    pub(crate) fn newton(
+        &mut self,
+        st: &mut State,
+        co: Coeffs,
+        g_old: Option<&[f64]>,
+        nm: Option<Newmark>,
+        max_iter: usize,
+        tol: f64,
+        line_search: bool,
+    ) -> std::result::Result<(usize, f64, Assembled), IncFail> {
+        let fail = |it: usize, r: f64, reason: String| IncFail {
+            iterations: it,
+            residual: r,
+            reason,
+        };
         // predictor with the prescribed increments
         let mut up = st.u.clone();
         self.apply_prescribed(st.time, &mut up);
@@ -120,11 +151,14 @@ impl Simulation {
             }
         }
         self.refresh(st, nm);
-        let mut asm = self.assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old).map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+        let mut asm = self
+            .assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old)
+            .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
         if any_p {
             let kp = asm.kp.take().unwrap();
             let mut rhs: Vec<f64> = asm.r_eq.iter().zip(&kp).map(|(r, k)| -(r + k)).collect();
-            self.factor_and_solve(&mut rhs).map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+            self.factor_and_solve(&mut rhs)
+                .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
             self.add_increment(st, &rhs, 1.0);
             for d in 0..up.len() {
                 if matches!(self.kinds[d], DofKind::Prescribed) {
@@ -132,7 +166,9 @@ impl Simulation {
                 }
             }
             self.refresh(st, nm);
-            asm = self.assemble(st, co, true, None, g_old).map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+            asm = self
+                .assemble(st, co, true, None, g_old)
+                .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
         }
         let mut rel = f64::NAN;
         for it in 0..=max_iter {
@@ -140,12 +176,15 @@ impl Simulation {
             let scale = asm.force_scale.max(1e-300);
             rel = rn / scale;
             if log_enabled() {
-                eprintln!("  t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e}", st.time);
+                eprintln!(
+                    "  t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e}",
+                    st.time
+                );
             }
             if !rel.is_finite() {
                 return Err(fail(it, rel, "the residual is not finite".into()));
             }
-            if rn <= tol * scale || rn == 0.0 {
+            if rn <= (tol * scale).max(self.force_floor) || rn == 0.0 {
                 return Ok((it, rel, asm));
             }
             if it == max_iter {
@@ -153,10 +192,13 @@ impl Simulation {
             }
             self.stats.newton_iterations += 1;
             let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
-            self.factor_and_solve(&mut du).map_err(|e| fail(it, rel, e.to_string()))?;
+            self.factor_and_solve(&mut du)
+                .map_err(|e| fail(it, rel, e.to_string()))?;
             let phi0: f64 = du.iter().zip(&asm.r_eq).map(|(a, b)| a * b).sum();
             // round-off stagnation: a correction below 1e-11 of the displacement level
-            let tiny_step = inf_norm(&du) <= 1e-11 * inf_norm(&st.u).max(inf_norm(&du).min(0.0) + 1e-300) && rel < 1e-4;
+            let tiny_step = inf_norm(&du)
+                <= 1e-11 * inf_norm(&st.u).max(inf_norm(&du).min(0.0) + 1e-300)
+                && rel < 1e-4;
             let base = st.clone();
             let hist_base: Vec<_> = self.blocks.iter().map(|b| b.hist_trial.clone()).collect();
             let _ = hist_base;
@@ -178,8 +220,12 @@ impl Simulation {
                         let (mut s0, mut f0, mut s1, mut f1) = (0.0, phi0, 1.0, phi1);
                         let mut best = (1.0, phi1.abs());
                         for _ in 0..4 {
-                            let mut s = if (f1 - f0).abs() > 0.0 { s1 - f1 * (s1 - s0) / (f1 - f0) } else { 0.5 * s1 };
-                            if !(s > 0.05 && s < 1.0) || !s.is_finite() {
+                            let mut s = if (f1 - f0).abs() > 0.0 {
+                                s1 - f1 * (s1 - s0) / (f1 - f0)
+                            } else {
+                                0.5 * s1
+                            };
+                            if !(s > 0.05 && s < 1.0 && s.is_finite()) {
                                 s = 0.5 * best.0;
                             }
                             let mut trial = base.clone();
@@ -231,27 +277,46 @@ impl Simulation {
                 }
                 match ok {
                     Some(a) => accepted = Some(a),
-                    None => return Err(fail(it, rel, "an element inverted along the Newton direction".into())),
+                    None => {
+                        return Err(fail(
+                            it,
+                            rel,
+                            "an element inverted along the Newton direction".into(),
+                        ));
+                    }
                 }
             }
             asm = match accepted {
                 Some(a) => a,
-                None => self.assemble(st, co, true, None, g_old).map_err(|e| fail(it, rel, e.to_string()))?,
+                None => self
+                    .assemble(st, co, true, None, g_old)
+                    .map_err(|e| fail(it, rel, e.to_string()))?,
             };
             if tiny_step {
                 let r = inf_norm(&asm.r_eq) / asm.force_scale.max(1e-300);
                 if log_enabled() {
-                    eprintln!("  t = {:.6e}: converged to round-off (relative correction < 1e-11, residual {r:.3e})", st.time);
+                    eprintln!(
+                        "  t = {:.6e}: converged to round-off (relative correction < 1e-11, residual {r:.3e})",
+                        st.time
+                    );
                 }
                 return Ok((it + 1, r, asm));
             }
         }
-        Err(fail(max_iter, rel, format!("residual still above tolerance after {max_iter} iterations")))
+        Err(fail(
+            max_iter,
+            rel,
+            format!("residual still above tolerance after {max_iter} iterations"),
+        ))
     }
 
     /// Static solution from the current (converged) time to `step.t_end`; `on_increment`
     /// is called after each converged increment.
-    pub fn solve_static(&mut self, step: &StaticStep, mut on_increment: impl FnMut(&Simulation) -> Result<()>) -> Result<Vec<IncrementReport>> {
+    pub fn solve_static(
+        &mut self,
+        step: &StaticStep,
+        mut on_increment: impl FnMut(&Simulation) -> Result<()>,
+    ) -> Result<Vec<IncrementReport>> {
         let mut reports = Vec::new();
         let mut dt = step.dt.min(step.dt_max.max(step.dt));
         let t_end = step.t_end;
@@ -266,12 +331,26 @@ impl Simulation {
             for b in self.blocks.iter_mut() {
                 b.hist_trial.copy_from_slice(&b.hist);
             }
-            match self.newton(&mut st, Coeffs::stat(), None, None, step.max_iterations, step.tolerance, step.line_search) {
+            match self.newton(
+                &mut st,
+                Coeffs::stat(),
+                None,
+                None,
+                step.max_iterations,
+                step.tolerance,
+                step.line_search,
+            ) {
                 Ok((its, res, asm)) => {
                     self.stats.increments += 1;
                     self.commit(st);
                     self.g_committed = asm.g_node;
-                    reports.push(IncrementReport { increment: inc, time: self.state.time, dt: h, iterations: its, residual: res });
+                    reports.push(IncrementReport {
+                        increment: inc,
+                        time: self.state.time,
+                        dt: h,
+                        iterations: its,
+                        residual: res,
+                    });
                     on_increment(self)?;
                     if its <= 5 {
                         dt = (h * 1.5).min(step.dt_max);
@@ -284,7 +363,15 @@ impl Simulation {
                     self.reset_trial();
                     let nh = h * 0.25;
                     if nh < step.dt_min {
-                        return Err(FeError::NonConvergence { increment: inc, time: t0 + h, dt: h, iterations: f.iterations, residual: f.residual, tolerance: step.tolerance, reason: f.reason });
+                        return Err(FeError::NonConvergence {
+                            increment: inc,
+                            time: t0 + h,
+                            dt: h,
+                            iterations: f.iterations,
+                            residual: f.residual,
+                            tolerance: step.tolerance,
+                            reason: format!("{}{}", f.reason, self.indefinite_note()),
+                        });
                     }
                     dt = nh;
                 }
@@ -309,7 +396,7 @@ impl Simulation {
 /// Iteration log on stderr when the environment variable `FEA_LOG` is set.
 pub(crate) fn log_enabled() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *ON.get_or_init(|| std::env::var_os("FEA_LOG").is_some())
+    *ON.get_or_init(|| std::env::var_os("FEA_LOG").is_some_and(|v| !v.is_empty() && v != "0"))
 }
 
 pub(crate) fn inf_norm(v: &[f64]) -> f64 {

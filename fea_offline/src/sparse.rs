@@ -30,7 +30,11 @@ pub struct SparsePattern {
 impl SparsePattern {
     /// Builds the pattern from groups of coupled equations (all pairs in each group couple)
     /// plus extra pairs; the diagonal is always present.
-    pub fn from_groups<'a>(n: usize, groups: impl Iterator<Item = &'a [usize]>, extra: &[(usize, usize)]) -> Self {
+    pub fn from_groups<'a>(
+        n: usize,
+        groups: impl Iterator<Item = &'a [usize]>,
+        extra: &[(usize, usize)],
+    ) -> Self {
         let mut cols: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
         for g in groups {
             for &a in g {
@@ -54,7 +58,11 @@ impl SparsePattern {
             row_idx.extend_from_slice(c);
             col_ptr.push(row_idx.len());
         }
-        Self { n, col_ptr, row_idx }
+        Self {
+            n,
+            col_ptr,
+            row_idx,
+        }
     }
 
     /// Number of stored entries (upper triangle).
@@ -101,7 +109,10 @@ pub struct SymMatrix {
 impl SymMatrix {
     pub fn zeros(pattern: Arc<SparsePattern>) -> Self {
         let nnz = pattern.nnz();
-        Self { pattern, values: vec![0.0; nnz] }
+        Self {
+            pattern,
+            values: vec![0.0; nnz],
+        }
     }
 
     pub fn n(&self) -> usize {
@@ -144,7 +155,9 @@ impl SymMatrix {
 
     /// `self += c · other` (same pattern).
     pub fn axpy(&mut self, c: f64, other: &SymMatrix) {
-        debug_assert!(Arc::ptr_eq(&self.pattern, &other.pattern) || self.values.len() == other.values.len());
+        debug_assert!(
+            Arc::ptr_eq(&self.pattern, &other.pattern) || self.values.len() == other.values.len()
+        );
         for (a, b) in self.values.iter_mut().zip(&other.values) {
             *a += c * b;
         }
@@ -152,7 +165,10 @@ impl SymMatrix {
 
     /// Entry `(i, j)` (0 when not stored).
     pub fn get(&self, i: usize, j: usize) -> f64 {
-        self.pattern.position(i, j).map(|p| self.values[p]).unwrap_or(0.0)
+        self.pattern
+            .position(i, j)
+            .map(|p| self.values[p])
+            .unwrap_or(0.0)
     }
 }
 
@@ -177,7 +193,8 @@ pub struct SymbolicFactor {
 impl SymbolicFactor {
     pub fn new(pattern: Arc<SparsePattern>, ordering: &Ordering) -> Result<Self> {
         let n = pattern.n;
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+        let sym =
+            SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let perm_storage;
         let ord = match ordering {
             Ordering::Amd => SymmetricOrdering::Amd,
@@ -187,12 +204,17 @@ impl SymbolicFactor {
                     _ => nested_dissection(&pattern.adjacency(), 64),
                 };
                 if fwd.len() != n {
-                    return Err(FeError::LinearSolver(format!("ordering has length {} for a {n}×{n} matrix", fwd.len())));
+                    return Err(FeError::LinearSolver(format!(
+                        "ordering has length {} for a {n}×{n} matrix",
+                        fwd.len()
+                    )));
                 }
                 let mut inv = vec![usize::MAX; n];
                 for (i, &p) in fwd.iter().enumerate() {
                     if p >= n || inv[p] != usize::MAX {
-                        return Err(FeError::LinearSolver("ordering is not a permutation".into()));
+                        return Err(FeError::LinearSolver(
+                            "ordering is not a permutation".into(),
+                        ));
                     }
                     inv[p] = i;
                 }
@@ -200,8 +222,13 @@ impl SymbolicFactor {
                 SymmetricOrdering::Custom(PermRef::new_checked(&perm_storage.0, &perm_storage.1, n))
             }
         };
-        let symbolic = factorize_symbolic_cholesky(sym, Side::Upper, ord, CholeskySymbolicParams::default())
-            .map_err(|e| FeError::LinearSolver(format!("symbolic factorization failed: {e:?}")))?;
+        let symbolic = factorize_symbolic_cholesky(
+            sym,
+            Side::Upper,
+            ord,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(|e| FeError::LinearSolver(format!("symbolic factorization failed: {e:?}")))?;
         Ok(Self { pattern, symbolic })
     }
 
@@ -217,6 +244,8 @@ pub struct NumericFactor {
     buffer: MemBuffer,
     solve_buffer: MemBuffer,
     kind: FactorKind,
+    /// Equation (original numbering) of the first non-positive pivot when `LLᵀ` failed.
+    llt_pivot: Option<usize>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -229,14 +258,29 @@ pub enum FactorKind {
 impl NumericFactor {
     pub fn new(sym: &SymbolicFactor) -> Self {
         let par = Par::Seq;
-        let req_llt = sym.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default());
-        let req_ldlt = sym.symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default());
+        let req_llt = sym
+            .symbolic
+            .factorize_numeric_llt_scratch::<f64>(par, Default::default());
+        let req_ldlt = sym
+            .symbolic
+            .factorize_numeric_ldlt_scratch::<f64>(par, Default::default());
         let req = req_llt.or(req_ldlt);
         Self {
             values: vec![0.0; sym.symbolic.len_val()],
             buffer: MemBuffer::new(req),
             solve_buffer: MemBuffer::new(sym.symbolic.solve_in_place_scratch::<f64>(1, par)),
             kind: FactorKind::None,
+            llt_pivot: None,
+        }
+    }
+
+    /// Equation of the first non-positive pivot of the last factorization that fell back to
+    /// `LDLᵀ` (None when the last factorization was `LLᵀ`).
+    pub fn non_positive_pivot(&self) -> Option<usize> {
+        if self.kind == FactorKind::Ldlt || self.kind == FactorKind::None {
+            self.llt_pivot
+        } else {
+            None
         }
     }
 
@@ -266,9 +310,18 @@ impl NumericFactor {
                 MemStack::new(&mut self.buffer),
                 Default::default(),
             );
-            if r.is_ok() {
-                self.kind = FactorKind::Llt;
-                return Ok(());
+            match r {
+                Ok(_) => {
+                    self.kind = FactorKind::Llt;
+                    self.llt_pivot = None;
+                    return Ok(());
+                }
+                Err(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }) => {
+                    self.llt_pivot = Some(match sym.symbolic.perm() {
+                        Some(p) => p.arrays().0.get(index).copied().unwrap_or(index),
+                        None => index,
+                    });
+                }
             }
         }
         let r = sym.symbolic.factorize_numeric_ldlt::<f64>(
@@ -300,12 +353,16 @@ impl NumericFactor {
         let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
         let stack = MemStack::new(&mut self.solve_buffer);
         match self.kind {
-            FactorKind::Llt => {
-                faer::sparse::linalg::cholesky::LltRef::<usize, f64>::new(&sym.symbolic, &self.values).solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack)
-            }
-            FactorKind::Ldlt => {
-                faer::sparse::linalg::cholesky::LdltRef::<usize, f64>::new(&sym.symbolic, &self.values).solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack)
-            }
+            FactorKind::Llt => faer::sparse::linalg::cholesky::LltRef::<usize, f64>::new(
+                &sym.symbolic,
+                &self.values,
+            )
+            .solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack),
+            FactorKind::Ldlt => faer::sparse::linalg::cholesky::LdltRef::<usize, f64>::new(
+                &sym.symbolic,
+                &self.values,
+            )
+            .solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack),
             FactorKind::None => panic!("solve_in_place called without a factorization"),
         }
     }
@@ -366,7 +423,11 @@ pub fn nested_dissection(adj: &[Vec<usize>], leaf: usize) -> Vec<usize> {
                     }
                     let mut in_comp = std::collections::HashSet::with_capacity(comp.len());
                     in_comp.extend(comp.iter().copied());
-                    let rest: Vec<usize> = set.iter().copied().filter(|v| !in_comp.contains(v)).collect();
+                    let rest: Vec<usize> = set
+                        .iter()
+                        .copied()
+                        .filter(|v| !in_comp.contains(v))
+                        .collect();
                     tasks.push(Task::Split(rest));
                     tasks.push(Task::Split(comp));
                     continue;
@@ -403,7 +464,13 @@ pub fn nested_dissection(adj: &[Vec<usize>], leaf: usize) -> Vec<usize> {
     order
 }
 
-fn bfs_levels(adj: &[Vec<usize>], root: usize, mark: &[u32], id: u32, level: &mut [usize]) -> Vec<Vec<usize>> {
+fn bfs_levels(
+    adj: &[Vec<usize>],
+    root: usize,
+    mark: &[u32],
+    id: u32,
+    level: &mut [usize],
+) -> Vec<Vec<usize>> {
     let mut levels = vec![vec![root]];
     level[root] = 0;
     loop {
@@ -426,7 +493,13 @@ fn bfs_levels(adj: &[Vec<usize>], root: usize, mark: &[u32], id: u32, level: &mu
     levels
 }
 
-fn pseudo_peripheral(adj: &[Vec<usize>], start: usize, mark: &[u32], id: u32, level: &mut [usize]) -> usize {
+fn pseudo_peripheral(
+    adj: &[Vec<usize>],
+    start: usize,
+    mark: &[u32],
+    id: u32,
+    level: &mut [usize],
+) -> usize {
     let mut root = start;
     let mut depth = 0;
     for _ in 0..4 {
@@ -447,7 +520,13 @@ fn pseudo_peripheral(adj: &[Vec<usize>], start: usize, mark: &[u32], id: u32, le
     root
 }
 
-fn rcm(adj: &[Vec<usize>], set: &[usize], mark: &[u32], id: u32, level: &mut [usize]) -> Vec<usize> {
+fn rcm(
+    adj: &[Vec<usize>],
+    set: &[usize],
+    mark: &[u32],
+    id: u32,
+    level: &mut [usize],
+) -> Vec<usize> {
     let mut out = Vec::with_capacity(set.len());
     for &s in set {
         if level[s] != usize::MAX {
@@ -513,7 +592,11 @@ mod tests {
             assert_eq!(num.kind(), FactorKind::Llt);
             let mut y = b.clone();
             num.solve_in_place(&sym, &mut y);
-            let err = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let err = x
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             assert!(err < 1e-10, "{ord:?}: {err}");
         }
     }
@@ -535,7 +618,11 @@ mod tests {
         assert_eq!(num.kind(), FactorKind::Ldlt);
         let mut y = b.clone();
         num.solve_in_place(&sym, &mut y);
-        let err = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let err = x
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         assert!(err < 1e-8, "{err}");
     }
 }

@@ -1,0 +1,433 @@
+//! Engine behaviour outside the verification table: bad input, non-convergence reporting,
+//! constraints (ties, prescribed rigid motion, rigid bodies), eigen and HHT options.
+
+use fea_offline::contact::{ContactLaw, RigidSurface};
+use fea_offline::material::{LinearElastic, MooneyRivlin, SolidMaterial};
+use fea_offline::mesh::{Mesh, linspace};
+use fea_offline::model::{Amplitude, Load, Model, PointMass, PrescribedMotion, Section, Spring};
+use fea_offline::{DynamicStep, EigenOptions, FeError, Simulation, SolverOptions, StaticStep};
+
+fn le(e: f64, nu: f64) -> SolidMaterial {
+    SolidMaterial::LinearElastic(LinearElastic {
+        young: e,
+        poisson: nu,
+        density: 1000.0,
+    })
+}
+
+fn cube(n: usize) -> Mesh {
+    let l = linspace(0.0, 1.0, n);
+    Mesh::hex_grid(&l, &l, &l, "b")
+}
+
+#[test]
+fn negative_modulus_is_rejected_with_its_name() {
+    let mut model = Model::new(cube(1));
+    model.add_section(Section::solid("b", le(-2e9, 0.3)));
+    model.fix("xmin", &[0, 1, 2]).unwrap();
+    let e = Simulation::new(model, SolverOptions::default())
+        .err()
+        .expect("must fail")
+        .to_string();
+    assert!(
+        e.contains("`b`") && e.contains("young") && e.contains("-2000000000"),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_section_and_unknown_set_are_named() {
+    let model = Model::new(cube(1));
+    let e = Simulation::new(model, SolverOptions::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("block `b` has 0 sections"), "{e}");
+    let mut model = Model::new(cube(1));
+    let e = model.fix("nowhere", &[0]).err().unwrap().to_string();
+    assert!(e.contains("unknown node set `nowhere`"), "{e}");
+}
+
+#[test]
+fn conflicting_constraints_are_rejected() {
+    let mut model = Model::new(cube(1));
+    model.add_section(Section::solid("b", le(2e9, 0.3)));
+    model.fix("xmin", &[0]).unwrap();
+    model
+        .rigid_body("r", "xmin", [0.0; 3], [false; 3], None)
+        .unwrap();
+    let e = Simulation::new(model, SolverOptions::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("constrained twice"), "{e}");
+}
+
+#[test]
+fn sliding_block_in_statics_reports_non_convergence_with_increment_and_residual() {
+    // F = 1.5 μN has no static equilibrium: the solver must stop with a clear error
+    let mut mesh = Mesh::hex_grid(
+        &linspace(0.0, 0.1, 1),
+        &linspace(0.0, 0.1, 1),
+        &linspace(0.0, 0.02, 1),
+        "b",
+    );
+    mesh.map_nodes(|x| [x[0], x[1], x[2] - 1e-7]);
+    let mut model = Model::new(mesh);
+    model.add_section(Section::solid("b", le(1e9, 0.3)));
+    model.pressure("zmax", 1e5, Amplitude::Constant).unwrap();
+    model
+        .nodal_force_total("zmax", [750.0, 0.0, 0.0], Amplitude::ramp())
+        .unwrap();
+    let law = ContactLaw {
+        penalty_normal: 1e12,
+        penalty_tangent: 1e8,
+        friction: 0.5,
+    };
+    model
+        .contact_rigid(
+            "floor",
+            "zmin",
+            RigidSurface::Plane {
+                point: [0.0; 3],
+                normal: [0.0, 0.0, 1.0],
+                velocity: [0.0; 3],
+            },
+            law,
+        )
+        .unwrap();
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    let step = StaticStep {
+        dt_min: 1e-3,
+        max_iterations: 15,
+        ..StaticStep::increments(1.0, 4)
+    };
+    let err = sim.solve_static(&step, |_| Ok(())).unwrap_err();
+    match &err {
+        FeError::NonConvergence {
+            increment,
+            time,
+            residual,
+            ..
+        } => {
+            assert!(*increment >= 1 && *time > 0.5 && *time <= 1.0, "{err}");
+            assert!(residual.is_finite() && *residual > 0.0, "{err}");
+        }
+        other => panic!("unexpected error {other}"),
+    }
+    let msg = err.to_string();
+    assert!(
+        msg.contains("increment") && msg.contains("residual"),
+        "{msg}"
+    );
+    // the converged part of the path is kept: the block sticks until F reaches μN
+    assert!(
+        sim.state.time >= 0.5 && sim.state.time < 2.0 / 3.0 + 1e-9,
+        "t = {}",
+        sim.state.time
+    );
+}
+
+#[test]
+fn unsupported_model_reports_a_singular_tangent() {
+    let mut model = Model::new(cube(1));
+    model.add_section(Section::solid("b", le(2e9, 0.3)));
+    model
+        .nodal_force_total("xmax", [1.0, 0.0, 0.0], Amplitude::ramp())
+        .unwrap();
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    let e = sim
+        .solve_static(
+            &StaticStep {
+                dt_min: 0.05,
+                ..StaticStep::increments(1.0, 1)
+            },
+            |_| Ok(()),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no convergence") && e.contains("not positive definite") && e.contains("node "),
+        "{e}"
+    );
+}
+
+fn cantilever_tip(tied: bool) -> f64 {
+    // two blocks of a cantilever meshed separately and tied at their common face
+    let mut mesh = Mesh::hex_grid(
+        &linspace(0.0, 2.0, 8),
+        &linspace(0.0, 0.5, 2),
+        &linspace(0.0, 0.5, 2),
+        "a",
+    );
+    let mut ties = Vec::new();
+    if tied {
+        let mut right = Mesh::hex_grid(
+            &linspace(2.0, 4.0, 8),
+            &linspace(0.0, 0.5, 2),
+            &linspace(0.0, 0.5, 2),
+            "b",
+        );
+        right.node_sets = right
+            .node_sets
+            .into_iter()
+            .map(|(k, v)| (format!("b_{k}"), v))
+            .collect();
+        right.surfaces.clear();
+        let off = mesh.append(&right).unwrap();
+        for &s in &mesh.node_sets["b_xmin"].clone() {
+            let x = mesh.nodes[s];
+            let m = mesh.node_sets["xmax"].iter().copied().find(|&n| {
+                let y = mesh.nodes[n];
+                (y[0] - x[0]).abs() + (y[1] - x[1]).abs() + (y[2] - x[2]).abs() < 1e-12
+            });
+            ties.push((s, m.unwrap()));
+        }
+        let _ = off;
+    } else {
+        mesh = Mesh::hex_grid(
+            &linspace(0.0, 4.0, 16),
+            &linspace(0.0, 0.5, 2),
+            &linspace(0.0, 0.5, 2),
+            "a",
+        );
+    }
+    let tip_set = if tied { "b_xmax" } else { "xmax" };
+    let mut model = Model::new(mesh);
+    model.add_section(Section::solid("a", le(1e8, 0.3)));
+    if tied {
+        model.add_section(Section::solid("b", le(1e8, 0.3)));
+    }
+    model.ties = ties;
+    model.fix("xmin", &[0, 1, 2]).unwrap();
+    model
+        .nodal_force_total(tip_set, [0.0, 0.0, -10.0], Amplitude::ramp())
+        .unwrap();
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(()))
+        .unwrap();
+    let tip = sim.model.mesh.node_set(tip_set).unwrap().to_vec();
+    tip.iter().map(|&n| sim.displacement(n)[2]).sum::<f64>() / tip.len() as f64
+}
+
+#[test]
+fn tied_meshes_behave_like_one_mesh() {
+    let a = cantilever_tip(false);
+    let b = cantilever_tip(true);
+    assert!(((a - b) / a).abs() < 1e-9, "{a} vs {b}");
+}
+
+#[test]
+fn prescribed_rigid_rotation_is_stress_free() {
+    // finite rotation of 60° imposed on the boundary of a Mooney-Rivlin cube: the interior node
+    // follows the rotation and the stress stays zero (objectivity of the formulation)
+    let mut mesh = cube(2);
+    let centre = 13;
+    let bnd: Vec<usize> = (0..mesh.n_nodes()).filter(|&n| n != centre).collect();
+    mesh.node_sets.insert("bnd".into(), bnd);
+    let mut model = Model::new(mesh);
+    model.add_section(Section::solid(
+        "b",
+        SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.5e6, 0.1e6, 0.49, 1000.0)),
+    ));
+    let nodes = model.mesh.node_set("bnd").unwrap().to_vec();
+    let angle = 60f64.to_radians();
+    model.motions.push(PrescribedMotion {
+        nodes,
+        center: [0.0; 3],
+        translation: [0.1, 0.0, 0.0],
+        translation_amplitude: Amplitude::ramp(),
+        axis: [1.0, 1.0, 0.0],
+        angle,
+        angle_amplitude: Amplitude::ramp(),
+    });
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 6), |_| Ok(()))
+        .unwrap();
+    let rot = nalgebra::Rotation3::from_axis_angle(
+        &nalgebra::Unit::new_normalize(nalgebra::Vector3::new(1.0, 1.0, 0.0)),
+        angle,
+    );
+    let x0 = nalgebra::Vector3::new(0.5, 0.5, 0.5);
+    let expect = rot * x0 + nalgebra::Vector3::new(0.1, 0.0, 0.0);
+    let p = sim.position(centre);
+    for k in 0..3 {
+        assert!((p[k] - expect[k]).abs() < 1e-9, "{p:?} vs {expect:?}");
+    }
+    for (s, _) in sim.element_stress(0) {
+        assert!(
+            s.iter().all(|v| v.abs() < 1e-3),
+            "stress {s:?} Pa after a rigid rotation"
+        );
+    }
+}
+
+#[test]
+fn rigid_body_translation_on_springs_and_its_eigenfrequency() {
+    // a stiff block made rigid, free only in z, on 4 ground springs: static z = F/k_total
+    // and the single rigid-body mode ω² = k_total / (m_block + m_added)
+    let mut model = Model::new(cube(1));
+    model.add_section(Section::solid("b", le(2e11, 0.3)));
+    let all: Vec<usize> = (0..8).collect();
+    model.mesh.node_sets.insert("body".into(), all);
+    let body = model
+        .rigid_body("block", "body", [0.5; 3], [false, false, true], None)
+        .unwrap();
+    model.rigid_bodies[body].mass = 9.0;
+    for n in 0..4 {
+        model.springs.push(Spring {
+            a: n,
+            b: None,
+            stiffness: [0.0, 0.0, 2.5e4],
+            damping: [0.0; 3],
+        });
+    }
+    model.loads.push(Load::RigidBody {
+        body,
+        force: [0.0, 0.0, -100.0, 0.0],
+        amplitude: Amplitude::ramp(),
+    });
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    assert_eq!(sim.n_equations(), 1);
+    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(()))
+        .unwrap();
+    assert!((sim.state.q[body][2] + 100.0 / 1e5).abs() < 1e-12);
+    assert!((sim.displacement(7)[2] + 1e-3).abs() < 1e-12);
+    let modes = sim
+        .eigen(&EigenOptions {
+            n_modes: 1,
+            ..Default::default()
+        })
+        .unwrap();
+    let w2 = 1e5 / (9.0 + 1000.0);
+    // the (rigid) block stiffness, 2e11 × round-off, enters Tᵀ K T: 1e-8
+    assert!(
+        (modes.omega2[0] - w2).abs() / w2 < 1e-8,
+        "{} vs {w2}",
+        modes.omega2[0]
+    );
+}
+
+#[test]
+fn point_mass_spring_eigenvalue_and_invalid_hht_alpha() {
+    let mut mesh = Mesh::new(fea_offline::mesh::Dim::ThreeD);
+    mesh.nodes.push([0.0; 3]);
+    mesh.node_sets.insert("n".into(), vec![0]);
+    let mut model = Model::new(mesh);
+    model.springs.push(Spring {
+        a: 0,
+        b: None,
+        stiffness: [4.0e4, 9.0e4, 1.6e5],
+        damping: [0.0; 3],
+    });
+    model.point_masses.push(PointMass { node: 0, mass: 1.0 });
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    let m = sim
+        .eigen(&EigenOptions {
+            n_modes: 3,
+            ..Default::default()
+        })
+        .unwrap();
+    for (k, w2) in [4.0e4, 9.0e4, 1.6e5].iter().enumerate() {
+        assert!((m.omega2[k] - w2).abs() / w2 < 1e-10, "{:?}", m.omega2);
+    }
+    let e = sim
+        .solve_dynamic(
+            &DynamicStep {
+                alpha: -0.5,
+                ..Default::default()
+            },
+            |_| Ok(()),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("alpha"), "{e}");
+}
+
+#[test]
+fn vtu_output_of_a_solved_model() {
+    let mut model = Model::new(cube(2));
+    model.add_section(Section::solid("b", le(2e9, 0.3)));
+    model.fix("xmin", &[0, 1, 2]).unwrap();
+    model.pressure("xmax", 1e6, Amplitude::ramp()).unwrap();
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(()))
+        .unwrap();
+    let dir = std::env::temp_dir().join(format!("fea_engine_vtu_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    fea_offline::output::write_vtu(&dir.join("a.vtu"), &sim, &[]).unwrap();
+    fea_offline::output::write_pvd(&dir.join("a.pvd"), &[(1.0, "a.vtu".into())]).unwrap();
+    let text = std::fs::read_to_string(dir.join("a.vtu")).unwrap();
+    assert!(text.contains("Name=\"displacement\"") && text.contains("Name=\"von_mises\""));
+    // compressive load: the mean pressure field is positive
+    let pr = text
+        .split("Name=\"pressure\" format=\"ascii\">")
+        .nth(1)
+        .unwrap()
+        .split("</DataArray>")
+        .next()
+        .unwrap();
+    let vals: Vec<f64> = pr.split_whitespace().map(|v| v.parse().unwrap()).collect();
+    assert_eq!(vals.len(), 8);
+    assert!(vals.iter().all(|&p| p > 0.0), "{vals:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn axisymmetric_inflation_revolved_to_3d_stays_in_equilibrium() {
+    // the tire workflow: inflate an axisymmetric section, revolve it, start the 3D model from
+    // the transferred displacements; the 3D model must already be (nearly) in equilibrium
+    let p = 2e5;
+    let mr = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 700.0));
+    let axi = Mesh::axi_grid(&linspace(0.4, 0.45, 3), &linspace(0.0, 0.1, 3), "ring");
+    let mut m = Model::new(axi.clone());
+    m.add_section(Section::solid("ring", mr.clone()));
+    m.fix("zmin", &[1]).unwrap();
+    m.pressure("rmin", p, Amplitude::ramp()).unwrap();
+    let mut sim = Simulation::new(m, SolverOptions::default()).unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 4), |_| Ok(()))
+        .unwrap();
+    let ur_axi = sim.displacement(0)[0];
+    assert!(ur_axi > 1e-3, "inflation should expand the ring: {ur_axi}");
+    let n = 48;
+    let angles: Vec<f64> = (0..n)
+        .map(|k| 2.0 * std::f64::consts::PI * k as f64 / n as f64)
+        .collect();
+    let rev = axi.revolve(&angles, true).unwrap();
+    let mut m3 = Model::new(rev.mesh.clone());
+    m3.add_section(Section::solid("ring", mr));
+    m3.fix("zmin", &[1]).unwrap(); // the axisymmetric z is the 3D y (axle)
+    // remove the rigid rotation/translations consistently with the axisymmetric state
+    let at = |k: usize| -> Vec<usize> { rev.node_map[k].clone() };
+    m3.mesh.node_sets.insert("theta0".into(), at(0));
+    m3.mesh.node_sets.insert("theta90".into(), at(n / 4));
+    m3.fix("theta0", &[2]).unwrap();
+    m3.fix("theta90", &[0]).unwrap();
+    m3.pressure("rmin", p, Amplitude::Constant).unwrap();
+    let mut sim3 = Simulation::new(m3, SolverOptions::default()).unwrap();
+    sim3.state.u = rev.displacements(&sim.state.u);
+    sim3.state.time = 1.0;
+    let reports = sim3
+        .solve_static(
+            &StaticStep {
+                t_end: 2.0,
+                ..StaticStep::increments(1.0, 1)
+            },
+            |_| Ok(()),
+        )
+        .unwrap();
+    // 48 flat sectors: the polygon differs from the circle by O(Δθ²) ≈ 0.3 %
+    let node = rev.node_map[5][0];
+    let x = rev.mesh.nodes[node];
+    let u = sim3.displacement(node);
+    let ur3 = (u[0] * x[0] + u[2] * x[2]) / (x[0] * x[0] + x[2] * x[2]).sqrt();
+    assert!(
+        ((ur3 - ur_axi) / ur_axi).abs() < 0.01,
+        "3D {ur3} vs axisymmetric {ur_axi}"
+    );
+    eprintln!(
+        "revolve check: u_r 3D {ur3:.6e} vs axisymmetric {ur_axi:.6e}, {} iterations",
+        reports[0].iterations
+    );
+    assert!(reports[0].iterations <= 6, "{reports:?}");
+}
