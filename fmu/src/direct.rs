@@ -153,7 +153,7 @@ pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; 17]>, String> {
     for w in rows.windows(2) {
         let (kin, mut terrain, k) = kinematics(&w[0].values);
         terrain.mu_scale *= s.mu_scale;
-        tire.model = models[pick(k)];
+        tire.switch_model(models[pick(k)]);
         let h = w[1].time - w[0].time;
         out.push(outputs(&tire.step(&kin, &terrain, h).map_err(|e| format!("t = {}: {e}", w[0].time))?));
     }

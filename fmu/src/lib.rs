@@ -308,6 +308,8 @@ pub struct TireFmu {
     built: Option<Built>,
     tire: Option<Tire>,
     active: usize,
+    /// The surface being rolled off while a transition is under way (`Tire::switch_model`).
+    from: Option<usize>,
 }
 
 /// Inputs as the host interface wants them.
@@ -416,6 +418,7 @@ impl Model for TireFmu {
         write_outputs(v, &out, k);
         self.tire = Some(tire);
         self.active = k;
+        self.from = None;
         Ok(())
     }
 
@@ -426,20 +429,25 @@ impl Model for TireFmu {
         let inp = read_inputs(v).map_err(StepFailure::Discard)?;
         let k = b.surface_index(inp.surface).map_err(StepFailure::Discard)?;
         let previous = self.active;
+        let saved = *tire;
         if k != previous {
-            tire.model = b.models[k];
+            tire.switch_model(b.models[k]);
         }
         match tire.step(&inp.kin, &inp.terrain, h) {
             Ok(out) => {
                 if k != previous {
-                    env.event(&format!("surface switched from {} to {}", b.surfaces[previous], b.surfaces[k]));
+                    env.event(&format!("rolling from {} onto {}", b.surfaces[previous], b.surfaces[k]));
+                    self.from = Some(previous);
+                }
+                if tire.transition_from().is_none() {
+                    self.from = None;
                 }
                 self.active = k;
                 write_outputs(v, &out, k);
                 Ok(())
             }
             Err(e) => {
-                tire.model = b.models[previous];
+                *tire = saved;
                 Err(StepFailure::Discard(step_error_text(&e)))
             }
         }
@@ -451,6 +459,7 @@ impl Model for TireFmu {
             Some(t) => {
                 out.put_u8(1);
                 out.put_u32(self.active as u32);
+                out.put_u32(self.from.map_or(u32::MAX, |f| f as u32));
                 for x in t.snapshot().to_array() {
                     out.put_f64(x);
                 }
@@ -462,9 +471,14 @@ impl Model for TireFmu {
         if input.u8()? == 0 {
             self.tire = None;
             self.active = 0;
+            self.from = None;
             return Ok(());
         }
         let active = input.u32()? as usize;
+        let from = match input.u32()? {
+            u32::MAX => None,
+            f => Some(f as usize),
+        };
         let mut a = [0.0; Snapshot::LEN];
         for x in a.iter_mut() {
             *x = input.f64()?;
@@ -473,10 +487,17 @@ impl Model for TireFmu {
         if active >= b.models.len() {
             return Err(format!("serialized surface index {active} but the set has {} surfaces", b.models.len()));
         }
+        if from.is_some_and(|f| f >= b.models.len()) {
+            return Err(format!("serialized transition surface {from:?} but the set has {} surfaces", b.models.len()));
+        }
         let mut tire = Tire::new(b.models[active], b.internal_step);
-        tire.restore(Snapshot::from_array(a));
+        match from {
+            Some(f) => tire.restore_transition(Snapshot::from_array(a), b.models[f]),
+            None => tire.restore(Snapshot::from_array(a)),
+        }
         self.tire = Some(tire);
         self.active = active;
+        self.from = from.filter(|_| tire.transition_from().is_some());
         Ok(())
     }
 }

@@ -9,7 +9,7 @@
 //! kinematics only; the physics is [`crate::model`].
 
 use crate::equilibrium::Targets;
-use crate::integrate::DEFAULT_INTERNAL_STEP;
+use crate::integrate::{DEFAULT_INTERNAL_STEP, rk4_with_k1, substeps};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput};
 use crate::terrain::Plane;
 
@@ -163,24 +163,27 @@ pub enum StepError {
     Diverged,
 }
 
-/// Everything needed to restore a tire exactly (FMU get/set state).
+/// Everything needed to restore a tire exactly (FMU get/set state), with the model(s) it runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Snapshot {
     /// Belt and contact state.
     pub belt: BeltState,
     /// Heading of the C frame the belt state is expressed in, rad.
     pub heading: f64,
+    /// Progress of a surface transition, 0 … 1 (1: none under way).
+    pub blend: f64,
 }
 
 impl Snapshot {
     /// Number of f64 values in [`Snapshot::to_array`].
-    pub const LEN: usize = BeltState::LEN + 1;
+    pub const LEN: usize = BeltState::LEN + 2;
 
     /// Flat values (for serialization).
     pub fn to_array(&self) -> [f64; Self::LEN] {
         let mut a = [0.0; Self::LEN];
         a[..BeltState::LEN].copy_from_slice(&self.belt.to_array());
         a[BeltState::LEN] = self.heading;
+        a[BeltState::LEN + 1] = self.blend;
         a
     }
 
@@ -188,25 +191,32 @@ impl Snapshot {
     pub fn from_array(a: [f64; Self::LEN]) -> Self {
         let mut b = [0.0; BeltState::LEN];
         b.copy_from_slice(&a[..BeltState::LEN]);
-        Self { belt: BeltState::from_array(b), heading: a[BeltState::LEN] }
+        Self { belt: BeltState::from_array(b), heading: a[BeltState::LEN], blend: a[BeltState::LEN + 1] }
     }
 }
 
 /// A tire a host steps: model, state and internal step.
+///
+/// **Surface transitions.** [`Tire::switch_model`] (the tire rolls from one surface onto another)
+/// does not swap the contact at once: over one contact length of travel, 2 max(a_from, a_to), the
+/// patch lies partly on each surface, and the contact's rates and forces are those of the two
+/// models weighted (1 − w, w) with w growing with the distance rolled. Switching instantly would
+/// drop the whole load onto the soil spring in one step and make the wheel load ring.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tire {
-    /// The model.
+    /// The model (the surface being rolled onto, during a transition).
     pub model: TireModel,
     /// Internal integration step, s.
     pub internal_step: f64,
     state: Snapshot,
+    from: Option<TireModel>,
 }
 
 impl Tire {
     /// A tire with the belt at rest on its rim; call [`Tire::initialize`] before stepping.
     pub fn new(model: TireModel, internal_step: f64) -> Self {
         let step = if internal_step.is_finite() && internal_step > 0.0 { internal_step } else { DEFAULT_INTERNAL_STEP };
-        Self { model, internal_step: step, state: Snapshot { belt: BeltState::default(), heading: 0.0 } }
+        Self { model, internal_step: step, state: Snapshot { belt: BeltState::default(), heading: 0.0, blend: 1.0 }, from: None }
     }
 
     /// State for save/restore.
@@ -214,9 +224,38 @@ impl Tire {
         self.state
     }
 
-    /// Restore a saved state.
+    /// Restore a saved state; a transition it was in is completed (use
+    /// [`Tire::restore_transition`] to restore one exactly).
     pub fn restore(&mut self, s: Snapshot) {
+        self.state = Snapshot { blend: 1.0, ..s };
+        self.from = None;
+    }
+
+    /// Restore a saved state taken during a transition from the surface model `from`.
+    pub fn restore_transition(&mut self, s: Snapshot, from: TireModel) {
         self.state = s;
+        self.from = if s.blend < 1.0 { Some(from) } else { None };
+    }
+
+    /// The model being rolled off, while a transition is under way.
+    pub fn transition_from(&self) -> Option<&TireModel> {
+        self.from.as_ref()
+    }
+
+    /// Start rolling onto the surface of `to` (see the type's documentation). A transition under
+    /// way is completed first.
+    pub fn switch_model(&mut self, to: TireModel) {
+        if to == self.model {
+            return;
+        }
+        self.from = Some(self.model);
+        self.model = to;
+        self.state.blend = 0.0;
+    }
+
+    fn transition_length(&self) -> f64 {
+        let a = self.from.map_or(0.0, |f| f.contact.a).max(self.model.contact.a);
+        2.0 * a.max(1e-3)
     }
 
     fn terrain(frame: &WheelFrame, t: &TerrainInput) -> Plane {
@@ -246,7 +285,8 @@ impl Tire {
             Ok((b, _)) => b,
             Err(_) => BeltState { vx: rim.vx, vy: rim.vy, vz: rim.vz, spin: rim.spin, tilt_rate: rim.camber_rate, ..BeltState::default() },
         };
-        self.state = Snapshot { belt, heading: frame.heading };
+        self.state = Snapshot { belt, heading: frame.heading, blend: 1.0 };
+        self.from = None;
         let out = self.model.output(&belt, &rim, &terrain);
         Ok(Self::global(&frame, &rim, out))
     }
@@ -269,17 +309,54 @@ impl Tire {
         }
         let rim = frame.rim_state(k);
         let terrain = Self::terrain(&frame, t);
-        let out = self.model.advance(&mut belt, &rim, &terrain, &BeltLoads::default(), &Constraints::FREE, dt, self.internal_step);
+        let (out, blend) = match self.from {
+            Some(from) if self.state.blend < 1.0 => {
+                // w grows with the distance rolled over one transition length
+                let rate = rim.vx.abs() / self.transition_length();
+                let out = advance_blended(&from, &self.model, &mut belt, &rim, &terrain, dt, self.internal_step, self.state.blend, rate);
+                (out, (self.state.blend + rate * dt).min(1.0))
+            }
+            _ => (self.model.advance(&mut belt, &rim, &terrain, &BeltLoads::default(), &Constraints::FREE, dt, self.internal_step), 1.0),
+        };
         if !belt.to_array().iter().all(|v| v.is_finite()) {
             return Err(StepError::Diverged);
         }
-        self.state = Snapshot { belt, heading: frame.heading };
+        self.state = Snapshot { belt, heading: frame.heading, blend };
+        if blend >= 1.0 {
+            self.from = None;
+        }
         Ok(Self::global(&frame, &rim.advanced(dt), out))
     }
 
     fn global(frame: &WheelFrame, rim: &RimState, out: TireOutput) -> HostOutput {
         HostOutput { force: frame.to_global(out.force), moment: frame.to_global(out.moment), heading: frame.heading, camber: rim.camber, tire: out }
     }
+}
+
+/// [`TireModel::advance`] with the contact on two surfaces at once: rates and outputs are
+/// `(1 − w)` those of `from` plus `w` those of `to`, `w = min(1, w0 + rate·t)`.
+#[allow(clippy::too_many_arguments)]
+fn advance_blended(from: &TireModel, to: &TireModel, s: &mut BeltState, rim: &RimState, terrain: &Plane, dt: f64, max_step: f64, w0: f64, rate: f64) -> TireOutput {
+    let (ext, cons) = (BeltLoads::default(), Constraints::FREE);
+    let w = |t: f64| (w0 + rate * t).min(1.0);
+    let f = |t: f64, x: &BeltState| {
+        let r = rim.advanced(t);
+        from.stage_rates(x, &r, terrain, &ext, &cons).0.lerp(&to.stage_rates(x, &r, terrain, &ext, &cons).0, w(t))
+    };
+    let n = substeps(dt, max_step);
+    let h = dt / n as f64;
+    for i in 0..n {
+        let t0 = i as f64 * h;
+        let r0 = rim.advanced(t0);
+        let (ka, _) = from.stage_rates(s, &r0, terrain, &ext, &cons);
+        let (kb, ob) = to.stage_rates(s, &r0, terrain, &ext, &cons);
+        let k1 = ka.lerp(&kb, w(t0));
+        let mut next = rk4_with_k1(t0, s, h, &k1, f);
+        to.post_step(&mut next, &ob, h);
+        *s = next;
+    }
+    let r = rim.advanced(dt);
+    from.output(s, &r, terrain).lerp(&to.output(s, &r, terrain), w(dt))
 }
 
 #[cfg(test)]

@@ -188,6 +188,14 @@ state_struct! {
     }
 }
 
+impl BeltState {
+    /// `(1 − w) a + w b`.
+    #[inline]
+    pub fn lerp(&self, b: &Self, w: f64) -> Self {
+        self.axpy(w, &b.axpy(-1.0, self))
+    }
+}
+
 /// External loads applied to the belt by a test rig (C frame).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BeltLoads {
@@ -276,6 +284,39 @@ pub struct TireOutput {
     pub sidewall: [f64; 3],
     /// Contact exists.
     pub in_contact: bool,
+}
+
+impl TireOutput {
+    /// `(1 − w) a + w b` for every quantity (contact on two surfaces at once, in proportions
+    /// 1 − w and w); in contact if either is.
+    pub fn lerp(&self, b: &Self, w: f64) -> Self {
+        let l = |x: f64, y: f64| x + w * (y - x);
+        let l3 = |x: [f64; 3], y: [f64; 3]| [l(x[0], y[0]), l(x[1], y[1]), l(x[2], y[2])];
+        Self {
+            force: l3(self.force, b.force),
+            moment: l3(self.moment, b.moment),
+            fz_contact: l(self.fz_contact, b.fz_contact),
+            fx_contact: l(self.fx_contact, b.fx_contact),
+            fy_contact: l(self.fy_contact, b.fy_contact),
+            mz_contact: l(self.mz_contact, b.mz_contact),
+            kappa: l(self.kappa, b.kappa),
+            alpha: l(self.alpha, b.alpha),
+            friction_limit: l(self.friction_limit, b.friction_limit),
+            kappa_transient: l(self.kappa_transient, b.kappa_transient),
+            alpha_transient: l(self.alpha_transient, b.alpha_transient),
+            forward_speed: l(self.forward_speed, b.forward_speed),
+            sinkage: l(self.sinkage, b.sinkage),
+            loaded_radius: l(self.loaded_radius, b.loaded_radius),
+            belt_radius: l(self.belt_radius, b.belt_radius),
+            rolling_radius: l(self.rolling_radius, b.rolling_radius),
+            tread_deflection: l(self.tread_deflection, b.tread_deflection),
+            rho: l(self.rho, b.rho),
+            u: l(self.u, b.u),
+            v: l(self.v, b.v),
+            sidewall: l3(self.sidewall, b.sidewall),
+            in_contact: self.in_contact || b.in_contact,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -80,3 +80,35 @@ fn bad_inputs_are_errors_not_panics() {
     // the tire is still usable
     assert!(t.step(&good, &TerrainInput::level(0.0), 1e-3).is_ok());
 }
+
+#[test]
+fn rolling_onto_sand_blends_over_one_contact_length() {
+    // rim held at the static height of the road, rolling at 8 m/s onto dense sand at t = 0.1 s
+    let set = ParamSet::default_set();
+    let road = TireModel::new(&set.resolve("rigid_road", 18911.0).unwrap(), ModelOptions::default()).unwrap();
+    let sand = TireModel::new(&set.resolve("dense_sand", 18911.0).unwrap(), ModelOptions::default()).unwrap();
+    let p = road.tire;
+    let z = p.r0 - 18911.0 / p.kbz - (18911.0 + p.mb * GRAVITY) / p.kvr;
+    let run = |blend: bool| {
+        let mut t = Tire::new(road, 5e-4);
+        t.initialize(&kin(0.0, z, 8.0, 0.0), &TerrainInput::level(0.0)).unwrap();
+        let mut fz = Vec::new();
+        for i in 0..300 {
+            if i == 100 {
+                if blend { t.switch_model(sand) } else { t.model = sand }
+            }
+            fz.push(t.step(&kin(i as f64 * 1e-3, z, 8.0, 0.0), &TerrainInput::level(0.0), 1e-3).unwrap().tire.fz_contact);
+        }
+        (fz, t)
+    };
+    let (blended, tire) = run(true);
+    let (instant, _) = run(false);
+    let max_jump = |f: &[f64]| f.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max);
+    // the transition length is the contact length 2 a_soil = 0.51 m: 64 ms at 8 m/s
+    assert!(tire.transition_from().is_none(), "the transition is over after 200 ms");
+    assert!(max_jump(&blended) < 0.2 * max_jump(&instant), "blended {} vs instant {}", max_jump(&blended), max_jump(&instant));
+    assert!(blended.iter().all(|f| *f >= 0.0));
+    // half way through the transition the contact force lies between road and sand
+    let mid = blended[100 + 32];
+    assert!(mid < blended[99] && mid > instant[100 + 32], "{mid}");
+}
