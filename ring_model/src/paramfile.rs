@@ -352,6 +352,80 @@ impl ParamSet {
     }
 }
 
+/// Builds a set from key → value maps (SI), through the same validation as a file: what the FE
+/// pipeline writes. Every group's required keys must be present; unknown keys are errors.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SetBuilder {
+    /// Set name.
+    pub name: String,
+    /// Tire description.
+    pub tire_name: String,
+    /// Description.
+    pub description: String,
+    /// Provenance entries.
+    pub provenance: Vec<(String, String)>,
+    /// Static loads, N, ascending.
+    pub loads: Vec<f64>,
+    /// Tire parameters per load.
+    pub tire: Vec<Vec<(String, f64)>>,
+    /// Surfaces: name, soil (`Some(model)`) or rigid (`None`), parameters per load.
+    pub surfaces: Vec<(String, Option<SoilModel>, Vec<Vec<(String, f64)>>)>,
+}
+
+impl SetBuilder {
+    /// The set, validated; `origin` names it in errors.
+    pub fn build(&self, origin: &str) -> Result<ParamSet, ParamError> {
+        Self::from_toml(&self.to_toml(), origin)
+    }
+
+    fn from_toml(text: &str, origin: &str) -> Result<ParamSet, ParamError> {
+        ParamSet::from_toml_str(text, origin)
+    }
+
+    /// The TOML text of the set (SI units written next to every value).
+    pub fn to_toml(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(out, "[set]\nname = {}\ntire = {}\ndescription = {}", toml_str(&self.name), toml_str(&self.tire_name), toml_str(&self.description));
+        let _ = writeln!(out, "loads = {{ value = [{}], unit = \"N\" }}", self.loads.iter().map(|l| fmt_num(*l)).collect::<Vec<_>>().join(", "));
+        if !self.provenance.is_empty() {
+            let _ = writeln!(out, "[set.provenance]");
+            for (k, v) in &self.provenance {
+                let _ = writeln!(out, "{} = {}", bare_key(k), toml_str(v));
+            }
+        }
+        let group = |out: &mut String, cols: &[Vec<(String, f64)>]| {
+            let mut keys: Vec<&str> = Vec::new();
+            for c in cols {
+                for (k, _) in c {
+                    if !keys.contains(&k.as_str()) {
+                        keys.push(k);
+                    }
+                }
+            }
+            for k in keys {
+                let unit = crate::params::all_specs().find(|s| s.key == k).map_or("-", |s| s.unit());
+                let vals: Vec<String> = cols.iter().map(|c| c.iter().find(|(kk, _)| kk == k).map_or("nan".to_string(), |(_, v)| fmt_num(*v))).collect();
+                let _ = writeln!(out, "{} = {{ value = [{}], unit = \"{unit}\" }}", bare_key(k), vals.join(", "));
+            }
+        };
+        let _ = writeln!(out, "[tire]");
+        group(&mut out, &self.tire);
+        for (name, soil, cols) in &self.surfaces {
+            let _ = writeln!(out, "[surface.{}]", bare_key(name));
+            match soil {
+                None => {
+                    let _ = writeln!(out, "type = \"rigid\"");
+                }
+                Some(m) => {
+                    let _ = writeln!(out, "type = \"soil\"\nsoil_model = \"{}\"", if *m == SoilModel::Bekker { "bekker" } else { "linear" });
+                }
+            }
+            group(&mut out, cols);
+        }
+        out
+    }
+}
+
 /// Indices, weight and clamped abscissa for linear interpolation in a strictly ascending table.
 fn bracket(xs: &[f64], x: f64) -> (usize, usize, f64, f64) {
     let n = xs.len();

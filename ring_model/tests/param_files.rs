@@ -97,3 +97,28 @@ fn written_sets_read_back_identically() {
         assert_eq!(back, set, "{name}");
     }
 }
+
+#[test]
+fn builder_writes_a_set_that_validates_like_a_file() {
+    use ring_model::paramfile::SetBuilder;
+    use ring_model::params::{RigidParams, TireParams};
+    let base = ParamSet::default_set();
+    let to_vec = |specs: &[ring_model::params::ParamSpec], vals: &[f64]| specs.iter().zip(vals).map(|(s, v)| (s.key.to_string(), *v)).collect::<Vec<_>>();
+    let ring_model::paramfile::SurfaceTable::Rigid(r) = &base.surfaces[0].table else { panic!() };
+    let mut b = SetBuilder {
+        name: "built".into(),
+        loads: vec![10e3, 30e3],
+        tire: vec![to_vec(&TireParams::SPECS, &base.tire[0].to_array()), to_vec(&TireParams::SPECS, &base.tire[0].to_array())],
+        surfaces: vec![("rigid_road".into(), None, vec![to_vec(&RigidParams::SPECS, &r[0].to_array()); 2])],
+        provenance: vec![("commit".into(), "abc".into())],
+        ..SetBuilder::default()
+    };
+    b.tire[1].iter_mut().find(|(k, _)| k == "kbz").unwrap().1 = 900e3;
+    let set = b.build("builder").unwrap();
+    assert!((set.resolve("rigid_road", 20e3).unwrap().tire.kbz - 0.5 * (base.tire[0].kbz + 900e3)).abs() < 1e-6);
+    assert_eq!(set.provenance, vec![("commit".to_string(), "abc".to_string())]);
+    // a missing value is an error naming the key, not a silent default
+    b.tire[0].retain(|(k, _)| k != "kvr");
+    let e = b.build("builder").unwrap_err().to_string();
+    assert!(e.contains("kvr"), "{e}");
+}
