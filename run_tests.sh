@@ -10,7 +10,12 @@ python3 --version
 
 echo "== Python environment for the FMU tests (.venv: fmpy, pytest, numpy, matplotlib)"
 if [ ! -x .venv/bin/python ]; then
-    python3 -m venv .venv
+    if ! python3 -m venv .venv; then
+        # Debian's python3 splits venv out into its own package
+        rm -rf .venv
+        (apt-get install -y -q python3-venv || (apt-get update -q && apt-get install -y -q python3-venv))
+        python3 -m venv .venv
+    fi
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
 

@@ -351,29 +351,10 @@ fn read_inputs(v: &Values) -> Result<Inputs, String> {
 }
 
 fn write_outputs(v: &mut Values, o: &HostOutput, active: usize) {
-    let t = &o.tire;
-    let out = [
-        o.force[0],
-        o.force[1],
-        o.force[2],
-        o.moment[0],
-        o.moment[1],
-        o.moment[2],
-        t.fz_contact,
-        t.fx_contact,
-        t.fy_contact,
-        t.mz_contact,
-        t.kappa,
-        t.alpha,
-        t.sinkage,
-        t.loaded_radius,
-        t.rolling_radius,
-        o.heading,
-        o.camber,
-    ];
+    let out = direct::outputs(o);
     let first = *vr::REAL_OUTPUTS.start() as usize;
     v.real[first..first + out.len()].copy_from_slice(&out);
-    v.boolean[vr::IN_CONTACT as usize] = t.in_contact;
+    v.boolean[vr::IN_CONTACT as usize] = o.tire.in_contact;
     v.int[vr::SURFACE_ACTIVE as usize] = active as i32;
 }
 
