@@ -245,3 +245,68 @@ fn linear_option_is_the_thesis_contact() {
         assert!((fx / (m.contact.kk * k) - 1.0).abs() < 1e-6, "κ {k}: Fx {fx}");
     }
 }
+
+#[test]
+fn rough_road_response_scales_with_the_iso_class() {
+    // the quarter car is close to linear: one ISO class up quadruples the PSD, so the RMS sprung
+    // acceleration and the dynamic load coefficient double (same seed, same phases)
+    let set = ParamSet::default_set();
+    let run = |class: &str| {
+        let mut cfg = ScenarioConfig::default();
+        cfg.road.class = class.to_string();
+        cfg.road.duration = 10.0;
+        let c = Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg, 1e-3, 5e-4).unwrap();
+        let r = vt::road(&c).unwrap();
+        (r.get("rms_sprung_accel_m_per_s2").unwrap().value, r.get("dynamic_load_coefficient").unwrap().value)
+    };
+    let (a_b, d_b) = run("B");
+    let (a_c, d_c) = run("C");
+    assert!((a_c / a_b / 2.0 - 1.0).abs() < 0.05, "acceleration ratio {}", a_c / a_b);
+    assert!((d_c / d_b / 2.0 - 1.0).abs() < 0.05, "DLC ratio {}", d_c / d_b);
+    assert!(a_b > 0.1 && d_b > 0.01);
+}
+
+#[test]
+fn a_csv_road_profile_is_read_and_driven() {
+    // a 20 mm, 2 m long sine bump written as x_m,z_m
+    let dir = std::env::temp_dir().join(format!("ring-road-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bump.csv");
+    let mut text = String::from("x_m,z_m\n");
+    for i in 0..=400 {
+        let x = i as f64 * 0.05;
+        let z = if (5.0..7.0).contains(&x) { 0.01 * (1.0 - (std::f64::consts::PI * (x - 5.0)).cos()) } else { 0.0 };
+        text.push_str(&format!("{x},{z}\n"));
+    }
+    std::fs::write(&path, text).unwrap();
+    let set = ParamSet::default_set();
+    let mut cfg = ScenarioConfig::default();
+    cfg.road.profile_csv = path.display().to_string();
+    cfg.road.duration = 1.0;
+    let c = Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg.clone(), 1e-3, 5e-4).unwrap();
+    let r = vt::road(&c).unwrap();
+    let fz = r.history.column("wheel_fz_N").unwrap();
+    assert!(fz.iter().copied().fold(f64::MIN, f64::max) > 1.05 * LOAD, "the bump loads the tire");
+    // a malformed profile names the file and line
+    std::fs::write(&path, "x_m,z_m\n0,0\n1,abc\n").unwrap();
+    let e = vt::road(&Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg, 1e-3, 5e-4).unwrap()).unwrap_err().to_string();
+    assert!(e.contains("bump.csv:3"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_brake_torque_beyond_friction_locks_the_wheel() {
+    let set = ParamSet::default_set();
+    let mut cfg = ScenarioConfig::default();
+    cfg.brake.torque = 20e3;
+    cfg.brake.duration = 1.0;
+    let c = Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg, 1e-3, 5e-4).unwrap();
+    let r = vt::brake(&c).unwrap();
+    let h = &r.history;
+    let n = h.len();
+    let (fx, fz, kap) = (h.column("fx_contact_N").unwrap(), h.column("fz_contact_N").unwrap(), h.column("kappa").unwrap());
+    // sliding: κ → −1 (the brake's friction torque is smoothed below 2 rad/s, so the wheel creeps
+    // at the spin where T tanh(Ω/2) = μ Fz R) and the braking force is the friction limit μ Fz
+    assert!(kap[n - 1] < -0.9, "κ {}", kap[n - 1]);
+    assert!((-fx[n - 1] / (0.8 * fz[n - 1]) - 1.0).abs() < 0.02, "Fx/Fz {}", fx[n - 1] / fz[n - 1]);
+}
