@@ -1,7 +1,12 @@
-//! `fea_offline`: an implicit finite element engine for the FE truck tire and soils
-//! (total Lagrangian, large deformation), with its verification suite.
+//! `fea_offline`: an implicit finite element engine (total Lagrangian, large deformation) with
+//! its verification suite, the FE truck tire and soils, the thesis's virtual tests on them, and
+//! the table pipeline (`regenerate`, `report`).
 //!
-//! Module split (see `ENGINE.md`):
+//! Module split (see `ENGINE.md`, `TIRE.md`, `SOIL.md`):
+//! - [`tire`]: the tire description file, axisymmetric section and inflation, the revolved 3D
+//!   model, calibration, the virtual tests on rigid surfaces;
+//! - [`soil`]: soil files, Bekker curves, the plate and tire-on-soil tests;
+//! - [`pipeline`]: `regenerate` (tests in parallel → identification → tables) and `report`;
 //! - [`mesh`]: nodes, element blocks, sets, surfaces, builders, TOML mesh files;
 //! - [`material`]: Mooney–Rivlin, linear elastic, J2 and Drucker–Prager plasticity,
 //!   layered orthotropic membranes;
@@ -33,9 +38,12 @@ pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod output;
+pub mod pipeline;
 pub mod simulation;
+pub mod soil;
 pub mod solver;
 pub mod sparse;
+pub mod tire;
 pub mod verify;
 
 pub use dynamics::DynamicStep;

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(
     name = "fea_offline",
-    about = "Offline FE pipeline: implicit FE engine, verification, benchmarks"
+    about = "Offline FE pipeline: FE engine, FE tire and soils, virtual tests, table regeneration and report"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -43,6 +43,15 @@ enum Cmd {
         #[arg(long)]
         materials: Option<std::path::PathBuf>,
     },
+    /// Runs the virtual tests on the FE tire (road and soils), identifies the rigid ring
+    /// parameters and writes the parameter tables (see the README's FE pipeline section).
+    Regenerate(fea_offline::pipeline::cli::RegenerateArgs),
+    /// Writes the Markdown report (FE vs thesis vs corrected, figures) of a regeneration.
+    Report(fea_offline::pipeline::cli::ReportArgs),
+    // ---- FE tire (tire engineer): `test`, `calibrate`, `tire-info` — see fea_offline::tire::cli
+    #[command(flatten)]
+    Tire(fea_offline::tire::cli::TireCmd),
+    // ---- end FE tire
 }
 
 fn main() -> ExitCode {
@@ -58,6 +67,17 @@ fn main() -> ExitCode {
 
 fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match cmd {
+        // ---- FE tire (tire engineer)
+        Cmd::Tire(c) => fea_offline::tire::cli::run(c),
+        Cmd::Regenerate(a) => {
+            fea_offline::pipeline::cli::run_regenerate(&a)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Report(a) => {
+            fea_offline::pipeline::cli::run_report(&a)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        // ---- end FE tire
         Cmd::Verify { only } => {
             let t0 = std::time::Instant::now();
             let rows = fea_offline::verify::run(only.as_deref());

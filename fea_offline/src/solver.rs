@@ -315,6 +315,22 @@ impl Simulation {
     pub fn solve_static(
         &mut self,
         step: &StaticStep,
+        on_increment: impl FnMut(&Simulation) -> Result<()>,
+    ) -> Result<Vec<IncrementReport>> {
+        self.solve_static_with(step, |_, _| {}, on_increment)
+    }
+
+    /// As [`Simulation::solve_static`], with an initial guess: `predictor(sim, trial)` is called
+    /// on every increment's trial state (a copy of the converged state whose `time` is the
+    /// increment's end) before Newton, and may set its displacements. The converged state (the
+    /// reference of friction slips and plastic history) is unchanged. When the guess already
+    /// holds the prescribed values at the new time, the linear predictor step is skipped and
+    /// Newton starts from the guess (e.g. steady rolling: the deformation field advected by the
+    /// rolled angle).
+    pub fn solve_static_with(
+        &mut self,
+        step: &StaticStep,
+        mut predictor: impl FnMut(&Simulation, &mut State),
         mut on_increment: impl FnMut(&Simulation) -> Result<()>,
     ) -> Result<Vec<IncrementReport>> {
         let mut reports = Vec::new();
@@ -328,6 +344,7 @@ impl Simulation {
             let h = dt.min(t_end - t0);
             let mut st = self.state.clone();
             st.time = t0 + h;
+            predictor(&*self, &mut st);
             for b in self.blocks.iter_mut() {
                 b.hist_trial.copy_from_slice(&b.hist);
             }

@@ -354,31 +354,85 @@ fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<f64, T
     Ok(ss.sqrt())
 }
 
+/// The free vibration the thesis reads from a response (its first two peaks): drops about
+/// their final height (compression positive) from the first motion, release tests about zero
+/// from the release.
+pub fn free_response(tg: &Target, ctx: &Context) -> Option<crate::identify::FreeVibration> {
+    let last = *tg.value.last()?;
+    let t0 = tg.test.window_start(ctx);
+    let (x, start): (Vec<f64>, f64) = match tg.test {
+        FitTest::TreadDrop | FitTest::Drop => {
+            let top = tg.value[0];
+            let start = tg.time.iter().zip(&tg.value).find(|(_, z)| **z < top - 1e-4).map(|(t, _)| *t).unwrap_or(t0);
+            (tg.value.iter().map(|z| last - z).collect(), start)
+        }
+        _ => (tg.value.clone(), t0),
+    };
+    crate::identify::free_vibration(&tg.time, &x, 0.0, start)
+}
+
+/// Frequency and decay of a free response (`free_response`): what a vehicle engineer compares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResponseShape {
+    /// Damped frequency, Hz.
+    pub frequency_hz: f64,
+    /// Ratio of the second peak to the first (`e^{−δ}`).
+    pub decay_ratio: f64,
+}
+
+impl ResponseShape {
+    fn of(fv: &crate::identify::FreeVibration) -> Self {
+        Self { frequency_hz: fv.frequency_hz(), decay_ratio: fv.x2 / fv.x1 }
+    }
+}
+
+/// A measured response next to the model's with two parameter sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResponseMatch {
+    pub test: FitTest,
+    pub surface: String,
+    /// The target's (the FE tire's).
+    pub target: Option<ResponseShape>,
+    /// The ring model's with the thesis-method set.
+    pub thesis_method: Option<ResponseShape>,
+    /// The ring model's with the fitted set.
+    pub fitted: Option<ResponseShape>,
+}
+
+/// Runs each target's test on the thesis-method and the fitted sets of `result` (the settings of
+/// `contexts`) and compares the frequency and decay of the responses with the target's.
+pub fn response_matches(result: &FitResult, targets: &[Target], contexts: &[Context]) -> Result<Vec<ResponseMatch>, FitError> {
+    let mut out = Vec::new();
+    for tg in targets {
+        let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or_else(|| FitError::Input(format!("no context for `{}`", tg.surface)))?;
+        let shape = |set: &ParamSet| -> Result<Option<ResponseShape>, FitError> {
+            let ctx = Context::new(set, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
+            let report = tg.test.run(&ctx)?;
+            let Some(model) = Target::from_report(tg.test, &report) else { return Ok(None) };
+            Ok(free_response(&model, &ctx).map(|fv| ResponseShape::of(&fv)))
+        };
+        out.push(ResponseMatch {
+            test: tg.test,
+            surface: tg.surface.clone(),
+            target: free_response(tg, base).map(|fv| ResponseShape::of(&fv)),
+            thesis_method: shape(&result.thesis_set)?,
+            fitted: shape(&result.set)?,
+        });
+    }
+    Ok(out)
+}
+
 /// The thesis's single-mass formulas applied to the targets: what the thesis would tabulate.
 /// Uses the stiffnesses and masses of `set` (the static tests'). Returns (key, value) pairs.
 pub fn thesis_method(set: &ParamSet, targets: &[Target], contexts: &[Context]) -> Vec<(&'static str, f64)> {
-    use crate::identify::{damping_from_ratio, free_vibration, series_remainder};
+    use crate::identify::{damping_from_ratio, series_remainder};
     let mut out = Vec::new();
     let mut cvr = None;
     for tg in targets {
         let Some(ctx) = contexts.iter().find(|c| c.surface() == tg.surface) else { continue };
         let t = ctx.model.tire;
         let soil = ctx.model.on_soil();
-        let last = *tg.value.last().unwrap_or(&0.0);
-        let t0 = tg.test.window_start(ctx);
-        // drops oscillate about the final height (compression positive); release tests about 0
-        let (x, eq): (Vec<f64>, f64) = match tg.test {
-            FitTest::TreadDrop | FitTest::Drop => (tg.value.iter().map(|z| last - z).collect(), 0.0),
-            _ => (tg.value.clone(), 0.0),
-        };
-        let start = match tg.test {
-            FitTest::TreadDrop | FitTest::Drop => {
-                let top = tg.value[0];
-                tg.time.iter().zip(&tg.value).find(|(_, z)| **z < top - 1e-4).map(|(t, _)| *t).unwrap_or(t0)
-            }
-            _ => t0,
-        };
-        let Some(fv) = free_vibration(&tg.time, &x, eq, start) else { continue };
+        let Some(fv) = free_response(tg, ctx) else { continue };
         let _ = set;
         match tg.test {
             FitTest::TreadDrop => {

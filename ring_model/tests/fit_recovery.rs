@@ -53,6 +53,18 @@ fn recover(truth: &ParamSet, noise: f64, tol: f64) {
     for r in &res.residuals {
         assert!(r.fitted <= r.thesis_method + 1e-12, "{:?} on {}: fitted {} thesis {}", r.test, r.surface, r.fitted, r.thesis_method);
     }
+    // and its drop and spindle responses have the true response's frequency and decay (issue
+    // 6's acceptance measures, 5 % and 10 %; compared with the noise-free truth, since peaks of
+    // a noisy history are the noise's); without noise the match is near exact
+    let (tf, td) = if noise > 0.0 { (0.05, 0.10) } else { (0.005, 0.01) };
+    for m in ring_model::fit::response_matches(&res, &targets(truth, 0.0, 7), &contexts(truth)).unwrap() {
+        if !matches!(m.test, FitTest::Drop | FitTest::SpindleLateral) {
+            continue;
+        }
+        let (t, f) = (m.target.unwrap(), m.fitted.unwrap());
+        assert!((f.frequency_hz / t.frequency_hz - 1.0).abs() < tf, "{:?} on {}: {} vs {} Hz", m.test, m.surface, f.frequency_hz, t.frequency_hz);
+        assert!((f.decay_ratio / t.decay_ratio - 1.0).abs() < td, "{:?} on {}: decay {} vs {}", m.test, m.surface, f.decay_ratio, t.decay_ratio);
+    }
 }
 
 #[test]

@@ -1,0 +1,144 @@
+//! The `regenerate` and `report` subcommands.
+
+use super::regenerate::{self, Method, Options, Progress};
+use crate::tire::Fidelity;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+
+/// `fea_offline regenerate`.
+#[derive(Debug, clap::Args)]
+pub struct RegenerateArgs {
+    /// Tire file.
+    #[arg(long, default_value = "fea_offline/tires/rhd_315_80r22_5_calibrated.toml")]
+    pub tire: PathBuf,
+    /// Surfaces (rigid_road and soils of fea_offline/soils/).
+    #[arg(long, value_delimiter = ',', default_value = "rigid_road,dense_sand")]
+    pub surfaces: Vec<String>,
+    /// Static loads, kN.
+    #[arg(long, value_delimiter = ',', default_value = "18.911")]
+    pub loads: Vec<f64>,
+    /// Coarse meshes and few steps (CI).
+    #[arg(long)]
+    pub quick: bool,
+    /// Identification of the dampers: the thesis's single-mass formulas or the model-based fit.
+    #[arg(long, value_parser = ["thesis", "fit"], default_value = "fit")]
+    pub identify: String,
+    /// The table to write (the other method's table is written next to it).
+    #[arg(long, default_value = "param_sets/rhd_315_80r22_5_fe.toml")]
+    pub out: PathBuf,
+    /// Results directory (results.json, target histories, VTK files).
+    #[arg(long, default_value = "out/fe")]
+    pub results: PathBuf,
+    /// Tests run at once.
+    #[arg(long, default_value_t = 2)]
+    pub jobs: usize,
+    /// Set name [default: the output file's name].
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Soil material: the thesis's elastic–perfectly plastic solid or Drucker–Prager.
+    #[arg(long, value_parser = ["j2", "drucker_prager"], default_value = "j2")]
+    pub soil_model: String,
+    /// Results directory of an earlier run (same tire file, fidelity, soil material) whose
+    /// tests are reused instead of rerun: resume or extend a regeneration.
+    #[arg(long)]
+    pub reuse: Option<PathBuf>,
+    /// Soils of the survey: the plate pressure–sinkage test and the motion resistance at the
+    /// thesis's 1.5 bar, 6 kN, 25 km/h, once whatever the loads (`none` for no survey).
+    #[arg(long, value_delimiter = ',', default_value = "dense_sand,loose_sand,silty_sand,sand_and_gravel")]
+    pub survey: Vec<String>,
+    /// The tests' own progress lines (stages, Newton iterations) on stderr.
+    #[arg(long)]
+    pub verbose: bool,
+    /// Also write the report into the results directory.
+    #[arg(long)]
+    pub report: bool,
+}
+
+/// `fea_offline report`.
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// Results directory of a regeneration (results.json).
+    #[arg(long, default_value = "out/fe")]
+    pub results: PathBuf,
+    /// The regenerated table.
+    #[arg(long, default_value = "param_sets/rhd_315_80r22_5_fe.toml")]
+    pub table: PathBuf,
+    /// Where to write report.md and its figures [default: the results directory].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+struct Bar(ProgressBar);
+
+impl Bar {
+    /// A line above the bar, or on stderr when the bar is hidden (not a terminal, as in CI).
+    fn line(&self, text: &str) {
+        if self.0.is_hidden() {
+            eprintln!("{text}");
+        } else {
+            self.0.println(text);
+        }
+    }
+}
+
+impl Progress for Bar {
+    fn message(&self, text: &str) {
+        self.line(text);
+    }
+    fn begin(&self, total: usize) {
+        self.0.set_length(total as u64);
+        self.0.set_position(0);
+        self.0.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} tests").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
+    }
+    fn finished(&self, line: &str) {
+        self.line(line);
+        self.0.inc(1);
+    }
+}
+
+/// Run `regenerate`.
+pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
+    let opts = Options {
+        tire: a.tire.clone(),
+        surfaces: a.surfaces.clone(),
+        loads: a.loads.iter().map(|l| l * 1e3).collect(),
+        fidelity: if a.quick { Fidelity::Quick } else { Fidelity::Full },
+        method: if a.identify == "thesis" { Method::Thesis } else { Method::Fit },
+        out: a.out.clone(),
+        results: a.results.clone(),
+        jobs: a.jobs,
+        name: a.name.clone(),
+        reuse: a.reuse.clone(),
+        verbose: a.verbose,
+        survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
+        soil_model: crate::soil::SoilModel::from_name(&a.soil_model).ok_or_else(|| format!("--soil-model {}: use j2 or drucker_prager", a.soil_model))?,
+    };
+    let bar = Bar(ProgressBar::new(0));
+    let outcome = regenerate::run(&opts, &bar)?;
+    bar.0.finish_and_clear();
+    for p in &outcome.written {
+        if p.extension().is_some_and(|e| e == "toml" || e == "json") {
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    eprintln!("{} tests in {:.1} s", outcome.results.len(), outcome.wall_time_s);
+    if a.report {
+        for p in super::report::write_report(&a.results.join("results.json"), &a.out, &a.results)? {
+            if p.extension().is_some_and(|e| e == "md") {
+                eprintln!("wrote {}", p.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Run `report`.
+pub fn run_report(a: &ReportArgs) -> Result<(), String> {
+    let dir = a.out.clone().unwrap_or_else(|| a.results.clone());
+    for p in super::report::write_report(&a.results.join("results.json"), &a.table, &dir)? {
+        if p.extension().is_some_and(|e| e == "md") {
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    Ok(())
+}

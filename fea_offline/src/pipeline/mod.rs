@@ -1,0 +1,55 @@
+//! The table pipeline: run the FE virtual tests, identify the rigid ring parameters, write
+//! parameter tables (`regenerate`), and the report of FE vs thesis values (`report`).
+//!
+//! ```text
+//! tire file ──FeTire::build──► tire ──┬─ road tests (tire::*) ────┐
+//! soil files ─────────────────────────┴─ soil tests (soil::*) ────┤  in parallel (rayon), per load
+//!                                                                  ▼
+//!                  VirtualTestResult (values by ring_model key, histories, curves, VTK)
+//!                                                                  │
+//!   identification: thesis method (the tests' single-mass formulas) │ or fit (ring_model::fit on
+//!   the FE histories, starting from the thesis method)              ▼
+//!            table::* ──► ring_model SetBuilder (validated like a file) ──► param_sets/*.toml
+//!            results.json, targets/*.csv, vtk/*.vtu ──► report
+//! ```
+
+pub mod cli;
+pub mod regenerate;
+pub mod report;
+pub mod reuse;
+pub mod soil_link;
+pub mod table;
+
+use std::collections::BTreeMap;
+
+/// Identified values by ring_model parameter key (SI).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Identified(pub BTreeMap<String, f64>);
+
+impl Identified {
+    /// The value of `key`, if finite.
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.0.get(key).copied().filter(|v| v.is_finite())
+    }
+
+    /// Set `key`.
+    pub fn set(&mut self, key: &str, v: f64) {
+        self.0.insert(key.to_string(), v);
+    }
+}
+
+/// Write `text` to `path` whole or not at all: a temporary file in the same directory, then rename.
+pub fn write_atomic(path: &std::path::Path, text: &str) -> Result<(), String> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+    let name = path.file_name().ok_or_else(|| format!("{}: not a file name", path.display()))?;
+    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
+    std::fs::write(&tmp, text).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{}: cannot write: {e}", path.display())
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{}: cannot write: {e}", path.display())
+    })
+}

@@ -1,0 +1,559 @@
+//! `fea_offline regenerate`: every virtual test on the FE tire (road) and on the FE tire on each
+//! soil, per load, in parallel; identification (thesis method or model-based fit); one table
+//! over the loads for every surface, written whole or not at all.
+
+use super::table::{self, RimValues};
+use super::{Identified, write_atomic};
+use crate::FeError;
+use crate::tire::{FeTire, Fidelity, TestOptions, TireDescription, VirtualTestResult};
+use rayon::prelude::*;
+use ring_model::fit::{Target, fit, parameters_for};
+use ring_model::model::ModelOptions;
+use ring_model::paramfile::ParamSet;
+use ring_model::virtual_tests::{Context, ScenarioConfig};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// How the dampers are identified.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The thesis's single-mass formulas (log decrement → ξ → C = 2ξ√(km), dampers in series).
+    Thesis,
+    /// The model-based fit (`ring_model::fit`): the ring model reproduces the FE responses.
+    Fit,
+}
+
+impl Method {
+    /// Name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Thesis => "thesis",
+            Method::Fit => "fit",
+        }
+    }
+}
+
+/// What to regenerate.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Tire file.
+    pub tire: PathBuf,
+    /// Surfaces: `rigid_road` and soil names (files in `fea_offline/soils/`).
+    pub surfaces: Vec<String>,
+    /// Static loads, N.
+    pub loads: Vec<f64>,
+    /// Mesh and time presets.
+    pub fidelity: Fidelity,
+    /// Identification of the dampers.
+    pub method: Method,
+    /// The table to write (the other method's table is written next to it, `_thesis_method` or `_fit`).
+    pub out: PathBuf,
+    /// Directory for results.json, target histories, curves and VTK files.
+    pub results: PathBuf,
+    /// Tests run at once.
+    pub jobs: usize,
+    /// Set name (default: from the output file name).
+    pub name: Option<String>,
+    /// Soil material (the thesis's elastic–plastic J2 by default, or Drucker–Prager).
+    pub soil_model: crate::soil::SoilModel,
+    /// Results directory of an earlier run whose tests stand in for this run's (same tire
+    /// file, fidelity and soil material): resume or extend a regeneration.
+    pub reuse: Option<PathBuf>,
+    /// The tests' own progress lines on stderr.
+    pub verbose: bool,
+    /// Soils of the survey (plate pressure–sinkage, motion resistance at 1.5 bar, 6 kN), run
+    /// once whatever the loads; they need not be table surfaces.
+    pub survey: Vec<String>,
+}
+
+/// One virtual test to run.
+struct Job {
+    test: &'static str,
+    surface: String,
+    load: f64,
+    run: Box<dyn Fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError> + Send + Sync>,
+}
+
+/// The rigid-surface tests of the tire, in the thesis's order.
+fn road_jobs(load: f64) -> Vec<Job> {
+    use crate::tire as t;
+    let list: [(&'static str, fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError>); 11] = [
+        ("masses", t::masses),
+        ("load-deflection", t::load_deflection),
+        ("tread-only", t::tread_only),
+        ("drop", t::drop_test),
+        ("rotation", t::rotation),
+        ("lateral", t::lateral),
+        ("tilt", t::tilt),
+        ("spindle-lateral", t::spindle_lateral),
+        ("drum-slip", t::drum_slip),
+        ("steering", t::steering),
+        ("modes", t::modes),
+    ];
+    list.into_iter().map(|(test, f)| Job { test, surface: "rigid_road".into(), load, run: Box::new(f) }).collect()
+}
+
+/// Tests whose procedure does not involve the static load (the rim is fixed and the forces
+/// are the thesis's fixed 2 × 15 kN, or no load at all): run at the first load, their result
+/// stands for every load.
+const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
+
+/// The table tests on a soil at a load.
+fn soil_jobs(soil: &str, load: f64, model: crate::soil::SoilModel) -> Result<Vec<Job>, String> {
+    Ok(super::soil_link::table_jobs(soil, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.to_string(), load, run: f }).collect())
+}
+
+/// The survey tests of a soil (plate, motion resistance), listed under the first load.
+fn survey_jobs(soil: &str, load: f64, model: crate::soil::SoilModel) -> Result<Vec<Job>, String> {
+    Ok(super::soil_link::survey_jobs(soil, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.to_string(), load, run: f }).collect())
+}
+
+/// The model-based fit at one load: the fitted dampers, the frequency and decay of every FE
+/// response next to the ring model's with the thesis-method and the fitted sets, and the three
+/// histories of each test (for the report's figures).
+#[derive(Debug, Clone)]
+pub struct FitOutcome {
+    pub load: f64,
+    pub result: ring_model::fit::FitResult,
+    pub matches: Vec<ring_model::fit::ResponseMatch>,
+    /// Per target: (test, surface, [FE, thesis-method model, fitted model]).
+    pub curves: Vec<(ring_model::fit::FitTest, String, Vec<crate::tire::Curve>)>,
+}
+
+/// Runs the fit's comparisons (`FitOutcome`).
+fn fit_outcome(load: f64, result: ring_model::fit::FitResult, targets: &[Target], contexts: &[Context]) -> Result<FitOutcome, String> {
+    use crate::tire::Curve;
+    let matches = ring_model::fit::response_matches(&result, targets, contexts).map_err(|e| format!("fit at {load:.0} N: {e}"))?;
+    let mut curves = Vec::new();
+    for tg in targets {
+        let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or("no context")?;
+        let ch = tg.test.channel();
+        let mut cs = vec![Curve::new(&format!("FE tire: {ch}"), "time_s", ch, tg.time.clone(), tg.value.clone())];
+        for (label, set) in [("ring model, thesis method", &result.thesis_set), ("ring model, fitted", &result.set)] {
+            let ctx = Context::new(set, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step).map_err(|e| e.to_string())?;
+            let r = tg.test.run(&ctx).map_err(|e| e.to_string())?;
+            if let Some(m) = Target::from_report(tg.test, &r) {
+                cs.push(Curve::new(&format!("{label}: {ch}"), "time_s", ch, m.time, m.value));
+            }
+        }
+        curves.push((tg.test, tg.surface.clone(), cs));
+    }
+    Ok(FitOutcome { load, result, matches, curves })
+}
+
+/// What `regenerate` produced.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The table written (identification `method`).
+    pub set: ParamSet,
+    /// The table of the other identification method.
+    pub other: ParamSet,
+    /// Every test's result.
+    pub results: Vec<VirtualTestResult>,
+    /// Per load: the model-based fit.
+    pub fits: Vec<FitOutcome>,
+    /// Paths written.
+    pub written: Vec<PathBuf>,
+    /// Wall time, s.
+    pub wall_time_s: f64,
+}
+
+fn git_commit() -> String {
+    let run = |args: &[&str]| std::process::Command::new("git").args(args).output().ok().filter(|o| o.status.success()).map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    match run(&["rev-parse", "HEAD"]) {
+        Some(c) => {
+            let dirty = run(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+            if dirty { format!("{c} (with uncommitted changes)") } else { c }
+        }
+        None => "unknown (not a git checkout)".into(),
+    }
+}
+
+/// Where progress goes (the CLI draws a progress bar; tests print nothing).
+pub trait Progress: Sync {
+    /// A message.
+    fn message(&self, text: &str);
+    /// `total` tests are about to run.
+    fn begin(&self, total: usize);
+    /// One test finished (its line).
+    fn finished(&self, line: &str);
+}
+
+/// Run everything and write the tables.
+pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
+    let start = Instant::now();
+    if opts.loads.is_empty() || opts.loads.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
+        return Err(format!("--loads {:?}: give one or more positive loads", opts.loads));
+    }
+    let mut loads = opts.loads.clone();
+    loads.sort_by(f64::total_cmp);
+    loads.dedup();
+    if !opts.surfaces.iter().any(|s| s == "rigid_road") {
+        return Err("--surfaces must include rigid_road: the tire's own parameters come from the rigid-road tests".into());
+    }
+    let desc = TireDescription::from_file(&opts.tire).map_err(|e| e.to_string())?;
+    let tire_digest = super::reuse::digest(&std::fs::read(&opts.tire).map_err(|e| format!("{}: {e}", opts.tire.display()))?);
+    let reused = match &opts.reuse {
+        Some(dir) => super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.name())?,
+        None => Vec::new(),
+    };
+    // every soil must exist before the hours of FE start
+    for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
+        crate::soil::load(s).map_err(|e| format!("--surfaces {s}: {e}"))?;
+    }
+    for s in &opts.survey {
+        crate::soil::load(s).map_err(|e| format!("--survey {s}: {e}"))?;
+    }
+    progress.message(&format!("building the {} tire ({} fidelity): section, inflation to {:.0} kPa", desc.name, opts.fidelity.name(), desc.inflation_pressure / 1e3));
+    let tire = FeTire::build(&desc, desc.inflation_pressure, opts.fidelity).map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
+    let mut jobs = Vec::new();
+    for (i, &l) in loads.iter().enumerate() {
+        jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)));
+        for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
+            jobs.extend(soil_jobs(s, l, opts.soil_model)?);
+        }
+    }
+    for s in &opts.survey {
+        jobs.extend(survey_jobs(s, loads[0], opts.soil_model)?);
+    }
+    let have = |j: &Job| reused.iter().find(|r| r.test == j.test && r.surface == j.surface && (r.load - j.load).abs() < 1e-6).cloned();
+    let mut kept_results: Vec<VirtualTestResult> = Vec::new();
+    jobs.retain(|j| match have(j) {
+        Some(r) => {
+            kept_results.push(r);
+            false
+        }
+        None => true,
+    });
+    if !kept_results.is_empty() {
+        progress.message(&format!("{} test(s) reused from {}", kept_results.len(), opts.reuse.as_ref().map(|p| p.display().to_string()).unwrap_or_default()));
+    }
+    let total = jobs.len();
+    progress.message(&format!("{total} virtual tests at {} load(s), {} at a time", loads.len(), opts.jobs));
+    progress.begin(total);
+    let done = Mutex::new(0usize);
+    let vtk_dir = opts.results.join("vtk");
+    let commit = git_commit();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.max(1)).build().map_err(|e| e.to_string())?;
+    let outcomes: Vec<Result<VirtualTestResult, String>> = pool.install(|| {
+        jobs.par_iter()
+            .map(|j| {
+                let mut o = TestOptions::new(j.load, opts.fidelity);
+                o.verbose = opts.verbose;
+                o.out_dir = Some(vtk_dir.join(format!("{}_{:.0}N", j.surface, j.load)));
+                let t0 = Instant::now();
+                let r = (j.run)(&tire, &o)
+                    .map(|mut r| {
+                        r.commit = Some(commit.clone());
+                        r
+                    })
+                    .map_err(|e| format!("{} on {} at {:.0} N failed: {e}", j.test, j.surface, j.load));
+                let mut d = done.lock().unwrap_or_else(|p| p.into_inner());
+                *d += 1;
+                progress.finished(&format!(
+                    "[{:>3}/{total}] {:<18} {:<12} {:>8.0} N  {:>7.1} s  {}",
+                    *d,
+                    j.test,
+                    j.surface,
+                    j.load,
+                    t0.elapsed().as_secs_f64(),
+                    if r.is_ok() { "ok" } else { "FAILED" }
+                ));
+                r
+            })
+            .collect()
+    });
+    let failures: Vec<String> = outcomes.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
+    let mut results: Vec<VirtualTestResult> = kept_results;
+    results.extend(outcomes.into_iter().filter_map(Result::ok));
+    // the load-independent tests' results stand for the other loads
+    let mut copies: Vec<VirtualTestResult> = Vec::new();
+    for r in results.iter().filter(|r| r.surface == "rigid_road" && LOAD_INDEPENDENT.contains(&r.test.as_str()) && (r.load - loads[0]).abs() < 1e-6) {
+        for &l in &loads[1..] {
+            if results.iter().any(|x| x.test == r.test && x.surface == r.surface && (x.load - l).abs() < 1e-6) {
+                continue;
+            }
+            let mut c = r.clone();
+            c.load = l;
+            c.notes.push(format!("load-independent procedure: the result of the run at {:.0} N", loads[0]));
+            copies.push(c);
+        }
+    }
+    results.extend(copies);
+    if !failures.is_empty() {
+        // the tests that did run are kept (results, not a table) so that `--reuse` resumes
+        let kept = if results.is_empty() {
+            String::new()
+        } else {
+            match write_results(opts, &results, &[], &tire_digest) {
+                Ok(_) => format!("; the {} finished tests are in {} (rerun with --reuse {} to run only the failed ones)", results.len(), opts.results.join("results.json").display(), opts.results.display()),
+                Err(e) => format!("; the finished tests could not be kept: {e}"),
+            }
+        };
+        return Err(format!("{} of {total} tests failed, no table written: {}{kept}", failures.len(), failures.join("; ")));
+    }
+    let fallback_set = ParamSet::default_set();
+    let mut built = Vec::new();
+    let mut fits = Vec::new();
+    for method in [Method::Thesis, Method::Fit] {
+        let (b, f) = build_set(opts, &desc, &loads, &results, method, &fallback_set, progress)?;
+        built.push(b);
+        if method == Method::Fit {
+            fits = f;
+        }
+    }
+    let (thesis, fitted) = (built.remove(0), built.remove(0));
+    let (main, other) = match opts.method {
+        Method::Thesis => (thesis, fitted),
+        Method::Fit => (fitted, thesis),
+    };
+    // every model must build: an inconsistent table is an error, not a file
+    for s in [&main, &other] {
+        for surf in s.surface_names() {
+            for &l in &loads {
+                let r = s.resolve(surf, l).map_err(|e| e.to_string())?;
+                ring_model::model::TireModel::new(&r, ModelOptions::default()).map_err(|e| format!("the identified table on {surf} at {l:.0} N gives no ring model: {e}"))?;
+            }
+        }
+    }
+    let other_path = sibling(&opts.out, match opts.method {
+        Method::Thesis => "fit",
+        Method::Fit => "thesis_method",
+    });
+    let mut written = Vec::new();
+    write_atomic(&opts.out, &main.to_toml_string())?;
+    written.push(opts.out.clone());
+    write_atomic(&other_path, &other.to_toml_string())?;
+    written.push(other_path);
+    written.extend(write_results(opts, &results, &fits, &tire_digest)?);
+    Ok(Outcome { set: main, other, results, fits, written, wall_time_s: start.elapsed().as_secs_f64() })
+}
+
+/// `dir/stem_suffix.toml` next to `path`.
+fn sibling(path: &Path, suffix: &str) -> PathBuf {
+    let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "set".into());
+    path.with_file_name(format!("{stem}_{suffix}.toml"))
+}
+
+fn merged(results: &[VirtualTestResult], surface: &str, load: f64, thesis: bool) -> Identified {
+    let mut m = Identified::default();
+    for r in results.iter().filter(|r| r.surface == surface && (r.load - load).abs() < 1e-6) {
+        for (k, v) in &r.values {
+            m.set(k, *v);
+        }
+        if thesis {
+            for (k, v) in &r.thesis_method {
+                m.set(k, *v);
+            }
+        }
+    }
+    m
+}
+
+fn targets_of(results: &[VirtualTestResult], load: f64) -> Vec<Target> {
+    results.iter().filter(|r| (r.load - load).abs() < 1e-6).flat_map(|r| r.targets.iter().cloned()).collect()
+}
+
+#[allow(clippy::type_complexity)]
+fn build_set(
+    opts: &Options,
+    desc: &TireDescription,
+    loads: &[f64],
+    results: &[VirtualTestResult],
+    method: Method,
+    fallback: &ParamSet,
+    progress: &dyn Progress,
+) -> Result<(ParamSet, Vec<FitOutcome>), String> {
+    let name = opts.name.clone().unwrap_or_else(|| opts.out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "fe".into()));
+    let name = match method {
+        m if m == opts.method => name,
+        Method::Thesis => format!("{name}_thesis_method"),
+        Method::Fit => format!("{name}_fit"),
+    };
+    let mut b = table::builder(&name, &desc.name, &format!("Regenerated from the FE tire ({}) by fea_offline; dampers by the {} method", opts.tire.display(), match method {
+        Method::Thesis => "thesis's single-mass",
+        Method::Fit => "model-based fit",
+    }), loads);
+    let rim = RimValues { mass: desc.rim_mass, spin_inertia: desc.rim_spin_inertia, tilt_inertia: desc.rim_tilt_inertia };
+    let fb = |surface: &str, l: f64| -> Identified {
+        let mut m = Identified::default();
+        if let Ok(r) = fallback.resolve(surface, l) {
+            for (k, v) in ring_model::params::RigidParams::SPECS.iter().map(|s| s.key).zip(match r.surface {
+                ring_model::paramfile::SurfaceParams::Rigid(p) => p.to_array().to_vec(),
+                _ => Vec::new(),
+            }) {
+                m.set(k, v);
+            }
+        }
+        m
+    };
+    let mut notes = Vec::new();
+    let mut fits = Vec::new();
+    let mut road_cols = Vec::new();
+    let mut tire_cols = Vec::new();
+    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = opts.surfaces.iter().filter(|s| *s != "rigid_road").map(|s| (s.clone(), Vec::new())).collect();
+    for &l in loads {
+        let mut road = merged(results, "rigid_road", l, true);
+        road.set("r0", desc.geometry.outer_diameter / 2.0);
+        let mut soils: Vec<Identified> = soil_cols.iter().map(|(s, _)| merged(results, s, l, true)).collect();
+        // the thesis-method single-load set (needed to run the ring model for the fit)
+        let single = |road: &Identified, soils: &[Identified]| -> Result<ParamSet, String> {
+            let mut sb = table::builder(&name, &desc.name, "", &[l]);
+            sb.tire.push(table::tire_group(road, &rim, desc.geometry.tread_width)?);
+            let (rg, _) = table::rigid_group(road, 0.8, &fb("rigid_road", l))?;
+            sb.surfaces.push(("rigid_road".into(), None, vec![rg]));
+            let kbz = series_kbz(road)?;
+            for ((s, _), m) in soil_cols.iter().zip(soils) {
+                let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.clone())?;
+                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8)?]));
+            }
+            sb.build("regenerate").map_err(|e| e.to_string())
+        };
+        if method == Method::Fit {
+            let set1 = single(&road, &soils)?;
+            let targets = targets_of(results, l);
+            let contexts: Vec<Context> = set1
+                .surface_names()
+                .iter()
+                .map(|s| Context::new(&set1, s, l, ModelOptions::default(), ScenarioConfig::default(), 1e-3, ring_model::integrate::DEFAULT_INTERNAL_STEP))
+                .collect::<Result<_, _>>()
+                .map_err(|e| e.to_string())?;
+            let targets: Vec<Target> = targets.into_iter().filter(|t| contexts.iter().any(|c| c.surface() == t.surface)).collect();
+            let params = parameters_for(&targets, &contexts);
+            progress.message(&format!("fitting {} dampers to {} FE responses at {l:.0} N", params.len(), targets.len()));
+            let f = fit(&set1, &targets, &params, &contexts, &[]).map_err(|e| format!("fit at {l:.0} N: {e}"))?;
+            for p in &f.parameters {
+                match p.key {
+                    "cl_soil" => {
+                        for (i, (s, _)) in soil_cols.iter().enumerate() {
+                            if targets.iter().any(|t| t.surface == *s) {
+                                soils[i].set("cl_soil", p.fitted);
+                            }
+                        }
+                    }
+                    "cbz" => {
+                        road.set("cbz", p.fitted);
+                        road.set("cbx", p.fitted);
+                    }
+                    k => road.set(k, p.fitted),
+                }
+            }
+            fits.push(fit_outcome(l, f, &targets, &contexts)?);
+        }
+        tire_cols.push(table::tire_group(&road, &rim, desc.geometry.tread_width)?);
+        let (rg, n) = table::rigid_group(&road, 0.8, &fb("rigid_road", l))?;
+        road_cols.push(rg);
+        notes.extend(n);
+        let kbz = series_kbz(&road)?;
+        for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
+            let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.to_string())?;
+            cols.push(table::soil_group(m, &road, kbz, c, phi, 0.8)?);
+        }
+    }
+    b.tire = tire_cols;
+    b.surfaces.push(("rigid_road".into(), None, road_cols));
+    for (s, cols) in soil_cols {
+        b.surfaces.push((s, table::soil_kind(), cols));
+    }
+    notes.sort();
+    notes.dedup();
+    b.provenance = provenance(opts, desc, results, method, &notes);
+    let set = b.build(&opts.out.display().to_string()).map_err(|e| e.to_string())?;
+    Ok((set, fits))
+}
+
+fn series_kbz(road: &Identified) -> Result<f64, String> {
+    let ktot = road.get("ktot").ok_or("no ktot")?;
+    let kvr = road.get("kvr").ok_or("no kvr")?;
+    Ok(ring_model::identify::series_remainder(ktot, kvr))
+}
+
+fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResult], method: Method, notes: &[String]) -> Vec<(String, String)> {
+    let mut p = vec![
+        ("source".into(), format!("fea_offline regenerate: FE virtual tests of the thesis (digest §4) on {}", desc.name)),
+        ("tire_file".into(), opts.tire.display().to_string()),
+        ("commit".into(), git_commit()),
+        ("fidelity".into(), opts.fidelity.name().into()),
+        ("identification".into(), match method {
+            Method::Thesis => "thesis: the thesis's single-mass formulas (ring_model::identify), dampers in series".into(),
+            Method::Fit => "fit: dampers cvr, cbz = cbx, cbθ, cby, cbγ, cl, cl,soil fitted so that the ring model reproduces the FE responses (ring_model::fit); stiffnesses from the static tests".into(),
+        }),
+        ("not_from_the_fe".into(), format!("rim mass and inertias (rigid, not modelled: tire file {} kg, {} / {} kg m^2), mu 0.8 (the FE's friction coefficient), b = tread width {} m", desc.rim_mass, desc.rim_spin_inertia, desc.rim_tilt_inertia, desc.geometry.tread_width)),
+    ];
+    if let Some(c) = &desc.calibration {
+        p.push(("calibration".into(), format!("{c:?}")));
+    }
+    for r in results {
+        p.push((
+            format!("test_{}_{}_{:.0}N", r.test.replace('-', "_"), r.surface, r.load),
+            format!(
+                "{:.1} s; commit {}; mesh: {} nodes, {} elements, {} equations ({}); solver: {}",
+                r.wall_time_s,
+                r.commit.as_deref().unwrap_or("unknown"),
+                r.mesh.nodes,
+                r.mesh.elements,
+                r.mesh.equations,
+                r.mesh.fidelity,
+                r.solver
+            ),
+        ));
+    }
+    for (i, n) in notes.iter().enumerate() {
+        p.push((format!("note_{}", i + 1), n.clone()));
+    }
+    p
+}
+
+/// results.json, the target histories (for `ringsim identify --fit --targets`) and the curves.
+fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutcome], tire_digest: &str) -> Result<Vec<PathBuf>, String> {
+    use serde_json::{Value, json};
+    let mut written = Vec::new();
+    let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+    let mut list = Vec::new();
+    for r in results {
+        let sub = format!("targets/{:.0}N", r.load);
+        let mut target_files = Vec::new();
+        for t in &r.targets {
+            let rel = format!("{sub}/{}", Target::file_name(t.test, &t.surface));
+            let p = opts.results.join(&rel);
+            write_atomic(&p, &t.to_csv())?;
+            written.push(p);
+            target_files.push(json!({"test": t.test.name(), "surface": t.surface, "file": rel}));
+        }
+        list.push(json!({
+            "test": r.test, "surface": r.surface, "load_N": r.load,
+            "values": r.values.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
+            "thesis_method": r.thesis_method.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
+            "info": r.info.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
+            "curves": r.curves.iter().map(|c| json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
+                "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+            "vtk": r.vtk.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+            "mesh": {"fidelity": r.mesh.fidelity, "nodes": r.mesh.nodes, "elements": r.mesh.elements, "equations": r.mesh.equations},
+            "solver": r.solver, "wall_time_s": r.wall_time_s, "notes": r.notes, "targets": target_files, "commit": r.commit,
+        }));
+    }
+    let shape = |s: &Option<ring_model::fit::ResponseShape>| match s {
+        Some(s) => json!({"frequency_hz": num(s.frequency_hz), "decay_ratio": num(s.decay_ratio)}),
+        None => Value::Null,
+    };
+    let curve = |c: &crate::tire::Curve| json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
+        "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()});
+    let fit_list: Vec<Value> = fits
+        .iter()
+        .map(|fo| {
+            let f = &fo.result;
+            json!({"load_N": fo.load, "iterations": f.iterations,
+                "parameters": f.parameters.iter().map(|p| json!({"key": p.key, "thesis_method": p.thesis_method.map(num), "start": num(p.start), "fitted": num(p.fitted)})).collect::<Vec<_>>(),
+                "residuals": f.residuals.iter().map(|r| json!({"test": r.test.name(), "surface": r.surface, "thesis_method": num(r.thesis_method), "fitted": num(r.fitted)})).collect::<Vec<_>>(),
+                "responses": fo.matches.iter().map(|m| json!({"test": m.test.name(), "surface": m.surface, "fe": shape(&m.target), "thesis_method": shape(&m.thesis_method), "fitted": shape(&m.fitted)})).collect::<Vec<_>>(),
+                "curves": fo.curves.iter().map(|(t, s, cs)| json!({"test": t.name(), "surface": s, "curves": cs.iter().map(curve).collect::<Vec<_>>()})).collect::<Vec<_>>()})
+        })
+        .collect();
+    let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.name(), "fidelity": opts.fidelity.name(), "method": opts.method.name(),
+        "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
+    let p = opts.results.join("results.json");
+    write_atomic(&p, &serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)?;
+    written.push(p);
+    Ok(written)
+}

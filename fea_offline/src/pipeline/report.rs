@@ -1,0 +1,285 @@
+//! `fea_offline report`: a Markdown report of a regeneration: per parameter the FE-identified
+//! value next to the thesis's published and the corrected value, the model-based fit, the
+//! motion resistance of the soils, and one SVG figure per test (load–deflection, drop responses,
+//! Fx–κ, Fy–α, Mz–α, pressure–sinkage vs Bekker, load–sinkage, …), with the VTK files listed.
+
+use super::write_atomic;
+use ring_model::paramfile::{ParamSet, Resolved, display_unit};
+use ring_model::params::{Role, all_specs};
+use ring_model::virtual_tests::set_value;
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Goals of the issue: rigid-road stiffness-type parameters within 15 %, soil ones within 25 %.
+fn goal(key: &str) -> Option<f64> {
+    let soil = key.ends_with("_soil") || key == "ksoil";
+    let damper = key.starts_with('c') && key != "cohesion";
+    if damper || matches!(key, "mu" | "r0" | "b" | "ma" | "iay" | "iax" | "cohesion" | "friction_angle") {
+        None
+    } else if soil {
+        Some(0.25)
+    } else {
+        Some(0.15)
+    }
+}
+
+fn fmt(key: &str, v: Option<f64>) -> String {
+    match (v, all_specs().find(|s| s.key == key)) {
+        (Some(x), Some(s)) if x.is_finite() => {
+            let (u, f) = display_unit(s.dim);
+            format!("{:.4} {u}", x / f)
+        }
+        (Some(x), None) if x.is_finite() => format!("{x:.4}"),
+        _ => "–".into(),
+    }
+}
+
+fn resolved(set: &ParamSet, surface: &str, load: f64) -> Option<Resolved> {
+    set.resolve(surface, load).ok()
+}
+
+/// Write `report.md` and its figures into `dir` from `results.json` and the regenerated table.
+pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let text = std::fs::read_to_string(results_json).map_err(|e| format!("{}: cannot read: {e}", results_json.display()))?;
+    let doc: Value = serde_json::from_str(&text).map_err(|e| format!("{}: not a results file: {e}", results_json.display()))?;
+    let fe = ParamSet::from_file(table).map_err(|e| e.to_string())?;
+    let thesis = ParamSet::builtin("rhd_315_80r22_5_thesis").map_err(|e| e.to_string())?;
+    let corrected = ParamSet::default_set();
+    let mut out = String::new();
+    let mut written = Vec::new();
+    let _ = writeln!(out, "# FE regeneration report: {}\n", fe.name);
+    let _ = writeln!(out, "Tire file `{}`, fidelity **{}**, dampers by **{}**; table `{}`.\n", doc["tire"].as_str().unwrap_or("?"), doc["fidelity"].as_str().unwrap_or("?"), doc["method"].as_str().unwrap_or("?"), table.display());
+    for (k, v) in &fe.provenance {
+        if matches!(k.as_str(), "commit" | "identification" | "not_from_the_fe" | "calibration") || k.starts_with("note_") {
+            let _ = writeln!(out, "- **{k}**: {v}");
+        }
+    }
+    let _ = writeln!(out);
+    let nominal = 18_911.0;
+    // parameters, per surface, at the thesis's load (or the table's nearest)
+    for surface in fe.surface_names() {
+        let load = if fe.loads.iter().any(|l| (l - nominal).abs() < 1.0) { nominal } else { fe.nominal_load() };
+        let (Some(rf), Some(rt), Some(rc)) = (resolved(&fe, surface, load), resolved(&thesis, surface, nominal), resolved(&corrected, surface, nominal)) else {
+            continue;
+        };
+        let _ = writeln!(out, "## Parameters on `{surface}` at {load:.0} N\n");
+        let _ = writeln!(out, "| parameter | symbol | FE | thesis (published) | corrected | FE vs corrected | goal |");
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|");
+        let keys: Vec<&str> = all_specs().filter(|s| s.role != Role::Rig || matches!(s.key, "mb" | "mtread")).map(|s| s.key).collect();
+        for key in keys {
+            let Some(v) = set_value(&rf, key) else { continue };
+            if matches!(key, "kappa_peak" | "alpha_peak" | "slide_ratio" | "kgamma" | "csoil") {
+                continue;
+            }
+            let (t, c) = (set_value(&rt, key), set_value(&rc, key));
+            let d = c.filter(|c| *c != 0.0).map(|c| v / c - 1.0);
+            let g = goal(key);
+            let verdict = match (d, g) {
+                (Some(d), Some(g)) if d.abs() <= g => format!("within {:.0} %", g * 100.0),
+                (Some(_), Some(g)) => format!("**beyond {:.0} %**", g * 100.0),
+                _ => String::new(),
+            };
+            let sym = all_specs().find(|s| s.key == key).map_or(key, |s| s.symbol);
+            let _ = writeln!(out, "| `{key}` | {sym} | {} | {} | {} | {} | {verdict} |", fmt(key, Some(v)), fmt(key, t), fmt(key, c), d.map(|d| format!("{:+.1} %", d * 100.0)).unwrap_or_default());
+        }
+        let _ = writeln!(out);
+    }
+    // the fit
+    if let Some(fits) = doc["fits"].as_array().filter(|a| !a.is_empty()) {
+        let _ = writeln!(out, "## Model-based fit of the dampers\n");
+        for f in fits {
+            let _ = writeln!(out, "At {:.0} N ({} iterations):\n", f["load_N"].as_f64().unwrap_or(0.0), f["iterations"]);
+            let _ = writeln!(out, "| damper | thesis method | fitted | thesis/fitted |\n|---|---|---|---|");
+            for p in f["parameters"].as_array().into_iter().flatten() {
+                let key = p["key"].as_str().unwrap_or("?");
+                let (tm, fv) = (p["thesis_method"].as_f64(), p["fitted"].as_f64());
+                let ratio = match (tm, fv) {
+                    (Some(a), Some(b)) if b != 0.0 => format!("{:.2}", a / b),
+                    _ => String::new(),
+                };
+                let _ = writeln!(out, "| `{key}` | {} | {} | {ratio} |", fmt(key, tm), fmt(key, fv));
+            }
+            let _ = writeln!(out, "\n| test | surface | residual, thesis method | residual, fitted |\n|---|---|---|---|");
+            for r in f["residuals"].as_array().into_iter().flatten() {
+                let _ = writeln!(out, "| {} | {} | {:.3} | {:.3} |", r["test"].as_str().unwrap_or("?"), r["surface"].as_str().unwrap_or("?"), r["thesis_method"].as_f64().unwrap_or(f64::NAN), r["fitted"].as_f64().unwrap_or(f64::NAN));
+            }
+            let _ = writeln!(out, "\n(residual: RMS of ring model − FE over the test's window, relative to the FE response's RMS.)\n");
+            let _ = writeln!(out, "Free responses (first two peaks; goal for the fitted model: frequency within 5 %, decay ratio within 10 % of the FE):\n");
+            let _ = writeln!(out, "| test | surface | FE f, Hz | FE decay | thesis-method f | thesis-method decay | fitted f | fitted decay | fitted vs FE |\n|---|---|---|---|---|---|---|---|---|");
+            for m in f["responses"].as_array().into_iter().flatten() {
+                let g = |s: &Value, k: &str| s[k].as_f64();
+                let cell = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "–".into());
+                let (fe, th, fi) = (&m["fe"], &m["thesis_method"], &m["fitted"]);
+                let verdict = match (g(fe, "frequency_hz"), g(fi, "frequency_hz"), g(fe, "decay_ratio"), g(fi, "decay_ratio")) {
+                    (Some(a), Some(b), Some(c), Some(d)) => {
+                        let (df, dd) = (b / a - 1.0, d / c - 1.0);
+                        format!("{:+.1} % / {:+.1} % {}", df * 100.0, dd * 100.0, if df.abs() <= 0.05 && dd.abs() <= 0.10 { "ok" } else { "**beyond**" })
+                    }
+                    _ => String::new(),
+                };
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {verdict} |",
+                    m["test"].as_str().unwrap_or("?"),
+                    m["surface"].as_str().unwrap_or("?"),
+                    cell(g(fe, "frequency_hz")),
+                    cell(g(fe, "decay_ratio")),
+                    cell(g(th, "frequency_hz")),
+                    cell(g(th, "decay_ratio")),
+                    cell(g(fi, "frequency_hz")),
+                    cell(g(fi, "decay_ratio"))
+                );
+            }
+            let _ = writeln!(out);
+            for c in f["curves"].as_array().into_iter().flatten() {
+                let (t, srf) = (c["test"].as_str().unwrap_or("?"), c["surface"].as_str().unwrap_or("?"));
+                let cs: Vec<&Value> = c["curves"].as_array().into_iter().flatten().collect();
+                let file = dir.join("figures").join(format!("fit_{t}_{srf}_{:.0}N.svg", f["load_N"].as_f64().unwrap_or(0.0)));
+                plot(&file, &format!("{t} on {srf}: FE vs ring model (thesis method, fitted)"), "time_s", &cs)?;
+                let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
+                let _ = writeln!(out, "![fit {t} {srf}]({rel})");
+                written.push(file);
+            }
+            let _ = writeln!(out);
+        }
+    }
+    // motion resistance and other info that tests report
+    let results = doc["results"].as_array().cloned().unwrap_or_default();
+    let mr: Vec<&Value> = results.iter().filter(|r| r["test"].as_str().is_some_and(|t| t.contains("motion"))).collect();
+    if !mr.is_empty() {
+        let _ = writeln!(out, "## Motion resistance (1.5 bar, 6 kN, 25 km/h; thesis Table 3.3)\n");
+        let _ = writeln!(out, "| surface | motion resistance | coefficient Fx/Fz | how |\n|---|---|---|---|");
+        let fr_road = resolved(&corrected, "rigid_road", nominal).and_then(|r| set_value(&r, "fr"));
+        let _ = writeln!(
+            out,
+            "| rigid_road | 0 (FE) | 0 (FE); corrected set fr = {} | the quasi-static FE tire has no hysteresis in rolling, so no rolling resistance on a rigid surface; the thesis's measured value is kept in the tables |",
+            fr_road.map(|v| format!("{v:.3}")).unwrap_or_else(|| "–".into())
+        );
+        for r in mr {
+            let v = |k: &str| r["values"][k].as_f64();
+            let how = r["notes"].as_array().and_then(|n| n.first()).and_then(|n| n.as_str()).unwrap_or("");
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {how} |",
+                r["surface"].as_str().unwrap_or("?"),
+                v("motion_resistance").map(|x| format!("{x:.0} N")).unwrap_or_else(|| "–".into()),
+                v("motion_resistance_coefficient").map(|x| format!("{x:.4}")).unwrap_or_else(|| "–".into())
+            );
+        }
+        let _ = writeln!(out);
+    }
+    // per test: figures, info, notes, VTK
+    let figs = dir.join("figures");
+    let _ = writeln!(out, "## Virtual tests\n");
+    for r in &results {
+        let (test, surface, load) = (r["test"].as_str().unwrap_or("?"), r["surface"].as_str().unwrap_or("?"), r["load_N"].as_f64().unwrap_or(0.0));
+        let _ = writeln!(out, "### {test} on {surface}, {load:.0} N\n");
+        let _ = writeln!(
+            out,
+            "{:.1} s wall time; mesh {} nodes, {} elements, {} equations ({}); solver: {}\n",
+            r["wall_time_s"].as_f64().unwrap_or(0.0),
+            r["mesh"]["nodes"],
+            r["mesh"]["elements"],
+            r["mesh"]["equations"],
+            r["mesh"]["fidelity"].as_str().unwrap_or("?"),
+            r["solver"].as_str().unwrap_or("")
+        );
+        let vals: Vec<String> = r["values"].as_object().into_iter().flatten().map(|(k, v)| format!("`{k}` = {}", fmt(k, v.as_f64()))).collect();
+        if !vals.is_empty() {
+            let _ = writeln!(out, "Identified: {}.\n", vals.join(", "));
+        }
+        let info: Vec<String> = r["info"].as_object().into_iter().flatten().map(|(k, v)| format!("`{k}` = {}", v.as_f64().map(|x| format!("{x:.5}")).unwrap_or_else(|| "–".into()))).collect();
+        if !info.is_empty() {
+            let _ = writeln!(out, "Also: {}.\n", info.join(", "));
+        }
+        for n in r["notes"].as_array().into_iter().flatten() {
+            let _ = writeln!(out, "- {}", n.as_str().unwrap_or(""));
+        }
+        let curves = r["curves"].as_array().cloned().unwrap_or_default();
+        // one figure per x label (curves that share an abscissa go together)
+        let mut groups: Vec<(String, Vec<&Value>)> = Vec::new();
+        for c in &curves {
+            let x = c["x_label"].as_str().unwrap_or("x").to_string();
+            match groups.iter_mut().find(|g| g.0 == x) {
+                Some(g) => g.1.push(c),
+                None => groups.push((x, vec![c])),
+            }
+        }
+        for (i, (x, cs)) in groups.iter().enumerate() {
+            let file = figs.join(format!("{}_{}_{:.0}N_{i}.svg", test, surface, load));
+            plot(&file, &format!("{test} on {surface}, {load:.0} N"), x, cs)?;
+            let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
+            let _ = writeln!(out, "\n![{test} {x}]({rel})");
+            written.push(file);
+        }
+        let vtk: Vec<String> = r["vtk"].as_array().into_iter().flatten().filter_map(|v| v.as_str().map(|s| format!("`{s}`"))).collect();
+        if !vtk.is_empty() {
+            let _ = writeln!(out, "\nVTK (ParaView): {}", vtk.join(", "));
+        }
+        let _ = writeln!(out);
+    }
+    let path = dir.join("report.md");
+    write_atomic(&path, &out)?;
+    written.push(path);
+    Ok(written)
+}
+
+/// One SVG figure of curves sharing an abscissa (ordinates on one axis each if the labels differ:
+/// the first label on the left, the others on the right).
+fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<(), String> {
+    use plotters::prelude::*;
+    let pts = |c: &Value| -> Vec<(f64, f64)> {
+        let (xs, ys) = (c["x"].as_array().cloned().unwrap_or_default(), c["y"].as_array().cloned().unwrap_or_default());
+        xs.iter().zip(&ys).filter_map(|(a, b)| Some((a.as_f64()?, b.as_f64()?))).filter(|(a, b)| a.is_finite() && b.is_finite()).collect()
+    };
+    let left_label = curves.first().and_then(|c| c["y_label"].as_str()).unwrap_or("y").to_string();
+    let (left, right): (Vec<&&Value>, Vec<&&Value>) = curves.iter().partition(|c| c["y_label"].as_str().unwrap_or("y") == left_label);
+    let range = |cs: &[&&Value], f: fn(&(f64, f64)) -> f64| {
+        let v: Vec<f64> = cs.iter().flat_map(|c| pts(c)).map(|p| f(&p)).collect();
+        let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
+        if lo > hi {
+            (0.0, 1.0)
+        } else {
+            let pad = if hi > lo { 0.05 * (hi - lo) } else { 1.0f64.max(lo.abs() * 0.1) };
+            (lo - pad, hi + pad)
+        }
+    };
+    let all: Vec<&&Value> = curves.iter().collect();
+    let (x0, x1) = range(&all, |p| p.0);
+    let (l0, l1) = range(&left, |p| p.1);
+    let (r0, r1) = range(&right, |p| p.1);
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+    }
+    let e = |e: &dyn std::fmt::Display| format!("{}: cannot draw: {e}", path.display());
+    let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .right_y_label_area_size(if right.is_empty() { 0 } else { 80 })
+        .build_cartesian_2d(x0..x1, l0..l1)
+        .map_err(|x| e(&x))?
+        .set_secondary_coord(x0..x1, r0..r1);
+    chart.configure_mesh().x_desc(x_label).y_desc(left_label.as_str()).draw().map_err(|x| e(&x))?;
+    let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+    for (i, c) in left.iter().enumerate() {
+        let col = colors[i % colors.len()];
+        let name = c["name"].as_str().unwrap_or("").to_string();
+        chart.draw_series(LineSeries::new(pts(c), col.stroke_width(2))).map_err(|x| e(&x))?.label(name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
+    }
+    if !right.is_empty() {
+        let rl = right[0]["y_label"].as_str().unwrap_or("y").to_string();
+        chart.configure_secondary_axes().y_desc(rl.as_str()).draw().map_err(|x| e(&x))?;
+        for (i, c) in right.iter().enumerate() {
+            let col = colors[(left.len() + i) % colors.len()];
+            let name = format!("{} (right)", c["name"].as_str().unwrap_or(""));
+            chart.draw_secondary_series(LineSeries::new(pts(c), col.stroke_width(2))).map_err(|x| e(&x))?.label(name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
+        }
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(|x| e(&x))?;
+    root.present().map_err(|x| e(&x))
+}

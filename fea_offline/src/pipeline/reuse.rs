@@ -1,0 +1,77 @@
+//! `regenerate --reuse DIR`: the results of an earlier run (its `results.json` and target
+//! histories) stand in for the tests they cover, when that run used the same tire file
+//! (content digest), fidelity and soil material. A long regeneration can then be resumed or
+//! extended to another surface or load without rerunning what is already done.
+
+use crate::tire::{Curve, MeshStats, VirtualTestResult};
+use ring_model::fit::{FitTest, Target};
+use serde_json::Value;
+use std::path::Path;
+
+/// FNV-1a 64-bit digest of a file's bytes (stable across builds and platforms).
+pub fn digest(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+fn pairs(v: &Value) -> Vec<(String, f64)> {
+    v.as_object().into_iter().flatten().map(|(k, x)| (k.clone(), x.as_f64().unwrap_or(f64::NAN))).collect()
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array().into_iter().flatten().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect()
+}
+
+/// The results of the run in `dir` that match `tire_digest`, `fidelity` and `soil_model`.
+/// A run that does not match is an error (reusing it would mix two tires in one table).
+pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str) -> Result<Vec<VirtualTestResult>, String> {
+    let file = dir.join("results.json");
+    let text = std::fs::read_to_string(&file).map_err(|e| format!("--reuse {}: cannot read: {e}", file.display()))?;
+    let doc: Value = serde_json::from_str(&text).map_err(|e| format!("--reuse {}: not a results file: {e}", file.display()))?;
+    for (key, want) in [("tire_digest", tire_digest), ("fidelity", fidelity), ("soil_model", soil_model)] {
+        let got = doc[key].as_str().unwrap_or("(none)");
+        if got != want {
+            return Err(format!("--reuse {}: {key} is `{got}`, this run's is `{want}`: the results are not of the same tire, fidelity and soil material", file.display()));
+        }
+    }
+    let mut out = Vec::new();
+    for r in doc["results"].as_array().into_iter().flatten() {
+        let s = |k: &str| r[k].as_str().unwrap_or("").to_string();
+        let mut v = VirtualTestResult::new(&s("test"), &s("surface"), r["load_N"].as_f64().unwrap_or(f64::NAN));
+        v.values = pairs(&r["values"]);
+        v.thesis_method = pairs(&r["thesis_method"]);
+        v.info = pairs(&r["info"]);
+        v.curves = r["curves"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|c| Curve::new(c["name"].as_str().unwrap_or(""), c["x_label"].as_str().unwrap_or(""), c["y_label"].as_str().unwrap_or(""), floats(&c["x"]), floats(&c["y"])))
+            .collect();
+        v.vtk = r["vtk"].as_array().into_iter().flatten().filter_map(|p| p.as_str().map(Into::into)).collect();
+        let m = &r["mesh"];
+        v.mesh = MeshStats {
+            fidelity: m["fidelity"].as_str().unwrap_or("").into(),
+            nodes: m["nodes"].as_u64().unwrap_or(0) as usize,
+            elements: m["elements"].as_u64().unwrap_or(0) as usize,
+            equations: m["equations"].as_u64().unwrap_or(0) as usize,
+            ..MeshStats::default()
+        };
+        v.solver = s("solver");
+        v.wall_time_s = r["wall_time_s"].as_f64().unwrap_or(f64::NAN);
+        v.notes = r["notes"].as_array().into_iter().flatten().filter_map(|n| n.as_str().map(Into::into)).collect();
+        v.commit = r["commit"].as_str().map(Into::into);
+        v.notes.push(format!("reused from {} (regenerate --reuse)", dir.display()));
+        for t in r["targets"].as_array().into_iter().flatten() {
+            let (Some(name), Some(f)) = (t["test"].as_str(), t["file"].as_str()) else { continue };
+            let test = FitTest::from_name(name).ok_or_else(|| format!("--reuse {}: unknown target test `{name}`", file.display()))?;
+            let surface = t["surface"].as_str().unwrap_or(&v.surface).to_string();
+            v.targets.push(Target::read_csv(&dir.join(f), test, &surface).map_err(|e| format!("--reuse: {e}"))?);
+        }
+        out.push(v);
+    }
+    Ok(out)
+}

@@ -1,0 +1,55 @@
+//! The soil side of `regenerate`: which tests run on a soil and the soil's shear strength for
+//! the ring model's Janosi–Hanamoto limit.
+
+use crate::FeError;
+use crate::soil::{self, Soil, SoilModel};
+use crate::tire::{FeTire, Fidelity, TestOptions, VirtualTestResult};
+use std::sync::Arc;
+
+/// A test the pipeline runs.
+pub type JobFn = Box<dyn Fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError> + Send + Sync>;
+
+/// The soil's cohesion (Pa) and friction angle (rad): its Drucker–Prager (Mohr–Coulomb) values.
+pub fn cohesion_friction(soil: &str) -> Result<(f64, f64), String> {
+    let s = soil::load(soil).map_err(|e| e.to_string())?;
+    Ok((s.cohesion, s.friction_angle))
+}
+
+/// The tests on `soil` at a load that give the table's soil parameters: load–sinkage (ksoil),
+/// spindle lateral (kl,tot,soil, cl,soil), traction (kk,soil, a_soil, Rr,soil, fr,soil),
+/// steering (kf,soil, kM,soil).
+pub fn table_jobs(soil_name: &str, model: SoilModel) -> Result<Vec<(&'static str, JobFn)>, String> {
+    let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
+    let a = s;
+    Ok(vec![
+        (
+            "load-sinkage",
+            Box::new(move |tire: &FeTire, o: &TestOptions| {
+                // ktot,soil in the table is recomputed from the FE tire's own kbz and kvr; the
+                // test's own figure uses the corrected set's (it runs in parallel with them)
+                soil::sinkage::load_sinkage(tire, &a, model, o, soil::sinkage::TireVertical::corrected_set())
+            }) as JobFn,
+        ),
+    ])
+}
+
+/// The soil survey, independent of the table's loads: the 15 cm plate pressure–sinkage test
+/// (against the Bekker curve) and the motion resistance at the thesis's 1.5 bar, 6 kN, 25 km/h.
+pub fn survey_jobs(soil_name: &str, model: SoilModel) -> Result<Vec<(&'static str, JobFn)>, String> {
+    let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
+    let a = s;
+    Ok(vec![
+        (
+            "plate",
+            Box::new(move |_tire: &FeTire, o: &TestOptions| {
+                let po = match o.fidelity {
+                    Fidelity::Quick => soil::plate::PlateOptions::quick(),
+                    Fidelity::Full => soil::plate::PlateOptions::full(),
+                };
+                let mut r = soil::plate::plate_test(&a, model, &po, o.fidelity.name())?;
+                r.load = o.load;
+                Ok(r)
+            }) as JobFn,
+        ),
+    ])
+}

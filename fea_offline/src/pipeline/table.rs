@@ -1,0 +1,159 @@
+//! From virtual-test results to a rigid ring parameter table (the `param_sets/` format).
+//!
+//! Every value comes from a virtual test, through `ring_model`'s identification formulas (the
+//! tests call them) and the mapping of `ring_model.md`:
+//! `kbz = kbx = 1/(1/ktot − 1/kvr)`, `cbz = cbx = 1/(1/Ctot − 1/cvr)` (thesis method) or the
+//! fitted dampers, `kcx = kk/a`, `σ = kf/kl`, `ktot,soil = ksoil ⊕ kbz ⊕ kvr`,
+//! `kl,soil = 1/(1/kl,tot,soil − 1/kl)`, `kcx,soil = kk,soil/a_soil`, `σ_soil = kf,soil/kl,tot,soil`.
+//! What no FE test can give (the rim, which is rigid and not modelled; μ, the FE's friction
+//! coefficient) is taken from the tire file and says so in the provenance.
+
+use super::Identified;
+use ring_model::identify::{series, series3, series_remainder};
+use ring_model::paramfile::{SetBuilder, SoilModel};
+
+/// A value, or an error naming what is missing.
+fn need(map: &Identified, key: &str, what: &str) -> Result<f64, String> {
+    map.get(key).ok_or_else(|| format!("no `{key}` from {what}: that test did not run or did not identify it"))
+}
+
+/// One load's tire group (`[tire]`), from the rigid-road results.
+pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(String, f64)>, String> {
+    let ktot = need(road, "ktot", "the load-deflection test")?;
+    let kvr = need(road, "kvr", "the tread-only test")?;
+    let kbz = series_remainder(ktot, kvr);
+    if !kbz.is_finite() {
+        return Err(format!("kvr {kvr:.0} N/m is not stiffer than ktot {ktot:.0} N/m: no sidewall spring kbz can be in series"));
+    }
+    let cbz = match road.get("cbz") {
+        Some(c) => c,
+        None => {
+            let ctot = need(road, "ctot", "the drop test")?;
+            let cvr = need(road, "cvr", "the tread drop test")?;
+            let c = series_remainder(ctot, cvr);
+            if !c.is_finite() {
+                return Err(format!("Ctot {ctot:.1} N s/m is not smaller than cvr {cvr:.1} N s/m: the dampers in series have no solution (the single-mass formula's bias; use --identify fit)"));
+            }
+            c
+        }
+    };
+    let mut v = vec![
+        ("r0".to_string(), need(road, "r0", "the tire description")?),
+        ("b".to_string(), b),
+        ("ma".to_string(), rim.mass),
+        ("mb".to_string(), need(road, "mb", "the mass properties")?),
+        ("mtread".to_string(), need(road, "mtread", "the mass properties")?),
+        ("iay".to_string(), rim.spin_inertia),
+        ("iax".to_string(), rim.tilt_inertia),
+        ("iby".to_string(), need(road, "iby", "the mass properties")?),
+        ("ibx".to_string(), need(road, "ibx", "the mass properties")?),
+        ("kbx".to_string(), kbz),
+        ("kbz".to_string(), kbz),
+        ("cbx".to_string(), cbz),
+        ("cbz".to_string(), cbz),
+        ("kvr".to_string(), kvr),
+        ("cvr".to_string(), need(road, "cvr", "the tread drop test")?),
+    ];
+    for k in ["kbtheta", "cbtheta", "kby", "cby", "kbgamma", "cbgamma"] {
+        v.push((k.to_string(), need(road, k, "the sidewall tests")?));
+    }
+    Ok(v)
+}
+
+/// The rim: rigid and not modelled in the FE; its values come from the tire file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RimValues {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Spin inertia, kg m².
+    pub spin_inertia: f64,
+    /// Tilt inertia, kg m².
+    pub tilt_inertia: f64,
+}
+
+/// One load's rigid-road group.
+pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
+    let mut notes = Vec::new();
+    let kk = need(road, "kk", "the drum slip test")?;
+    let a = need(road, "a", "the drum slip test (footprint)")?;
+    let kl = need(road, "kl", "the spindle lateral test")?;
+    let kf = need(road, "kf", "the steering test")?;
+    let mut v = vec![
+        ("mu".to_string(), mu),
+        ("ktot".to_string(), need(road, "ktot", "the load-deflection test")?),
+        ("kk".to_string(), kk),
+        ("kcx".to_string(), kk / a),
+        ("a".to_string(), a),
+        ("kl".to_string(), kl),
+        ("cl".to_string(), need(road, "cl", "the spindle lateral test")?),
+        ("kf".to_string(), kf),
+        ("km".to_string(), need(road, "km", "the steering test")?),
+        ("sigma".to_string(), kf / kl),
+    ];
+    if let Some(c) = road.get("ctot") {
+        v.push(("ctot".to_string(), c));
+    }
+    for (k, what) in [("fr", "rolling resistance"), ("rr", "effective rolling radius")] {
+        match road.get(k) {
+            Some(x) => v.push((k.to_string(), x)),
+            None => {
+                let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from the FE and none to fall back on"))?;
+                notes.push(format!("{k} ({what}) is not obtainable from the quasi-static FE rolling; kept from the corrected thesis set: {x}"));
+                v.push((k.to_string(), x));
+            }
+        }
+    }
+    Ok((v, notes))
+}
+
+/// One load's soil group (`type = "soil"`): soil results plus the road's kl, kbz, kvr.
+pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64) -> Result<Vec<(String, f64)>, String> {
+    let ksoil = need(soil, "ksoil", "the load-sinkage test")?;
+    let kvr = need(road, "kvr", "the tread-only test")?;
+    let kl = need(road, "kl", "the spindle lateral test on road")?;
+    let klts = need(soil, "kl_tot_soil", "the spindle lateral test on soil")?;
+    let kks = need(soil, "kk_soil", "the traction test on soil")?;
+    let a_s = need(soil, "a_soil", "the traction test on soil (contact length)")?;
+    let kfs = need(soil, "kf_soil", "the steering test on soil")?;
+    let kls = series_remainder(klts, kl);
+    if !kls.is_finite() {
+        return Err(format!("kl,tot,soil {klts:.0} N/m is not softer than kl {kl:.0} N/m: no soil spring kl,soil can be in series"));
+    }
+    let mut v = vec![
+        ("mu".to_string(), mu),
+        ("ksoil".to_string(), ksoil),
+        ("ktot_soil".to_string(), series3(ksoil, kbz, kvr)),
+        ("kk_soil".to_string(), kks),
+        ("kcx_soil".to_string(), kks / a_s),
+        ("a_soil".to_string(), a_s),
+        ("fr_soil".to_string(), need(soil, "fr_soil", "the traction test on soil")?),
+        ("rr_soil".to_string(), need(soil, "rr_soil", "the traction test on soil")?),
+        ("kl_tot_soil".to_string(), klts),
+        ("kl_soil".to_string(), kls),
+        ("cl_soil".to_string(), need(soil, "cl_soil", "the spindle lateral test on soil")?),
+        ("kf_soil".to_string(), kfs),
+        ("km_soil".to_string(), need(soil, "km_soil", "the steering test on soil")?),
+        ("sigma_soil".to_string(), kfs / klts),
+        ("cohesion".to_string(), cohesion),
+        ("friction_angle".to_string(), friction_angle),
+    ];
+    let _ = series;
+    v.retain(|(_, x)| x.is_finite());
+    Ok(v)
+}
+
+/// A builder for the whole set.
+pub fn builder(name: &str, tire_name: &str, description: &str, loads: &[f64]) -> SetBuilder {
+    SetBuilder {
+        name: name.to_string(),
+        tire_name: tire_name.to_string(),
+        description: description.to_string(),
+        loads: loads.to_vec(),
+        ..SetBuilder::default()
+    }
+}
+
+/// Surface kind for the builder.
+pub fn soil_kind() -> Option<SoilModel> {
+    Some(SoilModel::Linear)
+}

@@ -1,0 +1,310 @@
+//! Soil description files (`fea_offline/soils/*.toml`): the thesis's elastic–perfectly plastic
+//! solid (Table 3.1) and a Drucker–Prager alternative, with the Bekker terrain the plate test
+//! compares with. Units are in the key names; [`Soil`] holds SI values.
+//!
+//! ```toml
+//! name = "dense_sand"
+//! description = "dense sand / sandy loam (Slade 2009, Table 3.1)"
+//! default_model = "j2"             # "j2" | "drucker_prager"
+//! bekker_reference = "sandy_loam"  # dry_sand | sandy_loam | heavy_clay
+//! [elastic]
+//! bulk_modulus_MPa = 15.0
+//! shear_modulus_MPa = 9.0
+//! young_modulus_printed_MPa = 22.0 # checked against 9KG/(3K+G) within 5 %
+//! density_kg_per_m3 = 1600.0
+//! [j2]
+//! yield_stress_kPa = 16.0
+//! source = "…"
+//! [drucker_prager]
+//! cohesion_kPa = 1.72
+//! friction_angle_deg = 29.0
+//! matching = "plane_strain"        # plane_strain | outer_cone | inner_cone
+//! source = "…"
+//! ```
+
+use super::bekker::{BekkerTerrain, WongTerrain};
+use crate::error::{FeError, Result};
+use crate::material::{DpMatch, DruckerPrager, J2Plastic, SolidMaterial, StrainMeasure};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// Which constitutive model a soil test uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SoilModel {
+    /// The thesis's elastic–perfectly plastic von Mises solid (Table 3.1 yield stress).
+    J2,
+    /// Associative Drucker–Prager with Mohr–Coulomb c, φ.
+    DruckerPrager,
+}
+
+impl SoilModel {
+    pub fn name(self) -> &'static str {
+        match self {
+            SoilModel::J2 => "j2",
+            SoilModel::DruckerPrager => "drucker_prager",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "j2" => Some(SoilModel::J2),
+            "drucker_prager" | "dp" => Some(SoilModel::DruckerPrager),
+            _ => None,
+        }
+    }
+}
+
+/// A soil, SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Soil {
+    pub name: String,
+    pub description: String,
+    /// File it was read from (empty when built in code).
+    pub file: String,
+    pub default_model: SoilModel,
+    pub bekker_reference: WongTerrain,
+    /// Bulk modulus K [Pa].
+    pub bulk: f64,
+    /// Shear modulus G [Pa].
+    pub shear: f64,
+    /// Young's modulus as printed in Table 3.1 [Pa] (informative).
+    pub young_printed: f64,
+    /// Density [kg/m³].
+    pub density: f64,
+    /// J2 yield stress σy [Pa].
+    pub yield_stress: f64,
+    pub j2_source: String,
+    /// Drucker–Prager cohesion c [Pa].
+    pub cohesion: f64,
+    /// Drucker–Prager friction angle φ [rad].
+    pub friction_angle: f64,
+    pub matching: DpMatch,
+    pub dp_source: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawElastic {
+    bulk_modulus_mpa: f64,
+    shear_modulus_mpa: f64,
+    young_modulus_printed_mpa: f64,
+    density_kg_per_m3: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawJ2 {
+    yield_stress_kpa: f64,
+    source: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDp {
+    cohesion_kpa: f64,
+    friction_angle_deg: f64,
+    matching: String,
+    source: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSoil {
+    name: String,
+    description: String,
+    default_model: String,
+    bekker_reference: String,
+    elastic: RawElastic,
+    j2: RawJ2,
+    drucker_prager: RawDp,
+}
+
+/// Lower-cases the unit suffixes of keys (`bulk_modulus_MPa` → `bulk_modulus_mpa`) so that
+/// the file may spell units as usual while serde matches one spelling.
+fn lower_keys(v: toml::Value) -> toml::Value {
+    match v {
+        toml::Value::Table(t) => toml::Value::Table(
+            t.into_iter()
+                .map(|(k, v)| (k.to_ascii_lowercase(), lower_keys(v)))
+                .collect(),
+        ),
+        other => other,
+    }
+}
+
+impl Soil {
+    /// Reads and validates a soil file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| FeError::Input {
+            file: file.clone(),
+            message: format!("cannot read: {e}"),
+        })?;
+        Self::from_toml_str(&text, &file)
+    }
+
+    /// Parses a soil file's text; `file` names it in errors.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
+        let err = |m: String| FeError::Input {
+            file: file.into(),
+            message: m,
+        };
+        let value: toml::Value =
+            toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
+        let raw: RawSoil = lower_keys(value)
+            .try_into()
+            .map_err(|e: toml::de::Error| err(e.to_string().replace('\n', " ")))?;
+        let default_model = SoilModel::from_name(&raw.default_model).ok_or_else(|| {
+            err(format!(
+                "key `default_model` = \"{}\": expected \"j2\" or \"drucker_prager\"",
+                raw.default_model
+            ))
+        })?;
+        let bekker_reference = WongTerrain::from_name(&raw.bekker_reference).ok_or_else(|| {
+            err(format!(
+                "key `bekker_reference` = \"{}\": expected dry_sand, sandy_loam or heavy_clay",
+                raw.bekker_reference
+            ))
+        })?;
+        let matching = match raw.drucker_prager.matching.as_str() {
+            "plane_strain" => DpMatch::PlaneStrain,
+            "outer_cone" => DpMatch::OuterCone,
+            "inner_cone" => DpMatch::InnerCone,
+            m => {
+                return Err(err(format!(
+                    "key `drucker_prager.matching` = \"{m}\": expected plane_strain, outer_cone or inner_cone"
+                )));
+            }
+        };
+        let pos = |key: &str, v: f64| -> Result<f64> {
+            if v > 0.0 && v.is_finite() {
+                Ok(v)
+            } else {
+                Err(err(format!("key `{key}` = {v}: must be positive and finite")))
+            }
+        };
+        let e = &raw.elastic;
+        let bulk = pos("elastic.bulk_modulus_MPa", e.bulk_modulus_mpa)? * 1e6;
+        let shear = pos("elastic.shear_modulus_MPa", e.shear_modulus_mpa)? * 1e6;
+        let young_printed =
+            pos("elastic.young_modulus_printed_MPa", e.young_modulus_printed_mpa)? * 1e6;
+        let density = pos("elastic.density_kg_per_m3", e.density_kg_per_m3)?;
+        let soil = Soil {
+            name: raw.name,
+            description: raw.description,
+            file: file.into(),
+            default_model,
+            bekker_reference,
+            bulk,
+            shear,
+            young_printed,
+            density,
+            yield_stress: pos("j2.yield_stress_kPa", raw.j2.yield_stress_kpa)? * 1e3,
+            j2_source: raw.j2.source,
+            cohesion: {
+                let c = raw.drucker_prager.cohesion_kpa;
+                if !(c >= 0.0 && c.is_finite()) {
+                    return Err(err(format!(
+                        "key `drucker_prager.cohesion_kPa` = {c}: must be non-negative and finite"
+                    )));
+                }
+                c * 1e3
+            },
+            friction_angle: {
+                let p = raw.drucker_prager.friction_angle_deg;
+                if !(p >= 0.0 && p < 60.0) {
+                    return Err(err(format!(
+                        "key `drucker_prager.friction_angle_deg` = {p}: must lie in [0, 60)"
+                    )));
+                }
+                p.to_radians()
+            },
+            matching,
+            dp_source: raw.drucker_prager.source,
+        };
+        let ratio = soil.young() / soil.young_printed;
+        if (ratio - 1.0).abs() > 0.05 {
+            return Err(err(format!(
+                "key `elastic.young_modulus_printed_MPa` = {}: differs from 9KG/(3K+G) = {:.2} MPa by more than 5 % (check K and G)",
+                soil.young_printed / 1e6,
+                soil.young() / 1e6
+            )));
+        }
+        Ok(soil)
+    }
+
+    /// Young's modulus from K and G: `E = 9KG/(3K + G)`.
+    pub fn young(&self) -> f64 {
+        9.0 * self.bulk * self.shear / (3.0 * self.bulk + self.shear)
+    }
+
+    /// Poisson's ratio from K and G: `ν = (3K − 2G)/(2(3K + G))`.
+    pub fn poisson(&self) -> f64 {
+        (3.0 * self.bulk - 2.0 * self.shear) / (2.0 * (3.0 * self.bulk + self.shear))
+    }
+
+    /// Constrained (oedometric) modulus `M = K + 4G/3`.
+    pub fn oedometric(&self) -> f64 {
+        self.bulk + 4.0 * self.shear / 3.0
+    }
+
+    /// Undrained-type shear strength of the J2 soil, `σy/√3` (von Mises in pure shear).
+    pub fn j2_shear_strength(&self) -> f64 {
+        self.yield_stress / 3f64.sqrt()
+    }
+
+    /// The engine material for `model` (Hencky-strain plasticity: large strains, small
+    /// elastic strains).
+    pub fn material(&self, model: SoilModel) -> SolidMaterial {
+        match model {
+            SoilModel::J2 => SolidMaterial::J2Plastic(J2Plastic {
+                young: self.young(),
+                poisson: self.poisson(),
+                yield_stress: self.yield_stress,
+                hardening: 0.0,
+                density: self.density,
+                strain: StrainMeasure::Logarithmic,
+            }),
+            SoilModel::DruckerPrager => SolidMaterial::DruckerPrager(DruckerPrager {
+                young: self.young(),
+                poisson: self.poisson(),
+                cohesion: self.cohesion,
+                friction_angle: self.friction_angle,
+                matching: self.matching,
+                density: self.density,
+                strain: StrainMeasure::Logarithmic,
+            }),
+        }
+    }
+
+    /// The Bekker terrain the plate test compares with.
+    pub fn bekker(&self) -> BekkerTerrain {
+        self.bekker_reference.terrain()
+    }
+}
+
+/// The directory of the shipped soil files (`fea_offline/soils`).
+pub fn soils_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("soils")
+}
+
+/// The four soils of Table 3.1, in the thesis's order.
+pub const SOIL_NAMES: [&str; 4] = ["dense_sand", "loose_sand", "silty_sand", "sand_and_gravel"];
+
+/// Reads a shipped soil by name (`dense_sand`, …) or a soil file by path.
+pub fn load(name_or_path: &str) -> Result<Soil> {
+    let p = Path::new(name_or_path);
+    if p.extension().is_some() || p.components().count() > 1 {
+        return Soil::from_file(p);
+    }
+    let f = soils_dir().join(format!("{name_or_path}.toml"));
+    if !f.exists() {
+        return Err(FeError::Input {
+            file: f.display().to_string(),
+            message: format!(
+                "no soil named `{name_or_path}` (shipped: {})",
+                SOIL_NAMES.join(", ")
+            ),
+        });
+    }
+    Soil::from_file(&f)
+}

@@ -1,0 +1,443 @@
+//! Plate pressure–sinkage test (digest §2): a rigid circular plate pressed into a soil block,
+//! axisymmetric, after the block has settled under its own weight.
+//!
+//! Procedure. Block of radius `R` and depth `H` (rollers on the side, fixed base), meshed with
+//! axisymmetric F-bar quads, fine (`b / n_under`) under and around the plate and graded
+//! outward. Step 1 (t = 0 → 1): gravity; the plate nodes follow the free-field settlement
+//! `ρ g H² / (2M)` of the laterally confined column (M = K + 4G/3), so the plate carries no
+//! load. Step 2 (t = 1 → 2): the plate (the surface nodes with r ≤ b, rough: radial
+//! displacement held) is pushed down to `z_max`; the pressure is the reaction on its nodes
+//! (minus the one at t = 1) over π b². The sinkage is the plate's displacement from the
+//! settled surface, Bekker's z.
+//!
+//! Two plate sizes give Bekker's kc and kφ separately (one size only gives kc/b + kφ); the FE
+//! curve of the 15 cm plate is compared with Wong's Bekker curve of the soil's reference
+//! terrain at the sinkages where that curve reaches 0.1, 0.2, 0.3, 0.4 MPa.
+
+use super::bekker;
+use super::file::{Soil, SoilModel};
+use super::result::{RunStats, VirtualTestResult, curve, new_result};
+use rayon::prelude::*;
+use crate::contact::{ContactLaw, RigidSurface};
+use crate::error::Result;
+use crate::material::{LinearElastic, SolidMaterial};
+use crate::mesh::{Mesh, graded};
+use crate::model::{Amplitude, Dirichlet, Load, Model, Section};
+use crate::{Simulation, SolverOptions, StaticStep};
+use std::sync::Arc;
+
+/// Gravitational acceleration (ring_model's), m/s².
+pub const G: f64 = ring_model::params::GRAVITY;
+
+/// Relative residual tolerance of the soil tests (of the largest nodal force): the pressures
+/// and forces they report are converged to well below 0.1 %.
+pub const PLATE_TOLERANCE: f64 = 1e-5;
+
+/// Static solution from the current time to `t_end` in `n` equal chunks; each chunk starts
+/// with its full length as the first increment (so that a cutback in one chunk does not keep
+/// the rest of the run at the reduced step) and may cut back inside to 1/4096 of it.
+pub fn solve_chunked(
+    sim: &mut Simulation,
+    t_end: f64,
+    n: usize,
+    tolerance: f64,
+    mut on_increment: impl FnMut(&Simulation) -> Result<()>,
+) -> Result<()> {
+    let t0 = sim.state.time;
+    let h = (t_end - t0) / n as f64;
+    for k in 1..=n {
+        let tk = if k == n { t_end } else { t0 + h * k as f64 };
+        sim.solve_static(
+            &StaticStep {
+                t_end: tk,
+                dt: h,
+                dt_min: h / 4096.0,
+                dt_max: h,
+                max_iterations: 30,
+                tolerance,
+                line_search: true,
+            },
+            &mut on_increment,
+        )?;
+    }
+    Ok(())
+}
+
+/// Mesh and load settings of the plate test.
+#[derive(Clone, Debug)]
+pub struct PlateOptions {
+    /// Plate radii [m]; the first is the one compared with Bekker (15 cm plate: 0.075).
+    pub radii: Vec<f64>,
+    /// Final sinkage [m].
+    pub max_sinkage: f64,
+    /// Block radius and depth as multiples of the first plate radius.
+    pub block_radius_factor: f64,
+    pub block_depth_factor: f64,
+    /// Elements across the plate radius (the fine zone extends to `fine_factor · b`).
+    pub n_under: usize,
+    pub fine_factor: f64,
+    /// Growth ratio of the graded elements outside the fine zone.
+    pub growth: f64,
+    /// Increments of the sinkage step (the solver may cut them).
+    pub increments: usize,
+    pub gravity: bool,
+    /// Rough plate (radial displacement of the plate nodes held) or smooth.
+    pub rough: bool,
+    /// Replaces the soil material (e.g. linear elastic for the Boussinesq check).
+    pub material: Option<SolidMaterial>,
+}
+
+impl PlateOptions {
+    /// Quick fidelity: 6 elements under the plate, 25 increments.
+    pub fn quick() -> Self {
+        PlateOptions {
+            radii: vec![0.075, 0.05],
+            max_sinkage: 0.15,
+            block_radius_factor: 8.0,
+            block_depth_factor: 8.0,
+            n_under: 6,
+            fine_factor: 3.0,
+            growth: 1.25,
+            increments: 25,
+            gravity: true,
+            rough: true,
+            material: None,
+        }
+    }
+
+    /// Full fidelity: 12 elements under the plate, 60 increments.
+    pub fn full() -> Self {
+        PlateOptions {
+            n_under: 12,
+            growth: 1.15,
+            increments: 60,
+            ..Self::quick()
+        }
+    }
+}
+
+/// One plate's pressure–sinkage curve.
+#[derive(Clone, Debug)]
+pub struct PlateCurve {
+    pub radius: f64,
+    /// `(z [m], p [Pa])`, starting at (0, 0).
+    pub points: Vec<(f64, f64)>,
+    pub stats: RunStats,
+}
+
+impl PlateCurve {
+    /// Pressure at sinkage `z` (linear interpolation; None beyond the curve).
+    pub fn pressure_at(&self, z: f64) -> Option<f64> {
+        interp(&self.points, z)
+    }
+}
+
+/// Linear interpolation in a table sorted by x.
+pub fn interp(pts: &[(f64, f64)], x: f64) -> Option<f64> {
+    if pts.is_empty() || x < pts[0].0 || x > pts[pts.len() - 1].0 + 1e-12 {
+        return None;
+    }
+    for w in pts.windows(2) {
+        if x <= w[1].0 {
+            let s = if w[1].0 > w[0].0 {
+                (x - w[0].0) / (w[1].0 - w[0].0)
+            } else {
+                1.0
+            };
+            return Some(w[0].1 + s * (w[1].1 - w[0].1));
+        }
+    }
+    Some(pts[pts.len() - 1].1)
+}
+
+/// Points from `a` to `b` (a < b) with first spacing ≈ `h0` growing by `ratio`.
+pub fn spaced(a: f64, b: f64, h0: f64, ratio: f64) -> Vec<f64> {
+    let l = b - a;
+    let n = if ratio > 1.0 + 1e-9 {
+        ((1.0 + l * (ratio - 1.0) / h0).ln() / ratio.ln()).round().max(1.0) as usize
+    } else {
+        (l / h0).round().max(1.0) as usize
+    };
+    graded(a, b, n, ratio)
+}
+
+/// Mesh of the axisymmetric block for plate radius `b`: returns the mesh and the plate nodes.
+fn plate_mesh(b: f64, b_ref: f64, o: &PlateOptions) -> (Mesh, Vec<usize>, f64) {
+    let h = b / o.n_under as f64;
+    let rr = o.block_radius_factor * b_ref;
+    let hh = o.block_depth_factor * b_ref;
+    let mut rs: Vec<f64> = (0..=o.n_under).map(|i| b * i as f64 / o.n_under as f64).collect();
+    let fine_end = (o.fine_factor * b_ref).max(b + 2.0 * h);
+    let nf = ((fine_end - b) / h).round().max(1.0) as usize;
+    for i in 1..=nf {
+        rs.push(b + (fine_end - b) * i as f64 / nf as f64);
+    }
+    let h_last = (fine_end - b) / nf as f64;
+    let out = spaced(fine_end, rr, h_last * o.growth, o.growth);
+    rs.extend_from_slice(&out[1..]);
+    // depth: fine to fine_factor·b_ref below the surface, then graded
+    let dz_fine = (o.fine_factor * b_ref + o.max_sinkage).min(hh * 0.6);
+    let nzf = (dz_fine / h).round().max(1.0) as usize;
+    let mut depth: Vec<f64> = (0..=nzf).map(|i| dz_fine * i as f64 / nzf as f64).collect();
+    let dh = dz_fine / nzf as f64;
+    let deep = spaced(dz_fine, hh, dh * o.growth, o.growth);
+    depth.extend_from_slice(&deep[1..]);
+    let mut zs: Vec<f64> = depth.iter().map(|d| -d).collect();
+    zs.reverse();
+    let mesh = Mesh::axi_grid(&rs, &zs, "soil");
+    let plate = mesh.select_nodes(|x| x[1].abs() < 1e-12 && x[0] <= b + 1e-9);
+    (mesh, plate, hh)
+}
+
+/// Runs one plate: returns its pressure–sinkage curve.
+pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> Result<PlateCurve> {
+    let t0 = std::time::Instant::now();
+    let b_ref = o.radii.first().copied().unwrap_or(b);
+    let (mesh, plate, hh) = plate_mesh(b, b_ref, o);
+    let mut m = Model::new(mesh);
+    let mat = o.material.clone().unwrap_or_else(|| soil.material(model));
+    let m_oed = {
+        let (mu, k) = mat.small_strain_moduli();
+        k + 4.0 * mu / 3.0
+    };
+    m.add_section(Section::solid("soil", mat.clone()));
+    m.fix("rmin", &[0])?;
+    m.fix("rmax", &[0])?;
+    m.fix("zmin", &[0, 1])?;
+    let settle = if o.gravity {
+        mat.density() * G * hh * hh / (2.0 * m_oed)
+    } else {
+        0.0
+    };
+    if o.gravity {
+        m.loads.push(Load::Gravity {
+            acceleration: [0.0, -G, 0.0],
+            amplitude: Amplitude::ramp(),
+        });
+    }
+    let zmax = o.max_sinkage;
+    m.dirichlet.push(Dirichlet {
+        nodes: plate.clone(),
+        component: 1,
+        value: -1.0,
+        amplitude: Amplitude::Function(Arc::new(move |t| {
+            settle * t.min(1.0) + zmax * (t - 1.0).max(0.0)
+        })),
+    });
+    if o.rough {
+        m.dirichlet.push(Dirichlet {
+            nodes: plate.clone(),
+            component: 0,
+            value: 0.0,
+            amplitude: Amplitude::Constant,
+        });
+    }
+    // the plate's rim: the soil surface outside the plate may heave but not fold over the
+    // plate (a frictionless rigid cylinder r = b, axis z, that the outer surface nodes stay
+    // outside of)
+    let outer: Vec<Vec<usize>> = m
+        .mesh
+        .surface("zmax")?
+        .iter()
+        .filter(|f| f.iter().all(|&n| m.mesh.nodes[n][0] >= b - 1e-9))
+        .cloned()
+        .collect();
+    m.mesh.surfaces.insert("outer_surface".into(), outer);
+    let (mu, k) = mat.small_strain_moduli();
+    let h_el = b / o.n_under as f64;
+    m.contact_rigid(
+        "plate_rim",
+        "outer_surface",
+        RigidSurface::Cylinder {
+            center: [0.0; 3],
+            axis: [0.0, 1.0, 0.0],
+            radius: b,
+            velocity: [0.0; 3],
+            omega: 0.0,
+            outside: true,
+        },
+        ContactLaw {
+            penalty_normal: 10.0 * (k + 4.0 * mu / 3.0) / h_el,
+            penalty_tangent: 0.0,
+            friction: 0.0,
+        },
+    )?;
+    let mut sim = Simulation::new(m, SolverOptions::default())?;
+    sim.solve_static(
+        &StaticStep {
+            t_end: 1.0,
+            ..StaticStep::increments(1.0, 1)
+        },
+        |_| Ok(()),
+    )?;
+    let f_ref = sim.reaction(&plate, 1);
+    let area = std::f64::consts::PI * b * b;
+    let mut points = vec![(0.0, 0.0)];
+    solve_chunked(&mut sim, 2.0, o.increments, PLATE_TOLERANCE, |s| {
+        let z = zmax * (s.state.time - 1.0);
+        points.push((z, -(s.reaction(&plate, 1) - f_ref) / area));
+        Ok(())
+    })?;
+    let stats = RunStats::from_sim(&sim, t0.elapsed().as_secs_f64());
+    Ok(PlateCurve {
+        radius: b,
+        points,
+        stats,
+    })
+}
+
+/// Elastic (Boussinesq) pressure–sinkage slope of a rigid circular plate on a half-space:
+/// `p/z = 2E / (π b (1 − ν²))` (Sneddon's flat punch, `F = 2 b E δ/(1 − ν²)`).
+pub fn boussinesq_slope(young: f64, poisson: f64, b: f64) -> f64 {
+    2.0 * young / (std::f64::consts::PI * b * (1.0 - poisson * poisson))
+}
+
+/// Collapse pressure of a rough rigid circular footing on a weightless Tresca soil of shear
+/// strength k: `6.05 k` (Eason & Shield 1960; 5.69 k smooth).
+pub fn circular_bearing_capacity_tresca(k: f64, rough: bool) -> f64 {
+    if rough { 6.05 * k } else { 5.69 * k }
+}
+
+/// The elastic soil of the Boussinesq check (K, G of the soil).
+pub fn elastic_of(soil: &Soil) -> SolidMaterial {
+    SolidMaterial::LinearElastic(LinearElastic {
+        young: soil.young(),
+        poisson: soil.poisson(),
+        density: soil.density,
+    })
+}
+
+/// The plate test as a virtual test: both plates, the comparison with the Bekker curve of
+/// the soil's reference terrain at 0.1–0.4 MPa, the fitted Bekker constants.
+pub fn plate_test(soil: &Soil, model: SoilModel, o: &PlateOptions, fidelity: &str) -> Result<VirtualTestResult> {
+    let t0 = std::time::Instant::now();
+    // the plates are independent: one per core
+    let curves: Vec<PlateCurve> = o
+        .radii
+        .par_iter()
+        .map(|&b| plate_curve(soil, model, b, o))
+        .collect::<Result<_>>()?;
+    let mut r = plate_result(soil, model, o, curves);
+    r.mesh.fidelity = fidelity.into();
+    r.wall_time_s = t0.elapsed().as_secs_f64();
+    Ok(r)
+}
+
+/// Assembles the result of the plate test from its curves.
+pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec<PlateCurve>) -> VirtualTestResult {
+    let mut r = new_result("plate", &soil.name, 0.0);
+    let b0 = curves[0].radius;
+    let reference = soil.bekker();
+    let mut stats = RunStats::default();
+    for c in &curves {
+        stats.add(&c.stats);
+        r.curves.push(curve(
+            &format!("plate b = {:.3} m, FE {}", c.radius, model.name()),
+            "sinkage_m",
+            "pressure_Pa",
+            &c.points,
+        ));
+    }
+    let zmax = curves[0].points.last().map(|p| p.0).unwrap_or(0.0);
+    for terr in bekker::WongTerrain::ALL {
+        let t = terr.terrain();
+        let pts: Vec<(f64, f64)> = (0..=60)
+            .map(|i| {
+                let z = zmax * i as f64 / 60.0;
+                (z, t.pressure(b0, z))
+            })
+            .collect();
+        r.curves.push(curve(
+            &format!("Bekker {} (Wong), b = {b0:.3} m", terr.name()),
+            "sinkage_m",
+            "pressure_Pa",
+            &pts,
+        ));
+    }
+    // comparison at the Bekker sinkages of 0.1 … 0.4 MPa
+    let mut worst: f64 = 0.0;
+    for p_mpa in [0.1, 0.2, 0.3, 0.4] {
+        let p = p_mpa * 1e6;
+        let z = reference.sinkage(b0, p);
+        match curves[0].pressure_at(z) {
+            Some(pfe) => {
+                let e = pfe / p - 1.0;
+                worst = worst.max(e.abs());
+                r.info.push((format!("plate_pressure_at_bekker_{p_mpa:.1}MPa_Pa"), pfe));
+                r.info.push((format!("plate_error_at_{p_mpa:.1}MPa"), e));
+                r.info.push((format!("plate_bekker_sinkage_{p_mpa:.1}MPa_m"), z));
+            }
+            None => r.notes.push(format!(
+                "the FE curve stops before z = {:.1} mm where Bekker gives {p_mpa} MPa",
+                z * 1e3
+            )),
+        }
+    }
+    r.info.push(("plate_worst_error_0.1_0.4MPa".into(), worst));
+    r.notes.push(format!(
+        "comparison with Wong's {} Bekker curve (b = {b0} m) at the sinkages where it reaches 0.1, 0.2, 0.3, 0.4 MPa: worst |p_FE/p_Bekker − 1| = {:.1} %",
+        soil.bekker_reference.name(),
+        worst * 100.0
+    ));
+    if let Some(&(z1, p1)) = curves[0].points.get(1) {
+        r.info.push(("plate_first_secant_Pa_per_m".into(), p1 / z1));
+        r.info.push((
+            "plate_boussinesq_slope_Pa_per_m".into(),
+            boussinesq_slope(soil.young(), soil.poisson(), b0),
+        ));
+    }
+    r.info.push((
+        "plate_max_pressure_Pa".into(),
+        curves[0].points.iter().map(|p| p.1).fold(0.0, f64::max),
+    ));
+    let zs: Vec<(f64, Vec<(f64, f64)>)> = curves.iter().map(|c| (c.radius, c.points.clone())).collect();
+    let z_min = 0.1 * o.max_sinkage;
+    match bekker::fit(&zs, z_min) {
+        Some(f) => {
+            r.values.push(("n".into(), f.terrain.n));
+            r.values.push(("kc".into(), f.terrain.kc));
+            r.values.push(("kphi".into(), f.terrain.kphi));
+            r.info.push(("bekker_kc_unconstrained".into(), f.kc_free));
+            r.info.push(("bekker_kphi_unconstrained".into(), f.kphi_free));
+            r.info.push(("bekker_fit_rms_log_error".into(), f.rms_log_error));
+            r.notes.push(format!(
+                "Bekker n, kc, kφ: least squares of ln p = ln(kc/b + kφ) + n ln z over {} plates, z ≥ {:.0} mm ({} points, RMS log error {:.3}); kc ≥ 0 enforced (unconstrained kc = {:.4e}, kφ = {:.4e})",
+                curves.len(),
+                z_min * 1e3,
+                f.points,
+                f.rms_log_error,
+                f.kc_free,
+                f.kphi_free
+            ));
+        }
+        None => r.notes.push("Bekker fit failed (too few points with positive pressure)".into()),
+    }
+    match model {
+        SoilModel::J2 => {
+            r.values.push(("cohesion".into(), soil.j2_shear_strength()));
+            r.values.push(("friction_angle".into(), 0.0));
+            r.notes.push("J2 soil: cohesion = σy/√3 (its shear strength), friction angle 0 (pressure-independent)".into());
+        }
+        SoilModel::DruckerPrager => {
+            r.values.push(("cohesion".into(), soil.cohesion));
+            r.values.push(("friction_angle".into(), soil.friction_angle));
+            r.notes.push(format!("Drucker–Prager c, φ: {}", soil.dp_source));
+        }
+    }
+    r.notes.push(format!(
+        "soil {} ({}), plates b = {:?} m, rough, gravity {}, {} elements across b; {}",
+        soil.name,
+        model.name(),
+        o.radii,
+        o.gravity,
+        o.n_under,
+        stats.summary()
+    ));
+    r.mesh = stats.mesh("");
+    r.solver = format!(
+        "axisymmetric F-bar quads, Hencky-strain plasticity; static Newton (line search, cutback), sinkage in {} chunks to {:.0} mm, tolerance {PLATE_TOLERANCE:.0e}",
+        o.increments,
+        o.max_sinkage * 1e3
+    );
+    r
+}

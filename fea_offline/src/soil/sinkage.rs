@@ -1,0 +1,234 @@
+//! Tire load–sinkage on soil (ksoil, ktot,soil; digest §4).
+//!
+//! Procedure: the inflated FE tire stands on the soil block (half model, mid-plane symmetry);
+//! t 0 → 1 gravity on soil and tire (the soil settles into its geostatic state, the tire rests
+//! on it under its own weight); t 1 → 2 the spindle load ramps 0 → `OVERLOAD` × the test load
+//! (load-controlled rigid rim); t 2 → 3 it is removed. The sinkage is the deepest point of the
+//! soil surface below its settled level; ksoil = slope of a linear least-squares fit of the
+//! soil reaction vs sinkage over the loading branch (the thesis's "slope of a linear fit");
+//! ktot,soil = ksoil ⊕ kbz ⊕ kvr (`ring_model::identify::series3`). The rut left after
+//! unloading is reported (plastic soil: > 0).
+
+use super::block::BlockSpec;
+use super::file::{Soil, SoilModel};
+use super::result::{RunStats, VirtualTestResult, curve, new_result};
+use super::rig::{self, RigSpec, RimFreedom, SoilRig};
+use crate::error::{FeError, Result};
+use crate::model::Amplitude;
+use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use ring_model::identify;
+
+/// The load ramp goes past the test load to this multiple of it.
+pub const OVERLOAD: f64 = 1.3;
+
+/// The tire's vertical springs kbz and kvr (from its rigid-road tests) for ktot,soil.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TireVertical {
+    pub kbz: f64,
+    pub kvr: f64,
+    /// Where they come from.
+    pub source: &'static str,
+}
+
+impl TireVertical {
+    /// The corrected parameter set's kbz and kvr (digest §6), when the FE tire's own are not
+    /// available.
+    pub fn corrected_set() -> Self {
+        let set = ring_model::paramfile::ParamSet::builtin(ring_model::paramfile::DEFAULT_SET)
+            .expect("the embedded corrected set parses");
+        let get = |k| ring_model::fit::get_param(&set, "rigid_road", k).expect("kbz/kvr in the set");
+        TireVertical {
+            kbz: get("kbz"),
+            kvr: get("kvr"),
+            source: "the corrected thesis set (rhd_315_80r22_5_corrected)",
+        }
+    }
+
+    /// From the FE tire's ktot (load–deflection) and kvr (tread only): kbz = ktot ⊖ kvr.
+    pub fn from_fe(ktot: f64, kvr: f64) -> Self {
+        TireVertical {
+            kbz: identify::series_remainder(ktot, kvr),
+            kvr,
+            source: "the FE tire's load-deflection (ktot) and tread-only (kvr) tests",
+        }
+    }
+}
+
+/// Mesh presets of the soil block by fidelity (see `SOIL.md`).
+pub fn block_spec(fidelity: Fidelity, x: [f64; 2], x_fine: [f64; 2], half: bool) -> BlockSpec {
+    let (h, growth) = match fidelity {
+        Fidelity::Quick => (0.04, 1.35),
+        Fidelity::Full => (0.02, 1.25),
+    };
+    BlockSpec {
+        x,
+        x_fine,
+        half_width: 0.6,
+        half_width_fine: 0.22,
+        depth: 0.7,
+        depth_fine: match fidelity {
+            Fidelity::Quick => 0.16,
+            Fidelity::Full => 0.2,
+        },
+        h_fine: h,
+        growth,
+        top_z: 0.0,
+        half,
+    }
+}
+
+/// Solver tolerance of the tire-on-soil tests (relative to the largest nodal force).
+pub const TOLERANCE: f64 = 1e-5;
+
+/// The gravity stage (t 0 → 1) and the settled surface.
+pub fn settle(r: &mut SoilRig) -> Result<()> {
+    super::plate::solve_chunked(&mut r.sim, 1.0, 2, TOLERANCE, |_| Ok(()))?;
+    r.record_settled();
+    Ok(())
+}
+
+/// Load–sinkage test (see the module documentation).
+pub fn load_sinkage(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+    vertical: TireVertical,
+) -> Result<VirtualTestResult> {
+    const TEST: &str = "load-sinkage";
+    let t0 = std::time::Instant::now();
+    // the patch on soft soil is long: the fine hoop window extended 15° both ways (±51°)
+    let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: 15.0, window_behind_deg: 15.0, ..Default::default() })?;
+    let spec = RigSpec {
+        block: block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true),
+        freedom: RimFreedom {
+            mass: tire.desc.rim_mass,
+            ..Default::default()
+        },
+        load: opts.load,
+        load_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (2.0, OVERLOAD), (3.0, 0.0)]),
+        lateral: 0.0,
+        lateral_amplitude: Amplitude::Constant,
+        torque: 0.0,
+        torque_amplitude: Amplitude::Constant,
+        tire_gravity: true,
+        search_depth: 0.03,
+        soil_slave: false,
+    };
+    let mut r = rig::build(&t3, soil, model, &spec)?;
+    settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
+    let s0 = r.sample();
+    progress(opts, TEST, &format!("settled: soil reaction {:.0} N (tire weight), {}", s0.force[2], r.sim.n_equations()));
+    let (n_up, n_down) = match opts.fidelity {
+        Fidelity::Quick => (6, 2),
+        Fidelity::Full => (12, 4),
+    };
+    let info = r.info.clone();
+    let mut up: Vec<rig::Sample> = vec![s0.clone()];
+    super::plate::solve_chunked(&mut r.sim, 2.0, n_up, TOLERANCE, |sim| {
+        up.push(info.sample(sim));
+        Ok(())
+    })
+    .map_err(|e| stage_error(TEST, "loading", e))?;
+    progress(opts, TEST, &format!("loaded to {:.0} N: sinkage {:.1} mm", up.last().unwrap().force[2], up.last().unwrap().sinkage * 1e3));
+    let rut_at_max = info.rut_profile(&r.sim);
+    let mut down: Vec<rig::Sample> = Vec::new();
+    super::plate::solve_chunked(&mut r.sim, 3.0, n_down, TOLERANCE, |sim| {
+        down.push(info.sample(sim));
+        Ok(())
+    })
+    .map_err(|e| stage_error(TEST, "unloading", e))?;
+    let rut_after = info.rut_profile(&r.sim);
+    let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
+    // load (soil reaction above the tire's weight) vs sinkage and vs hub travel
+    let w0 = s0.force[2];
+    let z0 = s0.sinkage;
+    let hz0 = s0.q[2];
+    let pts: Vec<(f64, f64)> = up.iter().map(|s| (s.sinkage - z0, s.force[2] - w0)).collect();
+    let hub: Vec<(f64, f64)> = up.iter().map(|s| (hz0 - s.q[2], s.force[2] - w0)).collect();
+    let (zs, fs): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
+    let fmax = fs.iter().copied().fold(0.0, f64::max);
+    let ksoil = identify::slope(&zs, &fs, f64::NEG_INFINITY, f64::INFINITY)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: too few load steps for the fit")))?;
+    let zmax = zs.iter().copied().fold(0.0, f64::max);
+    let at_load = interp_x(&pts, opts.load);
+    let ktot_soil = identify::series3(ksoil, vertical.kbz, vertical.kvr);
+    let (hx, hf): (Vec<f64>, Vec<f64>) = hub.iter().copied().unzip();
+    let ktot_direct = identify::slope(&hx, &hf, f64::NEG_INFINITY, f64::INFINITY).unwrap_or(f64::NAN);
+    let mut res = new_result(TEST, &soil.name, opts.load);
+    res.values.push(("ksoil".into(), ksoil));
+    res.values.push(("ktot_soil".into(), ktot_soil));
+    if let Some(z) = at_load {
+        res.info.push(("sinkage_at_load_m".into(), z));
+        res.info.push(("ksoil_secant_at_load_N_per_m".into(), opts.load / z));
+    }
+    if let Some((kt, _)) = crate::tire::statics::slope_at_load(&pts, opts.load, 0.25 * zmax) {
+        res.info.push(("ksoil_tangent_at_load_N_per_m".into(), kt));
+    }
+    res.info.push(("ktot_soil_direct_N_per_m".into(), ktot_direct));
+    res.info.push(("max_sinkage_m".into(), zmax));
+    res.info.push(("max_load_N".into(), fmax));
+    let last = down.last().cloned().unwrap_or_default();
+    res.info.push(("rut_depth_after_unloading_m".into(), last.sinkage));
+    res.info.push(("tire_weight_N".into(), w0));
+    res.info.push(("kbz_used_N_per_m".into(), vertical.kbz));
+    res.info.push(("kvr_used_N_per_m".into(), vertical.kvr));
+    let top = up.last().cloned().unwrap_or_default();
+    res.info.push(("contact_half_length_at_max_m".into(), 0.5 * (top.x_front - top.x_rear)));
+    // the spindle load balance at the top: soil reaction = load + tire weight − hub spring
+    res.info.push(("load_balance_residual_N".into(), top.force[2] - (OVERLOAD * opts.load + w0 + (top.hub_spring - s0.hub_spring))));
+    res.curves.push(curve("load-sinkage", "sinkage_m", "fz_N", &pts));
+    res.curves.push(curve("load vs hub travel", "hub_travel_m", "fz_N", &hub));
+    let unload: Vec<(f64, f64)> = down.iter().map(|s| (s.sinkage - z0, s.force[2] - w0)).collect();
+    res.curves.push(curve("unloading", "sinkage_m", "fz_N", &unload));
+    res.curves.push(curve("rut at the maximum load (centre line)", "x_m", "surface_dz_m", &rut_at_max));
+    res.curves.push(curve("rut after unloading (centre line)", "x_m", "surface_dz_m", &rut_after));
+    res.mesh = stats.mesh(opts.fidelity.name());
+    res.mesh.hoop_fine_deg = t3.stats.hoop_fine_deg;
+    res.mesh.hoop_coarse_deg = t3.stats.hoop_coarse_deg;
+    res.mesh.hoop_sectors = t3.stats.hoop_sectors;
+    res.mesh.section_nodes = t3.stats.section_nodes;
+    res.mesh.window_deg = t3.stats.window_deg;
+    res.solver = format!(
+        "static Newton (line search, cutback), load-controlled rigid rim, gravity in 2 increments, load 0 → {OVERLOAD}×{:.0} N in {n_up} and back in {n_down}, tolerance {TOLERANCE:.0e}; node-to-segment contact, μ = {}",
+        opts.load,
+        t3.contact.friction
+    );
+    res.notes.push(format!(
+        "ksoil = slope of the linear least-squares fit of the soil reaction above the tire's weight vs the deepest sinkage of the soil surface, 0 → {OVERLOAD}× the load; ktot,soil = ksoil ⊕ kbz ⊕ kvr (series3) with kbz = {:.1} kN/m, kvr = {:.0} kN/m from {}",
+        vertical.kbz / 1e3,
+        vertical.kvr / 1e3,
+        vertical.source
+    ));
+    res.notes.push(format!(
+        "soil {} ({}), half model (mid-plane symmetry), block {:.2}×{:.2}×{:.2} m, h = {:.0} mm graded ×{}; {}",
+        soil.name,
+        model.name(),
+        spec.block.x[1] - spec.block.x[0],
+        2.0 * spec.block.half_width,
+        spec.block.depth,
+        spec.block.h_fine * 1e3,
+        spec.block.growth,
+        stats.summary()
+    ));
+    res.wall_time_s = stats.wall_time_s;
+    Ok(res)
+}
+
+/// x at which the table `(x, y)` (y increasing along it) reaches `y`.
+pub fn interp_x(pts: &[(f64, f64)], y: f64) -> Option<f64> {
+    pts.windows(2).find(|w| (w[0].1 - y) * (w[1].1 - y) <= 0.0 && w[1].1 != w[0].1).map(|w| {
+        w[0].0 + (y - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0)
+    })
+}
+
+/// Progress line on stderr when asked.
+pub fn progress(opts: &TestOptions, test: &str, msg: &str) {
+    if opts.verbose {
+        eprintln!("[{test}] {msg}");
+    }
+}
+
+fn stage_error(test: &str, stage: &str, e: FeError) -> FeError {
+    FeError::InvalidModel(format!("{test} ({stage}): {e}"))
+}

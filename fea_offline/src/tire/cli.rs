@@ -1,0 +1,228 @@
+//! The tire's subcommands of the `fea_offline` binary (flattened into its command list):
+//! `test NAME`, `calibrate`, `tire-info`. Also the test dispatcher the pipeline uses.
+
+use super::*;
+use crate::error::FeError;
+use ring_model::paramfile::{ParamSet, display_unit};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The rigid-surface virtual tests, in the thesis's order.
+pub const TESTS: [&str; 13] = [
+    "masses",
+    "load-deflection",
+    "footprint",
+    "tread-only",
+    "tread-drop",
+    "drop",
+    "rotation",
+    "lateral",
+    "tilt",
+    "spindle-lateral",
+    "drum-slip",
+    "steering",
+    "modes",
+];
+
+/// Runs one rigid-surface test by name.
+pub fn run_test(name: &str, tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
+    match name {
+        "masses" => masses(tire, opts),
+        "load-deflection" => load_deflection(tire, opts),
+        "footprint" => footprint(tire, opts),
+        "tread-only" => tread_only(tire, opts),
+        "tread-drop" => tread_drop(tire, opts),
+        "drop" => drop_test(tire, opts),
+        "rotation" => rotation(tire, opts),
+        "lateral" => lateral(tire, opts),
+        "tilt" => tilt(tire, opts),
+        "spindle-lateral" => spindle_lateral(tire, opts),
+        "drum-slip" => drum_slip(tire, opts),
+        "steering" => steering(tire, opts),
+        "modes" => modes(tire, opts),
+        _ => Err(FeError::InvalidModel(format!("unknown tire test `{name}` (known: {}, all)", TESTS.join(", ")))),
+    }
+}
+
+#[derive(clap::Subcommand)]
+pub enum TireCmd {
+    /// Runs a virtual test of the FE tire on a rigid surface (or `all`) and prints the identified
+    /// values next to the thesis's published and corrected values.
+    Test {
+        /// masses, load-deflection, footprint, tread-only, tread-drop, drop, rotation, lateral,
+        /// tilt, spindle-lateral, drum-slip, steering, modes, or all.
+        name: String,
+        /// Tire description file (fea_offline/tires/*.toml).
+        #[arg(long)]
+        tire: PathBuf,
+        /// Coarse meshes and steps (CI).
+        #[arg(long)]
+        quick: bool,
+        /// Static load, N.
+        #[arg(long, default_value_t = 18_911.0)]
+        load: f64,
+        /// Inflation pressure, Pa (default: the tire file's).
+        #[arg(long)]
+        pressure: Option<f64>,
+        /// Output directory: VTK of the deformed states, CSV of the curves and fit targets.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Progress lines on stderr.
+        #[arg(long)]
+        verbose: bool,
+    },
+    /// Calibrates the tire as the thesis did (one factor on the sidewall parent-sheet E and the
+    /// undertread C10/C01) to the load–deflection slope at the test load, and writes the
+    /// calibrated tire file.
+    Calibrate {
+        #[arg(long)]
+        tire: PathBuf,
+        /// Output tire file (default: `<input>_calibrated.toml`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long)]
+        quick: bool,
+        /// Target slope, N/m.
+        #[arg(long, default_value_t = 765.85e3)]
+        target: f64,
+        #[arg(long, default_value_t = 18_911.0)]
+        load: f64,
+    },
+    /// Builds the inflated FE tire and prints its section, masses and 3D mesh.
+    TireInfo {
+        #[arg(long)]
+        tire: PathBuf,
+        #[arg(long)]
+        quick: bool,
+        /// Inflation pressure, Pa (default: the tire file's).
+        #[arg(long)]
+        pressure: Option<f64>,
+    },
+}
+
+fn fmt_row(key: &str, v: f64, published: Option<f64>, corrected: Option<f64>) -> String {
+    let spec = ring_model::params::all_specs().find(|s| s.key == key);
+    let (unit, f) = spec.map(|s| display_unit(s.dim)).unwrap_or(("SI", 1.0));
+    let show = |x: Option<f64>| x.map(|x| format!("{:>12.5}", x * f)).unwrap_or_else(|| format!("{:>12}", "-"));
+    let dev = corrected.map(|c| format!("{:>+8.1} %", 100.0 * (v / c - 1.0))).unwrap_or_default();
+    format!("  {key:<10} {unit:<11} {:>12.5} {} {} {dev}", v * f, show(published), show(corrected))
+}
+
+/// The published / corrected value of a key on the rigid road.
+fn reference(set: &Option<ParamSet>, key: &str) -> Option<f64> {
+    set.as_ref().and_then(|s| ring_model::fit::get_param(s, "rigid_road", key))
+}
+
+fn write_outputs(dir: &Path, r: &VirtualTestResult) -> Result<(), FeError> {
+    let io = |e: std::io::Error| FeError::Io { path: dir.display().to_string(), source: e };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    for (k, c) in r.curves.iter().enumerate() {
+        let name: String = c.name.chars().map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' }).collect();
+        std::fs::write(dir.join(format!("{}_{k:02}_{name}.csv", r.test)), c.to_csv()).map_err(io)?;
+    }
+    for t in &r.targets {
+        std::fs::write(dir.join(ring_model::fit::Target::file_name(t.test, &t.surface)), t.to_csv()).map_err(io)?;
+    }
+    Ok(())
+}
+
+fn print_result(r: &VirtualTestResult, published: &Option<ParamSet>, corrected: &Option<ParamSet>) {
+    println!("== {} on {} at {:.3} kN ({:.1} s)", r.test, r.surface, r.load / 1e3, r.wall_time_s);
+    println!("  {:<10} {:<11} {:>12} {:>12} {:>12}   FE/corrected", "key", "unit", "FE", "published", "corrected");
+    for (k, v) in &r.values {
+        println!("{}", fmt_row(k, *v, reference(published, k), reference(corrected, k)));
+    }
+    for (k, v) in &r.info {
+        println!("  {k:<40} {v:>14.6e}");
+    }
+    println!("  mesh: {} ({} nodes, {} elements, {} equations; section {} nodes, {} hoop sectors, fine {}° over {:?}°, coarse {}°)", r.mesh.fidelity, r.mesh.nodes, r.mesh.elements, r.mesh.equations, r.mesh.section_nodes, r.mesh.hoop_sectors, r.mesh.hoop_fine_deg, r.mesh.window_deg, r.mesh.hoop_coarse_deg);
+    println!("  solver: {}", r.solver);
+    for n in &r.notes {
+        println!("  note: {n}");
+    }
+    for v in &r.vtk {
+        println!("  vtk: {}", v.display());
+    }
+}
+
+/// Runs a tire subcommand.
+pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    match cmd {
+        TireCmd::Test { name, tire, quick, load, pressure, out, verbose } => {
+            if !(load.is_finite() && load > 0.0) {
+                return Err(format!("--load {load}: must be a finite number > 0").into());
+            }
+            let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
+            let desc = TireDescription::from_file(&tire)?;
+            let tire = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
+            let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
+            let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
+            let names: Vec<&str> = if name == "all" { TESTS.to_vec() } else { vec![name.as_str()] };
+            let mut opts = TestOptions { load, fidelity: fid, out_dir: out.clone(), dt: None, verbose, kl: None };
+            let mut failed = Vec::new();
+            for n in names {
+                match run_test(n, &tire, &opts) {
+                    Ok(r) => {
+                        if let Some(kl) = r.value("kl") {
+                            opts.kl = Some(kl);
+                        }
+                        print_result(&r, &published, &corrected);
+                        if let Some(d) = &out {
+                            write_outputs(d, &r)?;
+                        }
+                    }
+                    Err(e) if name == "all" => {
+                        println!("== {n}: FAILED: {e}");
+                        failed.push(n);
+                    }
+                    Err(e) => return Err(format!("test {n}: {e}").into()),
+                }
+            }
+            if failed.is_empty() { Ok(ExitCode::SUCCESS) } else { Err(format!("tests failed: {}", failed.join(", ")).into()) }
+        }
+        TireCmd::Calibrate { tire, out, quick, target, load } => {
+            let desc = TireDescription::from_file(&tire)?;
+            let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
+            let res = calibrate(&desc, &CalibrateOptions { target_ktot: target, load, fidelity: fid, verbose: true, ..Default::default() })?;
+            let out = out.unwrap_or_else(|| {
+                let stem = tire.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "tire".into());
+                tire.with_file_name(format!("{stem}_calibrated.toml"))
+            });
+            let tmp = out.with_extension("toml.tmp");
+            std::fs::write(&tmp, res.desc.to_toml_string()).map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
+            std::fs::rename(&tmp, &out).map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
+            println!(
+                "calibrated: factor {:.5} on {}; ktot {:.2} -> {:.2} kN/m (target {:.2}, {:+.2} %), {} evaluations, {:.0} s; wrote {}",
+                res.factor,
+                calibrate::SCALED.join(" and "),
+                res.ktot_before / 1e3,
+                res.ktot_after / 1e3,
+                target / 1e3,
+                100.0 * (res.ktot_after / target - 1.0),
+                res.history.len(),
+                res.wall_time_s,
+                out.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        TireCmd::TireInfo { tire, quick, pressure } => {
+            let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
+            let desc = TireDescription::from_file(&tire)?;
+            let t = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
+            println!("{} at {:.1} kPa, {} fidelity", desc.name, t.pressure / 1e3, fid.name());
+            println!("  inflated outer radius {:.5} m, overall width {:.5} m; mould {:?}", t.r0, t.section_width, t.mold);
+            println!("  mass {:.3} kg (tread band {:.3}, crown {:.3}); crown Iby {:.4}, Ibx {:.4} kg m^2", t.masses.total, t.masses.tread_band, t.masses.crown, t.masses.crown_iby, t.masses.crown_ibx);
+            for (b, m) in &t.masses.parts {
+                if *m > 0.0 {
+                    println!("    {b:<22} {m:>8.3} kg");
+                }
+            }
+            for n in &t.notes {
+                println!("  {n}");
+            }
+            let t3 = t.model_3d(&Tire3dOptions::default())?;
+            println!("  3D: {:?}", t3.stats);
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

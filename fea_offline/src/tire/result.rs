@@ -1,0 +1,136 @@
+//! What the virtual tests return, and their options.
+
+use super::Fidelity;
+use std::path::PathBuf;
+
+/// A curve for the report: name, axis labels with units, abscissae and ordinates (SI).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    pub name: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+impl Curve {
+    pub fn new(name: &str, x_label: &str, y_label: &str, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Curve { name: name.into(), x_label: x_label.into(), y_label: y_label.into(), x, y }
+    }
+
+    /// CSV text `x_label,y_label` then one row per point.
+    pub fn to_csv(&self) -> String {
+        let mut s = format!("{},{}\n", self.x_label, self.y_label);
+        for (a, b) in self.x.iter().zip(&self.y) {
+            s.push_str(&format!("{a:?},{b:?}\n"));
+        }
+        s
+    }
+}
+
+/// Size of the model a test ran on.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct MeshStats {
+    /// `quick` or `full`.
+    pub fidelity: String,
+    pub nodes: usize,
+    pub elements: usize,
+    /// Unknowns of the test's model (free DOFs plus rigid-body coordinates).
+    pub equations: usize,
+    /// Nodes of the axisymmetric section.
+    pub section_nodes: usize,
+    /// Hoop sectors of the revolved mesh (0 for a sector model or an axisymmetric one).
+    pub hoop_sectors: usize,
+    pub hoop_fine_deg: f64,
+    pub hoop_coarse_deg: f64,
+    /// Fine window `[from, to]` in degrees (−90° = the bottom of the wheel).
+    pub window_deg: [f64; 2],
+}
+
+/// What every virtual test returns (the tire engineer's and the soil engineer's).
+#[derive(Clone, Debug)]
+pub struct VirtualTestResult {
+    pub test: String,
+    pub surface: String,
+    /// Static load of the test, N.
+    pub load: f64,
+    /// Identified ring_model parameter keys (`ringsim params`), SI.
+    pub values: Vec<(String, f64)>,
+    /// The same keys from the thesis's single-mass formulas where they differ (dampers).
+    pub thesis_method: Vec<(String, f64)>,
+    /// Other results that are not parameters (frequencies, damping ratios, loaded radius…), SI,
+    /// the unit in the key (`bounce_frequency_Hz`, `xi_tot`, `static_deflection_m`).
+    pub info: Vec<(String, f64)>,
+    /// Response histories for the model-based fit (`ring_model::fit`).
+    pub targets: Vec<ring_model::fit::Target>,
+    /// Curves for the report.
+    pub curves: Vec<Curve>,
+    /// VTK files of the deformed state(s).
+    pub vtk: Vec<PathBuf>,
+    pub mesh: MeshStats,
+    /// Solver settings used (steps, tolerances, time integration).
+    pub solver: String,
+    pub wall_time_s: f64,
+    pub notes: Vec<String>,
+    /// The source commit the test ran at (set by the pipeline; kept when a result is reused).
+    pub commit: Option<String>,
+}
+
+impl VirtualTestResult {
+    pub(crate) fn new(test: &str, surface: &str, load: f64) -> Self {
+        VirtualTestResult {
+            test: test.into(),
+            surface: surface.into(),
+            load,
+            values: Vec::new(),
+            thesis_method: Vec::new(),
+            info: Vec::new(),
+            targets: Vec::new(),
+            curves: Vec::new(),
+            vtk: Vec::new(),
+            mesh: MeshStats::default(),
+            solver: String::new(),
+            wall_time_s: 0.0,
+            notes: Vec::new(),
+            commit: None,
+        }
+    }
+
+    /// The value of a parameter key, if the test identified it.
+    pub fn value(&self, key: &str) -> Option<f64> {
+        self.values.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
+    }
+
+    /// The value of an info key.
+    pub fn info_value(&self, key: &str) -> Option<f64> {
+        self.info.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
+    }
+}
+
+/// Options of a virtual test.
+#[derive(Clone, Debug)]
+pub struct TestOptions {
+    /// Static load of the test, N (the thesis's 18.911 kN by default).
+    pub load: f64,
+    pub fidelity: Fidelity,
+    /// Where to write the VTK files of the deformed states (none if `None`).
+    pub out_dir: Option<PathBuf>,
+    /// Time step of the transients, s (`None`: the fidelity's default).
+    pub dt: Option<f64>,
+    /// Print progress lines on stderr.
+    pub verbose: bool,
+    /// Spindle lateral stiffness from the spindle test, for `σ = kf / kl` in the steering test.
+    pub kl: Option<f64>,
+}
+
+impl Default for TestOptions {
+    fn default() -> Self {
+        TestOptions { load: 18_911.0, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None }
+    }
+}
+
+impl TestOptions {
+    pub fn new(load: f64, fidelity: Fidelity) -> Self {
+        TestOptions { load, fidelity, ..Default::default() }
+    }
+}

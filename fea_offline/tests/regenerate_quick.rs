@@ -1,0 +1,284 @@
+//! `fea_offline regenerate --quick` end to end (issue 5, CI): the FE virtual tests on the road
+//! and on dense sand at the thesis's load, both identifications, the tables and the report.
+//! One regeneration is shared by the assertions (the FE runs once). Each assertion is a
+//! physical or numerical fact with its tolerance stated.
+
+mod common;
+use common::{check_release, rel};
+
+use fea_offline::pipeline::regenerate::{self, Method, Options, Outcome, Progress};
+use fea_offline::soil::SoilModel;
+use fea_offline::tire::Fidelity;
+use fea_offline::tire::{TireDescription, VirtualTestResult};
+use ring_model::fit::FitTest;
+use ring_model::model::ModelOptions;
+use ring_model::paramfile::ParamSet;
+use ring_model::virtual_tests::{self as vt, Context, Kind, Report, ScenarioConfig};
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+const LOAD: f64 = 18_911.0;
+
+struct Quiet;
+impl Progress for Quiet {
+    fn message(&self, _: &str) {}
+    fn begin(&self, _: usize) {}
+    fn finished(&self, line: &str) {
+        eprintln!("{line}");
+    }
+}
+
+fn tire_file() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tires");
+    let cal = dir.join("rhd_315_80r22_5_calibrated.toml");
+    if cal.exists() { cal } else { dir.join("rhd_315_80r22_5.toml") }
+}
+
+fn work_dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fea_regenerate_quick_{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn options(dir: &std::path::Path) -> Options {
+    Options {
+        tire: tire_file(),
+        surfaces: vec!["rigid_road".into(), "dense_sand".into()],
+        loads: vec![LOAD],
+        fidelity: Fidelity::Quick,
+        method: Method::Fit,
+        out: dir.join("tables").join("fe_quick.toml"),
+        results: dir.join("results"),
+        jobs: 2,
+        name: None,
+        soil_model: SoilModel::J2,
+        reuse: None,
+        verbose: false,
+        survey: vec!["dense_sand".into()],
+    }
+}
+
+/// The one regeneration of this file.
+fn run() -> &'static (Options, Outcome) {
+    static R: OnceLock<(Options, Outcome)> = OnceLock::new();
+    R.get_or_init(|| {
+        let o = options(&work_dir());
+        let t0 = std::time::Instant::now();
+        let out = regenerate::run(&o, &Quiet).unwrap_or_else(|e| panic!("regenerate --quick: {e}"));
+        eprintln!("regenerate --quick: {:.1} s", t0.elapsed().as_secs_f64());
+        (o, out)
+    })
+}
+
+/// A test's result of the shared regeneration.
+fn result(test: &str, surface: &str) -> &'static VirtualTestResult {
+    let (_, out) = run();
+    out.results.iter().find(|r| r.test == test && r.surface == surface && (r.load - LOAD).abs() < 1e-6).unwrap_or_else(|| panic!("no {test} on {surface}"))
+}
+
+
+
+fn find<'r>(reports: &'r [Report], surface: &str, test: &str, name: &str) -> &'r vt::Quantity {
+    reports.iter().find(|r| r.surface == surface && r.test == test).and_then(|r| r.get(name)).unwrap_or_else(|| panic!("no {name} from {test} on {surface}"))
+}
+
+#[test]
+fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
+    let (o, out) = run();
+    // the table and its sibling (the other identification) are written and read back as files
+    let main = ParamSet::from_file(&o.out).unwrap();
+    let sibling = o.out.with_file_name("fe_quick_thesis_method.toml");
+    let thesis = ParamSet::from_file(&sibling).unwrap();
+    assert_eq!(main.surface_names(), vec!["rigid_road", "dense_sand"]);
+    assert!(main.provenance.iter().any(|(k, v)| k == "identification" && v.starts_with("fit")));
+    assert!(thesis.provenance.iter().any(|(k, v)| k == "identification" && v.starts_with("thesis")));
+    assert!(main.provenance.iter().any(|(k, _)| k == "commit"));
+    assert!(main.provenance.iter().any(|(k, v)| k.starts_with("test_drop_rigid_road") && v.contains("equations")));
+    // no temporary file is left next to the tables
+    for e in std::fs::read_dir(o.out.parent().unwrap()).unwrap() {
+        let n = e.unwrap().file_name().to_string_lossy().to_string();
+        assert!(!n.starts_with('.'), "left over: {n}");
+    }
+    // `ringsim identify` on the regenerated set: the ring model's virtual tests give back the
+    // table's stiffnesses as they do on the corrected set (3 %: the acceptance test's bound)
+    for set in [&main, &thesis] {
+        let ctx = |s: &str| Context::new(set, s, LOAD, ModelOptions::default(), ScenarioConfig::default(), 1e-3, ring_model::integrate::DEFAULT_INTERNAL_STEP).unwrap();
+        let reports = vt::identify_all(&[ctx("rigid_road"), ctx("dense_sand")]).unwrap();
+        for (s, t, n) in [
+            ("rigid_road", "drop", "ktot"),
+            ("rigid_road", "rotation", "kbtheta"),
+            ("rigid_road", "lateral", "kby"),
+            ("rigid_road", "tilt", "kbgamma"),
+            ("rigid_road", "spindle-lateral", "kl"),
+            ("rigid_road", "drum-slip", "kk"),
+            ("rigid_road", "steer", "kf"),
+            ("dense_sand", "drop", "ktot_soil"),
+            ("dense_sand", "spindle-lateral", "kl_tot_soil"),
+            ("dense_sand", "traction", "kk_soil"),
+            ("dense_sand", "steer", "kf_soil"),
+        ] {
+            let q = find(&reports, s, t, n);
+            assert_eq!(q.kind, Kind::Stiffness);
+            let d = q.rel_diff().unwrap();
+            assert!(d.abs() < 0.03, "{}: {n} on {s} from {t}: {} vs {} ({d:+.4})", set.name, q.value, q.set_value.unwrap());
+        }
+    }
+    let _ = out;
+}
+
+#[test]
+fn quick_regeneration_identifies_physical_values() {
+    let (_, out) = run();
+    let road = out.set.resolve("rigid_road", LOAD).unwrap();
+    let get = |k: &str| vt::set_value(&road, k).unwrap_or_else(|| panic!("no {k}"));
+    // ktot = kbz ⊕ kvr and the calibration's target: the Quick mesh is calibrated at Full, the
+    // Quick–Full difference of ktot is ≈ 5 % (TIRE.md), 10 % allowed
+    let ktot = ring_model::identify::series(get("kbz"), get("kvr"));
+    assert!((ktot / 765.85e3 - 1.0).abs() < 0.10, "ktot {ktot}");
+    // the spindle sees the sidewall and the contact in series: softer than the rigid-tread kby
+    assert!(get("kl") < get("kby"), "kl {} kby {}", get("kl"), get("kby"));
+    // on sand the vertical and lateral springs are softer than on the road
+    let sand = out.set.resolve("dense_sand", LOAD).unwrap();
+    let gs = |k: &str| vt::set_value(&sand, k).unwrap_or_else(|| panic!("no {k}"));
+    assert!(gs("ktot_soil") < ktot);
+    assert!(gs("kl_tot_soil") < get("kl"));
+    // every damper is positive and the fit reproduces the FE responses better than the thesis
+    // method on each test (its objective; both start from the same stiffnesses)
+    for f in &out.fits {
+        for p in &f.result.parameters {
+            assert!(p.fitted > 0.0 && p.fitted.is_finite(), "{} {}", p.key, p.fitted);
+        }
+        for r in &f.result.residuals {
+            assert!(r.fitted <= r.thesis_method * 1.0001, "{:?} on {}: fitted {} thesis {}", r.test, r.surface, r.fitted, r.thesis_method);
+        }
+        // issue 6's measure, reported (not asserted at Quick fidelity): drop and spindle
+        for m in f.matches.iter().filter(|m| matches!(m.test, FitTest::Drop | FitTest::SpindleLateral)) {
+            eprintln!("{:?} on {}: FE {:?} thesis {:?} fitted {:?}", m.test, m.surface, m.target, m.thesis_method, m.fitted);
+        }
+    }
+}
+
+#[test]
+fn quick_regeneration_report_has_every_figure() {
+    let (o, _) = run();
+    let dir = o.results.join("report");
+    let files = fea_offline::pipeline::report::write_report(&o.results.join("results.json"), &o.out, &dir).unwrap();
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    for needle in ["## Parameters on `rigid_road`", "## Parameters on `dense_sand`", "| `ktot_soil` |", "## Model-based fit", "load-deflection", "Fy(α)", "Mz(α)", "load-sinkage", "plate"] {
+        assert!(md.contains(needle), "report lacks `{needle}`");
+    }
+    // every figure the report links exists and is an SVG
+    let svgs: Vec<&PathBuf> = files.iter().filter(|p| p.extension().is_some_and(|e| e == "svg")).collect();
+    assert!(svgs.len() >= 10, "{} figures", svgs.len());
+    for p in svgs {
+        assert!(std::fs::read_to_string(p).unwrap().starts_with("<svg"), "{}", p.display());
+    }
+}
+
+#[test]
+fn bad_inputs_fail_before_any_fe_and_write_nothing() {
+    let dir = work_dir().join("bad");
+    let mut o = options(&dir);
+    o.surfaces = vec!["rigid_road".into(), "peat_bog".into()];
+    let e = regenerate::run(&o, &Quiet).unwrap_err();
+    assert!(e.contains("peat_bog"), "{e}");
+    let mut o = options(&dir);
+    o.loads = vec![-5.0];
+    assert!(regenerate::run(&o, &Quiet).unwrap_err().contains("--loads"));
+    let mut o = options(&dir);
+    o.surfaces = vec!["dense_sand".into()];
+    assert!(regenerate::run(&o, &Quiet).unwrap_err().contains("rigid_road"));
+    assert!(!o.out.exists() && !dir.join("results").exists(), "nothing may be written");
+}
+
+// ---- the road tests' physical facts (on the regeneration's results)
+
+#[test]
+fn load_deflection_and_footprint() {
+    let r = result("load-deflection", "rigid_road");
+    let k = r.value("ktot").unwrap();
+    // the curve passes through the test load, and its secant is below the tangent (the tire
+    // stiffens with load: growing footprint); the ramp reaches twice the load (0–37.8 kN)
+    let d = r.info_value("static_deflection_m").unwrap();
+    let c = &r.curves[0];
+    let i = c.y.iter().position(|&f| f >= LOAD).unwrap();
+    let d_interp = c.x[i - 1] + (LOAD - c.y[i - 1]) / (c.y[i] - c.y[i - 1]) * (c.x[i] - c.x[i - 1]);
+    assert!(rel(d_interp, d) < 0.01, "{d_interp} vs {d}");
+    assert!(LOAD / d < k, "secant {} ≥ tangent {k}", LOAD / d);
+    assert!(*c.y.last().unwrap() >= 2.0 * LOAD);
+    // the drum test's flat-road footprint at the same load: the same deflection (1 %), and a
+    // half contact length between 6 and 16 cm (the thesis's 11.4 cm)
+    let f = result("drum-slip", "rigid_road");
+    assert!(rel(f.info_value("road_static_deflection_m").unwrap(), d) < 0.01);
+    let a = f.value("a").unwrap();
+    assert!(a > 0.06 && a < 0.16, "half contact length {a}");
+}
+
+#[test]
+fn tread_band_drop_is_damped_by_the_rubber_loss_factor() {
+    let r = result("drop", "rigid_road");
+    let desc = TireDescription::from_file(&tire_file()).unwrap();
+    // the band's bounce is damped by the rubber's loss factor η at the bounce frequency:
+    // ξ ≈ η/2 for strain energy in rubber; the penalty contact carries part of the compliance
+    // without loss and HHT adds ≈ 0.004 at 16 steps per period: 0.3 η/2 … 1.2 η/2
+    let eta = desc.damping.loss_factor;
+    let xi = r.info_value("xi_tread").unwrap();
+    assert!(xi > 0.3 * eta / 2.0 && xi < 1.2 * eta / 2.0, "ξ {xi}");
+    let kvr = r.value("kvr").or_else(|| result("tread-only", "rigid_road").value("kvr")).unwrap();
+    assert!(kvr > 3e6 && kvr < 5e7, "kvr {kvr}");
+    let t = r.targets.iter().find(|t| t.test == FitTest::TreadDrop).unwrap();
+    assert!((t.value[0] - t.value.iter().copied().fold(f64::MIN, f64::max)).abs() < 1e-9, "the tread starts touching, at rest");
+    // the tire drop starts at rest R0 + 20 mm above the road (the ring model's drop)
+    let d = r.targets.iter().find(|t| t.test == FitTest::Drop).unwrap();
+    assert!((d.value[0] - (0.546 + 0.02)).abs() < 3e-3, "{}", d.value[0]);
+    let xi = r.info_value("xi_tot").unwrap();
+    assert!(xi > 0.0 && xi < 0.2, "ξtot {xi}");
+}
+
+#[test]
+fn sidewall_release_tests() {
+    let cfg = ScenarioConfig::default().sidewall;
+    let r = result("rotation", "rigid_road");
+    let k = r.value("kbtheta").unwrap();
+    // ω² Iby uses the crown's inertia only; the moving part of the sidewall adds a few per cent
+    // of effective inertia, so the dynamic estimate is a little below the static (≤ 10 %)
+    let kd = r.info_value("rotation_omega2_inertia").unwrap();
+    assert!(kd < k * 1.02 && kd > 0.9 * k, "static {k}, ω² I {kd}");
+    check_release(&r.targets[0], FitTest::Rotation, cfg.ramp + cfg.hold);
+    for (test, fit, key) in [("lateral", FitTest::Lateral, "kby"), ("tilt", FitTest::Tilt, "kbgamma")] {
+        let r = result(test, "rigid_road");
+        assert!(r.value(key).unwrap() > 0.0);
+        check_release(&r.targets[0], fit, cfg.ramp + cfg.hold);
+    }
+    let r = result("spindle-lateral", "rigid_road");
+    let kl = r.value("kl").unwrap();
+    assert!(kl > 1e5 && kl < 2e6, "kl {kl}");
+    let cfg = ScenarioConfig::default().spindle;
+    check_release(&r.targets[0], FitTest::SpindleLateral, cfg.ramp + cfg.hold);
+}
+
+#[test]
+fn rolling_tests() {
+    let d = result("drum-slip", "rigid_road");
+    let kk = d.value("kk").unwrap();
+    assert!(kk > 3e4 && kk < 2e6, "kk {kk}");
+    // the drum's effective rolling radius lies between the loaded radius and R0
+    let rr = d.info_value("drum_effective_rolling_radius_m").unwrap();
+    assert!(rr < 0.546 && rr > 0.546 - 0.05, "Rr {rr}");
+    let s = result("steering", "rigid_road");
+    let kf = s.value("kf").unwrap();
+    assert!(kf > 2e4 && kf < 2e6, "kf {kf}");
+    // |Fy| grows with the slip angle, below the friction limit μ Fz
+    let c = s.curves.iter().find(|c| c.name == "Fy(α)").unwrap();
+    let mag: Vec<f64> = c.y.iter().map(|y| (y - c.y[0]).abs()).collect();
+    assert!(mag.windows(2).all(|w| w[1] > w[0]), "{:?}", c.y);
+    assert!(*mag.last().unwrap() < 0.8 * LOAD * 1.05);
+}
+
+#[test]
+fn modes_of_the_loaded_tire() {
+    let r = result("modes", "rigid_road");
+    let fl = r.info_value("mode_longitudinal_1_Hz").unwrap();
+    let fv = r.info_value("mode_vertical_1_Hz").unwrap();
+    assert!(fl > 5.0 && fl < 200.0 && fv > 5.0 && fv < 300.0, "{fl} {fv}");
+}
