@@ -7,7 +7,6 @@ mod common;
 use common::{check_release, rel};
 
 use fea_offline::pipeline::regenerate::{self, Method, Options, Outcome, Progress};
-use fea_offline::soil::SoilModel;
 use fea_offline::tire::Fidelity;
 use fea_offline::tire::{TireDescription, VirtualTestResult};
 use ring_model::fit::FitTest;
@@ -51,7 +50,7 @@ fn options(dir: &std::path::Path) -> Options {
         results: dir.join("results"),
         jobs: 2,
         name: None,
-        soil_model: SoilModel::J2,
+        soil_model: None,
         reuse: None,
         verbose: false,
         survey: vec!["dense_sand".into()],

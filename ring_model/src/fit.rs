@@ -356,16 +356,27 @@ fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<f64, T
 
 /// The free vibration the thesis reads from a response (its first two peaks): drops about
 /// their final height (compression positive) from the first motion, release tests about zero
-/// from the release.
+/// from the release. A release response too short for two peaks (a target that stops after 1.7
+/// periods) is read from its first two troughs instead (half a period and one and a half after
+/// the release): the same log decrement and period for a linear system.
 pub fn free_response(tg: &Target, ctx: &Context) -> Option<crate::identify::FreeVibration> {
+    free_response_of(tg, ctx, false).or_else(|| free_response_of(tg, ctx, true))
+}
+
+/// [`free_response`] from the peaks (`troughs` false) or from the troughs.
+fn free_response_of(tg: &Target, ctx: &Context, troughs: bool) -> Option<crate::identify::FreeVibration> {
     let last = *tg.value.last()?;
     let t0 = tg.test.window_start(ctx);
     let (x, start): (Vec<f64>, f64) = match tg.test {
         FitTest::TreadDrop | FitTest::Drop => {
+            if troughs {
+                return None;
+            }
             let top = tg.value[0];
             let start = tg.time.iter().zip(&tg.value).find(|(_, z)| **z < top - 1e-4).map(|(t, _)| *t).unwrap_or(t0);
             (tg.value.iter().map(|z| last - z).collect(), start)
         }
+        _ if troughs => (tg.value.iter().map(|v| -v).collect(), t0),
         _ => (tg.value.clone(), t0),
     };
     crate::identify::free_vibration(&tg.time, &x, 0.0, start)
@@ -405,16 +416,18 @@ pub fn response_matches(result: &FitResult, targets: &[Target], contexts: &[Cont
     let mut out = Vec::new();
     for tg in targets {
         let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or_else(|| FitError::Input(format!("no context for `{}`", tg.surface)))?;
+        // the model's response is read like the target's (peaks, or troughs for a short target)
+        let troughs = free_response_of(tg, base, false).is_none();
         let shape = |set: &ParamSet| -> Result<Option<ResponseShape>, FitError> {
             let ctx = Context::new(set, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
             let report = tg.test.run(&ctx)?;
             let Some(model) = Target::from_report(tg.test, &report) else { return Ok(None) };
-            Ok(free_response(&model, &ctx).map(|fv| ResponseShape::of(&fv)))
+            Ok(free_response_of(&model, &ctx, troughs).map(|fv| ResponseShape::of(&fv)))
         };
         out.push(ResponseMatch {
             test: tg.test,
             surface: tg.surface.clone(),
-            target: free_response(tg, base).map(|fv| ResponseShape::of(&fv)),
+            target: free_response_of(tg, base, troughs).map(|fv| ResponseShape::of(&fv)),
             thesis_method: shape(&result.thesis_set)?,
             fitted: shape(&result.set)?,
         });

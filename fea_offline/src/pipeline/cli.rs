@@ -35,8 +35,9 @@ pub struct RegenerateArgs {
     /// Set name [default: the output file's name].
     #[arg(long)]
     pub name: Option<String>,
-    /// Soil material: the thesis's elastic–perfectly plastic solid or Drucker–Prager.
-    #[arg(long, value_parser = ["j2", "drucker_prager"], default_value = "j2")]
+    /// Soil material: `file` (each soil file's `default_model`), `j2` (the thesis's
+    /// elastic–perfectly plastic solid) or `drucker_prager`.
+    #[arg(long, value_parser = ["file", "j2", "drucker_prager"], default_value = "file")]
     pub soil_model: String,
     /// Results directory of an earlier run (same tire file, fidelity, soil material) whose
     /// tests are reused instead of rerun: resume or extend a regeneration.
@@ -111,7 +112,10 @@ pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
         reuse: a.reuse.clone(),
         verbose: a.verbose,
         survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
-        soil_model: crate::soil::SoilModel::from_name(&a.soil_model).ok_or_else(|| format!("--soil-model {}: use j2 or drucker_prager", a.soil_model))?,
+        soil_model: match a.soil_model.as_str() {
+            "file" => None,
+            m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2 or drucker_prager"))?),
+        },
     };
     let bar = Bar(ProgressBar::new(0));
     let outcome = regenerate::run(&opts, &bar)?;

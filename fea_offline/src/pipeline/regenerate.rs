@@ -55,8 +55,9 @@ pub struct Options {
     pub jobs: usize,
     /// Set name (default: from the output file name).
     pub name: Option<String>,
-    /// Soil material (the thesis's elastic–plastic J2 by default, or Drucker–Prager).
-    pub soil_model: crate::soil::SoilModel,
+    /// Soil material: `None` for each soil file's `default_model`, or the thesis's
+    /// elastic–plastic J2, or Drucker–Prager for every soil.
+    pub soil_model: Option<crate::soil::SoilModel>,
     /// Results directory of an earlier run whose tests stand in for this run's (same tire
     /// file, fidelity and soil material): resume or extend a regeneration.
     pub reuse: Option<PathBuf>,
@@ -100,12 +101,12 @@ fn road_jobs(load: f64) -> Vec<Job> {
 const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
 
 /// The table tests on a soil at a load.
-fn soil_jobs(soil: &str, load: f64, model: crate::soil::SoilModel) -> Result<Vec<Job>, String> {
+fn soil_jobs(soil: &str, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
     Ok(super::soil_link::table_jobs(soil, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.to_string(), load, run: f }).collect())
 }
 
 /// The survey tests of a soil (plate, motion resistance), listed under the first load.
-fn survey_jobs(soil: &str, load: f64, model: crate::soil::SoilModel) -> Result<Vec<Job>, String> {
+fn survey_jobs(soil: &str, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
     Ok(super::soil_link::survey_jobs(soil, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.to_string(), load, run: f }).collect())
 }
 
@@ -195,7 +196,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let desc = TireDescription::from_file(&opts.tire).map_err(|e| e.to_string())?;
     let tire_digest = super::reuse::digest(&std::fs::read(&opts.tire).map_err(|e| format!("{}: {e}", opts.tire.display()))?);
     let reused = match &opts.reuse {
-        Some(dir) => super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.name())?,
+        Some(dir) => super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.map_or("file", |m| m.name()))?,
         None => Vec::new(),
     };
     // every soil must exist before the hours of FE start
@@ -550,7 +551,7 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
                 "curves": fo.curves.iter().map(|(t, s, cs)| json!({"test": t.name(), "surface": s, "curves": cs.iter().map(curve).collect::<Vec<_>>()})).collect::<Vec<_>>()})
         })
         .collect();
-    let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.name(), "fidelity": opts.fidelity.name(), "method": opts.method.name(),
+    let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "fidelity": opts.fidelity.name(), "method": opts.method.name(),
         "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
     let p = opts.results.join("results.json");
     write_atomic(&p, &serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)?;

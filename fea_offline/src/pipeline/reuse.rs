@@ -26,20 +26,26 @@ fn floats(v: &Value) -> Vec<f64> {
     v.as_array().into_iter().flatten().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect()
 }
 
-/// The results of the run in `dir` that match `tire_digest`, `fidelity` and `soil_model`.
-/// A run that does not match is an error (reusing it would mix two tires in one table).
+/// The results of the run in `dir` that match `tire_digest` and `fidelity` (else an error:
+/// reusing it would mix two tires in one table); its soil results only if its soil material
+/// is `soil_model`.
 pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str) -> Result<Vec<VirtualTestResult>, String> {
     let file = dir.join("results.json");
     let text = std::fs::read_to_string(&file).map_err(|e| format!("--reuse {}: cannot read: {e}", file.display()))?;
     let doc: Value = serde_json::from_str(&text).map_err(|e| format!("--reuse {}: not a results file: {e}", file.display()))?;
-    for (key, want) in [("tire_digest", tire_digest), ("fidelity", fidelity), ("soil_model", soil_model)] {
+    for (key, want) in [("tire_digest", tire_digest), ("fidelity", fidelity)] {
         let got = doc[key].as_str().unwrap_or("(none)");
         if got != want {
-            return Err(format!("--reuse {}: {key} is `{got}`, this run's is `{want}`: the results are not of the same tire, fidelity and soil material", file.display()));
+            return Err(format!("--reuse {}: {key} is `{got}`, this run's is `{want}`: the results are not of the same tire and fidelity", file.display()));
         }
     }
+    // the soil material matters to the soil tests only
+    let same_soil = doc["soil_model"].as_str() == Some(soil_model);
     let mut out = Vec::new();
     for r in doc["results"].as_array().into_iter().flatten() {
+        if !same_soil && r["surface"].as_str() != Some("rigid_road") {
+            continue;
+        }
         let s = |k: &str| r[k].as_str().unwrap_or("").to_string();
         let mut v = VirtualTestResult::new(&s("test"), &s("surface"), r["load_N"].as_f64().unwrap_or(f64::NAN));
         v.values = pairs(&r["values"]);

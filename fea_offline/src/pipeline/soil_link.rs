@@ -15,29 +15,36 @@ pub fn cohesion_friction(soil: &str) -> Result<(f64, f64), String> {
     Ok((s.cohesion, s.friction_angle))
 }
 
-/// The tests on `soil` at a load that give the table's soil parameters: load–sinkage (ksoil),
+/// The tests on `soil` at a load (with `model`, or the soil file's `default_model`) that give the table's soil parameters: load–sinkage (ksoil),
 /// spindle lateral (kl,tot,soil, cl,soil), traction (kk,soil, a_soil, Rr,soil, fr,soil),
 /// steering (kf,soil, kM,soil).
-pub fn table_jobs(soil_name: &str, model: SoilModel) -> Result<Vec<(&'static str, JobFn)>, String> {
+pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
-    let a = s;
+    // the material the soil file names unless one is asked for
+    let model = model.unwrap_or(s.default_model);
+    let (a, b, c, d) = (s.clone(), s.clone(), s.clone(), s);
     Ok(vec![
         (
             "load-sinkage",
             Box::new(move |tire: &FeTire, o: &TestOptions| {
                 // ktot,soil in the table is recomputed from the FE tire's own kbz and kvr; the
                 // test's own figure uses the corrected set's (it runs in parallel with them)
-                soil::sinkage::load_sinkage(tire, &a, model, o, soil::sinkage::TireVertical::corrected_set())
+                soil::load_sinkage(tire, &a, model, o, soil::sinkage::TireVertical::corrected_set())
             }) as JobFn,
         ),
+        ("spindle-lateral-soil", Box::new(move |tire: &FeTire, o: &TestOptions| soil::spindle_lateral_soil(tire, &b, model, o)) as JobFn),
+        ("traction-soil", Box::new(move |tire: &FeTire, o: &TestOptions| soil::traction_soil(tire, &c, model, o)) as JobFn),
+        ("steering-soil", Box::new(move |tire: &FeTire, o: &TestOptions| soil::steering_soil(tire, &d, model, o)) as JobFn),
     ])
 }
 
 /// The soil survey, independent of the table's loads: the 15 cm plate pressure–sinkage test
 /// (against the Bekker curve) and the motion resistance at the thesis's 1.5 bar, 6 kN, 25 km/h.
-pub fn survey_jobs(soil_name: &str, model: SoilModel) -> Result<Vec<(&'static str, JobFn)>, String> {
+pub fn survey_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
-    let a = s;
+    // the material the soil file names unless one is asked for
+    let model = model.unwrap_or(s.default_model);
+    let (a, b) = (s.clone(), s);
     Ok(vec![
         (
             "plate",
@@ -47,6 +54,14 @@ pub fn survey_jobs(soil_name: &str, model: SoilModel) -> Result<Vec<(&'static st
                     Fidelity::Full => soil::plate::PlateOptions::full(),
                 };
                 let mut r = soil::plate::plate_test(&a, model, &po, o.fidelity.name())?;
+                r.load = o.load;
+                Ok(r)
+            }) as JobFn,
+        ),
+        (
+            "motion-resistance",
+            Box::new(move |tire: &FeTire, o: &TestOptions| {
+                let mut r = soil::motion_resistance(tire, &b, model, o)?;
                 r.load = o.load;
                 Ok(r)
             }) as JobFn,

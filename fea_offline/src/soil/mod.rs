@@ -4,15 +4,35 @@
 //!   J2 solid (Table 3.1) and a Drucker–Prager alternative;
 //! - [`bekker`]: Bekker's pressure–sinkage law, Wong's terrains, the fit of n, kc, kφ;
 //! - [`plate`]: the 15 cm plate pressure–sinkage test (axisymmetric);
+//! - [`block`], [`rig`]: the soil block and the tire-on-soil rig (rim rigid body on springs
+//!   from driven nodes, node-to-segment contact);
+//! - [`sinkage`]: load–sinkage → `ksoil`, `ktot_soil` ([`load_sinkage`]);
+//! - [`lateral`]: spindle lateral test and release → `kl_tot_soil`, `cl_soil`
+//!   ([`spindle_lateral_soil`]);
+//! - [`traction`]: quasi-static rolling over a soil strip → `kk_soil`, `a_soil`, `rr_soil`,
+//!   `fr_soil` ([`traction_soil`]) and `kf_soil`, `km_soil` ([`steering_soil`]);
+//! - [`resistance`]: motion resistance at 1.5 bar, 6 kN (Bekker compaction with the FE soil)
+//!   → `motion_resistance`, `motion_resistance_coefficient` ([`motion_resistance`]);
 //! - [`result`]: what a soil test returns.
+//!
+//! Every test: `fn(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) ->
+//! Result<VirtualTestResult>` (load–sinkage also takes the tire's kbz, kvr); errors read
+//! `"<test> (<stage>): <cause>"`. Procedures, figures and limits: `fea_offline/SOIL.md`.
 
 pub mod bekker;
 pub mod block;
 pub mod file;
+pub mod lateral;
 pub mod plate;
+pub mod resistance;
 pub mod result;
 pub mod rig;
 pub mod sinkage;
+pub mod traction;
 
 pub use file::{SOIL_NAMES, Soil, SoilModel, load, soils_dir};
+pub use lateral::spindle_lateral_soil;
+pub use resistance::motion_resistance;
+pub use sinkage::load_sinkage;
+pub use traction::{steering_soil, traction_soil};
 pub use result::{RunStats, VirtualTestResult};

@@ -29,6 +29,11 @@ pub const TOW_STIFFNESS: f64 = 1e8;
 /// measured directly.
 pub const HUB_SPRING: f64 = 1e3;
 
+/// Stiffness of the spin-restraint spring on the topmost rim node (full tire), N/m: holds the
+/// free spin of a rolling rig while it settles and is pressed (friction gives no stiffness at
+/// zero contact pressure).
+pub const SPIN_RESTRAINT: f64 = 1e7;
+
 /// Initial overlap of the tire's lowest point into the soil top, m (contact from the start).
 pub const INITIAL_OVERLAP: f64 = 1e-4;
 
@@ -54,6 +59,14 @@ pub fn soil_contact_law(t3: &Tire3d, soil: &Soil, h: f64) -> crate::contact::Con
         penalty_tangent: 0.5 * eps,
         friction: t3.contact.friction,
     }
+}
+
+/// Whether the tire's sidewall faces take part in the soil contact besides the tread and
+/// shoulder faces (default: yes; `SOIL_SIDEWALL=0` turns them off). Without them the soil
+/// heaved beside the shoulder is not held off the tire and Newton stalls earlier (dense sand,
+/// Quick: at 22 mm hub travel instead of 53 mm).
+pub fn sidewall_contact() -> bool {
+    std::env::var_os("SOIL_SIDEWALL").is_none_or(|v| v != "0")
 }
 
 /// How the rim moves.
@@ -105,6 +118,10 @@ pub struct RigInfo {
     pub far_level: f64,
     /// Index of the spindle load in `sim.model.loads`.
     pub load_index: usize,
+    /// Index in `sim.model.springs` of the driven node–hub spring (x, y, z stiffnesses).
+    pub tow_spring: usize,
+    /// Index of the spin-restraint spring (with `spin`), to be zeroed before rolling.
+    pub spin_spring: Option<usize>,
     /// Lateral spindle load index (if free in y).
     pub lateral_index: Option<usize>,
     /// Torque load index (if spinning).
@@ -200,6 +217,8 @@ pub struct RigSpec {
     /// forces do not punch dimples into a plastic master surface), or the tire's nodes against
     /// the soil surface (false).
     pub soil_slave: bool,
+    /// The sidewall faces are contact slaves too (besides the tread and shoulder faces).
+    pub sidewall_contact: bool,
 }
 
 /// Builds the rig: `t3` (optionally halved), the soil block under it, supports, gravity, rim
@@ -223,8 +242,10 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     let n_tire = m.mesh.n_nodes();
     // slave faces: tread and sidewall
     let mut slave = m.mesh.surface(&t3.sets.tread_surface)?.to_vec();
-    if let Ok(s) = m.mesh.surface("sidewall_surface") {
-        slave.extend_from_slice(s);
+    if spec.sidewall_contact {
+        if let Ok(s) = m.mesh.surface("sidewall_surface") {
+            slave.extend_from_slice(s);
+        }
     }
     m.mesh.surfaces.insert("soil_slave".into(), slave);
     // soil block
@@ -273,6 +294,7 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
         });
     }
     let kt = TOW_STIFFNESS * share;
+    let tow_spring = m.springs.len();
     m.springs.push(Spring {
         a: hub_node,
         b: Some(driver_node),
@@ -289,6 +311,21 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
         stiffness: [0.0, 0.0, HUB_SPRING * share],
         damping: [0.0; 3],
     });
+    // spin restraint: a ground spring along x on the topmost rim node (`k r²` about the axle),
+    // for the stages before rolling; the test sets it to zero
+    let spin_spring = if f.spin {
+        let rim_nodes = &m.rigid_bodies[body].nodes;
+        let top = rim_nodes
+            .iter()
+            .copied()
+            .filter(|&n| n != hub_node)
+            .max_by(|&a, &b| m.mesh.nodes[a][2].total_cmp(&m.mesh.nodes[b][2]))
+            .ok_or_else(|| FeError::InvalidModel("rig: the rim has no nodes".into()))?;
+        m.springs.push(Spring { a: top, b: None, stiffness: [SPIN_RESTRAINT * share, 0.0, 0.0], damping: [0.0; 3] });
+        Some(m.springs.len() - 1)
+    } else {
+        None
+    };
     m.loads.push(Load::RigidBody {
         body,
         force: [0.0, 0.0, -spec.load * share, 0.0],
@@ -341,6 +378,8 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
         top_settled: vec![0.0; ntop],
         far_level: top_z,
         load_index,
+        tow_spring,
+        spin_spring,
         lateral_index,
         torque_index,
         half,
@@ -418,6 +457,8 @@ pub struct Sample {
     /// Projected contact: x extent of the active contact nodes relative to the hub, m.
     pub x_front: f64,
     pub x_rear: f64,
+    /// Lateral half-extent of the active contact nodes about the hub, m (the larger side).
+    pub y_half: f64,
     /// Contact nodes active.
     pub active: usize,
     /// Force in the hub's ground spring (vertical), N (full tire).
@@ -458,6 +499,7 @@ impl RigInfo {
         let mut mz = 0.0;
         let (mut xf, mut xr) = (f64::NEG_INFINITY, f64::INFINITY);
         let mut active = 0;
+        let mut y_half: f64 = 0.0;
         for (k, &n) in c.slave_nodes.iter().enumerate() {
             if !st[k].active {
                 continue;
@@ -470,6 +512,7 @@ impl RigInfo {
             mz += (x[0] - hub[0]) * fi[1] - (x[1] - hub[1]) * fi[0];
             xf = xf.max(x[0] - hub[0]);
             xr = xr.min(x[0] - hub[0]);
+            y_half = y_half.max((x[1] - hub[1]).abs());
             active += 1;
         }
         // sinkage: the soil surface under the deepest tire contact node below the settled
@@ -498,6 +541,7 @@ impl RigInfo {
             sinkage,
             x_front: if active > 0 { xf } else { 0.0 },
             x_rear: if active > 0 { xr } else { 0.0 },
+            y_half,
             active,
             hub_spring: HUB_SPRING * q[2] * self.scale(),
         }

@@ -2,8 +2,11 @@
 //!
 //! Procedure: the inflated FE tire stands on the soil block (half model, mid-plane symmetry);
 //! t 0 → 1 gravity on soil and tire (the soil settles into its geostatic state, the tire rests
-//! on it under its own weight); t 1 → 2 the spindle load ramps 0 → `OVERLOAD` × the test load
-//! (load-controlled rigid rim); t 2 → 3 it is removed. The sinkage is the deepest point of the
+//! on it under its own weight); then the rim (a rigid body, free vertically) is lowered in
+//! steps through a stiff spring from a driven node (displacement control: stable through the
+//! soil's limit load, where a load-controlled rim fails to converge) until the soil carries
+//! `OVERLOAD` × the test load above the tire's weight; at Full fidelity the hub is then raised
+//! back (unloading, rut depth). The sinkage is the deepest point of the
 //! soil surface below its settled level; ksoil = slope of a linear least-squares fit of the
 //! soil reaction vs sinkage over the loading branch (the thesis's "slope of a linear fit");
 //! ktot,soil = ksoil ⊕ kbz ⊕ kvr (`ring_model::identify::series3`). The rut left after
@@ -87,6 +90,31 @@ pub fn settle(r: &mut SoilRig) -> Result<()> {
     Ok(())
 }
 
+/// Stiffness of the vertical spring between the driven node and the hub (full tire), N/m:
+/// ≈ 100× the tire-on-soil stiffness, so that the hub follows the driven node within ≈ 1 mm at
+/// the test load (displacement control, stable through the soil's limit load), while the
+/// spring's force, `k (z_hub − z_driver)`, is the applied load of the equilibrium check.
+pub const Z_STIFFNESS: f64 = 2e7;
+
+/// Hub travel per loading chunk, m, by fidelity.
+pub fn travel_step(f: Fidelity) -> f64 {
+    match f {
+        Fidelity::Quick => 0.015,
+        Fidelity::Full => 0.0075,
+    }
+}
+
+/// Relative residual tolerance of the tire-on-soil tests by fidelity (of the largest nodal
+/// force, ≈ 9 kN here: an inflation force; Quick's 1e-3 is ≈ 9 N on one node against a
+/// 19 kN contact resultant; the node-to-segment contact on a yielding surface stagnates at a
+/// few 1e-4 when a slave node flips between master segments, see `SOIL.md`).
+pub fn tolerance(f: Fidelity) -> f64 {
+    match f {
+        Fidelity::Quick => 1e-3,
+        Fidelity::Full => 2e-4,
+    }
+}
+
 /// Load–sinkage test (see the module documentation).
 pub fn load_sinkage(
     tire: &FeTire,
@@ -97,16 +125,19 @@ pub fn load_sinkage(
 ) -> Result<VirtualTestResult> {
     const TEST: &str = "load-sinkage";
     let t0 = std::time::Instant::now();
+    let tol = tolerance(opts.fidelity);
     // the patch on soft soil is long: the fine hoop window extended 15° both ways (±51°)
     let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: 15.0, window_behind_deg: 15.0, ..Default::default() })?;
     let spec = RigSpec {
         block: block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true),
         freedom: RimFreedom {
             mass: tire.desc.rim_mass,
+            tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
+            z_stiffness: Z_STIFFNESS,
             ..Default::default()
         },
-        load: opts.load,
-        load_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (2.0, OVERLOAD), (3.0, 0.0)]),
+        load: 0.0,
+        load_amplitude: Amplitude::Constant,
         lateral: 0.0,
         lateral_amplitude: Amplitude::Constant,
         torque: 0.0,
@@ -114,30 +145,100 @@ pub fn load_sinkage(
         tire_gravity: true,
         search_depth: 0.03,
         soil_slave: false,
+        sidewall_contact: rig::sidewall_contact(),
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
+    let drv = r
+        .sim
+        .model
+        .dirichlet
+        .iter()
+        .position(|d| d.nodes == [r.info.driver_node] && d.component == 2)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no driven vertical node")))?;
     settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
     let s0 = r.sample();
-    progress(opts, TEST, &format!("settled: soil reaction {:.0} N (tire weight), {}", s0.force[2], r.sim.n_equations()));
-    let (n_up, n_down) = match opts.fidelity {
-        Fidelity::Quick => (6, 2),
-        Fidelity::Full => (12, 4),
-    };
+    progress(opts, TEST, &format!("settled: soil reaction {:.0} N (tire weight), {} equations", s0.force[2], r.sim.n_equations()));
     let info = r.info.clone();
+    let weight = tire.masses.total * rig::G;
+    let target = OVERLOAD * opts.load + s0.force[2];
+    let dz = travel_step(opts.fidelity);
     let mut up: Vec<rig::Sample> = vec![s0.clone()];
-    super::plate::solve_chunked(&mut r.sim, 2.0, n_up, TOLERANCE, |sim| {
-        up.push(info.sample(sim));
-        Ok(())
-    })
-    .map_err(|e| stage_error(TEST, "loading", e))?;
-    progress(opts, TEST, &format!("loaded to {:.0} N: sinkage {:.1} mm", up.last().unwrap().force[2], up.last().unwrap().sinkage * 1e3));
+    let mut z_drv = 0.0;
+    let mut chunk = 0;
+    let mut stopped: Option<String> = None;
+    while up.last().unwrap().force[2] < target {
+        chunk += 1;
+        if chunk > 40 {
+            return Err(FeError::InvalidModel(format!("{TEST} (loading): {:.0} N not reached after 40 hub steps of {:.1} mm", target, dz * 1e3)));
+        }
+        // secant step toward the target once the stiffness is known (never more than dz)
+        let step = if up.len() >= 2 {
+            let (a, b) = (&up[up.len() - 2], &up[up.len() - 1]);
+            let k = (b.force[2] - a.force[2]) / (a.q[2] - b.q[2]).max(1e-9);
+            if k > 0.0 { ((target - b.force[2]) / k * 1.02).clamp(0.2 * dz, dz) } else { dz }
+        } else {
+            dz
+        };
+        z_drv -= step;
+        let t_next = r.sim.state.time + 1.0;
+        if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[drv].amplitude {
+            tab.push((t_next, z_drv));
+        }
+        // sub-increments of ≈ 5 mm: a full step as the first increment over-penetrates in the
+        // linear predictor and costs a cutback
+        let sub = ((step / 0.005).ceil() as usize).max(1);
+        let mut subs: Vec<rig::Sample> = Vec::new();
+        let res = super::plate::solve_chunked(&mut r.sim, t_next, sub, tol, |sim| {
+            subs.push(info.sample(sim));
+            Ok(())
+        });
+        if let Err(e) = res {
+            // past the test load the loading branch may end where Newton stalls (a contact
+            // event, see SOIL.md): the fit then covers 0 → the last converged load
+            let reached = subs.iter().chain(up.iter()).map(|s| s.force[2]).fold(f64::NEG_INFINITY, f64::max);
+            if reached - s0.force[2] >= opts.load {
+                let f_last = up.last().unwrap().force[2];
+                up.extend(subs.iter().filter(|s| s.force[2] > f_last).cloned());
+                let (tn, zn) = (r.sim.state.time, r.sim.state.u[3 * info.driver_node + 2]);
+                if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[drv].amplitude {
+                    tab.retain(|p| p.0 <= tn);
+                    tab.push((tn, zn));
+                }
+                stopped = Some(format!("loading stopped at {:.0} N (target {:.0} N): {e}", reached - s0.force[2], target - s0.force[2]));
+                break;
+            }
+            return Err(stage_error(TEST, &format!("loading, hub step {chunk}"), e));
+        }
+        // the converged sub-increments (but the last, pushed below)
+        subs.pop();
+        up.extend(subs);
+        let s = info.sample(&r.sim);
+        progress(opts, TEST, &format!("hub {:.1} mm: soil reaction {:.0} N, sinkage {:.1} mm, {} Newton iterations, {} cutbacks ({:.1} s)", -s.q[2] * 1e3, s.force[2], s.sinkage * 1e3, r.sim.stats.newton_iterations, r.sim.stats.cutbacks, t0.elapsed().as_secs_f64()));
+        up.push(s);
+    }
+    let top = up.last().cloned().unwrap_or_default();
+    // (after a stop, the simulation's state is the last converged one: the top sample's)
+    // equilibrium of tire + rim at the top: soil reaction = weight + driving spring + hub spring
+    let z_now = r.sim.state.u[3 * info.driver_node + 2];
+    let applied = weight + Z_STIFFNESS * (top.q[2] - z_now) + top.hub_spring;
+    progress(opts, TEST, &format!("loaded to {:.0} N: sinkage {:.1} mm", top.force[2], top.sinkage * 1e3));
     let rut_at_max = info.rut_profile(&r.sim);
     let mut down: Vec<rig::Sample> = Vec::new();
-    super::plate::solve_chunked(&mut r.sim, 3.0, n_down, TOLERANCE, |sim| {
-        down.push(info.sample(sim));
-        Ok(())
-    })
-    .map_err(|e| stage_error(TEST, "unloading", e))?;
+    let n_down = match opts.fidelity {
+        Fidelity::Quick => 0,
+        Fidelity::Full => 3,
+    };
+    if n_down > 0 {
+        let t_next = r.sim.state.time + 1.0;
+        if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[drv].amplitude {
+            tab.push((t_next, 0.0));
+        }
+        super::plate::solve_chunked(&mut r.sim, t_next, n_down, tol, |sim| {
+            down.push(info.sample(sim));
+            Ok(())
+        })
+        .map_err(|e| stage_error(TEST, "unloading", e))?;
+    }
     let rut_after = info.rut_profile(&r.sim);
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     // load (soil reaction above the tire's weight) vs sinkage and vs hub travel
@@ -173,10 +274,26 @@ pub fn load_sinkage(
     res.info.push(("tire_weight_N".into(), w0));
     res.info.push(("kbz_used_N_per_m".into(), vertical.kbz));
     res.info.push(("kvr_used_N_per_m".into(), vertical.kvr));
-    let top = up.last().cloned().unwrap_or_default();
     res.info.push(("contact_half_length_at_max_m".into(), 0.5 * (top.x_front - top.x_rear)));
-    // the spindle load balance at the top: soil reaction = load + tire weight − hub spring
-    res.info.push(("load_balance_residual_N".into(), top.force[2] - (OVERLOAD * opts.load + w0 + (top.hub_spring - s0.hub_spring))));
+    res.info.push(("contact_width_at_max_m".into(), 2.0 * top.y_half));
+    // contact half-length and width at the test load (interpolated between the hub steps)
+    let at = |f: &dyn Fn(&rig::Sample) -> f64| -> Option<f64> {
+        up.windows(2).find(|w| w[0].force[2] - w0 <= opts.load && w[1].force[2] - w0 >= opts.load).map(|w| {
+            let s = (opts.load - (w[0].force[2] - w0)) / (w[1].force[2] - w[0].force[2]).max(1e-9);
+            f(&w[0]) + s * (f(&w[1]) - f(&w[0]))
+        })
+    };
+    if let Some(v) = at(&|s| 0.5 * (s.x_front - s.x_rear)) {
+        res.info.push(("contact_half_length_at_load_m".into(), v));
+    }
+    if let Some(v) = at(&|s| 2.0 * s.y_half) {
+        res.info.push(("contact_width_at_load_m".into(), v));
+    }
+    // vertical equilibrium of tire + rim at the top: soil reaction (contact forces) vs the
+    // applied forces (tire weight, driving spring, hub spring)
+    res.info.push(("load_balance_residual_N".into(), top.force[2] - applied));
+    res.info.push(("load_balance_applied_N".into(), applied));
+    res.info.push(("hub_steps".into(), chunk as f64));
     res.curves.push(curve("load-sinkage", "sinkage_m", "fz_N", &pts));
     res.curves.push(curve("load vs hub travel", "hub_travel_m", "fz_N", &hub));
     let unload: Vec<(f64, f64)> = down.iter().map(|s| (s.sinkage - z0, s.force[2] - w0)).collect();
@@ -190,7 +307,9 @@ pub fn load_sinkage(
     res.mesh.section_nodes = t3.stats.section_nodes;
     res.mesh.window_deg = t3.stats.window_deg;
     res.solver = format!(
-        "static Newton (line search, cutback), load-controlled rigid rim, gravity in 2 increments, load 0 → {OVERLOAD}×{:.0} N in {n_up} and back in {n_down}, tolerance {TOLERANCE:.0e}; node-to-segment contact, μ = {}",
+        "static Newton (line search, cutback), rigid rim displacement-controlled through a {:.0e} N/m spring, gravity in 2 increments, hub lowered in {chunk} steps (≤ {:.1} mm, secant toward the target) until the soil carries {OVERLOAD}×{:.0} N, unloading in {n_down}, tolerance {tol:.0e}; node-to-segment contact (tire nodes on the soil faces), μ = {}",
+        Z_STIFFNESS,
+        dz * 1e3,
         opts.load,
         t3.contact.friction
     );
@@ -211,6 +330,9 @@ pub fn load_sinkage(
         spec.block.growth,
         stats.summary()
     ));
+    if let Some(m) = &stopped {
+        res.notes.push(m.clone());
+    }
     res.wall_time_s = stats.wall_time_s;
     Ok(res)
 }
@@ -229,6 +351,7 @@ pub fn progress(opts: &TestOptions, test: &str, msg: &str) {
     }
 }
 
-fn stage_error(test: &str, stage: &str, e: FeError) -> FeError {
+/// The error of a test's stage: `<test> (<stage>): <cause>`.
+pub fn stage_error(test: &str, stage: &str, e: FeError) -> FeError {
     FeError::InvalidModel(format!("{test} ({stage}): {e}"))
 }

@@ -1,0 +1,249 @@
+//! Spindle lateral test on soil (kl,tot,soil, cl,soil; digest §4: "lateral spindle test on
+//! soil, 5 kN", thesis readings y_ss = 24.8 mm, peaks 5.97 / 4.20 mm).
+//!
+//! Procedure (full model: the lateral load breaks the mid-plane symmetry). The inflated FE tire
+//! stands on the soil block, the rim a rigid body of mass `ma` free in y and z (x and the
+//! rotations held, upright). Pseudo-time: t 0 → 1 gravity on soil and tire; then the vertical
+//! load through a soft suspension spring pressed to the test load (`traction::press_to_load`:
+//! a dead load fails to converge near the soil's limit load); then the lateral spindle force
+//! 0 → F (5 kN, applied through a stiff lateral spring from a driven node moved until the
+//! spring carries F: displacement control;
+//! `ScenarioConfig::spindle.force`); static Newton throughout. Then the force is removed and
+//! the free lateral vibration of the rim is integrated by HHT-α (same α and Newton tolerance as
+//! the road spindle test of `tire::dynamic`), the rubber's loss factor as Rayleigh β at the
+//! estimated frequency (`tire::common::set_loss_frequency`), the soil without viscous damping
+//! (it dissipates plastically).
+//!
+//! Identification:
+//! - `kl_tot_soil = F / y_ss` (static lateral hub displacement under F, from the loaded state);
+//! - free vibration: the plastic soil does not return the hub to its start, so the equilibrium
+//!   the oscillation decays to, `y_eq`, is estimated from the release point and the next two
+//!   extrema of a geometrically decaying half-cycle sequence (`y_eq = (y0 y2 − y1²)/(y0 + y2 −
+//!   2 y1)`); the two first troughs below `y_eq` (half a period and one and a half periods after
+//!   release, which halves the simulated time against two maxima) are the two consecutive peaks
+//!   of `ring_model::identify::free_vibration` (log decrement δ → ξ = δ/√(4π² + δ²) → ωn);
+//!   `cl_soil = ξ · 2 mtot ωn` (`FreeVibration::damping(mtot)`, exactly as the road spindle
+//!   test), mtot = ma + mb; the variant `2 ξ √(kl,tot,soil · mtot)`
+//!   (`identify::damping_from_ratio`) and `ωn² mtot` are reported as info.
+
+use super::file::{Soil, SoilModel};
+use super::result::{RunStats, VirtualTestResult, curve, new_result};
+use super::rig::{self, RigSpec, RimFreedom};
+use super::sinkage::{block_spec, progress, settle, stage_error, tolerance as tol_of, travel_step};
+use super::traction::{SUSPENSION, press_to_load};
+use crate::error::{FeError, Result};
+use crate::model::Amplitude;
+use crate::tire::dynamic::HHT_ALPHA;
+use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use crate::DynamicStep;
+use ring_model::identify;
+use ring_model::virtual_tests::config::ScenarioConfig;
+use std::f64::consts::PI;
+
+/// Equilibrium of a decaying oscillation from three consecutive extrema (release, first
+/// trough, next crest): the geometric half-cycle decay `(y1 − e)/(y0 − e) = (y2 − e)/(y1 − e)`.
+pub fn equilibrium_from_extrema(y0: f64, y1: f64, y2: f64) -> Option<f64> {
+    let d = y0 + y2 - 2.0 * y1;
+    (d.abs() > 1e-15).then(|| (y0 * y2 - y1 * y1) / d)
+}
+
+/// Spindle lateral test on soil (see the module documentation).
+pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+    const TEST: &str = "spindle-lateral-soil";
+    let t0 = std::time::Instant::now();
+    let force = ScenarioConfig::default().spindle.force;
+    let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: 15.0, window_behind_deg: 15.0, ..Default::default() })?;
+    let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
+    let mtot = ma + mb;
+    let spec = RigSpec {
+        block: block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], false),
+        freedom: RimFreedom {
+            tow_y: Some(Amplitude::Table(vec![(0.0, 0.0)])),
+            mass: ma,
+            tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
+            z_stiffness: SUSPENSION,
+            ..Default::default()
+        },
+        load: 0.0,
+        load_amplitude: Amplitude::Constant,
+        lateral: force,
+        lateral_amplitude: Amplitude::Constant,
+        torque: 0.0,
+        torque_amplitude: Amplitude::Constant,
+        tire_gravity: true,
+        search_depth: 0.03,
+        soil_slave: false,
+        sidewall_contact: rig::sidewall_contact(),
+    };
+    let mut r = rig::build(&t3, soil, model, &spec)?;
+    let body = r.info.body;
+    let ts = r.info.tow_spring;
+    let kt = r.sim.model.springs[ts].stiffness[1];
+    settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
+    let w0 = r.sample().force[2];
+    let tol = tol_of(opts.fidelity);
+    let loaded = press_to_load(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts, SUSPENSION)?;
+    let y0 = r.sim.state.q[body][1];
+    progress(opts, TEST, &format!("loaded: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", loaded.force[2] - w0, loaded.sinkage * 1e3, t0.elapsed().as_secs_f64()));
+    // the spindle force through the stiff lateral spring from the driven node: displacement
+    // control (a dead lateral load leaves the rim's y to the patch friction alone, and Newton
+    // diverges in the first increment); secant steps of the driven node to F ± 1 %
+    let dy_i = super::traction::drv_index(&r, 1)?;
+    let spring_force = |sim: &crate::Simulation| kt * (sim.state.u[3 * r.info.driver_node + 1] - sim.state.q[body][1]);
+    let mut stat = vec![(0.0, 0.0)];
+    let mut y_drv = 0.0;
+    let mut k_est = 2e5;
+    let mut n_lat = 0;
+    let mut f_now = 0.0;
+    let driver = r.info.driver_node;
+    let t_lat = r.sim.state.time;
+    if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[dy_i].amplitude {
+        tab.push((t_lat, 0.0));
+    }
+    while (f_now - force).abs() > 0.01 * force {
+        n_lat += 1;
+        if n_lat > 12 {
+            return Err(FeError::InvalidModel(format!("{TEST} (lateral force): {force:.0} N not reached in 12 steps (last {f_now:.0} N)")));
+        }
+        let step = (force - f_now) / k_est;
+        y_drv += step;
+        let t = r.sim.state.time + 1.0;
+        if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[dy_i].amplitude {
+            tab.push((t, y_drv));
+        }
+        let sub = ((step.abs() / 0.006).ceil() as usize).max(1);
+        let (f_prev, y_prev) = (f_now, r.sim.state.q[body][1]);
+        super::plate::solve_chunked(&mut r.sim, t, sub, tol, |s| {
+            let f = kt * (s.state.u[3 * driver + 1] - s.state.q[body][1]);
+            stat.push((s.state.q[body][1] - y0, f));
+            Ok(())
+        })
+        .map_err(|e| stage_error(TEST, &format!("lateral force, step {n_lat}"), e))?;
+        f_now = spring_force(&r.sim);
+        let dy = r.sim.state.q[body][1] - y_prev;
+        if dy.abs() > 1e-9 && f_now > f_prev {
+            k_est = (f_now - f_prev) / dy;
+        }
+        progress(opts, TEST, &format!("lateral step {n_lat}: spindle force {f_now:.0} N, hub y {:.3} mm", (r.sim.state.q[body][1] - y0) * 1e3));
+    }
+    let force = f_now;
+    let lat = r.sample();
+    let y_ss = r.sim.state.q[body][1] - y0;
+    if !(y_ss > 0.0) {
+        return Err(FeError::InvalidModel(format!("{TEST} (lateral force): the hub did not move along the force (y = {y_ss:.3e} m)")));
+    }
+    let kl_tot = force / y_ss;
+    let static_s = t0.elapsed().as_secs_f64();
+    progress(opts, TEST, &format!("static: y_ss {:.3} mm, kl_tot_soil {:.0} N/m, soil Fy {:.0} N ({static_s:.1} s)", y_ss * 1e3, kl_tot, lat.force[1]));
+    // release: the lateral spring removed, free vibration
+    r.sim.model.springs[ts].stiffness[1] = 0.0;
+    let f_est = (kl_tot / mtot).sqrt() / (2.0 * PI);
+    crate::tire::common::set_loss_frequency(&mut r.sim.model, &tire.desc, f_est);
+    for s in r.sim.model.sections.iter_mut() {
+        if s.block == "soil" {
+            s.beta = 0.0;
+        }
+    }
+    let spp = match opts.fidelity {
+        Fidelity::Quick => 14.0,
+        Fidelity::Full => 28.0,
+    };
+    let dt = opts.dt.unwrap_or(1.0 / (f_est * spp));
+    // two troughs: at ≈ T/2 and 3T/2 (the soil's moving mass lowers the frequency: margin)
+    let t_free = 1.9 / f_est;
+    let t_rel = r.sim.state.time;
+    let (mut td, mut yd) = (vec![t_rel], vec![y_ss]);
+    let step = DynamicStep { t_end: t_rel + t_free, dt, dt_min: dt * 1e-4, alpha: HHT_ALPHA, max_iterations: 25, tolerance: 1e-6, initial_acceleration: false };
+    let n_steps = r
+        .sim
+        .solve_dynamic(&step, |s| {
+            td.push(s.state.time);
+            yd.push(s.state.q[body][1] - y0);
+            Ok(())
+        })
+        .map_err(|e| stage_error(TEST, "release (HHT-α)", e))?
+        .len();
+    progress(opts, TEST, &format!("released: {n_steps} steps ({:.1} s)", t0.elapsed().as_secs_f64()));
+    // extrema after the release: first trough, next crest
+    let trough = (1..yd.len() - 1).find(|&i| yd[i] <= yd[i - 1] && yd[i] < yd[i + 1]);
+    let crest = trough.and_then(|i0| (i0 + 1..yd.len() - 1).find(|&i| yd[i] >= yd[i - 1] && yd[i] > yd[i + 1]));
+    let tail = yd[yd.len() * 3 / 4..].iter().sum::<f64>() / (yd.len() - yd.len() * 3 / 4) as f64;
+    let (y_eq, eq_how) = match (trough, crest) {
+        (Some(i), Some(j)) => match equilibrium_from_extrema(y_ss, yd[i], yd[j]) {
+            Some(e) if e.is_finite() && e < y_ss && e > yd[i] => (e, "three consecutive extrema (geometric decay)"),
+            _ => (tail, "mean of the last quarter of the record"),
+        },
+        _ => (tail, "mean of the last quarter of the record"),
+    };
+    let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
+    let fv = identify::free_vibration(&td, &neg, -y_eq, t_rel)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST} (release): fewer than two troughs of the lateral free vibration in {t_free:.3} s")))?;
+    let cl = fv.damping(mtot);
+    let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
+    let mut res = new_result(TEST, &soil.name, opts.load);
+    res.values.push(("kl_tot_soil".into(), kl_tot));
+    res.values.push(("cl_soil".into(), cl));
+    res.thesis_method.push(("cl_soil".into(), cl));
+    res.info.push(("spindle_soil_static_y_m".into(), y_ss));
+    res.info.push(("spindle_soil_equilibrium_after_release_m".into(), y_eq));
+    res.info.push(("spindle_soil_xi".into(), fv.xi));
+    res.info.push(("spindle_soil_log_decrement".into(), fv.delta));
+    res.info.push(("spindle_soil_frequency_Hz".into(), fv.frequency_hz()));
+    res.info.push(("spindle_soil_omega_n_rad_per_s".into(), fv.omega_n));
+    res.info.push(("spindle_soil_peak1_m".into(), fv.x1));
+    res.info.push(("spindle_soil_peak2_m".into(), fv.x2));
+    res.info.push(("kl_tot_soil_dynamic_omega2_mtot_N_per_m".into(), fv.omega_n * fv.omega_n * mtot));
+    res.info.push(("cl_soil_2xi_sqrt_k_m_N_s_per_m".into(), identify::damping_from_ratio(fv.xi, kl_tot, mtot)));
+    res.info.push(("sinkage_loaded_m".into(), loaded.sinkage));
+    res.info.push(("fz_loaded_N".into(), loaded.force[2] - w0));
+    res.info.push(("soil_fy_at_static_N".into(), lat.force[1]));
+    res.info.push(("mtot_kg".into(), mtot));
+    res.info.push(("static_part_wall_time_s".into(), static_s));
+    res.curves.push(curve("spindle lateral on soil: static force vs hub y", "rim_y_m", "fy_N", &stat));
+    let hist: Vec<(f64, f64)> = td.iter().map(|t| t - t_rel).zip(yd.iter().copied()).collect();
+    res.curves.push(curve("spindle lateral on soil: rim y after release", "time_s", "rim_y_m", &hist));
+    res.mesh = stats.mesh(opts.fidelity.name());
+    res.mesh.hoop_fine_deg = t3.stats.hoop_fine_deg;
+    res.mesh.hoop_coarse_deg = t3.stats.hoop_coarse_deg;
+    res.mesh.hoop_sectors = t3.stats.hoop_sectors;
+    res.mesh.section_nodes = t3.stats.section_nodes;
+    res.mesh.window_deg = t3.stats.window_deg;
+    res.solver = format!(
+        "static Newton (line search, cutback; gravity 2 increments, suspension spring {SUSPENSION:.0e} N/m pressed to the load, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} secant steps, tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {:.3} s ({n_steps} steps, Newton tolerance 1e-6); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
+        dt * 1e3,
+        t_free
+    );
+    res.notes.push(format!(
+        "kl_tot_soil = F / y_ss with F = {force:.0} N at the spindle, y_ss from the loaded state; rim mass ma = {ma} kg free in y and z, upright; mtot = ma + mb = {mtot:.2} kg"
+    ));
+    res.notes.push(format!(
+        "cl_soil = ξ · 2 mtot ωn (FreeVibration::damping, as the road spindle test) from the first two troughs after release measured from the post-release equilibrium y_eq = {:.3} mm ({eq_how}); the plastic soil keeps a residual offset",
+        y_eq * 1e3
+    ));
+    res.notes.push(format!(
+        "soil {} ({}), full model, block {:.2}×{:.2}×{:.2} m, h = {:.0} mm graded ×{}; {}",
+        soil.name,
+        model.name(),
+        spec.block.x[1] - spec.block.x[0],
+        2.0 * spec.block.half_width,
+        spec.block.depth,
+        spec.block.h_fine * 1e3,
+        spec.block.growth,
+        stats.summary()
+    ));
+    res.wall_time_s = stats.wall_time_s;
+    Ok(res)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn equilibrium_of_a_geometric_decay() {
+        // e = 0.3, ratio −0.6 per half cycle
+        let e = 0.3;
+        let y0 = 1.0;
+        let y1 = e + (y0 - e) * -0.6;
+        let y2 = e + (y1 - e) * -0.6;
+        assert!((super::equilibrium_from_extrema(y0, y1, y2).unwrap() - e).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,375 @@
+//! Traction on soil (kk,soil, a_soil, Rr,soil, fr,soil; digest §4) and steady steering on soil
+//! (kf,soil, kM,soil) by quasi-static Lagrangian rolling over a soil strip.
+//!
+//! **Status: not working yet.** The only traction run (Quick, dense sand, Drucker–Prager)
+//! failed while pressing onto the soil (Newton stagnation at a relative 3.5e-3, a contact event);
+//! steering was never run. See `SOIL.md`, "Known limitations".
+//!
+//! Route (the cheaper robust one of the two the brief names): the soil block stays put and the
+//! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
+//! the rig already has the towing spring, and a moving block would need every soil boundary
+//! condition to translate. The rim is a rigid body free to spin about the axle (free rolling:
+//! no torque; driven: a constant torque), free vertically on a soft suspension spring from a
+//! driven node (the suspension keeps the vertical tangent positive through the soil's limit
+//! load; the node is lowered until the soil carries the test load ±`LOAD_TOL`), towed in x
+//! through a stiff spring from a node moved at the towing speed. Pseudo-time: t 0 → 1 gravity,
+//! then one stage per suspension step to the load, then the roll in increments of travel.
+//! Quasi-static: no inertia, rate-independent soil; the speed sets only the kinematics.
+//!
+//! Measured over the last `STEADY_FRACTION` of the roll (least squares against the travel):
+//! the motion resistance `−Fx`, the rolled angle per travel `dθ/dx`; free rolling (no torque):
+//! `Rr,soil = dx/dθ`, `fr,soil = −Fx/Fz`, `a_soil` = half the x extent of the active contact
+//! nodes (projected contact length); driven cases: slip `κ = Rr,soil dθ/dx − 1` (SAE: wheel
+//! speed over travel speed), `kk,soil` = slope of Fx(κ) at κ = 0 (the free-rolling point
+//! included: `identify::secant` with one driven case, `identify::slope` over more).
+//!
+//! Steering: the full model, the hub towed along x and pushed along y by stiff springs from a
+//! node moved along the direction of travel at slip angle α (`x = s cos α`, `y = −s sin α`,
+//! so the wheel, heading +x, slides toward −y and the soil pushes it toward +y: Fy > 0 for
+//! α > 0), free rolling; Fy and Mz (contact moment about the vertical through the hub) steady
+//! values; `kf,soil = secant(0, Fy0; α1, Fy1)`, `kM,soil = −secant(0, Mz0; α1, Mz1)` with the
+//! α = 0 values from a straight roll (rolled, not assumed zero; Quick: α1 = 1° only).
+
+use super::file::{Soil, SoilModel};
+use super::result::{RunStats, VirtualTestResult, curve, new_result};
+use super::rig::{self, RigSpec, RimFreedom, Sample, SoilRig};
+use super::sinkage::{block_spec, progress, settle, stage_error, tolerance};
+use crate::error::{FeError, Result};
+use crate::model::Amplitude;
+use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use ring_model::identify;
+use ring_model::virtual_tests::config::ScenarioConfig;
+
+/// Stiffness of the suspension spring (full tire), N/m: of the order of the tire-on-soil
+/// stiffness, so that a sinkage change of 1 cm while rolling changes the load by ≈ 1 kN.
+pub const SUSPENSION: f64 = 1e5;
+/// Relative tolerance of the load before rolling.
+pub const LOAD_TOL: f64 = 0.02;
+/// Fraction of the roll (at its end) over which the steady values are fitted.
+pub const STEADY_FRACTION: f64 = 0.4;
+
+/// Rolled travel and increments by fidelity: (travel m, increments).
+pub fn roll_plan(f: Fidelity) -> (f64, usize) {
+    match f {
+        Fidelity::Quick => (0.24, 16),
+        Fidelity::Full => (0.40, 40),
+    }
+}
+
+/// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first).
+pub fn torque_fractions(f: Fidelity) -> Vec<f64> {
+    match f {
+        Fidelity::Quick => vec![0.0, 0.1],
+        Fidelity::Full => vec![0.0, 0.05, 0.1],
+    }
+}
+
+/// Steady state of one roll.
+#[derive(Clone, Debug, Default)]
+pub struct Roll {
+    pub fx: f64,
+    pub fy: f64,
+    pub fz: f64,
+    pub mz: f64,
+    /// Rolled angle per travel, rad/m.
+    pub dtheta_dx: f64,
+    pub half_length: f64,
+    pub sinkage: f64,
+    /// (travel m, Fx, Fy, Fz, Mz, θ) per increment.
+    pub history: Vec<[f64; 6]>,
+    pub stats: RunStats,
+}
+
+/// How a rolling case is set up.
+#[derive(Clone, Debug)]
+pub struct RollCase {
+    /// Driving torque (full tire), N m.
+    pub torque: f64,
+    /// Slip angle, rad (steering; needs the full model).
+    pub alpha: f64,
+    pub half: bool,
+}
+
+pub(crate) fn drv_index(r: &SoilRig, c: usize) -> Result<usize> {
+    r.sim
+        .model
+        .dirichlet
+        .iter()
+        .position(|d| d.nodes == [r.info.driver_node] && d.component == c)
+        .ok_or_else(|| FeError::InvalidModel(format!("rig: no driven node in component {c}")))
+}
+
+fn push_table(r: &mut SoilRig, d: usize, t: f64, v: f64) {
+    if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[d].amplitude {
+        tab.push((t, v));
+    }
+}
+
+/// Lowers the suspension's driven node until the soil carries `load` (±LOAD_TOL), secant
+/// steps on the measured system stiffness, at most `dz` each.
+pub(crate) fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions, k_spring: f64) -> Result<Sample> {
+    let dz_i = drv_index(r, 2)?;
+    let info = r.info.clone();
+    let mut z = 0.0;
+    let mut last = info.sample(&r.sim);
+    let mut prev: Option<(f64, f64)> = None;
+    // first guess: the spring's own travel for the load
+    // (the spring's stretch for the load plus a guess of the tire's deflection and sinkage)
+    let mut step = -(load / k_spring + 2.0 * dz);
+    for k in 0..40 {
+        z += step;
+        let t = r.sim.state.time + 1.0;
+        push_table(r, dz_i, t, z);
+        // sub-increments of ≈ 5 mm at the hub (20 mm of the driven node on the soft spring)
+        let sub_len = if k_spring > 1e6 { 0.005 } else { 0.02 };
+        let sub = ((step.abs() / sub_len).ceil() as usize).max(1);
+        super::plate::solve_chunked(&mut r.sim, t, sub, tol, |_| Ok(())).map_err(|e| stage_error(test, &format!("pressing, step {}", k + 1), e))?;
+        let s = info.sample(&r.sim);
+        let f = s.force[2] - w0;
+        progress(opts, test, &format!("suspension node {:.1} mm: Fz {:.0} N, sinkage {:.1} mm", z * 1e3, f, s.sinkage * 1e3));
+        last = s;
+        if (f - load).abs() <= LOAD_TOL * load {
+            return Ok(last);
+        }
+        let kk = match prev {
+            Some((z0, f0)) if (z - z0).abs() > 1e-9 => ((f - f0) / (z0 - z)).max(0.2 * SUSPENSION),
+            _ => k_spring.min(SUSPENSION) * 0.7,
+        };
+        prev = Some((z, f));
+        step = -((load - f) / kk).clamp(-dz, 8.0 * dz);
+        let _ = &last;
+    }
+    Err(FeError::InvalidModel(format!("{test} (pressing): the load {load:.0} N was not reached in 40 steps (last {:.0} N)", last.force[2] - w0)))
+}
+
+/// Builds the rolling rig, presses it to the load and rolls it (see the module documentation).
+pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Roll> {
+    let t0 = std::time::Instant::now();
+    let (travel, n_inc) = roll_plan(opts.fidelity);
+    let tol = tolerance(opts.fidelity);
+    let r0 = tire.r0;
+    let ahead = (travel / r0).to_degrees() + 10.0;
+    let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: ahead, window_behind_deg: 15.0, ..Default::default() })?;
+    let steer = case.alpha != 0.0 || !case.half;
+    let (ca, sa) = (case.alpha.cos(), case.alpha.sin());
+    let y_end = -travel * sa;
+    let mut block = block_spec(opts.fidelity, [-0.8, travel * ca + 0.8], [-0.4, travel * ca + 0.4], case.half);
+    if steer {
+        block.half_width_fine = block.half_width_fine.max(0.22 + y_end.abs());
+    }
+    let spec = RigSpec {
+        block,
+        freedom: RimFreedom {
+            tow_x: Some(Amplitude::Table(vec![(0.0, 0.0)])),
+            tow_y: if steer { Some(Amplitude::Table(vec![(0.0, 0.0)])) } else { None },
+            tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
+            z_stiffness: super::sinkage::Z_STIFFNESS,
+            spin: true,
+            mass: tire.desc.rim_mass,
+            inertia: 0.0,
+            free_y: false,
+        },
+        load: 0.0,
+        load_amplitude: Amplitude::Constant,
+        lateral: 0.0,
+        lateral_amplitude: Amplitude::Constant,
+        torque: case.torque,
+        torque_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (1.0 + 1e-9, 0.0)]),
+        tire_gravity: true,
+        search_depth: 0.03,
+        soil_slave: false,
+        sidewall_contact: rig::sidewall_contact(),
+    };
+    let mut r = rig::build(&t3, soil, model, &spec)?;
+    settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;
+    let w0 = r.sample().force[2];
+    let dz = super::sinkage::travel_step(opts.fidelity);
+    let pressed = press_to_load(&mut r, test, opts.load, w0, dz, tol, opts, super::sinkage::Z_STIFFNESS)?;
+    progress(opts, test, &format!("pressed: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", pressed.force[2], pressed.sinkage * 1e3, t0.elapsed().as_secs_f64()));
+    if let Some(k) = r.info.spin_spring {
+        r.sim.model.springs[k].stiffness = [0.0; 3];
+    }
+    // rolling: tow (x, y) linear in time, torque on from the start of the roll
+    let t_start = r.sim.state.time;
+    let t_end = t_start + 1.0;
+    let dx_i = drv_index(&r, 0)?;
+    push_table(&mut r, dx_i, t_start, 0.0);
+    push_table(&mut r, dx_i, t_end, travel * ca);
+    if steer {
+        let dy_i = drv_index(&r, 1)?;
+        push_table(&mut r, dy_i, t_start, 0.0);
+        push_table(&mut r, dy_i, t_end, y_end);
+    }
+    if let Some(ti) = r.info.torque_index {
+        if let crate::model::Load::RigidBody { amplitude, .. } = &mut r.sim.model.loads[ti] {
+            *amplitude = Amplitude::Table(vec![(0.0, 0.0), (t_start, 0.0), (t_start + 0.5 / n_inc as f64, 1.0)]);
+        }
+    }
+    let info = r.info.clone();
+    let body = info.body;
+    let q0 = r.sim.state.q[body];
+    let mut hist: Vec<[f64; 6]> = Vec::new();
+    let mut samples: Vec<Sample> = Vec::new();
+    super::plate::solve_chunked(&mut r.sim, t_end, n_inc, tol, |s| {
+        let smp = info.sample(s);
+        let q = s.state.q[body];
+        let along = (q[0] - q0[0]) * ca - (q[1] - q0[1]) * sa;
+        hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, q[3] - q0[3]]);
+        samples.push(smp);
+        Ok(())
+    })
+    .map_err(|e| stage_error(test, "rolling", e))?;
+    let n = hist.len();
+    let from = ((1.0 - STEADY_FRACTION) * n as f64).floor() as usize;
+    let tail = &hist[from.min(n.saturating_sub(2))..];
+    let col = |k: usize| -> Vec<f64> { tail.iter().map(|h| h[k]).collect() };
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let xs = col(0);
+    let dtheta_dx = identify::slope(&xs, &col(5), f64::NEG_INFINITY, f64::INFINITY)
+        .ok_or_else(|| FeError::InvalidModel(format!("{test} (rolling): too few increments for the steady fit")))?;
+    // forces in the wheel's frame (heading +x, the rim does not steer): as measured
+    let tail_s = &samples[from.min(n.saturating_sub(2))..];
+    let half_length = tail_s.iter().map(|s| 0.5 * (s.x_front - s.x_rear)).sum::<f64>() / tail_s.len() as f64;
+    let sinkage = tail_s.iter().map(|s| s.sinkage).sum::<f64>() / tail_s.len() as f64;
+    let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
+    Ok(Roll {
+        fx: mean(&col(1)),
+        fy: mean(&col(2)),
+        fz: mean(&col(3)) - w0,
+        mz: mean(&col(4)),
+        dtheta_dx,
+        half_length,
+        sinkage,
+        history: hist,
+        stats,
+    })
+}
+
+fn roll_curves(res: &mut VirtualTestResult, label: &str, c: &Roll) {
+    let pts = |k: usize| -> Vec<(f64, f64)> { c.history.iter().map(|h| (h[0], h[k])).collect() };
+    res.curves.push(curve(&format!("{label}: Fx vs travel"), "travel_m", "fx_N", &pts(1)));
+    res.curves.push(curve(&format!("{label}: Fz vs travel"), "travel_m", "fz_N", &pts(3)));
+    res.curves.push(curve(&format!("{label}: rolled angle vs travel"), "travel_m", "theta_rad", &pts(5)));
+}
+
+fn solver_text(opts: &TestOptions) -> String {
+    let (travel, n) = roll_plan(opts.fidelity);
+    format!(
+        "quasi-static Lagrangian rolling (static Newton, line search, cutback, tolerance {:.0e}): the hub towed {travel} m in {n} increments over the soil strip, rim free to spin (torque-controlled), suspension spring {SUSPENSION:.0e} N/m pressed to the load ±{:.0} %; steady values fitted over the last {:.0} % of the travel; node-to-segment contact, Coulomb friction",
+        tolerance(opts.fidelity),
+        LOAD_TOL * 100.0,
+        STEADY_FRACTION * 100.0
+    )
+}
+
+/// Traction test on soil (see the module documentation): `kk_soil`, `a_soil`, `rr_soil`,
+/// `fr_soil`.
+pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+    const TEST: &str = "traction-soil";
+    let t0 = std::time::Instant::now();
+    let speed = ScenarioConfig::default().traction.speed;
+    let fr = torque_fractions(opts.fidelity);
+    let mut rolls = Vec::new();
+    for &c in &fr {
+        let case = RollCase { torque: c * opts.load * tire.r0, alpha: 0.0, half: true };
+        let name = format!("{TEST}, torque {:.0} N m", case.torque);
+        let r = roll_case(tire, soil, model, opts, &case, &name)?;
+        progress(opts, TEST, &format!("torque {:.0} N m: Fx {:.0} N, Fz {:.0} N, dθ/dx {:.4} rad/m, half-length {:.3} m ({:.1} s)", case.torque, r.fx, r.fz, r.dtheta_dx, r.half_length, r.stats.wall_time_s));
+        rolls.push(r);
+    }
+    let free = &rolls[0];
+    if !(free.dtheta_dx > 0.0) {
+        return Err(FeError::InvalidModel(format!("{TEST} (free rolling): the wheel did not roll forward (dθ/dx = {:.4})", free.dtheta_dx)));
+    }
+    let rr = 1.0 / free.dtheta_dx;
+    let kappa: Vec<f64> = rolls.iter().map(|r| rr * r.dtheta_dx - 1.0).collect();
+    let fx: Vec<f64> = rolls.iter().map(|r| r.fx).collect();
+    let kk = if rolls.len() == 2 {
+        identify::secant(kappa[0], fx[0], kappa[1], fx[1])
+    } else {
+        identify::slope(&kappa, &fx, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: Fx(κ) fit failed")))?
+    };
+    let fr_soil = -free.fx / free.fz;
+    let mut res = new_result(TEST, &soil.name, opts.load);
+    res.values.push(("kk_soil".into(), kk));
+    res.values.push(("a_soil".into(), free.half_length));
+    res.values.push(("rr_soil".into(), rr));
+    res.values.push(("fr_soil".into(), fr_soil));
+    res.info.push(("kcx_soil_N_per_m".into(), kk / free.half_length));
+    res.info.push(("motion_resistance_free_rolling_N".into(), -free.fx));
+    res.info.push(("fz_free_rolling_N".into(), free.fz));
+    res.info.push(("sinkage_rolling_m".into(), free.sinkage));
+    res.info.push(("speed_m_per_s".into(), speed));
+    for (i, (r, k)) in rolls.iter().zip(&kappa).enumerate() {
+        res.info.push((format!("case{i}_torque_Nm"), fr[i] * opts.load * tire.r0));
+        res.info.push((format!("case{i}_kappa"), *k));
+        res.info.push((format!("case{i}_fx_N"), r.fx));
+        res.info.push((format!("case{i}_fz_N"), r.fz));
+    }
+    res.curves.push(curve("traction on soil: Fx(κ)", "kappa", "fx_N", &kappa.iter().copied().zip(fx.iter().copied()).collect::<Vec<_>>()));
+    let mut stats = RunStats::default();
+    for (i, r) in rolls.iter().enumerate() {
+        roll_curves(&mut res, &format!("case {i}"), r);
+        stats.add(&r.stats);
+    }
+    res.mesh = stats.mesh(opts.fidelity.name());
+    res.solver = solver_text(opts);
+    res.notes.push(format!(
+        "half model; free rolling (no torque) gives Rr,soil = dx/dθ = {rr:.4} m, fr,soil = −Fx/Fz, a_soil = half the projected contact length; driven cases with torques {:?} × Fz R0: κ = Rr dθ/dx − 1, kk,soil = slope of Fx(κ) through the free-rolling point",
+        fr
+    ));
+    res.notes.push(format!("quasi-static at the traction test's {speed:.2} m/s (the speed does not enter); soil {} ({}); {}", soil.name, model.name(), stats.summary()));
+    res.wall_time_s = t0.elapsed().as_secs_f64();
+    Ok(res)
+}
+
+/// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
+pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+    const TEST: &str = "steering-soil";
+    let t0 = std::time::Instant::now();
+    let angles: Vec<f64> = match opts.fidelity {
+        Fidelity::Quick => vec![0.0, 1.0],
+        Fidelity::Full => vec![0.0, 1.0, 4.0],
+    };
+    let mut rows = Vec::new();
+    let mut stats = RunStats::default();
+    let mut res = new_result(TEST, &soil.name, opts.load);
+    for &deg in &angles {
+        let case = RollCase { torque: 0.0, alpha: deg.to_radians(), half: false };
+        let r = roll_case(tire, soil, model, opts, &case, &format!("{TEST}, α {deg}°"))?;
+        progress(opts, TEST, &format!("α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N ({:.1} s)", r.fy, r.mz, r.fx, r.fz, r.stats.wall_time_s));
+        stats.add(&r.stats);
+        let pts: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[2])).collect();
+        res.curves.push(curve(&format!("steering on soil α {deg}°: Fy vs travel"), "travel_m", "fy_N", &pts));
+        rows.push((deg, r));
+    }
+    let a1 = rows[1].0.to_radians();
+    let kf = identify::secant(0.0, rows[0].1.fy, a1, rows[1].1.fy);
+    let km = -identify::secant(0.0, rows[0].1.mz, a1, rows[1].1.mz);
+    res.values.push(("kf_soil".into(), kf));
+    res.values.push(("km_soil".into(), km));
+    for (deg, r) in &rows {
+        res.info.push((format!("fy_at_{deg}deg_N"), r.fy));
+        res.info.push((format!("mz_at_{deg}deg_Nm"), r.mz));
+        res.info.push((format!("fz_at_{deg}deg_N"), r.fz));
+    }
+    if let Some(kl) = opts.kl {
+        res.values.push(("sigma_soil".into(), kf / kl));
+    }
+    let al: Vec<(f64, f64)> = rows.iter().map(|(d, r)| (d.to_radians(), r.fy)).collect();
+    let mzc: Vec<(f64, f64)> = rows.iter().map(|(d, r)| (d.to_radians(), r.mz)).collect();
+    res.curves.push(curve("Fy(α) on soil", "alpha_rad", "fy_N", &al));
+    res.curves.push(curve("Mz(α) on soil", "alpha_rad", "mz_Nm", &mzc));
+    res.mesh = stats.mesh(opts.fidelity.name());
+    res.solver = solver_text(opts);
+    res.notes.push(format!(
+        "full model, free rolling, hub towed along the direction of travel at α (x = s cos α, y = −s sin α); kf,soil, kM,soil = secants 0 → {}° of Fy and −Mz (steady means over the last {:.0} % of the travel), the α = 0 values from a straight roll; soil {} ({}); {}",
+        rows[1].0,
+        STEADY_FRACTION * 100.0,
+        soil.name,
+        model.name(),
+        stats.summary()
+    ));
+    res.wall_time_s = t0.elapsed().as_secs_f64();
+    Ok(res)
+}
