@@ -179,11 +179,13 @@ section! {
         speed: f64 = 10.0 / 3.6, "speed_m_per_s";
         /// Drum inertia over radius², kg: large, so the slip sweeps slowly through zero and the
         /// contact's relaxation (σκ/V) does not bias the slope.
-        equivalent_mass: f64 = 120e3, "equivalent_mass_kg";
+        /// (480 t: a stiff contact, kk/kbθ ≈ 1 as on the FE tire, needs a sweep this slow for
+        /// the slope to be within 2 %; 120 t biased it by 8 %.)
+        equivalent_mass: f64 = 480e3, "equivalent_mass_kg";
         /// Spin-up time, s.
         spin_up: f64 = 0.05, "spin_up_s";
         /// Run length, s.
-        duration: f64 = 40.0, "duration_s";
+        duration: f64 = 160.0, "duration_s";
         /// Slip band for the slope at zero (quadratic least squares over 0 < κ ≤ band).
         slip_band: f64 = 0.01, "slip_band";
     }
@@ -203,9 +205,9 @@ section! {
         /// Time to reach the tow speed from rest, s.
         tow_ramp: f64 = 5.0, "tow_ramp_s";
         /// Flywheel inertia on the wheel, kg m².
-        flywheel_inertia: f64 = 30e3, "flywheel_inertia_kg_m2";
+        flywheel_inertia: f64 = 120e3, "flywheel_inertia_kg_m2";
         /// Run length, s.
-        duration: f64 = 120.0, "duration_s";
+        duration: f64 = 480.0, "duration_s";
         /// Slip band for the slope at zero.
         slip_band: f64 = 0.01, "slip_band";
     }
