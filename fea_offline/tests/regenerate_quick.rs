@@ -163,7 +163,7 @@ fn quick_regeneration_report_has_every_figure() {
     let dir = o.results.join("report");
     let files = fea_offline::pipeline::report::write_report(&o.results.join("results.json"), &o.out, &dir).unwrap();
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
-    for needle in ["## Parameters on `rigid_road`", "## Parameters on `dense_sand`", "| `ktot_soil` |", "## Model-based fit", "load-deflection", "Fy(α)", "Mz(α)", "load-sinkage", "plate"] {
+    for needle in ["## Parameters on `rigid_road`", "## Parameters on `dense_sand`", "| `ktot_soil` |", "## Model-based fit", "load-deflection", "Fy(α)", "Mz(α)", "load-sinkage", "## Motion resistance"] {
         assert!(md.contains(needle), "report lacks `{needle}`");
     }
     // every figure the report links exists and is an SVG

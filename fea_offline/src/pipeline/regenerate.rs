@@ -380,11 +380,17 @@ fn build_set(
     let fb = |surface: &str, l: f64| -> Identified {
         let mut m = Identified::default();
         if let Ok(r) = fallback.resolve(surface, l) {
-            for (k, v) in ring_model::params::RigidParams::SPECS.iter().map(|s| s.key).zip(match r.surface {
-                ring_model::paramfile::SurfaceParams::Rigid(p) => p.to_array().to_vec(),
-                _ => Vec::new(),
-            }) {
-                m.set(k, v);
+            match r.surface {
+                ring_model::paramfile::SurfaceParams::Rigid(p) => {
+                    for (k, v) in ring_model::params::RigidParams::SPECS.iter().map(|s| s.key).zip(p.to_array()) {
+                        m.set(k, v);
+                    }
+                }
+                ring_model::paramfile::SurfaceParams::Soil(p, _, _) => {
+                    for (k, v) in ring_model::params::SoilParams::SPECS.iter().map(|s| s.key).zip(p.to_array()) {
+                        m.set(k, v);
+                    }
+                }
             }
         }
         m
@@ -407,7 +413,7 @@ fn build_set(
             let kbz = series_kbz(road)?;
             for ((s, _), m) in soil_cols.iter().zip(soils) {
                 let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.clone())?;
-                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8)?]));
+                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8, &fb(s, l))?.0]));
             }
             sb.build("regenerate").map_err(|e| e.to_string())
         };
@@ -449,7 +455,9 @@ fn build_set(
         let kbz = series_kbz(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.to_string())?;
-            cols.push(table::soil_group(m, &road, kbz, c, phi, 0.8)?);
+            let (g, n) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l))?;
+            cols.push(g);
+            notes.extend(n);
         }
     }
     b.tire = tire_cols;

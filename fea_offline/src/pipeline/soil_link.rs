@@ -3,7 +3,7 @@
 
 use crate::FeError;
 use crate::soil::{self, Soil, SoilModel};
-use crate::tire::{FeTire, Fidelity, TestOptions, VirtualTestResult};
+use crate::tire::{FeTire, TestOptions, VirtualTestResult};
 use std::sync::Arc;
 
 /// A test the pipeline runs.
@@ -15,14 +15,13 @@ pub fn cohesion_friction(soil: &str) -> Result<(f64, f64), String> {
     Ok((s.cohesion, s.friction_angle))
 }
 
-/// The tests on `soil` at a load (with `model`, or the soil file's `default_model`) that give the table's soil parameters: load–sinkage (ksoil),
-/// spindle lateral (kl,tot,soil, cl,soil), traction (kk,soil, a_soil, Rr,soil, fr,soil),
-/// steering (kf,soil, kM,soil).
+/// The tests on `soil` at a load (with `model`, or the soil file's `default_model`) that give
+/// the table's soil parameters: load–sinkage (ksoil), spindle lateral (kl,tot,soil, cl,soil).
 pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
-    let (a, b, c, d) = (s.clone(), s.clone(), s.clone(), s);
+    let (a, b) = (s.clone(), s);
     Ok(vec![
         (
             "load-sinkage",
@@ -33,38 +32,25 @@ pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'st
             }) as JobFn,
         ),
         ("spindle-lateral-soil", Box::new(move |tire: &FeTire, o: &TestOptions| soil::spindle_lateral_soil(tire, &b, model, o)) as JobFn),
-        ("traction-soil", Box::new(move |tire: &FeTire, o: &TestOptions| soil::traction_soil(tire, &c, model, o)) as JobFn),
-        ("steering-soil", Box::new(move |tire: &FeTire, o: &TestOptions| soil::steering_soil(tire, &d, model, o)) as JobFn),
+        // traction and steering on soil (soil::traction_soil, soil::steering_soil) do not
+        // converge yet (SOIL.md): their keys come from the corrected set (table::SOIL_ROLLING_KEYS)
     ])
 }
 
-/// The soil survey, independent of the table's loads: the 15 cm plate pressure–sinkage test
-/// (against the Bekker curve) and the motion resistance at the thesis's 1.5 bar, 6 kN, 25 km/h.
+/// The soil survey, independent of the table's loads: the motion resistance at the thesis's
+/// 1.5 bar, 6 kN, 25 km/h. (The 15 cm plate test to 150 mm, `soil::plate::plate_test`, takes
+/// longer than a whole Quick regeneration, SOIL.md; it is not part of it.)
 pub fn survey_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
-    let (a, b) = (s.clone(), s);
-    Ok(vec![
-        (
-            "plate",
-            Box::new(move |_tire: &FeTire, o: &TestOptions| {
-                let po = match o.fidelity {
-                    Fidelity::Quick => soil::plate::PlateOptions::quick(),
-                    Fidelity::Full => soil::plate::PlateOptions::full(),
-                };
-                let mut r = soil::plate::plate_test(&a, model, &po, o.fidelity.name())?;
-                r.load = o.load;
-                Ok(r)
-            }) as JobFn,
-        ),
-        (
-            "motion-resistance",
-            Box::new(move |tire: &FeTire, o: &TestOptions| {
-                let mut r = soil::motion_resistance(tire, &b, model, o)?;
-                r.load = o.load;
-                Ok(r)
-            }) as JobFn,
-        ),
-    ])
+    let a = s;
+    Ok(vec![(
+        "motion-resistance",
+        Box::new(move |tire: &FeTire, o: &TestOptions| {
+            let mut r = soil::motion_resistance(tire, &a, model, o)?;
+            r.load = o.load;
+            Ok(r)
+        }) as JobFn,
+    )])
 }

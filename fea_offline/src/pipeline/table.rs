@@ -106,15 +106,42 @@ pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<
     Ok((v, notes))
 }
 
-/// One load's soil group (`type = "soil"`): soil results plus the road's kl, kbz, kvr.
-pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64) -> Result<Vec<(String, f64)>, String> {
+/// The soil keys that come from the rolling tests on soil (traction, steering). Those FE tests
+/// do not converge yet (SOIL.md); until they do, the table takes these keys from the corrected
+/// thesis set's soil group and says so.
+pub const SOIL_ROLLING_KEYS: [(&str, &str); 6] = [
+    ("kk_soil", "the traction test on soil"),
+    ("a_soil", "the traction test on soil (contact length)"),
+    ("fr_soil", "the traction test on soil"),
+    ("rr_soil", "the traction test on soil"),
+    ("kf_soil", "the steering test on soil"),
+    ("km_soil", "the steering test on soil"),
+];
+
+/// One load's soil group (`type = "soil"`): soil results plus the road's kl, kbz, kvr; the keys
+/// of [`SOIL_ROLLING_KEYS`] the FE did not give from `fallback` (notes say which).
+pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
+    let mut notes = Vec::new();
+    let mut take = |k: &str, what: &str| -> Result<f64, String> {
+        match soil.get(k) {
+            Some(x) => Ok(x),
+            None => {
+                let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
+                notes.push(format!("{k} ({what}) is not from the FE (the quasi-static rolling on soil does not converge yet, SOIL.md); kept from the corrected thesis set: {x}"));
+                Ok(x)
+            }
+        }
+    };
     let ksoil = need(soil, "ksoil", "the load-sinkage test")?;
     let kvr = need(road, "kvr", "the tread-only test")?;
     let kl = need(road, "kl", "the spindle lateral test on road")?;
     let klts = need(soil, "kl_tot_soil", "the spindle lateral test on soil")?;
-    let kks = need(soil, "kk_soil", "the traction test on soil")?;
-    let a_s = need(soil, "a_soil", "the traction test on soil (contact length)")?;
-    let kfs = need(soil, "kf_soil", "the steering test on soil")?;
+    let kks = take("kk_soil", SOIL_ROLLING_KEYS[0].1)?;
+    let a_s = take("a_soil", SOIL_ROLLING_KEYS[1].1)?;
+    let frs = take("fr_soil", SOIL_ROLLING_KEYS[2].1)?;
+    let rrs = take("rr_soil", SOIL_ROLLING_KEYS[3].1)?;
+    let kfs = take("kf_soil", SOIL_ROLLING_KEYS[4].1)?;
+    let kms = take("km_soil", SOIL_ROLLING_KEYS[5].1)?;
     let kls = series_remainder(klts, kl);
     if !kls.is_finite() {
         return Err(format!("kl,tot,soil {klts:.0} N/m is not softer than kl {kl:.0} N/m: no soil spring kl,soil can be in series"));
@@ -126,20 +153,20 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
         ("kk_soil".to_string(), kks),
         ("kcx_soil".to_string(), kks / a_s),
         ("a_soil".to_string(), a_s),
-        ("fr_soil".to_string(), need(soil, "fr_soil", "the traction test on soil")?),
-        ("rr_soil".to_string(), need(soil, "rr_soil", "the traction test on soil")?),
+        ("fr_soil".to_string(), frs),
+        ("rr_soil".to_string(), rrs),
         ("kl_tot_soil".to_string(), klts),
         ("kl_soil".to_string(), kls),
         ("cl_soil".to_string(), need(soil, "cl_soil", "the spindle lateral test on soil")?),
         ("kf_soil".to_string(), kfs),
-        ("km_soil".to_string(), need(soil, "km_soil", "the steering test on soil")?),
+        ("km_soil".to_string(), kms),
         ("sigma_soil".to_string(), kfs / klts),
         ("cohesion".to_string(), cohesion),
         ("friction_angle".to_string(), friction_angle),
     ];
     let _ = series;
     v.retain(|(_, x)| x.is_finite());
-    Ok(v)
+    Ok((v, notes))
 }
 
 /// A builder for the whole set.

@@ -9,11 +9,12 @@
 //! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
 //! the rig already has the towing spring, and a moving block would need every soil boundary
 //! condition to translate. The rim is a rigid body free to spin about the axle (free rolling:
-//! no torque; driven: a constant torque), free vertically on a soft suspension spring from a
-//! driven node (the suspension keeps the vertical tangent positive through the soil's limit
-//! load; the node is lowered until the soil carries the test load ±`LOAD_TOL`), towed in x
-//! through a stiff spring from a node moved at the towing speed. Pseudo-time: t 0 → 1 gravity,
-//! then one stage per suspension step to the load, then the roll in increments of travel.
+//! no torque; driven: a constant torque), held vertically by the stiff spring of
+//! `sinkage::Z_STIFFNESS` from a driven node (displacement control: the node is lowered until
+//! the soil carries the test load ±`LOAD_TOL`, `press_to_load`, and the hub height is then kept
+//! during the roll, as the road rolling tests do), towed in x through a stiff spring from a
+//! node moved at the towing speed. Pseudo-time: t 0 → 1 gravity, then one stage per pressing
+//! step, then the roll in increments of travel.
 //! Quasi-static: no inertia, rate-independent soil; the speed sets only the kinematics.
 //!
 //! Measured over the last `STEADY_FRACTION` of the roll (least squares against the travel):
