@@ -127,7 +127,7 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
             Some(x) => Ok(x),
             None => {
                 let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
-                notes.push(format!("{k} ({what}) is not from the FE (the quasi-static rolling on soil does not converge yet, SOIL.md); kept from the corrected thesis set: {x}"));
+                notes.push(format!("{k} ({what}) is not from the FE (that FE test on soil does not converge yet, SOIL.md); kept from the corrected thesis set: {x}"));
                 Ok(x)
             }
         }
@@ -135,7 +135,18 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
     let ksoil = need(soil, "ksoil", "the load-sinkage test")?;
     let kvr = need(road, "kvr", "the tread-only test")?;
     let kl = need(road, "kl", "the spindle lateral test on road")?;
-    let klts = need(soil, "kl_tot_soil", "the spindle lateral test on soil")?;
+    let mut extra = Vec::new();
+    // kl,tot,soil and cl,soil from the spindle lateral test on soil; while that test does not
+    // converge (SOIL.md) the corrected set's soil spring kl,soil in series with the FE tire's kl
+    let klts = match soil.get("kl_tot_soil") {
+        Some(x) => x,
+        None => {
+            let kls = fallback.get("kl_soil").ok_or("no `kl_tot_soil` from the spindle lateral test on soil and no kl_soil to fall back on")?;
+            let x = series(kl, kls);
+            extra.push(format!("kl_tot_soil (the spindle lateral test on soil) is not from the FE (that test does not converge yet, SOIL.md): the corrected thesis set's soil spring kl_soil = {kls} N/m in series with the FE tire's kl"));
+            x
+        }
+    };
     let kks = take("kk_soil", SOIL_ROLLING_KEYS[0].1)?;
     let a_s = take("a_soil", SOIL_ROLLING_KEYS[1].1)?;
     let frs = take("fr_soil", SOIL_ROLLING_KEYS[2].1)?;
@@ -157,15 +168,15 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
         ("rr_soil".to_string(), rrs),
         ("kl_tot_soil".to_string(), klts),
         ("kl_soil".to_string(), kls),
-        ("cl_soil".to_string(), need(soil, "cl_soil", "the spindle lateral test on soil")?),
+        ("cl_soil".to_string(), take("cl_soil", "the spindle lateral test on soil")?),
         ("kf_soil".to_string(), kfs),
         ("km_soil".to_string(), kms),
         ("sigma_soil".to_string(), kfs / klts),
         ("cohesion".to_string(), cohesion),
         ("friction_angle".to_string(), friction_angle),
     ];
-    let _ = series;
     v.retain(|(_, x)| x.is_finite());
+    notes.extend(extra);
     Ok((v, notes))
 }
 
