@@ -212,6 +212,16 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         "rhd_315_80r22_5_thesis.toml",
         include_str!("../../param_sets/rhd_315_80r22_5_thesis.toml"),
     ),
+    (
+        "rhd_315_80r22_5_fe",
+        "rhd_315_80r22_5_fe.toml",
+        include_str!("../../param_sets/rhd_315_80r22_5_fe.toml"),
+    ),
+    (
+        "rhd_315_80r22_5_fe_thesis_method",
+        "rhd_315_80r22_5_fe_thesis_method.toml",
+        include_str!("../../param_sets/rhd_315_80r22_5_fe_thesis_method.toml"),
+    ),
 ];
 
 /// Name of the default set (embedded, used when no file is given).
