@@ -75,7 +75,12 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let (t, c) = (set_value(&rt, key), set_value(&rc, key));
             let d = c.filter(|c| *c != 0.0).map(|c| v / c - 1.0);
             let g = goal(key);
+            // a value the table took from the corrected set (the provenance notes say which)
+            let from_note = |key: &str| fe.provenance.iter().any(|(k, n)| k.starts_with("note_") && n.starts_with(&format!("{key} (")) && n.contains("not from the FE"));
+            // kl,soil is derived from kl,tot,soil
+            let borrowed = from_note(key) || (key == "kl_soil" && from_note("kl_tot_soil"));
             let verdict = match (d, g) {
+                _ if borrowed => "not from the FE (corrected set)".to_string(),
                 (Some(d), Some(g)) if d.abs() <= g => format!("within {:.0} %", g * 100.0),
                 (Some(_), Some(g)) => format!("**beyond {:.0} %**", g * 100.0),
                 _ => String::new(),

@@ -98,7 +98,7 @@ pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<
             Some(x) => v.push((k.to_string(), x)),
             None => {
                 let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from the FE and none to fall back on"))?;
-                notes.push(format!("{k} ({what}) is not obtainable from the quasi-static FE rolling; kept from the corrected thesis set: {x}"));
+                notes.push(format!("{k} ({what}) is not from the FE (the quasi-static FE rolling has no hysteresis); kept from the corrected thesis set: {x}"));
                 v.push((k.to_string(), x));
             }
         }
