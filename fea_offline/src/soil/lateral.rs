@@ -220,17 +220,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         "cl_soil = ξ · 2 mtot ωn (FreeVibration::damping, as the road spindle test) from the first two troughs after release measured from the post-release equilibrium y_eq = {:.3} mm ({eq_how}); the plastic soil keeps a residual offset",
         y_eq * 1e3
     ));
-    res.notes.push(format!(
-        "soil {} ({}), full model, block {:.2}×{:.2}×{:.2} m, h = {:.0} mm graded ×{}; {}",
-        soil.name,
-        model.name(),
-        spec.block.x[1] - spec.block.x[0],
-        2.0 * spec.block.half_width,
-        spec.block.depth,
-        spec.block.h_fine * 1e3,
-        spec.block.growth,
-        stats.summary()
-    ));
+    res.notes.push(super::sinkage::block_note(soil, model, "full model", &spec.block, &stats));
     res.wall_time_s = stats.wall_time_s;
     Ok(res)
 }

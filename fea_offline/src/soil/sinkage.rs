@@ -319,22 +319,27 @@ pub fn load_sinkage(
         vertical.kvr / 1e3,
         vertical.source
     ));
-    res.notes.push(format!(
-        "soil {} ({}), half model (mid-plane symmetry), block {:.2}×{:.2}×{:.2} m, h = {:.0} mm graded ×{}; {}",
-        soil.name,
-        model.name(),
-        spec.block.x[1] - spec.block.x[0],
-        2.0 * spec.block.half_width,
-        spec.block.depth,
-        spec.block.h_fine * 1e3,
-        spec.block.growth,
-        stats.summary()
-    ));
+    res.notes.push(super::sinkage::block_note(soil, model, "half model (mid-plane symmetry)", &spec.block, &stats));
     if let Some(m) = &stopped {
         res.notes.push(m.clone());
     }
     res.wall_time_s = stats.wall_time_s;
     Ok(res)
+}
+
+/// The note describing a tire-on-soil run's soil, model and block.
+pub fn block_note(soil: &Soil, model: SoilModel, what: &str, block: &BlockSpec, stats: &RunStats) -> String {
+    format!(
+        "soil {} ({}), {what}, block {:.2}×{:.2}×{:.2} m, h = {:.0} mm graded ×{}; {}",
+        soil.name,
+        model.name(),
+        block.x[1] - block.x[0],
+        2.0 * block.half_width,
+        block.depth,
+        block.h_fine * 1e3,
+        block.growth,
+        stats.summary()
+    )
 }
 
 /// x at which the table `(x, y)` (y increasing along it) reaches `y`.
