@@ -215,7 +215,8 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let file = figs.join(format!("{}_{}_{:.0}N_{i}.svg", test, surface, load));
             plot(&file, &format!("{test} on {surface}, {load:.0} N"), x, cs)?;
             let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
-            let _ = writeln!(out, "\n![{test} {x}]({rel})");
+            let names: Vec<&str> = cs.iter().filter_map(|c| c["name"].as_str()).collect();
+            let _ = writeln!(out, "\n![{test}: {}]({rel})\n\n*{}* (against `{x}`)", names.join("; "), names.join("; "));
             written.push(file);
         }
         let vtk: Vec<String> = r["vtk"].as_array().into_iter().flatten().filter_map(|v| v.as_str().map(|s| format!("`{s}`"))).collect();
