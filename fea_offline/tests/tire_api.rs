@@ -33,7 +33,7 @@ fn dev_load_deflection_unfitted() {
     eprintln!("r0 {:.5} width {:.5} mass {:.2}", tire.r0, tire.section_width, tire.masses.total);
     let mut o = TestOptions::new(18911.0, fid);
     o.verbose = true;
-    o.out_dir = Some("/tmp/tire_dev".into());
+    o.out_dir = Some(std::env::temp_dir().join("tire_dev"));
     let r = load_deflection(&tire, &o).unwrap();
     eprintln!("{:?}\n{:?}\n{:?}\n{:.1} s", r.values, r.info, r.mesh, r.wall_time_s);
     for n in &r.notes { eprintln!("{n}"); }
@@ -106,7 +106,7 @@ fn dev_run() {
     let tire = FeTire::build(&d, d.inflation_pressure, fid).unwrap();
     let mut o = TestOptions::new(18911.0, fid);
     o.verbose = true;
-    o.out_dir = Some("/tmp/tire_dev".into());
+    o.out_dir = Some(std::env::temp_dir().join("tire_dev"));
     let which = std::env::var("TEST").unwrap();
     for name in which.split(',') {
         let r = match name {

@@ -514,6 +514,16 @@ fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResu
     p
 }
 
+/// A VTK path as written in results.json: from its `vtk/` directory on (relative to the
+/// results directory, so that the file names no machine's path).
+fn results_relative(p: &Path) -> String {
+    let parts: Vec<_> = p.components().collect();
+    match parts.iter().rposition(|c| c.as_os_str() == "vtk") {
+        Some(i) => parts[i..].iter().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/"),
+        None => p.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default(),
+    }
+}
+
 /// results.json, the target histories (for `ringsim identify --fit --targets`) and the curves.
 fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutcome], tire_digest: &str) -> Result<Vec<PathBuf>, String> {
     use serde_json::{Value, json};
@@ -537,7 +547,7 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
             "info": r.info.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
             "curves": r.curves.iter().map(|c| json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
                 "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()})).collect::<Vec<_>>(),
-            "vtk": r.vtk.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+            "vtk": r.vtk.iter().map(|p| results_relative(p)).collect::<Vec<_>>(),
             "mesh": {"fidelity": r.mesh.fidelity, "nodes": r.mesh.nodes, "elements": r.mesh.elements, "equations": r.mesh.equations},
             "solver": r.solver, "wall_time_s": r.wall_time_s, "notes": r.notes, "targets": target_files, "commit": r.commit,
         }));

@@ -221,7 +221,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
         let vtk: Vec<String> = r["vtk"].as_array().into_iter().flatten().filter_map(|v| v.as_str().map(|s| format!("`{s}`"))).collect();
         if !vtk.is_empty() {
-            let _ = writeln!(out, "\nVTK (ParaView): {}", vtk.join(", "));
+            let _ = writeln!(out, "\nVTK (ParaView; in the run's results directory): {}", vtk.join(", "));
         }
         let _ = writeln!(out);
     }

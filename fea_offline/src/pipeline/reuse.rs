@@ -68,9 +68,10 @@ pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str) -> 
         };
         v.solver = s("solver");
         v.wall_time_s = r["wall_time_s"].as_f64().unwrap_or(f64::NAN);
-        v.notes = r["notes"].as_array().into_iter().flatten().filter_map(|n| n.as_str().map(Into::into)).collect();
+        // an earlier reuse's note is replaced by this one
+        v.notes = r["notes"].as_array().into_iter().flatten().filter_map(|n| n.as_str()).filter(|n| !n.starts_with("reused from")).map(Into::into).collect();
         v.commit = r["commit"].as_str().map(Into::into);
-        v.notes.push(format!("reused from {} (regenerate --reuse)", dir.display()));
+        v.notes.push("reused from an earlier run (regenerate --reuse; its commit is the test's)".into());
         for t in r["targets"].as_array().into_iter().flatten() {
             let (Some(name), Some(f)) = (t["test"].as_str(), t["file"].as_str()) else { continue };
             let test = FitTest::from_name(name).ok_or_else(|| format!("--reuse {}: unknown target test `{name}`", file.display()))?;

@@ -69,10 +69,10 @@ mod tests {
 
     #[test]
     fn the_forms_masters_use() {
-        assert_eq!(resource_path("file:///tmp/a%20b/resources").unwrap(), PathBuf::from("/tmp/a b/resources"));
-        assert_eq!(resource_path("file:/tmp/x/resources/").unwrap(), PathBuf::from("/tmp/x/resources/"));
-        assert_eq!(resource_path("FILE://localhost/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
-        assert_eq!(resource_path("file:///tmp/%C3%A9t%C3%A9").unwrap(), PathBuf::from("/tmp/été"));
+        assert_eq!(resource_path("file:///models/a%20b/resources").unwrap(), PathBuf::from("/models/a b/resources"));
+        assert_eq!(resource_path("file:/models/x/resources/").unwrap(), PathBuf::from("/models/x/resources/"));
+        assert_eq!(resource_path("FILE://localhost/models/x").unwrap(), PathBuf::from("/models/x"));
+        assert_eq!(resource_path("file:///models/%C3%A9t%C3%A9").unwrap(), PathBuf::from("/models/été"));
         assert!(resource_path("http://example.org/r").is_err());
         assert!(resource_path("file://server/share").is_err());
         assert!(resource_path("file:relative/path").is_err());
