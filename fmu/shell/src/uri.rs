@@ -76,6 +76,6 @@ mod tests {
         assert!(resource_path("http://example.org/r").is_err());
         assert!(resource_path("file://server/share").is_err());
         assert!(resource_path("file:relative/path").is_err());
-        assert!(resource_path("file:///tmp/%zz").is_err());
+        assert!(resource_path("file:///models/%zz").is_err());
     }
 }
