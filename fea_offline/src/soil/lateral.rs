@@ -55,25 +55,17 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: 15.0, window_behind_deg: 15.0, ..Default::default() })?;
     let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
     let mtot = ma + mb;
+    let block = block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], false);
+    let freedom = RimFreedom {
+        tow_y: Some(Amplitude::Table(vec![(0.0, 0.0)])),
+        mass: ma,
+        tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
+        z_stiffness: SUSPENSION,
+        ..Default::default()
+    };
     let spec = RigSpec {
-        block: block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], false),
-        freedom: RimFreedom {
-            tow_y: Some(Amplitude::Table(vec![(0.0, 0.0)])),
-            mass: ma,
-            tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
-            z_stiffness: SUSPENSION,
-            ..Default::default()
-        },
-        load: 0.0,
-        load_amplitude: Amplitude::Constant,
         lateral: force,
-        lateral_amplitude: Amplitude::Constant,
-        torque: 0.0,
-        torque_amplitude: Amplitude::Constant,
-        tire_gravity: true,
-        search_depth: 0.03,
-        soil_slave: false,
-        sidewall_contact: rig::sidewall_contact(),
+        ..RigSpec::new(block, freedom)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
     let body = r.info.body;

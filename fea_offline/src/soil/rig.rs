@@ -221,6 +221,28 @@ pub struct RigSpec {
     pub sidewall_contact: bool,
 }
 
+impl RigSpec {
+    /// A rig on `block` with the rim moving as `freedom` and no spindle force, lateral force or
+    /// torque; gravity on the tire too; the tire's nodes as the contact slaves (with the
+    /// sidewall faces as `sidewall_contact()` says), 30 mm search depth.
+    pub fn new(block: BlockSpec, freedom: RimFreedom) -> Self {
+        RigSpec {
+            block,
+            freedom,
+            load: 0.0,
+            load_amplitude: Amplitude::Constant,
+            lateral: 0.0,
+            lateral_amplitude: Amplitude::Constant,
+            torque: 0.0,
+            torque_amplitude: Amplitude::Constant,
+            tire_gravity: true,
+            search_depth: 0.03,
+            soil_slave: false,
+            sidewall_contact: sidewall_contact(),
+        }
+    }
+}
+
 /// Builds the rig: `t3` (optionally halved), the soil block under it, supports, gravity, rim
 /// body, springs, loads and contact; the state starts at the inflated tire.
 pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Result<SoilRig> {

@@ -128,25 +128,13 @@ pub fn load_sinkage(
     let tol = tolerance(opts.fidelity);
     // the patch on soft soil is long: the fine hoop window extended 15° both ways (±51°)
     let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: 15.0, window_behind_deg: 15.0, ..Default::default() })?;
-    let spec = RigSpec {
-        block: block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true),
-        freedom: RimFreedom {
-            mass: tire.desc.rim_mass,
-            tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
-            z_stiffness: Z_STIFFNESS,
-            ..Default::default()
-        },
-        load: 0.0,
-        load_amplitude: Amplitude::Constant,
-        lateral: 0.0,
-        lateral_amplitude: Amplitude::Constant,
-        torque: 0.0,
-        torque_amplitude: Amplitude::Constant,
-        tire_gravity: true,
-        search_depth: 0.03,
-        soil_slave: false,
-        sidewall_contact: rig::sidewall_contact(),
+    let freedom = RimFreedom {
+        mass: tire.desc.rim_mass,
+        tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
+        z_stiffness: Z_STIFFNESS,
+        ..Default::default()
     };
+    let spec = RigSpec::new(block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true), freedom);
     let mut r = rig::build(&t3, soil, model, &spec)?;
     let drv = r
         .sim

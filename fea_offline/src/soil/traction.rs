@@ -158,28 +158,20 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     if steer {
         block.half_width_fine = block.half_width_fine.max(0.22 + y_end.abs());
     }
+    let freedom = RimFreedom {
+        tow_x: Some(Amplitude::Table(vec![(0.0, 0.0)])),
+        tow_y: if steer { Some(Amplitude::Table(vec![(0.0, 0.0)])) } else { None },
+        tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
+        z_stiffness: super::sinkage::Z_STIFFNESS,
+        spin: true,
+        mass: tire.desc.rim_mass,
+        inertia: 0.0,
+        free_y: false,
+    };
     let spec = RigSpec {
-        block,
-        freedom: RimFreedom {
-            tow_x: Some(Amplitude::Table(vec![(0.0, 0.0)])),
-            tow_y: if steer { Some(Amplitude::Table(vec![(0.0, 0.0)])) } else { None },
-            tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
-            z_stiffness: super::sinkage::Z_STIFFNESS,
-            spin: true,
-            mass: tire.desc.rim_mass,
-            inertia: 0.0,
-            free_y: false,
-        },
-        load: 0.0,
-        load_amplitude: Amplitude::Constant,
-        lateral: 0.0,
-        lateral_amplitude: Amplitude::Constant,
         torque: case.torque,
         torque_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (1.0 + 1e-9, 0.0)]),
-        tire_gravity: true,
-        search_depth: 0.03,
-        soil_slave: false,
-        sidewall_contact: rig::sidewall_contact(),
+        ..RigSpec::new(block, freedom)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
     settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;
