@@ -410,7 +410,7 @@ fn build_set(
             sb.tire.push(table::tire_group(road, &rim, desc.geometry.tread_width)?);
             let (rg, _) = table::rigid_group(road, 0.8, &fb("rigid_road", l))?;
             sb.surfaces.push(("rigid_road".into(), None, vec![rg]));
-            let kbz = series_kbz(road)?;
+            let kbz = table::kbz_of(road)?;
             for ((s, _), m) in soil_cols.iter().zip(soils) {
                 let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.clone())?;
                 sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8, &fb(s, l))?.0]));
@@ -452,7 +452,7 @@ fn build_set(
         let (rg, n) = table::rigid_group(&road, 0.8, &fb("rigid_road", l))?;
         road_cols.push(rg);
         notes.extend(n);
-        let kbz = series_kbz(&road)?;
+        let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.to_string())?;
             let (g, n) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l))?;
@@ -472,11 +472,6 @@ fn build_set(
     Ok((set, fits))
 }
 
-fn series_kbz(road: &Identified) -> Result<f64, String> {
-    let ktot = road.get("ktot").ok_or("no ktot")?;
-    let kvr = road.get("kvr").ok_or("no kvr")?;
-    Ok(ring_model::identify::series_remainder(ktot, kvr))
-}
 
 fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResult], method: Method, notes: &[String]) -> Vec<(String, String)> {
     let mut p = vec![

@@ -17,14 +17,21 @@ fn need(map: &Identified, key: &str, what: &str) -> Result<f64, String> {
     map.get(key).ok_or_else(|| format!("no `{key}` from {what}: that test did not run or did not identify it"))
 }
 
-/// One load's tire group (`[tire]`), from the rigid-road results.
-pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(String, f64)>, String> {
+/// The sidewall's radial spring `kbz = ktot ⊖ kvr` (ring_model.md) from the road results.
+pub fn kbz_of(road: &Identified) -> Result<f64, String> {
     let ktot = need(road, "ktot", "the load-deflection test")?;
     let kvr = need(road, "kvr", "the tread-only test")?;
     let kbz = series_remainder(ktot, kvr);
     if !kbz.is_finite() {
         return Err(format!("kvr {kvr:.0} N/m is not stiffer than ktot {ktot:.0} N/m: no sidewall spring kbz can be in series"));
     }
+    Ok(kbz)
+}
+
+/// One load's tire group (`[tire]`), from the rigid-road results.
+pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(String, f64)>, String> {
+    let kvr = need(road, "kvr", "the tread-only test")?;
+    let kbz = kbz_of(road)?;
     let cbz = match road.get("cbz") {
         Some(c) => c,
         None => {
