@@ -141,20 +141,30 @@ fn quick_regeneration_identifies_physical_values() {
     let gs = |k: &str| vt::set_value(&sand, k).unwrap_or_else(|| panic!("no {k}"));
     assert!(gs("ktot_soil") < ktot);
     assert!(gs("kl_tot_soil") < get("kl"));
-    // every damper is positive and the fit reproduces the FE responses better than the thesis
-    // method on each test (its objective; both start from the same stiffnesses)
+    // every fitted value is positive; the fitted ring model's free responses decay as the FE
+    // tire's (within issue 6's 10 %, every test the fit used), and its drop bounces at the FE's
+    // frequency (within 5 %: the vertical split is fitted). The other tests' frequencies are
+    // reported, not asserted: no fitted parameter moves them (the spindle's is −8.5 % at Quick,
+    // the closing note of issue 6 says why).
     for f in &out.fits {
         for p in &f.result.parameters {
             assert!(p.fitted > 0.0 && p.fitted.is_finite(), "{} {}", p.key, p.fitted);
         }
-        for r in &f.result.residuals {
-            assert!(r.fitted <= r.thesis_method * 1.0001, "{:?} on {}: fitted {} thesis {}", r.test, r.surface, r.fitted, r.thesis_method);
-        }
-        // issue 6's measure, reported (not asserted at Quick fidelity): drop and spindle
-        for m in f.matches.iter().filter(|m| matches!(m.test, FitTest::Drop | FitTest::SpindleLateral)) {
+        assert!(f.result.parameters.iter().any(|p| p.key == ring_model::fit::VERTICAL_SPLIT), "the vertical split is fitted");
+        for m in f.matches.iter().filter(|m| m.test != FitTest::TreadDrop) {
             eprintln!("{:?} on {}: FE {:?} thesis {:?} fitted {:?}", m.test, m.surface, m.target, m.thesis_method, m.fitted);
+            let (fe, fit) = (m.target.unwrap(), m.fitted.unwrap());
+            let (df, dd) = (fit.frequency_hz / fe.frequency_hz - 1.0, fit.decay_ratio / fe.decay_ratio - 1.0);
+            assert!(dd.abs() < 0.10, "{:?} on {}: decay {} vs FE {}", m.test, m.surface, fit.decay_ratio, fe.decay_ratio);
+            if m.test == FitTest::Drop {
+                assert!(df.abs() < 0.05, "drop: {} Hz vs FE {} Hz", fit.frequency_hz, fe.frequency_hz);
+            }
         }
     }
+    // the split keeps ktot: kbz ⊕ kvr of the fitted table is the thesis-method table's
+    let thesis = out.other.resolve("rigid_road", LOAD).unwrap();
+    let kt = |r: &ring_model::paramfile::Resolved| ring_model::identify::series(vt::set_value(r, "kbz").unwrap(), vt::set_value(r, "kvr").unwrap());
+    assert!((kt(&road) / kt(&thesis) - 1.0).abs() < 1e-9);
 }
 
 #[test]

@@ -4,22 +4,24 @@
 //! The thesis identifies each damper with a single-mass formula; applied to a system that is a
 //! rigid ring (several coupled modes) the method is biased (README, "Identification bias"). Here the
 //! static stiffnesses stay as the static tests gave them and the dampers are found by least squares
-//! on the responses: for parameters θ (log-scaled, so they stay positive), residuals
-//! `r_k(θ) = (y_model,k(θ) − y_target,k) / rms_k` over each test's window, minimised by
-//! Levenberg–Marquardt (Marquardt's diagonal scaling, forward-difference Jacobian, 3 × 3 … n × n
-//! normal equations solved by Cholesky).
+//! on the responses, parameters θ log-scaled (so they stay positive), minimised by
+//! Levenberg–Marquardt (Marquardt's diagonal scaling, forward-difference Jacobian, n × n normal
+//! equations solved by Cholesky). Each test's residual is
+//!
+//! `r = [ (y_m(w(t_i)) − y(t_i)) / (rms √N) ]_i ⊕ [ 5 ln(τ_m/τ) ] ⊕ [ 3 ln(d_m/d) ]`
+//!
+//! with `w` the time warp that puts the model's period τ_m (from the crossings of the equilibrium)
+//! on the target's τ, `rms` the target's RMS deviation from its final value over the window (every
+//! test weighs the same whatever its units), and `d` the decay per period.
 //!
 //! | test | response | fitted parameters it informs |
 //! |---|---|---|
-//! | `tread-drop` | tread height | cvr |
-//! | `drop` | hub height | cbz = cbx (with cvr) |
+//! | `tread-drop` | tread height | cvr (not with the split) |
+//! | `drop` | hub height | cbz = cbx (with cvr); with [`VERTICAL_SPLIT`]: kvr/kbz at fixed ktot and cvr |
 //! | `rotation` | sidewall twist after release | cbθ |
 //! | `lateral` | belt lateral displacement after release | cby |
 //! | `tilt` | belt tilt after release | cbγ |
 //! | `spindle-lateral` | rim lateral displacement after release | cl (→ the contact damper c_cy), on soil cl,soil |
-//!
-//! Each test's residual is normalised by the RMS of its target's deviation from its final value, so
-//! every test weighs the same whatever its units.
 
 use crate::paramfile::{ParamSet, SurfaceTable};
 use crate::params::{RigidParams, SoilParams, TireParams};
@@ -211,6 +213,19 @@ pub fn parameters_for(targets: &[Target], contexts: &[Context]) -> Vec<&'static 
     out
 }
 
+/// [`parameters_for`] with the vertical split fitted ([`VERTICAL_SPLIT`]) when a rigid-road drop
+/// is among the targets: kvr (at fixed ktot) and cvr from the drop, cbz and cbx following cvr
+/// (so no `cbz` key); the tread drop then informs nothing.
+pub fn parameters_with_split(targets: &[Target], contexts: &[Context]) -> Vec<&'static str> {
+    let mut out = parameters_for(targets, contexts);
+    let road_drop = targets.iter().any(|t| t.test == FitTest::Drop && contexts.iter().find(|c| c.surface() == t.surface).is_some_and(|c| !c.model.on_soil()));
+    if road_drop {
+        out.retain(|k| *k != "cbz" && *k != "cvr");
+        out.splice(0..0, [VERTICAL_SPLIT, "cvr"]);
+    }
+    out
+}
+
 /// One fitted parameter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FittedParameter {
@@ -320,6 +335,42 @@ pub fn set_param(set: &mut ParamSet, key: &str, value: f64) -> bool {
     done
 }
 
+/// The fit key of the vertical split: fitting `kvr` keeps each load's ktot = kbz ⊕ kvr (the
+/// load–deflection test's) and moves the compliance between the sidewall (kbz) and the contact
+/// zone (kvr); see [`set_vertical_split`]. No static test of the whole tire sees that split: the
+/// thesis takes kvr from a tread band alone (the tread-only test), and MF-Swift takes kbz from
+/// the belt's vertical mode; here the drop test's bounce frequency decides it.
+pub const VERTICAL_SPLIT: &str = "kvr";
+
+/// Sets `kvr / kbz = ratio` at every load, keeping each load's `ktot = kbz ⊕ kvr`:
+/// `kvr = ktot (1 + ρ)`, `kbz = ktot (1 + 1/ρ)`. The sidewall dampers then follow the contact's
+/// loss factor, `cbz = cvr kbz / kvr`, `cbx = cvr kbx / kvr` (one rubber loss factor, as in the
+/// FE tire's Rayleigh damping; the drop test sees one decay, not three dampers). kbx stays.
+pub fn set_vertical_split(set: &mut ParamSet, ratio: f64) {
+    for p in &mut set.tire {
+        let ktot = crate::identify::series(p.kbz, p.kvr);
+        p.kvr = ktot * (1.0 + ratio);
+        p.kbz = ktot * (1.0 + 1.0 / ratio);
+        let loss = p.cvr / p.kvr;
+        p.cbz = loss * p.kbz;
+        p.cbx = loss * p.kbx;
+    }
+}
+
+/// `kvr / kbz` of `set` at its first load.
+fn vertical_ratio(set: &ParamSet) -> f64 {
+    set.tire.first().map_or(f64::NAN, |p| p.kvr / p.kbz)
+}
+
+/// `kvr / kbz` of `set` at its first load if its kvr were `kvr` (ktot kept); NaN if `kvr` is not
+/// stiffer than ktot.
+fn ratio_for_kvr(set: &ParamSet, kvr: f64) -> f64 {
+    set.tire.first().map_or(f64::NAN, |p| {
+        let kbz = crate::identify::series_remainder(crate::identify::series(p.kbz, p.kvr), kvr);
+        kvr / kbz
+    })
+}
+
 /// Linear interpolation of a history at `t`.
 fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
     if x <= t[0] {
@@ -333,25 +384,144 @@ fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
     y[i] + (x - t[i]) / (t[j] - t[i]) * (y[j] - y[i])
 }
 
-/// Residual vector of one target for the model of `ctx`, and its relative RMS.
-fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<f64, TestError> {
-    let report = target.test.run(ctx)?;
-    let (tm, ym) = (report.history.column("time_s").unwrap_or(&[]), report.history.column(target.test.channel()).unwrap_or(&[]));
-    if tm.is_empty() {
-        return Err(TestError::NoResult { test: "fit", reason: format!("{} has no `{}` history", target.test.name(), target.test.channel()) });
+/// Weight of a test's period term `ln(τ_model / τ_target)` in the residual (and of the drop's
+/// frequency term in the objective of the vertical split), per unit log ratio: a 5 % frequency
+/// error weighs as much as a 25 % RMS mismatch of the history's shape.
+const FREQUENCY_WEIGHT: f64 = 5.0;
+/// Weight of a test's decay term `ln(decay_model / decay_target)` (per period; and of the drop's
+/// first-two-peaks decay in the objective of the vertical split).
+const DECAY_WEIGHT: f64 = 3.0;
+
+/// A time warp that puts the target's first two peaks on the model's: from the window start to
+/// the first peak linearly, then `t_m = t_1,m + (t − t_1) τ_m/τ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Warp {
+    t0: f64,
+    target_t1: f64,
+    model_t1: f64,
+    scale: f64,
+}
+
+impl Warp {
+    /// From the first and third crossings of the equilibrium after the window start (one period)
+    /// of the target and the model. Crossings, not peaks: a multi-mode response has shoulders
+    /// near its peaks that turn into peaks as a damper moves, so the peak times jump, while the
+    /// crossings of the main oscillation move smoothly.
+    fn read(t0: f64, target: &[f64], model: &[f64]) -> Option<Self> {
+        match (target, model) {
+            ([a1, _, a3, ..], [b1, _, b3, ..]) => Some(Self { t0, target_t1: *a1, model_t1: *b1, scale: (b3 - b1) / (a3 - a1) }),
+            _ => None,
+        }
     }
+
+    /// The model's time that corresponds to the target's time `t`.
+    fn apply(&self, t: f64) -> f64 {
+        if t >= self.target_t1 {
+            self.model_t1 + (t - self.target_t1) * self.scale
+        } else if self.target_t1 > self.t0 + 1e-12 {
+            self.t0 + (t - self.t0) * (self.model_t1 - self.t0) / (self.target_t1 - self.t0)
+        } else {
+            t
+        }
+    }
+}
+
+/// Times at which a response crosses its equilibrium after `t0` (drops: their final height;
+/// release tests: zero), linearly interpolated, with a hysteresis band of 10 % of the largest
+/// excursion so that a ripple near the equilibrium is not a crossing.
+fn crossings(tg: &Target, t0: f64) -> Vec<f64> {
+    let eq = equilibrium(tg);
+    let i0 = tg.time.partition_point(|t| *t < t0);
+    let (t, x): (&[f64], Vec<f64>) = (&tg.time[i0..], tg.value[i0..].iter().map(|v| v - eq).collect());
+    let band = 0.1 * x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut out = Vec::new();
+    let mut state = 0.0f64;
+    let mut last_zero = None;
+    for i in 0..x.len() {
+        if i > 0 && (x[i - 1] <= 0.0) != (x[i] <= 0.0) {
+            last_zero = Some(t[i - 1] + (t[i] - t[i - 1]) * x[i - 1] / (x[i - 1] - x[i]));
+        }
+        if x[i].abs() > band && band > 0.0 {
+            let sign = x[i].signum();
+            if let Some(z) = last_zero.filter(|_| state != 0.0 && sign != state) {
+                out.push(z);
+            }
+            state = sign;
+        }
+    }
+    out
+}
+
+/// Decay per period from the crossings: the largest excursion between the first and second
+/// crossings over that between the third and fourth (the same sign; for a release test the
+/// first trough and the next), else from the window start to the first crossing over the second
+/// to the third. The maximum over an interval whose ends move smoothly moves smoothly, unlike a
+/// peak that a shoulder can overtake.
+fn lobe_decay(tg: &Target, t0: f64, cross: &[f64]) -> Option<f64> {
+    let eq = equilibrium(tg);
+    let lobe = |a: f64, b: f64| tg.time.iter().zip(&tg.value).filter(|(t, _)| **t >= a && **t <= b).fold(0.0f64, |m, (_, v)| m.max((v - eq).abs()));
+    let (first, second) = match cross {
+        [c1, c2, c3, c4, ..] => (lobe(*c1, *c2), lobe(*c3, *c4)),
+        [c1, c2, c3] => (lobe(t0, *c1), lobe(*c2, *c3)),
+        _ => return None,
+    };
+    (first > 0.0 && second > 0.0).then(|| second / first)
+}
+
+/// The equilibrium a response oscillates about: a drop's final height, zero for a release test.
+fn equilibrium(tg: &Target) -> f64 {
+    match tg.test {
+        FitTest::TreadDrop | FitTest::Drop => *tg.value.last().unwrap_or(&0.0),
+        _ => 0.0,
+    }
+}
+
+/// What one model run gives for one target.
+#[derive(Debug, Clone, Copy)]
+struct Reading {
+    /// Plain relative RMS of model − target over the window (no warp), what [`TestResidual`]
+    /// reports.
+    plain_rms: f64,
+}
+
+/// Runs the target's test on the model of `ctx`, pushes its residual to `out` and returns the
+/// [`Reading`]. The residual: (1) the shape — the model's history at the target's times mapped
+/// by the [`Warp`] that puts the model's period on the target's, minus the target, relative to
+/// the target's RMS deviation from its final value, over the window; (2) the period,
+/// `w_f ln(τ_m/τ)` (from the crossings; `w_f` if the model has none); (3) the decay per period,
+/// `w_d ln(d_m/d)` ([`lobe_decay`]; `w_d` if the model has none).
+///
+/// Why the warp: a history whose frequency the fitted dampers cannot move (the ring model is
+/// not the FE tire) would otherwise be fitted by over-damping it — an oscillation out of phase
+/// misfits less when smaller. With the warp the shape term sees the decay, and the frequency
+/// stays in the fit through its own term where a parameter can move it (a two-mode drop's
+/// dampers, the vertical split).
+fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<Reading, TestError> {
+    let report = target.test.run(ctx)?;
+    let model = Target::from_report(target.test, &report)
+        .filter(|m| !m.time.is_empty())
+        .ok_or_else(|| TestError::NoResult { test: "fit", reason: format!("{} has no `{}` history", target.test.name(), target.test.channel()) })?;
     let t0 = target.test.window_start(ctx);
+    let target_crossings = crossings(target, t0);
+    let model_crossings = crossings(&model, t0);
+    let warp = Warp::read(t0, &target_crossings, &model_crossings);
     let last = *target.value.last().unwrap_or(&0.0);
     let pts: Vec<(f64, f64)> = target.time.iter().zip(&target.value).filter(|(t, _)| **t >= t0).map(|(t, y)| (*t, *y)).collect();
     let scale = (pts.iter().map(|(_, y)| (y - last) * (y - last)).sum::<f64>() / pts.len().max(1) as f64).sqrt().max(1e-300);
     let n = (pts.len() as f64).sqrt();
-    let mut ss = 0.0;
+    let mut plain = 0.0;
     for (t, y) in pts {
-        let r = (interp(tm, ym, t) - y) / scale / n;
-        ss += r * r;
-        out.push(r);
+        out.push((interp(&model.time, &model.value, warp.map_or(t, |w| w.apply(t))) - y) / scale / n);
+        let r = (interp(&model.time, &model.value, t) - y) / scale / n;
+        plain += r * r;
     }
-    Ok(ss.sqrt())
+    if target_crossings.len() >= 3 {
+        out.push(FREQUENCY_WEIGHT * warp.map_or(1.0, |w| w.scale.ln()));
+    }
+    if let Some(d) = lobe_decay(target, t0, &target_crossings) {
+        out.push(DECAY_WEIGHT * lobe_decay(&model, t0, &model_crossings).map_or(1.0, |m| (m / d).ln()));
+    }
+    Ok(Reading { plain_rms: plain.sqrt() })
 }
 
 /// The free vibration the thesis reads from a response (its first two peaks): drops about
@@ -472,6 +642,12 @@ pub fn thesis_method(set: &ParamSet, targets: &[Target], contexts: &[Context]) -
 /// Fit `params` (keys) of `set` to `targets`. `contexts` give the scenario settings, steps and
 /// options per surface (their own models are replaced by the fitted set's). Starts from
 /// `start` values where given, else from the thesis-method values, else from the set.
+///
+/// With [`VERTICAL_SPLIT`] among `params` the vertical split kvr/kbz is fitted at fixed ktot
+/// (cbz and cbx follow cvr, [`set_vertical_split`]; a `cbz` in `params` is then overridden), and
+/// the tread-drop targets are left out of the objective: the ring model's kvr is then the
+/// contact zone's spring, not the tread band's, and the band's response is not the tire's. Their
+/// residuals are still reported.
 pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts: &[Context], start: &[(&str, f64)]) -> Result<FitResult, FitError> {
     if targets.is_empty() || params.is_empty() {
         return Err(FitError::Input("nothing to fit: give at least one target and one parameter".into()));
@@ -481,119 +657,248 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
             return Err(FitError::Input(format!("no context for the surface `{}` of the {} target", t.surface, t.test.name())));
         }
     }
+    let split = params.contains(&VERTICAL_SPLIT);
+    if split && !(vertical_ratio(set).is_finite() && vertical_ratio(set) > 0.0) {
+        return Err(FitError::Input("the vertical split needs the set's kbz and kvr".into()));
+    }
+    let used: Vec<bool> = targets.iter().map(|t| !(split && t.test == FitTest::TreadDrop)).collect();
+    if !used.iter().any(|u| *u) {
+        return Err(FitError::Input("nothing to fit: the tread-drop target alone cannot inform the vertical split".into()));
+    }
     let thesis = thesis_method(set, targets, contexts);
+    let thesis_value = |k: &str| thesis.iter().find(|(s, _)| *s == k).map(|(_, v)| *v).filter(|v| v.is_finite() && *v > 0.0);
+    let given = |k: &str| start.iter().find(|(s, _)| *s == k).map(|(_, v)| *v);
+    // θ: ln of each value; for the split, ln(kvr/kbz)
     let initial: Vec<f64> = params
         .iter()
         .map(|k| {
-            start
-                .iter()
-                .find(|(s, _)| s == k)
-                .map(|(_, v)| *v)
-                .or_else(|| thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v).filter(|v| v.is_finite() && *v > 0.0))
-                .or_else(|| contexts.iter().find_map(|c| get_param(set, c.surface(), k)))
-                .unwrap_or(1.0)
+            if *k == VERTICAL_SPLIT {
+                return given(k).map(|v| ratio_for_kvr(set, v)).filter(|r| r.is_finite() && *r > 0.0).unwrap_or_else(|| vertical_ratio(set));
+            }
+            given(k).or_else(|| thesis_value(k)).or_else(|| contexts.iter().find_map(|c| get_param(set, c.surface(), k))).unwrap_or(1.0)
         })
         .collect();
     let build = |theta: &[f64]| -> ParamSet {
         let mut s = set.clone();
         for (k, v) in params.iter().zip(theta) {
-            set_param(&mut s, k, v.exp());
+            if *k != VERTICAL_SPLIT {
+                set_param(&mut s, k, v.exp());
+            }
+        }
+        // after cvr, which the sidewall dampers follow
+        if let Some(i) = params.iter().position(|k| *k == VERTICAL_SPLIT) {
+            set_vertical_split(&mut s, theta[i].exp());
         }
         s
     };
-    let eval = |theta: &[f64], per_test: Option<&mut Vec<f64>>| -> Result<Vec<f64>, TestError> {
-        let s = build(theta);
-        let mut r = Vec::new();
-        let mut rms = Vec::new();
-        for tg in targets {
+    // every target's residual (those in the objective) and reading
+    let run_all = |s: &ParamSet, r: &mut Vec<f64>| -> Result<Vec<Reading>, TestError> {
+        let mut readings = Vec::with_capacity(targets.len());
+        let mut one = Vec::new();
+        for (i, tg) in targets.iter().enumerate() {
             let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or_else(|| TestError::Input("no context".into()))?;
-            let ctx = Context::new(&s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
-            rms.push(residual(&ctx, tg, &mut r)?);
+            let ctx = Context::new(s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
+            one.clear();
+            readings.push(residual(&ctx, tg, &mut one)?);
+            if used[i] {
+                r.extend_from_slice(&one);
+            }
         }
-        if let Some(p) = per_test {
-            *p = rms;
-        }
-        Ok(r)
+        Ok(readings)
     };
-    let mut theta: Vec<f64> = initial.iter().map(|v| v.max(1e-12).ln()).collect();
-    let mut start_rms = Vec::new();
-    let mut r = eval(&theta, Some(&mut start_rms))?;
+    let plain = |s: &ParamSet| -> Result<Vec<f64>, TestError> { Ok(run_all(s, &mut Vec::new())?.iter().map(|x| x.plain_rms).collect()) };
     let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
-    let mut lambda = 1e-3;
-    let n = theta.len();
-    let mut iterations = 0;
-    for _ in 0..40 {
-        iterations += 1;
-        let c0 = cost(&r);
-        // Jacobian by forward differences in log space
-        let h = 1e-4;
-        let mut jac = vec![vec![0.0; r.len()]; n];
-        for j in 0..n {
-            let mut tp = theta.clone();
-            tp[j] += h;
-            let rp = eval(&tp, None)?;
-            for (i, (a, b)) in rp.iter().zip(&r).enumerate() {
-                jac[j][i] = (a - b) / h;
-            }
-        }
-        let mut jtj = vec![vec![0.0; n]; n];
-        let mut jtr = vec![0.0; n];
-        for a in 0..n {
-            for b in 0..n {
-                jtj[a][b] = jac[a].iter().zip(&jac[b]).map(|(x, y)| x * y).sum();
-            }
-            jtr[a] = jac[a].iter().zip(&r).map(|(x, y)| x * y).sum();
-        }
-        let mut improved = false;
-        for _ in 0..12 {
-            let mut m = jtj.clone();
-            for a in 0..n {
-                m[a][a] += lambda * jtj[a][a].max(1e-12);
-            }
-            let Some(step) = cholesky_solve(&m, &jtr.iter().map(|v| -v).collect::<Vec<_>>()) else {
-                lambda *= 10.0;
+    let mut theta: Vec<f64> = initial.iter().map(|v| v.max(1e-12).ln()).collect();
+    let start_rms = plain(&build(&theta))?;
+    let split_at = params.iter().position(|k| *k == VERTICAL_SPLIT);
+    // the split's objective: the road drops' shapes (each with its own warp), frequency and decay
+    let split_cost = |theta: &[f64]| -> Result<f64, TestError> {
+        let s = build(theta);
+        let mut c = 0.0;
+        let mut one = Vec::new();
+        for (tg, u) in targets.iter().zip(&used) {
+            if !*u || tg.test != FitTest::Drop {
                 continue;
-            };
-            let trial: Vec<f64> = theta.iter().zip(&step).map(|(t, d)| t + d.clamp(-2.0, 2.0)).collect();
-            let rt = eval(&trial, None)?;
-            if cost(&rt) < c0 {
-                let small = step.iter().all(|d| d.abs() < 1e-7);
-                theta = trial;
-                r = rt;
-                lambda = (lambda * 0.3).max(1e-9);
-                improved = true;
-                if small {
+            }
+            let Some(base) = contexts.iter().find(|c| c.surface() == tg.surface).filter(|c| !c.model.on_soil()) else { continue };
+            let ctx = Context::new(&s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
+            one.clear();
+            // a split the test cannot run with (e.g. an integration blown up) is no candidate
+            if residual(&ctx, tg, &mut one).is_err() {
+                return Ok(f64::INFINITY);
+            }
+            c += cost(&one);
+        }
+        Ok(c)
+    };
+    // Levenberg–Marquardt on the dampers `free` (log values), forward-difference Jacobian
+    let lm = |theta: &mut Vec<f64>, free: &[usize]| -> Result<usize, TestError> {
+        let mut lambda = 1e-3;
+        let mut iterations = 0;
+        let eval = |th: &[f64]| -> Result<Vec<f64>, TestError> {
+            let mut r = Vec::new();
+            run_all(&build(th), &mut r)?;
+            Ok(r)
+        };
+        for _ in 0..40 {
+            iterations += 1;
+            let r = eval(theta)?;
+            let c0 = cost(&r);
+            // Jacobian by forward differences in log space
+            let h = 1e-4;
+            let mut jac = vec![vec![0.0; r.len()]; free.len()];
+            for (j, &p) in free.iter().enumerate() {
+                let mut tp = theta.clone();
+                tp[p] += h;
+                let rp = eval(&tp)?;
+                for (i, (a, b)) in rp.iter().zip(&r).enumerate() {
+                    jac[j][i] = (a - b) / h;
+                }
+            }
+            let n = free.len();
+            let mut jtj = vec![vec![0.0; n]; n];
+            let mut jtr = vec![0.0; n];
+            for a in 0..n {
+                for b in 0..n {
+                    jtj[a][b] = jac[a].iter().zip(&jac[b]).map(|(x, y)| x * y).sum();
+                }
+                jtr[a] = jac[a].iter().zip(&r).map(|(x, y)| x * y).sum();
+            }
+            let mut improved = None;
+            for _ in 0..12 {
+                let mut m = jtj.clone();
+                for a in 0..n {
+                    m[a][a] += lambda * jtj[a][a].max(1e-12);
+                }
+                let Some(step) = cholesky_solve(&m, &jtr.iter().map(|v| -v).collect::<Vec<_>>()) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let mut trial = theta.clone();
+                for (&p, d) in free.iter().zip(&step) {
+                    trial[p] += d.clamp(-2.0, 2.0);
+                }
+                let ct = cost(&eval(&trial)?);
+                if ct < c0 {
+                    *theta = trial;
+                    lambda = (lambda * 0.3).max(1e-9);
+                    improved = Some(ct);
                     break;
                 }
-                break;
+                lambda *= 10.0;
             }
-            lambda *= 10.0;
+            match improved {
+                Some(ct) if (c0 - ct).abs() > 1e-14 * c0.max(1e-300) => {}
+                _ => break,
+            }
         }
-        if !improved || (c0 - cost(&r)).abs() <= 1e-14 * c0.max(1e-300) {
-            break;
+        Ok(iterations)
+    };
+    // the split: a derivative-free scan first (the drop's response is not monotonic in it over
+    // decades: a stiff contact spring makes the hub bounce on the sidewall, a soft one the tire as
+    // one mass), then with the dampers in Levenberg–Marquardt (cvr moves the frequency too)
+    if let Some(i) = split_at {
+        // cvr sets the drop's decay (and with it moves the frequency): the scan tries it over a
+        // factor of 64 at each split (the thesis method's cvr is the tread band's on its own kvr)
+        let cvr_at = params.iter().position(|k| *k == "cvr");
+        let cvr0 = cvr_at.map(|j| theta[j]);
+        let mut best = (f64::INFINITY, theta[i], cvr0);
+        for m in [-3i32, -2, -1, 0, 1, 2, 3] {
+            let mut t = theta.clone();
+            if let (Some(j), Some(c0)) = (cvr_at, cvr0) {
+                t[j] = c0 + m as f64 * 2f64.ln();
+            } else if m != 0 {
+                continue;
+            }
+            let x = minimise_1d(
+                |x| {
+                    let mut tt = t.clone();
+                    tt[i] = x;
+                    split_cost(&tt)
+                },
+                theta[i],
+            )?;
+            t[i] = x;
+            let c = split_cost(&t)?;
+            if c < best.0 {
+                best = (c, x, cvr_at.map(|j| t[j]));
+            }
+        }
+        theta[i] = best.1;
+        if let (Some(j), Some(c)) = (cvr_at, best.2) {
+            theta[j] = c;
         }
     }
-    let mut fitted_rms = Vec::new();
-    eval(&theta, Some(&mut fitted_rms))?;
-    let thesis_theta: Vec<f64> = params
-        .iter()
-        .zip(&initial)
-        .map(|(k, v0)| thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v).filter(|v| v.is_finite() && *v > 0.0).unwrap_or(*v0).ln())
-        .collect();
-    let mut thesis_rms = Vec::new();
-    eval(&thesis_theta, Some(&mut thesis_rms))?;
+    let free: Vec<usize> = (0..params.len()).collect();
+    let iterations = lm(&mut theta, &free)?;
+    let fitted_set = build(&theta);
+    let fitted_rms = plain(&fitted_set)?;
+    // the thesis-method set: its dampers (the tied cbz too), the set's own split
+    let mut thesis_set = set.clone();
+    for k in params.iter().copied().chain(split.then_some("cbz")) {
+        if let Some(v) = thesis_value(k) {
+            set_param(&mut thesis_set, k, v);
+        }
+    }
+    let thesis_rms = plain(&thesis_set)?;
+    let kvr_at = |ratio: f64| set.tire.first().map_or(f64::NAN, |p| crate::identify::series(p.kbz, p.kvr) * (1.0 + ratio));
     let parameters = params
         .iter()
         .zip(&initial)
         .zip(&theta)
-        .map(|((k, s0), t)| FittedParameter { key: k, thesis_method: thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v), start: *s0, fitted: t.exp() })
+        .map(|((k, s0), t)| {
+            if *k == VERTICAL_SPLIT {
+                FittedParameter { key: k, thesis_method: set.tire.first().map(|p| p.kvr), start: kvr_at(*s0), fitted: kvr_at(t.exp()) }
+            } else {
+                FittedParameter { key: k, thesis_method: thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v), start: *s0, fitted: t.exp() }
+            }
+        })
         .collect();
     let residuals = targets
         .iter()
         .enumerate()
         .map(|(i, tg)| TestResidual { test: tg.test, surface: tg.surface.clone(), start: start_rms[i], thesis_method: thesis_rms[i], fitted: fitted_rms[i] })
         .collect();
-    Ok(FitResult { parameters, residuals, iterations, set: build(&theta), thesis_set: build(&thesis_theta) })
+    Ok(FitResult { parameters, residuals, iterations, set: fitted_set, thesis_set })
+}
+
+/// Minimum of `f` over `x` (a log ratio): a scan over 0.01 … 100 (and `x0`), then golden-section
+/// search in the bracket around the best point. Derivative-free: `f` reads peaks, which appear
+/// and vanish as the parameter moves.
+fn minimise_1d(f: impl Fn(f64) -> Result<f64, TestError>, x0: f64) -> Result<f64, TestError> {
+    let (lo, hi, n) = (0.01f64.ln(), 100f64.ln(), 25);
+    let step = (hi - lo) / (n - 1) as f64;
+    let mut best = (f(x0)?, x0);
+    for i in 0..n {
+        let x = lo + step * i as f64;
+        let v = f(x)?;
+
+        if v < best.0 {
+            best = (v, x);
+        }
+    }
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (best.1 - step, best.1 + step);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
+    for _ in 0..30 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(c)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(d)?;
+        }
+    }
+    let x = 0.5 * (a + b);
+    let v = f(x)?;
+    Ok(if v < best.0 { x } else { best.1 })
 }
 
 /// Solve the symmetric positive definite system `a x = b` (small, dense) by Cholesky.

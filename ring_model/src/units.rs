@@ -2,7 +2,7 @@
 //!
 //! Everything inside the model is SI (N, m, s, kg, rad). Files may show scaled units
 //! (`kN/m`, `kN m s/rad`, `mm`, `deg`, …) as long as the unit is written next to the number;
-//! [`Dim::to_si`] turns such a value into SI and rejects a unit that does not fit the dimension.
+//! [`Dim::factor`] gives the factor that turns such a value into SI, and `None` for a unit that does not fit the dimension.
 
 /// The physical dimension of a parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -3,7 +3,7 @@
 //! has no answer); with 1 % noise on the histories the recovery stays within 10 %.
 
 use rand::{RngExt, SeedableRng};
-use ring_model::fit::{FitTest, Target, fit, get_param, set_param};
+use ring_model::fit::{FitTest, Target, VERTICAL_SPLIT, fit, get_param, parameters_with_split, set_param, set_vertical_split};
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
 use ring_model::virtual_tests::{Context, ScenarioConfig};
@@ -38,20 +38,30 @@ fn surface_of(key: &str) -> &'static str {
 }
 
 fn recover(truth: &ParamSet, noise: f64, tol: f64) {
+    recover_from(truth, truth, &PARAMS, noise, tol);
+}
+
+/// Fits `params` of `set` (its stiffnesses the truth's, or its vertical split another) to the
+/// responses of `truth`.
+fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise: f64, tol: f64) {
     let tg = targets(truth, noise, 7);
-    // start: the thesis method's value where it gives one, otherwise 1.6 × the truth
-    let start: Vec<(&str, f64)> = PARAMS.iter().map(|k| (*k, 1.6 * get_param(truth, surface_of(k), k).unwrap())).collect();
-    let thesis = ring_model::fit::thesis_method(truth, &tg, &contexts(truth));
+    // start: the thesis method's value where it gives one, otherwise 1.6 × the truth (the
+    // split: the set's own)
+    let start: Vec<(&str, f64)> = params.iter().filter(|k| **k != VERTICAL_SPLIT).map(|k| (*k, 1.6 * get_param(truth, surface_of(k), k).unwrap())).collect();
+    let thesis = ring_model::fit::thesis_method(set, &tg, &contexts(set));
     let start: Vec<(&str, f64)> = start.into_iter().map(|(k, v)| (k, thesis.iter().find(|(s, _)| *s == k).map(|(_, x)| *x).filter(|x| x.is_finite() && *x > 0.0).unwrap_or(v))).collect();
-    let res = fit(truth, &tg, &PARAMS, &contexts(truth), &start).unwrap();
+    let res = fit(set, &tg, params, &contexts(set), &start).unwrap();
     for p in &res.parameters {
         let want = get_param(truth, surface_of(p.key), p.key).unwrap();
         let rel = p.fitted / want - 1.0;
         assert!(rel.abs() < tol, "{}: fitted {} vs {want} ({rel:+.4}), start {}", p.key, p.fitted, p.start);
     }
-    // the fitted model reproduces every response better than the thesis-method one
-    for r in &res.residuals {
-        assert!(r.fitted <= r.thesis_method + 1e-12, "{:?} on {}: fitted {} thesis {}", r.test, r.surface, r.fitted, r.thesis_method);
+    // the fitted model reproduces every response it was fitted to at least as well as the
+    // thesis-method one, within the noise (the residual reported is the plain RMS, the fit's
+    // objective compares the histories at a common period; with the split, the tread drop is
+    // not fitted)
+    for r in res.residuals.iter().filter(|r| !(params.contains(&VERTICAL_SPLIT) && r.test == FitTest::TreadDrop)) {
+        assert!(r.fitted <= r.thesis_method + noise + 1e-12, "{:?} on {}: fitted {} thesis {}", r.test, r.surface, r.fitted, r.thesis_method);
     }
     // and its drop and spindle responses have the true response's frequency and decay (issue
     // 6's acceptance measures, 5 % and 10 %; compared with the noise-free truth, since peaks of
@@ -85,4 +95,46 @@ fn recovers_a_perturbed_set() {
 #[test]
 fn recovers_within_ten_percent_from_noisy_responses() {
     recover(&ParamSet::default_set(), 0.01, 0.10);
+}
+
+/// A tire whose vertical compliance sits mostly in the contact zone (kvr/kbz = 0.15 at the
+/// corrected set's ktot: the FE tire's case), with its own contact damper: fitted from the
+/// corrected set's split (kvr/kbz ≈ 20, the tread-only test's), the split and cvr come back.
+fn soft_contact() -> ParamSet {
+    let mut set = ParamSet::default_set();
+    let cvr = get_param(&set, "rigid_road", "cvr").unwrap();
+    assert!(set_param(&mut set, "cvr", 0.4 * cvr));
+    set_vertical_split(&mut set, 0.15);
+    set
+}
+
+#[test]
+fn vertical_split_keeps_ktot_and_ties_the_sidewall_dampers() {
+    let base = ParamSet::default_set();
+    let set = soft_contact();
+    for (a, b) in base.tire.iter().zip(&set.tire) {
+        let (k0, k1) = (ring_model::identify::series(a.kbz, a.kvr), ring_model::identify::series(b.kbz, b.kvr));
+        assert!((k1 / k0 - 1.0).abs() < 1e-12, "ktot {k0} → {k1}");
+        assert!((b.kvr / b.kbz / 0.15 - 1.0).abs() < 1e-12);
+        assert!((b.cbz / b.kbz - b.cvr / b.kvr).abs() < 1e-12 * b.cvr / b.kvr);
+        assert!((b.cbx / b.kbx - b.cvr / b.kvr).abs() < 1e-12 * b.cvr / b.kvr);
+        assert_eq!(a.kbx, b.kbx);
+    }
+}
+
+#[test]
+fn recovers_the_vertical_split() {
+    let truth = soft_contact();
+    let base = ParamSet::default_set();
+    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth));
+    assert_eq!(&params[..2], &[VERTICAL_SPLIT, "cvr"]);
+    assert!(!params.contains(&"cbz"));
+    recover_from(&truth, &base, &params, 0.0, 0.02);
+}
+
+#[test]
+fn recovers_the_vertical_split_within_ten_percent_from_noisy_responses() {
+    let truth = soft_contact();
+    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth));
+    recover_from(&truth, &ParamSet::default_set(), &params, 0.01, 0.10);
 }

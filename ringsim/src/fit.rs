@@ -1,13 +1,13 @@
 //! `ringsim identify --fit`: the model-based fit of the dampers, its table, JSON and plots.
 
 use crate::output::write_plot;
-use ring_model::fit::{FitResult, FitTest, Target, fit, parameters_for, targets_from_model};
+use ring_model::fit::{FitResult, FitTest, Target, fit, parameters_for, parameters_with_split, targets_from_model};
 use ring_model::paramfile::{ParamSet, display_unit};
 use ring_model::virtual_tests::{Context, History, Plot, Report, find_spec, json_suffix};
 use std::path::Path;
 
 /// Run the fit on `targets_dir`'s histories (or the set's own responses) and write the plots.
-pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plot_dir: Option<&Path>) -> Result<FitResult, String> {
+pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plot_dir: Option<&Path>, split: bool) -> Result<FitResult, String> {
     let targets = match targets_dir {
         None => targets_from_model(contexts).map_err(|e| e.to_string())?,
         Some(dir) => {
@@ -26,7 +26,7 @@ pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plo
             v
         }
     };
-    let params = parameters_for(&targets, contexts);
+    let params = if split { parameters_with_split(&targets, contexts) } else { parameters_for(&targets, contexts) };
     let result = fit(set, &targets, &params, contexts, &[]).map_err(|e| e.to_string())?;
     if let Some(dir) = plot_dir {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
@@ -79,7 +79,7 @@ fn human(key: &str, v: f64) -> String {
 
 /// The fit table.
 pub fn print(f: &FitResult) {
-    println!("\nModel-based fit ({} Levenberg–Marquardt iterations): the dampers that make the ring model reproduce the responses", f.iterations);
+    println!("\nModel-based fit ({} Levenberg–Marquardt iterations): the parameters that make the ring model reproduce the responses", f.iterations);
     println!("{:<12} {:>24} {:>24} {:>10}", "parameter", "thesis method", "fitted", "thesis/fit");
     for p in &f.parameters {
         let tm = p.thesis_method.filter(|v| v.is_finite());
@@ -92,8 +92,10 @@ pub fn print(f: &FitResult) {
         );
     }
     println!("{:<12} {:<16} {:>14} {:>14}   (RMS of model − target over the test's window, relative to the response)", "surface", "test", "thesis method", "fitted");
+    let split = f.parameters.iter().any(|p| p.key == ring_model::fit::VERTICAL_SPLIT);
     for r in &f.residuals {
-        println!("{:<12} {:<16} {:>14.3e} {:>14.3e}", r.surface, r.test.name(), r.thesis_method, r.fitted);
+        let note = if split && r.test == FitTest::TreadDrop { "   (not fitted: with the split, kvr is the contact zone's, not the tread band's)" } else { "" };
+        println!("{:<12} {:<16} {:>14.3e} {:>14.3e}{note}", r.surface, r.test.name(), r.thesis_method, r.fitted);
     }
 }
 

@@ -135,6 +135,11 @@ struct Cli {
     /// identify --fit: write one SVG per test (target, thesis-method model, fitted model) here.
     #[arg(long, value_name = "DIR", requires = "fit")]
     plot_dir: Option<PathBuf>,
+    /// identify --fit: also fit the vertical split kvr/kbz at the set's ktot from the drop (cvr
+    /// from the drop, cbz and cbx at its loss factor, the tread drop left out), as
+    /// `fea_offline regenerate --identify fit` does.
+    #[arg(long, requires = "fit")]
+    fit_split: bool,
     /// The thesis's linear contact (no saturation).
     #[arg(long)]
     linear: bool,
@@ -231,7 +236,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             }
             let contexts = surfaces.iter().map(|s| context(s)).collect::<Result<Vec<_>, _>>()?;
             let reports = vt::identify_all(&contexts)?;
-            let fitted = if cli.fit { Some(fit::run(&set, &contexts, cli.targets.as_deref(), cli.plot_dir.as_deref())?) } else { None };
+            let fitted = if cli.fit { Some(fit::run(&set, &contexts, cli.targets.as_deref(), cli.plot_dir.as_deref(), cli.fit_split)?) } else { None };
             if cli.json {
                 output::print_json_with(&meta, &reports, fitted.as_ref().map(|f| fit::json_entries(f)).unwrap_or_default());
             } else {

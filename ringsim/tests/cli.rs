@@ -147,3 +147,18 @@ fn identify_fit_returns_the_set_where_the_thesis_method_is_biased() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn identify_fit_split_fits_kvr_at_the_sets_ktot() {
+    let v = json(&["identify", "--fit", "--fit-split", "--json"]);
+    // the corrected set's own responses: its cbz is not at cvr's loss factor, so the split fit
+    // does not return the set exactly, but its drop is reproduced better than by the thesis method
+    let kvr = num(&v, "fit_kvr_N_per_m");
+    assert!(kvr.is_finite() && kvr > num(&v, "set_ktot_N_per_m"), "kvr {kvr}");
+    assert!(num(&v, "fit_residual_rigid_road_drop") < num(&v, "thesis_method_residual_rigid_road_drop"));
+    let o = ringsim(&["identify", "--fit", "--fit-split"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("tread-drop") && String::from_utf8_lossy(&o.stdout).contains("not fitted"));
+    // the flag needs --fit
+    assert!(!ringsim(&["identify", "--fit-split"]).status.success());
+}

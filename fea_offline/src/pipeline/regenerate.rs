@@ -7,7 +7,7 @@ use super::{Identified, write_atomic};
 use crate::FeError;
 use crate::tire::{FeTire, Fidelity, TestOptions, TireDescription, VirtualTestResult};
 use rayon::prelude::*;
-use ring_model::fit::{Target, fit, parameters_for};
+use ring_model::fit::{Target, VERTICAL_SPLIT, fit, get_param, parameters_with_split};
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
 use ring_model::virtual_tests::{Context, ScenarioConfig};
@@ -427,8 +427,8 @@ fn build_set(
                 .collect::<Result<_, _>>()
                 .map_err(|e| e.to_string())?;
             let targets: Vec<Target> = targets.into_iter().filter(|t| contexts.iter().any(|c| c.surface() == t.surface)).collect();
-            let params = parameters_for(&targets, &contexts);
-            progress.message(&format!("fitting {} dampers to {} FE responses at {l:.0} N", params.len(), targets.len()));
+            let params = parameters_with_split(&targets, &contexts);
+            progress.message(&format!("fitting {} parameters ({}) to {} FE responses at {l:.0} N", params.len(), params.join(", "), targets.len()));
             let f = fit(&set1, &targets, &params, &contexts, &[]).map_err(|e| format!("fit at {l:.0} N: {e}"))?;
             for p in &f.parameters {
                 match p.key {
@@ -442,6 +442,15 @@ fn build_set(
                     "cbz" => {
                         road.set("cbz", p.fitted);
                         road.set("cbx", p.fitted);
+                    }
+                    VERTICAL_SPLIT => {
+                        // kbx stays the thesis's kbz (no test sees it apart); kbz = ktot ⊖ kvr
+                        // follows kvr in the table; the sidewall dampers follow cvr
+                        road.set("kbx", table::kbz_of(&road)?);
+                        road.set("kvr", p.fitted);
+                        for k in ["cbz", "cbx"] {
+                            road.set(k, get_param(&f.set, "rigid_road", k).ok_or("fit: no sidewall damper in the fitted set")?);
+                        }
                     }
                     k => road.set(k, p.fitted),
                 }
@@ -481,7 +490,7 @@ fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResu
         ("fidelity".into(), opts.fidelity.name().into()),
         ("identification".into(), match method {
             Method::Thesis => "thesis: the thesis's single-mass formulas (ring_model::identify), dampers in series".into(),
-            Method::Fit => "fit: dampers cvr, cbz = cbx, cbθ, cby, cbγ, cl, cl,soil fitted so that the ring model reproduces the FE responses (ring_model::fit); stiffnesses from the static tests".into(),
+            Method::Fit => "fit: the vertical split kvr/kbz at the load-deflection test's ktot, cvr (cbz, cbx at its loss factor) from the drop, cbθ, cby, cbγ, cl, cl,soil fitted so that the ring model reproduces the FE responses (ring_model::fit); kbx the thesis method's kbz; every other stiffness from the static tests".into(),
         }),
         ("not_from_the_fe".into(), format!("rim mass and inertias (rigid, not modelled: tire file {} kg, {} / {} kg m^2), mu 0.8 (the FE's friction coefficient), b = tread width {} m", desc.rim_mass, desc.rim_spin_inertia, desc.rim_tilt_inertia, desc.geometry.tread_width)),
     ];

@@ -92,10 +92,21 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     }
     // the fit
     if let Some(fits) = doc["fits"].as_array().filter(|a| !a.is_empty()) {
-        let _ = writeln!(out, "## Model-based fit of the dampers\n");
+        let _ = writeln!(out, "## Model-based fit\n");
+        let split_fitted = |f: &Value| f["parameters"].as_array().into_iter().flatten().any(|p| p["key"].as_str() == Some(ring_model::fit::VERTICAL_SPLIT));
+        if fits.iter().any(split_fitted) {
+            let _ = writeln!(
+                out,
+                "`kvr` is the vertical split fitted at the load–deflection test's ktot (kbz = ktot ⊖ kvr follows; \
+                 cbz and cbx follow cvr at its loss factor; kbx stays the thesis method's kbz): the drop test's bounce \
+                 frequency decides how the compliance divides between the sidewall and the contact zone, which no \
+                 static test of the whole tire sees. The thesis method's kvr is the tread band's alone (tread-only \
+                 test); the tread drop is then not a test of the fitted model and is left out of the fit.\n"
+            );
+        }
         for f in fits {
             let _ = writeln!(out, "At {:.0} N ({} iterations):\n", f["load_N"].as_f64().unwrap_or(0.0), f["iterations"]);
-            let _ = writeln!(out, "| damper | thesis method | fitted | thesis/fitted |\n|---|---|---|---|");
+            let _ = writeln!(out, "| parameter | thesis method | fitted | thesis/fitted |\n|---|---|---|---|");
             for p in f["parameters"].as_array().into_iter().flatten() {
                 let key = p["key"].as_str().unwrap_or("?");
                 let (tm, fv) = (p["thesis_method"].as_f64(), p["fitted"].as_f64());
@@ -109,7 +120,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             for r in f["residuals"].as_array().into_iter().flatten() {
                 let _ = writeln!(out, "| {} | {} | {:.3} | {:.3} |", r["test"].as_str().unwrap_or("?"), r["surface"].as_str().unwrap_or("?"), r["thesis_method"].as_f64().unwrap_or(f64::NAN), r["fitted"].as_f64().unwrap_or(f64::NAN));
             }
-            let _ = writeln!(out, "\n(residual: RMS of ring model − FE over the test's window, relative to the FE response's RMS.)\n");
+            let _ = writeln!(out, "\n(residual: RMS of ring model − FE over the test's window, relative to the FE response's RMS; the fit itself compares the histories with the model's period put on the FE's, plus the period and the decay per period, `ring_model::fit`.)\n");
             let _ = writeln!(out, "Free responses (first two peaks; goal for the fitted model: frequency within 5 %, decay ratio within 10 % of the FE):\n");
             let _ = writeln!(out, "| test | surface | FE f, Hz | FE decay | thesis-method f | thesis-method decay | fitted f | fitted decay | fitted vs FE |\n|---|---|---|---|---|---|---|---|---|");
             for m in f["responses"].as_array().into_iter().flatten() {
@@ -117,6 +128,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                 let cell = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "–".into());
                 let (fe, th, fi) = (&m["fe"], &m["thesis_method"], &m["fitted"]);
                 let verdict = match (g(fe, "frequency_hz"), g(fi, "frequency_hz"), g(fe, "decay_ratio"), g(fi, "decay_ratio")) {
+                    _ if m["test"].as_str() == Some("tread-drop") && split_fitted(f) => "not fitted (the band alone; see above)".to_string(),
                     (Some(a), Some(b), Some(c), Some(d)) => {
                         let (df, dd) = (b / a - 1.0, d / c - 1.0);
                         format!("{:+.1} % / {:+.1} % {}", df * 100.0, dd * 100.0, if df.abs() <= 0.05 && dd.abs() <= 0.10 { "ok" } else { "**beyond**" })

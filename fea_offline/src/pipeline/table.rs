@@ -54,9 +54,10 @@ pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(Str
         ("iax".to_string(), rim.tilt_inertia),
         ("iby".to_string(), need(road, "iby", "the mass properties")?),
         ("ibx".to_string(), need(road, "ibx", "the mass properties")?),
-        ("kbx".to_string(), kbz),
+        // kbx = kbz and cbx = cbz (the thesis's) unless the fit gave its own (the vertical split)
+        ("kbx".to_string(), road.get("kbx").unwrap_or(kbz)),
         ("kbz".to_string(), kbz),
-        ("cbx".to_string(), cbz),
+        ("cbx".to_string(), road.get("cbx").unwrap_or(cbz)),
         ("cbz".to_string(), cbz),
         ("kvr".to_string(), kvr),
         ("cvr".to_string(), need(road, "cvr", "the tread drop test")?),
