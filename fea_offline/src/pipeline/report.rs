@@ -46,6 +46,14 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     let fe = ParamSet::from_file(table).map_err(|e| e.to_string())?;
     let thesis = ParamSet::builtin("rhd_315_80r22_5_thesis").map_err(|e| e.to_string())?;
     let corrected = ParamSet::default_set();
+    // with the fitted split, kvr and kbz are compared like for like: the FE's by the thesis
+    // method (its table sits next to the fitted one), the fitted value named beside
+    let split_fitted = doc["fits"].as_array().into_iter().flatten().flat_map(|f| f["parameters"].as_array().into_iter().flatten()).any(|p| p["key"].as_str() == Some(ring_model::fit::VERTICAL_SPLIT));
+    let thesis_method_fe = table
+        .file_stem()
+        .map(|st| table.with_file_name(format!("{}_thesis_method.toml", st.to_string_lossy())))
+        .filter(|p| split_fitted && p.is_file())
+        .and_then(|p| ParamSet::from_file(&p).ok());
     let mut out = String::new();
     let mut written = Vec::new();
     let _ = writeln!(out, "# FE regeneration report: {}\n", fe.name);
@@ -67,8 +75,11 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         let _ = writeln!(out, "| parameter | symbol | FE | thesis (published) | corrected | FE vs corrected | goal |");
         let _ = writeln!(out, "|---|---|---|---|---|---|---|");
         let keys: Vec<&str> = all_specs().filter(|s| s.role != Role::Rig || matches!(s.key, "mb" | "mtread")).map(|s| s.key).collect();
+        let rtm = thesis_method_fe.as_ref().and_then(|s| resolved(s, surface, load));
         for key in keys {
-            let Some(v) = set_value(&rf, key) else { continue };
+            let Some(fitted) = set_value(&rf, key) else { continue };
+            let like_for_like = matches!(key, "kvr" | "kbz").then(|| rtm.as_ref().and_then(|r| set_value(r, key))).flatten();
+            let v = like_for_like.unwrap_or(fitted);
             if matches!(key, "kappa_peak" | "alpha_peak" | "slide_ratio" | "kgamma" | "csoil") {
                 continue;
             }
@@ -79,12 +90,15 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let from_note = |key: &str| fe.provenance.iter().any(|(k, n)| k.starts_with("note_") && n.starts_with(&format!("{key} (")) && n.contains("not from the FE"));
             // kl,soil is derived from kl,tot,soil
             let borrowed = from_note(key) || (key == "kl_soil" && from_note("kl_tot_soil"));
-            let verdict = match (d, g) {
+            let mut verdict = match (d, g) {
                 _ if borrowed => "not from the FE (corrected set)".to_string(),
                 (Some(d), Some(g)) if d.abs() <= g => format!("within {:.0} %", g * 100.0),
                 (Some(_), Some(g)) => format!("**beyond {:.0} %**", g * 100.0),
                 _ => String::new(),
             };
+            if like_for_like.is_some() {
+                let _ = write!(verdict, " (FE by the thesis method; the table's fitted split: {})", fmt(key, Some(fitted)));
+            }
             let sym = all_specs().find(|s| s.key == key).map_or(key, |s| s.symbol);
             let _ = writeln!(out, "| `{key}` | {sym} | {} | {} | {} | {} | {verdict} |", fmt(key, Some(v)), fmt(key, t), fmt(key, c), d.map(|d| format!("{:+.1} %", d * 100.0)).unwrap_or_default());
         }
