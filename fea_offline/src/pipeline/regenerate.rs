@@ -529,6 +529,23 @@ fn results_relative(p: &Path) -> String {
 }
 
 /// results.json, the target histories (for `ringsim identify --fit --targets`) and the curves.
+/// One test's entry of `results.json` (`targets`: its target files' entries).
+pub fn result_json(r: &VirtualTestResult, targets: Vec<serde_json::Value>) -> serde_json::Value {
+    use serde_json::{Value, json};
+    let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+    json!({
+        "test": r.test, "surface": r.surface, "load_N": r.load,
+        "values": r.values.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
+        "thesis_method": r.thesis_method.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
+        "info": r.info.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
+        "curves": r.curves.iter().map(|c| json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
+            "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+        "vtk": r.vtk.iter().map(|p| results_relative(p)).collect::<Vec<_>>(),
+        "mesh": {"fidelity": r.mesh.fidelity, "nodes": r.mesh.nodes, "elements": r.mesh.elements, "equations": r.mesh.equations},
+        "solver": r.solver, "wall_time_s": r.wall_time_s, "notes": r.notes, "targets": targets, "commit": r.commit,
+    })
+}
+
 fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutcome], tire_digest: &str) -> Result<Vec<PathBuf>, String> {
     use serde_json::{Value, json};
     let mut written = Vec::new();
@@ -544,17 +561,7 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
             written.push(p);
             target_files.push(json!({"test": t.test.name(), "surface": t.surface, "file": rel}));
         }
-        list.push(json!({
-            "test": r.test, "surface": r.surface, "load_N": r.load,
-            "values": r.values.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
-            "thesis_method": r.thesis_method.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
-            "info": r.info.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
-            "curves": r.curves.iter().map(|c| json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
-                "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()})).collect::<Vec<_>>(),
-            "vtk": r.vtk.iter().map(|p| results_relative(p)).collect::<Vec<_>>(),
-            "mesh": {"fidelity": r.mesh.fidelity, "nodes": r.mesh.nodes, "elements": r.mesh.elements, "equations": r.mesh.equations},
-            "solver": r.solver, "wall_time_s": r.wall_time_s, "notes": r.notes, "targets": target_files, "commit": r.commit,
-        }));
+        list.push(result_json(r, target_files));
     }
     let shape = |s: &Option<ring_model::fit::ResponseShape>| match s {
         Some(s) => json!({"frequency_hz": num(s.frequency_hz), "decay_ratio": num(s.decay_ratio)}),

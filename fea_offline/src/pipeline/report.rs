@@ -200,6 +200,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
         let _ = writeln!(out);
     }
+    plate_section(&mut out, &mut written, dir, &results)?;
     // per test: figures, info, notes, VTK
     let figs = dir.join("figures");
     let _ = writeln!(out, "## Virtual tests\n");
@@ -255,6 +256,53 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     write_atomic(&path, &out)?;
     written.push(path);
     Ok(written)
+}
+
+/// Acceptance goal of the plate test (the issue's): the dense-sand FE curve within 20 % of
+/// Wong's sandy-loam Bekker curve at 0.1–0.4 MPa.
+const PLATE_GOAL: f64 = 0.20;
+
+/// Per soil of the survey: a figure of the FE 15 cm plate p(z) with the soil's reference Bekker
+/// curve and a table of the FE pressure at the sinkages where that curve reaches 0.1–0.4 MPa.
+fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, results: &[Value]) -> Result<(), String> {
+    let plates: Vec<&Value> = results.iter().filter(|r| r["test"].as_str() == Some("plate")).collect();
+    if plates.is_empty() {
+        return Ok(());
+    }
+    let _ = writeln!(out, "## Plate pressure–sinkage (15 cm plate) vs Bekker
+");
+    let _ = writeln!(out, "FE pressure under the rough rigid 15 cm plate (b = 0.075 m) at the sinkages where the soil's reference Bekker curve (Wong) reaches 0.1, 0.2, 0.3, 0.4 MPa. Goal (dense sand vs sandy loam): within {:.0} %.\n", PLATE_GOAL * 100.0);
+    for r in plates {
+        let surface = r["surface"].as_str().unwrap_or("?");
+        let info = |k: String| r["info"][k.as_str()].as_f64();
+        let curves: Vec<&Value> = r["curves"].as_array().into_iter().flatten().filter(|c| c["name"].as_str().is_some_and(|n| n.contains("b = 0.075"))).collect();
+        let reference = curves.iter().find_map(|c| c["name"].as_str().filter(|n| n.starts_with("Bekker"))).unwrap_or("Bekker");
+        let _ = writeln!(out, "### {surface}: {reference}\n");
+        let _ = writeln!(out, "| p Bekker | sinkage (Bekker) | p FE | FE vs Bekker | |\n|---|---|---|---|---|");
+        for p in [0.1, 0.2, 0.3, 0.4] {
+            let z = info(format!("plate_bekker_sinkage_{p:.1}MPa_m"));
+            let pfe = info(format!("plate_pressure_at_bekker_{p:.1}MPa_Pa"));
+            let (cell, diff, verdict) = match pfe {
+                Some(v) => {
+                    let d = v / (p * 1e6) - 1.0;
+                    let verdict = match surface {
+                        "dense_sand" if d.abs() <= PLATE_GOAL => format!("within {:.0} %", PLATE_GOAL * 100.0),
+                        "dense_sand" => format!("**beyond {:.0} %**", PLATE_GOAL * 100.0),
+                        _ => String::new(),
+                    };
+                    (format!("{:.1} kPa", v / 1e3), format!("{:+.1} %", d * 100.0), verdict)
+                }
+                None => ("–".into(), String::new(), "the FE curve stops before this sinkage".into()),
+            };
+            let _ = writeln!(out, "| {:.0} kPa | {} | {cell} | {diff} | {verdict} |", p * 1e3, z.map(|z| format!("{:.1} mm", z * 1e3)).unwrap_or_else(|| "–".into()));
+        }
+        let file = dir.join("figures").join(format!("plate_{surface}.svg"));
+        plot(&file, &format!("15 cm plate on {surface}: FE vs Bekker"), "sinkage_m", &curves)?;
+        let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
+        let _ = writeln!(out, "\n![plate {surface}]({rel})\n\n*{}* ({:.1} s wall time)\n", curves.iter().filter_map(|c| c["name"].as_str()).collect::<Vec<_>>().join("; "), r["wall_time_s"].as_f64().unwrap_or(0.0));
+        written.push(file);
+    }
+    Ok(())
 }
 
 /// One SVG figure of curves sharing an abscissa (ordinates on one axis each if the labels differ:

@@ -3,7 +3,8 @@
 
 use crate::FeError;
 use crate::soil::{self, Soil, SoilModel};
-use crate::tire::{FeTire, TestOptions, VirtualTestResult};
+use crate::soil::plate::PlateOptions;
+use crate::tire::{FeTire, Fidelity, TestOptions, VirtualTestResult};
 use std::sync::Arc;
 
 /// A test the pipeline runs.
@@ -37,20 +38,34 @@ pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'st
     ])
 }
 
-/// The soil survey, independent of the table's loads: the motion resistance at the thesis's
-/// 1.5 bar, 6 kN, 25 km/h. (The 15 cm plate test to 150 mm, `soil::plate::plate_test`, takes
-/// longer than a whole Quick regeneration, SOIL.md; it is not part of it.)
+/// The soil survey, independent of the table's loads: the 15 cm plate pressure–sinkage test
+/// (`soil::plate::plate_survey`, compared with the soil's reference Bekker curve) and the
+/// motion resistance at the thesis's 1.5 bar, 6 kN, 25 km/h.
 pub fn survey_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
-    let a = s;
-    Ok(vec![(
-        "motion-resistance",
-        Box::new(move |tire: &FeTire, o: &TestOptions| {
-            let mut r = soil::motion_resistance(tire, &a, model, o)?;
-            r.load = o.load;
-            Ok(r)
-        }) as JobFn,
-    )])
+    let (a, p) = (s.clone(), s);
+    Ok(vec![
+        (
+            "plate",
+            Box::new(move |_tire: &FeTire, o: &TestOptions| {
+                let base = match o.fidelity {
+                    Fidelity::Quick => PlateOptions::quick(),
+                    Fidelity::Full => PlateOptions::full(),
+                };
+                let mut r = soil::plate::plate_survey(&p, model, base, o.fidelity.name())?;
+                r.load = o.load;
+                Ok(r)
+            }) as JobFn,
+        ),
+        (
+            "motion-resistance",
+            Box::new(move |tire: &FeTire, o: &TestOptions| {
+                let mut r = soil::motion_resistance(tire, &a, model, o)?;
+                r.load = o.load;
+                Ok(r)
+            }) as JobFn,
+        ),
+    ])
 }

@@ -8,7 +8,10 @@
 //! load. Step 2 (t = 1 → 2): the plate (the surface nodes with r ≤ b, rough: radial
 //! displacement held) is pushed down to `z_max`; the pressure is the reaction on its nodes
 //! (minus the one at t = 1) over π b². The sinkage is the plate's displacement from the
-//! settled surface, Bekker's z.
+//! settled surface, Bekker's z. The soil element just outside the plate has its own node at
+//! the plate's edge (the soil slides down the plate's side instead of being dragged by the
+//! edge node); the sinkage runs in adaptive increments ([`solve_adaptive`]); a run that stalls
+//! deep down keeps its curve so far, with a note.
 //!
 //! Two plate sizes give Bekker's kc and kφ separately (one size only gives kc/b + kφ); the FE
 //! curve of the 15 cm plate is compared with Wong's Bekker curve of the soil's reference
@@ -63,6 +66,51 @@ pub fn solve_chunked(
     Ok(())
 }
 
+/// Adaptive static solution from the current time to `t_end` for the plate's sinkage step:
+/// increments of at most `dt_max`, grown ×1.5 after an increment that converged in ≤ 8
+/// Newton iterations, cut ×¼ after one that did not converge in 25; below `dt_max / 256` the
+/// run has stalled (the soil at the plate edge is too distorted) and the error is returned.
+/// Why not [`solve_chunked`]: there a cutback keeps the rest of the chunk at the reduced step
+/// (the solver grows only after ≤ 5 iterations, which the plate's return mapping rarely gives:
+/// 7–15 are usual), so one hard increment at depth left the run creeping at 1/64–1/4096 of the
+/// chunk for thousands of increments (the > 15 min of the two-plate Drucker–Prager run).
+/// (An extrapolated predictor, the last increment's displacement increment scaled, was
+/// tried: it doubled the increments and the iterations to 50 mm.)
+pub fn solve_adaptive(
+    sim: &mut Simulation,
+    t_end: f64,
+    dt_max: f64,
+    tolerance: f64,
+    mut on_increment: impl FnMut(&Simulation) -> Result<()>,
+) -> Result<()> {
+    use crate::error::FeError;
+    let eps = 1e-12 * t_end.abs().max(1.0);
+    let dt_min = dt_max / 256.0;
+    let mut dt = dt_max;
+    while sim.state.time < t_end - eps {
+        let h = dt.min(t_end - sim.state.time);
+        let step = StaticStep {
+            t_end: sim.state.time + h,
+            dt: h,
+            // one increment per call: the cutback and growth are decided here
+            dt_min: h,
+            dt_max: h,
+            max_iterations: 25,
+            tolerance,
+            line_search: true,
+        };
+        match sim.solve_static(&step, &mut on_increment) {
+            Ok(reports) => {
+                let its = reports.iter().map(|r| r.iterations).max().unwrap_or(0);
+                dt = if its <= 8 { (1.5 * h).min(dt_max) } else { h };
+            }
+            Err(FeError::NonConvergence { .. }) if h * 0.25 >= dt_min => dt = h * 0.25,
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(())
+}
+
 /// Mesh and load settings of the plate test.
 #[derive(Clone, Debug)]
 pub struct PlateOptions {
@@ -85,6 +133,10 @@ pub struct PlateOptions {
     pub rough: bool,
     /// Replaces the soil material (e.g. linear elastic for the Boussinesq check).
     pub material: Option<SolidMaterial>,
+    /// Relative residual tolerance of the sinkage step.
+    pub tolerance: f64,
+    /// The soil outside the plate has its own node at the plate's edge (see `split_edge_node`).
+    pub split_edge: bool,
 }
 
 impl PlateOptions {
@@ -102,6 +154,8 @@ impl PlateOptions {
             gravity: true,
             rough: true,
             material: None,
+            tolerance: PLATE_TOLERANCE,
+            split_edge: true,
         }
     }
 
@@ -120,6 +174,9 @@ impl PlateOptions {
 #[derive(Clone, Debug)]
 pub struct PlateCurve {
     pub radius: f64,
+    /// Why the curve stops short of the requested sinkage (Newton failed at the smallest
+    /// increment), if it does.
+    pub stopped: Option<String>,
     /// `(z [m], p [Pa])`, starting at (0, 0).
     pub points: Vec<(f64, f64)>,
     pub stats: RunStats,
@@ -184,9 +241,40 @@ fn plate_mesh(b: f64, b_ref: f64, o: &PlateOptions) -> (Mesh, Vec<usize>, f64) {
     depth.extend_from_slice(&deep[1..]);
     let mut zs: Vec<f64> = depth.iter().map(|d| -d).collect();
     zs.reverse();
-    let mesh = Mesh::axi_grid(&rs, &zs, "soil");
+    let mut mesh = Mesh::axi_grid(&rs, &zs, "soil");
     let plate = mesh.select_nodes(|x| x[1].abs() < 1e-12 && x[0] <= b + 1e-9);
+    if o.split_edge {
+        split_edge_node(&mut mesh, b);
+    }
     (mesh, plate, hh)
+}
+
+/// Gives the surface element just outside the plate its own node at the plate's edge (r = b,
+/// z = 0), free of the plate: the soil outside then slides down the plate's side (held at
+/// r ≥ b by the rim cylinder) instead of being dragged down by the edge node.
+fn split_edge_node(mesh: &mut Mesh, b: f64) {
+    let Some(e) = mesh.nodes.iter().position(|x| x[1].abs() < 1e-12 && (x[0] - b).abs() < 1e-9) else {
+        return;
+    };
+    let new = mesh.nodes.len();
+    mesh.nodes.push(mesh.nodes[e]);
+    let outside = |nodes: &[[f64; 3]], c: &[usize]| c.iter().all(|&n| n == e || nodes[n][0] > b + 1e-9 || (nodes[n][0] - b).abs() < 1e-9 && nodes[n][1] < -1e-12);
+    let nodes = mesh.nodes.clone();
+    for blk in mesh.blocks.iter_mut() {
+        let k = blk.kind.nodes();
+        for el in blk.conn.chunks_mut(k) {
+            if el.contains(&e) && outside(&nodes, el) && el.iter().any(|&n| nodes[n][0] > b + 1e-9) {
+                el.iter_mut().filter(|n| **n == e).for_each(|n| *n = new);
+            }
+        }
+    }
+    for faces in mesh.surfaces.values_mut() {
+        for f in faces.iter_mut() {
+            if f.contains(&e) && f.iter().any(|&n| nodes[n][0] > b + 1e-9) {
+                f.iter_mut().filter(|n| **n == e).for_each(|n| *n = new);
+            }
+        }
+    }
 }
 
 /// Runs one plate: returns its pressure–sinkage curve.
@@ -273,14 +361,27 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
     let f_ref = sim.reaction(&plate, 1);
     let area = std::f64::consts::PI * b * b;
     let mut points = vec![(0.0, 0.0)];
-    solve_chunked(&mut sim, 2.0, o.increments, PLATE_TOLERANCE, |s| {
+    let rec = |s: &Simulation, points: &mut Vec<(f64, f64)>| {
         let z = zmax * (s.state.time - 1.0);
         points.push((z, -(s.reaction(&plate, 1) - f_ref) / area));
+    };
+    // a stall deep in the run (the soil at the plate edge distorts) keeps the curve so far
+    let stopped = match solve_adaptive(&mut sim, 2.0, 1.0 / o.increments as f64, o.tolerance, |s| {
+        rec(s, &mut points);
         Ok(())
-    })?;
+    }) {
+        Ok(()) => None,
+        Err(e @ crate::error::FeError::NonConvergence { .. }) if points.len() > 2 => Some(format!(
+            "plate b = {b} m stopped at z = {:.1} mm of {:.0} mm: {e}",
+            points.last().map_or(0.0, |p| p.0) * 1e3,
+            zmax * 1e3
+        )),
+        Err(e) => return Err(e),
+    };
     let stats = RunStats::from_sim(&sim, t0.elapsed().as_secs_f64());
     Ok(PlateCurve {
         radius: b,
+        stopped,
         points,
         stats,
     })
@@ -323,6 +424,32 @@ pub fn plate_test(soil: &Soil, model: SoilModel, o: &PlateOptions, fidelity: &st
     Ok(r)
 }
 
+/// Sinkage to which the survey presses the 15 cm plate: 10 % beyond the sinkage where the soil's
+/// reference Bekker curve reaches 0.4 MPa, at most [`SURVEY_MAX_SINKAGE`].
+pub fn survey_sinkage(soil: &Soil) -> f64 {
+    (1.1 * soil.bekker().sinkage(SURVEY_RADIUS, 0.4e6)).min(SURVEY_MAX_SINKAGE)
+}
+
+/// The survey's plate radius, m (the 15 cm plate).
+pub const SURVEY_RADIUS: f64 = 0.075;
+/// The deepest survey sinkage, m (2 b: Wong's dry sand reaches 0.4 MPa only at ≈ 290 mm, far
+/// beyond what the Lagrangian mesh at the plate edge follows).
+pub const SURVEY_MAX_SINKAGE: f64 = 0.15;
+
+/// The plate test of the soil survey: the 15 cm plate alone (the comparison with Bekker needs
+/// only it; the second size of [`plate_test`] only separates kc and kφ), pressed to
+/// [`survey_sinkage`], increments no larger than the fidelity's 150 mm run's.
+pub fn plate_survey(soil: &Soil, model: SoilModel, base: PlateOptions, fidelity: &str) -> Result<VirtualTestResult> {
+    let z = survey_sinkage(soil);
+    let o = PlateOptions {
+        radii: vec![SURVEY_RADIUS],
+        max_sinkage: z,
+        increments: ((base.increments as f64 * z / base.max_sinkage).ceil() as usize).max(4),
+        ..base
+    };
+    plate_test(soil, model, &o, fidelity)
+}
+
 /// Assembles the result of the plate test from its curves.
 pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec<PlateCurve>) -> VirtualTestResult {
     let mut r = new_result("plate", &soil.name, 0.0);
@@ -331,6 +458,7 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
     let mut stats = RunStats::default();
     for c in &curves {
         stats.add(&c.stats);
+        r.notes.extend(c.stopped.clone());
         r.curves.push(curve(
             &format!("plate b = {:.3} m, FE {}", c.radius, model.name()),
             "sinkage_m",
@@ -338,34 +466,32 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
             &c.points,
         ));
     }
+    // the soil's reference terrain only: the curve the FE is compared with
     let zmax = curves[0].points.last().map(|p| p.0).unwrap_or(0.0);
-    for terr in bekker::WongTerrain::ALL {
-        let t = terr.terrain();
-        let pts: Vec<(f64, f64)> = (0..=60)
-            .map(|i| {
-                let z = zmax * i as f64 / 60.0;
-                (z, t.pressure(b0, z))
-            })
-            .collect();
-        r.curves.push(curve(
-            &format!("Bekker {} (Wong), b = {b0:.3} m", terr.name()),
-            "sinkage_m",
-            "pressure_Pa",
-            &pts,
-        ));
-    }
+    let pts: Vec<(f64, f64)> = (0..=60)
+        .map(|i| {
+            let z = zmax * i as f64 / 60.0;
+            (z, reference.pressure(b0, z))
+        })
+        .collect();
+    r.curves.push(curve(
+        &format!("Bekker {} (Wong), b = {b0:.3} m", soil.bekker_reference.name()),
+        "sinkage_m",
+        "pressure_Pa",
+        &pts,
+    ));
     // comparison at the Bekker sinkages of 0.1 … 0.4 MPa
     let mut worst: f64 = 0.0;
     for p_mpa in [0.1, 0.2, 0.3, 0.4] {
         let p = p_mpa * 1e6;
         let z = reference.sinkage(b0, p);
+        r.info.push((format!("plate_bekker_sinkage_{p_mpa:.1}MPa_m"), z));
         match curves[0].pressure_at(z) {
             Some(pfe) => {
                 let e = pfe / p - 1.0;
                 worst = worst.max(e.abs());
                 r.info.push((format!("plate_pressure_at_bekker_{p_mpa:.1}MPa_Pa"), pfe));
                 r.info.push((format!("plate_error_at_{p_mpa:.1}MPa"), e));
-                r.info.push((format!("plate_bekker_sinkage_{p_mpa:.1}MPa_m"), z));
             }
             None => r.notes.push(format!(
                 "the FE curve stops before z = {:.1} mm where Bekker gives {p_mpa} MPa",
@@ -392,7 +518,12 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
     ));
     let zs: Vec<(f64, Vec<(f64, f64)>)> = curves.iter().map(|c| (c.radius, c.points.clone())).collect();
     let z_min = 0.1 * o.max_sinkage;
-    match bekker::fit(&zs, z_min) {
+    // one plate size gives kc/b + kφ only: no Bekker constants from it
+    let fitted = if curves.len() >= 2 { bekker::fit(&zs, z_min) } else { None };
+    if curves.len() < 2 {
+        r.notes.push("one plate size: kc and kφ are not separable (plate_test with two radii gives them)".into());
+    }
+    match fitted {
         Some(f) => {
             r.values.push(("n".into(), f.terrain.n));
             r.values.push(("kc".into(), f.terrain.kc));
@@ -410,7 +541,8 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
                 f.kphi_free
             ));
         }
-        None => r.notes.push("Bekker fit failed (too few points with positive pressure)".into()),
+        None if curves.len() >= 2 => r.notes.push("Bekker fit failed (too few points with positive pressure)".into()),
+        None => {}
     }
     match model {
         SoilModel::J2 => {
@@ -435,9 +567,34 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
     ));
     r.mesh = stats.mesh("");
     r.solver = format!(
-        "axisymmetric F-bar quads, Hencky-strain plasticity; static Newton (line search, cutback), sinkage in {} chunks to {:.0} mm, tolerance {PLATE_TOLERANCE:.0e}",
-        o.increments,
-        o.max_sinkage * 1e3
+        "axisymmetric F-bar quads, Hencky-strain plasticity; static Newton (line search), adaptive increments ≤ {:.1} mm to {:.0} mm, tolerance {:.0e}",
+        o.max_sinkage / o.increments as f64 * 1e3,
+        o.max_sinkage * 1e3,
+        o.tolerance
     );
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The split gives the outer surface element its own edge node; the plate keeps its nodes.
+    #[test]
+    fn edge_node_is_split_from_the_plate() {
+        let o = PlateOptions { radii: vec![0.075], ..PlateOptions::quick() };
+        let (m0, p0, _) = plate_mesh(0.075, 0.075, &PlateOptions { split_edge: false, ..o.clone() });
+        let (m1, p1, _) = plate_mesh(0.075, 0.075, &o);
+        assert_eq!(m1.nodes.len(), m0.nodes.len() + 1);
+        assert_eq!(p0, p1);
+        let edge = *p1.iter().find(|&&n| (m1.nodes[n][0] - 0.075).abs() < 1e-9).unwrap();
+        let new = m1.nodes.len() - 1;
+        let k = m1.blocks[0].kind.nodes();
+        let els: Vec<&[usize]> = m1.blocks[0].conn.chunks(k).collect();
+        // the element under the plate keeps the edge node, the one outside has the new node
+        assert_eq!(els.iter().filter(|e| e.contains(&edge)).count(), 1);
+        assert_eq!(els.iter().filter(|e| e.contains(&new)).count(), 1);
+        let outer = els.iter().find(|e| e.contains(&new)).unwrap();
+        assert!(outer.iter().all(|&n| m1.nodes[n][0] >= 0.075 - 1e-9));
+    }
 }
