@@ -2,7 +2,7 @@
 //! survey's 15 cm plate (Quick) per soil and writes `results.json` (for `fea_offline report`)
 //! into `PLATE_OUT` (default `plate_results`); otherwise one plate with options from the
 //! environment: `PLATE_SOIL` (dense_sand), `PLATE_MODEL` (dp | j2), `PLATE_B` (0.075),
-//! `PLATE_Z` (m), `PLATE_INC`, `PLATE_TOL`, printing the curve.
+//! `PLATE_Z` (m), `PLATE_INC`, `PLATE_TOL`, `PLATE_FULL=1` (the Full mesh), printing the curve.
 use fea_offline::soil::{self, SoilModel, plate::PlateOptions};
 fn env(k: &str, d: &str) -> String {
     std::env::var(k).unwrap_or_else(|_| d.into())
@@ -29,7 +29,7 @@ fn main() {
     }
     let s = soil::load(&env("PLATE_SOIL", "dense_sand")).unwrap();
     let b: f64 = env("PLATE_B", "0.075").parse().unwrap();
-    let q = PlateOptions::quick();
+    let q = if env("PLATE_FULL", "0") == "1" { PlateOptions::full() } else { PlateOptions::quick() };
     let o = PlateOptions {
         radii: vec![b],
         max_sinkage: env("PLATE_Z", "0.05").parse().unwrap(),
