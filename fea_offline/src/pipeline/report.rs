@@ -363,3 +363,27 @@ fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<()
     chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(|x| e(&x))?;
     root.present().map_err(|x| e(&x))
 }
+
+#[cfg(test)]
+mod tests {
+    use serde_json::json;
+
+    /// A plate result gives a figure and a row per pressure level, with the dense-sand verdict.
+    #[test]
+    fn plate_section_has_a_table_and_a_figure() {
+        let dir = std::env::temp_dir().join(format!("plate_section_{}", std::process::id()));
+        let r = json!({"test": "plate", "surface": "dense_sand", "wall_time_s": 1.0,
+            "info": {"plate_bekker_sinkage_0.1MPa_m": 0.0193, "plate_pressure_at_bekker_0.1MPa_Pa": 1.1e5,
+                     "plate_bekker_sinkage_0.2MPa_m": 0.052, "plate_pressure_at_bekker_0.2MPa_Pa": 1.5e5,
+                     "plate_bekker_sinkage_0.3MPa_m": 0.093, "plate_bekker_sinkage_0.4MPa_m": 0.14},
+            "curves": [{"name": "plate b = 0.075 m, FE drucker_prager", "x_label": "sinkage_m", "y_label": "pressure_Pa", "x": [0.0, 0.06], "y": [0.0, 1.6e5]},
+                       {"name": "Bekker sandy_loam (Wong), b = 0.075 m", "x_label": "sinkage_m", "y_label": "pressure_Pa", "x": [0.0, 0.06], "y": [0.0, 2.2e5]}]});
+        let (mut out, mut written) = (String::new(), Vec::new());
+        super::plate_section(&mut out, &mut written, &dir, &[r]).unwrap();
+        assert!(out.contains("| 100 kPa | 19.3 mm | 110.0 kPa | +10.0 % | within 20 % |"), "{out}");
+        assert!(out.contains("| 200 kPa | 52.0 mm | 150.0 kPa | -25.0 % | **beyond 20 %** |"), "{out}");
+        assert!(out.contains("the FE curve stops before this sinkage"), "{out}");
+        assert!(written.iter().any(|p| p.ends_with("plate_dense_sand.svg") && p.is_file()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -69,3 +69,13 @@ pub fn survey_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'s
         ),
     ])
 }
+
+#[cfg(test)]
+mod tests {
+    /// The survey runs the 15 cm plate and the motion resistance on each soil.
+    #[test]
+    fn survey_has_the_plate_and_the_motion_resistance() {
+        let names: Vec<&str> = super::survey_jobs("dense_sand", None).unwrap().iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, ["plate", "motion-resistance"]);
+    }
+}
