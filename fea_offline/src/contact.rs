@@ -336,8 +336,18 @@ pub struct SegmentContact {
     pub k: Vec<f64>,
 }
 
+/// How far (in barycentric coordinates, a fraction of the triangle's altitude) a slave node's
+/// projection may lie outside the master triangle it used last before it changes segment.
+/// Without such a hysteresis band a node near an edge of a kinked (plastically indented)
+/// master surface flips between the two triangles from one Newton iteration to the next
+/// (normal and friction direction jump by the kink) and Newton cycles at a relative residual of
+/// ≈ 1e-3 (soil lateral test, SOIL.md). The gap is measured to the extended plane inside the
+/// band: an error of ≈ band · altitude · kink angle (≈ 1 mm · 0.05 ≈ 0.05 mm at h = 40 mm).
+pub const SEGMENT_KEEP: f64 = 0.03;
+
 /// Finds the master triangle under a slave node: the projection must fall inside (with a
-/// small tolerance) and the gap lie within `[-depth, 0)`; the most "inside" triangle wins.
+/// small tolerance; within `SEGMENT_KEEP` for the triangle used last, `prefer`) and the gap
+/// lie within `[-depth, 0)`; the most "inside" triangle wins.
 pub fn closest_triangle(
     xs: &Vector3<f64>,
     tris: &[[usize; 3]],
@@ -377,7 +387,8 @@ pub fn closest_triangle(
             let l3 = (a11 * b2 - a12 * b1) / det;
             let l1 = 1.0 - l2 - l3;
             let score = l1.min(l2).min(l3);
-            if score >= -1e-3 && score > best_score {
+            let band = if pass == 0 { SEGMENT_KEEP } else { 1e-3 };
+            if score >= -band && score > best_score {
                 best_score = score;
                 best = Some((ti, g, [l1, l2, l3]));
             }

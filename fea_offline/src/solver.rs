@@ -171,14 +171,19 @@ impl Simulation {
                 .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
         }
         let mut rel = f64::NAN;
+        // contact states of the previous iteration (log only: which slave nodes switch)
+        let mut cs_log: Vec<Vec<(bool, bool, Option<usize>)>> = Vec::new();
         for it in 0..=max_iter {
             let rn = inf_norm(&asm.r_eq);
             let scale = asm.force_scale.max(1e-300);
             rel = rn / scale;
             if log_enabled() {
+                let worst = asm.r_eq.iter().enumerate().fold((0, 0.0f64), |a, (i, r)| if r.abs() > a.1 { (i, r.abs()) } else { a });
                 eprintln!(
-                    "  t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e}",
-                    st.time
+                    "  t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e} at {}{}",
+                    st.time,
+                    self.equation_name(worst.0),
+                    self.contact_changes(&mut cs_log)
                 );
             }
             if !rel.is_finite() {
@@ -395,6 +400,33 @@ impl Simulation {
             }
         }
         Ok(reports)
+    }
+
+    /// Log only: the slave nodes whose contact state (active, sliding, master segment) changed
+    /// since the states in `prev` (then updated), as a short text.
+    fn contact_changes(&self, prev: &mut Vec<Vec<(bool, bool, Option<usize>)>>) -> String {
+        let now: Vec<Vec<(bool, bool, Option<usize>)>> =
+            self.contact_state.iter().map(|c| c.iter().map(|s| (s.active, s.sliding, s.segment)).collect()).collect();
+        let mut out = String::new();
+        if prev.len() == now.len() {
+            let (mut na, mut ns, mut ng) = (0, 0, 0);
+            let mut ex = Vec::new();
+            for (ci, (p, n)) in prev.iter().zip(&now).enumerate() {
+                for (k, (a, b)) in p.iter().zip(n).enumerate() {
+                    na += (a.0 != b.0) as usize;
+                    ns += (a.1 != b.1 && b.0) as usize;
+                    ng += (a.2 != b.2 && a.2.is_some() && b.2.is_some()) as usize;
+                    if a.0 != b.0 || (a.2 != b.2 && a.2.is_some() && b.2.is_some()) {
+                        if ex.len() < 4 {
+                            ex.push(format!("{}:{}", ci, self.model.contacts[ci].slave_nodes[k]));
+                        }
+                    }
+                }
+            }
+            out = format!("; contact changes: active {na}, slip {ns}, segment {ng} [{}]", ex.join(" "));
+        }
+        *prev = now;
+        out
     }
 
     /// Restores trial history and contact state from the converged state.

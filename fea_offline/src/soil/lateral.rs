@@ -3,12 +3,15 @@
 //!
 //! Procedure (full model: the lateral load breaks the mid-plane symmetry). The inflated FE tire
 //! stands on the soil block, the rim a rigid body of mass `ma` free in y and z (x and the
-//! rotations held, upright). Pseudo-time: t 0 → 1 gravity on soil and tire; then the vertical
-//! load through a soft suspension spring pressed to the test load (`traction::press_to_load`:
-//! a dead load fails to converge near the soil's limit load); then the lateral spindle force
-//! 0 → F (5 kN, applied through a stiff lateral spring from a driven node moved until the
-//! spring carries F: displacement control;
-//! `ScenarioConfig::spindle.force`); static Newton throughout. Then the force is removed and
+//! rotations held, upright). Pseudo-time: t 0 → 1 gravity on soil and tire; then the rim
+//! pressed to the test load through the stiff vertical spring of `sinkage::Z_STIFFNESS`
+//! (displacement control, `traction::press_to_load`: a dead load fails to converge near the
+//! soil's limit load, and pressing through the soft suspension inverted an element at 18.9 kN
+//! and stalled at 30 kN), the spring then swapped for the soft suspension carrying the same
+//! force (`traction::soften_vertical`: an almost constant vertical load from then on); then
+//! the lateral spindle force 0 → F (5 kN, applied through a stiff lateral spring from a
+//! driven node moved until the spring carries F ± 1 %, approached from below:
+//! `traction::drive_to_force`; `ScenarioConfig::spindle.force`); static Newton throughout. Then the force is removed and
 //! the free lateral vibration of the rim is integrated by HHT-α (same α and Newton tolerance as
 //! the road spindle test of `tire::dynamic`), the rubber's loss factor as Rayleigh β at the
 //! estimated frequency (`tire::common::set_loss_frequency`), the soil without viscous damping
@@ -29,8 +32,8 @@
 use super::file::{Soil, SoilModel};
 use super::result::{RunStats, VirtualTestResult, curve, new_result};
 use super::rig::{self, RigSpec, RimFreedom};
-use super::sinkage::{block_spec, progress, settle, stage_error, tolerance as tol_of, travel_step};
-use super::traction::{SUSPENSION, press_to_load};
+use super::sinkage::{Z_STIFFNESS, block_spec, progress, settle, stage_error, tolerance as tol_of, travel_step};
+use super::traction::{SUSPENSION, press_to_load, soften_vertical};
 use crate::error::{FeError, Result};
 use crate::model::Amplitude;
 use crate::tire::dynamic::HHT_ALPHA;
@@ -47,6 +50,11 @@ pub fn equilibrium_from_extrema(y0: f64, y1: f64, y2: f64) -> Option<f64> {
     (d.abs() > 1e-15).then(|| (y0 * y2 - y1 * y1) / d)
 }
 
+/// The lateral spring's force: `kt (y_driver − y_hub)`.
+fn measure_force(s: &crate::Simulation, kt: f64, driver: usize, body: usize) -> f64 {
+    kt * (s.state.u[3 * driver + 1] - s.state.q[body][1])
+}
+
 /// Spindle lateral test on soil (see the module documentation).
 pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
     const TEST: &str = "spindle-lateral-soil";
@@ -60,7 +68,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         tow_y: Some(Amplitude::Table(vec![(0.0, 0.0)])),
         mass: ma,
         tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
-        z_stiffness: SUSPENSION,
+        z_stiffness: Z_STIFFNESS,
         ..Default::default()
     };
     let spec = RigSpec {
@@ -74,50 +82,51 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
     let w0 = r.sample().force[2];
     let tol = tol_of(opts.fidelity);
-    let loaded = press_to_load(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts, SUSPENSION)?;
+    // pressed through the stiff vertical spring (displacement control, as load_sinkage: through
+    // the soft suspension the pressing inverted an element at 18.9 kN and stalled at 30 kN),
+    // then the spring swapped for the soft suspension carrying the same force, so that the
+    // lateral stage and the release run under an almost constant vertical load
+    let loaded = press_to_load(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts, Z_STIFFNESS)?;
+    soften_vertical(&mut r, SUSPENSION)?;
     let y0 = r.sim.state.q[body][1];
     progress(opts, TEST, &format!("loaded: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", loaded.force[2] - w0, loaded.sinkage * 1e3, t0.elapsed().as_secs_f64()));
     // the spindle force through the stiff lateral spring from the driven node: displacement
     // control (a dead lateral load leaves the rim's y to the patch friction alone, and Newton
-    // diverges in the first increment); secant steps of the driven node to F ± 1 %
-    let dy_i = super::traction::drv_index(&r, 1)?;
-    let spring_force = |sim: &crate::Simulation| kt * (sim.state.u[3 * r.info.driver_node + 1] - sim.state.q[body][1]);
-    let mut stat = vec![(0.0, 0.0)];
-    let mut y_drv = 0.0;
-    let mut k_est = 2e5;
-    let mut n_lat = 0;
-    let mut f_now = 0.0;
+    // diverges in the first increment); the driven node moved until the spring carries F ± 1 %,
+    // approached from below (`drive_to_force`: an overshoot preloads the plastic soil)
     let driver = r.info.driver_node;
+    let dy_i = super::traction::drv_index(&r, 1)?;
     let t_lat = r.sim.state.time;
     if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[dy_i].amplitude {
         tab.push((t_lat, 0.0));
     }
-    while (f_now - force).abs() > 0.01 * force {
-        n_lat += 1;
-        if n_lat > 12 {
-            return Err(FeError::InvalidModel(format!("{TEST} (lateral force): {force:.0} N not reached in 12 steps (last {f_now:.0} N)")));
+    let stat = std::cell::RefCell::new(vec![(0.0, 0.0)]);
+    let measure = |s: &crate::Simulation| {
+        let f = measure_force(s, kt, driver, body);
+        let p = (s.state.q[body][1] - y0, f);
+        let mut c = stat.borrow_mut();
+        if c.last() != Some(&p) {
+            c.push(p);
         }
-        let step = (force - f_now) / k_est;
-        y_drv += step;
-        let t = r.sim.state.time + 1.0;
-        if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[dy_i].amplitude {
-            tab.push((t, y_drv));
-        }
-        let sub = ((step.abs() / 0.006).ceil() as usize).max(1);
-        let (f_prev, y_prev) = (f_now, r.sim.state.q[body][1]);
-        super::plate::solve_chunked(&mut r.sim, t, sub, tol, |s| {
-            let f = kt * (s.state.u[3 * driver + 1] - s.state.q[body][1]);
-            stat.push((s.state.q[body][1] - y0, f));
-            Ok(())
-        })
-        .map_err(|e| stage_error(TEST, &format!("lateral force, step {n_lat}"), e))?;
-        f_now = spring_force(&r.sim);
-        let dy = r.sim.state.q[body][1] - y_prev;
-        if dy.abs() > 1e-9 && f_now > f_prev {
-            k_est = (f_now - f_prev) / dy;
-        }
-        progress(opts, TEST, &format!("lateral step {n_lat}: spindle force {f_now:.0} N, hub y {:.3} mm", (r.sim.state.q[body][1] - y0) * 1e3));
-    }
+        f
+    };
+    let drive = super::traction::Drive {
+        component: 1,
+        sign: 1.0,
+        target: force,
+        band: 0.01,
+        measure: &measure,
+        // ≈ 60 % of the force on the stiffest first secant seen (≈ 2e5 N/m at 30 kN)
+        first: 0.6 * force / 2e5,
+        max_step: 0.025,
+        sub_len: 0.006,
+        k_floor: 2e4,
+    };
+    let n_lat = super::traction::drive_to_force(&mut r, TEST, "lateral force", &drive, tol, |_, f| {
+        progress(opts, TEST, &format!("lateral: spindle force {f:.0} N, hub y {:.3} mm", stat.borrow().last().map_or(0.0, |p| p.0) * 1e3));
+    })?;
+    let stat = stat.into_inner();
+    let f_now = measure_force(&r.sim, kt, driver, body);
     let force = f_now;
     let lat = r.sample();
     let y_ss = r.sim.state.q[body][1] - y0;
@@ -189,6 +198,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     res.info.push(("sinkage_loaded_m".into(), loaded.sinkage));
     res.info.push(("fz_loaded_N".into(), loaded.force[2] - w0));
     res.info.push(("soil_fy_at_static_N".into(), lat.force[1]));
+    res.info.push(("fz_at_static_N".into(), lat.force[2] - w0));
     res.info.push(("mtot_kg".into(), mtot));
     res.info.push(("static_part_wall_time_s".into(), static_s));
     res.curves.push(curve("spindle lateral on soil: static force vs hub y", "rim_y_m", "fy_N", &stat));
@@ -201,7 +211,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     res.mesh.section_nodes = t3.stats.section_nodes;
     res.mesh.window_deg = t3.stats.window_deg;
     res.solver = format!(
-        "static Newton (line search, cutback; gravity 2 increments, suspension spring {SUSPENSION:.0e} N/m pressed to the load, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} secant steps, tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {:.3} s ({n_steps} steps, Newton tolerance 1e-6); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
+        "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {:.3} s ({n_steps} steps, Newton tolerance 1e-6); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
         dt * 1e3,
         t_free
     );

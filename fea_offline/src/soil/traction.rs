@@ -106,41 +106,170 @@ fn push_table(r: &mut SoilRig, d: usize, t: f64, v: f64) {
     }
 }
 
-/// Lowers the suspension's driven node until the soil carries `load` (±LOAD_TOL), secant
-/// steps on the measured system stiffness, at most `dz` each.
-pub(crate) fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions, k_spring: f64) -> Result<Sample> {
-    let dz_i = drv_index(r, 2)?;
-    let info = r.info.clone();
-    let mut z = 0.0;
-    let mut last = info.sample(&r.sim);
-    let mut prev: Option<(f64, f64)> = None;
-    // first guess: the spring's own travel for the load
-    // (the spring's stretch for the load plus a guess of the tire's deflection and sinkage)
-    let mut step = -(load / k_spring + 2.0 * dz);
+/// How `drive_to_force` moves a component of the rig's driven node.
+pub(crate) struct Drive<'a> {
+    /// Component of the driven node (0 x, 1 y, 2 z).
+    pub component: usize,
+    /// +1 if moving the node along +component raises the force, −1 otherwise.
+    pub sign: f64,
+    /// Target force, N, and the accepted band (relative).
+    pub target: f64,
+    pub band: f64,
+    /// The force of a converged state.
+    pub measure: &'a dyn Fn(&crate::Simulation) -> f64,
+    /// First step (along `sign`), largest step toward the target, largest sub-increment, m.
+    pub first: f64,
+    pub max_step: f64,
+    pub sub_len: f64,
+    /// A floor of the tangent estimate, N/m.
+    pub k_floor: f64,
+}
+
+/// Moves a component of the driven node until `d.measure` is within `d.band` of `d.target`,
+/// from below. Each step aims at `APPROACH` of the remaining force (at least at
+/// `1 − band/2` of the target) on the local tangent of the force vs driven-node curve (from
+/// the last sub-increments), at most `d.max_step`; the part of a step predicted to stay below
+/// 85 % of the target goes in sub-increments of `d.sub_len`, the rest in sub-increments that
+/// add ≈ 2/3 of the band's width at 1.5× the tangent, and the step stops at the first
+/// sub-increment inside the band. Why: the curves are not smooth (dense sand, full model:
+/// ≈ 355 kN/m from 21 to 26 kN vertically, then ≈ 550 kN/m; secant steps overshot 30 kN by
+/// 15–19 % and the 5 kN lateral force by 11 %), and an overshoot preloads the plastic soil,
+/// whose elastic unloading is ≈ 3× stiffer (the way back up once fell to 13 kN). Calls
+/// `on_step(driven node, force)` after each step; returns the number of steps.
+pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive, tol: f64, mut on_step: impl FnMut(f64, f64)) -> Result<usize> {
+    const APPROACH: f64 = 0.9;
+    let idx = drv_index(r, d.component)?;
+    let dof = 3 * r.info.driver_node + d.component;
+    let load = d.target;
+    let band = |f: f64| (f - load).abs() <= d.band * load;
+    let mut z = r.sim.state.u[dof];
+    // (driven node, force) of every converged increment, from the start
+    let mut path: Vec<(f64, f64)> = vec![(z, (d.measure)(&r.sim))];
+    let mut step = d.sign * d.first;
+    let mut kk: Option<f64> = None;
     for k in 0..40 {
-        z += step;
-        let t = r.sim.state.time + 1.0;
-        push_table(r, dz_i, t, z);
-        // sub-increments of ≈ 5 mm at the hub (20 mm of the driven node on the soft spring)
-        let sub_len = if k_spring > 1e6 { 0.005 } else { 0.02 };
-        let sub = ((step.abs() / sub_len).ceil() as usize).max(1);
-        super::plate::solve_chunked(&mut r.sim, t, sub, tol, |_| Ok(())).map_err(|e| stage_error(test, &format!("pressing, step {}", k + 1), e))?;
-        let s = info.sample(&r.sim);
-        let f = s.force[2] - w0;
-        progress(opts, test, &format!("suspension node {:.1} mm: Fz {:.0} N, sinkage {:.1} mm", z * 1e3, f, s.sinkage * 1e3));
-        last = s;
-        if (f - load).abs() <= LOAD_TOL * load {
-            return Ok(last);
-        }
-        let kk = match prev {
-            Some((z0, f0)) if (z - z0).abs() > 1e-9 => ((f - f0) / (z0 - z)).max(0.2 * SUSPENSION),
-            _ => k_spring.min(SUSPENSION) * 0.7,
+        let z_end = z + step;
+        let f_start = path.last().map_or(0.0, |p| p.1);
+        let toward = step * d.sign > 0.0;
+        // (coarse only for the first step: no tangent yet)
+        let (coarse, fine_len) = match kk {
+            Some(kk) if toward => (((0.85 * load - f_start) / kk).max(0.0).min(step.abs()), (2.0 * d.band * load / (1.5 * kk)).min(d.sub_len)),
+            _ => (step.abs(), d.sub_len),
         };
-        prev = Some((z, f));
-        step = -((load - f) / kk).clamp(-dz, 8.0 * dz);
-        let _ = &last;
+        let stage = |r: &mut SoilRig, z: f64, target: f64, len: f64, path: &mut Vec<(f64, f64)>| {
+            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), d.measure, path).map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
+        };
+        let (z1, inside) = stage(r, z, z + step.signum() * coarse, d.sub_len, &mut path)?;
+        z = z1;
+        if !inside {
+            z = stage(r, z, z_end, fine_len, &mut path)?.0;
+        }
+        let f = (d.measure)(&r.sim);
+        on_step(z, f);
+        if band(f) {
+            return Ok(k + 1);
+        }
+        // local tangent: back to the latest point at least a third of a sub-increment away
+        let (zl, fl) = *path.last().unwrap();
+        let (z0, f0) = path.iter().rev().find(|p| (p.0 - zl).abs() >= d.sub_len / 3.0).copied().unwrap_or(path[0]);
+        let dzl = (zl - z0) * d.sign;
+        let kt = if dzl.abs() > 1e-9 { ((fl - f0) / dzl).max(d.k_floor) } else { d.k_floor };
+        kk = Some(kt);
+        // below the target: APPROACH of the remainder, at least to the lower half of the band;
+        // above it: a third of the excess back on the loading tangent (the elastic unloading
+        // is ≈ 3× stiffer)
+        let df = if f < load { (APPROACH * (load - f)).max(load * (1.0 - 0.5 * d.band) - f) } else { (load - f) / 3.0 };
+        step = d.sign * (df / kt).clamp(-d.max_step / 3.0, d.max_step);
     }
-    Err(FeError::InvalidModel(format!("{test} (pressing): the load {load:.0} N was not reached in 40 steps (last {:.0} N)", last.force[2] - w0)))
+    Err(FeError::InvalidModel(format!("{test} ({what}): {load:.0} N not reached in 40 steps (last {:.0} N)", (d.measure)(&r.sim))))
+}
+
+/// One stage of `drive_to_force`: the driven DOF `dof` (amplitude table of Dirichlet `idx`)
+/// from `z` to `target` in sub-increments of `len`, stopped at the first converged one whose
+/// force is `inside`; returns where the node ended and whether it stopped inside.
+#[allow(clippy::too_many_arguments)]
+fn drive_stage(r: &mut SoilRig, idx: usize, dof: usize, z: f64, target: f64, len: f64, tol: f64, inside: &dyn Fn(f64) -> bool, measure: &dyn Fn(&crate::Simulation) -> f64, path: &mut Vec<(f64, f64)>) -> Result<(f64, bool)> {
+    if (target - z).abs() < 1e-12 {
+        return Ok((z, false));
+    }
+    let t = r.sim.state.time + 1.0;
+    push_table(r, idx, t, target);
+    let sub = (((target - z).abs() / len).ceil() as usize).max(1);
+    let mut reached = false;
+    let res = super::plate::solve_chunked(&mut r.sim, t, sub, tol, |s| {
+        let f = measure(s);
+        path.push((s.state.u[dof], f));
+        reached = inside(f);
+        if reached { Err(FeError::InvalidModel("the force is reached".into())) } else { Ok(()) }
+    });
+    match res {
+        Err(_) if reached => {
+            // stopped inside the band: the driven node stays where it is
+            let (tn, zn) = (r.sim.state.time, r.sim.state.u[dof]);
+            if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[idx].amplitude {
+                tab.retain(|p| p.0 < tn);
+                tab.push((tn, zn));
+            }
+            Ok((zn, true))
+        }
+        Err(e) => Err(e),
+        Ok(()) => Ok((target, false)),
+    }
+}
+
+/// Lowers the vertical spring's driven node until the soil carries `load` (±LOAD_TOL) above
+/// the weight `w0`, from below (`drive_to_force`), steps of at most `dz` through a stiff spring
+/// (`8 dz` of the driven node on the soft suspension).
+pub(crate) fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions, k_spring: f64) -> Result<Sample> {
+    let info = r.info.clone();
+    let measure = |s: &crate::Simulation| info.sample(s).force[2] - w0;
+    let stiff = k_spring > 1e6;
+    let d = Drive {
+        component: 2,
+        sign: -1.0,
+        target: load,
+        band: LOAD_TOL,
+        measure: &measure,
+        // well below any test load: the spring's stretch for the load plus a guess of the
+        // tire's deflection and sinkage
+        first: load / k_spring + dz,
+        max_step: if stiff { dz } else { 8.0 * dz },
+        // ≈ 5 mm at the hub (20 mm of the driven node on the soft suspension)
+        sub_len: if stiff { 0.005 } else { 0.02 },
+        k_floor: 0.2 * SUSPENSION,
+    };
+    drive_to_force(r, test, "pressing", &d, tol, |z, f| {
+        progress(opts, test, &format!("vertical driven node {:.1} mm: Fz {:.0} N", z * 1e3, f));
+    })?;
+    let s = info.sample(&r.sim);
+    progress(opts, test, &format!("pressed: Fz {:.0} N, sinkage {:.1} mm", s.force[2] - w0, s.sinkage * 1e3));
+    Ok(s)
+}
+
+/// Replaces the vertical spring of the (converged, pressed) rig by one of stiffness `k_new`
+/// (full tire) carrying the same force: the driven node is moved so that `k (z_drv − z_hub)`
+/// is unchanged, so the state stays in equilibrium. Pressing is robust through the stiff
+/// spring (displacement control), while the following stages want the soft suspension (an
+/// almost constant vertical load while the hub moves).
+pub(crate) fn soften_vertical(r: &mut SoilRig, k_new: f64) -> Result<()> {
+    let dz_i = drv_index(r, 2)?;
+    let (ts, hub, drv) = (r.info.tow_spring, r.info.hub_node, r.info.driver_node);
+    let k_new = k_new * if r.info.half { 0.5 } else { 1.0 };
+    let k_old = r.sim.model.springs[ts].stiffness[2];
+    let u = &mut r.sim.state.u;
+    let z_drv = u[3 * hub + 2] + k_old / k_new * (u[3 * drv + 2] - u[3 * hub + 2]);
+    u[3 * drv + 2] = z_drv;
+    r.sim.model.springs[ts].stiffness[2] = k_new;
+    let t = r.sim.state.time;
+    match &mut r.sim.model.dirichlet[dz_i].amplitude {
+        Amplitude::Table(tab) => {
+            // the driven node holds its new value from now on
+            tab.retain(|p| p.0 < t);
+            tab.push((t, z_drv));
+            Ok(())
+        }
+        _ => Err(FeError::InvalidModel("rig: the driven vertical node has no table".into())),
+    }
 }
 
 /// Builds the rolling rig, presses it to the load and rolls it (see the module documentation).

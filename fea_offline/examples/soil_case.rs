@@ -1,0 +1,48 @@
+//! One tire-on-soil test at Quick fidelity on a soil file, for diagnosis (the `test` command
+//! of the CLI covers the rigid-road tests only):
+//! `cargo run --release -p fea_offline --example soil_case -- <spindle-lateral-soil|traction-soil|steering-soil|load-sinkage> <load N> [tire.toml] [soil]`
+//! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log.
+
+use fea_offline::soil::{self, SoilModel};
+use fea_offline::tire::*;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let test = a.get(1).map(String::as_str).unwrap_or("spindle-lateral-soil");
+    let load: f64 = a.get(2).map(|s| s.parse().expect("load, N")).unwrap_or(18_911.0);
+    let tire_file = a.get(3).cloned().unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml").into());
+    let soil_name = a.get(4).cloned().unwrap_or_else(|| "dense_sand".into());
+    let desc = TireDescription::from_file(std::path::Path::new(&tire_file)).expect("tire file");
+    let t0 = std::time::Instant::now();
+    let tire = FeTire::build(&desc, desc.inflation_pressure, Fidelity::Quick).expect("tire");
+    eprintln!("tire built in {:.1} s", t0.elapsed().as_secs_f64());
+    let s = soil::load(&soil_name).expect("soil");
+    let model: SoilModel = s.default_model;
+    let mut o = TestOptions::new(load, Fidelity::Quick);
+    o.verbose = true;
+    let t1 = std::time::Instant::now();
+    let r = match test {
+        "spindle-lateral-soil" => soil::spindle_lateral_soil(&tire, &s, model, &o),
+        "traction-soil" => soil::traction_soil(&tire, &s, model, &o),
+        "steering-soil" => soil::steering_soil(&tire, &s, model, &o),
+        "load-sinkage" => soil::load_sinkage(&tire, &s, model, &o, soil::sinkage::TireVertical::corrected_set()),
+        other => panic!("unknown test {other}"),
+    };
+    let wall = t1.elapsed().as_secs_f64();
+    match r {
+        Ok(r) => {
+            eprintln!("{test} at {load:.0} N: converged in {wall:.1} s");
+            for (k, v) in r.values.iter().chain(r.info.iter()) {
+                eprintln!("  {k} = {v:.6e}");
+            }
+            eprintln!("  solver: {}", r.solver);
+            for n in &r.notes {
+                eprintln!("  note: {n}");
+            }
+        }
+        Err(e) => {
+            eprintln!("{test} at {load:.0} N: FAILED after {wall:.1} s: {e}");
+            std::process::exit(1);
+        }
+    }
+}
