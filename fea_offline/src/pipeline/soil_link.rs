@@ -16,12 +16,14 @@ pub fn cohesion_friction(soil: &str) -> Result<(f64, f64), String> {
 }
 
 /// The tests on `soil` at a load (with `model`, or the soil file's `default_model`) that give
-/// the table's soil parameters: load–sinkage (ksoil).
+/// the table's soil parameters: load–sinkage (ksoil) and the spindle lateral test on soil
+/// (kl,tot,soil, cl,soil).
 pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
-    let a = s;
+    let a = s.clone();
+    let b = s;
     Ok(vec![
         (
             "load-sinkage",
@@ -31,9 +33,13 @@ pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'st
                 soil::load_sinkage(tire, &a, model, o, soil::sinkage::TireVertical::corrected_set())
             }) as JobFn,
         ),
-        // the spindle lateral test on soil (soil::spindle_lateral_soil) and traction and
-        // steering on soil (soil::traction_soil, soil::steering_soil) do not converge yet at
-        // every load (SOIL.md): their keys come from the corrected set (table::soil_group)
+        (
+            "spindle-lateral-soil",
+            Box::new(move |tire: &FeTire, o: &TestOptions| soil::spindle_lateral_soil(tire, &b, model, o)) as JobFn,
+        ),
+        // traction and steering on soil (soil::traction_soil, soil::steering_soil) do not
+        // converge yet at every load (SOIL.md): their keys come from the corrected set
+        // (table::soil_group)
     ])
 }
 

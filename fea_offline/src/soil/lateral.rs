@@ -33,7 +33,7 @@ use super::file::{Soil, SoilModel};
 use super::result::{RunStats, VirtualTestResult, curve, new_result};
 use super::rig::{self, RigSpec, RimFreedom};
 use super::sinkage::{Z_STIFFNESS, block_spec, progress, settle, stage_error, tolerance as tol_of, travel_step};
-use super::traction::{SUSPENSION, press_to_load, soften_vertical};
+use super::traction::{POLISH_TOL, SUSPENSION, polish, press_to_load, soften_vertical};
 use crate::error::{FeError, Result};
 use crate::model::Amplitude;
 use crate::tire::dynamic::HHT_ALPHA;
@@ -121,11 +121,18 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         max_step: 0.025,
         sub_len: 0.006,
         k_floor: 2e4,
+        polish: Some(POLISH_TOL),
     };
     let n_lat = super::traction::drive_to_force(&mut r, TEST, "lateral force", &drive, tol, |_, f| {
         progress(opts, TEST, &format!("lateral: spindle force {f:.0} N, hub y {:.3} mm", stat.borrow().last().map_or(0.0, |p| p.0) * 1e3));
     })?;
     let stat = stat.into_inner();
+    // equilibrium check of tire + rim in y: the spring's force against the soil's (contact)
+    // lateral force (each step was polished to POLISH_TOL, see `Drive::polish`; a polish that
+    // stagnates keeps the 1e-3 state, and this says so)
+    let imb = measure_force(&r.sim, kt, driver, body) + r.sample().force[1];
+    let polished = polish(&mut r, POLISH_TOL);
+    progress(opts, TEST, &format!("lateral equilibrium: spring − soil Fy {imb:.0} N ({})", if polished { format!("polished to {POLISH_TOL:.0e}") } else { format!("at {tol:.0e}: the polish stagnated") }));
     let f_now = measure_force(&r.sim, kt, driver, body);
     let force = f_now;
     let lat = r.sample();
@@ -199,6 +206,8 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     res.info.push(("fz_loaded_N".into(), loaded.force[2] - w0));
     res.info.push(("soil_fy_at_static_N".into(), lat.force[1]));
     res.info.push(("fz_at_static_N".into(), lat.force[2] - w0));
+    res.info.push(("lateral_balance_residual_N".into(), imb));
+    res.info.push(("lateral_polished".into(), if polished { 1.0 } else { 0.0 }));
     res.info.push(("mtot_kg".into(), mtot));
     res.info.push(("static_part_wall_time_s".into(), static_s));
     res.curves.push(curve("spindle lateral on soil: static force vs hub y", "rim_y_m", "fy_N", &stat));

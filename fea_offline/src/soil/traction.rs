@@ -106,6 +106,31 @@ fn push_table(r: &mut SoilRig, d: usize, t: f64, v: f64) {
     }
 }
 
+/// Tighter tolerance of the Newton polish of a loaded state (relative). Why: through a stiff
+/// spring the residual the 1e-3 tolerance allows on every node adds up over the patch: the
+/// spindle lateral test's spring carried 5028 N against the soil's 4698 N at 1e-3, and both
+/// 4190 N after Newton was continued to 1e-4 at the same driven node (8 µm of hub travel in
+/// the 1e8 N/m spring).
+pub(crate) const POLISH_TOL: f64 = 1e-4;
+
+/// Continues Newton at the current load (a pseudo-time increment of 1e-9, no cutback) to the
+/// relative tolerance `tol`; false (the state unchanged) if it does not get there.
+pub(crate) fn polish(r: &mut SoilRig, tol: f64) -> bool {
+    let step = |r: &mut SoilRig, tol: f64| {
+        let (t, h) = (r.sim.state.time, 1e-9);
+        r.sim
+            .solve_static(&crate::solver::StaticStep { t_end: t + h, dt: h, dt_min: h, dt_max: h, max_iterations: 30, tolerance: tol, line_search: true }, |_| Ok(()))
+            .is_ok()
+    };
+    let ok = step(r, tol);
+    if !ok {
+        // the failed attempt left its contact states: one increment at the loose tolerance
+        // (converged at its first evaluation) evaluates them again at the kept state
+        step(r, 1e-3);
+    }
+    ok
+}
+
 /// How `drive_to_force` moves a component of the rig's driven node.
 pub(crate) struct Drive<'a> {
     /// Component of the driven node (0 x, 1 y, 2 z).
@@ -123,6 +148,9 @@ pub(crate) struct Drive<'a> {
     pub sub_len: f64,
     /// A floor of the tangent estimate, N/m.
     pub k_floor: f64,
+    /// Newton continued to this tolerance after each step, before the force is read
+    /// (`polish`).
+    pub polish: Option<f64>,
 }
 
 /// Moves a component of the driven node until `d.measure` is within `d.band` of `d.target`,
@@ -145,6 +173,8 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
     let mut z = r.sim.state.u[dof];
     // (driven node, force) of every converged increment, from the start
     let mut path: Vec<(f64, f64)> = vec![(z, (d.measure)(&r.sim))];
+    // (driven node, force) at the start and the end of every step
+    let mut ends = path.clone();
     let mut step = d.sign * d.first;
     let mut kk: Option<f64> = None;
     for k in 0..40 {
@@ -164,14 +194,21 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
         if !inside {
             z = stage(r, z, z_end, fine_len, &mut path)?.0;
         }
+        if let Some(pt) = d.polish {
+            polish(r, pt);
+        }
         let f = (d.measure)(&r.sim);
+        ends.push((z, f));
         on_step(z, f);
         if band(f) {
             return Ok(k + 1);
         }
-        // local tangent: back to the latest point at least a third of a sub-increment away
-        let (zl, fl) = *path.last().unwrap();
-        let (z0, f0) = path.iter().rev().find(|p| (p.0 - zl).abs() >= d.sub_len / 3.0).copied().unwrap_or(path[0]);
+        // local tangent: back to the latest point at least a third of a sub-increment away;
+        // when polishing, the secant of the last two (polished) step ends: the unpolished
+        // sub-increments' forces are off by up to ≈ 15 % through a stiff spring
+        let pts = if d.polish.is_some() { &ends } else { &path };
+        let (zl, fl) = *pts.last().unwrap();
+        let (z0, f0) = pts.iter().rev().find(|p| (p.0 - zl).abs() >= d.sub_len / 3.0).copied().unwrap_or(pts[0]);
         let dzl = (zl - z0) * d.sign;
         let kt = if dzl.abs() > 1e-9 { ((fl - f0) / dzl).max(d.k_floor) } else { d.k_floor };
         kk = Some(kt);
@@ -237,6 +274,7 @@ pub(crate) fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz:
         // ≈ 5 mm at the hub (20 mm of the driven node on the soft suspension)
         sub_len: if stiff { 0.005 } else { 0.02 },
         k_floor: 0.2 * SUSPENSION,
+        polish: None,
     };
     drive_to_force(r, test, "pressing", &d, tol, |z, f| {
         progress(opts, test, &format!("vertical driven node {:.1} mm: Fz {:.0} N", z * 1e3, f));
