@@ -1,9 +1,10 @@
 //! Traction on soil (kk,soil, a_soil, Rr,soil, fr,soil; digest §4) and steady steering on soil
 //! (kf,soil, kM,soil) by quasi-static Lagrangian rolling over a soil strip.
 //!
-//! **Status: not working yet.** The only traction run (Quick, dense sand, Drucker–Prager)
-//! failed while pressing onto the soil (Newton stagnation at a relative 3.5e-3, a contact event);
-//! steering was never run. See `SOIL.md`, "Known limitations".
+//! **Status: not working yet.** The traction runs (Quick, dense sand, Drucker–Prager) failed
+//! while pressing onto the soil (Newton stagnation, a contact event); steering was never run.
+//! Not re-run since the pressing (`press_to_load`) and the contact's segment hysteresis were
+//! changed for the spindle lateral test. See `SOIL.md`, "Known limitations".
 //!
 //! Route (the cheaper robust one of the two the brief names): the soil block stays put and the
 //! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
