@@ -74,7 +74,13 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         let _ = writeln!(out, "## Parameters on `{surface}` at {load:.0} N\n");
         let _ = writeln!(out, "| parameter | symbol | FE | thesis (published) | corrected | FE vs corrected | goal |");
         let _ = writeln!(out, "|---|---|---|---|---|---|---|");
-        let keys: Vec<&str> = all_specs().filter(|s| s.role != Role::Rig || matches!(s.key, "mb" | "mtread")).map(|s| s.key).collect();
+        let mut keys: Vec<&str> = Vec::new();
+        // `mu` is both a rigid-road and a soil key: one row
+        for k in all_specs().filter(|s| s.role != Role::Rig || matches!(s.key, "mb" | "mtread")).map(|s| s.key) {
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
         let rtm = thesis_method_fe.as_ref().and_then(|s| resolved(s, surface, load));
         for key in keys {
             let Some(fitted) = set_value(&rf, key) else { continue };
