@@ -115,8 +115,9 @@ pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<
 }
 
 /// The soil keys that come from the rolling tests on soil (traction, steering). Those FE tests
-/// do not converge yet (SOIL.md); until they do, the table takes these keys from the corrected
-/// thesis set's soil group and says so.
+/// give no usable values yet (SOIL.md: traction rolls but loses load and skids; steering has not
+/// run); until they do, the table takes these keys from the corrected thesis set's soil group
+/// and says so.
 pub const SOIL_ROLLING_KEYS: [(&str, &str); 6] = [
     ("kk_soil", "the traction test on soil"),
     ("a_soil", "the traction test on soil (contact length)"),
@@ -135,7 +136,7 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
             Some(x) => Ok(x),
             None => {
                 let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
-                notes.push(format!("{k} ({what}) is not from the FE (that FE test on soil does not converge yet, SOIL.md); kept from the corrected thesis set: {x}"));
+                notes.push(format!("{k} ({what}) is not from the FE (that FE test on soil gives no usable value yet, SOIL.md); kept from the corrected thesis set: {x}"));
                 Ok(x)
             }
         }
@@ -144,14 +145,14 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
     let kvr = need(road, "kvr", "the tread-only test")?;
     let kl = need(road, "kl", "the spindle lateral test on road")?;
     let mut extra = Vec::new();
-    // kl,tot,soil and cl,soil from the spindle lateral test on soil; while that test does not
-    // converge (SOIL.md) the corrected set's soil spring kl,soil in series with the FE tire's kl
+    // kl,tot,soil and cl,soil from the spindle lateral test on soil; without its result the
+    // corrected set's soil spring kl,soil in series with the FE tire's kl
     let klts = match soil.get("kl_tot_soil") {
         Some(x) => x,
         None => {
             let kls = fallback.get("kl_soil").ok_or("no `kl_tot_soil` from the spindle lateral test on soil and no kl_soil to fall back on")?;
             let x = series(kl, kls);
-            extra.push(format!("kl_tot_soil (the spindle lateral test on soil) is not from the FE (that test does not converge yet, SOIL.md): the corrected thesis set's soil spring kl_soil = {kls} N/m in series with the FE tire's kl"));
+            extra.push(format!("kl_tot_soil (the spindle lateral test on soil) is not from the FE (no spindle lateral result on this soil): the corrected thesis set's soil spring kl_soil = {kls} N/m in series with the FE tire's kl"));
             x
         }
     };
