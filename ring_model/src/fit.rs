@@ -476,16 +476,9 @@ fn equilibrium(tg: &Target) -> f64 {
     }
 }
 
-/// What one model run gives for one target.
-#[derive(Debug, Clone, Copy)]
-struct Reading {
-    /// Plain relative RMS of model − target over the window (no warp), what [`TestResidual`]
-    /// reports.
-    plain_rms: f64,
-}
-
 /// Runs the target's test on the model of `ctx`, pushes its residual to `out` and returns the
-/// [`Reading`]. The residual: (1) the shape — the model's history at the target's times mapped
+/// plain relative RMS of model − target over the window (no warp: what [`TestResidual`]
+/// reports). The residual: (1) the shape — the model's history at the target's times mapped
 /// by the [`Warp`] that puts the model's period on the target's, minus the target, relative to
 /// the target's RMS deviation from its final value, over the window; (2) the period,
 /// `w_f ln(τ_m/τ)` (from the crossings; `w_f` if the model has none); (3) the decay per period,
@@ -496,7 +489,7 @@ struct Reading {
 /// misfits less when smaller. With the warp the shape term sees the decay, and the frequency
 /// stays in the fit through its own term where a parameter can move it (a two-mode drop's
 /// dampers, the vertical split).
-fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<Reading, TestError> {
+fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<f64, TestError> {
     let report = target.test.run(ctx)?;
     let model = Target::from_report(target.test, &report)
         .filter(|m| !m.time.is_empty())
@@ -521,7 +514,7 @@ fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<Readin
     if let Some(d) = lobe_decay(target, t0, &target_crossings) {
         out.push(DECAY_WEIGHT * lobe_decay(&model, t0, &model_crossings).map_or(1.0, |m| (m / d).ln()));
     }
-    Ok(Reading { plain_rms: plain.sqrt() })
+    Ok(plain.sqrt())
 }
 
 /// The free vibration the thesis reads from a response (its first two peaks): drops about
@@ -692,21 +685,21 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
         s
     };
     // every target's residual (those in the objective) and reading
-    let run_all = |s: &ParamSet, r: &mut Vec<f64>| -> Result<Vec<Reading>, TestError> {
-        let mut readings = Vec::with_capacity(targets.len());
+    let run_all = |s: &ParamSet, r: &mut Vec<f64>| -> Result<Vec<f64>, TestError> {
+        let mut rms = Vec::with_capacity(targets.len());
         let mut one = Vec::new();
         for (i, tg) in targets.iter().enumerate() {
             let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or_else(|| TestError::Input("no context".into()))?;
             let ctx = Context::new(s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
             one.clear();
-            readings.push(residual(&ctx, tg, &mut one)?);
+            rms.push(residual(&ctx, tg, &mut one)?);
             if used[i] {
                 r.extend_from_slice(&one);
             }
         }
-        Ok(readings)
+        Ok(rms)
     };
-    let plain = |s: &ParamSet| -> Result<Vec<f64>, TestError> { Ok(run_all(s, &mut Vec::new())?.iter().map(|x| x.plain_rms).collect()) };
+    let plain = |s: &ParamSet| -> Result<Vec<f64>, TestError> { run_all(s, &mut Vec::new()) };
     let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
     let mut theta: Vec<f64> = initial.iter().map(|v| v.max(1e-12).ln()).collect();
     let start_rms = plain(&build(&theta))?;

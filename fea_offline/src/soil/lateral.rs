@@ -213,12 +213,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     res.curves.push(curve("spindle lateral on soil: static force vs hub y", "rim_y_m", "fy_N", &stat));
     let hist: Vec<(f64, f64)> = td.iter().map(|t| t - t_rel).zip(yd.iter().copied()).collect();
     res.curves.push(curve("spindle lateral on soil: rim y after release", "time_s", "rim_y_m", &hist));
-    res.mesh = stats.mesh(opts.fidelity.name());
-    res.mesh.hoop_fine_deg = t3.stats.hoop_fine_deg;
-    res.mesh.hoop_coarse_deg = t3.stats.hoop_coarse_deg;
-    res.mesh.hoop_sectors = t3.stats.hoop_sectors;
-    res.mesh.section_nodes = t3.stats.section_nodes;
-    res.mesh.window_deg = t3.stats.window_deg;
+    res.mesh = stats.mesh_on_tire(opts.fidelity.name(), &t3.stats);
     res.solver = format!(
         "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {:.3} s ({n_steps} steps, Newton tolerance 1e-6); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
         dt * 1e3,

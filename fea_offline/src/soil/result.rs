@@ -62,6 +62,19 @@ impl RunStats {
             ..Default::default()
         }
     }
+
+    /// [`RunStats::mesh`] of a tire-on-soil run: the soil block's counts with the tire's hoop
+    /// mesh (`tire`, the revolved model's statistics).
+    pub fn mesh_on_tire(&self, fidelity: &str, tire: &MeshStats) -> MeshStats {
+        MeshStats {
+            hoop_fine_deg: tire.hoop_fine_deg,
+            hoop_coarse_deg: tire.hoop_coarse_deg,
+            hoop_sectors: tire.hoop_sectors,
+            section_nodes: tire.section_nodes,
+            window_deg: tire.window_deg,
+            ..self.mesh(fidelity)
+        }
+    }
 }
 
 /// A new result of a soil test.

@@ -288,12 +288,7 @@ pub fn load_sinkage(
     res.curves.push(curve("unloading", "sinkage_m", "fz_N", &unload));
     res.curves.push(curve("rut at the maximum load (centre line)", "x_m", "surface_dz_m", &rut_at_max));
     res.curves.push(curve("rut after unloading (centre line)", "x_m", "surface_dz_m", &rut_after));
-    res.mesh = stats.mesh(opts.fidelity.name());
-    res.mesh.hoop_fine_deg = t3.stats.hoop_fine_deg;
-    res.mesh.hoop_coarse_deg = t3.stats.hoop_coarse_deg;
-    res.mesh.hoop_sectors = t3.stats.hoop_sectors;
-    res.mesh.section_nodes = t3.stats.section_nodes;
-    res.mesh.window_deg = t3.stats.window_deg;
+    res.mesh = stats.mesh_on_tire(opts.fidelity.name(), &t3.stats);
     res.solver = format!(
         "static Newton (line search, cutback), rigid rim displacement-controlled through a {:.0e} N/m spring, gravity in 2 increments, hub lowered in {chunk} steps (≤ {:.1} mm, secant toward the target) until the soil carries {OVERLOAD}×{:.0} N, unloading in {n_down}, tolerance {tol:.0e}; node-to-segment contact (tire nodes on the soil faces), μ = {}",
         Z_STIFFNESS,
