@@ -75,8 +75,6 @@ fn result(test: &str, surface: &str) -> &'static VirtualTestResult {
     out.results.iter().find(|r| r.test == test && r.surface == surface && (r.load - LOAD).abs() < 1e-6).unwrap_or_else(|| panic!("no {test} on {surface}"))
 }
 
-
-
 fn find<'r>(reports: &'r [Report], surface: &str, test: &str, name: &str) -> &'r vt::Quantity {
     reports.iter().find(|r| r.surface == surface && r.test == test).and_then(|r| r.get(name)).unwrap_or_else(|| panic!("no {name} from {test} on {surface}"))
 }
@@ -142,22 +140,27 @@ fn quick_regeneration_identifies_physical_values() {
     assert!(gs("ktot_soil") < ktot);
     assert!(gs("kl_tot_soil") < get("kl"));
     // every fitted value is positive; the fitted ring model's free responses decay as the FE
-    // tire's (within issue 6's 10 %, every test the fit used), and its drop bounces at the FE's
-    // frequency (within 5 %: the vertical split is fitted). The other tests' frequencies are
-    // reported, not asserted: no fitted parameter moves them (the spindle's is −8.5 % at Quick,
-    // the closing note of issue 6 says why).
+    // tire's (within issue 6's 10 %, every test the fit used), and its drop and spindle test
+    // oscillate at the FE's frequencies (within 5 %: the vertical and lateral splits are fitted).
+    // The tread drop and the rim-fixed lateral test are not tests of the fitted model (their
+    // frequencies follow the splits): reported, not asserted.
     for f in &out.fits {
         for p in &f.result.parameters {
             assert!(p.fitted > 0.0 && p.fitted.is_finite(), "{} {}", p.key, p.fitted);
         }
-        assert!(f.result.parameters.iter().any(|p| p.key == ring_model::fit::VERTICAL_SPLIT), "the vertical split is fitted");
-        for m in f.matches.iter().filter(|m| m.test != FitTest::TreadDrop) {
+        for split in [ring_model::fit::VERTICAL_SPLIT, ring_model::fit::LATERAL_SPLIT] {
+            assert!(f.result.parameters.iter().any(|p| p.key == split), "the split {split} is fitted");
+        }
+        for m in &f.matches {
             eprintln!("{:?} on {}: FE {:?} thesis {:?} fitted {:?}", m.test, m.surface, m.target, m.thesis_method, m.fitted);
+            if matches!(m.test, FitTest::TreadDrop | FitTest::Lateral) {
+                continue;
+            }
             let (fe, fit) = (m.target.unwrap(), m.fitted.unwrap());
             let (df, dd) = (fit.frequency_hz / fe.frequency_hz - 1.0, fit.decay_ratio / fe.decay_ratio - 1.0);
             assert!(dd.abs() < 0.10, "{:?} on {}: decay {} vs FE {}", m.test, m.surface, fit.decay_ratio, fe.decay_ratio);
-            if m.test == FitTest::Drop {
-                assert!(df.abs() < 0.05, "drop: {} Hz vs FE {} Hz", fit.frequency_hz, fe.frequency_hz);
+            if matches!(m.test, FitTest::Drop | FitTest::SpindleLateral) && m.surface == "rigid_road" {
+                assert!(df.abs() < 0.05, "{:?}: {} Hz vs FE {} Hz", m.test, fit.frequency_hz, fe.frequency_hz);
             }
         }
     }
@@ -165,6 +168,8 @@ fn quick_regeneration_identifies_physical_values() {
     let thesis = out.other.resolve("rigid_road", LOAD).unwrap();
     let kt = |r: &ring_model::paramfile::Resolved| ring_model::identify::series(vt::set_value(r, "kbz").unwrap(), vt::set_value(r, "kvr").unwrap());
     assert!((kt(&road) / kt(&thesis) - 1.0).abs() < 1e-9);
+    // the lateral split keeps the spindle test's kl
+    assert_eq!(get("kl"), vt::set_value(&thesis, "kl").unwrap());
 }
 
 #[test]
@@ -173,7 +178,9 @@ fn quick_regeneration_report_has_every_figure() {
     let dir = o.results.join("report");
     let files = fea_offline::pipeline::report::write_report(&o.results.join("results.json"), &o.out, &dir).unwrap();
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
-    for needle in ["## Parameters on `rigid_road`", "## Parameters on `dense_sand`", "| `ktot_soil` |", "## Model-based fit", "load-deflection", "Fy(α)", "Mz(α)", "load-sinkage", "## Motion resistance"] {
+    for needle in
+        ["## Parameters on `rigid_road`", "## Parameters on `dense_sand`", "| `ktot_soil` |", "## Model-based fit", "load-deflection", "Fy(α)", "Mz(α)", "load-sinkage", "## Motion resistance"]
+    {
         assert!(md.contains(needle), "report lacks `{needle}`");
     }
     // every figure the report links exists and is an SVG

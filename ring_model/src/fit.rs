@@ -19,9 +19,9 @@
 //! | `tread-drop` | tread height | cvr (not with the split) |
 //! | `drop` | hub height | cbz = cbx (with cvr); with [`VERTICAL_SPLIT`]: kvr/kbz at fixed ktot and cvr |
 //! | `rotation` | sidewall twist after release | cbθ |
-//! | `lateral` | belt lateral displacement after release | cby |
+//! | `lateral` | belt lateral displacement after release | cby (not with [`LATERAL_SPLIT`]) |
 //! | `tilt` | belt tilt after release | cbγ |
-//! | `spindle-lateral` | rim lateral displacement after release | cl (→ the contact damper c_cy), on soil cl,soil |
+//! | `spindle-lateral` | rim lateral displacement after release | cl (→ the contact damper c_cy), on soil cl,soil; with [`LATERAL_SPLIT`]: kby at fixed kl |
 
 use crate::paramfile::{ParamSet, SurfaceTable};
 use crate::params::{RigidParams, SoilParams, TireParams};
@@ -175,7 +175,9 @@ impl Target {
                     time.push(t);
                     value.push(v);
                 }
-                _ => return Err(FitError::Input(format!("{file}:{}: expected increasing `time_s,value` numbers, found `{l}`", i + 2))),
+                _ => {
+                    return Err(FitError::Input(format!("{file}:{}: expected increasing `time_s,value` numbers, found `{l}`", i + 2)));
+                }
             }
         }
         if time.len() < 10 {
@@ -213,13 +215,35 @@ pub fn parameters_for(targets: &[Target], contexts: &[Context]) -> Vec<&'static 
     out
 }
 
-/// [`parameters_for`] with the vertical split fitted ([`VERTICAL_SPLIT`]) when a rigid-road drop
-/// is among the targets: kvr (at fixed ktot) and cvr from the drop, cbz and cbx following cvr
-/// (so no `cbz` key); the tread drop then informs nothing.
-pub fn parameters_with_split(targets: &[Target], contexts: &[Context]) -> Vec<&'static str> {
+/// Which compliance splits a fit moves (see [`VERTICAL_SPLIT`], [`LATERAL_SPLIT`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Splits {
+    /// kvr/kbz at fixed ktot, from the rigid-road drop.
+    pub vertical: bool,
+    /// kby/k_cy at fixed kl, from the rigid-road spindle test.
+    pub lateral: bool,
+}
+
+impl Splits {
+    /// Neither split: the static stiffnesses as the static tests gave them.
+    pub const NONE: Splits = Splits { vertical: false, lateral: false };
+    /// Both splits: the loaded tire's responses divide its compliances.
+    pub const BOTH: Splits = Splits { vertical: true, lateral: true };
+}
+
+/// [`parameters_for`] with the splits of `splits` fitted where their tests are among the targets
+/// on the rigid road: the vertical split ([`VERTICAL_SPLIT`]) and cvr from the drop, cbz and cbx
+/// following cvr (so no `cbz` key; the tread drop then informs nothing); the lateral split
+/// ([`LATERAL_SPLIT`]) from the spindle test, cby following kby (so no `cby` key; the lateral
+/// test then informs nothing).
+pub fn parameters_with_split(targets: &[Target], contexts: &[Context], splits: Splits) -> Vec<&'static str> {
     let mut out = parameters_for(targets, contexts);
-    let road_drop = targets.iter().any(|t| t.test == FitTest::Drop && contexts.iter().find(|c| c.surface() == t.surface).is_some_and(|c| !c.model.on_soil()));
-    if road_drop {
+    let on_road = |test: FitTest| targets.iter().any(|t| t.test == test && contexts.iter().find(|c| c.surface() == t.surface).is_some_and(|c| !c.model.on_soil()));
+    if splits.lateral && on_road(FitTest::SpindleLateral) {
+        out.retain(|k| *k != "cby");
+        out.insert(0, LATERAL_SPLIT);
+    }
+    if splits.vertical && on_road(FitTest::Drop) {
         out.retain(|k| *k != "cbz" && *k != "cvr");
         out.splice(0..0, [VERTICAL_SPLIT, "cvr"]);
     }
@@ -369,6 +393,45 @@ fn ratio_for_kvr(set: &ParamSet, kvr: f64) -> f64 {
         let kbz = crate::identify::series_remainder(crate::identify::series(p.kbz, p.kvr), kvr);
         kvr / kbz
     })
+}
+
+/// The fit key of the lateral split: fitting `kby` keeps each surface's spindle lateral
+/// stiffness kl (the spindle test's static value) and moves the compliance between the sidewall
+/// (kby) and the contact (`k_cy = (1/kl − 1/kby − R_l²/kbγ)⁻¹`, derived by the model). The
+/// thesis's lateral test holds the rim and makes the whole crown rigid; in the loaded tire the
+/// belt bends near the patch and its lower part stays with the road while the rim moves, so
+/// less of the tire's mass follows the rim than a ring on the crown-rigid kby carries. A rigid
+/// ring can show that only by a softer sidewall and a stiffer contact at the same kl; here the
+/// spindle test's free response decides the split. The rim-fixed lateral test is then not a
+/// test of the fitted model (its frequency follows kby) and is left out of the fit.
+pub const LATERAL_SPLIT: &str = "kby";
+
+/// Scales kby at every load by `scale`; with `damper = Some(f)` cby follows as
+/// `cby = f (cby/kby) kby_new` (f = 1: the loss factor cby/kby kept; see [`DamperLaw`]). kl and
+/// kbγ stay.
+pub fn set_lateral_split(set: &mut ParamSet, scale: f64, damper: Option<f64>) {
+    for p in &mut set.tire {
+        let loss = p.cby / p.kby;
+        p.kby *= scale;
+        if let Some(f) = damper {
+            p.cby = f * loss * p.kby;
+        }
+    }
+}
+
+/// How the sidewall's lateral damper cby follows kby under the [`LATERAL_SPLIT`], once the
+/// lateral test no longer informs it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum DamperLaw {
+    /// Viscous: cby/kby kept. Exact when the targets come from a ring model (viscous dampers).
+    #[default]
+    Viscous,
+    /// Hysteretic: the rubber's loss factor `η = ω cby/kby` is what stays, as in the FE tire
+    /// (Rayleigh `β = η/ω` at each test's frequency). The set's cby, a viscous equivalent at the
+    /// lateral test's frequency, is taken to the spindle test's: cby/kby × `f_lateral /
+    /// f_spindle` (the targets' frequencies on the rigid road; ×1 without both).
+    Hysteretic,
 }
 
 /// Linear interpolation of a history at `t`.
@@ -584,7 +647,9 @@ pub fn response_matches(result: &FitResult, targets: &[Target], contexts: &[Cont
         let shape = |set: &ParamSet| -> Result<Option<ResponseShape>, FitError> {
             let ctx = Context::new(set, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
             let report = tg.test.run(&ctx)?;
-            let Some(model) = Target::from_report(tg.test, &report) else { return Ok(None) };
+            let Some(model) = Target::from_report(tg.test, &report) else {
+                return Ok(None);
+            };
             Ok(free_response_of(&model, &ctx, troughs).map(|fv| ResponseShape::of(&fv)))
         };
         out.push(ResponseMatch {
@@ -605,10 +670,14 @@ pub fn thesis_method(set: &ParamSet, targets: &[Target], contexts: &[Context]) -
     let mut out = Vec::new();
     let mut cvr = None;
     for tg in targets {
-        let Some(ctx) = contexts.iter().find(|c| c.surface() == tg.surface) else { continue };
+        let Some(ctx) = contexts.iter().find(|c| c.surface() == tg.surface) else {
+            continue;
+        };
         let t = ctx.model.tire;
         let soil = ctx.model.on_soil();
-        let Some(fv) = free_response(tg, ctx) else { continue };
+        let Some(fv) = free_response(tg, ctx) else {
+            continue;
+        };
         let _ = set;
         match tg.test {
             FitTest::TreadDrop => {
@@ -640,8 +709,15 @@ pub fn thesis_method(set: &ParamSet, targets: &[Target], contexts: &[Context]) -
 /// (cbz and cbx follow cvr, [`set_vertical_split`]; a `cbz` in `params` is then overridden), and
 /// the tread-drop targets are left out of the objective: the ring model's kvr is then the
 /// contact zone's spring, not the tread band's, and the band's response is not the tire's. Their
-/// residuals are still reported.
+/// residuals are still reported. With [`LATERAL_SPLIT`] likewise kby at fixed kl (cby follows
+/// by the [`DamperLaw::Viscous`] law unless `cby` is among `params`), the lateral targets left
+/// out.
 pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts: &[Context], start: &[(&str, f64)]) -> Result<FitResult, FitError> {
+    fit_with(set, targets, params, contexts, start, DamperLaw::Viscous)
+}
+
+/// [`fit`] with the lateral split's damper following `law`.
+pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts: &[Context], start: &[(&str, f64)], law: DamperLaw) -> Result<FitResult, FitError> {
     if targets.is_empty() || params.is_empty() {
         return Err(FitError::Input("nothing to fit: give at least one target and one parameter".into()));
     }
@@ -654,10 +730,27 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
     if split && !(vertical_ratio(set).is_finite() && vertical_ratio(set) > 0.0) {
         return Err(FitError::Input("the vertical split needs the set's kbz and kvr".into()));
     }
-    let used: Vec<bool> = targets.iter().map(|t| !(split && t.test == FitTest::TreadDrop)).collect();
+    let lateral = params.contains(&LATERAL_SPLIT);
+    let used: Vec<bool> = targets.iter().map(|t| !(split && t.test == FitTest::TreadDrop) && !(lateral && t.test == FitTest::Lateral)).collect();
     if !used.iter().any(|u| *u) {
-        return Err(FitError::Input("nothing to fit: the tread-drop target alone cannot inform the vertical split".into()));
+        return Err(FitError::Input("nothing to fit: the tread-drop and lateral targets alone cannot inform the splits".into()));
     }
+    let kby0 = set.tire.first().map_or(f64::NAN, |p| p.kby);
+    let damper_factor = match law {
+        DamperLaw::Viscous => 1.0,
+        DamperLaw::Hysteretic => {
+            let road_hz = |test: FitTest| {
+                targets.iter().filter(|t| t.test == test).find_map(|t| {
+                    let c = contexts.iter().find(|c| c.surface() == t.surface).filter(|c| !c.model.on_soil())?;
+                    free_response(t, c).map(|fv| fv.frequency_hz())
+                })
+            };
+            match (road_hz(FitTest::Lateral), road_hz(FitTest::SpindleLateral)) {
+                (Some(a), Some(b)) if a > 0.0 && b > 0.0 => a / b,
+                _ => 1.0,
+            }
+        }
+    };
     let thesis = thesis_method(set, targets, contexts);
     let thesis_value = |k: &str| thesis.iter().find(|(s, _)| *s == k).map(|(_, v)| *v).filter(|v| v.is_finite() && *v > 0.0);
     let given = |k: &str| start.iter().find(|(s, _)| *s == k).map(|(_, v)| *v);
@@ -668,19 +761,25 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
             if *k == VERTICAL_SPLIT {
                 return given(k).map(|v| ratio_for_kvr(set, v)).filter(|r| r.is_finite() && *r > 0.0).unwrap_or_else(|| vertical_ratio(set));
             }
+            if *k == LATERAL_SPLIT {
+                return given(k).map(|v| v / kby0).filter(|r| r.is_finite() && *r > 0.0).unwrap_or(1.0);
+            }
             given(k).or_else(|| thesis_value(k)).or_else(|| contexts.iter().find_map(|c| get_param(set, c.surface(), k))).unwrap_or(1.0)
         })
         .collect();
     let build = |theta: &[f64]| -> ParamSet {
         let mut s = set.clone();
         for (k, v) in params.iter().zip(theta) {
-            if *k != VERTICAL_SPLIT {
+            if *k != VERTICAL_SPLIT && *k != LATERAL_SPLIT {
                 set_param(&mut s, k, v.exp());
             }
         }
-        // after cvr, which the sidewall dampers follow
+        // after cvr (and any cby), which the sidewall dampers follow
         if let Some(i) = params.iter().position(|k| *k == VERTICAL_SPLIT) {
             set_vertical_split(&mut s, theta[i].exp());
+        }
+        if let Some(i) = params.iter().position(|k| *k == LATERAL_SPLIT) {
+            set_lateral_split(&mut s, theta[i].exp(), (!params.contains(&"cby")).then_some(damper_factor));
         }
         s
     };
@@ -703,20 +802,25 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
     let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
     let mut theta: Vec<f64> = initial.iter().map(|v| v.max(1e-12).ln()).collect();
     let start_rms = plain(&build(&theta))?;
-    let split_at = params.iter().position(|k| *k == VERTICAL_SPLIT);
-    // the split's objective: the road drops' shapes (each with its own warp), frequency and decay
-    let split_cost = |theta: &[f64]| -> Result<f64, TestError> {
+    // a split's objective: the road targets of its test (the drop, or the spindle test): their
+    // shapes (each with its own warp), period and decay
+    let split_cost = |theta: &[f64], test: FitTest| -> Result<f64, TestError> {
         let s = build(theta);
         let mut c = 0.0;
         let mut one = Vec::new();
         for (tg, u) in targets.iter().zip(&used) {
-            if !*u || tg.test != FitTest::Drop {
+            if !*u || tg.test != test {
                 continue;
             }
-            let Some(base) = contexts.iter().find(|c| c.surface() == tg.surface).filter(|c| !c.model.on_soil()) else { continue };
-            let ctx = Context::new(&s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
+            let Some(base) = contexts.iter().find(|c| c.surface() == tg.surface).filter(|c| !c.model.on_soil()) else {
+                continue;
+            };
+            // a split the model or the test cannot run with (a contact spring that would have to
+            // be negative, an integration blown up) is no candidate
+            let Ok(ctx) = Context::new(&s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step) else {
+                return Ok(f64::INFINITY);
+            };
             one.clear();
-            // a split the test cannot run with (e.g. an integration blown up) is no candidate
             if residual(&ctx, tg, &mut one).is_err() {
                 return Ok(f64::INFINITY);
             }
@@ -743,9 +847,16 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
             for (j, &p) in free.iter().enumerate() {
                 let mut tp = theta.clone();
                 tp[p] += h;
-                let rp = eval(&tp)?;
+                // backwards where the forward step leaves the model's range (a split at its edge)
+                let (rp, hh) = match eval(&tp) {
+                    Ok(v) => (v, h),
+                    Err(_) => {
+                        tp[p] -= 2.0 * h;
+                        (eval(&tp)?, -h)
+                    }
+                };
                 for (i, (a, b)) in rp.iter().zip(&r).enumerate() {
-                    jac[j][i] = (a - b) / h;
+                    jac[j][i] = (a - b) / hh;
                 }
             }
             let n = free.len();
@@ -771,7 +882,8 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
                 for (&p, d) in free.iter().zip(&step) {
                     trial[p] += d.clamp(-2.0, 2.0);
                 }
-                let ct = cost(&eval(&trial)?);
+                // a step out of the model's range is no improvement
+                let ct = eval(&trial).map_or(f64::INFINITY, |r| cost(&r));
                 if ct < c0 {
                     *theta = trial;
                     lambda = (lambda * 0.3).max(1e-9);
@@ -787,18 +899,21 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
         }
         Ok(iterations)
     };
-    // the split: a derivative-free scan first (the drop's response is not monotonic in it over
+    // each split: a derivative-free scan first (the response is not monotonic in it over
     // decades: a stiff contact spring makes the hub bounce on the sidewall, a soft one the tire as
-    // one mass), then with the dampers in Levenberg–Marquardt (cvr moves the frequency too)
-    if let Some(i) = split_at {
-        // cvr sets the drop's decay (and with it moves the frequency): the scan tries it over a
-        // factor of 64 at each split (the thesis method's cvr is the tread band's on its own kvr)
-        let cvr_at = params.iter().position(|k| *k == "cvr");
-        let cvr0 = cvr_at.map(|j| theta[j]);
-        let mut best = (f64::INFINITY, theta[i], cvr0);
+    // one mass), then with the dampers in Levenberg–Marquardt. Its damper (cvr for the vertical,
+    // cl for the lateral split) sets the decay and moves the frequency too: the scan tries it
+    // over a factor of 64 at each split (the thesis method's damper is a single-mass value).
+    for (key, damper, test) in [(VERTICAL_SPLIT, "cvr", FitTest::Drop), (LATERAL_SPLIT, "cl", FitTest::SpindleLateral)] {
+        let Some(i) = params.iter().position(|k| *k == key) else {
+            continue;
+        };
+        let damper_at = params.iter().position(|k| *k == damper);
+        let d0 = damper_at.map(|j| theta[j]);
+        let mut best = (f64::INFINITY, theta[i], d0);
         for m in [-3i32, -2, -1, 0, 1, 2, 3] {
             let mut t = theta.clone();
-            if let (Some(j), Some(c0)) = (cvr_at, cvr0) {
+            if let (Some(j), Some(c0)) = (damper_at, d0) {
                 t[j] = c0 + m as f64 * 2f64.ln();
             } else if m != 0 {
                 continue;
@@ -807,19 +922,36 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
                 |x| {
                     let mut tt = t.clone();
                     tt[i] = x;
-                    split_cost(&tt)
+                    split_cost(&tt, test)
                 },
                 theta[i],
             )?;
             t[i] = x;
-            let c = split_cost(&t)?;
+            let c = split_cost(&t, test)?;
             if c < best.0 {
-                best = (c, x, cvr_at.map(|j| t[j]));
+                best = (c, x, damper_at.map(|j| t[j]));
             }
         }
-        theta[i] = best.1;
-        if let (Some(j), Some(c)) = (cvr_at, best.2) {
-            theta[j] = c;
+        if best.0.is_finite() {
+            theta[i] = best.1;
+            if let (Some(j), Some(c)) = (damper_at, best.2) {
+                theta[j] = c;
+                // the damper's grid is a factor 2 apart, and a misplaced damper can make a
+                // wrong split look best: refine the two in turn
+                let along = |t: &[f64], j: usize| {
+                    let t = t.to_vec();
+                    move |x: f64| {
+                        let mut tt = t.clone();
+                        tt[j] = x;
+                        split_cost(&tt, test)
+                    }
+                };
+                for _ in 0..3 {
+                    let d = theta[j];
+                    theta[j] = golden(&along(&theta, j), d - 2f64.ln(), d + 2f64.ln())?;
+                    theta[i] = minimise_1d(along(&theta, i), theta[i])?;
+                }
+            }
         }
     }
     let free: Vec<usize> = (0..params.len()).collect();
@@ -828,7 +960,7 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
     let fitted_rms = plain(&fitted_set)?;
     // the thesis-method set: its dampers (the tied cbz too), the set's own split
     let mut thesis_set = set.clone();
-    for k in params.iter().copied().chain(split.then_some("cbz")) {
+    for k in params.iter().copied().chain(split.then_some("cbz")).chain(lateral.then_some("cby")) {
         if let Some(v) = thesis_value(k) {
             set_param(&mut thesis_set, k, v);
         }
@@ -842,24 +974,24 @@ pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts
         .map(|((k, s0), t)| {
             if *k == VERTICAL_SPLIT {
                 FittedParameter { key: k, thesis_method: set.tire.first().map(|p| p.kvr), start: kvr_at(*s0), fitted: kvr_at(t.exp()) }
+            } else if *k == LATERAL_SPLIT {
+                FittedParameter { key: k, thesis_method: Some(kby0), start: kby0 * s0, fitted: kby0 * t.exp() }
             } else {
                 FittedParameter { key: k, thesis_method: thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v), start: *s0, fitted: t.exp() }
             }
         })
         .collect();
-    let residuals = targets
-        .iter()
-        .enumerate()
-        .map(|(i, tg)| TestResidual { test: tg.test, surface: tg.surface.clone(), start: start_rms[i], thesis_method: thesis_rms[i], fitted: fitted_rms[i] })
-        .collect();
+    let residuals =
+        targets.iter().enumerate().map(|(i, tg)| TestResidual { test: tg.test, surface: tg.surface.clone(), start: start_rms[i], thesis_method: thesis_rms[i], fitted: fitted_rms[i] }).collect();
     Ok(FitResult { parameters, residuals, iterations, set: fitted_set, thesis_set })
 }
 
-/// Minimum of `f` over `x` (a log ratio): a scan over 0.01 … 100 (and `x0`), then golden-section
+/// Minimum of `f` over `x` (a log ratio): a scan over 0.01 … 100 in 49 points (factor 1.21; a
+/// split near the edge of the model's range has a narrow valley) and `x0`, then golden-section
 /// search in the bracket around the best point. Derivative-free: `f` reads peaks, which appear
 /// and vanish as the parameter moves.
 fn minimise_1d(f: impl Fn(f64) -> Result<f64, TestError>, x0: f64) -> Result<f64, TestError> {
-    let (lo, hi, n) = (0.01f64.ln(), 100f64.ln(), 25);
+    let (lo, hi, n) = (0.01f64.ln(), 100f64.ln(), 49);
     let step = (hi - lo) / (n - 1) as f64;
     let mut best = (f(x0)?, x0);
     for i in 0..n {
@@ -870,8 +1002,16 @@ fn minimise_1d(f: impl Fn(f64) -> Result<f64, TestError>, x0: f64) -> Result<f64
             best = (v, x);
         }
     }
+    let x = golden(&f, best.1 - step, best.1 + step)?;
+    let v = f(x)?;
+    Ok(if v < best.0 { x } else { best.1 })
+}
+
+/// Golden-section search for a minimum of `f` in `[a, b]` (30 reductions: the bracket shrinks
+/// by 0.618³⁰ ≈ 5e-7).
+fn golden(f: &impl Fn(f64) -> Result<f64, TestError>, a: f64, b: f64) -> Result<f64, TestError> {
     let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (best.1 - step, best.1 + step);
+    let (mut a, mut b) = (a, b);
     let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
     let (mut fc, mut fd) = (f(c)?, f(d)?);
     for _ in 0..30 {
@@ -889,9 +1029,7 @@ fn minimise_1d(f: impl Fn(f64) -> Result<f64, TestError>, x0: f64) -> Result<f64
             fd = f(d)?;
         }
     }
-    let x = 0.5 * (a + b);
-    let v = f(x)?;
-    Ok(if v < best.0 { x } else { best.1 })
+    Ok(0.5 * (a + b))
 }
 
 /// Solve the symmetric positive definite system `a x = b` (small, dense) by Cholesky.

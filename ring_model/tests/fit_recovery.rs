@@ -3,7 +3,7 @@
 //! has no answer); with 1 % noise on the histories the recovery stays within 10 %.
 
 use rand::{RngExt, SeedableRng};
-use ring_model::fit::{FitTest, Target, VERTICAL_SPLIT, fit, get_param, parameters_with_split, set_param, set_vertical_split};
+use ring_model::fit::{FitResult, FitTest, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit, get_param, parameters_with_split, set_lateral_split, set_param, set_vertical_split};
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
 use ring_model::virtual_tests::{Context, ScenarioConfig};
@@ -43,11 +43,11 @@ fn recover(truth: &ParamSet, noise: f64, tol: f64) {
 
 /// Fits `params` of `set` (its stiffnesses the truth's, or its vertical split another) to the
 /// responses of `truth`.
-fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise: f64, tol: f64) {
+fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise: f64, tol: f64) -> FitResult {
     let tg = targets(truth, noise, 7);
     // start: the thesis method's value where it gives one, otherwise 1.6 × the truth (the
-    // split: the set's own)
-    let start: Vec<(&str, f64)> = params.iter().filter(|k| **k != VERTICAL_SPLIT).map(|k| (*k, 1.6 * get_param(truth, surface_of(k), k).unwrap())).collect();
+    // splits: the set's own)
+    let start: Vec<(&str, f64)> = params.iter().filter(|k| **k != VERTICAL_SPLIT && **k != LATERAL_SPLIT).map(|k| (*k, 1.6 * get_param(truth, surface_of(k), k).unwrap())).collect();
     let thesis = ring_model::fit::thesis_method(set, &tg, &contexts(set));
     let start: Vec<(&str, f64)> = start.into_iter().map(|(k, v)| (k, thesis.iter().find(|(s, _)| *s == k).map(|(_, x)| *x).filter(|x| x.is_finite() && *x > 0.0).unwrap_or(v))).collect();
     let res = fit(set, &tg, params, &contexts(set), &start).unwrap();
@@ -60,7 +60,7 @@ fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise
     // thesis-method one, within the noise (the residual reported is the plain RMS, the fit's
     // objective compares the histories at a common period; with the split, the tread drop is
     // not fitted)
-    for r in res.residuals.iter().filter(|r| !(params.contains(&VERTICAL_SPLIT) && r.test == FitTest::TreadDrop)) {
+    for r in res.residuals.iter().filter(|r| !(params.contains(&VERTICAL_SPLIT) && r.test == FitTest::TreadDrop) && !(params.contains(&LATERAL_SPLIT) && r.test == FitTest::Lateral)) {
         assert!(r.fitted <= r.thesis_method + noise + 1e-12, "{:?} on {}: fitted {} thesis {}", r.test, r.surface, r.fitted, r.thesis_method);
     }
     // and its drop and spindle responses have the true response's frequency and decay (issue
@@ -75,6 +75,7 @@ fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise
         assert!((f.frequency_hz / t.frequency_hz - 1.0).abs() < tf, "{:?} on {}: {} vs {} Hz", m.test, m.surface, f.frequency_hz, t.frequency_hz);
         assert!((f.decay_ratio / t.decay_ratio - 1.0).abs() < td, "{:?} on {}: decay {} vs {}", m.test, m.surface, f.decay_ratio, t.decay_ratio);
     }
+    res
 }
 
 #[test]
@@ -126,7 +127,7 @@ fn vertical_split_keeps_ktot_and_ties_the_sidewall_dampers() {
 fn recovers_the_vertical_split() {
     let truth = soft_contact();
     let base = ParamSet::default_set();
-    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth));
+    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth), VERTICAL_ONLY);
     assert_eq!(&params[..2], &[VERTICAL_SPLIT, "cvr"]);
     assert!(!params.contains(&"cbz"));
     recover_from(&truth, &base, &params, 0.0, 0.02);
@@ -135,6 +136,50 @@ fn recovers_the_vertical_split() {
 #[test]
 fn recovers_the_vertical_split_within_ten_percent_from_noisy_responses() {
     let truth = soft_contact();
-    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth));
+    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth), VERTICAL_ONLY);
+    recover_from(&truth, &ParamSet::default_set(), &params, 0.01, 0.10);
+}
+
+const VERTICAL_ONLY: Splits = Splits { vertical: true, lateral: false };
+
+/// [`soft_contact`] with a sidewall 0.8 × as stiff laterally at the same kl (a contact spring
+/// k_cy 1.4 × as stiff: the corrected set's sidewall and tilt springs in series are only 1.4 ×
+/// kl, so ×0.55 is the limit), cby at the same loss factor: the loaded belt stays with the road.
+fn soft_contact_and_sidewall() -> ParamSet {
+    let mut set = soft_contact();
+    set_lateral_split(&mut set, 0.8, Some(1.0));
+    set
+}
+
+#[test]
+fn lateral_split_keeps_kl_and_the_loss_factor() {
+    let (base, set) = (ParamSet::default_set(), soft_contact_and_sidewall());
+    for (a, b) in base.tire.iter().zip(&set.tire) {
+        assert!((b.kby / a.kby - 0.8).abs() < 1e-12);
+        assert!((b.cby / b.kby - a.cby / a.kby).abs() < 1e-12 * a.cby / a.kby);
+        assert_eq!((a.kbgamma, a.cbgamma), (b.kbgamma, b.cbgamma));
+    }
+    // the model's sidewall, tilt and contact springs in series are still the set's kl
+    let kl = get_param(&set, "rigid_road", "kl").unwrap();
+    let c = &contexts(&set)[0];
+    let (t, k) = (&c.model.tire, &c.model.contact);
+    let series = 1.0 / (1.0 / t.kby + k.arm_static * k.arm_static / t.kbgamma + 1.0 / k.k_cy);
+    assert!((series / kl - 1.0).abs() < 1e-12, "{series} vs kl {kl}");
+}
+
+#[test]
+fn recovers_both_splits() {
+    let truth = soft_contact_and_sidewall();
+    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth), Splits::BOTH);
+    assert!(params.contains(&LATERAL_SPLIT) && !params.contains(&"cby"), "{params:?}");
+    let res = recover_from(&truth, &ParamSet::default_set(), &params, 0.0, 0.02);
+    let cby = |s: &ParamSet| get_param(s, "rigid_road", "cby").unwrap();
+    assert!((cby(&res.set) / cby(&truth) - 1.0).abs() < 0.02, "cby {} vs {}", cby(&res.set), cby(&truth));
+}
+
+#[test]
+fn recovers_both_splits_within_ten_percent_from_noisy_responses() {
+    let truth = soft_contact_and_sidewall();
+    let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth), Splits::BOTH);
     recover_from(&truth, &ParamSet::default_set(), &params, 0.01, 0.10);
 }

@@ -1,7 +1,7 @@
 //! `ringsim identify --fit`: the model-based fit of the dampers, its table, JSON and plots.
 
 use crate::output::write_plot;
-use ring_model::fit::{FitResult, FitTest, Target, fit, parameters_for, parameters_with_split, targets_from_model};
+use ring_model::fit::{FitResult, FitTest, Splits, Target, fit, parameters_for, parameters_with_split, targets_from_model};
 use ring_model::paramfile::{ParamSet, display_unit};
 use ring_model::virtual_tests::{Context, History, Plot, Report, find_spec, json_suffix};
 use std::path::Path;
@@ -26,7 +26,7 @@ pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plo
             v
         }
     };
-    let params = if split { parameters_with_split(&targets, contexts) } else { parameters_for(&targets, contexts) };
+    let params = if split { parameters_with_split(&targets, contexts, Splits::BOTH) } else { parameters_for(&targets, contexts) };
     let result = fit(set, &targets, &params, contexts, &[]).map_err(|e| e.to_string())?;
     if let Some(dir) = plot_dir {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
@@ -92,9 +92,14 @@ pub fn print(f: &FitResult) {
         );
     }
     println!("{:<12} {:<16} {:>14} {:>14}   (RMS of model − target over the test's window, relative to the response)", "surface", "test", "thesis method", "fitted");
-    let split = f.parameters.iter().any(|p| p.key == ring_model::fit::VERTICAL_SPLIT);
+    let has = |key: &str| f.parameters.iter().any(|p| p.key == key);
+    let (split, lateral) = (has(ring_model::fit::VERTICAL_SPLIT), has(ring_model::fit::LATERAL_SPLIT));
     for r in &f.residuals {
-        let note = if split && r.test == FitTest::TreadDrop { "   (not fitted: with the split, kvr is the contact zone's, not the tread band's)" } else { "" };
+        let note = match r.test {
+            FitTest::TreadDrop if split => "   (not fitted: with the split, kvr is the contact zone's, not the tread band's)",
+            FitTest::Lateral if lateral => "   (not fitted: with the lateral split, kby is the loaded tire's, not the crown-rigid test's)",
+            _ => "",
+        };
         println!("{:<12} {:<16} {:>14.3e} {:>14.3e}{note}", r.surface, r.test.name(), r.thesis_method, r.fitted);
     }
 }

@@ -88,7 +88,12 @@ enum SoilResistance {
 /// 7 kg m² on top of the rim's Iay; `ringsim defaults` prints every setting, `--scenario FILE`
 /// changes them. SI units throughout (N, m, s, kg, rad).
 #[derive(Debug, Parser)]
-#[command(name = "ringsim", version, allow_negative_numbers = true, after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis")]
+#[command(
+    name = "ringsim",
+    version,
+    allow_negative_numbers = true,
+    after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis"
+)]
 struct Cli {
     /// What to run.
     #[arg(value_enum)]
@@ -135,9 +140,10 @@ struct Cli {
     /// identify --fit: write one SVG per test (target, thesis-method model, fitted model) here.
     #[arg(long, value_name = "DIR", requires = "fit")]
     plot_dir: Option<PathBuf>,
-    /// identify --fit: also fit the vertical split kvr/kbz at the set's ktot from the drop (cvr
-    /// from the drop, cbz and cbx at its loss factor, the tread drop left out), as
-    /// `fea_offline regenerate --identify fit` does.
+    /// identify --fit: also fit the compliance splits, as `fea_offline regenerate --identify fit`
+    /// does: kvr/kbz at the set's ktot from the drop (cvr from the drop, cbz and cbx at its loss
+    /// factor, the tread drop left out) and kby at the set's kl from the spindle test (cby at its
+    /// loss factor, the lateral test left out).
     #[arg(long, requires = "fit")]
     fit_split: bool,
     /// The thesis's linear contact (no saturation).

@@ -156,9 +156,15 @@ fn identify_fit_split_fits_kvr_at_the_sets_ktot() {
     let kvr = num(&v, "fit_kvr_N_per_m");
     assert!(kvr.is_finite() && kvr > num(&v, "set_ktot_N_per_m"), "kvr {kvr}");
     assert!(num(&v, "fit_residual_rigid_road_drop") < num(&v, "thesis_method_residual_rigid_road_drop"));
+    // the lateral split: the set's cby is at kby's loss factor, so the spindle test gives the
+    // set's kby back (kl is never fitted)
+    let kby = num(&v, "fit_kby_N_per_m");
+    let set_kby = num(&v, "set_kby_N_per_m");
+    assert!((kby / set_kby - 1.0).abs() < 0.02, "kby {kby} vs the set's {set_kby}");
     let o = ringsim(&["identify", "--fit", "--fit-split"]);
     assert!(o.status.success());
-    assert!(String::from_utf8_lossy(&o.stdout).contains("tread-drop") && String::from_utf8_lossy(&o.stdout).contains("not fitted"));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("tread-drop") && text.contains("not fitted") && text.contains("crown-rigid"), "{text}");
     // the flag needs --fit
     assert!(!ringsim(&["identify", "--fit-split"]).status.success());
 }

@@ -7,7 +7,7 @@ use super::{Identified, write_atomic};
 use crate::FeError;
 use crate::tire::{FeTire, Fidelity, TestOptions, TireDescription, VirtualTestResult};
 use rayon::prelude::*;
-use ring_model::fit::{Target, VERTICAL_SPLIT, fit, get_param, parameters_with_split};
+use ring_model::fit::{DamperLaw, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit_with, get_param, parameters_with_split};
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
 use ring_model::virtual_tests::{Context, ScenarioConfig};
@@ -288,7 +288,9 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             String::new()
         } else {
             match write_results(opts, &results, &[], &tire_digest) {
-                Ok(_) => format!("; the {} finished tests are in {} (rerun with --reuse {} to run only the failed ones)", results.len(), opts.results.join("results.json").display(), opts.results.display()),
+                Ok(_) => {
+                    format!("; the {} finished tests are in {} (rerun with --reuse {} to run only the failed ones)", results.len(), opts.results.join("results.json").display(), opts.results.display())
+                }
                 Err(e) => format!("; the finished tests could not be kept: {e}"),
             }
         };
@@ -318,10 +320,13 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             }
         }
     }
-    let other_path = sibling(&opts.out, match opts.method {
-        Method::Thesis => "fit",
-        Method::Fit => "thesis_method",
-    });
+    let other_path = sibling(
+        &opts.out,
+        match opts.method {
+            Method::Thesis => "fit",
+            Method::Fit => "thesis_method",
+        },
+    );
     let mut written = Vec::new();
     write_atomic(&opts.out, &main.to_toml_string())?;
     written.push(opts.out.clone());
@@ -372,10 +377,19 @@ fn build_set(
         Method::Thesis => format!("{name}_thesis_method"),
         Method::Fit => format!("{name}_fit"),
     };
-    let mut b = table::builder(&name, &desc.name, &format!("Regenerated from the FE tire ({}) by fea_offline; dampers by the {} method", opts.tire.display(), match method {
-        Method::Thesis => "thesis's single-mass",
-        Method::Fit => "model-based fit",
-    }), loads);
+    let mut b = table::builder(
+        &name,
+        &desc.name,
+        &format!(
+            "Regenerated from the FE tire ({}) by fea_offline; dampers by the {} method",
+            opts.tire.display(),
+            match method {
+                Method::Thesis => "thesis's single-mass",
+                Method::Fit => "model-based fit",
+            }
+        ),
+        loads,
+    );
     let rim = RimValues { mass: desc.rim_mass, spin_inertia: desc.rim_spin_inertia, tilt_inertia: desc.rim_tilt_inertia };
     let fb = |surface: &str, l: f64| -> Identified {
         let mut m = Identified::default();
@@ -427,9 +441,10 @@ fn build_set(
                 .collect::<Result<_, _>>()
                 .map_err(|e| e.to_string())?;
             let targets: Vec<Target> = targets.into_iter().filter(|t| contexts.iter().any(|c| c.surface() == t.surface)).collect();
-            let params = parameters_with_split(&targets, &contexts);
+            let params = parameters_with_split(&targets, &contexts, Splits::BOTH);
             progress.message(&format!("fitting {} parameters ({}) to {} FE responses at {l:.0} N", params.len(), params.join(", "), targets.len()));
-            let f = fit(&set1, &targets, &params, &contexts, &[]).map_err(|e| format!("fit at {l:.0} N: {e}"))?;
+            // the FE rubber's damping is a loss factor (Rayleigh β at each test's frequency)
+            let f = fit_with(&set1, &targets, &params, &contexts, &[], DamperLaw::Hysteretic).map_err(|e| format!("fit at {l:.0} N: {e}"))?;
             for p in &f.parameters {
                 match p.key {
                     "cl_soil" => {
@@ -451,6 +466,11 @@ fn build_set(
                         for k in ["cbz", "cbx"] {
                             road.set(k, get_param(&f.set, "rigid_road", k).ok_or("fit: no sidewall damper in the fitted set")?);
                         }
+                    }
+                    LATERAL_SPLIT => {
+                        // kl stays the spindle test's; cby follows kby at its loss factor
+                        road.set("kby", p.fitted);
+                        road.set("cby", get_param(&f.set, "rigid_road", "cby").ok_or("fit: no cby in the fitted set")?);
                     }
                     k => road.set(k, p.fitted),
                 }
@@ -481,7 +501,6 @@ fn build_set(
     Ok((set, fits))
 }
 
-
 fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResult], method: Method, notes: &[String]) -> Vec<(String, String)> {
     let mut p = vec![
         ("source".into(), format!("fea_offline regenerate: FE virtual tests of the thesis (digest §4) on {}", desc.name)),
@@ -490,7 +509,7 @@ fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResu
         ("fidelity".into(), opts.fidelity.name().into()),
         ("identification".into(), match method {
             Method::Thesis => "thesis: the thesis's single-mass formulas (ring_model::identify), dampers in series".into(),
-            Method::Fit => "fit: the vertical split kvr/kbz at the load-deflection test's ktot, cvr (cbz, cbx at its loss factor) from the drop, cbθ, cby, cbγ, cl, cl,soil fitted so that the ring model reproduces the FE responses (ring_model::fit); kbx the thesis method's kbz; every other stiffness from the static tests".into(),
+            Method::Fit => "fit: the vertical split kvr/kbz at the load-deflection test's ktot, cvr (cbz, cbx at its loss factor) from the drop, the lateral split kby at the spindle test's kl (cby at the rubber's loss factor, the lateral test's value taken to the spindle's frequency), cbθ, cbγ, cl, cl,soil fitted so that the ring model reproduces the FE responses (ring_model::fit); kbx the thesis method's kbz; every other stiffness from the static tests".into(),
         }),
         ("not_from_the_fe".into(), format!("rim mass and inertias (rigid, not modelled: tire file {} kg, {} / {} kg m^2), mu 0.8 (the FE's friction coefficient), b = tread width {} m", desc.rim_mass, desc.rim_spin_inertia, desc.rim_tilt_inertia, desc.geometry.tread_width)),
     ];
@@ -567,8 +586,10 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
         Some(s) => json!({"frequency_hz": num(s.frequency_hz), "decay_ratio": num(s.decay_ratio)}),
         None => Value::Null,
     };
-    let curve = |c: &crate::tire::Curve| json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
-        "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()});
+    let curve = |c: &crate::tire::Curve| {
+        json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
+        "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()})
+    };
     let fit_list: Vec<Value> = fits
         .iter()
         .map(|fo| {

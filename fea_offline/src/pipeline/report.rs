@@ -46,18 +46,26 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     let fe = ParamSet::from_file(table).map_err(|e| e.to_string())?;
     let thesis = ParamSet::builtin("rhd_315_80r22_5_thesis").map_err(|e| e.to_string())?;
     let corrected = ParamSet::default_set();
-    // with the fitted split, kvr and kbz are compared like for like: the FE's by the thesis
-    // method (its table sits next to the fitted one), the fitted value named beside
-    let split_fitted = doc["fits"].as_array().into_iter().flatten().flat_map(|f| f["parameters"].as_array().into_iter().flatten()).any(|p| p["key"].as_str() == Some(ring_model::fit::VERTICAL_SPLIT));
-    let thesis_method_fe = table
-        .file_stem()
-        .map(|st| table.with_file_name(format!("{}_thesis_method.toml", st.to_string_lossy())))
-        .filter(|p| split_fitted && p.is_file())
-        .and_then(|p| ParamSet::from_file(&p).ok());
+    // with a fitted split, its stiffnesses (kvr and kbz; kby) are compared like for like: the
+    // FE's by the thesis method (its table sits next to the fitted one), the fitted value named
+    // beside
+    let fitted_key = |key: &str| doc["fits"].as_array().into_iter().flatten().flat_map(|f| f["parameters"].as_array().into_iter().flatten()).any(|p| p["key"].as_str() == Some(key));
+    let (vertical_fitted, lateral_fitted) = (fitted_key(ring_model::fit::VERTICAL_SPLIT), fitted_key(ring_model::fit::LATERAL_SPLIT));
+    let split_fitted = vertical_fitted || lateral_fitted;
+    let like_for_like_key = |key: &str| (vertical_fitted && matches!(key, "kvr" | "kbz")) || (lateral_fitted && key == "kby");
+    let thesis_method_fe =
+        table.file_stem().map(|st| table.with_file_name(format!("{}_thesis_method.toml", st.to_string_lossy()))).filter(|p| split_fitted && p.is_file()).and_then(|p| ParamSet::from_file(&p).ok());
     let mut out = String::new();
     let mut written = Vec::new();
     let _ = writeln!(out, "# FE regeneration report: {}\n", fe.name);
-    let _ = writeln!(out, "Tire file `{}`, fidelity **{}**, dampers by **{}**; table `{}`.\n", doc["tire"].as_str().unwrap_or("?"), doc["fidelity"].as_str().unwrap_or("?"), doc["method"].as_str().unwrap_or("?"), table.display());
+    let _ = writeln!(
+        out,
+        "Tire file `{}`, fidelity **{}**, dampers by **{}**; table `{}`.\n",
+        doc["tire"].as_str().unwrap_or("?"),
+        doc["fidelity"].as_str().unwrap_or("?"),
+        doc["method"].as_str().unwrap_or("?"),
+        table.display()
+    );
     for (k, v) in &fe.provenance {
         if matches!(k.as_str(), "commit" | "identification" | "not_from_the_fe" | "calibration") || k.starts_with("note_") {
             let _ = writeln!(out, "- **{k}**: {v}");
@@ -83,8 +91,10 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
         let rtm = thesis_method_fe.as_ref().and_then(|s| resolved(s, surface, load));
         for key in keys {
-            let Some(fitted) = set_value(&rf, key) else { continue };
-            let like_for_like = matches!(key, "kvr" | "kbz").then(|| rtm.as_ref().and_then(|r| set_value(r, key))).flatten();
+            let Some(fitted) = set_value(&rf, key) else {
+                continue;
+            };
+            let like_for_like = like_for_like_key(key).then(|| rtm.as_ref().and_then(|r| set_value(r, key))).flatten();
             let v = like_for_like.unwrap_or(fitted);
             if matches!(key, "kappa_peak" | "alpha_peak" | "slide_ratio" | "kgamma" | "csoil") {
                 continue;
@@ -113,7 +123,9 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     // the fit
     if let Some(fits) = doc["fits"].as_array().filter(|a| !a.is_empty()) {
         let _ = writeln!(out, "## Model-based fit\n");
-        let split_fitted = |f: &Value| f["parameters"].as_array().into_iter().flatten().any(|p| p["key"].as_str() == Some(ring_model::fit::VERTICAL_SPLIT));
+        let has = |f: &Value, key: &str| f["parameters"].as_array().into_iter().flatten().any(|p| p["key"].as_str() == Some(key));
+        let split_fitted = |f: &Value| has(f, ring_model::fit::VERTICAL_SPLIT);
+        let lateral_split = |f: &Value| has(f, ring_model::fit::LATERAL_SPLIT);
         if fits.iter().any(split_fitted) {
             let _ = writeln!(
                 out,
@@ -122,6 +134,18 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                  frequency decides how the compliance divides between the sidewall and the contact zone, which no \
                  static test of the whole tire sees. The thesis method's kvr is the tread band's alone (tread-only \
                  test); the tread drop is then not a test of the fitted model and is left out of the fit.\n"
+            );
+        }
+        if fits.iter().any(lateral_split) {
+            let _ = writeln!(
+                out,
+                "`kby` is the lateral split fitted at the spindle test's kl (the contact spring \
+                 k_cy = (1/kl − 1/kby − R²/kbγ)⁻¹ follows; cby follows kby at the rubber's loss factor, the \
+                 lateral test's viscous value taken to the spindle's frequency, `DamperLaw::Hysteretic`): in \
+                 the loaded tire the lower belt stays with the road while the rim moves, which a rigid ring \
+                 shows only as a softer sidewall and a stiffer contact at the same kl; the spindle test's free \
+                 response decides the split. The thesis method's kby is the rim-fixed, crown-rigid lateral \
+                 test's; that test is then not a test of the fitted model and is left out of the fit.\n"
             );
         }
         for f in fits {
@@ -138,9 +162,19 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             }
             let _ = writeln!(out, "\n| test | surface | residual, thesis method | residual, fitted |\n|---|---|---|---|");
             for r in f["residuals"].as_array().into_iter().flatten() {
-                let _ = writeln!(out, "| {} | {} | {:.3} | {:.3} |", r["test"].as_str().unwrap_or("?"), r["surface"].as_str().unwrap_or("?"), r["thesis_method"].as_f64().unwrap_or(f64::NAN), r["fitted"].as_f64().unwrap_or(f64::NAN));
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {:.3} | {:.3} |",
+                    r["test"].as_str().unwrap_or("?"),
+                    r["surface"].as_str().unwrap_or("?"),
+                    r["thesis_method"].as_f64().unwrap_or(f64::NAN),
+                    r["fitted"].as_f64().unwrap_or(f64::NAN)
+                );
             }
-            let _ = writeln!(out, "\n(residual: RMS of ring model − FE over the test's window, relative to the FE response's RMS; the fit itself compares the histories with the model's period put on the FE's, plus the period and the decay per period, `ring_model::fit`.)\n");
+            let _ = writeln!(
+                out,
+                "\n(residual: RMS of ring model − FE over the test's window, relative to the FE response's RMS; the fit itself compares the histories with the model's period put on the FE's, plus the period and the decay per period, `ring_model::fit`.)\n"
+            );
             let _ = writeln!(out, "Free responses (first two peaks; goal for the fitted model: frequency within 5 %, decay ratio within 10 % of the FE):\n");
             let _ = writeln!(out, "| test | surface | FE f, Hz | FE decay | thesis-method f | thesis-method decay | fitted f | fitted decay | fitted vs FE |\n|---|---|---|---|---|---|---|---|---|");
             for m in f["responses"].as_array().into_iter().flatten() {
@@ -149,6 +183,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                 let (fe, th, fi) = (&m["fe"], &m["thesis_method"], &m["fitted"]);
                 let verdict = match (g(fe, "frequency_hz"), g(fi, "frequency_hz"), g(fe, "decay_ratio"), g(fi, "decay_ratio")) {
                     _ if m["test"].as_str() == Some("tread-drop") && split_fitted(f) => "not fitted (the band alone; see above)".to_string(),
+                    _ if m["test"].as_str() == Some("lateral") && lateral_split(f) => "not fitted (crown-rigid, rim fixed; see above)".to_string(),
                     (Some(a), Some(b), Some(c), Some(d)) => {
                         let (df, dd) = (b / a - 1.0, d / c - 1.0);
                         format!("{:+.1} % / {:+.1} % {}", df * 100.0, dd * 100.0, if df.abs() <= 0.05 && dd.abs() <= 0.10 { "ok" } else { "**beyond**" })
@@ -275,9 +310,16 @@ fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, resul
     if plates.is_empty() {
         return Ok(());
     }
-    let _ = writeln!(out, "## Plate pressure–sinkage (15 cm plate) vs Bekker
-");
-    let _ = writeln!(out, "FE pressure under the rough rigid 15 cm plate (b = 0.075 m) at the sinkages where the soil's reference Bekker curve (Wong) reaches 0.1, 0.2, 0.3, 0.4 MPa. Goal (dense sand vs sandy loam): within {:.0} %.\n", PLATE_GOAL * 100.0);
+    let _ = writeln!(
+        out,
+        "## Plate pressure–sinkage (15 cm plate) vs Bekker
+"
+    );
+    let _ = writeln!(
+        out,
+        "FE pressure under the rough rigid 15 cm plate (b = 0.075 m) at the sinkages where the soil's reference Bekker curve (Wong) reaches 0.1, 0.2, 0.3, 0.4 MPa. Goal (dense sand vs sandy loam): within {:.0} %.\n",
+        PLATE_GOAL * 100.0
+    );
     for r in plates {
         let surface = r["surface"].as_str().unwrap_or("?");
         let info = |k: String| r["info"][k.as_str()].as_f64();
@@ -292,7 +334,9 @@ fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, resul
                 Some(v) => {
                     let d = v / (p * 1e6) - 1.0;
                     let verdict = match surface {
-                        "dense_sand" if d.abs() <= PLATE_GOAL => format!("within {:.0} %", PLATE_GOAL * 100.0),
+                        "dense_sand" if d.abs() <= PLATE_GOAL => {
+                            format!("within {:.0} %", PLATE_GOAL * 100.0)
+                        }
                         "dense_sand" => format!("**beyond {:.0} %**", PLATE_GOAL * 100.0),
                         _ => String::new(),
                     };
@@ -305,7 +349,12 @@ fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, resul
         let file = dir.join("figures").join(format!("plate_{surface}.svg"));
         plot(&file, &format!("15 cm plate on {surface}: FE vs Bekker"), "sinkage_m", &curves)?;
         let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
-        let _ = writeln!(out, "\n![plate {surface}]({rel})\n\n*{}* ({:.1} s wall time)\n", curves.iter().filter_map(|c| c["name"].as_str()).collect::<Vec<_>>().join("; "), r["wall_time_s"].as_f64().unwrap_or(0.0));
+        let _ = writeln!(
+            out,
+            "\n![plate {surface}]({rel})\n\n*{}* ({:.1} s wall time)\n",
+            curves.iter().filter_map(|c| c["name"].as_str()).collect::<Vec<_>>().join("; "),
+            r["wall_time_s"].as_f64().unwrap_or(0.0)
+        );
         written.push(file);
     }
     Ok(())
