@@ -418,24 +418,17 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         Fidelity::Quick => 16.0,
         Fidelity::Full => 32.0,
     }));
-    // the free vibration: two peaks need 2.6 periods; Quick reads the two first troughs
-    // (half a period and one and a half after the release) and stops at 1.7 periods
-    let periods = match opts.fidelity {
-        Fidelity::Quick => 1.7,
-        Fidelity::Full => 2.6,
-    };
-    let t_free = periods / f_est;
+    // the free vibration: two peaks need 2.6 periods, at Quick too: the model-based fit of the
+    // lateral split (ring_model::fit) needs the record beyond the first two troughs (with 1.7
+    // periods the ring's two-mode response could trade its frequency 5 % away from the tire's)
+    let t_free = 2.6 / f_est;
     let (mut td, mut yd) = (vec![2.0], vec![y_ss]);
     let n = transient(&mut sim, 2.0 + t_free, dt, false, opts.fidelity, |s| {
         td.push(s.state.time);
         yd.push(s.state.q[body][1] - y0);
     })?;
     progress(opts, TEST, &format!("released: {n} steps, {} Newton iterations, {} cutbacks", sim.stats.newton_iterations, sim.stats.cutbacks));
-    let fv = match opts.fidelity {
-        Fidelity::Quick => identify::free_vibration(&td, &yd.iter().map(|y| -y).collect::<Vec<_>>(), 0.0, 2.0),
-        Fidelity::Full => identify::free_vibration(&td, &yd, 0.0, 2.0),
-    }
-    .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks (troughs at Quick) after release")))?;
+    let fv = identify::free_vibration(&td, &yd, 0.0, 2.0).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks after release")))?;
     let cl = fv.damping(mtot);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
     r.values.push(("kl".into(), kl));
