@@ -1,20 +1,25 @@
 //! Traction on soil (kk,soil, a_soil, Rr,soil, fr,soil; digest §4) and steady steering on soil
 //! (kf,soil, kM,soil) by quasi-static Lagrangian rolling over a soil strip.
 //!
-//! **Status: not working yet.** The traction runs (Quick, dense sand, Drucker–Prager) failed
-//! while pressing onto the soil (Newton stagnation, a contact event); steering was never run.
-//! Not re-run since the pressing (`press_to_load`) and the contact's segment hysteresis were
-//! changed for the spindle lateral test. See `SOIL.md`, "Known limitations".
+//! **Status: runs, figures not usable.** Traction (Quick, dense sand, Drucker–Prager,
+//! 18.9 kN) converges with the load held, but the wheel ploughs: the associative
+//! Drucker–Prager soil dilates under the tire (net volume gain of the block, a bow wave that
+//! grows over the whole roll), the bow wave's friction on the tire's front face brakes the
+//! free wheel and the soil under it is pushed forward, so the free wheel turns ≈ 35 % slower
+//! than it would roll (`Rr,soil` > R0) and Fx grows with the travel (no steady state within
+//! 0.4 m). See `SOIL.md`, "Known limitations".
 //!
 //! Route (the cheaper robust one of the two the brief names): the soil block stays put and the
 //! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
 //! the rig already has the towing spring, and a moving block would need every soil boundary
 //! condition to translate. The rim is a rigid body free to spin about the axle (free rolling:
-//! no torque; driven: a constant torque), held vertically by the stiff spring of
+//! no torque; driven: a constant torque), pressed through the stiff spring of
 //! `sinkage::Z_STIFFNESS` from a driven node (displacement control: the node is lowered until
-//! the soil carries the test load ±`LOAD_TOL`, `press_to_load`, and the hub height is then kept
-//! during the roll, as the road rolling tests do), towed in x through a stiff spring from a
-//! node moved at the towing speed. Pseudo-time: t 0 → 1 gravity, then one stage per pressing
+//! the soil carries the test load ±`LOAD_TOL`, `press_to_load`), then held by the soft
+//! `SUSPENSION` carrying the same force (`soften_vertical`) whose driven node is moved before
+//! each roll increment by the load error over its stiffness (the load held within ≈ 1 %;
+//! keeping the hub height let it fall by 18 %), towed in x through a stiff spring from a node
+//! moved at the towing speed. Pseudo-time: t 0 → 1 gravity, then one stage per pressing
 //! step, then the roll in increments of travel.
 //! Quasi-static: no inertia, rate-independent soil; the speed sets only the kinematics.
 //!
@@ -52,6 +57,13 @@ pub const STEADY_FRACTION: f64 = 0.4;
 
 /// Rolled travel and increments by fidelity: (travel m, increments).
 pub fn roll_plan(f: Fidelity) -> (f64, usize) {
+    // diagnosis only: `SOIL_ROLL=travel,increments`
+    if let Some(v) = std::env::var("SOIL_ROLL").ok().and_then(|v| {
+        let p: Vec<f64> = v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+        (p.len() == 2).then(|| (p[0], p[1] as usize))
+    }) {
+        return v;
+    }
     match f {
         Fidelity::Quick => (0.24, 16),
         Fidelity::Full => (0.40, 40),
@@ -60,6 +72,10 @@ pub fn roll_plan(f: Fidelity) -> (f64, usize) {
 
 /// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first).
 pub fn torque_fractions(f: Fidelity) -> Vec<f64> {
+    // diagnosis only: `SOIL_TORQUES=0,0.1`
+    if let Ok(v) = std::env::var("SOIL_TORQUES") {
+        return v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+    }
     match f {
         Fidelity::Quick => vec![0.0, 0.1],
         Fidelity::Full => vec![0.0, 0.05, 0.1],
@@ -77,6 +93,8 @@ pub struct Roll {
     pub dtheta_dx: f64,
     pub half_length: f64,
     pub sinkage: f64,
+    /// Smallest and largest vertical load during the roll, N.
+    pub fz_range: (f64, f64),
     /// (travel m, Fx, Fy, Fz, Mz, θ) per increment.
     pub history: Vec<[f64; 6]>,
     pub stats: RunStats,
@@ -317,7 +335,7 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let (travel, n_inc) = roll_plan(opts.fidelity);
     let tol = tolerance(opts.fidelity);
     let r0 = tire.r0;
-    let ahead = (travel / r0).to_degrees() + 10.0;
+    let ahead = (travel / r0).to_degrees() + 30.0;
     let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: ahead, window_behind_deg: 15.0, ..Default::default() })?;
     let steer = case.alpha != 0.0 || !case.half;
     let (ca, sa) = (case.alpha.cos(), case.alpha.sin());
@@ -346,6 +364,9 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let w0 = r.sample().force[2];
     let dz = super::sinkage::travel_step(opts.fidelity);
     let pressed = press_to_load(&mut r, test, opts.load, w0, dz, tol, opts, super::sinkage::Z_STIFFNESS)?;
+    // the roll under an almost constant vertical load: the stiff pressing spring swapped for
+    // the soft suspension carrying the same force (as the spindle lateral test)
+    soften_vertical(&mut r, SUSPENSION)?;
     progress(opts, test, &format!("pressed: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", pressed.force[2], pressed.sinkage * 1e3, t0.elapsed().as_secs_f64()));
     if let Some(k) = r.info.spin_spring {
         r.sim.model.springs[k].stiffness = [0.0; 3];
@@ -369,27 +390,73 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let info = r.info.clone();
     let body = info.body;
     let q0 = r.sim.state.q[body];
+    let center_x = r.sim.model.rigid_bodies[body].center[0];
     let mut hist: Vec<[f64; 6]> = Vec::new();
     let mut samples: Vec<Sample> = Vec::new();
-    super::plate::solve_chunked(&mut r.sim, t_end, n_inc, tol, |s| {
+    let top_ux = |s: &crate::Simulation| -> Vec<f64> { info.top_nodes.iter().map(|&n| s.state.u[3 * n]).collect() };
+    let mut prev_ux = top_ux(&r.sim);
+    let mut on_inc = |s: &crate::Simulation| -> Result<()> {
         let smp = info.sample(s);
         let q = s.state.q[body];
         let along = (q[0] - q0[0]) * ca - (q[1] - q0[1]) * sa;
-        hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, q[3] - q0[3]]);
+        let th = q[3] - q0[3];
+        let local = match hist.last() {
+            Some(h) if along - h[0] > 1e-9 => (th - h[5]) / (along - h[0]),
+            _ => f64::NAN,
+        };
+        // diagnosis: the soil surface's forward motion under the hub (|x − x_hub| < 0.1 m,
+        // |y| < 0.12 m) per travel, and the sliding share of the active contact nodes
+        let ux = top_ux(s);
+        let dx_tr = along - hist.last().map_or(0.0, |h| h[0]);
+        let (mut sum, mut cnt) = (0.0, 0);
+        for (k, &n) in info.top_nodes.iter().enumerate() {
+            let x = s.model.mesh.nodes[n];
+            if (x[0] + ux[k] - (center_x + q[0])).abs() < 0.1 && x[1].abs() < 0.12 {
+                sum += ux[k] - prev_ux[k];
+                cnt += 1;
+            }
+        }
+        prev_ux = ux;
+        let soil_drag = if cnt > 0 && dx_tr > 1e-9 { sum / cnt as f64 / dx_tr } else { f64::NAN };
+        let st = &s.contact_state[info.contact];
+        let (act, sl) = st.iter().fold((0, 0), |a, c| (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize));
+        if hist.len() % 6 == 5 {
+            progress(opts, test, &format!("contact by angle ahead of the bottom:\n    {}", contact_breakdown(&info, s)));
+            let rut: Vec<String> = info.rut_profile(s).iter().filter(|p| (p.0 - q[0]).abs() < 0.8).map(|p| format!("{:.2}:{:+.0}", p.0 - q[0], p.1 * 1e3)).collect();
+            progress(opts, test, &format!("rut (x − x_hub m: dz mm) {}", rut.join(" ")));
+            let (vr, vh) = surface_volume(&info, s);
+            progress(opts, test, &format!("soil surface volume change: rut {:.2} l, heave {:.2} l, net {:+.2} l", vr * 1e3, vh * 1e3, (vr + vh) * 1e3));
+        }
+        progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
+        hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, th]);
         samples.push(smp);
         Ok(())
-    })
-    .map_err(|e| stage_error(test, "rolling", e))?;
+    };
+    // the load held during the roll: before each increment the suspension's driven node is
+    // moved by the load error over the spring's stiffness (the sinkage changes by centimetres
+    // while rolling: 1e5 N/m alone lets the load fall by ≈ 1.6 kN)
+    let dz_i = drv_index(&r, 2)?;
+    let zdof = 3 * info.driver_node + 2;
+    let mut z_drv = r.sim.state.u[zdof];
+    for k in 1..=n_inc {
+        let tk = if k == n_inc { t_end } else { t_start + k as f64 / n_inc as f64 };
+        let f_now = info.sample(&r.sim).force[2] - w0;
+        z_drv -= (opts.load - f_now) / SUSPENSION;
+        push_table(&mut r, dz_i, tk, z_drv);
+        super::plate::solve_chunked(&mut r.sim, tk, 1, tol, &mut on_inc).map_err(|e| stage_error(test, "rolling", e))?;
+    }
     let n = hist.len();
-    let from = ((1.0 - STEADY_FRACTION) * n as f64).floor() as usize;
-    let tail = &hist[from.min(n.saturating_sub(2))..];
+    // the steady window by travel (cutbacks add increments where the roll is hard)
+    let from_x = (1.0 - STEADY_FRACTION) * hist.last().map_or(0.0, |h| h[0]);
+    let from = hist.iter().position(|h| h[0] >= from_x - 1e-12).unwrap_or(0).min(n.saturating_sub(2));
+    let tail = &hist[from..];
     let col = |k: usize| -> Vec<f64> { tail.iter().map(|h| h[k]).collect() };
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     let xs = col(0);
     let dtheta_dx = identify::slope(&xs, &col(5), f64::NEG_INFINITY, f64::INFINITY)
         .ok_or_else(|| FeError::InvalidModel(format!("{test} (rolling): too few increments for the steady fit")))?;
     // forces in the wheel's frame (heading +x, the rim does not steer): as measured
-    let tail_s = &samples[from.min(n.saturating_sub(2))..];
+    let tail_s = &samples[from..];
     let half_length = tail_s.iter().map(|s| 0.5 * (s.x_front - s.x_rear)).sum::<f64>() / tail_s.len() as f64;
     let sinkage = tail_s.iter().map(|s| s.sinkage).sum::<f64>() / tail_s.len() as f64;
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
@@ -401,9 +468,73 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
         dtheta_dx,
         half_length,
         sinkage,
+        fz_range: hist.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, h| (a.0.min(h[3] - w0), a.1.max(h[3] - w0))),
         history: hist,
         stats,
     })
+}
+
+/// Diagnosis: the contact forces on the tire by the angle of the node ahead of the bottom
+/// (bins of 15°, negative behind), normal and tangential parts: Fx, Fz and the moment about
+/// the axle `M_y = z Fx − x Fz` (positive drives forward rolling), full-tire values.
+fn contact_breakdown(info: &rig::RigInfo, s: &crate::Simulation) -> String {
+    let sc = info.scale();
+    let q = s.state.q[info.body];
+    let c = &s.model.contacts[info.contact];
+    let st = &s.contact_state[info.contact];
+    let mut bins: std::collections::BTreeMap<i64, [f64; 7]> = Default::default();
+    for (k, &n) in c.slave_nodes.iter().enumerate() {
+        if !st[k].active {
+            continue;
+        }
+        let a = c.slave_areas[k];
+        let x = s.position(n);
+        let (dx, dz) = (x[0] - q[0], x[2] - q[2]);
+        let ang = dx.atan2(-dz).to_degrees();
+        let b = (ang / 15.0).floor() as i64;
+        let fnrm: Vec<f64> = (0..3).map(|i| a * st[k].pressure * st[k].normal[i] * sc).collect();
+        let ftan: Vec<f64> = (0..3).map(|i| -a * st[k].traction[i] * sc).collect();
+        let e = bins.entry(b).or_default();
+        e[0] += fnrm[0];
+        e[1] += fnrm[2];
+        e[2] += dz * fnrm[0] - dx * fnrm[2];
+        e[3] += ftan[0];
+        e[4] += ftan[2];
+        e[5] += dz * ftan[0] - dx * ftan[2];
+        e[6] += 1.0;
+    }
+    bins.iter()
+        .map(|(b, e)| format!("[{}°,{}°) n {}: normal Fx {:.0} Fz {:.0} My {:.0}; friction Fx {:.0} Fz {:.0} My {:.0}", b * 15, b * 15 + 15, e[6], e[0], e[1], e[2], e[3], e[4], e[5]))
+        .collect::<Vec<_>>()
+        .join("\n    ")
+}
+
+/// Diagnosis: the soil surface's volume change since the settled state (full tire), m³: the
+/// integral of its vertical displacement over the top faces, split into the rut (below the
+/// settled surface) and the heave (above). With rollers on the sides and a fixed base, the net
+/// value is the block's volume change.
+fn surface_volume(info: &rig::RigInfo, s: &crate::Simulation) -> (f64, f64) {
+    let Ok(faces) = s.model.mesh.surface("soil_top") else { return (f64::NAN, f64::NAN) };
+    let (mut rut, mut heave) = (0.0, 0.0);
+    for f in faces {
+        let x: Vec<[f64; 3]> = f.iter().map(|&n| s.model.mesh.nodes[n]).collect();
+        let mut area = 0.0;
+        for i in 0..x.len() {
+            let (a, b) = (x[i], x[(i + 1) % x.len()]);
+            area += 0.5 * (a[0] * b[1] - b[0] * a[1]);
+        }
+        let dz = f
+            .iter()
+            .map(|&n| {
+                let k = info.top_nodes.binary_search(&n).unwrap_or(0);
+                s.state.u[3 * n + 2] - info.top_settled[k]
+            })
+            .sum::<f64>()
+            / f.len() as f64;
+        let v = area.abs() * dz * info.scale();
+        if v < 0.0 { rut += v } else { heave += v }
+    }
+    (rut, heave)
 }
 
 fn roll_curves(res: &mut VirtualTestResult, label: &str, c: &Roll) {
@@ -416,9 +547,10 @@ fn roll_curves(res: &mut VirtualTestResult, label: &str, c: &Roll) {
 fn solver_text(opts: &TestOptions) -> String {
     let (travel, n) = roll_plan(opts.fidelity);
     format!(
-        "quasi-static Lagrangian rolling (static Newton, line search, cutback, tolerance {:.0e}): the hub towed {travel} m in {n} increments over the soil strip, rim free to spin (torque-controlled), suspension spring {SUSPENSION:.0e} N/m pressed to the load ±{:.0} %; steady values fitted over the last {:.0} % of the travel; node-to-segment contact, Coulomb friction",
+        "quasi-static Lagrangian rolling (static Newton, line search, cutback, tolerance {:.0e}): the hub towed {travel} m in {n} increments over the soil strip, rim free to spin (torque-controlled), pressed to the load ±{:.0} % through a {:.0e} N/m vertical spring, then rolled on a {SUSPENSION:.0e} N/m suspension spring carrying the same force, its driven node corrected by the load error before each increment; steady values fitted over the last {:.0} % of the travel; node-to-segment contact, Coulomb friction",
         tolerance(opts.fidelity),
         LOAD_TOL * 100.0,
+        super::sinkage::Z_STIFFNESS,
         STEADY_FRACTION * 100.0
     )
 }
@@ -435,7 +567,7 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         let case = RollCase { torque: c * opts.load * tire.r0, alpha: 0.0, half: true };
         let name = format!("{TEST}, torque {:.0} N m", case.torque);
         let r = roll_case(tire, soil, model, opts, &case, &name)?;
-        progress(opts, TEST, &format!("torque {:.0} N m: Fx {:.0} N, Fz {:.0} N, dθ/dx {:.4} rad/m, half-length {:.3} m ({:.1} s)", case.torque, r.fx, r.fz, r.dtheta_dx, r.half_length, r.stats.wall_time_s));
+        progress(opts, TEST, &format!("torque {:.0} N m: Fx {:.0} N, Fz {:.0} N (roll {:.0}…{:.0} N), dθ/dx {:.4} rad/m, half-length {:.3} m ({:.1} s)", case.torque, r.fx, r.fz, r.fz_range.0, r.fz_range.1, r.dtheta_dx, r.half_length, r.stats.wall_time_s));
         rolls.push(r);
     }
     let free = &rolls[0];
@@ -466,6 +598,9 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         res.info.push((format!("case{i}_kappa"), *k));
         res.info.push((format!("case{i}_fx_N"), r.fx));
         res.info.push((format!("case{i}_fz_N"), r.fz));
+        res.info.push((format!("case{i}_fz_min_N"), r.fz_range.0));
+        res.info.push((format!("case{i}_fz_max_N"), r.fz_range.1));
+        res.info.push((format!("case{i}_dtheta_dx_rad_per_m"), r.dtheta_dx));
     }
     res.curves.push(curve("traction on soil: Fx(κ)", "kappa", "fx_N", &kappa.iter().copied().zip(fx.iter().copied()).collect::<Vec<_>>()));
     let mut stats = RunStats::default();
