@@ -168,6 +168,16 @@ pub struct Simulation {
     pub(crate) force_floor: f64,
 }
 
+/// A converged state of a `Simulation` with its history (`Simulation::checkpoint`).
+#[derive(Clone, Debug)]
+pub struct Checkpoint {
+    state: State,
+    contact_state: Vec<Vec<SlaveState>>,
+    hist: Vec<Vec<History>>,
+    residual: Vec<f64>,
+    g_committed: Vec<f64>,
+}
+
 /// Work counters.
 #[derive(Clone, Debug, Default)]
 pub struct Stats {
@@ -1316,6 +1326,33 @@ impl Simulation {
             }
         }
         self.state = st;
+    }
+
+    /// A copy of the converged state and of everything that carries history (the elements'
+    /// plastic history, the contact states, the last residual): `restore` continues from it as
+    /// if nothing had been solved since. The model (amplitudes, springs, loads) is not part of
+    /// it.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            state: self.state.clone(),
+            contact_state: self.contact_state.clone(),
+            hist: self.blocks.iter().map(|b| b.hist.clone()).collect(),
+            residual: self.residual.clone(),
+            g_committed: self.g_committed.clone(),
+        }
+    }
+
+    /// Returns to a `checkpoint` of this simulation (same model structure).
+    pub fn restore(&mut self, c: &Checkpoint) {
+        self.state = c.state.clone();
+        self.trial = c.state.clone();
+        self.contact_state.clone_from(&c.contact_state);
+        for (b, h) in self.blocks.iter_mut().zip(&c.hist) {
+            b.hist.clone_from(h);
+            b.hist_trial.clone_from(h);
+        }
+        self.residual.clone_from(&c.residual);
+        self.g_committed.clone_from(&c.g_committed);
     }
 
     /// Reaction (sum of residual forces) on component `c` of a node set.

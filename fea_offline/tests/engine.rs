@@ -431,3 +431,38 @@ fn axisymmetric_inflation_revolved_to_3d_stays_in_equilibrium() {
     );
     assert!(reports[0].iterations <= 6, "{reports:?}");
 }
+
+#[test]
+fn checkpoint_restores_state_and_plastic_history() {
+    // a J2 cube compressed past yield (t 0 → 1), then unloaded (t 1 → 2): solving the unloading
+    // again from a checkpoint at t = 1 gives the same state, which needs the plastic history
+    use fea_offline::material::{J2Plastic, StrainMeasure};
+    use fea_offline::model::Dirichlet;
+    let mut mesh = cube(2);
+    let bottom = mesh.select_nodes(|x| x[2].abs() < 1e-9);
+    let top = mesh.select_nodes(|x| (x[2] - 1.0).abs() < 1e-9);
+    mesh.node_sets.insert("bottom".into(), bottom);
+    let mut model = Model::new(mesh);
+    model.add_section(Section::solid(
+        "b",
+        SolidMaterial::J2Plastic(J2Plastic { young: 1e7, poisson: 0.3, yield_stress: 1e4, hardening: 0.0, density: 1000.0, strain: StrainMeasure::GreenLagrange }),
+    ));
+    model.fix("bottom", &[0, 1, 2]).unwrap();
+    model.dirichlet.push(Dirichlet { nodes: top.clone(), component: 2, value: 1.0, amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, -0.01), (2.0, 0.0)]) });
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 4), |_| Ok(())).unwrap();
+    let cp = sim.checkpoint();
+    let u1 = sim.state.u.clone();
+    sim.solve_static(&StaticStep { t_end: 2.0, ..StaticStep::increments(1.0, 4) }, |_| Ok(())).unwrap();
+    let u2 = sim.state.u.clone();
+    // unloaded after yielding: a residual (plastic) deformation remains
+    let residual = u2.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    assert!(residual > 1e-6, "no residual deformation after the unloading");
+    sim.restore(&cp);
+    assert_eq!(sim.state.time, 1.0);
+    assert_eq!(sim.state.u, u1);
+    sim.solve_static(&StaticStep { t_end: 2.0, ..StaticStep::increments(1.0, 4) }, |_| Ok(())).unwrap();
+    for (a, b) in sim.state.u.iter().zip(&u2) {
+        assert!((a - b).abs() < 1e-12, "{a} vs {b} after the restore");
+    }
+}

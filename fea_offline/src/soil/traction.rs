@@ -329,10 +329,26 @@ pub(crate) fn soften_vertical(r: &mut SoilRig, k_new: f64) -> Result<()> {
     }
 }
 
-/// Builds the rolling rig, presses it to the load and rolls it (see the module documentation).
-pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Roll> {
+/// A rolling rig pressed to the test load and held by the suspension (`press_rig`), with a
+/// checkpoint of that state: every roll (`roll_on`) starts from it.
+pub struct Pressed {
+    pub rig: SoilRig,
+    /// Contact force of the settled tire (its weight), N.
+    pub w0: f64,
+    /// The pressed state and the model as it was then (tables, springs, loads).
+    pub checkpoint: crate::Checkpoint,
+    pub model: crate::Model,
+    /// Work and wall time of building and pressing.
+    pub stats: RunStats,
+    /// The rig's slip angle, rad (the towing direction of every roll on it).
+    pub alpha: f64,
+}
+
+/// Builds the rolling rig for `case` (see the module documentation), presses it to the load
+/// and swaps the pressing spring for the suspension.
+pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Pressed> {
     let t0 = std::time::Instant::now();
-    let (travel, n_inc) = roll_plan(opts.fidelity);
+    let (travel, _) = roll_plan(opts.fidelity);
     let tol = tolerance(opts.fidelity);
     let r0 = tire.r0;
     let ahead = (travel / r0).to_degrees() + 30.0;
@@ -371,19 +387,50 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     if let Some(k) = r.info.spin_spring {
         r.sim.model.springs[k].stiffness = [0.0; 3];
     }
+    let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
+    r.sim.stats = Default::default();
+    Ok(Pressed { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), rig: r, w0, stats, alpha: case.alpha })
+}
+
+/// Builds the rolling rig, presses it to the load and rolls it (see the module documentation).
+pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Roll> {
+    let mut p = press_rig(tire, soil, model, opts, case, test)?;
+    let mut roll = roll_on(&mut p, opts, case.torque, test)?;
+    let mut stats = p.stats.clone();
+    stats.add(&roll.stats);
+    roll.stats = stats;
+    Ok(roll)
+}
+
+/// One roll of a pressed rig from its pressed state (the checkpoint; any earlier roll is
+/// undone) at the driving torque `torque` (full tire, N m); `Roll::stats` counts the roll only.
+pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> Result<Roll> {
+    let t0 = std::time::Instant::now();
+    let (travel, n_inc) = roll_plan(opts.fidelity);
+    let tol = tolerance(opts.fidelity);
+    p.rig.sim.model = p.model.clone();
+    p.rig.sim.restore(&p.checkpoint);
+    p.rig.sim.stats = Default::default();
+    let w0 = p.w0;
+    let r = &mut p.rig;
+    let steer = r.sim.model.dirichlet.get(drv_index(r, 1)?).is_some_and(|d| d.value != 0.0);
+    let (ca, sa) = (p.alpha.cos(), p.alpha.sin());
+    let y_end = -travel * sa;
     // rolling: tow (x, y) linear in time, torque on from the start of the roll
     let t_start = r.sim.state.time;
     let t_end = t_start + 1.0;
-    let dx_i = drv_index(&r, 0)?;
-    push_table(&mut r, dx_i, t_start, 0.0);
-    push_table(&mut r, dx_i, t_end, travel * ca);
+    let dx_i = drv_index(r, 0)?;
+    push_table(r, dx_i, t_start, 0.0);
+    push_table(r, dx_i, t_end, travel * ca);
     if steer {
-        let dy_i = drv_index(&r, 1)?;
-        push_table(&mut r, dy_i, t_start, 0.0);
-        push_table(&mut r, dy_i, t_end, y_end);
+        let dy_i = drv_index(r, 1)?;
+        push_table(r, dy_i, t_start, 0.0);
+        push_table(r, dy_i, t_end, y_end);
     }
     if let Some(ti) = r.info.torque_index {
-        if let crate::model::Load::RigidBody { amplitude, .. } = &mut r.sim.model.loads[ti] {
+        let share = if r.info.half { 0.5 } else { 1.0 };
+        if let crate::model::Load::RigidBody { amplitude, force, .. } = &mut r.sim.model.loads[ti] {
+            force[3] = torque * share;
             *amplitude = Amplitude::Table(vec![(0.0, 0.0), (t_start, 0.0), (t_start + 0.5 / n_inc as f64, 1.0)]);
         }
     }
@@ -435,14 +482,14 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     // the load held during the roll: before each increment the suspension's driven node is
     // moved by the load error over the spring's stiffness (the sinkage changes by centimetres
     // while rolling: 1e5 N/m alone lets the load fall by ≈ 1.6 kN)
-    let dz_i = drv_index(&r, 2)?;
+    let dz_i = drv_index(r, 2)?;
     let zdof = 3 * info.driver_node + 2;
     let mut z_drv = r.sim.state.u[zdof];
     for k in 1..=n_inc {
         let tk = if k == n_inc { t_end } else { t_start + k as f64 / n_inc as f64 };
         let f_now = info.sample(&r.sim).force[2] - w0;
         z_drv -= (opts.load - f_now) / SUSPENSION;
-        push_table(&mut r, dz_i, tk, z_drv);
+        push_table(r, dz_i, tk, z_drv);
         super::plate::solve_chunked(&mut r.sim, tk, 1, tol, &mut on_inc).map_err(|e| stage_error(test, "rolling", e))?;
     }
     let n = hist.len();
@@ -563,10 +610,13 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let speed = ScenarioConfig::default().traction.speed;
     let fr = torque_fractions(opts.fidelity);
     let mut rolls = Vec::new();
+    // pressed once: every case rolls from the same pressed state (the checkpoint), which also
+    // saves a pressing per driven case
+    let mut pressed = press_rig(tire, soil, model, opts, &RollCase { torque: 0.0, alpha: 0.0, half: true }, TEST)?;
     for &c in &fr {
         let case = RollCase { torque: c * opts.load * tire.r0, alpha: 0.0, half: true };
         let name = format!("{TEST}, torque {:.0} N m", case.torque);
-        let r = roll_case(tire, soil, model, opts, &case, &name)?;
+        let r = roll_on(&mut pressed, opts, case.torque, &name)?;
         progress(opts, TEST, &format!("torque {:.0} N m: Fx {:.0} N, Fz {:.0} N (roll {:.0}…{:.0} N), dθ/dx {:.4} rad/m, half-length {:.3} m ({:.1} s)", case.torque, r.fx, r.fz, r.fz_range.0, r.fz_range.1, r.dtheta_dx, r.half_length, r.stats.wall_time_s));
         rolls.push(r);
     }
@@ -603,7 +653,7 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         res.info.push((format!("case{i}_dtheta_dx_rad_per_m"), r.dtheta_dx));
     }
     res.curves.push(curve("traction on soil: Fx(κ)", "kappa", "fx_N", &kappa.iter().copied().zip(fx.iter().copied()).collect::<Vec<_>>()));
-    let mut stats = RunStats::default();
+    let mut stats = pressed.stats.clone();
     for (i, r) in rolls.iter().enumerate() {
         roll_curves(&mut res, &format!("case {i}"), r);
         stats.add(&r.stats);
