@@ -1,7 +1,8 @@
 //! One tire-on-soil test at Quick fidelity on a soil file, for diagnosis (the `test` command
 //! of the CLI covers the rigid-road tests only):
 //! `cargo run --release -p fea_offline --example soil_case -- <spindle-lateral-soil|traction-soil|steering-soil|load-sinkage> <load N> [tire.toml] [soil]`
-//! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log.
+//! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log,
+//! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model.
 
 use fea_offline::soil::{self, SoilModel};
 use fea_offline::tire::*;
@@ -17,7 +18,8 @@ fn main() {
     let tire = FeTire::build(&desc, desc.inflation_pressure, Fidelity::Quick).expect("tire");
     eprintln!("tire built in {:.1} s", t0.elapsed().as_secs_f64());
     let s = soil::load(&soil_name).expect("soil");
-    let model: SoilModel = s.default_model;
+    // `SOIL_MODEL=j2|drucker_prager` overrides the soil file's default model
+    let model: SoilModel = std::env::var("SOIL_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("SOIL_MODEL: j2 or drucker_prager")).unwrap_or(s.default_model);
     let mut o = TestOptions::new(load, Fidelity::Quick);
     o.verbose = true;
     let t1 = std::time::Instant::now();
