@@ -467,7 +467,7 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
         let soil_drag = if cnt > 0 && dx_tr > 1e-9 { sum / cnt as f64 / dx_tr } else { f64::NAN };
         let st = &s.contact_state[info.contact];
         let (act, sl) = st.iter().fold((0, 0), |a, c| (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize));
-        if hist.len() % 6 == 5 {
+        if opts.verbose && hist.len() % 6 == 5 {
             progress(opts, test, &format!("contact by angle ahead of the bottom:\n    {}", contact_breakdown(&info, s)));
             let rut: Vec<String> = info.rut_profile(s).iter().filter(|p| (p.0 - q[0]).abs() < 0.8).map(|p| format!("{:.2}:{:+.0}", p.0 - q[0], p.1 * 1e3)).collect();
             progress(opts, test, &format!("rut (x − x_hub m: dz mm) {}", rut.join(" ")));
