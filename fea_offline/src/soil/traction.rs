@@ -7,7 +7,8 @@
 //! grows over the whole roll), the bow wave's friction on the tire's front face brakes the
 //! free wheel and the soil under it is pushed forward, so the free wheel turns ≈ 35 % slower
 //! than it would roll (`Rr,soil` > R0) and Fx grows with the travel (no steady state within
-//! 0.4 m). See `SOIL.md`, "Known limitations".
+//! 0.4 m). Steering (full model) fails 7 mm into the α = 0 roll (contact stick/slip chatter,
+//! then a soil element beside the shoulder inverts). See `SOIL.md`, "Known limitations".
 //!
 //! Route (the cheaper robust one of the two the brief names): the soil block stays put and the
 //! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
