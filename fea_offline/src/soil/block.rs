@@ -30,6 +30,9 @@ pub struct BlockSpec {
     pub top_z: f64,
     /// Half model (symmetry plane y = 0, rollers there).
     pub half: bool,
+    /// Full block only: the y grid is the half block's mirrored (a node line on the mid-plane,
+    /// the fine spacing of the half model) instead of one uniform fine zone across.
+    pub mid_line: bool,
 }
 
 /// Grid lines `lo … hi` with a uniform fine zone `[f0, f1]` (spacing ≈ h) graded outward.
@@ -60,6 +63,9 @@ pub fn block_mesh(s: &BlockSpec) -> Mesh {
     let xs = line(s.x[0], s.x_fine[0], s.x_fine[1], s.x[1], s.h_fine, s.growth);
     let ys = if s.half {
         line(0.0, 0.0, s.half_width_fine, s.half_width, s.h_fine, s.growth)
+    } else if s.mid_line {
+        let h = line(0.0, 0.0, s.half_width_fine, s.half_width, s.h_fine, s.growth);
+        h.iter().rev().map(|y| -y).chain(h.iter().skip(1).copied()).collect()
     } else {
         line(
             -s.half_width,

@@ -77,6 +77,7 @@ pub fn block_spec(fidelity: Fidelity, x: [f64; 2], x_fine: [f64; 2], half: bool)
         growth,
         top_z: 0.0,
         half,
+        mid_line: false,
     }
 }
 

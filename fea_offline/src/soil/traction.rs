@@ -360,6 +360,11 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let mut block = block_spec(opts.fidelity, [-0.8, travel * ca + 0.8], [-0.4, travel * ca + 0.4], case.half);
     if steer {
         block.half_width_fine = block.half_width_fine.max(0.22 + y_end.abs());
+        // the full model's soil as the half model's mirrored (a node line on the mid-plane):
+        // with one uniform fine zone across (no mid-plane line, a node line at y = ±0.18 m by
+        // the shoulder) the straight roll failed 7 mm in, contact nodes chattering between
+        // stick and slip (SOIL.md)
+        block.mid_line = true;
     }
     let freedom = RimFreedom {
         tow_x: Some(Amplitude::Table(vec![(0.0, 0.0)])),
