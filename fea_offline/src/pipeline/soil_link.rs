@@ -39,8 +39,8 @@ pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'st
             Box::new(move |tire: &FeTire, o: &TestOptions| soil::spindle_lateral_soil(tire, &b, model, o)) as JobFn,
         ),
         // traction and steering on soil (soil::traction_soil, soil::steering_soil) give no
-        // usable values yet (traction converges but the wheel ploughs without a steady state,
-        // steering fails at Quick, SOIL.md): their keys come from the corrected set
+        // usable values yet (both converge at Quick, 18.9 kN, but the wheel ploughs without a
+        // steady state, SOIL.md): their keys come from the corrected set
         // (table::soil_group)
     ])
 }

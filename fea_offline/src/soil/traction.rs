@@ -7,8 +7,8 @@
 //! grows over the whole roll), the bow wave's friction on the tire's front face brakes the
 //! free wheel and the soil under it is pushed forward, so the free wheel turns ≈ 35 % slower
 //! than it would roll (`Rr,soil` > R0) and Fx grows with the travel (no steady state within
-//! 0.4 m). Steering (full model) fails 7 mm into the α = 0 roll (contact stick/slip chatter,
-//! then a soil element beside the shoulder inverts). See `SOIL.md`, "Known limitations".
+//! 0.4 m). Steering (full model, the soil grid mirrored from the half model's) runs, its
+//! straight roll ploughs the same way. See `SOIL.md`, "Known limitations".
 //!
 //! Route (the cheaper robust one of the two the brief names): the soil block stays put and the
 //! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
@@ -480,7 +480,7 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
             let (vr, vh) = surface_volume(&info, s);
             progress(opts, test, &format!("soil surface volume change: rut {:.2} l, heave {:.2} l, net {:+.2} l", vr * 1e3, vh * 1e3, (vr + vh) * 1e3));
         }
-        progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
+        progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fy {:.0} N, Mz {:.1} N m, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[1], smp.mz, smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
         hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, th]);
         samples.push(smp);
         Ok(())
