@@ -1,13 +1,13 @@
 //! `ringsim identify --fit`: the model-based fit of the dampers, its table, JSON and plots.
 
 use crate::output::write_plot;
-use ring_model::fit::{FitResult, FitTest, Splits, Target, fit, parameters_for, parameters_with_split, targets_from_model};
+use ring_model::fit::{DamperLaw, FitResult, FitTest, Splits, Target, fit_with, parameters_for, parameters_with_split, targets_from_model};
 use ring_model::paramfile::{ParamSet, display_unit};
 use ring_model::virtual_tests::{Context, History, Plot, Report, find_spec, json_suffix};
 use std::path::Path;
 
 /// Run the fit on `targets_dir`'s histories (or the set's own responses) and write the plots.
-pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plot_dir: Option<&Path>, split: bool) -> Result<FitResult, String> {
+pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plot_dir: Option<&Path>, split: bool, law: DamperLaw) -> Result<FitResult, String> {
     let targets = match targets_dir {
         None => targets_from_model(contexts).map_err(|e| e.to_string())?,
         Some(dir) => {
@@ -27,7 +27,7 @@ pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plo
         }
     };
     let params = if split { parameters_with_split(&targets, contexts, Splits::BOTH) } else { parameters_for(&targets, contexts) };
-    let result = fit(set, &targets, &params, contexts, &[]).map_err(|e| e.to_string())?;
+    let result = fit_with(set, &targets, &params, contexts, &[], law).map_err(|e| e.to_string())?;
     if let Some(dir) = plot_dir {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
         for tg in &targets {

@@ -72,6 +72,15 @@ impl Scenario {
     }
 }
 
+/// How the sidewall's lateral damper follows kby under the lateral split (`ring_model::fit::DamperLaw`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum FitDamperLaw {
+    /// cby/kby kept: targets from a ring model (viscous dampers)
+    Viscous,
+    /// the loss factor ω cby/kby kept: targets from a tire with hysteretic rubber (the FE tire's, as `fea_offline regenerate`)
+    Hysteretic,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum SoilResistance {
     /// A horizontal force through the belt centre (a towed tire rolls at slip ≈ 0)
@@ -146,6 +155,9 @@ struct Cli {
     /// loss factor, the lateral test left out).
     #[arg(long, requires = "fit")]
     fit_split: bool,
+    /// identify --fit --fit-split: how cby follows kby.
+    #[arg(long, value_enum, default_value_t = FitDamperLaw::Viscous, requires = "fit_split")]
+    fit_damper_law: FitDamperLaw,
     /// The thesis's linear contact (no saturation).
     #[arg(long)]
     linear: bool,
@@ -242,7 +254,10 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             }
             let contexts = surfaces.iter().map(|s| context(s)).collect::<Result<Vec<_>, _>>()?;
             let reports = vt::identify_all(&contexts)?;
-            let fitted = if cli.fit { Some(fit::run(&set, &contexts, cli.targets.as_deref(), cli.plot_dir.as_deref(), cli.fit_split)?) } else { None };
+            let fitted = if cli.fit { Some(fit::run(&set, &contexts, cli.targets.as_deref(), cli.plot_dir.as_deref(), cli.fit_split, match cli.fit_damper_law {
+                    FitDamperLaw::Viscous => ring_model::fit::DamperLaw::Viscous,
+                    FitDamperLaw::Hysteretic => ring_model::fit::DamperLaw::Hysteretic,
+                })?) } else { None };
             if cli.json {
                 output::print_json_with(&meta, &reports, fitted.as_ref().map(|f| fit::json_entries(f)).unwrap_or_default());
             } else {

@@ -168,3 +168,22 @@ fn identify_fit_split_fits_kvr_at_the_sets_ktot() {
     // the flag needs --fit
     assert!(!ringsim(&["identify", "--fit-split"]).status.success());
 }
+
+/// `ringsim identify --fit --fit-split --fit-damper-law hysteretic` on the FE targets committed
+/// with the FE tables, from the thesis-method FE table: the lateral split the table holds (fitted
+/// by `fea_offline regenerate` through the same `ring_model::fit`), to 1 %; the flag needs
+/// `--fit-split`.
+#[test]
+fn fit_on_the_fe_targets_gives_the_fe_tables_lateral_split() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("param_sets");
+    let targets = root.join("rhd_315_80r22_5_fe_results").join("targets").join("18911N");
+    let v = json(&[
+        "identify", "--params", "rhd_315_80r22_5_fe_thesis_method", "--surface", "rigid_road", "--load", "18911", "--fit", "--fit-split", "--fit-damper-law", "hysteretic",
+        "--targets", targets.to_str().unwrap(), "--json",
+    ]);
+    let fe = ring_model::paramfile::ParamSet::builtin("rhd_315_80r22_5_fe").unwrap();
+    let table_kby = fe.resolve("rigid_road", 18_911.0).ok().and_then(|r| ring_model::virtual_tests::set_value(&r, "kby")).unwrap();
+    let kby = num(&v, "fit_kby_N_per_m");
+    assert!((kby / table_kby - 1.0).abs() < 0.01, "kby {kby} vs the table's {table_kby}");
+    assert!(!ringsim(&["identify", "--fit", "--fit-damper-law", "hysteretic"]).status.success());
+}
