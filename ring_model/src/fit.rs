@@ -645,7 +645,7 @@ pub fn response_matches(result: &FitResult, targets: &[Target], contexts: &[Cont
         // the model's response is read like the target's (peaks, or troughs for a short target)
         let troughs = free_response_of(tg, base, false).is_none();
         let shape = |set: &ParamSet| -> Result<Option<ResponseShape>, FitError> {
-            let ctx = Context::new(set, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
+            let ctx = base.with_set(set)?;
             let report = tg.test.run(&ctx)?;
             let Some(model) = Target::from_report(tg.test, &report) else {
                 return Ok(None);
@@ -789,7 +789,7 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
         let mut one = Vec::new();
         for (i, tg) in targets.iter().enumerate() {
             let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or_else(|| TestError::Input("no context".into()))?;
-            let ctx = Context::new(s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step)?;
+            let ctx = base.with_set(s)?;
             one.clear();
             rms.push(residual(&ctx, tg, &mut one)?);
             if used[i] {
@@ -817,7 +817,7 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
             };
             // a split the model or the test cannot run with (a contact spring that would have to
             // be negative, an integration blown up) is no candidate
-            let Ok(ctx) = Context::new(&s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step) else {
+            let Ok(ctx) = base.with_set(&s) else {
                 return Ok(f64::INFINITY);
             };
             one.clear();

@@ -33,7 +33,7 @@ pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plo
         for tg in &targets {
             let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or("no context")?;
             let run = |s: &ParamSet| -> Result<Report, String> {
-                let c = Context::new(s, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step).map_err(|e| e.to_string())?;
+                let c = base.with_set(s).map_err(|e| e.to_string())?;
                 tg.test.run(&c).map_err(|e| e.to_string())
             };
             let (thesis, fitted) = (run(&result.thesis_set)?, run(&result.set)?);

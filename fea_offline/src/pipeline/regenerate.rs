@@ -132,7 +132,7 @@ fn fit_outcome(load: f64, result: ring_model::fit::FitResult, targets: &[Target]
         let ch = tg.test.channel();
         let mut cs = vec![Curve::new(&format!("FE tire: {ch}"), "time_s", ch, tg.time.clone(), tg.value.clone())];
         for (label, set) in [("ring model, thesis method", &result.thesis_set), ("ring model, fitted", &result.set)] {
-            let ctx = Context::new(set, &tg.surface, base.load(), base.model.options, base.config.clone(), base.dt, base.max_step).map_err(|e| e.to_string())?;
+            let ctx = base.with_set(set).map_err(|e| e.to_string())?;
             let r = tg.test.run(&ctx).map_err(|e| e.to_string())?;
             if let Some(m) = Target::from_report(tg.test, &r) {
                 cs.push(Curve::new(&format!("{label}: {ch}"), "time_s", ch, m.time, m.value));

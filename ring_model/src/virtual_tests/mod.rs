@@ -90,6 +90,12 @@ impl Context {
         Ok(Self { resolved, model, config, dt, max_step, keep_history: true })
     }
 
+    /// The same scenario (surface, load, options, settings, steps) on another parameter set,
+    /// histories kept (what a fit compares).
+    pub fn with_set(&self, set: &ParamSet) -> Result<Self, TestError> {
+        Self::new(set, self.surface(), self.load(), self.model.options, self.config.clone(), self.dt, self.max_step)
+    }
+
     /// The surface name.
     pub fn surface(&self) -> &str {
         &self.resolved.surface_name
