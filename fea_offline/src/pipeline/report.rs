@@ -39,6 +39,11 @@ fn resolved(set: &ParamSet, surface: &str, load: f64) -> Option<Resolved> {
     set.resolve(surface, load).ok()
 }
 
+/// Whether the fit `f` (an entry of the results' `fits`) fitted the parameter `key`.
+fn fit_has(f: &Value, key: &str) -> bool {
+    f["parameters"].as_array().into_iter().flatten().any(|p| p["key"].as_str() == Some(key))
+}
+
 /// Write `report.md` and its figures into `dir` from `results.json` and the regenerated table.
 pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let text = std::fs::read_to_string(results_json).map_err(|e| format!("{}: cannot read: {e}", results_json.display()))?;
@@ -49,7 +54,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     // with a fitted split, its stiffnesses (kvr and kbz; kby) are compared like for like: the
     // FE's by the thesis method (its table sits next to the fitted one), the fitted value named
     // beside
-    let fitted_key = |key: &str| doc["fits"].as_array().into_iter().flatten().flat_map(|f| f["parameters"].as_array().into_iter().flatten()).any(|p| p["key"].as_str() == Some(key));
+    let fitted_key = |key: &str| doc["fits"].as_array().into_iter().flatten().any(|f| fit_has(f, key));
     let (vertical_fitted, lateral_fitted) = (fitted_key(ring_model::fit::VERTICAL_SPLIT), fitted_key(ring_model::fit::LATERAL_SPLIT));
     let split_fitted = vertical_fitted || lateral_fitted;
     let like_for_like_key = |key: &str| (vertical_fitted && matches!(key, "kvr" | "kbz")) || (lateral_fitted && key == "kby");
@@ -123,9 +128,8 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     // the fit
     if let Some(fits) = doc["fits"].as_array().filter(|a| !a.is_empty()) {
         let _ = writeln!(out, "## Model-based fit\n");
-        let has = |f: &Value, key: &str| f["parameters"].as_array().into_iter().flatten().any(|p| p["key"].as_str() == Some(key));
-        let split_fitted = |f: &Value| has(f, ring_model::fit::VERTICAL_SPLIT);
-        let lateral_split = |f: &Value| has(f, ring_model::fit::LATERAL_SPLIT);
+        let split_fitted = |f: &Value| fit_has(f, ring_model::fit::VERTICAL_SPLIT);
+        let lateral_split = |f: &Value| fit_has(f, ring_model::fit::LATERAL_SPLIT);
         if fits.iter().any(split_fitted) {
             let _ = writeln!(
                 out,

@@ -8,7 +8,7 @@
 //! (displacement control, `traction::press_to_load`: a dead load fails to converge near the
 //! soil's limit load, and pressing through the soft suspension inverted an element at 18.9 kN
 //! and stalled at 30 kN), the spring then swapped for the soft suspension carrying the same
-//! force (`traction::soften_vertical`: an almost constant vertical load from then on); then
+//! force (`traction::press_and_hold`: an almost constant vertical load from then on); then
 //! the lateral spindle force 0 → F (5 kN, applied through a stiff lateral spring from a
 //! driven node moved until the spring carries F ± 1 %, approached from below:
 //! `traction::drive_to_force`; `ScenarioConfig::spindle.force`); static Newton throughout. Then the force is removed and
@@ -33,7 +33,7 @@ use super::file::{Soil, SoilModel};
 use super::result::{RunStats, VirtualTestResult, curve, new_result};
 use super::rig::{self, RigSpec, RimFreedom};
 use super::sinkage::{Z_STIFFNESS, block_spec, progress, settle, stage_error, tolerance as tol_of, travel_step};
-use super::traction::{POLISH_TOL, SUSPENSION, polish, press_to_load, soften_vertical};
+use super::traction::{POLISH_TOL, SUSPENSION, polish, press_and_hold};
 use crate::error::{FeError, Result};
 use crate::model::Amplitude;
 use crate::tire::dynamic::HHT_ALPHA;
@@ -86,8 +86,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     // the soft suspension the pressing inverted an element at 18.9 kN and stalled at 30 kN),
     // then the spring swapped for the soft suspension carrying the same force, so that the
     // lateral stage and the release run under an almost constant vertical load
-    let loaded = press_to_load(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts, Z_STIFFNESS)?;
-    soften_vertical(&mut r, SUSPENSION)?;
+    let loaded = press_and_hold(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts)?;
     let y0 = r.sim.state.q[body][1];
     progress(opts, TEST, &format!("loaded: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", loaded.force[2] - w0, loaded.sinkage * 1e3, t0.elapsed().as_secs_f64()));
     // the spindle force through the stiff lateral spring from the driven node: displacement

@@ -120,6 +120,18 @@ pub(crate) fn drv_index(r: &SoilRig, c: usize) -> Result<usize> {
         .ok_or_else(|| FeError::InvalidModel(format!("rig: no driven node in component {c}")))
 }
 
+/// The driven node of Dirichlet `d` holds `v` from time `t` on (later table points dropped).
+fn hold_from(r: &mut SoilRig, d: usize, t: f64, v: f64) -> Result<()> {
+    match &mut r.sim.model.dirichlet[d].amplitude {
+        Amplitude::Table(tab) => {
+            tab.retain(|p| p.0 < t);
+            tab.push((t, v));
+            Ok(())
+        }
+        _ => Err(FeError::InvalidModel("rig: a driven node has no table".into())),
+    }
+}
+
 fn push_table(r: &mut SoilRig, d: usize, t: f64, v: f64) {
     if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[d].amplitude {
         tab.push((t, v));
@@ -263,10 +275,7 @@ fn drive_stage(r: &mut SoilRig, idx: usize, dof: usize, z: f64, target: f64, len
         Err(_) if reached => {
             // stopped inside the band: the driven node stays where it is
             let (tn, zn) = (r.sim.state.time, r.sim.state.u[dof]);
-            if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[idx].amplitude {
-                tab.retain(|p| p.0 < tn);
-                tab.push((tn, zn));
-            }
+            hold_from(r, idx, tn, zn)?;
             Ok((zn, true))
         }
         Err(e) => Err(e),
@@ -274,13 +283,21 @@ fn drive_stage(r: &mut SoilRig, idx: usize, dof: usize, z: f64, target: f64, len
     }
 }
 
-/// Lowers the vertical spring's driven node until the soil carries `load` (±LOAD_TOL) above
-/// the weight `w0`, from below (`drive_to_force`), steps of at most `dz` through a stiff spring
-/// (`8 dz` of the driven node on the soft suspension).
-pub(crate) fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions, k_spring: f64) -> Result<Sample> {
+/// Presses a rig built with the stiff vertical spring (`sinkage::Z_STIFFNESS`) to `load`
+/// (`press_to_load`), then holds it on the soft `SUSPENSION` carrying the same force
+/// (`soften_vertical`): displacement control where it is robust, an almost constant vertical
+/// load for the stages after it. Returns the pressed state's sample.
+pub(crate) fn press_and_hold(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions) -> Result<Sample> {
+    let s = press_to_load(r, test, load, w0, dz, tol, opts)?;
+    soften_vertical(r, SUSPENSION)?;
+    Ok(s)
+}
+
+/// Lowers the stiff vertical spring's driven node until the soil carries `load` (±LOAD_TOL)
+/// above the weight `w0`, from below (`drive_to_force`), steps of at most `dz`.
+fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions) -> Result<Sample> {
     let info = r.info.clone();
     let measure = |s: &crate::Simulation| info.sample(s).force[2] - w0;
-    let stiff = k_spring > 1e6;
     let d = Drive {
         component: 2,
         sign: -1.0,
@@ -289,10 +306,10 @@ pub(crate) fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz:
         measure: &measure,
         // well below any test load: the spring's stretch for the load plus a guess of the
         // tire's deflection and sinkage
-        first: load / k_spring + dz,
-        max_step: if stiff { dz } else { 8.0 * dz },
-        // ≈ 5 mm at the hub (20 mm of the driven node on the soft suspension)
-        sub_len: if stiff { 0.005 } else { 0.02 },
+        first: load / super::sinkage::Z_STIFFNESS + dz,
+        max_step: dz,
+        // ≈ 5 mm at the hub
+        sub_len: 0.005,
         k_floor: 0.2 * SUSPENSION,
         polish: None,
     };
@@ -309,7 +326,7 @@ pub(crate) fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz:
 /// is unchanged, so the state stays in equilibrium. Pressing is robust through the stiff
 /// spring (displacement control), while the following stages want the soft suspension (an
 /// almost constant vertical load while the hub moves).
-pub(crate) fn soften_vertical(r: &mut SoilRig, k_new: f64) -> Result<()> {
+fn soften_vertical(r: &mut SoilRig, k_new: f64) -> Result<()> {
     let dz_i = drv_index(r, 2)?;
     let (ts, hub, drv) = (r.info.tow_spring, r.info.hub_node, r.info.driver_node);
     let k_new = k_new * if r.info.half { 0.5 } else { 1.0 };
@@ -319,15 +336,7 @@ pub(crate) fn soften_vertical(r: &mut SoilRig, k_new: f64) -> Result<()> {
     u[3 * drv + 2] = z_drv;
     r.sim.model.springs[ts].stiffness[2] = k_new;
     let t = r.sim.state.time;
-    match &mut r.sim.model.dirichlet[dz_i].amplitude {
-        Amplitude::Table(tab) => {
-            // the driven node holds its new value from now on
-            tab.retain(|p| p.0 < t);
-            tab.push((t, z_drv));
-            Ok(())
-        }
-        _ => Err(FeError::InvalidModel("rig: the driven vertical node has no table".into())),
-    }
+    hold_from(r, dz_i, t, z_drv)
 }
 
 /// A rolling rig pressed to the test load and held by the suspension (`press_rig`), with a
@@ -385,10 +394,8 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;
     let w0 = r.sample().force[2];
     let dz = super::sinkage::travel_step(opts.fidelity);
-    let pressed = press_to_load(&mut r, test, opts.load, w0, dz, tol, opts, super::sinkage::Z_STIFFNESS)?;
-    // the roll under an almost constant vertical load: the stiff pressing spring swapped for
-    // the soft suspension carrying the same force (as the spindle lateral test)
-    soften_vertical(&mut r, SUSPENSION)?;
+    // the roll under an almost constant vertical load (as the spindle lateral test)
+    let pressed = press_and_hold(&mut r, test, opts.load, w0, dz, tol, opts)?;
     progress(opts, test, &format!("pressed: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", pressed.force[2], pressed.sinkage * 1e3, t0.elapsed().as_secs_f64()));
     if let Some(k) = r.info.spin_spring {
         r.sim.model.springs[k].stiffness = [0.0; 3];
@@ -447,7 +454,7 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
     let mut hist: Vec<[f64; 6]> = Vec::new();
     let mut samples: Vec<Sample> = Vec::new();
     let top_ux = |s: &crate::Simulation| -> Vec<f64> { info.top_nodes.iter().map(|&n| s.state.u[3 * n]).collect() };
-    let mut prev_ux = top_ux(&r.sim);
+    let mut prev_ux = if opts.verbose { top_ux(&r.sim) } else { Vec::new() };
     let mut on_inc = |s: &crate::Simulation| -> Result<()> {
         let smp = info.sample(s);
         let q = s.state.q[body];
@@ -457,22 +464,25 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
             Some(h) if along - h[0] > 1e-9 => (th - h[5]) / (along - h[0]),
             _ => f64::NAN,
         };
-        // diagnosis: the soil surface's forward motion under the hub (|x − x_hub| < 0.1 m,
-        // |y| < 0.12 m) per travel, and the sliding share of the active contact nodes
-        let ux = top_ux(s);
-        let dx_tr = along - hist.last().map_or(0.0, |h| h[0]);
-        let (mut sum, mut cnt) = (0.0, 0);
-        for (k, &n) in info.top_nodes.iter().enumerate() {
-            let x = s.model.mesh.nodes[n];
-            if (x[0] + ux[k] - (center_x + q[0])).abs() < 0.1 && x[1].abs() < 0.12 {
-                sum += ux[k] - prev_ux[k];
-                cnt += 1;
+        if opts.verbose {
+            // diagnosis: the soil surface's forward motion under the hub (|x − x_hub| < 0.1 m,
+            // |y| < 0.12 m) per travel, and the sliding share of the active contact nodes
+            let ux = top_ux(s);
+            let dx_tr = along - hist.last().map_or(0.0, |h| h[0]);
+            let (mut sum, mut cnt) = (0.0, 0);
+            for (k, &n) in info.top_nodes.iter().enumerate() {
+                let x = s.model.mesh.nodes[n];
+                if (x[0] + ux[k] - (center_x + q[0])).abs() < 0.1 && x[1].abs() < 0.12 {
+                    sum += ux[k] - prev_ux[k];
+                    cnt += 1;
+                }
             }
+            prev_ux = ux;
+            let soil_drag = if cnt > 0 && dx_tr > 1e-9 { sum / cnt as f64 / dx_tr } else { f64::NAN };
+            let st = &s.contact_state[info.contact];
+            let (act, sl) = st.iter().fold((0, 0), |a, c| (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize));
+            progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fy {:.0} N, Mz {:.1} N m, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[1], smp.mz, smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
         }
-        prev_ux = ux;
-        let soil_drag = if cnt > 0 && dx_tr > 1e-9 { sum / cnt as f64 / dx_tr } else { f64::NAN };
-        let st = &s.contact_state[info.contact];
-        let (act, sl) = st.iter().fold((0, 0), |a, c| (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize));
         if opts.verbose && hist.len() % 6 == 5 {
             progress(opts, test, &format!("contact by angle ahead of the bottom:\n    {}", contact_breakdown(&info, s)));
             let rut: Vec<String> = info.rut_profile(s).iter().filter(|p| (p.0 - q[0]).abs() < 0.8).map(|p| format!("{:.2}:{:+.0}", p.0 - q[0], p.1 * 1e3)).collect();
@@ -480,7 +490,6 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
             let (vr, vh) = surface_volume(&info, s);
             progress(opts, test, &format!("soil surface volume change: rut {:.2} l, heave {:.2} l, net {:+.2} l", vr * 1e3, vh * 1e3, (vr + vh) * 1e3));
         }
-        progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fy {:.0} N, Mz {:.1} N m, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[1], smp.mz, smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
         hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, th]);
         samples.push(smp);
         Ok(())
