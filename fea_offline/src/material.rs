@@ -569,6 +569,19 @@ fn log_strain_tangents<const N: usize>(
             f1[(a, b)] = l1(lam[a], lam[b]);
         }
     }
+    // the second divided differences, symmetric in their three arguments: 10 distinct values,
+    // computed once here rather than once per tangent column
+    let mut f2 = [[[0.0; 3]; 3]; 3];
+    for a in 0..3 {
+        for b in a..3 {
+            for c in b..3 {
+                let v = l2(lam[a], lam[b], lam[c]);
+                for (i, j, k) in [(a, b, c), (a, c, b), (b, a, c), (b, c, a), (c, a, b), (c, b, a)] {
+                    f2[i][j][k] = v;
+                }
+            }
+        }
+    }
     let eh = q * Matrix3::from_diagonal(&lam.map(|x| 0.5 * x.ln())) * q.transpose();
     let (t, cts) = inner(&eh);
     let th = q.transpose() * t * q;
@@ -605,8 +618,7 @@ fn log_strain_tangents<const N: usize>(
             for b in 0..3 {
                 let mut sum = 0.0;
                 for cc in 0..3 {
-                    sum += l2(lam[a], lam[cc], lam[b])
-                        * (th[(a, cc)] * hh[(cc, b)] + hh[(a, cc)] * th[(cc, b)]);
+                    sum += f2[a][cc][b] * (th[(a, cc)] * hh[(cc, b)] + hh[(a, cc)] * th[(cc, b)]);
                 }
                 g[(a, b)] = sum;
             }

@@ -36,7 +36,7 @@ use super::sinkage::{Z_STIFFNESS, block_spec, progress, settle, stage_error, tol
 use super::traction::{POLISH_TOL, SUSPENSION, polish, press_and_hold};
 use crate::error::{FeError, Result};
 use crate::model::Amplitude;
-use crate::tire::dynamic::HHT_ALPHA;
+use crate::tire::dynamic::{HHT_ALPHA, dyn_tolerance};
 use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
 use crate::DynamicStep;
 use ring_model::identify;
@@ -127,10 +127,10 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     })?;
     let stat = stat.into_inner();
     // equilibrium check of tire + rim in y: the spring's force against the soil's (contact)
-    // lateral force (each step was polished to POLISH_TOL, see `Drive::polish`; a polish that
-    // stagnates keeps the 1e-3 state, and this says so)
-    let imb = measure_force(&r.sim, kt, driver, body) + r.sample().force[1];
+    // lateral force, after Newton is continued to POLISH_TOL (a polish that stagnates keeps
+    // the 1e-3 state, and this says so)
     let polished = polish(&mut r, POLISH_TOL);
+    let imb = measure_force(&r.sim, kt, driver, body) + r.sample().force[1];
     progress(opts, TEST, &format!("lateral equilibrium: spring − soil Fy {imb:.0} N ({})", if polished { format!("polished to {POLISH_TOL:.0e}") } else { format!("at {tol:.0e}: the polish stagnated") }));
     let f_now = measure_force(&r.sim, kt, driver, body);
     let force = f_now;
@@ -160,7 +160,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     let t_free = 1.9 / f_est;
     let t_rel = r.sim.state.time;
     let (mut td, mut yd) = (vec![t_rel], vec![y_ss]);
-    let step = DynamicStep { t_end: t_rel + t_free, dt, dt_min: dt * 1e-4, alpha: HHT_ALPHA, max_iterations: 25, tolerance: 1e-6, initial_acceleration: false };
+    let step = DynamicStep { t_end: t_rel + t_free, dt, dt_min: dt * 1e-4, alpha: HHT_ALPHA, max_iterations: 25, tolerance: dyn_tolerance(opts.fidelity), initial_acceleration: false };
     let n_steps = r
         .sim
         .solve_dynamic(&step, |s| {
@@ -214,9 +214,10 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     res.curves.push(curve("spindle lateral on soil: rim y after release", "time_s", "rim_y_m", &hist));
     res.mesh = stats.mesh_on_tire(opts.fidelity.name(), &t3.stats);
     res.solver = format!(
-        "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {:.3} s ({n_steps} steps, Newton tolerance 1e-6); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
+        "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {:.3} s ({n_steps} steps, Newton tolerance {:.0e}); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
         dt * 1e3,
-        t_free
+        t_free,
+        dyn_tolerance(opts.fidelity)
     );
     res.notes.push(format!(
         "kl_tot_soil = F / y_ss with F = {force:.0} N at the spindle, y_ss from the loaded state; rim mass ma = {ma} kg free in y and z, upright; mtot = ma + mb = {mtot:.2} kg"

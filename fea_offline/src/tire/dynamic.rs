@@ -30,7 +30,7 @@ fn steps_per_period(f: Fidelity) -> f64 {
 /// Runs a transient from the current state, recording after every step.
 /// Newton tolerance of the transients (relative to the largest force): Quick accepts 1e-5,
 /// which halves the iterations where stick/slip edge nodes of the patch chatter.
-fn dyn_tolerance(f: Fidelity) -> f64 {
+pub(crate) fn dyn_tolerance(f: Fidelity) -> f64 {
     match f {
         Fidelity::Quick => 1e-5,
         Fidelity::Full => 1e-6,
