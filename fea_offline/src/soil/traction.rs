@@ -178,6 +178,9 @@ pub(crate) struct Drive<'a> {
     pub first: f64,
     pub max_step: f64,
     pub sub_len: f64,
+    /// Sub-increments of the first step, m (the onset of the loading, where the contact patch
+    /// goes from stick to slip at once), if shorter than `sub_len`.
+    pub first_sub_len: Option<f64>,
     /// A floor of the tangent estimate, N/m.
     pub k_floor: f64,
     /// Newton continued to this tolerance after each step, before the force is read
@@ -221,7 +224,8 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
         let stage = |r: &mut SoilRig, z: f64, target: f64, len: f64, path: &mut Vec<(f64, f64)>| {
             drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), d.measure, path).map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
         };
-        let (z1, inside) = stage(r, z, z + step.signum() * coarse, d.sub_len, &mut path)?;
+        let sub = if k == 0 { d.first_sub_len.unwrap_or(d.sub_len).min(d.sub_len) } else { d.sub_len };
+        let (z1, inside) = stage(r, z, z + step.signum() * coarse, sub, &mut path)?;
         z = z1;
         if !inside {
             z = stage(r, z, z_end, fine_len, &mut path)?.0;
@@ -310,6 +314,7 @@ fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: 
         max_step: dz,
         // ≈ 5 mm at the hub
         sub_len: 0.005,
+        first_sub_len: None,
         k_floor: 0.2 * SUSPENSION,
         polish: None,
     };
