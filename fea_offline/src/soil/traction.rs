@@ -221,13 +221,18 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
             Some(kk) if toward => (((0.85 * load - f_start) / kk).max(0.0).min(step.abs()), (2.0 * d.band * load / (1.5 * kk)).min(d.sub_len)),
             _ => (step.abs(), d.sub_len),
         };
+        // past the far side of the band along the step's direction (not checked when the step
+        // ends are polished: the sub-increments' readings are then off by up to ≈ 15 %, and a
+        // false overshoot changed the 18.9 kN lateral stage's path, kl_tot_soil +4.5 %)
+        let checked = d.polish.is_none();
+        let beyond = move |f: f64| checked && if toward { f > load * (1.0 + d.band) } else { f < load * (1.0 - d.band) };
         let stage = |r: &mut SoilRig, z: f64, target: f64, len: f64, path: &mut Vec<(f64, f64)>| {
-            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), d.measure, path).map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
+            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), &beyond, d.measure, path).map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
         };
         let sub = if k == 0 { d.first_sub_len.unwrap_or(d.sub_len).min(d.sub_len) } else { d.sub_len };
-        let (z1, inside) = stage(r, z, z + step.signum() * coarse, sub, &mut path)?;
+        let (z1, stop) = stage(r, z, z + step.signum() * coarse, sub, &mut path)?;
         z = z1;
-        if !inside {
+        if stop == StageStop::End {
             z = stage(r, z, z_end, fine_len, &mut path)?.0;
         }
         if let Some(pt) = d.polish {
@@ -257,34 +262,84 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
     Err(FeError::InvalidModel(format!("{test} ({what}): {load:.0} N not reached in 40 steps (last {:.0} N)", (d.measure)(&r.sim))))
 }
 
+/// How a stage of `drive_to_force` ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum StageStop {
+    /// At the stage's target.
+    End,
+    /// At the first converged sub-increment whose force is inside the band.
+    Inside,
+    /// Past the band in a sub-increment already halved four times.
+    Beyond,
+}
+
 /// One stage of `drive_to_force`: the driven DOF `dof` (amplitude table of Dirichlet `idx`)
 /// from `z` to `target` in sub-increments of `len`, stopped at the first converged one whose
-/// force is `inside`; returns where the node ended and whether it stopped inside.
+/// force is `inside`. A sub-increment that carries the force `beyond` the band (checked in
+/// drives without polishing) is undone
+/// (`Simulation::checkpoint`) and taken in halves, down to 1/16; past the band at that size
+/// the stage stops there. Why: the force–travel curve can stiffen within a step (30 kN on dense
+/// sand, full model: ≈ 160 → 740 kN/m between 77 and 91 mm of travel) and one 5 mm
+/// sub-increment then jumped from 26.5 kN to 37.6 kN, preloading the plastic soil. Returns
+/// where the node ended and why.
 #[allow(clippy::too_many_arguments)]
-fn drive_stage(r: &mut SoilRig, idx: usize, dof: usize, z: f64, target: f64, len: f64, tol: f64, inside: &dyn Fn(f64) -> bool, measure: &dyn Fn(&crate::Simulation) -> f64, path: &mut Vec<(f64, f64)>) -> Result<(f64, bool)> {
+fn drive_stage(
+    r: &mut SoilRig,
+    idx: usize,
+    dof: usize,
+    z: f64,
+    target: f64,
+    len: f64,
+    tol: f64,
+    inside: &dyn Fn(f64) -> bool,
+    beyond: &dyn Fn(f64) -> bool,
+    measure: &dyn Fn(&crate::Simulation) -> f64,
+    path: &mut Vec<(f64, f64)>,
+) -> Result<(f64, StageStop)> {
     if (target - z).abs() < 1e-12 {
-        return Ok((z, false));
+        return Ok((z, StageStop::End));
     }
-    let t = r.sim.state.time + 1.0;
+    let t0 = r.sim.state.time;
+    let t = t0 + 1.0;
     push_table(r, idx, t, target);
     let sub = (((target - z).abs() / len).ceil() as usize).max(1);
-    let mut reached = false;
-    let res = super::plate::solve_chunked(&mut r.sim, t, sub, tol, |s| {
-        let f = measure(s);
-        path.push((s.state.u[dof], f));
-        reached = inside(f);
-        if reached { Err(FeError::InvalidModel("the force is reached".into())) } else { Ok(()) }
-    });
-    match res {
-        Err(_) if reached => {
-            // stopped inside the band: the driven node stays where it is
-            let (tn, zn) = (r.sim.state.time, r.sim.state.u[dof]);
-            hold_from(r, idx, tn, zn)?;
-            Ok((zn, true))
+    let h = (t - t0) / sub as f64;
+    // (end time, length) of the sub-increments still to do, the next one last
+    let mut pending: Vec<(f64, f64)> = (1..=sub).rev().map(|k| (if k == sub { t } else { t0 + h * k as f64 }, h)).collect();
+    while let Some((tk, hk)) = pending.pop() {
+        let retry = hk > h / 16.0 * 1.0001;
+        let cp = retry.then(|| r.sim.checkpoint());
+        let n_path = path.len();
+        let (mut reached, mut over) = (false, false);
+        let step = crate::solver::StaticStep { t_end: tk, dt: hk, dt_min: hk / 4096.0, dt_max: hk, max_iterations: 30, tolerance: tol, line_search: true };
+        let res = r.sim.solve_static(&step, |s| {
+            let f = measure(s);
+            path.push((s.state.u[dof], f));
+            reached = inside(f);
+            over = !reached && beyond(f);
+            if reached || over { Err(FeError::InvalidModel("the stage stops here".into())) } else { Ok(()) }
+        });
+        match res {
+            Ok(_) => {}
+            Err(_) if reached || (over && !retry) => {
+                // the driven node stays where it is
+                let (tn, zn) = (r.sim.state.time, r.sim.state.u[dof]);
+                hold_from(r, idx, tn, zn)?;
+                return Ok((zn, if reached { StageStop::Inside } else { StageStop::Beyond }));
+            }
+            Err(_) if over => {
+                if let Some(cp) = cp {
+                    r.sim.restore(&cp);
+                }
+                path.truncate(n_path);
+                let tm = r.sim.state.time;
+                pending.push((tk, 0.5 * hk));
+                pending.push((tm + 0.5 * (tk - tm), 0.5 * hk));
+            }
+            Err(e) => return Err(e),
         }
-        Err(e) => Err(e),
-        Ok(()) => Ok((target, false)),
     }
+    Ok((target, StageStop::End))
 }
 
 /// Presses a rig built with the stiff vertical spring (`sinkage::Z_STIFFNESS`) to `load`
