@@ -122,7 +122,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         // the first 5 mm sub-increment of the driven node (the patch sheared from stick to
         // slip at once) failed after 23 iterations and cut back to 0.4 mm; 69 of the lateral
         // stage's 159 Newton iterations were in failed increments
-        first_sub_len: Some(0.002),
+        first_sub_len: 0.002,
         k_floor: 2e4,
         polish: Some(POLISH_TOL),
     };

@@ -50,20 +50,14 @@ pub fn solve_chunked(
     let h = (t_end - t0) / n as f64;
     for k in 1..=n {
         let tk = if k == n { t_end } else { t0 + h * k as f64 };
-        sim.solve_static(
-            &StaticStep {
-                t_end: tk,
-                dt: h,
-                dt_min: h / 4096.0,
-                dt_max: h,
-                max_iterations: 30,
-                tolerance,
-                line_search: true,
-            },
-            &mut on_increment,
-        )?;
+        sim.solve_static(&chunk_step(tk, h, tolerance), &mut on_increment)?;
     }
     Ok(())
+}
+
+/// One chunk of [`solve_chunked`]: to `t_end`, first increment `h`, cutbacks down to h/4096.
+pub(crate) fn chunk_step(t_end: f64, h: f64, tolerance: f64) -> StaticStep {
+    StaticStep { t_end, dt: h, dt_min: h / 4096.0, dt_max: h, max_iterations: 30, tolerance, line_search: true }
 }
 
 /// Adaptive static solution from the current time to `t_end` for the plate's sinkage step:

@@ -178,9 +178,9 @@ pub(crate) struct Drive<'a> {
     pub first: f64,
     pub max_step: f64,
     pub sub_len: f64,
-    /// Sub-increments of the first step, m (the onset of the loading, where the contact patch
-    /// goes from stick to slip at once), if shorter than `sub_len`.
-    pub first_sub_len: Option<f64>,
+    /// Sub-increments of the first step, m (≤ `sub_len`; shorter where the onset of the
+    /// loading takes the contact patch from stick to slip at once).
+    pub first_sub_len: f64,
     /// A floor of the tangent estimate, N/m.
     pub k_floor: f64,
     /// Newton continued to this tolerance after each step, before the force is read
@@ -221,15 +221,15 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
             Some(kk) if toward => (((0.85 * load - f_start) / kk).max(0.0).min(step.abs()), (2.0 * d.band * load / (1.5 * kk)).min(d.sub_len)),
             _ => (step.abs(), d.sub_len),
         };
-        // past the far side of the band along the step's direction (not checked when the step
+        // past the far side of the band along the step's direction; not checked when the step
         // ends are polished: the sub-increments' readings are then off by up to ≈ 15 %, and a
-        // false overshoot changed the 18.9 kN lateral stage's path, kl_tot_soil +4.5 %)
-        let checked = d.polish.is_none();
-        let beyond = move |f: f64| checked && if toward { f > load * (1.0 + d.band) } else { f < load * (1.0 - d.band) };
+        // false overshoot changed the 18.9 kN lateral stage's path (kl_tot_soil +4.5 %)
+        let beyond = move |f: f64| if toward { f > load * (1.0 + d.band) } else { f < load * (1.0 - d.band) };
+        let beyond: Option<&dyn Fn(f64) -> bool> = if d.polish.is_none() { Some(&beyond) } else { None };
         let stage = |r: &mut SoilRig, z: f64, target: f64, len: f64, path: &mut Vec<(f64, f64)>| {
-            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), &beyond, d.measure, path).map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
+            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), beyond, d.measure, path).map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
         };
-        let sub = if k == 0 { d.first_sub_len.unwrap_or(d.sub_len).min(d.sub_len) } else { d.sub_len };
+        let sub = if k == 0 { d.first_sub_len } else { d.sub_len };
         let (z1, stop) = stage(r, z, z + step.signum() * coarse, sub, &mut path)?;
         z = z1;
         if stop == StageStop::End {
@@ -275,9 +275,8 @@ enum StageStop {
 
 /// One stage of `drive_to_force`: the driven DOF `dof` (amplitude table of Dirichlet `idx`)
 /// from `z` to `target` in sub-increments of `len`, stopped at the first converged one whose
-/// force is `inside`. A sub-increment that carries the force `beyond` the band (checked in
-/// drives without polishing) is undone
-/// (`Simulation::checkpoint`) and taken in halves, down to 1/16; past the band at that size
+/// force is `inside`. With `beyond` given, a sub-increment that carries the force past the
+/// band is undone (`Simulation::checkpoint`) and taken in halves, down to 1/16; past the band at that size
 /// the stage stops there. Why: the force–travel curve can stiffen within a step (30 kN on dense
 /// sand, full model: ≈ 160 → 740 kN/m between 77 and 91 mm of travel) and one 5 mm
 /// sub-increment then jumped from 26.5 kN to 37.6 kN, preloading the plastic soil. Returns
@@ -292,7 +291,7 @@ fn drive_stage(
     len: f64,
     tol: f64,
     inside: &dyn Fn(f64) -> bool,
-    beyond: &dyn Fn(f64) -> bool,
+    beyond: Option<&dyn Fn(f64) -> bool>,
     measure: &dyn Fn(&crate::Simulation) -> f64,
     path: &mut Vec<(f64, f64)>,
 ) -> Result<(f64, StageStop)> {
@@ -307,16 +306,16 @@ fn drive_stage(
     // (end time, length) of the sub-increments still to do, the next one last
     let mut pending: Vec<(f64, f64)> = (1..=sub).rev().map(|k| (if k == sub { t } else { t0 + h * k as f64 }, h)).collect();
     while let Some((tk, hk)) = pending.pop() {
-        let retry = hk > h / 16.0 * 1.0001;
+        // a checkpoint only where an overshoot can be undone
+        let retry = beyond.is_some() && hk > h / 16.0 * 1.0001;
         let cp = retry.then(|| r.sim.checkpoint());
         let n_path = path.len();
         let (mut reached, mut over) = (false, false);
-        let step = crate::solver::StaticStep { t_end: tk, dt: hk, dt_min: hk / 4096.0, dt_max: hk, max_iterations: 30, tolerance: tol, line_search: true };
-        let res = r.sim.solve_static(&step, |s| {
+        let res = r.sim.solve_static(&super::plate::chunk_step(tk, hk, tol), |s| {
             let f = measure(s);
             path.push((s.state.u[dof], f));
             reached = inside(f);
-            over = !reached && beyond(f);
+            over = !reached && beyond.is_some_and(|b| b(f));
             if reached || over { Err(FeError::InvalidModel("the stage stops here".into())) } else { Ok(()) }
         });
         match res {
@@ -328,8 +327,9 @@ fn drive_stage(
                 return Ok((zn, if reached { StageStop::Inside } else { StageStop::Beyond }));
             }
             Err(_) if over => {
-                if let Some(cp) = cp {
-                    r.sim.restore(&cp);
+                // (retry: the checkpoint exists)
+                if let Some(cp) = &cp {
+                    r.sim.restore(cp);
                 }
                 path.truncate(n_path);
                 let tm = r.sim.state.time;
@@ -369,7 +369,7 @@ fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: 
         max_step: dz,
         // ≈ 5 mm at the hub
         sub_len: 0.005,
-        first_sub_len: None,
+        first_sub_len: 0.005,
         k_floor: 0.2 * SUSPENSION,
         polish: None,
     };

@@ -27,7 +27,6 @@ fn steps_per_period(f: Fidelity) -> f64 {
     }
 }
 
-/// Runs a transient from the current state, recording after every step.
 /// Newton tolerance of the transients (relative to the largest force): Quick accepts 1e-5,
 /// which halves the iterations where stick/slip edge nodes of the patch chatter.
 pub(crate) fn dyn_tolerance(f: Fidelity) -> f64 {
@@ -37,6 +36,7 @@ pub(crate) fn dyn_tolerance(f: Fidelity) -> f64 {
     }
 }
 
+/// Runs a transient from the current state, recording after every step.
 fn transient(sim: &mut Simulation, t_end: f64, dt: f64, initial_acceleration: bool, fidelity: Fidelity, mut rec: impl FnMut(&Simulation)) -> Result<usize, FeError> {
     let step = DynamicStep { t_end, dt, dt_min: dt * 1e-4, alpha: HHT_ALPHA, max_iterations: 25, tolerance: dyn_tolerance(fidelity), initial_acceleration };
     let r = sim.solve_dynamic(&step, |s| {
