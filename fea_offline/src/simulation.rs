@@ -104,6 +104,10 @@ pub(crate) struct BlockData {
     pub ke: Vec<f64>,
     /// The section's material has a non-symmetric tangent.
     pub unsym: bool,
+    /// Per element, when a transient's tangent is assembled for a damped section: the
+    /// directional derivative `(K_e(u + εv) − K_e(u))/ε` of the element tangent along the
+    /// velocity (one value per element otherwise; see [`Simulation::assemble`]).
+    pub kdv: Vec<f64>,
     pub me: Vec<f64>,
     pub hist: Vec<History>,
     pub hist_trial: Vec<History>,
@@ -197,6 +201,9 @@ pub struct Simulation {
     pub residual: Vec<f64>,
     /// Last converged `g` (HHT history term).
     pub(crate) g_committed: Vec<f64>,
+    /// A transient's next tangent gets the Rayleigh force's `(∂K_e/∂u)[v]` term
+    /// ([`kdv_wanted`]; set by Newton once the iterate is near the solution).
+    pub(crate) kdv_engaged: bool,
     base_groups: Vec<Vec<usize>>,
     extra_pairs: Vec<(usize, usize)>,
     /// Counters: assemblies, factorizations, symbolic factorizations.
@@ -401,6 +408,7 @@ impl Simulation {
                 fe: vec![0.0; ne * nd],
                 ke: vec![0.0; ne * nd * nd * if unsym { 2 } else { 1 }],
                 unsym,
+                kdv: vec![0.0; ne],
                 me: Vec::new(),
                 hist: vec![[0.0; N_HIST]; ne * ngp],
                 hist_trial: vec![[0.0; N_HIST]; ne * ngp],
@@ -453,6 +461,7 @@ impl Simulation {
             scatter_pos: Vec::new(),
             residual: vec![0.0; ndof],
             g_committed: vec![0.0; ndof + 4 * nb],
+            kdv_engaged: false,
             base_groups: Vec::new(),
             extra_pairs: Vec::new(),
             stats: Stats::default(),
@@ -515,7 +524,9 @@ impl Simulation {
     pub fn equation_name(&self, eq: usize) -> String {
         for (d, k) in self.kinds.iter().enumerate() {
             if *k == DofKind::Free(eq) {
-                return format!("node {} component {}", d / self.ndf, d % self.ndf);
+                let n = d / self.ndf;
+                let x = self.model.mesh.nodes[n];
+                return format!("node {n} component {} (at {:.3}, {:.3}, {:.3} m)", d % self.ndf, x[0], x[1], x[2]);
             }
         }
         for (b, eqs) in self.rigid_eq.iter().enumerate() {
@@ -842,12 +853,19 @@ impl Simulation {
             let sec = &self.model.sections[b.section];
             let nd = b.nd;
             let ngp = b.ngp.max(1);
+            let ne = b.geoms.len();
+            let with_kdv = self.kdv_engaged && kdv_wanted(dynamic, need_k, sec.beta, b.unsym);
+            let kd_len = if with_kdv { nd * nd } else { 1 };
+            if b.kdv.len() < ne * kd_len {
+                b.kdv.resize(ne * kd_len, 0.0);
+            }
             let BlockData {
                 geoms,
                 dofs,
                 fe,
                 ke,
                 unsym,
+                kdv,
                 hist,
                 hist_trial,
                 ..
@@ -856,57 +874,78 @@ impl Simulation {
             let res: std::result::Result<(), (usize, f64)> = fe
                 .par_chunks_mut(nd)
                 .zip(ke.par_chunks_mut(stride))
+                .zip(kdv[..ne * kd_len].par_chunks_mut(kd_len))
                 .zip(hist_trial.par_chunks_mut(ngp))
                 .enumerate()
                 .try_for_each_init(
-                    || (SolidScratch::default(), vec![0.0; nd]),
-                    |(sc, ue), (e, ((fe, ke), hn))| {
+                    || {
+                        (
+                            SolidScratch::default(),
+                            vec![0.0; nd],
+                            vec![0.0; nd],
+                            vec![[0.0; N_HIST]; ngp],
+                        )
+                    },
+                    |(sc, ue, fe_p, hn_p), (e, (((fe, ke), kd), hn))| {
                         let ed = &dofs[e * nd..(e + 1) * nd];
                         for i in 0..nd {
                             ue[i] = st.u[ed[i]];
                         }
+                        let ho = &hist[e * ngp..(e + 1) * ngp];
+                        let eval = |u: &[f64],
+                                        fe: &mut [f64],
+                                        k: Option<&mut [f64]>,
+                                        hn: &mut [History],
+                                        sc: &mut SolidScratch| {
+                            match (&geoms[e], &sec.kind) {
+                                (
+                                    ElemGeom::Solid(g),
+                                    SectionKind::Solid {
+                                        material,
+                                        formulation,
+                                    },
+                                ) => solid_element(g, u, material, *formulation, ho, hn, fe, k, None, sc),
+                                (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
+                                    let nn = g.n_nodes();
+                                    let mut x = [[0.0; 3]; 4];
+                                    for a in 0..nn {
+                                        x[a] = nodes[ed[a * ndf] / ndf];
+                                    }
+                                    membrane_element(g, &x[..nn], u, material, fe, k, None)
+                                }
+                                _ => Ok(()),
+                            }
+                        };
                         fe.iter_mut().for_each(|v| *v = 0.0);
                         if want_k_elem {
                             ke.iter_mut().for_each(|v| *v = 0.0);
                         }
                         let (ke, ke_pre) = ke.split_at_mut(nd * nd);
                         let kopt = if want_k_elem { Some(&mut ke[..]) } else { None };
-                        let r = match (&geoms[e], &sec.kind) {
-                            (
-                                ElemGeom::Solid(g),
-                                SectionKind::Solid {
-                                    material,
-                                    formulation,
-                                },
-                            ) => {
-                                let ho = &hist[e * ngp..(e + 1) * ngp];
-                                let r = solid_element(
-                                    g,
-                                    ue,
-                                    material,
-                                    *formulation,
-                                    ho,
-                                    hn,
-                                    fe,
-                                    kopt,
-                                    None,
-                                    sc,
-                                );
-                                if r.is_ok() && want_k_elem && !ke_pre.is_empty() {
-                                    ke_pre.copy_from_slice(&sc.ke_pre);
+                        let r = eval(ue, fe, kopt, hn, sc);
+                        if r.is_ok() && want_k_elem && !ke_pre.is_empty() {
+                            ke_pre.copy_from_slice(&sc.ke_pre);
+                        }
+                        if r.is_ok() && with_kdv {
+                            // K_e along the velocity, by a forward difference of one element
+                            // evaluation (its step moves no DOF by more than KDV_STEP)
+                            let vmax = ed.iter().fold(0.0f64, |m, &d| m.max(st.v[d].abs()));
+                            kd.iter_mut().for_each(|v| *v = 0.0);
+                            if vmax > 0.0 && sec.beta * deformation_rate(ed, ndf, nodes, &st.u, &st.v) >= KDV_MIN {
+                                let eps = KDV_STEP / vmax;
+                                for i in 0..nd {
+                                    ue[i] += eps * st.v[ed[i]];
                                 }
-                                r
-                            }
-                            (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
-                                let nn = g.n_nodes();
-                                let mut x = [[0.0; 3]; 4];
-                                for a in 0..nn {
-                                    x[a] = nodes[ed[a * ndf] / ndf];
+                                fe_p.iter_mut().for_each(|v| *v = 0.0);
+                                if eval(ue, fe_p, Some(&mut kd[..]), hn_p, sc).is_ok() {
+                                    for k in 0..nd * nd {
+                                        kd[k] = (kd[k] - ke[k]) / eps;
+                                    }
+                                } else {
+                                    kd.iter_mut().for_each(|v| *v = 0.0);
                                 }
-                                membrane_element(g, &x[..nn], ue, material, fe, kopt, None)
                             }
-                            _ => Ok(()),
-                        };
+                        }
                         r.map_err(|i| (e, i.det))
                     },
                 );
@@ -939,6 +978,7 @@ impl Simulation {
             let bpos = self.scatter_pos.get(bi).map(|p| p.as_slice());
             let beta = self.model.sections[b.section].beta;
             let unsym = b.unsym;
+            let with_kdv = self.kdv_engaged && kdv_wanted(dynamic, need_k, beta, unsym);
             let stride = b.ke_stride();
             let mut kel = vec![0.0; nd * nd];
             let mut kcorr_el = if unsym { vec![0.0; nd * nd] } else { Vec::new() };
@@ -979,6 +1019,12 @@ impl Simulation {
                         for k in 0..nd * nd {
                             kel[k] = co.cm * me[k]
                                 + co.ck * (ke[k] * (1.0 + co.cc * beta) + co.cc * alpha_m * me[k]);
+                        }
+                        if with_kdv {
+                            let kd = &b.kdv[e * nd * nd..(e + 1) * nd * nd];
+                            for k in 0..nd * nd {
+                                kel[k] += co.ck * beta * kd[k];
+                            }
                         }
                     } else {
                         for k in 0..nd * nd {
@@ -1743,6 +1789,45 @@ impl Simulation {
     }
 }
 
+/// Largest DOF move of the forward difference that gives `(∂K_e/∂u)[v]` [m]: small against
+/// the elements (≥ 1 mm, so strains move by ≲ 1e-5) and large against round-off.
+const KDV_STEP: f64 = 1e-8;
+
+/// Whether a transient's tangent gets the derivative of the Rayleigh force `β K_e(u) v` with
+/// respect to `u` through `K_e`: `β (∂K_e/∂u)[Δu] v`. For an element with an energy
+/// (hyperelastic, the F-bar solid as well as the membranes) `K_e` is its Hessian, whose
+/// derivative is symmetric in all three slots, so the term equals `β (∂K_e/∂u)[v] Δu`: the
+/// matrix `β dK_e(u + s v)/ds`, one more element evaluation. Without it Newton converges only
+/// linearly once the contact has settled. Not for non-symmetric tangents (no energy).
+fn kdv_wanted(dynamic: bool, need_k: bool, beta: f64, unsym: bool) -> bool {
+    dynamic && need_k && beta != 0.0 && !unsym
+}
+
+/// Smallest `β × deformation rate` of an element for which the `(∂K_e/∂u)[v]` term is formed:
+/// the term is `≈ β |∇v| K_e` (zero for a translation), and a tangent error of relative size
+/// 1e-3 slows Newton by no more than a factor 1e-3 per iteration.
+const KDV_MIN: f64 = 1e-3;
+
+/// An element's velocity spread over its size [1/s]: the largest difference of a velocity
+/// component between its nodes over the largest extent of its current positions.
+fn deformation_rate(ed: &[usize], ndf: usize, nodes: &[[f64; 3]], u: &[f64], v: &[f64]) -> f64 {
+    let (mut spread, mut size) = (0.0f64, 0.0f64);
+    for c in 0..ndf.min(3) {
+        let (mut vlo, mut vhi, mut xlo, mut xhi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for a in 0..ed.len() / ndf {
+            let d = ed[a * ndf + c];
+            let x = nodes[ed[a * ndf] / ndf][c] + u[d];
+            vlo = vlo.min(v[d]);
+            vhi = vhi.max(v[d]);
+            xlo = xlo.min(x);
+            xhi = xhi.max(x);
+        }
+        spread = spread.max(vhi - vlo);
+        size = size.max(xhi - xlo);
+    }
+    if size > 0.0 { spread / size } else { f64::INFINITY }
+}
+
 fn log_enabled_sim() -> bool {
     std::env::var_os("FEA_LOG").is_some_and(|v| !v.is_empty() && v != "0")
 }
@@ -1992,6 +2077,69 @@ mod tests {
         for (e, what) in [(rel(&with.0, &without.0), "kmat"), (rel(&with.1, &without.1), "kcorr upper"), (rel(&with.2, &without.2), "kcorr lower"), (rel(&with.3, &without.3), "K_fp Δu_p")] {
             assert!(e < 1e-14, "{what}: {e}");
         }
+    }
+
+    /// A transient's effective tangent is the derivative of its residual
+    /// `M a + (1+α) [f(u) + β K_e(u) v] − α gₙ` with `a`, `v` following `u` through Newmark:
+    /// central differences of the residual match `K δ` on a strained, moving Mooney–Rivlin
+    /// F-bar block (the tire's rubber) with strong Rayleigh damping once the `(∂K_e/∂u)[v]`
+    /// term is engaged, and miss it by the size of that term without it.
+    #[test]
+    fn transient_tangent_matches_the_residual_derivative() {
+        use crate::material::{MooneyRivlin, SolidMaterial};
+        use crate::model::Section;
+        use crate::solver::Newmark;
+        let mesh = crate::mesh::Mesh::hex_grid(&[0.0, 0.02, 0.04, 0.06], &[0.0, 0.02, 0.04], &[0.0, 0.015, 0.03], "rubber");
+        let mut model = Model::new(mesh);
+        let rubber = SolidMaterial::MooneyRivlin(MooneyRivlin { c10: 0.8e6, c01: 0.2e6, bulk: 2e8, density: 1100.0 });
+        let mut sec = Section::solid("rubber", rubber);
+        sec.beta = 2e-3;
+        model.add_section(sec);
+        model.fix("xmin", &[0, 1, 2]).unwrap();
+        let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+        let wave = |d: usize, a: f64, k: f64| a * ((d as f64) * k).sin();
+        let mut old = sim.state.clone();
+        for d in 0..old.u.len() {
+            if matches!(sim.kinds[d], DofKind::Free(_)) {
+                old.u[d] = wave(d, 2e-3, 0.7);
+                old.v[d] = wave(d, 0.8, 1.1);
+                old.a[d] = wave(d, 40.0, 0.3);
+            }
+        }
+        sim.state = old.clone();
+        let nm = Newmark { dt: 2e-3, beta: 0.2601, gamma: 0.52 };
+        let co = Coeffs { cm: 1.0 / (nm.beta * nm.dt * nm.dt), ck: 0.98, cc: nm.gamma / (nm.beta * nm.dt), dynamic: true };
+        let g_old = vec![0.0; sim.g_committed.len()];
+        let at = |sim: &mut Simulation, du: &[f64], engaged: bool, need_k: bool| {
+            let mut st = old.clone();
+            st.time = nm.dt;
+            for d in 0..st.u.len() {
+                if let DofKind::Free(e) = sim.kinds[d] {
+                    st.u[d] += wave(d, 1e-3, 0.9) + du[e];
+                }
+            }
+            sim.newmark(&mut st, nm);
+            sim.kdv_engaged = engaged;
+            sim.assemble(&st, co, need_k, None, Some(&g_old)).unwrap().r_eq
+        };
+        let n = sim.n_eq;
+        let delta: Vec<f64> = (0..n).map(|e| ((e as f64) * 2.3).cos()).collect();
+        let h = 1e-7;
+        let plus: Vec<f64> = delta.iter().map(|x| h * x).collect();
+        let minus: Vec<f64> = delta.iter().map(|x| -h * x).collect();
+        let rp = at(&mut sim, &plus, false, false);
+        let rm = at(&mut sim, &minus, false, false);
+        let fd: Vec<f64> = rp.iter().zip(&rm).map(|(p, m)| (p - m) / (2.0 * h)).collect();
+        let scale = fd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut err = |engaged: bool| {
+            at(&mut sim, &vec![0.0; n], engaged, true);
+            let mut kd = vec![0.0; n];
+            sim.kmat.mul_vec(&delta, &mut kd);
+            kd.iter().zip(&fd).fold(0.0f64, |e, (k, f)| e.max((k - f).abs())) / scale
+        };
+        let (with, without) = (err(true), err(false));
+        assert!(with < 1e-6, "with the (dK/du)[v] term: relative error {with:.2e}");
+        assert!(without > 1e3 * with, "without it: {without:.2e} (with: {with:.2e})");
     }
 }
 

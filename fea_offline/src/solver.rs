@@ -91,6 +91,21 @@ pub(crate) struct Newmark {
     pub gamma: f64,
 }
 
+/// Whether Newton is in a 2-cycle: the residual norm `rn` repeats the one two iterations back
+/// (within 1 %) while the one in between differs by more than 20 %. That is the signature of a
+/// contact node at the kink of its law (closed it is lifted off, open it falls back, see
+/// `contact::CHATTER_SWITCHES`); a half step then lands between the two iterates. Only the
+/// iteration changes, not the equations it solves.
+fn two_cycle(rn: f64, prev: [f64; 2]) -> bool {
+    (rn - prev[1]).abs() <= 0.01 * rn && (rn - prev[0]).abs() > 0.2 * rn.max(prev[0])
+}
+
+/// Relative residual below which a transient's Newton iteration adds the Rayleigh force's
+/// `(∂K_e/∂u)[v]` term to the tangent: near the solution it restores quadratic convergence;
+/// far from it (the first iterate's velocity is about −vₙ, contacts still switching) it
+/// misleads more than it helps.
+pub(crate) const KDV_ENGAGE: f64 = 1e-2;
+
 impl Simulation {
     /// Newmark update of velocities/accelerations of `st` from the converged state.
     pub(crate) fn newmark(&self, st: &mut State, nm: Newmark) {
@@ -124,6 +139,9 @@ impl Simulation {
     }
 
     /// Newton iterations for one increment; `st.time` is the target time.
+    ///
+    /// In a transient the tangent gets the Rayleigh force's `(∂K_e/∂u)[v]` term once the
+    /// relative residual is below [`KDV_ENGAGE`].
     pub(crate) fn newton(
         &mut self,
         st: &mut State,
@@ -156,6 +174,7 @@ impl Simulation {
             }
         }
         self.refresh(st, nm);
+        self.kdv_engaged = false;
         let mut asm = self
             .assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old)
             .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
@@ -178,8 +197,12 @@ impl Simulation {
         let mut rel = f64::NAN;
         // contact states of the previous iteration (log only: which slave nodes switch)
         let mut cs_log: Vec<Vec<(bool, bool, Option<usize>)>> = Vec::new();
+        // residual norms of the last two iterations (2-cycle detection)
+        let mut rn_prev = [f64::NAN; 2];
         for it in 0..=max_iter {
             let rn = inf_norm(&asm.r_eq);
+            let cycling = two_cycle(rn, rn_prev);
+            rn_prev = [rn, rn_prev[0]];
             let scale = asm.force_scale.max(1e-300);
             rel = rn / scale;
             if log_enabled() {
@@ -204,6 +227,13 @@ impl Simulation {
             let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
             self.factor_and_solve_corrected(&mut du)
                 .map_err(|e| fail(it, rel, e.to_string()))?;
+            if cycling {
+                // a contact kink between the two iterates: take half the step
+                if log_enabled() {
+                    eprintln!("  t = {:.6e} iteration {it}: 2-cycle, half step", st.time);
+                }
+                du.iter_mut().for_each(|x| *x *= 0.5);
+            }
             let phi0: f64 = du.iter().zip(&asm.r_eq).map(|(a, b)| a * b).sum();
             // round-off stagnation: a correction below 1e-11 of the displacement level
             let tiny_step = inf_norm(&du)
@@ -214,6 +244,9 @@ impl Simulation {
             let _ = hist_base;
             self.add_increment(st, &du, 1.0);
             self.refresh(st, nm);
+            // the Rayleigh force's (∂K_e/∂u)[v] term only near the solution: far from it the
+            // iterate's velocity (at first −vₙ) makes that term a poor guide
+            self.kdv_engaged = rel < KDV_ENGAGE;
             let a1 = self.assemble(st, co, true, None, g_old);
             let mut accepted = None;
             let mut bad = false;

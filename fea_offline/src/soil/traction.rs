@@ -194,7 +194,10 @@ pub(crate) struct Drive<'a> {
 /// the last sub-increments), at most `d.max_step`; the part of a step predicted to stay below
 /// 85 % of the target goes in sub-increments of `d.sub_len`, the rest in sub-increments that
 /// add ≈ 2/3 of the band's width at 1.5× the tangent, and the step stops at the first
-/// sub-increment inside the band. Why: the curves are not smooth (dense sand, full model:
+/// sub-increment inside the band. A polished drive (the spindle lateral test on soil) takes
+/// whole steps in `d.sub_len` sub-increments: the unpolished readings in between are off by up
+/// to ≈ 15 %, so the fine stage's stop decided nothing there and cost 25 of the lateral stage's
+/// ≈ 45 increments. Why: the curves are not smooth (dense sand, full model:
 /// ≈ 355 kN/m from 21 to 26 kN vertically, then ≈ 550 kN/m; secant steps overshot 30 kN by
 /// 15–19 % and the 5 kN lateral force by 11 %), and an overshoot preloads the plastic soil,
 /// whose elastic unloading is ≈ 3× stiffer (the way back up once fell to 13 kN). Calls
@@ -217,8 +220,10 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
         let f_start = path.last().map_or(0.0, |p| p.1);
         let toward = step * d.sign > 0.0;
         // (coarse only for the first step: no tangent yet)
+        // (and none for a polished drive: its sub-increments' readings are too rough for the
+        // fine stage's stop to mean anything, the polished step ends decide)
         let (coarse, fine_len) = match kk {
-            Some(kk) if toward => (((0.85 * load - f_start) / kk).max(0.0).min(step.abs()), (2.0 * d.band * load / (1.5 * kk)).min(d.sub_len)),
+            Some(kk) if toward && d.polish.is_none() => (((0.85 * load - f_start) / kk).max(0.0).min(step.abs()), (2.0 * d.band * load / (1.5 * kk)).min(d.sub_len)),
             _ => (step.abs(), d.sub_len),
         };
         // past the far side of the band along the step's direction; not checked when the step

@@ -27,11 +27,12 @@ fn steps_per_period(f: Fidelity) -> f64 {
     }
 }
 
-/// Newton tolerance of the transients (relative to the largest force): Quick accepts 1e-5,
-/// which halves the iterations where stick/slip edge nodes of the patch chatter.
+/// Newton tolerance of the transients (relative to the largest force): Quick accepts 1e-4,
+/// which saves the last iteration or two of most steps (the drop 849 → 765 iterations) and
+/// moves the identified dampings by ≤ 0.02 % (drop ξtot +0.016 %, spindle cl −0.02 %).
 pub(crate) fn dyn_tolerance(f: Fidelity) -> f64 {
     match f {
-        Fidelity::Quick => 1e-5,
+        Fidelity::Quick => 1e-4,
         Fidelity::Full => 1e-6,
     }
 }
