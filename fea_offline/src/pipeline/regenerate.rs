@@ -95,22 +95,22 @@ fn road_jobs(load: f64) -> Vec<Job> {
     list.into_iter().map(|(test, f)| Job { test, surface: "rigid_road".into(), load, run: Box::new(f) }).collect()
 }
 
-/// Expected wall time of a test at Quick, one thread (measured 2026-12-13, 18.911 kN): only
-/// orders the job queue, longest first; an unknown test counts as long.
+/// Expected wall time of a test at Quick, one thread (measured 2026-12-13, stop 14, 18.911 kN,
+/// two jobs at a time): only orders the job queue, longest first; an unknown test counts as long.
 fn expected_cost_s(test: &str) -> f64 {
     match test {
-        "spindle-lateral-soil" => 250.0,
+        "spindle-lateral-soil" => 264.0,
         "traction-soil" | "steering-soil" => 400.0,
-        "plate" => 120.0,
-        "drop" => 79.0,
-        "steering" => 76.0,
-        "spindle-lateral" => 63.0,
-        "tilt" => 40.0,
-        "load-sinkage" => 37.0,
-        "drum-slip" => 35.0,
-        "motion-resistance" => 30.0,
-        "lateral" => 20.0,
-        "rotation" => 13.0,
+        "plate" => 63.0,
+        "drop" => 65.0,
+        "steering" => 84.0,
+        "spindle-lateral" => 45.0,
+        "tilt" => 37.0,
+        "load-sinkage" => 42.0,
+        "drum-slip" => 37.0,
+        "motion-resistance" => 19.0,
+        "lateral" => 17.0,
+        "rotation" => 17.0,
         "load-deflection" => 10.0,
         "modes" => 4.0,
         "tread-only" => 2.0,
