@@ -70,6 +70,7 @@ impl Simulation {
                 ck: 1.0,
                 cc: 0.0,
                 dynamic: true,
+                damping_derivative: false,
             },
             false,
             None,
@@ -90,6 +91,7 @@ impl Simulation {
                     ck: 0.0,
                     cc: 0.0,
                     dynamic: true,
+                    damping_derivative: false,
                 },
                 true,
                 None,
@@ -126,6 +128,7 @@ impl Simulation {
                 ck: 1.0 + alpha,
                 cc: gamma / (beta * h),
                 dynamic: true,
+                damping_derivative: false,
             };
             let mut st = self.state.clone();
             st.time = t0 + h;

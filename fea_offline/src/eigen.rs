@@ -70,6 +70,7 @@ impl Simulation {
                 ck: 0.0,
                 cc: 0.0,
                 dynamic: true,
+                damping_derivative: false,
             },
             true,
             None,

@@ -142,6 +142,9 @@ pub(crate) struct Coeffs {
     pub ck: f64,
     pub cc: f64,
     pub dynamic: bool,
+    /// A transient's tangent gets the Rayleigh force's `(∂K_e/∂u)[v]` term ([`kdv_wanted`];
+    /// Newton sets it once the iterate is near the solution).
+    pub damping_derivative: bool,
 }
 
 impl Coeffs {
@@ -151,6 +154,7 @@ impl Coeffs {
             ck: 1.0,
             cc: 0.0,
             dynamic: false,
+            damping_derivative: false,
         }
     }
 }
@@ -201,9 +205,6 @@ pub struct Simulation {
     pub residual: Vec<f64>,
     /// Last converged `g` (HHT history term).
     pub(crate) g_committed: Vec<f64>,
-    /// A transient's next tangent gets the Rayleigh force's `(∂K_e/∂u)[v]` term
-    /// ([`kdv_wanted`]; set by Newton once the iterate is near the solution).
-    pub(crate) kdv_engaged: bool,
     base_groups: Vec<Vec<usize>>,
     extra_pairs: Vec<(usize, usize)>,
     /// Counters: assemblies, factorizations, symbolic factorizations.
@@ -461,7 +462,6 @@ impl Simulation {
             scatter_pos: Vec::new(),
             residual: vec![0.0; ndof],
             g_committed: vec![0.0; ndof + 4 * nb],
-            kdv_engaged: false,
             base_groups: Vec::new(),
             extra_pairs: Vec::new(),
             stats: Stats::default(),
@@ -854,7 +854,7 @@ impl Simulation {
             let nd = b.nd;
             let ngp = b.ngp.max(1);
             let ne = b.geoms.len();
-            let with_kdv = self.kdv_engaged && kdv_wanted(dynamic, need_k, sec.beta, b.unsym);
+            let with_kdv = kdv_wanted(co, need_k, sec.beta, b.unsym);
             let kd_len = if with_kdv { nd * nd } else { 1 };
             if b.kdv.len() < ne * kd_len {
                 b.kdv.resize(ne * kd_len, 0.0);
@@ -978,7 +978,7 @@ impl Simulation {
             let bpos = self.scatter_pos.get(bi).map(|p| p.as_slice());
             let beta = self.model.sections[b.section].beta;
             let unsym = b.unsym;
-            let with_kdv = self.kdv_engaged && kdv_wanted(dynamic, need_k, beta, unsym);
+            let with_kdv = kdv_wanted(co, need_k, beta, unsym);
             let stride = b.ke_stride();
             let mut kel = vec![0.0; nd * nd];
             let mut kcorr_el = if unsym { vec![0.0; nd * nd] } else { Vec::new() };
@@ -1799,8 +1799,8 @@ const KDV_STEP: f64 = 1e-8;
 /// derivative is symmetric in all three slots, so the term equals `β (∂K_e/∂u)[v] Δu`: the
 /// matrix `β dK_e(u + s v)/ds`, one more element evaluation. Without it Newton converges only
 /// linearly once the contact has settled. Not for non-symmetric tangents (no energy).
-fn kdv_wanted(dynamic: bool, need_k: bool, beta: f64, unsym: bool) -> bool {
-    dynamic && need_k && beta != 0.0 && !unsym
+fn kdv_wanted(co: Coeffs, need_k: bool, beta: f64, unsym: bool) -> bool {
+    co.dynamic && co.damping_derivative && co.ck != 0.0 && need_k && beta != 0.0 && !unsym
 }
 
 /// Smallest `β × deformation rate` of an element for which the `(∂K_e/∂u)[v]` term is formed:
@@ -2108,7 +2108,7 @@ mod tests {
         }
         sim.state = old.clone();
         let nm = Newmark { dt: 2e-3, beta: 0.2601, gamma: 0.52 };
-        let co = Coeffs { cm: 1.0 / (nm.beta * nm.dt * nm.dt), ck: 0.98, cc: nm.gamma / (nm.beta * nm.dt), dynamic: true };
+        let co = Coeffs { cm: 1.0 / (nm.beta * nm.dt * nm.dt), ck: 0.98, cc: nm.gamma / (nm.beta * nm.dt), dynamic: true, damping_derivative: false };
         let g_old = vec![0.0; sim.g_committed.len()];
         let at = |sim: &mut Simulation, du: &[f64], engaged: bool, need_k: bool| {
             let mut st = old.clone();
@@ -2119,8 +2119,7 @@ mod tests {
                 }
             }
             sim.newmark(&mut st, nm);
-            sim.kdv_engaged = engaged;
-            sim.assemble(&st, co, need_k, None, Some(&g_old)).unwrap().r_eq
+            sim.assemble(&st, Coeffs { damping_derivative: engaged, ..co }, need_k, None, Some(&g_old)).unwrap().r_eq
         };
         let n = sim.n_eq;
         let delta: Vec<f64> = (0..n).map(|e| ((e as f64) * 2.3).cos()).collect();

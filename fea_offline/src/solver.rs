@@ -174,7 +174,7 @@ impl Simulation {
             }
         }
         self.refresh(st, nm);
-        self.kdv_engaged = false;
+        let mut co = Coeffs { damping_derivative: false, ..co };
         let mut asm = self
             .assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old)
             .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
@@ -246,7 +246,7 @@ impl Simulation {
             self.refresh(st, nm);
             // the Rayleigh force's (∂K_e/∂u)[v] term only near the solution: far from it the
             // iterate's velocity (at first −vₙ) makes that term a poor guide
-            self.kdv_engaged = rel < KDV_ENGAGE;
+            co.damping_derivative = rel < KDV_ENGAGE;
             let a1 = self.assemble(st, co, true, None, g_old);
             let mut accepted = None;
             let mut bad = false;

@@ -29,7 +29,7 @@ fn steps_per_period(f: Fidelity) -> f64 {
 
 /// Newton tolerance of the transients (relative to the largest force): Quick accepts 1e-4,
 /// which saves the last iteration or two of most steps (the drop 849 → 765 iterations) and
-/// moves the identified dampings by ≤ 0.02 % (drop ξtot +0.016 %, spindle cl −0.02 %).
+/// moves the identified values by ≤ 0.06 %, the tilt test's cbγ by −0.27 %.
 pub(crate) fn dyn_tolerance(f: Fidelity) -> f64 {
     match f {
         Fidelity::Quick => 1e-4,
