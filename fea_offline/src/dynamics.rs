@@ -13,6 +13,7 @@
 use crate::error::{FeError, Result};
 use crate::simulation::{Coeffs, DofKind, Simulation};
 use crate::solver::{IncrementReport, Newmark};
+use std::ops::ControlFlow;
 
 /// Dynamic step control.
 #[derive(Clone, Debug)]
@@ -48,6 +49,17 @@ impl Simulation {
         &mut self,
         step: &DynamicStep,
         mut on_increment: impl FnMut(&Simulation) -> Result<()>,
+    ) -> Result<Vec<IncrementReport>> {
+        self.solve_dynamic_until(step, |s| on_increment(s).map(|()| ControlFlow::Continue(())))
+    }
+
+    /// As [`Self::solve_dynamic`], ending early, at the end of the converged increment after
+    /// which `on_increment` returns `ControlFlow::Break` (a test that has recorded what it
+    /// measures).
+    pub fn solve_dynamic_until(
+        &mut self,
+        step: &DynamicStep,
+        mut on_increment: impl FnMut(&Simulation) -> Result<ControlFlow<()>>,
     ) -> Result<Vec<IncrementReport>> {
         if !(step.alpha >= -1.0 / 3.0 - 1e-12 && step.alpha <= 0.0) {
             return Err(FeError::InvalidModel(format!(
@@ -156,7 +168,9 @@ impl Simulation {
                         iterations: its,
                         residual: res,
                     });
-                    on_increment(self)?;
+                    if on_increment(self)?.is_break() {
+                        break;
+                    }
                     // return towards the requested step after a cutback
                     dt = (h * 2.0).min(step.dt);
                 }

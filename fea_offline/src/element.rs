@@ -261,15 +261,24 @@ pub struct SolidScratch {
     jac: Vec<f64>,
     ag_pre: Vec<[f64; 9]>,
     /// For a material with a non-symmetric tangent (the element's `ke` is then the whole,
-    /// non-symmetric matrix): the element matrix with the material's symmetric preconditioner
-    /// tangent ([`SolidMaterial::stress_and_preconditioner`]), row-major n_dof².
+    /// non-symmetric matrix) and [`Self::preconditioner`] set: the element matrix with the
+    /// material's symmetric preconditioner tangent
+    /// ([`SolidMaterial::stress_and_preconditioner`]), row-major n_dof².
     pub ke_pre: Vec<f64>,
+    /// Form `ke_pre` beside `ke` (only the GMRES solve needs it: the sparse LU factors the
+    /// whole matrix, and forming the preconditioner's cost ≈ 30 % of a yielding soil element).
+    pub preconditioner: bool,
     /// Tests: the general 9-component path for a Hex8 too.
     #[cfg(test)]
     general: bool,
 }
 
 impl SolidScratch {
+    /// Scratch of a kernel that forms the preconditioner's matrix (`ke_pre`) or not.
+    pub fn new(preconditioner: bool) -> Self {
+        SolidScratch { preconditioner, ..Default::default() }
+    }
+
     #[cfg(test)]
     fn general(&self) -> bool {
         self.general
@@ -314,7 +323,9 @@ pub fn solid_element(
     sc.jac.resize(ng, 0.0);
     let fbar = form == Formulation::FBar;
     let unsym = ke.is_some() && !mat.symmetric_tangent();
-    // Hex8: `∂_iF = e_k ⊗ ∇N_a` in 3-vector products (`hex_h`, `hex_material`) instead of 9-component ones
+    // the preconditioner's matrix beside the whole one
+    let pre = unsym && sc.preconditioner;
+    // Hex8: `∂_iF = e_k ⊗ ∇N_a` in 3-vector products (∂_ijθ by node-pair cross products, `hex_material`) instead of 9-component ones
     let hex = geom.kind == ElementKind::Hex8 && !sc.general();
     if fbar {
         if !hex {
@@ -327,6 +338,8 @@ pub fn solid_element(
     }
     let mut vol = 0.0;
     let mut theta = 0.0;
+    // Hex8 F-bar: Σ_g w J (G_a × G_b) per node pair a < b (index 8a + b)
+    let mut cross = [[0.0f64; 3]; 64];
     for g in 0..ng {
         let f = geom.kinematics(g, u, &mut sc.dfs[g * nd..(g + 1) * nd], !hex);
         let j = f.determinant();
@@ -351,13 +364,22 @@ pub fn solid_element(
                     gg[3 * a + k] = (0..3).map(|p| dn[3 * a + p] * finv[(p, k)]).sum();
                 }
             }
+            // ∂_ijθ's Gauss-point sum w J (g_i g_j − h_ij): for i = 3a + k, j = 3b + l it is
+            // w J (G_ak G_bl − G_al G_bk) with G_a = F⁻ᵀ∇N_a, the skew matrix of G_a × G_b (zero
+            // for a = b): three sums per node pair, expanded after the loop
             let gg = &sc.g[g * nd..(g + 1) * nd];
+            let wj = w * j;
             for i in 0..nd {
-                let gi = gg[i];
-                sc.dtheta[i] += w * j * gi;
-                for jx in i..nd {
-                    let v = w * j * (gi * gg[jx] - hex_h(gg, i, jx));
-                    sc.d2theta[i * nd + jx] += v;
+                sc.dtheta[i] += wj * gg[i];
+            }
+            for a in 0..8 {
+                let ga = [gg[3 * a], gg[3 * a + 1], gg[3 * a + 2]];
+                for b in a + 1..8 {
+                    let gb = [gg[3 * b], gg[3 * b + 1], gg[3 * b + 2]];
+                    let c = &mut cross[8 * a + b];
+                    c[0] += wj * (ga[1] * gb[2] - ga[2] * gb[1]);
+                    c[1] += wj * (ga[2] * gb[0] - ga[0] * gb[2]);
+                    c[2] += wj * (ga[0] * gb[1] - ga[1] * gb[0]);
                 }
             }
             continue;
@@ -406,6 +428,21 @@ pub fn solid_element(
         if !(theta > 0.0) {
             return Err(Inverted { det: theta });
         }
+        if hex {
+            // the blocks a < b (upper triangle) of ∂_ijθ: skew(c), c = Σ w J G_a × G_b
+            for a in 0..8 {
+                for b in a + 1..8 {
+                    let c = cross[8 * a + b];
+                    let (r0, r1, r2) = ((3 * a) * nd + 3 * b, (3 * a + 1) * nd + 3 * b, (3 * a + 2) * nd + 3 * b);
+                    sc.d2theta[r0 + 1] = c[2];
+                    sc.d2theta[r0 + 2] = -c[1];
+                    sc.d2theta[r1] = -c[2];
+                    sc.d2theta[r1 + 2] = c[0];
+                    sc.d2theta[r2] = c[1];
+                    sc.d2theta[r2 + 1] = -c[0];
+                }
+            }
+        }
         for i in 0..nd {
             sc.dtheta[i] /= vol;
             for jx in i..nd {
@@ -424,7 +461,7 @@ pub fn solid_element(
     let mut p9 = [0.0; 9];
     let mut a9 = [[0.0; 9]; 9];
     let mut a9_pre = [[0.0; 9]; 9];
-    if unsym {
+    if pre {
         sc.ag_pre.resize(nd, [0.0; 9]);
         sc.ke_pre.clear();
         sc.ke_pre.resize(nd * nd, 0.0);
@@ -437,9 +474,12 @@ pub fn solid_element(
         let fb = f * phi;
         // a non-symmetric material tangent makes the element matrix non-symmetric: then it
         // is computed whole, and a symmetric one with the preconditioner's tangent beside it
-        let (s, cv, cv_pre) = if unsym {
+        let (s, cv, cv_pre) = if pre {
             let (s, [c, c_pre]) = mat.stress_and_preconditioner(&fb, &hist_old[g], &mut hist_new[g]);
             (s, c, c_pre)
+        } else if unsym {
+            let (s, c) = mat.stress_full(&fb, &hist_old[g], &mut hist_new[g]);
+            (s, c, c)
         } else {
             let (s, c) = mat.stress(&fb, &hist_old[g], &mut hist_new[g]);
             (s, c, c)
@@ -452,7 +492,7 @@ pub fn solid_element(
             };
         }
         first_pk(&fb, &s, &cv, &mut p9, &mut a9);
-        if unsym {
+        if pre {
             first_pk(&fb, &s, &cv_pre, &mut p9, &mut a9_pre);
         }
         let dfs = &sc.dfs[g * nd..(g + 1) * nd];
@@ -472,7 +512,7 @@ pub fn solid_element(
             if let Some(ke) = ke.as_deref_mut() {
                 let hk = HexKin { dn, fv: &fv, g: gg, da: &sc.da, pi: &sc.pi, ssc, phi, fbar };
                 hex_material(&a9, &hk, w * phi * phi, unsym, ke);
-                if unsym {
+                if pre {
                     hex_material(&a9_pre, &hk, w * phi * phi, false, &mut sc.ke_pre);
                 }
                 hex_geo += w * phi * ssc / 3.0;
@@ -513,7 +553,7 @@ pub fn solid_element(
                         ag[r] = s;
                     }
                     sc.ag[i] = ag;
-                    if unsym {
+                    if pre {
                         sc.ag_pre[i] = std::array::from_fn(|r| (0..9).map(|c| a9_pre[r][c] * gb[c]).sum());
                     }
                 }
@@ -538,7 +578,7 @@ pub fn solid_element(
                             let m_ji = if unsym { (0..9).map(|k| sc.gbar[jx][k] * sc.ag[i][k]).sum() } else { m };
                             ke[jx * nd + i] += w * (m_ji + geo);
                         }
-                        if unsym {
+                        if pre {
                             let m_pre: f64 = (0..9).map(|k| sc.gbar[i][k] * sc.ag_pre[jx][k]).sum();
                             sc.ke_pre[i * nd + jx] += w * (m_pre + geo);
                             if jx != i {
@@ -566,7 +606,7 @@ pub fn solid_element(
                         ag[r] = s;
                     }
                     sc.ag[i] = ag;
-                    if unsym {
+                    if pre {
                         sc.ag_pre[i] = std::array::from_fn(|r| (0..9).map(|c| a9_pre[r][c] * d[c]).sum());
                     }
                 }
@@ -576,7 +616,7 @@ pub fn solid_element(
                         for k in 0..9 {
                             m += dfs[i][k] * sc.ag[jx][k];
                         }
-                        if unsym {
+                        if pre {
                             let m_pre: f64 = (0..9).map(|k| dfs[i][k] * sc.ag_pre[jx][k]).sum();
                             sc.ke_pre[i * nd + jx] += w * m_pre;
                             if jx != i {
@@ -601,19 +641,13 @@ pub fn solid_element(
             for jx in 0..nd {
                 let v = hex_geo * (sc.d2theta[i * nd + jx] / theta - sc.dtheta[i] * sc.dtheta[jx] / (theta * theta));
                 ke[i * nd + jx] += v;
-                if unsym {
+                if pre {
                     sc.ke_pre[i * nd + jx] += v;
                 }
             }
         }
     }
     Ok(())
-}
-
-/// `h_ij = tr(F⁻¹∂_iF F⁻¹∂_jF)` of a Hex8 from `g` (`g_(3a+k) = (F⁻ᵀ∇N_a)_k`), i = 3a + k, j = 3b + l.
-#[inline]
-fn hex_h(g: &[f64], i: usize, j: usize) -> f64 {
-    g[i - i % 3 + j % 3] * g[j - j % 3 + i % 3]
 }
 
 /// A Hex8 Gauss point for [`hex_material`]: `dn` the `∇N_a` (`∂_iF = e_k ⊗ ∇N_a`, i = 3a + k),
@@ -637,52 +671,57 @@ struct HexKin<'a> {
 /// `T_a[k][(l,s)] = Σ_q ∇N_a[q] 𝔸[(k,q)][(l,s)]` in 3-vector products; without F-bar only the
 /// first. `full`: every entry (a non-symmetric 𝔸), otherwise the node blocks b ≥ a mirrored.
 fn hex_material(a9: &[[f64; 9]; 9], hk: &HexKin, c: f64, full: bool, ke: &mut [f64]) {
-    let dn = hk.dn;
-    let nn = dn.len() / 3;
-    let nd = dn.len();
-    let mut t = [[[0.0; 9]; 3]; 8];
-    for a in 0..nn {
+    // fixed sizes: no bounds checks in the loops below
+    let dn: &[f64; 24] = hk.dn.try_into().expect("Hex8 gradients");
+    let ke: &mut [f64; 576] = ke.try_into().expect("Hex8 tangent");
+    // row i = 3a + k of c Bᵀ𝔸: t_i = c Σ_q ∇N_aq 𝔸_(3k+q)(·)
+    let mut t = [[0.0; 9]; 24];
+    for a in 0..8 {
+        let na = [c * dn[3 * a], c * dn[3 * a + 1], c * dn[3 * a + 2]];
         for k in 0..3 {
-            for col in 0..9 {
-                t[a][k][col] = (0..3).map(|q| dn[3 * a + q] * a9[3 * k + q][col]).sum();
-            }
+            let (r0, r1, r2) = (&a9[3 * k], &a9[3 * k + 1], &a9[3 * k + 2]);
+            t[3 * a + k] = std::array::from_fn(|col| na[0] * r0[col] + na[1] * r1[col] + na[2] * r2[col]);
         }
     }
-    // v_i = ∂_iF:𝔸:F + p_i/φ, w_i = F:𝔸:∂_iF + p_i/φ, faf = F:𝔸:F + s/φ, sh = s/(3φ)
-    let mut v = [0.0; 24];
-    let mut wv = [0.0; 24];
-    let (mut faf, mut sh) = (0.0, 0.0);
-    let (fv, da, g) = (hk.fv, hk.da, hk.g);
+    // F-bar: c [∂_ja v_i + ∂_ia w_j + ∂_ia ∂_ja faf + sh h_ij] = ∂_ja v'_i + ∂_ia w'_j + gs_(3a+l) g_(3b+k)
+    // with v_i = ∂_iF:𝔸:F + p_i/φ, w_i = F:𝔸:∂_iF + p_i/φ, faf = F:𝔸:F + s/φ, sh = s/(3φ),
+    // v' = c (v + faf ∂a/2), w' = c (w + faf ∂a/2), gs = c sh g
+    let (mut vp, mut wp, mut gs, mut da, mut g) = ([0.0; 24], [0.0; 24], [0.0; 24], [0.0; 24], [0.0; 24]);
     if hk.fbar {
+        let fv = hk.fv;
+        da.copy_from_slice(hk.da);
+        g.copy_from_slice(hk.g);
         let af: [f64; 9] = std::array::from_fn(|r| (0..9).map(|col| a9[r][col] * fv[col]).sum());
         let fa: [f64; 9] = std::array::from_fn(|col| (0..9).map(|r| fv[r] * a9[r][col]).sum());
-        faf = (0..9).map(|r| fv[r] * af[r]).sum::<f64>() + hk.ssc / hk.phi;
-        sh = hk.ssc / (3.0 * hk.phi);
-        for a in 0..nn {
+        let faf = (0..9).map(|r| fv[r] * af[r]).sum::<f64>() + hk.ssc / hk.phi;
+        let sh = hk.ssc / (3.0 * hk.phi);
+        for a in 0..8 {
             for k in 0..3 {
                 let i = 3 * a + k;
                 let pp = hk.pi[i] / hk.phi;
-                v[i] = (0..3).map(|q| dn[3 * a + q] * af[3 * k + q]).sum::<f64>() + pp;
-                wv[i] = (0..3).map(|q| dn[3 * a + q] * fa[3 * k + q]).sum::<f64>() + pp;
+                let half = 0.5 * faf * da[i];
+                vp[i] = c * ((0..3).map(|q| dn[3 * a + q] * af[3 * k + q]).sum::<f64>() + pp + half);
+                wp[i] = c * ((0..3).map(|q| dn[3 * a + q] * fa[3 * k + q]).sum::<f64>() + pp + half);
+                gs[i] = c * sh * g[i];
             }
         }
     }
-    for a in 0..nn {
-        for b in if full { 0 } else { a }..nn {
-            let nb = &dn[3 * b..3 * b + 3];
+    for a in 0..8 {
+        for b in if full { 0 } else { a }..8 {
+            let nb = [dn[3 * b], dn[3 * b + 1], dn[3 * b + 2]];
             for k in 0..3 {
                 let i = 3 * a + k;
+                let ti = &t[i];
                 for l in 0..3 {
                     let j = 3 * b + l;
-                    let ta = &t[a][k][3 * l..3 * l + 3];
-                    let mut m = ta[0] * nb[0] + ta[1] * nb[1] + ta[2] * nb[2];
+                    let mut m = ti[3 * l] * nb[0] + ti[3 * l + 1] * nb[1] + ti[3 * l + 2] * nb[2];
                     if hk.fbar {
                         // h_ij = g_(3a+l) g_(3b+k)
-                        m += da[j] * v[i] + da[i] * wv[j] + da[i] * da[j] * faf + sh * g[3 * a + l] * g[3 * b + k];
+                        m += da[j] * vp[i] + da[i] * wp[j] + gs[3 * a + l] * g[3 * b + k];
                     }
-                    ke[i * nd + j] += c * m;
+                    ke[i * 24 + j] += m;
                     if !full && b != a {
-                        ke[j * nd + i] += c * m;
+                        ke[j * 24 + i] += m;
                     }
                 }
             }
@@ -1260,7 +1299,7 @@ pub(crate) mod tests {
         assert!(e < 1e-6, "axisymmetric: {e}");
     }
 
-    /// The Hex8 3-vector path (`hex_material`, `hex_h`) against the general 9-component one:
+    /// The Hex8 3-vector path (`hex_material`, the cross-product ∂_ijθ) against the general 9-component one:
     /// force, tangent and preconditioner matrix agree to round-off.
     #[test]
     fn hex_fast_path_matches_general() {
@@ -1272,7 +1311,7 @@ pub(crate) mod tests {
         for (mat, u) in [(&mr, &u_mr), (&dp, &u_dp)] {
             for form in [Formulation::FBar, Formulation::Standard] {
                 let run = |general: bool| {
-                    let mut sc = SolidScratch { general, ..Default::default() };
+                    let mut sc = SolidScratch { general, preconditioner: true, ..Default::default() };
                     let h = zero_history(8);
                     let mut hn = h.clone();
                     let mut f = vec![0.0; 24];

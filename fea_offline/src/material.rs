@@ -454,7 +454,17 @@ impl SolidMaterial {
         hist_old: &History,
         hist_new: &mut History,
     ) -> (Matrix3<f64>, Matrix6<f64>) {
-        let (s, [c, _]) = self.stress_and_preconditioner(f, hist_old, hist_new);
+        // the preconditioner tangent is dropped before the strain-measure transformation,
+        // which then maps one tangent instead of two
+        let one = |(s, [c, _]): (Matrix3<f64>, [Matrix6<f64>; 2])| (s, [c]);
+        let (s, [c]) = match self {
+            SolidMaterial::DruckerPrager(m) => in_strain_measure(m.strain, f, |e| one(dp_update(m, e, hist_old, hist_new))),
+            SolidMaterial::ModifiedCamClay(m) => in_strain_measure(m.strain, f, |e| one(cam_clay_update(m, e, hist_old, hist_new))),
+            _ => {
+                let (s, c) = self.stress_symmetric_material(f, hist_old, hist_new);
+                (s, [c])
+            }
+        };
         (s, c)
     }
 
@@ -468,14 +478,9 @@ impl SolidMaterial {
         hist_old: &History,
         hist_new: &mut History,
     ) -> (Matrix3<f64>, [Matrix6<f64>; 2]) {
-        // the small-strain update in the chosen strain measure
-        let in_measure = |strain: StrainMeasure, update: &dyn Fn(&Matrix3<f64>, &mut History) -> (Matrix3<f64>, [Matrix6<f64>; 2]), hist_new: &mut History| match strain {
-            StrainMeasure::GreenLagrange => update(&green_lagrange(f), hist_new),
-            StrainMeasure::Logarithmic => log_strain_tangents(&(f.transpose() * f), |e| update(e, hist_new)),
-        };
         match self {
-            SolidMaterial::DruckerPrager(m) => return in_measure(m.strain, &|e, h| dp_update(m, e, hist_old, h), hist_new),
-            SolidMaterial::ModifiedCamClay(m) => return in_measure(m.strain, &|e, h| cam_clay_update(m, e, hist_old, h), hist_new),
+            SolidMaterial::DruckerPrager(m) => return in_strain_measure(m.strain, f, |e| dp_update(m, e, hist_old, hist_new)),
+            SolidMaterial::ModifiedCamClay(m) => return in_strain_measure(m.strain, f, |e| cam_clay_update(m, e, hist_old, hist_new)),
             _ => {}
         }
         let (s, c) = self.stress_symmetric_material(f, hist_old, hist_new);
@@ -511,7 +516,7 @@ impl SolidMaterial {
                 }),
             },
             SolidMaterial::DruckerPrager(_) | SolidMaterial::ModifiedCamClay(_) => {
-                unreachable!("Drucker–Prager and Cam-clay are updated by stress_and_preconditioner")
+                unreachable!("Drucker–Prager and Cam-clay are updated by stress_full and stress_and_preconditioner")
             }
         }
     }
@@ -556,6 +561,20 @@ fn log_strain(
 
 /// [`log_strain`] for several tangents of the same stress (e.g. a non-symmetric consistent
 /// tangent and a symmetric preconditioner): one eigen-decomposition, each tangent transformed.
+/// A small-strain update `update(strain) → (stress, tangents)` in the chosen strain measure at
+/// deformation gradient `f`: Green–Lagrange directly, logarithmic through
+/// [`log_strain_tangents`] (each of the `N` tangents transformed).
+fn in_strain_measure<const N: usize>(
+    strain: StrainMeasure,
+    f: &Matrix3<f64>,
+    update: impl FnOnce(&Matrix3<f64>) -> (Matrix3<f64>, [Matrix6<f64>; N]),
+) -> (Matrix3<f64>, [Matrix6<f64>; N]) {
+    match strain {
+        StrainMeasure::GreenLagrange => update(&green_lagrange(f)),
+        StrainMeasure::Logarithmic => log_strain_tangents(&(f.transpose() * f), update),
+    }
+}
+
 fn log_strain_tangents<const N: usize>(
     c: &Matrix3<f64>,
     inner: impl FnOnce(&Matrix3<f64>) -> (Matrix3<f64>, [Matrix6<f64>; N]),

@@ -189,11 +189,12 @@ pub struct Simulation {
     pub(crate) symbolic: Option<SymbolicFactor>,
     pub(crate) numeric: Option<NumericFactor>,
     pub(crate) kmat: SymMatrix,
-    /// When a material's tangent is not symmetric (non-associative Drucker–Prager): the
-    /// tangent is `kmat + kcorr`, `kmat` assembled with the materials' symmetric positive
-    /// semi-definite preconditioner tangents and `kcorr` the rest. The linear solves then use
-    /// GMRES on `kmat + kcorr`, preconditioned by `kmat`'s factorization
-    /// ([`Self::factor_and_solve`]).
+    /// When a material's tangent is not symmetric (non-associative Drucker–Prager, Cam-clay):
+    /// the tangent is `kmat + kcorr`. For the sparse LU (default) `kmat` holds the element
+    /// matrices' symmetric parts and `kcorr` the rest ([`symmetric_part_into`]); for GMRES,
+    /// `kmat` is assembled with the materials' symmetric positive semi-definite preconditioner
+    /// tangents and `kcorr` the rest, and GMRES on `kmat + kcorr` is preconditioned by `kmat`'s
+    /// factorization ([`Self::factor_and_solve`]).
     pub(crate) kcorr: Option<SplitMatrix>,
     /// LU of `kmat + kcorr` ([`NonsymmetricSolve::Lu`]), built with the pattern.
     pub(crate) lu: Option<crate::sparse::GeneralLu>,
@@ -849,6 +850,8 @@ impl Simulation {
         }
         // ---- element loop (parallel) ----
         let nodes = &self.model.mesh.nodes;
+        // the elements of a non-symmetric material form the preconditioner's matrix for GMRES
+        let gmres = self.options.nonsymmetric == NonsymmetricSolve::Gmres;
         for (bi, b) in self.blocks.iter_mut().enumerate() {
             let sec = &self.model.sections[b.section];
             let nd = b.nd;
@@ -880,7 +883,7 @@ impl Simulation {
                 .try_for_each_init(
                     || {
                         (
-                            SolidScratch::default(),
+                            SolidScratch::new(gmres),
                             vec![0.0; nd],
                             vec![0.0; nd],
                             vec![[0.0; N_HIST]; ngp],
@@ -924,7 +927,11 @@ impl Simulation {
                         let kopt = if want_k_elem { Some(&mut ke[..]) } else { None };
                         let r = eval(ue, fe, kopt, hn, sc);
                         if r.is_ok() && want_k_elem && !ke_pre.is_empty() {
-                            ke_pre.copy_from_slice(&sc.ke_pre);
+                            if sc.preconditioner {
+                                ke_pre.copy_from_slice(&sc.ke_pre);
+                            } else {
+                                symmetric_part_into(ke, ke_pre, nd);
+                            }
                         }
                         if r.is_ok() && with_kdv {
                             // K_e along the velocity, by a forward difference of one element
@@ -1799,6 +1806,26 @@ const KDV_STEP: f64 = 1e-8;
 /// derivative is symmetric in all three slots, so the term equals `β (∂K_e/∂u)[v] Δu`: the
 /// matrix `β dK_e(u + s v)/ds`, one more element evaluation. Without it Newton converges only
 /// linearly once the contact has settled. Not for non-symmetric tangents (no energy).
+/// The symmetric part `(K + Kᵀ)/2` of the n×n element matrix `ke` into `out`: with the sparse
+/// LU, `kmat` takes it and `kcorr` the rest (the LU factors their sum, so any split is exact).
+/// An antisymmetric part at round-off (an elastic point of a non-associative material) is left
+/// in `kmat` with the rest (`out` = `ke`), so that a model elastic everywhere keeps the
+/// symmetric factorization.
+fn symmetric_part_into(ke: &[f64], out: &mut [f64], n: usize) {
+    let (mut kmax, mut amax) = (0.0f64, 0.0f64);
+    for i in 0..n {
+        for j in 0..n {
+            let (a, b) = (ke[i * n + j], ke[j * n + i]);
+            out[i * n + j] = 0.5 * (a + b);
+            kmax = kmax.max(a.abs());
+            amax = amax.max((a - b).abs());
+        }
+    }
+    if amax <= 1e-12 * kmax {
+        out.copy_from_slice(ke);
+    }
+}
+
 fn kdv_wanted(co: Coeffs, need_k: bool, beta: f64, unsym: bool) -> bool {
     co.dynamic && co.damping_derivative && co.ck != 0.0 && need_k && beta != 0.0 && !unsym
 }

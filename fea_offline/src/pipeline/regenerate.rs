@@ -95,25 +95,25 @@ fn road_jobs(load: f64) -> Vec<Job> {
     list.into_iter().map(|(test, f)| Job { test, surface: "rigid_road".into(), load, run: Box::new(f) }).collect()
 }
 
-/// Expected wall time of a test at Quick, one thread (measured 2026-12-13, stop 14, 18.911 kN,
+/// Expected wall time of a test at Quick, one thread (measured 2026-12-14, stop 15, 18.911 kN,
 /// two jobs at a time): only orders the job queue, longest first; an unknown test counts as long.
 fn expected_cost_s(test: &str) -> f64 {
     match test {
-        "spindle-lateral-soil" => 264.0,
+        "spindle-lateral-soil" => 201.0,
         "traction-soil" | "steering-soil" => 400.0,
-        "plate" => 63.0,
-        "drop" => 65.0,
-        "steering" => 84.0,
-        "spindle-lateral" => 45.0,
-        "tilt" => 37.0,
-        "load-sinkage" => 42.0,
-        "drum-slip" => 37.0,
-        "motion-resistance" => 19.0,
-        "lateral" => 17.0,
-        "rotation" => 17.0,
-        "load-deflection" => 10.0,
-        "modes" => 4.0,
-        "tread-only" => 2.0,
+        "plate" => 55.0,
+        "drop" => 54.0,
+        "steering" => 66.0,
+        "spindle-lateral" => 35.0,
+        "tilt" => 30.0,
+        "load-sinkage" => 31.0,
+        "drum-slip" => 30.0,
+        "motion-resistance" => 16.0,
+        "lateral" => 12.0,
+        "rotation" => 13.0,
+        "load-deflection" => 8.0,
+        "modes" => 3.0,
+        "tread-only" => 1.0,
         "masses" => 0.0,
         _ => 300.0,
     }

@@ -42,12 +42,26 @@ use crate::DynamicStep;
 use ring_model::identify;
 use ring_model::virtual_tests::config::ScenarioConfig;
 use std::f64::consts::PI;
+use std::ops::ControlFlow;
 
 /// Equilibrium of a decaying oscillation from three consecutive extrema (release, first
 /// trough, next crest): the geometric half-cycle decay `(y1 − e)/(y0 − e) = (y2 − e)/(y1 − e)`.
 pub fn equilibrium_from_extrema(y0: f64, y1: f64, y2: f64) -> Option<f64> {
     let d = y0 + y2 - 2.0 * y1;
     (d.abs() > 1e-15).then(|| (y0 * y2 - y1 * y1) / d)
+}
+
+/// The free vibration after the release (record `yd` at times `td`, `yd[0]` the static
+/// displacement at release `t_rel`) and the equilibrium it decays to: `y_eq` from the release
+/// point, the first trough and the next crest ([`equilibrium_from_extrema`]), then the first two
+/// troughs below `y_eq`. `None` until the record has all of them (a prefix of a longer record
+/// gives the same answer as the whole).
+fn release_response(td: &[f64], yd: &[f64], t_rel: f64) -> Option<(identify::FreeVibration, f64)> {
+    let trough = (1..yd.len().saturating_sub(1)).find(|&i| yd[i] <= yd[i - 1] && yd[i] < yd[i + 1])?;
+    let crest = (trough + 1..yd.len() - 1).find(|&i| yd[i] >= yd[i - 1] && yd[i] > yd[i + 1])?;
+    let y_eq = equilibrium_from_extrema(yd[0], yd[trough], yd[crest]).filter(|e| e.is_finite() && *e < yd[0] && *e > yd[trough])?;
+    let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
+    identify::free_vibration(td, &neg, -y_eq, t_rel).map(|fv| (fv, y_eq))
 }
 
 /// The lateral spring's force: `kt (y_driver − y_hub)`.
@@ -165,30 +179,29 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     let t_rel = r.sim.state.time;
     let (mut td, mut yd) = (vec![t_rel], vec![y_ss]);
     let step = DynamicStep { t_end: t_rel + t_free, dt, dt_min: dt * 1e-4, alpha: HHT_ALPHA, max_iterations: 25, tolerance: dyn_tolerance(opts.fidelity), initial_acceleration: false };
+    // ends as soon as the record has what is measured (the rest of the window is simulated
+    // only when it has not: a slower oscillation than estimated, or no geometric decay)
     let n_steps = r
         .sim
-        .solve_dynamic(&step, |s| {
+        .solve_dynamic_until(&step, |s| {
             td.push(s.state.time);
             yd.push(s.state.q[body][1] - y0);
-            Ok(())
+            Ok(if release_response(&td, &yd, t_rel).is_some() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
         })
         .map_err(|e| stage_error(TEST, "release (HHT-α)", e))?
         .len();
-    progress(opts, TEST, &format!("released: {n_steps} steps ({:.1} s)", t0.elapsed().as_secs_f64()));
-    // extrema after the release: first trough, next crest
-    let trough = (1..yd.len() - 1).find(|&i| yd[i] <= yd[i - 1] && yd[i] < yd[i + 1]);
-    let crest = trough.and_then(|i0| (i0 + 1..yd.len() - 1).find(|&i| yd[i] >= yd[i - 1] && yd[i] > yd[i + 1]));
-    let tail = yd[yd.len() * 3 / 4..].iter().sum::<f64>() / (yd.len() - yd.len() * 3 / 4) as f64;
-    let (y_eq, eq_how) = match (trough, crest) {
-        (Some(i), Some(j)) => match equilibrium_from_extrema(y_ss, yd[i], yd[j]) {
-            Some(e) if e.is_finite() && e < y_ss && e > yd[i] => (e, "three consecutive extrema (geometric decay)"),
-            _ => (tail, "mean of the last quarter of the record"),
-        },
-        _ => (tail, "mean of the last quarter of the record"),
+    let t_sim = r.sim.state.time - t_rel;
+    progress(opts, TEST, &format!("released: {n_steps} steps, {:.3} s simulated ({:.1} s)", t_sim, t0.elapsed().as_secs_f64()));
+    let (fv, y_eq, eq_how) = match release_response(&td, &yd, t_rel) {
+        Some((fv, e)) => (fv, e, "three consecutive extrema (geometric decay)"),
+        None => {
+            let tail = yd[yd.len() * 3 / 4..].iter().sum::<f64>() / (yd.len() - yd.len() * 3 / 4) as f64;
+            let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
+            let fv = identify::free_vibration(&td, &neg, -tail, t_rel)
+                .ok_or_else(|| FeError::InvalidModel(format!("{TEST} (release): fewer than two troughs of the lateral free vibration in {t_free:.3} s")))?;
+            (fv, tail, "mean of the last quarter of the record")
+        }
     };
-    let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
-    let fv = identify::free_vibration(&td, &neg, -y_eq, t_rel)
-        .ok_or_else(|| FeError::InvalidModel(format!("{TEST} (release): fewer than two troughs of the lateral free vibration in {t_free:.3} s")))?;
     let cl = fv.damping(mtot);
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     let mut res = new_result(TEST, &soil.name, opts.load);
@@ -217,8 +230,9 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     let hist: Vec<(f64, f64)> = td.iter().map(|t| t - t_rel).zip(yd.iter().copied()).collect();
     res.curves.push(curve("spindle lateral on soil: rim y after release", "time_s", "rim_y_m", &hist));
     res.mesh = stats.mesh_on_tire(opts.fidelity.name(), &t3.stats);
+    let ended = if eq_how.starts_with("three") { "ended at the second trough, " } else { "" };
     res.solver = format!(
-        "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {:.3} s ({n_steps} steps, Newton tolerance {:.0e}); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
+        "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {t_sim:.3} s ({n_steps} steps, {ended}window {:.3} s; Newton tolerance {:.0e}); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
         dt * 1e3,
         t_free,
         dyn_tolerance(opts.fidelity)
