@@ -361,9 +361,16 @@ impl NumericFactor {
                     return Ok(());
                 }
                 Err(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }) => {
+                    // faer 0.24 counts the failing column from 1 in its simplicial factor and
+                    // from 0 in its supernodal one
+                    let k = match sym.symbolic.raw() {
+                        faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Simplicial(_) => index.saturating_sub(1),
+                        faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_) => index,
+                    }
+                    .min(n.saturating_sub(1));
                     self.llt_pivot = Some(match sym.symbolic.perm() {
-                        Some(p) => p.arrays().0.get(index).copied().unwrap_or(index),
-                        None => index,
+                        Some(p) => p.arrays().0[k],
+                        None => k,
                     });
                 }
             }
@@ -880,6 +887,27 @@ mod tests {
         num.solve_in_place(&sym, &mut y0);
         let err0 = x.iter().zip(&y0).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
         assert!(err0 > 1e-3, "{err0:e}");
+    }
+
+    /// The first non-positive pivot names the equation whose diagonal made the matrix
+    /// indefinite, in faer's simplicial (small) and supernodal (large) factorizations alike.
+    #[test]
+    fn non_positive_pivot_names_its_equation() {
+        use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
+        for ((nx, ny, nz), supernodal) in [((3, 2, 2), false), ((14, 12, 10), true)] {
+            let base = laplacian_3d(nx, ny, nz);
+            for m in [0, base.n() / 3, base.n() - 1] {
+                let mut a = base.clone();
+                // every leading principal minor without m is positive definite, and m's pivot is
+                // its diagonal (now ≈ −94) less a positive Schur complement term
+                a.add(m, m, -100.0);
+                let sym = SymbolicFactor::new(a.pattern.clone(), &Ordering::Amd).unwrap();
+                assert_eq!(matches!(sym.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_)), supernodal);
+                let mut num = NumericFactor::new(&sym);
+                num.factor(&sym, &a, false).unwrap();
+                assert_eq!(num.non_positive_pivot(), Some(m), "n = {}, m = {m}", a.n());
+            }
+        }
     }
 
     #[test]
