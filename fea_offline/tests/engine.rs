@@ -586,3 +586,38 @@ fn cam_clay_compression_follows_the_normal_compression_line_and_converges_quadra
     model.prescribe("zmax", 2, -0.06, Amplitude::ramp()).unwrap();
     assert_quadratic_nonsymmetric(&model);
 }
+
+/// `solve_dynamic_until` ends after the increment whose callback breaks, with a state from
+/// which the transient continues exactly as an uninterrupted one (mass on a spring released
+/// from 10 mm: at half a period it is at the trough).
+#[test]
+fn a_transient_ended_early_continues_as_an_uninterrupted_one() {
+    use std::ops::ControlFlow;
+    let sim_at_rest = || {
+        let mut mesh = Mesh::new(fea_offline::mesh::Dim::ThreeD);
+        mesh.nodes.push([0.0; 3]);
+        let mut model = Model::new(mesh);
+        model.springs.push(Spring { a: 0, b: None, stiffness: [4.0e4; 3], damping: [0.0; 3] });
+        model.point_masses.push(PointMass { node: 0, mass: 1.0 });
+        let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+        sim.state.u[0] = 0.01;
+        sim
+    };
+    let period = 2.0 * std::f64::consts::PI / 200.0;
+    let step = |t_end: f64, initial_acceleration: bool| DynamicStep { t_end, dt: period / 100.0, dt_min: 1e-9, alpha: 0.0, max_iterations: 10, tolerance: 1e-12, initial_acceleration };
+    let mut whole = sim_at_rest();
+    whole.solve_dynamic(&step(period, true), |_| Ok(())).unwrap();
+    let mut early = sim_at_rest();
+    let reports = early
+        .solve_dynamic_until(&step(period, true), |s| Ok(if s.state.time >= 0.5 * period - 1e-12 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }))
+        .unwrap();
+    assert_eq!(reports.len(), 50);
+    assert!((early.state.time - 0.5 * period).abs() < 1e-12);
+    // the trapezoidal rule's period error at ωΔt = 2π/100 is (ωΔt)²/12 ≈ 3e-4
+    assert!((early.state.u[0] + 0.01).abs() < 1e-6, "u at T/2 = {}", early.state.u[0]);
+    early.solve_dynamic(&step(period, false), |_| Ok(())).unwrap();
+    assert!((early.state.time - whole.state.time).abs() < 1e-12);
+    for (a, b) in [(early.state.u[0], whole.state.u[0]), (early.state.v[0], whole.state.v[0])] {
+        assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+}

@@ -260,4 +260,28 @@ mod tests {
         let y2 = e + (y1 - e) * -0.6;
         assert!((super::equilibrium_from_extrema(y0, y1, y2).unwrap() - e).abs() < 1e-12);
     }
+
+    /// The release's analysis on a sampled damped oscillation about an offset equilibrium:
+    /// `None` until the second trough below it is recorded, then the answer of the whole
+    /// record (the early end changes nothing); ξ and the equilibrium are those of the signal.
+    #[test]
+    fn release_response_of_a_prefix_is_that_of_the_whole_record() {
+        let (xi, f, y_eq, y_ss): (f64, f64, f64, f64) = (0.04, 9.0, 0.024, 0.045);
+        let wn = 2.0 * std::f64::consts::PI * f;
+        let wd = wn * (1.0 - xi * xi).sqrt();
+        let dt = 1.0 / (f * 30.0);
+        let td: Vec<f64> = (0..120).map(|k| k as f64 * dt).collect();
+        // released at rest from y_ss: y = y_eq + (y_ss − y_eq) e^{−ξωn t}(cos ωd t + ξωn/ωd sin ωd t)
+        let yd: Vec<f64> = td.iter().map(|&t| y_eq + (y_ss - y_eq) * (-xi * wn * t).exp() * ((wd * t).cos() + xi * wn / wd * (wd * t).sin())).collect();
+        let whole = super::release_response(&td, &yd, 0.0).expect("two troughs in four periods");
+        let first = (3..=yd.len()).find(|&n| super::release_response(&td[..n], &yd[..n], 0.0).is_some()).unwrap();
+        // the second trough is at 1.5 periods: the prefix ends one sample after it
+        assert!((td[first - 1] - 1.5 / f).abs() < 2.0 * dt, "stopped at {} s", td[first - 1]);
+        let (fv, e) = super::release_response(&td[..first], &yd[..first], 0.0).unwrap();
+        assert_eq!((fv.xi, fv.x1, fv.x2, e), (whole.0.xi, whole.0.x1, whole.0.x2, whole.1));
+        // a geometric decay of the half-cycle extrema: the equilibrium is exact to the
+        // sampling of the extrema (30 samples a period), ξ within 3 %
+        assert!((e - y_eq).abs() < 0.01 * (y_ss - y_eq), "y_eq {e}");
+        assert!((fv.xi / xi - 1.0).abs() < 0.03, "ξ {}", fv.xi);
+    }
 }
