@@ -192,14 +192,15 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         .len();
     let t_sim = r.sim.state.time - t_rel;
     progress(opts, TEST, &format!("released: {n_steps} steps, {:.3} s simulated ({:.1} s)", t_sim, t0.elapsed().as_secs_f64()));
-    let (fv, y_eq, eq_how) = match release_response(&td, &yd, t_rel) {
-        Some((fv, e)) => (fv, e, "three consecutive extrema (geometric decay)"),
+    // `ended`: the release ended at the second trough (else the whole window was simulated)
+    let (fv, y_eq, eq_how, ended) = match release_response(&td, &yd, t_rel) {
+        Some((fv, e)) => (fv, e, "three consecutive extrema (geometric decay)", "ended at the second trough, "),
         None => {
             let tail = yd[yd.len() * 3 / 4..].iter().sum::<f64>() / (yd.len() - yd.len() * 3 / 4) as f64;
             let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
             let fv = identify::free_vibration(&td, &neg, -tail, t_rel)
                 .ok_or_else(|| FeError::InvalidModel(format!("{TEST} (release): fewer than two troughs of the lateral free vibration in {t_free:.3} s")))?;
-            (fv, tail, "mean of the last quarter of the record")
+            (fv, tail, "mean of the last quarter of the record", "")
         }
     };
     let cl = fv.damping(mtot);
@@ -230,7 +231,6 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     let hist: Vec<(f64, f64)> = td.iter().map(|t| t - t_rel).zip(yd.iter().copied()).collect();
     res.curves.push(curve("spindle lateral on soil: rim y after release", "time_s", "rim_y_m", &hist));
     res.mesh = stats.mesh_on_tire(opts.fidelity.name(), &t3.stats);
-    let ended = if eq_how.starts_with("three") { "ended at the second trough, " } else { "" };
     res.solver = format!(
         "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {t_sim:.3} s ({n_steps} steps, {ended}window {:.3} s; Newton tolerance {:.0e}); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
         dt * 1e3,
