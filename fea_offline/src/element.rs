@@ -473,7 +473,8 @@ pub fn solid_element(
         let phi = if fbar { (theta / j).cbrt() } else { 1.0 };
         let fb = f * phi;
         // a non-symmetric material tangent makes the element matrix non-symmetric: then it
-        // is computed whole, and a symmetric one with the preconditioner's tangent beside it
+        // is computed whole, and for GMRES (`pre`) a symmetric one with the preconditioner's
+        // tangent beside it
         let (s, cv, cv_pre) = if pre {
             let (s, [c, c_pre]) = mat.stress_and_preconditioner(&fb, &hist_old[g], &mut hist_new[g]);
             (s, c, c_pre)

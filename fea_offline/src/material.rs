@@ -559,8 +559,6 @@ fn log_strain(
     (s, cv)
 }
 
-/// [`log_strain`] for several tangents of the same stress (e.g. a non-symmetric consistent
-/// tangent and a symmetric preconditioner): one eigen-decomposition, each tangent transformed.
 /// A small-strain update `update(strain) → (stress, tangents)` in the chosen strain measure at
 /// deformation gradient `f`: Green–Lagrange directly, logarithmic through
 /// [`log_strain_tangents`] (each of the `N` tangents transformed).
@@ -575,6 +573,8 @@ fn in_strain_measure<const N: usize>(
     }
 }
 
+/// [`log_strain`] for several tangents of the same stress (e.g. a non-symmetric consistent
+/// tangent and a symmetric preconditioner): one eigen-decomposition, each tangent transformed.
 fn log_strain_tangents<const N: usize>(
     c: &Matrix3<f64>,
     inner: impl FnOnce(&Matrix3<f64>) -> (Matrix3<f64>, [Matrix6<f64>; N]),

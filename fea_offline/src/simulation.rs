@@ -1800,12 +1800,6 @@ impl Simulation {
 /// the elements (≥ 1 mm, so strains move by ≲ 1e-5) and large against round-off.
 const KDV_STEP: f64 = 1e-8;
 
-/// Whether a transient's tangent gets the derivative of the Rayleigh force `β K_e(u) v` with
-/// respect to `u` through `K_e`: `β (∂K_e/∂u)[Δu] v`. For an element with an energy
-/// (hyperelastic, the F-bar solid as well as the membranes) `K_e` is its Hessian, whose
-/// derivative is symmetric in all three slots, so the term equals `β (∂K_e/∂u)[v] Δu`: the
-/// matrix `β dK_e(u + s v)/ds`, one more element evaluation. Without it Newton converges only
-/// linearly once the contact has settled. Not for non-symmetric tangents (no energy).
 /// The symmetric part `(K + Kᵀ)/2` of the n×n element matrix `ke` into `out`: with the sparse
 /// LU, `kmat` takes it and `kcorr` the rest (the LU factors their sum, so any split is exact).
 /// An antisymmetric part at round-off (an elastic point of a non-associative material) is left
@@ -1826,6 +1820,12 @@ fn symmetric_part_into(ke: &[f64], out: &mut [f64], n: usize) {
     }
 }
 
+/// Whether a transient's tangent gets the derivative of the Rayleigh force `β K_e(u) v` with
+/// respect to `u` through `K_e`: `β (∂K_e/∂u)[Δu] v`. For an element with an energy
+/// (hyperelastic, the F-bar solid as well as the membranes) `K_e` is its Hessian, whose
+/// derivative is symmetric in all three slots, so the term equals `β (∂K_e/∂u)[v] Δu`: the
+/// matrix `β dK_e(u + s v)/ds`, one more element evaluation. Without it Newton converges only
+/// linearly once the contact has settled. Not for non-symmetric tangents (no energy).
 fn kdv_wanted(co: Coeffs, need_k: bool, beta: f64, unsym: bool) -> bool {
     co.dynamic && co.damping_derivative && co.ck != 0.0 && need_k && beta != 0.0 && !unsym
 }
