@@ -1,8 +1,9 @@
-//! One tire-on-soil test at Quick fidelity on a soil file, for diagnosis (the `test` command
+//! One tire-on-soil test on a soil file (Quick fidelity unless `SOIL_FIDELITY=full`), for diagnosis (the `test` command
 //! of the CLI covers the rigid-road tests only):
 //! `cargo run --release -p fea_offline --example soil_case -- <spindle-lateral-soil|traction-soil|steering-soil|load-sinkage> <load N> [tire.toml] [soil]`
 //! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log,
-//! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model.
+//! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model, `SOIL_FIDELITY=full`
+//! the Full meshes and tolerances instead of Quick.
 
 use fea_offline::soil::{self, SoilModel};
 use fea_offline::tire::*;
@@ -14,13 +15,18 @@ fn main() {
     let tire_file = a.get(3).cloned().unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml").into());
     let soil_name = a.get(4).cloned().unwrap_or_else(|| "dense_sand".into());
     let desc = TireDescription::from_file(std::path::Path::new(&tire_file)).expect("tire file");
+    let fidelity = match std::env::var("SOIL_FIDELITY").as_deref() {
+        Ok("full") => Fidelity::Full,
+        Ok("quick") | Err(_) => Fidelity::Quick,
+        Ok(other) => panic!("SOIL_FIDELITY: quick or full, not {other}"),
+    };
     let t0 = std::time::Instant::now();
-    let tire = FeTire::build(&desc, desc.inflation_pressure, Fidelity::Quick).expect("tire");
+    let tire = FeTire::build(&desc, desc.inflation_pressure, fidelity).expect("tire");
     eprintln!("tire built in {:.1} s", t0.elapsed().as_secs_f64());
     let s = soil::load(&soil_name).expect("soil");
     // `SOIL_MODEL=j2|drucker_prager` overrides the soil file's default model
     let model: SoilModel = std::env::var("SOIL_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("SOIL_MODEL: j2, drucker_prager or cam_clay")).unwrap_or(s.default_model);
-    let mut o = TestOptions::new(load, Fidelity::Quick);
+    let mut o = TestOptions::new(load, fidelity);
     o.verbose = true;
     let t1 = std::time::Instant::now();
     let r = match test {

@@ -77,3 +77,59 @@ fn verify_subset_prints_rows_and_succeeds() {
     assert!(s.contains("6 passed, 0 failed"), "{s}");
     assert!(s.lines().filter(|l| l.contains("pass")).count() >= 6);
 }
+
+/// A soil test through the CLI: the surface, its material and the test name are checked before
+/// any FE (one line, non-zero exit, naming the offending argument).
+#[test]
+fn soil_test_arguments_are_checked_before_any_fe() {
+    let tire = concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml");
+    for (args, wanted) in [
+        (vec!["drop", "--surface", "dense_sand"], "runs on --surface rigid_road"),
+        (vec!["plate"], "needs a soil --surface"),
+        (vec!["plate", "--surface", "mud"], "--surface mud"),
+        (vec!["plate", "--surface", "dense_sand", "--soil-model", "clay"], "--soil-model clay"),
+        (vec!["load-sinkage", "--soil-model", "j2"], "only with a soil --surface"),
+        (vec!["plate", "--surface", "loose_sand", "--soil-model", "cam_clay"], "[cam_clay]"),
+    ] {
+        let out = bin().arg("test").args(&args).args(["--tire", tire, "--quick"]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(wanted) && !err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+/// `test load-sinkage --surface dense_sand` runs the soil test, prints the thesis's dense-sand
+/// values beside the FE's, and writes the loaded state as VTK: the file has the mesh's nodes
+/// and the soil under the tire has yielded (plastic strain > 0 at 6 kN: the Drucker–Prager
+/// sand's surface under a 0.1 MPa patch is beyond its elastic range). ≈ 15 s.
+#[test]
+fn soil_load_sinkage_through_the_cli_writes_its_deformed_state() {
+    let tire = concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml");
+    let dir = std::env::temp_dir().join(format!("fea_cli_soil_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = bin()
+        .args(["test", "load-sinkage", "--surface", "dense_sand", "--quick", "--load", "6000", "--tire", tire, "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(s.contains("== load-sinkage on dense_sand at 6.000 kN"), "{s}");
+    // ksoil: FE, the thesis's published and the corrected dense-sand values (321.624 kN/m)
+    let row = s.lines().find(|l| l.trim_start().starts_with("ksoil ")).expect("ksoil row");
+    let cols: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!((cols[1], cols[3], cols[4]), ("kN/m", "321.62400", "321.62400"), "{row}");
+    let nodes: usize = s
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("mesh: quick (")?.split(' ').next()?.parse().ok())
+        .expect("mesh line");
+    let vtu = std::fs::read_to_string(dir.join("load_sinkage_loaded.vtu")).unwrap();
+    assert!(vtu.contains(&format!("NumberOfPoints=\"{nodes}\"")), "{nodes} nodes");
+    let ep = vtu.split("Name=\"eq_plastic_strain\"").nth(1).expect("plastic strain field");
+    let ep = &ep[ep.find('>').unwrap() + 1..ep.find("</DataArray>").unwrap()];
+    let max = ep.split_whitespace().map(|v| v.parse::<f64>().unwrap()).fold(0.0, f64::max);
+    assert!(max > 1e-4, "largest plastic strain {max}");
+    assert!(s.contains(&format!("vtk: {}", dir.join("load_sinkage_loaded.vtu").display())), "{s}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

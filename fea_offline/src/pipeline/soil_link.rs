@@ -3,8 +3,7 @@
 
 use crate::FeError;
 use crate::soil::{self, Soil, SoilModel};
-use crate::soil::plate::PlateOptions;
-use crate::tire::{FeTire, Fidelity, TestOptions, VirtualTestResult};
+use crate::tire::{FeTire, TestOptions, VirtualTestResult};
 use std::sync::Arc;
 
 /// A test the pipeline runs.
@@ -23,21 +22,15 @@ pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'st
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
-    let a = s.clone();
-    let b = s;
+    let job = |name: &'static str| -> (&'static str, JobFn) {
+        let s = s.clone();
+        // ktot,soil in the table is recomputed from the FE tire's own kbz and kvr; the test's
+        // own figure uses the corrected set's (it runs in parallel with them)
+        (name, Box::new(move |tire: &FeTire, o: &TestOptions| soil::run_test(name, tire, &s, model, o)) as JobFn)
+    };
     Ok(vec![
-        (
-            "load-sinkage",
-            Box::new(move |tire: &FeTire, o: &TestOptions| {
-                // ktot,soil in the table is recomputed from the FE tire's own kbz and kvr; the
-                // test's own figure uses the corrected set's (it runs in parallel with them)
-                soil::load_sinkage(tire, &a, model, o, soil::sinkage::TireVertical::corrected_set())
-            }) as JobFn,
-        ),
-        (
-            "spindle-lateral-soil",
-            Box::new(move |tire: &FeTire, o: &TestOptions| soil::spindle_lateral_soil(tire, &b, model, o)) as JobFn,
-        ),
+        job("load-sinkage"),
+        job("spindle-lateral-soil"),
         // traction and steering on soil (soil::traction_soil, soil::steering_soil) give no
         // usable values yet (both converge at Quick, 18.9 kN, but the wheel ploughs without a
         // steady state, SOIL.md): their keys come from the corrected set
@@ -52,29 +45,20 @@ pub fn survey_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'s
     let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
-    let (a, p) = (s.clone(), s);
-    Ok(vec![
+    // both are filed under the table's first load: the plate has no load, and the motion
+    // resistance runs at its fixed 6 kN (`resistance::MR_LOAD`)
+    let job = |name: &'static str| -> (&'static str, JobFn) {
+        let s = s.clone();
         (
-            "plate",
-            Box::new(move |_tire: &FeTire, o: &TestOptions| {
-                let base = match o.fidelity {
-                    Fidelity::Quick => PlateOptions::quick(),
-                    Fidelity::Full => PlateOptions::full(),
-                };
-                let mut r = soil::plate::plate_survey(&p, model, base, o.fidelity.name())?;
-                r.load = o.load;
-                Ok(r)
-            }) as JobFn,
-        ),
-        (
-            "motion-resistance",
+            name,
             Box::new(move |tire: &FeTire, o: &TestOptions| {
-                let mut r = soil::motion_resistance(tire, &a, model, o)?;
+                let mut r = soil::run_test(name, tire, &s, model, o)?;
                 r.load = o.load;
                 Ok(r)
             }) as JobFn,
-        ),
-    ])
+        )
+    };
+    Ok(vec![job("plate"), job("motion-resistance")])
 }
 
 #[cfg(test)]

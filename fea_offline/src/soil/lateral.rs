@@ -160,6 +160,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     let kl_tot = force / y_ss;
     let static_s = t0.elapsed().as_secs_f64();
     progress(opts, TEST, &format!("static: y_ss {:.3} mm, kl_tot_soil {:.0} N/m, soil Fy {:.0} N ({static_s:.1} s)", y_ss * 1e3, kl_tot, lat.force[1]));
+    let mut vtk_files: Vec<std::path::PathBuf> = crate::tire::common::vtk(opts, &r.sim, "spindle_lateral_soil_static")?.into_iter().collect();
     // release: the lateral spring removed, free vibration
     r.sim.model.springs[ts].stiffness[1] = 0.0;
     let f_est = (kl_tot / mtot).sqrt() / (2.0 * PI);
@@ -192,6 +193,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         .len();
     let t_sim = r.sim.state.time - t_rel;
     progress(opts, TEST, &format!("released: {n_steps} steps, {:.3} s simulated ({:.1} s)", t_sim, t0.elapsed().as_secs_f64()));
+    vtk_files.extend(crate::tire::common::vtk(opts, &r.sim, "spindle_lateral_soil_end")?);
     // `ended`: the release ended at the second trough (else the whole window was simulated)
     let (fv, y_eq, eq_how, ended) = match release_response(&td, &yd, t_rel) {
         Some((fv, e)) => (fv, e, "three consecutive extrema (geometric decay)", "ended at the second trough, "),
@@ -245,6 +247,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         y_eq * 1e3
     ));
     res.notes.push(super::sinkage::block_note(soil, model, "full model", &spec.block, &stats));
+    res.vtk = vtk_files;
     res.wall_time_s = stats.wall_time_s;
     Ok(res)
 }

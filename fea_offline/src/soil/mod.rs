@@ -36,3 +36,31 @@ pub use resistance::motion_resistance;
 pub use sinkage::load_sinkage;
 pub use traction::{steering_soil, traction_soil};
 pub use result::{RunStats, VirtualTestResult};
+
+/// The soil tests by name, as `fea_offline test --surface SOIL` and `regenerate` call them.
+pub const TESTS: [&str; 6] = ["plate", "load-sinkage", "spindle-lateral-soil", "traction-soil", "steering-soil", "motion-resistance"];
+
+/// Runs one soil test by name ([`TESTS`]) on `soil` with `model`. The load–sinkage test's
+/// `ktot_soil` combines ksoil with the corrected set's kbz and kvr
+/// ([`sinkage::TireVertical::corrected_set`]; `regenerate` recomputes it from the FE tire's
+/// own); the plate needs no tire and runs the survey's 15 cm plate
+/// ([`plate::plate_survey`]); the motion resistance runs at its own 1.5 bar and 6 kN.
+pub fn run_test(name: &str, tire: &crate::tire::FeTire, soil: &Soil, model: SoilModel, opts: &crate::tire::TestOptions) -> crate::error::Result<VirtualTestResult> {
+    use crate::tire::Fidelity;
+    match name {
+        "plate" => {
+            let base = match opts.fidelity {
+                Fidelity::Quick => plate::PlateOptions::quick(),
+                Fidelity::Full => plate::PlateOptions::full(),
+            };
+            let base = plate::PlateOptions { out_dir: opts.out_dir.clone(), ..base };
+            plate::plate_survey(soil, model, base, opts.fidelity.name())
+        }
+        "load-sinkage" => load_sinkage(tire, soil, model, opts, sinkage::TireVertical::corrected_set()),
+        "spindle-lateral-soil" => spindle_lateral_soil(tire, soil, model, opts),
+        "traction-soil" => traction_soil(tire, soil, model, opts),
+        "steering-soil" => steering_soil(tire, soil, model, opts),
+        "motion-resistance" => motion_resistance(tire, soil, model, opts),
+        _ => Err(crate::error::FeError::InvalidModel(format!("unknown soil test `{name}` (known: {}, all)", TESTS.join(", ")))),
+    }
+}

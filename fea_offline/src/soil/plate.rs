@@ -131,6 +131,8 @@ pub struct PlateOptions {
     pub tolerance: f64,
     /// The soil outside the plate has its own node at the plate's edge (see `split_edge_node`).
     pub split_edge: bool,
+    /// Where each plate's final deformed state goes (`plate_b<radius mm>_end.vtu`), if set.
+    pub out_dir: Option<std::path::PathBuf>,
 }
 
 impl PlateOptions {
@@ -150,6 +152,7 @@ impl PlateOptions {
             material: None,
             tolerance: PLATE_TOLERANCE,
             split_edge: true,
+            out_dir: None,
         }
     }
 
@@ -174,6 +177,8 @@ pub struct PlateCurve {
     /// `(z [m], p [Pa])`, starting at (0, 0).
     pub points: Vec<(f64, f64)>,
     pub stats: RunStats,
+    /// The final deformed state (`PlateOptions::out_dir`).
+    pub vtk: Option<std::path::PathBuf>,
 }
 
 impl PlateCurve {
@@ -375,12 +380,22 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
         )),
         Err(e) => return Err(e),
     };
+    let vtk = match &o.out_dir {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| crate::error::FeError::Io { path: dir.display().to_string(), source: e })?;
+            let p = dir.join(format!("plate_b{:.0}mm_end.vtu", b * 1e3));
+            crate::output::write_vtu(&p, &sim, &[])?;
+            Some(p)
+        }
+        None => None,
+    };
     let stats = RunStats::from_sim(&sim, t0.elapsed().as_secs_f64());
     Ok(PlateCurve {
         radius: b,
         stopped,
         points,
         stats,
+        vtk,
     })
 }
 
@@ -456,6 +471,7 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
     for c in &curves {
         stats.add(&c.stats);
         r.notes.extend(c.stopped.clone());
+        r.vtk.extend(c.vtk.clone());
         r.curves.push(curve(
             &format!("plate b = {:.3} m, FE {}", c.radius, model.name()),
             "sinkage_m",

@@ -63,7 +63,8 @@ pub fn motion_resistance(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &Te
     } else {
         FeTire::build(&tire.desc, MR_PRESSURE, opts.fidelity).map_err(|e| stage_error(TEST, "tire at 1.5 bar", e))?
     };
-    let sk_opts = TestOptions { load: MR_LOAD, out_dir: None, ..opts.clone() };
+    // its deformed states in a directory of their own (the table's load–sinkage test writes the same names)
+    let sk_opts = TestOptions { load: MR_LOAD, out_dir: opts.out_dir.as_ref().map(|d| d.join("motion_resistance")), ..opts.clone() };
     let sk = load_sinkage(&t15, soil, model, &sk_opts, TireVertical::corrected_set()).map_err(|e| stage_error(TEST, "sinkage at 6 kN", e))?;
     let z0 = sk
         .info_value("sinkage_at_load_m")
@@ -89,6 +90,7 @@ pub fn motion_resistance(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &Te
     let rc = b * work;
     let coeff = rc / MR_LOAD;
     let mut r = new_result(TEST, &soil.name, MR_LOAD);
+    r.vtk = sk.vtk.clone();
     r.values.push(("motion_resistance".into(), rc));
     r.values.push(("motion_resistance_coefficient".into(), coeff));
     r.info.push(("sinkage_z0_m".into(), z0));

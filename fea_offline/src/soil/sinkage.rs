@@ -212,6 +212,7 @@ pub fn load_sinkage(
     let applied = weight + Z_STIFFNESS * (top.q[2] - z_now) + top.hub_spring;
     progress(opts, TEST, &format!("loaded to {:.0} N: sinkage {:.1} mm", top.force[2], top.sinkage * 1e3));
     let rut_at_max = info.rut_profile(&r.sim);
+    let mut vtk_files: Vec<std::path::PathBuf> = crate::tire::common::vtk(opts, &r.sim, "load_sinkage_loaded")?.into_iter().collect();
     let mut down: Vec<rig::Sample> = Vec::new();
     let n_down = match opts.fidelity {
         Fidelity::Quick => 0,
@@ -229,6 +230,9 @@ pub fn load_sinkage(
         .map_err(|e| stage_error(TEST, "unloading", e))?;
     }
     let rut_after = info.rut_profile(&r.sim);
+    if n_down > 0 {
+        vtk_files.extend(crate::tire::common::vtk(opts, &r.sim, "load_sinkage_unloaded")?);
+    }
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     // load (soil reaction above the tire's weight) vs sinkage and vs hub travel
     let w0 = s0.force[2];
@@ -307,6 +311,7 @@ pub fn load_sinkage(
     if let Some(m) = &stopped {
         res.notes.push(m.clone());
     }
+    res.vtk = vtk_files;
     res.wall_time_s = stats.wall_time_s;
     Ok(res)
 }

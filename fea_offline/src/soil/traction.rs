@@ -99,6 +99,8 @@ pub struct Roll {
     /// (travel m, Fx, Fy, Fz, Mz, θ) per increment.
     pub history: Vec<[f64; 6]>,
     pub stats: RunStats,
+    /// The deformed state at the end of the roll (`TestOptions::out_dir`).
+    pub vtk: Option<std::path::PathBuf>,
 }
 
 /// How a rolling case is set up.
@@ -586,6 +588,9 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
     let tail_s = &samples[from..];
     let half_length = tail_s.iter().map(|s| 0.5 * (s.x_front - s.x_rear)).sum::<f64>() / tail_s.len() as f64;
     let sinkage = tail_s.iter().map(|s| s.sinkage).sum::<f64>() / tail_s.len() as f64;
+    // e.g. `traction_soil_alpha0deg_torque1033Nm_end` (the test's name before the case's)
+    let prefix = test.split(',').next().unwrap_or(test).replace('-', "_");
+    let vtk = crate::tire::common::vtk(opts, &r.sim, &format!("{prefix}_alpha{:.0}deg_torque{torque:.0}Nm_end", p.alpha.to_degrees()))?;
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     Ok(Roll {
         fx: mean(&col(1)),
@@ -598,6 +603,7 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
         fz_range: hist.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, h| (a.0.min(h[3] - w0), a.1.max(h[3] - w0))),
         history: hist,
         stats,
+        vtk,
     })
 }
 
@@ -737,6 +743,7 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     for (i, r) in rolls.iter().enumerate() {
         roll_curves(&mut res, &format!("case {i}"), r);
         stats.add(&r.stats);
+        res.vtk.extend(r.vtk.clone());
     }
     res.mesh = stats.mesh(opts.fidelity.name());
     res.solver = solver_text(opts);
@@ -765,6 +772,7 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         let r = roll_case(tire, soil, model, opts, &case, &format!("{TEST}, α {deg}°"))?;
         progress(opts, TEST, &format!("α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N ({:.1} s)", r.fy, r.mz, r.fx, r.fz, r.stats.wall_time_s));
         stats.add(&r.stats);
+        res.vtk.extend(r.vtk.clone());
         let pts: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[2])).collect();
         res.curves.push(curve(&format!("steering on soil α {deg}°: Fy vs travel"), "travel_m", "fy_N", &pts));
         rows.push((deg, r));

@@ -46,11 +46,13 @@ pub fn run_test(name: &str, tire: &FeTire, opts: &TestOptions) -> Result<Virtual
 
 #[derive(clap::Subcommand)]
 pub enum TireCmd {
-    /// Runs a virtual test of the FE tire on a rigid surface (or `all`) and prints the identified
-    /// values next to the thesis's published and corrected values.
+    /// Runs a virtual test of the FE tire on the rigid road or a soil (or `all` of a surface's)
+    /// and prints the identified values next to the thesis's published and corrected values.
     Test {
-        /// masses, load-deflection, footprint, tread-only, tread-drop, drop, rotation, lateral,
-        /// tilt, spindle-lateral, drum-slip, steering, modes, or all.
+        /// On rigid_road: masses, load-deflection, footprint, tread-only, tread-drop, drop,
+        /// rotation, lateral, tilt, spindle-lateral, drum-slip, steering, modes. On a soil:
+        /// plate, load-sinkage, spindle-lateral-soil, traction-soil, steering-soil,
+        /// motion-resistance. Or all.
         name: String,
         /// Tire description file (fea_offline/tires/*.toml).
         #[arg(long)]
@@ -61,6 +63,13 @@ pub enum TireCmd {
         /// Static load, N.
         #[arg(long, default_value_t = 18_911.0)]
         load: f64,
+        /// rigid_road, or a soil file's name (fea_offline/soils/: dense_sand, loose_sand,
+        /// silty_sand, sand_and_gravel).
+        #[arg(long, default_value = "rigid_road")]
+        surface: String,
+        /// Soil material on a soil: j2, drucker_prager or cam_clay (default: the soil file's).
+        #[arg(long)]
+        soil_model: Option<String>,
         /// Inflation pressure, Pa (default: the tire file's).
         #[arg(long)]
         pressure: Option<f64>,
@@ -108,9 +117,10 @@ fn fmt_row(key: &str, v: f64, published: Option<f64>, corrected: Option<f64>) ->
     format!("  {key:<10} {unit:<11} {:>12.5} {} {} {dev}", v / f, show(published), show(corrected))
 }
 
-/// The published / corrected value of a key on the rigid road.
-fn reference(set: &Option<ParamSet>, key: &str) -> Option<f64> {
-    set.as_ref().and_then(|s| ring_model::fit::get_param(s, "rigid_road", key))
+/// The published / corrected value of a key on `surface` (the thesis's sets have the rigid
+/// road and dense sand).
+fn reference(set: &Option<ParamSet>, surface: &str, key: &str) -> Option<f64> {
+    set.as_ref().and_then(|s| ring_model::fit::get_param(s, surface, key))
 }
 
 fn write_outputs(dir: &Path, r: &VirtualTestResult) -> Result<(), FeError> {
@@ -127,10 +137,12 @@ fn write_outputs(dir: &Path, r: &VirtualTestResult) -> Result<(), FeError> {
 }
 
 fn print_result(r: &VirtualTestResult, published: &Option<ParamSet>, corrected: &Option<ParamSet>) {
-    println!("== {} on {} at {:.3} kN ({:.1} s)", r.test, r.surface, r.load / 1e3, r.wall_time_s);
+    // the plate test has no tire load
+    let at = if r.load > 0.0 { format!(" at {:.3} kN", r.load / 1e3) } else { String::new() };
+    println!("== {} on {}{at} ({:.1} s)", r.test, r.surface, r.wall_time_s);
     println!("  {:<10} {:<11} {:>12} {:>12} {:>12}   FE/corrected", "key", "unit", "FE", "published", "corrected");
     for (k, v) in &r.values {
-        println!("{}", fmt_row(k, *v, reference(published, k), reference(corrected, k)));
+        println!("{}", fmt_row(k, *v, reference(published, &r.surface, k), reference(corrected, &r.surface, k)));
     }
     for (k, v) in &r.info {
         println!("  {k:<40} {v:>14.6e}");
@@ -148,20 +160,49 @@ fn print_result(r: &VirtualTestResult, published: &Option<ParamSet>, corrected: 
 /// Runs a tire subcommand.
 pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match cmd {
-        TireCmd::Test { name, tire, quick, load, pressure, out, verbose } => {
+        TireCmd::Test { name, tire, quick, load, surface, soil_model, pressure, out, verbose } => {
             if !(load.is_finite() && load > 0.0) {
                 return Err(format!("--load {load}: must be a finite number > 0").into());
+            }
+            // the surface, its material and the test names are checked before the tire is built
+            let soil = if surface == "rigid_road" {
+                if let Some(m) = &soil_model {
+                    return Err(format!("--soil-model {m}: only with a soil --surface").into());
+                }
+                None
+            } else {
+                let s = crate::soil::load(&surface).map_err(|e| format!("--surface {surface}: {e}"))?;
+                let model = match &soil_model {
+                    None => s.default_model,
+                    Some(m) => crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use j2, drucker_prager or cam_clay"))?,
+                };
+                // the soil's material must build (cam_clay needs the file's [cam_clay] data)
+                s.material(model).map_err(|e| format!("--surface {surface} --soil-model {}: {e}", model.name()))?;
+                Some((s, model))
+            };
+            let known: &[&str] = if soil.is_some() { &crate::soil::TESTS } else { &TESTS };
+            let names: Vec<&str> = if name == "all" { known.to_vec() } else { vec![name.as_str()] };
+            if let Some(n) = names.iter().find(|n| !known.contains(n)) {
+                let other = if soil.is_some() { TESTS.contains(n).then_some("it runs on --surface rigid_road") } else { crate::soil::TESTS.contains(n).then_some("it needs a soil --surface, e.g. dense_sand") };
+                return Err(match other {
+                    Some(why) => format!("test {n} on {surface}: {why}"),
+                    None => format!("unknown test `{n}` on {surface} (known: {}, all)", known.join(", ")),
+                }
+                .into());
             }
             let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
             let desc = TireDescription::from_file(&tire)?;
             let tire = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
             let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
             let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
-            let names: Vec<&str> = if name == "all" { TESTS.to_vec() } else { vec![name.as_str()] };
             let mut opts = TestOptions { load, fidelity: fid, out_dir: out.clone(), dt: None, verbose, kl: None };
             let mut failed = Vec::new();
             for n in names {
-                match run_test(n, &tire, &opts) {
+                let run = match &soil {
+                    None => run_test(n, &tire, &opts),
+                    Some((s, model)) => crate::soil::run_test(n, &tire, s, *model, &opts),
+                };
+                match run {
                     Ok(r) => {
                         if let Some(kl) = r.value("kl") {
                             opts.kl = Some(kl);
