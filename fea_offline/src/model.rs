@@ -256,6 +256,45 @@ pub struct Model {
     pub contacts: Vec<Contact>,
     /// Mass-proportional (Rayleigh α) damping [1/s]: `C += α M`.
     pub alpha_damping: f64,
+    /// Stress states the plastic solids start from (a soil's geostatic state).
+    pub initial_stress: Vec<InitialStress>,
+}
+
+/// A geostatic initial stress in a block of a plastic solid (J2, Drucker–Prager, Cam-clay):
+/// at depth `d = surface − x_vertical` of an element's centroid (reference configuration),
+/// `σ_v = −γ d` on the vertical and `σ_h = K₀ σ_v` on the two other axes, no shear; with
+/// gravity `γ = ρ g` on the block from the start (amplitude 1) it is in equilibrium with the
+/// block's weight on a level, laterally confined layer, so nothing moves.
+///
+/// Stored as the elastic strain it needs: the history's plastic strain starts at
+/// `εᵖ₀ = −ℂ⁻¹ : σ₀` (`ℂ` the material's small-strain isotropic elasticity), so that the
+/// undeformed state (ε = 0) carries `σ₀`; the accumulated plastic strain starts at 0.
+/// **Why:** gravity applied to an elastic soil gives `K₀ = ν/(1 − ν)` (1/3 for the thesis's
+/// soils, ν = 0.25), close to the active limit of a frictional soil (`K_a` = 0.35 at
+/// φ = 29°): the whole block then sits near yield and any load makes it flow far from the
+/// load. A soil at rest has Jaky's `K₀ = 1 − sin φ` (geotechnical practice: Abaqus
+/// `*GEOSTATIC`, Plaxis's K₀ procedure).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialStress {
+    pub block: String,
+    /// Index of the vertical axis (3D: 2, axisymmetric: 1).
+    pub vertical: usize,
+    /// The free surface's vertical coordinate, m.
+    pub surface: f64,
+    /// Unit weight γ = ρ g, N/m³.
+    pub unit_weight: f64,
+    /// Horizontal over vertical stress.
+    pub k0: f64,
+}
+
+impl InitialStress {
+    /// The stress at a point of vertical coordinate `x_vertical` (compression negative).
+    pub fn stress(&self, x_vertical: f64) -> [f64; 3] {
+        let sv = -self.unit_weight * (self.surface - x_vertical).max(0.0);
+        let mut s = [self.k0 * sv; 3];
+        s[self.vertical] = sv;
+        s
+    }
 }
 
 impl Model {
@@ -272,6 +311,7 @@ impl Model {
             point_masses: Vec::new(),
             contacts: Vec::new(),
             alpha_damping: 0.0,
+            initial_stress: Vec::new(),
         }
     }
 

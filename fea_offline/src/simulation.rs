@@ -401,6 +401,31 @@ impl Simulation {
             let ne = b.len();
             let _ = bi;
             let unsym = matches!(&model.sections[si].kind, SectionKind::Solid { material, .. } if !material.symmetric_tangent());
+            let mut hist = vec![[0.0; N_HIST]; ne * ngp];
+            for is in model.initial_stress.iter().filter(|i| i.block == b.name) {
+                let material = match &model.sections[si].kind {
+                    SectionKind::Solid { material, .. } if material.has_history() => material,
+                    _ => {
+                        return Err(FeError::InvalidModel(format!(
+                            "initial stress on block `{}`: needs a plastic solid (its history carries the initial elastic strain)",
+                            b.name
+                        )))
+                    }
+                };
+                let (g, k) = material.small_strain_moduli();
+                for e in 0..ne {
+                    let el = b.element(e);
+                    let xv = el.iter().map(|&n| model.mesh.nodes[n][is.vertical]).sum::<f64>() / el.len() as f64;
+                    let sig = is.stress(xv);
+                    let mean = (sig[0] + sig[1] + sig[2]) / 3.0;
+                    // εᵖ₀ = −ℂ⁻¹σ₀ = −(dev σ₀ / 2G + tr σ₀ / 9K · I); principal axes = x, y, z
+                    for h in &mut hist[e * ngp..(e + 1) * ngp] {
+                        for c in 0..3 {
+                            h[c] = -((sig[c] - mean) / (2.0 * g) + mean / (3.0 * k));
+                        }
+                    }
+                }
+            }
             blocks.push(BlockData {
                 section: si,
                 nd,
@@ -412,8 +437,8 @@ impl Simulation {
                 unsym,
                 kdv: vec![0.0; ne],
                 me: Vec::new(),
-                hist: vec![[0.0; N_HIST]; ne * ngp],
-                hist_trial: vec![[0.0; N_HIST]; ne * ngp],
+                hist_trial: hist.clone(),
+                hist,
             });
         }
         let nb = model.rigid_bodies.len();

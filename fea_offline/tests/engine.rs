@@ -621,3 +621,62 @@ fn a_transient_ended_early_continues_as_an_uninterrupted_one() {
         assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
     }
 }
+
+/// A level Drucker–Prager soil column (rollers on the sides, fixed base, graded layers) that
+/// starts from the geostatic stress with Jaky's K₀ = 1 − sin φ and carries its weight from
+/// the start: nothing moves (|u| < 1e-6 of the elastic settlement ρ g H²/(2M) of the same
+/// column started stress-free, which the second run reproduces within 1 %: the 1-D solution
+/// of a confined column under its weight), and every element keeps σ_h/σ_v = K₀ and
+/// σ_v = −ρ g d at its centroid's depth.
+#[test]
+fn geostatic_soil_carries_its_weight_without_moving() {
+    use fea_offline::material::{DpMatch, DruckerPrager, StrainMeasure};
+    use fea_offline::model::InitialStress;
+    let (rho, g, e, nu, phi) = (1600.0, 9.81, 22e6, 0.25, 29f64.to_radians());
+    let mat = SolidMaterial::DruckerPrager(DruckerPrager {
+        young: e,
+        poisson: nu,
+        cohesion: 1.72e3,
+        friction_angle: phi,
+        dilatancy_angle: phi,
+        matching: DpMatch::PlaneStrain,
+        density: rho,
+        strain: StrainMeasure::Logarithmic,
+    });
+    let k0 = 1.0 - phi.sin();
+    let depth = 0.7;
+    let zs = [-0.7, -0.45, -0.28, -0.16, -0.08, -0.04, 0.0];
+    let column = |geostatic: bool| {
+        let l = linspace(0.0, 0.2, 3);
+        let mut model = Model::new(Mesh::hex_grid(&l, &l, &zs, "soil"));
+        model.add_section(Section::solid("soil", mat.clone()));
+        model.fix("zmin", &[0, 1, 2]).unwrap();
+        for (set, c) in [("xmin", 0), ("xmax", 0), ("ymin", 1), ("ymax", 1)] {
+            model.fix(set, &[c]).unwrap();
+        }
+        let amplitude = if geostatic { Amplitude::Constant } else { Amplitude::ramp() };
+        model.loads.push(Load::Gravity { acceleration: [0.0, 0.0, -g], amplitude });
+        if geostatic {
+            model.initial_stress.push(InitialStress { block: "soil".into(), vertical: 2, surface: 0.0, unit_weight: rho * g, k0 });
+        }
+        let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+        sim.solve_static(&StaticStep::increments(1.0, 2), |_| Ok(())).unwrap();
+        sim
+    };
+    let m_oed = e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    let settlement = rho * g * depth * depth / (2.0 * m_oed);
+    let top = |s: &Simulation| s.state.u.chunks(3).map(|u| u[2]).fold(0.0, f64::min);
+    let free = column(false);
+    assert!((-top(&free) / settlement - 1.0).abs() < 0.01, "stress-free column settles {:.4e} m, 1-D {settlement:.4e} m", -top(&free));
+    let sim = column(true);
+    let umax = sim.state.u.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    assert!(umax < 1e-6 * settlement, "the geostatic column moved {umax:.3e} m");
+    let mesh = &sim.model.mesh;
+    let b = &mesh.blocks[0];
+    for (el, (s, _)) in sim.element_stress(0).iter().enumerate() {
+        let zc = b.element(el).iter().map(|&n| mesh.nodes[n][2]).sum::<f64>() / 8.0;
+        let sv = -rho * g * -zc;
+        assert!((s[2] - sv).abs() < 1e-9 * rho * g * depth, "element {el}: σ_v {} vs {sv}", s[2]);
+        assert!((s[0] - k0 * sv).abs() < 1e-9 * rho * g * depth && (s[1] - k0 * sv).abs() < 1e-9 * rho * g * depth, "element {el}: σ_h {} {} vs {}", s[0], s[1], k0 * sv);
+    }
+}

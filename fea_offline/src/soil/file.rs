@@ -185,6 +185,23 @@ fn lower_keys(v: toml::Value) -> toml::Value {
 }
 
 impl Soil {
+    /// Coefficient of earth pressure at rest, `K₀ = 1 − sin φ` (Jaky 1944) with the soil's
+    /// friction angle: the horizontal over vertical stress of the level soil at rest that
+    /// the tests start from ([`crate::model::InitialStress`]).
+    pub fn k0(&self) -> f64 {
+        1.0 - self.friction_angle.sin()
+    }
+
+    /// The geostatic initial stress of a soil block whose free surface is at `surface` along
+    /// axis `vertical`, or `None` where the soil starts stress-free and settles elastically
+    /// under its weight (`SOIL_K0=elastic`, diagnosis only).
+    pub fn initial_stress(&self, block: &str, vertical: usize, surface: f64) -> Option<crate::model::InitialStress> {
+        if std::env::var("SOIL_K0").is_ok_and(|v| v == "elastic") {
+            return None;
+        }
+        Some(crate::model::InitialStress { block: block.into(), vertical, surface, unit_weight: self.density * ring_model::params::GRAVITY, k0: self.k0() })
+    }
+
     /// Reads and validates a soil file.
     pub fn from_file(path: &Path) -> Result<Self> {
         let file = path.display().to_string();

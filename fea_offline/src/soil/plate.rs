@@ -294,7 +294,10 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
     m.fix("rmin", &[0])?;
     m.fix("rmax", &[0])?;
     m.fix("zmin", &[0, 1])?;
-    let settle = if o.gravity {
+    // the soil starts at rest under its weight (geostatic stress, gravity on from the start:
+    // nothing settles) or stress-free, settling elastically under gravity ramped over t 0 → 1
+    let geostatic = if o.gravity && o.material.is_none() { soil.initial_stress("soil", 1, 0.0) } else { None };
+    let settle = if o.gravity && geostatic.is_none() {
         mat.density() * G * hh * hh / (2.0 * m_oed)
     } else {
         0.0
@@ -302,9 +305,10 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
     if o.gravity {
         m.loads.push(Load::Gravity {
             acceleration: [0.0, -G, 0.0],
-            amplitude: Amplitude::ramp(),
+            amplitude: if geostatic.is_some() { Amplitude::Constant } else { Amplitude::ramp() },
         });
     }
+    m.initial_stress.extend(geostatic);
     let zmax = o.max_sinkage;
     m.dirichlet.push(Dirichlet {
         nodes: plate.clone(),

@@ -279,7 +279,16 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     m.add_section(Section::solid("soil", soil.material(model)?));
     support(&mut m, half)?;
     let grav = Amplitude::Ramp { t0: 0.0, t1: 1.0 };
-    push_gravity(&mut m, "soil", soil.density, G, grav.clone())?;
+    // the soil starts at rest under its weight (geostatic stress, gravity on from the start)
+    // or stress-free, settling under gravity ramped with the tire's
+    let soil_grav = match soil.initial_stress("soil", 2, top_z) {
+        Some(is) => {
+            m.initial_stress.push(is);
+            Amplitude::Constant
+        }
+        None => grav.clone(),
+    };
+    push_gravity(&mut m, "soil", soil.density, G, soil_grav)?;
     if spec.tire_gravity {
         // the tire's blocks only: nodal forces of its consistent masses through Load::Gravity
         // would also load the soil, so the tire's weight goes on as nodal forces too
