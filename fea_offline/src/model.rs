@@ -273,7 +273,8 @@ pub struct Model {
 /// soils, ν = 0.25), close to the active limit of a frictional soil (`K_a` = 0.35 at
 /// φ = 29°): the whole block then sits near yield and any load makes it flow far from the
 /// load. A soil at rest has Jaky's `K₀ = 1 − sin φ` (geotechnical practice: Abaqus
-/// `*GEOSTATIC`, Plaxis's K₀ procedure).
+/// `*GEOSTATIC`, Plaxis's K₀ procedure). The soil tests keep the stress-free start by default
+/// (`soil::Soil::initial_stress`: tested, not adopted; SOIL.md).
 #[derive(Clone, Debug, PartialEq)]
 pub struct InitialStress {
     pub block: String,

@@ -186,17 +186,19 @@ fn lower_keys(v: toml::Value) -> toml::Value {
 
 impl Soil {
     /// Coefficient of earth pressure at rest, `K₀ = 1 − sin φ` (Jaky 1944) with the soil's
-    /// friction angle: the horizontal over vertical stress of the level soil at rest that
-    /// the tests start from ([`crate::model::InitialStress`]).
+    /// friction angle: the horizontal over vertical stress of a level soil at rest
+    /// ([`crate::model::InitialStress`]).
     pub fn k0(&self) -> f64 {
         1.0 - self.friction_angle.sin()
     }
 
-    /// The geostatic initial stress of a soil block whose free surface is at `surface` along
-    /// axis `vertical`, or `None` where the soil starts stress-free and settles elastically
-    /// under its weight (`SOIL_K0=elastic`, diagnosis only).
+    /// The geostatic initial stress (at rest, [`Self::k0`]) of a soil block whose free surface
+    /// is at `surface` along axis `vertical` when `SOIL_K0=jaky` (diagnosis only), else `None`:
+    /// the tests start stress-free and the soil settles elastically under its weight
+    /// (K₀ = ν/(1 − ν)). The at-rest start was tested and not adopted: no measured benefit,
+    /// and the loose-sand plate inverted an element at 57 mm (SOIL.md, "Common rig").
     pub fn initial_stress(&self, block: &str, vertical: usize, surface: f64) -> Option<crate::model::InitialStress> {
-        if std::env::var("SOIL_K0").is_ok_and(|v| v == "elastic") {
+        if !std::env::var("SOIL_K0").is_ok_and(|v| v == "jaky") {
             return None;
         }
         Some(crate::model::InitialStress { block: block.into(), vertical, surface, unit_weight: self.density * ring_model::params::GRAVITY, k0: self.k0() })

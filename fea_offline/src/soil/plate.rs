@@ -384,15 +384,7 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
         )),
         Err(e) => return Err(e),
     };
-    let vtk = match &o.out_dir {
-        Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|e| crate::error::FeError::Io { path: dir.display().to_string(), source: e })?;
-            let p = dir.join(format!("plate_b{:.0}mm_end.vtu", b * 1e3));
-            crate::output::write_vtu(&p, &sim, &[])?;
-            Some(p)
-        }
-        None => None,
-    };
+    let vtk = crate::tire::common::vtk_in(o.out_dir.as_deref(), &sim, &format!("plate_b{:.0}mm_end", b * 1e3))?;
     let stats = RunStats::from_sim(&sim, t0.elapsed().as_secs_f64());
     Ok(PlateCurve {
         radius: b,
@@ -498,7 +490,7 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
         &pts,
     ));
     // comparison at the Bekker sinkages of 0.1 … 0.4 MPa
-    let mut worst: f64 = 0.0;
+    let mut worst: Option<f64> = None;
     for p_mpa in [0.1, 0.2, 0.3, 0.4] {
         let p = p_mpa * 1e6;
         let z = reference.sinkage(b0, p);
@@ -506,7 +498,7 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
         match curves[0].pressure_at(z) {
             Some(pfe) => {
                 let e = pfe / p - 1.0;
-                worst = worst.max(e.abs());
+                worst = Some(worst.unwrap_or(0.0).max(e.abs()));
                 r.info.push((format!("plate_pressure_at_bekker_{p_mpa:.1}MPa_Pa"), pfe));
                 r.info.push((format!("plate_error_at_{p_mpa:.1}MPa"), e));
             }
@@ -516,11 +508,17 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
             )),
         }
     }
-    r.info.push(("plate_worst_error_0.1_0.4MPa".into(), worst));
+    // a curve that stops before the first of them compares nothing (not a 0 % error)
+    let compared = match worst {
+        Some(w) => {
+            r.info.push(("plate_worst_error_0.1_0.4MPa".into(), w));
+            format!("worst |p_FE/p_Bekker − 1| = {:.1} %", w * 100.0)
+        }
+        None => "none reached: no comparison".into(),
+    };
     r.notes.push(format!(
-        "comparison with Wong's {} Bekker curve (b = {b0} m) at the sinkages where it reaches 0.1, 0.2, 0.3, 0.4 MPa: worst |p_FE/p_Bekker − 1| = {:.1} %",
-        soil.bekker_reference.name(),
-        worst * 100.0
+        "comparison with Wong's {} Bekker curve (b = {b0} m) at the sinkages where it reaches 0.1, 0.2, 0.3, 0.4 MPa: {compared}",
+        soil.bekker_reference.name()
     ));
     if let Some(&(z1, p1)) = curves[0].points.get(1) {
         r.info.push(("plate_first_secant_Pa_per_m".into(), p1 / z1));

@@ -262,8 +262,11 @@ pub fn load_sinkage(
     res.info.push(("ktot_soil_direct_N_per_m".into(), ktot_direct));
     res.info.push(("max_sinkage_m".into(), zmax));
     res.info.push(("max_load_N".into(), fmax));
-    let last = down.last().cloned().unwrap_or_default();
-    res.info.push(("rut_depth_after_unloading_m".into(), last.sinkage));
+    if n_down > 0 {
+        // from the soil surface itself: unloaded, no tire node is in contact to measure it by
+        let rut = rut_after.iter().map(|p| -p.1).fold(0.0, f64::max);
+        res.info.push(("rut_depth_after_unloading_m".into(), rut));
+    }
     res.info.push(("tire_weight_N".into(), w0));
     res.info.push(("kbz_used_N_per_m".into(), vertical.kbz));
     res.info.push(("kvr_used_N_per_m".into(), vertical.kvr));

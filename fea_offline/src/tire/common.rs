@@ -27,7 +27,12 @@ pub(crate) fn stats(t3: &Tire3d, sim: &Simulation) -> MeshStats {
 
 /// Writes `sim`'s state to `<out_dir>/<name>.vtu` when an output directory is set.
 pub(crate) fn vtk(opts: &TestOptions, sim: &Simulation, name: &str) -> Result<Option<PathBuf>, FeError> {
-    let Some(dir) = &opts.out_dir else { return Ok(None) };
+    vtk_in(opts.out_dir.as_deref(), sim, name)
+}
+
+/// Writes `sim`'s state to `<dir>/<name>.vtu` when `dir` is set (the directory created).
+pub(crate) fn vtk_in(dir: Option<&std::path::Path>, sim: &Simulation, name: &str) -> Result<Option<PathBuf>, FeError> {
+    let Some(dir) = dir else { return Ok(None) };
     std::fs::create_dir_all(dir).map_err(|e| FeError::Io { path: dir.display().to_string(), source: e })?;
     let p = dir.join(format!("{name}.vtu"));
     crate::output::write_vtu(&p, sim, &[])?;
