@@ -55,6 +55,20 @@ pub const SUSPENSION: f64 = 1e5;
 pub const LOAD_TOL: f64 = 0.02;
 /// Fraction of the roll (at its end) over which the steady values are fitted.
 pub const STEADY_FRACTION: f64 = 0.4;
+/// Largest change of a roll's force over the steady window, relative to its mean there, for
+/// the roll to count as steady (the change is the least-squares trend times the window).
+pub const STEADY_TOLERANCE: f64 = 0.05;
+
+/// Change of `y` over the window `x` by its least-squares trend, relative to its mean:
+/// `slope · (x_last − x_first) / mean y` (`None` with fewer than two points or a zero mean),
+/// positive when |y| grows. A steady state has ≈ 0; a force growing linearly from 0.6 F to F
+/// over the window (either sign), 0.5.
+pub fn window_change(x: &[f64], y: &[f64]) -> Option<f64> {
+    let slope = identify::slope(x, y, f64::NEG_INFINITY, f64::INFINITY)?;
+    let mean = y.iter().sum::<f64>() / y.len() as f64;
+    let span = x.last()? - x.first()?;
+    (mean != 0.0).then(|| slope * span / mean)
+}
 
 /// Rolled travel and increments by fidelity: (travel m, increments).
 pub fn roll_plan(f: Fidelity) -> (f64, usize) {
@@ -101,6 +115,33 @@ pub struct Roll {
     pub stats: RunStats,
     /// The deformed state at the end of the roll (`TestOptions::out_dir`).
     pub vtk: Option<std::path::PathBuf>,
+    /// [`window_change`] of Fx and of Fy over the steady window (`None`: not measurable,
+    /// e.g. Fy ≡ 0 in the straight roll).
+    pub fx_change: Option<f64>,
+    pub fy_change: Option<f64>,
+}
+
+impl Roll {
+    /// A note when Fx (and, steering, Fy) still changes by more than [`STEADY_TOLERANCE`]
+    /// over the steady window: the values are then that window's means, not a steady state.
+    pub fn unsteady_note(&self, case: &str, lateral: bool) -> Option<String> {
+        let mut parts = Vec::new();
+        for (name, ch, on) in [("Fx", self.fx_change, true), ("Fy", self.fy_change, lateral)] {
+            if let (true, Some(c)) = (on, ch) {
+                if c.abs() > STEADY_TOLERANCE {
+                    parts.push(format!("{name} changes by {:+.0} % of its mean", 100.0 * c));
+                }
+            }
+        }
+        (!parts.is_empty()).then(|| {
+            format!(
+                "{case}: NOT STEADY over the last {:.0} % of the travel ({}; a steady state changes by < {:.0} %): the values are that window's means, not steady-state values",
+                STEADY_FRACTION * 100.0,
+                parts.join(", "),
+                STEADY_TOLERANCE * 100.0
+            )
+        })
+    }
 }
 
 /// How a rolling case is set up.
@@ -601,6 +642,8 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
         half_length,
         sinkage,
         fz_range: hist.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, h| (a.0.min(h[3] - w0), a.1.max(h[3] - w0))),
+        fx_change: window_change(&xs, &col(1)),
+        fy_change: window_change(&xs, &col(2)),
         history: hist,
         stats,
         vtk,
@@ -730,6 +773,10 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     res.info.push(("sinkage_rolling_m".into(), free.sinkage));
     res.info.push(("speed_m_per_s".into(), speed));
     for (i, (r, k)) in rolls.iter().zip(&kappa).enumerate() {
+        if let Some(c) = r.fx_change {
+            res.info.push((format!("case{i}_fx_change_over_window"), c));
+        }
+        res.notes.extend(r.unsteady_note(&format!("case {i} (torque {:.0} N m)", fr[i] * opts.load * tire.r0), false));
         res.info.push((format!("case{i}_torque_Nm"), fr[i] * opts.load * tire.r0));
         res.info.push((format!("case{i}_kappa"), *k));
         res.info.push((format!("case{i}_fx_N"), r.fx));
@@ -783,6 +830,12 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     res.values.push(("kf_soil".into(), kf));
     res.values.push(("km_soil".into(), km));
     for (deg, r) in &rows {
+        res.notes.extend(r.unsteady_note(&format!("α {deg}°"), *deg != 0.0));
+        for (name, c) in [("fx", r.fx_change), ("fy", r.fy_change)] {
+            if let Some(c) = c {
+                res.info.push((format!("{name}_change_over_window_at_{deg}deg"), c));
+            }
+        }
         res.info.push((format!("fy_at_{deg}deg_N"), r.fy));
         res.info.push((format!("mz_at_{deg}deg_Nm"), r.mz));
         res.info.push((format!("fz_at_{deg}deg_N"), r.fz));
@@ -806,4 +859,26 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     ));
     res.wall_time_s = t0.elapsed().as_secs_f64();
     Ok(res)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A constant force has no change over the window; one growing linearly from 0.6 F to F
+    /// changes by (F − 0.6 F) / 0.8 F = 50 % of its mean; too few points give none.
+    #[test]
+    fn window_change_of_steady_and_growing_forces() {
+        let x: Vec<f64> = (0..7).map(|i| 0.144 + 0.016 * i as f64).collect();
+        let steady = vec![-6500.0; 7];
+        assert!(window_change(&x, &steady).unwrap().abs() < 1e-12);
+        let growing: Vec<f64> = (0..7).map(|i| -6000.0 * (0.6 + 0.4 * i as f64 / 6.0)).collect();
+        let c = window_change(&x, &growing).unwrap();
+        assert!((c - 0.5).abs() < 1e-9, "{c}");
+        assert!(window_change(&x[..1], &growing[..1]).is_none());
+        let roll = Roll { fx_change: Some(c), fy_change: Some(0.01), ..Default::default() };
+        let note = roll.unsteady_note("free roll", true).unwrap();
+        assert!(note.contains("NOT STEADY") && note.contains("Fx changes by +50 %") && !note.contains("Fy"), "{note}");
+        assert!(Roll { fx_change: Some(0.02), ..Default::default() }.unsteady_note("x", false).is_none());
+    }
 }
