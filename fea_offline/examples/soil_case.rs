@@ -1,5 +1,6 @@
-//! One tire-on-soil test on a soil file (Quick fidelity unless `SOIL_FIDELITY=full`), for diagnosis (the `test` command
-//! of the CLI covers the rigid-road tests only):
+//! One tire-on-soil test on a soil file (Quick fidelity unless `SOIL_FIDELITY=full`), for
+//! diagnosis: always verbose (the rolls' per-increment diagnosis) and with the `SOIL_*` switches
+//! below (`fea_offline test NAME --surface SOIL` runs the same tests for users):
 //! `cargo run --release -p fea_offline --example soil_case -- <spindle-lateral-soil|traction-soil|steering-soil|load-sinkage> <load N> [tire.toml] [soil]`
 //! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log,
 //! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model, `SOIL_FIDELITY=full`
