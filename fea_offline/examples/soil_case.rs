@@ -1,7 +1,7 @@
 //! One tire-on-soil test on a soil file (Quick fidelity unless `SOIL_FIDELITY=full`), for
 //! diagnosis: always verbose (the rolls' per-increment diagnosis) and with the `SOIL_*` switches
 //! below (`fea_offline test NAME --surface SOIL` runs the same tests for users):
-//! `cargo run --release -p fea_offline --example soil_case -- <spindle-lateral-soil|traction-soil|steering-soil|load-sinkage> <load N> [tire.toml] [soil]`
+//! `cargo run --release -p fea_offline --example soil_case -- <test: soil::TESTS> <load N> [tire.toml] [soil]`
 //! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log,
 //! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model, `SOIL_FIDELITY=full`
 //! the Full meshes and tolerances instead of Quick.
@@ -30,13 +30,7 @@ fn main() {
     let mut o = TestOptions::new(load, fidelity);
     o.verbose = true;
     let t1 = std::time::Instant::now();
-    let r = match test {
-        "spindle-lateral-soil" => soil::spindle_lateral_soil(&tire, &s, model, &o),
-        "traction-soil" => soil::traction_soil(&tire, &s, model, &o),
-        "steering-soil" => soil::steering_soil(&tire, &s, model, &o),
-        "load-sinkage" => soil::load_sinkage(&tire, &s, model, &o, soil::sinkage::TireVertical::corrected_set()),
-        other => panic!("unknown test {other}"),
-    };
+    let r = soil::run_test(test, &tire, &s, model, &o);
     let wall = t1.elapsed().as_secs_f64();
     match r {
         Ok(r) => {
