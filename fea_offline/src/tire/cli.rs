@@ -111,7 +111,13 @@ pub enum TireCmd {
 
 fn fmt_row(key: &str, v: f64, published: Option<f64>, corrected: Option<f64>) -> String {
     let spec = ring_model::params::all_specs().find(|s| s.key == key);
-    let (unit, f) = spec.map(|s| display_unit(s.dim)).unwrap_or(("SI", 1.0));
+    // values that are not ring-model parameters: the motion resistance survey's
+    let fallback = match key {
+        "motion_resistance" => "N",
+        k if k.ends_with("_coefficient") => "-",
+        _ => "SI",
+    };
+    let (unit, f) = spec.map(|s| display_unit(s.dim)).unwrap_or((fallback, 1.0));
     let show = |x: Option<f64>| x.map(|x| format!("{:>12.5}", x / f)).unwrap_or_else(|| format!("{:>12}", "-"));
     let dev = corrected.map(|c| format!("{:>+8.1} %", 100.0 * (v / c - 1.0))).unwrap_or_default();
     format!("  {key:<10} {unit:<11} {:>12.5} {} {} {dev}", v / f, show(published), show(corrected))
