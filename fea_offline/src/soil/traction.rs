@@ -629,9 +629,10 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
     let tail_s = &samples[from..];
     let half_length = tail_s.iter().map(|s| 0.5 * (s.x_front - s.x_rear)).sum::<f64>() / tail_s.len() as f64;
     let sinkage = tail_s.iter().map(|s| s.sinkage).sum::<f64>() / tail_s.len() as f64;
-    // e.g. `traction_soil_alpha0deg_torque1033Nm_end` (the test's name before the case's)
-    let prefix = test.split(',').next().unwrap_or(test).replace('-', "_");
-    let vtk = crate::tire::common::vtk(opts, &r.sim, &format!("{prefix}_alpha{:.0}deg_torque{torque:.0}Nm_end", p.alpha.to_degrees()))?;
+    // named by the rig (traction's half model, steering's full one) and the case, e.g.
+    // `roll_half_alpha0deg_torque1033Nm_end`
+    let model = if r.info.half { "half" } else { "full" };
+    let vtk = crate::tire::common::vtk(opts, &r.sim, &format!("roll_{model}_alpha{:.0}deg_torque{torque:.0}Nm_end", p.alpha.to_degrees()))?;
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     Ok(Roll {
         fx: mean(&col(1)),
