@@ -1276,6 +1276,7 @@ pub(crate) mod tests {
             cohesion: 2e3,
             friction_angle: 30f64.to_radians(),
             dilatancy_angle: 0.0,
+            dilation_limit: f64::INFINITY,
             matching: DpMatch::PlaneStrain,
             density: 1.0,
             strain: StrainMeasure::Logarithmic,

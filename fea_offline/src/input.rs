@@ -247,6 +247,7 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
                     cohesion,
                     friction_angle: friction_angle_deg.to_radians(),
                     dilatancy_angle: dilatancy_angle_deg.unwrap_or(friction_angle_deg).to_radians(),
+                    dilation_limit: f64::INFINITY,
                     matching,
                     density,
                     strain,

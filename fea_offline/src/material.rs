@@ -220,6 +220,14 @@ pub enum DpMatch {
 /// returns the symmetric part `½(ℂ + ℂᵀ)` (the residual stays exact: Newton converges to
 /// the same solution, linearly instead of quadratically while the cone is active).
 ///
+/// **Dilatancy cut-off** (Plaxis's, after the critical state: a sheared sand loosens until it
+/// reaches its critical void ratio, then deforms at constant volume): while `εᵖᵥ < εᵖᵥ,max`
+/// ([`DruckerPrager::dilation_limit`]) the potential's slope is `η̄(ψ)`, beyond it `η̄ = 0`.
+/// The increment that reaches the limit takes the slope that ends exactly on it,
+/// `η̄ = r G / (Φ_trial − r K η)` with the room `r = εᵖᵥ,max − εᵖᵥ,old` (from
+/// `Δεᵖᵥ = η̄ Δγ = r`), and the fixed-`η̄` tangent above (consistent everywhere but on that
+/// one increment). With a cut-off the tangent is non-symmetric even at ψ = φ.
+///
 /// **Why a dilatancy angle**: the associative cone dilates at ψ = φ; sands dilate far less
 /// (Bolton 1986: ψ ≈ 1.25 (φ − φ_cv), zero at the critical-state angle; Vermeer & de Borst
 /// 1984: ψ < φ − 20° for sands and soils). Under a rolling tire the associative soil heaved
@@ -234,6 +242,10 @@ pub struct DruckerPrager {
     pub friction_angle: f64,
     /// Dilatancy angle ψ [rad], `0 ≤ ψ ≤ φ` (`ψ = φ`: associative flow).
     pub dilatancy_angle: f64,
+    /// Dilatancy cut-off: the plastic volumetric strain `εᵖᵥ = tr εᵖ` (dilation positive,
+    /// in the strain measure of `strain`: Hencky's `ln(V/V₀)`) at which the soil has loosened
+    /// to its critical state and flows at ψ = 0 on (`f64::INFINITY`: no cut-off).
+    pub dilation_limit: f64,
     pub matching: DpMatch,
     pub density: f64,
     pub strain: StrainMeasure,
@@ -408,6 +420,14 @@ impl SolidMaterial {
                         reason: "must lie in [0, friction_angle] (radians here; degrees in the files)".into(),
                     });
                 }
+                if !(m.dilation_limit > 0.0) {
+                    return Err(FeError::InvalidMaterial {
+                        material: name.into(),
+                        key: "dilation_limit".into(),
+                        value: m.dilation_limit,
+                        reason: "must be > 0 (plastic volumetric strain; infinity: no cut-off)".into(),
+                    });
+                }
                 check_nonneg(name, "density", m.density)
             }
             SolidMaterial::ModifiedCamClay(m) => {
@@ -426,7 +446,7 @@ impl SolidMaterial {
     /// non-associative Drucker–Prager cone (ψ < φ) and modified Cam-clay (its hardening).
     pub fn symmetric_tangent(&self) -> bool {
         match self {
-            SolidMaterial::DruckerPrager(m) => m.dilatancy_angle == m.friction_angle,
+            SolidMaterial::DruckerPrager(m) => m.dilatancy_angle == m.friction_angle && m.dilation_limit == f64::INFINITY,
             SolidMaterial::ModifiedCamClay(_) => false,
             _ => true,
         }
@@ -821,7 +841,7 @@ fn dp_update(
         let c = isotropic_tangent(lambda, g);
         return (s_tr, [c, c]);
     }
-    let eta_f = m.eta_flow();
+    let eta_f = dp_flow_slope(m, phi, ep.trace(), eta, g, kb);
     let a = 1.0 / (g + kb * eta * eta_f);
     let dg = phi * a;
     if sj2 - g * dg >= 0.0 && norm > 0.0 {
@@ -850,6 +870,21 @@ fn dp_update(
         let c = isotropic_tangent(lambda, g) * 1e-6;
         (s, [c, c])
     }
+}
+
+/// The plastic potential's slope `η̄` for a return from `Φ_trial = phi` at the plastic
+/// volumetric strain `ev` (see the dilatancy cut-off of [`DruckerPrager`]).
+fn dp_flow_slope(m: &DruckerPrager, phi: f64, ev: f64, eta: f64, g: f64, kb: f64) -> f64 {
+    let eta_f = m.eta_flow();
+    let room = m.dilation_limit - ev;
+    if room <= 0.0 {
+        return 0.0;
+    }
+    if eta_f * phi / (g + kb * eta * eta_f) <= room {
+        return eta_f;
+    }
+    // here η̄ Φ > r (G + K η η̄), so Φ − r K η > r G / η̄ > 0 and the slope lies in (0, η̄)
+    room * g / (phi - room * kb * eta)
 }
 
 /// Consistent tangent of the return to the Drucker–Prager cone (see [`DruckerPrager`]),
@@ -1313,6 +1348,7 @@ mod tests {
             cohesion: 5e3,
             friction_angle: 0.5,
             dilatancy_angle: 0.5,
+            dilation_limit: f64::INFINITY,
             matching: DpMatch::PlaneStrain,
             density: 1.0,
             strain: StrainMeasure::Logarithmic,
@@ -1324,6 +1360,62 @@ mod tests {
         let dp0 = SolidMaterial::DruckerPrager(DruckerPrager { dilatancy_angle: 0.0, ..m });
         let err0 = fd_check(&dp0, &fc, &[0.0; N_HIST]);
         assert!(err0 < 1e-6, "ψ = 0, Hencky: {err0:e}");
+    }
+
+    /// Dilatancy cut-off: under monotone shear at constant confining strain the associative
+    /// cone dilates at `tr Δεᵖ = √2 η |dev Δεᵖ|` until `tr εᵖ` reaches the limit exactly (the
+    /// increment that reaches it ends on it), then flows isochorically (`tr εᵖ` constant to
+    /// round-off while the plastic shear goes on); the stress stays on the cone throughout;
+    /// past the limit the tangent is the ψ = 0 cone's, consistent (finite differences), and
+    /// the material reports a non-symmetric tangent.
+    #[test]
+    fn drucker_prager_dilation_stops_at_the_cut_off() {
+        let limit = 0.004;
+        let m = DruckerPrager {
+            young: 20e6,
+            poisson: 0.25,
+            cohesion: 5e3,
+            friction_angle: 0.5,
+            dilatancy_angle: 0.5,
+            dilation_limit: limit,
+            matching: DpMatch::PlaneStrain,
+            density: 1.0,
+            strain: StrainMeasure::GreenLagrange,
+        };
+        assert!(!SolidMaterial::DruckerPrager(m.clone()).symmetric_tangent());
+        let (eta, xi) = m.eta_xi();
+        let (mut old, mut new) = ([0.0; N_HIST], [0.0; N_HIST]);
+        let (mut reached, mut shear_after) = (None, 0.0);
+        for k in 1..=400 {
+            // confining compression −0.002 on the diagonal, shear γ growing by 5e-5 per step
+            let g = 5e-5 * k as f64;
+            let e = Matrix3::new(-0.002, g, 0.0, g, -0.002, 0.0, 0.0, 0.0, -0.002);
+            let (s, _) = dp_update(&m, &e, &old, &mut new);
+            let ev = hist_ep(&new).trace();
+            assert!(ev <= limit * (1.0 + 1e-12), "step {k}: tr εᵖ {ev:e} beyond the limit {limit:e}");
+            let sj2 = dev(&s).norm() / 2f64.sqrt();
+            let f = sj2 + eta * s.trace() / 3.0 - xi * m.cohesion;
+            if new[6] > old[6] {
+                assert!(f.abs() < 1e-9 * m.cohesion, "step {k}: off the cone by {f:e} Pa");
+            }
+            if reached.is_none() && ev >= limit * (1.0 - 1e-12) {
+                reached = Some(k);
+                // the increment that reached the limit ended on it
+                assert!((ev - limit).abs() < 1e-12 * limit, "{ev:e}");
+            } else if reached.is_some() {
+                assert!((ev - limit).abs() < 1e-12 * limit, "step {k}: isochoric flow changed tr εᵖ to {ev:e}");
+                shear_after += new[6] - old[6];
+            }
+            old = new;
+        }
+        let k = reached.expect("the monotone shear reaches the cut-off");
+        assert!(k > 1 && k < 400 && shear_after > 0.0, "reached at step {k}, later plastic flow {shear_after:e}");
+        // past the cut-off: the ψ = 0 tangent, consistent and non-symmetric
+        let e = Matrix3::new(-0.002, 0.0201, 0.0, 0.0201, -0.002, 0.0, 0.0, 0.0, -0.002);
+        let (_, [c, _]) = dp_update(&m, &e, &old, &mut new);
+        let err = small_strain_fd_error(|e| dp_update(&m, e, &old, &mut [0.0; N_HIST]).0, &e, &c);
+        assert!(err < 1e-6, "tangent error {err:e}");
+        assert!((c - c.transpose()).abs().max() > 1e-3 * c.abs().max());
     }
 
     /// Drucker–Prager cone, associative and not: the full consistent tangent matches finite
@@ -1340,6 +1432,7 @@ mod tests {
                 cohesion: 5e3,
                 friction_angle: 0.5,
                 dilatancy_angle: psi,
+                dilation_limit: f64::INFINITY,
                 matching: DpMatch::PlaneStrain,
                 density: 1.0,
                 strain: StrainMeasure::GreenLagrange,

@@ -19,6 +19,8 @@
 //! cohesion_kPa = 1.72
 //! friction_angle_deg = 29.0
 //! dilatancy_angle_deg = 0.0        # plastic potential's angle, 0 ≤ ψ ≤ φ (ψ = φ: associative)
+//! void_ratio = 0.905               # optional, with the next: the dilatancy cut-off
+//! critical_void_ratio = 1.0        # dilation stops at εᵖᵥ = ln((1 + e_cs)/(1 + e₀))
 //! matching = "plane_strain"        # plane_strain | outer_cone | inner_cone
 //! source = "…"
 //! [cam_clay]                        # optional: modified Cam-clay (compaction hardening)
@@ -94,6 +96,10 @@ pub struct Soil {
     pub friction_angle: f64,
     /// Drucker–Prager dilatancy angle ψ [rad] (the plastic potential's; ψ = φ: associative).
     pub dilatancy_angle: f64,
+    /// Dilatancy cut-off, the plastic volumetric strain `ln((1 + e_cs)/(1 + e₀))` at which the
+    /// soil, loosened from its void ratio e₀ to the critical one e_cs, stops dilating
+    /// (`f64::INFINITY` when the file gives neither).
+    pub dilation_limit: f64,
     pub matching: DpMatch,
     pub dp_source: String,
     /// Modified Cam-clay parameters, when the file has them.
@@ -154,6 +160,8 @@ struct RawDp {
     cohesion_kpa: f64,
     friction_angle_deg: f64,
     dilatancy_angle_deg: f64,
+    void_ratio: Option<f64>,
+    critical_void_ratio: Option<f64>,
     matching: String,
     source: String,
 }
@@ -260,6 +268,7 @@ impl Soil {
         let young_printed =
             pos("elastic.young_modulus_printed_MPa", e.young_modulus_printed_mpa)? * 1e6;
         let density = pos("elastic.density_kg_per_m3", e.density_kg_per_m3)?;
+        let raw_void_ratio = raw.drucker_prager.void_ratio;
         let soil = Soil {
             name: raw.name,
             description: raw.description,
@@ -297,6 +306,22 @@ impl Soil {
                 }
                 p.to_radians()
             },
+            dilation_limit: match (raw.drucker_prager.void_ratio, raw.drucker_prager.critical_void_ratio) {
+                (None, None) => f64::INFINITY,
+                (Some(e0), Some(ecs)) => {
+                    if !(e0 > 0.0 && e0.is_finite()) {
+                        return Err(err(format!("key `drucker_prager.void_ratio` = {e0}: must be positive and finite")));
+                    }
+                    if !(ecs > e0 && ecs.is_finite()) {
+                        return Err(err(format!(
+                            "key `drucker_prager.critical_void_ratio` = {ecs}: must exceed void_ratio = {e0} (the soil dilates from e0 to it)"
+                        )));
+                    }
+                    ((1.0 + ecs) / (1.0 + e0)).ln()
+                }
+                (Some(_), None) => return Err(err("key `drucker_prager.void_ratio` given without `critical_void_ratio`: the dilatancy cut-off needs both".into())),
+                (None, Some(_)) => return Err(err("key `drucker_prager.critical_void_ratio` given without `void_ratio`: the dilatancy cut-off needs both".into())),
+            },
             matching,
             dp_source: raw.drucker_prager.source,
             cam_clay: match raw.cam_clay {
@@ -323,6 +348,15 @@ impl Soil {
                 }
             },
         };
+        if let (Some(e0), Some(c)) = (raw_void_ratio, &soil.cam_clay) {
+            if ((1.0 + e0) - c.specific_volume).abs() > 1e-3 {
+                return Err(err(format!(
+                    "key `cam_clay.specific_volume` = {}: the same soil state as `drucker_prager.void_ratio` = {e0} needs 1 + e0 = {}",
+                    c.specific_volume,
+                    1.0 + e0
+                )));
+            }
+        }
         if soil.default_model == SoilModel::CamClay && soil.cam_clay.is_none() {
             return Err(err("key `default_model` = \"cam_clay\": the file has no [cam_clay] section".into()));
         }
@@ -375,6 +409,7 @@ impl Soil {
                 cohesion: self.cohesion,
                 friction_angle: self.friction_angle,
                 dilatancy_angle: self.dilatancy_angle,
+                dilation_limit: self.dilation_limit,
                 matching: self.matching,
                 density: self.density,
                 strain: StrainMeasure::Logarithmic,
@@ -451,6 +486,33 @@ mod tests {
         let start = text.find("dilatancy_angle_deg = ").unwrap();
         let end = start + text[start..].find('\n').unwrap();
         Soil::from_toml_str(&format!("{}dilatancy_angle_deg = {psi}{}", &text[..start], &text[end..]), "dense_sand.toml")
+    }
+
+    /// The dilatancy cut-off: absent in the shipped file (no limit), `ln((1 + e_cs)/(1 + e₀))`
+    /// when both void ratios are given, and each bad pair named by its key and value.
+    #[test]
+    fn dilatancy_cut_off_is_read_from_the_void_ratios() {
+        let with = |keys: &str| {
+            let text = std::fs::read_to_string(soils_dir().join("dense_sand.toml")).unwrap();
+            let at = text.find("dilatancy_angle_deg = ").unwrap();
+            let end = at + text[at..].find('\n').unwrap() + 1;
+            Soil::from_toml_str(&format!("{}{keys}\n{}", &text[..end], &text[end..]), "dense_sand.toml")
+        };
+        assert_eq!(with("").unwrap().dilation_limit, f64::INFINITY);
+        let s = with("void_ratio = 0.905\ncritical_void_ratio = 1.0").unwrap();
+        assert!((s.dilation_limit - (2.0f64 / 1.905).ln()).abs() < 1e-15);
+        let SolidMaterial::DruckerPrager(m) = s.material(SoilModel::DruckerPrager).unwrap() else { panic!() };
+        assert_eq!(m.dilation_limit, s.dilation_limit);
+        for (keys, named, value) in [
+            ("void_ratio = 0.905\ncritical_void_ratio = 0.8", "drucker_prager.critical_void_ratio", "0.8"),
+            ("void_ratio = -0.1\ncritical_void_ratio = 1.0", "drucker_prager.void_ratio", "-0.1"),
+            ("void_ratio = 0.905", "critical_void_ratio", "without"),
+            ("critical_void_ratio = 1.0", "void_ratio", "without"),
+            ("void_ratio = 0.8\ncritical_void_ratio = 1.0", "cam_clay.specific_volume", "1.905"),
+        ] {
+            let e = with(keys).unwrap_err().to_string();
+            assert!(e.contains(named) && e.contains(value), "{keys}: {e}");
+        }
     }
 
     #[test]
