@@ -35,6 +35,7 @@ fn main() {
         max_sinkage: env("PLATE_Z", "0.05").parse().unwrap(),
         increments: env("PLATE_INC", "9").parse().unwrap(),
         tolerance: env("PLATE_TOL", &q.tolerance.to_string()).parse().unwrap(),
+        at_rest: env("SOIL_K0", "none") == "jaky",
         ..q
     };
     let c = soil::plate::plate_curve(&s, model.unwrap_or(s.default_model), b, &o).unwrap();

@@ -4,7 +4,9 @@
 //! `cargo run --release -p fea_offline --example soil_case -- <test: soil::TESTS> <load N> [tire.toml] [soil]`
 //! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log,
 //! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model, `SOIL_FIDELITY=full`
-//! the Full meshes and tolerances instead of Quick.
+//! the Full meshes and tolerances instead of Quick. The rig's diagnosis switches
+//! (`soil::rig::RigOptions::from_env`): `SOIL_PF=<contact penalty factor>`, `SOIL_SIDEWALL=0`,
+//! `SOIL_K0=jaky` (at-rest start), `SOIL_ROLL=<travel m>,<increments>`, `SOIL_TORQUES=0,0.1`.
 
 use fea_offline::soil::{self, SoilModel};
 use fea_offline::tire::*;
@@ -29,6 +31,10 @@ fn main() {
     let model: SoilModel = std::env::var("SOIL_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("SOIL_MODEL: j2, drucker_prager or cam_clay")).unwrap_or(s.default_model);
     let mut o = TestOptions::new(load, fidelity);
     o.verbose = true;
+    o.soil_rig = soil::rig::RigOptions::from_env().unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(2)
+    });
     let t1 = std::time::Instant::now();
     let r = soil::run_test(test, &tire, &s, model, &o);
     let wall = t1.elapsed().as_secs_f64();

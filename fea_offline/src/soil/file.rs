@@ -201,15 +201,13 @@ impl Soil {
     }
 
     /// The geostatic initial stress (at rest, [`Self::k0`]) of a soil block whose free surface
-    /// is at `surface` along axis `vertical` when `SOIL_K0=jaky` (diagnosis only), else `None`:
-    /// the tests start stress-free and the soil settles elastically under its weight
-    /// (K₀ = ν/(1 − ν)). The at-rest start was tested and not adopted: no measured benefit,
-    /// and the loose-sand plate inverted an element at 57 mm (SOIL.md, "Common rig").
-    pub fn initial_stress(&self, block: &str, vertical: usize, surface: f64) -> Option<crate::model::InitialStress> {
-        if !std::env::var("SOIL_K0").is_ok_and(|v| v == "jaky") {
-            return None;
-        }
-        Some(crate::model::InitialStress { block: block.into(), vertical, surface, unit_weight: self.density * ring_model::params::GRAVITY, k0: self.k0() })
+    /// is at `surface` along axis `vertical`. The tests use it only when asked
+    /// (`RigOptions::at_rest`, `PlateOptions::at_rest`): by default they start stress-free and
+    /// the soil settles elastically under its weight (K₀ = ν/(1 − ν)). The at-rest start was
+    /// tested and not adopted: no measured benefit, and the loose-sand plate inverted an element
+    /// at 57 mm (SOIL.md, "Common rig").
+    pub fn initial_stress(&self, block: &str, vertical: usize, surface: f64) -> crate::model::InitialStress {
+        crate::model::InitialStress { block: block.into(), vertical, surface, unit_weight: self.density * ring_model::params::GRAVITY, k0: self.k0() }
     }
 
     /// Reads and validates a soil file.

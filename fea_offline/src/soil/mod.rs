@@ -53,7 +53,7 @@ pub fn run_test(name: &str, tire: &crate::tire::FeTire, soil: &Soil, model: Soil
                 Fidelity::Quick => plate::PlateOptions::quick(),
                 Fidelity::Full => plate::PlateOptions::full(),
             };
-            let base = plate::PlateOptions { out_dir: opts.out_dir.clone(), ..base };
+            let base = plate::PlateOptions { out_dir: opts.out_dir.clone(), at_rest: opts.soil_rig.at_rest, ..base };
             plate::plate_survey(soil, model, base, opts.fidelity.name())
         }
         "load-sinkage" => load_sinkage(tire, soil, model, opts, sinkage::TireVertical::corrected_set()),

@@ -133,6 +133,9 @@ pub struct PlateOptions {
     pub split_edge: bool,
     /// Where each plate's final deformed state goes (`plate_b<radius mm>_end.vtu`), if set.
     pub out_dir: Option<std::path::PathBuf>,
+    /// The soil starts at rest under its weight ([`crate::soil::rig::RigOptions::at_rest`];
+    /// default stress-free).
+    pub at_rest: bool,
 }
 
 impl PlateOptions {
@@ -153,6 +156,7 @@ impl PlateOptions {
             tolerance: PLATE_TOLERANCE,
             split_edge: true,
             out_dir: None,
+            at_rest: false,
         }
     }
 
@@ -296,7 +300,7 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
     m.fix("zmin", &[0, 1])?;
     // the soil starts at rest under its weight (geostatic stress, gravity on from the start:
     // nothing settles) or stress-free, settling elastically under gravity ramped over t 0 → 1
-    let geostatic = if o.gravity && o.material.is_none() { soil.initial_stress("soil", 1, 0.0) } else { None };
+    let geostatic = (o.gravity && o.material.is_none() && o.at_rest).then(|| soil.initial_stress("soil", 1, 0.0));
     let settle = if o.gravity && geostatic.is_none() {
         mat.density() * G * hh * hh / (2.0 * m_oed)
     } else {

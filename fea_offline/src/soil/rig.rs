@@ -45,28 +45,90 @@ pub const INITIAL_OVERLAP: f64 = 1e-4;
 /// at c = 2, 23 at c = 1, 12 at c = 0.3).
 pub const SOIL_PENALTY_FACTOR: f64 = 0.3;
 
-#[doc(hidden)]
-pub fn penalty_factor() -> f64 {
-    std::env::var("SOIL_PF").ok().and_then(|v| v.parse().ok()).unwrap_or(SOIL_PENALTY_FACTOR)
+/// Settings of the soil rig that the diagnosis varies. The defaults are the tests' documented
+/// choices and make the tables: `regenerate` and `fea_offline test` never change them, and no
+/// library code reads the environment for them; `examples/soil_case.rs` sets them from
+/// environment variables ([`RigOptions::from_env`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigOptions {
+    /// Normal contact penalty as a multiple of `M / h` (default [`SOIL_PENALTY_FACTOR`]).
+    pub penalty_factor: f64,
+    /// The tire's sidewall faces take part in the soil contact (default: yes). Without them the
+    /// soil heaved beside the shoulder is not held off the tire and Newton stalls earlier
+    /// (dense sand, Quick: at 22 mm hub travel instead of 53 mm).
+    pub sidewall_contact: bool,
+    /// The soil starts at rest under its weight (geostatic stress, Jaky's K₀,
+    /// [`Soil::initial_stress`]) instead of stress-free, settling elastically (K₀ = ν/(1 − ν)).
+    /// Default: stress-free; the at-rest start was tested and not adopted (SOIL.md).
+    pub at_rest: bool,
+    /// Rolled travel, m, and increments of the traction and steering rolls (default: by fidelity,
+    /// [`super::traction::roll_plan`]).
+    pub roll: Option<(f64, usize)>,
+    /// Driving torques of the traction cases as fractions of `Fz · R0` (default: by fidelity,
+    /// [`super::traction::torque_fractions`]).
+    pub torques: Option<Vec<f64>>,
+}
+
+impl Default for RigOptions {
+    fn default() -> Self {
+        RigOptions { penalty_factor: SOIL_PENALTY_FACTOR, sidewall_contact: true, at_rest: false, roll: None, torques: None }
+    }
+}
+
+impl RigOptions {
+    /// The defaults with the diagnosis's environment variables applied: `SOIL_PF=<factor>`,
+    /// `SOIL_SIDEWALL=0`, `SOIL_K0=jaky`, `SOIL_ROLL=<travel m>,<increments>`,
+    /// `SOIL_TORQUES=<fraction>,…`; a value that does not parse is an error naming it.
+    pub fn from_env() -> std::result::Result<Self, String> {
+        Self::from_vars(|k| std::env::var(k).ok())
+    }
+
+    /// [`Self::from_env`] with the variables looked up by `var`.
+    pub fn from_vars(var: impl Fn(&str) -> Option<String>) -> std::result::Result<Self, String> {
+        let bad = |k: &str, v: &str, want: &str| format!("{k}={v}: expected {want}");
+        let mut o = RigOptions::default();
+        if let Some(v) = var("SOIL_PF") {
+            o.penalty_factor = v.trim().parse().ok().filter(|x: &f64| *x > 0.0).ok_or_else(|| bad("SOIL_PF", &v, "a positive number"))?;
+        }
+        if let Some(v) = var("SOIL_SIDEWALL") {
+            o.sidewall_contact = match v.trim() {
+                "0" => false,
+                "1" => true,
+                _ => return Err(bad("SOIL_SIDEWALL", &v, "0 or 1")),
+            };
+        }
+        if let Some(v) = var("SOIL_K0") {
+            o.at_rest = match v.trim() {
+                "jaky" => true,
+                "none" => false,
+                _ => return Err(bad("SOIL_K0", &v, "jaky or none")),
+            };
+        }
+        if let Some(v) = var("SOIL_ROLL") {
+            let p: Vec<&str> = v.split(',').map(str::trim).collect();
+            let parsed = match p.as_slice() {
+                [t, n] => t.parse::<f64>().ok().filter(|t| *t > 0.0).zip(n.parse::<usize>().ok().filter(|n| *n > 0)),
+                _ => None,
+            };
+            o.roll = Some(parsed.ok_or_else(|| bad("SOIL_ROLL", &v, "<travel m>,<increments>, both positive"))?);
+        }
+        if let Some(v) = var("SOIL_TORQUES") {
+            let t: Option<Vec<f64>> = v.split(',').map(|x| x.trim().parse().ok()).collect();
+            o.torques = Some(t.filter(|t| !t.is_empty()).ok_or_else(|| bad("SOIL_TORQUES", &v, "comma-separated fractions of Fz R0"))?);
+        }
+        Ok(o)
+    }
 }
 
 /// The tire–soil contact law: the tire file's friction coefficient (0.8, the thesis's), normal
-/// penalty `SOIL_PENALTY_FACTOR · M / h`, tangential penalty half of it.
-pub fn soil_contact_law(t3: &Tire3d, soil: &Soil, h: f64) -> crate::contact::ContactLaw {
-    let eps = penalty_factor() * soil.oedometric() / h;
+/// penalty `penalty_factor · M / h` ([`RigOptions::penalty_factor`]), tangential half of it.
+pub fn soil_contact_law(t3: &Tire3d, soil: &Soil, h: f64, penalty_factor: f64) -> crate::contact::ContactLaw {
+    let eps = penalty_factor * soil.oedometric() / h;
     crate::contact::ContactLaw {
         penalty_normal: eps,
         penalty_tangent: 0.5 * eps,
         friction: t3.contact.friction,
     }
-}
-
-/// Whether the tire's sidewall faces take part in the soil contact besides the tread and
-/// shoulder faces (default: yes; `SOIL_SIDEWALL=0` turns them off). Without them the soil
-/// heaved beside the shoulder is not held off the tire and Newton stalls earlier (dense sand,
-/// Quick: at 22 mm hub travel instead of 53 mm).
-pub fn sidewall_contact() -> bool {
-    std::env::var_os("SOIL_SIDEWALL").is_none_or(|v| v != "0")
 }
 
 /// How the rim moves.
@@ -219,13 +281,17 @@ pub struct RigSpec {
     pub soil_slave: bool,
     /// The sidewall faces are contact slaves too (besides the tread and shoulder faces).
     pub sidewall_contact: bool,
+    /// Normal contact penalty factor ([`RigOptions::penalty_factor`]).
+    pub penalty_factor: f64,
+    /// The soil starts at rest under its weight ([`RigOptions::at_rest`]).
+    pub at_rest: bool,
 }
 
 impl RigSpec {
     /// A rig on `block` with the rim moving as `freedom` and no spindle force, lateral force or
     /// torque; gravity on the tire too; the tire's nodes as the contact slaves (with the
-    /// sidewall faces as `sidewall_contact()` says), 30 mm search depth.
-    pub fn new(block: BlockSpec, freedom: RimFreedom) -> Self {
+    /// sidewall faces, the contact penalty and the initial state as `rig` says), 30 mm search depth.
+    pub fn new(block: BlockSpec, freedom: RimFreedom, rig: &RigOptions) -> Self {
         RigSpec {
             block,
             freedom,
@@ -238,7 +304,9 @@ impl RigSpec {
             tire_gravity: true,
             search_depth: 0.03,
             soil_slave: false,
-            sidewall_contact: sidewall_contact(),
+            sidewall_contact: rig.sidewall_contact,
+            penalty_factor: rig.penalty_factor,
+            at_rest: rig.at_rest,
         }
     }
 }
@@ -281,12 +349,11 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     let grav = Amplitude::Ramp { t0: 0.0, t1: 1.0 };
     // the soil starts at rest under its weight (geostatic stress, gravity on from the start)
     // or stress-free, settling under gravity ramped with the tire's
-    let soil_grav = match soil.initial_stress("soil", 2, top_z) {
-        Some(is) => {
-            m.initial_stress.push(is);
-            Amplitude::Constant
-        }
-        None => grav.clone(),
+    let soil_grav = if spec.at_rest {
+        m.initial_stress.push(soil.initial_stress("soil", 2, top_z));
+        Amplitude::Constant
+    } else {
+        grav.clone()
     };
     push_gravity(&mut m, "soil", soil.density, G, soil_grav)?;
     if spec.tire_gravity {
@@ -383,7 +450,7 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     } else {
         None
     };
-    let law = soil_contact_law(t3, soil, bs.h_fine);
+    let law = soil_contact_law(t3, soil, bs.h_fine, spec.penalty_factor);
     if spec.soil_slave {
         m.contact_deformable("soil", "soil_top", "soil_slave", law, spec.search_depth)?;
     } else {
@@ -601,5 +668,28 @@ impl RigInfo {
     /// Soil-side nodes as a set (for output filters).
     pub fn soil_nodes(&self) -> BTreeSet<usize> {
         (self.n_tire..self.hub_node).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// No variable: the documented defaults; each variable parsed; each bad value an error
+    /// naming the variable and the value.
+    #[test]
+    fn rig_options_from_variables() {
+        let from = |pairs: &[(&str, &str)]| {
+            let m: std::collections::HashMap<String, String> = pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+            RigOptions::from_vars(|k| m.get(k).cloned())
+        };
+        assert_eq!(from(&[]).unwrap(), RigOptions::default());
+        assert_eq!(RigOptions::default().penalty_factor, SOIL_PENALTY_FACTOR);
+        let o = from(&[("SOIL_PF", "0.5"), ("SOIL_SIDEWALL", "0"), ("SOIL_K0", "jaky"), ("SOIL_ROLL", "0.9, 60"), ("SOIL_TORQUES", "0,0.1")]).unwrap();
+        assert_eq!(o, RigOptions { penalty_factor: 0.5, sidewall_contact: false, at_rest: true, roll: Some((0.9, 60)), torques: Some(vec![0.0, 0.1]) });
+        for (k, v) in [("SOIL_PF", "-1"), ("SOIL_SIDEWALL", "no"), ("SOIL_K0", "rest"), ("SOIL_ROLL", "0.9"), ("SOIL_ROLL", "0.9,0"), ("SOIL_TORQUES", "0,x")] {
+            let e = from(&[(k, v)]).unwrap_err();
+            assert!(e.starts_with(&format!("{k}={v}:")), "{e}");
+        }
     }
 }

@@ -70,28 +70,25 @@ pub fn window_change(x: &[f64], y: &[f64]) -> Option<f64> {
     (mean != 0.0).then(|| slope * span / mean)
 }
 
-/// Rolled travel and increments by fidelity: (travel m, increments).
-pub fn roll_plan(f: Fidelity) -> (f64, usize) {
-    // diagnosis only: `SOIL_ROLL=travel,increments`
-    if let Some(v) = std::env::var("SOIL_ROLL").ok().and_then(|v| {
-        let p: Vec<f64> = v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
-        (p.len() == 2).then(|| (p[0], p[1] as usize))
-    }) {
+/// Rolled travel and increments: (travel m, increments), by fidelity unless the rig options
+/// give them ([`super::rig::RigOptions::roll`]).
+pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
+    if let Some(v) = opts.soil_rig.roll {
         return v;
     }
-    match f {
+    match opts.fidelity {
         Fidelity::Quick => (0.24, 16),
         Fidelity::Full => (0.40, 40),
     }
 }
 
-/// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first).
-pub fn torque_fractions(f: Fidelity) -> Vec<f64> {
-    // diagnosis only: `SOIL_TORQUES=0,0.1`
-    if let Ok(v) = std::env::var("SOIL_TORQUES") {
-        return v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+/// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first), by
+/// fidelity unless the rig options give them ([`super::rig::RigOptions::torques`]).
+pub fn torque_fractions(opts: &TestOptions) -> Vec<f64> {
+    if let Some(t) = &opts.soil_rig.torques {
+        return t.clone();
     }
-    match f {
+    match opts.fidelity {
         Fidelity::Quick => vec![0.0, 0.1],
         Fidelity::Full => vec![0.0, 0.05, 0.1],
     }
@@ -466,7 +463,7 @@ pub struct Pressed {
 /// and swaps the pressing spring for the suspension.
 pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Pressed> {
     let t0 = std::time::Instant::now();
-    let (travel, _) = roll_plan(opts.fidelity);
+    let (travel, _) = roll_plan(opts);
     let tol = tolerance(opts.fidelity);
     let r0 = tire.r0;
     let ahead = (travel / r0).to_degrees() + 30.0;
@@ -496,7 +493,7 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let spec = RigSpec {
         torque: case.torque,
         torque_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (1.0 + 1e-9, 0.0)]),
-        ..RigSpec::new(block, freedom)
+        ..RigSpec::new(block, freedom, &opts.soil_rig)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
     settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;
@@ -527,7 +524,7 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
 /// undone) at the driving torque `torque` (full tire, N m); `Roll::stats` counts the roll only.
 pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> Result<Roll> {
     let t0 = std::time::Instant::now();
-    let (travel, n_inc) = roll_plan(opts.fidelity);
+    let (travel, n_inc) = roll_plan(opts);
     let tol = tolerance(opts.fidelity);
     p.rig.sim.model = p.model.clone();
     p.rig.sim.restore(&p.checkpoint);
@@ -722,7 +719,7 @@ fn roll_curves(res: &mut VirtualTestResult, label: &str, c: &Roll) {
 }
 
 fn solver_text(opts: &TestOptions) -> String {
-    let (travel, n) = roll_plan(opts.fidelity);
+    let (travel, n) = roll_plan(opts);
     format!(
         "quasi-static Lagrangian rolling (static Newton, line search, cutback, tolerance {:.0e}): the hub towed {travel} m in {n} increments over the soil strip, rim free to spin (torque-controlled), pressed to the load ±{:.0} % through a {:.0e} N/m vertical spring, then rolled on a {SUSPENSION:.0e} N/m suspension spring carrying the same force, its driven node corrected by the load error before each increment; steady values fitted over the last {:.0} % of the travel; node-to-segment contact, Coulomb friction",
         tolerance(opts.fidelity),
@@ -738,7 +735,7 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     const TEST: &str = "traction-soil";
     let t0 = std::time::Instant::now();
     let speed = ScenarioConfig::default().traction.speed;
-    let fr = torque_fractions(opts.fidelity);
+    let fr = torque_fractions(opts);
     let mut rolls = Vec::new();
     // pressed once: every case rolls from the same pressed state (the checkpoint), which also
     // saves a pressing per driven case

@@ -201,7 +201,7 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             let tire = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
             let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
             let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
-            let mut opts = TestOptions { load, fidelity: fid, out_dir: out.clone(), dt: None, verbose, kl: None };
+            let mut opts = TestOptions { load, fidelity: fid, out_dir: out.clone(), dt: None, verbose, kl: None, ..Default::default() };
             let mut failed = Vec::new();
             for n in names {
                 let run = match &soil {

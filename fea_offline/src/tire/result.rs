@@ -121,11 +121,13 @@ pub struct TestOptions {
     pub verbose: bool,
     /// Spindle lateral stiffness from the spindle test, for `σ = kf / kl` in the steering test.
     pub kl: Option<f64>,
+    /// Soil rig settings (the defaults make the tables; the diagnosis varies them).
+    pub soil_rig: crate::soil::rig::RigOptions,
 }
 
 impl Default for TestOptions {
     fn default() -> Self {
-        TestOptions { load: 18_911.0, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None }
+        TestOptions { load: 18_911.0, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default() }
     }
 }
 
