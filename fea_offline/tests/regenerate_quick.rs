@@ -91,6 +91,11 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
     assert!(thesis.provenance.iter().any(|(k, v)| k == "identification" && v.starts_with("thesis")));
     assert!(main.provenance.iter().any(|(k, _)| k == "commit"));
     assert!(main.provenance.iter().any(|(k, v)| k.starts_with("test_drop_rigid_road") && v.contains("equations")));
+    // the soil is named by its file, the file's content digest and the material the tests used
+    let soil_file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml");
+    let digest = fea_offline::pipeline::reuse::digest(&std::fs::read(&soil_file).unwrap());
+    let soil = main.provenance.iter().find(|(k, _)| k == "soil_dense_sand").map(|(_, v)| v.as_str()).unwrap_or("(none)");
+    assert!(soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ") && soil.contains(&digest) && soil.contains("drucker_prager") && soil.contains("friction angle 29.00 deg"), "{soil}");
     // no temporary file is left next to the tables
     for e in std::fs::read_dir(o.out.parent().unwrap()).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().to_string();

@@ -184,6 +184,27 @@ pub struct Outcome {
     pub wall_time_s: f64,
 }
 
+/// A soil of the run as the provenance names it: its file (relative to the workspace when
+/// shipped), the file's content digest and the material the tests use.
+#[derive(Clone, Debug)]
+struct SoilInput {
+    name: String,
+    file: String,
+    digest: String,
+    material: String,
+}
+
+impl SoilInput {
+    fn read(name: &str, model: Option<crate::soil::SoilModel>) -> Result<Self, String> {
+        let soil = crate::soil::load(name).map_err(|e| e.to_string())?;
+        let bytes = std::fs::read(&soil.file).map_err(|e| format!("{}: {e}", soil.file))?;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(""));
+        let file = Path::new(&soil.file).strip_prefix(root).map(|p| p.display().to_string()).unwrap_or_else(|_| soil.file.clone());
+        let material = soil.material_summary(model.unwrap_or(soil.default_model));
+        Ok(SoilInput { name: name.into(), file, digest: super::reuse::digest(&bytes), material })
+    }
+}
+
 fn git_commit() -> String {
     let run = |args: &[&str]| std::process::Command::new("git").args(args).output().ok().filter(|o| o.status.success()).map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     match run(&["rev-parse", "HEAD"]) {
@@ -219,17 +240,20 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     }
     let desc = TireDescription::from_file(&opts.tire).map_err(|e| e.to_string())?;
     let tire_digest = super::reuse::digest(&std::fs::read(&opts.tire).map_err(|e| format!("{}: {e}", opts.tire.display()))?);
+    // every soil must exist before the hours of FE start; each soil file's content digest and
+    // material go into the provenance and decide whether `--reuse` may stand in for its tests
+    let mut soils: Vec<SoilInput> = Vec::new();
+    for (flag, s) in opts.surfaces.iter().filter(|s| *s != "rigid_road").map(|s| ("--surfaces", s)).chain(opts.survey.iter().map(|s| ("--survey", s))) {
+        let input = SoilInput::read(s, opts.soil_model).map_err(|e| format!("{flag} {s}: {e}"))?;
+        if !soils.iter().any(|x| x.name == input.name) {
+            soils.push(input);
+        }
+    }
+    let soil_digests: Vec<(String, String)> = soils.iter().map(|s| (s.name.clone(), s.digest.clone())).collect();
     let reused = match &opts.reuse {
-        Some(dir) => super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.map_or("file", |m| m.name()))?,
+        Some(dir) => super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.map_or("file", |m| m.name()), &soil_digests)?,
         None => Vec::new(),
     };
-    // every soil must exist before the hours of FE start
-    for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
-        crate::soil::load(s).map_err(|e| format!("--surfaces {s}: {e}"))?;
-    }
-    for s in &opts.survey {
-        crate::soil::load(s).map_err(|e| format!("--survey {s}: {e}"))?;
-    }
     progress.message(&format!("building the {} tire ({} fidelity): section, inflation to {:.0} kPa", desc.name, opts.fidelity.name(), desc.inflation_pressure / 1e3));
     let tire = FeTire::build(&desc, desc.inflation_pressure, opts.fidelity).map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
     let mut jobs = Vec::new();
@@ -324,7 +348,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         let kept = if results.is_empty() {
             String::new()
         } else {
-            match write_results(opts, &results, &[], &tire_digest) {
+            match write_results(opts, &results, &[], &tire_digest, &soils) {
                 Ok(_) => {
                     format!("; the {} finished tests are in {} (rerun with --reuse {} to run only the failed ones)", results.len(), opts.results.join("results.json").display(), opts.results.display())
                 }
@@ -337,7 +361,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let mut built = Vec::new();
     let mut fits = Vec::new();
     for method in [Method::Thesis, Method::Fit] {
-        let (b, f) = build_set(opts, &desc, &loads, &results, method, &fallback_set, progress)?;
+        let (b, f) = build_set(opts, &desc, &loads, &results, method, &fallback_set, &soils, progress)?;
         built.push(b);
         if method == Method::Fit {
             fits = f;
@@ -369,7 +393,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     written.push(opts.out.clone());
     write_atomic(&other_path, &other.to_toml_string())?;
     written.push(other_path);
-    written.extend(write_results(opts, &results, &fits, &tire_digest)?);
+    written.extend(write_results(opts, &results, &fits, &tire_digest, &soils)?);
     Ok(Outcome { set: main, other, results, fits, written, wall_time_s: start.elapsed().as_secs_f64() })
 }
 
@@ -406,6 +430,7 @@ fn build_set(
     results: &[VirtualTestResult],
     method: Method,
     fallback: &ParamSet,
+    soils: &[SoilInput],
     progress: &dyn Progress,
 ) -> Result<(ParamSet, Vec<FitOutcome>), String> {
     let name = opts.name.clone().unwrap_or_else(|| opts.out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "fe".into()));
@@ -533,12 +558,12 @@ fn build_set(
     }
     notes.sort();
     notes.dedup();
-    b.provenance = provenance(opts, desc, results, method, &notes);
+    b.provenance = provenance(opts, desc, results, method, soils, &notes);
     let set = b.build(&opts.out.display().to_string()).map_err(|e| e.to_string())?;
     Ok((set, fits))
 }
 
-fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResult], method: Method, notes: &[String]) -> Vec<(String, String)> {
+fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResult], method: Method, soils: &[SoilInput], notes: &[String]) -> Vec<(String, String)> {
     let mut p = vec![
         ("source".into(), format!("fea_offline regenerate: FE virtual tests of the thesis (digest §4) on {}", desc.name)),
         ("tire_file".into(), opts.tire.display().to_string()),
@@ -552,6 +577,9 @@ fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResu
     ];
     if let Some(c) = &desc.calibration {
         p.push(("calibration".into(), format!("{c:?}")));
+    }
+    for s in soils {
+        p.push((format!("soil_{}", s.name), format!("{} (content digest {}): {}", s.file, s.digest, s.material)));
     }
     for r in results {
         p.push((
@@ -602,7 +630,7 @@ pub fn result_json(r: &VirtualTestResult, targets: Vec<serde_json::Value>) -> se
     })
 }
 
-fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutcome], tire_digest: &str) -> Result<Vec<PathBuf>, String> {
+fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutcome], tire_digest: &str, soils: &[SoilInput]) -> Result<Vec<PathBuf>, String> {
     use serde_json::{Value, json};
     let mut written = Vec::new();
     let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
@@ -638,7 +666,8 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
                 "curves": fo.curves.iter().map(|(t, s, cs)| json!({"test": t.name(), "surface": s, "curves": cs.iter().map(curve).collect::<Vec<_>>()})).collect::<Vec<_>>()})
         })
         .collect();
-    let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "fidelity": opts.fidelity.name(), "method": opts.method.name(),
+    let soil_digests: serde_json::Map<String, Value> = soils.iter().map(|s| (s.name.clone(), json!(s.digest))).collect();
+    let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_digests": soil_digests, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
         "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
     let p = opts.results.join("results.json");
     write_atomic(&p, &serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)?;

@@ -27,9 +27,10 @@ fn floats(v: &Value) -> Vec<f64> {
 }
 
 /// The results of the run in `dir` that match `tire_digest` and `fidelity` (else an error:
-/// reusing it would mix two tires in one table); its soil results only if its soil material
-/// is `soil_model`.
-pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str) -> Result<Vec<VirtualTestResult>, String> {
+/// reusing it would mix two tires in one table); its results on a soil only if its soil
+/// material is `soil_model` and that soil's file had the same content digest
+/// (`soil_digests`: name, digest), so that an edited soil file's tests run again.
+pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str, soil_digests: &[(String, String)]) -> Result<Vec<VirtualTestResult>, String> {
     let file = dir.join("results.json");
     let text = std::fs::read_to_string(&file).map_err(|e| format!("--reuse {}: cannot read: {e}", file.display()))?;
     let doc: Value = serde_json::from_str(&text).map_err(|e| format!("--reuse {}: not a results file: {e}", file.display()))?;
@@ -43,8 +44,12 @@ pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str) -> 
     let same_soil = doc["soil_model"].as_str() == Some(soil_model);
     let mut out = Vec::new();
     for r in doc["results"].as_array().into_iter().flatten() {
-        if !same_soil && r["surface"].as_str() != Some("rigid_road") {
-            continue;
+        let surface = r["surface"].as_str().unwrap_or("");
+        if surface != "rigid_road" {
+            let now = soil_digests.iter().find(|(n, _)| n == surface).map(|(_, d)| d.as_str());
+            if !same_soil || now.is_none() || doc["soil_digests"][surface].as_str() != now {
+                continue;
+            }
         }
         let s = |k: &str| r[k].as_str().unwrap_or("").to_string();
         let mut v = VirtualTestResult::new(&s("test"), &s("surface"), r["load_N"].as_f64().unwrap_or(f64::NAN));
@@ -81,4 +86,36 @@ pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str) -> 
         out.push(v);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A soil's results are reused only with the same soil file content (and material); the
+    /// road's regardless; a different tire is an error.
+    #[test]
+    fn soil_results_are_reused_only_from_the_same_soil_file() {
+        let dir = std::env::temp_dir().join(format!("fea_reuse_test_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let doc = serde_json::json!({"tire_digest": "t1", "fidelity": "quick", "soil_model": "file",
+            "soil_digests": {"dense_sand": "d1"},
+            "results": [{"test": "masses", "surface": "rigid_road", "load_N": 18911.0},
+                        {"test": "load-sinkage", "surface": "dense_sand", "load_N": 18911.0},
+                        {"test": "load-sinkage", "surface": "loose_sand", "load_N": 18911.0}]});
+        std::fs::write(dir.join("results.json"), doc.to_string()).unwrap();
+        let tests = |digests: &[(&str, &str)], model: &str| -> Vec<String> {
+            let d: Vec<(String, String)> = digests.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+            load(&dir, "t1", "quick", model, &d).unwrap().iter().map(|r| format!("{}/{}", r.test, r.surface)).collect()
+        };
+        assert_eq!(tests(&[("dense_sand", "d1")], "file"), ["masses/rigid_road", "load-sinkage/dense_sand"]);
+        // the soil file changed, or the material asked for differs: its tests run again
+        assert_eq!(tests(&[("dense_sand", "d2")], "file"), ["masses/rigid_road"]);
+        assert_eq!(tests(&[("dense_sand", "d1")], "j2"), ["masses/rigid_road"]);
+        // loose_sand has no recorded digest: not reused even when asked for
+        assert_eq!(tests(&[("dense_sand", "d1"), ("loose_sand", "x")], "file"), ["masses/rigid_road", "load-sinkage/dense_sand"]);
+        let e = load(&dir, "t2", "quick", "file", &[]).unwrap_err();
+        assert!(e.contains("tire_digest") && e.contains("t1") && e.contains("t2"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -435,6 +435,27 @@ impl Soil {
         })
     }
 
+    /// The material `model` of this soil in one line with units, for provenance records:
+    /// the elasticity, then the model's strength (and flow, hardening) data.
+    pub fn material_summary(&self, model: SoilModel) -> String {
+        let el = format!("K {:.3} MPa, G {:.3} MPa, density {:.0} kg/m^3", self.bulk / 1e6, self.shear / 1e6, self.density);
+        let strength = match model {
+            SoilModel::J2 => format!("yield stress {:.3} kPa (von Mises, perfectly plastic)", self.yield_stress / 1e3),
+            SoilModel::DruckerPrager | SoilModel::CamClay => {
+                let cut = if self.dilation_limit.is_finite() { format!("dilatancy cut-off at plastic volumetric strain {:.4}", self.dilation_limit) } else { "no dilatancy cut-off".into() };
+                let cone = format!("cohesion {:.3} kPa, friction angle {:.2} deg, {:?} match", self.cohesion / 1e3, self.friction_angle.to_degrees(), self.matching);
+                match (&self.cam_clay, model) {
+                    (Some(c), SoilModel::CamClay) => format!(
+                        "critical-state cone {cone}; lambda {}, kappa {}, specific volume {}, preconsolidation {:.3} kPa",
+                        c.lambda, c.kappa, c.specific_volume, c.preconsolidation / 1e3
+                    ),
+                    _ => format!("{cone}, dilatancy angle {:.2} deg, {cut}", self.dilatancy_angle.to_degrees()),
+                }
+            }
+        };
+        format!("{}; {el}; {strength}", model.name())
+    }
+
     /// `(η, ξ)` of the file's Drucker–Prager cone (friction angle φ, its matching).
     pub fn cone(&self) -> (f64, f64) {
         self.matching.cone(self.friction_angle)
