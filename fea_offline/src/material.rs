@@ -225,8 +225,9 @@ pub enum DpMatch {
 /// ([`DruckerPrager::dilation_limit`]) the potential's slope is `η̄(ψ)`, beyond it `η̄ = 0`.
 /// The increment that reaches the limit takes the slope that ends exactly on it,
 /// `η̄ = r G / (Φ_trial − r K η)` with the room `r = εᵖᵥ,max − εᵖᵥ,old` (from
-/// `Δεᵖᵥ = η̄ Δγ = r`), and the fixed-`η̄` tangent above (consistent everywhere but on that
-/// one increment). With a cut-off the tangent is non-symmetric even at ψ = φ.
+/// `Δεᵖᵥ = η̄ Δγ = r`); its consistent tangent, with the plastic volume change fixed at r, is
+/// `ℂ = K I⊗I − √2 η K n⊗I + 2Gθ (𝕀_dev − n⊗n)`. With a cut-off the tangent is
+/// non-symmetric even at ψ = φ.
 ///
 /// **Why a dilatancy angle**: the associative cone dilates at ψ = φ; sands dilate far less
 /// (Bolton 1986: ψ ≈ 1.25 (φ − φ_cv), zero at the critical-state angle; Vermeer & de Borst
@@ -841,7 +842,7 @@ fn dp_update(
         let c = isotropic_tangent(lambda, g);
         return (s_tr, [c, c]);
     }
-    let eta_f = dp_flow_slope(m, phi, ep.trace(), eta, g, kb);
+    let (eta_f, reaches_limit) = dp_flow_slope(m, phi, ep.trace(), eta, g, kb);
     let a = 1.0 / (g + kb * eta * eta_f);
     let dg = phi * a;
     if sj2 - g * dg >= 0.0 && norm > 0.0 {
@@ -852,7 +853,8 @@ fn dp_update(
         // plastic strain increment: Δγ (n/√2 + η̄/3 I)
         let ep_new = ep + (n / 2f64.sqrt() + id * (eta_f / 3.0)) * dg;
         store_ep(new, &ep_new, alpha + dg);
-        (s, [dp_cone_tangent(g, kb, eta, eta_f, theta, &n), dp_cone_tangent(g, kb, eta, eta, theta, &n)])
+        let c = if reaches_limit { dp_cut_off_tangent(g, kb, eta, theta, &n) } else { dp_cone_tangent(g, kb, eta, eta_f, theta, &n) };
+        (s, [c, dp_cone_tangent(g, kb, eta, eta, theta, &n)])
     } else {
         // apex return (only reachable with η > 0)
         let p = if eta > 0.0 {
@@ -873,18 +875,32 @@ fn dp_update(
 }
 
 /// The plastic potential's slope `η̄` for a return from `Φ_trial = phi` at the plastic
-/// volumetric strain `ev` (see the dilatancy cut-off of [`DruckerPrager`]).
-fn dp_flow_slope(m: &DruckerPrager, phi: f64, ev: f64, eta: f64, g: f64, kb: f64) -> f64 {
+/// volumetric strain `ev`, and whether this return is the one that reaches the dilatancy
+/// cut-off (see [`DruckerPrager`]).
+fn dp_flow_slope(m: &DruckerPrager, phi: f64, ev: f64, eta: f64, g: f64, kb: f64) -> (f64, bool) {
     let eta_f = m.eta_flow();
     let room = m.dilation_limit - ev;
     if room <= 0.0 {
-        return 0.0;
+        return (0.0, false);
     }
     if eta_f * phi / (g + kb * eta * eta_f) <= room {
-        return eta_f;
+        return (eta_f, false);
     }
     // here η̄ Φ > r (G + K η η̄), so Φ − r K η > r G / η̄ > 0 and the slope lies in (0, η̄)
-    room * g / (phi - room * kb * eta)
+    (room * g / (phi - room * kb * eta), true)
+}
+
+/// Consistent tangent of the return that reaches the dilatancy cut-off: its plastic volume
+/// change is the fixed room r, so `p = p_trial − K r`, `√J2 = ξc − ηp` (on the cone) and
+/// `dev S = θ dev S_trial` with `θ = √J2/√J2_trial`:
+/// `ℂ = K I⊗I − √2 η K n⊗I + 2Gθ (𝕀_dev − n⊗n)`.
+fn dp_cut_off_tangent(g: f64, kb: f64, eta: f64, theta: f64, n: &Matrix3<f64>) -> Matrix6<f64> {
+    let id = Matrix3::identity();
+    let mut c = idev() * (2.0 * g * theta);
+    add_dyad(&mut c, -2.0 * g * theta, n, n);
+    add_dyad(&mut c, -(2f64).sqrt() * eta * kb, n, &id);
+    add_dyad(&mut c, kb, &id, &id);
+    c
 }
 
 /// Consistent tangent of the return to the Drucker–Prager cone (see [`DruckerPrager`]),
@@ -1409,6 +1425,25 @@ mod tests {
             old = new;
         }
         let k = reached.expect("the monotone shear reaches the cut-off");
+        // the increment that reaches the limit has its own consistent tangent: from a state
+        // just short of the limit, a step that would overshoot it
+        let short = {
+            let mut h = [0.0; N_HIST];
+            let mut o = [0.0; N_HIST];
+            for j in 1..k {
+                let g = 5e-5 * j as f64;
+                let ej = Matrix3::new(-0.002, g, 0.0, g, -0.002, 0.0, 0.0, 0.0, -0.002);
+                dp_update(&m, &ej, &o, &mut h);
+                o = h;
+            }
+            assert!(hist_ep(&o).trace() < limit);
+            o
+        };
+        let e_over = Matrix3::new(-0.002, 5e-5 * (k + 2) as f64, 0.0, 5e-5 * (k + 2) as f64, -0.002, 0.0, 0.0, 0.0, -0.002);
+        let (_, [c_over, _]) = dp_update(&m, &e_over, &short, &mut new);
+        assert!((hist_ep(&new).trace() - limit).abs() < 1e-12 * limit, "the step ends on the limit");
+        let err_over = small_strain_fd_error(|e| dp_update(&m, e, &short, &mut [0.0; N_HIST]).0, &e_over, &c_over);
+        assert!(err_over < 1e-6, "tangent of the step reaching the cut-off: error {err_over:e}");
         assert!(k > 1 && k < 400 && shear_after > 0.0, "reached at step {k}, later plastic flow {shear_after:e}");
         // past the cut-off: the ψ = 0 tangent, consistent and non-symmetric
         let e = Matrix3::new(-0.002, 0.0201, 0.0, 0.0201, -0.002, 0.0, 0.0, 0.0, -0.002);
