@@ -195,13 +195,14 @@ struct SoilInput {
 }
 
 impl SoilInput {
-    fn read(name: &str, model: Option<crate::soil::SoilModel>) -> Result<Self, String> {
-        let soil = crate::soil::load(name).map_err(|e| e.to_string())?;
+    fn read(name_or_path: &str, model: Option<crate::soil::SoilModel>) -> Result<Self, String> {
+        let soil = crate::soil::load(name_or_path).map_err(|e| e.to_string())?;
         let bytes = std::fs::read(&soil.file).map_err(|e| format!("{}: {e}", soil.file))?;
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(""));
         let file = Path::new(&soil.file).strip_prefix(root).map(|p| p.display().to_string()).unwrap_or_else(|_| soil.file.clone());
         let material = soil.material_summary(model.unwrap_or(soil.default_model));
-        Ok(SoilInput { name: name.into(), file, digest: super::reuse::digest(&bytes), material })
+        // keyed by the soil's own name: its results' surface
+        Ok(SoilInput { name: soil.name.clone(), file, digest: super::reuse::digest(&bytes), material })
     }
 }
 

@@ -443,7 +443,12 @@ impl Soil {
             SoilModel::J2 => format!("yield stress {:.3} kPa (von Mises, perfectly plastic)", self.yield_stress / 1e3),
             SoilModel::DruckerPrager | SoilModel::CamClay => {
                 let cut = if self.dilation_limit.is_finite() { format!("dilatancy cut-off at plastic volumetric strain {:.4}", self.dilation_limit) } else { "no dilatancy cut-off".into() };
-                let cone = format!("cohesion {:.3} kPa, friction angle {:.2} deg, {:?} match", self.cohesion / 1e3, self.friction_angle.to_degrees(), self.matching);
+                let matching = match self.matching {
+                    DpMatch::PlaneStrain => "plane_strain",
+                    DpMatch::OuterCone => "outer_cone",
+                    DpMatch::InnerCone => "inner_cone",
+                };
+                let cone = format!("cohesion {:.3} kPa, friction angle {:.2} deg, {matching} match", self.cohesion / 1e3, self.friction_angle.to_degrees());
                 match (&self.cam_clay, model) {
                     (Some(c), SoilModel::CamClay) => format!(
                         "critical-state cone {cone}; lambda {}, kappa {}, specific volume {}, preconsolidation {:.3} kPa",
