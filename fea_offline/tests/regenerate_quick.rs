@@ -303,3 +303,38 @@ fn modes_of_the_loaded_tire() {
     let fv = r.info_value("mode_vertical_1_Hz").unwrap();
     assert!(fl > 5.0 && fl < 200.0 && fv > 5.0 && fv < 300.0, "{fl} {fv}");
 }
+
+/// A soil given as a file path (a user's new soil) labels its table surface with the soil's own
+/// name, and `--reuse` of a run on the same soil file content stands in for all its tests: the
+/// table is rebuilt from the shared regeneration's results without any FE, with the same soil
+/// parameters (to the digit: the same results through the same identification).
+#[test]
+fn a_soil_file_path_regenerates_under_its_name_and_reuses_unchanged_results() {
+    let (o, out) = run();
+    let d = work_dir().join("by_path");
+    std::fs::create_dir_all(&d).unwrap();
+    let soil_copy = d.join("my_dense_sand.toml");
+    std::fs::copy(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml"), &soil_copy).unwrap();
+    let path = soil_copy.display().to_string();
+    let o2 = Options {
+        surfaces: vec!["rigid_road".into(), path.clone()],
+        survey: vec![path],
+        out: d.join("tables").join("fe_by_path.toml"),
+        results: d.join("results"),
+        reuse: Some(o.results.clone()),
+        ..options(&d)
+    };
+    let t0 = std::time::Instant::now();
+    let again = regenerate::run(&o2, &Quiet).unwrap_or_else(|e| panic!("regenerate with a soil path: {e}"));
+    assert!(again.results.iter().all(|r| r.notes.iter().any(|n| n.starts_with("reused from"))), "a test ran again");
+    assert_eq!(again.set.surface_names(), vec!["rigid_road", "dense_sand"]);
+    // the same results through the same identification; 1e-12: results.json's round trip
+    // leaves a last-digit difference in kl_tot_soil
+    let (a, b) = (out.set.resolve("dense_sand", LOAD).unwrap(), again.set.resolve("dense_sand", LOAD).unwrap());
+    let (ring_model::paramfile::SurfaceParams::Soil(sa, ..), ring_model::paramfile::SurfaceParams::Soil(sb, ..)) = (a.surface, b.surface) else { panic!("dense_sand is not a soil surface") };
+    for (key, x, y) in [("ksoil", sa.ksoil, sb.ksoil), ("ktot_soil", sa.ktot_soil, sb.ktot_soil), ("kl_tot_soil", sa.kl_tot_soil, sb.kl_tot_soil), ("cl_soil", sa.cl_soil, sb.cl_soil), ("kbz", a.tire.kbz, b.tire.kbz), ("kvr", a.tire.kvr, b.tire.kvr)] {
+        assert!(rel(x, y).abs() < 1e-12, "{key}: {x} against {y}");
+    }
+    assert!(again.set.provenance.iter().any(|(k, v)| k == "soil_dense_sand" && v.contains("my_dense_sand.toml")));
+    eprintln!("rebuilt from reused results in {:.1} s", t0.elapsed().as_secs_f64());
+}

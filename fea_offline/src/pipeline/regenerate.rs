@@ -124,14 +124,15 @@ fn expected_cost_s(test: &str) -> f64 {
 /// stands for every load.
 const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
 
-/// The table tests on a soil at a load.
-fn soil_jobs(soil: &str, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
-    Ok(super::soil_link::table_jobs(soil, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.to_string(), load, run: f }).collect())
+/// The table tests on a soil (given by name or file) at a load, labelled with the soil's own
+/// name as its results are.
+fn soil_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
+    Ok(super::soil_link::table_jobs(&soil.arg, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.name.clone(), load, run: f }).collect())
 }
 
 /// The survey tests of a soil (plate, motion resistance), listed under the first load.
-fn survey_jobs(soil: &str, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
-    Ok(super::soil_link::survey_jobs(soil, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.to_string(), load, run: f }).collect())
+fn survey_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
+    Ok(super::soil_link::survey_jobs(&soil.arg, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.name.clone(), load, run: f }).collect())
 }
 
 /// The model-based fit at one load: the fitted dampers, the frequency and decay of every FE
@@ -188,7 +189,13 @@ pub struct Outcome {
 /// shipped), the file's content digest and the material the tests use.
 #[derive(Clone, Debug)]
 struct SoilInput {
+    /// As given (`--surfaces`, `--survey`): a shipped soil's name or a soil file's path.
+    arg: String,
+    /// The soil's own name (its results' surface, the table's surface name).
     name: String,
+    /// Mohr–Coulomb c [Pa], φ [rad] of its Drucker–Prager data (the table's soil group).
+    cohesion: f64,
+    friction_angle: f64,
     file: String,
     digest: String,
     material: String,
@@ -202,7 +209,7 @@ impl SoilInput {
         let file = Path::new(&soil.file).strip_prefix(root).map(|p| p.display().to_string()).unwrap_or_else(|_| soil.file.clone());
         let material = soil.material_summary(model.unwrap_or(soil.default_model));
         // keyed by the soil's own name: its results' surface
-        Ok(SoilInput { name: soil.name.clone(), file, digest: super::reuse::digest(&bytes), material })
+        Ok(SoilInput { arg: name_or_path.into(), name: soil.name.clone(), cohesion: soil.cohesion, friction_angle: soil.friction_angle, file, digest: super::reuse::digest(&bytes), material })
     }
 }
 
@@ -243,11 +250,21 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let tire_digest = super::reuse::digest(&std::fs::read(&opts.tire).map_err(|e| format!("{}: {e}", opts.tire.display()))?);
     // every soil must exist before the hours of FE start; each soil file's content digest and
     // material go into the provenance and decide whether `--reuse` may stand in for its tests
+    let mut table_soils: Vec<SoilInput> = Vec::new();
+    let mut survey_soils: Vec<SoilInput> = Vec::new();
+    for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
+        table_soils.push(SoilInput::read(s, opts.soil_model).map_err(|e| format!("--surfaces {s}: {e}"))?);
+    }
+    for s in &opts.survey {
+        survey_soils.push(SoilInput::read(s, opts.soil_model).map_err(|e| format!("--survey {s}: {e}"))?);
+    }
+    // every soil once, by name, for the provenance and the reuse check
     let mut soils: Vec<SoilInput> = Vec::new();
-    for (flag, s) in opts.surfaces.iter().filter(|s| *s != "rigid_road").map(|s| ("--surfaces", s)).chain(opts.survey.iter().map(|s| ("--survey", s))) {
-        let input = SoilInput::read(s, opts.soil_model).map_err(|e| format!("{flag} {s}: {e}"))?;
-        if !soils.iter().any(|x| x.name == input.name) {
-            soils.push(input);
+    for s in table_soils.iter().chain(&survey_soils) {
+        match soils.iter().find(|x| x.name == s.name) {
+            Some(x) if x.digest != s.digest => return Err(format!("two soil files named `{}`: {} and {} (a soil's name labels its table surface)", s.name, x.file, s.file)),
+            Some(_) => {}
+            None => soils.push(s.clone()),
         }
     }
     let soil_digests: Vec<(String, String)> = soils.iter().map(|s| (s.name.clone(), s.digest.clone())).collect();
@@ -260,11 +277,11 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let mut jobs = Vec::new();
     for (i, &l) in loads.iter().enumerate() {
         jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)));
-        for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
+        for s in &table_soils {
             jobs.extend(soil_jobs(s, l, opts.soil_model)?);
         }
     }
-    for s in &opts.survey {
+    for s in &survey_soils {
         jobs.extend(survey_jobs(s, loads[0], opts.soil_model)?);
     }
     let have = |j: &Job| reused.iter().find(|r| r.test == j.test && r.surface == j.surface && (r.load - j.load).abs() < 1e-6).cloned();
@@ -476,7 +493,15 @@ fn build_set(
     let mut fits = Vec::new();
     let mut road_cols = Vec::new();
     let mut tire_cols = Vec::new();
-    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = opts.surfaces.iter().filter(|s| *s != "rigid_road").map(|s| (s.clone(), Vec::new())).collect();
+    // table surfaces by the soils' own names, in the --surfaces order
+    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = Vec::new();
+    for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
+        let name = soils.iter().find(|x| &x.arg == s || &x.name == s).map_or_else(|| s.clone(), |x| x.name.clone());
+        if !soil_cols.iter().any(|(n, _)| *n == name) {
+            soil_cols.push((name, Vec::new()));
+        }
+    }
+    let cone = |s: &str| soils.iter().find(|x| x.name == s).map(|x| (x.cohesion, x.friction_angle)).ok_or_else(|| format!("soil `{s}` not read"));
     for &l in loads {
         let mut road = merged(results, "rigid_road", l, true);
         road.set("r0", desc.geometry.outer_diameter / 2.0);
@@ -489,7 +514,7 @@ fn build_set(
             sb.surfaces.push(("rigid_road".into(), None, vec![rg]));
             let kbz = table::kbz_of(road)?;
             for ((s, _), m) in soil_cols.iter().zip(soils) {
-                let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.clone())?;
+                let (c, phi) = cone(s)?;
                 sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8, &fb(s, l))?.0]));
             }
             sb.build("regenerate").map_err(|e| e.to_string())
@@ -546,7 +571,7 @@ fn build_set(
         notes.extend(n);
         let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
-            let (c, phi) = super::soil_link::cohesion_friction(s).map_err(|e| e.to_string())?;
+            let (c, phi) = cone(s)?;
             let (g, n) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l))?;
             cols.push(g);
             notes.extend(n);

@@ -1,5 +1,5 @@
-//! The soil side of `regenerate`: which tests run on a soil and the soil's shear strength for
-//! the ring model's Janosi–Hanamoto limit.
+//! The soil side of `regenerate`: which tests run on a soil (the soil's shear strength for the
+//! ring model's Janosi–Hanamoto limit is read with the soil, `regenerate::SoilInput`).
 
 use crate::FeError;
 use crate::soil::{self, Soil, SoilModel};
@@ -8,12 +8,6 @@ use std::sync::Arc;
 
 /// A test the pipeline runs.
 pub type JobFn = Box<dyn Fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError> + Send + Sync>;
-
-/// The soil's cohesion (Pa) and friction angle (rad): its Drucker–Prager (Mohr–Coulomb) values.
-pub fn cohesion_friction(soil: &str) -> Result<(f64, f64), String> {
-    let s = soil::load(soil).map_err(|e| e.to_string())?;
-    Ok((s.cohesion, s.friction_angle))
-}
 
 /// The tests on `soil` at a load (with `model`, or the soil file's `default_model`) that give
 /// the table's soil parameters: load–sinkage (ksoil) and the spindle lateral test on soil
