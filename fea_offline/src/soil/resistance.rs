@@ -83,6 +83,7 @@ pub fn motion_resistance(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &Te
         radii: vec![PLATE_RADIUS],
         max_sinkage: zmax,
         increments: ((base.increments as f64 * zmax / base.max_sinkage).ceil() as usize).max(8),
+        at_rest: opts.soil_rig.at_rest,
         ..base
     };
     let plate = plate_curve(soil, model, PLATE_RADIUS, &po).map_err(|e| stage_error(TEST, "plate p(z)", e))?;
