@@ -126,13 +126,13 @@ const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
 
 /// The table tests on a soil (given by name or file) at a load, labelled with the soil's own
 /// name as its results are.
-fn soil_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
-    Ok(super::soil_link::table_jobs(&soil.arg, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.name.clone(), load, run: f }).collect())
+fn soil_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Vec<Job> {
+    super::soil_link::table_jobs(&soil.soil, model).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
 }
 
 /// The survey tests of a soil (plate, motion resistance), listed under the first load.
-fn survey_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Result<Vec<Job>, String> {
-    Ok(super::soil_link::survey_jobs(&soil.arg, model)?.into_iter().map(|(test, f)| Job { test, surface: soil.name.clone(), load, run: f }).collect())
+fn survey_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Vec<Job> {
+    super::soil_link::survey_jobs(&soil.soil, model).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
 }
 
 /// The model-based fit at one load: the fitted dampers, the frequency and decay of every FE
@@ -189,27 +189,27 @@ pub struct Outcome {
 /// shipped), the file's content digest and the material the tests use.
 #[derive(Clone, Debug)]
 struct SoilInput {
-    /// As given (`--surfaces`, `--survey`): a shipped soil's name or a soil file's path.
-    arg: String,
-    /// The soil's own name (its results' surface, the table's surface name).
-    name: String,
-    /// Mohr–Coulomb c [Pa], φ [rad] of its Drucker–Prager data (the table's soil group).
-    cohesion: f64,
-    friction_angle: f64,
+    /// The soil, read once; its own `name` labels its jobs, results and table surface.
+    soil: std::sync::Arc<crate::soil::Soil>,
+    /// A table surface (`--surfaces`), not only a survey soil.
+    in_table: bool,
     file: String,
     digest: String,
     material: String,
 }
 
 impl SoilInput {
-    fn read(name_or_path: &str, model: Option<crate::soil::SoilModel>) -> Result<Self, String> {
+    fn read(name_or_path: &str, model: Option<crate::soil::SoilModel>, in_table: bool) -> Result<Self, String> {
         let soil = crate::soil::load(name_or_path).map_err(|e| e.to_string())?;
         let bytes = std::fs::read(&soil.file).map_err(|e| format!("{}: {e}", soil.file))?;
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(""));
         let file = Path::new(&soil.file).strip_prefix(root).map(|p| p.display().to_string()).unwrap_or_else(|_| soil.file.clone());
         let material = soil.material_summary(model.unwrap_or(soil.default_model));
-        // keyed by the soil's own name: its results' surface
-        Ok(SoilInput { arg: name_or_path.into(), name: soil.name.clone(), cohesion: soil.cohesion, friction_angle: soil.friction_angle, file, digest: super::reuse::digest(&bytes), material })
+        Ok(SoilInput { soil: std::sync::Arc::new(soil), in_table, file, digest: super::reuse::digest(&bytes), material })
+    }
+
+    fn name(&self) -> &str {
+        &self.soil.name
     }
 }
 
@@ -253,21 +253,22 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let mut table_soils: Vec<SoilInput> = Vec::new();
     let mut survey_soils: Vec<SoilInput> = Vec::new();
     for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
-        table_soils.push(SoilInput::read(s, opts.soil_model).map_err(|e| format!("--surfaces {s}: {e}"))?);
+        table_soils.push(SoilInput::read(s, opts.soil_model, true).map_err(|e| format!("--surfaces {s}: {e}"))?);
     }
     for s in &opts.survey {
-        survey_soils.push(SoilInput::read(s, opts.soil_model).map_err(|e| format!("--survey {s}: {e}"))?);
+        survey_soils.push(SoilInput::read(s, opts.soil_model, false).map_err(|e| format!("--survey {s}: {e}"))?);
     }
-    // every soil once, by name, for the provenance and the reuse check
+    // every soil once, by name (the table's first, in the --surfaces order), for the table's
+    // surfaces, the provenance and the reuse check
     let mut soils: Vec<SoilInput> = Vec::new();
     for s in table_soils.iter().chain(&survey_soils) {
-        match soils.iter().find(|x| x.name == s.name) {
-            Some(x) if x.digest != s.digest => return Err(format!("two soil files named `{}`: {} and {} (a soil's name labels its table surface)", s.name, x.file, s.file)),
+        match soils.iter().find(|x| x.name() == s.name()) {
+            Some(x) if x.digest != s.digest => return Err(format!("two soil files named `{}`: {} and {} (a soil's name labels its table surface)", s.name(), x.file, s.file)),
             Some(_) => {}
             None => soils.push(s.clone()),
         }
     }
-    let soil_digests: Vec<(String, String)> = soils.iter().map(|s| (s.name.clone(), s.digest.clone())).collect();
+    let soil_digests: Vec<(String, String)> = soils.iter().map(|s| (s.name().to_string(), s.digest.clone())).collect();
     let reused = match &opts.reuse {
         Some(dir) => super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.map_or("file", |m| m.name()), &soil_digests)?,
         None => Vec::new(),
@@ -278,11 +279,11 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     for (i, &l) in loads.iter().enumerate() {
         jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)));
         for s in &table_soils {
-            jobs.extend(soil_jobs(s, l, opts.soil_model)?);
+            jobs.extend(soil_jobs(s, l, opts.soil_model));
         }
     }
     for s in &survey_soils {
-        jobs.extend(survey_jobs(s, loads[0], opts.soil_model)?);
+        jobs.extend(survey_jobs(s, loads[0], opts.soil_model));
     }
     let have = |j: &Job| reused.iter().find(|r| r.test == j.test && r.surface == j.surface && (r.load - j.load).abs() < 1e-6).cloned();
     let mut kept_results: Vec<VirtualTestResult> = Vec::new();
@@ -494,14 +495,8 @@ fn build_set(
     let mut road_cols = Vec::new();
     let mut tire_cols = Vec::new();
     // table surfaces by the soils' own names, in the --surfaces order
-    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = Vec::new();
-    for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
-        let name = soils.iter().find(|x| &x.arg == s || &x.name == s).map_or_else(|| s.clone(), |x| x.name.clone());
-        if !soil_cols.iter().any(|(n, _)| *n == name) {
-            soil_cols.push((name, Vec::new()));
-        }
-    }
-    let cone = |s: &str| soils.iter().find(|x| x.name == s).map(|x| (x.cohesion, x.friction_angle)).ok_or_else(|| format!("soil `{s}` not read"));
+    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = soils.iter().filter(|s| s.in_table).map(|s| (s.name().to_string(), Vec::new())).collect();
+    let cone = |s: &str| soils.iter().find(|x| x.name() == s).map(|x| (x.soil.cohesion, x.soil.friction_angle)).ok_or_else(|| format!("soil `{s}` not read"));
     for &l in loads {
         let mut road = merged(results, "rigid_road", l, true);
         road.set("r0", desc.geometry.outer_diameter / 2.0);
@@ -605,7 +600,7 @@ fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResu
         p.push(("calibration".into(), format!("{c:?}")));
     }
     for s in soils {
-        p.push((format!("soil_{}", s.name), format!("{} (content digest {}): {}", s.file, s.digest, s.material)));
+        p.push((format!("soil_{}", s.name()), format!("{} (content digest {}): {}", s.file, s.digest, s.material)));
     }
     for r in results {
         p.push((
@@ -692,7 +687,7 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
                 "curves": fo.curves.iter().map(|(t, s, cs)| json!({"test": t.name(), "surface": s, "curves": cs.iter().map(curve).collect::<Vec<_>>()})).collect::<Vec<_>>()})
         })
         .collect();
-    let soil_digests: serde_json::Map<String, Value> = soils.iter().map(|s| (s.name.clone(), json!(s.digest))).collect();
+    let soil_digests: serde_json::Map<String, Value> = soils.iter().map(|s| (s.name().to_string(), json!(s.digest))).collect();
     let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_digests": soil_digests, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
         "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
     let p = opts.results.join("results.json");

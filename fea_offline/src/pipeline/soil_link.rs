@@ -12,8 +12,7 @@ pub type JobFn = Box<dyn Fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, 
 /// The tests on `soil` at a load (with `model`, or the soil file's `default_model`) that give
 /// the table's soil parameters: load–sinkage (ksoil) and the spindle lateral test on soil
 /// (kl,tot,soil, cl,soil).
-pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
-    let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
+pub fn table_jobs(s: &Arc<Soil>, model: Option<SoilModel>) -> Vec<(&'static str, JobFn)> {
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
     let job = |name: &'static str| -> (&'static str, JobFn) {
@@ -22,21 +21,20 @@ pub fn table_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'st
         // own figure uses the corrected set's (it runs in parallel with them)
         (name, Box::new(move |tire: &FeTire, o: &TestOptions| soil::run_test(name, tire, &s, model, o)) as JobFn)
     };
-    Ok(vec![
+    vec![
         job("load-sinkage"),
         job("spindle-lateral-soil"),
         // traction and steering on soil (soil::traction_soil, soil::steering_soil) give no
         // usable values yet (both converge at Quick, 18.9 kN, but the wheel ploughs without a
         // steady state, SOIL.md): their keys come from the corrected set
         // (table::soil_group)
-    ])
+    ]
 }
 
 /// The soil survey, independent of the table's loads: the 15 cm plate pressure–sinkage test
 /// (`soil::plate::plate_survey`, compared with the soil's reference Bekker curve) and the
 /// motion resistance at the thesis's 1.5 bar, 6 kN, 25 km/h.
-pub fn survey_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'static str, JobFn)>, String> {
-    let s: Arc<Soil> = Arc::new(soil::load(soil_name).map_err(|e| e.to_string())?);
+pub fn survey_jobs(s: &Arc<Soil>, model: Option<SoilModel>) -> Vec<(&'static str, JobFn)> {
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
     // both are filed under the table's first load: the plate has no load, and the motion
@@ -52,7 +50,7 @@ pub fn survey_jobs(soil_name: &str, model: Option<SoilModel>) -> Result<Vec<(&'s
             }) as JobFn,
         )
     };
-    Ok(vec![job("plate"), job("motion-resistance")])
+    vec![job("plate"), job("motion-resistance")]
 }
 
 #[cfg(test)]
@@ -60,7 +58,7 @@ mod tests {
     /// The survey runs the 15 cm plate and the motion resistance on each soil.
     #[test]
     fn survey_has_the_plate_and_the_motion_resistance() {
-        let names: Vec<&str> = super::survey_jobs("dense_sand", None).unwrap().iter().map(|(n, _)| *n).collect();
+        let names: Vec<&str> = super::survey_jobs(&std::sync::Arc::new(crate::soil::load("dense_sand").unwrap()), None).iter().map(|(n, _)| *n).collect();
         assert_eq!(names, ["plate", "motion-resistance"]);
     }
 }

@@ -503,25 +503,26 @@ pub fn load(name_or_path: &str) -> Result<Soil> {
 mod tests {
     use super::*;
 
-    /// The shipped dense-sand file with its dilatancy angle replaced by `psi`.
-    fn dense_with_dilatancy(psi: &str) -> Result<Soil> {
+    /// The shipped dense-sand file with its `dilatancy_angle_deg` line replaced by `lines`.
+    fn dense_with_dilatancy_line(lines: &str) -> Result<Soil> {
         let path = soils_dir().join("dense_sand.toml");
         let text = std::fs::read_to_string(&path).unwrap();
         let start = text.find("dilatancy_angle_deg = ").unwrap();
         let end = start + text[start..].find('\n').unwrap();
-        Soil::from_toml_str(&format!("{}dilatancy_angle_deg = {psi}{}", &text[..start], &text[end..]), "dense_sand.toml")
+        Soil::from_toml_str(&format!("{}{lines}{}", &text[..start], &text[end..]), "dense_sand.toml")
+    }
+
+    /// The shipped dense-sand file with its dilatancy angle replaced by `psi`.
+    fn dense_with_dilatancy(psi: &str) -> Result<Soil> {
+        dense_with_dilatancy_line(&format!("dilatancy_angle_deg = {psi}"))
     }
 
     /// The dilatancy cut-off: absent in the shipped file (no limit), `ln((1 + e_cs)/(1 + e₀))`
     /// when both void ratios are given, and each bad pair named by its key and value.
     #[test]
     fn dilatancy_cut_off_is_read_from_the_void_ratios() {
-        let with = |keys: &str| {
-            let text = std::fs::read_to_string(soils_dir().join("dense_sand.toml")).unwrap();
-            let at = text.find("dilatancy_angle_deg = ").unwrap();
-            let end = at + text[at..].find('\n').unwrap() + 1;
-            Soil::from_toml_str(&format!("{}{keys}\n{}", &text[..end], &text[end..]), "dense_sand.toml")
-        };
+        // the shipped dilatancy angle (29°) with `keys` after it
+        let with = |keys: &str| dense_with_dilatancy_line(&format!("dilatancy_angle_deg = 29.0\n{keys}"));
         assert_eq!(with("").unwrap().dilation_limit, f64::INFINITY);
         let s = with("void_ratio = 0.905\ncritical_void_ratio = 1.0").unwrap();
         assert!((s.dilation_limit - (2.0f64 / 1.905).ln()).abs() < 1e-15);
