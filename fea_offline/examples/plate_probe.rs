@@ -8,7 +8,7 @@ fn env(k: &str, d: &str) -> String {
     std::env::var(k).unwrap_or_else(|_| d.into())
 }
 fn main() {
-    let model = std::env::var("PLATE_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("PLATE_MODEL: j2, drucker_prager or cam_clay"));
+    let model = std::env::var("PLATE_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("PLATE_MODEL: j2, drucker_prager, mohr_coulomb or cam_clay"));
     if let Ok(list) = std::env::var("PLATE_SURVEY") {
         let mut results = Vec::new();
         for name in list.split(',') {

@@ -28,7 +28,7 @@ fn main() {
     eprintln!("tire built in {:.1} s", t0.elapsed().as_secs_f64());
     let s = soil::load(&soil_name).expect("soil");
     // `SOIL_MODEL=j2|drucker_prager` overrides the soil file's default model
-    let model: SoilModel = std::env::var("SOIL_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("SOIL_MODEL: j2, drucker_prager or cam_clay")).unwrap_or(s.default_model);
+    let model: SoilModel = std::env::var("SOIL_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("SOIL_MODEL: j2, drucker_prager, mohr_coulomb or cam_clay")).unwrap_or(s.default_model);
     let mut o = TestOptions::new(load, fidelity);
     o.verbose = true;
     o.soil_rig = soil::rig::RigOptions::from_env().unwrap_or_else(|e| {

@@ -115,7 +115,7 @@ pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
         survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
         soil_model: match a.soil_model.as_str() {
             "file" => None,
-            m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager or cam_clay"))?),
+            m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),
         },
     };
     let bar = Bar(ProgressBar::new(0));

@@ -31,12 +31,13 @@
 //! source = "…"
 //! ```
 //!
-//! The Cam-clay critical-state line is the Drucker–Prager cone of the same file
-//! (`M = √3 η`, tension strength `Pₜ = ξ c / η`, with `η, ξ` of its matching): one strength.
+//! The Cam-clay critical-state line is the Mohr–Coulomb strength of the same file in triaxial
+//! compression, where M is defined (`M = √3 η = 6 sin φ / (3 − sin φ)` with the outer cone's `η`,
+//! tension strength `Pₜ = ξ c / η = c cot φ`): one strength.
 
 use super::bekker::{BekkerTerrain, WongTerrain};
 use crate::error::{FeError, Result};
-use crate::material::{DpMatch, DruckerPrager, J2Plastic, ModifiedCamClay, SolidMaterial, StrainMeasure};
+use crate::material::{DpMatch, DruckerPrager, J2Plastic, ModifiedCamClay, MohrCoulomb, SolidMaterial, StrainMeasure};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -47,6 +48,8 @@ pub enum SoilModel {
     J2,
     /// Drucker–Prager with Mohr–Coulomb c, φ and the file's dilatancy angle ψ.
     DruckerPrager,
+    /// Mohr–Coulomb itself (the hexagonal pyramid, no cone matching) with the same c, φ, ψ.
+    MohrCoulomb,
     /// Modified Cam-clay (compaction hardening) on the Drucker–Prager cone as critical-state
     /// line; needs the file's optional `[cam_clay]` section.
     CamClay,
@@ -57,6 +60,7 @@ impl SoilModel {
         match self {
             SoilModel::J2 => "j2",
             SoilModel::DruckerPrager => "drucker_prager",
+            SoilModel::MohrCoulomb => "mohr_coulomb",
             SoilModel::CamClay => "cam_clay",
         }
     }
@@ -64,6 +68,7 @@ impl SoilModel {
         match s {
             "j2" => Some(SoilModel::J2),
             "drucker_prager" | "dp" => Some(SoilModel::DruckerPrager),
+            "mohr_coulomb" | "mc" => Some(SoilModel::MohrCoulomb),
             "cam_clay" => Some(SoilModel::CamClay),
             _ => None,
         }
@@ -412,6 +417,26 @@ impl Soil {
                 density: self.density,
                 strain: StrainMeasure::Logarithmic,
             }),
+            SoilModel::MohrCoulomb => {
+                if self.dilation_limit.is_finite() {
+                    return Err(FeError::Input {
+                        file: self.file.clone(),
+                        message: format!(
+                            "soil `{}`: keys `drucker_prager.void_ratio`, `critical_void_ratio` (the dilatancy cut-off) are implemented for the drucker_prager model only, not mohr_coulomb",
+                            self.name
+                        ),
+                    });
+                }
+                SolidMaterial::MohrCoulomb(MohrCoulomb {
+                    young: self.young(),
+                    poisson: self.poisson(),
+                    cohesion: self.cohesion,
+                    friction_angle: self.friction_angle,
+                    dilatancy_angle: self.dilatancy_angle,
+                    density: self.density,
+                    strain: StrainMeasure::Logarithmic,
+                })
+            }
             SoilModel::CamClay => {
                 let c = self.cam_clay.as_ref().ok_or_else(|| FeError::Input {
                     file: self.file.clone(),
@@ -420,7 +445,9 @@ impl Soil {
                         self.name
                     ),
                 })?;
-                let (eta, xi) = self.cone();
+                // Cam-clay's M is the critical-state stress ratio Q/P in triaxial compression
+                // (Roscoe & Burland's p–q plane): the outer cone's, whatever the file's matching
+                let (eta, xi) = DpMatch::OuterCone.cone(self.friction_angle);
                 SolidMaterial::ModifiedCamClay(ModifiedCamClay {
                     young: self.young(),
                     poisson: self.poisson(),
@@ -441,6 +468,12 @@ impl Soil {
         let el = format!("K {:.3} MPa, G {:.3} MPa, density {:.0} kg/m^3", self.bulk / 1e6, self.shear / 1e6, self.density);
         let strength = match model {
             SoilModel::J2 => format!("yield stress {:.3} kPa (von Mises, perfectly plastic)", self.yield_stress / 1e3),
+            SoilModel::MohrCoulomb => format!(
+                "cohesion {:.3} kPa, friction angle {:.2} deg, dilatancy angle {:.2} deg (Mohr–Coulomb pyramid)",
+                self.cohesion / 1e3,
+                self.friction_angle.to_degrees(),
+                self.dilatancy_angle.to_degrees()
+            ),
             SoilModel::DruckerPrager | SoilModel::CamClay => {
                 let cut = if self.dilation_limit.is_finite() { format!("dilatancy cut-off at plastic volumetric strain {:.4}", self.dilation_limit) } else { "no dilatancy cut-off".into() };
                 let matching = match self.matching {
@@ -540,6 +573,20 @@ mod tests {
         }
     }
 
+    /// The Mohr–Coulomb model takes the file's c, φ and ψ (no cone matching); the dilatancy
+    /// cut-off, a Drucker–Prager feature, is refused for it by key.
+    #[test]
+    fn mohr_coulomb_takes_the_strength_section() {
+        let s = dense_with_dilatancy("0.0").unwrap();
+        let SolidMaterial::MohrCoulomb(m) = s.material(SoilModel::MohrCoulomb).unwrap() else { panic!() };
+        assert_eq!((m.cohesion, m.friction_angle, m.dilatancy_angle), (1720.0, 29f64.to_radians(), 0.0));
+        assert_eq!(SoilModel::from_name("mohr_coulomb"), Some(SoilModel::MohrCoulomb));
+        assert!(s.material_summary(SoilModel::MohrCoulomb).starts_with("mohr_coulomb; "));
+        let cut = dense_with_dilatancy_line("dilatancy_angle_deg = 0.0\nvoid_ratio = 0.905\ncritical_void_ratio = 1.2").unwrap();
+        let e = cut.material(SoilModel::MohrCoulomb).unwrap_err().to_string();
+        assert!(e.contains("critical_void_ratio") && e.contains("mohr_coulomb"), "{e}");
+    }
+
     #[test]
     fn dilatancy_angle_is_read_and_checked_against_the_friction_angle() {
         let s = dense_with_dilatancy("0.0").unwrap();
@@ -552,8 +599,9 @@ mod tests {
         }
     }
 
-    /// The `[cam_clay]` section: the material's M and Pₜ come from the Drucker–Prager cone
-    /// (plane strain, φ 29°, c 1.72 kPa: M = √3 η = 0.8086, Pₜ = ξc/η = 3.10 kPa), λₚ from
+    /// The `[cam_clay]` section: the material's M and Pₜ come from the file's c, φ in triaxial
+    /// compression (φ 29°, c 1.72 kPa: M = 6 sin φ/(3 − sin φ) = 1.1565, Pₜ = c cot φ = 3.10 kPa, whatever the
+    /// cone's matching), λₚ from
     /// (λ − κ)/v; a soil without the section names it when Cam-clay is asked for; a bad κ is
     /// named with its value.
     #[test]
@@ -562,10 +610,11 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         let s = Soil::from_toml_str(&text, "dense_sand.toml").unwrap();
         let SolidMaterial::ModifiedCamClay(m) = s.material(SoilModel::CamClay).unwrap() else { panic!() };
-        assert!((m.critical_state_slope - 0.8086).abs() < 1e-3, "M {}", m.critical_state_slope);
+        let sf = 29f64.to_radians().sin();
+        assert!((m.critical_state_slope - 6.0 * sf / (3.0 - sf)).abs() < 1e-12, "M {}", m.critical_state_slope);
         assert!((m.tension_strength - 3103.0).abs() < 2.0, "Pt {}", m.tension_strength);
         assert!((m.plastic_compression_index - (0.125 - 0.046) / 1.905).abs() < 1e-12);
-        assert_eq!(m.preconsolidation, 36.5e3);
+        assert_eq!(m.preconsolidation, 24.57e3);
         // the initial ellipse's top carries the Table 3.1 yield stress (16 kPa) within the
         // file's rounding of P_c0
         let top = m.critical_state_slope * (m.preconsolidation + m.tension_strength) / 2.0;

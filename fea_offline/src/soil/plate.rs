@@ -569,10 +569,10 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
             r.values.push(("friction_angle".into(), 0.0));
             r.notes.push("J2 soil: cohesion = σy/√3 (its shear strength), friction angle 0 (pressure-independent)".into());
         }
-        SoilModel::DruckerPrager => {
+        SoilModel::DruckerPrager | SoilModel::MohrCoulomb => {
             r.values.push(("cohesion".into(), soil.cohesion));
             r.values.push(("friction_angle".into(), soil.friction_angle));
-            r.notes.push(format!("Drucker–Prager c, φ: {}", soil.dp_source));
+            r.notes.push(format!("Mohr–Coulomb c, φ: {}", soil.dp_source));
         }
         SoilModel::CamClay => {
             r.values.push(("cohesion".into(), soil.cohesion));

@@ -67,7 +67,7 @@ pub enum TireCmd {
         /// silty_sand, sand_and_gravel).
         #[arg(long, default_value = "rigid_road")]
         surface: String,
-        /// Soil material on a soil: j2, drucker_prager or cam_clay (default: the soil file's).
+        /// Soil material on a soil: j2, drucker_prager, mohr_coulomb or cam_clay (default: the soil file's).
         #[arg(long)]
         soil_model: Option<String>,
         /// Inflation pressure, Pa (default: the tire file's).
@@ -180,7 +180,7 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 let s = crate::soil::load(&surface).map_err(|e| format!("--surface {surface}: {e}"))?;
                 let model = match &soil_model {
                     None => s.default_model,
-                    Some(m) => crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use j2, drucker_prager or cam_clay"))?,
+                    Some(m) => crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use j2, drucker_prager, mohr_coulomb or cam_clay"))?,
                 };
                 // the soil's material must build (cam_clay needs the file's [cam_clay] data)
                 s.material(model).map_err(|e| format!("--surface {surface} --soil-model {}: {e}", model.name()))?;
