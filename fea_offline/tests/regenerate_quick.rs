@@ -95,7 +95,7 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
     let soil_file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml");
     let digest = fea_offline::pipeline::reuse::digest(&std::fs::read(&soil_file).unwrap());
     let soil = main.provenance.iter().find(|(k, _)| k == "soil_dense_sand").map(|(_, v)| v.as_str()).unwrap_or("(none)");
-    assert!(soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ") && soil.contains(&digest) && soil.contains("drucker_prager") && soil.contains("friction angle 29.00 deg"), "{soil}");
+    assert!(soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ") && soil.contains(&digest) && soil.contains("cam_clay") && soil.contains("friction angle 29.00 deg") && soil.contains("preconsolidation 24.570 kPa"), "{soil}");
     // no temporary file is left next to the tables
     for e in std::fs::read_dir(o.out.parent().unwrap()).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().to_string();

@@ -484,8 +484,14 @@ impl Soil {
                 let cone = format!("cohesion {:.3} kPa, friction angle {:.2} deg, {matching} match", self.cohesion / 1e3, self.friction_angle.to_degrees());
                 match (&self.cam_clay, model) {
                     (Some(c), SoilModel::CamClay) => format!(
-                        "critical-state cone {cone}; lambda {}, kappa {}, specific volume {}, preconsolidation {:.3} kPa",
-                        c.lambda, c.kappa, c.specific_volume, c.preconsolidation / 1e3
+                        "critical-state line M {:.4} (cohesion {:.3} kPa, friction angle {:.2} deg in triaxial compression); lambda {}, kappa {}, specific volume {}, preconsolidation {:.3} kPa",
+                        3f64.sqrt() * DpMatch::OuterCone.cone(self.friction_angle).0,
+                        self.cohesion / 1e3,
+                        self.friction_angle.to_degrees(),
+                        c.lambda,
+                        c.kappa,
+                        c.specific_volume,
+                        c.preconsolidation / 1e3
                     ),
                     _ => format!("{cone}, dilatancy angle {:.2} deg, {cut}", self.dilatancy_angle.to_degrees()),
                 }
@@ -620,7 +626,10 @@ mod tests {
         let top = m.critical_state_slope * (m.preconsolidation + m.tension_strength) / 2.0;
         assert!((top / s.yield_stress - 1.0).abs() < 2e-3, "ellipse top {top} Pa");
         let start = text.find("[cam_clay]").unwrap();
-        let without = Soil::from_toml_str(&text[..start], "x.toml").unwrap();
+        // the shipped file's default model needs the section
+        let e = Soil::from_toml_str(&text[..start], "x.toml").unwrap_err().to_string();
+        assert!(e.contains("default_model") && e.contains("[cam_clay]"), "{e}");
+        let without = Soil::from_toml_str(&text[..start].replace("default_model = \"cam_clay\"", "default_model = \"drucker_prager\""), "x.toml").unwrap();
         let e = without.material(SoilModel::CamClay).unwrap_err().to_string();
         assert!(e.contains("[cam_clay]") && e.contains("dense_sand"), "{e}");
         let bad = text.replace("swelling_index_kappa = 0.046", "swelling_index_kappa = 0.2");

@@ -76,9 +76,11 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
     if let Some(v) = opts.soil_rig.roll {
         return v;
     }
+    // the towed wheel on dense sand (Cam-clay) settles after ≈ 0.3 m (sinkage 72 mm pressed,
+    // 102.5 mm from 0.30 m on, SOIL.md): the steady window, the last 40 %, must lie beyond it
     match opts.fidelity {
-        Fidelity::Quick => (0.24, 16),
-        Fidelity::Full => (0.40, 40),
+        Fidelity::Quick => (0.48, 32),
+        Fidelity::Full => (0.60, 60),
     }
 }
 
