@@ -7,6 +7,7 @@ mod common;
 use common::{check_release, rel};
 
 use fea_offline::pipeline::regenerate::{self, Method, Options, Outcome, Progress};
+use fea_offline::soil::SoilModel;
 use fea_offline::tire::Fidelity;
 use fea_offline::tire::{TireDescription, VirtualTestResult};
 use ring_model::fit::FitTest;
@@ -50,7 +51,10 @@ fn options(dir: &std::path::Path) -> Options {
         results: dir.join("results"),
         jobs: 2,
         name: None,
-        soil_model: None,
+        // the pipeline on the soil model the rest of this suite runs fastest: Drucker–Prager
+        // (dense sand's default, Cam-clay, takes ≈ 4× as long in the spindle lateral test on
+        // soil, ≈ 15 min of this binary; the committed tables run it, SOIL.md)
+        soil_model: Some(SoilModel::DruckerPrager),
         reuse: None,
         verbose: false,
         survey: vec!["dense_sand".into()],
@@ -95,7 +99,7 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
     let soil_file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml");
     let digest = fea_offline::pipeline::reuse::digest(&std::fs::read(&soil_file).unwrap());
     let soil = main.provenance.iter().find(|(k, _)| k == "soil_dense_sand").map(|(_, v)| v.as_str()).unwrap_or("(none)");
-    assert!(soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ") && soil.contains(&digest) && soil.contains("cam_clay") && soil.contains("friction angle 29.00 deg") && soil.contains("preconsolidation 24.570 kPa"), "{soil}");
+    assert!(soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ") && soil.contains(&digest) && soil.contains("drucker_prager") && soil.contains("friction angle 29.00 deg"), "{soil}");
     // no temporary file is left next to the tables
     for e in std::fs::read_dir(o.out.parent().unwrap()).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().to_string();

@@ -96,7 +96,8 @@ fn spindle_lateral_on_dense_sand() {
 
 /// Fx increases with slip; the free-rolling radius is below the unloaded radius; the
 /// rolling resistance is positive. Minutes at Quick (two rolls): ignored. At present the
-/// free-rolling radius assertion fails (Rr,soil 0.82 m: the wheel ploughs, SOIL.md).
+/// free-rolling radius assertion fails (Rr,soil 0.82 m on this Drucker–Prager sand, 0.66 m on
+/// the Cam-clay default: the towed wheel skids on soil pushed forward, SOIL.md).
 #[test]
 #[ignore]
 fn traction_on_dense_sand() {

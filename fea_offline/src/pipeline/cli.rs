@@ -36,9 +36,10 @@ pub struct RegenerateArgs {
     #[arg(long)]
     pub name: Option<String>,
     /// Soil material: `file` (each soil file's `default_model`), `j2` (the thesis's
-    /// elastic–perfectly plastic solid), `drucker_prager` or `cam_clay` (modified Cam-clay on
-    /// the Drucker–Prager cone; soil files with a `[cam_clay]` section).
-    #[arg(long, value_parser = ["file", "j2", "drucker_prager", "cam_clay"], default_value = "file")]
+    /// elastic–perfectly plastic solid), `drucker_prager`, `mohr_coulomb` or `cam_clay`
+    /// (modified Cam-clay on the triaxial critical-state line; soil files with a `[cam_clay]`
+    /// section).
+    #[arg(long, value_parser = ["file", "j2", "drucker_prager", "mohr_coulomb", "cam_clay"], default_value = "file")]
     pub soil_model: String,
     /// Results directory of an earlier run (same tire file, fidelity, soil material) whose
     /// tests are reused instead of rerun: resume or extend a regeneration.
