@@ -5,7 +5,7 @@
 //! ```toml
 //! name = "dense_sand"
 //! description = "dense sand / sandy loam (Slade 2009, Table 3.1)"
-//! default_model = "j2"             # "j2" | "drucker_prager"
+//! default_model = "cam_clay"       # "j2" | "drucker_prager" | "mohr_coulomb" | "cam_clay"
 //! bekker_reference = "sandy_loam"  # dry_sand | sandy_loam | heavy_clay
 //! [elastic]
 //! bulk_modulus_MPa = 15.0
