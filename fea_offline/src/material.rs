@@ -988,23 +988,24 @@ fn mc_update(m: &MohrCoulomb, e: &Matrix3<f64>, old: &History, new: &mut History
     }
     let axes: [Vector3<f64>; 3] = [0, 1, 2].map(|k| eig.eigenvectors.column(order[k]).into_owned());
     let de = Matrix3::from_fn(|i, j| lambda + if i == j { 2.0 * g } else { 0.0 });
-    let ret = mc_principal_return(&de, &st, sf, m.dilatancy_angle.sin(), c2, m.cohesion * cf / sf.max(f64::MIN_POSITIVE));
-    let (sigma, dgamma) = (ret.0, ret.1);
+    let (sp, apex) = (m.dilatancy_angle.sin(), m.cohesion * cf / sf.max(f64::MIN_POSITIVE));
+    let (sigma, dgamma, d) = mc_principal_return(&de, &st, sf, sp, c2, apex);
     // σ and the elastic strain are coaxial with the trial: the plastic strain is the rest
+    let proj: [Matrix3<f64>; 3] = axes.map(|a| a * a.transpose());
+    let p = sigma.sum() / 3.0;
     let mut s = Matrix3::zeros();
     let mut ee = Matrix3::zeros();
-    let p = sigma.sum() / 3.0;
     for k in 0..3 {
-        let a = axes[k] * axes[k].transpose();
-        s += a * sigma[k];
-        ee += a * ((sigma[k] - p) / (2.0 * g) + p / (3.0 * kb));
+        s += proj[k] * sigma[k];
+        ee += proj[k] * ((sigma[k] - p) / (2.0 * g) + p / (3.0 * kb));
     }
     store_ep(new, &(e - ee), old[6] + dgamma);
-    let tangent = |d: &Matrix3<f64>| -> Matrix6<f64> {
+    // the full tangent of a return (its principal stresses and principal tangent)
+    let tangent = |sigma: &Vector3<f64>, d: &Matrix3<f64>| -> Matrix6<f64> {
         let mut c = Matrix6::zeros();
         for i in 0..3 {
             for j in 0..3 {
-                add_dyad(&mut c, d[(i, j)], &(axes[i] * axes[i].transpose()), &(axes[j] * axes[j].transpose()));
+                add_dyad(&mut c, d[(i, j)], &proj[i], &proj[j]);
             }
         }
         for (i, j) in [(0, 1), (1, 2), (0, 2)] {
@@ -1019,12 +1020,12 @@ fn mc_update(m: &MohrCoulomb, e: &Matrix3<f64>, old: &History, new: &mut History
         }
         c
     };
-    let c = tangent(&ret.2);
+    let c = tangent(&sigma, &d);
     if m.dilatancy_angle == m.friction_angle {
         (s, [c, c])
     } else {
-        let assoc = mc_principal_return(&de, &st, sf, sf, c2, m.cohesion * cf / sf.max(f64::MIN_POSITIVE));
-        (s, [c, tangent(&assoc.2)])
+        let (sa, _, da) = mc_principal_return(&de, &st, sf, sf, c2, apex);
+        (s, [c, tangent(&sa, &da)])
     }
 }
 

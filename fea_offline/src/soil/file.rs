@@ -50,8 +50,9 @@ pub enum SoilModel {
     DruckerPrager,
     /// Mohr–Coulomb itself (the hexagonal pyramid, no cone matching) with the same c, φ, ψ.
     MohrCoulomb,
-    /// Modified Cam-clay (compaction hardening) on the Drucker–Prager cone as critical-state
-    /// line; needs the file's optional `[cam_clay]` section.
+    /// Modified Cam-clay (compaction hardening) on the file's c, φ in triaxial compression as
+    /// critical-state line ([`Soil::critical_state`]); needs the file's optional `[cam_clay]`
+    /// section.
     CamClay,
 }
 
@@ -445,14 +446,12 @@ impl Soil {
                         self.name
                     ),
                 })?;
-                // Cam-clay's M is the critical-state stress ratio Q/P in triaxial compression
-                // (Roscoe & Burland's p–q plane): the outer cone's, whatever the file's matching
-                let (eta, xi) = DpMatch::OuterCone.cone(self.friction_angle);
+                let (slope, tension) = self.critical_state();
                 SolidMaterial::ModifiedCamClay(ModifiedCamClay {
                     young: self.young(),
                     poisson: self.poisson(),
-                    critical_state_slope: 3f64.sqrt() * eta,
-                    tension_strength: if eta > 0.0 { xi * self.cohesion / eta } else { 0.0 },
+                    critical_state_slope: slope,
+                    tension_strength: tension,
                     preconsolidation: c.preconsolidation,
                     plastic_compression_index: c.plastic_compression_index(),
                     density: self.density,
@@ -474,27 +473,32 @@ impl Soil {
                 self.friction_angle.to_degrees(),
                 self.dilatancy_angle.to_degrees()
             ),
-            SoilModel::DruckerPrager | SoilModel::CamClay => {
+            SoilModel::CamClay => match &self.cam_clay {
+                Some(c) => format!(
+                    "critical-state line M {:.4} (cohesion {:.3} kPa, friction angle {:.2} deg in triaxial compression); lambda {}, kappa {}, specific volume {}, preconsolidation {:.3} kPa",
+                    self.critical_state().0,
+                    self.cohesion / 1e3,
+                    self.friction_angle.to_degrees(),
+                    c.lambda,
+                    c.kappa,
+                    c.specific_volume,
+                    c.preconsolidation / 1e3
+                ),
+                None => "no [cam_clay] section".into(),
+            },
+            SoilModel::DruckerPrager => {
                 let cut = if self.dilation_limit.is_finite() { format!("dilatancy cut-off at plastic volumetric strain {:.4}", self.dilation_limit) } else { "no dilatancy cut-off".into() };
                 let matching = match self.matching {
                     DpMatch::PlaneStrain => "plane_strain",
                     DpMatch::OuterCone => "outer_cone",
                     DpMatch::InnerCone => "inner_cone",
                 };
-                let cone = format!("cohesion {:.3} kPa, friction angle {:.2} deg, {matching} match", self.cohesion / 1e3, self.friction_angle.to_degrees());
-                match (&self.cam_clay, model) {
-                    (Some(c), SoilModel::CamClay) => format!(
-                        "critical-state line M {:.4} (cohesion {:.3} kPa, friction angle {:.2} deg in triaxial compression); lambda {}, kappa {}, specific volume {}, preconsolidation {:.3} kPa",
-                        3f64.sqrt() * DpMatch::OuterCone.cone(self.friction_angle).0,
-                        self.cohesion / 1e3,
-                        self.friction_angle.to_degrees(),
-                        c.lambda,
-                        c.kappa,
-                        c.specific_volume,
-                        c.preconsolidation / 1e3
-                    ),
-                    _ => format!("{cone}, dilatancy angle {:.2} deg, {cut}", self.dilatancy_angle.to_degrees()),
-                }
+                format!(
+                    "cohesion {:.3} kPa, friction angle {:.2} deg, {matching} match, dilatancy angle {:.2} deg, {cut}",
+                    self.cohesion / 1e3,
+                    self.friction_angle.to_degrees(),
+                    self.dilatancy_angle.to_degrees()
+                )
             }
         };
         format!("{}; {el}; {strength}", model.name())
@@ -503,6 +507,15 @@ impl Soil {
     /// `(η, ξ)` of the file's Drucker–Prager cone (friction angle φ, its matching).
     pub fn cone(&self) -> (f64, f64) {
         self.matching.cone(self.friction_angle)
+    }
+
+    /// Modified Cam-clay's critical-state line from c, φ: `(M, Pₜ)`. M is the critical-state
+    /// stress ratio Q/P where Roscoe & Burland define it, in triaxial compression (the outer
+    /// cone's `√3 η` = 6 sin φ/(3 − sin φ), whatever the file's matching); the tension strength
+    /// `Pₜ = ξ c / η = c cot φ` (0 at φ = 0).
+    pub fn critical_state(&self) -> (f64, f64) {
+        let (eta, xi) = DpMatch::OuterCone.cone(self.friction_angle);
+        (3f64.sqrt() * eta, if eta > 0.0 { xi * self.cohesion / eta } else { 0.0 })
     }
 
     /// The Bekker terrain the plate test compares with.
