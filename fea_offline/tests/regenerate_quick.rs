@@ -58,6 +58,7 @@ fn options(dir: &std::path::Path) -> Options {
         reuse: None,
         verbose: false,
         survey: vec!["dense_sand".into()],
+        soil_rolling: Vec::new(),
     }
 }
 
@@ -323,6 +324,7 @@ fn a_soil_file_path_regenerates_under_its_name_and_reuses_unchanged_results() {
     let o2 = Options {
         surfaces: vec!["rigid_road".into(), path.clone()],
         survey: vec![path],
+        soil_rolling: Vec::new(),
         out: d.join("tables").join("fe_by_path.toml"),
         results: d.join("results"),
         reuse: Some(o.results.clone()),

@@ -49,6 +49,12 @@ pub struct RegenerateArgs {
     /// thesis's 1.5 bar, 6 kN, 25 km/h, once whatever the loads (`none` for no survey).
     #[arg(long, value_delimiter = ',', default_value = "dense_sand,loose_sand,silty_sand,sand_and_gravel")]
     pub survey: Vec<String>,
+    /// Rolling tests on the table's soils, besides load–sinkage and spindle lateral:
+    /// `traction` (kk_soil, a_soil, rr_soil, fr_soil) and/or `steering` (kf_soil, km_soil).
+    /// Off by default (each roll ≈ 25–45 min at Quick): their keys then come from the
+    /// corrected set, with a note in the table.
+    #[arg(long, value_delimiter = ',', value_parser = ["traction", "steering"])]
+    pub soil_rolling: Vec<String>,
     /// The tests' own progress lines (stages, Newton iterations) on stderr.
     #[arg(long)]
     pub verbose: bool,
@@ -114,6 +120,7 @@ pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
         reuse: a.reuse.clone(),
         verbose: a.verbose,
         survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
+        soil_rolling: a.soil_rolling.iter().map(|t| if t == "traction" { "traction-soil" } else { "steering-soil" }).collect(),
         soil_model: match a.soil_model.as_str() {
             "file" => None,
             m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),

@@ -66,6 +66,9 @@ pub struct Options {
     /// Soils of the survey (plate pressure–sinkage, motion resistance at 1.5 bar, 6 kN), run
     /// once whatever the loads; they need not be table surfaces.
     pub survey: Vec<String>,
+    /// Rolling tests on the table's soils (`"traction-soil"`, `"steering-soil"`), run besides
+    /// load–sinkage and spindle lateral; their keys otherwise come from the corrected set.
+    pub soil_rolling: Vec<&'static str>,
 }
 
 /// One virtual test to run.
@@ -100,7 +103,10 @@ fn road_jobs(load: f64) -> Vec<Job> {
 fn expected_cost_s(test: &str) -> f64 {
     match test {
         "spindle-lateral-soil" => 201.0,
-        "traction-soil" | "steering-soil" => 400.0,
+        // stop 19, Cam-clay dense sand: pressing ≈ 135 s, free roll 0.48 m ≈ 1550 s, the
+        // driven continuation ≈ 0.6 of it; steering rolls the full model
+        "traction-soil" => 2600.0,
+        "steering-soil" => 4000.0,
         "plate" => 55.0,
         "drop" => 54.0,
         "steering" => 66.0,
@@ -126,8 +132,8 @@ const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
 
 /// The table tests on a soil (given by name or file) at a load, labelled with the soil's own
 /// name as its results are.
-fn soil_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Vec<Job> {
-    super::soil_link::table_jobs(&soil.soil, model).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
+fn soil_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>, rolling: &[&'static str]) -> Vec<Job> {
+    super::soil_link::table_jobs(&soil.soil, model, rolling).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
 }
 
 /// The survey tests of a soil (plate, motion resistance), listed under the first load.
@@ -279,7 +285,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     for (i, &l) in loads.iter().enumerate() {
         jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)));
         for s in &table_soils {
-            jobs.extend(soil_jobs(s, l, opts.soil_model));
+            jobs.extend(soil_jobs(s, l, opts.soil_model, &opts.soil_rolling));
         }
     }
     for s in &survey_soils {

@@ -11,8 +11,9 @@ pub type JobFn = Box<dyn Fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, 
 
 /// The tests on `soil` at a load (with `model`, or the soil file's `default_model`) that give
 /// the table's soil parameters: load–sinkage (ksoil) and the spindle lateral test on soil
-/// (kl,tot,soil, cl,soil).
-pub fn table_jobs(s: &Arc<Soil>, model: Option<SoilModel>) -> Vec<(&'static str, JobFn)> {
+/// (kl,tot,soil, cl,soil), and the rolling tests named in `rolling` (`"traction-soil"`:
+/// kk,soil, a_soil, Rr,soil, fr,soil; `"steering-soil"`: kf,soil, kM,soil).
+pub fn table_jobs(s: &Arc<Soil>, model: Option<SoilModel>, rolling: &[&'static str]) -> Vec<(&'static str, JobFn)> {
     // the material the soil file names unless one is asked for
     let model = model.unwrap_or(s.default_model);
     let job = |name: &'static str| -> (&'static str, JobFn) {
@@ -21,14 +22,11 @@ pub fn table_jobs(s: &Arc<Soil>, model: Option<SoilModel>) -> Vec<(&'static str,
         // own figure uses the corrected set's (it runs in parallel with them)
         (name, Box::new(move |tire: &FeTire, o: &TestOptions| soil::run_test(name, tire, &s, model, o)) as JobFn)
     };
-    vec![
-        job("load-sinkage"),
-        job("spindle-lateral-soil"),
-        // traction and steering on soil (soil::traction_soil, soil::steering_soil) give no
-        // usable values yet (both converge at Quick, 18.9 kN, but the wheel ploughs without a
-        // steady state, SOIL.md): their keys come from the corrected set
-        // (table::soil_group)
-    ]
+    // the rolling tests only when asked for: ≈ 25–45 min each at Quick (SOIL.md); without
+    // them their keys come from the corrected set (table::soil_group)
+    let mut v = vec![job("load-sinkage"), job("spindle-lateral-soil")];
+    v.extend(rolling.iter().map(|&t| job(t)));
+    v
 }
 
 /// The soil survey, independent of the table's loads: the 15 cm plate pressure–sinkage test
@@ -60,5 +58,15 @@ mod tests {
     fn survey_has_the_plate_and_the_motion_resistance() {
         let names: Vec<&str> = super::survey_jobs(&std::sync::Arc::new(crate::soil::load("dense_sand").unwrap()), None).iter().map(|(n, _)| *n).collect();
         assert_eq!(names, ["plate", "motion-resistance"]);
+    }
+
+    /// The table's tests on a soil: load–sinkage and spindle lateral, the rolling ones only
+    /// when asked for.
+    #[test]
+    fn rolling_tests_only_when_asked_for() {
+        let s = std::sync::Arc::new(crate::soil::load("dense_sand").unwrap());
+        let names = |r: &[&'static str]| -> Vec<&str> { super::table_jobs(&s, None, r).iter().map(|(n, _)| *n).collect() };
+        assert_eq!(names(&[]), ["load-sinkage", "spindle-lateral-soil"]);
+        assert_eq!(names(&["traction-soil"]), ["load-sinkage", "spindle-lateral-soil", "traction-soil"]);
     }
 }

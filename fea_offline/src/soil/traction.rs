@@ -114,6 +114,10 @@ pub struct Roll {
     pub stats: RunStats,
     /// The deformed state at the end of the roll (`TestOptions::out_dir`).
     pub vtk: Option<std::path::PathBuf>,
+    /// Travel at the first and the last increment of the steady window, m.
+    pub window: (f64, f64),
+    /// Where and why the roll ended before its plan (`PARTIAL_FRACTION`), if it did.
+    pub stopped: Option<String>,
     /// [`window_change`] of Fx and of Fy over the steady window (`None`: not measurable,
     /// e.g. Fy ≡ 0 in the straight roll).
     pub fx_change: Option<f64>,
@@ -121,6 +125,17 @@ pub struct Roll {
 }
 
 impl Roll {
+    /// Least-squares dθ/dx (rad/m) and mean Fx (N) of the record over the travel `[x0, x1]`
+    /// (`None` with fewer than two increments there): a driven roll's free-rolling reference
+    /// over its own window.
+    pub fn over(&self, (x0, x1): (f64, f64)) -> Option<(f64, f64)> {
+        let tail: Vec<&[f64; 6]> = self.history.iter().filter(|h| h[0] >= x0 - 1e-12 && h[0] <= x1 + 1e-12).collect();
+        let xs: Vec<f64> = tail.iter().map(|h| h[0]).collect();
+        let th: Vec<f64> = tail.iter().map(|h| h[5]).collect();
+        let slope = identify::slope(&xs, &th, f64::NEG_INFINITY, f64::INFINITY)?;
+        Some((slope, tail.iter().map(|h| h[1]).sum::<f64>() / tail.len() as f64))
+    }
+
     /// A note when Fx (and, steering, Fy) still changes by more than [`STEADY_TOLERANCE`]
     /// over the steady window: the values are then that window's means, not a steady state.
     pub fn unsteady_note(&self, case: &str, lateral: bool) -> Option<String> {
@@ -522,101 +537,195 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     Ok(roll)
 }
 
-/// One roll of a pressed rig from its pressed state (the checkpoint; any earlier roll is
-/// undone) at the driving torque `torque` (full tire, N m); `Roll::stats` counts the roll only.
-pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> Result<Roll> {
-    let t0 = std::time::Instant::now();
-    let (travel, n_inc) = roll_plan(opts);
-    let tol = tolerance(opts.fidelity);
-    p.rig.sim.model = p.model.clone();
-    p.rig.sim.restore(&p.checkpoint);
-    p.rig.sim.stats = Default::default();
-    let w0 = p.w0;
-    let r = &mut p.rig;
-    let steer = r.sim.model.dirichlet.get(drv_index(r, 1)?).is_some_and(|d| d.value != 0.0);
-    let (ca, sa) = (p.alpha.cos(), p.alpha.sin());
-    let y_end = -travel * sa;
-    // rolling: tow (x, y) linear in time, torque on from the start of the roll
-    let t_start = r.sim.state.time;
-    let t_end = t_start + 1.0;
-    let dx_i = drv_index(r, 0)?;
-    push_table(r, dx_i, t_start, 0.0);
-    push_table(r, dx_i, t_end, travel * ca);
-    if steer {
-        let dy_i = drv_index(r, 1)?;
-        push_table(r, dy_i, t_start, 0.0);
-        push_table(r, dy_i, t_end, y_end);
+/// Share of the plan a roll must have covered for a solver failure to end it early instead of
+/// failing the test: the steady window is then the part of the last `STEADY_FRACTION` that was
+/// rolled (at least half of it), and the roll says where and why it stopped (`Roll::stopped`).
+/// Why: the driven Cam-clay roll on dense sand ran steady from 0.25 m (Fx −3028…−3089 N,
+/// sinkage 97.1–97.8 mm) and then stopped at 0.345 m of 0.48 m, an element of the Quick soil
+/// mesh inverting (SOIL.md): its steady part is a measurement, the rest of the plan adds none.
+pub const PARTIAL_FRACTION: f64 = 0.8;
+
+/// Share of the plan the free roll runs ahead of the steady window before the driven cases
+/// branch from it (`roll_branching`, `roll_from`). Why: the slip after the torque is applied
+/// relaxes over the longitudinal relaxation length kk,soil / kbx ≈ 23.6 kN / 802 kN/m
+/// ≈ 0.03 m (corrected set), so a lead of 0.2 of the plan (Quick 0.096 m, Full 0.12 m) leaves
+/// ≈ e⁻³ of the step at the window's start; a driven roll from rest repeats the free roll's
+/// settling (≈ 0.3 m on Cam-clay dense sand) at the cost of a whole roll.
+pub const BRANCH_LEAD: f64 = 0.2;
+
+/// The increment of an `n_inc`-increment plan after which the driven cases branch from the
+/// free roll.
+pub fn branch_increment(n_inc: usize) -> usize {
+    ((1.0 - STEADY_FRACTION - BRANCH_LEAD) * n_inc as f64 + 1e-9).floor() as usize
+}
+
+/// What a roll has recorded so far.
+#[derive(Clone)]
+struct RollRecord {
+    /// (travel m, Fx, Fy, Fz, Mz, θ) per converged increment.
+    hist: Vec<[f64; 6]>,
+    samples: Vec<Sample>,
+    /// The suspension's driven node (vertical), m.
+    z_drv: f64,
+    /// Pseudo-time of the roll's start (the pressed state) and the rim's coordinates there.
+    t_start: f64,
+    q0: [f64; 4],
+}
+
+/// A point of a roll to continue from (`roll_branching`): the state after `k` of the plan's
+/// increments, the model as it was then (its driven-node tables) and the roll's record so far.
+pub struct RollPoint {
+    checkpoint: crate::Checkpoint,
+    model: crate::Model,
+    k: usize,
+    rec: RollRecord,
+}
+
+impl RollPoint {
+    /// Travel of the hub at the point, m.
+    pub fn travel(&self) -> f64 {
+        self.rec.hist.last().map_or(0.0, |h| h[0])
     }
+}
+
+/// The driving torque (full tire, N m) on from pseudo-time `t_on`, ramped over half an
+/// increment of an `n_inc`-increment plan.
+fn set_torque(r: &mut SoilRig, torque: f64, t_on: f64, n_inc: usize) {
     if let Some(ti) = r.info.torque_index {
         let share = if r.info.half { 0.5 } else { 1.0 };
         if let crate::model::Load::RigidBody { amplitude, force, .. } = &mut r.sim.model.loads[ti] {
             force[3] = torque * share;
-            *amplitude = Amplitude::Table(vec![(0.0, 0.0), (t_start, 0.0), (t_start + 0.5 / n_inc as f64, 1.0)]);
+            *amplitude = Amplitude::Table(vec![(0.0, 0.0), (t_on, 0.0), (t_on + 0.5 / n_inc as f64, 1.0)]);
         }
     }
-    let info = r.info.clone();
+}
+
+/// Restores the pressed state (any earlier roll undone) and sets up the roll: towing tables
+/// over the plan, the torque from the start.
+fn start_roll(p: &mut Pressed, opts: &TestOptions, torque: f64) -> Result<RollRecord> {
+    let (travel, n_inc) = roll_plan(opts);
+    p.rig.sim.model = p.model.clone();
+    p.rig.sim.restore(&p.checkpoint);
+    p.rig.sim.stats = Default::default();
+    let r = &mut p.rig;
+    let steer = r.sim.model.dirichlet.get(drv_index(r, 1)?).is_some_and(|d| d.value != 0.0);
+    let (ca, sa) = (p.alpha.cos(), p.alpha.sin());
+    // rolling: tow (x, y) linear in time
+    let t_start = r.sim.state.time;
+    let dx_i = drv_index(r, 0)?;
+    push_table(r, dx_i, t_start, 0.0);
+    push_table(r, dx_i, t_start + 1.0, travel * ca);
+    if steer {
+        let dy_i = drv_index(r, 1)?;
+        push_table(r, dy_i, t_start, 0.0);
+        push_table(r, dy_i, t_start + 1.0, -travel * sa);
+    }
+    set_torque(r, torque, t_start, n_inc);
+    let zdof = 3 * r.info.driver_node + 2;
+    Ok(RollRecord { hist: Vec::new(), samples: Vec::new(), z_drv: r.sim.state.u[zdof], t_start, q0: r.sim.state.q[r.info.body] })
+}
+
+/// Records a converged increment of a roll (and, verbose, prints the diagnosis).
+#[allow(clippy::too_many_arguments)]
+fn record_increment(s: &crate::Simulation, info: &rig::RigInfo, rec: &mut RollRecord, prev_ux: &mut Vec<f64>, (ca, sa): (f64, f64), w0: f64, opts: &TestOptions, test: &str) {
     let body = info.body;
-    let q0 = r.sim.state.q[body];
-    let center_x = r.sim.model.rigid_bodies[body].center[0];
-    let mut hist: Vec<[f64; 6]> = Vec::new();
-    let mut samples: Vec<Sample> = Vec::new();
-    let top_ux = |s: &crate::Simulation| -> Vec<f64> { info.top_nodes.iter().map(|&n| s.state.u[3 * n]).collect() };
-    let mut prev_ux = if opts.verbose { top_ux(&r.sim) } else { Vec::new() };
-    let mut on_inc = |s: &crate::Simulation| -> Result<()> {
-        let smp = info.sample(s);
-        let q = s.state.q[body];
-        let along = (q[0] - q0[0]) * ca - (q[1] - q0[1]) * sa;
-        let th = q[3] - q0[3];
-        let local = match hist.last() {
-            Some(h) if along - h[0] > 1e-9 => (th - h[5]) / (along - h[0]),
-            _ => f64::NAN,
-        };
-        if opts.verbose {
-            // diagnosis: the soil surface's forward motion under the hub (|x − x_hub| < 0.1 m,
-            // |y| < 0.12 m) per travel, and the sliding share of the active contact nodes
-            let ux = top_ux(s);
-            let dx_tr = along - hist.last().map_or(0.0, |h| h[0]);
-            let (mut sum, mut cnt) = (0.0, 0);
-            for (k, &n) in info.top_nodes.iter().enumerate() {
-                let x = s.model.mesh.nodes[n];
-                if (x[0] + ux[k] - (center_x + q[0])).abs() < 0.1 && x[1].abs() < 0.12 {
-                    sum += ux[k] - prev_ux[k];
-                    cnt += 1;
-                }
+    let smp = info.sample(s);
+    let q = s.state.q[body];
+    let q0 = rec.q0;
+    let along = (q[0] - q0[0]) * ca - (q[1] - q0[1]) * sa;
+    let th = q[3] - q0[3];
+    let hist = &mut rec.hist;
+    let local = match hist.last() {
+        Some(h) if along - h[0] > 1e-9 => (th - h[5]) / (along - h[0]),
+        _ => f64::NAN,
+    };
+    if opts.verbose {
+        // diagnosis: the soil surface's forward motion under the hub (|x − x_hub| < 0.1 m,
+        // |y| < 0.12 m) per travel, and the sliding share of the active contact nodes
+        let center_x = s.model.rigid_bodies[body].center[0];
+        let ux: Vec<f64> = info.top_nodes.iter().map(|&n| s.state.u[3 * n]).collect();
+        let dx_tr = along - hist.last().map_or(0.0, |h| h[0]);
+        let (mut sum, mut cnt) = (0.0, 0);
+        for (k, &n) in info.top_nodes.iter().enumerate() {
+            let x = s.model.mesh.nodes[n];
+            if (x[0] + ux[k] - (center_x + q[0])).abs() < 0.1 && x[1].abs() < 0.12 && k < prev_ux.len() {
+                sum += ux[k] - prev_ux[k];
+                cnt += 1;
             }
-            prev_ux = ux;
-            let soil_drag = if cnt > 0 && dx_tr > 1e-9 { sum / cnt as f64 / dx_tr } else { f64::NAN };
-            let st = &s.contact_state[info.contact];
-            let (act, sl) = st.iter().fold((0, 0), |a, c| (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize));
-            progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fy {:.0} N, Mz {:.1} N m, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[1], smp.mz, smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
         }
-        if opts.verbose && hist.len() % 6 == 5 {
-            progress(opts, test, &format!("contact by angle ahead of the bottom:\n    {}", contact_breakdown(&info, s)));
+        *prev_ux = ux;
+        let soil_drag = if cnt > 0 && dx_tr > 1e-9 { sum / cnt as f64 / dx_tr } else { f64::NAN };
+        let st = &s.contact_state[info.contact];
+        let (act, sl) = st.iter().fold((0, 0), |a, c| (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize));
+        progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fy {:.0} N, Mz {:.1} N m, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[1], smp.mz, smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
+        if hist.len() % 6 == 5 {
+            progress(opts, test, &format!("contact by angle ahead of the bottom:\n    {}", contact_breakdown(info, s)));
             let rut: Vec<String> = info.rut_profile(s).iter().filter(|p| (p.0 - q[0]).abs() < 0.8).map(|p| format!("{:.2}:{:+.0}", p.0 - q[0], p.1 * 1e3)).collect();
             progress(opts, test, &format!("rut (x − x_hub m: dz mm) {}", rut.join(" ")));
-            let (vr, vh) = surface_volume(&info, s);
+            let (vr, vh) = surface_volume(info, s);
             progress(opts, test, &format!("soil surface volume change: rut {:.2} l, heave {:.2} l, net {:+.2} l", vr * 1e3, vh * 1e3, (vr + vh) * 1e3));
         }
-        hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, th]);
-        samples.push(smp);
-        Ok(())
-    };
+    }
+    hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, th]);
+    rec.samples.push(smp);
+}
+
+/// Rolls increments `k_from + 1 ..= n_inc` of the plan, recording each converged one in
+/// `rec`, and keeps the point after increment `keep_at` (when it is reached). A solver
+/// failure after `PARTIAL_FRACTION` of the plan ends the roll (at its last converged
+/// state; the reason returned) instead of failing the test.
+fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: usize, keep_at: Option<usize>, test: &str) -> Result<(Option<RollPoint>, Option<String>)> {
+    let (travel, n_inc) = roll_plan(opts);
+    let tol = tolerance(opts.fidelity);
+    let (w0, dir) = (p.w0, (p.alpha.cos(), p.alpha.sin()));
+    let r = &mut p.rig;
+    let info = r.info.clone();
+    let t_end = rec.t_start + 1.0;
+    let mut prev_ux: Vec<f64> = if opts.verbose { info.top_nodes.iter().map(|&n| r.sim.state.u[3 * n]).collect() } else { Vec::new() };
     // the load held during the roll: before each increment the suspension's driven node is
     // moved by the load error over the spring's stiffness (the sinkage changes by centimetres
     // while rolling: 1e5 N/m alone lets the load fall by ≈ 1.6 kN)
     let dz_i = drv_index(r, 2)?;
-    let zdof = 3 * info.driver_node + 2;
-    let mut z_drv = r.sim.state.u[zdof];
-    for k in 1..=n_inc {
-        let tk = if k == n_inc { t_end } else { t_start + k as f64 / n_inc as f64 };
+    let mut kept = None;
+    for k in k_from + 1..=n_inc {
+        let tk = if k == n_inc { t_end } else { rec.t_start + k as f64 / n_inc as f64 };
         let f_now = info.sample(&r.sim).force[2] - w0;
-        z_drv -= (opts.load - f_now) / SUSPENSION;
-        push_table(r, dz_i, tk, z_drv);
-        super::plate::solve_chunked(&mut r.sim, tk, 1, tol, &mut on_inc).map_err(|e| stage_error(test, "rolling", e))?;
+        rec.z_drv -= (opts.load - f_now) / SUSPENSION;
+        push_table(r, dz_i, tk, rec.z_drv);
+        let solved = super::plate::solve_chunked(&mut r.sim, tk, 1, tol, |s| {
+            record_increment(s, &info, rec, &mut prev_ux, dir, w0, opts, test);
+            Ok(())
+        });
+        if let Err(e) = solved {
+            // (the state stays at the last converged (sub-)increment, each one recorded)
+            let reached = rec.hist.last().map_or(0.0, |h| h[0]);
+            if reached < PARTIAL_FRACTION * travel {
+                return Err(stage_error(test, "rolling", e));
+            }
+            let why = format!("stopped at {reached:.3} m of the {travel} m plan (increment {k} of {n_inc}: {e})");
+            progress(opts, test, &why);
+            return Ok((kept, Some(why)));
+        }
+        if Some(k) == keep_at {
+            kept = Some(RollPoint { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), k, rec: rec.clone() });
+        }
     }
+    Ok((kept, None))
+}
+
+/// The steady values of a recorded roll (the window: the last `STEADY_FRACTION` of the
+/// plan, or the part of it rolled) and its deformed state's VTK file.
+fn finish(p: &mut Pressed, opts: &TestOptions, rec: RollRecord, torque: f64, stopped: Option<String>, t0: std::time::Instant, test: &str) -> Result<Roll> {
+    let (travel, n_inc) = roll_plan(opts);
+    let w0 = p.w0;
+    let r = &mut p.rig;
+    let RollRecord { hist, samples, .. } = rec;
     let n = hist.len();
-    // the steady window by travel (cutbacks add increments where the roll is hard)
-    let from_x = (1.0 - STEADY_FRACTION) * hist.last().map_or(0.0, |h| h[0]);
+    // the steady window by travel (cutbacks add increments where the roll is hard), from the
+    // plan's (1 − STEADY_FRACTION) less a quarter increment: the hub lags the towing node by
+    // the tow spring's stretch (≈ 0.1 mm), which must not drop the window's first increment
+    // in one roll and keep it in another
+    let from_x = (1.0 - STEADY_FRACTION) * travel - 0.25 * travel / n_inc as f64;
     let from = hist.iter().position(|h| h[0] >= from_x - 1e-12).unwrap_or(0).min(n.saturating_sub(2));
     let tail = &hist[from..];
     let col = |k: usize| -> Vec<f64> { tail.iter().map(|h| h[k]).collect() };
@@ -644,10 +753,46 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
         fz_range: hist.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, h| (a.0.min(h[3] - w0), a.1.max(h[3] - w0))),
         fx_change: window_change(&xs, &col(1)),
         fy_change: window_change(&xs, &col(2)),
+        window: (xs[0], *xs.last().unwrap()),
+        stopped,
         history: hist,
         stats,
         vtk,
     })
+}
+
+/// One roll of a pressed rig from its pressed state (the checkpoint; any earlier roll is
+/// undone) at the driving torque `torque` (full tire, N m); `Roll::stats` counts the roll only.
+pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> Result<Roll> {
+    let t0 = std::time::Instant::now();
+    let mut rec = start_roll(p, opts, torque)?;
+    let (_, stopped) = advance(p, opts, &mut rec, 0, None, test)?;
+    finish(p, opts, rec, torque, stopped, t0, test)
+}
+
+/// As [`roll_on`], keeping the point after increment `branch_at` of the plan for
+/// [`roll_from`] (`None` if the roll stopped before it).
+pub fn roll_branching(p: &mut Pressed, opts: &TestOptions, torque: f64, branch_at: usize, test: &str) -> Result<(Roll, Option<RollPoint>)> {
+    let t0 = std::time::Instant::now();
+    let mut rec = start_roll(p, opts, torque)?;
+    let (point, stopped) = advance(p, opts, &mut rec, 0, Some(branch_at), test)?;
+    Ok((finish(p, opts, rec, torque, stopped, t0, test)?, point))
+}
+
+/// The rest of the plan from `point` (a roll of the same rig, `roll_branching`) at the
+/// driving torque `torque` (full tire, N m), applied at the point; the roll's record starts
+/// with the first roll's up to the point. `Roll::stats` counts the continuation only.
+pub fn roll_from(p: &mut Pressed, point: &RollPoint, opts: &TestOptions, torque: f64, test: &str) -> Result<Roll> {
+    let t0 = std::time::Instant::now();
+    let (_, n_inc) = roll_plan(opts);
+    p.rig.sim.model = point.model.clone();
+    p.rig.sim.restore(&point.checkpoint);
+    p.rig.sim.stats = Default::default();
+    let t_on = p.rig.sim.state.time;
+    set_torque(&mut p.rig, torque, t_on, n_inc);
+    let mut rec = point.rec.clone();
+    let (_, stopped) = advance(p, opts, &mut rec, point.k, None, test)?;
+    finish(p, opts, rec, torque, stopped, t0, test)
 }
 
 /// Diagnosis: the contact forces on the tire by the angle of the node ahead of the bottom
@@ -738,15 +883,25 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let t0 = std::time::Instant::now();
     let speed = ScenarioConfig::default().traction.speed;
     let fr = torque_fractions(opts);
-    let mut rolls = Vec::new();
-    // pressed once: every case rolls from the same pressed state (the checkpoint), which also
-    // saves a pressing per driven case
+    let (_, n_inc) = roll_plan(opts);
+    let k_branch = branch_increment(n_inc);
+    let mut rolls: Vec<Roll> = Vec::new();
+    // pressed once; the first case (free rolling) rolls the whole plan from the pressed state,
+    // the driven ones continue it from increment k_branch with their torque applied there
     let mut pressed = press_rig(tire, soil, model, opts, &RollCase { torque: 0.0, alpha: 0.0, half: true }, TEST)?;
-    for &c in &fr {
-        let case = RollCase { torque: c * opts.load * tire.r0, alpha: 0.0, half: true };
-        let name = format!("{TEST}, torque {:.0} N m", case.torque);
-        let r = roll_on(&mut pressed, opts, case.torque, &name)?;
-        progress(opts, TEST, &format!("torque {:.0} N m: Fx {:.0} N, Fz {:.0} N (roll {:.0}…{:.0} N), dθ/dx {:.4} rad/m, half-length {:.3} m ({:.1} s)", case.torque, r.fx, r.fz, r.fz_range.0, r.fz_range.1, r.dtheta_dx, r.half_length, r.stats.wall_time_s));
+    let mut branch = None;
+    for (i, &c) in fr.iter().enumerate() {
+        let torque = c * opts.load * tire.r0;
+        let name = format!("{TEST}, torque {torque:.0} N m");
+        let r = if i == 0 {
+            let (r, p) = roll_branching(&mut pressed, opts, torque, k_branch, &name)?;
+            branch = p;
+            r
+        } else {
+            let p = branch.as_ref().ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the first roll stopped before the driven cases' branch point (increment {k_branch})")))?;
+            roll_from(&mut pressed, p, opts, torque, &name)?
+        };
+        progress(opts, TEST, &format!("torque {torque:.0} N m: Fx {:.0} N, Fz {:.0} N (roll {:.0}…{:.0} N), dθ/dx {:.4} rad/m, half-length {:.3} m, window {:.3}…{:.3} m ({:.1} s)", r.fx, r.fz, r.fz_range.0, r.fz_range.1, r.dtheta_dx, r.half_length, r.window.0, r.window.1, r.stats.wall_time_s));
         rolls.push(r);
     }
     let free = &rolls[0];
@@ -754,12 +909,20 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         return Err(FeError::InvalidModel(format!("{TEST} (free rolling): the wheel did not roll forward (dθ/dx = {:.4})", free.dtheta_dx)));
     }
     let rr = 1.0 / free.dtheta_dx;
-    let kappa: Vec<f64> = rolls.iter().map(|r| rr * r.dtheta_dx - 1.0).collect();
+    // each driven case against the free roll over the driven case's own window (a roll that
+    // stopped early has a shorter one): κ = dθ/dx / (dθ/dx)_free − 1, ΔFx = Fx − Fx_free
+    let mut kappa = vec![0.0];
+    let mut dfx = vec![0.0];
+    for r in &rolls[1..] {
+        let (dth_free, fx_free) = free.over(r.window).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the free roll has no increments in the window {:.3}…{:.3} m", r.window.0, r.window.1)))?;
+        kappa.push(r.dtheta_dx / dth_free - 1.0);
+        dfx.push(r.fx - fx_free);
+    }
     let fx: Vec<f64> = rolls.iter().map(|r| r.fx).collect();
     let kk = if rolls.len() == 2 {
-        identify::secant(kappa[0], fx[0], kappa[1], fx[1])
+        identify::secant(kappa[0], dfx[0], kappa[1], dfx[1])
     } else {
-        identify::slope(&kappa, &fx, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: Fx(κ) fit failed")))?
+        identify::slope(&kappa, &dfx, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: Fx(κ) fit failed")))?
     };
     let fr_soil = -free.fx / free.fz;
     let mut res = new_result(TEST, &soil.name, opts.load);
@@ -784,6 +947,14 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         res.info.push((format!("case{i}_fz_min_N"), r.fz_range.0));
         res.info.push((format!("case{i}_fz_max_N"), r.fz_range.1));
         res.info.push((format!("case{i}_dtheta_dx_rad_per_m"), r.dtheta_dx));
+        res.info.push((format!("case{i}_window_from_m"), r.window.0));
+        res.info.push((format!("case{i}_window_to_m"), r.window.1));
+        if i > 0 {
+            res.info.push((format!("case{i}_delta_fx_N"), dfx[i]));
+        }
+        if let Some(why) = &r.stopped {
+            res.notes.push(format!("case {i}: {why}; its steady values are over {:.3}…{:.3} m", r.window.0, r.window.1));
+        }
     }
     res.curves.push(curve("traction on soil: Fx(κ)", "kappa", "fx_N", &kappa.iter().copied().zip(fx.iter().copied()).collect::<Vec<_>>()));
     let mut stats = pressed.stats.clone();
@@ -795,8 +966,9 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     res.mesh = stats.mesh(opts.fidelity.name());
     res.solver = solver_text(opts);
     res.notes.push(format!(
-        "half model; free rolling (no torque) gives Rr,soil = dx/dθ = {rr:.4} m, fr,soil = −Fx/Fz, a_soil = half the projected contact length; driven cases with torques {:?} × Fz R0: κ = Rr dθ/dx − 1, kk,soil = slope of Fx(κ) through the free-rolling point",
-        fr
+        "half model; free rolling (no torque) gives Rr,soil = dx/dθ = {rr:.4} m, fr,soil = −Fx/Fz, a_soil = half the projected contact length; driven cases with torques {:?} × Fz R0 continue the free roll from {:.3} m of travel (increment {k_branch} of {n_inc}), the torque applied there: κ = dθ/dx / (dθ/dx)_free − 1 and ΔFx = Fx − Fx_free, both against the free roll over the driven case's window, kk,soil = slope of ΔFx(κ) through the free-rolling point",
+        fr,
+        branch.as_ref().map_or(f64::NAN, |p| p.travel())
     ));
     res.notes.push(format!("quasi-static at the traction test's {speed:.2} m/s (the speed does not enter); soil {} ({}); {}", soil.name, model.name(), stats.summary()));
     res.wall_time_s = t0.elapsed().as_secs_f64();
