@@ -55,7 +55,7 @@ fn options(dir: &std::path::Path) -> Options {
         // (dense sand's default, Cam-clay, takes ≈ 4× as long in the spindle lateral test on
         // soil, ≈ 15 min of this binary; the committed tables run it, SOIL.md)
         soil_model: Some(SoilModel::DruckerPrager),
-        reuse: None,
+        reuse: Vec::new(),
         verbose: false,
         survey: vec!["dense_sand".into()],
         soil_rolling: Vec::new(),
@@ -327,7 +327,7 @@ fn a_soil_file_path_regenerates_under_its_name_and_reuses_unchanged_results() {
         soil_rolling: Vec::new(),
         out: d.join("tables").join("fe_by_path.toml"),
         results: d.join("results"),
-        reuse: Some(o.results.clone()),
+        reuse: vec![o.results.clone()],
         ..options(&d)
     };
     let t0 = std::time::Instant::now();

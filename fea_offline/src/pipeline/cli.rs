@@ -41,19 +41,21 @@ pub struct RegenerateArgs {
     /// section).
     #[arg(long, value_parser = ["file", "j2", "drucker_prager", "mohr_coulomb", "cam_clay"], default_value = "file")]
     pub soil_model: String,
-    /// Results directory of an earlier run (same tire file, fidelity, soil material) whose
-    /// tests are reused instead of rerun: resume or extend a regeneration.
-    #[arg(long)]
-    pub reuse: Option<PathBuf>,
+    /// Results directories of earlier runs (same tire file, fidelity, soil material) whose
+    /// tests are reused instead of rerun: resume or extend a regeneration (comma-separated:
+    /// the first that has a test gives it).
+    #[arg(long, value_delimiter = ',')]
+    pub reuse: Vec<PathBuf>,
     /// Soils of the survey: the plate pressure–sinkage test and the motion resistance at the
     /// thesis's 1.5 bar, 6 kN, 25 km/h, once whatever the loads (`none` for no survey).
     #[arg(long, value_delimiter = ',', default_value = "dense_sand,loose_sand,silty_sand,sand_and_gravel")]
     pub survey: Vec<String>,
     /// Rolling tests on the table's soils, besides load–sinkage and spindle lateral:
-    /// `traction` (kk_soil, a_soil, rr_soil, fr_soil) and/or `steering` (kf_soil, km_soil).
-    /// Off by default (each roll ≈ 25–45 min at Quick): their keys then come from the
-    /// corrected set, with a note in the table.
-    #[arg(long, value_delimiter = ',', value_parser = ["traction", "steering"])]
+    /// `traction` (kk_soil, a_soil, rr_soil, fr_soil) and/or `steering` (kf_soil, km_soil),
+    /// at every load or at `@` loads in kN joined by `+` (`traction,steering@18.911`). Off by
+    /// default (≈ 10–30 min per traction test at Quick, steering's full model more): their
+    /// keys then come from the corrected set, with a note in the table.
+    #[arg(long, value_delimiter = ',')]
     pub soil_rolling: Vec<String>,
     /// The tests' own progress lines (stages, Newton iterations) on stderr.
     #[arg(long)]
@@ -120,7 +122,7 @@ pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
         reuse: a.reuse.clone(),
         verbose: a.verbose,
         survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
-        soil_rolling: a.soil_rolling.iter().map(|t| if t == "traction" { "traction-soil" } else { "steering-soil" }).collect(),
+        soil_rolling: a.soil_rolling.iter().map(|t| regenerate::RollingTest::parse(t)).collect::<Result<_, _>>()?,
         soil_model: match a.soil_model.as_str() {
             "file" => None,
             m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),

@@ -60,15 +60,49 @@ pub struct Options {
     pub soil_model: Option<crate::soil::SoilModel>,
     /// Results directory of an earlier run whose tests stand in for this run's (same tire
     /// file, fidelity and soil material): resume or extend a regeneration.
-    pub reuse: Option<PathBuf>,
+    /// (Several: the first that has a test gives it, e.g. the runs of two parts of a long
+    /// regeneration.)
+    pub reuse: Vec<PathBuf>,
     /// The tests' own progress lines on stderr.
     pub verbose: bool,
     /// Soils of the survey (plate pressure–sinkage, motion resistance at 1.5 bar, 6 kN), run
     /// once whatever the loads; they need not be table surfaces.
     pub survey: Vec<String>,
-    /// Rolling tests on the table's soils (`"traction-soil"`, `"steering-soil"`), run besides
-    /// load–sinkage and spindle lateral; their keys otherwise come from the corrected set.
-    pub soil_rolling: Vec<&'static str>,
+    /// Rolling tests on the table's soils, run besides load–sinkage and spindle lateral; their
+    /// keys otherwise come from the corrected set.
+    pub soil_rolling: Vec<RollingTest>,
+}
+
+/// A rolling test on the table's soils (`regenerate --soil-rolling`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RollingTest {
+    /// `"traction-soil"` or `"steering-soil"`.
+    pub test: &'static str,
+    /// The loads (N) it runs at, each one of the run's loads; empty: every load.
+    pub loads: Vec<f64>,
+}
+
+impl RollingTest {
+    /// `traction` or `steering`, optionally `@` loads in kN joined by `+`
+    /// (`steering@18.911`, `traction@10+18.911`).
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (name, at) = text.split_once('@').map_or((text, None), |(n, a)| (n, Some(a)));
+        let test = match name {
+            "traction" => "traction-soil",
+            "steering" => "steering-soil",
+            _ => return Err(format!("--soil-rolling {text}: use traction or steering, optionally @ loads in kN joined by + (steering@18.911)")),
+        };
+        let loads = match at {
+            None => Vec::new(),
+            Some(a) => a.split('+').map(|l| l.trim().parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).map(|x| x * 1e3).ok_or_else(|| format!("--soil-rolling {text}: `{l}` is not a load in kN"))).collect::<Result<_, _>>()?,
+        };
+        Ok(RollingTest { test, loads })
+    }
+
+    /// Whether it runs at `load` (N).
+    pub fn at(&self, load: f64) -> bool {
+        self.loads.is_empty() || self.loads.iter().any(|l| (l - load).abs() < 1e-6)
+    }
 }
 
 /// One virtual test to run.
@@ -249,6 +283,11 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let mut loads = opts.loads.clone();
     loads.sort_by(f64::total_cmp);
     loads.dedup();
+    for t in &opts.soil_rolling {
+        if let Some(l) = t.loads.iter().find(|r| !loads.iter().any(|l| (*r - l).abs() < 1e-6)) {
+            return Err(format!("--soil-rolling {}@{}: not one of --loads", t.test.trim_end_matches("-soil"), l / 1e3));
+        }
+    }
     if !opts.surfaces.iter().any(|s| s == "rigid_road") {
         return Err("--surfaces must include rigid_road: the tire's own parameters come from the rigid-road tests".into());
     }
@@ -275,17 +314,18 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         }
     }
     let soil_digests: Vec<(String, String)> = soils.iter().map(|s| (s.name().to_string(), s.digest.clone())).collect();
-    let reused = match &opts.reuse {
-        Some(dir) => super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.map_or("file", |m| m.name()), &soil_digests)?,
-        None => Vec::new(),
-    };
+    let mut reused = Vec::new();
+    for dir in &opts.reuse {
+        reused.extend(super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.map_or("file", |m| m.name()), &soil_digests)?);
+    }
     progress.message(&format!("building the {} tire ({} fidelity): section, inflation to {:.0} kPa", desc.name, opts.fidelity.name(), desc.inflation_pressure / 1e3));
     let tire = FeTire::build(&desc, desc.inflation_pressure, opts.fidelity).map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
     let mut jobs = Vec::new();
     for (i, &l) in loads.iter().enumerate() {
         jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)));
+        let rolling: Vec<&'static str> = opts.soil_rolling.iter().filter(|t| t.at(l)).map(|t| t.test).collect();
         for s in &table_soils {
-            jobs.extend(soil_jobs(s, l, opts.soil_model, &opts.soil_rolling));
+            jobs.extend(soil_jobs(s, l, opts.soil_model, &rolling));
         }
     }
     for s in &survey_soils {
@@ -301,7 +341,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         None => true,
     });
     if !kept_results.is_empty() {
-        progress.message(&format!("{} test(s) reused from {}", kept_results.len(), opts.reuse.as_ref().map(|p| p.display().to_string()).unwrap_or_default()));
+        progress.message(&format!("{} test(s) reused from {}", kept_results.len(), opts.reuse.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")));
     }
     let total = jobs.len();
     progress.message(&format!("{total} virtual tests at {} load(s), {} at a time", loads.len(), opts.jobs));
@@ -700,4 +740,25 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
     write_atomic(&p, &serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)?;
     written.push(p);
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RollingTest;
+
+    /// `--soil-rolling` items: a test at every load or at the loads after `@` (kN, `+`-joined);
+    /// a wrong name or load is refused naming the item.
+    #[test]
+    fn rolling_tests_parse_with_their_loads() {
+        let t = RollingTest::parse("traction").unwrap();
+        assert_eq!(t, RollingTest { test: "traction-soil", loads: vec![] });
+        assert!(t.at(10_000.0) && t.at(30_000.0));
+        let s = RollingTest::parse("steering@10+18.911").unwrap();
+        assert_eq!(s.test, "steering-soil");
+        assert!(s.at(18_911.0) && s.at(10_000.0) && !s.at(30_000.0));
+        for bad in ["slip", "steering@", "steering@x", "traction@-5"] {
+            let e = RollingTest::parse(bad).unwrap_err();
+            assert!(e.contains(bad), "{e}");
+        }
+    }
 }

@@ -975,34 +975,150 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     Ok(res)
 }
 
+/// Linear interpolation of column `col` of a roll's history at the travel `x` (clamped to the
+/// recorded range).
+fn at_travel(hist: &[[f64; 6]], x: f64, col: usize) -> f64 {
+    let i = hist.partition_point(|h| h[0] < x);
+    match i {
+        0 => hist.first().map_or(f64::NAN, |h| h[col]),
+        i if i >= hist.len() => hist.last().map_or(f64::NAN, |h| h[col]),
+        i => {
+            let (a, b) = (&hist[i - 1], &hist[i]);
+            let w = if b[0] > a[0] { (x - a[0]) / (b[0] - a[0]) } else { 1.0 };
+            a[col] + w * (b[col] - a[col])
+        }
+    }
+}
+
+/// Least squares of `y ≈ a + b e^(−x/σ)` at a given σ: `a`, the steady value of a first-order
+/// build-up over the relaxation length σ (`None`: fewer than two points or a degenerate fit).
+fn exp_line(xs: &[f64], ys: &[f64], sigma: f64) -> Option<f64> {
+    let es: Vec<f64> = xs.iter().map(|x| (-x / sigma).exp()).collect();
+    let b = identify::slope(&es, ys, f64::NEG_INFINITY, f64::INFINITY)?;
+    let n = xs.len() as f64;
+    Some((ys.iter().sum::<f64>() - b * es.iter().sum::<f64>()) / n)
+}
+
+/// The steady value of a force building up at slip `slip` by the stretched string
+/// (`dF/ds = slip k (1 − F/F∞)`, the road steering test's model, `tire::rolling::string_steady`):
+/// `F(s) = F∞ − B e^(−s/σ)` with `σ = F∞ / (slip k)`, fitted to the points `(xs, ys)` —
+/// the σ at which the least-squares `a + b e^(−s/σ)` gives `a = slip k σ` (bisection on σ from
+/// 1 mm to 100 m). Why not the string formula on the window's line (end value and slope, as on
+/// the road): a 0.2 m window over a σ ≈ 0.3 m build-up has a chord slope ≈ 1.4× the end's, and
+/// the formula then overshoots F∞ by 14 % (test below).
+fn string_fit(xs: &[f64], ys: &[f64], slip: f64, k: f64) -> Option<f64> {
+    let h = |sig: f64| exp_line(xs, ys, sig).map(|a| a - slip * k * sig);
+    let (mut lo, mut hi) = (1e-3, 100.0);
+    let (mut h_lo, h_hi) = (h(lo)?, h(hi)?);
+    if h_lo * h_hi > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        let hm = h(mid)?;
+        if hm * h_lo > 0.0 {
+            lo = mid;
+            h_lo = hm;
+        } else {
+            hi = mid;
+        }
+        if hi / lo < 1.0 + 1e-10 {
+            break;
+        }
+    }
+    Some(slip * k * (lo * hi).sqrt())
+}
+
+/// The steady lateral force and aligning moment of a steered roll, relative to the straight
+/// roll's at the same travel (which removes the belts' ply steer and the settling the two
+/// share): ΔFy's stretched-string steady value (`string_fit`) over the steady window, with the
+/// stick stiffness `k` from the roll's first increment (`ΔFy(s₁) = tan α · k · s₁`: at the
+/// start the patch sticks); ΔMz the window's mean. Returns (ΔFy∞, ΔFy's window mean, ΔFy∞ from
+/// the window's first half, σ = ΔFy∞ / (tan α k), k, ΔMz).
+fn steered(straight: &Roll, r: &Roll, alpha: f64) -> Option<[f64; 6]> {
+    let d: Vec<[f64; 3]> = r.history.iter().map(|h| [h[0], h[2] - at_travel(&straight.history, h[0], 2), h[4] - at_travel(&straight.history, h[0], 4)]).collect();
+    let first = d.first()?;
+    let slip = alpha.tan();
+    let (w0, w1) = r.window;
+    let part = |x1: f64, c: usize| -> (Vec<f64>, Vec<f64>) { d.iter().filter(|p| p[0] >= w0 - 1e-12 && p[0] <= x1 + 1e-12).map(|p| (p[0], p[c])).unzip() };
+    let (xs, ys) = part(w1, 1);
+    let mean = ys.iter().sum::<f64>() / ys.len().max(1) as f64;
+    // the build-up runs toward the force's own sign; the first increment's secant is the
+    // string's F(s₁)/s₁ = slip k (1 − e^(−s₁/σ)) σ/s₁: k corrected with the fitted σ (a few
+    // passes: the correction is ≈ s₁/2σ)
+    let secant = (first[1] / (first[0] * slip)).abs() * (mean * slip).signum();
+    let mut k = secant;
+    let mut f_inf = string_fit(&xs, &ys, slip, k)?;
+    for _ in 0..5 {
+        let q = first[0] * slip * k / f_inf;
+        k = secant * if q.abs() > 1e-12 { q / (1.0 - (-q).exp()) } else { 1.0 };
+        f_inf = string_fit(&xs, &ys, slip, k)?;
+    }
+    let (xh, yh) = part(0.5 * (w0 + w1), 1);
+    let f_half = string_fit(&xh, &yh, slip, k).unwrap_or(f64::NAN);
+    let (_, mz) = part(w1, 2);
+    let dmz = mz.iter().sum::<f64>() / mz.len().max(1) as f64;
+    Some([f_inf, mean, f_half, f_inf / (slip * k), k, dmz])
+}
+
 /// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
 pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+    use rayon::prelude::*;
     const TEST: &str = "steering-soil";
     let t0 = std::time::Instant::now();
     let angles: Vec<f64> = match opts.fidelity {
         Fidelity::Quick => vec![0.0, 1.0],
         Fidelity::Full => vec![0.0, 1.0, 4.0],
     };
-    let mut rows = Vec::new();
     let mut stats = RunStats::default();
     let mut res = new_result(TEST, &soil.name, opts.load);
-    for &deg in &angles {
-        let case = RollCase { torque: 0.0, alpha: deg.to_radians(), half: false };
-        let r = roll_case(tire, soil, model, opts, &case, &format!("{TEST}, α {deg}°"))?;
-        progress(opts, TEST, &format!("α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N ({:.1} s)", r.fy, r.mz, r.fx, r.fz, r.stats.wall_time_s));
+    // the rolls are independent (each its own rig, pressed alike): at once
+    let rolled: Vec<Result<Roll>> = angles
+        .par_iter()
+        .map(|&deg| {
+            let case = RollCase { torque: 0.0, alpha: deg.to_radians(), half: false };
+            let r = roll_case(tire, soil, model, opts, &case, &format!("{TEST}, α {deg}°"))?;
+            progress(opts, TEST, &format!("α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N, window {:.3}…{:.3} m ({:.1} s)", r.fy, r.mz, r.fx, r.fz, r.window.0, r.window.1, r.stats.wall_time_s));
+            Ok(r)
+        })
+        .collect();
+    let mut rows = Vec::new();
+    for (&deg, r) in angles.iter().zip(rolled) {
+        let r = r?;
         stats.add(&r.stats);
         res.vtk.extend(r.vtk.clone());
         let pts: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[2])).collect();
         res.curves.push(curve(&format!("steering on soil α {deg}°: Fy vs travel"), "travel_m", "fy_N", &pts));
         rows.push((deg, r));
     }
-    let a1 = rows[1].0.to_radians();
-    let kf = identify::secant(0.0, rows[0].1.fy, a1, rows[1].1.fy);
-    let km = -identify::secant(0.0, rows[0].1.mz, a1, rows[1].1.mz);
+    // each steered roll against the straight one (α = 0, rolled: the crossed belts steer)
+    let mut fy_curve = vec![(0.0, 0.0)];
+    let mut mz_curve = vec![(0.0, 0.0)];
+    let mut steady = Vec::new();
+    for (deg, r) in &rows[1..] {
+        let a = deg.to_radians();
+        let s = steered(&rows[0].1, r, a).ok_or_else(|| FeError::InvalidModel(format!("{TEST}, α {deg}°: too few increments in the steady window")))?;
+        progress(opts, TEST, &format!("α {deg}°: ΔFy {:.0} N over the window, steady {:.0} N (stretched string, σ {:.3} m, stick stiffness {:.0} N/m; from the window's first half {:.0} N), ΔMz {:.1} N m", s[1], s[0], s[3], s[4], s[2], s[5]));
+        res.info.push((format!("delta_fy_at_{deg}deg_N"), s[0]));
+        res.info.push((format!("delta_fy_window_mean_at_{deg}deg_N"), s[1]));
+        res.info.push((format!("delta_fy_first_half_at_{deg}deg_N"), s[2]));
+        res.info.push((format!("lateral_relaxation_length_at_{deg}deg_m"), s[3]));
+        res.info.push((format!("stick_stiffness_at_{deg}deg_N_per_m"), s[4]));
+        res.info.push((format!("delta_mz_at_{deg}deg_Nm"), s[5]));
+        fy_curve.push((a, s[0]));
+        mz_curve.push((a, s[5]));
+        steady.push((a, s));
+    }
+    let (a1, s1) = steady[0];
+    let kf = identify::secant(0.0, 0.0, a1, s1[0]);
+    let km = -identify::secant(0.0, 0.0, a1, s1[5]);
     res.values.push(("kf_soil".into(), kf));
     res.values.push(("km_soil".into(), km));
     for (deg, r) in &rows {
         res.notes.extend(r.unsteady_note(&format!("α {deg}°"), *deg != 0.0));
+        if let Some(why) = &r.stopped {
+            res.notes.push(format!("α {deg}°: {why}; its steady values are over {:.3}…{:.3} m", r.window.0, r.window.1));
+        }
         for (name, c) in [("fx", r.fx_change), ("fy", r.fy_change)] {
             if let Some(c) = c {
                 res.info.push((format!("{name}_change_over_window_at_{deg}deg"), c));
@@ -1015,16 +1131,14 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     if let Some(kl) = opts.kl {
         res.values.push(("sigma_soil".into(), kf / kl));
     }
-    let al: Vec<(f64, f64)> = rows.iter().map(|(d, r)| (d.to_radians(), r.fy)).collect();
-    let mzc: Vec<(f64, f64)> = rows.iter().map(|(d, r)| (d.to_radians(), r.mz)).collect();
-    res.curves.push(curve("Fy(α) on soil", "alpha_rad", "fy_N", &al));
-    res.curves.push(curve("Mz(α) on soil", "alpha_rad", "mz_Nm", &mzc));
+    res.curves.push(curve("Fy(α) on soil", "alpha_rad", "fy_N", &fy_curve));
+    res.curves.push(curve("Mz(α) on soil", "alpha_rad", "mz_Nm", &mz_curve));
     res.mesh = stats.mesh(opts.fidelity.name());
     res.solver = solver_text(opts);
     res.notes.push(format!(
-        "full model, free rolling, hub towed along the direction of travel at α (x = s cos α, y = −s sin α); kf,soil, kM,soil = secants 0 → {}° of Fy and −Mz (steady means over the last {:.0} % of the travel), the α = 0 values from a straight roll; soil {} ({}); {}",
-        rows[1].0,
+        "full model, free rolling, hub towed along the direction of travel at α (x = s cos α, y = −s sin α), the rolls at once; ΔFy, ΔMz = the steered roll's less the straight roll's (α = 0, rolled: the crossed belts steer) at the same travel; ΔFy's steady value by the stretched string of the road steering test (dF/ds = tan α k (1 − F/F∞), i.e. F∞ − B e^(−s/σ) with σ = F∞/(tan α k), fitted over the last {:.0} % of the travel; k the stick stiffness of the roll's first increment); kf,soil = ΔFy∞/α, kM,soil = −ΔMz/α at {}°; soil {} ({}); {}",
         STEADY_FRACTION * 100.0,
+        rows[1].0,
         soil.name,
         model.name(),
         stats.summary()
@@ -1053,4 +1167,29 @@ mod tests {
         assert!(note.contains("NOT STEADY") && note.contains("Fx changes by +50 %") && !note.contains("Fy"), "{note}");
         assert!(Roll { fx_change: Some(0.02), ..Default::default() }.unsteady_note("x", false).is_none());
     }
+    /// A steered roll whose extra lateral force builds up exponentially over σ on top of a
+    /// straight roll's drifting one: the stretched string recovers the steady value from a
+    /// window that has only reached ≈ 70–80 % of it, and the stick stiffness from the first
+    /// increment.
+    #[test]
+    fn steered_roll_steady_value_by_the_stretched_string() {
+        let (f_inf, sigma, alpha) = (1040.0, 0.3, 1f64.to_radians());
+        let xs: Vec<f64> = (1..=32).map(|i| 0.015 * i as f64).collect();
+        let hist = |f: &dyn Fn(f64) -> (f64, f64)| -> Vec<[f64; 6]> { xs.iter().map(|&x| { let (fy, mz) = f(x); [x, -5000.0, fy, 18911.0, mz, 1.5 * x] }).collect() };
+        let straight = Roll { history: hist(&|x| (120.0 + 60.0 * x, 8.0 - 4.0 * x)), window: (0.285, 0.48), ..Default::default() };
+        let build = |x: f64| 1.0 - (-x / sigma).exp();
+        let steered_roll = Roll { history: hist(&|x| (120.0 + 60.0 * x + f_inf * build(x), 8.0 - 4.0 * x - 190.0 * build(x))), window: (0.285, 0.48), ..Default::default() };
+        let s = steered(&straight, &steered_roll, alpha).unwrap();
+        // the window holds 61–80 % of the steady value; the string fit recovers it (exact for
+        // this build-up, to the bisection's and the first increment's correction's round-off)
+        assert!(s[1] / f_inf > 0.6 && s[1] / f_inf < 0.8, "window mean {}", s[1]);
+        assert!((s[0] / f_inf - 1.0).abs() < 1e-6, "steady {} against {f_inf}", s[0]);
+        assert!((s[2] / f_inf - 1.0).abs() < 1e-6, "steady from the first half {} against {f_inf}", s[2]);
+        assert!((s[3] / sigma - 1.0).abs() < 1e-6, "σ {}", s[3]);
+        assert!((s[4] / (f_inf / (sigma * alpha.tan())) - 1.0).abs() < 1e-6, "k {}", s[4]);
+        // ΔMz: the window's mean of the steered roll's extra moment
+        let mean_build = xs.iter().filter(|&&x| x >= 0.285 - 1e-12).map(|&x| build(x)).sum::<f64>() / xs.iter().filter(|&&x| x >= 0.285 - 1e-12).count() as f64;
+        assert!((s[5] + 190.0 * mean_build).abs() < 1e-9, "ΔMz {}", s[5]);
+    }
+
 }
