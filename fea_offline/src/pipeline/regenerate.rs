@@ -556,7 +556,7 @@ fn build_set(
             let kbz = table::kbz_of(road)?;
             for ((s, _), m) in soil_cols.iter().zip(soils) {
                 let (c, phi) = cone(s)?;
-                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8, &fb(s, l))?.0]));
+                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8, &fb(s, l), l)?.0]));
             }
             sb.build("regenerate").map_err(|e| e.to_string())
         };
@@ -613,7 +613,7 @@ fn build_set(
         let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = cone(s)?;
-            let (g, n) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l))?;
+            let (g, n) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l), l)?;
             cols.push(g);
             notes.extend(n);
         }
@@ -625,6 +625,7 @@ fn build_set(
     }
     notes.sort();
     notes.dedup();
+    let notes = table::merge_load_notes(notes);
     b.provenance = provenance(opts, desc, results, method, soils, &notes);
     let set = b.build(&opts.out.display().to_string()).map_err(|e| e.to_string())?;
     Ok((set, fits))

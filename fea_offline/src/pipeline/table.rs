@@ -128,15 +128,17 @@ pub const SOIL_ROLLING_KEYS: [(&str, &str); 6] = [
 ];
 
 /// One load's soil group (`type = "soil"`): soil results plus the road's kl, kbz, kvr; the keys
-/// of [`SOIL_ROLLING_KEYS`] the FE did not give from `fallback` (notes say which).
-pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
+/// of [`SOIL_ROLLING_KEYS`] the FE did not give from `fallback` (notes say which, at `load`;
+/// [`merge_load_notes`] joins a key's notes over the loads).
+#[allow(clippy::too_many_arguments)]
+pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified, load: f64) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
     let mut notes = Vec::new();
     let mut take = |k: &str, what: &str| -> Result<f64, String> {
         match soil.get(k) {
             Some(x) => Ok(x),
             None => {
                 let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
-                notes.push(format!("{k} ({what}) is not from the FE (that FE test on soil gives no usable value yet, SOIL.md); kept from the corrected thesis set: {x}"));
+                notes.push(format!("{k} ({what}) {NOT_FE_AT}{load:.0} N (that FE test on soil was not run there: `regenerate --soil-rolling`, SOIL.md); kept from the corrected thesis set: {x}"));
                 Ok(x)
             }
         }
@@ -189,6 +191,44 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
     Ok((v, notes))
 }
 
+/// The words of a table note that names the loads where a key is not from the FE.
+pub const NOT_FE_AT: &str = "is not from the FE at ";
+
+/// Joins the notes that differ only in the load they name after [`NOT_FE_AT`] into one note
+/// per key listing its loads (`… at 10000, 30000 N …`), in the order first seen.
+pub fn merge_load_notes(notes: Vec<String>) -> Vec<String> {
+    let mut out: Vec<(String, Vec<String>, String)> = Vec::new();
+    let mut plain = Vec::new();
+    for n in notes {
+        let split = n.split_once(NOT_FE_AT).and_then(|(head, rest)| rest.split_once(" N ").map(|(load, tail)| (head.to_string(), load.to_string(), tail.to_string())));
+        match split {
+            Some((head, load, tail)) => match out.iter_mut().find(|(h, _, t)| *h == head && *t == tail) {
+                Some((_, loads, _)) => {
+                    if !loads.contains(&load) {
+                        loads.push(load);
+                    }
+                }
+                None => out.push((head, vec![load], tail)),
+            },
+            None => plain.push(n),
+        }
+    }
+    plain.extend(out.into_iter().map(|(h, loads, t)| format!("{h}{NOT_FE_AT}{} N {t}", loads.join(", "))));
+    plain
+}
+
+/// Whether a table note says that `key` is not from the FE at `load` (N): a note that names
+/// loads ([`NOT_FE_AT`]) covers those, one that names none every load.
+pub fn note_borrows(note: &str, key: &str, load: f64) -> bool {
+    if !(note.starts_with(&format!("{key} (")) && note.contains("not from the FE")) {
+        return false;
+    }
+    match note.split_once(NOT_FE_AT).and_then(|(_, rest)| rest.split_once(" N ")) {
+        Some((loads, _)) => loads.split(", ").any(|l| l.parse::<f64>().is_ok_and(|x| (x - load).abs() < 0.5)),
+        None => true,
+    }
+}
+
 /// A builder for the whole set.
 pub fn builder(name: &str, tire_name: &str, description: &str, loads: &[f64]) -> SetBuilder {
     SetBuilder {
@@ -203,4 +243,24 @@ pub fn builder(name: &str, tire_name: &str, description: &str, loads: &[f64]) ->
 /// Surface kind for the builder.
 pub fn soil_kind() -> Option<SoilModel> {
     Some(SoilModel::Linear)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{merge_load_notes, note_borrows};
+
+    /// A key's per-load notes become one note listing the loads; the report reads it per load.
+    #[test]
+    fn load_notes_merge_and_are_read_per_load() {
+        let n = |l: u32| format!("kk_soil (the traction test on soil) is not from the FE at {l} N (not run there); kept from the corrected thesis set: 23635");
+        let merged = merge_load_notes(vec!["mu (friction) is not from the FE (no friction test)".into(), n(10000), n(30000)]);
+        assert_eq!(merged.len(), 2, "{merged:?}");
+        let kk = merged.iter().find(|m| m.starts_with("kk_soil")).unwrap();
+        assert!(kk.contains("at 10000, 30000 N (not run there)"), "{kk}");
+        assert!(note_borrows(kk, "kk_soil", 30_000.0) && note_borrows(kk, "kk_soil", 10_000.0));
+        assert!(!note_borrows(kk, "kk_soil", 18_911.0));
+        assert!(!note_borrows(kk, "kk", 30_000.0));
+        // a note that names no load covers every load
+        assert!(note_borrows(&merged[0], "mu", 18_911.0));
+    }
 }

@@ -1,14 +1,10 @@
 //! Traction on soil (kk,soil, a_soil, Rr,soil, fr,soil; digest §4) and steady steering on soil
 //! (kf,soil, kM,soil) by quasi-static Lagrangian rolling over a soil strip.
 //!
-//! **Status: runs, figures not usable.** Traction (Quick, dense sand, Drucker–Prager,
-//! 18.9 kN) converges with the load held, but the wheel ploughs: the associative
-//! Drucker–Prager soil dilates under the tire (net volume gain of the block, a bow wave that
-//! grows over the whole roll), the bow wave's friction on the tire's front face brakes the
-//! free wheel and the soil under it is pushed forward, so the free wheel turns ≈ 35 % slower
-//! than it would roll (`Rr,soil` > R0) and Fx grows with the travel (no steady state within
-//! 0.4 m). Steering (full model, the soil grid mirrored from the half model's) runs, its
-//! straight roll ploughs the same way. See `SOIL.md`, "Known limitations".
+//! **Status** (stop 19): on the Cam-clay dense sand (the soil file's default) the towed wheel
+//! settles after ≈ 0.3 m and both tests give their keys to `regenerate --soil-rolling`;
+//! on the associative Drucker–Prager cone the wheel ploughs without a steady state (the soil
+//! dilates into a growing bow wave, SOIL.md "Known limitations").
 //!
 //! Route (the cheaper robust one of the two the brief names): the soil block stays put and the
 //! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
@@ -27,16 +23,20 @@
 //! Measured over the last `STEADY_FRACTION` of the roll (least squares against the travel):
 //! the motion resistance `−Fx`, the rolled angle per travel `dθ/dx`; free rolling (no torque):
 //! `Rr,soil = dx/dθ`, `fr,soil = −Fx/Fz`, `a_soil` = half the x extent of the active contact
-//! nodes (projected contact length); driven cases: slip `κ = Rr,soil dθ/dx − 1` (SAE: wheel
-//! speed over travel speed), `kk,soil` = slope of Fx(κ) at κ = 0 (the free-rolling point
-//! included: `identify::secant` with one driven case, `identify::slope` over more).
+//! nodes (projected contact length); driven cases, which continue the free roll from
+//! `branch_increment` with their torque applied there: slip `κ = dθ/dx / (dθ/dx)_free − 1`
+//! (SAE: wheel speed over travel speed, `Rr,soil` from the free roll over the same window),
+//! `kk,soil` = slope of ΔFx(κ) = Fx − Fx_free at κ = 0 (the free-rolling point included:
+//! `identify::secant` with one driven case, `identify::slope` over more).
 //!
 //! Steering: the full model, the hub towed along x and pushed along y by stiff springs from a
 //! node moved along the direction of travel at slip angle α (`x = s cos α`, `y = −s sin α`,
 //! so the wheel, heading +x, slides toward −y and the soil pushes it toward +y: Fy > 0 for
 //! α > 0), free rolling; Fy and Mz (contact moment about the vertical through the hub) steady
-//! values; `kf,soil = secant(0, Fy0; α1, Fy1)`, `kM,soil = −secant(0, Mz0; α1, Mz1)` with the
-//! α = 0 values from a straight roll (rolled, not assumed zero; Quick: α1 = 1° only).
+//! values relative to a straight roll's at the same travel (rolled, not assumed zero: the
+//! crossed belts steer), ΔFy's steady value by the stretched string (`string_fit`: within
+//! the plan ΔFy reaches only ≈ 60–80 % of it, σ_soil ≈ 0.3 m); `kf,soil = ΔFy∞/α1`,
+//! `kM,soil = −ΔMz/α1` (Quick: α1 = 1° only).
 
 use super::file::{Soil, SoilModel};
 use super::result::{RunStats, VirtualTestResult, curve, new_result};
