@@ -111,8 +111,15 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let from_note = |key: &str| fe.provenance.iter().any(|(k, n)| k.starts_with("note_") && super::table::note_borrows(n, key, load));
             // kl,soil is derived from kl,tot,soil
             let borrowed = from_note(key) || (key == "kl_soil" && from_note("kl_tot_soil"));
+            // derived keys with a borrowed ingredient: kcx,soil = kk,soil/a_soil, σ_soil = kf,soil/kl,tot,soil
+            let derived_from = match key {
+                "kcx_soil" => ["kk_soil", "a_soil"].into_iter().find(|k| from_note(k)),
+                "sigma_soil" => ["kf_soil", "kl_tot_soil"].into_iter().find(|k| from_note(k)),
+                _ => None,
+            };
             let mut verdict = match (d, g) {
                 _ if borrowed => "not from the FE (corrected set)".to_string(),
+                _ if derived_from.is_some() => format!("derived from the corrected set's {}", derived_from.unwrap_or_default()),
                 (Some(d), Some(g)) if d.abs() <= g => format!("within {:.0} %", g * 100.0),
                 (Some(_), Some(g)) => format!("**beyond {:.0} %**", g * 100.0),
                 _ => String::new(),
