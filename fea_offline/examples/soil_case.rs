@@ -6,7 +6,7 @@
 //! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model, `SOIL_FIDELITY=full`
 //! the Full meshes and tolerances instead of Quick. The rig's diagnosis switches
 //! (`soil::rig::RigOptions::from_env`): `SOIL_PF=<contact penalty factor>`, `SOIL_SIDEWALL=0`,
-//! `SOIL_K0=jaky` (at-rest start), `SOIL_ROLL=<travel m>,<increments>`, `SOIL_TORQUES=0,0.1`.
+//! `SOIL_K0=jaky` (at-rest start), `SOIL_ROLL=<travel m>,<increments>`, `SOIL_TORQUES=0,0.1`, `SOIL_FINE_DEPTH=<m>` (the rolling rigs' fine zone depth).
 
 use fea_offline::soil::{self, SoilModel};
 use fea_offline::tire::*;

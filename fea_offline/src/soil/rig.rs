@@ -67,18 +67,23 @@ pub struct RigOptions {
     /// Driving torques of the traction cases as fractions of `Fz · R0` (default: by fidelity,
     /// [`super::traction::torque_fractions`]).
     pub torques: Option<Vec<f64>>,
+    /// Depth of the soil block's fine zone under the rolling rigs (traction, steering), m
+    /// (default: by fidelity, [`super::sinkage::block_spec`]; at 30 kN the Quick rut reaches
+    /// 150–167 mm, the fine zone's 160 mm).
+    pub fine_depth: Option<f64>,
 }
 
 impl Default for RigOptions {
     fn default() -> Self {
-        RigOptions { penalty_factor: SOIL_PENALTY_FACTOR, sidewall_contact: true, at_rest: false, roll: None, torques: None }
+        RigOptions { penalty_factor: SOIL_PENALTY_FACTOR, sidewall_contact: true, at_rest: false, roll: None, torques: None, fine_depth: None }
     }
 }
 
 impl RigOptions {
     /// The defaults with the diagnosis's environment variables applied: `SOIL_PF=<factor>`,
     /// `SOIL_SIDEWALL=0`, `SOIL_K0=jaky`, `SOIL_ROLL=<travel m>,<increments>`,
-    /// `SOIL_TORQUES=<fraction>,…`; a value that does not parse is an error naming it.
+    /// `SOIL_TORQUES=<fraction>,…`, `SOIL_FINE_DEPTH=<m>`; a value that does not parse is an
+    /// error naming it.
     pub fn from_env() -> std::result::Result<Self, String> {
         Self::from_vars(|k| std::env::var(k).ok())
     }
@@ -115,6 +120,9 @@ impl RigOptions {
         if let Some(v) = var("SOIL_TORQUES") {
             let t: Option<Vec<f64>> = v.split(',').map(|x| x.trim().parse().ok()).collect();
             o.torques = Some(t.filter(|t| !t.is_empty()).ok_or_else(|| bad("SOIL_TORQUES", &v, "comma-separated fractions of Fz R0"))?);
+        }
+        if let Some(v) = var("SOIL_FINE_DEPTH") {
+            o.fine_depth = Some(v.trim().parse().ok().filter(|x: &f64| *x > 0.0).ok_or_else(|| bad("SOIL_FINE_DEPTH", &v, "a positive depth in m"))?);
         }
         Ok(o)
     }
@@ -685,9 +693,9 @@ mod tests {
         };
         assert_eq!(from(&[]).unwrap(), RigOptions::default());
         assert_eq!(RigOptions::default().penalty_factor, SOIL_PENALTY_FACTOR);
-        let o = from(&[("SOIL_PF", "0.5"), ("SOIL_SIDEWALL", "0"), ("SOIL_K0", "jaky"), ("SOIL_ROLL", "0.9, 60"), ("SOIL_TORQUES", "0,0.1")]).unwrap();
-        assert_eq!(o, RigOptions { penalty_factor: 0.5, sidewall_contact: false, at_rest: true, roll: Some((0.9, 60)), torques: Some(vec![0.0, 0.1]) });
-        for (k, v) in [("SOIL_PF", "-1"), ("SOIL_SIDEWALL", "no"), ("SOIL_K0", "rest"), ("SOIL_ROLL", "0.9"), ("SOIL_ROLL", "0.9,0"), ("SOIL_TORQUES", "0,x")] {
+        let o = from(&[("SOIL_PF", "0.5"), ("SOIL_SIDEWALL", "0"), ("SOIL_K0", "jaky"), ("SOIL_ROLL", "0.9, 60"), ("SOIL_TORQUES", "0,0.1"), ("SOIL_FINE_DEPTH", "0.28")]).unwrap();
+        assert_eq!(o, RigOptions { penalty_factor: 0.5, sidewall_contact: false, at_rest: true, roll: Some((0.9, 60)), torques: Some(vec![0.0, 0.1]), fine_depth: Some(0.28) });
+        for (k, v) in [("SOIL_PF", "-1"), ("SOIL_SIDEWALL", "no"), ("SOIL_K0", "rest"), ("SOIL_ROLL", "0.9"), ("SOIL_ROLL", "0.9,0"), ("SOIL_TORQUES", "0,x"), ("SOIL_FINE_DEPTH", "0")] {
             let e = from(&[(k, v)]).unwrap_err();
             assert!(e.starts_with(&format!("{k}={v}:")), "{e}");
         }

@@ -489,6 +489,9 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let (ca, sa) = (case.alpha.cos(), case.alpha.sin());
     let y_end = -travel * sa;
     let mut block = block_spec(opts.fidelity, [-0.8, travel * ca + 0.8], [-0.4, travel * ca + 0.4], case.half);
+    if let Some(d) = opts.soil_rig.fine_depth {
+        block.depth_fine = d.min(block.depth);
+    }
     if steer {
         block.half_width_fine = block.half_width_fine.max(0.22 + y_end.abs());
         // the full model's soil as the half model's mirrored (a node line on the mid-plane):
