@@ -34,7 +34,7 @@
 //! so the wheel, heading +x, slides toward −y and the soil pushes it toward +y: Fy > 0 for
 //! α > 0), free rolling; Fy and Mz (contact moment about the vertical through the hub) steady
 //! values relative to a straight roll's at the same travel (rolled, not assumed zero: the
-//! crossed belts steer), ΔFy's steady value by the stretched string (`string_fit`: within
+//! crossed belts steer), ΔFy's steady value by the stretched string (`tire::rolling::string_fit`: within
 //! the plan ΔFy reaches only ≈ 60–80 % of it, σ_soil ≈ 0.3 m); `kf,soil = ΔFy∞/α1`,
 //! `kM,soil = −ΔMz/α1` (Quick: α1 = 1° only).
 
@@ -978,90 +978,56 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     Ok(res)
 }
 
-/// Linear interpolation of column `col` of a roll's history at the travel `x` (clamped to the
-/// recorded range).
-fn at_travel(hist: &[[f64; 6]], x: f64, col: usize) -> f64 {
-    let i = hist.partition_point(|h| h[0] < x);
-    match i {
-        0 => hist.first().map_or(f64::NAN, |h| h[col]),
-        i if i >= hist.len() => hist.last().map_or(f64::NAN, |h| h[col]),
-        i => {
-            let (a, b) = (&hist[i - 1], &hist[i]);
-            let w = if b[0] > a[0] { (x - a[0]) / (b[0] - a[0]) } else { 1.0 };
-            a[col] + w * (b[col] - a[col])
-        }
-    }
-}
-
-/// Least squares of `y ≈ a + b e^(−x/σ)` at a given σ: `a`, the steady value of a first-order
-/// build-up over the relaxation length σ (`None`: fewer than two points or a degenerate fit).
-fn exp_line(xs: &[f64], ys: &[f64], sigma: f64) -> Option<f64> {
-    let es: Vec<f64> = xs.iter().map(|x| (-x / sigma).exp()).collect();
-    let b = identify::slope(&es, ys, f64::NEG_INFINITY, f64::INFINITY)?;
-    let n = xs.len() as f64;
-    Some((ys.iter().sum::<f64>() - b * es.iter().sum::<f64>()) / n)
-}
-
-/// The steady value of a force building up at slip `slip` by the stretched string
-/// (`dF/ds = slip k (1 − F/F∞)`, the road steering test's model, `tire::rolling::string_steady`):
-/// `F(s) = F∞ − B e^(−s/σ)` with `σ = F∞ / (slip k)`, fitted to the points `(xs, ys)` —
-/// the σ at which the least-squares `a + b e^(−s/σ)` gives `a = slip k σ` (bisection on σ from
-/// 1 mm to 100 m). Why not the string formula on the window's line (end value and slope, as on
-/// the road): a 0.2 m window over a σ ≈ 0.3 m build-up has a chord slope ≈ 1.4× the end's, and
-/// the formula then overshoots F∞ by 14 % (test below).
-fn string_fit(xs: &[f64], ys: &[f64], slip: f64, k: f64) -> Option<f64> {
-    let h = |sig: f64| exp_line(xs, ys, sig).map(|a| a - slip * k * sig);
-    let (mut lo, mut hi) = (1e-3, 100.0);
-    let (mut h_lo, h_hi) = (h(lo)?, h(hi)?);
-    if h_lo * h_hi > 0.0 {
-        return None;
-    }
-    for _ in 0..200 {
-        let mid = (lo * hi).sqrt();
-        let hm = h(mid)?;
-        if hm * h_lo > 0.0 {
-            lo = mid;
-            h_lo = hm;
-        } else {
-            hi = mid;
-        }
-        if hi / lo < 1.0 + 1e-10 {
-            break;
-        }
-    }
-    Some(slip * k * (lo * hi).sqrt())
+/// A steered roll's steady values relative to the straight roll's (`steered`).
+#[derive(Clone, Copy, Debug)]
+struct Steered {
+    /// ΔFy's stretched-string steady value, N.
+    fy_inf: f64,
+    /// ΔFy's mean over the steady window, N.
+    fy_mean: f64,
+    /// ΔFy∞ from the window's first half, N (its spread against `fy_inf` is the uncertainty).
+    fy_inf_half: f64,
+    /// Relaxation length σ = ΔFy∞ / (tan α k), m.
+    sigma: f64,
+    /// Stick stiffness of the patch, N/m.
+    k: f64,
+    /// ΔMz's mean over the steady window, N m.
+    mz: f64,
 }
 
 /// The steady lateral force and aligning moment of a steered roll, relative to the straight
 /// roll's at the same travel (which removes the belts' ply steer and the settling the two
-/// share): ΔFy's stretched-string steady value (`string_fit`) over the steady window, with the
-/// stick stiffness `k` from the roll's first increment (`ΔFy(s₁) = tan α · k · s₁`: at the
-/// start the patch sticks); ΔMz the window's mean. Returns (ΔFy∞, ΔFy's window mean, ΔFy∞ from
-/// the window's first half, σ = ΔFy∞ / (tan α k), k, ΔMz).
-fn steered(straight: &Roll, r: &Roll, alpha: f64) -> Option<[f64; 6]> {
-    let d: Vec<[f64; 3]> = r.history.iter().map(|h| [h[0], h[2] - at_travel(&straight.history, h[0], 2), h[4] - at_travel(&straight.history, h[0], 4)]).collect();
+/// share): ΔFy's stretched-string steady value (`tire::rolling::string_fit`) over the steady
+/// window, with the stick stiffness `k` from the roll's first increment
+/// (`ΔFy(s₁) = tan α · k · s₁`: at the start the patch sticks); ΔMz the window's mean.
+fn steered(straight: &Roll, r: &Roll, alpha: f64) -> Option<Steered> {
+    use crate::tire::rolling::string_fit;
+    use ring_model::terrain::interp_samples;
+    let col = |k: usize| -> Vec<f64> { straight.history.iter().map(|h| h[k]).collect() };
+    let (sx, sfy, smz) = (col(0), col(2), col(4));
+    let d: Vec<[f64; 3]> = r.history.iter().map(|h| [h[0], h[2] - interp_samples(&sx, &sfy, h[0]), h[4] - interp_samples(&sx, &smz, h[0])]).collect();
     let first = d.first()?;
     let slip = alpha.tan();
     let (w0, w1) = r.window;
     let part = |x1: f64, c: usize| -> (Vec<f64>, Vec<f64>) { d.iter().filter(|p| p[0] >= w0 - 1e-12 && p[0] <= x1 + 1e-12).map(|p| (p[0], p[c])).unzip() };
     let (xs, ys) = part(w1, 1);
-    let mean = ys.iter().sum::<f64>() / ys.len().max(1) as f64;
+    let fy_mean = ys.iter().sum::<f64>() / ys.len().max(1) as f64;
     // the build-up runs toward the force's own sign; the first increment's secant is the
     // string's F(s₁)/s₁ = slip k (1 − e^(−s₁/σ)) σ/s₁: k corrected with the fitted σ (a few
     // passes: the correction is ≈ s₁/2σ)
-    let secant = (first[1] / (first[0] * slip)).abs() * (mean * slip).signum();
+    let secant = (first[1] / (first[0] * slip)).abs() * (fy_mean * slip).signum();
     let mut k = secant;
-    let mut f_inf = string_fit(&xs, &ys, slip, k)?;
+    let mut fy_inf = string_fit(&xs, &ys, slip, k)?;
     for _ in 0..5 {
-        let q = first[0] * slip * k / f_inf;
+        let q = first[0] * slip * k / fy_inf;
         k = secant * if q.abs() > 1e-12 { q / (1.0 - (-q).exp()) } else { 1.0 };
-        f_inf = string_fit(&xs, &ys, slip, k)?;
+        fy_inf = string_fit(&xs, &ys, slip, k)?;
     }
     let (xh, yh) = part(0.5 * (w0 + w1), 1);
-    let f_half = string_fit(&xh, &yh, slip, k).unwrap_or(f64::NAN);
+    let fy_inf_half = string_fit(&xh, &yh, slip, k).unwrap_or(f64::NAN);
     let (_, mz) = part(w1, 2);
-    let dmz = mz.iter().sum::<f64>() / mz.len().max(1) as f64;
-    Some([f_inf, mean, f_half, f_inf / (slip * k), k, dmz])
+    let mz = mz.iter().sum::<f64>() / mz.len().max(1) as f64;
+    Some(Steered { fy_inf, fy_mean, fy_inf_half, sigma: fy_inf / (slip * k), k, mz })
 }
 
 /// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
@@ -1101,20 +1067,20 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     for (deg, r) in &rows[1..] {
         let a = deg.to_radians();
         let s = steered(&rows[0].1, r, a).ok_or_else(|| FeError::InvalidModel(format!("{TEST}, α {deg}°: too few increments in the steady window")))?;
-        progress(opts, TEST, &format!("α {deg}°: ΔFy {:.0} N over the window, steady {:.0} N (stretched string, σ {:.3} m, stick stiffness {:.0} N/m; from the window's first half {:.0} N), ΔMz {:.1} N m", s[1], s[0], s[3], s[4], s[2], s[5]));
-        res.info.push((format!("delta_fy_at_{deg}deg_N"), s[0]));
-        res.info.push((format!("delta_fy_window_mean_at_{deg}deg_N"), s[1]));
-        res.info.push((format!("delta_fy_first_half_at_{deg}deg_N"), s[2]));
-        res.info.push((format!("lateral_relaxation_length_at_{deg}deg_m"), s[3]));
-        res.info.push((format!("stick_stiffness_at_{deg}deg_N_per_m"), s[4]));
-        res.info.push((format!("delta_mz_at_{deg}deg_Nm"), s[5]));
-        fy_curve.push((a, s[0]));
-        mz_curve.push((a, s[5]));
+        progress(opts, TEST, &format!("α {deg}°: ΔFy {:.0} N over the window, steady {:.0} N (stretched string, σ {:.3} m, stick stiffness {:.0} N/m; from the window's first half {:.0} N), ΔMz {:.1} N m", s.fy_mean, s.fy_inf, s.sigma, s.k, s.fy_inf_half, s.mz));
+        res.info.push((format!("delta_fy_at_{deg}deg_N"), s.fy_inf));
+        res.info.push((format!("delta_fy_window_mean_at_{deg}deg_N"), s.fy_mean));
+        res.info.push((format!("delta_fy_first_half_at_{deg}deg_N"), s.fy_inf_half));
+        res.info.push((format!("lateral_relaxation_length_at_{deg}deg_m"), s.sigma));
+        res.info.push((format!("stick_stiffness_at_{deg}deg_N_per_m"), s.k));
+        res.info.push((format!("delta_mz_at_{deg}deg_Nm"), s.mz));
+        fy_curve.push((a, s.fy_inf));
+        mz_curve.push((a, s.mz));
         steady.push((a, s));
     }
     let (a1, s1) = steady[0];
-    let kf = identify::secant(0.0, 0.0, a1, s1[0]);
-    let km = -identify::secant(0.0, 0.0, a1, s1[5]);
+    let kf = identify::secant(0.0, 0.0, a1, s1.fy_inf);
+    let km = -identify::secant(0.0, 0.0, a1, s1.mz);
     res.values.push(("kf_soil".into(), kf));
     res.values.push(("km_soil".into(), km));
     for (deg, r) in &rows {
@@ -1185,14 +1151,14 @@ mod tests {
         let s = steered(&straight, &steered_roll, alpha).unwrap();
         // the window holds 61–80 % of the steady value; the string fit recovers it (exact for
         // this build-up, to the bisection's and the first increment's correction's round-off)
-        assert!(s[1] / f_inf > 0.6 && s[1] / f_inf < 0.8, "window mean {}", s[1]);
-        assert!((s[0] / f_inf - 1.0).abs() < 1e-6, "steady {} against {f_inf}", s[0]);
-        assert!((s[2] / f_inf - 1.0).abs() < 1e-6, "steady from the first half {} against {f_inf}", s[2]);
-        assert!((s[3] / sigma - 1.0).abs() < 1e-6, "σ {}", s[3]);
-        assert!((s[4] / (f_inf / (sigma * alpha.tan())) - 1.0).abs() < 1e-6, "k {}", s[4]);
+        assert!(s.fy_mean / f_inf > 0.6 && s.fy_mean / f_inf < 0.8, "window mean {}", s.fy_mean);
+        assert!((s.fy_inf / f_inf - 1.0).abs() < 1e-6, "steady {} against {f_inf}", s.fy_inf);
+        assert!((s.fy_inf_half / f_inf - 1.0).abs() < 1e-6, "steady from the first half {} against {f_inf}", s.fy_inf_half);
+        assert!((s.sigma / sigma - 1.0).abs() < 1e-6, "σ {}", s.sigma);
+        assert!((s.k / (f_inf / (sigma * alpha.tan())) - 1.0).abs() < 1e-6, "k {}", s.k);
         // ΔMz: the window's mean of the steered roll's extra moment
         let mean_build = xs.iter().filter(|&&x| x >= 0.285 - 1e-12).map(|&x| build(x)).sum::<f64>() / xs.iter().filter(|&&x| x >= 0.285 - 1e-12).count() as f64;
-        assert!((s[5] + 190.0 * mean_build).abs() < 1e-9, "ΔMz {}", s[5]);
+        assert!((s.mz + 190.0 * mean_build).abs() < 1e-9, "ΔMz {}", s.mz);
     }
 
 }

@@ -120,6 +120,45 @@ pub fn string_steady(f: f64, slope: f64, slip: f64, k: f64) -> f64 {
     f / d
 }
 
+/// Least squares of `y ≈ a + b e^(−x/σ)` at a given σ: `a`, the steady value of a first-order
+/// build-up over the relaxation length σ (`None`: fewer than two points or a degenerate fit).
+fn exp_line(xs: &[f64], ys: &[f64], sigma: f64) -> Option<f64> {
+    let es: Vec<f64> = xs.iter().map(|x| (-x / sigma).exp()).collect();
+    let b = identify::slope(&es, ys, f64::NEG_INFINITY, f64::INFINITY)?;
+    let n = xs.len() as f64;
+    Some((ys.iter().sum::<f64>() - b * es.iter().sum::<f64>()) / n)
+}
+
+/// The steady value of a force building up at slip `slip` by the stretched string
+/// (`dF/ds = slip k (1 − F/F∞)`, [`string_steady`]'s law) from a record of it:
+/// `F(s) = F∞ − B e^(−s/σ)` with `σ = F∞ / (slip k)`, fitted to the points `(xs, ys)` —
+/// the σ at which the least-squares `a + b e^(−s/σ)` gives `a = slip k σ` (bisection on σ from
+/// 1 mm to 100 m). Why not the string formula on the window's line (end value and slope, as on
+/// the road): a 0.2 m window over a σ ≈ 0.3 m build-up has a chord slope ≈ 1.4× the end's, and
+/// the formula then overshoots F∞ by 14 % (`soil::traction`'s test `steered_roll_steady_value_by_the_stretched_string`).
+pub fn string_fit(xs: &[f64], ys: &[f64], slip: f64, k: f64) -> Option<f64> {
+    let h = |sig: f64| exp_line(xs, ys, sig).map(|a| a - slip * k * sig);
+    let (mut lo, mut hi) = (1e-3, 100.0);
+    let (mut h_lo, h_hi) = (h(lo)?, h(hi)?);
+    if h_lo * h_hi > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        let hm = h(mid)?;
+        if hm * h_lo > 0.0 {
+            lo = mid;
+            h_lo = hm;
+        } else {
+            hi = mid;
+        }
+        if hi / lo < 1.0 + 1e-10 {
+            break;
+        }
+    }
+    Some(slip * k * (lo * hi).sqrt())
+}
+
 /// One rolling case: the pressed state (rim displaced by `−δ ẑ`, converted to the surface
 /// raised by δ) rolled at rim spin `omega` on `surface` by `roll_angle_deg`.
 fn roll(setup: &RollSetup, surface: &Surface, omega: f64, main: Main, vtk_out: Option<(&TestOptions, String)>) -> Result<(Rolled, Option<std::path::PathBuf>), FeError> {
