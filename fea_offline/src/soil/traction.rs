@@ -84,6 +84,27 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
     }
 }
 
+/// The steering rolls' plan (travel m, increments), by fidelity unless the rig options give
+/// one: half the traction plan at the same increment length.
+///
+/// Why shorter: ΔFy and ΔMz are the steered roll's less the straight roll's at the same travel,
+/// so the soil's settling under the towed wheel (≈ 0.3 m, which sets the traction plan) cancels
+/// to first order; what the roll must cover is ΔFy's build-up over the lateral relaxation length.
+/// Its first reading on Cam-clay dense sand at 18.9 kN, 1° (stick stiffness ≈ 248 kN/m, ΔFy
+/// 141 N at 0.045 m) gives σ ≈ 0.07 m on the stretched string, so that the window (the last 40 %,
+/// Quick 0.144–0.24 m) starts at ≈ 2 σ; the fit extrapolates the rest
+/// (`tire::rolling::string_fit`) and the window's first half checks it. The full-model
+/// Cam-clay rolls advance 5–9 mm per minute, two at once on 2 cores (SOIL.md).
+pub fn steering_plan(opts: &TestOptions) -> (f64, usize) {
+    if let Some(v) = opts.soil_rig.roll {
+        return v;
+    }
+    match opts.fidelity {
+        Fidelity::Quick => (0.24, 16),
+        Fidelity::Full => (0.30, 30),
+    }
+}
+
 /// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first), by
 /// fidelity unless the rig options give them ([`super::rig::RigOptions::torques`]).
 pub fn torque_fractions(opts: &TestOptions) -> Vec<f64> {
@@ -476,6 +497,26 @@ pub struct Pressed {
     pub alpha: f64,
 }
 
+/// The load at which the soil block's fine zone depth (`sinkage::block_spec`) was sized for the
+/// rolling rigs: the thesis's rated load, N.
+pub const FINE_DEPTH_LOAD: f64 = 18_911.0;
+
+/// Depth of the rolling rigs' fine zone at `load`: `block_spec`'s `depth` up to
+/// [`FINE_DEPTH_LOAD`], in proportion to the load above it,
+///
+/// `d(Fz) = d₀ · max(1, Fz / 18.911 kN)`.
+///
+/// Why: the rolling rut grows in proportion to the load (Quick Cam-clay dense sand: 50.8,
+/// 102.8, 149–167 mm at 10, 18.911, 30 kN, i.e. 5.1–5.6 mm/kN), and the fine zone must hold
+/// the rut and the plastic zone under it. At 18.911 kN the 0.16 m zone is ≈ 1.55 ruts deep and
+/// the rolls go through; at 30 kN it was ≈ 1 rut deep and an element inverted at 0.249 m,
+/// while 0.28 m (≈ 1.8 ruts) rolled the whole plan (SOIL.md). The rule keeps the meshes of the
+/// loads it was proved at and gives 30 kN 0.254 m (≈ 1.6 ruts). The static tests' soil is not
+/// changed: their sinkage is ≈ 0.7 of the rut.
+pub fn rolling_fine_depth(depth_at_rated: f64, load: f64) -> f64 {
+    depth_at_rated * (load / FINE_DEPTH_LOAD).max(1.0)
+}
+
 /// Builds the rolling rig for `case` (see the module documentation), presses it to the load
 /// and swaps the pressing spring for the suspension.
 pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Pressed> {
@@ -489,9 +530,7 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let (ca, sa) = (case.alpha.cos(), case.alpha.sin());
     let y_end = -travel * sa;
     let mut block = block_spec(opts.fidelity, [-0.8, travel * ca + 0.8], [-0.4, travel * ca + 0.4], case.half);
-    if let Some(d) = opts.soil_rig.fine_depth {
-        block.depth_fine = d.min(block.depth);
-    }
+    block.depth_fine = opts.soil_rig.fine_depth.unwrap_or_else(|| rolling_fine_depth(block.depth_fine, opts.load)).min(block.depth);
     if steer {
         block.half_width_fine = block.half_width_fine.max(0.22 + y_end.abs());
         // the full model's soil as the half model's mirrored (a node line on the mid-plane):
@@ -1039,6 +1078,10 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         Fidelity::Quick => vec![0.0, 1.0],
         Fidelity::Full => vec![0.0, 1.0, 4.0],
     };
+    // the rolls below read their plan from the rig options
+    let mut o = opts.clone();
+    o.soil_rig.roll = Some(steering_plan(opts));
+    let opts = &o;
     let mut stats = RunStats::default();
     let mut res = new_result(TEST, &soil.name, opts.load);
     // the rolls are independent (each its own rig, pressed alike): at once
@@ -1122,6 +1165,15 @@ mod tests {
 
     /// A constant force has no change over the window; one growing linearly from 0.6 F to F
     /// changes by (F − 0.6 F) / 0.8 F = 50 % of its mean; too few points give none.
+    /// The fine zone keeps its depth up to the rated load and deepens in proportion above it.
+    #[test]
+    fn rolling_fine_zone_follows_the_load() {
+        assert_eq!(rolling_fine_depth(0.16, 10e3), 0.16);
+        assert_eq!(rolling_fine_depth(0.16, FINE_DEPTH_LOAD), 0.16);
+        assert!((rolling_fine_depth(0.16, 30e3) - 0.16 * 30e3 / 18_911.0).abs() < 1e-15);
+        assert!(rolling_fine_depth(0.2, 2.0 * FINE_DEPTH_LOAD) == 0.4);
+    }
+
     #[test]
     fn window_change_of_steady_and_growing_forces() {
         let x: Vec<f64> = (0..7).map(|i| 0.144 + 0.016 * i as f64).collect();
