@@ -96,13 +96,11 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
 /// (`tire::rolling::string_fit`) and the window's first half checks it. The full-model
 /// Cam-clay rolls advance 5–9 mm per minute, two at once on 2 cores (SOIL.md).
 pub fn steering_plan(opts: &TestOptions) -> (f64, usize) {
-    if let Some(v) = opts.soil_rig.roll {
-        return v;
+    let (travel, n_inc) = roll_plan(opts);
+    if opts.soil_rig.roll.is_some() {
+        return (travel, n_inc);
     }
-    match opts.fidelity {
-        Fidelity::Quick => (0.24, 16),
-        Fidelity::Full => (0.30, 30),
-    }
+    (0.5 * travel, n_inc / 2)
 }
 
 /// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first), by
