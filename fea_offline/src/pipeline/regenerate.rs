@@ -537,6 +537,7 @@ fn build_set(
         m
     };
     let mut notes = Vec::new();
+    let mut borrowed = Vec::new();
     let mut fits = Vec::new();
     let mut road_cols = Vec::new();
     let mut tire_cols = Vec::new();
@@ -613,9 +614,10 @@ fn build_set(
         let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = cone(s)?;
-            let (g, n) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l), l)?;
+            let (g, n, b) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l), l)?;
             cols.push(g);
             notes.extend(n);
+            borrowed.extend(b);
         }
     }
     b.tire = tire_cols;
@@ -625,7 +627,7 @@ fn build_set(
     }
     notes.sort();
     notes.dedup();
-    let notes = table::merge_load_notes(notes);
+    notes.extend(table::borrowed_notes(&borrowed));
     b.provenance = provenance(opts, desc, results, method, soils, &notes);
     let set = b.build(&opts.out.display().to_string()).map_err(|e| e.to_string())?;
     Ok((set, fits))

@@ -114,10 +114,10 @@ pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<
     Ok((v, notes))
 }
 
-/// The soil keys that come from the rolling tests on soil (traction, steering). Those FE tests
-/// give no usable values yet (SOIL.md: traction rolls but loses load and skids; steering has not
-/// run); until they do, the table takes these keys from the corrected thesis set's soil group
-/// and says so.
+/// The soil keys that come from the rolling tests on soil (traction, steering). Those tests run
+/// only when asked for (`regenerate --soil-rolling`: tens of minutes each); at a load where one
+/// did not run, the table takes its keys from the corrected thesis set's soil group and says so
+/// ([`Borrowed`], [`borrowed_notes`]).
 pub const SOIL_ROLLING_KEYS: [(&str, &str); 6] = [
     ("kk_soil", "the traction test on soil"),
     ("a_soil", "the traction test on soil (contact length)"),
@@ -127,18 +127,31 @@ pub const SOIL_ROLLING_KEYS: [(&str, &str); 6] = [
     ("km_soil", "the steering test on soil"),
 ];
 
+/// A key of a load's soil group that the FE did not give, taken from the corrected set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Borrowed {
+    pub key: String,
+    /// The FE test that would give it.
+    pub test: String,
+    /// Load, N.
+    pub load: f64,
+    /// The corrected set's value at that load.
+    pub value: f64,
+}
+
 /// One load's soil group (`type = "soil"`): soil results plus the road's kl, kbz, kvr; the keys
-/// of [`SOIL_ROLLING_KEYS`] the FE did not give from `fallback` (notes say which, at `load`;
-/// [`merge_load_notes`] joins a key's notes over the loads).
+/// of [`SOIL_ROLLING_KEYS`] the FE did not give come from `fallback` and are returned as
+/// [`Borrowed`] (at `load`; [`borrowed_notes`] writes one note per key over the loads), the
+/// other notes as text.
 #[allow(clippy::too_many_arguments)]
-pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified, load: f64) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
-    let mut notes = Vec::new();
+pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified, load: f64) -> Result<(Vec<(String, f64)>, Vec<String>, Vec<Borrowed>), String> {
+    let mut borrowed = Vec::new();
     let mut take = |k: &str, what: &str| -> Result<f64, String> {
         match soil.get(k) {
             Some(x) => Ok(x),
             None => {
                 let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
-                notes.push(format!("{k} ({what}) {NOT_FE_AT}{load:.0} N (that FE test on soil was not run there: `regenerate --soil-rolling`, SOIL.md); kept from the corrected thesis set: {x}"));
+                borrowed.push(Borrowed { key: k.into(), test: what.into(), load, value: x });
                 Ok(x)
             }
         }
@@ -187,34 +200,37 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
         ("friction_angle".to_string(), friction_angle),
     ];
     v.retain(|(_, x)| x.is_finite());
-    notes.extend(extra);
-    Ok((v, notes))
+    Ok((v, extra, borrowed))
 }
 
 /// The words of a table note that names the loads where a key is not from the FE.
 pub const NOT_FE_AT: &str = "is not from the FE at ";
 
-/// Joins the notes that differ only in the load they name after [`NOT_FE_AT`] into one note
-/// per key listing its loads (`… at 10000, 30000 N …`), in the order first seen.
-pub fn merge_load_notes(notes: Vec<String>) -> Vec<String> {
-    let mut out: Vec<(String, Vec<String>, String)> = Vec::new();
-    let mut plain = Vec::new();
-    for n in notes {
-        let split = n.split_once(NOT_FE_AT).and_then(|(head, rest)| rest.split_once(" N ").map(|(load, tail)| (head.to_string(), load.to_string(), tail.to_string())));
-        match split {
-            Some((head, load, tail)) => match out.iter_mut().find(|(h, _, t)| *h == head && *t == tail) {
-                Some((_, loads, _)) => {
-                    if !loads.contains(&load) {
-                        loads.push(load);
-                    }
-                }
-                None => out.push((head, vec![load], tail)),
-            },
-            None => plain.push(n),
+/// One note per borrowed key (and test) naming the loads where the FE did not give it, and
+/// the corrected set's value there (one value when it is the same at those loads), e.g.
+/// `kk_soil (the traction test on soil) is not from the FE at 10000, 30000 N (…); kept from
+/// the corrected thesis set: 23635` — the form [`note_borrows`] reads back from a table file.
+pub fn borrowed_notes(borrowed: &[Borrowed]) -> Vec<String> {
+    let mut keys: Vec<(&str, &str)> = Vec::new();
+    for b in borrowed {
+        if !keys.contains(&(b.key.as_str(), b.test.as_str())) {
+            keys.push((&b.key, &b.test));
         }
     }
-    plain.extend(out.into_iter().map(|(h, loads, t)| format!("{h}{NOT_FE_AT}{} N {t}", loads.join(", "))));
-    plain
+    keys.iter()
+        .map(|&(key, test)| {
+            let mut at: Vec<&Borrowed> = borrowed.iter().filter(|b| b.key == key && b.test == test).collect();
+            at.sort_by(|a, b| a.load.total_cmp(&b.load));
+            at.dedup_by(|a, b| a.load == b.load);
+            let loads: Vec<String> = at.iter().map(|b| format!("{:.0}", b.load)).collect();
+            let values = if at.iter().all(|b| b.value == at[0].value) {
+                format!("{}", at[0].value)
+            } else {
+                at.iter().map(|b| format!("{} ({:.0} N)", b.value, b.load)).collect::<Vec<_>>().join(", ")
+            };
+            format!("{key} ({test}) {NOT_FE_AT}{} N (that FE test on soil was not run there: `regenerate --soil-rolling`, SOIL.md); kept from the corrected thesis set: {values}", loads.join(", "))
+        })
+        .collect()
 }
 
 /// Whether a table note says that `key` is not from the FE at `load` (N): a note that names
@@ -247,20 +263,23 @@ pub fn soil_kind() -> Option<SoilModel> {
 
 #[cfg(test)]
 mod tests {
-    use super::{merge_load_notes, note_borrows};
+    use super::{borrowed_notes, note_borrows, Borrowed};
 
-    /// A key's per-load notes become one note listing the loads; the report reads it per load.
+    /// A key borrowed at two loads gives one note listing them (one value when equal, each
+    /// load's otherwise); the report reads it back per load.
     #[test]
-    fn load_notes_merge_and_are_read_per_load() {
-        let n = |l: u32| format!("kk_soil (the traction test on soil) is not from the FE at {l} N (not run there); kept from the corrected thesis set: 23635");
-        let merged = merge_load_notes(vec!["mu (friction) is not from the FE (no friction test)".into(), n(10000), n(30000)]);
-        assert_eq!(merged.len(), 2, "{merged:?}");
-        let kk = merged.iter().find(|m| m.starts_with("kk_soil")).unwrap();
-        assert!(kk.contains("at 10000, 30000 N (not run there)"), "{kk}");
+    fn borrowed_keys_make_one_note_per_key_read_per_load() {
+        let b = |key: &str, load: f64, value: f64| Borrowed { key: key.into(), test: "the traction test on soil".into(), load, value };
+        let notes = borrowed_notes(&[b("kk_soil", 30_000.0, 23635.0), b("rr_soil", 10_000.0, 0.458), b("kk_soil", 10_000.0, 23635.0), b("rr_soil", 30_000.0, 0.47)]);
+        assert_eq!(notes.len(), 2, "{notes:?}");
+        let kk = &notes[0];
+        assert!(kk.starts_with("kk_soil (the traction test on soil) is not from the FE at 10000, 30000 N ("), "{kk}");
+        assert!(kk.ends_with("kept from the corrected thesis set: 23635"), "{kk}");
+        assert!(notes[1].ends_with("0.458 (10000 N), 0.47 (30000 N)"), "{}", notes[1]);
         assert!(note_borrows(kk, "kk_soil", 30_000.0) && note_borrows(kk, "kk_soil", 10_000.0));
         assert!(!note_borrows(kk, "kk_soil", 18_911.0));
         assert!(!note_borrows(kk, "kk", 30_000.0));
         // a note that names no load covers every load
-        assert!(note_borrows(&merged[0], "mu", 18_911.0));
+        assert!(note_borrows("mu (friction) is not from the FE (no friction test)", "mu", 18_911.0));
     }
 }

@@ -944,6 +944,10 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         progress(opts, TEST, &format!("torque {torque:.0} N m: Fx {:.0} N, Fz {:.0} N (roll {:.0}…{:.0} N), dθ/dx {:.4} rad/m, half-length {:.3} m, window {:.3}…{:.3} m ({:.1} s)", r.fx, r.fz, r.fz_range.0, r.fz_range.1, r.dtheta_dx, r.half_length, r.window.0, r.window.1, r.stats.wall_time_s));
         rolls.push(r);
     }
+    if fr.first() != Some(&0.0) || fr.len() < 2 {
+        // (a diagnosis may roll one driven case alone: its roll is printed above)
+        return Err(FeError::InvalidModel(format!("{TEST}: kk,soil needs the free roll (torque fraction 0) first and at least one driven case; the torque fractions were {fr:?}")));
+    }
     let free = &rolls[0];
     if !(free.dtheta_dx > 0.0) {
         return Err(FeError::InvalidModel(format!("{TEST} (free rolling): the wheel did not roll forward (dθ/dx = {:.4})", free.dtheta_dx)));
