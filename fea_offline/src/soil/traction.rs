@@ -84,25 +84,6 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
     }
 }
 
-/// The steering rolls' plan (travel m, increments), by fidelity unless the rig options give
-/// one: half the traction plan at the same increment length.
-///
-/// Why shorter: ΔFy and ΔMz are the steered roll's less the straight roll's at the same travel,
-/// so the soil's settling under the towed wheel (≈ 0.3 m, which sets the traction plan) cancels
-/// to first order; what the roll must cover is ΔFy's build-up over the lateral relaxation length.
-/// Its first reading on Cam-clay dense sand at 18.9 kN, 1° (stick stiffness ≈ 248 kN/m, ΔFy
-/// 141 N at 0.045 m) gives σ ≈ 0.07 m on the stretched string, so that the window (the last 40 %,
-/// Quick 0.144–0.24 m) starts at ≈ 2 σ; the fit extrapolates the rest
-/// (`tire::rolling::string_fit`) and the window's first half checks it. The full-model
-/// Cam-clay rolls advance 5–9 mm per minute, two at once on 2 cores (SOIL.md).
-pub fn steering_plan(opts: &TestOptions) -> (f64, usize) {
-    let (travel, n_inc) = roll_plan(opts);
-    if opts.soil_rig.roll.is_some() {
-        return (travel, n_inc);
-    }
-    (0.5 * travel, n_inc / 2)
-}
-
 /// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first), by
 /// fidelity unless the rig options give them ([`super::rig::RigOptions::torques`]).
 pub fn torque_fractions(opts: &TestOptions) -> Vec<f64> {
@@ -1080,10 +1061,6 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         Fidelity::Quick => vec![0.0, 1.0],
         Fidelity::Full => vec![0.0, 1.0, 4.0],
     };
-    // the rolls below read their plan from the rig options
-    let mut o = opts.clone();
-    o.soil_rig.roll = Some(steering_plan(opts));
-    let opts = &o;
     let mut stats = RunStats::default();
     let mut res = new_result(TEST, &soil.name, opts.load);
     // the rolls are independent (each its own rig, pressed alike): at once
