@@ -480,7 +480,7 @@ pub struct Pressed {
 /// rolling rigs: the thesis's rated load, N.
 pub const FINE_DEPTH_LOAD: f64 = 18_911.0;
 
-/// Depth of the rolling rigs' fine zone at `load`: `block_spec`'s `depth` up to
+/// Depth of the rolling rigs' fine zone at `load`: `block_spec`'s `depth_fine` up to
 /// [`FINE_DEPTH_LOAD`], in proportion to the load above it,
 ///
 /// `d(Fz) = d₀ · max(1, Fz / 18.911 kN)`.
@@ -1142,8 +1142,6 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
 mod tests {
     use super::*;
 
-    /// A constant force has no change over the window; one growing linearly from 0.6 F to F
-    /// changes by (F − 0.6 F) / 0.8 F = 50 % of its mean; too few points give none.
     /// The fine zone keeps its depth up to the rated load and deepens in proportion above it.
     #[test]
     fn rolling_fine_zone_follows_the_load() {
@@ -1153,6 +1151,8 @@ mod tests {
         assert!(rolling_fine_depth(0.2, 2.0 * FINE_DEPTH_LOAD) == 0.4);
     }
 
+    /// A constant force has no change over the window; one growing linearly from 0.6 F to F
+    /// changes by (F − 0.6 F) / 0.8 F = 50 % of its mean; too few points give none.
     #[test]
     fn window_change_of_steady_and_growing_forces() {
         let x: Vec<f64> = (0..7).map(|i| 0.144 + 0.016 * i as f64).collect();
