@@ -14,7 +14,7 @@ use fea_offline::tire::*;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let test = a.get(1).map(String::as_str).unwrap_or("spindle-lateral-soil");
-    let load: f64 = a.get(2).map(|s| s.parse().expect("load, N")).unwrap_or(18_911.0);
+    let load: f64 = a.get(2).map(|s| s.parse().expect("load, N")).unwrap_or(RATED_LOAD);
     let tire_file = a.get(3).cloned().unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml").into());
     let soil_name = a.get(4).cloned().unwrap_or_else(|| "dense_sand".into());
     let desc = TireDescription::from_file(std::path::Path::new(&tire_file)).expect("tire file");

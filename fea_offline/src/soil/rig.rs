@@ -68,8 +68,8 @@ pub struct RigOptions {
     /// [`super::traction::torque_fractions`]).
     pub torques: Option<Vec<f64>>,
     /// Depth of the soil block's fine zone under the rolling rigs (traction, steering), m
-    /// (default: by fidelity, [`super::sinkage::block_spec`]; at 30 kN the Quick rut reaches
-    /// 150–167 mm, the fine zone's 160 mm).
+    /// (default: [`super::traction::rolling_fine_depth`], `block_spec`'s depth scaled with the
+    /// load above the thesis's).
     pub fine_depth: Option<f64>,
 }
 

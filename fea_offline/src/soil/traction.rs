@@ -44,7 +44,7 @@ use super::rig::{self, RigSpec, RimFreedom, Sample, SoilRig};
 use super::sinkage::{block_spec, progress, settle, stage_error, tolerance};
 use crate::error::{FeError, Result};
 use crate::model::Amplitude;
-use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use crate::tire::{FeTire, Fidelity, RATED_LOAD, TestOptions, Tire3dOptions};
 use ring_model::identify;
 use ring_model::virtual_tests::config::ScenarioConfig;
 
@@ -476,12 +476,8 @@ pub struct Pressed {
     pub alpha: f64,
 }
 
-/// The load at which the soil block's fine zone depth (`sinkage::block_spec`) was sized for the
-/// rolling rigs: the thesis's rated load, N.
-pub const FINE_DEPTH_LOAD: f64 = 18_911.0;
-
 /// Depth of the rolling rigs' fine zone at `load`: `block_spec`'s `depth_fine` up to
-/// [`FINE_DEPTH_LOAD`], in proportion to the load above it,
+/// the thesis's load ([`RATED_LOAD`], where it was sized), in proportion to the load above it,
 ///
 /// `d(Fz) = d₀ · max(1, Fz / 18.911 kN)`.
 ///
@@ -493,7 +489,7 @@ pub const FINE_DEPTH_LOAD: f64 = 18_911.0;
 /// loads it was proved at and gives 30 kN 0.254 m (≈ 1.6 ruts). The static tests' soil is not
 /// changed: their sinkage is ≈ 0.7 of the rut.
 pub fn rolling_fine_depth(depth_at_rated: f64, load: f64) -> f64 {
-    depth_at_rated * (load / FINE_DEPTH_LOAD).max(1.0)
+    depth_at_rated * (load / RATED_LOAD).max(1.0)
 }
 
 /// Builds the rolling rig for `case` (see the module documentation), presses it to the load
@@ -1146,9 +1142,9 @@ mod tests {
     #[test]
     fn rolling_fine_zone_follows_the_load() {
         assert_eq!(rolling_fine_depth(0.16, 10e3), 0.16);
-        assert_eq!(rolling_fine_depth(0.16, FINE_DEPTH_LOAD), 0.16);
+        assert_eq!(rolling_fine_depth(0.16, RATED_LOAD), 0.16);
         assert!((rolling_fine_depth(0.16, 30e3) - 0.16 * 30e3 / 18_911.0).abs() < 1e-15);
-        assert!(rolling_fine_depth(0.2, 2.0 * FINE_DEPTH_LOAD) == 0.4);
+        assert!(rolling_fine_depth(0.2, 2.0 * RATED_LOAD) == 0.4);
     }
 
     /// A constant force has no change over the window; one growing linearly from 0.6 F to F

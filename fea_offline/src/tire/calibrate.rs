@@ -29,7 +29,7 @@ pub struct CalibrateOptions {
 
 impl Default for CalibrateOptions {
     fn default() -> Self {
-        CalibrateOptions { target_ktot: 765.85e3, load: 18_911.0, fidelity: Fidelity::Full, tolerance: 0.005, max_iterations: 8, verbose: false }
+        CalibrateOptions { target_ktot: 765.85e3, load: super::RATED_LOAD, fidelity: Fidelity::Full, tolerance: 0.005, max_iterations: 8, verbose: false }
     }
 }
 

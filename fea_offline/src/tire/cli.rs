@@ -61,7 +61,7 @@ pub enum TireCmd {
         #[arg(long)]
         quick: bool,
         /// Static load, N.
-        #[arg(long, default_value_t = 18_911.0)]
+        #[arg(long, default_value_t = crate::tire::RATED_LOAD)]
         load: f64,
         /// rigid_road, or a soil file's name (fea_offline/soils/: dense_sand, loose_sand,
         /// silty_sand, sand_and_gravel).
@@ -94,7 +94,7 @@ pub enum TireCmd {
         /// Target slope, N/m.
         #[arg(long, default_value_t = 765.85e3)]
         target: f64,
-        #[arg(long, default_value_t = 18_911.0)]
+        #[arg(long, default_value_t = crate::tire::RATED_LOAD)]
         load: f64,
     },
     /// Builds the inflated FE tire and prints its section, masses and 3D mesh.

@@ -56,7 +56,7 @@ pub use calibrate::{CalibrateOptions, CalibrationResult, calibrate};
 pub use desc::TireDescription;
 pub use dynamic::{drop_test, lateral, rotation, spindle_lateral, tilt, tread_drop};
 pub use rolling::{drum_slip, steering};
-pub use result::{Curve, MeshStats, TestOptions, VirtualTestResult};
+pub use result::{Curve, MeshStats, RATED_LOAD, TestOptions, VirtualTestResult};
 pub use section::{AxiSection, Mold, PartInfo, PartKind};
 pub use statics::{footprint, load_deflection, masses, modes, tread_only};
 

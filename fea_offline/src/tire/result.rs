@@ -107,6 +107,9 @@ impl VirtualTestResult {
     }
 }
 
+/// The thesis's static test load (the load of its tables and virtual tests), N.
+pub const RATED_LOAD: f64 = 18_911.0;
+
 /// Options of a virtual test.
 #[derive(Clone, Debug)]
 pub struct TestOptions {
@@ -127,7 +130,7 @@ pub struct TestOptions {
 
 impl Default for TestOptions {
     fn default() -> Self {
-        TestOptions { load: 18_911.0, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default() }
+        TestOptions { load: RATED_LOAD, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default() }
     }
 }
 
