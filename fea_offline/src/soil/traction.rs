@@ -32,10 +32,12 @@
 //! Steering: the full model, the hub towed along x and pushed along y by stiff springs from a
 //! node moved along the direction of travel at slip angle α (`x = s cos α`, `y = −s sin α`,
 //! so the wheel, heading +x, slides toward −y and the soil pushes it toward +y: Fy > 0 for
-//! α > 0), free rolling; Fy and Mz (contact moment about the vertical through the hub) steady
-//! values relative to a straight roll's at the same travel (rolled, not assumed zero: the
-//! crossed belts steer), ΔFy's steady value by the stretched string (`tire::rolling::string_fit`: within
-//! the plan ΔFy reaches only ≈ 60–80 % of it, σ_soil ≈ 0.3 m); `kf,soil = ΔFy∞/α1`,
+//! α > 0), free rolling, at +α and at −α; Fy and Mz (contact moment about the vertical through
+//! the hub) taken as the odd part of the pair at the same travel, `ΔF = (F(+α) − F(−α)) / 2`:
+//! it removes what does not change sign with α (the crossed belts' ply steer, the settling both
+//! rolls share) without a straight roll, whose symmetric state buckles the sidewall against the
+//! rut wall (SOIL.md); ΔFy's steady value by the stretched string (`tire::rolling::string_fit`:
+//! within the plan ΔFy reaches only ≈ 60–80 % of it, σ_soil ≈ 0.3 m); `kf,soil = ΔFy∞/α1`,
 //! `kM,soil = −ΔMz/α1` (Quick: α1 = 1° only).
 
 use super::file::{Soil, SoilModel};
@@ -1011,22 +1013,33 @@ struct Steered {
     k: f64,
     /// ΔMz's mean over the steady window, N m.
     mz: f64,
+    /// The even part of Fy, (Fy₊ + Fy₋) / 2, over the steady window, N: the force at α = 0.
+    ply_steer: f64,
 }
 
-/// The steady lateral force and aligning moment of a steered roll, relative to the straight
-/// roll's at the same travel (which removes the belts' ply steer and the settling the two
-/// share): ΔFy's stretched-string steady value (`tire::rolling::string_fit`) over the steady
-/// window, with the stick stiffness `k` from the roll's first increment
+/// The steady lateral force and aligning moment of the rolls at ±α: the odd part of the pair
+/// at the same travel, `ΔF(s) = (F₊(s) − F₋(s)) / 2` (which removes the belts' ply steer and the
+/// settling the two share); ΔFy's stretched-string steady value (`tire::rolling::string_fit`)
+/// over the steady window, with the stick stiffness `k` from the first increment
 /// (`ΔFy(s₁) = tan α · k · s₁`: at the start the patch sticks); ΔMz the window's mean.
-fn steered(straight: &Roll, r: &Roll, alpha: f64) -> Option<Steered> {
+/// Also the even part of Fy over the window (`ply_steer`): the lateral force at α = 0.
+fn steered(minus: &Roll, r: &Roll, alpha: f64) -> Option<Steered> {
     use crate::tire::rolling::string_fit;
     use ring_model::terrain::interp_samples;
-    let col = |k: usize| -> Vec<f64> { straight.history.iter().map(|h| h[k]).collect() };
+    let col = |k: usize| -> Vec<f64> { minus.history.iter().map(|h| h[k]).collect() };
     let (sx, sfy, smz) = (col(0), col(2), col(4));
-    let d: Vec<[f64; 3]> = r.history.iter().map(|h| [h[0], h[2] - interp_samples(&sx, &sfy, h[0]), h[4] - interp_samples(&sx, &smz, h[0])]).collect();
+    let d: Vec<[f64; 4]> = r
+        .history
+        .iter()
+        .map(|h| {
+            let fy_minus = interp_samples(&sx, &sfy, h[0]);
+            [h[0], 0.5 * (h[2] - fy_minus), 0.5 * (h[4] - interp_samples(&sx, &smz, h[0])), 0.5 * (h[2] + fy_minus)]
+        })
+        .collect();
     let first = d.first()?;
     let slip = alpha.tan();
-    let (w0, w1) = r.window;
+    // the pair's common window (a roll that stopped early has a shorter one)
+    let (w0, w1) = (r.window.0.max(minus.window.0), r.window.1.min(minus.window.1));
     let part = |x1: f64, c: usize| -> (Vec<f64>, Vec<f64>) { d.iter().filter(|p| p[0] >= w0 - 1e-12 && p[0] <= x1 + 1e-12).map(|p| (p[0], p[c])).unzip() };
     let (xs, ys) = part(w1, 1);
     let fy_mean = ys.iter().sum::<f64>() / ys.len().max(1) as f64;
@@ -1045,7 +1058,9 @@ fn steered(straight: &Roll, r: &Roll, alpha: f64) -> Option<Steered> {
     let fy_inf_half = string_fit(&xh, &yh, slip, k).unwrap_or(f64::NAN);
     let (_, mz) = part(w1, 2);
     let mz = mz.iter().sum::<f64>() / mz.len().max(1) as f64;
-    Some(Steered { fy_inf, fy_mean, fy_inf_half, sigma: fy_inf / (slip * k), k, mz })
+    let (_, even) = part(w1, 3);
+    let ply_steer = even.iter().sum::<f64>() / even.len().max(1) as f64;
+    Some(Steered { fy_inf, fy_mean, fy_inf_half, sigma: fy_inf / (slip * k), k, mz, ply_steer })
 }
 
 /// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
@@ -1053,14 +1068,16 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     use rayon::prelude::*;
     const TEST: &str = "steering-soil";
     let t0 = std::time::Instant::now();
+    // each angle rolled at −α and +α (see `steered`)
     let angles: Vec<f64> = match opts.fidelity {
-        Fidelity::Quick => vec![0.0, 1.0],
-        Fidelity::Full => vec![0.0, 1.0, 4.0],
+        Fidelity::Quick => vec![1.0],
+        Fidelity::Full => vec![1.0, 4.0],
     };
+    let signed: Vec<f64> = angles.iter().flat_map(|&a| [-a, a]).collect();
     let mut stats = RunStats::default();
     let mut res = new_result(TEST, &soil.name, opts.load);
     // the rolls are independent (each its own rig, pressed alike): at once
-    let rolled: Vec<Result<Roll>> = angles
+    let rolled: Vec<Result<Roll>> = signed
         .par_iter()
         .map(|&deg| {
             let case = RollCase { torque: 0.0, alpha: deg.to_radians(), half: false };
@@ -1070,30 +1087,33 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         })
         .collect();
     let mut rows = Vec::new();
-    for (&deg, r) in angles.iter().zip(rolled) {
+    for (&deg, r) in signed.iter().zip(rolled) {
         let r = r?;
         stats.add(&r.stats);
         res.vtk.extend(r.vtk.clone());
         let pts: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[2])).collect();
         res.curves.push(curve(&format!("steering on soil α {deg}°: Fy vs travel"), "travel_m", "fy_N", &pts));
+        let mzs: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[4])).collect();
+        res.curves.push(curve(&format!("steering on soil α {deg}°: Mz vs travel"), "travel_m", "mz_Nm", &mzs));
         rows.push((deg, r));
     }
-    // each steered roll against the straight one (α = 0, rolled: the crossed belts steer)
-    let mut fy_curve = vec![(0.0, 0.0)];
-    let mut mz_curve = vec![(0.0, 0.0)];
+    // the odd part of each ±α pair
+    let mut fy_curve = Vec::new();
+    let mut mz_curve = Vec::new();
     let mut steady = Vec::new();
-    for (deg, r) in &rows[1..] {
+    for (pair, &deg) in rows.chunks(2).zip(&angles) {
         let a = deg.to_radians();
-        let s = steered(&rows[0].1, r, a).ok_or_else(|| FeError::InvalidModel(format!("{TEST}, α {deg}°: too few increments in the steady window")))?;
-        progress(opts, TEST, &format!("α {deg}°: ΔFy {:.0} N over the window, steady {:.0} N (stretched string, σ {:.3} m, stick stiffness {:.0} N/m; from the window's first half {:.0} N), ΔMz {:.1} N m", s.fy_mean, s.fy_inf, s.sigma, s.k, s.fy_inf_half, s.mz));
+        let s = steered(&pair[0].1, &pair[1].1, a).ok_or_else(|| FeError::InvalidModel(format!("{TEST}, ±{deg}°: too few increments in the steady window")))?;
+        progress(opts, TEST, &format!("±{deg}°: ΔFy {:.0} N over the window, steady {:.0} N (stretched string, σ {:.3} m, stick stiffness {:.0} N/m; from the window's first half {:.0} N), ΔMz {:.1} N m; Fy at α = 0 (the even part) {:.0} N", s.fy_mean, s.fy_inf, s.sigma, s.k, s.fy_inf_half, s.mz, s.ply_steer));
         res.info.push((format!("delta_fy_at_{deg}deg_N"), s.fy_inf));
         res.info.push((format!("delta_fy_window_mean_at_{deg}deg_N"), s.fy_mean));
         res.info.push((format!("delta_fy_first_half_at_{deg}deg_N"), s.fy_inf_half));
         res.info.push((format!("lateral_relaxation_length_at_{deg}deg_m"), s.sigma));
         res.info.push((format!("stick_stiffness_at_{deg}deg_N_per_m"), s.k));
         res.info.push((format!("delta_mz_at_{deg}deg_Nm"), s.mz));
-        fy_curve.push((a, s.fy_inf));
-        mz_curve.push((a, s.mz));
+        res.info.push((format!("fy_even_part_at_{deg}deg_N"), s.ply_steer));
+        fy_curve.extend([(-a, -s.fy_inf), (a, s.fy_inf)]);
+        mz_curve.extend([(-a, -s.mz), (a, s.mz)]);
         steady.push((a, s));
     }
     let (a1, s1) = steady[0];
@@ -1102,7 +1122,7 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     res.values.push(("kf_soil".into(), kf));
     res.values.push(("km_soil".into(), km));
     for (deg, r) in &rows {
-        res.notes.extend(r.unsteady_note(&format!("α {deg}°"), *deg != 0.0));
+        res.notes.extend(r.unsteady_note(&format!("α {deg}°"), true));
         if let Some(why) = &r.stopped {
             res.notes.push(format!("α {deg}°: {why}; its steady values are over {:.3}…{:.3} m", r.window.0, r.window.1));
         }
@@ -1118,14 +1138,16 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     if let Some(kl) = opts.kl {
         res.values.push(("sigma_soil".into(), kf / kl));
     }
+    fy_curve.sort_by(|p, q| p.0.total_cmp(&q.0));
+    mz_curve.sort_by(|p, q| p.0.total_cmp(&q.0));
     res.curves.push(curve("Fy(α) on soil", "alpha_rad", "fy_N", &fy_curve));
     res.curves.push(curve("Mz(α) on soil", "alpha_rad", "mz_Nm", &mz_curve));
     res.mesh = stats.mesh(opts.fidelity.name());
     res.solver = solver_text(opts);
     res.notes.push(format!(
-        "full model, free rolling, hub towed along the direction of travel at α (x = s cos α, y = −s sin α), the rolls at once; ΔFy, ΔMz = the steered roll's less the straight roll's (α = 0, rolled: the crossed belts steer) at the same travel; ΔFy's steady value by the stretched string of the road steering test (dF/ds = tan α k (1 − F/F∞), i.e. F∞ − B e^(−s/σ) with σ = F∞/(tan α k), fitted over the last {:.0} % of the travel; k the stick stiffness of the roll's first increment); kf,soil = ΔFy∞/α, kM,soil = −ΔMz/α at {}°; soil {} ({}); {}",
+        "full model, free rolling, hub towed along the direction of travel at α (x = s cos α, y = −s sin α), at +α and −α at once; ΔFy, ΔMz = the odd part of the pair at the same travel, (F(+α) − F(−α))/2 (removes the belts' ply steer and the shared settling); ΔFy's steady value by the stretched string of the road steering test (dF/ds = tan α k (1 − F/F∞), i.e. F∞ − B e^(−s/σ) with σ = F∞/(tan α k), fitted over the last {:.0} % of the travel; k the stick stiffness of the roll's first increment); kf,soil = ΔFy∞/α, kM,soil = −ΔMz/α at {}°; soil {} ({}); {}",
         STEADY_FRACTION * 100.0,
-        rows[1].0,
+        angles[0],
         soil.name,
         model.name(),
         stats.summary()
@@ -1163,19 +1185,21 @@ mod tests {
         assert!(note.contains("NOT STEADY") && note.contains("Fx changes by +50 %") && !note.contains("Fy"), "{note}");
         assert!(Roll { fx_change: Some(0.02), ..Default::default() }.unsteady_note("x", false).is_none());
     }
-    /// A steered roll whose extra lateral force builds up exponentially over σ on top of a
-    /// straight roll's drifting one: the stretched string recovers the steady value from a
-    /// window that has only reached ≈ 70–80 % of it, and the stick stiffness from the first
-    /// increment.
+    /// Rolls at ±α whose lateral force builds up exponentially over σ, antisymmetric in α, on
+    /// top of a drifting ply-steer force that does not change sign: the odd part of the pair
+    /// and the stretched string recover the steady value from a window that has only reached
+    /// ≈ 70–80 % of it, and the stick stiffness from the first increment; the even part is the
+    /// ply steer.
     #[test]
     fn steered_roll_steady_value_by_the_stretched_string() {
         let (f_inf, sigma, alpha) = (1040.0, 0.3, 1f64.to_radians());
         let xs: Vec<f64> = (1..=32).map(|i| 0.015 * i as f64).collect();
         let hist = |f: &dyn Fn(f64) -> (f64, f64)| -> Vec<[f64; 6]> { xs.iter().map(|&x| { let (fy, mz) = f(x); [x, -5000.0, fy, 18911.0, mz, 1.5 * x] }).collect() };
-        let straight = Roll { history: hist(&|x| (120.0 + 60.0 * x, 8.0 - 4.0 * x)), window: (0.285, 0.48), ..Default::default() };
         let build = |x: f64| 1.0 - (-x / sigma).exp();
-        let steered_roll = Roll { history: hist(&|x| (120.0 + 60.0 * x + f_inf * build(x), 8.0 - 4.0 * x - 190.0 * build(x))), window: (0.285, 0.48), ..Default::default() };
-        let s = steered(&straight, &steered_roll, alpha).unwrap();
+        let ply = |x: f64| 120.0 + 60.0 * x;
+        let minus = Roll { history: hist(&|x| (ply(x) - f_inf * build(x), 8.0 - 4.0 * x + 190.0 * build(x))), window: (0.285, 0.48), ..Default::default() };
+        let plus = Roll { history: hist(&|x| (ply(x) + f_inf * build(x), 8.0 - 4.0 * x - 190.0 * build(x))), window: (0.285, 0.48), ..Default::default() };
+        let s = steered(&minus, &plus, alpha).unwrap();
         // the window holds 61–80 % of the steady value; the string fit recovers it (exact for
         // this build-up, to the bisection's and the first increment's correction's round-off)
         assert!(s.fy_mean / f_inf > 0.6 && s.fy_mean / f_inf < 0.8, "window mean {}", s.fy_mean);
@@ -1186,6 +1210,13 @@ mod tests {
         // ΔMz: the window's mean of the steered roll's extra moment
         let mean_build = xs.iter().filter(|&&x| x >= 0.285 - 1e-12).map(|&x| build(x)).sum::<f64>() / xs.iter().filter(|&&x| x >= 0.285 - 1e-12).count() as f64;
         assert!((s.mz + 190.0 * mean_build).abs() < 1e-9, "ΔMz {}", s.mz);
+        let in_window: Vec<f64> = xs.iter().copied().filter(|&x| x >= 0.285 - 1e-12).collect();
+        let mean_ply = in_window.iter().map(|&x| ply(x)).sum::<f64>() / in_window.len() as f64;
+        assert!((s.ply_steer - mean_ply).abs() < 1e-9, "even part {} against {mean_ply}", s.ply_steer);
+        // a pair whose −α roll stopped early: the common window is the shorter one
+        let short = Roll { history: minus.history[..28].to_vec(), window: (0.255, 0.42), ..minus.clone() };
+        let s = steered(&short, &plus, alpha).unwrap();
+        assert!((s.fy_inf / f_inf - 1.0).abs() < 1e-6, "steady over the common window {}", s.fy_inf);
     }
 
 }
