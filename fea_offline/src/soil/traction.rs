@@ -36,8 +36,9 @@
 //! the hub) taken as the odd part of the pair at the same travel, `ΔF = (F(+α) − F(−α)) / 2`:
 //! it removes what does not change sign with α (the crossed belts' ply steer, the settling both
 //! rolls share) without a straight roll, whose symmetric state buckles the sidewall against the
-//! rut wall (SOIL.md); ΔFy's steady value by the stretched string (`tire::rolling::string_fit`:
-//! within the plan ΔFy reaches only ≈ 60–80 % of it, σ_soil ≈ 0.3 m); `kf,soil = ΔFy∞/α1`,
+//! rut wall (SOIL.md); the rolls half the traction plan (`steering_plan`); ΔFy's steady value
+//! by the stretched string (`tire::rolling::string_fit`: within the plan ΔFy does not reach
+//! it); `kf,soil = ΔFy∞/α1`,
 //! `kM,soil = −ΔMz/α1` (Quick: α1 = 1° only).
 
 use super::file::{Soil, SoilModel};
@@ -84,6 +85,23 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
         Fidelity::Quick => (0.48, 32),
         Fidelity::Full => (0.60, 60),
     }
+}
+
+/// The steering rolls' plan (travel m, increments), by fidelity unless the rig options give
+/// one: half the traction plan at the same increment length (Quick 0.24 m in 16).
+///
+/// Why shorter: ΔFy and ΔMz are the odd part of the ±α pair, so the soil's settling under the
+/// towed wheel (≈ 0.3 m, which sets the traction plan) cancels; what the roll must cover is
+/// ΔFy's build-up, which the stretched string extrapolates (`tire::rolling::string_fit`).
+/// Measured (SOIL.md, stop 21: Cam-clay dense sand, 18.9 kN, ±1°): the fit over 0.144–0.24 m
+/// gives ΔFy∞ 518 N, over 0.207–0.345 m 544 N (−5 %), while the +1° roll stalled at 0.345 m
+/// of the 0.48 m plan, the full-model rolls advancing 3–7 mm per minute on 2 cores.
+pub fn steering_plan(opts: &TestOptions) -> (f64, usize) {
+    let (travel, n_inc) = roll_plan(opts);
+    if opts.soil_rig.roll.is_some() {
+        return (travel, n_inc);
+    }
+    (0.5 * travel, n_inc / 2)
 }
 
 /// Driving torques of the traction cases as a fraction of `Fz · R0` (free rolling first), by
@@ -1074,6 +1092,10 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         Fidelity::Full => vec![1.0, 4.0],
     };
     let signed: Vec<f64> = angles.iter().flat_map(|&a| [-a, a]).collect();
+    // the rolls below read their plan from the rig options
+    let mut o = opts.clone();
+    o.soil_rig.roll = Some(steering_plan(opts));
+    let opts = &o;
     let mut stats = RunStats::default();
     let mut res = new_result(TEST, &soil.name, opts.load);
     // the rolls are independent (each its own rig, pressed alike): at once
@@ -1167,6 +1189,19 @@ mod tests {
         assert_eq!(rolling_fine_depth(0.16, RATED_LOAD), 0.16);
         assert!((rolling_fine_depth(0.16, 30e3) - 0.16 * 30e3 / 18_911.0).abs() < 1e-15);
         assert!(rolling_fine_depth(0.2, 2.0 * RATED_LOAD) == 0.4);
+    }
+
+    /// The steering plan is half the traction plan at the same increment length, unless the
+    /// rig options set one (then both use it).
+    #[test]
+    fn steering_rolls_half_the_traction_plan() {
+        let mut opts = TestOptions { fidelity: Fidelity::Quick, ..Default::default() };
+        let (t, n) = roll_plan(&opts);
+        let (ts, ns) = steering_plan(&opts);
+        assert!((ts - 0.5 * t).abs() < 1e-15 && ns == n / 2, "{ts} m in {ns} against {t} m in {n}");
+        assert!((ts / ns as f64 - t / n as f64).abs() < 1e-12);
+        opts.soil_rig.roll = Some((0.1, 4));
+        assert_eq!(steering_plan(&opts), (0.1, 4));
     }
 
     /// A constant force has no change over the window; one growing linearly from 0.6 F to F
