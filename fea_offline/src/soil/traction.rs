@@ -1041,12 +1041,12 @@ struct Steered {
 /// over the steady window, with the stick stiffness `k` from the first increment
 /// (`ΔFy(s₁) = tan α · k · s₁`: at the start the patch sticks); ΔMz the window's mean.
 /// Also the even part of Fy over the window (`ply_steer`): the lateral force at α = 0.
-fn steered(minus: &Roll, r: &Roll, alpha: f64) -> Option<Steered> {
+fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
     use crate::tire::rolling::string_fit;
     use ring_model::terrain::interp_samples;
     let col = |k: usize| -> Vec<f64> { minus.history.iter().map(|h| h[k]).collect() };
     let (sx, sfy, smz) = (col(0), col(2), col(4));
-    let d: Vec<[f64; 4]> = r
+    let d: Vec<[f64; 4]> = plus
         .history
         .iter()
         .map(|h| {
@@ -1057,7 +1057,7 @@ fn steered(minus: &Roll, r: &Roll, alpha: f64) -> Option<Steered> {
     let first = d.first()?;
     let slip = alpha.tan();
     // the pair's common window (a roll that stopped early has a shorter one)
-    let (w0, w1) = (r.window.0.max(minus.window.0), r.window.1.min(minus.window.1));
+    let (w0, w1) = (plus.window.0.max(minus.window.0), plus.window.1.min(minus.window.1));
     let part = |x1: f64, c: usize| -> (Vec<f64>, Vec<f64>) { d.iter().filter(|p| p[0] >= w0 - 1e-12 && p[0] <= x1 + 1e-12).map(|p| (p[0], p[c])).unzip() };
     let (xs, ys) = part(w1, 1);
     let fy_mean = ys.iter().sum::<f64>() / ys.len().max(1) as f64;
