@@ -1059,8 +1059,12 @@ fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
     // the pair's common window (a roll that stopped early has a shorter one)
     let (w0, w1) = (plus.window.0.max(minus.window.0), plus.window.1.min(minus.window.1));
     let part = |x1: f64, c: usize| -> (Vec<f64>, Vec<f64>) { d.iter().filter(|p| p[0] >= w0 - 1e-12 && p[0] <= x1 + 1e-12).map(|p| (p[0], p[c])).unzip() };
+    let mean = |c: usize| -> f64 {
+        let (_, v) = part(w1, c);
+        v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
     let (xs, ys) = part(w1, 1);
-    let fy_mean = ys.iter().sum::<f64>() / ys.len().max(1) as f64;
+    let fy_mean = mean(1);
     // the build-up runs toward the force's own sign; the first increment's secant is the
     // string's F(s₁)/s₁ = slip k (1 − e^(−s₁/σ)) σ/s₁: k corrected with the fitted σ (a few
     // passes: the correction is ≈ s₁/2σ)
@@ -1074,11 +1078,7 @@ fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
     }
     let (xh, yh) = part(0.5 * (w0 + w1), 1);
     let fy_inf_half = string_fit(&xh, &yh, slip, k).unwrap_or(f64::NAN);
-    let (_, mz) = part(w1, 2);
-    let mz = mz.iter().sum::<f64>() / mz.len().max(1) as f64;
-    let (_, even) = part(w1, 3);
-    let ply_steer = even.iter().sum::<f64>() / even.len().max(1) as f64;
-    Some(Steered { fy_inf, fy_mean, fy_inf_half, sigma: fy_inf / (slip * k), k, mz, ply_steer })
+    Some(Steered { fy_inf, fy_mean, fy_inf_half, sigma: fy_inf / (slip * k), k, mz: mean(2), ply_steer: mean(3) })
 }
 
 /// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
