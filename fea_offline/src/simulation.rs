@@ -45,9 +45,13 @@ pub struct SolverOptions {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum NonsymmetricSolve {
     /// Sparse LU of the whole matrix (partial pivoting; the rank-one contact terms by
-    /// Woodbury): exact, ≈ 2× the fill of the symmetric factor.
+    /// Woodbury): exact, ≈ 2× the fill of the symmetric factor. An LU is kept over later
+    /// iterations and increments as the preconditioner of GMRES on the new tangent, to a
+    /// linear residual of 1e-6, until that takes many iterations ([`Simulation::factor_and_solve`]).
     #[default]
     Lu,
+    /// As `Lu`, but factorizing at every solve (the reference for the reuse).
+    LuEverySolve,
     /// Restarted GMRES preconditioned by the factor of the materials' symmetric
     /// preconditioner tangents (less memory; can stagnate when the tangent is far from
     /// symmetric, e.g. Cam-clay under a plate edge).
@@ -196,8 +200,19 @@ pub struct Simulation {
     /// tangents and `kcorr` the rest, and GMRES on `kmat + kcorr` is preconditioned by `kmat`'s
     /// factorization ([`Self::factor_and_solve`]).
     pub(crate) kcorr: Option<SplitMatrix>,
-    /// LU of `kmat + kcorr` ([`NonsymmetricSolve::Lu`]), built with the pattern.
+    /// LU of `kmat + kcorr` ([`NonsymmetricSolve::Lu`]): the last factorization, kept as the
+    /// preconditioner of later solves ([`Self::factor_and_solve`]), also across a pattern
+    /// change (then `lu_current` is false and the next factorization builds a new one).
     pub(crate) lu: Option<crate::sparse::GeneralLu>,
+    /// Whether `lu` was built on the current pattern.
+    lu_current: bool,
+    /// Solves to factorize directly before the next reuse of `lu` is tried: 1 after a reuse
+    /// that needed many Krylov iterations, `lu_backoff` after a failed one.
+    lu_skip: u32,
+    /// Doubles (1, 2, 4, up to 8) with each failed reuse in a row, 0 after a successful one:
+    /// where the tangent changes much between iterations (yield spreading, contact switching)
+    /// a reuse mostly fails, and each failure costs most of a factorization.
+    lu_backoff: u32,
     pub(crate) links: Vec<Links>,
     /// Per block, the element matrices' positions in the pattern's value array
     /// ([`Self::element_positions`], rebuilt with the pattern).
@@ -242,6 +257,8 @@ pub struct Stats {
     pub krylov_iterations: usize,
     /// Sparse LU factorizations of non-symmetric tangents.
     pub lu_factorizations: usize,
+    /// Non-symmetric solves by GMRES preconditioned with an earlier LU (no factorization).
+    pub lu_reuses: usize,
 }
 
 impl Simulation {
@@ -484,6 +501,9 @@ impl Simulation {
             },
             kcorr: None,
             lu: None,
+            lu_current: false,
+            lu_skip: 0,
+            lu_backoff: 0,
             links: vec![Links::default(); ndof],
             scatter_pos: Vec::new(),
             residual: vec![0.0; ndof],
@@ -639,10 +659,17 @@ impl Simulation {
         self.kmat = SymMatrix::zeros(self.pattern.clone());
         let unsym = self.model.sections.iter().any(|s| matches!(&s.kind, SectionKind::Solid { material, .. } if !material.symmetric_tangent()));
         self.kcorr = unsym.then(|| SplitMatrix::zeros(self.pattern.clone()));
-        self.lu = match unsym && self.options.nonsymmetric == NonsymmetricSolve::Lu {
-            true => Some(crate::sparse::GeneralLu::new(&self.pattern)?),
-            false => None,
-        };
+        // a factored LU of the old pattern stays the preconditioner (same equations): the
+        // symbolic LU of the new pattern is built at its first factorization
+        let wants_lu = unsym && self.options.nonsymmetric != NonsymmetricSolve::Gmres;
+        let keep = wants_lu && self.lu.as_ref().is_some_and(|l| l.is_factored() && l.n() == self.n_eq);
+        if !keep {
+            self.lu = match wants_lu {
+                true => Some(crate::sparse::GeneralLu::new(&self.pattern)?),
+                false => None,
+            };
+        }
+        self.lu_current = !keep;
         self.scatter_pos = self.element_positions();
         let sym = SymbolicFactor::new(self.pattern.clone(), &self.options.ordering)?;
         self.numeric = Some(NumericFactor::new(&sym));
@@ -1541,13 +1568,55 @@ impl Simulation {
     /// Solves `K x = b` with the current tangent (factorizing it): directly when it is the
     /// symmetric `kmat`, else by GMRES on `kmat + kcorr` (+ the contact's rank-one terms)
     /// preconditioned by `kmat`'s factor.
+    ///
+    /// The LU of a non-symmetric tangent is reused: GMRES on the current `kmat + kcorr` (+ the
+    /// rank-one terms), right-preconditioned by the last LU, to [`LU_REUSE_TOLERANCE`]. The
+    /// matrix is factorized again at the next solve after a reuse that took more than
+    /// [`LU_REUSE_REFACTOR_AFTER`] iterations, and at once when a reuse fails within
+    /// [`LU_REUSE_MAX_ITERATIONS`]; failures in a row back off (the next 1, 2, 4, 8 solves
+    /// factorize). Between Newton iterations and increments only the elements that yield or
+    /// unload and the contact nodes that switch change the tangent, so `A M⁻¹` is the identity
+    /// plus a perturbation of low rank and GMRES converges in a few iterations, each one
+    /// triangular solve with the LU: a fraction of a factorization.
     pub(crate) fn factor_and_solve(&mut self, rhs: &mut [f64]) -> Result<()> {
-        if let (Some(lu), Some(kcorr)) = (self.lu.as_mut(), self.kcorr.as_ref().filter(|k| !k.is_zero())) {
-            lu.factor(&self.kmat, kcorr)?;
+        if self.lu.is_some()
+            && let Some(kcorr) = self.kcorr.as_ref().filter(|k| !k.is_zero())
+        {
+            let (kmat, low_rank) = (&self.kmat, &self.low_rank);
+            let b = rhs.to_vec();
+            let lu = self.lu.as_mut().expect("LU");
+            if self.lu_skip == 0 && lu.is_factored() && self.options.nonsymmetric == NonsymmetricSolve::Lu {
+                let matvec = iteration_matvec(kmat, kcorr, low_rank);
+                let t0 = std::time::Instant::now();
+                let (its, rel) = crate::sparse::gmres(matvec, |v: &mut [f64]| lu.solve_in_place(v), &b, rhs, LU_REUSE_TOLERANCE, LU_REUSE_MAX_ITERATIONS, LU_REUSE_MAX_ITERATIONS);
+                self.stats.krylov_iterations += its;
+                if crate::solver::log_enabled() {
+                    eprintln!("    LU reused: {its} GMRES iterations, relative residual {rel:.1e} ({:.3} s)", t0.elapsed().as_secs_f64());
+                }
+                if rel <= LU_REUSE_TOLERANCE {
+                    self.stats.lu_reuses += 1;
+                    self.lu_skip = (its > LU_REUSE_REFACTOR_AFTER) as u32;
+                    self.lu_backoff = 0;
+                    return Ok(());
+                }
+                self.lu_backoff = (2 * self.lu_backoff).clamp(1, 8);
+                self.lu_skip = self.lu_backoff + 1;
+                rhs.copy_from_slice(&b);
+            }
+            self.lu_skip = self.lu_skip.saturating_sub(1);
+            if !self.lu_current {
+                *lu = crate::sparse::GeneralLu::new(&self.pattern)?;
+                self.lu_current = true;
+            }
+            let t0 = std::time::Instant::now();
+            lu.factor(kmat, kcorr)?;
+            if crate::solver::log_enabled() {
+                eprintln!("    LU factorized ({} entries, {:.3} s)", lu.nnz(), t0.elapsed().as_secs_f64());
+            }
             self.stats.factorizations += 1;
             self.stats.lu_factorizations += 1;
             lu.solve_in_place(rhs);
-            apply_woodbury(&self.low_rank, rhs, |v| lu.solve_in_place(v));
+            apply_woodbury(low_rank, rhs, |v| lu.solve_in_place(v));
             return Ok(());
         }
         let sym = self.symbolic.as_ref().expect("symbolic factor");
@@ -1559,15 +1628,7 @@ impl Simulation {
             Some(kcorr) => {
                 let b = rhs.to_vec();
                 let (kmat, low_rank) = (&self.kmat, &self.low_rank);
-                // the whole iteration matrix: kmat + kcorr + the contact's rank-one terms
-                let matvec = |x: &[f64], y: &mut [f64]| {
-                    kmat.mul_vec(x, y);
-                    kcorr.add_mul_vec(x, y);
-                    for (u, v) in low_rank {
-                        let vx: f64 = v.iter().map(|&(e, c)| c * x[e]).sum();
-                        u.iter().for_each(|&(e, c)| y[e] += c * vx);
-                    }
-                };
+                let matvec = iteration_matvec(kmat, kcorr, low_rank);
                 let (its, rel) = crate::sparse::gmres(matvec, |v: &mut [f64]| num.solve_in_place(sym, v), &b, rhs, GMRES_TOLERANCE, GMRES_RESTART, GMRES_MAX_ITERATIONS);
                 self.stats.krylov_iterations += its;
                 if crate::solver::log_enabled() {
@@ -2026,6 +2087,17 @@ const GMRES_TOLERANCE: f64 = 1e-5;
 const GMRES_RESTART: usize = 40;
 const GMRES_MAX_ITERATIONS: usize = 200;
 
+/// Reuse of an earlier LU as the preconditioner ([`Simulation::factor_and_solve`]): the linear
+/// residual asked of the Newton correction, far below the Newton tolerances (1e-3…1e-6 of the
+/// force level), so that the iterates are those of the factorized solve; the Krylov iterations
+/// allowed (one restart cycle) before the matrix is factorized after all; and the count past
+/// which the next solve factorizes. A triangular solve with the LU costs a small fraction of
+/// the factorization (Quick spindle test on soil: 26 732 equations), so a reuse of up to
+/// 15 iterations is still the cheaper solve.
+const LU_REUSE_TOLERANCE: f64 = 1e-6;
+const LU_REUSE_MAX_ITERATIONS: usize = 20;
+const LU_REUSE_REFACTOR_AFTER: usize = 10;
+
 /// Uniform grid of triangle bounding boxes for the node-to-segment search.
 struct TriGrid {
     h: f64,
@@ -2191,6 +2263,19 @@ mod tests {
         let (with, without) = (err(true), err(false));
         assert!(with < 1e-6, "with the (dK/du)[v] term: relative error {with:.2e}");
         assert!(without > 1e3 * with, "without it: {without:.2e} (with: {with:.2e})");
+    }
+}
+
+/// `y = (kmat + kcorr + Σ u vᵀ) x`: the whole iteration matrix, the contact's rank-one terms
+/// included.
+fn iteration_matvec<'a>(kmat: &'a SymMatrix, kcorr: &'a SplitMatrix, low_rank: &'a [(Vec<(usize, f64)>, Vec<(usize, f64)>)]) -> impl Fn(&[f64], &mut [f64]) + 'a {
+    move |x: &[f64], y: &mut [f64]| {
+        kmat.mul_vec(x, y);
+        kcorr.add_mul_vec(x, y);
+        for (u, v) in low_rank {
+            let vx: f64 = v.iter().map(|&(e, c)| c * x[e]).sum();
+            u.iter().for_each(|&(e, c)| y[e] += c * vx);
+        }
     }
 }
 

@@ -542,6 +542,16 @@ impl GeneralLu {
     pub fn nnz(&self) -> usize {
         self.values.len()
     }
+
+    /// Equations.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Whether a numeric factorization is held (solves are possible).
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
 }
 
 /// Restarted GMRES with right preconditioning for a non-symmetric `A x = b`: solves

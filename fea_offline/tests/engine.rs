@@ -498,25 +498,30 @@ fn non_associative_drucker_prager_converges_quadratically() {
     assert_quadratic_nonsymmetric(&model);
 }
 
-/// Both non-symmetric solvers (sparse LU, GMRES) are used and converge quadratically: ≤ 8
-/// Newton iterations to 1e-10 per increment, no cutbacks; the same solution.
+/// The non-symmetric solvers (sparse LU reused as GMRES preconditioner, LU at every solve,
+/// GMRES) are used and converge quadratically: ≤ 8 Newton iterations to 1e-10 per increment,
+/// no cutbacks; the same solution.
 fn assert_quadratic_nonsymmetric(model: &Model) {
     let mut u = Vec::new();
-    for solver in [fea_offline::NonsymmetricSolve::Lu, fea_offline::NonsymmetricSolve::Gmres] {
+    for solver in [fea_offline::NonsymmetricSolve::LuEverySolve, fea_offline::NonsymmetricSolve::Lu, fea_offline::NonsymmetricSolve::Gmres] {
         let mut sim = Simulation::new(model.clone(), SolverOptions { nonsymmetric: solver, ..Default::default() }).unwrap();
         let reports = sim.solve_static(&StaticStep { tolerance: 1e-10, max_iterations: 12, ..StaticStep::increments(1.0, 8) }, |_| Ok(())).unwrap();
         let its: Vec<usize> = reports.iter().map(|r| r.iterations).collect();
         assert_eq!(its.len(), 8, "{solver:?}: no cutbacks: {its:?}");
         match solver {
-            fea_offline::NonsymmetricSolve::Lu => assert!(sim.stats.lu_factorizations > 0 && sim.stats.krylov_iterations == 0, "{solver:?}: the LU solve was used"),
+            fea_offline::NonsymmetricSolve::LuEverySolve => assert!(sim.stats.lu_factorizations > 0 && sim.stats.krylov_iterations == 0 && sim.stats.lu_reuses == 0, "{solver:?}: the LU solve was used"),
+            // fewer factorizations than solves: the LU was reused
+            fea_offline::NonsymmetricSolve::Lu => assert!(sim.stats.lu_factorizations > 0 && sim.stats.lu_reuses > 0, "{solver:?}: the LU was reused ({:?})", sim.stats),
             fea_offline::NonsymmetricSolve::Gmres => assert!(sim.stats.krylov_iterations > 0 && sim.stats.lu_factorizations == 0, "{solver:?}: GMRES was used"),
         }
         assert!(its.iter().all(|&n| n <= 8), "{solver:?}: Newton iterations per increment {its:?}");
         u.push(sim.state.u.clone());
     }
     let scale = u[0].iter().fold(0f64, |a, x| a.max(x.abs()));
-    let diff = u[0].iter().zip(&u[1]).fold(0f64, |a, (x, y)| a.max((x - y).abs()));
-    assert!(diff <= 1e-6 * scale, "LU and GMRES solutions differ by {diff:e} (scale {scale:e})");
+    for (name, v) in ["reused LU", "GMRES"].iter().zip(&u[1..]) {
+        let diff = u[0].iter().zip(v).fold(0f64, |a, (x, y)| a.max((x - y).abs()));
+        assert!(diff <= 1e-6 * scale, "LU and {name} solutions differ by {diff:e} (scale {scale:e})");
+    }
 }
 
 /// An element of a non-symmetric material that inverts is reported as an error (here: the

@@ -12,6 +12,10 @@ pub struct RunStats {
     pub increments: usize,
     pub newton_iterations: usize,
     pub cutbacks: usize,
+    /// Sparse LU factorizations of the non-symmetric tangents, and the solves that reused an
+    /// earlier one as the GMRES preconditioner instead (`Simulation::factor_and_solve`).
+    pub lu_factorizations: usize,
+    pub lu_reuses: usize,
     pub wall_time_s: f64,
 }
 
@@ -24,6 +28,8 @@ impl RunStats {
             increments: sim.stats.increments,
             newton_iterations: sim.stats.newton_iterations,
             cutbacks: sim.stats.cutbacks,
+            lu_factorizations: sim.stats.lu_factorizations,
+            lu_reuses: sim.stats.lu_reuses,
             wall_time_s: wall,
         }
     }
@@ -36,12 +42,18 @@ impl RunStats {
         self.increments += o.increments;
         self.newton_iterations += o.newton_iterations;
         self.cutbacks += o.cutbacks;
+        self.lu_factorizations += o.lu_factorizations;
+        self.lu_reuses += o.lu_reuses;
         self.wall_time_s += o.wall_time_s;
     }
 
     pub fn summary(&self) -> String {
+        let lu = match self.lu_factorizations + self.lu_reuses {
+            0 => String::new(),
+            _ => format!(" ({} LU factorizations, {} solves reusing one)", self.lu_factorizations, self.lu_reuses),
+        };
         format!(
-            "{} nodes, {} elements, {} equations; {} increments, {} Newton iterations, {} cutbacks; {:.1} s",
+            "{} nodes, {} elements, {} equations; {} increments, {} Newton iterations{lu}, {} cutbacks; {:.1} s",
             self.nodes,
             self.elements,
             self.equations,
