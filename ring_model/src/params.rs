@@ -43,6 +43,8 @@ pub enum Valid {
     NonNegative,
     /// Inclusive interval, in SI.
     Between(f64, f64),
+    /// Either sign (finite).
+    Any,
 }
 
 impl Valid {
@@ -53,6 +55,7 @@ impl Valid {
                 Valid::Positive => v > 0.0,
                 Valid::NonNegative => v >= 0.0,
                 Valid::Between(a, b) => v >= a && v <= b,
+                Valid::Any => true,
             }
     }
 
@@ -62,6 +65,7 @@ impl Valid {
             Valid::Positive => "must be > 0".to_string(),
             Valid::NonNegative => "must be >= 0".to_string(),
             Valid::Between(a, b) => format!("must be within [{a}, {b}] {unit}"),
+            Valid::Any => "must be finite".to_string(),
         }
     }
 }
@@ -158,7 +162,7 @@ macro_rules! param_group {
     };
 }
 
-use Valid::{Between, NonNegative, Positive};
+use Valid::{Any, Between, NonNegative, Positive};
 
 param_group! {
     /// Tire-on-rim parameters that do not depend on the surface.
@@ -226,7 +230,7 @@ param_group! {
         kl_soil: "kl,soil", Stiffness, Derived, Positive, None, "equivalent lateral soil spring: 1/kl,soil = 1/kl,tot,soil − 1/kl";
         cl_soil: "cl,soil", Damping, Measured, NonNegative, None, "spindle lateral damping on soil";
         kf_soil: "kf,soil", CorneringStiffness, Model, Positive, None, "cornering stiffness on soil";
-        km_soil: "kM,soil", RotStiffness, Model, NonNegative, None, "aligning stiffness on soil";
+        km_soil: "kM,soil", RotStiffness, Model, Any, None, "aligning stiffness on soil −dMz/dα at α = 0; negative when the lateral force acts ahead of the contact centre (the rut's front on soft soil)";
         sigma_soil: "σsoil", Length, Derived, Positive, None, "lateral relaxation length on soil kf,soil/kl,tot,soil";
         cohesion: "c", Pressure, Model, NonNegative, None, "soil cohesion (Janosi–Hanamoto shear limit A c + Fz tan φ)";
         friction_angle: "φ", Angle, Model, Between(0.0, 1.4), None, "soil internal friction angle";

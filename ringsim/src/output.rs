@@ -286,6 +286,7 @@ pub fn print_params() {
             Valid::Positive => "> 0".to_string(),
             Valid::NonNegative => ">= 0".to_string(),
             Valid::Between(a, b) => format!("[{a}, {b}]"),
+            Valid::Any => "any sign".to_string(),
         };
         let valid = match s.default {
             Some(d) => format!("{valid}, default {d}"),
