@@ -133,3 +133,30 @@ fn soil_load_sinkage_through_the_cli_writes_its_deformed_state() {
     assert!(s.contains(&format!("vtk: {}", dir.join("load_sinkage_loaded.vtu").display())), "{s}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A table that cannot be written after the tests ran loses nothing: `regenerate` exits
+/// non-zero with one line naming the cause, and the finished tests are in results.json for
+/// `--reuse` (here the rigid-road tests at 18.911 kN, all reused from the committed run, and an
+/// `--out` below a file). ≈ 6 s.
+#[test]
+fn a_table_that_cannot_be_written_keeps_the_finished_tests() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let dir = std::env::temp_dir().join(format!("fea_cli_keep_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let blocker = tmp("not_a_directory", "");
+    let out = bin()
+        .current_dir(root)
+        .args(["regenerate", "--quick", "--loads", "18.911", "--surfaces", "rigid_road", "--survey", "none", "--reuse", "param_sets/rhd_315_80r22_5_fe_results", "--results"])
+        .arg(&dir)
+        .arg("--out")
+        .arg(blocker.join("table.toml"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    let last = err.lines().last().unwrap_or("");
+    assert!(last.starts_with("error: ") && last.contains("finished tests are in") && !err.contains("panicked"), "{err}");
+    let kept = std::fs::read_to_string(dir.join("results.json")).expect("results.json kept");
+    assert!(kept.contains("\"test\": \"drop\""), "the drop test is among the kept results");
+    let _ = std::fs::remove_dir_all(&dir);
+}

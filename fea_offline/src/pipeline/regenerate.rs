@@ -408,25 +408,40 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         }
     }
     results.extend(copies);
+    // on any failure the tests that did run are kept (results, not a table) so that `--reuse`
+    // resumes: a failed test, or a table that cannot be built or written from finished ones
+    let keep = |results: &[VirtualTestResult]| {
+        if results.is_empty() {
+            return String::new();
+        }
+        match write_results(opts, results, &[], &tire_digest, &soils) {
+            Ok(_) => format!("; the {} finished tests are in {} (rerun with --reuse {} to run only what is missing)", results.len(), opts.results.join("results.json").display(), opts.results.display()),
+            Err(e) => format!("; the finished tests could not be kept: {e}"),
+        }
+    };
     if !failures.is_empty() {
-        // the tests that did run are kept (results, not a table) so that `--reuse` resumes
-        let kept = if results.is_empty() {
-            String::new()
-        } else {
-            match write_results(opts, &results, &[], &tire_digest, &soils) {
-                Ok(_) => {
-                    format!("; the {} finished tests are in {} (rerun with --reuse {} to run only the failed ones)", results.len(), opts.results.join("results.json").display(), opts.results.display())
-                }
-                Err(e) => format!("; the finished tests could not be kept: {e}"),
+        return Err(format!("{} of {total} tests failed, no table written: {}{}", failures.len(), failures.join("; "), keep(&results)));
+    }
+    tables_from(opts, &desc, &loads, results, &tire_digest, &soils, start, progress).map_err(|(e, results)| format!("{e}{}", keep(&results)))
+}
+
+/// The tables (both methods) identified from the finished tests, checked (every model
+/// builds), written whole, with results.json; on an error the results come back with it.
+#[allow(clippy::too_many_arguments)]
+fn tables_from(opts: &Options, desc: &TireDescription, loads: &[f64], results: Vec<VirtualTestResult>, tire_digest: &str, soils: &[SoilInput], start: Instant, progress: &dyn Progress) -> Result<Outcome, (String, Vec<VirtualTestResult>)> {
+    macro_rules! fail {
+        ($e:expr) => {
+            match $e {
+                Ok(v) => v,
+                Err(e) => return Err((e, results)),
             }
         };
-        return Err(format!("{} of {total} tests failed, no table written: {}{kept}", failures.len(), failures.join("; ")));
     }
     let fallback_set = ParamSet::default_set();
     let mut built = Vec::new();
     let mut fits = Vec::new();
     for method in [Method::Thesis, Method::Fit] {
-        let (b, f) = build_set(opts, &desc, &loads, &results, method, &fallback_set, &soils, progress)?;
+        let (b, f) = fail!(build_set(opts, desc, loads, &results, method, &fallback_set, soils, progress));
         built.push(b);
         if method == Method::Fit {
             fits = f;
@@ -440,9 +455,9 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     // every model must build: an inconsistent table is an error, not a file
     for s in [&main, &other] {
         for surf in s.surface_names() {
-            for &l in &loads {
-                let r = s.resolve(surf, l).map_err(|e| e.to_string())?;
-                ring_model::model::TireModel::new(&r, ModelOptions::default()).map_err(|e| format!("the identified table on {surf} at {l:.0} N gives no ring model: {e}"))?;
+            for &l in loads {
+                let r = fail!(s.resolve(surf, l).map_err(|e| e.to_string()));
+                fail!(ring_model::model::TireModel::new(&r, ModelOptions::default()).map_err(|e| format!("the identified table on {surf} at {l:.0} N gives no ring model: {e}")));
             }
         }
     }
@@ -454,11 +469,11 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         },
     );
     let mut written = Vec::new();
-    write_atomic(&opts.out, &main.to_toml_string())?;
+    fail!(write_atomic(&opts.out, &main.to_toml_string()));
     written.push(opts.out.clone());
-    write_atomic(&other_path, &other.to_toml_string())?;
+    fail!(write_atomic(&other_path, &other.to_toml_string()));
     written.push(other_path);
-    written.extend(write_results(opts, &results, &fits, &tire_digest, &soils)?);
+    written.extend(fail!(write_results(opts, &results, &fits, tire_digest, soils)));
     Ok(Outcome { set: main, other, results, fits, written, wall_time_s: start.elapsed().as_secs_f64() })
 }
 
