@@ -422,26 +422,24 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     if !failures.is_empty() {
         return Err(format!("{} of {total} tests failed, no table written: {}{}", failures.len(), failures.join("; "), keep(&results)));
     }
-    tables_from(opts, &desc, &loads, results, &tire_digest, &soils, start, progress).map_err(|(e, results)| format!("{e}{}", keep(&results)))
+    match write_tables(opts, &desc, &loads, &results, &tire_digest, &soils, progress) {
+        Ok((set, other, fits, written)) => Ok(Outcome { set, other, results, fits, written, wall_time_s: start.elapsed().as_secs_f64() }),
+        Err(e) => Err(format!("{e}{}", keep(&results))),
+    }
 }
 
+/// The main and the other method's set, the fits and the files written.
+type Written = (ParamSet, ParamSet, Vec<FitOutcome>, Vec<PathBuf>);
+
 /// The tables (both methods) identified from the finished tests, checked (every model
-/// builds), written whole, with results.json; on an error the results come back with it.
+/// builds) and written whole, with results.json.
 #[allow(clippy::too_many_arguments)]
-fn tables_from(opts: &Options, desc: &TireDescription, loads: &[f64], results: Vec<VirtualTestResult>, tire_digest: &str, soils: &[SoilInput], start: Instant, progress: &dyn Progress) -> Result<Outcome, (String, Vec<VirtualTestResult>)> {
-    macro_rules! fail {
-        ($e:expr) => {
-            match $e {
-                Ok(v) => v,
-                Err(e) => return Err((e, results)),
-            }
-        };
-    }
+fn write_tables(opts: &Options, desc: &TireDescription, loads: &[f64], results: &[VirtualTestResult], tire_digest: &str, soils: &[SoilInput], progress: &dyn Progress) -> Result<Written, String> {
     let fallback_set = ParamSet::default_set();
     let mut built = Vec::new();
     let mut fits = Vec::new();
     for method in [Method::Thesis, Method::Fit] {
-        let (b, f) = fail!(build_set(opts, desc, loads, &results, method, &fallback_set, soils, progress));
+        let (b, f) = build_set(opts, desc, loads, results, method, &fallback_set, soils, progress)?;
         built.push(b);
         if method == Method::Fit {
             fits = f;
@@ -456,8 +454,8 @@ fn tables_from(opts: &Options, desc: &TireDescription, loads: &[f64], results: V
     for s in [&main, &other] {
         for surf in s.surface_names() {
             for &l in loads {
-                let r = fail!(s.resolve(surf, l).map_err(|e| e.to_string()));
-                fail!(ring_model::model::TireModel::new(&r, ModelOptions::default()).map_err(|e| format!("the identified table on {surf} at {l:.0} N gives no ring model: {e}")));
+                let r = s.resolve(surf, l).map_err(|e| e.to_string())?;
+                ring_model::model::TireModel::new(&r, ModelOptions::default()).map_err(|e| format!("the identified table on {surf} at {l:.0} N gives no ring model: {e}"))?;
             }
         }
     }
@@ -469,12 +467,12 @@ fn tables_from(opts: &Options, desc: &TireDescription, loads: &[f64], results: V
         },
     );
     let mut written = Vec::new();
-    fail!(write_atomic(&opts.out, &main.to_toml_string()));
+    write_atomic(&opts.out, &main.to_toml_string())?;
     written.push(opts.out.clone());
-    fail!(write_atomic(&other_path, &other.to_toml_string()));
+    write_atomic(&other_path, &other.to_toml_string())?;
     written.push(other_path);
-    written.extend(fail!(write_results(opts, &results, &fits, tire_digest, soils)));
-    Ok(Outcome { set: main, other, results, fits, written, wall_time_s: start.elapsed().as_secs_f64() })
+    written.extend(write_results(opts, results, &fits, tire_digest, soils)?);
+    Ok((main, other, fits, written))
 }
 
 /// `dir/stem_suffix.toml` next to `path`.
