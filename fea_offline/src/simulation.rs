@@ -1583,9 +1583,10 @@ impl Simulation {
             && let Some(kcorr) = self.kcorr.as_ref().filter(|k| !k.is_zero())
         {
             let (kmat, low_rank) = (&self.kmat, &self.low_rank);
-            let b = rhs.to_vec();
             let lu = self.lu.as_mut().expect("LU");
             if self.lu_skip == 0 && lu.is_factored() && self.options.nonsymmetric == NonsymmetricSolve::Lu {
+                // the right-hand side, kept to start over if the reuse fails
+                let b = rhs.to_vec();
                 let matvec = iteration_matvec(kmat, kcorr, low_rank);
                 let t0 = std::time::Instant::now();
                 let (its, rel) = crate::sparse::gmres(matvec, |v: &mut [f64]| lu.solve_in_place(v), &b, rhs, LU_REUSE_TOLERANCE, LU_REUSE_MAX_ITERATIONS, LU_REUSE_MAX_ITERATIONS);
