@@ -160,3 +160,60 @@ fn a_table_that_cannot_be_written_keeps_the_finished_tests() {
     assert!(kept.contains("\"test\": \"drop\""), "the drop test is among the kept results");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A regenerate that is killed keeps every test that had finished: results.json is rewritten as
+/// each test finishes. Here the committed run stands in for the rigid-road tests at 18.911 kN
+/// but the tread-only and drop tests (their entries removed); the tread-only test (≈ 1 s)
+/// finishes while the drop test (≈ 1 min) runs, and the process is killed then. results.json
+/// holds the new tread-only result next to the reused ones, and no table is written. ≈ 10 s.
+#[test]
+fn a_killed_regenerate_keeps_each_finished_test() {
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    let committed = root.join("param_sets/rhd_315_80r22_5_fe_results");
+    let base = std::env::temp_dir().join(format!("fea_cli_killed_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let (reuse, results) = (base.join("reuse"), base.join("results"));
+    std::fs::create_dir_all(&reuse).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(committed.join("results.json")).unwrap()).unwrap();
+    let missing = |r: &serde_json::Value| r["surface"] == "rigid_road" && r["load_N"] == 18911.0 && (r["test"] == "tread-only" || r["test"] == "drop");
+    doc["results"].as_array_mut().unwrap().retain(|r| !missing(r));
+    std::fs::write(reuse.join("results.json"), serde_json::to_string(&doc).unwrap()).unwrap();
+    std::os::unix::fs::symlink(committed.join("targets"), reuse.join("targets")).unwrap();
+    let table = base.join("table.toml");
+    let mut child = bin()
+        .current_dir(root)
+        .args(["regenerate", "--quick", "--loads", "18.911", "--surfaces", "rigid_road", "--survey", "none", "--jobs", "2", "--reuse"])
+        .arg(&reuse)
+        .arg("--results")
+        .arg(&results)
+        .arg("--out")
+        .arg(&table)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let kept = loop {
+        let text = std::fs::read_to_string(results.join("results.json")).unwrap_or_default();
+        if text.contains("\"test\": \"tread-only\"") {
+            break text;
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("regenerate ended ({status}) before the tread-only test was kept");
+        }
+        assert!(start.elapsed().as_secs() < 120, "no tread-only result in results.json after 2 min");
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    };
+    let still_running = child.try_wait().unwrap().is_none();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(still_running, "the drop test was still running when the tread-only test was kept");
+    let doc: serde_json::Value = serde_json::from_str(&kept).expect("results.json whole");
+    let list = doc["results"].as_array().unwrap();
+    let at = |test: &str| list.iter().find(|r| r["test"] == test && r["load_N"] == 18911.0);
+    let kvr = at("tread-only").expect("the new tread-only result")["values"]["kvr"].as_f64().expect("kvr");
+    assert!(kvr > 1e6 && kvr < 1e8, "kvr {kvr} N/m");
+    assert!(at("steering").is_some() && at("drop").is_none(), "the reused tests are kept, the unfinished drop test is not");
+    assert!(!table.exists(), "no table from a killed run");
+    let _ = std::fs::remove_dir_all(&base);
+}

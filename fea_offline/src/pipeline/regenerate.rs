@@ -349,6 +349,9 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let done = Mutex::new(0usize);
     let vtk_dir = opts.results.join("vtk");
     let commit = git_commit();
+    // results.json is rewritten (atomically) as each test finishes: a run that is killed
+    // (a session's end, a machine's reboot) keeps its finished tests for `--reuse`
+    let finished = Mutex::new(kept_results.clone());
     let run_job = |j: &Job| -> Result<VirtualTestResult, String> {
         let mut o = TestOptions::new(j.load, opts.fidelity);
         o.verbose = opts.verbose;
@@ -371,6 +374,14 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             t0.elapsed().as_secs_f64(),
             if r.is_ok() { "ok" } else { "FAILED" }
         ));
+        drop(d);
+        if let Ok(v) = &r {
+            let mut f = finished.lock().unwrap_or_else(|p| p.into_inner());
+            f.push(v.clone());
+            if let Err(e) = write_results(opts, &f, &[], &tire_digest, &soils) {
+                progress.message(&format!("warning: the finished tests could not be kept as they finished: {e}"));
+            }
+        }
         r
     };
     // longest first (LPT scheduling): each worker takes the next job of a queue ordered by
@@ -570,7 +581,7 @@ fn build_set(
             let kbz = table::kbz_of(road)?;
             for ((s, _), m) in soil_cols.iter().zip(soils) {
                 let (c, phi) = cone(s)?;
-                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(m, road, kbz, c, phi, 0.8, &fb(s, l), l)?.0]));
+                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(s, m, road, kbz, c, phi, 0.8, &fb(s, l), l)?.0]));
             }
             sb.build("regenerate").map_err(|e| e.to_string())
         };
@@ -627,7 +638,7 @@ fn build_set(
         let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = cone(s)?;
-            let (g, n, b) = table::soil_group(m, &road, kbz, c, phi, 0.8, &fb(s, l), l)?;
+            let (g, n, b) = table::soil_group(s, m, &road, kbz, c, phi, 0.8, &fb(s, l), l)?;
             cols.push(g);
             notes.extend(n);
             borrowed.extend(b);

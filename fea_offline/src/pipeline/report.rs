@@ -108,7 +108,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let d = c.filter(|c| *c != 0.0).map(|c| v / c - 1.0);
             let g = goal(key);
             // a value the table took from the corrected set (the provenance notes say which)
-            let from_note = |key: &str| fe.provenance.iter().any(|(k, n)| k.starts_with("note_") && super::table::note_borrows(n, key, load));
+            let from_note = |key: &str| fe.provenance.iter().any(|(k, n)| k.starts_with("note_") && super::table::note_borrows(n, key, surface, load));
             // kl,soil is derived from kl,tot,soil
             let borrowed = from_note(key) || (key == "kl_soil" && from_note("kl_tot_soil"));
             // derived keys with a borrowed ingredient: kcx,soil = kk,soil/a_soil, σ_soil = kf,soil/kl,tot,soil

@@ -131,6 +131,8 @@ pub const SOIL_ROLLING_KEYS: [(&str, &str); 6] = [
 #[derive(Clone, Debug, PartialEq)]
 pub struct Borrowed {
     pub key: String,
+    /// The table surface (soil) it is borrowed on.
+    pub surface: String,
     /// The FE test that would give it.
     pub test: String,
     /// Load, N.
@@ -142,16 +144,16 @@ pub struct Borrowed {
 /// One load's soil group (`type = "soil"`): soil results plus the road's kl, kbz, kvr; the keys
 /// of [`SOIL_ROLLING_KEYS`] the FE did not give come from `fallback` and are returned as
 /// [`Borrowed`] (at `load`; [`borrowed_notes`] writes one note per key over the loads), the
-/// other notes as text.
+/// other notes as text; `surface` names the soil in both.
 #[allow(clippy::too_many_arguments)]
-pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified, load: f64) -> Result<(Vec<(String, f64)>, Vec<String>, Vec<Borrowed>), String> {
+pub fn soil_group(surface: &str, soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified, load: f64) -> Result<(Vec<(String, f64)>, Vec<String>, Vec<Borrowed>), String> {
     let mut borrowed = Vec::new();
     let mut take = |k: &str, what: &str| -> Result<f64, String> {
         match soil.get(k) {
             Some(x) => Ok(x),
             None => {
                 let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
-                borrowed.push(Borrowed { key: k.into(), test: what.into(), load, value: x });
+                borrowed.push(Borrowed { key: k.into(), surface: surface.into(), test: what.into(), load, value: x });
                 Ok(x)
             }
         }
@@ -167,7 +169,7 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
         None => {
             let kls = fallback.get("kl_soil").ok_or("no `kl_tot_soil` from the spindle lateral test on soil and no kl_soil to fall back on")?;
             let x = series(kl, kls);
-            extra.push(format!("kl_tot_soil (the spindle lateral test on soil) is not from the FE (no spindle lateral result on this soil): the corrected thesis set's soil spring kl_soil = {kls} N/m in series with the FE tire's kl"));
+            extra.push(format!("kl_tot_soil on {surface} (the spindle lateral test on soil) is not from the FE (no spindle lateral result on this soil): the corrected thesis set's soil spring kl_soil = {kls} N/m in series with the FE tire's kl"));
             x
         }
     };
@@ -206,20 +208,21 @@ pub fn soil_group(soil: &Identified, road: &Identified, kbz: f64, cohesion: f64,
 /// The words of a table note that names the loads where a key is not from the FE.
 pub const NOT_FE_AT: &str = "is not from the FE at ";
 
-/// One note per borrowed key (and test) naming the loads where the FE did not give it, and
-/// the corrected set's value there (one value when it is the same at those loads), e.g.
-/// `kk_soil (the traction test on soil) is not from the FE at 10000, 30000 N (…); kept from
-/// the corrected thesis set: 23635` — the form [`note_borrows`] reads back from a table file.
+/// One note per borrowed key (and surface and test) naming the loads where the FE did not
+/// give it, and the corrected set's value there (one value when it is the same at those
+/// loads), e.g. `kk_soil on dense_sand (the traction test on soil) is not from the FE at 10000,
+/// 30000 N (…); kept from the corrected thesis set: 23635` — the form [`note_borrows`] reads
+/// back from a table file.
 pub fn borrowed_notes(borrowed: &[Borrowed]) -> Vec<String> {
-    let mut keys: Vec<(&str, &str)> = Vec::new();
+    let mut keys: Vec<(&str, &str, &str)> = Vec::new();
     for b in borrowed {
-        if !keys.contains(&(b.key.as_str(), b.test.as_str())) {
-            keys.push((&b.key, &b.test));
+        if !keys.contains(&(b.key.as_str(), b.surface.as_str(), b.test.as_str())) {
+            keys.push((&b.key, &b.surface, &b.test));
         }
     }
     keys.iter()
-        .map(|&(key, test)| {
-            let mut at: Vec<&Borrowed> = borrowed.iter().filter(|b| b.key == key && b.test == test).collect();
+        .map(|&(key, surface, test)| {
+            let mut at: Vec<&Borrowed> = borrowed.iter().filter(|b| b.key == key && b.surface == surface && b.test == test).collect();
             at.sort_by(|a, b| a.load.total_cmp(&b.load));
             at.dedup_by(|a, b| a.load == b.load);
             let loads: Vec<String> = at.iter().map(|b| format!("{:.0}", b.load)).collect();
@@ -228,15 +231,17 @@ pub fn borrowed_notes(borrowed: &[Borrowed]) -> Vec<String> {
             } else {
                 at.iter().map(|b| format!("{} ({:.0} N)", b.value, b.load)).collect::<Vec<_>>().join(", ")
             };
-            format!("{key} ({test}) {NOT_FE_AT}{} N (that FE test on soil was not run there: `regenerate --soil-rolling`, SOIL.md); kept from the corrected thesis set: {values}", loads.join(", "))
+            format!("{key} on {surface} ({test}) {NOT_FE_AT}{} N (that FE test on soil was not run there: `regenerate --soil-rolling`, SOIL.md); kept from the corrected thesis set: {values}", loads.join(", "))
         })
         .collect()
 }
 
-/// Whether a table note says that `key` is not from the FE at `load` (N): a note that names
-/// loads ([`NOT_FE_AT`]) covers those, one that names none every load.
-pub fn note_borrows(note: &str, key: &str, load: f64) -> bool {
-    if !(note.starts_with(&format!("{key} (")) && note.contains("not from the FE")) {
+/// Whether a table note says that `key` on `surface` is not from the FE at `load` (N): a note
+/// that names loads ([`NOT_FE_AT`]) covers those, one that names none every load; one that
+/// names no surface (`key (…`) every surface.
+pub fn note_borrows(note: &str, key: &str, surface: &str, load: f64) -> bool {
+    let on_surface = note.starts_with(&format!("{key} on {surface} (")) || note.starts_with(&format!("{key} ("));
+    if !(on_surface && note.contains("not from the FE")) {
         return false;
     }
     match note.split_once(NOT_FE_AT).and_then(|(_, rest)| rest.split_once(" N ")) {
@@ -269,17 +274,26 @@ mod tests {
     /// load's otherwise); the report reads it back per load.
     #[test]
     fn borrowed_keys_make_one_note_per_key_read_per_load() {
-        let b = |key: &str, load: f64, value: f64| Borrowed { key: key.into(), test: "the traction test on soil".into(), load, value };
-        let notes = borrowed_notes(&[b("kk_soil", 30_000.0, 23635.0), b("rr_soil", 10_000.0, 0.458), b("kk_soil", 10_000.0, 23635.0), b("rr_soil", 30_000.0, 0.47)]);
-        assert_eq!(notes.len(), 2, "{notes:?}");
+        let b = |key: &str, surface: &str, load: f64, value: f64| Borrowed { key: key.into(), surface: surface.into(), test: "the traction test on soil".into(), load, value };
+        let notes = borrowed_notes(&[
+            b("kk_soil", "dense_sand", 30_000.0, 23635.0),
+            b("rr_soil", "dense_sand", 10_000.0, 0.458),
+            b("kk_soil", "dense_sand", 10_000.0, 23635.0),
+            b("rr_soil", "dense_sand", 30_000.0, 0.47),
+            b("kk_soil", "loose_sand", 10_000.0, 23635.0),
+        ]);
+        assert_eq!(notes.len(), 3, "{notes:?}");
         let kk = &notes[0];
-        assert!(kk.starts_with("kk_soil (the traction test on soil) is not from the FE at 10000, 30000 N ("), "{kk}");
+        assert!(kk.starts_with("kk_soil on dense_sand (the traction test on soil) is not from the FE at 10000, 30000 N ("), "{kk}");
         assert!(kk.ends_with("kept from the corrected thesis set: 23635"), "{kk}");
         assert!(notes[1].ends_with("0.458 (10000 N), 0.47 (30000 N)"), "{}", notes[1]);
-        assert!(note_borrows(kk, "kk_soil", 30_000.0) && note_borrows(kk, "kk_soil", 10_000.0));
-        assert!(!note_borrows(kk, "kk_soil", 18_911.0));
-        assert!(!note_borrows(kk, "kk", 30_000.0));
-        // a note that names no load covers every load
-        assert!(note_borrows("mu (friction) is not from the FE (no friction test)", "mu", 18_911.0));
+        assert!(note_borrows(kk, "kk_soil", "dense_sand", 30_000.0) && note_borrows(kk, "kk_soil", "dense_sand", 10_000.0));
+        assert!(!note_borrows(kk, "kk_soil", "dense_sand", 18_911.0));
+        assert!(!note_borrows(kk, "kk", "dense_sand", 30_000.0));
+        // each surface's own note
+        assert!(!note_borrows(kk, "kk_soil", "loose_sand", 30_000.0));
+        assert!(note_borrows(&notes[2], "kk_soil", "loose_sand", 10_000.0) && !note_borrows(&notes[2], "kk_soil", "dense_sand", 10_000.0));
+        // a note that names no load covers every load, one that names no surface every surface
+        assert!(note_borrows("mu (friction) is not from the FE (no friction test)", "mu", "rigid_road", 18_911.0));
     }
 }
