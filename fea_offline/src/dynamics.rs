@@ -167,11 +167,12 @@ impl Simulation {
                         dt: h,
                         iterations: its,
                         residual: res,
+                        // return towards the requested step after a cutback
+                        next_dt: (h * 2.0).min(step.dt),
                     });
                     if on_increment(self)?.is_break() {
                         break;
                     }
-                    // return towards the requested step after a cutback
                     dt = (h * 2.0).min(step.dt);
                 }
                 Err(f) => {
@@ -179,6 +180,7 @@ impl Simulation {
                         eprintln!("  t = {:.6e}: step failed after {} iterations ({}), halved", t0 + h, f.iterations, f.reason);
                     }
                     self.stats.cutbacks += 1;
+                    self.stats.failed_iterations += f.iterations;
                     self.reset_trial();
                     let nh = h * 0.5;
                     if nh < step.dt_min {

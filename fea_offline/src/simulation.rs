@@ -253,6 +253,9 @@ pub struct Stats {
     pub newton_iterations: usize,
     pub increments: usize,
     pub cutbacks: usize,
+    /// Newton iterations of the increments that failed and were cut back (part of
+    /// `newton_iterations`): the work a step size too large for the problem wastes.
+    pub failed_iterations: usize,
     /// GMRES iterations of the non-symmetric solves.
     pub krylov_iterations: usize,
     /// Sparse LU factorizations of non-symmetric tangents.

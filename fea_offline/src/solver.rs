@@ -73,6 +73,9 @@ pub struct IncrementReport {
     pub iterations: usize,
     /// Final relative residual.
     pub residual: f64,
+    /// The increment the solver would try next (grown after an easy one), so that a caller
+    /// stepping in chunks can carry the step size from one chunk into the next.
+    pub next_dt: f64,
 }
 
 /// Why an increment failed.
@@ -410,19 +413,22 @@ impl Simulation {
                         dt: h,
                         iterations: its,
                         residual: res,
+                        next_dt: f64::NAN,
                     });
-                    on_increment(self)?;
-                    if its <= 5 {
-                        dt = (h * 1.5).min(step.dt_max);
-                    } else {
-                        dt = h;
+                    // (a last increment cut short by t_end keeps the step it was cut from)
+                    let planned = if its <= 5 { (dt * 1.5).min(step.dt_max) } else { dt };
+                    dt = if its <= 5 { (h * 1.5).min(step.dt_max) } else { h };
+                    if let Some(r) = reports.last_mut() {
+                        r.next_dt = if self.state.time >= t_end - eps { planned } else { dt };
                     }
+                    on_increment(self)?;
                 }
                 Err(f) => {
                     if log_enabled() {
                         eprintln!("  t = {:.6e}: increment failed after {} iterations ({}), cut back", t0 + h, f.iterations, f.reason);
                     }
                     self.stats.cutbacks += 1;
+                    self.stats.failed_iterations += f.iterations;
                     self.reset_trial();
                     let nh = h * 0.25;
                     if nh < step.dt_min {

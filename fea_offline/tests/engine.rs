@@ -120,6 +120,10 @@ fn sliding_block_in_statics_reports_non_convergence_with_increment_and_residual(
         msg.contains("increment") && msg.contains("residual"),
         "{msg}"
     );
+    // every cut-back increment's iterations are counted as such (15 each, or fewer when an
+    // increment fails otherwise)
+    let st = &sim.stats;
+    assert!(st.cutbacks > 0 && st.failed_iterations > 0 && st.failed_iterations <= 15 * st.cutbacks && st.failed_iterations < st.newton_iterations, "{st:?}");
     // the converged part of the path is kept: the block sticks until F reaches μN
     assert!(
         sim.state.time >= 0.5 && sim.state.time < 2.0 / 3.0 + 1e-9,
@@ -481,6 +485,28 @@ fn non_associative_sand() -> SolidMaterial {
         density: 0.0,
         strain: StrainMeasure::Logarithmic,
     })
+}
+
+/// The step the solver would take next is reported with each increment, so that a caller
+/// stepping in chunks can carry it on: on an elastic cube stepped 0.3 at most (easy
+/// increments: the step stays at its maximum) to t = 1, the last increment is cut short to
+/// 0.1 by the end of the step and reports the 0.3 it was cut from, not a step grown from 0.1.
+#[test]
+fn increments_report_the_next_step() {
+    let mut model = Model::new(cube(2));
+    model.add_section(Section::solid("b", le(1e7, 0.3)));
+    model.fix("zmin", &[0, 1, 2]).unwrap();
+    model.prescribe("zmax", 2, -0.01, Amplitude::ramp()).unwrap();
+    let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
+    let step = StaticStep { t_end: 1.0, dt: 0.3, dt_min: 1e-3, dt_max: 0.3, tolerance: 1e-9, ..Default::default() };
+    let reports = sim.solve_static(&step, |_| Ok(())).unwrap();
+    let dts: Vec<f64> = reports.iter().map(|r| r.dt).collect();
+    assert_eq!(dts.len(), 4, "{dts:?}");
+    assert!((dts[3] - 0.1).abs() < 1e-12, "{dts:?}");
+    for r in &reports {
+        assert!(r.iterations <= 5 && (r.next_dt - 0.3).abs() < 1e-12, "{r:?}");
+    }
+    assert_eq!(sim.stats.failed_iterations, 0);
 }
 
 /// A non-associative Drucker–Prager block pressed 4 % between a fixed base and a rough top:

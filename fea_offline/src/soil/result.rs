@@ -12,6 +12,8 @@ pub struct RunStats {
     pub increments: usize,
     pub newton_iterations: usize,
     pub cutbacks: usize,
+    /// Newton iterations spent in the increments that were cut back (of `newton_iterations`).
+    pub failed_iterations: usize,
     /// Sparse LU factorizations of the non-symmetric tangents, and the solves that reused an
     /// earlier one as the GMRES preconditioner instead (`Simulation::factor_and_solve`).
     pub lu_factorizations: usize,
@@ -28,6 +30,7 @@ impl RunStats {
             increments: sim.stats.increments,
             newton_iterations: sim.stats.newton_iterations,
             cutbacks: sim.stats.cutbacks,
+            failed_iterations: sim.stats.failed_iterations,
             lu_factorizations: sim.stats.lu_factorizations,
             lu_reuses: sim.stats.lu_reuses,
             wall_time_s: wall,
@@ -42,6 +45,7 @@ impl RunStats {
         self.increments += o.increments;
         self.newton_iterations += o.newton_iterations;
         self.cutbacks += o.cutbacks;
+        self.failed_iterations += o.failed_iterations;
         self.lu_factorizations += o.lu_factorizations;
         self.lu_reuses += o.lu_reuses;
         self.wall_time_s += o.wall_time_s;
@@ -53,13 +57,14 @@ impl RunStats {
             _ => format!(" ({} LU factorizations, {} solves reusing one)", self.lu_factorizations, self.lu_reuses),
         };
         format!(
-            "{} nodes, {} elements, {} equations; {} increments, {} Newton iterations{lu}, {} cutbacks; {:.1} s",
+            "{} nodes, {} elements, {} equations; {} increments, {} Newton iterations{lu}, {} cutbacks ({} iterations in the increments cut back); {:.1} s",
             self.nodes,
             self.elements,
             self.equations,
             self.increments,
             self.newton_iterations,
             self.cutbacks,
+            self.failed_iterations,
             self.wall_time_s
         )
     }
