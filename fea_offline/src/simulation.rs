@@ -262,6 +262,9 @@ pub struct Stats {
     pub lu_factorizations: usize,
     /// Non-symmetric solves by GMRES preconditioned with an earlier LU (no factorization).
     pub lu_reuses: usize,
+    /// Reuses of an earlier LU that did not converge within `LU_REUSE_MAX_ITERATIONS` (the
+    /// solve then factorized): their GMRES iterations are the reuse's cost.
+    pub lu_reuse_failures: usize,
 }
 
 impl Simulation {
@@ -1603,6 +1606,7 @@ impl Simulation {
                     self.lu_backoff = 0;
                     return Ok(());
                 }
+                self.stats.lu_reuse_failures += 1;
                 self.lu_backoff = (2 * self.lu_backoff).clamp(1, 8);
                 self.lu_skip = self.lu_backoff + 1;
                 rhs.copy_from_slice(&b);

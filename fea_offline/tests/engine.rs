@@ -535,9 +535,10 @@ fn assert_quadratic_nonsymmetric(model: &Model) {
         let its: Vec<usize> = reports.iter().map(|r| r.iterations).collect();
         assert_eq!(its.len(), 8, "{solver:?}: no cutbacks: {its:?}");
         match solver {
-            fea_offline::NonsymmetricSolve::LuEverySolve => assert!(sim.stats.lu_factorizations > 0 && sim.stats.krylov_iterations == 0 && sim.stats.lu_reuses == 0, "{solver:?}: the LU solve was used"),
+            fea_offline::NonsymmetricSolve::LuEverySolve => assert!(sim.stats.lu_factorizations > 0 && sim.stats.krylov_iterations == 0 && sim.stats.lu_reuses == 0 && sim.stats.lu_reuse_failures == 0, "{solver:?}: the LU solve was used"),
             // fewer factorizations than solves: the LU was reused
-            fea_offline::NonsymmetricSolve::Lu => assert!(sim.stats.lu_factorizations > 0 && sim.stats.lu_reuses > 0, "{solver:?}: the LU was reused ({:?})", sim.stats),
+            // (a failed reuse factorizes: failures are among the factorizations)
+            fea_offline::NonsymmetricSolve::Lu => assert!(sim.stats.lu_factorizations > 0 && sim.stats.lu_reuses > 0 && sim.stats.lu_reuse_failures <= sim.stats.lu_factorizations, "{solver:?}: the LU was reused ({:?})", sim.stats),
             fea_offline::NonsymmetricSolve::Gmres => assert!(sim.stats.krylov_iterations > 0 && sim.stats.lu_factorizations == 0, "{solver:?}: GMRES was used"),
         }
         assert!(its.iter().all(|&n| n <= 8), "{solver:?}: Newton iterations per increment {its:?}");

@@ -18,6 +18,8 @@ pub struct RunStats {
     /// earlier one as the GMRES preconditioner instead (`Simulation::factor_and_solve`).
     pub lu_factorizations: usize,
     pub lu_reuses: usize,
+    /// Reuses tried that did not converge (each then factorized).
+    pub lu_reuse_failures: usize,
     pub wall_time_s: f64,
 }
 
@@ -33,6 +35,7 @@ impl RunStats {
             failed_iterations: sim.stats.failed_iterations,
             lu_factorizations: sim.stats.lu_factorizations,
             lu_reuses: sim.stats.lu_reuses,
+            lu_reuse_failures: sim.stats.lu_reuse_failures,
             wall_time_s: wall,
         }
     }
@@ -48,13 +51,14 @@ impl RunStats {
         self.failed_iterations += o.failed_iterations;
         self.lu_factorizations += o.lu_factorizations;
         self.lu_reuses += o.lu_reuses;
+        self.lu_reuse_failures += o.lu_reuse_failures;
         self.wall_time_s += o.wall_time_s;
     }
 
     pub fn summary(&self) -> String {
         let lu = match self.lu_factorizations + self.lu_reuses {
             0 => String::new(),
-            _ => format!(" ({} LU factorizations, {} solves reusing one)", self.lu_factorizations, self.lu_reuses),
+            _ => format!(" ({} LU factorizations, {} solves reusing one, {} reuses tried that failed)", self.lu_factorizations, self.lu_reuses, self.lu_reuse_failures),
         };
         format!(
             "{} nodes, {} elements, {} equations; {} increments, {} Newton iterations{lu}, {} cutbacks ({} iterations in the increments cut back); {:.1} s",
