@@ -58,6 +58,22 @@ pub enum NonsymmetricSolve {
     Gmres,
 }
 
+impl NonsymmetricSolve {
+    /// The name on the command line (`regenerate --nonsymmetric`).
+    pub fn name(self) -> &'static str {
+        match self {
+            NonsymmetricSolve::Lu => "lu",
+            NonsymmetricSolve::LuEverySolve => "lu-every-solve",
+            NonsymmetricSolve::Gmres => "gmres",
+        }
+    }
+
+    /// The solver of a [`Self::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        [NonsymmetricSolve::Lu, NonsymmetricSolve::LuEverySolve, NonsymmetricSolve::Gmres].into_iter().find(|s| s.name() == name)
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum DofKind {
     Free(usize),

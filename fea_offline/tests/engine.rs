@@ -551,6 +551,18 @@ fn assert_quadratic_nonsymmetric(model: &Model) {
     }
 }
 
+/// Each non-symmetric solver has one command-line name (`regenerate --nonsymmetric`), and the
+/// default is the reused LU.
+#[test]
+fn nonsymmetric_solvers_are_named_once() {
+    use fea_offline::NonsymmetricSolve as N;
+    for s in [N::Lu, N::LuEverySolve, N::Gmres] {
+        assert_eq!(N::from_name(s.name()), Some(s));
+    }
+    assert_eq!(N::default(), N::Lu);
+    assert_eq!(N::from_name("cholesky"), None);
+}
+
 /// An element of a non-symmetric material that inverts is reported as an error (here: the
 /// step fails), never a panic.
 #[test]

@@ -59,6 +59,7 @@ fn options(dir: &std::path::Path) -> Options {
         verbose: false,
         survey: vec!["dense_sand".into()],
         soil_rolling: Vec::new(),
+        nonsymmetric: Default::default(),
     }
 }
 

@@ -57,6 +57,13 @@ pub struct RegenerateArgs {
     /// keys then come from the corrected set, with a note in the table.
     #[arg(long, value_delimiter = ',')]
     pub soil_rolling: Vec<String>,
+    /// Linear solver of the soil tests' non-symmetric tangents (Cam-clay, non-associative
+    /// Drucker–Prager): `lu` (the last LU reused as the GMRES preconditioner while it converges),
+    /// `lu-every-solve` (a factorization at every solve) or `gmres` (preconditioned by the
+    /// symmetric part). They agree to 1e-6 per solve; a rolling test's increment path, and where
+    /// it may stall, depends on the choice (SOIL.md).
+    #[arg(long, value_parser = ["lu", "lu-every-solve", "gmres"], default_value = "lu")]
+    pub nonsymmetric: String,
     /// The tests' own progress lines (stages, Newton iterations) on stderr.
     #[arg(long)]
     pub verbose: bool,
@@ -127,6 +134,7 @@ pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
             "file" => None,
             m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),
         },
+        nonsymmetric: crate::NonsymmetricSolve::from_name(&a.nonsymmetric).ok_or_else(|| format!("--nonsymmetric {}: use lu, lu-every-solve or gmres", a.nonsymmetric))?,
     };
     let bar = Bar(ProgressBar::new(0));
     let outcome = regenerate::run(&opts, &bar)?;

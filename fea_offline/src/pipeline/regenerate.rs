@@ -71,6 +71,9 @@ pub struct Options {
     /// Rolling tests on the table's soils, run besides load–sinkage and spindle lateral; their
     /// keys otherwise come from the corrected set.
     pub soil_rolling: Vec<RollingTest>,
+    /// Linear solver of the soil tests' non-symmetric tangents (`--nonsymmetric`; default the
+    /// reused LU), recorded in each soil test's notes when it is not the default.
+    pub nonsymmetric: crate::NonsymmetricSolve,
 }
 
 /// A rolling test on the table's soils (`regenerate --soil-rolling`).
@@ -356,10 +359,14 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         let mut o = TestOptions::new(j.load, opts.fidelity);
         o.verbose = opts.verbose;
         o.out_dir = Some(vtk_dir.join(format!("{}_{:.0}N", j.surface, j.load)));
+        o.nonsymmetric = opts.nonsymmetric;
         let t0 = Instant::now();
         let r = (j.run)(&tire, &o)
             .map(|mut r| {
                 r.commit = Some(commit.clone());
+                if j.surface != "rigid_road" && opts.nonsymmetric != crate::NonsymmetricSolve::default() {
+                    r.notes.push(format!("non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)", opts.nonsymmetric.name()));
+                }
                 r
             })
             .map_err(|e| format!("{} on {} at {:.0} N failed: {e}", j.test, j.surface, j.load));

@@ -87,7 +87,7 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     };
     let spec = RigSpec {
         lateral: force,
-        ..RigSpec::new(block, freedom, &opts.soil_rig)
+        ..RigSpec::new(block, freedom, opts)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
     let body = r.info.body;

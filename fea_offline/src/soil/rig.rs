@@ -293,13 +293,17 @@ pub struct RigSpec {
     pub penalty_factor: f64,
     /// The soil starts at rest under its weight ([`RigOptions::at_rest`]).
     pub at_rest: bool,
+    /// Linear solver of the non-symmetric tangents ([`crate::tire::TestOptions::nonsymmetric`]).
+    pub nonsymmetric: crate::NonsymmetricSolve,
 }
 
 impl RigSpec {
     /// A rig on `block` with the rim moving as `freedom` and no spindle force, lateral force or
     /// torque; gravity on the tire too; the tire's nodes as the contact slaves (with the
-    /// sidewall faces, the contact penalty and the initial state as `rig` says), 30 mm search depth.
-    pub fn new(block: BlockSpec, freedom: RimFreedom, rig: &RigOptions) -> Self {
+    /// sidewall faces, the contact penalty and the initial state as `opts.soil_rig` says), 30 mm
+    /// search depth, the non-symmetric solver `opts.nonsymmetric`.
+    pub fn new(block: BlockSpec, freedom: RimFreedom, opts: &crate::tire::TestOptions) -> Self {
+        let rig = &opts.soil_rig;
         RigSpec {
             block,
             freedom,
@@ -315,6 +319,7 @@ impl RigSpec {
             sidewall_contact: rig.sidewall_contact,
             penalty_factor: rig.penalty_factor,
             at_rest: rig.at_rest,
+            nonsymmetric: opts.nonsymmetric,
         }
     }
 }
@@ -466,7 +471,7 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     }
     let contact = m.contacts.len() - 1;
     let top_nodes = m.mesh.surface_nodes("soil_top")?;
-    let mut sim = Simulation::new(m, SolverOptions::default())?;
+    let mut sim = Simulation::new(m, SolverOptions { nonsymmetric: spec.nonsymmetric, ..SolverOptions::default() })?;
     sim.state.u[..3 * n_tire].copy_from_slice(&t3.u0[..3 * n_tire]);
     for &n in &orphans {
         sim.state.u[3 * n..3 * n + 3].fill(0.0);

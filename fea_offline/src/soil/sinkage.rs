@@ -135,7 +135,7 @@ pub fn load_sinkage(
         z_stiffness: Z_STIFFNESS,
         ..Default::default()
     };
-    let spec = RigSpec::new(block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true), freedom, &opts.soil_rig);
+    let spec = RigSpec::new(block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true), freedom, opts);
     let mut r = rig::build(&t3, soil, model, &spec)?;
     let drv = r
         .sim

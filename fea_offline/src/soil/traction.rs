@@ -547,7 +547,7 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let spec = RigSpec {
         torque: case.torque,
         torque_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (1.0 + 1e-9, 0.0)]),
-        ..RigSpec::new(block, freedom, &opts.soil_rig)
+        ..RigSpec::new(block, freedom, opts)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
     settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;

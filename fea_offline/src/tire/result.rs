@@ -126,11 +126,16 @@ pub struct TestOptions {
     pub kl: Option<f64>,
     /// Soil rig settings (the defaults make the tables; the diagnosis varies them).
     pub soil_rig: crate::soil::rig::RigOptions,
+    /// Linear solver of the soil rigs' non-symmetric tangents (Cam-clay, non-associative
+    /// Drucker–Prager; `regenerate --nonsymmetric`): the reused LU by default. The solvers
+    /// agree to 1e-6 per solve, but a plastic roll's increment path (where it cuts back) and
+    /// hence where it may stall depend on the solver (SOIL.md, "Where a roll's iterations go").
+    pub nonsymmetric: crate::NonsymmetricSolve,
 }
 
 impl Default for TestOptions {
     fn default() -> Self {
-        TestOptions { load: RATED_LOAD, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default() }
+        TestOptions { load: RATED_LOAD, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default(), nonsymmetric: Default::default() }
     }
 }
 
