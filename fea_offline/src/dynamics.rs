@@ -161,19 +161,19 @@ impl Simulation {
                     self.stats.increments += 1;
                     self.commit(st);
                     self.g_committed = asm.g_node;
+                    // return towards the requested step after a cutback
+                    dt = (h * 2.0).min(step.dt);
                     reports.push(IncrementReport {
                         increment: inc,
                         time: self.state.time,
                         dt: h,
                         iterations: its,
                         residual: res,
-                        // return towards the requested step after a cutback
-                        next_dt: (h * 2.0).min(step.dt),
+                        next_dt: dt,
                     });
                     if on_increment(self)?.is_break() {
                         break;
                     }
-                    dt = (h * 2.0).min(step.dt);
                 }
                 Err(f) => {
                     if crate::solver::log_enabled() {

@@ -59,6 +59,9 @@ pub enum NonsymmetricSolve {
 }
 
 impl NonsymmetricSolve {
+    /// Every solver, the default first.
+    pub const ALL: [NonsymmetricSolve; 3] = [NonsymmetricSolve::Lu, NonsymmetricSolve::LuEverySolve, NonsymmetricSolve::Gmres];
+
     /// The name on the command line (`regenerate --nonsymmetric`).
     pub fn name(self) -> &'static str {
         match self {
@@ -70,7 +73,7 @@ impl NonsymmetricSolve {
 
     /// The solver of a [`Self::name`].
     pub fn from_name(name: &str) -> Option<Self> {
-        [NonsymmetricSolve::Lu, NonsymmetricSolve::LuEverySolve, NonsymmetricSolve::Gmres].into_iter().find(|s| s.name() == name)
+        Self::ALL.into_iter().find(|s| s.name() == name)
     }
 }
 

@@ -407,20 +407,19 @@ impl Simulation {
                     self.stats.increments += 1;
                     self.commit(st);
                     self.g_committed = asm.g_node;
+                    // grown from the step, not from `h`: a last increment cut short by t_end
+                    // (the only one with h < dt) reports the step it was cut from
+                    if its <= 5 {
+                        dt = (dt * 1.5).min(step.dt_max);
+                    }
                     reports.push(IncrementReport {
                         increment: inc,
                         time: self.state.time,
                         dt: h,
                         iterations: its,
                         residual: res,
-                        next_dt: f64::NAN,
+                        next_dt: dt,
                     });
-                    // (a last increment cut short by t_end keeps the step it was cut from)
-                    let planned = if its <= 5 { (dt * 1.5).min(step.dt_max) } else { dt };
-                    dt = if its <= 5 { (h * 1.5).min(step.dt_max) } else { h };
-                    if let Some(r) = reports.last_mut() {
-                        r.next_dt = if self.state.time >= t_end - eps { planned } else { dt };
-                    }
                     on_increment(self)?;
                 }
                 Err(f) => {

@@ -556,7 +556,8 @@ fn assert_quadratic_nonsymmetric(model: &Model) {
 #[test]
 fn nonsymmetric_solvers_are_named_once() {
     use fea_offline::NonsymmetricSolve as N;
-    for s in [N::Lu, N::LuEverySolve, N::Gmres] {
+    assert_eq!(N::ALL.len(), 3);
+    for s in N::ALL {
         assert_eq!(N::from_name(s.name()), Some(s));
     }
     assert_eq!(N::default(), N::Lu);

@@ -62,8 +62,8 @@ pub struct RegenerateArgs {
     /// `lu-every-solve` (a factorization at every solve) or `gmres` (preconditioned by the
     /// symmetric part). They agree to 1e-6 per solve; a rolling test's increment path, and where
     /// it may stall, depends on the choice (SOIL.md).
-    #[arg(long, value_parser = ["lu", "lu-every-solve", "gmres"], default_value = "lu")]
-    pub nonsymmetric: String,
+    #[arg(long, value_parser = nonsymmetric_solve, default_value = "lu")]
+    pub nonsymmetric: crate::NonsymmetricSolve,
     /// The tests' own progress lines (stages, Newton iterations) on stderr.
     #[arg(long)]
     pub verbose: bool,
@@ -114,6 +114,11 @@ impl Progress for Bar {
     }
 }
 
+/// `--nonsymmetric`: a solver by its one name ([`crate::NonsymmetricSolve::name`]).
+fn nonsymmetric_solve(s: &str) -> Result<crate::NonsymmetricSolve, String> {
+    crate::NonsymmetricSolve::from_name(s).ok_or_else(|| format!("use {}", crate::NonsymmetricSolve::ALL.map(|n| n.name()).join(", ")))
+}
+
 /// Run `regenerate`.
 pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
     let opts = Options {
@@ -134,7 +139,7 @@ pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
             "file" => None,
             m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),
         },
-        nonsymmetric: crate::NonsymmetricSolve::from_name(&a.nonsymmetric).ok_or_else(|| format!("--nonsymmetric {}: use lu, lu-every-solve or gmres", a.nonsymmetric))?,
+        nonsymmetric: a.nonsymmetric,
     };
     let bar = Bar(ProgressBar::new(0));
     let outcome = regenerate::run(&opts, &bar)?;
