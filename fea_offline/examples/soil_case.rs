@@ -7,6 +7,9 @@
 //! the Full meshes and tolerances instead of Quick. The rig's diagnosis switches
 //! (`soil::rig::RigOptions::from_env`): `SOIL_PF=<contact penalty factor>`, `SOIL_SIDEWALL=0`,
 //! `SOIL_K0=jaky` (at-rest start), `SOIL_ROLL=<travel m>,<increments>`, `SOIL_TORQUES=0,0.1`, `SOIL_FINE_DEPTH=<m>` (the rolling rigs' fine zone depth).
+//! `SOIL_CHECKPOINTS=<dir>`: the rolling tests write their checkpoints there and continue from
+//! the ones a killed run of the same case left (`soil::checkpoint`), `SOIL_NONSYMMETRIC=lu-every-solve`
+//! (or `gmres`) the solver of the non-symmetric tangents.
 
 use fea_offline::soil::{self, SoilModel};
 use fea_offline::tire::*;
@@ -35,6 +38,15 @@ fn main() {
         eprintln!("error: {e}");
         std::process::exit(2)
     });
+    if let Ok(dir) = std::env::var("SOIL_CHECKPOINTS") {
+        o.checkpoints = Some(soil::checkpoint::Checkpoints { write: dir.into(), read: Vec::new(), tag: "soil_case".into() });
+    }
+    if let Ok(name) = std::env::var("SOIL_NONSYMMETRIC") {
+        o.nonsymmetric = fea_offline::NonsymmetricSolve::from_name(&name).unwrap_or_else(|| {
+            eprintln!("error: SOIL_NONSYMMETRIC={name}: one of {}", fea_offline::NonsymmetricSolve::ALL.map(|s| s.name()).join(", "));
+            std::process::exit(2)
+        });
+    }
     let t1 = std::time::Instant::now();
     let r = soil::run_test(test, &tire, &s, model, &o);
     let wall = t1.elapsed().as_secs_f64();

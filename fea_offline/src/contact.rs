@@ -112,7 +112,7 @@ pub struct ContactLaw {
 }
 
 /// State of one slave node (committed and trial tangential traction).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct SlaveState {
     pub traction: [f64; 3],
     pub trial: [f64; 3],

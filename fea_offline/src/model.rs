@@ -298,6 +298,115 @@ impl InitialStress {
     }
 }
 
+/// An amplitude as data ([`Loading`]): a `Function` is code and is not stored.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum AmplitudeData {
+    Constant,
+    Ramp { t0: f64, t1: f64 },
+    Table(Vec<(f64, f64)>),
+    /// The model's own function (kept as it is on [`Model::set_loading`]).
+    Function,
+}
+
+impl AmplitudeData {
+    fn of(a: &Amplitude) -> Self {
+        match a {
+            Amplitude::Constant => AmplitudeData::Constant,
+            Amplitude::Ramp { t0, t1 } => AmplitudeData::Ramp { t0: *t0, t1: *t1 },
+            Amplitude::Table(t) => AmplitudeData::Table(t.clone()),
+            Amplitude::Function(_) => AmplitudeData::Function,
+        }
+    }
+
+    /// Sets `a` to this data; a `Function` must meet a function (the same model's).
+    fn apply(&self, a: &mut Amplitude, what: &str) -> Result<()> {
+        *a = match (self, &*a) {
+            (AmplitudeData::Function, Amplitude::Function(_)) => return Ok(()),
+            (AmplitudeData::Function, _) | (_, Amplitude::Function(_)) => return Err(FeError::InvalidModel(format!("loading: {what}'s amplitude is a function in one model and data in the other"))),
+            (AmplitudeData::Constant, _) => Amplitude::Constant,
+            (AmplitudeData::Ramp { t0, t1 }, _) => Amplitude::Ramp { t0: *t0, t1: *t1 },
+            (AmplitudeData::Table(t), _) => Amplitude::Table(t.clone()),
+        };
+        Ok(())
+    }
+}
+
+/// What a test changes in a built model as it runs, as data: the magnitudes and amplitudes
+/// of the prescribed values, motions and loads and the springs' stiffnesses and dampings
+/// (`Model::loading`). With a [`crate::Checkpoint`] it is a test's whole state, so a rig built
+/// again the same way continues from it (`soil::checkpoint`'s files).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Loading {
+    dirichlet: Vec<(f64, AmplitudeData)>,
+    /// Translation, its amplitude, angle, its amplitude.
+    motions: Vec<([f64; 3], AmplitudeData, f64, AmplitudeData)>,
+    /// The load's magnitudes (force components or pressure) and amplitude.
+    loads: Vec<(Vec<f64>, AmplitudeData)>,
+    springs: Vec<([f64; 3], [f64; 3])>,
+}
+
+impl Model {
+    /// The loading as data (see [`Loading`]).
+    pub fn loading(&self) -> Loading {
+        Loading {
+            dirichlet: self.dirichlet.iter().map(|d| (d.value, AmplitudeData::of(&d.amplitude))).collect(),
+            motions: self.motions.iter().map(|m| (m.translation, AmplitudeData::of(&m.translation_amplitude), m.angle, AmplitudeData::of(&m.angle_amplitude))).collect(),
+            loads: self
+                .loads
+                .iter()
+                .map(|l| match l {
+                    Load::Nodal { force, amplitude, .. } => (force.to_vec(), AmplitudeData::of(amplitude)),
+                    Load::Pressure { pressure, amplitude, .. } => (vec![*pressure], AmplitudeData::of(amplitude)),
+                    Load::Gravity { acceleration, amplitude } => (acceleration.to_vec(), AmplitudeData::of(amplitude)),
+                    Load::RigidBody { force, amplitude, .. } => (force.to_vec(), AmplitudeData::of(amplitude)),
+                })
+                .collect(),
+            springs: self.springs.iter().map(|s| (s.stiffness, s.damping)).collect(),
+        }
+    }
+
+    /// Sets the loading of a model built like the one `l` was taken from (same counts and
+    /// kinds of conditions, loads and springs; an error naming the first that differs otherwise).
+    pub fn set_loading(&mut self, l: &Loading) -> Result<()> {
+        let count = |what: &str, have: usize, want: usize| {
+            if have == want { Ok(()) } else { Err(FeError::InvalidModel(format!("loading: {want} {what} stored, the model has {have}"))) }
+        };
+        count("prescribed values", self.dirichlet.len(), l.dirichlet.len())?;
+        count("prescribed motions", self.motions.len(), l.motions.len())?;
+        count("loads", self.loads.len(), l.loads.len())?;
+        count("springs", self.springs.len(), l.springs.len())?;
+        for (i, (d, (v, a))) in self.dirichlet.iter_mut().zip(&l.dirichlet).enumerate() {
+            d.value = *v;
+            a.apply(&mut d.amplitude, &format!("prescribed value {i}"))?;
+        }
+        for (i, (m, (t, ta, ang, aa))) in self.motions.iter_mut().zip(&l.motions).enumerate() {
+            m.translation = *t;
+            m.angle = *ang;
+            ta.apply(&mut m.translation_amplitude, &format!("motion {i}"))?;
+            aa.apply(&mut m.angle_amplitude, &format!("motion {i}"))?;
+        }
+        for (i, (load, (v, a))) in self.loads.iter_mut().zip(&l.loads).enumerate() {
+            let what = format!("load {i}");
+            let (slot, amp): (&mut [f64], &mut Amplitude) = match load {
+                Load::Nodal { force, amplitude, .. } => (force, amplitude),
+                Load::Pressure { pressure, amplitude, .. } => (std::slice::from_mut(pressure), amplitude),
+                Load::Gravity { acceleration, amplitude } => (acceleration, amplitude),
+                Load::RigidBody { force, amplitude, .. } => (force, amplitude),
+            };
+            if slot.len() != v.len() {
+                return Err(FeError::InvalidModel(format!("loading: {what} has {} components stored, {} in the model", v.len(), slot.len())));
+            }
+            slot.copy_from_slice(v);
+            a.apply(amp, &what)?;
+        }
+        for (s, (k, c)) in self.springs.iter_mut().zip(&l.springs) {
+            s.stiffness = *k;
+            s.damping = *c;
+        }
+        Ok(())
+    }
+}
+
 impl Model {
     pub fn new(mesh: Mesh) -> Self {
         Model {

@@ -144,7 +144,7 @@ impl BlockData {
 }
 
 /// Kinematic state (node-DOF vectors and rigid-body coordinates).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct State {
     pub time: f64,
     /// Displacements, node-major (`ndf` per node).
@@ -254,17 +254,21 @@ pub struct Simulation {
 }
 
 /// A converged state of a `Simulation` with its history (`Simulation::checkpoint`).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Checkpoint {
     state: State,
     contact_state: Vec<Vec<SlaveState>>,
     hist: Vec<Vec<History>>,
     residual: Vec<f64>,
     g_committed: Vec<f64>,
+    /// The equation pairs the contact connectivity had added to the sparsity pattern: a
+    /// simulation built again and restored gets the same pattern, hence the same fill-reducing
+    /// ordering and round-off, so it continues exactly as the one the checkpoint was taken of.
+    extra_pairs: Vec<(usize, usize)>,
 }
 
 /// Work counters.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     pub assemblies: usize,
     pub factorizations: usize,
@@ -1706,11 +1710,51 @@ impl Simulation {
             hist: self.blocks.iter().map(|b| b.hist.clone()).collect(),
             residual: self.residual.clone(),
             g_committed: self.g_committed.clone(),
+            extra_pairs: self.extra_pairs.clone(),
         }
     }
 
-    /// Returns to a `checkpoint` of this simulation (same model structure).
-    pub fn restore(&mut self, c: &Checkpoint) {
+    /// Whether `c` has this simulation's sizes (DOFs, rigid bodies, contact slaves, history
+    /// per element block): a checkpoint read from a file must, before `restore`.
+    pub fn fits(&self, c: &Checkpoint) -> std::result::Result<(), String> {
+        let s = &c.state;
+        let n = self.state.u.len();
+        let sizes = [("displacements", s.u.len(), n), ("velocities", s.v.len(), n), ("accelerations", s.a.len(), n), ("residual", c.residual.len(), self.residual.len()), ("committed forces", c.g_committed.len(), self.g_committed.len()), ("rigid bodies", s.q.len(), self.state.q.len())];
+        for (what, have, want) in sizes {
+            if have != want {
+                return Err(format!("the checkpoint has {have} {what}, the model {want}"));
+            }
+        }
+        if s.qv.len() != s.q.len() || s.qa.len() != s.q.len() {
+            return Err("the checkpoint's rigid-body rates do not match its coordinates".into());
+        }
+        let slaves = |v: &[Vec<SlaveState>]| v.iter().map(Vec::len).collect::<Vec<_>>();
+        if slaves(&c.contact_state) != slaves(&self.contact_state) {
+            return Err(format!("the checkpoint's contact slaves per pair {:?} are not the model's {:?}", slaves(&c.contact_state), slaves(&self.contact_state)));
+        }
+        if let Some(p) = c.extra_pairs.iter().find(|p| p.0 >= self.n_eq || p.1 >= self.n_eq) {
+            return Err(format!("the checkpoint's sparsity pattern couples equation {} and {}, the model has {}", p.0, p.1, self.n_eq));
+        }
+        let points: Vec<usize> = self.blocks.iter().map(|b| b.hist.len()).collect();
+        if c.hist.iter().map(Vec::len).collect::<Vec<_>>() != points {
+            return Err(format!("the checkpoint's integration points per element block {:?} are not the model's {points:?}", c.hist.iter().map(Vec::len).collect::<Vec<_>>()));
+        }
+        Ok(())
+    }
+
+    /// Returns to a `checkpoint` of this simulation (same model structure; [`Simulation::fits`]
+    /// for one read from a file). The sparsity pattern grows by the checkpoint's contact
+    /// couplings it lacks (one restored into a simulation built again) and never shrinks (an
+    /// earlier checkpoint of this one changes nothing). Errors: the pattern's factorization
+    /// cannot be set up.
+    pub fn restore(&mut self, c: &Checkpoint) -> Result<()> {
+        let before = self.extra_pairs.len();
+        self.extra_pairs.extend(c.extra_pairs.iter().filter(|p| self.extra_pairs.binary_search(p).is_err()).copied().collect::<Vec<_>>());
+        if self.extra_pairs.len() != before {
+            self.extra_pairs.sort_unstable();
+            self.extra_pairs.dedup();
+            self.rebuild_pattern()?;
+        }
         self.state = c.state.clone();
         self.trial = c.state.clone();
         self.contact_state.clone_from(&c.contact_state);
@@ -1720,6 +1764,7 @@ impl Simulation {
         }
         self.residual.clone_from(&c.residual);
         self.g_committed.clone_from(&c.g_committed);
+        Ok(())
     }
 
     /// Reaction (sum of residual forces) on component `c` of a node set.

@@ -462,7 +462,7 @@ fn checkpoint_restores_state_and_plastic_history() {
     // unloaded after yielding: a residual (plastic) deformation remains
     let residual = u2.iter().map(|v| v.abs()).fold(0.0, f64::max);
     assert!(residual > 1e-6, "no residual deformation after the unloading");
-    sim.restore(&cp);
+    sim.restore(&cp).unwrap();
     assert_eq!(sim.state.time, 1.0);
     assert_eq!(sim.state.u, u1);
     sim.solve_static(&StaticStep { t_end: 2.0, ..StaticStep::increments(1.0, 4) }, |_| Ok(())).unwrap();
@@ -726,4 +726,80 @@ fn geostatic_soil_carries_its_weight_without_moving() {
         assert!((s[2] - sv).abs() < 1e-9 * rho * g * depth, "element {el}: σ_v {} vs {sv}", s[2]);
         assert!((s[0] - k0 * sv).abs() < 1e-9 * rho * g * depth && (s[1] - k0 * sv).abs() < 1e-9 * rho * g * depth, "element {el}: σ_h {} {} vs {}", s[0], s[1], k0 * sv);
     }
+}
+
+/// A plastic block on a rough rigid floor, pressed and dragged by its top through tables
+/// extended before every step (as the rolling rigs' driven nodes are), `n`³ elements.
+fn dragged_block(mat: SolidMaterial, n: usize) -> Model {
+    let l = linspace(0.0, 0.2, n);
+    let mut mesh = Mesh::hex_grid(&l, &l, &l, "b");
+    mesh.map_nodes(|x| [x[0], x[1], x[2] - 1e-7]);
+    let mut model = Model::new(mesh);
+    model.add_section(Section::solid("b", mat));
+    model.prescribe("zmax", 2, 1.0, Amplitude::Table(vec![(0.0, 0.0)])).unwrap();
+    model.prescribe("zmax", 0, 1.0, Amplitude::Table(vec![(0.0, 0.0)])).unwrap();
+    model.fix("zmax", &[1]).unwrap();
+    let law = ContactLaw { penalty_normal: 1e10, penalty_tangent: 1e8, friction: 0.3 };
+    model.contact_rigid("floor", "zmin", RigidSurface::Plane { point: [0.0; 3], normal: [0.0, 0.0, 1.0], velocity: [0.0; 3] }, law).unwrap();
+    // a bottom corner held along x by a spring that `drag` removes after step 3
+    model.springs.push(Spring { a: 0, b: None, stiffness: [1e6, 0.0, 0.0], damping: [0.0; 3] });
+    model
+}
+
+/// Steps `from + 1 ..= to` of the dragged block: before step k the top's tables get
+/// (k, −1 mm k) down and (k, 0.4 mm k) along x, then one increment to t = k; the corner's
+/// spring is removed after step 3.
+fn drag(sim: &mut Simulation, from: usize, to: usize) {
+    for k in from + 1..=to {
+        let t = k as f64;
+        for (d, v) in [(0, -1e-3 * t), (1, 4e-4 * t)] {
+            if let Amplitude::Table(tab) = &mut sim.model.dirichlet[d].amplitude {
+                tab.push((t, v));
+            }
+        }
+        let step = StaticStep { t_end: t, dt: 1.0, dt_min: 1e-3, dt_max: 1.0, tolerance: 1e-10, ..Default::default() };
+        sim.solve_static(&step, |_| Ok(())).unwrap();
+        if k == 3 {
+            sim.model.springs[0].stiffness = [0.0; 3];
+        }
+    }
+}
+
+/// A run stopped after 3 of 6 steps, stored on disk (the model's loading — its extended
+/// tables — and the checkpoint: state, plastic history, contact states) and continued in a
+/// simulation built again from the original model, ends bit for bit where the run that was
+/// not stopped ends (LU at every solve: nothing else carries over between increments; the
+/// spring the first part removed stays removed through the stored loading). The
+/// block did yield (its top force is under half the elastic block's), so the plastic history
+/// is what the continuation depends on. The stored state does not fit another mesh.
+#[test]
+fn a_run_continued_from_a_checkpoint_file_ends_where_the_uninterrupted_run_ends() {
+    use fea_offline::soil::checkpoint::Checkpoints;
+    let opts = SolverOptions { nonsymmetric: fea_offline::NonsymmetricSolve::LuEverySolve, ..Default::default() };
+    let model = dragged_block(non_associative_sand(), 2);
+    let mut whole = Simulation::new(model.clone(), opts.clone()).unwrap();
+    drag(&mut whole, 0, 6);
+    let mut first = Simulation::new(model.clone(), opts.clone()).unwrap();
+    drag(&mut first, 0, 3);
+    let dir = std::env::temp_dir().join(format!("fea_engine_ckpt_{}", std::process::id()));
+    let dirs = Checkpoints { write: dir.clone(), ..Default::default() };
+    dirs.save("block", "run", &(first.model.loading(), first.checkpoint())).unwrap();
+    drop(first);
+    let (stored, _): ((fea_offline::model::Loading, fea_offline::Checkpoint), _) = dirs.load("block", "run", &mut Vec::new()).unwrap().unwrap();
+    let mut rest = Simulation::new(model.clone(), opts.clone()).unwrap();
+    rest.model.set_loading(&stored.0).unwrap();
+    rest.fits(&stored.1).unwrap();
+    rest.restore(&stored.1).unwrap();
+    drag(&mut rest, 3, 6);
+    let bytes = |s: &Simulation| postcard::to_stdvec(&s.checkpoint()).unwrap();
+    assert!(bytes(&rest) == bytes(&whole), "the continued run differs");
+    let top = model.mesh.node_set("zmax").unwrap().to_vec();
+    let mut elastic = Simulation::new(dragged_block(le(22e6, 0.25), 2), opts.clone()).unwrap();
+    drag(&mut elastic, 0, 6);
+    let (fp, fe) = (whole.reaction(&top, 2), elastic.reaction(&top, 2));
+    assert!(fp.abs() < 0.5 * fe.abs(), "plastic top force {fp} N, elastic {fe} N");
+    let finer = Simulation::new(dragged_block(non_associative_sand(), 3), opts).unwrap();
+    let e = finer.fits(&stored.1).unwrap_err();
+    assert!(e.contains("81 displacements, the model 192"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -43,7 +43,8 @@ pub struct RegenerateArgs {
     pub soil_model: String,
     /// Results directories of earlier runs (same tire file, fidelity, soil material) whose
     /// tests are reused instead of rerun: resume or extend a regeneration (comma-separated:
-    /// the first that has a test gives it).
+    /// the first that has a test gives it). A rolling test on soil that a killed run left
+    /// unfinished continues from that run's checkpoints (`DIR/checkpoints`, same commit).
     #[arg(long, value_delimiter = ',')]
     pub reuse: Vec<PathBuf>,
     /// Soils of the survey: the plate pressure–sinkage test and the motion resistance at the

@@ -256,6 +256,11 @@ impl SoilInput {
     }
 }
 
+/// Subdirectory of a results directory with the rolling tests' checkpoints
+/// (`soil::checkpoint`): a killed run's unfinished rolling tests continue from them when
+/// the run is repeated with `--reuse` of its results directory.
+pub const CHECKPOINTS: &str = "checkpoints";
+
 fn git_commit() -> String {
     let run = |args: &[&str]| std::process::Command::new("git").args(args).output().ok().filter(|o| o.status.success()).map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     match run(&["rev-parse", "HEAD"]) {
@@ -351,6 +356,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     progress.begin(total);
     let done = Mutex::new(0usize);
     let vtk_dir = opts.results.join("vtk");
+    let checkpoint_dir = opts.results.join(CHECKPOINTS);
     let commit = git_commit();
     // results.json is rewritten (atomically) as each test finishes: a run that is killed
     // (a session's end, a machine's reboot) keeps its finished tests for `--reuse`
@@ -360,6 +366,14 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         o.verbose = opts.verbose;
         o.out_dir = Some(vtk_dir.join(format!("{}_{:.0}N", j.surface, j.load)));
         o.nonsymmetric = opts.nonsymmetric;
+        // the rolling tests' checkpoints: this run's, and the reused runs' to continue from
+        // (a file must be of the same commit, tire and soil; the test checks the rest)
+        let soil_digest = soils.iter().find(|s| s.name() == j.surface).map_or("", |s| s.digest.as_str());
+        o.checkpoints = Some(crate::soil::checkpoint::Checkpoints {
+            write: checkpoint_dir.clone(),
+            read: opts.reuse.iter().map(|d| d.join(CHECKPOINTS)).collect(),
+            tag: format!("commit {commit}; tire {tire_digest}; soil {soil_digest}"),
+        });
         let t0 = Instant::now();
         let r = (j.run)(&tire, &o)
             .map(|mut r| {
@@ -385,8 +399,14 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         if let Ok(v) = &r {
             let mut f = finished.lock().unwrap_or_else(|p| p.into_inner());
             f.push(v.clone());
-            if let Err(e) = write_results(opts, &f, &[], &tire_digest, &soils) {
-                progress.message(&format!("warning: the finished tests could not be kept as they finished: {e}"));
+            match write_results(opts, &f, &[], &tire_digest, &soils) {
+                Err(e) => progress.message(&format!("warning: the finished tests could not be kept as they finished: {e}")),
+                // the result is kept: its checkpoints are no longer needed
+                Ok(_) => {
+                    if let Err(e) = crate::soil::checkpoint::remove(&checkpoint_dir, &crate::soil::checkpoint::test_prefix(j.test, &j.surface, j.load)) {
+                        progress.message(&format!("warning: the checkpoints of {} in {} could not be removed: {e}", j.test, checkpoint_dir.display()));
+                    }
+                }
             }
         }
         r

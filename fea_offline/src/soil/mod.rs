@@ -13,6 +13,7 @@
 //!   `fr_soil` ([`traction_soil`]) and `kf_soil`, `km_soil` ([`steering_soil`]);
 //! - [`resistance`]: motion resistance at 1.5 bar, 6 kN (Bekker compaction with the FE soil)
 //!   → `motion_resistance`, `motion_resistance_coefficient` ([`motion_resistance`]);
+//! - [`checkpoint`]: the rolling tests' checkpoints on disk (a killed run continues);
 //! - [`result`]: what a soil test returns.
 //!
 //! Every test: `fn(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) ->
@@ -21,6 +22,7 @@
 
 pub mod bekker;
 pub mod block;
+pub mod checkpoint;
 pub mod file;
 pub mod lateral;
 pub mod plate;

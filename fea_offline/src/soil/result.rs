@@ -4,7 +4,7 @@
 pub use crate::tire::{Curve, MeshStats, VirtualTestResult};
 
 /// Work counters of one or more runs.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunStats {
     pub nodes: usize,
     pub elements: usize,

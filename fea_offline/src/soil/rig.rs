@@ -554,7 +554,7 @@ fn tire_gravity(m: &mut Model, n_tire: usize, amp: Amplitude) -> Result<()> {
 }
 
 /// What the rig measures at a converged state.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Sample {
     pub time: f64,
     /// Force of the ground on the tire (full tire), N.

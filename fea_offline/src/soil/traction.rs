@@ -142,6 +142,9 @@ pub struct Roll {
     /// e.g. Fy ≡ 0 in the straight roll).
     pub fx_change: Option<f64>,
     pub fy_change: Option<f64>,
+    /// Where the roll (and its pressed rig) continued from checkpoint files of an earlier
+    /// run, if it did (`soil::checkpoint`).
+    pub resumed: Vec<String>,
 }
 
 impl Roll {
@@ -411,7 +414,7 @@ fn drive_stage(
             Err(_) if over => {
                 // (retry: the checkpoint exists)
                 if let Some(cp) = &cp {
-                    r.sim.restore(cp);
+                    r.sim.restore(cp)?;
                 }
                 path.truncate(n_path);
                 let tm = r.sim.state.time;
@@ -494,6 +497,112 @@ pub struct Pressed {
     pub stats: RunStats,
     /// The rig's slip angle, rad (the towing direction of every roll on it).
     pub alpha: f64,
+    /// The rig's checkpoint files (`None` without `TestOptions::checkpoints`).
+    saving: Option<Saving>,
+    /// Where the pressed state came from, if from an earlier run's checkpoint.
+    resumed: Option<String>,
+}
+
+/// A pressed rig's checkpoint files: the key its stages' names start with and the
+/// fingerprint every file of it carries (`soil::checkpoint`).
+#[derive(Clone)]
+struct Saving {
+    dirs: super::checkpoint::Checkpoints,
+    key: String,
+    fingerprint: String,
+}
+
+/// The pressed rig as stored (`Pressed` less the rig, which is built again).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct PressedFile {
+    w0: f64,
+    stats: RunStats,
+    top_settled: Vec<f64>,
+    far_level: f64,
+    loading: crate::model::Loading,
+    state: crate::Checkpoint,
+}
+
+/// A roll as stored after a converged increment of its plan (or where it stopped).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct RollFile {
+    /// Increments of the plan done.
+    k: usize,
+    stopped: Option<String>,
+    rec: RollRecord,
+    stats: crate::simulation::Stats,
+    wall_time_s: f64,
+    loading: crate::model::Loading,
+    state: crate::Checkpoint,
+}
+
+impl Pressed {
+    fn roll_key(&self, torque: f64) -> Option<String> {
+        self.saving.as_ref().map(|s| format!("{}_roll_torque{torque:.0}Nm", s.key))
+    }
+
+    fn branch_key(&self) -> Option<String> {
+        self.saving.as_ref().map(|s| format!("{}_branch", s.key))
+    }
+
+    /// The roll stored as stage `key` by this run, put into the rig (state, loading, work so
+    /// far): its file, or `None` if there is none.
+    fn resume_roll(&mut self, key: &str, opts: &TestOptions, test: &str) -> Result<Option<RollFile>> {
+        let Some(s) = &self.saving else { return Ok(None) };
+        let mut skipped = Vec::new();
+        let found = s.dirs.load::<RollFile>(key, &s.fingerprint, &mut skipped)?;
+        for why in skipped {
+            progress(opts, test, &format!("checkpoint not used: {why}"));
+        }
+        let Some((f, path)) = found else { return Ok(None) };
+        let sim = &mut self.rig.sim;
+        sim.model = self.model.clone();
+        sim.model.set_loading(&f.loading).map_err(|e| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display()))))?;
+        sim.fits(&f.state).map_err(|e| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display()))))?;
+        sim.restore(&f.state).map_err(|e| stage_error(test, "resuming", e))?;
+        sim.stats = f.stats.clone();
+        progress(opts, test, &format!("continuing from {} (increment {} of the plan, {:.3} m)", path.display(), f.k, f.rec.hist.last().map_or(0.0, |h| h[0])));
+        Ok(Some(f))
+    }
+}
+
+/// Writes a roll's state (after `k` increments of the plan) as stage `key` of `saving`.
+fn save_roll(saving: &Option<Saving>, sim: &crate::Simulation, key: &str, k: usize, stopped: Option<&str>, rec: &RollRecord, t0: std::time::Instant) -> Result<()> {
+    let Some(s) = saving else { return Ok(()) };
+    let file = RollFile {
+        k,
+        stopped: stopped.map(str::to_string),
+        rec: rec.clone(),
+        stats: sim.stats.clone(),
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        loading: sim.model.loading(),
+        state: sim.checkpoint(),
+    };
+    s.dirs.save(key, &s.fingerprint, &file).map(|_| ())
+}
+
+/// The checkpoint identity of a rolling rig (`Saving`): stages are named
+/// `<test>_<soil>_<load>N_<half|full>_alpha<α>deg_…`; the fingerprint holds the run's tag
+/// (commit, tire and soil digests), everything in `opts` that changes the rig or its
+/// solution, and the rig's size.
+fn saving(opts: &TestOptions, soil: &Soil, model: SoilModel, case: &RollCase, test: &str, r: &SoilRig) -> Option<Saving> {
+    let dirs = opts.checkpoints.clone()?;
+    let id = test.split(',').next().unwrap_or(test).trim();
+    let key = format!("{id}_{}_{:.0}N_{}_alpha{:+.3}deg", soil.name, opts.load, if case.half { "half" } else { "full" }, case.alpha.to_degrees());
+    let fingerprint = format!(
+        "{}; {key}; load {} N; {} fidelity; {}; rig {:?}; non-symmetric solve {}; dt {:?}; {} equations, {} nodes, {} elements",
+        dirs.tag,
+        opts.load,
+        opts.fidelity.name(),
+        model.name(),
+        opts.soil_rig,
+        opts.nonsymmetric.name(),
+        opts.dt,
+        r.sim.n_equations(),
+        r.sim.model.mesh.n_nodes(),
+        r.sim.model.mesh.n_elements()
+    );
+    Some(Saving { dirs, key, fingerprint })
 }
 
 /// Depth of the rolling rigs' fine zone at `load`: `block_spec`'s `depth_fine` up to
@@ -550,6 +659,29 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
         ..RigSpec::new(block, freedom, opts)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
+    let saving = saving(opts, soil, model, case, test, &r);
+    if let Some(s) = &saving {
+        let key = format!("{}_pressed", s.key);
+        let mut skipped = Vec::new();
+        let found = s.dirs.load::<PressedFile>(&key, &s.fingerprint, &mut skipped)?;
+        for why in skipped {
+            progress(opts, test, &format!("checkpoint not used: {why}"));
+        }
+        if let Some((f, path)) = found {
+            let at = |e: FeError| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display())));
+            r.sim.model.set_loading(&f.loading).map_err(at)?;
+            r.sim.fits(&f.state).map_err(|e| at(FeError::InvalidModel(e)))?;
+            if f.top_settled.len() != r.info.top_nodes.len() {
+                return Err(at(FeError::InvalidModel(format!("{} settled surface nodes stored, the rig has {}", f.top_settled.len(), r.info.top_nodes.len()))));
+            }
+            r.sim.restore(&f.state).map_err(|e| stage_error(test, "resuming", e))?;
+            r.info.top_settled = f.top_settled;
+            r.info.far_level = f.far_level;
+            let resumed = format!("the pressed state from {} (pressed in {:.0} s)", path.display(), f.stats.wall_time_s);
+            progress(opts, test, &format!("pressed: {resumed}"));
+            return Ok(Pressed { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), rig: r, w0: f.w0, stats: f.stats, alpha: case.alpha, saving, resumed: Some(resumed) });
+        }
+    }
     settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;
     let w0 = r.sample().force[2];
     let dz = super::sinkage::travel_step(opts.fidelity);
@@ -561,7 +693,11 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     }
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     r.sim.stats = Default::default();
-    Ok(Pressed { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), rig: r, w0, stats, alpha: case.alpha })
+    if let Some(s) = &saving {
+        let file = PressedFile { w0, stats: stats.clone(), top_settled: r.info.top_settled.clone(), far_level: r.info.far_level, loading: r.sim.model.loading(), state: r.sim.checkpoint() };
+        s.dirs.save(&format!("{}_pressed", s.key), &s.fingerprint, &file)?;
+    }
+    Ok(Pressed { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), rig: r, w0, stats, alpha: case.alpha, saving, resumed: None })
 }
 
 /// Builds the rolling rig, presses it to the load and rolls it (see the module documentation).
@@ -597,7 +733,7 @@ pub fn branch_increment(n_inc: usize) -> usize {
 }
 
 /// What a roll has recorded so far.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 struct RollRecord {
     /// (travel m, Fx, Fy, Fz, Mz, θ) per converged increment.
     hist: Vec<[f64; 6]>,
@@ -642,7 +778,7 @@ fn set_torque(r: &mut SoilRig, torque: f64, t_on: f64, n_inc: usize) {
 fn start_roll(p: &mut Pressed, opts: &TestOptions, torque: f64) -> Result<RollRecord> {
     let (travel, n_inc) = roll_plan(opts);
     p.rig.sim.model = p.model.clone();
-    p.rig.sim.restore(&p.checkpoint);
+    p.rig.sim.restore(&p.checkpoint)?;
     p.rig.sim.stats = Default::default();
     let r = &mut p.rig;
     let steer = r.sim.model.dirichlet.get(drv_index(r, 1)?).is_some_and(|d| d.value != 0.0);
@@ -711,10 +847,16 @@ fn record_increment(s: &crate::Simulation, info: &rig::RigInfo, rec: &mut RollRe
 /// `rec`, and keeps the point after increment `keep_at` (when it is reached). A solver
 /// failure after `PARTIAL_FRACTION` of the plan ends the roll (at its last converged
 /// state; the reason returned) instead of failing the test.
-fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: usize, keep_at: Option<usize>, test: &str) -> Result<(Option<RollPoint>, Option<String>)> {
+///
+/// With checkpoints (`Pressed::saving`) the roll's state is written as stage `key` after every
+/// converged increment and where it stopped, and the kept point as the branch stage; `t0` is
+/// the roll's start (less the wall time of an earlier run's part of it).
+#[allow(clippy::too_many_arguments)]
+fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: usize, keep_at: Option<usize>, key: Option<&str>, t0: std::time::Instant, test: &str) -> Result<(Option<RollPoint>, Option<String>)> {
     let (travel, n_inc) = roll_plan(opts);
     let tol = tolerance(opts.fidelity);
     let (w0, dir) = (p.w0, (p.alpha.cos(), p.alpha.sin()));
+    let (saving, branch_key) = (p.saving.clone(), p.branch_key());
     let r = &mut p.rig;
     let info = r.info.clone();
     let t_end = rec.t_start + 1.0;
@@ -741,10 +883,19 @@ fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: us
             }
             let why = format!("stopped at {reached:.3} m of the {travel} m plan (increment {k} of {n_inc}: {e})");
             progress(opts, test, &why);
+            if let Some(key) = key {
+                save_roll(&saving, &r.sim, key, k, Some(&why), rec, t0)?;
+            }
             return Ok((kept, Some(why)));
         }
         if Some(k) == keep_at {
             kept = Some(RollPoint { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), k, rec: rec.clone() });
+            if let Some(bk) = &branch_key {
+                save_roll(&saving, &r.sim, bk, k, None, rec, t0)?;
+            }
+        }
+        if let Some(key) = key {
+            save_roll(&saving, &r.sim, key, k, None, rec, t0)?;
         }
     }
     Ok((kept, None))
@@ -795,41 +946,89 @@ fn finish(p: &mut Pressed, opts: &TestOptions, rec: RollRecord, torque: f64, sto
         history: hist,
         stats,
         vtk,
+        resumed: Vec::new(),
     })
+}
+
+/// The roll of stage `key` continued from this run's checkpoint file (record, increments
+/// done, where it stopped, start time less the earlier wall time, where it came from), or
+/// `None` to start it.
+type Resumed = (RollRecord, usize, Option<String>, std::time::Instant, String);
+
+fn resume(p: &mut Pressed, key: Option<&str>, opts: &TestOptions, test: &str) -> Result<Option<Resumed>> {
+    let Some(key) = key else { return Ok(None) };
+    Ok(p.resume_roll(key, opts, test)?.map(|f| {
+        let t0 = std::time::Instant::now().checked_sub(std::time::Duration::from_secs_f64(f.wall_time_s)).unwrap_or_else(std::time::Instant::now);
+        let at = f.rec.hist.last().map_or(0.0, |h| h[0]);
+        (f.rec, f.k, f.stopped, t0, format!("continued at {at:.3} m (increment {}) from an earlier run's checkpoint", f.k))
+    }))
 }
 
 /// One roll of a pressed rig from its pressed state (the checkpoint; any earlier roll is
 /// undone) at the driving torque `torque` (full tire, N m); `Roll::stats` counts the roll only.
+/// With checkpoints a roll of this run that was cut short continues from its file.
 pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> Result<Roll> {
-    let t0 = std::time::Instant::now();
-    let mut rec = start_roll(p, opts, torque)?;
-    let (_, stopped) = advance(p, opts, &mut rec, 0, None, test)?;
-    finish(p, opts, rec, torque, stopped, t0, test)
+    Ok(roll_with(p, None, opts, torque, None, test)?.0)
 }
 
 /// As [`roll_on`], keeping the point after increment `branch_at` of the plan for
-/// [`roll_from`] (`None` if the roll stopped before it).
+/// [`roll_from`] (`None` if the roll stopped before it). A roll continued from a checkpoint
+/// past that point takes the point from its branch file.
 pub fn roll_branching(p: &mut Pressed, opts: &TestOptions, torque: f64, branch_at: usize, test: &str) -> Result<(Roll, Option<RollPoint>)> {
-    let t0 = std::time::Instant::now();
-    let mut rec = start_roll(p, opts, torque)?;
-    let (point, stopped) = advance(p, opts, &mut rec, 0, Some(branch_at), test)?;
-    Ok((finish(p, opts, rec, torque, stopped, t0, test)?, point))
+    roll_with(p, None, opts, torque, Some(branch_at), test)
 }
 
 /// The rest of the plan from `point` (a roll of the same rig, `roll_branching`) at the
 /// driving torque `torque` (full tire, N m), applied at the point; the roll's record starts
-/// with the first roll's up to the point. `Roll::stats` counts the continuation only.
+/// with the first roll's up to the point. `Roll::stats` counts the continuation only. With
+/// checkpoints a continuation of this run that was cut short continues from its file.
 pub fn roll_from(p: &mut Pressed, point: &RollPoint, opts: &TestOptions, torque: f64, test: &str) -> Result<Roll> {
-    let t0 = std::time::Instant::now();
+    Ok(roll_with(p, Some(point), opts, torque, None, test)?.0)
+}
+
+/// A roll from the pressed state (`from` `None`) or from a point of an earlier roll, keeping
+/// the point after increment `branch_at`: continued from this run's checkpoint file of the
+/// roll if there is one, else started.
+fn roll_with(p: &mut Pressed, from: Option<&RollPoint>, opts: &TestOptions, torque: f64, branch_at: Option<usize>, test: &str) -> Result<(Roll, Option<RollPoint>)> {
     let (_, n_inc) = roll_plan(opts);
-    p.rig.sim.model = point.model.clone();
-    p.rig.sim.restore(&point.checkpoint);
-    p.rig.sim.stats = Default::default();
-    let t_on = p.rig.sim.state.time;
-    set_torque(&mut p.rig, torque, t_on, n_inc);
-    let mut rec = point.rec.clone();
-    let (_, stopped) = advance(p, opts, &mut rec, point.k, None, test)?;
-    finish(p, opts, rec, torque, stopped, t0, test)
+    let key = p.roll_key(torque);
+    let (mut rec, k_from, stopped, t0, continued) = match resume(p, key.as_deref(), opts, test)? {
+        Some((rec, k, s, t0, note)) => (rec, k, s, t0, Some(note)),
+        None => {
+            let rec = match from {
+                None => start_roll(p, opts, torque)?,
+                Some(point) => {
+                    p.rig.sim.model = point.model.clone();
+                    p.rig.sim.restore(&point.checkpoint)?;
+                    p.rig.sim.stats = Default::default();
+                    let t_on = p.rig.sim.state.time;
+                    set_torque(&mut p.rig, torque, t_on, n_inc);
+                    point.rec.clone()
+                }
+            };
+            (rec, from.map_or(0, |pt| pt.k), None, std::time::Instant::now(), None)
+        }
+    };
+    // a roll continued past its branch point: the point from its branch file
+    let mut point = None;
+    if let (Some(b), Some(bk), Some(s)) = (branch_at.filter(|&b| k_from >= b), p.branch_key(), p.saving.as_ref()) {
+        let (f, path) = s.dirs.load::<RollFile>(&bk, &s.fingerprint, &mut Vec::new())?.ok_or_else(|| FeError::InvalidModel(format!("{test} (resuming): the roll's checkpoint is past its branch point (increment {b}) but there is no branch file of this run in {}", s.dirs.write.display())))?;
+        let mut model = p.model.clone();
+        model.set_loading(&f.loading).and_then(|_| p.rig.sim.fits(&f.state).map_err(FeError::InvalidModel)).map_err(|e| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display()))))?;
+        point = Some(RollPoint { checkpoint: f.state, model, k: f.k, rec: f.rec });
+    }
+    let stopped = match stopped {
+        Some(s) => Some(s),
+        None => {
+            let (kept, s) = advance(p, opts, &mut rec, k_from, branch_at.filter(|&b| k_from < b), key.as_deref(), t0, test)?;
+            point = point.or(kept);
+            s
+        }
+    };
+    let notes: Vec<String> = p.resumed.iter().cloned().chain(continued).collect();
+    let mut roll = finish(p, opts, rec, torque, stopped, t0, test)?;
+    roll.resumed = notes;
+    Ok((roll, point))
 }
 
 /// Diagnosis: the contact forces on the tire by the angle of the node ahead of the bottom
@@ -977,6 +1176,8 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     res.info.push(("sinkage_rolling_m".into(), free.sinkage));
     res.info.push(("speed_m_per_s".into(), speed));
     for (i, (r, k)) in rolls.iter().zip(&kappa).enumerate() {
+        // (the pressed state is shared: its note once, with the first case)
+        res.notes.extend(r.resumed.iter().skip(if i > 0 && pressed.resumed.is_some() { 1 } else { 0 }).map(|n| format!("case {i}: {n}")));
         if let Some(c) = r.fx_change {
             res.info.push((format!("case{i}_fx_change_over_window"), c));
         }
@@ -1144,6 +1345,7 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     res.values.push(("kf_soil".into(), kf));
     res.values.push(("km_soil".into(), km));
     for (deg, r) in &rows {
+        res.notes.extend(r.resumed.iter().map(|n| format!("α {deg}°: {n}")));
         res.notes.extend(r.unsteady_note(&format!("α {deg}°"), true));
         if let Some(why) = &r.stopped {
             res.notes.push(format!("α {deg}°: {why}; its steady values are over {:.3}…{:.3} m", r.window.0, r.window.1));

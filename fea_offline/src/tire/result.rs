@@ -131,11 +131,14 @@ pub struct TestOptions {
     /// agree to 1e-6 per solve, but a plastic roll's increment path (where it cuts back) and
     /// hence where it may stall depend on the solver (SOIL.md, "Where a roll's iterations go").
     pub nonsymmetric: crate::NonsymmetricSolve,
+    /// Where the rolling tests on soil keep checkpoints of their pressed rigs and rolls, and
+    /// the earlier runs' checkpoints they continue from (`soil::checkpoint`; none if `None`).
+    pub checkpoints: Option<crate::soil::checkpoint::Checkpoints>,
 }
 
 impl Default for TestOptions {
     fn default() -> Self {
-        TestOptions { load: RATED_LOAD, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default(), nonsymmetric: Default::default() }
+        TestOptions { load: RATED_LOAD, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default(), nonsymmetric: Default::default(), checkpoints: None }
     }
 }
 
