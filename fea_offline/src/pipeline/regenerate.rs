@@ -358,8 +358,11 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let vtk_dir = opts.results.join("vtk");
     let checkpoint_dir = opts.results.join(CHECKPOINTS);
     let commit = git_commit();
-    // results.json is rewritten (atomically) as each test finishes: a run that is killed
-    // (a session's end, a machine's reboot) keeps its finished tests for `--reuse`
+    // results.json is written (atomically) before the first test, with the reused tests, and
+    // rewritten as each test finishes: a run that is killed (a session's end, a machine's
+    // reboot) keeps its finished tests for `--reuse`, and its directory is one `--reuse` takes
+    // (with the rolling tests' checkpoints) even if no test had finished
+    write_results(opts, &kept_results, &[], &tire_digest, &soils)?;
     let finished = Mutex::new(kept_results.clone());
     let run_job = |j: &Job| -> Result<VirtualTestResult, String> {
         let mut o = TestOptions::new(j.load, opts.fidelity);
