@@ -142,8 +142,8 @@ pub struct Roll {
     /// e.g. Fy ≡ 0 in the straight roll).
     pub fx_change: Option<f64>,
     pub fy_change: Option<f64>,
-    /// Where the roll (and its pressed rig) continued from checkpoint files of an earlier
-    /// run, if it did (`soil::checkpoint`).
+    /// Where the roll continued from checkpoint files of an earlier run, if it did
+    /// (`soil::checkpoint`; [`roll_case`] adds its pressed rig's).
     pub resumed: Vec<String>,
 }
 
@@ -707,6 +707,7 @@ pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let mut stats = p.stats.clone();
     stats.add(&roll.stats);
     roll.stats = stats;
+    roll.resumed.splice(0..0, p.resumed);
     Ok(roll)
 }
 
@@ -1025,9 +1026,8 @@ fn roll_with(p: &mut Pressed, from: Option<&RollPoint>, opts: &TestOptions, torq
             s
         }
     };
-    let notes: Vec<String> = p.resumed.iter().cloned().chain(continued).collect();
     let mut roll = finish(p, opts, rec, torque, stopped, t0, test)?;
-    roll.resumed = notes;
+    roll.resumed.extend(continued);
     Ok((roll, point))
 }
 
@@ -1175,9 +1175,9 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     res.info.push(("fz_free_rolling_N".into(), free.fz));
     res.info.push(("sinkage_rolling_m".into(), free.sinkage));
     res.info.push(("speed_m_per_s".into(), speed));
+    res.notes.extend(pressed.resumed.clone());
     for (i, (r, k)) in rolls.iter().zip(&kappa).enumerate() {
-        // (the pressed state is shared: its note once, with the first case)
-        res.notes.extend(r.resumed.iter().skip(if i > 0 && pressed.resumed.is_some() { 1 } else { 0 }).map(|n| format!("case {i}: {n}")));
+        res.notes.extend(r.resumed.iter().map(|n| format!("case {i}: {n}")));
         if let Some(c) = r.fx_change {
             res.info.push((format!("case{i}_fx_change_over_window"), c));
         }
