@@ -1,13 +1,15 @@
 //! Benchmarks: the cost of one Newton iteration (assembly of residual and tangent, sparse
 //! factorization, solve) on tire-like hex shells (~23k and ~61k DOFs, Mooney–Rivlin F-bar,
-//! follower inflation pressure) and on a soil box (J2, AMD vs nested dissection).
+//! follower inflation pressure) and on a soil box (J2, AMD vs nested dissection, and the
+//! sparse LU that the soils' non-symmetric tangents take against the Cholesky factor of the
+//! same matrix).
 
 use crate::error::Result;
 use crate::material::{J2Plastic, MooneyRivlin, SolidMaterial, StrainMeasure};
 use crate::mesh::{Block, Dim, ElementKind, Mesh, linspace};
 use crate::model::{Amplitude, Model, Section};
 use crate::simulation::{Coeffs, Simulation, SolverOptions};
-use crate::sparse::Ordering;
+use crate::sparse::{GeneralLu, Ordering, SplitMatrix};
 use std::time::Instant;
 
 /// A toroidal hex shell like a tire carcass: `nc` elements around, `ns` across the section,
@@ -111,6 +113,7 @@ pub struct IterationTiming {
     pub factor_s: f64,
     pub solve_s: f64,
     pub symbolic_s: f64,
+    /// Entries of the Cholesky factor `L` (0 for the LU: faer does not report its fill).
     pub factor_entries: usize,
     pub matrix_mb: f64,
 }
@@ -121,11 +124,23 @@ impl IterationTiming {
     }
 }
 
+/// How a benchmark factorizes the tangent.
+#[derive(Clone, Debug)]
+pub enum Factorization {
+    /// The Cholesky (`LLᵀ`) factor with this fill-reducing ordering (symmetric tangents).
+    Cholesky(Ordering),
+    /// The sparse LU of the non-symmetric tangents ([`GeneralLu`]: COLAMD, partial pivoting),
+    /// here of the same symmetric matrix, so that the two compare on one matrix.
+    Lu,
+}
+
 /// A model prepared for repeated Newton iterations (symbolic factorization done).
 pub struct NewtonBench {
     sim: Simulation,
     st: crate::simulation::State,
     pub symbolic_s: f64,
+    /// With [`Factorization::Lu`]: the LU and the (zero) non-symmetric part it adds.
+    lu: Option<(GeneralLu, SplitMatrix)>,
 }
 
 impl NewtonBench {
@@ -145,7 +160,24 @@ impl NewtonBench {
             sim,
             st,
             symbolic_s,
+            lu: None,
         })
+    }
+
+    /// As [`Self::new`], factorizing by `f`; with [`Factorization::Lu`] `symbolic_s` is the
+    /// LU's symbolic phase.
+    pub fn with(model: Model, f: Factorization) -> Result<Self> {
+        match f {
+            Factorization::Cholesky(ordering) => Self::new(model, ordering),
+            Factorization::Lu => {
+                let mut nb = Self::new(model, Ordering::Amd)?;
+                let t = Instant::now();
+                let lu = GeneralLu::new(&nb.sim.pattern)?;
+                nb.symbolic_s = t.elapsed().as_secs_f64();
+                nb.lu = Some((lu, SplitMatrix::zeros(nb.sim.pattern.clone())));
+                Ok(nb)
+            }
+        }
     }
 
     /// One Newton iteration: assembly (residual + tangent), numeric factorization, solve, update.
@@ -156,7 +188,9 @@ impl NewtonBench {
         let ta = t.elapsed().as_secs_f64();
         let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
         let t = Instant::now();
-        {
+        if let Some((lu, d)) = &mut self.lu {
+            lu.factor(&sim.kmat, d)?;
+        } else {
             let sym = sim.symbolic.as_ref().unwrap();
             sim.numeric
                 .as_mut()
@@ -165,7 +199,9 @@ impl NewtonBench {
         }
         let tf = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        {
+        if let Some((lu, _)) = &mut self.lu {
+            lu.solve_in_place(&mut du);
+        } else {
             let sym = sim.symbolic.as_ref().unwrap();
             sim.numeric.as_mut().unwrap().solve_in_place(sym, &mut du);
         }
@@ -179,7 +215,7 @@ impl NewtonBench {
             factor_s: tf,
             solve_s: ts,
             symbolic_s: self.symbolic_s,
-            factor_entries: sim.symbolic.as_ref().unwrap().factor_nnz(),
+            factor_entries: if self.lu.is_some() { 0 } else { sim.symbolic.as_ref().unwrap().factor_nnz() },
             matrix_mb: sim.matrix_bytes() as f64 / 1e6,
         })
     }
@@ -192,7 +228,12 @@ pub fn time_newton_iteration(
     ordering: Ordering,
     iters: usize,
 ) -> Result<IterationTiming> {
-    let mut nb = NewtonBench::new(model, ordering)?;
+    time_newton_iteration_with(model, Factorization::Cholesky(ordering), iters)
+}
+
+/// As [`time_newton_iteration`], factorizing by `f`.
+pub fn time_newton_iteration_with(model: Model, f: Factorization, iters: usize) -> Result<IterationTiming> {
+    let mut nb = NewtonBench::with(model, f)?;
     let mut best: Option<IterationTiming> = None;
     for _ in 0..iters.max(1) {
         let it = nb.iterate()?;
@@ -216,30 +257,48 @@ pub fn peak_memory_mb() -> Option<f64> {
 }
 
 /// Named benchmark cases.
-pub fn case_model(name: &str) -> Option<(Model, Ordering)> {
-    match name {
-        "tire20k" => tire_shell_model(100, 20, 3)
-            .ok()
-            .map(|m| (m, Ordering::Amd)),
-        "tire60k" => tire_shell_model(150, 28, 4)
-            .ok()
-            .map(|m| (m, Ordering::Amd)),
-        "soil55k-amd" => soil_box_model(60, 24, 12).ok().map(|m| (m, Ordering::Amd)),
-        "soil55k-nd" => soil_box_model(60, 24, 12)
-            .ok()
-            .map(|m| (m, Ordering::NestedDissection)),
-        "tire20k-nd" => tire_shell_model(100, 20, 3)
-            .ok()
-            .map(|m| (m, Ordering::NestedDissection)),
-        _ => None,
-    }
+pub fn case_model(name: &str) -> Option<(Model, Factorization)> {
+    use Factorization::{Cholesky, Lu};
+    let (model, f) = match name {
+        "tire20k" => (tire_shell_model(100, 20, 3), Cholesky(Ordering::Amd)),
+        "tire60k" => (tire_shell_model(150, 28, 4), Cholesky(Ordering::Amd)),
+        "soil55k-amd" => (soil_box_model(60, 24, 12), Cholesky(Ordering::Amd)),
+        "soil55k-nd" => (soil_box_model(60, 24, 12), Cholesky(Ordering::NestedDissection)),
+        "soil55k-lu" => (soil_box_model(60, 24, 12), Lu),
+        "tire20k-nd" => (tire_shell_model(100, 20, 3), Cholesky(Ordering::NestedDissection)),
+        _ => return None,
+    };
+    model.ok().map(|m| (m, f))
 }
 
 /// All benchmark case names.
-pub const CASES: [&str; 5] = [
+pub const CASES: [&str; 6] = [
     "tire20k",
     "tire20k-nd",
     "tire60k",
     "soil55k-amd",
     "soil55k-nd",
+    "soil55k-lu",
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The LU and the Cholesky factor solve the same (symmetric) tangent: one Newton step of
+    /// the soil box agrees to round-off (relative 1e-9: both are backward stable, and the
+    /// box's condition number is ≲ 1e5).
+    #[test]
+    fn the_lu_and_the_cholesky_benchmarks_take_the_same_newton_step() {
+        let mut chol = NewtonBench::with(soil_box_model(6, 4, 3).unwrap(), Factorization::Cholesky(Ordering::Amd)).unwrap();
+        let mut lu = NewtonBench::with(soil_box_model(6, 4, 3).unwrap(), Factorization::Lu).unwrap();
+        let (a, b) = (chol.iterate().unwrap(), lu.iterate().unwrap());
+        assert_eq!(a.equations, b.equations);
+        assert!(a.factor_entries > 0 && b.factor_entries == 0);
+        let (ua, ub) = (&chol.st.u, &lu.st.u);
+        let scale = ua.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 0.0, "the pressure patch moves the box");
+        let diff = ua.iter().zip(ub).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(diff <= 1e-9 * scale, "LU and Cholesky steps differ by {diff:e} (scale {scale:e})");
+    }
+}

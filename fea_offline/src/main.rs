@@ -26,10 +26,11 @@ enum Cmd {
         only: Option<String>,
     },
     /// Times one Newton iteration (assembly + factorization + solve) at ~23k and ~61k DOFs
-    /// and on a soil box (AMD vs nested dissection); each case runs in its own process so
+    /// and on a soil box (AMD vs nested dissection, and the sparse LU of the soils' non-symmetric
+    /// tangents on the same matrix); each case runs in its own process so
     /// the peak memory is per case.
     Bench {
-        /// Run a single case in this process (tire20k, tire20k-nd, tire60k, soil55k-amd, soil55k-nd).
+        /// Run a single case in this process (tire20k, tire20k-nd, tire60k, soil55k-amd, soil55k-nd, soil55k-lu).
         #[arg(long)]
         case: Option<String>,
         /// Newton iterations per case (the fastest is reported).
@@ -130,13 +131,13 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             case: Some(name),
             iterations,
         } => {
-            let (model, ord) = bench::case_model(&name).ok_or_else(|| {
+            let (model, factorization) = bench::case_model(&name).ok_or_else(|| {
                 format!(
                     "unknown bench case `{name}` (known: {})",
                     bench::CASES.join(", ")
                 )
             })?;
-            let t = bench::time_newton_iteration(model, ord, iterations)?;
+            let t = bench::time_newton_iteration_with(model, factorization, iterations)?;
             let mem = bench::peak_memory_mb().unwrap_or(f64::NAN);
             println!(
                 "{:<12} {:>8} {:>7} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>10.1} {:>9.0}",

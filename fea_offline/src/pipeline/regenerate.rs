@@ -261,7 +261,8 @@ impl SoilInput {
 /// the run is repeated with `--reuse` of its results directory.
 pub const CHECKPOINTS: &str = "checkpoints";
 
-fn git_commit() -> String {
+/// The checkout's commit (`… (with uncommitted changes)` if tracked files differ from it).
+pub(crate) fn git_commit() -> String {
     let run = |args: &[&str]| std::process::Command::new("git").args(args).output().ok().filter(|o| o.status.success()).map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     match run(&["rev-parse", "HEAD"]) {
         Some(c) => {
@@ -375,7 +376,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         o.checkpoints = Some(crate::soil::checkpoint::Checkpoints {
             write: checkpoint_dir.clone(),
             read: opts.reuse.iter().map(|d| d.join(CHECKPOINTS)).collect(),
-            tag: format!("commit {commit}; tire {tire_digest}; soil {soil_digest}"),
+            tag: crate::soil::checkpoint::Checkpoints::run_tag(&commit, &tire_digest, tire.pressure, soil_digest),
         });
         let t0 = Instant::now();
         let r = (j.run)(&tire, &o)

@@ -61,6 +61,13 @@ pub fn test_prefix(test: &str, surface: &str, load: f64) -> String {
 }
 
 impl Checkpoints {
+    /// The tag of a run (`Checkpoints::tag`): the code's commit, the tire file's digest, the
+    /// inflation pressure (Pa) and the soil file's digest, one text for `regenerate` and
+    /// `fea_offline test --checkpoints`.
+    pub fn run_tag(commit: &str, tire_digest: &str, pressure: f64, soil_digest: &str) -> String {
+        format!("commit {commit}; tire {tire_digest}; pressure {pressure} Pa; soil {soil_digest}")
+    }
+
     /// Writes `payload` for stage `key` with `fingerprint` (temporary file, then rename).
     pub fn save<T: Serialize>(&self, key: &str, fingerprint: &str, payload: &T) -> Result<PathBuf> {
         let io = |p: &Path, e: std::io::Error| FeError::InvalidModel(format!("checkpoint {}: {e}", p.display()));

@@ -1213,7 +1213,9 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         branch.as_ref().map_or(f64::NAN, |p| p.travel())
     ));
     res.notes.push(format!("quasi-static at the traction test's {speed:.2} m/s (the speed does not enter); soil {} ({}); {}", soil.name, model.name(), stats.summary()));
-    res.wall_time_s = t0.elapsed().as_secs_f64();
+    // the press and the rolls one after another; a test continued from checkpoints counts
+    // the earlier runs' parts (the stages' wall times carry them)
+    res.wall_time_s = t0.elapsed().as_secs_f64().max(stats.wall_time_s);
     Ok(res)
 }
 
@@ -1376,7 +1378,10 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         model.name(),
         stats.summary()
     ));
-    res.wall_time_s = t0.elapsed().as_secs_f64();
+    // the rolls at once, each its press then its roll; a test continued from checkpoints
+    // counts the earlier runs' parts (each roll's wall time carries its press's and its own)
+    let slowest = rows.iter().map(|(_, r)| r.stats.wall_time_s).fold(0.0, f64::max);
+    res.wall_time_s = t0.elapsed().as_secs_f64().max(slowest);
     Ok(res)
 }
 

@@ -79,6 +79,12 @@ pub enum TireCmd {
         /// Progress lines on stderr.
         #[arg(long)]
         verbose: bool,
+        /// Directory for the rolling tests on soil to keep their checkpoints in (the pressed
+        /// rig, each roll after every converged increment): the same command run again
+        /// continues a killed test where it stopped. A test's files are removed once it
+        /// has finished.
+        #[arg(long)]
+        checkpoints: Option<PathBuf>,
     },
     /// Calibrates the tire as the thesis did (one factor on the sidewall parent-sheet E and the
     /// undertread C10/C01) to the load–deflection slope at the test load, and writes the
@@ -166,7 +172,7 @@ fn print_result(r: &VirtualTestResult, published: &Option<ParamSet>, corrected: 
 /// Runs a tire subcommand.
 pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match cmd {
-        TireCmd::Test { name, tire, quick, load, surface, soil_model, pressure, out, verbose } => {
+        TireCmd::Test { name, tire, quick, load, surface, soil_model, pressure, out, verbose, checkpoints } => {
             if !(load.is_finite() && load > 0.0) {
                 return Err(format!("--load {load}: must be a finite number > 0").into());
             }
@@ -198,10 +204,25 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             }
             let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
             let desc = TireDescription::from_file(&tire)?;
+            // the checkpoints' run tag: what a file must have been written by (the test adds
+            // its own options and the rig's size)
+            let tag = match (&checkpoints, &soil) {
+                (Some(_), Some((s, _))) => {
+                    let read = |p: &std::path::Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
+                    let tire_digest = crate::pipeline::reuse::digest(&read(&tire)?);
+                    let soil_digest = crate::pipeline::reuse::digest(&read(std::path::Path::new(&s.file))?);
+                    Some(crate::soil::checkpoint::Checkpoints::run_tag(&crate::pipeline::regenerate::git_commit(), &tire_digest, pressure.unwrap_or(desc.inflation_pressure), &soil_digest))
+                }
+                (Some(d), None) => return Err(format!("--checkpoints {}: only the rolling tests on a soil --surface keep checkpoints", d.display()).into()),
+                (None, _) => None,
+            };
             let tire = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
             let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
             let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
             let mut opts = TestOptions { load, fidelity: fid, out_dir: out.clone(), dt: None, verbose, kl: None, ..Default::default() };
+            if let (Some(dir), Some(tag)) = (&checkpoints, tag) {
+                opts.checkpoints = Some(crate::soil::checkpoint::Checkpoints { write: dir.clone(), read: Vec::new(), tag });
+            }
             let mut failed = Vec::new();
             for n in names {
                 let run = match &soil {
@@ -216,6 +237,10 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                         print_result(&r, &published, &corrected);
                         if let Some(d) = &out {
                             write_outputs(d, &r)?;
+                        }
+                        // the test has finished: its checkpoints are no longer needed
+                        if let (Some(dir), Some((s, _))) = (&checkpoints, &soil) {
+                            crate::soil::checkpoint::remove(dir, &crate::soil::checkpoint::test_prefix(n, &s.name, load)).map_err(|e| format!("--checkpoints {}: the finished test's files could not be removed: {e}", dir.display()))?;
                         }
                     }
                     Err(e) if name == "all" => {
