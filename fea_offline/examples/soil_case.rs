@@ -52,7 +52,7 @@ fn main() {
     let wall = t1.elapsed().as_secs_f64();
     match r {
         Ok(r) => {
-            eprintln!("{test} at {load:.0} N: converged in {wall:.1} s");
+            eprintln!("{test} at {load:.0} N: converged in {wall:.1} s (the test's wall time, with the parts of earlier runs it continued: {:.1} s)", r.wall_time_s);
             for (k, v) in r.values.iter().chain(r.info.iter()) {
                 eprintln!("  {k} = {v:.6e}");
             }
