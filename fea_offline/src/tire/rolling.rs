@@ -114,11 +114,16 @@ fn forces(sim: &Simulation, rim: &[usize]) -> (f64, f64, f64, f64) {
 /// `slip` (κ, or tan α): `dF/ds = slip k (1 − F/F∞)` with `k` the tire's static stick stiffness
 /// of the contact to the wheel (force per contact displacement): the initial rate is the slip
 /// times the stiffness, the force relaxes exponentially over `σ = F∞/(slip k)`. From the force
-/// and its slope: `F∞ = F / (1 − F'/(slip k))` (the denominator kept ≥ 0.25).
+/// and its slope: `F∞ = F / (1 − F'/(slip k))` (the denominator kept ≥ 1/[`STRING_MAX_GAIN`]).
 pub fn string_steady(f: f64, slope: f64, slip: f64, k: f64) -> f64 {
-    let d = (1.0 - slope / (slip * k)).max(0.25);
+    let d = (1.0 - slope / (slip * k)).max(1.0 / STRING_MAX_GAIN);
     f / d
 }
+
+/// The largest steady value [`string_steady`] gives, as a multiple of the force at the roll's
+/// end: where the force still rises at nearly its initial rate the formula diverges, and the
+/// steady value is then this bound, not a measurement (the report says so).
+pub const STRING_MAX_GAIN: f64 = 4.0;
 
 /// Least squares of `y ≈ a + b e^(−x/σ)` at a given σ: `a`, the steady value of a first-order
 /// build-up over the relaxation length σ (`None`: fewer than two points or a degenerate fit).
