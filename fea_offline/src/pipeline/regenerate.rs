@@ -666,6 +666,14 @@ fn build_set(
         let (rg, n) = table::rigid_group(&road, 0.8, &fb("rigid_road", l))?;
         road_cols.push(rg);
         notes.extend(n);
+        // a road rolling value whose steady value is the stretched string's bound (the roll too
+        // short for the steady state, TIRE.md "Deviations")
+        for (test, keys) in [("drum-slip", "kk (and kcx = kk/a)"), ("steering", "kf")] {
+            let capped = results.iter().find(|r| r.test == test && r.surface == "rigid_road" && (r.load - l).abs() < 1e-6).and_then(|r| r.info_value("max_string_correction_rel")).is_some_and(|c| c >= 1.0 - 1.0 / crate::tire::rolling::STRING_MAX_GAIN - 1e-9);
+            if capped {
+                notes.push(format!("{keys} on rigid_road at {l:.0} N: the {test} roll's stretched-string extrapolation is at its bound ({}× the force at the roll's end): a bound, not a measurement (the roll is too short for the steady state; TIRE.md, \"Deviations from the corrected set\")", crate::tire::rolling::STRING_MAX_GAIN));
+            }
+        }
         let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = cone(s)?;
