@@ -147,7 +147,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                 let _ = write!(verdict, " (FE by the thesis method; the table's fitted split: {})", fmt(key, Some(fitted)));
             }
             if let Some(c) = extrapolated(&doc, key, surface, load) {
-                let _ = write!(verdict, "; **extrapolated**: {:.0} % of the steady value lies beyond the force at the roll's end{} (TIRE.md, \"Rolling\")", c * 100.0, if c >= STRING_BOUND - 1e-9 { ", the stretched string's bound: a bound, not a measurement" } else { "" });
+                let _ = write!(verdict, "; **extrapolated**: {:.0} % of the steady value lies beyond the force at the roll's end{} (TIRE.md, \"Deviations from the corrected set\")", c * 100.0, if c >= STRING_BOUND - 1e-9 { ", the stretched string's bound: a bound, not a measurement" } else { "" });
             }
             let sym = all_specs().find(|s| s.key == key).map_or(key, |s| s.symbol);
             let _ = writeln!(out, "| `{key}` | {sym} | {} | {} | {} | {} | {verdict} |", fmt(key, Some(v)), fmt(key, t), fmt(key, c), d.map(|d| format!("{:+.1} %", d * 100.0)).unwrap_or_default());
