@@ -300,15 +300,19 @@ fn rolling_tests() {
     let mag: Vec<f64> = c.y.iter().map(|y| (y - c.y[0]).abs()).collect();
     assert!(mag.windows(2).all(|w| w[1] > w[0]), "{:?}", c.y);
     assert!(*mag.last().unwrap() < 0.8 * LOAD * 1.05);
-    // the table says which road values are the stretched string's bound (the roll too short),
-    // exactly for the rolling tests whose correction is at it
+    // the table says which road values rest on the stretched string's extrapolation (the roll
+    // too short), exactly for the rolling tests whose correction is a third of the value or more,
+    // and which are its bound
     let (o, _) = run();
     let table = ParamSet::from_file(&o.out).unwrap();
     let bound = 1.0 - 1.0 / fea_offline::tire::rolling::STRING_MAX_GAIN - 1e-9;
     for (r, keys) in [(d, "kk (and kcx = kk/a)"), (s, "kf")] {
-        let capped = r.info_value("max_string_correction_rel").unwrap() >= bound;
-        let noted = table.provenance.iter().any(|(k, v)| k.starts_with("note_") && v.starts_with(&format!("{keys} on rigid_road at {LOAD:.0} N")) && v.contains("a bound, not a measurement"));
-        assert_eq!(capped, noted, "{}: correction {:?}", r.test, r.info_value("max_string_correction_rel"));
+        let c = r.info_value("max_string_correction_rel").unwrap();
+        let note = table.provenance.iter().find(|(k, v)| k.starts_with("note_") && v.starts_with(&format!("{keys} on rigid_road at {LOAD:.0} N is extrapolated")));
+        assert_eq!(c >= fea_offline::tire::rolling::EXTRAPOLATED_SHARE, note.is_some(), "{}: correction {c}", r.test);
+        if let Some((_, v)) = note {
+            assert_eq!(c >= bound, v.contains("a bound, not a measurement"), "{}: correction {c}: {v}", r.test);
+        }
     }
 }
 

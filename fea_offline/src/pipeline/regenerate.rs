@@ -666,12 +666,12 @@ fn build_set(
         let (rg, n) = table::rigid_group(&road, 0.8, &fb("rigid_road", l))?;
         road_cols.push(rg);
         notes.extend(n);
-        // a road rolling value whose steady value is the stretched string's bound (the roll too
+        // a road rolling value that rests on the stretched string's extrapolation (the roll too
         // short for the steady state, TIRE.md "Deviations")
         for (test, keys) in [("drum-slip", "kk (and kcx = kk/a)"), ("steering", "kf")] {
-            let capped = results.iter().find(|r| r.test == test && r.surface == "rigid_road" && (r.load - l).abs() < 1e-6).and_then(|r| r.info_value("max_string_correction_rel")).is_some_and(|c| c >= 1.0 - 1.0 / crate::tire::rolling::STRING_MAX_GAIN - 1e-9);
-            if capped {
-                notes.push(format!("{keys} on rigid_road at {l:.0} N: the {test} roll's stretched-string extrapolation is at its bound ({}× the force at the roll's end): a bound, not a measurement (the roll is too short for the steady state; TIRE.md, \"Deviations from the corrected set\")", crate::tire::rolling::STRING_MAX_GAIN));
+            let share = results.iter().find(|r| r.test == test && r.surface == "rigid_road" && (r.load - l).abs() < 1e-6).and_then(|r| r.info_value("max_string_correction_rel"));
+            if let Some(phrase) = share.and_then(crate::tire::rolling::extrapolation_phrase) {
+                notes.push(format!("{keys} on rigid_road at {l:.0} N is extrapolated: in the {test} roll {phrase} (the roll is too short for the steady state; TIRE.md, \"Deviations from the corrected set\")"));
             }
         }
         let kbz = table::kbz_of(&road)?;

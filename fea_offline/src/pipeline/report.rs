@@ -24,15 +24,11 @@ fn goal(key: &str) -> Option<f64> {
     }
 }
 
-/// The stretched string's largest correction of a road rolling test, as a share of the steady
-/// value (`rolling::string_steady`: at most `STRING_MAX_GAIN` × the force at the roll's end).
-const STRING_BOUND: f64 = 1.0 - 1.0 / crate::tire::rolling::STRING_MAX_GAIN;
-
-/// Share of the steady value beyond the force at the roll's end for a key of the road's rolling
-/// tests (`kk`, `kcx` from the drum's Fx; `kf` from the steering test's Fy; Mz is taken at the
-/// roll's end), when it is at least a third of the value: the roll is then too short for the
-/// steady state and the value rests on the stretched string's extrapolation
-/// (`max_string_correction_rel`).
+/// Share of the steady value beyond the force at the roll's end (`max_string_correction_rel`)
+/// for a key of the road's rolling tests (`kk`, `kcx` from the drum's Fx; `kf` from the steering
+/// test's Fy; Mz is taken at the roll's end), when it is at least
+/// `rolling::EXTRAPOLATED_SHARE` of the value: the roll is then too short for the steady state
+/// and the value rests on the stretched string's extrapolation.
 fn extrapolated(doc: &Value, key: &str, surface: &str, load: f64) -> Option<f64> {
     let test = match key {
         "kk" | "kcx" => "drum-slip",
@@ -40,7 +36,7 @@ fn extrapolated(doc: &Value, key: &str, surface: &str, load: f64) -> Option<f64>
         _ => return None,
     };
     let c = doc["results"].as_array()?.iter().find(|r| r["test"] == test && r["surface"] == surface && r["load_N"].as_f64().is_some_and(|l| (l - load).abs() < 1.0))?["info"]["max_string_correction_rel"].as_f64()?;
-    (c >= 1.0 / 3.0).then_some(c)
+    (c >= crate::tire::rolling::EXTRAPOLATED_SHARE).then_some(c)
 }
 
 fn fmt(key: &str, v: Option<f64>) -> String {
@@ -146,8 +142,8 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             if like_for_like.is_some() {
                 let _ = write!(verdict, " (FE by the thesis method; the table's fitted split: {})", fmt(key, Some(fitted)));
             }
-            if let Some(c) = extrapolated(&doc, key, surface, load) {
-                let _ = write!(verdict, "; **extrapolated**: {:.0} % of the steady value lies beyond the force at the roll's end{} (TIRE.md, \"Deviations from the corrected set\")", c * 100.0, if c >= STRING_BOUND - 1e-9 { ", the stretched string's bound: a bound, not a measurement" } else { "" });
+            if let Some(phrase) = extrapolated(&doc, key, surface, load).and_then(crate::tire::rolling::extrapolation_phrase) {
+                let _ = write!(verdict, "; **extrapolated**: {phrase} (TIRE.md, \"Deviations from the corrected set\")");
             }
             let sym = all_specs().find(|s| s.key == key).map_or(key, |s| s.symbol);
             let _ = writeln!(out, "| `{key}` | {sym} | {} | {} | {} | {} | {verdict} |", fmt(key, Some(v)), fmt(key, t), fmt(key, c), d.map(|d| format!("{:+.1} %", d * 100.0)).unwrap_or_default());
@@ -467,7 +463,8 @@ mod tests {
         ]});
         assert_eq!(super::extrapolated(&doc, "kk", "rigid_road", 18911.0), Some(0.75));
         assert_eq!(super::extrapolated(&doc, "kcx", "rigid_road", 18911.0), Some(0.75));
-        assert!((super::STRING_BOUND - 0.75).abs() < 1e-12);
+        assert!(crate::tire::rolling::extrapolation_phrase(0.75).unwrap().contains("a bound, not a measurement"));
+        assert!(!crate::tire::rolling::extrapolation_phrase(0.7).unwrap().contains("bound"));
         // a fifth of the value: a steady roll, not flagged
         assert_eq!(super::extrapolated(&doc, "kf", "rigid_road", 18911.0), None);
         assert_eq!(super::extrapolated(&doc, "kf", "rigid_road", 30000.0), Some(0.5));

@@ -125,6 +125,20 @@ pub fn string_steady(f: f64, slope: f64, slip: f64, k: f64) -> f64 {
 /// steady value is then this bound, not a measurement (the report says so).
 pub const STRING_MAX_GAIN: f64 = 4.0;
 
+/// Share of a steady value extrapolated beyond the force at the roll's end
+/// (`max_string_correction_rel`) from which a road rolling value is reported as an
+/// extrapolation rather than a measurement (the report's verdict, the table's notes): a third.
+pub const EXTRAPOLATED_SHARE: f64 = 1.0 / 3.0;
+
+/// How a road rolling value with the stretched-string correction `share` (of the steady value)
+/// is to be read: `None` below [`EXTRAPOLATED_SHARE`], else a phrase (a bound at the clamp).
+pub fn extrapolation_phrase(share: f64) -> Option<String> {
+    (share >= EXTRAPOLATED_SHARE).then(|| {
+        let bound = share >= 1.0 - 1.0 / STRING_MAX_GAIN - 1e-9;
+        format!("{:.0} % of the steady value lies beyond the force at the roll's end{}", share * 100.0, if bound { ", the stretched string's bound: a bound, not a measurement" } else { "" })
+    })
+}
+
 /// Least squares of `y ≈ a + b e^(−x/σ)` at a given σ: `a`, the steady value of a first-order
 /// build-up over the relaxation length σ (`None`: fewer than two points or a degenerate fit).
 fn exp_line(xs: &[f64], ys: &[f64], sigma: f64) -> Option<f64> {
