@@ -90,7 +90,7 @@ fn soil_test_arguments_are_checked_before_any_fe() {
         (vec!["plate", "--surface", "dense_sand", "--soil-model", "clay"], "--soil-model clay"),
         (vec!["load-sinkage", "--soil-model", "j2"], "only with a soil --surface"),
         (vec!["plate", "--surface", "loose_sand", "--soil-model", "cam_clay"], "[cam_clay]"),
-        (vec!["drop", "--checkpoints", "/tmp/fea_cli_no_checkpoints"], "only the rolling tests on a soil --surface"),
+        (vec!["drop", "--checkpoints", "no_checkpoints_dir"], "only the rolling tests on a soil --surface"),
     ] {
         let out = bin().arg("test").args(&args).args(["--tire", tire, "--quick"]).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);

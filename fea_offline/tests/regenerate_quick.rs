@@ -306,7 +306,7 @@ fn rolling_tests() {
     let (o, _) = run();
     let table = ParamSet::from_file(&o.out).unwrap();
     let bound = 1.0 - 1.0 / fea_offline::tire::rolling::STRING_MAX_GAIN - 1e-9;
-    for (r, keys) in [(d, "kk (and kcx = kk/a)"), (s, "kf")] {
+    for (r, keys) in [(d, "kk, kcx"), (s, "kf")] {
         let c = r.info_value("max_string_correction_rel").unwrap();
         let note = table.provenance.iter().find(|(k, v)| k.starts_with("note_") && v.starts_with(&format!("{keys} on rigid_road at {LOAD:.0} N is extrapolated")));
         assert_eq!(c >= fea_offline::tire::rolling::EXTRAPOLATED_SHARE, note.is_some(), "{}: correction {c}", r.test);

@@ -30,11 +30,7 @@ fn goal(key: &str) -> Option<f64> {
 /// `rolling::EXTRAPOLATED_SHARE` of the value: the roll is then too short for the steady state
 /// and the value rests on the stretched string's extrapolation.
 fn extrapolated(doc: &Value, key: &str, surface: &str, load: f64) -> Option<f64> {
-    let test = match key {
-        "kk" | "kcx" => "drum-slip",
-        "kf" => "steering",
-        _ => return None,
-    };
+    let (test, _) = crate::tire::rolling::EXTRAPOLATED_KEYS.into_iter().find(|(_, keys)| keys.contains(&key))?;
     let c = doc["results"].as_array()?.iter().find(|r| r["test"] == test && r["surface"] == surface && r["load_N"].as_f64().is_some_and(|l| (l - load).abs() < 1.0))?["info"]["max_string_correction_rel"].as_f64()?;
     (c >= crate::tire::rolling::EXTRAPOLATED_SHARE).then_some(c)
 }

@@ -677,8 +677,10 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
             r.sim.restore(&f.state).map_err(|e| stage_error(test, "resuming", e))?;
             r.info.top_settled = f.top_settled;
             r.info.far_level = f.far_level;
-            let resumed = format!("the pressed state from {} (pressed in {:.0} s)", path.display(), f.stats.wall_time_s);
-            progress(opts, test, &format!("pressed: {resumed}"));
+            // the note (kept in results.json) names the file, not this machine's directory
+            let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+            let resumed = format!("the pressed state from an earlier run's checkpoint {name} (pressed in {:.0} s)", f.stats.wall_time_s);
+            progress(opts, test, &format!("pressed: {resumed}, in {}", path.parent().map_or_else(String::new, |d| d.display().to_string())));
             return Ok(Pressed { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), rig: r, w0: f.w0, stats: f.stats, alpha: case.alpha, saving, resumed: Some(resumed) });
         }
     }

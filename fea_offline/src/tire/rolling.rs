@@ -130,6 +130,10 @@ pub const STRING_MAX_GAIN: f64 = 4.0;
 /// extrapolation rather than a measurement (the report's verdict, the table's notes): a third.
 pub const EXTRAPOLATED_SHARE: f64 = 1.0 / 3.0;
 
+/// The road rolling tests whose main force is extrapolated by the stretched string, with the
+/// table keys that rest on it (`kcx = kk/a` on kk; Mz, hence kM, is taken at the roll's end).
+pub const EXTRAPOLATED_KEYS: [(&str, &[&str]); 2] = [("drum-slip", &["kk", "kcx"]), ("steering", &["kf"])];
+
 /// How a road rolling value with the stretched-string correction `share` (of the steady value)
 /// is to be read: `None` below [`EXTRAPOLATED_SHARE`], else a phrase (a bound at the clamp).
 pub fn extrapolation_phrase(share: f64) -> Option<String> {
