@@ -238,6 +238,9 @@ pub struct Contact {
     pub law: ContactLaw,
     /// Deepest penetration still recognized for node-to-segment search [m].
     pub search_depth: f64,
+    /// Steady-state transport (rigid surfaces only): the friction history runs along the
+    /// material's streamlines instead of in time (steady rolling in the axle frame).
+    pub steady: Option<crate::contact::SteadyTransport>,
 }
 
 /// The model.
@@ -533,7 +536,23 @@ impl Model {
             target: ContactTarget::Rigid(surface),
             law,
             search_depth: f64::INFINITY,
+            steady: None,
         });
+        Ok(self)
+    }
+
+    /// Makes the last added rigid-surface contact a steady-state transport one (see
+    /// [`crate::contact::SteadyTransport`]); its streamlines index the pair's slave nodes.
+    pub fn steady_transport(&mut self, transport: crate::contact::SteadyTransport) -> Result<&mut Self> {
+        let c = self.contacts.last_mut().ok_or_else(|| FeError::InvalidModel("steady transport: no contact pair".into()))?;
+        if !matches!(c.target, ContactTarget::Rigid(_)) {
+            return Err(FeError::InvalidModel(format!("steady transport: contact '{}' is not against a rigid surface", c.name)));
+        }
+        let n = c.slave_nodes.len();
+        if let Some(bad) = transport.lines.iter().flatten().find(|(k, _)| *k >= n) {
+            return Err(FeError::InvalidModel(format!("steady transport: streamline entry {} beyond the {n} slave nodes of '{}'", bad.0, c.name)));
+        }
+        c.steady = Some(transport);
         Ok(self)
     }
 
@@ -560,6 +579,7 @@ impl Model {
             target: ContactTarget::Deformable(master),
             law,
             search_depth,
+            steady: None,
         });
         Ok(self)
     }

@@ -8,7 +8,7 @@
 //! none for a prescribed DOF. Element quantities are assembled through these links:
 //! `R = Tᵀ r`, `K = Tᵀ k T + Σ_i r_i · ∂²u_i/∂θ²` (the last term exact for one fixed axis).
 
-use crate::contact::{CHATTER_SWITCHES, SlaveState, closest_triangle, node_rigid, node_segment};
+use crate::contact::{CHATTER_SWITCHES, NodeContact, SlaveState, SteadyCoupling, closest_triangle, node_rigid, node_segment, steady_line};
 use crate::element::{
     GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidScratch, membrane_element,
     membrane_mass, pressure_face, solid_element, solid_mass,
@@ -1335,20 +1335,36 @@ impl Simulation {
             let committed = &self.state;
             match &c.target {
                 ContactTarget::Rigid(surf) => {
-                    for (k, &n) in c.slave_nodes.iter().enumerate() {
-                        let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
-                        let xo =
-                            Vector3::from(nodes_pos(&self.model.mesh.nodes, &committed.u, n, ndf));
-                        if let Some(nc) = node_rigid(
-                            surf,
-                            &c.law,
-                            c.slave_areas[k],
-                            &x,
-                            &xo,
-                            t,
-                            t_old,
-                            &mut states[k],
-                        ) {
+                    let mut evaluated: Vec<(usize, NodeContact)> = Vec::new();
+                    let mut couplings: Vec<SteadyCoupling> = Vec::new();
+                    if let Some(tr) = &c.steady {
+                        let mesh_nodes = &self.model.mesh.nodes;
+                        let pos = |k: usize| Vector3::from(nodes_pos(mesh_nodes, &st.u, c.slave_nodes[k], ndf));
+                        for line in &tr.lines {
+                            steady_line(surf, &c.law, tr, line, &c.slave_areas, &pos, t, states, &mut evaluated, &mut couplings);
+                        }
+                    } else {
+                        for (k, &n) in c.slave_nodes.iter().enumerate() {
+                            let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
+                            let xo = Vector3::from(nodes_pos(&self.model.mesh.nodes, &committed.u, n, ndf));
+                            if let Some(nc) = node_rigid(surf, &c.law, c.slave_areas[k], &x, &xo, t, t_old, &mut states[k]) {
+                                evaluated.push((k, nc));
+                            }
+                        }
+                    }
+                    // node k's 3-vector `v` (times `s`) as equation coefficients
+                    let to_eq = |k: usize, v: &Vector3<f64>, s: f64, out: &mut Vec<(usize, f64)>| {
+                        let n = c.slave_nodes[k];
+                        for i in 0..ndf.min(3) {
+                            let l = self.links[n * ndf + i];
+                            for m in 0..l.n as usize {
+                                out.push((l.eq[m] as usize, s * l.c[m] * v[i]));
+                            }
+                        }
+                    };
+                    for (k, nc) in evaluated {
+                        let n = c.slave_nodes[k];
+                        {
                             let ed: Vec<usize> = (0..ndf).map(|cc| n * ndf + cc).collect();
                             let mut kel = vec![0.0; ndf * ndf];
                             for i in 0..ndf {
@@ -1374,17 +1390,24 @@ impl Simulation {
                                 && need_k
                                 && states[k].switches >= CHATTER_SWITCHES
                             {
-                                let to_eq = |v: &Vector3<f64>, s: f64| -> Vec<(usize, f64)> {
-                                    let mut out = Vec::new();
-                                    for (i, &d) in ed.iter().enumerate() {
-                                        let l = self.links[d];
-                                        for m in 0..l.n as usize {
-                                            out.push((l.eq[m] as usize, s * l.c[m] * v[i]));
-                                        }
-                                    }
-                                    out
-                                };
-                                self.low_rank.push((to_eq(&a, co.ck), to_eq(&nv, 1.0)));
+                                let (mut u, mut v) = (Vec::new(), Vec::new());
+                                to_eq(k, &a, co.ck, &mut u);
+                                to_eq(k, &nv, 1.0, &mut v);
+                                self.low_rank.push((u, v));
+                            }
+                        }
+                    }
+                    if need_k {
+                        for cp in couplings {
+                            let (mut u, mut v) = (Vec::new(), Vec::new());
+                            for (k, x) in &cp.u {
+                                to_eq(*k, x, co.ck, &mut u);
+                            }
+                            for (k, x) in &cp.v {
+                                to_eq(*k, x, 1.0, &mut v);
+                            }
+                            if !u.is_empty() && !v.is_empty() {
+                                self.low_rank.push((u, v));
                             }
                         }
                     }

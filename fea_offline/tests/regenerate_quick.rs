@@ -300,20 +300,16 @@ fn rolling_tests() {
     let mag: Vec<f64> = c.y.iter().map(|y| (y - c.y[0]).abs()).collect();
     assert!(mag.windows(2).all(|w| w[1] > w[0]), "{:?}", c.y);
     assert!(*mag.last().unwrap() < 0.8 * LOAD * 1.05);
-    // the table says which road values rest on the stretched string's extrapolation (the roll
-    // too short), exactly for the rolling tests whose correction is a third of the value or more,
-    // and which are its bound
-    let (o, _) = run();
-    let table = ParamSet::from_file(&o.out).unwrap();
-    let bound = 1.0 - 1.0 / fea_offline::tire::rolling::STRING_MAX_GAIN - 1e-9;
-    for (r, keys) in [(d, "kk, kcx"), (s, "kf")] {
-        let c = r.info_value("max_string_correction_rel").unwrap();
-        let note = table.provenance.iter().find(|(k, v)| k.starts_with("note_") && v.starts_with(&format!("{keys} on rigid_road at {LOAD:.0} N is extrapolated")));
-        assert_eq!(c >= fea_offline::tire::rolling::EXTRAPOLATED_SHARE, note.is_some(), "{}: correction {c}", r.test);
-        if let Some((_, v)) = note {
-            assert_eq!(c >= bound, v.contains("a bound, not a measurement"), "{}: correction {c}: {v}", r.test);
-        }
-    }
+    // steady rolling: the flat road's longer patch (the drum's convex surface shortens it)
+    // gives the larger longitudinal slip stiffness
+    let kk_road = s.info_value("kk_road_N").unwrap();
+    assert!(kk_road > kk, "kk on the road {kk_road} vs on the drum {kk}");
+    // the aligning moment opposes the slip angle (kM > 0) with a pneumatic trail behind the
+    // contact centre and inside the patch (brush model: a/3 in full adhesion)
+    let km = s.value("km").unwrap();
+    let trail = km / kf;
+    let a = d.value("a").unwrap();
+    assert!(trail > 0.0 && trail < a, "trail {trail} m, a {a} m");
 }
 
 #[test]

@@ -666,15 +666,6 @@ fn build_set(
         let (rg, n) = table::rigid_group(&road, 0.8, &fb("rigid_road", l))?;
         road_cols.push(rg);
         notes.extend(n);
-        // a road rolling value that rests on the stretched string's extrapolation (the roll too
-        // short for the steady state, TIRE.md "Deviations")
-        for (test, keys) in crate::tire::rolling::EXTRAPOLATED_KEYS {
-            let keys = keys.join(", ");
-            let share = results.iter().find(|r| r.test == test && r.surface == "rigid_road" && (r.load - l).abs() < 1e-6).and_then(|r| r.info_value("max_string_correction_rel"));
-            if let Some(phrase) = share.and_then(crate::tire::rolling::extrapolation_phrase) {
-                notes.push(format!("{keys} on rigid_road at {l:.0} N is extrapolated: in the {test} roll {phrase} (the roll is too short for the steady state; TIRE.md, \"Deviations from the corrected set\")"));
-            }
-        }
         let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = cone(s)?;

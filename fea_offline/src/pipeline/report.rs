@@ -24,17 +24,6 @@ fn goal(key: &str) -> Option<f64> {
     }
 }
 
-/// Share of the steady value beyond the force at the roll's end (`max_string_correction_rel`)
-/// for a key of the road's rolling tests (`kk`, `kcx` from the drum's Fx; `kf` from the steering
-/// test's Fy; Mz is taken at the roll's end), when it is at least
-/// `rolling::EXTRAPOLATED_SHARE` of the value: the roll is then too short for the steady state
-/// and the value rests on the stretched string's extrapolation.
-fn extrapolated(doc: &Value, key: &str, surface: &str, load: f64) -> Option<f64> {
-    let (test, _) = crate::tire::rolling::EXTRAPOLATED_KEYS.into_iter().find(|(_, keys)| keys.contains(&key))?;
-    let c = doc["results"].as_array()?.iter().find(|r| r["test"] == test && r["surface"] == surface && r["load_N"].as_f64().is_some_and(|l| (l - load).abs() < 1.0))?["info"]["max_string_correction_rel"].as_f64()?;
-    (c >= crate::tire::rolling::EXTRAPOLATED_SHARE).then_some(c)
-}
-
 fn fmt(key: &str, v: Option<f64>) -> String {
     match (v, all_specs().find(|s| s.key == key)) {
         (Some(x), Some(s)) if x.is_finite() => {
@@ -137,9 +126,6 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             };
             if like_for_like.is_some() {
                 let _ = write!(verdict, " (FE by the thesis method; the table's fitted split: {})", fmt(key, Some(fitted)));
-            }
-            if let Some(phrase) = extrapolated(&doc, key, surface, load).and_then(crate::tire::rolling::extrapolation_phrase) {
-                let _ = write!(verdict, "; **extrapolated**: {phrase} (TIRE.md, \"Deviations from the corrected set\")");
             }
             let sym = all_specs().find(|s| s.key == key).map_or(key, |s| s.symbol);
             let _ = writeln!(out, "| `{key}` | {sym} | {} | {} | {} | {} | {verdict} |", fmt(key, Some(v)), fmt(key, t), fmt(key, c), d.map(|d| format!("{:+.1} %", d * 100.0)).unwrap_or_default());
@@ -448,29 +434,6 @@ fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<()
 mod tests {
     use serde_json::json;
 
-    /// A road rolling value is flagged as extrapolated from a third of its steady value on, as
-    /// a bound at the stretched string's limit, and only for its own test, surface and load.
-    #[test]
-    fn road_rolling_values_say_how_far_they_are_extrapolated() {
-        let doc = json!({"results": [
-            {"test": "drum-slip", "surface": "rigid_road", "load_N": 18911.0, "info": {"max_string_correction_rel": 0.75}},
-            {"test": "steering", "surface": "rigid_road", "load_N": 18911.0, "info": {"max_string_correction_rel": 0.2}},
-            {"test": "steering", "surface": "rigid_road", "load_N": 30000.0, "info": {"max_string_correction_rel": 0.5}},
-        ]});
-        assert_eq!(super::extrapolated(&doc, "kk", "rigid_road", 18911.0), Some(0.75));
-        assert_eq!(super::extrapolated(&doc, "kcx", "rigid_road", 18911.0), Some(0.75));
-        assert!(crate::tire::rolling::extrapolation_phrase(0.75).unwrap().contains("a bound, not a measurement"));
-        assert!(!crate::tire::rolling::extrapolation_phrase(0.7).unwrap().contains("bound"));
-        // a fifth of the value: a steady roll, not flagged
-        assert_eq!(super::extrapolated(&doc, "kf", "rigid_road", 18911.0), None);
-        assert_eq!(super::extrapolated(&doc, "kf", "rigid_road", 30000.0), Some(0.5));
-        // no drum result at 30 kN; Mz (km) is not extrapolated; other surfaces have none
-        assert_eq!(super::extrapolated(&doc, "kk", "rigid_road", 30000.0), None);
-        assert_eq!(super::extrapolated(&doc, "km", "rigid_road", 18911.0), None);
-        assert_eq!(super::extrapolated(&doc, "kk", "dense_sand", 18911.0), None);
-    }
-
-    /// A plate result gives a figure and a row per pressure level, with the dense-sand verdict.
     #[test]
     fn plate_section_has_a_table_and_a_figure() {
         let dir = std::env::temp_dir().join(format!("plate_section_{}", std::process::id()));

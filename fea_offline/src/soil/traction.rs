@@ -37,7 +37,7 @@
 //! it removes what does not change sign with α (the crossed belts' ply steer, the settling both
 //! rolls share) without a straight roll, whose symmetric state buckles the sidewall against the
 //! rut wall (SOIL.md); the rolls half the traction plan (`steering_plan`); ΔFy's steady value
-//! by the stretched string (`tire::rolling::string_fit`: within the plan ΔFy does not reach
+//! by the stretched string ([`string_fit`]: within the plan ΔFy does not reach
 //! it); `kf,soil = ΔFy∞/α1`,
 //! `kM,soil = −ΔMz/α1` (Quick: α1 = 1° only).
 
@@ -92,7 +92,7 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
 ///
 /// Why shorter: ΔFy and ΔMz are the odd part of the ±α pair, so the soil's settling under the
 /// towed wheel (≈ 0.3 m, which sets the traction plan) cancels; what the roll must cover is
-/// ΔFy's build-up, which the stretched string extrapolates (`tire::rolling::string_fit`).
+/// ΔFy's build-up, which the stretched string extrapolates ([`string_fit`]).
 /// Measured (SOIL.md, stop 21: Cam-clay dense sand, 18.9 kN, ±1°): the fit over 0.144–0.24 m
 /// gives ΔFy∞ 518 N, over 0.207–0.345 m 544 N (−5 %), while the +1° roll stalled at 0.345 m
 /// of the 0.48 m plan, the full-model rolls advancing 3–7 mm per minute on 2 cores.
@@ -1240,14 +1240,52 @@ struct Steered {
     ply_steer: f64,
 }
 
+/// Least squares of `y ≈ a + b e^(−x/σ)` at a given σ: `a`, the steady value of a first-order
+/// build-up over the relaxation length σ (`None`: fewer than two points or a degenerate fit).
+fn exp_line(xs: &[f64], ys: &[f64], sigma: f64) -> Option<f64> {
+    let es: Vec<f64> = xs.iter().map(|x| (-x / sigma).exp()).collect();
+    let b = identify::slope(&es, ys, f64::NEG_INFINITY, f64::INFINITY)?;
+    let n = xs.len() as f64;
+    Some((ys.iter().sum::<f64>() - b * es.iter().sum::<f64>()) / n)
+}
+
+/// The steady value of a force building up at slip `slip` by the stretched string
+/// (`dF/ds = slip k (1 − F/F∞)`: the initial rate is the slip times the stick stiffness `k`, the force relaxes exponentially over `σ = F∞/(slip k)`) from a record of it:
+/// `F(s) = F∞ − B e^(−s/σ)` with `σ = F∞ / (slip k)`, fitted to the points `(xs, ys)` —
+/// the σ at which the least-squares `a + b e^(−s/σ)` gives `a = slip k σ` (bisection on σ from
+/// 1 mm to 100 m). Why not the string formula on the window's line (`F∞ = F / (1 − F'/(slip k))` from the
+/// end value and slope): a 0.2 m window over a σ ≈ 0.3 m build-up has a chord slope ≈ 1.4× the end's, and
+/// the formula then overshoots F∞ by 14 % (the test `steered_roll_steady_value_by_the_stretched_string`).
+pub fn string_fit(xs: &[f64], ys: &[f64], slip: f64, k: f64) -> Option<f64> {
+    let h = |sig: f64| exp_line(xs, ys, sig).map(|a| a - slip * k * sig);
+    let (mut lo, mut hi) = (1e-3, 100.0);
+    let (mut h_lo, h_hi) = (h(lo)?, h(hi)?);
+    if h_lo * h_hi > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        let hm = h(mid)?;
+        if hm * h_lo > 0.0 {
+            lo = mid;
+            h_lo = hm;
+        } else {
+            hi = mid;
+        }
+        if hi / lo < 1.0 + 1e-10 {
+            break;
+        }
+    }
+    Some(slip * k * (lo * hi).sqrt())
+}
+
 /// The steady lateral force and aligning moment of the rolls at ±α: the odd part of the pair
 /// at the same travel, `ΔF(s) = (F₊(s) − F₋(s)) / 2` (which removes the belts' ply steer and the
-/// settling the two share); ΔFy's stretched-string steady value (`tire::rolling::string_fit`)
+/// settling the two share); ΔFy's stretched-string steady value ([`string_fit`])
 /// over the steady window, with the stick stiffness `k` from the first increment
 /// (`ΔFy(s₁) = tan α · k · s₁`: at the start the patch sticks); ΔMz the window's mean.
 /// Also the even part of Fy over the window (`ply_steer`): the lateral force at α = 0.
 fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
-    use crate::tire::rolling::string_fit;
     use ring_model::terrain::interp_samples;
     let col = |k: usize| -> Vec<f64> { minus.history.iter().map(|h| h[k]).collect() };
     let (sx, sfy, smz) = (col(0), col(2), col(4));
