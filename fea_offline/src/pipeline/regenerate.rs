@@ -752,6 +752,7 @@ pub fn result_json(r: &VirtualTestResult, targets: Vec<serde_json::Value>) -> se
         "vtk": r.vtk.iter().map(|p| results_relative(p)).collect::<Vec<_>>(),
         "mesh": {"fidelity": r.mesh.fidelity, "nodes": r.mesh.nodes, "elements": r.mesh.elements, "equations": r.mesh.equations},
         "solver": r.solver, "wall_time_s": r.wall_time_s, "notes": r.notes, "targets": targets, "commit": r.commit,
+        "method_revision": super::reuse::method_revision(&r.test),
     })
 }
 

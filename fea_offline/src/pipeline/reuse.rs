@@ -26,6 +26,18 @@ fn floats(v: &Value) -> Vec<f64> {
     v.as_array().into_iter().flatten().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect()
 }
 
+/// The revision of a test's method: raised when a test's method changes so that results of the
+/// old method are not reused (`load` skips a result whose recorded revision differs; results
+/// written before revisions were recorded are revision 0). Revision 1 of the road's drum-slip
+/// and steering tests (stop 26): steady-state transport, replacing the extrapolated 30°
+/// Lagrangian rolls.
+pub fn method_revision(test: &str) -> u64 {
+    match test {
+        "drum-slip" | "steering" => 1,
+        _ => 0,
+    }
+}
+
 /// The results of the run in `dir` that match `tire_digest` and `fidelity` (else an error:
 /// reusing it would mix two tires in one table); its results on a soil only if its soil
 /// material is `soil_model` and that soil's file had the same content digest
@@ -52,6 +64,9 @@ pub fn load(dir: &Path, tire_digest: &str, fidelity: &str, soil_model: &str, soi
             }
         }
         let s = |k: &str| r[k].as_str().unwrap_or("").to_string();
+        if r["method_revision"].as_u64().unwrap_or(0) != method_revision(&s("test")) {
+            continue;
+        }
         let mut v = VirtualTestResult::new(&s("test"), &s("surface"), r["load_N"].as_f64().unwrap_or(f64::NAN));
         v.values = pairs(&r["values"]);
         v.thesis_method = pairs(&r["thesis_method"]);
@@ -109,6 +124,13 @@ mod tests {
             load(&dir, "t1", "quick", model, &d).unwrap().iter().map(|r| format!("{}/{}", r.test, r.surface)).collect()
         };
         assert_eq!(tests(&[("dense_sand", "d1")], "file"), ["masses/rigid_road", "load-sinkage/dense_sand"]);
+        // a test whose method has changed since is run again (the steering test without a revision)
+        let mut old = doc.clone();
+        old["results"].as_array_mut().unwrap().push(serde_json::json!({"test": "steering", "surface": "rigid_road", "load_N": 18911.0}));
+        old["results"].as_array_mut().unwrap().push(serde_json::json!({"test": "drum-slip", "surface": "rigid_road", "load_N": 18911.0, "method_revision": method_revision("drum-slip")}));
+        std::fs::write(dir.join("results.json"), old.to_string()).unwrap();
+        assert_eq!(tests(&[("dense_sand", "d1")], "file"), ["masses/rigid_road", "load-sinkage/dense_sand", "drum-slip/rigid_road"]);
+        std::fs::write(dir.join("results.json"), doc.to_string()).unwrap();
         // the soil file changed, or the material asked for differs: its tests run again
         assert_eq!(tests(&[("dense_sand", "d2")], "file"), ["masses/rigid_road"]);
         assert_eq!(tests(&[("dense_sand", "d1")], "j2"), ["masses/rigid_road"]);
