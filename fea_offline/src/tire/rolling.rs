@@ -248,10 +248,10 @@ fn zero_crossing(s: &[f64], f: &[f64]) -> Option<f64> {
 }
 
 /// Free rolling at spin offsets `spins` (fractions of `v / r_ref`, one of them 0) on `surface`:
-/// the offset-0 case from the pressed state, the others continued from it (in parallel).
+/// the offset-0 case from the pressed state, the others continued from it (in parallel); the
+/// cases in the order of `spins`.
 fn spin_cases(set: &RollSetup, surface: &Surface, v: f64, r_ref: f64, spins: &[f64], what: &str, vtk_out: Option<(&TestOptions, String)>) -> Result<(Vec<Steady>, Vec<std::path::PathBuf>), FeError> {
     let kin = |s: f64| Kinematics { surface: surface.clone(), spin: v / r_ref * (1.0 + s) };
-    let i0 = spins.iter().position(|s| *s == 0.0).expect("a spin offset of 0");
     let k0 = kin(0.0);
     let (c0, f0) = steady(set, &set.u, Start::Pressed, &k0, &k0, vtk_out).map_err(|e| FeError::InvalidModel(format!("{what}: spin offset 0: {e}")))?;
     let others: Vec<Result<(Steady, Option<std::path::PathBuf>), FeError>> = spins.par_iter().map(|&s| if s == 0.0 { Ok((c0.clone(), None)) } else { steady(set, &c0.u, Start::Steady, &k0, &kin(s), None) }).collect();
@@ -259,7 +259,6 @@ fn spin_cases(set: &RollSetup, surface: &Surface, v: f64, r_ref: f64, spins: &[f
     for (s, c) in spins.iter().zip(others) {
         out.push(c.map_err(|e| FeError::InvalidModel(format!("{what}: spin offset {s:+}: {e}")))?.0);
     }
-    let _ = i0;
     Ok((out, f0.into_iter().collect()))
 }
 
@@ -366,7 +365,7 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
         Fidelity::Full => cfg.angles_deg.iter().copied().filter(|a| *a > 0.0).collect(),
     };
     let k_free = Kinematics { surface: road0.clone(), spin: v / r_ref };
-    let base = &fr[1].u;
+    let base = &fr[spins.iter().position(|s| *s == 0.0).expect("a spin offset of 0")].u;
     let cases: Vec<Result<(Steady, Option<std::path::PathBuf>), FeError>> = angles
         .par_iter()
         .map(|deg| {
