@@ -174,10 +174,14 @@ type Sliding = (Vector3<f64>, f64);
 /// The motion of a steady-transport surface's material: `(t, x, dθ) ↦ displacement`.
 pub type SurfaceMotion = std::sync::Arc<dyn Fn(f64, &Vector3<f64>, f64) -> Vector3<f64> + Send + Sync>;
 
-/// A stick run of a streamline: its anchor (slave index, weight), the tangent basis of the
-/// coupling, and its sticking members (slave index, projector `P`).
+/// Where a point of a streamline sits between two of its nodes: (slave index, weight) twice
+/// (a node itself: the second weight 0).
+type Between = [(usize, f64); 2];
+
+/// A stick run of a streamline: its anchor, the tangent basis of the coupling, and its
+/// sticking members (slave index, projector `P`).
 struct StickRun {
-    anchor: Vec<(usize, f64)>,
+    anchor: Between,
     basis: [Vector3<f64>; 2],
     members: Vec<(usize, Matrix3<f64>)>,
 }
@@ -252,7 +256,7 @@ fn node_law(
 /// committed one and, as the slip increment, the material's motion from the upstream node
 /// minus the surface's motion while the tire turns by the angle between them,
 /// `Δs = P [(x_k − x_{k−1}) − m(x_{k−1}, Δθ_k)]`. A point touches down between an open and a
-/// closed node (linear in the gaps) with zero traction. In stick the traction telescopes to
+/// closed node (`touch_down`: a tangential approach) with zero traction. In stick the traction telescopes to
 /// `t_k = ε_T P (x_k − x_a − m)` with `x_a` the touch-down point (or the last sliding node),
 /// so the tangent couples every sticking node to that anchor: one rank-one term per
 /// tangential direction and stick run, `−ε_T A_k P_k t̂ ⊗ t̂` summed over the run
@@ -322,7 +326,7 @@ pub fn steady_line(
         {
             for d in basis {
                 let u = members.iter().map(|(k, p)| (*k, p * d * (-eps_t * areas[*k]))).collect();
-                let v = anchor.iter().map(|&(k, w)| (k, d * w)).collect();
+                let v = anchor.iter().filter(|(_, w)| *w != 0.0).map(|&(k, w)| (k, d * w)).collect();
                 couplings.push(SteadyCoupling { u, v });
             }
         }
@@ -332,14 +336,15 @@ pub fn steady_line(
         let (g, n, h) = surf.gap(&x, t);
         // where the material comes from: the upstream node if it was closed, else the
         // touch-down point between the open upstream node and this one
-        let (from, dth_from, anchor, upstream_node) = match prev {
-            Some((kp, xp, _, true)) => (xp, dth, None, vec![(kp, 1.0)]),
+        // (`upstream_node`: the point the slip is counted from, `None` for a first node)
+        let (from, dth_from, anchor, upstream_node): (_, _, Option<Between>, Option<Between>) = match prev {
+            Some((kp, xp, _, true)) => (xp, dth, None, Some([(kp, 1.0), (k, 0.0)])),
             Some((kp, xp, gp, false)) if g < 0.0 => {
                 let f = touch_down(gp, g, prev2, dth);
-                let w = vec![(kp, 1.0 - f), (k, f)];
-                (xp + (x - xp) * f, (1.0 - f) * dth, Some(w.clone()), w)
+                let w = [(kp, 1.0 - f), (k, f)];
+                (xp + (x - xp) * f, (1.0 - f) * dth, Some(w), Some(w))
             }
-            _ => (x, 0.0, Some(vec![(k, 1.0)]), Vec::new()),
+            _ => (x, 0.0, Some([(k, 1.0), (k, 0.0)]), None),
         };
         let tn = if anchor.is_some() { Vector3::zeros() } else { upstream };
         let slip = |p: &Matrix3<f64>| p * ((x - from) - (transport.motion)(t, &from, dth_from));
@@ -365,12 +370,14 @@ pub fn steady_line(
                         // turns with the slip from the upstream point: `∂f/∂x_from` =
                         // `−A ε_T (μ p/|t*|) ŝ ⊗ ŝ`, `ŝ = n × t̂` (rank one)
                         flush(&mut run, couplings);
-                        run = Some(StickRun { anchor: vec![(k, 1.0)], basis: tangent_basis(&n), members: Vec::new() });
+                        run = Some(StickRun { anchor: [(k, 1.0), (k, 0.0)], basis: tangent_basis(&n), members: Vec::new() });
                         let sh = n.cross(&that);
-                        if !upstream_node.is_empty() && eps_t > 0.0 {
+                        if let Some(up) = upstream_node
+                            && eps_t > 0.0
+                        {
                             couplings.push(SteadyCoupling {
                                 u: vec![(k, sh * (-areas[k] * eps_t * ratio))],
-                                v: upstream_node.iter().map(|&(j, w)| (j, sh * w)).collect(),
+                                v: up.iter().filter(|(_, w)| *w != 0.0).map(|&(j, w)| (j, sh * w)).collect(),
                             });
                         }
                     }

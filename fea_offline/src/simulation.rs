@@ -1364,37 +1364,35 @@ impl Simulation {
                     };
                     for (k, nc) in evaluated {
                         let n = c.slave_nodes[k];
+                        let ed: Vec<usize> = (0..ndf).map(|cc| n * ndf + cc).collect();
+                        let mut kel = vec![0.0; ndf * ndf];
+                        for i in 0..ndf {
+                            r_node[ed[i]] += co.ck * nc.f[i];
+                            g_node[ed[i]] += nc.f[i];
+                            fscale = fscale.max(nc.f[i].abs());
+                            for j in 0..ndf {
+                                kel[i * ndf + j] = co.ck * nc.k[(i, j)];
+                            }
+                        }
+                        if need_k || kp.is_some() {
+                            missing |= scatter(
+                                &self.links,
+                                &mut self.kmat,
+                                need_k,
+                                &ed,
+                                &kel,
+                                kp.as_deref_mut(),
+                                du_p,
+                            );
+                        }
+                        if let Some((a, nv)) = nc.slip_coupling
+                            && need_k
+                            && states[k].switches >= CHATTER_SWITCHES
                         {
-                            let ed: Vec<usize> = (0..ndf).map(|cc| n * ndf + cc).collect();
-                            let mut kel = vec![0.0; ndf * ndf];
-                            for i in 0..ndf {
-                                r_node[ed[i]] += co.ck * nc.f[i];
-                                g_node[ed[i]] += nc.f[i];
-                                fscale = fscale.max(nc.f[i].abs());
-                                for j in 0..ndf {
-                                    kel[i * ndf + j] = co.ck * nc.k[(i, j)];
-                                }
-                            }
-                            if need_k || kp.is_some() {
-                                missing |= scatter(
-                                    &self.links,
-                                    &mut self.kmat,
-                                    need_k,
-                                    &ed,
-                                    &kel,
-                                    kp.as_deref_mut(),
-                                    du_p,
-                                );
-                            }
-                            if let Some((a, nv)) = nc.slip_coupling
-                                && need_k
-                                && states[k].switches >= CHATTER_SWITCHES
-                            {
-                                let (mut u, mut v) = (Vec::new(), Vec::new());
-                                to_eq(k, &a, co.ck, &mut u);
-                                to_eq(k, &nv, 1.0, &mut v);
-                                self.low_rank.push((u, v));
-                            }
+                            let (mut u, mut v) = (Vec::new(), Vec::new());
+                            to_eq(k, &a, co.ck, &mut u);
+                            to_eq(k, &nv, 1.0, &mut v);
+                            self.low_rank.push((u, v));
                         }
                     }
                     if need_k {

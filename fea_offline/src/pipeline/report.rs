@@ -434,6 +434,7 @@ fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<()
 mod tests {
     use serde_json::json;
 
+    /// A plate result gives a figure and a row per pressure level, with the dense-sand verdict.
     #[test]
     fn plate_section_has_a_table_and_a_figure() {
         let dir = std::env::temp_dir().join(format!("plate_section_{}", std::process::id()));

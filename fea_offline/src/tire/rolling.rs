@@ -103,6 +103,8 @@ struct RollSetup {
     k_rot: f64,
     /// … and to a lateral rim offset, N/m.
     k_lat: f64,
+    /// The tread surface's streamlines ([`streamlines`]), shared by every case.
+    lines: Vec<Vec<(usize, f64)>>,
 }
 
 /// The hoop streamlines of the tread surface, as the material passes them at a positive spin
@@ -158,7 +160,7 @@ fn steady(setup: &RollSetup, start: &[f64], how: Start, from: &Kinematics, to: &
     let rim = t3.rim_nodes();
     m.motions.push(PrescribedMotion { nodes: rim.clone(), center: t3.sets.hub, translation: [0.0; 3], translation_amplitude: Amplitude::Constant, axis: [0.0, 1.0, 0.0], angle: 0.0, angle_amplitude: Amplitude::Constant });
     m.contact_rigid("surface", &t3.sets.tread_surface, to.surface.rigid(t3, setup.delta), t3.contact_law())?;
-    let lines = streamlines(t3, &m.contacts.last().expect("contact pair").slave_nodes)?;
+    let lines = setup.lines.clone();
     let (r0, r1) = (from.surface.rigid(t3, setup.delta), to.surface.rigid(t3, setup.delta));
     let (w0, w1) = (from.spin, to.spin);
     m.steady_transport(SteadyTransport {
@@ -224,7 +226,10 @@ fn setup(tire: &FeTire, surface: &Surface, opts: &TestOptions) -> Result<RollSet
     }
     p.sim.solve_static(&super::common::one_increment(&p.sim, t0 + 2.0, 1e-7), |_| Ok(()))?;
     let k_lat = (p.sim.contact_force(0)[1] - f0[1]) / y;
-    Ok(RollSetup { t3, u, delta, k_rot, k_lat })
+    // the contact pair's slave order: the one `Model::contact_rigid` gives the cases' pair
+    let (slave_nodes, _) = t3.model.slave_areas(&t3.sets.tread_surface)?;
+    let lines = streamlines(&t3, &slave_nodes)?;
+    Ok(RollSetup { t3, u, delta, k_rot, k_lat, lines })
 }
 
 const SOLVER_TEXT: &str = "steady-state transport (Newton to a relative residual of 1e-5, Coulomb friction marched along the hoop streamlines, the anchor couplings of the stick runs by Woodbury): the surface raised by the static deflection of the test load, the rim fixed at the hub; each slip case continued from free rolling with its kinematics ramped (one increment unless cut back)";
@@ -245,6 +250,17 @@ fn zero_crossing(s: &[f64], f: &[f64]) -> Option<f64> {
     } else {
         None
     }
+}
+
+/// Free rolling from Fx at the spin offsets `spins`: the offset of free rolling (Fx = 0), the
+/// slips κ from it, and the slope of Fx(κ) at κ = 0 (quadratic least squares over the cases,
+/// ring_model::identify::slope_at_zero).
+fn free_rolling(spins: &[f64], fx: &[f64]) -> Option<(f64, Vec<f64>, Option<f64>)> {
+    let s0 = zero_crossing(spins, fx)?;
+    let kappa: Vec<f64> = spins.iter().map(|s| (1.0 + s) / (1.0 + s0) - 1.0).collect();
+    let band = kappa.iter().fold(0.0f64, |m, k| m.max(k.abs())) * 1.01;
+    let kk = identify::slope_at_zero(&kappa, fx, -band, band);
+    Some((s0, kappa, kk))
 }
 
 /// Free rolling at spin offsets `spins` (fractions of `v / r_ref`, one of them 0) on `surface`:
@@ -286,13 +302,11 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     progress(opts, TEST, &format!("pressed {:.2} mm (stick stiffness to rim rotation {:.0} N/rad); steady rolling, {} spins", delta * 1e3, set.k_rot, slips.len()));
     let (out, files) = spin_cases(&set, &surf, v, r_ref, &slips, TEST, Some((opts, "drum_slip_free_rolling".into())))?;
     let fx: Vec<f64> = out.iter().map(|c| c.fx).collect();
-    let s0 = zero_crossing(&slips, &fx).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point")))?;
     for (s, c) in slips.iter().zip(&out) {
         progress(opts, TEST, &format!("spin {:+.3}: Fx {:.1} N, Fz {:.0} N ({} Newton iterations, {} closed / {} sliding nodes)", s, c.fx, c.fz, c.iterations, c.closed, c.sliding));
     }
-    let kappa: Vec<f64> = slips.iter().map(|s| (1.0 + s) / (1.0 + s0) - 1.0).collect();
-    let band = kappa.iter().fold(0.0f64, |m, k| m.max(k.abs())) * 1.01;
-    let kk = identify::slope_at_zero(&kappa, &fx, -band, band).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: slope at zero slip failed")))?;
+    let (s0, kappa, kk) = free_rolling(&slips, &fx).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point")))?;
+    let kk = kk.ok_or_else(|| FeError::InvalidModel(format!("{TEST}: slope at zero slip failed")))?;
     let rr_drum = r_ref / (1.0 + s0);
     let k_c = set.k_rot / r_ref;
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
@@ -345,14 +359,11 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
     let spins = [-0.01, 0.0, 0.01];
     let (fr, _) = spin_cases(&set, &road0, v, r_ref, &spins, TEST, None)?;
     let fxs: Vec<f64> = fr.iter().map(|c| c.fx).collect();
-    let s0 = zero_crossing(&spins, &fxs).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point on the road")))?;
     for (s, c) in spins.iter().zip(&fr) {
         progress(opts, TEST, &format!("road spin {s:+.3}: Fx {:.1} N, Fy {:.1} N, Mz {:.2} N m ({} Newton iterations)", c.fx, c.fy, c.mz, c.iterations));
     }
+    let (s0, kappa, kk_road) = free_rolling(&spins, &fxs).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point on the road")))?;
     let rr = r_ref / (1.0 + s0);
-    let kappa: Vec<f64> = spins.iter().map(|s| (1.0 + s) / (1.0 + s0) - 1.0).collect();
-    let band = kappa.iter().fold(0.0f64, |m, k| m.max(k.abs())) * 1.01;
-    let kk_road = identify::slope_at_zero(&kappa, &fxs, -band, band);
     // α = 0 at free rolling, interpolated between the spin cases
     let interp = |y: &[f64]| -> f64 {
         let i = spins.partition_point(|&x| x < s0).clamp(1, spins.len() - 1) - 1;
