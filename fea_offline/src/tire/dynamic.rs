@@ -27,6 +27,15 @@ fn steps_per_period(f: Fidelity) -> f64 {
     }
 }
 
+/// HHT steps per period of the spindle lateral test's release (and of a stalled lateral ramp
+/// finished dynamically).
+fn release_steps_per_period(f: Fidelity) -> f64 {
+    match f {
+        Fidelity::Quick => 16.0,
+        Fidelity::Full => 32.0,
+    }
+}
+
 /// Newton tolerance of the transients (relative to the largest force): Quick accepts 1e-4,
 /// which saves the last iteration or two of most steps (the drop 849 → 765 iterations) and
 /// moves the identified values by ≤ 0.06 %, the tilt test's cbγ by −0.27 %.
@@ -45,6 +54,32 @@ fn transient(sim: &mut Simulation, t_end: f64, dt: f64, initial_acceleration: bo
         Ok(())
     })?;
     Ok(r.len())
+}
+
+/// Finishes a static load ramp whose Newton stalled at `sim`'s last converged state: a
+/// transient from rest (HHT-α, Δt = `dt`, the loads following their amplitudes in time) to
+/// `dt`/4 before `t_end`, then one static increment to `t_end` (relative tolerance
+/// `tolerance`), and the state left at rest (velocities and accelerations zero). Returns the
+/// number of HHT steps.
+///
+/// Why: a static path can meet a *local* singular point, a non-positive pivot where the
+/// static Newton stalls whatever the increment (the Full tire's lateral ramp at 84 % of the
+/// 5 kN, below); the mass matrix keeps the transient's iteration matrix positive definite there.
+/// The last static increment removes the inertial forces again, so the end state is a static
+/// equilibrium under the whole load, as an uninterrupted ramp's would be (on a path-dependent,
+/// frictional problem: the equilibrium reached along this path).
+fn finish_ramp_dynamically(sim: &mut Simulation, t_end: f64, dt: f64, tolerance: f64, fidelity: Fidelity, rec: impl FnMut(&Simulation)) -> Result<usize, FeError> {
+    let n = transient(sim, t_end - 0.25 * dt, dt, false, fidelity, rec)?;
+    let t = sim.state.time;
+    sim.solve_static(&StaticStep { t_end, tolerance, ..StaticStep::increments(t_end - t, 1) }, |_| Ok(()))?;
+    let st = &mut sim.state;
+    for v in st.v.iter_mut().chain(st.a.iter_mut()) {
+        *v = 0.0;
+    }
+    for q in st.qv.iter_mut().chain(st.qa.iter_mut()) {
+        *q = [0.0; 4];
+    }
+    Ok(n)
 }
 
 fn dyn_solver(dt: f64, t: f64, f: f64, fidelity: Fidelity) -> String {
@@ -402,10 +437,29 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         Fidelity::Quick => 3,
         Fidelity::Full => 5,
     };
-    sim.solve_static(&StaticStep { t_end: 2.0, tolerance: 1e-7, ..StaticStep::increments(1.0, nstat) }, |s| {
+    const RAMP_TOLERANCE: f64 = 1e-7;
+    let ramp = sim.solve_static(&StaticStep { t_end: 2.0, tolerance: RAMP_TOLERANCE, ..StaticStep::increments(1.0, nstat) }, |s| {
         stat.push((s.state.time - 1.0, s.state.q[body][1] - y0));
         Ok(())
-    })?;
+    });
+    // a stalled ramp is finished dynamically (`finish_ramp_dynamically`: the Full mesh's local
+    // singular point), at the release's step for the secant's frequency
+    let mut bridged = None;
+    if let Err(e) = ramp {
+        if !matches!(e, FeError::NonConvergence { .. }) {
+            return Err(e);
+        }
+        let (lam, y) = (sim.state.time - 1.0, sim.state.q[body][1] - y0);
+        if !(lam > 0.0 && y > 0.0) {
+            return Err(e);
+        }
+        let f_sec = (lam * cfg.force / y / mtot).sqrt() / (2.0 * PI);
+        let dt = 1.0 / (f_sec * release_steps_per_period(opts.fidelity));
+        progress(opts, TEST, &format!("static lateral ramp stalled at {:.1} % of the force ({e}); the rest of the ramp as a transient (Δt {:.2} ms), then static at the whole force", 100.0 * lam, dt * 1e3));
+        let n = finish_ramp_dynamically(&mut sim, 2.0, dt, RAMP_TOLERANCE, opts.fidelity, |_| ())?;
+        stat.push((1.0, sim.state.q[body][1] - y0));
+        bridged = Some((lam, n));
+    }
     let y_ss = sim.state.q[body][1] - y0;
     let kl = cfg.force / y_ss;
     progress(opts, TEST, &format!("static: y_ss {:.3} mm, kl {:.0} N/m", y_ss * 1e3, kl));
@@ -415,10 +469,7 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
     }
     let f_est = (kl / mtot).sqrt() / (2.0 * PI);
     set_loss_frequency(&mut sim.model, &tire.desc, f_est);
-    let dt = opts.dt.unwrap_or(1.0 / (f_est * match opts.fidelity {
-        Fidelity::Quick => 16.0,
-        Fidelity::Full => 32.0,
-    }));
+    let dt = opts.dt.unwrap_or(1.0 / (f_est * release_steps_per_period(opts.fidelity)));
     // the free vibration: two peaks need 2.6 periods, at Quick too: the model-based fit of the
     // lateral split (ring_model::fit) needs the record beyond the first two troughs (with 1.7
     // periods the ring's two-mode response could trade its frequency 5 % away from the tire's)
@@ -456,6 +507,49 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
     r.mesh = stats(&t3, &sim);
     r.solver = format!("static Newton ({nstat} lateral increments, load-controlled rim), then {}", dyn_solver(dt, t_free, f_est, opts.fidelity));
     r.notes.push(format!("rim: rigid body of mass ma = {ma} kg free in y and z, upright; vertical load {:.0} N and gravity; friction 0.8 on the road; cl = ξ 2 mtot ωn, mtot = {mtot:.2} kg", opts.load));
+    if let Some((lam, n)) = bridged {
+        r.notes.push(format!("the static lateral ramp stalled at {:.1} % of the force (a local singular point of the static path: a non-positive pivot, Newton stagnating whatever the increment); the rest of the ramp ran as a transient from rest ({n} HHT steps), then one static increment at the whole force, so y_ss is a static equilibrium", 100.0 * lam));
+        r.info.push(("lateral_ramp_finished_dynamically_from_fraction".into(), lam));
+    }
     r.wall_time_s = timer.secs();
     Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::{LinearElastic, SolidMaterial};
+    use crate::mesh::{Mesh, linspace};
+    use crate::model::{Model, Section};
+
+    /// A ramp finished dynamically from half its load ends in the static equilibrium of the
+    /// whole load (the same displacements as the static ramp, to its tolerance), at rest,
+    /// although the transient's state before the last static increment is not one.
+    #[test]
+    fn a_ramp_finished_dynamically_ends_in_the_static_equilibrium() {
+        let build = || {
+            let mesh = Mesh::hex_grid(&linspace(0.0, 0.1, 2), &linspace(0.0, 0.1, 2), &linspace(0.0, 0.3, 4), "block");
+            let mut m = Model::new(mesh);
+            m.add_section(Section::solid("block", SolidMaterial::LinearElastic(LinearElastic { young: 1e6, poisson: 0.3, density: 1000.0 })));
+            m.fix("zmin", &[0, 1, 2]).unwrap();
+            let top = m.mesh.node_set("zmax").unwrap().to_vec();
+            // a shear and a compression growing with the (pseudo-)time
+            m.loads.push(Load::Nodal { nodes: top, force: [2.0, 0.0, -3.0], amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 1.0)]) });
+            Simulation::new(m, SolverOptions::default()).unwrap()
+        };
+        let tol = 1e-10;
+        let mut direct = build();
+        direct.solve_static(&StaticStep { tolerance: tol, ..StaticStep::increments(1.0, 4) }, |_| Ok(())).unwrap();
+        let mut bridged = build();
+        bridged.solve_static(&StaticStep { tolerance: tol, ..StaticStep::increments(0.5, 2) }, |_| Ok(())).unwrap();
+        let mut moving = 0.0f64;
+        let n = finish_ramp_dynamically(&mut bridged, 1.0, 0.02, tol, Fidelity::Quick, |s| moving = moving.max(s.state.v.iter().fold(0.0f64, |m, v| m.max(v.abs())))).unwrap();
+        assert!(n >= 20 && moving > 1e-3, "{n} steps, largest speed {moving:.2e} m/s: the transient did not run");
+        let scale = direct.state.u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 1e-3, "{scale}");
+        let err = direct.state.u.iter().zip(&bridged.state.u).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(err < 1e-6 * scale, "{err:.3e} of {scale:.3e}");
+        assert!((bridged.state.time - 1.0).abs() < 1e-12, "{}", bridged.state.time);
+        assert!(bridged.state.v.iter().chain(&bridged.state.a).all(|v| *v == 0.0));
+    }
 }
