@@ -458,7 +458,7 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         progress(opts, TEST, &format!("static lateral ramp stalled at {:.1} % of the force ({e}); the rest of the ramp as a transient (Δt {:.2} ms), then static at the whole force", 100.0 * lam, dt * 1e3));
         let n = finish_ramp_dynamically(&mut sim, 2.0, dt, RAMP_TOLERANCE, opts.fidelity, |_| ())?;
         stat.push((1.0, sim.state.q[body][1] - y0));
-        bridged = Some((lam, n));
+        bridged = Some((lam, n, e.to_string()));
     }
     let y_ss = sim.state.q[body][1] - y0;
     let kl = cfg.force / y_ss;
@@ -507,8 +507,8 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
     r.mesh = stats(&t3, &sim);
     r.solver = format!("static Newton ({nstat} lateral increments, load-controlled rim), then {}", dyn_solver(dt, t_free, f_est, opts.fidelity));
     r.notes.push(format!("rim: rigid body of mass ma = {ma} kg free in y and z, upright; vertical load {:.0} N and gravity; friction 0.8 on the road; cl = ξ 2 mtot ωn, mtot = {mtot:.2} kg", opts.load));
-    if let Some((lam, n)) = bridged {
-        r.notes.push(format!("the static lateral ramp stalled at {:.1} % of the force (a local singular point of the static path: a non-positive pivot, Newton stagnating whatever the increment); the rest of the ramp ran as a transient from rest ({n} HHT steps), then one static increment at the whole force, so y_ss is a static equilibrium", 100.0 * lam));
+    if let Some((lam, n, why)) = bridged {
+        r.notes.push(format!("the static lateral ramp stalled at {:.1} % of the force ({why}); the rest of the ramp ran as a transient from rest ({n} HHT steps), then one static increment at the whole force, so y_ss is a static equilibrium", 100.0 * lam));
         r.info.push(("lateral_ramp_finished_dynamically_from_fraction".into(), lam));
     }
     r.wall_time_s = timer.secs();
