@@ -176,6 +176,9 @@ impl Simulation {
                     }
                 }
                 Err(f) => {
+                    if f.fatal {
+                        return Err(FeError::OutOfMemory(f.reason));
+                    }
                     if crate::solver::log_enabled() {
                         eprintln!("  t = {:.6e}: step failed after {} iterations ({}), halved", t0 + h, f.iterations, f.reason);
                     }

@@ -48,6 +48,10 @@ pub enum FeError {
     /// The sparse factorization failed (singular or indefinite matrix).
     #[error("linear solver: {0}")]
     LinearSolver(String),
+    /// The sparse factorization needs more memory than is available: a smaller increment
+    /// cannot help, so the solvers stop at once instead of cutting back.
+    #[error("out of memory: {0}")]
+    OutOfMemory(String),
     /// The eigen-solver did not converge.
     #[error("eigen-solver: {0}")]
     Eigen(String),

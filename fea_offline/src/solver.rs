@@ -84,6 +84,8 @@ pub(crate) struct IncFail {
     pub iterations: usize,
     pub residual: f64,
     pub reason: String,
+    /// A smaller increment cannot help (the factorization ran out of memory): the step stops.
+    pub fatal: bool,
 }
 
 /// Newmark data for the dynamic kinematic update.
@@ -159,6 +161,11 @@ impl Simulation {
             iterations: it,
             residual: r,
             reason,
+            fatal: false,
+        };
+        let fail_on = |it: usize, r: f64, e: FeError| match e {
+            FeError::OutOfMemory(reason) => IncFail { iterations: it, residual: r, reason, fatal: true },
+            e => fail(it, r, e.to_string()),
         };
         for cs in self.contact_state.iter_mut() {
             for s in cs.iter_mut() {
@@ -180,12 +187,12 @@ impl Simulation {
         let mut co = Coeffs { damping_derivative: false, ..co };
         let mut asm = self
             .assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old)
-            .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+            .map_err(|e| fail_on(0, f64::NAN, e))?;
         if any_p {
             let kp = asm.kp.take().unwrap();
             let mut rhs: Vec<f64> = asm.r_eq.iter().zip(&kp).map(|(r, k)| -(r + k)).collect();
             self.factor_and_solve(&mut rhs)
-                .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+                .map_err(|e| fail_on(0, f64::NAN, e))?;
             self.add_increment(st, &rhs, 1.0);
             for d in 0..up.len() {
                 if matches!(self.kinds[d], DofKind::Prescribed) {
@@ -195,7 +202,7 @@ impl Simulation {
             self.refresh(st, nm);
             asm = self
                 .assemble(st, co, true, None, g_old)
-                .map_err(|e| fail(0, f64::NAN, e.to_string()))?;
+                .map_err(|e| fail_on(0, f64::NAN, e))?;
         }
         let mut rel = f64::NAN;
         // contact states of the previous iteration (log only: which slave nodes switch)
@@ -229,7 +236,7 @@ impl Simulation {
             self.stats.newton_iterations += 1;
             let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
             self.factor_and_solve_corrected(&mut du)
-                .map_err(|e| fail(it, rel, e.to_string()))?;
+                .map_err(|e| fail_on(it, rel, e))?;
             if cycling {
                 // a contact kink between the two iterates: take half the step
                 if log_enabled() {
@@ -336,7 +343,7 @@ impl Simulation {
                 Some(a) => a,
                 None => self
                     .assemble(st, co, true, None, g_old)
-                    .map_err(|e| fail(it, rel, e.to_string()))?,
+                    .map_err(|e| fail_on(it, rel, e))?,
             };
             if tiny_step {
                 let r = inf_norm(&asm.r_eq) / asm.force_scale.max(1e-300);
@@ -423,6 +430,9 @@ impl Simulation {
                     on_increment(self)?;
                 }
                 Err(f) => {
+                    if f.fatal {
+                        return Err(FeError::OutOfMemory(f.reason));
+                    }
                     if log_enabled() {
                         eprintln!("  t = {:.6e}: increment failed after {} iterations ({}), cut back", t0 + h, f.iterations, f.reason);
                     }

@@ -272,7 +272,10 @@ impl SymbolicFactor {
             ord,
             CholeskySymbolicParams::default(),
         )
-        .map_err(|e| FeError::LinearSolver(format!("symbolic factorization failed: {e:?}")))?;
+        .map_err(|e| match e {
+            faer::sparse::FaerError::OutOfMemory => out_of_memory("symbolic Cholesky factorization", n),
+            e => FeError::LinearSolver(format!("symbolic factorization failed: {e:?}")),
+        })?;
         Ok(Self { pattern, symbolic })
     }
 
@@ -490,7 +493,10 @@ impl GeneralLu {
         }
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
         let symbolic = faer::sparse::linalg::lu::factorize_symbolic_lu(sym, Default::default())
-            .map_err(|e| FeError::LinearSolver(format!("symbolic LU failed: {e:?}")))?;
+            .map_err(|e| match e {
+                faer::sparse::FaerError::OutOfMemory => out_of_memory("symbolic LU", n),
+                e => FeError::LinearSolver(format!("symbolic LU failed: {e:?}")),
+            })?;
         let par = Par::Seq;
         let buffer = MemBuffer::new(symbolic.factorize_numeric_lu_scratch::<f64>(par, Default::default()));
         let solve_buffer = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, par));
@@ -524,7 +530,7 @@ impl GeneralLu {
         self.factored = false;
         self.symbolic
             .factorize_numeric_lu(&mut self.numeric, mat, Par::Seq, MemStack::new(&mut self.buffer), Default::default())
-            .map_err(|e| FeError::LinearSolver(format!("the non-symmetric tangent matrix ({n} equations) is singular ({e:?}); check the boundary conditions (rigid-body modes)")))?;
+            .map_err(|e| lu_error(e, n))?;
         self.factored = true;
         Ok(())
     }
@@ -629,6 +635,20 @@ pub fn gmres(matvec: impl Fn(&[f64], &mut [f64]), mut precond: impl FnMut(&mut [
         for (zi, yi) in z.iter().zip(&y) {
             x.iter_mut().zip(zi).for_each(|(xj, zj)| *xj += yi * zj);
         }
+    }
+}
+
+/// The error of a factorization that ran out of memory: the solvers stop on it at once (a
+/// smaller increment cannot help), and it says so instead of calling the matrix singular.
+fn out_of_memory(what: &str, n: usize) -> FeError {
+    FeError::OutOfMemory(format!("the {what} of the {n}-equation tangent needs more memory than is available (a coarser mesh, e.g. --quick, or a smaller model)"))
+}
+
+/// The error of a failed numeric LU of an `n`-equation tangent.
+fn lu_error(e: faer::sparse::linalg::LuError, n: usize) -> FeError {
+    match e {
+        faer::sparse::linalg::LuError::Generic(faer::sparse::FaerError::OutOfMemory) => out_of_memory("sparse LU", n),
+        e => FeError::LinearSolver(format!("the non-symmetric tangent matrix ({n} equations) is singular ({e:?}); check the boundary conditions (rigid-body modes)")),
     }
 }
 
@@ -806,6 +826,21 @@ fn rcm(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sparse LU that runs out of memory is its own error (the solvers stop on it instead of
+    /// cutting back), naming the equations; a singular matrix stays a linear-solver error.
+    #[test]
+    fn an_lu_out_of_memory_is_not_a_singular_matrix() {
+        use faer::sparse::{FaerError, linalg::LuError};
+        match lu_error(LuError::Generic(FaerError::OutOfMemory), 133_844) {
+            FeError::OutOfMemory(m) => assert!(m.contains("133844-equation") && m.contains("sparse LU"), "{m}"),
+            e => panic!("{e}"),
+        }
+        match lu_error(LuError::SymbolicSingular { index: 3 }, 10) {
+            FeError::LinearSolver(m) => assert!(m.contains("singular"), "{m}"),
+            e => panic!("{e}"),
+        }
+    }
 
     fn laplacian_3d(nx: usize, ny: usize, nz: usize) -> SymMatrix {
         let id = |i: usize, j: usize, k: usize| i + nx * (j + ny * k);
