@@ -1194,8 +1194,10 @@ impl Simulation {
         }
         if dynamic || co.cm != 0.0 {
             for pm in &self.model.point_masses {
-                let ed: Vec<usize> = (0..ndf).map(|c| pm.node * ndf + c).collect();
-                let mut kel = vec![0.0; ndf * ndf];
+                let ed_all = node_dofs(pm.node, ndf);
+                let ed = &ed_all[..ndf];
+                let mut kel_all = [0.0; 9];
+                let kel = &mut kel_all[..ndf * ndf];
                 for c in 0..ndf {
                     let ma = pm.mass * st.a[ed[c]];
                     let cv = alpha_m * pm.mass * st.v[ed[c]];
@@ -1208,8 +1210,8 @@ impl Simulation {
                         &self.links,
                         &mut self.kmat,
                         need_k,
-                        &ed,
-                        &kel,
+                        ed,
+                        kel,
                         kp.as_deref_mut(),
                         du_p,
                     );
@@ -1363,9 +1365,10 @@ impl Simulation {
                         }
                     };
                     for (k, nc) in evaluated {
-                        let n = c.slave_nodes[k];
-                        let ed: Vec<usize> = (0..ndf).map(|cc| n * ndf + cc).collect();
-                        let mut kel = vec![0.0; ndf * ndf];
+                        let ed_all = node_dofs(c.slave_nodes[k], ndf);
+                        let ed = &ed_all[..ndf];
+                        let mut kel_all = [0.0; 9];
+                        let kel = &mut kel_all[..ndf * ndf];
                         for i in 0..ndf {
                             r_node[ed[i]] += co.ck * nc.f[i];
                             g_node[ed[i]] += nc.f[i];
@@ -1379,8 +1382,8 @@ impl Simulation {
                                 &self.links,
                                 &mut self.kmat,
                                 need_k,
-                                &ed,
-                                &kel,
+                                ed,
+                                kel,
                                 kp.as_deref_mut(),
                                 du_p,
                             );
@@ -2045,6 +2048,12 @@ pub(crate) fn nodes_pos(x0: &[[f64; 3]], u: &[f64], n: usize, ndf: usize) -> [f6
         p[c] += u[n * ndf + c];
     }
     p
+}
+
+/// The DOFs of node `n` in its first `ndf` entries (ndf ≤ 3): the per-node assemblies (rigid
+/// contact nodes, point masses) take fixed-size buffers instead of allocating per node.
+fn node_dofs(n: usize, ndf: usize) -> [usize; 3] {
+    std::array::from_fn(|c| n * ndf + c)
 }
 
 /// Scatters an element matrix through the DOF links. Returns true if an entry was missing
