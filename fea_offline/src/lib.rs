@@ -28,6 +28,7 @@
 )]
 
 pub mod bench;
+pub mod concurrent;
 pub mod contact;
 pub mod dynamics;
 pub mod eigen;

@@ -1326,7 +1326,6 @@ fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
 
 /// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
 pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
-    use rayon::prelude::*;
     const TEST: &str = "steering-soil";
     let t0 = std::time::Instant::now();
     // each angle rolled at −α and +α (see `steered`)
@@ -1341,16 +1340,14 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let opts = &o;
     let mut stats = RunStats::default();
     let mut res = new_result(TEST, &soil.name, opts.load);
-    // the rolls are independent (each its own rig, pressed alike): at once
-    let rolled: Vec<Result<Roll>> = signed
-        .par_iter()
-        .map(|&deg| {
-            let case = RollCase { torque: 0.0, alpha: deg.to_radians(), half: false };
-            let r = roll_case(tire, soil, model, opts, &case, &format!("{TEST}, α {deg}°"))?;
-            progress(opts, TEST, &format!("α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N, window {:.3}…{:.3} m ({:.1} s)", r.fy, r.mz, r.fx, r.fz, r.window.0, r.window.1, r.stats.wall_time_s));
-            Ok(r)
-        })
-        .collect();
+    // the rolls are independent (each its own rig, pressed alike): at once, each on its own
+    // thread (an hour each: in `regenerate`'s pool a `par_iter` ran them one after the other)
+    let rolled: Vec<Result<Roll>> = crate::concurrent::each_on_its_own_thread(&signed, |&deg| {
+        let case = RollCase { torque: 0.0, alpha: deg.to_radians(), half: false };
+        let r = roll_case(tire, soil, model, opts, &case, &format!("{TEST}, α {deg}°"))?;
+        progress(opts, TEST, &format!("α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N, window {:.3}…{:.3} m ({:.1} s)", r.fy, r.mz, r.fx, r.fz, r.window.0, r.window.1, r.stats.wall_time_s));
+        Ok(r)
+    });
     let mut rows = Vec::new();
     for (&deg, r) in signed.iter().zip(rolled) {
         let r = r?;
