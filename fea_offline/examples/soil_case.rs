@@ -42,10 +42,10 @@ fn main() {
         o.checkpoints = Some(soil::checkpoint::Checkpoints { write: dir.into(), read: Vec::new(), tag: "soil_case".into() });
     }
     if let Ok(name) = std::env::var("SOIL_NONSYMMETRIC") {
-        o.nonsymmetric = fea_offline::NonsymmetricSolve::from_name(&name).unwrap_or_else(|| {
+        o.nonsymmetric = Some(fea_offline::NonsymmetricSolve::from_name(&name).unwrap_or_else(|| {
             eprintln!("error: SOIL_NONSYMMETRIC={name}: one of {}", fea_offline::NonsymmetricSolve::ALL.map(|s| s.name()).join(", "));
             std::process::exit(2)
-        });
+        }));
     }
     let t1 = std::time::Instant::now();
     let r = soil::run_test(test, &tire, &s, model, &o);

@@ -54,17 +54,20 @@ pub struct RegenerateArgs {
     /// Rolling tests on the table's soils, besides load–sinkage and spindle lateral:
     /// `traction` (kk_soil, a_soil, rr_soil, fr_soil) and/or `steering` (kf_soil, km_soil),
     /// at every load or at `@` loads in kN joined by `+` (`traction,steering@18.911`). Off by
-    /// default (≈ 10–30 min per traction test at Quick, steering's full model more): their
-    /// keys then come from the corrected set, with a note in the table.
+    /// default (at Quick on the Cam-clay dense sand at 18.911 kN: traction 34 min, steering
+    /// 46 min, a one-load regeneration with both 52 min on 2 cores): their keys then come from
+    /// the corrected set, with a note in the table.
     #[arg(long, value_delimiter = ',')]
     pub soil_rolling: Vec<String>,
     /// Linear solver of the soil tests' non-symmetric tangents (Cam-clay, non-associative
     /// Drucker–Prager): `lu` (the last LU reused as the GMRES preconditioner while it converges),
     /// `lu-every-solve` (a factorization at every solve) or `gmres` (preconditioned by the
     /// symmetric part). They agree to 1e-6 per solve; a rolling test's increment path, and where
-    /// it may stall, depends on the choice (SOIL.md).
-    #[arg(long, value_parser = nonsymmetric_solve, default_value = "lu")]
-    pub nonsymmetric: crate::NonsymmetricSolve,
+    /// it may stall, depends on the choice (SOIL.md). Default: `lu` for the static soil tests,
+    /// `lu-every-solve` for the rolling ones (with `lu` the steering test's −1° roll at
+    /// 18.911 kN stalls)
+    #[arg(long, value_parser = nonsymmetric_solve)]
+    pub nonsymmetric: Option<crate::NonsymmetricSolve>,
     /// The tests' own progress lines (stages, Newton iterations) on stderr.
     #[arg(long)]
     pub verbose: bool,

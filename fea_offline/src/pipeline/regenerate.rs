@@ -71,9 +71,10 @@ pub struct Options {
     /// Rolling tests on the table's soils, run besides load–sinkage and spindle lateral; their
     /// keys otherwise come from the corrected set.
     pub soil_rolling: Vec<RollingTest>,
-    /// Linear solver of the soil tests' non-symmetric tangents (`--nonsymmetric`; default the
-    /// reused LU), recorded in each soil test's notes when it is not the default.
-    pub nonsymmetric: crate::NonsymmetricSolve,
+    /// Linear solver of the soil tests' non-symmetric tangents (`--nonsymmetric`; `None`: each
+    /// test's default, `soil::nonsymmetric_solve`), recorded in each soil test's notes when it
+    /// is not the reused LU.
+    pub nonsymmetric: Option<crate::NonsymmetricSolve>,
 }
 
 /// A rolling test on the table's soils (`regenerate --soil-rolling`).
@@ -382,8 +383,10 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         let r = (j.run)(&tire, &o)
             .map(|mut r| {
                 r.commit = Some(commit.clone());
-                if j.surface != "rigid_road" && opts.nonsymmetric != crate::NonsymmetricSolve::default() {
-                    r.notes.push(format!("non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)", opts.nonsymmetric.name()));
+                let solver = crate::soil::nonsymmetric_solve(j.test, opts.nonsymmetric);
+                if j.surface != "rigid_road" && solver != crate::NonsymmetricSolve::default() {
+                    let why = if opts.nonsymmetric.is_some() { "regenerate --nonsymmetric" } else { "the rolling tests' default" };
+                    r.notes.push(format!("non-symmetric tangents solved by `{}` ({why})", solver.name()));
                 }
                 r
             })

@@ -301,7 +301,7 @@ impl RigSpec {
     /// A rig on `block` with the rim moving as `freedom` and no spindle force, lateral force or
     /// torque; gravity on the tire too; the tire's nodes as the contact slaves (with the
     /// sidewall faces, the contact penalty and the initial state as `opts.soil_rig` says), 30 mm
-    /// search depth, the non-symmetric solver `opts.nonsymmetric`.
+    /// search depth, the non-symmetric solver `opts.nonsymmetric` (the reused LU if none).
     pub fn new(block: BlockSpec, freedom: RimFreedom, opts: &crate::tire::TestOptions) -> Self {
         let rig = &opts.soil_rig;
         RigSpec {
@@ -319,7 +319,7 @@ impl RigSpec {
             sidewall_contact: rig.sidewall_contact,
             penalty_factor: rig.penalty_factor,
             at_rest: rig.at_rest,
-            nonsymmetric: opts.nonsymmetric,
+            nonsymmetric: opts.nonsymmetric.unwrap_or_default(),
         }
     }
 }

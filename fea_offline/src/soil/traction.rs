@@ -596,7 +596,7 @@ fn saving(opts: &TestOptions, soil: &Soil, model: SoilModel, case: &RollCase, te
         opts.fidelity.name(),
         model.name(),
         opts.soil_rig,
-        opts.nonsymmetric.name(),
+        opts.nonsymmetric.unwrap_or(super::ROLLING_NONSYMMETRIC).name(),
         opts.dt,
         r.sim.n_equations(),
         r.sim.model.mesh.n_nodes(),
@@ -656,6 +656,7 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let spec = RigSpec {
         torque: case.torque,
         torque_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (1.0 + 1e-9, 0.0)]),
+        nonsymmetric: opts.nonsymmetric.unwrap_or(super::ROLLING_NONSYMMETRIC),
         ..RigSpec::new(block, freedom, opts)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;

@@ -127,10 +127,12 @@ pub struct TestOptions {
     /// Soil rig settings (the defaults make the tables; the diagnosis varies them).
     pub soil_rig: crate::soil::rig::RigOptions,
     /// Linear solver of the soil rigs' non-symmetric tangents (Cam-clay, non-associative
-    /// Drucker–Prager; `regenerate --nonsymmetric`): the reused LU by default. The solvers
-    /// agree to 1e-6 per solve, but a plastic roll's increment path (where it cuts back) and
-    /// hence where it may stall depend on the solver (SOIL.md, "Where a roll's iterations go").
-    pub nonsymmetric: crate::NonsymmetricSolve,
+    /// Drucker–Prager; `regenerate --nonsymmetric`); `None`: the test's own default, the reused
+    /// LU for the static tests and [`crate::soil::ROLLING_NONSYMMETRIC`] for the rolling ones.
+    /// The solvers agree to 1e-6 per solve, but a plastic roll's increment path (where it cuts
+    /// back) and hence where it may stall depend on the solver (SOIL.md, "Where a roll's
+    /// iterations go").
+    pub nonsymmetric: Option<crate::NonsymmetricSolve>,
     /// Where the rolling tests on soil keep checkpoints of their pressed rigs and rolls, and
     /// the earlier runs' checkpoints they continue from (`soil::checkpoint`; none if `None`).
     pub checkpoints: Option<crate::soil::checkpoint::Checkpoints>,
