@@ -4,8 +4,8 @@
 //! `par_iter` waits in its thread's queue until a thread is free. Its own thread takes it only
 //! after the first case, so the cases run one after the other. Worse, another job's thread can
 //! steal it while that job waits on its own parallel assembly, and that job then stops until
-//! the stolen case has finished. Both happened to the two rolls of the steering test on soil
-//! (an hour each): the second roll had not started after 13 min beside the traction test.
+//! the stolen case has finished. The first was seen with the two rolls of the steering test on
+//! soil (an hour each): the second roll had not started after 13 min beside the traction test.
 //! Each case here gets its own OS thread with a one-thread rayon pool, so its nested parallel
 //! loops stay on that thread and it never takes another job's work. The operating system
 //! shares the cores among the runnable threads.

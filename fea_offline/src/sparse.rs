@@ -272,10 +272,7 @@ impl SymbolicFactor {
             ord,
             CholeskySymbolicParams::default(),
         )
-        .map_err(|e| match e {
-            faer::sparse::FaerError::OutOfMemory => out_of_memory("symbolic Cholesky factorization", n),
-            e => FeError::LinearSolver(format!("symbolic factorization failed: {e:?}")),
-        })?;
+        .map_err(|e| symbolic_error(e, "symbolic Cholesky factorization", n))?;
         Ok(Self { pattern, symbolic })
     }
 
@@ -493,10 +490,7 @@ impl GeneralLu {
         }
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
         let symbolic = faer::sparse::linalg::lu::factorize_symbolic_lu(sym, Default::default())
-            .map_err(|e| match e {
-                faer::sparse::FaerError::OutOfMemory => out_of_memory("symbolic LU", n),
-                e => FeError::LinearSolver(format!("symbolic LU failed: {e:?}")),
-            })?;
+            .map_err(|e| symbolic_error(e, "symbolic LU", n))?;
         let par = Par::Seq;
         let buffer = MemBuffer::new(symbolic.factorize_numeric_lu_scratch::<f64>(par, Default::default()));
         let solve_buffer = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, par));
@@ -642,6 +636,14 @@ pub fn gmres(matvec: impl Fn(&[f64], &mut [f64]), mut precond: impl FnMut(&mut [
 /// smaller increment cannot help), and it says so instead of calling the matrix singular.
 fn out_of_memory(what: &str, n: usize) -> FeError {
     FeError::OutOfMemory(format!("the {what} of the {n}-equation tangent needs more memory than is available (a coarser mesh, e.g. --quick, or a smaller model)"))
+}
+
+/// The error of a failed symbolic phase (`what`) of an `n`-equation tangent.
+fn symbolic_error(e: faer::sparse::FaerError, what: &str, n: usize) -> FeError {
+    match e {
+        faer::sparse::FaerError::OutOfMemory => out_of_memory(what, n),
+        e => FeError::LinearSolver(format!("{what} failed: {e:?}")),
+    }
 }
 
 /// The error of a failed numeric LU of an `n`-equation tangent.

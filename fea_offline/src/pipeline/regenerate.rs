@@ -72,8 +72,8 @@ pub struct Options {
     /// keys otherwise come from the corrected set.
     pub soil_rolling: Vec<RollingTest>,
     /// Linear solver of the soil tests' non-symmetric tangents (`--nonsymmetric`; `None`: each
-    /// test's default, `soil::nonsymmetric_solve`), recorded in each soil test's notes when it
-    /// is not the reused LU.
+    /// test's default, the reused LU or for the rolling tests `soil::ROLLING_NONSYMMETRIC`),
+    /// recorded in each soil test's notes when one other than the reused LU is chosen.
     pub nonsymmetric: Option<crate::NonsymmetricSolve>,
 }
 
@@ -383,10 +383,9 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         let r = (j.run)(&tire, &o)
             .map(|mut r| {
                 r.commit = Some(commit.clone());
-                let solver = crate::soil::nonsymmetric_solve(j.test, opts.nonsymmetric);
-                if j.surface != "rigid_road" && solver != crate::NonsymmetricSolve::default() {
-                    let why = if opts.nonsymmetric.is_some() { "regenerate --nonsymmetric" } else { "the rolling tests' default" };
-                    r.notes.push(format!("non-symmetric tangents solved by `{}` ({why})", solver.name()));
+                // (the rolling tests name their solver in their solver text, default or not)
+                if let Some(s) = opts.nonsymmetric.filter(|s| j.surface != "rigid_road" && *s != crate::NonsymmetricSolve::default()) {
+                    r.notes.push(format!("non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)", s.name()));
                 }
                 r
             })

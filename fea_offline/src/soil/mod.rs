@@ -43,7 +43,8 @@ pub use result::{RunStats, VirtualTestResult};
 pub const TESTS: [&str; 6] = ["plate", "load-sinkage", "spindle-lateral-soil", "traction-soil", "steering-soil", "motion-resistance"];
 
 /// The solver of non-symmetric tangents the rolling tests on soil (traction, steering) take when
-/// none is chosen (`TestOptions::nonsymmetric` `None`, no `regenerate --nonsymmetric`): a
+/// none is chosen (`TestOptions::nonsymmetric` `None`, no `regenerate --nonsymmetric`;
+/// `traction::rolling_solver`, named in the tests' solver text): a
 /// factorization at every solve; the static soil tests reuse the LU. Why: in rolling the reuse
 /// gains nothing (the tangent changes too much between iterations: an iteration costs one
 /// factorization either way, SOIL.md "Where a roll's iterations go"), and its increment path
@@ -51,11 +52,6 @@ pub const TESTS: [&str; 6] = ["plate", "load-sinkage", "spindle-lateral-soil", "
 /// needs, where this solver's path rolls the whole plan. The committed rolling results were
 /// made with it (or before the reuse existed).
 pub const ROLLING_NONSYMMETRIC: crate::NonsymmetricSolve = crate::NonsymmetricSolve::LuEverySolve;
-
-/// The solver of non-symmetric tangents soil test `name` takes with `chosen` (`None`: its default).
-pub fn nonsymmetric_solve(name: &str, chosen: Option<crate::NonsymmetricSolve>) -> crate::NonsymmetricSolve {
-    chosen.unwrap_or(if matches!(name, "traction-soil" | "steering-soil") { ROLLING_NONSYMMETRIC } else { crate::NonsymmetricSolve::Lu })
-}
 
 /// Runs one soil test by name ([`TESTS`]) on `soil` with `model`. The load–sinkage test's
 /// `ktot_soil` combines ksoil with the corrected set's kbz and kvr
@@ -79,25 +75,5 @@ pub fn run_test(name: &str, tire: &crate::tire::FeTire, soil: &Soil, model: Soil
         "steering-soil" => steering_soil(tire, soil, model, opts),
         "motion-resistance" => motion_resistance(tire, soil, model, opts),
         _ => Err(crate::error::FeError::InvalidModel(format!("unknown soil test `{name}` (known: {}, all)", TESTS.join(", ")))),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::NonsymmetricSolve::{Gmres, Lu, LuEverySolve};
-
-    /// The rolling tests factorize at every solve unless told otherwise; the static ones reuse
-    /// the LU; a chosen solver is every test's.
-    #[test]
-    fn each_soil_test_has_its_default_nonsymmetric_solver() {
-        for name in ["traction-soil", "steering-soil"] {
-            assert_eq!(nonsymmetric_solve(name, None), LuEverySolve, "{name}");
-            assert_eq!(nonsymmetric_solve(name, Some(Lu)), Lu, "{name}");
-        }
-        for name in ["plate", "load-sinkage", "spindle-lateral-soil", "motion-resistance"] {
-            assert_eq!(nonsymmetric_solve(name, None), Lu, "{name}");
-            assert_eq!(nonsymmetric_solve(name, Some(Gmres)), Gmres, "{name}");
-        }
     }
 }

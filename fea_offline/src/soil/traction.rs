@@ -596,7 +596,7 @@ fn saving(opts: &TestOptions, soil: &Soil, model: SoilModel, case: &RollCase, te
         opts.fidelity.name(),
         model.name(),
         opts.soil_rig,
-        opts.nonsymmetric.unwrap_or(super::ROLLING_NONSYMMETRIC).name(),
+        rolling_solver(opts).name(),
         opts.dt,
         r.sim.n_equations(),
         r.sim.model.mesh.n_nodes(),
@@ -656,7 +656,7 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let spec = RigSpec {
         torque: case.torque,
         torque_amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (1.0 + 1e-9, 0.0)]),
-        nonsymmetric: opts.nonsymmetric.unwrap_or(super::ROLLING_NONSYMMETRIC),
+        nonsymmetric: rolling_solver(opts),
         ..RigSpec::new(block, freedom, opts)
     };
     let mut r = rig::build(&t3, soil, model, &spec)?;
@@ -1104,11 +1104,18 @@ fn roll_curves(res: &mut VirtualTestResult, label: &str, c: &Roll) {
     res.curves.push(curve(&format!("{label}: rolled angle vs travel"), "travel_m", "theta_rad", &pts(5)));
 }
 
+/// The linear solver of the rolling rigs' non-symmetric tangents: the chosen one, else
+/// [`super::ROLLING_NONSYMMETRIC`].
+pub fn rolling_solver(opts: &TestOptions) -> crate::NonsymmetricSolve {
+    opts.nonsymmetric.unwrap_or(super::ROLLING_NONSYMMETRIC)
+}
+
 fn solver_text(opts: &TestOptions) -> String {
     let (travel, n) = roll_plan(opts);
     format!(
-        "quasi-static Lagrangian rolling (static Newton, line search, cutback, tolerance {:.0e}): the hub towed {travel} m in {n} increments over the soil strip, rim free to spin (torque-controlled), pressed to the load ±{:.0} % through a {:.0e} N/m vertical spring, then rolled on a {SUSPENSION:.0e} N/m suspension spring carrying the same force, its driven node corrected by the load error before each increment; steady values fitted over the last {:.0} % of the travel; node-to-segment contact, Coulomb friction",
+        "quasi-static Lagrangian rolling (static Newton, line search, cutback, tolerance {:.0e}; non-symmetric tangents by `{}`): the hub towed {travel} m in {n} increments over the soil strip, rim free to spin (torque-controlled), pressed to the load ±{:.0} % through a {:.0e} N/m vertical spring, then rolled on a {SUSPENSION:.0e} N/m suspension spring carrying the same force, its driven node corrected by the load error before each increment; steady values fitted over the last {:.0} % of the travel; node-to-segment contact, Coulomb friction",
         tolerance(opts.fidelity),
+        rolling_solver(opts).name(),
         LOAD_TOL * 100.0,
         super::sinkage::Z_STIFFNESS,
         STEADY_FRACTION * 100.0
@@ -1426,6 +1433,21 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The rolling rigs factorize at every solve unless a solver is chosen (the static soil
+    /// rigs reuse the LU), and the result's solver text names the one used.
+    #[test]
+    fn rolling_tests_factorize_at_every_solve_unless_told_otherwise() {
+        use crate::NonsymmetricSolve::{Lu, LuEverySolve};
+        let mut o = TestOptions::new(18_911.0, Fidelity::Quick);
+        assert_eq!(rolling_solver(&o), LuEverySolve);
+        assert!(solver_text(&o).contains("non-symmetric tangents by `lu-every-solve`"), "{}", solver_text(&o));
+        let block = block_spec(Fidelity::Quick, [-0.8, 0.8], [-0.4, 0.4], true);
+        assert_eq!(RigSpec::new(block.clone(), RimFreedom::default(), &o).nonsymmetric, Lu);
+        o.nonsymmetric = Some(Lu);
+        assert_eq!(rolling_solver(&o), Lu);
+        assert!(solver_text(&o).contains("non-symmetric tangents by `lu`"), "{}", solver_text(&o));
+    }
 
     /// The fine zone keeps its depth up to the rated load and deepens in proportion above it.
     #[test]
