@@ -3,7 +3,7 @@
 //! into `PLATE_OUT` (default `plate_results`); otherwise one plate with options from the
 //! environment: `PLATE_SOIL` (dense_sand), `PLATE_MODEL` (drucker_prager | j2 | cam_clay; default: the file's), `PLATE_B` (0.075),
 //! `PLATE_Z` (m), `PLATE_INC`, `PLATE_TOL`, `PLATE_FULL=1` (the Full mesh), printing the curve.
-use fea_offline::soil::{self, SoilModel, plate::PlateOptions};
+use fe_tire::soil::{self, SoilModel, plate::PlateOptions};
 fn env(k: &str, d: &str) -> String {
     std::env::var(k).unwrap_or_else(|_| d.into())
 }

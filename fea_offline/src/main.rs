@@ -2,7 +2,7 @@
 //! and memory), `check` (validate mesh/material files).
 
 use clap::{Parser, Subcommand};
-use fea_offline::bench;
+use fe_engine::bench;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -49,9 +49,9 @@ enum Cmd {
     Regenerate(fea_offline::pipeline::cli::RegenerateArgs),
     /// Writes the Markdown report (FE vs thesis vs corrected, figures) of a regeneration.
     Report(fea_offline::pipeline::cli::ReportArgs),
-    // ---- FE tire (tire engineer): `test`, `calibrate`, `tire-info` — see fea_offline::tire::cli
+    // ---- FE tire (tire engineer): `test`, `calibrate`, `tire-info` — see fea_offline::cli::tire
     #[command(flatten)]
-    Tire(fea_offline::tire::cli::TireCmd),
+    Tire(fea_offline::cli::tire::TireCmd),
     // ---- end FE tire
 }
 
@@ -69,7 +69,7 @@ fn main() -> ExitCode {
 fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match cmd {
         // ---- FE tire (tire engineer)
-        Cmd::Tire(c) => fea_offline::tire::cli::run(c),
+        Cmd::Tire(c) => fea_offline::cli::tire::run(c),
         Cmd::Regenerate(a) => {
             fea_offline::pipeline::cli::run_regenerate(&a)?;
             Ok(ExitCode::SUCCESS)
@@ -81,7 +81,7 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
         // ---- end FE tire
         Cmd::Verify { only } => {
             let t0 = std::time::Instant::now();
-            let rows = fea_offline::verify::run(only.as_deref());
+            let rows = fe_engine::verify::run(only.as_deref());
             println!(
                 "{:<20} {:<72} {:>13} {:>13} {:>10} {:>8}  result",
                 "case", "quantity", "FE", "reference", "error", "tol"
@@ -198,7 +198,7 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 return Err("give --mesh and/or --materials".into());
             }
             if let Some(p) = mesh {
-                let m = fea_offline::mesh::Mesh::from_toml_file(&p)?;
+                let m = fe_engine::mesh::Mesh::from_toml_file(&p)?;
                 println!(
                     "{}: {} nodes, {} elements in {} blocks, ok",
                     p.display(),
@@ -208,7 +208,7 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 );
             }
             if let Some(p) = materials {
-                let m = fea_offline::input::read_materials(&p)?;
+                let m = fe_engine::input::read_materials(&p)?;
                 println!(
                     "{}: {} materials ({}), ok",
                     p.display(),

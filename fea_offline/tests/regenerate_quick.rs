@@ -7,9 +7,9 @@ mod common;
 use common::{check_release, rel};
 
 use fea_offline::pipeline::regenerate::{self, Method, Options, Outcome, Progress};
-use fea_offline::soil::SoilModel;
-use fea_offline::tire::Fidelity;
-use fea_offline::tire::{TireDescription, VirtualTestResult};
+use fe_tire::soil::SoilModel;
+use fe_tire::tire::Fidelity;
+use fe_tire::tire::{TireDescription, VirtualTestResult};
 use ring_model::fit::FitTest;
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;

@@ -1,7 +1,7 @@
 //! The `regenerate` and `report` subcommands.
 
 use super::regenerate::{self, Method, Options, Progress};
-use crate::tire::Fidelity;
+use fe_tire::tire::Fidelity;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
@@ -67,7 +67,7 @@ pub struct RegenerateArgs {
     /// `lu-every-solve` for the rolling ones (with `lu` the steering test's −1° roll at
     /// 18.911 kN stalls)
     #[arg(long, value_parser = nonsymmetric_solve)]
-    pub nonsymmetric: Option<crate::NonsymmetricSolve>,
+    pub nonsymmetric: Option<fe_engine::NonsymmetricSolve>,
     /// The tests' own progress lines (stages, Newton iterations) on stderr.
     #[arg(long)]
     pub verbose: bool,
@@ -118,9 +118,9 @@ impl Progress for Bar {
     }
 }
 
-/// `--nonsymmetric`: a solver by its one name ([`crate::NonsymmetricSolve::name`]).
-fn nonsymmetric_solve(s: &str) -> Result<crate::NonsymmetricSolve, String> {
-    crate::NonsymmetricSolve::from_name(s).ok_or_else(|| format!("use {}", crate::NonsymmetricSolve::ALL.map(|n| n.name()).join(", ")))
+/// `--nonsymmetric`: a solver by its one name ([`fe_engine::NonsymmetricSolve::name`]).
+fn nonsymmetric_solve(s: &str) -> Result<fe_engine::NonsymmetricSolve, String> {
+    fe_engine::NonsymmetricSolve::from_name(s).ok_or_else(|| format!("use {}", fe_engine::NonsymmetricSolve::ALL.map(|n| n.name()).join(", ")))
 }
 
 /// Run `regenerate`.
@@ -141,7 +141,7 @@ pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
         soil_rolling: a.soil_rolling.iter().map(|t| regenerate::RollingTest::parse(t)).collect::<Result<_, _>>()?,
         soil_model: match a.soil_model.as_str() {
             "file" => None,
-            m => Some(crate::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),
+            m => Some(fe_tire::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),
         },
         nonsymmetric: a.nonsymmetric,
     };

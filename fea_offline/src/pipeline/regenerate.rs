@@ -4,8 +4,8 @@
 
 use super::table::{self, RimValues};
 use super::{Identified, write_atomic};
-use crate::FeError;
-use crate::tire::{FeTire, Fidelity, TestOptions, TireDescription, VirtualTestResult};
+use fe_engine::FeError;
+use fe_tire::tire::{FeTire, Fidelity, TestOptions, TireDescription, VirtualTestResult};
 use ring_model::fit::{DamperLaw, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit_with, get_param, parameters_with_split};
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
@@ -57,7 +57,7 @@ pub struct Options {
     pub name: Option<String>,
     /// Soil material: `None` for each soil file's `default_model`, or the thesis's
     /// elastic–plastic J2, or Drucker–Prager for every soil.
-    pub soil_model: Option<crate::soil::SoilModel>,
+    pub soil_model: Option<fe_tire::soil::SoilModel>,
     /// Results directory of an earlier run whose tests stand in for this run's (same tire
     /// file, fidelity and soil material): resume or extend a regeneration.
     /// (Several: the first that has a test gives it, e.g. the runs of two parts of a long
@@ -74,7 +74,7 @@ pub struct Options {
     /// Linear solver of the soil tests' non-symmetric tangents (`--nonsymmetric`; `None`: each
     /// test's default, the reused LU or for the rolling tests `soil::ROLLING_NONSYMMETRIC`),
     /// recorded in each soil test's notes when one other than the reused LU is chosen.
-    pub nonsymmetric: Option<crate::NonsymmetricSolve>,
+    pub nonsymmetric: Option<fe_engine::NonsymmetricSolve>,
 }
 
 /// A rolling test on the table's soils (`regenerate --soil-rolling`).
@@ -119,7 +119,7 @@ struct Job {
 
 /// The rigid-surface tests of the tire, in the thesis's order.
 fn road_jobs(load: f64) -> Vec<Job> {
-    use crate::tire as t;
+    use fe_tire::tire as t;
     let list: [(&'static str, fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError>); 11] = [
         ("masses", t::masses),
         ("load-deflection", t::load_deflection),
@@ -170,12 +170,12 @@ const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
 
 /// The table tests on a soil (given by name or file) at a load, labelled with the soil's own
 /// name as its results are.
-fn soil_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>, rolling: &[&'static str]) -> Vec<Job> {
+fn soil_jobs(soil: &SoilInput, load: f64, model: Option<fe_tire::soil::SoilModel>, rolling: &[&'static str]) -> Vec<Job> {
     super::soil_link::table_jobs(&soil.soil, model, rolling).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
 }
 
 /// The survey tests of a soil (plate, motion resistance), listed under the first load.
-fn survey_jobs(soil: &SoilInput, load: f64, model: Option<crate::soil::SoilModel>) -> Vec<Job> {
+fn survey_jobs(soil: &SoilInput, load: f64, model: Option<fe_tire::soil::SoilModel>) -> Vec<Job> {
     super::soil_link::survey_jobs(&soil.soil, model).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
 }
 
@@ -188,12 +188,12 @@ pub struct FitOutcome {
     pub result: ring_model::fit::FitResult,
     pub matches: Vec<ring_model::fit::ResponseMatch>,
     /// Per target: (test, surface, [FE, thesis-method model, fitted model]).
-    pub curves: Vec<(ring_model::fit::FitTest, String, Vec<crate::tire::Curve>)>,
+    pub curves: Vec<(ring_model::fit::FitTest, String, Vec<fe_tire::tire::Curve>)>,
 }
 
 /// Runs the fit's comparisons (`FitOutcome`).
 fn fit_outcome(load: f64, result: ring_model::fit::FitResult, targets: &[Target], contexts: &[Context]) -> Result<FitOutcome, String> {
-    use crate::tire::Curve;
+    use fe_tire::tire::Curve;
     let matches = ring_model::fit::response_matches(&result, targets, contexts).map_err(|e| format!("fit at {load:.0} N: {e}"))?;
     let mut curves = Vec::new();
     for tg in targets {
@@ -234,7 +234,7 @@ pub struct Outcome {
 #[derive(Clone, Debug)]
 struct SoilInput {
     /// The soil, read once; its own `name` labels its jobs, results and table surface.
-    soil: std::sync::Arc<crate::soil::Soil>,
+    soil: std::sync::Arc<fe_tire::soil::Soil>,
     /// A table surface (`--surfaces`), not only a survey soil.
     in_table: bool,
     file: String,
@@ -243,8 +243,8 @@ struct SoilInput {
 }
 
 impl SoilInput {
-    fn read(name_or_path: &str, model: Option<crate::soil::SoilModel>, in_table: bool) -> Result<Self, String> {
-        let soil = crate::soil::load(name_or_path).map_err(|e| e.to_string())?;
+    fn read(name_or_path: &str, model: Option<fe_tire::soil::SoilModel>, in_table: bool) -> Result<Self, String> {
+        let soil = fe_tire::soil::load(name_or_path).map_err(|e| e.to_string())?;
         let bytes = std::fs::read(&soil.file).map_err(|e| format!("{}: {e}", soil.file))?;
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(""));
         let file = Path::new(&soil.file).strip_prefix(root).map(|p| p.display().to_string()).unwrap_or_else(|_| soil.file.clone());
@@ -374,17 +374,17 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         // the rolling tests' checkpoints: this run's, and the reused runs' to continue from
         // (a file must be of the same commit, tire and soil; the test checks the rest)
         let soil_digest = soils.iter().find(|s| s.name() == j.surface).map_or("", |s| s.digest.as_str());
-        o.checkpoints = Some(crate::soil::checkpoint::Checkpoints {
+        o.checkpoints = Some(fe_tire::vtest::checkpoint::Checkpoints {
             write: checkpoint_dir.clone(),
             read: opts.reuse.iter().map(|d| d.join(CHECKPOINTS)).collect(),
-            tag: crate::soil::checkpoint::Checkpoints::run_tag(&commit, &tire_digest, tire.pressure, soil_digest),
+            tag: fe_tire::vtest::checkpoint::Checkpoints::run_tag(&commit, &tire_digest, tire.pressure, soil_digest),
         });
         let t0 = Instant::now();
         let r = (j.run)(&tire, &o)
             .map(|mut r| {
                 r.commit = Some(commit.clone());
                 // (the rolling tests name their solver in their solver text, default or not)
-                if let Some(s) = opts.nonsymmetric.filter(|s| j.surface != "rigid_road" && *s != crate::NonsymmetricSolve::default()) {
+                if let Some(s) = opts.nonsymmetric.filter(|s| j.surface != "rigid_road" && *s != fe_engine::NonsymmetricSolve::default()) {
                     r.notes.push(format!("non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)", s.name()));
                 }
                 r
@@ -409,7 +409,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
                 Err(e) => progress.message(&format!("warning: the finished tests could not be kept as they finished: {e}")),
                 // the result is kept: its checkpoints are no longer needed
                 Ok(_) => {
-                    if let Err(e) = crate::soil::checkpoint::remove(&checkpoint_dir, &crate::soil::checkpoint::test_prefix(j.test, &j.surface, j.load)) {
+                    if let Err(e) = fe_tire::vtest::checkpoint::remove(&checkpoint_dir, &fe_tire::vtest::checkpoint::test_prefix(j.test, &j.surface, j.load)) {
                         progress.message(&format!("warning: the checkpoints of {} in {} could not be removed: {e}", j.test, checkpoint_dir.display()));
                     }
                 }
@@ -779,7 +779,7 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
         Some(s) => json!({"frequency_hz": num(s.frequency_hz), "decay_ratio": num(s.decay_ratio)}),
         None => Value::Null,
     };
-    let curve = |c: &crate::tire::Curve| {
+    let curve = |c: &fe_tire::tire::Curve| {
         json!({"name": c.name, "x_label": c.x_label, "y_label": c.y_label,
         "x": c.x.iter().map(|v| num(*v)).collect::<Vec<_>>(), "y": c.y.iter().map(|v| num(*v)).collect::<Vec<_>>()})
     };

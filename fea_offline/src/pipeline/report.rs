@@ -77,7 +77,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
     }
     let _ = writeln!(out);
-    let nominal = crate::tire::RATED_LOAD;
+    let nominal = fe_tire::tire::RATED_LOAD;
     // parameters, per surface, at the thesis's load (or the table's nearest)
     for surface in fe.surface_names() {
         let load = if fe.loads.iter().any(|l| (l - nominal).abs() < 1.0) { nominal } else { fe.nominal_load() };

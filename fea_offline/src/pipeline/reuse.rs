@@ -3,7 +3,7 @@
 //! (content digest), fidelity and soil material. A long regeneration can then be resumed or
 //! extended to another surface or load without rerunning what is already done.
 
-use crate::tire::{Curve, MeshStats, VirtualTestResult};
+use fe_tire::tire::{Curve, MeshStats, VirtualTestResult};
 use ring_model::fit::{FitTest, Target};
 use serde_json::Value;
 use std::path::Path;

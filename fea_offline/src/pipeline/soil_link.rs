@@ -1,9 +1,10 @@
 //! The soil side of `regenerate`: which tests run on a soil (the soil's shear strength for the
 //! ring model's Janosi–Hanamoto limit is read with the soil, `regenerate::SoilInput`).
 
-use crate::FeError;
-use crate::soil::{self, Soil, SoilModel};
-use crate::tire::{FeTire, TestOptions, VirtualTestResult};
+use fe_engine::FeError;
+use fe_tire::on_soil as soil;
+use fe_tire::soil::{Soil, SoilModel};
+use fe_tire::tire::{FeTire, TestOptions, VirtualTestResult};
 use std::sync::Arc;
 
 /// A test the pipeline runs.
@@ -56,7 +57,7 @@ mod tests {
     /// The survey runs the 15 cm plate and the motion resistance on each soil.
     #[test]
     fn survey_has_the_plate_and_the_motion_resistance() {
-        let names: Vec<&str> = super::survey_jobs(&std::sync::Arc::new(crate::soil::load("dense_sand").unwrap()), None).iter().map(|(n, _)| *n).collect();
+        let names: Vec<&str> = super::survey_jobs(&std::sync::Arc::new(fe_tire::soil::load("dense_sand").unwrap()), None).iter().map(|(n, _)| *n).collect();
         assert_eq!(names, ["plate", "motion-resistance"]);
     }
 
@@ -64,7 +65,7 @@ mod tests {
     /// when asked for.
     #[test]
     fn rolling_tests_only_when_asked_for() {
-        let s = std::sync::Arc::new(crate::soil::load("dense_sand").unwrap());
+        let s = std::sync::Arc::new(fe_tire::soil::load("dense_sand").unwrap());
         let names = |r: &[&'static str]| -> Vec<&str> { super::table_jobs(&s, None, r).iter().map(|(n, _)| *n).collect() };
         assert_eq!(names(&[]), ["load-sinkage", "spindle-lateral-soil"]);
         assert_eq!(names(&["traction-soil"]), ["load-sinkage", "spindle-lateral-soil", "traction-soil"]);

@@ -1,0 +1,20 @@
+//! `fe_tire`: the FE truck tire and soils built on `fe_engine`, and the thesis's virtual tests on
+//! them. Layers, each using only those above it in this list:
+//!
+//! - [`vtest`]: what every virtual test returns and takes (results, curves, options, checkpoints,
+//!   progress, timing, VTK output);
+//! - [`tire`]: the tire description file, the axisymmetric section and inflation, the revolved
+//!   3D model, calibration to ktot, the virtual tests on rigid surfaces (`TIRE.md`);
+//! - [`soil`]: soil files and materials, Bekker curves and fits, the soil block, the plate test
+//!   (`SOIL.md`);
+//! - [`on_soil`]: the tire on soil: the rig, load–sinkage, spindle lateral, traction, steering and
+//!   motion-resistance tests, and the dispatcher of the soil tests by name.
+//!
+//! `tire` and `soil` do not use each other.
+
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_arguments)]
+
+pub mod on_soil;
+pub mod soil;
+pub mod tire;
+pub mod vtest;

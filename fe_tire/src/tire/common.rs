@@ -1,0 +1,133 @@
+//! Shared pieces of the tire's virtual tests: pressing the tire on a rigid surface to a load with
+//! a displacement-controlled rim, mesh statistics, the rubber's loss factor as Rayleigh damping.
+
+use super::{FeTire, MeshStats, TestOptions, Tire3d, Tire3dOptions};
+use fe_engine::contact::RigidSurface;
+use fe_engine::error::FeError;
+use fe_engine::model::{Amplitude, PrescribedMotion};
+use fe_engine::{Simulation, SolverOptions};
+pub(crate) use crate::vtest::{Timer, one_increment, progress, vtk};
+
+
+/// Mesh statistics of a simulation on a revolved tire.
+pub(crate) fn stats(t3: &Tire3d, sim: &Simulation) -> MeshStats {
+    let mut s = t3.stats.clone();
+    s.nodes = sim.model.mesh.n_nodes();
+    s.elements = sim.model.mesh.n_elements();
+    s.equations = sim.n_equations();
+    s
+}
+
+
+
+
+/// A tire pressed on a rigid surface by its rim (prescribed translation `−δ ẑ` of the rim,
+/// the surface fixed), with the contact pair 0.
+pub(crate) struct Pressed {
+    pub sim: Simulation,
+    /// Rim deflection from the touching position, m.
+    pub delta: f64,
+    /// Vertical contact force on the tire, N.
+    pub fz: f64,
+    /// `(δ, Fz)` of every converged stage.
+    pub history: Vec<(f64, f64)>,
+    /// Index of the rim motion in `sim.model.motions`.
+    pub motion: usize,
+}
+
+impl Pressed {
+    /// Moves the rim to deflection `delta` in one stage (pseudo-time +1).
+    pub fn stage(&mut self, delta: f64, tol: f64) -> Result<(), FeError> {
+        let t0 = self.sim.state.time;
+        let t1 = t0 + 1.0;
+        if let Amplitude::Table(tab) = &mut self.sim.model.motions[self.motion].translation_amplitude {
+            tab.push((t1, delta));
+        }
+        let step = one_increment(&self.sim, t1, tol);
+        self.sim.solve_static(&step, |_| Ok(()))?;
+        self.delta = delta;
+        self.fz = self.sim.contact_force(0)[2];
+        self.history.push((delta, self.fz));
+        Ok(())
+    }
+
+    /// Presses further until the vertical force reaches `load` (within `rel`): steps of
+    /// `step` in deflection while far, then secant steps on the measured stiffness.
+    pub fn to_load(&mut self, load: f64, step: f64, rel: f64, tol: f64) -> Result<(), FeError> {
+        let mut k_est: Option<f64> = None;
+        for _ in 0..200 {
+            if (self.fz - load).abs() <= rel * load {
+                return Ok(());
+            }
+            let next = match k_est {
+                Some(k) if k > 0.0 => {
+                    let d = (load - self.fz) / k;
+                    self.delta + d.clamp(-step, step)
+                }
+                _ => self.delta + step,
+            };
+            let (d0, f0) = (self.delta, self.fz);
+            self.stage(next, tol)?;
+            if self.fz > 0.0 && f0 > 0.0 && (self.delta - d0).abs() > 1e-12 {
+                k_est = Some((self.fz - f0) / (self.delta - d0));
+            } else if self.fz > 0.0 {
+                k_est = Some(self.fz / self.delta.max(1e-6) * 1.5);
+            }
+        }
+        Err(FeError::InvalidModel(format!("pressing the tire to {load:.0} N did not converge (at {:.0} N, deflection {:.4} m)", self.fz, self.delta)))
+    }
+}
+
+/// Builds the pressing simulation: the 3D tire with the rim on a table-driven translation
+/// along −z and `surface` as contact pair 0 (tire file's law). `extra` may add to the model.
+pub(crate) fn pressed_model(t3: &Tire3d, surface: RigidSurface, extra: impl FnOnce(&mut fe_engine::Model) -> Result<(), FeError>) -> Result<Pressed, FeError> {
+    let mut m = t3.model.clone();
+    let nodes = t3.rim_nodes();
+    m.motions.push(PrescribedMotion {
+        nodes,
+        center: t3.sets.hub,
+        translation: [0.0, 0.0, -1.0],
+        translation_amplitude: Amplitude::Table(vec![(0.0, 0.0)]),
+        axis: [0.0, 1.0, 0.0],
+        angle: 0.0,
+        angle_amplitude: Amplitude::Constant,
+    });
+    let motion = m.motions.len() - 1;
+    let law = t3.contact_law();
+    m.contact_rigid("surface", &t3.sets.tread_surface, surface, law)?;
+    extra(&mut m)?;
+    let mut sim = Simulation::new(m, SolverOptions::default())?;
+    sim.state.u = t3.u0.clone();
+    Ok(Pressed { sim, delta: 0.0, fz: 0.0, history: vec![(0.0, 0.0)], motion })
+}
+
+/// Deflection steps by fidelity, m.
+pub(crate) fn deflection_step(opts: &TestOptions) -> f64 {
+    match opts.fidelity {
+        super::Fidelity::Quick => 0.004,
+        super::Fidelity::Full => 0.003,
+    }
+}
+
+/// The tire's 3D model with the default window (optionally extended forward).
+pub(crate) fn tire3d(tire: &FeTire, ahead_deg: f64) -> Result<Tire3d, FeError> {
+    tire.model_3d(&Tire3dOptions { window_ahead_deg: ahead_deg, ..Default::default() })
+}
+
+
+/// Solver description string for the results.
+pub(crate) fn static_solver(desc: &str) -> String {
+    format!("implicit static Newton (line search, cutback), faer sparse LLT (AMD), penalty contact; {desc}")
+}
+
+/// Sets the Rayleigh β of every section for a loss factor at frequency `f_hz`:
+/// `β = η / (2π f)` with η the rubber loss factor (cord blocks: the cord loss factor).
+/// A constant loss factor (hysteretic rubber) is stiffness-proportional damping only at one
+/// frequency, so each transient uses the frequency of the mode it excites.
+pub(crate) fn set_loss_frequency(m: &mut fe_engine::Model, desc: &super::TireDescription, f_hz: f64) {
+    let w = 2.0 * std::f64::consts::PI * f_hz;
+    for s in m.sections.iter_mut() {
+        let eta = if s.block.ends_with("_cords") { desc.damping.cord_loss_factor } else { desc.damping.loss_factor };
+        s.beta = eta / w;
+    }
+}
