@@ -11,9 +11,7 @@ fn newton_iteration(c: &mut Criterion) {
     let mut g = c.benchmark_group("newton_iteration");
     g.sample_size(10);
     let mut nb = NewtonBench::new(tire_shell_model(100, 20, 3).unwrap(), Ordering::Amd).unwrap();
-    g.bench_function("tire_shell_22800_dofs", |b| {
-        b.iter(|| nb.iterate().unwrap())
-    });
+    g.bench_function("tire_shell_22800_dofs", |b| b.iter(|| nb.iterate().unwrap()));
     g.finish();
 }
 
@@ -23,7 +21,15 @@ fn hex8_element(c: &mut Criterion) {
     use fe_engine::element::{Formulation, SolidGeom, SolidScratch, solid_element};
     use fe_engine::material::{MooneyRivlin, N_HIST, SolidMaterial};
     use fe_engine::mesh::ElementKind;
-    let x: Vec<[f64; 3]> = (0..8).map(|a| [(a & 1) as f64 * 0.02, ((a >> 1) & 1) as f64 * 0.03, ((a >> 2) & 1) as f64 * 0.015]).collect();
+    let x: Vec<[f64; 3]> = (0..8)
+        .map(|a| {
+            [
+                (a & 1) as f64 * 0.02,
+                ((a >> 1) & 1) as f64 * 0.03,
+                ((a >> 2) & 1) as f64 * 0.015,
+            ]
+        })
+        .collect();
     let x = [x[0], x[1], x[3], x[2], x[4], x[5], x[7], x[6]];
     let geom = SolidGeom::new(ElementKind::Hex8, &x).unwrap();
     let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 1100.0));
@@ -36,7 +42,19 @@ fn hex8_element(c: &mut Criterion) {
         b.iter(|| {
             fe.fill(0.0);
             ke.fill(0.0);
-            solid_element(&geom, &u, &mat, Formulation::FBar, &h, &mut hn, &mut fe, Some(&mut ke), None, &mut sc).unwrap();
+            solid_element(
+                &geom,
+                &u,
+                &mat,
+                Formulation::FBar,
+                &h,
+                &mut hn,
+                &mut fe,
+                Some(&mut ke),
+                None,
+                &mut sc,
+            )
+            .unwrap();
             std::hint::black_box(&ke);
         })
     });

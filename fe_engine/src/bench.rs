@@ -26,8 +26,7 @@ pub fn tire_shell_model(nc: usize, ns: usize, nt: usize) -> Result<Model> {
                 let psi = -psi_max + 2.0 * psi_max * j as f64 / ns as f64;
                 let r = rs + t * k as f64 / nt as f64;
                 let rho = rc + r * psi.cos();
-                mesh.nodes
-                    .push([rho * phi.cos(), r * psi.sin(), rho * phi.sin()]);
+                mesh.nodes.push([rho * phi.cos(), r * psi.sin(), rho * phi.sin()]);
             }
         }
     }
@@ -80,10 +79,7 @@ pub fn soil_box_model(nx: usize, ny: usize, nz: usize) -> Result<Model> {
     );
     let top: Vec<Vec<usize>> = mesh.surfaces["zmax"]
         .iter()
-        .filter(|f| {
-            f.iter()
-                .all(|&n| mesh.nodes[n][0] < 0.4 && mesh.nodes[n][1] < 0.2)
-        })
+        .filter(|f| f.iter().all(|&n| mesh.nodes[n][0] < 0.4 && mesh.nodes[n][1] < 0.2))
         .cloned()
         .collect();
     mesh.surfaces.insert("patch".into(), top);
@@ -192,10 +188,7 @@ impl NewtonBench {
             lu.factor(&sim.kmat, d)?;
         } else {
             let sym = sim.symbolic.as_ref().unwrap();
-            sim.numeric
-                .as_mut()
-                .unwrap()
-                .factor(sym, &sim.kmat, false)?;
+            sim.numeric.as_mut().unwrap().factor(sym, &sim.kmat, false)?;
         }
         let tf = t.elapsed().as_secs_f64();
         let t = Instant::now();
@@ -215,7 +208,11 @@ impl NewtonBench {
             factor_s: tf,
             solve_s: ts,
             symbolic_s: self.symbolic_s,
-            factor_entries: if self.lu.is_some() { 0 } else { sim.symbolic.as_ref().unwrap().factor_nnz() },
+            factor_entries: if self.lu.is_some() {
+                0
+            } else {
+                sim.symbolic.as_ref().unwrap().factor_nnz()
+            },
             matrix_mb: sim.matrix_bytes() as f64 / 1e6,
         })
     }
@@ -223,11 +220,7 @@ impl NewtonBench {
 
 /// Builds the simulation (symbolic factorization timed) and times `iters` Newton
 /// iterations; returns the fastest one.
-pub fn time_newton_iteration(
-    model: Model,
-    ordering: Ordering,
-    iters: usize,
-) -> Result<IterationTiming> {
+pub fn time_newton_iteration(model: Model, ordering: Ordering, iters: usize) -> Result<IterationTiming> {
     time_newton_iteration_with(model, Factorization::Cholesky(ordering), iters)
 }
 
@@ -237,11 +230,7 @@ pub fn time_newton_iteration_with(model: Model, f: Factorization, iters: usize) 
     let mut best: Option<IterationTiming> = None;
     for _ in 0..iters.max(1) {
         let it = nb.iterate()?;
-        if best
-            .as_ref()
-            .map(|b| it.total() < b.total())
-            .unwrap_or(true)
-        {
+        if best.as_ref().map(|b| it.total() < b.total()).unwrap_or(true) {
             best = Some(it);
         }
     }
@@ -290,7 +279,8 @@ mod tests {
     /// box's condition number is ≲ 1e5).
     #[test]
     fn the_lu_and_the_cholesky_benchmarks_take_the_same_newton_step() {
-        let mut chol = NewtonBench::with(soil_box_model(6, 4, 3).unwrap(), Factorization::Cholesky(Ordering::Amd)).unwrap();
+        let mut chol =
+            NewtonBench::with(soil_box_model(6, 4, 3).unwrap(), Factorization::Cholesky(Ordering::Amd)).unwrap();
         let mut lu = NewtonBench::with(soil_box_model(6, 4, 3).unwrap(), Factorization::Lu).unwrap();
         let (a, b) = (chol.iterate().unwrap(), lu.iterate().unwrap());
         assert_eq!(a.equations, b.equations);
@@ -299,6 +289,9 @@ mod tests {
         let scale = ua.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(scale > 0.0, "the pressure patch moves the box");
         let diff = ua.iter().zip(ub).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-        assert!(diff <= 1e-9 * scale, "LU and Cholesky steps differ by {diff:e} (scale {scale:e})");
+        assert!(
+            diff <= 1e-9 * scale,
+            "LU and Cholesky steps differ by {diff:e} (scale {scale:e})"
+        );
     }
 }

@@ -26,7 +26,10 @@ where
             .map(|item| {
                 let f = &f;
                 s.spawn(move || {
-                    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().map_err(|e| FeError::InvalidModel(format!("cannot start a thread pool: {e}")))?;
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(1)
+                        .build()
+                        .map_err(|e| FeError::InvalidModel(format!("cannot start a thread pool: {e}")))?;
                     pool.install(|| f(item))
                 })
             })
@@ -34,7 +37,10 @@ where
         handles
             .into_iter()
             .enumerate()
-            .map(|(i, h)| h.join().unwrap_or_else(|_| Err(FeError::InvalidModel(format!("case {i} of a concurrent run panicked")))))
+            .map(|(i, h)| {
+                h.join()
+                    .unwrap_or_else(|_| Err(FeError::InvalidModel(format!("case {i} of a concurrent run panicked"))))
+            })
             .collect()
     })
 }
@@ -59,7 +65,9 @@ mod tests {
                 let t0 = Instant::now();
                 while started.load(Ordering::SeqCst) < n {
                     if t0.elapsed() > Duration::from_secs(30) {
-                        return Err(FeError::InvalidModel(format!("case {i}: the cases did not run at once")));
+                        return Err(FeError::InvalidModel(format!(
+                            "case {i}: the cases did not run at once"
+                        )));
                     }
                     std::thread::sleep(Duration::from_millis(1));
                 }

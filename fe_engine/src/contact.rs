@@ -90,10 +90,7 @@ impl RigidSurface {
             } => {
                 let a = Vector3::from(*axis).normalize();
                 let c0 = Vector3::from(*center) + Vector3::from(*velocity) * t0;
-                let rot = nalgebra::Rotation3::from_axis_angle(
-                    &nalgebra::Unit::new_normalize(a),
-                    omega * (t1 - t0),
-                );
+                let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(a), omega * (t1 - t0));
                 Vector3::from(*velocity) * (t1 - t0) + (rot * (x0 - c0) - (x0 - c0))
             }
         }
@@ -165,7 +162,17 @@ pub fn node_rigid(
 ) -> Option<NodeContact> {
     let (g, n, h) = surf.gap(x, t);
     let tn = Vector3::from(st.traction);
-    node_law(law, area, g, &n, &h, st, |p| p * ((x - x_old) - surf.material_motion(x_old, t_old, t)), &tn).map(|(nc, _)| nc)
+    node_law(
+        law,
+        area,
+        g,
+        &n,
+        &h,
+        st,
+        |p| p * ((x - x_old) - surf.material_motion(x_old, t_old, t)),
+        &tn,
+    )
+    .map(|(nc, _)| nc)
 }
 
 /// A sliding node's traction direction `t̂` and return-mapping ratio `μ p_N / |t*|`.
@@ -317,7 +324,10 @@ pub fn steady_line(
     let mut upstream = Vector3::zeros();
     // the current stick run: anchor (slave index, weight), its tangent basis, its members
     let mut run: Option<StickRun> = None;
-    let law = &ContactLaw { friction: law.friction * (transport.friction)(t), ..law.clone() };
+    let law = &ContactLaw {
+        friction: law.friction * (transport.friction)(t),
+        ..law.clone()
+    };
     let eps_t = law.penalty_tangent;
     let flush = |run: &mut Option<StickRun>, couplings: &mut Vec<SteadyCoupling>| {
         if let Some(StickRun { anchor, basis, members }) = run.take()
@@ -325,8 +335,15 @@ pub fn steady_line(
             && eps_t > 0.0
         {
             for d in basis {
-                let u = members.iter().map(|(k, p)| (*k, p * d * (-eps_t * areas[*k]))).collect();
-                let v = anchor.iter().filter(|(_, w)| *w != 0.0).map(|&(k, w)| (k, d * w)).collect();
+                let u = members
+                    .iter()
+                    .map(|(k, p)| (*k, p * d * (-eps_t * areas[*k])))
+                    .collect();
+                let v = anchor
+                    .iter()
+                    .filter(|(_, w)| *w != 0.0)
+                    .map(|&(k, w)| (k, d * w))
+                    .collect();
                 couplings.push(SteadyCoupling { u, v });
             }
         }
@@ -357,7 +374,11 @@ pub fn steady_line(
                 let p = Matrix3::identity() - n * n.transpose();
                 if let Some(a) = anchor {
                     flush(&mut run, couplings);
-                    run = Some(StickRun { anchor: a, basis: tangent_basis(&n), members: Vec::new() });
+                    run = Some(StickRun {
+                        anchor: a,
+                        basis: tangent_basis(&n),
+                        members: Vec::new(),
+                    });
                 }
                 match sliding {
                     None => {
@@ -370,14 +391,22 @@ pub fn steady_line(
                         // turns with the slip from the upstream point: `∂f/∂x_from` =
                         // `−A ε_T (μ p/|t*|) ŝ ⊗ ŝ`, `ŝ = n × t̂` (rank one)
                         flush(&mut run, couplings);
-                        run = Some(StickRun { anchor: [(k, 1.0), (k, 0.0)], basis: tangent_basis(&n), members: Vec::new() });
+                        run = Some(StickRun {
+                            anchor: [(k, 1.0), (k, 0.0)],
+                            basis: tangent_basis(&n),
+                            members: Vec::new(),
+                        });
                         let sh = n.cross(&that);
                         if let Some(up) = upstream_node
                             && eps_t > 0.0
                         {
                             couplings.push(SteadyCoupling {
                                 u: vec![(k, sh * (-areas[k] * eps_t * ratio))],
-                                v: up.iter().filter(|(_, w)| *w != 0.0).map(|&(j, w)| (j, sh * w)).collect(),
+                                v: up
+                                    .iter()
+                                    .filter(|(_, w)| *w != 0.0)
+                                    .map(|&(j, w)| (j, sh * w))
+                                    .collect(),
                             });
                         }
                     }
@@ -471,10 +500,7 @@ impl Hd {
         for i in 0..12 {
             r.g[i] = self.g[i] * o.v + self.v * o.g[i];
             for j in 0..12 {
-                r.h[i][j] = self.h[i][j] * o.v
-                    + self.v * o.h[i][j]
-                    + self.g[i] * o.g[j]
-                    + o.g[i] * self.g[j];
+                r.h[i][j] = self.h[i][j] * o.v + self.v * o.h[i][j] + self.g[i] * o.g[j] + o.g[i] * self.g[j];
             }
         }
         r
@@ -504,13 +530,7 @@ pub fn triangle_gap(
     x2: &Vector3<f64>,
     x3: &Vector3<f64>,
 ) -> (f64, [f64; 12], [[f64; 12]; 12]) {
-    let v = |p: &Vector3<f64>, off: usize| {
-        [
-            Hd::var(p[0], off),
-            Hd::var(p[1], off + 1),
-            Hd::var(p[2], off + 2),
-        ]
-    };
+    let v = |p: &Vector3<f64>, off: usize| [Hd::var(p[0], off), Hd::var(p[1], off + 1), Hd::var(p[2], off + 2)];
     let s = v(xs, 0);
     let a = v(x1, 3);
     let b = v(x2, 6);
@@ -523,14 +543,8 @@ pub fn triangle_gap(
         e1[0].mul(&e2[1]).sub(&e1[1].mul(&e2[0])),
     ];
     let d = [s[0].sub(&a[0]), s[1].sub(&a[1]), s[2].sub(&a[2])];
-    let num = d[0]
-        .mul(&cr[0])
-        .add(&d[1].mul(&cr[1]))
-        .add(&d[2].mul(&cr[2]));
-    let nn = cr[0]
-        .mul(&cr[0])
-        .add(&cr[1].mul(&cr[1]))
-        .add(&cr[2].mul(&cr[2]));
+    let num = d[0].mul(&cr[0]).add(&d[1].mul(&cr[1])).add(&d[2].mul(&cr[2]));
+    let nn = cr[0].mul(&cr[0]).add(&cr[1].mul(&cr[1])).add(&cr[2].mul(&cr[2]));
     // 1/sqrt(nn)
     let q = nn.v;
     let inv = nn.chain(q.powf(-0.5), -0.5 * q.powf(-1.5), 0.75 * q.powf(-2.5));
@@ -719,24 +733,52 @@ mod tests {
     /// plus a lateral slip `w_y / r`).
     fn steady_fixture(pen: f64, w_y: f64) -> (RigidSurface, ContactLaw, SteadyTransport, Vec<Vector3<f64>>, Vec<f64>) {
         let (r, dth, n) = (0.5, 0.05, 7);
-        let surf = RigidSurface::Plane { point: [0.0; 3], normal: [0.0, 0.0, 1.0], velocity: [0.0; 3] };
-        let law = ContactLaw { penalty_normal: 1e9, penalty_tangent: 1e8, friction: 0.8 };
+        let surf = RigidSurface::Plane {
+            point: [0.0; 3],
+            normal: [0.0, 0.0, 1.0],
+            velocity: [0.0; 3],
+        };
+        let law = ContactLaw {
+            penalty_normal: 1e9,
+            penalty_tangent: 1e8,
+            friction: 0.8,
+        };
         let tr = SteadyTransport {
             lines: vec![(0..n).map(|k| (k, dth)).collect()],
             motion: std::sync::Arc::new(move |_t, _x, d| Vector3::new(-r * d, w_y * d, 0.0)),
             friction: std::sync::Arc::new(|_| 1.0),
         };
         let xs = (0..n)
-            .map(|k| Vector3::new(-(k as f64) * r * dth, 1e-6 * ((k * 7 % 5) as f64 - 2.0), if k == 0 { 3.0 * pen } else { -pen }))
+            .map(|k| {
+                Vector3::new(
+                    -(k as f64) * r * dth,
+                    1e-6 * ((k * 7 % 5) as f64 - 2.0),
+                    if k == 0 { 3.0 * pen } else { -pen },
+                )
+            })
             .collect();
         (surf, law, tr, xs, vec![1e-3; n])
     }
 
-    fn steady_eval(f: &(RigidSurface, ContactLaw, SteadyTransport, Vec<Vector3<f64>>, Vec<f64>), xs: &[Vector3<f64>]) -> (Vec<(usize, NodeContact)>, Vec<SteadyCoupling>, Vec<SlaveState>) {
+    fn steady_eval(
+        f: &(RigidSurface, ContactLaw, SteadyTransport, Vec<Vector3<f64>>, Vec<f64>),
+        xs: &[Vector3<f64>],
+    ) -> (Vec<(usize, NodeContact)>, Vec<SteadyCoupling>, Vec<SlaveState>) {
         let (surf, law, tr, _, areas) = f;
         let mut states = vec![SlaveState::default(); xs.len()];
         let (mut out, mut cp) = (Vec::new(), Vec::new());
-        steady_line(surf, law, tr, &tr.lines[0], areas, &|k| xs[k], 0.0, &mut states, &mut out, &mut cp);
+        steady_line(
+            surf,
+            law,
+            tr,
+            &tr.lines[0],
+            areas,
+            &|k| xs[k],
+            0.0,
+            &mut states,
+            &mut out,
+            &mut cp,
+        );
         (out, cp, states)
     }
 
@@ -775,7 +817,10 @@ mod tests {
             let want = 1e8 * ((xs[k][1] - td[1]) - w_y * theta);
             let got = states[k].trial[1];
             assert!(!states[k].sliding);
-            assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "node {k}: t_y {got} vs {want}");
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "node {k}: t_y {got} vs {want}"
+            );
             // the longitudinal slip is zero: free rolling at the nodes' spacing
             assert!(states[k].trial[0].abs() < 1e-6 * want.abs().max(1.0));
         }
@@ -838,7 +883,10 @@ mod tests {
             }
         }
         assert!(scale > 1e4, "the tangent is not trivial: {scale}");
-        assert!(worst <= 1e-5 * scale, "tangent vs finite differences: {worst} of {scale}");
+        assert!(
+            worst <= 1e-5 * scale,
+            "tangent vs finite differences: {worst} of {scale}"
+        );
     }
 
     #[test]
@@ -861,10 +909,7 @@ mod tests {
             let (gm, dgm, _) = triangle_gap(&pm[0], &pm[1], &pm[2], &pm[3]);
             assert!(((gp - gm) / (2.0 * h) - dg[j]).abs() < 1e-8);
             for i in 0..12 {
-                assert!(
-                    ((dgp[i] - dgm[i]) / (2.0 * h) - hg[i][j]).abs() < 1e-6,
-                    "{i} {j}"
-                );
+                assert!(((dgp[i] - dgm[i]) / (2.0 * h) - hg[i][j]).abs() < 1e-6, "{i} {j}");
             }
         }
     }

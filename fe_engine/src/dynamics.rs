@@ -180,7 +180,12 @@ impl Simulation {
                         return Err(FeError::OutOfMemory(f.reason));
                     }
                     if crate::solver::log_enabled() {
-                        eprintln!("  t = {:.6e}: step failed after {} iterations ({}), halved", t0 + h, f.iterations, f.reason);
+                        eprintln!(
+                            "  t = {:.6e}: step failed after {} iterations ({}), halved",
+                            t0 + h,
+                            f.iterations,
+                            f.reason
+                        );
                     }
                     self.stats.cutbacks += 1;
                     self.stats.failed_iterations += f.iterations;

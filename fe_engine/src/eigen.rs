@@ -158,9 +158,7 @@ impl Simulation {
         m.mul_vec(&r, &mut mr);
         let mut beta = dotm(&r, &mr).sqrt();
         if !(beta > 0.0) {
-            return Err(FeError::Eigen(
-                "the mass matrix is zero on the free DOFs".into(),
-            ));
+            return Err(FeError::Eigen("the mass matrix is zero on the free DOFs".into()));
         }
         for _j in 0..basis {
             let q: Vec<f64> = r.iter().map(|x| x / beta).collect();
@@ -206,12 +204,7 @@ impl Simulation {
         }
         let eig = nalgebra::SymmetricEigen::new(t);
         let mut idx: Vec<usize> = (0..kdim).collect();
-        idx.sort_by(|&a, &b| {
-            eig.eigenvalues[b]
-                .abs()
-                .partial_cmp(&eig.eigenvalues[a].abs())
-                .unwrap()
-        });
+        idx.sort_by(|&a, &b| eig.eigenvalues[b].abs().partial_cmp(&eig.eigenvalues[a].abs()).unwrap());
         let bm = *betas.last().unwrap();
         let mut vals = Vec::new();
         let mut vecs = Vec::new();

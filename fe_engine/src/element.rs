@@ -91,21 +91,13 @@ impl SolidGeom {
                     r: vec![0.0; 8],
                 };
                 for gi in 0..8 {
-                    let p = [
-                        HEX_NODES[gi][0] * GP,
-                        HEX_NODES[gi][1] * GP,
-                        HEX_NODES[gi][2] * GP,
-                    ];
+                    let p = [HEX_NODES[gi][0] * GP, HEX_NODES[gi][1] * GP, HEX_NODES[gi][2] * GP];
                     let mut dn = [[0.0; 3]; 8];
                     for a in 0..8 {
                         let c = HEX_NODES[a];
                         let (s, t, u) = (1.0 + c[0] * p[0], 1.0 + c[1] * p[1], 1.0 + c[2] * p[2]);
                         g.n[gi * 8 + a] = 0.125 * s * t * u;
-                        dn[a] = [
-                            0.125 * c[0] * t * u,
-                            0.125 * c[1] * s * u,
-                            0.125 * c[2] * s * t,
-                        ];
+                        dn[a] = [0.125 * c[0] * t * u, 0.125 * c[1] * s * u, 0.125 * c[2] * s * t];
                     }
                     let mut jac = Matrix3::zeros(); // J_ij = ∂X_i/∂ξ_j
                     for a in 0..8 {
@@ -169,8 +161,7 @@ impl SolidGeom {
                     let jinv = jac.try_inverse().ok_or(Inverted { det })?;
                     for a in 0..4 {
                         for jj in 0..2 {
-                            g.dndx[(gi * 4 + a) * 3 + jj] =
-                                dn[a][0] * jinv[(0, jj)] + dn[a][1] * jinv[(1, jj)];
+                            g.dndx[(gi * 4 + a) * 3 + jj] = dn[a][0] * jinv[(0, jj)] + dn[a][1] * jinv[(1, jj)];
                         }
                     }
                     g.r[gi] = rr;
@@ -276,7 +267,10 @@ pub struct SolidScratch {
 impl SolidScratch {
     /// Scratch of a kernel that forms the preconditioner's matrix (`ke_pre`) or not.
     pub fn new(preconditioner: bool) -> Self {
-        SolidScratch { preconditioner, ..Default::default() }
+        SolidScratch {
+            preconditioner,
+            ..Default::default()
+        }
     }
 
     #[cfg(test)]
@@ -505,13 +499,26 @@ pub fn solid_element(
             for i in 0..nd {
                 let (a, k) = (i / 3, i % 3);
                 let pi: f64 = (0..3).map(|q| p9[3 * k + q] * dn[3 * a + q]).sum();
-                let da = if fbar { (sc.dtheta[i] / theta - gg[i]) / 3.0 } else { 0.0 };
+                let da = if fbar {
+                    (sc.dtheta[i] / theta - gg[i]) / 3.0
+                } else {
+                    0.0
+                };
                 sc.pi[i] = pi;
                 sc.da[i] = da;
                 fe[i] += w * phi * (pi + da * ssc);
             }
             if let Some(ke) = ke.as_deref_mut() {
-                let hk = HexKin { dn, fv: &fv, g: gg, da: &sc.da, pi: &sc.pi, ssc, phi, fbar };
+                let hk = HexKin {
+                    dn,
+                    fv: &fv,
+                    g: gg,
+                    da: &sc.da,
+                    pi: &sc.pi,
+                    ssc,
+                    phi,
+                    fbar,
+                };
                 hex_material(&a9, &hk, w * phi * phi, unsym, ke);
                 if pre {
                     hex_material(&a9_pre, &hk, w * phi * phi, false, &mut sc.ke_pre);
@@ -565,18 +572,19 @@ pub fn solid_element(
                         for k in 0..9 {
                             m += sc.gbar[i][k] * sc.ag[jx][k];
                         }
-                        let d2a = (sc.d2theta[i * nd + jx] / theta
-                            - sc.dtheta[i] * sc.dtheta[jx] / (theta * theta)
+                        let d2a = (sc.d2theta[i * nd + jx] / theta - sc.dtheta[i] * sc.dtheta[jx] / (theta * theta)
                             + hg[i * nd + jx])
                             / 3.0;
-                        let geo = phi
-                            * (ssc * (sc.da[i] * sc.da[jx] + d2a)
-                                + sc.da[jx] * sc.pi[i]
-                                + sc.da[i] * sc.pi[jx]);
+                        let geo =
+                            phi * (ssc * (sc.da[i] * sc.da[jx] + d2a) + sc.da[jx] * sc.pi[i] + sc.da[i] * sc.pi[jx]);
                         let v = w * (m + geo);
                         ke[i * nd + jx] += v;
                         if jx != i {
-                            let m_ji = if unsym { (0..9).map(|k| sc.gbar[jx][k] * sc.ag[i][k]).sum() } else { m };
+                            let m_ji = if unsym {
+                                (0..9).map(|k| sc.gbar[jx][k] * sc.ag[i][k]).sum()
+                            } else {
+                                m
+                            };
                             ke[jx * nd + i] += w * (m_ji + geo);
                         }
                         if pre {
@@ -626,7 +634,11 @@ pub fn solid_element(
                         }
                         ke[i * nd + jx] += w * m;
                         if jx != i {
-                            let m_ji = if unsym { (0..9).map(|k| dfs[jx][k] * sc.ag[i][k]).sum() } else { m };
+                            let m_ji = if unsym {
+                                (0..9).map(|k| dfs[jx][k] * sc.ag[i][k]).sum()
+                            } else {
+                                m
+                            };
                             ke[jx * nd + i] += w * m_ji;
                         }
                     }
@@ -770,16 +782,15 @@ impl MembraneGeom {
     pub fn new(kind: ElementKind, x: &[[f64; 3]], dir: [f64; 3]) -> Result<Self, Inverted> {
         match kind {
             ElementKind::Membrane4 | ElementKind::Membrane3 => {
-                let (pts, wts, nn): (Vec<[f64; 2]>, Vec<f64>, usize) =
-                    if kind == ElementKind::Membrane4 {
-                        (
-                            QUAD_NODES.iter().map(|c| [c[0] * GP, c[1] * GP]).collect(),
-                            vec![1.0; 4],
-                            4,
-                        )
-                    } else {
-                        (vec![[1.0 / 3.0, 1.0 / 3.0]], vec![0.5], 3)
-                    };
+                let (pts, wts, nn): (Vec<[f64; 2]>, Vec<f64>, usize) = if kind == ElementKind::Membrane4 {
+                    (
+                        QUAD_NODES.iter().map(|c| [c[0] * GP, c[1] * GP]).collect(),
+                        vec![1.0; 4],
+                        4,
+                    )
+                } else {
+                    (vec![[1.0 / 3.0, 1.0 / 3.0]], vec![0.5], 3)
+                };
                 let ng = pts.len();
                 let mut m = MembraneGeom {
                     kind,
@@ -832,8 +843,7 @@ impl MembraneGeom {
                     for a in 0..nn {
                         // dN/ds_α = Σ_β dN/dξ_β (j⁻¹)_βα
                         for al in 0..2 {
-                            m.dnds[(g * nn + a) * 2 + al] =
-                                dn[a][0] * jinv[(0, al)] + dn[a][1] * jinv[(1, al)];
+                            m.dnds[(g * nn + a) * 2 + al] = dn[a][0] * jinv[(0, al)] + dn[a][1] * jinv[(1, al)];
                         }
                     }
                     m.w[g] = wts[g] * det.abs();
@@ -1045,13 +1055,7 @@ pub fn membrane_mass(geom: &MembraneGeom, mass_per_area: f64, me: &mut [f64]) {
 /// components per node; axisymmetric edge: `(r, z)`). Returns the external force
 /// `f_a = −p ∫ N_a n da` in `fe` (accumulated) and its derivative `∂f/∂x` in `ke`
 /// (row-major, **not** symmetrized, accumulated) when asked.
-pub fn pressure_face(
-    x: &[[f64; 3]],
-    axisym: bool,
-    p: f64,
-    fe: &mut [f64],
-    mut ke: Option<&mut [f64]>,
-) {
+pub fn pressure_face(x: &[[f64; 3]], axisym: bool, p: f64, fe: &mut [f64], mut ke: Option<&mut [f64]>) {
     if axisym {
         // 2-node edge, 2-point Gauss; n ds = (z_ξ, −r_ξ) dξ; full ring: 2π r
         let tp = 2.0 * std::f64::consts::PI;
@@ -1091,11 +1095,7 @@ pub fn pressure_face(
         )
     } else {
         (
-            vec![
-                [1.0 / 6.0, 1.0 / 6.0],
-                [2.0 / 3.0, 1.0 / 6.0],
-                [1.0 / 6.0, 2.0 / 3.0],
-            ],
+            vec![[1.0 / 6.0, 1.0 / 6.0], [2.0 / 3.0, 1.0 / 6.0], [1.0 / 6.0, 2.0 / 3.0]],
             vec![1.0 / 6.0; 3],
         )
     };
@@ -1127,9 +1127,7 @@ pub fn pressure_face(
             }
         }
         if let Some(km) = ke.as_deref_mut() {
-            let skew = |v: &Vector3<f64>| {
-                Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
-            };
+            let skew = |v: &Vector3<f64>| Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0);
             let s1 = skew(&a1);
             let s2 = skew(&a2);
             for a in 0..nn {
@@ -1202,19 +1200,7 @@ pub(crate) mod tests {
         let mut hn = hist.to_vec();
         let mut f0 = vec![0.0; nd];
         let mut k = vec![0.0; nd * nd];
-        solid_element(
-            &g,
-            u,
-            mat,
-            form,
-            hist,
-            &mut hn,
-            &mut f0,
-            Some(&mut k),
-            None,
-            &mut sc,
-        )
-        .unwrap();
+        solid_element(&g, u, mat, form, hist, &mut hn, &mut f0, Some(&mut k), None, &mut sc).unwrap();
         let h = 1e-7;
         let kmax = k.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         let mut err: f64 = 0.0;
@@ -1225,14 +1211,8 @@ pub(crate) mod tests {
             um[j] -= h;
             let mut fp = vec![0.0; nd];
             let mut fm = vec![0.0; nd];
-            solid_element(
-                &g, &up, mat, form, hist, &mut hn, &mut fp, None, None, &mut sc,
-            )
-            .unwrap();
-            solid_element(
-                &g, &um, mat, form, hist, &mut hn, &mut fm, None, None, &mut sc,
-            )
-            .unwrap();
+            solid_element(&g, &up, mat, form, hist, &mut hn, &mut fp, None, None, &mut sc).unwrap();
+            solid_element(&g, &um, mat, form, hist, &mut hn, &mut fm, None, None, &mut sc).unwrap();
             for i in 0..nd {
                 err = err.max(((fp[i] - fm[i]) / (2.0 * h) - k[i * nd + j]).abs() / kmax);
             }
@@ -1244,25 +1224,10 @@ pub(crate) mod tests {
     fn hex_tangent_fd_mooney_fbar() {
         let x = unit_hex(1.0);
         let u: Vec<f64> = (0..24).map(|i| 0.03 * ((i as f64) * 0.9).sin()).collect();
-        let mat =
-            SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 1000.0));
-        let e = fd_solid(
-            ElementKind::Hex8,
-            &x,
-            &u,
-            &mat,
-            Formulation::FBar,
-            &zero_history(8),
-        );
+        let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.49, 1000.0));
+        let e = fd_solid(ElementKind::Hex8, &x, &u, &mat, Formulation::FBar, &zero_history(8));
         assert!(e < 1e-6, "{e}");
-        let e = fd_solid(
-            ElementKind::Hex8,
-            &x,
-            &u,
-            &mat,
-            Formulation::Standard,
-            &zero_history(8),
-        );
+        let e = fd_solid(ElementKind::Hex8, &x, &u, &mat, Formulation::Standard, &zero_history(8));
         assert!(e < 1e-6, "{e}");
     }
 
@@ -1281,7 +1246,15 @@ pub(crate) mod tests {
             density: 1.0,
             strain: StrainMeasure::Logarithmic,
         });
-        let u: Vec<f64> = (0..24).map(|i| if i % 3 == 2 { -0.02 * x[i / 3][2] } else { 0.01 * x[i / 3][2] * (1.0 + 0.3 * ((i as f64) * 0.9).sin()) }).collect();
+        let u: Vec<f64> = (0..24)
+            .map(|i| {
+                if i % 3 == 2 {
+                    -0.02 * x[i / 3][2]
+                } else {
+                    0.01 * x[i / 3][2] * (1.0 + 0.3 * ((i as f64) * 0.9).sin())
+                }
+            })
+            .collect();
         (mat, u)
     }
 
@@ -1296,8 +1269,23 @@ pub(crate) mod tests {
             assert!(e < 1e-6, "{form:?}: {e}");
         }
         let xa = vec![[0.5, 0.0, 0.0], [0.8, 0.05, 0.0], [0.85, 0.3, 0.0], [0.45, 0.25, 0.0]];
-        let ua: Vec<f64> = (0..8).map(|i| if i % 2 == 1 { -0.02 * xa[i / 2][1] } else { 0.004 * ((i as f64) * 1.3).cos() }).collect();
-        let e = fd_solid(ElementKind::Quad4Axi, &xa, &ua, &mat, Formulation::FBar, &zero_history(4));
+        let ua: Vec<f64> = (0..8)
+            .map(|i| {
+                if i % 2 == 1 {
+                    -0.02 * xa[i / 2][1]
+                } else {
+                    0.004 * ((i as f64) * 1.3).cos()
+                }
+            })
+            .collect();
+        let e = fd_solid(
+            ElementKind::Quad4Axi,
+            &xa,
+            &ua,
+            &mat,
+            Formulation::FBar,
+            &zero_history(4),
+        );
         assert!(e < 1e-6, "axisymmetric: {e}");
     }
 
@@ -1313,7 +1301,11 @@ pub(crate) mod tests {
         for (mat, u) in [(&mr, &u_mr), (&dp, &u_dp)] {
             for form in [Formulation::FBar, Formulation::Standard] {
                 let run = |general: bool| {
-                    let mut sc = SolidScratch { general, preconditioner: true, ..Default::default() };
+                    let mut sc = SolidScratch {
+                        general,
+                        preconditioner: true,
+                        ..Default::default()
+                    };
                     let h = zero_history(8);
                     let mut hn = h.clone();
                     let mut f = vec![0.0; 24];
@@ -1328,7 +1320,11 @@ pub(crate) mod tests {
                     a.iter().zip(b).fold(0.0f64, |e, (x, y)| e.max((x - y).abs() / m))
                 };
                 assert_eq!(p0.len(), p1.len());
-                for (e, what) in [(rel(&f0, &f1), "force"), (rel(&k0, &k1), "tangent"), (rel(&p0, &p1), "preconditioner")] {
+                for (e, what) in [
+                    (rel(&f0, &f1), "force"),
+                    (rel(&k0, &k1), "tangent"),
+                    (rel(&p0, &p1), "preconditioner"),
+                ] {
                     assert!(e < 1e-12, "{form:?} {what}: {e}");
                 }
             }
@@ -1337,23 +1333,10 @@ pub(crate) mod tests {
 
     #[test]
     fn axi_tangent_fd() {
-        let x = vec![
-            [0.5, 0.0, 0.0],
-            [0.8, 0.05, 0.0],
-            [0.85, 0.3, 0.0],
-            [0.45, 0.25, 0.0],
-        ];
+        let x = vec![[0.5, 0.0, 0.0], [0.8, 0.05, 0.0], [0.85, 0.3, 0.0], [0.45, 0.25, 0.0]];
         let u: Vec<f64> = (0..8).map(|i| 0.02 * ((i as f64) * 1.3).cos()).collect();
-        let mat =
-            SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1000.0));
-        let e = fd_solid(
-            ElementKind::Quad4Axi,
-            &x,
-            &u,
-            &mat,
-            Formulation::FBar,
-            &zero_history(4),
-        );
+        let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1000.0));
+        let e = fd_solid(ElementKind::Quad4Axi, &x, &u, &mat, Formulation::FBar, &zero_history(4));
         assert!(e < 1e-6, "{e}");
     }
 }

@@ -111,16 +111,13 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
         file: file.into(),
         message: m,
     };
-    let mf: MaterialFile =
-        toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
+    let mf: MaterialFile = toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
     let mut out = BTreeMap::new();
     for (name, value) in mf.materials {
-        let raw: Raw = value.clone().try_into().map_err(|e: toml::de::Error| {
-            err(format!(
-                "material `{name}`: {}",
-                e.to_string().replace('\n', " ")
-            ))
-        })?;
+        let raw: Raw = value
+            .clone()
+            .try_into()
+            .map_err(|e: toml::de::Error| err(format!("material `{name}`: {}", e.to_string().replace('\n', " "))))?;
         // reject unknown keys (serde's deny_unknown_fields does not combine with the tag)
         let known: &[&str] = match &raw {
             Raw::LinearElastic { .. } => &["type", "young", "poisson", "density"],
@@ -236,9 +233,7 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
                     "outer_cone" => DpMatch::OuterCone,
                     "inner_cone" => DpMatch::InnerCone,
                     other => {
-                        return Err(err(format!(
-                            "material `{name}`: unknown matching `{other}`"
-                        )));
+                        return Err(err(format!("material `{name}`: unknown matching `{other}`")));
                     }
                 };
                 MaterialDef::Solid(SolidMaterial::DruckerPrager(DruckerPrager {
@@ -371,10 +366,7 @@ layers = [ { angle_deg = 0.0, e1 = 20.2e6, e2 = 300.0, g12 = 100.0 }, { angle_de
         let neg = GOOD.replace("young = 22e6", "young = -22e6");
         let e = parse_materials(&neg, "neg.toml").unwrap_err().to_string();
         assert!(
-            e.contains("soil")
-                && e.contains("young")
-                && e.contains("-22000000")
-                && e.contains("neg.toml"),
+            e.contains("soil") && e.contains("young") && e.contains("-22000000") && e.contains("neg.toml"),
             "{e}"
         );
         let typo = GOOD.replace("yield_stress", "yield_stres");

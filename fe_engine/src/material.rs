@@ -422,7 +422,10 @@ impl SolidMaterial {
     pub fn has_history(&self) -> bool {
         matches!(
             self,
-            SolidMaterial::J2Plastic(_) | SolidMaterial::DruckerPrager(_) | SolidMaterial::MohrCoulomb(_) | SolidMaterial::ModifiedCamClay(_)
+            SolidMaterial::J2Plastic(_)
+                | SolidMaterial::DruckerPrager(_)
+                | SolidMaterial::MohrCoulomb(_)
+                | SolidMaterial::ModifiedCamClay(_)
         )
     }
 
@@ -496,7 +499,9 @@ impl SolidMaterial {
     /// non-associative Drucker–Prager cone (ψ < φ) and modified Cam-clay (its hardening).
     pub fn symmetric_tangent(&self) -> bool {
         match self {
-            SolidMaterial::DruckerPrager(m) => m.dilatancy_angle == m.friction_angle && m.dilation_limit == f64::INFINITY,
+            SolidMaterial::DruckerPrager(m) => {
+                m.dilatancy_angle == m.friction_angle && m.dilation_limit == f64::INFINITY
+            }
             SolidMaterial::MohrCoulomb(m) => m.dilatancy_angle == m.friction_angle,
             SolidMaterial::ModifiedCamClay(_) => false,
             _ => true,
@@ -507,14 +512,13 @@ impl SolidMaterial {
     /// `hist_old` is the converged history, `hist_new` receives the updated one.
     /// The tangent is symmetric: for a material whose consistent tangent is not
     /// ([`Self::symmetric_tangent`]) its symmetric part; [`Self::stress_full`] gives it whole.
-    pub fn stress(
-        &self,
-        f: &Matrix3<f64>,
-        hist_old: &History,
-        hist_new: &mut History,
-    ) -> (Matrix3<f64>, Matrix6<f64>) {
+    pub fn stress(&self, f: &Matrix3<f64>, hist_old: &History, hist_new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
         let (s, c) = self.stress_full(f, hist_old, hist_new);
-        if self.symmetric_tangent() { (s, c) } else { (s, symmetric_part(&c)) }
+        if self.symmetric_tangent() {
+            (s, c)
+        } else {
+            (s, symmetric_part(&c))
+        }
     }
 
     /// As [`Self::stress`] with the full consistent tangent (non-symmetric for the
@@ -529,9 +533,15 @@ impl SolidMaterial {
         // which then maps one tangent instead of two
         let one = |(s, [c, _]): (Matrix3<f64>, [Matrix6<f64>; 2])| (s, [c]);
         let (s, [c]) = match self {
-            SolidMaterial::DruckerPrager(m) => in_strain_measure(m.strain, f, |e| one(dp_update(m, e, hist_old, hist_new))),
-            SolidMaterial::MohrCoulomb(m) => in_strain_measure(m.strain, f, |e| one(mc_update(m, e, hist_old, hist_new))),
-            SolidMaterial::ModifiedCamClay(m) => in_strain_measure(m.strain, f, |e| one(cam_clay_update(m, e, hist_old, hist_new))),
+            SolidMaterial::DruckerPrager(m) => {
+                in_strain_measure(m.strain, f, |e| one(dp_update(m, e, hist_old, hist_new)))
+            }
+            SolidMaterial::MohrCoulomb(m) => {
+                in_strain_measure(m.strain, f, |e| one(mc_update(m, e, hist_old, hist_new)))
+            }
+            SolidMaterial::ModifiedCamClay(m) => {
+                in_strain_measure(m.strain, f, |e| one(cam_clay_update(m, e, hist_old, hist_new)))
+            }
             _ => {
                 let (s, c) = self.stress_symmetric_material(f, hist_old, hist_new);
                 (s, [c])
@@ -551,9 +561,15 @@ impl SolidMaterial {
         hist_new: &mut History,
     ) -> (Matrix3<f64>, [Matrix6<f64>; 2]) {
         match self {
-            SolidMaterial::DruckerPrager(m) => return in_strain_measure(m.strain, f, |e| dp_update(m, e, hist_old, hist_new)),
-            SolidMaterial::MohrCoulomb(m) => return in_strain_measure(m.strain, f, |e| mc_update(m, e, hist_old, hist_new)),
-            SolidMaterial::ModifiedCamClay(m) => return in_strain_measure(m.strain, f, |e| cam_clay_update(m, e, hist_old, hist_new)),
+            SolidMaterial::DruckerPrager(m) => {
+                return in_strain_measure(m.strain, f, |e| dp_update(m, e, hist_old, hist_new));
+            }
+            SolidMaterial::MohrCoulomb(m) => {
+                return in_strain_measure(m.strain, f, |e| mc_update(m, e, hist_old, hist_new));
+            }
+            SolidMaterial::ModifiedCamClay(m) => {
+                return in_strain_measure(m.strain, f, |e| cam_clay_update(m, e, hist_old, hist_new));
+            }
             _ => {}
         }
         let (s, c) = self.stress_symmetric_material(f, hist_old, hist_new);
@@ -581,15 +597,13 @@ impl SolidMaterial {
                 mooney_rivlin(m, &(f.transpose() * f))
             }
             SolidMaterial::J2Plastic(m) => match m.strain {
-                StrainMeasure::GreenLagrange => {
-                    j2_return(m, &green_lagrange(f), hist_old, hist_new)
-                }
-                StrainMeasure::Logarithmic => log_strain(&(f.transpose() * f), |e| {
-                    j2_return(m, e, hist_old, hist_new)
-                }),
+                StrainMeasure::GreenLagrange => j2_return(m, &green_lagrange(f), hist_old, hist_new),
+                StrainMeasure::Logarithmic => log_strain(&(f.transpose() * f), |e| j2_return(m, e, hist_old, hist_new)),
             },
             SolidMaterial::DruckerPrager(_) | SolidMaterial::MohrCoulomb(_) | SolidMaterial::ModifiedCamClay(_) => {
-                unreachable!("Drucker–Prager, Mohr–Coulomb and Cam-clay are updated by stress_full and stress_and_preconditioner")
+                unreachable!(
+                    "Drucker–Prager, Mohr–Coulomb and Cam-clay are updated by stress_full and stress_and_preconditioner"
+                )
             }
         }
     }
@@ -695,14 +709,7 @@ fn log_strain_tangents<const N: usize>(
         // dE_H = Dℓ(C)[2H]; dT = ℂ_T : dE_H (engineering shear in Voigt)
         let de = df(&(h * 2.0));
         let dev = sym_to_voigt(&de);
-        let dv = [
-            dev[0],
-            dev[1],
-            dev[2],
-            2.0 * dev[3],
-            2.0 * dev[4],
-            2.0 * dev[5],
-        ];
+        let dv = [dev[0], dev[1], dev[2], 2.0 * dev[3], 2.0 * dev[4], 2.0 * dev[5]];
         // 2 D²ℓ(C)[T, 2H]
         let hh = q.transpose() * (h * 2.0) * q;
         let mut g = Matrix3::zeros();
@@ -776,8 +783,8 @@ fn mooney_rivlin(m: &MooneyRivlin, c: &Matrix3<f64>) -> (Matrix3<f64>, Matrix6<f
     let (c10, c01, k) = (m.c10, m.c01, m.bulk);
     let w1 = c10 * i3.powf(-1.0 / 3.0);
     let w2 = c01 * i3.powf(-2.0 / 3.0);
-    let w3 = -c10 / 3.0 * i1 * i3.powf(-4.0 / 3.0) - 2.0 / 3.0 * c01 * i2 * i3.powf(-5.0 / 3.0)
-        + k * (j - 1.0) / (2.0 * j);
+    let w3 =
+        -c10 / 3.0 * i1 * i3.powf(-4.0 / 3.0) - 2.0 / 3.0 * c01 * i2 * i3.powf(-5.0 / 3.0) + k * (j - 1.0) / (2.0 * j);
     let w13 = -c10 / 3.0 * i3.powf(-4.0 / 3.0);
     let w23 = -2.0 / 3.0 * c01 * i3.powf(-5.0 / 3.0);
     let w33 = 4.0 / 9.0 * c10 * i1 * i3.powf(-7.0 / 3.0)
@@ -838,12 +845,7 @@ fn store_ep(h: &mut History, ep: &Matrix3<f64>, alpha: f64) {
     h[6] = alpha;
 }
 
-fn j2_return(
-    m: &J2Plastic,
-    e: &Matrix3<f64>,
-    old: &History,
-    new: &mut History,
-) -> (Matrix3<f64>, Matrix6<f64>) {
+fn j2_return(m: &J2Plastic, e: &Matrix3<f64>, old: &History, new: &mut History) -> (Matrix3<f64>, Matrix6<f64>) {
     let ep = hist_ep(old);
     let (lambda, mu, kb, s_tr) = elastic_trial(m.young, m.poisson, e, &ep);
     let alpha = old[6];
@@ -905,15 +907,15 @@ fn dp_update(
         // plastic strain increment: Δγ (n/√2 + η̄/3 I)
         let ep_new = ep + (n / 2f64.sqrt() + id * (eta_f / 3.0)) * dg;
         store_ep(new, &ep_new, alpha + dg);
-        let c = if reaches_limit { dp_cut_off_tangent(g, kb, eta, theta, &n) } else { dp_cone_tangent(g, kb, eta, eta_f, theta, &n) };
+        let c = if reaches_limit {
+            dp_cut_off_tangent(g, kb, eta, theta, &n)
+        } else {
+            dp_cone_tangent(g, kb, eta, eta_f, theta, &n)
+        };
         (s, [c, dp_cone_tangent(g, kb, eta, eta, theta, &n)])
     } else {
         // apex return (only reachable with η > 0)
-        let p = if eta > 0.0 {
-            xi * m.cohesion / eta
-        } else {
-            p_tr
-        };
+        let p = if eta > 0.0 { xi * m.cohesion / eta } else { p_tr };
         let s = id * p;
         // elastic strain = S / (3K) on the diagonal
         let ee_new = id * (p / (3.0 * kb));
@@ -978,8 +980,16 @@ fn mc_update(m: &MohrCoulomb, e: &Matrix3<f64>, old: &History, new: &mut History
     let eig = s_tr.symmetric_eigen();
     // principal axes ordered by the trial stress, largest (least compressive) first
     let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| eig.eigenvalues[b].partial_cmp(&eig.eigenvalues[a]).unwrap_or(std::cmp::Ordering::Equal));
-    let st = Vector3::new(eig.eigenvalues[order[0]], eig.eigenvalues[order[1]], eig.eigenvalues[order[2]]);
+    order.sort_by(|&a, &b| {
+        eig.eigenvalues[b]
+            .partial_cmp(&eig.eigenvalues[a])
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let st = Vector3::new(
+        eig.eigenvalues[order[0]],
+        eig.eigenvalues[order[1]],
+        eig.eigenvalues[order[2]],
+    );
     let phi = (st[0] - st[2]) + (st[0] + st[2]) * sf - c2;
     if phi <= 0.0 {
         *new = *old;
@@ -1032,7 +1042,14 @@ fn mc_update(m: &MohrCoulomb, e: &Matrix3<f64>, old: &History, new: &mut History
 /// The principal-stress return of [`MohrCoulomb`] from the ordered trial stresses `st`
 /// (`sf`, `sp`: sin φ, sin ψ; `c2` = 2c cos φ; `apex` = c cot φ): the returned principal
 /// stresses, the sum of the plastic multipliers and the principal tangent `∂σ/∂εᵉᵗʳ`.
-fn mc_principal_return(de: &Matrix3<f64>, st: &Vector3<f64>, sf: f64, sp: f64, c2: f64, apex: f64) -> (Vector3<f64>, f64, Matrix3<f64>) {
+fn mc_principal_return(
+    de: &Matrix3<f64>,
+    st: &Vector3<f64>,
+    sf: f64,
+    sp: f64,
+    c2: f64,
+    apex: f64,
+) -> (Vector3<f64>, f64, Matrix3<f64>) {
     // planes: main (σ₁, σ₃), right edge's second (σ₂, σ₃), left edge's second (σ₁, σ₂)
     let plane = |s: f64, i: usize, j: usize| {
         let mut v = Vector3::zeros();
@@ -1055,7 +1072,11 @@ fn mc_principal_return(de: &Matrix3<f64>, st: &Vector3<f64>, sf: f64, sp: f64, c
     // multiplier ∝ (σ₁ᵗʳ − σ₂ᵗʳ)/(1 + sin ψ), σ₂ = σ₃ after one ∝ (σ₂ᵗʳ − σ₃ᵗʳ)/(1 − sin ψ)), then the other
     let right = (plane(sf, 1, 2), plane(sp, 1, 2));
     let left = (plane(sf, 0, 1), plane(sp, 0, 1));
-    let edges = if (st[0] - st[1]) * (1.0 - sp) < (st[1] - st[2]) * (1.0 + sp) { [right, left] } else { [left, right] };
+    let edges = if (st[0] - st[1]) * (1.0 - sp) < (st[1] - st[2]) * (1.0 + sp) {
+        [right, left]
+    } else {
+        [left, right]
+    };
     for second in &edges {
         let ms = nalgebra::Matrix3x2::from_columns(&[main.0, second.0]);
         let ns = nalgebra::Matrix3x2::from_columns(&[main.1, second.1]);
@@ -1117,7 +1138,10 @@ fn cam_clay_update(
     let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
     let solve = |b0: f64, b1: f64| -> (f64, f64) {
         // J x = −b
-        ((-b0 * j[1][1] + b1 * j[0][1]) / det, (-b1 * j[0][0] + b0 * j[1][0]) / det)
+        (
+            (-b0 * j[1][1] + b1 * j[0][1]) / det,
+            (-b1 * j[0][0] + b0 * j[1][0]) / det,
+        )
     };
     let dpc_dptr = pc / (kb * lp);
     let (dg_dptr, a_pp) = solve(-1.0 - kb * dg * dpc_dptr, -(p + pt) * dpc_dptr);
@@ -1188,7 +1212,10 @@ fn cam_clay_return(m: &ModifiedCamClay, kb: f64, g: f64, p_tr: f64, q_tr: f64, p
         let dpc_dp = -pc / (kb * lp);
         let jac = [
             [kb * (2.0 * p + pt - pc), 1.0 + kb * dg * (2.0 - dpc_dp)],
-            [2.0 * q / mm * (-q * 6.0 * g / mm * ratio), (p - pc) + (p + pt) * (1.0 - dpc_dp)],
+            [
+                2.0 * q / mm * (-q * 6.0 * g / mm * ratio),
+                (p - pc) + (p + pt) * (1.0 - dpc_dp),
+            ],
         ];
         (r1 / scale, r2 / (scale * scale), pc, jac)
     };
@@ -1222,7 +1249,12 @@ fn cam_clay_return(m: &ModifiedCamClay, kb: f64, g: f64, p_tr: f64, q_tr: f64, p
             }
         }
     }
-    CamClayReturn { dgamma: dg, p, pc, jacobian: jac }
+    CamClayReturn {
+        dgamma: dg,
+        p,
+        pc,
+        jacobian: jac,
+    }
 }
 
 /// `½(ℂ + ℂᵀ)`.
@@ -1295,17 +1327,7 @@ impl LayeredMembrane {
     pub fn resultant_tangent(&self) -> nalgebra::Matrix3<f64> {
         let (e, nu, t) = (self.parent_young, self.parent_poisson, self.thickness);
         let f = e / (1.0 - nu * nu) * t;
-        let mut d = nalgebra::Matrix3::new(
-            f,
-            f * nu,
-            0.0,
-            f * nu,
-            f,
-            0.0,
-            0.0,
-            0.0,
-            f * (1.0 - nu) / 2.0,
-        );
+        let mut d = nalgebra::Matrix3::new(f, f * nu, 0.0, f * nu, f, 0.0, 0.0, 0.0, f * (1.0 - nu) / 2.0);
         for l in &self.layers {
             let (c, s) = (l.angle.cos(), l.angle.sin());
             // strain transformation to fibre axes: e' = T e (engineering shear)
@@ -1328,10 +1350,7 @@ impl LayeredMembrane {
 
     /// Membrane stress resultant `N` (2×2 PK2 per unit reference length) for the
     /// membrane right Cauchy–Green tensor `C` (2×2).
-    pub fn resultant(
-        &self,
-        c: &nalgebra::Matrix2<f64>,
-    ) -> (nalgebra::Matrix2<f64>, nalgebra::Matrix3<f64>) {
+    pub fn resultant(&self, c: &nalgebra::Matrix2<f64>) -> (nalgebra::Matrix2<f64>, nalgebra::Matrix3<f64>) {
         let d = self.resultant_tangent();
         let e = [0.5 * (c[(0, 0)] - 1.0), 0.5 * (c[(1, 1)] - 1.0), c[(0, 1)]];
         let n = d * nalgebra::Vector3::new(e[0], e[1], e[2]);
@@ -1341,13 +1360,7 @@ impl LayeredMembrane {
 
 /// First Piola–Kirchhoff stress `P = F S` (row-major 9-vector, index `3i + J`) and the first
 /// elasticity tensor `𝔸_(iJ)(kL) = δ_ik S_JL + Σ F_iI ℂ_IJKL F_kK` (9×9, row-major).
-pub fn first_pk(
-    f: &Matrix3<f64>,
-    s: &Matrix3<f64>,
-    cv: &Matrix6<f64>,
-    p: &mut [f64; 9],
-    a: &mut [[f64; 9]; 9],
-) {
+pub fn first_pk(f: &Matrix3<f64>, s: &Matrix3<f64>, cv: &Matrix6<f64>, p: &mut [f64; 9], a: &mut [[f64; 9]; 9]) {
     let fs = f * s;
     for i in 0..3 {
         for jj in 0..3 {
@@ -1431,7 +1444,11 @@ mod tests {
     /// Largest deviation, relative to max |ℂ|, of the tangent `c` from central differences
     /// (step 1e-8) of a small-strain update `stress(ε)` at `e`. A shear pair
     /// `E_ij = E_ji = h/2` enters `ℂ : dE` twice: `dS = h ℂ[:, q]`.
-    fn small_strain_fd_error(stress: impl Fn(&Matrix3<f64>) -> Matrix3<f64>, e: &Matrix3<f64>, c: &Matrix6<f64>) -> f64 {
+    fn small_strain_fd_error(
+        stress: impl Fn(&Matrix3<f64>) -> Matrix3<f64>,
+        e: &Matrix3<f64>,
+        c: &Matrix6<f64>,
+    ) -> f64 {
         let h = 1e-8;
         let mut err: f64 = 0.0;
         for (q, &(i, j)) in VOIGT.iter().enumerate() {
@@ -1498,16 +1515,10 @@ mod tests {
             assert!(fd_check(&j2, &f, &[0.0; N_HIST]) < 1e-6, "{strain:?}");
             // large strain
             let fl = Matrix3::new(1.4, 0.2, -0.1, 0.1, 0.8, 0.15, -0.2, 0.1, 1.1);
-            assert!(
-                fd_check(&j2, &fl, &[0.0; N_HIST]) < 1e-6,
-                "{strain:?} large"
-            );
+            assert!(fd_check(&j2, &fl, &[0.0; N_HIST]) < 1e-6, "{strain:?} large");
             // coincident stretches (uniaxial): the divided differences take their limits
             let fu = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.3, 0.9, 0.9));
-            assert!(
-                fd_check(&j2, &fu, &[0.0; N_HIST]) < 1e-6,
-                "{strain:?} uniaxial"
-            );
+            assert!(fd_check(&j2, &fu, &[0.0; N_HIST]) < 1e-6, "{strain:?} uniaxial");
         }
         let le = SolidMaterial::J2Plastic(J2Plastic {
             young: 20e6,
@@ -1517,10 +1528,7 @@ mod tests {
             density: 1.0,
             strain: StrainMeasure::Logarithmic,
         });
-        assert!(
-            fd_check(&le, &Matrix3::identity(), &[0.0; N_HIST]) < 1e-6,
-            "identity"
-        );
+        assert!(fd_check(&le, &Matrix3::identity(), &[0.0; N_HIST]) < 1e-6, "identity");
         let dp = SolidMaterial::DruckerPrager(DruckerPrager {
             young: 20e6,
             poisson: 0.25,
@@ -1535,14 +1543,27 @@ mod tests {
         let fc = Matrix3::new(0.98, 0.02, -0.01, 0.03, 0.97, 0.015, -0.02, 0.01, 0.985);
         assert!(fd_check(&dp, &fc, &[0.0; N_HIST]) < 1e-6);
         // non-associative (ψ = 0): the full Hencky tangent
-        let SolidMaterial::DruckerPrager(m) = dp else { unreachable!() };
-        let dp0 = SolidMaterial::DruckerPrager(DruckerPrager { dilatancy_angle: 0.0, ..m });
+        let SolidMaterial::DruckerPrager(m) = dp else {
+            unreachable!()
+        };
+        let dp0 = SolidMaterial::DruckerPrager(DruckerPrager {
+            dilatancy_angle: 0.0,
+            ..m
+        });
         let err0 = fd_check(&dp0, &fc, &[0.0; N_HIST]);
         assert!(err0 < 1e-6, "ψ = 0, Hencky: {err0:e}");
     }
 
     fn mohr_coulomb(psi: f64) -> MohrCoulomb {
-        MohrCoulomb { young: 22.5e6, poisson: 0.25, cohesion: 1.72e3, friction_angle: 29f64.to_radians(), dilatancy_angle: psi, density: 1600.0, strain: StrainMeasure::GreenLagrange }
+        MohrCoulomb {
+            young: 22.5e6,
+            poisson: 0.25,
+            cohesion: 1.72e3,
+            friction_angle: 29f64.to_radians(),
+            dilatancy_angle: psi,
+            density: 1600.0,
+            strain: StrainMeasure::GreenLagrange,
+        }
     }
 
     /// Mohr–Coulomb's yield function at a stress (tension positive).
@@ -1561,7 +1582,10 @@ mod tests {
     fn mohr_coulomb_strength_return_and_tangent() {
         for psi in [29f64.to_radians(), 0.0] {
             let m = mohr_coulomb(psi);
-            assert_eq!(SolidMaterial::MohrCoulomb(m.clone()).symmetric_tangent(), psi == m.friction_angle);
+            assert_eq!(
+                SolidMaterial::MohrCoulomb(m.clone()).symmetric_tangent(),
+                psi == m.friction_angle
+            );
             // axisymmetric strain states: axial compression −3 ‰ with lateral +0.2 ‰ (triaxial
             // compression: σ₁ = σ₂ lateral, one edge), axial extension +0.3 ‰ with lateral −0.4 ‰
             // (triaxial extension: the axial σ₁ largest, σ₂ = σ₃ lateral, the other edge)
@@ -1570,10 +1594,17 @@ mod tests {
                 let (mut old, mut new) = ([0.0; N_HIST], [0.0; N_HIST]);
                 let (s, [c, _]) = mc_update(&m, &e, &old, &mut new);
                 assert!(new[6] > 0.0, "{matching:?}: the path yields");
-                assert!(mc_yield(&m, &s).abs() < 1e-9 * m.cohesion, "{matching:?}: off the pyramid by {:e}", mc_yield(&m, &s));
+                assert!(
+                    mc_yield(&m, &s).abs() < 1e-9 * m.cohesion,
+                    "{matching:?}: off the pyramid by {:e}",
+                    mc_yield(&m, &s)
+                );
                 let (eta, xi) = matching.cone(m.friction_angle);
                 let dp = dev(&s).norm() / 2f64.sqrt() + eta * s.trace() / 3.0 - xi * m.cohesion;
-                assert!(dp.abs() < 1e-9 * m.cohesion, "{matching:?}: Drucker–Prager function {dp:e} Pa at the Mohr–Coulomb limit");
+                assert!(
+                    dp.abs() < 1e-9 * m.cohesion,
+                    "{matching:?}: Drucker–Prager function {dp:e} Pa at the Mohr–Coulomb limit"
+                );
                 let err = small_strain_fd_error(|e| mc_update(&m, e, &old, &mut [0.0; N_HIST]).0, &e, &c);
                 assert!(err < 1e-6, "{matching:?}, ψ {psi}: edge tangent error {err:e}");
                 old = new;
@@ -1595,13 +1626,16 @@ mod tests {
             let mut h = [0.0; N_HIST];
             mc_update(&m, &e, &[0.0; N_HIST], &mut h);
             if psi == 0.0 {
-                assert!(hist_ep(&h).trace().abs() < 1e-15, "isochoric flow: tr εᵖ {:e}", hist_ep(&h).trace());
+                assert!(
+                    hist_ep(&h).trace().abs() < 1e-15,
+                    "isochoric flow: tr εᵖ {:e}",
+                    hist_ep(&h).trace()
+                );
             } else {
                 assert!(hist_ep(&h).trace() > 0.0, "associative flow dilates");
             }
         }
     }
-
 
     /// Dilatancy cut-off: under monotone shear at constant confining strain the associative
     /// cone dilates at `tr Δεᵖ = √2 η |dev Δεᵖ|` until `tr εᵖ` reaches the limit exactly (the
@@ -1633,7 +1667,10 @@ mod tests {
             let e = Matrix3::new(-0.002, g, 0.0, g, -0.002, 0.0, 0.0, 0.0, -0.002);
             let (s, _) = dp_update(&m, &e, &old, &mut new);
             let ev = hist_ep(&new).trace();
-            assert!(ev <= limit * (1.0 + 1e-12), "step {k}: tr εᵖ {ev:e} beyond the limit {limit:e}");
+            assert!(
+                ev <= limit * (1.0 + 1e-12),
+                "step {k}: tr εᵖ {ev:e} beyond the limit {limit:e}"
+            );
             let sj2 = dev(&s).norm() / 2f64.sqrt();
             let f = sj2 + eta * s.trace() / 3.0 - xi * m.cohesion;
             if new[6] > old[6] {
@@ -1644,7 +1681,10 @@ mod tests {
                 // the increment that reached the limit ended on it
                 assert!((ev - limit).abs() < 1e-12 * limit, "{ev:e}");
             } else if reached.is_some() {
-                assert!((ev - limit).abs() < 1e-12 * limit, "step {k}: isochoric flow changed tr εᵖ to {ev:e}");
+                assert!(
+                    (ev - limit).abs() < 1e-12 * limit,
+                    "step {k}: isochoric flow changed tr εᵖ to {ev:e}"
+                );
                 shear_after += new[6] - old[6];
             }
             old = new;
@@ -1664,12 +1704,31 @@ mod tests {
             assert!(hist_ep(&o).trace() < limit);
             o
         };
-        let e_over = Matrix3::new(-0.002, 5e-5 * (k + 2) as f64, 0.0, 5e-5 * (k + 2) as f64, -0.002, 0.0, 0.0, 0.0, -0.002);
+        let e_over = Matrix3::new(
+            -0.002,
+            5e-5 * (k + 2) as f64,
+            0.0,
+            5e-5 * (k + 2) as f64,
+            -0.002,
+            0.0,
+            0.0,
+            0.0,
+            -0.002,
+        );
         let (_, [c_over, _]) = dp_update(&m, &e_over, &short, &mut new);
-        assert!((hist_ep(&new).trace() - limit).abs() < 1e-12 * limit, "the step ends on the limit");
+        assert!(
+            (hist_ep(&new).trace() - limit).abs() < 1e-12 * limit,
+            "the step ends on the limit"
+        );
         let err_over = small_strain_fd_error(|e| dp_update(&m, e, &short, &mut [0.0; N_HIST]).0, &e_over, &c_over);
-        assert!(err_over < 1e-6, "tangent of the step reaching the cut-off: error {err_over:e}");
-        assert!(k > 1 && k < 400 && shear_after > 0.0, "reached at step {k}, later plastic flow {shear_after:e}");
+        assert!(
+            err_over < 1e-6,
+            "tangent of the step reaching the cut-off: error {err_over:e}"
+        );
+        assert!(
+            k > 1 && k < 400 && shear_after > 0.0,
+            "reached at step {k}, later plastic flow {shear_after:e}"
+        );
         // past the cut-off: the ψ = 0 tangent, consistent and non-symmetric
         let e = Matrix3::new(-0.002, 0.0201, 0.0, 0.0201, -0.002, 0.0, 0.0, 0.0, -0.002);
         let (_, [c, _]) = dp_update(&m, &e, &old, &mut new);
@@ -1707,9 +1766,19 @@ mod tests {
             // the preconditioner's tangent: symmetric, positive semi-definite (in the tensor
             // inner product: shear columns weighted ×2), = ℂ when associative
             assert!((c_pre - c_pre.transpose()).abs().max() <= 1e-12 * c_pre.abs().max());
-            let w = Matrix6::from_diagonal(&nalgebra::Vector6::new(1.0, 1.0, 1.0, 2f64.sqrt(), 2f64.sqrt(), 2f64.sqrt()));
+            let w = Matrix6::from_diagonal(&nalgebra::Vector6::new(
+                1.0,
+                1.0,
+                1.0,
+                2f64.sqrt(),
+                2f64.sqrt(),
+                2f64.sqrt(),
+            ));
             let lmin = (w * c_pre * w).symmetric_eigen().eigenvalues.min();
-            assert!(lmin >= -1e-9 * c_pre.abs().max(), "ψ {psi}: preconditioner eigenvalue {lmin:e}");
+            assert!(
+                lmin >= -1e-9 * c_pre.abs().max(),
+                "ψ {psi}: preconditioner eigenvalue {lmin:e}"
+            );
             if psi == m.friction_angle {
                 assert!((c_pre - c).abs().max() <= 1e-12 * c.abs().max());
             }
@@ -1729,7 +1798,10 @@ mod tests {
             let epl = hist_ep(&new);
             let tr = epl.trace();
             let devn = dev(&epl).norm();
-            assert!((tr - m.eta_flow() * devn * 2f64.sqrt()).abs() < 1e-12 + 1e-9 * devn, "ψ {psi}: tr {tr:e} |dev| {devn:e}");
+            assert!(
+                (tr - m.eta_flow() * devn * 2f64.sqrt()).abs() < 1e-12 + 1e-9 * devn,
+                "ψ {psi}: tr {tr:e} |dev| {devn:e}"
+            );
         }
     }
 
@@ -1780,13 +1852,26 @@ mod tests {
             assert!((p + kb * (e - ep).trace()).abs() < 1e-9 * pc);
             let err = small_strain_fd_error(|e| cam_clay_update(&m, e, &old, &mut [0.0; N_HIST]).0, &e, &c);
             assert!(err < 1e-6, "{name}: tangent error {err:e}");
-            assert!((c - c.transpose()).abs().max() > 1e-6 * c.abs().max(), "{name}: hardening makes ℂ non-symmetric");
+            assert!(
+                (c - c.transpose()).abs().max() > 1e-6 * c.abs().max(),
+                "{name}: hardening makes ℂ non-symmetric"
+            );
             assert!((c_pre - c_pre.transpose()).abs().max() <= 1e-12 * c_pre.abs().max());
-            let w = Matrix6::from_diagonal(&nalgebra::Vector6::new(1.0, 1.0, 1.0, 2f64.sqrt(), 2f64.sqrt(), 2f64.sqrt()));
+            let w = Matrix6::from_diagonal(&nalgebra::Vector6::new(
+                1.0,
+                1.0,
+                1.0,
+                2f64.sqrt(),
+                2f64.sqrt(),
+                2f64.sqrt(),
+            ));
             let lmin = (w * c_pre * w).symmetric_eigen().eigenvalues.min();
             assert!(lmin > 0.0, "{name}: preconditioner eigenvalue {lmin:e}");
             // and through the Hencky wrapper at finite strain
-            let mat = SolidMaterial::ModifiedCamClay(ModifiedCamClay { strain: StrainMeasure::Logarithmic, ..m.clone() });
+            let mat = SolidMaterial::ModifiedCamClay(ModifiedCamClay {
+                strain: StrainMeasure::Logarithmic,
+                ..m.clone()
+            });
             let f = Matrix3::identity() + e * 20.0;
             let err_h = fd_check(&mat, &f, &old);
             assert!(err_h < 1e-6, "{name}: Hencky tangent error {err_h:e}");
@@ -1814,7 +1899,11 @@ mod tests {
                 assert!(dev(&s).norm() < 1e-9 * p.abs().max(1.0));
             }
             let line = p / kb + m.plastic_compression_index * (p / m.preconsolidation).ln();
-            assert!((line + target).abs() < 1e-10, "{steps} steps: P {p:.1} Pa, NCL gives tr ε {:e}", -line);
+            assert!(
+                (line + target).abs() < 1e-10,
+                "{steps} steps: P {p:.1} Pa, NCL gives tr ε {:e}",
+                -line
+            );
             assert!(p > 3.0 * m.preconsolidation);
             // unload by 1e-4 of volume: elastic, ΔP = K Δε_v
             let e = Matrix3::identity() * ((target + 1e-4) / 3.0);

@@ -176,9 +176,7 @@ impl Mesh {
 
     /// Nodes whose coordinates satisfy `pred`.
     pub fn select_nodes(&self, pred: impl Fn(&[f64; 3]) -> bool) -> Vec<usize> {
-        (0..self.nodes.len())
-            .filter(|&i| pred(&self.nodes[i]))
-            .collect()
+        (0..self.nodes.len()).filter(|&i| pred(&self.nodes[i])).collect()
     }
 
     /// Applies `f` to every node coordinate (mapping a structured grid to a curved shape).
@@ -290,10 +288,7 @@ impl Mesh {
                     let (p0, p1) = (p(k), p((k + 1) % 4));
                     a += p0[0] * p1[1] - p1[0] * p0[1];
                 }
-                let rmin = el
-                    .iter()
-                    .map(|&n| self.nodes[n][0])
-                    .fold(f64::INFINITY, f64::min);
+                let rmin = el.iter().map(|&n| self.nodes[n][0]).fold(f64::INFINITY, f64::min);
                 if rmin < 0.0 {
                     return Some(-1.0);
                 }
@@ -371,16 +366,12 @@ impl Mesh {
             v
         };
         m.node_sets.insert("xmin".into(), sel(&|i, _, _| i == 0));
-        m.node_sets
-            .insert("xmax".into(), sel(&|i, _, _| i == nx - 1));
+        m.node_sets.insert("xmax".into(), sel(&|i, _, _| i == nx - 1));
         m.node_sets.insert("ymin".into(), sel(&|_, j, _| j == 0));
-        m.node_sets
-            .insert("ymax".into(), sel(&|_, j, _| j == ny - 1));
+        m.node_sets.insert("ymax".into(), sel(&|_, j, _| j == ny - 1));
         m.node_sets.insert("zmin".into(), sel(&|_, _, k| k == 0));
-        m.node_sets
-            .insert("zmax".into(), sel(&|_, _, k| k == nz - 1));
-        m.node_sets
-            .insert("all".into(), (0..m.nodes.len()).collect());
+        m.node_sets.insert("zmax".into(), sel(&|_, _, k| k == nz - 1));
+        m.node_sets.insert("all".into(), (0..m.nodes.len()).collect());
         m
     }
 
@@ -402,55 +393,35 @@ impl Mesh {
                 let el = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
                 b.push(&el);
                 if j == 0 {
-                    faces
-                        .entry("zmin".into())
-                        .or_default()
-                        .push(vec![el[0], el[1]]);
+                    faces.entry("zmin".into()).or_default().push(vec![el[0], el[1]]);
                 }
                 if i == nr - 2 {
-                    faces
-                        .entry("rmax".into())
-                        .or_default()
-                        .push(vec![el[1], el[2]]);
+                    faces.entry("rmax".into()).or_default().push(vec![el[1], el[2]]);
                 }
                 if j == nz - 2 {
-                    faces
-                        .entry("zmax".into())
-                        .or_default()
-                        .push(vec![el[2], el[3]]);
+                    faces.entry("zmax".into()).or_default().push(vec![el[2], el[3]]);
                 }
                 if i == 0 {
-                    faces
-                        .entry("rmin".into())
-                        .or_default()
-                        .push(vec![el[3], el[0]]);
+                    faces.entry("rmin".into()).or_default().push(vec![el[3], el[0]]);
                 }
             }
         }
         m.blocks.push(b);
         m.surfaces = faces;
-        m.node_sets
-            .insert("rmin".into(), (0..nz).map(|j| id(0, j)).collect());
+        m.node_sets.insert("rmin".into(), (0..nz).map(|j| id(0, j)).collect());
         m.node_sets
             .insert("rmax".into(), (0..nz).map(|j| id(nr - 1, j)).collect());
-        m.node_sets
-            .insert("zmin".into(), (0..nr).map(|i| id(i, 0)).collect());
+        m.node_sets.insert("zmin".into(), (0..nr).map(|i| id(i, 0)).collect());
         m.node_sets
             .insert("zmax".into(), (0..nr).map(|i| id(i, nz - 1)).collect());
-        m.node_sets
-            .insert("all".into(), (0..m.nodes.len()).collect());
+        m.node_sets.insert("all".into(), (0..m.nodes.len()).collect());
         m
     }
 
     /// Structured membrane grid on `us × vs` mapped through `f(u, v) -> x` (quads).
     /// Node sets `umin, umax, vmin, vmax`; the block's faces are also registered as the
     /// surface `name` (normal `∂x/∂u × ∂x/∂v`).
-    pub fn membrane_grid(
-        us: &[f64],
-        vs: &[f64],
-        name: &str,
-        f: impl Fn(f64, f64) -> [f64; 3],
-    ) -> Self {
+    pub fn membrane_grid(us: &[f64], vs: &[f64], name: &str, f: impl Fn(f64, f64) -> [f64; 3]) -> Self {
         let (nu, nv) = (us.len(), vs.len());
         let id = |i: usize, j: usize| i + nu * j;
         let mut m = Mesh::new(Dim::ThreeD);
@@ -470,16 +441,13 @@ impl Mesh {
         }
         m.blocks.push(b);
         m.surfaces.insert(name.into(), faces);
-        m.node_sets
-            .insert("umin".into(), (0..nv).map(|j| id(0, j)).collect());
+        m.node_sets.insert("umin".into(), (0..nv).map(|j| id(0, j)).collect());
         m.node_sets
             .insert("umax".into(), (0..nv).map(|j| id(nu - 1, j)).collect());
-        m.node_sets
-            .insert("vmin".into(), (0..nu).map(|i| id(i, 0)).collect());
+        m.node_sets.insert("vmin".into(), (0..nu).map(|i| id(i, 0)).collect());
         m.node_sets
             .insert("vmax".into(), (0..nu).map(|i| id(i, nv - 1)).collect());
-        m.node_sets
-            .insert("all".into(), (0..m.nodes.len()).collect());
+        m.node_sets.insert("all".into(), (0..m.nodes.len()).collect());
         m
     }
 
@@ -495,10 +463,7 @@ impl Mesh {
         self.nodes.extend_from_slice(&other.nodes);
         for b in &other.blocks {
             if self.blocks.iter().any(|c| c.name == b.name) {
-                return Err(FeError::InvalidMesh(format!(
-                    "duplicate block name `{}`",
-                    b.name
-                )));
+                return Err(FeError::InvalidMesh(format!("duplicate block name `{}`", b.name)));
             }
             let mut nb = b.clone();
             nb.conn.iter_mut().for_each(|n| *n += off);
@@ -517,8 +482,7 @@ impl Mesh {
 
     /// Outward boundary faces of the Hex8 blocks (faces used by one element only).
     pub fn boundary_faces(&self) -> Vec<Vec<usize>> {
-        let mut count: std::collections::HashMap<[usize; 4], (usize, Vec<usize>)> =
-            std::collections::HashMap::new();
+        let mut count: std::collections::HashMap<[usize; 4], (usize, Vec<usize>)> = std::collections::HashMap::new();
         for b in self.blocks.iter().filter(|b| b.kind == ElementKind::Hex8) {
             for e in 0..b.len() {
                 let el = b.element(e);
@@ -531,11 +495,7 @@ impl Mesh {
                 }
             }
         }
-        let mut v: Vec<Vec<usize>> = count
-            .into_values()
-            .filter(|(c, _)| *c == 1)
-            .map(|(_, f)| f)
-            .collect();
+        let mut v: Vec<Vec<usize>> = count.into_values().filter(|(c, _)| *c == 1).map(|(_, f)| f).collect();
         v.sort();
         v
     }
@@ -576,8 +536,7 @@ impl Mesh {
                     message: format!("nodes[{i}] has {} coordinates, expected {want}", x.len()),
                 });
             }
-            m.nodes
-                .push([x[0], x[1], if want == 3 { x[2] } else { 0.0 }]);
+            m.nodes.push([x[0], x[1], if want == 3 { x[2] } else { 0.0 }]);
         }
         for bf in mf.blocks {
             let mut b = Block::new(bf.name.clone(), bf.kind);
@@ -653,14 +612,10 @@ impl Mesh {
     /// boundary faces of `closed = false` meshes are added as `theta_min` / `theta_max`.
     pub fn revolve(&self, angles: &[f64], closed: bool) -> Result<Revolved> {
         if self.dim != Dim::Axisymmetric {
-            return Err(FeError::InvalidMesh(
-                "revolve needs an axisymmetric mesh".into(),
-            ));
+            return Err(FeError::InvalidMesh("revolve needs an axisymmetric mesh".into()));
         }
         if angles.len() < 2 || angles.windows(2).any(|w| !(w[1] > w[0])) {
-            return Err(FeError::InvalidMesh(
-                "revolve: the angles must increase".into(),
-            ));
+            return Err(FeError::InvalidMesh("revolve: the angles must increase".into()));
         }
         let nn = self.nodes.len();
         let na = angles.len();
@@ -701,8 +656,7 @@ impl Mesh {
                     let (m0, m1) = (&node_map[k], &node_map[next(k)]);
                     if kind == ElementKind::Hex8 {
                         nb.push(&[
-                            m0[el[0]], m0[el[1]], m0[el[2]], m0[el[3]], m1[el[0]], m1[el[1]],
-                            m1[el[2]], m1[el[3]],
+                            m0[el[0]], m0[el[1]], m0[el[2]], m0[el[3]], m1[el[0]], m1[el[1]], m1[el[2]], m1[el[3]],
                         ]);
                     } else {
                         nb.push(&[m0[el[0]], m0[el[1]], m1[el[1]], m1[el[0]]]);
@@ -712,10 +666,7 @@ impl Mesh {
             out.blocks.push(nb);
         }
         for (name, set) in &self.node_sets {
-            let mut v: Vec<usize> = node_map
-                .iter()
-                .flat_map(|m| set.iter().map(move |&n| m[n]))
-                .collect();
+            let mut v: Vec<usize> = node_map.iter().flat_map(|m| set.iter().map(move |&n| m[n])).collect();
             v.sort_unstable();
             v.dedup();
             out.node_sets.insert(name.clone(), v);
@@ -735,26 +686,17 @@ impl Mesh {
         if !closed {
             for (label, k, flip) in [("theta_min", 0usize, true), ("theta_max", na - 1, false)] {
                 let mut v = Vec::new();
-                for b in self
-                    .blocks
-                    .iter()
-                    .filter(|b| b.kind == ElementKind::Quad4Axi)
-                {
+                for b in self.blocks.iter().filter(|b| b.kind == ElementKind::Quad4Axi) {
                     for e in 0..b.len() {
                         let el = b.element(e);
                         let q: Vec<usize> = el.iter().map(|&n| node_map[k][n]).collect();
-                        v.push(if flip {
-                            vec![q[0], q[3], q[2], q[1]]
-                        } else {
-                            q
-                        });
+                        v.push(if flip { vec![q[0], q[3], q[2], q[1]] } else { q });
                     }
                 }
                 out.surfaces.insert(label.into(), v);
             }
         }
-        out.node_sets
-            .insert("all".into(), (0..out.nodes.len()).collect());
+        out.node_sets.insert("all".into(), (0..out.nodes.len()).collect());
         out.validate()?;
         Ok(Revolved {
             mesh: out,
@@ -809,9 +751,7 @@ mod tests {
     #[test]
     fn revolve_axisymmetric_section_into_hexes() {
         let axi = Mesh::axi_grid(&linspace(1.0, 2.0, 2), &linspace(0.0, 0.5, 1), "s");
-        let ang: Vec<f64> = (0..12)
-            .map(|k| k as f64 * std::f64::consts::PI / 6.0)
-            .collect();
+        let ang: Vec<f64> = (0..12).map(|k| k as f64 * std::f64::consts::PI / 6.0).collect();
         let r = axi.revolve(&ang, true).unwrap();
         assert_eq!(r.mesh.n_nodes(), 6 * 12);
         assert_eq!(r.mesh.blocks[0].kind, ElementKind::Hex8);
@@ -819,26 +759,14 @@ mod tests {
         // volume of the revolved ring ≈ π (R² − r²) h (12 flat sectors: × sin(30°)/(π/6)·… )
         let mut vol = 0.0;
         for e in 0..r.mesh.blocks[0].len() {
-            let x: Vec<[f64; 3]> = r.mesh.blocks[0]
-                .element(e)
-                .iter()
-                .map(|&n| r.mesh.nodes[n])
-                .collect();
-            vol += crate::element::SolidGeom::new(ElementKind::Hex8, &x)
-                .unwrap()
-                .volume();
+            let x: Vec<[f64; 3]> = r.mesh.blocks[0].element(e).iter().map(|&n| r.mesh.nodes[n]).collect();
+            vol += crate::element::SolidGeom::new(ElementKind::Hex8, &x).unwrap().volume();
         }
         let exact_polygon = 0.5 * 12.0 * (std::f64::consts::PI / 6.0).sin() * (4.0 - 1.0) * 0.5;
-        assert!(
-            (vol - exact_polygon).abs() < 1e-12 * vol,
-            "{vol} vs {exact_polygon}"
-        );
+        assert!((vol - exact_polygon).abs() < 1e-12 * vol, "{vol} vs {exact_polygon}");
         // outward faces: the inner surface normal points to the axis
         let f = &r.mesh.surfaces["rmin"][0];
-        let p: Vec<nalgebra::Vector3<f64>> = f
-            .iter()
-            .map(|&n| nalgebra::Vector3::from(r.mesh.nodes[n]))
-            .collect();
+        let p: Vec<nalgebra::Vector3<f64>> = f.iter().map(|&n| nalgebra::Vector3::from(r.mesh.nodes[n])).collect();
         let nrm = (p[1] - p[0]).cross(&(p[3] - p[0]));
         let c = (p[0] + p[1] + p[2] + p[3]) / 4.0;
         assert!(nrm.dot(&nalgebra::Vector3::new(c[0], 0.0, c[2])) < 0.0);
@@ -856,24 +784,16 @@ name = "b"
 kind = "hex8"
 elements = [[0,1,2,3,4,5,6,9]]
 "#;
-        let e = Mesh::from_toml_str(bad, "bad.toml")
-            .unwrap_err()
-            .to_string();
+        let e = Mesh::from_toml_str(bad, "bad.toml").unwrap_err().to_string();
         assert!(e.contains("bad.toml") && e.contains("node 9"), "{e}");
         let short = bad.replace("[0,1,2,3,4,5,6,9]", "[0,1,2,3]");
-        let e = Mesh::from_toml_str(&short, "s.toml")
-            .unwrap_err()
-            .to_string();
+        let e = Mesh::from_toml_str(&short, "s.toml").unwrap_err().to_string();
         assert!(e.contains("4 nodes") && e.contains("Hex8"), "{e}");
         let inverted = bad.replace("[0,1,2,3,4,5,6,9]", "[4,5,6,7,0,1,2,3]");
-        let e = Mesh::from_toml_str(&inverted, "i.toml")
-            .unwrap_err()
-            .to_string();
+        let e = Mesh::from_toml_str(&inverted, "i.toml").unwrap_err().to_string();
         assert!(e.contains("Jacobian"), "{e}");
         let garbage = "dim = \"three_d\"\nnodes = [[0,0]]\nblocks = []\n";
-        let e = Mesh::from_toml_str(garbage, "g.toml")
-            .unwrap_err()
-            .to_string();
+        let e = Mesh::from_toml_str(garbage, "g.toml").unwrap_err().to_string();
         assert!(e.contains("nodes[0]"), "{e}");
     }
 }

@@ -111,10 +111,7 @@ impl Section {
     pub fn membrane(block: &str, material: LayeredMembrane, direction: [f64; 3]) -> Self {
         Section {
             block: block.into(),
-            kind: SectionKind::Membrane {
-                material,
-                direction,
-            },
+            kind: SectionKind::Membrane { material, direction },
             beta: 0.0,
         }
     }
@@ -305,7 +302,10 @@ impl InitialStress {
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum AmplitudeData {
     Constant,
-    Ramp { t0: f64, t1: f64 },
+    Ramp {
+        t0: f64,
+        t1: f64,
+    },
     Table(Vec<(f64, f64)>),
     /// The model's own function (kept as it is on [`Model::set_loading`]).
     Function,
@@ -325,7 +325,11 @@ impl AmplitudeData {
     fn apply(&self, a: &mut Amplitude, what: &str) -> Result<()> {
         *a = match (self, &*a) {
             (AmplitudeData::Function, Amplitude::Function(_)) => return Ok(()),
-            (AmplitudeData::Function, _) | (_, Amplitude::Function(_)) => return Err(FeError::InvalidModel(format!("loading: {what}'s amplitude is a function in one model and data in the other"))),
+            (AmplitudeData::Function, _) | (_, Amplitude::Function(_)) => {
+                return Err(FeError::InvalidModel(format!(
+                    "loading: {what}'s amplitude is a function in one model and data in the other"
+                )));
+            }
             (AmplitudeData::Constant, _) => Amplitude::Constant,
             (AmplitudeData::Ramp { t0, t1 }, _) => Amplitude::Ramp { t0: *t0, t1: *t1 },
             (AmplitudeData::Table(t), _) => Amplitude::Table(t.clone()),
@@ -352,15 +356,35 @@ impl Model {
     /// The loading as data (see [`Loading`]).
     pub fn loading(&self) -> Loading {
         Loading {
-            dirichlet: self.dirichlet.iter().map(|d| (d.value, AmplitudeData::of(&d.amplitude))).collect(),
-            motions: self.motions.iter().map(|m| (m.translation, AmplitudeData::of(&m.translation_amplitude), m.angle, AmplitudeData::of(&m.angle_amplitude))).collect(),
+            dirichlet: self
+                .dirichlet
+                .iter()
+                .map(|d| (d.value, AmplitudeData::of(&d.amplitude)))
+                .collect(),
+            motions: self
+                .motions
+                .iter()
+                .map(|m| {
+                    (
+                        m.translation,
+                        AmplitudeData::of(&m.translation_amplitude),
+                        m.angle,
+                        AmplitudeData::of(&m.angle_amplitude),
+                    )
+                })
+                .collect(),
             loads: self
                 .loads
                 .iter()
                 .map(|l| match l {
                     Load::Nodal { force, amplitude, .. } => (force.to_vec(), AmplitudeData::of(amplitude)),
-                    Load::Pressure { pressure, amplitude, .. } => (vec![*pressure], AmplitudeData::of(amplitude)),
-                    Load::Gravity { acceleration, amplitude } => (acceleration.to_vec(), AmplitudeData::of(amplitude)),
+                    Load::Pressure {
+                        pressure, amplitude, ..
+                    } => (vec![*pressure], AmplitudeData::of(amplitude)),
+                    Load::Gravity {
+                        acceleration,
+                        amplitude,
+                    } => (acceleration.to_vec(), AmplitudeData::of(amplitude)),
                     Load::RigidBody { force, amplitude, .. } => (force.to_vec(), AmplitudeData::of(amplitude)),
                 })
                 .collect(),
@@ -372,7 +396,13 @@ impl Model {
     /// kinds of conditions, loads and springs; an error naming the first that differs otherwise).
     pub fn set_loading(&mut self, l: &Loading) -> Result<()> {
         let count = |what: &str, have: usize, want: usize| {
-            if have == want { Ok(()) } else { Err(FeError::InvalidModel(format!("loading: {want} {what} stored, the model has {have}"))) }
+            if have == want {
+                Ok(())
+            } else {
+                Err(FeError::InvalidModel(format!(
+                    "loading: {want} {what} stored, the model has {have}"
+                )))
+            }
         };
         count("prescribed values", self.dirichlet.len(), l.dirichlet.len())?;
         count("prescribed motions", self.motions.len(), l.motions.len())?;
@@ -392,12 +422,21 @@ impl Model {
             let what = format!("load {i}");
             let (slot, amp): (&mut [f64], &mut Amplitude) = match load {
                 Load::Nodal { force, amplitude, .. } => (force, amplitude),
-                Load::Pressure { pressure, amplitude, .. } => (std::slice::from_mut(pressure), amplitude),
-                Load::Gravity { acceleration, amplitude } => (acceleration, amplitude),
+                Load::Pressure {
+                    pressure, amplitude, ..
+                } => (std::slice::from_mut(pressure), amplitude),
+                Load::Gravity {
+                    acceleration,
+                    amplitude,
+                } => (acceleration, amplitude),
                 Load::RigidBody { force, amplitude, .. } => (force, amplitude),
             };
             if slot.len() != v.len() {
-                return Err(FeError::InvalidModel(format!("loading: {what} has {} components stored, {} in the model", v.len(), slot.len())));
+                return Err(FeError::InvalidModel(format!(
+                    "loading: {what} has {} components stored, {} in the model",
+                    v.len(),
+                    slot.len()
+                )));
             }
             slot.copy_from_slice(v);
             a.apply(amp, &what)?;
@@ -452,13 +491,7 @@ impl Model {
     }
 
     /// Prescribes `u_c = value · amp(t)` on a node set.
-    pub fn prescribe(
-        &mut self,
-        set: &str,
-        comp: usize,
-        value: f64,
-        amplitude: Amplitude,
-    ) -> Result<&mut Self> {
+    pub fn prescribe(&mut self, set: &str, comp: usize, value: f64, amplitude: Amplitude) -> Result<&mut Self> {
         let nodes = self.mesh.node_set(set)?.to_vec();
         self.dirichlet.push(Dirichlet {
             nodes,
@@ -481,12 +514,7 @@ impl Model {
     }
 
     /// Total force `total` spread equally on the nodes of a set.
-    pub fn nodal_force_total(
-        &mut self,
-        set: &str,
-        total: [f64; 3],
-        amplitude: Amplitude,
-    ) -> Result<&mut Self> {
+    pub fn nodal_force_total(&mut self, set: &str, total: [f64; 3], amplitude: Amplitude) -> Result<&mut Self> {
         let nodes = self.mesh.node_set(set)?.to_vec();
         let n = nodes.len() as f64;
         self.loads.push(Load::Nodal {
@@ -544,13 +572,22 @@ impl Model {
     /// Makes the last added rigid-surface contact a steady-state transport one (see
     /// [`crate::contact::SteadyTransport`]); its streamlines index the pair's slave nodes.
     pub fn steady_transport(&mut self, transport: crate::contact::SteadyTransport) -> Result<&mut Self> {
-        let c = self.contacts.last_mut().ok_or_else(|| FeError::InvalidModel("steady transport: no contact pair".into()))?;
+        let c = self
+            .contacts
+            .last_mut()
+            .ok_or_else(|| FeError::InvalidModel("steady transport: no contact pair".into()))?;
         if !matches!(c.target, ContactTarget::Rigid(_)) {
-            return Err(FeError::InvalidModel(format!("steady transport: contact '{}' is not against a rigid surface", c.name)));
+            return Err(FeError::InvalidModel(format!(
+                "steady transport: contact '{}' is not against a rigid surface",
+                c.name
+            )));
         }
         let n = c.slave_nodes.len();
         if let Some(bad) = transport.lines.iter().flatten().find(|(k, _)| *k >= n) {
-            return Err(FeError::InvalidModel(format!("steady transport: streamline entry {} beyond the {n} slave nodes of '{}'", bad.0, c.name)));
+            return Err(FeError::InvalidModel(format!(
+                "steady transport: streamline entry {} beyond the {n} slave nodes of '{}'",
+                bad.0, c.name
+            )));
         }
         c.steady = Some(transport);
         Ok(self)
@@ -596,10 +633,7 @@ impl Model {
                 *area.entry(n).or_insert(0.0) += a[k];
             }
         }
-        Ok((
-            area.keys().copied().collect(),
-            area.values().copied().collect(),
-        ))
+        Ok((area.keys().copied().collect(), area.values().copied().collect()))
     }
 
     /// Checks the model (sections cover blocks, materials valid, sets in range).
@@ -654,9 +688,7 @@ impl Model {
                 )));
             }
             if let Some(&n) = d.nodes.iter().find(|&&n| n >= nn) {
-                return Err(FeError::InvalidModel(format!(
-                    "prescribed node {n} does not exist"
-                )));
+                return Err(FeError::InvalidModel(format!("prescribed node {n} does not exist")));
             }
         }
         for c in &self.contacts {

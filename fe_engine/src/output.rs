@@ -44,9 +44,7 @@ pub fn write_vtu(path: &Path, sim: &Simulation, extra: &[PointField<'_>]) -> Res
     let mut s = String::with_capacity(64 * (nn + ne));
     s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
     let _ = writeln!(s, "<Piece NumberOfPoints=\"{nn}\" NumberOfCells=\"{ne}\">");
-    s.push_str(
-        "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
-    );
+    s.push_str("<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
     for x in &mesh.nodes {
         let _ = writeln!(s, "{:e} {:e} {:e}", x[0], x[1], x[2]);
     }
@@ -118,10 +116,7 @@ pub fn write_vtu(path: &Path, sim: &Simulation, extra: &[PointField<'_>]) -> Res
             );
             let p = (sv[0] + sv[1] + sv[2]) / 3.0;
             let d = [sv[0] - p, sv[1] - p, sv[2] - p];
-            let j2 = 0.5 * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-                + sv[3] * sv[3]
-                + sv[4] * sv[4]
-                + sv[5] * sv[5];
+            let j2 = 0.5 * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) + sv[3] * sv[3] + sv[4] * sv[4] + sv[5] * sv[5];
             let _ = write!(vm, "{:e} ", (3.0 * j2).sqrt());
             let _ = write!(pr, "{:e} ", -p);
             let _ = write!(ep, "{eps:e} ");
@@ -153,14 +148,9 @@ pub fn write_vtu(path: &Path, sim: &Simulation, extra: &[PointField<'_>]) -> Res
 
 /// Writes a ParaView collection (`.pvd`) of `(time, file)` entries.
 pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<()> {
-    let mut s = String::from(
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
-    );
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
     for (t, f) in entries {
-        let _ = writeln!(
-            s,
-            "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{f}\"/>"
-        );
+        let _ = writeln!(s, "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{f}\"/>");
     }
     s.push_str("</Collection>\n</VTKFile>\n");
     std::fs::write(path, s).map_err(|e| io_err(path, e))

@@ -8,10 +8,12 @@
 //! none for a prescribed DOF. Element quantities are assembled through these links:
 //! `R = Tᵀ r`, `K = Tᵀ k T + Σ_i r_i · ∂²u_i/∂θ²` (the last term exact for one fixed axis).
 
-use crate::contact::{CHATTER_SWITCHES, NodeContact, SlaveState, SteadyCoupling, closest_triangle, node_rigid, node_segment, steady_line};
+use crate::contact::{
+    CHATTER_SWITCHES, NodeContact, SlaveState, SteadyCoupling, closest_triangle, node_rigid, node_segment, steady_line,
+};
 use crate::element::{
-    GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidScratch, membrane_element,
-    membrane_mass, pressure_face, solid_element, solid_mass,
+    GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidScratch, membrane_element, membrane_mass,
+    pressure_face, solid_element, solid_mass,
 };
 use crate::error::{FeError, Result};
 use crate::material::{History, N_HIST};
@@ -60,7 +62,11 @@ pub enum NonsymmetricSolve {
 
 impl NonsymmetricSolve {
     /// Every solver, the default first.
-    pub const ALL: [NonsymmetricSolve; 3] = [NonsymmetricSolve::Lu, NonsymmetricSolve::LuEverySolve, NonsymmetricSolve::Gmres];
+    pub const ALL: [NonsymmetricSolve; 3] = [
+        NonsymmetricSolve::Lu,
+        NonsymmetricSolve::LuEverySolve,
+        NonsymmetricSolve::Gmres,
+    ];
 
     /// The name on the command line (`regenerate --nonsymmetric`).
     pub fn name(self) -> &'static str {
@@ -359,9 +365,7 @@ impl Simulation {
         }
         for &(s, m) in &model.ties {
             if s >= nn || m >= nn {
-                return Err(FeError::InvalidModel(format!(
-                    "tie ({s}, {m}): node does not exist"
-                )));
+                return Err(FeError::InvalidModel(format!("tie ({s}, {m}): node does not exist")));
             }
             for c in 0..ndf {
                 let d = s * ndf + c;
@@ -408,11 +412,7 @@ impl Simulation {
         // element blocks
         let mut blocks = Vec::new();
         for (bi, b) in model.mesh.blocks.iter().enumerate() {
-            let si = model
-                .sections
-                .iter()
-                .position(|s| s.block == b.name)
-                .unwrap();
+            let si = model.sections.iter().position(|s| s.block == b.name).unwrap();
             let sec = &model.sections[si];
             let mut geoms = Vec::with_capacity(b.len());
             let nd = b.kind.nodes() * ndf;
@@ -455,7 +455,7 @@ impl Simulation {
                         return Err(FeError::InvalidModel(format!(
                             "initial stress on block `{}`: needs a plastic solid (its history carries the initial elastic strain)",
                             b.name
-                        )))
+                        )));
                     }
                 };
                 let (g, k) = material.small_strain_moduli();
@@ -601,7 +601,13 @@ impl Simulation {
             if *k == DofKind::Free(eq) {
                 let n = d / self.ndf;
                 let x = self.model.mesh.nodes[n];
-                return format!("node {n} component {} (at {:.3}, {:.3}, {:.3} m)", d % self.ndf, x[0], x[1], x[2]);
+                return format!(
+                    "node {n} component {} (at {:.3}, {:.3}, {:.3} m)",
+                    d % self.ndf,
+                    x[0],
+                    x[1],
+                    x[2]
+                );
             }
         }
         for (b, eqs) in self.rigid_eq.iter().enumerate() {
@@ -654,17 +660,13 @@ impl Simulation {
         }
         let ndf = self.ndf;
         for n in 0..self.model.mesh.n_nodes() {
-            let mut g: Vec<usize> = (0..ndf)
-                .flat_map(|c| self.static_eqs(n * ndf + c))
-                .collect();
+            let mut g: Vec<usize> = (0..ndf).flat_map(|c| self.static_eqs(n * ndf + c)).collect();
             g.sort_unstable();
             g.dedup();
             groups.push(g);
         }
         for s in &self.model.springs {
-            let mut g: Vec<usize> = (0..ndf)
-                .flat_map(|c| self.static_eqs(s.a * ndf + c))
-                .collect();
+            let mut g: Vec<usize> = (0..ndf).flat_map(|c| self.static_eqs(s.a * ndf + c)).collect();
             if let Some(b) = s.b {
                 g.extend((0..ndf).flat_map(|c| self.static_eqs(b * ndf + c)));
             }
@@ -686,7 +688,11 @@ impl Simulation {
         );
         self.pattern = Arc::new(p);
         self.kmat = SymMatrix::zeros(self.pattern.clone());
-        let unsym = self.model.sections.iter().any(|s| matches!(&s.kind, SectionKind::Solid { material, .. } if !material.symmetric_tangent()));
+        let unsym = self
+            .model
+            .sections
+            .iter()
+            .any(|s| matches!(&s.kind, SectionKind::Solid { material, .. } if !material.symmetric_tangent()));
         self.kcorr = unsym.then(|| SplitMatrix::zeros(self.pattern.clone()));
         // a factored LU of the old pattern stays the preconditioner (same equations): the
         // symbolic LU of the new pattern is built at its first factorization
@@ -764,8 +770,7 @@ impl Simulation {
                     let s = m.translation_amplitude.at(t);
                     let ang = m.angle * m.angle_amplitude.at(t);
                     let x = self.model.mesh.nodes[n];
-                    let r0 =
-                        Vector3::new(x[0] - m.center[0], x[1] - m.center[1], x[2] - m.center[2]);
+                    let r0 = Vector3::new(x[0] - m.center[0], x[1] - m.center[1], x[2] - m.center[2]);
                     let ax = Vector3::from(m.axis);
                     let rot = if ax.norm() > 0.0 && ang != 0.0 {
                         Rotation3::from_axis_angle(&Unit::new_normalize(ax), ang) * r0 - r0
@@ -782,11 +787,7 @@ impl Simulation {
     fn rigid_arm(&self, b: usize, node: usize, theta: f64) -> (Vector3<f64>, Vector3<f64>) {
         let rb = &self.model.rigid_bodies[b];
         let x = self.model.mesh.nodes[node];
-        let r0 = Vector3::new(
-            x[0] - rb.center[0],
-            x[1] - rb.center[1],
-            x[2] - rb.center[2],
-        );
+        let r0 = Vector3::new(x[0] - rb.center[0], x[1] - rb.center[1], x[2] - rb.center[2]);
         match rb.rotation_axis {
             Some(a) => {
                 let ax = Unit::new_normalize(Vector3::from(a));
@@ -806,11 +807,7 @@ impl Simulation {
             for &n in &rb.nodes {
                 let (arm, ax) = self.rigid_arm(b, n, q[3]);
                 let x = self.model.mesh.nodes[n];
-                let r0 = Vector3::new(
-                    x[0] - rb.center[0],
-                    x[1] - rb.center[1],
-                    x[2] - rb.center[2],
-                );
+                let r0 = Vector3::new(x[0] - rb.center[0], x[1] - rb.center[1], x[2] - rb.center[2]);
                 let t1 = ax.cross(&arm);
                 let t2 = ax.cross(&t1);
                 for c in 0..ndf {
@@ -891,11 +888,7 @@ impl Simulation {
     pub(crate) fn eq_to_node(&self, x: &[f64]) -> Vec<f64> {
         self.links
             .iter()
-            .map(|l| {
-                (0..l.n as usize)
-                    .map(|k| l.c[k] * x[l.eq[k] as usize])
-                    .sum()
-            })
+            .map(|l| (0..l.n as usize).map(|k| l.c[k] * x[l.eq[k] as usize]).sum())
             .collect()
     }
 
@@ -919,14 +912,7 @@ impl Simulation {
         let any_beta = self.model.sections.iter().any(|s| s.beta != 0.0);
         let want_k_elem = need_k || (co.dynamic && any_beta) || du_p.is_some();
         let dynamic = co.dynamic;
-        if dynamic
-            || co.cm != 0.0
-            || self
-                .model
-                .loads
-                .iter()
-                .any(|l| matches!(l, Load::Gravity { .. }))
-        {
+        if dynamic || co.cm != 0.0 || self.model.loads.iter().any(|l| matches!(l, Load::Gravity { .. })) {
             self.ensure_mass();
         }
         // ---- element loop (parallel) ----
@@ -977,18 +963,14 @@ impl Simulation {
                         }
                         let ho = &hist[e * ngp..(e + 1) * ngp];
                         let eval = |u: &[f64],
-                                        fe: &mut [f64],
-                                        k: Option<&mut [f64]>,
-                                        hn: &mut [History],
-                                        sc: &mut SolidScratch| {
+                                    fe: &mut [f64],
+                                    k: Option<&mut [f64]>,
+                                    hn: &mut [History],
+                                    sc: &mut SolidScratch| {
                             match (&geoms[e], &sec.kind) {
-                                (
-                                    ElemGeom::Solid(g),
-                                    SectionKind::Solid {
-                                        material,
-                                        formulation,
-                                    },
-                                ) => solid_element(g, u, material, *formulation, ho, hn, fe, k, None, sc),
+                                (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => {
+                                    solid_element(g, u, material, *formulation, ho, hn, fe, k, None, sc)
+                                }
                                 (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
                                     let nn = g.n_nodes();
                                     let mut x = [[0.0; 3]; 4];
@@ -1105,8 +1087,7 @@ impl Simulation {
                     if dynamic || co.cm != 0.0 {
                         let me = &b.me[e * nd * nd..(e + 1) * nd * nd];
                         for k in 0..nd * nd {
-                            kel[k] = co.cm * me[k]
-                                + co.ck * (ke[k] * (1.0 + co.cc * beta) + co.cc * alpha_m * me[k]);
+                            kel[k] = co.cm * me[k] + co.ck * (ke[k] * (1.0 + co.cc * beta) + co.cc * alpha_m * me[k]);
                         }
                         if with_kdv {
                             let kd = &b.kdv[e * nd * nd..(e + 1) * nd * nd];
@@ -1123,16 +1104,31 @@ impl Simulation {
                         // kel (with the true tangent) = kel_pre + kcorr_el: the preconditioner's
                         // symmetric matrix to kmat, the rest to kcorr
                         let ke_pre = &b.ke[e * stride + nd * nd..(e + 1) * stride];
-                        let fk = if dynamic || co.cm != 0.0 { co.ck * (1.0 + co.cc * beta) } else { co.ck };
+                        let fk = if dynamic || co.cm != 0.0 {
+                            co.ck * (1.0 + co.cc * beta)
+                        } else {
+                            co.ck
+                        };
                         for k in 0..nd * nd {
                             kcorr_el[k] = fk * (ke[k] - ke_pre[k]);
                             kel[k] -= kcorr_el[k];
                         }
                     }
-                    let kc = if unsym { self.kcorr.as_mut().map(|kc| (kc, &kcorr_el[..])) } else { None };
+                    let kc = if unsym {
+                        self.kcorr.as_mut().map(|kc| (kc, &kcorr_el[..]))
+                    } else {
+                        None
+                    };
                     if let Some(pos) = bpos {
                         if need_k {
-                            missing |= scatter_cached(&self.links, &mut self.kmat, kc, ed, &kel, &pos[e * npos..(e + 1) * npos]);
+                            missing |= scatter_cached(
+                                &self.links,
+                                &mut self.kmat,
+                                kc,
+                                ed,
+                                &kel,
+                                &pos[e * npos..(e + 1) * npos],
+                            );
                         }
                         if let (Some(kp), Some(dp)) = (kp.as_deref_mut(), du_p) {
                             if unsym {
@@ -1181,15 +1177,7 @@ impl Simulation {
                 fscale = fscale.max(f.abs());
             }
             if need_k || kp.is_some() {
-                missing |= scatter(
-                    &self.links,
-                    &mut self.kmat,
-                    need_k,
-                    &ed,
-                    &kel,
-                    kp.as_deref_mut(),
-                    du_p,
-                );
+                missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p);
             }
         }
         if dynamic || co.cm != 0.0 {
@@ -1206,15 +1194,7 @@ impl Simulation {
                     kel[c * ndf + c] = co.cm * pm.mass + co.ck * co.cc * alpha_m * pm.mass;
                 }
                 if need_k || kp.is_some() {
-                    missing |= scatter(
-                        &self.links,
-                        &mut self.kmat,
-                        need_k,
-                        ed,
-                        kel,
-                        kp.as_deref_mut(),
-                        du_p,
-                    );
+                    missing |= scatter(&self.links, &mut self.kmat, need_k, ed, kel, kp.as_deref_mut(), du_p);
                 }
             }
         }
@@ -1248,10 +1228,7 @@ impl Simulation {
                             let ed = &b.dofs[e * nd..(e + 1) * nd];
                             let me = &b.me[e * nd * nd..(e + 1) * nd * nd];
                             for i in 0..nd {
-                                let rs: f64 = (0..nd)
-                                    .filter(|j| j % ndf == i % ndf)
-                                    .map(|j| me[i * nd + j])
-                                    .sum();
+                                let rs: f64 = (0..nd).filter(|j| j % ndf == i % ndf).map(|j| me[i * nd + j]).sum();
                                 let f = rs * acceleration[i % ndf] * s;
                                 r_node[ed[i]] -= co.ck * f;
                                 g_node[ed[i]] -= f;
@@ -1294,11 +1271,7 @@ impl Simulation {
                             axi,
                             p,
                             &mut fe,
-                            if need_k || kp.is_some() {
-                                Some(&mut ke)
-                            } else {
-                                None
-                            },
+                            if need_k || kp.is_some() { Some(&mut ke) } else { None },
                         );
                         for i in 0..nd {
                             r_node[ed[i]] -= co.ck * fe[i];
@@ -1310,19 +1283,10 @@ impl Simulation {
                             let mut ks = vec![0.0; nd * nd];
                             for i in 0..nd {
                                 for j in 0..nd {
-                                    ks[i * nd + j] =
-                                        -0.5 * co.ck * (ke[i * nd + j] + ke[j * nd + i]);
+                                    ks[i * nd + j] = -0.5 * co.ck * (ke[i * nd + j] + ke[j * nd + i]);
                                 }
                             }
-                            missing |= scatter(
-                                &self.links,
-                                &mut self.kmat,
-                                need_k,
-                                &ed,
-                                &ks,
-                                kp.as_deref_mut(),
-                                du_p,
-                            );
+                            missing |= scatter(&self.links, &mut self.kmat, need_k, &ed, &ks, kp.as_deref_mut(), du_p);
                         }
                     }
                 }
@@ -1343,13 +1307,26 @@ impl Simulation {
                         let mesh_nodes = &self.model.mesh.nodes;
                         let pos = |k: usize| Vector3::from(nodes_pos(mesh_nodes, &st.u, c.slave_nodes[k], ndf));
                         for line in &tr.lines {
-                            steady_line(surf, &c.law, tr, line, &c.slave_areas, &pos, t, states, &mut evaluated, &mut couplings);
+                            steady_line(
+                                surf,
+                                &c.law,
+                                tr,
+                                line,
+                                &c.slave_areas,
+                                &pos,
+                                t,
+                                states,
+                                &mut evaluated,
+                                &mut couplings,
+                            );
                         }
                     } else {
                         for (k, &n) in c.slave_nodes.iter().enumerate() {
                             let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
                             let xo = Vector3::from(nodes_pos(&self.model.mesh.nodes, &committed.u, n, ndf));
-                            if let Some(nc) = node_rigid(surf, &c.law, c.slave_areas[k], &x, &xo, t, t_old, &mut states[k]) {
+                            if let Some(nc) =
+                                node_rigid(surf, &c.law, c.slave_areas[k], &x, &xo, t, t_old, &mut states[k])
+                            {
                                 evaluated.push((k, nc));
                             }
                         }
@@ -1378,15 +1355,7 @@ impl Simulation {
                             }
                         }
                         if need_k || kp.is_some() {
-                            missing |= scatter(
-                                &self.links,
-                                &mut self.kmat,
-                                need_k,
-                                ed,
-                                kel,
-                                kp.as_deref_mut(),
-                                du_p,
-                            );
+                            missing |= scatter(&self.links, &mut self.kmat, need_k, ed, kel, kp.as_deref_mut(), du_p);
                         }
                         if let Some((a, nv)) = nc.slip_coupling
                             && need_k
@@ -1416,20 +1385,13 @@ impl Simulation {
                 ContactTarget::Deformable(master) => {
                     let mesh_nodes = &self.model.mesh.nodes;
                     let pos = |n: usize| Vector3::from(nodes_pos(mesh_nodes, &st.u, n, 3));
-                    let pos_old =
-                        |n: usize| Vector3::from(nodes_pos(mesh_nodes, &committed.u, n, 3));
+                    let pos_old = |n: usize| Vector3::from(nodes_pos(mesh_nodes, &committed.u, n, 3));
                     let grid = TriGrid::new(&master.triangles, &pos);
                     for (k, &n) in c.slave_nodes.iter().enumerate() {
                         let xs = pos(n);
                         let cand = grid.candidates(&xs);
-                        let found = closest_triangle(
-                            &xs,
-                            &master.triangles,
-                            &pos,
-                            &cand,
-                            c.search_depth,
-                            states[k].segment,
-                        );
+                        let found =
+                            closest_triangle(&xs, &master.triangles, &pos, &cand, c.search_depth, states[k].segment);
                         let Some((ti, _g, bary)) = found else {
                             states[k].segment = None;
                             states[k].active = false;
@@ -1439,16 +1401,9 @@ impl Simulation {
                         };
                         let tri = master.triangles[ti];
                         states[k].segment = Some(ti);
-                        if let Some(sc) = node_segment(
-                            n,
-                            tri,
-                            bary,
-                            &c.law,
-                            c.slave_areas[k],
-                            &pos,
-                            &pos_old,
-                            &mut states[k],
-                        ) {
+                        if let Some(sc) =
+                            node_segment(n, tri, bary, &c.law, c.slave_areas[k], &pos, &pos_old, &mut states[k])
+                        {
                             let ed: Vec<usize> = sc
                                 .nodes
                                 .iter()
@@ -1464,15 +1419,7 @@ impl Simulation {
                                 }
                             }
                             if (need_k || kp.is_some())
-                                && scatter(
-                                    &self.links,
-                                    &mut self.kmat,
-                                    need_k,
-                                    &ed,
-                                    &kel,
-                                    kp.as_deref_mut(),
-                                    du_p,
-                                )
+                                && scatter(&self.links, &mut self.kmat, need_k, &ed, &kel, kp.as_deref_mut(), du_p)
                             {
                                 missing = true;
                                 for &a in &ed {
@@ -1481,8 +1428,7 @@ impl Simulation {
                                         let lb = self.links[bb];
                                         for x in 0..la.n as usize {
                                             for y in 0..lb.n as usize {
-                                                new_pairs
-                                                    .push((la.eq[x] as usize, lb.eq[y] as usize));
+                                                new_pairs.push((la.eq[x] as usize, lb.eq[y] as usize));
                                             }
                                         }
                                     }
@@ -1515,17 +1461,9 @@ impl Simulation {
             for k in 0..4 {
                 let Some(e) = eqs[k] else { continue };
                 let m = if k < 3 { rb.mass } else { rb.inertia };
-                let mut g = if dynamic {
-                    alpha_m * m * st.qv[b][k]
-                } else {
-                    0.0
-                };
+                let mut g = if dynamic { alpha_m * m * st.qv[b][k] } else { 0.0 };
                 for load in &self.model.loads {
-                    if let Load::RigidBody {
-                        body,
-                        force,
-                        amplitude,
-                    } = load
+                    if let Load::RigidBody { body, force, amplitude } = load
                         && *body == b
                     {
                         let f = force[k] * amplitude.at(t);
@@ -1587,28 +1525,24 @@ impl Simulation {
             let nd = b.nd;
             let sec = &self.model.sections[b.section];
             let mut me = vec![0.0; b.geoms.len() * nd * nd];
-            me.par_chunks_mut(nd * nd)
-                .zip(b.geoms.par_iter())
-                .for_each(|(m, g)| {
-                    match (g, &sec.kind) {
-                        (ElemGeom::Solid(g), SectionKind::Solid { material, .. }) => {
-                            solid_mass(g, material.density(), m)
-                        }
-                        (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
-                            membrane_mass(g, material.density * material.thickness, m)
-                        }
-                        _ => {}
+            me.par_chunks_mut(nd * nd).zip(b.geoms.par_iter()).for_each(|(m, g)| {
+                match (g, &sec.kind) {
+                    (ElemGeom::Solid(g), SectionKind::Solid { material, .. }) => solid_mass(g, material.density(), m),
+                    (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
+                        membrane_mass(g, material.density * material.thickness, m)
                     }
-                    if lumped {
-                        for i in 0..nd {
-                            let s: f64 = (0..nd).map(|j| m[i * nd + j]).sum();
-                            for j in 0..nd {
-                                m[i * nd + j] = 0.0;
-                            }
-                            m[i * nd + i] = s;
+                    _ => {}
+                }
+                if lumped {
+                    for i in 0..nd {
+                        let s: f64 = (0..nd).map(|j| m[i * nd + j]).sum();
+                        for j in 0..nd {
+                            m[i * nd + j] = 0.0;
                         }
+                        m[i * nd + i] = s;
                     }
-                });
+                }
+            });
             b.me = me;
         }
     }
@@ -1642,10 +1576,21 @@ impl Simulation {
                 let b = rhs.to_vec();
                 let matvec = iteration_matvec(kmat, kcorr, low_rank);
                 let t0 = std::time::Instant::now();
-                let (its, rel) = crate::sparse::gmres(matvec, |v: &mut [f64]| lu.solve_in_place(v), &b, rhs, LU_REUSE_TOLERANCE, LU_REUSE_MAX_ITERATIONS, LU_REUSE_MAX_ITERATIONS);
+                let (its, rel) = crate::sparse::gmres(
+                    matvec,
+                    |v: &mut [f64]| lu.solve_in_place(v),
+                    &b,
+                    rhs,
+                    LU_REUSE_TOLERANCE,
+                    LU_REUSE_MAX_ITERATIONS,
+                    LU_REUSE_MAX_ITERATIONS,
+                );
                 self.stats.krylov_iterations += its;
                 if crate::solver::log_enabled() {
-                    eprintln!("    LU reused: {its} GMRES iterations, relative residual {rel:.1e} ({:.3} s)", t0.elapsed().as_secs_f64());
+                    eprintln!(
+                        "    LU reused: {its} GMRES iterations, relative residual {rel:.1e} ({:.3} s)",
+                        t0.elapsed().as_secs_f64()
+                    );
                 }
                 if rel <= LU_REUSE_TOLERANCE {
                     self.stats.lu_reuses += 1;
@@ -1666,7 +1611,11 @@ impl Simulation {
             let t0 = std::time::Instant::now();
             lu.factor(kmat, kcorr)?;
             if crate::solver::log_enabled() {
-                eprintln!("    LU factorized ({} entries, {:.3} s)", lu.nnz(), t0.elapsed().as_secs_f64());
+                eprintln!(
+                    "    LU factorized ({} entries, {:.3} s)",
+                    lu.nnz(),
+                    t0.elapsed().as_secs_f64()
+                );
             }
             self.stats.factorizations += 1;
             self.stats.lu_factorizations += 1;
@@ -1684,10 +1633,21 @@ impl Simulation {
                 let b = rhs.to_vec();
                 let (kmat, low_rank) = (&self.kmat, &self.low_rank);
                 let matvec = iteration_matvec(kmat, kcorr, low_rank);
-                let (its, rel) = crate::sparse::gmres(matvec, |v: &mut [f64]| num.solve_in_place(sym, v), &b, rhs, GMRES_TOLERANCE, GMRES_RESTART, GMRES_MAX_ITERATIONS);
+                let (its, rel) = crate::sparse::gmres(
+                    matvec,
+                    |v: &mut [f64]| num.solve_in_place(sym, v),
+                    &b,
+                    rhs,
+                    GMRES_TOLERANCE,
+                    GMRES_RESTART,
+                    GMRES_MAX_ITERATIONS,
+                );
                 self.stats.krylov_iterations += its;
                 if crate::solver::log_enabled() {
-                    eprintln!("    GMRES: {its} iterations, relative residual {rel:.1e} ({:?} preconditioner)", num.kind());
+                    eprintln!(
+                        "    GMRES: {its} iterations, relative residual {rel:.1e} ({:?} preconditioner)",
+                        num.kind()
+                    );
                 }
             }
         }
@@ -1743,7 +1703,14 @@ impl Simulation {
     pub fn fits(&self, c: &Checkpoint) -> std::result::Result<(), String> {
         let s = &c.state;
         let n = self.state.u.len();
-        let sizes = [("displacements", s.u.len(), n), ("velocities", s.v.len(), n), ("accelerations", s.a.len(), n), ("residual", c.residual.len(), self.residual.len()), ("committed forces", c.g_committed.len(), self.g_committed.len()), ("rigid bodies", s.q.len(), self.state.q.len())];
+        let sizes = [
+            ("displacements", s.u.len(), n),
+            ("velocities", s.v.len(), n),
+            ("accelerations", s.a.len(), n),
+            ("residual", c.residual.len(), self.residual.len()),
+            ("committed forces", c.g_committed.len(), self.g_committed.len()),
+            ("rigid bodies", s.q.len(), self.state.q.len()),
+        ];
         for (what, have, want) in sizes {
             if have != want {
                 return Err(format!("the checkpoint has {have} {what}, the model {want}"));
@@ -1754,14 +1721,24 @@ impl Simulation {
         }
         let slaves = |v: &[Vec<SlaveState>]| v.iter().map(Vec::len).collect::<Vec<_>>();
         if slaves(&c.contact_state) != slaves(&self.contact_state) {
-            return Err(format!("the checkpoint's contact slaves per pair {:?} are not the model's {:?}", slaves(&c.contact_state), slaves(&self.contact_state)));
+            return Err(format!(
+                "the checkpoint's contact slaves per pair {:?} are not the model's {:?}",
+                slaves(&c.contact_state),
+                slaves(&self.contact_state)
+            ));
         }
         if let Some(p) = c.extra_pairs.iter().find(|p| p.0 >= self.n_eq || p.1 >= self.n_eq) {
-            return Err(format!("the checkpoint's sparsity pattern couples equation {} and {}, the model has {}", p.0, p.1, self.n_eq));
+            return Err(format!(
+                "the checkpoint's sparsity pattern couples equation {} and {}, the model has {}",
+                p.0, p.1, self.n_eq
+            ));
         }
         let points: Vec<usize> = self.blocks.iter().map(|b| b.hist.len()).collect();
         if c.hist.iter().map(Vec::len).collect::<Vec<_>>() != points {
-            return Err(format!("the checkpoint's integration points per element block {:?} are not the model's {points:?}", c.hist.iter().map(Vec::len).collect::<Vec<_>>()));
+            return Err(format!(
+                "the checkpoint's integration points per element block {:?} are not the model's {points:?}",
+                c.hist.iter().map(Vec::len).collect::<Vec<_>>()
+            ));
         }
         Ok(())
     }
@@ -1773,7 +1750,13 @@ impl Simulation {
     /// cannot be set up.
     pub fn restore(&mut self, c: &Checkpoint) -> Result<()> {
         let before = self.extra_pairs.len();
-        self.extra_pairs.extend(c.extra_pairs.iter().filter(|p| self.extra_pairs.binary_search(p).is_err()).copied().collect::<Vec<_>>());
+        self.extra_pairs.extend(
+            c.extra_pairs
+                .iter()
+                .filter(|p| self.extra_pairs.binary_search(p).is_err())
+                .copied()
+                .collect::<Vec<_>>(),
+        );
         if self.extra_pairs.len() != before {
             self.extra_pairs.sort_unstable();
             self.extra_pairs.dedup();
@@ -1827,10 +1810,7 @@ impl Simulation {
 
     /// True when the slave node `k` of contact `ci` is sliding.
     pub fn contact_sliding(&self, ci: usize) -> Vec<bool> {
-        self.contact_state[ci]
-            .iter()
-            .map(|s| s.active && s.sliding)
-            .collect()
+        self.contact_state[ci].iter().map(|s| s.active && s.sliding).collect()
     }
 
     /// Current position of a node.
@@ -1865,13 +1845,7 @@ impl Simulation {
                 let mut s = [0.0; 6];
                 let mut eps = 0.0;
                 match (&b.geoms[e], &sec.kind) {
-                    (
-                        ElemGeom::Solid(g),
-                        SectionKind::Solid {
-                            material,
-                            formulation,
-                        },
-                    ) => {
+                    (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => {
                         let ho = &b.hist[e * ngp..(e + 1) * ngp];
                         let mut hn = ho.to_vec();
                         let mut out = vec![GaussStress::default(); ngp];
@@ -1900,13 +1874,9 @@ impl Simulation {
                     }
                     (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
                         let nn = g.n_nodes();
-                        let x: Vec<[f64; 3]> = (0..nn)
-                            .map(|a| self.model.mesh.nodes[ed[a * ndf] / ndf])
-                            .collect();
+                        let x: Vec<[f64; 3]> = (0..nn).map(|a| self.model.mesh.nodes[ed[a * ndf] / ndf]).collect();
                         let mut out = vec![MembraneStress::default(); g.n_gp];
-                        if membrane_element(g, &x, &ue, material, &mut fe, None, Some(&mut out))
-                            .is_ok()
-                        {
+                        if membrane_element(g, &x, &ue, material, &mut fe, None, Some(&mut out)).is_ok() {
                             for o in &out {
                                 let v = crate::material::sym_to_voigt(&o.resultant);
                                 for k in 0..6 {
@@ -1953,10 +1923,7 @@ impl Simulation {
                 if d > err {
                     err = d;
                     if log_enabled_sim() {
-                        eprintln!(
-                            "check_tangent: K[{i},{j}] = {:.6e}, FD = {fd:.6e}",
-                            k.get(i, j)
-                        );
+                        eprintln!("check_tangent: K[{i},{j}] = {:.6e}, FD = {fd:.6e}", k.get(i, j));
                     }
                 }
             }
@@ -2073,18 +2040,36 @@ fn scatter(
     du_p: Option<&[f64]>,
 ) -> bool {
     // a symmetric element matrix: its upper-triangle entries only
-    scatter_into(links, need_k, ed, kel, kp, du_p, |ea, eb, v| ea > eb || k.add(ea, eb, v))
+    scatter_into(links, need_k, ed, kel, kp, du_p, |ea, eb, v| {
+        ea > eb || k.add(ea, eb, v)
+    })
 }
 
 /// Scatters a general (non-symmetric) element matrix through the DOF links into `k`, and its
 /// product with the prescribed increments into `kp`.
-fn scatter_general(links: &[Links], k: &mut SplitMatrix, need_k: bool, ed: &[usize], kel: &[f64], kp: Option<&mut [f64]>, du_p: Option<&[f64]>) -> bool {
+fn scatter_general(
+    links: &[Links],
+    k: &mut SplitMatrix,
+    need_k: bool,
+    ed: &[usize],
+    kel: &[f64],
+    kp: Option<&mut [f64]>,
+    du_p: Option<&[f64]>,
+) -> bool {
     scatter_into(links, need_k, ed, kel, kp, du_p, |ea, eb, v| k.add(ea, eb, v))
 }
 
 /// The element matrix's entries through the DOF links into `add(eq_i, eq_j, value)` (false:
 /// not in the pattern), and `kel · du_p` over the prescribed DOFs into `kp`.
-fn scatter_into(links: &[Links], need_k: bool, ed: &[usize], kel: &[f64], kp: Option<&mut [f64]>, du_p: Option<&[f64]>, mut add: impl FnMut(usize, usize, f64) -> bool) -> bool {
+fn scatter_into(
+    links: &[Links],
+    need_k: bool,
+    ed: &[usize],
+    kel: &[f64],
+    kp: Option<&mut [f64]>,
+    du_p: Option<&[f64]>,
+    mut add: impl FnMut(usize, usize, f64) -> bool,
+) -> bool {
     let nd = ed.len();
     let mut missing = false;
     if need_k {
@@ -2103,7 +2088,14 @@ fn scatter_into(links: &[Links], need_k: bool, ed: &[usize], kel: &[f64], kp: Op
 /// Entry `(i, j)` of an element matrix, value `v`, through the DOF links into `add` (see
 /// [`scatter_into`]); true if an entry was missing.
 #[inline]
-fn scatter_entry(links: &[Links], ed: &[usize], i: usize, j: usize, v: f64, add: &mut impl FnMut(usize, usize, f64) -> bool) -> bool {
+fn scatter_entry(
+    links: &[Links],
+    ed: &[usize],
+    i: usize,
+    j: usize,
+    v: f64,
+    add: &mut impl FnMut(usize, usize, f64) -> bool,
+) -> bool {
     let (li, lj) = (links[ed[i]], links[ed[j]]);
     let mut missing = false;
     if v == 0.0 {
@@ -2145,7 +2137,14 @@ const NO_POS: u32 = u32::MAX;
 /// of its non-symmetric part into the split matrix, through the element's cached positions
 /// `pos` (its upper-triangle entries, [`Simulation::element_positions`]): the same sums without
 /// a search. Entries without a position go through the links. True if an entry was missing.
-fn scatter_cached(links: &[Links], k: &mut SymMatrix, mut kc: Option<(&mut SplitMatrix, &[f64])>, ed: &[usize], kel: &[f64], pos: &[u32]) -> bool {
+fn scatter_cached(
+    links: &[Links],
+    k: &mut SymMatrix,
+    mut kc: Option<(&mut SplitMatrix, &[f64])>,
+    ed: &[usize],
+    kel: &[f64],
+    pos: &[u32],
+) -> bool {
     let nd = ed.len();
     let mut missing = false;
     let mut pi = pos.iter();
@@ -2176,7 +2175,11 @@ fn scatter_cached(links: &[Links], k: &mut SymMatrix, mut kc: Option<(&mut Split
                 if i == j {
                     kc.upper.values[p] += kcel[ij];
                 } else {
-                    let (up, lo) = if swap { (kcel[ji], kcel[ij]) } else { (kcel[ij], kcel[ji]) };
+                    let (up, lo) = if swap {
+                        (kcel[ji], kcel[ij])
+                    } else {
+                        (kcel[ij], kcel[ji])
+                    };
                     kc.upper.values[p] += up;
                     kc.lower.values[p] += lo;
                 }
@@ -2216,14 +2219,10 @@ impl TriGrid {
         let mut h: f64 = 0.0;
         for t in tris {
             let (a, b, c) = (pos(t[0]), pos(t[1]), pos(t[2]));
-            h = h
-                .max((b - a).norm())
-                .max((c - a).norm())
-                .max((c - b).norm());
+            h = h.max((b - a).norm()).max((c - a).norm()).max((c - b).norm());
         }
         let h = h.max(1e-12);
-        let mut cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>> =
-            std::collections::HashMap::new();
+        let mut cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>> = std::collections::HashMap::new();
         for (i, t) in tris.iter().enumerate() {
             let ps = [pos(t[0]), pos(t[1]), pos(t[2])];
             let mut lo = [f64::INFINITY; 3];
@@ -2278,9 +2277,19 @@ mod tests {
         if let SectionKind::Solid { material, .. } = &mut model.sections[0].kind {
             *material = crate::element::tests::non_associative_yielding(&[[0.0; 3]; 8]).0;
         }
-        let top: Vec<usize> = (0..model.mesh.nodes.len()).filter(|&n| model.mesh.nodes[n][2] > -1e-9 && model.mesh.nodes[n][0] > 0.8).collect();
+        let top: Vec<usize> = (0..model.mesh.nodes.len())
+            .filter(|&n| model.mesh.nodes[n][2] > -1e-9 && model.mesh.nodes[n][0] > 0.8)
+            .collect();
         model.mesh.node_sets.insert("lid".into(), top);
-        model.rigid_body("lid", "lid", [1.0, 0.25, 0.0], [true, false, true], Some([0.0, 1.0, 0.0])).unwrap();
+        model
+            .rigid_body(
+                "lid",
+                "lid",
+                [1.0, 0.25, 0.0],
+                [true, false, true],
+                Some([0.0, 1.0, 0.0]),
+            )
+            .unwrap();
         let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
         let mut st = sim.state.clone();
         st.time = 1.0;
@@ -2296,7 +2305,12 @@ mod tests {
             }
             let a = sim.assemble(&st, Coeffs::stat(), true, Some(&du_p), None).unwrap();
             let kc = sim.kcorr.as_ref().unwrap();
-            (sim.kmat.values.clone(), kc.upper.values.clone(), kc.lower.values.clone(), a.kp.unwrap())
+            (
+                sim.kmat.values.clone(),
+                kc.upper.values.clone(),
+                kc.lower.values.clone(),
+                a.kp.unwrap(),
+            )
         };
         let with = run(true);
         let without = run(false);
@@ -2305,7 +2319,12 @@ mod tests {
             assert!(m > 0.0);
             a.iter().zip(b).fold(0.0f64, |e, (x, y)| e.max((x - y).abs() / m))
         };
-        for (e, what) in [(rel(&with.0, &without.0), "kmat"), (rel(&with.1, &without.1), "kcorr upper"), (rel(&with.2, &without.2), "kcorr lower"), (rel(&with.3, &without.3), "K_fp Δu_p")] {
+        for (e, what) in [
+            (rel(&with.0, &without.0), "kmat"),
+            (rel(&with.1, &without.1), "kcorr upper"),
+            (rel(&with.2, &without.2), "kcorr lower"),
+            (rel(&with.3, &without.3), "K_fp Δu_p"),
+        ] {
             assert!(e < 1e-14, "{what}: {e}");
         }
     }
@@ -2320,9 +2339,19 @@ mod tests {
         use crate::material::{MooneyRivlin, SolidMaterial};
         use crate::model::Section;
         use crate::solver::Newmark;
-        let mesh = crate::mesh::Mesh::hex_grid(&[0.0, 0.02, 0.04, 0.06], &[0.0, 0.02, 0.04], &[0.0, 0.015, 0.03], "rubber");
+        let mesh = crate::mesh::Mesh::hex_grid(
+            &[0.0, 0.02, 0.04, 0.06],
+            &[0.0, 0.02, 0.04],
+            &[0.0, 0.015, 0.03],
+            "rubber",
+        );
         let mut model = Model::new(mesh);
-        let rubber = SolidMaterial::MooneyRivlin(MooneyRivlin { c10: 0.8e6, c01: 0.2e6, bulk: 2e8, density: 1100.0 });
+        let rubber = SolidMaterial::MooneyRivlin(MooneyRivlin {
+            c10: 0.8e6,
+            c01: 0.2e6,
+            bulk: 2e8,
+            density: 1100.0,
+        });
         let mut sec = Section::solid("rubber", rubber);
         sec.beta = 2e-3;
         model.add_section(sec);
@@ -2338,8 +2367,18 @@ mod tests {
             }
         }
         sim.state = old.clone();
-        let nm = Newmark { dt: 2e-3, beta: 0.2601, gamma: 0.52 };
-        let co = Coeffs { cm: 1.0 / (nm.beta * nm.dt * nm.dt), ck: 0.98, cc: nm.gamma / (nm.beta * nm.dt), dynamic: true, damping_derivative: false };
+        let nm = Newmark {
+            dt: 2e-3,
+            beta: 0.2601,
+            gamma: 0.52,
+        };
+        let co = Coeffs {
+            cm: 1.0 / (nm.beta * nm.dt * nm.dt),
+            ck: 0.98,
+            cc: nm.gamma / (nm.beta * nm.dt),
+            dynamic: true,
+            damping_derivative: false,
+        };
         let g_old = vec![0.0; sim.g_committed.len()];
         let at = |sim: &mut Simulation, du: &[f64], engaged: bool, need_k: bool| {
             let mut st = old.clone();
@@ -2350,7 +2389,18 @@ mod tests {
                 }
             }
             sim.newmark(&mut st, nm);
-            sim.assemble(&st, Coeffs { damping_derivative: engaged, ..co }, need_k, None, Some(&g_old)).unwrap().r_eq
+            sim.assemble(
+                &st,
+                Coeffs {
+                    damping_derivative: engaged,
+                    ..co
+                },
+                need_k,
+                None,
+                Some(&g_old),
+            )
+            .unwrap()
+            .r_eq
         };
         let n = sim.n_eq;
         let delta: Vec<f64> = (0..n).map(|e| ((e as f64) * 2.3).cos()).collect();
@@ -2375,7 +2425,11 @@ mod tests {
 
 /// `y = (kmat + kcorr + Σ u vᵀ) x`: the whole iteration matrix, the contact's rank-one terms
 /// included.
-fn iteration_matvec<'a>(kmat: &'a SymMatrix, kcorr: &'a SplitMatrix, low_rank: &'a [(Vec<(usize, f64)>, Vec<(usize, f64)>)]) -> impl Fn(&[f64], &mut [f64]) + 'a {
+fn iteration_matvec<'a>(
+    kmat: &'a SymMatrix,
+    kcorr: &'a SplitMatrix,
+    low_rank: &'a [(Vec<(usize, f64)>, Vec<(usize, f64)>)],
+) -> impl Fn(&[f64], &mut [f64]) + 'a {
     move |x: &[f64], y: &mut [f64]| {
         kmat.mul_vec(x, y);
         kcorr.add_mul_vec(x, y);
@@ -2389,7 +2443,11 @@ fn iteration_matvec<'a>(kmat: &'a SymMatrix, kcorr: &'a SplitMatrix, low_rank: &
 /// Woodbury update: given `x = K⁻¹ b` in `rhs` and `solve` = `K⁻¹`, turns it into
 /// `(K + Σ u vᵀ)⁻¹ b` for the rank-one terms `low_rank` (one extra solve per term and an m×m
 /// capacitance system); leaves `x` as it is when that system is singular.
-fn apply_woodbury(low_rank: &[(Vec<(usize, f64)>, Vec<(usize, f64)>)], rhs: &mut [f64], mut solve: impl FnMut(&mut [f64])) {
+fn apply_woodbury(
+    low_rank: &[(Vec<(usize, f64)>, Vec<(usize, f64)>)],
+    rhs: &mut [f64],
+    mut solve: impl FnMut(&mut [f64]),
+) {
     let m = low_rank.len();
     if m == 0 {
         return;

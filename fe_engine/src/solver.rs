@@ -120,15 +120,13 @@ impl Simulation {
             if matches!(self.kinds[d], DofKind::Rigid(_) | DofKind::Tied(_)) {
                 continue;
             }
-            let a =
-                (st.u[d] - old.u[d] - dt * old.v[d]) / (b * dt * dt) - (0.5 / b - 1.0) * old.a[d];
+            let a = (st.u[d] - old.u[d] - dt * old.v[d]) / (b * dt * dt) - (0.5 / b - 1.0) * old.a[d];
             st.a[d] = a;
             st.v[d] = old.v[d] + dt * ((1.0 - g) * old.a[d] + g * a);
         }
         for k in 0..st.q.len() {
             for c in 0..4 {
-                let a = (st.q[k][c] - old.q[k][c] - dt * old.qv[k][c]) / (b * dt * dt)
-                    - (0.5 / b - 1.0) * old.qa[k][c];
+                let a = (st.q[k][c] - old.q[k][c] - dt * old.qv[k][c]) / (b * dt * dt) - (0.5 / b - 1.0) * old.qa[k][c];
                 st.qa[k][c] = a;
                 st.qv[k][c] = old.qv[k][c] + dt * ((1.0 - g) * old.qa[k][c] + g * a);
             }
@@ -164,7 +162,12 @@ impl Simulation {
             fatal: false,
         };
         let fail_on = |it: usize, r: f64, e: FeError| match e {
-            FeError::OutOfMemory(reason) => IncFail { iterations: it, residual: r, reason, fatal: true },
+            FeError::OutOfMemory(reason) => IncFail {
+                iterations: it,
+                residual: r,
+                reason,
+                fatal: true,
+            },
             e => fail(it, r, e.to_string()),
         };
         for cs in self.contact_state.iter_mut() {
@@ -184,15 +187,17 @@ impl Simulation {
             }
         }
         self.refresh(st, nm);
-        let mut co = Coeffs { damping_derivative: false, ..co };
+        let mut co = Coeffs {
+            damping_derivative: false,
+            ..co
+        };
         let mut asm = self
             .assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old)
             .map_err(|e| fail_on(0, f64::NAN, e))?;
         if any_p {
             let kp = asm.kp.take().unwrap();
             let mut rhs: Vec<f64> = asm.r_eq.iter().zip(&kp).map(|(r, k)| -(r + k)).collect();
-            self.factor_and_solve(&mut rhs)
-                .map_err(|e| fail_on(0, f64::NAN, e))?;
+            self.factor_and_solve(&mut rhs).map_err(|e| fail_on(0, f64::NAN, e))?;
             self.add_increment(st, &rhs, 1.0);
             for d in 0..up.len() {
                 if matches!(self.kinds[d], DofKind::Prescribed) {
@@ -216,7 +221,11 @@ impl Simulation {
             let scale = asm.force_scale.max(1e-300);
             rel = rn / scale;
             if log_enabled() {
-                let worst = asm.r_eq.iter().enumerate().fold((0, 0.0f64), |a, (i, r)| if r.abs() > a.1 { (i, r.abs()) } else { a });
+                let worst = asm
+                    .r_eq
+                    .iter()
+                    .enumerate()
+                    .fold((0, 0.0f64), |a, (i, r)| if r.abs() > a.1 { (i, r.abs()) } else { a });
                 eprintln!(
                     "  t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e} at {}{}",
                     st.time,
@@ -246,9 +255,7 @@ impl Simulation {
             }
             let phi0: f64 = du.iter().zip(&asm.r_eq).map(|(a, b)| a * b).sum();
             // round-off stagnation: a correction below 1e-11 of the displacement level
-            let tiny_step = inf_norm(&du)
-                <= 1e-11 * inf_norm(&st.u).max(inf_norm(&du).min(0.0) + 1e-300)
-                && rel < 1e-4;
+            let tiny_step = inf_norm(&du) <= 1e-11 * inf_norm(&st.u).max(inf_norm(&du).min(0.0) + 1e-300) && rel < 1e-4;
             let base = st.clone();
             let hist_base: Vec<_> = self.blocks.iter().map(|b| b.hist_trial.clone()).collect();
             let _ = hist_base;
@@ -331,11 +338,7 @@ impl Simulation {
                 match ok {
                     Some(a) => accepted = Some(a),
                     None => {
-                        return Err(fail(
-                            it,
-                            rel,
-                            "an element inverted along the Newton direction".into(),
-                        ));
+                        return Err(fail(it, rel, "an element inverted along the Newton direction".into()));
                     }
                 }
             }
@@ -434,7 +437,12 @@ impl Simulation {
                         return Err(FeError::OutOfMemory(f.reason));
                     }
                     if log_enabled() {
-                        eprintln!("  t = {:.6e}: increment failed after {} iterations ({}), cut back", t0 + h, f.iterations, f.reason);
+                        eprintln!(
+                            "  t = {:.6e}: increment failed after {} iterations ({}), cut back",
+                            t0 + h,
+                            f.iterations,
+                            f.reason
+                        );
                     }
                     self.stats.cutbacks += 1;
                     self.stats.failed_iterations += f.iterations;
@@ -461,8 +469,11 @@ impl Simulation {
     /// Log only: the slave nodes whose contact state (active, sliding, master segment) changed
     /// since the states in `prev` (then updated), as a short text.
     fn contact_changes(&self, prev: &mut Vec<Vec<(bool, bool, Option<usize>)>>) -> String {
-        let now: Vec<Vec<(bool, bool, Option<usize>)>> =
-            self.contact_state.iter().map(|c| c.iter().map(|s| (s.active, s.sliding, s.segment)).collect()).collect();
+        let now: Vec<Vec<(bool, bool, Option<usize>)>> = self
+            .contact_state
+            .iter()
+            .map(|c| c.iter().map(|s| (s.active, s.sliding, s.segment)).collect())
+            .collect();
         let mut out = String::new();
         if prev.len() == now.len() {
             let (mut na, mut ns, mut ng) = (0, 0, 0);
@@ -479,7 +490,10 @@ impl Simulation {
                     }
                 }
             }
-            out = format!("; contact changes: active {na}, slip {ns}, segment {ng} [{}]", ex.join(" "));
+            out = format!(
+                "; contact changes: active {na}, slip {ns}, segment {ng} [{}]",
+                ex.join(" ")
+            );
         }
         *prev = now;
         out

@@ -30,11 +30,7 @@ pub struct SparsePattern {
 impl SparsePattern {
     /// Builds the pattern from groups of coupled equations (all pairs in each group couple)
     /// plus extra pairs; the diagonal is always present.
-    pub fn from_groups<'a>(
-        n: usize,
-        groups: impl Iterator<Item = &'a [usize]>,
-        extra: &[(usize, usize)],
-    ) -> Self {
+    pub fn from_groups<'a>(n: usize, groups: impl Iterator<Item = &'a [usize]>, extra: &[(usize, usize)]) -> Self {
         let mut cols: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
         for g in groups {
             for &a in g {
@@ -58,11 +54,7 @@ impl SparsePattern {
             row_idx.extend_from_slice(c);
             col_ptr.push(row_idx.len());
         }
-        Self {
-            n,
-            col_ptr,
-            row_idx,
-        }
+        Self { n, col_ptr, row_idx }
     }
 
     /// Number of stored entries (upper triangle).
@@ -155,9 +147,7 @@ impl SymMatrix {
 
     /// `self += c · other` (same pattern).
     pub fn axpy(&mut self, c: f64, other: &SymMatrix) {
-        debug_assert!(
-            Arc::ptr_eq(&self.pattern, &other.pattern) || self.values.len() == other.values.len()
-        );
+        debug_assert!(Arc::ptr_eq(&self.pattern, &other.pattern) || self.values.len() == other.values.len());
         for (a, b) in self.values.iter_mut().zip(&other.values) {
             *a += c * b;
         }
@@ -165,10 +155,7 @@ impl SymMatrix {
 
     /// Entry `(i, j)` (0 when not stored).
     pub fn get(&self, i: usize, j: usize) -> f64 {
-        self.pattern
-            .position(i, j)
-            .map(|p| self.values[p])
-            .unwrap_or(0.0)
+        self.pattern.position(i, j).map(|p| self.values[p]).unwrap_or(0.0)
     }
 }
 
@@ -194,7 +181,10 @@ pub struct SplitMatrix {
 
 impl SplitMatrix {
     pub fn zeros(pattern: Arc<SparsePattern>) -> Self {
-        Self { upper: SymMatrix::zeros(pattern.clone()), lower: SymMatrix::zeros(pattern) }
+        Self {
+            upper: SymMatrix::zeros(pattern.clone()),
+            lower: SymMatrix::zeros(pattern),
+        }
     }
 
     pub fn fill_zero(&mut self) {
@@ -210,7 +200,11 @@ impl SplitMatrix {
     /// Adds `v` to entry `(i, j)`; false when it is not in the pattern.
     #[inline]
     pub fn add(&mut self, i: usize, j: usize, v: f64) -> bool {
-        if i <= j { self.upper.add(i, j, v) } else { self.lower.add(j, i, v) }
+        if i <= j {
+            self.upper.add(i, j, v)
+        } else {
+            self.lower.add(j, i, v)
+        }
     }
 
     /// `y += D x`.
@@ -237,8 +231,7 @@ pub struct SymbolicFactor {
 impl SymbolicFactor {
     pub fn new(pattern: Arc<SparsePattern>, ordering: &Ordering) -> Result<Self> {
         let n = pattern.n;
-        let sym =
-            SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let perm_storage;
         let ord = match ordering {
             Ordering::Amd => SymmetricOrdering::Amd,
@@ -256,9 +249,7 @@ impl SymbolicFactor {
                 let mut inv = vec![usize::MAX; n];
                 for (i, &p) in fwd.iter().enumerate() {
                     if p >= n || inv[p] != usize::MAX {
-                        return Err(FeError::LinearSolver(
-                            "ordering is not a permutation".into(),
-                        ));
+                        return Err(FeError::LinearSolver("ordering is not a permutation".into()));
                     }
                     inv[p] = i;
                 }
@@ -266,13 +257,8 @@ impl SymbolicFactor {
                 SymmetricOrdering::Custom(PermRef::new_checked(&perm_storage.0, &perm_storage.1, n))
             }
         };
-        let symbolic = factorize_symbolic_cholesky(
-            sym,
-            Side::Upper,
-            ord,
-            CholeskySymbolicParams::default(),
-        )
-        .map_err(|e| symbolic_error(e, "symbolic Cholesky factorization", n))?;
+        let symbolic = factorize_symbolic_cholesky(sym, Side::Upper, ord, CholeskySymbolicParams::default())
+            .map_err(|e| symbolic_error(e, "symbolic Cholesky factorization", n))?;
         Ok(Self { pattern, symbolic })
     }
 
@@ -404,16 +390,10 @@ impl NumericFactor {
         let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
         let stack = MemStack::new(&mut self.solve_buffer);
         match self.kind {
-            FactorKind::Llt => faer::sparse::linalg::cholesky::LltRef::<usize, f64>::new(
-                &sym.symbolic,
-                &self.values,
-            )
-            .solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack),
-            FactorKind::Ldlt => faer::sparse::linalg::cholesky::LdltRef::<usize, f64>::new(
-                &sym.symbolic,
-                &self.values,
-            )
-            .solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack),
+            FactorKind::Llt => faer::sparse::linalg::cholesky::LltRef::<usize, f64>::new(&sym.symbolic, &self.values)
+                .solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack),
+            FactorKind::Ldlt => faer::sparse::linalg::cholesky::LdltRef::<usize, f64>::new(&sym.symbolic, &self.values)
+                .solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack),
             FactorKind::None => panic!("solve_in_place called without a factorization"),
         }
     }
@@ -523,7 +503,13 @@ impl GeneralLu {
         let mat = SparseColMatRef::new(s, &self.values);
         self.factored = false;
         self.symbolic
-            .factorize_numeric_lu(&mut self.numeric, mat, Par::Seq, MemStack::new(&mut self.buffer), Default::default())
+            .factorize_numeric_lu(
+                &mut self.numeric,
+                mat,
+                Par::Seq,
+                MemStack::new(&mut self.buffer),
+                Default::default(),
+            )
             .map_err(|e| lu_error(e, n))?;
         self.factored = true;
         Ok(())
@@ -534,8 +520,12 @@ impl GeneralLu {
         assert!(self.factored, "GeneralLu::solve_in_place without a factorization");
         let n = b.len();
         let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
-        faer::sparse::linalg::lu::LuRef::new_unchecked(&self.symbolic, &self.numeric)
-            .solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut self.solve_buffer));
+        faer::sparse::linalg::lu::LuRef::new_unchecked(&self.symbolic, &self.numeric).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut self.solve_buffer),
+        );
     }
 
     /// Entries of the full pattern (both triangles).
@@ -560,7 +550,15 @@ impl GeneralLu {
 /// `max_iter` iterations, leaving the last iterate in `x` (a Newton correction need not be
 /// exact: the Newton loop checks the true residual). Returns the iterations taken and the
 /// relative residual `|b − A x| / |b|` reached.
-pub fn gmres(matvec: impl Fn(&[f64], &mut [f64]), mut precond: impl FnMut(&mut [f64]), b: &[f64], x: &mut [f64], tol: f64, restart: usize, max_iter: usize) -> (usize, f64) {
+pub fn gmres(
+    matvec: impl Fn(&[f64], &mut [f64]),
+    mut precond: impl FnMut(&mut [f64]),
+    b: &[f64],
+    x: &mut [f64],
+    tol: f64,
+    restart: usize,
+    max_iter: usize,
+) -> (usize, f64) {
     let n = b.len();
     let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(p, q)| p * q).sum::<f64>();
     let bnorm = dot(b, b).sqrt();
@@ -635,7 +633,9 @@ pub fn gmres(matvec: impl Fn(&[f64], &mut [f64]), mut precond: impl FnMut(&mut [
 /// The error of a factorization that ran out of memory: the solvers stop on it at once (a
 /// smaller increment cannot help), and it says so instead of calling the matrix singular.
 fn out_of_memory(what: &str, n: usize) -> FeError {
-    FeError::OutOfMemory(format!("the {what} of the {n}-equation tangent needs more memory than is available (a coarser mesh, e.g. --quick, or a smaller model)"))
+    FeError::OutOfMemory(format!(
+        "the {what} of the {n}-equation tangent needs more memory than is available (a coarser mesh, e.g. --quick, or a smaller model)"
+    ))
 }
 
 /// The error of a failed symbolic phase (`what`) of an `n`-equation tangent.
@@ -650,7 +650,9 @@ fn symbolic_error(e: faer::sparse::FaerError, what: &str, n: usize) -> FeError {
 fn lu_error(e: faer::sparse::linalg::LuError, n: usize) -> FeError {
     match e {
         faer::sparse::linalg::LuError::Generic(faer::sparse::FaerError::OutOfMemory) => out_of_memory("sparse LU", n),
-        e => FeError::LinearSolver(format!("the non-symmetric tangent matrix ({n} equations) is singular ({e:?}); check the boundary conditions (rigid-body modes)")),
+        e => FeError::LinearSolver(format!(
+            "the non-symmetric tangent matrix ({n} equations) is singular ({e:?}); check the boundary conditions (rigid-body modes)"
+        )),
     }
 }
 
@@ -704,11 +706,7 @@ pub fn nested_dissection(adj: &[Vec<usize>], leaf: usize) -> Vec<usize> {
                     }
                     let mut in_comp = std::collections::HashSet::with_capacity(comp.len());
                     in_comp.extend(comp.iter().copied());
-                    let rest: Vec<usize> = set
-                        .iter()
-                        .copied()
-                        .filter(|v| !in_comp.contains(v))
-                        .collect();
+                    let rest: Vec<usize> = set.iter().copied().filter(|v| !in_comp.contains(v)).collect();
                     tasks.push(Task::Split(rest));
                     tasks.push(Task::Split(comp));
                     continue;
@@ -745,13 +743,7 @@ pub fn nested_dissection(adj: &[Vec<usize>], leaf: usize) -> Vec<usize> {
     order
 }
 
-fn bfs_levels(
-    adj: &[Vec<usize>],
-    root: usize,
-    mark: &[u32],
-    id: u32,
-    level: &mut [usize],
-) -> Vec<Vec<usize>> {
+fn bfs_levels(adj: &[Vec<usize>], root: usize, mark: &[u32], id: u32, level: &mut [usize]) -> Vec<Vec<usize>> {
     let mut levels = vec![vec![root]];
     level[root] = 0;
     loop {
@@ -774,13 +766,7 @@ fn bfs_levels(
     levels
 }
 
-fn pseudo_peripheral(
-    adj: &[Vec<usize>],
-    start: usize,
-    mark: &[u32],
-    id: u32,
-    level: &mut [usize],
-) -> usize {
+fn pseudo_peripheral(adj: &[Vec<usize>], start: usize, mark: &[u32], id: u32, level: &mut [usize]) -> usize {
     let mut root = start;
     let mut depth = 0;
     for _ in 0..4 {
@@ -801,13 +787,7 @@ fn pseudo_peripheral(
     root
 }
 
-fn rcm(
-    adj: &[Vec<usize>],
-    set: &[usize],
-    mark: &[u32],
-    id: u32,
-    level: &mut [usize],
-) -> Vec<usize> {
+fn rcm(adj: &[Vec<usize>], set: &[usize], mark: &[u32], id: u32, level: &mut [usize]) -> Vec<usize> {
     let mut out = Vec::with_capacity(set.len());
     for &s in set {
         if level[s] != usize::MAX {
@@ -888,11 +868,7 @@ mod tests {
             assert_eq!(num.kind(), FactorKind::Llt);
             let mut y = b.clone();
             num.solve_in_place(&sym, &mut y);
-            let err = x
-                .iter()
-                .zip(&y)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            let err = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             assert!(err < 1e-10, "{ord:?}: {err}");
         }
     }
@@ -922,12 +898,24 @@ mod tests {
         let mut num = NumericFactor::new(&sym);
         num.factor(&sym, &a, false).unwrap();
         let mut y = vec![0.0; n];
-        let (its, _) = gmres(matvec, |v: &mut [f64]| num.solve_in_place(&sym, v), &b, &mut y, 1e-10, 40, 200);
+        let (its, _) = gmres(
+            matvec,
+            |v: &mut [f64]| num.solve_in_place(&sym, v),
+            &b,
+            &mut y,
+            1e-10,
+            40,
+            200,
+        );
         let mut r = vec![0.0; n];
         matvec(&y, &mut r);
-        let res = r.iter().zip(&b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt() / b.iter().map(|q| q * q).sum::<f64>().sqrt();
+        let res = r.iter().zip(&b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt()
+            / b.iter().map(|q| q * q).sum::<f64>().sqrt();
         let err = x.iter().zip(&y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
-        assert!(res <= 1e-10 && err < 1e-8, "residual {res:e}, error {err:e} after {its} iterations");
+        assert!(
+            res <= 1e-10 && err < 1e-8,
+            "residual {res:e}, error {err:e} after {its} iterations"
+        );
         assert!(its > 0 && its < 40, "{its} iterations");
         // the skew part matters: the symmetric solve alone is far off
         let mut y0 = b.clone();
@@ -949,7 +937,10 @@ mod tests {
                 // its diagonal (now ≈ −94) less a positive Schur complement term
                 a.add(m, m, -100.0);
                 let sym = SymbolicFactor::new(a.pattern.clone(), &Ordering::Amd).unwrap();
-                assert_eq!(matches!(sym.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_)), supernodal);
+                assert_eq!(
+                    matches!(sym.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_)),
+                    supernodal
+                );
                 let mut num = NumericFactor::new(&sym);
                 num.factor(&sym, &a, false).unwrap();
                 assert_eq!(num.non_positive_pivot(), Some(m), "n = {}, m = {m}", a.n());
@@ -974,11 +965,7 @@ mod tests {
         assert_eq!(num.kind(), FactorKind::Ldlt);
         let mut y = b.clone();
         num.solve_in_place(&sym, &mut y);
-        let err = x
-            .iter()
-            .zip(&y)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let err = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(err < 1e-8, "{err}");
     }
 }

@@ -199,9 +199,7 @@ pub fn patch_tests() -> Result<Vec<Row>> {
                 }
             }
         }
-        let a = Matrix3::new(
-            0.02, -0.01, 0.015, 0.005, -0.012, 0.008, -0.006, 0.01, 0.018,
-        );
+        let a = Matrix3::new(0.02, -0.01, 0.015, 0.005, -0.012, 0.008, -0.006, 0.01, 0.018);
         let mut model = Model::new(mesh.clone());
         model.add_section(Section::solid("patch", mat.clone()).with_formulation(form));
         let bnd: Vec<usize> = mesh.select_nodes(|x| x.iter().any(|&c| c == 0.0 || c == 1.0));
@@ -300,12 +298,9 @@ pub fn patch_tests() -> Result<Vec<Row>> {
     }
     // --- membrane: flat distorted patch, in-plane homogeneous stretch
     {
-        let mut mesh = Mesh::membrane_grid(
-            &linspace(0.0, 1.0, 2),
-            &linspace(0.0, 1.0, 2),
-            "mem",
-            |u, v| [u, v, 0.0],
-        );
+        let mut mesh = Mesh::membrane_grid(&linspace(0.0, 1.0, 2), &linspace(0.0, 1.0, 2), "mem", |u, v| {
+            [u, v, 0.0]
+        });
         mesh.nodes[4] = [0.57, 0.41, 0.0];
         let mat = LayeredMembrane {
             parent_young: 14e6,
@@ -371,13 +366,7 @@ pub fn patch_tests() -> Result<Vec<Row>> {
 
 // ---------------------------------------------------------------- 2. tangents vs FD
 
-fn fd_max_rel(
-    k: &[f64],
-    nd: usize,
-    f: &mut dyn FnMut(&[f64], &mut [f64]),
-    u: &[f64],
-    h: f64,
-) -> f64 {
+fn fd_max_rel(k: &[f64], nd: usize, f: &mut dyn FnMut(&[f64], &mut [f64]), u: &[f64], h: f64) -> f64 {
     let kmax = k.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     let mut err: f64 = 0.0;
     for j in 0..nd {
@@ -509,19 +498,7 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
         let mut sc = SolidScratch::default();
         let mut f0 = vec![0.0; 24];
         let mut k = vec![0.0; 576];
-        solid_element(
-            &g,
-            &u,
-            &mat,
-            form,
-            &hist,
-            &mut hn,
-            &mut f0,
-            Some(&mut k),
-            None,
-            &mut sc,
-        )
-        .expect("element");
+        solid_element(&g, &u, &mat, form, &hist, &mut hn, &mut f0, Some(&mut k), None, &mut sc).expect("element");
         let plastic = hn.iter().filter(|h| h[6] > 0.0).count();
         let mut f = |uu: &[f64], out: &mut [f64]| {
             let mut hh = hist.clone();
@@ -546,15 +523,9 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
         rows.push(Row::abs("2 tangent", label, e, tol));
     }
     {
-        let xa = vec![
-            [0.5, 0.0, 0.0],
-            [0.8, 0.05, 0.0],
-            [0.85, 0.3, 0.0],
-            [0.45, 0.25, 0.0],
-        ];
+        let xa = vec![[0.5, 0.0, 0.0], [0.8, 0.05, 0.0], [0.85, 0.3, 0.0], [0.45, 0.25, 0.0]];
         let g = SolidGeom::new(ElementKind::Quad4Axi, &xa).expect("geometry");
-        let mat =
-            SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1.0));
+        let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1.0));
         let u: Vec<f64> = (0..8).map(|i| 0.02 * ((i as f64) * 1.3).cos()).collect();
         let hist = zero_history(4);
         let mut hn = hist.clone();
@@ -619,12 +590,7 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
         ],
     };
     {
-        let xm = vec![
-            [0.0, 0.0, 0.0],
-            [1.0, 0.1, 0.05],
-            [1.1, 0.9, 0.1],
-            [-0.1, 1.0, -0.05],
-        ];
+        let xm = vec![[0.0, 0.0, 0.0], [1.0, 0.1, 0.05], [1.1, 0.9, 0.1], [-0.1, 1.0, -0.05]];
         let g = MembraneGeom::new(ElementKind::Membrane4, &xm, [1.0, 0.0, 0.0]).expect("geometry");
         let u: Vec<f64> = (0..12).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
         let mut k = vec![0.0; 144];
@@ -658,12 +624,7 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
         ));
     }
     {
-        let x0 = [
-            [0.0, 0.0, 0.0],
-            [1.0, 0.1, 0.2],
-            [1.1, 0.9, 0.1],
-            [-0.1, 1.0, -0.1],
-        ];
+        let x0 = [[0.0, 0.0, 0.0], [1.0, 0.1, 0.2], [1.1, 0.9, 0.1], [-0.1, 1.0, -0.1]];
         let u: Vec<f64> = vec![0.0; 12];
         let mut k = vec![0.0; 144];
         let mut f0 = vec![0.0; 12];
@@ -787,17 +748,7 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
                 .collect();
             let pos = |n: usize| p[n];
             let mut st = SlaveState::default();
-            node_segment(
-                0,
-                [1, 2, 3],
-                [0.4, 0.3, 0.3],
-                &law,
-                0.01,
-                &pos,
-                &pos,
-                &mut st,
-            )
-            .expect("contact")
+            node_segment(0, [1, 2, 3], [0.4, 0.3, 0.3], &law, 0.01, &pos, &pos, &mut st).expect("contact")
         };
         let u0 = vec![0.0; 12];
         let c = eval(&u0);
@@ -988,12 +939,9 @@ pub fn inflated_cylinder() -> Result<Vec<Row>> {
         ],
     };
     let t = mat.thickness;
-    let mesh = Mesh::membrane_grid(
-        &linspace(0.0, PI / 2.0, 24),
-        &linspace(0.0, len, 6),
-        "cyl",
-        |u, v| [r0 * u.cos(), r0 * u.sin(), v],
-    );
+    let mesh = Mesh::membrane_grid(&linspace(0.0, PI / 2.0, 24), &linspace(0.0, len, 6), "cyl", |u, v| {
+        [r0 * u.cos(), r0 * u.sin(), v]
+    });
     let mut model = Model::new(mesh);
     model.add_section(Section::membrane("cyl", mat.clone(), [0.0, 0.0, 1.0]));
     model.fix("umin", &[1])?;
@@ -1206,9 +1154,7 @@ pub fn beam_modes() -> Result<Vec<Row>> {
     );
     let mut model = Model::new(mesh);
     // ν = 0 and u_y = 0 everywhere: exact 2D beam kinematics, no Poisson coupling
-    model.add_section(
-        Section::solid("beam", le(e, 0.0, rho)).with_formulation(Formulation::Standard),
-    );
+    model.add_section(Section::solid("beam", le(e, 0.0, rho)).with_formulation(Formulation::Standard));
     model.fix("xmin", &[0, 1, 2])?;
     model.fix("all", &[1])?;
     let mut sim = Simulation::new(model, SolverOptions::default())?;
@@ -1218,11 +1164,7 @@ pub fn beam_modes() -> Result<Vec<Row>> {
     })?;
     let i = b * h * h * h / 12.0;
     let a = b * h;
-    let bl = [
-        1.875_104_068_711_961,
-        4.694_091_132_974_175,
-        7.854_757_438_237_613,
-    ];
+    let bl = [1.875_104_068_711_961, 4.694_091_132_974_175, 7.854_757_438_237_613];
     let mut rows = Vec::new();
     let mut k = 0;
     for (m, shape) in modes.shapes.iter().enumerate() {
@@ -1257,11 +1199,7 @@ pub fn peaks(t: &[f64], x: &[f64]) -> Vec<(f64, f64)> {
             let (y0, y1, y2) = (x[i - 1], x[i], x[i + 1]);
             let h = t[i] - t[i - 1];
             let den = y0 - 2.0 * y1 + y2;
-            let s = if den != 0.0 {
-                0.5 * (y0 - y2) / den
-            } else {
-                0.0
-            };
+            let s = if den != 0.0 { 0.5 * (y0 - y2) / den } else { 0.0 };
             out.push((t[i] + s * h, y1 - 0.25 * (y0 - y2) * s));
         }
     }
@@ -1344,8 +1282,7 @@ pub fn free_vibration() -> Result<Vec<Row>> {
         let w1 = PI / 2.0 * c / l;
         let xi = 0.02;
         let mut model = Model::new(mesh);
-        let mut sec =
-            Section::solid("bar", le(e, 0.0, rho)).with_formulation(Formulation::Standard);
+        let mut sec = Section::solid("bar", le(e, 0.0, rho)).with_formulation(Formulation::Standard);
         sec.beta = 2.0 * xi / w1; // ξ₁ = β ω₁ / 2
         model.add_section(sec);
         model.fix("xmin", &[0])?;
@@ -1429,27 +1366,19 @@ fn uniaxial(mat: SolidMaterial, strain: f64) -> Result<(f64, f64)> {
     let tau11 = (1.0 + strain) * p11;
     let n = hist.len();
     let ln = |u: f64| (1.0 + u).ln();
-    let ratio =
-        (ln(hist[n - 1][1]) - ln(hist[n - 2][1])) / (ln(hist[n - 1][0]) - ln(hist[n - 2][0]));
+    let ratio = (ln(hist[n - 1][1]) - ln(hist[n - 2][1])) / (ln(hist[n - 1][0]) - ln(hist[n - 2][0]));
     Ok((tau11, ratio))
 }
 
 /// Material-point driver with mixed control: the Voigt strain components with `Some(target)`
 /// follow `target · k/steps`, the others have zero stress (Newton on the consistent tangent).
 /// Returns the final PK2 stress (Voigt) and the history.
-pub fn mixed_point(
-    mat: &SolidMaterial,
-    control: [Option<f64>; 6],
-    steps: usize,
-) -> ([f64; 6], History) {
+pub fn mixed_point(mat: &SolidMaterial, control: [Option<f64>; 6], steps: usize) -> ([f64; 6], History) {
     let sqrt_spd = |c: &Matrix3<f64>| {
         let eig = c.symmetric_eigen();
-        eig.eigenvectors
-            * Matrix3::from_diagonal(&eig.eigenvalues.map(|x| x.sqrt()))
-            * eig.eigenvectors.transpose()
+        eig.eigenvectors * Matrix3::from_diagonal(&eig.eigenvalues.map(|x| x.sqrt())) * eig.eigenvectors.transpose()
     };
-    let to_tensor =
-        |e: &[f64; 6]| voigt_to_sym(&[e[0], e[1], e[2], 0.5 * e[3], 0.5 * e[4], 0.5 * e[5]]);
+    let to_tensor = |e: &[f64; 6]| voigt_to_sym(&[e[0], e[1], e[2], 0.5 * e[3], 0.5 * e[4], 0.5 * e[5]]);
     let mut e = [0.0; 6];
     let mut hist = [0.0; N_HIST];
     let mut s_out = [0.0; 6];
@@ -1550,10 +1479,7 @@ pub fn plasticity_paths() -> Result<Vec<Row>> {
     };
     let (eta, xi) = dpm(StrainMeasure::Logarithmic).eta_xi();
     let sc = xi * c / (1.0 / 3f64.sqrt() - eta / 3.0);
-    let (tau, _) = uniaxial(
-        SolidMaterial::DruckerPrager(dpm(StrainMeasure::Logarithmic)),
-        -0.05,
-    )?;
+    let (tau, _) = uniaxial(SolidMaterial::DruckerPrager(dpm(StrainMeasure::Logarithmic)), -0.05)?;
     rows.push(Row::rel(
         "9 plasticity",
         "Drucker-Prager, one hex, 5% uniaxial compression: |τ11| vs strength",
@@ -1565,19 +1491,31 @@ pub fn plasticity_paths() -> Result<Vec<Row>> {
     // stress the strain increments are plastic, Δε ∝ n/√2 + η̄/3 I with n = (−2, 1, 1)/√6,
     // lateral/axial = (1/(2√3) + η̄/3) / (−1/√3 + η̄/3): −0.5 at ψ = 0 (isochoric)
     for psi in [phi, 0.0] {
-        let m = DruckerPrager { dilatancy_angle: psi, ..dpm(StrainMeasure::Logarithmic) };
+        let m = DruckerPrager {
+            dilatancy_angle: psi,
+            ..dpm(StrainMeasure::Logarithmic)
+        };
         let ef = m.eta_flow();
         let expect = (0.5 / 3f64.sqrt() + ef / 3.0) / (-1.0 / 3f64.sqrt() + ef / 3.0);
         let (tau, ratio) = uniaxial(SolidMaterial::DruckerPrager(m), -0.05)?;
         rows.push(Row::rel(
             "9 plasticity",
-            &format!("Drucker-Prager ψ = {:.0}°, 5% uniaxial compression: lateral/axial log-strain increment", psi.to_degrees()),
+            &format!(
+                "Drucker-Prager ψ = {:.0}°, 5% uniaxial compression: lateral/axial log-strain increment",
+                psi.to_degrees()
+            ),
             ratio,
             expect,
             Some(1e-6),
         ));
         if psi == 0.0 {
-            rows.push(Row::rel("9 plasticity", "Drucker-Prager ψ = 0°, 5% uniaxial compression: |τ11| vs strength (as ψ = φ)", tau.abs(), sc, Some(1e-6)));
+            rows.push(Row::rel(
+                "9 plasticity",
+                "Drucker-Prager ψ = 0°, 5% uniaxial compression: |τ11| vs strength (as ψ = φ)",
+                tau.abs(),
+                sc,
+                Some(1e-6),
+            ));
         }
     }
     let tau = shear(
@@ -1593,11 +1531,7 @@ pub fn plasticity_paths() -> Result<Vec<Row>> {
     ));
     let f = Matrix3::identity() * 1.01;
     let mut h = [0.0; N_HIST];
-    let (s, _) = SolidMaterial::DruckerPrager(dpm(StrainMeasure::Logarithmic)).stress(
-        &f,
-        &[0.0; N_HIST],
-        &mut h,
-    );
+    let (s, _) = SolidMaterial::DruckerPrager(dpm(StrainMeasure::Logarithmic)).stress(&f, &[0.0; N_HIST], &mut h);
     let kirchhoff = f * s * f.transpose();
     rows.push(Row::rel(
         "9 plasticity",
@@ -1860,11 +1794,7 @@ pub fn segment_contact() -> Result<Vec<Row>> {
         .into_iter()
         .map(|(k, v)| (format!("b_{k}"), v))
         .collect();
-    upper.surfaces = upper
-        .surfaces
-        .into_iter()
-        .map(|(k, v)| (format!("b_{k}"), v))
-        .collect();
+    upper.surfaces = upper.surfaces.into_iter().map(|(k, v)| (format!("b_{k}"), v)).collect();
     mesh.append(&upper)?;
     let mut model = Model::new(mesh);
     let mat = le(e, 0.3, 1.0);
@@ -1900,10 +1830,7 @@ pub fn segment_contact() -> Result<Vec<Row>> {
     let w_ref = -(2.0 * p * h / e + p / eps) - 1e-9;
     let pr = sim.contact_pressures(0);
     let force = sim.contact_force(0)[2];
-    let dev = pr
-        .iter()
-        .map(|&q| ((q - p) / p).abs())
-        .fold(0.0f64, f64::max);
+    let dev = pr.iter().map(|&q| ((q - p) / p).abs()).fold(0.0f64, f64::max);
     // the follower pressure acts on the current top area (Poisson expansion)
     let mut f_ref = 0.0;
     for face in sim.model.mesh.surface("b_zmax")? {
@@ -2085,20 +2012,12 @@ pub fn drum_friction() -> Result<Vec<Row>> {
         );
         // sit the block on the surface with a small overlap
         mesh.map_nodes(|x| {
-            let drop = if curved {
-                r - (r * r - x[0] * x[0]).sqrt()
-            } else {
-                0.0
-            };
+            let drop = if curved { r - (r * r - x[0] * x[0]).sqrt() } else { 0.0 };
             [x[0], x[1], x[2] - 1e-6 - drop]
         });
         let mut model = Model::new(mesh);
         model.add_section(Section::solid("block", le(e, 0.3, 1000.0)));
-        model.pressure(
-            "zmax",
-            normal / (s * s),
-            Amplitude::Ramp { t0: 0.0, t1: 0.1 },
-        )?;
+        model.pressure("zmax", normal / (s * s), Amplitude::Ramp { t0: 0.0, t1: 0.1 })?;
         let bottom = model.mesh.node_set("zmin")?.to_vec();
         let kn = k / bottom.len() as f64;
         for &n in &bottom {
@@ -2126,11 +2045,7 @@ pub fn drum_friction() -> Result<Vec<Row>> {
         )?;
         let spring: f64 = bottom.iter().map(|&n| kn * sim.displacement(n)[0]).sum();
         let sliding = sim.contact_sliding(0).iter().filter(|&&b| b).count();
-        let n_contact = sim
-            .contact_pressures(0)
-            .iter()
-            .filter(|&&p| p > 0.0)
-            .count();
+        let n_contact = sim.contact_pressures(0).iter().filter(|&&p| p > 0.0).count();
         // second-order curvature terms (x/R)² ≈ 2e-4 across the block on the drum
         rows.push(Row::rel(
             "10c moving surface",

@@ -53,9 +53,7 @@ fn conflicting_constraints_are_rejected() {
     let mut model = Model::new(cube(1));
     model.add_section(Section::solid("b", le(2e9, 0.3)));
     model.fix("xmin", &[0]).unwrap();
-    model
-        .rigid_body("r", "xmin", [0.0; 3], [false; 3], None)
-        .unwrap();
+    model.rigid_body("r", "xmin", [0.0; 3], [false; 3], None).unwrap();
     let e = Simulation::new(model, SolverOptions::default())
         .err()
         .unwrap()
@@ -116,14 +114,17 @@ fn sliding_block_in_statics_reports_non_convergence_with_increment_and_residual(
         other => panic!("unexpected error {other}"),
     }
     let msg = err.to_string();
-    assert!(
-        msg.contains("increment") && msg.contains("residual"),
-        "{msg}"
-    );
+    assert!(msg.contains("increment") && msg.contains("residual"), "{msg}");
     // every cut-back increment's iterations are counted as such (15 each, or fewer when an
     // increment fails otherwise)
     let st = &sim.stats;
-    assert!(st.cutbacks > 0 && st.failed_iterations > 0 && st.failed_iterations <= 15 * st.cutbacks && st.failed_iterations < st.newton_iterations, "{st:?}");
+    assert!(
+        st.cutbacks > 0
+            && st.failed_iterations > 0
+            && st.failed_iterations <= 15 * st.cutbacks
+            && st.failed_iterations < st.newton_iterations,
+        "{st:?}"
+    );
     // the converged part of the path is kept: the block sticks until F reaches μN
     assert!(
         sim.state.time >= 0.5 && sim.state.time < 2.0 / 3.0 + 1e-9,
@@ -208,8 +209,7 @@ fn cantilever_tip(tied: bool) -> f64 {
         .nodal_force_total(tip_set, [0.0, 0.0, -10.0], Amplitude::ramp())
         .unwrap();
     let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
-    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(()))
-        .unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(())).unwrap();
     let tip = sim.model.mesh.node_set(tip_set).unwrap().to_vec();
     tip.iter().map(|&n| sim.displacement(n)[2]).sum::<f64>() / tip.len() as f64
 }
@@ -246,8 +246,7 @@ fn prescribed_rigid_rotation_is_stress_free() {
         angle_amplitude: Amplitude::ramp(),
     });
     let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
-    sim.solve_static(&StaticStep::increments(1.0, 6), |_| Ok(()))
-        .unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 6), |_| Ok(())).unwrap();
     let rot = nalgebra::Rotation3::from_axis_angle(
         &nalgebra::Unit::new_normalize(nalgebra::Vector3::new(1.0, 1.0, 0.0)),
         angle,
@@ -293,8 +292,7 @@ fn rigid_body_translation_on_springs_and_its_eigenfrequency() {
     });
     let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
     assert_eq!(sim.n_equations(), 1);
-    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(()))
-        .unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(())).unwrap();
     assert!((sim.state.q[body][2] + 100.0 / 1e5).abs() < 1e-12);
     assert!((sim.displacement(7)[2] + 1e-3).abs() < 1e-12);
     let modes = sim
@@ -305,11 +303,7 @@ fn rigid_body_translation_on_springs_and_its_eigenfrequency() {
         .unwrap();
     let w2 = 1e5 / (9.0 + 1000.0);
     // the (rigid) block stiffness, 2e11 × round-off, enters Tᵀ K T: 1e-8
-    assert!(
-        (modes.omega2[0] - w2).abs() / w2 < 1e-8,
-        "{} vs {w2}",
-        modes.omega2[0]
-    );
+    assert!((modes.omega2[0] - w2).abs() / w2 < 1e-8, "{} vs {w2}", modes.omega2[0]);
 }
 
 #[test]
@@ -355,8 +349,7 @@ fn vtu_output_of_a_solved_model() {
     model.fix("xmin", &[0, 1, 2]).unwrap();
     model.pressure("xmax", 1e6, Amplitude::ramp()).unwrap();
     let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
-    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(()))
-        .unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 1), |_| Ok(())).unwrap();
     let dir = std::env::temp_dir().join(format!("fea_engine_vtu_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     fe_engine::output::write_vtu(&dir.join("a.vtu"), &sim, &[]).unwrap();
@@ -389,8 +382,7 @@ fn axisymmetric_inflation_revolved_to_3d_stays_in_equilibrium() {
     m.fix("zmin", &[1]).unwrap();
     m.pressure("rmin", p, Amplitude::ramp()).unwrap();
     let mut sim = Simulation::new(m, SolverOptions::default()).unwrap();
-    sim.solve_static(&StaticStep::increments(1.0, 4), |_| Ok(()))
-        .unwrap();
+    sim.solve_static(&StaticStep::increments(1.0, 4), |_| Ok(())).unwrap();
     let ur_axi = sim.displacement(0)[0];
     assert!(ur_axi > 1e-3, "inflation should expand the ring: {ur_axi}");
     let n = 48;
@@ -449,15 +441,34 @@ fn checkpoint_restores_state_and_plastic_history() {
     let mut model = Model::new(mesh);
     model.add_section(Section::solid(
         "b",
-        SolidMaterial::J2Plastic(J2Plastic { young: 1e7, poisson: 0.3, yield_stress: 1e4, hardening: 0.0, density: 1000.0, strain: StrainMeasure::GreenLagrange }),
+        SolidMaterial::J2Plastic(J2Plastic {
+            young: 1e7,
+            poisson: 0.3,
+            yield_stress: 1e4,
+            hardening: 0.0,
+            density: 1000.0,
+            strain: StrainMeasure::GreenLagrange,
+        }),
     ));
     model.fix("bottom", &[0, 1, 2]).unwrap();
-    model.dirichlet.push(Dirichlet { nodes: top.clone(), component: 2, value: 1.0, amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, -0.01), (2.0, 0.0)]) });
+    model.dirichlet.push(Dirichlet {
+        nodes: top.clone(),
+        component: 2,
+        value: 1.0,
+        amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, -0.01), (2.0, 0.0)]),
+    });
     let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
     sim.solve_static(&StaticStep::increments(1.0, 4), |_| Ok(())).unwrap();
     let cp = sim.checkpoint();
     let u1 = sim.state.u.clone();
-    sim.solve_static(&StaticStep { t_end: 2.0, ..StaticStep::increments(1.0, 4) }, |_| Ok(())).unwrap();
+    sim.solve_static(
+        &StaticStep {
+            t_end: 2.0,
+            ..StaticStep::increments(1.0, 4)
+        },
+        |_| Ok(()),
+    )
+    .unwrap();
     let u2 = sim.state.u.clone();
     // unloaded after yielding: a residual (plastic) deformation remains
     let residual = u2.iter().map(|v| v.abs()).fold(0.0, f64::max);
@@ -465,7 +476,14 @@ fn checkpoint_restores_state_and_plastic_history() {
     sim.restore(&cp).unwrap();
     assert_eq!(sim.state.time, 1.0);
     assert_eq!(sim.state.u, u1);
-    sim.solve_static(&StaticStep { t_end: 2.0, ..StaticStep::increments(1.0, 4) }, |_| Ok(())).unwrap();
+    sim.solve_static(
+        &StaticStep {
+            t_end: 2.0,
+            ..StaticStep::increments(1.0, 4)
+        },
+        |_| Ok(()),
+    )
+    .unwrap();
     for (a, b) in sim.state.u.iter().zip(&u2) {
         assert!((a - b).abs() < 1e-12, "{a} vs {b} after the restore");
     }
@@ -498,7 +516,14 @@ fn increments_report_the_next_step() {
     model.fix("zmin", &[0, 1, 2]).unwrap();
     model.prescribe("zmax", 2, -0.01, Amplitude::ramp()).unwrap();
     let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
-    let step = StaticStep { t_end: 1.0, dt: 0.3, dt_min: 1e-3, dt_max: 0.3, tolerance: 1e-9, ..Default::default() };
+    let step = StaticStep {
+        t_end: 1.0,
+        dt: 0.3,
+        dt_min: 1e-3,
+        dt_max: 0.3,
+        tolerance: 1e-9,
+        ..Default::default()
+    };
     let reports = sim.solve_static(&step, |_| Ok(())).unwrap();
     let dts: Vec<f64> = reports.iter().map(|r| r.dt).collect();
     assert_eq!(dts.len(), 4, "{dts:?}");
@@ -529,25 +554,66 @@ fn non_associative_drucker_prager_converges_quadratically() {
 /// no cutbacks; the same solution.
 fn assert_quadratic_nonsymmetric(model: &Model) {
     let mut u = Vec::new();
-    for solver in [fe_engine::NonsymmetricSolve::LuEverySolve, fe_engine::NonsymmetricSolve::Lu, fe_engine::NonsymmetricSolve::Gmres] {
-        let mut sim = Simulation::new(model.clone(), SolverOptions { nonsymmetric: solver, ..Default::default() }).unwrap();
-        let reports = sim.solve_static(&StaticStep { tolerance: 1e-10, max_iterations: 12, ..StaticStep::increments(1.0, 8) }, |_| Ok(())).unwrap();
+    for solver in [
+        fe_engine::NonsymmetricSolve::LuEverySolve,
+        fe_engine::NonsymmetricSolve::Lu,
+        fe_engine::NonsymmetricSolve::Gmres,
+    ] {
+        let mut sim = Simulation::new(
+            model.clone(),
+            SolverOptions {
+                nonsymmetric: solver,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let reports = sim
+            .solve_static(
+                &StaticStep {
+                    tolerance: 1e-10,
+                    max_iterations: 12,
+                    ..StaticStep::increments(1.0, 8)
+                },
+                |_| Ok(()),
+            )
+            .unwrap();
         let its: Vec<usize> = reports.iter().map(|r| r.iterations).collect();
         assert_eq!(its.len(), 8, "{solver:?}: no cutbacks: {its:?}");
         match solver {
-            fe_engine::NonsymmetricSolve::LuEverySolve => assert!(sim.stats.lu_factorizations > 0 && sim.stats.krylov_iterations == 0 && sim.stats.lu_reuses == 0 && sim.stats.lu_reuse_failures == 0, "{solver:?}: the LU solve was used"),
+            fe_engine::NonsymmetricSolve::LuEverySolve => assert!(
+                sim.stats.lu_factorizations > 0
+                    && sim.stats.krylov_iterations == 0
+                    && sim.stats.lu_reuses == 0
+                    && sim.stats.lu_reuse_failures == 0,
+                "{solver:?}: the LU solve was used"
+            ),
             // fewer factorizations than solves: the LU was reused
             // (a failed reuse factorizes: failures are among the factorizations)
-            fe_engine::NonsymmetricSolve::Lu => assert!(sim.stats.lu_factorizations > 0 && sim.stats.lu_reuses > 0 && sim.stats.lu_reuse_failures <= sim.stats.lu_factorizations, "{solver:?}: the LU was reused ({:?})", sim.stats),
-            fe_engine::NonsymmetricSolve::Gmres => assert!(sim.stats.krylov_iterations > 0 && sim.stats.lu_factorizations == 0, "{solver:?}: GMRES was used"),
+            fe_engine::NonsymmetricSolve::Lu => assert!(
+                sim.stats.lu_factorizations > 0
+                    && sim.stats.lu_reuses > 0
+                    && sim.stats.lu_reuse_failures <= sim.stats.lu_factorizations,
+                "{solver:?}: the LU was reused ({:?})",
+                sim.stats
+            ),
+            fe_engine::NonsymmetricSolve::Gmres => assert!(
+                sim.stats.krylov_iterations > 0 && sim.stats.lu_factorizations == 0,
+                "{solver:?}: GMRES was used"
+            ),
         }
-        assert!(its.iter().all(|&n| n <= 8), "{solver:?}: Newton iterations per increment {its:?}");
+        assert!(
+            its.iter().all(|&n| n <= 8),
+            "{solver:?}: Newton iterations per increment {its:?}"
+        );
         u.push(sim.state.u.clone());
     }
     let scale = u[0].iter().fold(0f64, |a, x| a.max(x.abs()));
     for (name, v) in ["reused LU", "GMRES"].iter().zip(&u[1..]) {
         let diff = u[0].iter().zip(v).fold(0f64, |a, (x, y)| a.max((x - y).abs()));
-        assert!(diff <= 1e-6 * scale, "LU and {name} solutions differ by {diff:e} (scale {scale:e})");
+        assert!(
+            diff <= 1e-6 * scale,
+            "LU and {name} solutions differ by {diff:e} (scale {scale:e})"
+        );
     }
 }
 
@@ -574,7 +640,13 @@ fn inverting_a_non_associative_block_is_an_error() {
     model.fix("zmin", &[0, 1, 2]).unwrap();
     model.prescribe("zmax", 2, -1.5, Amplitude::ramp()).unwrap();
     let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
-    let r = sim.solve_static(&StaticStep { dt_min: 0.2, ..StaticStep::increments(1.0, 1) }, |_| Ok(()));
+    let r = sim.solve_static(
+        &StaticStep {
+            dt_min: 0.2,
+            ..StaticStep::increments(1.0, 1)
+        },
+        |_| Ok(()),
+    );
     assert!(r.is_err(), "a block pressed through its own height cannot converge");
 }
 
@@ -610,14 +682,25 @@ fn cam_clay_compression_follows_the_normal_compression_line_and_converges_quadra
         model.prescribe(face, c, -d, Amplitude::ramp()).unwrap();
     }
     let mut sim = Simulation::new(model.clone(), SolverOptions::default()).unwrap();
-    sim.solve_static(&StaticStep { tolerance: 1e-10, ..StaticStep::increments(1.0, 6) }, |_| Ok(())).unwrap();
+    sim.solve_static(
+        &StaticStep {
+            tolerance: 1e-10,
+            ..StaticStep::increments(1.0, 6)
+        },
+        |_| Ok(()),
+    )
+    .unwrap();
     let top = model.mesh.node_set("zmax").unwrap().to_vec();
     // Cauchy σ_zz over the current area (1 − d)², Kirchhoff = J σ
     let fz = sim.reaction(&top, 2).abs();
     let p = fz / (1.0 - d).powi(2) * (1.0 - d).powi(3);
     let ln_j = -0.06;
     let line = p / k + lp * (p / pc0).ln();
-    assert!((line + ln_j).abs() < 1e-7, "P {p:.1} Pa: NCL gives ln J {:.6e}, applied {ln_j}", -line);
+    assert!(
+        (line + ln_j).abs() < 1e-7,
+        "P {p:.1} Pa: NCL gives ln J {:.6e}, applied {ln_j}",
+        -line
+    );
     assert!(p > 3.0 * pc0, "compacted well past P_c0: {p:.0} Pa");
 
     let mut model = Model::new(cube(2));
@@ -643,27 +726,53 @@ fn a_transient_ended_early_continues_as_an_uninterrupted_one() {
         let mut mesh = Mesh::new(fe_engine::mesh::Dim::ThreeD);
         mesh.nodes.push([0.0; 3]);
         let mut model = Model::new(mesh);
-        model.springs.push(Spring { a: 0, b: None, stiffness: [4.0e4; 3], damping: [0.0; 3] });
+        model.springs.push(Spring {
+            a: 0,
+            b: None,
+            stiffness: [4.0e4; 3],
+            damping: [0.0; 3],
+        });
         model.point_masses.push(PointMass { node: 0, mass: 1.0 });
         let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
         sim.state.u[0] = 0.01;
         sim
     };
     let period = 2.0 * std::f64::consts::PI / 200.0;
-    let step = |t_end: f64, initial_acceleration: bool| DynamicStep { t_end, dt: period / 100.0, dt_min: 1e-9, alpha: 0.0, max_iterations: 10, tolerance: 1e-12, initial_acceleration };
+    let step = |t_end: f64, initial_acceleration: bool| DynamicStep {
+        t_end,
+        dt: period / 100.0,
+        dt_min: 1e-9,
+        alpha: 0.0,
+        max_iterations: 10,
+        tolerance: 1e-12,
+        initial_acceleration,
+    };
     let mut whole = sim_at_rest();
     whole.solve_dynamic(&step(period, true), |_| Ok(())).unwrap();
     let mut early = sim_at_rest();
     let reports = early
-        .solve_dynamic_until(&step(period, true), |s| Ok(if s.state.time >= 0.5 * period - 1e-12 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }))
+        .solve_dynamic_until(&step(period, true), |s| {
+            Ok(if s.state.time >= 0.5 * period - 1e-12 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            })
+        })
         .unwrap();
     assert_eq!(reports.len(), 50);
     assert!((early.state.time - 0.5 * period).abs() < 1e-12);
     // the trapezoidal rule's period error at ωΔt = 2π/100 is (ωΔt)²/12 ≈ 3e-4
-    assert!((early.state.u[0] + 0.01).abs() < 1e-6, "u at T/2 = {}", early.state.u[0]);
+    assert!(
+        (early.state.u[0] + 0.01).abs() < 1e-6,
+        "u at T/2 = {}",
+        early.state.u[0]
+    );
     early.solve_dynamic(&step(period, false), |_| Ok(())).unwrap();
     assert!((early.state.time - whole.state.time).abs() < 1e-12);
-    for (a, b) in [(early.state.u[0], whole.state.u[0]), (early.state.v[0], whole.state.v[0])] {
+    for (a, b) in [
+        (early.state.u[0], whole.state.u[0]),
+        (early.state.v[0], whole.state.v[0]),
+    ] {
         assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
     }
 }
@@ -701,10 +810,23 @@ fn geostatic_soil_carries_its_weight_without_moving() {
         for (set, c) in [("xmin", 0), ("xmax", 0), ("ymin", 1), ("ymax", 1)] {
             model.fix(set, &[c]).unwrap();
         }
-        let amplitude = if geostatic { Amplitude::Constant } else { Amplitude::ramp() };
-        model.loads.push(Load::Gravity { acceleration: [0.0, 0.0, -g], amplitude });
+        let amplitude = if geostatic {
+            Amplitude::Constant
+        } else {
+            Amplitude::ramp()
+        };
+        model.loads.push(Load::Gravity {
+            acceleration: [0.0, 0.0, -g],
+            amplitude,
+        });
         if geostatic {
-            model.initial_stress.push(InitialStress { block: "soil".into(), vertical: 2, surface: 0.0, unit_weight: rho * g, k0 });
+            model.initial_stress.push(InitialStress {
+                block: "soil".into(),
+                vertical: 2,
+                surface: 0.0,
+                unit_weight: rho * g,
+                k0,
+            });
         }
         let mut sim = Simulation::new(model, SolverOptions::default()).unwrap();
         sim.solve_static(&StaticStep::increments(1.0, 2), |_| Ok(())).unwrap();
@@ -714,7 +836,11 @@ fn geostatic_soil_carries_its_weight_without_moving() {
     let settlement = rho * g * depth * depth / (2.0 * m_oed);
     let top = |s: &Simulation| s.state.u.chunks(3).map(|u| u[2]).fold(0.0, f64::min);
     let free = column(false);
-    assert!((-top(&free) / settlement - 1.0).abs() < 0.01, "stress-free column settles {:.4e} m, 1-D {settlement:.4e} m", -top(&free));
+    assert!(
+        (-top(&free) / settlement - 1.0).abs() < 0.01,
+        "stress-free column settles {:.4e} m, 1-D {settlement:.4e} m",
+        -top(&free)
+    );
     let sim = column(true);
     let umax = sim.state.u.iter().map(|v| v.abs()).fold(0.0, f64::max);
     assert!(umax < 1e-6 * settlement, "the geostatic column moved {umax:.3e} m");
@@ -723,8 +849,18 @@ fn geostatic_soil_carries_its_weight_without_moving() {
     for (el, (s, _)) in sim.element_stress(0).iter().enumerate() {
         let zc = b.element(el).iter().map(|&n| mesh.nodes[n][2]).sum::<f64>() / 8.0;
         let sv = -rho * g * -zc;
-        assert!((s[2] - sv).abs() < 1e-9 * rho * g * depth, "element {el}: σ_v {} vs {sv}", s[2]);
-        assert!((s[0] - k0 * sv).abs() < 1e-9 * rho * g * depth && (s[1] - k0 * sv).abs() < 1e-9 * rho * g * depth, "element {el}: σ_h {} {} vs {}", s[0], s[1], k0 * sv);
+        assert!(
+            (s[2] - sv).abs() < 1e-9 * rho * g * depth,
+            "element {el}: σ_v {} vs {sv}",
+            s[2]
+        );
+        assert!(
+            (s[0] - k0 * sv).abs() < 1e-9 * rho * g * depth && (s[1] - k0 * sv).abs() < 1e-9 * rho * g * depth,
+            "element {el}: σ_h {} {} vs {}",
+            s[0],
+            s[1],
+            k0 * sv
+        );
     }
 }
 
@@ -736,13 +872,37 @@ fn dragged_block(mat: SolidMaterial, n: usize) -> Model {
     mesh.map_nodes(|x| [x[0], x[1], x[2] - 1e-7]);
     let mut model = Model::new(mesh);
     model.add_section(Section::solid("b", mat));
-    model.prescribe("zmax", 2, 1.0, Amplitude::Table(vec![(0.0, 0.0)])).unwrap();
-    model.prescribe("zmax", 0, 1.0, Amplitude::Table(vec![(0.0, 0.0)])).unwrap();
+    model
+        .prescribe("zmax", 2, 1.0, Amplitude::Table(vec![(0.0, 0.0)]))
+        .unwrap();
+    model
+        .prescribe("zmax", 0, 1.0, Amplitude::Table(vec![(0.0, 0.0)]))
+        .unwrap();
     model.fix("zmax", &[1]).unwrap();
-    let law = ContactLaw { penalty_normal: 1e10, penalty_tangent: 1e8, friction: 0.3 };
-    model.contact_rigid("floor", "zmin", RigidSurface::Plane { point: [0.0; 3], normal: [0.0, 0.0, 1.0], velocity: [0.0; 3] }, law).unwrap();
+    let law = ContactLaw {
+        penalty_normal: 1e10,
+        penalty_tangent: 1e8,
+        friction: 0.3,
+    };
+    model
+        .contact_rigid(
+            "floor",
+            "zmin",
+            RigidSurface::Plane {
+                point: [0.0; 3],
+                normal: [0.0, 0.0, 1.0],
+                velocity: [0.0; 3],
+            },
+            law,
+        )
+        .unwrap();
     // a bottom corner held along x by a spring that `drag` removes after step 3
-    model.springs.push(Spring { a: 0, b: None, stiffness: [1e6, 0.0, 0.0], damping: [0.0; 3] });
+    model.springs.push(Spring {
+        a: 0,
+        b: None,
+        stiffness: [1e6, 0.0, 0.0],
+        damping: [0.0; 3],
+    });
     model
 }
 
@@ -757,7 +917,14 @@ fn drag(sim: &mut Simulation, from: usize, to: usize) {
                 tab.push((t, v));
             }
         }
-        let step = StaticStep { t_end: t, dt: 1.0, dt_min: 1e-3, dt_max: 1.0, tolerance: 1e-10, ..Default::default() };
+        let step = StaticStep {
+            t_end: t,
+            dt: 1.0,
+            dt_min: 1e-3,
+            dt_max: 1.0,
+            tolerance: 1e-10,
+            ..Default::default()
+        };
         sim.solve_static(&step, |_| Ok(())).unwrap();
         if k == 3 {
             sim.model.springs[0].stiffness = [0.0; 3];
@@ -774,7 +941,10 @@ fn drag(sim: &mut Simulation, from: usize, to: usize) {
 /// is what the continuation depends on. The stored state does not fit another mesh.
 #[test]
 fn a_run_continued_from_a_checkpoint_file_ends_where_the_uninterrupted_run_ends() {
-    let opts = SolverOptions { nonsymmetric: fe_engine::NonsymmetricSolve::LuEverySolve, ..Default::default() };
+    let opts = SolverOptions {
+        nonsymmetric: fe_engine::NonsymmetricSolve::LuEverySolve,
+        ..Default::default()
+    };
     let model = dragged_block(non_associative_sand(), 2);
     let mut whole = Simulation::new(model.clone(), opts.clone()).unwrap();
     drag(&mut whole, 0, 6);
@@ -783,9 +953,14 @@ fn a_run_continued_from_a_checkpoint_file_ends_where_the_uninterrupted_run_ends(
     let dir = std::env::temp_dir().join(format!("fe_engine_ckpt_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("block_run.postcard");
-    std::fs::write(&file, postcard::to_stdvec(&(first.model.loading(), first.checkpoint())).unwrap()).unwrap();
+    std::fs::write(
+        &file,
+        postcard::to_stdvec(&(first.model.loading(), first.checkpoint())).unwrap(),
+    )
+    .unwrap();
     drop(first);
-    let stored: (fe_engine::model::Loading, fe_engine::Checkpoint) = postcard::from_bytes(&std::fs::read(&file).unwrap()).unwrap();
+    let stored: (fe_engine::model::Loading, fe_engine::Checkpoint) =
+        postcard::from_bytes(&std::fs::read(&file).unwrap()).unwrap();
     let mut rest = Simulation::new(model.clone(), opts.clone()).unwrap();
     rest.model.set_loading(&stored.0).unwrap();
     rest.fits(&stored.1).unwrap();

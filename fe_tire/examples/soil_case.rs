@@ -13,14 +13,19 @@
 
 use fe_tire::on_soil as soil;
 use fe_tire::soil::SoilModel;
-use fe_tire::vtest::{RigOptions, checkpoint::Checkpoints};
 use fe_tire::tire::*;
+use fe_tire::vtest::{RigOptions, checkpoint::Checkpoints};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let test = a.get(1).map(String::as_str).unwrap_or("spindle-lateral-soil");
     let load: f64 = a.get(2).map(|s| s.parse().expect("load, N")).unwrap_or(RATED_LOAD);
-    let tire_file = a.get(3).cloned().unwrap_or_else(|| tires_dir().join("rhd_315_80r22_5_calibrated.toml").display().to_string());
+    let tire_file = a.get(3).cloned().unwrap_or_else(|| {
+        tires_dir()
+            .join("rhd_315_80r22_5_calibrated.toml")
+            .display()
+            .to_string()
+    });
     let soil_name = a.get(4).cloned().unwrap_or_else(|| "dense_sand".into());
     let desc = TireDescription::from_file(std::path::Path::new(&tire_file)).expect("tire file");
     let fidelity = match std::env::var("SOIL_FIDELITY").as_deref() {
@@ -33,7 +38,10 @@ fn main() {
     eprintln!("tire built in {:.1} s", t0.elapsed().as_secs_f64());
     let s = soil::load(&soil_name).expect("soil");
     // `SOIL_MODEL=j2|drucker_prager` overrides the soil file's default model
-    let model: SoilModel = std::env::var("SOIL_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("SOIL_MODEL: j2, drucker_prager, mohr_coulomb or cam_clay")).unwrap_or(s.default_model);
+    let model: SoilModel = std::env::var("SOIL_MODEL")
+        .ok()
+        .map(|m| SoilModel::from_name(&m).expect("SOIL_MODEL: j2, drucker_prager, mohr_coulomb or cam_clay"))
+        .unwrap_or(s.default_model);
     let mut o = TestOptions::new(load, fidelity);
     o.verbose = true;
     o.soil_rig = RigOptions::from_env().unwrap_or_else(|e| {
@@ -41,11 +49,18 @@ fn main() {
         std::process::exit(2)
     });
     if let Ok(dir) = std::env::var("SOIL_CHECKPOINTS") {
-        o.checkpoints = Some(Checkpoints { write: dir.into(), read: Vec::new(), tag: "soil_case".into() });
+        o.checkpoints = Some(Checkpoints {
+            write: dir.into(),
+            read: Vec::new(),
+            tag: "soil_case".into(),
+        });
     }
     if let Ok(name) = std::env::var("SOIL_NONSYMMETRIC") {
         o.nonsymmetric = Some(fe_engine::NonsymmetricSolve::from_name(&name).unwrap_or_else(|| {
-            eprintln!("error: SOIL_NONSYMMETRIC={name}: one of {}", fe_engine::NonsymmetricSolve::ALL.map(|s| s.name()).join(", "));
+            eprintln!(
+                "error: SOIL_NONSYMMETRIC={name}: one of {}",
+                fe_engine::NonsymmetricSolve::ALL.map(|s| s.name()).join(", ")
+            );
             std::process::exit(2)
         }));
     }
@@ -54,7 +69,10 @@ fn main() {
     let wall = t1.elapsed().as_secs_f64();
     match r {
         Ok(r) => {
-            eprintln!("{test} at {load:.0} N: converged in {wall:.1} s (the test's wall time, with the parts of earlier runs it continued: {:.1} s)", r.wall_time_s);
+            eprintln!(
+                "{test} at {load:.0} N: converged in {wall:.1} s (the test's wall time, with the parts of earlier runs it continued: {:.1} s)",
+                r.wall_time_s
+            );
             for (k, v) in r.values.iter().chain(r.info.iter()) {
                 eprintln!("  {k} = {v:.6e}");
             }

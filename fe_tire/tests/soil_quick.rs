@@ -21,16 +21,28 @@ const P85: f64 = 586_054.0;
 #[test]
 fn plate_pressure_is_monotonic_in_sinkage() {
     let s = soil::load("dense_sand").unwrap();
-    let o = PlateOptions { radii: vec![0.075], max_sinkage: 0.03, increments: 6, ..PlateOptions::quick() };
+    let o = PlateOptions {
+        radii: vec![0.075],
+        max_sinkage: 0.03,
+        increments: 6,
+        ..PlateOptions::quick()
+    };
     let c = fe_tire::soil::plate::plate_curve(&s, SoilModel::DruckerPrager, 0.075, &o).unwrap();
     assert!(c.points.len() >= 7, "{:?}", c.points);
     for w in c.points.windows(2) {
-        assert!(w[1].0 > w[0].0 && w[1].1 > w[0].1, "pressure not increasing: {:?}", c.points);
+        assert!(
+            w[1].0 > w[0].0 && w[1].1 > w[0].1,
+            "pressure not increasing: {:?}",
+            c.points
+        );
     }
     let (z1, p1) = c.points[1];
     let k_el = fe_tire::soil::plate::boussinesq_slope(s.young(), s.poisson(), 0.075);
     let secant = p1 / z1;
-    assert!(secant < k_el && secant > 0.0, "first secant {secant:.3e} vs Boussinesq {k_el:.3e}");
+    assert!(
+        secant < k_el && secant > 0.0,
+        "first secant {secant:.3e} vs Boussinesq {k_el:.3e}"
+    );
     // plastic: the secant falls with sinkage
     let (zl, pl) = *c.points.last().unwrap();
     assert!(pl / zl < secant);
@@ -40,7 +52,10 @@ fn plate_pressure_is_monotonic_in_sinkage() {
 /// stiffer.
 #[test]
 fn soils_load_and_are_ordered() {
-    let m: Vec<f64> = ["loose_sand", "dense_sand", "silty_sand", "sand_and_gravel"].iter().map(|n| soil::load(n).unwrap().oedometric()).collect();
+    let m: Vec<f64> = ["loose_sand", "dense_sand", "silty_sand", "sand_and_gravel"]
+        .iter()
+        .map(|n| soil::load(n).unwrap().oedometric())
+        .collect();
     for w in m.windows(2) {
         assert!(w[1] > w[0], "{m:?}");
     }
@@ -54,7 +69,14 @@ fn soils_load_and_are_ordered() {
 fn load_sinkage_and_motion_resistance_dense_sand() {
     let t = tire(P85);
     let s = soil::load("dense_sand").unwrap();
-    let r = soil::load_sinkage(&t, &s, SoilModel::DruckerPrager, &TestOptions::new(18_911.0, Fidelity::Quick), TireVertical::corrected_set()).unwrap();
+    let r = soil::load_sinkage(
+        &t,
+        &s,
+        SoilModel::DruckerPrager,
+        &TestOptions::new(18_911.0, Fidelity::Quick),
+        TireVertical::corrected_set(),
+    )
+    .unwrap();
     let k = r.value("ksoil").unwrap();
     let kt = r.value("ktot_soil").unwrap();
     assert!(k > 0.0 && kt > 0.0 && kt < k, "ksoil {k}, ktot_soil {kt}");
@@ -67,7 +89,13 @@ fn load_sinkage_and_motion_resistance_dense_sand() {
     assert!(res.abs() < 0.01 * 18_911.0, "load balance residual {res} N");
     assert_eq!(r.surface, "dense_sand");
     let z_85 = r.info_value("sinkage_at_load_m").unwrap();
-    let m = soil::motion_resistance(&tire(1.5e5), &s, SoilModel::DruckerPrager, &TestOptions::new(6000.0, Fidelity::Quick)).unwrap();
+    let m = soil::motion_resistance(
+        &tire(1.5e5),
+        &s,
+        SoilModel::DruckerPrager,
+        &TestOptions::new(6000.0, Fidelity::Quick),
+    )
+    .unwrap();
     let mr = m.value("motion_resistance").unwrap();
     let cf = m.value("motion_resistance_coefficient").unwrap();
     assert!(mr > 0.0 && cf > 0.0 && cf < 1.0, "{mr} {cf}");
@@ -84,7 +112,13 @@ fn load_sinkage_and_motion_resistance_dense_sand() {
 fn spindle_lateral_on_dense_sand() {
     let t = tire(P85);
     let s = soil::load("dense_sand").unwrap();
-    let r = soil::spindle_lateral_soil(&t, &s, SoilModel::DruckerPrager, &TestOptions::new(18_911.0, Fidelity::Quick)).unwrap();
+    let r = soil::spindle_lateral_soil(
+        &t,
+        &s,
+        SoilModel::DruckerPrager,
+        &TestOptions::new(18_911.0, Fidelity::Quick),
+    )
+    .unwrap();
     let kl = r.value("kl_tot_soil").unwrap();
     let cl = r.value("cl_soil").unwrap();
     assert!(kl > 0.0 && cl > 0.0, "kl {kl}, cl {cl}");
@@ -112,7 +146,11 @@ fn traction_on_dense_sand() {
     let torque = r.info_value("case1_torque_Nm").unwrap();
     let dfx = r.info_value("case1_delta_fx_N").unwrap();
     // a truck tire's loaded radius on soil is above 0.8 R0 (deflection + sinkage < 0.11 m)
-    assert!(dfx > torque / t.r0 && dfx < torque / (0.8 * t.r0), "ΔFx {dfx} N for {torque} N m, R0 {}", t.r0);
+    assert!(
+        dfx > torque / t.r0 && dfx < torque / (0.8 * t.r0),
+        "ΔFx {dfx} N for {torque} N m, R0 {}",
+        t.r0
+    );
     assert!(r.info_value("case1_kappa").unwrap() > 0.0);
     assert!(r.value("kk_soil").unwrap() > 0.0);
     assert!(r.value("fr_soil").unwrap() > 0.0);

@@ -17,7 +17,11 @@ fn tire_file() -> PathBuf {
     let dir = tires_dir();
     // the calibrated tire when it exists (the tests assert facts that hold for both)
     let cal = dir.join("rhd_315_80r22_5_calibrated.toml");
-    if cal.exists() { cal } else { dir.join("rhd_315_80r22_5.toml") }
+    if cal.exists() {
+        cal
+    } else {
+        dir.join("rhd_315_80r22_5.toml")
+    }
 }
 
 fn tire() -> &'static FeTire {
@@ -31,8 +35,6 @@ fn tire() -> &'static FeTire {
 fn opts() -> TestOptions {
     TestOptions::new(18_911.0, Fidelity::Quick)
 }
-
-
 
 #[test]
 #[ignore = "CI runs the same checks on the regeneration's results (tests/regenerate_quick.rs)"]
@@ -66,15 +68,28 @@ fn masses_are_the_sum_of_the_parts() {
     assert!(rel(parts, m.total) < 1e-12);
     // the revolved 3D mesh carries the same mass to the polygon error of its hoop sectors
     // (chords at 20° spacing: 1 − sin(θ/2)/(θ/2) ≈ 0.5 %; 1 % allowed)
-    let t3 = t.model_3d(&Tire3dOptions { equilibrate: false, ..Default::default() }).unwrap();
+    let t3 = t
+        .model_3d(&Tire3dOptions {
+            equilibrate: false,
+            ..Default::default()
+        })
+        .unwrap();
     let mut m3 = 0.0;
     for b in &t3.model.mesh.blocks {
         let sec = t3.model.sections.iter().find(|s| s.block == b.name).unwrap();
         for e in 0..b.len() {
             let x: Vec<[f64; 3]> = b.element(e).iter().map(|&n| t3.model.mesh.nodes[n]).collect();
             m3 += match &sec.kind {
-                fe_engine::model::SectionKind::Solid { material, .. } => material.density() * fe_engine::element::SolidGeom::new(b.kind, &x).unwrap().volume(),
-                fe_engine::model::SectionKind::Membrane { material, .. } => material.density * material.thickness * fe_engine::element::MembraneGeom::new(b.kind, &x, [0.0; 3]).unwrap().area(),
+                fe_engine::model::SectionKind::Solid { material, .. } => {
+                    material.density() * fe_engine::element::SolidGeom::new(b.kind, &x).unwrap().volume()
+                }
+                fe_engine::model::SectionKind::Membrane { material, .. } => {
+                    material.density
+                        * material.thickness
+                        * fe_engine::element::MembraneGeom::new(b.kind, &x, [0.0; 3])
+                            .unwrap()
+                            .area()
+                }
             };
         }
     }
@@ -98,7 +113,8 @@ fn inflated_tire_has_the_table_diameter_and_equilibrated_pressure() {
     t3.fix_rim().unwrap();
     let mut sim = fe_engine::Simulation::new(t3.model.clone(), fe_engine::SolverOptions::default()).unwrap();
     sim.state.u = t3.u0.clone();
-    sim.solve_static(&fe_engine::StaticStep::increments(1.0, 1), |_| Ok(())).unwrap();
+    sim.solve_static(&fe_engine::StaticStep::increments(1.0, 1), |_| Ok(()))
+        .unwrap();
     let rim = t3.rim_nodes();
     let pa = t.pressure * std::f64::consts::PI * 0.5f64.powi(2);
     for c in 0..3 {
@@ -121,7 +137,10 @@ fn tread_band_stiffness_and_damping() {
     assert!(xi > 0.3 * eta / 2.0 && xi < 1.2 * eta / 2.0, "ξ {xi}");
     let t = &r.targets[0];
     assert_eq!(t.test, FitTest::TreadDrop);
-    assert!((t.value[0] - t.value.iter().copied().fold(f64::MIN, f64::max)).abs() < 1e-9, "the tread starts touching, at rest");
+    assert!(
+        (t.value[0] - t.value.iter().copied().fold(f64::MIN, f64::max)).abs() < 1e-9,
+        "the tread starts touching, at rest"
+    );
 }
 
 #[test]
@@ -142,7 +161,10 @@ fn rotation_static_and_dynamic_stiffness_agree() {
 #[ignore = "CI runs the same checks on the regeneration's results (tests/regenerate_quick.rs)"]
 fn lateral_and_tilt_release_tests() {
     let cfg = ScenarioConfig::default().sidewall;
-    for (r, test, k) in [(lateral(tire(), &opts()).unwrap(), FitTest::Lateral, "kby"), (tilt(tire(), &opts()).unwrap(), FitTest::Tilt, "kbgamma")] {
+    for (r, test, k) in [
+        (lateral(tire(), &opts()).unwrap(), FitTest::Lateral, "kby"),
+        (tilt(tire(), &opts()).unwrap(), FitTest::Tilt, "kbgamma"),
+    ] {
         assert!(r.value(k).unwrap() > 0.0);
         check_release(&r.targets[0], test, cfg.ramp + cfg.hold);
     }
@@ -209,10 +231,17 @@ fn description_round_trips_and_bad_values_name_the_key() {
     let back = TireDescription::from_toml_str(&d.to_toml_string(), "back.toml").unwrap();
     assert_eq!(back, d);
     let bad = text.replacen("density_kg_m3 = 693.3", "density_kg_m3 = -693.3", 1);
-    let e = TireDescription::from_toml_str(&bad, "bad.toml").unwrap_err().to_string();
-    assert!(e.contains("bad.toml") && e.contains("density_kg_m3") && e.contains("-693.3"), "{e}");
+    let e = TireDescription::from_toml_str(&bad, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bad.toml") && e.contains("density_kg_m3") && e.contains("-693.3"),
+        "{e}"
+    );
     let bad = text.replacen("tread_depth_m", "tread_deep_m", 1);
-    let e = TireDescription::from_toml_str(&bad, "bad.toml").unwrap_err().to_string();
+    let e = TireDescription::from_toml_str(&bad, "bad.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("bad.toml") && e.contains("tread_deep_m"), "{e}");
 }
 

@@ -8,7 +8,9 @@ fn env(k: &str, d: &str) -> String {
     std::env::var(k).unwrap_or_else(|_| d.into())
 }
 fn main() {
-    let model = std::env::var("PLATE_MODEL").ok().map(|m| SoilModel::from_name(&m).expect("PLATE_MODEL: j2, drucker_prager, mohr_coulomb or cam_clay"));
+    let model = std::env::var("PLATE_MODEL")
+        .ok()
+        .map(|m| SoilModel::from_name(&m).expect("PLATE_MODEL: j2, drucker_prager, mohr_coulomb or cam_clay"));
     if let Ok(list) = std::env::var("PLATE_SURVEY") {
         let mut results = Vec::new();
         for name in list.split(',') {
@@ -29,7 +31,11 @@ fn main() {
     }
     let s = soil::load(&env("PLATE_SOIL", "dense_sand")).unwrap();
     let b: f64 = env("PLATE_B", "0.075").parse().unwrap();
-    let q = if env("PLATE_FULL", "0") == "1" { PlateOptions::full() } else { PlateOptions::quick() };
+    let q = if env("PLATE_FULL", "0") == "1" {
+        PlateOptions::full()
+    } else {
+        PlateOptions::quick()
+    };
     let o = PlateOptions {
         radii: vec![b],
         max_sinkage: env("PLATE_Z", "0.05").parse().unwrap(),
@@ -39,7 +45,11 @@ fn main() {
         ..q
     };
     let c = soil::plate::plate_curve(&s, model.unwrap_or(s.default_model), b, &o).unwrap();
-    println!("{}{}", c.stats.summary(), c.stopped.map(|s| format!("; {s}")).unwrap_or_default());
+    println!(
+        "{}{}",
+        c.stats.summary(),
+        c.stopped.map(|s| format!("; {s}")).unwrap_or_default()
+    );
     for (z, p) in &c.points {
         println!("{:.5} {:.1}", z, p);
     }

@@ -88,10 +88,7 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             );
             let mut failed = 0;
             for r in &rows {
-                let tol = r
-                    .tolerance
-                    .map(|t| format!("{t:.0e}"))
-                    .unwrap_or_else(|| "info".into());
+                let tol = r.tolerance.map(|t| format!("{t:.0e}")).unwrap_or_else(|| "info".into());
                 let ok = r.pass();
                 if !ok {
                     failed += 1;
@@ -115,9 +112,7 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             }
             println!(
                 "{} passed, {} failed ({:.1} s)",
-                rows.iter()
-                    .filter(|r| r.tolerance.is_some() && r.pass())
-                    .count(),
+                rows.iter().filter(|r| r.tolerance.is_some() && r.pass()).count(),
                 failed,
                 t0.elapsed().as_secs_f64()
             );
@@ -131,12 +126,8 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             case: Some(name),
             iterations,
         } => {
-            let (model, factorization) = bench::case_model(&name).ok_or_else(|| {
-                format!(
-                    "unknown bench case `{name}` (known: {})",
-                    bench::CASES.join(", ")
-                )
-            })?;
+            let (model, factorization) = bench::case_model(&name)
+                .ok_or_else(|| format!("unknown bench case `{name}` (known: {})", bench::CASES.join(", ")))?;
             let t = bench::time_newton_iteration_with(model, factorization, iterations)?;
             let mem = bench::peak_memory_mb().unwrap_or(f64::NAN);
             println!(
@@ -154,40 +145,20 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             );
             Ok(ExitCode::SUCCESS)
         }
-        Cmd::Bench {
-            case: None,
-            iterations,
-        } => {
+        Cmd::Bench { case: None, iterations } => {
             println!(
                 "{:<12} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
-                "case",
-                "DOFs",
-                "elems",
-                "assemble",
-                "factor",
-                "solve",
-                "iter [s]",
-                "symb [s]",
-                "L [MB]",
-                "peak MB"
+                "case", "DOFs", "elems", "assemble", "factor", "solve", "iter [s]", "symb [s]", "L [MB]", "peak MB"
             );
             let exe = std::env::current_exe()?;
             for c in bench::CASES {
                 let out = std::process::Command::new(&exe)
-                    .args([
-                        "bench",
-                        "--case",
-                        c,
-                        "--iterations",
-                        &iterations.to_string(),
-                    ])
+                    .args(["bench", "--case", c, "--iterations", &iterations.to_string()])
                     .output()?;
                 if !out.status.success() {
-                    return Err(format!(
-                        "bench case {c} failed: {}",
-                        String::from_utf8_lossy(&out.stderr).trim()
-                    )
-                    .into());
+                    return Err(
+                        format!("bench case {c} failed: {}", String::from_utf8_lossy(&out.stderr).trim()).into(),
+                    );
                 }
                 print!("{}", String::from_utf8_lossy(&out.stdout));
             }

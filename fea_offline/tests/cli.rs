@@ -20,11 +20,7 @@ fn bad_material_file_gives_one_readable_line_and_nonzero_exit() {
         "mat.toml",
         "[materials.soil]\ntype = \"j2\"\nyoung = -22e6\npoisson = 0.25\nyield_stress = 16e3\ndensity = 1600.0\n",
     );
-    let out = bin()
-        .args(["check", "--materials"])
-        .arg(&p)
-        .output()
-        .unwrap();
+    let out = bin().args(["check", "--materials"]).arg(&p).output().unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
@@ -32,10 +28,7 @@ fn bad_material_file_gives_one_readable_line_and_nonzero_exit() {
         err.contains("soil") && err.contains("young") && err.contains("mat.toml"),
         "{err}"
     );
-    assert!(
-        !err.contains("panicked") && !err.contains("backtrace"),
-        "{err}"
-    );
+    assert!(!err.contains("panicked") && !err.contains("backtrace"), "{err}");
 }
 
 #[test]
@@ -61,11 +54,7 @@ fn good_files_pass_check() {
         "dim = \"three_d\"\nnodes = [[0,0,0],[1,0,0],[1,1,0],[0,1,0],[0,0,1],[1,0,1],[1,1,1],[0,1,1]]\n[[blocks]]\nname = \"b\"\nkind = \"hex8\"\nelements = [[0,1,2,3,4,5,6,7]]\n",
     );
     let out = bin().args(["check", "--mesh"]).arg(&p).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stdout).contains("8 nodes, 1 elements"));
 }
 
@@ -87,12 +76,26 @@ fn soil_test_arguments_are_checked_before_any_fe() {
         (vec!["drop", "--surface", "dense_sand"], "runs on --surface rigid_road"),
         (vec!["plate"], "needs a soil --surface"),
         (vec!["plate", "--surface", "mud"], "--surface mud"),
-        (vec!["plate", "--surface", "dense_sand", "--soil-model", "clay"], "--soil-model clay"),
+        (
+            vec!["plate", "--surface", "dense_sand", "--soil-model", "clay"],
+            "--soil-model clay",
+        ),
         (vec!["load-sinkage", "--soil-model", "j2"], "only with a soil --surface"),
-        (vec!["plate", "--surface", "loose_sand", "--soil-model", "cam_clay"], "[cam_clay]"),
-        (vec!["drop", "--checkpoints", "no_checkpoints_dir"], "only the rolling tests on a soil --surface"),
+        (
+            vec!["plate", "--surface", "loose_sand", "--soil-model", "cam_clay"],
+            "[cam_clay]",
+        ),
+        (
+            vec!["drop", "--checkpoints", "no_checkpoints_dir"],
+            "only the rolling tests on a soil --surface",
+        ),
     ] {
-        let out = bin().arg("test").args(&args).args(["--tire", tire, "--quick"]).output().unwrap();
+        let out = bin()
+            .arg("test")
+            .args(&args)
+            .args(["--tire", tire, "--quick"])
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{args:?}");
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
@@ -110,7 +113,18 @@ fn soil_load_sinkage_through_the_cli_writes_its_deformed_state() {
     let dir = std::env::temp_dir().join(format!("fea_cli_soil_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let out = bin()
-        .args(["test", "load-sinkage", "--surface", "dense_sand", "--quick", "--load", "6000", "--tire", tire, "--out"])
+        .args([
+            "test",
+            "load-sinkage",
+            "--surface",
+            "dense_sand",
+            "--quick",
+            "--load",
+            "6000",
+            "--tire",
+            tire,
+            "--out",
+        ])
         .arg(&dir)
         .output()
         .unwrap();
@@ -118,7 +132,10 @@ fn soil_load_sinkage_through_the_cli_writes_its_deformed_state() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(s.contains("== load-sinkage on dense_sand at 6.000 kN"), "{s}");
     // ksoil: FE, the thesis's published and the corrected dense-sand values (321.624 kN/m)
-    let row = s.lines().find(|l| l.trim_start().starts_with("ksoil ")).expect("ksoil row");
+    let row = s
+        .lines()
+        .find(|l| l.trim_start().starts_with("ksoil "))
+        .expect("ksoil row");
     let cols: Vec<&str> = row.split_whitespace().collect();
     assert_eq!((cols[1], cols[3], cols[4]), ("kN/m", "321.62400", "321.62400"), "{row}");
     let nodes: usize = s
@@ -127,11 +144,20 @@ fn soil_load_sinkage_through_the_cli_writes_its_deformed_state() {
         .expect("mesh line");
     let vtu = std::fs::read_to_string(dir.join("load_sinkage_loaded.vtu")).unwrap();
     assert!(vtu.contains(&format!("NumberOfPoints=\"{nodes}\"")), "{nodes} nodes");
-    let ep = vtu.split("Name=\"eq_plastic_strain\"").nth(1).expect("plastic strain field");
+    let ep = vtu
+        .split("Name=\"eq_plastic_strain\"")
+        .nth(1)
+        .expect("plastic strain field");
     let ep = &ep[ep.find('>').unwrap() + 1..ep.find("</DataArray>").unwrap()];
-    let max = ep.split_whitespace().map(|v| v.parse::<f64>().unwrap()).fold(0.0, f64::max);
+    let max = ep
+        .split_whitespace()
+        .map(|v| v.parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
     assert!(max > 1e-4, "largest plastic strain {max}");
-    assert!(s.contains(&format!("vtk: {}", dir.join("load_sinkage_loaded.vtu").display())), "{s}");
+    assert!(
+        s.contains(&format!("vtk: {}", dir.join("load_sinkage_loaded.vtu").display())),
+        "{s}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -147,7 +173,19 @@ fn a_table_that_cannot_be_written_keeps_the_finished_tests() {
     let blocker = tmp("not_a_directory", "");
     let out = bin()
         .current_dir(root)
-        .args(["regenerate", "--quick", "--loads", "18.911", "--surfaces", "rigid_road", "--survey", "none", "--reuse", "param_sets/rhd_315_80r22_5_fe_results", "--results"])
+        .args([
+            "regenerate",
+            "--quick",
+            "--loads",
+            "18.911",
+            "--surfaces",
+            "rigid_road",
+            "--survey",
+            "none",
+            "--reuse",
+            "param_sets/rhd_315_80r22_5_fe_results",
+            "--results",
+        ])
         .arg(&dir)
         .arg("--out")
         .arg(blocker.join("table.toml"))
@@ -156,9 +194,15 @@ fn a_table_that_cannot_be_written_keeps_the_finished_tests() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     let last = err.lines().last().unwrap_or("");
-    assert!(last.starts_with("error: ") && last.contains("finished tests are in") && !err.contains("panicked"), "{err}");
+    assert!(
+        last.starts_with("error: ") && last.contains("finished tests are in") && !err.contains("panicked"),
+        "{err}"
+    );
     let kept = std::fs::read_to_string(dir.join("results.json")).expect("results.json kept");
-    assert!(kept.contains("\"test\": \"drop\""), "the drop test is among the kept results");
+    assert!(
+        kept.contains("\"test\": \"drop\""),
+        "the drop test is among the kept results"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -175,15 +219,30 @@ fn a_killed_regenerate_keeps_each_finished_test() {
     let _ = std::fs::remove_dir_all(&base);
     let (reuse, results) = (base.join("reuse"), base.join("results"));
     std::fs::create_dir_all(&reuse).unwrap();
-    let mut doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(committed.join("results.json")).unwrap()).unwrap();
-    let missing = |r: &serde_json::Value| r["surface"] == "rigid_road" && r["load_N"] == 18911.0 && (r["test"] == "tread-only" || r["test"] == "drop");
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(committed.join("results.json")).unwrap()).unwrap();
+    let missing = |r: &serde_json::Value| {
+        r["surface"] == "rigid_road" && r["load_N"] == 18911.0 && (r["test"] == "tread-only" || r["test"] == "drop")
+    };
     doc["results"].as_array_mut().unwrap().retain(|r| !missing(r));
     std::fs::write(reuse.join("results.json"), serde_json::to_string(&doc).unwrap()).unwrap();
     std::os::unix::fs::symlink(committed.join("targets"), reuse.join("targets")).unwrap();
     let table = base.join("table.toml");
     let mut child = bin()
         .current_dir(root)
-        .args(["regenerate", "--quick", "--loads", "18.911", "--surfaces", "rigid_road", "--survey", "none", "--jobs", "2", "--reuse"])
+        .args([
+            "regenerate",
+            "--quick",
+            "--loads",
+            "18.911",
+            "--surfaces",
+            "rigid_road",
+            "--survey",
+            "none",
+            "--jobs",
+            "2",
+            "--reuse",
+        ])
         .arg(&reuse)
         .arg("--results")
         .arg(&results)
@@ -202,19 +261,30 @@ fn a_killed_regenerate_keeps_each_finished_test() {
         if let Some(status) = child.try_wait().unwrap() {
             panic!("regenerate ended ({status}) before the tread-only test was kept");
         }
-        assert!(start.elapsed().as_secs() < 120, "no tread-only result in results.json after 2 min");
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "no tread-only result in results.json after 2 min"
+        );
         std::thread::sleep(std::time::Duration::from_millis(100));
     };
     let still_running = child.try_wait().unwrap().is_none();
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!(still_running, "the drop test was still running when the tread-only test was kept");
+    assert!(
+        still_running,
+        "the drop test was still running when the tread-only test was kept"
+    );
     let doc: serde_json::Value = serde_json::from_str(&kept).expect("results.json whole");
     let list = doc["results"].as_array().unwrap();
     let at = |test: &str| list.iter().find(|r| r["test"] == test && r["load_N"] == 18911.0);
-    let kvr = at("tread-only").expect("the new tread-only result")["values"]["kvr"].as_f64().expect("kvr");
+    let kvr = at("tread-only").expect("the new tread-only result")["values"]["kvr"]
+        .as_f64()
+        .expect("kvr");
     assert!(kvr > 1e6 && kvr < 1e8, "kvr {kvr} N/m");
-    assert!(at("steering").is_some() && at("drop").is_none(), "the reused tests are kept, the unfinished drop test is not");
+    assert!(
+        at("steering").is_some() && at("drop").is_none(),
+        "the reused tests are kept, the unfinished drop test is not"
+    );
     assert!(!table.exists(), "no table from a killed run");
     let _ = std::fs::remove_dir_all(&base);
 }

@@ -6,10 +6,10 @@
 mod common;
 use common::{check_release, rel};
 
-use fea_offline::pipeline::regenerate::{self, Method, Options, Outcome, Progress};
 use fe_tire::soil::SoilModel;
 use fe_tire::tire::Fidelity;
 use fe_tire::tire::{TireDescription, VirtualTestResult};
+use fea_offline::pipeline::regenerate::{self, Method, Options, Outcome, Progress};
 use ring_model::fit::FitTest;
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
@@ -31,7 +31,11 @@ impl Progress for Quiet {
 fn tire_file() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tires");
     let cal = dir.join("rhd_315_80r22_5_calibrated.toml");
-    if cal.exists() { cal } else { dir.join("rhd_315_80r22_5.toml") }
+    if cal.exists() {
+        cal
+    } else {
+        dir.join("rhd_315_80r22_5.toml")
+    }
 }
 
 fn work_dir() -> PathBuf {
@@ -78,11 +82,18 @@ fn run() -> &'static (Options, Outcome) {
 /// A test's result of the shared regeneration.
 fn result(test: &str, surface: &str) -> &'static VirtualTestResult {
     let (_, out) = run();
-    out.results.iter().find(|r| r.test == test && r.surface == surface && (r.load - LOAD).abs() < 1e-6).unwrap_or_else(|| panic!("no {test} on {surface}"))
+    out.results
+        .iter()
+        .find(|r| r.test == test && r.surface == surface && (r.load - LOAD).abs() < 1e-6)
+        .unwrap_or_else(|| panic!("no {test} on {surface}"))
 }
 
 fn find<'r>(reports: &'r [Report], surface: &str, test: &str, name: &str) -> &'r vt::Quantity {
-    reports.iter().find(|r| r.surface == surface && r.test == test).and_then(|r| r.get(name)).unwrap_or_else(|| panic!("no {name} from {test} on {surface}"))
+    reports
+        .iter()
+        .find(|r| r.surface == surface && r.test == test)
+        .and_then(|r| r.get(name))
+        .unwrap_or_else(|| panic!("no {name} from {test} on {surface}"))
 }
 
 #[test]
@@ -93,15 +104,39 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
     let sibling = o.out.with_file_name("fe_quick_thesis_method.toml");
     let thesis = ParamSet::from_file(&sibling).unwrap();
     assert_eq!(main.surface_names(), vec!["rigid_road", "dense_sand"]);
-    assert!(main.provenance.iter().any(|(k, v)| k == "identification" && v.starts_with("fit")));
-    assert!(thesis.provenance.iter().any(|(k, v)| k == "identification" && v.starts_with("thesis")));
+    assert!(
+        main.provenance
+            .iter()
+            .any(|(k, v)| k == "identification" && v.starts_with("fit"))
+    );
+    assert!(
+        thesis
+            .provenance
+            .iter()
+            .any(|(k, v)| k == "identification" && v.starts_with("thesis"))
+    );
     assert!(main.provenance.iter().any(|(k, _)| k == "commit"));
-    assert!(main.provenance.iter().any(|(k, v)| k.starts_with("test_drop_rigid_road") && v.contains("equations")));
+    assert!(
+        main.provenance
+            .iter()
+            .any(|(k, v)| k.starts_with("test_drop_rigid_road") && v.contains("equations"))
+    );
     // the soil is named by its file, the file's content digest and the material the tests used
     let soil_file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml");
     let digest = fea_offline::pipeline::reuse::digest(&std::fs::read(&soil_file).unwrap());
-    let soil = main.provenance.iter().find(|(k, _)| k == "soil_dense_sand").map(|(_, v)| v.as_str()).unwrap_or("(none)");
-    assert!(soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ") && soil.contains(&digest) && soil.contains("drucker_prager") && soil.contains("friction angle 29.00 deg"), "{soil}");
+    let soil = main
+        .provenance
+        .iter()
+        .find(|(k, _)| k == "soil_dense_sand")
+        .map(|(_, v)| v.as_str())
+        .unwrap_or("(none)");
+    assert!(
+        soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ")
+            && soil.contains(&digest)
+            && soil.contains("drucker_prager")
+            && soil.contains("friction angle 29.00 deg"),
+        "{soil}"
+    );
     // no temporary file is left next to the tables
     for e in std::fs::read_dir(o.out.parent().unwrap()).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().to_string();
@@ -110,7 +145,18 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
     // `ringsim identify` on the regenerated set: the ring model's virtual tests give back the
     // table's stiffnesses as they do on the corrected set (3 %: the acceptance test's bound)
     for set in [&main, &thesis] {
-        let ctx = |s: &str| Context::new(set, s, LOAD, ModelOptions::default(), ScenarioConfig::default(), 1e-3, ring_model::integrate::DEFAULT_INTERNAL_STEP).unwrap();
+        let ctx = |s: &str| {
+            Context::new(
+                set,
+                s,
+                LOAD,
+                ModelOptions::default(),
+                ScenarioConfig::default(),
+                1e-3,
+                ring_model::integrate::DEFAULT_INTERNAL_STEP,
+            )
+            .unwrap()
+        };
         let reports = vt::identify_all(&[ctx("rigid_road"), ctx("dense_sand")]).unwrap();
         for (s, t, n) in [
             ("rigid_road", "drop", "ktot"),
@@ -128,7 +174,13 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
             let q = find(&reports, s, t, n);
             assert_eq!(q.kind, Kind::Stiffness);
             let d = q.rel_diff().unwrap();
-            assert!(d.abs() < 0.03, "{}: {n} on {s} from {t}: {} vs {} ({d:+.4})", set.name, q.value, q.set_value.unwrap());
+            assert!(
+                d.abs() < 0.03,
+                "{}: {n} on {s} from {t}: {} vs {} ({d:+.4})",
+                set.name,
+                q.value,
+                q.set_value.unwrap()
+            );
         }
     }
     let _ = out;
@@ -160,24 +212,48 @@ fn quick_regeneration_identifies_physical_values() {
             assert!(p.fitted > 0.0 && p.fitted.is_finite(), "{} {}", p.key, p.fitted);
         }
         for split in [ring_model::fit::VERTICAL_SPLIT, ring_model::fit::LATERAL_SPLIT] {
-            assert!(f.result.parameters.iter().any(|p| p.key == split), "the split {split} is fitted");
+            assert!(
+                f.result.parameters.iter().any(|p| p.key == split),
+                "the split {split} is fitted"
+            );
         }
         for m in &f.matches {
-            eprintln!("{:?} on {}: FE {:?} thesis {:?} fitted {:?}", m.test, m.surface, m.target, m.thesis_method, m.fitted);
+            eprintln!(
+                "{:?} on {}: FE {:?} thesis {:?} fitted {:?}",
+                m.test, m.surface, m.target, m.thesis_method, m.fitted
+            );
             if matches!(m.test, FitTest::TreadDrop | FitTest::Lateral) {
                 continue;
             }
             let (fe, fit) = (m.target.unwrap(), m.fitted.unwrap());
-            let (df, dd) = (fit.frequency_hz / fe.frequency_hz - 1.0, fit.decay_ratio / fe.decay_ratio - 1.0);
-            assert!(dd.abs() < 0.10, "{:?} on {}: decay {} vs FE {}", m.test, m.surface, fit.decay_ratio, fe.decay_ratio);
+            let (df, dd) = (
+                fit.frequency_hz / fe.frequency_hz - 1.0,
+                fit.decay_ratio / fe.decay_ratio - 1.0,
+            );
+            assert!(
+                dd.abs() < 0.10,
+                "{:?} on {}: decay {} vs FE {}",
+                m.test,
+                m.surface,
+                fit.decay_ratio,
+                fe.decay_ratio
+            );
             if matches!(m.test, FitTest::Drop | FitTest::SpindleLateral) && m.surface == "rigid_road" {
-                assert!(df.abs() < 0.05, "{:?}: {} Hz vs FE {} Hz", m.test, fit.frequency_hz, fe.frequency_hz);
+                assert!(
+                    df.abs() < 0.05,
+                    "{:?}: {} Hz vs FE {} Hz",
+                    m.test,
+                    fit.frequency_hz,
+                    fe.frequency_hz
+                );
             }
         }
     }
     // the split keeps ktot: kbz ⊕ kvr of the fitted table is the thesis-method table's
     let thesis = out.other.resolve("rigid_road", LOAD).unwrap();
-    let kt = |r: &ring_model::paramfile::Resolved| ring_model::identify::series(vt::set_value(r, "kbz").unwrap(), vt::set_value(r, "kvr").unwrap());
+    let kt = |r: &ring_model::paramfile::Resolved| {
+        ring_model::identify::series(vt::set_value(r, "kbz").unwrap(), vt::set_value(r, "kvr").unwrap())
+    };
     assert!((kt(&road) / kt(&thesis) - 1.0).abs() < 1e-9);
     // the lateral split keeps the spindle test's kl
     assert_eq!(get("kl"), vt::set_value(&thesis, "kl").unwrap());
@@ -189,16 +265,31 @@ fn quick_regeneration_report_has_every_figure() {
     let dir = o.results.join("report");
     let files = fea_offline::pipeline::report::write_report(&o.results.join("results.json"), &o.out, &dir).unwrap();
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
-    for needle in
-        ["## Parameters on `rigid_road`", "## Parameters on `dense_sand`", "| `ktot_soil` |", "## Model-based fit", "load-deflection", "Fy(α)", "Mz(α)", "load-sinkage", "## Motion resistance"]
-    {
+    for needle in [
+        "## Parameters on `rigid_road`",
+        "## Parameters on `dense_sand`",
+        "| `ktot_soil` |",
+        "## Model-based fit",
+        "load-deflection",
+        "Fy(α)",
+        "Mz(α)",
+        "load-sinkage",
+        "## Motion resistance",
+    ] {
         assert!(md.contains(needle), "report lacks `{needle}`");
     }
     // every figure the report links exists and is an SVG
-    let svgs: Vec<&PathBuf> = files.iter().filter(|p| p.extension().is_some_and(|e| e == "svg")).collect();
+    let svgs: Vec<&PathBuf> = files
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
     assert!(svgs.len() >= 10, "{} figures", svgs.len());
     for p in svgs {
-        assert!(std::fs::read_to_string(p).unwrap().starts_with("<svg"), "{}", p.display());
+        assert!(
+            std::fs::read_to_string(p).unwrap().starts_with("<svg"),
+            "{}",
+            p.display()
+        );
     }
 }
 
@@ -215,7 +306,10 @@ fn bad_inputs_fail_before_any_fe_and_write_nothing() {
     let mut o = options(&dir);
     o.surfaces = vec!["dense_sand".into()];
     assert!(regenerate::run(&o, &Quiet).unwrap_err().contains("rigid_road"));
-    assert!(!o.out.exists() && !dir.join("results").exists(), "nothing may be written");
+    assert!(
+        !o.out.exists() && !dir.join("results").exists(),
+        "nothing may be written"
+    );
 }
 
 // ---- the road tests' physical facts (on the regeneration's results)
@@ -251,10 +345,16 @@ fn tread_band_drop_is_damped_by_the_rubber_loss_factor() {
     let eta = desc.damping.loss_factor;
     let xi = r.info_value("xi_tread").unwrap();
     assert!(xi > 0.3 * eta / 2.0 && xi < 1.2 * eta / 2.0, "ξ {xi}");
-    let kvr = r.value("kvr").or_else(|| result("tread-only", "rigid_road").value("kvr")).unwrap();
+    let kvr = r
+        .value("kvr")
+        .or_else(|| result("tread-only", "rigid_road").value("kvr"))
+        .unwrap();
     assert!(kvr > 3e6 && kvr < 5e7, "kvr {kvr}");
     let t = r.targets.iter().find(|t| t.test == FitTest::TreadDrop).unwrap();
-    assert!((t.value[0] - t.value.iter().copied().fold(f64::MIN, f64::max)).abs() < 1e-9, "the tread starts touching, at rest");
+    assert!(
+        (t.value[0] - t.value.iter().copied().fold(f64::MIN, f64::max)).abs() < 1e-9,
+        "the tread starts touching, at rest"
+    );
     // the tire drop starts at rest R0 + 20 mm above the road (the ring model's drop)
     let d = r.targets.iter().find(|t| t.test == FitTest::Drop).unwrap();
     assert!((d.value[0] - (0.546 + 0.02)).abs() < 3e-3, "{}", d.value[0]);
@@ -330,7 +430,11 @@ fn a_soil_file_path_regenerates_under_its_name_and_reuses_unchanged_results() {
     let d = work_dir().join("by_path");
     std::fs::create_dir_all(&d).unwrap();
     let soil_copy = d.join("my_dense_sand.toml");
-    std::fs::copy(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml"), &soil_copy).unwrap();
+    std::fs::copy(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml"),
+        &soil_copy,
+    )
+    .unwrap();
     let path = soil_copy.display().to_string();
     let o2 = Options {
         surfaces: vec!["rigid_road".into(), path.clone()],
@@ -343,15 +447,41 @@ fn a_soil_file_path_regenerates_under_its_name_and_reuses_unchanged_results() {
     };
     let t0 = std::time::Instant::now();
     let again = regenerate::run(&o2, &Quiet).unwrap_or_else(|e| panic!("regenerate with a soil path: {e}"));
-    assert!(again.results.iter().all(|r| r.notes.iter().any(|n| n.starts_with("reused from"))), "a test ran again");
+    assert!(
+        again
+            .results
+            .iter()
+            .all(|r| r.notes.iter().any(|n| n.starts_with("reused from"))),
+        "a test ran again"
+    );
     assert_eq!(again.set.surface_names(), vec!["rigid_road", "dense_sand"]);
     // the same results through the same identification; 1e-12: results.json's round trip
     // leaves a last-digit difference in kl_tot_soil
-    let (a, b) = (out.set.resolve("dense_sand", LOAD).unwrap(), again.set.resolve("dense_sand", LOAD).unwrap());
-    let (ring_model::paramfile::SurfaceParams::Soil(sa, ..), ring_model::paramfile::SurfaceParams::Soil(sb, ..)) = (a.surface, b.surface) else { panic!("dense_sand is not a soil surface") };
-    for (key, x, y) in [("ksoil", sa.ksoil, sb.ksoil), ("ktot_soil", sa.ktot_soil, sb.ktot_soil), ("kl_tot_soil", sa.kl_tot_soil, sb.kl_tot_soil), ("cl_soil", sa.cl_soil, sb.cl_soil), ("kbz", a.tire.kbz, b.tire.kbz), ("kvr", a.tire.kvr, b.tire.kvr)] {
+    let (a, b) = (
+        out.set.resolve("dense_sand", LOAD).unwrap(),
+        again.set.resolve("dense_sand", LOAD).unwrap(),
+    );
+    let (ring_model::paramfile::SurfaceParams::Soil(sa, ..), ring_model::paramfile::SurfaceParams::Soil(sb, ..)) =
+        (a.surface, b.surface)
+    else {
+        panic!("dense_sand is not a soil surface")
+    };
+    for (key, x, y) in [
+        ("ksoil", sa.ksoil, sb.ksoil),
+        ("ktot_soil", sa.ktot_soil, sb.ktot_soil),
+        ("kl_tot_soil", sa.kl_tot_soil, sb.kl_tot_soil),
+        ("cl_soil", sa.cl_soil, sb.cl_soil),
+        ("kbz", a.tire.kbz, b.tire.kbz),
+        ("kvr", a.tire.kvr, b.tire.kvr),
+    ] {
         assert!(rel(x, y).abs() < 1e-12, "{key}: {x} against {y}");
     }
-    assert!(again.set.provenance.iter().any(|(k, v)| k == "soil_dense_sand" && v.contains("my_dense_sand.toml")));
+    assert!(
+        again
+            .set
+            .provenance
+            .iter()
+            .any(|(k, v)| k == "soil_dense_sand" && v.contains("my_dense_sand.toml"))
+    );
     eprintln!("rebuilt from reused results in {:.1} s", t0.elapsed().as_secs_f64());
 }

@@ -65,9 +65,18 @@ fn main() {
 
     // ring_model directly
     let set = ring_model::paramfile::ParamSet::builtin(ring_model::paramfile::DEFAULT_SET).unwrap();
-    let model = ring_model::model::TireModel::new(&set.resolve("rigid_road", set.nominal_load()).unwrap(), Default::default()).unwrap();
+    let model = ring_model::model::TireModel::new(
+        &set.resolve("rigid_road", set.nominal_load()).unwrap(),
+        Default::default(),
+    )
+    .unwrap();
     let mut direct = ring_model::host::Tire::new(model, 5e-4);
-    let kin = ring_model::host::WheelKinematics::from_quaternion([0.0, 0.0, inp[2]], [inp[7], inp[8], inp[9]], [inp[3], inp[4], inp[5], inp[6]], [inp[10], inp[11], inp[12]]);
+    let kin = ring_model::host::WheelKinematics::from_quaternion(
+        [0.0, 0.0, inp[2]],
+        [inp[7], inp[8], inp[9]],
+        [inp[3], inp[4], inp[5], inp[6]],
+        [inp[10], inp[11], inp[12]],
+    );
     let ter = ring_model::host::TerrainInput::level(0.0);
     direct.initialize(&kin, &ter).unwrap();
     let direct_step = time_loop(n, |_| {
@@ -77,7 +86,12 @@ fn main() {
     // pass-through
     let pt_path = std::env::var_os("PASSTHROUGH_FMU")
         .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| fmi2_shell::package::target_dir().unwrap().join("fmu").join("PassThrough.fmu"));
+        .unwrap_or_else(|| {
+            fmi2_shell::package::target_dir()
+                .unwrap()
+                .join("fmu")
+                .join("PassThrough.fmu")
+        });
     assert!(
         pt_path.is_file(),
         "{} not found: package it first (cargo build --release -p passthrough_fmu && target/release/package_passthrough) or set PASSTHROUGH_FMU",
@@ -100,8 +114,16 @@ fn main() {
     });
     println!("native (Rust host through the C ABI), doStep(1 ms) with internal_step 0.5 ms:");
     println!("  tire FMU   setReal(18) + doStep + getReal(17): {:8.0} ns", full * 1e9);
-    println!("  tire FMU   doStep only:                         {:8.0} ns", step_only * 1e9);
-    println!("  ring_model Tire::step(1 ms) called directly:    {:8.0} ns", direct_step * 1e9);
-    println!("  pass-through setReal(18) + doStep + getReal(17): {:7.0} ns", pass * 1e9);
+    println!(
+        "  tire FMU   doStep only:                         {:8.0} ns",
+        step_only * 1e9
+    );
+    println!(
+        "  ring_model Tire::step(1 ms) called directly:    {:8.0} ns",
+        direct_step * 1e9
+    );
+    println!(
+        "  pass-through setReal(18) + doStep + getReal(17): {:7.0} ns",
+        pass * 1e9
+    );
 }
-

@@ -34,7 +34,27 @@ pub const INPUT_COLUMNS: [&str; 19] = [
 ];
 
 /// Defaults of the input columns (the FMU's start values).
-pub const INPUT_DEFAULTS: [f64; 19] = [0.0, 0.0, crate::DEFAULT_WHEEL_Z, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, -1.0];
+pub const INPUT_DEFAULTS: [f64; 19] = [
+    0.0,
+    0.0,
+    crate::DEFAULT_WHEEL_Z,
+    1.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    1.0,
+    1.0,
+    -1.0,
+];
 
 /// Output columns, in the order [`outputs`] gives them.
 pub const OUTPUT_COLUMNS: [&str; 17] = [
@@ -116,34 +136,63 @@ pub fn read_inputs(path: &Path) -> Result<Vec<InputRow>, String> {
     let mut rows = Vec::new();
     for rec in rd.records() {
         let rec = rec.map_err(|e| e.to_string())?;
-        let num = |i: usize| rec.get(i).unwrap_or("").trim().parse::<f64>().map_err(|e| format!("{}: {e} in `{}`", path.display(), rec.get(i).unwrap_or("")));
+        let num = |i: usize| {
+            rec.get(i)
+                .unwrap_or("")
+                .trim()
+                .parse::<f64>()
+                .map_err(|e| format!("{}: {e} in `{}`", path.display(), rec.get(i).unwrap_or("")))
+        };
         let mut values = INPUT_DEFAULTS;
         for (k, c) in cols.iter().enumerate() {
             if let Some(c) = c {
                 values[k] = num(*c)?;
             }
         }
-        rows.push(InputRow { time: num(t_col)?, values });
+        rows.push(InputRow {
+            time: num(t_col)?,
+            values,
+        });
     }
     Ok(rows)
 }
 
 fn kinematics(v: &[f64; 19]) -> (WheelKinematics, TerrainInput, i32) {
-    let kin = WheelKinematics::from_quaternion([v[0], v[1], v[2]], [v[7], v[8], v[9]], [v[3], v[4], v[5], v[6]], [v[10], v[11], v[12]]);
-    (kin, TerrainInput { height: v[13], normal: [v[14], v[15], v[16]], mu_scale: v[17] }, v[18] as i32)
+    let kin = WheelKinematics::from_quaternion(
+        [v[0], v[1], v[2]],
+        [v[7], v[8], v[9]],
+        [v[3], v[4], v[5], v[6]],
+        [v[10], v[11], v[12]],
+    );
+    (
+        kin,
+        TerrainInput {
+            height: v[13],
+            normal: [v[14], v[15], v[16]],
+            mu_scale: v[17],
+        },
+        v[18] as i32,
+    )
 }
 
 /// Run the rows: outputs at every row's time.
 pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; 17]>, String> {
     let set = ParamSet::from_file(&s.set_file).map_err(|e| e.to_string())?;
     let names: Vec<String> = set.surface_names().iter().map(|n| n.to_string()).collect();
-    let load = if s.static_load > 0.0 { s.static_load } else { set.nominal_load() };
+    let load = if s.static_load > 0.0 {
+        s.static_load
+    } else {
+        set.nominal_load()
+    };
     let mut models = Vec::new();
     for n in &names {
         let r = set.resolve(n, load).map_err(|e| e.to_string())?;
         models.push(TireModel::new(&r, ModelOptions::default()).map_err(|e| e.to_string())?);
     }
-    let start = names.iter().position(|n| *n == s.surface).ok_or_else(|| format!("no surface {}", s.surface))?;
+    let start = names
+        .iter()
+        .position(|n| *n == s.surface)
+        .ok_or_else(|| format!("no surface {}", s.surface))?;
     let pick = |k: i32| if k < 0 { start } else { k as usize };
     let first = rows.first().ok_or("no input rows")?;
     let (kin, mut terrain, k) = kinematics(&first.values);
@@ -155,7 +204,11 @@ pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; 17]>, String> {
         terrain.mu_scale *= s.mu_scale;
         tire.switch_model(models[pick(k)]);
         let h = w[1].time - w[0].time;
-        out.push(outputs(&tire.step(&kin, &terrain, h).map_err(|e| format!("t = {}: {e}", w[0].time))?));
+        out.push(outputs(
+            &tire
+                .step(&kin, &terrain, h)
+                .map_err(|e| format!("t = {}: {e}", w[0].time))?,
+        ));
     }
     Ok(out)
 }

@@ -37,9 +37,25 @@ pub static VARIABLES: &[Var] = &[
         ring_model::paramfile::DEFAULT_SET,
         "Parameter set by name: resources/param_sets/<name>.toml inside the FMU (ignored when parameter_file is given)",
     ),
-    Var::string_parameter("parameter_file", "", "Parameter set file (TOML, ring_model format): an absolute path, or a path relative to the FMU's resources/ folder; empty: use parameter_set"),
-    Var::string_parameter("surface", "rigid_road", "Surface of the set to start on (rigid_road, dense_sand, ...); see terrain.surface for switching at run time"),
-    Var::real_parameter("static_load", "N", Variability::Fixed, 0.0, Some(0.0), Some(1e6), "Static vertical load the set's tables are interpolated at; 0: the set's nominal load"),
+    Var::string_parameter(
+        "parameter_file",
+        "",
+        "Parameter set file (TOML, ring_model format): an absolute path, or a path relative to the FMU's resources/ folder; empty: use parameter_set",
+    ),
+    Var::string_parameter(
+        "surface",
+        "rigid_road",
+        "Surface of the set to start on (rigid_road, dense_sand, ...); see terrain.surface for switching at run time",
+    ),
+    Var::real_parameter(
+        "static_load",
+        "N",
+        Variability::Fixed,
+        0.0,
+        Some(0.0),
+        Some(1e6),
+        "Static vertical load the set's tables are interpolated at; 0: the set's nominal load",
+    ),
     Var::real_parameter(
         "internal_step",
         "s",
@@ -49,15 +65,32 @@ pub static VARIABLES: &[Var] = &[
         Some(2e-3),
         "Largest internal RK4 step: each communication step is split into the fewest equal sub-steps not longer than this",
     ),
-    Var::real_parameter("mu_scale", "", Variability::Tunable, 1.0, Some(0.0), Some(10.0), "Friction scale of the whole tire (like LMUX/LMUY); multiplies terrain.mu_scale"),
+    Var::real_parameter(
+        "mu_scale",
+        "",
+        Variability::Tunable,
+        1.0,
+        Some(0.0),
+        Some(10.0),
+        "Friction scale of the whole tire (like LMUX/LMUY); multiplies terrain.mu_scale",
+    ),
     // ---- calculated parameters
-    Var::real_calculated("tire.static_load", "N", "Static load the set was resolved at (static_load, or the nominal load, clamped to the set's table)"),
+    Var::real_calculated(
+        "tire.static_load",
+        "N",
+        "Static load the set was resolved at (static_load, or the nominal load, clamped to the set's table)",
+    ),
     Var::real_calculated("tire.unloaded_radius", "m", "Unloaded radius R0 of the tire"),
     // ---- inputs: wheel centre (rim) in the global frame (ISO 8855: x forward, y left, z up)
     Var::real_input("wheel.pos.x", "m", 0.0, "Wheel-centre position x, global"),
     Var::real_input("wheel.pos.y", "m", 0.0, "Wheel-centre position y, global"),
     Var::real_input("wheel.pos.z", "m", DEFAULT_WHEEL_Z, "Wheel-centre height z, global"),
-    Var::real_input("wheel.rot.e0", "", 1.0, "Wheel orientation quaternion, scalar part (body y axis = spin axis; identity: heading +x, upright)"),
+    Var::real_input(
+        "wheel.rot.e0",
+        "",
+        1.0,
+        "Wheel orientation quaternion, scalar part (body y axis = spin axis; identity: heading +x, upright)",
+    ),
     Var::real_input("wheel.rot.e1", "", 0.0, "Wheel orientation quaternion, x part"),
     Var::real_input("wheel.rot.e2", "", 0.0, "Wheel orientation quaternion, y part"),
     Var::real_input("wheel.rot.e3", "", 0.0, "Wheel orientation quaternion, z part"),
@@ -65,14 +98,34 @@ pub static VARIABLES: &[Var] = &[
     Var::real_input("wheel.lin_vel.y", "m/s", 0.0, "Wheel-centre velocity y, global"),
     Var::real_input("wheel.lin_vel.z", "m/s", 0.0, "Wheel-centre velocity z, global"),
     Var::real_input("wheel.ang_vel.x", "rad/s", 0.0, "Wheel angular velocity x, global"),
-    Var::real_input("wheel.ang_vel.y", "rad/s", 0.0, "Wheel angular velocity y, global (spin of a wheel heading +x)"),
+    Var::real_input(
+        "wheel.ang_vel.y",
+        "rad/s",
+        0.0,
+        "Wheel angular velocity y, global (spin of a wheel heading +x)",
+    ),
     Var::real_input("wheel.ang_vel.z", "rad/s", 0.0, "Wheel angular velocity z, global"),
     // ---- inputs: terrain under the wheel
-    Var::real_input("terrain.height", "m", 0.0, "Terrain height under the wheel centre, global z"),
-    Var::real_input("terrain.normal.x", "", 0.0, "Terrain normal x, global (need not be unit length; z must be positive)"),
+    Var::real_input(
+        "terrain.height",
+        "m",
+        0.0,
+        "Terrain height under the wheel centre, global z",
+    ),
+    Var::real_input(
+        "terrain.normal.x",
+        "",
+        0.0,
+        "Terrain normal x, global (need not be unit length; z must be positive)",
+    ),
     Var::real_input("terrain.normal.y", "", 0.0, "Terrain normal y, global"),
     Var::real_input("terrain.normal.z", "", 1.0, "Terrain normal z, global"),
-    Var::real_input("terrain.mu_scale", "", 1.0, "Local friction scale of the terrain (1: the set's friction)"),
+    Var::real_input(
+        "terrain.mu_scale",
+        "",
+        1.0,
+        "Local friction scale of the terrain (1: the set's friction)",
+    ),
     Var::integer_input(
         "terrain.surface",
         -1,
@@ -80,26 +133,57 @@ pub static VARIABLES: &[Var] = &[
         "Surface under the wheel: -1 the surface parameter; k >= 0 the k-th surface of the set in file order (shipped sets: 0 rigid_road, 1 dense_sand)",
     ),
     // ---- outputs: loads of the tire on the wheel at its centre, global frame
-    Var::real_output("force.x", "N", "Force of the tire on the wheel at the wheel centre, global x"),
-    Var::real_output("force.y", "N", "Force of the tire on the wheel at the wheel centre, global y"),
-    Var::real_output("force.z", "N", "Force of the tire on the wheel at the wheel centre, global z"),
+    Var::real_output(
+        "force.x",
+        "N",
+        "Force of the tire on the wheel at the wheel centre, global x",
+    ),
+    Var::real_output(
+        "force.y",
+        "N",
+        "Force of the tire on the wheel at the wheel centre, global y",
+    ),
+    Var::real_output(
+        "force.z",
+        "N",
+        "Force of the tire on the wheel at the wheel centre, global z",
+    ),
     Var::real_output("moment.x", "N.m", "Moment of the tire on the wheel, global x"),
     Var::real_output("moment.y", "N.m", "Moment of the tire on the wheel, global y"),
     Var::real_output("moment.z", "N.m", "Moment of the tire on the wheel, global z"),
     // ---- outputs: diagnostics (wheel C frame: x along the heading, y left, z up)
     Var::real_output("contact.fz", "N", "Normal contact force"),
-    Var::real_output("contact.fx", "N", "Longitudinal contact force (C frame, includes soil motion resistance)"),
+    Var::real_output(
+        "contact.fx",
+        "N",
+        "Longitudinal contact force (C frame, includes soil motion resistance)",
+    ),
     Var::real_output("contact.fy", "N", "Lateral contact force (C frame)"),
     Var::real_output("contact.mz", "N.m", "Aligning moment of the contact"),
-    Var::real_output("slip.kappa", "", "Longitudinal slip ratio -V_sx/|V_x| (|V_x| floored at the model's low speed)"),
+    Var::real_output(
+        "slip.kappa",
+        "",
+        "Longitudinal slip ratio -V_sx/|V_x| (|V_x| floored at the model's low speed)",
+    ),
     Var::real_output("slip.alpha", "rad", "Slip angle atan(-V_sy/|V_x|)"),
     Var::real_output("contact.sinkage", "m", "Soil sinkage (0 on rigid road)"),
-    Var::real_output("radius.loaded", "m", "Loaded radius: wheel-centre height above the (sunk) contact surface along its normal"),
+    Var::real_output(
+        "radius.loaded",
+        "m",
+        "Loaded radius: wheel-centre height above the (sunk) contact surface along its normal",
+    ),
     Var::real_output("radius.rolling", "m", "Effective rolling radius R_e"),
-    Var::real_output("wheel.heading", "rad", "Heading of the wheel's C frame (yaw of its x axis from global x)"),
+    Var::real_output(
+        "wheel.heading",
+        "rad",
+        "Heading of the wheel's C frame (yaw of its x axis from global x)",
+    ),
     Var::real_output("wheel.camber", "rad", "Camber (inclination) angle"),
     Var::boolean_output("contact.in_contact", "The tire touches the terrain"),
-    Var::integer_output("surface.active", "Index of the surface in use (file order of the set's surfaces)"),
+    Var::integer_output(
+        "surface.active",
+        "Index of the surface in use (file order of the set's surfaces)",
+    ),
 ];
 
 macro_rules! vr {
@@ -133,13 +217,55 @@ pub mod vr {
 }
 
 static UNITS: &[Unit] = &[
-    Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
-    Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0 },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
-    Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
-    Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
-    Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
-    Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0 },
+    Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "s",
+        kg: 0,
+        m: 0,
+        s: 1,
+        rad: 0,
+    },
+    Unit {
+        name: "m/s",
+        kg: 0,
+        m: 1,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "rad",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 1,
+    },
+    Unit {
+        name: "rad/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        rad: 1,
+    },
+    Unit {
+        name: "N",
+        kg: 1,
+        m: 1,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "N.m",
+        kg: 1,
+        m: 2,
+        s: -2,
+        rad: 0,
+    },
 ];
 
 static INFO: ModelInfo = ModelInfo {
@@ -198,11 +324,15 @@ pub fn locate_set(set: &str, file: &str, resources: Option<&Path>) -> Result<Sou
         }
         return match resources {
             Some(r) => Ok(Source::File(r.join(p))),
-            None => Err(format!("parameter_file \"{file}\" is relative, but the master gave no usable fmuResourceLocation to resolve it against")),
+            None => Err(format!(
+                "parameter_file \"{file}\" is relative, but the master gave no usable fmuResourceLocation to resolve it against"
+            )),
         };
     }
     if set.is_empty() || set.contains(['/', '\\']) || set.starts_with('.') {
-        return Err(format!("parameter_set \"{set}\" must be the name of a set in resources/param_sets/ (use parameter_file for a path)"));
+        return Err(format!(
+            "parameter_set \"{set}\" must be the name of a set in resources/param_sets/ (use parameter_file for a path)"
+        ));
     }
     match resources {
         Some(r) => {
@@ -210,7 +340,11 @@ pub fn locate_set(set: &str, file: &str, resources: Option<&Path>) -> Result<Sou
             if p.is_file() {
                 Ok(Source::File(p))
             } else {
-                Err(format!("parameter_set \"{set}\": no file {}; available: {}", p.display(), available_sets(r).join(", ")))
+                Err(format!(
+                    "parameter_set \"{set}\": no file {}; available: {}",
+                    p.display(),
+                    available_sets(r).join(", ")
+                ))
             }
         }
         None => Ok(Source::Builtin(set.to_string())),
@@ -231,7 +365,12 @@ pub fn available_sets(resources: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(resources.join("param_sets"))
         .map(|d| {
             d.filter_map(|e| e.ok())
-                .filter_map(|e| e.file_name().to_str().and_then(|n| n.strip_suffix(".toml")).map(String::from))
+                .filter_map(|e| {
+                    e.file_name()
+                        .to_str()
+                        .and_then(|n| n.strip_suffix(".toml"))
+                        .map(String::from)
+                })
                 .collect()
         })
         .unwrap_or_default();
@@ -254,16 +393,22 @@ impl Built {
         let set = match &source {
             Source::File(p) => ParamSet::from_file(p).map_err(|e| e.to_string())?,
             Source::Builtin(name) => {
-                env.warning(&format!("no resource folder: using the copy of parameter set `{name}` built into the binary"));
+                env.warning(&format!(
+                    "no resource folder: using the copy of parameter set `{name}` built into the binary"
+                ));
                 ParamSet::builtin(name).map_err(|e| e.to_string())?
             }
         };
         let surfaces = surface_order(&set);
         let surface = &key.surface;
-        let start_surface = surfaces
-            .iter()
-            .position(|s| s == surface)
-            .ok_or_else(|| format!("surface \"{surface}\" is not in parameter set `{}` ({}); available: {}", set.name, set.origin, surfaces.join(", ")))?;
+        let start_surface = surfaces.iter().position(|s| s == surface).ok_or_else(|| {
+            format!(
+                "surface \"{surface}\" is not in parameter set `{}` ({}); available: {}",
+                set.name,
+                set.origin,
+                surfaces.join(", ")
+            )
+        })?;
         let requested = v.r(vr::STATIC_LOAD);
         let load = if requested > 0.0 { requested } else { set.nominal_load() };
         let mut models = Vec::with_capacity(surfaces.len());
@@ -273,11 +418,14 @@ impl Built {
             let resolved = set.resolve(s, load).map_err(|e| e.to_string())?;
             used_load = resolved.load;
             r0 = resolved.tire.r0;
-            let m = TireModel::new(&resolved, ModelOptions::default()).map_err(|e| format!("{} surface `{s}`: {e}", set.origin))?;
+            let m = TireModel::new(&resolved, ModelOptions::default())
+                .map_err(|e| format!("{} surface `{s}`: {e}", set.origin))?;
             models.push(m);
         }
         if used_load != load {
-            env.warning(&format!("static_load {load} N is outside the set's table; using {used_load} N"));
+            env.warning(&format!(
+                "static_load {load} N is outside the set's table; using {used_load} N"
+            ));
         }
         let internal_step = v.r(vr::INTERNAL_STEP);
         let list: Vec<String> = surfaces.iter().enumerate().map(|(i, s)| format!("{i} {s}")).collect();
@@ -287,7 +435,15 @@ impl Built {
             set.origin,
             list.join(", ")
         ));
-        Ok(Self { key, surfaces, models, start_surface, load: used_load, r0, internal_step })
+        Ok(Self {
+            key,
+            surfaces,
+            models,
+            start_surface,
+            load: used_load,
+            r0,
+            internal_step,
+        })
     }
 
     fn surface_index(&self, input: i32) -> Result<usize, String> {
@@ -297,8 +453,16 @@ impl Built {
         if input >= 0 && (input as usize) < self.models.len() {
             return Ok(input as usize);
         }
-        let list: Vec<String> = self.surfaces.iter().enumerate().map(|(i, s)| format!("{i} {s}")).collect();
-        Err(format!("terrain.surface = {input}: expected -1 (the surface parameter) or one of {}", list.join(", ")))
+        let list: Vec<String> = self
+            .surfaces
+            .iter()
+            .enumerate()
+            .map(|(i, s)| format!("{i} {s}"))
+            .collect();
+        Err(format!(
+            "terrain.surface = {input}: expected -1 (the surface parameter) or one of {}",
+            list.join(", ")
+        ))
     }
 }
 
@@ -324,21 +488,33 @@ fn read_inputs(v: &Values) -> Result<Inputs, String> {
     for r in vr::REAL_INPUTS {
         let x = v.r(r);
         if !x.is_finite() {
-            return Err(format!("input {} = {x} is not a finite number", VARIABLES[r as usize].name));
+            return Err(format!(
+                "input {} = {x} is not a finite number",
+                VARIABLES[r as usize].name
+            ));
         }
     }
     let q = [v.r(vr::ROT_E0), v.r(vr::ROT_E1), v.r(vr::ROT_E2), v.r(vr::ROT_E3)];
     let qn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
     if qn <= 1e-6 {
-        return Err(format!("wheel.rot = [{}, {}, {}, {}] is not a rotation quaternion (norm {qn})", q[0], q[1], q[2], q[3]));
+        return Err(format!(
+            "wheel.rot = [{}, {}, {}, {}] is not a rotation quaternion (norm {qn})",
+            q[0], q[1], q[2], q[3]
+        ));
     }
     let normal = [v.r(vr::NORMAL_X), v.r(vr::NORMAL_Y), v.r(vr::NORMAL_Z)];
     if normal[2] <= 0.0 {
-        return Err(format!("terrain.normal = [{}, {}, {}] must point up (positive z)", normal[0], normal[1], normal[2]));
+        return Err(format!(
+            "terrain.normal = [{}, {}, {}] must point up (positive z)",
+            normal[0], normal[1], normal[2]
+        ));
     }
     let mu = v.r(vr::TERRAIN_MU) * v.r(vr::MU_SCALE);
     if mu < 0.0 {
-        return Err(format!("terrain.mu_scale = {} must not be negative", v.r(vr::TERRAIN_MU)));
+        return Err(format!(
+            "terrain.mu_scale = {} must not be negative",
+            v.r(vr::TERRAIN_MU)
+        ));
     }
     let kin = WheelKinematics::from_quaternion(
         [v.r(vr::POS_X), v.r(vr::POS_Y), v.r(vr::POS_Z)],
@@ -346,8 +522,16 @@ fn read_inputs(v: &Values) -> Result<Inputs, String> {
         q,
         [v.r(vr::OMEGA_X), v.r(vr::OMEGA_Y), v.r(vr::OMEGA_Z)],
     );
-    let terrain = TerrainInput { height: v.r(vr::TERRAIN_HEIGHT), normal, mu_scale: mu };
-    Ok(Inputs { kin, terrain, surface: v.int[vr::TERRAIN_SURFACE as usize] })
+    let terrain = TerrainInput {
+        height: v.r(vr::TERRAIN_HEIGHT),
+        normal,
+        mu_scale: mu,
+    };
+    Ok(Inputs {
+        kin,
+        terrain,
+        surface: v.int[vr::TERRAIN_SURFACE as usize],
+    })
 }
 
 fn write_outputs(v: &mut Values, o: &HostOutput, active: usize) {
@@ -360,7 +544,9 @@ fn write_outputs(v: &mut Values, o: &HostOutput, active: usize) {
 
 fn step_error_text(e: &StepError) -> String {
     match e {
-        StepError::Diverged => format!("{e} (the inputs drove the tire outside the model's range; a smaller internal_step or communication step may help)"),
+        StepError::Diverged => format!(
+            "{e} (the inputs drove the tire outside the model's range; a smaller internal_step or communication step may help)"
+        ),
         e => e.to_string(),
     }
 }
@@ -371,7 +557,9 @@ impl TireFmu {
         if self.built.as_ref().is_none_or(|b| b.key != key) {
             self.built = Some(Built::new(v, env)?);
         }
-        self.built.as_ref().ok_or_else(|| "internal: model not built".to_string())
+        self.built
+            .as_ref()
+            .ok_or_else(|| "internal: model not built".to_string())
     }
 }
 
@@ -393,7 +581,9 @@ impl Model for TireFmu {
         let inp = read_inputs(v)?;
         let k = b.surface_index(inp.surface)?;
         let mut tire = Tire::new(b.models[k], b.internal_step);
-        let out = tire.initialize(&inp.kin, &inp.terrain).map_err(|e| step_error_text(&e))?;
+        let out = tire
+            .initialize(&inp.kin, &inp.terrain)
+            .map_err(|e| step_error_text(&e))?;
         v.set_r(vr::TIRE_STATIC_LOAD, b.load);
         v.set_r(vr::TIRE_R0, b.r0);
         write_outputs(v, &out, k);
@@ -466,10 +656,16 @@ impl Model for TireFmu {
         }
         let b = self.ensure_built(v, env)?;
         if active >= b.models.len() {
-            return Err(format!("serialized surface index {active} but the set has {} surfaces", b.models.len()));
+            return Err(format!(
+                "serialized surface index {active} but the set has {} surfaces",
+                b.models.len()
+            ));
         }
         if from.is_some_and(|f| f >= b.models.len()) {
-            return Err(format!("serialized transition surface {from:?} but the set has {} surfaces", b.models.len()));
+            return Err(format!(
+                "serialized transition surface {from:?} but the set has {} surfaces",
+                b.models.len()
+            ));
         }
         let mut tire = Tire::new(b.models[active], b.internal_step);
         match from {
@@ -497,8 +693,15 @@ pub fn resource_files() -> Result<Vec<(String, Vec<u8>)>, String> {
         entries.sort();
         for p in entries {
             ParamSet::from_file(&p).map_err(|e| format!("refusing to package an invalid set: {e}"))?;
-            let name = p.file_name().and_then(|n| n.to_str()).ok_or("bad file name")?.to_string();
-            files.push((format!("param_sets/{name}"), std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?));
+            let name = p
+                .file_name()
+                .and_then(|n| n.to_str())
+                .ok_or("bad file name")?
+                .to_string();
+            files.push((
+                format!("param_sets/{name}"),
+                std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?,
+            ));
         }
     } else {
         for (_, file, text) in ring_model::paramfile::BUILTIN {

@@ -66,19 +66,33 @@ fn static_load_gives_the_sets_load() {
     let (_, load) = inst.get_real(&[vr::TIRE_STATIC_LOAD]);
     assert_eq!(load[0], 18911.0);
     for x in [fz0, fz] {
-        assert!((x - 18911.0).abs() / 18911.0 < 0.005, "Fz = {x} N, expected 18911 N within 0.5 %");
+        assert!(
+            (x - 18911.0).abs() / 18911.0 < 0.005,
+            "Fz = {x} N, expected 18911 N within 0.5 %"
+        );
     }
     // the contact carries the belt's weight as well
     let cfz = hist.last().unwrap()[6];
-    assert!((cfz - (18911.0 + 72.0 * 9.80665)).abs() < 0.005 * 18911.0, "contact Fz {cfz}");
-    println!("static: wheel-centre Fz = {fz} N (set 18911 N), rel. error {:.2e}", (fz - 18911.0).abs() / 18911.0);
+    assert!(
+        (cfz - (18911.0 + 72.0 * 9.80665)).abs() < 0.005 * 18911.0,
+        "contact Fz {cfz}"
+    );
+    println!(
+        "static: wheel-centre Fz = {fz} N (set 18911 N), rel. error {:.2e}",
+        (fz - 18911.0).abs() / 18911.0
+    );
 }
 
 fn direct_rows(h: f64, n: usize, k: usize) -> Vec<InputRow> {
-    (0..=n).map(|i| {
-        let t = i as f64 * h;
-        InputRow { time: t, values: rolling_inputs(t, k) }
-    }).collect()
+    (0..=n)
+        .map(|i| {
+            let t = i as f64 * h;
+            InputRow {
+                time: t,
+                values: rolling_inputs(t, k),
+            }
+        })
+        .collect()
 }
 
 #[test]
@@ -93,13 +107,24 @@ fn fmu_equals_ring_model_run_directly() {
         mu_scale: 1.0,
     };
     let rows = direct_rows(h, n, 0);
-    let reference: Vec<Vec<f64>> = direct::run(&settings, &rows).unwrap().into_iter().map(|o| o.to_vec()).collect();
+    let reference: Vec<Vec<f64>> = direct::run(&settings, &rows)
+        .unwrap()
+        .into_iter()
+        .map(|o| o.to_vec())
+        .collect();
     let inst = f.instance("direct");
     let mut hist = vec![init(&inst, 0.0, &rows[0].values)];
     hist.extend(run(&inst, 0, h, n, |t| rolling_inputs(t, 0)));
     let (e, ch) = max_rel(&hist, &reference, 1e-9);
-    println!("FMU vs direct ring_model: max relative difference {e:.3e} (channel {})", direct::OUTPUT_COLUMNS[ch]);
-    assert!(e <= 1e-9, "FMU differs from ring_model by {e} in {}", direct::OUTPUT_COLUMNS[ch]);
+    println!(
+        "FMU vs direct ring_model: max relative difference {e:.3e} (channel {})",
+        direct::OUTPUT_COLUMNS[ch]
+    );
+    assert!(
+        e <= 1e-9,
+        "FMU differs from ring_model by {e} in {}",
+        direct::OUTPUT_COLUMNS[ch]
+    );
     // the scenario is not trivial: braking force and a bouncing load
     let fx_min = hist.iter().map(|r| r[0]).fold(f64::INFINITY, f64::min);
     assert!(fx_min < -2000.0, "braking force {fx_min}");
@@ -120,7 +145,11 @@ fn four_instances_match_one_instance_each() {
         .collect();
     // four at once, interleaved step by step in one thread
     let insts: Vec<Inst> = (0..4).map(|k| f.instance(&format!("wheel{k}"))).collect();
-    let mut hist: Vec<Vec<Vec<f64>>> = insts.iter().enumerate().map(|(k, i)| vec![init(i, 0.0, &rolling_inputs(0.0, k))]).collect();
+    let mut hist: Vec<Vec<Vec<f64>>> = insts
+        .iter()
+        .enumerate()
+        .map(|(k, i)| vec![init(i, 0.0, &rolling_inputs(0.0, k))])
+        .collect();
     for s in 0..n {
         for (k, inst) in insts.iter().enumerate() {
             hist[k].extend(run(inst, s, h, 1, |t| rolling_inputs(t, k)));
@@ -169,7 +198,11 @@ fn reset_and_fmu_state_reproduce_bit_for_bit() {
     let (s, state) = inst.get_state();
     assert_eq!(s, OK);
     let tail = run(&inst, 100, h, 100, |t| rolling_inputs(t, 1));
-    assert_same(&[head.clone(), tail.clone()].concat(), &first, "run with a state saved in between");
+    assert_same(
+        &[head.clone(), tail.clone()].concat(),
+        &first,
+        "run with a state saved in between",
+    );
     assert_eq!(inst.set_state(state), OK);
     let tail2 = run(&inst, 100, h, 100, |t| rolling_inputs(t, 1));
     assert_same(&tail2, &tail, "after fmi2SetFMUstate");
@@ -180,12 +213,20 @@ fn reset_and_fmu_state_reproduce_bit_for_bit() {
     let (s, st2) = inst.deserialize(&bytes);
     assert_eq!(s, OK);
     assert_eq!(inst.set_state(st2), OK);
-    assert_same(&run(&inst, 100, h, 100, |t| rolling_inputs(t, 1)), &tail, "after deserialization");
+    assert_same(
+        &run(&inst, 100, h, 100, |t| rolling_inputs(t, 1)),
+        &tail,
+        "after deserialization",
+    );
     let fresh = f.instance("fresh");
     let (s, st3) = fresh.deserialize(&bytes);
     assert_eq!(s, OK, "{:?}", fresh.messages());
     assert_eq!(fresh.set_state(st3), OK);
-    assert_same(&run(&fresh, 100, h, 100, |t| rolling_inputs(t, 1)), &tail, "deserialized into a fresh instance");
+    assert_same(
+        &run(&fresh, 100, h, 100, |t| rolling_inputs(t, 1)),
+        &tail,
+        "deserialized into a fresh instance",
+    );
     // the serialized bytes of the restored state are the same bytes
     let (_, st4) = fresh.get_state();
     let (_, bytes4) = fresh.serialize(st4);
@@ -214,12 +255,20 @@ fn communication_step_1ms_vs_01ms_within_1_percent() {
             init(&inst, 0.0, &rolling_inputs(0.0, 2));
             let n = (t_end / h).round() as usize;
             let every = (1e-3 / h).round() as usize;
-            run(&inst, 0, h, n, |t| rolling_inputs(t, 2)).into_iter().skip(every - 1).step_by(every).collect()
+            run(&inst, 0, h, n, |t| rolling_inputs(t, 2))
+                .into_iter()
+                .skip(every - 1)
+                .step_by(every)
+                .collect()
         })
         .collect();
     let forces = |hist: &[Vec<f64>]| hist.iter().map(|r| r[..3].to_vec()).collect::<Vec<_>>();
     let (e, ch) = max_rel(&forces(&histories[0]), &forces(&histories[1]), 1.0);
-    println!("1 ms vs 0.1 ms communication step: max force difference {:.3} % of the channel's peak (force.{})", 100.0 * e, ["x", "y", "z"][ch]);
+    println!(
+        "1 ms vs 0.1 ms communication step: max force difference {:.3} % of the channel's peak (force.{})",
+        100.0 * e,
+        ["x", "y", "z"][ch]
+    );
     assert!(e < 0.01, "force histories differ by {:.3} %", 100.0 * e);
 }
 
@@ -234,24 +283,58 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     let reference = good();
 
     // wrong GUID, wrong type → NULL with a logged reason
-    let log = f.instance_with("bad", "{00000000-0000-0000-0000-000000000000}", fmi2_shell::ffi::FMI2_CO_SIMULATION, Some(&f.resource_uri())).err().unwrap();
-    assert!(log.iter().any(|m| m.status == ERROR && m.text.contains("wrong GUID")), "{log:?}");
-    let log = f.instance_with("me", &f.guid, fmi2_shell::ffi::FMI2_MODEL_EXCHANGE, Some(&f.resource_uri())).err().unwrap();
+    let log = f
+        .instance_with(
+            "bad",
+            "{00000000-0000-0000-0000-000000000000}",
+            fmi2_shell::ffi::FMI2_CO_SIMULATION,
+            Some(&f.resource_uri()),
+        )
+        .err()
+        .unwrap();
+    assert!(
+        log.iter().any(|m| m.status == ERROR && m.text.contains("wrong GUID")),
+        "{log:?}"
+    );
+    let log = f
+        .instance_with(
+            "me",
+            &f.guid,
+            fmi2_shell::ffi::FMI2_MODEL_EXCHANGE,
+            Some(&f.resource_uri()),
+        )
+        .err()
+        .unwrap();
     assert!(log.iter().any(|m| m.text.contains("co-simulation only")), "{log:?}");
 
     // doStep before initialization
     let inst = f.instance("early");
     assert_eq!(inst.do_step(0.0, 1e-3), ERROR);
     let m = inst.messages();
-    assert!(m.iter().any(|m| m.text.contains("fmi2DoStep") && m.text.contains("illegal call sequence") && m.category == "logStatusError" && m.instance == "early"), "{m:?}");
+    assert!(
+        m.iter().any(|m| m.text.contains("fmi2DoStep")
+            && m.text.contains("illegal call sequence")
+            && m.category == "logStatusError"
+            && m.instance == "early"),
+        "{m:?}"
+    );
     // in the error state only reset helps; after it the instance runs normally
     assert_eq!(inst.enter_init(), ERROR);
     assert_eq!(inst.reset(), OK);
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
-    assert_same(&run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0)), &reference, "after reset");
+    assert_same(
+        &run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0)),
+        &reference,
+        "after reset",
+    );
 
     // zero, negative, NaN step sizes; wrong communication point
-    for (t, h, what) in [(0.05, 0.0, "positive"), (0.05, -1e-3, "positive"), (0.05, f64::NAN, "positive"), (0.07, 1e-3, "currentCommunicationPoint")] {
+    for (t, h, what) in [
+        (0.05, 0.0, "positive"),
+        (0.05, -1e-3, "positive"),
+        (0.05, f64::NAN, "positive"),
+        (0.07, 1e-3, "currentCommunicationPoint"),
+    ] {
         let inst = f.instance("steps");
         init(&inst, 0.0, &rolling_inputs(0.0, 0));
         run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0));
@@ -269,7 +352,11 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     assert_eq!(inst.set_real(&[vr::VEL_X], &[f64::NAN]), OK);
     assert_eq!(inst.do_step(0.025, 1e-3), DISCARD);
     let m = inst.messages();
-    assert!(m.iter().any(|m| m.status == DISCARD && m.text.contains("wheel.lin_vel.x") && m.category == "logStatusDiscard"), "{m:?}");
+    assert!(
+        m.iter()
+            .any(|m| m.status == DISCARD && m.text.contains("wheel.lin_vel.x") && m.category == "logStatusDiscard"),
+        "{m:?}"
+    );
     assert_eq!(inst.last_successful_time(), (OK, 0.025));
     assert_eq!(inst.do_step(0.025, 1e-3), ERROR, "no stepping in the step-failed state");
     assert_eq!(inst.set_state(saved), OK);
@@ -282,16 +369,35 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
     assert_eq!(inst.set_integer(&[vr::TERRAIN_SURFACE], &[7]), OK);
     assert_eq!(inst.do_step(0.0, 1e-3), DISCARD);
-    assert!(inst.messages().iter().any(|m| m.text.contains("dense_sand") && m.text.contains("rigid_road")));
+    assert!(
+        inst.messages()
+            .iter()
+            .any(|m| m.text.contains("dense_sand") && m.text.contains("rigid_road"))
+    );
 
     // missing and malformed parameter files → error at initialization with the file named
     let tmp = std::env::temp_dir().join(format!("ring_fmu_bad_{}.toml", std::process::id()));
     let good_text = std::fs::read_to_string(f.dir.join("resources/param_sets/rhd_315_80r22_5_corrected.toml")).unwrap();
     let cases: Vec<(String, Option<String>, &str)> = vec![
         ("/nonexistent/dir/set.toml".into(), None, "cannot read"),
-        (tmp.display().to_string(), Some("[set\nname = ".into()), "not valid TOML"),
-        (tmp.display().to_string(), Some(good_text.replace("kvr = { value = 16910.0", "kvrr = { value = 16910.0")), "unknown key `kvrr`"),
-        (tmp.display().to_string(), Some(good_text.replace("kvr = { value = 16910.0, unit = \"kN/m\" }", "kvr = { value = -5.0, unit = \"kN/m\" }")), "kvr"),
+        (
+            tmp.display().to_string(),
+            Some("[set\nname = ".into()),
+            "not valid TOML",
+        ),
+        (
+            tmp.display().to_string(),
+            Some(good_text.replace("kvr = { value = 16910.0", "kvrr = { value = 16910.0")),
+            "unknown key `kvrr`",
+        ),
+        (
+            tmp.display().to_string(),
+            Some(good_text.replace(
+                "kvr = { value = 16910.0, unit = \"kN/m\" }",
+                "kvr = { value = -5.0, unit = \"kN/m\" }",
+            )),
+            "kvr",
+        ),
     ];
     for (path, text, expect) in cases {
         if let Some(t) = &text {
@@ -303,16 +409,27 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
         assert_eq!(inst.enter_init(), OK);
         assert_eq!(inst.exit_init(), ERROR, "{path}: {text:?}");
         let m = inst.messages();
-        assert!(m.iter().any(|m| m.status == ERROR && m.text.contains(expect) && m.text.contains(&path)), "expected `{expect}` in {m:?}");
+        assert!(
+            m.iter()
+                .any(|m| m.status == ERROR && m.text.contains(expect) && m.text.contains(&path)),
+            "expected `{expect}` in {m:?}"
+        );
         // still recoverable
         assert_eq!(inst.reset(), OK);
         init(&inst, 0.0, &rolling_inputs(0.0, 0));
-        assert_same(&run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0)), &reference, "after reset");
+        assert_same(
+            &run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0)),
+            &reference,
+            "after reset",
+        );
     }
     let _ = std::fs::remove_file(&tmp);
 
     // unknown surface and unknown set name
-    for (vr_, value, expect) in [(vr::SURFACE, "mud", "available: rigid_road, dense_sand"), (vr::PARAMETER_SET, "no_such_set", "available: rhd_315_80r22_5_corrected")] {
+    for (vr_, value, expect) in [
+        (vr::SURFACE, "mud", "available: rigid_road, dense_sand"),
+        (vr::PARAMETER_SET, "no_such_set", "available: rhd_315_80r22_5_corrected"),
+    ] {
         let inst = f.instance("names");
         assert_eq!(inst.set_string(vr_, value), OK);
         inst.setup(0.0);
@@ -324,29 +441,66 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     // variables that cannot be set, out-of-range parameters, unsupported functions
     let inst = f.instance("vars");
     assert_eq!(inst.set_real(&[vr::FORCE_Z], &[1.0]), ERROR);
-    assert!(inst.messages().iter().any(|m| m.text.contains("force.z has causality output")));
+    assert!(
+        inst.messages()
+            .iter()
+            .any(|m| m.text.contains("force.z has causality output"))
+    );
     assert_eq!(inst.reset(), OK);
     assert_eq!(inst.set_real(&[vr::INTERNAL_STEP], &[-1.0]), ERROR);
     assert!(inst.messages().iter().any(|m| m.text.contains("internal_step")));
     assert_eq!(inst.reset(), OK);
-    assert_eq!(inst.get_real(&[vr::FORCE_Z]).0, ERROR, "no getters before initialization mode");
+    assert_eq!(
+        inst.get_real(&[vr::FORCE_Z]).0,
+        ERROR,
+        "no getters before initialization mode"
+    );
     assert_eq!(inst.reset(), OK);
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
-    assert_eq!(inst.set_real(&[vr::STATIC_LOAD], &[20000.0]), ERROR, "fixed parameter after initialization");
-    assert!(inst.messages().iter().any(|m| m.text.contains("static_load is a fixed parameter")));
+    assert_eq!(
+        inst.set_real(&[vr::STATIC_LOAD], &[20000.0]),
+        ERROR,
+        "fixed parameter after initialization"
+    );
+    assert!(
+        inst.messages()
+            .iter()
+            .any(|m| m.text.contains("static_load is a fixed parameter"))
+    );
     assert_eq!(inst.reset(), OK);
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
     assert_eq!(inst.set_real(&[vr::MU_SCALE], &[0.5]), OK, "mu_scale is tunable");
     assert_eq!(inst.get_real(&[9999]).0, ERROR);
-    assert!(inst.messages().iter().any(|m| m.text.contains("unknown value reference 9999")));
+    assert!(
+        inst.messages()
+            .iter()
+            .any(|m| m.text.contains("unknown value reference 9999"))
+    );
     assert_eq!(inst.reset(), OK);
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
-    let st = unsafe { (f.directional_derivative)(inst.c, std::ptr::null(), 0, std::ptr::null(), 0, std::ptr::null(), std::ptr::null_mut()) };
+    let st = unsafe {
+        (f.directional_derivative)(
+            inst.c,
+            std::ptr::null(),
+            0,
+            std::ptr::null(),
+            0,
+            std::ptr::null(),
+            std::ptr::null_mut(),
+        )
+    };
     assert_eq!(st, ERROR);
-    assert!(inst.messages().iter().any(|m| m.text.contains("providesDirectionalDerivative")));
+    assert!(
+        inst.messages()
+            .iter()
+            .any(|m| m.text.contains("providesDirectionalDerivative"))
+    );
     assert_eq!(unsafe { (f.cancel_step)(inst.c) }, ERROR);
     // NULL pointers
-    assert_eq!(unsafe { (f.get_real)(inst.c, std::ptr::null(), 3, std::ptr::null_mut()) }, ERROR);
+    assert_eq!(
+        unsafe { (f.get_real)(inst.c, std::ptr::null(), 3, std::ptr::null_mut()) },
+        ERROR
+    );
     assert_eq!(unsafe { (f.do_step)(std::ptr::null_mut(), 0.0, 1e-3, 1) }, ERROR);
     assert_eq!(unsafe { (f.set_state)(inst.c, std::ptr::null_mut()) }, ERROR);
 
@@ -368,20 +522,28 @@ fn resources_are_found_through_a_percent_encoded_uri() {
     }
     let text = std::fs::read_to_string(base.join("resources/param_sets/rhd_315_80r22_5_corrected.toml")).unwrap();
     // a softer sidewall: the same wheel position gives less force
-    let soft = text.replace("name = \"rhd_315_80r22_5_corrected\"", "name = \"soft\"").replace("kbz = { value = 802.1806", "kbz = { value = 600.0");
+    let soft = text
+        .replace("name = \"rhd_315_80r22_5_corrected\"", "name = \"soft\"")
+        .replace("kbz = { value = 802.1806", "kbz = { value = 600.0");
     std::fs::write(base.join("resources/param_sets/soft.toml"), soft).unwrap();
     // this binary is already loaded (from the other folder): use it with this folder's resources
     let f = fmu();
     let uri = {
         let mut s = String::from("file://");
         for b in base.join("resources").to_str().unwrap().bytes() {
-            if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) { s.push(b as char) } else { s.push_str(&format!("%{b:02X}")) }
+            if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) {
+                s.push(b as char)
+            } else {
+                s.push_str(&format!("%{b:02X}"))
+            }
         }
         s
     };
     assert!(uri.contains("%20") && uri.contains("%C3%A9"));
     let fz = |set: &str, uri: &str| {
-        let inst = f.instance_with("uri", &f.guid, fmi2_shell::ffi::FMI2_CO_SIMULATION, Some(uri)).unwrap();
+        let inst = f
+            .instance_with("uri", &f.guid, fmi2_shell::ffi::FMI2_CO_SIMULATION, Some(uri))
+            .unwrap();
         assert_eq!(inst.set_string(vr::PARAMETER_SET, set), OK);
         let mut inp = direct::INPUT_DEFAULTS;
         inp[2] = static_height(18911.0);
@@ -395,7 +557,9 @@ fn resources_are_found_through_a_percent_encoded_uri() {
     let one = uri.replacen("file://", "file:", 1);
     assert_eq!(fz("soft", &one), soft);
     // parameter_file relative to resources/
-    let inst = f.instance_with("rel", &f.guid, fmi2_shell::ffi::FMI2_CO_SIMULATION, Some(&uri)).unwrap();
+    let inst = f
+        .instance_with("rel", &f.guid, fmi2_shell::ffi::FMI2_CO_SIMULATION, Some(&uri))
+        .unwrap();
     assert_eq!(inst.set_string(vr::PARAMETER_FILE, "param_sets/soft.toml"), OK);
     let mut inp = direct::INPUT_DEFAULTS;
     inp[2] = static_height(18911.0);
@@ -432,9 +596,17 @@ fn surface_switch_carries_the_state_over() {
     assert!(end[12] > 0.005, "sinks into the sand: {}", end[12]);
     // no jump in the wheel-centre force at the switch (the belt state carries over): the
     // sidewall force changes only as fast as the belt moves
-    assert!((after[2] - before[2]).abs() < 0.1 * before[2], "Fz jumped from {} to {}", before[2], after[2]);
+    assert!(
+        (after[2] - before[2]).abs() < 0.1 * before[2],
+        "Fz jumped from {} to {}",
+        before[2],
+        after[2]
+    );
     // the soil's motion resistance brakes the towed wheel much more than the road
-    println!("switch: Fx road {} N, sand {} N; Fz road {} sand {}; sinkage {}", before[0], end[0], before[2], end[2], end[12]);
+    println!(
+        "switch: Fx road {} N, sand {} N; Fz road {} sand {}; sinkage {}",
+        before[0], end[0], before[2], end[2], end[12]
+    );
     assert!(end[0] < before[0] - 1000.0, "Fx before {} after {}", before[0], end[0]);
 }
 
@@ -450,7 +622,11 @@ fn logging_respects_logging_on_and_categories() {
     assert_eq!(inst.set_debug_logging(true, &["logEvents"]), OK);
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
     let m = inst.messages();
-    assert!(m.iter().any(|m| m.category == "logEvents" && m.text.contains("surfaces [0 rigid_road, 1 dense_sand]")), "{m:?}");
+    assert!(
+        m.iter()
+            .any(|m| m.category == "logEvents" && m.text.contains("surfaces [0 rigid_road, 1 dense_sand]")),
+        "{m:?}"
+    );
     // errors switched off: an illegal call fails silently
     assert_eq!(inst.set_debug_logging(false, &["logStatusError"]), OK);
     assert_eq!(inst.enter_init(), ERROR);

@@ -12,10 +12,32 @@ fn bench(c: &mut Criterion) {
     let set = ParamSet::default_set();
     for surface in ["rigid_road", "dense_sand"] {
         let m = TireModel::new(&set.resolve(surface, 18911.0).unwrap(), ModelOptions::default()).unwrap();
-        let rim = RimState { vx: 20.0, spin: 20.0 / m.contact.rr * 1.02, z: 0.5, ..RimState::default() };
-        let (belt, rim) = m.equilibrium(&rim, &Flat::GROUND, ring_model::equilibrium::Targets { wheel_load: Some(18911.0), drive_torque: None }).unwrap();
+        let rim = RimState {
+            vx: 20.0,
+            spin: 20.0 / m.contact.rr * 1.02,
+            z: 0.5,
+            ..RimState::default()
+        };
+        let (belt, rim) = m
+            .equilibrium(
+                &rim,
+                &Flat::GROUND,
+                ring_model::equilibrium::Targets {
+                    wheel_load: Some(18911.0),
+                    drive_torque: None,
+                },
+            )
+            .unwrap();
         c.bench_function(&format!("rates/{surface}"), |b| {
-            b.iter(|| m.rates(black_box(&belt), black_box(&rim), &Flat::GROUND, &BeltLoads::default(), &Constraints::FREE))
+            b.iter(|| {
+                m.rates(
+                    black_box(&belt),
+                    black_box(&rim),
+                    &Flat::GROUND,
+                    &BeltLoads::default(),
+                    &Constraints::FREE,
+                )
+            })
         });
         let mut tire = Tire::new(m, ring_model::integrate::DEFAULT_INTERNAL_STEP);
         let k = WheelKinematics::from_heading([0.0, 0.0, rim.z], [20.0, 0.0, 0.0], 0.0, 0.0, rim.spin, 0.0, 0.0);

@@ -97,5 +97,4 @@ mod tests {
         // odd
         assert_eq!(shape.eval(-0.3, k0, d), -shape.eval(0.3, k0, d));
     }
-
 }

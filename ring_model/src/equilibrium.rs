@@ -158,14 +158,19 @@ impl TireModel {
                 lambda *= 0.5;
             }
         }
-        Err(EquilibriumError::NoConvergence { iterations, residual: norm(&r) })
+        Err(EquilibriumError::NoConvergence {
+            iterations,
+            residual: norm(&r),
+        })
     }
 }
 
 /// Gaussian elimination with partial pivoting; `b` becomes the solution. False if singular.
 fn solve(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
     for k in 0..N {
-        let p = (k..N).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs())).unwrap_or(k);
+        let p = (k..N)
+            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
+            .unwrap_or(k);
         if a[p][k].abs() < 1e-300 {
             return false;
         }

@@ -46,7 +46,14 @@ pub enum FitTest {
 
 impl FitTest {
     /// All tests, in the order the thesis ran them.
-    pub const ALL: [FitTest; 6] = [FitTest::TreadDrop, FitTest::Drop, FitTest::Rotation, FitTest::Lateral, FitTest::Tilt, FitTest::SpindleLateral];
+    pub const ALL: [FitTest; 6] = [
+        FitTest::TreadDrop,
+        FitTest::Drop,
+        FitTest::Rotation,
+        FitTest::Lateral,
+        FitTest::Tilt,
+        FitTest::SpindleLateral,
+    ];
 
     /// The test's name (as in `ringsim`).
     pub fn name(self) -> &'static str {
@@ -134,7 +141,12 @@ pub struct Target {
 impl Target {
     /// The target a report of `test` holds (its channel).
     pub fn from_report(test: FitTest, r: &Report) -> Option<Self> {
-        Some(Self { test, surface: r.surface.clone(), time: r.history.column("time_s")?.to_vec(), value: r.history.column(test.channel())?.to_vec() })
+        Some(Self {
+            test,
+            surface: r.surface.clone(),
+            time: r.history.column("time_s")?.to_vec(),
+            value: r.history.column(test.channel())?.to_vec(),
+        })
     }
 }
 
@@ -169,21 +181,31 @@ impl Target {
             if l.trim().is_empty() {
                 continue;
             }
-            let mut it = l.split(',').map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite()));
+            let mut it = l
+                .split(',')
+                .map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite()));
             match (it.next().flatten(), it.next().flatten()) {
                 (Some(t), Some(v)) if time.last().is_none_or(|&p| t > p) => {
                     time.push(t);
                     value.push(v);
                 }
                 _ => {
-                    return Err(FitError::Input(format!("{file}:{}: expected increasing `time_s,value` numbers, found `{l}`", i + 2)));
+                    return Err(FitError::Input(format!(
+                        "{file}:{}: expected increasing `time_s,value` numbers, found `{l}`",
+                        i + 2
+                    )));
                 }
             }
         }
         if time.len() < 10 {
             return Err(FitError::Input(format!("{file}: needs at least 10 samples")));
         }
-        Ok(Self { test, surface: surface.to_string(), time, value })
+        Ok(Self {
+            test,
+            surface: surface.to_string(),
+            time,
+            value,
+        })
     }
 }
 
@@ -193,10 +215,17 @@ impl Target {
 pub fn targets_from_model(contexts: &[Context]) -> Result<Vec<Target>, FitError> {
     let mut out = Vec::new();
     for (i, c) in contexts.iter().enumerate() {
-        let tests: &[FitTest] = if i == 0 { &FitTest::ALL } else { &[FitTest::SpindleLateral] };
+        let tests: &[FitTest] = if i == 0 {
+            &FitTest::ALL
+        } else {
+            &[FitTest::SpindleLateral]
+        };
         for t in tests {
             let r = t.run(c)?;
-            out.push(Target::from_report(*t, &r).ok_or_else(|| FitError::Input(format!("{} has no `{}` history", t.name(), t.channel())))?);
+            out.push(
+                Target::from_report(*t, &r)
+                    .ok_or_else(|| FitError::Input(format!("{} has no `{}` history", t.name(), t.channel())))?,
+            );
         }
     }
     Ok(out)
@@ -206,7 +235,10 @@ pub fn targets_from_model(contexts: &[Context]) -> Result<Vec<Target>, FitError>
 pub fn parameters_for(targets: &[Target], contexts: &[Context]) -> Vec<&'static str> {
     let mut out: Vec<&'static str> = Vec::new();
     for t in targets {
-        let soil = contexts.iter().find(|c| c.surface() == t.surface).is_some_and(|c| c.model.on_soil());
+        let soil = contexts
+            .iter()
+            .find(|c| c.surface() == t.surface)
+            .is_some_and(|c| c.model.on_soil());
         let k = t.test.parameter(soil);
         if !(t.test == FitTest::Drop && soil) && !out.contains(&k) {
             out.push(k);
@@ -226,9 +258,15 @@ pub struct Splits {
 
 impl Splits {
     /// Neither split: the static stiffnesses as the static tests gave them.
-    pub const NONE: Splits = Splits { vertical: false, lateral: false };
+    pub const NONE: Splits = Splits {
+        vertical: false,
+        lateral: false,
+    };
     /// Both splits: the loaded tire's responses divide its compliances.
-    pub const BOTH: Splits = Splits { vertical: true, lateral: true };
+    pub const BOTH: Splits = Splits {
+        vertical: true,
+        lateral: true,
+    };
 }
 
 /// [`parameters_for`] with the splits of `splits` fitted where their tests are among the targets
@@ -238,7 +276,15 @@ impl Splits {
 /// test then informs nothing).
 pub fn parameters_with_split(targets: &[Target], contexts: &[Context], splits: Splits) -> Vec<&'static str> {
     let mut out = parameters_for(targets, contexts);
-    let on_road = |test: FitTest| targets.iter().any(|t| t.test == test && contexts.iter().find(|c| c.surface() == t.surface).is_some_and(|c| !c.model.on_soil()));
+    let on_road = |test: FitTest| {
+        targets.iter().any(|t| {
+            t.test == test
+                && contexts
+                    .iter()
+                    .find(|c| c.surface() == t.surface)
+                    .is_some_and(|c| !c.model.on_soil())
+        })
+    };
     if splits.lateral && on_road(FitTest::SpindleLateral) {
         out.retain(|k| *k != "cby");
         out.insert(0, LATERAL_SPLIT);
@@ -312,8 +358,14 @@ pub fn get_param(set: &ParamSet, surface: &str, key: &str) -> Option<f64> {
     }
     let s = set.surface(surface).ok()?;
     match &s.table {
-        SurfaceTable::Rigid(v) => RigidParams::SPECS.iter().position(|s| s.key == key).map(|i| v[0].to_array()[i]),
-        SurfaceTable::Soil { params, .. } => SoilParams::SPECS.iter().position(|s| s.key == key).map(|i| params[0].to_array()[i]),
+        SurfaceTable::Rigid(v) => RigidParams::SPECS
+            .iter()
+            .position(|s| s.key == key)
+            .map(|i| v[0].to_array()[i]),
+        SurfaceTable::Soil { params, .. } => SoilParams::SPECS
+            .iter()
+            .position(|s| s.key == key)
+            .map(|i| params[0].to_array()[i]),
     }
 }
 
@@ -321,7 +373,11 @@ pub fn get_param(set: &ParamSet, surface: &str, key: &str) -> Option<f64> {
 /// sidewall dampers move together: cbz sets cbx too (the thesis's cbx = cbz).
 pub fn set_param(set: &mut ParamSet, key: &str, value: f64) -> bool {
     let mut done = false;
-    let keys: &[&str] = if key == "cbz" { &["cbz", "cbx"] } else { std::slice::from_ref(&key) };
+    let keys: &[&str] = if key == "cbz" {
+        &["cbz", "cbx"]
+    } else {
+        std::slice::from_ref(&key)
+    };
     for k in keys {
         if let Some(i) = TireParams::SPECS.iter().position(|s| s.key == *k) {
             for p in &mut set.tire {
@@ -472,7 +528,12 @@ impl Warp {
     /// crossings of the main oscillation move smoothly.
     fn read(t0: f64, target: &[f64], model: &[f64]) -> Option<Self> {
         match (target, model) {
-            ([a1, _, a3, ..], [b1, _, b3, ..]) => Some(Self { t0, target_t1: *a1, model_t1: *b1, scale: (b3 - b1) / (a3 - a1) }),
+            ([a1, _, a3, ..], [b1, _, b3, ..]) => Some(Self {
+                t0,
+                target_t1: *a1,
+                model_t1: *b1,
+                scale: (b3 - b1) / (a3 - a1),
+            }),
             _ => None,
         }
     }
@@ -522,7 +583,13 @@ fn crossings(tg: &Target, t0: f64) -> Vec<f64> {
 /// peak that a shoulder can overtake.
 fn lobe_decay(tg: &Target, t0: f64, cross: &[f64]) -> Option<f64> {
     let eq = equilibrium(tg);
-    let lobe = |a: f64, b: f64| tg.time.iter().zip(&tg.value).filter(|(t, _)| **t >= a && **t <= b).fold(0.0f64, |m, (_, v)| m.max((v - eq).abs()));
+    let lobe = |a: f64, b: f64| {
+        tg.time
+            .iter()
+            .zip(&tg.value)
+            .filter(|(t, _)| **t >= a && **t <= b)
+            .fold(0.0f64, |m, (_, v)| m.max((v - eq).abs()))
+    };
     let (first, second) = match cross {
         [c1, c2, c3, c4, ..] => (lobe(*c1, *c2), lobe(*c3, *c4)),
         [c1, c2, c3] => (lobe(t0, *c1), lobe(*c2, *c3)),
@@ -556,14 +623,25 @@ fn residual(ctx: &Context, target: &Target, out: &mut Vec<f64>) -> Result<f64, T
     let report = target.test.run(ctx)?;
     let model = Target::from_report(target.test, &report)
         .filter(|m| !m.time.is_empty())
-        .ok_or_else(|| TestError::NoResult { test: "fit", reason: format!("{} has no `{}` history", target.test.name(), target.test.channel()) })?;
+        .ok_or_else(|| TestError::NoResult {
+            test: "fit",
+            reason: format!("{} has no `{}` history", target.test.name(), target.test.channel()),
+        })?;
     let t0 = target.test.window_start(ctx);
     let target_crossings = crossings(target, t0);
     let model_crossings = crossings(&model, t0);
     let warp = Warp::read(t0, &target_crossings, &model_crossings);
     let last = *target.value.last().unwrap_or(&0.0);
-    let pts: Vec<(f64, f64)> = target.time.iter().zip(&target.value).filter(|(t, _)| **t >= t0).map(|(t, y)| (*t, *y)).collect();
-    let scale = (pts.iter().map(|(_, y)| (y - last) * (y - last)).sum::<f64>() / pts.len().max(1) as f64).sqrt().max(1e-300);
+    let pts: Vec<(f64, f64)> = target
+        .time
+        .iter()
+        .zip(&target.value)
+        .filter(|(t, _)| **t >= t0)
+        .map(|(t, y)| (*t, *y))
+        .collect();
+    let scale = (pts.iter().map(|(_, y)| (y - last) * (y - last)).sum::<f64>() / pts.len().max(1) as f64)
+        .sqrt()
+        .max(1e-300);
     let n = (pts.len() as f64).sqrt();
     let mut plain = 0.0;
     for (t, y) in pts {
@@ -599,7 +677,13 @@ fn free_response_of(tg: &Target, ctx: &Context, troughs: bool) -> Option<crate::
                 return None;
             }
             let top = tg.value[0];
-            let start = tg.time.iter().zip(&tg.value).find(|(_, z)| **z < top - 1e-4).map(|(t, _)| *t).unwrap_or(t0);
+            let start = tg
+                .time
+                .iter()
+                .zip(&tg.value)
+                .find(|(_, z)| **z < top - 1e-4)
+                .map(|(t, _)| *t)
+                .unwrap_or(t0);
             (tg.value.iter().map(|z| last - z).collect(), start)
         }
         _ if troughs => (tg.value.iter().map(|v| -v).collect(), t0),
@@ -619,7 +703,10 @@ pub struct ResponseShape {
 
 impl ResponseShape {
     fn of(fv: &crate::identify::FreeVibration) -> Self {
-        Self { frequency_hz: fv.frequency_hz(), decay_ratio: fv.x2 / fv.x1 }
+        Self {
+            frequency_hz: fv.frequency_hz(),
+            decay_ratio: fv.x2 / fv.x1,
+        }
     }
 }
 
@@ -638,10 +725,17 @@ pub struct ResponseMatch {
 
 /// Runs each target's test on the thesis-method and the fitted sets of `result` (the settings of
 /// `contexts`) and compares the frequency and decay of the responses with the target's.
-pub fn response_matches(result: &FitResult, targets: &[Target], contexts: &[Context]) -> Result<Vec<ResponseMatch>, FitError> {
+pub fn response_matches(
+    result: &FitResult,
+    targets: &[Target],
+    contexts: &[Context],
+) -> Result<Vec<ResponseMatch>, FitError> {
     let mut out = Vec::new();
     for tg in targets {
-        let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or_else(|| FitError::Input(format!("no context for `{}`", tg.surface)))?;
+        let base = contexts
+            .iter()
+            .find(|c| c.surface() == tg.surface)
+            .ok_or_else(|| FitError::Input(format!("no context for `{}`", tg.surface)))?;
         // the model's response is read like the target's (peaks, or troughs for a short target)
         let troughs = free_response_of(tg, base, false).is_none();
         let shape = |set: &ParamSet| -> Result<Option<ResponseShape>, FitError> {
@@ -712,18 +806,37 @@ pub fn thesis_method(set: &ParamSet, targets: &[Target], contexts: &[Context]) -
 /// residuals are still reported. With [`LATERAL_SPLIT`] likewise kby at fixed kl (cby follows
 /// by the [`DamperLaw::Viscous`] law unless `cby` is among `params`), the lateral targets left
 /// out.
-pub fn fit(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts: &[Context], start: &[(&str, f64)]) -> Result<FitResult, FitError> {
+pub fn fit(
+    set: &ParamSet,
+    targets: &[Target],
+    params: &[&'static str],
+    contexts: &[Context],
+    start: &[(&str, f64)],
+) -> Result<FitResult, FitError> {
     fit_with(set, targets, params, contexts, start, DamperLaw::Viscous)
 }
 
 /// [`fit`] with the lateral split's damper following `law`.
-pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], contexts: &[Context], start: &[(&str, f64)], law: DamperLaw) -> Result<FitResult, FitError> {
+pub fn fit_with(
+    set: &ParamSet,
+    targets: &[Target],
+    params: &[&'static str],
+    contexts: &[Context],
+    start: &[(&str, f64)],
+    law: DamperLaw,
+) -> Result<FitResult, FitError> {
     if targets.is_empty() || params.is_empty() {
-        return Err(FitError::Input("nothing to fit: give at least one target and one parameter".into()));
+        return Err(FitError::Input(
+            "nothing to fit: give at least one target and one parameter".into(),
+        ));
     }
     for t in targets {
         if !contexts.iter().any(|c| c.surface() == t.surface) {
-            return Err(FitError::Input(format!("no context for the surface `{}` of the {} target", t.surface, t.test.name())));
+            return Err(FitError::Input(format!(
+                "no context for the surface `{}` of the {} target",
+                t.surface,
+                t.test.name()
+            )));
         }
     }
     let split = params.contains(&VERTICAL_SPLIT);
@@ -731,9 +844,14 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
         return Err(FitError::Input("the vertical split needs the set's kbz and kvr".into()));
     }
     let lateral = params.contains(&LATERAL_SPLIT);
-    let used: Vec<bool> = targets.iter().map(|t| !(split && t.test == FitTest::TreadDrop) && !(lateral && t.test == FitTest::Lateral)).collect();
+    let used: Vec<bool> = targets
+        .iter()
+        .map(|t| !(split && t.test == FitTest::TreadDrop) && !(lateral && t.test == FitTest::Lateral))
+        .collect();
     if !used.iter().any(|u| *u) {
-        return Err(FitError::Input("nothing to fit: the tread-drop and lateral targets alone cannot inform the splits".into()));
+        return Err(FitError::Input(
+            "nothing to fit: the tread-drop and lateral targets alone cannot inform the splits".into(),
+        ));
     }
     let kby0 = set.tire.first().map_or(f64::NAN, |p| p.kby);
     let damper_factor = match law {
@@ -741,7 +859,10 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
         DamperLaw::Hysteretic => {
             let road_hz = |test: FitTest| {
                 targets.iter().filter(|t| t.test == test).find_map(|t| {
-                    let c = contexts.iter().find(|c| c.surface() == t.surface).filter(|c| !c.model.on_soil())?;
+                    let c = contexts
+                        .iter()
+                        .find(|c| c.surface() == t.surface)
+                        .filter(|c| !c.model.on_soil())?;
                     free_response(t, c).map(|fv| fv.frequency_hz())
                 })
             };
@@ -752,19 +873,34 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
         }
     };
     let thesis = thesis_method(set, targets, contexts);
-    let thesis_value = |k: &str| thesis.iter().find(|(s, _)| *s == k).map(|(_, v)| *v).filter(|v| v.is_finite() && *v > 0.0);
+    let thesis_value = |k: &str| {
+        thesis
+            .iter()
+            .find(|(s, _)| *s == k)
+            .map(|(_, v)| *v)
+            .filter(|v| v.is_finite() && *v > 0.0)
+    };
     let given = |k: &str| start.iter().find(|(s, _)| *s == k).map(|(_, v)| *v);
     // θ: ln of each value; for the split, ln(kvr/kbz)
     let initial: Vec<f64> = params
         .iter()
         .map(|k| {
             if *k == VERTICAL_SPLIT {
-                return given(k).map(|v| ratio_for_kvr(set, v)).filter(|r| r.is_finite() && *r > 0.0).unwrap_or_else(|| vertical_ratio(set));
+                return given(k)
+                    .map(|v| ratio_for_kvr(set, v))
+                    .filter(|r| r.is_finite() && *r > 0.0)
+                    .unwrap_or_else(|| vertical_ratio(set));
             }
             if *k == LATERAL_SPLIT {
-                return given(k).map(|v| v / kby0).filter(|r| r.is_finite() && *r > 0.0).unwrap_or(1.0);
+                return given(k)
+                    .map(|v| v / kby0)
+                    .filter(|r| r.is_finite() && *r > 0.0)
+                    .unwrap_or(1.0);
             }
-            given(k).or_else(|| thesis_value(k)).or_else(|| contexts.iter().find_map(|c| get_param(set, c.surface(), k))).unwrap_or(1.0)
+            given(k)
+                .or_else(|| thesis_value(k))
+                .or_else(|| contexts.iter().find_map(|c| get_param(set, c.surface(), k)))
+                .unwrap_or(1.0)
         })
         .collect();
     let build = |theta: &[f64]| -> ParamSet {
@@ -779,7 +915,11 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
             set_vertical_split(&mut s, theta[i].exp());
         }
         if let Some(i) = params.iter().position(|k| *k == LATERAL_SPLIT) {
-            set_lateral_split(&mut s, theta[i].exp(), (!params.contains(&"cby")).then_some(damper_factor));
+            set_lateral_split(
+                &mut s,
+                theta[i].exp(),
+                (!params.contains(&"cby")).then_some(damper_factor),
+            );
         }
         s
     };
@@ -788,7 +928,10 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
         let mut rms = Vec::with_capacity(targets.len());
         let mut one = Vec::new();
         for (i, tg) in targets.iter().enumerate() {
-            let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or_else(|| TestError::Input("no context".into()))?;
+            let base = contexts
+                .iter()
+                .find(|c| c.surface() == tg.surface)
+                .ok_or_else(|| TestError::Input("no context".into()))?;
             let ctx = base.with_set(s)?;
             one.clear();
             rms.push(residual(&ctx, tg, &mut one)?);
@@ -812,7 +955,11 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
             if !*u || tg.test != test {
                 continue;
             }
-            let Some(base) = contexts.iter().find(|c| c.surface() == tg.surface).filter(|c| !c.model.on_soil()) else {
+            let Some(base) = contexts
+                .iter()
+                .find(|c| c.surface() == tg.surface)
+                .filter(|c| !c.model.on_soil())
+            else {
                 continue;
             };
             // a split the model or the test cannot run with (a contact spring that would have to
@@ -904,7 +1051,10 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
     // one mass), then with the dampers in Levenberg–Marquardt. Its damper (cvr for the vertical,
     // cl for the lateral split) sets the decay and moves the frequency too: the scan tries it
     // over a factor of 64 at each split (the thesis method's damper is a single-mass value).
-    for (key, damper, test) in [(VERTICAL_SPLIT, "cvr", FitTest::Drop), (LATERAL_SPLIT, "cl", FitTest::SpindleLateral)] {
+    for (key, damper, test) in [
+        (VERTICAL_SPLIT, "cvr", FitTest::Drop),
+        (LATERAL_SPLIT, "cl", FitTest::SpindleLateral),
+    ] {
         let Some(i) = params.iter().position(|k| *k == key) else {
             continue;
         };
@@ -960,30 +1110,69 @@ pub fn fit_with(set: &ParamSet, targets: &[Target], params: &[&'static str], con
     let fitted_rms = plain(&fitted_set)?;
     // the thesis-method set: its dampers (the tied cbz too), the set's own split
     let mut thesis_set = set.clone();
-    for k in params.iter().copied().chain(split.then_some("cbz")).chain(lateral.then_some("cby")) {
+    for k in params
+        .iter()
+        .copied()
+        .chain(split.then_some("cbz"))
+        .chain(lateral.then_some("cby"))
+    {
         if let Some(v) = thesis_value(k) {
             set_param(&mut thesis_set, k, v);
         }
     }
     let thesis_rms = plain(&thesis_set)?;
-    let kvr_at = |ratio: f64| set.tire.first().map_or(f64::NAN, |p| crate::identify::series(p.kbz, p.kvr) * (1.0 + ratio));
+    let kvr_at = |ratio: f64| {
+        set.tire
+            .first()
+            .map_or(f64::NAN, |p| crate::identify::series(p.kbz, p.kvr) * (1.0 + ratio))
+    };
     let parameters = params
         .iter()
         .zip(&initial)
         .zip(&theta)
         .map(|((k, s0), t)| {
             if *k == VERTICAL_SPLIT {
-                FittedParameter { key: k, thesis_method: set.tire.first().map(|p| p.kvr), start: kvr_at(*s0), fitted: kvr_at(t.exp()) }
+                FittedParameter {
+                    key: k,
+                    thesis_method: set.tire.first().map(|p| p.kvr),
+                    start: kvr_at(*s0),
+                    fitted: kvr_at(t.exp()),
+                }
             } else if *k == LATERAL_SPLIT {
-                FittedParameter { key: k, thesis_method: Some(kby0), start: kby0 * s0, fitted: kby0 * t.exp() }
+                FittedParameter {
+                    key: k,
+                    thesis_method: Some(kby0),
+                    start: kby0 * s0,
+                    fitted: kby0 * t.exp(),
+                }
             } else {
-                FittedParameter { key: k, thesis_method: thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v), start: *s0, fitted: t.exp() }
+                FittedParameter {
+                    key: k,
+                    thesis_method: thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v),
+                    start: *s0,
+                    fitted: t.exp(),
+                }
             }
         })
         .collect();
-    let residuals =
-        targets.iter().enumerate().map(|(i, tg)| TestResidual { test: tg.test, surface: tg.surface.clone(), start: start_rms[i], thesis_method: thesis_rms[i], fitted: fitted_rms[i] }).collect();
-    Ok(FitResult { parameters, residuals, iterations, set: fitted_set, thesis_set })
+    let residuals = targets
+        .iter()
+        .enumerate()
+        .map(|(i, tg)| TestResidual {
+            test: tg.test,
+            surface: tg.surface.clone(),
+            start: start_rms[i],
+            thesis_method: thesis_rms[i],
+            fitted: fitted_rms[i],
+        })
+        .collect();
+    Ok(FitResult {
+        parameters,
+        residuals,
+        iterations,
+        set: fitted_set,
+        thesis_set,
+    })
 }
 
 /// Minimum of `f` over `x` (a log ratio): a scan over 0.01 … 100 in 49 points (factor 1.21; a

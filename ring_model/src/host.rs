@@ -29,29 +29,62 @@ pub struct WheelKinematics {
 impl WheelKinematics {
     /// From heading ψ (yaw of the wheel's x axis from global x), camber γ, spin Ω about the
     /// spin axis, camber rate and yaw rate.
-    pub fn from_heading(position: [f64; 3], velocity: [f64; 3], heading: f64, camber: f64, spin: f64, camber_rate: f64, yaw_rate: f64) -> Self {
+    pub fn from_heading(
+        position: [f64; 3],
+        velocity: [f64; 3],
+        heading: f64,
+        camber: f64,
+        spin: f64,
+        camber_rate: f64,
+        yaw_rate: f64,
+    ) -> Self {
         let (sp, cp) = heading.sin_cos();
         let (sg, cg) = camber.sin_cos();
         let x = [cp, sp, 0.0];
         let y = [-sp, cp, 0.0];
         // spin axis: y rotated by γ about x
         let a = [y[0] * cg, y[1] * cg, sg];
-        let w = [spin * a[0] + camber_rate * x[0], spin * a[1] + camber_rate * x[1], spin * a[2] + yaw_rate];
-        Self { position, velocity, spin_axis: a, angular_velocity: w }
+        let w = [
+            spin * a[0] + camber_rate * x[0],
+            spin * a[1] + camber_rate * x[1],
+            spin * a[2] + yaw_rate,
+        ];
+        Self {
+            position,
+            velocity,
+            spin_axis: a,
+            angular_velocity: w,
+        }
     }
 
     /// From a unit quaternion `[w, x, y, z]` giving the wheel body's orientation (body y = spin axis).
     pub fn from_quaternion(position: [f64; 3], velocity: [f64; 3], q: [f64; 4], angular_velocity: [f64; 3]) -> Self {
-        let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt().max(1e-300);
+        let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+            .sqrt()
+            .max(1e-300);
         let (w, x, y, z) = (q[0] / n, q[1] / n, q[2] / n, q[3] / n);
         // second column of the rotation matrix
-        let a = [2.0 * (x * y - w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z + w * x)];
-        Self { position, velocity, spin_axis: a, angular_velocity }
+        let a = [
+            2.0 * (x * y - w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z + w * x),
+        ];
+        Self {
+            position,
+            velocity,
+            spin_axis: a,
+            angular_velocity,
+        }
     }
 
     /// All components finite.
     pub fn is_finite(&self) -> bool {
-        self.position.iter().chain(&self.velocity).chain(&self.spin_axis).chain(&self.angular_velocity).all(|v| v.is_finite())
+        self.position
+            .iter()
+            .chain(&self.velocity)
+            .chain(&self.spin_axis)
+            .chain(&self.angular_velocity)
+            .all(|v| v.is_finite())
     }
 }
 
@@ -69,7 +102,11 @@ pub struct TerrainInput {
 impl TerrainInput {
     /// Level ground at `height`.
     pub const fn level(height: f64) -> Self {
-        Self { height, normal: [0.0, 0.0, 1.0], mu_scale: 1.0 }
+        Self {
+            height,
+            normal: [0.0, 0.0, 1.0],
+            mu_scale: 1.0,
+        }
     }
 
     /// All components finite.
@@ -98,19 +135,31 @@ impl WheelFrame {
         let len = (xr0 * xr0 + xr1 * xr1).sqrt();
         let heading = if len > 1e-9 { xr1.atan2(xr0) } else { fallback_heading };
         let (s, c) = heading.sin_cos();
-        Self { heading, x: [c, s, 0.0], y: [-s, c, 0.0] }
+        Self {
+            heading,
+            x: [c, s, 0.0],
+            y: [-s, c, 0.0],
+        }
     }
 
     /// Global vector in C components.
     #[inline]
     pub fn to_local(&self, v: [f64; 3]) -> [f64; 3] {
-        [v[0] * self.x[0] + v[1] * self.x[1], v[0] * self.y[0] + v[1] * self.y[1], v[2]]
+        [
+            v[0] * self.x[0] + v[1] * self.x[1],
+            v[0] * self.y[0] + v[1] * self.y[1],
+            v[2],
+        ]
     }
 
     /// C components to a global vector.
     #[inline]
     pub fn to_global(&self, v: [f64; 3]) -> [f64; 3] {
-        [v[0] * self.x[0] + v[1] * self.y[0], v[0] * self.x[1] + v[1] * self.y[1], v[2]]
+        [
+            v[0] * self.x[0] + v[1] * self.y[0],
+            v[0] * self.x[1] + v[1] * self.y[1],
+            v[2],
+        ]
     }
 
     /// The rim state in this frame (positions relative to the wheel centre, except height).
@@ -191,7 +240,11 @@ impl Snapshot {
     pub fn from_array(a: [f64; Self::LEN]) -> Self {
         let mut b = [0.0; BeltState::LEN];
         b.copy_from_slice(&a[..BeltState::LEN]);
-        Self { belt: BeltState::from_array(b), heading: a[BeltState::LEN], blend: a[BeltState::LEN + 1] }
+        Self {
+            belt: BeltState::from_array(b),
+            heading: a[BeltState::LEN],
+            blend: a[BeltState::LEN + 1],
+        }
     }
 }
 
@@ -215,8 +268,21 @@ pub struct Tire {
 impl Tire {
     /// A tire with the belt at rest on its rim; call [`Tire::initialize`] before stepping.
     pub fn new(model: TireModel, internal_step: f64) -> Self {
-        let step = if internal_step.is_finite() && internal_step > 0.0 { internal_step } else { DEFAULT_INTERNAL_STEP };
-        Self { model, internal_step: step, state: Snapshot { belt: BeltState::default(), heading: 0.0, blend: 1.0 }, from: None }
+        let step = if internal_step.is_finite() && internal_step > 0.0 {
+            internal_step
+        } else {
+            DEFAULT_INTERNAL_STEP
+        };
+        Self {
+            model,
+            internal_step: step,
+            state: Snapshot {
+                belt: BeltState::default(),
+                heading: 0.0,
+                blend: 1.0,
+            },
+            from: None,
+        }
     }
 
     /// State for save/restore.
@@ -283,9 +349,20 @@ impl Tire {
         let terrain = Self::terrain(&frame, t);
         let belt = match self.model.equilibrium(&rim, &terrain, Targets::default()) {
             Ok((b, _)) => b,
-            Err(_) => BeltState { vx: rim.vx, vy: rim.vy, vz: rim.vz, spin: rim.spin, tilt_rate: rim.camber_rate, ..BeltState::default() },
+            Err(_) => BeltState {
+                vx: rim.vx,
+                vy: rim.vy,
+                vz: rim.vz,
+                spin: rim.spin,
+                tilt_rate: rim.camber_rate,
+                ..BeltState::default()
+            },
         };
-        self.state = Snapshot { belt, heading: frame.heading, blend: 1.0 };
+        self.state = Snapshot {
+            belt,
+            heading: frame.heading,
+            blend: 1.0,
+        };
         self.from = None;
         let out = self.model.output(&belt, &rim, &terrain);
         Ok(Self::global(&frame, &rim, out))
@@ -313,15 +390,40 @@ impl Tire {
             Some(from) if self.state.blend < 1.0 => {
                 // w grows with the distance rolled over one transition length
                 let rate = rim.vx.abs() / self.transition_length();
-                let out = advance_blended(&from, &self.model, &mut belt, &rim, &terrain, dt, self.internal_step, self.state.blend, rate);
+                let out = advance_blended(
+                    &from,
+                    &self.model,
+                    &mut belt,
+                    &rim,
+                    &terrain,
+                    dt,
+                    self.internal_step,
+                    self.state.blend,
+                    rate,
+                );
                 (out, (self.state.blend + rate * dt).min(1.0))
             }
-            _ => (self.model.advance(&mut belt, &rim, &terrain, &BeltLoads::default(), &Constraints::FREE, dt, self.internal_step), 1.0),
+            _ => (
+                self.model.advance(
+                    &mut belt,
+                    &rim,
+                    &terrain,
+                    &BeltLoads::default(),
+                    &Constraints::FREE,
+                    dt,
+                    self.internal_step,
+                ),
+                1.0,
+            ),
         };
         if !belt.to_array().iter().all(|v| v.is_finite()) {
             return Err(StepError::Diverged);
         }
-        self.state = Snapshot { belt, heading: frame.heading, blend };
+        self.state = Snapshot {
+            belt,
+            heading: frame.heading,
+            blend,
+        };
         if blend >= 1.0 {
             self.from = None;
         }
@@ -329,19 +431,37 @@ impl Tire {
     }
 
     fn global(frame: &WheelFrame, rim: &RimState, out: TireOutput) -> HostOutput {
-        HostOutput { force: frame.to_global(out.force), moment: frame.to_global(out.moment), heading: frame.heading, camber: rim.camber, tire: out }
+        HostOutput {
+            force: frame.to_global(out.force),
+            moment: frame.to_global(out.moment),
+            heading: frame.heading,
+            camber: rim.camber,
+            tire: out,
+        }
     }
 }
 
 /// [`TireModel::advance`] with the contact on two surfaces at once: rates and outputs are
 /// `(1 − w)` those of `from` plus `w` those of `to`, `w = min(1, w0 + rate·t)`.
 #[allow(clippy::too_many_arguments)]
-fn advance_blended(from: &TireModel, to: &TireModel, s: &mut BeltState, rim: &RimState, terrain: &Plane, dt: f64, max_step: f64, w0: f64, rate: f64) -> TireOutput {
+fn advance_blended(
+    from: &TireModel,
+    to: &TireModel,
+    s: &mut BeltState,
+    rim: &RimState,
+    terrain: &Plane,
+    dt: f64,
+    max_step: f64,
+    w0: f64,
+    rate: f64,
+) -> TireOutput {
     let (ext, cons) = (BeltLoads::default(), Constraints::FREE);
     let w = |t: f64| (w0 + rate * t).min(1.0);
     let f = |t: f64, x: &BeltState| {
         let r = rim.advanced(t);
-        from.stage_rates(x, &r, terrain, &ext, &cons).0.lerp(&to.stage_rates(x, &r, terrain, &ext, &cons).0, w(t))
+        from.stage_rates(x, &r, terrain, &ext, &cons)
+            .0
+            .lerp(&to.stage_rates(x, &r, terrain, &ext, &cons).0, w(t))
     };
     let n = substeps(dt, max_step);
     let h = dt / n as f64;

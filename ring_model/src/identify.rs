@@ -86,7 +86,17 @@ impl FreeVibration {
         let delta = log_decrement(x1, x2);
         let xi = damping_ratio(delta);
         let period = t2 - t1;
-        Self { x1, t1, x2, t2, delta, xi, period, omega_d: 2.0 * PI / period, omega_n: natural_frequency(period, xi) }
+        Self {
+            x1,
+            t1,
+            x2,
+            t2,
+            delta,
+            xi,
+            period,
+            omega_d: 2.0 * PI / period,
+            omega_n: natural_frequency(period, xi),
+        }
     }
 
     /// Critical damping for `mass` (or inertia): `2 m ωn`.
@@ -150,7 +160,11 @@ pub fn slope(x: &[f64], y: &[f64], lo: f64, hi: f64) -> Option<f64> {
         }
     }
     let d = n * sxx - sx * sx;
-    if n < 2.0 || d <= 0.0 { None } else { Some((n * sxy - sx * sy) / d) }
+    if n < 2.0 || d <= 0.0 {
+        None
+    } else {
+        Some((n * sxy - sx * sy) / d)
+    }
 }
 
 /// Slope at zero of `y(x)` from a quadratic least-squares fit `y = c0 + c1 x + c2 x²` over the

@@ -49,7 +49,10 @@ pub fn rk4_with_k1<S: OdeState>(t: f64, s: &S, h: f64, k1: &S, mut f: impl FnMut
     let k2 = f(t + half, &s.axpy(half, k1));
     let k3 = f(t + half, &s.axpy(half, &k2));
     let k4 = f(t + h, &s.axpy(h, &k3));
-    s.axpy(h / 6.0, k1).axpy(h / 3.0, &k2).axpy(h / 3.0, &k3).axpy(h / 6.0, &k4)
+    s.axpy(h / 6.0, k1)
+        .axpy(h / 3.0, &k2)
+        .axpy(h / 3.0, &k3)
+        .axpy(h / 6.0, &k4)
 }
 
 impl TireModel {
@@ -72,7 +75,9 @@ impl TireModel {
         for i in 0..n {
             let t0 = i as f64 * h;
             let (k1, o1) = self.stage_rates(s, &rim.advanced(t0), terrain, ext, cons);
-            let mut next = rk4_with_k1(t0, s, h, &k1, |t, x| self.stage_rates(x, &rim.advanced(t), terrain, ext, cons).0);
+            let mut next = rk4_with_k1(t0, s, h, &k1, |t, x| {
+                self.stage_rates(x, &rim.advanced(t), terrain, ext, cons).0
+            });
             self.post_step(&mut next, &o1, h);
             *s = next;
         }
@@ -96,7 +101,10 @@ mod tests {
     }
     impl OdeState for Osc {
         fn axpy(&self, h: f64, d: &Self) -> Self {
-            Osc { x: self.x + h * d.x, v: self.v + h * d.v }
+            Osc {
+                x: self.x + h * d.x,
+                v: self.v + h * d.v,
+            }
         }
     }
 
@@ -108,7 +116,10 @@ mod tests {
             let n = (0.05 / h).round() as usize;
             let mut s = Osc { x: 1.0, v: 0.0 };
             for i in 0..n {
-                s = rk4(i as f64 * h, &s, h, |_, s| Osc { x: s.v, v: -w * w * s.x });
+                s = rk4(i as f64 * h, &s, h, |_, s| Osc {
+                    x: s.v,
+                    v: -w * w * s.x,
+                });
             }
             (s.x - (w * 0.05f64).cos()).abs()
         };

@@ -32,5 +32,7 @@ pub mod terrain;
 pub mod units;
 pub mod virtual_tests;
 
-pub use model::{BeltLoads, BeltState, Constraints, ModelError, ModelOptions, Resistance, RimState, TireModel, TireOutput};
+pub use model::{
+    BeltLoads, BeltState, Constraints, ModelError, ModelOptions, Resistance, RimState, TireModel, TireOutput,
+};
 pub use paramfile::{ParamError, ParamSet, Resolved};

@@ -37,9 +37,9 @@
 //! Outputs on the rim at the wheel centre: `F = −F_s`, `M_x = −M_sγ`, `M_y = −M_sθ`, `M_z` of the contact.
 
 use crate::curves::{MfShape, trail_factor};
-use crate::slip::{SlipShape, mf_shape, soil_shape};
 use crate::paramfile::{Resolved, SoilModel, SurfaceParams};
 use crate::params::{BekkerParams, GRAVITY, TireParams};
+use crate::slip::{SlipShape, mf_shape, soil_shape};
 use crate::terrain::Terrain;
 
 /// Errors of building a model from a parameter set.
@@ -90,7 +90,12 @@ pub struct ModelOptions {
 
 impl Default for ModelOptions {
     fn default() -> Self {
-        Self { saturation: true, low_speed: 1.0, rr_speed: 0.1, soil_resistance: Resistance::CentreForce }
+        Self {
+            saturation: true,
+            low_speed: 1.0,
+            rr_speed: 0.1,
+            soil_resistance: Resistance::CentreForce,
+        }
     }
 }
 
@@ -230,10 +235,24 @@ pub struct Constraints {
 
 impl Constraints {
     /// Everything free, contact on.
-    pub const FREE: Self = Self { x: true, y: true, z: true, spin: true, tilt: true, contact: true };
+    pub const FREE: Self = Self {
+        x: true,
+        y: true,
+        z: true,
+        spin: true,
+        tilt: true,
+        contact: true,
+    };
     /// Only the given freedom, no contact (the thesis's sidewall tests).
     pub const fn only(x: bool, y: bool, z: bool, spin: bool, tilt: bool) -> Self {
-        Self { x, y, z, spin, tilt, contact: false }
+        Self {
+            x,
+            y,
+            z,
+            spin,
+            tilt,
+            contact: false,
+        }
     }
 }
 
@@ -322,8 +341,17 @@ impl TireOutput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Vertical {
     Rigid,
-    SoilLinear { k_c: f64, c_c: f64, split: f64 },
-    SoilBekker { b: BekkerParams, area: f64, ksoil: f64, csoil: f64 },
+    SoilLinear {
+        k_c: f64,
+        c_c: f64,
+        split: f64,
+    },
+    SoilBekker {
+        b: BekkerParams,
+        area: f64,
+        ksoil: f64,
+        csoil: f64,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -413,7 +441,11 @@ impl TireModel {
     pub fn new(set: &Resolved, options: ModelOptions) -> Result<Self, ModelError> {
         for (name, value) in [("low_speed", options.low_speed), ("rr_speed", options.rr_speed)] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(ModelError::Option { name, value, rule: "must be a positive number" });
+                return Err(ModelError::Option {
+                    name,
+                    value,
+                    rule: "must be a positive number",
+                });
             }
         }
         let t = set.tire;
@@ -426,7 +458,23 @@ impl TireModel {
             SurfaceParams::Rigid(r) => (
                 Vertical::Rigid,
                 None,
-                (r.mu, r.kk, r.kcx, r.a, r.fr, r.rr, r.kl, r.cl, r.kf, r.km, r.kappa_peak, r.alpha_peak, r.slide_ratio, r.kgamma, 0.0),
+                (
+                    r.mu,
+                    r.kk,
+                    r.kcx,
+                    r.a,
+                    r.fr,
+                    r.rr,
+                    r.kl,
+                    r.cl,
+                    r.kf,
+                    r.km,
+                    r.kappa_peak,
+                    r.alpha_peak,
+                    r.slide_ratio,
+                    r.kgamma,
+                    0.0,
+                ),
             ),
             SurfaceParams::Soil(s, model, bekker) => {
                 let area = 2.0 * s.a_soil * t.b;
@@ -434,9 +482,18 @@ impl TireModel {
                     (SoilModel::Linear, _) => {
                         let split = s.ksoil / (t.kvr + s.ksoil);
                         let c_c = t.cvr * split * split + s.csoil * (1.0 - split) * (1.0 - split);
-                        Vertical::SoilLinear { k_c: t.kvr * split, c_c, split }
+                        Vertical::SoilLinear {
+                            k_c: t.kvr * split,
+                            c_c,
+                            split,
+                        }
                     }
-                    (SoilModel::Bekker, Some(b)) => Vertical::SoilBekker { b, area, ksoil: s.ksoil, csoil: s.csoil },
+                    (SoilModel::Bekker, Some(b)) => Vertical::SoilBekker {
+                        b,
+                        area,
+                        ksoil: s.ksoil,
+                        csoil: s.csoil,
+                    },
                     (SoilModel::Bekker, None) => {
                         return Err(ModelError::Inconsistent(format!(
                             "surface `{}` uses soil_model = \"bekker\" but gives no n, kc, kphi",
@@ -444,7 +501,11 @@ impl TireModel {
                         )));
                     }
                 };
-                let shear = SoilShear { area, cohesion: s.cohesion, tan_phi: s.friction_angle.tan() };
+                let shear = SoilShear {
+                    area,
+                    cohesion: s.cohesion,
+                    tan_phi: s.friction_angle.tan(),
+                };
                 (
                     vertical,
                     Some(shear),
@@ -484,7 +545,11 @@ impl TireModel {
         // A negative share means the sidewall dampers alone already give more than cl; the
         // contact then gets no damper of its own.
         let c_cy = (k_cy * k_cy * c_share).max(0.0);
-        let resistance = if soil.is_some() { options.soil_resistance } else { Resistance::Moment };
+        let resistance = if soil.is_some() {
+            options.soil_resistance
+        } else {
+            Resistance::Moment
+        };
         let d0 = mu * fz0;
         let mf_x = MfShape::fit(kk, d0, kappa_peak, slide);
         let mf_y = MfShape::fit(kf, d0, alpha_peak, slide);
@@ -566,7 +631,9 @@ impl TireModel {
         let t = &self.tire;
         match self.vertical {
             Vertical::Rigid => ((t.kvr * rho + t.cvr * rho_dot).max(0.0), rho, 0.0),
-            Vertical::SoilLinear { k_c, c_c, split } => ((k_c * rho + c_c * rho_dot).max(0.0), rho * split, rho * (1.0 - split)),
+            Vertical::SoilLinear { k_c, c_c, split } => {
+                ((k_c * rho + c_c * rho_dot).max(0.0), rho * split, rho * (1.0 - split))
+            }
             Vertical::SoilBekker { b, area, ksoil, csoil } => {
                 let (s, ks) = bekker_sinkage(rho, t.kvr, zmax, &b, area, ksoil, t.b);
                 let f_static = t.kvr * (rho - s);
@@ -652,7 +719,11 @@ impl TireModel {
             let txr = [1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]];
             let inv_t = 1.0 / (txr[0] * txr[0] + txr[1] * txr[1] + txr[2] * txr[2]).sqrt();
             let tx = [txr[0] * inv_t, txr[1] * inv_t, txr[2] * inv_t];
-            let ty = [n[1] * tx[2] - n[2] * tx[1], n[2] * tx[0] - n[0] * tx[2], n[0] * tx[1] - n[1] * tx[0]];
+            let ty = [
+                n[1] * tx[2] - n[2] * tx[1],
+                n[2] * tx[0] - n[0] * tx[2],
+                n[0] * tx[1] - n[1] * tx[0],
+            ];
             let sv = ts.surface_velocity;
             let vrel = [s.vx - sv[0], s.vy - sv[1], s.vz - sv[2]];
             let vrim = [rim.vx - sv[0], rim.vy - sv[1], rim.vz - sv[2]];
@@ -693,7 +764,10 @@ impl TireModel {
                     let y = (nx * nx + ny * ny).sqrt();
                     if y > 0.0 {
                         let q = cap0 / y;
-                        (q * self.inv_kk * self.shape_x.psi(y) * nx, q * self.inv_kf * self.shape_y.psi(y) * ny)
+                        (
+                            q * self.inv_kk * self.shape_x.psi(y) * nx,
+                            q * self.inv_kf * self.shape_y.psi(y) * ny,
+                        )
                     } else {
                         (0.0, 0.0)
                     }

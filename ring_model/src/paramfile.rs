@@ -237,11 +237,14 @@ impl ParamSet {
 
     /// A built-in set by name.
     pub fn builtin(name: &str) -> Result<Self, ParamError> {
-        let (n, _, text) = BUILTIN.iter().find(|(n, _, _)| *n == name).ok_or_else(|| ParamError::UnknownName {
-            what: "parameter set",
-            name: name.to_string(),
-            available: BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", "),
-        })?;
+        let (n, _, text) = BUILTIN
+            .iter()
+            .find(|(n, _, _)| *n == name)
+            .ok_or_else(|| ParamError::UnknownName {
+                what: "parameter set",
+                name: name.to_string(),
+                available: BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", "),
+            })?;
         Self::from_toml_str(text, &format!("built-in {n}"))
     }
 
@@ -270,7 +273,10 @@ impl ParamSet {
     /// Read a file.
     pub fn from_file(path: &Path) -> Result<Self, ParamError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ParamError::Io { file: file.clone(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| ParamError::Io {
+            file: file.clone(),
+            source,
+        })?;
         Self::from_toml_str(&text, &file)
     }
 
@@ -290,11 +296,14 @@ impl ParamSet {
 
     /// The surface called `name`.
     pub fn surface(&self, name: &str) -> Result<&Surface, ParamError> {
-        self.surfaces.iter().find(|s| s.name == name).ok_or_else(|| ParamError::UnknownName {
-            what: "surface",
-            name: name.to_string(),
-            available: self.surface_names().join(", "),
-        })
+        self.surfaces
+            .iter()
+            .find(|s| s.name == name)
+            .ok_or_else(|| ParamError::UnknownName {
+                what: "surface",
+                name: name.to_string(),
+                available: self.surface_names().join(", "),
+            })
     }
 
     /// Nominal load: the load of the middle table column (the only one for single-load sets).
@@ -315,14 +324,23 @@ impl ParamSet {
                 bekker.as_ref().map(|b| b[i].lerp(&b[j], t)),
             ),
         };
-        Ok(Resolved { tire, surface: surface_params, surface_name: s.name.clone(), load: clamped, requested_load: load })
+        Ok(Resolved {
+            tire,
+            surface: surface_params,
+            surface_name: s.name.clone(),
+            load: clamped,
+            requested_load: load,
+        })
     }
 
     /// Write the set as TOML in the documented format (values in the display units of the
     /// thesis, kN etc., with the unit next to every number).
     pub fn to_toml_string(&self) -> String {
         let mut out = String::new();
-        let _ = writeln!(out, "# Rigid ring tire parameter set. Format: see README.md, \"Parameter files\".");
+        let _ = writeln!(
+            out,
+            "# Rigid ring tire parameter set. Format: see README.md, \"Parameter files\"."
+        );
         let _ = writeln!(out, "[set]");
         let _ = writeln!(out, "name = {}", toml_str(&self.name));
         let _ = writeln!(out, "tire = {}", toml_str(&self.tire_name));
@@ -336,13 +354,21 @@ impl ParamSet {
             }
         }
         let _ = writeln!(out, "\n[tire]");
-        write_group(&mut out, &TireParams::SPECS, &self.tire.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>());
+        write_group(
+            &mut out,
+            &TireParams::SPECS,
+            &self.tire.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
+        );
         for s in &self.surfaces {
             let _ = writeln!(out, "\n[surface.{}]", bare_key(&s.name));
             match &s.table {
                 SurfaceTable::Rigid(v) => {
                     let _ = writeln!(out, "type = \"rigid\"");
-                    write_group(&mut out, &RigidParams::SPECS, &v.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>());
+                    write_group(
+                        &mut out,
+                        &RigidParams::SPECS,
+                        &v.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
+                    );
                 }
                 SurfaceTable::Soil { params, model, bekker } => {
                     let _ = writeln!(out, "type = \"soil\"");
@@ -351,9 +377,17 @@ impl ParamSet {
                         SoilModel::Bekker => "bekker",
                     };
                     let _ = writeln!(out, "soil_model = \"{m}\"");
-                    write_group(&mut out, &SoilParams::SPECS, &params.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>());
+                    write_group(
+                        &mut out,
+                        &SoilParams::SPECS,
+                        &params.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
+                    );
                     if let Some(b) = bekker {
-                        write_group(&mut out, &BekkerParams::SPECS, &b.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>());
+                        write_group(
+                            &mut out,
+                            &BekkerParams::SPECS,
+                            &b.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
+                        );
                     }
                 }
             }
@@ -395,8 +429,18 @@ impl SetBuilder {
     /// The TOML text of the set (SI units written next to every value).
     pub fn to_toml(&self) -> String {
         let mut out = String::new();
-        let _ = writeln!(out, "[set]\nname = {}\ntire = {}\ndescription = {}", toml_str(&self.name), toml_str(&self.tire_name), toml_str(&self.description));
-        let _ = writeln!(out, "loads = {{ value = [{}], unit = \"N\" }}", self.loads.iter().map(|l| fmt_num(*l)).collect::<Vec<_>>().join(", "));
+        let _ = writeln!(
+            out,
+            "[set]\nname = {}\ntire = {}\ndescription = {}",
+            toml_str(&self.name),
+            toml_str(&self.tire_name),
+            toml_str(&self.description)
+        );
+        let _ = writeln!(
+            out,
+            "loads = {{ value = [{}], unit = \"N\" }}",
+            self.loads.iter().map(|l| fmt_num(*l)).collect::<Vec<_>>().join(", ")
+        );
         if !self.provenance.is_empty() {
             let _ = writeln!(out, "[set.provenance]");
             for (k, v) in &self.provenance {
@@ -413,9 +457,23 @@ impl SetBuilder {
                 }
             }
             for k in keys {
-                let unit = crate::params::all_specs().find(|s| s.key == k).map_or("-", |s| s.unit());
-                let vals: Vec<String> = cols.iter().map(|c| c.iter().find(|(kk, _)| kk == k).map_or("nan".to_string(), |(_, v)| fmt_num(*v))).collect();
-                let _ = writeln!(out, "{} = {{ value = [{}], unit = \"{unit}\" }}", bare_key(k), vals.join(", "));
+                let unit = crate::params::all_specs()
+                    .find(|s| s.key == k)
+                    .map_or("-", |s| s.unit());
+                let vals: Vec<String> = cols
+                    .iter()
+                    .map(|c| {
+                        c.iter()
+                            .find(|(kk, _)| kk == k)
+                            .map_or("nan".to_string(), |(_, v)| fmt_num(*v))
+                    })
+                    .collect();
+                let _ = writeln!(
+                    out,
+                    "{} = {{ value = [{}], unit = \"{unit}\" }}",
+                    bare_key(k),
+                    vals.join(", ")
+                );
             }
         };
         let _ = writeln!(out, "[tire]");
@@ -427,7 +485,11 @@ impl SetBuilder {
                     let _ = writeln!(out, "type = \"rigid\"");
                 }
                 Some(m) => {
-                    let _ = writeln!(out, "type = \"soil\"\nsoil_model = \"{}\"", if *m == SoilModel::Bekker { "bekker" } else { "linear" });
+                    let _ = writeln!(
+                        out,
+                        "type = \"soil\"\nsoil_model = \"{}\"",
+                        if *m == SoilModel::Bekker { "bekker" } else { "linear" }
+                    );
                 }
             }
             group(&mut out, cols);
@@ -477,14 +539,22 @@ fn write_group(out: &mut String, specs: &[ParamSpec], columns: &[Vec<f64>]) {
         } else {
             format!("[{}]", vals.iter().map(|v| fmt_num(*v)).collect::<Vec<_>>().join(", "))
         };
-        let _ = writeln!(out, "{} = {{ value = {value}, unit = \"{unit}\" }}   # {}: {}", spec.key, spec.symbol, spec.meaning);
+        let _ = writeln!(
+            out,
+            "{} = {{ value = {value}, unit = \"{unit}\" }}   # {}: {}",
+            spec.key, spec.symbol, spec.meaning
+        );
     }
 }
 
 /// Shortest decimal text that reads back to the same f64, always with a decimal point or exponent.
 fn fmt_num(v: f64) -> String {
     let s = format!("{v:?}");
-    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") { s } else { format!("{s}.0") }
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
 }
 
 fn toml_str(s: &str) -> String {
@@ -492,7 +562,11 @@ fn toml_str(s: &str) -> String {
 }
 
 fn bare_key(k: &str) -> String {
-    if !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') { k.to_string() } else { toml_str(k) }
+    if !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        k.to_string()
+    } else {
+        toml_str(k)
+    }
 }
 
 struct Parser<'a> {
@@ -506,8 +580,15 @@ fn describe(v: &toml::Value) -> String {
 
 impl Parser<'_> {
     fn unknown(&self, section: &str, key: &str, known: &[&str]) -> ParamError {
-        let hint = crate::paramfile::closest(key, known).map(|k| format!(" (did you mean `{k}`?)")).unwrap_or_default();
-        ParamError::UnknownKey { file: self.file.to_string(), section: section.to_string(), key: key.to_string(), hint }
+        let hint = crate::paramfile::closest(key, known)
+            .map(|k| format!(" (did you mean `{k}`?)"))
+            .unwrap_or_default();
+        ParamError::UnknownKey {
+            file: self.file.to_string(),
+            section: section.to_string(),
+            key: key.to_string(),
+            hint,
+        }
     }
 
     fn wrong(&self, section: &str, key: &str, v: &toml::Value, expected: &str) -> ParamError {
@@ -550,7 +631,14 @@ impl Parser<'_> {
     }
 
     /// A `{ value = x | [x, …], unit = "…" }` entry, converted to SI, one value per load.
-    fn quantity(&self, section: &str, key: &str, v: &toml::Value, dim: Dim, n_loads: usize) -> Result<Vec<f64>, ParamError> {
+    fn quantity(
+        &self,
+        section: &str,
+        key: &str,
+        v: &toml::Value,
+        dim: Dim,
+        n_loads: usize,
+    ) -> Result<Vec<f64>, ParamError> {
         let expected = format!(
             "expected {{ value = <number or array of {n_loads}>, unit = \"{}\" }} (accepted units: {})",
             dim.si_unit(),
@@ -584,7 +672,9 @@ impl Parser<'_> {
                 _ => None,
             }
         };
-        let raw = t.get("value").ok_or_else(|| self.wrong(section, key, v, &format!("the value is missing: {expected}")))?;
+        let raw = t
+            .get("value")
+            .ok_or_else(|| self.wrong(section, key, v, &format!("the value is missing: {expected}")))?;
         let values: Vec<f64> = match raw {
             toml::Value::Array(a) => {
                 let vals: Option<Vec<f64>> = a.iter().map(num).collect();
@@ -594,7 +684,10 @@ impl Parser<'_> {
                         section,
                         key,
                         raw,
-                        &format!("expected one value per load: {n_loads} values (set.loads), found {}", vals.len()),
+                        &format!(
+                            "expected one value per load: {n_loads} values (set.loads), found {}",
+                            vals.len()
+                        ),
                     ));
                 }
                 vals
@@ -694,7 +787,12 @@ impl Parser<'_> {
             None => 0,
         };
         if n_loads == 0 {
-            return Err(self.wrong("set", "loads", loads_v, "expected { value = [at least one load], unit = \"kN\" }"));
+            return Err(self.wrong(
+                "set",
+                "loads",
+                loads_v,
+                "expected { value = [at least one load], unit = \"kN\" }",
+            ));
         }
         let loads = self.quantity("set", "loads", loads_v, Dim::Force, n_loads)?;
         if loads.iter().any(|&l| l <= 0.0) || loads.windows(2).any(|w| w[1] <= w[0]) {
@@ -709,7 +807,9 @@ impl Parser<'_> {
         }
         let mut provenance = Vec::new();
         if let Some(p) = set.get("provenance") {
-            let t = p.as_table().ok_or_else(|| self.wrong("set", "provenance", p, "expected a table of strings"))?;
+            let t = p
+                .as_table()
+                .ok_or_else(|| self.wrong("set", "provenance", p, "expected a table of strings"))?;
             for (k, v) in t {
                 let text = match v {
                     toml::Value::String(s) => s.clone(),
@@ -719,19 +819,33 @@ impl Parser<'_> {
             }
         }
         let tire_t = self.table(root, "top level", "tire")?;
-        let tire = self.group(tire_t, "tire", &TireParams::SPECS, n_loads, &[])?.into_iter().map(TireParams::from_array).collect();
+        let tire = self
+            .group(tire_t, "tire", &TireParams::SPECS, n_loads, &[])?
+            .into_iter()
+            .map(TireParams::from_array)
+            .collect();
         let surf_t = self.table(root, "top level", "surface")?;
         if surf_t.is_empty() {
-            return Err(self.wrong("top level", "surface", &toml::Value::Table(surf_t.clone()), "expected at least one [surface.NAME]"));
+            return Err(self.wrong(
+                "top level",
+                "surface",
+                &toml::Value::Table(surf_t.clone()),
+                "expected at least one [surface.NAME]",
+            ));
         }
         let mut surfaces = Vec::new();
         for (sname, sv) in surf_t {
             let section = format!("surface.{sname}");
-            let st = sv.as_table().ok_or_else(|| self.wrong("surface", sname, sv, "expected a table"))?;
+            let st = sv
+                .as_table()
+                .ok_or_else(|| self.wrong("surface", sname, sv, "expected a table"))?;
             let kind = self.string(st, &section, "type", true)?;
             let table = match kind.as_str() {
                 "rigid" => SurfaceTable::Rigid(
-                    self.group(st, &section, &RigidParams::SPECS, n_loads, &["type"])?.into_iter().map(RigidParams::from_array).collect(),
+                    self.group(st, &section, &RigidParams::SPECS, n_loads, &["type"])?
+                        .into_iter()
+                        .map(RigidParams::from_array)
+                        .collect(),
                 ),
                 "soil" => {
                     let model = match self.string(st, &section, "soil_model", false)?.as_str() {
@@ -752,7 +866,11 @@ impl Parser<'_> {
                     if model == SoilModel::Bekker || has_bekker {
                         extra.extend(bekker_keys.iter().copied());
                     }
-                    let params = self.group(st, &section, &SoilParams::SPECS, n_loads, &extra)?.into_iter().map(SoilParams::from_array).collect();
+                    let params = self
+                        .group(st, &section, &SoilParams::SPECS, n_loads, &extra)?
+                        .into_iter()
+                        .map(SoilParams::from_array)
+                        .collect();
                     let bekker = if model == SoilModel::Bekker || has_bekker {
                         let mut sub = toml::Table::new();
                         for k in &bekker_keys {
@@ -760,19 +878,41 @@ impl Parser<'_> {
                                 sub.insert((*k).to_string(), v.clone());
                             }
                         }
-                        Some(self.group(&sub, &section, &BekkerParams::SPECS, n_loads, &[])?.into_iter().map(BekkerParams::from_array).collect())
+                        Some(
+                            self.group(&sub, &section, &BekkerParams::SPECS, n_loads, &[])?
+                                .into_iter()
+                                .map(BekkerParams::from_array)
+                                .collect(),
+                        )
                     } else {
                         None
                     };
                     SurfaceTable::Soil { params, model, bekker }
                 }
                 other => {
-                    return Err(self.wrong(&section, "type", &toml::Value::String(other.to_string()), "expected \"rigid\" or \"soil\""));
+                    return Err(self.wrong(
+                        &section,
+                        "type",
+                        &toml::Value::String(other.to_string()),
+                        "expected \"rigid\" or \"soil\"",
+                    ));
                 }
             };
-            surfaces.push(Surface { name: sname.clone(), table });
+            surfaces.push(Surface {
+                name: sname.clone(),
+                table,
+            });
         }
-        Ok(ParamSet { name, tire_name, description, provenance, loads, tire, surfaces, origin: self.file.to_string() })
+        Ok(ParamSet {
+            name,
+            tire_name,
+            description,
+            provenance,
+            loads,
+            tire,
+            surfaces,
+            origin: self.file.to_string(),
+        })
     }
 }
 
@@ -790,5 +930,10 @@ pub(crate) fn closest<'k>(key: &str, known: &[&'k str]) -> Option<&'k str> {
         }
         prev[b.len()]
     }
-    known.iter().map(|k| (lev(key, k), *k)).filter(|(d, _)| *d <= 3).min_by_key(|(d, _)| *d).map(|(_, k)| k)
+    known
+        .iter()
+        .map(|k| (lev(key, k), *k))
+        .filter(|(d, _)| *d <= 3)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k)
 }

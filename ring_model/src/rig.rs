@@ -80,7 +80,15 @@ pub struct RigConfig {
 impl RigConfig {
     /// A fixed rim, belt with the given freedoms, no contact.
     pub fn fixed(constraints: Constraints) -> Self {
-        Self { x: Dof::Fixed, y: Dof::Fixed, z: Dof::Fixed, spin: Spin::Prescribed, suspension: None, drum: None, constraints }
+        Self {
+            x: Dof::Fixed,
+            y: Dof::Fixed,
+            z: Dof::Fixed,
+            spin: Spin::Prescribed,
+            suspension: None,
+            drum: None,
+            constraints,
+        }
     }
 }
 
@@ -122,7 +130,10 @@ pub struct RigState {
 impl OdeState for RigState {
     #[inline]
     fn axpy(&self, h: f64, d: &Self) -> Self {
-        Self { belt: self.belt.axpy(h, &d.belt), rim: self.rim.axpy(h, &d.rim) }
+        Self {
+            belt: self.belt.axpy(h, &d.belt),
+            rim: self.rim.axpy(h, &d.rim),
+        }
     }
 }
 
@@ -189,12 +200,26 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
     /// The rim as the tire sees it.
     #[inline]
     pub fn rim_state(&self, r: &RimDofs) -> RimState {
-        RimState { x: r.x, y: r.y, z: r.z, vx: r.vx, vy: r.vy, vz: r.vz, spin: r.spin, camber: 0.0, camber_rate: 0.0 }
+        RimState {
+            x: r.x,
+            y: r.y,
+            z: r.z,
+            vx: r.vx,
+            vy: r.vy,
+            vz: r.vz,
+            spin: r.spin,
+            camber: 0.0,
+            camber_rate: 0.0,
+        }
     }
 
     fn ground(&self, r: &RimDofs) -> Ground<'_, T> {
         match self.config.drum {
-            Some(d) => Ground::Drum(Drum { radius: d.radius, top: 0.0, surface_speed: r.drum }),
+            Some(d) => Ground::Drum(Drum {
+                radius: d.radius,
+                top: 0.0,
+                surface_speed: r.drum,
+            }),
             None => Ground::Terrain(self.terrain),
         }
     }
@@ -214,7 +239,8 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         let (db, out) = if FULL {
             self.model.rates(&s.belt, &rim, &ground, &loads.belt, &c.constraints)
         } else {
-            self.model.stage_rates(&s.belt, &rim, &ground, &loads.belt, &c.constraints)
+            self.model
+                .stage_rates(&s.belt, &rim, &ground, &loads.belt, &c.constraints)
         };
         let accel = |dof: Dof, f: f64, prescribed: f64| match dof {
             Dof::Free(m) => f / m,
@@ -256,7 +282,14 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
 
     /// Advance `dt` in sub-steps of at most `max_step`; loads are evaluated at each stage time.
     /// Returns the outputs and sprung acceleration at the end.
-    pub fn step(&self, s: &mut RigState, t: f64, dt: f64, max_step: f64, loads: &impl Fn(f64, &RigState) -> RigLoads) -> (TireOutput, f64) {
+    pub fn step(
+        &self,
+        s: &mut RigState,
+        t: f64,
+        dt: f64,
+        max_step: f64,
+        loads: &impl Fn(f64, &RigState) -> RigLoads,
+    ) -> (TireOutput, f64) {
         let n = substeps(dt, max_step);
         let h = dt / n as f64;
         for i in 0..n {
@@ -293,12 +326,22 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
             s.rim.spin = l0.spin_target;
         }
         let (_, out, a) = self.rates(s, &l0);
-        record(&RigSample { t: 0.0, state: *s, tire: out, sprung_accel: a });
+        record(&RigSample {
+            t: 0.0,
+            state: *s,
+            tire: out,
+            sprung_accel: a,
+        });
         let n = (t_end / dt).round() as usize;
         for i in 0..n {
             let t = i as f64 * dt;
             let (out, a) = self.step(s, t, dt, max_step, &loads);
-            record(&RigSample { t: t + dt, state: *s, tire: out, sprung_accel: a });
+            record(&RigSample {
+                t: t + dt,
+                state: *s,
+                tire: out,
+                sprung_accel: a,
+            });
         }
     }
 
@@ -308,13 +351,23 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         const NB: usize = BeltState::LEN;
         const NR: usize = RimDofs::LEN;
         let n = NB + NR;
-        let pack = |s: &RigState| -> Vec<f64> { s.belt.to_array().iter().chain(s.rim.to_array().iter()).copied().collect() };
+        let pack = |s: &RigState| -> Vec<f64> {
+            s.belt
+                .to_array()
+                .iter()
+                .chain(s.rim.to_array().iter())
+                .copied()
+                .collect()
+        };
         let unpack = |v: &[f64]| -> RigState {
             let mut b = [0.0; NB];
             b.copy_from_slice(&v[..NB]);
             let mut r = [0.0; NR];
             r.copy_from_slice(&v[NB..]);
-            RigState { belt: BeltState::from_array(b), rim: RimDofs::from_array(r) }
+            RigState {
+                belt: BeltState::from_array(b),
+                rim: RimDofs::from_array(r),
+            }
         };
         let x0 = pack(s);
         let f0 = pack(&self.rates(s, loads).0);

@@ -42,7 +42,14 @@ pub struct SlipShape {
 impl SlipShape {
     /// The linear damper of the thesis: ψ(y) = y, no cap.
     pub fn linear() -> Self {
-        Self { y_max: f64::INFINITY, z_max: f64::INFINITY, psi: [0.0; N], dpsi: [0.0; N], z_peak: f64::INFINITY, linear: true }
+        Self {
+            y_max: f64::INFINITY,
+            z_max: f64::INFINITY,
+            psi: [0.0; N],
+            dpsi: [0.0; N],
+            z_peak: f64::INFINITY,
+            linear: true,
+        }
     }
 
     /// Tabulate ψ = φ⁻¹ from φ and φ′ on [0, y_max], where ψ′ = 1/φ′ reaches [`SLOPE_MAX`].
@@ -76,7 +83,14 @@ impl SlipShape {
             psi[i] = zi;
             dpsi[i] = 1.0 / dphi(zi).max(target);
         }
-        Self { y_max, z_max, psi, dpsi, z_peak, linear: false }
+        Self {
+            y_max,
+            z_max,
+            psi,
+            dpsi,
+            z_peak,
+            linear: false,
+        }
     }
 
     /// ψ(y) for y ≥ 0.
@@ -151,7 +165,11 @@ fn peak_z(c: f64, e: f64) -> f64 {
 /// itself bends away from its tangent at once: its secant from 0 to 1° is 6 % below the tangent
 /// for the dense-sand values, so the thesis's "slope 0 → 1°" would not return kf,soil.)
 pub fn soil_shape() -> SlipShape {
-    SlipShape::from_curve(|z| z / (1.0 + z * z).sqrt(), |z| (1.0 + z * z).powf(-1.5), f64::INFINITY)
+    SlipShape::from_curve(
+        |z| z / (1.0 + z * z).sqrt(),
+        |z| (1.0 + z * z).powf(-1.5),
+        f64::INFINITY,
+    )
 }
 
 #[cfg(test)]
@@ -184,7 +202,11 @@ mod tests {
             let y = i as f64 * 0.005;
             let exact = y / (1.0 - y * y).sqrt();
             if y < shape.y_max {
-                assert!((shape.psi(y) / exact - 1.0).abs() < 1e-5, "y {y}: {}", shape.psi(y) / exact - 1.0);
+                assert!(
+                    (shape.psi(y) / exact - 1.0).abs() < 1e-5,
+                    "y {y}: {}",
+                    shape.psi(y) / exact - 1.0
+                );
             }
         }
         // the natural curve is used up to 85 % of the shear limit, i.e. beyond 50 % slip on dense sand

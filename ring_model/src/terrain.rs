@@ -28,7 +28,13 @@ pub struct TerrainSample {
 impl TerrainSample {
     /// A level, fixed surface at `height` with the set's friction.
     pub const fn level(height: f64) -> Self {
-        Self { height, slope_x: 0.0, slope_y: 0.0, surface_velocity: [0.0; 3], mu_scale: 1.0 }
+        Self {
+            height,
+            slope_x: 0.0,
+            slope_y: 0.0,
+            surface_velocity: [0.0; 3],
+            mu_scale: 1.0,
+        }
     }
 }
 
@@ -49,13 +55,19 @@ pub struct Flat {
 
 impl Flat {
     /// Level road at height 0 with the set's friction.
-    pub const GROUND: Flat = Flat { height: 0.0, mu_scale: 1.0 };
+    pub const GROUND: Flat = Flat {
+        height: 0.0,
+        mu_scale: 1.0,
+    };
 }
 
 impl Terrain for Flat {
     #[inline]
     fn sample(&self, _x: f64, _y: f64) -> TerrainSample {
-        TerrainSample { mu_scale: self.mu_scale, ..TerrainSample::level(self.height) }
+        TerrainSample {
+            mu_scale: self.mu_scale,
+            ..TerrainSample::level(self.height)
+        }
     }
 }
 
@@ -81,7 +93,14 @@ impl Plane {
     /// The plane through `(x0, y0, height)` with unit normal `n` (C frame, n_z > 0).
     pub fn from_normal(x0: f64, y0: f64, height: f64, n: [f64; 3], mu_scale: f64) -> Self {
         let nz = n[2].max(1e-6);
-        Self { x0, y0, height, slope_x: -n[0] / nz, slope_y: -n[1] / nz, mu_scale }
+        Self {
+            x0,
+            y0,
+            height,
+            slope_x: -n[0] / nz,
+            slope_y: -n[1] / nz,
+            mu_scale,
+        }
     }
 }
 
@@ -121,7 +140,13 @@ impl Terrain for Drum {
         // surface velocity tangent to the drum at the point, moving backward over the top
         let inv = 1.0 / (1.0 + slope_x * slope_x).sqrt();
         let v = -self.surface_speed;
-        TerrainSample { height, slope_x, slope_y: 0.0, surface_velocity: [v * inv, 0.0, v * slope_x * inv], mu_scale: 1.0 }
+        TerrainSample {
+            height,
+            slope_x,
+            slope_y: 0.0,
+            surface_velocity: [v * inv, 0.0, v * slope_x * inv],
+            mu_scale: 1.0,
+        }
     }
 }
 
@@ -149,12 +174,18 @@ impl Profile {
         // profile (a cleat's edges) are resolved to an eighth of the grid
         const SUB: usize = 8;
         let dq = dx / SUB as f64;
-        let m = if half_length > 0.0 { ((half_length / dq).ceil() as usize).max(8) } else { 0 };
+        let m = if half_length > 0.0 {
+            ((half_length / dq).ceil() as usize).max(8)
+        } else {
+            0
+        };
         let l = m as f64 * dq;
-        let weights: Vec<f64> = (0..2 * m).map(|k| {
-            let xi = (k as f64 + 0.5 - m as f64) * dq;
-            0.5 * (1.0 + (std::f64::consts::PI * xi / l).cos())
-        }).collect();
+        let weights: Vec<f64> = (0..2 * m)
+            .map(|k| {
+                let xi = (k as f64 + 0.5 - m as f64) * dq;
+                0.5 * (1.0 + (std::f64::consts::PI * xi / l).cos())
+            })
+            .collect();
         let wsum: f64 = weights.iter().sum();
         let mut height = Vec::with_capacity(n);
         for i in 0..n {
@@ -163,7 +194,11 @@ impl Profile {
                 height.push(raw(x));
                 continue;
             }
-            let acc: f64 = weights.iter().enumerate().map(|(k, w)| w * raw(x + (k as f64 + 0.5 - m as f64) * dq)).sum();
+            let acc: f64 = weights
+                .iter()
+                .enumerate()
+                .map(|(k, w)| w * raw(x + (k as f64 + 0.5 - m as f64) * dq))
+                .sum();
             height.push(acc / wsum);
         }
         let slope = (0..n)
@@ -172,7 +207,13 @@ impl Profile {
                 (height[b] - height[a]) / ((b - a) as f64 * dx)
             })
             .collect();
-        Self { x0: x_start, dx, height, slope, mu_scale: 1.0 }
+        Self {
+            x0: x_start,
+            dx,
+            height,
+            slope,
+            mu_scale: 1.0,
+        }
     }
 
     /// Grid step, m.
@@ -203,7 +244,11 @@ impl Terrain for Profile {
     #[inline]
     fn sample(&self, x: f64, _y: f64) -> TerrainSample {
         let s = (x - self.x0) / self.dx;
-        let slope = if s <= 0.0 || s >= (self.height.len() - 1) as f64 { 0.0 } else { self.interp(&self.slope, x) };
+        let slope = if s <= 0.0 || s >= (self.height.len() - 1) as f64 {
+            0.0
+        } else {
+            self.interp(&self.slope, x)
+        };
         TerrainSample {
             height: self.interp(&self.height, x),
             slope_x: slope,
@@ -216,7 +261,11 @@ impl Terrain for Profile {
 
 /// Raw height of a rectangular cleat of `height` and `length` starting at `x_start`, m.
 pub fn cleat(x: f64, x_start: f64, length: f64, height: f64) -> f64 {
-    if x >= x_start && x <= x_start + length { height } else { 0.0 }
+    if x >= x_start && x <= x_start + length {
+        height
+    } else {
+        0.0
+    }
 }
 
 /// ISO 8608 displacement PSD at the reference spatial frequency n0 = 0.1 cycles/m for road
@@ -230,7 +279,15 @@ pub fn iso8608_gd0(class: char) -> Option<f64> {
 /// `z(x) = Σ √(2 G(nᵢ) Δn) cos(2π nᵢ x + φᵢ)`, `G(n) = G(n0) (n/n0)^−2`, nᵢ from `n_min` to
 /// `n_max` in steps `dn`. Returns heights on `x = i dx`, `i = 0..count`. Deterministic for a seed.
 /// Its variance is `Σ G(nᵢ) Δn` ([`iso8608_variance`]).
-pub fn iso8608_profile(class: char, seed: u64, count: usize, dx: f64, n_min: f64, n_max: f64, dn: f64) -> Option<Vec<f64>> {
+pub fn iso8608_profile(
+    class: char,
+    seed: u64,
+    count: usize,
+    dx: f64,
+    n_min: f64,
+    n_max: f64,
+    dn: f64,
+) -> Option<Vec<f64>> {
     use rand::{RngExt, SeedableRng};
     let gd0 = iso8608_gd0(class)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
@@ -263,7 +320,11 @@ pub fn iso8608_profile(class: char, seed: u64, count: usize, dx: f64, n_min: f64
 pub fn iso8608_variance(class: char, n_min: f64, n_max: f64, dn: f64) -> Option<f64> {
     let gd0 = iso8608_gd0(class)?;
     let lines = ((n_max - n_min) / dn).floor() as usize + 1;
-    Some((0..lines).map(|i| gd0 * ((n_min + i as f64 * dn) / 0.1).powi(-2) * dn).sum())
+    Some(
+        (0..lines)
+            .map(|i| gd0 * ((n_min + i as f64 * dn) / 0.1).powi(-2) * dn)
+            .sum(),
+    )
 }
 
 /// Read a road profile CSV: a header row, then `x_m,z_m` rows with strictly increasing x.
@@ -279,7 +340,12 @@ pub fn read_profile_csv(path: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>), 
         let parse = |p: Option<&str>| p.and_then(|v| v.parse::<f64>().ok()).filter(|v| v.is_finite());
         let (x, z) = match (parse(parts.next()), parse(parts.next())) {
             (Some(x), Some(z)) => (x, z),
-            _ => return Err(format!("{file}:{}: expected two numbers `x_m,z_m`, found `{line}`", i + 1)),
+            _ => {
+                return Err(format!(
+                    "{file}:{}: expected two numbers `x_m,z_m`, found `{line}`",
+                    i + 1
+                ));
+            }
         };
         if let Some(&last) = xs.last() {
             if x <= last {
@@ -341,14 +407,24 @@ mod tests {
         let expect = iso8608_variance('C', n_min, n_max, dn).unwrap();
         assert!((var / expect - 1.0).abs() < 0.15, "{var} vs {expect}");
         // same seed, same road; other seed, other road
-        assert_eq!(z[..100], iso8608_profile('C', 7, 100, 0.01, n_min, n_max, dn).unwrap()[..]);
-        assert_ne!(z[..100], iso8608_profile('C', 8, 100, 0.01, n_min, n_max, dn).unwrap()[..]);
+        assert_eq!(
+            z[..100],
+            iso8608_profile('C', 7, 100, 0.01, n_min, n_max, dn).unwrap()[..]
+        );
+        assert_ne!(
+            z[..100],
+            iso8608_profile('C', 8, 100, 0.01, n_min, n_max, dn).unwrap()[..]
+        );
         assert_eq!(iso8608_gd0('D'), Some(1024e-6));
     }
 
     #[test]
     fn drum_top_is_level_and_curves_down() {
-        let d = Drum { radius: 1.7, top: 0.0, surface_speed: 2.0 };
+        let d = Drum {
+            radius: 1.7,
+            top: 0.0,
+            surface_speed: 2.0,
+        };
         let s0 = d.sample(0.0, 0.0);
         assert_eq!(s0.height, 0.0);
         assert_eq!(s0.slope_x, 0.0);

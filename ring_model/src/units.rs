@@ -74,7 +74,13 @@ impl Dim {
             Dim::SlipStiffness => &[("N", 1.0), ("kN", 1e3), ("N/unit slip", 1.0), ("kN/unit slip", 1e3)],
             Dim::CorneringStiffness => &[("N/rad", 1.0), ("kN/rad", 1e3)],
             Dim::Force => &[("N", 1.0), ("kN", 1e3)],
-            Dim::Pressure => &[("Pa", 1.0), ("kPa", 1e3), ("MPa", 1e6), ("bar", 1e5), ("psi", 6894.757293168)],
+            Dim::Pressure => &[
+                ("Pa", 1.0),
+                ("kPa", 1e3),
+                ("MPa", 1e6),
+                ("bar", 1e5),
+                ("psi", 6894.757293168),
+            ],
             Dim::Angle => &[("rad", 1.0), ("deg", std::f64::consts::PI / 180.0)],
             Dim::Ratio => &[("-", 1.0), ("1", 1.0), ("%", 0.01)],
             Dim::BekkerKc => &[("N/m^(n+1)", 1.0), ("kN/m^(n+1)", 1e3)],
@@ -90,7 +96,11 @@ impl Dim {
 
     /// The accepted spellings, for error messages.
     pub fn accepted(self) -> String {
-        self.units().iter().map(|(n, _)| format!("\"{n}\"")).collect::<Vec<_>>().join(", ")
+        self.units()
+            .iter()
+            .map(|(n, _)| format!("\"{n}\""))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 

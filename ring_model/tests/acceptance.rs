@@ -10,7 +10,16 @@ use ring_model::virtual_tests::{self as vt, Context, History, Kind, Report, Scen
 const LOAD: f64 = 18_911.0;
 
 fn ctx(set: &ParamSet, surface: &str, dt: f64) -> Context {
-    Context::new(set, surface, LOAD, ModelOptions::default(), ScenarioConfig::default(), dt, ring_model::integrate::DEFAULT_INTERNAL_STEP).unwrap()
+    Context::new(
+        set,
+        surface,
+        LOAD,
+        ModelOptions::default(),
+        ScenarioConfig::default(),
+        dt,
+        ring_model::integrate::DEFAULT_INTERNAL_STEP,
+    )
+    .unwrap()
 }
 
 fn model(set: &ParamSet, surface: &str) -> TireModel {
@@ -19,7 +28,17 @@ fn model(set: &ParamSet, surface: &str) -> TireModel {
 
 /// Rim height carrying `w` at rest on level ground.
 fn rim_height(m: &TireModel, w: f64) -> f64 {
-    m.equilibrium(&RimState::default(), &Flat::GROUND, Targets { wheel_load: Some(w), drive_torque: None }).unwrap().1.z
+    m.equilibrium(
+        &RimState::default(),
+        &Flat::GROUND,
+        Targets {
+            wheel_load: Some(w),
+            drive_torque: None,
+        },
+    )
+    .unwrap()
+    .1
+    .z
 }
 
 #[test]
@@ -31,7 +50,11 @@ fn static_deflection_is_load_over_ktot_on_road_and_sand() {
         let deflection = rim_height(&m, 0.0) - rim_height(&m, LOAD);
         let ktot = vt::set_value(&set.resolve(surface, LOAD).unwrap(), key).unwrap();
         let rel = deflection / (LOAD / ktot) - 1.0;
-        assert!(rel.abs() < 0.005, "{surface}: deflection {deflection} m vs F/{key} = {} m ({rel:+.4})", LOAD / ktot);
+        assert!(
+            rel.abs() < 0.005,
+            "{surface}: deflection {deflection} m vs F/{key} = {} m ({rel:+.4})",
+            LOAD / ktot
+        );
     }
 }
 
@@ -70,7 +93,12 @@ fn identify_recovers_the_corrected_set() {
         let q = find(&reports, s, t, n);
         assert_eq!(q.kind, Kind::Stiffness);
         let d = q.rel_diff().unwrap();
-        assert!(d.abs() < 0.03, "{n} on {s} from {t}: {} vs {} ({d:+.4})", q.value, q.set_value.unwrap());
+        assert!(
+            d.abs() < 0.03,
+            "{n} on {s} from {t}: {} vs {} ({d:+.4})",
+            q.value,
+            q.set_value.unwrap()
+        );
     }
     for (t, n) in [("rotation", "cbtheta"), ("lateral", "cby"), ("tilt", "cbgamma")] {
         let q = find(&reports, "rigid_road", t, n);
@@ -83,7 +111,10 @@ fn identify_recovers_the_corrected_set() {
     let xi = find(&reports, "rigid_road", "drop", "xi_tot");
     assert_eq!(xi.kind, Kind::BiasedDamping);
     assert!(xi.value > 0.05 && xi.value < 0.12, "ξtot {}", xi.value);
-    assert_eq!(find(&reports, "rigid_road", "spindle-lateral", "cl").kind, Kind::BiasedDamping);
+    assert_eq!(
+        find(&reports, "rigid_road", "spindle-lateral", "cl").kind,
+        Kind::BiasedDamping
+    );
 }
 
 #[test]
@@ -108,8 +139,21 @@ fn identify_exposes_the_thesis_sets_slips() {
 
 /// Steady state at speed `v` with rim spin set for slip `kappa` (no torque target): the force.
 fn steady_fx(m: &TireModel, v: f64, kappa: f64) -> (f64, f64, f64) {
-    let rim = RimState { vx: v, spin: v * (1.0 + kappa) / m.contact.rr, ..RimState::default() };
-    let (belt, r) = m.equilibrium(&rim, &Flat::GROUND, Targets { wheel_load: Some(LOAD), drive_torque: None }).unwrap();
+    let rim = RimState {
+        vx: v,
+        spin: v * (1.0 + kappa) / m.contact.rr,
+        ..RimState::default()
+    };
+    let (belt, r) = m
+        .equilibrium(
+            &rim,
+            &Flat::GROUND,
+            Targets {
+                wheel_load: Some(LOAD),
+                drive_torque: None,
+            },
+        )
+        .unwrap();
     let o = m.output(&belt, &r, &Flat::GROUND);
     (o.fx_contact, o.fz_contact, o.moment[1])
 }
@@ -119,28 +163,102 @@ fn sign_conventions() {
     let set = ParamSet::default_set();
     let m = model(&set, "rigid_road");
     // driving: the rim spins faster than rolling → κ > 0, Fx > 0 and the rim needs a driving torque
-    let rim = RimState { vx: 10.0, spin: 10.0 * 1.05 / m.contact.rr, ..RimState::default() };
-    let (b, r) = m.equilibrium(&rim, &Flat::GROUND, Targets { wheel_load: Some(LOAD), drive_torque: None }).unwrap();
+    let rim = RimState {
+        vx: 10.0,
+        spin: 10.0 * 1.05 / m.contact.rr,
+        ..RimState::default()
+    };
+    let (b, r) = m
+        .equilibrium(
+            &rim,
+            &Flat::GROUND,
+            Targets {
+                wheel_load: Some(LOAD),
+                drive_torque: None,
+            },
+        )
+        .unwrap();
     let o = m.output(&b, &r, &Flat::GROUND);
-    assert!(o.kappa > 0.0 && o.fx_contact > 0.0 && o.force[0] > 0.0, "κ {} Fx {}", o.kappa, o.fx_contact);
-    assert!(o.moment[1] < 0.0, "the tire resists the driving torque: My {}", o.moment[1]);
+    assert!(
+        o.kappa > 0.0 && o.fx_contact > 0.0 && o.force[0] > 0.0,
+        "κ {} Fx {}",
+        o.kappa,
+        o.fx_contact
+    );
+    assert!(
+        o.moment[1] < 0.0,
+        "the tire resists the driving torque: My {}",
+        o.moment[1]
+    );
     // a driving torque on the rim of a free-spinning wheel gives Fx > 0
-    let (b, r) = m.equilibrium(&RimState { vx: 10.0, ..RimState::default() }, &Flat::GROUND, Targets { wheel_load: Some(LOAD), drive_torque: Some(-2000.0) }).unwrap();
+    let (b, r) = m
+        .equilibrium(
+            &RimState {
+                vx: 10.0,
+                ..RimState::default()
+            },
+            &Flat::GROUND,
+            Targets {
+                wheel_load: Some(LOAD),
+                drive_torque: Some(-2000.0),
+            },
+        )
+        .unwrap();
     let o = m.output(&b, &r, &Flat::GROUND);
-    assert!(o.fx_contact > 0.0 && o.kappa > 0.0, "torque 2 kN m: Fx {} κ {}", o.fx_contact, o.kappa);
+    assert!(
+        o.fx_contact > 0.0 && o.kappa > 0.0,
+        "torque 2 kN m: Fx {} κ {}",
+        o.fx_contact,
+        o.kappa
+    );
     // positive slip angle (moving to the right of the heading) → Fy > 0, Mz < 0
     let a = 3f64.to_radians();
-    let rim = RimState { vx: 10.0 * a.cos(), vy: -10.0 * a.sin(), ..RimState::default() };
-    let (b, r) = m.equilibrium(&rim, &Flat::GROUND, Targets { wheel_load: Some(LOAD), drive_torque: Some(0.0) }).unwrap();
+    let rim = RimState {
+        vx: 10.0 * a.cos(),
+        vy: -10.0 * a.sin(),
+        ..RimState::default()
+    };
+    let (b, r) = m
+        .equilibrium(
+            &rim,
+            &Flat::GROUND,
+            Targets {
+                wheel_load: Some(LOAD),
+                drive_torque: Some(0.0),
+            },
+        )
+        .unwrap();
     let o = m.output(&b, &r, &Flat::GROUND);
-    assert!(o.alpha > 0.0 && o.fy_contact > 0.0 && o.moment[2] < 0.0, "α {} Fy {} Mz {}", o.alpha, o.fy_contact, o.moment[2]);
+    assert!(
+        o.alpha > 0.0 && o.fy_contact > 0.0 && o.moment[2] < 0.0,
+        "α {} Fy {} Mz {}",
+        o.alpha,
+        o.fy_contact,
+        o.moment[2]
+    );
     // free rolling: |Fx| = fr Fz
     for surface in ["rigid_road", "dense_sand"] {
         let m = model(&set, surface);
-        let (b, r) = m.equilibrium(&RimState { vx: 10.0, ..RimState::default() }, &Flat::GROUND, Targets { wheel_load: Some(LOAD), drive_torque: Some(0.0) }).unwrap();
+        let (b, r) = m
+            .equilibrium(
+                &RimState {
+                    vx: 10.0,
+                    ..RimState::default()
+                },
+                &Flat::GROUND,
+                Targets {
+                    wheel_load: Some(LOAD),
+                    drive_torque: Some(0.0),
+                },
+            )
+            .unwrap();
         let o = m.output(&b, &r, &Flat::GROUND);
         let ratio = -o.fx_contact / o.fz_contact;
-        assert!((ratio / m.contact.fr - 1.0).abs() < 0.01, "{surface}: −Fx/Fz {ratio} vs fr {}", m.contact.fr);
+        assert!(
+            (ratio / m.contact.fr - 1.0).abs() < 0.01,
+            "{surface}: −Fx/Fz {ratio} vs fr {}",
+            m.contact.fr
+        );
     }
 }
 
@@ -160,11 +278,21 @@ fn soil_against_road() {
     let soil = model(&set, "dense_sand");
     let f = |m: &TireModel, k: f64| steady_fx(m, 5.0, k).0;
     let (s20, s35, s50) = (f(&soil, 0.2), f(&soil, 0.35), f(&soil, 0.5));
-    assert!(s50 > s35 && s35 > s20 && (s50 - s35) > 0.02 * s50, "soil Fx(κ): {s20} {s35} {s50}");
+    assert!(
+        s50 > s35 && s35 > s20 && (s50 - s35) > 0.02 * s50,
+        "soil Fx(κ): {s20} {s35} {s50}"
+    );
     let (r10, r20, r50) = (f(&road, 0.1), f(&road, 0.2), f(&road, 0.5));
     let (_, fz, _) = steady_fx(&road, 5.0, 0.2);
-    assert!(r20 > r10 && (r20 / (0.8 * fz) - 1.0).abs() < 0.02, "road Fx(0.2) {r20} vs μFz {}", 0.8 * fz);
-    assert!(r50 <= r20 * 1.0001, "road Fx(0.5) {r50} should not exceed the peak {r20}");
+    assert!(
+        r20 > r10 && (r20 / (0.8 * fz) - 1.0).abs() < 0.02,
+        "road Fx(0.2) {r20} vs μFz {}",
+        0.8 * fz
+    );
+    assert!(
+        r50 <= r20 * 1.0001,
+        "road Fx(0.5) {r50} should not exceed the peak {r20}"
+    );
 }
 
 fn rms_rel(a: &[f64], b: &[f64]) -> f64 {
@@ -184,10 +312,17 @@ fn every(h: &History, c: &str, n: usize) -> Vec<f64> {
 fn one_millisecond_steps_match_a_ten_microsecond_reference() {
     let set = ParamSet::default_set();
     for surface in ["rigid_road", "dense_sand"] {
-        for (test, fz, fx) in [("cleat", "wheel_fz_N", "wheel_fx_N"), ("brake", "fz_contact_N", "fx_contact_N")] {
+        for (test, fz, fx) in [
+            ("cleat", "wheel_fz_N", "wheel_fx_N"),
+            ("brake", "fz_contact_N", "fx_contact_N"),
+        ] {
             let run = |dt: f64| {
                 let c = ctx(&set, surface, dt);
-                if test == "cleat" { vt::cleat(&c).unwrap().history } else { vt::brake(&c).unwrap().history }
+                if test == "cleat" {
+                    vt::cleat(&c).unwrap().history
+                } else {
+                    vt::brake(&c).unwrap().history
+                }
             };
             let (coarse, fine) = (run(1e-3), run(1e-5));
             assert_eq!(coarse.len(), every(&fine, "time_s", 100).len());
@@ -239,7 +374,14 @@ fn linear_option_is_the_thesis_contact() {
     // with saturation off, Fx = kk κ at any slip
     let set = ParamSet::default_set();
     let r = set.resolve("rigid_road", LOAD).unwrap();
-    let m = TireModel::new(&r, ModelOptions { saturation: false, ..ModelOptions::default() }).unwrap();
+    let m = TireModel::new(
+        &r,
+        ModelOptions {
+            saturation: false,
+            ..ModelOptions::default()
+        },
+    )
+    .unwrap();
     for k in [0.05, 0.3] {
         let (fx, _, _) = steady_fx(&m, 8.0, k);
         assert!((fx / (m.contact.kk * k) - 1.0).abs() < 1e-6, "κ {k}: Fx {fx}");
@@ -257,7 +399,10 @@ fn rough_road_response_scales_with_the_iso_class() {
         cfg.road.duration = 10.0;
         let c = Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg, 1e-3, 5e-4).unwrap();
         let r = vt::road(&c).unwrap();
-        (r.get("rms_sprung_accel_m_per_s2").unwrap().value, r.get("dynamic_load_coefficient").unwrap().value)
+        (
+            r.get("rms_sprung_accel_m_per_s2").unwrap().value,
+            r.get("dynamic_load_coefficient").unwrap().value,
+        )
     };
     let (a_b, d_b) = run("B");
     let (a_c, d_c) = run("C");
@@ -275,7 +420,11 @@ fn a_csv_road_profile_is_read_and_driven() {
     let mut text = String::from("x_m,z_m\n");
     for i in 0..=400 {
         let x = i as f64 * 0.05;
-        let z = if (5.0..7.0).contains(&x) { 0.01 * (1.0 - (std::f64::consts::PI * (x - 5.0)).cos()) } else { 0.0 };
+        let z = if (5.0..7.0).contains(&x) {
+            0.01 * (1.0 - (std::f64::consts::PI * (x - 5.0)).cos())
+        } else {
+            0.0
+        };
         text.push_str(&format!("{x},{z}\n"));
     }
     std::fs::write(&path, text).unwrap();
@@ -283,13 +432,27 @@ fn a_csv_road_profile_is_read_and_driven() {
     let mut cfg = ScenarioConfig::default();
     cfg.road.profile_csv = path.display().to_string();
     cfg.road.duration = 1.0;
-    let c = Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg.clone(), 1e-3, 5e-4).unwrap();
+    let c = Context::new(
+        &set,
+        "rigid_road",
+        LOAD,
+        ModelOptions::default(),
+        cfg.clone(),
+        1e-3,
+        5e-4,
+    )
+    .unwrap();
     let r = vt::road(&c).unwrap();
     let fz = r.history.column("wheel_fz_N").unwrap();
-    assert!(fz.iter().copied().fold(f64::MIN, f64::max) > 1.05 * LOAD, "the bump loads the tire");
+    assert!(
+        fz.iter().copied().fold(f64::MIN, f64::max) > 1.05 * LOAD,
+        "the bump loads the tire"
+    );
     // a malformed profile names the file and line
     std::fs::write(&path, "x_m,z_m\n0,0\n1,abc\n").unwrap();
-    let e = vt::road(&Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg, 1e-3, 5e-4).unwrap()).unwrap_err().to_string();
+    let e = vt::road(&Context::new(&set, "rigid_road", LOAD, ModelOptions::default(), cfg, 1e-3, 5e-4).unwrap())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("bump.csv:3"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -304,9 +467,17 @@ fn a_brake_torque_beyond_friction_locks_the_wheel() {
     let r = vt::brake(&c).unwrap();
     let h = &r.history;
     let n = h.len();
-    let (fx, fz, kap) = (h.column("fx_contact_N").unwrap(), h.column("fz_contact_N").unwrap(), h.column("kappa").unwrap());
+    let (fx, fz, kap) = (
+        h.column("fx_contact_N").unwrap(),
+        h.column("fz_contact_N").unwrap(),
+        h.column("kappa").unwrap(),
+    );
     // sliding: κ → −1 (the brake's friction torque is smoothed below 2 rad/s, so the wheel creeps
     // at the spin where T tanh(Ω/2) = μ Fz R) and the braking force is the friction limit μ Fz
     assert!(kap[n - 1] < -0.9, "κ {}", kap[n - 1]);
-    assert!((-fx[n - 1] / (0.8 * fz[n - 1]) - 1.0).abs() < 0.02, "Fx/Fz {}", fx[n - 1] / fz[n - 1]);
+    assert!(
+        (-fx[n - 1] / (0.8 * fz[n - 1]) - 1.0).abs() < 0.02,
+        "Fx/Fz {}",
+        fx[n - 1] / fz[n - 1]
+    );
 }

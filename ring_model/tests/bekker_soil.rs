@@ -1,12 +1,12 @@
 //! The plastic Bekker soil: loading follows p = (kc/b + kφ) zⁿ over the contact area, unloading
 //! is elastic with ksoil from the largest sinkage, and rolling onto fresh soil re-loads it.
 
-use ring_model::host::{TerrainInput, Tire, WheelKinematics};
 use ring_model::equilibrium::Targets;
+use ring_model::host::{TerrainInput, Tire, WheelKinematics};
 use ring_model::model::{ModelOptions, RimState, TireModel};
-use ring_model::terrain::Flat;
 use ring_model::paramfile::{BUILTIN, ParamSet, SurfaceParams};
 use ring_model::params::{BekkerParams, GRAVITY, SoilParams};
+use ring_model::terrain::Flat;
 
 fn bekker_set() -> ParamSet {
     // Wong's sandy loam: n 0.7, kc 5.27 kN/m^1.7, kφ 1515.04 kN/m^2.7
@@ -21,7 +21,9 @@ fn bekker_set() -> ParamSet {
 /// `A (kc/b + kφ)` with the contact area A = 2 a_soil b.
 fn bekker_model() -> (TireModel, SoilParams, BekkerParams, f64) {
     let r = bekker_set().resolve("dense_sand", 18911.0).unwrap();
-    let SurfaceParams::Soil(s, _, Some(b)) = r.surface else { panic!("bekker soil expected") };
+    let SurfaceParams::Soil(s, _, Some(b)) = r.surface else {
+        panic!("bekker soil expected")
+    };
     let m = TireModel::new(&r, ModelOptions::default()).unwrap();
     let k_b = 2.0 * s.a_soil * m.tire.b * (b.kc / m.tire.b + b.kphi);
     (m, s, b, k_b)
@@ -36,18 +38,49 @@ fn sinkage_follows_bekker_then_unloads_elastically() {
     let (m, s, b, k_b) = bekker_model();
     let t = m.tire;
     // static load on virgin soil: the normal force is the Bekker force of the sinkage
-    let (state, rim) = m.equilibrium(&RimState::default(), &Flat::GROUND, Targets { wheel_load: Some(18911.0), drive_torque: None }).unwrap();
+    let (state, rim) = m
+        .equilibrium(
+            &RimState::default(),
+            &Flat::GROUND,
+            Targets {
+                wheel_load: Some(18911.0),
+                drive_torque: None,
+            },
+        )
+        .unwrap();
     let o = m.output(&state, &rim, &Flat::GROUND);
     let f_b = k_b * o.sinkage.powf(b.n);
-    assert!((o.fz_contact / f_b - 1.0).abs() < 1e-9, "Fz {} vs Bekker {}", o.fz_contact, f_b);
-    assert!((o.fz_contact - 18911.0 - t.mb * GRAVITY).abs() < 1e-3, "Fz {}", o.fz_contact);
+    assert!(
+        (o.fz_contact / f_b - 1.0).abs() < 1e-9,
+        "Fz {} vs Bekker {}",
+        o.fz_contact,
+        f_b
+    );
+    assert!(
+        (o.fz_contact - 18911.0 - t.mb * GRAVITY).abs() < 1e-3,
+        "Fz {}",
+        o.fz_contact
+    );
     assert!((state.soil_zmax - o.sinkage).abs() < 1e-9);
     // lift the wheel 5 mm: the soil springs back along ksoil from the largest sinkage, the rut stays
-    let lifted = RimState { z: rim.z + 0.005, ..rim };
+    let lifted = RimState {
+        z: rim.z + 0.005,
+        ..rim
+    };
     let o2 = m.output(&state, &lifted, &Flat::GROUND);
-    assert!(o2.sinkage < o.sinkage && o2.sinkage > 0.0, "sinkage {} from {}", o2.sinkage, o.sinkage);
+    assert!(
+        o2.sinkage < o.sinkage && o2.sinkage > 0.0,
+        "sinkage {} from {}",
+        o2.sinkage,
+        o.sinkage
+    );
     let elastic = f_b - s.ksoil * (o.sinkage - o2.sinkage);
-    assert!((o2.fz_contact / elastic - 1.0).abs() < 1e-9, "Fz {} vs elastic branch {}", o2.fz_contact, elastic);
+    assert!(
+        (o2.fz_contact / elastic - 1.0).abs() < 1e-9,
+        "Fz {} vs elastic branch {}",
+        o2.fz_contact,
+        elastic
+    );
     // and the tread takes the same force: kvr (ρ − s)
     assert!((o2.fz_contact / (t.kvr * (o2.rho - o2.sinkage)) - 1.0).abs() < 1e-9);
     // lifted far enough, the tire leaves the rut
@@ -67,16 +100,25 @@ fn rolling_on_bekker_soil_sinks_to_the_loading_curve() {
     tire.initialize(&kin(z, 5.0, 0.0), &TerrainInput::level(0.0)).unwrap();
     let mut last = None;
     for i in 0..2000 {
-        last = Some(tire.step(&kin(z, 5.0, i as f64 * 1e-3), &TerrainInput::level(0.0), 1e-3).unwrap());
+        last = Some(
+            tire.step(&kin(z, 5.0, i as f64 * 1e-3), &TerrainInput::level(0.0), 1e-3)
+                .unwrap(),
+        );
     }
     let o = last.unwrap();
-    assert!((o.tire.sinkage / sink - 1.0).abs() < 0.01, "sinkage {} vs {sink}", o.tire.sinkage);
+    assert!(
+        (o.tire.sinkage / sink - 1.0).abs() < 0.01,
+        "sinkage {} vs {sink}",
+        o.tire.sinkage
+    );
     assert!((o.force[2] / 18911.0 - 1.0).abs() < 0.01, "wheel load {}", o.force[2]);
 }
 
 #[test]
 fn bekker_without_constants_is_an_error() {
-    let text = BUILTIN[0].2.replace("soil_model = \"linear\"", "soil_model = \"bekker\"");
+    let text = BUILTIN[0]
+        .2
+        .replace("soil_model = \"linear\"", "soil_model = \"bekker\"");
     let e = ParamSet::from_toml_str(&text, "b.toml").unwrap_err().to_string();
     assert!(e.contains("missing key `n`"), "{e}");
 }

@@ -3,7 +3,10 @@
 //! has no answer); with 1 % noise on the histories the recovery stays within 10 %.
 
 use rand::{RngExt, SeedableRng};
-use ring_model::fit::{FitResult, FitTest, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit, get_param, parameters_with_split, set_lateral_split, set_param, set_vertical_split};
+use ring_model::fit::{
+    FitResult, FitTest, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit, get_param, parameters_with_split,
+    set_lateral_split, set_param, set_vertical_split,
+};
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
 use ring_model::virtual_tests::{Context, ScenarioConfig};
@@ -11,13 +14,30 @@ use ring_model::virtual_tests::{Context, ScenarioConfig};
 const PARAMS: [&str; 7] = ["cvr", "cbz", "cbtheta", "cby", "cbgamma", "cl", "cl_soil"];
 
 fn contexts(set: &ParamSet) -> Vec<Context> {
-    ["rigid_road", "dense_sand"].iter().map(|s| Context::new(set, s, 18911.0, ModelOptions::default(), ScenarioConfig::default(), 1e-3, 5e-4).unwrap()).collect()
+    ["rigid_road", "dense_sand"]
+        .iter()
+        .map(|s| {
+            Context::new(
+                set,
+                s,
+                18911.0,
+                ModelOptions::default(),
+                ScenarioConfig::default(),
+                1e-3,
+                5e-4,
+            )
+            .unwrap()
+        })
+        .collect()
 }
 
 fn targets(set: &ParamSet, noise: f64, seed: u64) -> Vec<Target> {
     let c = contexts(set);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut out: Vec<Target> = FitTest::ALL.iter().map(|t| Target::from_report(*t, &t.run(&c[0]).unwrap()).unwrap()).collect();
+    let mut out: Vec<Target> = FitTest::ALL
+        .iter()
+        .map(|t| Target::from_report(*t, &t.run(&c[0]).unwrap()).unwrap())
+        .collect();
     out.push(Target::from_report(FitTest::SpindleLateral, &FitTest::SpindleLateral.run(&c[1]).unwrap()).unwrap());
     if noise > 0.0 {
         for t in &mut out {
@@ -34,7 +54,11 @@ fn targets(set: &ParamSet, noise: f64, seed: u64) -> Vec<Target> {
 }
 
 fn surface_of(key: &str) -> &'static str {
-    if key.ends_with("_soil") { "dense_sand" } else { "rigid_road" }
+    if key.ends_with("_soil") {
+        "dense_sand"
+    } else {
+        "rigid_road"
+    }
 }
 
 fn recover(truth: &ParamSet, noise: f64, tol: f64) {
@@ -47,21 +71,54 @@ fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise
     let tg = targets(truth, noise, 7);
     // start: the thesis method's value where it gives one, otherwise 1.6 × the truth (the
     // splits: the set's own)
-    let start: Vec<(&str, f64)> = params.iter().filter(|k| **k != VERTICAL_SPLIT && **k != LATERAL_SPLIT).map(|k| (*k, 1.6 * get_param(truth, surface_of(k), k).unwrap())).collect();
+    let start: Vec<(&str, f64)> = params
+        .iter()
+        .filter(|k| **k != VERTICAL_SPLIT && **k != LATERAL_SPLIT)
+        .map(|k| (*k, 1.6 * get_param(truth, surface_of(k), k).unwrap()))
+        .collect();
     let thesis = ring_model::fit::thesis_method(set, &tg, &contexts(set));
-    let start: Vec<(&str, f64)> = start.into_iter().map(|(k, v)| (k, thesis.iter().find(|(s, _)| *s == k).map(|(_, x)| *x).filter(|x| x.is_finite() && *x > 0.0).unwrap_or(v))).collect();
+    let start: Vec<(&str, f64)> = start
+        .into_iter()
+        .map(|(k, v)| {
+            (
+                k,
+                thesis
+                    .iter()
+                    .find(|(s, _)| *s == k)
+                    .map(|(_, x)| *x)
+                    .filter(|x| x.is_finite() && *x > 0.0)
+                    .unwrap_or(v),
+            )
+        })
+        .collect();
     let res = fit(set, &tg, params, &contexts(set), &start).unwrap();
     for p in &res.parameters {
         let want = get_param(truth, surface_of(p.key), p.key).unwrap();
         let rel = p.fitted / want - 1.0;
-        assert!(rel.abs() < tol, "{}: fitted {} vs {want} ({rel:+.4}), start {}", p.key, p.fitted, p.start);
+        assert!(
+            rel.abs() < tol,
+            "{}: fitted {} vs {want} ({rel:+.4}), start {}",
+            p.key,
+            p.fitted,
+            p.start
+        );
     }
     // the fitted model reproduces every response it was fitted to at least as well as the
     // thesis-method one, within the noise (the residual reported is the plain RMS, the fit's
     // objective compares the histories at a common period; with the split, the tread drop is
     // not fitted)
-    for r in res.residuals.iter().filter(|r| !(params.contains(&VERTICAL_SPLIT) && r.test == FitTest::TreadDrop) && !(params.contains(&LATERAL_SPLIT) && r.test == FitTest::Lateral)) {
-        assert!(r.fitted <= r.thesis_method + noise + 1e-12, "{:?} on {}: fitted {} thesis {}", r.test, r.surface, r.fitted, r.thesis_method);
+    for r in res.residuals.iter().filter(|r| {
+        !(params.contains(&VERTICAL_SPLIT) && r.test == FitTest::TreadDrop)
+            && !(params.contains(&LATERAL_SPLIT) && r.test == FitTest::Lateral)
+    }) {
+        assert!(
+            r.fitted <= r.thesis_method + noise + 1e-12,
+            "{:?} on {}: fitted {} thesis {}",
+            r.test,
+            r.surface,
+            r.fitted,
+            r.thesis_method
+        );
     }
     // and its drop and spindle responses have the true response's frequency and decay (issue
     // 6's acceptance measures, 5 % and 10 %; compared with the noise-free truth, since peaks of
@@ -72,8 +129,22 @@ fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise
             continue;
         }
         let (t, f) = (m.target.unwrap(), m.fitted.unwrap());
-        assert!((f.frequency_hz / t.frequency_hz - 1.0).abs() < tf, "{:?} on {}: {} vs {} Hz", m.test, m.surface, f.frequency_hz, t.frequency_hz);
-        assert!((f.decay_ratio / t.decay_ratio - 1.0).abs() < td, "{:?} on {}: decay {} vs {}", m.test, m.surface, f.decay_ratio, t.decay_ratio);
+        assert!(
+            (f.frequency_hz / t.frequency_hz - 1.0).abs() < tf,
+            "{:?} on {}: {} vs {} Hz",
+            m.test,
+            m.surface,
+            f.frequency_hz,
+            t.frequency_hz
+        );
+        assert!(
+            (f.decay_ratio / t.decay_ratio - 1.0).abs() < td,
+            "{:?} on {}: decay {} vs {}",
+            m.test,
+            m.surface,
+            f.decay_ratio,
+            t.decay_ratio
+        );
     }
     res
 }
@@ -86,7 +157,15 @@ fn recovers_the_corrected_set() {
 #[test]
 fn recovers_a_perturbed_set() {
     let mut set = ParamSet::default_set();
-    for (k, f) in [("cvr", 0.6), ("cbz", 1.8), ("cbtheta", 1.4), ("cby", 0.7), ("cbgamma", 1.3), ("cl", 1.5), ("cl_soil", 0.75)] {
+    for (k, f) in [
+        ("cvr", 0.6),
+        ("cbz", 1.8),
+        ("cbtheta", 1.4),
+        ("cby", 0.7),
+        ("cbgamma", 1.3),
+        ("cl", 1.5),
+        ("cl_soil", 0.75),
+    ] {
         let v = get_param(&set, surface_of(k), k).unwrap();
         assert!(set_param(&mut set, k, v * f));
     }
@@ -114,7 +193,10 @@ fn vertical_split_keeps_ktot_and_ties_the_sidewall_dampers() {
     let base = ParamSet::default_set();
     let set = soft_contact();
     for (a, b) in base.tire.iter().zip(&set.tire) {
-        let (k0, k1) = (ring_model::identify::series(a.kbz, a.kvr), ring_model::identify::series(b.kbz, b.kvr));
+        let (k0, k1) = (
+            ring_model::identify::series(a.kbz, a.kvr),
+            ring_model::identify::series(b.kbz, b.kvr),
+        );
         assert!((k1 / k0 - 1.0).abs() < 1e-12, "ktot {k0} → {k1}");
         assert!((b.kvr / b.kbz / 0.15 - 1.0).abs() < 1e-12);
         assert!((b.cbz / b.kbz - b.cvr / b.kvr).abs() < 1e-12 * b.cvr / b.kvr);
@@ -140,7 +222,10 @@ fn recovers_the_vertical_split_within_ten_percent_from_noisy_responses() {
     recover_from(&truth, &ParamSet::default_set(), &params, 0.01, 0.10);
 }
 
-const VERTICAL_ONLY: Splits = Splits { vertical: true, lateral: false };
+const VERTICAL_ONLY: Splits = Splits {
+    vertical: true,
+    lateral: false,
+};
 
 /// [`soft_contact`] with a sidewall 0.8 × as stiff laterally at the same kl (a contact spring
 /// k_cy 1.4 × as stiff: the corrected set's sidewall and tilt springs in series are only 1.4 ×
@@ -171,10 +256,18 @@ fn lateral_split_keeps_kl_and_the_loss_factor() {
 fn recovers_both_splits() {
     let truth = soft_contact_and_sidewall();
     let params = parameters_with_split(&targets(&truth, 0.0, 7), &contexts(&truth), Splits::BOTH);
-    assert!(params.contains(&LATERAL_SPLIT) && !params.contains(&"cby"), "{params:?}");
+    assert!(
+        params.contains(&LATERAL_SPLIT) && !params.contains(&"cby"),
+        "{params:?}"
+    );
     let res = recover_from(&truth, &ParamSet::default_set(), &params, 0.0, 0.02);
     let cby = |s: &ParamSet| get_param(s, "rigid_road", "cby").unwrap();
-    assert!((cby(&res.set) / cby(&truth) - 1.0).abs() < 0.02, "cby {} vs {}", cby(&res.set), cby(&truth));
+    assert!(
+        (cby(&res.set) / cby(&truth) - 1.0).abs() < 0.02,
+        "cby {} vs {}",
+        cby(&res.set),
+        cby(&truth)
+    );
 }
 
 #[test]

@@ -13,7 +13,15 @@ fn tire(surface: &str) -> Tire {
 
 fn kin(t: f64, z: f64, v: f64, heading: f64) -> WheelKinematics {
     let (s, c) = heading.sin_cos();
-    WheelKinematics::from_heading([v * t * c, v * t * s, z], [v * c, v * s, 0.0], heading, 0.0, v / 0.502, 0.0, 0.0)
+    WheelKinematics::from_heading(
+        [v * t * c, v * t * s, z],
+        [v * c, v * s, 0.0],
+        heading,
+        0.0,
+        v / 0.502,
+        0.0,
+        0.0,
+    )
 }
 
 #[test]
@@ -26,7 +34,9 @@ fn a_rim_held_at_the_static_height_carries_the_static_load() {
     assert!((out.force[2] / 18911.0 - 1.0).abs() < 1e-9, "Fz {}", out.force[2]);
     // and keeps carrying it when stepped
     for i in 0..200 {
-        let out = t.step(&kin(i as f64 * 1e-3, z, 0.0, 0.0), &TerrainInput::level(0.0), 1e-3).unwrap();
+        let out = t
+            .step(&kin(i as f64 * 1e-3, z, 0.0, 0.0), &TerrainInput::level(0.0), 1e-3)
+            .unwrap();
         assert!((out.force[2] / 18911.0 - 1.0).abs() < 1e-9);
     }
 }
@@ -37,10 +47,23 @@ fn restore_reproduces_the_run_bit_for_bit() {
     let z = 0.46;
     t.initialize(&kin(0.0, z, 8.0, 0.3), &TerrainInput::level(0.0)).unwrap();
     for i in 0..100 {
-        t.step(&kin(i as f64 * 1e-3, z, 8.0, 0.3), &TerrainInput::level(0.0), 1e-3).unwrap();
+        t.step(&kin(i as f64 * 1e-3, z, 8.0, 0.3), &TerrainInput::level(0.0), 1e-3)
+            .unwrap();
     }
     let snap = t.snapshot();
-    let run = |t: &mut Tire| (100..300).map(|i| t.step(&kin(i as f64 * 1e-3, z + 0.01 * (i as f64 * 0.05).sin(), 8.0, 0.3), &TerrainInput::level(0.0), 1e-3).unwrap().force).collect::<Vec<_>>();
+    let run = |t: &mut Tire| {
+        (100..300)
+            .map(|i| {
+                t.step(
+                    &kin(i as f64 * 1e-3, z + 0.01 * (i as f64 * 0.05).sin(), 8.0, 0.3),
+                    &TerrainInput::level(0.0),
+                    1e-3,
+                )
+                .unwrap()
+                .force
+            })
+            .collect::<Vec<_>>()
+    };
     let a = run(&mut t);
     t.restore(snap);
     let b = run(&mut t);
@@ -56,12 +79,19 @@ fn forces_turn_with_the_heading() {
     let mut a = tire("rigid_road");
     let mut b = tire("rigid_road");
     let h = std::f64::consts::FRAC_PI_2;
-    a.initialize(&kin(0.0, z, 10.0, 0.0), &TerrainInput::level(0.0)).unwrap();
+    a.initialize(&kin(0.0, z, 10.0, 0.0), &TerrainInput::level(0.0))
+        .unwrap();
     b.initialize(&kin(0.0, z, 10.0, h), &TerrainInput::level(0.0)).unwrap();
     for i in 0..50 {
         let t = i as f64 * 1e-3;
-        let fa = a.step(&kin(t, z, 10.0, 0.0), &TerrainInput::level(0.0), 1e-3).unwrap().force;
-        let fb = b.step(&kin(t, z, 10.0, h), &TerrainInput::level(0.0), 1e-3).unwrap().force;
+        let fa = a
+            .step(&kin(t, z, 10.0, 0.0), &TerrainInput::level(0.0), 1e-3)
+            .unwrap()
+            .force;
+        let fb = b
+            .step(&kin(t, z, 10.0, h), &TerrainInput::level(0.0), 1e-3)
+            .unwrap()
+            .force;
         assert!((fa[0] - fb[1]).abs() < 1e-6 * fa[2].abs() && (fa[2] - fb[2]).abs() < 1e-6 * fa[2].abs());
     }
 }
@@ -97,7 +127,12 @@ fn rolling_onto_sand_blends_over_one_contact_length() {
             if i == 100 {
                 if blend { t.switch_model(sand) } else { t.model = sand }
             }
-            fz.push(t.step(&kin(i as f64 * 1e-3, z, 8.0, 0.0), &TerrainInput::level(0.0), 1e-3).unwrap().tire.fz_contact);
+            fz.push(
+                t.step(&kin(i as f64 * 1e-3, z, 8.0, 0.0), &TerrainInput::level(0.0), 1e-3)
+                    .unwrap()
+                    .tire
+                    .fz_contact,
+            );
         }
         (fz, t)
     };
@@ -106,7 +141,12 @@ fn rolling_onto_sand_blends_over_one_contact_length() {
     let max_jump = |f: &[f64]| f.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max);
     // the transition length is the contact length 2 a_soil = 0.51 m: 64 ms at 8 m/s
     assert!(tire.transition_from().is_none(), "the transition is over after 200 ms");
-    assert!(max_jump(&blended) < 0.2 * max_jump(&instant), "blended {} vs instant {}", max_jump(&blended), max_jump(&instant));
+    assert!(
+        max_jump(&blended) < 0.2 * max_jump(&instant),
+        "blended {} vs instant {}",
+        max_jump(&blended),
+        max_jump(&instant)
+    );
     assert!(blended.iter().all(|f| *f >= 0.0));
     // half way through the transition the contact force lies between road and sand
     let mid = blended[100 + 32];

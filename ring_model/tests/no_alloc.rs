@@ -33,7 +33,17 @@ fn stepping_allocates_nothing() {
         let m = TireModel::new(&set.resolve(surface, 18911.0).unwrap(), ModelOptions::default()).unwrap();
         let mut tire = Tire::new(m, 5e-4);
         let terrain = TerrainInput::level(0.0);
-        let kin = |t: f64| WheelKinematics::from_heading([15.0 * t, 0.0, 0.5 + 0.01 * (30.0 * t).sin()], [15.0, 0.0, 0.3 * (30.0 * t).cos()], 0.01 * t, 0.01, 15.0 / 0.5, 0.0, 0.0);
+        let kin = |t: f64| {
+            WheelKinematics::from_heading(
+                [15.0 * t, 0.0, 0.5 + 0.01 * (30.0 * t).sin()],
+                [15.0, 0.0, 0.3 * (30.0 * t).cos()],
+                0.01 * t,
+                0.01,
+                15.0 / 0.5,
+                0.0,
+                0.0,
+            )
+        };
         tire.initialize(&kin(0.0), &terrain).unwrap();
         let before = ALLOCATIONS.with(Cell::get);
         let mut sum = 0.0;
@@ -42,6 +52,11 @@ fn stepping_allocates_nothing() {
         }
         let after = ALLOCATIONS.with(Cell::get);
         assert!(sum.is_finite());
-        assert_eq!(after - before, 0, "{surface}: {} allocations in 10 000 steps", after - before);
+        assert_eq!(
+            after - before,
+            0,
+            "{surface}: {} allocations in 10 000 steps",
+            after - before
+        );
     }
 }

@@ -27,14 +27,24 @@ fn builtin_sets_parse_and_default_is_the_corrected_set() {
 #[test]
 fn unknown_key_is_named_with_a_suggestion() {
     let e = err(&corrected().replace("kbtheta = {", "kbteta = {"));
-    assert!(e.contains("bad.toml") && e.contains("kbteta") && e.contains("kbtheta"), "{e}");
+    assert!(
+        e.contains("bad.toml") && e.contains("kbteta") && e.contains("kbtheta"),
+        "{e}"
+    );
 }
 
 #[test]
 fn missing_key_is_named_with_its_unit() {
-    let text: String = corrected().lines().filter(|l| !l.starts_with("kvr ")).collect::<Vec<_>>().join("\n");
+    let text: String = corrected()
+        .lines()
+        .filter(|l| !l.starts_with("kvr "))
+        .collect::<Vec<_>>()
+        .join("\n");
     let e = err(&text);
-    assert!(e.contains("bad.toml") && e.contains("missing key `kvr`") && e.contains("N/m"), "{e}");
+    assert!(
+        e.contains("bad.toml") && e.contains("missing key `kvr`") && e.contains("N/m"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -43,13 +53,25 @@ fn wrong_type_nan_nonpositive_and_bad_unit_are_rejected() {
     assert!(e.contains("`mb`") && e.contains("heavy"), "{e}");
     let e = err(&corrected().replace("mb = { value = 72.0, unit = \"kg\" }", "mb = 72.0"));
     assert!(e.contains("`mb`") && e.contains("unit"), "{e}");
-    let e = err(&corrected().replace("kvr = { value = 16910.0, unit = \"kN/m\" }", "kvr = { value = nan, unit = \"kN/m\" }"));
+    let e = err(&corrected().replace(
+        "kvr = { value = 16910.0, unit = \"kN/m\" }",
+        "kvr = { value = nan, unit = \"kN/m\" }",
+    ));
     assert!(e.contains("`kvr`") && e.contains("NaN") && e.contains("finite"), "{e}");
-    let e = err(&corrected().replace("kvr = { value = 16910.0, unit = \"kN/m\" }", "kvr = { value = -5.0, unit = \"kN/m\" }"));
+    let e = err(&corrected().replace(
+        "kvr = { value = 16910.0, unit = \"kN/m\" }",
+        "kvr = { value = -5.0, unit = \"kN/m\" }",
+    ));
     assert!(e.contains("`kvr`") && e.contains("-5") && e.contains("> 0"), "{e}");
-    let e = err(&corrected().replace("mb = { value = 72.0, unit = \"kg\" }", "mb = { value = 0.0, unit = \"kg\" }"));
+    let e = err(&corrected().replace(
+        "mb = { value = 72.0, unit = \"kg\" }",
+        "mb = { value = 0.0, unit = \"kg\" }",
+    ));
     assert!(e.contains("`mb`") && e.contains("> 0"), "{e}");
-    let e = err(&corrected().replace("kvr = { value = 16910.0, unit = \"kN/m\" }", "kvr = { value = 16910.0, unit = \"kN s/m\" }"));
+    let e = err(&corrected().replace(
+        "kvr = { value = 16910.0, unit = \"kN/m\" }",
+        "kvr = { value = 16910.0, unit = \"kN s/m\" }",
+    ));
     assert!(e.contains("`kvr`") && e.contains("kN s/m") && e.contains("N/m"), "{e}");
     let e = err(&corrected().replace("type = \"soil\"", "type = \"mud\""));
     assert!(e.contains("mud") && e.contains("rigid"), "{e}");
@@ -62,7 +84,10 @@ fn missing_file_and_unknown_name_are_errors() {
     let e = ParamSet::load("no/such/file.toml").unwrap_err().to_string();
     assert!(e.contains("no/such/file.toml"), "{e}");
     let e = ParamSet::load("no_such_set").unwrap_err().to_string();
-    assert!(e.contains("no_such_set") && e.contains("rhd_315_80r22_5_corrected"), "{e}");
+    assert!(
+        e.contains("no_such_set") && e.contains("rhd_315_80r22_5_corrected"),
+        "{e}"
+    );
     let e = ParamSet::default_set().resolve("mud", 18911.0).unwrap_err().to_string();
     assert!(e.contains("mud") && e.contains("dense_sand"), "{e}");
 }
@@ -70,16 +95,29 @@ fn missing_file_and_unknown_name_are_errors() {
 #[test]
 fn load_tables_interpolate_linearly_and_clamp() {
     let text = corrected()
-        .replace("loads = { value = [18.911], unit = \"kN\" }", "loads = { value = [10.0, 30.0], unit = \"kN\" }")
-        .replace("kbz = { value = 802.1806, unit = \"kN/m\" }", "kbz = { value = [700.0, 900.0], unit = \"kN/m\" }")
-        .replace("kk = { value = 100.624, unit = \"kN\" }", "kk = { value = [60.0, 140.0], unit = \"kN\" }");
+        .replace(
+            "loads = { value = [18.911], unit = \"kN\" }",
+            "loads = { value = [10.0, 30.0], unit = \"kN\" }",
+        )
+        .replace(
+            "kbz = { value = 802.1806, unit = \"kN/m\" }",
+            "kbz = { value = [700.0, 900.0], unit = \"kN/m\" }",
+        )
+        .replace(
+            "kk = { value = 100.624, unit = \"kN\" }",
+            "kk = { value = [60.0, 140.0], unit = \"kN\" }",
+        );
     let set = ParamSet::from_toml_str(&text, "table.toml").unwrap();
     let r = set.resolve("rigid_road", 20e3).unwrap();
     assert!((r.tire.kbz - 800e3).abs() < 1e-6);
-    let SurfaceParams::Rigid(c) = r.surface else { panic!("rigid") };
+    let SurfaceParams::Rigid(c) = r.surface else {
+        panic!("rigid")
+    };
     assert!((c.kk - 100e3).abs() < 1e-6);
     let r = set.resolve("rigid_road", 40e3).unwrap();
-    assert!((r.tire.kbz - 900e3).abs() < 1e-6 && (r.load - 30e3).abs() < 1e-9 && (r.requested_load - 40e3).abs() < 1e-9);
+    assert!(
+        (r.tire.kbz - 900e3).abs() < 1e-6 && (r.load - 30e3).abs() < 1e-9 && (r.requested_load - 40e3).abs() < 1e-9
+    );
     // a table with the wrong number of entries is refused
     let e = err(&text.replace("[700.0, 900.0]", "[700.0, 800.0, 900.0]"));
     assert!(e.contains("`kbz`") && e.contains("2 values"), "{e}");
@@ -103,13 +141,28 @@ fn builder_writes_a_set_that_validates_like_a_file() {
     use ring_model::paramfile::SetBuilder;
     use ring_model::params::{RigidParams, TireParams};
     let base = ParamSet::default_set();
-    let to_vec = |specs: &[ring_model::params::ParamSpec], vals: &[f64]| specs.iter().zip(vals).map(|(s, v)| (s.key.to_string(), *v)).collect::<Vec<_>>();
-    let ring_model::paramfile::SurfaceTable::Rigid(r) = &base.surfaces[0].table else { panic!() };
+    let to_vec = |specs: &[ring_model::params::ParamSpec], vals: &[f64]| {
+        specs
+            .iter()
+            .zip(vals)
+            .map(|(s, v)| (s.key.to_string(), *v))
+            .collect::<Vec<_>>()
+    };
+    let ring_model::paramfile::SurfaceTable::Rigid(r) = &base.surfaces[0].table else {
+        panic!()
+    };
     let mut b = SetBuilder {
         name: "built".into(),
         loads: vec![10e3, 30e3],
-        tire: vec![to_vec(&TireParams::SPECS, &base.tire[0].to_array()), to_vec(&TireParams::SPECS, &base.tire[0].to_array())],
-        surfaces: vec![("rigid_road".into(), None, vec![to_vec(&RigidParams::SPECS, &r[0].to_array()); 2])],
+        tire: vec![
+            to_vec(&TireParams::SPECS, &base.tire[0].to_array()),
+            to_vec(&TireParams::SPECS, &base.tire[0].to_array()),
+        ],
+        surfaces: vec![(
+            "rigid_road".into(),
+            None,
+            vec![to_vec(&RigidParams::SPECS, &r[0].to_array()); 2],
+        )],
         provenance: vec![("commit".into(), "abc".into())],
         ..SetBuilder::default()
     };

@@ -50,13 +50,29 @@ pub fn run(ctx: &Context) -> BenchResult {
     }
     let per = best / steps as f64 * 1e9;
     let n = substeps(dt, ctx.max_step);
-    BenchResult { ns_per_1ms_step: per, ns_per_substep: per / n as f64, substeps_per_1ms: n, real_time_factor: dt / (per * 1e-9), internal_step: ctx.max_step, steps }
+    BenchResult {
+        ns_per_1ms_step: per,
+        ns_per_substep: per / n as f64,
+        substeps_per_1ms: n,
+        real_time_factor: dt / (per * 1e-9),
+        internal_step: ctx.max_step,
+        steps,
+    }
 }
 
 pub fn print(meta: &Meta, r: &BenchResult) {
-    println!("ringsim bench: set {}, surface {}, load {} N, rolling at 20 m/s, {} steps (best of 5)", meta.set.name, meta.surface, meta.load, r.steps);
-    println!("  internal step          {} s ({} sub-steps of RK4 per 1 ms)", r.internal_step, r.substeps_per_1ms);
-    println!("  per simulated 1 ms     {:.1} ns  (host API Tire::step, 1 ms communication step)", r.ns_per_1ms_step);
+    println!(
+        "ringsim bench: set {}, surface {}, load {} N, rolling at 20 m/s, {} steps (best of 5)",
+        meta.set.name, meta.surface, meta.load, r.steps
+    );
+    println!(
+        "  internal step          {} s ({} sub-steps of RK4 per 1 ms)",
+        r.internal_step, r.substeps_per_1ms
+    );
+    println!(
+        "  per simulated 1 ms     {:.1} ns  (host API Tire::step, 1 ms communication step)",
+        r.ns_per_1ms_step
+    );
     println!("  per model sub-step     {:.1} ns", r.ns_per_substep);
     println!("  real-time factor       {:.0}x", r.real_time_factor);
 }

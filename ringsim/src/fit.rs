@@ -1,13 +1,22 @@
 //! `ringsim identify --fit`: the model-based fit of the dampers, its table, JSON and plots.
 
 use crate::output::write_plot;
-use ring_model::fit::{DamperLaw, FitResult, FitTest, Splits, Target, fit_with, parameters_for, parameters_with_split, targets_from_model};
+use ring_model::fit::{
+    DamperLaw, FitResult, FitTest, Splits, Target, fit_with, parameters_for, parameters_with_split, targets_from_model,
+};
 use ring_model::paramfile::{ParamSet, display_unit};
 use ring_model::virtual_tests::{Context, History, Plot, Report, find_spec, json_suffix};
 use std::path::Path;
 
 /// Run the fit on `targets_dir`'s histories (or the set's own responses) and write the plots.
-pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plot_dir: Option<&Path>, split: bool, law: DamperLaw) -> Result<FitResult, String> {
+pub fn run(
+    set: &ParamSet,
+    contexts: &[Context],
+    targets_dir: Option<&Path>,
+    plot_dir: Option<&Path>,
+    split: bool,
+    law: DamperLaw,
+) -> Result<FitResult, String> {
     let targets = match targets_dir {
         None => targets_from_model(contexts).map_err(|e| e.to_string())?,
         Some(dir) => {
@@ -21,17 +30,27 @@ pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plo
                 }
             }
             if v.is_empty() {
-                return Err(format!("{}: no target files (`<surface>_<test>.csv`, e.g. rigid_road_drop.csv)", dir.display()));
+                return Err(format!(
+                    "{}: no target files (`<surface>_<test>.csv`, e.g. rigid_road_drop.csv)",
+                    dir.display()
+                ));
             }
             v
         }
     };
-    let params = if split { parameters_with_split(&targets, contexts, Splits::BOTH) } else { parameters_for(&targets, contexts) };
+    let params = if split {
+        parameters_with_split(&targets, contexts, Splits::BOTH)
+    } else {
+        parameters_for(&targets, contexts)
+    };
     let result = fit_with(set, &targets, &params, contexts, &[], law).map_err(|e| e.to_string())?;
     if let Some(dir) = plot_dir {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
         for tg in &targets {
-            let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or("no context")?;
+            let base = contexts
+                .iter()
+                .find(|c| c.surface() == tg.surface)
+                .ok_or("no context")?;
             let run = |s: &ParamSet| -> Result<Report, String> {
                 let c = base.with_set(s).map_err(|e| e.to_string())?;
                 tg.test.run(&c).map_err(|e| e.to_string())
@@ -39,9 +58,16 @@ pub fn run(set: &ParamSet, contexts: &[Context], targets_dir: Option<&Path>, plo
             let (thesis, fitted) = (run(&result.thesis_set)?, run(&result.set)?);
             let ch = tg.test.channel();
             let at = |r: &Report, t: f64| {
-                let (tt, yy) = (r.history.column("time_s").unwrap_or(&[]), r.history.column(ch).unwrap_or(&[]));
+                let (tt, yy) = (
+                    r.history.column("time_s").unwrap_or(&[]),
+                    r.history.column(ch).unwrap_or(&[]),
+                );
                 let j = tt.partition_point(|v| *v <= t).clamp(1, tt.len().max(2) - 1);
-                if tt.len() < 2 { f64::NAN } else { yy[j - 1] + (t - tt[j - 1]) / (tt[j] - tt[j - 1]) * (yy[j] - yy[j - 1]) }
+                if tt.len() < 2 {
+                    f64::NAN
+                } else {
+                    yy[j - 1] + (t - tt[j - 1]) / (tt[j] - tt[j - 1]) * (yy[j] - yy[j - 1])
+                }
             };
             let mut h = History::new(&["time_s", "target", "thesis_method_model", "fitted_model"]);
             for (t, y) in tg.time.iter().zip(&tg.value) {
@@ -79,8 +105,14 @@ fn human(key: &str, v: f64) -> String {
 
 /// The fit table.
 pub fn print(f: &FitResult) {
-    println!("\nModel-based fit ({} Levenberg–Marquardt iterations): the parameters that make the ring model reproduce the responses", f.iterations);
-    println!("{:<12} {:>24} {:>24} {:>10}", "parameter", "thesis method", "fitted", "thesis/fit");
+    println!(
+        "\nModel-based fit ({} Levenberg–Marquardt iterations): the parameters that make the ring model reproduce the responses",
+        f.iterations
+    );
+    println!(
+        "{:<12} {:>24} {:>24} {:>10}",
+        "parameter", "thesis method", "fitted", "thesis/fit"
+    );
     for p in &f.parameters {
         let tm = p.thesis_method.filter(|v| v.is_finite());
         println!(
@@ -91,16 +123,32 @@ pub fn print(f: &FitResult) {
             tm.map(|v| format!("{:.3}", v / p.fitted)).unwrap_or_default()
         );
     }
-    println!("{:<12} {:<16} {:>14} {:>14}   (RMS of model − target over the test's window, relative to the response)", "surface", "test", "thesis method", "fitted");
+    println!(
+        "{:<12} {:<16} {:>14} {:>14}   (RMS of model − target over the test's window, relative to the response)",
+        "surface", "test", "thesis method", "fitted"
+    );
     let has = |key: &str| f.parameters.iter().any(|p| p.key == key);
-    let (split, lateral) = (has(ring_model::fit::VERTICAL_SPLIT), has(ring_model::fit::LATERAL_SPLIT));
+    let (split, lateral) = (
+        has(ring_model::fit::VERTICAL_SPLIT),
+        has(ring_model::fit::LATERAL_SPLIT),
+    );
     for r in &f.residuals {
         let note = match r.test {
-            FitTest::TreadDrop if split => "   (not fitted: with the split, kvr is the contact zone's, not the tread band's)",
-            FitTest::Lateral if lateral => "   (not fitted: with the lateral split, kby is the loaded tire's, not the crown-rigid test's)",
+            FitTest::TreadDrop if split => {
+                "   (not fitted: with the split, kvr is the contact zone's, not the tread band's)"
+            }
+            FitTest::Lateral if lateral => {
+                "   (not fitted: with the lateral split, kby is the loaded tire's, not the crown-rigid test's)"
+            }
             _ => "",
         };
-        println!("{:<12} {:<16} {:>14.3e} {:>14.3e}{note}", r.surface, r.test.name(), r.thesis_method, r.fitted);
+        println!(
+            "{:<12} {:<16} {:>14.3e} {:>14.3e}{note}",
+            r.surface,
+            r.test.name(),
+            r.thesis_method,
+            r.fitted
+        );
     }
 }
 

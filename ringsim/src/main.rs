@@ -177,19 +177,40 @@ impl<E: std::fmt::Display> From<E> for Failure {
 
 fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
-        let msg = info.payload().downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| info.payload().downcast_ref::<String>().cloned()).unwrap_or_default();
-        eprintln!("ringsim: internal error: {msg} ({})", info.location().map(|l| l.to_string()).unwrap_or_default());
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        eprintln!(
+            "ringsim: internal error: {msg} ({})",
+            info.location().map(|l| l.to_string()).unwrap_or_default()
+        );
     }));
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
                 let _ = e.print();
-                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
             }
             let text = e.to_string();
-            let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments").trim_start_matches("error: ");
+            let first = text
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("invalid arguments")
+                .trim_start_matches("error: ");
             eprintln!("ringsim: error: {first} (see ringsim --help)");
             return ExitCode::from(2);
         }
@@ -238,28 +259,61 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         ..ModelOptions::default()
     };
     let context = |surface: &str| Context::new(&set, surface, load, options, config.clone(), cli.dt, cli.internal_step);
-    let default_surface = set.surfaces.iter().find(|s| matches!(s.table, SurfaceTable::Rigid(_))).map(|s| s.name.clone()).unwrap_or_else(|| set.surfaces[0].name.clone());
+    let default_surface = set
+        .surfaces
+        .iter()
+        .find(|s| matches!(s.table, SurfaceTable::Rigid(_)))
+        .map(|s| s.name.clone())
+        .unwrap_or_else(|| set.surfaces[0].name.clone());
     let surface = cli.surface.clone().unwrap_or(default_surface.clone());
-    let meta = output::Meta { scenario: cli.scenario.name(), set: &set, load, dt: cli.dt, surface: &surface };
+    let meta = output::Meta {
+        scenario: cli.scenario.name(),
+        set: &set,
+        load,
+        dt: cli.dt,
+        surface: &surface,
+    };
     match cli.scenario {
         Scenario::Identify => {
             if cli.out.is_some() || cli.plot.is_some() {
-                return Err(Failure("identify writes no history: run a single test for --out/--plot".into()));
+                return Err(Failure(
+                    "identify writes no history: run a single test for --out/--plot".into(),
+                ));
             }
             let mut surfaces = vec![default_surface.clone()];
             match &cli.surface {
                 Some(s) if *s != default_surface => surfaces.push(s.clone()),
                 Some(_) => {}
-                None => surfaces.extend(set.surfaces.iter().filter(|s| matches!(s.table, SurfaceTable::Soil { .. })).map(|s| s.name.clone())),
+                None => surfaces.extend(
+                    set.surfaces
+                        .iter()
+                        .filter(|s| matches!(s.table, SurfaceTable::Soil { .. }))
+                        .map(|s| s.name.clone()),
+                ),
             }
             let contexts = surfaces.iter().map(|s| context(s)).collect::<Result<Vec<_>, _>>()?;
             let reports = vt::identify_all(&contexts)?;
-            let fitted = if cli.fit { Some(fit::run(&set, &contexts, cli.targets.as_deref(), cli.plot_dir.as_deref(), cli.fit_split, match cli.fit_damper_law {
-                    FitDamperLaw::Viscous => ring_model::fit::DamperLaw::Viscous,
-                    FitDamperLaw::Hysteretic => ring_model::fit::DamperLaw::Hysteretic,
-                })?) } else { None };
+            let fitted = if cli.fit {
+                Some(fit::run(
+                    &set,
+                    &contexts,
+                    cli.targets.as_deref(),
+                    cli.plot_dir.as_deref(),
+                    cli.fit_split,
+                    match cli.fit_damper_law {
+                        FitDamperLaw::Viscous => ring_model::fit::DamperLaw::Viscous,
+                        FitDamperLaw::Hysteretic => ring_model::fit::DamperLaw::Hysteretic,
+                    },
+                )?)
+            } else {
+                None
+            };
             if cli.json {
-                output::print_json_with(&meta, &reports, fitted.as_ref().map(|f| fit::json_entries(f)).unwrap_or_default());
+                output::print_json_with(
+                    &meta,
+                    &reports,
+                    fitted.as_ref().map(|f| fit::json_entries(f)).unwrap_or_default(),
+                );
             } else {
                 output::print_identify(&meta, &reports);
                 if let Some(f) = &fitted {
@@ -335,14 +389,20 @@ fn apply_overrides(cli: &Cli, c: &mut ScenarioConfig) -> Result<(), Failure> {
             Scenario::Rotation | Scenario::Lateral | Scenario::Tilt => {
                 let free = d - c.sidewall.ramp - c.sidewall.hold;
                 if free <= 0.0 {
-                    return Err(Failure(format!("--duration {d}: the {name} test needs more than ramp + hold = {} s", c.sidewall.ramp + c.sidewall.hold)));
+                    return Err(Failure(format!(
+                        "--duration {d}: the {name} test needs more than ramp + hold = {} s",
+                        c.sidewall.ramp + c.sidewall.hold
+                    )));
                 }
                 c.sidewall.free = free;
             }
             Scenario::SpindleLateral => {
                 let free = d - c.spindle.ramp - c.spindle.hold;
                 if free <= 0.0 {
-                    return Err(Failure(format!("--duration {d}: the spindle test needs more than ramp + hold = {} s", c.spindle.ramp + c.spindle.hold)));
+                    return Err(Failure(format!(
+                        "--duration {d}: the spindle test needs more than ramp + hold = {} s",
+                        c.spindle.ramp + c.spindle.hold
+                    )));
                 }
                 c.spindle.free = free;
             }

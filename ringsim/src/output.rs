@@ -34,17 +34,29 @@ fn human(q: &Quantity, v: f64) -> String {
 }
 
 fn diff(q: &Quantity) -> String {
-    q.rel_diff().map(|d| format!("{:+.2}%", 100.0 * d)).unwrap_or_else(|| "".into())
+    q.rel_diff()
+        .map(|d| format!("{:+.2}%", 100.0 * d))
+        .unwrap_or_else(|| "".into())
 }
 
 /// A single test's summary.
 pub fn print_report(meta: &Meta, r: &Report) {
     header(meta);
     println!("surface {}", r.surface);
-    println!("  {:<28} {:>26} {:>26} {:>9}  how", "quantity", "identified", "set value", "diff");
+    println!(
+        "  {:<28} {:>26} {:>26} {:>9}  how",
+        "quantity", "identified", "set value", "diff"
+    );
     for q in &r.quantities {
         let set = q.set_value.map(|s| human(q, s)).unwrap_or_default();
-        println!("  {:<28} {:>26} {:>26} {:>9}  {}", format!("{} ({})", q.name, q.symbol), human(q, q.value), set, diff(q), q.note);
+        println!(
+            "  {:<28} {:>26} {:>26} {:>9}  {}",
+            format!("{} ({})", q.name, q.symbol),
+            human(q, q.value),
+            set,
+            diff(q),
+            q.note
+        );
     }
     for (k, v) in &r.lists {
         let s: Vec<String> = v.iter().map(|x| format!("{x:.2}")).collect();
@@ -102,7 +114,13 @@ pub fn print_identify(meta: &Meta, reports: &[Report]) {
 /// The JSON key of a quantity: the plain key where it is free; a second surface's repeat of a
 /// key gets the surface as prefix (`dense_sand_xi_tot`), a repeat on the same surface the test
 /// (`traction_kk_N`: kk comes first from the drum).
-fn unique_key(map: &serde_json::Map<String, serde_json::Value>, key: &str, test: &str, surface: &str, first_surface: &str) -> String {
+fn unique_key(
+    map: &serde_json::Map<String, serde_json::Value>,
+    key: &str,
+    test: &str,
+    surface: &str,
+    first_surface: &str,
+) -> String {
     if !map.contains_key(key) {
         return key.to_string();
     }
@@ -112,7 +130,11 @@ fn unique_key(map: &serde_json::Map<String, serde_json::Value>, key: &str, test:
     } else {
         [format!("{test}_{key}"), format!("{surface}_{test}_{key}")]
     };
-    candidates.iter().find(|k| !map.contains_key(k.as_str())).cloned().unwrap_or_else(|| candidates[1].clone())
+    candidates
+        .iter()
+        .find(|k| !map.contains_key(k.as_str()))
+        .cloned()
+        .unwrap_or_else(|| candidates[1].clone())
 }
 
 /// One flat JSON object: identified values under their keys, set values under `set_<key>`.
@@ -152,8 +174,13 @@ pub fn print_json_with(meta: &Meta, reports: &[Report], extra: Vec<(String, f64)
 
 /// Write `bytes` to `path` through a temporary file in the same directory, then rename.
 pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| format!("{}: not a file name", path.display()))?;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .ok_or_else(|| format!("{}: not a file name", path.display()))?;
     let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
     let result = write(&tmp);
     if let Err(e) = result {
@@ -170,7 +197,11 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>
 pub fn write_csv(path: &Path, r: &Report) -> Result<(), String> {
     let h = &r.history;
     if h.is_empty() {
-        return Err(format!("{}: the {} test has no history to write", path.display(), r.test));
+        return Err(format!(
+            "{}: the {} test has no history to write",
+            path.display(),
+            r.test
+        ));
     }
     write_atomic(path, |tmp| {
         let err = |e: &dyn std::fmt::Display| format!("{}: cannot write: {e}", path.display());
@@ -188,11 +219,18 @@ pub fn write_csv(path: &Path, r: &Report) -> Result<(), String> {
 }
 
 fn range<'a>(cols: impl Iterator<Item = &'a [f64]>) -> (f64, f64) {
-    let (lo, hi) = cols.flat_map(|c| c.iter()).filter(|v| v.is_finite()).fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    let (lo, hi) = cols
+        .flat_map(|c| c.iter())
+        .filter(|v| v.is_finite())
+        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
     if lo > hi {
         return (0.0, 1.0);
     }
-    let pad = if hi > lo { 0.05 * (hi - lo) } else { 1.0f64.max(lo.abs() * 0.1) };
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        1.0f64.max(lo.abs() * 0.1)
+    };
     (lo - pad, hi + pad)
 }
 
@@ -206,7 +244,19 @@ pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
         let stride = (x.len() / 4000).max(1);
         names
             .iter()
-            .filter_map(|n| h.column(n).map(|c| (n.clone(), x.iter().zip(c).step_by(stride).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| (*a, *b)).collect())))
+            .filter_map(|n| {
+                h.column(n).map(|c| {
+                    (
+                        n.clone(),
+                        x.iter()
+                            .zip(c)
+                            .step_by(stride)
+                            .filter(|(a, b)| a.is_finite() && b.is_finite())
+                            .map(|(a, b)| (*a, *b))
+                            .collect(),
+                    )
+                })
+            })
             .collect()
     };
     let left = cols(&r.plot.ys);
@@ -215,7 +265,14 @@ pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
         return Err(none());
     }
     let (x0, x1) = range(std::iter::once(x));
-    let (x0, x1) = if r.plot.points { (x0, x1) } else { (x.iter().copied().fold(f64::MAX, f64::min), x.iter().copied().fold(f64::MIN, f64::max).max(x0 + 1e-12)) };
+    let (x0, x1) = if r.plot.points {
+        (x0, x1)
+    } else {
+        (
+            x.iter().copied().fold(f64::MAX, f64::min),
+            x.iter().copied().fold(f64::MIN, f64::max).max(x0 + 1e-12),
+        )
+    };
     let (l0, l1) = range(r.plot.ys.iter().filter_map(|n| h.column(n)));
     let (r0, r1) = range(r.plot.ys_right.iter().filter_map(|n| h.column(n)));
     let title = r.plot.title.clone();
@@ -233,7 +290,12 @@ pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
             .build_cartesian_2d(x0..x1, l0..l1)
             .map_err(|x| e(&x))?
             .set_secondary_coord(x0..x1, r0..r1);
-        chart.configure_mesh().x_desc(r.plot.x.as_str()).y_desc(r.plot.ys.join(", ")).draw().map_err(|x| e(&x))?;
+        chart
+            .configure_mesh()
+            .x_desc(r.plot.x.as_str())
+            .y_desc(r.plot.ys.join(", "))
+            .draw()
+            .map_err(|x| e(&x))?;
         let colors = [BLUE, RED, GREEN, MAGENTA, BLACK];
         for (i, (name, pts)) in left.iter().enumerate() {
             let color = colors[i % colors.len()];
@@ -243,11 +305,17 @@ pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
                 .label(name.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
             if points {
-                chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled()))).map_err(|x| e(&x))?;
+                chart
+                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
+                    .map_err(|x| e(&x))?;
             }
         }
         if !right.is_empty() {
-            chart.configure_secondary_axes().y_desc(format!("{} (right)", r.plot.ys_right.join(", "))).draw().map_err(|x| e(&x))?;
+            chart
+                .configure_secondary_axes()
+                .y_desc(format!("{} (right)", r.plot.ys_right.join(", ")))
+                .draw()
+                .map_err(|x| e(&x))?;
             for (i, (name, pts)) in right.iter().enumerate() {
                 let color = colors[(left.len() + i) % colors.len()];
                 chart
@@ -256,11 +324,19 @@ pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
                     .label(format!("{name} (right)"))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
                 if points {
-                    chart.draw_secondary_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled()))).map_err(|x| e(&x))?;
+                    chart
+                        .draw_secondary_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
+                        .map_err(|x| e(&x))?;
                 }
             }
         }
-        chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|x| e(&x))?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|x| e(&x))?;
         root.present().map_err(|x| e(&x))
     })
 }
@@ -268,7 +344,11 @@ pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
 /// The one parameter table.
 pub fn print_params() {
     let mut out = std::io::stdout().lock();
-    let _ = writeln!(out, "{:<14} {:<12} {:<8} {:<11} {:<9} {:<28} meaning", "key", "symbol", "section", "unit", "role", "valid (SI)");
+    let _ = writeln!(
+        out,
+        "{:<14} {:<12} {:<8} {:<11} {:<9} {:<28} meaning",
+        "key", "symbol", "section", "unit", "role", "valid (SI)"
+    );
     for s in all_specs() {
         let section = match s.scope {
             Scope::Tire => "tire",
@@ -292,6 +372,16 @@ pub fn print_params() {
             Some(d) => format!("{valid}, default {d}"),
             None => valid,
         };
-        let _ = writeln!(out, "{:<14} {:<12} {:<8} {:<11} {:<9} {:<28} {}", s.key, s.symbol, section, s.unit(), role, valid, s.meaning);
+        let _ = writeln!(
+            out,
+            "{:<14} {:<12} {:<8} {:<11} {:<9} {:<28} {}",
+            s.key,
+            s.symbol,
+            section,
+            s.unit(),
+            role,
+            valid,
+            s.meaning
+        );
     }
 }

@@ -4,7 +4,10 @@
 use std::process::{Command, Output};
 
 fn ringsim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ringsim")).args(args).output().expect("ringsim runs")
+    Command::new(env!("CARGO_BIN_EXE_ringsim"))
+        .args(args)
+        .output()
+        .expect("ringsim runs")
 }
 
 fn json(args: &[&str]) -> serde_json::Value {
@@ -14,7 +17,9 @@ fn json(args: &[&str]) -> serde_json::Value {
 }
 
 fn num(v: &serde_json::Value, k: &str) -> f64 {
-    v.get(k).and_then(|x| x.as_f64()).unwrap_or_else(|| panic!("no number `{k}` in {v}"))
+    v.get(k)
+        .and_then(|x| x.as_f64())
+        .unwrap_or_else(|| panic!("no number `{k}` in {v}"))
 }
 
 #[test]
@@ -94,7 +99,10 @@ fn fails_with_one_line(args: &[&str], needle: &str) {
     let err = String::from_utf8_lossy(&o.stderr);
     let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
     assert_eq!(lines.len(), 1, "{args:?}: expected one line, got:\n{err}");
-    assert!(lines[0].starts_with("ringsim: error:") && lines[0].contains(needle), "{args:?}: {err}");
+    assert!(
+        lines[0].starts_with("ringsim: error:") && lines[0].contains(needle),
+        "{args:?}: {err}"
+    );
     assert!(!err.contains("panicked"));
 }
 
@@ -110,14 +118,19 @@ fn bad_input_is_one_readable_line() {
     let dir = std::env::temp_dir().join(format!("ringsim-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.toml");
-    let text = ring_model::paramfile::BUILTIN[0].2.replace("kvr = { value = 16910.0", "kvr = { value = nan");
+    let text = ring_model::paramfile::BUILTIN[0]
+        .2
+        .replace("kvr = { value = 16910.0", "kvr = { value = nan");
     std::fs::write(&bad, text).unwrap();
     fails_with_one_line(&["drop", "--params", bad.to_str().unwrap()], "kvr");
     let sc = dir.join("scenario.toml");
     std::fs::write(&sc, "[quarter_car]\nunsprung_mass_kg = -1.0\n").unwrap();
     fails_with_one_line(&["cleat", "--scenario-file", sc.to_str().unwrap()], "unsprung_mass_kg");
     // an output file that cannot be written is an error, and nothing half-written is left
-    fails_with_one_line(&["drop", "--out", dir.join("no/such/dir/x.csv").to_str().unwrap()], "x.csv");
+    fails_with_one_line(
+        &["drop", "--out", dir.join("no/such/dir/x.csv").to_str().unwrap()],
+        "x.csv",
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -127,7 +140,11 @@ fn params_lists_every_parameter_once() {
     assert!(o.status.success());
     let s = String::from_utf8_lossy(&o.stdout);
     for k in ["kbtheta", "kvr", "kl_tot_soil", "ksoil", "kphi"] {
-        assert_eq!(s.lines().filter(|l| l.split_whitespace().next() == Some(k)).count(), 1, "{k}");
+        assert_eq!(
+            s.lines().filter(|l| l.split_whitespace().next() == Some(k)).count(),
+            1,
+            "{k}"
+        );
     }
 }
 
@@ -164,7 +181,10 @@ fn identify_fit_split_fits_kvr_at_the_sets_ktot() {
     let o = ringsim(&["identify", "--fit", "--fit-split"]);
     assert!(o.status.success());
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("tread-drop") && text.contains("not fitted") && text.contains("crown-rigid"), "{text}");
+    assert!(
+        text.contains("tread-drop") && text.contains("not fitted") && text.contains("crown-rigid"),
+        "{text}"
+    );
     // the flag needs --fit
     assert!(!ringsim(&["identify", "--fit-split"]).status.success());
 }
@@ -175,15 +195,40 @@ fn identify_fit_split_fits_kvr_at_the_sets_ktot() {
 /// `--fit-split`.
 #[test]
 fn fit_on_the_fe_targets_gives_the_fe_tables_lateral_split() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("param_sets");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("param_sets");
     let targets = root.join("rhd_315_80r22_5_fe_results").join("targets").join("18911N");
     let v = json(&[
-        "identify", "--params", "rhd_315_80r22_5_fe_thesis_method", "--surface", "rigid_road", "--load", "18911", "--fit", "--fit-split", "--fit-damper-law", "hysteretic",
-        "--targets", targets.to_str().unwrap(), "--json",
+        "identify",
+        "--params",
+        "rhd_315_80r22_5_fe_thesis_method",
+        "--surface",
+        "rigid_road",
+        "--load",
+        "18911",
+        "--fit",
+        "--fit-split",
+        "--fit-damper-law",
+        "hysteretic",
+        "--targets",
+        targets.to_str().unwrap(),
+        "--json",
     ]);
     let fe = ring_model::paramfile::ParamSet::builtin("rhd_315_80r22_5_fe").unwrap();
-    let table_kby = fe.resolve("rigid_road", 18_911.0).ok().and_then(|r| ring_model::virtual_tests::set_value(&r, "kby")).unwrap();
+    let table_kby = fe
+        .resolve("rigid_road", 18_911.0)
+        .ok()
+        .and_then(|r| ring_model::virtual_tests::set_value(&r, "kby"))
+        .unwrap();
     let kby = num(&v, "fit_kby_N_per_m");
-    assert!((kby / table_kby - 1.0).abs() < 0.01, "kby {kby} vs the table's {table_kby}");
-    assert!(!ringsim(&["identify", "--fit", "--fit-damper-law", "hysteretic"]).status.success());
+    assert!(
+        (kby / table_kby - 1.0).abs() < 0.01,
+        "kby {kby} vs the table's {table_kby}"
+    );
+    assert!(
+        !ringsim(&["identify", "--fit", "--fit-damper-law", "hysteretic"])
+            .status
+            .success()
+    );
 }

@@ -29,16 +29,16 @@
 //!   test), mtot = ma + mb; the variant `2 ξ √(kl,tot,soil · mtot)`
 //!   (`identify::damping_from_ratio`) and `ωn² mtot` are reported as info.
 
-use crate::soil::file::{Soil, SoilModel};
-use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use super::rig::{self, RigSpec, RimFreedom};
 use super::sinkage::{Z_STIFFNESS, block_spec, progress, settle, stage_error, tolerance as tol_of, travel_step};
 use super::traction::{POLISH_TOL, SUSPENSION, polish, press_and_hold};
-use fe_engine::error::{FeError, Result};
-use fe_engine::model::Amplitude;
+use crate::soil::file::{Soil, SoilModel};
 use crate::tire::dynamic::{HHT_ALPHA, dyn_tolerance};
 use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::DynamicStep;
+use fe_engine::error::{FeError, Result};
+use fe_engine::model::Amplitude;
 use ring_model::identify;
 use ring_model::virtual_tests::config::ScenarioConfig;
 use std::f64::consts::PI;
@@ -59,7 +59,8 @@ pub fn equilibrium_from_extrema(y0: f64, y1: f64, y2: f64) -> Option<f64> {
 fn release_response(td: &[f64], yd: &[f64], t_rel: f64) -> Option<(identify::FreeVibration, f64)> {
     let trough = (1..yd.len().saturating_sub(1)).find(|&i| yd[i] <= yd[i - 1] && yd[i] < yd[i + 1])?;
     let crest = (trough + 1..yd.len() - 1).find(|&i| yd[i] >= yd[i - 1] && yd[i] > yd[i + 1])?;
-    let y_eq = equilibrium_from_extrema(yd[0], yd[trough], yd[crest]).filter(|e| e.is_finite() && *e < yd[0] && *e > yd[trough])?;
+    let y_eq = equilibrium_from_extrema(yd[0], yd[trough], yd[crest])
+        .filter(|e| e.is_finite() && *e < yd[0] && *e > yd[trough])?;
     let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
     identify::free_vibration(td, &neg, -y_eq, t_rel).map(|fv| (fv, y_eq))
 }
@@ -70,11 +71,20 @@ fn measure_force(s: &fe_engine::Simulation, kt: f64, driver: usize, body: usize)
 }
 
 /// Spindle lateral test on soil (see the module documentation).
-pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+pub fn spindle_lateral_soil(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+) -> Result<VirtualTestResult> {
     const TEST: &str = "spindle-lateral-soil";
     let t0 = std::time::Instant::now();
     let force = ScenarioConfig::default().spindle.force;
-    let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: 15.0, window_behind_deg: 15.0, ..Default::default() })?;
+    let t3 = tire.model_3d(&Tire3dOptions {
+        window_ahead_deg: 15.0,
+        window_behind_deg: 15.0,
+        ..Default::default()
+    })?;
     let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
     let mtot = ma + mb;
     let block = block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], false);
@@ -102,7 +112,16 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     // lateral stage and the release run under an almost constant vertical load
     let loaded = press_and_hold(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts)?;
     let y0 = r.sim.state.q[body][1];
-    progress(opts, TEST, &format!("loaded: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", loaded.force[2] - w0, loaded.sinkage * 1e3, t0.elapsed().as_secs_f64()));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "loaded: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)",
+            loaded.force[2] - w0,
+            loaded.sinkage * 1e3,
+            t0.elapsed().as_secs_f64()
+        ),
+    );
     // the spindle force through the stiff lateral spring from the driven node: displacement
     // control (a dead lateral load leaves the rim's y to the patch friction alone, and Newton
     // diverges in the first increment); the driven node moved until the spring carries F ± 1 %,
@@ -141,7 +160,14 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         polish: Some(POLISH_TOL),
     };
     let n_lat = super::traction::drive_to_force(&mut r, TEST, "lateral force", &drive, tol, |_, f| {
-        progress(opts, TEST, &format!("lateral: spindle force {f:.0} N, hub y {:.3} mm", stat.borrow().last().map_or(0.0, |p| p.0) * 1e3));
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "lateral: spindle force {f:.0} N, hub y {:.3} mm",
+                stat.borrow().last().map_or(0.0, |p| p.0) * 1e3
+            ),
+        );
     })?;
     let stat = stat.into_inner();
     // equilibrium check of tire + rim in y: the spring's force against the soil's (contact)
@@ -149,18 +175,42 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     // the 1e-3 state, and this says so)
     let polished = polish(&mut r, POLISH_TOL);
     let imb = measure_force(&r.sim, kt, driver, body) + r.sample().force[1];
-    progress(opts, TEST, &format!("lateral equilibrium: spring − soil Fy {imb:.0} N ({})", if polished { format!("polished to {POLISH_TOL:.0e}") } else { format!("at {tol:.0e}: the polish stagnated") }));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "lateral equilibrium: spring − soil Fy {imb:.0} N ({})",
+            if polished {
+                format!("polished to {POLISH_TOL:.0e}")
+            } else {
+                format!("at {tol:.0e}: the polish stagnated")
+            }
+        ),
+    );
     let f_now = measure_force(&r.sim, kt, driver, body);
     let force = f_now;
     let lat = r.sample();
     let y_ss = r.sim.state.q[body][1] - y0;
     if !(y_ss > 0.0) {
-        return Err(FeError::InvalidModel(format!("{TEST} (lateral force): the hub did not move along the force (y = {y_ss:.3e} m)")));
+        return Err(FeError::InvalidModel(format!(
+            "{TEST} (lateral force): the hub did not move along the force (y = {y_ss:.3e} m)"
+        )));
     }
     let kl_tot = force / y_ss;
     let static_s = t0.elapsed().as_secs_f64();
-    progress(opts, TEST, &format!("static: y_ss {:.3} mm, kl_tot_soil {:.0} N/m, soil Fy {:.0} N ({static_s:.1} s)", y_ss * 1e3, kl_tot, lat.force[1]));
-    let mut vtk_files: Vec<std::path::PathBuf> = crate::vtest::vtk(opts, &r.sim, "spindle_lateral_soil_static")?.into_iter().collect();
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "static: y_ss {:.3} mm, kl_tot_soil {:.0} N/m, soil Fy {:.0} N ({static_s:.1} s)",
+            y_ss * 1e3,
+            kl_tot,
+            lat.force[1]
+        ),
+    );
+    let mut vtk_files: Vec<std::path::PathBuf> = crate::vtest::vtk(opts, &r.sim, "spindle_lateral_soil_static")?
+        .into_iter()
+        .collect();
     // release: the lateral spring removed, free vibration
     r.sim.model.springs[ts].stiffness[1] = 0.0;
     let f_est = (kl_tot / mtot).sqrt() / (2.0 * PI);
@@ -179,7 +229,15 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     let t_free = 1.9 / f_est;
     let t_rel = r.sim.state.time;
     let (mut td, mut yd) = (vec![t_rel], vec![y_ss]);
-    let step = DynamicStep { t_end: t_rel + t_free, dt, dt_min: dt * 1e-4, alpha: HHT_ALPHA, max_iterations: 25, tolerance: dyn_tolerance(opts.fidelity), initial_acceleration: false };
+    let step = DynamicStep {
+        t_end: t_rel + t_free,
+        dt,
+        dt_min: dt * 1e-4,
+        alpha: HHT_ALPHA,
+        max_iterations: 25,
+        tolerance: dyn_tolerance(opts.fidelity),
+        initial_acceleration: false,
+    };
     // ends as soon as the record has what is measured (the rest of the window is simulated
     // only when it has not: a slower oscillation than estimated, or no geometric decay)
     let n_steps = r
@@ -187,21 +245,41 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         .solve_dynamic_until(&step, |s| {
             td.push(s.state.time);
             yd.push(s.state.q[body][1] - y0);
-            Ok(if release_response(&td, &yd, t_rel).is_some() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
+            Ok(if release_response(&td, &yd, t_rel).is_some() {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            })
         })
         .map_err(|e| stage_error(TEST, "release (HHT-α)", e))?
         .len();
     let t_sim = r.sim.state.time - t_rel;
-    progress(opts, TEST, &format!("released: {n_steps} steps, {:.3} s simulated ({:.1} s)", t_sim, t0.elapsed().as_secs_f64()));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "released: {n_steps} steps, {:.3} s simulated ({:.1} s)",
+            t_sim,
+            t0.elapsed().as_secs_f64()
+        ),
+    );
     vtk_files.extend(crate::vtest::vtk(opts, &r.sim, "spindle_lateral_soil_end")?);
     // `ended`: the release ended at the second trough (else the whole window was simulated)
     let (fv, y_eq, eq_how, ended) = match release_response(&td, &yd, t_rel) {
-        Some((fv, e)) => (fv, e, "three consecutive extrema (geometric decay)", "ended at the second trough, "),
+        Some((fv, e)) => (
+            fv,
+            e,
+            "three consecutive extrema (geometric decay)",
+            "ended at the second trough, ",
+        ),
         None => {
             let tail = yd[yd.len() * 3 / 4..].iter().sum::<f64>() / (yd.len() - yd.len() * 3 / 4) as f64;
             let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
-            let fv = identify::free_vibration(&td, &neg, -tail, t_rel)
-                .ok_or_else(|| FeError::InvalidModel(format!("{TEST} (release): fewer than two troughs of the lateral free vibration in {t_free:.3} s")))?;
+            let fv = identify::free_vibration(&td, &neg, -tail, t_rel).ok_or_else(|| {
+                FeError::InvalidModel(format!(
+                    "{TEST} (release): fewer than two troughs of the lateral free vibration in {t_free:.3} s"
+                ))
+            })?;
             (fv, tail, "mean of the last quarter of the record", "")
         }
     };
@@ -219,19 +297,36 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
     res.info.push(("spindle_soil_omega_n_rad_per_s".into(), fv.omega_n));
     res.info.push(("spindle_soil_peak1_m".into(), fv.x1));
     res.info.push(("spindle_soil_peak2_m".into(), fv.x2));
-    res.info.push(("kl_tot_soil_dynamic_omega2_mtot_N_per_m".into(), fv.omega_n * fv.omega_n * mtot));
-    res.info.push(("cl_soil_2xi_sqrt_k_m_N_s_per_m".into(), identify::damping_from_ratio(fv.xi, kl_tot, mtot)));
+    res.info.push((
+        "kl_tot_soil_dynamic_omega2_mtot_N_per_m".into(),
+        fv.omega_n * fv.omega_n * mtot,
+    ));
+    res.info.push((
+        "cl_soil_2xi_sqrt_k_m_N_s_per_m".into(),
+        identify::damping_from_ratio(fv.xi, kl_tot, mtot),
+    ));
     res.info.push(("sinkage_loaded_m".into(), loaded.sinkage));
     res.info.push(("fz_loaded_N".into(), loaded.force[2] - w0));
     res.info.push(("soil_fy_at_static_N".into(), lat.force[1]));
     res.info.push(("fz_at_static_N".into(), lat.force[2] - w0));
     res.info.push(("lateral_balance_residual_N".into(), imb));
-    res.info.push(("lateral_polished".into(), if polished { 1.0 } else { 0.0 }));
+    res.info
+        .push(("lateral_polished".into(), if polished { 1.0 } else { 0.0 }));
     res.info.push(("mtot_kg".into(), mtot));
     res.info.push(("static_part_wall_time_s".into(), static_s));
-    res.curves.push(curve("spindle lateral on soil: static force vs hub y", "rim_y_m", "fy_N", &stat));
+    res.curves.push(curve(
+        "spindle lateral on soil: static force vs hub y",
+        "rim_y_m",
+        "fy_N",
+        &stat,
+    ));
     let hist: Vec<(f64, f64)> = td.iter().map(|t| t - t_rel).zip(yd.iter().copied()).collect();
-    res.curves.push(curve("spindle lateral on soil: rim y after release", "time_s", "rim_y_m", &hist));
+    res.curves.push(curve(
+        "spindle lateral on soil: rim y after release",
+        "time_s",
+        "rim_y_m",
+        &hist,
+    ));
     res.mesh = stats.mesh_on_tire(opts.fidelity.name(), &t3.stats);
     res.solver = format!(
         "static Newton (line search, cutback; gravity 2 increments, pressed to the load through a {Z_STIFFNESS:.0e} N/m vertical spring, then held by a {SUSPENSION:.0e} N/m suspension spring carrying the same force, spindle force through a {kt:.0e} N/m lateral spring from a driven node in {n_lat} steps (approached from below, ±1 %), tolerance {tol:.0e}), then implicit HHT-α (α = {HHT_ALPHA}) Δt = {:.2} ms over {t_sim:.3} s ({n_steps} steps, {ended}window {:.3} s; Newton tolerance {:.0e}); rubber loss factor as Rayleigh β at f = {f_est:.2} Hz, soil undamped (plastic dissipation only)",
@@ -246,7 +341,13 @@ pub fn spindle_lateral_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: 
         "cl_soil = ξ · 2 mtot ωn (FreeVibration::damping, as the road spindle test) from the first two troughs after release measured from the post-release equilibrium y_eq = {:.3} mm ({eq_how}); the plastic soil keeps a residual offset",
         y_eq * 1e3
     ));
-    res.notes.push(super::sinkage::block_note(soil, model, "full model", &spec.block, &stats));
+    res.notes.push(super::sinkage::block_note(
+        soil,
+        model,
+        "full model",
+        &spec.block,
+        &stats,
+    ));
     res.vtk = vtk_files;
     res.wall_time_s = stats.wall_time_s;
     Ok(res)
@@ -275,11 +376,20 @@ mod tests {
         let dt = 1.0 / (f * 30.0);
         let td: Vec<f64> = (0..120).map(|k| k as f64 * dt).collect();
         // released at rest from y_ss: y = y_eq + (y_ss − y_eq) e^{−ξωn t}(cos ωd t + ξωn/ωd sin ωd t)
-        let yd: Vec<f64> = td.iter().map(|&t| y_eq + (y_ss - y_eq) * (-xi * wn * t).exp() * ((wd * t).cos() + xi * wn / wd * (wd * t).sin())).collect();
+        let yd: Vec<f64> = td
+            .iter()
+            .map(|&t| y_eq + (y_ss - y_eq) * (-xi * wn * t).exp() * ((wd * t).cos() + xi * wn / wd * (wd * t).sin()))
+            .collect();
         let whole = super::release_response(&td, &yd, 0.0).expect("two troughs in four periods");
-        let first = (3..=yd.len()).find(|&n| super::release_response(&td[..n], &yd[..n], 0.0).is_some()).unwrap();
+        let first = (3..=yd.len())
+            .find(|&n| super::release_response(&td[..n], &yd[..n], 0.0).is_some())
+            .unwrap();
         // the second trough is at 1.5 periods: the prefix ends one sample after it
-        assert!((td[first - 1] - 1.5 / f).abs() < 2.0 * dt, "stopped at {} s", td[first - 1]);
+        assert!(
+            (td[first - 1] - 1.5 / f).abs() < 2.0 * dt,
+            "stopped at {} s",
+            td[first - 1]
+        );
         let (fv, e) = super::release_response(&td[..first], &yd[..first], 0.0).unwrap();
         assert_eq!((fv.xi, fv.x1, fv.x2, e), (whole.0.xi, whole.0.x1, whole.0.x2, whole.1));
         // a geometric decay of the half-cycle extrema: the equilibrium is exact to the

@@ -29,7 +29,14 @@ pub use sinkage::load_sinkage;
 pub use traction::{steering_soil, traction_soil};
 
 /// The soil tests by name, as `fea_offline test --surface SOIL` and `regenerate` call them.
-pub const TESTS: [&str; 6] = ["plate", "load-sinkage", "spindle-lateral-soil", "traction-soil", "steering-soil", "motion-resistance"];
+pub const TESTS: [&str; 6] = [
+    "plate",
+    "load-sinkage",
+    "spindle-lateral-soil",
+    "traction-soil",
+    "steering-soil",
+    "motion-resistance",
+];
 
 /// The solver of non-symmetric tangents the rolling tests on soil (traction, steering) take when
 /// none is chosen (`TestOptions::nonsymmetric` `None`, no `regenerate --nonsymmetric`;
@@ -47,7 +54,13 @@ pub const ROLLING_NONSYMMETRIC: fe_engine::NonsymmetricSolve = fe_engine::Nonsym
 /// ([`sinkage::TireVertical::corrected_set`]; `regenerate` recomputes it from the FE tire's
 /// own); the plate needs no tire and runs the survey's 15 cm plate
 /// ([`crate::soil::plate::plate_survey`]); the motion resistance runs at its own 1.5 bar and 6 kN.
-pub fn run_test(name: &str, tire: &crate::tire::FeTire, soil: &Soil, model: SoilModel, opts: &crate::tire::TestOptions) -> fe_engine::error::Result<VirtualTestResult> {
+pub fn run_test(
+    name: &str,
+    tire: &crate::tire::FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &crate::tire::TestOptions,
+) -> fe_engine::error::Result<VirtualTestResult> {
     use crate::tire::Fidelity;
     match name {
         "plate" => {
@@ -55,7 +68,11 @@ pub fn run_test(name: &str, tire: &crate::tire::FeTire, soil: &Soil, model: Soil
                 Fidelity::Quick => crate::soil::plate::PlateOptions::quick(),
                 Fidelity::Full => crate::soil::plate::PlateOptions::full(),
             };
-            let base = crate::soil::plate::PlateOptions { out_dir: opts.out_dir.clone(), at_rest: opts.soil_rig.at_rest, ..base };
+            let base = crate::soil::plate::PlateOptions {
+                out_dir: opts.out_dir.clone(),
+                at_rest: opts.soil_rig.at_rest,
+                ..base
+            };
             crate::soil::plate::plate_survey(soil, model, base, opts.fidelity.name())
         }
         "load-sinkage" => load_sinkage(tire, soil, model, opts, sinkage::TireVertical::corrected_set()),
@@ -63,6 +80,9 @@ pub fn run_test(name: &str, tire: &crate::tire::FeTire, soil: &Soil, model: Soil
         "traction-soil" => traction_soil(tire, soil, model, opts),
         "steering-soil" => steering_soil(tire, soil, model, opts),
         "motion-resistance" => motion_resistance(tire, soil, model, opts),
-        _ => Err(fe_engine::error::FeError::InvalidModel(format!("unknown soil test `{name}` (known: {}, all)", TESTS.join(", ")))),
+        _ => Err(fe_engine::error::FeError::InvalidModel(format!(
+            "unknown soil test `{name}` (known: {}, all)",
+            TESTS.join(", ")
+        ))),
     }
 }

@@ -20,12 +20,12 @@
 //! the tire's width). The rubber's hysteresis (the road's fr) is not included: `R_c` is the
 //! soil's share of the motion resistance.
 
+use super::sinkage::{TireVertical, load_sinkage, progress, stage_error};
 use crate::soil::file::{Soil, SoilModel};
 use crate::soil::plate::{PlateOptions, plate_curve};
-use crate::vtest::record::{VirtualTestResult, curve, new_result};
-use super::sinkage::{TireVertical, load_sinkage, progress, stage_error};
-use fe_engine::error::{FeError, Result};
 use crate::tire::{FeTire, Fidelity, TestOptions};
+use crate::vtest::record::{VirtualTestResult, curve, new_result};
+use fe_engine::error::{FeError, Result};
 
 /// Inflation pressure of the thesis's motion-resistance case, Pa (1.5 bar).
 pub const MR_PRESSURE: f64 = 1.5e5;
@@ -47,7 +47,11 @@ pub fn integrate_to(pts: &[(f64, f64)], z0: f64) -> Option<f64> {
         if a.0 >= z0 {
             break;
         }
-        let (zb, pb) = if b.0 > z0 { (z0, a.1 + (z0 - a.0) / (b.0 - a.0) * (b.1 - a.1)) } else { b };
+        let (zb, pb) = if b.0 > z0 {
+            (z0, a.1 + (z0 - a.0) / (b.0 - a.0) * (b.1 - a.1))
+        } else {
+            b
+        };
         s += 0.5 * (a.1 + pb) * (zb - a.0);
     }
     Some(s)
@@ -55,7 +59,12 @@ pub fn integrate_to(pts: &[(f64, f64)], z0: f64) -> Option<f64> {
 
 /// Motion resistance at 1.5 bar, 6 kN (see the module documentation). `tire` supplies the
 /// description and fidelity; it is rebuilt at 1.5 bar unless it already is.
-pub fn motion_resistance(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+pub fn motion_resistance(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+) -> Result<VirtualTestResult> {
     const TEST: &str = "motion-resistance";
     let t0 = std::time::Instant::now();
     let t15 = if (tire.pressure - MR_PRESSURE).abs() < 1.0 {
@@ -64,15 +73,31 @@ pub fn motion_resistance(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &Te
         FeTire::build(&tire.desc, MR_PRESSURE, opts.fidelity).map_err(|e| stage_error(TEST, "tire at 1.5 bar", e))?
     };
     // its deformed states in a directory of their own (the table's load–sinkage test writes the same names)
-    let sk_opts = TestOptions { load: MR_LOAD, out_dir: opts.out_dir.as_ref().map(|d| d.join("motion_resistance")), ..opts.clone() };
-    let sk = load_sinkage(&t15, soil, model, &sk_opts, TireVertical::corrected_set()).map_err(|e| stage_error(TEST, "sinkage at 6 kN", e))?;
-    let z0 = sk
-        .info_value("sinkage_at_load_m")
-        .ok_or_else(|| FeError::InvalidModel(format!("{TEST} (sinkage at 6 kN): the load-sinkage curve does not bracket {MR_LOAD} N")))?;
+    let sk_opts = TestOptions {
+        load: MR_LOAD,
+        out_dir: opts.out_dir.as_ref().map(|d| d.join("motion_resistance")),
+        ..opts.clone()
+    };
+    let sk = load_sinkage(&t15, soil, model, &sk_opts, TireVertical::corrected_set())
+        .map_err(|e| stage_error(TEST, "sinkage at 6 kN", e))?;
+    let z0 = sk.info_value("sinkage_at_load_m").ok_or_else(|| {
+        FeError::InvalidModel(format!(
+            "{TEST} (sinkage at 6 kN): the load-sinkage curve does not bracket {MR_LOAD} N"
+        ))
+    })?;
     let b = sk
         .info_value("contact_width_at_load_m")
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST} (sinkage at 6 kN): no contact width at {MR_LOAD} N")))?;
-    progress(opts, TEST, &format!("sinkage at 6 kN: {:.1} mm, contact width {:.0} mm ({:.1} s)", z0 * 1e3, b * 1e3, t0.elapsed().as_secs_f64()));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "sinkage at 6 kN: {:.1} mm, contact width {:.0} mm ({:.1} s)",
+            z0 * 1e3,
+            b * 1e3,
+            t0.elapsed().as_secs_f64()
+        ),
+    );
     // the plate pressed to 1.5 z0 (at least 30 mm), increments as the fidelity's 15 cm run per mm
     let base = match opts.fidelity {
         Fidelity::Quick => PlateOptions::quick(),
@@ -87,7 +112,12 @@ pub fn motion_resistance(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &Te
         ..base
     };
     let plate = plate_curve(soil, model, PLATE_RADIUS, &po).map_err(|e| stage_error(TEST, "plate p(z)", e))?;
-    let work = integrate_to(&plate.points, z0).ok_or_else(|| FeError::InvalidModel(format!("{TEST} (compaction integral): the plate curve stops before z0 = {:.1} mm", z0 * 1e3)))?;
+    let work = integrate_to(&plate.points, z0).ok_or_else(|| {
+        FeError::InvalidModel(format!(
+            "{TEST} (compaction integral): the plate curve stops before z0 = {:.1} mm",
+            z0 * 1e3
+        ))
+    })?;
     let rc = b * work;
     let coeff = rc / MR_LOAD;
     let mut r = new_result(TEST, &soil.name, MR_LOAD);
@@ -99,17 +129,34 @@ pub fn motion_resistance(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &Te
     r.info.push(("plate_work_integral_N_per_m".into(), work));
     r.info.push(("inflation_pressure_Pa".into(), MR_PRESSURE));
     r.info.push(("speed_m_per_s".into(), MR_SPEED));
-    r.info.push(("ksoil_at_1_5_bar_N_per_m".into(), sk.value("ksoil").unwrap_or(f64::NAN)));
+    r.info
+        .push(("ksoil_at_1_5_bar_N_per_m".into(), sk.value("ksoil").unwrap_or(f64::NAN)));
     r.info.push(("sinkage_test_wall_time_s".into(), sk.wall_time_s));
     r.info.push(("plate_wall_time_s".into(), plate.stats.wall_time_s));
     if let Some(p) = plate.pressure_at(z0) {
         r.info.push(("plate_pressure_at_z0_Pa".into(), p));
     }
-    let upto: Vec<(f64, f64)> = plate.points.iter().copied().filter(|p| p.0 <= z0 * 1.5 + 1e-12).collect();
-    r.curves.push(curve("plate p(z) used (b = 0.075 m)", "sinkage_m", "pressure_Pa", &upto));
-    r.curves.extend(sk.curves.iter().filter(|c| c.name == "load-sinkage").cloned());
+    let upto: Vec<(f64, f64)> = plate
+        .points
+        .iter()
+        .copied()
+        .filter(|p| p.0 <= z0 * 1.5 + 1e-12)
+        .collect();
+    r.curves.push(curve(
+        "plate p(z) used (b = 0.075 m)",
+        "sinkage_m",
+        "pressure_Pa",
+        &upto,
+    ));
+    r.curves
+        .extend(sk.curves.iter().filter(|c| c.name == "load-sinkage").cloned());
     r.mesh = sk.mesh.clone();
-    r.solver = format!("load-sinkage: {}; plate: axisymmetric, {} chunks to {:.0} mm", sk.solver, po.increments, zmax * 1e3);
+    r.solver = format!(
+        "load-sinkage: {}; plate: axisymmetric, {} chunks to {:.0} mm",
+        sk.solver,
+        po.increments,
+        zmax * 1e3
+    );
     r.notes.push(format!(
         "Bekker compaction resistance with the FE soil (fallback route, not rolling): R_c = b ∫0^z0 p(z) dz = {:.3} m × {:.0} N/m = {:.0} N; z0 = {:.1} mm the FE tire's sinkage at 6 kN (1.5 bar), b the FE contact width there, p(z) the FE 15 cm plate; coefficient R_c / 6 kN",
         b,

@@ -10,9 +10,9 @@
 
 use crate::soil::block::{BlockSpec, block_mesh, push_gravity, support};
 use crate::soil::file::{Soil, SoilModel};
+use crate::tire::Tire3d;
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::{Amplitude, Dirichlet, Load, Model, RigidBody, Section, Spring};
-use crate::tire::Tire3d;
 use fe_engine::{Simulation, SolverOptions};
 use std::collections::BTreeSet;
 
@@ -343,7 +343,12 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
             .filter(|&n| n != hub_node)
             .max_by(|&a, &b| m.mesh.nodes[a][2].total_cmp(&m.mesh.nodes[b][2]))
             .ok_or_else(|| FeError::InvalidModel("rig: the rim has no nodes".into()))?;
-        m.springs.push(Spring { a: top, b: None, stiffness: [SPIN_RESTRAINT * share, 0.0, 0.0], damping: [0.0; 3] });
+        m.springs.push(Spring {
+            a: top,
+            b: None,
+            stiffness: [SPIN_RESTRAINT * share, 0.0, 0.0],
+            damping: [0.0; 3],
+        });
         Some(m.springs.len() - 1)
     } else {
         None
@@ -382,7 +387,13 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     }
     let contact = m.contacts.len() - 1;
     let top_nodes = m.mesh.surface_nodes("soil_top")?;
-    let mut sim = Simulation::new(m, SolverOptions { nonsymmetric: spec.nonsymmetric, ..SolverOptions::default() })?;
+    let mut sim = Simulation::new(
+        m,
+        SolverOptions {
+            nonsymmetric: spec.nonsymmetric,
+            ..SolverOptions::default()
+        },
+    )?;
     sim.state.u[..3 * n_tire].copy_from_slice(&t3.u0[..3 * n_tire]);
     for &n in &orphans {
         sim.state.u[3 * n..3 * n + 3].fill(0.0);
@@ -391,23 +402,23 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     Ok(SoilRig {
         sim,
         info: RigInfo {
-        body,
-        n_tire,
-        hub_node,
-        driver_node,
-        contact,
-        top_nodes,
-        top_settled: vec![0.0; ntop],
-        far_level: top_z,
-        load_index,
-        tow_spring,
-        spin_spring,
-        lateral_index,
-        torque_index,
-        half,
-        soil_slave: spec.soil_slave,
-        top_z,
-        spec: bs,
+            body,
+            n_tire,
+            hub_node,
+            driver_node,
+            contact,
+            top_nodes,
+            top_settled: vec![0.0; ntop],
+            far_level: top_z,
+            load_index,
+            tow_spring,
+            spin_spring,
+            lateral_index,
+            torque_index,
+            half,
+            soil_slave: spec.soil_slave,
+            top_z,
+            spec: bs,
         },
     })
 }
@@ -435,15 +446,13 @@ fn tire_gravity(m: &mut Model, n_tire: usize, amp: Amplitude) -> Result<()> {
             let nn = el.len();
             let (w, sh, rho): (Vec<f64>, Vec<f64>, f64) = match &sec.kind {
                 SectionKind::Solid { material, .. } => {
-                    let g = SolidGeom::new(b.kind, &x).map_err(|i| {
-                        FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det))
-                    })?;
+                    let g = SolidGeom::new(b.kind, &x)
+                        .map_err(|i| FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det)))?;
                     (g.w.clone(), g.n.clone(), material.density())
                 }
                 SectionKind::Membrane { material, .. } => {
-                    let g = MembraneGeom::new(b.kind, &x, [0.0; 3]).map_err(|i| {
-                        FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det))
-                    })?;
+                    let g = MembraneGeom::new(b.kind, &x, [0.0; 3])
+                        .map_err(|i| FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det)))?;
                     (g.w.clone(), g.n.clone(), material.density * material.thickness)
                 }
             };
@@ -604,14 +613,41 @@ mod tests {
     #[test]
     fn rig_options_from_variables() {
         let from = |pairs: &[(&str, &str)]| {
-            let m: std::collections::HashMap<String, String> = pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+            let m: std::collections::HashMap<String, String> =
+                pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
             RigOptions::from_vars(|k| m.get(k).cloned())
         };
         assert_eq!(from(&[]).unwrap(), RigOptions::default());
         assert_eq!(RigOptions::default().penalty_factor, SOIL_PENALTY_FACTOR);
-        let o = from(&[("SOIL_PF", "0.5"), ("SOIL_SIDEWALL", "0"), ("SOIL_K0", "jaky"), ("SOIL_ROLL", "0.9, 60"), ("SOIL_TORQUES", "0,0.1"), ("SOIL_FINE_DEPTH", "0.28")]).unwrap();
-        assert_eq!(o, RigOptions { penalty_factor: 0.5, sidewall_contact: false, at_rest: true, roll: Some((0.9, 60)), torques: Some(vec![0.0, 0.1]), fine_depth: Some(0.28) });
-        for (k, v) in [("SOIL_PF", "-1"), ("SOIL_SIDEWALL", "no"), ("SOIL_K0", "rest"), ("SOIL_ROLL", "0.9"), ("SOIL_ROLL", "0.9,0"), ("SOIL_TORQUES", "0,x"), ("SOIL_FINE_DEPTH", "0")] {
+        let o = from(&[
+            ("SOIL_PF", "0.5"),
+            ("SOIL_SIDEWALL", "0"),
+            ("SOIL_K0", "jaky"),
+            ("SOIL_ROLL", "0.9, 60"),
+            ("SOIL_TORQUES", "0,0.1"),
+            ("SOIL_FINE_DEPTH", "0.28"),
+        ])
+        .unwrap();
+        assert_eq!(
+            o,
+            RigOptions {
+                penalty_factor: 0.5,
+                sidewall_contact: false,
+                at_rest: true,
+                roll: Some((0.9, 60)),
+                torques: Some(vec![0.0, 0.1]),
+                fine_depth: Some(0.28)
+            }
+        );
+        for (k, v) in [
+            ("SOIL_PF", "-1"),
+            ("SOIL_SIDEWALL", "no"),
+            ("SOIL_K0", "rest"),
+            ("SOIL_ROLL", "0.9"),
+            ("SOIL_ROLL", "0.9,0"),
+            ("SOIL_TORQUES", "0,x"),
+            ("SOIL_FINE_DEPTH", "0"),
+        ] {
             let e = from(&[(k, v)]).unwrap_err();
             assert!(e.starts_with(&format!("{k}={v}:")), "{e}");
         }

@@ -12,13 +12,13 @@
 //! ktot,soil = ksoil ⊕ kbz ⊕ kvr (`ring_model::identify::series3`). The rut left after
 //! unloading is reported (plastic soil: > 0).
 
+use super::rig::{self, RigSpec, RimFreedom, SoilRig};
 use crate::soil::block::BlockSpec;
 use crate::soil::file::{Soil, SoilModel};
+use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
-use super::rig::{self, RigSpec, RimFreedom, SoilRig};
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::Amplitude;
-use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
 use ring_model::identify;
 
 /// The load ramp goes past the test load to this multiple of it.
@@ -128,14 +128,22 @@ pub fn load_sinkage(
     let t0 = std::time::Instant::now();
     let tol = tolerance(opts.fidelity);
     // the patch on soft soil is long: the fine hoop window extended 15° both ways (±51°)
-    let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: 15.0, window_behind_deg: 15.0, ..Default::default() })?;
+    let t3 = tire.model_3d(&Tire3dOptions {
+        window_ahead_deg: 15.0,
+        window_behind_deg: 15.0,
+        ..Default::default()
+    })?;
     let freedom = RimFreedom {
         mass: tire.desc.rim_mass,
         tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
         z_stiffness: Z_STIFFNESS,
         ..Default::default()
     };
-    let spec = RigSpec::new(block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true), freedom, opts);
+    let spec = RigSpec::new(
+        block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], true),
+        freedom,
+        opts,
+    );
     let mut r = rig::build(&t3, soil, model, &spec)?;
     let drv = r
         .sim
@@ -146,7 +154,15 @@ pub fn load_sinkage(
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no driven vertical node")))?;
     settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
     let s0 = r.sample();
-    progress(opts, TEST, &format!("settled: soil reaction {:.0} N (tire weight), {} equations", s0.force[2], r.sim.n_equations()));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "settled: soil reaction {:.0} N (tire weight), {} equations",
+            s0.force[2],
+            r.sim.n_equations()
+        ),
+    );
     let info = r.info.clone();
     let weight = tire.masses.total * rig::G;
     let target = OVERLOAD * opts.load + s0.force[2];
@@ -158,13 +174,21 @@ pub fn load_sinkage(
     while up.last().unwrap().force[2] < target {
         chunk += 1;
         if chunk > 40 {
-            return Err(FeError::InvalidModel(format!("{TEST} (loading): {:.0} N not reached after 40 hub steps of {:.1} mm", target, dz * 1e3)));
+            return Err(FeError::InvalidModel(format!(
+                "{TEST} (loading): {:.0} N not reached after 40 hub steps of {:.1} mm",
+                target,
+                dz * 1e3
+            )));
         }
         // secant step toward the target once the stiffness is known (never more than dz)
         let step = if up.len() >= 2 {
             let (a, b) = (&up[up.len() - 2], &up[up.len() - 1]);
             let k = (b.force[2] - a.force[2]) / (a.q[2] - b.q[2]).max(1e-9);
-            if k > 0.0 { ((target - b.force[2]) / k * 1.02).clamp(0.2 * dz, dz) } else { dz }
+            if k > 0.0 {
+                ((target - b.force[2]) / k * 1.02).clamp(0.2 * dz, dz)
+            } else {
+                dz
+            }
         } else {
             dz
         };
@@ -184,7 +208,11 @@ pub fn load_sinkage(
         if let Err(e) = res {
             // past the test load the loading branch may end where Newton stalls (a contact
             // event, see SOIL.md): the fit then covers 0 → the last converged load
-            let reached = subs.iter().chain(up.iter()).map(|s| s.force[2]).fold(f64::NEG_INFINITY, f64::max);
+            let reached = subs
+                .iter()
+                .chain(up.iter())
+                .map(|s| s.force[2])
+                .fold(f64::NEG_INFINITY, f64::max);
             if reached - s0.force[2] >= opts.load {
                 let f_last = up.last().unwrap().force[2];
                 up.extend(subs.iter().filter(|s| s.force[2] > f_last).cloned());
@@ -193,7 +221,11 @@ pub fn load_sinkage(
                     tab.retain(|p| p.0 <= tn);
                     tab.push((tn, zn));
                 }
-                stopped = Some(format!("loading stopped at {:.0} N (target {:.0} N): {e}", reached - s0.force[2], target - s0.force[2]));
+                stopped = Some(format!(
+                    "loading stopped at {:.0} N (target {:.0} N): {e}",
+                    reached - s0.force[2],
+                    target - s0.force[2]
+                ));
                 break;
             }
             return Err(stage_error(TEST, &format!("loading, hub step {chunk}"), e));
@@ -202,7 +234,19 @@ pub fn load_sinkage(
         subs.pop();
         up.extend(subs);
         let s = info.sample(&r.sim);
-        progress(opts, TEST, &format!("hub {:.1} mm: soil reaction {:.0} N, sinkage {:.1} mm, {} Newton iterations, {} cutbacks ({:.1} s)", -s.q[2] * 1e3, s.force[2], s.sinkage * 1e3, r.sim.stats.newton_iterations, r.sim.stats.cutbacks, t0.elapsed().as_secs_f64()));
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "hub {:.1} mm: soil reaction {:.0} N, sinkage {:.1} mm, {} Newton iterations, {} cutbacks ({:.1} s)",
+                -s.q[2] * 1e3,
+                s.force[2],
+                s.sinkage * 1e3,
+                r.sim.stats.newton_iterations,
+                r.sim.stats.cutbacks,
+                t0.elapsed().as_secs_f64()
+            ),
+        );
         up.push(s);
     }
     let top = up.last().cloned().unwrap_or_default();
@@ -210,9 +254,15 @@ pub fn load_sinkage(
     // equilibrium of tire + rim at the top: soil reaction = weight + driving spring + hub spring
     let z_now = r.sim.state.u[3 * info.driver_node + 2];
     let applied = weight + Z_STIFFNESS * (top.q[2] - z_now) + top.hub_spring;
-    progress(opts, TEST, &format!("loaded to {:.0} N: sinkage {:.1} mm", top.force[2], top.sinkage * 1e3));
+    progress(
+        opts,
+        TEST,
+        &format!("loaded to {:.0} N: sinkage {:.1} mm", top.force[2], top.sinkage * 1e3),
+    );
     let rut_at_max = info.rut_profile(&r.sim);
-    let mut vtk_files: Vec<std::path::PathBuf> = crate::vtest::vtk(opts, &r.sim, "load_sinkage_loaded")?.into_iter().collect();
+    let mut vtk_files: Vec<std::path::PathBuf> = crate::vtest::vtk(opts, &r.sim, "load_sinkage_loaded")?
+        .into_iter()
+        .collect();
     let mut down: Vec<rig::Sample> = Vec::new();
     let n_down = match opts.fidelity {
         Fidelity::Quick => 0,
@@ -270,14 +320,17 @@ pub fn load_sinkage(
     res.info.push(("tire_weight_N".into(), w0));
     res.info.push(("kbz_used_N_per_m".into(), vertical.kbz));
     res.info.push(("kvr_used_N_per_m".into(), vertical.kvr));
-    res.info.push(("contact_half_length_at_max_m".into(), 0.5 * (top.x_front - top.x_rear)));
+    res.info
+        .push(("contact_half_length_at_max_m".into(), 0.5 * (top.x_front - top.x_rear)));
     res.info.push(("contact_width_at_max_m".into(), 2.0 * top.y_half));
     // contact half-length and width at the test load (interpolated between the hub steps)
     let at = |f: &dyn Fn(&rig::Sample) -> f64| -> Option<f64> {
-        up.windows(2).find(|w| w[0].force[2] - w0 <= opts.load && w[1].force[2] - w0 >= opts.load).map(|w| {
-            let s = (opts.load - (w[0].force[2] - w0)) / (w[1].force[2] - w[0].force[2]).max(1e-9);
-            f(&w[0]) + s * (f(&w[1]) - f(&w[0]))
-        })
+        up.windows(2)
+            .find(|w| w[0].force[2] - w0 <= opts.load && w[1].force[2] - w0 >= opts.load)
+            .map(|w| {
+                let s = (opts.load - (w[0].force[2] - w0)) / (w[1].force[2] - w[0].force[2]).max(1e-9);
+                f(&w[0]) + s * (f(&w[1]) - f(&w[0]))
+            })
     };
     if let Some(v) = at(&|s| 0.5 * (s.x_front - s.x_rear)) {
         res.info.push(("contact_half_length_at_load_m".into(), v));
@@ -287,15 +340,27 @@ pub fn load_sinkage(
     }
     // vertical equilibrium of tire + rim at the top: soil reaction (contact forces) vs the
     // applied forces (tire weight, driving spring, hub spring)
-    res.info.push(("load_balance_residual_N".into(), top.force[2] - applied));
+    res.info
+        .push(("load_balance_residual_N".into(), top.force[2] - applied));
     res.info.push(("load_balance_applied_N".into(), applied));
     res.info.push(("hub_steps".into(), chunk as f64));
     res.curves.push(curve("load-sinkage", "sinkage_m", "fz_N", &pts));
-    res.curves.push(curve("load vs hub travel", "hub_travel_m", "fz_N", &hub));
+    res.curves
+        .push(curve("load vs hub travel", "hub_travel_m", "fz_N", &hub));
     let unload: Vec<(f64, f64)> = down.iter().map(|s| (s.sinkage - z0, s.force[2] - w0)).collect();
     res.curves.push(curve("unloading", "sinkage_m", "fz_N", &unload));
-    res.curves.push(curve("rut at the maximum load (centre line)", "x_m", "surface_dz_m", &rut_at_max));
-    res.curves.push(curve("rut after unloading (centre line)", "x_m", "surface_dz_m", &rut_after));
+    res.curves.push(curve(
+        "rut at the maximum load (centre line)",
+        "x_m",
+        "surface_dz_m",
+        &rut_at_max,
+    ));
+    res.curves.push(curve(
+        "rut after unloading (centre line)",
+        "x_m",
+        "surface_dz_m",
+        &rut_after,
+    ));
     res.mesh = stats.mesh_on_tire(opts.fidelity.name(), &t3.stats);
     res.solver = format!(
         "static Newton (line search, cutback), rigid rim displacement-controlled through a {:.0e} N/m spring, gravity in 2 increments, hub lowered in {chunk} steps (≤ {:.1} mm, secant toward the target) until the soil carries {OVERLOAD}×{:.0} N, unloading in {n_down}, tolerance {tol:.0e}; node-to-segment contact (tire nodes on the soil faces), μ = {}",
@@ -310,7 +375,13 @@ pub fn load_sinkage(
         vertical.kvr / 1e3,
         vertical.source
     ));
-    res.notes.push(super::sinkage::block_note(soil, model, "half model (mid-plane symmetry)", &spec.block, &stats));
+    res.notes.push(super::sinkage::block_note(
+        soil,
+        model,
+        "half model (mid-plane symmetry)",
+        &spec.block,
+        &stats,
+    ));
     if let Some(m) = &stopped {
         res.notes.push(m.clone());
     }
@@ -336,9 +407,9 @@ pub fn block_note(soil: &Soil, model: SoilModel, what: &str, block: &BlockSpec, 
 
 /// x at which the table `(x, y)` (y increasing along it) reaches `y`.
 pub fn interp_x(pts: &[(f64, f64)], y: f64) -> Option<f64> {
-    pts.windows(2).find(|w| (w[0].1 - y) * (w[1].1 - y) <= 0.0 && w[1].1 != w[0].1).map(|w| {
-        w[0].0 + (y - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0)
-    })
+    pts.windows(2)
+        .find(|w| (w[0].1 - y) * (w[1].1 - y) <= 0.0 && w[1].1 != w[0].1)
+        .map(|w| w[0].0 + (y - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
 }
 
 /// Progress line on stderr when asked.

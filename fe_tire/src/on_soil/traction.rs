@@ -41,13 +41,13 @@
 //! it); `kf,soil = ΔFy∞/α1`,
 //! `kM,soil = −ΔMz/α1` (Quick: α1 = 1° only).
 
-use crate::soil::file::{Soil, SoilModel};
-use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use super::rig::{self, RigSpec, RimFreedom, Sample, SoilRig};
 use super::sinkage::{block_spec, progress, settle, stage_error, tolerance};
+use crate::soil::file::{Soil, SoilModel};
+use crate::tire::{FeTire, Fidelity, RATED_LOAD, TestOptions, Tire3dOptions};
+use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::Amplitude;
-use crate::tire::{FeTire, Fidelity, RATED_LOAD, TestOptions, Tire3dOptions};
 use ring_model::identify;
 use ring_model::virtual_tests::config::ScenarioConfig;
 
@@ -152,7 +152,11 @@ impl Roll {
     /// (`None` with fewer than two increments there): a driven roll's free-rolling reference
     /// over its own window.
     pub fn over(&self, (x0, x1): (f64, f64)) -> Option<(f64, f64)> {
-        let tail: Vec<&[f64; 6]> = self.history.iter().filter(|h| h[0] >= x0 - 1e-12 && h[0] <= x1 + 1e-12).collect();
+        let tail: Vec<&[f64; 6]> = self
+            .history
+            .iter()
+            .filter(|h| h[0] >= x0 - 1e-12 && h[0] <= x1 + 1e-12)
+            .collect();
         let xs: Vec<f64> = tail.iter().map(|h| h[0]).collect();
         let th: Vec<f64> = tail.iter().map(|h| h[5]).collect();
         let slope = identify::slope(&xs, &th, f64::NEG_INFINITY, f64::INFINITY)?;
@@ -231,7 +235,18 @@ pub(crate) fn polish(r: &mut SoilRig, tol: f64) -> bool {
     let step = |r: &mut SoilRig, tol: f64| {
         let (t, h) = (r.sim.state.time, 1e-9);
         r.sim
-            .solve_static(&fe_engine::solver::StaticStep { t_end: t + h, dt: h, dt_min: h, dt_max: h, max_iterations: 30, tolerance: tol, line_search: true }, |_| Ok(()))
+            .solve_static(
+                &fe_engine::solver::StaticStep {
+                    t_end: t + h,
+                    dt: h,
+                    dt_min: h,
+                    dt_max: h,
+                    max_iterations: 30,
+                    tolerance: tol,
+                    line_search: true,
+                },
+                |_| Ok(()),
+            )
             .is_ok()
     };
     let ok = step(r, tol);
@@ -282,7 +297,14 @@ pub(crate) struct Drive<'a> {
 /// 15–19 % and the 5 kN lateral force by 11 %), and an overshoot preloads the plastic soil,
 /// whose elastic unloading is ≈ 3× stiffer (the way back up once fell to 13 kN). Calls
 /// `on_step(driven node, force)` after each step; returns the number of steps.
-pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive, tol: f64, mut on_step: impl FnMut(f64, f64)) -> Result<usize> {
+pub(crate) fn drive_to_force(
+    r: &mut SoilRig,
+    test: &str,
+    what: &str,
+    d: &Drive,
+    tol: f64,
+    mut on_step: impl FnMut(f64, f64),
+) -> Result<usize> {
     const APPROACH: f64 = 0.9;
     let idx = drv_index(r, d.component)?;
     let dof = 3 * r.info.driver_node + d.component;
@@ -303,16 +325,26 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
         // (and none for a polished drive: its sub-increments' readings are too rough for the
         // fine stage's stop to mean anything, the polished step ends decide)
         let (coarse, fine_len) = match kk {
-            Some(kk) if toward && d.polish.is_none() => (((0.85 * load - f_start) / kk).max(0.0).min(step.abs()), (2.0 * d.band * load / (1.5 * kk)).min(d.sub_len)),
+            Some(kk) if toward && d.polish.is_none() => (
+                ((0.85 * load - f_start) / kk).max(0.0).min(step.abs()),
+                (2.0 * d.band * load / (1.5 * kk)).min(d.sub_len),
+            ),
             _ => (step.abs(), d.sub_len),
         };
         // past the far side of the band along the step's direction; not checked when the step
         // ends are polished: the sub-increments' readings are then off by up to ≈ 15 %, and a
         // false overshoot changed the 18.9 kN lateral stage's path (kl_tot_soil +4.5 %)
-        let beyond = move |f: f64| if toward { f > load * (1.0 + d.band) } else { f < load * (1.0 - d.band) };
+        let beyond = move |f: f64| {
+            if toward {
+                f > load * (1.0 + d.band)
+            } else {
+                f < load * (1.0 - d.band)
+            }
+        };
         let beyond: Option<&dyn Fn(f64) -> bool> = if d.polish.is_none() { Some(&beyond) } else { None };
         let stage = |r: &mut SoilRig, z: f64, target: f64, len: f64, path: &mut Vec<(f64, f64)>| {
-            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), beyond, d.measure, path).map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
+            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), beyond, d.measure, path)
+                .map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
         };
         let sub = if k == 0 { d.first_sub_len } else { d.sub_len };
         let (z1, stop) = stage(r, z, z + step.signum() * coarse, sub, &mut path)?;
@@ -334,17 +366,33 @@ pub(crate) fn drive_to_force(r: &mut SoilRig, test: &str, what: &str, d: &Drive,
         // sub-increments' forces are off by up to ≈ 15 % through a stiff spring
         let pts = if d.polish.is_some() { &ends } else { &path };
         let (zl, fl) = *pts.last().unwrap();
-        let (z0, f0) = pts.iter().rev().find(|p| (p.0 - zl).abs() >= d.sub_len / 3.0).copied().unwrap_or(pts[0]);
+        let (z0, f0) = pts
+            .iter()
+            .rev()
+            .find(|p| (p.0 - zl).abs() >= d.sub_len / 3.0)
+            .copied()
+            .unwrap_or(pts[0]);
         let dzl = (zl - z0) * d.sign;
-        let kt = if dzl.abs() > 1e-9 { ((fl - f0) / dzl).max(d.k_floor) } else { d.k_floor };
+        let kt = if dzl.abs() > 1e-9 {
+            ((fl - f0) / dzl).max(d.k_floor)
+        } else {
+            d.k_floor
+        };
         kk = Some(kt);
         // below the target: APPROACH of the remainder, at least to the lower half of the band;
         // above it: a third of the excess back on the loading tangent (the elastic unloading
         // is ≈ 3× stiffer)
-        let df = if f < load { (APPROACH * (load - f)).max(load * (1.0 - 0.5 * d.band) - f) } else { (load - f) / 3.0 };
+        let df = if f < load {
+            (APPROACH * (load - f)).max(load * (1.0 - 0.5 * d.band) - f)
+        } else {
+            (load - f) / 3.0
+        };
         step = d.sign * (df / kt).clamp(-d.max_step / 3.0, d.max_step);
     }
-    Err(FeError::InvalidModel(format!("{test} ({what}): {load:.0} N not reached in 40 steps (last {:.0} N)", (d.measure)(&r.sim))))
+    Err(FeError::InvalidModel(format!(
+        "{test} ({what}): {load:.0} N not reached in 40 steps (last {:.0} N)",
+        (d.measure)(&r.sim)
+    )))
 }
 
 /// How a stage of `drive_to_force` ended.
@@ -389,7 +437,10 @@ fn drive_stage(
     let sub = (((target - z).abs() / len).ceil() as usize).max(1);
     let h = (t - t0) / sub as f64;
     // (end time, length) of the sub-increments still to do, the next one last
-    let mut pending: Vec<(f64, f64)> = (1..=sub).rev().map(|k| (if k == sub { t } else { t0 + h * k as f64 }, h)).collect();
+    let mut pending: Vec<(f64, f64)> = (1..=sub)
+        .rev()
+        .map(|k| (if k == sub { t } else { t0 + h * k as f64 }, h))
+        .collect();
     while let Some((tk, hk)) = pending.pop() {
         // a checkpoint only where an overshoot can be undone
         let retry = beyond.is_some() && hk > h / 16.0 * 1.0001;
@@ -401,7 +452,11 @@ fn drive_stage(
             path.push((s.state.u[dof], f));
             reached = inside(f);
             over = !reached && beyond.is_some_and(|b| b(f));
-            if reached || over { Err(FeError::InvalidModel("the stage stops here".into())) } else { Ok(()) }
+            if reached || over {
+                Err(FeError::InvalidModel("the stage stops here".into()))
+            } else {
+                Ok(())
+            }
         });
         match res {
             Ok(_) => {}
@@ -431,7 +486,15 @@ fn drive_stage(
 /// (`press_to_load`), then holds it on the soft `SUSPENSION` carrying the same force
 /// (`soften_vertical`): displacement control where it is robust, an almost constant vertical
 /// load for the stages after it. Returns the pressed state's sample.
-pub(crate) fn press_and_hold(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions) -> Result<Sample> {
+pub(crate) fn press_and_hold(
+    r: &mut SoilRig,
+    test: &str,
+    load: f64,
+    w0: f64,
+    dz: f64,
+    tol: f64,
+    opts: &TestOptions,
+) -> Result<Sample> {
     let s = press_to_load(r, test, load, w0, dz, tol, opts)?;
     soften_vertical(r, SUSPENSION)?;
     Ok(s)
@@ -439,7 +502,15 @@ pub(crate) fn press_and_hold(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz
 
 /// Lowers the stiff vertical spring's driven node until the soil carries `load` (±LOAD_TOL)
 /// above the weight `w0`, from below (`drive_to_force`), steps of at most `dz`.
-fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: f64, opts: &TestOptions) -> Result<Sample> {
+fn press_to_load(
+    r: &mut SoilRig,
+    test: &str,
+    load: f64,
+    w0: f64,
+    dz: f64,
+    tol: f64,
+    opts: &TestOptions,
+) -> Result<Sample> {
     let info = r.info.clone();
     let measure = |s: &fe_engine::Simulation| info.sample(s).force[2] - w0;
     let d = Drive {
@@ -459,10 +530,22 @@ fn press_to_load(r: &mut SoilRig, test: &str, load: f64, w0: f64, dz: f64, tol: 
         polish: None,
     };
     drive_to_force(r, test, "pressing", &d, tol, |z, f| {
-        progress(opts, test, &format!("vertical driven node {:.1} mm: Fz {:.0} N", z * 1e3, f));
+        progress(
+            opts,
+            test,
+            &format!("vertical driven node {:.1} mm: Fz {:.0} N", z * 1e3, f),
+        );
     })?;
     let s = info.sample(&r.sim);
-    progress(opts, test, &format!("pressed: Fz {:.0} N, sinkage {:.1} mm", s.force[2] - w0, s.sinkage * 1e3));
+    progress(
+        opts,
+        test,
+        &format!(
+            "pressed: Fz {:.0} N, sinkage {:.1} mm",
+            s.force[2] - w0,
+            s.sinkage * 1e3
+        ),
+    );
     Ok(s)
 }
 
@@ -538,7 +621,9 @@ struct RollFile {
 
 impl Pressed {
     fn roll_key(&self, torque: f64) -> Option<String> {
-        self.saving.as_ref().map(|s| format!("{}_roll_torque{torque:.0}Nm", s.key))
+        self.saving
+            .as_ref()
+            .map(|s| format!("{}_roll_torque{torque:.0}Nm", s.key))
     }
 
     fn branch_key(&self) -> Option<String> {
@@ -557,17 +642,46 @@ impl Pressed {
         let Some((f, path)) = found else { return Ok(None) };
         let sim = &mut self.rig.sim;
         sim.model = self.model.clone();
-        sim.model.set_loading(&f.loading).map_err(|e| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display()))))?;
-        sim.fits(&f.state).map_err(|e| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display()))))?;
+        sim.model.set_loading(&f.loading).map_err(|e| {
+            stage_error(
+                test,
+                "resuming",
+                FeError::InvalidModel(format!("{}: {e}", path.display())),
+            )
+        })?;
+        sim.fits(&f.state).map_err(|e| {
+            stage_error(
+                test,
+                "resuming",
+                FeError::InvalidModel(format!("{}: {e}", path.display())),
+            )
+        })?;
         sim.restore(&f.state).map_err(|e| stage_error(test, "resuming", e))?;
         sim.stats = f.stats.clone();
-        progress(opts, test, &format!("continuing from {} (increment {} of the plan, {:.3} m)", path.display(), f.k, f.rec.hist.last().map_or(0.0, |h| h[0])));
+        progress(
+            opts,
+            test,
+            &format!(
+                "continuing from {} (increment {} of the plan, {:.3} m)",
+                path.display(),
+                f.k,
+                f.rec.hist.last().map_or(0.0, |h| h[0])
+            ),
+        );
         Ok(Some(f))
     }
 }
 
 /// Writes a roll's state (after `k` increments of the plan) as stage `key` of `saving`.
-fn save_roll(saving: &Option<Saving>, sim: &fe_engine::Simulation, key: &str, k: usize, stopped: Option<&str>, rec: &RollRecord, t0: std::time::Instant) -> Result<()> {
+fn save_roll(
+    saving: &Option<Saving>,
+    sim: &fe_engine::Simulation,
+    key: &str,
+    k: usize,
+    stopped: Option<&str>,
+    rec: &RollRecord,
+    t0: std::time::Instant,
+) -> Result<()> {
     let Some(s) = saving else { return Ok(()) };
     let file = RollFile {
         k,
@@ -585,10 +699,23 @@ fn save_roll(saving: &Option<Saving>, sim: &fe_engine::Simulation, key: &str, k:
 /// `<test>_<soil>_<load>N_<half|full>_alpha<α>deg_…`; the fingerprint holds the run's tag
 /// (commit, tire and soil digests), everything in `opts` that changes the rig or its
 /// solution, and the rig's size.
-fn saving(opts: &TestOptions, soil: &Soil, model: SoilModel, case: &RollCase, test: &str, r: &SoilRig) -> Option<Saving> {
+fn saving(
+    opts: &TestOptions,
+    soil: &Soil,
+    model: SoilModel,
+    case: &RollCase,
+    test: &str,
+    r: &SoilRig,
+) -> Option<Saving> {
     let dirs = opts.checkpoints.clone()?;
     let id = test.split(',').next().unwrap_or(test).trim();
-    let key = format!("{id}_{}_{:.0}N_{}_alpha{:+.3}deg", soil.name, opts.load, if case.half { "half" } else { "full" }, case.alpha.to_degrees());
+    let key = format!(
+        "{id}_{}_{:.0}N_{}_alpha{:+.3}deg",
+        soil.name,
+        opts.load,
+        if case.half { "half" } else { "full" },
+        case.alpha.to_degrees()
+    );
     let fingerprint = format!(
         "{}; {key}; load {} N; {} fidelity; {}; rig {:?}; non-symmetric solve {}; dt {:?}; {} equations, {} nodes, {} elements",
         dirs.tag,
@@ -623,18 +750,38 @@ pub fn rolling_fine_depth(depth_at_rated: f64, load: f64) -> f64 {
 
 /// Builds the rolling rig for `case` (see the module documentation), presses it to the load
 /// and swaps the pressing spring for the suspension.
-pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Pressed> {
+pub fn press_rig(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+    case: &RollCase,
+    test: &str,
+) -> Result<Pressed> {
     let t0 = std::time::Instant::now();
     let (travel, _) = roll_plan(opts);
     let tol = tolerance(opts.fidelity);
     let r0 = tire.r0;
     let ahead = (travel / r0).to_degrees() + 30.0;
-    let t3 = tire.model_3d(&Tire3dOptions { window_ahead_deg: ahead, window_behind_deg: 15.0, ..Default::default() })?;
+    let t3 = tire.model_3d(&Tire3dOptions {
+        window_ahead_deg: ahead,
+        window_behind_deg: 15.0,
+        ..Default::default()
+    })?;
     let steer = case.alpha != 0.0 || !case.half;
     let (ca, sa) = (case.alpha.cos(), case.alpha.sin());
     let y_end = -travel * sa;
-    let mut block = block_spec(opts.fidelity, [-0.8, travel * ca + 0.8], [-0.4, travel * ca + 0.4], case.half);
-    block.depth_fine = opts.soil_rig.fine_depth.unwrap_or_else(|| rolling_fine_depth(block.depth_fine, opts.load)).min(block.depth);
+    let mut block = block_spec(
+        opts.fidelity,
+        [-0.8, travel * ca + 0.8],
+        [-0.4, travel * ca + 0.4],
+        case.half,
+    );
+    block.depth_fine = opts
+        .soil_rig
+        .fine_depth
+        .unwrap_or_else(|| rolling_fine_depth(block.depth_fine, opts.load))
+        .min(block.depth);
     if steer {
         block.half_width_fine = block.half_width_fine.max(0.22 + y_end.abs());
         // the full model's soil as the half model's mirrored (a node line on the mid-plane):
@@ -645,7 +792,11 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     }
     let freedom = RimFreedom {
         tow_x: Some(Amplitude::Table(vec![(0.0, 0.0)])),
-        tow_y: if steer { Some(Amplitude::Table(vec![(0.0, 0.0)])) } else { None },
+        tow_y: if steer {
+            Some(Amplitude::Table(vec![(0.0, 0.0)]))
+        } else {
+            None
+        },
         tow_z: Some(Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0)])),
         z_stiffness: super::sinkage::Z_STIFFNESS,
         spin: true,
@@ -669,20 +820,51 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
             progress(opts, test, &format!("checkpoint not used: {why}"));
         }
         if let Some((f, path)) = found {
-            let at = |e: FeError| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display())));
+            let at = |e: FeError| {
+                stage_error(
+                    test,
+                    "resuming",
+                    FeError::InvalidModel(format!("{}: {e}", path.display())),
+                )
+            };
             r.sim.model.set_loading(&f.loading).map_err(at)?;
             r.sim.fits(&f.state).map_err(|e| at(FeError::InvalidModel(e)))?;
             if f.top_settled.len() != r.info.top_nodes.len() {
-                return Err(at(FeError::InvalidModel(format!("{} settled surface nodes stored, the rig has {}", f.top_settled.len(), r.info.top_nodes.len()))));
+                return Err(at(FeError::InvalidModel(format!(
+                    "{} settled surface nodes stored, the rig has {}",
+                    f.top_settled.len(),
+                    r.info.top_nodes.len()
+                ))));
             }
             r.sim.restore(&f.state).map_err(|e| stage_error(test, "resuming", e))?;
             r.info.top_settled = f.top_settled;
             r.info.far_level = f.far_level;
             // the note (kept in results.json) names the file, not this machine's directory
-            let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-            let resumed = format!("the pressed state from an earlier run's checkpoint {name} (pressed in {:.0} s)", f.stats.wall_time_s);
-            progress(opts, test, &format!("pressed: {resumed}, in {}", path.parent().map_or_else(String::new, |d| d.display().to_string())));
-            return Ok(Pressed { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), rig: r, w0: f.w0, stats: f.stats, alpha: case.alpha, saving, resumed: Some(resumed) });
+            let name = path
+                .file_name()
+                .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+            let resumed = format!(
+                "the pressed state from an earlier run's checkpoint {name} (pressed in {:.0} s)",
+                f.stats.wall_time_s
+            );
+            progress(
+                opts,
+                test,
+                &format!(
+                    "pressed: {resumed}, in {}",
+                    path.parent().map_or_else(String::new, |d| d.display().to_string())
+                ),
+            );
+            return Ok(Pressed {
+                checkpoint: r.sim.checkpoint(),
+                model: r.sim.model.clone(),
+                rig: r,
+                w0: f.w0,
+                stats: f.stats,
+                alpha: case.alpha,
+                saving,
+                resumed: Some(resumed),
+            });
         }
     }
     settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;
@@ -690,21 +872,53 @@ pub fn press_rig(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOption
     let dz = super::sinkage::travel_step(opts.fidelity);
     // the roll under an almost constant vertical load (as the spindle lateral test)
     let pressed = press_and_hold(&mut r, test, opts.load, w0, dz, tol, opts)?;
-    progress(opts, test, &format!("pressed: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)", pressed.force[2], pressed.sinkage * 1e3, t0.elapsed().as_secs_f64()));
+    progress(
+        opts,
+        test,
+        &format!(
+            "pressed: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)",
+            pressed.force[2],
+            pressed.sinkage * 1e3,
+            t0.elapsed().as_secs_f64()
+        ),
+    );
     if let Some(k) = r.info.spin_spring {
         r.sim.model.springs[k].stiffness = [0.0; 3];
     }
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     r.sim.stats = Default::default();
     if let Some(s) = &saving {
-        let file = PressedFile { w0, stats: stats.clone(), top_settled: r.info.top_settled.clone(), far_level: r.info.far_level, loading: r.sim.model.loading(), state: r.sim.checkpoint() };
+        let file = PressedFile {
+            w0,
+            stats: stats.clone(),
+            top_settled: r.info.top_settled.clone(),
+            far_level: r.info.far_level,
+            loading: r.sim.model.loading(),
+            state: r.sim.checkpoint(),
+        };
         s.dirs.save(&format!("{}_pressed", s.key), &s.fingerprint, &file)?;
     }
-    Ok(Pressed { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), rig: r, w0, stats, alpha: case.alpha, saving, resumed: None })
+    Ok(Pressed {
+        checkpoint: r.sim.checkpoint(),
+        model: r.sim.model.clone(),
+        rig: r,
+        w0,
+        stats,
+        alpha: case.alpha,
+        saving,
+        resumed: None,
+    })
 }
 
 /// Builds the rolling rig, presses it to the load and rolls it (see the module documentation).
-pub fn roll_case(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions, case: &RollCase, test: &str) -> Result<Roll> {
+pub fn roll_case(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+    case: &RollCase,
+    test: &str,
+) -> Result<Roll> {
     let mut p = press_rig(tire, soil, model, opts, case, test)?;
     let mut roll = roll_on(&mut p, opts, case.torque, test)?;
     let mut stats = p.stats.clone();
@@ -785,7 +999,12 @@ fn start_roll(p: &mut Pressed, opts: &TestOptions, torque: f64) -> Result<RollRe
     p.rig.sim.restore(&p.checkpoint)?;
     p.rig.sim.stats = Default::default();
     let r = &mut p.rig;
-    let steer = r.sim.model.dirichlet.get(drv_index(r, 1)?).is_some_and(|d| d.value != 0.0);
+    let steer = r
+        .sim
+        .model
+        .dirichlet
+        .get(drv_index(r, 1)?)
+        .is_some_and(|d| d.value != 0.0);
     let (ca, sa) = (p.alpha.cos(), p.alpha.sin());
     // rolling: tow (x, y) linear in time
     let t_start = r.sim.state.time;
@@ -799,12 +1018,27 @@ fn start_roll(p: &mut Pressed, opts: &TestOptions, torque: f64) -> Result<RollRe
     }
     set_torque(r, torque, t_start, n_inc);
     let zdof = 3 * r.info.driver_node + 2;
-    Ok(RollRecord { hist: Vec::new(), samples: Vec::new(), z_drv: r.sim.state.u[zdof], t_start, q0: r.sim.state.q[r.info.body] })
+    Ok(RollRecord {
+        hist: Vec::new(),
+        samples: Vec::new(),
+        z_drv: r.sim.state.u[zdof],
+        t_start,
+        q0: r.sim.state.q[r.info.body],
+    })
 }
 
 /// Records a converged increment of a roll (and, verbose, prints the diagnosis).
 #[allow(clippy::too_many_arguments)]
-fn record_increment(s: &fe_engine::Simulation, info: &rig::RigInfo, rec: &mut RollRecord, prev_ux: &mut Vec<f64>, (ca, sa): (f64, f64), w0: f64, opts: &TestOptions, test: &str) {
+fn record_increment(
+    s: &fe_engine::Simulation,
+    info: &rig::RigInfo,
+    rec: &mut RollRecord,
+    prev_ux: &mut Vec<f64>,
+    (ca, sa): (f64, f64),
+    w0: f64,
+    opts: &TestOptions,
+    test: &str,
+) {
     let body = info.body;
     let smp = info.sample(s);
     let q = s.state.q[body];
@@ -831,16 +1065,60 @@ fn record_increment(s: &fe_engine::Simulation, info: &rig::RigInfo, rec: &mut Ro
             }
         }
         *prev_ux = ux;
-        let soil_drag = if cnt > 0 && dx_tr > 1e-9 { sum / cnt as f64 / dx_tr } else { f64::NAN };
+        let soil_drag = if cnt > 0 && dx_tr > 1e-9 {
+            sum / cnt as f64 / dx_tr
+        } else {
+            f64::NAN
+        };
         let st = s.contact_state(info.contact);
-        let (act, sl) = st.iter().fold((0, 0), |a, c| (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize));
-        progress(opts, test, &format!("roll x {:.4} m: Fx {:.0} N, Fy {:.0} N, Mz {:.1} N m, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}", along, smp.force[0], smp.force[1], smp.mz, smp.force[2] - w0, th, local, smp.sinkage * 1e3, smp.x_rear, smp.x_front, soil_drag));
+        let (act, sl) = st.iter().fold((0, 0), |a, c| {
+            (a.0 + c.active as usize, a.1 + (c.active && c.sliding) as usize)
+        });
+        progress(
+            opts,
+            test,
+            &format!(
+                "roll x {:.4} m: Fx {:.0} N, Fy {:.0} N, Mz {:.1} N m, Fz {:.0} N, θ {:.4} rad (local dθ/dx {:.3} rad/m), sinkage {:.1} mm, contact x {:.3}…{:.3} m; soil under the hub dx/dtravel {:.3}, sliding {sl}/{act}",
+                along,
+                smp.force[0],
+                smp.force[1],
+                smp.mz,
+                smp.force[2] - w0,
+                th,
+                local,
+                smp.sinkage * 1e3,
+                smp.x_rear,
+                smp.x_front,
+                soil_drag
+            ),
+        );
         if hist.len() % 6 == 5 {
-            progress(opts, test, &format!("contact by angle ahead of the bottom:\n    {}", contact_breakdown(info, s)));
-            let rut: Vec<String> = info.rut_profile(s).iter().filter(|p| (p.0 - q[0]).abs() < 0.8).map(|p| format!("{:.2}:{:+.0}", p.0 - q[0], p.1 * 1e3)).collect();
+            progress(
+                opts,
+                test,
+                &format!(
+                    "contact by angle ahead of the bottom:\n    {}",
+                    contact_breakdown(info, s)
+                ),
+            );
+            let rut: Vec<String> = info
+                .rut_profile(s)
+                .iter()
+                .filter(|p| (p.0 - q[0]).abs() < 0.8)
+                .map(|p| format!("{:.2}:{:+.0}", p.0 - q[0], p.1 * 1e3))
+                .collect();
             progress(opts, test, &format!("rut (x − x_hub m: dz mm) {}", rut.join(" ")));
             let (vr, vh) = surface_volume(info, s);
-            progress(opts, test, &format!("soil surface volume change: rut {:.2} l, heave {:.2} l, net {:+.2} l", vr * 1e3, vh * 1e3, (vr + vh) * 1e3));
+            progress(
+                opts,
+                test,
+                &format!(
+                    "soil surface volume change: rut {:.2} l, heave {:.2} l, net {:+.2} l",
+                    vr * 1e3,
+                    vh * 1e3,
+                    (vr + vh) * 1e3
+                ),
+            );
         }
     }
     hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, th]);
@@ -856,7 +1134,16 @@ fn record_increment(s: &fe_engine::Simulation, info: &rig::RigInfo, rec: &mut Ro
 /// converged increment and where it stopped, and the kept point as the branch stage; `t0` is
 /// the roll's start (less the wall time of an earlier run's part of it).
 #[allow(clippy::too_many_arguments)]
-fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: usize, keep_at: Option<usize>, key: Option<&str>, t0: std::time::Instant, test: &str) -> Result<(Option<RollPoint>, Option<String>)> {
+fn advance(
+    p: &mut Pressed,
+    opts: &TestOptions,
+    rec: &mut RollRecord,
+    k_from: usize,
+    keep_at: Option<usize>,
+    key: Option<&str>,
+    t0: std::time::Instant,
+    test: &str,
+) -> Result<(Option<RollPoint>, Option<String>)> {
     let (travel, n_inc) = roll_plan(opts);
     let tol = tolerance(opts.fidelity);
     let (w0, dir) = (p.w0, (p.alpha.cos(), p.alpha.sin()));
@@ -864,14 +1151,22 @@ fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: us
     let r = &mut p.rig;
     let info = r.info.clone();
     let t_end = rec.t_start + 1.0;
-    let mut prev_ux: Vec<f64> = if opts.verbose { info.top_nodes.iter().map(|&n| r.sim.state.u[3 * n]).collect() } else { Vec::new() };
+    let mut prev_ux: Vec<f64> = if opts.verbose {
+        info.top_nodes.iter().map(|&n| r.sim.state.u[3 * n]).collect()
+    } else {
+        Vec::new()
+    };
     // the load held during the roll: before each increment the suspension's driven node is
     // moved by the load error over the spring's stiffness (the sinkage changes by centimetres
     // while rolling: 1e5 N/m alone lets the load fall by ≈ 1.6 kN)
     let dz_i = drv_index(r, 2)?;
     let mut kept = None;
     for k in k_from + 1..=n_inc {
-        let tk = if k == n_inc { t_end } else { rec.t_start + k as f64 / n_inc as f64 };
+        let tk = if k == n_inc {
+            t_end
+        } else {
+            rec.t_start + k as f64 / n_inc as f64
+        };
         let f_now = info.sample(&r.sim).force[2] - w0;
         rec.z_drv -= (opts.load - f_now) / SUSPENSION;
         push_table(r, dz_i, tk, rec.z_drv);
@@ -893,7 +1188,12 @@ fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: us
             return Ok((kept, Some(why)));
         }
         if Some(k) == keep_at {
-            kept = Some(RollPoint { checkpoint: r.sim.checkpoint(), model: r.sim.model.clone(), k, rec: rec.clone() });
+            kept = Some(RollPoint {
+                checkpoint: r.sim.checkpoint(),
+                model: r.sim.model.clone(),
+                k,
+                rec: rec.clone(),
+            });
             if let Some(bk) = &branch_key {
                 save_roll(&saving, &r.sim, bk, k, None, rec, t0)?;
             }
@@ -907,7 +1207,15 @@ fn advance(p: &mut Pressed, opts: &TestOptions, rec: &mut RollRecord, k_from: us
 
 /// The steady values of a recorded roll (the window: the last `STEADY_FRACTION` of the
 /// plan, or the part of it rolled) and its deformed state's VTK file.
-fn finish(p: &mut Pressed, opts: &TestOptions, rec: RollRecord, torque: f64, stopped: Option<String>, t0: std::time::Instant, test: &str) -> Result<Roll> {
+fn finish(
+    p: &mut Pressed,
+    opts: &TestOptions,
+    rec: RollRecord,
+    torque: f64,
+    stopped: Option<String>,
+    t0: std::time::Instant,
+    test: &str,
+) -> Result<Roll> {
     let (travel, n_inc) = roll_plan(opts);
     let w0 = p.w0;
     let r = &mut p.rig;
@@ -918,7 +1226,11 @@ fn finish(p: &mut Pressed, opts: &TestOptions, rec: RollRecord, torque: f64, sto
     // the tow spring's stretch (≈ 0.1 mm), which must not drop the window's first increment
     // in one roll and keep it in another
     let from_x = (1.0 - STEADY_FRACTION) * travel - 0.25 * travel / n_inc as f64;
-    let from = hist.iter().position(|h| h[0] >= from_x - 1e-12).unwrap_or(0).min(n.saturating_sub(2));
+    let from = hist
+        .iter()
+        .position(|h| h[0] >= from_x - 1e-12)
+        .unwrap_or(0)
+        .min(n.saturating_sub(2));
     let tail = &hist[from..];
     let col = |k: usize| -> Vec<f64> { tail.iter().map(|h| h[k]).collect() };
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
@@ -932,7 +1244,14 @@ fn finish(p: &mut Pressed, opts: &TestOptions, rec: RollRecord, torque: f64, sto
     // named by the rig (traction's half model, steering's full one) and the case, e.g.
     // `roll_half_alpha0deg_torque1033Nm_end`
     let model = if r.info.half { "half" } else { "full" };
-    let vtk = crate::vtest::vtk(opts, &r.sim, &format!("roll_{model}_alpha{:.0}deg_torque{torque:.0}Nm_end", p.alpha.to_degrees()))?;
+    let vtk = crate::vtest::vtk(
+        opts,
+        &r.sim,
+        &format!(
+            "roll_{model}_alpha{:.0}deg_torque{torque:.0}Nm_end",
+            p.alpha.to_degrees()
+        ),
+    )?;
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     Ok(Roll {
         fx: mean(&col(1)),
@@ -942,7 +1261,9 @@ fn finish(p: &mut Pressed, opts: &TestOptions, rec: RollRecord, torque: f64, sto
         dtheta_dx,
         half_length,
         sinkage,
-        fz_range: hist.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, h| (a.0.min(h[3] - w0), a.1.max(h[3] - w0))),
+        fz_range: hist.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, h| {
+            (a.0.min(h[3] - w0), a.1.max(h[3] - w0))
+        }),
         fx_change: window_change(&xs, &col(1)),
         fy_change: window_change(&xs, &col(2)),
         window: (xs[0], *xs.last().unwrap()),
@@ -962,9 +1283,20 @@ type Resumed = (RollRecord, usize, Option<String>, std::time::Instant, String);
 fn resume(p: &mut Pressed, key: Option<&str>, opts: &TestOptions, test: &str) -> Result<Option<Resumed>> {
     let Some(key) = key else { return Ok(None) };
     Ok(p.resume_roll(key, opts, test)?.map(|f| {
-        let t0 = std::time::Instant::now().checked_sub(std::time::Duration::from_secs_f64(f.wall_time_s)).unwrap_or_else(std::time::Instant::now);
+        let t0 = std::time::Instant::now()
+            .checked_sub(std::time::Duration::from_secs_f64(f.wall_time_s))
+            .unwrap_or_else(std::time::Instant::now);
         let at = f.rec.hist.last().map_or(0.0, |h| h[0]);
-        (f.rec, f.k, f.stopped, t0, format!("continued at {at:.3} m (increment {}) from an earlier run's checkpoint", f.k))
+        (
+            f.rec,
+            f.k,
+            f.stopped,
+            t0,
+            format!(
+                "continued at {at:.3} m (increment {}) from an earlier run's checkpoint",
+                f.k
+            ),
+        )
     }))
 }
 
@@ -978,7 +1310,13 @@ pub fn roll_on(p: &mut Pressed, opts: &TestOptions, torque: f64, test: &str) -> 
 /// As [`roll_on`], keeping the point after increment `branch_at` of the plan for
 /// [`roll_from`] (`None` if the roll stopped before it). A roll continued from a checkpoint
 /// past that point takes the point from its branch file.
-pub fn roll_branching(p: &mut Pressed, opts: &TestOptions, torque: f64, branch_at: usize, test: &str) -> Result<(Roll, Option<RollPoint>)> {
+pub fn roll_branching(
+    p: &mut Pressed,
+    opts: &TestOptions,
+    torque: f64,
+    branch_at: usize,
+    test: &str,
+) -> Result<(Roll, Option<RollPoint>)> {
     roll_with(p, None, opts, torque, Some(branch_at), test)
 }
 
@@ -993,7 +1331,14 @@ pub fn roll_from(p: &mut Pressed, point: &RollPoint, opts: &TestOptions, torque:
 /// A roll from the pressed state (`from` `None`) or from a point of an earlier roll, keeping
 /// the point after increment `branch_at`: continued from this run's checkpoint file of the
 /// roll if there is one, else started.
-fn roll_with(p: &mut Pressed, from: Option<&RollPoint>, opts: &TestOptions, torque: f64, branch_at: Option<usize>, test: &str) -> Result<(Roll, Option<RollPoint>)> {
+fn roll_with(
+    p: &mut Pressed,
+    from: Option<&RollPoint>,
+    opts: &TestOptions,
+    torque: f64,
+    branch_at: Option<usize>,
+    test: &str,
+) -> Result<(Roll, Option<RollPoint>)> {
     let (_, n_inc) = roll_plan(opts);
     let key = p.roll_key(torque);
     let (mut rec, k_from, stopped, t0, continued) = match resume(p, key.as_deref(), opts, test)? {
@@ -1018,13 +1363,36 @@ fn roll_with(p: &mut Pressed, from: Option<&RollPoint>, opts: &TestOptions, torq
     if let (Some(b), Some(bk), Some(s)) = (branch_at.filter(|&b| k_from >= b), p.branch_key(), p.saving.as_ref()) {
         let (f, path) = s.dirs.load::<RollFile>(&bk, &s.fingerprint, &mut Vec::new())?.ok_or_else(|| FeError::InvalidModel(format!("{test} (resuming): the roll's checkpoint is past its branch point (increment {b}) but there is no branch file of this run in {}", s.dirs.write.display())))?;
         let mut model = p.model.clone();
-        model.set_loading(&f.loading).and_then(|_| p.rig.sim.fits(&f.state).map_err(FeError::InvalidModel)).map_err(|e| stage_error(test, "resuming", FeError::InvalidModel(format!("{}: {e}", path.display()))))?;
-        point = Some(RollPoint { checkpoint: f.state, model, k: f.k, rec: f.rec });
+        model
+            .set_loading(&f.loading)
+            .and_then(|_| p.rig.sim.fits(&f.state).map_err(FeError::InvalidModel))
+            .map_err(|e| {
+                stage_error(
+                    test,
+                    "resuming",
+                    FeError::InvalidModel(format!("{}: {e}", path.display())),
+                )
+            })?;
+        point = Some(RollPoint {
+            checkpoint: f.state,
+            model,
+            k: f.k,
+            rec: f.rec,
+        });
     }
     let stopped = match stopped {
         Some(s) => Some(s),
         None => {
-            let (kept, s) = advance(p, opts, &mut rec, k_from, branch_at.filter(|&b| k_from < b), key.as_deref(), t0, test)?;
+            let (kept, s) = advance(
+                p,
+                opts,
+                &mut rec,
+                k_from,
+                branch_at.filter(|&b| k_from < b),
+                key.as_deref(),
+                t0,
+                test,
+            )?;
             point = point.or(kept);
             s
         }
@@ -1064,7 +1432,20 @@ fn contact_breakdown(info: &rig::RigInfo, s: &fe_engine::Simulation) -> String {
         e[6] += 1.0;
     }
     bins.iter()
-        .map(|(b, e)| format!("[{}°,{}°) n {}: normal Fx {:.0} Fz {:.0} My {:.0}; friction Fx {:.0} Fz {:.0} My {:.0}", b * 15, b * 15 + 15, e[6], e[0], e[1], e[2], e[3], e[4], e[5]))
+        .map(|(b, e)| {
+            format!(
+                "[{}°,{}°) n {}: normal Fx {:.0} Fz {:.0} My {:.0}; friction Fx {:.0} Fz {:.0} My {:.0}",
+                b * 15,
+                b * 15 + 15,
+                e[6],
+                e[0],
+                e[1],
+                e[2],
+                e[3],
+                e[4],
+                e[5]
+            )
+        })
         .collect::<Vec<_>>()
         .join("\n    ")
 }
@@ -1074,7 +1455,9 @@ fn contact_breakdown(info: &rig::RigInfo, s: &fe_engine::Simulation) -> String {
 /// settled surface) and the heave (above). With rollers on the sides and a fixed base, the net
 /// value is the block's volume change.
 fn surface_volume(info: &rig::RigInfo, s: &fe_engine::Simulation) -> (f64, f64) {
-    let Ok(faces) = s.model.mesh.surface("soil_top") else { return (f64::NAN, f64::NAN) };
+    let Ok(faces) = s.model.mesh.surface("soil_top") else {
+        return (f64::NAN, f64::NAN);
+    };
     let (mut rut, mut heave) = (0.0, 0.0);
     for f in faces {
         let x: Vec<[f64; 3]> = f.iter().map(|&n| s.model.mesh.nodes[n]).collect();
@@ -1099,9 +1482,16 @@ fn surface_volume(info: &rig::RigInfo, s: &fe_engine::Simulation) -> (f64, f64) 
 
 fn roll_curves(res: &mut VirtualTestResult, label: &str, c: &Roll) {
     let pts = |k: usize| -> Vec<(f64, f64)> { c.history.iter().map(|h| (h[0], h[k])).collect() };
-    res.curves.push(curve(&format!("{label}: Fx vs travel"), "travel_m", "fx_N", &pts(1)));
-    res.curves.push(curve(&format!("{label}: Fz vs travel"), "travel_m", "fz_N", &pts(3)));
-    res.curves.push(curve(&format!("{label}: rolled angle vs travel"), "travel_m", "theta_rad", &pts(5)));
+    res.curves
+        .push(curve(&format!("{label}: Fx vs travel"), "travel_m", "fx_N", &pts(1)));
+    res.curves
+        .push(curve(&format!("{label}: Fz vs travel"), "travel_m", "fz_N", &pts(3)));
+    res.curves.push(curve(
+        &format!("{label}: rolled angle vs travel"),
+        "travel_m",
+        "theta_rad",
+        &pts(5),
+    ));
 }
 
 /// The linear solver of the rolling rigs' non-symmetric tangents: the chosen one, else
@@ -1134,7 +1524,18 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let mut rolls: Vec<Roll> = Vec::new();
     // pressed once; the first case (free rolling) rolls the whole plan from the pressed state,
     // the driven ones continue it from increment k_branch with their torque applied there
-    let mut pressed = press_rig(tire, soil, model, opts, &RollCase { torque: 0.0, alpha: 0.0, half: true }, TEST)?;
+    let mut pressed = press_rig(
+        tire,
+        soil,
+        model,
+        opts,
+        &RollCase {
+            torque: 0.0,
+            alpha: 0.0,
+            half: true,
+        },
+        TEST,
+    )?;
     let mut branch = None;
     for (i, &c) in fr.iter().enumerate() {
         let torque = c * opts.load * tire.r0;
@@ -1144,19 +1545,43 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
             branch = p;
             r
         } else {
-            let p = branch.as_ref().ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the first roll stopped before the driven cases' branch point (increment {k_branch})")))?;
+            let p = branch.as_ref().ok_or_else(|| {
+                FeError::InvalidModel(format!(
+                    "{TEST}: the first roll stopped before the driven cases' branch point (increment {k_branch})"
+                ))
+            })?;
             roll_from(&mut pressed, p, opts, torque, &name)?
         };
-        progress(opts, TEST, &format!("torque {torque:.0} N m: Fx {:.0} N, Fz {:.0} N (roll {:.0}…{:.0} N), dθ/dx {:.4} rad/m, half-length {:.3} m, window {:.3}…{:.3} m ({:.1} s)", r.fx, r.fz, r.fz_range.0, r.fz_range.1, r.dtheta_dx, r.half_length, r.window.0, r.window.1, r.stats.wall_time_s));
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "torque {torque:.0} N m: Fx {:.0} N, Fz {:.0} N (roll {:.0}…{:.0} N), dθ/dx {:.4} rad/m, half-length {:.3} m, window {:.3}…{:.3} m ({:.1} s)",
+                r.fx,
+                r.fz,
+                r.fz_range.0,
+                r.fz_range.1,
+                r.dtheta_dx,
+                r.half_length,
+                r.window.0,
+                r.window.1,
+                r.stats.wall_time_s
+            ),
+        );
         rolls.push(r);
     }
     if fr.first() != Some(&0.0) || fr.len() < 2 {
         // (a diagnosis may roll one driven case alone: its roll is printed above)
-        return Err(FeError::InvalidModel(format!("{TEST}: kk,soil needs the free roll (torque fraction 0) first and at least one driven case; the torque fractions were {fr:?}")));
+        return Err(FeError::InvalidModel(format!(
+            "{TEST}: kk,soil needs the free roll (torque fraction 0) first and at least one driven case; the torque fractions were {fr:?}"
+        )));
     }
     let free = &rolls[0];
     if !(free.dtheta_dx > 0.0) {
-        return Err(FeError::InvalidModel(format!("{TEST} (free rolling): the wheel did not roll forward (dθ/dx = {:.4})", free.dtheta_dx)));
+        return Err(FeError::InvalidModel(format!(
+            "{TEST} (free rolling): the wheel did not roll forward (dθ/dx = {:.4})",
+            free.dtheta_dx
+        )));
     }
     let rr = 1.0 / free.dtheta_dx;
     // each driven case against the free roll over the driven case's own window (a roll that
@@ -1164,7 +1589,12 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let mut kappa = vec![0.0];
     let mut dfx = vec![0.0];
     for r in &rolls[1..] {
-        let (dth_free, fx_free) = free.over(r.window).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the free roll has no increments in the window {:.3}…{:.3} m", r.window.0, r.window.1)))?;
+        let (dth_free, fx_free) = free.over(r.window).ok_or_else(|| {
+            FeError::InvalidModel(format!(
+                "{TEST}: the free roll has no increments in the window {:.3}…{:.3} m",
+                r.window.0, r.window.1
+            ))
+        })?;
         kappa.push(r.dtheta_dx / dth_free - 1.0);
         dfx.push(r.fx - fx_free);
     }
@@ -1172,7 +1602,8 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let kk = if rolls.len() == 2 {
         identify::secant(kappa[0], dfx[0], kappa[1], dfx[1])
     } else {
-        identify::slope(&kappa, &dfx, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: Fx(κ) fit failed")))?
+        identify::slope(&kappa, &dfx, f64::NEG_INFINITY, f64::INFINITY)
+            .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: Fx(κ) fit failed")))?
     };
     let fr_soil = -free.fx / free.fz;
     let mut res = new_result(TEST, &soil.name, opts.load);
@@ -1191,8 +1622,12 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         if let Some(c) = r.fx_change {
             res.info.push((format!("case{i}_fx_change_over_window"), c));
         }
-        res.notes.extend(r.unsteady_note(&format!("case {i} (torque {:.0} N m)", fr[i] * opts.load * tire.r0), false));
-        res.info.push((format!("case{i}_torque_Nm"), fr[i] * opts.load * tire.r0));
+        res.notes.extend(r.unsteady_note(
+            &format!("case {i} (torque {:.0} N m)", fr[i] * opts.load * tire.r0),
+            false,
+        ));
+        res.info
+            .push((format!("case{i}_torque_Nm"), fr[i] * opts.load * tire.r0));
         res.info.push((format!("case{i}_kappa"), *k));
         res.info.push((format!("case{i}_fx_N"), r.fx));
         res.info.push((format!("case{i}_fz_N"), r.fz));
@@ -1205,10 +1640,18 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
             res.info.push((format!("case{i}_delta_fx_N"), dfx[i]));
         }
         if let Some(why) = &r.stopped {
-            res.notes.push(format!("case {i}: {why}; its steady values are over {:.3}…{:.3} m", r.window.0, r.window.1));
+            res.notes.push(format!(
+                "case {i}: {why}; its steady values are over {:.3}…{:.3} m",
+                r.window.0, r.window.1
+            ));
         }
     }
-    res.curves.push(curve("traction on soil: Fx(κ)", "kappa", "fx_N", &kappa.iter().copied().zip(fx.iter().copied()).collect::<Vec<_>>()));
+    res.curves.push(curve(
+        "traction on soil: Fx(κ)",
+        "kappa",
+        "fx_N",
+        &kappa.iter().copied().zip(fx.iter().copied()).collect::<Vec<_>>(),
+    ));
     let mut stats = pressed.stats.clone();
     for (i, r) in rolls.iter().enumerate() {
         roll_curves(&mut res, &format!("case {i}"), r);
@@ -1222,7 +1665,12 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         fr,
         branch.as_ref().map_or(f64::NAN, |p| p.travel())
     ));
-    res.notes.push(format!("quasi-static at the traction test's {speed:.2} m/s (the speed does not enter); soil {} ({}); {}", soil.name, model.name(), stats.summary()));
+    res.notes.push(format!(
+        "quasi-static at the traction test's {speed:.2} m/s (the speed does not enter); soil {} ({}); {}",
+        soil.name,
+        model.name(),
+        stats.summary()
+    ));
     // the press and the rolls one after another; a test continued from checkpoints counts
     // the earlier runs' parts (the stages' wall times carry them)
     res.wall_time_s = t0.elapsed().as_secs_f64().max(stats.wall_time_s);
@@ -1302,14 +1750,24 @@ fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
         .iter()
         .map(|h| {
             let fy_minus = interp_samples(&sx, &sfy, h[0]);
-            [h[0], 0.5 * (h[2] - fy_minus), 0.5 * (h[4] - interp_samples(&sx, &smz, h[0])), 0.5 * (h[2] + fy_minus)]
+            [
+                h[0],
+                0.5 * (h[2] - fy_minus),
+                0.5 * (h[4] - interp_samples(&sx, &smz, h[0])),
+                0.5 * (h[2] + fy_minus),
+            ]
         })
         .collect();
     let first = d.first()?;
     let slip = alpha.tan();
     // the pair's common window (a roll that stopped early has a shorter one)
     let (w0, w1) = (plus.window.0.max(minus.window.0), plus.window.1.min(minus.window.1));
-    let part = |x1: f64, c: usize| -> (Vec<f64>, Vec<f64>) { d.iter().filter(|p| p[0] >= w0 - 1e-12 && p[0] <= x1 + 1e-12).map(|p| (p[0], p[c])).unzip() };
+    let part = |x1: f64, c: usize| -> (Vec<f64>, Vec<f64>) {
+        d.iter()
+            .filter(|p| p[0] >= w0 - 1e-12 && p[0] <= x1 + 1e-12)
+            .map(|p| (p[0], p[c]))
+            .unzip()
+    };
     let mean = |c: usize| -> f64 {
         let (_, v) = part(w1, c);
         v.iter().sum::<f64>() / v.len().max(1) as f64
@@ -1329,7 +1787,15 @@ fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
     }
     let (xh, yh) = part(0.5 * (w0 + w1), 1);
     let fy_inf_half = string_fit(&xh, &yh, slip, k).unwrap_or(f64::NAN);
-    Some(Steered { fy_inf, fy_mean, fy_inf_half, sigma: fy_inf / (slip * k), k, mz: mean(2), ply_steer: mean(3) })
+    Some(Steered {
+        fy_inf,
+        fy_mean,
+        fy_inf_half,
+        sigma: fy_inf / (slip * k),
+        k,
+        mz: mean(2),
+        ply_steer: mean(3),
+    })
 }
 
 /// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
@@ -1351,9 +1817,20 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     // the rolls are independent (each its own rig, pressed alike): at once, each on its own
     // thread (an hour each: in `regenerate`'s pool a `par_iter` ran them one after the other)
     let rolled: Vec<Result<Roll>> = fe_engine::concurrent::each_on_its_own_thread(&signed, |&deg| {
-        let case = RollCase { torque: 0.0, alpha: deg.to_radians(), half: false };
+        let case = RollCase {
+            torque: 0.0,
+            alpha: deg.to_radians(),
+            half: false,
+        };
         let r = roll_case(tire, soil, model, opts, &case, &format!("{TEST}, α {deg}°"))?;
-        progress(opts, TEST, &format!("α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N, window {:.3}…{:.3} m ({:.1} s)", r.fy, r.mz, r.fx, r.fz, r.window.0, r.window.1, r.stats.wall_time_s));
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "α {deg}°: Fy {:.0} N, Mz {:.1} N m, Fx {:.0} N, Fz {:.0} N, window {:.3}…{:.3} m ({:.1} s)",
+                r.fy, r.mz, r.fx, r.fz, r.window.0, r.window.1, r.stats.wall_time_s
+            ),
+        );
         Ok(r)
     });
     let mut rows = Vec::new();
@@ -1362,9 +1839,19 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         stats.add(&r.stats);
         res.vtk.extend(r.vtk.clone());
         let pts: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[2])).collect();
-        res.curves.push(curve(&format!("steering on soil α {deg}°: Fy vs travel"), "travel_m", "fy_N", &pts));
+        res.curves.push(curve(
+            &format!("steering on soil α {deg}°: Fy vs travel"),
+            "travel_m",
+            "fy_N",
+            &pts,
+        ));
         let mzs: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[4])).collect();
-        res.curves.push(curve(&format!("steering on soil α {deg}°: Mz vs travel"), "travel_m", "mz_Nm", &mzs));
+        res.curves.push(curve(
+            &format!("steering on soil α {deg}°: Mz vs travel"),
+            "travel_m",
+            "mz_Nm",
+            &mzs,
+        ));
         rows.push((deg, r));
     }
     // the odd part of each ±α pair
@@ -1373,12 +1860,24 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let mut steady = Vec::new();
     for (pair, &deg) in rows.chunks(2).zip(&angles) {
         let a = deg.to_radians();
-        let s = steered(&pair[0].1, &pair[1].1, a).ok_or_else(|| FeError::InvalidModel(format!("{TEST}, ±{deg}°: too few increments in the steady window")))?;
-        progress(opts, TEST, &format!("±{deg}°: ΔFy {:.0} N over the window, steady {:.0} N (stretched string, σ {:.3} m, stick stiffness {:.0} N/m; from the window's first half {:.0} N), ΔMz {:.1} N m; Fy at α = 0 (the even part) {:.0} N", s.fy_mean, s.fy_inf, s.sigma, s.k, s.fy_inf_half, s.mz, s.ply_steer));
+        let s = steered(&pair[0].1, &pair[1].1, a).ok_or_else(|| {
+            FeError::InvalidModel(format!("{TEST}, ±{deg}°: too few increments in the steady window"))
+        })?;
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "±{deg}°: ΔFy {:.0} N over the window, steady {:.0} N (stretched string, σ {:.3} m, stick stiffness {:.0} N/m; from the window's first half {:.0} N), ΔMz {:.1} N m; Fy at α = 0 (the even part) {:.0} N",
+                s.fy_mean, s.fy_inf, s.sigma, s.k, s.fy_inf_half, s.mz, s.ply_steer
+            ),
+        );
         res.info.push((format!("delta_fy_at_{deg}deg_N"), s.fy_inf));
-        res.info.push((format!("delta_fy_window_mean_at_{deg}deg_N"), s.fy_mean));
-        res.info.push((format!("delta_fy_first_half_at_{deg}deg_N"), s.fy_inf_half));
-        res.info.push((format!("lateral_relaxation_length_at_{deg}deg_m"), s.sigma));
+        res.info
+            .push((format!("delta_fy_window_mean_at_{deg}deg_N"), s.fy_mean));
+        res.info
+            .push((format!("delta_fy_first_half_at_{deg}deg_N"), s.fy_inf_half));
+        res.info
+            .push((format!("lateral_relaxation_length_at_{deg}deg_m"), s.sigma));
         res.info.push((format!("stick_stiffness_at_{deg}deg_N_per_m"), s.k));
         res.info.push((format!("delta_mz_at_{deg}deg_Nm"), s.mz));
         res.info.push((format!("fy_even_part_at_{deg}deg_N"), s.ply_steer));
@@ -1395,7 +1894,10 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         res.notes.extend(r.resumed.iter().map(|n| format!("α {deg}°: {n}")));
         res.notes.extend(r.unsteady_note(&format!("α {deg}°"), true));
         if let Some(why) = &r.stopped {
-            res.notes.push(format!("α {deg}°: {why}; its steady values are over {:.3}…{:.3} m", r.window.0, r.window.1));
+            res.notes.push(format!(
+                "α {deg}°: {why}; its steady values are over {:.3}…{:.3} m",
+                r.window.0, r.window.1
+            ));
         }
         for (name, c) in [("fx", r.fx_change), ("fy", r.fy_change)] {
             if let Some(c) = c {
@@ -1441,12 +1943,20 @@ mod tests {
         use fe_engine::NonsymmetricSolve::{Lu, LuEverySolve};
         let mut o = TestOptions::new(18_911.0, Fidelity::Quick);
         assert_eq!(rolling_solver(&o), LuEverySolve);
-        assert!(solver_text(&o).contains("non-symmetric tangents by `lu-every-solve`"), "{}", solver_text(&o));
+        assert!(
+            solver_text(&o).contains("non-symmetric tangents by `lu-every-solve`"),
+            "{}",
+            solver_text(&o)
+        );
         let block = block_spec(Fidelity::Quick, [-0.8, 0.8], [-0.4, 0.4], true);
         assert_eq!(RigSpec::new(block.clone(), RimFreedom::default(), &o).nonsymmetric, Lu);
         o.nonsymmetric = Some(Lu);
         assert_eq!(rolling_solver(&o), Lu);
-        assert!(solver_text(&o).contains("non-symmetric tangents by `lu`"), "{}", solver_text(&o));
+        assert!(
+            solver_text(&o).contains("non-symmetric tangents by `lu`"),
+            "{}",
+            solver_text(&o)
+        );
     }
 
     /// The fine zone keeps its depth up to the rated load and deepens in proportion above it.
@@ -1462,10 +1972,16 @@ mod tests {
     /// rig options set one (then both use it).
     #[test]
     fn steering_rolls_half_the_traction_plan() {
-        let mut opts = TestOptions { fidelity: Fidelity::Quick, ..Default::default() };
+        let mut opts = TestOptions {
+            fidelity: Fidelity::Quick,
+            ..Default::default()
+        };
         let (t, n) = roll_plan(&opts);
         let (ts, ns) = steering_plan(&opts);
-        assert!((ts - 0.5 * t).abs() < 1e-15 && ns == n / 2, "{ts} m in {ns} against {t} m in {n}");
+        assert!(
+            (ts - 0.5 * t).abs() < 1e-15 && ns == n / 2,
+            "{ts} m in {ns} against {t} m in {n}"
+        );
         assert!((ts / ns as f64 - t / n as f64).abs() < 1e-12);
         opts.soil_rig.roll = Some((0.1, 4));
         assert_eq!(steering_plan(&opts), (0.1, 4));
@@ -1482,10 +1998,24 @@ mod tests {
         let c = window_change(&x, &growing).unwrap();
         assert!((c - 0.5).abs() < 1e-9, "{c}");
         assert!(window_change(&x[..1], &growing[..1]).is_none());
-        let roll = Roll { fx_change: Some(c), fy_change: Some(0.01), ..Default::default() };
+        let roll = Roll {
+            fx_change: Some(c),
+            fy_change: Some(0.01),
+            ..Default::default()
+        };
         let note = roll.unsteady_note("free roll", true).unwrap();
-        assert!(note.contains("NOT STEADY") && note.contains("Fx changes by +50 %") && !note.contains("Fy"), "{note}");
-        assert!(Roll { fx_change: Some(0.02), ..Default::default() }.unsteady_note("x", false).is_none());
+        assert!(
+            note.contains("NOT STEADY") && note.contains("Fx changes by +50 %") && !note.contains("Fy"),
+            "{note}"
+        );
+        assert!(
+            Roll {
+                fx_change: Some(0.02),
+                ..Default::default()
+            }
+            .unsteady_note("x", false)
+            .is_none()
+        );
     }
     /// Rolls at ±α whose lateral force builds up exponentially over σ, antisymmetric in α, on
     /// top of a drifting ply-steer force that does not change sign: the odd part of the pair
@@ -1496,29 +2026,72 @@ mod tests {
     fn steered_roll_steady_value_by_the_stretched_string() {
         let (f_inf, sigma, alpha) = (1040.0, 0.3, 1f64.to_radians());
         let xs: Vec<f64> = (1..=32).map(|i| 0.015 * i as f64).collect();
-        let hist = |f: &dyn Fn(f64) -> (f64, f64)| -> Vec<[f64; 6]> { xs.iter().map(|&x| { let (fy, mz) = f(x); [x, -5000.0, fy, 18911.0, mz, 1.5 * x] }).collect() };
+        let hist = |f: &dyn Fn(f64) -> (f64, f64)| -> Vec<[f64; 6]> {
+            xs.iter()
+                .map(|&x| {
+                    let (fy, mz) = f(x);
+                    [x, -5000.0, fy, 18911.0, mz, 1.5 * x]
+                })
+                .collect()
+        };
         let build = |x: f64| 1.0 - (-x / sigma).exp();
         let ply = |x: f64| 120.0 + 60.0 * x;
-        let minus = Roll { history: hist(&|x| (ply(x) - f_inf * build(x), 8.0 - 4.0 * x + 190.0 * build(x))), window: (0.285, 0.48), ..Default::default() };
-        let plus = Roll { history: hist(&|x| (ply(x) + f_inf * build(x), 8.0 - 4.0 * x - 190.0 * build(x))), window: (0.285, 0.48), ..Default::default() };
+        let minus = Roll {
+            history: hist(&|x| (ply(x) - f_inf * build(x), 8.0 - 4.0 * x + 190.0 * build(x))),
+            window: (0.285, 0.48),
+            ..Default::default()
+        };
+        let plus = Roll {
+            history: hist(&|x| (ply(x) + f_inf * build(x), 8.0 - 4.0 * x - 190.0 * build(x))),
+            window: (0.285, 0.48),
+            ..Default::default()
+        };
         let s = steered(&minus, &plus, alpha).unwrap();
         // the window holds 61–80 % of the steady value; the string fit recovers it (exact for
         // this build-up, to the bisection's and the first increment's correction's round-off)
-        assert!(s.fy_mean / f_inf > 0.6 && s.fy_mean / f_inf < 0.8, "window mean {}", s.fy_mean);
-        assert!((s.fy_inf / f_inf - 1.0).abs() < 1e-6, "steady {} against {f_inf}", s.fy_inf);
-        assert!((s.fy_inf_half / f_inf - 1.0).abs() < 1e-6, "steady from the first half {} against {f_inf}", s.fy_inf_half);
+        assert!(
+            s.fy_mean / f_inf > 0.6 && s.fy_mean / f_inf < 0.8,
+            "window mean {}",
+            s.fy_mean
+        );
+        assert!(
+            (s.fy_inf / f_inf - 1.0).abs() < 1e-6,
+            "steady {} against {f_inf}",
+            s.fy_inf
+        );
+        assert!(
+            (s.fy_inf_half / f_inf - 1.0).abs() < 1e-6,
+            "steady from the first half {} against {f_inf}",
+            s.fy_inf_half
+        );
         assert!((s.sigma / sigma - 1.0).abs() < 1e-6, "σ {}", s.sigma);
         assert!((s.k / (f_inf / (sigma * alpha.tan())) - 1.0).abs() < 1e-6, "k {}", s.k);
         // ΔMz: the window's mean of the steered roll's extra moment
-        let mean_build = xs.iter().filter(|&&x| x >= 0.285 - 1e-12).map(|&x| build(x)).sum::<f64>() / xs.iter().filter(|&&x| x >= 0.285 - 1e-12).count() as f64;
+        let mean_build = xs
+            .iter()
+            .filter(|&&x| x >= 0.285 - 1e-12)
+            .map(|&x| build(x))
+            .sum::<f64>()
+            / xs.iter().filter(|&&x| x >= 0.285 - 1e-12).count() as f64;
         assert!((s.mz + 190.0 * mean_build).abs() < 1e-9, "ΔMz {}", s.mz);
         let in_window: Vec<f64> = xs.iter().copied().filter(|&x| x >= 0.285 - 1e-12).collect();
         let mean_ply = in_window.iter().map(|&x| ply(x)).sum::<f64>() / in_window.len() as f64;
-        assert!((s.ply_steer - mean_ply).abs() < 1e-9, "even part {} against {mean_ply}", s.ply_steer);
+        assert!(
+            (s.ply_steer - mean_ply).abs() < 1e-9,
+            "even part {} against {mean_ply}",
+            s.ply_steer
+        );
         // a pair whose −α roll stopped early: the common window is the shorter one
-        let short = Roll { history: minus.history[..28].to_vec(), window: (0.255, 0.42), ..minus.clone() };
+        let short = Roll {
+            history: minus.history[..28].to_vec(),
+            window: (0.255, 0.42),
+            ..minus.clone()
+        };
         let s = steered(&short, &plus, alpha).unwrap();
-        assert!((s.fy_inf / f_inf - 1.0).abs() < 1e-6, "steady over the common window {}", s.fy_inf);
+        assert!(
+            (s.fy_inf / f_inf - 1.0).abs() < 1e-6,
+            "steady over the common window {}",
+            s.fy_inf
+        );
     }
-
 }

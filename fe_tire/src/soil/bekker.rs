@@ -35,11 +35,7 @@ pub enum WongTerrain {
 }
 
 impl WongTerrain {
-    pub const ALL: [WongTerrain; 3] = [
-        WongTerrain::DrySand,
-        WongTerrain::SandyLoam,
-        WongTerrain::HeavyClay,
-    ];
+    pub const ALL: [WongTerrain; 3] = [WongTerrain::DrySand, WongTerrain::SandyLoam, WongTerrain::HeavyClay];
 
     pub fn name(self) -> &'static str {
         match self {

@@ -86,10 +86,8 @@ pub fn block_mesh(s: &BlockSpec) -> Mesh {
         .map(|(k, v)| (rename(&k), v))
         .collect();
     let mut surfaces = std::mem::take(&mut m.surfaces);
-    m.surfaces.insert(
-        "soil_top".into(),
-        surfaces.remove("zmax").unwrap_or_default(),
-    );
+    m.surfaces
+        .insert("soil_top".into(), surfaces.remove("zmax").unwrap_or_default());
     m
 }
 
@@ -103,9 +101,8 @@ pub fn push_gravity(m: &mut Model, block: &str, density: f64, g: f64, amp: Ampli
     for e in 0..b.len() {
         let el = b.element(e);
         let x: Vec<[f64; 3]> = el.iter().map(|&n| m.mesh.nodes[n]).collect();
-        let geo = SolidGeom::new(ElementKind::Hex8, &x).map_err(|i| {
-            fe_engine::FeError::InvalidMesh(format!("soil element {e}: Jacobian {:.3e}", i.det))
-        })?;
+        let geo = SolidGeom::new(ElementKind::Hex8, &x)
+            .map_err(|i| fe_engine::FeError::InvalidMesh(format!("soil element {e}: Jacobian {:.3e}", i.det)))?;
         for gp in 0..geo.n_gp {
             for a in 0..8 {
                 let v = geo.n[gp * 8 + a] * geo.w[gp] * density * g;

@@ -37,7 +37,9 @@
 
 use super::bekker::{BekkerTerrain, WongTerrain};
 use fe_engine::error::{FeError, Result};
-use fe_engine::material::{DpMatch, DruckerPrager, J2Plastic, ModifiedCamClay, MohrCoulomb, SolidMaterial, StrainMeasure};
+use fe_engine::material::{
+    DpMatch, DruckerPrager, J2Plastic, ModifiedCamClay, MohrCoulomb, SolidMaterial, StrainMeasure,
+};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -213,7 +215,13 @@ impl Soil {
     /// tested and not adopted: no measured benefit, and the loose-sand plate inverted an element
     /// at 57 mm (SOIL.md, "Common rig").
     pub fn initial_stress(&self, block: &str, vertical: usize, surface: f64) -> fe_engine::model::InitialStress {
-        fe_engine::model::InitialStress { block: block.into(), vertical, surface, unit_weight: self.density * ring_model::params::GRAVITY, k0: self.k0() }
+        fe_engine::model::InitialStress {
+            block: block.into(),
+            vertical,
+            surface,
+            unit_weight: self.density * ring_model::params::GRAVITY,
+            k0: self.k0(),
+        }
     }
 
     /// Reads and validates a soil file.
@@ -232,8 +240,7 @@ impl Soil {
             file: file.into(),
             message: m,
         };
-        let value: toml::Value =
-            toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
+        let value: toml::Value = toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
         let raw: RawSoil = lower_keys(value)
             .try_into()
             .map_err(|e: toml::de::Error| err(e.to_string().replace('\n', " ")))?;
@@ -269,8 +276,7 @@ impl Soil {
         let e = &raw.elastic;
         let bulk = pos("elastic.bulk_modulus_MPa", e.bulk_modulus_mpa)? * 1e6;
         let shear = pos("elastic.shear_modulus_MPa", e.shear_modulus_mpa)? * 1e6;
-        let young_printed =
-            pos("elastic.young_modulus_printed_MPa", e.young_modulus_printed_mpa)? * 1e6;
+        let young_printed = pos("elastic.young_modulus_printed_MPa", e.young_modulus_printed_mpa)? * 1e6;
         let density = pos("elastic.density_kg_per_m3", e.density_kg_per_m3)?;
         let raw_void_ratio = raw.drucker_prager.void_ratio;
         let soil = Soil {
@@ -362,7 +368,9 @@ impl Soil {
             }
         }
         if soil.default_model == SoilModel::CamClay && soil.cam_clay.is_none() {
-            return Err(err("key `default_model` = \"cam_clay\": the file has no [cam_clay] section".into()));
+            return Err(err(
+                "key `default_model` = \"cam_clay\": the file has no [cam_clay] section".into(),
+            ));
         }
         let ratio = soil.young() / soil.young_printed;
         if (ratio - 1.0).abs() > 0.05 {
@@ -464,9 +472,17 @@ impl Soil {
     /// The material `model` of this soil in one line with units, for provenance records:
     /// the elasticity, then the model's strength (and flow, hardening) data.
     pub fn material_summary(&self, model: SoilModel) -> String {
-        let el = format!("K {:.3} MPa, G {:.3} MPa, density {:.0} kg/m^3", self.bulk / 1e6, self.shear / 1e6, self.density);
+        let el = format!(
+            "K {:.3} MPa, G {:.3} MPa, density {:.0} kg/m^3",
+            self.bulk / 1e6,
+            self.shear / 1e6,
+            self.density
+        );
         let strength = match model {
-            SoilModel::J2 => format!("yield stress {:.3} kPa (von Mises, perfectly plastic)", self.yield_stress / 1e3),
+            SoilModel::J2 => format!(
+                "yield stress {:.3} kPa (von Mises, perfectly plastic)",
+                self.yield_stress / 1e3
+            ),
             SoilModel::MohrCoulomb => format!(
                 "cohesion {:.3} kPa, friction angle {:.2} deg, dilatancy angle {:.2} deg (Mohr–Coulomb pyramid)",
                 self.cohesion / 1e3,
@@ -487,7 +503,14 @@ impl Soil {
                 None => "no [cam_clay] section".into(),
             },
             SoilModel::DruckerPrager => {
-                let cut = if self.dilation_limit.is_finite() { format!("dilatancy cut-off at plastic volumetric strain {:.4}", self.dilation_limit) } else { "no dilatancy cut-off".into() };
+                let cut = if self.dilation_limit.is_finite() {
+                    format!(
+                        "dilatancy cut-off at plastic volumetric strain {:.4}",
+                        self.dilation_limit
+                    )
+                } else {
+                    "no dilatancy cut-off".into()
+                };
                 let matching = match self.matching {
                     DpMatch::PlaneStrain => "plane_strain",
                     DpMatch::OuterCone => "outer_cone",
@@ -515,7 +538,10 @@ impl Soil {
     /// `Pₜ = ξ c / η = c cot φ` (0 at φ = 0).
     pub fn critical_state(&self) -> (f64, f64) {
         let (eta, xi) = DpMatch::OuterCone.cone(self.friction_angle);
-        (3f64.sqrt() * eta, if eta > 0.0 { xi * self.cohesion / eta } else { 0.0 })
+        (
+            3f64.sqrt() * eta,
+            if eta > 0.0 { xi * self.cohesion / eta } else { 0.0 },
+        )
     }
 
     /// The Bekker terrain the plate test compares with.
@@ -542,10 +568,7 @@ pub fn load(name_or_path: &str) -> Result<Soil> {
     if !f.exists() {
         return Err(FeError::Input {
             file: f.display().to_string(),
-            message: format!(
-                "no soil named `{name_or_path}` (shipped: {})",
-                SOIL_NAMES.join(", ")
-            ),
+            message: format!("no soil named `{name_or_path}` (shipped: {})", SOIL_NAMES.join(", ")),
         });
     }
     Soil::from_file(&f)
@@ -578,14 +601,28 @@ mod tests {
         assert_eq!(with("").unwrap().dilation_limit, f64::INFINITY);
         let s = with("void_ratio = 0.905\ncritical_void_ratio = 1.0").unwrap();
         assert!((s.dilation_limit - (2.0f64 / 1.905).ln()).abs() < 1e-15);
-        let SolidMaterial::DruckerPrager(m) = s.material(SoilModel::DruckerPrager).unwrap() else { panic!() };
+        let SolidMaterial::DruckerPrager(m) = s.material(SoilModel::DruckerPrager).unwrap() else {
+            panic!()
+        };
         assert_eq!(m.dilation_limit, s.dilation_limit);
         for (keys, named, value) in [
-            ("void_ratio = 0.905\ncritical_void_ratio = 0.8", "drucker_prager.critical_void_ratio", "0.8"),
-            ("void_ratio = -0.1\ncritical_void_ratio = 1.0", "drucker_prager.void_ratio", "-0.1"),
+            (
+                "void_ratio = 0.905\ncritical_void_ratio = 0.8",
+                "drucker_prager.critical_void_ratio",
+                "0.8",
+            ),
+            (
+                "void_ratio = -0.1\ncritical_void_ratio = 1.0",
+                "drucker_prager.void_ratio",
+                "-0.1",
+            ),
             ("void_ratio = 0.905", "critical_void_ratio", "without"),
             ("critical_void_ratio = 1.0", "void_ratio", "without"),
-            ("void_ratio = 0.8\ncritical_void_ratio = 1.0", "cam_clay.specific_volume", "1.905"),
+            (
+                "void_ratio = 0.8\ncritical_void_ratio = 1.0",
+                "cam_clay.specific_volume",
+                "1.905",
+            ),
         ] {
             let e = with(keys).unwrap_err().to_string();
             assert!(e.contains(named) && e.contains(value), "{keys}: {e}");
@@ -597,11 +634,17 @@ mod tests {
     #[test]
     fn mohr_coulomb_takes_the_strength_section() {
         let s = dense_with_dilatancy("0.0").unwrap();
-        let SolidMaterial::MohrCoulomb(m) = s.material(SoilModel::MohrCoulomb).unwrap() else { panic!() };
-        assert_eq!((m.cohesion, m.friction_angle, m.dilatancy_angle), (1720.0, 29f64.to_radians(), 0.0));
+        let SolidMaterial::MohrCoulomb(m) = s.material(SoilModel::MohrCoulomb).unwrap() else {
+            panic!()
+        };
+        assert_eq!(
+            (m.cohesion, m.friction_angle, m.dilatancy_angle),
+            (1720.0, 29f64.to_radians(), 0.0)
+        );
         assert_eq!(SoilModel::from_name("mohr_coulomb"), Some(SoilModel::MohrCoulomb));
         assert!(s.material_summary(SoilModel::MohrCoulomb).starts_with("mohr_coulomb; "));
-        let cut = dense_with_dilatancy_line("dilatancy_angle_deg = 0.0\nvoid_ratio = 0.905\ncritical_void_ratio = 1.2").unwrap();
+        let cut = dense_with_dilatancy_line("dilatancy_angle_deg = 0.0\nvoid_ratio = 0.905\ncritical_void_ratio = 1.2")
+            .unwrap();
         let e = cut.material(SoilModel::MohrCoulomb).unwrap_err().to_string();
         assert!(e.contains("critical_void_ratio") && e.contains("mohr_coulomb"), "{e}");
     }
@@ -610,11 +653,16 @@ mod tests {
     fn dilatancy_angle_is_read_and_checked_against_the_friction_angle() {
         let s = dense_with_dilatancy("0.0").unwrap();
         assert_eq!(s.dilatancy_angle, 0.0);
-        let SolidMaterial::DruckerPrager(m) = s.material(SoilModel::DruckerPrager).unwrap() else { panic!() };
+        let SolidMaterial::DruckerPrager(m) = s.material(SoilModel::DruckerPrager).unwrap() else {
+            panic!()
+        };
         assert_eq!((m.dilatancy_angle, m.friction_angle), (0.0, s.friction_angle));
         for bad in ["-1.5", "35.5"] {
             let e = dense_with_dilatancy(bad).unwrap_err().to_string();
-            assert!(e.contains("drucker_prager.dilatancy_angle_deg") && e.contains(bad), "{e}");
+            assert!(
+                e.contains("drucker_prager.dilatancy_angle_deg") && e.contains(bad),
+                "{e}"
+            );
         }
     }
 
@@ -628,9 +676,15 @@ mod tests {
         let path = soils_dir().join("dense_sand.toml");
         let text = std::fs::read_to_string(&path).unwrap();
         let s = Soil::from_toml_str(&text, "dense_sand.toml").unwrap();
-        let SolidMaterial::ModifiedCamClay(m) = s.material(SoilModel::CamClay).unwrap() else { panic!() };
+        let SolidMaterial::ModifiedCamClay(m) = s.material(SoilModel::CamClay).unwrap() else {
+            panic!()
+        };
         let sf = 29f64.to_radians().sin();
-        assert!((m.critical_state_slope - 6.0 * sf / (3.0 - sf)).abs() < 1e-12, "M {}", m.critical_state_slope);
+        assert!(
+            (m.critical_state_slope - 6.0 * sf / (3.0 - sf)).abs() < 1e-12,
+            "M {}",
+            m.critical_state_slope
+        );
         assert!((m.tension_strength - 3103.0).abs() < 2.0, "Pt {}", m.tension_strength);
         assert!((m.plastic_compression_index - (0.125 - 0.046) / 1.905).abs() < 1e-12);
         assert_eq!(m.preconsolidation, 24.57e3);
@@ -642,7 +696,11 @@ mod tests {
         // the shipped file's default model needs the section
         let e = Soil::from_toml_str(&text[..start], "x.toml").unwrap_err().to_string();
         assert!(e.contains("default_model") && e.contains("[cam_clay]"), "{e}");
-        let without = Soil::from_toml_str(&text[..start].replace("default_model = \"cam_clay\"", "default_model = \"drucker_prager\""), "x.toml").unwrap();
+        let without = Soil::from_toml_str(
+            &text[..start].replace("default_model = \"cam_clay\"", "default_model = \"drucker_prager\""),
+            "x.toml",
+        )
+        .unwrap();
         let e = without.material(SoilModel::CamClay).unwrap_err().to_string();
         assert!(e.contains("[cam_clay]") && e.contains("dense_sand"), "{e}");
         let bad = text.replace("swelling_index_kappa = 0.046", "swelling_index_kappa = 0.2");

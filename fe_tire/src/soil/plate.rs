@@ -20,13 +20,13 @@
 use super::bekker;
 use super::file::{Soil, SoilModel};
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
-use rayon::prelude::*;
 use fe_engine::contact::{ContactLaw, RigidSurface};
 use fe_engine::error::Result;
 use fe_engine::material::{LinearElastic, SolidMaterial};
 use fe_engine::mesh::{Mesh, graded};
 use fe_engine::model::{Amplitude, Dirichlet, Load, Model, Section};
 use fe_engine::{Simulation, SolverOptions, StaticStep};
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// Gravitational acceleration (ring_model's), m/s².
@@ -57,7 +57,15 @@ pub fn solve_chunked(
 
 /// One chunk of [`solve_chunked`]: to `t_end`, first increment `h`, cutbacks down to h/4096.
 pub(crate) fn chunk_step(t_end: f64, h: f64, tolerance: f64) -> StaticStep {
-    StaticStep { t_end, dt: h, dt_min: h / 4096.0, dt_max: h, max_iterations: 30, tolerance, line_search: true }
+    StaticStep {
+        t_end,
+        dt: h,
+        dt_min: h / 4096.0,
+        dt_max: h,
+        max_iterations: 30,
+        tolerance,
+        line_search: true,
+    }
 }
 
 /// Adaptive static solution from the current time to `t_end` for the plate's sinkage step:
@@ -256,12 +264,19 @@ fn plate_mesh(b: f64, b_ref: f64, o: &PlateOptions) -> (Mesh, Vec<usize>, f64) {
 /// z = 0), free of the plate: the soil outside then slides down the plate's side (held at
 /// r ≥ b by the rim cylinder) instead of being dragged down by the edge node.
 fn split_edge_node(mesh: &mut Mesh, b: f64) {
-    let Some(e) = mesh.nodes.iter().position(|x| x[1].abs() < 1e-12 && (x[0] - b).abs() < 1e-9) else {
+    let Some(e) = mesh
+        .nodes
+        .iter()
+        .position(|x| x[1].abs() < 1e-12 && (x[0] - b).abs() < 1e-9)
+    else {
         return;
     };
     let new = mesh.nodes.len();
     mesh.nodes.push(mesh.nodes[e]);
-    let outside = |nodes: &[[f64; 3]], c: &[usize]| c.iter().all(|&n| n == e || nodes[n][0] > b + 1e-9 || (nodes[n][0] - b).abs() < 1e-9 && nodes[n][1] < -1e-12);
+    let outside = |nodes: &[[f64; 3]], c: &[usize]| {
+        c.iter()
+            .all(|&n| n == e || nodes[n][0] > b + 1e-9 || (nodes[n][0] - b).abs() < 1e-9 && nodes[n][1] < -1e-12)
+    };
     let nodes = mesh.nodes.clone();
     for blk in mesh.blocks.iter_mut() {
         let k = blk.kind.nodes();
@@ -309,7 +324,11 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
     if o.gravity {
         m.loads.push(Load::Gravity {
             acceleration: [0.0, -G, 0.0],
-            amplitude: if geostatic.is_some() { Amplitude::Constant } else { Amplitude::ramp() },
+            amplitude: if geostatic.is_some() {
+                Amplitude::Constant
+            } else {
+                Amplitude::ramp()
+            },
         });
     }
     m.initial_stress.extend(geostatic);
@@ -318,9 +337,7 @@ pub fn plate_curve(soil: &Soil, model: SoilModel, b: f64, o: &PlateOptions) -> R
         nodes: plate.clone(),
         component: 1,
         value: -1.0,
-        amplitude: Amplitude::Function(Arc::new(move |t| {
-            settle * t.min(1.0) + zmax * (t - 1.0).max(0.0)
-        })),
+        amplitude: Amplitude::Function(Arc::new(move |t| settle * t.min(1.0) + zmax * (t - 1.0).max(0.0))),
     });
     if o.rough {
         m.dirichlet.push(Dirichlet {
@@ -538,9 +555,14 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
     let zs: Vec<(f64, Vec<(f64, f64)>)> = curves.iter().map(|c| (c.radius, c.points.clone())).collect();
     let z_min = 0.1 * o.max_sinkage;
     // one plate size gives kc/b + kφ only: no Bekker constants from it
-    let fitted = if curves.len() >= 2 { bekker::fit(&zs, z_min) } else { None };
+    let fitted = if curves.len() >= 2 {
+        bekker::fit(&zs, z_min)
+    } else {
+        None
+    };
     if curves.len() < 2 {
-        r.notes.push("one plate size: kc and kφ are not separable (plate_test with two radii gives them)".into());
+        r.notes
+            .push("one plate size: kc and kφ are not separable (plate_test with two radii gives them)".into());
     }
     match fitted {
         Some(f) => {
@@ -560,14 +582,17 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
                 f.kphi_free
             ));
         }
-        None if curves.len() >= 2 => r.notes.push("Bekker fit failed (too few points with positive pressure)".into()),
+        None if curves.len() >= 2 => r
+            .notes
+            .push("Bekker fit failed (too few points with positive pressure)".into()),
         None => {}
     }
     match model {
         SoilModel::J2 => {
             r.values.push(("cohesion".into(), soil.j2_shear_strength()));
             r.values.push(("friction_angle".into(), 0.0));
-            r.notes.push("J2 soil: cohesion = σy/√3 (its shear strength), friction angle 0 (pressure-independent)".into());
+            r.notes
+                .push("J2 soil: cohesion = σy/√3 (its shear strength), friction angle 0 (pressure-independent)".into());
         }
         SoilModel::DruckerPrager | SoilModel::MohrCoulomb => {
             r.values.push(("cohesion".into(), soil.cohesion));
@@ -578,7 +603,10 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
             r.values.push(("cohesion".into(), soil.cohesion));
             r.values.push(("friction_angle".into(), soil.friction_angle));
             let src = soil.cam_clay.as_ref().map_or("", |c| c.source.as_str());
-            r.notes.push(format!("modified Cam-clay on the Drucker–Prager cone (c, φ: {}); compression: {src}", soil.dp_source));
+            r.notes.push(format!(
+                "modified Cam-clay on the Drucker–Prager cone (c, φ: {}); compression: {src}",
+                soil.dp_source
+            ));
         }
     }
     r.notes.push(format!(
@@ -607,8 +635,18 @@ mod tests {
     /// The split gives the outer surface element its own edge node; the plate keeps its nodes.
     #[test]
     fn edge_node_is_split_from_the_plate() {
-        let o = PlateOptions { radii: vec![0.075], ..PlateOptions::quick() };
-        let (m0, p0, _) = plate_mesh(0.075, 0.075, &PlateOptions { split_edge: false, ..o.clone() });
+        let o = PlateOptions {
+            radii: vec![0.075],
+            ..PlateOptions::quick()
+        };
+        let (m0, p0, _) = plate_mesh(
+            0.075,
+            0.075,
+            &PlateOptions {
+                split_edge: false,
+                ..o.clone()
+            },
+        );
         let (m1, p1, _) = plate_mesh(0.075, 0.075, &o);
         assert_eq!(m1.nodes.len(), m0.nodes.len() + 1);
         assert_eq!(p0, p1);

@@ -29,7 +29,14 @@ pub struct CalibrateOptions {
 
 impl Default for CalibrateOptions {
     fn default() -> Self {
-        CalibrateOptions { target_ktot: 765.85e3, load: super::RATED_LOAD, fidelity: Fidelity::Full, tolerance: 0.005, max_iterations: 8, verbose: false }
+        CalibrateOptions {
+            target_ktot: 765.85e3,
+            load: super::RATED_LOAD,
+            fidelity: Fidelity::Full,
+            tolerance: 0.005,
+            max_iterations: 8,
+            verbose: false,
+        }
     }
 }
 
@@ -66,9 +73,15 @@ pub fn calibrate(base: &TireDescription, opts: &CalibrateOptions) -> Result<Cali
         let d = scaled(base, lambda);
         let tire = FeTire::build(&d, d.inflation_pressure, opts.fidelity)?;
         let r = load_deflection(&tire, &TestOptions::new(opts.load, opts.fidelity))?;
-        let k = r.value("ktot").ok_or_else(|| FeError::InvalidModel("calibration: load-deflection gave no ktot".into()))?;
+        let k = r
+            .value("ktot")
+            .ok_or_else(|| FeError::InvalidModel("calibration: load-deflection gave no ktot".into()))?;
         if opts.verbose {
-            eprintln!("[calibrate] λ = {lambda:.5}: ktot = {:.2} kN/m ({:+.2} %)", k / 1e3, 100.0 * (k / opts.target_ktot - 1.0));
+            eprintln!(
+                "[calibrate] λ = {lambda:.5}: ktot = {:.2} kN/m ({:+.2} %)",
+                k / 1e3,
+                100.0 * (k / opts.target_ktot - 1.0)
+            );
         }
         Ok(k)
     };
@@ -113,5 +126,12 @@ pub fn calibrate(base: &TireDescription, opts: &CalibrateOptions) -> Result<Cali
         ktot_after: k,
         iterations: hist.len(),
     });
-    Ok(CalibrationResult { desc, factor: lam, ktot_before: k0, ktot_after: k, history: hist, wall_time_s: timer.elapsed().as_secs_f64() })
+    Ok(CalibrationResult {
+        desc,
+        factor: lam,
+        ktot_before: k0,
+        ktot_after: k,
+        history: hist,
+        wall_time_s: timer.elapsed().as_secs_f64(),
+    })
 }

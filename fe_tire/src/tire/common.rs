@@ -2,12 +2,11 @@
 //! a displacement-controlled rim, mesh statistics, the rubber's loss factor as Rayleigh damping.
 
 use super::{FeTire, MeshStats, TestOptions, Tire3d, Tire3dOptions};
+pub(crate) use crate::vtest::{Timer, one_increment, progress, vtk};
 use fe_engine::contact::RigidSurface;
 use fe_engine::error::FeError;
 use fe_engine::model::{Amplitude, PrescribedMotion};
 use fe_engine::{Simulation, SolverOptions};
-pub(crate) use crate::vtest::{Timer, one_increment, progress, vtk};
-
 
 /// Mesh statistics of a simulation on a revolved tire.
 pub(crate) fn stats(t3: &Tire3d, sim: &Simulation) -> MeshStats {
@@ -17,9 +16,6 @@ pub(crate) fn stats(t3: &Tire3d, sim: &Simulation) -> MeshStats {
     s.equations = sim.n_equations();
     s
 }
-
-
-
 
 /// A tire pressed on a rigid surface by its rim (prescribed translation `−δ ẑ` of the rim,
 /// the surface fixed), with the contact pair 0.
@@ -74,13 +70,20 @@ impl Pressed {
                 k_est = Some(self.fz / self.delta.max(1e-6) * 1.5);
             }
         }
-        Err(FeError::InvalidModel(format!("pressing the tire to {load:.0} N did not converge (at {:.0} N, deflection {:.4} m)", self.fz, self.delta)))
+        Err(FeError::InvalidModel(format!(
+            "pressing the tire to {load:.0} N did not converge (at {:.0} N, deflection {:.4} m)",
+            self.fz, self.delta
+        )))
     }
 }
 
 /// Builds the pressing simulation: the 3D tire with the rim on a table-driven translation
 /// along −z and `surface` as contact pair 0 (tire file's law). `extra` may add to the model.
-pub(crate) fn pressed_model(t3: &Tire3d, surface: RigidSurface, extra: impl FnOnce(&mut fe_engine::Model) -> Result<(), FeError>) -> Result<Pressed, FeError> {
+pub(crate) fn pressed_model(
+    t3: &Tire3d,
+    surface: RigidSurface,
+    extra: impl FnOnce(&mut fe_engine::Model) -> Result<(), FeError>,
+) -> Result<Pressed, FeError> {
     let mut m = t3.model.clone();
     let nodes = t3.rim_nodes();
     m.motions.push(PrescribedMotion {
@@ -98,7 +101,13 @@ pub(crate) fn pressed_model(t3: &Tire3d, surface: RigidSurface, extra: impl FnOn
     extra(&mut m)?;
     let mut sim = Simulation::new(m, SolverOptions::default())?;
     sim.state.u = t3.u0.clone();
-    Ok(Pressed { sim, delta: 0.0, fz: 0.0, history: vec![(0.0, 0.0)], motion })
+    Ok(Pressed {
+        sim,
+        delta: 0.0,
+        fz: 0.0,
+        history: vec![(0.0, 0.0)],
+        motion,
+    })
 }
 
 /// Deflection steps by fidelity, m.
@@ -111,9 +120,11 @@ pub(crate) fn deflection_step(opts: &TestOptions) -> f64 {
 
 /// The tire's 3D model with the default window (optionally extended forward).
 pub(crate) fn tire3d(tire: &FeTire, ahead_deg: f64) -> Result<Tire3d, FeError> {
-    tire.model_3d(&Tire3dOptions { window_ahead_deg: ahead_deg, ..Default::default() })
+    tire.model_3d(&Tire3dOptions {
+        window_ahead_deg: ahead_deg,
+        ..Default::default()
+    })
 }
-
 
 /// Solver description string for the results.
 pub(crate) fn static_solver(desc: &str) -> String {
@@ -127,7 +138,11 @@ pub(crate) fn static_solver(desc: &str) -> String {
 pub(crate) fn set_loss_frequency(m: &mut fe_engine::Model, desc: &super::TireDescription, f_hz: f64) {
     let w = 2.0 * std::f64::consts::PI * f_hz;
     for s in m.sections.iter_mut() {
-        let eta = if s.block.ends_with("_cords") { desc.damping.cord_loss_factor } else { desc.damping.loss_factor };
+        let eta = if s.block.ends_with("_cords") {
+            desc.damping.cord_loss_factor
+        } else {
+            desc.damping.loss_factor
+        };
         s.beta = eta / w;
     }
 }

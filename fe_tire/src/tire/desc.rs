@@ -342,16 +342,31 @@ struct Checker<'a> {
 
 impl Checker<'_> {
     fn err(&self, section: &str, key: &str, value: impl std::fmt::Display, rule: &str) -> FeError {
-        FeError::Input { file: self.file.to_string(), message: format!("[{section}] `{key}` = {value}: {rule}") }
+        FeError::Input {
+            file: self.file.to_string(),
+            message: format!("[{section}] `{key}` = {value}: {rule}"),
+        }
     }
     fn pos(&self, section: &str, key: &str, v: f64) -> Result<f64, FeError> {
-        if v.is_finite() && v > 0.0 { Ok(v) } else { Err(self.err(section, key, v, "must be a finite number > 0")) }
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(section, key, v, "must be a finite number > 0"))
+        }
     }
     fn nonneg(&self, section: &str, key: &str, v: f64) -> Result<f64, FeError> {
-        if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(self.err(section, key, v, "must be a finite number >= 0")) }
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(section, key, v, "must be a finite number >= 0"))
+        }
     }
     fn between(&self, section: &str, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, FeError> {
-        if v.is_finite() && v >= lo && v <= hi { Ok(v) } else { Err(self.err(section, key, v, &format!("must lie within [{lo}, {hi}]"))) }
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(v)
+        } else {
+            Err(self.err(section, key, v, &format!("must lie within [{lo}, {hi}]")))
+        }
     }
     fn solid(&self, name: &str, r: &RawSolid) -> Result<SolidPart, FeError> {
         let s = format!("solid.{name}");
@@ -365,7 +380,13 @@ impl Checker<'_> {
                 return Err(self.err(&s, "poisson", r.poisson, "must lie in (0, 0.5)"));
             },
         })
-        .and_then(|p| if p.c10 + p.c01 > 0.0 { Ok(p) } else { Err(self.err(&s, "c10_Pa + c01_Pa", p.c10 + p.c01, "must be > 0")) })
+        .and_then(|p| {
+            if p.c10 + p.c01 > 0.0 {
+                Ok(p)
+            } else {
+                Err(self.err(&s, "c10_Pa + c01_Pa", p.c10 + p.c01, "must be > 0"))
+            }
+        })
     }
     fn mesh(&self, name: &str, r: &RawMesh) -> Result<MeshSettings, FeError> {
         let s = format!("mesh.{name}");
@@ -383,7 +404,12 @@ impl Checker<'_> {
             return Err(self.err(&s, "tread_layers", m.tread_layers, "must be 1 … 6"));
         }
         if !(1..=8).contains(&m.sidewall_elements_per_part) {
-            return Err(self.err(&s, "sidewall_elements_per_part", m.sidewall_elements_per_part, "must be 1 … 8"));
+            return Err(self.err(
+                &s,
+                "sidewall_elements_per_part",
+                m.sidewall_elements_per_part,
+                "must be 1 … 8",
+            ));
         }
         if !(1..=8).contains(&m.bead_filler_elements) {
             return Err(self.err(&s, "bead_filler_elements", m.bead_filler_elements, "must be 1 … 8"));
@@ -399,13 +425,19 @@ impl TireDescription {
     /// Reads and validates a tire file.
     pub fn from_file(path: &Path) -> Result<Self, FeError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| FeError::Input { file: file.clone(), message: format!("cannot read: {e}") })?;
+        let text = std::fs::read_to_string(path).map_err(|e| FeError::Input {
+            file: file.clone(),
+            message: format!("cannot read: {e}"),
+        })?;
         Self::from_toml_str(&text, &file)
     }
 
     /// Parses and validates TOML text; `file` names it in errors.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, FeError> {
-        let raw: RawFile = toml::from_str(text).map_err(|e| FeError::Input { file: file.into(), message: e.to_string().trim().replace('\n', " ") })?;
+        let raw: RawFile = toml::from_str(text).map_err(|e| FeError::Input {
+            file: file.into(),
+            message: e.to_string().trim().replace('\n', " "),
+        })?;
         let c = Checker { file };
         let g = &raw.geometry;
         let gs = "geometry";
@@ -422,7 +454,13 @@ impl TireDescription {
             shoulder_axial: c.pos(gs, "shoulder_axial_m", g.shoulder_axial_m)?,
             shoulder_drop: c.nonneg(gs, "shoulder_drop_m", g.shoulder_drop_m)?,
             carcass_shoulder_axial: c.pos(gs, "carcass_shoulder_axial_m", g.carcass_shoulder_axial_m)?,
-            max_width_height_fraction: c.between(gs, "max_width_height_fraction", g.max_width_height_fraction, 0.15, 0.8)?,
+            max_width_height_fraction: c.between(
+                gs,
+                "max_width_height_fraction",
+                g.max_width_height_fraction,
+                0.15,
+                0.8,
+            )?,
             bead_axial_inset: c.nonneg(gs, "bead_axial_inset_m", g.bead_axial_inset_m)?,
             bead_height: c.nonneg(gs, "bead_height_m", g.bead_height_m)?,
             bead_filler_thickness: c.pos(gs, "bead_filler_thickness_m", g.bead_filler_thickness_m)?,
@@ -433,23 +471,57 @@ impl TireDescription {
             fit_inflated_width: g.fit_inflated_width,
         };
         if geometry.bead_seat_diameter >= geometry.outer_diameter {
-            return Err(c.err(gs, "bead_seat_diameter_m", geometry.bead_seat_diameter, "must be smaller than outer_diameter_m"));
+            return Err(c.err(
+                gs,
+                "bead_seat_diameter_m",
+                geometry.bead_seat_diameter,
+                "must be smaller than outer_diameter_m",
+            ));
         }
         if geometry.tread_width >= geometry.section_width {
-            return Err(c.err(gs, "tread_width_m", geometry.tread_width, "must be smaller than section_width_m"));
+            return Err(c.err(
+                gs,
+                "tread_width_m",
+                geometry.tread_width,
+                "must be smaller than section_width_m",
+            ));
         }
-        if geometry.shoulder_axial <= geometry.tread_width / 2.0 || geometry.shoulder_axial >= geometry.section_width / 2.0 {
-            return Err(c.err(gs, "shoulder_axial_m", geometry.shoulder_axial, "must lie between tread_width_m/2 and section_width_m/2"));
+        if geometry.shoulder_axial <= geometry.tread_width / 2.0
+            || geometry.shoulder_axial >= geometry.section_width / 2.0
+        {
+            return Err(c.err(
+                gs,
+                "shoulder_axial_m",
+                geometry.shoulder_axial,
+                "must lie between tread_width_m/2 and section_width_m/2",
+            ));
         }
-        if geometry.carcass_shoulder_axial <= geometry.tread_width / 2.0 || geometry.carcass_shoulder_axial >= geometry.section_width / 2.0 {
-            return Err(c.err(gs, "carcass_shoulder_axial_m", geometry.carcass_shoulder_axial, "must lie between tread_width_m/2 and section_width_m/2"));
+        if geometry.carcass_shoulder_axial <= geometry.tread_width / 2.0
+            || geometry.carcass_shoulder_axial >= geometry.section_width / 2.0
+        {
+            return Err(c.err(
+                gs,
+                "carcass_shoulder_axial_m",
+                geometry.carcass_shoulder_axial,
+                "must lie between tread_width_m/2 and section_width_m/2",
+            ));
         }
         if geometry.rim_width / 2.0 - geometry.bead_axial_inset <= 0.0 {
-            return Err(c.err(gs, "bead_axial_inset_m", geometry.bead_axial_inset, "must be smaller than rim_width_m/2"));
+            return Err(c.err(
+                gs,
+                "bead_axial_inset_m",
+                geometry.bead_axial_inset,
+                "must be smaller than rim_width_m/2",
+            ));
         }
         let p = &raw.tread_pattern;
         if p.groove_centers_m.len() != p.groove_widths_m.len() {
-            return Err(c.err("tread_pattern", "groove_widths_m", format!("{:?}", p.groove_widths_m), "needs one width per groove centre"));
+            return Err(c.err(
+                "tread_pattern",
+                "groove_widths_m",
+                format!("{:?}", p.groove_widths_m),
+                "needs one width per groove centre",
+            ));
         }
         let mut grooves = Vec::new();
         let half = geometry.tread_width / 2.0;
@@ -458,7 +530,12 @@ impl TireDescription {
             let cz = c.pos("tread_pattern", &format!("groove_centers_m[{k}]"), cz)?;
             let w = c.pos("tread_pattern", &format!("groove_widths_m[{k}]"), w)?;
             if cz - w / 2.0 <= last || cz + w / 2.0 >= half {
-                return Err(c.err("tread_pattern", &format!("groove_centers_m[{k}]"), cz, "grooves must be sorted, not overlap, and lie inside the tread half-width"));
+                return Err(c.err(
+                    "tread_pattern",
+                    &format!("groove_centers_m[{k}]"),
+                    cz,
+                    "grooves must be sorted, not overlap, and lie inside the tread half-width",
+                ));
             }
             last = cz + w / 2.0;
             grooves.push(Groove { center: cz, width: w });
@@ -474,7 +551,14 @@ impl TireDescription {
         let mut membranes = Vec::new();
         for (k, m) in raw.membrane.iter().enumerate() {
             let s = format!("membrane[{k}] (id {})", m.id);
-            let location = MembraneLocation::parse(&m.location).ok_or_else(|| c.err(&s, "location", &m.location, "must be \"sidewall\", \"crown_inner\" or \"crown_outer\""))?;
+            let location = MembraneLocation::parse(&m.location).ok_or_else(|| {
+                c.err(
+                    &s,
+                    "location",
+                    &m.location,
+                    "must be \"sidewall\", \"crown_inner\" or \"crown_outer\"",
+                )
+            })?;
             if membranes.iter().any(|p: &MembranePart| p.id == m.id) {
                 return Err(c.err(&s, "id", m.id, "is used twice"));
             }
@@ -482,12 +566,22 @@ impl TireDescription {
             match location {
                 MembraneLocation::Sidewall => {
                     if !(span[0] >= 0.0 && span[1] > span[0] && span[1] <= 1.0) {
-                        return Err(c.err(&s, "span", format!("{span:?}"), "sidewall span must be [s0, s1] with 0 <= s0 < s1 <= 1"));
+                        return Err(c.err(
+                            &s,
+                            "span",
+                            format!("{span:?}"),
+                            "sidewall span must be [s0, s1] with 0 <= s0 < s1 <= 1",
+                        ));
                     }
                 }
                 _ => {
                     if !(span[0] == 0.0 && span[1] > 0.0 && span[1] <= geometry.carcass_shoulder_axial + 1e-12) {
-                        return Err(c.err(&s, "span", format!("{span:?}"), "crown span must be [0, half width] with the half width <= carcass_shoulder_axial_m"));
+                        return Err(c.err(
+                            &s,
+                            "span",
+                            format!("{span:?}"),
+                            "crown span must be [0, half width] with the half width <= carcass_shoulder_axial_m",
+                        ));
                     }
                 }
             }
@@ -507,20 +601,40 @@ impl TireDescription {
             membranes.push(part);
         }
         // the sidewall parts must tile [0, 1]
-        let mut sw: Vec<&MembranePart> = membranes.iter().filter(|m| m.location == MembraneLocation::Sidewall).collect();
+        let mut sw: Vec<&MembranePart> = membranes
+            .iter()
+            .filter(|m| m.location == MembraneLocation::Sidewall)
+            .collect();
         sw.sort_by(|a, b| a.span[0].total_cmp(&b.span[0]));
         let mut s_end = 0.0;
         for m in &sw {
             if (m.span[0] - s_end).abs() > 1e-9 {
-                return Err(c.err(&format!("membrane (id {})", m.id), "span", format!("{:?}", m.span), &format!("the sidewall parts must tile [0, 1] without gaps or overlaps (previous part ends at {s_end})")));
+                return Err(c.err(
+                    &format!("membrane (id {})", m.id),
+                    "span",
+                    format!("{:?}", m.span),
+                    &format!(
+                        "the sidewall parts must tile [0, 1] without gaps or overlaps (previous part ends at {s_end})"
+                    ),
+                ));
             }
             s_end = m.span[1];
         }
         if sw.is_empty() || (s_end - 1.0).abs() > 1e-9 {
-            return Err(c.err("membrane", "span", s_end, "the sidewall parts must reach the shoulder (1.0)"));
+            return Err(c.err(
+                "membrane",
+                "span",
+                s_end,
+                "the sidewall parts must reach the shoulder (1.0)",
+            ));
         }
         if !membranes.iter().any(|m| m.location == MembraneLocation::CrownInner) {
-            return Err(c.err("membrane", "location", "crown_inner", "at least one part (the crown carcass) must be on the inner crown level"));
+            return Err(c.err(
+                "membrane",
+                "location",
+                "crown_inner",
+                "at least one part (the crown carcass) must be on the inner crown level",
+            ));
         }
         let d = &raw.damping;
         let damping = Damping {
@@ -592,61 +706,149 @@ impl TireDescription {
         s.push_str("# FE truck tire description for fea_offline (read by `fea_offline::tire::TireDescription`).\n");
         s.push_str("# SI units, written in the key names. Sources: J. Slade, MS thesis, Penn State 2009 (digest\n");
         s.push_str("# shared/spec/thesis_digest.md: Table 2.1 geometry, Table 2.2 Mooney-Rivlin solids, Table 2.3\n");
-        s.push_str("# layered membranes); every value the thesis does not give is a documented choice (see TIRE.md).\n\n");
+        s.push_str(
+            "# layered membranes); every value the thesis does not give is a documented choice (see TIRE.md).\n\n",
+        );
         s.push_str("[tire]\n");
         s.push_str(&format!("name = {:?}\n", self.name));
         s.push_str(&format!("description = {:?}\n\n", self.description));
         s.push_str("[geometry]\n");
         s.push_str("# Table 2.1 (inflated dimensions; the mould is corrected so that the inflated FE tire has them)\n");
-        s.push_str(&format!("outer_diameter_m = {}          # Table 2.1 overall diameter (R0 = 0.546 m)\n", f(g.outer_diameter)));
-        s.push_str(&format!("section_width_m = {}           # Table 2.1 overall width (sidewall outer surface)\n", f(g.section_width)));
-        s.push_str(&format!("bead_seat_diameter_m = {}      # 22.5 in rim bead-seat diameter (published tire-design figure)\n", f(g.bead_seat_diameter)));
-        s.push_str(&format!("rim_width_m = {}               # Table 2.1 (9.00 in)\n", f(g.rim_width)));
-        s.push_str(&format!("tread_width_m = {}             # published tread width of this tire class\n", f(g.tread_width)));
-        s.push_str(&format!("tread_depth_m = {}             # Table 2.1; the grooves are full depth\n", f(g.tread_depth)));
+        s.push_str(&format!(
+            "outer_diameter_m = {}          # Table 2.1 overall diameter (R0 = 0.546 m)\n",
+            f(g.outer_diameter)
+        ));
+        s.push_str(&format!(
+            "section_width_m = {}           # Table 2.1 overall width (sidewall outer surface)\n",
+            f(g.section_width)
+        ));
+        s.push_str(&format!(
+            "bead_seat_diameter_m = {}      # 22.5 in rim bead-seat diameter (published tire-design figure)\n",
+            f(g.bead_seat_diameter)
+        ));
+        s.push_str(&format!(
+            "rim_width_m = {}               # Table 2.1 (9.00 in)\n",
+            f(g.rim_width)
+        ));
+        s.push_str(&format!(
+            "tread_width_m = {}             # published tread width of this tire class\n",
+            f(g.tread_width)
+        ));
+        s.push_str(&format!(
+            "tread_depth_m = {}             # Table 2.1; the grooves are full depth\n",
+            f(g.tread_depth)
+        ));
         s.push_str("# choices (no thesis figure), see TIRE.md\n");
-        s.push_str(&format!("crown_transverse_radius_m = {} # transverse radius of the tread profile (truck drive tires 0.6-1.0 m)\n", f(g.crown_transverse_radius)));
+        s.push_str(&format!(
+            "crown_transverse_radius_m = {} # transverse radius of the tread profile (truck drive tires 0.6-1.0 m)\n",
+            f(g.crown_transverse_radius)
+        ));
         s.push_str(&format!("belt_spacing_m = {}            # radial distance inner belt level (carcass, belts 11-12) -> outer level (belts 13-14)\n", f(g.belt_spacing)));
-        s.push_str(&format!("undertread_thickness_m = {}    # outer belt level -> tread base\n", f(g.undertread_thickness)));
-        s.push_str(&format!("shoulder_axial_m = {}          # half-width of the tread-shoulder block at the tread base\n", f(g.shoulder_axial)));
-        s.push_str(&format!("shoulder_drop_m = {}           # rounding of the shoulder's outer corner\n", f(g.shoulder_drop)));
-        s.push_str(&format!("carcass_shoulder_axial_m = {}  # where the sidewall ply leaves the crown (half-width)\n", f(g.carcass_shoulder_axial)));
+        s.push_str(&format!(
+            "undertread_thickness_m = {}    # outer belt level -> tread base\n",
+            f(g.undertread_thickness)
+        ));
+        s.push_str(&format!(
+            "shoulder_axial_m = {}          # half-width of the tread-shoulder block at the tread base\n",
+            f(g.shoulder_axial)
+        ));
+        s.push_str(&format!(
+            "shoulder_drop_m = {}           # rounding of the shoulder's outer corner\n",
+            f(g.shoulder_drop)
+        ));
+        s.push_str(&format!(
+            "carcass_shoulder_axial_m = {}  # where the sidewall ply leaves the crown (half-width)\n",
+            f(g.carcass_shoulder_axial)
+        ));
         s.push_str(&format!("max_width_height_fraction = {} # height of the maximum section width above the bead seat / section height\n", f(g.max_width_height_fraction)));
-        s.push_str(&format!("bead_axial_inset_m = {}        # bead (rim contact) inside the rim flange\n", f(g.bead_axial_inset)));
-        s.push_str(&format!("bead_height_m = {}             # bead point above the bead seat\n", f(g.bead_height)));
-        s.push_str(&format!("bead_filler_thickness_m = {}   # bead filler (apex) thickness at the bead\n", f(g.bead_filler_thickness)));
-        s.push_str(&format!("bead_filler_top_thickness_m = {} # ... at its top\n", f(g.bead_filler_top_thickness)));
-        s.push_str(&format!("bead_filler_span = {}          # bead filler height as a fraction of the sidewall meridian\n", f(g.bead_filler_span)));
+        s.push_str(&format!(
+            "bead_axial_inset_m = {}        # bead (rim contact) inside the rim flange\n",
+            f(g.bead_axial_inset)
+        ));
+        s.push_str(&format!(
+            "bead_height_m = {}             # bead point above the bead seat\n",
+            f(g.bead_height)
+        ));
+        s.push_str(&format!(
+            "bead_filler_thickness_m = {}   # bead filler (apex) thickness at the bead\n",
+            f(g.bead_filler_thickness)
+        ));
+        s.push_str(&format!(
+            "bead_filler_top_thickness_m = {} # ... at its top\n",
+            f(g.bead_filler_top_thickness)
+        ));
+        s.push_str(&format!(
+            "bead_filler_span = {}          # bead filler height as a fraction of the sidewall meridian\n",
+            f(g.bead_filler_span)
+        ));
         s.push_str(&format!("sidewall_parent_as_solid = {} # sidewall parts: parent sheet (E, nu, rho, thickness of Table 2.3) as a solid layer\n", g.sidewall_parent_as_solid));
         s.push_str("                                 # outside the carcass line, cords as membranes on it (bending stiffness: no wrinkling)\n");
         s.push_str(&format!("fit_inflated_diameter = {}     # correct the mould's crown radius so that the inflated outer diameter is outer_diameter_m\n", g.fit_inflated_diameter));
         s.push_str(&format!("fit_inflated_width = {}       # correct the sidewall bulge for section_width_m (false: the nominal section is the\n", g.fit_inflated_width));
         s.push_str("                                 # stress-free shape; with Table 2.3's carcass moduli the sidewall stretches ~10 % at 85 psi)\n\n");
         s.push_str("[tread_pattern]\n");
-        s.push_str("# The thesis's lug pattern (rectangular lugs, V grooves) simplified to full-depth circumferential\n");
+        s.push_str(
+            "# The thesis's lug pattern (rectangular lugs, V grooves) simplified to full-depth circumferential\n",
+        );
         s.push_str("# grooves (mirrored about the mid-plane): about 20 % void, as drive treads; no lateral grooves.\n");
-        s.push_str(&format!("groove_centers_m = {:?}\n", self.grooves.iter().map(|g| g.center).collect::<Vec<_>>()));
-        s.push_str(&format!("groove_widths_m = {:?}\n\n", self.grooves.iter().map(|g| g.width).collect::<Vec<_>>()));
+        s.push_str(&format!(
+            "groove_centers_m = {:?}\n",
+            self.grooves.iter().map(|g| g.center).collect::<Vec<_>>()
+        ));
+        s.push_str(&format!(
+            "groove_widths_m = {:?}\n\n",
+            self.grooves.iter().map(|g| g.width).collect::<Vec<_>>()
+        ));
         s.push_str("[inflation]\n");
-        s.push_str(&format!("pressure_Pa = {}   # 85 psi, every rigid-ring test of the thesis (follower pressure on the cavity)\n\n", f(self.inflation_pressure)));
+        s.push_str(&format!(
+            "pressure_Pa = {}   # 85 psi, every rigid-ring test of the thesis (follower pressure on the cavity)\n\n",
+            f(self.inflation_pressure)
+        ));
         s.push_str("[rim]\n");
         s.push_str("# rigid and not modelled (the beads are fixed to it); values of thesis Table 5.4\n");
         s.push_str(&format!("mass_kg = {}\n", f(self.rim_mass)));
         s.push_str(&format!("spin_inertia_kg_m2 = {}\n", f(self.rim_spin_inertia)));
         s.push_str(&format!("tilt_inertia_kg_m2 = {}\n\n", f(self.rim_tilt_inertia)));
-        s.push_str("# Mooney-Rivlin solids, Table 2.2 (C10, C01 printed in MPa; bulk modulus from the Poisson ratio)\n");
-        for (name, p) in [("tread", &self.tread), ("tread_shoulder", &self.tread_shoulder), ("undertread", &self.undertread), ("bead_filler", &self.bead_filler)] {
+        s.push_str(
+            "# Mooney-Rivlin solids, Table 2.2 (C10, C01 printed in MPa; bulk modulus from the Poisson ratio)\n",
+        );
+        for (name, p) in [
+            ("tread", &self.tread),
+            ("tread_shoulder", &self.tread_shoulder),
+            ("undertread", &self.undertread),
+            ("bead_filler", &self.bead_filler),
+        ] {
             s.push_str(&format!("[solid.{name}]\n"));
-            s.push_str(&format!("density_kg_m3 = {}\nc10_Pa = {}\nc01_Pa = {}\npoisson = {}\n\n", f(p.density), f(p.c10), f(p.c01), f(p.poisson)));
+            s.push_str(&format!(
+                "density_kg_m3 = {}\nc10_Pa = {}\nc01_Pa = {}\npoisson = {}\n\n",
+                f(p.density),
+                f(p.c10),
+                f(p.c01),
+                f(p.poisson)
+            ));
         }
         s.push_str("# Layered membranes, Table 2.3: rubber parent sheet (E, nu) plus layer 1 at 0 deg and layer 2 at 90 deg to\n");
-        s.push_str("# the part's R-axis, each layer spanning the membrane thickness. The R-axis is the meridian rotated by\n");
-        s.push_str("# reference_angle_deg (0 for the carcass: layer 1 = radial cords; +-20 for the belts: their steel\n");
-        s.push_str("# layer 2 at +-20 deg to the hoop, the thesis's working angle). Sidewall spans are fractions of the\n");
-        s.push_str("# carcass meridian from the bead (0) to the shoulder (1); crown spans are [0, half width] in metres.\n");
+        s.push_str(
+            "# the part's R-axis, each layer spanning the membrane thickness. The R-axis is the meridian rotated by\n",
+        );
+        s.push_str(
+            "# reference_angle_deg (0 for the carcass: layer 1 = radial cords; +-20 for the belts: their steel\n",
+        );
+        s.push_str(
+            "# layer 2 at +-20 deg to the hoop, the thesis's working angle). Sidewall spans are fractions of the\n",
+        );
+        s.push_str(
+            "# carcass meridian from the bead (0) to the shoulder (1); crown spans are [0, half width] in metres.\n",
+        );
         for m in &self.membranes {
             s.push_str("\n[[membrane]]\n");
-            s.push_str(&format!("id = {}\nlocation = {:?}\nspan = [{}, {}]\n", m.id, m.location.name(), f(m.span[0]), f(m.span[1])));
+            s.push_str(&format!(
+                "id = {}\nlocation = {:?}\nspan = [{}, {}]\n",
+                m.id,
+                m.location.name(),
+                f(m.span[0]),
+                f(m.span[1])
+            ));
             s.push_str(&format!(
                 "density_kg_m3 = {}\nthickness_m = {}\nparent_young_Pa = {}\nparent_poisson = {}\nlayer1_young_Pa = {}\nlayer2_young_Pa = {}\nlayer_shear_modulus_Pa = {}\nreference_angle_deg = {}\n",
                 f(m.density),
@@ -660,16 +862,34 @@ impl TireDescription {
             ));
         }
         s.push_str("\n[damping]\n");
-        s.push_str("# No thesis figure. Rubber: stiffness-proportional Rayleigh beta = loss_factor / (2 pi f_ref) on every\n");
-        s.push_str("# Mooney-Rivlin part and on the membranes' rubber parent sheet (tan delta ~ 0.1 of tread compounds at\n");
+        s.push_str(
+            "# No thesis figure. Rubber: stiffness-proportional Rayleigh beta = loss_factor / (2 pi f_ref) on every\n",
+        );
+        s.push_str(
+            "# Mooney-Rivlin part and on the membranes' rubber parent sheet (tan delta ~ 0.1 of tread compounds at\n",
+        );
         s.push_str("# 10-100 Hz; f_ref in the band of the sidewall modes, 13-35 Hz). Cord layers: cord_loss_factor.\n");
-        s.push_str(&format!("loss_factor = {}\nreference_frequency_Hz = {}\ncord_loss_factor = {}\n\n", f(self.damping.loss_factor), f(self.damping.reference_frequency), f(self.damping.cord_loss_factor)));
+        s.push_str(&format!(
+            "loss_factor = {}\nreference_frequency_Hz = {}\ncord_loss_factor = {}\n\n",
+            f(self.damping.loss_factor),
+            f(self.damping.reference_frequency),
+            f(self.damping.cord_loss_factor)
+        ));
         s.push_str("[contact]\n");
         s.push_str("# thesis: friction 0.8 everywhere. Penalties (no thesis figure): normal ~ 12x the compression stiffness per\n");
-        s.push_str("# area of the ribs (~1.6e9 Pa/m): penetration 0.025 mm at 0.5 MPa; tangential 9x the tread's shear\n");
-        s.push_str("# stiffness per area (G/h ~ 2.3e8 Pa/m) and 100x the whole tire's contact shear stiffness per area (kcx\n");
+        s.push_str(
+            "# area of the ribs (~1.6e9 Pa/m): penetration 0.025 mm at 0.5 MPa; tangential 9x the tread's shear\n",
+        );
+        s.push_str(
+            "# stiffness per area (G/h ~ 2.3e8 Pa/m) and 100x the whole tire's contact shear stiffness per area (kcx\n",
+        );
         s.push_str("# over the patch ~ 2e7 Pa/m): ~1 % extra compliance on kk, and it keeps Newton's stick/slip iterations short\n");
-        s.push_str(&format!("friction = {}\npenalty_normal_Pa_per_m = {}\npenalty_tangent_Pa_per_m = {}\n\n", f(self.contact.friction), f(self.contact.penalty_normal), f(self.contact.penalty_tangent)));
+        s.push_str(&format!(
+            "friction = {}\npenalty_normal_Pa_per_m = {}\npenalty_tangent_Pa_per_m = {}\n\n",
+            f(self.contact.friction),
+            f(self.contact.penalty_normal),
+            f(self.contact.penalty_tangent)
+        ));
         s.push_str("# Mesh presets. Hoop: fine spacing over the contact window (centred at the bottom), graded to the coarse\n");
         s.push_str("# spacing elsewhere; the rolling tests extend the window forward by the rolled angle.\n");
         for (name, m) in [("quick", &self.mesh_quick), ("full", &self.mesh_full)] {
@@ -688,8 +908,12 @@ impl TireDescription {
         }
         if let Some(c) = &self.calibration {
             s.push_str("[calibration]\n");
-            s.push_str("# written by `fea_offline calibrate`: the named quantities were scaled by `factor` so that the\n");
-            s.push_str("# load-deflection slope at load_N equals target_ktot_N_per_m (thesis ch. 2; nothing else was tuned)\n");
+            s.push_str(
+                "# written by `fea_offline calibrate`: the named quantities were scaled by `factor` so that the\n",
+            );
+            s.push_str(
+                "# load-deflection slope at load_N equals target_ktot_N_per_m (thesis ch. 2; nothing else was tuned)\n",
+            );
             s.push_str(&format!(
                 "target_ktot_N_per_m = {}\nload_N = {}\nfidelity = {:?}\nfactor = {}\nquantities = {:?}\nktot_before_N_per_m = {}\nktot_after_N_per_m = {}\niterations = {}\n",
                 f(c.target_ktot),

@@ -47,8 +47,23 @@ pub(crate) fn dyn_tolerance(f: Fidelity) -> f64 {
 }
 
 /// Runs a transient from the current state, recording after every step.
-fn transient(sim: &mut Simulation, t_end: f64, dt: f64, initial_acceleration: bool, fidelity: Fidelity, mut rec: impl FnMut(&Simulation)) -> Result<usize, FeError> {
-    let step = DynamicStep { t_end, dt, dt_min: dt * 1e-4, alpha: HHT_ALPHA, max_iterations: 25, tolerance: dyn_tolerance(fidelity), initial_acceleration };
+fn transient(
+    sim: &mut Simulation,
+    t_end: f64,
+    dt: f64,
+    initial_acceleration: bool,
+    fidelity: Fidelity,
+    mut rec: impl FnMut(&Simulation),
+) -> Result<usize, FeError> {
+    let step = DynamicStep {
+        t_end,
+        dt,
+        dt_min: dt * 1e-4,
+        alpha: HHT_ALPHA,
+        max_iterations: 25,
+        tolerance: dyn_tolerance(fidelity),
+        initial_acceleration,
+    };
     let r = sim.solve_dynamic(&step, |s| {
         rec(s);
         Ok(())
@@ -68,10 +83,24 @@ fn transient(sim: &mut Simulation, t_end: f64, dt: f64, initial_acceleration: bo
 /// The last static increment removes the inertial forces again, so the end state is a static
 /// equilibrium under the whole load, as an uninterrupted ramp's would be (on a path-dependent,
 /// frictional problem: the equilibrium reached along this path).
-fn finish_ramp_dynamically(sim: &mut Simulation, t_end: f64, dt: f64, tolerance: f64, fidelity: Fidelity, rec: impl FnMut(&Simulation)) -> Result<usize, FeError> {
+fn finish_ramp_dynamically(
+    sim: &mut Simulation,
+    t_end: f64,
+    dt: f64,
+    tolerance: f64,
+    fidelity: Fidelity,
+    rec: impl FnMut(&Simulation),
+) -> Result<usize, FeError> {
     let n = transient(sim, t_end - 0.25 * dt, dt, false, fidelity, rec)?;
     let t = sim.state.time;
-    sim.solve_static(&StaticStep { t_end, tolerance, ..StaticStep::increments(t_end - t, 1) }, |_| Ok(()))?;
+    sim.solve_static(
+        &StaticStep {
+            t_end,
+            tolerance,
+            ..StaticStep::increments(t_end - t, 1)
+        },
+        |_| Ok(()),
+    )?;
     let st = &mut sim.state;
     for v in st.v.iter_mut().chain(st.a.iter_mut()) {
         *v = 0.0;
@@ -132,7 +161,13 @@ fn fv_info(r: &mut VirtualTestResult, prefix: &str, fv: &FreeVibration) {
 pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
     const TEST: &str = "tread-drop";
     let timer = Timer::start();
-    let stat = tread_only(tire, &TestOptions { out_dir: None, ..opts.clone() })?;
+    let stat = tread_only(
+        tire,
+        &TestOptions {
+            out_dir: None,
+            ..opts.clone()
+        },
+    )?;
     let kvr = stat.value("kvr").unwrap_or(f64::NAN);
     let band = band_model(tire)?;
     let mut m = band.model.clone();
@@ -140,10 +175,25 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
     let body = m.rigid_body("backing", "backing", [0.0; 3], [false, false, true], None)?;
     let extra = band.mass_full - band.mass_sector;
     m.rigid_bodies[body].mass = extra;
-    m.loads.push(Load::RigidBody { body, force: [0.0, 0.0, -opts.load - extra * GRAVITY, 0.0], amplitude: Amplitude::Constant });
-    m.loads.push(Load::Gravity { acceleration: [0.0, 0.0, -GRAVITY], amplitude: Amplitude::Constant });
-    let law = fe_engine::contact::ContactLaw { penalty_normal: tire.desc.contact.penalty_normal, penalty_tangent: tire.desc.contact.penalty_tangent, friction: tire.desc.contact.friction };
-    let road = fe_engine::contact::RigidSurface::Plane { point: [0.0, 0.0, band.bottom_z], normal: [0.0, 0.0, 1.0], velocity: [0.0; 3] };
+    m.loads.push(Load::RigidBody {
+        body,
+        force: [0.0, 0.0, -opts.load - extra * GRAVITY, 0.0],
+        amplitude: Amplitude::Constant,
+    });
+    m.loads.push(Load::Gravity {
+        acceleration: [0.0, 0.0, -GRAVITY],
+        amplitude: Amplitude::Constant,
+    });
+    let law = fe_engine::contact::ContactLaw {
+        penalty_normal: tire.desc.contact.penalty_normal,
+        penalty_tangent: tire.desc.contact.penalty_tangent,
+        friction: tire.desc.contact.friction,
+    };
+    let road = fe_engine::contact::RigidSurface::Plane {
+        point: [0.0, 0.0, band.bottom_z],
+        normal: [0.0, 0.0, 1.0],
+        velocity: [0.0; 3],
+    };
     m.contact_rigid("road", "tread_surface", road, law)?;
     let mass = band.mass_full;
     let f_est = (kvr / mass).sqrt() / (2.0 * PI);
@@ -158,9 +208,17 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
         z.push(r0 + s.state.q[body][2]);
         fz.push(s.contact_force(0)[2]);
     })?;
-    progress(opts, TEST, &format!("{n} steps, {} Newton iterations", sim.stats.newton_iterations));
+    progress(
+        opts,
+        TEST,
+        &format!("{n} steps, {} Newton iterations", sim.stats.newton_iterations),
+    );
     // static equilibrium under load + weight from the static curve
-    let hist = stat.curves.first().map(|c| c.x.iter().copied().zip(c.y.iter().copied()).collect::<Vec<_>>()).unwrap_or_default();
+    let hist = stat
+        .curves
+        .first()
+        .map(|c| c.x.iter().copied().zip(c.y.iter().copied()).collect::<Vec<_>>())
+        .unwrap_or_default();
     let w = opts.load + mass * GRAVITY;
     let d_eq = hist
         .windows(2)
@@ -169,7 +227,8 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the static curve does not bracket {w:.0} N")))?;
     let z_eq = r0 - d_eq;
     let comp: Vec<f64> = z.iter().map(|zz| z_eq - zz).collect();
-    let fv = identify::free_vibration(&t, &comp, 0.0, 0.0).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks of the tread's bounce")))?;
+    let fv = identify::free_vibration(&t, &comp, 0.0, 0.0)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks of the tread's bounce")))?;
     let cvr = identify::damping_from_ratio(fv.xi, kvr, mass);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
     r.values.push(("kvr".into(), kvr));
@@ -179,9 +238,21 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
     fv_info(&mut r, "tread", &fv);
     r.info.push(("xi_tread".into(), fv.xi));
     r.info.push(("static_deflection_m".into(), d_eq));
-    r.targets.push(Target { test: FitTest::TreadDrop, surface: "rigid_road".into(), time: t.clone(), value: z.clone() });
-    r.curves.push(Curve::new("tread drop: deflection", "time_s", "deflection_m", t.clone(), z.iter().map(|v| r0 - v).collect()));
-    r.curves.push(Curve::new("tread drop: contact force", "time_s", "fz_N", t, fz));
+    r.targets.push(Target {
+        test: FitTest::TreadDrop,
+        surface: "rigid_road".into(),
+        time: t.clone(),
+        value: z.clone(),
+    });
+    r.curves.push(Curve::new(
+        "tread drop: deflection",
+        "time_s",
+        "deflection_m",
+        t.clone(),
+        z.iter().map(|v| r0 - v).collect(),
+    ));
+    r.curves
+        .push(Curve::new("tread drop: contact force", "time_s", "fz_N", t, fz));
     if let Some(f) = vtk(opts, &sim, "tread_drop_end")? {
         r.vtk.push(f);
     }
@@ -189,7 +260,9 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
     r.mesh.equations = sim.n_equations();
     r.solver = dyn_solver(dt, t_end, f_est, opts.fidelity);
     r.notes.push(format!("cvr = 2 ξtread sqrt(kvr mtread) (ring_model::identify::damping_from_ratio), ξ from the first two compression peaks about the static equilibrium ({:.3} mm)", d_eq * 1e3));
-    r.notes.push(format!("the band is a ±20° sector; the rest of the ring's mass ({extra:.2} kg) moves with the rigid backing"));
+    r.notes.push(format!(
+        "the band is a ±20° sector; the rest of the ring's mass ({extra:.2} kg) moves with the rigid backing"
+    ));
     r.wall_time_s = timer.secs();
     Ok(r)
 }
@@ -206,7 +279,13 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     let timer = Timer::start();
     let cfg = ScenarioConfig::default();
     let height = cfg.drop.height;
-    let tread = tread_drop(tire, &TestOptions { out_dir: None, ..opts.clone() })?;
+    let tread = tread_drop(
+        tire,
+        &TestOptions {
+            out_dir: None,
+            ..opts.clone()
+        },
+    )?;
     let cvr = tread.value("cvr").unwrap_or(f64::NAN);
     let t3 = tire3d(tire, 0.0)?;
     let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
@@ -218,11 +297,27 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     let (d_eq, f_eq) = (p.delta, p.fz);
     p.stage(d_eq + 0.001, 1e-7)?;
     let ktot = (p.fz - f_eq) / 0.001;
-    progress(opts, TEST, &format!("static: deflection {:.2} mm at {:.0} N, tangent {:.0} N/m", d_eq * 1e3, f_eq, ktot));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "static: deflection {:.2} mm at {:.0} N, tangent {:.0} N/m",
+            d_eq * 1e3,
+            f_eq,
+            ktot
+        ),
+    );
     let mut m = t3.model.clone();
     let body = t3.rigid_rim_in(&mut m, [false, false, true], ma)?;
-    m.loads.push(Load::RigidBody { body, force: [0.0, 0.0, -opts.load, 0.0], amplitude: Amplitude::Constant });
-    m.loads.push(Load::Gravity { acceleration: [0.0, 0.0, -GRAVITY], amplitude: Amplitude::Constant });
+    m.loads.push(Load::RigidBody {
+        body,
+        force: [0.0, 0.0, -opts.load, 0.0],
+        amplitude: Amplitude::Constant,
+    });
+    m.loads.push(Load::Gravity {
+        acceleration: [0.0, 0.0, -GRAVITY],
+        amplitude: Amplitude::Constant,
+    });
     m.contact_rigid("road", &t3.sets.tread_surface, t3.road_plane(height), t3.contact_law())?;
     let f_est = (ktot / mtot).sqrt() / (2.0 * PI);
     set_loss_frequency(&mut m, &tire.desc, f_est);
@@ -242,14 +337,27 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
         z.push(z0 + s.state.q[body][2]);
         fz.push(s.contact_force(0)[2]);
     })?;
-    progress(opts, TEST, &format!("{n} steps, {} Newton iterations, {} cutbacks", sim.stats.newton_iterations, sim.stats.cutbacks));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "{n} steps, {} Newton iterations, {} cutbacks",
+            sim.stats.newton_iterations, sim.stats.cutbacks
+        ),
+    );
     if let Some(f) = vtk(opts, &sim, "drop_end")? {
         vtk_files.push(f);
     }
     let z_eq = t3.r0 - d_eq;
-    let t_contact = t.iter().zip(&fz).find(|(_, f)| **f > 0.0).map(|(tt, _)| *tt).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the tire never touched the road")))?;
+    let t_contact = t
+        .iter()
+        .zip(&fz)
+        .find(|(_, f)| **f > 0.0)
+        .map(|(tt, _)| *tt)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the tire never touched the road")))?;
     let comp: Vec<f64> = z.iter().map(|zz| z_eq - zz).collect();
-    let fv = identify::free_vibration(&t, &comp, 0.0, t_contact).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks after impact")))?;
+    let fv = identify::free_vibration(&t, &comp, 0.0, t_contact)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks after impact")))?;
     let ctot = identify::damping_from_ratio(fv.xi, ktot, mtot);
     let cbz = identify::series_remainder(ctot, cvr);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
@@ -258,7 +366,8 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     r.values.push(("cbx".into(), cbz));
     r.values.push(("cvr".into(), cvr));
     r.values.push(("kvr".into(), tread.value("kvr").unwrap_or(f64::NAN)));
-    r.values.push(("mtread".into(), tread.value("mtread").unwrap_or(f64::NAN)));
+    r.values
+        .push(("mtread".into(), tread.value("mtread").unwrap_or(f64::NAN)));
     r.thesis_method.push(("ctot".into(), ctot));
     r.thesis_method.push(("cbz".into(), cbz));
     r.thesis_method.push(("cvr".into(), cvr));
@@ -266,17 +375,37 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     r.info.push(("xi_tot".into(), fv.xi));
     r.info.push(("ktot_tangent_in_drop_N_per_m".into(), ktot));
     r.info.push(("static_deflection_m".into(), d_eq));
-    r.info.extend(tread.info.iter().filter(|(k, _)| k.starts_with("tread_") || k == "xi_tread").cloned());
-    r.targets.push(Target { test: FitTest::Drop, surface: "rigid_road".into(), time: t.clone(), value: z.clone() });
+    r.info.extend(
+        tread
+            .info
+            .iter()
+            .filter(|(k, _)| k.starts_with("tread_") || k == "xi_tread")
+            .cloned(),
+    );
+    r.targets.push(Target {
+        test: FitTest::Drop,
+        surface: "rigid_road".into(),
+        time: t.clone(),
+        value: z.clone(),
+    });
     r.targets.extend(tread.targets.iter().cloned());
-    r.curves.push(Curve::new("drop: hub height", "time_s", "rim_z_m", t.clone(), z.clone()));
-    r.curves.push(Curve::new("drop: contact force", "time_s", "fz_N", t, fz));
+    r.curves.push(Curve::new(
+        "drop: hub height",
+        "time_s",
+        "rim_z_m",
+        t.clone(),
+        z.clone(),
+    ));
+    r.curves
+        .push(Curve::new("drop: contact force", "time_s", "fz_N", t, fz));
     r.curves.extend(tread.curves.iter().cloned());
     r.vtk = vtk_files;
     r.mesh = stats(&t3, &sim);
     r.solver = dyn_solver(dt, t_end, f_est, opts.fidelity);
     if ctot >= cvr {
-        r.notes.push(format!("Ctot ({ctot:.1} N s/m) ≥ cvr ({cvr:.1} N s/m): the series remainder cbz is undefined (NaN)"));
+        r.notes.push(format!(
+            "Ctot ({ctot:.1} N s/m) ≥ cvr ({cvr:.1} N s/m): the series remainder cbz is undefined (NaN)"
+        ));
     }
     r.notes.push(format!(
         "Ctot = 2 ξtot sqrt(ktot mtot), mtot = ma + mb = {mtot:.2} kg (ma from the tire file), ktot the tangent at the static equilibrium under load and weight; cbz = series_remainder(Ctot, cvr) (ring_model::identify)"
@@ -306,11 +435,21 @@ fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<Virtua
     };
     let (free, axis, k_idx, load_g, inertia) = match which {
         Sidewall::Rotation => {
-            let f = if cfg.rotation_force > 0.0 { cfg.rotation_force } else { opts.load };
+            let f = if cfg.rotation_force > 0.0 {
+                cfg.rotation_force
+            } else {
+                opts.load
+            };
             ([false; 3], Some([0.0, 1.0, 0.0]), 3usize, f * r0, tire.masses.crown_iby)
         }
         Sidewall::Lateral => ([false, true, false], None, 1usize, cfg.lateral_force, tire.masses.total),
-        Sidewall::Tilt => ([false; 3], Some([1.0, 0.0, 0.0]), 3usize, 2.0 * cfg.tilt_force * r0, tire.masses.crown_ibx),
+        Sidewall::Tilt => (
+            [false; 3],
+            Some([1.0, 0.0, 0.0]),
+            3usize,
+            2.0 * cfg.tilt_force * r0,
+            tire.masses.crown_ibx,
+        ),
     };
     let mut m = t3.model.clone();
     m.fix("rim", &[0, 1, 2])?;
@@ -318,7 +457,11 @@ fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<Virtua
     let mut force = [0.0; 4];
     force[k_idx] = load_g;
     // static ramp to t = 1, released just after
-    m.loads.push(Load::RigidBody { body, force, amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 1.0), (1.0 + 1e-9, 0.0)]) });
+    m.loads.push(Load::RigidBody {
+        body,
+        force,
+        amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 1.0), (1.0 + 1e-9, 0.0)]),
+    });
     let mut sim = Simulation::new(m, SolverOptions::default())?;
     sim.state.u = t3.u0.clone();
     let mut stat = vec![(0.0, 0.0)];
@@ -326,13 +469,23 @@ fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<Virtua
         Fidelity::Quick => 4,
         Fidelity::Full => 6,
     };
-    sim.solve_static(&StaticStep { tolerance: 1e-8, ..StaticStep::increments(1.0, nstat) }, |s| {
-        stat.push((s.state.time, s.state.q[body][k_idx]));
-        Ok(())
-    })?;
+    sim.solve_static(
+        &StaticStep {
+            tolerance: 1e-8,
+            ..StaticStep::increments(1.0, nstat)
+        },
+        |s| {
+            stat.push((s.state.time, s.state.q[body][k_idx]));
+            Ok(())
+        },
+    )?;
     let x_ss = sim.state.q[body][k_idx];
     let k = load_g / x_ss;
-    progress(opts, test, &format!("static: {kkey} = {k:.1} ({x_ss:.5} at {load_g:.1})"));
+    progress(
+        opts,
+        test,
+        &format!("static: {kkey} = {k:.1} ({x_ss:.5} at {load_g:.1})"),
+    );
     let mut vtk_files = Vec::new();
     if let Some(f) = vtk(opts, &sim, &format!("{test}_static"))? {
         vtk_files.push(f);
@@ -347,8 +500,13 @@ fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<Virtua
         td.push(s.state.time);
         xd.push(s.state.q[body][k_idx]);
     })?;
-    progress(opts, test, &format!("released: {n} steps, {} Newton iterations", sim.stats.newton_iterations));
-    let fv = identify::free_vibration(&td, &xd, 0.0, 1.0).ok_or_else(|| FeError::InvalidModel(format!("{test}: fewer than two peaks after release")))?;
+    progress(
+        opts,
+        test,
+        &format!("released: {n} steps, {} Newton iterations", sim.stats.newton_iterations),
+    );
+    let fv = identify::free_vibration(&td, &xd, 0.0, 1.0)
+        .ok_or_else(|| FeError::InvalidModel(format!("{test}: fewer than two peaks after release")))?;
     let c = fv.damping(inertia);
     // dynamic stiffness from the free vibration, for the static/dynamic consistency check
     let k_dyn = fv.omega_n * fv.omega_n * inertia;
@@ -367,20 +525,51 @@ fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<Virtua
         tt.push(t_rel + (a - 1.0));
         xx.push(*b);
     }
-    r.targets.push(Target { test: fit, surface: "rigid_road".into(), time: tt.clone(), value: xx.clone() });
-    r.curves.push(Curve::new(&format!("{test}: response"), "time_s", fit.channel(), tt, xx));
+    r.targets.push(Target {
+        test: fit,
+        surface: "rigid_road".into(),
+        time: tt.clone(),
+        value: xx.clone(),
+    });
+    r.curves.push(Curve::new(
+        &format!("{test}: response"),
+        "time_s",
+        fit.channel(),
+        tt,
+        xx,
+    ));
     let (sx, sy): (Vec<f64>, Vec<f64>) = stat.iter().map(|(l, x)| (*x, l * load_g)).unzip();
-    r.curves.push(Curve::new(&format!("{test}: static load-response"), fit.channel(), if k_idx == 3 { "moment_Nm" } else { "force_N" }, sx, sy));
+    r.curves.push(Curve::new(
+        &format!("{test}: static load-response"),
+        fit.channel(),
+        if k_idx == 3 { "moment_Nm" } else { "force_N" },
+        sx,
+        sy,
+    ));
     r.vtk = vtk_files;
     r.mesh = stats(&t3, &sim);
-    r.solver = format!("static Newton in {nstat} increments, then {}", dyn_solver(dt, t_free, f_est, opts.fidelity));
+    r.solver = format!(
+        "static Newton in {nstat} increments, then {}",
+        dyn_solver(dt, t_free, f_est, opts.fidelity)
+    );
     let what = match which {
-        Sidewall::Rotation => format!("moment F R0 = {:.0} N × {r0:.4} m about the axle; Cc = 2 Iby ωn with the crown's Iby", load_g / r0),
-        Sidewall::Lateral => format!("{:.0} N laterally on the tread; Cc = 2 mb ωn with the whole tire's mass (the thesis's)", load_g),
-        Sidewall::Tilt => format!("moment 2 × {:.0} N × {r0:.4} m about the x axis; Cc = 2 Ibx ωn with the crown's Ibx", cfg.tilt_force),
+        Sidewall::Rotation => format!(
+            "moment F R0 = {:.0} N × {r0:.4} m about the axle; Cc = 2 Iby ωn with the crown's Iby",
+            load_g / r0
+        ),
+        Sidewall::Lateral => format!(
+            "{:.0} N laterally on the tread; Cc = 2 mb ωn with the whole tire's mass (the thesis's)",
+            load_g
+        ),
+        Sidewall::Tilt => format!(
+            "moment 2 × {:.0} N × {r0:.4} m about the x axis; Cc = 2 Ibx ωn with the crown's Ibx",
+            cfg.tilt_force
+        ),
     };
     r.notes.push(format!("rim fixed, every crown node (belts, undertread, tread, shoulders) one rigid body free only in this motion; {what}"));
-    r.notes.push(format!("static {kkey} = {k:.1}; ω² × inertia = {k_dyn:.1} (the sidewall's own mass moves too)"));
+    r.notes.push(format!(
+        "static {kkey} = {k:.1}; ω² × inertia = {k_dyn:.1} (the sidewall's own mass moves too)"
+    ));
     r.wall_time_s = timer.secs();
     Ok(r)
 }
@@ -418,19 +607,40 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
     let w = opts.load + mb * GRAVITY;
     let mut p = pressed_model(&t3, t3.road_plane(0.0), |_| Ok(()))?;
     p.to_load(w, super::common::deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
-    progress(opts, TEST, &format!("pressed: {:.2} mm at {:.0} N", p.delta * 1e3, p.fz));
+    progress(
+        opts,
+        TEST,
+        &format!("pressed: {:.2} mm at {:.0} N", p.delta * 1e3, p.fz),
+    );
     let mut m = t3.model.clone();
     let body = t3.rigid_rim_in(&mut m, [false, true, true], ma)?;
     // stage 1 (t 0 → 1): switch to load control; stage 2 (1 → 2): lateral ramp; release after 2
-    m.loads.push(Load::RigidBody { body, force: [0.0, 0.0, -opts.load, 0.0], amplitude: Amplitude::Constant });
-    m.loads.push(Load::RigidBody { body, force: [0.0, cfg.force, 0.0, 0.0], amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (2.0, 1.0), (2.0 + 1e-9, 0.0)]) });
-    m.loads.push(Load::Gravity { acceleration: [0.0, 0.0, -GRAVITY], amplitude: Amplitude::Constant });
+    m.loads.push(Load::RigidBody {
+        body,
+        force: [0.0, 0.0, -opts.load, 0.0],
+        amplitude: Amplitude::Constant,
+    });
+    m.loads.push(Load::RigidBody {
+        body,
+        force: [0.0, cfg.force, 0.0, 0.0],
+        amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 0.0), (2.0, 1.0), (2.0 + 1e-9, 0.0)]),
+    });
+    m.loads.push(Load::Gravity {
+        acceleration: [0.0, 0.0, -GRAVITY],
+        amplitude: Amplitude::Constant,
+    });
     m.contact_rigid("road", &t3.sets.tread_surface, t3.road_plane(0.0), t3.contact_law())?;
     let mut sim = Simulation::new(m, SolverOptions::default())?;
     sim.state.u = p.sim.state.u.clone();
     sim.state.q[body] = [0.0, 0.0, -p.delta, 0.0];
     drop(p);
-    sim.solve_static(&StaticStep { tolerance: 1e-7, ..StaticStep::increments(1.0, 1) }, |_| Ok(()))?;
+    sim.solve_static(
+        &StaticStep {
+            tolerance: 1e-7,
+            ..StaticStep::increments(1.0, 1)
+        },
+        |_| Ok(()),
+    )?;
     let y0 = sim.state.q[body][1];
     let mut stat = vec![(0.0, 0.0)];
     let nstat = match opts.fidelity {
@@ -438,10 +648,17 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         Fidelity::Full => 5,
     };
     const RAMP_TOLERANCE: f64 = 1e-7;
-    let ramp = sim.solve_static(&StaticStep { t_end: 2.0, tolerance: RAMP_TOLERANCE, ..StaticStep::increments(1.0, nstat) }, |s| {
-        stat.push((s.state.time - 1.0, s.state.q[body][1] - y0));
-        Ok(())
-    });
+    let ramp = sim.solve_static(
+        &StaticStep {
+            t_end: 2.0,
+            tolerance: RAMP_TOLERANCE,
+            ..StaticStep::increments(1.0, nstat)
+        },
+        |s| {
+            stat.push((s.state.time - 1.0, s.state.q[body][1] - y0));
+            Ok(())
+        },
+    );
     // a stalled ramp is finished dynamically (`finish_ramp_dynamically`: the Full mesh's local
     // singular point), at the release's step for the secant's frequency
     let mut bridged = None;
@@ -455,21 +672,35 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         }
         let f_sec = (lam * cfg.force / y / mtot).sqrt() / (2.0 * PI);
         let dt = 1.0 / (f_sec * release_steps_per_period(opts.fidelity));
-        progress(opts, TEST, &format!("static lateral ramp stalled at {:.1} % of the force ({e}); the rest of the ramp as a transient (Δt {:.2} ms), then static at the whole force", 100.0 * lam, dt * 1e3));
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "static lateral ramp stalled at {:.1} % of the force ({e}); the rest of the ramp as a transient (Δt {:.2} ms), then static at the whole force",
+                100.0 * lam,
+                dt * 1e3
+            ),
+        );
         let n = finish_ramp_dynamically(&mut sim, 2.0, dt, RAMP_TOLERANCE, opts.fidelity, |_| ())?;
         stat.push((1.0, sim.state.q[body][1] - y0));
         bridged = Some((lam, n, e.to_string()));
     }
     let y_ss = sim.state.q[body][1] - y0;
     let kl = cfg.force / y_ss;
-    progress(opts, TEST, &format!("static: y_ss {:.3} mm, kl {:.0} N/m", y_ss * 1e3, kl));
+    progress(
+        opts,
+        TEST,
+        &format!("static: y_ss {:.3} mm, kl {:.0} N/m", y_ss * 1e3, kl),
+    );
     let mut vtk_files = Vec::new();
     if let Some(f) = vtk(opts, &sim, "spindle_lateral_static")? {
         vtk_files.push(f);
     }
     let f_est = (kl / mtot).sqrt() / (2.0 * PI);
     set_loss_frequency(&mut sim.model, &tire.desc, f_est);
-    let dt = opts.dt.unwrap_or(1.0 / (f_est * release_steps_per_period(opts.fidelity)));
+    let dt = opts
+        .dt
+        .unwrap_or(1.0 / (f_est * release_steps_per_period(opts.fidelity)));
     // the free vibration: two peaks need 2.6 periods, at Quick too: the model-based fit of the
     // lateral split (ring_model::fit) needs the record beyond the first two troughs (with 1.7
     // periods the ring's two-mode response could trade its frequency 5 % away from the tire's)
@@ -479,8 +710,16 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         td.push(s.state.time);
         yd.push(s.state.q[body][1] - y0);
     })?;
-    progress(opts, TEST, &format!("released: {n} steps, {} Newton iterations, {} cutbacks", sim.stats.newton_iterations, sim.stats.cutbacks));
-    let fv = identify::free_vibration(&td, &yd, 0.0, 2.0).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks after release")))?;
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "released: {n} steps, {} Newton iterations, {} cutbacks",
+            sim.stats.newton_iterations, sim.stats.cutbacks
+        ),
+    );
+    let fv = identify::free_vibration(&td, &yd, 0.0, 2.0)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks after release")))?;
     let cl = fv.damping(mtot);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
     r.values.push(("kl".into(), kl));
@@ -498,18 +737,33 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         tt.push(t_rel + (a - 2.0));
         yy.push(*b);
     }
-    r.targets.push(Target { test: FitTest::SpindleLateral, surface: "rigid_road".into(), time: tt.clone(), value: yy.clone() });
-    r.curves.push(Curve::new("spindle lateral: rim lateral displacement", "time_s", "rim_y_m", tt, yy));
+    r.targets.push(Target {
+        test: FitTest::SpindleLateral,
+        surface: "rigid_road".into(),
+        time: tt.clone(),
+        value: yy.clone(),
+    });
+    r.curves.push(Curve::new(
+        "spindle lateral: rim lateral displacement",
+        "time_s",
+        "rim_y_m",
+        tt,
+        yy,
+    ));
     if let Some(f) = vtk(opts, &sim, "spindle_lateral_end")? {
         vtk_files.push(f);
     }
     r.vtk = vtk_files;
     r.mesh = stats(&t3, &sim);
-    r.solver = format!("static Newton ({nstat} lateral increments, load-controlled rim), then {}", dyn_solver(dt, t_free, f_est, opts.fidelity));
+    r.solver = format!(
+        "static Newton ({nstat} lateral increments, load-controlled rim), then {}",
+        dyn_solver(dt, t_free, f_est, opts.fidelity)
+    );
     r.notes.push(format!("rim: rigid body of mass ma = {ma} kg free in y and z, upright; vertical load {:.0} N and gravity; friction 0.8 on the road; cl = ξ 2 mtot ωn, mtot = {mtot:.2} kg", opts.load));
     if let Some((lam, n, why)) = bridged {
         r.notes.push(format!("the static lateral ramp stalled at {:.1} % of the force ({why}); the rest of the ramp ran as a transient from rest ({n} HHT steps), then one static increment at the whole force, so y_ss is a static equilibrium", 100.0 * lam));
-        r.info.push(("lateral_ramp_finished_dynamically_from_fraction".into(), lam));
+        r.info
+            .push(("lateral_ramp_finished_dynamically_from_fraction".into(), lam));
     }
     r.wall_time_s = timer.secs();
     Ok(r)
@@ -528,26 +782,69 @@ mod tests {
     #[test]
     fn a_ramp_finished_dynamically_ends_in_the_static_equilibrium() {
         let build = || {
-            let mesh = Mesh::hex_grid(&linspace(0.0, 0.1, 2), &linspace(0.0, 0.1, 2), &linspace(0.0, 0.3, 4), "block");
+            let mesh = Mesh::hex_grid(
+                &linspace(0.0, 0.1, 2),
+                &linspace(0.0, 0.1, 2),
+                &linspace(0.0, 0.3, 4),
+                "block",
+            );
             let mut m = Model::new(mesh);
-            m.add_section(Section::solid("block", SolidMaterial::LinearElastic(LinearElastic { young: 1e6, poisson: 0.3, density: 1000.0 })));
+            m.add_section(Section::solid(
+                "block",
+                SolidMaterial::LinearElastic(LinearElastic {
+                    young: 1e6,
+                    poisson: 0.3,
+                    density: 1000.0,
+                }),
+            ));
             m.fix("zmin", &[0, 1, 2]).unwrap();
             let top = m.mesh.node_set("zmax").unwrap().to_vec();
             // a shear and a compression growing with the (pseudo-)time
-            m.loads.push(Load::Nodal { nodes: top, force: [2.0, 0.0, -3.0], amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 1.0)]) });
+            m.loads.push(Load::Nodal {
+                nodes: top,
+                force: [2.0, 0.0, -3.0],
+                amplitude: Amplitude::Table(vec![(0.0, 0.0), (1.0, 1.0)]),
+            });
             Simulation::new(m, SolverOptions::default()).unwrap()
         };
         let tol = 1e-10;
         let mut direct = build();
-        direct.solve_static(&StaticStep { tolerance: tol, ..StaticStep::increments(1.0, 4) }, |_| Ok(())).unwrap();
+        direct
+            .solve_static(
+                &StaticStep {
+                    tolerance: tol,
+                    ..StaticStep::increments(1.0, 4)
+                },
+                |_| Ok(()),
+            )
+            .unwrap();
         let mut bridged = build();
-        bridged.solve_static(&StaticStep { tolerance: tol, ..StaticStep::increments(0.5, 2) }, |_| Ok(())).unwrap();
+        bridged
+            .solve_static(
+                &StaticStep {
+                    tolerance: tol,
+                    ..StaticStep::increments(0.5, 2)
+                },
+                |_| Ok(()),
+            )
+            .unwrap();
         let mut moving = 0.0f64;
-        let n = finish_ramp_dynamically(&mut bridged, 1.0, 0.02, tol, Fidelity::Quick, |s| moving = moving.max(s.state.v.iter().fold(0.0f64, |m, v| m.max(v.abs())))).unwrap();
-        assert!(n >= 20 && moving > 1e-3, "{n} steps, largest speed {moving:.2e} m/s: the transient did not run");
+        let n = finish_ramp_dynamically(&mut bridged, 1.0, 0.02, tol, Fidelity::Quick, |s| {
+            moving = moving.max(s.state.v.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+        })
+        .unwrap();
+        assert!(
+            n >= 20 && moving > 1e-3,
+            "{n} steps, largest speed {moving:.2e} m/s: the transient did not run"
+        );
         let scale = direct.state.u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(scale > 1e-3, "{scale}");
-        let err = direct.state.u.iter().zip(&bridged.state.u).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let err = direct
+            .state
+            .u
+            .iter()
+            .zip(&bridged.state.u)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(err < 1e-6 * scale, "{err:.3e} of {scale:.3e}");
         assert!((bridged.state.time - 1.0).abs() < 1e-12, "{}", bridged.state.time);
         assert!(bridged.state.v.iter().chain(&bridged.state.a).all(|v| *v == 0.0));

@@ -50,11 +50,11 @@ pub mod rolling;
 pub mod section;
 pub mod statics;
 
+pub use crate::vtest::{Curve, Fidelity, MeshStats, RATED_LOAD, TestOptions, VirtualTestResult};
 pub use calibrate::{CalibrateOptions, CalibrationResult, calibrate};
 pub use desc::TireDescription;
 pub use dynamic::{drop_test, lateral, rotation, spindle_lateral, tilt, tread_drop};
 pub use rolling::{drum_slip, steering};
-pub use crate::vtest::{Curve, Fidelity, MeshStats, RATED_LOAD, TestOptions, VirtualTestResult};
 pub use section::{AxiSection, Mold, PartInfo, PartKind};
 pub use statics::{footprint, load_deflection, masses, modes, tread_only};
 
@@ -102,7 +102,10 @@ pub fn run_test(name: &str, tire: &FeTire, opts: &TestOptions) -> Result<Virtual
         "drum-slip" => drum_slip(tire, opts),
         "steering" => steering(tire, opts),
         "modes" => modes(tire, opts),
-        _ => Err(FeError::InvalidModel(format!("unknown tire test `{name}` (known: {}, all)", TESTS.join(", ")))),
+        _ => Err(FeError::InvalidModel(format!(
+            "unknown tire test `{name}` (known: {}, all)",
+            TESTS.join(", ")
+        ))),
     }
 }
 
@@ -165,7 +168,14 @@ pub struct Tire3dOptions {
 
 impl Default for Tire3dOptions {
     fn default() -> Self {
-        Tire3dOptions { window_center_deg: -90.0, window_ahead_deg: 0.0, window_behind_deg: 0.0, fine_deg: None, coarse_deg: None, equilibrate: true }
+        Tire3dOptions {
+            window_center_deg: -90.0,
+            window_ahead_deg: 0.0,
+            window_behind_deg: 0.0,
+            fine_deg: None,
+            coarse_deg: None,
+            equilibrate: true,
+        }
     }
 }
 
@@ -272,7 +282,9 @@ impl FeTire {
     /// follower pressure, rim fixed) and computes masses and inertias.
     pub fn build(desc: &TireDescription, pressure: f64, fidelity: Fidelity) -> Result<Self, FeError> {
         if !(pressure.is_finite() && pressure >= 0.0) {
-            return Err(FeError::InvalidModel(format!("tire: inflation pressure {pressure} Pa must be finite and >= 0")));
+            return Err(FeError::InvalidModel(format!(
+                "tire: inflation pressure {pressure} Pa must be finite and >= 0"
+            )));
         }
         let ms = desc.mesh(fidelity).clone();
         let g = &desc.geometry;
@@ -287,8 +299,16 @@ impl FeTire {
                 let sec = section::build_section(desc, &ms, mold)?;
                 let u = inflate(&sec, desc.inflation_pressure)?;
                 let (r0, w) = inflated_dimensions(desc, &sec, &u);
-                let dr = if g.fit_inflated_diameter { r0 - g.outer_diameter / 2.0 } else { 0.0 };
-                let dw = if g.fit_inflated_width { w / 2.0 - g.section_width / 2.0 } else { 0.0 };
+                let dr = if g.fit_inflated_diameter {
+                    r0 - g.outer_diameter / 2.0
+                } else {
+                    0.0
+                };
+                let dw = if g.fit_inflated_width {
+                    w / 2.0 - g.section_width / 2.0
+                } else {
+                    0.0
+                };
                 if std::env::var_os("TIRE_LOG").is_some() {
                     eprintln!("mould iteration {it}: {mold:?} -> r0 {r0:.5} width {w:.5}");
                 }
@@ -302,7 +322,9 @@ impl FeTire {
                     break;
                 }
                 let slope = match prev {
-                    Some((s0, w0)) if (mold.width_shift - s0).abs() > 1e-9 => ((w / 2.0 - w0) / (mold.width_shift - s0)).clamp(0.2, 5.0),
+                    Some((s0, w0)) if (mold.width_shift - s0).abs() > 1e-9 => {
+                        ((w / 2.0 - w0) / (mold.width_shift - s0)).clamp(0.2, 5.0)
+                    }
                     _ => 1.5,
                 };
                 prev = Some((mold.width_shift, w / 2.0));
@@ -310,15 +332,32 @@ impl FeTire {
                 mold.width_shift -= dw / slope;
             }
             if !fitted {
-                notes.push(format!("the mould correction did not reach the inflated dimensions (last {mold:?})"));
+                notes.push(format!(
+                    "the mould correction did not reach the inflated dimensions (last {mold:?})"
+                ));
             }
         }
         let sec = section::build_section(desc, &ms, mold)?;
-        let u = if pressure > 0.0 { inflate(&sec, pressure)? } else { vec![0.0; 2 * sec.mesh.n_nodes()] };
+        let u = if pressure > 0.0 {
+            inflate(&sec, pressure)?
+        } else {
+            vec![0.0; 2 * sec.mesh.n_nodes()]
+        };
         let (r0, w) = inflated_dimensions(desc, &sec, &u);
         let masses = section_masses(&sec)?;
         notes.extend(sec.notes.iter().cloned());
-        Ok(FeTire { desc: desc.clone(), fidelity, pressure, section: sec, mold, u_inflated: u, r0, section_width: w, masses, notes })
+        Ok(FeTire {
+            desc: desc.clone(),
+            fidelity,
+            pressure,
+            section: sec,
+            mold,
+            u_inflated: u,
+            r0,
+            section_width: w,
+            masses,
+            notes,
+        })
     }
 
     /// The revolved 3D model (see the module documentation).
@@ -327,7 +366,14 @@ impl FeTire {
         let fine = opts.fine_deg.unwrap_or(ms.hoop_fine_deg);
         let coarse = opts.coarse_deg.unwrap_or(ms.hoop_coarse_deg).max(fine);
         let half = ms.window_half_deg;
-        let angles = hoop_angles(opts.window_center_deg, half + opts.window_behind_deg, half + opts.window_ahead_deg, fine, coarse, ms.grading);
+        let angles = hoop_angles(
+            opts.window_center_deg,
+            half + opts.window_behind_deg,
+            half + opts.window_ahead_deg,
+            fine,
+            coarse,
+            ms.grading,
+        );
         let rev = self.section.mesh.revolve(&angles, true)?;
         let mut model = Model::new(rev.mesh.clone());
         for s in &self.section.sections {
@@ -340,12 +386,24 @@ impl FeTire {
             m.fix("rim", &[0, 1, 2])?;
             let mut sim = Simulation::new(m, SolverOptions::default())?;
             sim.state.u = u0.clone();
-            sim.solve_static(&StaticStep { t_end: 1.0, dt: 1.0, dt_min: 1e-3, dt_max: 1.0, ..Default::default() }, |_| Ok(()))?;
+            sim.solve_static(
+                &StaticStep {
+                    t_end: 1.0,
+                    dt: 1.0,
+                    dt_min: 1e-3,
+                    dt_max: 1.0,
+                    ..Default::default()
+                },
+                |_| Ok(()),
+            )?;
             u0 = sim.state.u.clone();
         }
         let mesh = &model.mesh;
         let tread = mesh.surface_nodes("tread_surface")?;
-        let bottom_z = tread.iter().map(|&n| mesh.nodes[n][2] + u0[3 * n + 2]).fold(f64::INFINITY, f64::min);
+        let bottom_z = tread
+            .iter()
+            .map(|&n| mesh.nodes[n][2] + u0[3 * n + 2])
+            .fold(f64::INFINITY, f64::min);
         let rim = mesh.node_set("rim")?.len();
         let lo = angles[0].to_degrees();
         let hi_fine = {
@@ -372,7 +430,16 @@ impl FeTire {
             hoop_coarse_deg: coarse,
             window_deg: [lo, hi_fine],
         };
-        Ok(Tire3d { model, u0, sets: TireSets::default(), stats, revolved: rev, bottom_z, r0: -bottom_z, contact: self.desc.contact.clone() })
+        Ok(Tire3d {
+            model,
+            u0,
+            sets: TireSets::default(),
+            stats,
+            revolved: rev,
+            bottom_z,
+            r0: -bottom_z,
+            contact: self.desc.contact.clone(),
+        })
     }
 }
 
@@ -390,9 +457,23 @@ impl Tire3d {
 
     /// Prescribed rigid rim motion about the hub: translation `t · amp_t(time)` and rotation
     /// `angle · amp_a(time)` about the axle (+y, forward rolling for positive angles).
-    pub fn rim_motion(&mut self, translation: [f64; 3], translation_amplitude: Amplitude, angle: f64, angle_amplitude: Amplitude) -> Result<(), FeError> {
+    pub fn rim_motion(
+        &mut self,
+        translation: [f64; 3],
+        translation_amplitude: Amplitude,
+        angle: f64,
+        angle_amplitude: Amplitude,
+    ) -> Result<(), FeError> {
         let nodes = self.rim_nodes();
-        self.model.motions.push(PrescribedMotion { nodes, center: self.sets.hub, translation, translation_amplitude, axis: [0.0, 1.0, 0.0], angle, angle_amplitude });
+        self.model.motions.push(PrescribedMotion {
+            nodes,
+            center: self.sets.hub,
+            translation,
+            translation_amplitude,
+            axis: [0.0, 1.0, 0.0],
+            angle,
+            angle_amplitude,
+        });
         Ok(())
     }
 
@@ -413,17 +494,28 @@ impl Tire3d {
 
     /// The tire file's contact law (μ and penalties).
     pub fn contact_law(&self) -> ContactLaw {
-        ContactLaw { penalty_normal: self.contact.penalty_normal, penalty_tangent: self.contact.penalty_tangent, friction: self.contact.friction }
+        ContactLaw {
+            penalty_normal: self.contact.penalty_normal,
+            penalty_tangent: self.contact.penalty_tangent,
+            friction: self.contact.friction,
+        }
     }
 
     /// A flat road `gap` below the lowest tread point (normal +z).
     pub fn road_plane(&self, gap: f64) -> RigidSurface {
-        RigidSurface::Plane { point: [0.0, 0.0, self.bottom_z - gap], normal: [0.0, 0.0, 1.0], velocity: [0.0; 3] }
+        RigidSurface::Plane {
+            point: [0.0, 0.0, self.bottom_z - gap],
+            normal: [0.0, 0.0, 1.0],
+            velocity: [0.0; 3],
+        }
     }
 
     /// Adds gravity (−z) on the whole tire.
     pub fn gravity(&mut self) {
-        self.model.loads.push(Load::Gravity { acceleration: [0.0, 0.0, -ring_model::params::GRAVITY], amplitude: Amplitude::Constant });
+        self.model.loads.push(Load::Gravity {
+            acceleration: [0.0, 0.0, -ring_model::params::GRAVITY],
+            amplitude: Amplitude::Constant,
+        });
     }
 }
 
@@ -436,8 +528,14 @@ pub fn inflate(sec: &AxiSection, pressure: f64) -> Result<Vec<f64>, FeError> {
     m.fix("rim", &[0, 1])?;
     m.pressure("inner", pressure, Amplitude::ramp())?;
     let mut sim = Simulation::new(m, SolverOptions::default())?;
-    sim.solve_static(&StaticStep { tolerance: 1e-9, ..StaticStep::increments(1.0, 5) }, |_| Ok(()))
-        .map_err(|e| FeError::InvalidModel(format!("tire inflation to {pressure:.0} Pa failed: {e}")))?;
+    sim.solve_static(
+        &StaticStep {
+            tolerance: 1e-9,
+            ..StaticStep::increments(1.0, 5)
+        },
+        |_| Ok(()),
+    )
+    .map_err(|e| FeError::InvalidModel(format!("tire inflation to {pressure:.0} Pa failed: {e}")))?;
     Ok(sim.state.u.clone())
 }
 
@@ -473,7 +571,11 @@ pub fn section_masses(sec: &AxiSection) -> Result<TireMasses, FeError> {
     let (mut total, mut band, mut crown_m, mut iby, mut ibx, mut tiby) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let mut parts = Vec::new();
     for b in &mesh.blocks {
-        let info = sec.parts.iter().find(|p| p.block == b.name).ok_or_else(|| FeError::InvalidModel(format!("block `{}` has no part", b.name)))?;
+        let info = sec
+            .parts
+            .iter()
+            .find(|p| p.block == b.name)
+            .ok_or_else(|| FeError::InvalidModel(format!("block `{}` has no part", b.name)))?;
         let mut mb = 0.0;
         for e in 0..b.len() {
             let el = b.element(e);
@@ -481,12 +583,18 @@ pub fn section_masses(sec: &AxiSection) -> Result<TireMasses, FeError> {
             let in_crown = el.iter().all(|n| crown.contains(n));
             let (w, nsh, nn): (Vec<f64>, Vec<f64>, usize) = match b.kind {
                 ElementKind::Quad4Axi => {
-                    let g = SolidGeom::new(b.kind, &x).map_err(|i| FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det)))?;
+                    let g = SolidGeom::new(b.kind, &x)
+                        .map_err(|i| FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det)))?;
                     (g.w.iter().map(|w| w * info.density).collect(), g.n.clone(), 4)
                 }
                 _ => {
-                    let g = MembraneGeom::new(b.kind, &x, [0.0; 3]).map_err(|i| FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det)))?;
-                    (g.w.iter().map(|w| w * info.density * info.thickness).collect(), g.n.clone(), 2)
+                    let g = MembraneGeom::new(b.kind, &x, [0.0; 3])
+                        .map_err(|i| FeError::InvalidMesh(format!("block `{}` element {e}: det {}", b.name, i.det)))?;
+                    (
+                        g.w.iter().map(|w| w * info.density * info.thickness).collect(),
+                        g.n.clone(),
+                        2,
+                    )
                 }
             };
             for (gp, &m) in w.iter().enumerate() {
@@ -510,5 +618,13 @@ pub fn section_masses(sec: &AxiSection) -> Result<TireMasses, FeError> {
         total += mb;
         parts.push((b.name.clone(), mb));
     }
-    Ok(TireMasses { total, tread_band: band, crown: crown_m, crown_iby: iby, crown_ibx: ibx, total_iby: tiby, parts })
+    Ok(TireMasses {
+        total,
+        tread_band: band,
+        crown: crown_m,
+        crown_iby: iby,
+        crown_ibx: ibx,
+        total_iby: tiby,
+        parts,
+    })
 }

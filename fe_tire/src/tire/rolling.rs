@@ -13,9 +13,9 @@
 //! Quasi-static: no inertia (centrifugal, Coriolis), no rate effects, no hysteresis — so no
 //! rolling resistance: `fr` is not identified here (it needs viscoelastic dissipation).
 
+use super::Fidelity;
 use super::common::{Pressed, Timer, pressed_model, progress, vtk};
 use super::{Curve, FeTire, TestOptions, Tire3d, Tire3dOptions, VirtualTestResult};
-use super::Fidelity;
 use fe_engine::contact::{RigidSurface, SteadyTransport};
 use fe_engine::error::FeError;
 use fe_engine::model::{Amplitude, PrescribedMotion};
@@ -40,7 +40,11 @@ impl Surface {
     /// hub).
     fn rigid(&self, t3: &Tire3d, lift: f64) -> RigidSurface {
         match self {
-            Surface::Road { velocity } => RigidSurface::Plane { point: [0.0, 0.0, t3.bottom_z + lift], normal: [0.0, 0.0, 1.0], velocity: *velocity },
+            Surface::Road { velocity } => RigidSurface::Plane {
+                point: [0.0, 0.0, t3.bottom_z + lift],
+                normal: [0.0, 0.0, 1.0],
+                velocity: *velocity,
+            },
             Surface::Drum { radius, omega } => RigidSurface::Cylinder {
                 center: [0.0, 0.0, t3.bottom_z - radius + lift],
                 axis: [0.0, 1.0, 0.0],
@@ -130,14 +134,22 @@ fn streamlines(t3: &Tire3d, slave_nodes: &[usize]) -> Result<Vec<Vec<(usize, f64
             let k = (start + nk - i) % nk;
             let kp = (k + 1) % nk;
             let node = map[k][n];
-            let s = *slave.get(&node).ok_or_else(|| FeError::InvalidModel(format!("steady rolling: tread-surface node {} of hoop ring {n} is not on the tread surface at hoop {k}", map[0][n])))?;
+            let s = *slave.get(&node).ok_or_else(|| {
+                FeError::InvalidModel(format!(
+                    "steady rolling: tread-surface node {} of hoop ring {n} is not on the tread surface at hoop {k}",
+                    map[0][n]
+                ))
+            })?;
             line.push((s, (angles[kp] - angles[k]).rem_euclid(TAU)));
         }
         covered += line.len();
         lines.push(line);
     }
     if covered != slave_nodes.len() {
-        return Err(FeError::InvalidModel(format!("steady rolling: the streamlines hold {covered} of the {} tread-surface nodes", slave_nodes.len())));
+        return Err(FeError::InvalidModel(format!(
+            "steady rolling: the streamlines hold {covered} of the {} tread-surface nodes",
+            slave_nodes.len()
+        )));
     }
     Ok(lines)
 }
@@ -154,12 +166,32 @@ enum Start {
 
 /// One steady rolling case: from the displacement `start` (see [`Start`]), the kinematics
 /// ramped from `from` to `to` over the pseudo-time [0, 1].
-fn steady(setup: &RollSetup, start: &[f64], how: Start, from: &Kinematics, to: &Kinematics, vtk_out: Option<(&TestOptions, String)>) -> Result<(Steady, Option<std::path::PathBuf>), FeError> {
+fn steady(
+    setup: &RollSetup,
+    start: &[f64],
+    how: Start,
+    from: &Kinematics,
+    to: &Kinematics,
+    vtk_out: Option<(&TestOptions, String)>,
+) -> Result<(Steady, Option<std::path::PathBuf>), FeError> {
     let t3 = &setup.t3;
     let mut m = t3.model.clone();
     let rim = t3.rim_nodes();
-    m.motions.push(PrescribedMotion { nodes: rim.clone(), center: t3.sets.hub, translation: [0.0; 3], translation_amplitude: Amplitude::Constant, axis: [0.0, 1.0, 0.0], angle: 0.0, angle_amplitude: Amplitude::Constant });
-    m.contact_rigid("surface", &t3.sets.tread_surface, to.surface.rigid(t3, setup.delta), t3.contact_law())?;
+    m.motions.push(PrescribedMotion {
+        nodes: rim.clone(),
+        center: t3.sets.hub,
+        translation: [0.0; 3],
+        translation_amplitude: Amplitude::Constant,
+        axis: [0.0, 1.0, 0.0],
+        angle: 0.0,
+        angle_amplitude: Amplitude::Constant,
+    });
+    m.contact_rigid(
+        "surface",
+        &t3.sets.tread_surface,
+        to.surface.rigid(t3, setup.delta),
+        t3.contact_law(),
+    )?;
     let lines = setup.lines.clone();
     let (r0, r1) = (from.surface.rigid(t3, setup.delta), to.surface.rigid(t3, setup.delta));
     let (w0, w1) = (from.spin, to.spin);
@@ -169,12 +201,24 @@ fn steady(setup: &RollSetup, start: &[f64], how: Start, from: &Kinematics, to: &
             let l = t.clamp(0.0, 1.0);
             r0.material_motion(x, 0.0, dth / w0) * (1.0 - l) + r1.material_motion(x, 0.0, dth / w1) * l
         }),
-        friction: if how == Start::Pressed { Arc::new(|t: f64| t.clamp(0.0, 1.0)) } else { Arc::new(|_| 1.0) },
+        friction: if how == Start::Pressed {
+            Arc::new(|t: f64| t.clamp(0.0, 1.0))
+        } else {
+            Arc::new(|_| 1.0)
+        },
     })?;
     let mut sim = Simulation::new(m, SolverOptions::default())?;
     sim.state.u = start.to_vec();
     let dt = if how == Start::Pressed { 0.25 } else { 1.0 };
-    let step = StaticStep { t_end: 1.0, dt, dt_min: 1e-3, dt_max: 1.0, max_iterations: 40, tolerance: 1e-5, line_search: true };
+    let step = StaticStep {
+        t_end: 1.0,
+        dt,
+        dt_min: 1e-3,
+        dt_max: 1.0,
+        max_iterations: 40,
+        tolerance: 1e-5,
+        line_search: true,
+    };
     let reports = sim.solve_static_with(&step, |_, _| {}, |_| Ok(()))?;
     let (fx, fy, fz, mz) = forces(&sim, &rim);
     let closed = sim.contact_pressures(0).iter().filter(|p| **p > 0.0).count();
@@ -183,7 +227,21 @@ fn steady(setup: &RollSetup, start: &[f64], how: Start, from: &Kinematics, to: &
         Some((o, name)) => vtk(o, &sim, &name)?,
         None => None,
     };
-    Ok((Steady { fx, fy, fz, mz, u: sim.state.u.clone(), iterations: sim.stats.newton_iterations, increments: reports.len(), equations: sim.n_equations(), closed, sliding }, file))
+    Ok((
+        Steady {
+            fx,
+            fy,
+            fz,
+            mz,
+            u: sim.state.u.clone(),
+            iterations: sim.stats.newton_iterations,
+            increments: reports.len(),
+            equations: sim.n_equations(),
+            closed,
+            sliding,
+        },
+        file,
+    ))
 }
 
 /// Presses the tire on the (still) surface to the test load and measures the static stiffness
@@ -194,7 +252,10 @@ fn setup(tire: &FeTire, surface: &Surface, opts: &TestOptions) -> Result<RollSet
     let t3 = tire.model_3d(&Tire3dOptions::default())?;
     let still = match surface {
         Surface::Road { .. } => Surface::Road { velocity: [0.0; 3] },
-        Surface::Drum { radius, .. } => Surface::Drum { radius: *radius, omega: 0.0 },
+        Surface::Drum { radius, .. } => Surface::Drum {
+            radius: *radius,
+            omega: 0.0,
+        },
     };
     let mut p: Pressed = pressed_model(&t3, still.rigid(&t3, 0.0), |_| Ok(()))?;
     p.to_load(opts.load, super::common::deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
@@ -215,7 +276,8 @@ fn setup(tire: &FeTire, surface: &Surface, opts: &TestOptions) -> Result<RollSet
             tab.push((t0 + 1.0, delta));
         }
     }
-    p.sim.solve_static(&super::common::one_increment(&p.sim, t0 + 1.0, 1e-7), |_| Ok(()))?;
+    p.sim
+        .solve_static(&super::common::one_increment(&p.sim, t0 + 1.0, 1e-7), |_| Ok(()))?;
     let k_rot = (p.sim.contact_force(0)[0] - f0[0]) / th;
     {
         let mo = &mut p.sim.model.motions[p.motion];
@@ -224,12 +286,20 @@ fn setup(tire: &FeTire, surface: &Surface, opts: &TestOptions) -> Result<RollSet
             tab.push((t0 + 2.0, delta));
         }
     }
-    p.sim.solve_static(&super::common::one_increment(&p.sim, t0 + 2.0, 1e-7), |_| Ok(()))?;
+    p.sim
+        .solve_static(&super::common::one_increment(&p.sim, t0 + 2.0, 1e-7), |_| Ok(()))?;
     let k_lat = (p.sim.contact_force(0)[1] - f0[1]) / y;
     // the contact pair's slave order: the one `Model::contact_rigid` gives the cases' pair
     let (slave_nodes, _) = t3.model.slave_areas(&t3.sets.tread_surface)?;
     let lines = streamlines(&t3, &slave_nodes)?;
-    Ok(RollSetup { t3, u, delta, k_rot, k_lat, lines })
+    Ok(RollSetup {
+        t3,
+        u,
+        delta,
+        k_rot,
+        k_lat,
+        lines,
+    })
 }
 
 const SOLVER_TEXT: &str = "steady-state transport (Newton to a relative residual of 1e-5, Coulomb friction marched along the hoop streamlines, the anchor couplings of the stick runs by Woodbury): the surface raised by the static deflection of the test load, the rim fixed at the hub; each slip case continued from free rolling with its kinematics ramped (one increment unless cut back)";
@@ -266,14 +336,38 @@ fn free_rolling(spins: &[f64], fx: &[f64]) -> Option<(f64, Vec<f64>, Option<f64>
 /// Free rolling at spin offsets `spins` (fractions of `v / r_ref`, one of them 0) on `surface`:
 /// the offset-0 case from the pressed state, the others continued from it (in parallel); the
 /// cases in the order of `spins`.
-fn spin_cases(set: &RollSetup, surface: &Surface, v: f64, r_ref: f64, spins: &[f64], what: &str, vtk_out: Option<(&TestOptions, String)>) -> Result<(Vec<Steady>, Vec<std::path::PathBuf>), FeError> {
-    let kin = |s: f64| Kinematics { surface: surface.clone(), spin: v / r_ref * (1.0 + s) };
+fn spin_cases(
+    set: &RollSetup,
+    surface: &Surface,
+    v: f64,
+    r_ref: f64,
+    spins: &[f64],
+    what: &str,
+    vtk_out: Option<(&TestOptions, String)>,
+) -> Result<(Vec<Steady>, Vec<std::path::PathBuf>), FeError> {
+    let kin = |s: f64| Kinematics {
+        surface: surface.clone(),
+        spin: v / r_ref * (1.0 + s),
+    };
     let k0 = kin(0.0);
-    let (c0, f0) = steady(set, &set.u, Start::Pressed, &k0, &k0, vtk_out).map_err(|e| FeError::InvalidModel(format!("{what}: spin offset 0: {e}")))?;
-    let others: Vec<Result<(Steady, Option<std::path::PathBuf>), FeError>> = spins.par_iter().map(|&s| if s == 0.0 { Ok((c0.clone(), None)) } else { steady(set, &c0.u, Start::Steady, &k0, &kin(s), None) }).collect();
+    let (c0, f0) = steady(set, &set.u, Start::Pressed, &k0, &k0, vtk_out)
+        .map_err(|e| FeError::InvalidModel(format!("{what}: spin offset 0: {e}")))?;
+    let others: Vec<Result<(Steady, Option<std::path::PathBuf>), FeError>> = spins
+        .par_iter()
+        .map(|&s| {
+            if s == 0.0 {
+                Ok((c0.clone(), None))
+            } else {
+                steady(set, &c0.u, Start::Steady, &k0, &kin(s), None)
+            }
+        })
+        .collect();
     let mut out = Vec::new();
     for (s, c) in spins.iter().zip(others) {
-        out.push(c.map_err(|e| FeError::InvalidModel(format!("{what}: spin offset {s:+}: {e}")))?.0);
+        out.push(
+            c.map_err(|e| FeError::InvalidModel(format!("{what}: spin offset {s:+}: {e}")))?
+                .0,
+        );
     }
     Ok((out, f0.into_iter().collect()))
 }
@@ -287,10 +381,19 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     const TEST: &str = "drum-slip";
     let timer = Timer::start();
     let cfg = ScenarioConfig::default().drum;
-    let fp = super::statics::footprint(tire, &TestOptions { out_dir: None, ..opts.clone() })?;
+    let fp = super::statics::footprint(
+        tire,
+        &TestOptions {
+            out_dir: None,
+            ..opts.clone()
+        },
+    )?;
     let a = fp.value("a").unwrap_or(f64::NAN);
     let (rd, v) = (cfg.radius, cfg.speed);
-    let surf = Surface::Drum { radius: rd, omega: -v / rd };
+    let surf = Surface::Drum {
+        radius: rd,
+        omega: -v / rd,
+    };
     let set = setup(tire, &surf, opts)?;
     let t3 = &set.t3;
     let delta = set.delta;
@@ -299,13 +402,38 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
         Fidelity::Quick => vec![-0.01, 0.0, 0.01],
         Fidelity::Full => vec![-0.01, -0.005, 0.0, 0.005, 0.01],
     };
-    progress(opts, TEST, &format!("pressed {:.2} mm (stick stiffness to rim rotation {:.0} N/rad); steady rolling, {} spins", delta * 1e3, set.k_rot, slips.len()));
-    let (out, files) = spin_cases(&set, &surf, v, r_ref, &slips, TEST, Some((opts, "drum_slip_free_rolling".into())))?;
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "pressed {:.2} mm (stick stiffness to rim rotation {:.0} N/rad); steady rolling, {} spins",
+            delta * 1e3,
+            set.k_rot,
+            slips.len()
+        ),
+    );
+    let (out, files) = spin_cases(
+        &set,
+        &surf,
+        v,
+        r_ref,
+        &slips,
+        TEST,
+        Some((opts, "drum_slip_free_rolling".into())),
+    )?;
     let fx: Vec<f64> = out.iter().map(|c| c.fx).collect();
     for (s, c) in slips.iter().zip(&out) {
-        progress(opts, TEST, &format!("spin {:+.3}: Fx {:.1} N, Fz {:.0} N ({} Newton iterations, {} closed / {} sliding nodes)", s, c.fx, c.fz, c.iterations, c.closed, c.sliding));
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "spin {:+.3}: Fx {:.1} N, Fz {:.0} N ({} Newton iterations, {} closed / {} sliding nodes)",
+                s, c.fx, c.fz, c.iterations, c.closed, c.sliding
+            ),
+        );
     }
-    let (s0, kappa, kk) = free_rolling(&slips, &fx).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point")))?;
+    let (s0, kappa, kk) =
+        free_rolling(&slips, &fx).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point")))?;
     let kk = kk.ok_or_else(|| FeError::InvalidModel(format!("{TEST}: slope at zero slip failed")))?;
     let rr_drum = r_ref / (1.0 + s0);
     let k_c = set.k_rot / r_ref;
@@ -316,10 +444,17 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     r.info.push(("drum_effective_rolling_radius_m".into(), rr_drum));
     r.info.push(("drum_static_deflection_m".into(), delta));
     r.info.push(("free_rolling_spin_offset".into(), s0));
-    r.info.push(("stick_stiffness_rim_rotation_N_per_rad".into(), set.k_rot));
+    r.info
+        .push(("stick_stiffness_rim_rotation_N_per_rad".into(), set.k_rot));
     r.info.push(("longitudinal_relaxation_length_m".into(), kk / k_c));
-    r.info.extend(fp.info.iter().filter(|(k, _)| k != "fz_N").map(|(k, v)| (format!("road_{k}"), *v)));
-    r.curves.push(Curve::new("drum: Fx(κ)", "kappa", "fx_N", kappa.clone(), fx.clone()));
+    r.info.extend(
+        fp.info
+            .iter()
+            .filter(|(k, _)| k != "fz_N")
+            .map(|(k, v)| (format!("road_{k}"), *v)),
+    );
+    r.curves
+        .push(Curve::new("drum: Fx(κ)", "kappa", "fx_N", kappa.clone(), fx.clone()));
     r.curves.extend(fp.curves.iter().cloned());
     r.vtk = files;
     r.vtk.extend(fp.vtk.iter().cloned());
@@ -329,10 +464,15 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     r.notes.push(format!(
         "drum radius {rd} m, surface speed {v:.3} m/s (quasi-static: the speed only sets the kinematics), slips from the free-rolling spin (Fx = 0 at spin offset {s0:+.5}, drum rolling radius {rr_drum:.4} m)"
     ));
-    r.notes.push(format!("a = {a:.4} m from the flat-road footprint at the test load; kcx = kk / a"));
+    r.notes.push(format!(
+        "a = {a:.4} m from the flat-road footprint at the test load; kcx = kk / a"
+    ));
     r.notes.push(format!("longitudinal relaxation length σ = kk / k = {:.3} m (k = {:.0} N/m, the static stick stiffness of the contact to the wheel's rotation)", kk / k_c, k_c));
     r.notes.push("fr: a quasi-static FE has no hysteresis, so no rolling resistance (not identified); Rr on the road: the steering test's free rolling".into());
-    r.notes.push(format!("Newton iterations per case: {:?}", out.iter().map(|c| c.iterations).collect::<Vec<_>>()));
+    r.notes.push(format!(
+        "Newton iterations per case: {:?}",
+        out.iter().map(|c| c.iterations).collect::<Vec<_>>()
+    ));
     r.wall_time_s = timer.secs();
     Ok(r)
 }
@@ -349,20 +489,39 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
     let timer = Timer::start();
     let cfg = ScenarioConfig::default().steer;
     let v = cfg.speed;
-    let road0 = Surface::Road { velocity: [-v, 0.0, 0.0] };
+    let road0 = Surface::Road {
+        velocity: [-v, 0.0, 0.0],
+    };
     let set = setup(tire, &road0, opts)?;
     let k_lat = set.k_lat;
     let t3 = &set.t3;
     let delta = set.delta;
     let r_ref = t3.r0 - delta / 3.0;
-    progress(opts, TEST, &format!("pressed {:.2} mm; stick stiffness {:.0} N/rad (rotation), {:.0} N/m (lateral)", delta * 1e3, set.k_rot, k_lat));
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "pressed {:.2} mm; stick stiffness {:.0} N/rad (rotation), {:.0} N/m (lateral)",
+            delta * 1e3,
+            set.k_rot,
+            k_lat
+        ),
+    );
     let spins = [-0.01, 0.0, 0.01];
     let (fr, _) = spin_cases(&set, &road0, v, r_ref, &spins, TEST, None)?;
     let fxs: Vec<f64> = fr.iter().map(|c| c.fx).collect();
     for (s, c) in spins.iter().zip(&fr) {
-        progress(opts, TEST, &format!("road spin {s:+.3}: Fx {:.1} N, Fy {:.1} N, Mz {:.2} N m ({} Newton iterations)", c.fx, c.fy, c.mz, c.iterations));
+        progress(
+            opts,
+            TEST,
+            &format!(
+                "road spin {s:+.3}: Fx {:.1} N, Fy {:.1} N, Mz {:.2} N m ({} Newton iterations)",
+                c.fx, c.fy, c.mz, c.iterations
+            ),
+        );
     }
-    let (s0, kappa, kk_road) = free_rolling(&spins, &fxs).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point on the road")))?;
+    let (s0, kappa, kk_road) = free_rolling(&spins, &fxs)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no free-rolling point on the road")))?;
     let rr = r_ref / (1.0 + s0);
     // α = 0 at free rolling, interpolated between the spin cases
     let interp = |y: &[f64]| -> f64 {
@@ -375,14 +534,29 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
         Fidelity::Quick => vec![1.0, 4.0],
         Fidelity::Full => cfg.angles_deg.iter().copied().filter(|a| *a > 0.0).collect(),
     };
-    let k_free = Kinematics { surface: road0.clone(), spin: v / r_ref };
+    let k_free = Kinematics {
+        surface: road0.clone(),
+        spin: v / r_ref,
+    };
     let base = &fr[spins.iter().position(|s| *s == 0.0).expect("a spin offset of 0")].u;
     let cases: Vec<Result<(Steady, Option<std::path::PathBuf>), FeError>> = angles
         .par_iter()
         .map(|deg| {
             let al = deg.to_radians();
-            let to = Kinematics { surface: Surface::Road { velocity: [-v * al.cos(), v * al.sin(), 0.0] }, spin: v * al.cos() / rr };
-            steady(&set, base, Start::Steady, &k_free, &to, (*deg == 1.0).then(|| (opts, "steering_1deg".to_string())))
+            let to = Kinematics {
+                surface: Surface::Road {
+                    velocity: [-v * al.cos(), v * al.sin(), 0.0],
+                },
+                spin: v * al.cos() / rr,
+            };
+            steady(
+                &set,
+                base,
+                Start::Steady,
+                &k_free,
+                &to,
+                (*deg == 1.0).then(|| (opts, "steering_1deg".to_string())),
+            )
         })
         .collect();
     let mut rows = vec![(0.0, fy0, mz0, 0.0, opts.load)];
@@ -396,12 +570,21 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
             Ok((c, f)) => {
                 files.extend(f);
                 iters.push(c.iterations);
-                progress(opts, TEST, &format!("α {deg}°: Fy {:.1} N, Mz {:.2} N m, Fx {:.1} N, Fz {:.0} N ({} Newton iterations, {} increments, {} closed / {} sliding nodes)", c.fy, c.mz, c.fx, c.fz, c.iterations, c.increments, c.closed, c.sliding));
+                progress(
+                    opts,
+                    TEST,
+                    &format!(
+                        "α {deg}°: Fy {:.1} N, Mz {:.2} N m, Fx {:.1} N, Fz {:.0} N ({} Newton iterations, {} increments, {} closed / {} sliding nodes)",
+                        c.fy, c.mz, c.fx, c.fz, c.iterations, c.increments, c.closed, c.sliding
+                    ),
+                );
                 rows.push((*deg, c.fy, c.mz, c.fx, c.fz));
             }
             Err(e) if i > 0 => {
                 progress(opts, TEST, &format!("α {deg}°: left out ({e})"));
-                dropped.push(format!("α {deg}° left out of the curves: the steady solve did not converge ({e})"));
+                dropped.push(format!(
+                    "α {deg}° left out of the curves: the steady solve did not converge ({e})"
+                ));
             }
             Err(e) => return Err(FeError::InvalidModel(format!("{TEST}: slip angle {deg}°: {e}"))),
         }
@@ -429,15 +612,36 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
         r.info.push((format!("mz_at_{}deg_Nm", row.0), row.2));
     }
     let al: Vec<f64> = rows.iter().map(|r| r.0.to_radians()).collect();
-    r.curves.push(Curve::new("Fy(α)", "alpha_rad", "fy_N", al.clone(), rows.iter().map(|r| r.1).collect()));
-    r.curves.push(Curve::new("Mz(α)", "alpha_rad", "mz_Nm", al.clone(), rows.iter().map(|r| r.2).collect()));
-    r.curves.push(Curve::new("road: Fx(κ) around free rolling", "kappa", "fx_N", kappa, fxs));
+    r.curves.push(Curve::new(
+        "Fy(α)",
+        "alpha_rad",
+        "fy_N",
+        al.clone(),
+        rows.iter().map(|r| r.1).collect(),
+    ));
+    r.curves.push(Curve::new(
+        "Mz(α)",
+        "alpha_rad",
+        "mz_Nm",
+        al.clone(),
+        rows.iter().map(|r| r.2).collect(),
+    ));
+    r.curves.push(Curve::new(
+        "road: Fx(κ) around free rolling",
+        "kappa",
+        "fx_N",
+        kappa,
+        fxs,
+    ));
     r.vtk = files;
     r.mesh = t3.stats.clone();
     r.mesh.equations = fr[0].equations;
     r.solver = SOLVER_TEXT.into();
     r.notes.push(format!("road speed {v:.3} m/s (8 km/h; quasi-static), free rolling radius on the road Rr = {rr:.4} m (spin offset {s0:+.5} from R0 − δ/3)"));
-    r.notes.push(format!("kf, kM: secant 0 → {}° with the α = 0 values at free rolling (ply steer Fy0 = {fy0:.1} N)", rows[1].0));
+    r.notes.push(format!(
+        "kf, kM: secant 0 → {}° with the α = 0 values at free rolling (ply steer Fy0 = {fy0:.1} N)",
+        rows[1].0
+    ));
     r.notes.push(format!("lateral relaxation length σ = kf / k = {:.3} m (k = {:.0} N/m, the static stick stiffness of the contact to a lateral rim offset)", (kf / k_lat).abs(), k_lat.abs()));
     r.notes.push(format!("Newton iterations per angle: {iters:?}"));
     r.notes.extend(dropped);
@@ -461,16 +665,29 @@ mod tests {
         let tire = FeTire::build(&d, d.inflation_pressure, Fidelity::Quick).unwrap();
         let opts = TestOptions::new(18_911.0, Fidelity::Quick);
         let (rd, v) = (1.7, 10.0 / 3.6);
-        let surf = Surface::Drum { radius: rd, omega: -v / rd };
+        let surf = Surface::Drum {
+            radius: rd,
+            omega: -v / rd,
+        };
         let set = setup(&tire, &surf, &opts).unwrap();
         let r_ref = set.t3.r0 - set.delta / 3.0;
-        let kin = |s: f64| Kinematics { surface: surf.clone(), spin: v / r_ref * (1.0 + s) };
+        let kin = |s: f64| Kinematics {
+            surface: surf.clone(),
+            spin: v / r_ref * (1.0 + s),
+        };
         let (free, _) = steady(&set, &set.u, Start::Pressed, &kin(0.0), &kin(0.0), None).unwrap();
         let (cont, _) = steady(&set, &free.u, Start::Steady, &kin(0.0), &kin(0.01), None).unwrap();
         let (direct, _) = steady(&set, &set.u, Start::Pressed, &kin(0.01), &kin(0.01), None).unwrap();
         assert!(cont.fx > free.fx + 500.0, "Fx {} at +1 % vs {} free", cont.fx, free.fx);
-        for (a, b, what) in [(cont.fx, direct.fx, "Fx"), (cont.fz, direct.fz, "Fz"), (cont.mz, direct.mz, "Mz")] {
-            assert!((a - b).abs() <= 1e-4 * cont.fz.abs(), "{what}: continued {a} vs direct {b}");
+        for (a, b, what) in [
+            (cont.fx, direct.fx, "Fx"),
+            (cont.fz, direct.fz, "Fz"),
+            (cont.mz, direct.mz, "Mz"),
+        ] {
+            assert!(
+                (a - b).abs() <= 1e-4 * cont.fz.abs(),
+                "{what}: continued {a} vs direct {b}"
+            );
         }
     }
 }

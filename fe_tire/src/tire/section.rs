@@ -128,8 +128,15 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
                     m.id, g.carcass_shoulder_axial
                 )));
             }
-            if desc.grooves.iter().any(|gr| w > gr.center - gr.width / 2.0 + 1e-9 && w < gr.center + gr.width / 2.0 - 1e-9) {
-                return Err(bad(format!("membrane {} ends inside a groove (half-width {w} m)", m.id)));
+            if desc
+                .grooves
+                .iter()
+                .any(|gr| w > gr.center - gr.width / 2.0 + 1e-9 && w < gr.center + gr.width / 2.0 - 1e-9)
+            {
+                return Err(bad(format!(
+                    "membrane {} ends inside a groove (half-width {w} m)",
+                    m.id
+                )));
             }
             if !breaks.iter().any(|b| (b.0 - w).abs() < 1e-9) {
                 // a belt edge inside a rib: a station there, the rib stays a rib
@@ -147,8 +154,15 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         if b - a < 1e-9 {
             continue;
         }
-        let is_groove = desc.grooves.iter().any(|gr| (gr.center - gr.width / 2.0 - a).abs() < 1e-9);
-        let n = if is_groove { 1 } else { (((b - a) / ms.axial_element) - 1e-6).ceil().max(1.0) as usize };
+        let is_groove = desc
+            .grooves
+            .iter()
+            .any(|gr| (gr.center - gr.width / 2.0 - a).abs() < 1e-9);
+        let n = if is_groove {
+            1
+        } else {
+            (((b - a) / ms.axial_element) - 1e-6).ceil().max(1.0) as usize
+        };
         if is_groove {
             groove_iv.push((a, b));
         }
@@ -229,13 +243,20 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
             a += p0[0] * p1[1] - p1[0] * p0[1];
         }
         let q = if a > 0.0 { q } else { [q[0], q[3], q[2], q[1]] };
-        blocks.entry(name.to_string()).or_insert_with(|| Block::new(name, ElementKind::Quad4Axi)).push(&q);
+        blocks
+            .entry(name.to_string())
+            .or_insert_with(|| Block::new(name, ElementKind::Quad4Axi))
+            .push(&q);
     };
     let mut crown_solids: Vec<[usize; 4]> = Vec::new();
     for c in 0..ns - 1 {
         for j in 0..top {
             let name = if is_shoulder_col(c) {
-                if j == 0 { "tread_shoulder_inner" } else { "tread_shoulder" }
+                if j == 0 {
+                    "tread_shoulder_inner"
+                } else {
+                    "tread_shoulder"
+                }
             } else if j == 0 {
                 "belt_rubber"
             } else if j == 1 {
@@ -245,12 +266,18 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
             } else {
                 "tread"
             };
-            let q = [get(&mut mesh, &mut grid, c, j), get(&mut mesh, &mut grid, c, j + 1), get(&mut mesh, &mut grid, c + 1, j + 1), get(&mut mesh, &mut grid, c + 1, j)];
+            let q = [
+                get(&mut mesh, &mut grid, c, j),
+                get(&mut mesh, &mut grid, c, j + 1),
+                get(&mut mesh, &mut grid, c + 1, j + 1),
+                get(&mut mesh, &mut grid, c + 1, j),
+            ];
             push_quad(&mut blocks, name, q, &mesh.nodes);
             crown_solids.push(q);
         }
     }
-    let center_top = grid[i_center][top].ok_or_else(|| bad("the crown centre has no tread (a groove at the centre line is not supported)".into()))?;
+    let center_top = grid[i_center][top]
+        .ok_or_else(|| bad("the crown centre has no tread (a groove at the centre line is not supported)".into()))?;
     // ---------------------------------------------------------------- sidewall carcass line
     let r_b = g.bead_seat_diameter / 2.0 + g.bead_height;
     let z_b = g.rim_width / 2.0 - g.bead_axial_inset;
@@ -267,7 +294,9 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     // the outer surface is the carcass line plus the rubber layer (solid) or half the membrane
     let z_w = g.section_width / 2.0 - if g.sidewall_parent_as_solid { t_mid } else { t_mid / 2.0 } + mold.width_shift;
     if !(r_b < r_w && r_w < r_s) {
-        return Err(bad(format!("bead radius {r_b:.4} m, maximum-width radius {r_w:.4} m and shoulder radius {r_s:.4} m must increase")));
+        return Err(bad(format!(
+            "bead radius {r_b:.4} m, maximum-width radius {r_w:.4} m and shoulder radius {r_s:.4} m must increase"
+        )));
     }
     // carcass line: the straight line B–S plus an axial bulge sin(π f^q) that peaks at the
     // maximum-width height (f_W^q = ½); its amplitude gives the nominal half-width z_W, and the
@@ -281,13 +310,17 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         z_lin(f) + bulge * (PI * f.powf(q)).sin()
     };
     if !(0..=100).all(|k| curve(r_b + (r_s - r_b) * k as f64 / 100.0) > 0.01) {
-        return Err(bad(format!("the carcass line crosses the mid-plane (bulge {bulge:.4} m)")));
+        return Err(bad(format!(
+            "the carcass line crosses the mid-plane (bulge {bulge:.4} m)"
+        )));
     }
     let npoly = 2000;
-    let poly: Vec<[f64; 2]> = (0..=npoly).map(|k| {
-        let r = r_b + (r_s - r_b) * k as f64 / npoly as f64;
-        [r, curve(r)]
-    }).collect();
+    let poly: Vec<[f64; 2]> = (0..=npoly)
+        .map(|k| {
+            let r = r_b + (r_s - r_b) * k as f64 / npoly as f64;
+            [r, curve(r)]
+        })
+        .collect();
     let mut arc = vec![0.0];
     for w in poly.windows(2) {
         let d = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
@@ -298,9 +331,16 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         let target = s * total;
         let k = arc.partition_point(|&a| a < target).clamp(1, npoly);
         let f = (target - arc[k - 1]) / (arc[k] - arc[k - 1]).max(1e-300);
-        [poly[k - 1][0] + f * (poly[k][0] - poly[k - 1][0]), poly[k - 1][1] + f * (poly[k][1] - poly[k - 1][1])]
+        [
+            poly[k - 1][0] + f * (poly[k][0] - poly[k - 1][0]),
+            poly[k - 1][1] + f * (poly[k][1] - poly[k - 1][1]),
+        ]
     };
-    let mut sw: Vec<&super::desc::MembranePart> = desc.membranes.iter().filter(|m| m.location == MembraneLocation::Sidewall).collect();
+    let mut sw: Vec<&super::desc::MembranePart> = desc
+        .membranes
+        .iter()
+        .filter(|m| m.location == MembraneLocation::Sidewall)
+        .collect();
     sw.sort_by(|a, b| a.span[0].total_cmp(&b.span[0]));
     let mut chain_s = vec![0.0];
     let mut chain_part = Vec::new();
@@ -353,7 +393,10 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     let mut outer_pos = Vec::new();
     let mut outer_neg = Vec::new();
     if solid_sidewall {
-        for (chain, outer, sgn) in [(&chain_pos, &mut outer_pos, 1.0f64), (&chain_neg, &mut outer_neg, -1.0f64)] {
+        for (chain, outer, sgn) in [
+            (&chain_pos, &mut outer_pos, 1.0f64),
+            (&chain_neg, &mut outer_neg, -1.0f64),
+        ] {
             for k in 0..nch {
                 let (tr, tz) = tangent_at(chain_s[k]);
                 let (nr, nz) = (-tz, tr);
@@ -372,7 +415,11 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     let kf = chain_s
         .iter()
         .enumerate()
-        .min_by(|a, b| (a.1 - g.bead_filler_span).abs().total_cmp(&(b.1 - g.bead_filler_span).abs()))
+        .min_by(|a, b| {
+            (a.1 - g.bead_filler_span)
+                .abs()
+                .total_cmp(&(b.1 - g.bead_filler_span).abs())
+        })
         .map(|(k, _)| k)
         .unwrap_or(1)
         .max(1);
@@ -382,7 +429,10 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         rim_nodes.push(outer_neg[0]);
     }
     let nlf = ms.bead_filler_elements;
-    for (chain, sgn) in [(if solid_sidewall { &outer_pos } else { &chain_pos }, 1.0f64), (if solid_sidewall { &outer_neg } else { &chain_neg }, -1.0f64)] {
+    for (chain, sgn) in [
+        (if solid_sidewall { &outer_pos } else { &chain_pos }, 1.0f64),
+        (if solid_sidewall { &outer_neg } else { &chain_neg }, -1.0f64),
+    ] {
         // layer nodes: lay[l][k], l = 0 is the line the filler sits on
         let mut lay: Vec<Vec<usize>> = vec![chain[..=kf].to_vec()];
         for l in 1..=nlf {
@@ -392,7 +442,8 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
                 let (tr, tz) = tangent_at(s);
                 // outward normal on the +z side: (−t_z, t_r)
                 let (nr, nz) = (-tz, tr);
-                let th = g.bead_filler_thickness + (g.bead_filler_top_thickness - g.bead_filler_thickness) * s / chain_s[kf];
+                let th =
+                    g.bead_filler_thickness + (g.bead_filler_top_thickness - g.bead_filler_thickness) * s / chain_s[kf];
                 let d = th * l as f64 / nlf as f64;
                 let base = mesh.nodes[chain[k]];
                 let p = [base[0] + nr * d, base[1] + sgn * nz * d, 0.0];
@@ -426,11 +477,23 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
             add_mem(chain_part[e], [chain[e], chain[e + 1]]);
         }
     }
-    for m in desc.membranes.iter().filter(|m| m.location != MembraneLocation::Sidewall) {
-        let j = if m.location == MembraneLocation::CrownInner { 0 } else { 1 };
+    for m in desc
+        .membranes
+        .iter()
+        .filter(|m| m.location != MembraneLocation::Sidewall)
+    {
+        let j = if m.location == MembraneLocation::CrownInner {
+            0
+        } else {
+            1
+        };
         let full = (m.span[1] - g.carcass_shoulder_axial).abs() < 1e-9;
         for c in 0..ns - 1 {
-            let inside = if full { true } else { !is_shoulder_col(c) && col_mid(c).abs() < m.span[1] };
+            let inside = if full {
+                true
+            } else {
+                !is_shoulder_col(c) && col_mid(c).abs() < m.span[1]
+            };
             if inside {
                 add_mem(m.id, [grid[c][j].unwrap(), grid[c + 1][j].unwrap()]);
             }
@@ -443,29 +506,67 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     let mut sections = Vec::new();
     let mut parts = Vec::new();
     for (name, b) in blocks {
-        if let Some(id) = name.strip_prefix('m').and_then(|r| r.strip_suffix("_rubber")).and_then(|n| n.parse::<u32>().ok()) {
+        if let Some(id) = name
+            .strip_prefix('m')
+            .and_then(|r| r.strip_suffix("_rubber"))
+            .and_then(|n| n.parse::<u32>().ok())
+        {
             // a sidewall part's parent sheet as a solid: Table 2.3's E, ν and ρ (SVK)
             let m = desc.membrane(id).unwrap();
-            let mut sec = Section::solid(&name, SolidMaterial::LinearElastic(LinearElastic { young: m.parent_young.max(1.0), poisson: m.parent_poisson, density: m.density }));
+            let mut sec = Section::solid(
+                &name,
+                SolidMaterial::LinearElastic(LinearElastic {
+                    young: m.parent_young.max(1.0),
+                    poisson: m.parent_poisson,
+                    density: m.density,
+                }),
+            );
             sec.beta = beta_rubber;
             sections.push(sec);
-            parts.push(PartInfo { block: name.clone(), kind: PartKind::SidewallRubber(id), density: m.density, thickness: 0.0 });
+            parts.push(PartInfo {
+                block: name.clone(),
+                kind: PartKind::SidewallRubber(id),
+                density: m.density,
+                thickness: 0.0,
+            });
             mesh.blocks.push(b);
             continue;
         }
         if name == "belt_rubber" {
             // the rubber between the two belt levels: the belts' own parent sheet (Table 2.3,
             // parts 11–14: E, ν), with the undertread's density (its volume is rubber)
-            let belts: Vec<&super::desc::MembranePart> = desc.membranes.iter().filter(|m| m.location != MembraneLocation::Sidewall && m.layer2_young > 1e9).collect();
+            let belts: Vec<&super::desc::MembranePart> = desc
+                .membranes
+                .iter()
+                .filter(|m| m.location != MembraneLocation::Sidewall && m.layer2_young > 1e9)
+                .collect();
             let (e, nu) = if belts.is_empty() {
-                (3.0 * 2.0 * (desc.undertread.c10 + desc.undertread.c01), desc.undertread.poisson)
+                (
+                    3.0 * 2.0 * (desc.undertread.c10 + desc.undertread.c01),
+                    desc.undertread.poisson,
+                )
             } else {
-                (belts.iter().map(|m| m.parent_young).sum::<f64>() / belts.len() as f64, belts.iter().map(|m| m.parent_poisson).sum::<f64>() / belts.len() as f64)
+                (
+                    belts.iter().map(|m| m.parent_young).sum::<f64>() / belts.len() as f64,
+                    belts.iter().map(|m| m.parent_poisson).sum::<f64>() / belts.len() as f64,
+                )
             };
-            let mut sec = Section::solid(&name, SolidMaterial::LinearElastic(LinearElastic { young: e, poisson: nu, density: desc.undertread.density }));
+            let mut sec = Section::solid(
+                &name,
+                SolidMaterial::LinearElastic(LinearElastic {
+                    young: e,
+                    poisson: nu,
+                    density: desc.undertread.density,
+                }),
+            );
             sec.beta = beta_rubber;
             sections.push(sec);
-            parts.push(PartInfo { block: name.clone(), kind: PartKind::Solid("belt_rubber"), density: desc.undertread.density, thickness: 0.0 });
+            parts.push(PartInfo {
+                block: name.clone(),
+                kind: PartKind::Solid("belt_rubber"),
+                density: desc.undertread.density,
+                thickness: 0.0,
+            });
             mesh.blocks.push(b);
             continue;
         }
@@ -478,7 +579,12 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         let mut sec = Section::solid(&name, mr(p));
         sec.beta = beta_rubber;
         sections.push(sec);
-        parts.push(PartInfo { block: name.clone(), kind: PartKind::Solid(key), density: p.density, thickness: 0.0 });
+        parts.push(PartInfo {
+            block: name.clone(),
+            kind: PartKind::Solid(key),
+            density: p.density,
+            thickness: 0.0,
+        });
         mesh.blocks.push(b);
     }
     mem_blocks.sort_by_key(|b| b.0);
@@ -486,18 +592,37 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         let m = desc.membrane(id).unwrap();
         let a0 = m.reference_angle_deg.to_radians();
         let as_solid = solid_sidewall && m.location == MembraneLocation::Sidewall;
-        let layer = |angle: f64, e1: f64| MembraneLayer { angle, e1, e2: LAYER_TRANSVERSE_MODULUS, g12: m.layer_shear, thickness: m.thickness };
+        let layer = |angle: f64, e1: f64| MembraneLayer {
+            angle,
+            e1,
+            e2: LAYER_TRANSVERSE_MODULUS,
+            g12: m.layer_shear,
+            thickness: m.thickness,
+        };
         let cords = LayeredMembrane {
             parent_young: 0.0,
             parent_poisson: m.parent_poisson,
             thickness: m.thickness,
-            density: if m.parent_young > 0.0 || as_solid { 0.0 } else { m.density },
-            layers: vec![layer(a0, m.layer1_young), layer(a0 + std::f64::consts::FRAC_PI_2, m.layer2_young)],
+            density: if m.parent_young > 0.0 || as_solid {
+                0.0
+            } else {
+                m.density
+            },
+            layers: vec![
+                layer(a0, m.layer1_young),
+                layer(a0 + std::f64::consts::FRAC_PI_2, m.layer2_young),
+            ],
         };
         if as_solid {
             // the parent sheet is the solid block `mNN_rubber`; the cords carry no mass
         } else if m.parent_young > 0.0 {
-            let matrix = LayeredMembrane { parent_young: m.parent_young, parent_poisson: m.parent_poisson, thickness: m.thickness, density: m.density, layers: vec![] };
+            let matrix = LayeredMembrane {
+                parent_young: m.parent_young,
+                parent_poisson: m.parent_poisson,
+                thickness: m.thickness,
+                density: m.density,
+                layers: vec![],
+            };
             let name = format!("m{id:02}_matrix");
             let mut b = Block::new(name.clone(), ElementKind::MembraneAxi2);
             for e in &elems {
@@ -507,7 +632,12 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
             let mut sec = Section::membrane(&name, matrix, [0.0; 3]);
             sec.beta = beta_rubber;
             sections.push(sec);
-            parts.push(PartInfo { block: name, kind: PartKind::MembraneMatrix(id), density: m.density, thickness: m.thickness });
+            parts.push(PartInfo {
+                block: name,
+                kind: PartKind::MembraneMatrix(id),
+                density: m.density,
+                thickness: m.thickness,
+            });
         }
         let name = format!("m{id:02}_cords");
         let mut b = Block::new(name.clone(), ElementKind::MembraneAxi2);
@@ -518,7 +648,12 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         let mut sec = Section::membrane(&name, cords.clone(), [0.0; 3]);
         sec.beta = beta_cords;
         sections.push(sec);
-        parts.push(PartInfo { block: name, kind: PartKind::MembraneCords(id), density: cords.density, thickness: m.thickness });
+        parts.push(PartInfo {
+            block: name,
+            kind: PartKind::MembraneCords(id),
+            density: cords.density,
+            thickness: m.thickness,
+        });
     }
     // ---------------------------------------------------------------- surfaces
     let mut inner = Vec::new();
@@ -531,16 +666,21 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     for e in (0..nch - 1).rev() {
         inner.push(vec![chain_neg[e + 1], chain_neg[e]]);
     }
-    let level_of: BTreeMap<usize, usize> = grid.iter().flat_map(|col| col.iter().enumerate().filter_map(|(j, n)| n.map(|n| (n, j)))).collect();
+    let level_of: BTreeMap<usize, usize> = grid
+        .iter()
+        .flat_map(|col| col.iter().enumerate().filter_map(|(j, n)| n.map(|n| (n, j))))
+        .collect();
     let mut edge_count: BTreeMap<(usize, usize), usize> = BTreeMap::new();
     let quads: Vec<[usize; 4]> = mesh
         .blocks
         .iter()
         .filter(|b| b.kind == ElementKind::Quad4Axi && b.name != "bead_filler" && !b.name.ends_with("_rubber"))
-        .flat_map(|b| (0..b.len()).map(move |e| {
-            let el = b.element(e);
-            [el[0], el[1], el[2], el[3]]
-        }))
+        .flat_map(|b| {
+            (0..b.len()).map(move |e| {
+                let el = b.element(e);
+                [el[0], el[1], el[2], el[3]]
+            })
+        })
         .collect();
     let _ = crown_solids;
     for q in &quads {
@@ -553,17 +693,26 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     for q in &quads {
         for k in 0..4 {
             let (a, b) = (q[k], q[(k + 1) % 4]);
-            if edge_count[&(a.min(b), a.max(b))] == 1 && !(level_of.get(&a) == Some(&0) && level_of.get(&b) == Some(&0)) {
+            if edge_count[&(a.min(b), a.max(b))] == 1 && !(level_of.get(&a) == Some(&0) && level_of.get(&b) == Some(&0))
+            {
                 tread_surface.push(vec![a, b]);
             }
         }
     }
     let mut sidewall_surface = Vec::new();
-    let (line_pos, line_neg) = if solid_sidewall { (&outer_pos, &outer_neg) } else { (&chain_pos, &chain_neg) };
+    let (line_pos, line_neg) = if solid_sidewall {
+        (&outer_pos, &outer_neg)
+    } else {
+        (&chain_pos, &chain_neg)
+    };
     for (chain, sgn) in [(line_pos, 1.0), (line_neg, -1.0)] {
         for e in kf..nch - 1 {
             // outward: opposite of the inner orientation
-            if sgn > 0.0 { sidewall_surface.push(vec![chain[e + 1], chain[e]]) } else { sidewall_surface.push(vec![chain[e], chain[e + 1]]) }
+            if sgn > 0.0 {
+                sidewall_surface.push(vec![chain[e + 1], chain[e]])
+            } else {
+                sidewall_surface.push(vec![chain[e], chain[e + 1]])
+            }
         }
     }
     if let Some(b) = mesh.blocks.iter().find(|b| b.name == "bead_filler") {
@@ -594,7 +743,9 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     mesh.surfaces.insert("sidewall_surface".into(), sidewall_surface);
     // ---------------------------------------------------------------- node sets
     let crown: Vec<usize> = level_of.keys().copied().collect();
-    let by_level = |f: &dyn Fn(usize) -> bool| -> Vec<usize> { level_of.iter().filter(|(_, j)| f(**j)).map(|(n, _)| *n).collect() };
+    let by_level = |f: &dyn Fn(usize) -> bool| -> Vec<usize> {
+        level_of.iter().filter(|(_, j)| f(**j)).map(|(n, _)| *n).collect()
+    };
     rim_nodes.sort_unstable();
     rim_nodes.dedup();
     mesh.node_sets.insert("rim".into(), rim_nodes);
@@ -603,7 +754,13 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
     mesh.node_sets.insert("tread_nodes".into(), by_level(&|j| j >= 2));
     mesh.node_sets.insert("band_backing".into(), by_level(&|j| j == 1));
     mesh.node_sets.insert("tread_band".into(), by_level(&|j| j >= 1));
-    let mut sidewall: Vec<usize> = chain_pos.iter().chain(&chain_neg).chain(&outer_pos).chain(&outer_neg).copied().collect();
+    let mut sidewall: Vec<usize> = chain_pos
+        .iter()
+        .chain(&chain_neg)
+        .chain(&outer_pos)
+        .chain(&outer_neg)
+        .copied()
+        .collect();
     sidewall.sort_unstable();
     mesh.node_sets.insert("sidewall".into(), sidewall);
     mesh.node_sets.insert("center_top".into(), vec![center_top]);
@@ -618,5 +775,19 @@ pub fn build_section(desc: &TireDescription, ms: &MeshSettings, mold: Mold) -> R
         kf,
         nlf
     )];
-    Ok(AxiSection { mesh, sections, parts, stations, levels, chain_pos, chain_neg, outer_pos, outer_neg, chain_s, chain_part, center_top, notes })
+    Ok(AxiSection {
+        mesh,
+        sections,
+        parts,
+        stations,
+        levels,
+        chain_pos,
+        chain_neg,
+        outer_pos,
+        outer_neg,
+        chain_s,
+        chain_part,
+        center_top,
+        notes,
+    })
 }

@@ -1,7 +1,7 @@
 //! Static virtual tests: load–deflection (ktot), tread only (kvr), footprint (a), masses and
 //! inertias, prestressed modes of the loaded tire.
 
-use super::common::{Pressed, Timer, deflection_step, pressed_model, progress, stats, static_solver, tire3d, vtk};
+use super::common::{Pressed, Timer, deflection_step, pressed_model, progress, static_solver, stats, tire3d, vtk};
 use super::{Curve, FeTire, TestOptions, VirtualTestResult};
 use fe_engine::error::FeError;
 use ring_model::identify;
@@ -46,19 +46,28 @@ pub fn load_deflection(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         if at_load.is_none() && k.is_finite() && p.fz + k * step > opts.load && p.fz < opts.load {
             p.to_load(opts.load, step, 2e-4, tol)?;
             at_load = Some((p.delta, p.fz));
-            progress(opts, TEST, &format!("at the test load: deflection {:.2} mm, Fz {:.1} N", p.delta * 1e3, p.fz));
+            progress(
+                opts,
+                TEST,
+                &format!("at the test load: deflection {:.2} mm, Fz {:.1} N", p.delta * 1e3, p.fz),
+            );
             if let Some(f) = vtk(opts, &p.sim, "load_deflection_at_load")? {
                 vtk_files.push(f);
             }
             continue;
         }
         p.stage(next, tol)?;
-        progress(opts, TEST, &format!("deflection {:.1} mm: Fz {:.1} N", p.delta * 1e3, p.fz));
+        progress(
+            opts,
+            TEST,
+            &format!("deflection {:.1} mm: Fz {:.1} N", p.delta * 1e3, p.fz),
+        );
     }
     if let Some(f) = vtk(opts, &p.sim, "load_deflection_max")? {
         vtk_files.push(f);
     }
-    let (ktot, d_star) = slope_at_load(&p.history, opts.load, 2.5 * step).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the load {:.0} N was not bracketed", opts.load)))?;
+    let (ktot, d_star) = slope_at_load(&p.history, opts.load, 2.5 * step)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the load {:.0} N was not bracketed", opts.load)))?;
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
     r.values.push(("ktot".into(), ktot));
     r.values.push(("r0".into(), t3.r0));
@@ -69,18 +78,30 @@ pub fn load_deflection(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         r.info.push(("fz_at_load_N".into(), f));
     }
     let (x, y): (Vec<f64>, Vec<f64>) = p.history.iter().copied().unzip();
-    r.curves.push(Curve::new("load-deflection", "deflection_m", "fz_N", x, y));
+    r.curves
+        .push(Curve::new("load-deflection", "deflection_m", "fz_N", x, y));
     r.vtk = vtk_files;
     r.mesh = stats(&t3, &p.sim);
-    r.solver = static_solver(&format!("rim displacement steps {:.1} mm, test load staged exactly, tolerance {tol:.0e}", step * 1e3));
+    r.solver = static_solver(&format!(
+        "rim displacement steps {:.1} mm, test load staged exactly, tolerance {tol:.0e}",
+        step * 1e3
+    ));
     r.notes.push(format!("ktot = dFz/dδ at {:.3} kN by a quadratic least-squares fit over ±{:.1} mm (ring_model::identify::slope_at_zero)", opts.load / 1e3, 2.5 * step * 1e3));
-    r.notes.push(format!("{} increments, {} Newton iterations, {} cutbacks", p.sim.stats.increments, p.sim.stats.newton_iterations, p.sim.stats.cutbacks));
+    r.notes.push(format!(
+        "{} increments, {} Newton iterations, {} cutbacks",
+        p.sim.stats.increments, p.sim.stats.newton_iterations, p.sim.stats.cutbacks
+    ));
     r.wall_time_s = timer.secs();
     Ok(r)
 }
 
 /// The loaded tire on the road at `load` (displacement-controlled rim), for other tests.
-pub(crate) fn loaded(tire: &FeTire, t3: &super::Tire3d, surface: fe_engine::contact::RigidSurface, opts: &TestOptions) -> Result<Pressed, FeError> {
+pub(crate) fn loaded(
+    tire: &FeTire,
+    t3: &super::Tire3d,
+    surface: fe_engine::contact::RigidSurface,
+    opts: &TestOptions,
+) -> Result<Pressed, FeError> {
     let mut p = pressed_model(t3, surface, |_| Ok(()))?;
     p.to_load(opts.load, deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
     let _ = tire;
@@ -105,7 +126,12 @@ pub struct Patch {
 }
 
 /// The patch of contact pair `ci` against a rigid surface with gap function `gap(x)`.
-pub(crate) fn patch(sim: &fe_engine::Simulation, t3: &super::Tire3d, ci: usize, gap: impl Fn(&[f64; 3]) -> f64) -> Patch {
+pub(crate) fn patch(
+    sim: &fe_engine::Simulation,
+    t3: &super::Tire3d,
+    ci: usize,
+    gap: impl Fn(&[f64; 3]) -> f64,
+) -> Patch {
     let slaves = &sim.model.contacts[ci].slave_nodes;
     let slave_set: std::collections::BTreeSet<usize> = slaves.iter().copied().collect();
     let map = &t3.revolved.node_map;
@@ -140,7 +166,11 @@ pub(crate) fn patch(sim: &fe_engine::Simulation, t3: &super::Tire3d, ci: usize, 
             xa + (xb - xa) * (0.0 - ga) / (gb - ga)
         };
         let rear = if i0 > 0 { edge(i0, i0 - 1) } else { line[i0].0[0] };
-        let front = if i1 + 1 < line.len() { edge(i1, i1 + 1) } else { line[i1].0[0] };
+        let front = if i1 + 1 < line.len() {
+            edge(i1, i1 + 1)
+        } else {
+            line[i1].0[0]
+        };
         halves.push(0.5 * (front - rear));
         centers.push(0.5 * (front + rear));
         let y = line[i0].0[1];
@@ -188,7 +218,13 @@ pub fn footprint(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
         .collect();
     xs.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (x, y): (Vec<f64>, Vec<f64>) = xs.into_iter().unzip();
-    r.curves.push(Curve::new("contact pressure along the centre line", "x_m", "pressure_Pa", x, y));
+    r.curves.push(Curve::new(
+        "contact pressure along the centre line",
+        "x_m",
+        "pressure_Pa",
+        x,
+        y,
+    ));
     if let Some(f) = vtk(opts, &p.sim, "footprint")? {
         r.vtk.push(f);
     }
@@ -267,7 +303,8 @@ pub(crate) fn band_model(tire: &FeTire) -> Result<Band, FeError> {
                 .map(|&n| {
                     *used.entry(n).or_insert_with(|| {
                         let x = sec.mesh.nodes[n];
-                        mesh.nodes.push([x[0] + tire.u_inflated[2 * n], x[1] + tire.u_inflated[2 * n + 1], 0.0]);
+                        mesh.nodes
+                            .push([x[0] + tire.u_inflated[2 * n], x[1] + tire.u_inflated[2 * n + 1], 0.0]);
                         mesh.nodes.len() - 1
                     })
                 })
@@ -276,7 +313,10 @@ pub(crate) fn band_model(tire: &FeTire) -> Result<Band, FeError> {
         }
         mesh.blocks.push(nb);
     }
-    let backing: Vec<usize> = sec.mesh.node_sets["band_backing"].iter().filter_map(|n| used.get(n).copied()).collect();
+    let backing: Vec<usize> = sec.mesh.node_sets["band_backing"]
+        .iter()
+        .filter_map(|n| used.get(n).copied())
+        .collect();
     mesh.node_sets.insert("backing".into(), backing);
     let faces: Vec<Vec<usize>> = sec.mesh.surfaces["tread_surface"]
         .iter()
@@ -288,10 +328,18 @@ pub(crate) fn band_model(tire: &FeTire) -> Result<Band, FeError> {
     // full-ring mass of the band (inflated shape)
     let mut mass_full = 0.0;
     for b in &mesh.blocks {
-        let rho = sec.sections.iter().find(|s| s.block == b.name).map(|s| s.density()).unwrap_or(0.0);
+        let rho = sec
+            .sections
+            .iter()
+            .find(|s| s.block == b.name)
+            .map(|s| s.density())
+            .unwrap_or(0.0);
         for e in 0..b.len() {
             let x: Vec<[f64; 3]> = b.element(e).iter().map(|&n| mesh.nodes[n]).collect();
-            mass_full += rho * SolidGeom::new(ElementKind::Quad4Axi, &x).map_err(|i| FeError::InvalidMesh(format!("band element det {}", i.det)))?.volume();
+            mass_full += rho
+                * SolidGeom::new(ElementKind::Quad4Axi, &x)
+                    .map_err(|i| FeError::InvalidMesh(format!("band element det {}", i.det)))?
+                    .volume();
         }
     }
     let ms = tire.desc.mesh(tire.fidelity);
@@ -306,14 +354,25 @@ pub(crate) fn band_model(tire: &FeTire) -> Result<Band, FeError> {
     }
     let mut mass_sector = 0.0;
     for b in &model.mesh.blocks {
-        let rho = sec.sections.iter().find(|s| s.block == b.name).map(|s| s.density()).unwrap_or(0.0);
+        let rho = sec
+            .sections
+            .iter()
+            .find(|s| s.block == b.name)
+            .map(|s| s.density())
+            .unwrap_or(0.0);
         for e in 0..b.len() {
             let x: Vec<[f64; 3]> = b.element(e).iter().map(|&n| model.mesh.nodes[n]).collect();
-            mass_sector += rho * SolidGeom::new(ElementKind::Hex8, &x).map_err(|i| FeError::InvalidMesh(format!("band element det {}", i.det)))?.volume();
+            mass_sector += rho
+                * SolidGeom::new(ElementKind::Hex8, &x)
+                    .map_err(|i| FeError::InvalidMesh(format!("band element det {}", i.det)))?
+                    .volume();
         }
     }
     let tread = model.mesh.surface_nodes("tread_surface")?;
-    let bottom_z = tread.iter().map(|&n| model.mesh.nodes[n][2]).fold(f64::INFINITY, f64::min);
+    let bottom_z = tread
+        .iter()
+        .map(|&n| model.mesh.nodes[n][2])
+        .fold(f64::INFINITY, f64::min);
     let backing = model.mesh.node_set("backing")?.to_vec();
     let stats = super::MeshStats {
         fidelity: tire.fidelity.name().into(),
@@ -326,7 +385,14 @@ pub(crate) fn band_model(tire: &FeTire) -> Result<Band, FeError> {
         hoop_coarse_deg: fine,
         window_deg: [-90.0 - n as f64 * fine, -90.0 + n as f64 * fine],
     };
-    Ok(Band { model, backing, mass_full, mass_sector, bottom_z, stats })
+    Ok(Band {
+        model,
+        backing,
+        mass_full,
+        mass_sector,
+        bottom_z,
+        stats,
+    })
 }
 
 /// Tread only: the tread band with its inner surface rigid, pressed on the rigid road by the
@@ -348,22 +414,46 @@ pub fn tread_only(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
         angle: 0.0,
         angle_amplitude: Amplitude::Constant,
     });
-    let law = fe_engine::contact::ContactLaw { penalty_normal: tire.desc.contact.penalty_normal, penalty_tangent: tire.desc.contact.penalty_tangent, friction: tire.desc.contact.friction };
-    let road = fe_engine::contact::RigidSurface::Plane { point: [0.0, 0.0, band.bottom_z], normal: [0.0, 0.0, 1.0], velocity: [0.0; 3] };
+    let law = fe_engine::contact::ContactLaw {
+        penalty_normal: tire.desc.contact.penalty_normal,
+        penalty_tangent: tire.desc.contact.penalty_tangent,
+        friction: tire.desc.contact.friction,
+    };
+    let road = fe_engine::contact::RigidSurface::Plane {
+        point: [0.0, 0.0, band.bottom_z],
+        normal: [0.0, 0.0, 1.0],
+        velocity: [0.0; 3],
+    };
     m.contact_rigid("road", "tread_surface", road, law)?;
     let sim = fe_engine::Simulation::new(m, fe_engine::SolverOptions::default())?;
-    let mut p = Pressed { sim, delta: 0.0, fz: 0.0, history: vec![(0.0, 0.0)], motion: 0 };
+    let mut p = Pressed {
+        sim,
+        delta: 0.0,
+        fz: 0.0,
+        history: vec![(0.0, 0.0)],
+        motion: 0,
+    };
     let step = match opts.fidelity {
         super::Fidelity::Quick => 2.5e-4,
         super::Fidelity::Full => 1.5e-4,
     };
     while p.fz < 1.1 * hi {
         p.stage(p.delta + step, 1e-7)?;
-        progress(opts, TEST, &format!("deflection {:.3} mm: Fz {:.1} N", p.delta * 1e3, p.fz));
+        progress(
+            opts,
+            TEST,
+            &format!("deflection {:.3} mm: Fz {:.1} N", p.delta * 1e3, p.fz),
+        );
     }
-    let pts: Vec<(f64, f64)> = p.history.iter().copied().filter(|(_, f)| *f >= lo && *f <= hi).collect();
+    let pts: Vec<(f64, f64)> = p
+        .history
+        .iter()
+        .copied()
+        .filter(|(_, f)| *f >= lo && *f <= hi)
+        .collect();
     let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
-    let kvr = identify::slope(&x, &y, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two points in 10–40 kN")))?;
+    let kvr = identify::slope(&x, &y, f64::NEG_INFINITY, f64::INFINITY)
+        .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two points in 10–40 kN")))?;
     let tangent = slope_at_load(&p.history, opts.load, 2.5 * step).map(|s| s.0);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
     r.values.push(("kvr".into(), kvr));
@@ -373,14 +463,21 @@ pub fn tread_only(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
     }
     r.info.push(("band_mass_kg".into(), band.mass_full));
     let (hx, hy): (Vec<f64>, Vec<f64>) = p.history.iter().copied().unzip();
-    r.curves.push(Curve::new("tread-only load-deflection", "deflection_m", "fz_N", hx, hy));
+    r.curves
+        .push(Curve::new("tread-only load-deflection", "deflection_m", "fz_N", hx, hy));
     if let Some(f) = vtk(opts, &p.sim, "tread_only")? {
         r.vtk.push(f);
     }
     r.mesh = band.stats.clone();
     r.mesh.equations = p.sim.n_equations();
-    r.solver = static_solver(&format!("backing displacement steps {:.3} mm, ±{BAND_SECTOR_DEG}° sector of the band", step * 1e3));
-    r.notes.push(format!("kvr: least-squares slope of Fz(δ) over the {} points with 10 kN ≤ Fz ≤ 40 kN (ring_model::identify::slope)", pts.len()));
+    r.solver = static_solver(&format!(
+        "backing displacement steps {:.3} mm, ±{BAND_SECTOR_DEG}° sector of the band",
+        step * 1e3
+    ));
+    r.notes.push(format!(
+        "kvr: least-squares slope of Fz(δ) over the {} points with 10 kN ≤ Fz ≤ 40 kN (ring_model::identify::slope)",
+        pts.len()
+    ));
     r.notes.push(format!(
         "penalty compliance: the normal penalty {:.1e} Pa/m is in series with the ribs' compression (~1.6e9 Pa/m per area): about {:.0} % of the band's compliance",
         tire.desc.contact.penalty_normal,
@@ -418,7 +515,11 @@ pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeE
         super::Fidelity::Quick => 16,
         super::Fidelity::Full => 24,
     };
-    let m = p.sim.eigen(&fe_engine::EigenOptions { n_modes, shift: 0.0, tolerance: 1e-8 })?;
+    let m = p.sim.eigen(&fe_engine::EigenOptions {
+        n_modes,
+        shift: 0.0,
+        tolerance: 1e-8,
+    })?;
     let crown = t3.model.mesh.node_set(&t3.sets.crown)?.to_vec();
     let r0 = t3.r0;
     let mut info = Vec::new();
@@ -437,7 +538,12 @@ pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeE
         }
         let nn = crown.len() as f64;
         let rms = (rms / nn).sqrt().max(1e-300);
-        let (lx, ly, lz, lr) = ((tx / nn).abs() / rms, (ty / nn).abs() / rms, (tz / nn).abs() / rms, (th / nn).abs() / rms);
+        let (lx, ly, lz, lr) = (
+            (tx / nn).abs() / rms,
+            (ty / nn).abs() / rms,
+            (tz / nn).abs() / rms,
+            (th / nn).abs() / rms,
+        );
         let long = lx.max(lr);
         let kind = if lz > 0.5 && lz >= long && lz >= ly {
             "vertical"
@@ -448,11 +554,23 @@ pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeE
         } else {
             "local"
         };
-        info.push(ModeInfo { frequency_hz: *f, longitudinal: lx, rotation: lr, vertical: lz, lateral: ly, kind });
+        info.push(ModeInfo {
+            frequency_hz: *f,
+            longitudinal: lx,
+            rotation: lr,
+            vertical: lz,
+            lateral: ly,
+            kind,
+        });
     }
     let find = |kind: &str, nth: usize| info.iter().filter(|m| m.kind == kind).nth(nth).map(|m| m.frequency_hz);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    for (key, kind, nth) in [("mode_longitudinal_1_Hz", "longitudinal", 0), ("mode_vertical_1_Hz", "vertical", 0), ("mode_longitudinal_2_Hz", "longitudinal", 1), ("mode_lateral_1_Hz", "lateral", 0)] {
+    for (key, kind, nth) in [
+        ("mode_longitudinal_1_Hz", "longitudinal", 0),
+        ("mode_vertical_1_Hz", "vertical", 0),
+        ("mode_longitudinal_2_Hz", "longitudinal", 1),
+        ("mode_lateral_1_Hz", "lateral", 0),
+    ] {
         if let Some(f) = find(kind, nth) {
             r.info.push((key.into(), f));
         }
@@ -469,10 +587,19 @@ pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeE
             mi.lateral
         ));
     }
-    r.curves.push(Curve::new("mode frequencies", "mode", "frequency_Hz", (1..=info.len()).map(|k| k as f64).collect(), info.iter().map(|m| m.frequency_hz).collect()));
+    r.curves.push(Curve::new(
+        "mode frequencies",
+        "mode",
+        "frequency_Hz",
+        (1..=info.len()).map(|k| k as f64).collect(),
+        info.iter().map(|m| m.frequency_hz).collect(),
+    ));
     if opts.out_dir.is_some() {
         // the first longitudinal and vertical shapes as displacement fields on the loaded state
-        for (name, kind) in [("modes_longitudinal_1", "longitudinal"), ("modes_vertical_1", "vertical")] {
+        for (name, kind) in [
+            ("modes_longitudinal_1", "longitudinal"),
+            ("modes_vertical_1", "vertical"),
+        ] {
             if let Some(k) = info.iter().position(|m| m.kind == kind) {
                 let u_static = p.sim.state.u.clone();
                 let amp = 0.01 / m.shapes[k].iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-300);
@@ -487,7 +614,9 @@ pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeE
         }
     }
     r.mesh = stats(&t3, &p.sim);
-    r.solver = format!("prestressed shift-invert Lanczos ({n_modes} modes, tolerance 1e-8) about the loaded state: rim fixed, penalty contact with stick friction in the tangent");
+    r.solver = format!(
+        "prestressed shift-invert Lanczos ({n_modes} modes, tolerance 1e-8) about the loaded state: rim fixed, penalty contact with stick friction in the tangent"
+    );
     r.notes.insert(0, "the thesis's cleat-drum FFT showed the first longitudinal and vertical modes and a second longitudinal mode (no frequencies in the digest)".into());
     r.wall_time_s = timer.secs();
     Ok(r)

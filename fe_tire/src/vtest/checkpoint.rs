@@ -50,14 +50,25 @@ struct Header {
 /// A checkpoint file's name for the test stage `key` (ASCII letters, digits, `-`, `.`, `+`
 /// kept, the rest `_`).
 pub fn file_name(key: &str) -> String {
-    let s: String = key.chars().map(|c| if c.is_ascii_alphanumeric() || matches!(c, '-' | '.' | '+') { c } else { '_' }).collect();
+    let s: String = key
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '.' | '+') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
     format!("{s}.ckpt")
 }
 
 /// The prefix of every checkpoint file of one test on one surface at one load (the files
 /// `regenerate` removes once the test's result is kept).
 pub fn test_prefix(test: &str, surface: &str, load: f64) -> String {
-    file_name(&format!("{test}_{surface}_{load:.0}N_")).trim_end_matches(".ckpt").to_string()
+    file_name(&format!("{test}_{surface}_{load:.0}N_"))
+        .trim_end_matches(".ckpt")
+        .to_string()
 }
 
 impl Checkpoints {
@@ -73,9 +84,16 @@ impl Checkpoints {
         let io = |p: &Path, e: std::io::Error| FeError::InvalidModel(format!("checkpoint {}: {e}", p.display()));
         std::fs::create_dir_all(&self.write).map_err(|e| io(&self.write, e))?;
         let path = self.write.join(file_name(key));
-        let header = Header { format: FORMAT.into(), fingerprint: fingerprint.into() };
-        let mut bytes = postcard::to_stdvec(&header).map_err(|e| FeError::InvalidModel(format!("checkpoint {}: {e}", path.display())))?;
-        bytes.extend(postcard::to_stdvec(payload).map_err(|e| FeError::InvalidModel(format!("checkpoint {}: {e}", path.display())))?);
+        let header = Header {
+            format: FORMAT.into(),
+            fingerprint: fingerprint.into(),
+        };
+        let mut bytes = postcard::to_stdvec(&header)
+            .map_err(|e| FeError::InvalidModel(format!("checkpoint {}: {e}", path.display())))?;
+        bytes.extend(
+            postcard::to_stdvec(payload)
+                .map_err(|e| FeError::InvalidModel(format!("checkpoint {}: {e}", path.display())))?,
+        );
         let tmp = path.with_extension("ckpt.tmp");
         std::fs::write(&tmp, &bytes).map_err(|e| io(&tmp, e))?;
         std::fs::rename(&tmp, &path).map_err(|e| io(&path, e))?;
@@ -86,7 +104,12 @@ impl Checkpoints {
     /// of `read` that has the file. `Ok(None)` if no directory has it or the files there are
     /// of other runs (`skipped` gets one line per such file); an error if a file of this run
     /// cannot be read whole.
-    pub fn load<T: DeserializeOwned>(&self, key: &str, fingerprint: &str, skipped: &mut Vec<String>) -> Result<Option<(T, PathBuf)>> {
+    pub fn load<T: DeserializeOwned>(
+        &self,
+        key: &str,
+        fingerprint: &str,
+        skipped: &mut Vec<String>,
+    ) -> Result<Option<(T, PathBuf)>> {
         let name = file_name(key);
         for dir in std::iter::once(&self.write).chain(&self.read) {
             let path = dir.join(&name);
@@ -100,14 +123,27 @@ impl Checkpoints {
                 continue;
             };
             if header.format != FORMAT {
-                skipped.push(format!("{}: format `{}`, this build reads `{FORMAT}`", path.display(), header.format));
+                skipped.push(format!(
+                    "{}: format `{}`, this build reads `{FORMAT}`",
+                    path.display(),
+                    header.format
+                ));
                 continue;
             }
             if header.fingerprint != fingerprint {
-                skipped.push(format!("{}: written by another run ({})", path.display(), header.fingerprint));
+                skipped.push(format!(
+                    "{}: written by another run ({})",
+                    path.display(),
+                    header.fingerprint
+                ));
                 continue;
             }
-            let payload = postcard::from_bytes::<T>(rest).map_err(|e| FeError::InvalidModel(format!("checkpoint {}: the header matches this run but the state does not read ({e})", path.display())))?;
+            let payload = postcard::from_bytes::<T>(rest).map_err(|e| {
+                FeError::InvalidModel(format!(
+                    "checkpoint {}: the header matches this run but the state does not read ({e})",
+                    path.display()
+                ))
+            })?;
             return Ok(Some((payload, path)));
         }
         Ok(None)
@@ -142,7 +178,11 @@ mod tests {
     fn dirs(name: &str) -> (PathBuf, Checkpoints) {
         let root = std::env::temp_dir().join(format!("fea_ckpt_{name}_{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
-        let c = Checkpoints { write: root.join("new"), read: vec![root.join("old")], tag: String::new() };
+        let c = Checkpoints {
+            write: root.join("new"),
+            read: vec![root.join("old")],
+            tag: String::new(),
+        };
         (root, c)
     }
 
@@ -152,15 +192,37 @@ mod tests {
     fn payloads_round_trip_and_other_runs_are_skipped() {
         let (root, c) = dirs("roundtrip");
         let v: Vec<f64> = vec![0.1, -0.0, f64::NAN, f64::MIN_POSITIVE / 2.0, 1e300, 1.0 / 3.0];
-        let old = Checkpoints { write: root.join("old"), ..c.clone() };
-        old.save("steering-soil_dense_sand_18911N_full_alpha-1deg_pressed", "run A", &v).unwrap();
+        let old = Checkpoints {
+            write: root.join("old"),
+            ..c.clone()
+        };
+        old.save("steering-soil_dense_sand_18911N_full_alpha-1deg_pressed", "run A", &v)
+            .unwrap();
         let mut skipped = Vec::new();
-        let (back, path) = c.load::<Vec<f64>>("steering-soil_dense_sand_18911N_full_alpha-1deg_pressed", "run A", &mut skipped).unwrap().unwrap();
+        let (back, path) = c
+            .load::<Vec<f64>>(
+                "steering-soil_dense_sand_18911N_full_alpha-1deg_pressed",
+                "run A",
+                &mut skipped,
+            )
+            .unwrap()
+            .unwrap();
         assert!(path.starts_with(root.join("old")), "{path:?}");
-        assert_eq!(back.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), v.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            back.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            v.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
         assert!(skipped.is_empty());
         // the same stage of another run: skipped, named
-        assert!(c.load::<Vec<f64>>("steering-soil_dense_sand_18911N_full_alpha-1deg_pressed", "run B", &mut skipped).unwrap().is_none());
+        assert!(
+            c.load::<Vec<f64>>(
+                "steering-soil_dense_sand_18911N_full_alpha-1deg_pressed",
+                "run B",
+                &mut skipped
+            )
+            .unwrap()
+            .is_none()
+        );
         assert_eq!(skipped.len(), 1, "{skipped:?}");
         assert!(skipped[0].contains("another run (run A)"), "{skipped:?}");
         // a file of this run that does not read whole is an error naming it
@@ -169,18 +231,30 @@ mod tests {
         let bytes = std::fs::read(&name).unwrap();
         std::fs::write(&name, &bytes[..bytes.len() - 9]).unwrap();
         let e = c.load::<Vec<f64>>("k", "run A", &mut skipped).unwrap_err().to_string();
-        assert!(e.contains(&name.display().to_string()) && e.contains("does not read"), "{e}");
+        assert!(
+            e.contains(&name.display().to_string()) && e.contains("does not read"),
+            "{e}"
+        );
         // removal by the test's prefix
         c.save("steering-soil_dense_sand_18911N_x", "run A", &v).unwrap();
         c.save("traction-soil_dense_sand_18911N_x", "run A", &v).unwrap();
-        assert_eq!(remove(&c.write, &test_prefix("steering-soil", "dense_sand", 18_911.0)).unwrap(), 1);
+        assert_eq!(
+            remove(&c.write, &test_prefix("steering-soil", "dense_sand", 18_911.0)).unwrap(),
+            1
+        );
         assert!(c.write.join(file_name("traction-soil_dense_sand_18911N_x")).exists());
         let _ = std::fs::remove_dir_all(&root);
     }
 
     #[test]
     fn file_names_are_plain_ascii() {
-        assert_eq!(file_name("steering-soil, α -1°_x 1.5"), "steering-soil____-1__x_1.5.ckpt");
-        assert_eq!(test_prefix("steering-soil", "dense_sand", 18_911.0), "steering-soil_dense_sand_18911N_");
+        assert_eq!(
+            file_name("steering-soil, α -1°_x 1.5"),
+            "steering-soil____-1__x_1.5.ckpt"
+        );
+        assert_eq!(
+            test_prefix("steering-soil", "dense_sand", 18_911.0),
+            "steering-soil_dense_sand_18911N_"
+        );
     }
 }

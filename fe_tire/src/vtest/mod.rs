@@ -32,7 +32,6 @@ impl Fidelity {
     }
 }
 
-
 /// A curve for the report: name, axis labels with units, abscissae and ordinates (SI).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
@@ -45,7 +44,13 @@ pub struct Curve {
 
 impl Curve {
     pub fn new(name: &str, x_label: &str, y_label: &str, x: Vec<f64>, y: Vec<f64>) -> Self {
-        Curve { name: name.into(), x_label: x_label.into(), y_label: y_label.into(), x, y }
+        Curve {
+            name: name.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x,
+            y,
+        }
     }
 
     /// CSV text `x_label,y_label` then one row per point.
@@ -170,13 +175,27 @@ pub struct TestOptions {
 
 impl Default for TestOptions {
     fn default() -> Self {
-        TestOptions { load: RATED_LOAD, fidelity: Fidelity::Quick, out_dir: None, dt: None, verbose: false, kl: None, soil_rig: Default::default(), nonsymmetric: Default::default(), checkpoints: None }
+        TestOptions {
+            load: RATED_LOAD,
+            fidelity: Fidelity::Quick,
+            out_dir: None,
+            dt: None,
+            verbose: false,
+            kl: None,
+            soil_rig: Default::default(),
+            nonsymmetric: Default::default(),
+            checkpoints: None,
+        }
     }
 }
 
 impl TestOptions {
     pub fn new(load: f64, fidelity: Fidelity) -> Self {
-        TestOptions { load, fidelity, ..Default::default() }
+        TestOptions {
+            load,
+            fidelity,
+            ..Default::default()
+        }
     }
 }
 
@@ -195,7 +214,10 @@ pub fn vtk(opts: &TestOptions, sim: &Simulation, name: &str) -> Result<Option<Pa
 /// Writes `sim`'s state to `<dir>/<name>.vtu` when `dir` is set (the directory created).
 pub fn vtk_in(dir: Option<&std::path::Path>, sim: &Simulation, name: &str) -> Result<Option<PathBuf>, FeError> {
     let Some(dir) = dir else { return Ok(None) };
-    std::fs::create_dir_all(dir).map_err(|e| FeError::Io { path: dir.display().to_string(), source: e })?;
+    std::fs::create_dir_all(dir).map_err(|e| FeError::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
     let p = dir.join(format!("{name}.vtu"));
     fe_engine::output::write_vtu(&p, sim, &[])?;
     Ok(Some(p))
@@ -204,7 +226,15 @@ pub fn vtk_in(dir: Option<&std::path::Path>, sim: &Simulation, name: &str) -> Re
 /// Static step of one increment from the current time to `t_end` (with cutbacks).
 pub fn one_increment(sim: &Simulation, t_end: f64, tol: f64) -> StaticStep {
     let dt = t_end - sim.state.time;
-    StaticStep { t_end, dt, dt_min: dt * 1e-3, dt_max: dt, max_iterations: 30, tolerance: tol, line_search: true }
+    StaticStep {
+        t_end,
+        dt,
+        dt_min: dt * 1e-3,
+        dt_max: dt,
+        max_iterations: 30,
+        tolerance: tol,
+        line_search: true,
+    }
 }
 
 /// Wall-clock timer.

@@ -38,7 +38,14 @@ pub struct RigOptions {
 
 impl Default for RigOptions {
     fn default() -> Self {
-        RigOptions { penalty_factor: SOIL_PENALTY_FACTOR, sidewall_contact: true, at_rest: false, roll: None, torques: None, fine_depth: None }
+        RigOptions {
+            penalty_factor: SOIL_PENALTY_FACTOR,
+            sidewall_contact: true,
+            at_rest: false,
+            roll: None,
+            torques: None,
+            fine_depth: None,
+        }
     }
 }
 
@@ -56,7 +63,12 @@ impl RigOptions {
         let bad = |k: &str, v: &str, want: &str| format!("{k}={v}: expected {want}");
         let mut o = RigOptions::default();
         if let Some(v) = var("SOIL_PF") {
-            o.penalty_factor = v.trim().parse().ok().filter(|x: &f64| *x > 0.0).ok_or_else(|| bad("SOIL_PF", &v, "a positive number"))?;
+            o.penalty_factor = v
+                .trim()
+                .parse()
+                .ok()
+                .filter(|x: &f64| *x > 0.0)
+                .ok_or_else(|| bad("SOIL_PF", &v, "a positive number"))?;
         }
         if let Some(v) = var("SOIL_SIDEWALL") {
             o.sidewall_contact = match v.trim() {
@@ -75,19 +87,31 @@ impl RigOptions {
         if let Some(v) = var("SOIL_ROLL") {
             let p: Vec<&str> = v.split(',').map(str::trim).collect();
             let parsed = match p.as_slice() {
-                [t, n] => t.parse::<f64>().ok().filter(|t| *t > 0.0).zip(n.parse::<usize>().ok().filter(|n| *n > 0)),
+                [t, n] => t
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|t| *t > 0.0)
+                    .zip(n.parse::<usize>().ok().filter(|n| *n > 0)),
                 _ => None,
             };
             o.roll = Some(parsed.ok_or_else(|| bad("SOIL_ROLL", &v, "<travel m>,<increments>, both positive"))?);
         }
         if let Some(v) = var("SOIL_TORQUES") {
             let t: Option<Vec<f64>> = v.split(',').map(|x| x.trim().parse().ok()).collect();
-            o.torques = Some(t.filter(|t| !t.is_empty()).ok_or_else(|| bad("SOIL_TORQUES", &v, "comma-separated fractions of Fz R0"))?);
+            o.torques = Some(
+                t.filter(|t| !t.is_empty())
+                    .ok_or_else(|| bad("SOIL_TORQUES", &v, "comma-separated fractions of Fz R0"))?,
+            );
         }
         if let Some(v) = var("SOIL_FINE_DEPTH") {
-            o.fine_depth = Some(v.trim().parse().ok().filter(|x: &f64| *x > 0.0).ok_or_else(|| bad("SOIL_FINE_DEPTH", &v, "a positive depth in m"))?);
+            o.fine_depth = Some(
+                v.trim()
+                    .parse()
+                    .ok()
+                    .filter(|x: &f64| *x > 0.0)
+                    .ok_or_else(|| bad("SOIL_FINE_DEPTH", &v, "a positive depth in m"))?,
+            );
         }
         Ok(o)
     }
 }
-

@@ -58,7 +58,10 @@ impl RunStats {
     pub fn summary(&self) -> String {
         let lu = match self.lu_factorizations + self.lu_reuses {
             0 => String::new(),
-            _ => format!(" ({} LU factorizations, {} solves reusing one, {} reuses tried that failed)", self.lu_factorizations, self.lu_reuses, self.lu_reuse_failures),
+            _ => format!(
+                " ({} LU factorizations, {} solves reusing one, {} reuses tried that failed)",
+                self.lu_factorizations, self.lu_reuses, self.lu_reuse_failures
+            ),
         };
         format!(
             "{} nodes, {} elements, {} equations; {} increments, {} Newton iterations{lu}, {} cutbacks ({} iterations in the increments cut back); {:.1} s",

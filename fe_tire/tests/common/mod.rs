@@ -8,11 +8,18 @@ pub fn check_release(t: &Target, test: FitTest, t_rel: f64) {
     assert_eq!(t.test, test);
     assert!(t.time.windows(2).all(|w| w[1] > w[0]), "time must increase");
     let i = t.time.iter().position(|&x| x >= t_rel - 1e-9).unwrap();
-    assert!((t.time[i] - t_rel).abs() < 1e-9, "a sample at the release time {t_rel}: {}", t.time[i]);
+    assert!(
+        (t.time[i] - t_rel).abs() < 1e-9,
+        "a sample at the release time {t_rel}: {}",
+        t.time[i]
+    );
     // held (static) value just before, free vibration after
     let hold = t.value[i];
     assert!((t.value[i - 1] - hold).abs() <= 1e-9 * hold.abs().max(1e-12));
-    assert!(t.value.iter().skip(i).any(|v| (v - hold).abs() > 0.5 * hold.abs()), "no free vibration after the release");
+    assert!(
+        t.value.iter().skip(i).any(|v| (v - hold).abs() > 0.5 * hold.abs()),
+        "no free vibration after the release"
+    );
 }
 
 /// Relative difference `|a − b| / |b|`.

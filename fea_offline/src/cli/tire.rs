@@ -1,9 +1,9 @@
 //! The tire's subcommands of the `fea_offline` binary (flattened into its command list):
 //! `test NAME`, `calibrate`, `tire-info`. Also the test dispatcher the pipeline uses.
 
+use fe_engine::error::FeError;
 use fe_tire::tire::*;
 use fe_tire::vtest::{Fidelity, TestOptions, VirtualTestResult};
-use fe_engine::error::FeError;
 use ring_model::paramfile::{ParamSet, display_unit};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -88,9 +88,19 @@ fn fmt_row(key: &str, v: f64, published: Option<f64>, corrected: Option<f64>) ->
         _ => "SI",
     };
     let (unit, f) = spec.map(|s| display_unit(s.dim)).unwrap_or((fallback, 1.0));
-    let show = |x: Option<f64>| x.map(|x| format!("{:>12.5}", x / f)).unwrap_or_else(|| format!("{:>12}", "-"));
-    let dev = corrected.map(|c| format!("{:>+8.1} %", 100.0 * (v / c - 1.0))).unwrap_or_default();
-    format!("  {key:<10} {unit:<11} {:>12.5} {} {} {dev}", v / f, show(published), show(corrected))
+    let show = |x: Option<f64>| {
+        x.map(|x| format!("{:>12.5}", x / f))
+            .unwrap_or_else(|| format!("{:>12}", "-"))
+    };
+    let dev = corrected
+        .map(|c| format!("{:>+8.1} %", 100.0 * (v / c - 1.0)))
+        .unwrap_or_default();
+    format!(
+        "  {key:<10} {unit:<11} {:>12.5} {} {} {dev}",
+        v / f,
+        show(published),
+        show(corrected)
+    )
 }
 
 /// The published / corrected value of a key on `surface` (the thesis's sets have the rigid
@@ -100,30 +110,67 @@ fn reference(set: &Option<ParamSet>, surface: &str, key: &str) -> Option<f64> {
 }
 
 fn write_outputs(dir: &Path, r: &VirtualTestResult) -> Result<(), FeError> {
-    let io = |e: std::io::Error| FeError::Io { path: dir.display().to_string(), source: e };
+    let io = |e: std::io::Error| FeError::Io {
+        path: dir.display().to_string(),
+        source: e,
+    };
     std::fs::create_dir_all(dir).map_err(io)?;
     for (k, c) in r.curves.iter().enumerate() {
-        let name: String = c.name.chars().map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' }).collect();
+        let name: String = c
+            .name
+            .chars()
+            .map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' })
+            .collect();
         std::fs::write(dir.join(format!("{}_{k:02}_{name}.csv", r.test)), c.to_csv()).map_err(io)?;
     }
     for t in &r.targets {
-        std::fs::write(dir.join(ring_model::fit::Target::file_name(t.test, &t.surface)), t.to_csv()).map_err(io)?;
+        std::fs::write(
+            dir.join(ring_model::fit::Target::file_name(t.test, &t.surface)),
+            t.to_csv(),
+        )
+        .map_err(io)?;
     }
     Ok(())
 }
 
 fn print_result(r: &VirtualTestResult, published: &Option<ParamSet>, corrected: &Option<ParamSet>) {
     // the plate test has no tire load
-    let at = if r.load > 0.0 { format!(" at {:.3} kN", r.load / 1e3) } else { String::new() };
+    let at = if r.load > 0.0 {
+        format!(" at {:.3} kN", r.load / 1e3)
+    } else {
+        String::new()
+    };
     println!("== {} on {}{at} ({:.1} s)", r.test, r.surface, r.wall_time_s);
-    println!("  {:<10} {:<11} {:>12} {:>12} {:>12}   FE/corrected", "key", "unit", "FE", "published", "corrected");
+    println!(
+        "  {:<10} {:<11} {:>12} {:>12} {:>12}   FE/corrected",
+        "key", "unit", "FE", "published", "corrected"
+    );
     for (k, v) in &r.values {
-        println!("{}", fmt_row(k, *v, reference(published, &r.surface, k), reference(corrected, &r.surface, k)));
+        println!(
+            "{}",
+            fmt_row(
+                k,
+                *v,
+                reference(published, &r.surface, k),
+                reference(corrected, &r.surface, k)
+            )
+        );
     }
     for (k, v) in &r.info {
         println!("  {k:<40} {v:>14.6e}");
     }
-    println!("  mesh: {} ({} nodes, {} elements, {} equations; section {} nodes, {} hoop sectors, fine {}° over {:?}°, coarse {}°)", r.mesh.fidelity, r.mesh.nodes, r.mesh.elements, r.mesh.equations, r.mesh.section_nodes, r.mesh.hoop_sectors, r.mesh.hoop_fine_deg, r.mesh.window_deg, r.mesh.hoop_coarse_deg);
+    println!(
+        "  mesh: {} ({} nodes, {} elements, {} equations; section {} nodes, {} hoop sectors, fine {}° over {:?}°, coarse {}°)",
+        r.mesh.fidelity,
+        r.mesh.nodes,
+        r.mesh.elements,
+        r.mesh.equations,
+        r.mesh.section_nodes,
+        r.mesh.hoop_sectors,
+        r.mesh.hoop_fine_deg,
+        r.mesh.window_deg,
+        r.mesh.hoop_coarse_deg
+    );
     println!("  solver: {}", r.solver);
     for n in &r.notes {
         println!("  note: {n}");
@@ -136,7 +183,18 @@ fn print_result(r: &VirtualTestResult, published: &Option<ParamSet>, corrected: 
 /// Runs a tire subcommand.
 pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match cmd {
-        TireCmd::Test { name, tire, quick, load, surface, soil_model, pressure, out, verbose, checkpoints } => {
+        TireCmd::Test {
+            name,
+            tire,
+            quick,
+            load,
+            surface,
+            soil_model,
+            pressure,
+            out,
+            verbose,
+            checkpoints,
+        } => {
             if !(load.is_finite() && load > 0.0) {
                 return Err(format!("--load {load}: must be a finite number > 0").into());
             }
@@ -150,16 +208,32 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 let s = fe_tire::soil::load(&surface).map_err(|e| format!("--surface {surface}: {e}"))?;
                 let model = match &soil_model {
                     None => s.default_model,
-                    Some(m) => fe_tire::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use j2, drucker_prager, mohr_coulomb or cam_clay"))?,
+                    Some(m) => fe_tire::soil::SoilModel::from_name(m)
+                        .ok_or_else(|| format!("--soil-model {m}: use j2, drucker_prager, mohr_coulomb or cam_clay"))?,
                 };
                 // the soil's material must build (cam_clay needs the file's [cam_clay] data)
-                s.material(model).map_err(|e| format!("--surface {surface} --soil-model {}: {e}", model.name()))?;
+                s.material(model)
+                    .map_err(|e| format!("--surface {surface} --soil-model {}: {e}", model.name()))?;
                 Some((s, model))
             };
-            let known: &[&str] = if soil.is_some() { &fe_tire::on_soil::TESTS } else { &TESTS };
-            let names: Vec<&str> = if name == "all" { known.to_vec() } else { vec![name.as_str()] };
+            let known: &[&str] = if soil.is_some() {
+                &fe_tire::on_soil::TESTS
+            } else {
+                &TESTS
+            };
+            let names: Vec<&str> = if name == "all" {
+                known.to_vec()
+            } else {
+                vec![name.as_str()]
+            };
             if let Some(n) = names.iter().find(|n| !known.contains(n)) {
-                let other = if soil.is_some() { TESTS.contains(n).then_some("it runs on --surface rigid_road") } else { fe_tire::on_soil::TESTS.contains(n).then_some("it needs a soil --surface, e.g. dense_sand") };
+                let other = if soil.is_some() {
+                    TESTS.contains(n).then_some("it runs on --surface rigid_road")
+                } else {
+                    fe_tire::on_soil::TESTS
+                        .contains(n)
+                        .then_some("it needs a soil --surface, e.g. dense_sand")
+                };
                 return Err(match other {
                     Some(why) => format!("test {n} on {surface}: {why}"),
                     None => format!("unknown test `{n}` on {surface} (known: {}, all)", known.join(", ")),
@@ -175,17 +249,40 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     let read = |p: &std::path::Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
                     let tire_digest = crate::pipeline::reuse::digest(&read(&tire)?);
                     let soil_digest = crate::pipeline::reuse::digest(&read(std::path::Path::new(&s.file))?);
-                    Some(fe_tire::vtest::checkpoint::Checkpoints::run_tag(&crate::pipeline::regenerate::git_commit(), &tire_digest, pressure.unwrap_or(desc.inflation_pressure), &soil_digest))
+                    Some(fe_tire::vtest::checkpoint::Checkpoints::run_tag(
+                        &crate::pipeline::regenerate::git_commit(),
+                        &tire_digest,
+                        pressure.unwrap_or(desc.inflation_pressure),
+                        &soil_digest,
+                    ))
                 }
-                (Some(d), None) => return Err(format!("--checkpoints {}: only the rolling tests on a soil --surface keep checkpoints", d.display()).into()),
+                (Some(d), None) => {
+                    return Err(format!(
+                        "--checkpoints {}: only the rolling tests on a soil --surface keep checkpoints",
+                        d.display()
+                    )
+                    .into());
+                }
                 (None, _) => None,
             };
             let tire = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
             let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
             let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
-            let mut opts = TestOptions { load, fidelity: fid, out_dir: out.clone(), dt: None, verbose, kl: None, ..Default::default() };
+            let mut opts = TestOptions {
+                load,
+                fidelity: fid,
+                out_dir: out.clone(),
+                dt: None,
+                verbose,
+                kl: None,
+                ..Default::default()
+            };
             if let (Some(dir), Some(tag)) = (&checkpoints, tag) {
-                opts.checkpoints = Some(fe_tire::vtest::checkpoint::Checkpoints { write: dir.clone(), read: Vec::new(), tag });
+                opts.checkpoints = Some(fe_tire::vtest::checkpoint::Checkpoints {
+                    write: dir.clone(),
+                    read: Vec::new(),
+                    tag,
+                });
             }
             let mut failed = Vec::new();
             for n in names {
@@ -204,7 +301,16 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                         }
                         // the test has finished: its checkpoints are no longer needed
                         if let (Some(dir), Some((s, _))) = (&checkpoints, &soil) {
-                            fe_tire::vtest::checkpoint::remove(dir, &fe_tire::vtest::checkpoint::test_prefix(n, &s.name, load)).map_err(|e| format!("--checkpoints {}: the finished test's files could not be removed: {e}", dir.display()))?;
+                            fe_tire::vtest::checkpoint::remove(
+                                dir,
+                                &fe_tire::vtest::checkpoint::test_prefix(n, &s.name, load),
+                            )
+                            .map_err(|e| {
+                                format!(
+                                    "--checkpoints {}: the finished test's files could not be removed: {e}",
+                                    dir.display()
+                                )
+                            })?;
                         }
                     }
                     Err(e) if name == "all" => {
@@ -214,18 +320,41 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     Err(e) => return Err(format!("test {n}: {e}").into()),
                 }
             }
-            if failed.is_empty() { Ok(ExitCode::SUCCESS) } else { Err(format!("tests failed: {}", failed.join(", ")).into()) }
+            if failed.is_empty() {
+                Ok(ExitCode::SUCCESS)
+            } else {
+                Err(format!("tests failed: {}", failed.join(", ")).into())
+            }
         }
-        TireCmd::Calibrate { tire, out, quick, target, load } => {
+        TireCmd::Calibrate {
+            tire,
+            out,
+            quick,
+            target,
+            load,
+        } => {
             let desc = TireDescription::from_file(&tire)?;
             let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
-            let res = calibrate(&desc, &CalibrateOptions { target_ktot: target, load, fidelity: fid, verbose: true, ..Default::default() })?;
+            let res = calibrate(
+                &desc,
+                &CalibrateOptions {
+                    target_ktot: target,
+                    load,
+                    fidelity: fid,
+                    verbose: true,
+                    ..Default::default()
+                },
+            )?;
             let out = out.unwrap_or_else(|| {
-                let stem = tire.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "tire".into());
+                let stem = tire
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().to_string())
+                    .unwrap_or_else(|| "tire".into());
                 tire.with_file_name(format!("{stem}_calibrated.toml"))
             });
             let tmp = out.with_extension("toml.tmp");
-            std::fs::write(&tmp, res.desc.to_toml_string()).map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
+            std::fs::write(&tmp, res.desc.to_toml_string())
+                .map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
             std::fs::rename(&tmp, &out).map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
             println!(
                 "calibrated: factor {:.5} on {}; ktot {:.2} -> {:.2} kN/m (target {:.2}, {:+.2} %), {} evaluations, {:.0} s; wrote {}",
@@ -246,8 +375,14 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             let desc = TireDescription::from_file(&tire)?;
             let t = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
             println!("{} at {:.1} kPa, {} fidelity", desc.name, t.pressure / 1e3, fid.name());
-            println!("  inflated outer radius {:.5} m, overall width {:.5} m; mould {:?}", t.r0, t.section_width, t.mold);
-            println!("  mass {:.3} kg (tread band {:.3}, crown {:.3}); crown Iby {:.4}, Ibx {:.4} kg m^2", t.masses.total, t.masses.tread_band, t.masses.crown, t.masses.crown_iby, t.masses.crown_ibx);
+            println!(
+                "  inflated outer radius {:.5} m, overall width {:.5} m; mould {:?}",
+                t.r0, t.section_width, t.mold
+            );
+            println!(
+                "  mass {:.3} kg (tread band {:.3}, crown {:.3}); crown Iby {:.4}, Ibx {:.4} kg m^2",
+                t.masses.total, t.masses.tread_band, t.masses.crown, t.masses.crown_iby, t.masses.crown_ibx
+            );
             for (b, m) in &t.masses.parts {
                 if *m > 0.0 {
                     println!("    {b:<22} {m:>8.3} kg");

@@ -49,7 +49,11 @@ pub struct RegenerateArgs {
     pub reuse: Vec<PathBuf>,
     /// Soils of the survey: the plate pressure–sinkage test and the motion resistance at the
     /// thesis's 1.5 bar, 6 kN, 25 km/h, once whatever the loads (`none` for no survey).
-    #[arg(long, value_delimiter = ',', default_value = "dense_sand,loose_sand,silty_sand,sand_and_gravel")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "dense_sand,loose_sand,silty_sand,sand_and_gravel"
+    )]
     pub survey: Vec<String>,
     /// Rolling tests on the table's soils, besides load–sinkage and spindle lateral:
     /// `traction` (kk_soil, a_soil, rr_soil, fr_soil) and/or `steering` (kf_soil, km_soil),
@@ -110,7 +114,11 @@ impl Progress for Bar {
     fn begin(&self, total: usize) {
         self.0.set_length(total as u64);
         self.0.set_position(0);
-        self.0.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} tests").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
+        self.0.set_style(
+            ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} tests")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
     }
     fn finished(&self, line: &str) {
         self.line(line);
@@ -120,31 +128,43 @@ impl Progress for Bar {
 
 /// `--nonsymmetric`: a solver by its one name ([`fe_engine::NonsymmetricSolve::name`]).
 fn nonsymmetric_solve(s: &str) -> Result<fe_engine::NonsymmetricSolve, String> {
-    fe_engine::NonsymmetricSolve::from_name(s).ok_or_else(|| format!("use {}", fe_engine::NonsymmetricSolve::ALL.map(|n| n.name()).join(", ")))
+    fe_engine::NonsymmetricSolve::from_name(s)
+        .ok_or_else(|| format!("use {}", fe_engine::NonsymmetricSolve::ALL.map(|n| n.name()).join(", ")))
 }
 
 /// Run `regenerate`.
 pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
-    let opts = Options {
-        tire: a.tire.clone(),
-        surfaces: a.surfaces.clone(),
-        loads: a.loads.iter().map(|l| l * 1e3).collect(),
-        fidelity: if a.quick { Fidelity::Quick } else { Fidelity::Full },
-        method: if a.identify == "thesis" { Method::Thesis } else { Method::Fit },
-        out: a.out.clone(),
-        results: a.results.clone(),
-        jobs: a.jobs,
-        name: a.name.clone(),
-        reuse: a.reuse.clone(),
-        verbose: a.verbose,
-        survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
-        soil_rolling: a.soil_rolling.iter().map(|t| regenerate::RollingTest::parse(t)).collect::<Result<_, _>>()?,
-        soil_model: match a.soil_model.as_str() {
-            "file" => None,
-            m => Some(fe_tire::soil::SoilModel::from_name(m).ok_or_else(|| format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay"))?),
-        },
-        nonsymmetric: a.nonsymmetric,
-    };
+    let opts =
+        Options {
+            tire: a.tire.clone(),
+            surfaces: a.surfaces.clone(),
+            loads: a.loads.iter().map(|l| l * 1e3).collect(),
+            fidelity: if a.quick { Fidelity::Quick } else { Fidelity::Full },
+            method: if a.identify == "thesis" {
+                Method::Thesis
+            } else {
+                Method::Fit
+            },
+            out: a.out.clone(),
+            results: a.results.clone(),
+            jobs: a.jobs,
+            name: a.name.clone(),
+            reuse: a.reuse.clone(),
+            verbose: a.verbose,
+            survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
+            soil_rolling: a
+                .soil_rolling
+                .iter()
+                .map(|t| regenerate::RollingTest::parse(t))
+                .collect::<Result<_, _>>()?,
+            soil_model: match a.soil_model.as_str() {
+                "file" => None,
+                m => Some(fe_tire::soil::SoilModel::from_name(m).ok_or_else(|| {
+                    format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay")
+                })?),
+            },
+            nonsymmetric: a.nonsymmetric,
+        };
     let bar = Bar(ProgressBar::new(0));
     let outcome = regenerate::run(&opts, &bar)?;
     bar.0.finish_and_clear();

@@ -6,7 +6,9 @@ use super::table::{self, RimValues};
 use super::{Identified, write_atomic};
 use fe_engine::FeError;
 use fe_tire::tire::{FeTire, Fidelity, TestOptions, TireDescription, VirtualTestResult};
-use ring_model::fit::{DamperLaw, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit_with, get_param, parameters_with_split};
+use ring_model::fit::{
+    DamperLaw, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit_with, get_param, parameters_with_split,
+};
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
 use ring_model::virtual_tests::{Context, ScenarioConfig};
@@ -94,11 +96,25 @@ impl RollingTest {
         let test = match name {
             "traction" => "traction-soil",
             "steering" => "steering-soil",
-            _ => return Err(format!("--soil-rolling {text}: use traction or steering, optionally @ loads in kN joined by + (steering@18.911)")),
+            _ => {
+                return Err(format!(
+                    "--soil-rolling {text}: use traction or steering, optionally @ loads in kN joined by + (steering@18.911)"
+                ));
+            }
         };
         let loads = match at {
             None => Vec::new(),
-            Some(a) => a.split('+').map(|l| l.trim().parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).map(|x| x * 1e3).ok_or_else(|| format!("--soil-rolling {text}: `{l}` is not a load in kN"))).collect::<Result<_, _>>()?,
+            Some(a) => a
+                .split('+')
+                .map(|l| {
+                    l.trim()
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite() && *x > 0.0)
+                        .map(|x| x * 1e3)
+                        .ok_or_else(|| format!("--soil-rolling {text}: `{l}` is not a load in kN"))
+                })
+                .collect::<Result<_, _>>()?,
         };
         Ok(RollingTest { test, loads })
     }
@@ -120,7 +136,10 @@ struct Job {
 /// The rigid-surface tests of the tire, in the thesis's order.
 fn road_jobs(load: f64) -> Vec<Job> {
     use fe_tire::tire as t;
-    let list: [(&'static str, fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError>); 11] = [
+    let list: [(
+        &'static str,
+        fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError>,
+    ); 11] = [
         ("masses", t::masses),
         ("load-deflection", t::load_deflection),
         ("tread-only", t::tread_only),
@@ -133,7 +152,14 @@ fn road_jobs(load: f64) -> Vec<Job> {
         ("steering", t::steering),
         ("modes", t::modes),
     ];
-    list.into_iter().map(|(test, f)| Job { test, surface: "rigid_road".into(), load, run: Box::new(f) }).collect()
+    list.into_iter()
+        .map(|(test, f)| Job {
+            test,
+            surface: "rigid_road".into(),
+            load,
+            run: Box::new(f),
+        })
+        .collect()
 }
 
 /// Expected wall time of a test at Quick, one thread (measured 2026-12-14, stop 15, 18.911 kN,
@@ -170,13 +196,34 @@ const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
 
 /// The table tests on a soil (given by name or file) at a load, labelled with the soil's own
 /// name as its results are.
-fn soil_jobs(soil: &SoilInput, load: f64, model: Option<fe_tire::soil::SoilModel>, rolling: &[&'static str]) -> Vec<Job> {
-    super::soil_link::table_jobs(&soil.soil, model, rolling).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
+fn soil_jobs(
+    soil: &SoilInput,
+    load: f64,
+    model: Option<fe_tire::soil::SoilModel>,
+    rolling: &[&'static str],
+) -> Vec<Job> {
+    super::soil_link::table_jobs(&soil.soil, model, rolling)
+        .into_iter()
+        .map(|(test, f)| Job {
+            test,
+            surface: soil.soil.name.clone(),
+            load,
+            run: f,
+        })
+        .collect()
 }
 
 /// The survey tests of a soil (plate, motion resistance), listed under the first load.
 fn survey_jobs(soil: &SoilInput, load: f64, model: Option<fe_tire::soil::SoilModel>) -> Vec<Job> {
-    super::soil_link::survey_jobs(&soil.soil, model).into_iter().map(|(test, f)| Job { test, surface: soil.soil.name.clone(), load, run: f }).collect()
+    super::soil_link::survey_jobs(&soil.soil, model)
+        .into_iter()
+        .map(|(test, f)| Job {
+            test,
+            surface: soil.soil.name.clone(),
+            load,
+            run: f,
+        })
+        .collect()
 }
 
 /// The model-based fit at one load: the fitted dampers, the frequency and decay of every FE
@@ -192,15 +239,33 @@ pub struct FitOutcome {
 }
 
 /// Runs the fit's comparisons (`FitOutcome`).
-fn fit_outcome(load: f64, result: ring_model::fit::FitResult, targets: &[Target], contexts: &[Context]) -> Result<FitOutcome, String> {
+fn fit_outcome(
+    load: f64,
+    result: ring_model::fit::FitResult,
+    targets: &[Target],
+    contexts: &[Context],
+) -> Result<FitOutcome, String> {
     use fe_tire::tire::Curve;
-    let matches = ring_model::fit::response_matches(&result, targets, contexts).map_err(|e| format!("fit at {load:.0} N: {e}"))?;
+    let matches = ring_model::fit::response_matches(&result, targets, contexts)
+        .map_err(|e| format!("fit at {load:.0} N: {e}"))?;
     let mut curves = Vec::new();
     for tg in targets {
-        let base = contexts.iter().find(|c| c.surface() == tg.surface).ok_or("no context")?;
+        let base = contexts
+            .iter()
+            .find(|c| c.surface() == tg.surface)
+            .ok_or("no context")?;
         let ch = tg.test.channel();
-        let mut cs = vec![Curve::new(&format!("FE tire: {ch}"), "time_s", ch, tg.time.clone(), tg.value.clone())];
-        for (label, set) in [("ring model, thesis method", &result.thesis_set), ("ring model, fitted", &result.set)] {
+        let mut cs = vec![Curve::new(
+            &format!("FE tire: {ch}"),
+            "time_s",
+            ch,
+            tg.time.clone(),
+            tg.value.clone(),
+        )];
+        for (label, set) in [
+            ("ring model, thesis method", &result.thesis_set),
+            ("ring model, fitted", &result.set),
+        ] {
             let ctx = base.with_set(set).map_err(|e| e.to_string())?;
             let r = tg.test.run(&ctx).map_err(|e| e.to_string())?;
             if let Some(m) = Target::from_report(tg.test, &r) {
@@ -209,7 +274,12 @@ fn fit_outcome(load: f64, result: ring_model::fit::FitResult, targets: &[Target]
         }
         curves.push((tg.test, tg.surface.clone(), cs));
     }
-    Ok(FitOutcome { load, result, matches, curves })
+    Ok(FitOutcome {
+        load,
+        result,
+        matches,
+        curves,
+    })
 }
 
 /// What `regenerate` produced.
@@ -247,9 +317,18 @@ impl SoilInput {
         let soil = fe_tire::soil::load(name_or_path).map_err(|e| e.to_string())?;
         let bytes = std::fs::read(&soil.file).map_err(|e| format!("{}: {e}", soil.file))?;
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(""));
-        let file = Path::new(&soil.file).strip_prefix(root).map(|p| p.display().to_string()).unwrap_or_else(|_| soil.file.clone());
+        let file = Path::new(&soil.file)
+            .strip_prefix(root)
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|_| soil.file.clone());
         let material = soil.material_summary(model.unwrap_or(soil.default_model));
-        Ok(SoilInput { soil: std::sync::Arc::new(soil), in_table, file, digest: super::reuse::digest(&bytes), material })
+        Ok(SoilInput {
+            soil: std::sync::Arc::new(soil),
+            in_table,
+            file,
+            digest: super::reuse::digest(&bytes),
+            material,
+        })
     }
 
     fn name(&self) -> &str {
@@ -264,11 +343,22 @@ pub const CHECKPOINTS: &str = "checkpoints";
 
 /// The checkout's commit (`… (with uncommitted changes)` if tracked files differ from it).
 pub(crate) fn git_commit() -> String {
-    let run = |args: &[&str]| std::process::Command::new("git").args(args).output().ok().filter(|o| o.status.success()).map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let run = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
     match run(&["rev-parse", "HEAD"]) {
         Some(c) => {
             let dirty = run(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
-            if dirty { format!("{c} (with uncommitted changes)") } else { c }
+            if dirty {
+                format!("{c} (with uncommitted changes)")
+            } else {
+                c
+            }
         }
         None => "unknown (not a git checkout)".into(),
     }
@@ -295,14 +385,21 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     loads.dedup();
     for t in &opts.soil_rolling {
         if let Some(l) = t.loads.iter().find(|r| !loads.iter().any(|l| (*r - l).abs() < 1e-6)) {
-            return Err(format!("--soil-rolling {}@{}: not one of --loads", t.test.trim_end_matches("-soil"), l / 1e3));
+            return Err(format!(
+                "--soil-rolling {}@{}: not one of --loads",
+                t.test.trim_end_matches("-soil"),
+                l / 1e3
+            ));
         }
     }
     if !opts.surfaces.iter().any(|s| s == "rigid_road") {
-        return Err("--surfaces must include rigid_road: the tire's own parameters come from the rigid-road tests".into());
+        return Err(
+            "--surfaces must include rigid_road: the tire's own parameters come from the rigid-road tests".into(),
+        );
     }
     let desc = TireDescription::from_file(&opts.tire).map_err(|e| e.to_string())?;
-    let tire_digest = super::reuse::digest(&std::fs::read(&opts.tire).map_err(|e| format!("{}: {e}", opts.tire.display()))?);
+    let tire_digest =
+        super::reuse::digest(&std::fs::read(&opts.tire).map_err(|e| format!("{}: {e}", opts.tire.display()))?);
     // every soil must exist before the hours of FE start; each soil file's content digest and
     // material go into the provenance and decide whether `--reuse` may stand in for its tests
     let mut table_soils: Vec<SoilInput> = Vec::new();
@@ -318,7 +415,14 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let mut soils: Vec<SoilInput> = Vec::new();
     for s in table_soils.iter().chain(&survey_soils) {
         match soils.iter().find(|x| x.name() == s.name()) {
-            Some(x) if x.digest != s.digest => return Err(format!("two soil files named `{}`: {} and {} (a soil's name labels its table surface)", s.name(), x.file, s.file)),
+            Some(x) if x.digest != s.digest => {
+                return Err(format!(
+                    "two soil files named `{}`: {} and {} (a soil's name labels its table surface)",
+                    s.name(),
+                    x.file,
+                    s.file
+                ));
+            }
             Some(_) => {}
             None => soils.push(s.clone()),
         }
@@ -326,13 +430,29 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let soil_digests: Vec<(String, String)> = soils.iter().map(|s| (s.name().to_string(), s.digest.clone())).collect();
     let mut reused = Vec::new();
     for dir in &opts.reuse {
-        reused.extend(super::reuse::load(dir, &tire_digest, opts.fidelity.name(), opts.soil_model.map_or("file", |m| m.name()), &soil_digests)?);
+        reused.extend(super::reuse::load(
+            dir,
+            &tire_digest,
+            opts.fidelity.name(),
+            opts.soil_model.map_or("file", |m| m.name()),
+            &soil_digests,
+        )?);
     }
-    progress.message(&format!("building the {} tire ({} fidelity): section, inflation to {:.0} kPa", desc.name, opts.fidelity.name(), desc.inflation_pressure / 1e3));
-    let tire = FeTire::build(&desc, desc.inflation_pressure, opts.fidelity).map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
+    progress.message(&format!(
+        "building the {} tire ({} fidelity): section, inflation to {:.0} kPa",
+        desc.name,
+        opts.fidelity.name(),
+        desc.inflation_pressure / 1e3
+    ));
+    let tire = FeTire::build(&desc, desc.inflation_pressure, opts.fidelity)
+        .map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
     let mut jobs = Vec::new();
     for (i, &l) in loads.iter().enumerate() {
-        jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)));
+        jobs.extend(
+            road_jobs(l)
+                .into_iter()
+                .filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)),
+        );
         let rolling: Vec<&'static str> = opts.soil_rolling.iter().filter(|t| t.at(l)).map(|t| t.test).collect();
         for s in &table_soils {
             jobs.extend(soil_jobs(s, l, opts.soil_model, &rolling));
@@ -341,7 +461,12 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     for s in &survey_soils {
         jobs.extend(survey_jobs(s, loads[0], opts.soil_model));
     }
-    let have = |j: &Job| reused.iter().find(|r| r.test == j.test && r.surface == j.surface && (r.load - j.load).abs() < 1e-6).cloned();
+    let have = |j: &Job| {
+        reused
+            .iter()
+            .find(|r| r.test == j.test && r.surface == j.surface && (r.load - j.load).abs() < 1e-6)
+            .cloned()
+    };
     let mut kept_results: Vec<VirtualTestResult> = Vec::new();
     jobs.retain(|j| match have(j) {
         Some(r) => {
@@ -351,10 +476,22 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         None => true,
     });
     if !kept_results.is_empty() {
-        progress.message(&format!("{} test(s) reused from {}", kept_results.len(), opts.reuse.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")));
+        progress.message(&format!(
+            "{} test(s) reused from {}",
+            kept_results.len(),
+            opts.reuse
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
     }
     let total = jobs.len();
-    progress.message(&format!("{total} virtual tests at {} load(s), {} at a time", loads.len(), opts.jobs));
+    progress.message(&format!(
+        "{total} virtual tests at {} load(s), {} at a time",
+        loads.len(),
+        opts.jobs
+    ));
     progress.begin(total);
     let done = Mutex::new(0usize);
     let vtk_dir = opts.results.join("vtk");
@@ -373,7 +510,10 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         o.nonsymmetric = opts.nonsymmetric;
         // the rolling tests' checkpoints: this run's, and the reused runs' to continue from
         // (a file must be of the same commit, tire and soil; the test checks the rest)
-        let soil_digest = soils.iter().find(|s| s.name() == j.surface).map_or("", |s| s.digest.as_str());
+        let soil_digest = soils
+            .iter()
+            .find(|s| s.name() == j.surface)
+            .map_or("", |s| s.digest.as_str());
         o.checkpoints = Some(fe_tire::vtest::checkpoint::Checkpoints {
             write: checkpoint_dir.clone(),
             read: opts.reuse.iter().map(|d| d.join(CHECKPOINTS)).collect(),
@@ -384,8 +524,14 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             .map(|mut r| {
                 r.commit = Some(commit.clone());
                 // (the rolling tests name their solver in their solver text, default or not)
-                if let Some(s) = opts.nonsymmetric.filter(|s| j.surface != "rigid_road" && *s != fe_engine::NonsymmetricSolve::default()) {
-                    r.notes.push(format!("non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)", s.name()));
+                if let Some(s) = opts
+                    .nonsymmetric
+                    .filter(|s| j.surface != "rigid_road" && *s != fe_engine::NonsymmetricSolve::default())
+                {
+                    r.notes.push(format!(
+                        "non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)",
+                        s.name()
+                    ));
                 }
                 r
             })
@@ -406,11 +552,20 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             let mut f = finished.lock().unwrap_or_else(|p| p.into_inner());
             f.push(v.clone());
             match write_results(opts, &f, &[], &tire_digest, &soils) {
-                Err(e) => progress.message(&format!("warning: the finished tests could not be kept as they finished: {e}")),
+                Err(e) => progress.message(&format!(
+                    "warning: the finished tests could not be kept as they finished: {e}"
+                )),
                 // the result is kept: its checkpoints are no longer needed
                 Ok(_) => {
-                    if let Err(e) = fe_tire::vtest::checkpoint::remove(&checkpoint_dir, &fe_tire::vtest::checkpoint::test_prefix(j.test, &j.surface, j.load)) {
-                        progress.message(&format!("warning: the checkpoints of {} in {} could not be removed: {e}", j.test, checkpoint_dir.display()));
+                    if let Err(e) = fe_tire::vtest::checkpoint::remove(
+                        &checkpoint_dir,
+                        &fe_tire::vtest::checkpoint::test_prefix(j.test, &j.surface, j.load),
+                    ) {
+                        progress.message(&format!(
+                            "warning: the checkpoints of {} in {} could not be removed: {e}",
+                            j.test,
+                            checkpoint_dir.display()
+                        ));
                     }
                 }
             }
@@ -423,7 +578,10 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     queue.sort_by(|&a, &b| expected_cost_s(jobs[b].test).total_cmp(&expected_cost_s(jobs[a].test)));
     let next = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<Result<VirtualTestResult, String>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.max(1)).build().map_err(|e| e.to_string())?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.max(1))
+        .build()
+        .map_err(|e| e.to_string())?;
     pool.scope(|sc| {
         for _ in 0..opts.jobs.max(1) {
             sc.spawn(|_| {
@@ -434,20 +592,35 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             });
         }
     });
-    let outcomes: Vec<Result<VirtualTestResult, String>> = slots.into_iter().map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()).unwrap_or_else(|| Err("not run".into()))).collect();
+    let outcomes: Vec<Result<VirtualTestResult, String>> = slots
+        .into_iter()
+        .map(|m| {
+            m.into_inner()
+                .unwrap_or_else(|p| p.into_inner())
+                .unwrap_or_else(|| Err("not run".into()))
+        })
+        .collect();
     let failures: Vec<String> = outcomes.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
     let mut results: Vec<VirtualTestResult> = kept_results;
     results.extend(outcomes.into_iter().filter_map(Result::ok));
     // the load-independent tests' results stand for the other loads
     let mut copies: Vec<VirtualTestResult> = Vec::new();
-    for r in results.iter().filter(|r| r.surface == "rigid_road" && LOAD_INDEPENDENT.contains(&r.test.as_str()) && (r.load - loads[0]).abs() < 1e-6) {
+    for r in results.iter().filter(|r| {
+        r.surface == "rigid_road" && LOAD_INDEPENDENT.contains(&r.test.as_str()) && (r.load - loads[0]).abs() < 1e-6
+    }) {
         for &l in &loads[1..] {
-            if results.iter().any(|x| x.test == r.test && x.surface == r.surface && (x.load - l).abs() < 1e-6) {
+            if results
+                .iter()
+                .any(|x| x.test == r.test && x.surface == r.surface && (x.load - l).abs() < 1e-6)
+            {
                 continue;
             }
             let mut c = r.clone();
             c.load = l;
-            c.notes.push(format!("load-independent procedure: the result of the run at {:.0} N", loads[0]));
+            c.notes.push(format!(
+                "load-independent procedure: the result of the run at {:.0} N",
+                loads[0]
+            ));
             copies.push(c);
         }
     }
@@ -459,15 +632,32 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             return String::new();
         }
         match write_results(opts, results, &[], &tire_digest, &soils) {
-            Ok(_) => format!("; the {} finished tests are in {} (rerun with --reuse {} to run only what is missing)", results.len(), opts.results.join("results.json").display(), opts.results.display()),
+            Ok(_) => format!(
+                "; the {} finished tests are in {} (rerun with --reuse {} to run only what is missing)",
+                results.len(),
+                opts.results.join("results.json").display(),
+                opts.results.display()
+            ),
             Err(e) => format!("; the finished tests could not be kept: {e}"),
         }
     };
     if !failures.is_empty() {
-        return Err(format!("{} of {total} tests failed, no table written: {}{}", failures.len(), failures.join("; "), keep(&results)));
+        return Err(format!(
+            "{} of {total} tests failed, no table written: {}{}",
+            failures.len(),
+            failures.join("; "),
+            keep(&results)
+        ));
     }
     match write_tables(opts, &desc, &loads, &results, &tire_digest, &soils, progress) {
-        Ok((set, other, fits, written)) => Ok(Outcome { set, other, results, fits, written, wall_time_s: start.elapsed().as_secs_f64() }),
+        Ok((set, other, fits, written)) => Ok(Outcome {
+            set,
+            other,
+            results,
+            fits,
+            written,
+            wall_time_s: start.elapsed().as_secs_f64(),
+        }),
         Err(e) => Err(format!("{e}{}", keep(&results))),
     }
 }
@@ -478,7 +668,15 @@ type Written = (ParamSet, ParamSet, Vec<FitOutcome>, Vec<PathBuf>);
 /// The tables (both methods) identified from the finished tests, checked (every model
 /// builds) and written whole, with results.json.
 #[allow(clippy::too_many_arguments)]
-fn write_tables(opts: &Options, desc: &TireDescription, loads: &[f64], results: &[VirtualTestResult], tire_digest: &str, soils: &[SoilInput], progress: &dyn Progress) -> Result<Written, String> {
+fn write_tables(
+    opts: &Options,
+    desc: &TireDescription,
+    loads: &[f64],
+    results: &[VirtualTestResult],
+    tire_digest: &str,
+    soils: &[SoilInput],
+    progress: &dyn Progress,
+) -> Result<Written, String> {
     let fallback_set = ParamSet::default_set();
     let mut built = Vec::new();
     let mut fits = Vec::new();
@@ -499,7 +697,8 @@ fn write_tables(opts: &Options, desc: &TireDescription, loads: &[f64], results: 
         for surf in s.surface_names() {
             for &l in loads {
                 let r = s.resolve(surf, l).map_err(|e| e.to_string())?;
-                ring_model::model::TireModel::new(&r, ModelOptions::default()).map_err(|e| format!("the identified table on {surf} at {l:.0} N gives no ring model: {e}"))?;
+                ring_model::model::TireModel::new(&r, ModelOptions::default())
+                    .map_err(|e| format!("the identified table on {surf} at {l:.0} N gives no ring model: {e}"))?;
             }
         }
     }
@@ -521,13 +720,19 @@ fn write_tables(opts: &Options, desc: &TireDescription, loads: &[f64], results: 
 
 /// `dir/stem_suffix.toml` next to `path`.
 fn sibling(path: &Path, suffix: &str) -> PathBuf {
-    let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "set".into());
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "set".into());
     path.with_file_name(format!("{stem}_{suffix}.toml"))
 }
 
 fn merged(results: &[VirtualTestResult], surface: &str, load: f64, thesis: bool) -> Identified {
     let mut m = Identified::default();
-    for r in results.iter().filter(|r| r.surface == surface && (r.load - load).abs() < 1e-6) {
+    for r in results
+        .iter()
+        .filter(|r| r.surface == surface && (r.load - load).abs() < 1e-6)
+    {
         for (k, v) in &r.values {
             m.set(k, *v);
         }
@@ -541,7 +746,11 @@ fn merged(results: &[VirtualTestResult], surface: &str, load: f64, thesis: bool)
 }
 
 fn targets_of(results: &[VirtualTestResult], load: f64) -> Vec<Target> {
-    results.iter().filter(|r| (r.load - load).abs() < 1e-6).flat_map(|r| r.targets.iter().cloned()).collect()
+    results
+        .iter()
+        .filter(|r| (r.load - load).abs() < 1e-6)
+        .flat_map(|r| r.targets.iter().cloned())
+        .collect()
 }
 
 #[allow(clippy::type_complexity)]
@@ -555,7 +764,12 @@ fn build_set(
     soils: &[SoilInput],
     progress: &dyn Progress,
 ) -> Result<(ParamSet, Vec<FitOutcome>), String> {
-    let name = opts.name.clone().unwrap_or_else(|| opts.out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "fe".into()));
+    let name = opts.name.clone().unwrap_or_else(|| {
+        opts.out
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "fe".into())
+    });
     let name = match method {
         m if m == opts.method => name,
         Method::Thesis => format!("{name}_thesis_method"),
@@ -574,18 +788,30 @@ fn build_set(
         ),
         loads,
     );
-    let rim = RimValues { mass: desc.rim_mass, spin_inertia: desc.rim_spin_inertia, tilt_inertia: desc.rim_tilt_inertia };
+    let rim = RimValues {
+        mass: desc.rim_mass,
+        spin_inertia: desc.rim_spin_inertia,
+        tilt_inertia: desc.rim_tilt_inertia,
+    };
     let fb = |surface: &str, l: f64| -> Identified {
         let mut m = Identified::default();
         if let Ok(r) = fallback.resolve(surface, l) {
             match r.surface {
                 ring_model::paramfile::SurfaceParams::Rigid(p) => {
-                    for (k, v) in ring_model::params::RigidParams::SPECS.iter().map(|s| s.key).zip(p.to_array()) {
+                    for (k, v) in ring_model::params::RigidParams::SPECS
+                        .iter()
+                        .map(|s| s.key)
+                        .zip(p.to_array())
+                    {
                         m.set(k, v);
                     }
                 }
                 ring_model::paramfile::SurfaceParams::Soil(p, _, _) => {
-                    for (k, v) in ring_model::params::SoilParams::SPECS.iter().map(|s| s.key).zip(p.to_array()) {
+                    for (k, v) in ring_model::params::SoilParams::SPECS
+                        .iter()
+                        .map(|s| s.key)
+                        .zip(p.to_array())
+                    {
                         m.set(k, v);
                     }
                 }
@@ -599,8 +825,18 @@ fn build_set(
     let mut road_cols = Vec::new();
     let mut tire_cols = Vec::new();
     // table surfaces by the soils' own names, in the --surfaces order
-    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = soils.iter().filter(|s| s.in_table).map(|s| (s.name().to_string(), Vec::new())).collect();
-    let cone = |s: &str| soils.iter().find(|x| x.name() == s).map(|x| (x.soil.cohesion, x.soil.friction_angle)).ok_or_else(|| format!("soil `{s}` not read"));
+    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = soils
+        .iter()
+        .filter(|s| s.in_table)
+        .map(|s| (s.name().to_string(), Vec::new()))
+        .collect();
+    let cone = |s: &str| {
+        soils
+            .iter()
+            .find(|x| x.name() == s)
+            .map(|x| (x.soil.cohesion, x.soil.friction_angle))
+            .ok_or_else(|| format!("soil `{s}` not read"))
+    };
     for &l in loads {
         let mut road = merged(results, "rigid_road", l, true);
         road.set("r0", desc.geometry.outer_diameter / 2.0);
@@ -614,7 +850,11 @@ fn build_set(
             let kbz = table::kbz_of(road)?;
             for ((s, _), m) in soil_cols.iter().zip(soils) {
                 let (c, phi) = cone(s)?;
-                sb.surfaces.push((s.clone(), table::soil_kind(), vec![table::soil_group(s, m, road, kbz, c, phi, 0.8, &fb(s, l), l)?.0]));
+                sb.surfaces.push((
+                    s.clone(),
+                    table::soil_kind(),
+                    vec![table::soil_group(s, m, road, kbz, c, phi, 0.8, &fb(s, l), l)?.0],
+                ));
             }
             sb.build("regenerate").map_err(|e| e.to_string())
         };
@@ -624,14 +864,33 @@ fn build_set(
             let contexts: Vec<Context> = set1
                 .surface_names()
                 .iter()
-                .map(|s| Context::new(&set1, s, l, ModelOptions::default(), ScenarioConfig::default(), 1e-3, ring_model::integrate::DEFAULT_INTERNAL_STEP))
+                .map(|s| {
+                    Context::new(
+                        &set1,
+                        s,
+                        l,
+                        ModelOptions::default(),
+                        ScenarioConfig::default(),
+                        1e-3,
+                        ring_model::integrate::DEFAULT_INTERNAL_STEP,
+                    )
+                })
                 .collect::<Result<_, _>>()
                 .map_err(|e| e.to_string())?;
-            let targets: Vec<Target> = targets.into_iter().filter(|t| contexts.iter().any(|c| c.surface() == t.surface)).collect();
+            let targets: Vec<Target> = targets
+                .into_iter()
+                .filter(|t| contexts.iter().any(|c| c.surface() == t.surface))
+                .collect();
             let params = parameters_with_split(&targets, &contexts, Splits::BOTH);
-            progress.message(&format!("fitting {} parameters ({}) to {} FE responses at {l:.0} N", params.len(), params.join(", "), targets.len()));
+            progress.message(&format!(
+                "fitting {} parameters ({}) to {} FE responses at {l:.0} N",
+                params.len(),
+                params.join(", "),
+                targets.len()
+            ));
             // the FE rubber's damping is a loss factor (Rayleigh β at each test's frequency)
-            let f = fit_with(&set1, &targets, &params, &contexts, &[], DamperLaw::Hysteretic).map_err(|e| format!("fit at {l:.0} N: {e}"))?;
+            let f = fit_with(&set1, &targets, &params, &contexts, &[], DamperLaw::Hysteretic)
+                .map_err(|e| format!("fit at {l:.0} N: {e}"))?;
             for p in &f.parameters {
                 match p.key {
                     "cl_soil" => {
@@ -651,13 +910,20 @@ fn build_set(
                         road.set("kbx", table::kbz_of(&road)?);
                         road.set("kvr", p.fitted);
                         for k in ["cbz", "cbx"] {
-                            road.set(k, get_param(&f.set, "rigid_road", k).ok_or("fit: no sidewall damper in the fitted set")?);
+                            road.set(
+                                k,
+                                get_param(&f.set, "rigid_road", k)
+                                    .ok_or("fit: no sidewall damper in the fitted set")?,
+                            );
                         }
                     }
                     LATERAL_SPLIT => {
                         // kl stays the spindle test's; cby follows kby at its loss factor
                         road.set("kby", p.fitted);
-                        road.set("cby", get_param(&f.set, "rigid_road", "cby").ok_or("fit: no cby in the fitted set")?);
+                        road.set(
+                            "cby",
+                            get_param(&f.set, "rigid_road", "cby").ok_or("fit: no cby in the fitted set")?,
+                        );
                     }
                     k => road.set(k, p.fitted),
                 }
@@ -690,7 +956,14 @@ fn build_set(
     Ok((set, fits))
 }
 
-fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResult], method: Method, soils: &[SoilInput], notes: &[String]) -> Vec<(String, String)> {
+fn provenance(
+    opts: &Options,
+    desc: &TireDescription,
+    results: &[VirtualTestResult],
+    method: Method,
+    soils: &[SoilInput],
+    notes: &[String],
+) -> Vec<(String, String)> {
     let mut p = vec![
         ("source".into(), format!("fea_offline regenerate: FE virtual tests of the thesis (digest §4) on {}", desc.name)),
         ("tire_file".into(), opts.tire.display().to_string()),
@@ -706,7 +979,10 @@ fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResu
         p.push(("calibration".into(), format!("{c:?}")));
     }
     for s in soils {
-        p.push((format!("soil_{}", s.name()), format!("{} (content digest {}): {}", s.file, s.digest, s.material)));
+        p.push((
+            format!("soil_{}", s.name()),
+            format!("{} (content digest {}): {}", s.file, s.digest, s.material),
+        ));
     }
     for r in results {
         p.push((
@@ -734,8 +1010,15 @@ fn provenance(opts: &Options, desc: &TireDescription, results: &[VirtualTestResu
 fn results_relative(p: &Path) -> String {
     let parts: Vec<_> = p.components().collect();
     match parts.iter().rposition(|c| c.as_os_str() == "vtk") {
-        Some(i) => parts[i..].iter().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/"),
-        None => p.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default(),
+        Some(i) => parts[i..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy())
+            .collect::<Vec<_>>()
+            .join("/"),
+        None => p
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default(),
     }
 }
 
@@ -758,7 +1041,13 @@ pub fn result_json(r: &VirtualTestResult, targets: Vec<serde_json::Value>) -> se
     })
 }
 
-fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutcome], tire_digest: &str, soils: &[SoilInput]) -> Result<Vec<PathBuf>, String> {
+fn write_results(
+    opts: &Options,
+    results: &[VirtualTestResult],
+    fits: &[FitOutcome],
+    tire_digest: &str,
+    soils: &[SoilInput],
+) -> Result<Vec<PathBuf>, String> {
     use serde_json::{Value, json};
     let mut written = Vec::new();
     let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
@@ -794,7 +1083,8 @@ fn write_results(opts: &Options, results: &[VirtualTestResult], fits: &[FitOutco
                 "curves": fo.curves.iter().map(|(t, s, cs)| json!({"test": t.name(), "surface": s, "curves": cs.iter().map(curve).collect::<Vec<_>>()})).collect::<Vec<_>>()})
         })
         .collect();
-    let soil_digests: serde_json::Map<String, Value> = soils.iter().map(|s| (s.name().to_string(), json!(s.digest))).collect();
+    let soil_digests: serde_json::Map<String, Value> =
+        soils.iter().map(|s| (s.name().to_string(), json!(s.digest))).collect();
     let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_digests": soil_digests, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
         "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
     let p = opts.results.join("results.json");
@@ -812,7 +1102,13 @@ mod tests {
     #[test]
     fn rolling_tests_parse_with_their_loads() {
         let t = RollingTest::parse("traction").unwrap();
-        assert_eq!(t, RollingTest { test: "traction-soil", loads: vec![] });
+        assert_eq!(
+            t,
+            RollingTest {
+                test: "traction-soil",
+                loads: vec![]
+            }
+        );
         assert!(t.at(10_000.0) && t.at(30_000.0));
         let s = RollingTest::parse("steering@10+18.911").unwrap();
         assert_eq!(s.test, "steering-soil");

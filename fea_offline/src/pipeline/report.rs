@@ -15,7 +15,12 @@ use std::path::{Path, PathBuf};
 fn goal(key: &str) -> Option<f64> {
     let soil = key.ends_with("_soil") || key == "ksoil";
     let damper = key.starts_with('c') && key != "cohesion";
-    if damper || matches!(key, "mu" | "r0" | "b" | "ma" | "iay" | "iax" | "cohesion" | "friction_angle") {
+    if damper
+        || matches!(
+            key,
+            "mu" | "r0" | "b" | "ma" | "iay" | "iax" | "cohesion" | "friction_angle"
+        )
+    {
         None
     } else if soil {
         Some(0.25)
@@ -41,13 +46,19 @@ fn resolved(set: &ParamSet, surface: &str, load: f64) -> Option<Resolved> {
 
 /// Whether the fit `f` (an entry of the results' `fits`) fitted the parameter `key`.
 fn fit_has(f: &Value, key: &str) -> bool {
-    f["parameters"].as_array().into_iter().flatten().any(|p| p["key"].as_str() == Some(key))
+    f["parameters"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .any(|p| p["key"].as_str() == Some(key))
 }
 
 /// Write `report.md` and its figures into `dir` from `results.json` and the regenerated table.
 pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let text = std::fs::read_to_string(results_json).map_err(|e| format!("{}: cannot read: {e}", results_json.display()))?;
-    let doc: Value = serde_json::from_str(&text).map_err(|e| format!("{}: not a results file: {e}", results_json.display()))?;
+    let text =
+        std::fs::read_to_string(results_json).map_err(|e| format!("{}: cannot read: {e}", results_json.display()))?;
+    let doc: Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not a results file: {e}", results_json.display()))?;
     let fe = ParamSet::from_file(table).map_err(|e| e.to_string())?;
     let thesis = ParamSet::builtin("rhd_315_80r22_5_thesis").map_err(|e| e.to_string())?;
     let corrected = ParamSet::default_set();
@@ -55,11 +66,18 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     // FE's by the thesis method (its table sits next to the fitted one), the fitted value named
     // beside
     let fitted_key = |key: &str| doc["fits"].as_array().into_iter().flatten().any(|f| fit_has(f, key));
-    let (vertical_fitted, lateral_fitted) = (fitted_key(ring_model::fit::VERTICAL_SPLIT), fitted_key(ring_model::fit::LATERAL_SPLIT));
+    let (vertical_fitted, lateral_fitted) = (
+        fitted_key(ring_model::fit::VERTICAL_SPLIT),
+        fitted_key(ring_model::fit::LATERAL_SPLIT),
+    );
     let split_fitted = vertical_fitted || lateral_fitted;
-    let like_for_like_key = |key: &str| (vertical_fitted && matches!(key, "kvr" | "kbz")) || (lateral_fitted && key == "kby");
-    let thesis_method_fe =
-        table.file_stem().map(|st| table.with_file_name(format!("{}_thesis_method.toml", st.to_string_lossy()))).filter(|p| split_fitted && p.is_file()).and_then(|p| ParamSet::from_file(&p).ok());
+    let like_for_like_key =
+        |key: &str| (vertical_fitted && matches!(key, "kvr" | "kbz")) || (lateral_fitted && key == "kby");
+    let thesis_method_fe = table
+        .file_stem()
+        .map(|st| table.with_file_name(format!("{}_thesis_method.toml", st.to_string_lossy())))
+        .filter(|p| split_fitted && p.is_file())
+        .and_then(|p| ParamSet::from_file(&p).ok());
     let mut out = String::new();
     let mut written = Vec::new();
     let _ = writeln!(out, "# FE regeneration report: {}\n", fe.name);
@@ -72,7 +90,11 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         table.display()
     );
     for (k, v) in &fe.provenance {
-        if matches!(k.as_str(), "commit" | "identification" | "not_from_the_fe" | "calibration") || k.starts_with("note_") {
+        if matches!(
+            k.as_str(),
+            "commit" | "identification" | "not_from_the_fe" | "calibration"
+        ) || k.starts_with("note_")
+        {
             let _ = writeln!(out, "- **{k}**: {v}");
         }
     }
@@ -80,16 +102,30 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     let nominal = fe_tire::tire::RATED_LOAD;
     // parameters, per surface, at the thesis's load (or the table's nearest)
     for surface in fe.surface_names() {
-        let load = if fe.loads.iter().any(|l| (l - nominal).abs() < 1.0) { nominal } else { fe.nominal_load() };
-        let (Some(rf), Some(rt), Some(rc)) = (resolved(&fe, surface, load), resolved(&thesis, surface, nominal), resolved(&corrected, surface, nominal)) else {
+        let load = if fe.loads.iter().any(|l| (l - nominal).abs() < 1.0) {
+            nominal
+        } else {
+            fe.nominal_load()
+        };
+        let (Some(rf), Some(rt), Some(rc)) = (
+            resolved(&fe, surface, load),
+            resolved(&thesis, surface, nominal),
+            resolved(&corrected, surface, nominal),
+        ) else {
             continue;
         };
         let _ = writeln!(out, "## Parameters on `{surface}` at {load:.0} N\n");
-        let _ = writeln!(out, "| parameter | symbol | FE | thesis (published) | corrected | FE vs corrected | goal |");
+        let _ = writeln!(
+            out,
+            "| parameter | symbol | FE | thesis (published) | corrected | FE vs corrected | goal |"
+        );
         let _ = writeln!(out, "|---|---|---|---|---|---|---|");
         let mut keys: Vec<&str> = Vec::new();
         // `mu` is both a rigid-road and a soil key: one row
-        for k in all_specs().filter(|s| s.role != Role::Rig || matches!(s.key, "mb" | "mtread")).map(|s| s.key) {
+        for k in all_specs()
+            .filter(|s| s.role != Role::Rig || matches!(s.key, "mb" | "mtread"))
+            .map(|s| s.key)
+        {
             if !keys.contains(&k) {
                 keys.push(k);
             }
@@ -99,7 +135,9 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let Some(fitted) = set_value(&rf, key) else {
                 continue;
             };
-            let like_for_like = like_for_like_key(key).then(|| rtm.as_ref().and_then(|r| set_value(r, key))).flatten();
+            let like_for_like = like_for_like_key(key)
+                .then(|| rtm.as_ref().and_then(|r| set_value(r, key)))
+                .flatten();
             let v = like_for_like.unwrap_or(fitted);
             if matches!(key, "kappa_peak" | "alpha_peak" | "slide_ratio" | "kgamma" | "csoil") {
                 continue;
@@ -108,7 +146,11 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let d = c.filter(|c| *c != 0.0).map(|c| v / c - 1.0);
             let g = goal(key);
             // a value the table took from the corrected set (the provenance notes say which)
-            let from_note = |key: &str| fe.provenance.iter().any(|(k, n)| k.starts_with("note_") && super::table::note_borrows(n, key, surface, load));
+            let from_note = |key: &str| {
+                fe.provenance
+                    .iter()
+                    .any(|(k, n)| k.starts_with("note_") && super::table::note_borrows(n, key, surface, load))
+            };
             // kl,soil is derived from kl,tot,soil
             let borrowed = from_note(key) || (key == "kl_soil" && from_note("kl_tot_soil"));
             // derived keys with a borrowed ingredient: kcx,soil = kk,soil/a_soil, σ_soil = kf,soil/kl,tot,soil
@@ -119,16 +161,29 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             };
             let mut verdict = match (d, g) {
                 _ if borrowed => "not from the FE (corrected set)".to_string(),
-                _ if derived_from.is_some() => format!("derived from the corrected set's {}", derived_from.unwrap_or_default()),
+                _ if derived_from.is_some() => {
+                    format!("derived from the corrected set's {}", derived_from.unwrap_or_default())
+                }
                 (Some(d), Some(g)) if d.abs() <= g => format!("within {:.0} %", g * 100.0),
                 (Some(_), Some(g)) => format!("**beyond {:.0} %**", g * 100.0),
                 _ => String::new(),
             };
             if like_for_like.is_some() {
-                let _ = write!(verdict, " (FE by the thesis method; the table's fitted split: {})", fmt(key, Some(fitted)));
+                let _ = write!(
+                    verdict,
+                    " (FE by the thesis method; the table's fitted split: {})",
+                    fmt(key, Some(fitted))
+                );
             }
             let sym = all_specs().find(|s| s.key == key).map_or(key, |s| s.symbol);
-            let _ = writeln!(out, "| `{key}` | {sym} | {} | {} | {} | {} | {verdict} |", fmt(key, Some(v)), fmt(key, t), fmt(key, c), d.map(|d| format!("{:+.1} %", d * 100.0)).unwrap_or_default());
+            let _ = writeln!(
+                out,
+                "| `{key}` | {sym} | {} | {} | {} | {} | {verdict} |",
+                fmt(key, Some(v)),
+                fmt(key, t),
+                fmt(key, c),
+                d.map(|d| format!("{:+.1} %", d * 100.0)).unwrap_or_default()
+            );
         }
         let _ = writeln!(out);
     }
@@ -160,8 +215,16 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             );
         }
         for f in fits {
-            let _ = writeln!(out, "At {:.0} N ({} iterations):\n", f["load_N"].as_f64().unwrap_or(0.0), f["iterations"]);
-            let _ = writeln!(out, "| parameter | thesis method | fitted | thesis/fitted |\n|---|---|---|---|");
+            let _ = writeln!(
+                out,
+                "At {:.0} N ({} iterations):\n",
+                f["load_N"].as_f64().unwrap_or(0.0),
+                f["iterations"]
+            );
+            let _ = writeln!(
+                out,
+                "| parameter | thesis method | fitted | thesis/fitted |\n|---|---|---|---|"
+            );
             for p in f["parameters"].as_array().into_iter().flatten() {
                 let key = p["key"].as_str().unwrap_or("?");
                 let (tm, fv) = (p["thesis_method"].as_f64(), p["fitted"].as_f64());
@@ -171,7 +234,10 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                 };
                 let _ = writeln!(out, "| `{key}` | {} | {} | {ratio} |", fmt(key, tm), fmt(key, fv));
             }
-            let _ = writeln!(out, "\n| test | surface | residual, thesis method | residual, fitted |\n|---|---|---|---|");
+            let _ = writeln!(
+                out,
+                "\n| test | surface | residual, thesis method | residual, fitted |\n|---|---|---|---|"
+            );
             for r in f["residuals"].as_array().into_iter().flatten() {
                 let _ = writeln!(
                     out,
@@ -186,18 +252,42 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                 out,
                 "\n(residual: RMS of ring model − FE over the test's window, relative to the FE response's RMS; the fit itself compares the histories with the model's period put on the FE's, plus the period and the decay per period, `ring_model::fit`.)\n"
             );
-            let _ = writeln!(out, "Free responses (first two peaks; goal for the fitted model: frequency within 5 %, decay ratio within 10 % of the FE):\n");
-            let _ = writeln!(out, "| test | surface | FE f, Hz | FE decay | thesis-method f | thesis-method decay | fitted f | fitted decay | fitted vs FE |\n|---|---|---|---|---|---|---|---|---|");
+            let _ = writeln!(
+                out,
+                "Free responses (first two peaks; goal for the fitted model: frequency within 5 %, decay ratio within 10 % of the FE):\n"
+            );
+            let _ = writeln!(
+                out,
+                "| test | surface | FE f, Hz | FE decay | thesis-method f | thesis-method decay | fitted f | fitted decay | fitted vs FE |\n|---|---|---|---|---|---|---|---|---|"
+            );
             for m in f["responses"].as_array().into_iter().flatten() {
                 let g = |s: &Value, k: &str| s[k].as_f64();
                 let cell = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_else(|| "–".into());
                 let (fe, th, fi) = (&m["fe"], &m["thesis_method"], &m["fitted"]);
-                let verdict = match (g(fe, "frequency_hz"), g(fi, "frequency_hz"), g(fe, "decay_ratio"), g(fi, "decay_ratio")) {
-                    _ if m["test"].as_str() == Some("tread-drop") && split_fitted(f) => "not fitted (the band alone; see above)".to_string(),
-                    _ if m["test"].as_str() == Some("lateral") && lateral_split(f) => "not fitted (crown-rigid, rim fixed; see above)".to_string(),
+                let verdict = match (
+                    g(fe, "frequency_hz"),
+                    g(fi, "frequency_hz"),
+                    g(fe, "decay_ratio"),
+                    g(fi, "decay_ratio"),
+                ) {
+                    _ if m["test"].as_str() == Some("tread-drop") && split_fitted(f) => {
+                        "not fitted (the band alone; see above)".to_string()
+                    }
+                    _ if m["test"].as_str() == Some("lateral") && lateral_split(f) => {
+                        "not fitted (crown-rigid, rim fixed; see above)".to_string()
+                    }
                     (Some(a), Some(b), Some(c), Some(d)) => {
                         let (df, dd) = (b / a - 1.0, d / c - 1.0);
-                        format!("{:+.1} % / {:+.1} % {}", df * 100.0, dd * 100.0, if df.abs() <= 0.05 && dd.abs() <= 0.10 { "ok" } else { "**beyond**" })
+                        format!(
+                            "{:+.1} % / {:+.1} % {}",
+                            df * 100.0,
+                            dd * 100.0,
+                            if df.abs() <= 0.05 && dd.abs() <= 0.10 {
+                                "ok"
+                            } else {
+                                "**beyond**"
+                            }
+                        )
                     }
                     _ => String::new(),
                 };
@@ -218,8 +308,15 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             for c in f["curves"].as_array().into_iter().flatten() {
                 let (t, srf) = (c["test"].as_str().unwrap_or("?"), c["surface"].as_str().unwrap_or("?"));
                 let cs: Vec<&Value> = c["curves"].as_array().into_iter().flatten().collect();
-                let file = dir.join("figures").join(format!("fit_{t}_{srf}_{:.0}N.svg", f["load_N"].as_f64().unwrap_or(0.0)));
-                plot(&file, &format!("{t} on {srf}: FE vs ring model (thesis method, fitted)"), "time_s", &cs)?;
+                let file = dir
+                    .join("figures")
+                    .join(format!("fit_{t}_{srf}_{:.0}N.svg", f["load_N"].as_f64().unwrap_or(0.0)));
+                plot(
+                    &file,
+                    &format!("{t} on {srf}: FE vs ring model (thesis method, fitted)"),
+                    "time_s",
+                    &cs,
+                )?;
                 let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
                 let _ = writeln!(out, "![fit {t} {srf}]({rel})");
                 written.push(file);
@@ -229,10 +326,16 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     }
     // motion resistance and other info that tests report
     let results = doc["results"].as_array().cloned().unwrap_or_default();
-    let mr: Vec<&Value> = results.iter().filter(|r| r["test"].as_str().is_some_and(|t| t.contains("motion"))).collect();
+    let mr: Vec<&Value> = results
+        .iter()
+        .filter(|r| r["test"].as_str().is_some_and(|t| t.contains("motion")))
+        .collect();
     if !mr.is_empty() {
         let _ = writeln!(out, "## Motion resistance (1.5 bar, 6 kN, 25 km/h; thesis Table 3.3)\n");
-        let _ = writeln!(out, "| surface | motion resistance | coefficient Fx/Fz | how |\n|---|---|---|---|");
+        let _ = writeln!(
+            out,
+            "| surface | motion resistance | coefficient Fx/Fz | how |\n|---|---|---|---|"
+        );
         let fr_road = resolved(&corrected, "rigid_road", nominal).and_then(|r| set_value(&r, "fr"));
         let _ = writeln!(
             out,
@@ -241,13 +344,21 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         );
         for r in mr {
             let v = |k: &str| r["values"][k].as_f64();
-            let how = r["notes"].as_array().and_then(|n| n.first()).and_then(|n| n.as_str()).unwrap_or("");
+            let how = r["notes"]
+                .as_array()
+                .and_then(|n| n.first())
+                .and_then(|n| n.as_str())
+                .unwrap_or("");
             let _ = writeln!(
                 out,
                 "| {} | {} | {} | {how} |",
                 r["surface"].as_str().unwrap_or("?"),
-                v("motion_resistance").map(|x| format!("{x:.0} N")).unwrap_or_else(|| "–".into()),
-                v("motion_resistance_coefficient").map(|x| format!("{x:.4}")).unwrap_or_else(|| "–".into())
+                v("motion_resistance")
+                    .map(|x| format!("{x:.0} N"))
+                    .unwrap_or_else(|| "–".into()),
+                v("motion_resistance_coefficient")
+                    .map(|x| format!("{x:.4}"))
+                    .unwrap_or_else(|| "–".into())
             );
         }
         let _ = writeln!(out);
@@ -257,7 +368,11 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
     let figs = dir.join("figures");
     let _ = writeln!(out, "## Virtual tests\n");
     for r in &results {
-        let (test, surface, load) = (r["test"].as_str().unwrap_or("?"), r["surface"].as_str().unwrap_or("?"), r["load_N"].as_f64().unwrap_or(0.0));
+        let (test, surface, load) = (
+            r["test"].as_str().unwrap_or("?"),
+            r["surface"].as_str().unwrap_or("?"),
+            r["load_N"].as_f64().unwrap_or(0.0),
+        );
         let _ = writeln!(out, "### {test} on {surface}, {load:.0} N\n");
         let _ = writeln!(
             out,
@@ -269,11 +384,26 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             r["mesh"]["fidelity"].as_str().unwrap_or("?"),
             r["solver"].as_str().unwrap_or("")
         );
-        let vals: Vec<String> = r["values"].as_object().into_iter().flatten().map(|(k, v)| format!("`{k}` = {}", fmt(k, v.as_f64()))).collect();
+        let vals: Vec<String> = r["values"]
+            .as_object()
+            .into_iter()
+            .flatten()
+            .map(|(k, v)| format!("`{k}` = {}", fmt(k, v.as_f64())))
+            .collect();
         if !vals.is_empty() {
             let _ = writeln!(out, "Identified: {}.\n", vals.join(", "));
         }
-        let info: Vec<String> = r["info"].as_object().into_iter().flatten().map(|(k, v)| format!("`{k}` = {}", v.as_f64().map(|x| format!("{x:.5}")).unwrap_or_else(|| "–".into()))).collect();
+        let info: Vec<String> = r["info"]
+            .as_object()
+            .into_iter()
+            .flatten()
+            .map(|(k, v)| {
+                format!(
+                    "`{k}` = {}",
+                    v.as_f64().map(|x| format!("{x:.5}")).unwrap_or_else(|| "–".into())
+                )
+            })
+            .collect();
         if !info.is_empty() {
             let _ = writeln!(out, "Also: {}.\n", info.join(", "));
         }
@@ -295,12 +425,26 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             plot(&file, &format!("{test} on {surface}, {load:.0} N"), x, cs)?;
             let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
             let names: Vec<&str> = cs.iter().filter_map(|c| c["name"].as_str()).collect();
-            let _ = writeln!(out, "\n![{test}: {}]({rel})\n\n*{}* (against `{x}`)", names.join("; "), names.join("; "));
+            let _ = writeln!(
+                out,
+                "\n![{test}: {}]({rel})\n\n*{}* (against `{x}`)",
+                names.join("; "),
+                names.join("; ")
+            );
             written.push(file);
         }
-        let vtk: Vec<String> = r["vtk"].as_array().into_iter().flatten().filter_map(|v| v.as_str().map(|s| format!("`{s}`"))).collect();
+        let vtk: Vec<String> = r["vtk"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|v| v.as_str().map(|s| format!("`{s}`")))
+            .collect();
         if !vtk.is_empty() {
-            let _ = writeln!(out, "\nVTK (ParaView; in the run's results directory): {}", vtk.join(", "));
+            let _ = writeln!(
+                out,
+                "\nVTK (ParaView; in the run's results directory): {}",
+                vtk.join(", ")
+            );
         }
         let _ = writeln!(out);
     }
@@ -334,10 +478,21 @@ fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, resul
     for r in plates {
         let surface = r["surface"].as_str().unwrap_or("?");
         let info = |k: String| r["info"][k.as_str()].as_f64();
-        let curves: Vec<&Value> = r["curves"].as_array().into_iter().flatten().filter(|c| c["name"].as_str().is_some_and(|n| n.contains("b = 0.075"))).collect();
-        let reference = curves.iter().find_map(|c| c["name"].as_str().filter(|n| n.starts_with("Bekker"))).unwrap_or("Bekker");
+        let curves: Vec<&Value> = r["curves"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|c| c["name"].as_str().is_some_and(|n| n.contains("b = 0.075")))
+            .collect();
+        let reference = curves
+            .iter()
+            .find_map(|c| c["name"].as_str().filter(|n| n.starts_with("Bekker")))
+            .unwrap_or("Bekker");
         let _ = writeln!(out, "### {surface}: {reference}\n");
-        let _ = writeln!(out, "| p Bekker | sinkage (Bekker) | p FE | FE vs Bekker | |\n|---|---|---|---|---|");
+        let _ = writeln!(
+            out,
+            "| p Bekker | sinkage (Bekker) | p FE | FE vs Bekker | |\n|---|---|---|---|---|"
+        );
         for p in [0.1, 0.2, 0.3, 0.4] {
             let z = info(format!("plate_bekker_sinkage_{p:.1}MPa_m"));
             let pfe = info(format!("plate_pressure_at_bekker_{p:.1}MPa_Pa"));
@@ -353,17 +508,35 @@ fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, resul
                     };
                     (format!("{:.1} kPa", v / 1e3), format!("{:+.1} %", d * 100.0), verdict)
                 }
-                None => ("–".into(), String::new(), "the FE curve stops before this sinkage".into()),
+                None => (
+                    "–".into(),
+                    String::new(),
+                    "the FE curve stops before this sinkage".into(),
+                ),
             };
-            let _ = writeln!(out, "| {:.0} kPa | {} | {cell} | {diff} | {verdict} |", p * 1e3, z.map(|z| format!("{:.1} mm", z * 1e3)).unwrap_or_else(|| "–".into()));
+            let _ = writeln!(
+                out,
+                "| {:.0} kPa | {} | {cell} | {diff} | {verdict} |",
+                p * 1e3,
+                z.map(|z| format!("{:.1} mm", z * 1e3)).unwrap_or_else(|| "–".into())
+            );
         }
         let file = dir.join("figures").join(format!("plate_{surface}.svg"));
-        plot(&file, &format!("15 cm plate on {surface}: FE vs Bekker"), "sinkage_m", &curves)?;
+        plot(
+            &file,
+            &format!("15 cm plate on {surface}: FE vs Bekker"),
+            "sinkage_m",
+            &curves,
+        )?;
         let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
         let _ = writeln!(
             out,
             "\n![plate {surface}]({rel})\n\n*{}* ({:.1} s wall time)\n",
-            curves.iter().filter_map(|c| c["name"].as_str()).collect::<Vec<_>>().join("; "),
+            curves
+                .iter()
+                .filter_map(|c| c["name"].as_str())
+                .collect::<Vec<_>>()
+                .join("; "),
             r["wall_time_s"].as_f64().unwrap_or(0.0)
         );
         written.push(file);
@@ -376,18 +549,35 @@ fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, resul
 fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<(), String> {
     use plotters::prelude::*;
     let pts = |c: &Value| -> Vec<(f64, f64)> {
-        let (xs, ys) = (c["x"].as_array().cloned().unwrap_or_default(), c["y"].as_array().cloned().unwrap_or_default());
-        xs.iter().zip(&ys).filter_map(|(a, b)| Some((a.as_f64()?, b.as_f64()?))).filter(|(a, b)| a.is_finite() && b.is_finite()).collect()
+        let (xs, ys) = (
+            c["x"].as_array().cloned().unwrap_or_default(),
+            c["y"].as_array().cloned().unwrap_or_default(),
+        );
+        xs.iter()
+            .zip(&ys)
+            .filter_map(|(a, b)| Some((a.as_f64()?, b.as_f64()?)))
+            .filter(|(a, b)| a.is_finite() && b.is_finite())
+            .collect()
     };
-    let left_label = curves.first().and_then(|c| c["y_label"].as_str()).unwrap_or("y").to_string();
-    let (left, right): (Vec<&&Value>, Vec<&&Value>) = curves.iter().partition(|c| c["y_label"].as_str().unwrap_or("y") == left_label);
+    let left_label = curves
+        .first()
+        .and_then(|c| c["y_label"].as_str())
+        .unwrap_or("y")
+        .to_string();
+    let (left, right): (Vec<&&Value>, Vec<&&Value>) = curves
+        .iter()
+        .partition(|c| c["y_label"].as_str().unwrap_or("y") == left_label);
     let range = |cs: &[&&Value], f: fn(&(f64, f64)) -> f64| {
         let v: Vec<f64> = cs.iter().flat_map(|c| pts(c)).map(|p| f(&p)).collect();
         let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
         if lo > hi {
             (0.0, 1.0)
         } else {
-            let pad = if hi > lo { 0.05 * (hi - lo) } else { 1.0f64.max(lo.abs() * 0.1) };
+            let pad = if hi > lo {
+                0.05 * (hi - lo)
+            } else {
+                1.0f64.max(lo.abs() * 0.1)
+            };
             (lo - pad, hi + pad)
         }
     };
@@ -410,23 +600,45 @@ fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<()
         .build_cartesian_2d(x0..x1, l0..l1)
         .map_err(|x| e(&x))?
         .set_secondary_coord(x0..x1, r0..r1);
-    chart.configure_mesh().x_desc(x_label).y_desc(left_label.as_str()).draw().map_err(|x| e(&x))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(left_label.as_str())
+        .draw()
+        .map_err(|x| e(&x))?;
     let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
     for (i, c) in left.iter().enumerate() {
         let col = colors[i % colors.len()];
         let name = c["name"].as_str().unwrap_or("").to_string();
-        chart.draw_series(LineSeries::new(pts(c), col.stroke_width(2))).map_err(|x| e(&x))?.label(name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
+        chart
+            .draw_series(LineSeries::new(pts(c), col.stroke_width(2)))
+            .map_err(|x| e(&x))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
     }
     if !right.is_empty() {
         let rl = right[0]["y_label"].as_str().unwrap_or("y").to_string();
-        chart.configure_secondary_axes().y_desc(rl.as_str()).draw().map_err(|x| e(&x))?;
+        chart
+            .configure_secondary_axes()
+            .y_desc(rl.as_str())
+            .draw()
+            .map_err(|x| e(&x))?;
         for (i, c) in right.iter().enumerate() {
             let col = colors[(left.len() + i) % colors.len()];
             let name = format!("{} (right)", c["name"].as_str().unwrap_or(""));
-            chart.draw_secondary_series(LineSeries::new(pts(c), col.stroke_width(2))).map_err(|x| e(&x))?.label(name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
+            chart
+                .draw_secondary_series(LineSeries::new(pts(c), col.stroke_width(2)))
+                .map_err(|x| e(&x))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
         }
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(|x| e(&x))?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|x| e(&x))?;
     root.present().map_err(|x| e(&x))
 }
 
@@ -446,10 +658,20 @@ mod tests {
                        {"name": "Bekker sandy_loam (Wong), b = 0.075 m", "x_label": "sinkage_m", "y_label": "pressure_Pa", "x": [0.0, 0.06], "y": [0.0, 2.2e5]}]});
         let (mut out, mut written) = (String::new(), Vec::new());
         super::plate_section(&mut out, &mut written, &dir, &[r]).unwrap();
-        assert!(out.contains("| 100 kPa | 19.3 mm | 110.0 kPa | +10.0 % | within 20 % |"), "{out}");
-        assert!(out.contains("| 200 kPa | 52.0 mm | 150.0 kPa | -25.0 % | **beyond 20 %** |"), "{out}");
+        assert!(
+            out.contains("| 100 kPa | 19.3 mm | 110.0 kPa | +10.0 % | within 20 % |"),
+            "{out}"
+        );
+        assert!(
+            out.contains("| 200 kPa | 52.0 mm | 150.0 kPa | -25.0 % | **beyond 20 %** |"),
+            "{out}"
+        );
         assert!(out.contains("the FE curve stops before this sinkage"), "{out}");
-        assert!(written.iter().any(|p| p.ends_with("plate_dense_sand.svg") && p.is_file()));
+        assert!(
+            written
+                .iter()
+                .any(|p| p.ends_with("plate_dense_sand.svg") && p.is_file())
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

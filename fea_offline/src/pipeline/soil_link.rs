@@ -21,7 +21,10 @@ pub fn table_jobs(s: &Arc<Soil>, model: Option<SoilModel>, rolling: &[&'static s
         let s = s.clone();
         // ktot,soil in the table is recomputed from the FE tire's own kbz and kvr; the test's
         // own figure uses the corrected set's (it runs in parallel with them)
-        (name, Box::new(move |tire: &FeTire, o: &TestOptions| soil::run_test(name, tire, &s, model, o)) as JobFn)
+        (
+            name,
+            Box::new(move |tire: &FeTire, o: &TestOptions| soil::run_test(name, tire, &s, model, o)) as JobFn,
+        )
     };
     // the rolling tests only when asked for: ≈ 25–45 min each at Quick (SOIL.md); without
     // them their keys come from the corrected set (table::soil_group)
@@ -57,7 +60,11 @@ mod tests {
     /// The survey runs the 15 cm plate and the motion resistance on each soil.
     #[test]
     fn survey_has_the_plate_and_the_motion_resistance() {
-        let names: Vec<&str> = super::survey_jobs(&std::sync::Arc::new(fe_tire::soil::load("dense_sand").unwrap()), None).iter().map(|(n, _)| *n).collect();
+        let names: Vec<&str> =
+            super::survey_jobs(&std::sync::Arc::new(fe_tire::soil::load("dense_sand").unwrap()), None)
+                .iter()
+                .map(|(n, _)| *n)
+                .collect();
         assert_eq!(names, ["plate", "motion-resistance"]);
     }
 
@@ -66,8 +73,12 @@ mod tests {
     #[test]
     fn rolling_tests_only_when_asked_for() {
         let s = std::sync::Arc::new(fe_tire::soil::load("dense_sand").unwrap());
-        let names = |r: &[&'static str]| -> Vec<&str> { super::table_jobs(&s, None, r).iter().map(|(n, _)| *n).collect() };
+        let names =
+            |r: &[&'static str]| -> Vec<&str> { super::table_jobs(&s, None, r).iter().map(|(n, _)| *n).collect() };
         assert_eq!(names(&[]), ["load-sinkage", "spindle-lateral-soil"]);
-        assert_eq!(names(&["traction-soil"]), ["load-sinkage", "spindle-lateral-soil", "traction-soil"]);
+        assert_eq!(
+            names(&["traction-soil"]),
+            ["load-sinkage", "spindle-lateral-soil", "traction-soil"]
+        );
     }
 }

@@ -9,12 +9,13 @@
 //! coefficient) is taken from the tire file and says so in the provenance.
 
 use super::Identified;
-use ring_model::identify::{series, series3, series_remainder};
+use ring_model::identify::{series, series_remainder, series3};
 use ring_model::paramfile::{SetBuilder, SoilModel};
 
 /// A value, or an error naming what is missing.
 fn need(map: &Identified, key: &str, what: &str) -> Result<f64, String> {
-    map.get(key).ok_or_else(|| format!("no `{key}` from {what}: that test did not run or did not identify it"))
+    map.get(key)
+        .ok_or_else(|| format!("no `{key}` from {what}: that test did not run or did not identify it"))
 }
 
 /// The sidewall's radial spring `kbz = ktot ⊖ kvr` (ring_model.md) from the road results.
@@ -23,7 +24,9 @@ pub fn kbz_of(road: &Identified) -> Result<f64, String> {
     let kvr = need(road, "kvr", "the tread-only test")?;
     let kbz = series_remainder(ktot, kvr);
     if !kbz.is_finite() {
-        return Err(format!("kvr {kvr:.0} N/m is not stiffer than ktot {ktot:.0} N/m: no sidewall spring kbz can be in series"));
+        return Err(format!(
+            "kvr {kvr:.0} N/m is not stiffer than ktot {ktot:.0} N/m: no sidewall spring kbz can be in series"
+        ));
     }
     Ok(kbz)
 }
@@ -39,7 +42,9 @@ pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(Str
             let cvr = need(road, "cvr", "the tread drop test")?;
             let c = series_remainder(ctot, cvr);
             if !c.is_finite() {
-                return Err(format!("Ctot {ctot:.1} N s/m is not smaller than cvr {cvr:.1} N s/m: the dampers in series have no solution (the single-mass formula's bias; use --identify fit)"));
+                return Err(format!(
+                    "Ctot {ctot:.1} N s/m is not smaller than cvr {cvr:.1} N s/m: the dampers in series have no solution (the single-mass formula's bias; use --identify fit)"
+                ));
             }
             c
         }
@@ -80,7 +85,11 @@ pub struct RimValues {
 }
 
 /// One load's rigid-road group.
-pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
+pub fn rigid_group(
+    road: &Identified,
+    mu: f64,
+    fallback: &Identified,
+) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
     let mut notes = Vec::new();
     let kk = need(road, "kk", "the drum slip test")?;
     let a = need(road, "a", "the drum slip test (footprint)")?;
@@ -105,7 +114,9 @@ pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<
         match road.get(k) {
             Some(x) => v.push((k.to_string(), x)),
             None => {
-                let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from the FE and none to fall back on"))?;
+                let x = fallback
+                    .get(k)
+                    .ok_or_else(|| format!("no `{k}` from the FE and none to fall back on"))?;
                 notes.push(format!("{k} ({what}) is not from the FE (the quasi-static FE rolling has no hysteresis); kept from the corrected thesis set: {x}"));
                 v.push((k.to_string(), x));
             }
@@ -146,14 +157,32 @@ pub struct Borrowed {
 /// [`Borrowed`] (at `load`; [`borrowed_notes`] writes one note per key over the loads), the
 /// other notes as text; `surface` names the soil in both.
 #[allow(clippy::too_many_arguments)]
-pub fn soil_group(surface: &str, soil: &Identified, road: &Identified, kbz: f64, cohesion: f64, friction_angle: f64, mu: f64, fallback: &Identified, load: f64) -> Result<(Vec<(String, f64)>, Vec<String>, Vec<Borrowed>), String> {
+pub fn soil_group(
+    surface: &str,
+    soil: &Identified,
+    road: &Identified,
+    kbz: f64,
+    cohesion: f64,
+    friction_angle: f64,
+    mu: f64,
+    fallback: &Identified,
+    load: f64,
+) -> Result<(Vec<(String, f64)>, Vec<String>, Vec<Borrowed>), String> {
     let mut borrowed = Vec::new();
     let mut take = |k: &str, what: &str| -> Result<f64, String> {
         match soil.get(k) {
             Some(x) => Ok(x),
             None => {
-                let x = fallback.get(k).ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
-                borrowed.push(Borrowed { key: k.into(), surface: surface.into(), test: what.into(), load, value: x });
+                let x = fallback
+                    .get(k)
+                    .ok_or_else(|| format!("no `{k}` from {what} and none to fall back on"))?;
+                borrowed.push(Borrowed {
+                    key: k.into(),
+                    surface: surface.into(),
+                    test: what.into(),
+                    load,
+                    value: x,
+                });
                 Ok(x)
             }
         }
@@ -167,7 +196,9 @@ pub fn soil_group(surface: &str, soil: &Identified, road: &Identified, kbz: f64,
     let klts = match soil.get("kl_tot_soil") {
         Some(x) => x,
         None => {
-            let kls = fallback.get("kl_soil").ok_or("no `kl_tot_soil` from the spindle lateral test on soil and no kl_soil to fall back on")?;
+            let kls = fallback
+                .get("kl_soil")
+                .ok_or("no `kl_tot_soil` from the spindle lateral test on soil and no kl_soil to fall back on")?;
             let x = series(kl, kls);
             extra.push(format!("kl_tot_soil on {surface} (the spindle lateral test on soil) is not from the FE (no spindle lateral result on this soil): the corrected thesis set's soil spring kl_soil = {kls} N/m in series with the FE tire's kl"));
             x
@@ -181,7 +212,9 @@ pub fn soil_group(surface: &str, soil: &Identified, road: &Identified, kbz: f64,
     let kms = take("km_soil", SOIL_ROLLING_KEYS[5].1)?;
     let kls = series_remainder(klts, kl);
     if !kls.is_finite() {
-        return Err(format!("kl,tot,soil {klts:.0} N/m is not softer than kl {kl:.0} N/m: no soil spring kl,soil can be in series"));
+        return Err(format!(
+            "kl,tot,soil {klts:.0} N/m is not softer than kl {kl:.0} N/m: no soil spring kl,soil can be in series"
+        ));
     }
     let mut v = vec![
         ("mu".to_string(), mu),
@@ -194,7 +227,10 @@ pub fn soil_group(surface: &str, soil: &Identified, road: &Identified, kbz: f64,
         ("rr_soil".to_string(), rrs),
         ("kl_tot_soil".to_string(), klts),
         ("kl_soil".to_string(), kls),
-        ("cl_soil".to_string(), take("cl_soil", "the spindle lateral test on soil")?),
+        (
+            "cl_soil".to_string(),
+            take("cl_soil", "the spindle lateral test on soil")?,
+        ),
         ("kf_soil".to_string(), kfs),
         ("km_soil".to_string(), kms),
         ("sigma_soil".to_string(), kfs / klts),
@@ -245,7 +281,9 @@ pub fn note_borrows(note: &str, key: &str, surface: &str, load: f64) -> bool {
         return false;
     }
     match note.split_once(NOT_FE_AT).and_then(|(_, rest)| rest.split_once(" N ")) {
-        Some((loads, _)) => loads.split(", ").any(|l| l.parse::<f64>().is_ok_and(|x| (x - load).abs() < 0.5)),
+        Some((loads, _)) => loads
+            .split(", ")
+            .any(|l| l.parse::<f64>().is_ok_and(|x| (x - load).abs() < 0.5)),
         None => true,
     }
 }
@@ -268,13 +306,19 @@ pub fn soil_kind() -> Option<SoilModel> {
 
 #[cfg(test)]
 mod tests {
-    use super::{borrowed_notes, note_borrows, Borrowed};
+    use super::{Borrowed, borrowed_notes, note_borrows};
 
     /// A key borrowed at two loads gives one note listing them (one value when equal, each
     /// load's otherwise); the report reads it back per load.
     #[test]
     fn borrowed_keys_make_one_note_per_key_read_per_load() {
-        let b = |key: &str, surface: &str, load: f64, value: f64| Borrowed { key: key.into(), surface: surface.into(), test: "the traction test on soil".into(), load, value };
+        let b = |key: &str, surface: &str, load: f64, value: f64| Borrowed {
+            key: key.into(),
+            surface: surface.into(),
+            test: "the traction test on soil".into(),
+            load,
+            value,
+        };
         let notes = borrowed_notes(&[
             b("kk_soil", "dense_sand", 30_000.0, 23635.0),
             b("rr_soil", "dense_sand", 10_000.0, 0.458),
@@ -284,16 +328,29 @@ mod tests {
         ]);
         assert_eq!(notes.len(), 3, "{notes:?}");
         let kk = &notes[0];
-        assert!(kk.starts_with("kk_soil on dense_sand (the traction test on soil) is not from the FE at 10000, 30000 N ("), "{kk}");
+        assert!(
+            kk.starts_with("kk_soil on dense_sand (the traction test on soil) is not from the FE at 10000, 30000 N ("),
+            "{kk}"
+        );
         assert!(kk.ends_with("kept from the corrected thesis set: 23635"), "{kk}");
         assert!(notes[1].ends_with("0.458 (10000 N), 0.47 (30000 N)"), "{}", notes[1]);
-        assert!(note_borrows(kk, "kk_soil", "dense_sand", 30_000.0) && note_borrows(kk, "kk_soil", "dense_sand", 10_000.0));
+        assert!(
+            note_borrows(kk, "kk_soil", "dense_sand", 30_000.0) && note_borrows(kk, "kk_soil", "dense_sand", 10_000.0)
+        );
         assert!(!note_borrows(kk, "kk_soil", "dense_sand", 18_911.0));
         assert!(!note_borrows(kk, "kk", "dense_sand", 30_000.0));
         // each surface's own note
         assert!(!note_borrows(kk, "kk_soil", "loose_sand", 30_000.0));
-        assert!(note_borrows(&notes[2], "kk_soil", "loose_sand", 10_000.0) && !note_borrows(&notes[2], "kk_soil", "dense_sand", 10_000.0));
+        assert!(
+            note_borrows(&notes[2], "kk_soil", "loose_sand", 10_000.0)
+                && !note_borrows(&notes[2], "kk_soil", "dense_sand", 10_000.0)
+        );
         // a note that names no load covers every load, one that names no surface every surface
-        assert!(note_borrows("mu (friction) is not from the FE (no friction test)", "mu", "rigid_road", 18_911.0));
+        assert!(note_borrows(
+            "mu (friction) is not from the FE (no friction test)",
+            "mu",
+            "rigid_road",
+            18_911.0
+        ));
     }
 }

@@ -28,7 +28,11 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 ///
 /// # Safety
 /// `c` must be NULL or a pointer returned by [`instantiate`] for the same `M` and not freed.
-pub unsafe fn with_instance<M: Model>(c: Fmi2Component, function: &str, f: impl FnOnce(&mut Instance<M>) -> Fmi2Status) -> Fmi2Status {
+pub unsafe fn with_instance<M: Model>(
+    c: Fmi2Component,
+    function: &str,
+    f: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
+) -> Fmi2Status {
     if c.is_null() {
         return Fmi2Status::Error;
     }
@@ -44,7 +48,9 @@ pub unsafe fn with_instance<M: Model>(c: Fmi2Component, function: &str, f: impl 
             // SAFETY: as above; the closure's borrow ended with the unwind.
             let inst = unsafe { &mut *p };
             let text = panic_text(payload.as_ref());
-            inst.fail(&format!("{function}: internal error (caught panic: {text}); the instance must be reset"))
+            inst.fail(&format!(
+                "{function}: internal error (caught panic: {text}); the instance must be reset"
+            ))
         }
     }
 }
@@ -114,7 +120,12 @@ pub unsafe fn instantiate<M: Model>(
             return std::ptr::null_mut();
         }
         let name_s = unsafe { cstr(name) }.unwrap_or_default();
-        let iname = CString::new(if name_s.is_empty() { "?".to_string() } else { name_s.clone() }).unwrap_or_default();
+        let iname = CString::new(if name_s.is_empty() {
+            "?".to_string()
+        } else {
+            name_s.clone()
+        })
+        .unwrap_or_default();
         let log = Logger::new(callbacks, iname, logging_on != 0);
         const F: &str = "fmi2Instantiate";
         if name_s.is_empty() {
@@ -122,8 +133,15 @@ pub unsafe fn instantiate<M: Model>(
             return std::ptr::null_mut();
         }
         if fmu_type != FMI2_CO_SIMULATION {
-            let t = if fmu_type == FMI2_MODEL_EXCHANGE { "fmi2ModelExchange".to_string() } else { format!("{fmu_type}") };
-            log.log(Fmi2Status::Error, &format!("{F}: fmuType {t} requested, but this FMU implements co-simulation only (fmi2CoSimulation)"));
+            let t = if fmu_type == FMI2_MODEL_EXCHANGE {
+                "fmi2ModelExchange".to_string()
+            } else {
+                format!("{fmu_type}")
+            };
+            log.log(
+                Fmi2Status::Error,
+                &format!("{F}: fmuType {t} requested, but this FMU implements co-simulation only (fmi2CoSimulation)"),
+            );
             return std::ptr::null_mut();
         }
         let expected = crate::xml::guid::<M>();
@@ -131,7 +149,13 @@ pub unsafe fn instantiate<M: Model>(
         match given {
             Some(g) if g == expected => {}
             Some(g) => {
-                log.log(Fmi2Status::Error, &format!("{F}: wrong GUID \"{g}\"; this binary is {} with GUID \"{expected}\"", M::info().model_identifier));
+                log.log(
+                    Fmi2Status::Error,
+                    &format!(
+                        "{F}: wrong GUID \"{g}\"; this binary is {} with GUID \"{expected}\"",
+                        M::info().model_identifier
+                    ),
+                );
                 return std::ptr::null_mut();
             }
             None => {
@@ -141,19 +165,28 @@ pub unsafe fn instantiate<M: Model>(
         }
         let resources = match unsafe { cstr(resource_location) } {
             None => {
-                log.log(Fmi2Status::Warning, &format!("{F}: no fmuResourceLocation given; files in resources/ cannot be found"));
+                log.log(
+                    Fmi2Status::Warning,
+                    &format!("{F}: no fmuResourceLocation given; files in resources/ cannot be found"),
+                );
                 None
             }
             Some(uri) => match resource_path(&uri) {
                 Ok(p) => {
                     if !p.is_dir() {
-                        log.log(Fmi2Status::Warning, &format!("{F}: fmuResourceLocation \"{uri}\" is not a folder ({})", p.display()));
+                        log.log(
+                            Fmi2Status::Warning,
+                            &format!("{F}: fmuResourceLocation \"{uri}\" is not a folder ({})", p.display()),
+                        );
                     }
                     log.log(Fmi2Status::Ok, &format!("{F}: resources at {}", p.display()));
                     Some(p)
                 }
                 Err(e) => {
-                    log.log(Fmi2Status::Warning, &format!("{F}: fmuResourceLocation \"{uri}\": {e}; files in resources/ cannot be found"));
+                    log.log(
+                        Fmi2Status::Warning,
+                        &format!("{F}: fmuResourceLocation \"{uri}\": {e}; files in resources/ cannot be found"),
+                    );
                     None
                 }
             },
@@ -191,10 +224,17 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn set_debug_logging<M: Model>(c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Fmi2Component,
+    on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SetDebugLogging", |i| {
-            let Some(cats) = slice(categories, n) else { return i.fail("fmi2SetDebugLogging: categories is NULL") };
+            let Some(cats) = slice(categories, n) else {
+                return i.fail("fmi2SetDebugLogging: categories is NULL");
+            };
             let mut names = Vec::with_capacity(n);
             for p in cats {
                 match cstr(*p) {
@@ -211,8 +251,19 @@ pub unsafe fn set_debug_logging<M: Model>(c: Fmi2Component, on: Fmi2Boolean, n: 
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn setup_experiment<M: Model>(c: Fmi2Component, _tol_defined: Fmi2Boolean, _tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> Fmi2Status {
-    unsafe { with_instance::<M>(c, "fmi2SetupExperiment", |i| i.setup_experiment(start, (stop_defined != 0).then_some(stop))) }
+pub unsafe fn setup_experiment<M: Model>(
+    c: Fmi2Component,
+    _tol_defined: Fmi2Boolean,
+    _tol: f64,
+    start: f64,
+    stop_defined: Fmi2Boolean,
+    stop: f64,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, "fmi2SetupExperiment", |i| {
+            i.setup_experiment(start, (stop_defined != 0).then_some(stop))
+        })
+    }
 }
 
 /// `fmi2EnterInitializationMode`.
@@ -253,7 +304,12 @@ macro_rules! getter {
         ///
         /// # Safety
         /// FMI pointers.
-        pub unsafe fn $fn<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut $cty) -> Fmi2Status {
+        pub unsafe fn $fn<M: Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            n: usize,
+            value: *mut $cty,
+        ) -> Fmi2Status {
             unsafe {
                 with_instance::<M>(c, $name, |i| {
                     let (Some(vrs), Some(out)) = (slice(vr, n), slice_mut(value, n)) else {
@@ -277,7 +333,12 @@ macro_rules! getter {
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn get_real<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut f64) -> Fmi2Status {
+pub unsafe fn get_real<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut f64,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2GetReal", |i| {
             let (Some(vrs), Some(out)) = (slice(vr, n), slice_mut(value, n)) else {
@@ -289,13 +350,25 @@ pub unsafe fn get_real<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference
 }
 
 getter!(get_integer, get_integer, "fmi2GetInteger", Fmi2Integer, i32, |t: i32| t);
-getter!(get_boolean, get_boolean, "fmi2GetBoolean", Fmi2Boolean, bool, |t: bool| if t { FMI2_TRUE } else { FMI2_FALSE });
+getter!(
+    get_boolean,
+    get_boolean,
+    "fmi2GetBoolean",
+    Fmi2Boolean,
+    bool,
+    |t: bool| if t { FMI2_TRUE } else { FMI2_FALSE }
+);
 
 /// `fmi2GetString`.
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn get_string<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2String) -> Fmi2Status {
+pub unsafe fn get_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2GetString", |i| {
             let (Some(vrs), Some(out)) = (slice(vr, n), slice_mut(value, n)) else {
@@ -310,7 +383,12 @@ pub unsafe fn get_string<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReferen
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn set_real<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const f64) -> Fmi2Status {
+pub unsafe fn set_real<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const f64,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SetReal", |i| {
             let (Some(vrs), Some(vals)) = (slice(vr, n), slice(value, n)) else {
@@ -325,7 +403,12 @@ pub unsafe fn set_real<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn set_integer<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2Integer) -> Fmi2Status {
+pub unsafe fn set_integer<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SetInteger", |i| {
             let (Some(vrs), Some(vals)) = (slice(vr, n), slice(value, n)) else {
@@ -340,7 +423,12 @@ pub unsafe fn set_integer<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueRefere
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn set_boolean<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn set_boolean<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SetBoolean", |i| {
             let (Some(vrs), Some(vals)) = (slice(vr, n), slice(value, n)) else {
@@ -356,13 +444,27 @@ pub unsafe fn set_boolean<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueRefere
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn set_string<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn set_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SetString", |i| {
             let (Some(vrs), Some(vals)) = (slice(vr, n), slice(value, n)) else {
                 return i.fail("fmi2SetString: vr or value is NULL");
             };
-            let s: Vec<Option<CString>> = vals.iter().map(|p| if p.is_null() { None } else { Some(CStr::from_ptr(*p).to_owned()) }).collect();
+            let s: Vec<Option<CString>> = vals
+                .iter()
+                .map(|p| {
+                    if p.is_null() {
+                        None
+                    } else {
+                        Some(CStr::from_ptr(*p).to_owned())
+                    }
+                })
+                .collect();
             i.set_string(vrs, &s)
         })
     }
@@ -374,7 +476,11 @@ unsafe fn saved_ref<'a, M: Model>(p: Fmi2FmuState) -> Option<&'a mut Saved<M>> {
     }
     let s = p as *mut Saved<M>;
     // SAFETY: FMU states are pointers this module returned; the magic catches foreign ones.
-    if unsafe { (*s).magic } != STATE_MAGIC { None } else { Some(unsafe { &mut *s }) }
+    if unsafe { (*s).magic } != STATE_MAGIC {
+        None
+    } else {
+        Some(unsafe { &mut *s })
+    }
 }
 
 /// `fmi2GetFMUstate`: reuses `*state` when it is one of ours, else allocates.
@@ -387,7 +493,9 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
             if state.is_null() {
                 return i.fail("fmi2GetFMUstate: FMUstate is NULL");
             }
-            let Some(saved) = i.get_state() else { return Fmi2Status::Error };
+            let Some(saved) = i.get_state() else {
+                return Fmi2Status::Error;
+            };
             match saved_ref::<M>(*state) {
                 Some(existing) => *existing = saved,
                 None => *state = Box::into_raw(Box::new(saved)) as Fmi2FmuState,
@@ -437,7 +545,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SerializedFMUstateSize", |i| {
             if size.is_null() {
@@ -458,7 +570,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2F
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn serialize_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState, buf: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    buf: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SerializeFMUstate", |i| {
             let Some(s) = saved_ref::<M>(state) else {
@@ -466,9 +583,14 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuStat
             };
             let bytes = i.serialize(s);
             if bytes.len() != size {
-                return i.fail(&format!("fmi2SerializeFMUstate: size = {size}, but fmi2SerializedFMUstateSize is {}", bytes.len()));
+                return i.fail(&format!(
+                    "fmi2SerializeFMUstate: size = {size}, but fmi2SerializedFMUstateSize is {}",
+                    bytes.len()
+                ));
             }
-            let Some(out) = slice_mut(buf as *mut u8, size) else { return i.fail("fmi2SerializeFMUstate: serializedState is NULL") };
+            let Some(out) = slice_mut(buf as *mut u8, size) else {
+                return i.fail("fmi2SerializeFMUstate: serializedState is NULL");
+            };
             out.copy_from_slice(&bytes);
             Fmi2Status::Ok
         })
@@ -479,7 +601,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuStat
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn deserialize_fmu_state<M: Model>(c: Fmi2Component, buf: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    buf: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2DeSerializeFMUstate", |i| {
             if !i.allowed(crate::instance::mask::FMU_STATE_MEMORY, "fmi2DeSerializeFMUstate") {
@@ -509,7 +636,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(c: Fmi2Component, buf: *const Fmi2
 pub unsafe fn get_directional_derivative<M: Model>(c: Fmi2Component) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2GetDirectionalDerivative", |i| {
-            i.unsupported("fmi2GetDirectionalDerivative", "providesDirectionalDerivative=\"false\"")
+            i.unsupported(
+                "fmi2GetDirectionalDerivative",
+                "providesDirectionalDerivative=\"false\"",
+            )
         })
     }
 }
@@ -521,7 +651,10 @@ pub unsafe fn get_directional_derivative<M: Model>(c: Fmi2Component) -> Fmi2Stat
 pub unsafe fn set_real_input_derivatives<M: Model>(c: Fmi2Component) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SetRealInputDerivatives", |i| {
-            i.unsupported("fmi2SetRealInputDerivatives", "canInterpolateInputs=\"false\": inputs are held constant over each communication step")
+            i.unsupported(
+                "fmi2SetRealInputDerivatives",
+                "canInterpolateInputs=\"false\": inputs are held constant over each communication step",
+            )
         })
     }
 }
@@ -553,7 +686,10 @@ pub unsafe fn do_step<M: Model>(c: Fmi2Component, t: f64, h: f64, _no_prior: Fmi
 pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2CancelStep", |i| {
-            i.unsupported("fmi2CancelStep", "canRunAsynchronuously=\"false\": fmi2DoStep never returns fmi2Pending")
+            i.unsupported(
+                "fmi2CancelStep",
+                "canRunAsynchronuously=\"false\": fmi2DoStep never returns fmi2Pending",
+            )
         })
     }
 }
@@ -594,15 +730,27 @@ pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, 
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn get_integer_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, _value: *mut Fmi2Integer) -> Fmi2Status {
-    unsafe { with_instance::<M>(c, "fmi2GetIntegerStatus", |i| i.status_not_available("fmi2GetIntegerStatus", kind)) }
+pub unsafe fn get_integer_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    _value: *mut Fmi2Integer,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, "fmi2GetIntegerStatus", |i| {
+            i.status_not_available("fmi2GetIntegerStatus", kind)
+        })
+    }
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (always false).
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2GetBooleanStatus", |i| {
             if kind != FMI2_TERMINATED {
@@ -626,8 +774,16 @@ pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKin
 ///
 /// # Safety
 /// FMI pointers.
-pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, _value: *mut Fmi2String) -> Fmi2Status {
-    unsafe { with_instance::<M>(c, "fmi2GetStringStatus", |i| i.status_not_available("fmi2GetStringStatus", kind)) }
+pub unsafe fn get_string_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    _value: *mut Fmi2String,
+) -> Fmi2Status {
+    unsafe {
+        with_instance::<M>(c, "fmi2GetStringStatus", |i| {
+            i.status_not_available("fmi2GetStringStatus", kind)
+        })
+    }
 }
 
 /// Export the 34 FMI 2.0 common and co-simulation functions of `$model` from the cdylib that
@@ -636,8 +792,8 @@ pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind
 macro_rules! export_fmi2 {
     ($model:ty) => {
         const _: () = {
-            use $crate::ffi::*;
             use $crate::api;
+            use $crate::ffi::*;
             type M = $model;
 
             #[unsafe(no_mangle)]
@@ -649,7 +805,12 @@ macro_rules! export_fmi2 {
                 api::get_version()
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                cats: *const Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { api::set_debug_logging::<M>(c, on, n, cats) }
             }
             #[unsafe(no_mangle)]
@@ -669,7 +830,14 @@ macro_rules! export_fmi2 {
                 unsafe { api::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: Fmi2Component, tol_defined: Fmi2Boolean, tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tol_defined: Fmi2Boolean,
+                tol: f64,
+                start: f64,
+                stop_defined: Fmi2Boolean,
+                stop: f64,
+            ) -> Fmi2Status {
                 unsafe { api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
             }
             #[unsafe(no_mangle)]
@@ -689,35 +857,75 @@ macro_rules! export_fmi2 {
                 unsafe { api::reset::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut f64,
+            ) -> Fmi2Status {
                 unsafe { api::get_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { api::get_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { api::get_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { api::get_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const f64,
+            ) -> Fmi2Status {
                 unsafe { api::set_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { api::set_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { api::set_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { api::set_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
@@ -733,15 +941,29 @@ macro_rules! export_fmi2 {
                 unsafe { api::free_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                size: *mut usize,
+            ) -> Fmi2Status {
                 unsafe { api::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, s: Fmi2FmuState, buf: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                buf: *mut Fmi2Byte,
+                size: usize,
+            ) -> Fmi2Status {
                 unsafe { api::serialize_fmu_state::<M>(c, s, buf, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, buf: *const Fmi2Byte, size: usize, s: *mut Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                buf: *const Fmi2Byte,
+                size: usize,
+                s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { api::deserialize_fmu_state::<M>(c, buf, size, s) }
             }
             #[unsafe(no_mangle)]
@@ -785,7 +1007,11 @@ macro_rules! export_fmi2 {
                 unsafe { api::cancel_step::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Status) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2Status,
+            ) -> Fmi2Status {
                 unsafe { api::get_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
@@ -793,15 +1019,27 @@ macro_rules! export_fmi2 {
                 unsafe { api::get_real_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { api::get_integer_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { api::get_boolean_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, k: Fmi2StatusKind, v: *mut Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                k: Fmi2StatusKind,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { api::get_string_status::<M>(c, k, v) }
             }
         };

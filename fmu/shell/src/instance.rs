@@ -47,9 +47,16 @@ impl State {
     }
 
     fn from_u8(v: u8) -> Option<Self> {
-        [Self::Instantiated, Self::InitializationMode, Self::StepComplete, Self::StepFailed, Self::Terminated, Self::Error]
-            .into_iter()
-            .find(|s| *s as u32 == v as u32)
+        [
+            Self::Instantiated,
+            Self::InitializationMode,
+            Self::StepComplete,
+            Self::StepFailed,
+            Self::Terminated,
+            Self::Error,
+        ]
+        .into_iter()
+        .find(|s| *s as u32 == v as u32)
     }
 }
 
@@ -66,7 +73,14 @@ pub mod mask {
         x
     }
     /// Every state.
-    pub const ANY: u32 = m(&[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error]);
+    pub const ANY: u32 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ]);
     /// `fmi2SetupExperiment`.
     pub const SETUP_EXPERIMENT: u32 = m(&[Instantiated]);
     /// `fmi2EnterInitializationMode`.
@@ -214,13 +228,22 @@ impl<M: Model> Instance<M> {
         if self.core.state as u32 & mask != 0 {
             return true;
         }
-        let msg = format!("{function}: illegal call sequence: not allowed in state '{}'", self.core.state.name());
+        let msg = format!(
+            "{function}: illegal call sequence: not allowed in state '{}'",
+            self.core.state.name()
+        );
         self.fail(&msg);
         false
     }
 
     fn split(&mut self) -> (&mut Core<M>, Env<'_>) {
-        (&mut self.core, Env { resources: self.resources.as_deref(), log: &self.log })
+        (
+            &mut self.core,
+            Env {
+                resources: self.resources.as_deref(),
+                log: &self.log,
+            },
+        )
     }
 
     // ---- life cycle -------------------------------------------------------------------
@@ -235,7 +258,9 @@ impl<M: Model> Instance<M> {
             return self.fail(&format!("{F}: startTime = {start} must be finite"));
         }
         if let Some(s) = stop.filter(|s| !(s.is_finite() && *s >= start)) {
-            return self.fail(&format!("{F}: stopTime = {s} must be finite and not before startTime = {start}"));
+            return self.fail(&format!(
+                "{F}: stopTime = {s} must be finite and not before startTime = {start}"
+            ));
         }
         self.core.start_time = start;
         self.core.time = start;
@@ -278,7 +303,8 @@ impl<M: Model> Instance<M> {
             return s;
         }
         self.core.state = State::StepComplete;
-        self.log.log(Fmi2Status::Ok, &format!("{F}: initialized at t = {}", self.core.time));
+        self.log
+            .log(Fmi2Status::Ok, &format!("{F}: initialized at t = {}", self.core.time));
         Fmi2Status::Ok
     }
 
@@ -317,7 +343,10 @@ impl<M: Model> Instance<M> {
             Ok(()) => Fmi2Status::Ok,
             Err(c) => {
                 let known: Vec<&str> = crate::log::CATEGORIES.iter().map(|c| c.0).collect();
-                self.fail(&format!("fmi2SetDebugLogging: unknown log category \"{c}\" (declared: {})", known.join(", ")))
+                self.fail(&format!(
+                    "fmi2SetDebugLogging: unknown log category \"{c}\" (declared: {})",
+                    known.join(", ")
+                ))
             }
         }
     }
@@ -326,9 +355,16 @@ impl<M: Model> Instance<M> {
 
     fn var(&self, vr: u32, kind: Kind) -> Result<&'static Var, String> {
         let vars = M::variables();
-        let v = vars.get(vr as usize).ok_or_else(|| format!("unknown value reference {vr} (this FMU has 0..{})", vars.len() - 1))?;
+        let v = vars
+            .get(vr as usize)
+            .ok_or_else(|| format!("unknown value reference {vr} (this FMU has 0..{})", vars.len() - 1))?;
         if v.kind != kind {
-            return Err(format!("value reference {vr} ({}) is a {}, not a {}", v.name, v.kind.xml(), kind.xml()));
+            return Err(format!(
+                "value reference {vr} ({}) is a {}, not a {}",
+                v.name,
+                v.kind.xml(),
+                kind.xml()
+            ));
         }
         Ok(v)
     }
@@ -345,9 +381,17 @@ impl<M: Model> Instance<M> {
         if ok {
             Ok(())
         } else if matches!(v.causality, Causality::Parameter) {
-            Err(format!("{} is a fixed parameter and cannot be set in state '{}'", v.name, st.name()))
+            Err(format!(
+                "{} is a fixed parameter and cannot be set in state '{}'",
+                v.name,
+                st.name()
+            ))
         } else {
-            Err(format!("{} has causality {} and cannot be set", v.name, v.causality.xml()))
+            Err(format!(
+                "{} has causality {} and cannot be set",
+                v.name,
+                v.causality.xml()
+            ))
         }
     }
 
@@ -368,7 +412,14 @@ impl<M: Model> Instance<M> {
     }
 
     /// Check a setter's arguments, then apply `write` to each (vr, index) — all or nothing.
-    fn set_values(&mut self, function: &str, vrs: &[u32], kind: Kind, check: impl Fn(&Var, usize) -> Result<(), String>, mut write: impl FnMut(&mut Values, usize, usize)) -> Fmi2Status {
+    fn set_values(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        kind: Kind,
+        check: impl Fn(&Var, usize) -> Result<(), String>,
+        mut write: impl FnMut(&mut Values, usize, usize),
+    ) -> Fmi2Status {
         if !self.allowed(mask::SET, function) {
             return Fmi2Status::Error;
         }
@@ -404,17 +455,35 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Fmi2Status {
-        self.set_values("fmi2SetReal", vrs, Kind::Real, |v, i| Self::check_range(v, values[i]), |vals, vr, i| vals.real[vr] = values[i])
+        self.set_values(
+            "fmi2SetReal",
+            vrs,
+            Kind::Real,
+            |v, i| Self::check_range(v, values[i]),
+            |vals, vr, i| vals.real[vr] = values[i],
+        )
     }
 
     /// `fmi2SetInteger`.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Fmi2Status {
-        self.set_values("fmi2SetInteger", vrs, Kind::Integer, |v, i| Self::check_range(v, values[i] as f64), |vals, vr, i| vals.int[vr] = values[i])
+        self.set_values(
+            "fmi2SetInteger",
+            vrs,
+            Kind::Integer,
+            |v, i| Self::check_range(v, values[i] as f64),
+            |vals, vr, i| vals.int[vr] = values[i],
+        )
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Fmi2Status {
-        self.set_values("fmi2SetBoolean", vrs, Kind::Boolean, |_, _| Ok(()), |vals, vr, i| vals.boolean[vr] = values[i])
+        self.set_values(
+            "fmi2SetBoolean",
+            vrs,
+            Kind::Boolean,
+            |_, _| Ok(()),
+            |vals, vr, i| vals.boolean[vr] = values[i],
+        )
     }
 
     /// `fmi2SetString` (`None`: a NULL pointer, rejected).
@@ -423,7 +492,13 @@ impl<M: Model> Instance<M> {
             "fmi2SetString",
             vrs,
             Kind::String,
-            |v, i| if values[i].is_some() { Ok(()) } else { Err(format!("value for {} is a NULL pointer", v.name)) },
+            |v, i| {
+                if values[i].is_some() {
+                    Ok(())
+                } else {
+                    Err(format!("value for {} is a NULL pointer", v.name))
+                }
+            },
             |vals, vr, i| vals.string[vr] = values[i].clone().unwrap_or_default(),
         )
     }
@@ -489,10 +564,18 @@ impl<M: Model> Instance<M> {
             return self.fail(&msg);
         }
         if !(h.is_finite() && h > 0.0) {
-            return self.fail(&format!("{F}: communicationStepSize = {h} must be a positive finite number"));
+            return self.fail(&format!(
+                "{F}: communicationStepSize = {h} must be a positive finite number"
+            ));
         }
-        if let Some(stop) = self.core.stop_time.filter(|stop| t + h > *stop && !same_time(t + h, *stop)) {
-            return self.fail(&format!("{F}: step from t = {t} by {h} passes the stop time {stop} set in fmi2SetupExperiment"));
+        if let Some(stop) = self
+            .core
+            .stop_time
+            .filter(|stop| t + h > *stop && !same_time(t + h, *stop))
+        {
+            return self.fail(&format!(
+                "{F}: step from t = {t} by {h} passes the stop time {stop} set in fmi2SetupExperiment"
+            ));
         }
         let (core, env) = self.split();
         match core.model.step(&mut core.values, t, h, &env) {
@@ -502,7 +585,9 @@ impl<M: Model> Instance<M> {
             }
             Err(StepFailure::Discard(e)) => {
                 self.core.state = State::StepFailed;
-                self.discard(&format!("{F}: step from t = {t} by {h} s rejected, state unchanged (last successful time {t}): {e}"))
+                self.discard(&format!(
+                    "{F}: step from t = {t} by {h} s rejected, state unchanged (last successful time {t}): {e}"
+                ))
             }
             Err(StepFailure::Error(e)) => self.fail(&format!("{F}: step from t = {t} by {h} s failed: {e}")),
         }
@@ -554,7 +639,11 @@ impl<M: Model> Instance<M> {
         if !self.allowed(mask::GET_FMU_STATE, "fmi2GetFMUstate") {
             return None;
         }
-        Some(Saved { magic: STATE_MAGIC, guid_hash: self.guid_hash, core: self.core.clone() })
+        Some(Saved {
+            magic: STATE_MAGIC,
+            guid_hash: self.guid_hash,
+            core: self.core.clone(),
+        })
     }
 
     /// `fmi2SetFMUstate`.
@@ -607,7 +696,9 @@ impl<M: Model> Instance<M> {
         }
         let version = r.u32()?;
         if version != SERIAL_VERSION {
-            return Err(format!("serialized state format {version}, this FMU reads {SERIAL_VERSION}"));
+            return Err(format!(
+                "serialized state format {version}, this FMU reads {SERIAL_VERSION}"
+            ));
         }
         let guid_hash = r.u64()?;
         if guid_hash != self.guid_hash {
@@ -631,7 +722,8 @@ impl<M: Model> Instance<M> {
                 Kind::Integer => values.int[i] = r.u32()? as i32,
                 Kind::Boolean => values.boolean[i] = r.u8()? != 0,
                 Kind::String => {
-                    values.string[i] = CString::new(r.bytes()?.to_vec()).map_err(|_| format!("string {} contains NUL", v.name))?
+                    values.string[i] =
+                        CString::new(r.bytes()?.to_vec()).map_err(|_| format!("string {} contains NUL", v.name))?
                 }
             }
         }
@@ -640,14 +732,25 @@ impl<M: Model> Instance<M> {
         let mut model = self.core.model.clone();
         let mut mr = Reader::new(blob);
         {
-            let env = Env { resources: self.resources.as_deref(), log: &self.log };
+            let env = Env {
+                resources: self.resources.as_deref(),
+                log: &self.log,
+            };
             model.read_state(&mut mr, &values, &env)?;
         }
         mr.finish()?;
         Ok(Saved {
             magic: STATE_MAGIC,
             guid_hash,
-            core: Core { state, time, start_time, stop_time: has_stop.then_some(stop), dirty, values, model },
+            core: Core {
+                state,
+                time,
+                start_time,
+                stop_time: has_stop.then_some(stop),
+                dirty,
+                values,
+                model,
+            },
         })
     }
 }

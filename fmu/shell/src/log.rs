@@ -6,10 +6,19 @@ use std::ffi::{CString, c_int};
 
 /// The log categories declared in `modelDescription.xml` (name, description).
 pub const CATEGORIES: [(&str, &str); 5] = [
-    ("logEvents", "Initialization, parameter set loading, surface switches and other events (off unless loggingOn)"),
+    (
+        "logEvents",
+        "Initialization, parameter set loading, surface switches and other events (off unless loggingOn)",
+    ),
     ("logStatusWarning", "Messages with status fmi2Warning"),
-    ("logStatusDiscard", "Messages with status fmi2Discard: a rejected communication step"),
-    ("logStatusError", "Messages with status fmi2Error: illegal calls, invalid arguments, parameter errors"),
+    (
+        "logStatusDiscard",
+        "Messages with status fmi2Discard: a rejected communication step",
+    ),
+    (
+        "logStatusError",
+        "Messages with status fmi2Error: illegal calls, invalid arguments, parameter errors",
+    ),
     ("logAll", "All of the above"),
 ];
 
@@ -62,7 +71,11 @@ pub struct Logger {
 impl Logger {
     /// A logger for an instance.
     pub fn new(callbacks: Fmi2CallbackFunctions, instance_name: CString, logging_on: bool) -> Self {
-        Self { callbacks, instance_name, enabled: [logging_on, true, true, true] }
+        Self {
+            callbacks,
+            instance_name,
+            enabled: [logging_on, true, true, true],
+        }
     }
 
     /// The instance name.

@@ -1,10 +1,10 @@
 //! What a model behind the shell provides. The model sees its variable values, the resource
 //! folder and a logger; it knows nothing of FMI calls, states or pointers.
 
+use crate::ffi::Fmi2Status;
 use crate::log::Logger;
 use crate::ser::Reader;
 use crate::vars::{Values, Var};
-use crate::ffi::Fmi2Status;
 use std::path::Path;
 
 /// A unit for `UnitDefinitions`: name and SI base-unit exponents.

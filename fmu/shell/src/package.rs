@@ -19,7 +19,12 @@ pub fn platform() -> &'static str {
 
 /// The shared-library file name cargo gives the cdylib of crate `crate_name`.
 pub fn cdylib_file_name(crate_name: &str) -> String {
-    format!("{}{}{}", std::env::consts::DLL_PREFIX, crate_name.replace('-', "_"), std::env::consts::DLL_SUFFIX)
+    format!(
+        "{}{}{}",
+        std::env::consts::DLL_PREFIX,
+        crate_name.replace('-', "_"),
+        std::env::consts::DLL_SUFFIX
+    )
 }
 
 /// Find a build artifact next to the running executable (`target/<profile>/` for a binary,
@@ -57,13 +62,26 @@ pub fn write_fmu<M: Model>(out: &Path, so: &Path, resources: &[(String, Vec<u8>)
     }
     let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).unix_permissions(0o644);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
     let add = |zip: &mut zip::ZipWriter<std::fs::File>, name: &str, data: &[u8], mode: u32| -> Result<(), String> {
-        zip.start_file(name, opts.unix_permissions(mode)).map_err(|e| format!("{name}: {e}"))?;
+        zip.start_file(name, opts.unix_permissions(mode))
+            .map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(data).map_err(|e| format!("{name}: {e}"))
     };
-    add(&mut zip, "modelDescription.xml", crate::xml::model_description::<M>(&crate::xml::generation_time()).as_bytes(), 0o644)?;
-    let so_name = format!("binaries/{}/{}{}", platform(), info.model_identifier, std::env::consts::DLL_SUFFIX);
+    add(
+        &mut zip,
+        "modelDescription.xml",
+        crate::xml::model_description::<M>(&crate::xml::generation_time()).as_bytes(),
+        0o644,
+    )?;
+    let so_name = format!(
+        "binaries/{}/{}{}",
+        platform(),
+        info.model_identifier,
+        std::env::consts::DLL_SUFFIX
+    );
     add(&mut zip, &so_name, &binary, 0o755)?;
     zip.add_directory("resources/", opts).map_err(|e| e.to_string())?;
     for (name, data) in resources {

@@ -48,7 +48,11 @@ impl<'a> Reader<'a> {
 
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
         if self.data.len() - self.pos < n {
-            return Err(format!("serialized state truncated: needed {n} more bytes at offset {} of {}", self.pos, self.data.len()));
+            return Err(format!(
+                "serialized state truncated: needed {n} more bytes at offset {} of {}",
+                self.pos,
+                self.data.len()
+            ));
         }
         let s = &self.data[self.pos..self.pos + n];
         self.pos += n;
@@ -90,7 +94,10 @@ impl<'a> Reader<'a> {
         if self.pos == self.data.len() {
             Ok(())
         } else {
-            Err(format!("serialized state has {} unexpected trailing bytes", self.data.len() - self.pos))
+            Err(format!(
+                "serialized state has {} unexpected trailing bytes",
+                self.data.len() - self.pos
+            ))
         }
     }
 }

@@ -36,7 +36,11 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
     {
         let s = String::from_utf8(bytes).map_err(|_| "the decoded path is not UTF-8".to_string())?;
         // file:///C:/dir → C:/dir
-        let s = if s.len() > 2 && s.as_bytes()[2] == b':' { s[1..].to_string() } else { s };
+        let s = if s.len() > 2 && s.as_bytes()[2] == b':' {
+            s[1..].to_string()
+        } else {
+            s
+        };
         Ok(PathBuf::from(s))
     }
 }
@@ -69,10 +73,22 @@ mod tests {
 
     #[test]
     fn the_forms_masters_use() {
-        assert_eq!(resource_path("file:///models/a%20b/resources").unwrap(), PathBuf::from("/models/a b/resources"));
-        assert_eq!(resource_path("file:/models/x/resources/").unwrap(), PathBuf::from("/models/x/resources/"));
-        assert_eq!(resource_path("FILE://localhost/models/x").unwrap(), PathBuf::from("/models/x"));
-        assert_eq!(resource_path("file:///models/%C3%A9t%C3%A9").unwrap(), PathBuf::from("/models/été"));
+        assert_eq!(
+            resource_path("file:///models/a%20b/resources").unwrap(),
+            PathBuf::from("/models/a b/resources")
+        );
+        assert_eq!(
+            resource_path("file:/models/x/resources/").unwrap(),
+            PathBuf::from("/models/x/resources/")
+        );
+        assert_eq!(
+            resource_path("FILE://localhost/models/x").unwrap(),
+            PathBuf::from("/models/x")
+        );
+        assert_eq!(
+            resource_path("file:///models/%C3%A9t%C3%A9").unwrap(),
+            PathBuf::from("/models/été")
+        );
         assert!(resource_path("http://example.org/r").is_err());
         assert!(resource_path("file://server/share").is_err());
         assert!(resource_path("file:relative/path").is_err());

@@ -162,7 +162,17 @@ impl Var {
         max: Option<f64>,
         description: &'static str,
     ) -> Self {
-        Self { name, kind: Kind::Real, causality: Causality::Parameter, variability, start: Start::Real(start), unit, min, max, description }
+        Self {
+            name,
+            kind: Kind::Real,
+            causality: Causality::Parameter,
+            variability,
+            start: Start::Real(start),
+            unit,
+            min,
+            max,
+            description,
+        }
     }
 
     /// A Real calculated parameter.
@@ -287,7 +297,12 @@ impl Values {
     /// The start values of a table; calculated variables start at 0 / false / "".
     pub fn start(table: &[Var]) -> Self {
         let n = table.len();
-        let mut v = Self { real: vec![0.0; n], int: vec![0; n], boolean: vec![false; n], string: vec![CString::default(); n] };
+        let mut v = Self {
+            real: vec![0.0; n],
+            int: vec![0; n],
+            boolean: vec![false; n],
+            string: vec![CString::default(); n],
+        };
         for (i, var) in table.iter().enumerate() {
             match var.start {
                 Start::Real(x) => v.real[i] = x,

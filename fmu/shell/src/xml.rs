@@ -47,7 +47,14 @@ fn fnv128(data: &[u8]) -> u128 {
 pub fn guid<M: Model>() -> String {
     let h = fnv128(render::<M>("", "").as_bytes());
     let x = format!("{h:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &x[0..8], &x[8..12], &x[12..16], &x[16..20], &x[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &x[0..8],
+        &x[8..12],
+        &x[12..16],
+        &x[16..20],
+        &x[20..32]
+    )
 }
 
 /// The full description with its GUID, generated at `date` (ISO 8601, UTC).
@@ -89,7 +96,13 @@ fn variable(out: &mut String, i: usize, v: &Var) {
         let _ = write!(out, " unit=\"{}\"", esc(v.unit));
     }
     if matches!(v.kind, Kind::Real | Kind::Integer) {
-        let fmt = |x: f64| if v.kind == Kind::Integer { format!("{}", x as i64) } else { num(x) };
+        let fmt = |x: f64| {
+            if v.kind == Kind::Integer {
+                format!("{}", x as i64)
+            } else {
+                num(x)
+            }
+        };
         if let Some(m) = v.min {
             let _ = write!(out, " min=\"{}\"", fmt(m));
         }
@@ -141,13 +154,24 @@ fn render<M: Model>(guid: &str, date: &str) -> String {
     }
     o.push_str("  </LogCategories>\n");
     let (t0, t1, h) = info.default_experiment;
-    let _ = writeln!(o, "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>", num(t0), num(t1), num(h));
+    let _ = writeln!(
+        o,
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        num(t0),
+        num(t1),
+        num(h)
+    );
     o.push_str("  <ModelVariables>\n");
     for (i, v) in vars.iter().enumerate() {
         variable(&mut o, i, v);
     }
     o.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    let outputs: Vec<usize> = vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
+    let outputs: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
     if !outputs.is_empty() {
         o.push_str("    <Outputs>\n");
         for i in &outputs {
@@ -187,7 +211,12 @@ pub fn iso8601_utc(seconds: u64) -> String {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = if m <= 2 { y + 1 } else { y };
-    format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, (rem / 60) % 60, rem % 60)
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        (rem / 60) % 60,
+        rem % 60
+    )
 }
 
 /// The generation time: `SOURCE_DATE_EPOCH` if set (reproducible builds), else now.
@@ -195,7 +224,12 @@ pub fn generation_time() -> String {
     let secs = std::env::var("SOURCE_DATE_EPOCH")
         .ok()
         .and_then(|s| s.trim().parse::<u64>().ok())
-        .unwrap_or_else(|| std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0));
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs())
+                .unwrap_or(0)
+        });
     iso8601_utc(secs)
 }
 

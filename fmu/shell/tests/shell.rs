@@ -9,7 +9,12 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::sync::Mutex;
 
 static VARS: &[Var] = &[
-    Var::real_input("u", "", 0.0, "input; u > 100 panics inside the model, u < 0 is discarded"),
+    Var::real_input(
+        "u",
+        "",
+        0.0,
+        "input; u > 100 panics inside the model, u < 0 is discarded",
+    ),
     Var::real_output("y", "", "running sum of u·h"),
 ];
 static INFO: ModelInfo = ModelInfo {
@@ -68,7 +73,9 @@ impl Model for T {
 static LOG: Mutex<Vec<(i32, String)>> = Mutex::new(Vec::new());
 
 unsafe extern "C" fn logger(_: *mut c_void, _: *const c_char, status: c_int, _: *const c_char, msg: *const c_char) {
-    LOG.lock().unwrap().push((status, unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned()));
+    LOG.lock()
+        .unwrap()
+        .push((status, unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned()));
 }
 
 fn instance() -> Fmi2Component {
@@ -86,7 +93,17 @@ fn instance() -> Fmi2Component {
         component_environment: std::ptr::null_mut(),
     }));
     let guid = CString::new(fmi2_shell::xml::guid::<T>()).unwrap();
-    let c = unsafe { api::instantiate::<T>(c"t".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), c"file:///tmp".as_ptr(), cb, 0, 1) };
+    let c = unsafe {
+        api::instantiate::<T>(
+            c"t".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            c"file:///tmp".as_ptr(),
+            cb,
+            0,
+            1,
+        )
+    };
     assert!(!c.is_null());
     c
 }
@@ -97,7 +114,10 @@ fn set_u(c: Fmi2Component, u: f64) -> Fmi2Status {
 
 fn y(c: Fmi2Component) -> f64 {
     let mut v = [f64::NAN];
-    assert_eq!(unsafe { api::get_real::<T>(c, [1u32].as_ptr(), 1, v.as_mut_ptr()) }, Fmi2Status::Ok);
+    assert_eq!(
+        unsafe { api::get_real::<T>(c, [1u32].as_ptr(), 1, v.as_mut_ptr()) },
+        Fmi2Status::Ok
+    );
     v[0]
 }
 
@@ -132,7 +152,10 @@ fn a_panic_in_the_model_is_a_logged_error_and_reset_recovers() {
         set_u(c, -1.0);
         assert_eq!(api::do_step::<T>(c, 0.25, 0.25, 1), Fmi2Status::Discard);
         let mut t = f64::NAN;
-        assert_eq!(api::get_real_status::<T>(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t), Fmi2Status::Ok);
+        assert_eq!(
+            api::get_real_status::<T>(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t),
+            Fmi2Status::Ok
+        );
         assert_eq!(t, 0.25);
         let mut b = 7;
         assert_eq!(api::get_boolean_status::<T>(c, FMI2_TERMINATED, &mut b), Fmi2Status::Ok);
@@ -150,21 +173,36 @@ fn state_masks_follow_fmi_2() {
     unsafe {
         // getters are not allowed before initialization mode; setting an output never
         let mut v = [0.0];
-        assert_eq!(api::get_real::<T>(c, [1u32].as_ptr(), 1, v.as_mut_ptr()), Fmi2Status::Error);
-        assert!(logged("fmi2GetReal: illegal call sequence: not allowed in state 'instantiated'"));
+        assert_eq!(
+            api::get_real::<T>(c, [1u32].as_ptr(), 1, v.as_mut_ptr()),
+            Fmi2Status::Error
+        );
+        assert!(logged(
+            "fmi2GetReal: illegal call sequence: not allowed in state 'instantiated'"
+        ));
         assert_eq!(api::reset::<T>(c), Fmi2Status::Ok);
         assert_eq!(api::exit_initialization_mode::<T>(c), Fmi2Status::Error);
         assert_eq!(api::reset::<T>(c), Fmi2Status::Ok);
-        assert_eq!(api::set_real::<T>(c, [1u32].as_ptr(), 1, [1.0].as_ptr()), Fmi2Status::Error);
+        assert_eq!(
+            api::set_real::<T>(c, [1u32].as_ptr(), 1, [1.0].as_ptr()),
+            Fmi2Status::Error
+        );
         assert!(logged("y has causality output"));
         assert_eq!(api::reset::<T>(c), Fmi2Status::Ok);
         assert_eq!(api::enter_initialization_mode::<T>(c), Fmi2Status::Ok);
-        assert_eq!(api::setup_experiment::<T>(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Error, "setup after enter");
+        assert_eq!(
+            api::setup_experiment::<T>(c, 0, 0.0, 0.0, 0, 0.0),
+            Fmi2Status::Error,
+            "setup after enter"
+        );
         api::free_instance::<T>(c);
         // NULL and foreign pointers
         assert_eq!(api::do_step::<T>(std::ptr::null_mut(), 0.0, 1.0, 1), Fmi2Status::Error);
         let mut junk = [0u64; 64];
-        assert_eq!(api::do_step::<T>(junk.as_mut_ptr() as *mut c_void, 0.0, 1.0, 1), Fmi2Status::Error);
+        assert_eq!(
+            api::do_step::<T>(junk.as_mut_ptr() as *mut c_void, 0.0, 1.0, 1),
+            Fmi2Status::Error
+        );
         api::free_instance::<T>(std::ptr::null_mut());
     }
 }

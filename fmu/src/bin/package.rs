@@ -10,9 +10,15 @@ fn main() {
         eprintln!("error: {so_name} not found next to this executable; build with `cargo build --release -p ring_fmu`");
         std::process::exit(1);
     };
-    let out = std::env::args_os().nth(1).map(std::path::PathBuf::from).unwrap_or_else(|| {
-        fmi2_shell::package::target_dir().unwrap_or_else(|| "target".into()).join("fmu").join("RigidRingTire.fmu")
-    });
+    let out = std::env::args_os()
+        .nth(1)
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| {
+            fmi2_shell::package::target_dir()
+                .unwrap_or_else(|| "target".into())
+                .join("fmu")
+                .join("RigidRingTire.fmu")
+        });
     match ring_fmu::package(&out, &so) {
         Ok(()) => println!("{}", out.display()),
         Err(e) => {

@@ -34,13 +34,17 @@ fn real_main() -> Result<(), String> {
             "--internal-step" => s.internal_step = val()?.parse().map_err(|e| format!("--internal-step: {e}"))?,
             "--mu-scale" => s.mu_scale = val()?.parse().map_err(|e| format!("--mu-scale: {e}"))?,
             "-h" | "--help" => {
-                println!("usage: ring_direct SET.toml INPUT.csv OUTPUT.csv [--surface S] [--static-load N] [--internal-step H] [--mu-scale M]");
+                println!(
+                    "usage: ring_direct SET.toml INPUT.csv OUTPUT.csv [--surface S] [--static-load N] [--internal-step H] [--mu-scale M]"
+                );
                 return Ok(());
             }
             _ => pos.push(a.clone()),
         }
     }
-    let [set, input, output] = pos.as_slice() else { return Err("expected SET.toml INPUT.csv OUTPUT.csv (see --help)".into()) };
+    let [set, input, output] = pos.as_slice() else {
+        return Err("expected SET.toml INPUT.csv OUTPUT.csv (see --help)".into());
+    };
     s.set_file = set.into();
     let rows = read_inputs(std::path::Path::new(input))?;
     let out = run(&s, &rows)?;

@@ -17,9 +17,16 @@ pub fn tire_fmu() -> PathBuf {
         assert!(p.is_file(), "RING_FMU={} does not exist", p.display());
         return p;
     }
-    let so = fmi2_shell::package::find_artifact(&ring_fmu::cdylib_name())
-        .unwrap_or_else(|| panic!("{} not found next to the test executable: build it (cargo build -p ring_fmu) or set RING_FMU", ring_fmu::cdylib_name()));
-    let out = fmi2_shell::package::target_dir().unwrap().join("fmu-test").join(format!("RigidRingTire-{}.fmu", std::process::id()));
+    let so = fmi2_shell::package::find_artifact(&ring_fmu::cdylib_name()).unwrap_or_else(|| {
+        panic!(
+            "{} not found next to the test executable: build it (cargo build -p ring_fmu) or set RING_FMU",
+            ring_fmu::cdylib_name()
+        )
+    });
+    let out = fmi2_shell::package::target_dir()
+        .unwrap()
+        .join("fmu-test")
+        .join(format!("RigidRingTire-{}.fmu", std::process::id()));
     ring_fmu::package(&out, &so).expect("packaging");
     out
 }
@@ -37,7 +44,8 @@ pub fn unpack(fmu: &Path, tag: &str) -> PathBuf {
             let name = e.file_name().to_string_lossy().into_owned();
             if let Some(rest) = name.strip_prefix("ring_fmu_test_") {
                 let pid = rest.split('_').next().unwrap_or("");
-                if !pid.is_empty() && pid.chars().all(|c| c.is_ascii_digit()) && !Path::new("/proc").join(pid).exists() {
+                if !pid.is_empty() && pid.chars().all(|c| c.is_ascii_digit()) && !Path::new("/proc").join(pid).exists()
+                {
                     let _ = std::fs::remove_dir_all(e.path());
                 }
             }
@@ -52,7 +60,15 @@ pub fn unpack(fmu: &Path, tag: &str) -> PathBuf {
     dir
 }
 
-type FInstantiate = unsafe extern "C" fn(Fmi2String, Fmi2Type, Fmi2String, Fmi2String, *const Fmi2CallbackFunctions, Fmi2Boolean, Fmi2Boolean) -> Fmi2Component;
+type FInstantiate = unsafe extern "C" fn(
+    Fmi2String,
+    Fmi2Type,
+    Fmi2String,
+    Fmi2String,
+    *const Fmi2CallbackFunctions,
+    Fmi2Boolean,
+    Fmi2Boolean,
+) -> Fmi2Component;
 type FComp = unsafe extern "C" fn(Fmi2Component) -> c_int;
 type FFree = unsafe extern "C" fn(Fmi2Component);
 type FSetup = unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, f64, f64, Fmi2Boolean, f64) -> c_int;
@@ -110,7 +126,10 @@ pub struct Fmu {
 impl Fmu {
     /// Load the unpacked FMU in `dir` with binary `<id>.so`.
     pub fn load(dir: &Path, id: &str) -> Self {
-        let so = dir.join("binaries").join(fmi2_shell::package::platform()).join(format!("{id}{}", std::env::consts::DLL_SUFFIX));
+        let so = dir
+            .join("binaries")
+            .join(fmi2_shell::package::platform())
+            .join(format!("{id}{}", std::env::consts::DLL_SUFFIX));
         // SAFETY: loading the FMU binary runs no initializers beyond Rust's own.
         let lib = unsafe { Library::new(&so) }.unwrap_or_else(|e| panic!("{}: {e}", so.display()));
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
@@ -119,7 +138,10 @@ impl Fmu {
         macro_rules! sym {
             ($t:ty, $n:literal) => {
                 // SAFETY: the symbol has the FMI 2.0 signature `$t`.
-                unsafe { *lib.get::<$t>(concat!($n, "\0").as_bytes()).unwrap_or_else(|e| panic!("{}: {e}", $n)) }
+                unsafe {
+                    *lib.get::<$t>(concat!($n, "\0").as_bytes())
+                        .unwrap_or_else(|e| panic!("{}: {e}", $n))
+                }
             };
         }
         Self {
@@ -177,11 +199,18 @@ impl Fmu {
 
     /// Instantiate with this FMU's GUID and resource URI.
     pub fn instance(&self, name: &str) -> Inst<'_> {
-        self.instance_with(name, &self.guid.clone(), FMI2_CO_SIMULATION, Some(&self.resource_uri())).expect("fmi2Instantiate returned NULL")
+        self.instance_with(name, &self.guid.clone(), FMI2_CO_SIMULATION, Some(&self.resource_uri()))
+            .expect("fmi2Instantiate returned NULL")
     }
 
     /// Instantiate with explicit arguments; `Err(log)` when the FMU returns NULL.
-    pub fn instance_with(&self, name: &str, guid: &str, kind: Fmi2Type, resources: Option<&str>) -> Result<Inst<'_>, Vec<Msg>> {
+    pub fn instance_with(
+        &self,
+        name: &str,
+        guid: &str,
+        kind: Fmi2Type,
+        resources: Option<&str>,
+    ) -> Result<Inst<'_>, Vec<Msg>> {
         let sink = Box::new(Sink::default());
         let callbacks = Box::new(Fmi2CallbackFunctions {
             // SAFETY: the FMU calls the logger with exactly the five fixed arguments (its format
@@ -202,11 +231,26 @@ impl Fmu {
         let g = CString::new(guid).unwrap();
         let r = resources.map(|r| CString::new(r).unwrap());
         // SAFETY: FMI call with valid pointers; the callbacks and the sink live in the Inst.
-        let c = unsafe { (self.instantiate)(n.as_ptr(), kind, g.as_ptr(), r.as_ref().map_or(std::ptr::null(), |r| r.as_ptr()), &*callbacks, 0, 0) };
+        let c = unsafe {
+            (self.instantiate)(
+                n.as_ptr(),
+                kind,
+                g.as_ptr(),
+                r.as_ref().map_or(std::ptr::null(), |r| r.as_ptr()),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
         if c.is_null() {
             return Err(sink.take());
         }
-        Ok(Inst { fmu: self, c, sink, _callbacks: callbacks })
+        Ok(Inst {
+            fmu: self,
+            c,
+            sink,
+            _callbacks: callbacks,
+        })
     }
 }
 
@@ -230,11 +274,28 @@ impl Sink {
     }
 }
 
-unsafe extern "C" fn logger(env: *mut c_void, name: *const c_char, status: c_int, cat: *const c_char, msg: *const c_char) {
-    let s = |p: *const c_char| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    name: *const c_char,
+    status: c_int,
+    cat: *const c_char,
+    msg: *const c_char,
+) {
+    let s = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
     // SAFETY: env is the &Sink given at instantiation.
     let sink = unsafe { &*(env as *const Sink) };
-    sink.0.lock().unwrap().push(Msg { status, instance: s(name), category: s(cat), text: s(msg).replace("%%", "%") });
+    sink.0.lock().unwrap().push(Msg {
+        status,
+        instance: s(name),
+        category: s(cat),
+        text: s(msg).replace("%%", "%"),
+    });
 }
 
 /// An instance.
@@ -293,7 +354,14 @@ impl Inst<'_> {
     pub fn get_string(&self, vr: u32) -> (i32, String) {
         let mut p: Fmi2String = std::ptr::null();
         let s = unsafe { (self.fmu.get_string)(self.c, &vr, 1, &mut p) };
-        (s, if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() })
+        (
+            s,
+            if p.is_null() {
+                String::new()
+            } else {
+                unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+            },
+        )
     }
     pub fn do_step(&self, t: f64, h: f64) -> i32 {
         unsafe { (self.fmu.do_step)(self.c, t, h, 1) }
@@ -454,7 +522,10 @@ pub fn assert_same(a: &[Vec<f64>], b: &[Vec<f64>], what: &str) {
     assert_eq!(a.len(), b.len(), "{what}: lengths differ");
     for (i, (ra, rb)) in a.iter().zip(b).enumerate() {
         for (c, (x, y)) in ra.iter().zip(rb).enumerate() {
-            assert!(x.to_bits() == y.to_bits(), "{what}: first difference at row {i}, column {c}: {x:e} vs {y:e}");
+            assert!(
+                x.to_bits() == y.to_bits(),
+                "{what}: first difference at row {i}, column {c}: {x:e} vs {y:e}"
+            );
         }
     }
 }

@@ -290,8 +290,10 @@ pub enum ConfigError {
 impl ScenarioConfig {
     /// Parse and validate TOML text.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, ConfigError> {
-        let cfg: ScenarioConfig =
-            toml::from_str(text).map_err(|e| ConfigError::Parse { file: file.to_string(), message: e.to_string().trim().replace('\n', " ") })?;
+        let cfg: ScenarioConfig = toml::from_str(text).map_err(|e| ConfigError::Parse {
+            file: file.to_string(),
+            message: e.to_string().trim().replace('\n', " "),
+        })?;
         cfg.validate(file)?;
         Ok(cfg)
     }
@@ -299,7 +301,10 @@ impl ScenarioConfig {
     /// Read and validate a file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ConfigError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io { file: file.clone(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
         Self::from_toml_str(&text, &file)
     }
 
@@ -317,7 +322,16 @@ impl ScenarioConfig {
             ("traction", self.traction.numbers()),
             ("steer", self.steer.numbers()),
         ];
-        let may_be_zero = ["hub_spin_inertia_kg_m2", "rotation_force_N", "flywheel_inertia_kg_m2", "time_to_cleat_s", "torque_Nm", "t_apply_s", "height_m", "tread_height_m"];
+        let may_be_zero = [
+            "hub_spin_inertia_kg_m2",
+            "rotation_force_N",
+            "flywheel_inertia_kg_m2",
+            "time_to_cleat_s",
+            "torque_Nm",
+            "t_apply_s",
+            "height_m",
+            "tread_height_m",
+        ];
         for (section, nums) in sections {
             for (key, value) in nums {
                 let ok = value.is_finite() && (value > 0.0 || (value == 0.0 && may_be_zero.contains(&key)));
@@ -327,7 +341,11 @@ impl ScenarioConfig {
                         section,
                         key,
                         value: value.to_string(),
-                        rule: if may_be_zero.contains(&key) { "must be a finite number >= 0" } else { "must be a finite number > 0" },
+                        rule: if may_be_zero.contains(&key) {
+                            "must be a finite number >= 0"
+                        } else {
+                            "must be a finite number > 0"
+                        },
                     });
                 }
             }
@@ -365,7 +383,9 @@ impl ScenarioConfig {
     /// The defaults as a documented TOML file (what `examples/scenario_defaults.toml` holds).
     pub fn defaults_toml() -> String {
         let d = ScenarioConfig::default();
-        let mut s = String::from("# Scenario settings of ringsim (all keys optional; these are the defaults). SI units, written in the key names.\n");
+        let mut s = String::from(
+            "# Scenario settings of ringsim (all keys optional; these are the defaults). SI units, written in the key names.\n",
+        );
         let mut sec = |name: &str, nums: Vec<(&'static str, f64)>, extra: &[(&str, String)]| {
             s.push_str(&format!("\n[{name}]\n"));
             for (k, v) in nums {
@@ -377,14 +397,26 @@ impl ScenarioConfig {
         };
         sec("quarter_car", d.quarter_car.numbers(), &[]);
         sec("cleat", d.cleat.numbers(), &[]);
-        sec("road", d.road.numbers(), &[("class", format!("{:?}", d.road.class)), ("seed", d.road.seed.to_string()), ("profile_csv", "\"\"".into())]);
+        sec(
+            "road",
+            d.road.numbers(),
+            &[
+                ("class", format!("{:?}", d.road.class)),
+                ("seed", d.road.seed.to_string()),
+                ("profile_csv", "\"\"".into()),
+            ],
+        );
         sec("brake", d.brake.numbers(), &[]);
         sec("drop", d.drop.numbers(), &[]);
         sec("sidewall", d.sidewall.numbers(), &[]);
         sec("spindle", d.spindle.numbers(), &[]);
         sec("drum", d.drum.numbers(), &[]);
         sec("traction", d.traction.numbers(), &[]);
-        sec("steer", d.steer.numbers(), &[("angles_deg", format!("{:?}", d.steer.angles_deg))]);
+        sec(
+            "steer",
+            d.steer.numbers(),
+            &[("angles_deg", format!("{:?}", d.steer.angles_deg))],
+        );
         s
     }
 }
@@ -402,8 +434,12 @@ mod tests {
 
     #[test]
     fn bad_values_name_the_key() {
-        let e = ScenarioConfig::from_toml_str("[quarter_car]\nsuspension_stiffness_N_per_m = -5.0\n", "f.toml").unwrap_err();
-        assert!(e.to_string().contains("suspension_stiffness_N_per_m") && e.to_string().contains("-5"), "{e}");
+        let e = ScenarioConfig::from_toml_str("[quarter_car]\nsuspension_stiffness_N_per_m = -5.0\n", "f.toml")
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("suspension_stiffness_N_per_m") && e.to_string().contains("-5"),
+            "{e}"
+        );
         let e = ScenarioConfig::from_toml_str("[cleat]\nheigth_m = 0.01\n", "f.toml").unwrap_err();
         assert!(e.to_string().contains("heigth_m"), "{e}");
         let e = ScenarioConfig::from_toml_str("[road]\nclass = \"Z\"\n", "f.toml").unwrap_err();

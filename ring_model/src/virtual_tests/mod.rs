@@ -75,7 +75,15 @@ pub struct Context {
 
 impl Context {
     /// Context for `set` on `surface` at static `load`.
-    pub fn new(set: &ParamSet, surface: &str, load: f64, options: ModelOptions, config: ScenarioConfig, dt: f64, max_step: f64) -> Result<Self, TestError> {
+    pub fn new(
+        set: &ParamSet,
+        surface: &str,
+        load: f64,
+        options: ModelOptions,
+        config: ScenarioConfig,
+        dt: f64,
+        max_step: f64,
+    ) -> Result<Self, TestError> {
         if !(load.is_finite() && load > 0.0) {
             return Err(TestError::Input(format!("load {load} N must be a positive number")));
         }
@@ -87,13 +95,28 @@ impl Context {
         }
         let resolved = set.resolve(surface, load)?;
         let model = TireModel::new(&resolved, options)?;
-        Ok(Self { resolved, model, config, dt, max_step, keep_history: true })
+        Ok(Self {
+            resolved,
+            model,
+            config,
+            dt,
+            max_step,
+            keep_history: true,
+        })
     }
 
     /// The same scenario (surface, load, options, settings, steps) on another parameter set,
     /// histories kept (what a fit compares).
     pub fn with_set(&self, set: &ParamSet) -> Result<Self, TestError> {
-        Self::new(set, self.surface(), self.load(), self.model.options, self.config.clone(), self.dt, self.max_step)
+        Self::new(
+            set,
+            self.surface(),
+            self.load(),
+            self.model.options,
+            self.config.clone(),
+            self.dt,
+            self.max_step,
+        )
     }
 
     /// The surface name.

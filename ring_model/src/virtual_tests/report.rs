@@ -55,7 +55,11 @@ impl Quantity {
             None => (key.to_string(), "-".to_string(), ""),
         };
         Self {
-            key: if suffix.is_empty() { key.to_string() } else { format!("{key}_{suffix}") },
+            key: if suffix.is_empty() {
+                key.to_string()
+            } else {
+                format!("{key}_{suffix}")
+            },
             name: key.to_string(),
             symbol,
             unit,
@@ -67,7 +71,15 @@ impl Quantity {
     }
 
     /// A quantity that is not a parameter.
-    pub fn other(key: &str, symbol: &str, unit: &str, value: f64, set_value: Option<f64>, kind: Kind, note: &str) -> Self {
+    pub fn other(
+        key: &str,
+        symbol: &str,
+        unit: &str,
+        value: f64,
+        set_value: Option<f64>,
+        kind: Kind,
+        note: &str,
+    ) -> Self {
         Self {
             key: key.to_string(),
             name: key.to_string(),
@@ -131,7 +143,10 @@ pub struct History {
 impl History {
     /// Empty history with these column names.
     pub fn new(names: &[&str]) -> Self {
-        Self { names: names.iter().map(|s| s.to_string()).collect(), columns: vec![Vec::new(); names.len()] }
+        Self {
+            names: names.iter().map(|s| s.to_string()).collect(),
+            columns: vec![Vec::new(); names.len()],
+        }
     }
 
     /// Append a row (same length as the names).
@@ -143,7 +158,10 @@ impl History {
 
     /// The column called `name`.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| self.columns[i].as_slice())
     }
 
     /// Number of rows.

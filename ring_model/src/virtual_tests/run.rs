@@ -6,7 +6,9 @@ use crate::identify::{FreeVibration, damping_from_ratio, free_vibration, series_
 use crate::model::{Constraints, RimState};
 use crate::params::GRAVITY;
 use crate::rig::{Dof, DrumSpec, Rig, RigConfig, RigLoads, RigSample, RigState, RimDofs, Spin, Suspension};
-use crate::terrain::{Drum, Flat, Profile, Terrain, cleat as cleat_profile, interp_samples, iso8608_profile, read_profile_csv};
+use crate::terrain::{
+    Drum, Flat, Profile, Terrain, cleat as cleat_profile, interp_samples, iso8608_profile, read_profile_csv,
+};
 
 /// Half-cosine ramp from 0 at `t0` to 1 at `t1`.
 pub fn ramp(t: f64, t0: f64, t1: f64) -> f64 {
@@ -44,16 +46,51 @@ fn keys(ctx: &Context) -> Keys {
             sigma: "sigma_soil",
         }
     } else {
-        Keys { ktot: "ktot", kl: "kl", cl: "cl", kk: "kk", fr: "fr", kf: "kf", km: "km", sigma: "sigma" }
+        Keys {
+            ktot: "ktot",
+            kl: "kl",
+            cl: "cl",
+            kk: "kk",
+            fr: "fr",
+            kf: "kf",
+            km: "km",
+            sigma: "sigma",
+        }
     }
 }
 
 /// The rim carrying the test load in a steady state (at rest, or rolling freely at `vx`, `vy`).
-fn steady<T: Terrain + ?Sized>(ctx: &Context, terrain: &T, vx: f64, vy: f64, rolling: bool, test: &'static str) -> Result<RigState, TestError> {
-    let rim = RimState { vx, vy, ..RimState::default() };
-    let targets = Targets { wheel_load: Some(ctx.load()), drive_torque: if rolling { Some(0.0) } else { None } };
-    let (belt, r) = ctx.model.equilibrium(&rim, terrain, targets).map_err(|source| TestError::Equilibrium { test, source })?;
-    Ok(RigState { belt, rim: RimDofs { vx: r.vx, vy: r.vy, z: r.z, spin: r.spin, ..RimDofs::default() } })
+fn steady<T: Terrain + ?Sized>(
+    ctx: &Context,
+    terrain: &T,
+    vx: f64,
+    vy: f64,
+    rolling: bool,
+    test: &'static str,
+) -> Result<RigState, TestError> {
+    let rim = RimState {
+        vx,
+        vy,
+        ..RimState::default()
+    };
+    let targets = Targets {
+        wheel_load: Some(ctx.load()),
+        drive_torque: if rolling { Some(0.0) } else { None },
+    };
+    let (belt, r) = ctx
+        .model
+        .equilibrium(&rim, terrain, targets)
+        .map_err(|source| TestError::Equilibrium { test, source })?;
+    Ok(RigState {
+        belt,
+        rim: RimDofs {
+            vx: r.vx,
+            vy: r.vy,
+            z: r.z,
+            spin: r.spin,
+            ..RimDofs::default()
+        },
+    })
 }
 
 fn mean_between(t: &[f64], x: &[f64], a: f64, b: f64) -> f64 {
@@ -68,12 +105,30 @@ fn mean_between(t: &[f64], x: &[f64], a: f64, b: f64) -> f64 {
 }
 
 fn no_result(test: &'static str, reason: impl Into<String>) -> TestError {
-    TestError::NoResult { test, reason: reason.into() }
+    TestError::NoResult {
+        test,
+        reason: reason.into(),
+    }
 }
 
-fn finish(ctx: &Context, test: &str, quantities: Vec<Quantity>, history: History, plot: Plot, notes: Vec<String>) -> Report {
+fn finish(
+    ctx: &Context,
+    test: &str,
+    quantities: Vec<Quantity>,
+    history: History,
+    plot: Plot,
+    notes: Vec<String>,
+) -> Report {
     let history = if ctx.keep_history { history } else { History::default() };
-    Report { test: test.to_string(), surface: ctx.surface().to_string(), quantities, lists: Vec::new(), history, plot, notes }
+    Report {
+        test: test.to_string(),
+        surface: ctx.surface().to_string(),
+        quantities,
+        lists: Vec::new(),
+        history,
+        plot,
+        notes,
+    }
 }
 
 fn col<'h>(h: &'h History, name: &str) -> &'h [f64] {
@@ -93,29 +148,67 @@ pub fn drop(ctx: &Context) -> Result<Report, TestError> {
     let load = ctx.load();
     let cfg = &ctx.config.drop;
     let k = keys(ctx);
-    let config = RigConfig { z: Dof::Free(t.ma), ..RigConfig::fixed(Constraints::FREE) };
+    let config = RigConfig {
+        z: Dof::Free(t.ma),
+        ..RigConfig::fixed(Constraints::FREE)
+    };
     let rig = Rig::new(m, config, &Flat::GROUND);
     let eq = |w: f64| {
-        m.equilibrium(&RimState::default(), &Flat::GROUND, Targets { wheel_load: Some(w), drive_torque: None })
-            .map(|(_, r)| r.z)
-            .map_err(|source| TestError::Equilibrium { test: TEST, source })
+        m.equilibrium(
+            &RimState::default(),
+            &Flat::GROUND,
+            Targets {
+                wheel_load: Some(w),
+                drive_torque: None,
+            },
+        )
+        .map(|(_, r)| r.z)
+        .map_err(|source| TestError::Equilibrium { test: TEST, source })
     };
     let (z_eq, z0) = (eq(load)?, eq(0.0)?);
     let mut s = RigState::default();
     s.rim.z = t.r0 + cfg.height;
     let applied = -(load - t.ma * GRAVITY);
     let mut h = History::new(&["time_s", "rim_z_m", "deflection_m", "fz_contact_N", "wheel_fz_N"]);
-    rig.run(&mut s, cfg.duration, ctx.dt, ctx.max_step, |_, _| RigLoads { rim_force: [0.0, 0.0, applied], ..RigLoads::default() }, |p: &RigSample| {
-        h.push(&[p.t, p.state.rim.z, z0 - p.state.rim.z, p.tire.fz_contact, p.tire.force[2]])
-    });
+    rig.run(
+        &mut s,
+        cfg.duration,
+        ctx.dt,
+        ctx.max_step,
+        |_, _| RigLoads {
+            rim_force: [0.0, 0.0, applied],
+            ..RigLoads::default()
+        },
+        |p: &RigSample| {
+            h.push(&[
+                p.t,
+                p.state.rim.z,
+                z0 - p.state.rim.z,
+                p.tire.fz_contact,
+                p.tire.force[2],
+            ])
+        },
+    );
     let ktot = load / (z0 - z_eq);
     let time = col(&h, "time_s");
-    let t_contact = time.iter().zip(col(&h, "fz_contact_N")).find(|(_, f)| **f > 0.0).map(|(t, _)| *t).ok_or_else(|| no_result(TEST, "the tire never touched the surface"))?;
+    let t_contact = time
+        .iter()
+        .zip(col(&h, "fz_contact_N"))
+        .find(|(_, f)| **f > 0.0)
+        .map(|(t, _)| *t)
+        .ok_or_else(|| no_result(TEST, "the tire never touched the surface"))?;
     let compression: Vec<f64> = col(&h, "rim_z_m").iter().map(|z| z_eq - z).collect();
-    let fv = free_vibration(time, &compression, 0.0, t_contact).ok_or_else(|| no_result(TEST, "fewer than two peaks after impact; lengthen the run"))?;
+    let fv = free_vibration(time, &compression, 0.0, t_contact)
+        .ok_or_else(|| no_result(TEST, "fewer than two peaks after impact; lengthen the run"))?;
     let mtot = t.ma + t.mb;
     let ctot = damping_from_ratio(fv.xi, ktot, mtot);
-    let mut q = vec![Quantity::param(k.ktot, ktot, &ctx.resolved, Kind::Stiffness, "drop: static load over static deflection from the resting tire")];
+    let mut q = vec![Quantity::param(
+        k.ktot,
+        ktot,
+        &ctx.resolved,
+        Kind::Stiffness,
+        "drop: static load over static deflection from the resting tire",
+    )];
     let set_ctot = super::set_value(&ctx.resolved, "ctot").filter(|c| *c > 0.0);
     let set_ktot = super::set_value(&ctx.resolved, k.ktot).unwrap_or(ktot);
     q.push(Quantity::other(
@@ -128,11 +221,25 @@ pub fn drop(ctx: &Context) -> Result<Report, TestError> {
         "drop: log decrement of the hub's first two peaks after impact",
     ));
     if !m.on_soil() {
-        let mut c = Quantity::param("ctot", ctot, &ctx.resolved, Kind::BiasedDamping, "drop: Ctot = 2 ξtot sqrt(ktot mtot)");
+        let mut c = Quantity::param(
+            "ctot",
+            ctot,
+            &ctx.resolved,
+            Kind::BiasedDamping,
+            "drop: Ctot = 2 ξtot sqrt(ktot mtot)",
+        );
         c.set_value = set_ctot;
         q.push(c);
     }
-    q.push(Quantity::other("bounce_frequency_Hz", "f", "Hz", fv.frequency_hz(), None, Kind::Info, "drop: damped frequency of the hub bounce"));
+    q.push(Quantity::other(
+        "bounce_frequency_Hz",
+        "f",
+        "Hz",
+        fv.frequency_hz(),
+        None,
+        Kind::Info,
+        "drop: damped frequency of the hub bounce",
+    ));
     let mut notes = vec![format!(
         "The ring model's hub bounces mostly on the sidewall (rim on kbz, belt held by the stiff kvr): its {:.1} Hz mode has its own damping ratio, so the single-mass formula Ctot = 2 ξ sqrt(ktot mtot) does not return the set's Ctot.",
         fv.frequency_hz()
@@ -140,7 +247,19 @@ pub fn drop(ctx: &Context) -> Result<Report, TestError> {
     if m.on_soil() {
         notes.push("On soil the tread damper acts through the soil spring with weight (ksoil/(kvr + ksoil))² ≈ 4e-4 and the thesis gives the soil spring no damper (csoil = 0): the bounce on soil is practically undamped. Set csoil, or use soil_model = \"bekker\", for a dissipative soil.".to_string());
     }
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Drop test on {}", ctx.surface()), x: "time_s".into(), ys: vec!["deflection_m".into()], ..Plot::default() }, notes))
+    Ok(finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: format!("Drop test on {}", ctx.surface()),
+            x: "time_s".into(),
+            ys: vec!["deflection_m".into()],
+            ..Plot::default()
+        },
+        notes,
+    ))
 }
 
 /// Tread drop test: the tread band alone (mass mtread, its inside held rigid) on the residual
@@ -156,7 +275,10 @@ pub fn tread_drop(ctx: &Context) -> Result<Report, TestError> {
     }
     impl crate::integrate::OdeState for Tread {
         fn axpy(&self, h: f64, d: &Self) -> Self {
-            Tread { z: self.z + h * d.z, v: self.v + h * d.v }
+            Tread {
+                z: self.z + h * d.z,
+                v: self.v + h * d.v,
+            }
         }
     }
     let m = &ctx.model;
@@ -167,10 +289,16 @@ pub fn tread_drop(ctx: &Context) -> Result<Report, TestError> {
     // static: F_n(ρ) = load + m g; the quasi-static vertical stiffness under the tread
     let k = m.contact_vertical_stiffness();
     let force = |s: &Tread| m.normal_force(t.r0 - s.z, -s.v, 0.0).0;
-    let rates = |s: &Tread| Tread { z: s.v, v: (force(s) - load) / mass - GRAVITY };
+    let rates = |s: &Tread| Tread {
+        z: s.v,
+        v: (force(s) - load) / mass - GRAVITY,
+    };
     let z_eq = t.r0 - (load + mass * GRAVITY) / k;
     let z0 = t.r0 - mass * GRAVITY / k;
-    let mut s = Tread { z: t.r0 + cfg.tread_height, v: 0.0 };
+    let mut s = Tread {
+        z: t.r0 + cfg.tread_height,
+        v: 0.0,
+    };
     let mut h = History::new(&["time_s", "tread_z_m", "deflection_m", "fz_contact_N"]);
     let n = (cfg.duration / ctx.dt).round() as usize;
     let sub = crate::integrate::substeps(ctx.dt, ctx.max_step);
@@ -184,21 +312,63 @@ pub fn tread_drop(ctx: &Context) -> Result<Report, TestError> {
         h.push(&[(i + 1) as f64 * ctx.dt, s.z, z0 - s.z, force(&s)]);
     }
     let time = col(&h, "time_s");
-    let t_contact = time.iter().zip(col(&h, "fz_contact_N")).find(|(_, f)| **f > 0.0).map(|(t, _)| *t).unwrap_or(0.0);
+    let t_contact = time
+        .iter()
+        .zip(col(&h, "fz_contact_N"))
+        .find(|(_, f)| **f > 0.0)
+        .map(|(t, _)| *t)
+        .unwrap_or(0.0);
     let compression: Vec<f64> = col(&h, "tread_z_m").iter().map(|z| z_eq - z).collect();
-    let fv = free_vibration(time, &compression, 0.0, t_contact).ok_or_else(|| no_result(TEST, "fewer than two peaks after impact; lengthen the run"))?;
+    let fv = free_vibration(time, &compression, 0.0, t_contact)
+        .ok_or_else(|| no_result(TEST, "fewer than two peaks after impact; lengthen the run"))?;
     let kvr = load / (z0 - z_eq);
     let cvr = damping_from_ratio(fv.xi, kvr, mass);
     let kkey = if m.on_soil() { "kvr_soil" } else { "kvr" };
     let mut q = vec![
-        Quantity::param("kvr", kvr, &ctx.resolved, Kind::Stiffness, "tread drop: static load over static deflection"),
-        Quantity::param("cvr", cvr, &ctx.resolved, Kind::Damping, "tread drop: cvr = 2 ξtread sqrt(kvr mtread)"),
-        Quantity::other("xi_tread", "ξtread", "-", fv.xi, Some(t.cvr / (2.0 * (t.kvr * mass).sqrt())), Kind::Damping, "tread drop: log decrement of the first two peaks"),
-        Quantity::other("tread_frequency_Hz", "f", "Hz", fv.frequency_hz(), None, Kind::Info, "tread drop: damped frequency"),
+        Quantity::param(
+            "kvr",
+            kvr,
+            &ctx.resolved,
+            Kind::Stiffness,
+            "tread drop: static load over static deflection",
+        ),
+        Quantity::param(
+            "cvr",
+            cvr,
+            &ctx.resolved,
+            Kind::Damping,
+            "tread drop: cvr = 2 ξtread sqrt(kvr mtread)",
+        ),
+        Quantity::other(
+            "xi_tread",
+            "ξtread",
+            "-",
+            fv.xi,
+            Some(t.cvr / (2.0 * (t.kvr * mass).sqrt())),
+            Kind::Damping,
+            "tread drop: log decrement of the first two peaks",
+        ),
+        Quantity::other(
+            "tread_frequency_Hz",
+            "f",
+            "Hz",
+            fv.frequency_hz(),
+            None,
+            Kind::Info,
+            "tread drop: damped frequency",
+        ),
     ];
     if m.on_soil() {
         // on soil the spring under the tread is kvr ⊕ ksoil: report it as such
-        q[0] = Quantity::other(kkey, "kvr⊕ksoil", "N/m", kvr, Some(k), Kind::Stiffness, "tread drop on soil: kvr and ksoil in series");
+        q[0] = Quantity::other(
+            kkey,
+            "kvr⊕ksoil",
+            "N/m",
+            kvr,
+            Some(k),
+            Kind::Stiffness,
+            "tread drop on soil: kvr and ksoil in series",
+        );
         q.remove(1);
     }
     let notes = if cfg.tread_height > 0.0 {
@@ -206,7 +376,19 @@ pub fn tread_drop(ctx: &Context) -> Result<Report, TestError> {
     } else {
         Vec::new()
     };
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Tread drop on {}", ctx.surface()), x: "time_s".into(), ys: vec!["deflection_m".into()], ..Plot::default() }, notes))
+    Ok(finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: format!("Tread drop on {}", ctx.surface()),
+            x: "time_s".into(),
+            ys: vec!["deflection_m".into()],
+            ..Plot::default()
+        },
+        notes,
+    ))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -225,17 +407,51 @@ fn sidewall(ctx: &Context, which: Sidewall) -> Result<Report, TestError> {
     let cfg = &ctx.config.sidewall;
     let (test, cons, generalized, inertia, kkey, ckey, column) = match which {
         Sidewall::Rotation => {
-            let f = if cfg.rotation_force > 0.0 { cfg.rotation_force } else { ctx.load() };
-            ("rotation", Constraints::only(false, false, false, true, false), f * t.r0, t.iby, "kbtheta", "cbtheta", "twist_rad")
+            let f = if cfg.rotation_force > 0.0 {
+                cfg.rotation_force
+            } else {
+                ctx.load()
+            };
+            (
+                "rotation",
+                Constraints::only(false, false, false, true, false),
+                f * t.r0,
+                t.iby,
+                "kbtheta",
+                "cbtheta",
+                "twist_rad",
+            )
         }
-        Sidewall::Lateral => ("lateral", Constraints::only(false, true, false, false, false), cfg.lateral_force, t.mb, "kby", "cby", "belt_y_m"),
-        Sidewall::Tilt => ("tilt", Constraints::only(false, false, false, false, true), 2.0 * cfg.tilt_force * t.r0, t.ibx, "kbgamma", "cbgamma", "tilt_rad"),
+        Sidewall::Lateral => (
+            "lateral",
+            Constraints::only(false, true, false, false, false),
+            cfg.lateral_force,
+            t.mb,
+            "kby",
+            "cby",
+            "belt_y_m",
+        ),
+        Sidewall::Tilt => (
+            "tilt",
+            Constraints::only(false, false, false, false, true),
+            2.0 * cfg.tilt_force * t.r0,
+            t.ibx,
+            "kbgamma",
+            "cbgamma",
+            "tilt_rad",
+        ),
     };
     let rig = Rig::new(m, RigConfig::fixed(cons), &Flat::GROUND);
     let t_rel = cfg.ramp + cfg.hold;
     let mut s = RigState::default();
     let mut h = History::new(&["time_s", column, "load"]);
-    let load_at = |tt: f64| if tt < t_rel { generalized * ramp(tt, 0.0, cfg.ramp) } else { 0.0 };
+    let load_at = |tt: f64| {
+        if tt < t_rel {
+            generalized * ramp(tt, 0.0, cfg.ramp)
+        } else {
+            0.0
+        }
+    };
     let loads = |tt: f64, _: &RigState| {
         let g = load_at(tt);
         let mut l = RigLoads::default();
@@ -246,30 +462,70 @@ fn sidewall(ctx: &Context, which: Sidewall) -> Result<Report, TestError> {
         }
         l
     };
-    rig.run(&mut s, t_rel + cfg.free, ctx.dt, ctx.max_step, loads, |p: &RigSample| {
-        let b = &p.state.belt;
-        let x = match which {
-            Sidewall::Rotation => b.twist,
-            Sidewall::Lateral => b.dy,
-            Sidewall::Tilt => b.dtilt,
-        };
-        h.push(&[p.t, x, load_at(p.t)])
-    });
+    rig.run(
+        &mut s,
+        t_rel + cfg.free,
+        ctx.dt,
+        ctx.max_step,
+        loads,
+        |p: &RigSample| {
+            let b = &p.state.belt;
+            let x = match which {
+                Sidewall::Rotation => b.twist,
+                Sidewall::Lateral => b.dy,
+                Sidewall::Tilt => b.dtilt,
+            };
+            h.push(&[p.t, x, load_at(p.t)])
+        },
+    );
     let time = col(&h, "time_s");
     let x = col(&h, column);
     let ss = mean_between(time, x, t_rel - cfg.hold / 3.0, t_rel);
-    let fv = free_vibration(time, x, 0.0, t_rel).ok_or_else(|| no_result(test_name(which), "fewer than two peaks after release"))?;
+    let fv = free_vibration(time, x, 0.0, t_rel)
+        .ok_or_else(|| no_result(test_name(which), "fewer than two peaks after release"))?;
     let (kn, cn) = match which {
         Sidewall::Rotation => ("kbθ = F R0 / θss", "log decrement, Cc = 2 Iby ωn"),
         Sidewall::Lateral => ("kby = F / y_ss", "log decrement, Cc = 2 mb ωn"),
         Sidewall::Tilt => ("kbγ = M / γss", "log decrement, Cc = 2 Ibx ωn"),
     };
     let q = vec![
-        Quantity::param(kkey, generalized / ss, &ctx.resolved, Kind::Stiffness, &format!("{test}: {kn}")),
-        Quantity::param(ckey, fv.damping(inertia), &ctx.resolved, Kind::Damping, &format!("{test}: {cn}")),
-        Quantity::other(&format!("{test}_frequency_Hz"), "f", "Hz", fv.frequency_hz(), None, Kind::Info, &format!("{test}: damped frequency")),
+        Quantity::param(
+            kkey,
+            generalized / ss,
+            &ctx.resolved,
+            Kind::Stiffness,
+            &format!("{test}: {kn}"),
+        ),
+        Quantity::param(
+            ckey,
+            fv.damping(inertia),
+            &ctx.resolved,
+            Kind::Damping,
+            &format!("{test}: {cn}"),
+        ),
+        Quantity::other(
+            &format!("{test}_frequency_Hz"),
+            "f",
+            "Hz",
+            fv.frequency_hz(),
+            None,
+            Kind::Info,
+            &format!("{test}: damped frequency"),
+        ),
     ];
-    Ok(finish(ctx, test, q, h, Plot { title: format!("{test} test (rim fixed, tread rigid)"), x: "time_s".into(), ys: vec![column.into()], ..Plot::default() }, Vec::new()))
+    Ok(finish(
+        ctx,
+        test,
+        q,
+        h,
+        Plot {
+            title: format!("{test} test (rim fixed, tread rigid)"),
+            x: "time_s".into(),
+            ys: vec![column.into()],
+            ..Plot::default()
+        },
+        Vec::new(),
+    ))
 }
 
 fn test_name(w: Sidewall) -> &'static str {
@@ -307,28 +563,79 @@ pub fn spindle_lateral(ctx: &Context) -> Result<Report, TestError> {
     let t = &m.tire;
     let cfg = &ctx.config.spindle;
     let k = keys(ctx);
-    let config = RigConfig { y: Dof::Free(t.ma), z: Dof::Free(t.ma), ..RigConfig::fixed(Constraints::FREE) };
+    let config = RigConfig {
+        y: Dof::Free(t.ma),
+        z: Dof::Free(t.ma),
+        ..RigConfig::fixed(Constraints::FREE)
+    };
     let rig = Rig::new(m, config, &Flat::GROUND);
     let mut s = steady(ctx, &Flat::GROUND, 0.0, 0.0, false, TEST)?;
     let t_rel = cfg.ramp + cfg.hold;
     let applied = -(ctx.load() - t.ma * GRAVITY);
-    let force = |tt: f64| if tt < t_rel { cfg.force * ramp(tt, 0.0, cfg.ramp) } else { 0.0 };
+    let force = |tt: f64| {
+        if tt < t_rel {
+            cfg.force * ramp(tt, 0.0, cfg.ramp)
+        } else {
+            0.0
+        }
+    };
     let mut h = History::new(&["time_s", "rim_y_m", "wheel_fy_N", "fz_contact_N"]);
-    rig.run(&mut s, t_rel + cfg.free, ctx.dt, ctx.max_step, |tt, _| RigLoads { rim_force: [0.0, force(tt), applied], ..RigLoads::default() }, |p: &RigSample| {
-        h.push(&[p.t, p.state.rim.y, p.tire.force[1], p.tire.fz_contact])
-    });
+    rig.run(
+        &mut s,
+        t_rel + cfg.free,
+        ctx.dt,
+        ctx.max_step,
+        |tt, _| RigLoads {
+            rim_force: [0.0, force(tt), applied],
+            ..RigLoads::default()
+        },
+        |p: &RigSample| h.push(&[p.t, p.state.rim.y, p.tire.force[1], p.tire.fz_contact]),
+    );
     let time = col(&h, "time_s");
     let y = col(&h, "rim_y_m");
     let yss = mean_between(time, y, t_rel - cfg.hold / 3.0, t_rel);
-    let fv = free_vibration(time, y, 0.0, t_rel).ok_or_else(|| no_result(TEST, "fewer than two peaks after release"))?;
+    let fv =
+        free_vibration(time, y, 0.0, t_rel).ok_or_else(|| no_result(TEST, "fewer than two peaks after release"))?;
     let mtot = t.ma + t.mb;
     let q = vec![
-        Quantity::param(k.kl, cfg.force / yss, &ctx.resolved, Kind::Stiffness, "spindle: F / y_ss"),
-        Quantity::param(k.cl, fv.damping(mtot), &ctx.resolved, Kind::BiasedDamping, "spindle: log decrement, Cc = 2 mtot ωn"),
-        Quantity::other("spindle_frequency_Hz", "f", "Hz", fv.frequency_hz(), None, Kind::Info, "spindle: damped frequency"),
+        Quantity::param(
+            k.kl,
+            cfg.force / yss,
+            &ctx.resolved,
+            Kind::Stiffness,
+            "spindle: F / y_ss",
+        ),
+        Quantity::param(
+            k.cl,
+            fv.damping(mtot),
+            &ctx.resolved,
+            Kind::BiasedDamping,
+            "spindle: log decrement, Cc = 2 mtot ωn",
+        ),
+        Quantity::other(
+            "spindle_frequency_Hz",
+            "f",
+            "Hz",
+            fv.frequency_hz(),
+            None,
+            Kind::Info,
+            "spindle: damped frequency",
+        ),
     ];
     let notes = vec!["The rim's lateral free vibration involves the sidewall, the belt tilt and the contact in series with three masses; the single-mass formula with mtot is biased, see README.".to_string()];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Spindle lateral test on {}", ctx.surface()), x: "time_s".into(), ys: vec!["rim_y_m".into()], ..Plot::default() }, notes))
+    Ok(finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: format!("Spindle lateral test on {}", ctx.surface()),
+            x: "time_s".into(),
+            ys: vec!["rim_y_m".into()],
+            ..Plot::default()
+        },
+        notes,
+    ))
 }
 
 /// Steady-state steering at the configured speed and slip angles: Fy(α), Mz(α); kf and kM as
@@ -347,7 +654,13 @@ pub fn steer(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
     for &deg in &angles {
         let a = deg.to_radians();
         let (vx, vy) = (cfg.speed * a.cos(), -cfg.speed * a.sin());
-        let config = RigConfig { x: Dof::Velocity(vx), y: Dof::Velocity(vy), z: Dof::Free(t.ma), spin: Spin::Free(t.iay), ..RigConfig::fixed(Constraints::FREE) };
+        let config = RigConfig {
+            x: Dof::Velocity(vx),
+            y: Dof::Velocity(vy),
+            z: Dof::Free(t.ma),
+            spin: Spin::Free(t.iay),
+            ..RigConfig::fixed(Constraints::FREE)
+        };
         let rig = Rig::new(m, config, &Flat::GROUND);
         let mut s = match steady(ctx, &Flat::GROUND, vx, vy, true, TEST) {
             Ok(s) => s,
@@ -361,21 +674,37 @@ pub fn steer(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
             },
         };
         let (mut ty, mut fy, mut mz, mut fx, mut fz) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        rig.run(&mut s, cfg.settle, ctx.dt, ctx.max_step, |_, _| RigLoads { rim_force: [0.0, 0.0, applied], ..RigLoads::default() }, |p: &RigSample| {
-            ty.push(p.t);
-            fy.push(p.tire.fy_contact);
-            mz.push(p.tire.mz_contact);
-            fx.push(p.tire.fx_contact);
-            fz.push(p.tire.fz_contact);
-        });
+        rig.run(
+            &mut s,
+            cfg.settle,
+            ctx.dt,
+            ctx.max_step,
+            |_, _| RigLoads {
+                rim_force: [0.0, 0.0, applied],
+                ..RigLoads::default()
+            },
+            |p: &RigSample| {
+                ty.push(p.t);
+                fy.push(p.tire.fy_contact);
+                mz.push(p.tire.mz_contact);
+                fx.push(p.tire.fx_contact);
+                fz.push(p.tire.fz_contact);
+            },
+        );
         let from = 0.75 * cfg.settle;
         let avg = |v: &[f64]| mean_between(&ty, v, from, f64::INFINITY);
         h.push(&[deg, avg(&fy), avg(&mz), avg(&fx), avg(&fz)]);
         previous = Some(s);
     }
     let al = col(&h, "alpha_deg");
-    let i0 = al.iter().position(|a| *a == 0.0).ok_or_else(|| no_result(TEST, "the angle list must contain 0°"))?;
-    let i1 = al.iter().position(|a| *a > 0.0).ok_or_else(|| no_result(TEST, "the angle list must contain a positive angle"))?;
+    let i0 = al
+        .iter()
+        .position(|a| *a == 0.0)
+        .ok_or_else(|| no_result(TEST, "the angle list must contain 0°"))?;
+    let i1 = al
+        .iter()
+        .position(|a| *a > 0.0)
+        .ok_or_else(|| no_result(TEST, "the angle list must contain a positive angle"))?;
     let da = (al[i1] - al[i0]).to_radians();
     let fyv = col(&h, "fy_N");
     let mzv = col(&h, "mz_Nm");
@@ -391,10 +720,27 @@ pub fn steer(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
             kf / kl_used,
             &ctx.resolved,
             Kind::Derived,
-            if kl.is_some() { "σ = kf / kl (both identified)" } else { "σ = kf / kl (kl of the set)" },
+            if kl.is_some() {
+                "σ = kf / kl (both identified)"
+            } else {
+                "σ = kf / kl (kl of the set)"
+            },
         ),
     ];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Steady-state steering on {}", ctx.surface()), x: "alpha_deg".into(), ys: vec!["fy_N".into()], ys_right: vec!["mz_Nm".into()], points: true }, Vec::new()))
+    Ok(finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: format!("Steady-state steering on {}", ctx.surface()),
+            x: "alpha_deg".into(),
+            ys: vec!["fy_N".into()],
+            ys_right: vec!["mz_Nm".into()],
+            points: true,
+        },
+        Vec::new(),
+    ))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -415,31 +761,103 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.drum;
     let k = keys(ctx);
     let rr = m.contact.rr;
-    let drum = DrumSpec { radius: cfg.radius, inertia: cfg.equivalent_mass * cfg.radius * cfg.radius };
-    let config = RigConfig { z: Dof::Free(t.ma), drum: Some(drum), ..RigConfig::fixed(Constraints::FREE) };
+    let drum = DrumSpec {
+        radius: cfg.radius,
+        inertia: cfg.equivalent_mass * cfg.radius * cfg.radius,
+    };
+    let config = RigConfig {
+        z: Dof::Free(t.ma),
+        drum: Some(drum),
+        ..RigConfig::fixed(Constraints::FREE)
+    };
     let rig = Rig::new(m, config, &Flat::GROUND);
-    let mut s = steady(ctx, &Drum { radius: cfg.radius, top: 0.0, surface_speed: 0.0 }, 0.0, 0.0, false, TEST)?;
+    let mut s = steady(
+        ctx,
+        &Drum {
+            radius: cfg.radius,
+            top: 0.0,
+            surface_speed: 0.0,
+        },
+        0.0,
+        0.0,
+        false,
+        TEST,
+    )?;
     let spin = cfg.speed / rr;
     let applied = -(ctx.load() - t.ma * GRAVITY);
-    let mut h = History::new(&["time_s", "kappa", "slip", "fx_N", "fz_contact_N", "drum_speed_m_per_s", "spin_rad_per_s"]);
+    let mut h = History::new(&[
+        "time_s",
+        "kappa",
+        "slip",
+        "fx_N",
+        "fz_contact_N",
+        "drum_speed_m_per_s",
+        "spin_rad_per_s",
+    ]);
     rig.run(
         &mut s,
         cfg.duration,
         ctx.dt,
         ctx.max_step,
-        |tt, _| RigLoads { rim_force: [0.0, 0.0, applied], spin_target: spin * ramp(tt, 0.0, cfg.spin_up), ..RigLoads::default() },
+        |tt, _| RigLoads {
+            rim_force: [0.0, 0.0, applied],
+            spin_target: spin * ramp(tt, 0.0, cfg.spin_up),
+            ..RigLoads::default()
+        },
         |p: &RigSample| {
             let v = p.state.rim.drum;
-            h.push(&[p.t, p.tire.kappa, practical_slip(rr, p.state.rim.spin, v), p.tire.fx_contact, p.tire.fz_contact, v, p.state.rim.spin])
+            h.push(&[
+                p.t,
+                p.tire.kappa,
+                practical_slip(rr, p.state.rim.spin, v),
+                p.tire.fx_contact,
+                p.tire.fz_contact,
+                v,
+                p.state.rim.spin,
+            ])
         },
     );
     let (kap, fx) = fit_points(&h, "drum_speed_m_per_s", m.options.low_speed);
-    let kk = slope_at_zero(&kap, &fx, 0.0, cfg.slip_band).ok_or_else(|| no_result(TEST, "the slip never swept through the band near zero; lengthen the run"))?;
+    let kk = slope_at_zero(&kap, &fx, 0.0, cfg.slip_band).ok_or_else(|| {
+        no_result(
+            TEST,
+            "the slip never swept through the band near zero; lengthen the run",
+        )
+    })?;
     let q = vec![
-        Quantity::param(k.kk, kk, &ctx.resolved, Kind::Stiffness, &format!("drum: slope of Fx(κ) at zero, quadratic fit over 0 < κ ≤ {}", cfg.slip_band)),
-        Quantity::other("drum_final_slip", "κ", "-", *col(&h, "kappa").last().unwrap_or(&f64::NAN), None, Kind::Info, "drum: slip at the end of the run"),
+        Quantity::param(
+            k.kk,
+            kk,
+            &ctx.resolved,
+            Kind::Stiffness,
+            &format!(
+                "drum: slope of Fx(κ) at zero, quadratic fit over 0 < κ ≤ {}",
+                cfg.slip_band
+            ),
+        ),
+        Quantity::other(
+            "drum_final_slip",
+            "κ",
+            "-",
+            *col(&h, "kappa").last().unwrap_or(&f64::NAN),
+            None,
+            Kind::Info,
+            "drum: slip at the end of the run",
+        ),
     ];
-    Ok(finish(ctx, TEST, q, h, Plot { title: "Drum slip test: Fx against slip".into(), x: "slip".into(), ys: vec!["fx_N".into()], ..Plot::default() }, Vec::new()))
+    Ok(finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: "Drum slip test: Fx against slip".into(),
+            x: "slip".into(),
+            ys: vec!["fx_N".into()],
+            ..Plot::default()
+        },
+        Vec::new(),
+    ))
 }
 
 /// (κ, Fx) pairs after the speed column exceeds `v_min` (κ is only meaningful above it).
@@ -465,7 +883,12 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.traction;
     let k = keys(ctx);
     let rr = m.contact.rr;
-    let config = RigConfig { x: Dof::Velocity(0.0), z: Dof::Free(t.ma), spin: Spin::Free(cfg.flywheel_inertia + t.iay), ..RigConfig::fixed(Constraints::FREE) };
+    let config = RigConfig {
+        x: Dof::Velocity(0.0),
+        z: Dof::Free(t.ma),
+        spin: Spin::Free(cfg.flywheel_inertia + t.iay),
+        ..RigConfig::fixed(Constraints::FREE)
+    };
     let rig = Rig::new(m, config, &Flat::GROUND);
     let mut s = steady(ctx, &Flat::GROUND, 0.0, 0.0, false, TEST)?;
     s.rim.spin = cfg.speed / rr;
@@ -473,24 +896,58 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     let applied = -(ctx.load() - t.ma * GRAVITY);
     // smooth tow: v = V ramp(t), dv/dt = V π/(2T) sin(π t/T)
     let tow_accel = |tt: f64| {
-        if tt < cfg.tow_ramp { cfg.tow_speed * std::f64::consts::PI / (2.0 * cfg.tow_ramp) * (std::f64::consts::PI * tt / cfg.tow_ramp).sin() } else { 0.0 }
+        if tt < cfg.tow_ramp {
+            cfg.tow_speed * std::f64::consts::PI / (2.0 * cfg.tow_ramp)
+                * (std::f64::consts::PI * tt / cfg.tow_ramp).sin()
+        } else {
+            0.0
+        }
     };
-    let mut h = History::new(&["time_s", "kappa", "slip", "fx_N", "fz_contact_N", "speed_m_per_s", "spin_rad_per_s"]);
+    let mut h = History::new(&[
+        "time_s",
+        "kappa",
+        "slip",
+        "fx_N",
+        "fz_contact_N",
+        "speed_m_per_s",
+        "spin_rad_per_s",
+    ]);
     rig.run(
         &mut s,
         cfg.duration,
         ctx.dt,
         ctx.max_step,
-        |tt, _| RigLoads { rim_force: [0.0, 0.0, applied], rim_accel: [tow_accel(tt), 0.0, 0.0], ..RigLoads::default() },
+        |tt, _| RigLoads {
+            rim_force: [0.0, 0.0, applied],
+            rim_accel: [tow_accel(tt), 0.0, 0.0],
+            ..RigLoads::default()
+        },
         |p: &RigSample| {
             let v = p.state.rim.vx;
-            h.push(&[p.t, p.tire.kappa, practical_slip(rr, p.state.rim.spin, v), p.tire.fx_contact, p.tire.fz_contact, v, p.state.rim.spin])
+            h.push(&[
+                p.t,
+                p.tire.kappa,
+                practical_slip(rr, p.state.rim.spin, v),
+                p.tire.fx_contact,
+                p.tire.fz_contact,
+                v,
+                p.state.rim.spin,
+            ])
         },
     );
     let (kap, fx) = fit_points(&h, "speed_m_per_s", m.options.low_speed);
-    let kk = slope_at_zero(&kap, &fx, 0.0, cfg.slip_band).ok_or_else(|| no_result(TEST, "the slip never swept through the band near zero; lengthen the run"))?;
+    let kk = slope_at_zero(&kap, &fx, 0.0, cfg.slip_band).ok_or_else(|| {
+        no_result(
+            TEST,
+            "the slip never swept through the band near zero; lengthen the run",
+        )
+    })?;
     let time = col(&h, "time_s");
-    let ratio: Vec<f64> = col(&h, "fx_N").iter().zip(col(&h, "fz_contact_N")).map(|(x, z)| if *z > 0.0 { -x / z } else { 0.0 }).collect();
+    let ratio: Vec<f64> = col(&h, "fx_N")
+        .iter()
+        .zip(col(&h, "fz_contact_N"))
+        .map(|(x, z)| if *z > 0.0 { -x / z } else { 0.0 })
+        .collect();
     let t_end = *time.last().unwrap_or(&0.0);
     let fr = mean_between(time, &ratio, 0.95 * t_end, f64::INFINITY);
     let final_kappa = mean_between(time, col(&h, "kappa"), 0.95 * t_end, f64::INFINITY);
@@ -506,13 +963,64 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
         f64::NAN
     };
     let q = vec![
-        Quantity::param(k.kk, kk, &ctx.resolved, Kind::Stiffness, &format!("traction: slope of Fx(κ) at zero, quadratic fit over 0 < κ ≤ {}", cfg.slip_band)),
-        Quantity::param(k.fr, fr, &ctx.resolved, Kind::Stiffness, "traction: −Fx/Fz rolling freely at the end of the run"),
-        Quantity::other("traction_coefficient_at_20pct", "Fx/Fz(κ=0.2)", "-", mu_at(0.2), None, Kind::Info, "traction: Fx/Fz where the sweep passes κ = 0.2"),
-        Quantity::other("traction_coefficient_at_50pct", "Fx/Fz(κ=0.5)", "-", mu_at(0.5), None, Kind::Info, "traction: Fx/Fz where the sweep passes κ = 0.5"),
-        Quantity::other("free_rolling_slip", "κ", "-", final_kappa, None, Kind::Info, "traction: slip rolling freely at the end"),
+        Quantity::param(
+            k.kk,
+            kk,
+            &ctx.resolved,
+            Kind::Stiffness,
+            &format!(
+                "traction: slope of Fx(κ) at zero, quadratic fit over 0 < κ ≤ {}",
+                cfg.slip_band
+            ),
+        ),
+        Quantity::param(
+            k.fr,
+            fr,
+            &ctx.resolved,
+            Kind::Stiffness,
+            "traction: −Fx/Fz rolling freely at the end of the run",
+        ),
+        Quantity::other(
+            "traction_coefficient_at_20pct",
+            "Fx/Fz(κ=0.2)",
+            "-",
+            mu_at(0.2),
+            None,
+            Kind::Info,
+            "traction: Fx/Fz where the sweep passes κ = 0.2",
+        ),
+        Quantity::other(
+            "traction_coefficient_at_50pct",
+            "Fx/Fz(κ=0.5)",
+            "-",
+            mu_at(0.5),
+            None,
+            Kind::Info,
+            "traction: Fx/Fz where the sweep passes κ = 0.5",
+        ),
+        Quantity::other(
+            "free_rolling_slip",
+            "κ",
+            "-",
+            final_kappa,
+            None,
+            Kind::Info,
+            "traction: slip rolling freely at the end",
+        ),
     ];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Traction test on {}: Fx against slip", ctx.surface()), x: "slip".into(), ys: vec!["fx_N".into()], ..Plot::default() }, Vec::new()))
+    Ok(finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: format!("Traction test on {}: Fx against slip", ctx.surface()),
+            x: "slip".into(),
+            ys: vec!["fx_N".into()],
+            ..Plot::default()
+        },
+        Vec::new(),
+    ))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -534,7 +1042,11 @@ fn quarter_car(ctx: &Context, x: Dof) -> Result<RigConfig, TestError> {
         y: Dof::Fixed,
         z: Dof::Free(q.unsprung_mass),
         spin: Spin::Free(ctx.model.tire.iay + q.hub_spin_inertia),
-        suspension: Some(Suspension { sprung_mass: ms, stiffness: q.suspension_stiffness, damping: q.suspension_damping }),
+        suspension: Some(Suspension {
+            sprung_mass: ms,
+            stiffness: q.suspension_stiffness,
+            damping: q.suspension_damping,
+        }),
         drum: None,
         constraints: Constraints::FREE,
     })
@@ -562,13 +1074,21 @@ pub fn spectrum(x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
     FftPlanner::new().plan_fft_forward(nfft).process(&mut buf);
     let half = nfft / 2;
     let df = 1.0 / (nfft as f64 * dt);
-    ((0..half).map(|i| i as f64 * df).collect(), buf[..half].iter().map(|c| c.norm() * 4.0 / n as f64).collect())
+    (
+        (0..half).map(|i| i as f64 * df).collect(),
+        buf[..half].iter().map(|c| c.norm() * 4.0 / n as f64).collect(),
+    )
 }
 
 /// Local maxima of a spectrum within `[f_lo, f_hi]` above `rel` × the band's maximum, strongest
 /// first, at most `max` of them, refined by a parabola through the bin and its neighbours.
 pub fn spectral_peaks(f: &[f64], a: &[f64], f_lo: f64, f_hi: f64, rel: f64, max: usize) -> Vec<f64> {
-    let band_max = f.iter().zip(a).filter(|(fi, _)| **fi >= f_lo && **fi <= f_hi).map(|(_, ai)| *ai).fold(0.0, f64::max);
+    let band_max = f
+        .iter()
+        .zip(a)
+        .filter(|(fi, _)| **fi >= f_lo && **fi <= f_hi)
+        .map(|(_, ai)| *ai)
+        .fold(0.0, f64::max);
     let mut p: Vec<(f64, f64)> = Vec::new();
     for i in 1..a.len().saturating_sub(1) {
         if f[i] < f_lo || f[i] > f_hi {
@@ -608,14 +1128,43 @@ pub fn cleat(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.cleat;
     let v = cfg.speed;
     let x_c = v * cfg.time_to_cleat + cfg.envelope;
-    let profile = Profile::enveloped(|x| cleat_profile(x, x_c, cfg.length, cfg.height), -1.0, x_c + v * cfg.duration + 2.0, 0.002, cfg.envelope);
+    let profile = Profile::enveloped(
+        |x| cleat_profile(x, x_c, cfg.length, cfg.height),
+        -1.0,
+        x_c + v * cfg.duration + 2.0,
+        0.002,
+        cfg.envelope,
+    );
     let rig = Rig::new(&ctx.model, quarter_car(ctx, Dof::Velocity(v))?, &profile);
     let mut s = steady(ctx, &Flat::GROUND, v, 0.0, true, TEST)?;
     let modes = modes(&rig, &s, &RigLoads::default());
-    let mut h = History::new(&["time_s", "x_m", "wheel_fx_N", "wheel_fz_N", "fz_contact_N", "sprung_accel_m_per_s2", "road_m"]);
-    rig.run(&mut s, cfg.duration, ctx.dt, ctx.max_step, |_, _| RigLoads::default(), |p: &RigSample| {
-        h.push(&[p.t, p.state.rim.x, p.tire.force[0], p.tire.force[2], p.tire.fz_contact, p.sprung_accel, profile.height_at(p.state.rim.x)])
-    });
+    let mut h = History::new(&[
+        "time_s",
+        "x_m",
+        "wheel_fx_N",
+        "wheel_fz_N",
+        "fz_contact_N",
+        "sprung_accel_m_per_s2",
+        "road_m",
+    ]);
+    rig.run(
+        &mut s,
+        cfg.duration,
+        ctx.dt,
+        ctx.max_step,
+        |_, _| RigLoads::default(),
+        |p: &RigSample| {
+            h.push(&[
+                p.t,
+                p.state.rim.x,
+                p.tire.force[0],
+                p.tire.force[2],
+                p.tire.fz_contact,
+                p.sprung_accel,
+                profile.height_at(p.state.rim.x),
+            ])
+        },
+    );
     let time = col(&h, "time_s");
     let i0 = time.iter().position(|tt| *tt >= cfg.time_to_cleat).unwrap_or(0);
     let (fxs, fzs) = (&col(&h, "wheel_fx_N")[i0..], &col(&h, "wheel_fz_N")[i0..]);
@@ -629,17 +1178,69 @@ pub fn cleat(ctx: &Context) -> Result<Report, TestError> {
     all.dedup_by(|a, b| (*a - *b).abs() < 1.0);
     let fz0 = ctx.load();
     let q = vec![
-        Quantity::other("max_wheel_fz_N", "max Fz", "N", fzs.iter().copied().fold(f64::MIN, f64::max), None, Kind::Info, "cleat: peak spindle vertical force"),
-        Quantity::other("min_wheel_fx_N", "min Fx", "N", fxs.iter().copied().fold(f64::MAX, f64::min), None, Kind::Info, "cleat: most negative spindle longitudinal force"),
-        Quantity::other("max_wheel_fx_N", "max Fx", "N", fxs.iter().copied().fold(f64::MIN, f64::max), None, Kind::Info, "cleat: largest spindle longitudinal force"),
-        Quantity::other("static_wheel_fz_N", "Fz0", "N", fz0, None, Kind::Info, "cleat: static wheel load"),
+        Quantity::other(
+            "max_wheel_fz_N",
+            "max Fz",
+            "N",
+            fzs.iter().copied().fold(f64::MIN, f64::max),
+            None,
+            Kind::Info,
+            "cleat: peak spindle vertical force",
+        ),
+        Quantity::other(
+            "min_wheel_fx_N",
+            "min Fx",
+            "N",
+            fxs.iter().copied().fold(f64::MAX, f64::min),
+            None,
+            Kind::Info,
+            "cleat: most negative spindle longitudinal force",
+        ),
+        Quantity::other(
+            "max_wheel_fx_N",
+            "max Fx",
+            "N",
+            fxs.iter().copied().fold(f64::MIN, f64::max),
+            None,
+            Kind::Info,
+            "cleat: largest spindle longitudinal force",
+        ),
+        Quantity::other(
+            "static_wheel_fz_N",
+            "Fz0",
+            "N",
+            fz0,
+            None,
+            Kind::Info,
+            "cleat: static wheel load",
+        ),
     ];
-    let mut r = finish(ctx, TEST, q, h, Plot { title: format!("Cleat {:.0} x {:.0} mm at {:.1} m/s", cfg.height * 1e3, cfg.length * 1e3, v), x: "time_s".into(), ys: vec!["wheel_fz_N".into()], ys_right: vec!["wheel_fx_N".into()], ..Plot::default() }, Vec::new());
+    let mut r = finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: format!(
+                "Cleat {:.0} x {:.0} mm at {:.1} m/s",
+                cfg.height * 1e3,
+                cfg.length * 1e3,
+                v
+            ),
+            x: "time_s".into(),
+            ys: vec!["wheel_fz_N".into()],
+            ys_right: vec!["wheel_fx_N".into()],
+            ..Plot::default()
+        },
+        Vec::new(),
+    );
     r.lists.push(("peak_frequencies_Hz".into(), all));
     r.lists.push(("fx_peak_frequencies_Hz".into(), px));
     r.lists.push(("fz_peak_frequencies_Hz".into(), pz));
-    r.lists.push(("mode_frequencies_Hz".into(), modes.iter().map(|m| m.0).collect()));
-    r.lists.push(("mode_damping_ratios".into(), modes.iter().map(|m| m.1).collect()));
+    r.lists
+        .push(("mode_frequencies_Hz".into(), modes.iter().map(|m| m.0).collect()));
+    r.lists
+        .push(("mode_damping_ratios".into(), modes.iter().map(|m| m.1).collect()));
     Ok(r)
 }
 
@@ -653,23 +1254,77 @@ pub fn road(ctx: &Context) -> Result<Report, TestError> {
     let (profile, source) = if cfg.profile_csv.is_empty() {
         let class = cfg.class.chars().next().unwrap_or('C');
         let count = (length / cfg.dx).ceil() as usize + 2;
-        let z = iso8608_profile(class, cfg.seed, count, cfg.dx, cfg.n_min, cfg.n_max, cfg.dn).ok_or_else(|| TestError::Input(format!("unknown ISO 8608 class `{}`", cfg.class)))?;
-        let p = Profile::enveloped(|x| interp_samples_grid(&z, cfg.dx, x), -1.0, length, cfg.dx, cfg.envelope);
+        let z = iso8608_profile(class, cfg.seed, count, cfg.dx, cfg.n_min, cfg.n_max, cfg.dn)
+            .ok_or_else(|| TestError::Input(format!("unknown ISO 8608 class `{}`", cfg.class)))?;
+        let p = Profile::enveloped(
+            |x| interp_samples_grid(&z, cfg.dx, x),
+            -1.0,
+            length,
+            cfg.dx,
+            cfg.envelope,
+        );
         (p, format!("ISO 8608 class {} (seed {})", class, cfg.seed))
     } else {
         let (xs, zs) = read_profile_csv(std::path::Path::new(&cfg.profile_csv)).map_err(TestError::Input)?;
-        let step = xs.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min).max(1e-3).min(0.05);
-        let p = Profile::enveloped(|x| interp_samples(&xs, &zs, x), xs[0] - 1.0, xs[xs.len() - 1] + 1.0, step, cfg.envelope);
+        let step = xs
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min)
+            .max(1e-3)
+            .min(0.05);
+        let p = Profile::enveloped(
+            |x| interp_samples(&xs, &zs, x),
+            xs[0] - 1.0,
+            xs[xs.len() - 1] + 1.0,
+            step,
+            cfg.envelope,
+        );
         (p, cfg.profile_csv.clone())
     };
     let rig = Rig::new(&ctx.model, quarter_car(ctx, Dof::Velocity(v))?, &profile);
-    let mut s = steady(ctx, &Flat { height: profile.height_at(0.0), mu_scale: 1.0 }, v, 0.0, true, TEST)?;
-    let mut h = History::new(&["time_s", "x_m", "road_m", "wheel_fz_N", "wheel_fx_N", "sprung_accel_m_per_s2", "rim_z_m"]);
-    rig.run(&mut s, cfg.duration, ctx.dt, ctx.max_step, |_, _| RigLoads::default(), |p: &RigSample| {
-        h.push(&[p.t, p.state.rim.x, profile.height_at(p.state.rim.x), p.tire.force[2], p.tire.force[0], p.sprung_accel, p.state.rim.z])
-    });
+    let mut s = steady(
+        ctx,
+        &Flat {
+            height: profile.height_at(0.0),
+            mu_scale: 1.0,
+        },
+        v,
+        0.0,
+        true,
+        TEST,
+    )?;
+    let mut h = History::new(&[
+        "time_s",
+        "x_m",
+        "road_m",
+        "wheel_fz_N",
+        "wheel_fx_N",
+        "sprung_accel_m_per_s2",
+        "rim_z_m",
+    ]);
+    rig.run(
+        &mut s,
+        cfg.duration,
+        ctx.dt,
+        ctx.max_step,
+        |_, _| RigLoads::default(),
+        |p: &RigSample| {
+            h.push(&[
+                p.t,
+                p.state.rim.x,
+                profile.height_at(p.state.rim.x),
+                p.tire.force[2],
+                p.tire.force[0],
+                p.sprung_accel,
+                p.state.rim.z,
+            ])
+        },
+    );
     let time = col(&h, "time_s");
-    let i0 = time.iter().position(|t| *t >= 1.0_f64.min(0.2 * cfg.duration)).unwrap_or(0);
+    let i0 = time
+        .iter()
+        .position(|t| *t >= 1.0_f64.min(0.2 * cfg.duration))
+        .unwrap_or(0);
     let stats = |x: &[f64]| {
         let n = x.len() as f64;
         let m = x.iter().sum::<f64>() / n;
@@ -682,12 +1337,48 @@ pub fn road(ctx: &Context) -> Result<Report, TestError> {
     let (fz_mean, fz_std) = stats(&col(&h, "wheel_fz_N")[i0..]);
     let (_, road_std) = stats(&col(&h, "road_m")[i0..]);
     let q = vec![
-        Quantity::other("rms_sprung_accel_m_per_s2", "a_rms", "m/s^2", acc_rms, None, Kind::Info, "road: RMS sprung-mass acceleration"),
-        Quantity::other("dynamic_load_coefficient", "DLC", "-", fz_std / fz_mean, None, Kind::Info, "road: std(Fz)/mean(Fz) at the wheel centre"),
-        Quantity::other("road_rms_m", "z_rms", "m", road_std, None, Kind::Info, "road: RMS of the enveloped profile"),
+        Quantity::other(
+            "rms_sprung_accel_m_per_s2",
+            "a_rms",
+            "m/s^2",
+            acc_rms,
+            None,
+            Kind::Info,
+            "road: RMS sprung-mass acceleration",
+        ),
+        Quantity::other(
+            "dynamic_load_coefficient",
+            "DLC",
+            "-",
+            fz_std / fz_mean,
+            None,
+            Kind::Info,
+            "road: std(Fz)/mean(Fz) at the wheel centre",
+        ),
+        Quantity::other(
+            "road_rms_m",
+            "z_rms",
+            "m",
+            road_std,
+            None,
+            Kind::Info,
+            "road: RMS of the enveloped profile",
+        ),
     ];
     let notes = vec![format!("profile: {source}, speed {v} m/s")];
-    Ok(finish(ctx, TEST, q, h, Plot { title: format!("Quarter car on {source}"), x: "time_s".into(), ys: vec!["wheel_fz_N".into()], ..Plot::default() }, notes))
+    Ok(finish(
+        ctx,
+        TEST,
+        q,
+        h,
+        Plot {
+            title: format!("Quarter car on {source}"),
+            x: "time_s".into(),
+            ys: vec!["wheel_fz_N".into()],
+            ..Plot::default()
+        },
+        notes,
+    ))
 }
 
 fn interp_samples_grid(z: &[f64], dx: f64, x: f64) -> f64 {
@@ -709,30 +1400,112 @@ pub fn brake(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.brake;
     let q = &ctx.config.quarter_car;
     let ms = ctx.load() / GRAVITY - q.unsprung_mass;
-    let rig = Rig::new(&ctx.model, quarter_car(ctx, Dof::Free(ms + q.unsprung_mass))?, &Flat::GROUND);
+    let rig = Rig::new(
+        &ctx.model,
+        quarter_car(ctx, Dof::Free(ms + q.unsprung_mass))?,
+        &Flat::GROUND,
+    );
     let mut s = steady(ctx, &Flat::GROUND, cfg.speed, 0.0, true, TEST)?;
     let torque = |t: f64, st: &RigState| RigLoads {
-        rim_torque: if t >= cfg.t_apply { -cfg.torque * (st.rim.spin / cfg.lock_spin).tanh() } else { 0.0 },
+        rim_torque: if t >= cfg.t_apply {
+            -cfg.torque * (st.rim.spin / cfg.lock_spin).tanh()
+        } else {
+            0.0
+        },
         ..RigLoads::default()
     };
-    let mut h = History::new(&["time_s", "wheel_fx_N", "wheel_fz_N", "fx_contact_N", "fz_contact_N", "kappa", "speed_m_per_s", "spin_rad_per_s"]);
+    let mut h = History::new(&[
+        "time_s",
+        "wheel_fx_N",
+        "wheel_fz_N",
+        "fx_contact_N",
+        "fz_contact_N",
+        "kappa",
+        "speed_m_per_s",
+        "spin_rad_per_s",
+    ]);
     rig.run(&mut s, cfg.duration, ctx.dt, ctx.max_step, torque, |p: &RigSample| {
-        h.push(&[p.t, p.tire.force[0], p.tire.force[2], p.tire.fx_contact, p.tire.fz_contact, p.tire.kappa, p.state.rim.vx, p.state.rim.spin])
+        h.push(&[
+            p.t,
+            p.tire.force[0],
+            p.tire.force[2],
+            p.tire.fx_contact,
+            p.tire.fz_contact,
+            p.tire.kappa,
+            p.state.rim.vx,
+            p.state.rim.spin,
+        ])
     });
     let fx = col(&h, "fx_contact_N");
-    let (imin, fmin) = fx.iter().enumerate().fold((0, f64::MAX), |acc, (i, v)| if *v < acc.1 { (i, *v) } else { acc });
+    let (imin, fmin) = fx
+        .iter()
+        .enumerate()
+        .fold((0, f64::MAX), |acc, (i, v)| if *v < acc.1 { (i, *v) } else { acc });
     let time = col(&h, "time_s");
     let fz = col(&h, "fz_contact_N");
     let kap = col(&h, "kappa");
     let t_end = *time.last().unwrap_or(&0.0);
     let qv = vec![
-        Quantity::other("peak_fx_N", "min Fx", "N", fmin, None, Kind::Info, "brake: largest braking force at the contact"),
-        Quantity::other("peak_time_s", "t", "s", time[imin] - cfg.t_apply, None, Kind::Info, "brake: time from the torque step to the peak"),
-        Quantity::other("peak_mu", "Fx/Fz", "-", fmin / fz[imin], None, Kind::Info, "brake: braking force over normal force at the peak"),
-        Quantity::other("peak_kappa", "κ", "-", kap[imin], None, Kind::Info, "brake: slip at the peak"),
-        Quantity::other("final_kappa", "κ", "-", mean_between(time, kap, 0.9 * t_end, f64::INFINITY), None, Kind::Info, "brake: slip at the end"),
+        Quantity::other(
+            "peak_fx_N",
+            "min Fx",
+            "N",
+            fmin,
+            None,
+            Kind::Info,
+            "brake: largest braking force at the contact",
+        ),
+        Quantity::other(
+            "peak_time_s",
+            "t",
+            "s",
+            time[imin] - cfg.t_apply,
+            None,
+            Kind::Info,
+            "brake: time from the torque step to the peak",
+        ),
+        Quantity::other(
+            "peak_mu",
+            "Fx/Fz",
+            "-",
+            fmin / fz[imin],
+            None,
+            Kind::Info,
+            "brake: braking force over normal force at the peak",
+        ),
+        Quantity::other(
+            "peak_kappa",
+            "κ",
+            "-",
+            kap[imin],
+            None,
+            Kind::Info,
+            "brake: slip at the peak",
+        ),
+        Quantity::other(
+            "final_kappa",
+            "κ",
+            "-",
+            mean_between(time, kap, 0.9 * t_end, f64::INFINITY),
+            None,
+            Kind::Info,
+            "brake: slip at the end",
+        ),
     ];
-    Ok(finish(ctx, TEST, qv, h, Plot { title: format!("Brake torque step {:.0} N m at {:.1} m/s", cfg.torque, cfg.speed), x: "time_s".into(), ys: vec!["fx_contact_N".into()], ys_right: vec!["kappa".into()], ..Plot::default() }, Vec::new()))
+    Ok(finish(
+        ctx,
+        TEST,
+        qv,
+        h,
+        Plot {
+            title: format!("Brake torque step {:.0} N m at {:.1} m/s", cfg.torque, cfg.speed),
+            x: "time_s".into(),
+            ys: vec!["fx_contact_N".into()],
+            ys_right: vec!["kappa".into()],
+            ..Plot::default()
+        },
+        Vec::new(),
+    ))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -767,11 +1540,28 @@ pub fn identify_all(contexts: &[Context]) -> Result<Vec<Report>, TestError> {
         let mut derived = Vec::new();
         if ctx.model.on_soil() {
             if let Some(klr) = kl_road {
-                derived.push(Quantity::param("kl_soil", series_remainder(kl, klr), &ctx.resolved, Kind::Derived, "1/kl,soil = 1/kl,tot,soil − 1/kl (both identified)"));
+                derived.push(Quantity::param(
+                    "kl_soil",
+                    series_remainder(kl, klr),
+                    &ctx.resolved,
+                    Kind::Derived,
+                    "1/kl,soil = 1/kl,tot,soil − 1/kl (both identified)",
+                ));
             }
         } else {
-            let kk = reports.iter().find(|r| r.test == "drum-slip").and_then(|r| r.get("kk")).map(|q| q.value).unwrap_or(f64::NAN);
-            derived.push(Quantity::param("kcx", kk / ctx.model.contact.a, &ctx.resolved, Kind::Derived, "kcx = kk / a (kk from the drum, a of the set)"));
+            let kk = reports
+                .iter()
+                .find(|r| r.test == "drum-slip")
+                .and_then(|r| r.get("kk"))
+                .map(|q| q.value)
+                .unwrap_or(f64::NAN);
+            derived.push(Quantity::param(
+                "kcx",
+                kk / ctx.model.contact.a,
+                &ctx.resolved,
+                Kind::Derived,
+                "kcx = kk / a (kk from the drum, a of the set)",
+            ));
         }
         reports.push(st);
         if !derived.is_empty() {
@@ -791,5 +1581,10 @@ pub fn identify_all(contexts: &[Context]) -> Result<Vec<Report>, TestError> {
 
 /// The free vibration of a report's history (for tests and plots).
 pub fn free_vibration_of(report: &Report, column: &str, t_start: f64) -> Option<FreeVibration> {
-    free_vibration(report.history.column("time_s")?, report.history.column(column)?, 0.0, t_start)
+    free_vibration(
+        report.history.column("time_s")?,
+        report.history.column(column)?,
+        0.0,
+        t_start,
+    )
 }
