@@ -12,12 +12,6 @@
 //!
 //! `tire` and `soil` do not use each other.
 
-#![allow(
-    clippy::needless_range_loop,
-    clippy::neg_cmp_op_on_partial_ord,
-    clippy::too_many_arguments
-)]
-
 pub mod on_soil;
 pub mod soil;
 pub mod tire;

@@ -142,13 +142,13 @@ fn dev_section_stresses() {
             continue;
         }
         let st = sim.element_stress(bi);
-        for e in 0..b.len() {
+        for (e, se) in st.iter().enumerate().take(b.len()) {
             let el = b.element(e);
             let x = sim.model.mesh.nodes[el[0]];
             let u = sim.displacement(el[0]);
             eprintln!(
                 "{:>12} e{e:2} nodes {:?} X ({:.4},{:.4}) u ({:+.4},{:+.4}) N_rr {:10.1} N_zz {:10.1} N_tt {:10.1} N_rz {:10.1}",
-                b.name, el, x[0], x[1], u[0], u[1], st[e].0[0], st[e].0[1], st[e].0[2], st[e].0[3]
+                b.name, el, x[0], x[1], u[0], u[1], se.0[0], se.0[1], se.0[2], se.0[3]
             );
         }
     }

@@ -191,7 +191,7 @@ pub fn spindle_lateral_soil(
     let force = f_now;
     let lat = r.sample();
     let y_ss = r.sim.state.q[body][1] - y0;
-    if !(y_ss > 0.0) {
+    if y_ss.is_nan() || y_ss <= 0.0 {
         return Err(FeError::InvalidModel(format!(
             "{TEST} (lateral force): the hub did not move along the force (y = {y_ss:.3e} m)"
         )));

@@ -256,10 +256,10 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     let n_tire = m.mesh.n_nodes();
     // slave faces: tread and sidewall
     let mut slave = m.mesh.surface(&t3.sets.tread_surface)?.to_vec();
-    if spec.sidewall_contact {
-        if let Ok(s) = m.mesh.surface("sidewall_surface") {
-            slave.extend_from_slice(s);
-        }
+    if spec.sidewall_contact
+        && let Ok(s) = m.mesh.surface("sidewall_surface")
+    {
+        slave.extend_from_slice(s);
     }
     m.mesh.surfaces.insert("soil_slave".into(), slave);
     // soil block

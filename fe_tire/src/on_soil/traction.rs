@@ -168,10 +168,10 @@ impl Roll {
     pub fn unsteady_note(&self, case: &str, lateral: bool) -> Option<String> {
         let mut parts = Vec::new();
         for (name, ch, on) in [("Fx", self.fx_change, true), ("Fy", self.fy_change, lateral)] {
-            if let (true, Some(c)) = (on, ch) {
-                if c.abs() > STEADY_TOLERANCE {
-                    parts.push(format!("{name} changes by {:+.0} % of its mean", 100.0 * c));
-                }
+            if let (true, Some(c)) = (on, ch)
+                && c.abs() > STEADY_TOLERANCE
+            {
+                parts.push(format!("{name} changes by {:+.0} % of its mean", 100.0 * c));
             }
         }
         (!parts.is_empty()).then(|| {
@@ -342,8 +342,16 @@ pub(crate) fn drive_to_force(
             }
         };
         let beyond: Option<&dyn Fn(f64) -> bool> = if d.polish.is_none() { Some(&beyond) } else { None };
+        let driven = StageDrive {
+            idx,
+            dof,
+            tol,
+            inside: &band,
+            beyond,
+            measure: d.measure,
+        };
         let stage = |r: &mut SoilRig, z: f64, target: f64, len: f64, path: &mut Vec<(f64, f64)>| {
-            drive_stage(r, idx, dof, z, target, len, tol, &|f| band(f), beyond, d.measure, path)
+            drive_stage(r, &driven, z, target, len, path)
                 .map_err(|e| stage_error(test, &format!("{what}, step {}", k + 1), e))
         };
         let sub = if k == 0 { d.first_sub_len } else { d.sub_len };
@@ -406,28 +414,46 @@ enum StageStop {
     Beyond,
 }
 
-/// One stage of `drive_to_force`: the driven DOF `dof` (amplitude table of Dirichlet `idx`)
+/// What a stage of `drive_to_force` drives and how it reads and judges the force.
+struct StageDrive<'a> {
+    /// Index of the Dirichlet condition whose amplitude table moves the driven node.
+    idx: usize,
+    /// The driven DOF, `3 node + component`, an index into the displacement vector.
+    dof: usize,
+    /// Newton tolerance of the sub-increments.
+    tol: f64,
+    /// The force is in the band: the stage stops.
+    inside: &'a dyn Fn(f64) -> bool,
+    /// The force is past the band: the sub-increment is undone and halved (`None`: never).
+    beyond: Option<&'a dyn Fn(f64) -> bool>,
+    /// The force the stage drives, read from the converged state.
+    measure: &'a dyn Fn(&fe_engine::Simulation) -> f64,
+}
+
+/// One stage of `drive_to_force`: the driven DOF `s.dof` (amplitude table of Dirichlet `s.idx`)
 /// from `z` to `target` in sub-increments of `len`, stopped at the first converged one whose
-/// force is `inside`. With `beyond` given, a sub-increment that carries the force past the
+/// force is `s.inside`. With `s.beyond` given, a sub-increment that carries the force past the
 /// band is undone (`Simulation::checkpoint`) and taken in halves, down to 1/16; past the band at that size
 /// the stage stops there. Why: the force–travel curve can stiffen within a step (30 kN on dense
 /// sand, full model: ≈ 160 → 740 kN/m between 77 and 91 mm of travel) and one 5 mm
 /// sub-increment then jumped from 26.5 kN to 37.6 kN, preloading the plastic soil. Returns
 /// where the node ended and why.
-#[allow(clippy::too_many_arguments)]
 fn drive_stage(
     r: &mut SoilRig,
-    idx: usize,
-    dof: usize,
+    s: &StageDrive,
     z: f64,
     target: f64,
     len: f64,
-    tol: f64,
-    inside: &dyn Fn(f64) -> bool,
-    beyond: Option<&dyn Fn(f64) -> bool>,
-    measure: &dyn Fn(&fe_engine::Simulation) -> f64,
     path: &mut Vec<(f64, f64)>,
 ) -> Result<(f64, StageStop)> {
+    let StageDrive {
+        idx,
+        dof,
+        tol,
+        inside,
+        beyond,
+        measure,
+    } = *s;
     if (target - z).abs() < 1e-12 {
         return Ok((z, StageStop::End));
     }
@@ -1027,18 +1053,26 @@ fn start_roll(p: &mut Pressed, opts: &TestOptions, torque: f64) -> Result<RollRe
     })
 }
 
-/// Records a converged increment of a roll (and, verbose, prints the diagnosis).
-#[allow(clippy::too_many_arguments)]
-fn record_increment(
-    s: &fe_engine::Simulation,
-    info: &rig::RigInfo,
-    rec: &mut RollRecord,
-    prev_ux: &mut Vec<f64>,
-    (ca, sa): (f64, f64),
+/// What `record_increment` reads a roll's increments with: the same for every increment.
+struct RollReading<'a> {
+    info: &'a rig::RigInfo,
+    /// (cos α, sin α) of the heading α: the travel is measured along it.
+    dir: (f64, f64),
+    /// Contact force of the settled tire, its weight (`Pressed::w0`), N: not part of Fz.
     w0: f64,
-    opts: &TestOptions,
-    test: &str,
-) {
+    opts: &'a TestOptions,
+    test: &'a str,
+}
+
+/// Records a converged increment of a roll (and, verbose, prints the diagnosis).
+fn record_increment(s: &fe_engine::Simulation, reading: &RollReading, rec: &mut RollRecord, prev_ux: &mut Vec<f64>) {
+    let RollReading {
+        info,
+        dir: (ca, sa),
+        w0,
+        opts,
+        test,
+    } = *reading;
     let body = info.body;
     let smp = info.sample(s);
     let q = s.state.q[body];
@@ -1125,6 +1159,18 @@ fn record_increment(
     rec.samples.push(smp);
 }
 
+/// The part of a roll's plan one call of `advance` rolls, and where it saves.
+struct Leg<'a> {
+    /// Increments of the plan already done (the roll continues after them).
+    k_from: usize,
+    /// The increment after which the point is kept (`RollPoint`), if any.
+    keep_at: Option<usize>,
+    /// The roll's checkpoint stage, if checkpoints are written.
+    key: Option<&'a str>,
+    /// The roll's start (less the wall time of an earlier run's part of it).
+    t0: std::time::Instant,
+}
+
 /// Rolls increments `k_from + 1 ..= n_inc` of the plan, recording each converged one in
 /// `rec`, and keeps the point after increment `keep_at` (when it is reached). A solver
 /// failure after `PARTIAL_FRACTION` of the plan ends the roll (at its last converged
@@ -1133,17 +1179,19 @@ fn record_increment(
 /// With checkpoints (`Pressed::saving`) the roll's state is written as stage `key` after every
 /// converged increment and where it stopped, and the kept point as the branch stage; `t0` is
 /// the roll's start (less the wall time of an earlier run's part of it).
-#[allow(clippy::too_many_arguments)]
 fn advance(
     p: &mut Pressed,
     opts: &TestOptions,
     rec: &mut RollRecord,
-    k_from: usize,
-    keep_at: Option<usize>,
-    key: Option<&str>,
-    t0: std::time::Instant,
+    leg: &Leg,
     test: &str,
 ) -> Result<(Option<RollPoint>, Option<String>)> {
+    let Leg {
+        k_from,
+        keep_at,
+        key,
+        t0,
+    } = *leg;
     let (travel, n_inc) = roll_plan(opts);
     let tol = tolerance(opts.fidelity);
     let (w0, dir) = (p.w0, (p.alpha.cos(), p.alpha.sin()));
@@ -1160,6 +1208,13 @@ fn advance(
     // moved by the load error over the spring's stiffness (the sinkage changes by centimetres
     // while rolling: 1e5 N/m alone lets the load fall by ≈ 1.6 kN)
     let dz_i = drv_index(r, 2)?;
+    let reading = RollReading {
+        info: &info,
+        dir,
+        w0,
+        opts,
+        test,
+    };
     let mut kept = None;
     for k in k_from + 1..=n_inc {
         let tk = if k == n_inc {
@@ -1171,7 +1226,7 @@ fn advance(
         rec.z_drv -= (opts.load - f_now) / SUSPENSION;
         push_table(r, dz_i, tk, rec.z_drv);
         let solved = crate::soil::plate::solve_chunked(&mut r.sim, tk, 1, tol, |s| {
-            record_increment(s, &info, rec, &mut prev_ux, dir, w0, opts, test);
+            record_increment(s, &reading, rec, &mut prev_ux);
             Ok(())
         });
         if let Err(e) = solved {
@@ -1383,16 +1438,13 @@ fn roll_with(
     let stopped = match stopped {
         Some(s) => Some(s),
         None => {
-            let (kept, s) = advance(
-                p,
-                opts,
-                &mut rec,
+            let leg = Leg {
                 k_from,
-                branch_at.filter(|&b| k_from < b),
-                key.as_deref(),
+                keep_at: branch_at.filter(|&b| k_from < b),
+                key: key.as_deref(),
                 t0,
-                test,
-            )?;
+            };
+            let (kept, s) = advance(p, opts, &mut rec, &leg, test)?;
             point = point.or(kept);
             s
         }
@@ -1577,7 +1629,7 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         )));
     }
     let free = &rolls[0];
-    if !(free.dtheta_dx > 0.0) {
+    if free.dtheta_dx.is_nan() || free.dtheta_dx <= 0.0 {
         return Err(FeError::InvalidModel(format!(
             "{TEST} (free rolling): the wheel did not roll forward (dθ/dx = {:.4})",
             free.dtheta_dx

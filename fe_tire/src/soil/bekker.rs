@@ -188,8 +188,9 @@ fn solve_dense(mut a: Vec<Vec<f64>>, mut r: Vec<f64>) -> Option<Vec<f64>> {
         r.swap(c, p);
         for i in c + 1..n {
             let f = a[i][c] / a[c][c];
-            for j in c..n {
-                a[i][j] -= f * a[c][j];
+            let (pivot_rows, rest) = a.split_at_mut(i);
+            for (x, &y) in rest[0][c..n].iter_mut().zip(&pivot_rows[c][c..n]) {
+                *x -= f * y;
             }
             r[i] -= f * r[c];
         }

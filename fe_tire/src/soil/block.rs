@@ -104,9 +104,9 @@ pub fn push_gravity(m: &mut Model, block: &str, density: f64, g: f64, amp: Ampli
         let geo = SolidGeom::new(ElementKind::Hex8, &x)
             .map_err(|i| fe_engine::FeError::InvalidMesh(format!("soil element {e}: Jacobian {:.3e}", i.det)))?;
         for gp in 0..geo.n_gp {
-            for a in 0..8 {
+            for (a, &node) in el.iter().enumerate() {
                 let v = geo.n[gp * 8 + a] * geo.w[gp] * density * g;
-                *f.entry(el[a]).or_insert(0.0) += v;
+                *f.entry(node).or_insert(0.0) += v;
                 total += v;
             }
         }

@@ -302,7 +302,7 @@ impl Soil {
             },
             friction_angle: {
                 let p = raw.drucker_prager.friction_angle_deg;
-                if !(p >= 0.0 && p < 60.0) {
+                if !(0.0..60.0).contains(&p) {
                     return Err(err(format!(
                         "key `drucker_prager.friction_angle_deg` = {p}: must lie in [0, 60)"
                     )));
@@ -358,14 +358,14 @@ impl Soil {
                 }
             },
         };
-        if let (Some(e0), Some(c)) = (raw_void_ratio, &soil.cam_clay) {
-            if ((1.0 + e0) - c.specific_volume).abs() > 1e-3 {
-                return Err(err(format!(
-                    "key `cam_clay.specific_volume` = {}: the same soil state as `drucker_prager.void_ratio` = {e0} needs 1 + e0 = {}",
-                    c.specific_volume,
-                    1.0 + e0
-                )));
-            }
+        if let (Some(e0), Some(c)) = (raw_void_ratio, &soil.cam_clay)
+            && ((1.0 + e0) - c.specific_volume).abs() > 1e-3
+        {
+            return Err(err(format!(
+                "key `cam_clay.specific_volume` = {}: the same soil state as `drucker_prager.void_ratio` = {e0} needs 1 + e0 = {}",
+                c.specific_volume,
+                1.0 + e0
+            )));
         }
         if soil.default_model == SoilModel::CamClay && soil.cam_clay.is_none() {
             return Err(err(

@@ -49,7 +49,7 @@ impl Pressed {
 
     /// Presses further until the vertical force reaches `load` (within `rel`): steps of
     /// `step` in deflection while far, then secant steps on the measured stiffness.
-    pub fn to_load(&mut self, load: f64, step: f64, rel: f64, tol: f64) -> Result<(), FeError> {
+    pub fn press_to_load(&mut self, load: f64, step: f64, rel: f64, tol: f64) -> Result<(), FeError> {
         let mut k_est: Option<f64> = None;
         for _ in 0..200 {
             if (self.fz - load).abs() <= rel * load {

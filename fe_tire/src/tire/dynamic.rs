@@ -293,7 +293,7 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     // static equilibrium under load + tire weight (the contact carries both), tangent stiffness
     let w = opts.load + mb * GRAVITY;
     let mut p: Pressed = pressed_model(&t3, t3.road_plane(0.0), |_| Ok(()))?;
-    p.to_load(w, super::common::deflection_step(opts) * 2.0, 1e-4, 1e-7)?;
+    p.press_to_load(w, super::common::deflection_step(opts) * 2.0, 1e-4, 1e-7)?;
     let (d_eq, f_eq) = (p.delta, p.fz);
     p.stage(d_eq + 0.001, 1e-7)?;
     let ktot = (p.fz - f_eq) / 0.001;
@@ -606,7 +606,7 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
     let mtot = ma + mb;
     let w = opts.load + mb * GRAVITY;
     let mut p = pressed_model(&t3, t3.road_plane(0.0), |_| Ok(()))?;
-    p.to_load(w, super::common::deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
+    p.press_to_load(w, super::common::deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
     progress(
         opts,
         TEST,

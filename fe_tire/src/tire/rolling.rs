@@ -125,8 +125,8 @@ fn streamlines(t3: &Tire3d, slave_nodes: &[usize]) -> Result<Vec<Vec<(usize, f64
     let start = (0..nk).min_by(|&a, &b| far(a).total_cmp(&far(b))).unwrap_or(0);
     let mut lines = Vec::new();
     let mut covered = 0;
-    for n in 0..map[0].len() {
-        if !slave.contains_key(&map[0][n]) {
+    for (n, &first) in map[0].iter().enumerate() {
+        if !slave.contains_key(&first) {
             continue;
         }
         let mut line = Vec::with_capacity(nk);
@@ -136,8 +136,7 @@ fn streamlines(t3: &Tire3d, slave_nodes: &[usize]) -> Result<Vec<Vec<(usize, f64
             let node = map[k][n];
             let s = *slave.get(&node).ok_or_else(|| {
                 FeError::InvalidModel(format!(
-                    "steady rolling: tread-surface node {} of hoop ring {n} is not on the tread surface at hoop {k}",
-                    map[0][n]
+                    "steady rolling: tread-surface node {first} of hoop ring {n} is not on the tread surface at hoop {k}"
                 ))
             })?;
             line.push((s, (angles[kp] - angles[k]).rem_euclid(TAU)));
@@ -258,7 +257,7 @@ fn setup(tire: &FeTire, surface: &Surface, opts: &TestOptions) -> Result<RollSet
         },
     };
     let mut p: Pressed = pressed_model(&t3, still.rigid(&t3, 0.0), |_| Ok(()))?;
-    p.to_load(opts.load, super::common::deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
+    p.press_to_load(opts.load, super::common::deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
     let (mut u, delta) = (p.sim.state.u.clone(), p.delta);
     // the rim back at the hub, the surface raised by δ instead
     for n in 0..u.len() / 3 {

@@ -44,7 +44,7 @@ pub fn load_deflection(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         };
         let next = p.delta + step;
         if at_load.is_none() && k.is_finite() && p.fz + k * step > opts.load && p.fz < opts.load {
-            p.to_load(opts.load, step, 2e-4, tol)?;
+            p.press_to_load(opts.load, step, 2e-4, tol)?;
             at_load = Some((p.delta, p.fz));
             progress(
                 opts,
@@ -103,7 +103,7 @@ pub(crate) fn loaded(
     opts: &TestOptions,
 ) -> Result<Pressed, FeError> {
     let mut p = pressed_model(t3, surface, |_| Ok(()))?;
-    p.to_load(opts.load, deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
+    p.press_to_load(opts.load, deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
     let _ = tire;
     Ok(p)
 }
