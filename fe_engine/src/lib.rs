@@ -17,14 +17,6 @@
 //! - [`verify`]: the verification suite; [`bench`]: Newton-iteration benchmark;
 //!   [`concurrent`]: long independent cases each on its own thread.
 
-// Numerical kernels index several arrays with the same loop variable, and negated float
-// comparisons (`!(x > 0.0)`) are used on purpose so that NaN is rejected.
-#![allow(
-    clippy::needless_range_loop,
-    clippy::neg_cmp_op_on_partial_ord,
-    clippy::too_many_arguments
-)]
-
 pub mod bench;
 pub mod concurrent;
 pub mod contact;
@@ -32,6 +24,7 @@ pub mod dynamics;
 pub mod eigen;
 pub mod element;
 pub mod error;
+pub mod fingerprint;
 pub mod input;
 pub mod material;
 pub mod mesh;
