@@ -18,7 +18,7 @@ fn newton_iteration(c: &mut Criterion) {
 /// One Hex8 F-bar element (Mooney–Rivlin, strained): internal force and 24×24 tangent, the
 /// kernel that dominates the tire tests' assemblies (≈ 35 % of the steering test in perf).
 fn hex8_element(c: &mut Criterion) {
-    use fe_engine::element::{Formulation, SolidGeom, SolidScratch, solid_element};
+    use fe_engine::element::{Formulation, SolidGeom, SolidOut, SolidScratch, solid_element};
     use fe_engine::material::{MooneyRivlin, N_HIST, SolidMaterial};
     use fe_engine::mesh::ElementKind;
     let x: Vec<[f64; 3]> = (0..8)
@@ -48,10 +48,12 @@ fn hex8_element(c: &mut Criterion) {
                 &mat,
                 Formulation::FBar,
                 &h,
-                &mut hn,
-                &mut fe,
-                Some(&mut ke),
-                None,
+                SolidOut {
+                    hist_new: &mut hn,
+                    fe: &mut fe,
+                    ke: Some(&mut ke),
+                    stress: None,
+                },
                 &mut sc,
             )
             .unwrap();

@@ -148,26 +148,31 @@ pub struct NodeContact {
     pub slip_coupling: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
-/// Evaluates a slave node of area `area` against a rigid surface.
-/// `x`: current position at time `t`; `x_old`: position at the last converged time `t_old`.
+/// Where a slave node is: `x` its current position at time `t`, `x_old` its position at the
+/// last converged time `t_old`.
+#[derive(Clone, Copy, Debug)]
+pub struct NodeMotion<'a> {
+    pub x: &'a Vector3<f64>,
+    pub x_old: &'a Vector3<f64>,
+    pub t: f64,
+    pub t_old: f64,
+}
+
+/// Evaluates a slave node of area `area` moving by `motion` against a rigid surface.
 pub fn node_rigid(
     surf: &RigidSurface,
     law: &ContactLaw,
     area: f64,
-    x: &Vector3<f64>,
-    x_old: &Vector3<f64>,
-    t: f64,
-    t_old: f64,
+    motion: NodeMotion,
     st: &mut SlaveState,
 ) -> Option<NodeContact> {
+    let NodeMotion { x, x_old, t, t_old } = motion;
     let (g, n, h) = surf.gap(x, t);
     let tn = Vector3::from(st.traction);
     node_law(
         law,
         area,
-        g,
-        &n,
-        &h,
+        Gap { g, n: &n, h: &h },
         st,
         |p| p * ((x - x_old) - surf.material_motion(x_old, t_old, t)),
         &tn,
@@ -193,6 +198,13 @@ struct StickRun {
     members: Vec<(usize, Matrix3<f64>)>,
 }
 
+/// A slave node's gap `g` to a rigid surface, the surface normal `n` and the gap's Hessian `h`.
+struct Gap<'a> {
+    g: f64,
+    n: &'a Vector3<f64>,
+    h: &'a Matrix3<f64>,
+}
+
 /// The contact law of one slave node with gap `g` (normal `n`, gap Hessian `h`): the normal
 /// penalty and the friction return mapping from the upstream traction `tn` with the slip
 /// increment `slip(P)` (already projected by `P = I − n⊗n`). Also returns, for a sliding
@@ -201,13 +213,12 @@ struct StickRun {
 fn node_law(
     law: &ContactLaw,
     area: f64,
-    g: f64,
-    n: &Vector3<f64>,
-    h: &Matrix3<f64>,
+    gap: Gap,
     st: &mut SlaveState,
     slip: impl FnOnce(&Matrix3<f64>) -> Vector3<f64>,
     tn: &Vector3<f64>,
 ) -> Option<(NodeContact, Option<Sliding>)> {
+    let Gap { g, n, h } = gap;
     if st.active != (g < 0.0) {
         st.switches += 1;
     }
@@ -301,22 +312,34 @@ pub struct SteadyCoupling {
     pub v: Vec<(usize, Vector3<f64>)>,
 }
 
+/// The contact pair a streamline belongs to ([`steady_line`]): its rigid surface, law, steady
+/// transport and slave areas.
+#[derive(Clone, Copy)]
+pub struct SteadyPair<'a> {
+    pub surf: &'a RigidSurface,
+    pub law: &'a ContactLaw,
+    pub transport: &'a SteadyTransport,
+    pub areas: &'a [f64],
+}
+
 /// Evaluates one streamline of a steady-transport contact at the positions `pos(k)` (slave
 /// index `k`) and time `t`: the nodes in contact with their force and local tangent go to
 /// `out`, the anchor couplings to `couplings` (see [`SteadyTransport`]).
-#[allow(clippy::too_many_arguments)]
 pub fn steady_line(
-    surf: &RigidSurface,
-    law: &ContactLaw,
-    transport: &SteadyTransport,
+    pair: SteadyPair,
     line: &[(usize, f64)],
-    areas: &[f64],
     pos: &dyn Fn(usize) -> Vector3<f64>,
     t: f64,
     states: &mut [SlaveState],
     out: &mut Vec<(usize, NodeContact)>,
     couplings: &mut Vec<SteadyCoupling>,
 ) {
+    let SteadyPair {
+        surf,
+        law,
+        transport,
+        areas,
+    } = pair;
     // the previous node of the line: slave index, position, gap, closed
     let mut prev: Option<(usize, Vector3<f64>, f64, bool)> = None;
     // the gap of the node before `prev` and the angle between them (the approach's curvature)
@@ -365,7 +388,7 @@ pub fn steady_line(
         };
         let tn = if anchor.is_some() { Vector3::zeros() } else { upstream };
         let slip = |p: &Matrix3<f64>| p * ((x - from) - (transport.motion)(t, &from, dth_from));
-        match node_law(law, areas[k], g, &n, &h, &mut states[k], slip, &tn) {
+        match node_law(law, areas[k], Gap { g, n: &n, h: &h }, &mut states[k], slip, &tn) {
             None => {
                 flush(&mut run, couplings);
                 upstream = Vector3::zeros();
@@ -644,19 +667,26 @@ pub fn closest_triangle(
     best
 }
 
-/// Node-to-segment penalty contact with friction for one slave node on triangle `tri`.
-/// `pos`/`pos_old`: current and converged node positions.
-#[allow(clippy::too_many_arguments)]
+/// A slave node's closest point on a master triangle: the slave node, the triangle's nodes and
+/// the point's barycentric coordinates.
+#[derive(Clone, Copy, Debug)]
+pub struct SegmentPoint {
+    pub slave: usize,
+    pub tri: [usize; 3],
+    pub bary: [f64; 3],
+}
+
+/// Node-to-segment penalty contact with friction for one slave node on its closest `point` of
+/// a master triangle. `pos`/`pos_old`: current and converged node positions.
 pub fn node_segment(
-    slave: usize,
-    tri: [usize; 3],
-    bary: [f64; 3],
+    point: SegmentPoint,
     law: &ContactLaw,
     area: f64,
     pos: &dyn Fn(usize) -> Vector3<f64>,
     pos_old: &dyn Fn(usize) -> Vector3<f64>,
     st: &mut SlaveState,
 ) -> Option<SegmentContact> {
+    let SegmentPoint { slave, tri, bary } = point;
     let xs = pos(slave);
     let (g, dg, hg) = triangle_gap(&xs, &pos(tri[0]), &pos(tri[1]), &pos(tri[2]));
     if g >= 0.0 {
@@ -768,11 +798,13 @@ mod tests {
         let mut states = vec![SlaveState::default(); xs.len()];
         let (mut out, mut cp) = (Vec::new(), Vec::new());
         steady_line(
-            surf,
-            law,
-            tr,
+            SteadyPair {
+                surf,
+                law,
+                transport: tr,
+                areas,
+            },
             &tr.lines[0],
-            areas,
             &|k| xs[k],
             0.0,
             &mut states,

@@ -12,7 +12,7 @@
 
 use crate::error::{FeError, Result};
 use crate::simulation::{Coeffs, DofKind, Simulation};
-use crate::solver::{IncrementReport, Newmark};
+use crate::solver::{IncrementReport, Newmark, NewtonControl};
 use std::ops::ControlFlow;
 
 /// Dynamic step control.
@@ -117,8 +117,8 @@ impl Simulation {
                 }
             }
             for (b, eqs) in self.rigid_eq.iter().enumerate() {
-                for k in 0..4 {
-                    if let Some(e) = eqs[k] {
+                for (k, e) in eqs.iter().enumerate() {
+                    if let Some(e) = *e {
                         st.qa[b][k] = rhs[e];
                     }
                 }
@@ -153,9 +153,11 @@ impl Simulation {
                 co,
                 Some(&g_old),
                 Some(nm),
-                step.max_iterations,
-                step.tolerance,
-                true,
+                NewtonControl {
+                    max_iter: step.max_iterations,
+                    tol: step.tolerance,
+                    line_search: true,
+                },
             ) {
                 Ok((its, res, asm)) => {
                     self.stats.increments += 1;

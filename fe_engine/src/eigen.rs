@@ -157,7 +157,7 @@ impl Simulation {
         let mut mr = vec![0.0; n];
         m.mul_vec(&r, &mut mr);
         let mut beta = dotm(&r, &mr).sqrt();
-        if !(beta > 0.0) {
+        if beta.is_nan() || beta <= 0.0 {
             return Err(FeError::Eigen("the mass matrix is zero on the free DOFs".into()));
         }
         for _j in 0..basis {

@@ -90,8 +90,8 @@ impl SolidGeom {
                     w: vec![0.0; 8],
                     r: vec![0.0; 8],
                 };
-                for gi in 0..8 {
-                    let p = [HEX_NODES[gi][0] * GP, HEX_NODES[gi][1] * GP, HEX_NODES[gi][2] * GP];
+                for (gi, node) in HEX_NODES.iter().enumerate() {
+                    let p = [node[0] * GP, node[1] * GP, node[2] * GP];
                     let mut dn = [[0.0; 3]; 8];
                     for a in 0..8 {
                         let c = HEX_NODES[a];
@@ -99,7 +99,7 @@ impl SolidGeom {
                         g.n[gi * 8 + a] = 0.125 * s * t * u;
                         dn[a] = [0.125 * c[0] * t * u, 0.125 * c[1] * s * u, 0.125 * c[2] * s * t];
                     }
-                    let mut jac = Matrix3::zeros(); // J_ij = ∂X_i/∂ξ_j
+                    let mut jac = Matrix3::<f64>::zeros(); // J_ij = ∂X_i/∂ξ_j
                     for a in 0..8 {
                         for i in 0..3 {
                             for j in 0..3 {
@@ -108,16 +108,16 @@ impl SolidGeom {
                         }
                     }
                     let det = jac.determinant();
-                    if !(det > 0.0) {
+                    if det.is_nan() || det <= 0.0 {
                         return Err(Inverted { det });
                     }
                     let jinv = jac.try_inverse().ok_or(Inverted { det })?;
-                    for a in 0..8 {
+                    for (a, dna) in dn.iter().enumerate() {
                         for jj in 0..3 {
                             // dN/dX_J = Σ_j dN/dξ_j (J⁻¹)_jJ
                             let mut s = 0.0;
                             for j in 0..3 {
-                                s += dn[a][j] * jinv[(j, jj)];
+                                s += dna[j] * jinv[(j, jj)];
                             }
                             g.dndx[(gi * 8 + a) * 3 + jj] = s;
                         }
@@ -135,8 +135,8 @@ impl SolidGeom {
                     w: vec![0.0; 4],
                     r: vec![0.0; 4],
                 };
-                for gi in 0..4 {
-                    let p = [QUAD_NODES[gi][0] * GP, QUAD_NODES[gi][1] * GP];
+                for (gi, node) in QUAD_NODES.iter().enumerate() {
+                    let p = [node[0] * GP, node[1] * GP];
                     let mut dn = [[0.0; 2]; 4];
                     let mut rr = 0.0;
                     for a in 0..4 {
@@ -155,13 +155,13 @@ impl SolidGeom {
                         }
                     }
                     let det = jac.determinant();
-                    if !(det > 0.0) || !(rr > 0.0) {
+                    if det.is_nan() || det <= 0.0 || rr.is_nan() || rr <= 0.0 {
                         return Err(Inverted { det: det.min(rr) });
                     }
                     let jinv = jac.try_inverse().ok_or(Inverted { det })?;
-                    for a in 0..4 {
+                    for (a, dna) in dn.iter().enumerate() {
                         for jj in 0..2 {
-                            g.dndx[(gi * 4 + a) * 3 + jj] = dn[a][0] * jinv[(0, jj)] + dn[a][1] * jinv[(1, jj)];
+                            g.dndx[(gi * 4 + a) * 3 + jj] = dna[0] * jinv[(0, jj)] + dna[1] * jinv[(1, jj)];
                         }
                     }
                     g.r[gi] = rr;
@@ -293,22 +293,33 @@ pub struct GaussStress {
     pub jbar: f64,
 }
 
-/// Internal force (`fe`, length n_dof, accumulated) and tangent (`ke`, n_dof², row-major,
-/// accumulated) of a solid element with displacements `u` (node-major).
-/// `hist_old`/`hist_new` hold one [`History`] per Gauss point.
-#[allow(clippy::too_many_arguments)]
+/// What [`solid_element`] writes: the history at the end of the step (one [`History`] per
+/// Gauss point), the internal force `fe` (length n_dof, accumulated), optionally the tangent
+/// `ke` (n_dof², row-major, accumulated) and the Gauss points' stresses.
+pub struct SolidOut<'a> {
+    pub hist_new: &'a mut [History],
+    pub fe: &'a mut [f64],
+    pub ke: Option<&'a mut [f64]>,
+    pub stress: Option<&'a mut [GaussStress]>,
+}
+
+/// Internal force and tangent ([`SolidOut`]) of a solid element with displacements `u`
+/// (node-major) from the history `hist_old` (one [`History`] per Gauss point).
 pub fn solid_element(
     geom: &SolidGeom,
     u: &[f64],
     mat: &SolidMaterial,
     form: Formulation,
     hist_old: &[History],
-    hist_new: &mut [History],
-    fe: &mut [f64],
-    mut ke: Option<&mut [f64]>,
-    mut stress_out: Option<&mut [GaussStress]>,
+    out: SolidOut,
     sc: &mut SolidScratch,
 ) -> Result<(), Inverted> {
+    let SolidOut {
+        hist_new,
+        fe,
+        mut ke,
+        stress: mut stress_out,
+    } = out;
     let nd = geom.n_dof();
     let ng = geom.n_gp;
     sc.dfs.resize(nd * ng, [0.0; 9]);
@@ -337,7 +348,7 @@ pub fn solid_element(
     for g in 0..ng {
         let f = geom.kinematics(g, u, &mut sc.dfs[g * nd..(g + 1) * nd], !hex);
         let j = f.determinant();
-        if !(j > 0.0) {
+        if j.is_nan() || j <= 0.0 {
             return Err(Inverted { det: j });
         }
         sc.fmats[g] = f;
@@ -363,8 +374,8 @@ pub fn solid_element(
             // for a = b): three sums per node pair, expanded after the loop
             let gg = &sc.g[g * nd..(g + 1) * nd];
             let wj = w * j;
-            for i in 0..nd {
-                sc.dtheta[i] += wj * gg[i];
+            for (dt, gi) in sc.dtheta[..nd].iter_mut().zip(gg) {
+                *dt += wj * gi;
             }
             for a in 0..8 {
                 let ga = [gg[3 * a], gg[3 * a + 1], gg[3 * a + 2]];
@@ -380,9 +391,8 @@ pub fn solid_element(
         }
         // M_i = F⁻¹ ∂_iF
         let mut ms = vec![[0.0f64; 9]; nd];
-        for i in 0..nd {
+        for (i, m) in ms.iter_mut().enumerate() {
             let d = &sc.dfs[g * nd + i];
-            let m = &mut ms[i];
             for p in 0..3 {
                 for q in 0..3 {
                     let mut s = 0.0;
@@ -419,7 +429,7 @@ pub fn solid_element(
     }
     if fbar {
         theta /= vol;
-        if !(theta > 0.0) {
+        if theta.is_nan() || theta <= 0.0 {
             return Err(Inverted { det: theta });
         }
         if hex {
@@ -602,8 +612,7 @@ pub fn solid_element(
                 fe[i] += w * (0..9).map(|k| p9[k] * dfs[i][k]).sum::<f64>();
             }
             if let Some(ke) = ke.as_deref_mut() {
-                for i in 0..nd {
-                    let d = &dfs[i];
+                for (i, d) in dfs[..nd].iter().enumerate() {
                     let mut ag = [0.0; 9];
                     for r in 0..9 {
                         let mut s = 0.0;
@@ -622,8 +631,8 @@ pub fn solid_element(
                 for i in 0..nd {
                     for jx in i..nd {
                         let mut m = 0.0;
-                        for k in 0..9 {
-                            m += dfs[i][k] * sc.ag[jx][k];
+                        for (d, a) in dfs[i].iter().zip(&sc.ag[jx]) {
+                            m += d * a;
                         }
                         if pre {
                             let m_pre: f64 = (0..9).map(|k| dfs[i][k] * sc.ag_pre[jx][k]).sum();
@@ -825,7 +834,7 @@ impl MembraneGeom {
                     }
                     let nrm = g1.cross(&g2);
                     let area = nrm.norm();
-                    if !(area > 0.0) {
+                    if area.is_nan() || area <= 0.0 {
                         return Err(Inverted { det: area });
                     }
                     let nv = nrm / area;
@@ -840,10 +849,10 @@ impl MembraneGeom {
                     let jm = Matrix2::new(t1.dot(&g1), t1.dot(&g2), t2.dot(&g1), t2.dot(&g2));
                     let det = jm.determinant();
                     let jinv = jm.try_inverse().ok_or(Inverted { det })?;
-                    for a in 0..nn {
+                    for (a, dna) in dn.iter().enumerate().take(nn) {
                         // dN/ds_α = Σ_β dN/dξ_β (j⁻¹)_βα
                         for al in 0..2 {
-                            m.dnds[(g * nn + a) * 2 + al] = dn[a][0] * jinv[(0, al)] + dn[a][1] * jinv[(1, al)];
+                            m.dnds[(g * nn + a) * 2 + al] = dna[0] * jinv[(0, al)] + dna[1] * jinv[(1, al)];
                         }
                     }
                     m.w[g] = wts[g] * det.abs();
@@ -864,7 +873,7 @@ impl MembraneGeom {
                 };
                 let dx = [x[1][0] - x[0][0], x[1][1] - x[0][1]];
                 let len = (dx[0] * dx[0] + dx[1] * dx[1]).sqrt();
-                if !(len > 0.0) {
+                if len.is_nan() || len <= 0.0 {
                     return Err(Inverted { det: len });
                 }
                 for (g, xi) in [-GP, GP].iter().enumerate() {
@@ -875,7 +884,7 @@ impl MembraneGeom {
                     m.dnds[g * 4] = -1.0 / len;
                     m.dnds[g * 4 + 2] = 1.0 / len;
                     let r = n0 * x[0][0] + n1 * x[1][0];
-                    if !(r > 0.0) {
+                    if r.is_nan() || r <= 0.0 {
                         return Err(Inverted { det: r });
                     }
                     m.r[g] = r;
@@ -955,7 +964,6 @@ pub struct MembraneStress {
 }
 
 /// Internal force and tangent of a membrane element (accumulated).
-#[allow(clippy::too_many_arguments)]
 pub fn membrane_element(
     geom: &MembraneGeom,
     x: &[[f64; 3]],
@@ -972,7 +980,7 @@ pub fn membrane_element(
         let fm = nalgebra::Matrix3x2::from_row_slice(&f);
         let c = fm.transpose() * fm;
         let det = c.determinant();
-        if !(det > 0.0) {
+        if det.is_nan() || det <= 0.0 {
             return Err(Inverted { det });
         }
         let (n, d) = mat.resultant(&c);
@@ -1200,7 +1208,21 @@ pub(crate) mod tests {
         let mut hn = hist.to_vec();
         let mut f0 = vec![0.0; nd];
         let mut k = vec![0.0; nd * nd];
-        solid_element(&g, u, mat, form, hist, &mut hn, &mut f0, Some(&mut k), None, &mut sc).unwrap();
+        solid_element(
+            &g,
+            u,
+            mat,
+            form,
+            hist,
+            SolidOut {
+                hist_new: &mut hn,
+                fe: &mut f0,
+                ke: Some(&mut k),
+                stress: None,
+            },
+            &mut sc,
+        )
+        .unwrap();
         let h = 1e-7;
         let kmax = k.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         let mut err: f64 = 0.0;
@@ -1211,8 +1233,36 @@ pub(crate) mod tests {
             um[j] -= h;
             let mut fp = vec![0.0; nd];
             let mut fm = vec![0.0; nd];
-            solid_element(&g, &up, mat, form, hist, &mut hn, &mut fp, None, None, &mut sc).unwrap();
-            solid_element(&g, &um, mat, form, hist, &mut hn, &mut fm, None, None, &mut sc).unwrap();
+            solid_element(
+                &g,
+                &up,
+                mat,
+                form,
+                hist,
+                SolidOut {
+                    hist_new: &mut hn,
+                    fe: &mut fp,
+                    ke: None,
+                    stress: None,
+                },
+                &mut sc,
+            )
+            .unwrap();
+            solid_element(
+                &g,
+                &um,
+                mat,
+                form,
+                hist,
+                SolidOut {
+                    hist_new: &mut hn,
+                    fe: &mut fm,
+                    ke: None,
+                    stress: None,
+                },
+                &mut sc,
+            )
+            .unwrap();
             for i in 0..nd {
                 err = err.max(((fp[i] - fm[i]) / (2.0 * h) - k[i * nd + j]).abs() / kmax);
             }
@@ -1310,7 +1360,21 @@ pub(crate) mod tests {
                     let mut hn = h.clone();
                     let mut f = vec![0.0; 24];
                     let mut k = vec![0.0; 576];
-                    solid_element(&g, u, mat, form, &h, &mut hn, &mut f, Some(&mut k), None, &mut sc).unwrap();
+                    solid_element(
+                        &g,
+                        u,
+                        mat,
+                        form,
+                        &h,
+                        SolidOut {
+                            hist_new: &mut hn,
+                            fe: &mut f,
+                            ke: Some(&mut k),
+                            stress: None,
+                        },
+                        &mut sc,
+                    )
+                    .unwrap();
                     (f, k, sc.ke_pre.clone())
                 };
                 let (f0, k0, p0) = run(true);

@@ -74,7 +74,7 @@ pub fn lame(e: f64, nu: f64) -> (f64, f64) {
 }
 
 fn check_positive(mat: &str, key: &str, v: f64) -> Result<()> {
-    if !(v > 0.0) || !v.is_finite() {
+    if v.is_nan() || v <= 0.0 || !v.is_finite() {
         return Err(FeError::InvalidMaterial {
             material: mat.into(),
             key: key.into(),
@@ -86,7 +86,7 @@ fn check_positive(mat: &str, key: &str, v: f64) -> Result<()> {
 }
 
 fn check_nonneg(mat: &str, key: &str, v: f64) -> Result<()> {
-    if !(v >= 0.0) || !v.is_finite() {
+    if v.is_nan() || v < 0.0 || !v.is_finite() {
         return Err(FeError::InvalidMaterial {
             material: mat.into(),
             key: key.into(),
@@ -100,7 +100,7 @@ fn check_nonneg(mat: &str, key: &str, v: f64) -> Result<()> {
 /// Checks a frictional soil's strength data: `c ≥ 0`, `0 ≤ φ < 90°`, `0 ≤ ψ ≤ φ`.
 fn check_strength(mat: &str, cohesion: f64, friction_angle: f64, dilatancy_angle: f64) -> Result<()> {
     check_nonneg(mat, "cohesion", cohesion)?;
-    if !(friction_angle >= 0.0 && friction_angle < std::f64::consts::FRAC_PI_2) {
+    if !(0.0..std::f64::consts::FRAC_PI_2).contains(&friction_angle) {
         return Err(FeError::InvalidMaterial {
             material: mat.into(),
             key: "friction_angle".into(),
@@ -467,7 +467,7 @@ impl SolidMaterial {
                 check_positive(name, "young", m.young)?;
                 check_poisson(name, m.poisson)?;
                 check_strength(name, m.cohesion, m.friction_angle, m.dilatancy_angle)?;
-                if !(m.dilation_limit > 0.0) {
+                if m.dilation_limit.is_nan() || m.dilation_limit <= 0.0 {
                     return Err(FeError::InvalidMaterial {
                         material: name.into(),
                         key: "dilation_limit".into(),

@@ -232,7 +232,7 @@ impl Mesh {
                     )));
                 }
                 if let Some(det) = self.orientation(b.kind, el)
-                    && !(det > 0.0)
+                    && (det.is_nan() || det <= 0.0)
                 {
                     return Err(FeError::InvalidMesh(format!(
                         "block `{}` element {e}: non-positive Jacobian ({det:.3e}) — wrong node order or degenerate element",
@@ -614,7 +614,11 @@ impl Mesh {
         if self.dim != Dim::Axisymmetric {
             return Err(FeError::InvalidMesh("revolve needs an axisymmetric mesh".into()));
         }
-        if angles.len() < 2 || angles.windows(2).any(|w| !(w[1] > w[0])) {
+        if angles.len() < 2
+            || angles
+                .windows(2)
+                .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             return Err(FeError::InvalidMesh("revolve: the angles must increase".into()));
         }
         let nn = self.nodes.len();

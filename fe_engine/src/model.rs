@@ -671,7 +671,7 @@ impl Model {
                     material.validate(&s.block)?;
                 }
             }
-            if !(s.beta >= 0.0) {
+            if s.beta.is_nan() || s.beta < 0.0 {
                 return Err(FeError::InvalidModel(format!(
                     "section `{}`: damping beta = {} must be >= 0",
                     s.block, s.beta

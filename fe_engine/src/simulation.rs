@@ -9,11 +9,12 @@
 //! `R = Tᵀ r`, `K = Tᵀ k T + Σ_i r_i · ∂²u_i/∂θ²` (the last term exact for one fixed axis).
 
 use crate::contact::{
-    CHATTER_SWITCHES, NodeContact, SlaveState, SteadyCoupling, closest_triangle, node_rigid, node_segment, steady_line,
+    CHATTER_SWITCHES, NodeContact, NodeMotion, SegmentPoint, SlaveState, SteadyCoupling, SteadyPair, closest_triangle,
+    node_rigid, node_segment, steady_line,
 };
 use crate::element::{
-    GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidScratch, membrane_element, membrane_mass,
-    pressure_face, solid_element, solid_mass,
+    GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidOut, SolidScratch, membrane_element,
+    membrane_mass, pressure_face, solid_element, solid_mass,
 };
 use crate::error::{FeError, Result};
 use crate::material::{History, N_HIST};
@@ -256,7 +257,15 @@ pub struct Simulation {
     /// Rank-one terms `u vᵀ` (equation space, sparse) of the iteration matrix beyond the
     /// symmetric `kmat`, from the last tangent assembly: the slip coupling of chattering
     /// contact nodes (`contact::CHATTER_SWITCHES`), applied by `factor_and_solve_corrected`.
-    pub(crate) low_rank: Vec<(Vec<(usize, f64)>, Vec<(usize, f64)>)>,
+    pub(crate) low_rank: Vec<RankOne>,
+}
+
+/// A rank-one term `u vᵀ` of the iteration matrix in equation space, both vectors sparse as
+/// (equation, coefficient) pairs.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RankOne {
+    pub u: Vec<(usize, f64)>,
+    pub v: Vec<(usize, f64)>,
 }
 
 /// A converged state of a `Simulation` with its history (`Simulation::checkpoint`).
@@ -394,9 +403,9 @@ impl Simulation {
         let mut rigid_eq = Vec::new();
         for rb in &model.rigid_bodies {
             let mut e = [None; 4];
-            for k in 0..3 {
+            for (k, ek) in e.iter_mut().enumerate().take(3) {
                 if rb.free_translation[k] && k < ndf {
-                    e[k] = Some(n_eq);
+                    *ek = Some(n_eq);
                     n_eq += 1;
                 }
             }
@@ -834,8 +843,8 @@ impl Simulation {
             }
         }
         for (b, eqs) in self.rigid_eq.iter().enumerate() {
-            for k in 0..4 {
-                if let Some(e) = eqs[k] {
+            for (k, e) in eqs.iter().enumerate() {
+                if let Some(e) = *e {
                     st.q[b][k] += s * du[e];
                 }
             }
@@ -968,9 +977,20 @@ impl Simulation {
                                     hn: &mut [History],
                                     sc: &mut SolidScratch| {
                             match (&geoms[e], &sec.kind) {
-                                (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => {
-                                    solid_element(g, u, material, *formulation, ho, hn, fe, k, None, sc)
-                                }
+                                (ElemGeom::Solid(g), SectionKind::Solid { material, formulation }) => solid_element(
+                                    g,
+                                    u,
+                                    material,
+                                    *formulation,
+                                    ho,
+                                    SolidOut {
+                                        hist_new: hn,
+                                        fe,
+                                        ke: k,
+                                        stress: None,
+                                    },
+                                    sc,
+                                ),
                                 (ElemGeom::Membrane(g), SectionKind::Membrane { material, .. }) => {
                                     let nn = g.n_nodes();
                                     let mut x = [[0.0; 3]; 4];
@@ -1058,8 +1078,8 @@ impl Simulation {
                 let ed = &b.dofs[e * nd..(e + 1) * nd];
                 let fe = &b.fe[e * nd..(e + 1) * nd];
                 let ke = &b.ke[e * stride..e * stride + nd * nd];
-                for i in 0..nd {
-                    fscale = fscale.max(fe[i].abs());
+                for f in fe {
+                    fscale = fscale.max(f.abs());
                 }
                 // g_e = f + C v ; r_e = M a + ck g_e
                 gel.copy_from_slice(fe);
@@ -1308,11 +1328,13 @@ impl Simulation {
                         let pos = |k: usize| Vector3::from(nodes_pos(mesh_nodes, &st.u, c.slave_nodes[k], ndf));
                         for line in &tr.lines {
                             steady_line(
-                                surf,
-                                &c.law,
-                                tr,
+                                SteadyPair {
+                                    surf,
+                                    law: &c.law,
+                                    transport: tr,
+                                    areas: &c.slave_areas,
+                                },
                                 line,
-                                &c.slave_areas,
                                 &pos,
                                 t,
                                 states,
@@ -1324,9 +1346,18 @@ impl Simulation {
                         for (k, &n) in c.slave_nodes.iter().enumerate() {
                             let x = Vector3::from(nodes_pos(&self.model.mesh.nodes, &st.u, n, ndf));
                             let xo = Vector3::from(nodes_pos(&self.model.mesh.nodes, &committed.u, n, ndf));
-                            if let Some(nc) =
-                                node_rigid(surf, &c.law, c.slave_areas[k], &x, &xo, t, t_old, &mut states[k])
-                            {
+                            if let Some(nc) = node_rigid(
+                                surf,
+                                &c.law,
+                                c.slave_areas[k],
+                                NodeMotion {
+                                    x: &x,
+                                    x_old: &xo,
+                                    t,
+                                    t_old,
+                                },
+                                &mut states[k],
+                            ) {
                                 evaluated.push((k, nc));
                             }
                         }
@@ -1364,7 +1395,7 @@ impl Simulation {
                             let (mut u, mut v) = (Vec::new(), Vec::new());
                             to_eq(k, &a, co.ck, &mut u);
                             to_eq(k, &nv, 1.0, &mut v);
-                            self.low_rank.push((u, v));
+                            self.low_rank.push(RankOne { u, v });
                         }
                     }
                     if need_k {
@@ -1377,7 +1408,7 @@ impl Simulation {
                                 to_eq(*k, x, 1.0, &mut v);
                             }
                             if !u.is_empty() && !v.is_empty() {
-                                self.low_rank.push((u, v));
+                                self.low_rank.push(RankOne { u, v });
                             }
                         }
                     }
@@ -1401,9 +1432,14 @@ impl Simulation {
                         };
                         let tri = master.triangles[ti];
                         states[k].segment = Some(ti);
-                        if let Some(sc) =
-                            node_segment(n, tri, bary, &c.law, c.slave_areas[k], &pos, &pos_old, &mut states[k])
-                        {
+                        if let Some(sc) = node_segment(
+                            SegmentPoint { slave: n, tri, bary },
+                            &c.law,
+                            c.slave_areas[k],
+                            &pos,
+                            &pos_old,
+                            &mut states[k],
+                        ) {
                             let ed: Vec<usize> = sc
                                 .nodes
                                 .iter()
@@ -1447,10 +1483,9 @@ impl Simulation {
         }
         // ---- to equation space ----
         let mut r_eq = vec![0.0; self.n_eq];
-        for d in 0..ndof {
-            let l = self.links[d];
+        for (l, r) in self.links.iter().zip(&r_node) {
             for k in 0..l.n as usize {
-                r_eq[l.eq[k] as usize] += l.c[k] * r_node[d];
+                r_eq[l.eq[k] as usize] += l.c[k] * r;
             }
         }
         // rigid bodies: own inertia and damping, generalized loads (stored after the node
@@ -1581,9 +1616,11 @@ impl Simulation {
                     |v: &mut [f64]| lu.solve_in_place(v),
                     &b,
                     rhs,
-                    LU_REUSE_TOLERANCE,
-                    LU_REUSE_MAX_ITERATIONS,
-                    LU_REUSE_MAX_ITERATIONS,
+                    crate::sparse::GmresParams {
+                        tolerance: LU_REUSE_TOLERANCE,
+                        restart: LU_REUSE_MAX_ITERATIONS,
+                        max_iterations: LU_REUSE_MAX_ITERATIONS,
+                    },
                 );
                 self.stats.krylov_iterations += its;
                 if crate::solver::log_enabled() {
@@ -1638,9 +1675,11 @@ impl Simulation {
                     |v: &mut [f64]| num.solve_in_place(sym, v),
                     &b,
                     rhs,
-                    GMRES_TOLERANCE,
-                    GMRES_RESTART,
-                    GMRES_MAX_ITERATIONS,
+                    crate::sparse::GmresParams {
+                        tolerance: GMRES_TOLERANCE,
+                        restart: GMRES_RESTART,
+                        max_iterations: GMRES_MAX_ITERATIONS,
+                    },
                 );
                 self.stats.krylov_iterations += its;
                 if crate::solver::log_enabled() {
@@ -1793,8 +1832,8 @@ impl Simulation {
             if !s.active {
                 continue;
             }
-            for i in 0..3 {
-                f[i] += c.slave_areas[k] * (s.pressure * s.normal[i] - s.traction[i]);
+            for (i, fi) in f.iter_mut().enumerate() {
+                *fi += c.slave_areas[k] * (s.pressure * s.normal[i] - s.traction[i]);
             }
         }
         f
@@ -1821,8 +1860,8 @@ impl Simulation {
     /// Displacement of a node (3 components; the third is 0 for axisymmetric).
     pub fn displacement(&self, n: usize) -> [f64; 3] {
         let mut d = [0.0; 3];
-        for c in 0..self.ndf {
-            d[c] = self.state.u[n * self.ndf + c];
+        for (c, dc) in d.iter_mut().enumerate().take(self.ndf) {
+            *dc = self.state.u[n * self.ndf + c];
         }
         d
     }
@@ -1855,10 +1894,12 @@ impl Simulation {
                             material,
                             *formulation,
                             ho,
-                            &mut hn,
-                            &mut fe,
-                            None,
-                            Some(&mut out),
+                            SolidOut {
+                                hist_new: &mut hn,
+                                fe: &mut fe,
+                                ke: None,
+                                stress: Some(&mut out),
+                            },
                             sc,
                         )
                         .is_ok()
@@ -2264,6 +2305,54 @@ impl TriGrid {
     }
 }
 
+/// `y = (kmat + kcorr + Σ u vᵀ) x`: the whole iteration matrix, the contact's rank-one terms
+/// included.
+fn iteration_matvec<'a>(
+    kmat: &'a SymMatrix,
+    kcorr: &'a SplitMatrix,
+    low_rank: &'a [RankOne],
+) -> impl Fn(&[f64], &mut [f64]) + 'a {
+    move |x: &[f64], y: &mut [f64]| {
+        kmat.mul_vec(x, y);
+        kcorr.add_mul_vec(x, y);
+        for RankOne { u, v } in low_rank {
+            let vx: f64 = v.iter().map(|&(e, c)| c * x[e]).sum();
+            u.iter().for_each(|&(e, c)| y[e] += c * vx);
+        }
+    }
+}
+
+/// Woodbury update: given `x = K⁻¹ b` in `rhs` and `solve` = `K⁻¹`, turns it into
+/// `(K + Σ u vᵀ)⁻¹ b` for the rank-one terms `low_rank` (one extra solve per term and an m×m
+/// capacitance system); leaves `x` as it is when that system is singular.
+fn apply_woodbury(low_rank: &[RankOne], rhs: &mut [f64], mut solve: impl FnMut(&mut [f64])) {
+    let m = low_rank.len();
+    if m == 0 {
+        return;
+    }
+    let mut z = Vec::with_capacity(m);
+    for RankOne { u, .. } in low_rank {
+        let mut zj = vec![0.0; rhs.len()];
+        for &(e, x) in u {
+            zj[e] += x;
+        }
+        solve(&mut zj);
+        z.push(zj);
+    }
+    let dot = |v: &[(usize, f64)], x: &[f64]| v.iter().map(|&(e, c)| c * x[e]).sum::<f64>();
+    let cap = nalgebra::DMatrix::from_fn(m, m, |i, j| (i == j) as u8 as f64 + dot(&low_rank[i].v, &z[j]));
+    let w = nalgebra::DVector::from_fn(m, |i, _| dot(&low_rank[i].v, rhs));
+    if let Some(c) = cap.lu().solve(&w)
+        && c.iter().all(|x| x.is_finite())
+    {
+        for (j, zj) in z.iter().enumerate() {
+            for (r, zz) in rhs.iter_mut().zip(zj) {
+                *r -= c[j] * zz;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -2420,57 +2509,5 @@ mod tests {
         let (with, without) = (err(true), err(false));
         assert!(with < 1e-6, "with the (dK/du)[v] term: relative error {with:.2e}");
         assert!(without > 1e3 * with, "without it: {without:.2e} (with: {with:.2e})");
-    }
-}
-
-/// `y = (kmat + kcorr + Σ u vᵀ) x`: the whole iteration matrix, the contact's rank-one terms
-/// included.
-fn iteration_matvec<'a>(
-    kmat: &'a SymMatrix,
-    kcorr: &'a SplitMatrix,
-    low_rank: &'a [(Vec<(usize, f64)>, Vec<(usize, f64)>)],
-) -> impl Fn(&[f64], &mut [f64]) + 'a {
-    move |x: &[f64], y: &mut [f64]| {
-        kmat.mul_vec(x, y);
-        kcorr.add_mul_vec(x, y);
-        for (u, v) in low_rank {
-            let vx: f64 = v.iter().map(|&(e, c)| c * x[e]).sum();
-            u.iter().for_each(|&(e, c)| y[e] += c * vx);
-        }
-    }
-}
-
-/// Woodbury update: given `x = K⁻¹ b` in `rhs` and `solve` = `K⁻¹`, turns it into
-/// `(K + Σ u vᵀ)⁻¹ b` for the rank-one terms `low_rank` (one extra solve per term and an m×m
-/// capacitance system); leaves `x` as it is when that system is singular.
-fn apply_woodbury(
-    low_rank: &[(Vec<(usize, f64)>, Vec<(usize, f64)>)],
-    rhs: &mut [f64],
-    mut solve: impl FnMut(&mut [f64]),
-) {
-    let m = low_rank.len();
-    if m == 0 {
-        return;
-    }
-    let mut z = Vec::with_capacity(m);
-    for (u, _) in low_rank {
-        let mut zj = vec![0.0; rhs.len()];
-        for &(e, x) in u {
-            zj[e] += x;
-        }
-        solve(&mut zj);
-        z.push(zj);
-    }
-    let dot = |v: &[(usize, f64)], x: &[f64]| v.iter().map(|&(e, c)| c * x[e]).sum::<f64>();
-    let cap = nalgebra::DMatrix::from_fn(m, m, |i, j| (i == j) as u8 as f64 + dot(&low_rank[i].1, &z[j]));
-    let w = nalgebra::DVector::from_fn(m, |i, _| dot(&low_rank[i].1, rhs));
-    if let Some(c) = cap.lu().solve(&w)
-        && c.iter().all(|x| x.is_finite())
-    {
-        for (j, zj) in z.iter().enumerate() {
-            for (r, zz) in rhs.iter_mut().zip(zj) {
-                *r -= c[j] * zz;
-            }
-        }
     }
 }

@@ -111,6 +111,16 @@ fn two_cycle(rn: f64, prev: [f64; 2]) -> bool {
 /// misleads more than it helps.
 pub(crate) const KDV_ENGAGE: f64 = 1e-2;
 
+/// Iteration limit, tolerance and line search of one increment's Newton iterations
+/// ([`Simulation::newton`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct NewtonControl {
+    pub max_iter: usize,
+    /// Relative residual `‖R‖∞ / F` at which the increment has converged.
+    pub tol: f64,
+    pub line_search: bool,
+}
+
 impl Simulation {
     /// Newmark update of velocities/accelerations of `st` from the converged state.
     pub(crate) fn newmark(&self, st: &mut State, nm: Newmark) {
@@ -151,10 +161,13 @@ impl Simulation {
         co: Coeffs,
         g_old: Option<&[f64]>,
         nm: Option<Newmark>,
-        max_iter: usize,
-        tol: f64,
-        line_search: bool,
+        control: NewtonControl,
     ) -> std::result::Result<(usize, f64, Assembled), IncFail> {
+        let NewtonControl {
+            max_iter,
+            tol,
+            line_search,
+        } = control;
         let fail = |it: usize, r: f64, reason: String| IncFail {
             iterations: it,
             residual: r,
@@ -199,9 +212,9 @@ impl Simulation {
             let mut rhs: Vec<f64> = asm.r_eq.iter().zip(&kp).map(|(r, k)| -(r + k)).collect();
             self.factor_and_solve(&mut rhs).map_err(|e| fail_on(0, f64::NAN, e))?;
             self.add_increment(st, &rhs, 1.0);
-            for d in 0..up.len() {
+            for (d, &ud) in up.iter().enumerate() {
                 if matches!(self.kinds[d], DofKind::Prescribed) {
-                    st.u[d] = up[d];
+                    st.u[d] = ud;
                 }
             }
             self.refresh(st, nm);
@@ -409,9 +422,11 @@ impl Simulation {
                 Coeffs::stat(),
                 None,
                 None,
-                step.max_iterations,
-                step.tolerance,
-                step.line_search,
+                NewtonControl {
+                    max_iter: step.max_iterations,
+                    tol: step.tolerance,
+                    line_search: step.line_search,
+                },
             ) {
                 Ok((its, res, asm)) => {
                     self.stats.increments += 1;
@@ -483,10 +498,8 @@ impl Simulation {
                     na += (a.0 != b.0) as usize;
                     ns += (a.1 != b.1 && b.0) as usize;
                     ng += (a.2 != b.2 && a.2.is_some() && b.2.is_some()) as usize;
-                    if a.0 != b.0 || (a.2 != b.2 && a.2.is_some() && b.2.is_some()) {
-                        if ex.len() < 4 {
-                            ex.push(format!("{}:{}", ci, self.model.contacts[ci].slave_nodes[k]));
-                        }
+                    if (a.0 != b.0 || (a.2 != b.2 && a.2.is_some() && b.2.is_some())) && ex.len() < 4 {
+                        ex.push(format!("{}:{}", ci, self.model.contacts[ci].slave_nodes[k]));
                     }
                 }
             }

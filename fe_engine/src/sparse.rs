@@ -452,18 +452,19 @@ impl GeneralLu {
         // column j: first its upper rows i ≤ j (sorted), then the rows c > j of the upper
         // entries (j, c), taken in increasing c: every column ends sorted
         for j in 0..n {
-            for k in p.col_ptr[j]..p.col_ptr[j + 1] {
-                row_idx[next[j]] = p.row_idx[k];
-                pos_upper[k] = next[j];
+            let (lo, hi) = (p.col_ptr[j], p.col_ptr[j + 1]);
+            for (pu, &r) in pos_upper[lo..hi].iter_mut().zip(&p.row_idx[lo..hi]) {
+                row_idx[next[j]] = r;
+                *pu = next[j];
                 next[j] += 1;
             }
         }
         for c in 0..n {
-            for k in p.col_ptr[c]..p.col_ptr[c + 1] {
-                let i = p.row_idx[k];
+            let (lo, hi) = (p.col_ptr[c], p.col_ptr[c + 1]);
+            for (pl, &i) in pos_lower[lo..hi].iter_mut().zip(&p.row_idx[lo..hi]) {
                 if i != c {
                     row_idx[next[i]] = c;
-                    pos_lower[k] = next[i];
+                    *pl = next[i];
                     next[i] += 1;
                 }
             }
@@ -544,6 +545,17 @@ impl GeneralLu {
     }
 }
 
+/// Stopping and restart parameters of [`gmres`].
+#[derive(Clone, Copy, Debug)]
+pub struct GmresParams {
+    /// Relative residual `|b − A x| / |b|` to reach.
+    pub tolerance: f64,
+    /// Krylov vectors per cycle before a restart.
+    pub restart: usize,
+    /// Iterations in all (over the restarts) before giving up.
+    pub max_iterations: usize,
+}
+
 /// Restarted GMRES with right preconditioning for a non-symmetric `A x = b`: solves
 /// `A M⁻¹ y = b`, `x = M⁻¹ y` (modified Gram–Schmidt, Givens rotations), starting from the
 /// preconditioner's own solution `x = M⁻¹ b`. Stops when `|b − A x| ≤ tol |b|` or after
@@ -555,10 +567,13 @@ pub fn gmres(
     mut precond: impl FnMut(&mut [f64]),
     b: &[f64],
     x: &mut [f64],
-    tol: f64,
-    restart: usize,
-    max_iter: usize,
+    params: GmresParams,
 ) -> (usize, f64) {
+    let GmresParams {
+        tolerance: tol,
+        restart,
+        max_iterations: max_iter,
+    } = params;
     let n = b.len();
     let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(p, q)| p * q).sum::<f64>();
     let bnorm = dot(b, b).sqrt();
@@ -903,9 +918,11 @@ mod tests {
             |v: &mut [f64]| num.solve_in_place(&sym, v),
             &b,
             &mut y,
-            1e-10,
-            40,
-            200,
+            GmresParams {
+                tolerance: 1e-10,
+                restart: 40,
+                max_iterations: 200,
+            },
         );
         let mut r = vec![0.0; n];
         matvec(&y, &mut r);

@@ -2,7 +2,7 @@
 //! a quantity with its analytic (or semi-analytic) reference. `fea_offline verify` prints the
 //! rows; every row is also a test (`tests/verification.rs`).
 
-use crate::contact::{ContactLaw, RigidSurface, SlaveState, node_rigid, node_segment};
+use crate::contact::{ContactLaw, NodeMotion, RigidSurface, SegmentPoint, SlaveState, node_rigid, node_segment};
 use crate::element::*;
 use crate::error::Result;
 use crate::material::*;
@@ -191,11 +191,11 @@ pub fn patch_tests() -> Result<Vec<Row>> {
         let mut mesh = Mesh::hex_grid(&l, &l, &l, "patch");
         let mut rng = 0.137;
         for (i, x) in mesh.nodes.iter_mut().enumerate() {
-            for k in 0..3 {
-                let on_bnd = x[k] == 0.0 || x[k] == 1.0;
+            for xk in x.iter_mut() {
+                let on_bnd = *xk == 0.0 || *xk == 1.0;
                 if !on_bnd {
                     rng = (rng * 7.31 + 0.29) % 1.0;
-                    x[k] += 0.15 * (rng - 0.5) * (1.0 + (i % 3) as f64 * 0.3);
+                    *xk += 0.15 * (rng - 0.5) * (1.0 + (i % 3) as f64 * 0.3);
                 }
             }
         }
@@ -498,7 +498,21 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
         let mut sc = SolidScratch::default();
         let mut f0 = vec![0.0; 24];
         let mut k = vec![0.0; 576];
-        solid_element(&g, &u, &mat, form, &hist, &mut hn, &mut f0, Some(&mut k), None, &mut sc).expect("element");
+        solid_element(
+            &g,
+            &u,
+            &mat,
+            form,
+            &hist,
+            SolidOut {
+                hist_new: &mut hn,
+                fe: &mut f0,
+                ke: Some(&mut k),
+                stress: None,
+            },
+            &mut sc,
+        )
+        .expect("element");
         let plastic = hn.iter().filter(|h| h[6] > 0.0).count();
         let mut f = |uu: &[f64], out: &mut [f64]| {
             let mut hh = hist.clone();
@@ -508,10 +522,12 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
                 &mat,
                 form,
                 &hist,
-                &mut hh,
-                out,
-                None,
-                None,
+                SolidOut {
+                    hist_new: &mut hh,
+                    fe: out,
+                    ke: None,
+                    stress: None,
+                },
                 &mut SolidScratch::default(),
             )
             .expect("element");
@@ -537,10 +553,12 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
             &mat,
             Formulation::FBar,
             &hist,
-            &mut hn,
-            &mut f0,
-            Some(&mut k),
-            None,
+            SolidOut {
+                hist_new: &mut hn,
+                fe: &mut f0,
+                ke: Some(&mut k),
+                stress: None,
+            },
             &mut SolidScratch::default(),
         )
         .expect("element");
@@ -552,10 +570,12 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
                 &mat,
                 Formulation::FBar,
                 &hist,
-                &mut hh,
-                out,
-                None,
-                None,
+                SolidOut {
+                    hist_new: &mut hh,
+                    fe: out,
+                    ke: None,
+                    stress: None,
+                },
                 &mut SolidScratch::default(),
             )
             .expect("element");
@@ -705,7 +725,18 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
             let xo = Vector3::new(0.1, 0.0, 0.0);
             let eval = |uu: &[f64], st: &mut SlaveState| {
                 let x = Vector3::new(0.1 + uu[0], uu[1], uu[2]);
-                node_rigid(&surf, &law, 0.01, &x, &xo, 1.0, 0.0, st)
+                node_rigid(
+                    &surf,
+                    &law,
+                    0.01,
+                    NodeMotion {
+                        x: &x,
+                        x_old: &xo,
+                        t: 1.0,
+                        t_old: 0.0,
+                    },
+                    st,
+                )
             };
             let mut st = SlaveState::default();
             let mut e = f64::NAN;
@@ -748,7 +779,19 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
                 .collect();
             let pos = |n: usize| p[n];
             let mut st = SlaveState::default();
-            node_segment(0, [1, 2, 3], [0.4, 0.3, 0.3], &law, 0.01, &pos, &pos, &mut st).expect("contact")
+            node_segment(
+                SegmentPoint {
+                    slave: 0,
+                    tri: [1, 2, 3],
+                    bary: [0.4, 0.3, 0.3],
+                },
+                &law,
+                0.01,
+                &pos,
+                &pos,
+                &mut st,
+            )
+            .expect("contact")
         };
         let u0 = vec![0.0; 12];
         let c = eval(&u0);
