@@ -181,7 +181,7 @@ impl Simulation {
                     if f.fatal {
                         return Err(FeError::OutOfMemory(f.reason));
                     }
-                    if crate::solver::log_enabled() {
+                    if crate::log::enabled() {
                         eprintln!(
                             "  t = {:.6e}: step failed after {} iterations ({}), halved",
                             t0 + h,

@@ -1179,6 +1179,23 @@ pub(crate) mod tests {
     use super::*;
     use crate::material::*;
 
+    /// A ring revolved from an axisymmetric section ([`crate::mesh::Mesh::revolve`], 12 flat
+    /// sectors): the Hex8 volumes sum to the polygonal ring's `½ · 12 sin(30°) (R² − r²) h`.
+    #[test]
+    fn revolved_ring_volume() {
+        use crate::mesh::{Mesh, linspace};
+        let axi = Mesh::axi_grid(&linspace(1.0, 2.0, 2), &linspace(0.0, 0.5, 1), "s");
+        let ang: Vec<f64> = (0..12).map(|k| k as f64 * std::f64::consts::PI / 6.0).collect();
+        let r = axi.revolve(&ang, true).unwrap();
+        let mut vol = 0.0;
+        for e in 0..r.mesh.blocks[0].len() {
+            let x: Vec<[f64; 3]> = r.mesh.blocks[0].element(e).iter().map(|&n| r.mesh.nodes[n]).collect();
+            vol += SolidGeom::new(ElementKind::Hex8, &x).unwrap().volume();
+        }
+        let exact_polygon = 0.5 * 12.0 * (std::f64::consts::PI / 6.0).sin() * (4.0 - 1.0) * 0.5;
+        assert!((vol - exact_polygon).abs() < 1e-12 * vol, "{vol} vs {exact_polygon}");
+    }
+
     fn unit_hex(distort: f64) -> Vec<[f64; 3]> {
         HEX_NODES
             .iter()

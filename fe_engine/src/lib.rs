@@ -26,6 +26,7 @@ pub mod element;
 pub mod error;
 pub mod fingerprint;
 pub mod input;
+mod log;
 pub mod material;
 pub mod mesh;
 pub mod model;

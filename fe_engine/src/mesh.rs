@@ -760,14 +760,7 @@ mod tests {
         assert_eq!(r.mesh.n_nodes(), 6 * 12);
         assert_eq!(r.mesh.blocks[0].kind, ElementKind::Hex8);
         assert_eq!(r.mesh.n_elements(), 2 * 12);
-        // volume of the revolved ring ≈ π (R² − r²) h (12 flat sectors: × sin(30°)/(π/6)·… )
-        let mut vol = 0.0;
-        for e in 0..r.mesh.blocks[0].len() {
-            let x: Vec<[f64; 3]> = r.mesh.blocks[0].element(e).iter().map(|&n| r.mesh.nodes[n]).collect();
-            vol += crate::element::SolidGeom::new(ElementKind::Hex8, &x).unwrap().volume();
-        }
-        let exact_polygon = 0.5 * 12.0 * (std::f64::consts::PI / 6.0).sin() * (4.0 - 1.0) * 0.5;
-        assert!((vol - exact_polygon).abs() < 1e-12 * vol, "{vol} vs {exact_polygon}");
+        // (the Hex8 volume of the revolved ring: `element::tests::revolved_ring_volume`)
         // outward faces: the inner surface normal points to the axis
         let f = &r.mesh.surfaces["rmin"][0];
         let p: Vec<nalgebra::Vector3<f64>> = f.iter().map(|&n| nalgebra::Vector3::from(r.mesh.nodes[n])).collect();

@@ -9,8 +9,8 @@
 //! `R = Tᵀ r`, `K = Tᵀ k T + Σ_i r_i · ∂²u_i/∂θ²` (the last term exact for one fixed axis).
 
 use crate::contact::{
-    CHATTER_SWITCHES, NodeContact, NodeMotion, SegmentPoint, SlaveState, SteadyCoupling, SteadyPair, closest_triangle,
-    node_rigid, node_segment, steady_line,
+    CHATTER_SWITCHES, NodeContact, NodeMotion, SegmentPoint, SlaveState, SteadyCoupling, SteadyPair, TriGrid,
+    closest_triangle, node_rigid, node_segment, steady_line,
 };
 use crate::element::{
     GaussStress, Inverted, MembraneGeom, MembraneStress, SolidGeom, SolidOut, SolidScratch, membrane_element,
@@ -1623,7 +1623,7 @@ impl Simulation {
                     },
                 );
                 self.stats.krylov_iterations += its;
-                if crate::solver::log_enabled() {
+                if crate::log::enabled() {
                     eprintln!(
                         "    LU reused: {its} GMRES iterations, relative residual {rel:.1e} ({:.3} s)",
                         t0.elapsed().as_secs_f64()
@@ -1647,7 +1647,7 @@ impl Simulation {
             }
             let t0 = std::time::Instant::now();
             lu.factor(kmat, kcorr)?;
-            if crate::solver::log_enabled() {
+            if crate::log::enabled() {
                 eprintln!(
                     "    LU factorized ({} entries, {:.3} s)",
                     lu.nnz(),
@@ -1682,7 +1682,7 @@ impl Simulation {
                     },
                 );
                 self.stats.krylov_iterations += its;
-                if crate::solver::log_enabled() {
+                if crate::log::enabled() {
                     eprintln!(
                         "    GMRES: {its} iterations, relative residual {rel:.1e} ({:?} preconditioner)",
                         num.kind()
@@ -1963,7 +1963,7 @@ impl Simulation {
                 let d = (fd - k.get(i, j)).abs() / kmax;
                 if d > err {
                     err = d;
-                    if log_enabled_sim() {
+                    if crate::log::enabled() {
                         eprintln!("check_tangent: K[{i},{j}] = {:.6e}, FD = {fd:.6e}", k.get(i, j));
                     }
                 }
@@ -2048,10 +2048,6 @@ fn deformation_rate(ed: &[usize], ndf: usize, nodes: &[[f64; 3]], u: &[f64], v: 
         size = size.max(xhi - xlo);
     }
     if size > 0.0 { spread / size } else { f64::INFINITY }
-}
-
-fn log_enabled_sim() -> bool {
-    std::env::var_os("FEA_LOG").is_some_and(|v| !v.is_empty() && v != "0")
 }
 
 /// Current position of node `n`.
@@ -2248,62 +2244,6 @@ const GMRES_MAX_ITERATIONS: usize = 200;
 const LU_REUSE_TOLERANCE: f64 = 1e-6;
 const LU_REUSE_MAX_ITERATIONS: usize = 20;
 const LU_REUSE_REFACTOR_AFTER: usize = 10;
-
-/// Uniform grid of triangle bounding boxes for the node-to-segment search.
-struct TriGrid {
-    h: f64,
-    cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>>,
-}
-
-impl TriGrid {
-    fn new(tris: &[[usize; 3]], pos: &dyn Fn(usize) -> Vector3<f64>) -> Self {
-        let mut h: f64 = 0.0;
-        for t in tris {
-            let (a, b, c) = (pos(t[0]), pos(t[1]), pos(t[2]));
-            h = h.max((b - a).norm()).max((c - a).norm()).max((c - b).norm());
-        }
-        let h = h.max(1e-12);
-        let mut cells: std::collections::HashMap<(i64, i64, i64), Vec<usize>> = std::collections::HashMap::new();
-        for (i, t) in tris.iter().enumerate() {
-            let ps = [pos(t[0]), pos(t[1]), pos(t[2])];
-            let mut lo = [f64::INFINITY; 3];
-            let mut hi = [f64::NEG_INFINITY; 3];
-            for p in &ps {
-                for k in 0..3 {
-                    lo[k] = lo[k].min(p[k]);
-                    hi[k] = hi[k].max(p[k]);
-                }
-            }
-            let c = |v: f64| (v / h).floor() as i64;
-            for x in c(lo[0])..=c(hi[0]) {
-                for y in c(lo[1])..=c(hi[1]) {
-                    for z in c(lo[2])..=c(hi[2]) {
-                        cells.entry((x, y, z)).or_default().push(i);
-                    }
-                }
-            }
-        }
-        TriGrid { h, cells }
-    }
-
-    fn candidates(&self, x: &Vector3<f64>) -> Vec<usize> {
-        let c = |v: f64| (v / self.h).floor() as i64;
-        let (cx, cy, cz) = (c(x[0]), c(x[1]), c(x[2]));
-        let mut v = Vec::new();
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    if let Some(l) = self.cells.get(&(cx + dx, cy + dy, cz + dz)) {
-                        v.extend_from_slice(l);
-                    }
-                }
-            }
-        }
-        v.sort_unstable();
-        v.dedup();
-        v
-    }
-}
 
 /// `y = (kmat + kcorr + Σ u vᵀ) x`: the whole iteration matrix, the contact's rank-one terms
 /// included.

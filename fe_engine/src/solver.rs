@@ -233,7 +233,7 @@ impl Simulation {
             rn_prev = [rn, rn_prev[0]];
             let scale = asm.force_scale.max(1e-300);
             rel = rn / scale;
-            if log_enabled() {
+            if crate::log::enabled() {
                 let worst = asm
                     .r_eq
                     .iter()
@@ -261,7 +261,7 @@ impl Simulation {
                 .map_err(|e| fail_on(it, rel, e))?;
             if cycling {
                 // a contact kink between the two iterates: take half the step
-                if log_enabled() {
+                if crate::log::enabled() {
                     eprintln!("  t = {:.6e} iteration {it}: 2-cycle, half step", st.time);
                 }
                 du.iter_mut().for_each(|x| *x *= 0.5);
@@ -363,7 +363,7 @@ impl Simulation {
             };
             if tiny_step {
                 let r = inf_norm(&asm.r_eq) / asm.force_scale.max(1e-300);
-                if log_enabled() {
+                if crate::log::enabled() {
                     eprintln!(
                         "  t = {:.6e}: converged to round-off (relative correction < 1e-11, residual {r:.3e})",
                         st.time
@@ -451,7 +451,7 @@ impl Simulation {
                     if f.fatal {
                         return Err(FeError::OutOfMemory(f.reason));
                     }
-                    if log_enabled() {
+                    if crate::log::enabled() {
                         eprintln!(
                             "  t = {:.6e}: increment failed after {} iterations ({}), cut back",
                             t0 + h,
@@ -523,12 +523,6 @@ impl Simulation {
             }
         }
     }
-}
-
-/// Iteration log on stderr when the environment variable `FEA_LOG` is set.
-pub(crate) fn log_enabled() -> bool {
-    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *ON.get_or_init(|| std::env::var_os("FEA_LOG").is_some_and(|v| !v.is_empty() && v != "0"))
 }
 
 pub(crate) fn inf_norm(v: &[f64]) -> f64 {
