@@ -13,23 +13,29 @@
 //!   wheel-centre forces and moments out.
 //! - [`identify`]: the thesis's identification formulas (corrected) and time-history tools,
 //!   shared with the FE pipeline; [`rig`] and [`virtual_tests`]: the thesis's virtual tests run
-//!   on the model (used by `ringsim`).
+//!   on the model (used by `ringsim`); [`fit`]: fitting a set's parameters to target results.
+//!   These four need the cargo feature `rigs` (on by default; a host such as the FMU turns it
+//!   off with `default-features = false` and builds without FFT, linear algebra or random roads).
 //!
 //! SI units and ISO 8855 axes throughout (x forward, y left, z up).
 
 pub mod curves;
 pub mod equilibrium;
+#[cfg(feature = "rigs")]
 pub mod fit;
 pub mod host;
+#[cfg(feature = "rigs")]
 pub mod identify;
 pub mod integrate;
 pub mod model;
 pub mod paramfile;
 pub mod params;
+#[cfg(feature = "rigs")]
 pub mod rig;
 pub mod slip;
 pub mod terrain;
 pub mod units;
+#[cfg(feature = "rigs")]
 pub mod virtual_tests;
 
 pub use model::{

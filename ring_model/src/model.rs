@@ -159,6 +159,8 @@ macro_rules! state_struct {
         }
     };
 }
+// the rigs' own degrees of freedom (`rig::RimDofs`) are declared with the same macro
+#[cfg(feature = "rigs")]
 pub(crate) use state_struct;
 
 state_struct! {

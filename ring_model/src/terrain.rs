@@ -278,7 +278,8 @@ pub fn iso8608_gd0(class: char) -> Option<f64> {
 /// A random road of an ISO 8608 class as a sum of cosines with seeded random phases:
 /// `z(x) = Σ √(2 G(nᵢ) Δn) cos(2π nᵢ x + φᵢ)`, `G(n) = G(n0) (n/n0)^−2`, nᵢ from `n_min` to
 /// `n_max` in steps `dn`. Returns heights on `x = i dx`, `i = 0..count`. Deterministic for a seed.
-/// Its variance is `Σ G(nᵢ) Δn` ([`iso8608_variance`]).
+/// Its variance is `Σ G(nᵢ) Δn` ([`iso8608_variance`]). Needs the feature `rigs`.
+#[cfg(feature = "rigs")]
 pub fn iso8608_profile(
     class: char,
     seed: u64,
@@ -397,6 +398,7 @@ mod tests {
         assert!((max_slope / expect - 1.0).abs() < 0.05, "slope {max_slope} vs {expect}");
     }
 
+    #[cfg(feature = "rigs")]
     #[test]
     fn iso_road_has_its_class_variance() {
         // class C: sample variance of a long realisation equals Σ G Δn within a few per cent
