@@ -187,16 +187,16 @@ impl NewtonBench {
         if let Some((lu, d)) = &mut self.lu {
             lu.factor(&sim.kmat, d)?;
         } else {
-            let sym = sim.symbolic.as_ref().unwrap();
-            sim.numeric.as_mut().unwrap().factor(sym, &sim.kmat, false)?;
+            let sym = sim.linear.symbolic.as_ref().unwrap();
+            sim.linear.numeric.as_mut().unwrap().factor(sym, &sim.kmat, false)?;
         }
         let tf = t.elapsed().as_secs_f64();
         let t = Instant::now();
         if let Some((lu, _)) = &mut self.lu {
             lu.solve_in_place(&mut du);
         } else {
-            let sym = sim.symbolic.as_ref().unwrap();
-            sim.numeric.as_mut().unwrap().solve_in_place(sym, &mut du);
+            let sym = sim.linear.symbolic.as_ref().unwrap();
+            sim.linear.numeric.as_mut().unwrap().solve_in_place(sym, &mut du);
         }
         let ts = t.elapsed().as_secs_f64();
         sim.add_increment(&mut self.st, &du, 1.0);
@@ -211,7 +211,7 @@ impl NewtonBench {
             factor_entries: if self.lu.is_some() {
                 0
             } else {
-                sim.symbolic.as_ref().unwrap().factor_nnz()
+                sim.linear.symbolic.as_ref().unwrap().factor_nnz()
             },
             matrix_mb: sim.matrix_bytes() as f64 / 1e6,
         })

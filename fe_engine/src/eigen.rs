@@ -88,8 +88,8 @@ impl Simulation {
         a.axpy(-opts.shift, &m);
         self.kmat = a;
         {
-            let sym = self.symbolic.as_ref().unwrap();
-            let num = self.numeric.as_mut().unwrap();
+            let sym = self.linear.symbolic.as_ref().unwrap();
+            let num = self.linear.numeric.as_mut().unwrap();
             num.factor(sym, &self.kmat, false)?;
         }
         self.stats.factorizations += 1;
@@ -143,8 +143,8 @@ impl Simulation {
         let op = |sim: &mut Simulation, x: &[f64], mv: &mut Vec<f64>| -> Vec<f64> {
             m.mul_vec(x, mv);
             let mut y = mv.clone();
-            let sym = sim.symbolic.as_ref().unwrap();
-            sim.numeric.as_mut().unwrap().solve_in_place(sym, &mut y);
+            let sym = sim.linear.symbolic.as_ref().unwrap();
+            sim.linear.numeric.as_mut().unwrap().solve_in_place(sym, &mut y);
             y
         };
         let dotm = |x: &[f64], mx: &[f64]| -> f64 { x.iter().zip(mx).map(|(a, b)| a * b).sum() };

@@ -10,12 +10,16 @@
 //! - [`contact`]: penalty node-to-surface (plane, drum) and node-to-segment contact, friction,
 //!   steady-state transport of the friction history for steady rolling;
 //! - [`model`]: the model definition (sections, boundary conditions, rigid bodies, loads, contact);
-//! - [`simulation`]: DOF map, parallel assembly, state and the linear-solver policy;
-//! - [`sparse`]: faer sparse Cholesky and LU, GMRES;
+//! - [`simulation`]: DOF map, state, sparsity pattern, and (`simulation::assembly`) the
+//!   parallel assembly of residual and tangent;
+//! - [`sparse`]: faer sparse Cholesky and LU, GMRES; `linsolve` (crate-internal): the linear
+//!   solvers' policy between them and the nonlinear solvers (Cholesky or LU, reuse of an
+//!   earlier LU as GMRES preconditioner, the contact's rank-one terms by Woodbury);
 //! - [`solver`]: static Newton with line search and cutback; [`dynamics`]: HHT-α;
 //!   [`eigen`]: shift-invert Lanczos; [`output`]: VTK `.vtu`; [`input`]: TOML materials;
 //! - [`verify`]: the verification suite; [`bench`]: Newton-iteration benchmark;
-//!   [`concurrent`]: long independent cases each on its own thread.
+//!   [`concurrent`]: long independent cases each on its own thread; [`fingerprint`]: a hash of
+//!   the engine's numerical behaviour; [`log`]: the one log of the engine and the tests on it.
 
 pub mod bench;
 pub mod concurrent;
@@ -26,7 +30,8 @@ pub mod element;
 pub mod error;
 pub mod fingerprint;
 pub mod input;
-mod log;
+pub(crate) mod linsolve;
+pub mod log;
 pub mod material;
 pub mod mesh;
 pub mod model;
