@@ -1,7 +1,7 @@
 //! One tire-on-soil test on a soil file (Quick fidelity unless `SOIL_FIDELITY=full`), for
 //! diagnosis: always verbose (the rolls' per-increment diagnosis) and with the `SOIL_*` switches
 //! below (`fea_offline test NAME --surface SOIL` runs the same tests for users):
-//! `cargo run --release -p fe_tire --example soil_case -- <test: on_soil::TESTS> <load N> [tire.toml] [soil]`
+//! `cargo run --release -p fe_tire --example soil_case -- <test: a soil test name, on_soil::SoilTest> <load N> [tire.toml] [soil]`
 //! Progress on stderr; the result as JSON on stdout. `FEA_LOG=1` adds the Newton log,
 //! `SOIL_MODEL=j2` the thesis's J2 soil instead of the file's default model, `SOIL_FIDELITY=full`
 //! the Full meshes and tolerances instead of Quick. The rig's diagnosis switches

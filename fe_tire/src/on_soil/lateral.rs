@@ -40,6 +40,7 @@ use fe_engine::DynamicStep;
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::Amplitude;
 use ring_model::identify;
+use ring_model::params::SoilParams;
 use ring_model::virtual_tests::config::ScenarioConfig;
 use std::f64::consts::PI;
 use std::ops::ControlFlow;
@@ -77,7 +78,7 @@ pub fn spindle_lateral_soil(
     model: SoilModel,
     opts: &TestOptions,
 ) -> Result<VirtualTestResult> {
-    const TEST: &str = "spindle-lateral-soil";
+    const TEST: &str = super::SoilTest::SpindleLateralSoil.name();
     let t0 = std::time::Instant::now();
     let force = ScenarioConfig::default().spindle.force;
     let t3 = tire.model_3d(&Tire3dOptions {
@@ -286,9 +287,9 @@ pub fn spindle_lateral_soil(
     let cl = fv.damping(mtot);
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     let mut res = new_result(TEST, &soil.name, opts.load);
-    res.values.push(("kl_tot_soil".into(), kl_tot));
-    res.values.push(("cl_soil".into(), cl));
-    res.thesis_method.push(("cl_soil".into(), cl));
+    res.values.push((SoilParams::KL_TOT_SOIL.into(), kl_tot));
+    res.values.push((SoilParams::CL_SOIL.into(), cl));
+    res.thesis_method.push((SoilParams::CL_SOIL.into(), cl));
     res.info.push(("spindle_soil_static_y_m".into(), y_ss));
     res.info.push(("spindle_soil_equilibrium_after_release_m".into(), y_eq));
     res.info.push(("spindle_soil_xi".into(), fv.xi));

@@ -26,6 +26,7 @@ use crate::soil::plate::{PlateOptions, plate_curve};
 use crate::tire::{FeTire, Fidelity, TestOptions};
 use crate::vtest::record::{VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
+use ring_model::params::SoilParams;
 
 /// Inflation pressure of the thesis's motion-resistance case, Pa (1.5 bar).
 pub const MR_PRESSURE: f64 = 1.5e5;
@@ -65,7 +66,7 @@ pub fn motion_resistance(
     model: SoilModel,
     opts: &TestOptions,
 ) -> Result<VirtualTestResult> {
-    const TEST: &str = "motion-resistance";
+    const TEST: &str = super::SoilTest::MotionResistance.name();
     let t0 = std::time::Instant::now();
     let t15 = if (tire.pressure - MR_PRESSURE).abs() < 1.0 {
         tire.clone()
@@ -129,8 +130,10 @@ pub fn motion_resistance(
     r.info.push(("plate_work_integral_N_per_m".into(), work));
     r.info.push(("inflation_pressure_Pa".into(), MR_PRESSURE));
     r.info.push(("speed_m_per_s".into(), MR_SPEED));
-    r.info
-        .push(("ksoil_at_1_5_bar_N_per_m".into(), sk.value("ksoil").unwrap_or(f64::NAN)));
+    r.info.push((
+        "ksoil_at_1_5_bar_N_per_m".into(),
+        sk.value(SoilParams::KSOIL).unwrap_or(f64::NAN),
+    ));
     r.info.push(("sinkage_test_wall_time_s".into(), sk.wall_time_s));
     r.info.push(("plate_wall_time_s".into(), plate.stats.wall_time_s));
     if let Some(p) = plate.pressure_at(z0) {

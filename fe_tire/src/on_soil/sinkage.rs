@@ -20,6 +20,7 @@ use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::Amplitude;
 use ring_model::identify;
+use ring_model::params::{SoilParams, TireParams};
 
 /// The load ramp goes past the test load to this multiple of it.
 pub const OVERLOAD: f64 = 1.3;
@@ -41,8 +42,8 @@ impl TireVertical {
             .expect("the embedded corrected set parses");
         let get = |k| ring_model::fit::get_param(&set, "rigid_road", k).expect("kbz/kvr in the set");
         TireVertical {
-            kbz: get("kbz"),
-            kvr: get("kvr"),
+            kbz: get(TireParams::KBZ),
+            kvr: get(TireParams::KVR),
             source: "the corrected thesis set (rhd_315_80r22_5_corrected)",
         }
     }
@@ -57,6 +58,10 @@ impl TireVertical {
     }
 }
 
+/// Half width of the soil block's fine zone, m: the tire's half width (0.158 m of the 315 mm
+/// tire, Slade 2009, Table 2.1) and ≈ 60 mm beyond it for the soil the shoulders push aside.
+pub const FINE_HALF_WIDTH: f64 = 0.22;
+
 /// Mesh presets of the soil block by fidelity (see `SOIL.md`).
 pub fn block_spec(fidelity: Fidelity, x: [f64; 2], x_fine: [f64; 2], half: bool) -> BlockSpec {
     let (h, growth) = match fidelity {
@@ -67,7 +72,7 @@ pub fn block_spec(fidelity: Fidelity, x: [f64; 2], x_fine: [f64; 2], half: bool)
         x,
         x_fine,
         half_width: 0.6,
-        half_width_fine: 0.22,
+        half_width_fine: FINE_HALF_WIDTH,
         depth: 0.7,
         depth_fine: match fidelity {
             Fidelity::Quick => 0.16,
@@ -124,7 +129,7 @@ pub fn load_sinkage(
     opts: &TestOptions,
     vertical: TireVertical,
 ) -> Result<VirtualTestResult> {
-    const TEST: &str = "load-sinkage";
+    const TEST: &str = super::SoilTest::LoadSinkage.name();
     let t0 = std::time::Instant::now();
     let tol = tolerance(opts.fidelity);
     // the patch on soft soil is long: the fine hoop window extended 15° both ways (±51°)
@@ -300,8 +305,8 @@ pub fn load_sinkage(
     let (hx, hf): (Vec<f64>, Vec<f64>) = hub.iter().copied().unzip();
     let ktot_direct = identify::slope(&hx, &hf, f64::NEG_INFINITY, f64::INFINITY).unwrap_or(f64::NAN);
     let mut res = new_result(TEST, &soil.name, opts.load);
-    res.values.push(("ksoil".into(), ksoil));
-    res.values.push(("ktot_soil".into(), ktot_soil));
+    res.values.push((SoilParams::KSOIL.into(), ksoil));
+    res.values.push((SoilParams::KTOT_SOIL.into(), ktot_soil));
     if let Some(z) = at_load {
         res.info.push(("sinkage_at_load_m".into(), z));
         res.info.push(("ksoil_secant_at_load_N_per_m".into(), opts.load / z));

@@ -49,6 +49,7 @@ use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::Amplitude;
 use ring_model::identify;
+use ring_model::params::SoilParams;
 use ring_model::virtual_tests::config::ScenarioConfig;
 
 /// Stiffness of the suspension spring (full tire), N/m: of the order of the tire-on-soil
@@ -116,6 +117,23 @@ pub fn torque_fractions(opts: &TestOptions) -> Vec<f64> {
     }
 }
 
+/// One converged increment of a roll, read at the hub (full-tire values).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RollSample {
+    /// Travel of the hub along the heading since the roll's start, m.
+    pub travel: f64,
+    /// Longitudinal force on the hub, N.
+    pub fx: f64,
+    /// Lateral force on the hub, N.
+    pub fy: f64,
+    /// Vertical force on the hub, the settled tire's weight included (`Pressed::w0`), N.
+    pub fz: f64,
+    /// Aligning moment about the vertical, N m.
+    pub mz: f64,
+    /// Rolled angle of the rim since the roll's start, rad.
+    pub theta: f64,
+}
+
 /// Steady state of one roll.
 #[derive(Clone, Debug, Default)]
 pub struct Roll {
@@ -129,8 +147,8 @@ pub struct Roll {
     pub sinkage: f64,
     /// Smallest and largest vertical load during the roll, N.
     pub fz_range: (f64, f64),
-    /// (travel m, Fx, Fy, Fz, Mz, θ) per increment.
-    pub history: Vec<[f64; 6]>,
+    /// Every converged increment.
+    pub history: Vec<RollSample>,
     pub stats: RunStats,
     /// The deformed state at the end of the roll (`TestOptions::out_dir`).
     pub vtk: Option<std::path::PathBuf>,
@@ -152,15 +170,15 @@ impl Roll {
     /// (`None` with fewer than two increments there): a driven roll's free-rolling reference
     /// over its own window.
     pub fn over(&self, (x0, x1): (f64, f64)) -> Option<(f64, f64)> {
-        let tail: Vec<&[f64; 6]> = self
+        let tail: Vec<&RollSample> = self
             .history
             .iter()
-            .filter(|h| h[0] >= x0 - 1e-12 && h[0] <= x1 + 1e-12)
+            .filter(|h| h.travel >= x0 - 1e-12 && h.travel <= x1 + 1e-12)
             .collect();
-        let xs: Vec<f64> = tail.iter().map(|h| h[0]).collect();
-        let th: Vec<f64> = tail.iter().map(|h| h[5]).collect();
+        let xs: Vec<f64> = tail.iter().map(|h| h.travel).collect();
+        let th: Vec<f64> = tail.iter().map(|h| h.theta).collect();
         let slope = identify::slope(&xs, &th, f64::NEG_INFINITY, f64::INFINITY)?;
-        Some((slope, tail.iter().map(|h| h[1]).sum::<f64>() / tail.len() as f64))
+        Some((slope, tail.iter().map(|h| h.fx).sum::<f64>() / tail.len() as f64))
     }
 
     /// A note when Fx (and, steering, Fy) still changes by more than [`STEADY_TOLERANCE`]
@@ -691,7 +709,7 @@ impl Pressed {
                 "continuing from {} (increment {} of the plan, {:.3} m)",
                 path.display(),
                 f.k,
-                f.rec.hist.last().map_or(0.0, |h| h[0])
+                f.rec.hist.last().map_or(0.0, |h| h.travel)
             ),
         );
         Ok(Some(f))
@@ -723,7 +741,7 @@ fn save_roll(
 
 /// The checkpoint identity of a rolling rig (`Saving`): stages are named
 /// `<test>_<soil>_<load>N_<half|full>_alpha<α>deg_…`; the fingerprint holds the run's tag
-/// (commit, tire and soil digests), everything in `opts` that changes the rig or its
+/// (commit, tire and soil fingerprints), everything in `opts` that changes the rig or its
 /// solution, and the rig's size.
 fn saving(
     opts: &TestOptions,
@@ -774,8 +792,15 @@ pub fn rolling_fine_depth(depth_at_rated: f64, load: f64) -> f64 {
     depth_at_rated * (load / RATED_LOAD).max(1.0)
 }
 
+/// How far the tire's fine hoop window reaches ahead of the bottom beyond the angle the wheel
+/// rolls over the plan, degrees: the soil climbs the tire's front face, ahead of the contact
+/// patch's front (half length on soil ≈ 0.26 m, ≈ 28° of the 0.546 m radius).
+const WINDOW_AHEAD_MARGIN_DEG: f64 = 30.0;
+
 /// Builds the rolling rig for `case` (see the module documentation), presses it to the load
-/// and swaps the pressing spring for the suspension.
+/// and swaps the pressing spring for the suspension. A steered roll widens the soil's fine
+/// zone ([`super::sinkage::FINE_HALF_WIDTH`] either side of the start) by the hub's lateral
+/// travel.
 pub fn press_rig(
     tire: &FeTire,
     soil: &Soil,
@@ -788,7 +813,7 @@ pub fn press_rig(
     let (travel, _) = roll_plan(opts);
     let tol = tolerance(opts.fidelity);
     let r0 = tire.r0;
-    let ahead = (travel / r0).to_degrees() + 30.0;
+    let ahead = (travel / r0).to_degrees() + WINDOW_AHEAD_MARGIN_DEG;
     let t3 = tire.model_3d(&Tire3dOptions {
         window_ahead_deg: ahead,
         window_behind_deg: 15.0,
@@ -809,7 +834,7 @@ pub fn press_rig(
         .unwrap_or_else(|| rolling_fine_depth(block.depth_fine, opts.load))
         .min(block.depth);
     if steer {
-        block.half_width_fine = block.half_width_fine.max(0.22 + y_end.abs());
+        block.half_width_fine = block.half_width_fine.max(super::sinkage::FINE_HALF_WIDTH + y_end.abs());
         // the full model's soil as the half model's mirrored (a node line on the mid-plane):
         // with one uniform fine zone across (no mid-plane line, a node line at y = ±0.18 m by
         // the shoulder) the straight roll failed 7 mm in, contact nodes chattering between
@@ -979,8 +1004,8 @@ pub fn branch_increment(n_inc: usize) -> usize {
 /// What a roll has recorded so far.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
 struct RollRecord {
-    /// (travel m, Fx, Fy, Fz, Mz, θ) per converged increment.
-    hist: Vec<[f64; 6]>,
+    /// Every converged increment.
+    hist: Vec<RollSample>,
     samples: Vec<Sample>,
     /// The suspension's driven node (vertical), m.
     z_drv: f64,
@@ -1001,7 +1026,7 @@ pub struct RollPoint {
 impl RollPoint {
     /// Travel of the hub at the point, m.
     pub fn travel(&self) -> f64 {
-        self.rec.hist.last().map_or(0.0, |h| h[0])
+        self.rec.hist.last().map_or(0.0, |h| h.travel)
     }
 }
 
@@ -1064,6 +1089,15 @@ struct RollReading<'a> {
     test: &'a str,
 }
 
+/// Half length along the travel of the soil surface the verbose diagnosis follows under the
+/// hub, m: inside the contact patch on soil (half length ≈ 0.26 m), where the tread holds the
+/// soil.
+const DRAG_PROBE_HALF_LENGTH: f64 = 0.1;
+
+/// Half width of that surface, m: inside the tread (half width 0.158 m of the 315 mm tire,
+/// Slade 2009, Table 2.1), clear of the soil the shoulders push aside.
+const DRAG_PROBE_HALF_WIDTH: f64 = 0.12;
+
 /// Records a converged increment of a roll (and, verbose, prints the diagnosis).
 fn record_increment(s: &fe_engine::Simulation, reading: &RollReading, rec: &mut RollRecord, prev_ux: &mut Vec<f64>) {
     let RollReading {
@@ -1081,19 +1115,23 @@ fn record_increment(s: &fe_engine::Simulation, reading: &RollReading, rec: &mut 
     let th = q[3] - q0[3];
     let hist = &mut rec.hist;
     let local = match hist.last() {
-        Some(h) if along - h[0] > 1e-9 => (th - h[5]) / (along - h[0]),
+        Some(h) if along - h.travel > 1e-9 => (th - h.theta) / (along - h.travel),
         _ => f64::NAN,
     };
     if opts.verbose {
-        // diagnosis: the soil surface's forward motion under the hub (|x − x_hub| < 0.1 m,
-        // |y| < 0.12 m) per travel, and the sliding share of the active contact nodes
+        // diagnosis: the soil surface's forward motion under the hub (|x − x_hub| <
+        // DRAG_PROBE_HALF_LENGTH, |y| < DRAG_PROBE_HALF_WIDTH) per travel, and the sliding
+        // share of the active contact nodes
         let center_x = s.model.rigid_bodies[body].center[0];
         let ux: Vec<f64> = info.top_nodes.iter().map(|&n| s.state.u[3 * n]).collect();
-        let dx_tr = along - hist.last().map_or(0.0, |h| h[0]);
+        let dx_tr = along - hist.last().map_or(0.0, |h| h.travel);
         let (mut sum, mut cnt) = (0.0, 0);
         for (k, &n) in info.top_nodes.iter().enumerate() {
             let x = s.model.mesh.nodes[n];
-            if (x[0] + ux[k] - (center_x + q[0])).abs() < 0.1 && x[1].abs() < 0.12 && k < prev_ux.len() {
+            if (x[0] + ux[k] - (center_x + q[0])).abs() < DRAG_PROBE_HALF_LENGTH
+                && x[1].abs() < DRAG_PROBE_HALF_WIDTH
+                && k < prev_ux.len()
+            {
                 sum += ux[k] - prev_ux[k];
                 cnt += 1;
             }
@@ -1155,7 +1193,14 @@ fn record_increment(s: &fe_engine::Simulation, reading: &RollReading, rec: &mut 
             );
         }
     }
-    hist.push([along, smp.force[0], smp.force[1], smp.force[2], smp.mz, th]);
+    hist.push(RollSample {
+        travel: along,
+        fx: smp.force[0],
+        fy: smp.force[1],
+        fz: smp.force[2],
+        mz: smp.mz,
+        theta: th,
+    });
     rec.samples.push(smp);
 }
 
@@ -1231,7 +1276,7 @@ fn advance(
         });
         if let Err(e) = solved {
             // (the state stays at the last converged (sub-)increment, each one recorded)
-            let reached = rec.hist.last().map_or(0.0, |h| h[0]);
+            let reached = rec.hist.last().map_or(0.0, |h| h.travel);
             if reached < PARTIAL_FRACTION * travel {
                 return Err(stage_error(test, "rolling", e));
             }
@@ -1283,14 +1328,14 @@ fn finish(
     let from_x = (1.0 - STEADY_FRACTION) * travel - 0.25 * travel / n_inc as f64;
     let from = hist
         .iter()
-        .position(|h| h[0] >= from_x - 1e-12)
+        .position(|h| h.travel >= from_x - 1e-12)
         .unwrap_or(0)
         .min(n.saturating_sub(2));
     let tail = &hist[from..];
-    let col = |k: usize| -> Vec<f64> { tail.iter().map(|h| h[k]).collect() };
+    let col = |f: fn(&RollSample) -> f64| -> Vec<f64> { tail.iter().map(f).collect() };
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let xs = col(0);
-    let dtheta_dx = identify::slope(&xs, &col(5), f64::NEG_INFINITY, f64::INFINITY)
+    let xs = col(|h| h.travel);
+    let dtheta_dx = identify::slope(&xs, &col(|h| h.theta), f64::NEG_INFINITY, f64::INFINITY)
         .ok_or_else(|| FeError::InvalidModel(format!("{test} (rolling): too few increments for the steady fit")))?;
     // forces in the wheel's frame (heading +x, the rim does not steer): as measured
     let tail_s = &samples[from..];
@@ -1309,18 +1354,18 @@ fn finish(
     )?;
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     Ok(Roll {
-        fx: mean(&col(1)),
-        fy: mean(&col(2)),
-        fz: mean(&col(3)) - w0,
-        mz: mean(&col(4)),
+        fx: mean(&col(|h| h.fx)),
+        fy: mean(&col(|h| h.fy)),
+        fz: mean(&col(|h| h.fz)) - w0,
+        mz: mean(&col(|h| h.mz)),
         dtheta_dx,
         half_length,
         sinkage,
         fz_range: hist.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, h| {
-            (a.0.min(h[3] - w0), a.1.max(h[3] - w0))
+            (a.0.min(h.fz - w0), a.1.max(h.fz - w0))
         }),
-        fx_change: window_change(&xs, &col(1)),
-        fy_change: window_change(&xs, &col(2)),
+        fx_change: window_change(&xs, &col(|h| h.fx)),
+        fy_change: window_change(&xs, &col(|h| h.fy)),
         window: (xs[0], *xs.last().unwrap()),
         stopped,
         history: hist,
@@ -1341,7 +1386,7 @@ fn resume(p: &mut Pressed, key: Option<&str>, opts: &TestOptions, test: &str) ->
         let t0 = std::time::Instant::now()
             .checked_sub(std::time::Duration::from_secs_f64(f.wall_time_s))
             .unwrap_or_else(std::time::Instant::now);
-        let at = f.rec.hist.last().map_or(0.0, |h| h[0]);
+        let at = f.rec.hist.last().map_or(0.0, |h| h.travel);
         (
             f.rec,
             f.k,
@@ -1533,16 +1578,24 @@ fn surface_volume(info: &rig::RigInfo, s: &fe_engine::Simulation) -> (f64, f64) 
 }
 
 fn roll_curves(res: &mut VirtualTestResult, label: &str, c: &Roll) {
-    let pts = |k: usize| -> Vec<(f64, f64)> { c.history.iter().map(|h| (h[0], h[k])).collect() };
-    res.curves
-        .push(curve(&format!("{label}: Fx vs travel"), "travel_m", "fx_N", &pts(1)));
-    res.curves
-        .push(curve(&format!("{label}: Fz vs travel"), "travel_m", "fz_N", &pts(3)));
+    let pts = |f: fn(&RollSample) -> f64| -> Vec<(f64, f64)> { c.history.iter().map(|h| (h.travel, f(h))).collect() };
+    res.curves.push(curve(
+        &format!("{label}: Fx vs travel"),
+        "travel_m",
+        "fx_N",
+        &pts(|h| h.fx),
+    ));
+    res.curves.push(curve(
+        &format!("{label}: Fz vs travel"),
+        "travel_m",
+        "fz_N",
+        &pts(|h| h.fz),
+    ));
     res.curves.push(curve(
         &format!("{label}: rolled angle vs travel"),
         "travel_m",
         "theta_rad",
-        &pts(5),
+        &pts(|h| h.theta),
     ));
 }
 
@@ -1567,7 +1620,7 @@ fn solver_text(opts: &TestOptions) -> String {
 /// Traction test on soil (see the module documentation): `kk_soil`, `a_soil`, `rr_soil`,
 /// `fr_soil`.
 pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
-    const TEST: &str = "traction-soil";
+    const TEST: &str = super::SoilTest::TractionSoil.name();
     let t0 = std::time::Instant::now();
     let speed = ScenarioConfig::default().traction.speed;
     let fr = torque_fractions(opts);
@@ -1659,10 +1712,10 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     };
     let fr_soil = -free.fx / free.fz;
     let mut res = new_result(TEST, &soil.name, opts.load);
-    res.values.push(("kk_soil".into(), kk));
-    res.values.push(("a_soil".into(), free.half_length));
-    res.values.push(("rr_soil".into(), rr));
-    res.values.push(("fr_soil".into(), fr_soil));
+    res.values.push((SoilParams::KK_SOIL.into(), kk));
+    res.values.push((SoilParams::A_SOIL.into(), free.half_length));
+    res.values.push((SoilParams::RR_SOIL.into(), rr));
+    res.values.push((SoilParams::FR_SOIL.into(), fr_soil));
     res.info.push(("kcx_soil_N_per_m".into(), kk / free.half_length));
     res.info.push(("motion_resistance_free_rolling_N".into(), -free.fx));
     res.info.push(("fz_free_rolling_N".into(), free.fz));
@@ -1795,18 +1848,18 @@ pub fn string_fit(xs: &[f64], ys: &[f64], slip: f64, k: f64) -> Option<f64> {
 /// Also the even part of Fy over the window (`ply_steer`): the lateral force at α = 0.
 fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
     use ring_model::terrain::interp_samples;
-    let col = |k: usize| -> Vec<f64> { minus.history.iter().map(|h| h[k]).collect() };
-    let (sx, sfy, smz) = (col(0), col(2), col(4));
+    let col = |f: fn(&RollSample) -> f64| -> Vec<f64> { minus.history.iter().map(f).collect() };
+    let (sx, sfy, smz) = (col(|h| h.travel), col(|h| h.fy), col(|h| h.mz));
     let d: Vec<[f64; 4]> = plus
         .history
         .iter()
         .map(|h| {
-            let fy_minus = interp_samples(&sx, &sfy, h[0]);
+            let fy_minus = interp_samples(&sx, &sfy, h.travel);
             [
-                h[0],
-                0.5 * (h[2] - fy_minus),
-                0.5 * (h[4] - interp_samples(&sx, &smz, h[0])),
-                0.5 * (h[2] + fy_minus),
+                h.travel,
+                0.5 * (h.fy - fy_minus),
+                0.5 * (h.mz - interp_samples(&sx, &smz, h.travel)),
+                0.5 * (h.fy + fy_minus),
             ]
         })
         .collect();
@@ -1852,7 +1905,7 @@ fn steered(minus: &Roll, plus: &Roll, alpha: f64) -> Option<Steered> {
 
 /// Steady steering on soil (see the module documentation): `kf_soil`, `km_soil`.
 pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
-    const TEST: &str = "steering-soil";
+    const TEST: &str = super::SoilTest::SteeringSoil.name();
     let t0 = std::time::Instant::now();
     // each angle rolled at −α and +α (see `steered`)
     let angles: Vec<f64> = match opts.fidelity {
@@ -1890,14 +1943,14 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         let r = r?;
         stats.add(&r.stats);
         res.vtk.extend(r.vtk.clone());
-        let pts: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[2])).collect();
+        let pts: Vec<(f64, f64)> = r.history.iter().map(|h| (h.travel, h.fy)).collect();
         res.curves.push(curve(
             &format!("steering on soil α {deg}°: Fy vs travel"),
             "travel_m",
             "fy_N",
             &pts,
         ));
-        let mzs: Vec<(f64, f64)> = r.history.iter().map(|h| (h[0], h[4])).collect();
+        let mzs: Vec<(f64, f64)> = r.history.iter().map(|h| (h.travel, h.mz)).collect();
         res.curves.push(curve(
             &format!("steering on soil α {deg}°: Mz vs travel"),
             "travel_m",
@@ -1940,8 +1993,8 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     let (a1, s1) = steady[0];
     let kf = identify::secant(0.0, 0.0, a1, s1.fy_inf);
     let km = -identify::secant(0.0, 0.0, a1, s1.mz);
-    res.values.push(("kf_soil".into(), kf));
-    res.values.push(("km_soil".into(), km));
+    res.values.push((SoilParams::KF_SOIL.into(), kf));
+    res.values.push((SoilParams::KM_SOIL.into(), km));
     for (deg, r) in &rows {
         res.notes.extend(r.resumed.iter().map(|n| format!("α {deg}°: {n}")));
         res.notes.extend(r.unsteady_note(&format!("α {deg}°"), true));
@@ -1961,7 +2014,7 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         res.info.push((format!("fz_at_{deg}deg_N"), r.fz));
     }
     if let Some(kl) = opts.kl {
-        res.values.push(("sigma_soil".into(), kf / kl));
+        res.values.push((SoilParams::SIGMA_SOIL.into(), kf / kl));
     }
     fy_curve.sort_by(|p, q| p.0.total_cmp(&q.0));
     mz_curve.sort_by(|p, q| p.0.total_cmp(&q.0));
@@ -1987,6 +2040,28 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A roll's record in a checkpoint file (postcard): a `RollSample` is written as the six
+    /// `f64` of `[travel, Fx, Fy, Fz, Mz, θ]`, byte for byte, so files written when the record
+    /// was `Vec<[f64; 6]>` read back the same.
+    #[test]
+    fn roll_sample_bytes_are_six_f64() {
+        let h = RollSample {
+            travel: 0.125,
+            fx: -3028.5,
+            fy: 1.0e-3,
+            fz: 18911.0,
+            mz: -0.51,
+            theta: f64::NAN,
+        };
+        let row = [h.travel, h.fx, h.fy, h.fz, h.mz, h.theta];
+        assert_eq!(postcard::to_stdvec(&h).unwrap(), postcard::to_stdvec(&row).unwrap());
+        let g = RollSample { theta: 0.19, ..h };
+        let rows = vec![[g.travel, g.fx, g.fy, g.fz, g.mz, g.theta]; 3];
+        let bytes = postcard::to_stdvec(&rows).unwrap();
+        assert_eq!(postcard::to_stdvec(&vec![g; 3]).unwrap(), bytes);
+        assert_eq!(postcard::from_bytes::<Vec<RollSample>>(&bytes).unwrap(), vec![g; 3]);
+    }
 
     /// The rolling rigs factorize at every solve unless a solver is chosen (the static soil
     /// rigs reuse the LU), and the result's solver text names the one used.
@@ -2078,11 +2153,18 @@ mod tests {
     fn steered_roll_steady_value_by_the_stretched_string() {
         let (f_inf, sigma, alpha) = (1040.0, 0.3, 1f64.to_radians());
         let xs: Vec<f64> = (1..=32).map(|i| 0.015 * i as f64).collect();
-        let hist = |f: &dyn Fn(f64) -> (f64, f64)| -> Vec<[f64; 6]> {
+        let hist = |f: &dyn Fn(f64) -> (f64, f64)| -> Vec<RollSample> {
             xs.iter()
                 .map(|&x| {
                     let (fy, mz) = f(x);
-                    [x, -5000.0, fy, 18911.0, mz, 1.5 * x]
+                    RollSample {
+                        travel: x,
+                        fx: -5000.0,
+                        fy,
+                        fz: 18911.0,
+                        mz,
+                        theta: 1.5 * x,
+                    }
                 })
                 .collect()
         };

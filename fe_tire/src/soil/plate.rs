@@ -27,6 +27,7 @@ use fe_engine::mesh::{Mesh, graded};
 use fe_engine::model::{Amplitude, Dirichlet, Load, Model, Section};
 use fe_engine::{Simulation, SolverOptions, StaticStep};
 use rayon::prelude::*;
+use ring_model::params::{BekkerParams, SoilParams};
 use std::sync::Arc;
 
 /// Gravitational acceleration (ring_model's), m/s².
@@ -566,9 +567,9 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
     }
     match fitted {
         Some(f) => {
-            r.values.push(("n".into(), f.terrain.n));
-            r.values.push(("kc".into(), f.terrain.kc));
-            r.values.push(("kphi".into(), f.terrain.kphi));
+            r.values.push((BekkerParams::N.into(), f.terrain.n));
+            r.values.push((BekkerParams::KC.into(), f.terrain.kc));
+            r.values.push((BekkerParams::KPHI.into(), f.terrain.kphi));
             r.info.push(("bekker_kc_unconstrained".into(), f.kc_free));
             r.info.push(("bekker_kphi_unconstrained".into(), f.kphi_free));
             r.info.push(("bekker_fit_rms_log_error".into(), f.rms_log_error));
@@ -589,19 +590,19 @@ pub fn plate_result(soil: &Soil, model: SoilModel, o: &PlateOptions, curves: Vec
     }
     match model {
         SoilModel::J2 => {
-            r.values.push(("cohesion".into(), soil.j2_shear_strength()));
-            r.values.push(("friction_angle".into(), 0.0));
+            r.values.push((SoilParams::COHESION.into(), soil.j2_shear_strength()));
+            r.values.push((SoilParams::FRICTION_ANGLE.into(), 0.0));
             r.notes
                 .push("J2 soil: cohesion = σy/√3 (its shear strength), friction angle 0 (pressure-independent)".into());
         }
         SoilModel::DruckerPrager | SoilModel::MohrCoulomb => {
-            r.values.push(("cohesion".into(), soil.cohesion));
-            r.values.push(("friction_angle".into(), soil.friction_angle));
+            r.values.push((SoilParams::COHESION.into(), soil.cohesion));
+            r.values.push((SoilParams::FRICTION_ANGLE.into(), soil.friction_angle));
             r.notes.push(format!("Mohr–Coulomb c, φ: {}", soil.dp_source));
         }
         SoilModel::CamClay => {
-            r.values.push(("cohesion".into(), soil.cohesion));
-            r.values.push(("friction_angle".into(), soil.friction_angle));
+            r.values.push((SoilParams::COHESION.into(), soil.cohesion));
+            r.values.push((SoilParams::FRICTION_ANGLE.into(), soil.friction_angle));
             let src = soil.cam_clay.as_ref().map_or("", |c| c.source.as_str());
             r.notes.push(format!(
                 "modified Cam-clay on the Drucker–Prager cone (c, φ: {}); compression: {src}",

@@ -9,6 +9,7 @@
 use super::desc::{CalibrationRecord, MembraneLocation};
 use super::{FeTire, Fidelity, TestOptions, TireDescription, load_deflection};
 use fe_engine::error::FeError;
+use ring_model::params::RigidParams;
 
 /// The quantities scaled, as written in the calibration record.
 pub const SCALED: [&str; 2] = ["sidewall parent-sheet E (membranes 1-8, 10)", "undertread C10 and C01"];
@@ -74,7 +75,7 @@ pub fn calibrate(base: &TireDescription, opts: &CalibrateOptions) -> Result<Cali
         let tire = FeTire::build(&d, d.inflation_pressure, opts.fidelity)?;
         let r = load_deflection(&tire, &TestOptions::new(opts.load, opts.fidelity))?;
         let k = r
-            .value("ktot")
+            .value(RigidParams::KTOT)
             .ok_or_else(|| FeError::InvalidModel("calibration: load-deflection gave no ktot".into()))?;
         if opts.verbose {
             eprintln!(

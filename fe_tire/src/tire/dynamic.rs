@@ -6,13 +6,13 @@
 
 use super::common::{Pressed, Timer, pressed_model, progress, set_loss_frequency, stats, tire3d, vtk};
 use super::statics::{band_model, tread_only};
-use super::{Curve, FeTire, Fidelity, TestOptions, VirtualTestResult};
+use super::{Curve, FeTire, Fidelity, RoadTest, TestOptions, VirtualTestResult};
 use fe_engine::error::FeError;
 use fe_engine::model::{Amplitude, Load};
 use fe_engine::{DynamicStep, Simulation, SolverOptions, StaticStep};
 use ring_model::fit::{FitTest, Target};
 use ring_model::identify::{self, FreeVibration};
-use ring_model::params::GRAVITY;
+use ring_model::params::{GRAVITY, RigidParams, TireParams};
 use ring_model::virtual_tests::config::ScenarioConfig;
 use std::f64::consts::PI;
 
@@ -159,7 +159,7 @@ fn fv_info(r: &mut VirtualTestResult, prefix: &str, fv: &FreeVibration) {
 /// tread drop "from touching"); free vibration; `cvr = 2 ξ √(kvr mtread)` with kvr from the
 /// tread-only static test (run first).
 pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "tread-drop";
+    const TEST: &str = RoadTest::TreadDrop.name();
     let timer = Timer::start();
     let stat = tread_only(
         tire,
@@ -168,7 +168,7 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
             ..opts.clone()
         },
     )?;
-    let kvr = stat.value("kvr").unwrap_or(f64::NAN);
+    let kvr = stat.value(TireParams::KVR).unwrap_or(f64::NAN);
     let band = band_model(tire)?;
     let mut m = band.model.clone();
     m.mesh.node_sets.insert("backing".into(), band.backing.clone());
@@ -231,10 +231,10 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks of the tread's bounce")))?;
     let cvr = identify::damping_from_ratio(fv.xi, kvr, mass);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("kvr".into(), kvr));
-    r.values.push(("cvr".into(), cvr));
-    r.values.push(("mtread".into(), mass));
-    r.thesis_method.push(("cvr".into(), cvr));
+    r.values.push((TireParams::KVR.into(), kvr));
+    r.values.push((TireParams::CVR.into(), cvr));
+    r.values.push((TireParams::MTREAD.into(), mass));
+    r.thesis_method.push((TireParams::CVR.into(), cvr));
     fv_info(&mut r, "tread", &fv);
     r.info.push(("xi_tread".into(), fv.xi));
     r.info.push(("static_deflection_m".into(), d_eq));
@@ -275,7 +275,7 @@ pub fn tread_drop(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
 /// the static equilibrium under the same loads; `cbz = cbx = 1/(1/Ctot − 1/cvr)` with cvr of the
 /// tread drop (run inside).
 pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "drop";
+    const TEST: &str = RoadTest::Drop.name();
     let timer = Timer::start();
     let cfg = ScenarioConfig::default();
     let height = cfg.drop.height;
@@ -286,7 +286,7 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
             ..opts.clone()
         },
     )?;
-    let cvr = tread.value("cvr").unwrap_or(f64::NAN);
+    let cvr = tread.value(TireParams::CVR).unwrap_or(f64::NAN);
     let t3 = tire3d(tire, 0.0)?;
     let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
     let mtot = ma + mb;
@@ -361,16 +361,19 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     let ctot = identify::damping_from_ratio(fv.xi, ktot, mtot);
     let cbz = identify::series_remainder(ctot, cvr);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("ctot".into(), ctot));
-    r.values.push(("cbz".into(), cbz));
-    r.values.push(("cbx".into(), cbz));
-    r.values.push(("cvr".into(), cvr));
-    r.values.push(("kvr".into(), tread.value("kvr").unwrap_or(f64::NAN)));
+    r.values.push((RigidParams::CTOT.into(), ctot));
+    r.values.push((TireParams::CBZ.into(), cbz));
+    r.values.push((TireParams::CBX.into(), cbz));
+    r.values.push((TireParams::CVR.into(), cvr));
     r.values
-        .push(("mtread".into(), tread.value("mtread").unwrap_or(f64::NAN)));
-    r.thesis_method.push(("ctot".into(), ctot));
-    r.thesis_method.push(("cbz".into(), cbz));
-    r.thesis_method.push(("cvr".into(), cvr));
+        .push((TireParams::KVR.into(), tread.value(TireParams::KVR).unwrap_or(f64::NAN)));
+    r.values.push((
+        TireParams::MTREAD.into(),
+        tread.value(TireParams::MTREAD).unwrap_or(f64::NAN),
+    ));
+    r.thesis_method.push((RigidParams::CTOT.into(), ctot));
+    r.thesis_method.push((TireParams::CBZ.into(), cbz));
+    r.thesis_method.push((TireParams::CVR.into(), cvr));
     fv_info(&mut r, "bounce", &fv);
     r.info.push(("xi_tot".into(), fv.xi));
     r.info.push(("ktot_tangent_in_drop_N_per_m".into(), ktot));
@@ -429,9 +432,24 @@ fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<Virtua
     let t3 = tire3d(tire, 0.0)?;
     let r0 = t3.r0;
     let (test, fit, kkey, ckey) = match which {
-        Sidewall::Rotation => ("rotation", FitTest::Rotation, "kbtheta", "cbtheta"),
-        Sidewall::Lateral => ("lateral", FitTest::Lateral, "kby", "cby"),
-        Sidewall::Tilt => ("tilt", FitTest::Tilt, "kbgamma", "cbgamma"),
+        Sidewall::Rotation => (
+            RoadTest::Rotation.name(),
+            FitTest::Rotation,
+            TireParams::KBTHETA,
+            TireParams::CBTHETA,
+        ),
+        Sidewall::Lateral => (
+            RoadTest::Lateral.name(),
+            FitTest::Lateral,
+            TireParams::KBY,
+            TireParams::CBY,
+        ),
+        Sidewall::Tilt => (
+            RoadTest::Tilt.name(),
+            FitTest::Tilt,
+            TireParams::KBGAMMA,
+            TireParams::CBGAMMA,
+        ),
     };
     let (free, axis, k_idx, load_g, inertia) = match which {
         Sidewall::Rotation => {
@@ -598,7 +616,7 @@ pub fn tilt(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeEr
 /// mass `ma`, free laterally and vertically, upright), 5 kN lateral at the spindle, released;
 /// `kl = F / y_ss`, `cl` = log decrement with mtot (the thesis's).
 pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "spindle-lateral";
+    const TEST: &str = RoadTest::SpindleLateral.name();
     let timer = Timer::start();
     let cfg = ScenarioConfig::default().spindle;
     let t3 = tire3d(tire, 0.0)?;
@@ -722,9 +740,9 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two peaks after release")))?;
     let cl = fv.damping(mtot);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("kl".into(), kl));
-    r.values.push(("cl".into(), cl));
-    r.thesis_method.push(("cl".into(), cl));
+    r.values.push((RigidParams::KL.into(), kl));
+    r.values.push((RigidParams::CL.into(), cl));
+    r.thesis_method.push((RigidParams::CL.into(), cl));
     fv_info(&mut r, "spindle", &fv);
     r.info.push(("spindle_static_y_m".into(), y_ss));
     // the residual offset after the free vibration (friction hysteresis in the patch)

@@ -39,13 +39,15 @@
 //!
 //! The virtual tests ([`load_deflection`], [`tread_only`], [`drop_test`], [`tread_drop`],
 //! [`rotation`], [`lateral`], [`tilt`], [`spindle_lateral`], [`drum_slip`], [`steering`],
-//! [`modes`], [`masses`]) each return a [`VirtualTestResult`]; [`calibrate`] adjusts the
+//! [`modes`], [`masses`]) each return a [`VirtualTestResult`]; [`RoadTest`] names them and runs
+//! one by name ([`run_test`]); [`calibrate`] adjusts the
 //! quantities the thesis names so that ktot at 18.911 kN is 765.85 kN/m.
 
 pub mod calibrate;
 pub(crate) mod common;
 pub mod desc;
 pub mod dynamic;
+pub mod road_test;
 pub mod rolling;
 pub mod section;
 pub mod statics;
@@ -54,6 +56,7 @@ pub use crate::vtest::{Curve, Fidelity, MeshStats, RATED_LOAD, TestOptions, Virt
 pub use calibrate::{CalibrateOptions, CalibrationResult, calibrate};
 pub use desc::TireDescription;
 pub use dynamic::{drop_test, lateral, rotation, spindle_lateral, tilt, tread_drop};
+pub use road_test::{RoadTest, run_test};
 pub use rolling::{drum_slip, steering};
 pub use section::{AxiSection, Mold, PartInfo, PartKind};
 pub use statics::{footprint, load_deflection, masses, modes, tread_only};
@@ -67,46 +70,6 @@ use fe_engine::{Simulation, SolverOptions, StaticStep};
 /// The directory of the shipped tire files (`fea_offline/tires`).
 pub fn tires_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fea_offline/tires")
-}
-
-/// The rigid-surface virtual tests, in the thesis's order.
-pub const TESTS: [&str; 13] = [
-    "masses",
-    "load-deflection",
-    "footprint",
-    "tread-only",
-    "tread-drop",
-    "drop",
-    "rotation",
-    "lateral",
-    "tilt",
-    "spindle-lateral",
-    "drum-slip",
-    "steering",
-    "modes",
-];
-
-/// Runs one rigid-surface test by name.
-pub fn run_test(name: &str, tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    match name {
-        "masses" => masses(tire, opts),
-        "load-deflection" => load_deflection(tire, opts),
-        "footprint" => footprint(tire, opts),
-        "tread-only" => tread_only(tire, opts),
-        "tread-drop" => tread_drop(tire, opts),
-        "drop" => drop_test(tire, opts),
-        "rotation" => rotation(tire, opts),
-        "lateral" => lateral(tire, opts),
-        "tilt" => tilt(tire, opts),
-        "spindle-lateral" => spindle_lateral(tire, opts),
-        "drum-slip" => drum_slip(tire, opts),
-        "steering" => steering(tire, opts),
-        "modes" => modes(tire, opts),
-        _ => Err(FeError::InvalidModel(format!(
-            "unknown tire test `{name}` (known: {}, all)",
-            TESTS.join(", ")
-        ))),
-    }
 }
 
 /// Masses and inertias of the FE tire (from the section, exact for the discretized ring).
@@ -276,11 +239,28 @@ pub fn hoop_angles(center_deg: f64, behind_deg: f64, ahead_deg: f64, fine: f64, 
     deg.iter().map(|d| d.to_radians()).collect()
 }
 
+/// The mould is fitted when the inflated outer radius and half width are this close to the
+/// nominal ones (Slade 2009, Table 2.1), m: 0.05 mm, a tenth of the half millimetre to which
+/// the table's dimensions are rounded.
+const MOULD_FIT_TOLERANCE: f64 = 5e-5;
+
+/// Most corrections of the mould (each one a section build and an inflation): the fixed point
+/// on the radius and the secant on the width meet the tolerance in a few; a fit that has not
+/// after these stops with a note.
+const MOULD_FIT_ITERATIONS: usize = 10;
+
 impl FeTire {
     /// Builds the section (mould fitted at the description's reference pressure so that the
     /// inflated tire has the Table 2.1 dimensions), inflates it to `pressure` (axisymmetric,
     /// follower pressure, rim fixed) and computes masses and inertias.
     pub fn build(desc: &TireDescription, pressure: f64, fidelity: Fidelity) -> Result<Self, FeError> {
+        Self::build_for(desc, pressure, &TestOptions::new(RATED_LOAD, fidelity))
+    }
+
+    /// [`FeTire::build`] at `opts.fidelity`, with the mould fit's iterations as progress lines
+    /// when `opts.verbose`.
+    pub fn build_for(desc: &TireDescription, pressure: f64, opts: &TestOptions) -> Result<Self, FeError> {
+        let fidelity = opts.fidelity;
         if !(pressure.is_finite() && pressure >= 0.0) {
             return Err(FeError::InvalidModel(format!(
                 "tire: inflation pressure {pressure} Pa must be finite and >= 0"
@@ -295,7 +275,7 @@ impl FeTire {
             // (the sidewall meridian stretches: the bulge grows by more than the mould's)
             let mut prev: Option<(f64, f64)> = None;
             let mut fitted = false;
-            for it in 0..10 {
+            for it in 0..MOULD_FIT_ITERATIONS {
                 let sec = section::build_section(desc, &ms, mold)?;
                 let u = inflate(&sec, desc.inflation_pressure)?;
                 let (r0, w) = inflated_dimensions(desc, &sec, &u);
@@ -309,10 +289,12 @@ impl FeTire {
                 } else {
                     0.0
                 };
-                if std::env::var_os("TIRE_LOG").is_some() {
-                    eprintln!("mould iteration {it}: {mold:?} -> r0 {r0:.5} width {w:.5}");
-                }
-                if dr.abs() < 5e-5 && dw.abs() < 5e-5 {
+                crate::vtest::progress(
+                    opts,
+                    "tire",
+                    &format!("mould iteration {it}: {mold:?} -> r0 {r0:.5} width {w:.5}"),
+                );
+                if dr.abs() < MOULD_FIT_TOLERANCE && dw.abs() < MOULD_FIT_TOLERANCE {
                     notes.push(format!(
                         "mould fitted in {it} corrections: outer radius {:+.2} mm, carcass bulge {:+.2} mm from nominal",
                         mold.crown_radius_shift * 1e3,

@@ -15,7 +15,7 @@
 
 use super::Fidelity;
 use super::common::{Pressed, Timer, pressed_model, progress, vtk};
-use super::{Curve, FeTire, TestOptions, Tire3d, Tire3dOptions, VirtualTestResult};
+use super::{Curve, FeTire, RoadTest, TestOptions, Tire3d, Tire3dOptions, VirtualTestResult};
 use fe_engine::contact::{RigidSurface, SteadyTransport};
 use fe_engine::error::FeError;
 use fe_engine::model::{Amplitude, PrescribedMotion};
@@ -23,6 +23,7 @@ use fe_engine::{Simulation, SolverOptions, StaticStep};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use ring_model::identify;
+use ring_model::params::RigidParams;
 use ring_model::virtual_tests::config::ScenarioConfig;
 use std::sync::Arc;
 
@@ -377,7 +378,7 @@ fn spin_cases(
 /// κ measured from the free-rolling spin (Fx = 0), which also gives the drum's effective
 /// rolling radius. Also the flat-road footprint: `a` (half contact length) and `kcx = kk/a`.
 pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "drum-slip";
+    const TEST: &str = RoadTest::DrumSlip.name();
     let timer = Timer::start();
     let cfg = ScenarioConfig::default().drum;
     let fp = super::statics::footprint(
@@ -387,7 +388,7 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
             ..opts.clone()
         },
     )?;
-    let a = fp.value("a").unwrap_or(f64::NAN);
+    let a = fp.value(RigidParams::A).unwrap_or(f64::NAN);
     let (rd, v) = (cfg.radius, cfg.speed);
     let surf = Surface::Drum {
         radius: rd,
@@ -437,9 +438,9 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     let rr_drum = r_ref / (1.0 + s0);
     let k_c = set.k_rot / r_ref;
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("kk".into(), kk));
-    r.values.push(("a".into(), a));
-    r.values.push(("kcx".into(), kk / a));
+    r.values.push((RigidParams::KK.into(), kk));
+    r.values.push((RigidParams::A.into(), a));
+    r.values.push((RigidParams::KCX.into(), kk / a));
     r.info.push(("drum_effective_rolling_radius_m".into(), rr_drum));
     r.info.push(("drum_static_deflection_m".into(), delta));
     r.info.push(("free_rolling_spin_offset".into(), s0));
@@ -484,7 +485,7 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
 /// interpolated at free rolling (the ±20° belts give a small ply-steer offset). `σ = kf / kl`
 /// when `opts.kl` is given (from the spindle test).
 pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "steering";
+    const TEST: &str = RoadTest::Steering.name();
     let timer = Timer::start();
     let cfg = ScenarioConfig::default().steer;
     let v = cfg.speed;
@@ -592,11 +593,11 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
     let kf = identify::secant(0.0, rows[0].1, a1, rows[1].1);
     let km = -identify::secant(0.0, rows[0].2, a1, rows[1].2);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("kf".into(), kf));
-    r.values.push(("km".into(), km));
-    r.values.push(("rr".into(), rr));
+    r.values.push((RigidParams::KF.into(), kf));
+    r.values.push((RigidParams::KM.into(), km));
+    r.values.push((RigidParams::RR.into(), rr));
     if let Some(kl) = opts.kl {
-        r.values.push(("sigma".into(), kf / kl));
+        r.values.push((RigidParams::SIGMA.into(), kf / kl));
     }
     if let Some(k) = kk_road {
         r.info.push(("kk_road_N".into(), k));

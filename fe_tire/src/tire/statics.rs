@@ -2,9 +2,10 @@
 //! inertias, prestressed modes of the loaded tire.
 
 use super::common::{Pressed, Timer, deflection_step, pressed_model, progress, static_solver, stats, tire3d, vtk};
-use super::{Curve, FeTire, TestOptions, VirtualTestResult};
+use super::{Curve, FeTire, RoadTest, TestOptions, VirtualTestResult};
 use fe_engine::error::FeError;
 use ring_model::identify;
+use ring_model::params::{RigidParams, TireParams};
 
 /// The thesis's maximum load of the load–deflection ramp: twice the test load (37.8 kN).
 pub const RAMP_FACTOR: f64 = 2.0;
@@ -25,7 +26,7 @@ pub fn slope_at_load(hist: &[(f64, f64)], load: f64, half_band: f64) -> Option<(
 /// force recorded at every step; `ktot` = slope at `load` (quadratic least squares over ±2.5
 /// steps about the deflection at the load). The state at the load is staged exactly (VTK).
 pub fn load_deflection(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "load-deflection";
+    const TEST: &str = RoadTest::LoadDeflection.name();
     let timer = Timer::start();
     let t3 = tire3d(tire, 0.0)?;
     let mut p = pressed_model(&t3, t3.road_plane(0.0), |_| Ok(()))?;
@@ -69,8 +70,8 @@ pub fn load_deflection(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
     let (ktot, d_star) = slope_at_load(&p.history, opts.load, 2.5 * step)
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: the load {:.0} N was not bracketed", opts.load)))?;
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("ktot".into(), ktot));
-    r.values.push(("r0".into(), t3.r0));
+    r.values.push((RigidParams::KTOT.into(), ktot));
+    r.values.push((TireParams::R0.into(), t3.r0));
     r.info.push(("static_deflection_m".into(), d_star));
     r.info.push(("secant_stiffness_N_per_m".into(), opts.load / d_star));
     if let Some((d, f)) = at_load {
@@ -189,15 +190,15 @@ pub(crate) fn patch(
 /// Footprint on the rigid road at the test load: half contact length `a` (longest tread line,
 /// edges interpolated from the node gaps), contact width, loaded radius.
 pub fn footprint(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "footprint";
+    const TEST: &str = RoadTest::Footprint.name();
     let timer = Timer::start();
     let t3 = tire3d(tire, 0.0)?;
     let zp = t3.bottom_z;
     let p = loaded(tire, &t3, t3.road_plane(0.0), opts)?;
     let pa = patch(&p.sim, &t3, 0, |x| x[2] - zp);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("a".into(), pa.half_length));
-    r.values.push(("r0".into(), t3.r0));
+    r.values.push((RigidParams::A.into(), pa.half_length));
+    r.values.push((TireParams::R0.into(), t3.r0));
     r.info.push(("mean_half_length_m".into(), pa.mean_half_length));
     r.info.push(("contact_width_m".into(), pa.width));
     r.info.push(("contact_nodes".into(), pa.nodes as f64));
@@ -243,15 +244,15 @@ pub fn footprint(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
 pub fn masses(tire: &FeTire, _opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
     let timer = Timer::start();
     let m = &tire.masses;
-    let mut r = VirtualTestResult::new("masses", "rigid_road", _opts.load);
-    r.values.push(("mb".into(), m.total));
-    r.values.push(("mtread".into(), m.tread_band));
-    r.values.push(("iby".into(), m.crown_iby));
-    r.values.push(("ibx".into(), m.crown_ibx));
-    r.values.push(("ma".into(), tire.desc.rim_mass));
-    r.values.push(("iay".into(), tire.desc.rim_spin_inertia));
-    r.values.push(("iax".into(), tire.desc.rim_tilt_inertia));
-    r.values.push(("r0".into(), tire.r0));
+    let mut r = VirtualTestResult::new(RoadTest::Masses.name(), "rigid_road", _opts.load);
+    r.values.push((TireParams::MB.into(), m.total));
+    r.values.push((TireParams::MTREAD.into(), m.tread_band));
+    r.values.push((TireParams::IBY.into(), m.crown_iby));
+    r.values.push((TireParams::IBX.into(), m.crown_ibx));
+    r.values.push((TireParams::MA.into(), tire.desc.rim_mass));
+    r.values.push((TireParams::IAY.into(), tire.desc.rim_spin_inertia));
+    r.values.push((TireParams::IAX.into(), tire.desc.rim_tilt_inertia));
+    r.values.push((TireParams::R0.into(), tire.r0));
     r.info.push(("crown_mass_kg".into(), m.crown));
     r.info.push(("tire_spin_inertia_kg_m2".into(), m.total_iby));
     r.info.push(("section_width_m".into(), tire.section_width));
@@ -400,7 +401,7 @@ pub(crate) fn band_model(tire: &FeTire) -> Result<Band, FeError> {
 /// load–deflection over 10–40 kN (the thesis's range).
 pub fn tread_only(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
     use fe_engine::model::{Amplitude, PrescribedMotion};
-    const TEST: &str = "tread-only";
+    const TEST: &str = RoadTest::TreadOnly.name();
     let timer = Timer::start();
     let band = band_model(tire)?;
     let (lo, hi) = (10e3, 40e3);
@@ -456,8 +457,8 @@ pub fn tread_only(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: fewer than two points in 10–40 kN")))?;
     let tangent = slope_at_load(&p.history, opts.load, 2.5 * step).map(|s| s.0);
     let mut r = VirtualTestResult::new(TEST, "rigid_road", opts.load);
-    r.values.push(("kvr".into(), kvr));
-    r.values.push(("mtread".into(), band.mass_full));
+    r.values.push((TireParams::KVR.into(), kvr));
+    r.values.push((TireParams::MTREAD.into(), band.mass_full));
     if let Some(k) = tangent {
         r.info.push(("kvr_tangent_at_load_N_per_m".into(), k));
     }
@@ -507,7 +508,7 @@ pub struct ModeInfo {
 /// and rotation of the belt), vertical, lateral, or local; reported: the first longitudinal and
 /// vertical modes and the second longitudinal mode.
 pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
-    const TEST: &str = "modes";
+    const TEST: &str = RoadTest::Modes.name();
     let timer = Timer::start();
     let t3 = tire3d(tire, 0.0)?;
     let mut p = loaded(tire, &t3, t3.road_plane(0.0), opts)?;

@@ -7,7 +7,7 @@
 //! driven nodes' tables, the springs, the torque) and what the test has recorded so far. The
 //! rig itself is not stored: it is built again the same way (mesh, sections, contact) and the
 //! file's state put into it, so a file is tied to the build by its *fingerprint*: the code's
-//! commit, the tire and soil files' digests, the test's options and the rig's size. A file
+//! commit, the tire and soil files' content fingerprints, the test's options and the rig's size. A file
 //! whose fingerprint differs is of another run: it is left alone and the test starts over.
 //!
 //! Resumed, a roll continues exactly as it would have (every increment of the plan starts
@@ -36,7 +36,7 @@ pub struct Checkpoints {
     /// Directories of earlier runs, searched after `write`.
     pub read: Vec<PathBuf>,
     /// What the files must have been written by besides the test's own options: the commit,
-    /// the tire and soil files' digests (`regenerate` builds it).
+    /// the tire and soil files' content fingerprints (`regenerate` builds it).
     pub tag: String,
 }
 
@@ -72,11 +72,11 @@ pub fn test_prefix(test: &str, surface: &str, load: f64) -> String {
 }
 
 impl Checkpoints {
-    /// The tag of a run (`Checkpoints::tag`): the code's commit, the tire file's digest, the
-    /// inflation pressure (Pa) and the soil file's digest, one text for `regenerate` and
+    /// The tag of a run (`Checkpoints::tag`): the code's commit, the tire file's content fingerprint, the
+    /// inflation pressure (Pa) and the soil file's content fingerprint, one text for `regenerate` and
     /// `fea_offline test --checkpoints`.
-    pub fn run_tag(commit: &str, tire_digest: &str, pressure: f64, soil_digest: &str) -> String {
-        format!("commit {commit}; tire {tire_digest}; pressure {pressure} Pa; soil {soil_digest}")
+    pub fn run_tag(commit: &str, tire_fingerprint: &str, pressure: f64, soil_fingerprint: &str) -> String {
+        format!("commit {commit}; tire {tire_fingerprint}; pressure {pressure} Pa; soil {soil_fingerprint}")
     }
 
     /// Writes `payload` for stage `key` with `fingerprint` (temporary file, then rename).

@@ -1,14 +1,17 @@
 //! The virtual-test layer under the tire and the soil tests: what every test returns
 //! ([`VirtualTestResult`], [`Curve`], [`MeshStats`]), its options ([`TestOptions`],
 //! [`Fidelity`], [`RigOptions`]), run counters and result helpers ([`record`]), checkpoints on
-//! disk ([`checkpoint`]), progress lines, timing and VTK output.
+//! disk ([`checkpoint`]), the tests' identities ([`TestSpec`]), progress lines, timing and VTK
+//! output.
 
 pub mod checkpoint;
 pub mod options;
 pub mod record;
+pub mod spec;
 
 pub use options::RigOptions;
 pub use record::RunStats;
+pub use spec::TestSpec;
 
 use fe_engine::error::FeError;
 use fe_engine::{Simulation, StaticStep};
@@ -109,6 +112,9 @@ pub struct VirtualTestResult {
     pub notes: Vec<String>,
     /// The source commit the test ran at (set by the pipeline; kept when a result is reused).
     pub commit: Option<String>,
+    /// The fingerprint of the engine that ran the test (`fe_engine::fingerprint`; set by the
+    /// pipeline, kept when a result is reused: a result is reused only by the same engine).
+    pub engine_fingerprint: Option<String>,
 }
 
 impl VirtualTestResult {
@@ -128,6 +134,7 @@ impl VirtualTestResult {
             wall_time_s: 0.0,
             notes: Vec::new(),
             commit: None,
+            engine_fingerprint: None,
         }
     }
 
