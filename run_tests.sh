@@ -19,6 +19,13 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
 
+echo "== style: rustfmt and clippy (warnings are errors)"
+for c in rustfmt clippy; do
+    cargo "${c/rustfmt/fmt}" --version >/dev/null 2>&1 || rustup component add "$c"
+done
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --release -- -D warnings
+
 echo "== Rust: build and test the workspace (release)"
 cargo build --release --workspace --all-targets
 cargo test --release --workspace

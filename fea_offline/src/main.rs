@@ -44,6 +44,12 @@ enum Cmd {
         #[arg(long)]
         materials: Option<std::path::PathBuf>,
     },
+    /// Prints what FE results are keyed on: the source this binary was built from, the engine's
+    /// fingerprint, and the content fingerprint of each tire or soil file given.
+    Provenance {
+        /// Tire or soil files (TOML).
+        files: Vec<std::path::PathBuf>,
+    },
     /// Runs the virtual tests on the FE tire (road and soils), identifies the rigid ring
     /// parameters and writes the parameter tables (see the README's FE pipeline section).
     Regenerate(fea_offline::pipeline::cli::RegenerateArgs),
@@ -161,6 +167,15 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     );
                 }
                 print!("{}", String::from_utf8_lossy(&out.stdout));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Provenance { files } => {
+            use fea_offline::pipeline::provenance;
+            println!("source {}", provenance::source());
+            println!("engine {}", provenance::engine()?);
+            for f in files {
+                println!("{} {}", provenance::file_fingerprint(&f)?, f.display());
             }
             Ok(ExitCode::SUCCESS)
         }

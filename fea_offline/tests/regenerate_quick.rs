@@ -116,14 +116,21 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
             .any(|(k, v)| k == "identification" && v.starts_with("thesis"))
     );
     assert!(main.provenance.iter().any(|(k, _)| k == "commit"));
+    // the table names the engine that ran its tests
+    let engine = fea_offline::pipeline::provenance::engine().unwrap();
+    assert!(
+        main.provenance
+            .iter()
+            .any(|(k, v)| k == "engine_fingerprint" && v == engine)
+    );
     assert!(
         main.provenance
             .iter()
             .any(|(k, v)| k.starts_with("test_drop_rigid_road") && v.contains("equations"))
     );
-    // the soil is named by its file, the file's content digest and the material the tests used
+    // the soil is named by its file, the file's content fingerprint and the material the tests used
     let soil_file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("soils/dense_sand.toml");
-    let digest = fea_offline::pipeline::reuse::digest(&std::fs::read(&soil_file).unwrap());
+    let fingerprint = fea_offline::pipeline::provenance::file_fingerprint(&soil_file).unwrap();
     let soil = main
         .provenance
         .iter()
@@ -131,8 +138,8 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
         .map(|(_, v)| v.as_str())
         .unwrap_or("(none)");
     assert!(
-        soil.starts_with("fea_offline/soils/dense_sand.toml (content digest ")
-            && soil.contains(&digest)
+        soil.starts_with("fea_offline/soils/dense_sand.toml (content fingerprint ")
+            && soil.contains(&fingerprint)
             && soil.contains("drucker_prager")
             && soil.contains("friction angle 29.00 deg"),
         "{soil}"

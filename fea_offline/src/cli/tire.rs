@@ -216,11 +216,8 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     .map_err(|e| format!("--surface {surface} --soil-model {}: {e}", model.name()))?;
                 Some((s, model))
             };
-            let known: &[&str] = if soil.is_some() {
-                &fe_tire::on_soil::TESTS
-            } else {
-                &TESTS
-            };
+            let (road_names, soil_names) = (road_test::names(), fe_tire::on_soil::soil_test::names());
+            let known = if soil.is_some() { &soil_names } else { &road_names };
             let names: Vec<&str> = if name == "all" {
                 known.to_vec()
             } else {
@@ -228,9 +225,9 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             };
             if let Some(n) = names.iter().find(|n| !known.contains(n)) {
                 let other = if soil.is_some() {
-                    TESTS.contains(n).then_some("it runs on --surface rigid_road")
+                    road_names.contains(n).then_some("it runs on --surface rigid_road")
                 } else {
-                    fe_tire::on_soil::TESTS
+                    soil_names
                         .contains(n)
                         .then_some("it needs a soil --surface, e.g. dense_sand")
                 };
@@ -246,14 +243,12 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             // its own options and the rig's size)
             let tag = match (&checkpoints, &soil) {
                 (Some(_), Some((s, _))) => {
-                    let read = |p: &std::path::Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
-                    let tire_digest = crate::pipeline::reuse::digest(&read(&tire)?);
-                    let soil_digest = crate::pipeline::reuse::digest(&read(std::path::Path::new(&s.file))?);
+                    use crate::pipeline::provenance;
                     Some(fe_tire::vtest::checkpoint::Checkpoints::run_tag(
-                        &crate::pipeline::regenerate::git_commit(),
-                        &tire_digest,
+                        provenance::source(),
+                        &provenance::file_fingerprint(&tire)?,
                         pressure.unwrap_or(desc.inflation_pressure),
-                        &soil_digest,
+                        &provenance::file_fingerprint(std::path::Path::new(&s.file))?,
                     ))
                 }
                 (Some(d), None) => {
@@ -265,7 +260,12 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 }
                 (None, _) => None,
             };
-            let tire = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
+            // (--verbose: the mould fit's iterations too)
+            let build_opts = TestOptions {
+                verbose,
+                ..TestOptions::new(load, fid)
+            };
+            let tire = FeTire::build_for(&desc, pressure.unwrap_or(desc.inflation_pressure), &build_opts)?;
             let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
             let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
             let mut opts = TestOptions {

@@ -14,6 +14,7 @@
 //! ```
 
 pub mod cli;
+pub mod provenance;
 pub mod regenerate;
 pub mod report;
 pub mod reuse;

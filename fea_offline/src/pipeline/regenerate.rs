@@ -5,7 +5,9 @@
 use super::table::{self, RimValues};
 use super::{Identified, write_atomic};
 use fe_engine::FeError;
-use fe_tire::tire::{FeTire, Fidelity, TestOptions, TireDescription, VirtualTestResult};
+use fe_tire::on_soil::{SoilRole, SoilTest};
+use fe_tire::tire::{FeTire, Fidelity, RoadTest, TestOptions, TireDescription, VirtualTestResult};
+use fe_tire::vtest::TestSpec;
 use ring_model::fit::{
     DamperLaw, LATERAL_SPLIT, Splits, Target, VERTICAL_SPLIT, fit_with, get_param, parameters_with_split,
 };
@@ -82,8 +84,8 @@ pub struct Options {
 /// A rolling test on the table's soils (`regenerate --soil-rolling`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RollingTest {
-    /// `"traction-soil"` or `"steering-soil"`.
-    pub test: &'static str,
+    /// [`SoilTest::TractionSoil`] or [`SoilTest::SteeringSoil`].
+    pub test: SoilTest,
     /// The loads (N) it runs at, each one of the run's loads; empty: every load.
     pub loads: Vec<f64>,
 }
@@ -93,10 +95,10 @@ impl RollingTest {
     /// (`steering@18.911`, `traction@10+18.911`).
     pub fn parse(text: &str) -> Result<Self, String> {
         let (name, at) = text.split_once('@').map_or((text, None), |(n, a)| (n, Some(a)));
-        let test = match name {
-            "traction" => "traction-soil",
-            "steering" => "steering-soil",
-            _ => {
+        // the rolling tests' names without their `-soil`
+        let test = match SoilTest::from_name(&format!("{name}-soil")).filter(|t| t.role() == SoilRole::Rolling) {
+            Some(t) => t,
+            None => {
                 return Err(format!(
                     "--soil-rolling {text}: use traction or steering, optionally @ loads in kN joined by + (steering@18.911)"
                 ));
@@ -127,85 +129,33 @@ impl RollingTest {
 
 /// One virtual test to run.
 struct Job {
-    test: &'static str,
+    test: TestSpec,
     surface: String,
     load: f64,
     run: Box<dyn Fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError> + Send + Sync>,
 }
 
-/// The rigid-surface tests of the tire, in the thesis's order.
+/// The rigid-surface tests of the tire the table needs, in the thesis's order.
 fn road_jobs(load: f64) -> Vec<Job> {
-    use fe_tire::tire as t;
-    let list: [(
-        &'static str,
-        fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError>,
-    ); 11] = [
-        ("masses", t::masses),
-        ("load-deflection", t::load_deflection),
-        ("tread-only", t::tread_only),
-        ("drop", t::drop_test),
-        ("rotation", t::rotation),
-        ("lateral", t::lateral),
-        ("tilt", t::tilt),
-        ("spindle-lateral", t::spindle_lateral),
-        ("drum-slip", t::drum_slip),
-        ("steering", t::steering),
-        ("modes", t::modes),
-    ];
-    list.into_iter()
-        .map(|(test, f)| Job {
-            test,
+    RoadTest::ALL
+        .into_iter()
+        .filter(|t| t.in_table())
+        .map(|t| Job {
+            test: t.spec(),
             surface: "rigid_road".into(),
             load,
-            run: Box::new(f),
+            run: Box::new(t.run_fn()),
         })
         .collect()
 }
 
-/// Expected wall time of a test at Quick, one thread (measured 2026-12-14, stop 15, 18.911 kN,
-/// two jobs at a time): only orders the job queue, longest first; an unknown test counts as long.
-fn expected_cost_s(test: &str) -> f64 {
-    match test {
-        "spindle-lateral-soil" => 201.0,
-        // stop 19, Cam-clay dense sand: pressing ≈ 135 s, free roll 0.48 m ≈ 1550 s, the
-        // driven continuation ≈ 0.6 of it; steering rolls the full model
-        "traction-soil" => 2600.0,
-        "steering-soil" => 4000.0,
-        "plate" => 55.0,
-        "drop" => 54.0,
-        "steering" => 66.0,
-        "spindle-lateral" => 35.0,
-        "tilt" => 30.0,
-        "load-sinkage" => 31.0,
-        "drum-slip" => 30.0,
-        "motion-resistance" => 16.0,
-        "lateral" => 12.0,
-        "rotation" => 13.0,
-        "load-deflection" => 8.0,
-        "modes" => 3.0,
-        "tread-only" => 1.0,
-        "masses" => 0.0,
-        _ => 300.0,
-    }
-}
-
-/// Tests whose procedure does not involve the static load (the rim is fixed and the forces
-/// are the thesis's fixed 2 × 15 kN, or no load at all): run at the first load, their result
-/// stands for every load.
-const LOAD_INDEPENDENT: [&str; 3] = ["masses", "lateral", "tilt"];
-
 /// The table tests on a soil (given by name or file) at a load, labelled with the soil's own
 /// name as its results are.
-fn soil_jobs(
-    soil: &SoilInput,
-    load: f64,
-    model: Option<fe_tire::soil::SoilModel>,
-    rolling: &[&'static str],
-) -> Vec<Job> {
+fn soil_jobs(soil: &SoilInput, load: f64, model: Option<fe_tire::soil::SoilModel>, rolling: &[SoilTest]) -> Vec<Job> {
     super::soil_link::table_jobs(&soil.soil, model, rolling)
         .into_iter()
         .map(|(test, f)| Job {
-            test,
+            test: test.spec(),
             surface: soil.soil.name.clone(),
             load,
             run: f,
@@ -218,7 +168,7 @@ fn survey_jobs(soil: &SoilInput, load: f64, model: Option<fe_tire::soil::SoilMod
     super::soil_link::survey_jobs(&soil.soil, model)
         .into_iter()
         .map(|(test, f)| Job {
-            test,
+            test: test.spec(),
             surface: soil.soil.name.clone(),
             load,
             run: f,
@@ -300,7 +250,7 @@ pub struct Outcome {
 }
 
 /// A soil of the run as the provenance names it: its file (relative to the workspace when
-/// shipped), the file's content digest and the material the tests use.
+/// shipped), the file's content fingerprint and the material the tests use.
 #[derive(Clone, Debug)]
 struct SoilInput {
     /// The soil, read once; its own `name` labels its jobs, results and table surface.
@@ -308,14 +258,14 @@ struct SoilInput {
     /// A table surface (`--surfaces`), not only a survey soil.
     in_table: bool,
     file: String,
-    digest: String,
+    fingerprint: String,
     material: String,
 }
 
 impl SoilInput {
     fn read(name_or_path: &str, model: Option<fe_tire::soil::SoilModel>, in_table: bool) -> Result<Self, String> {
         let soil = fe_tire::soil::load(name_or_path).map_err(|e| e.to_string())?;
-        let bytes = std::fs::read(&soil.file).map_err(|e| format!("{}: {e}", soil.file))?;
+        let fingerprint = super::provenance::file_fingerprint(Path::new(&soil.file))?;
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(""));
         let file = Path::new(&soil.file)
             .strip_prefix(root)
@@ -326,7 +276,7 @@ impl SoilInput {
             soil: std::sync::Arc::new(soil),
             in_table,
             file,
-            digest: super::reuse::digest(&bytes),
+            fingerprint,
             material,
         })
     }
@@ -340,29 +290,6 @@ impl SoilInput {
 /// (`soil::checkpoint`): a killed run's unfinished rolling tests continue from them when
 /// the run is repeated with `--reuse` of its results directory.
 pub const CHECKPOINTS: &str = "checkpoints";
-
-/// The checkout's commit (`… (with uncommitted changes)` if tracked files differ from it).
-pub(crate) fn git_commit() -> String {
-    let run = |args: &[&str]| {
-        std::process::Command::new("git")
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    match run(&["rev-parse", "HEAD"]) {
-        Some(c) => {
-            let dirty = run(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
-            if dirty {
-                format!("{c} (with uncommitted changes)")
-            } else {
-                c
-            }
-        }
-        None => "unknown (not a git checkout)".into(),
-    }
-}
 
 /// Where progress goes (the CLI draws a progress bar; tests print nothing).
 pub trait Progress: Sync {
@@ -387,7 +314,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         if let Some(l) = t.loads.iter().find(|r| !loads.iter().any(|l| (*r - l).abs() < 1e-6)) {
             return Err(format!(
                 "--soil-rolling {}@{}: not one of --loads",
-                t.test.trim_end_matches("-soil"),
+                t.test.name().trim_end_matches("-soil"),
                 l / 1e3
             ));
         }
@@ -398,9 +325,9 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         );
     }
     let desc = TireDescription::from_file(&opts.tire).map_err(|e| e.to_string())?;
-    let tire_digest =
-        super::reuse::digest(&std::fs::read(&opts.tire).map_err(|e| format!("{}: {e}", opts.tire.display()))?);
-    // every soil must exist before the hours of FE start; each soil file's content digest and
+    let tire_fingerprint = super::provenance::file_fingerprint(&opts.tire)?;
+    let engine = super::provenance::engine()?;
+    // every soil must exist before the hours of FE start; each soil file's content fingerprint and
     // material go into the provenance and decide whether `--reuse` may stand in for its tests
     let mut table_soils: Vec<SoilInput> = Vec::new();
     let mut survey_soils: Vec<SoilInput> = Vec::new();
@@ -415,7 +342,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let mut soils: Vec<SoilInput> = Vec::new();
     for s in table_soils.iter().chain(&survey_soils) {
         match soils.iter().find(|x| x.name() == s.name()) {
-            Some(x) if x.digest != s.digest => {
+            Some(x) if x.fingerprint != s.fingerprint => {
                 return Err(format!(
                     "two soil files named `{}`: {} and {} (a soil's name labels its table surface)",
                     s.name(),
@@ -427,15 +354,19 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             None => soils.push(s.clone()),
         }
     }
-    let soil_digests: Vec<(String, String)> = soils.iter().map(|s| (s.name().to_string(), s.digest.clone())).collect();
+    let soil_fingerprints: Vec<(String, String)> = soils
+        .iter()
+        .map(|s| (s.name().to_string(), s.fingerprint.clone()))
+        .collect();
     let mut reused = Vec::new();
     for dir in &opts.reuse {
         reused.extend(super::reuse::load(
             dir,
-            &tire_digest,
+            engine,
+            &tire_fingerprint,
             opts.fidelity.name(),
             opts.soil_model.map_or("file", |m| m.name()),
-            &soil_digests,
+            &soil_fingerprints,
         )?);
     }
     progress.message(&format!(
@@ -448,12 +379,8 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         .map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
     let mut jobs = Vec::new();
     for (i, &l) in loads.iter().enumerate() {
-        jobs.extend(
-            road_jobs(l)
-                .into_iter()
-                .filter(|j| i == 0 || !LOAD_INDEPENDENT.contains(&j.test)),
-        );
-        let rolling: Vec<&'static str> = opts.soil_rolling.iter().filter(|t| t.at(l)).map(|t| t.test).collect();
+        jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !j.test.load_independent));
+        let rolling: Vec<SoilTest> = opts.soil_rolling.iter().filter(|t| t.at(l)).map(|t| t.test).collect();
         for s in &table_soils {
             jobs.extend(soil_jobs(s, l, opts.soil_model, &rolling));
         }
@@ -464,7 +391,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let have = |j: &Job| {
         reused
             .iter()
-            .find(|r| r.test == j.test && r.surface == j.surface && (r.load - j.load).abs() < 1e-6)
+            .find(|r| r.test == j.test.name && r.surface == j.surface && (r.load - j.load).abs() < 1e-6)
             .cloned()
     };
     let mut kept_results: Vec<VirtualTestResult> = Vec::new();
@@ -496,12 +423,12 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let done = Mutex::new(0usize);
     let vtk_dir = opts.results.join("vtk");
     let checkpoint_dir = opts.results.join(CHECKPOINTS);
-    let commit = git_commit();
+    let commit = super::provenance::source().to_string();
     // results.json is written (atomically) before the first test, with the reused tests, and
     // rewritten as each test finishes: a run that is killed (a session's end, a machine's
     // reboot) keeps its finished tests for `--reuse`, and its directory is one `--reuse` takes
     // (with the rolling tests' checkpoints) even if no test had finished
-    write_results(opts, &kept_results, &[], &tire_digest, &soils)?;
+    write_results(opts, &kept_results, &[], &tire_fingerprint, &soils)?;
     let finished = Mutex::new(kept_results.clone());
     let run_job = |j: &Job| -> Result<VirtualTestResult, String> {
         let mut o = TestOptions::new(j.load, opts.fidelity);
@@ -510,19 +437,25 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         o.nonsymmetric = opts.nonsymmetric;
         // the rolling tests' checkpoints: this run's, and the reused runs' to continue from
         // (a file must be of the same commit, tire and soil; the test checks the rest)
-        let soil_digest = soils
+        let soil_fingerprint = soils
             .iter()
             .find(|s| s.name() == j.surface)
-            .map_or("", |s| s.digest.as_str());
+            .map_or("", |s| s.fingerprint.as_str());
         o.checkpoints = Some(fe_tire::vtest::checkpoint::Checkpoints {
             write: checkpoint_dir.clone(),
             read: opts.reuse.iter().map(|d| d.join(CHECKPOINTS)).collect(),
-            tag: fe_tire::vtest::checkpoint::Checkpoints::run_tag(&commit, &tire_digest, tire.pressure, soil_digest),
+            tag: fe_tire::vtest::checkpoint::Checkpoints::run_tag(
+                &commit,
+                &tire_fingerprint,
+                tire.pressure,
+                soil_fingerprint,
+            ),
         });
         let t0 = Instant::now();
         let r = (j.run)(&tire, &o)
             .map(|mut r| {
                 r.commit = Some(commit.clone());
+                r.engine_fingerprint = Some(engine.to_string());
                 // (the rolling tests name their solver in their solver text, default or not)
                 if let Some(s) = opts
                     .nonsymmetric
@@ -535,13 +468,13 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
                 }
                 r
             })
-            .map_err(|e| format!("{} on {} at {:.0} N failed: {e}", j.test, j.surface, j.load));
+            .map_err(|e| format!("{} on {} at {:.0} N failed: {e}", j.test.name, j.surface, j.load));
         let mut d = done.lock().unwrap_or_else(|p| p.into_inner());
         *d += 1;
         progress.finished(&format!(
             "[{:>3}/{total}] {:<18} {:<12} {:>8.0} N  {:>7.1} s  {}",
             *d,
-            j.test,
+            j.test.name,
             j.surface,
             j.load,
             t0.elapsed().as_secs_f64(),
@@ -551,7 +484,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         if let Ok(v) = &r {
             let mut f = finished.lock().unwrap_or_else(|p| p.into_inner());
             f.push(v.clone());
-            match write_results(opts, &f, &[], &tire_digest, &soils) {
+            match write_results(opts, &f, &[], &tire_fingerprint, &soils) {
                 Err(e) => progress.message(&format!(
                     "warning: the finished tests could not be kept as they finished: {e}"
                 )),
@@ -559,11 +492,11 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
                 Ok(_) => {
                     if let Err(e) = fe_tire::vtest::checkpoint::remove(
                         &checkpoint_dir,
-                        &fe_tire::vtest::checkpoint::test_prefix(j.test, &j.surface, j.load),
+                        &fe_tire::vtest::checkpoint::test_prefix(j.test.name, &j.surface, j.load),
                     ) {
                         progress.message(&format!(
                             "warning: the checkpoints of {} in {} could not be removed: {e}",
-                            j.test,
+                            j.test.name,
                             checkpoint_dir.display()
                         ));
                     }
@@ -575,7 +508,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     // longest first (LPT scheduling): each worker takes the next job of a queue ordered by
     // expected cost, so that the long soil tests do not start last
     let mut queue: Vec<usize> = (0..jobs.len()).collect();
-    queue.sort_by(|&a, &b| expected_cost_s(jobs[b].test).total_cmp(&expected_cost_s(jobs[a].test)));
+    queue.sort_by(|&a, &b| jobs[b].test.cost_s.total_cmp(&jobs[a].test.cost_s));
     let next = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<Result<VirtualTestResult, String>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -606,7 +539,9 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     // the load-independent tests' results stand for the other loads
     let mut copies: Vec<VirtualTestResult> = Vec::new();
     for r in results.iter().filter(|r| {
-        r.surface == "rigid_road" && LOAD_INDEPENDENT.contains(&r.test.as_str()) && (r.load - loads[0]).abs() < 1e-6
+        r.surface == "rigid_road"
+            && RoadTest::from_name(&r.test).is_some_and(|t| t.spec().load_independent)
+            && (r.load - loads[0]).abs() < 1e-6
     }) {
         for &l in &loads[1..] {
             if results
@@ -631,7 +566,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         if results.is_empty() {
             return String::new();
         }
-        match write_results(opts, results, &[], &tire_digest, &soils) {
+        match write_results(opts, results, &[], &tire_fingerprint, &soils) {
             Ok(_) => format!(
                 "; the {} finished tests are in {} (rerun with --reuse {} to run only what is missing)",
                 results.len(),
@@ -649,7 +584,7 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             keep(&results)
         ));
     }
-    match write_tables(opts, &desc, &loads, &results, &tire_digest, &soils, progress) {
+    match write_tables(opts, &desc, &loads, &results, &tire_fingerprint, &soils, progress) {
         Ok((set, other, fits, written)) => Ok(Outcome {
             set,
             other,
@@ -673,7 +608,7 @@ fn write_tables(
     desc: &TireDescription,
     loads: &[f64],
     results: &[VirtualTestResult],
-    tire_digest: &str,
+    tire_fingerprint: &str,
     soils: &[SoilInput],
     progress: &dyn Progress,
 ) -> Result<Written, String> {
@@ -714,7 +649,7 @@ fn write_tables(
     written.push(opts.out.clone());
     write_atomic(&other_path, &other.to_toml_string())?;
     written.push(other_path);
-    written.extend(write_results(opts, results, &fits, tire_digest, soils)?);
+    written.extend(write_results(opts, results, &fits, tire_fingerprint, soils)?);
     Ok((main, other, fits, written))
 }
 
@@ -965,9 +900,11 @@ fn provenance(
     notes: &[String],
 ) -> Vec<(String, String)> {
     let mut p = vec![
-        ("source".into(), format!("fea_offline regenerate: FE virtual tests of the thesis (digest §4) on {}", desc.name)),
+        ("source".into(), format!("fea_offline regenerate: FE virtual tests of the thesis (Slade 2009, §4) on {}", desc.name)),
         ("tire_file".into(), opts.tire.display().to_string()),
-        ("commit".into(), git_commit()),
+        ("commit".into(), super::provenance::source().to_string()),
+        // computed before the first test (a run without it stops there); every reused result has it
+        ("engine_fingerprint".into(), super::provenance::engine().unwrap_or("unknown").to_string()),
         ("fidelity".into(), opts.fidelity.name().into()),
         ("identification".into(), match method {
             Method::Thesis => "thesis: the thesis's single-mass formulas (ring_model::identify), dampers in series".into(),
@@ -981,7 +918,7 @@ fn provenance(
     for s in soils {
         p.push((
             format!("soil_{}", s.name()),
-            format!("{} (content digest {}): {}", s.file, s.digest, s.material),
+            format!("{} (content fingerprint {}): {}", s.file, s.fingerprint, s.material),
         ));
     }
     for r in results {
@@ -1037,6 +974,7 @@ pub fn result_json(r: &VirtualTestResult, targets: Vec<serde_json::Value>) -> se
         "vtk": r.vtk.iter().map(|p| results_relative(p)).collect::<Vec<_>>(),
         "mesh": {"fidelity": r.mesh.fidelity, "nodes": r.mesh.nodes, "elements": r.mesh.elements, "equations": r.mesh.equations},
         "solver": r.solver, "wall_time_s": r.wall_time_s, "notes": r.notes, "targets": targets, "commit": r.commit,
+        "engine_fingerprint": r.engine_fingerprint,
         "method_revision": super::reuse::method_revision(&r.test),
     })
 }
@@ -1045,7 +983,7 @@ fn write_results(
     opts: &Options,
     results: &[VirtualTestResult],
     fits: &[FitOutcome],
-    tire_digest: &str,
+    tire_fingerprint: &str,
     soils: &[SoilInput],
 ) -> Result<Vec<PathBuf>, String> {
     use serde_json::{Value, json};
@@ -1083,9 +1021,11 @@ fn write_results(
                 "curves": fo.curves.iter().map(|(t, s, cs)| json!({"test": t.name(), "surface": s, "curves": cs.iter().map(curve).collect::<Vec<_>>()})).collect::<Vec<_>>()})
         })
         .collect();
-    let soil_digests: serde_json::Map<String, Value> =
-        soils.iter().map(|s| (s.name().to_string(), json!(s.digest))).collect();
-    let doc = json!({"tire": opts.tire.display().to_string(), "tire_digest": tire_digest, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_digests": soil_digests, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
+    let soil_fingerprints: serde_json::Map<String, Value> = soils
+        .iter()
+        .map(|s| (s.name().to_string(), json!(s.fingerprint)))
+        .collect();
+    let doc = json!({"tire": opts.tire.display().to_string(), "tire_fingerprint": tire_fingerprint, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_fingerprints": soil_fingerprints, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
         "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
     let p = opts.results.join("results.json");
     write_atomic(&p, &serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)?;
@@ -1096,6 +1036,7 @@ fn write_results(
 #[cfg(test)]
 mod tests {
     use super::RollingTest;
+    use fe_tire::on_soil::SoilTest;
 
     /// `--soil-rolling` items: a test at every load or at the loads after `@` (kN, `+`-joined);
     /// a wrong name or load is refused naming the item.
@@ -1105,13 +1046,13 @@ mod tests {
         assert_eq!(
             t,
             RollingTest {
-                test: "traction-soil",
+                test: SoilTest::TractionSoil,
                 loads: vec![]
             }
         );
         assert!(t.at(10_000.0) && t.at(30_000.0));
         let s = RollingTest::parse("steering@10+18.911").unwrap();
-        assert_eq!(s.test, "steering-soil");
+        assert_eq!(s.test, SoilTest::SteeringSoil);
         assert!(s.at(18_911.0) && s.at(10_000.0) && !s.at(30_000.0));
         for bad in ["slip", "steering@", "steering@x", "traction@-5"] {
             let e = RollingTest::parse(bad).unwrap_err();

@@ -4,6 +4,8 @@
 //! Fx–κ, Fy–α, Mz–α, pressure–sinkage vs Bekker, load–sinkage, …), with the VTK files listed.
 
 use super::write_atomic;
+use fe_tire::on_soil::SoilTest;
+use ring_model::fit::FitTest;
 use ring_model::paramfile::{ParamSet, Resolved, display_unit};
 use ring_model::params::{Role, all_specs};
 use ring_model::virtual_tests::set_value;
@@ -270,10 +272,10 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                     g(fe, "decay_ratio"),
                     g(fi, "decay_ratio"),
                 ) {
-                    _ if m["test"].as_str() == Some("tread-drop") && split_fitted(f) => {
+                    _ if m["test"].as_str() == Some(FitTest::TreadDrop.name()) && split_fitted(f) => {
                         "not fitted (the band alone; see above)".to_string()
                     }
-                    _ if m["test"].as_str() == Some("lateral") && lateral_split(f) => {
+                    _ if m["test"].as_str() == Some(FitTest::Lateral.name()) && lateral_split(f) => {
                         "not fitted (crown-rigid, rim fixed; see above)".to_string()
                     }
                     (Some(a), Some(b), Some(c), Some(d)) => {
@@ -461,7 +463,10 @@ const PLATE_GOAL: f64 = 0.20;
 /// Per soil of the survey: a figure of the FE 15 cm plate p(z) with the soil's reference Bekker
 /// curve and a table of the FE pressure at the sinkages where that curve reaches 0.1–0.4 MPa.
 fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, results: &[Value]) -> Result<(), String> {
-    let plates: Vec<&Value> = results.iter().filter(|r| r["test"].as_str() == Some("plate")).collect();
+    let plates: Vec<&Value> = results
+        .iter()
+        .filter(|r| r["test"].as_str() == Some(SoilTest::Plate.name()))
+        .collect();
     if plates.is_empty() {
         return Ok(());
     }

@@ -1,22 +1,12 @@
 //! `regenerate --reuse DIR`: the results of an earlier run (its `results.json` and target
 //! histories) stand in for the tests they cover, when that run used the same tire file
-//! (content digest), fidelity and soil material. A long regeneration can then be resumed or
+//! (content fingerprint), fidelity and soil material. A long regeneration can then be resumed or
 //! extended to another surface or load without rerunning what is already done.
 
 use fe_tire::tire::{Curve, MeshStats, VirtualTestResult};
 use ring_model::fit::{FitTest, Target};
 use serde_json::Value;
 use std::path::Path;
-
-/// FNV-1a 64-bit digest of a file's bytes (stable across builds and platforms).
-pub fn digest(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
 
 fn pairs(v: &Value) -> Vec<(String, f64)> {
     v.as_object()
@@ -34,34 +24,30 @@ fn floats(v: &Value) -> Vec<f64> {
         .collect()
 }
 
-/// The revision of a test's method: raised when a test's method changes so that results of the
-/// old method are not reused (`load` skips a result whose recorded revision differs; results
-/// written before revisions were recorded are revision 0). Revision 1 of the road's drum-slip
-/// and steering tests (stop 26): steady-state transport, replacing the extrapolated 30°
-/// Lagrangian rolls.
+/// The revision of the method of the test named `test` (`TestSpec::method_revision`; 0 for a
+/// name no test has): `load` skips a result whose recorded revision differs.
 pub fn method_revision(test: &str) -> u64 {
-    match test {
-        "drum-slip" | "steering" => 1,
-        _ => 0,
-    }
+    fe_tire::on_soil::spec_by_name(test).map_or(0, |s| s.method_revision)
 }
 
-/// The results of the run in `dir` that match `tire_digest` and `fidelity` (else an error:
+/// The results of the run in `dir` that match `tire_fingerprint` and `fidelity` (else an error:
 /// reusing it would mix two tires in one table); its results on a soil only if its soil
-/// material is `soil_model` and that soil's file had the same content digest
-/// (`soil_digests`: name, digest), so that an edited soil file's tests run again.
+/// material is `soil_model` and that soil's file had the same content fingerprint
+/// (`soil_fingerprints`: name, fingerprint); a result only if it was made by this `engine`
+/// (`fe_engine::fingerprint`) with the current method revision of its test, so that an edited soil file's tests run again.
 pub fn load(
     dir: &Path,
-    tire_digest: &str,
+    engine: &str,
+    tire_fingerprint: &str,
     fidelity: &str,
     soil_model: &str,
-    soil_digests: &[(String, String)],
+    soil_fingerprints: &[(String, String)],
 ) -> Result<Vec<VirtualTestResult>, String> {
     let file = dir.join("results.json");
     let text = std::fs::read_to_string(&file).map_err(|e| format!("--reuse {}: cannot read: {e}", file.display()))?;
     let doc: Value =
         serde_json::from_str(&text).map_err(|e| format!("--reuse {}: not a results file: {e}", file.display()))?;
-    for (key, want) in [("tire_digest", tire_digest), ("fidelity", fidelity)] {
+    for (key, want) in [("tire_fingerprint", tire_fingerprint), ("fidelity", fidelity)] {
         let got = doc[key].as_str().unwrap_or("(none)");
         if got != want {
             return Err(format!(
@@ -76,13 +62,20 @@ pub fn load(
     for r in doc["results"].as_array().into_iter().flatten() {
         let surface = r["surface"].as_str().unwrap_or("");
         if surface != "rigid_road" {
-            let now = soil_digests.iter().find(|(n, _)| n == surface).map(|(_, d)| d.as_str());
-            if !same_soil || now.is_none() || doc["soil_digests"][surface].as_str() != now {
+            let now = soil_fingerprints
+                .iter()
+                .find(|(n, _)| n == surface)
+                .map(|(_, d)| d.as_str());
+            if !same_soil || now.is_none() || doc["soil_fingerprints"][surface].as_str() != now {
                 continue;
             }
         }
         let s = |k: &str| r[k].as_str().unwrap_or("").to_string();
-        if r["method_revision"].as_u64().unwrap_or(0) != method_revision(&s("test")) {
+        // a result of another test method or of another engine (changed element, material,
+        // contact or solver code, or none recorded) runs again
+        if r["method_revision"].as_u64().unwrap_or(0) != method_revision(&s("test"))
+            || r["engine_fingerprint"].as_str() != Some(engine)
+        {
             continue;
         }
         let mut v = VirtualTestResult::new(&s("test"), &s("surface"), r["load_N"].as_f64().unwrap_or(f64::NAN));
@@ -129,6 +122,7 @@ pub fn load(
             .map(Into::into)
             .collect();
         v.commit = r["commit"].as_str().map(Into::into);
+        v.engine_fingerprint = Some(engine.to_string());
         v.notes
             .push("reused from an earlier run (regenerate --reuse; its commit is the test's)".into());
         for t in r["targets"].as_array().into_iter().flatten() {
@@ -151,20 +145,26 @@ mod tests {
     use super::*;
 
     /// A soil's results are reused only with the same soil file content (and material); the
-    /// road's regardless; a different tire is an error.
+    /// road's regardless; only results of the same engine; a different tire is an error.
     #[test]
     fn soil_results_are_reused_only_from_the_same_soil_file() {
         let dir = std::env::temp_dir().join(format!("fea_reuse_test_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let doc = serde_json::json!({"tire_digest": "t1", "fidelity": "quick", "soil_model": "file",
-            "soil_digests": {"dense_sand": "d1"},
-            "results": [{"test": "masses", "surface": "rigid_road", "load_N": 18911.0},
-                        {"test": "load-sinkage", "surface": "dense_sand", "load_N": 18911.0},
-                        {"test": "load-sinkage", "surface": "loose_sand", "load_N": 18911.0}]});
+        let doc = serde_json::json!({"tire_fingerprint": "t1", "fidelity": "quick", "soil_model": "file",
+            "soil_fingerprints": {"dense_sand": "d1"},
+            "results": [{"test": "masses", "surface": "rigid_road", "load_N": 18911.0, "engine_fingerprint": "e1"},
+                        {"test": "load-sinkage", "surface": "dense_sand", "load_N": 18911.0, "engine_fingerprint": "e1"},
+                        {"test": "load-sinkage", "surface": "loose_sand", "load_N": 18911.0, "engine_fingerprint": "e1"},
+                        // another engine's result, and one that records none: never reused
+                        {"test": "tilt", "surface": "rigid_road", "load_N": 18911.0, "engine_fingerprint": "e0"},
+                        {"test": "lateral", "surface": "rigid_road", "load_N": 18911.0}]});
         std::fs::write(dir.join("results.json"), doc.to_string()).unwrap();
-        let tests = |digests: &[(&str, &str)], model: &str| -> Vec<String> {
-            let d: Vec<(String, String)> = digests.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
-            load(&dir, "t1", "quick", model, &d)
+        let tests = |fingerprints: &[(&str, &str)], model: &str| -> Vec<String> {
+            let d: Vec<(String, String)> = fingerprints
+                .iter()
+                .map(|(a, b)| (a.to_string(), b.to_string()))
+                .collect();
+            load(&dir, "e1", "t1", "quick", model, &d)
                 .unwrap()
                 .iter()
                 .map(|r| format!("{}/{}", r.test, r.surface))
@@ -179,8 +179,8 @@ mod tests {
         old["results"]
             .as_array_mut()
             .unwrap()
-            .push(serde_json::json!({"test": "steering", "surface": "rigid_road", "load_N": 18911.0}));
-        old["results"].as_array_mut().unwrap().push(serde_json::json!({"test": "drum-slip", "surface": "rigid_road", "load_N": 18911.0, "method_revision": method_revision("drum-slip")}));
+            .push(serde_json::json!({"test": "steering", "surface": "rigid_road", "load_N": 18911.0, "engine_fingerprint": "e1"}));
+        old["results"].as_array_mut().unwrap().push(serde_json::json!({"test": "drum-slip", "surface": "rigid_road", "load_N": 18911.0, "method_revision": method_revision("drum-slip"), "engine_fingerprint": "e1"}));
         std::fs::write(dir.join("results.json"), old.to_string()).unwrap();
         assert_eq!(
             tests(&[("dense_sand", "d1")], "file"),
@@ -190,13 +190,23 @@ mod tests {
         // the soil file changed, or the material asked for differs: its tests run again
         assert_eq!(tests(&[("dense_sand", "d2")], "file"), ["masses/rigid_road"]);
         assert_eq!(tests(&[("dense_sand", "d1")], "j2"), ["masses/rigid_road"]);
-        // loose_sand has no recorded digest: not reused even when asked for
+        // loose_sand has no recorded fingerprint: not reused even when asked for
         assert_eq!(
             tests(&[("dense_sand", "d1"), ("loose_sand", "x")], "file"),
             ["masses/rigid_road", "load-sinkage/dense_sand"]
         );
-        let e = load(&dir, "t2", "quick", "file", &[]).unwrap_err();
-        assert!(e.contains("tire_digest") && e.contains("t1") && e.contains("t2"), "{e}");
+        // the reused results carry this engine's fingerprint into the new results file
+        let masses = load(&dir, "e1", "t1", "quick", "file", &[]).unwrap();
+        assert_eq!(masses[0].engine_fingerprint.as_deref(), Some("e1"));
+        assert!(
+            load(&dir, "e9", "t1", "quick", "file", &[]).unwrap().is_empty(),
+            "another engine reuses nothing"
+        );
+        let e = load(&dir, "e1", "t2", "quick", "file", &[]).unwrap_err();
+        assert!(
+            e.contains("tire_fingerprint") && e.contains("t1") && e.contains("t2"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 }
