@@ -30,11 +30,12 @@
 //!   (`identify::damping_from_ratio`) and `ωn² mtot` are reported as info.
 
 use super::rig::{self, RigSpec, RimFreedom};
-use super::sinkage::{Z_STIFFNESS, block_spec, progress, settle, stage_error, tolerance as tol_of, travel_step};
+use super::sinkage::{Z_STIFFNESS, block_spec, settle, stage_error, tolerance as tol_of, travel_step};
 use super::traction::{POLISH_TOL, SUSPENSION, polish, press_and_hold};
 use crate::soil::file::{Soil, SoilModel};
 use crate::tire::dynamic::{HHT_ALPHA, dyn_tolerance};
 use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use crate::vtest::progress;
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::DynamicStep;
 use fe_engine::error::{FeError, Result};

@@ -20,10 +20,11 @@
 //! the tire's width). The rubber's hysteresis (the road's fr) is not included: `R_c` is the
 //! soil's share of the motion resistance.
 
-use super::sinkage::{TireVertical, load_sinkage, progress, stage_error};
+use super::sinkage::{TireVertical, load_sinkage, stage_error};
 use crate::soil::file::{Soil, SoilModel};
 use crate::soil::plate::{PlateOptions, plate_curve};
 use crate::tire::{FeTire, Fidelity, TestOptions};
+use crate::vtest::progress;
 use crate::vtest::record::{VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
 use ring_model::params::SoilParams;

@@ -16,6 +16,7 @@ use super::rig::{self, RigSpec, RimFreedom, SoilRig};
 use crate::soil::block::BlockSpec;
 use crate::soil::file::{Soil, SoilModel};
 use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use crate::vtest::progress;
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::Amplitude;
@@ -415,13 +416,6 @@ pub fn interp_x(pts: &[(f64, f64)], y: f64) -> Option<f64> {
     pts.windows(2)
         .find(|w| (w[0].1 - y) * (w[1].1 - y) <= 0.0 && w[1].1 != w[0].1)
         .map(|w| w[0].0 + (y - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
-}
-
-/// Progress line on stderr when asked.
-pub fn progress(opts: &TestOptions, test: &str, msg: &str) {
-    if opts.verbose {
-        eprintln!("[{test}] {msg}");
-    }
 }
 
 /// The error of a test's stage: `<test> (<stage>): <cause>`.

@@ -42,9 +42,10 @@
 //! `kM,soil = −ΔMz/α1` (Quick: α1 = 1° only).
 
 use super::rig::{self, RigSpec, RimFreedom, Sample, SoilRig};
-use super::sinkage::{block_spec, progress, settle, stage_error, tolerance};
+use super::sinkage::{block_spec, settle, stage_error, tolerance};
 use crate::soil::file::{Soil, SoilModel};
 use crate::tire::{FeTire, Fidelity, RATED_LOAD, TestOptions, Tire3dOptions};
+use crate::vtest::progress;
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
 use fe_engine::model::Amplitude;

@@ -78,10 +78,13 @@ pub fn calibrate(base: &TireDescription, opts: &CalibrateOptions) -> Result<Cali
             .value(RigidParams::KTOT)
             .ok_or_else(|| FeError::InvalidModel("calibration: load-deflection gave no ktot".into()))?;
         if opts.verbose {
-            eprintln!(
-                "[calibrate] λ = {lambda:.5}: ktot = {:.2} kN/m ({:+.2} %)",
-                k / 1e3,
-                100.0 * (k / opts.target_ktot - 1.0)
+            fe_engine::log::line(
+                "calibrate",
+                format_args!(
+                    "λ = {lambda:.5}: ktot = {:.2} kN/m ({:+.2} %)",
+                    k / 1e3,
+                    100.0 * (k / opts.target_ktot - 1.0)
+                ),
             );
         }
         Ok(k)

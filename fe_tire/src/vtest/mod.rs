@@ -206,10 +206,11 @@ impl TestOptions {
     }
 }
 
-/// Progress line on stderr when the options ask for it.
+/// Progress line `[test] msg` through the FE's log ([`fe_engine::log::line`]) when the options
+/// ask for it (`opts.verbose`).
 pub fn progress(opts: &TestOptions, test: &str, msg: &str) {
     if opts.verbose {
-        eprintln!("[{test}] {msg}");
+        fe_engine::log::line(test, msg);
     }
 }
 
