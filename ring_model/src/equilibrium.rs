@@ -178,8 +178,9 @@ fn solve(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
         b.swap(k, p);
         for i in (k + 1)..N {
             let f = a[i][k] / a[k][k];
-            for j in k..N {
-                a[i][j] -= f * a[k][j];
+            let row_k = a[k];
+            for (aij, akj) in a[i][k..].iter_mut().zip(&row_k[k..]) {
+                *aij -= f * akj;
             }
             b[i] -= f * b[k];
         }

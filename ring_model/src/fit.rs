@@ -240,7 +240,7 @@ pub fn parameters_for(targets: &[Target], contexts: &[Context]) -> Vec<&'static 
             .find(|c| c.surface() == t.surface)
             .is_some_and(|c| c.model.on_soil());
         let k = t.test.parameter(soil);
-        if !(t.test == FitTest::Drop && soil) && !out.contains(&k) {
+        if (t.test != FitTest::Drop || !soil) && !out.contains(&k) {
             out.push(k);
         }
     }
@@ -846,7 +846,7 @@ pub fn fit_with(
     let lateral = params.contains(&LATERAL_SPLIT);
     let used: Vec<bool> = targets
         .iter()
-        .map(|t| !(split && t.test == FitTest::TreadDrop) && !(lateral && t.test == FitTest::Lateral))
+        .map(|t| (!split || t.test != FitTest::TreadDrop) && (!lateral || t.test != FitTest::Lateral))
         .collect();
     if !used.iter().any(|u| *u) {
         return Err(FitError::Input(

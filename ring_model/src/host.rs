@@ -9,7 +9,7 @@
 //! kinematics only; the physics is [`crate::model`].
 
 use crate::equilibrium::Targets;
-use crate::integrate::{DEFAULT_INTERNAL_STEP, rk4_with_k1, substeps};
+use crate::integrate::{DEFAULT_INTERNAL_STEP, Drive, rk4_with_k1, substeps};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput};
 use crate::terrain::Plane;
 
@@ -390,26 +390,23 @@ impl Tire {
             Some(from) if self.state.blend < 1.0 => {
                 // w grows with the distance rolled over one transition length
                 let rate = rim.vx.abs() / self.transition_length();
-                let out = advance_blended(
-                    &from,
-                    &self.model,
-                    &mut belt,
-                    &rim,
-                    &terrain,
-                    dt,
-                    self.internal_step,
-                    self.state.blend,
+                let blend = Blend {
+                    from: &from,
+                    w0: self.state.blend,
                     rate,
-                );
+                };
+                let out = advance_blended(&blend, &self.model, &mut belt, &rim, &terrain, dt, self.internal_step);
                 (out, (self.state.blend + rate * dt).min(1.0))
             }
             _ => (
                 self.model.advance(
                     &mut belt,
-                    &rim,
-                    &terrain,
-                    &BeltLoads::default(),
-                    &Constraints::FREE,
+                    &Drive {
+                        rim: &rim,
+                        terrain: &terrain,
+                        ext: &BeltLoads::default(),
+                        cons: &Constraints::FREE,
+                    },
                     dt,
                     self.internal_step,
                 ),
@@ -441,20 +438,29 @@ impl Tire {
     }
 }
 
+/// The surface a transition leaves and how far it has gone: the weight of the new surface is
+/// `w = min(1, w0 + rate·t)` at time t into the step.
+struct Blend<'a> {
+    /// The model on the surface being left.
+    from: &'a TireModel,
+    /// Weight of the new surface at the start of the step.
+    w0: f64,
+    /// Growth of the weight, 1/s.
+    rate: f64,
+}
+
 /// [`TireModel::advance`] with the contact on two surfaces at once: rates and outputs are
-/// `(1 − w)` those of `from` plus `w` those of `to`, `w = min(1, w0 + rate·t)`.
-#[allow(clippy::too_many_arguments)]
+/// `(1 − w)` those of `blend.from` plus `w` those of `to`, `w = min(1, w0 + rate·t)`.
 fn advance_blended(
-    from: &TireModel,
+    blend: &Blend<'_>,
     to: &TireModel,
     s: &mut BeltState,
     rim: &RimState,
     terrain: &Plane,
     dt: f64,
     max_step: f64,
-    w0: f64,
-    rate: f64,
 ) -> TireOutput {
+    let Blend { from, w0, rate } = *blend;
     let (ext, cons) = (BeltLoads::default(), Constraints::FREE);
     let w = |t: f64| (w0 + rate * t).min(1.0);
     let f = |t: f64, x: &BeltState| {
@@ -494,8 +500,8 @@ mod tests {
         assert!((r.spin - (12.0 + 0.1 * 0.05f64.sin())).abs() < 1e-12);
         assert!((r.camber_rate - 0.2).abs() < 1e-12);
         let v = f.to_global(f.to_local(k.velocity));
-        for i in 0..3 {
-            assert!((v[i] - k.velocity[i]).abs() < 1e-14);
+        for (vi, ki) in v.iter().zip(&k.velocity) {
+            assert!((vi - ki).abs() < 1e-14);
         }
     }
 

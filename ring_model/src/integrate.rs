@@ -55,21 +55,36 @@ pub fn rk4_with_k1<S: OdeState>(t: f64, s: &S, h: f64, k1: &S, mut f: impl FnMut
         .axpy(h / 6.0, &k4)
 }
 
+/// What acts on the belt over one step of [`TireModel::advance`]: the rim's motion (held from
+/// its state at the step's start), the surface, the external belt loads and the constraints.
+pub struct Drive<'a, T: Terrain + ?Sized> {
+    /// Rim state at the start of the step; it moves at constant velocity over the step.
+    pub rim: &'a RimState,
+    /// The surface.
+    pub terrain: &'a T,
+    /// External loads on the belt.
+    pub ext: &'a BeltLoads,
+    /// Constrained belt degrees of freedom.
+    pub cons: &'a Constraints,
+}
+
 impl TireModel {
-    /// Advance the belt over `dt` with the rim moving at constant velocity from `rim`
+    /// Advance the belt over `dt` with the rim moving at constant velocity from `drive.rim`
     /// (a host's zero-order hold), in sub-steps of at most `max_step`; returns the outputs at the
     /// end of the step. Allocation-free.
-    #[allow(clippy::too_many_arguments)]
     pub fn advance<T: Terrain + ?Sized>(
         &self,
         s: &mut BeltState,
-        rim: &RimState,
-        terrain: &T,
-        ext: &BeltLoads,
-        cons: &Constraints,
+        drive: &Drive<'_, T>,
         dt: f64,
         max_step: f64,
     ) -> TireOutput {
+        let Drive {
+            rim,
+            terrain,
+            ext,
+            cons,
+        } = *drive;
         let n = substeps(dt, max_step);
         let h = dt / n as f64;
         for i in 0..n {

@@ -93,22 +93,9 @@ pub enum ParamError {
         /// What was expected.
         expected: String,
     },
-    /// A value that fails its range (includes NaN and inf).
-    #[error("{file}: [{section}] `{key}` = {value} {unit}: {rule}")]
-    OutOfRange {
-        /// File.
-        file: String,
-        /// Section.
-        section: String,
-        /// Key.
-        key: String,
-        /// Value as written.
-        value: String,
-        /// Unit as written.
-        unit: String,
-        /// The rule it breaks.
-        rule: String,
-    },
+    /// A value that fails its range (includes NaN and inf); boxed, it is the largest variant.
+    #[error(transparent)]
+    OutOfRange(Box<OutOfRange>),
     /// A set or surface name that does not exist.
     #[error("unknown {what} `{name}`; available: {available}")]
     UnknownName {
@@ -119,6 +106,24 @@ pub enum ParamError {
         /// Names that exist.
         available: String,
     },
+}
+
+/// A value that fails its range (includes NaN and inf): where it is and the rule it breaks.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: [{section}] `{key}` = {value} {unit}: {rule}")]
+pub struct OutOfRange {
+    /// File.
+    pub file: String,
+    /// Section.
+    pub section: String,
+    /// Key.
+    pub key: String,
+    /// Value as written.
+    pub value: String,
+    /// Unit as written.
+    pub unit: String,
+    /// The rule it breaks.
+    pub rule: String,
 }
 
 /// Which soil law a soil surface uses.
@@ -396,6 +401,9 @@ impl ParamSet {
     }
 }
 
+/// Parameter values per load: one list of (key, SI value) per static load of the set.
+pub type Columns = Vec<Vec<(String, f64)>>;
+
 /// Builds a set from key → value maps (SI), through the same validation as a file: what the FE
 /// pipeline writes. Every group's required keys must be present; unknown keys are errors.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -411,9 +419,9 @@ pub struct SetBuilder {
     /// Static loads, N, ascending.
     pub loads: Vec<f64>,
     /// Tire parameters per load.
-    pub tire: Vec<Vec<(String, f64)>>,
+    pub tire: Columns,
     /// Surfaces: name, soil (`Some(model)`) or rigid (`None`), parameters per load.
-    pub surfaces: Vec<(String, Option<SoilModel>, Vec<Vec<(String, f64)>>)>,
+    pub surfaces: Vec<(String, Option<SoilModel>, Columns)>,
 }
 
 impl SetBuilder {
@@ -696,14 +704,14 @@ impl Parser<'_> {
         };
         for &x in &values {
             if !x.is_finite() {
-                return Err(ParamError::OutOfRange {
+                return Err(ParamError::OutOfRange(Box::new(OutOfRange {
                     file: self.file.to_string(),
                     section: section.to_string(),
                     key: key.to_string(),
                     value: format!("{x}"),
                     unit,
                     rule: "must be a finite number".to_string(),
-                });
+                })));
             }
         }
         Ok(values.into_iter().map(|x| x * factor).collect())
@@ -744,14 +752,14 @@ impl Parser<'_> {
             for (c, &x) in cols.iter_mut().zip(&values) {
                 if !spec.valid.accepts(x) {
                     let (unit, f) = display_unit(spec.dim);
-                    return Err(ParamError::OutOfRange {
+                    return Err(ParamError::OutOfRange(Box::new(OutOfRange {
                         file: self.file.to_string(),
                         section: section.to_string(),
                         key: spec.key.to_string(),
                         value: format!("{}", x / f),
                         unit: unit.to_string(),
                         rule: spec.valid.describe(spec.unit()),
-                    });
+                    })));
                 }
                 c[i] = x;
             }
@@ -796,14 +804,14 @@ impl Parser<'_> {
         }
         let loads = self.quantity("set", "loads", loads_v, Dim::Force, n_loads)?;
         if loads.iter().any(|&l| l <= 0.0) || loads.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(ParamError::OutOfRange {
+            return Err(ParamError::OutOfRange(Box::new(OutOfRange {
                 file: self.file.to_string(),
                 section: "set".to_string(),
                 key: "loads".to_string(),
                 value: describe(loads_v),
                 unit: String::new(),
                 rule: "loads must be positive and strictly ascending".to_string(),
-            });
+            })));
         }
         let mut provenance = Vec::new();
         if let Some(p) = set.get("provenance") {

@@ -348,10 +348,8 @@ pub fn read_profile_csv(path: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>), 
                 ));
             }
         };
-        if let Some(&last) = xs.last() {
-            if x <= last {
-                return Err(format!("{file}:{}: x = {x} m does not increase", i + 1));
-            }
+        if xs.last().is_some_and(|&last| x <= last) {
+            return Err(format!("{file}:{}: x = {x} m does not increase", i + 1));
         }
         xs.push(x);
         zs.push(z);

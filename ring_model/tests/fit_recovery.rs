@@ -108,8 +108,8 @@ fn recover_from(truth: &ParamSet, set: &ParamSet, params: &[&'static str], noise
     // objective compares the histories at a common period; with the split, the tread drop is
     // not fitted)
     for r in res.residuals.iter().filter(|r| {
-        !(params.contains(&VERTICAL_SPLIT) && r.test == FitTest::TreadDrop)
-            && !(params.contains(&LATERAL_SPLIT) && r.test == FitTest::Lateral)
+        (!params.contains(&VERTICAL_SPLIT) || r.test != FitTest::TreadDrop)
+            && (!params.contains(&LATERAL_SPLIT) || r.test != FitTest::Lateral)
     }) {
         assert!(
             r.fitted <= r.thesis_method + noise + 1e-12,

@@ -25,7 +25,7 @@ pub fn run(ctx: &Context) -> BenchResult {
     let dt = 1e-3;
     let terrain = TerrainInput::level(0.0);
     let v = 20.0;
-    let z0 = model.tire.r0 - ctx.load() / 765e3;
+    let z0 = model.tire.r0 - ctx.test_load() / 765e3;
     let kin = |t: f64| {
         let z = z0 + 0.002 * (std::f64::consts::TAU * 10.0 * t).sin();
         let vz = 0.002 * std::f64::consts::TAU * 10.0 * (std::f64::consts::TAU * 10.0 * t).cos();

@@ -312,7 +312,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 output::print_json_with(
                     &meta,
                     &reports,
-                    fitted.as_ref().map(|f| fit::json_entries(f)).unwrap_or_default(),
+                    fitted.as_ref().map(fit::json_entries).unwrap_or_default(),
                 );
             } else {
                 output::print_identify(&meta, &reports);

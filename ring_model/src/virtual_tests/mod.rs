@@ -111,7 +111,7 @@ impl Context {
         Self::new(
             set,
             self.surface(),
-            self.load(),
+            self.test_load(),
             self.model.options,
             self.config.clone(),
             self.dt,
@@ -125,7 +125,7 @@ impl Context {
     }
 
     /// The static test load, N (the load the user asked for).
-    pub fn load(&self) -> f64 {
+    pub fn test_load(&self) -> f64 {
         self.resolved.requested_load
     }
 }

@@ -74,7 +74,7 @@ fn steady<T: Terrain + ?Sized>(
         ..RimState::default()
     };
     let targets = Targets {
-        wheel_load: Some(ctx.load()),
+        wheel_load: Some(ctx.test_load()),
         drive_torque: if rolling { Some(0.0) } else { None },
     };
     let (belt, r) = ctx
@@ -145,7 +145,7 @@ pub fn drop(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "drop";
     let m = &ctx.model;
     let t = &m.tire;
-    let load = ctx.load();
+    let load = ctx.test_load();
     let cfg = &ctx.config.drop;
     let k = keys(ctx);
     let config = RigConfig {
@@ -283,7 +283,7 @@ pub fn tread_drop(ctx: &Context) -> Result<Report, TestError> {
     }
     let m = &ctx.model;
     let t = &m.tire;
-    let load = ctx.load();
+    let load = ctx.test_load();
     let cfg = &ctx.config.drop;
     let mass = t.mtread;
     // static: F_n(ρ) = load + m g; the quasi-static vertical stiffness under the tread
@@ -410,7 +410,7 @@ fn sidewall(ctx: &Context, which: Sidewall) -> Result<Report, TestError> {
             let f = if cfg.rotation_force > 0.0 {
                 cfg.rotation_force
             } else {
-                ctx.load()
+                ctx.test_load()
             };
             (
                 "rotation",
@@ -571,7 +571,7 @@ pub fn spindle_lateral(ctx: &Context) -> Result<Report, TestError> {
     let rig = Rig::new(m, config, &Flat::GROUND);
     let mut s = steady(ctx, &Flat::GROUND, 0.0, 0.0, false, TEST)?;
     let t_rel = cfg.ramp + cfg.hold;
-    let applied = -(ctx.load() - t.ma * GRAVITY);
+    let applied = -(ctx.test_load() - t.ma * GRAVITY);
     let force = |tt: f64| {
         if tt < t_rel {
             cfg.force * ramp(tt, 0.0, cfg.ramp)
@@ -646,7 +646,7 @@ pub fn steer(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
     let t = &m.tire;
     let cfg = &ctx.config.steer;
     let k = keys(ctx);
-    let applied = -(ctx.load() - t.ma * GRAVITY);
+    let applied = -(ctx.test_load() - t.ma * GRAVITY);
     let mut h = History::new(&["alpha_deg", "fy_N", "mz_Nm", "fx_N", "fz_contact_N"]);
     let mut angles = cfg.angles_deg.clone();
     angles.sort_by(f64::total_cmp);
@@ -784,7 +784,7 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
         TEST,
     )?;
     let spin = cfg.speed / rr;
-    let applied = -(ctx.load() - t.ma * GRAVITY);
+    let applied = -(ctx.test_load() - t.ma * GRAVITY);
     let mut h = History::new(&[
         "time_s",
         "kappa",
@@ -893,7 +893,7 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     let mut s = steady(ctx, &Flat::GROUND, 0.0, 0.0, false, TEST)?;
     s.rim.spin = cfg.speed / rr;
     s.belt.spin = s.rim.spin;
-    let applied = -(ctx.load() - t.ma * GRAVITY);
+    let applied = -(ctx.test_load() - t.ma * GRAVITY);
     // smooth tow: v = V ramp(t), dv/dt = V π/(2T) sin(π t/T)
     let tow_accel = |tt: f64| {
         if tt < cfg.tow_ramp {
@@ -1029,11 +1029,11 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
 /// The quarter-car rig: sprung mass from the load (m_s = F/g − m_u).
 fn quarter_car(ctx: &Context, x: Dof) -> Result<RigConfig, TestError> {
     let q = &ctx.config.quarter_car;
-    let ms = ctx.load() / GRAVITY - q.unsprung_mass;
+    let ms = ctx.test_load() / GRAVITY - q.unsprung_mass;
     if ms <= 0.0 {
         return Err(TestError::Input(format!(
             "the load {:.0} N is less than the unsprung weight {:.0} N: no sprung mass is left",
-            ctx.load(),
+            ctx.test_load(),
             q.unsprung_mass * GRAVITY
         )));
     }
@@ -1176,7 +1176,7 @@ pub fn cleat(ctx: &Context) -> Result<Report, TestError> {
     let mut all: Vec<f64> = px.iter().chain(&pz).copied().collect();
     all.sort_by(f64::total_cmp);
     all.dedup_by(|a, b| (*a - *b).abs() < 1.0);
-    let fz0 = ctx.load();
+    let fz0 = ctx.test_load();
     let q = vec![
         Quantity::other(
             "max_wheel_fz_N",
@@ -1270,8 +1270,7 @@ pub fn road(ctx: &Context) -> Result<Report, TestError> {
             .windows(2)
             .map(|w| w[1] - w[0])
             .fold(f64::INFINITY, f64::min)
-            .max(1e-3)
-            .min(0.05);
+            .clamp(1e-3, 0.05);
         let p = Profile::enveloped(
             |x| interp_samples(&xs, &zs, x),
             xs[0] - 1.0,
@@ -1399,7 +1398,7 @@ pub fn brake(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "brake";
     let cfg = &ctx.config.brake;
     let q = &ctx.config.quarter_car;
-    let ms = ctx.load() / GRAVITY - q.unsprung_mass;
+    let ms = ctx.test_load() / GRAVITY - q.unsprung_mass;
     let rig = Rig::new(
         &ctx.model,
         quarter_car(ctx, Dof::Free(ms + q.unsprung_mass))?,
