@@ -704,11 +704,9 @@ impl TireDescription {
         let f = |v: f64| format!("{v:?}");
         let mut s = String::new();
         s.push_str("# FE truck tire description for fea_offline (read by `fea_offline::tire::TireDescription`).\n");
-        s.push_str("# SI units, written in the key names. Sources: J. Slade, MS thesis, Penn State 2009 (digest\n");
-        s.push_str("# shared/spec/thesis_digest.md: Table 2.1 geometry, Table 2.2 Mooney-Rivlin solids, Table 2.3\n");
-        s.push_str(
-            "# layered membranes); every value the thesis does not give is a documented choice (see TIRE.md).\n\n",
-        );
+        s.push_str("# SI units, written in the key names. Source: J. Slade, MS thesis, Penn State 2009 (Slade 2009,\n");
+        s.push_str("# Table 2.1 geometry, Table 2.2 Mooney-Rivlin solids, Table 2.3 layered membranes); every value\n");
+        s.push_str("# the thesis does not give is a documented choice (see TIRE.md).\n\n");
         s.push_str("[tire]\n");
         s.push_str(&format!("name = {:?}\n", self.name));
         s.push_str(&format!("description = {:?}\n\n", self.description));
@@ -805,7 +803,7 @@ impl TireDescription {
             f(self.inflation_pressure)
         ));
         s.push_str("[rim]\n");
-        s.push_str("# rigid and not modelled (the beads are fixed to it); values of thesis Table 5.4\n");
+        s.push_str("# rigid and not modelled (the beads are fixed to it); values of Slade 2009, Table 5.4\n");
         s.push_str(&format!("mass_kg = {}\n", f(self.rim_mass)));
         s.push_str(&format!("spin_inertia_kg_m2 = {}\n", f(self.rim_spin_inertia)));
         s.push_str(&format!("tilt_inertia_kg_m2 = {}\n\n", f(self.rim_tilt_inertia)));
@@ -912,7 +910,7 @@ impl TireDescription {
                 "# written by `fea_offline calibrate`: the named quantities were scaled by `factor` so that the\n",
             );
             s.push_str(
-                "# load-deflection slope at load_N equals target_ktot_N_per_m (thesis ch. 2; nothing else was tuned)\n",
+                "# load-deflection slope at load_N equals target_ktot_N_per_m (Slade 2009, ch. 2; nothing else was tuned)\n",
             );
             s.push_str(&format!(
                 "target_ktot_N_per_m = {}\nload_N = {}\nfidelity = {:?}\nfactor = {}\nquantities = {:?}\nktot_before_N_per_m = {}\nktot_after_N_per_m = {}\niterations = {}\n",
