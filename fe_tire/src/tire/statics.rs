@@ -618,7 +618,7 @@ pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeE
     r.solver = format!(
         "prestressed shift-invert Lanczos ({n_modes} modes, tolerance 1e-8) about the loaded state: rim fixed, penalty contact with stick friction in the tangent"
     );
-    r.notes.insert(0, "the thesis's cleat-drum FFT showed the first longitudinal and vertical modes and a second longitudinal mode (no frequencies in the digest)".into());
+    r.notes.insert(0, "the thesis's cleat-drum FFT showed the first longitudinal and vertical modes and a second longitudinal mode; no frequencies of the thesis are compared here".into());
     r.wall_time_s = timer.secs();
     Ok(r)
 }

@@ -5,6 +5,7 @@ use fe_engine::error::FeError;
 use fe_tire::tire::*;
 use fe_tire::vtest::{Fidelity, TestOptions, VirtualTestResult};
 use ring_model::paramfile::{ParamSet, display_unit};
+use ring_model::params::RigidParams;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -292,7 +293,7 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 };
                 match run {
                     Ok(r) => {
-                        if let Some(kl) = r.value("kl") {
+                        if let Some(kl) = r.value(RigidParams::KL) {
                             opts.kl = Some(kl);
                         }
                         print_result(&r, &published, &corrected);

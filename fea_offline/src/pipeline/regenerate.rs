@@ -13,6 +13,7 @@ use ring_model::fit::{
 };
 use ring_model::model::ModelOptions;
 use ring_model::paramfile::ParamSet;
+use ring_model::params::{RigidParams, SoilParams, TireParams};
 use ring_model::virtual_tests::{Context, ScenarioConfig};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -301,9 +302,79 @@ pub trait Progress: Sync {
     fn finished(&self, line: &str);
 }
 
-/// Run everything and write the tables.
-pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
-    let start = Instant::now();
+/// The inputs of a regeneration, read and checked before any FE runs: a bad load, tire or
+/// soil stops it before the hours of FE start.
+struct Inputs {
+    /// The loads, N, ascending, each once.
+    loads: Vec<f64>,
+    desc: TireDescription,
+    tire_fingerprint: String,
+    /// The fingerprint of the engine of this binary (`fe_engine::fingerprint`).
+    engine: &'static str,
+    /// The table's soils (`--surfaces` other than the rigid road), in their order.
+    table_soils: Vec<SoilInput>,
+    /// The survey's soils (`--survey`).
+    survey_soils: Vec<SoilInput>,
+    /// Every soil once, by name (the table's first, in the `--surfaces` order): the table's
+    /// surfaces, the provenance and the reuse check.
+    soils: Vec<SoilInput>,
+}
+
+impl Inputs {
+    fn read(opts: &Options) -> Result<Inputs, String> {
+        let loads = checked_loads(opts)?;
+        if !opts.surfaces.iter().any(|s| s == "rigid_road") {
+            return Err(
+                "--surfaces must include rigid_road: the tire's own parameters come from the rigid-road tests".into(),
+            );
+        }
+        let desc = TireDescription::from_file(&opts.tire).map_err(|e| e.to_string())?;
+        let tire_fingerprint = super::provenance::file_fingerprint(&opts.tire)?;
+        let engine = super::provenance::engine()?;
+        // each soil file's content fingerprint and material go into the provenance and decide
+        // whether `--reuse` may stand in for its tests
+        let mut table_soils: Vec<SoilInput> = Vec::new();
+        let mut survey_soils: Vec<SoilInput> = Vec::new();
+        for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
+            table_soils.push(SoilInput::read(s, opts.soil_model, true).map_err(|e| format!("--surfaces {s}: {e}"))?);
+        }
+        for s in &opts.survey {
+            survey_soils.push(SoilInput::read(s, opts.soil_model, false).map_err(|e| format!("--survey {s}: {e}"))?);
+        }
+        let mut soils: Vec<SoilInput> = Vec::new();
+        for s in table_soils.iter().chain(&survey_soils) {
+            match soils.iter().find(|x| x.name() == s.name()) {
+                Some(x) if x.fingerprint != s.fingerprint => {
+                    return Err(format!(
+                        "two soil files named `{}`: {} and {} (a soil's name labels its table surface)",
+                        s.name(),
+                        x.file,
+                        s.file
+                    ));
+                }
+                Some(_) => {}
+                None => soils.push(s.clone()),
+            }
+        }
+        Ok(Inputs {
+            loads,
+            desc,
+            tire_fingerprint,
+            engine,
+            table_soils,
+            survey_soils,
+            soils,
+        })
+    }
+
+    /// The soil of a job's surface, if it is one.
+    fn soil(&self, surface: &str) -> Option<&SoilInput> {
+        self.soils.iter().find(|s| s.name() == surface)
+    }
+}
+
+/// The run's loads, ascending and each once, and every `--soil-rolling` load one of them.
+fn checked_loads(opts: &Options) -> Result<Vec<f64>, String> {
     if opts.loads.is_empty() || opts.loads.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
         return Err(format!("--loads {:?}: give one or more positive loads", opts.loads));
     }
@@ -319,42 +390,31 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
             ));
         }
     }
-    if !opts.surfaces.iter().any(|s| s == "rigid_road") {
-        return Err(
-            "--surfaces must include rigid_road: the tire's own parameters come from the rigid-road tests".into(),
-        );
-    }
-    let desc = TireDescription::from_file(&opts.tire).map_err(|e| e.to_string())?;
-    let tire_fingerprint = super::provenance::file_fingerprint(&opts.tire)?;
-    let engine = super::provenance::engine()?;
-    // every soil must exist before the hours of FE start; each soil file's content fingerprint and
-    // material go into the provenance and decide whether `--reuse` may stand in for its tests
-    let mut table_soils: Vec<SoilInput> = Vec::new();
-    let mut survey_soils: Vec<SoilInput> = Vec::new();
-    for s in opts.surfaces.iter().filter(|s| *s != "rigid_road") {
-        table_soils.push(SoilInput::read(s, opts.soil_model, true).map_err(|e| format!("--surfaces {s}: {e}"))?);
-    }
-    for s in &opts.survey {
-        survey_soils.push(SoilInput::read(s, opts.soil_model, false).map_err(|e| format!("--survey {s}: {e}"))?);
-    }
-    // every soil once, by name (the table's first, in the --surfaces order), for the table's
-    // surfaces, the provenance and the reuse check
-    let mut soils: Vec<SoilInput> = Vec::new();
-    for s in table_soils.iter().chain(&survey_soils) {
-        match soils.iter().find(|x| x.name() == s.name()) {
-            Some(x) if x.fingerprint != s.fingerprint => {
-                return Err(format!(
-                    "two soil files named `{}`: {} and {} (a soil's name labels its table surface)",
-                    s.name(),
-                    x.file,
-                    s.file
-                ));
-            }
-            Some(_) => {}
-            None => soils.push(s.clone()),
+    Ok(loads)
+}
+
+/// Every job of the run: the road tests at each load (a load-independent one at the first
+/// only), the table soils' tests at each load, the survey once.
+fn all_jobs(opts: &Options, inp: &Inputs) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for (i, &l) in inp.loads.iter().enumerate() {
+        jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !j.test.load_independent));
+        let rolling: Vec<SoilTest> = opts.soil_rolling.iter().filter(|t| t.at(l)).map(|t| t.test).collect();
+        for s in &inp.table_soils {
+            jobs.extend(soil_jobs(s, l, opts.soil_model, &rolling));
         }
     }
-    let soil_fingerprints: Vec<(String, String)> = soils
+    for s in &inp.survey_soils {
+        jobs.extend(survey_jobs(s, inp.loads[0], opts.soil_model));
+    }
+    jobs
+}
+
+/// The earlier runs' results that stand in for this run's jobs (`--reuse`): removed from
+/// `jobs` and returned.
+fn take_reused(opts: &Options, inp: &Inputs, jobs: &mut Vec<Job>) -> Result<Vec<VirtualTestResult>, String> {
+    let soil_fingerprints: Vec<(String, String)> = inp
+        .soils
         .iter()
         .map(|s| (s.name().to_string(), s.fingerprint.clone()))
         .collect();
@@ -362,46 +422,43 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     for dir in &opts.reuse {
         reused.extend(super::reuse::load(
             dir,
-            engine,
-            &tire_fingerprint,
+            inp.engine,
+            &inp.tire_fingerprint,
             opts.fidelity.name(),
             opts.soil_model.map_or("file", |m| m.name()),
             &soil_fingerprints,
         )?);
     }
-    progress.message(&format!(
-        "building the {} tire ({} fidelity): section, inflation to {:.0} kPa",
-        desc.name,
-        opts.fidelity.name(),
-        desc.inflation_pressure / 1e3
-    ));
-    let tire = FeTire::build(&desc, desc.inflation_pressure, opts.fidelity)
-        .map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
-    let mut jobs = Vec::new();
-    for (i, &l) in loads.iter().enumerate() {
-        jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !j.test.load_independent));
-        let rolling: Vec<SoilTest> = opts.soil_rolling.iter().filter(|t| t.at(l)).map(|t| t.test).collect();
-        for s in &table_soils {
-            jobs.extend(soil_jobs(s, l, opts.soil_model, &rolling));
-        }
-    }
-    for s in &survey_soils {
-        jobs.extend(survey_jobs(s, loads[0], opts.soil_model));
-    }
-    let have = |j: &Job| {
-        reused
+    let mut kept = Vec::new();
+    jobs.retain(|j| {
+        match reused
             .iter()
             .find(|r| r.test == j.test.name && r.surface == j.surface && (r.load - j.load).abs() < 1e-6)
-            .cloned()
-    };
-    let mut kept_results: Vec<VirtualTestResult> = Vec::new();
-    jobs.retain(|j| match have(j) {
-        Some(r) => {
-            kept_results.push(r);
-            false
+        {
+            Some(r) => {
+                kept.push(r.clone());
+                false
+            }
+            None => true,
         }
-        None => true,
     });
+    Ok(kept)
+}
+
+/// Run everything and write the tables.
+pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
+    let start = Instant::now();
+    let inp = Inputs::read(opts)?;
+    let mut jobs = all_jobs(opts, &inp);
+    let kept_results = take_reused(opts, &inp, &mut jobs)?;
+    progress.message(&format!(
+        "building the {} tire ({} fidelity): section, inflation to {:.0} kPa",
+        inp.desc.name,
+        opts.fidelity.name(),
+        inp.desc.inflation_pressure / 1e3
+    ));
+    let tire = FeTire::build(&inp.desc, inp.desc.inflation_pressure, opts.fidelity)
+        .map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
     if !kept_results.is_empty() {
         progress.message(&format!(
             "{} test(s) reused from {}",
@@ -413,130 +470,68 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
                 .join(", ")
         ));
     }
-    let total = jobs.len();
     progress.message(&format!(
-        "{total} virtual tests at {} load(s), {} at a time",
-        loads.len(),
+        "{} virtual tests at {} load(s), {} at a time",
+        jobs.len(),
+        inp.loads.len(),
         opts.jobs
     ));
-    progress.begin(total);
-    let done = Mutex::new(0usize);
-    let vtk_dir = opts.results.join("vtk");
-    let checkpoint_dir = opts.results.join(CHECKPOINTS);
-    let commit = super::provenance::source().to_string();
     // results.json is written (atomically) before the first test, with the reused tests, and
-    // rewritten as each test finishes: a run that is killed (a session's end, a machine's
-    // reboot) keeps its finished tests for `--reuse`, and its directory is one `--reuse` takes
+    // rewritten as each test finishes: a run that is killed (a machine's reboot, a job's time
+    // limit) keeps its finished tests for `--reuse`, and its directory is one `--reuse` takes
     // (with the rolling tests' checkpoints) even if no test had finished
-    write_results(opts, &kept_results, &[], &tire_fingerprint, &soils)?;
-    let finished = Mutex::new(kept_results.clone());
-    let run_job = |j: &Job| -> Result<VirtualTestResult, String> {
-        let mut o = TestOptions::new(j.load, opts.fidelity);
-        o.verbose = opts.verbose;
-        o.out_dir = Some(vtk_dir.join(format!("{}_{:.0}N", j.surface, j.load)));
-        o.nonsymmetric = opts.nonsymmetric;
-        // the rolling tests' checkpoints: this run's, and the reused runs' to continue from
-        // (a file must be of the same commit, tire and soil; the test checks the rest)
-        let soil_fingerprint = soils
-            .iter()
-            .find(|s| s.name() == j.surface)
-            .map_or("", |s| s.fingerprint.as_str());
-        o.checkpoints = Some(fe_tire::vtest::checkpoint::Checkpoints {
-            write: checkpoint_dir.clone(),
-            read: opts.reuse.iter().map(|d| d.join(CHECKPOINTS)).collect(),
-            tag: fe_tire::vtest::checkpoint::Checkpoints::run_tag(
-                &commit,
-                &tire_fingerprint,
-                tire.pressure,
-                soil_fingerprint,
-            ),
-        });
-        let t0 = Instant::now();
-        let r = (j.run)(&tire, &o)
-            .map(|mut r| {
-                r.commit = Some(commit.clone());
-                r.engine_fingerprint = Some(engine.to_string());
-                // (the rolling tests name their solver in their solver text, default or not)
-                if let Some(s) = opts
-                    .nonsymmetric
-                    .filter(|s| j.surface != "rigid_road" && *s != fe_engine::NonsymmetricSolve::default())
-                {
-                    r.notes.push(format!(
-                        "non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)",
-                        s.name()
-                    ));
-                }
-                r
-            })
-            .map_err(|e| format!("{} on {} at {:.0} N failed: {e}", j.test.name, j.surface, j.load));
-        let mut d = done.lock().unwrap_or_else(|p| p.into_inner());
-        *d += 1;
-        progress.finished(&format!(
-            "[{:>3}/{total}] {:<18} {:<12} {:>8.0} N  {:>7.1} s  {}",
-            *d,
-            j.test.name,
-            j.surface,
-            j.load,
-            t0.elapsed().as_secs_f64(),
-            if r.is_ok() { "ok" } else { "FAILED" }
-        ));
-        drop(d);
-        if let Ok(v) = &r {
-            let mut f = finished.lock().unwrap_or_else(|p| p.into_inner());
-            f.push(v.clone());
-            match write_results(opts, &f, &[], &tire_fingerprint, &soils) {
-                Err(e) => progress.message(&format!(
-                    "warning: the finished tests could not be kept as they finished: {e}"
-                )),
-                // the result is kept: its checkpoints are no longer needed
-                Ok(_) => {
-                    if let Err(e) = fe_tire::vtest::checkpoint::remove(
-                        &checkpoint_dir,
-                        &fe_tire::vtest::checkpoint::test_prefix(j.test.name, &j.surface, j.load),
-                    ) {
-                        progress.message(&format!(
-                            "warning: the checkpoints of {} in {} could not be removed: {e}",
-                            j.test.name,
-                            checkpoint_dir.display()
-                        ));
-                    }
-                }
-            }
-        }
-        r
-    };
-    // longest first (LPT scheduling): each worker takes the next job of a queue ordered by
-    // expected cost, so that the long soil tests do not start last
-    let mut queue: Vec<usize> = (0..jobs.len()).collect();
-    queue.sort_by(|&a, &b| jobs[b].test.cost_s.total_cmp(&jobs[a].test.cost_s));
-    let next = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<Result<VirtualTestResult, String>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs.max(1))
-        .build()
-        .map_err(|e| e.to_string())?;
-    pool.scope(|sc| {
-        for _ in 0..opts.jobs.max(1) {
-            sc.spawn(|_| {
-                while let Some(&k) = queue.get(next.fetch_add(1, AtomicOrdering::Relaxed)) {
-                    let r = run_job(&jobs[k]);
-                    *slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
-                }
-            });
-        }
-    });
-    let outcomes: Vec<Result<VirtualTestResult, String>> = slots
-        .into_iter()
-        .map(|m| {
-            m.into_inner()
-                .unwrap_or_else(|p| p.into_inner())
-                .unwrap_or_else(|| Err("not run".into()))
-        })
-        .collect();
+    write_results(opts, &inp, &kept_results, &[])?;
+    let outcomes = Runner {
+        opts,
+        inp: &inp,
+        tire: &tire,
+        progress,
+    }
+    .run_all(&jobs, kept_results.clone())?;
     let failures: Vec<String> = outcomes.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
     let mut results: Vec<VirtualTestResult> = kept_results;
     results.extend(outcomes.into_iter().filter_map(Result::ok));
-    // the load-independent tests' results stand for the other loads
+    add_load_independent_copies(&mut results, &inp.loads);
+    // on any failure the tests that did run are kept (results, not a table) so that `--reuse`
+    // resumes: a failed test, or a table that cannot be built or written from finished ones
+    let keep = |results: &[VirtualTestResult]| {
+        if results.is_empty() {
+            return String::new();
+        }
+        match write_results(opts, &inp, results, &[]) {
+            Ok(_) => format!(
+                "; the {} finished tests are in {} (rerun with --reuse {} to run only what is missing)",
+                results.len(),
+                opts.results.join("results.json").display(),
+                opts.results.display()
+            ),
+            Err(e) => format!("; the finished tests could not be kept: {e}"),
+        }
+    };
+    if !failures.is_empty() {
+        return Err(format!(
+            "{} of {} tests failed, no table written: {}{}",
+            failures.len(),
+            jobs.len(),
+            failures.join("; "),
+            keep(&results)
+        ));
+    }
+    match write_tables(opts, &inp, &results, progress) {
+        Ok((set, other, fits, written)) => Ok(Outcome {
+            set,
+            other,
+            results,
+            fits,
+            written,
+            wall_time_s: start.elapsed().as_secs_f64(),
+        }),
+        Err(e) => Err(format!("{e}{}", keep(&results))),
+    }
+}
+
+/// The load-independent tests' results, run at the first load, stand for the other loads.
+fn add_load_independent_copies(results: &mut Vec<VirtualTestResult>, loads: &[f64]) {
     let mut copies: Vec<VirtualTestResult> = Vec::new();
     for r in results.iter().filter(|r| {
         r.surface == "rigid_road"
@@ -560,40 +555,149 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         }
     }
     results.extend(copies);
-    // on any failure the tests that did run are kept (results, not a table) so that `--reuse`
-    // resumes: a failed test, or a table that cannot be built or written from finished ones
-    let keep = |results: &[VirtualTestResult]| {
-        if results.is_empty() {
-            return String::new();
-        }
-        match write_results(opts, results, &[], &tire_fingerprint, &soils) {
-            Ok(_) => format!(
-                "; the {} finished tests are in {} (rerun with --reuse {} to run only what is missing)",
-                results.len(),
-                opts.results.join("results.json").display(),
-                opts.results.display()
+}
+
+/// The jobs' runner: each test on the built tire with this run's options, checkpoints and
+/// provenance, results.json rewritten as each one finishes.
+struct Runner<'a> {
+    opts: &'a Options,
+    inp: &'a Inputs,
+    tire: &'a FeTire,
+    progress: &'a dyn Progress,
+}
+
+impl Runner<'_> {
+    /// The options of job `j`'s test: its load, the run's fidelity and solver, its VTK
+    /// directory and the rolling tests' checkpoints (this run's, and the reused runs' to
+    /// continue from: a file must be of the same commit, tire and soil; the test checks the
+    /// rest).
+    fn test_options(&self, j: &Job) -> TestOptions {
+        let opts = self.opts;
+        let mut o = TestOptions::new(j.load, opts.fidelity);
+        o.verbose = opts.verbose;
+        o.out_dir = Some(opts.results.join("vtk").join(format!("{}_{:.0}N", j.surface, j.load)));
+        o.nonsymmetric = opts.nonsymmetric;
+        let soil_fingerprint = self.inp.soil(&j.surface).map_or("", |s| s.fingerprint.as_str());
+        o.checkpoints = Some(fe_tire::vtest::checkpoint::Checkpoints {
+            write: opts.results.join(CHECKPOINTS),
+            read: opts.reuse.iter().map(|d| d.join(CHECKPOINTS)).collect(),
+            tag: fe_tire::vtest::checkpoint::Checkpoints::run_tag(
+                super::provenance::source(),
+                &self.inp.tire_fingerprint,
+                self.tire.pressure,
+                soil_fingerprint,
             ),
-            Err(e) => format!("; the finished tests could not be kept: {e}"),
-        }
-    };
-    if !failures.is_empty() {
-        return Err(format!(
-            "{} of {total} tests failed, no table written: {}{}",
-            failures.len(),
-            failures.join("; "),
-            keep(&results)
-        ));
+        });
+        o
     }
-    match write_tables(opts, &desc, &loads, &results, &tire_fingerprint, &soils, progress) {
-        Ok((set, other, fits, written)) => Ok(Outcome {
-            set,
-            other,
-            results,
-            fits,
-            written,
-            wall_time_s: start.elapsed().as_secs_f64(),
-        }),
-        Err(e) => Err(format!("{e}{}", keep(&results))),
+
+    /// Runs job `j`, its result stamped with the source and the engine that ran it.
+    fn run_one(&self, j: &Job) -> Result<VirtualTestResult, String> {
+        (j.run)(self.tire, &self.test_options(j))
+            .map(|mut r| {
+                r.commit = Some(super::provenance::source().to_string());
+                r.engine_fingerprint = Some(self.inp.engine.to_string());
+                // (the rolling tests name their solver in their solver text, default or not)
+                if let Some(s) = self
+                    .opts
+                    .nonsymmetric
+                    .filter(|s| j.surface != "rigid_road" && *s != fe_engine::NonsymmetricSolve::default())
+                {
+                    r.notes.push(format!(
+                        "non-symmetric tangents solved by `{}` (regenerate --nonsymmetric)",
+                        s.name()
+                    ));
+                }
+                r
+            })
+            .map_err(|e| format!("{} on {} at {:.0} N failed: {e}", j.test.name, j.surface, j.load))
+    }
+
+    /// Keeps a finished result: results.json rewritten with it, its checkpoints removed.
+    fn keep(&self, j: &Job, finished: &[VirtualTestResult]) {
+        let checkpoint_dir = self.opts.results.join(CHECKPOINTS);
+        match write_results(self.opts, self.inp, finished, &[]) {
+            Err(e) => self.progress.message(&format!(
+                "warning: the finished tests could not be kept as they finished: {e}"
+            )),
+            // the result is kept: its checkpoints are no longer needed
+            Ok(_) => {
+                if let Err(e) = fe_tire::vtest::checkpoint::remove(
+                    &checkpoint_dir,
+                    &fe_tire::vtest::checkpoint::test_prefix(j.test.name, &j.surface, j.load),
+                ) {
+                    self.progress.message(&format!(
+                        "warning: the checkpoints of {} in {} could not be removed: {e}",
+                        j.test.name,
+                        checkpoint_dir.display()
+                    ));
+                }
+            }
+        }
+    }
+
+    /// Runs every job, `opts.jobs` at a time, longest first (LPT scheduling: each worker takes
+    /// the next job of a queue ordered by expected cost, so that the long soil tests do not
+    /// start last); one outcome per job, in the jobs' order. `finished`: the results kept so
+    /// far (the reused ones), which each new one joins in results.json.
+    fn run_all(
+        &self,
+        jobs: &[Job],
+        finished: Vec<VirtualTestResult>,
+    ) -> Result<Vec<Result<VirtualTestResult, String>>, String> {
+        let total = jobs.len();
+        self.progress.begin(total);
+        let done = Mutex::new(0usize);
+        let finished = Mutex::new(finished);
+        let run_job = |j: &Job| -> Result<VirtualTestResult, String> {
+            let t0 = Instant::now();
+            let r = self.run_one(j);
+            let mut d = done.lock().unwrap_or_else(|p| p.into_inner());
+            *d += 1;
+            self.progress.finished(&format!(
+                "[{:>3}/{total}] {:<18} {:<12} {:>8.0} N  {:>7.1} s  {}",
+                *d,
+                j.test.name,
+                j.surface,
+                j.load,
+                t0.elapsed().as_secs_f64(),
+                if r.is_ok() { "ok" } else { "FAILED" }
+            ));
+            drop(d);
+            if let Ok(v) = &r {
+                let mut f = finished.lock().unwrap_or_else(|p| p.into_inner());
+                f.push(v.clone());
+                self.keep(j, &f);
+            }
+            r
+        };
+        let mut queue: Vec<usize> = (0..jobs.len()).collect();
+        queue.sort_by(|&a, &b| jobs[b].test.cost_s.total_cmp(&jobs[a].test.cost_s));
+        let next = AtomicUsize::new(0);
+        let slots: Vec<Mutex<Option<Result<VirtualTestResult, String>>>> =
+            jobs.iter().map(|_| Mutex::new(None)).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(self.opts.jobs.max(1))
+            .build()
+            .map_err(|e| e.to_string())?;
+        pool.scope(|sc| {
+            for _ in 0..self.opts.jobs.max(1) {
+                sc.spawn(|_| {
+                    while let Some(&k) = queue.get(next.fetch_add(1, AtomicOrdering::Relaxed)) {
+                        let r = run_job(&jobs[k]);
+                        *slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
+                    }
+                });
+            }
+        });
+        Ok(slots
+            .into_iter()
+            .map(|m| {
+                m.into_inner()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .unwrap_or_else(|| Err("not run".into()))
+            })
+            .collect())
     }
 }
 
@@ -602,21 +706,18 @@ type Written = (ParamSet, ParamSet, Vec<FitOutcome>, Vec<PathBuf>);
 
 /// The tables (both methods) identified from the finished tests, checked (every model
 /// builds) and written whole, with results.json.
-#[allow(clippy::too_many_arguments)]
 fn write_tables(
     opts: &Options,
-    desc: &TireDescription,
-    loads: &[f64],
+    inp: &Inputs,
     results: &[VirtualTestResult],
-    tire_fingerprint: &str,
-    soils: &[SoilInput],
     progress: &dyn Progress,
 ) -> Result<Written, String> {
+    let loads = &inp.loads;
     let fallback_set = ParamSet::default_set();
     let mut built = Vec::new();
     let mut fits = Vec::new();
     for method in [Method::Thesis, Method::Fit] {
-        let (b, f) = build_set(opts, desc, loads, results, method, &fallback_set, soils, progress)?;
+        let (b, f) = build_set(opts, inp, results, method, &fallback_set, progress)?;
         built.push(b);
         if method == Method::Fit {
             fits = f;
@@ -649,7 +750,7 @@ fn write_tables(
     written.push(opts.out.clone());
     write_atomic(&other_path, &other.to_toml_string())?;
     written.push(other_path);
-    written.extend(write_results(opts, results, &fits, tire_fingerprint, soils)?);
+    written.extend(write_results(opts, inp, results, &fits)?);
     Ok((main, other, fits, written))
 }
 
@@ -688,17 +789,118 @@ fn targets_of(results: &[VirtualTestResult], load: f64) -> Vec<Target> {
         .collect()
 }
 
-#[allow(clippy::type_complexity)]
+/// The model-based fit at load `l`, from the thesis-method single-load set `set1`: the
+/// dampers, the vertical and lateral splits and cl,soil fitted so that the ring model
+/// reproduces the FE responses; the fitted values go into `road` and, for the soils
+/// `soil_names` (in `soils`' order) with a target, into `soils`.
+fn fit_at(
+    l: f64,
+    set1: &ParamSet,
+    results: &[VirtualTestResult],
+    soil_names: &[&str],
+    road: &mut Identified,
+    soils: &mut [Identified],
+    progress: &dyn Progress,
+) -> Result<FitOutcome, String> {
+    let targets = targets_of(results, l);
+    let contexts: Vec<Context> = set1
+        .surface_names()
+        .iter()
+        .map(|s| {
+            Context::new(
+                &set1,
+                s,
+                l,
+                ModelOptions::default(),
+                ScenarioConfig::default(),
+                1e-3,
+                ring_model::integrate::DEFAULT_INTERNAL_STEP,
+            )
+        })
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    let targets: Vec<Target> = targets
+        .into_iter()
+        .filter(|t| contexts.iter().any(|c| c.surface() == t.surface))
+        .collect();
+    let params = parameters_with_split(&targets, &contexts, Splits::BOTH);
+    progress.message(&format!(
+        "fitting {} parameters ({}) to {} FE responses at {l:.0} N",
+        params.len(),
+        params.join(", "),
+        targets.len()
+    ));
+    // the FE rubber's damping is a loss factor (Rayleigh β at each test's frequency)
+    let f = fit_with(&set1, &targets, &params, &contexts, &[], DamperLaw::Hysteretic)
+        .map_err(|e| format!("fit at {l:.0} N: {e}"))?;
+    for p in &f.parameters {
+        match p.key {
+            SoilParams::CL_SOIL => {
+                for (i, s) in soil_names.iter().enumerate() {
+                    if targets.iter().any(|t| t.surface == *s) {
+                        soils[i].set(SoilParams::CL_SOIL, p.fitted);
+                    }
+                }
+            }
+            TireParams::CBZ => {
+                road.set(TireParams::CBZ, p.fitted);
+                road.set(TireParams::CBX, p.fitted);
+            }
+            VERTICAL_SPLIT => {
+                // kbx stays the thesis's kbz (no test sees it apart); kbz = ktot ⊖ kvr
+                // follows kvr in the table; the sidewall dampers follow cvr
+                road.set(TireParams::KBX, table::kbz_of(&road)?);
+                road.set(TireParams::KVR, p.fitted);
+                for k in [TireParams::CBZ, TireParams::CBX] {
+                    road.set(
+                        k,
+                        get_param(&f.set, "rigid_road", k).ok_or("fit: no sidewall damper in the fitted set")?,
+                    );
+                }
+            }
+            LATERAL_SPLIT => {
+                // kl stays the spindle test's; cby follows kby at its loss factor
+                road.set(TireParams::KBY, p.fitted);
+                road.set(
+                    TireParams::CBY,
+                    get_param(&f.set, "rigid_road", TireParams::CBY).ok_or("fit: no cby in the fitted set")?,
+                );
+            }
+            k => road.set(k, p.fitted),
+        }
+    }
+    fit_outcome(l, f, &targets, &contexts)
+}
+
+/// The fallback set's values of `surface` at load `l` (none if it has no such surface).
+fn fallback_values(fallback: &ParamSet, surface: &str, l: f64) -> Identified {
+    let mut m = Identified::default();
+    if let Ok(r) = fallback.resolve(surface, l) {
+        match r.surface {
+            ring_model::paramfile::SurfaceParams::Rigid(p) => {
+                for (k, v) in RigidParams::SPECS.iter().map(|s| s.key).zip(p.to_array()) {
+                    m.set(k, v);
+                }
+            }
+            ring_model::paramfile::SurfaceParams::Soil(p, _, _) => {
+                for (k, v) in SoilParams::SPECS.iter().map(|s| s.key).zip(p.to_array()) {
+                    m.set(k, v);
+                }
+            }
+        }
+    }
+    m
+}
+
 fn build_set(
     opts: &Options,
-    desc: &TireDescription,
-    loads: &[f64],
+    inp: &Inputs,
     results: &[VirtualTestResult],
     method: Method,
     fallback: &ParamSet,
-    soils: &[SoilInput],
     progress: &dyn Progress,
 ) -> Result<(ParamSet, Vec<FitOutcome>), String> {
+    let (desc, loads, soils) = (&inp.desc, &inp.loads[..], &inp.soils[..]);
     let name = opts.name.clone().unwrap_or_else(|| {
         opts.out
             .file_stem()
@@ -728,32 +930,7 @@ fn build_set(
         spin_inertia: desc.rim_spin_inertia,
         tilt_inertia: desc.rim_tilt_inertia,
     };
-    let fb = |surface: &str, l: f64| -> Identified {
-        let mut m = Identified::default();
-        if let Ok(r) = fallback.resolve(surface, l) {
-            match r.surface {
-                ring_model::paramfile::SurfaceParams::Rigid(p) => {
-                    for (k, v) in ring_model::params::RigidParams::SPECS
-                        .iter()
-                        .map(|s| s.key)
-                        .zip(p.to_array())
-                    {
-                        m.set(k, v);
-                    }
-                }
-                ring_model::paramfile::SurfaceParams::Soil(p, _, _) => {
-                    for (k, v) in ring_model::params::SoilParams::SPECS
-                        .iter()
-                        .map(|s| s.key)
-                        .zip(p.to_array())
-                    {
-                        m.set(k, v);
-                    }
-                }
-            }
-        }
-        m
-    };
+    let fb = |surface: &str, l: f64| fallback_values(fallback, surface, l);
     let mut notes = Vec::new();
     let mut borrowed = Vec::new();
     let mut fits = Vec::new();
@@ -774,7 +951,7 @@ fn build_set(
     };
     for &l in loads {
         let mut road = merged(results, "rigid_road", l, true);
-        road.set("r0", desc.geometry.outer_diameter / 2.0);
+        road.set(TireParams::R0, desc.geometry.outer_diameter / 2.0);
         let mut soils: Vec<Identified> = soil_cols.iter().map(|(s, _)| merged(results, s, l, true)).collect();
         // the thesis-method single-load set (needed to run the ring model for the fit)
         let single = |road: &Identified, soils: &[Identified]| -> Result<ParamSet, String> {
@@ -795,75 +972,8 @@ fn build_set(
         };
         if method == Method::Fit {
             let set1 = single(&road, &soils)?;
-            let targets = targets_of(results, l);
-            let contexts: Vec<Context> = set1
-                .surface_names()
-                .iter()
-                .map(|s| {
-                    Context::new(
-                        &set1,
-                        s,
-                        l,
-                        ModelOptions::default(),
-                        ScenarioConfig::default(),
-                        1e-3,
-                        ring_model::integrate::DEFAULT_INTERNAL_STEP,
-                    )
-                })
-                .collect::<Result<_, _>>()
-                .map_err(|e| e.to_string())?;
-            let targets: Vec<Target> = targets
-                .into_iter()
-                .filter(|t| contexts.iter().any(|c| c.surface() == t.surface))
-                .collect();
-            let params = parameters_with_split(&targets, &contexts, Splits::BOTH);
-            progress.message(&format!(
-                "fitting {} parameters ({}) to {} FE responses at {l:.0} N",
-                params.len(),
-                params.join(", "),
-                targets.len()
-            ));
-            // the FE rubber's damping is a loss factor (Rayleigh β at each test's frequency)
-            let f = fit_with(&set1, &targets, &params, &contexts, &[], DamperLaw::Hysteretic)
-                .map_err(|e| format!("fit at {l:.0} N: {e}"))?;
-            for p in &f.parameters {
-                match p.key {
-                    "cl_soil" => {
-                        for (i, (s, _)) in soil_cols.iter().enumerate() {
-                            if targets.iter().any(|t| t.surface == *s) {
-                                soils[i].set("cl_soil", p.fitted);
-                            }
-                        }
-                    }
-                    "cbz" => {
-                        road.set("cbz", p.fitted);
-                        road.set("cbx", p.fitted);
-                    }
-                    VERTICAL_SPLIT => {
-                        // kbx stays the thesis's kbz (no test sees it apart); kbz = ktot ⊖ kvr
-                        // follows kvr in the table; the sidewall dampers follow cvr
-                        road.set("kbx", table::kbz_of(&road)?);
-                        road.set("kvr", p.fitted);
-                        for k in ["cbz", "cbx"] {
-                            road.set(
-                                k,
-                                get_param(&f.set, "rigid_road", k)
-                                    .ok_or("fit: no sidewall damper in the fitted set")?,
-                            );
-                        }
-                    }
-                    LATERAL_SPLIT => {
-                        // kl stays the spindle test's; cby follows kby at its loss factor
-                        road.set("kby", p.fitted);
-                        road.set(
-                            "cby",
-                            get_param(&f.set, "rigid_road", "cby").ok_or("fit: no cby in the fitted set")?,
-                        );
-                    }
-                    k => road.set(k, p.fitted),
-                }
-            }
-            fits.push(fit_outcome(l, f, &targets, &contexts)?);
+            let names: Vec<&str> = soil_cols.iter().map(|(s, _)| s.as_str()).collect();
+            fits.push(fit_at(l, &set1, results, &names, &mut road, &mut soils, progress)?);
         }
         tire_cols.push(table::tire_group(&road, &rim, desc.geometry.tread_width)?);
         let (rg, n) = table::rigid_group(&road, 0.8, &fb("rigid_road", l))?;
@@ -886,25 +996,25 @@ fn build_set(
     notes.sort();
     notes.dedup();
     notes.extend(table::borrowed_notes(&borrowed));
-    b.provenance = provenance(opts, desc, results, method, soils, &notes);
+    b.provenance = provenance(opts, inp, results, method, &notes);
     let set = b.build(&opts.out.display().to_string()).map_err(|e| e.to_string())?;
     Ok((set, fits))
 }
 
 fn provenance(
     opts: &Options,
-    desc: &TireDescription,
+    inp: &Inputs,
     results: &[VirtualTestResult],
     method: Method,
-    soils: &[SoilInput],
     notes: &[String],
 ) -> Vec<(String, String)> {
+    let desc = &inp.desc;
     let mut p = vec![
         ("source".into(), format!("fea_offline regenerate: FE virtual tests of the thesis (Slade 2009, §4) on {}", desc.name)),
         ("tire_file".into(), opts.tire.display().to_string()),
         ("commit".into(), super::provenance::source().to_string()),
         // computed before the first test (a run without it stops there); every reused result has it
-        ("engine_fingerprint".into(), super::provenance::engine().unwrap_or("unknown").to_string()),
+        ("engine_fingerprint".into(), inp.engine.to_string()),
         ("fidelity".into(), opts.fidelity.name().into()),
         ("identification".into(), match method {
             Method::Thesis => "thesis: the thesis's single-mass formulas (ring_model::identify), dampers in series".into(),
@@ -915,7 +1025,7 @@ fn provenance(
     if let Some(c) = &desc.calibration {
         p.push(("calibration".into(), format!("{c:?}")));
     }
-    for s in soils {
+    for s in &inp.soils {
         p.push((
             format!("soil_{}", s.name()),
             format!("{} (content fingerprint {}): {}", s.file, s.fingerprint, s.material),
@@ -981,10 +1091,9 @@ pub fn result_json(r: &VirtualTestResult, targets: Vec<serde_json::Value>) -> se
 
 fn write_results(
     opts: &Options,
+    inp: &Inputs,
     results: &[VirtualTestResult],
     fits: &[FitOutcome],
-    tire_fingerprint: &str,
-    soils: &[SoilInput],
 ) -> Result<Vec<PathBuf>, String> {
     use serde_json::{Value, json};
     let mut written = Vec::new();
@@ -1021,11 +1130,12 @@ fn write_results(
                 "curves": fo.curves.iter().map(|(t, s, cs)| json!({"test": t.name(), "surface": s, "curves": cs.iter().map(curve).collect::<Vec<_>>()})).collect::<Vec<_>>()})
         })
         .collect();
-    let soil_fingerprints: serde_json::Map<String, Value> = soils
+    let soil_fingerprints: serde_json::Map<String, Value> = inp
+        .soils
         .iter()
         .map(|s| (s.name().to_string(), json!(s.fingerprint)))
         .collect();
-    let doc = json!({"tire": opts.tire.display().to_string(), "tire_fingerprint": tire_fingerprint, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_fingerprints": soil_fingerprints, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
+    let doc = json!({"tire": opts.tire.display().to_string(), "tire_fingerprint": inp.tire_fingerprint, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_fingerprints": soil_fingerprints, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
         "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
     let p = opts.results.join("results.json");
     write_atomic(&p, &serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)?;

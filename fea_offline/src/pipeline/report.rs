@@ -7,7 +7,7 @@ use super::write_atomic;
 use fe_tire::on_soil::SoilTest;
 use ring_model::fit::FitTest;
 use ring_model::paramfile::{ParamSet, Resolved, display_unit};
-use ring_model::params::{Role, all_specs};
+use ring_model::params::{RigidParams, Role, SoilParams, TireParams, all_specs};
 use ring_model::virtual_tests::set_value;
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -15,12 +15,19 @@ use std::path::{Path, PathBuf};
 
 /// Goals of the issue: rigid-road stiffness-type parameters within 15 %, soil ones within 25 %.
 fn goal(key: &str) -> Option<f64> {
-    let soil = key.ends_with("_soil") || key == "ksoil";
-    let damper = key.starts_with('c') && key != "cohesion";
+    let soil = key.ends_with("_soil") || key == SoilParams::KSOIL;
+    let damper = key.starts_with('c') && key != SoilParams::COHESION;
     if damper
         || matches!(
             key,
-            "mu" | "r0" | "b" | "ma" | "iay" | "iax" | "cohesion" | "friction_angle"
+            RigidParams::MU
+                | TireParams::R0
+                | TireParams::B
+                | TireParams::MA
+                | TireParams::IAY
+                | TireParams::IAX
+                | SoilParams::COHESION
+                | SoilParams::FRICTION_ANGLE
         )
     {
         None
@@ -73,8 +80,10 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         fitted_key(ring_model::fit::LATERAL_SPLIT),
     );
     let split_fitted = vertical_fitted || lateral_fitted;
-    let like_for_like_key =
-        |key: &str| (vertical_fitted && matches!(key, "kvr" | "kbz")) || (lateral_fitted && key == "kby");
+    let like_for_like_key = |key: &str| {
+        (vertical_fitted && matches!(key, TireParams::KVR | TireParams::KBZ))
+            || (lateral_fitted && key == TireParams::KBY)
+    };
     let thesis_method_fe = table
         .file_stem()
         .map(|st| table.with_file_name(format!("{}_thesis_method.toml", st.to_string_lossy())))
@@ -101,6 +110,37 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
     }
     let _ = writeln!(out);
+    parameter_sections(
+        &mut out,
+        &fe,
+        &thesis,
+        &corrected,
+        thesis_method_fe.as_ref(),
+        &like_for_like_key,
+    );
+    fit_section(&mut out, &mut written, dir, &doc)?;
+    let results = doc["results"].as_array().cloned().unwrap_or_default();
+    motion_resistance_section(&mut out, &results, &corrected);
+    plate_section(&mut out, &mut written, dir, &results)?;
+    test_sections(&mut out, &mut written, dir, &results)?;
+    let path = dir.join("report.md");
+    write_atomic(&path, &out)?;
+    written.push(path);
+    Ok(written)
+}
+
+/// Per table surface, at the thesis's load (or the table's nearest): every parameter of the FE
+/// table next to the thesis's published and the corrected value, with its goal and where it
+/// came from. `thesis_method_fe`: the FE's thesis-method table, whose values stand in for the
+/// keys `like_for_like_key` names (a fitted split's, compared like for like).
+fn parameter_sections(
+    out: &mut String,
+    fe: &ParamSet,
+    thesis: &ParamSet,
+    corrected: &ParamSet,
+    thesis_method_fe: Option<&ParamSet>,
+    like_for_like_key: &dyn Fn(&str) -> bool,
+) {
     let nominal = fe_tire::tire::RATED_LOAD;
     // parameters, per surface, at the thesis's load (or the table's nearest)
     for surface in fe.surface_names() {
@@ -110,9 +150,9 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             fe.nominal_load()
         };
         let (Some(rf), Some(rt), Some(rc)) = (
-            resolved(&fe, surface, load),
-            resolved(&thesis, surface, nominal),
-            resolved(&corrected, surface, nominal),
+            resolved(fe, surface, load),
+            resolved(thesis, surface, nominal),
+            resolved(corrected, surface, nominal),
         ) else {
             continue;
         };
@@ -125,14 +165,14 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         let mut keys: Vec<&str> = Vec::new();
         // `mu` is both a rigid-road and a soil key: one row
         for k in all_specs()
-            .filter(|s| s.role != Role::Rig || matches!(s.key, "mb" | "mtread"))
+            .filter(|s| s.role != Role::Rig || matches!(s.key, TireParams::MB | TireParams::MTREAD))
             .map(|s| s.key)
         {
             if !keys.contains(&k) {
                 keys.push(k);
             }
         }
-        let rtm = thesis_method_fe.as_ref().and_then(|s| resolved(s, surface, load));
+        let rtm = thesis_method_fe.and_then(|s| resolved(s, surface, load));
         for key in keys {
             let Some(fitted) = set_value(&rf, key) else {
                 continue;
@@ -141,7 +181,14 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                 .then(|| rtm.as_ref().and_then(|r| set_value(r, key)))
                 .flatten();
             let v = like_for_like.unwrap_or(fitted);
-            if matches!(key, "kappa_peak" | "alpha_peak" | "slide_ratio" | "kgamma" | "csoil") {
+            if matches!(
+                key,
+                RigidParams::KAPPA_PEAK
+                    | RigidParams::ALPHA_PEAK
+                    | RigidParams::SLIDE_RATIO
+                    | RigidParams::KGAMMA
+                    | SoilParams::CSOIL
+            ) {
                 continue;
             }
             let (t, c) = (set_value(&rt, key), set_value(&rc, key));
@@ -154,11 +201,15 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
                     .any(|(k, n)| k.starts_with("note_") && super::table::note_borrows(n, key, surface, load))
             };
             // kl,soil is derived from kl,tot,soil
-            let borrowed = from_note(key) || (key == "kl_soil" && from_note("kl_tot_soil"));
+            let borrowed = from_note(key) || (key == SoilParams::KL_SOIL && from_note(SoilParams::KL_TOT_SOIL));
             // derived keys with a borrowed ingredient: kcx,soil = kk,soil/a_soil, σ_soil = kf,soil/kl,tot,soil
             let derived_from = match key {
-                "kcx_soil" => ["kk_soil", "a_soil"].into_iter().find(|k| from_note(k)),
-                "sigma_soil" => ["kf_soil", "kl_tot_soil"].into_iter().find(|k| from_note(k)),
+                SoilParams::KCX_SOIL => [SoilParams::KK_SOIL, SoilParams::A_SOIL]
+                    .into_iter()
+                    .find(|k| from_note(k)),
+                SoilParams::SIGMA_SOIL => [SoilParams::KF_SOIL, SoilParams::KL_TOT_SOIL]
+                    .into_iter()
+                    .find(|k| from_note(k)),
                 _ => None,
             };
             let mut verdict = match (d, g) {
@@ -189,6 +240,11 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
         let _ = writeln!(out);
     }
+}
+
+/// The model-based fit per load: the fitted parameters, the residuals, the free responses'
+/// frequency and decay next to the FE's, and a figure per fitted test.
+fn fit_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, doc: &Value) -> Result<(), String> {
     // the fit
     if let Some(fits) = doc["fits"].as_array().filter(|a| !a.is_empty()) {
         let _ = writeln!(out, "## Model-based fit\n");
@@ -326,8 +382,14 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             let _ = writeln!(out);
         }
     }
+    Ok(())
+}
+
+/// The motion resistance of each surveyed soil (1.5 bar, 6 kN; Slade 2009, Table 3.3) and
+/// the rigid road's.
+fn motion_resistance_section(out: &mut String, results: &[Value], corrected: &ParamSet) {
+    let nominal = fe_tire::tire::RATED_LOAD;
     // motion resistance and other info that tests report
-    let results = doc["results"].as_array().cloned().unwrap_or_default();
     let mr: Vec<&Value> = results
         .iter()
         .filter(|r| r["test"].as_str().is_some_and(|t| t.contains("motion")))
@@ -338,7 +400,7 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
             out,
             "| surface | motion resistance | coefficient Fx/Fz | how |\n|---|---|---|---|"
         );
-        let fr_road = resolved(&corrected, "rigid_road", nominal).and_then(|r| set_value(&r, "fr"));
+        let fr_road = resolved(corrected, "rigid_road", nominal).and_then(|r| set_value(&r, RigidParams::FR));
         let _ = writeln!(
             out,
             "| rigid_road | 0 (FE) | 0 (FE); corrected set fr = {} | the quasi-static FE tire has no hysteresis in rolling, so no rolling resistance on a rigid surface; the thesis's measured value is kept in the tables |",
@@ -365,11 +427,15 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
         let _ = writeln!(out);
     }
-    plate_section(&mut out, &mut written, dir, &results)?;
+}
+
+/// Per test: wall time and mesh, the identified values, the notes, a figure per abscissa and
+/// the VTK files.
+fn test_sections(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, results: &[Value]) -> Result<(), String> {
     // per test: figures, info, notes, VTK
     let figs = dir.join("figures");
     let _ = writeln!(out, "## Virtual tests\n");
-    for r in &results {
+    for r in results {
         let (test, surface, load) = (
             r["test"].as_str().unwrap_or("?"),
             r["surface"].as_str().unwrap_or("?"),
@@ -450,13 +516,10 @@ pub fn write_report(results_json: &Path, table: &Path, dir: &Path) -> Result<Vec
         }
         let _ = writeln!(out);
     }
-    let path = dir.join("report.md");
-    write_atomic(&path, &out)?;
-    written.push(path);
-    Ok(written)
+    Ok(())
 }
 
-/// Acceptance goal of the plate test (the issue's): the dense-sand FE curve within 20 % of
+/// Acceptance goal of the plate test: the dense-sand FE curve within 20 % of
 /// Wong's sandy-loam Bekker curve at 0.1–0.4 MPa.
 const PLATE_GOAL: f64 = 0.20;
 

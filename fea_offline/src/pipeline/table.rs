@@ -11,6 +11,7 @@
 use super::Identified;
 use ring_model::identify::{series, series_remainder, series3};
 use ring_model::paramfile::{SetBuilder, SoilModel};
+use ring_model::params::{RigidParams, SoilParams, TireParams};
 
 /// A value, or an error naming what is missing.
 fn need(map: &Identified, key: &str, what: &str) -> Result<f64, String> {
@@ -20,8 +21,8 @@ fn need(map: &Identified, key: &str, what: &str) -> Result<f64, String> {
 
 /// The sidewall's radial spring `kbz = ktot ⊖ kvr` (ring_model.md) from the road results.
 pub fn kbz_of(road: &Identified) -> Result<f64, String> {
-    let ktot = need(road, "ktot", "the load-deflection test")?;
-    let kvr = need(road, "kvr", "the tread-only test")?;
+    let ktot = need(road, RigidParams::KTOT, "the load-deflection test")?;
+    let kvr = need(road, TireParams::KVR, "the tread-only test")?;
     let kbz = series_remainder(ktot, kvr);
     if !kbz.is_finite() {
         return Err(format!(
@@ -33,13 +34,13 @@ pub fn kbz_of(road: &Identified) -> Result<f64, String> {
 
 /// One load's tire group (`[tire]`), from the rigid-road results.
 pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(String, f64)>, String> {
-    let kvr = need(road, "kvr", "the tread-only test")?;
+    let kvr = need(road, TireParams::KVR, "the tread-only test")?;
     let kbz = kbz_of(road)?;
-    let cbz = match road.get("cbz") {
+    let cbz = match road.get(TireParams::CBZ) {
         Some(c) => c,
         None => {
-            let ctot = need(road, "ctot", "the drop test")?;
-            let cvr = need(road, "cvr", "the tread drop test")?;
+            let ctot = need(road, RigidParams::CTOT, "the drop test")?;
+            let cvr = need(road, TireParams::CVR, "the tread drop test")?;
             let c = series_remainder(ctot, cvr);
             if !c.is_finite() {
                 return Err(format!(
@@ -50,24 +51,49 @@ pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(Str
         }
     };
     let mut v = vec![
-        ("r0".to_string(), need(road, "r0", "the tire description")?),
-        ("b".to_string(), b),
-        ("ma".to_string(), rim.mass),
-        ("mb".to_string(), need(road, "mb", "the mass properties")?),
-        ("mtread".to_string(), need(road, "mtread", "the mass properties")?),
-        ("iay".to_string(), rim.spin_inertia),
-        ("iax".to_string(), rim.tilt_inertia),
-        ("iby".to_string(), need(road, "iby", "the mass properties")?),
-        ("ibx".to_string(), need(road, "ibx", "the mass properties")?),
+        (
+            TireParams::R0.to_string(),
+            need(road, TireParams::R0, "the tire description")?,
+        ),
+        (TireParams::B.to_string(), b),
+        (TireParams::MA.to_string(), rim.mass),
+        (
+            TireParams::MB.to_string(),
+            need(road, TireParams::MB, "the mass properties")?,
+        ),
+        (
+            TireParams::MTREAD.to_string(),
+            need(road, TireParams::MTREAD, "the mass properties")?,
+        ),
+        (TireParams::IAY.to_string(), rim.spin_inertia),
+        (TireParams::IAX.to_string(), rim.tilt_inertia),
+        (
+            TireParams::IBY.to_string(),
+            need(road, TireParams::IBY, "the mass properties")?,
+        ),
+        (
+            TireParams::IBX.to_string(),
+            need(road, TireParams::IBX, "the mass properties")?,
+        ),
         // kbx = kbz and cbx = cbz (the thesis's) unless the fit gave its own (the vertical split)
-        ("kbx".to_string(), road.get("kbx").unwrap_or(kbz)),
-        ("kbz".to_string(), kbz),
-        ("cbx".to_string(), road.get("cbx").unwrap_or(cbz)),
-        ("cbz".to_string(), cbz),
-        ("kvr".to_string(), kvr),
-        ("cvr".to_string(), need(road, "cvr", "the tread drop test")?),
+        (TireParams::KBX.to_string(), road.get(TireParams::KBX).unwrap_or(kbz)),
+        (TireParams::KBZ.to_string(), kbz),
+        (TireParams::CBX.to_string(), road.get(TireParams::CBX).unwrap_or(cbz)),
+        (TireParams::CBZ.to_string(), cbz),
+        (TireParams::KVR.to_string(), kvr),
+        (
+            TireParams::CVR.to_string(),
+            need(road, TireParams::CVR, "the tread drop test")?,
+        ),
     ];
-    for k in ["kbtheta", "cbtheta", "kby", "cby", "kbgamma", "cbgamma"] {
+    for k in [
+        TireParams::KBTHETA,
+        TireParams::CBTHETA,
+        TireParams::KBY,
+        TireParams::CBY,
+        TireParams::KBGAMMA,
+        TireParams::CBGAMMA,
+    ] {
         v.push((k.to_string(), need(road, k, "the sidewall tests")?));
     }
     Ok(v)
@@ -91,26 +117,38 @@ pub fn rigid_group(
     fallback: &Identified,
 ) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
     let mut notes = Vec::new();
-    let kk = need(road, "kk", "the drum slip test")?;
-    let a = need(road, "a", "the drum slip test (footprint)")?;
-    let kl = need(road, "kl", "the spindle lateral test")?;
-    let kf = need(road, "kf", "the steering test")?;
+    let kk = need(road, RigidParams::KK, "the drum slip test")?;
+    let a = need(road, RigidParams::A, "the drum slip test (footprint)")?;
+    let kl = need(road, RigidParams::KL, "the spindle lateral test")?;
+    let kf = need(road, RigidParams::KF, "the steering test")?;
     let mut v = vec![
-        ("mu".to_string(), mu),
-        ("ktot".to_string(), need(road, "ktot", "the load-deflection test")?),
-        ("kk".to_string(), kk),
-        ("kcx".to_string(), kk / a),
-        ("a".to_string(), a),
-        ("kl".to_string(), kl),
-        ("cl".to_string(), need(road, "cl", "the spindle lateral test")?),
-        ("kf".to_string(), kf),
-        ("km".to_string(), need(road, "km", "the steering test")?),
-        ("sigma".to_string(), kf / kl),
+        (RigidParams::MU.to_string(), mu),
+        (
+            RigidParams::KTOT.to_string(),
+            need(road, RigidParams::KTOT, "the load-deflection test")?,
+        ),
+        (RigidParams::KK.to_string(), kk),
+        (RigidParams::KCX.to_string(), kk / a),
+        (RigidParams::A.to_string(), a),
+        (RigidParams::KL.to_string(), kl),
+        (
+            RigidParams::CL.to_string(),
+            need(road, RigidParams::CL, "the spindle lateral test")?,
+        ),
+        (RigidParams::KF.to_string(), kf),
+        (
+            RigidParams::KM.to_string(),
+            need(road, RigidParams::KM, "the steering test")?,
+        ),
+        (RigidParams::SIGMA.to_string(), kf / kl),
     ];
-    if let Some(c) = road.get("ctot") {
-        v.push(("ctot".to_string(), c));
+    if let Some(c) = road.get(RigidParams::CTOT) {
+        v.push((RigidParams::CTOT.to_string(), c));
     }
-    for (k, what) in [("fr", "rolling resistance"), ("rr", "effective rolling radius")] {
+    for (k, what) in [
+        (RigidParams::FR, "rolling resistance"),
+        (RigidParams::RR, "effective rolling radius"),
+    ] {
         match road.get(k) {
             Some(x) => v.push((k.to_string(), x)),
             None => {
@@ -130,12 +168,12 @@ pub fn rigid_group(
 /// did not run, the table takes its keys from the corrected thesis set's soil group and says so
 /// ([`Borrowed`], [`borrowed_notes`]).
 pub const SOIL_ROLLING_KEYS: [(&str, &str); 6] = [
-    ("kk_soil", "the traction test on soil"),
-    ("a_soil", "the traction test on soil (contact length)"),
-    ("fr_soil", "the traction test on soil"),
-    ("rr_soil", "the traction test on soil"),
-    ("kf_soil", "the steering test on soil"),
-    ("km_soil", "the steering test on soil"),
+    (SoilParams::KK_SOIL, "the traction test on soil"),
+    (SoilParams::A_SOIL, "the traction test on soil (contact length)"),
+    (SoilParams::FR_SOIL, "the traction test on soil"),
+    (SoilParams::RR_SOIL, "the traction test on soil"),
+    (SoilParams::KF_SOIL, "the steering test on soil"),
+    (SoilParams::KM_SOIL, "the steering test on soil"),
 ];
 
 /// A key of a load's soil group that the FE did not give, taken from the corrected set.
@@ -187,29 +225,29 @@ pub fn soil_group(
             }
         }
     };
-    let ksoil = need(soil, "ksoil", "the load-sinkage test")?;
-    let kvr = need(road, "kvr", "the tread-only test")?;
-    let kl = need(road, "kl", "the spindle lateral test on road")?;
+    let ksoil = need(soil, SoilParams::KSOIL, "the load-sinkage test")?;
+    let kvr = need(road, TireParams::KVR, "the tread-only test")?;
+    let kl = need(road, RigidParams::KL, "the spindle lateral test on road")?;
     let mut extra = Vec::new();
     // kl,tot,soil and cl,soil from the spindle lateral test on soil; without its result the
     // corrected set's soil spring kl,soil in series with the FE tire's kl
-    let klts = match soil.get("kl_tot_soil") {
+    let klts = match soil.get(SoilParams::KL_TOT_SOIL) {
         Some(x) => x,
         None => {
             let kls = fallback
-                .get("kl_soil")
+                .get(SoilParams::KL_SOIL)
                 .ok_or("no `kl_tot_soil` from the spindle lateral test on soil and no kl_soil to fall back on")?;
             let x = series(kl, kls);
             extra.push(format!("kl_tot_soil on {surface} (the spindle lateral test on soil) is not from the FE (no spindle lateral result on this soil): the corrected thesis set's soil spring kl_soil = {kls} N/m in series with the FE tire's kl"));
             x
         }
     };
-    let kks = take("kk_soil", SOIL_ROLLING_KEYS[0].1)?;
-    let a_s = take("a_soil", SOIL_ROLLING_KEYS[1].1)?;
-    let frs = take("fr_soil", SOIL_ROLLING_KEYS[2].1)?;
-    let rrs = take("rr_soil", SOIL_ROLLING_KEYS[3].1)?;
-    let kfs = take("kf_soil", SOIL_ROLLING_KEYS[4].1)?;
-    let kms = take("km_soil", SOIL_ROLLING_KEYS[5].1)?;
+    let kks = take(SoilParams::KK_SOIL, SOIL_ROLLING_KEYS[0].1)?;
+    let a_s = take(SoilParams::A_SOIL, SOIL_ROLLING_KEYS[1].1)?;
+    let frs = take(SoilParams::FR_SOIL, SOIL_ROLLING_KEYS[2].1)?;
+    let rrs = take(SoilParams::RR_SOIL, SOIL_ROLLING_KEYS[3].1)?;
+    let kfs = take(SoilParams::KF_SOIL, SOIL_ROLLING_KEYS[4].1)?;
+    let kms = take(SoilParams::KM_SOIL, SOIL_ROLLING_KEYS[5].1)?;
     let kls = series_remainder(klts, kl);
     if !kls.is_finite() {
         return Err(format!(
@@ -217,25 +255,25 @@ pub fn soil_group(
         ));
     }
     let mut v = vec![
-        ("mu".to_string(), mu),
-        ("ksoil".to_string(), ksoil),
-        ("ktot_soil".to_string(), series3(ksoil, kbz, kvr)),
-        ("kk_soil".to_string(), kks),
-        ("kcx_soil".to_string(), kks / a_s),
-        ("a_soil".to_string(), a_s),
-        ("fr_soil".to_string(), frs),
-        ("rr_soil".to_string(), rrs),
-        ("kl_tot_soil".to_string(), klts),
-        ("kl_soil".to_string(), kls),
+        (RigidParams::MU.to_string(), mu),
+        (SoilParams::KSOIL.to_string(), ksoil),
+        (SoilParams::KTOT_SOIL.to_string(), series3(ksoil, kbz, kvr)),
+        (SoilParams::KK_SOIL.to_string(), kks),
+        (SoilParams::KCX_SOIL.to_string(), kks / a_s),
+        (SoilParams::A_SOIL.to_string(), a_s),
+        (SoilParams::FR_SOIL.to_string(), frs),
+        (SoilParams::RR_SOIL.to_string(), rrs),
+        (SoilParams::KL_TOT_SOIL.to_string(), klts),
+        (SoilParams::KL_SOIL.to_string(), kls),
         (
-            "cl_soil".to_string(),
-            take("cl_soil", "the spindle lateral test on soil")?,
+            SoilParams::CL_SOIL.to_string(),
+            take(SoilParams::CL_SOIL, "the spindle lateral test on soil")?,
         ),
-        ("kf_soil".to_string(), kfs),
-        ("km_soil".to_string(), kms),
-        ("sigma_soil".to_string(), kfs / klts),
-        ("cohesion".to_string(), cohesion),
-        ("friction_angle".to_string(), friction_angle),
+        (SoilParams::KF_SOIL.to_string(), kfs),
+        (SoilParams::KM_SOIL.to_string(), kms),
+        (SoilParams::SIGMA_SOIL.to_string(), kfs / klts),
+        (SoilParams::COHESION.to_string(), cohesion),
+        (SoilParams::FRICTION_ANGLE.to_string(), friction_angle),
     ];
     v.retain(|(_, x)| x.is_finite());
     Ok((v, extra, borrowed))
