@@ -4,7 +4,6 @@
 
 use super::table::{self, RimValues};
 use super::{Identified, write_atomic};
-use fe_engine::FeError;
 use fe_tire::on_soil::{SoilRole, SoilTest};
 use fe_tire::tire::{FeTire, Fidelity, RoadTest, TestOptions, TireDescription, VirtualTestResult};
 use fe_tire::vtest::TestSpec;
@@ -133,7 +132,7 @@ struct Job {
     test: TestSpec,
     surface: String,
     load: f64,
-    run: Box<dyn Fn(&FeTire, &TestOptions) -> Result<VirtualTestResult, FeError> + Send + Sync>,
+    run: super::soil_link::JobFn,
 }
 
 /// The rigid-surface tests of the tire the table needs, in the thesis's order.
@@ -808,7 +807,7 @@ fn fit_at(
         .iter()
         .map(|s| {
             Context::new(
-                &set1,
+                set1,
                 s,
                 l,
                 ModelOptions::default(),
@@ -831,7 +830,7 @@ fn fit_at(
         targets.len()
     ));
     // the FE rubber's damping is a loss factor (Rayleigh β at each test's frequency)
-    let f = fit_with(&set1, &targets, &params, &contexts, &[], DamperLaw::Hysteretic)
+    let f = fit_with(set1, &targets, &params, &contexts, &[], DamperLaw::Hysteretic)
         .map_err(|e| format!("fit at {l:.0} N: {e}"))?;
     for p in &f.parameters {
         match p.key {
@@ -849,7 +848,7 @@ fn fit_at(
             VERTICAL_SPLIT => {
                 // kbx stays the thesis's kbz (no test sees it apart); kbz = ktot ⊖ kvr
                 // follows kvr in the table; the sidewall dampers follow cvr
-                road.set(TireParams::KBX, table::kbz_of(&road)?);
+                road.set(TireParams::KBX, table::kbz_of(road)?);
                 road.set(TireParams::KVR, p.fitted);
                 for k in [TireParams::CBZ, TireParams::CBX] {
                     road.set(
@@ -937,7 +936,7 @@ fn build_set(
     let mut road_cols = Vec::new();
     let mut tire_cols = Vec::new();
     // table surfaces by the soils' own names, in the --surfaces order
-    let mut soil_cols: Vec<(String, Vec<Vec<(String, f64)>>)> = soils
+    let mut soil_cols: Vec<(String, Vec<table::Group>)> = soils
         .iter()
         .filter(|s| s.in_table)
         .map(|s| (s.name().to_string(), Vec::new()))
@@ -965,7 +964,20 @@ fn build_set(
                 sb.surfaces.push((
                     s.clone(),
                     table::soil_kind(),
-                    vec![table::soil_group(s, m, road, kbz, c, phi, 0.8, &fb(s, l), l)?.0],
+                    vec![
+                        table::soil_group(table::SoilGroupInputs {
+                            surface: s,
+                            soil: m,
+                            road,
+                            kbz,
+                            cohesion: c,
+                            friction_angle: phi,
+                            mu: 0.8,
+                            fallback: &fb(s, l),
+                            load: l,
+                        })?
+                        .values,
+                    ],
                 ));
             }
             sb.build("regenerate").map_err(|e| e.to_string())
@@ -982,10 +994,20 @@ fn build_set(
         let kbz = table::kbz_of(&road)?;
         for ((s, cols), m) in soil_cols.iter_mut().zip(&soils) {
             let (c, phi) = cone(s)?;
-            let (g, n, b) = table::soil_group(s, m, &road, kbz, c, phi, 0.8, &fb(s, l), l)?;
-            cols.push(g);
-            notes.extend(n);
-            borrowed.extend(b);
+            let g = table::soil_group(table::SoilGroupInputs {
+                surface: s,
+                soil: m,
+                road: &road,
+                kbz,
+                cohesion: c,
+                friction_angle: phi,
+                mu: 0.8,
+                fallback: &fb(s, l),
+                load: l,
+            })?;
+            cols.push(g.values);
+            notes.extend(g.notes);
+            borrowed.extend(g.borrowed);
         }
     }
     b.tire = tire_cols;

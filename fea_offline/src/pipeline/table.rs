@@ -33,7 +33,7 @@ pub fn kbz_of(road: &Identified) -> Result<f64, String> {
 }
 
 /// One load's tire group (`[tire]`), from the rigid-road results.
-pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Vec<(String, f64)>, String> {
+pub fn tire_group(road: &Identified, rim: &RimValues, b: f64) -> Result<Group, String> {
     let kvr = need(road, TireParams::KVR, "the tread-only test")?;
     let kbz = kbz_of(road)?;
     let cbz = match road.get(TireParams::CBZ) {
@@ -111,11 +111,7 @@ pub struct RimValues {
 }
 
 /// One load's rigid-road group.
-pub fn rigid_group(
-    road: &Identified,
-    mu: f64,
-    fallback: &Identified,
-) -> Result<(Vec<(String, f64)>, Vec<String>), String> {
+pub fn rigid_group(road: &Identified, mu: f64, fallback: &Identified) -> Result<(Group, Vec<String>), String> {
     let mut notes = Vec::new();
     let kk = need(road, RigidParams::KK, "the drum slip test")?;
     let a = need(road, RigidParams::A, "the drum slip test (footprint)")?;
@@ -190,22 +186,54 @@ pub struct Borrowed {
     pub value: f64,
 }
 
+/// One parameter group's values in the table's order: (key, value).
+pub type Group = Vec<(String, f64)>;
+
+/// What a soil group is made of at one load.
+pub struct SoilGroupInputs<'a> {
+    /// The soil's name (its table surface).
+    pub surface: &'a str,
+    /// The soil tests' values.
+    pub soil: &'a Identified,
+    /// The road tests' values (kl, kvr).
+    pub road: &'a Identified,
+    /// The tire's kbz, N/m.
+    pub kbz: f64,
+    /// The soil's cohesion, Pa.
+    pub cohesion: f64,
+    /// The soil's friction angle, rad.
+    pub friction_angle: f64,
+    /// The tire–soil friction coefficient.
+    pub mu: f64,
+    /// The values a missing soil key falls back on.
+    pub fallback: &'a Identified,
+    /// The load, N.
+    pub load: f64,
+}
+
+/// One load's soil group, its notes and the keys borrowed from the fallback.
+pub struct SoilGroup {
+    pub values: Group,
+    pub notes: Vec<String>,
+    pub borrowed: Vec<Borrowed>,
+}
+
 /// One load's soil group (`type = "soil"`): soil results plus the road's kl, kbz, kvr; the keys
 /// of [`SOIL_ROLLING_KEYS`] the FE did not give come from `fallback` and are returned as
 /// [`Borrowed`] (at `load`; [`borrowed_notes`] writes one note per key over the loads), the
 /// other notes as text; `surface` names the soil in both.
-#[allow(clippy::too_many_arguments)]
-pub fn soil_group(
-    surface: &str,
-    soil: &Identified,
-    road: &Identified,
-    kbz: f64,
-    cohesion: f64,
-    friction_angle: f64,
-    mu: f64,
-    fallback: &Identified,
-    load: f64,
-) -> Result<(Vec<(String, f64)>, Vec<String>, Vec<Borrowed>), String> {
+pub fn soil_group(inputs: SoilGroupInputs) -> Result<SoilGroup, String> {
+    let SoilGroupInputs {
+        surface,
+        soil,
+        road,
+        kbz,
+        cohesion,
+        friction_angle,
+        mu,
+        fallback,
+        load,
+    } = inputs;
     let mut borrowed = Vec::new();
     let mut take = |k: &str, what: &str| -> Result<f64, String> {
         match soil.get(k) {
@@ -276,7 +304,11 @@ pub fn soil_group(
         (SoilParams::FRICTION_ANGLE.to_string(), friction_angle),
     ];
     v.retain(|(_, x)| x.is_finite());
-    Ok((v, extra, borrowed))
+    Ok(SoilGroup {
+        values: v,
+        notes: extra,
+        borrowed,
+    })
 }
 
 /// The words of a table note that names the loads where a key is not from the FE.
