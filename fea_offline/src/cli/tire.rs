@@ -200,75 +200,18 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 return Err(format!("--load {load}: must be a finite number > 0").into());
             }
             // the surface, its material and the test names are checked before the tire is built
-            let soil = if surface == "rigid_road" {
-                if let Some(m) = &soil_model {
-                    return Err(format!("--soil-model {m}: only with a soil --surface").into());
-                }
-                None
-            } else {
-                let s = fe_tire::soil::load(&surface).map_err(|e| format!("--surface {surface}: {e}"))?;
-                let model = match &soil_model {
-                    None => s.default_model,
-                    Some(m) => fe_tire::soil::SoilModel::from_name(m)
-                        .ok_or_else(|| format!("--soil-model {m}: use j2, drucker_prager, mohr_coulomb or cam_clay"))?,
-                };
-                // the soil's material must build (cam_clay needs the file's [cam_clay] data)
-                s.material(model)
-                    .map_err(|e| format!("--surface {surface} --soil-model {}: {e}", model.name()))?;
-                Some((s, model))
-            };
-            let (road_names, soil_names) = (road_test::names(), fe_tire::on_soil::soil_test::names());
-            let known = if soil.is_some() { &soil_names } else { &road_names };
-            let names: Vec<&str> = if name == "all" {
-                known.to_vec()
-            } else {
-                vec![name.as_str()]
-            };
-            if let Some(n) = names.iter().find(|n| !known.contains(n)) {
-                let other = if soil.is_some() {
-                    road_names.contains(n).then_some("it runs on --surface rigid_road")
-                } else {
-                    soil_names
-                        .contains(n)
-                        .then_some("it needs a soil --surface, e.g. dense_sand")
-                };
-                return Err(match other {
-                    Some(why) => format!("test {n} on {surface}: {why}"),
-                    None => format!("unknown test `{n}` on {surface} (known: {}, all)", known.join(", ")),
-                }
-                .into());
-            }
+            let soil = soil_of(&surface, soil_model.as_deref())?;
+            let names = test_names(&name, &surface, soil.is_some())?;
             let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
             let desc = TireDescription::from_file(&tire)?;
-            // the checkpoints' run tag: what a file must have been written by (the test adds
-            // its own options and the rig's size)
-            let tag = match (&checkpoints, &soil) {
-                (Some(_), Some((s, _))) => {
-                    use crate::pipeline::provenance;
-                    Some(fe_tire::vtest::checkpoint::Checkpoints::run_tag(
-                        provenance::source(),
-                        &provenance::file_fingerprint(&tire)?,
-                        pressure.unwrap_or(desc.inflation_pressure),
-                        &provenance::file_fingerprint(std::path::Path::new(&s.file))?,
-                    ))
-                }
-                (Some(d), None) => {
-                    return Err(format!(
-                        "--checkpoints {}: only the rolling tests on a soil --surface keep checkpoints",
-                        d.display()
-                    )
-                    .into());
-                }
-                (None, _) => None,
-            };
+            let pressure = pressure.unwrap_or(desc.inflation_pressure);
+            let tag = checkpoint_tag(checkpoints.as_deref(), soil.as_ref().map(|(s, _)| s), &tire, pressure)?;
             // (--verbose: the mould fit's iterations too)
             let build_opts = TestOptions {
                 verbose,
                 ..TestOptions::new(load, fid)
             };
-            let tire = FeTire::build_for(&desc, pressure.unwrap_or(desc.inflation_pressure), &build_opts)?;
-            let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
-            let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
+            let tire = FeTire::build_for(&desc, pressure, &build_opts)?;
             let mut opts = TestOptions {
                 load,
                 fidelity: fid,
@@ -285,47 +228,8 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     tag,
                 });
             }
-            let mut failed = Vec::new();
-            for n in names {
-                let run = match &soil {
-                    None => run_test(n, &tire, &opts),
-                    Some((s, model)) => fe_tire::on_soil::run_test(n, &tire, s, *model, &opts),
-                };
-                match run {
-                    Ok(r) => {
-                        if let Some(kl) = r.value(RigidParams::KL) {
-                            opts.kl = Some(kl);
-                        }
-                        print_result(&r, &published, &corrected);
-                        if let Some(d) = &out {
-                            write_outputs(d, &r)?;
-                        }
-                        // the test has finished: its checkpoints are no longer needed
-                        if let (Some(dir), Some((s, _))) = (&checkpoints, &soil) {
-                            fe_tire::vtest::checkpoint::remove(
-                                dir,
-                                &fe_tire::vtest::checkpoint::test_prefix(n, &s.name, load),
-                            )
-                            .map_err(|e| {
-                                format!(
-                                    "--checkpoints {}: the finished test's files could not be removed: {e}",
-                                    dir.display()
-                                )
-                            })?;
-                        }
-                    }
-                    Err(e) if name == "all" => {
-                        println!("== {n}: FAILED: {e}");
-                        failed.push(n);
-                    }
-                    Err(e) => return Err(format!("test {n}: {e}").into()),
-                }
-            }
-            if failed.is_empty() {
-                Ok(ExitCode::SUCCESS)
-            } else {
-                Err(format!("tests failed: {}", failed.join(", ")).into())
-            }
+            let all = name == "all";
+            run_tests(&names, all, &tire, soil.as_ref(), &mut opts, checkpoints.as_deref())
         }
         TireCmd::Calibrate {
             tire,
@@ -333,68 +237,204 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             quick,
             target,
             load,
-        } => {
-            let desc = TireDescription::from_file(&tire)?;
-            let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
-            let res = calibrate(
-                &desc,
-                &CalibrateOptions {
-                    target_ktot: target,
-                    load,
-                    fidelity: fid,
-                    verbose: true,
-                    ..Default::default()
-                },
-            )?;
-            let out = out.unwrap_or_else(|| {
-                let stem = tire
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().to_string())
-                    .unwrap_or_else(|| "tire".into());
-                tire.with_file_name(format!("{stem}_calibrated.toml"))
-            });
-            let tmp = out.with_extension("toml.tmp");
-            std::fs::write(&tmp, res.desc.to_toml_string())
-                .map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
-            std::fs::rename(&tmp, &out).map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
-            println!(
-                "calibrated: factor {:.5} on {}; ktot {:.2} -> {:.2} kN/m (target {:.2}, {:+.2} %), {} evaluations, {:.0} s; wrote {}",
-                res.factor,
-                calibrate::SCALED.join(" and "),
-                res.ktot_before / 1e3,
-                res.ktot_after / 1e3,
-                target / 1e3,
-                100.0 * (res.ktot_after / target - 1.0),
-                res.history.len(),
-                res.wall_time_s,
-                out.display()
-            );
-            Ok(ExitCode::SUCCESS)
+        } => calibrate_tire(&tire, out, quick, target, load),
+        TireCmd::TireInfo { tire, quick, pressure } => tire_info(&tire, quick, pressure),
+    }
+}
+
+/// The soil of `--surface` and its material (`--soil-model`, else the file's default), checked
+/// to build; `None` on the rigid road.
+fn soil_of(
+    surface: &str,
+    soil_model: Option<&str>,
+) -> Result<Option<(fe_tire::soil::Soil, fe_tire::soil::SoilModel)>, Box<dyn std::error::Error>> {
+    if surface == "rigid_road" {
+        if let Some(m) = soil_model {
+            return Err(format!("--soil-model {m}: only with a soil --surface").into());
         }
-        TireCmd::TireInfo { tire, quick, pressure } => {
-            let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
-            let desc = TireDescription::from_file(&tire)?;
-            let t = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
-            println!("{} at {:.1} kPa, {} fidelity", desc.name, t.pressure / 1e3, fid.name());
-            println!(
-                "  inflated outer radius {:.5} m, overall width {:.5} m; mould {:?}",
-                t.r0, t.section_width, t.mold
-            );
-            println!(
-                "  mass {:.3} kg (tread band {:.3}, crown {:.3}); crown Iby {:.4}, Ibx {:.4} kg m^2",
-                t.masses.total, t.masses.tread_band, t.masses.crown, t.masses.crown_iby, t.masses.crown_ibx
-            );
-            for (b, m) in &t.masses.parts {
-                if *m > 0.0 {
-                    println!("    {b:<22} {m:>8.3} kg");
+        return Ok(None);
+    }
+    let s = fe_tire::soil::load(surface).map_err(|e| format!("--surface {surface}: {e}"))?;
+    let model = match soil_model {
+        None => s.default_model,
+        Some(m) => fe_tire::soil::SoilModel::from_name(m)
+            .ok_or_else(|| format!("--soil-model {m}: use j2, drucker_prager, mohr_coulomb or cam_clay"))?,
+    };
+    // the soil's material must build (cam_clay needs the file's [cam_clay] data)
+    s.material(model)
+        .map_err(|e| format!("--surface {surface} --soil-model {}: {e}", model.name()))?;
+    Ok(Some((s, model)))
+}
+
+/// The tests `name` stands for on `surface` (`all`: every test of its family); a test of the
+/// other family or an unknown name is refused saying which.
+fn test_names(name: &str, surface: &str, on_soil: bool) -> Result<Vec<&'static str>, String> {
+    let (road_names, soil_names) = (road_test::names(), fe_tire::on_soil::soil_test::names());
+    let known = if on_soil { &soil_names } else { &road_names };
+    if name == "all" {
+        return Ok(known.to_vec());
+    }
+    if let Some(&n) = known.iter().find(|n| **n == name) {
+        return Ok(vec![n]);
+    }
+    let other = if on_soil {
+        road_names.contains(&name).then_some("it runs on --surface rigid_road")
+    } else {
+        soil_names
+            .contains(&name)
+            .then_some("it needs a soil --surface, e.g. dense_sand")
+    };
+    Err(match other {
+        Some(why) => format!("test {name} on {surface}: {why}"),
+        None => format!("unknown test `{name}` on {surface} (known: {}, all)", known.join(", ")),
+    })
+}
+
+/// The checkpoints' run tag: what a file must have been written by (the test adds its own
+/// options and the rig's size); only the rolling tests on a soil keep checkpoints.
+fn checkpoint_tag(
+    checkpoints: Option<&Path>,
+    soil: Option<&fe_tire::soil::Soil>,
+    tire: &Path,
+    pressure: f64,
+) -> Result<Option<String>, String> {
+    use crate::pipeline::provenance;
+    match (checkpoints, soil) {
+        (Some(_), Some(s)) => Ok(Some(fe_tire::vtest::checkpoint::Checkpoints::run_tag(
+            provenance::source(),
+            &provenance::file_fingerprint(tire)?,
+            pressure,
+            &provenance::file_fingerprint(Path::new(&s.file))?,
+        ))),
+        (Some(d), None) => Err(format!(
+            "--checkpoints {}: only the rolling tests on a soil --surface keep checkpoints",
+            d.display()
+        )),
+        (None, _) => Ok(None),
+    }
+}
+
+/// Runs the tests `names` one after the other, printing each result next to the thesis's
+/// and the corrected set's values; the spindle test's kl goes to the later tests. With `all`, a
+/// failed test is reported and the others still run.
+fn run_tests(
+    names: &[&str],
+    all: bool,
+    tire: &FeTire,
+    soil: Option<&(fe_tire::soil::Soil, fe_tire::soil::SoilModel)>,
+    opts: &mut TestOptions,
+    checkpoints: Option<&Path>,
+) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    let published = ParamSet::builtin("rhd_315_80r22_5_thesis").ok();
+    let corrected = ParamSet::builtin("rhd_315_80r22_5_corrected").ok();
+    let load = opts.load;
+    let mut failed = Vec::new();
+    for &n in names {
+        let run = match soil {
+            None => run_test(n, tire, opts),
+            Some((s, model)) => fe_tire::on_soil::run_test(n, tire, s, *model, opts),
+        };
+        match run {
+            Ok(r) => {
+                if let Some(kl) = r.value(RigidParams::KL) {
+                    opts.kl = Some(kl);
+                }
+                print_result(&r, &published, &corrected);
+                if let Some(d) = &opts.out_dir {
+                    write_outputs(d, &r)?;
+                }
+                // the test has finished: its checkpoints are no longer needed
+                if let (Some(dir), Some((s, _))) = (checkpoints, soil) {
+                    fe_tire::vtest::checkpoint::remove(dir, &fe_tire::vtest::checkpoint::test_prefix(n, &s.name, load))
+                        .map_err(|e| {
+                            format!(
+                                "--checkpoints {}: the finished test's files could not be removed: {e}",
+                                dir.display()
+                            )
+                        })?;
                 }
             }
-            for n in &t.notes {
-                println!("  {n}");
+            Err(e) if all => {
+                println!("== {n}: FAILED: {e}");
+                failed.push(n);
             }
-            let t3 = t.model_3d(&Tire3dOptions::default())?;
-            println!("  3D: {:?}", t3.stats);
-            Ok(ExitCode::SUCCESS)
+            Err(e) => return Err(format!("test {n}: {e}").into()),
         }
     }
+    if failed.is_empty() {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        Err(format!("tests failed: {}", failed.join(", ")).into())
+    }
+}
+
+/// `fea_offline calibrate`: the tire file with its scaled quantities written next to it (or
+/// to `out`).
+fn calibrate_tire(
+    tire: &Path,
+    out: Option<PathBuf>,
+    quick: bool,
+    target: f64,
+    load: f64,
+) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    let desc = TireDescription::from_file(tire)?;
+    let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
+    let res = calibrate(
+        &desc,
+        &CalibrateOptions {
+            target_ktot: target,
+            load,
+            fidelity: fid,
+            verbose: true,
+            ..Default::default()
+        },
+    )?;
+    let out = out.unwrap_or_else(|| {
+        let stem = tire
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "tire".into());
+        tire.with_file_name(format!("{stem}_calibrated.toml"))
+    });
+    outfiles::write_atomic(&out, res.desc.to_toml_string())?;
+    println!(
+        "calibrated: factor {:.5} on {}; ktot {:.2} -> {:.2} kN/m (target {:.2}, {:+.2} %), {} evaluations, {:.0} s; wrote {}",
+        res.factor,
+        calibrate::SCALED.join(" and "),
+        res.ktot_before / 1e3,
+        res.ktot_after / 1e3,
+        target / 1e3,
+        100.0 * (res.ktot_after / target - 1.0),
+        res.history.len(),
+        res.wall_time_s,
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `fea_offline tire-info`: the built tire's dimensions, masses and mesh.
+fn tire_info(tire: &Path, quick: bool, pressure: Option<f64>) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
+    let desc = TireDescription::from_file(tire)?;
+    let t = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
+    println!("{} at {:.1} kPa, {} fidelity", desc.name, t.pressure / 1e3, fid.name());
+    println!(
+        "  inflated outer radius {:.5} m, overall width {:.5} m; mould {:?}",
+        t.r0, t.section_width, t.mold
+    );
+    println!(
+        "  mass {:.3} kg (tread band {:.3}, crown {:.3}); crown Iby {:.4}, Ibx {:.4} kg m^2",
+        t.masses.total, t.masses.tread_band, t.masses.crown, t.masses.crown_iby, t.masses.crown_ibx
+    );
+    for (b, m) in &t.masses.parts {
+        if *m > 0.0 {
+            println!("    {b:<22} {m:>8.3} kg");
+        }
+    }
+    for n in &t.notes {
+        println!("  {n}");
+    }
+    let t3 = t.model_3d(&Tire3dOptions::default())?;
+    println!("  3D: {:?}", t3.stats);
+    Ok(ExitCode::SUCCESS)
 }
