@@ -182,11 +182,14 @@ impl Simulation {
                         return Err(FeError::OutOfMemory(f.reason));
                     }
                     if crate::log::enabled() {
-                        eprintln!(
-                            "  t = {:.6e}: step failed after {} iterations ({}), halved",
-                            t0 + h,
-                            f.iterations,
-                            f.reason
+                        crate::log::line(
+                            "hht",
+                            format_args!(
+                                "t = {:.6e}: step failed after {} iterations ({}), halved",
+                                t0 + h,
+                                f.iterations,
+                                f.reason
+                            ),
                         );
                     }
                     self.stats.cutbacks += 1;

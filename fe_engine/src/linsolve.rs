@@ -199,9 +199,12 @@ impl LinearSolver {
                 );
                 work.krylov_iterations += its;
                 if crate::log::enabled() {
-                    eprintln!(
-                        "    LU reused: {its} GMRES iterations, relative residual {rel:.1e} ({:.3} s)",
-                        t0.elapsed().as_secs_f64()
+                    crate::log::line(
+                        "linsolve",
+                        format_args!(
+                            "LU reused: {its} GMRES iterations, relative residual {rel:.1e} ({:.3} s)",
+                            t0.elapsed().as_secs_f64()
+                        ),
                     );
                 }
                 if rel <= LU_REUSE_TOLERANCE {
@@ -223,10 +226,13 @@ impl LinearSolver {
             let t0 = std::time::Instant::now();
             lu.factor(kmat, kcorr)?;
             if crate::log::enabled() {
-                eprintln!(
-                    "    LU factorized ({} entries, {:.3} s)",
-                    lu.nnz(),
-                    t0.elapsed().as_secs_f64()
+                crate::log::line(
+                    "linsolve",
+                    format_args!(
+                        "LU factorized ({} entries, {:.3} s)",
+                        lu.nnz(),
+                        t0.elapsed().as_secs_f64()
+                    ),
                 );
             }
             work.factorizations += 1;
@@ -258,9 +264,12 @@ impl LinearSolver {
                 );
                 work.krylov_iterations += its;
                 if crate::log::enabled() {
-                    eprintln!(
-                        "    GMRES: {its} iterations, relative residual {rel:.1e} ({:?} preconditioner)",
-                        num.kind()
+                    crate::log::line(
+                        "linsolve",
+                        format_args!(
+                            "GMRES: {its} iterations, relative residual {rel:.1e} ({:?} preconditioner)",
+                            num.kind()
+                        ),
                     );
                 }
             }

@@ -239,11 +239,14 @@ impl Simulation {
                     .iter()
                     .enumerate()
                     .fold((0, 0.0f64), |a, (i, r)| if r.abs() > a.1 { (i, r.abs()) } else { a });
-                eprintln!(
-                    "  t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e} at {}{}",
-                    st.time,
-                    self.equation_name(worst.0),
-                    self.contact_changes(&mut cs_log)
+                crate::log::line(
+                    "newton",
+                    format_args!(
+                        "t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e} at {}{}",
+                        st.time,
+                        self.equation_name(worst.0),
+                        self.contact_changes(&mut cs_log)
+                    ),
                 );
             }
             if !rel.is_finite() {
@@ -262,7 +265,10 @@ impl Simulation {
             if cycling {
                 // a contact kink between the two iterates: take half the step
                 if crate::log::enabled() {
-                    eprintln!("  t = {:.6e} iteration {it}: 2-cycle, half step", st.time);
+                    crate::log::line(
+                        "newton",
+                        format_args!("t = {:.6e} iteration {it}: 2-cycle, half step", st.time),
+                    );
                 }
                 du.iter_mut().for_each(|x| *x *= 0.5);
             }
@@ -364,9 +370,12 @@ impl Simulation {
             if tiny_step {
                 let r = inf_norm(&asm.r_eq) / asm.force_scale.max(1e-300);
                 if crate::log::enabled() {
-                    eprintln!(
-                        "  t = {:.6e}: converged to round-off (relative correction < 1e-11, residual {r:.3e})",
-                        st.time
+                    crate::log::line(
+                        "newton",
+                        format_args!(
+                            "t = {:.6e}: converged to round-off (relative correction < 1e-11, residual {r:.3e})",
+                            st.time
+                        ),
                     );
                 }
                 return Ok((it + 1, r, asm));
@@ -452,11 +461,14 @@ impl Simulation {
                         return Err(FeError::OutOfMemory(f.reason));
                     }
                     if crate::log::enabled() {
-                        eprintln!(
-                            "  t = {:.6e}: increment failed after {} iterations ({}), cut back",
-                            t0 + h,
-                            f.iterations,
-                            f.reason
+                        crate::log::line(
+                            "static",
+                            format_args!(
+                                "t = {:.6e}: increment failed after {} iterations ({}), cut back",
+                                t0 + h,
+                                f.iterations,
+                                f.reason
+                            ),
                         );
                     }
                     self.stats.cutbacks += 1;

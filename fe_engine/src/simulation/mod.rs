@@ -1151,7 +1151,10 @@ impl Simulation {
                 if d > err {
                     err = d;
                     if crate::log::enabled() {
-                        eprintln!("check_tangent: K[{i},{j}] = {:.6e}, FD = {fd:.6e}", k.get(i, j));
+                        crate::log::line(
+                            "tangent",
+                            format_args!("K[{i},{j}] = {:.6e}, FD = {fd:.6e}", k.get(i, j)),
+                        );
                     }
                 }
             }
