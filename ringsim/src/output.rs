@@ -1,5 +1,6 @@
 //! Summaries, JSON, CSV and plots.
 
+use outfiles::{Legend, LinePlot, Series, Style, padded_range, write_atomic};
 use ring_model::paramfile::{ParamSet, display_unit};
 use ring_model::params::{Role, Scope, Valid, all_specs};
 use ring_model::virtual_tests::{Kind, Quantity, Report};
@@ -172,28 +173,21 @@ pub fn print_json_with(meta: &Meta, reports: &[Report], extra: Vec<(String, f64)
     println!("{}", Value::Object(m));
 }
 
-/// Write `bytes` to `path` through a temporary file in the same directory, then rename.
-pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| format!("{}: not a file name", path.display()))?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    let result = write(&tmp);
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e);
+/// An output file named on the command line goes into an existing directory: a mistyped
+/// directory is an error rather than a new folder ([`write_atomic`] would create it).
+fn check_directory(path: &Path) -> Result<(), String> {
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(d) if !d.is_dir() => Err(format!(
+            "{}: cannot write: no directory {}",
+            path.display(),
+            d.display()
+        )),
+        _ => Ok(()),
     }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("{}: cannot write: {e}", path.display())
-    })
 }
 
-/// The history as CSV: one header row of names with units, then the rows.
+/// The history as CSV: one header row of names with units, then the rows; written whole or not
+/// at all ([`write_atomic`]).
 pub fn write_csv(path: &Path, r: &Report) -> Result<(), String> {
     let h = &r.history;
     if h.is_empty() {
@@ -203,69 +197,72 @@ pub fn write_csv(path: &Path, r: &Report) -> Result<(), String> {
             r.test
         ));
     }
-    write_atomic(path, |tmp| {
-        let err = |e: &dyn std::fmt::Display| format!("{}: cannot write: {e}", path.display());
-        let mut w = csv::Writer::from_path(tmp).map_err(|e| err(&e))?;
-        w.write_record(&h.names).map_err(|e| err(&e))?;
-        let mut row = vec![String::new(); h.names.len()];
-        for i in 0..h.len() {
-            for (c, cell) in h.columns.iter().zip(row.iter_mut()) {
-                *cell = format!("{}", c[i]);
-            }
-            w.write_record(&row).map_err(|e| err(&e))?;
+    let err = |e: &dyn std::fmt::Display| format!("{}: cannot write: {e}", path.display());
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&h.names).map_err(|e| err(&e))?;
+    let mut row = vec![String::new(); h.names.len()];
+    for i in 0..h.len() {
+        for (c, cell) in h.columns.iter().zip(row.iter_mut()) {
+            *cell = format!("{}", c[i]);
         }
-        w.flush().map_err(|e| err(&e))
-    })
-}
-
-fn range<'a>(cols: impl Iterator<Item = &'a [f64]>) -> (f64, f64) {
-    let (lo, hi) = cols
-        .flat_map(|c| c.iter())
-        .filter(|v| v.is_finite())
-        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
-    if lo > hi {
-        return (0.0, 1.0);
+        w.write_record(&row).map_err(|e| err(&e))?;
     }
-    let pad = if hi > lo {
-        0.05 * (hi - lo)
-    } else {
-        1.0f64.max(lo.abs() * 0.1)
-    };
-    (lo - pad, hi + pad)
+    let bytes = w.into_inner().map_err(|e| err(&e))?;
+    check_directory(path)?;
+    write_atomic(path, bytes)?;
+    Ok(())
 }
 
-/// A line plot of the report's main curve, SVG; `ys_right` on a second axis.
+/// The look of ringsim's figures (SVG pixels).
+const STYLE: Style = Style {
+    size: (960, 580),
+    title_size: 20,
+    margin: 15,
+    x_label_area: 45,
+    y_label_area: 80,
+    palette: &[(0, 0, 255), (255, 0, 0), (0, 255, 0), (255, 0, 255), (0, 0, 0)],
+    legend_line: 20,
+    legend: Legend::LowerRight,
+    legend_opacity: 0.8,
+    marker_radius: 4,
+};
+
+/// Longest curve drawn: longer histories are thinned to every n-th sample.
+const MAX_PLOT_POINTS: usize = 4000;
+
+/// A line plot of the report's main curve, SVG; `ys_right` on a second axis. The ordinate axes
+/// span every sample of their columns; the abscissa spans the samples exactly, or with a margin
+/// when the curve is drawn as points.
 pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
-    use plotters::prelude::*;
     let h = &r.history;
     let none = || format!("{}: the {} test has no curve to plot", path.display(), r.test);
     let x = h.column(&r.plot.x).ok_or_else(none)?;
-    let cols = |names: &[String]| -> Vec<(String, Vec<(f64, f64)>)> {
-        let stride = (x.len() / 4000).max(1);
+    let stride = (x.len() / MAX_PLOT_POINTS).max(1);
+    let curves = |names: &[String]| -> Vec<Series> {
         names
             .iter()
             .filter_map(|n| {
-                h.column(n).map(|c| {
-                    (
-                        n.clone(),
-                        x.iter()
-                            .zip(c)
-                            .step_by(stride)
-                            .filter(|(a, b)| a.is_finite() && b.is_finite())
-                            .map(|(a, b)| (*a, *b))
-                            .collect(),
-                    )
+                h.column(n).map(|c| Series {
+                    name: n.clone(),
+                    points: x
+                        .iter()
+                        .zip(c)
+                        .step_by(stride)
+                        .filter(|(a, b)| a.is_finite() && b.is_finite())
+                        .map(|(a, b)| (*a, *b))
+                        .collect(),
                 })
             })
             .collect()
     };
-    let left = cols(&r.plot.ys);
-    let right = cols(&r.plot.ys_right);
+    let left = curves(&r.plot.ys);
+    let right = curves(&r.plot.ys_right);
     if x.is_empty() || left.is_empty() {
         return Err(none());
     }
-    let (x0, x1) = range(std::iter::once(x));
-    let (x0, x1) = if r.plot.points {
+    let span = |names: &[String]| padded_range(names.iter().filter_map(|n| h.column(n)).flatten().copied());
+    let (x0, x1) = padded_range(x.iter().copied());
+    let x_range = if r.plot.points {
         (x0, x1)
     } else {
         (
@@ -273,72 +270,22 @@ pub fn write_plot(path: &Path, r: &Report) -> Result<(), String> {
             x.iter().copied().fold(f64::MIN, f64::max).max(x0 + 1e-12),
         )
     };
-    let (l0, l1) = range(r.plot.ys.iter().filter_map(|n| h.column(n)));
-    let (r0, r1) = range(r.plot.ys_right.iter().filter_map(|n| h.column(n)));
-    let title = r.plot.title.clone();
-    let points = r.plot.points;
-    write_atomic(path, |tmp| {
-        let e = |e: &dyn std::fmt::Display| format!("{}: cannot draw: {e}", path.display());
-        let root = SVGBackend::new(tmp, (960, 580)).into_drawing_area();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&title, ("sans-serif", 20))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .right_y_label_area_size(if right.is_empty() { 0 } else { 80 })
-            .build_cartesian_2d(x0..x1, l0..l1)
-            .map_err(|x| e(&x))?
-            .set_secondary_coord(x0..x1, r0..r1);
-        chart
-            .configure_mesh()
-            .x_desc(r.plot.x.as_str())
-            .y_desc(r.plot.ys.join(", "))
-            .draw()
-            .map_err(|x| e(&x))?;
-        let colors = [BLUE, RED, GREEN, MAGENTA, BLACK];
-        for (i, (name, pts)) in left.iter().enumerate() {
-            let color = colors[i % colors.len()];
-            chart
-                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-                .map_err(|x| e(&x))?
-                .label(name.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-            if points {
-                chart
-                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
-                    .map_err(|x| e(&x))?;
-            }
-        }
-        if !right.is_empty() {
-            chart
-                .configure_secondary_axes()
-                .y_desc(format!("{} (right)", r.plot.ys_right.join(", ")))
-                .draw()
-                .map_err(|x| e(&x))?;
-            for (i, (name, pts)) in right.iter().enumerate() {
-                let color = colors[(left.len() + i) % colors.len()];
-                chart
-                    .draw_secondary_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-                    .map_err(|x| e(&x))?
-                    .label(format!("{name} (right)"))
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-                if points {
-                    chart
-                        .draw_secondary_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
-                        .map_err(|x| e(&x))?;
-                }
-            }
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|x| e(&x))?;
-        root.present().map_err(|x| e(&x))
-    })
+    check_directory(path)?;
+    let y_label = r.plot.ys.join(", ");
+    let y_label_right = format!("{} (right)", r.plot.ys_right.join(", "));
+    LinePlot {
+        title: &r.plot.title,
+        x_label: &r.plot.x,
+        y_label: &y_label,
+        y_label_right: &y_label_right,
+        left,
+        right,
+        x_range: Some(x_range),
+        y_range: Some(span(&r.plot.ys)),
+        y_range_right: Some(span(&r.plot.ys_right)),
+        markers: r.plot.points,
+    }
+    .write_svg(path, &STYLE)
 }
 
 /// The one parameter table.
