@@ -1,7 +1,7 @@
-//! Result helpers: the soil tests return the tire module's [`VirtualTestResult`] (values keyed
+//! Result helpers: every test returns a [`VirtualTestResult`] (values keyed
 //! by `ring_model` parameter names, info keys with their unit, curves, mesh, solver, cost).
 
-pub use crate::tire::{Curve, MeshStats, VirtualTestResult};
+pub use super::{Curve, MeshStats, VirtualTestResult};
 
 /// Work counters of one or more runs.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]

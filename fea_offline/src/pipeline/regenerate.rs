@@ -428,20 +428,23 @@ fn take_reused(opts: &Options, inp: &Inputs, jobs: &mut Vec<Job>) -> Result<Vec<
             &soil_fingerprints,
         )?);
     }
-    let mut kept = Vec::new();
+    // (kept in the reused files' order: a regeneration from stored results merges them, and
+    // writes them, in the order of the run that made them)
+    let mut kept: Vec<(usize, VirtualTestResult)> = Vec::new();
     jobs.retain(|j| {
         match reused
             .iter()
-            .find(|r| r.test == j.test.name && r.surface == j.surface && (r.load - j.load).abs() < 1e-6)
+            .position(|r| r.test == j.test.name && r.surface == j.surface && (r.load - j.load).abs() < 1e-6)
         {
-            Some(r) => {
-                kept.push(r.clone());
+            Some(i) => {
+                kept.push((i, reused[i].clone()));
                 false
             }
             None => true,
         }
     });
-    Ok(kept)
+    kept.sort_by_key(|(i, _)| *i);
+    Ok(kept.into_iter().map(|(_, r)| r).collect())
 }
 
 /// Run everything and write the tables.
