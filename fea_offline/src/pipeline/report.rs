@@ -5,6 +5,7 @@
 
 use super::write_atomic;
 use fe_tire::on_soil::SoilTest;
+use outfiles::{Legend, LinePlot, Series, Style};
 use ring_model::fit::FitTest;
 use ring_model::paramfile::{ParamSet, Resolved, display_unit};
 use ring_model::params::{RigidParams, Role, SoilParams, TireParams, all_specs};
@@ -615,100 +616,51 @@ fn plate_section(out: &mut String, written: &mut Vec<PathBuf>, dir: &Path, resul
 /// One SVG figure of curves sharing an abscissa (ordinates on one axis each if the labels differ:
 /// the first label on the left, the others on the right).
 fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<(), String> {
-    use plotters::prelude::*;
-    let pts = |c: &Value| -> Vec<(f64, f64)> {
+    let series = |c: &Value| {
         let (xs, ys) = (
             c["x"].as_array().cloned().unwrap_or_default(),
             c["y"].as_array().cloned().unwrap_or_default(),
         );
-        xs.iter()
-            .zip(&ys)
-            .filter_map(|(a, b)| Some((a.as_f64()?, b.as_f64()?)))
-            .filter(|(a, b)| a.is_finite() && b.is_finite())
-            .collect()
-    };
-    let left_label = curves
-        .first()
-        .and_then(|c| c["y_label"].as_str())
-        .unwrap_or("y")
-        .to_string();
-    let (left, right): (Vec<&&Value>, Vec<&&Value>) = curves
-        .iter()
-        .partition(|c| c["y_label"].as_str().unwrap_or("y") == left_label);
-    let range = |cs: &[&&Value], f: fn(&(f64, f64)) -> f64| {
-        let v: Vec<f64> = cs.iter().flat_map(|c| pts(c)).map(|p| f(&p)).collect();
-        let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
-        if lo > hi {
-            (0.0, 1.0)
-        } else {
-            let pad = if hi > lo {
-                0.05 * (hi - lo)
-            } else {
-                1.0f64.max(lo.abs() * 0.1)
-            };
-            (lo - pad, hi + pad)
+        Series {
+            name: c["name"].as_str().unwrap_or("").to_string(),
+            points: xs
+                .iter()
+                .zip(&ys)
+                .filter_map(|(a, b)| Some((a.as_f64()?, b.as_f64()?)))
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .collect(),
         }
     };
-    let all: Vec<&&Value> = curves.iter().collect();
-    let (x0, x1) = range(&all, |p| p.0);
-    let (l0, l1) = range(&left, |p| p.1);
-    let (r0, r1) = range(&right, |p| p.1);
-    if let Some(d) = path.parent() {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+    let y_label = |c: &Value| c["y_label"].as_str().unwrap_or("y").to_string();
+    let left_label = curves.first().map_or("y".to_string(), |c| y_label(c));
+    let (left, right): (Vec<&Value>, Vec<&Value>) = curves.iter().partition(|c| y_label(c) == left_label);
+    let right_label = right.first().map_or(String::new(), |c| y_label(c));
+    LinePlot {
+        title,
+        x_label,
+        y_label: &left_label,
+        y_label_right: &right_label,
+        left: left.into_iter().map(series).collect(),
+        right: right.into_iter().map(series).collect(),
+        ..Default::default()
     }
-    let e = |e: &dyn std::fmt::Display| format!("{}: cannot draw: {e}", path.display());
-    let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
-    root.fill(&WHITE).map_err(|x| e(&x))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(80)
-        .right_y_label_area_size(if right.is_empty() { 0 } else { 80 })
-        .build_cartesian_2d(x0..x1, l0..l1)
-        .map_err(|x| e(&x))?
-        .set_secondary_coord(x0..x1, r0..r1);
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(left_label.as_str())
-        .draw()
-        .map_err(|x| e(&x))?;
-    let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
-    for (i, c) in left.iter().enumerate() {
-        let col = colors[i % colors.len()];
-        let name = c["name"].as_str().unwrap_or("").to_string();
-        chart
-            .draw_series(LineSeries::new(pts(c), col.stroke_width(2)))
-            .map_err(|x| e(&x))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
-    }
-    if !right.is_empty() {
-        let rl = right[0]["y_label"].as_str().unwrap_or("y").to_string();
-        chart
-            .configure_secondary_axes()
-            .y_desc(rl.as_str())
-            .draw()
-            .map_err(|x| e(&x))?;
-        for (i, c) in right.iter().enumerate() {
-            let col = colors[(left.len() + i) % colors.len()];
-            let name = format!("{} (right)", c["name"].as_str().unwrap_or(""));
-            chart
-                .draw_secondary_series(LineSeries::new(pts(c), col.stroke_width(2)))
-                .map_err(|x| e(&x))?
-                .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col));
-        }
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))
+    .write_svg(path, &FIGURE)
 }
+
+/// The report's figures: 900 × 540, a curve's colour in turn blue, red, green, magenta, cyan,
+/// black.
+const FIGURE: Style = Style {
+    size: (900, 540),
+    title_size: 18,
+    margin: 12,
+    x_label_area: 40,
+    y_label_area: 80,
+    palette: &[(0, 0, 255), (255, 0, 0), (0, 255, 0), (255, 0, 255), (0, 255, 255), (0, 0, 0)],
+    legend_line: 18,
+    legend: Legend::MiddleRight,
+    legend_opacity: 0.85,
+    marker_radius: 3,
+};
 
 #[cfg(test)]
 mod tests {
