@@ -79,7 +79,8 @@ impl Checkpoints {
         format!("commit {commit}; tire {tire_fingerprint}; pressure {pressure} Pa; soil {soil_fingerprint}")
     }
 
-    /// Writes `payload` for stage `key` with `fingerprint` (temporary file, then rename).
+    /// Writes `payload` for stage `key` with `fingerprint` (whole or not at all:
+    /// `outfiles::write_atomic`).
     pub fn save<T: Serialize>(&self, key: &str, fingerprint: &str, payload: &T) -> Result<PathBuf> {
         let io = |p: &Path, e: std::io::Error| FeError::InvalidModel(format!("checkpoint {}: {e}", p.display()));
         std::fs::create_dir_all(&self.write).map_err(|e| io(&self.write, e))?;
@@ -94,9 +95,7 @@ impl Checkpoints {
             postcard::to_stdvec(payload)
                 .map_err(|e| FeError::InvalidModel(format!("checkpoint {}: {e}", path.display())))?,
         );
-        let tmp = path.with_extension("ckpt.tmp");
-        std::fs::write(&tmp, &bytes).map_err(|e| io(&tmp, e))?;
-        std::fs::rename(&tmp, &path).map_err(|e| io(&path, e))?;
+        outfiles::write_atomic(&path, &bytes).map_err(|e| FeError::InvalidModel(format!("checkpoint {e}")))?;
         Ok(path)
     }
 
@@ -163,7 +162,9 @@ pub fn remove(dir: &Path, prefix: &str) -> std::io::Result<usize> {
         let e = e?;
         let name = e.file_name();
         let name = name.to_string_lossy();
-        if name.starts_with(prefix) && (name.ends_with(".ckpt") || name.ends_with(".ckpt.tmp")) {
+        // a checkpoint, or the temporary of one that a killed run left (`.<name>.tmp<pid>-<n>`)
+        let temporary = name.starts_with(&format!(".{prefix}")) && name.contains(".ckpt.tmp");
+        if (name.starts_with(prefix) && name.ends_with(".ckpt")) || temporary {
             std::fs::remove_file(e.path())?;
             n += 1;
         }
