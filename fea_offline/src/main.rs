@@ -1,5 +1,8 @@
-//! `fea_offline` command line: `verify` (verification table), `bench` (Newton-iteration cost
-//! and memory), `check` (validate mesh/material files).
+//! `fea_offline` command line. The engine: `verify` (the verification table), `bench`
+//! (Newton-iteration cost and memory), `check` (validate mesh and material files). The tire
+//! and soils: `test`, `calibrate`, `tire-info` ([`fea_offline::cli::tire`]). The tables:
+//! `regenerate`, `report` ([`fea_offline::pipeline`]). `provenance`: the source, the engine
+//! fingerprint and files' content fingerprints that regenerated results are keyed on.
 
 use clap::{Parser, Subcommand};
 use fe_engine::bench;
@@ -19,9 +22,8 @@ struct Cli {
 enum Cmd {
     /// Runs the verification suite and prints one row per check; exits 1 if any fails.
     Verify {
-        /// Only the cases whose name contains this string (patch, tangents, cantilever,
-        /// thick_cylinder, inflated_cylinder, hertz, beam_modes, free_vibration, plasticity,
-        /// strip_footing, friction_block).
+        /// Only the cases whose name contains this string (a string no case's name contains is
+        /// refused with the list of cases: `fe_engine::verify::cases`).
         #[arg(long)]
         only: Option<String>,
     },
@@ -86,6 +88,12 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
         }
         // ---- end FE tire
         Cmd::Verify { only } => {
+            let names: Vec<&str> = fe_engine::verify::cases().iter().map(|c| c.name).collect();
+            if let Some(o) = &only
+                && !names.iter().any(|n| n.contains(o.as_str()))
+            {
+                return Err(format!("--only {o}: no such verification case (cases: {})", names.join(", ")).into());
+            }
             let t0 = std::time::Instant::now();
             let rows = fe_engine::verify::run(only.as_deref());
             println!(

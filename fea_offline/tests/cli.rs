@@ -69,6 +69,44 @@ fn verify_subset_prints_rows_and_succeeds() {
 
 /// A soil test through the CLI: the surface, its material and the test name are checked before
 /// any FE (one line, non-zero exit, naming the offending argument).
+/// `verify --only` with a name no case has is refused, naming the cases, before anything runs.
+#[test]
+fn verify_only_an_unknown_case_is_refused_with_the_list() {
+    let out = bin().args(["verify", "--only", "no_such_case"]).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    for c in fe_engine::verify::cases() {
+        assert!(err.contains(c.name), "{} not listed: {err}", c.name);
+    }
+    assert!(
+        out.stdout.is_empty(),
+        "rows printed: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+/// The engine fingerprint the `provenance` command prints is the library's, and a file's
+/// content fingerprint ignores its comments.
+#[test]
+fn provenance_prints_the_engine_and_content_fingerprints() {
+    let a = tmp("prov_a.toml", "# a comment\n[geometry]\nwidth_m = 0.315\n");
+    let b = tmp("prov_b.toml", "[geometry]\nwidth_m   = 0.315   # Table 2.1\n");
+    let out = bin().arg("provenance").arg(&a).arg(&b).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let engine = fe_engine::fingerprint::engine_fingerprint().unwrap();
+    assert!(text.lines().any(|l| l == format!("engine {engine}")), "{text}");
+    let fp = |p: &std::path::Path| {
+        text.lines()
+            .find(|l| l.ends_with(&p.display().to_string()))
+            .and_then(|l| l.split_whitespace().next())
+            .unwrap_or_else(|| panic!("no line for {}: {text}", p.display()))
+            .to_string()
+    };
+    assert_eq!(fp(&a), fp(&b));
+}
+
 #[test]
 fn soil_test_arguments_are_checked_before_any_fe() {
     let tire = concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml");

@@ -393,7 +393,7 @@ fn motion_resistance_section(out: &mut String, results: &[Value], corrected: &Pa
     // motion resistance and other info that tests report
     let mr: Vec<&Value> = results
         .iter()
-        .filter(|r| r["test"].as_str().is_some_and(|t| t.contains("motion")))
+        .filter(|r| r["test"].as_str() == Some(SoilTest::MotionResistance.name()))
         .collect();
     if !mr.is_empty() {
         let _ = writeln!(out, "## Motion resistance (1.5 bar, 6 kN, 25 km/h; thesis Table 3.3)\n");
@@ -655,7 +655,14 @@ const FIGURE: Style = Style {
     margin: 12,
     x_label_area: 40,
     y_label_area: 80,
-    palette: &[(0, 0, 255), (255, 0, 0), (0, 255, 0), (255, 0, 255), (0, 255, 255), (0, 0, 0)],
+    palette: &[
+        (0, 0, 255),
+        (255, 0, 0),
+        (0, 255, 0),
+        (255, 0, 255),
+        (0, 255, 255),
+        (0, 0, 0),
+    ],
     legend_line: 18,
     legend: Legend::MiddleRight,
     legend_opacity: 0.85,
