@@ -83,11 +83,11 @@ fn identify_recovers_the_corrected_set() {
         ("rigid_road", "spindle-lateral", "kl"),
         ("rigid_road", "drum-slip", "kk"),
         ("rigid_road", "traction", "kk"),
-        ("rigid_road", "steer", "kf"),
+        ("rigid_road", "steering", "kf"),
         ("dense_sand", "drop", "ktot_soil"),
         ("dense_sand", "spindle-lateral", "kl_tot_soil"),
         ("dense_sand", "traction", "kk_soil"),
-        ("dense_sand", "steer", "kf_soil"),
+        ("dense_sand", "steering", "kf_soil"),
     ];
     for (s, t, n) in stiff {
         let q = find(&reports, s, t, n);
@@ -269,7 +269,7 @@ fn soil_against_road() {
     let v = |s, t, n| find(&reports, s, t, n).value;
     let kk_ratio = v("rigid_road", "drum-slip", "kk") / v("dense_sand", "traction", "kk_soil");
     assert!((3.5..=4.8).contains(&kk_ratio), "kk ratio {kk_ratio}");
-    let kf_ratio = v("rigid_road", "steer", "kf") / v("dense_sand", "steer", "kf_soil");
+    let kf_ratio = v("rigid_road", "steering", "kf") / v("dense_sand", "steering", "kf_soil");
     assert!((2.5..=3.5).contains(&kf_ratio), "kf ratio {kf_ratio}");
     let fr_ratio = v("dense_sand", "traction", "fr_soil") / v("rigid_road", "traction", "fr");
     assert!((3.0..=5.0).contains(&fr_ratio), "motion resistance ratio {fr_ratio}");

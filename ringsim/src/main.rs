@@ -31,8 +31,9 @@ enum Scenario {
     DrumSlip,
     /// Traction test: spun up to 20 km/h and released (kk on the surface, motion resistance)
     Traction,
-    /// Steady-state steering at 8 km/h, 0–20° (Fy(α), Mz(α); kf, kM, σ)
-    Steer,
+    /// Steady-state steering at 8 km/h, 0–20° (Fy(α), Mz(α); kf, kM, σ); `steer` is accepted as its former name
+    #[value(alias = "steer")]
+    Steering,
     /// Quarter car over a cleat (spindle forces, spectrum peaks, model modes)
     Cleat,
     /// Quarter car over an ISO 8608 road or a CSV profile (RMS acceleration, dynamic load coefficient)
@@ -60,7 +61,7 @@ impl Scenario {
             Scenario::SpindleLateral => "spindle-lateral",
             Scenario::DrumSlip => "drum-slip",
             Scenario::Traction => "traction",
-            Scenario::Steer => "steer",
+            Scenario::Steering => "steering",
             Scenario::Cleat => "cleat",
             Scenario::Road => "road",
             Scenario::Brake => "brake",
@@ -116,7 +117,7 @@ struct Cli {
     /// Static vertical load, N [default: the set's nominal load].
     #[arg(long, value_name = "N")]
     load: Option<f64>,
-    /// Speed of the scenario, m/s (cleat, road, brake, steer, drum-slip, traction).
+    /// Speed of the scenario, m/s (cleat, road, brake, steering, drum-slip, traction).
     #[arg(long, value_name = "M/S")]
     speed: Option<f64>,
     /// Output (host) time step, s.
@@ -341,7 +342,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 Scenario::SpindleLateral => vt::spindle_lateral(&ctx)?,
                 Scenario::DrumSlip => vt::drum_slip(&ctx)?,
                 Scenario::Traction => vt::traction(&ctx)?,
-                Scenario::Steer => vt::steer(&ctx, None)?,
+                Scenario::Steering => vt::steering(&ctx, None)?,
                 Scenario::Cleat => vt::cleat(&ctx)?,
                 Scenario::Road => vt::road(&ctx)?,
                 Scenario::Brake => vt::brake(&ctx)?,
@@ -374,7 +375,7 @@ fn apply_overrides(cli: &Cli, c: &mut ScenarioConfig) -> Result<(), Failure> {
             Scenario::Cleat => c.cleat.speed = v,
             Scenario::Road => c.road.speed = v,
             Scenario::Brake => c.brake.speed = v,
-            Scenario::Steer => c.steer.speed = v,
+            Scenario::Steering => c.steering.speed = v,
             Scenario::DrumSlip => c.drum.speed = v,
             Scenario::Traction => c.traction.speed = v,
             _ => return Err(Failure(format!("--speed does not apply to `{name}`"))),
@@ -408,7 +409,7 @@ fn apply_overrides(cli: &Cli, c: &mut ScenarioConfig) -> Result<(), Failure> {
             }
             Scenario::DrumSlip => c.drum.duration = d,
             Scenario::Traction => c.traction.duration = d,
-            Scenario::Steer => c.steer.settle = d,
+            Scenario::Steering => c.steering.settle = d,
             Scenario::Cleat => c.cleat.duration = d,
             Scenario::Road => c.road.duration = d,
             Scenario::Brake => c.brake.duration = d,

@@ -232,3 +232,21 @@ fn fit_on_the_fe_targets_gives_the_fe_tables_lateral_split() {
             .success()
     );
 }
+
+/// `steer`, the steering scenario's former name, still runs it, on the command line and as the
+/// scenario file's section.
+#[test]
+fn steer_is_an_alias_of_steering() {
+    let new = json(&["steering", "--json", "--duration", "0.5"]);
+    assert_eq!(new["scenario"], "steering");
+    assert_eq!(json(&["steer", "--json", "--duration", "0.5"]), new);
+    let dir = std::env::temp_dir().join(format!("ringsim-steer-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sc = dir.join("old.toml");
+    std::fs::write(&sc, "[steer]\nsettle_s = 0.5\n").unwrap();
+    assert_eq!(
+        json(&["steering", "--json", "--scenario-file", sc.to_str().unwrap()]),
+        new
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -2,7 +2,7 @@
 //!
 //! Keys carry their SI unit in their name (`suspension_stiffness_N_per_m`). The defaults describe
 //! a truck drive-axle corner carrying the thesis's 18.911 kN and the thesis's test procedures
-//! (digest §4); `examples/scenario_defaults.toml` lists every key with its default.
+//! (Slade 2009); `examples/scenario_defaults.toml` lists every key with its default.
 
 use serde::Deserialize;
 
@@ -215,7 +215,7 @@ section! {
 
 section! {
     /// Steady-state steering.
-    Steer {
+    Steering {
         /// Speed (8 km/h), m/s.
         speed: f64 = 8.0 / 3.6, "speed_m_per_s";
         /// Slip angles, deg.
@@ -247,8 +247,9 @@ pub struct ScenarioConfig {
     pub drum: DrumTest,
     /// Traction test.
     pub traction: Traction,
-    /// Steering test.
-    pub steer: Steer,
+    /// Steering test (`[steering]`; `[steer]` is accepted as its former name).
+    #[serde(alias = "steer")]
+    pub steering: Steering,
 }
 
 /// A scenario file could not be used.
@@ -320,7 +321,7 @@ impl ScenarioConfig {
             ("spindle", self.spindle.numbers()),
             ("drum", self.drum.numbers()),
             ("traction", self.traction.numbers()),
-            ("steer", self.steer.numbers()),
+            ("steering", self.steering.numbers()),
         ];
         let may_be_zero = [
             "hub_spin_inertia_kg_m2",
@@ -368,12 +369,18 @@ impl ScenarioConfig {
                 rule: "must be one of A, B, C, D, E, F, G, H",
             });
         }
-        if self.steer.angles_deg.is_empty() || self.steer.angles_deg.iter().any(|a| !a.is_finite() || a.abs() >= 89.0) {
+        if self.steering.angles_deg.is_empty()
+            || self
+                .steering
+                .angles_deg
+                .iter()
+                .any(|a| !a.is_finite() || a.abs() >= 89.0)
+        {
             return Err(ConfigError::Invalid {
                 file: file.to_string(),
-                section: "steer",
+                section: "steering",
                 key: "angles_deg",
-                value: format!("{:?}", self.steer.angles_deg),
+                value: format!("{:?}", self.steering.angles_deg),
                 rule: "must be a non-empty list of angles within ±89°",
             });
         }
@@ -413,9 +420,9 @@ impl ScenarioConfig {
         sec("drum", d.drum.numbers(), &[]);
         sec("traction", d.traction.numbers(), &[]);
         sec(
-            "steer",
-            d.steer.numbers(),
-            &[("angles_deg", format!("{:?}", d.steer.angles_deg))],
+            "steering",
+            d.steering.numbers(),
+            &[("angles_deg", format!("{:?}", d.steering.angles_deg))],
         );
         s
     }
@@ -430,6 +437,18 @@ mod tests {
         let text = ScenarioConfig::defaults_toml();
         let back = ScenarioConfig::from_toml_str(&text, "defaults").unwrap();
         assert_eq!(back, ScenarioConfig::default());
+    }
+
+    /// `[steer]`, the steering section's former name, is read as `[steering]`; both at once is
+    /// an error.
+    #[test]
+    fn steer_is_an_alias_of_the_steering_section() {
+        let new = ScenarioConfig::from_toml_str("[steering]\nspeed_m_per_s = 3.0\n", "f.toml").unwrap();
+        let old = ScenarioConfig::from_toml_str("[steer]\nspeed_m_per_s = 3.0\n", "f.toml").unwrap();
+        assert_eq!(new.steering.speed, 3.0);
+        assert_eq!(old, new);
+        assert!(ScenarioConfig::from_toml_str("[steer]\n[steering]\n", "f.toml").is_err());
+        assert!(ScenarioConfig::defaults_toml().contains("\n[steering]\n"));
     }
 
     #[test]

@@ -640,11 +640,11 @@ pub fn spindle_lateral(ctx: &Context) -> Result<Report, TestError> {
 
 /// Steady-state steering at the configured speed and slip angles: Fy(α), Mz(α); kf and kM as
 /// the slope from 0 to 1° (the thesis's), σ = kf/kl with `kl` (the set's if `None`).
-pub fn steer(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
-    const TEST: &str = "steer";
+pub fn steering(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
+    const TEST: &str = "steering";
     let m = &ctx.model;
     let t = &m.tire;
-    let cfg = &ctx.config.steer;
+    let cfg = &ctx.config.steering;
     let k = keys(ctx);
     let applied = -(ctx.test_load() - t.ma * GRAVITY);
     let mut h = History::new(&["alpha_deg", "fy_N", "mz_Nm", "fx_N", "fz_contact_N"]);
@@ -711,7 +711,7 @@ pub fn steer(ctx: &Context, kl: Option<f64>) -> Result<Report, TestError> {
     let kf = (fyv[i1] - fyv[i0]) / da;
     let km = -(mzv[i1] - mzv[i0]) / da;
     let kl_used = kl.or_else(|| super::set_value(&ctx.resolved, k.kl)).unwrap_or(f64::NAN);
-    let slope_note = format!("steer: secant {}° → {}°", al[i0], al[i1]);
+    let slope_note = format!("steering: secant {}° → {}°", al[i0], al[i1]);
     let q = vec![
         Quantity::param(k.kf, kf, &ctx.resolved, Kind::Stiffness, &slope_note),
         Quantity::param(k.km, km, &ctx.resolved, Kind::Stiffness, &slope_note),
@@ -1535,7 +1535,7 @@ pub fn identify_all(contexts: &[Context]) -> Result<Vec<Report>, TestError> {
         }
         let tr = traction(&ctx)?;
         reports.push(tr);
-        let st = steer(&ctx, Some(kl))?;
+        let st = steering(&ctx, Some(kl))?;
         let mut derived = Vec::new();
         if ctx.model.on_soil() {
             if let Some(klr) = kl_road {
