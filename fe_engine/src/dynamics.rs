@@ -70,62 +70,7 @@ impl Simulation {
         let alpha = step.alpha;
         let beta = (1.0 - alpha).powi(2) / 4.0;
         let gamma = 0.5 - alpha;
-        // g at the initial state (dynamic: includes damping forces)
-        let st0 = self.state.clone();
-        for b in self.blocks.iter_mut() {
-            b.hist_trial.copy_from_slice(&b.hist);
-        }
-        let init = self.assemble(
-            &st0,
-            Coeffs {
-                cm: 0.0,
-                ck: 1.0,
-                cc: 0.0,
-                dynamic: true,
-                damping_derivative: false,
-            },
-            false,
-            None,
-            None,
-        )?;
-        self.g_committed = init.g_node.clone();
-        if step.initial_acceleration {
-            let mut st = self.state.clone();
-            st.a.iter_mut().for_each(|a| *a = 0.0);
-            st.qa.iter_mut().for_each(|a| *a = [0.0; 4]);
-            self.update_dependent(&mut st);
-            // r = M·0 + 0·g + g₀, K = M  ⇒  a₀ = −M⁻¹ g₀
-            let g0 = self.g_committed.clone();
-            let asm = self.assemble(
-                &st,
-                Coeffs {
-                    cm: 1.0,
-                    ck: 0.0,
-                    cc: 0.0,
-                    dynamic: true,
-                    damping_derivative: false,
-                },
-                true,
-                None,
-                Some(&g0),
-            )?;
-            let mut rhs: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
-            self.factor_and_solve(&mut rhs)?;
-            for d in 0..st.u.len() {
-                if let DofKind::Free(e) = self.kinds[d] {
-                    st.a[d] = rhs[e];
-                }
-            }
-            for (b, eqs) in self.rigid_eq.iter().enumerate() {
-                for (k, e) in eqs.iter().enumerate() {
-                    if let Some(e) = *e {
-                        st.qa[b][k] = rhs[e];
-                    }
-                }
-            }
-            self.update_dependent(&mut st);
-            self.state = st;
-        }
+        self.start_transient(step.initial_acceleration)?;
         let mut reports = Vec::new();
         let mut dt = step.dt;
         let eps = 1e-9 * step.dt;
@@ -212,5 +157,74 @@ impl Simulation {
             }
         }
         Ok(reports)
+    }
+
+    /// Starts a transient from the converged state: the history term `g₀` (with the damping
+    /// forces) and, when asked, the initial acceleration ([`Self::initial_acceleration`]).
+    fn start_transient(&mut self, initial_acceleration: bool) -> Result<()> {
+        // g at the initial state (dynamic: includes damping forces)
+        let st0 = self.state.clone();
+        for b in self.blocks.iter_mut() {
+            b.hist_trial.copy_from_slice(&b.hist);
+        }
+        let init = self.assemble(
+            &st0,
+            Coeffs {
+                cm: 0.0,
+                ck: 1.0,
+                cc: 0.0,
+                dynamic: true,
+                damping_derivative: false,
+            },
+            false,
+            None,
+            None,
+        )?;
+        self.g_committed = init.g_node.clone();
+        if initial_acceleration {
+            self.initial_acceleration()?;
+        }
+        Ok(())
+    }
+
+    /// Sets the converged state's acceleration from `M a₀ = −g₀` (the rigid bodies'
+    /// coordinates included).
+    fn initial_acceleration(&mut self) -> Result<()> {
+        let mut st = self.state.clone();
+        st.a.iter_mut().for_each(|a| *a = 0.0);
+        st.qa.iter_mut().for_each(|a| *a = [0.0; 4]);
+        self.update_dependent(&mut st);
+        // r = M·0 + 0·g + g₀, K = M  ⇒  a₀ = −M⁻¹ g₀
+        let g0 = self.g_committed.clone();
+        let asm = self.assemble(
+            &st,
+            Coeffs {
+                cm: 1.0,
+                ck: 0.0,
+                cc: 0.0,
+                dynamic: true,
+                damping_derivative: false,
+            },
+            true,
+            None,
+            Some(&g0),
+        )?;
+        let mut rhs: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
+        self.factor_and_solve(&mut rhs)?;
+        for d in 0..st.u.len() {
+            if let DofKind::Free(e) = self.kinds[d] {
+                st.a[d] = rhs[e];
+            }
+        }
+        for (b, eqs) in self.rigid_eq.iter().enumerate() {
+            for (k, e) in eqs.iter().enumerate() {
+                if let Some(e) = *e {
+                    st.qa[b][k] = rhs[e];
+                }
+            }
+        }
+        self.update_dependent(&mut st);
+        self.state = st;
+        Ok(())
     }
 }

@@ -107,10 +107,7 @@ struct MaterialFile {
 
 /// Parses a material file; `file` names it in errors. Every material is validated.
 pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, MaterialDef>> {
-    let err = |m: String| FeError::Input {
-        file: file.into(),
-        message: m,
-    };
+    let err = |m: String| input_error(file, m);
     let mf: MaterialFile = toml::from_str(text).map_err(|e| err(e.to_string().replace('\n', " ")))?;
     let mut out = BTreeMap::new();
     for (name, value) in mf.materials {
@@ -119,7 +116,53 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
             .try_into()
             .map_err(|e: toml::de::Error| err(format!("material `{name}`: {}", e.to_string().replace('\n', " "))))?;
         // reject unknown keys (serde's deny_unknown_fields does not combine with the tag)
-        let known: &[&str] = match &raw {
+        let known = raw.known_keys();
+        if let Some(t) = value.as_table()
+            && let Some(k) = t.keys().find(|k| !known.contains(&k.as_str()))
+        {
+            return Err(err(format!("material `{name}`: unknown key `{k}`")));
+        }
+        let def = raw.into_material(&name, file)?;
+        let v = match &def {
+            MaterialDef::Solid(m) => m.validate(&name),
+            MaterialDef::Membrane(m) => m.validate(&name),
+        };
+        v.map_err(|e| in_file(e, file))?;
+        out.insert(name, def);
+    }
+    Ok(out)
+}
+
+/// An error in material file `file`.
+fn input_error(file: &str, message: String) -> FeError {
+    FeError::Input {
+        file: file.into(),
+        message,
+    }
+}
+
+/// A material's validation error, naming the file it was read from.
+fn in_file(e: FeError, file: &str) -> FeError {
+    match e {
+        FeError::InvalidMaterial {
+            material,
+            key,
+            value,
+            reason,
+        } => FeError::InvalidMaterial {
+            material,
+            key,
+            value,
+            reason: format!("{reason}; file `{file}`"),
+        },
+        other => other,
+    }
+}
+
+impl Raw {
+    /// The keys a material of this type may have.
+    fn known_keys(&self) -> &'static [&'static str] {
+        match self {
             Raw::LinearElastic { .. } => &["type", "young", "poisson", "density"],
             Raw::MooneyRivlin { .. } => &["type", "c10", "c01", "bulk", "poisson", "density"],
             Raw::J2 { .. } => &[
@@ -150,13 +193,15 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
                 "density",
                 "layers",
             ],
-        };
-        if let Some(t) = value.as_table()
-            && let Some(k) = t.keys().find(|k| !known.contains(&k.as_str()))
-        {
-            return Err(err(format!("material `{name}`: unknown key `{k}`")));
         }
-        let def = match raw {
+    }
+
+    /// The material `name` (of file `file`) these values define: angles in radians, a
+    /// Mooney–Rivlin bulk modulus from its Poisson's ratio, the strain measure and the
+    /// Drucker–Prager matching by name, a layer's thickness defaulting to the membrane's.
+    fn into_material(self, name: &str, file: &str) -> Result<MaterialDef> {
+        let err = |m: String| input_error(file, m);
+        let def = match self {
             Raw::LinearElastic {
                 young,
                 poisson,
@@ -183,7 +228,7 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
                     (None, Some(nu)) => {
                         if !(nu > -1.0 && nu < 0.5) {
                             return Err(FeError::InvalidMaterial {
-                                material: name.clone(),
+                                material: name.into(),
                                 key: "poisson".into(),
                                 value: nu,
                                 reason: format!("must lie in (-1, 0.5) (file `{file}`)"),
@@ -207,7 +252,7 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
                 density,
                 strain,
             } => {
-                let strain = strain_measure(strain.as_deref(), &name).map_err(err)?;
+                let strain = strain_measure(strain.as_deref(), name).map_err(err)?;
                 MaterialDef::Solid(SolidMaterial::J2Plastic(J2Plastic {
                     young,
                     poisson,
@@ -227,7 +272,7 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
                 density,
                 strain,
             } => {
-                let strain = strain_measure(strain.as_deref(), &name).map_err(err)?;
+                let strain = strain_measure(strain.as_deref(), name).map_err(err)?;
                 let matching = match matching.as_deref().unwrap_or("plane_strain") {
                     "plane_strain" => DpMatch::PlaneStrain,
                     "outer_cone" => DpMatch::OuterCone,
@@ -271,27 +316,8 @@ pub fn parse_materials(text: &str, file: &str) -> Result<BTreeMap<String, Materi
                     .collect(),
             }),
         };
-        let v = match &def {
-            MaterialDef::Solid(m) => m.validate(&name),
-            MaterialDef::Membrane(m) => m.validate(&name),
-        };
-        v.map_err(|e| match e {
-            FeError::InvalidMaterial {
-                material,
-                key,
-                value,
-                reason,
-            } => FeError::InvalidMaterial {
-                material,
-                key,
-                value,
-                reason: format!("{reason}; file `{file}`"),
-            },
-            other => other,
-        })?;
-        out.insert(name, def);
+        Ok(def)
     }
-    Ok(out)
 }
 
 fn strain_measure(s: Option<&str>, name: &str) -> std::result::Result<StrainMeasure, String> {

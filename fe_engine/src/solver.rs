@@ -121,6 +121,48 @@ pub(crate) struct NewtonControl {
     pub line_search: bool,
 }
 
+/// What an increment's assemblies and state updates take: the coefficients of the effective
+/// system (whose `damping_derivative` Newton switches on near the solution), the HHT history
+/// term `g_n` and, in a transient, the Newmark update.
+#[derive(Clone, Copy)]
+struct IterationContext<'a> {
+    co: Coeffs,
+    g_old: Option<&'a [f64]>,
+    nm: Option<Newmark>,
+}
+
+/// One Newton correction: from the iterate `base` (residual `‖R‖∞ = rn`) along `du`, with
+/// `phi0 = Δu·R(base)`.
+struct NewtonStep {
+    base: State,
+    du: Vec<f64>,
+    phi0: f64,
+    rn: f64,
+}
+
+/// An increment that failed after `it` iterations at relative residual `r`.
+fn inc_fail(it: usize, r: f64, reason: String) -> IncFail {
+    IncFail {
+        iterations: it,
+        residual: r,
+        reason,
+        fatal: false,
+    }
+}
+
+/// An increment failed on an error: out of memory is fatal (a smaller increment cannot help).
+fn inc_fail_on(it: usize, r: f64, e: FeError) -> IncFail {
+    match e {
+        FeError::OutOfMemory(reason) => IncFail {
+            iterations: it,
+            residual: r,
+            reason,
+            fatal: true,
+        },
+        e => inc_fail(it, r, e.to_string()),
+    }
+}
+
 impl Simulation {
     /// Newmark update of velocities/accelerations of `st` from the converged state.
     pub(crate) fn newmark(&self, st: &mut State, nm: Newmark) {
@@ -168,60 +210,20 @@ impl Simulation {
             tol,
             line_search,
         } = control;
-        let fail = |it: usize, r: f64, reason: String| IncFail {
-            iterations: it,
-            residual: r,
-            reason,
-            fatal: false,
-        };
-        let fail_on = |it: usize, r: f64, e: FeError| match e {
-            FeError::OutOfMemory(reason) => IncFail {
-                iterations: it,
-                residual: r,
-                reason,
-                fatal: true,
-            },
-            e => fail(it, r, e.to_string()),
-        };
         for cs in self.contact_state.iter_mut() {
             for s in cs.iter_mut() {
                 s.switches = 0;
             }
         }
-        // predictor with the prescribed increments
-        let mut up = st.u.clone();
-        self.apply_prescribed(st.time, &mut up);
-        let mut du_p = vec![0.0; up.len()];
-        let mut any_p = false;
-        for d in 0..up.len() {
-            if matches!(self.kinds[d], DofKind::Prescribed) {
-                du_p[d] = up[d] - st.u[d];
-                any_p |= du_p[d] != 0.0;
-            }
-        }
-        self.refresh(st, nm);
-        let mut co = Coeffs {
-            damping_derivative: false,
-            ..co
+        let mut ctx = IterationContext {
+            co: Coeffs {
+                damping_derivative: false,
+                ..co
+            },
+            g_old,
+            nm,
         };
-        let mut asm = self
-            .assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old)
-            .map_err(|e| fail_on(0, f64::NAN, e))?;
-        if any_p {
-            let kp = asm.kp.take().unwrap();
-            let mut rhs: Vec<f64> = asm.r_eq.iter().zip(&kp).map(|(r, k)| -(r + k)).collect();
-            self.factor_and_solve(&mut rhs).map_err(|e| fail_on(0, f64::NAN, e))?;
-            self.add_increment(st, &rhs, 1.0);
-            for (d, &ud) in up.iter().enumerate() {
-                if matches!(self.kinds[d], DofKind::Prescribed) {
-                    st.u[d] = ud;
-                }
-            }
-            self.refresh(st, nm);
-            asm = self
-                .assemble(st, co, true, None, g_old)
-                .map_err(|e| fail_on(0, f64::NAN, e))?;
-        }
+        let mut asm = self.predictor(st, ctx)?;
         let mut rel = f64::NAN;
         // contact states of the previous iteration (log only: which slave nodes switch)
         let mut cs_log: Vec<Vec<(bool, bool, Option<usize>)>> = Vec::new();
@@ -234,23 +236,10 @@ impl Simulation {
             let scale = asm.force_scale.max(1e-300);
             rel = rn / scale;
             if crate::log::enabled() {
-                let worst = asm
-                    .r_eq
-                    .iter()
-                    .enumerate()
-                    .fold((0, 0.0f64), |a, (i, r)| if r.abs() > a.1 { (i, r.abs()) } else { a });
-                crate::log::line(
-                    "newton",
-                    format_args!(
-                        "t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e} at {}{}",
-                        st.time,
-                        self.equation_name(worst.0),
-                        self.contact_changes(&mut cs_log)
-                    ),
-                );
+                self.log_iteration(st, it, (rn, rel), &asm, &mut cs_log);
             }
             if !rel.is_finite() {
-                return Err(fail(it, rel, "the residual is not finite".into()));
+                return Err(inc_fail(it, rel, "the residual is not finite".into()));
             }
             if rn <= (tol * scale).max(self.force_floor) || rn == 0.0 {
                 return Ok((it, rel, asm));
@@ -261,7 +250,7 @@ impl Simulation {
             self.stats.newton_iterations += 1;
             let mut du: Vec<f64> = asm.r_eq.iter().map(|r| -r).collect();
             self.factor_and_solve_corrected(&mut du)
-                .map_err(|e| fail_on(it, rel, e))?;
+                .map_err(|e| inc_fail_on(it, rel, e))?;
             if cycling {
                 // a contact kink between the two iterates: take half the step
                 if crate::log::enabled() {
@@ -275,97 +264,23 @@ impl Simulation {
             let phi0: f64 = du.iter().zip(&asm.r_eq).map(|(a, b)| a * b).sum();
             // round-off stagnation: a correction below 1e-11 of the displacement level
             let tiny_step = inf_norm(&du) <= 1e-11 * inf_norm(&st.u).max(inf_norm(&du).min(0.0) + 1e-300) && rel < 1e-4;
-            let base = st.clone();
-            let hist_base: Vec<_> = self.blocks.iter().map(|b| b.hist_trial.clone()).collect();
-            let _ = hist_base;
-            self.add_increment(st, &du, 1.0);
-            self.refresh(st, nm);
+            let step = NewtonStep {
+                base: st.clone(),
+                du,
+                phi0,
+                rn,
+            };
             // the Rayleigh force's (∂K_e/∂u)[v] term only near the solution: far from it the
             // iterate's velocity (at first −vₙ) makes that term a poor guide
-            co.damping_derivative = rel < KDV_ENGAGE;
-            let a1 = self.assemble(st, co, true, None, g_old);
-            let mut accepted = None;
-            let mut bad = false;
-            match a1 {
-                Ok(a1) => {
-                    let phi1: f64 = du.iter().zip(&a1.r_eq).map(|(a, b)| a * b).sum();
-                    let rn1 = inf_norm(&a1.r_eq);
-                    if !line_search || phi1.abs() <= 0.8 * phi0.abs() || rn1 < rn {
-                        accepted = Some(a1);
-                    } else if !phi1.is_finite() {
-                        bad = true;
-                    } else {
-                        // secant line search on φ(s) = Δu·R(u + sΔu)
-                        let (mut s0, mut f0, mut s1, mut f1) = (0.0, phi0, 1.0, phi1);
-                        let mut best = (1.0, phi1.abs());
-                        for _ in 0..4 {
-                            let mut s = if (f1 - f0).abs() > 0.0 {
-                                s1 - f1 * (s1 - s0) / (f1 - f0)
-                            } else {
-                                0.5 * s1
-                            };
-                            if !(s > 0.05 && s < 1.0 && s.is_finite()) {
-                                s = 0.5 * best.0;
-                            }
-                            let mut trial = base.clone();
-                            self.add_increment(&mut trial, &du, s);
-                            self.refresh(&mut trial, nm);
-                            match self.assemble(&trial, co, false, None, g_old) {
-                                Ok(a) => {
-                                    let f: f64 = du.iter().zip(&a.r_eq).map(|(x, y)| x * y).sum();
-                                    if f.abs() < best.1 {
-                                        best = (s, f.abs());
-                                    }
-                                    if f.abs() <= 0.8 * phi0.abs() {
-                                        break;
-                                    }
-                                    s0 = s1;
-                                    f0 = f1;
-                                    s1 = s;
-                                    f1 = f;
-                                }
-                                Err(_) => {
-                                    s1 = s;
-                                    f1 = f64::INFINITY;
-                                    let _ = (s0, f0);
-                                }
-                            }
-                        }
-                        *st = base.clone();
-                        self.add_increment(st, &du, best.0);
-                        self.refresh(st, nm);
-                    }
-                }
-                Err(_) => {
-                    bad = true;
-                }
-            }
-            if bad {
-                // halve until the elements are valid again
-                let mut s = 0.5;
-                let mut ok = None;
-                for _ in 0..6 {
-                    *st = base.clone();
-                    self.add_increment(st, &du, s);
-                    self.refresh(st, nm);
-                    if let Ok(a) = self.assemble(st, co, true, None, g_old) {
-                        ok = Some(a);
-                        break;
-                    }
-                    s *= 0.5;
-                }
-                match ok {
-                    Some(a) => accepted = Some(a),
-                    None => {
-                        return Err(fail(it, rel, "an element inverted along the Newton direction".into()));
-                    }
-                }
-            }
+            ctx.co.damping_derivative = rel < KDV_ENGAGE;
+            let accepted = self
+                .take_step(st, &step, ctx, line_search)
+                .map_err(|()| inc_fail(it, rel, "an element inverted along the Newton direction".into()))?;
             asm = match accepted {
                 Some(a) => a,
                 None => self
-                    .assemble(st, co, true, None, g_old)
-                    .map_err(|e| fail_on(it, rel, e))?,
+                    .assemble(st, ctx.co, true, None, g_old)
+                    .map_err(|e| inc_fail_on(it, rel, e))?,
             };
             if tiny_step {
                 let r = inf_norm(&asm.r_eq) / asm.force_scale.max(1e-300);
@@ -381,11 +296,184 @@ impl Simulation {
                 return Ok((it + 1, r, asm));
             }
         }
-        Err(fail(
+        Err(inc_fail(
             max_iter,
             rel,
             format!("residual still above tolerance after {max_iter} iterations"),
         ))
+    }
+
+    /// The increment's predictor: when the prescribed values change over the increment,
+    /// `K Δu = −(R + K_fp Δu_p)` carries their increments `Δu_p` into the free DOFs, and the
+    /// prescribed DOFs take their new values. Returns the assembly (with the tangent) at the
+    /// predicted state.
+    fn predictor(&mut self, st: &mut State, ctx: IterationContext) -> std::result::Result<Assembled, IncFail> {
+        let IterationContext { co, g_old, nm } = ctx;
+        let mut up = st.u.clone();
+        self.apply_prescribed(st.time, &mut up);
+        let mut du_p = vec![0.0; up.len()];
+        let mut any_p = false;
+        for d in 0..up.len() {
+            if matches!(self.kinds[d], DofKind::Prescribed) {
+                du_p[d] = up[d] - st.u[d];
+                any_p |= du_p[d] != 0.0;
+            }
+        }
+        self.refresh(st, nm);
+        let mut asm = self
+            .assemble(st, co, true, if any_p { Some(&du_p) } else { None }, g_old)
+            .map_err(|e| inc_fail_on(0, f64::NAN, e))?;
+        if any_p {
+            let kp = asm.kp.take().unwrap();
+            let mut rhs: Vec<f64> = asm.r_eq.iter().zip(&kp).map(|(r, k)| -(r + k)).collect();
+            self.factor_and_solve(&mut rhs)
+                .map_err(|e| inc_fail_on(0, f64::NAN, e))?;
+            self.add_increment(st, &rhs, 1.0);
+            for (d, &ud) in up.iter().enumerate() {
+                if matches!(self.kinds[d], DofKind::Prescribed) {
+                    st.u[d] = ud;
+                }
+            }
+            self.refresh(st, nm);
+            asm = self
+                .assemble(st, co, true, None, g_old)
+                .map_err(|e| inc_fail_on(0, f64::NAN, e))?;
+        }
+        Ok(asm)
+    }
+
+    /// One iteration's log line: the residual `(|R|∞, relative)`, the equation where it is
+    /// largest and the contact nodes that switched since the last iteration.
+    fn log_iteration(
+        &self,
+        st: &State,
+        it: usize,
+        (rn, rel): (f64, f64),
+        asm: &Assembled,
+        cs_log: &mut Vec<Vec<(bool, bool, Option<usize>)>>,
+    ) {
+        let worst = asm
+            .r_eq
+            .iter()
+            .enumerate()
+            .fold((0, 0.0f64), |a, (i, r)| if r.abs() > a.1 { (i, r.abs()) } else { a });
+        crate::log::line(
+            "newton",
+            format_args!(
+                "t = {:.6e} iteration {it}: |R|inf = {rn:.3e}, relative {rel:.3e} at {}{}",
+                st.time,
+                self.equation_name(worst.0),
+                self.contact_changes(cs_log)
+            ),
+        );
+    }
+
+    /// Moves `st` from `step.base` along the Newton correction: the full step when it is
+    /// accepted (or without line search), else the secant line search
+    /// ([`Self::secant_line_search`]); when an element inverts, the step is halved until the
+    /// elements are valid ([`Self::halve_until_valid`]). Returns the assembly at the new
+    /// iterate when it was made with the tangent on the way, `None` when the iterate is yet to
+    /// be assembled; `Err` when no step along the correction keeps the elements valid.
+    fn take_step(
+        &mut self,
+        st: &mut State,
+        step: &NewtonStep,
+        ctx: IterationContext,
+        line_search: bool,
+    ) -> std::result::Result<Option<Assembled>, ()> {
+        let IterationContext { co, g_old, nm } = ctx;
+        let du = &step.du;
+        self.add_increment(st, du, 1.0);
+        self.refresh(st, nm);
+        let a1 = self.assemble(st, co, true, None, g_old);
+        let mut accepted = None;
+        let mut bad = false;
+        match a1 {
+            Ok(a1) => {
+                let phi1: f64 = du.iter().zip(&a1.r_eq).map(|(a, b)| a * b).sum();
+                let rn1 = inf_norm(&a1.r_eq);
+                if !line_search || phi1.abs() <= 0.8 * step.phi0.abs() || rn1 < step.rn {
+                    accepted = Some(a1);
+                } else if !phi1.is_finite() {
+                    bad = true;
+                } else {
+                    self.secant_line_search(st, step, ctx, phi1);
+                }
+            }
+            Err(_) => {
+                bad = true;
+            }
+        }
+        if bad {
+            match self.halve_until_valid(st, step, ctx) {
+                Some(a) => accepted = Some(a),
+                None => return Err(()),
+            }
+        }
+        Ok(accepted)
+    }
+
+    /// Secant line search on `φ(s) = Δu·R(u + sΔu)` from `φ(0) = step.phi0`, `φ(1) = phi1`:
+    /// at most four trials, stopping at `|φ(s)| ≤ 0.8 |φ(0)|`; `st` is set to the base plus the
+    /// best step found.
+    fn secant_line_search(&mut self, st: &mut State, step: &NewtonStep, ctx: IterationContext, phi1: f64) {
+        let IterationContext { co, g_old, nm } = ctx;
+        let (du, base, phi0) = (&step.du, &step.base, step.phi0);
+        let (mut s0, mut f0, mut s1, mut f1) = (0.0, phi0, 1.0, phi1);
+        let mut best = (1.0, phi1.abs());
+        for _ in 0..4 {
+            let mut s = if (f1 - f0).abs() > 0.0 {
+                s1 - f1 * (s1 - s0) / (f1 - f0)
+            } else {
+                0.5 * s1
+            };
+            if !(s > 0.05 && s < 1.0 && s.is_finite()) {
+                s = 0.5 * best.0;
+            }
+            let mut trial = base.clone();
+            self.add_increment(&mut trial, du, s);
+            self.refresh(&mut trial, nm);
+            match self.assemble(&trial, co, false, None, g_old) {
+                Ok(a) => {
+                    let f: f64 = du.iter().zip(&a.r_eq).map(|(x, y)| x * y).sum();
+                    if f.abs() < best.1 {
+                        best = (s, f.abs());
+                    }
+                    if f.abs() <= 0.8 * phi0.abs() {
+                        break;
+                    }
+                    s0 = s1;
+                    f0 = f1;
+                    s1 = s;
+                    f1 = f;
+                }
+                Err(_) => {
+                    s1 = s;
+                    f1 = f64::INFINITY;
+                    let _ = (s0, f0);
+                }
+            }
+        }
+        *st = base.clone();
+        self.add_increment(st, du, best.0);
+        self.refresh(st, nm);
+    }
+
+    /// Halves the step along the correction (1/2 down to 1/64) until the elements are valid
+    /// again; returns the assembly (with the tangent) there, `None` when none is.
+    fn halve_until_valid(&mut self, st: &mut State, step: &NewtonStep, ctx: IterationContext) -> Option<Assembled> {
+        let IterationContext { co, g_old, nm } = ctx;
+        let mut s = 0.5;
+        for _ in 0..6 {
+            *st = step.base.clone();
+            self.add_increment(st, &step.du, s);
+            self.refresh(st, nm);
+            if let Ok(a) = self.assemble(st, co, true, None, g_old) {
+                return Some(a);
+            }
+            s *= 0.5;
+        }
+        None
     }
 
     /// Static solution from the current (converged) time to `step.t_end`; `on_increment`

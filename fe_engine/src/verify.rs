@@ -187,181 +187,196 @@ pub fn patch_tests() -> Result<Vec<Row>> {
             "hex8 F-bar, Mooney-Rivlin",
         ),
     ] {
-        let l = linspace(0.0, 1.0, 2);
-        let mut mesh = Mesh::hex_grid(&l, &l, &l, "patch");
-        let mut rng = 0.137;
-        for (i, x) in mesh.nodes.iter_mut().enumerate() {
-            for xk in x.iter_mut() {
-                let on_bnd = *xk == 0.0 || *xk == 1.0;
-                if !on_bnd {
-                    rng = (rng * 7.31 + 0.29) % 1.0;
-                    *xk += 0.15 * (rng - 0.5) * (1.0 + (i % 3) as f64 * 0.3);
-                }
-            }
-        }
-        let a = Matrix3::new(0.02, -0.01, 0.015, 0.005, -0.012, 0.008, -0.006, 0.01, 0.018);
-        let mut model = Model::new(mesh.clone());
-        model.add_section(Section::solid("patch", mat.clone()).with_formulation(form));
-        let bnd: Vec<usize> = mesh.select_nodes(|x| x.iter().any(|&c| c == 0.0 || c == 1.0));
-        for &n in &bnd {
-            let x = Vector3::from(mesh.nodes[n]);
-            let u = a * x;
-            for c in 0..3 {
-                model.dirichlet.push(crate::model::Dirichlet {
-                    nodes: vec![n],
-                    component: c,
-                    value: u[c],
-                    amplitude: Amplitude::ramp(),
-                });
-            }
-        }
-        let mut sim = Simulation::new(model, SolverOptions::default())?;
-        sim.solve_static(&tight(), |_| Ok(()))?;
-        let inner: Vec<usize> = (0..mesh.n_nodes()).filter(|n| !bnd.contains(n)).collect();
-        let umax = (a * Vector3::new(1.0, 1.0, 1.0)).abs().max();
-        let mut err: f64 = 0.0;
-        for &n in &inner {
-            let x = Vector3::from(mesh.nodes[n]);
-            let ue = a * x;
-            let u = sim.displacement(n);
-            for c in 0..3 {
-                err = err.max((u[c] - ue[c]).abs() / umax);
-            }
-        }
-        rows.push(Row::abs(
-            "1 patch",
-            &format!("{label}: interior |u - u_exact|/|u|max"),
-            err,
-            Some(1e-10),
-        ));
-        // uniform stress
-        let f = Matrix3::identity() + a;
-        let mut h = [0.0; N_HIST];
-        let (s, _) = mat.stress(&f, &[0.0; N_HIST], &mut h);
-        let sig = f * s * f.transpose() / f.determinant();
-        let sv = sym_to_voigt(&sig);
-        let smax = sv.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let mut serr: f64 = 0.0;
-        for (st, _) in sim.element_stress(0) {
-            for k in 0..6 {
-                serr = serr.max((st[k] - sv[k]).abs() / smax);
-            }
-        }
-        rows.push(Row::abs(
-            "1 patch",
-            &format!("{label}: element stress error / max stress"),
-            serr,
-            Some(1e-10),
-        ));
+        rows.extend(patch_hex(form, mat, label)?);
     }
-    // --- axisymmetric Quad4: u_r = a r, u_z = b z
-    {
-        let mut mesh = Mesh::axi_grid(&linspace(1.0, 2.0, 2), &linspace(0.0, 1.0, 2), "axi");
-        mesh.nodes[4] = [1.58, 0.43, 0.0];
-        mesh.nodes[1] = [1.45, 0.0, 0.0];
-        mesh.nodes[7] = [1.55, 1.0, 0.0];
-        let (aa, bb) = (0.012, -0.007);
-        let mut model = Model::new(mesh.clone());
-        model.add_section(Section::solid(
-            "axi",
-            SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1.0)),
-        ));
-        for n in 0..mesh.n_nodes() {
-            if n == 4 {
-                continue;
-            }
-            let x = mesh.nodes[n];
-            model.dirichlet.push(crate::model::Dirichlet {
-                nodes: vec![n],
-                component: 0,
-                value: aa * x[0],
-                amplitude: Amplitude::ramp(),
-            });
-            model.dirichlet.push(crate::model::Dirichlet {
-                nodes: vec![n],
-                component: 1,
-                value: bb * x[1],
-                amplitude: Amplitude::ramp(),
-            });
-        }
-        let mut sim = Simulation::new(model, SolverOptions::default())?;
-        sim.solve_static(&tight(), |_| Ok(()))?;
-        let u = sim.displacement(4);
-        let x = mesh.nodes[4];
-        let err = ((u[0] - aa * x[0]).abs().max((u[1] - bb * x[1]).abs())) / (aa * 2.0);
-        rows.push(Row::abs(
-            "1 patch",
-            "axisymmetric quad4 F-bar: interior |u - u_exact|/|u|max",
-            err,
-            Some(1e-10),
-        ));
-    }
-    // --- membrane: flat distorted patch, in-plane homogeneous stretch
-    {
-        let mut mesh = Mesh::membrane_grid(&linspace(0.0, 1.0, 2), &linspace(0.0, 1.0, 2), "mem", |u, v| {
-            [u, v, 0.0]
-        });
-        mesh.nodes[4] = [0.57, 0.41, 0.0];
-        let mat = LayeredMembrane {
-            parent_young: 14e6,
-            parent_poisson: 0.3,
-            thickness: 0.015,
-            density: 1000.0,
-            layers: vec![
-                MembraneLayer {
-                    angle: 20f64.to_radians(),
-                    e1: 10.5e9,
-                    e2: 300.0,
-                    g12: 100.0,
-                    thickness: 0.015,
-                },
-                MembraneLayer {
-                    angle: -20f64.to_radians(),
-                    e1: 10.5e9,
-                    e2: 300.0,
-                    g12: 100.0,
-                    thickness: 0.015,
-                },
-            ],
-        };
-        let mut model = Model::new(mesh.clone());
-        model.add_section(Section::membrane("mem", mat, [1.0, 0.0, 0.0]));
-        let a = nalgebra::Matrix2::new(0.003, 0.001, -0.002, 0.004);
-        for n in 0..mesh.n_nodes() {
-            model.dirichlet.push(crate::model::Dirichlet {
-                nodes: vec![n],
-                component: 2,
-                value: 0.0,
-                amplitude: Amplitude::Constant,
-            });
-            if n == 4 {
-                continue;
-            }
-            let x = nalgebra::Vector2::new(mesh.nodes[n][0], mesh.nodes[n][1]);
-            let u = a * x;
-            for c in 0..2 {
-                model.dirichlet.push(crate::model::Dirichlet {
-                    nodes: vec![n],
-                    component: c,
-                    value: u[c],
-                    amplitude: Amplitude::ramp(),
-                });
-            }
-        }
-        let mut sim = Simulation::new(model, SolverOptions::default())?;
-        sim.solve_static(&tight(), |_| Ok(()))?;
-        let x = nalgebra::Vector2::new(mesh.nodes[4][0], mesh.nodes[4][1]);
-        let ue = a * x;
-        let u = sim.displacement(4);
-        let err = ((u[0] - ue[0]).abs().max((u[1] - ue[1]).abs())) / 0.005;
-        rows.push(Row::abs(
-            "1 patch",
-            "membrane quad4 (±20° cords): interior |u - u_exact|/|u|max",
-            err,
-            Some(1e-10),
-        ));
-    }
+    rows.push(patch_axisymmetric()?);
+    rows.push(patch_membrane()?);
     Ok(rows)
+}
+
+/// Hex8 patch: 2×2×2 elements of formulation `form` with their interior and face nodes
+/// moved, a homogeneous deformation `u = A X` imposed on the boundary. Rows: the interior
+/// displacement error and the element stress error (against the material's stress at
+/// `F = I + A`).
+fn patch_hex(form: Formulation, mat: SolidMaterial, label: &str) -> Result<[Row; 2]> {
+    let l = linspace(0.0, 1.0, 2);
+    let mut mesh = Mesh::hex_grid(&l, &l, &l, "patch");
+    let mut rng = 0.137;
+    for (i, x) in mesh.nodes.iter_mut().enumerate() {
+        for xk in x.iter_mut() {
+            let on_bnd = *xk == 0.0 || *xk == 1.0;
+            if !on_bnd {
+                rng = (rng * 7.31 + 0.29) % 1.0;
+                *xk += 0.15 * (rng - 0.5) * (1.0 + (i % 3) as f64 * 0.3);
+            }
+        }
+    }
+    let a = Matrix3::new(0.02, -0.01, 0.015, 0.005, -0.012, 0.008, -0.006, 0.01, 0.018);
+    let mut model = Model::new(mesh.clone());
+    model.add_section(Section::solid("patch", mat.clone()).with_formulation(form));
+    let bnd: Vec<usize> = mesh.select_nodes(|x| x.iter().any(|&c| c == 0.0 || c == 1.0));
+    for &n in &bnd {
+        let x = Vector3::from(mesh.nodes[n]);
+        let u = a * x;
+        for c in 0..3 {
+            model.dirichlet.push(crate::model::Dirichlet {
+                nodes: vec![n],
+                component: c,
+                value: u[c],
+                amplitude: Amplitude::ramp(),
+            });
+        }
+    }
+    let mut sim = Simulation::new(model, SolverOptions::default())?;
+    sim.solve_static(&tight(), |_| Ok(()))?;
+    let inner: Vec<usize> = (0..mesh.n_nodes()).filter(|n| !bnd.contains(n)).collect();
+    let umax = (a * Vector3::new(1.0, 1.0, 1.0)).abs().max();
+    let mut err: f64 = 0.0;
+    for &n in &inner {
+        let x = Vector3::from(mesh.nodes[n]);
+        let ue = a * x;
+        let u = sim.displacement(n);
+        for c in 0..3 {
+            err = err.max((u[c] - ue[c]).abs() / umax);
+        }
+    }
+    let displacement = Row::abs(
+        "1 patch",
+        &format!("{label}: interior |u - u_exact|/|u|max"),
+        err,
+        Some(1e-10),
+    );
+    // uniform stress
+    let f = Matrix3::identity() + a;
+    let mut h = [0.0; N_HIST];
+    let (s, _) = mat.stress(&f, &[0.0; N_HIST], &mut h);
+    let sig = f * s * f.transpose() / f.determinant();
+    let sv = sym_to_voigt(&sig);
+    let smax = sv.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut serr: f64 = 0.0;
+    for (st, _) in sim.element_stress(0) {
+        for k in 0..6 {
+            serr = serr.max((st[k] - sv[k]).abs() / smax);
+        }
+    }
+    let stress = Row::abs(
+        "1 patch",
+        &format!("{label}: element stress error / max stress"),
+        serr,
+        Some(1e-10),
+    );
+    Ok([displacement, stress])
+}
+
+/// Axisymmetric Quad4 patch: 2×2 elements with the interior node moved, `u_r = a r`,
+/// `u_z = b z` imposed on the boundary; the row is the interior node's displacement error.
+fn patch_axisymmetric() -> Result<Row> {
+    let mut mesh = Mesh::axi_grid(&linspace(1.0, 2.0, 2), &linspace(0.0, 1.0, 2), "axi");
+    mesh.nodes[4] = [1.58, 0.43, 0.0];
+    mesh.nodes[1] = [1.45, 0.0, 0.0];
+    mesh.nodes[7] = [1.55, 1.0, 0.0];
+    let (aa, bb) = (0.012, -0.007);
+    let mut model = Model::new(mesh.clone());
+    model.add_section(Section::solid(
+        "axi",
+        SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1.0)),
+    ));
+    for n in 0..mesh.n_nodes() {
+        if n == 4 {
+            continue;
+        }
+        let x = mesh.nodes[n];
+        model.dirichlet.push(crate::model::Dirichlet {
+            nodes: vec![n],
+            component: 0,
+            value: aa * x[0],
+            amplitude: Amplitude::ramp(),
+        });
+        model.dirichlet.push(crate::model::Dirichlet {
+            nodes: vec![n],
+            component: 1,
+            value: bb * x[1],
+            amplitude: Amplitude::ramp(),
+        });
+    }
+    let mut sim = Simulation::new(model, SolverOptions::default())?;
+    sim.solve_static(&tight(), |_| Ok(()))?;
+    let u = sim.displacement(4);
+    let x = mesh.nodes[4];
+    let err = ((u[0] - aa * x[0]).abs().max((u[1] - bb * x[1]).abs())) / (aa * 2.0);
+    Ok(Row::abs(
+        "1 patch",
+        "axisymmetric quad4 F-bar: interior |u - u_exact|/|u|max",
+        err,
+        Some(1e-10),
+    ))
+}
+
+/// Membrane patch: a flat distorted 2×2 patch of ±20° cord layers, an in-plane homogeneous
+/// stretch imposed on the boundary; the row is the interior node's displacement error.
+fn patch_membrane() -> Result<Row> {
+    let mut mesh = Mesh::membrane_grid(&linspace(0.0, 1.0, 2), &linspace(0.0, 1.0, 2), "mem", |u, v| {
+        [u, v, 0.0]
+    });
+    mesh.nodes[4] = [0.57, 0.41, 0.0];
+    let mat = LayeredMembrane {
+        parent_young: 14e6,
+        parent_poisson: 0.3,
+        thickness: 0.015,
+        density: 1000.0,
+        layers: vec![
+            MembraneLayer {
+                angle: 20f64.to_radians(),
+                e1: 10.5e9,
+                e2: 300.0,
+                g12: 100.0,
+                thickness: 0.015,
+            },
+            MembraneLayer {
+                angle: -20f64.to_radians(),
+                e1: 10.5e9,
+                e2: 300.0,
+                g12: 100.0,
+                thickness: 0.015,
+            },
+        ],
+    };
+    let mut model = Model::new(mesh.clone());
+    model.add_section(Section::membrane("mem", mat, [1.0, 0.0, 0.0]));
+    let a = nalgebra::Matrix2::new(0.003, 0.001, -0.002, 0.004);
+    for n in 0..mesh.n_nodes() {
+        model.dirichlet.push(crate::model::Dirichlet {
+            nodes: vec![n],
+            component: 2,
+            value: 0.0,
+            amplitude: Amplitude::Constant,
+        });
+        if n == 4 {
+            continue;
+        }
+        let x = nalgebra::Vector2::new(mesh.nodes[n][0], mesh.nodes[n][1]);
+        let u = a * x;
+        for c in 0..2 {
+            model.dirichlet.push(crate::model::Dirichlet {
+                nodes: vec![n],
+                component: c,
+                value: u[c],
+                amplitude: Amplitude::ramp(),
+            });
+        }
+    }
+    let mut sim = Simulation::new(model, SolverOptions::default())?;
+    sim.solve_static(&tight(), |_| Ok(()))?;
+    let x = nalgebra::Vector2::new(mesh.nodes[4][0], mesh.nodes[4][1]);
+    let ue = a * x;
+    let u = sim.displacement(4);
+    let err = ((u[0] - ue[0]).abs().max((u[1] - ue[1]).abs())) / 0.005;
+    Ok(Row::abs(
+        "1 patch",
+        "membrane quad4 (±20° cords): interior |u - u_exact|/|u|max",
+        err,
+        Some(1e-10),
+    ))
 }
 
 // ---------------------------------------------------------------- 2. tangents vs FD
@@ -403,10 +418,60 @@ fn distorted_hex() -> Vec<[f64; 3]> {
 /// Every element/material tangent (and the pressure and contact stiffnesses) against central
 /// differences of the internal force: `max |K − K_FD| / max |K|`.
 pub fn tangent_checks() -> Result<Vec<Row>> {
-    let mut rows = Vec::new();
     let tol = Some(1e-6);
     let x = distorted_hex();
-    let solids: Vec<(&str, SolidMaterial, Formulation, f64)> = vec![
+    let mut rows: Vec<Row> = tangent_solids()
+        .into_iter()
+        .map(|(label, mat, form, amp)| Row::abs("2 tangent", label, tangent_hex(&x, &mat, form, amp), tol))
+        .collect();
+    rows.push(Row::abs(
+        "2 tangent",
+        "axisymmetric quad4 F-bar / Mooney-Rivlin",
+        tangent_axisymmetric_quad(),
+        tol,
+    ));
+    let mem = tangent_membrane_material();
+    rows.push(Row::abs(
+        "2 tangent",
+        "membrane quad4 / layered orthotropic",
+        tangent_membrane_quad(&mem),
+        tol,
+    ));
+    rows.push(Row::abs(
+        "2 tangent",
+        "axisymmetric membrane / layered orthotropic",
+        tangent_membrane_axisymmetric(&mem),
+        tol,
+    ));
+    rows.push(Row::abs(
+        "2 tangent",
+        "follower pressure, 3D quad face (full load stiffness)",
+        tangent_pressure_face(),
+        tol,
+    ));
+    rows.push(Row::abs(
+        "2 tangent",
+        "follower pressure, axisymmetric edge",
+        tangent_pressure_edge(),
+        tol,
+    ));
+    for (label, e) in tangent_rigid_contact() {
+        rows.push(Row::abs("2 tangent", label, e, tol));
+    }
+    rows.push(Row::abs(
+        "2 tangent",
+        "contact node-to-segment (deformable master), normal penalty",
+        tangent_segment_contact(),
+        tol,
+    ));
+    Ok(rows)
+}
+
+/// The solid material and formulation pairs whose Hex8 tangents are checked, each with the
+/// amplitude of the displacement field it is checked at (large enough to yield the plastic
+/// ones).
+fn tangent_solids() -> Vec<(&'static str, SolidMaterial, Formulation, f64)> {
+    vec![
         (
             "hex8 standard / linear elastic",
             le(1e7, 0.3, 1.0),
@@ -489,105 +554,110 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
             Formulation::FBar,
             0.01,
         ),
-    ];
-    for (label, mat, form, amp) in solids {
-        let g = SolidGeom::new(ElementKind::Hex8, &x).expect("geometry");
-        let u: Vec<f64> = (0..24).map(|i| amp * ((i as f64) * 0.9).sin()).collect();
-        let hist = zero_history(8);
-        let mut hn = hist.clone();
-        let mut sc = SolidScratch::default();
-        let mut f0 = vec![0.0; 24];
-        let mut k = vec![0.0; 576];
+    ]
+}
+
+/// The Hex8 tangent on the distorted element `x` at the displacement field of amplitude
+/// `amp`; NaN when a plastic material did not yield (the check must exercise the plastic
+/// branch).
+fn tangent_hex(x: &[[f64; 3]], mat: &SolidMaterial, form: Formulation, amp: f64) -> f64 {
+    let g = SolidGeom::new(ElementKind::Hex8, x).expect("geometry");
+    let u: Vec<f64> = (0..24).map(|i| amp * ((i as f64) * 0.9).sin()).collect();
+    let hist = zero_history(8);
+    let mut hn = hist.clone();
+    let mut sc = SolidScratch::default();
+    let mut f0 = vec![0.0; 24];
+    let mut k = vec![0.0; 576];
+    solid_element(
+        &g,
+        &u,
+        mat,
+        form,
+        &hist,
+        SolidOut {
+            hist_new: &mut hn,
+            fe: &mut f0,
+            ke: Some(&mut k),
+            stress: None,
+        },
+        &mut sc,
+    )
+    .expect("element");
+    let plastic = hn.iter().filter(|h| h[6] > 0.0).count();
+    let mut f = |uu: &[f64], out: &mut [f64]| {
+        let mut hh = hist.clone();
         solid_element(
             &g,
-            &u,
-            &mat,
+            uu,
+            mat,
             form,
             &hist,
             SolidOut {
-                hist_new: &mut hn,
-                fe: &mut f0,
-                ke: Some(&mut k),
-                stress: None,
-            },
-            &mut sc,
-        )
-        .expect("element");
-        let plastic = hn.iter().filter(|h| h[6] > 0.0).count();
-        let mut f = |uu: &[f64], out: &mut [f64]| {
-            let mut hh = hist.clone();
-            solid_element(
-                &g,
-                uu,
-                &mat,
-                form,
-                &hist,
-                SolidOut {
-                    hist_new: &mut hh,
-                    fe: out,
-                    ke: None,
-                    stress: None,
-                },
-                &mut SolidScratch::default(),
-            )
-            .expect("element");
-        };
-        let mut e = fd_max_rel(&k, 24, &mut f, &u, 1e-7 * amp.max(1e-3) * 10.0);
-        if mat.has_history() && plastic == 0 {
-            e = f64::NAN; // the check must exercise the plastic branch
-        }
-        rows.push(Row::abs("2 tangent", label, e, tol));
-    }
-    {
-        let xa = vec![[0.5, 0.0, 0.0], [0.8, 0.05, 0.0], [0.85, 0.3, 0.0], [0.45, 0.25, 0.0]];
-        let g = SolidGeom::new(ElementKind::Quad4Axi, &xa).expect("geometry");
-        let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1.0));
-        let u: Vec<f64> = (0..8).map(|i| 0.02 * ((i as f64) * 1.3).cos()).collect();
-        let hist = zero_history(4);
-        let mut hn = hist.clone();
-        let mut k = vec![0.0; 64];
-        let mut f0 = vec![0.0; 8];
-        solid_element(
-            &g,
-            &u,
-            &mat,
-            Formulation::FBar,
-            &hist,
-            SolidOut {
-                hist_new: &mut hn,
-                fe: &mut f0,
-                ke: Some(&mut k),
+                hist_new: &mut hh,
+                fe: out,
+                ke: None,
                 stress: None,
             },
             &mut SolidScratch::default(),
         )
         .expect("element");
-        let mut f = |uu: &[f64], out: &mut [f64]| {
-            let mut hh = hist.clone();
-            solid_element(
-                &g,
-                uu,
-                &mat,
-                Formulation::FBar,
-                &hist,
-                SolidOut {
-                    hist_new: &mut hh,
-                    fe: out,
-                    ke: None,
-                    stress: None,
-                },
-                &mut SolidScratch::default(),
-            )
-            .expect("element");
-        };
-        rows.push(Row::abs(
-            "2 tangent",
-            "axisymmetric quad4 F-bar / Mooney-Rivlin",
-            fd_max_rel(&k, 8, &mut f, &u, 1e-7),
-            tol,
-        ));
+    };
+    let mut e = fd_max_rel(&k, 24, &mut f, &u, 1e-7 * amp.max(1e-3) * 10.0);
+    if mat.has_history() && plastic == 0 {
+        e = f64::NAN; // the check must exercise the plastic branch
     }
-    let mem = LayeredMembrane {
+    e
+}
+
+/// The axisymmetric Quad4 F-bar tangent (Mooney–Rivlin, ν = 0.499).
+fn tangent_axisymmetric_quad() -> f64 {
+    let xa = vec![[0.5, 0.0, 0.0], [0.8, 0.05, 0.0], [0.85, 0.3, 0.0], [0.45, 0.25, 0.0]];
+    let g = SolidGeom::new(ElementKind::Quad4Axi, &xa).expect("geometry");
+    let mat = SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(0.67e6, 2.46e6, 0.499, 1.0));
+    let u: Vec<f64> = (0..8).map(|i| 0.02 * ((i as f64) * 1.3).cos()).collect();
+    let hist = zero_history(4);
+    let mut hn = hist.clone();
+    let mut k = vec![0.0; 64];
+    let mut f0 = vec![0.0; 8];
+    solid_element(
+        &g,
+        &u,
+        &mat,
+        Formulation::FBar,
+        &hist,
+        SolidOut {
+            hist_new: &mut hn,
+            fe: &mut f0,
+            ke: Some(&mut k),
+            stress: None,
+        },
+        &mut SolidScratch::default(),
+    )
+    .expect("element");
+    let mut f = |uu: &[f64], out: &mut [f64]| {
+        let mut hh = hist.clone();
+        solid_element(
+            &g,
+            uu,
+            &mat,
+            Formulation::FBar,
+            &hist,
+            SolidOut {
+                hist_new: &mut hh,
+                fe: out,
+                ke: None,
+                stress: None,
+            },
+            &mut SolidScratch::default(),
+        )
+        .expect("element");
+    };
+    fd_max_rel(&k, 8, &mut f, &u, 1e-7)
+}
+
+/// The layered orthotropic membrane of the membrane tangent checks (cords at 0° and 70°).
+fn tangent_membrane_material() -> LayeredMembrane {
+    LayeredMembrane {
         parent_young: 14e6,
         parent_poisson: 0.3,
         thickness: 0.015,
@@ -608,204 +678,194 @@ pub fn tangent_checks() -> Result<Vec<Row>> {
                 thickness: 0.015,
             },
         ],
+    }
+}
+
+/// The 3D membrane Quad4 tangent (a warped element).
+fn tangent_membrane_quad(mem: &LayeredMembrane) -> f64 {
+    let xm = vec![[0.0, 0.0, 0.0], [1.0, 0.1, 0.05], [1.1, 0.9, 0.1], [-0.1, 1.0, -0.05]];
+    let g = MembraneGeom::new(ElementKind::Membrane4, &xm, [1.0, 0.0, 0.0]).expect("geometry");
+    let u: Vec<f64> = (0..12).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
+    let mut k = vec![0.0; 144];
+    let mut f0 = vec![0.0; 12];
+    membrane_element(&g, &xm, &u, mem, &mut f0, Some(&mut k), None).expect("element");
+    let mut f = |uu: &[f64], out: &mut [f64]| {
+        membrane_element(&g, &xm, uu, mem, out, None, None).expect("element");
     };
-    {
-        let xm = vec![[0.0, 0.0, 0.0], [1.0, 0.1, 0.05], [1.1, 0.9, 0.1], [-0.1, 1.0, -0.05]];
-        let g = MembraneGeom::new(ElementKind::Membrane4, &xm, [1.0, 0.0, 0.0]).expect("geometry");
-        let u: Vec<f64> = (0..12).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
-        let mut k = vec![0.0; 144];
-        let mut f0 = vec![0.0; 12];
-        membrane_element(&g, &xm, &u, &mem, &mut f0, Some(&mut k), None).expect("element");
-        let mut f = |uu: &[f64], out: &mut [f64]| {
-            membrane_element(&g, &xm, uu, &mem, out, None, None).expect("element");
-        };
-        rows.push(Row::abs(
-            "2 tangent",
-            "membrane quad4 / layered orthotropic",
-            fd_max_rel(&k, 12, &mut f, &u, 1e-8),
-            tol,
-        ));
-    }
-    {
-        let xm = vec![[0.4, 0.1, 0.0], [0.6, 0.3, 0.0]];
-        let g = MembraneGeom::new(ElementKind::MembraneAxi2, &xm, [0.0; 3]).expect("geometry");
-        let u = vec![0.01, -0.004, 0.012, 0.003];
-        let mut k = vec![0.0; 16];
-        let mut f0 = vec![0.0; 4];
-        membrane_element(&g, &xm, &u, &mem, &mut f0, Some(&mut k), None).expect("element");
-        let mut f = |uu: &[f64], out: &mut [f64]| {
-            membrane_element(&g, &xm, uu, &mem, out, None, None).expect("element");
-        };
-        rows.push(Row::abs(
-            "2 tangent",
-            "axisymmetric membrane / layered orthotropic",
-            fd_max_rel(&k, 4, &mut f, &u, 1e-8),
-            tol,
-        ));
-    }
-    {
-        let x0 = [[0.0, 0.0, 0.0], [1.0, 0.1, 0.2], [1.1, 0.9, 0.1], [-0.1, 1.0, -0.1]];
-        let u: Vec<f64> = vec![0.0; 12];
-        let mut k = vec![0.0; 144];
-        let mut f0 = vec![0.0; 12];
-        pressure_face(&x0, false, 2.0e5, &mut f0, Some(&mut k));
-        let mut f = |uu: &[f64], out: &mut [f64]| {
-            let mut xx = x0;
-            for a in 0..4 {
-                for c in 0..3 {
-                    xx[a][c] += uu[3 * a + c];
-                }
+    fd_max_rel(&k, 12, &mut f, &u, 1e-8)
+}
+
+/// The axisymmetric membrane tangent.
+fn tangent_membrane_axisymmetric(mem: &LayeredMembrane) -> f64 {
+    let xm = vec![[0.4, 0.1, 0.0], [0.6, 0.3, 0.0]];
+    let g = MembraneGeom::new(ElementKind::MembraneAxi2, &xm, [0.0; 3]).expect("geometry");
+    let u = vec![0.01, -0.004, 0.012, 0.003];
+    let mut k = vec![0.0; 16];
+    let mut f0 = vec![0.0; 4];
+    membrane_element(&g, &xm, &u, mem, &mut f0, Some(&mut k), None).expect("element");
+    let mut f = |uu: &[f64], out: &mut [f64]| {
+        membrane_element(&g, &xm, uu, mem, out, None, None).expect("element");
+    };
+    fd_max_rel(&k, 4, &mut f, &u, 1e-8)
+}
+
+/// The follower pressure's load stiffness on a warped 3D quad face.
+fn tangent_pressure_face() -> f64 {
+    let x0 = [[0.0, 0.0, 0.0], [1.0, 0.1, 0.2], [1.1, 0.9, 0.1], [-0.1, 1.0, -0.1]];
+    let u: Vec<f64> = vec![0.0; 12];
+    let mut k = vec![0.0; 144];
+    let mut f0 = vec![0.0; 12];
+    pressure_face(&x0, false, 2.0e5, &mut f0, Some(&mut k));
+    let mut f = |uu: &[f64], out: &mut [f64]| {
+        let mut xx = x0;
+        for a in 0..4 {
+            for c in 0..3 {
+                xx[a][c] += uu[3 * a + c];
             }
-            pressure_face(&xx, false, 2.0e5, out, None);
-        };
-        rows.push(Row::abs(
-            "2 tangent",
-            "follower pressure, 3D quad face (full load stiffness)",
-            fd_max_rel(&k, 12, &mut f, &u, 1e-7),
-            tol,
-        ));
-        let xa = [[0.4, 0.1, 0.0], [0.7, 0.3, 0.0]];
-        let mut k = vec![0.0; 16];
-        let mut f0 = vec![0.0; 4];
-        pressure_face(&xa, true, 2.0e5, &mut f0, Some(&mut k));
-        let mut f = |uu: &[f64], out: &mut [f64]| {
-            let mut xx = xa;
-            for a in 0..2 {
-                for c in 0..2 {
-                    xx[a][c] += uu[2 * a + c];
-                }
-            }
-            pressure_face(&xx, true, 2.0e5, out, None);
-        };
-        rows.push(Row::abs(
-            "2 tangent",
-            "follower pressure, axisymmetric edge",
-            fd_max_rel(&k, 4, &mut f, &[0.0; 4], 1e-7),
-            tol,
-        ));
-    }
-    {
-        // penalty contact: (a) a drum without friction (curved: exercises ∂²g), (b) an inclined
-        // moving plane with sticking friction (the stick tangent ε_T A P is exact on a plane;
-        // on curved surfaces the ∂P/∂x term is omitted to keep K symmetric)
-        let cases: [(&str, RigidSurface, ContactLaw, [f64; 3]); 2] = [
-            (
-                "contact node-to-drum (cylinder), normal penalty",
-                RigidSurface::Cylinder {
-                    center: [0.0, 0.0, -1.7],
-                    axis: [0.0, 1.0, 0.0],
-                    radius: 1.7,
-                    velocity: [0.0; 3],
-                    omega: 0.0,
-                    outside: true,
-                },
-                ContactLaw {
-                    penalty_normal: 1e9,
-                    penalty_tangent: 0.0,
-                    friction: 0.0,
-                },
-                [0.0002, 0.0001, -0.003],
-            ),
-            (
-                "contact node-to-plane (moving, inclined), penalty + sticking friction",
-                RigidSurface::Plane {
-                    point: [0.0, 0.0, 0.02],
-                    normal: [0.1, -0.2, 1.0],
-                    velocity: [0.001, 0.0, 0.0],
-                },
-                ContactLaw {
-                    penalty_normal: 1e9,
-                    penalty_tangent: 1e8,
-                    friction: 0.8,
-                },
-                [0.0002, 0.0001, -0.0003],
-            ),
-        ];
-        for (label, surf, law, u0) in cases {
-            let xo = Vector3::new(0.1, 0.0, 0.0);
-            let eval = |uu: &[f64], st: &mut SlaveState| {
-                let x = Vector3::new(0.1 + uu[0], uu[1], uu[2]);
-                node_rigid(
-                    &surf,
-                    &law,
-                    0.01,
-                    NodeMotion {
-                        x: &x,
-                        x_old: &xo,
-                        t: 1.0,
-                        t_old: 0.0,
-                    },
-                    st,
-                )
-            };
-            let mut st = SlaveState::default();
-            let mut e = f64::NAN;
-            if let Some(c) = eval(&u0, &mut st) {
-                let mut k = vec![0.0; 9];
-                for i in 0..3 {
-                    for j in 0..3 {
-                        k[i * 3 + j] = c.k[(i, j)];
-                    }
-                }
-                let mut f = |uu: &[f64], out: &mut [f64]| {
-                    let mut s = SlaveState::default();
-                    if let Some(c) = eval(uu, &mut s) {
-                        out.copy_from_slice(c.f.as_slice());
-                    }
-                };
-                e = fd_max_rel(&k, 3, &mut f, &u0, 1e-9);
-                if law.friction > 0.0 && st.sliding {
-                    e = f64::NAN; // must exercise the stick branch
-                }
-            }
-            rows.push(Row::abs("2 tangent", label, e, tol));
         }
-    }
-    {
-        let law = ContactLaw {
-            penalty_normal: 1e9,
-            penalty_tangent: 0.0,
-            friction: 0.0,
-        };
-        let p0: Vec<Vector3<f64>> = vec![
-            Vector3::new(0.3, 0.2, -0.002),
-            Vector3::new(0.0, 0.0, 0.001),
-            Vector3::new(1.0, 0.1, 0.0),
-            Vector3::new(0.1, 0.9, 0.003),
-        ];
-        let eval = |uu: &[f64]| {
-            let p: Vec<Vector3<f64>> = (0..4)
-                .map(|a| p0[a] + Vector3::new(uu[3 * a], uu[3 * a + 1], uu[3 * a + 2]))
-                .collect();
-            let pos = |n: usize| p[n];
-            let mut st = SlaveState::default();
-            node_segment(
-                SegmentPoint {
-                    slave: 0,
-                    tri: [1, 2, 3],
-                    bary: [0.4, 0.3, 0.3],
-                },
+        pressure_face(&xx, false, 2.0e5, out, None);
+    };
+    fd_max_rel(&k, 12, &mut f, &u, 1e-7)
+}
+
+/// The follower pressure's load stiffness on an axisymmetric edge.
+fn tangent_pressure_edge() -> f64 {
+    let xa = [[0.4, 0.1, 0.0], [0.7, 0.3, 0.0]];
+    let mut k = vec![0.0; 16];
+    let mut f0 = vec![0.0; 4];
+    pressure_face(&xa, true, 2.0e5, &mut f0, Some(&mut k));
+    let mut f = |uu: &[f64], out: &mut [f64]| {
+        let mut xx = xa;
+        for a in 0..2 {
+            for c in 0..2 {
+                xx[a][c] += uu[2 * a + c];
+            }
+        }
+        pressure_face(&xx, true, 2.0e5, out, None);
+    };
+    fd_max_rel(&k, 4, &mut f, &[0.0; 4], 1e-7)
+}
+
+/// The node-to-rigid-surface contact tangents, per case its label and error.
+fn tangent_rigid_contact() -> Vec<(&'static str, f64)> {
+    let mut out = Vec::new();
+    // penalty contact: (a) a drum without friction (curved: exercises ∂²g), (b) an inclined
+    // moving plane with sticking friction (the stick tangent ε_T A P is exact on a plane;
+    // on curved surfaces the ∂P/∂x term is omitted to keep K symmetric)
+    let cases: [(&str, RigidSurface, ContactLaw, [f64; 3]); 2] = [
+        (
+            "contact node-to-drum (cylinder), normal penalty",
+            RigidSurface::Cylinder {
+                center: [0.0, 0.0, -1.7],
+                axis: [0.0, 1.0, 0.0],
+                radius: 1.7,
+                velocity: [0.0; 3],
+                omega: 0.0,
+                outside: true,
+            },
+            ContactLaw {
+                penalty_normal: 1e9,
+                penalty_tangent: 0.0,
+                friction: 0.0,
+            },
+            [0.0002, 0.0001, -0.003],
+        ),
+        (
+            "contact node-to-plane (moving, inclined), penalty + sticking friction",
+            RigidSurface::Plane {
+                point: [0.0, 0.0, 0.02],
+                normal: [0.1, -0.2, 1.0],
+                velocity: [0.001, 0.0, 0.0],
+            },
+            ContactLaw {
+                penalty_normal: 1e9,
+                penalty_tangent: 1e8,
+                friction: 0.8,
+            },
+            [0.0002, 0.0001, -0.0003],
+        ),
+    ];
+    for (label, surf, law, u0) in cases {
+        let xo = Vector3::new(0.1, 0.0, 0.0);
+        let eval = |uu: &[f64], st: &mut SlaveState| {
+            let x = Vector3::new(0.1 + uu[0], uu[1], uu[2]);
+            node_rigid(
+                &surf,
                 &law,
                 0.01,
-                &pos,
-                &pos,
-                &mut st,
+                NodeMotion {
+                    x: &x,
+                    x_old: &xo,
+                    t: 1.0,
+                    t_old: 0.0,
+                },
+                st,
             )
-            .expect("contact")
         };
-        let u0 = vec![0.0; 12];
-        let c = eval(&u0);
-        let mut f = |uu: &[f64], out: &mut [f64]| {
-            out.copy_from_slice(&eval(uu).f);
-        };
-        rows.push(Row::abs(
-            "2 tangent",
-            "contact node-to-segment (deformable master), normal penalty",
-            fd_max_rel(&c.k, 12, &mut f, &u0, 1e-8),
-            tol,
-        ));
+        let mut st = SlaveState::default();
+        let mut e = f64::NAN;
+        if let Some(c) = eval(&u0, &mut st) {
+            let mut k = vec![0.0; 9];
+            for i in 0..3 {
+                for j in 0..3 {
+                    k[i * 3 + j] = c.k[(i, j)];
+                }
+            }
+            let mut f = |uu: &[f64], out: &mut [f64]| {
+                let mut s = SlaveState::default();
+                if let Some(c) = eval(uu, &mut s) {
+                    out.copy_from_slice(c.f.as_slice());
+                }
+            };
+            e = fd_max_rel(&k, 3, &mut f, &u0, 1e-9);
+            if law.friction > 0.0 && st.sliding {
+                e = f64::NAN; // must exercise the stick branch
+            }
+        }
+        out.push((label, e));
     }
-    Ok(rows)
+    out
+}
+
+/// The node-to-segment contact tangent (a deformable triangle as master).
+fn tangent_segment_contact() -> f64 {
+    let law = ContactLaw {
+        penalty_normal: 1e9,
+        penalty_tangent: 0.0,
+        friction: 0.0,
+    };
+    let p0: Vec<Vector3<f64>> = vec![
+        Vector3::new(0.3, 0.2, -0.002),
+        Vector3::new(0.0, 0.0, 0.001),
+        Vector3::new(1.0, 0.1, 0.0),
+        Vector3::new(0.1, 0.9, 0.003),
+    ];
+    let eval = |uu: &[f64]| {
+        let p: Vec<Vector3<f64>> = (0..4)
+            .map(|a| p0[a] + Vector3::new(uu[3 * a], uu[3 * a + 1], uu[3 * a + 2]))
+            .collect();
+        let pos = |n: usize| p[n];
+        let mut st = SlaveState::default();
+        node_segment(
+            SegmentPoint {
+                slave: 0,
+                tri: [1, 2, 3],
+                bary: [0.4, 0.3, 0.3],
+            },
+            &law,
+            0.01,
+            &pos,
+            &pos,
+            &mut st,
+        )
+        .expect("contact")
+    };
+    let u0 = vec![0.0; 12];
+    let c = eval(&u0);
+    let mut f = |uu: &[f64], out: &mut [f64]| {
+        out.copy_from_slice(&eval(uu).f);
+    };
+    fd_max_rel(&c.k, 12, &mut f, &u0, 1e-8)
 }
 
 // ---------------------------------------------------------------- 3. cantilever

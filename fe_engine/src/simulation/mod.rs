@@ -19,7 +19,7 @@ use crate::error::{FeError, Result};
 pub use crate::linsolve::NonsymmetricSolve;
 use crate::linsolve::{IterationMatrix, LinearSolver, RankOne, SolveWork};
 use crate::material::{History, N_HIST};
-use crate::mesh::ElementKind;
+use crate::mesh::{Block, ElementKind};
 use crate::model::{Model, SectionKind};
 use crate::sparse::{Ordering, SparsePattern, SplitMatrix, SymMatrix};
 use assembly::{NO_POS, SCATTER_SWAP, nodes_pos};
@@ -256,52 +256,82 @@ impl Stats {
     }
 }
 
-impl Simulation {
-    /// Validates the model, numbers the equations and computes the sparsity pattern and the
-    /// symbolic factorization.
-    pub fn new(model: Model, options: SolverOptions) -> Result<Self> {
-        model.validate()?;
+/// The node DOFs' kinds before the equations are numbered: prescribed (Dirichlet conditions
+/// and prescribed motions, with where each value comes from), rigid-body, tied or free. A DOF
+/// claimed by two different constraints is an error.
+struct DofMap {
+    kinds: Vec<DofKind>,
+    presc: Vec<(usize, PrescSrc)>,
+    /// What constrains each DOF (for the error message of a second claim).
+    owner: Vec<Option<String>>,
+    ndf: usize,
+}
+
+impl DofMap {
+    /// Classifies the DOFs of `model`: Dirichlet conditions, prescribed motions, rigid bodies,
+    /// ties (whose masters must not be tied themselves), in this order.
+    fn new(model: &Model) -> Result<Self> {
         let ndf = model.ndf();
-        let nn = model.mesh.n_nodes();
-        let ndof = nn * ndf;
-        let mut kinds = vec![DofKind::Free(usize::MAX); ndof];
-        let mut presc = Vec::new();
-        let mut owner: Vec<Option<String>> = vec![None; ndof];
-        let claim = |d: usize, what: String, owner: &mut Vec<Option<String>>| -> Result<()> {
-            if let Some(o) = &owner[d]
-                && *o != what
-            {
-                return Err(FeError::InvalidModel(format!(
-                    "node {} component {} is constrained twice ({o} and {what})",
-                    d / ndf,
-                    d % ndf
-                )));
-            }
-            owner[d] = Some(what);
-            Ok(())
+        let ndof = model.mesh.n_nodes() * ndf;
+        let mut map = DofMap {
+            kinds: vec![DofKind::Free(usize::MAX); ndof],
+            presc: Vec::new(),
+            owner: vec![None; ndof],
+            ndf,
         };
+        map.prescribe(model)?;
+        map.rigid_bodies(model)?;
+        map.ties(model)?;
+        Ok(map)
+    }
+
+    /// Records that `what` constrains DOF `d`.
+    fn claim(&mut self, d: usize, what: String) -> Result<()> {
+        if let Some(o) = &self.owner[d]
+            && *o != what
+        {
+            return Err(FeError::InvalidModel(format!(
+                "node {} component {} is constrained twice ({o} and {what})",
+                d / self.ndf,
+                d % self.ndf
+            )));
+        }
+        self.owner[d] = Some(what);
+        Ok(())
+    }
+
+    /// The Dirichlet conditions (a later one overrides an earlier one on the same DOF) and the
+    /// prescribed motions.
+    fn prescribe(&mut self, model: &Model) -> Result<()> {
+        let ndf = self.ndf;
         for (i, dbc) in model.dirichlet.iter().enumerate() {
             for &n in &dbc.nodes {
                 let d = n * ndf + dbc.component;
-                if matches!(kinds[d], DofKind::Prescribed) {
+                if matches!(self.kinds[d], DofKind::Prescribed) {
                     // a later prescription overrides an earlier one on the same DOF
-                    presc.retain(|(pd, _)| *pd != d);
+                    self.presc.retain(|(pd, _)| *pd != d);
                 }
-                claim(d, "prescribed".into(), &mut owner)?;
-                kinds[d] = DofKind::Prescribed;
-                presc.push((d, PrescSrc::Dirichlet(i)));
+                self.claim(d, "prescribed".into())?;
+                self.kinds[d] = DofKind::Prescribed;
+                self.presc.push((d, PrescSrc::Dirichlet(i)));
             }
         }
         for (i, m) in model.motions.iter().enumerate() {
             for &n in &m.nodes {
                 for c in 0..ndf {
                     let d = n * ndf + c;
-                    claim(d, format!("prescribed motion {i}"), &mut owner)?;
-                    kinds[d] = DofKind::Prescribed;
-                    presc.push((d, PrescSrc::Motion(i)));
+                    self.claim(d, format!("prescribed motion {i}"))?;
+                    self.kinds[d] = DofKind::Prescribed;
+                    self.presc.push((d, PrescSrc::Motion(i)));
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The rigid bodies' nodes (rotations only in 3D).
+    fn rigid_bodies(&mut self, model: &Model) -> Result<()> {
+        let (ndf, nn) = (self.ndf, model.mesh.n_nodes());
         for (b, rb) in model.rigid_bodies.iter().enumerate() {
             if ndf != 3 && rb.rotation_axis.is_some() {
                 return Err(FeError::InvalidModel(format!(
@@ -318,24 +348,30 @@ impl Simulation {
                 }
                 for c in 0..ndf {
                     let d = n * ndf + c;
-                    claim(d, format!("rigid body `{}`", rb.name), &mut owner)?;
-                    kinds[d] = DofKind::Rigid(b);
+                    self.claim(d, format!("rigid body `{}`", rb.name))?;
+                    self.kinds[d] = DofKind::Rigid(b);
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The ties `(slave, master)`: every component of the slave follows the master's.
+    fn ties(&mut self, model: &Model) -> Result<()> {
+        let (ndf, nn) = (self.ndf, model.mesh.n_nodes());
         for &(s, m) in &model.ties {
             if s >= nn || m >= nn {
                 return Err(FeError::InvalidModel(format!("tie ({s}, {m}): node does not exist")));
             }
             for c in 0..ndf {
                 let d = s * ndf + c;
-                claim(d, "tie".into(), &mut owner)?;
-                kinds[d] = DofKind::Tied(m * ndf + c);
+                self.claim(d, "tie".into())?;
+                self.kinds[d] = DofKind::Tied(m * ndf + c);
             }
         }
-        for d in 0..ndof {
-            if let DofKind::Tied(t) = kinds[d]
-                && matches!(kinds[t], DofKind::Tied(_))
+        for d in 0..self.kinds.len() {
+            if let DofKind::Tied(t) = self.kinds[d]
+                && matches!(self.kinds[t], DofKind::Tied(_))
             {
                 return Err(FeError::InvalidModel(format!(
                     "tie chain at node {}: a tie master is itself tied",
@@ -343,120 +379,166 @@ impl Simulation {
                 )));
             }
         }
-        // number equations
-        let mut n_eq = 0;
-        for k in kinds.iter_mut() {
-            if let DofKind::Free(e) = k {
-                *e = n_eq;
+        Ok(())
+    }
+}
+
+/// Numbers the equations: the free node DOFs in node order, then per rigid body its free
+/// translations and its rotation. Returns the number of equations and the rigid bodies'
+/// equations `(T_x, T_y, T_z, θ)`; a model without unknowns is an error.
+fn number_equations(model: &Model, kinds: &mut [DofKind]) -> Result<(usize, Vec<[Option<usize>; 4]>)> {
+    let ndf = model.ndf();
+    let mut n_eq = 0;
+    for k in kinds.iter_mut() {
+        if let DofKind::Free(e) = k {
+            *e = n_eq;
+            n_eq += 1;
+        }
+    }
+    let mut rigid_eq = Vec::new();
+    for rb in &model.rigid_bodies {
+        let mut e = [None; 4];
+        for (k, ek) in e.iter_mut().enumerate().take(3) {
+            if rb.free_translation[k] && k < ndf {
+                *ek = Some(n_eq);
                 n_eq += 1;
             }
         }
-        let mut rigid_eq = Vec::new();
-        for rb in &model.rigid_bodies {
-            let mut e = [None; 4];
-            for (k, ek) in e.iter_mut().enumerate().take(3) {
-                if rb.free_translation[k] && k < ndf {
-                    *ek = Some(n_eq);
-                    n_eq += 1;
+        if rb.rotation_axis.is_some() {
+            e[3] = Some(n_eq);
+            n_eq += 1;
+        }
+        rigid_eq.push(e);
+    }
+    if n_eq == 0 {
+        return Err(FeError::InvalidModel("the model has no unknowns".into()));
+    }
+    Ok((n_eq, rigid_eq))
+}
+
+/// One element block's data: the reference geometry of each element (an inverted or
+/// degenerate element is an error), the element DOFs, the work arrays and the Gauss points'
+/// history (with the initial stress, [`initial_stress_history`]).
+fn block_data(model: &Model, b: &Block) -> Result<BlockData> {
+    let ndf = model.ndf();
+    let si = model.sections.iter().position(|s| s.block == b.name).unwrap();
+    let sec = &model.sections[si];
+    let mut geoms = Vec::with_capacity(b.len());
+    let nd = b.kind.nodes() * ndf;
+    let mut dofs = Vec::with_capacity(b.len() * nd);
+    for e in 0..b.len() {
+        let el = b.element(e);
+        let x: Vec<[f64; 3]> = el.iter().map(|&n| model.mesh.nodes[n]).collect();
+        let g = match &sec.kind {
+            SectionKind::Solid { .. } => SolidGeom::new(b.kind, &x).map(ElemGeom::Solid),
+            SectionKind::Membrane { direction, .. } => {
+                MembraneGeom::new(b.kind, &x, *direction).map(ElemGeom::Membrane)
+            }
+        };
+        let g = g.map_err(|Inverted { det }| {
+            FeError::InvalidMesh(format!(
+                "block `{}` element {e}: degenerate or inverted (Jacobian {det:.3e})",
+                b.name
+            ))
+        })?;
+        geoms.push(g);
+        for &n in el {
+            for c in 0..ndf {
+                dofs.push(n * ndf + c);
+            }
+        }
+    }
+    let ngp = match geoms.first() {
+        Some(ElemGeom::Solid(g)) => g.n_gp,
+        Some(ElemGeom::Membrane(g)) => g.n_gp,
+        None => 0,
+    };
+    let ne = b.len();
+    let unsym = matches!(&sec.kind, SectionKind::Solid { material, .. } if !material.symmetric_tangent());
+    let hist = initial_stress_history(model, b, si, ngp)?;
+    Ok(BlockData {
+        section: si,
+        nd,
+        ngp,
+        geoms,
+        dofs,
+        fe: vec![0.0; ne * nd],
+        ke: vec![0.0; ne * nd * nd * if unsym { 2 } else { 1 }],
+        unsym,
+        kdv: vec![0.0; ne],
+        me: Vec::new(),
+        hist_trial: hist.clone(),
+        hist,
+    })
+}
+
+/// The Gauss points' history of block `b` (section `si`, `ngp` points per element): zero, but
+/// for an initial stress σ₀ on the block the initial plastic strain `εᵖ₀ = −ℂ⁻¹σ₀` that makes
+/// the unloaded state carry σ₀ (principal axes x, y, z; σ₀ at the element's mean height). An
+/// initial stress needs a plastic solid.
+fn initial_stress_history(model: &Model, b: &Block, si: usize, ngp: usize) -> Result<Vec<History>> {
+    let ne = b.len();
+    let mut hist = vec![[0.0; N_HIST]; ne * ngp];
+    for is in model.initial_stress.iter().filter(|i| i.block == b.name) {
+        let material = match &model.sections[si].kind {
+            SectionKind::Solid { material, .. } if material.has_history() => material,
+            _ => {
+                return Err(FeError::InvalidModel(format!(
+                    "initial stress on block `{}`: needs a plastic solid (its history carries the initial elastic strain)",
+                    b.name
+                )));
+            }
+        };
+        let (g, k) = material.small_strain_moduli();
+        for e in 0..ne {
+            let el = b.element(e);
+            let xv = el.iter().map(|&n| model.mesh.nodes[n][is.vertical]).sum::<f64>() / el.len() as f64;
+            let sig = is.stress(xv);
+            let mean = (sig[0] + sig[1] + sig[2]) / 3.0;
+            // εᵖ₀ = −ℂ⁻¹σ₀ = −(dev σ₀ / 2G + tr σ₀ / 9K · I); principal axes = x, y, z
+            for h in &mut hist[e * ngp..(e + 1) * ngp] {
+                for c in 0..3 {
+                    h[c] = -((sig[c] - mean) / (2.0 * g) + mean / (3.0 * k));
                 }
             }
-            if rb.rotation_axis.is_some() {
-                e[3] = Some(n_eq);
-                n_eq += 1;
-            }
-            rigid_eq.push(e);
         }
-        if n_eq == 0 {
-            return Err(FeError::InvalidModel("the model has no unknowns".into()));
-        }
-        // element blocks
-        let mut blocks = Vec::new();
-        for (bi, b) in model.mesh.blocks.iter().enumerate() {
-            let si = model.sections.iter().position(|s| s.block == b.name).unwrap();
-            let sec = &model.sections[si];
-            let mut geoms = Vec::with_capacity(b.len());
-            let nd = b.kind.nodes() * ndf;
-            let mut dofs = Vec::with_capacity(b.len() * nd);
-            for e in 0..b.len() {
-                let el = b.element(e);
-                let x: Vec<[f64; 3]> = el.iter().map(|&n| model.mesh.nodes[n]).collect();
-                let g = match &sec.kind {
-                    SectionKind::Solid { .. } => SolidGeom::new(b.kind, &x).map(ElemGeom::Solid),
-                    SectionKind::Membrane { direction, .. } => {
-                        MembraneGeom::new(b.kind, &x, *direction).map(ElemGeom::Membrane)
-                    }
-                };
-                let g = g.map_err(|Inverted { det }| {
-                    FeError::InvalidMesh(format!(
-                        "block `{}` element {e}: degenerate or inverted (Jacobian {det:.3e})",
-                        b.name
-                    ))
-                })?;
-                geoms.push(g);
-                for &n in el {
-                    for c in 0..ndf {
-                        dofs.push(n * ndf + c);
-                    }
-                }
-            }
-            let ngp = match geoms.first() {
-                Some(ElemGeom::Solid(g)) => g.n_gp,
-                Some(ElemGeom::Membrane(g)) => g.n_gp,
-                None => 0,
-            };
-            let ne = b.len();
-            let _ = bi;
-            let unsym = matches!(&model.sections[si].kind, SectionKind::Solid { material, .. } if !material.symmetric_tangent());
-            let mut hist = vec![[0.0; N_HIST]; ne * ngp];
-            for is in model.initial_stress.iter().filter(|i| i.block == b.name) {
-                let material = match &model.sections[si].kind {
-                    SectionKind::Solid { material, .. } if material.has_history() => material,
-                    _ => {
-                        return Err(FeError::InvalidModel(format!(
-                            "initial stress on block `{}`: needs a plastic solid (its history carries the initial elastic strain)",
-                            b.name
-                        )));
-                    }
-                };
-                let (g, k) = material.small_strain_moduli();
-                for e in 0..ne {
-                    let el = b.element(e);
-                    let xv = el.iter().map(|&n| model.mesh.nodes[n][is.vertical]).sum::<f64>() / el.len() as f64;
-                    let sig = is.stress(xv);
-                    let mean = (sig[0] + sig[1] + sig[2]) / 3.0;
-                    // εᵖ₀ = −ℂ⁻¹σ₀ = −(dev σ₀ / 2G + tr σ₀ / 9K · I); principal axes = x, y, z
-                    for h in &mut hist[e * ngp..(e + 1) * ngp] {
-                        for c in 0..3 {
-                            h[c] = -((sig[c] - mean) / (2.0 * g) + mean / (3.0 * k));
-                        }
-                    }
-                }
-            }
-            blocks.push(BlockData {
-                section: si,
-                nd,
-                ngp,
-                geoms,
-                dofs,
-                fe: vec![0.0; ne * nd],
-                ke: vec![0.0; ne * nd * nd * if unsym { 2 } else { 1 }],
-                unsym,
-                kdv: vec![0.0; ne],
-                me: Vec::new(),
-                hist_trial: hist.clone(),
-                hist,
-            });
-        }
-        let nb = model.rigid_bodies.len();
-        let state = State {
+    }
+    Ok(hist)
+}
+
+impl State {
+    /// The state at rest at t = 0: every displacement, velocity and acceleration zero.
+    fn at_rest(ndof: usize, n_rigid: usize) -> Self {
+        State {
             time: 0.0,
             u: vec![0.0; ndof],
             v: vec![0.0; ndof],
             a: vec![0.0; ndof],
-            q: vec![[0.0; 4]; nb],
-            qv: vec![[0.0; 4]; nb],
-            qa: vec![[0.0; 4]; nb],
-        };
+            q: vec![[0.0; 4]; n_rigid],
+            qv: vec![[0.0; 4]; n_rigid],
+            qa: vec![[0.0; 4]; n_rigid],
+        }
+    }
+}
+
+impl Simulation {
+    /// Validates the model, numbers the equations and computes the sparsity pattern and the
+    /// symbolic factorization.
+    pub fn new(model: Model, options: SolverOptions) -> Result<Self> {
+        model.validate()?;
+        let ndf = model.ndf();
+        let nn = model.mesh.n_nodes();
+        let ndof = nn * ndf;
+        let DofMap { mut kinds, presc, .. } = DofMap::new(&model)?;
+        let (n_eq, rigid_eq) = number_equations(&model, &mut kinds)?;
+        let blocks = model
+            .mesh
+            .blocks
+            .iter()
+            .map(|b| block_data(&model, b))
+            .collect::<Result<Vec<_>>>()?;
+        let nb = model.rigid_bodies.len();
+        let state = State::at_rest(ndof, nb);
         let contact_state = model
             .contacts
             .iter()
