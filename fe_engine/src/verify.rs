@@ -66,7 +66,8 @@ pub struct Case {
     pub run: fn() -> Result<Vec<Row>>,
 }
 
-/// All cases, in the order of the list.
+/// All cases, in the order of the table (`fea_offline verify`; its `--only` selects among
+/// their names).
 pub fn cases() -> Vec<Case> {
     vec![
         Case {
@@ -128,29 +129,52 @@ pub fn cases() -> Vec<Case> {
     ]
 }
 
+/// The cases' names ([`cases`]), in their order.
+pub fn case_names() -> Vec<&'static str> {
+    cases().iter().map(|c| c.name).collect()
+}
+
 /// Runs every case (or the ones whose name contains `filter`); a case that errors yields a
-/// failing row carrying the error message.
+/// failing row carrying the error message, and so does a filter that selects no case (the
+/// row lists the cases' names).
 pub fn run(filter: Option<&str>) -> Vec<Row> {
     let mut rows = Vec::new();
+    let mut selected = 0;
     for c in cases() {
         if let Some(f) = filter
             && !c.name.contains(f)
         {
             continue;
         }
+        selected += 1;
         match (c.run)() {
             Ok(r) => rows.extend(r),
-            Err(e) => rows.push(Row {
-                case: c.name.into(),
-                quantity: format!("error: {e}"),
-                fe: f64::NAN,
-                reference: f64::NAN,
-                error: f64::NAN,
-                tolerance: Some(0.0),
-            }),
+            Err(e) => rows.push(failure(c.name, format!("error: {e}"))),
         }
     }
+    if selected == 0 {
+        rows.push(failure(
+            "verify",
+            format!(
+                "no case matches `{}` (cases: {})",
+                filter.unwrap_or_default(),
+                case_names().join(", ")
+            ),
+        ));
+    }
     rows
+}
+
+/// A failing row of case `case` saying `quantity` (an error instead of a result).
+fn failure(case: &str, quantity: String) -> Row {
+    Row {
+        case: case.into(),
+        quantity,
+        fe: f64::NAN,
+        reference: f64::NAN,
+        error: f64::NAN,
+        tolerance: Some(0.0),
+    }
 }
 
 fn le(e: f64, nu: f64, rho: f64) -> SolidMaterial {
