@@ -16,3 +16,11 @@ pub mod on_soil;
 pub mod soil;
 pub mod tire;
 pub mod vtest;
+
+/// The workspace's root (the parent of this crate's directory): the data the FE application
+/// ships (`fea_offline/tires`, `fea_offline/soils`) lives there, and paths under it are named
+/// relative to it in provenance.
+pub fn workspace_dir() -> std::path::PathBuf {
+    let crate_dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    crate_dir.parent().map(std::path::PathBuf::from).unwrap_or(crate_dir)
+}

@@ -552,7 +552,7 @@ impl Soil {
 
 /// The directory of the shipped soil files (`fea_offline/soils`).
 pub fn soils_dir() -> PathBuf {
-    workspace_dir().join("fea_offline").join("soils")
+    crate::workspace_dir().join("fea_offline").join("soils")
 }
 
 /// The four soils of Table 3.1, in the thesis's order.
@@ -707,12 +707,4 @@ mod tests {
         let e = Soil::from_toml_str(&bad, "x.toml").unwrap_err().to_string();
         assert!(e.contains("cam_clay.swelling_index_kappa") && e.contains("0.2"), "{e}");
     }
-}
-
-/// The workspace's root (the parent of this crate's directory): the data the FE application
-/// ships (`fea_offline/soils`, `fea_offline/tires`) lives there, and paths under it are named
-/// relative to it in provenance.
-pub fn workspace_dir() -> PathBuf {
-    let crate_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    crate_dir.parent().map(PathBuf::from).unwrap_or(crate_dir)
 }

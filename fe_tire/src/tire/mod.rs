@@ -69,7 +69,7 @@ use fe_engine::{Simulation, SolverOptions, StaticStep};
 
 /// The directory of the shipped tire files (`fea_offline/tires`).
 pub fn tires_dir() -> std::path::PathBuf {
-    crate::soil::file::workspace_dir().join("fea_offline").join("tires")
+    crate::workspace_dir().join("fea_offline").join("tires")
 }
 
 /// Masses and inertias of the FE tire (from the section, exact for the discretized ring).
