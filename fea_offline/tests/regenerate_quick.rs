@@ -1,4 +1,4 @@
-//! `fea_offline regenerate --quick` end to end (issue 5, CI): the FE virtual tests on the road
+//! `fea_offline regenerate --quick` end to end (run by CI): the FE virtual tests on the road
 //! and on dense sand at the thesis's load, both identifications, the tables and the report.
 //! One regeneration is shared by the assertions (the FE runs once). Each assertion is a
 //! physical or numerical fact with its tolerance stated.
@@ -210,7 +210,7 @@ fn quick_regeneration_identifies_physical_values() {
     assert!(gs("ktot_soil") < ktot);
     assert!(gs("kl_tot_soil") < get("kl"));
     // every fitted value is positive; the fitted ring model's free responses decay as the FE
-    // tire's (within issue 6's 10 %, every test the fit used), and its drop and spindle test
+    // tire's (decay ratio within 10 %, the fit's goal, every test the fit used), and its drop and spindle test
     // oscillate at the FE's frequencies (within 5 %: the vertical and lateral splits are fitted).
     // The tread drop and the rim-fixed lateral test are not tests of the fitted model (their
     // frequencies follow the splits): reported, not asserted.

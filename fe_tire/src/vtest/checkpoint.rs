@@ -1,5 +1,5 @@
-//! Checkpoints of the rolling tests on soil, on disk, so that a run killed mid-test (a
-//! session's end, a reboot) continues where it was: the pressed rig, and each roll after every
+//! Checkpoints of the rolling tests on soil, on disk, so that a run killed mid-test (a job's
+//! time limit, a reboot) continues where it was: the pressed rig, and each roll after every
 //! converged increment of its plan (`traction::press_rig`, `traction::advance`).
 //!
 //! A file holds a [`fe_engine::Checkpoint`] (the state and everything that carries history: the

@@ -14,7 +14,8 @@ use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Goals of the issue: rigid-road stiffness-type parameters within 15 %, soil ones within 25 %.
+/// The report's goals for the FE table against the corrected set: rigid-road stiffness-type
+/// parameters within 15 %, soil ones within 25 %.
 fn goal(key: &str) -> Option<f64> {
     let soil = key.ends_with("_soil") || key == SoilParams::KSOIL;
     let damper = key.starts_with('c') && key != SoilParams::COHESION;
