@@ -487,7 +487,7 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
 pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
     const TEST: &str = RoadTest::Steering.name();
     let timer = Timer::start();
-    let cfg = ScenarioConfig::default().steer;
+    let cfg = ScenarioConfig::default().steering;
     let v = cfg.speed;
     let road0 = Surface::Road {
         velocity: [-v, 0.0, 0.0],
