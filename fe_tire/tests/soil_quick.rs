@@ -1,9 +1,9 @@
 //! Soil virtual tests at Quick fidelity: physical facts, not thesis numbers (`SOIL.md`).
 //!
 //! Wall times (release, `RAYON_NUM_THREADS=1`, 2 cores shared with other jobs): plate ≈ 2 s,
-//! load–sinkage + motion resistance ≈ 100 s together; the full-model spindle lateral test
-//! (≈ 4.5 min) and the rolling tests are `#[ignore]`d (run them with
-//! `cargo test --release -p fea_offline --test soil_quick -- --ignored`).
+//! load–sinkage + motion resistance ≈ 100 s together. The spindle lateral test on soil runs in
+//! the Quick regeneration (`fea_offline/tests/regenerate_quick.rs`); its facts and the traction
+//! test's are checked by `examples/soil_case.rs --check` (≈ 4.5 and 30 min at Quick).
 
 use fe_tire::on_soil::{self as soil, sinkage::TireVertical};
 use fe_tire::soil::{SoilModel, plate::PlateOptions};
@@ -102,59 +102,4 @@ fn load_sinkage_and_motion_resistance_dense_sand() {
     let z0 = m.info_value("sinkage_z0_m").unwrap();
     assert!(z0 > 0.0 && z0 < z_85, "z0 {z0} vs {z_85}");
     assert_eq!(m.surface, "dense_sand");
-}
-
-/// The lateral stiffness on soil is positive and below the thesis's road kl class (the soil
-/// adds a spring in series), the release oscillates with 0 < ξ < 1 and the plastic soil keeps
-/// a residual offset between 0 and y_ss. ≈ 4.5 min (full model + HHT-α): ignored.
-#[test]
-#[ignore]
-fn spindle_lateral_on_dense_sand() {
-    let t = tire(P85);
-    let s = soil::load("dense_sand").unwrap();
-    let r = soil::spindle_lateral_soil(
-        &t,
-        &s,
-        SoilModel::DruckerPrager,
-        &TestOptions::new(18_911.0, Fidelity::Quick),
-    )
-    .unwrap();
-    let kl = r.value("kl_tot_soil").unwrap();
-    let cl = r.value("cl_soil").unwrap();
-    assert!(kl > 0.0 && cl > 0.0, "kl {kl}, cl {cl}");
-    let xi = r.info_value("spindle_soil_xi").unwrap();
-    assert!(xi > 0.0 && xi < 1.0);
-    let y_ss = r.info_value("spindle_soil_static_y_m").unwrap();
-    let y_eq = r.info_value("spindle_soil_equilibrium_after_release_m").unwrap();
-    assert!(y_eq > 0.0 && y_eq < y_ss);
-}
-
-/// Traction on dense sand (the soil file's model, Cam-clay): the torque's added traction is
-/// the torque over a lever between the loaded radius and R0 (moment balance about the axle),
-/// the driven wheel turns faster than the free one (κ > 0), the rolling resistance and the
-/// slip stiffness are positive, and the towed wheel skids (Rr,soil > R0: a towed wheel on
-/// deformable ground travels farther per turn than its free circumference, the skid of
-/// Wong's *Theory of Ground Vehicles*; the soil under it is pushed forward, SOIL.md; the
-/// thesis's 0.458 m is below R0). ≈ 30 min at Quick (a 0.48 m free roll and its driven
-/// continuation): ignored.
-#[test]
-#[ignore]
-fn traction_on_dense_sand() {
-    let t = tire(P85);
-    let s = soil::load("dense_sand").unwrap();
-    let r = soil::traction_soil(&t, &s, s.default_model, &TestOptions::new(18_911.0, Fidelity::Quick)).unwrap();
-    let torque = r.info_value("case1_torque_Nm").unwrap();
-    let dfx = r.info_value("case1_delta_fx_N").unwrap();
-    // a truck tire's loaded radius on soil is above 0.8 R0 (deflection + sinkage < 0.11 m)
-    assert!(
-        dfx > torque / t.r0 && dfx < torque / (0.8 * t.r0),
-        "ΔFx {dfx} N for {torque} N m, R0 {}",
-        t.r0
-    );
-    assert!(r.info_value("case1_kappa").unwrap() > 0.0);
-    assert!(r.value("kk_soil").unwrap() > 0.0);
-    assert!(r.value("fr_soil").unwrap() > 0.0);
-    assert!(r.value("rr_soil").unwrap() > t.r0);
-    let a = r.value("a_soil").unwrap();
-    assert!(a > 0.0 && a < t.r0);
 }

@@ -608,24 +608,24 @@ impl RigInfo {
 mod tests {
     use super::*;
 
-    /// No variable: the documented defaults; each variable parsed; each bad value an error
-    /// naming the variable and the value.
+    /// No setting: the documented defaults; each setting parsed; each bad value an error
+    /// naming the option and the value.
     #[test]
-    fn rig_options_from_variables() {
+    fn rig_options_from_settings() {
         let from = |pairs: &[(&str, &str)]| {
             let m: std::collections::HashMap<String, String> =
                 pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
-            RigOptions::from_vars(|k| m.get(k).cloned())
+            RigOptions::from_settings(|k| m.get(k).cloned())
         };
         assert_eq!(from(&[]).unwrap(), RigOptions::default());
         assert_eq!(RigOptions::default().penalty_factor, SOIL_PENALTY_FACTOR);
         let o = from(&[
-            ("SOIL_PF", "0.5"),
-            ("SOIL_SIDEWALL", "0"),
-            ("SOIL_K0", "jaky"),
-            ("SOIL_ROLL", "0.9, 60"),
-            ("SOIL_TORQUES", "0,0.1"),
-            ("SOIL_FINE_DEPTH", "0.28"),
+            ("pf", "0.5"),
+            ("sidewall", "0"),
+            ("k0", "jaky"),
+            ("roll", "0.9, 60"),
+            ("torques", "0,0.1"),
+            ("fine-depth", "0.28"),
         ])
         .unwrap();
         assert_eq!(
@@ -640,16 +640,16 @@ mod tests {
             }
         );
         for (k, v) in [
-            ("SOIL_PF", "-1"),
-            ("SOIL_SIDEWALL", "no"),
-            ("SOIL_K0", "rest"),
-            ("SOIL_ROLL", "0.9"),
-            ("SOIL_ROLL", "0.9,0"),
-            ("SOIL_TORQUES", "0,x"),
-            ("SOIL_FINE_DEPTH", "0"),
+            ("pf", "-1"),
+            ("sidewall", "no"),
+            ("k0", "rest"),
+            ("roll", "0.9"),
+            ("roll", "0.9,0"),
+            ("torques", "0,x"),
+            ("fine-depth", "0"),
         ] {
             let e = from(&[(k, v)]).unwrap_err();
-            assert!(e.starts_with(&format!("{k}={v}:")), "{e}");
+            assert!(e.starts_with(&format!("--{k}={v}:")), "{e}");
         }
     }
 }

@@ -10,8 +10,8 @@ pub const SOIL_PENALTY_FACTOR: f64 = 0.3;
 
 /// Settings of the soil rig that the diagnosis varies. The defaults are the tests' documented
 /// choices and make the tables: `regenerate` and `fea_offline test` never change them, and no
-/// library code reads the environment for them; `examples/soil_case.rs` sets them from
-/// environment variables ([`RigOptions::from_env`]).
+/// library code reads the environment for them; `examples/soil_case.rs` sets them from its
+/// command-line options ([`RigOptions::from_settings`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigOptions {
     /// Normal contact penalty as a multiple of `M / h` (default [`SOIL_PENALTY_FACTOR`]).
@@ -50,41 +50,37 @@ impl Default for RigOptions {
 }
 
 impl RigOptions {
-    /// The defaults with the diagnosis's environment variables applied: `SOIL_PF=<factor>`,
-    /// `SOIL_SIDEWALL=0`, `SOIL_K0=jaky`, `SOIL_ROLL=<travel m>,<increments>`,
-    /// `SOIL_TORQUES=<fraction>,…`, `SOIL_FINE_DEPTH=<m>`; a value that does not parse is an
-    /// error naming it.
-    pub fn from_env() -> std::result::Result<Self, String> {
-        Self::from_vars(|k| std::env::var(k).ok())
-    }
-
-    /// [`Self::from_env`] with the variables looked up by `var`.
-    pub fn from_vars(var: impl Fn(&str) -> Option<String>) -> std::result::Result<Self, String> {
-        let bad = |k: &str, v: &str, want: &str| format!("{k}={v}: expected {want}");
+    /// The defaults with the diagnosis's settings applied, each looked up by its name in `var`:
+    /// `pf` (the contact penalty factor), `sidewall` (`0` or `1`), `k0` (`jaky` or `none`),
+    /// `roll` (`<travel m>,<increments>`), `torques` (`<fraction>,…`), `fine-depth` (m);
+    /// a value that does not parse is an error `--<name>=<value>: expected …`
+    /// (`examples/soil_case.rs` passes its command-line options).
+    pub fn from_settings(var: impl Fn(&str) -> Option<String>) -> std::result::Result<Self, String> {
+        let bad = |k: &str, v: &str, want: &str| format!("--{k}={v}: expected {want}");
         let mut o = RigOptions::default();
-        if let Some(v) = var("SOIL_PF") {
+        if let Some(v) = var("pf") {
             o.penalty_factor = v
                 .trim()
                 .parse()
                 .ok()
                 .filter(|x: &f64| *x > 0.0)
-                .ok_or_else(|| bad("SOIL_PF", &v, "a positive number"))?;
+                .ok_or_else(|| bad("pf", &v, "a positive number"))?;
         }
-        if let Some(v) = var("SOIL_SIDEWALL") {
+        if let Some(v) = var("sidewall") {
             o.sidewall_contact = match v.trim() {
                 "0" => false,
                 "1" => true,
-                _ => return Err(bad("SOIL_SIDEWALL", &v, "0 or 1")),
+                _ => return Err(bad("sidewall", &v, "0 or 1")),
             };
         }
-        if let Some(v) = var("SOIL_K0") {
+        if let Some(v) = var("k0") {
             o.at_rest = match v.trim() {
                 "jaky" => true,
                 "none" => false,
-                _ => return Err(bad("SOIL_K0", &v, "jaky or none")),
+                _ => return Err(bad("k0", &v, "jaky or none")),
             };
         }
-        if let Some(v) = var("SOIL_ROLL") {
+        if let Some(v) = var("roll") {
             let p: Vec<&str> = v.split(',').map(str::trim).collect();
             let parsed = match p.as_slice() {
                 [t, n] => t
@@ -94,22 +90,22 @@ impl RigOptions {
                     .zip(n.parse::<usize>().ok().filter(|n| *n > 0)),
                 _ => None,
             };
-            o.roll = Some(parsed.ok_or_else(|| bad("SOIL_ROLL", &v, "<travel m>,<increments>, both positive"))?);
+            o.roll = Some(parsed.ok_or_else(|| bad("roll", &v, "<travel m>,<increments>, both positive"))?);
         }
-        if let Some(v) = var("SOIL_TORQUES") {
+        if let Some(v) = var("torques") {
             let t: Option<Vec<f64>> = v.split(',').map(|x| x.trim().parse().ok()).collect();
             o.torques = Some(
                 t.filter(|t| !t.is_empty())
-                    .ok_or_else(|| bad("SOIL_TORQUES", &v, "comma-separated fractions of Fz R0"))?,
+                    .ok_or_else(|| bad("torques", &v, "comma-separated fractions of Fz R0"))?,
             );
         }
-        if let Some(v) = var("SOIL_FINE_DEPTH") {
+        if let Some(v) = var("fine-depth") {
             o.fine_depth = Some(
                 v.trim()
                     .parse()
                     .ok()
                     .filter(|x: &f64| *x > 0.0)
-                    .ok_or_else(|| bad("SOIL_FINE_DEPTH", &v, "a positive depth in m"))?,
+                    .ok_or_else(|| bad("fine-depth", &v, "a positive depth in m"))?,
             );
         }
         Ok(o)
