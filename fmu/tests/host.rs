@@ -272,17 +272,33 @@ fn communication_step_1ms_vs_01ms_within_1_percent() {
     assert!(e < 0.01, "force histories differ by {:.3} %", 100.0 * e);
 }
 
+/// Every misuse group in turn on one loaded FMU; after all of them a good run is still the same
+/// as before: the misuse is rejected with a message and the process goes on.
 #[test]
 fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     let f = fmu();
-    let good = || {
-        let inst = f.instance("good");
-        init(&inst, 0.0, &rolling_inputs(0.0, 0));
-        run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0))
-    };
-    let reference = good();
+    let reference = good_run(f);
+    instantiation_with_a_wrong_guid_or_type_fails_with_a_reason(f);
+    do_step_before_initialization_is_an_error_until_reset(f, &reference);
+    bad_step_sizes_and_communication_points_are_errors(f);
+    nan_input_is_discarded_and_the_state_rolled_back(f, &reference);
+    unknown_terrain_surface_index_is_discarded(f);
+    bad_parameter_files_fail_initialization_recoverably(f, &reference);
+    unknown_surface_or_set_fails_initialization(f);
+    misused_variables_and_functions_are_errors(f);
+    assert_same(&good_run(f), &reference, "good run after the misuse");
+}
 
-    // wrong GUID, wrong type → NULL with a logged reason
+/// 50 steps of 1 ms of the rolling inputs on a fresh instance: the reference the misuse tests
+/// compare with.
+fn good_run(f: &Fmu) -> Vec<Vec<f64>> {
+    let inst = f.instance("good");
+    init(&inst, 0.0, &rolling_inputs(0.0, 0));
+    run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0))
+}
+
+/// A wrong GUID or the model-exchange type: no instance, the reason logged.
+fn instantiation_with_a_wrong_guid_or_type_fails_with_a_reason(f: &Fmu) {
     let log = f
         .instance_with(
             "bad",
@@ -306,8 +322,11 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
         .err()
         .unwrap();
     assert!(log.iter().any(|m| m.text.contains("co-simulation only")), "{log:?}");
+}
 
-    // doStep before initialization
+/// `fmi2DoStep` before initialization: an error; in the error state only reset helps, after it the
+/// instance runs normally.
+fn do_step_before_initialization_is_an_error_until_reset(f: &Fmu, reference: &[Vec<f64>]) {
     let inst = f.instance("early");
     assert_eq!(inst.do_step(0.0, 1e-3), ERROR);
     let m = inst.messages();
@@ -324,11 +343,13 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
     assert_same(
         &run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0)),
-        &reference,
+        reference,
         "after reset",
     );
+}
 
-    // zero, negative, NaN step sizes; wrong communication point
+/// Zero, negative and NaN step sizes and a wrong communication point: errors that stick.
+fn bad_step_sizes_and_communication_points_are_errors(f: &Fmu) {
     for (t, h, what) in [
         (0.05, 0.0, "positive"),
         (0.05, -1e-3, "positive"),
@@ -343,8 +364,11 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
         assert!(m.iter().any(|m| m.status == ERROR && m.text.contains(what)), "{m:?}");
         assert_eq!(inst.do_step(0.05, 1e-3), ERROR, "error state must stick");
     }
+}
 
-    // NaN input → discard, state unchanged, last successful time reported; roll back and go on
+/// A NaN input: the step is discarded with the state unchanged and the last successful time
+/// reported; a roll-back goes on as if nothing had happened.
+fn nan_input_is_discarded_and_the_state_rolled_back(f: &Fmu, reference: &[Vec<f64>]) {
     let inst = f.instance("nan");
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
     let head = run(&inst, 0, 1e-3, 25, |t| rolling_inputs(t, 0));
@@ -361,10 +385,12 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     assert_eq!(inst.do_step(0.025, 1e-3), ERROR, "no stepping in the step-failed state");
     assert_eq!(inst.set_state(saved), OK);
     let tail = run(&inst, 25, 1e-3, 25, |t| rolling_inputs(t, 0));
-    assert_same(&[head, tail].concat(), &reference, "after a discard and a roll-back");
+    assert_same(&[head, tail].concat(), reference, "after a discard and a roll-back");
     inst.free_state(saved);
+}
 
-    // a terrain surface index the set does not have → discard naming the surfaces
+/// A terrain surface index the set does not have: the step is discarded naming the surfaces.
+fn unknown_terrain_surface_index_is_discarded(f: &Fmu) {
     let inst = f.instance("surface");
     init(&inst, 0.0, &rolling_inputs(0.0, 0));
     assert_eq!(inst.set_integer(&[vr::TERRAIN_SURFACE], &[7]), OK);
@@ -374,8 +400,11 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
             .iter()
             .any(|m| m.text.contains("dense_sand") && m.text.contains("rigid_road"))
     );
+}
 
-    // missing and malformed parameter files → error at initialization with the file named
+/// Missing and malformed parameter files: an error at initialization naming the file; reset
+/// recovers.
+fn bad_parameter_files_fail_initialization_recoverably(f: &Fmu, reference: &[Vec<f64>]) {
     let tmp = std::env::temp_dir().join(format!("ring_fmu_bad_{}.toml", std::process::id()));
     let good_text = std::fs::read_to_string(f.dir.join("resources/param_sets/rhd_315_80r22_5_corrected.toml")).unwrap();
     let cases: Vec<(String, Option<String>, &str)> = vec![
@@ -419,13 +448,15 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
         init(&inst, 0.0, &rolling_inputs(0.0, 0));
         assert_same(
             &run(&inst, 0, 1e-3, 50, |t| rolling_inputs(t, 0)),
-            &reference,
+            reference,
             "after reset",
         );
     }
     let _ = std::fs::remove_file(&tmp);
+}
 
-    // unknown surface and unknown set name
+/// An unknown surface or set name: an error at initialization listing what there is.
+fn unknown_surface_or_set_fails_initialization(f: &Fmu) {
     for (vr_, value, expect) in [
         (vr::SURFACE, "mud", "available: rigid_road, dense_sand"),
         (vr::PARAMETER_SET, "no_such_set", "available: rhd_315_80r22_5_corrected"),
@@ -437,8 +468,11 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
         assert_eq!(inst.exit_init(), ERROR);
         assert!(inst.messages().iter().any(|m| m.text.contains(expect)));
     }
+}
 
-    // variables that cannot be set, out-of-range parameters, unsupported functions
+/// Variables that cannot be set, out-of-range parameters, getters too early, unknown value
+/// references, unsupported functions and NULL pointers: errors with a message.
+fn misused_variables_and_functions_are_errors(f: &Fmu) {
     let inst = f.instance("vars");
     assert_eq!(inst.set_real(&[vr::FORCE_Z], &[1.0]), ERROR);
     assert!(
@@ -503,9 +537,6 @@ fn misuse_is_rejected_with_a_message_and_the_process_goes_on() {
     );
     assert_eq!(unsafe { (f.do_step)(std::ptr::null_mut(), 0.0, 1e-3, 1) }, ERROR);
     assert_eq!(unsafe { (f.set_state)(inst.c, std::ptr::null_mut()) }, ERROR);
-
-    // and after all that, a good run is still the same
-    assert_same(&good(), &reference, "good run after the misuse");
 }
 
 #[test]

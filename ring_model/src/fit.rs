@@ -825,6 +825,70 @@ pub fn fit_with(
     start: &[(&str, f64)],
     law: DamperLaw,
 ) -> Result<FitResult, FitError> {
+    let used = targets_in_objective(set, targets, params, contexts)?;
+    let split = params.contains(&VERTICAL_SPLIT);
+    let lateral = params.contains(&LATERAL_SPLIT);
+    let kby0 = set.tire.first().map_or(f64::NAN, |p| p.kby);
+    let problem = Problem {
+        set,
+        targets,
+        params,
+        contexts,
+        used,
+        damper_factor: damper_factor(targets, contexts, law),
+    };
+    let thesis = thesis_method(set, targets, contexts);
+    let initial = problem.initial(start, &thesis, kby0);
+    let mut theta: Vec<f64> = initial.iter().map(|v| v.max(1e-12).ln()).collect();
+    let start_rms = problem.plain(&problem.build(&theta))?;
+    problem.fit_splits(&mut theta)?;
+    let free: Vec<usize> = (0..params.len()).collect();
+    let iterations = problem.lm(&mut theta, &free)?;
+    let fitted_set = problem.build(&theta);
+    let fitted_rms = problem.plain(&fitted_set)?;
+    // the thesis-method set: its dampers (the tied cbz too), the set's own split
+    let mut thesis_set = set.clone();
+    for k in params
+        .iter()
+        .copied()
+        .chain(split.then_some("cbz"))
+        .chain(lateral.then_some("cby"))
+    {
+        if let Some(v) = usable(&thesis, k) {
+            set_param(&mut thesis_set, k, v);
+        }
+    }
+    let thesis_rms = problem.plain(&thesis_set)?;
+    let parameters = fitted_parameters(set, params, &initial, &theta, &thesis, kby0);
+    let residuals = targets
+        .iter()
+        .enumerate()
+        .map(|(i, tg)| TestResidual {
+            test: tg.test,
+            surface: tg.surface.clone(),
+            start: start_rms[i],
+            thesis_method: thesis_rms[i],
+            fitted: fitted_rms[i],
+        })
+        .collect();
+    Ok(FitResult {
+        parameters,
+        residuals,
+        iterations,
+        set: fitted_set,
+        thesis_set,
+    })
+}
+
+/// The inputs checked (targets and parameters given, a context for every target's surface, the
+/// set's kbz and kvr for the vertical split); which targets enter the objective: all but the
+/// tread drop with the vertical split and the lateral test with the lateral split.
+fn targets_in_objective(
+    set: &ParamSet,
+    targets: &[Target],
+    params: &[&'static str],
+    contexts: &[Context],
+) -> Result<Vec<bool>, FitError> {
     if targets.is_empty() || params.is_empty() {
         return Err(FitError::Input(
             "nothing to fit: give at least one target and one parameter".into(),
@@ -853,8 +917,14 @@ pub fn fit_with(
             "nothing to fit: the tread-drop and lateral targets alone cannot inform the splits".into(),
         ));
     }
-    let kby0 = set.tire.first().map_or(f64::NAN, |p| p.kby);
-    let damper_factor = match law {
+    Ok(used)
+}
+
+/// How the lateral split's damper cby follows kby: 1 for viscous dampers (cby/kby kept); for
+/// hysteretic rubber (ω cby/kby kept) the ratio of the road targets' lateral-test frequency to
+/// their spindle-test frequency, 1 if either is missing.
+fn damper_factor(targets: &[Target], contexts: &[Context], law: DamperLaw) -> f64 {
+    match law {
         DamperLaw::Viscous => 1.0,
         DamperLaw::Hysteretic => {
             let road_hz = |test: FitTest| {
@@ -871,40 +941,115 @@ pub fn fit_with(
                 _ => 1.0,
             }
         }
-    };
-    let thesis = thesis_method(set, targets, contexts);
-    let thesis_value = |k: &str| {
-        thesis
-            .iter()
-            .find(|(s, _)| *s == k)
-            .map(|(_, v)| *v)
-            .filter(|v| v.is_finite() && *v > 0.0)
-    };
-    let given = |k: &str| start.iter().find(|(s, _)| *s == k).map(|(_, v)| *v);
-    // θ: ln of each value; for the split, ln(kvr/kbz)
-    let initial: Vec<f64> = params
+    }
+}
+
+/// The thesis-method value of `key` if it is a positive number.
+fn usable(thesis: &[(&'static str, f64)], key: &str) -> Option<f64> {
+    thesis
         .iter()
-        .map(|k| {
+        .find(|(s, _)| *s == key)
+        .map(|(_, v)| *v)
+        .filter(|v| v.is_finite() && *v > 0.0)
+}
+
+/// The fitted parameters as reported: the splits as kvr and kby, the others as themselves.
+fn fitted_parameters(
+    set: &ParamSet,
+    params: &[&'static str],
+    initial: &[f64],
+    theta: &[f64],
+    thesis: &[(&'static str, f64)],
+    kby0: f64,
+) -> Vec<FittedParameter> {
+    let kvr_at = |ratio: f64| {
+        set.tire
+            .first()
+            .map_or(f64::NAN, |p| crate::identify::series(p.kbz, p.kvr) * (1.0 + ratio))
+    };
+    params
+        .iter()
+        .zip(initial)
+        .zip(theta)
+        .map(|((k, s0), t)| {
             if *k == VERTICAL_SPLIT {
-                return given(k)
-                    .map(|v| ratio_for_kvr(set, v))
-                    .filter(|r| r.is_finite() && *r > 0.0)
-                    .unwrap_or_else(|| vertical_ratio(set));
+                FittedParameter {
+                    key: k,
+                    thesis_method: set.tire.first().map(|p| p.kvr),
+                    start: kvr_at(*s0),
+                    fitted: kvr_at(t.exp()),
+                }
+            } else if *k == LATERAL_SPLIT {
+                FittedParameter {
+                    key: k,
+                    thesis_method: Some(kby0),
+                    start: kby0 * s0,
+                    fitted: kby0 * t.exp(),
+                }
+            } else {
+                FittedParameter {
+                    key: k,
+                    thesis_method: thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v),
+                    start: *s0,
+                    fitted: t.exp(),
+                }
             }
-            if *k == LATERAL_SPLIT {
-                return given(k)
-                    .map(|v| v / kby0)
-                    .filter(|r| r.is_finite() && *r > 0.0)
-                    .unwrap_or(1.0);
-            }
-            given(k)
-                .or_else(|| thesis_value(k))
-                .or_else(|| contexts.iter().find_map(|c| get_param(set, c.surface(), k)))
-                .unwrap_or(1.0)
         })
-        .collect();
-    let build = |theta: &[f64]| -> ParamSet {
-        let mut s = set.clone();
+        .collect()
+}
+
+/// Sum of squares of residuals.
+fn cost(r: &[f64]) -> f64 {
+    r.iter().map(|v| v * v).sum::<f64>()
+}
+
+/// One fit: the set, its targets, the keys fitted and which targets are in the objective. The
+/// unknowns θ are the ln of each value; for the vertical split ln(kvr/kbz), for the lateral
+/// one ln(kby/kby₀).
+struct Problem<'a> {
+    set: &'a ParamSet,
+    targets: &'a [Target],
+    params: &'a [&'static str],
+    contexts: &'a [Context],
+    /// Per target: whether it enters the objective.
+    used: Vec<bool>,
+    /// How cby follows kby in the lateral split ([`damper_factor`]).
+    damper_factor: f64,
+}
+
+impl Problem<'_> {
+    /// The starting values (not yet logarithms): `start` where given, else the thesis-method
+    /// value, else the set's; for the splits the set's own ratio (or that of a given kvr, kby).
+    fn initial(&self, start: &[(&str, f64)], thesis: &[(&'static str, f64)], kby0: f64) -> Vec<f64> {
+        let set = self.set;
+        let given = |k: &str| start.iter().find(|(s, _)| *s == k).map(|(_, v)| *v);
+        self.params
+            .iter()
+            .map(|k| {
+                if *k == VERTICAL_SPLIT {
+                    return given(k)
+                        .map(|v| ratio_for_kvr(set, v))
+                        .filter(|r| r.is_finite() && *r > 0.0)
+                        .unwrap_or_else(|| vertical_ratio(set));
+                }
+                if *k == LATERAL_SPLIT {
+                    return given(k)
+                        .map(|v| v / kby0)
+                        .filter(|r| r.is_finite() && *r > 0.0)
+                        .unwrap_or(1.0);
+                }
+                given(k)
+                    .or_else(|| usable(thesis, k))
+                    .or_else(|| self.contexts.iter().find_map(|c| get_param(set, c.surface(), k)))
+                    .unwrap_or(1.0)
+            })
+            .collect()
+    }
+
+    /// The set at `theta`.
+    fn build(&self, theta: &[f64]) -> ParamSet {
+        let params = self.params;
+        let mut s = self.set.clone();
         for (k, v) in params.iter().zip(theta) {
             if *k != VERTICAL_SPLIT && *k != LATERAL_SPLIT {
                 set_param(&mut s, k, v.exp());
@@ -918,44 +1063,50 @@ pub fn fit_with(
             set_lateral_split(
                 &mut s,
                 theta[i].exp(),
-                (!params.contains(&"cby")).then_some(damper_factor),
+                (!params.contains(&"cby")).then_some(self.damper_factor),
             );
         }
         s
-    };
-    // every target's residual (those in the objective) and reading
-    let run_all = |s: &ParamSet, r: &mut Vec<f64>| -> Result<Vec<f64>, TestError> {
-        let mut rms = Vec::with_capacity(targets.len());
+    }
+
+    /// Every target's RMS residual on `s`; the residuals of those in the objective appended to
+    /// `r`.
+    fn run_all(&self, s: &ParamSet, r: &mut Vec<f64>) -> Result<Vec<f64>, TestError> {
+        let mut rms = Vec::with_capacity(self.targets.len());
         let mut one = Vec::new();
-        for (i, tg) in targets.iter().enumerate() {
-            let base = contexts
+        for (i, tg) in self.targets.iter().enumerate() {
+            let base = self
+                .contexts
                 .iter()
                 .find(|c| c.surface() == tg.surface)
                 .ok_or_else(|| TestError::Input("no context".into()))?;
             let ctx = base.with_set(s)?;
             one.clear();
             rms.push(residual(&ctx, tg, &mut one)?);
-            if used[i] {
+            if self.used[i] {
                 r.extend_from_slice(&one);
             }
         }
         Ok(rms)
-    };
-    let plain = |s: &ParamSet| -> Result<Vec<f64>, TestError> { run_all(s, &mut Vec::new()) };
-    let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
-    let mut theta: Vec<f64> = initial.iter().map(|v| v.max(1e-12).ln()).collect();
-    let start_rms = plain(&build(&theta))?;
-    // a split's objective: the road targets of its test (the drop, or the spindle test): their
-    // shapes (each with its own warp), period and decay
-    let split_cost = |theta: &[f64], test: FitTest| -> Result<f64, TestError> {
-        let s = build(theta);
+    }
+
+    /// Every target's RMS residual on `s`.
+    fn plain(&self, s: &ParamSet) -> Result<Vec<f64>, TestError> {
+        self.run_all(s, &mut Vec::new())
+    }
+
+    /// A split's objective: the road targets of its test (the drop, or the spindle test): their
+    /// shapes (each with its own warp), period and decay.
+    fn split_cost(&self, theta: &[f64], test: FitTest) -> Result<f64, TestError> {
+        let s = self.build(theta);
         let mut c = 0.0;
         let mut one = Vec::new();
-        for (tg, u) in targets.iter().zip(&used) {
+        for (tg, u) in self.targets.iter().zip(&self.used) {
             if !*u || tg.test != test {
                 continue;
             }
-            let Some(base) = contexts
+            let Some(base) = self
+                .contexts
                 .iter()
                 .find(|c| c.surface() == tg.surface)
                 .filter(|c| !c.model.on_soil())
@@ -974,14 +1125,16 @@ pub fn fit_with(
             c += cost(&one);
         }
         Ok(c)
-    };
-    // Levenberg–Marquardt on the dampers `free` (log values), forward-difference Jacobian
-    let lm = |theta: &mut Vec<f64>, free: &[usize]| -> Result<usize, TestError> {
+    }
+
+    /// Levenberg–Marquardt on the unknowns `free` (log values), forward-difference Jacobian;
+    /// returns the iterations done.
+    fn lm(&self, theta: &mut Vec<f64>, free: &[usize]) -> Result<usize, TestError> {
         let mut lambda = 1e-3;
         let mut iterations = 0;
         let eval = |th: &[f64]| -> Result<Vec<f64>, TestError> {
             let mut r = Vec::new();
-            run_all(&build(th), &mut r)?;
+            self.run_all(&self.build(th), &mut r)?;
             Ok(r)
         };
         for _ in 0..40 {
@@ -1045,134 +1198,71 @@ pub fn fit_with(
             }
         }
         Ok(iterations)
-    };
-    // each split: a derivative-free scan first (the response is not monotonic in it over
-    // decades: a stiff contact spring makes the hub bounce on the sidewall, a soft one the tire as
-    // one mass), then with the dampers in Levenberg–Marquardt. Its damper (cvr for the vertical,
-    // cl for the lateral split) sets the decay and moves the frequency too: the scan tries it
-    // over a factor of 64 at each split (the thesis method's damper is a single-mass value).
-    for (key, damper, test) in [
-        (VERTICAL_SPLIT, "cvr", FitTest::Drop),
-        (LATERAL_SPLIT, "cl", FitTest::SpindleLateral),
-    ] {
-        let Some(i) = params.iter().position(|k| *k == key) else {
-            continue;
-        };
-        let damper_at = params.iter().position(|k| *k == damper);
-        let d0 = damper_at.map(|j| theta[j]);
-        let mut best = (f64::INFINITY, theta[i], d0);
-        for m in [-3i32, -2, -1, 0, 1, 2, 3] {
-            let mut t = theta.clone();
-            if let (Some(j), Some(c0)) = (damper_at, d0) {
-                t[j] = c0 + m as f64 * 2f64.ln();
-            } else if m != 0 {
+    }
+
+    /// Each split among the parameters: a derivative-free scan first (the response is not
+    /// monotonic in it over decades: a stiff contact spring makes the hub bounce on the
+    /// sidewall, a soft one the tire as one mass), before the dampers join in
+    /// Levenberg–Marquardt. Its damper (cvr for the vertical, cl for the lateral split) sets the
+    /// decay and moves the frequency too: the scan tries it over a factor of 64 at each split
+    /// (the thesis method's damper is a single-mass value).
+    fn fit_splits(&self, theta: &mut [f64]) -> Result<(), TestError> {
+        let params = self.params;
+        for (key, damper, test) in [
+            (VERTICAL_SPLIT, "cvr", FitTest::Drop),
+            (LATERAL_SPLIT, "cl", FitTest::SpindleLateral),
+        ] {
+            let Some(i) = params.iter().position(|k| *k == key) else {
                 continue;
-            }
-            let x = minimise_1d(
-                |x| {
-                    let mut tt = t.clone();
-                    tt[i] = x;
-                    split_cost(&tt, test)
-                },
-                theta[i],
-            )?;
-            t[i] = x;
-            let c = split_cost(&t, test)?;
-            if c < best.0 {
-                best = (c, x, damper_at.map(|j| t[j]));
-            }
-        }
-        if best.0.is_finite() {
-            theta[i] = best.1;
-            if let (Some(j), Some(c)) = (damper_at, best.2) {
-                theta[j] = c;
-                // the damper's grid is a factor 2 apart, and a misplaced damper can make a
-                // wrong split look best: refine the two in turn
-                let along = |t: &[f64], j: usize| {
-                    let t = t.to_vec();
-                    move |x: f64| {
+            };
+            let damper_at = params.iter().position(|k| *k == damper);
+            let d0 = damper_at.map(|j| theta[j]);
+            let mut best = (f64::INFINITY, theta[i], d0);
+            for m in [-3i32, -2, -1, 0, 1, 2, 3] {
+                let mut t = theta.to_vec();
+                if let (Some(j), Some(c0)) = (damper_at, d0) {
+                    t[j] = c0 + m as f64 * 2f64.ln();
+                } else if m != 0 {
+                    continue;
+                }
+                let x = minimise_1d(
+                    |x| {
                         let mut tt = t.clone();
-                        tt[j] = x;
-                        split_cost(&tt, test)
+                        tt[i] = x;
+                        self.split_cost(&tt, test)
+                    },
+                    theta[i],
+                )?;
+                t[i] = x;
+                let c = self.split_cost(&t, test)?;
+                if c < best.0 {
+                    best = (c, x, damper_at.map(|j| t[j]));
+                }
+            }
+            if best.0.is_finite() {
+                theta[i] = best.1;
+                if let (Some(j), Some(c)) = (damper_at, best.2) {
+                    theta[j] = c;
+                    // the damper's grid is a factor 2 apart, and a misplaced damper can make a
+                    // wrong split look best: refine the two in turn
+                    let along = |t: &[f64], j: usize| {
+                        let t = t.to_vec();
+                        move |x: f64| {
+                            let mut tt = t.clone();
+                            tt[j] = x;
+                            self.split_cost(&tt, test)
+                        }
+                    };
+                    for _ in 0..3 {
+                        let d = theta[j];
+                        theta[j] = golden(&along(theta, j), d - 2f64.ln(), d + 2f64.ln())?;
+                        theta[i] = minimise_1d(along(theta, i), theta[i])?;
                     }
-                };
-                for _ in 0..3 {
-                    let d = theta[j];
-                    theta[j] = golden(&along(&theta, j), d - 2f64.ln(), d + 2f64.ln())?;
-                    theta[i] = minimise_1d(along(&theta, i), theta[i])?;
                 }
             }
         }
+        Ok(())
     }
-    let free: Vec<usize> = (0..params.len()).collect();
-    let iterations = lm(&mut theta, &free)?;
-    let fitted_set = build(&theta);
-    let fitted_rms = plain(&fitted_set)?;
-    // the thesis-method set: its dampers (the tied cbz too), the set's own split
-    let mut thesis_set = set.clone();
-    for k in params
-        .iter()
-        .copied()
-        .chain(split.then_some("cbz"))
-        .chain(lateral.then_some("cby"))
-    {
-        if let Some(v) = thesis_value(k) {
-            set_param(&mut thesis_set, k, v);
-        }
-    }
-    let thesis_rms = plain(&thesis_set)?;
-    let kvr_at = |ratio: f64| {
-        set.tire
-            .first()
-            .map_or(f64::NAN, |p| crate::identify::series(p.kbz, p.kvr) * (1.0 + ratio))
-    };
-    let parameters = params
-        .iter()
-        .zip(&initial)
-        .zip(&theta)
-        .map(|((k, s0), t)| {
-            if *k == VERTICAL_SPLIT {
-                FittedParameter {
-                    key: k,
-                    thesis_method: set.tire.first().map(|p| p.kvr),
-                    start: kvr_at(*s0),
-                    fitted: kvr_at(t.exp()),
-                }
-            } else if *k == LATERAL_SPLIT {
-                FittedParameter {
-                    key: k,
-                    thesis_method: Some(kby0),
-                    start: kby0 * s0,
-                    fitted: kby0 * t.exp(),
-                }
-            } else {
-                FittedParameter {
-                    key: k,
-                    thesis_method: thesis.iter().find(|(s, _)| s == k).map(|(_, v)| *v),
-                    start: *s0,
-                    fitted: t.exp(),
-                }
-            }
-        })
-        .collect();
-    let residuals = targets
-        .iter()
-        .enumerate()
-        .map(|(i, tg)| TestResidual {
-            test: tg.test,
-            surface: tg.surface.clone(),
-            start: start_rms[i],
-            thesis_method: thesis_rms[i],
-            fitted: fitted_rms[i],
-        })
-        .collect();
-    Ok(FitResult {
-        parameters,
-        residuals,
-        iterations,
-        set: fitted_set,
-        thesis_set,
-    })
 }
 
 /// Minimum of `f` over `x` (a log ratio): a scan over 0.01 … 100 in 49 points (factor 1.21; a

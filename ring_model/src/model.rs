@@ -256,6 +256,31 @@ impl Constraints {
             contact: false,
         }
     }
+
+    /// Zero the rates of the belt freedoms held fixed.
+    #[inline(always)]
+    fn apply(&self, d: &mut BeltState) {
+        if !self.x {
+            d.dx = 0.0;
+            d.vx = 0.0;
+        }
+        if !self.y {
+            d.dy = 0.0;
+            d.vy = 0.0;
+        }
+        if !self.z {
+            d.dz = 0.0;
+            d.vz = 0.0;
+        }
+        if !self.spin {
+            d.twist = 0.0;
+            d.spin = 0.0;
+        }
+        if !self.tilt {
+            d.dtilt = 0.0;
+            d.tilt_rate = 0.0;
+        }
+    }
 }
 
 /// Everything the model reports at one instant.
@@ -438,6 +463,162 @@ pub struct ContactConstants {
     pub ksoil: f64,
 }
 
+/// The contact seen from the belt at one evaluation: the surface normal `n`, the contact
+/// frame (`tx` along the heading in the surface plane, `ty` = n × tx), the normal force, the
+/// moment arm R_l, the forward speed (signed and absolute), the slip velocities and the
+/// surface's friction scale.
+#[derive(Clone, Copy)]
+struct ContactKinematics {
+    n: [f64; 3],
+    tx: [f64; 3],
+    ty: [f64; 3],
+    fn_: f64,
+    arm: f64,
+    v_x: f64,
+    vabs: f64,
+    vsx: f64,
+    vsy: f64,
+    mu_scale: f64,
+}
+
+/// What the contact gives the belt's equations: the force on the belt, its moments about the
+/// belt centre (tilt and spin axes) and the tread deflection rates.
+#[derive(Clone, Copy, Default)]
+struct ContactLoads {
+    fc: [f64; 3],
+    mc_x: f64,
+    mc_y: f64,
+    du: f64,
+    dv: f64,
+}
+
+/// The contact values a surface's table gives the model (rigid road or soil), before the
+/// mapping to the model's contact constants.
+struct SurfaceValues {
+    mu: f64,
+    kk: f64,
+    kcx: f64,
+    a: f64,
+    fr: f64,
+    rr: f64,
+    /// Whole-tire lateral stiffness to reproduce (kl or kl,tot,soil), N/m.
+    kl: f64,
+    /// Whole-tire lateral damping to reproduce (cl or cl,soil), N s/m.
+    cl: f64,
+    kf: f64,
+    km: f64,
+    kappa_peak: f64,
+    alpha_peak: f64,
+    slide: f64,
+    kgamma: f64,
+    /// Soil spring (0 on rigid road), N/m.
+    ksoil: f64,
+}
+
+/// The vertical contact law, the soil's shear (none on rigid road) and the contact values of
+/// the resolved surface.
+fn surface_values(set: &Resolved) -> Result<(Vertical, Option<SoilShear>, SurfaceValues), ModelError> {
+    let t = set.tire;
+    Ok(match set.surface {
+        SurfaceParams::Rigid(r) => (
+            Vertical::Rigid,
+            None,
+            SurfaceValues {
+                mu: r.mu,
+                kk: r.kk,
+                kcx: r.kcx,
+                a: r.a,
+                fr: r.fr,
+                rr: r.rr,
+                kl: r.kl,
+                cl: r.cl,
+                kf: r.kf,
+                km: r.km,
+                kappa_peak: r.kappa_peak,
+                alpha_peak: r.alpha_peak,
+                slide: r.slide_ratio,
+                kgamma: r.kgamma,
+                ksoil: 0.0,
+            },
+        ),
+        SurfaceParams::Soil(s, model, bekker) => {
+            let area = 2.0 * s.a_soil * t.b;
+            let vertical = match (model, bekker) {
+                (SoilModel::Linear, _) => {
+                    let split = s.ksoil / (t.kvr + s.ksoil);
+                    let c_c = t.cvr * split * split + s.csoil * (1.0 - split) * (1.0 - split);
+                    Vertical::SoilLinear {
+                        k_c: t.kvr * split,
+                        c_c,
+                        split,
+                    }
+                }
+                (SoilModel::Bekker, Some(b)) => Vertical::SoilBekker {
+                    b,
+                    area,
+                    ksoil: s.ksoil,
+                    csoil: s.csoil,
+                },
+                (SoilModel::Bekker, None) => {
+                    return Err(ModelError::Inconsistent(format!(
+                        "surface `{}` uses soil_model = \"bekker\" but gives no n, kc, kphi",
+                        set.surface_name
+                    )));
+                }
+            };
+            let shear = SoilShear {
+                area,
+                cohesion: s.cohesion,
+                tan_phi: s.friction_angle.tan(),
+            };
+            (
+                vertical,
+                Some(shear),
+                SurfaceValues {
+                    mu: s.mu,
+                    kk: s.kk_soil,
+                    kcx: s.kcx_soil,
+                    a: s.a_soil,
+                    fr: s.fr_soil,
+                    rr: s.rr_soil,
+                    kl: s.kl_tot_soil,
+                    cl: s.cl_soil,
+                    kf: s.kf_soil,
+                    km: s.km_soil,
+                    kappa_peak: 0.2,
+                    alpha_peak: 0.15,
+                    slide: 1.0,
+                    kgamma: 0.0,
+                    ksoil: s.ksoil,
+                },
+            )
+        }
+    })
+}
+
+/// The contact's lateral spring and damper (k_cy, c_cy) that, in series with the sidewall's
+/// lateral (kby, cby) and tilt (kbγ, cbγ at the moment arm `arm`) elements, give the whole-tire
+/// lateral stiffness `kl` and damping `cl`: 1/kl = 1/kby + arm²/kbγ + 1/k_cy, and likewise the
+/// damping shares cl/kl² = cby/kby² + cbγ arm²/kbγ² + c_cy/k_cy².
+fn contact_lateral(t: &TireParams, arm: f64, kl: f64, cl: f64) -> Result<(f64, f64), ModelError> {
+    let compliance = 1.0 / kl - 1.0 / t.kby - arm * arm / t.kbgamma;
+    if compliance <= 0.0 {
+        return Err(ModelError::Inconsistent(format!(
+            "spindle lateral stiffness {:.1} kN/m is stiffer than the sidewall alone allows (kby {:.1} kN/m and kbγ {:.1} kN m/rad in series give {:.1} kN/m): no contact spring k_cy can reproduce it",
+            kl / 1e3,
+            t.kby / 1e3,
+            t.kbgamma / 1e3,
+            1.0 / (1.0 / t.kby + arm * arm / t.kbgamma) / 1e3
+        )));
+    }
+    let k_cy = 1.0 / compliance;
+    let c_share = cl / (kl * kl) - t.cby / (t.kby * t.kby) - t.cbgamma * arm * arm / (t.kbgamma * t.kbgamma);
+    // A negative share means the sidewall dampers alone already give more than cl; the
+    // contact then gets no damper of its own.
+    let c_cy = (k_cy * k_cy * c_share).max(0.0);
+    Ok((k_cy, c_cy))
+}
+
 impl TireModel {
     /// Build the model from a resolved set.
     pub fn new(set: &Resolved, options: ModelOptions) -> Result<Self, ModelError> {
@@ -456,97 +637,25 @@ impl TireModel {
         let fz0 = load + t.mb * GRAVITY;
         let tread0 = fz0 / t.kvr;
         let arm = t.r0 - tread0;
-        let (vertical, soil, base) = match set.surface {
-            SurfaceParams::Rigid(r) => (
-                Vertical::Rigid,
-                None,
-                (
-                    r.mu,
-                    r.kk,
-                    r.kcx,
-                    r.a,
-                    r.fr,
-                    r.rr,
-                    r.kl,
-                    r.cl,
-                    r.kf,
-                    r.km,
-                    r.kappa_peak,
-                    r.alpha_peak,
-                    r.slide_ratio,
-                    r.kgamma,
-                    0.0,
-                ),
-            ),
-            SurfaceParams::Soil(s, model, bekker) => {
-                let area = 2.0 * s.a_soil * t.b;
-                let vertical = match (model, bekker) {
-                    (SoilModel::Linear, _) => {
-                        let split = s.ksoil / (t.kvr + s.ksoil);
-                        let c_c = t.cvr * split * split + s.csoil * (1.0 - split) * (1.0 - split);
-                        Vertical::SoilLinear {
-                            k_c: t.kvr * split,
-                            c_c,
-                            split,
-                        }
-                    }
-                    (SoilModel::Bekker, Some(b)) => Vertical::SoilBekker {
-                        b,
-                        area,
-                        ksoil: s.ksoil,
-                        csoil: s.csoil,
-                    },
-                    (SoilModel::Bekker, None) => {
-                        return Err(ModelError::Inconsistent(format!(
-                            "surface `{}` uses soil_model = \"bekker\" but gives no n, kc, kphi",
-                            set.surface_name
-                        )));
-                    }
-                };
-                let shear = SoilShear {
-                    area,
-                    cohesion: s.cohesion,
-                    tan_phi: s.friction_angle.tan(),
-                };
-                (
-                    vertical,
-                    Some(shear),
-                    (
-                        s.mu,
-                        s.kk_soil,
-                        s.kcx_soil,
-                        s.a_soil,
-                        s.fr_soil,
-                        s.rr_soil,
-                        s.kl_tot_soil,
-                        s.cl_soil,
-                        s.kf_soil,
-                        s.km_soil,
-                        0.2,
-                        0.15,
-                        1.0,
-                        0.0,
-                        s.ksoil,
-                    ),
-                )
-            }
-        };
-        let (mu, kk, kcx, a, fr, rr, kl, cl, kf, km, kappa_peak, alpha_peak, slide, kgamma, ksoil) = base;
-        let compliance = 1.0 / kl - 1.0 / t.kby - arm * arm / t.kbgamma;
-        if compliance <= 0.0 {
-            return Err(ModelError::Inconsistent(format!(
-                "spindle lateral stiffness {:.1} kN/m is stiffer than the sidewall alone allows (kby {:.1} kN/m and kbγ {:.1} kN m/rad in series give {:.1} kN/m): no contact spring k_cy can reproduce it",
-                kl / 1e3,
-                t.kby / 1e3,
-                t.kbgamma / 1e3,
-                1.0 / (1.0 / t.kby + arm * arm / t.kbgamma) / 1e3
-            )));
-        }
-        let k_cy = 1.0 / compliance;
-        let c_share = cl / (kl * kl) - t.cby / (t.kby * t.kby) - t.cbgamma * arm * arm / (t.kbgamma * t.kbgamma);
-        // A negative share means the sidewall dampers alone already give more than cl; the
-        // contact then gets no damper of its own.
-        let c_cy = (k_cy * k_cy * c_share).max(0.0);
+        let (vertical, soil, base) = surface_values(set)?;
+        let SurfaceValues {
+            mu,
+            kk,
+            kcx,
+            a,
+            fr,
+            rr,
+            kl,
+            cl,
+            kf,
+            km,
+            kappa_peak,
+            alpha_peak,
+            slide,
+            kgamma,
+            ksoil,
+        } = base;
+        let (k_cy, c_cy) = contact_lateral(&t, arm, kl, cl)?;
         let resistance = if soil.is_some() {
             options.soil_resistance
         } else {
@@ -692,7 +801,6 @@ impl TireModel {
         let msth = -t.kbtheta * s.twist - t.cbtheta * (s.spin - rim.spin);
         let msg = -t.kbgamma * s.dtilt - t.cbgamma * (s.tilt_rate - rim.camber_rate);
 
-        let (xb, yb, zb) = (rim.x + s.dx, rim.y + s.dy, rim.z + s.dz);
         let mut out = TireOutput {
             force: [-fsx, -fsy, -fsz],
             moment: [-msg, -msth, 0.0],
@@ -703,160 +811,204 @@ impl TireModel {
             belt_radius: t.r0,
             ..TireOutput::default()
         };
-        let mut fc = [0.0; 3];
-        let (mut mc_x, mut mc_y) = (0.0, 0.0);
-        let mut du = 0.0;
-        let mut dv = 0.0;
-
-        if cons.contact {
-            let ts = terrain.sample(xb, yb);
-            let inv_n = 1.0 / (1.0 + ts.slope_x * ts.slope_x + ts.slope_y * ts.slope_y).sqrt();
-            let n = [-ts.slope_x * inv_n, -ts.slope_y * inv_n, inv_n];
-            let h = (zb - ts.height) * n[2];
-            let hdot = (s.vz - ts.slope_x * s.vx - ts.slope_y * s.vy) * n[2];
-            let rho = t.r0 - h;
-            let (fn_, tread, sinkage) = self.normal_force(rho, -hdot, s.soil_zmax);
-            let arm = t.r0 - tread;
-            // contact frame: tangent along the heading projected on the plane, lateral = n × t_x
-            let txr = [1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]];
-            let inv_t = 1.0 / (txr[0] * txr[0] + txr[1] * txr[1] + txr[2] * txr[2]).sqrt();
-            let tx = [txr[0] * inv_t, txr[1] * inv_t, txr[2] * inv_t];
-            let ty = [
-                n[1] * tx[2] - n[2] * tx[1],
-                n[2] * tx[0] - n[0] * tx[2],
-                n[0] * tx[1] - n[1] * tx[0],
-            ];
-            let sv = ts.surface_velocity;
-            let vrel = [s.vx - sv[0], s.vy - sv[1], s.vz - sv[2]];
-            let vrim = [rim.vx - sv[0], rim.vy - sv[1], rim.vz - sv[2]];
-            let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-            let v_x = dot(vrim, tx);
-            let vabs = v_x.abs();
-            let vsx = dot(vrel, tx) - c.rr * s.spin;
-            let vsy = dot(vrel, ty) + arm * s.tilt_rate;
-            let vfloor = vabs.max(self.options.low_speed);
-            out.kappa = -vsx / vfloor;
-            if ANGLES {
-                out.alpha = (-vsy / vfloor).atan();
-            }
-            out.forward_speed = v_x;
-            out.rho = rho.max(0.0);
-
-            let in_contact = fn_ > 0.0;
-            if in_contact {
-                let sat = self.options.saturation;
-                let fade = (1.0 - vabs * self.inv_low_speed).max(0.0);
-                // friction available: μ F_n on the road, the soil's shear limit on soil
-                let cap0 = if !sat {
-                    f64::INFINITY
-                } else if let Some(sh) = self.soil {
-                    (c.mu * ts.mu_scale * fn_).min(sh.area * sh.cohesion + fn_ * sh.tan_phi)
-                } else {
-                    c.mu * ts.mu_scale * fn_
-                };
-                // beyond the peak the force stays at the cap (see crate::slip)
-                let fex = c.kcx * s.u;
-                let fey = c.k_cy * s.v;
-                // sliding slips of the contact's slip dampers (crate::slip)
-                let (sx, sy) = if !sat {
-                    (fex / c.kk, fey / c.kf)
-                } else {
-                    let inv_cap = 1.0 / cap0;
-                    let (nx, ny) = (fex * inv_cap, fey * inv_cap);
-                    let y = (nx * nx + ny * ny).sqrt();
-                    if y > 0.0 {
-                        let q = cap0 / y;
-                        (
-                            q * self.inv_kk * self.shape_x.psi(y) * nx,
-                            q * self.inv_kf * self.shape_y.psi(y) * ny,
-                        )
-                    } else {
-                        (0.0, 0.0)
-                    }
-                };
-                du = -vsx - vabs * sx;
-                dv = -vsy - vabs * sy;
-                let mut fx = fex + c.c_low * fade * du;
-                let mut fy = fey + c.c_cy * dv + c.kgamma * (rim.camber + s.dtilt);
-                let e2 = fx * fx + fy * fy;
-                if e2 > cap0 * cap0 {
-                    let r = cap0 / e2.sqrt();
-                    fx *= r;
-                    fy *= r;
-                }
-                let mz = -self.trail0 * trail_factor(sy, c.alpha_peak) * fy;
-                let spin_sign = (s.spin * c.rr * self.inv_rr_speed).tanh();
-                let (m_rr, f_rr) = match c.resistance {
-                    Resistance::Moment => (-c.fr * fn_ * arm * spin_sign, 0.0),
-                    Resistance::CentreForce => (0.0, -c.fr * fn_ * (v_x * self.inv_rr_speed).tanh()),
-                };
-                // contact force on the belt and its moment about the belt centre (r = −R_l n)
-                for i in 0..3 {
-                    fc[i] = fn_ * n[i] + fx * tx[i] + fy * ty[i] + f_rr * tx[i];
-                }
-                // r × F with r = −arm n: −arm (fx ty − fy tx)
-                mc_x = -arm * (fx * ty[0] - fy * tx[0]);
-                mc_y = -arm * (fx * ty[1] - fy * tx[1]) + m_rr;
-                out.fx_contact = fx + f_rr;
-                out.fy_contact = fy;
-                out.mz_contact = mz;
-                out.moment[2] = mz;
-                out.kappa_transient = sx;
-                if ANGLES {
-                    out.alpha_transient = sy.atan();
-                }
-                out.friction_limit = cap0;
-            } else {
-                // airborne: the tread springs back
-                let relax = vabs / c.sigma_kappa + 1.0 / AIR_RELAX_TIME;
-                du = -relax * s.u;
-                dv = -(vabs / c.sigma_c + 1.0 / AIR_RELAX_TIME) * s.v;
-            }
-            out.fz_contact = fn_;
-            out.in_contact = in_contact;
-            out.sinkage = sinkage;
-            out.tread_deflection = tread;
-            out.belt_radius = arm;
-            out.loaded_radius = (rim.z - ts.height) * n[2] + sinkage;
-        }
+        let cl = if cons.contact {
+            self.contact::<ANGLES, T>(s, rim, terrain, &mut out)
+        } else {
+            ContactLoads::default()
+        };
 
         let inv_mb = self.inv_mb;
         let mut d = BeltState {
             dx: s.vx - rim.vx,
             dy: s.vy - rim.vy,
             dz: s.vz - rim.vz,
-            vx: (fsx + fc[0] + ext.fx) * inv_mb,
-            vy: (fsy + fc[1] + ext.fy) * inv_mb,
-            vz: (fsz + fc[2] + ext.fz) * inv_mb - GRAVITY,
+            vx: (fsx + cl.fc[0] + ext.fx) * inv_mb,
+            vy: (fsy + cl.fc[1] + ext.fy) * inv_mb,
+            vz: (fsz + cl.fc[2] + ext.fz) * inv_mb - GRAVITY,
             twist: s.spin - rim.spin,
-            spin: (msth + mc_y + ext.my) * self.inv_iby,
+            spin: (msth + cl.mc_y + ext.my) * self.inv_iby,
             dtilt: s.tilt_rate - rim.camber_rate,
-            tilt_rate: (msg + mc_x + ext.mx) * self.inv_ibx,
-            u: du,
-            v: dv,
+            tilt_rate: (msg + cl.mc_x + ext.mx) * self.inv_ibx,
+            u: cl.du,
+            v: cl.dv,
             soil_zmax: 0.0,
         };
-        if !cons.x {
-            d.dx = 0.0;
-            d.vx = 0.0;
-        }
-        if !cons.y {
-            d.dy = 0.0;
-            d.vy = 0.0;
-        }
-        if !cons.z {
-            d.dz = 0.0;
-            d.vz = 0.0;
-        }
-        if !cons.spin {
-            d.twist = 0.0;
-            d.spin = 0.0;
-        }
-        if !cons.tilt {
-            d.dtilt = 0.0;
-            d.tilt_rate = 0.0;
-        }
+        cons.apply(&mut d);
         (d, out)
+    }
+
+    /// The contact at one evaluation: the surface under the belt centre, the contact frame, the
+    /// slip velocities and the normal force, then the tread's forces in contact or its
+    /// relaxation in the air; the contact outputs are written into `out`.
+    #[inline(always)]
+    fn contact<const ANGLES: bool, T: Terrain + ?Sized>(
+        &self,
+        s: &BeltState,
+        rim: &RimState,
+        terrain: &T,
+        out: &mut TireOutput,
+    ) -> ContactLoads {
+        let t = &self.tire;
+        let c = &self.contact;
+        let (xb, yb, zb) = (rim.x + s.dx, rim.y + s.dy, rim.z + s.dz);
+        let ts = terrain.sample(xb, yb);
+        let inv_n = 1.0 / (1.0 + ts.slope_x * ts.slope_x + ts.slope_y * ts.slope_y).sqrt();
+        let n = [-ts.slope_x * inv_n, -ts.slope_y * inv_n, inv_n];
+        let h = (zb - ts.height) * n[2];
+        let hdot = (s.vz - ts.slope_x * s.vx - ts.slope_y * s.vy) * n[2];
+        let rho = t.r0 - h;
+        let (fn_, tread, sinkage) = self.normal_force(rho, -hdot, s.soil_zmax);
+        let arm = t.r0 - tread;
+        // contact frame: tangent along the heading projected on the plane, lateral = n × t_x
+        let txr = [1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]];
+        let inv_t = 1.0 / (txr[0] * txr[0] + txr[1] * txr[1] + txr[2] * txr[2]).sqrt();
+        let tx = [txr[0] * inv_t, txr[1] * inv_t, txr[2] * inv_t];
+        let ty = [
+            n[1] * tx[2] - n[2] * tx[1],
+            n[2] * tx[0] - n[0] * tx[2],
+            n[0] * tx[1] - n[1] * tx[0],
+        ];
+        let sv = ts.surface_velocity;
+        let vrel = [s.vx - sv[0], s.vy - sv[1], s.vz - sv[2]];
+        let vrim = [rim.vx - sv[0], rim.vy - sv[1], rim.vz - sv[2]];
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let v_x = dot(vrim, tx);
+        let vabs = v_x.abs();
+        let vsx = dot(vrel, tx) - c.rr * s.spin;
+        let vsy = dot(vrel, ty) + arm * s.tilt_rate;
+        let vfloor = vabs.max(self.options.low_speed);
+        out.kappa = -vsx / vfloor;
+        if ANGLES {
+            out.alpha = (-vsy / vfloor).atan();
+        }
+        out.forward_speed = v_x;
+        out.rho = rho.max(0.0);
+
+        let in_contact = fn_ > 0.0;
+        let loads = if in_contact {
+            let k = ContactKinematics {
+                n,
+                tx,
+                ty,
+                fn_,
+                arm,
+                v_x,
+                vabs,
+                vsx,
+                vsy,
+                mu_scale: ts.mu_scale,
+            };
+            self.tread_forces::<ANGLES>(s, rim, &k, out)
+        } else {
+            // airborne: the tread springs back
+            let relax = vabs / c.sigma_kappa + 1.0 / AIR_RELAX_TIME;
+            ContactLoads {
+                du: -relax * s.u,
+                dv: -(vabs / c.sigma_c + 1.0 / AIR_RELAX_TIME) * s.v,
+                ..ContactLoads::default()
+            }
+        };
+        out.fz_contact = fn_;
+        out.in_contact = in_contact;
+        out.sinkage = sinkage;
+        out.tread_deflection = tread;
+        out.belt_radius = arm;
+        out.loaded_radius = (rim.z - ts.height) * n[2] + sinkage;
+        loads
+    }
+
+    /// The tread in contact: the friction available, the slip dampers' sliding slips (see
+    /// [`crate::slip`]), the tread forces capped by the friction, the aligning and rolling
+    /// resistance moments, and the resulting force and moment on the belt.
+    #[inline(always)]
+    fn tread_forces<const ANGLES: bool>(
+        &self,
+        s: &BeltState,
+        rim: &RimState,
+        k: &ContactKinematics,
+        out: &mut TireOutput,
+    ) -> ContactLoads {
+        let c = &self.contact;
+        let ContactKinematics {
+            n,
+            tx,
+            ty,
+            fn_,
+            arm,
+            v_x,
+            vabs,
+            vsx,
+            vsy,
+            mu_scale,
+        } = *k;
+        let sat = self.options.saturation;
+        let fade = (1.0 - vabs * self.inv_low_speed).max(0.0);
+        // friction available: μ F_n on the road, the soil's shear limit on soil
+        let cap0 = if !sat {
+            f64::INFINITY
+        } else if let Some(sh) = self.soil {
+            (c.mu * mu_scale * fn_).min(sh.area * sh.cohesion + fn_ * sh.tan_phi)
+        } else {
+            c.mu * mu_scale * fn_
+        };
+        // beyond the peak the force stays at the cap (see crate::slip)
+        let fex = c.kcx * s.u;
+        let fey = c.k_cy * s.v;
+        // sliding slips of the contact's slip dampers (crate::slip)
+        let (sx, sy) = if !sat {
+            (fex / c.kk, fey / c.kf)
+        } else {
+            let inv_cap = 1.0 / cap0;
+            let (nx, ny) = (fex * inv_cap, fey * inv_cap);
+            let y = (nx * nx + ny * ny).sqrt();
+            if y > 0.0 {
+                let q = cap0 / y;
+                (
+                    q * self.inv_kk * self.shape_x.psi(y) * nx,
+                    q * self.inv_kf * self.shape_y.psi(y) * ny,
+                )
+            } else {
+                (0.0, 0.0)
+            }
+        };
+        let du = -vsx - vabs * sx;
+        let dv = -vsy - vabs * sy;
+        let mut fx = fex + c.c_low * fade * du;
+        let mut fy = fey + c.c_cy * dv + c.kgamma * (rim.camber + s.dtilt);
+        let e2 = fx * fx + fy * fy;
+        if e2 > cap0 * cap0 {
+            let r = cap0 / e2.sqrt();
+            fx *= r;
+            fy *= r;
+        }
+        let mz = -self.trail0 * trail_factor(sy, c.alpha_peak) * fy;
+        let spin_sign = (s.spin * c.rr * self.inv_rr_speed).tanh();
+        let (m_rr, f_rr) = match c.resistance {
+            Resistance::Moment => (-c.fr * fn_ * arm * spin_sign, 0.0),
+            Resistance::CentreForce => (0.0, -c.fr * fn_ * (v_x * self.inv_rr_speed).tanh()),
+        };
+        // contact force on the belt and its moment about the belt centre (r = −R_l n)
+        let mut fc = [0.0; 3];
+        for i in 0..3 {
+            fc[i] = fn_ * n[i] + fx * tx[i] + fy * ty[i] + f_rr * tx[i];
+        }
+        out.fx_contact = fx + f_rr;
+        out.fy_contact = fy;
+        out.mz_contact = mz;
+        out.moment[2] = mz;
+        out.kappa_transient = sx;
+        if ANGLES {
+            out.alpha_transient = sy.atan();
+        }
+        out.friction_limit = cap0;
+        ContactLoads {
+            fc,
+            // r × F with r = −arm n: −arm (fx ty − fy tx)
+            mc_x: -arm * (fx * ty[0] - fy * tx[0]),
+            mc_y: -arm * (fx * ty[1] - fy * tx[1]) + m_rr,
+            du,
+            dv,
+        }
     }
 
     /// Work done after each integration step that is not a time derivative: at standstill the

@@ -782,6 +782,42 @@ impl Parser<'_> {
         let name = self.string(set, "set", "name", true)?;
         let tire_name = self.string(set, "set", "tire", false)?;
         let description = self.string(set, "set", "description", false)?;
+        let loads = self.loads(set)?;
+        let n_loads = loads.len();
+        let provenance = self.provenance(set)?;
+        let tire_t = self.table(root, "top level", "tire")?;
+        let tire = self
+            .group(tire_t, "tire", &TireParams::SPECS, n_loads, &[])?
+            .into_iter()
+            .map(TireParams::from_array)
+            .collect();
+        let surf_t = self.table(root, "top level", "surface")?;
+        if surf_t.is_empty() {
+            return Err(self.wrong(
+                "top level",
+                "surface",
+                &toml::Value::Table(surf_t.clone()),
+                "expected at least one [surface.NAME]",
+            ));
+        }
+        let mut surfaces = Vec::new();
+        for (sname, sv) in surf_t {
+            surfaces.push(self.surface(sname, sv, n_loads)?);
+        }
+        Ok(ParamSet {
+            name,
+            tire_name,
+            description,
+            provenance,
+            loads,
+            tire,
+            surfaces,
+            origin: self.file.to_string(),
+        })
+    }
+
+    /// `[set] loads`: the static loads the tables refer to, N, positive and strictly ascending.
+    fn loads(&self, set: &toml::Table) -> Result<Vec<f64>, ParamError> {
         let loads_v = set.get("loads").ok_or_else(|| ParamError::MissingKey {
             file: self.file.to_string(),
             section: "set".to_string(),
@@ -813,6 +849,11 @@ impl Parser<'_> {
                 rule: "loads must be positive and strictly ascending".to_string(),
             })));
         }
+        Ok(loads)
+    }
+
+    /// `[set.provenance]`: free-form entries in file order (non-strings as their TOML text).
+    fn provenance(&self, set: &toml::Table) -> Result<Vec<(String, String)>, ParamError> {
         let mut provenance = Vec::new();
         if let Some(p) = set.get("provenance") {
             let t = p
@@ -826,101 +867,82 @@ impl Parser<'_> {
                 provenance.push((k.clone(), text));
             }
         }
-        let tire_t = self.table(root, "top level", "tire")?;
-        let tire = self
-            .group(tire_t, "tire", &TireParams::SPECS, n_loads, &[])?
-            .into_iter()
-            .map(TireParams::from_array)
-            .collect();
-        let surf_t = self.table(root, "top level", "surface")?;
-        if surf_t.is_empty() {
-            return Err(self.wrong(
-                "top level",
-                "surface",
-                &toml::Value::Table(surf_t.clone()),
-                "expected at least one [surface.NAME]",
-            ));
-        }
-        let mut surfaces = Vec::new();
-        for (sname, sv) in surf_t {
-            let section = format!("surface.{sname}");
-            let st = sv
-                .as_table()
-                .ok_or_else(|| self.wrong("surface", sname, sv, "expected a table"))?;
-            let kind = self.string(st, &section, "type", true)?;
-            let table = match kind.as_str() {
-                "rigid" => SurfaceTable::Rigid(
-                    self.group(st, &section, &RigidParams::SPECS, n_loads, &["type"])?
-                        .into_iter()
-                        .map(RigidParams::from_array)
-                        .collect(),
-                ),
-                "soil" => {
-                    let model = match self.string(st, &section, "soil_model", false)?.as_str() {
-                        "" | "linear" => SoilModel::Linear,
-                        "bekker" => SoilModel::Bekker,
-                        other => {
-                            return Err(self.wrong(
-                                &section,
-                                "soil_model",
-                                &toml::Value::String(other.to_string()),
-                                "expected \"linear\" (the thesis's soil spring) or \"bekker\"",
-                            ));
-                        }
-                    };
-                    let bekker_keys: Vec<&str> = BekkerParams::SPECS.iter().map(|s| s.key).collect();
-                    let mut extra = vec!["type", "soil_model"];
-                    let has_bekker = bekker_keys.iter().any(|k| st.contains_key(*k));
-                    if model == SoilModel::Bekker || has_bekker {
-                        extra.extend(bekker_keys.iter().copied());
-                    }
-                    let params = self
-                        .group(st, &section, &SoilParams::SPECS, n_loads, &extra)?
-                        .into_iter()
-                        .map(SoilParams::from_array)
-                        .collect();
-                    let bekker = if model == SoilModel::Bekker || has_bekker {
-                        let mut sub = toml::Table::new();
-                        for k in &bekker_keys {
-                            if let Some(v) = st.get(*k) {
-                                sub.insert((*k).to_string(), v.clone());
-                            }
-                        }
-                        Some(
-                            self.group(&sub, &section, &BekkerParams::SPECS, n_loads, &[])?
-                                .into_iter()
-                                .map(BekkerParams::from_array)
-                                .collect(),
-                        )
-                    } else {
-                        None
-                    };
-                    SurfaceTable::Soil { params, model, bekker }
-                }
-                other => {
-                    return Err(self.wrong(
-                        &section,
-                        "type",
-                        &toml::Value::String(other.to_string()),
-                        "expected \"rigid\" or \"soil\"",
-                    ));
-                }
-            };
-            surfaces.push(Surface {
-                name: sname.clone(),
-                table,
-            });
-        }
-        Ok(ParamSet {
-            name,
-            tire_name,
-            description,
-            provenance,
-            loads,
-            tire,
-            surfaces,
-            origin: self.file.to_string(),
+        Ok(provenance)
+    }
+
+    /// One `[surface.NAME]`: rigid or soil by its `type`.
+    fn surface(&self, sname: &str, sv: &toml::Value, n_loads: usize) -> Result<Surface, ParamError> {
+        let section = format!("surface.{sname}");
+        let st = sv
+            .as_table()
+            .ok_or_else(|| self.wrong("surface", sname, sv, "expected a table"))?;
+        let kind = self.string(st, &section, "type", true)?;
+        let table = match kind.as_str() {
+            "rigid" => SurfaceTable::Rigid(
+                self.group(st, &section, &RigidParams::SPECS, n_loads, &["type"])?
+                    .into_iter()
+                    .map(RigidParams::from_array)
+                    .collect(),
+            ),
+            "soil" => self.soil(st, &section, n_loads)?,
+            other => {
+                return Err(self.wrong(
+                    &section,
+                    "type",
+                    &toml::Value::String(other.to_string()),
+                    "expected \"rigid\" or \"soil\"",
+                ));
+            }
+        };
+        Ok(Surface {
+            name: sname.to_string(),
+            table,
         })
+    }
+
+    /// A soil surface's tables: its law (`soil_model`), the soil parameters and, for Bekker or
+    /// when any Bekker key is given, the Bekker constants.
+    fn soil(&self, st: &toml::Table, section: &str, n_loads: usize) -> Result<SurfaceTable, ParamError> {
+        let model = match self.string(st, section, "soil_model", false)?.as_str() {
+            "" | "linear" => SoilModel::Linear,
+            "bekker" => SoilModel::Bekker,
+            other => {
+                return Err(self.wrong(
+                    section,
+                    "soil_model",
+                    &toml::Value::String(other.to_string()),
+                    "expected \"linear\" (the thesis's soil spring) or \"bekker\"",
+                ));
+            }
+        };
+        let bekker_keys: Vec<&str> = BekkerParams::SPECS.iter().map(|s| s.key).collect();
+        let mut extra = vec!["type", "soil_model"];
+        let has_bekker = bekker_keys.iter().any(|k| st.contains_key(*k));
+        if model == SoilModel::Bekker || has_bekker {
+            extra.extend(bekker_keys.iter().copied());
+        }
+        let params = self
+            .group(st, section, &SoilParams::SPECS, n_loads, &extra)?
+            .into_iter()
+            .map(SoilParams::from_array)
+            .collect();
+        let bekker = if model == SoilModel::Bekker || has_bekker {
+            let mut sub = toml::Table::new();
+            for k in &bekker_keys {
+                if let Some(v) = st.get(*k) {
+                    sub.insert((*k).to_string(), v.clone());
+                }
+            }
+            Some(
+                self.group(&sub, section, &BekkerParams::SPECS, n_loads, &[])?
+                    .into_iter()
+                    .map(BekkerParams::from_array)
+                    .collect(),
+            )
+        } else {
+            None
+        };
+        Ok(SurfaceTable::Soil { params, model, bekker })
     }
 }
 
