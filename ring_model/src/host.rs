@@ -7,6 +7,41 @@
 //! co-simulation) and integrates the belt at its internal step. The terrain is the plane the host
 //! reports (height under the wheel centre, unit normal, friction scale). This module does
 //! kinematics only; the physics is [`crate::model`].
+//!
+//! # Example
+//!
+//! A tire rolling at 10 m/s on level road, its axle held at the height that carries the static
+//! load F at rest, z = R0 − F/kbz − (F + mb g)/kvr, and spinning at the free-rolling rate
+//! Ω = V/Re (Re the effective rolling radius): after 0.1 s it still carries the load.
+//!
+//! ```
+//! use ring_model::host::{TerrainInput, Tire, WheelKinematics};
+//! use ring_model::integrate::DEFAULT_INTERNAL_STEP;
+//! use ring_model::params::GRAVITY;
+//! use ring_model::{ModelOptions, ParamSet, TireModel};
+//!
+//! let load = 18_911.0; // N
+//! let set = ParamSet::default_set();
+//! let model = TireModel::new(&set.resolve("rigid_road", load)?, ModelOptions::default())?;
+//! let p = model.tire;
+//! let z = p.r0 - load / p.kbz - (load + p.mb * GRAVITY) / p.kvr;
+//! let (v, spin) = (10.0, 10.0 / model.contact.rr);
+//! let wheel = |t: f64| WheelKinematics::from_heading([v * t, 0.0, z], [v, 0.0, 0.0], 0.0, 0.0, spin, 0.0, 0.0);
+//! let road = TerrainInput::level(0.0);
+//!
+//! let mut tire = Tire::new(model, DEFAULT_INTERNAL_STEP);
+//! tire.initialize(&wheel(0.0), &road)?;
+//! let dt = 1e-3; // s, the host's step
+//! let mut out = None;
+//! for i in 0..100 {
+//!     out = Some(tire.step(&wheel(i as f64 * dt), &road, dt)?);
+//! }
+//! let fz = out.unwrap().force[2]; // global z, N
+//! assert!((fz / load - 1.0).abs() < 0.01, "Fz = {fz} N");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! `examples/cleat.rs` rolls the same tire over a cleat.
 
 use crate::equilibrium::Targets;
 use crate::integrate::{DEFAULT_INTERNAL_STEP, Drive, rk4_with_k1, substeps};

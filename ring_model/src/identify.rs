@@ -1,4 +1,4 @@
-//! Identification: the thesis's formulas (digest §4, with the slips of §6 corrected) and the
+//! Identification: the thesis's formulas (Slade 2009, with the slips corrected) and the
 //! time-history tools that apply them to a virtual test. Shared by `ringsim` and the FE
 //! pipeline; depends on nothing but std.
 //!
@@ -233,8 +233,8 @@ pub fn rel_diff(value: f64, reference: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    //! The thesis's raw readings (digest §4) must give the recomputed values of digest §6 to
-    //! four significant figures.
+    //! The thesis's raw readings (Slade 2009) must give the recomputed values to four
+    //! significant figures.
     use super::*;
 
     fn sig4(value: f64, expected: f64) {

@@ -1,6 +1,6 @@
 //! The rigid ring tire model: equations of motion of the belt and the contact patch.
 //!
-//! Formulation (`shared/spec/ring_model.md`; Zegelaar–Pacejka in-plane, Maurice out-of-plane,
+//! Formulation (`docs/model.md`; Zegelaar–Pacejka in-plane, Maurice out-of-plane,
 //! Slade's soil springs). Frame C: x along the wheel heading, y left, z up (ISO 8855 / TYDEX W),
 //! moving and yawing with the wheel centre but not spinning. SI units.
 //!
@@ -416,7 +416,7 @@ pub struct TireModel {
     trail0: f64,
 }
 
-/// The contact constants the equations use (after the mapping of `ring_model.md`).
+/// The contact constants the equations use (after the mapping of `docs/model.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactConstants {
     /// Longitudinal slip stiffness, N.

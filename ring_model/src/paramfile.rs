@@ -254,6 +254,20 @@ impl ParamSet {
     }
 
     /// A file path if it exists, otherwise a built-in set name.
+    ///
+    /// ```
+    /// use ring_model::ParamSet;
+    ///
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../param_sets/rhd_315_80r22_5_thesis.toml");
+    /// let set = ParamSet::load(path)?;
+    /// // the tables at one static load on one surface, interpolated between the set's loads
+    /// let r = set.resolve("rigid_road", 18_911.0)?;
+    /// println!("{}: kvr = {:.0} kN/m, kbz = {:.0} kN/m", set.name, r.tire.kvr / 1e3, r.tire.kbz / 1e3);
+    /// assert_eq!(set.name, "rhd_315_80r22_5_thesis");
+    /// // the same set is built in under its name
+    /// assert_eq!(ParamSet::load("rhd_315_80r22_5_thesis")?.tire, set.tire);
+    /// # Ok::<(), ring_model::ParamError>(())
+    /// ```
     pub fn load(name_or_path: &str) -> Result<Self, ParamError> {
         let p = Path::new(name_or_path);
         if p.is_file() {

@@ -1,4 +1,4 @@
-//! Acceptance tests of the rigid ring model (issue 2): each asserts a physical or numerical fact.
+//! Acceptance tests of the rigid ring model: each asserts a physical or numerical fact.
 
 use ring_model::equilibrium::Targets;
 use ring_model::model::{ModelOptions, RimState, TireModel};
@@ -107,7 +107,7 @@ fn identify_recovers_the_corrected_set() {
         assert!(d.abs() < 0.05, "{n}: {} vs {} ({d:+.4})", q.value, q.set_value.unwrap());
     }
     // the multi-mode tests are reported as biased, not tuned: the ring's drop decays with ξ ≈ 0.08
-    // where the FE tire's did with 0.022 (issue 6 quotes the same figure)
+    // where the FE tire's did with 0.022
     let xi = find(&reports, "rigid_road", "drop", "xi_tot");
     assert_eq!(xi.kind, Kind::BiasedDamping);
     assert!(xi.value > 0.05 && xi.value < 0.12, "ξtot {}", xi.value);

@@ -1,4 +1,4 @@
-//! The thesis's virtual tests (digest §4), run on the rigid ring model itself, each returning
+//! The thesis's virtual tests (Slade 2009), run on the rigid ring model itself, each returning
 //! what the thesis identified from it next to the parameter set's value, plus the quarter-car
 //! runs (cleat, rough road, brake). `ringsim` is a command line over these functions; the
 //! identification formulas are [`crate::identify`].
@@ -6,6 +6,27 @@
 //! Every test starts from a steady state ([`TireModel::equilibrium`]) or from the thesis's
 //! initial condition (drop: tire held above the road), integrates at the context's output step
 //! `dt` with sub-steps of at most `max_step`, and records the outputs each `dt`.
+//!
+//! # Example
+//!
+//! The rotation test on the default set (rim fixed, tread rigid and free only to rotate, a
+//! tangential force at the tread held and released): the torsional stiffness identified from
+//! the response, kbθ = F R0 / θ_ss, against the set's value.
+//!
+//! ```
+//! use ring_model::integrate::DEFAULT_INTERNAL_STEP;
+//! use ring_model::virtual_tests::{self as vt, Context, ScenarioConfig};
+//! use ring_model::{ModelOptions, ParamSet};
+//!
+//! let set = ParamSet::default_set();
+//! let options = ModelOptions::default();
+//! let ctx = Context::new(&set, "rigid_road", 18_911.0, options, ScenarioConfig::default(), 1e-3, DEFAULT_INTERNAL_STEP)?;
+//! let report = vt::rotation(&ctx)?;
+//! let k = report.get("kbtheta").expect("the rotation test identifies kbtheta");
+//! println!("{} = {:.0} {} (set: {:?})", k.name, k.value, k.unit, k.set_value);
+//! assert!(k.rel_diff().unwrap().abs() < 0.02);
+//! # Ok::<(), vt::TestError>(())
+//! ```
 
 pub mod config;
 mod report;
