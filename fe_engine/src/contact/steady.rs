@@ -33,7 +33,7 @@ struct StickRun {
 /// stays put, the tire's material flows through it along the hoop streamlines while the tire
 /// turns, and the surface material moves under it. A material point's friction traction is
 /// then not history in time but history along its streamline: marching in the direction of
-/// the flow, the return mapping of [`node_rigid`] takes the upstream node's traction as the
+/// the flow, the return mapping of [`node_rigid`](super::node_rigid) takes the upstream node's traction as the
 /// committed one and, as the slip increment, the material's motion from the upstream node
 /// minus the surface's motion while the tire turns by the angle between them,
 /// `Δs = P [(x_k − x_{k−1}) − m(x_{k−1}, Δθ_k)]`. A point touches down between an open and a

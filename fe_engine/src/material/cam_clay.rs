@@ -1,7 +1,7 @@
 //! Modified Cam-clay (Roscoe & Burland 1968) with a tension shift: an elliptical yield surface
 //! that hardens with plastic compaction.
 //!
-//! In the strain measure of [`StrainMeasure`](super::StrainMeasure) (Hencky by default), linear
+//! In the strain measure of [`StrainMeasure`] (Hencky by default), linear
 //! elasticity (K, G); invariants (compression positive) `P = −tr σ / 3`, `Q = √(3 J2)`:
 //!
 //! - yield `F = Q²/M² + (P + Pₜ)(P − P_c) ≤ 0`, an ellipse from `P = −Pₜ` to `P = P_c`, top

@@ -1,7 +1,7 @@
 //! Drucker–Prager plasticity: elastic–perfectly plastic, associative or with a dilatancy angle,
 //! with an optional dilatancy cut-off.
 //!
-//! In the strain measure of [`StrainMeasure`](super::StrainMeasure) (Hencky by default),
+//! In the strain measure of [`StrainMeasure`] (Hencky by default),
 //! `σ = ℂᵉ : (ε − εᵖ)` with shear modulus `G` and bulk modulus `K`, `p = tr σ / 3` (tension
 //! positive), `√J2 = |dev σ| / √2`:
 //!

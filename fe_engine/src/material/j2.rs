@@ -1,7 +1,7 @@
 //! Elastic–plastic J2 (von Mises) material with linear isotropic hardening `H` (`H = 0`:
 //! elastic–perfectly plastic).
 //!
-//! In the strain measure `ε` of [`StrainMeasure`](super::StrainMeasure) (Hencky by default),
+//! In the strain measure `ε` of [`StrainMeasure`] (Hencky by default),
 //! `σ = ℂᵉ : (ε − εᵖ)`, `ℂᵉ = λ I⊗I + 2μ 𝕀`, `K = λ + 2μ/3`:
 //!
 //! - yield `f = q − (σy + H ᾱ) ≤ 0`, `q = √(3/2) |dev σ|`, `ᾱ` the accumulated equivalent

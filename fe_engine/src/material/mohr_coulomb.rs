@@ -1,7 +1,7 @@
 //! Mohr–Coulomb plasticity: elastic–perfectly plastic, associative or not (de Souza Neto, Perić &
 //! Owen 2008, §8.2; the return mapping of their Box 8.5 without hardening).
 //!
-//! In the strain measure of [`StrainMeasure`](super::StrainMeasure) (Hencky by default), in the
+//! In the strain measure of [`StrainMeasure`] (Hencky by default), in the
 //! ordered principal stresses `σ₁ ≥ σ₂ ≥ σ₃` (tension positive):
 //!
 //! - yield `Φ = (σ₁ − σ₃) + (σ₁ + σ₃) sin φ − 2c cos φ ≤ 0`, plastic potential
