@@ -10,6 +10,8 @@
 #[path = "../tests/support/mod.rs"]
 mod support;
 
+use ring_fmu::direct::input_column;
+use ring_fmu::vr;
 use std::time::Instant;
 use support::*;
 
@@ -46,10 +48,10 @@ fn main() {
     let mut t = 0.0;
     // the inputs of a wheel rolling steadily at 10 m/s with 5 % brake slip (advance x with time)
     let mut inp = rolling;
-    inp[2] = static_height(18911.0);
-    inp[9] = 0.0;
+    inp[input_column(vr::POS_Z)] = static_height(18911.0);
+    inp[input_column(vr::VEL_Z)] = 0.0;
     let full = time_loop(n, |_| unsafe {
-        inp[0] = 10.0 * t;
+        inp[input_column(vr::POS_X)] = 10.0 * t;
         (tire.set_real)(inst.c, ins.as_ptr(), ins.len(), inp.as_ptr());
         let s = (tire.do_step)(inst.c, t, h, 1);
         assert_eq!(s, 0);
@@ -72,10 +74,23 @@ fn main() {
     .unwrap();
     let mut direct = ring_model::host::Tire::new(model, 5e-4);
     let kin = ring_model::host::WheelKinematics::from_quaternion(
-        [0.0, 0.0, inp[2]],
-        [inp[7], inp[8], inp[9]],
-        [inp[3], inp[4], inp[5], inp[6]],
-        [inp[10], inp[11], inp[12]],
+        [0.0, 0.0, inp[input_column(vr::POS_Z)]],
+        [
+            inp[input_column(vr::VEL_X)],
+            inp[input_column(vr::VEL_Y)],
+            inp[input_column(vr::VEL_Z)],
+        ],
+        [
+            inp[input_column(vr::ROT_E0)],
+            inp[input_column(vr::ROT_E1)],
+            inp[input_column(vr::ROT_E2)],
+            inp[input_column(vr::ROT_E3)],
+        ],
+        [
+            inp[input_column(vr::OMEGA_X)],
+            inp[input_column(vr::OMEGA_Y)],
+            inp[input_column(vr::OMEGA_Z)],
+        ],
     );
     let ter = ring_model::host::TerrainInput::level(0.0);
     direct.initialize(&kin, &ter).unwrap();

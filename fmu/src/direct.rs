@@ -4,78 +4,84 @@
 //! Semantics are those of a co-simulation master: outputs at `t_0` come from
 //! `Tire::initialize` with the inputs of row 0; the step from `t_k` to `t_{k+1}` holds the
 //! inputs of row `k`; the outputs at `t_{k+1}` are those of that step.
+//!
+//! The input and output columns are the FMU's variables ([`VARIABLES`]), named and ordered by
+//! their value references.
 
+use crate::{VARIABLES, vr};
+use fmi2_shell::{Start, Var};
 use ring_model::host::{HostOutput, TerrainInput, Tire, WheelKinematics};
 use ring_model::model::{ModelOptions, TireModel};
 use ring_model::paramfile::ParamSet;
 use std::path::Path;
 
-/// Input columns (the FMU's input names), in the order of [`InputRow::values`].
-pub const INPUT_COLUMNS: [&str; 19] = [
-    "wheel.pos.x",
-    "wheel.pos.y",
-    "wheel.pos.z",
-    "wheel.rot.e0",
-    "wheel.rot.e1",
-    "wheel.rot.e2",
-    "wheel.rot.e3",
-    "wheel.lin_vel.x",
-    "wheel.lin_vel.y",
-    "wheel.lin_vel.z",
-    "wheel.ang_vel.x",
-    "wheel.ang_vel.y",
-    "wheel.ang_vel.z",
-    "terrain.height",
-    "terrain.normal.x",
-    "terrain.normal.y",
-    "terrain.normal.z",
-    "terrain.mu_scale",
-    "terrain.surface",
-];
+/// The first Real input's value reference.
+const FIRST_INPUT: u32 = *vr::REAL_INPUTS.start();
+/// Number of Real inputs.
+const N_REAL_INPUTS: usize = (*vr::REAL_INPUTS.end() - FIRST_INPUT + 1) as usize;
+/// Number of input columns: the Real inputs, then the Integer `terrain.surface`.
+pub const N_INPUTS: usize = N_REAL_INPUTS + 1;
+/// The first Real output's value reference.
+const FIRST_OUTPUT: u32 = *vr::REAL_OUTPUTS.start();
+/// Number of output columns: the Real outputs.
+pub const N_OUTPUTS: usize = (*vr::REAL_OUTPUTS.end() - FIRST_OUTPUT + 1) as usize;
 
-/// Defaults of the input columns (the FMU's start values).
-pub const INPUT_DEFAULTS: [f64; 19] = [
-    0.0,
-    0.0,
-    crate::DEFAULT_WHEEL_Z,
-    1.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    1.0,
-    1.0,
-    -1.0,
-];
+/// The input column of the variable `r`: the Real inputs in table order, then `terrain.surface`.
+pub const fn input_column(r: u32) -> usize {
+    if r == vr::TERRAIN_SURFACE {
+        N_REAL_INPUTS
+    } else {
+        (r - FIRST_INPUT) as usize
+    }
+}
 
-/// Output columns, in the order [`outputs`] gives them.
-pub const OUTPUT_COLUMNS: [&str; 17] = [
-    "force.x",
-    "force.y",
-    "force.z",
-    "moment.x",
-    "moment.y",
-    "moment.z",
-    "contact.fz",
-    "contact.fx",
-    "contact.fy",
-    "contact.mz",
-    "slip.kappa",
-    "slip.alpha",
-    "contact.sinkage",
-    "radius.loaded",
-    "radius.rolling",
-    "wheel.heading",
-    "wheel.camber",
-];
+/// The variable of input column `i`.
+const fn input_variable(i: usize) -> &'static Var {
+    if i == N_REAL_INPUTS {
+        &VARIABLES[vr::TERRAIN_SURFACE as usize]
+    } else {
+        &VARIABLES[FIRST_INPUT as usize + i]
+    }
+}
+
+/// Input columns (the FMU's input names, from [`VARIABLES`]), in the order of
+/// [`InputRow::values`].
+pub const INPUT_COLUMNS: [&str; N_INPUTS] = {
+    let mut c = [""; N_INPUTS];
+    let mut i = 0;
+    while i < N_INPUTS {
+        c[i] = input_variable(i).name;
+        i += 1;
+    }
+    c
+};
+
+/// Defaults of the input columns (the FMU's start values, from [`VARIABLES`]).
+pub const INPUT_DEFAULTS: [f64; N_INPUTS] = {
+    let mut d = [0.0; N_INPUTS];
+    let mut i = 0;
+    while i < N_INPUTS {
+        d[i] = match input_variable(i).start {
+            Start::Real(x) => x,
+            Start::Integer(k) => k as f64,
+            _ => panic!("an input without a numeric start value"),
+        };
+        i += 1;
+    }
+    d
+};
+
+/// Output columns (the FMU's Real output names, from [`VARIABLES`]), in the order [`outputs`]
+/// gives them.
+pub const OUTPUT_COLUMNS: [&str; N_OUTPUTS] = {
+    let mut c = [""; N_OUTPUTS];
+    let mut i = 0;
+    while i < N_OUTPUTS {
+        c[i] = VARIABLES[FIRST_OUTPUT as usize + i].name;
+        i += 1;
+    }
+    c
+};
 
 /// One row of inputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,31 +89,36 @@ pub struct InputRow {
     /// Time, s.
     pub time: f64,
     /// Values in [`INPUT_COLUMNS`] order.
-    pub values: [f64; 19],
+    pub values: [f64; N_INPUTS],
 }
 
-/// The output values of a host output, in [`OUTPUT_COLUMNS`] order.
-pub fn outputs(o: &HostOutput) -> [f64; 17] {
+/// The output values of a host output, in [`OUTPUT_COLUMNS`] order (each placed by its
+/// variable's value reference).
+pub fn outputs(o: &HostOutput) -> [f64; N_OUTPUTS] {
     let t = &o.tire;
-    [
-        o.force[0],
-        o.force[1],
-        o.force[2],
-        o.moment[0],
-        o.moment[1],
-        o.moment[2],
-        t.fz_contact,
-        t.fx_contact,
-        t.fy_contact,
-        t.mz_contact,
-        t.kappa,
-        t.alpha,
-        t.sinkage,
-        t.loaded_radius,
-        t.rolling_radius,
-        o.heading,
-        o.camber,
-    ]
+    let mut v = [0.0; N_OUTPUTS];
+    for (r, x) in [
+        (vr::FORCE_X, o.force[0]),
+        (vr::FORCE_Y, o.force[1]),
+        (vr::FORCE_Z, o.force[2]),
+        (vr::MOMENT_X, o.moment[0]),
+        (vr::MOMENT_Y, o.moment[1]),
+        (vr::MOMENT_Z, o.moment[2]),
+        (vr::CONTACT_FZ, t.fz_contact),
+        (vr::CONTACT_FX, t.fx_contact),
+        (vr::CONTACT_FY, t.fy_contact),
+        (vr::CONTACT_MZ, t.mz_contact),
+        (vr::KAPPA, t.kappa),
+        (vr::ALPHA, t.alpha),
+        (vr::SINKAGE, t.sinkage),
+        (vr::LOADED_RADIUS, t.loaded_radius),
+        (vr::ROLLING_RADIUS, t.rolling_radius),
+        (vr::HEADING, o.heading),
+        (vr::CAMBER, o.camber),
+    ] {
+        v[(r - FIRST_OUTPUT) as usize] = x;
+    }
+    v
 }
 
 /// Run settings.
@@ -157,26 +168,27 @@ pub fn read_inputs(path: &Path) -> Result<Vec<InputRow>, String> {
     Ok(rows)
 }
 
-fn kinematics(v: &[f64; 19]) -> (WheelKinematics, TerrainInput, i32) {
+fn kinematics(v: &[f64; N_INPUTS]) -> (WheelKinematics, TerrainInput, i32) {
+    let x = |r: u32| v[input_column(r)];
     let kin = WheelKinematics::from_quaternion(
-        [v[0], v[1], v[2]],
-        [v[7], v[8], v[9]],
-        [v[3], v[4], v[5], v[6]],
-        [v[10], v[11], v[12]],
+        [x(vr::POS_X), x(vr::POS_Y), x(vr::POS_Z)],
+        [x(vr::VEL_X), x(vr::VEL_Y), x(vr::VEL_Z)],
+        [x(vr::ROT_E0), x(vr::ROT_E1), x(vr::ROT_E2), x(vr::ROT_E3)],
+        [x(vr::OMEGA_X), x(vr::OMEGA_Y), x(vr::OMEGA_Z)],
     );
     (
         kin,
         TerrainInput {
-            height: v[13],
-            normal: [v[14], v[15], v[16]],
-            mu_scale: v[17],
+            height: x(vr::TERRAIN_HEIGHT),
+            normal: [x(vr::NORMAL_X), x(vr::NORMAL_Y), x(vr::NORMAL_Z)],
+            mu_scale: x(vr::TERRAIN_MU),
         },
-        v[18] as i32,
+        x(vr::TERRAIN_SURFACE) as i32,
     )
 }
 
 /// Run the rows: outputs at every row's time.
-pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; 17]>, String> {
+pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; N_OUTPUTS]>, String> {
     let set = ParamSet::from_file(&s.set_file).map_err(|e| e.to_string())?;
     let names: Vec<String> = set.surface_names().iter().map(|n| n.to_string()).collect();
     let load = if s.static_load > 0.0 {
@@ -211,4 +223,43 @@ pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; 17]>, String> {
         ));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The columns are the table's Real inputs (then `terrain.surface`) and Real outputs, with
+    /// their start values; every output column is written.
+    #[test]
+    fn columns_follow_the_variable_table() {
+        assert_eq!(INPUT_COLUMNS[0], "wheel.pos.x");
+        assert_eq!(INPUT_COLUMNS[N_INPUTS - 1], "terrain.surface");
+        assert_eq!(INPUT_DEFAULTS[input_column(vr::POS_Z)], crate::DEFAULT_WHEEL_Z);
+        assert_eq!(INPUT_DEFAULTS[input_column(vr::TERRAIN_SURFACE)], -1.0);
+        assert_eq!(OUTPUT_COLUMNS[0], "force.x");
+        assert_eq!(OUTPUT_COLUMNS[N_OUTPUTS - 1], "wheel.camber");
+        for (i, name) in INPUT_COLUMNS.iter().enumerate() {
+            assert_eq!(input_column(fmi2_shell::vr_of(VARIABLES, name)), i);
+        }
+        let o = HostOutput {
+            force: [1.0; 3],
+            moment: [1.0; 3],
+            heading: 1.0,
+            camber: 1.0,
+            tire: ring_model::TireOutput {
+                fz_contact: 1.0,
+                fx_contact: 1.0,
+                fy_contact: 1.0,
+                mz_contact: 1.0,
+                kappa: 1.0,
+                alpha: 1.0,
+                sinkage: 1.0,
+                loaded_radius: 1.0,
+                rolling_radius: 1.0,
+                ..Default::default()
+            },
+        };
+        assert_eq!(outputs(&o), [1.0; N_OUTPUTS]);
+    }
 }

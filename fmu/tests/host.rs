@@ -57,7 +57,7 @@ fn static_load_gives_the_sets_load() {
     let f = fmu();
     let inst = f.instance("static");
     let mut inp = direct::INPUT_DEFAULTS;
-    inp[2] = static_height(18911.0);
+    inp[direct::input_column(vr::POS_Z)] = static_height(18911.0);
     let out = init(&inst, 0.0, &inp);
     let fz0 = out[2];
     // hold the wheel still for 0.2 s: the belt stays in its static equilibrium
@@ -577,7 +577,7 @@ fn resources_are_found_through_a_percent_encoded_uri() {
             .unwrap();
         assert_eq!(inst.set_string(vr::PARAMETER_SET, set), OK);
         let mut inp = direct::INPUT_DEFAULTS;
-        inp[2] = static_height(18911.0);
+        inp[direct::input_column(vr::POS_Z)] = static_height(18911.0);
         init(&inst, 0.0, &inp)[2]
     };
     let stiff = fz("rhd_315_80r22_5_corrected", &uri);
@@ -593,7 +593,7 @@ fn resources_are_found_through_a_percent_encoded_uri() {
         .unwrap();
     assert_eq!(inst.set_string(vr::PARAMETER_FILE, "param_sets/soft.toml"), OK);
     let mut inp = direct::INPUT_DEFAULTS;
-    inp[2] = static_height(18911.0);
+    inp[direct::input_column(vr::POS_Z)] = static_height(18911.0);
     assert_eq!(init(&inst, 0.0, &inp)[2], soft);
     let _ = std::fs::remove_dir_all(&base);
 }
@@ -604,16 +604,16 @@ fn surface_switch_carries_the_state_over() {
     let inst = f.instance("switch");
     let inputs = |t: f64| {
         let mut v = rolling_inputs(0.0, 0);
-        v[0] = 10.0 * t;
-        v[9] = 0.0;
-        v[12] = 0.0;
-        v[3] = 1.0;
-        v[6] = 0.0;
-        v[7] = 10.0;
-        v[8] = 0.0;
-        v[10] = 0.0;
-        v[11] = 10.0 / 0.502;
-        v[18] = if t < 0.2 { -1.0 } else { 1.0 }; // rigid road, then dense sand
+        v[direct::input_column(vr::POS_X)] = 10.0 * t;
+        v[direct::input_column(vr::VEL_Z)] = 0.0;
+        v[direct::input_column(vr::OMEGA_Z)] = 0.0;
+        v[direct::input_column(vr::ROT_E0)] = 1.0;
+        v[direct::input_column(vr::ROT_E3)] = 0.0;
+        v[direct::input_column(vr::VEL_X)] = 10.0;
+        v[direct::input_column(vr::VEL_Y)] = 0.0;
+        v[direct::input_column(vr::OMEGA_X)] = 0.0;
+        v[direct::input_column(vr::OMEGA_Y)] = 10.0 / 0.502;
+        v[direct::input_column(vr::TERRAIN_SURFACE)] = if t < 0.2 { -1.0 } else { 1.0 }; // rigid road, then dense sand
         v
     };
     init(&inst, 0.0, &inputs(0.0));

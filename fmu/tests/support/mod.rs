@@ -417,6 +417,7 @@ impl Drop for Inst<'_> {
 
 // ---- scenario helpers for the tire FMU ---------------------------------------------------
 
+use ring_fmu::direct::{self, N_INPUTS};
 use ring_fmu::vr;
 
 /// The Real input value references in [`ring_fmu::direct::INPUT_COLUMNS`] order (without the
@@ -441,7 +442,7 @@ pub fn static_height(w: f64) -> f64 {
 /// with per-wheel variation `k` (0..4). The wheel centre moves along +x while the heading
 /// swings by ±0.02 rad; positions are the integrals of the velocities, so the held inputs are
 /// consistent. Input rates are those of a vehicle (slip builds up over 0.1 s, 4–7 Hz bounce).
-pub fn rolling_inputs(t: f64, k: usize) -> [f64; 19] {
+pub fn rolling_inputs(t: f64, k: usize) -> [f64; N_INPUTS] {
     let kf = k as f64;
     let v = 10.0 + 2.0 * kf; // forward speed
     let w0 = 2.0 * std::f64::consts::PI * (4.0 + kf); // bounce frequency
@@ -454,40 +455,35 @@ pub fn rolling_inputs(t: f64, k: usize) -> [f64; 19] {
     let spin = v / rr * (1.0 + slip);
     let psi = 0.02 * (t * 3.0).sin(); // heading: slip angle, the centre moves along x
     let (s, c) = (0.5 * psi).sin_cos();
-    [
-        v * t,
-        0.0,
-        z,
-        c,
-        0.0,
-        0.0,
-        s,
-        v,
-        0.0,
-        vz,
-        -spin * psi.sin(),
-        spin * psi.cos(),
-        0.06 * (t * 3.0).cos(),
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-        1.0,
-        -1.0,
-    ]
+    let mut inp = direct::INPUT_DEFAULTS;
+    for (r, x) in [
+        (vr::POS_X, v * t),
+        (vr::POS_Z, z),
+        (vr::ROT_E0, c),
+        (vr::ROT_E3, s),
+        (vr::VEL_X, v),
+        (vr::VEL_Z, vz),
+        (vr::OMEGA_X, -spin * psi.sin()),
+        (vr::OMEGA_Y, spin * psi.cos()),
+        (vr::OMEGA_Z, 0.06 * (t * 3.0).cos()),
+    ] {
+        inp[direct::input_column(r)] = x;
+    }
+    inp
 }
 
 /// Set all inputs of `inp` (Reals and `terrain.surface`).
-pub fn apply(inst: &Inst, inp: &[f64; 19], real_vrs: &[u32]) -> i32 {
-    let s = inst.set_real(real_vrs, &inp[..18]);
+pub fn apply(inst: &Inst, inp: &[f64; N_INPUTS], real_vrs: &[u32]) -> i32 {
+    let s = inst.set_real(real_vrs, &inp[..real_vrs.len()]);
     if s != OK {
         return s;
     }
-    inst.set_integer(&[vr::TERRAIN_SURFACE], &[inp[18] as i32])
+    let surface = inp[direct::input_column(vr::TERRAIN_SURFACE)];
+    inst.set_integer(&[vr::TERRAIN_SURFACE], &[surface as i32])
 }
 
 /// Initialize at t0 with the inputs at t0: returns the outputs.
-pub fn init(inst: &Inst, t0: f64, inp: &[f64; 19]) -> Vec<f64> {
+pub fn init(inst: &Inst, t0: f64, inp: &[f64; N_INPUTS]) -> Vec<f64> {
     let ins = real_input_vrs();
     assert_eq!(inst.setup(t0), OK);
     assert_eq!(inst.enter_init(), OK);
@@ -500,7 +496,7 @@ pub fn init(inst: &Inst, t0: f64, inp: &[f64; 19]) -> Vec<f64> {
 
 /// Run `n` steps of `h` from an initialized instance at step `i0` (time `i0·h`), inputs from
 /// `f(t)`; outputs after every step.
-pub fn run(inst: &Inst, i0: usize, h: f64, n: usize, f: impl Fn(f64) -> [f64; 19]) -> Vec<Vec<f64>> {
+pub fn run(inst: &Inst, i0: usize, h: f64, n: usize, f: impl Fn(f64) -> [f64; N_INPUTS]) -> Vec<Vec<f64>> {
     let ins = real_input_vrs();
     let outs = real_output_vrs();
     let mut hist = Vec::with_capacity(n);
