@@ -419,6 +419,226 @@ impl Checker<'_> {
         }
         Ok(m)
     }
+
+    /// `[geometry]`, each value in its range, the dimensions consistent with each other.
+    fn geometry(&self, g: &RawGeometry) -> Result<Geometry, FeError> {
+        let gs = "geometry";
+        let geometry = Geometry {
+            outer_diameter: self.between(gs, "outer_diameter_m", g.outer_diameter_m, 0.3, 4.0)?,
+            section_width: self.between(gs, "section_width_m", g.section_width_m, 0.05, 2.0)?,
+            bead_seat_diameter: self.between(gs, "bead_seat_diameter_m", g.bead_seat_diameter_m, 0.1, 3.0)?,
+            rim_width: self.pos(gs, "rim_width_m", g.rim_width_m)?,
+            tread_width: self.pos(gs, "tread_width_m", g.tread_width_m)?,
+            tread_depth: self.between(gs, "tread_depth_m", g.tread_depth_m, 0.002, 0.2)?,
+            crown_transverse_radius: self.pos(gs, "crown_transverse_radius_m", g.crown_transverse_radius_m)?,
+            belt_spacing: self.between(gs, "belt_spacing_m", g.belt_spacing_m, 0.001, 0.05)?,
+            undertread_thickness: self.between(gs, "undertread_thickness_m", g.undertread_thickness_m, 0.001, 0.05)?,
+            shoulder_axial: self.pos(gs, "shoulder_axial_m", g.shoulder_axial_m)?,
+            shoulder_drop: self.nonneg(gs, "shoulder_drop_m", g.shoulder_drop_m)?,
+            carcass_shoulder_axial: self.pos(gs, "carcass_shoulder_axial_m", g.carcass_shoulder_axial_m)?,
+            max_width_height_fraction: self.between(
+                gs,
+                "max_width_height_fraction",
+                g.max_width_height_fraction,
+                0.15,
+                0.8,
+            )?,
+            bead_axial_inset: self.nonneg(gs, "bead_axial_inset_m", g.bead_axial_inset_m)?,
+            bead_height: self.nonneg(gs, "bead_height_m", g.bead_height_m)?,
+            bead_filler_thickness: self.pos(gs, "bead_filler_thickness_m", g.bead_filler_thickness_m)?,
+            bead_filler_top_thickness: self.pos(gs, "bead_filler_top_thickness_m", g.bead_filler_top_thickness_m)?,
+            bead_filler_span: self.between(gs, "bead_filler_span", g.bead_filler_span, 0.01, 0.6)?,
+            sidewall_parent_as_solid: g.sidewall_parent_as_solid,
+            fit_inflated_diameter: g.fit_inflated_diameter,
+            fit_inflated_width: g.fit_inflated_width,
+        };
+        if geometry.bead_seat_diameter >= geometry.outer_diameter {
+            return Err(self.err(
+                gs,
+                "bead_seat_diameter_m",
+                geometry.bead_seat_diameter,
+                "must be smaller than outer_diameter_m",
+            ));
+        }
+        if geometry.tread_width >= geometry.section_width {
+            return Err(self.err(
+                gs,
+                "tread_width_m",
+                geometry.tread_width,
+                "must be smaller than section_width_m",
+            ));
+        }
+        if geometry.shoulder_axial <= geometry.tread_width / 2.0
+            || geometry.shoulder_axial >= geometry.section_width / 2.0
+        {
+            return Err(self.err(
+                gs,
+                "shoulder_axial_m",
+                geometry.shoulder_axial,
+                "must lie between tread_width_m/2 and section_width_m/2",
+            ));
+        }
+        if geometry.carcass_shoulder_axial <= geometry.tread_width / 2.0
+            || geometry.carcass_shoulder_axial >= geometry.section_width / 2.0
+        {
+            return Err(self.err(
+                gs,
+                "carcass_shoulder_axial_m",
+                geometry.carcass_shoulder_axial,
+                "must lie between tread_width_m/2 and section_width_m/2",
+            ));
+        }
+        if geometry.rim_width / 2.0 - geometry.bead_axial_inset <= 0.0 {
+            return Err(self.err(
+                gs,
+                "bead_axial_inset_m",
+                geometry.bead_axial_inset,
+                "must be smaller than rim_width_m/2",
+            ));
+        }
+        Ok(geometry)
+    }
+
+    /// `[tread_pattern]`: the grooves, sorted, not overlapping, inside the tread half-width.
+    fn grooves(&self, p: &RawPattern, tread_width: f64) -> Result<Vec<Groove>, FeError> {
+        if p.groove_centers_m.len() != p.groove_widths_m.len() {
+            return Err(self.err(
+                "tread_pattern",
+                "groove_widths_m",
+                format!("{:?}", p.groove_widths_m),
+                "needs one width per groove centre",
+            ));
+        }
+        let mut grooves = Vec::new();
+        let half = tread_width / 2.0;
+        let mut last = 0.0;
+        for (k, (&cz, &w)) in p.groove_centers_m.iter().zip(&p.groove_widths_m).enumerate() {
+            let cz = self.pos("tread_pattern", &format!("groove_centers_m[{k}]"), cz)?;
+            let w = self.pos("tread_pattern", &format!("groove_widths_m[{k}]"), w)?;
+            if cz - w / 2.0 <= last || cz + w / 2.0 >= half {
+                return Err(self.err(
+                    "tread_pattern",
+                    &format!("groove_centers_m[{k}]"),
+                    cz,
+                    "grooves must be sorted, not overlap, and lie inside the tread half-width",
+                ));
+            }
+            last = cz + w / 2.0;
+            grooves.push(Groove { center: cz, width: w });
+        }
+        Ok(grooves)
+    }
+
+    /// The `[[membrane]]` parts, each valid for its location; the sidewall parts tile [0, 1]
+    /// and one part is on the inner crown level.
+    fn membranes(&self, raw: &[RawMembrane], carcass_shoulder_axial: f64) -> Result<Vec<MembranePart>, FeError> {
+        let mut membranes = Vec::new();
+        for (k, m) in raw.iter().enumerate() {
+            let s = format!("membrane[{k}] (id {})", m.id);
+            let location = MembraneLocation::parse(&m.location).ok_or_else(|| {
+                self.err(
+                    &s,
+                    "location",
+                    &m.location,
+                    "must be \"sidewall\", \"crown_inner\" or \"crown_outer\"",
+                )
+            })?;
+            if membranes.iter().any(|p: &MembranePart| p.id == m.id) {
+                return Err(self.err(&s, "id", m.id, "is used twice"));
+            }
+            let span = m.span;
+            match location {
+                MembraneLocation::Sidewall => {
+                    if !(span[0] >= 0.0 && span[1] > span[0] && span[1] <= 1.0) {
+                        return Err(self.err(
+                            &s,
+                            "span",
+                            format!("{span:?}"),
+                            "sidewall span must be [s0, s1] with 0 <= s0 < s1 <= 1",
+                        ));
+                    }
+                }
+                _ => {
+                    if !(span[0] == 0.0 && span[1] > 0.0 && span[1] <= carcass_shoulder_axial + 1e-12) {
+                        return Err(self.err(
+                            &s,
+                            "span",
+                            format!("{span:?}"),
+                            "crown span must be [0, half width] with the half width <= carcass_shoulder_axial_m",
+                        ));
+                    }
+                }
+            }
+            let part = MembranePart {
+                id: m.id,
+                location,
+                span,
+                density: self.pos(&s, "density_kg_m3", m.density_kg_m3)?,
+                thickness: self.pos(&s, "thickness_m", m.thickness_m)?,
+                parent_young: self.nonneg(&s, "parent_young_Pa", m.parent_young_Pa)?,
+                parent_poisson: self.between(&s, "parent_poisson", m.parent_poisson, 0.0, 0.499)?,
+                layer1_young: self.pos(&s, "layer1_young_Pa", m.layer1_young_Pa)?,
+                layer2_young: self.pos(&s, "layer2_young_Pa", m.layer2_young_Pa)?,
+                layer_shear: self.pos(&s, "layer_shear_modulus_Pa", m.layer_shear_modulus_Pa)?,
+                reference_angle_deg: self.between(&s, "reference_angle_deg", m.reference_angle_deg, -90.0, 90.0)?,
+            };
+            membranes.push(part);
+        }
+        // the sidewall parts must tile [0, 1]
+        let mut sw: Vec<&MembranePart> = membranes
+            .iter()
+            .filter(|m| m.location == MembraneLocation::Sidewall)
+            .collect();
+        sw.sort_by(|a, b| a.span[0].total_cmp(&b.span[0]));
+        let mut s_end = 0.0;
+        for m in &sw {
+            if (m.span[0] - s_end).abs() > 1e-9 {
+                return Err(self.err(
+                    &format!("membrane (id {})", m.id),
+                    "span",
+                    format!("{:?}", m.span),
+                    &format!(
+                        "the sidewall parts must tile [0, 1] without gaps or overlaps (previous part ends at {s_end})"
+                    ),
+                ));
+            }
+            s_end = m.span[1];
+        }
+        if sw.is_empty() || (s_end - 1.0).abs() > 1e-9 {
+            return Err(self.err(
+                "membrane",
+                "span",
+                s_end,
+                "the sidewall parts must reach the shoulder (1.0)",
+            ));
+        }
+        if !membranes.iter().any(|m| m.location == MembraneLocation::CrownInner) {
+            return Err(self.err(
+                "membrane",
+                "location",
+                "crown_inner",
+                "at least one part (the crown carcass) must be on the inner crown level",
+            ));
+        }
+        Ok(membranes)
+    }
+
+    /// `[calibration]`, when present.
+    fn calibration(&self, raw: Option<RawCalibration>) -> Result<Option<CalibrationRecord>, FeError> {
+        Ok(match raw {
+            None => None,
+            Some(r) => Some(CalibrationRecord {
+                target_ktot: self.pos("calibration", "target_ktot_N_per_m", r.target_ktot_N_per_m)?,
+                load: self.pos("calibration", "load_N", r.load_N)?,
+                fidelity: r.fidelity,
+                factor: self.pos("calibration", "factor", r.factor)?,
+                quantities: r.quantities,
+                ktot_before: self.pos("calibration", "ktot_before_N_per_m", r.ktot_before_N_per_m)?,
+                ktot_after: self.pos("calibration", "ktot_after_N_per_m", r.ktot_after_N_per_m)?,
+                iterations: r.iterations,
+            }),
+        })
+    }
 }
 
 impl TireDescription {
@@ -439,107 +659,8 @@ impl TireDescription {
             message: e.to_string().trim().replace('\n', " "),
         })?;
         let c = Checker { file };
-        let g = &raw.geometry;
-        let gs = "geometry";
-        let geometry = Geometry {
-            outer_diameter: c.between(gs, "outer_diameter_m", g.outer_diameter_m, 0.3, 4.0)?,
-            section_width: c.between(gs, "section_width_m", g.section_width_m, 0.05, 2.0)?,
-            bead_seat_diameter: c.between(gs, "bead_seat_diameter_m", g.bead_seat_diameter_m, 0.1, 3.0)?,
-            rim_width: c.pos(gs, "rim_width_m", g.rim_width_m)?,
-            tread_width: c.pos(gs, "tread_width_m", g.tread_width_m)?,
-            tread_depth: c.between(gs, "tread_depth_m", g.tread_depth_m, 0.002, 0.2)?,
-            crown_transverse_radius: c.pos(gs, "crown_transverse_radius_m", g.crown_transverse_radius_m)?,
-            belt_spacing: c.between(gs, "belt_spacing_m", g.belt_spacing_m, 0.001, 0.05)?,
-            undertread_thickness: c.between(gs, "undertread_thickness_m", g.undertread_thickness_m, 0.001, 0.05)?,
-            shoulder_axial: c.pos(gs, "shoulder_axial_m", g.shoulder_axial_m)?,
-            shoulder_drop: c.nonneg(gs, "shoulder_drop_m", g.shoulder_drop_m)?,
-            carcass_shoulder_axial: c.pos(gs, "carcass_shoulder_axial_m", g.carcass_shoulder_axial_m)?,
-            max_width_height_fraction: c.between(
-                gs,
-                "max_width_height_fraction",
-                g.max_width_height_fraction,
-                0.15,
-                0.8,
-            )?,
-            bead_axial_inset: c.nonneg(gs, "bead_axial_inset_m", g.bead_axial_inset_m)?,
-            bead_height: c.nonneg(gs, "bead_height_m", g.bead_height_m)?,
-            bead_filler_thickness: c.pos(gs, "bead_filler_thickness_m", g.bead_filler_thickness_m)?,
-            bead_filler_top_thickness: c.pos(gs, "bead_filler_top_thickness_m", g.bead_filler_top_thickness_m)?,
-            bead_filler_span: c.between(gs, "bead_filler_span", g.bead_filler_span, 0.01, 0.6)?,
-            sidewall_parent_as_solid: g.sidewall_parent_as_solid,
-            fit_inflated_diameter: g.fit_inflated_diameter,
-            fit_inflated_width: g.fit_inflated_width,
-        };
-        if geometry.bead_seat_diameter >= geometry.outer_diameter {
-            return Err(c.err(
-                gs,
-                "bead_seat_diameter_m",
-                geometry.bead_seat_diameter,
-                "must be smaller than outer_diameter_m",
-            ));
-        }
-        if geometry.tread_width >= geometry.section_width {
-            return Err(c.err(
-                gs,
-                "tread_width_m",
-                geometry.tread_width,
-                "must be smaller than section_width_m",
-            ));
-        }
-        if geometry.shoulder_axial <= geometry.tread_width / 2.0
-            || geometry.shoulder_axial >= geometry.section_width / 2.0
-        {
-            return Err(c.err(
-                gs,
-                "shoulder_axial_m",
-                geometry.shoulder_axial,
-                "must lie between tread_width_m/2 and section_width_m/2",
-            ));
-        }
-        if geometry.carcass_shoulder_axial <= geometry.tread_width / 2.0
-            || geometry.carcass_shoulder_axial >= geometry.section_width / 2.0
-        {
-            return Err(c.err(
-                gs,
-                "carcass_shoulder_axial_m",
-                geometry.carcass_shoulder_axial,
-                "must lie between tread_width_m/2 and section_width_m/2",
-            ));
-        }
-        if geometry.rim_width / 2.0 - geometry.bead_axial_inset <= 0.0 {
-            return Err(c.err(
-                gs,
-                "bead_axial_inset_m",
-                geometry.bead_axial_inset,
-                "must be smaller than rim_width_m/2",
-            ));
-        }
-        let p = &raw.tread_pattern;
-        if p.groove_centers_m.len() != p.groove_widths_m.len() {
-            return Err(c.err(
-                "tread_pattern",
-                "groove_widths_m",
-                format!("{:?}", p.groove_widths_m),
-                "needs one width per groove centre",
-            ));
-        }
-        let mut grooves = Vec::new();
-        let half = geometry.tread_width / 2.0;
-        let mut last = 0.0;
-        for (k, (&cz, &w)) in p.groove_centers_m.iter().zip(&p.groove_widths_m).enumerate() {
-            let cz = c.pos("tread_pattern", &format!("groove_centers_m[{k}]"), cz)?;
-            let w = c.pos("tread_pattern", &format!("groove_widths_m[{k}]"), w)?;
-            if cz - w / 2.0 <= last || cz + w / 2.0 >= half {
-                return Err(c.err(
-                    "tread_pattern",
-                    &format!("groove_centers_m[{k}]"),
-                    cz,
-                    "grooves must be sorted, not overlap, and lie inside the tread half-width",
-                ));
-            }
-            last = cz + w / 2.0;
-            grooves.push(Groove { center: cz, width: w });
-        }
+        let geometry = c.geometry(&raw.geometry)?;
+        let grooves = c.grooves(&raw.tread_pattern, geometry.tread_width)?;
         let inflation_pressure = c.pos("inflation", "pressure_Pa", raw.inflation.pressure_Pa)?;
         let rim_mass = c.pos("rim", "mass_kg", raw.rim.mass_kg)?;
         let rim_spin_inertia = c.pos("rim", "spin_inertia_kg_m2", raw.rim.spin_inertia_kg_m2)?;
@@ -548,94 +669,7 @@ impl TireDescription {
         let tread_shoulder = c.solid("tread_shoulder", &raw.solid.tread_shoulder)?;
         let undertread = c.solid("undertread", &raw.solid.undertread)?;
         let bead_filler = c.solid("bead_filler", &raw.solid.bead_filler)?;
-        let mut membranes = Vec::new();
-        for (k, m) in raw.membrane.iter().enumerate() {
-            let s = format!("membrane[{k}] (id {})", m.id);
-            let location = MembraneLocation::parse(&m.location).ok_or_else(|| {
-                c.err(
-                    &s,
-                    "location",
-                    &m.location,
-                    "must be \"sidewall\", \"crown_inner\" or \"crown_outer\"",
-                )
-            })?;
-            if membranes.iter().any(|p: &MembranePart| p.id == m.id) {
-                return Err(c.err(&s, "id", m.id, "is used twice"));
-            }
-            let span = m.span;
-            match location {
-                MembraneLocation::Sidewall => {
-                    if !(span[0] >= 0.0 && span[1] > span[0] && span[1] <= 1.0) {
-                        return Err(c.err(
-                            &s,
-                            "span",
-                            format!("{span:?}"),
-                            "sidewall span must be [s0, s1] with 0 <= s0 < s1 <= 1",
-                        ));
-                    }
-                }
-                _ => {
-                    if !(span[0] == 0.0 && span[1] > 0.0 && span[1] <= geometry.carcass_shoulder_axial + 1e-12) {
-                        return Err(c.err(
-                            &s,
-                            "span",
-                            format!("{span:?}"),
-                            "crown span must be [0, half width] with the half width <= carcass_shoulder_axial_m",
-                        ));
-                    }
-                }
-            }
-            let part = MembranePart {
-                id: m.id,
-                location,
-                span,
-                density: c.pos(&s, "density_kg_m3", m.density_kg_m3)?,
-                thickness: c.pos(&s, "thickness_m", m.thickness_m)?,
-                parent_young: c.nonneg(&s, "parent_young_Pa", m.parent_young_Pa)?,
-                parent_poisson: c.between(&s, "parent_poisson", m.parent_poisson, 0.0, 0.499)?,
-                layer1_young: c.pos(&s, "layer1_young_Pa", m.layer1_young_Pa)?,
-                layer2_young: c.pos(&s, "layer2_young_Pa", m.layer2_young_Pa)?,
-                layer_shear: c.pos(&s, "layer_shear_modulus_Pa", m.layer_shear_modulus_Pa)?,
-                reference_angle_deg: c.between(&s, "reference_angle_deg", m.reference_angle_deg, -90.0, 90.0)?,
-            };
-            membranes.push(part);
-        }
-        // the sidewall parts must tile [0, 1]
-        let mut sw: Vec<&MembranePart> = membranes
-            .iter()
-            .filter(|m| m.location == MembraneLocation::Sidewall)
-            .collect();
-        sw.sort_by(|a, b| a.span[0].total_cmp(&b.span[0]));
-        let mut s_end = 0.0;
-        for m in &sw {
-            if (m.span[0] - s_end).abs() > 1e-9 {
-                return Err(c.err(
-                    &format!("membrane (id {})", m.id),
-                    "span",
-                    format!("{:?}", m.span),
-                    &format!(
-                        "the sidewall parts must tile [0, 1] without gaps or overlaps (previous part ends at {s_end})"
-                    ),
-                ));
-            }
-            s_end = m.span[1];
-        }
-        if sw.is_empty() || (s_end - 1.0).abs() > 1e-9 {
-            return Err(c.err(
-                "membrane",
-                "span",
-                s_end,
-                "the sidewall parts must reach the shoulder (1.0)",
-            ));
-        }
-        if !membranes.iter().any(|m| m.location == MembraneLocation::CrownInner) {
-            return Err(c.err(
-                "membrane",
-                "location",
-                "crown_inner",
-                "at least one part (the crown carcass) must be on the inner crown level",
-            ));
-        }
+        let membranes = c.membranes(&raw.membrane, geometry.carcass_shoulder_axial)?;
         let d = &raw.damping;
         let damping = Damping {
             loss_factor: c.between("damping", "loss_factor", d.loss_factor, 0.0, 2.0)?,
@@ -650,19 +684,7 @@ impl TireDescription {
         };
         let mesh_quick = c.mesh("quick", &raw.mesh.quick)?;
         let mesh_full = c.mesh("full", &raw.mesh.full)?;
-        let calibration = match raw.calibration {
-            None => None,
-            Some(r) => Some(CalibrationRecord {
-                target_ktot: c.pos("calibration", "target_ktot_N_per_m", r.target_ktot_N_per_m)?,
-                load: c.pos("calibration", "load_N", r.load_N)?,
-                fidelity: r.fidelity,
-                factor: c.pos("calibration", "factor", r.factor)?,
-                quantities: r.quantities,
-                ktot_before: c.pos("calibration", "ktot_before_N_per_m", r.ktot_before_N_per_m)?,
-                ktot_after: c.pos("calibration", "ktot_after_N_per_m", r.ktot_after_N_per_m)?,
-                iterations: r.iterations,
-            }),
-        };
+        let calibration = c.calibration(raw.calibration)?;
         Ok(TireDescription {
             name: raw.tire.name,
             description: raw.tire.description,
@@ -698,11 +720,22 @@ impl TireDescription {
         self.membranes.iter().find(|m| m.id == id)
     }
 
-    /// The complete, commented TOML file (reads back to `self`).
+    /// The complete, commented TOML file (reads back to `self`), section by section.
     pub fn to_toml_string(&self) -> String {
-        let g = &self.geometry;
-        let f = |v: f64| format!("{v:?}");
         let mut s = String::new();
+        self.write_header(&mut s);
+        self.write_geometry(&mut s);
+        self.write_pattern_inflation_rim(&mut s);
+        self.write_solids(&mut s);
+        self.write_membranes(&mut s);
+        self.write_damping_contact(&mut s);
+        self.write_meshes(&mut s);
+        self.write_calibration(&mut s);
+        s
+    }
+
+    /// The header comment and `[tire]`.
+    fn write_header(&self, s: &mut String) {
         s.push_str("# FE truck tire description for fea_offline (read by `fea_offline::tire::TireDescription`).\n");
         s.push_str("# SI units, written in the key names. Source: J. Slade, MS thesis, Penn State 2009 (Slade 2009,\n");
         s.push_str("# Table 2.1 geometry, Table 2.2 Mooney-Rivlin solids, Table 2.3 layered membranes); every value\n");
@@ -710,80 +743,89 @@ impl TireDescription {
         s.push_str("[tire]\n");
         s.push_str(&format!("name = {:?}\n", self.name));
         s.push_str(&format!("description = {:?}\n\n", self.description));
+    }
+
+    /// `[geometry]`: Table 2.1's dimensions and the shape choices.
+    fn write_geometry(&self, s: &mut String) {
+        let g = &self.geometry;
         s.push_str("[geometry]\n");
         s.push_str("# Table 2.1 (inflated dimensions; the mould is corrected so that the inflated FE tire has them)\n");
         s.push_str(&format!(
             "outer_diameter_m = {}          # Table 2.1 overall diameter (R0 = 0.546 m)\n",
-            f(g.outer_diameter)
+            num(g.outer_diameter)
         ));
         s.push_str(&format!(
             "section_width_m = {}           # Table 2.1 overall width (sidewall outer surface)\n",
-            f(g.section_width)
+            num(g.section_width)
         ));
         s.push_str(&format!(
             "bead_seat_diameter_m = {}      # 22.5 in rim bead-seat diameter (published tire-design figure)\n",
-            f(g.bead_seat_diameter)
+            num(g.bead_seat_diameter)
         ));
         s.push_str(&format!(
             "rim_width_m = {}               # Table 2.1 (9.00 in)\n",
-            f(g.rim_width)
+            num(g.rim_width)
         ));
         s.push_str(&format!(
             "tread_width_m = {}             # published tread width of this tire class\n",
-            f(g.tread_width)
+            num(g.tread_width)
         ));
         s.push_str(&format!(
             "tread_depth_m = {}             # Table 2.1; the grooves are full depth\n",
-            f(g.tread_depth)
+            num(g.tread_depth)
         ));
         s.push_str("# choices (no thesis figure), see TIRE.md\n");
         s.push_str(&format!(
             "crown_transverse_radius_m = {} # transverse radius of the tread profile (truck drive tires 0.6-1.0 m)\n",
-            f(g.crown_transverse_radius)
+            num(g.crown_transverse_radius)
         ));
-        s.push_str(&format!("belt_spacing_m = {}            # radial distance inner belt level (carcass, belts 11-12) -> outer level (belts 13-14)\n", f(g.belt_spacing)));
+        s.push_str(&format!("belt_spacing_m = {}            # radial distance inner belt level (carcass, belts 11-12) -> outer level (belts 13-14)\n", num(g.belt_spacing)));
         s.push_str(&format!(
             "undertread_thickness_m = {}    # outer belt level -> tread base\n",
-            f(g.undertread_thickness)
+            num(g.undertread_thickness)
         ));
         s.push_str(&format!(
             "shoulder_axial_m = {}          # half-width of the tread-shoulder block at the tread base\n",
-            f(g.shoulder_axial)
+            num(g.shoulder_axial)
         ));
         s.push_str(&format!(
             "shoulder_drop_m = {}           # rounding of the shoulder's outer corner\n",
-            f(g.shoulder_drop)
+            num(g.shoulder_drop)
         ));
         s.push_str(&format!(
             "carcass_shoulder_axial_m = {}  # where the sidewall ply leaves the crown (half-width)\n",
-            f(g.carcass_shoulder_axial)
+            num(g.carcass_shoulder_axial)
         ));
-        s.push_str(&format!("max_width_height_fraction = {} # height of the maximum section width above the bead seat / section height\n", f(g.max_width_height_fraction)));
+        s.push_str(&format!("max_width_height_fraction = {} # height of the maximum section width above the bead seat / section height\n", num(g.max_width_height_fraction)));
         s.push_str(&format!(
             "bead_axial_inset_m = {}        # bead (rim contact) inside the rim flange\n",
-            f(g.bead_axial_inset)
+            num(g.bead_axial_inset)
         ));
         s.push_str(&format!(
             "bead_height_m = {}             # bead point above the bead seat\n",
-            f(g.bead_height)
+            num(g.bead_height)
         ));
         s.push_str(&format!(
             "bead_filler_thickness_m = {}   # bead filler (apex) thickness at the bead\n",
-            f(g.bead_filler_thickness)
+            num(g.bead_filler_thickness)
         ));
         s.push_str(&format!(
             "bead_filler_top_thickness_m = {} # ... at its top\n",
-            f(g.bead_filler_top_thickness)
+            num(g.bead_filler_top_thickness)
         ));
         s.push_str(&format!(
             "bead_filler_span = {}          # bead filler height as a fraction of the sidewall meridian\n",
-            f(g.bead_filler_span)
+            num(g.bead_filler_span)
         ));
         s.push_str(&format!("sidewall_parent_as_solid = {} # sidewall parts: parent sheet (E, nu, rho, thickness of Table 2.3) as a solid layer\n", g.sidewall_parent_as_solid));
         s.push_str("                                 # outside the carcass line, cords as membranes on it (bending stiffness: no wrinkling)\n");
         s.push_str(&format!("fit_inflated_diameter = {}     # correct the mould's crown radius so that the inflated outer diameter is outer_diameter_m\n", g.fit_inflated_diameter));
         s.push_str(&format!("fit_inflated_width = {}       # correct the sidewall bulge for section_width_m (false: the nominal section is the\n", g.fit_inflated_width));
         s.push_str("                                 # stress-free shape; with Table 2.3's carcass moduli the sidewall stretches ~10 % at 85 psi)\n\n");
+    }
+
+    /// `[tread_pattern]`, `[inflation]` and `[rim]`.
+    fn write_pattern_inflation_rim(&self, s: &mut String) {
         s.push_str("[tread_pattern]\n");
         s.push_str(
             "# The thesis's lug pattern (rectangular lugs, V grooves) simplified to full-depth circumferential\n",
@@ -800,13 +842,17 @@ impl TireDescription {
         s.push_str("[inflation]\n");
         s.push_str(&format!(
             "pressure_Pa = {}   # 85 psi, every rigid-ring test of the thesis (follower pressure on the cavity)\n\n",
-            f(self.inflation_pressure)
+            num(self.inflation_pressure)
         ));
         s.push_str("[rim]\n");
         s.push_str("# rigid and not modelled (the beads are fixed to it); values of Slade 2009, Table 5.4\n");
-        s.push_str(&format!("mass_kg = {}\n", f(self.rim_mass)));
-        s.push_str(&format!("spin_inertia_kg_m2 = {}\n", f(self.rim_spin_inertia)));
-        s.push_str(&format!("tilt_inertia_kg_m2 = {}\n\n", f(self.rim_tilt_inertia)));
+        s.push_str(&format!("mass_kg = {}\n", num(self.rim_mass)));
+        s.push_str(&format!("spin_inertia_kg_m2 = {}\n", num(self.rim_spin_inertia)));
+        s.push_str(&format!("tilt_inertia_kg_m2 = {}\n\n", num(self.rim_tilt_inertia)));
+    }
+
+    /// The Mooney–Rivlin solids `[solid.*]` (Table 2.2).
+    fn write_solids(&self, s: &mut String) {
         s.push_str(
             "# Mooney-Rivlin solids, Table 2.2 (C10, C01 printed in MPa; bulk modulus from the Poisson ratio)\n",
         );
@@ -819,12 +865,16 @@ impl TireDescription {
             s.push_str(&format!("[solid.{name}]\n"));
             s.push_str(&format!(
                 "density_kg_m3 = {}\nc10_Pa = {}\nc01_Pa = {}\npoisson = {}\n\n",
-                f(p.density),
-                f(p.c10),
-                f(p.c01),
-                f(p.poisson)
+                num(p.density),
+                num(p.c10),
+                num(p.c01),
+                num(p.poisson)
             ));
         }
+    }
+
+    /// The layered membranes `[[membrane]]` (Table 2.3).
+    fn write_membranes(&self, s: &mut String) {
         s.push_str("# Layered membranes, Table 2.3: rubber parent sheet (E, nu) plus layer 1 at 0 deg and layer 2 at 90 deg to\n");
         s.push_str(
             "# the part's R-axis, each layer spanning the membrane thickness. The R-axis is the meridian rotated by\n",
@@ -844,21 +894,25 @@ impl TireDescription {
                 "id = {}\nlocation = {:?}\nspan = [{}, {}]\n",
                 m.id,
                 m.location.name(),
-                f(m.span[0]),
-                f(m.span[1])
+                num(m.span[0]),
+                num(m.span[1])
             ));
             s.push_str(&format!(
                 "density_kg_m3 = {}\nthickness_m = {}\nparent_young_Pa = {}\nparent_poisson = {}\nlayer1_young_Pa = {}\nlayer2_young_Pa = {}\nlayer_shear_modulus_Pa = {}\nreference_angle_deg = {}\n",
-                f(m.density),
-                f(m.thickness),
-                f(m.parent_young),
-                f(m.parent_poisson),
-                f(m.layer1_young),
-                f(m.layer2_young),
-                f(m.layer_shear),
-                f(m.reference_angle_deg)
+                num(m.density),
+                num(m.thickness),
+                num(m.parent_young),
+                num(m.parent_poisson),
+                num(m.layer1_young),
+                num(m.layer2_young),
+                num(m.layer_shear),
+                num(m.reference_angle_deg)
             ));
         }
+    }
+
+    /// `[damping]` and `[contact]`.
+    fn write_damping_contact(&self, s: &mut String) {
         s.push_str("\n[damping]\n");
         s.push_str(
             "# No thesis figure. Rubber: stiffness-proportional Rayleigh beta = loss_factor / (2 pi f_ref) on every\n",
@@ -869,9 +923,9 @@ impl TireDescription {
         s.push_str("# 10-100 Hz; f_ref in the band of the sidewall modes, 13-35 Hz). Cord layers: cord_loss_factor.\n");
         s.push_str(&format!(
             "loss_factor = {}\nreference_frequency_Hz = {}\ncord_loss_factor = {}\n\n",
-            f(self.damping.loss_factor),
-            f(self.damping.reference_frequency),
-            f(self.damping.cord_loss_factor)
+            num(self.damping.loss_factor),
+            num(self.damping.reference_frequency),
+            num(self.damping.cord_loss_factor)
         ));
         s.push_str("[contact]\n");
         s.push_str("# thesis: friction 0.8 everywhere. Penalties (no thesis figure): normal ~ 12x the compression stiffness per\n");
@@ -884,26 +938,34 @@ impl TireDescription {
         s.push_str("# over the patch ~ 2e7 Pa/m): ~1 % extra compliance on kk, and it keeps Newton's stick/slip iterations short\n");
         s.push_str(&format!(
             "friction = {}\npenalty_normal_Pa_per_m = {}\npenalty_tangent_Pa_per_m = {}\n\n",
-            f(self.contact.friction),
-            f(self.contact.penalty_normal),
-            f(self.contact.penalty_tangent)
+            num(self.contact.friction),
+            num(self.contact.penalty_normal),
+            num(self.contact.penalty_tangent)
         ));
+    }
+
+    /// The mesh presets `[mesh.quick]` and `[mesh.full]`.
+    fn write_meshes(&self, s: &mut String) {
         s.push_str("# Mesh presets. Hoop: fine spacing over the contact window (centred at the bottom), graded to the coarse\n");
         s.push_str("# spacing elsewhere; the rolling tests extend the window forward by the rolled angle.\n");
         for (name, m) in [("quick", &self.mesh_quick), ("full", &self.mesh_full)] {
             s.push_str(&format!("[mesh.{name}]\n"));
             s.push_str(&format!(
                 "hoop_fine_deg = {}\nhoop_coarse_deg = {}\nwindow_half_deg = {}\ngrading = {}\ntread_layers = {}\naxial_element_m = {}\nsidewall_elements_per_part = {}\nbead_filler_elements = {}\n\n",
-                f(m.hoop_fine_deg),
-                f(m.hoop_coarse_deg),
-                f(m.window_half_deg),
-                f(m.grading),
+                num(m.hoop_fine_deg),
+                num(m.hoop_coarse_deg),
+                num(m.window_half_deg),
+                num(m.grading),
                 m.tread_layers,
-                f(m.axial_element),
+                num(m.axial_element),
                 m.sidewall_elements_per_part,
                 m.bead_filler_elements
             ));
         }
+    }
+
+    /// `[calibration]`, when the tire was calibrated.
+    fn write_calibration(&self, s: &mut String) {
         if let Some(c) = &self.calibration {
             s.push_str("[calibration]\n");
             s.push_str(
@@ -914,16 +976,20 @@ impl TireDescription {
             );
             s.push_str(&format!(
                 "target_ktot_N_per_m = {}\nload_N = {}\nfidelity = {:?}\nfactor = {}\nquantities = {:?}\nktot_before_N_per_m = {}\nktot_after_N_per_m = {}\niterations = {}\n",
-                f(c.target_ktot),
-                f(c.load),
+                num(c.target_ktot),
+                num(c.load),
                 c.fidelity,
-                f(c.factor),
+                num(c.factor),
                 c.quantities,
-                f(c.ktot_before),
-                f(c.ktot_after),
+                num(c.ktot_before),
+                num(c.ktot_after),
                 c.iterations
             ));
         }
-        s
     }
+}
+
+/// A number as the file writes it (`{:?}`: the shortest text that reads back to the same value).
+fn num(v: f64) -> String {
+    format!("{v:?}")
 }
