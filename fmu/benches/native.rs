@@ -7,6 +7,9 @@
 //! from the target folder; the pass-through is `$PASSTHROUGH_FMU` or `<target>/fmu/PassThrough.fmu`
 //! made by `package_passthrough`).
 
+// The test master, shared by source with the host tests (which use all of it); the benchmark
+// drives only its real inputs and outputs and steps, so the rest is unused here.
+#[allow(dead_code)]
 #[path = "../tests/support/mod.rs"]
 mod support;
 

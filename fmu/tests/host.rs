@@ -244,6 +244,28 @@ fn reset_and_fmu_state_reproduce_bit_for_bit() {
     assert!(other.messages().iter().any(|m| m.text.contains("truncated")));
 }
 
+/// The string parameters read back as set (or their start values), and `fmi2Terminate` ends
+/// a run: no step after it until a reset, after which the instance runs again.
+#[test]
+fn string_parameters_read_back_and_terminate_ends_the_run() {
+    let f = fmu();
+    let inst = f.instance("strings");
+    assert_eq!(inst.set_string(vr::PARAMETER_SET, "rhd_315_80r22_5_thesis"), OK);
+    init(&inst, 0.0, &rolling_inputs(0.0, 0));
+    assert_eq!(
+        inst.get_string(vr::PARAMETER_SET),
+        (OK, "rhd_315_80r22_5_thesis".to_string())
+    );
+    assert_eq!(inst.get_string(vr::SURFACE), (OK, "rigid_road".to_string()));
+    assert_eq!(inst.get_string(vr::PARAMETER_FILE), (OK, String::new()));
+    run(&inst, 0, 1e-3, 10, |t| rolling_inputs(t, 0));
+    assert_eq!(inst.terminate(), OK);
+    assert_eq!(inst.do_step(0.01, 1e-3), ERROR, "no step after fmi2Terminate");
+    assert_eq!(inst.reset(), OK);
+    init(&inst, 0.0, &rolling_inputs(0.0, 0));
+    assert_eq!(run(&inst, 0, 1e-3, 10, |t| rolling_inputs(t, 0)).len(), 10);
+}
+
 #[test]
 fn communication_step_1ms_vs_01ms_within_1_percent() {
     let f = fmu();

@@ -1,7 +1,6 @@
 //! A minimal FMI 2.0 co-simulation master for tests and benchmarks: unpacks a `.fmu`, loads its
 //! binary with libloading, resolves all 34 functions, and drives instances with a logger that
 //! records every message.
-#![allow(dead_code)]
 
 use fmi2_shell::ffi::*;
 use libloading::Library;
