@@ -262,3 +262,18 @@ fn every_case_is_tested() {
     let untested: Vec<&&str> = names.iter().filter(|n| !TESTED.contains(n)).collect();
     assert!(untested.is_empty(), "verification cases without tests: {untested:?}");
 }
+
+/// A test whose row is missing fails, naming the case's rows.
+#[test]
+#[should_panic(expected = "0 rows with quantity `renamed`; the case's rows:\n  1 patch / kept")]
+fn a_missing_row_fails_listing_the_rows() {
+    let kept = Row {
+        case: "1 patch".into(),
+        quantity: "kept".into(),
+        fe: 0.0,
+        reference: 0.0,
+        error: 0.0,
+        tolerance: Some(1e-10),
+    };
+    check(&[kept], "renamed");
+}
