@@ -88,7 +88,7 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
         }
         // ---- end FE tire
         Cmd::Verify { only } => {
-            let names: Vec<&str> = fe_engine::verify::cases().iter().map(|c| c.name).collect();
+            let names = fe_engine::verify::case_names();
             if let Some(o) = &only
                 && !names.iter().any(|n| n.contains(o.as_str()))
             {
