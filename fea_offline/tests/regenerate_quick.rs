@@ -172,11 +172,11 @@ fn quick_regeneration_tables_round_trip_through_ringsim_identify() {
             ("rigid_road", "tilt", "kbgamma"),
             ("rigid_road", "spindle-lateral", "kl"),
             ("rigid_road", "drum-slip", "kk"),
-            ("rigid_road", "steer", "kf"),
+            ("rigid_road", "steering", "kf"),
             ("dense_sand", "drop", "ktot_soil"),
             ("dense_sand", "spindle-lateral", "kl_tot_soil"),
             ("dense_sand", "traction", "kk_soil"),
-            ("dense_sand", "steer", "kf_soil"),
+            ("dense_sand", "steering", "kf_soil"),
         ] {
             let q = find(&reports, s, t, n);
             assert_eq!(q.kind, Kind::Stiffness);
