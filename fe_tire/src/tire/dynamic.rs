@@ -6,14 +6,14 @@
 
 use super::common::{Pressed, Timer, pressed_model, progress, set_loss_frequency, stats, tire3d, vtk};
 use super::statics::{band_model, tread_only};
-use super::{Curve, FeTire, Fidelity, RoadTest, TestOptions, VirtualTestResult};
+use super::{Curve, FeTire, Fidelity, RoadTest, TestOptions, Tire3d, VirtualTestResult};
 use fe_engine::error::FeError;
 use fe_engine::model::{Amplitude, Load};
 use fe_engine::{DynamicStep, Simulation, SolverOptions, StaticStep};
 use ring_model::fit::{FitTest, Target};
 use ring_model::identify::{self, FreeVibration};
 use ring_model::params::{GRAVITY, RigidParams, TireParams};
-use ring_model::virtual_tests::config::ScenarioConfig;
+use ring_model::virtual_tests::config::{ScenarioConfig, Sidewall as SidewallConfig, Spindle as SpindleConfig};
 use std::f64::consts::PI;
 
 /// HHT α of the transients: small numerical damping (≈ −α ωΔt/2 ≈ 0.002 at 30–40 steps per
@@ -426,54 +426,97 @@ enum Sidewall {
     Tilt,
 }
 
-fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<VirtualTestResult, FeError> {
-    let timer = Timer::start();
-    let cfg = ScenarioConfig::default().sidewall;
-    let t3 = tire3d(tire, 0.0)?;
-    let r0 = t3.r0;
-    let (test, fit, kkey, ckey) = match which {
-        Sidewall::Rotation => (
-            RoadTest::Rotation.name(),
-            FitTest::Rotation,
-            TireParams::KBTHETA,
-            TireParams::CBTHETA,
-        ),
-        Sidewall::Lateral => (
-            RoadTest::Lateral.name(),
-            FitTest::Lateral,
-            TireParams::KBY,
-            TireParams::CBY,
-        ),
-        Sidewall::Tilt => (
-            RoadTest::Tilt.name(),
-            FitTest::Tilt,
-            TireParams::KBGAMMA,
-            TireParams::CBGAMMA,
-        ),
-    };
-    let (free, axis, k_idx, load_g, inertia) = match which {
-        Sidewall::Rotation => {
-            let f = if cfg.rotation_force > 0.0 {
-                cfg.rotation_force
-            } else {
-                opts.load
-            };
-            ([false; 3], Some([0.0, 1.0, 0.0]), 3usize, f * r0, tire.masses.crown_iby)
+/// A sidewall test's identity and loading: its name, fit test and keys, the crown body's
+/// freedom (translations, rotation axis), the loaded coordinate of the body, the load and the
+/// inertia of the released mode.
+struct SidewallCase {
+    test: &'static str,
+    fit: FitTest,
+    kkey: &'static str,
+    ckey: &'static str,
+    free: [bool; 3],
+    axis: Option<[f64; 3]>,
+    k_idx: usize,
+    load_g: f64,
+    inertia: f64,
+}
+
+impl SidewallCase {
+    /// Rotation: the moment F R0 about the axle (F the configured force or the test load), the
+    /// crown's Iby; lateral: the lateral force, the whole tire's mass; tilt: two opposite forces
+    /// at ±R0 about the x axis, the crown's Ibx.
+    fn new(which: Sidewall, tire: &FeTire, opts: &TestOptions, cfg: &SidewallConfig, r0: f64) -> Self {
+        let (test, fit, kkey, ckey) = match which {
+            Sidewall::Rotation => (
+                RoadTest::Rotation.name(),
+                FitTest::Rotation,
+                TireParams::KBTHETA,
+                TireParams::CBTHETA,
+            ),
+            Sidewall::Lateral => (
+                RoadTest::Lateral.name(),
+                FitTest::Lateral,
+                TireParams::KBY,
+                TireParams::CBY,
+            ),
+            Sidewall::Tilt => (
+                RoadTest::Tilt.name(),
+                FitTest::Tilt,
+                TireParams::KBGAMMA,
+                TireParams::CBGAMMA,
+            ),
+        };
+        let (free, axis, k_idx, load_g, inertia) = match which {
+            Sidewall::Rotation => {
+                let f = if cfg.rotation_force > 0.0 {
+                    cfg.rotation_force
+                } else {
+                    opts.load
+                };
+                ([false; 3], Some([0.0, 1.0, 0.0]), 3usize, f * r0, tire.masses.crown_iby)
+            }
+            Sidewall::Lateral => ([false, true, false], None, 1usize, cfg.lateral_force, tire.masses.total),
+            Sidewall::Tilt => (
+                [false; 3],
+                Some([1.0, 0.0, 0.0]),
+                3usize,
+                2.0 * cfg.tilt_force * r0,
+                tire.masses.crown_ibx,
+            ),
+        };
+        SidewallCase {
+            test,
+            fit,
+            kkey,
+            ckey,
+            free,
+            axis,
+            k_idx,
+            load_g,
+            inertia,
         }
-        Sidewall::Lateral => ([false, true, false], None, 1usize, cfg.lateral_force, tire.masses.total),
-        Sidewall::Tilt => (
-            [false; 3],
-            Some([1.0, 0.0, 0.0]),
-            3usize,
-            2.0 * cfg.tilt_force * r0,
-            tire.masses.crown_ibx,
-        ),
-    };
+    }
+}
+
+/// A sidewall test after its static ramp: the simulation, the crown body, the static history
+/// (time, response) and the number of increments.
+struct SidewallStatic {
+    sim: Simulation,
+    body: usize,
+    stat: Vec<(f64, f64)>,
+    nstat: usize,
+}
+
+/// The static ramp of a sidewall test: rim fixed, every crown node one rigid body free only in
+/// the case's motion, the load ramped to t = 1 (released just after) in 4 (Quick) or 6 (Full)
+/// increments.
+fn sidewall_static(t3: &Tire3d, case: &SidewallCase, opts: &TestOptions) -> Result<SidewallStatic, FeError> {
+    let k_idx = case.k_idx;
     let mut m = t3.model.clone();
     m.fix("rim", &[0, 1, 2])?;
-    let body = m.rigid_body("tread", &t3.sets.crown, t3.sets.hub, free, axis)?;
+    let body = m.rigid_body("tread", &t3.sets.crown, t3.sets.hub, case.free, case.axis)?;
     let mut force = [0.0; 4];
-    force[k_idx] = load_g;
+    force[k_idx] = case.load_g;
     // static ramp to t = 1, released just after
     m.loads.push(Load::RigidBody {
         body,
@@ -497,6 +540,30 @@ fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<Virtua
             Ok(())
         },
     )?;
+    Ok(SidewallStatic { sim, body, stat, nstat })
+}
+
+fn sidewall(tire: &FeTire, opts: &TestOptions, which: Sidewall) -> Result<VirtualTestResult, FeError> {
+    let timer = Timer::start();
+    let cfg = ScenarioConfig::default().sidewall;
+    let t3 = tire3d(tire, 0.0)?;
+    let r0 = t3.r0;
+    let case = SidewallCase::new(which, tire, opts, &cfg, r0);
+    let (test, fit, kkey, ckey, k_idx, load_g, inertia) = (
+        case.test,
+        case.fit,
+        case.kkey,
+        case.ckey,
+        case.k_idx,
+        case.load_g,
+        case.inertia,
+    );
+    let SidewallStatic {
+        mut sim,
+        body,
+        stat,
+        nstat,
+    } = sidewall_static(&t3, &case, opts)?;
     let x_ss = sim.state.q[body][k_idx];
     let k = load_g / x_ss;
     progress(
@@ -612,18 +679,19 @@ pub fn tilt(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeEr
 
 // ------------------------------------------------------------------------------ spindle lateral
 
-/// Spindle lateral test on the rigid road: the tire loaded to the test load (rim a rigid body of
-/// mass `ma`, free laterally and vertically, upright), 5 kN lateral at the spindle, released;
-/// `kl = F / y_ss`, `cl` = log decrement with mtot (the thesis's).
-pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
+/// The spindle lateral test's model: the tire pressed to the wheel load `w` on the road, then
+/// its rim a rigid body of mass `ma` free laterally and vertically under the vertical load
+/// (constant), the lateral force (ramped over t 1 → 2, released after 2) and gravity, the
+/// pressed state as the start.
+fn spindle_model(
+    t3: &Tire3d,
+    opts: &TestOptions,
+    cfg: &SpindleConfig,
+    ma: f64,
+    w: f64,
+) -> Result<(Simulation, usize), FeError> {
     const TEST: &str = RoadTest::SpindleLateral.name();
-    let timer = Timer::start();
-    let cfg = ScenarioConfig::default().spindle;
-    let t3 = tire3d(tire, 0.0)?;
-    let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
-    let mtot = ma + mb;
-    let w = opts.load + mb * GRAVITY;
-    let mut p = pressed_model(&t3, t3.road_plane(0.0), |_| Ok(()))?;
+    let mut p = pressed_model(t3, t3.road_plane(0.0), |_| Ok(()))?;
     p.press_to_load(w, super::common::deflection_step(opts) * 2.0, 2e-4, 1e-7)?;
     progress(
         opts,
@@ -652,6 +720,30 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
     sim.state.u = p.sim.state.u.clone();
     sim.state.q[body] = [0.0, 0.0, -p.delta, 0.0];
     drop(p);
+    Ok((sim, body))
+}
+
+/// The spindle lateral test after its static lateral ramp: the rim's lateral position under the
+/// vertical load alone, the ramp's history (force fraction, lateral displacement), its
+/// increments and, when the ramp stalled and was finished dynamically, the stalled fraction,
+/// the transient's steps and the cause.
+struct SpindleRamp {
+    y0: f64,
+    stat: Vec<(f64, f64)>,
+    nstat: usize,
+    bridged: Option<(f64, usize, String)>,
+}
+
+/// The switch to load control (t 0 → 1) and the static lateral ramp (1 → 2) in 3 (Quick) or 5
+/// (Full) increments; a stalled ramp is finished dynamically.
+fn spindle_ramp(
+    sim: &mut Simulation,
+    body: usize,
+    opts: &TestOptions,
+    cfg: &SpindleConfig,
+    mtot: f64,
+) -> Result<SpindleRamp, FeError> {
+    const TEST: &str = RoadTest::SpindleLateral.name();
     sim.solve_static(
         &StaticStep {
             tolerance: 1e-7,
@@ -699,10 +791,36 @@ pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestR
                 dt * 1e3
             ),
         );
-        let n = finish_ramp_dynamically(&mut sim, 2.0, dt, RAMP_TOLERANCE, opts.fidelity, |_| ())?;
+        let n = finish_ramp_dynamically(sim, 2.0, dt, RAMP_TOLERANCE, opts.fidelity, |_| ())?;
         stat.push((1.0, sim.state.q[body][1] - y0));
         bridged = Some((lam, n, e.to_string()));
     }
+    Ok(SpindleRamp {
+        y0,
+        stat,
+        nstat,
+        bridged,
+    })
+}
+
+/// Spindle lateral test on the rigid road: the tire loaded to the test load (rim a rigid body of
+/// mass `ma`, free laterally and vertically, upright), 5 kN lateral at the spindle, released;
+/// `kl = F / y_ss`, `cl` = log decrement with mtot (the thesis's).
+pub fn spindle_lateral(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
+    const TEST: &str = RoadTest::SpindleLateral.name();
+    let timer = Timer::start();
+    let cfg = ScenarioConfig::default().spindle;
+    let t3 = tire3d(tire, 0.0)?;
+    let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
+    let mtot = ma + mb;
+    let w = opts.load + mb * GRAVITY;
+    let (mut sim, body) = spindle_model(&t3, opts, &cfg, ma, w)?;
+    let SpindleRamp {
+        y0,
+        stat,
+        nstat,
+        bridged,
+    } = spindle_ramp(&mut sim, body, opts, &cfg, mtot)?;
     let y_ss = sim.state.q[body][1] - y0;
     let kl = cfg.force / y_ss;
     progress(
