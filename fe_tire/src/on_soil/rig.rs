@@ -235,9 +235,20 @@ impl RigSpec {
     }
 }
 
-/// Builds the rig: `t3` (optionally halved), the soil block under it, supports, gravity, rim
-/// body, springs, loads and contact; the state starts at the inflated tire.
-pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Result<SoilRig> {
+/// The tire (halved on the mid-plane for a half block, its mid-plane nodes held in y) with its
+/// soil contact faces, and the soil block under it with its supports and gravity: the model,
+/// the tire nodes without an element after halving, the number of tire nodes, the block's top
+/// and its spec.
+struct TireOnSoil {
+    m: Model,
+    orphans: Vec<usize>,
+    n_tire: usize,
+    top_z: f64,
+    bs: BlockSpec,
+}
+
+/// The tire and the soil block of the rig (see [`TireOnSoil`]).
+fn tire_on_soil(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Result<TireOnSoil> {
     let half = spec.block.half;
     let (mut m, mid, orphans) = if half {
         half_tire(t3)?
@@ -252,7 +263,6 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
             amplitude: Amplitude::Constant,
         });
     }
-    let share = if half { 0.5 } else { 1.0 };
     let n_tire = m.mesh.n_nodes();
     // slave faces: tread and sidewall
     let mut slave = m.mesh.surface(&t3.sets.tread_surface)?.to_vec();
@@ -285,6 +295,31 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
         // would also load the soil, so the tire's weight goes on as nodal forces too
         tire_gravity(&mut m, n_tire, grav.clone())?;
     }
+    Ok(TireOnSoil {
+        m,
+        orphans,
+        n_tire,
+        top_z,
+        bs,
+    })
+}
+
+/// The rim's parts in the model: the hub and driven nodes, the rim body, the tow spring (hub to
+/// driven node) and, for a spinning rim, the spin restraint.
+struct RimParts {
+    hub_node: usize,
+    driver_node: usize,
+    body: usize,
+    tow_spring: usize,
+    spin_spring: Option<usize>,
+}
+
+/// Adds the hub and the driven node, the rim as a rigid body with the spec's freedom (its mass
+/// and inertia halved on a half block), the driven node's prescribed motion, the tow spring,
+/// the hub's ground spring and, for a spinning rim, the spin restraint.
+fn rim_parts(m: &mut Model, t3: &Tire3d, spec: &RigSpec) -> Result<RimParts> {
+    let half = spec.block.half;
+    let share = if half { 0.5 } else { 1.0 };
     // hub and driver nodes
     let hub = t3.sets.hub;
     let hub_node = m.mesh.nodes.len();
@@ -353,6 +388,21 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     } else {
         None
     };
+    Ok(RimParts {
+        hub_node,
+        driver_node,
+        body,
+        tow_spring,
+        spin_spring,
+    })
+}
+
+/// The rim body's loads: the vertical load, the lateral force (rim free in y, full block) and
+/// the driving torque (spinning rim); their indices in the model's loads.
+fn rim_loads(m: &mut Model, spec: &RigSpec, body: usize) -> (usize, Option<usize>, Option<usize>) {
+    let half = spec.block.half;
+    let share = if half { 0.5 } else { 1.0 };
+    let f = &spec.freedom;
     m.loads.push(Load::RigidBody {
         body,
         force: [0.0, 0.0, -spec.load * share, 0.0],
@@ -379,6 +429,28 @@ pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Resu
     } else {
         None
     };
+    (load_index, lateral_index, torque_index)
+}
+
+/// Builds the rig: `t3` (optionally halved), the soil block under it, supports, gravity, rim
+/// body, springs, loads and contact; the state starts at the inflated tire.
+pub fn build(t3: &Tire3d, soil: &Soil, model: SoilModel, spec: &RigSpec) -> Result<SoilRig> {
+    let half = spec.block.half;
+    let TireOnSoil {
+        mut m,
+        orphans,
+        n_tire,
+        top_z,
+        bs,
+    } = tire_on_soil(t3, soil, model, spec)?;
+    let RimParts {
+        hub_node,
+        driver_node,
+        body,
+        tow_spring,
+        spin_spring,
+    } = rim_parts(&mut m, t3, spec)?;
+    let (load_index, lateral_index, torque_index) = rim_loads(&mut m, spec, body);
     let law = soil_contact_law(t3, soil, bs.h_fine, spec.penalty_factor);
     if spec.soil_slave {
         m.contact_deformable("soil", "soil_top", "soil_slave", law, spec.search_depth)?;

@@ -1,4 +1,4 @@
-//! Tire load–sinkage on soil (ksoil, ktot,soil; digest §4).
+//! Tire load–sinkage on soil (ksoil, ktot,soil; Slade 2009, §5–§6).
 //!
 //! Procedure: the inflated FE tire stands on the soil block (half model, mid-plane symmetry);
 //! t 0 → 1 gravity on soil and tire (the soil settles into its geostatic state, the tire rests
@@ -15,7 +15,7 @@
 use super::rig::{self, RigSpec, RimFreedom, SoilRig};
 use crate::soil::block::BlockSpec;
 use crate::soil::file::{Soil, SoilModel};
-use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use crate::tire::{FeTire, Fidelity, TestOptions, Tire3d, Tire3dOptions};
 use crate::vtest::progress;
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
@@ -36,8 +36,8 @@ pub struct TireVertical {
 }
 
 impl TireVertical {
-    /// The corrected parameter set's kbz and kvr (digest §6), when the FE tire's own are not
-    /// available.
+    /// The corrected parameter set's kbz and kvr (`rhd_315_80r22_5_corrected`), when the FE
+    /// tire's own are not available.
     pub fn corrected_set() -> Self {
         let set = ring_model::paramfile::ParamSet::builtin(ring_model::paramfile::DEFAULT_SET)
             .expect("the embedded corrected set parses");
@@ -122,17 +122,17 @@ pub fn tolerance(f: Fidelity) -> f64 {
     }
 }
 
-/// Load–sinkage test (see the module documentation).
-pub fn load_sinkage(
+/// The load–sinkage rig: the 3D tire with the fine hoop window extended 15° both ways (the
+/// patch on soft soil is long), its rim displacement-controlled through the hub spring
+/// ([`Z_STIFFNESS`]) on the half soil block; with the index of the driven node's vertical
+/// Dirichlet condition.
+fn sinkage_rig(
     tire: &FeTire,
     soil: &Soil,
     model: SoilModel,
     opts: &TestOptions,
-    vertical: TireVertical,
-) -> Result<VirtualTestResult> {
+) -> Result<(Tire3d, RigSpec, SoilRig, usize)> {
     const TEST: &str = super::SoilTest::LoadSinkage.name();
-    let t0 = std::time::Instant::now();
-    let tol = tolerance(opts.fidelity);
     // the patch on soft soil is long: the fine hoop window extended 15° both ways (±51°)
     let t3 = tire.model_3d(&Tire3dOptions {
         window_ahead_deg: 15.0,
@@ -150,7 +150,7 @@ pub fn load_sinkage(
         freedom,
         opts,
     );
-    let mut r = rig::build(&t3, soil, model, &spec)?;
+    let r = rig::build(&t3, soil, model, &spec)?;
     let drv = r
         .sim
         .model
@@ -158,20 +158,31 @@ pub fn load_sinkage(
         .iter()
         .position(|d| d.nodes == [r.info.driver_node] && d.component == 2)
         .ok_or_else(|| FeError::InvalidModel(format!("{TEST}: no driven vertical node")))?;
-    settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
-    let s0 = r.sample();
-    progress(
-        opts,
-        TEST,
-        &format!(
-            "settled: soil reaction {:.0} N (tire weight), {} equations",
-            s0.force[2],
-            r.sim.n_equations()
-        ),
-    );
+    Ok((t3, spec, r, drv))
+}
+
+/// The loading branch of the load–sinkage test: the samples from the settled state up, the hub
+/// steps taken and, when Newton stalled past the test load, why the loading stopped there.
+struct Loading {
+    up: Vec<rig::Sample>,
+    chunk: usize,
+    stopped: Option<String>,
+}
+
+/// Lowers the driven node in hub steps (a secant step toward `target` once the stiffness is
+/// known, at most [`travel_step`], in sub-increments of ≈ 5 mm) until the soil carries `target`;
+/// past the test load a stalled Newton ends the branch at the last converged load.
+fn load_to_target(
+    r: &mut SoilRig,
+    drv: usize,
+    s0: &rig::Sample,
+    target: f64,
+    opts: &TestOptions,
+    t0: std::time::Instant,
+) -> Result<Loading> {
+    const TEST: &str = super::SoilTest::LoadSinkage.name();
+    let tol = tolerance(opts.fidelity);
     let info = r.info.clone();
-    let weight = tire.masses.total * rig::G;
-    let target = OVERLOAD * opts.load + s0.force[2];
     let dz = travel_step(opts.fidelity);
     let mut up: Vec<rig::Sample> = vec![s0.clone()];
     let mut z_drv = 0.0;
@@ -255,6 +266,56 @@ pub fn load_sinkage(
         );
         up.push(s);
     }
+    Ok(Loading { up, chunk, stopped })
+}
+
+/// The unloading branch: the driven node back to 0 in `n_down` increments (none when 0).
+fn unload(r: &mut SoilRig, drv: usize, n_down: usize, tol: f64) -> Result<Vec<rig::Sample>> {
+    const TEST: &str = super::SoilTest::LoadSinkage.name();
+    let info = r.info.clone();
+    let mut down: Vec<rig::Sample> = Vec::new();
+    if n_down > 0 {
+        let t_next = r.sim.state.time + 1.0;
+        if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[drv].amplitude {
+            tab.push((t_next, 0.0));
+        }
+        crate::soil::plate::solve_chunked(&mut r.sim, t_next, n_down, tol, |sim| {
+            down.push(info.sample(sim));
+            Ok(())
+        })
+        .map_err(|e| stage_error(TEST, "unloading", e))?;
+    }
+    Ok(down)
+}
+
+/// Load–sinkage test (see the module documentation).
+pub fn load_sinkage(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+    vertical: TireVertical,
+) -> Result<VirtualTestResult> {
+    const TEST: &str = super::SoilTest::LoadSinkage.name();
+    let t0 = std::time::Instant::now();
+    let tol = tolerance(opts.fidelity);
+    let (t3, spec, mut r, drv) = sinkage_rig(tire, soil, model, opts)?;
+    settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
+    let s0 = r.sample();
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "settled: soil reaction {:.0} N (tire weight), {} equations",
+            s0.force[2],
+            r.sim.n_equations()
+        ),
+    );
+    let info = r.info.clone();
+    let weight = tire.masses.total * rig::G;
+    let target = OVERLOAD * opts.load + s0.force[2];
+    let dz = travel_step(opts.fidelity);
+    let Loading { up, chunk, stopped } = load_to_target(&mut r, drv, &s0, target, opts, t0)?;
     let top = up.last().cloned().unwrap_or_default();
     // (after a stop, the simulation's state is the last converged one: the top sample's)
     // equilibrium of tire + rim at the top: soil reaction = weight + driving spring + hub spring
@@ -269,22 +330,11 @@ pub fn load_sinkage(
     let mut vtk_files: Vec<std::path::PathBuf> = crate::vtest::vtk(opts, &r.sim, "load_sinkage_loaded")?
         .into_iter()
         .collect();
-    let mut down: Vec<rig::Sample> = Vec::new();
     let n_down = match opts.fidelity {
         Fidelity::Quick => 0,
         Fidelity::Full => 3,
     };
-    if n_down > 0 {
-        let t_next = r.sim.state.time + 1.0;
-        if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[drv].amplitude {
-            tab.push((t_next, 0.0));
-        }
-        crate::soil::plate::solve_chunked(&mut r.sim, t_next, n_down, tol, |sim| {
-            down.push(info.sample(sim));
-            Ok(())
-        })
-        .map_err(|e| stage_error(TEST, "unloading", e))?;
-    }
+    let down = unload(&mut r, drv, n_down, tol)?;
     let rut_after = info.rut_profile(&r.sim);
     if n_down > 0 {
         vtk_files.extend(crate::vtest::vtk(opts, &r.sim, "load_sinkage_unloaded")?);
