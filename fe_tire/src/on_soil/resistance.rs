@@ -1,4 +1,4 @@
-//! Motion resistance on soil: the thesis's case (digest §2, thesis Table 3.3): the tire at
+//! Motion resistance on soil: the thesis's case (Slade 2009, §3, Table 3.3): the tire at
 //! 1.5 bar, 6 kN, 25 km/h; motion resistance coefficient = Fx / Fz.
 //!
 //! Route (the documented fallback of the brief, not a rolling simulation): Bekker's compaction

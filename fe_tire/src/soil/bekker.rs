@@ -1,5 +1,5 @@
 //! Bekker's pressure–sinkage law `p = (kc/b + kφ) zⁿ` (b = the smaller plate dimension, for a
-//! circular plate its radius; z = sinkage in m), Wong's terrain values (digest §2, from
+//! circular plate its radius; z = sinkage in m), Wong's terrain values (Slade 2009, §3, from
 //! *Theory of Ground Vehicles*, Table 2.3) and the least-squares fit of n, kc, kφ to
 //! pressure–sinkage curves of two or more plate sizes.
 
@@ -23,14 +23,14 @@ impl BekkerTerrain {
     }
 }
 
-/// The terrains of Wong's table the digest quotes (§2).
+/// The terrains of Wong's table that Slade 2009 quotes (§3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WongTerrain {
     /// Dry sand (Land Locomotion Lab), 0 % moisture: n 1.1, kc 0.99, kφ 1528.43, c 1.04 kPa, φ 28°.
     DrySand,
     /// Sandy loam (LLL), 15 % moisture: n 0.7, kc 5.27, kφ 1515.04, c 1.72 kPa, φ 29°.
     SandyLoam,
-    /// Heavy clay (WES), 25 % moisture: n 0.13, kc 12.7, kφ 1555.95, c 68.95 kPa, φ 28° (digest).
+    /// Heavy clay (WES), 25 % moisture: n 0.13, kc 12.7, kφ 1555.95, c 68.95 kPa, φ 28° (Slade 2009, §3).
     HeavyClay,
 }
 

@@ -1,4 +1,4 @@
-//! Plate pressure–sinkage test (digest §2): a rigid circular plate pressed into a soil block,
+//! Plate pressure–sinkage test (Slade 2009, §3): a rigid circular plate pressed into a soil block,
 //! axisymmetric, after the block has settled under its own weight.
 //!
 //! Procedure. Block of radius `R` and depth `H` (rollers on the side, fixed base), meshed with
