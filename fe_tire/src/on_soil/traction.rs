@@ -1,4 +1,4 @@
-//! Traction on soil (kk,soil, a_soil, Rr,soil, fr,soil; digest §4) and steady steering on soil
+//! Traction on soil (kk,soil, a_soil, Rr,soil, fr,soil; Slade 2009, §5–§6) and steady steering on soil
 //! (kf,soil, kM,soil) by quasi-static Lagrangian rolling over a soil strip.
 //!
 //! **Status** (stop 19): on the Cam-clay dense sand (the soil file's default) the towed wheel
@@ -44,7 +44,7 @@
 use super::rig::{self, RigSpec, RimFreedom, Sample, SoilRig};
 use super::sinkage::{block_spec, settle, stage_error, tolerance};
 use crate::soil::file::{Soil, SoilModel};
-use crate::tire::{FeTire, Fidelity, RATED_LOAD, TestOptions, Tire3dOptions};
+use crate::tire::{FeTire, Fidelity, RATED_LOAD, TestOptions, Tire3d, Tire3dOptions};
 use crate::vtest::progress;
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::error::{FeError, Result};
@@ -798,21 +798,12 @@ pub fn rolling_fine_depth(depth_at_rated: f64, load: f64) -> f64 {
 /// patch's front (half length on soil ≈ 0.26 m, ≈ 28° of the 0.546 m radius).
 const WINDOW_AHEAD_MARGIN_DEG: f64 = 30.0;
 
-/// Builds the rolling rig for `case` (see the module documentation), presses it to the load
-/// and swaps the pressing spring for the suspension. A steered roll widens the soil's fine
-/// zone ([`super::sinkage::FINE_HALF_WIDTH`] either side of the start) by the hub's lateral
-/// travel.
-pub fn press_rig(
-    tire: &FeTire,
-    soil: &Soil,
-    model: SoilModel,
-    opts: &TestOptions,
-    case: &RollCase,
-    test: &str,
-) -> Result<Pressed> {
-    let t0 = std::time::Instant::now();
+/// The rolling rig's tire and spec for `case`: the fine hoop window reaching ahead over the
+/// rolled angle, the soil block over the roll (its fine zone deepened for the load and, for a
+/// steered roll, widened by the hub's lateral travel), the rim spinning, towed in x (and y when
+/// steered), pressed through the stiff vertical spring.
+fn rolling_rig(tire: &FeTire, opts: &TestOptions, case: &RollCase) -> Result<(Tire3d, RigSpec)> {
     let (travel, _) = roll_plan(opts);
-    let tol = tolerance(opts.fidelity);
     let r0 = tire.r0;
     let ahead = (travel / r0).to_degrees() + WINDOW_AHEAD_MARGIN_DEG;
     let t3 = tire.model_3d(&Tire3dOptions {
@@ -862,62 +853,95 @@ pub fn press_rig(
         nonsymmetric: rolling_solver(opts),
         ..RigSpec::new(block, freedom, opts)
     };
+    Ok((t3, spec))
+}
+
+/// The pressed state of an earlier run's checkpoint, when `s` has one for this case: restored
+/// into `r` (loading, state, the settled surface); its tire weight, the pressing's counters
+/// and the note naming the file.
+fn resume_pressed(
+    r: &mut SoilRig,
+    s: &Saving,
+    opts: &TestOptions,
+    test: &str,
+) -> Result<Option<(f64, RunStats, String)>> {
+    let key = format!("{}_pressed", s.key);
+    let mut skipped = Vec::new();
+    let found = s.dirs.load::<PressedFile>(&key, &s.fingerprint, &mut skipped)?;
+    for why in skipped {
+        progress(opts, test, &format!("checkpoint not used: {why}"));
+    }
+    if let Some((f, path)) = found {
+        let at = |e: FeError| {
+            stage_error(
+                test,
+                "resuming",
+                FeError::InvalidModel(format!("{}: {e}", path.display())),
+            )
+        };
+        r.sim.model.set_loading(&f.loading).map_err(at)?;
+        r.sim.fits(&f.state).map_err(|e| at(FeError::InvalidModel(e)))?;
+        if f.top_settled.len() != r.info.top_nodes.len() {
+            return Err(at(FeError::InvalidModel(format!(
+                "{} settled surface nodes stored, the rig has {}",
+                f.top_settled.len(),
+                r.info.top_nodes.len()
+            ))));
+        }
+        r.sim.restore(&f.state).map_err(|e| stage_error(test, "resuming", e))?;
+        r.info.top_settled = f.top_settled;
+        r.info.far_level = f.far_level;
+        // the note (kept in results.json) names the file, not this machine's directory
+        let name = path
+            .file_name()
+            .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+        let resumed = format!(
+            "the pressed state from an earlier run's checkpoint {name} (pressed in {:.0} s)",
+            f.stats.wall_time_s
+        );
+        progress(
+            opts,
+            test,
+            &format!(
+                "pressed: {resumed}, in {}",
+                path.parent().map_or_else(String::new, |d| d.display().to_string())
+            ),
+        );
+        return Ok(Some((f.w0, f.stats, resumed)));
+    }
+    Ok(None)
+}
+
+/// Builds the rolling rig for `case` (see the module documentation), presses it to the load
+/// and swaps the pressing spring for the suspension. A steered roll widens the soil's fine
+/// zone ([`super::sinkage::FINE_HALF_WIDTH`] either side of the start) by the hub's lateral
+/// travel.
+pub fn press_rig(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+    case: &RollCase,
+    test: &str,
+) -> Result<Pressed> {
+    let t0 = std::time::Instant::now();
+    let tol = tolerance(opts.fidelity);
+    let (t3, spec) = rolling_rig(tire, opts, case)?;
     let mut r = rig::build(&t3, soil, model, &spec)?;
     let saving = saving(opts, soil, model, case, test, &r);
-    if let Some(s) = &saving {
-        let key = format!("{}_pressed", s.key);
-        let mut skipped = Vec::new();
-        let found = s.dirs.load::<PressedFile>(&key, &s.fingerprint, &mut skipped)?;
-        for why in skipped {
-            progress(opts, test, &format!("checkpoint not used: {why}"));
-        }
-        if let Some((f, path)) = found {
-            let at = |e: FeError| {
-                stage_error(
-                    test,
-                    "resuming",
-                    FeError::InvalidModel(format!("{}: {e}", path.display())),
-                )
-            };
-            r.sim.model.set_loading(&f.loading).map_err(at)?;
-            r.sim.fits(&f.state).map_err(|e| at(FeError::InvalidModel(e)))?;
-            if f.top_settled.len() != r.info.top_nodes.len() {
-                return Err(at(FeError::InvalidModel(format!(
-                    "{} settled surface nodes stored, the rig has {}",
-                    f.top_settled.len(),
-                    r.info.top_nodes.len()
-                ))));
-            }
-            r.sim.restore(&f.state).map_err(|e| stage_error(test, "resuming", e))?;
-            r.info.top_settled = f.top_settled;
-            r.info.far_level = f.far_level;
-            // the note (kept in results.json) names the file, not this machine's directory
-            let name = path
-                .file_name()
-                .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-            let resumed = format!(
-                "the pressed state from an earlier run's checkpoint {name} (pressed in {:.0} s)",
-                f.stats.wall_time_s
-            );
-            progress(
-                opts,
-                test,
-                &format!(
-                    "pressed: {resumed}, in {}",
-                    path.parent().map_or_else(String::new, |d| d.display().to_string())
-                ),
-            );
-            return Ok(Pressed {
-                checkpoint: r.sim.checkpoint(),
-                model: r.sim.model.clone(),
-                rig: r,
-                w0: f.w0,
-                stats: f.stats,
-                alpha: case.alpha,
-                saving,
-                resumed: Some(resumed),
-            });
-        }
+    if let Some(s) = &saving
+        && let Some((w0, stats, resumed)) = resume_pressed(&mut r, s, opts, test)?
+    {
+        return Ok(Pressed {
+            checkpoint: r.sim.checkpoint(),
+            model: r.sim.model.clone(),
+            rig: r,
+            w0,
+            stats,
+            alpha: case.alpha,
+            saving,
+            resumed: Some(resumed),
+        });
     }
     settle(&mut r).map_err(|e| stage_error(test, "gravity", e))?;
     let w0 = r.sample().force[2];
@@ -1618,15 +1642,19 @@ fn solver_text(opts: &TestOptions) -> String {
     )
 }
 
-/// Traction test on soil (see the module documentation): `kk_soil`, `a_soil`, `rr_soil`,
-/// `fr_soil`.
-pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+/// The traction test's rolls: the rig pressed once; the first case (free rolling) rolls the
+/// whole plan from the pressed state, the driven ones (torque fractions `fr` of `Fz R0`)
+/// continue it from increment `k_branch` with their torque applied there. The pressed rig, the
+/// rolls and the branch point.
+fn traction_rolls(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+    fr: &[f64],
+    k_branch: usize,
+) -> Result<(Pressed, Vec<Roll>, Option<RollPoint>)> {
     const TEST: &str = super::SoilTest::TractionSoil.name();
-    let t0 = std::time::Instant::now();
-    let speed = ScenarioConfig::default().traction.speed;
-    let fr = torque_fractions(opts);
-    let (_, n_inc) = roll_plan(opts);
-    let k_branch = branch_increment(n_inc);
     let mut rolls: Vec<Roll> = Vec::new();
     // pressed once; the first case (free rolling) rolls the whole plan from the pressed state,
     // the driven ones continue it from increment k_branch with their torque applied there
@@ -1676,6 +1704,19 @@ pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
         );
         rolls.push(r);
     }
+    Ok((pressed, rolls, branch))
+}
+
+/// Traction test on soil (see the module documentation): `kk_soil`, `a_soil`, `rr_soil`,
+/// `fr_soil`.
+pub fn traction_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
+    const TEST: &str = super::SoilTest::TractionSoil.name();
+    let t0 = std::time::Instant::now();
+    let speed = ScenarioConfig::default().traction.speed;
+    let fr = torque_fractions(opts);
+    let (_, n_inc) = roll_plan(opts);
+    let k_branch = branch_increment(n_inc);
+    let (pressed, rolls, branch) = traction_rolls(tire, soil, model, opts, &fr, k_branch)?;
     if fr.first() != Some(&0.0) || fr.len() < 2 {
         // (a diagnosis may roll one driven case alone: its roll is printed above)
         return Err(FeError::InvalidModel(format!(
