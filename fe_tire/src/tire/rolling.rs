@@ -477,38 +477,33 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     Ok(r)
 }
 
-/// Steady-state steering on the road at 8 km/h: free rolling on the flat road first (spin
-/// offsets −1, 0, +1 % around R0 − δ/3: Rr and the road's kk), then side slip at the thesis's
-/// angles (1, 4, 6, 8, 12, 20°; Quick: 1, 4°; an angle beyond the first that does not converge
-/// is left out with a note) with the spin of free rolling (Ω Rr = V cos α), each continued from
-/// free rolling; `kf`, `kM` = secant 0 → 1° (ring_model::identify::secant), the α = 0 values
-/// interpolated at free rolling (the ±20° belts give a small ply-steer offset). `σ = kf / kl`
-/// when `opts.kl` is given (from the spindle test).
-pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
+/// The steering test's free rolling on the flat road: the spin cases around `r_ref` (offsets −1,
+/// 0, +1 %), their forces, the free-rolling point (spin offset `s0`, the slip axis `κ` of the
+/// Fx curve, the road's kk), the rolling radius Rr, and the α = 0 side force and aligning moment
+/// interpolated at free rolling.
+struct RoadFreeRolling {
+    spins: [f64; 3],
+    fr: Vec<Steady>,
+    fxs: Vec<f64>,
+    s0: f64,
+    kappa: Vec<f64>,
+    kk_road: Option<f64>,
+    rr: f64,
+    fy0: f64,
+    mz0: f64,
+}
+
+/// Free rolling on the road at speed `v` (see [`RoadFreeRolling`]).
+fn road_free_rolling(
+    set: &RollSetup,
+    road0: &Surface,
+    v: f64,
+    r_ref: f64,
+    opts: &TestOptions,
+) -> Result<RoadFreeRolling, FeError> {
     const TEST: &str = RoadTest::Steering.name();
-    let timer = Timer::start();
-    let cfg = ScenarioConfig::default().steering;
-    let v = cfg.speed;
-    let road0 = Surface::Road {
-        velocity: [-v, 0.0, 0.0],
-    };
-    let set = setup(tire, &road0, opts)?;
-    let k_lat = set.k_lat;
-    let t3 = &set.t3;
-    let delta = set.delta;
-    let r_ref = t3.r0 - delta / 3.0;
-    progress(
-        opts,
-        TEST,
-        &format!(
-            "pressed {:.2} mm; stick stiffness {:.0} N/rad (rotation), {:.0} N/m (lateral)",
-            delta * 1e3,
-            set.k_rot,
-            k_lat
-        ),
-    );
     let spins = [-0.01, 0.0, 0.01];
-    let (fr, _) = spin_cases(&set, &road0, v, r_ref, &spins, TEST, None)?;
+    let (fr, _) = spin_cases(set, road0, v, r_ref, &spins, TEST, None)?;
     let fxs: Vec<f64> = fr.iter().map(|c| c.fx).collect();
     for (s, c) in spins.iter().zip(&fr) {
         progress(
@@ -530,15 +525,48 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
     };
     let fy0 = interp(&fr.iter().map(|c| c.fy).collect::<Vec<_>>());
     let mz0 = interp(&fr.iter().map(|c| c.mz).collect::<Vec<_>>());
-    let angles: Vec<f64> = match opts.fidelity {
-        Fidelity::Quick => vec![1.0, 4.0],
-        Fidelity::Full => cfg.angles_deg.iter().copied().filter(|a| *a > 0.0).collect(),
-    };
+    Ok(RoadFreeRolling {
+        spins,
+        fr,
+        fxs,
+        s0,
+        kappa,
+        kk_road,
+        rr,
+        fy0,
+        mz0,
+    })
+}
+
+/// The steering test's slip angles: the rows (α in degrees, Fy, Mz, Fx, Fz) from α = 0 at free
+/// rolling, the VTK files, the Newton iterations per angle, and the notes of the angles left out.
+struct SlipAngles {
+    rows: Vec<(f64, f64, f64, f64, f64)>,
+    files: Vec<std::path::PathBuf>,
+    iters: Vec<usize>,
+    dropped: Vec<String>,
+}
+
+/// Each slip angle as a steady state continued from free rolling (`base`: the spin offset 0
+/// case's state), in parallel, with the spin of free rolling `Ω Rr = V cos α`; `speeds` =
+/// (V, the reference radius, Rr), `at_zero` = (Fy, Mz) at α = 0. The first angle must
+/// converge; a larger one that does not is left out with a note.
+fn slip_angles(
+    set: &RollSetup,
+    base: &[f64],
+    road0: &Surface,
+    speeds: (f64, f64, f64),
+    angles: &[f64],
+    at_zero: (f64, f64),
+    opts: &TestOptions,
+) -> Result<SlipAngles, FeError> {
+    const TEST: &str = RoadTest::Steering.name();
+    let (v, r_ref, rr) = speeds;
+    let (fy0, mz0) = at_zero;
     let k_free = Kinematics {
         surface: road0.clone(),
         spin: v / r_ref,
     };
-    let base = &fr[spins.iter().position(|s| *s == 0.0).expect("a spin offset of 0")].u;
     let cases: Vec<Result<(Steady, Option<std::path::PathBuf>), FeError>> = angles
         .par_iter()
         .map(|deg| {
@@ -550,7 +578,7 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
                 spin: v * al.cos() / rr,
             };
             steady(
-                &set,
+                set,
                 base,
                 Start::Steady,
                 &k_free,
@@ -589,6 +617,66 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
             Err(e) => return Err(FeError::InvalidModel(format!("{TEST}: slip angle {deg}°: {e}"))),
         }
     }
+    Ok(SlipAngles {
+        rows,
+        files,
+        iters,
+        dropped,
+    })
+}
+
+/// Steady-state steering on the road at 8 km/h: free rolling on the flat road first (spin
+/// offsets −1, 0, +1 % around R0 − δ/3: Rr and the road's kk), then side slip at the thesis's
+/// angles (1, 4, 6, 8, 12, 20°; Quick: 1, 4°; an angle beyond the first that does not converge
+/// is left out with a note) with the spin of free rolling (Ω Rr = V cos α), each continued from
+/// free rolling; `kf`, `kM` = secant 0 → 1° (ring_model::identify::secant), the α = 0 values
+/// interpolated at free rolling (the ±20° belts give a small ply-steer offset). `σ = kf / kl`
+/// when `opts.kl` is given (from the spindle test).
+pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeError> {
+    const TEST: &str = RoadTest::Steering.name();
+    let timer = Timer::start();
+    let cfg = ScenarioConfig::default().steering;
+    let v = cfg.speed;
+    let road0 = Surface::Road {
+        velocity: [-v, 0.0, 0.0],
+    };
+    let set = setup(tire, &road0, opts)?;
+    let k_lat = set.k_lat;
+    let t3 = &set.t3;
+    let delta = set.delta;
+    let r_ref = t3.r0 - delta / 3.0;
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "pressed {:.2} mm; stick stiffness {:.0} N/rad (rotation), {:.0} N/m (lateral)",
+            delta * 1e3,
+            set.k_rot,
+            k_lat
+        ),
+    );
+    let RoadFreeRolling {
+        spins,
+        fr,
+        fxs,
+        s0,
+        kappa,
+        kk_road,
+        rr,
+        fy0,
+        mz0,
+    } = road_free_rolling(&set, &road0, v, r_ref, opts)?;
+    let angles: Vec<f64> = match opts.fidelity {
+        Fidelity::Quick => vec![1.0, 4.0],
+        Fidelity::Full => cfg.angles_deg.iter().copied().filter(|a| *a > 0.0).collect(),
+    };
+    let base = &fr[spins.iter().position(|s| *s == 0.0).expect("a spin offset of 0")].u;
+    let SlipAngles {
+        rows,
+        files,
+        iters,
+        dropped,
+    } = slip_angles(&set, base, &road0, (v, r_ref, rr), &angles, (fy0, mz0), opts)?;
     let a1 = rows[1].0.to_radians();
     let kf = identify::secant(0.0, rows[0].1, a1, rows[1].1);
     let km = -identify::secant(0.0, rows[0].2, a1, rows[1].2);
