@@ -1,4 +1,4 @@
-//! Spindle lateral test on soil (kl,tot,soil, cl,soil; digest §4: "lateral spindle test on
+//! Spindle lateral test on soil (kl,tot,soil, cl,soil; Slade 2009, §5–§6: "lateral spindle test on
 //! soil, 5 kN", thesis readings y_ss = 24.8 mm, peaks 5.97 / 4.20 mm).
 //!
 //! Procedure (full model: the lateral load breaks the mid-plane symmetry). The inflated FE tire
@@ -29,12 +29,12 @@
 //!   test), mtot = ma + mb; the variant `2 ξ √(kl,tot,soil · mtot)`
 //!   (`identify::damping_from_ratio`) and `ωn² mtot` are reported as info.
 
-use super::rig::{self, RigSpec, RimFreedom};
+use super::rig::{self, RigSpec, RimFreedom, SoilRig};
 use super::sinkage::{Z_STIFFNESS, block_spec, settle, stage_error, tolerance as tol_of, travel_step};
 use super::traction::{POLISH_TOL, SUSPENSION, polish, press_and_hold};
 use crate::soil::file::{Soil, SoilModel};
 use crate::tire::dynamic::{HHT_ALPHA, dyn_tolerance};
-use crate::tire::{FeTire, Fidelity, TestOptions, Tire3dOptions};
+use crate::tire::{FeTire, Fidelity, TestOptions, Tire3d, Tire3dOptions};
 use crate::vtest::progress;
 use crate::vtest::record::{RunStats, VirtualTestResult, curve, new_result};
 use fe_engine::DynamicStep;
@@ -72,23 +72,23 @@ fn measure_force(s: &fe_engine::Simulation, kt: f64, driver: usize, body: usize)
     kt * (s.state.u[3 * driver + 1] - s.state.q[body][1])
 }
 
-/// Spindle lateral test on soil (see the module documentation).
-pub fn spindle_lateral_soil(
+/// The spindle rig on soil: the 3D tire with the fine hoop window extended 15° both ways, its
+/// rim of mass `ma` free in y and z, pressed through the stiff vertical spring from a driven
+/// node and pulled laterally by `force` through a lateral spring from another, on the full soil
+/// block.
+fn lateral_rig(
     tire: &FeTire,
     soil: &Soil,
     model: SoilModel,
     opts: &TestOptions,
-) -> Result<VirtualTestResult> {
-    const TEST: &str = super::SoilTest::SpindleLateralSoil.name();
-    let t0 = std::time::Instant::now();
-    let force = ScenarioConfig::default().spindle.force;
+    force: f64,
+) -> Result<(Tire3d, RigSpec, SoilRig)> {
+    let ma = tire.desc.rim_mass;
     let t3 = tire.model_3d(&Tire3dOptions {
         window_ahead_deg: 15.0,
         window_behind_deg: 15.0,
         ..Default::default()
     })?;
-    let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
-    let mtot = ma + mb;
     let block = block_spec(opts.fidelity, [-0.7, 0.7], [-0.36, 0.36], false);
     let freedom = RimFreedom {
         tow_y: Some(Amplitude::Table(vec![(0.0, 0.0)])),
@@ -101,35 +101,25 @@ pub fn spindle_lateral_soil(
         lateral: force,
         ..RigSpec::new(block, freedom, opts)
     };
-    let mut r = rig::build(&t3, soil, model, &spec)?;
+    let r = rig::build(&t3, soil, model, &spec)?;
+    Ok((t3, spec, r))
+}
+
+/// The lateral stage: the spindle force through the stiff lateral spring (stiffness `kt`) from
+/// the driven node, moved until the spring carries `force` ± 1 %, approached from below; the
+/// static record (hub y from `y0`, spring force) and the driven steps.
+fn lateral_stage(
+    r: &mut SoilRig,
+    opts: &TestOptions,
+    force: f64,
+    kt: f64,
+    y0: f64,
+    tol: f64,
+) -> Result<(Vec<(f64, f64)>, usize)> {
+    const TEST: &str = super::SoilTest::SpindleLateralSoil.name();
     let body = r.info.body;
-    let ts = r.info.tow_spring;
-    let kt = r.sim.model.springs[ts].stiffness[1];
-    settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
-    let w0 = r.sample().force[2];
-    let tol = tol_of(opts.fidelity);
-    // pressed through the stiff vertical spring (displacement control, as load_sinkage: through
-    // the soft suspension the pressing inverted an element at 18.9 kN and stalled at 30 kN),
-    // then the spring swapped for the soft suspension carrying the same force, so that the
-    // lateral stage and the release run under an almost constant vertical load
-    let loaded = press_and_hold(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts)?;
-    let y0 = r.sim.state.q[body][1];
-    progress(
-        opts,
-        TEST,
-        &format!(
-            "loaded: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)",
-            loaded.force[2] - w0,
-            loaded.sinkage * 1e3,
-            t0.elapsed().as_secs_f64()
-        ),
-    );
-    // the spindle force through the stiff lateral spring from the driven node: displacement
-    // control (a dead lateral load leaves the rim's y to the patch friction alone, and Newton
-    // diverges in the first increment); the driven node moved until the spring carries F ± 1 %,
-    // approached from below (`drive_to_force`: an overshoot preloads the plastic soil)
     let driver = r.info.driver_node;
-    let dy_i = super::traction::drv_index(&r, 1)?;
+    let dy_i = super::traction::drv_index(r, 1)?;
     let t_lat = r.sim.state.time;
     if let Amplitude::Table(tab) = &mut r.sim.model.dirichlet[dy_i].amplitude {
         tab.push((t_lat, 0.0));
@@ -161,7 +151,7 @@ pub fn spindle_lateral_soil(
         k_floor: 2e4,
         polish: Some(POLISH_TOL),
     };
-    let n_lat = super::traction::drive_to_force(&mut r, TEST, "lateral force", &drive, tol, |_, f| {
+    let n_lat = super::traction::drive_to_force(r, TEST, "lateral force", &drive, tol, |_, f| {
         progress(
             opts,
             TEST,
@@ -172,10 +162,18 @@ pub fn spindle_lateral_soil(
         );
     })?;
     let stat = stat.into_inner();
+    Ok((stat, n_lat))
+}
+
+/// The equilibrium of tire + rim in y after the lateral stage: whether Newton, continued to
+/// [`POLISH_TOL`], got there, and the spring's force minus the soil's (contact) lateral force.
+fn lateral_equilibrium(r: &mut SoilRig, kt: f64, driver: usize, tol: f64, opts: &TestOptions) -> (bool, f64) {
+    const TEST: &str = super::SoilTest::SpindleLateralSoil.name();
+    let body = r.info.body;
     // equilibrium check of tire + rim in y: the spring's force against the soil's (contact)
     // lateral force, after Newton is continued to POLISH_TOL (a polish that stagnates keeps
     // the 1e-3 state, and this says so)
-    let polished = polish(&mut r, POLISH_TOL);
+    let polished = polish(r, POLISH_TOL);
     let imb = measure_force(&r.sim, kt, driver, body) + r.sample().force[1];
     progress(
         opts,
@@ -189,30 +187,39 @@ pub fn spindle_lateral_soil(
             }
         ),
     );
-    let f_now = measure_force(&r.sim, kt, driver, body);
-    let force = f_now;
-    let lat = r.sample();
-    let y_ss = r.sim.state.q[body][1] - y0;
-    if y_ss.is_nan() || y_ss <= 0.0 {
-        return Err(FeError::InvalidModel(format!(
-            "{TEST} (lateral force): the hub did not move along the force (y = {y_ss:.3e} m)"
-        )));
-    }
-    let kl_tot = force / y_ss;
-    let static_s = t0.elapsed().as_secs_f64();
-    progress(
-        opts,
-        TEST,
-        &format!(
-            "static: y_ss {:.3} mm, kl_tot_soil {:.0} N/m, soil Fy {:.0} N ({static_s:.1} s)",
-            y_ss * 1e3,
-            kl_tot,
-            lat.force[1]
-        ),
-    );
-    let mut vtk_files: Vec<std::path::PathBuf> = crate::vtest::vtk(opts, &r.sim, "spindle_lateral_soil_static")?
-        .into_iter()
-        .collect();
+    (polished, imb)
+}
+
+/// The free vibration after the release: the record (time, hub y from `y0`) from the release
+/// time, the window, the step and the loss frequency used, the steps taken and the time
+/// simulated.
+struct Release {
+    td: Vec<f64>,
+    yd: Vec<f64>,
+    t_rel: f64,
+    t_free: f64,
+    dt: f64,
+    f_est: f64,
+    n_steps: usize,
+    t_sim: f64,
+}
+
+/// The release: the lateral spring `ts` removed, the rubber's loss factor at the estimated
+/// frequency of `kl_tot` on `mtot` (the soil undamped), HHT-α until the record has two
+/// troughs (or the 1.9-period window ends); `hub` = (y0, y_ss), `k_m` = (kl_tot, mtot).
+fn release(
+    r: &mut SoilRig,
+    tire: &FeTire,
+    opts: &TestOptions,
+    ts: usize,
+    hub: (f64, f64),
+    k_m: (f64, f64),
+    t0: std::time::Instant,
+) -> Result<Release> {
+    const TEST: &str = super::SoilTest::SpindleLateralSoil.name();
+    let body = r.info.body;
+    let (y0, y_ss) = hub;
+    let (kl_tot, mtot) = k_m;
     // release: the lateral spring removed, free vibration
     r.sim.model.springs[ts].stiffness[1] = 0.0;
     let f_est = (kl_tot / mtot).sqrt() / (2.0 * PI);
@@ -265,9 +272,30 @@ pub fn spindle_lateral_soil(
             t0.elapsed().as_secs_f64()
         ),
     );
-    vtk_files.extend(crate::vtest::vtk(opts, &r.sim, "spindle_lateral_soil_end")?);
+    Ok(Release {
+        td,
+        yd,
+        t_rel,
+        t_free,
+        dt,
+        f_est,
+        n_steps,
+        t_sim,
+    })
+}
+
+/// The free vibration of the release record and its equilibrium: from three consecutive
+/// extrema when the decay is geometric, else about the mean of the record's last quarter;
+/// with how the equilibrium was found and whether the release ended at the second trough.
+fn release_vibration(
+    td: &[f64],
+    yd: &[f64],
+    t_rel: f64,
+    t_free: f64,
+) -> Result<(identify::FreeVibration, f64, &'static str, &'static str)> {
+    const TEST: &str = super::SoilTest::SpindleLateralSoil.name();
     // `ended`: the release ended at the second trough (else the whole window was simulated)
-    let (fv, y_eq, eq_how, ended) = match release_response(&td, &yd, t_rel) {
+    Ok(match release_response(td, yd, t_rel) {
         Some((fv, e)) => (
             fv,
             e,
@@ -277,14 +305,94 @@ pub fn spindle_lateral_soil(
         None => {
             let tail = yd[yd.len() * 3 / 4..].iter().sum::<f64>() / (yd.len() - yd.len() * 3 / 4) as f64;
             let neg: Vec<f64> = yd.iter().map(|v| -v).collect();
-            let fv = identify::free_vibration(&td, &neg, -tail, t_rel).ok_or_else(|| {
+            let fv = identify::free_vibration(td, &neg, -tail, t_rel).ok_or_else(|| {
                 FeError::InvalidModel(format!(
                     "{TEST} (release): fewer than two troughs of the lateral free vibration in {t_free:.3} s"
                 ))
             })?;
             (fv, tail, "mean of the last quarter of the record", "")
         }
-    };
+    })
+}
+
+/// Spindle lateral test on soil (see the module documentation).
+pub fn spindle_lateral_soil(
+    tire: &FeTire,
+    soil: &Soil,
+    model: SoilModel,
+    opts: &TestOptions,
+) -> Result<VirtualTestResult> {
+    const TEST: &str = super::SoilTest::SpindleLateralSoil.name();
+    let t0 = std::time::Instant::now();
+    let force = ScenarioConfig::default().spindle.force;
+    let (ma, mb) = (tire.desc.rim_mass, tire.masses.total);
+    let mtot = ma + mb;
+    let (t3, spec, mut r) = lateral_rig(tire, soil, model, opts, force)?;
+    let body = r.info.body;
+    let ts = r.info.tow_spring;
+    let kt = r.sim.model.springs[ts].stiffness[1];
+    settle(&mut r).map_err(|e| stage_error(TEST, "gravity", e))?;
+    let w0 = r.sample().force[2];
+    let tol = tol_of(opts.fidelity);
+    // pressed through the stiff vertical spring (displacement control, as load_sinkage: through
+    // the soft suspension the pressing inverted an element at 18.9 kN and stalled at 30 kN),
+    // then the spring swapped for the soft suspension carrying the same force, so that the
+    // lateral stage and the release run under an almost constant vertical load
+    let loaded = press_and_hold(&mut r, TEST, opts.load, w0, travel_step(opts.fidelity), tol, opts)?;
+    let y0 = r.sim.state.q[body][1];
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "loaded: Fz {:.0} N, sinkage {:.1} mm ({:.1} s)",
+            loaded.force[2] - w0,
+            loaded.sinkage * 1e3,
+            t0.elapsed().as_secs_f64()
+        ),
+    );
+    // the spindle force through the stiff lateral spring from the driven node: displacement
+    // control (a dead lateral load leaves the rim's y to the patch friction alone, and Newton
+    // diverges in the first increment); the driven node moved until the spring carries F ± 1 %,
+    // approached from below (`drive_to_force`: an overshoot preloads the plastic soil)
+    let driver = r.info.driver_node;
+    let (stat, n_lat) = lateral_stage(&mut r, opts, force, kt, y0, tol)?;
+    let (polished, imb) = lateral_equilibrium(&mut r, kt, driver, tol, opts);
+    let f_now = measure_force(&r.sim, kt, driver, body);
+    let force = f_now;
+    let lat = r.sample();
+    let y_ss = r.sim.state.q[body][1] - y0;
+    if y_ss.is_nan() || y_ss <= 0.0 {
+        return Err(FeError::InvalidModel(format!(
+            "{TEST} (lateral force): the hub did not move along the force (y = {y_ss:.3e} m)"
+        )));
+    }
+    let kl_tot = force / y_ss;
+    let static_s = t0.elapsed().as_secs_f64();
+    progress(
+        opts,
+        TEST,
+        &format!(
+            "static: y_ss {:.3} mm, kl_tot_soil {:.0} N/m, soil Fy {:.0} N ({static_s:.1} s)",
+            y_ss * 1e3,
+            kl_tot,
+            lat.force[1]
+        ),
+    );
+    let mut vtk_files: Vec<std::path::PathBuf> = crate::vtest::vtk(opts, &r.sim, "spindle_lateral_soil_static")?
+        .into_iter()
+        .collect();
+    let Release {
+        td,
+        yd,
+        t_rel,
+        t_free,
+        dt,
+        f_est,
+        n_steps,
+        t_sim,
+    } = release(&mut r, tire, opts, ts, (y0, y_ss), (kl_tot, mtot), t0)?;
+    vtk_files.extend(crate::vtest::vtk(opts, &r.sim, "spindle_lateral_soil_end")?);
+    let (fv, y_eq, eq_how, ended) = release_vibration(&td, &yd, t_rel, t_free)?;
     let cl = fv.damping(mtot);
     let stats = RunStats::from_sim(&r.sim, t0.elapsed().as_secs_f64());
     let mut res = new_result(TEST, &soil.name, opts.load);
