@@ -237,7 +237,7 @@ pub fn time_newton_iteration_with(model: Model, f: Factorization, iters: usize) 
     Ok(best.unwrap())
 }
 
-/// Peak resident memory of this process [MB] (Linux `VmHWM`), if available.
+/// Peak resident memory of this process (MB) (Linux `VmHWM`), if available.
 pub fn peak_memory_mb() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;

@@ -38,7 +38,7 @@ impl Default for EigenOptions {
 #[derive(Clone, Debug)]
 pub struct Modes {
     pub omega2: Vec<f64>,
-    /// Natural frequencies [Hz] (`√ω²/2π`, negative ω² give a negative value).
+    /// Natural frequencies (Hz) (`√ω²/2π`, negative ω² give a negative value).
     pub frequency: Vec<f64>,
     /// Mode shapes (node-DOF vectors, M-normalized), prescribed DOFs zero.
     pub shapes: Vec<Vec<f64>>,

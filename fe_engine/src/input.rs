@@ -70,7 +70,7 @@ enum Raw {
         poisson: f64,
         cohesion: f64,
         friction_angle_deg: f64,
-        /// Dilatancy angle ψ [deg]; absent: associative (ψ = φ).
+        /// Dilatancy angle ψ (deg); absent: associative (ψ = φ).
         #[serde(default)]
         dilatancy_angle_deg: Option<f64>,
         #[serde(default)]

@@ -17,7 +17,7 @@
 //!   earlier LU as GMRES preconditioner, the contact's rank-one terms by Woodbury);
 //! - [`solver`]: static Newton with line search and cutback; [`dynamics`]: HHT-α;
 //!   [`eigen`]: shift-invert Lanczos; [`output`]: VTK `.vtu`; [`input`]: TOML materials;
-//! - [`verify`]: the verification suite; [`bench`]: Newton-iteration benchmark;
+//! - [`verify`]: the verification suite; [`bench`](mod@bench): Newton-iteration benchmark;
 //!   [`concurrent`]: long independent cases each on its own thread; [`fingerprint`]: a hash of
 //!   the engine's numerical behaviour; [`log`]: the one log of the engine and the tests on it.
 

@@ -23,7 +23,7 @@ pub enum NonsymmetricSolve {
     /// Sparse LU of the whole matrix (partial pivoting; the rank-one contact terms by
     /// Woodbury): exact, ≈ 2× the fill of the symmetric factor. An LU is kept over later
     /// iterations and increments as the preconditioner of GMRES on the new tangent, to a
-    /// linear residual of 1e-6, until that takes many iterations ([`LinearSolver::factor_and_solve`]).
+    /// linear residual of 1e-6, until that takes many iterations (`LinearSolver::factor_and_solve`).
     #[default]
     Lu,
     /// As `Lu`, but factorizing at every solve (the reference for the reuse).

@@ -1,5 +1,5 @@
 //! The FE's one log: every diagnostic line of the engine and of the virtual tests built on it
-//! goes through [`line`], as `[topic] message` on stderr, so that a run's log reads as one
+//! goes through [`line()`], as `[topic] message` on stderr, so that a run's log reads as one
 //! stream whatever printed it.
 //!
 //! Two switches decide what is written. The solvers' iteration log (one line per Newton

@@ -582,7 +582,7 @@ pub struct Revolved {
     pub mesh: Mesh,
     /// `node_map[k][n]`: 3D node of axisymmetric node `n` at angle index `k`.
     pub node_map: Vec<Vec<usize>>,
-    /// The angles [rad].
+    /// The angles (rad).
     pub angles: Vec<f64>,
 }
 

@@ -92,7 +92,7 @@ pub enum SectionKind {
 pub struct Section {
     pub block: String,
     pub kind: SectionKind,
-    /// Stiffness-proportional (Rayleigh β) damping [s]: element damping `C = β K`.
+    /// Stiffness-proportional (Rayleigh β) damping (s): element damping `C = β K`.
     /// For a loss factor η at the circular frequency ω: `β = η / ω`.
     pub beta: f64,
 }
@@ -229,11 +229,11 @@ pub enum ContactTarget {
 pub struct Contact {
     pub name: String,
     pub slave_nodes: Vec<usize>,
-    /// Tributary area of each slave node [m²] (full ring for axisymmetric).
+    /// Tributary area of each slave node (m²) (full ring for axisymmetric).
     pub slave_areas: Vec<f64>,
     pub target: ContactTarget,
     pub law: ContactLaw,
-    /// Deepest penetration still recognized for node-to-segment search [m].
+    /// Deepest penetration still recognized for node-to-segment search (m).
     pub search_depth: f64,
     /// Steady-state transport (rigid surfaces only): the friction history runs along the
     /// material's streamlines instead of in time (steady rolling in the axle frame).
@@ -254,7 +254,7 @@ pub struct Model {
     pub springs: Vec<Spring>,
     pub point_masses: Vec<PointMass>,
     pub contacts: Vec<Contact>,
-    /// Mass-proportional (Rayleigh α) damping [1/s]: `C += α M`.
+    /// Mass-proportional (Rayleigh α) damping (1/s): `C += α M`.
     pub alpha_damping: f64,
     /// Stress states the plastic solids start from (a soil's geostatic state).
     pub initial_stress: Vec<InitialStress>,

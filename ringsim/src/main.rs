@@ -144,7 +144,7 @@ struct Cli {
     /// identify: also fit the dampers so the model reproduces the responses (model-based fit).
     #[arg(long)]
     fit: bool,
-    /// identify --fit: responses to fit (`<surface>_<test>.csv`: time_s,<channel>); default: the set's own model.
+    /// identify --fit: responses to fit (`<surface>_<test>.csv`: `time_s,<channel>`); default: the set's own model.
     #[arg(long, value_name = "DIR", requires = "fit")]
     targets: Option<PathBuf>,
     /// identify --fit: write one SVG per test (target, thesis-method model, fitted model) here.

@@ -46,7 +46,7 @@ struct StickRun {
 #[derive(Clone)]
 pub struct SteadyTransport {
     /// Streamlines: slave-node indices in the order the material passes them, each with the
-    /// tire's rotation angle from the previous entry to it [rad] (the first entry's is unused:
+    /// tire's rotation angle from the previous entry to it (rad) (the first entry's is unused:
     /// a line starts away from the contact).
     pub lines: Vec<Vec<(usize, f64)>>,
     /// Displacement of the surface material at `x` while the tire turns by `dθ`, at time

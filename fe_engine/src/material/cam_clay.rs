@@ -55,9 +55,9 @@ pub struct ModifiedCamClay {
     pub poisson: f64,
     /// Critical-state slope M (`Q = M (P + Pₜ)` at the critical state).
     pub critical_state_slope: f64,
-    /// Tension strength Pₜ [Pa] (the ellipse's tensile end, `P = −Pₜ`).
+    /// Tension strength Pₜ (Pa) (the ellipse's tensile end, `P = −Pₜ`).
     pub tension_strength: f64,
-    /// Initial preconsolidation pressure P_c0 [Pa].
+    /// Initial preconsolidation pressure P_c0 (Pa).
     pub preconsolidation: f64,
     /// Plastic compression index λₚ = (λ − κ)/v [−] (plastic volumetric strain per ln P).
     pub plastic_compression_index: f64,

@@ -66,11 +66,11 @@ pub enum DpMatch {
 pub struct DruckerPrager {
     pub young: f64,
     pub poisson: f64,
-    /// Cohesion c [Pa].
+    /// Cohesion c (Pa).
     pub cohesion: f64,
-    /// Friction angle φ [rad].
+    /// Friction angle φ (rad).
     pub friction_angle: f64,
-    /// Dilatancy angle ψ [rad], `0 ≤ ψ ≤ φ` (`ψ = φ`: associative flow).
+    /// Dilatancy angle ψ (rad), `0 ≤ ψ ≤ φ` (`ψ = φ`: associative flow).
     pub dilatancy_angle: f64,
     /// Dilatancy cut-off: the plastic volumetric strain `εᵖᵥ = tr εᵖ` (dilation positive,
     /// in the strain measure of `strain`: Hencky's `ln(V/V₀)`) at which the soil has loosened

@@ -30,9 +30,9 @@ use nalgebra::{Matrix3, Matrix6};
 pub struct J2Plastic {
     pub young: f64,
     pub poisson: f64,
-    /// Initial yield stress σy [Pa] (uniaxial).
+    /// Initial yield stress σy (Pa) (uniaxial).
     pub yield_stress: f64,
-    /// Linear isotropic hardening modulus H [Pa].
+    /// Linear isotropic hardening modulus H (Pa).
     pub hardening: f64,
     pub density: f64,
     pub strain: StrainMeasure,

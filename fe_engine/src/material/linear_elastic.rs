@@ -13,7 +13,7 @@ use nalgebra::{Matrix3, Matrix6};
 /// For small strains this is Hooke's law; it is frame-invariant for large rotations.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearElastic {
-    /// Young's modulus E [Pa].
+    /// Young's modulus E (Pa).
     pub young: f64,
     /// Poisson's ratio ν [-].
     pub poisson: f64,

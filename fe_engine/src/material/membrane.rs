@@ -14,15 +14,15 @@ use crate::error::{FeError, Result};
 /// One fibre (rebar) layer of a layered membrane, orthotropic in its own axes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MembraneLayer {
-    /// Fibre angle θ from the element's reference direction [rad].
+    /// Fibre angle θ from the element's reference direction (rad).
     pub angle: f64,
-    /// Modulus along the fibre E1 [Pa].
+    /// Modulus along the fibre E1 (Pa).
     pub e1: f64,
-    /// Modulus across the fibre E2 [Pa].
+    /// Modulus across the fibre E2 (Pa).
     pub e2: f64,
-    /// In-plane shear modulus G12 [Pa].
+    /// In-plane shear modulus G12 (Pa).
     pub g12: f64,
-    /// Layer thickness [m] (the thesis's layers span the membrane thickness).
+    /// Layer thickness (m) (the thesis's layers span the membrane thickness).
     pub thickness: f64,
 }
 
@@ -36,11 +36,11 @@ pub struct MembraneLayer {
 /// engineering shear strain).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LayeredMembrane {
-    /// Parent sheet Young's modulus [Pa].
+    /// Parent sheet Young's modulus (Pa).
     pub parent_young: f64,
     /// Parent sheet Poisson ratio.
     pub parent_poisson: f64,
-    /// Membrane thickness t [m].
+    /// Membrane thickness t (m).
     pub thickness: f64,
     /// Mass density [kg/m³] (mass per area = ρ t).
     pub density: f64,

@@ -45,11 +45,11 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 pub struct MohrCoulomb {
     pub young: f64,
     pub poisson: f64,
-    /// Cohesion c [Pa].
+    /// Cohesion c (Pa).
     pub cohesion: f64,
-    /// Friction angle φ [rad].
+    /// Friction angle φ (rad).
     pub friction_angle: f64,
-    /// Dilatancy angle ψ [rad], `0 ≤ ψ ≤ φ` (`ψ = φ`: associative flow).
+    /// Dilatancy angle ψ (rad), `0 ≤ ψ ≤ φ` (`ψ = φ`: associative flow).
     pub dilatancy_angle: f64,
     pub density: f64,
     pub strain: StrainMeasure,

@@ -25,11 +25,11 @@ use nalgebra::{Matrix3, Matrix6};
 /// `ℂ = 4 Σ_ab W_ab ∂I_a⊗∂I_b + 4 W2 (I⊗I − 𝕀) + 4 W3 I3 (C⁻¹⊗C⁻¹ − C⁻¹⊙C⁻¹)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MooneyRivlin {
-    /// C10 [Pa].
+    /// C10 (Pa).
     pub c10: f64,
-    /// C01 [Pa].
+    /// C01 (Pa).
     pub c01: f64,
-    /// Bulk modulus K [Pa].
+    /// Bulk modulus K (Pa).
     pub bulk: f64,
     /// Mass density ρ [kg/m³].
     pub density: f64,

@@ -836,7 +836,7 @@ impl Simulation {
     }
 }
 
-/// Largest DOF move of the forward difference that gives `(∂K_e/∂u)[v]` [m]: small against
+/// Largest DOF move of the forward difference that gives `(∂K_e/∂u)[v]` (m): small against
 /// the elements (≥ 1 mm, so strains move by ≲ 1e-5) and large against round-off.
 const KDV_STEP: f64 = 1e-8;
 
@@ -875,7 +875,7 @@ fn kdv_wanted(co: Coeffs, need_k: bool, beta: f64, unsym: bool) -> bool {
 /// 1e-3 slows Newton by no more than a factor 1e-3 per iteration.
 const KDV_MIN: f64 = 1e-3;
 
-/// An element's velocity spread over its size [1/s]: the largest difference of a velocity
+/// An element's velocity spread over its size (1/s): the largest difference of a velocity
 /// component between its nodes over the largest extent of its current positions.
 fn deformation_rate(ed: &[usize], ndf: usize, nodes: &[[f64; 3]], u: &[f64], v: &[f64]) -> f64 {
     let (mut spread, mut size) = (0.0f64, 0.0f64);
