@@ -1,56 +1,101 @@
-//! The plate test outside a regeneration. `PLATE_SURVEY=dense_sand,loose_sand` runs the
-//! survey's 15 cm plate (Quick) per soil and writes `results.json` (for `fea_offline report`)
-//! into `PLATE_OUT` (default `plate_results`); otherwise one plate with options from the
-//! environment: `PLATE_SOIL` (dense_sand), `PLATE_MODEL` (drucker_prager | j2 | cam_clay; default: the file's), `PLATE_B` (0.075),
-//! `PLATE_Z` (m), `PLATE_INC`, `PLATE_TOL`, `PLATE_FULL=1` (the Full mesh), printing the curve.
+//! The plate test outside a regeneration.
+//!
+//! `cargo run --release -p fea_offline --example plate_probe -- [options]`: one rigid circular
+//! plate pressed into a soil block, the pressure–sinkage curve printed (sinkage m, pressure Pa).
+//! `--survey dense_sand,loose_sand` instead runs the survey's 15 cm plate (Quick) per soil and
+//! writes `results.json` into `--out` (for `fea_offline report --results DIR`).
+
+use clap::Parser;
 use fe_tire::soil::{self, SoilModel, plate::PlateOptions};
-fn env(k: &str, d: &str) -> String {
-    std::env::var(k).unwrap_or_else(|_| d.into())
+use std::path::PathBuf;
+
+#[derive(Parser)]
+struct Args {
+    /// Soil name or file.
+    #[arg(long, default_value = "dense_sand")]
+    soil: String,
+    /// Soil material (j2, drucker_prager, mohr_coulomb, cam_clay); default: the file's.
+    #[arg(long)]
+    model: Option<String>,
+    /// Plate radius, m.
+    #[arg(long, default_value_t = 0.075)]
+    radius: f64,
+    /// Largest sinkage, m.
+    #[arg(long, default_value_t = 0.05)]
+    max_sinkage: f64,
+    /// Sinkage increments.
+    #[arg(long, default_value_t = 9)]
+    increments: usize,
+    /// Newton tolerance (default: the fidelity's).
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// The Full mesh instead of Quick.
+    #[arg(long)]
+    full: bool,
+    /// The soil's initial stress at rest (Jaky's K0) instead of none.
+    #[arg(long)]
+    at_rest: bool,
+    /// Run the survey's plate on these soils (comma-separated) and write results.json.
+    #[arg(long, value_delimiter = ',')]
+    survey: Vec<String>,
+    /// Directory of the survey's results.json.
+    #[arg(long, default_value = "plate_results")]
+    out: PathBuf,
 }
-fn main() {
-    let model = std::env::var("PLATE_MODEL")
-        .ok()
-        .map(|m| SoilModel::from_name(&m).expect("PLATE_MODEL: j2, drucker_prager, mohr_coulomb or cam_clay"));
-    if let Ok(list) = std::env::var("PLATE_SURVEY") {
-        let mut results = Vec::new();
-        for name in list.split(',') {
-            let s = soil::load(name).unwrap();
-            let m = model.unwrap_or(s.default_model);
-            let r = soil::plate::plate_survey(&s, m, PlateOptions::quick(), "quick").unwrap();
-            println!("{name} ({}): {:.1} s; {}", m.name(), r.wall_time_s, r.notes.join(" | "));
-            for (k, v) in &r.info {
-                println!("  {k} = {v:.5}");
-            }
-            results.push(fea_offline::pipeline::regenerate::result_json(&r, Vec::new()));
-        }
-        let out = std::path::PathBuf::from(env("PLATE_OUT", "plate_results"));
-        std::fs::create_dir_all(&out).unwrap();
-        let doc = serde_json::json!({"fidelity": "quick", "results": results, "fits": []});
-        std::fs::write(out.join("results.json"), serde_json::to_string_pretty(&doc).unwrap()).unwrap();
-        return;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let a = Args::parse();
+    let model = match &a.model {
+        Some(m) => Some(
+            SoilModel::from_name(m)
+                .ok_or_else(|| format!("--model {m}: use j2, drucker_prager, mohr_coulomb or cam_clay"))?,
+        ),
+        None => None,
+    };
+    if !a.survey.is_empty() {
+        return survey(&a.survey, model, &a.out);
     }
-    let s = soil::load(&env("PLATE_SOIL", "dense_sand")).unwrap();
-    let b: f64 = env("PLATE_B", "0.075").parse().unwrap();
-    let q = if env("PLATE_FULL", "0") == "1" {
+    let s = soil::load(&a.soil)?;
+    let q = if a.full {
         PlateOptions::full()
     } else {
         PlateOptions::quick()
     };
     let o = PlateOptions {
-        radii: vec![b],
-        max_sinkage: env("PLATE_Z", "0.05").parse().unwrap(),
-        increments: env("PLATE_INC", "9").parse().unwrap(),
-        tolerance: env("PLATE_TOL", &q.tolerance.to_string()).parse().unwrap(),
-        at_rest: env("SOIL_K0", "none") == "jaky",
+        radii: vec![a.radius],
+        max_sinkage: a.max_sinkage,
+        increments: a.increments,
+        tolerance: a.tolerance.unwrap_or(q.tolerance),
+        at_rest: a.at_rest,
         ..q
     };
-    let c = soil::plate::plate_curve(&s, model.unwrap_or(s.default_model), b, &o).unwrap();
+    let c = soil::plate::plate_curve(&s, model.unwrap_or(s.default_model), a.radius, &o)?;
     println!(
         "{}{}",
         c.stats.summary(),
         c.stopped.map(|s| format!("; {s}")).unwrap_or_default()
     );
+    println!("sinkage_m pressure_Pa");
     for (z, p) in &c.points {
-        println!("{:.5} {:.1}", z, p);
+        println!("{z:.5} {p:.1}");
     }
+    Ok(())
+}
+
+/// The survey's plate per soil, its results written as `out/results.json`.
+fn survey(soils: &[String], model: Option<SoilModel>, out: &std::path::Path) -> Result<(), Box<dyn std::error::Error>> {
+    let mut results = Vec::new();
+    for name in soils {
+        let s = soil::load(name)?;
+        let m = model.unwrap_or(s.default_model);
+        let r = soil::plate::plate_survey(&s, m, PlateOptions::quick(), "quick")?;
+        println!("{name} ({}): {:.1} s; {}", m.name(), r.wall_time_s, r.notes.join(" | "));
+        for (k, v) in &r.info {
+            println!("  {k} = {v:.5}");
+        }
+        results.push(fea_offline::pipeline::regenerate::result_json(&r, Vec::new()));
+    }
+    let doc = serde_json::json!({"fidelity": "quick", "results": results, "fits": []});
+    outfiles::write_atomic(&out.join("results.json"), serde_json::to_string_pretty(&doc)?)?;
+    Ok(())
 }
