@@ -288,6 +288,26 @@ fn unload(r: &mut SoilRig, drv: usize, n_down: usize, tol: f64) -> Result<Vec<ri
     Ok(down)
 }
 
+/// The contact half-length and width at the test load `load` above the tire's weight `w0`,
+/// interpolated between the loading samples `up`, into `res.info`.
+fn contact_at_load(res: &mut VirtualTestResult, up: &[rig::Sample], w0: f64, load: f64) {
+    // contact half-length and width at the test load (interpolated between the hub steps)
+    let at = |f: &dyn Fn(&rig::Sample) -> f64| -> Option<f64> {
+        up.windows(2)
+            .find(|w| w[0].force[2] - w0 <= load && w[1].force[2] - w0 >= load)
+            .map(|w| {
+                let s = (load - (w[0].force[2] - w0)) / (w[1].force[2] - w[0].force[2]).max(1e-9);
+                f(&w[0]) + s * (f(&w[1]) - f(&w[0]))
+            })
+    };
+    if let Some(v) = at(&|s| 0.5 * (s.x_front - s.x_rear)) {
+        res.info.push(("contact_half_length_at_load_m".into(), v));
+    }
+    if let Some(v) = at(&|s| 2.0 * s.y_half) {
+        res.info.push(("contact_width_at_load_m".into(), v));
+    }
+}
+
 /// Load–sinkage test (see the module documentation).
 pub fn load_sinkage(
     tire: &FeTire,
@@ -379,21 +399,7 @@ pub fn load_sinkage(
     res.info
         .push(("contact_half_length_at_max_m".into(), 0.5 * (top.x_front - top.x_rear)));
     res.info.push(("contact_width_at_max_m".into(), 2.0 * top.y_half));
-    // contact half-length and width at the test load (interpolated between the hub steps)
-    let at = |f: &dyn Fn(&rig::Sample) -> f64| -> Option<f64> {
-        up.windows(2)
-            .find(|w| w[0].force[2] - w0 <= opts.load && w[1].force[2] - w0 >= opts.load)
-            .map(|w| {
-                let s = (opts.load - (w[0].force[2] - w0)) / (w[1].force[2] - w[0].force[2]).max(1e-9);
-                f(&w[0]) + s * (f(&w[1]) - f(&w[0]))
-            })
-    };
-    if let Some(v) = at(&|s| 0.5 * (s.x_front - s.x_rear)) {
-        res.info.push(("contact_half_length_at_load_m".into(), v));
-    }
-    if let Some(v) = at(&|s| 2.0 * s.y_half) {
-        res.info.push(("contact_width_at_load_m".into(), v));
-    }
+    contact_at_load(&mut res, &up, w0, opts.load);
     // vertical equilibrium of tire + rim at the top: soil reaction (contact forces) vs the
     // applied forces (tire weight, driving spring, hub spring)
     res.info
