@@ -10,7 +10,7 @@
 //! inputs `wheel.pos.*`, `wheel.rot.e0..e3` (orientation quaternion, body y = spin axis),
 //! `wheel.lin_vel.*`, `wheel.ang_vel.*`, `terrain.height`, `terrain.normal.*`,
 //! `terrain.mu_scale`, `terrain.surface`; outputs `force.*`, `moment.*` (global frame, on the
-//! wheel at its centre) and diagnostics. See `README_FMU.md`.
+//! wheel at its centre) and diagnostics. See the README's FMU section.
 //!
 //! Each communication step holds the inputs (zero-order hold, `canInterpolateInputs=false`) and
 //! advances the belt with [`ring_model::host::Tire::step`], which splits the step into the

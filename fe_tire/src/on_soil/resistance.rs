@@ -1,7 +1,7 @@
 //! Motion resistance on soil: the thesis's case (Slade 2009, §3, Table 3.3): the tire at
 //! 1.5 bar, 6 kN, 25 km/h; motion resistance coefficient = Fx / Fz.
 //!
-//! Route (the documented fallback of the brief, not a rolling simulation): Bekker's compaction
+//! Route (a terramechanics estimate, not a rolling simulation): Bekker's compaction
 //! resistance of a wheel that sinks by z0 into a terrain of pressure–sinkage law p(z),
 //!
 //! `R_c = b ∫₀^z0 p(z) dz`,

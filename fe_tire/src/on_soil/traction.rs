@@ -1,12 +1,12 @@
 //! Traction on soil (kk,soil, a_soil, Rr,soil, fr,soil; Slade 2009, §5–§6) and steady steering on soil
 //! (kf,soil, kM,soil) by quasi-static Lagrangian rolling over a soil strip.
 //!
-//! **Status** (stop 19): on the Cam-clay dense sand (the soil file's default) the towed wheel
+//! **Status**: on the Cam-clay dense sand (the soil file's default) the towed wheel
 //! settles after ≈ 0.3 m and both tests give their keys to `regenerate --soil-rolling`;
 //! on the associative Drucker–Prager cone the wheel ploughs without a steady state (the soil
 //! dilates into a growing bow wave, SOIL.md "Known limitations").
 //!
-//! Route (the cheaper robust one of the two the brief names): the soil block stays put and the
+//! Route (the cheaper and more robust of the two ways to roll over soil): the soil block stays put and the
 //! hub is towed along x over a long block, instead of moving the soil under a fixed hub —
 //! the rig already has the towing spring, and a moving block would need every soil boundary
 //! condition to translate. The rim is a rigid body free to spin about the axle (free rolling:
@@ -95,7 +95,7 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
 /// Why shorter: ΔFy and ΔMz are the odd part of the ±α pair, so the soil's settling under the
 /// towed wheel (≈ 0.3 m, which sets the traction plan) cancels; what the roll must cover is
 /// ΔFy's build-up, which the stretched string extrapolates ([`string_fit`]).
-/// Measured (SOIL.md, stop 21: Cam-clay dense sand, 18.9 kN, ±1°): the fit over 0.144–0.24 m
+/// Measured (SOIL.md; Cam-clay dense sand, 18.9 kN, ±1°): the fit over 0.144–0.24 m
 /// gives ΔFy∞ 518 N, over 0.207–0.345 m 544 N (−5 %), while the +1° roll stalled at 0.345 m
 /// of the 0.48 m plan, the full-model rolls advancing 3–7 mm per minute on 2 cores.
 pub fn steering_plan(opts: &TestOptions) -> (f64, usize) {
