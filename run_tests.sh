@@ -19,12 +19,14 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
 
-echo "== style: rustfmt and clippy (warnings are errors)"
+echo "== style: rustfmt, clippy and rustdoc (warnings are errors)"
 for c in rustfmt clippy; do
     cargo "${c/rustfmt/fmt}" --version >/dev/null 2>&1 || rustup component add "$c"
 done
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -- -D warnings
+# the API docs render: no broken or ambiguous links, no HTML-like text (units in brackets would be links)
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
 echo "== Rust: build and test the workspace (release)"
 cargo build --release --workspace --all-targets

@@ -12,12 +12,12 @@ pub struct BekkerTerrain {
 }
 
 impl BekkerTerrain {
-    /// Pressure [Pa] under a plate of radius (smaller half-dimension) `b` at sinkage `z` [m].
+    /// Pressure (Pa) under a plate of radius (smaller half-dimension) `b` at sinkage `z` (m).
     pub fn pressure(&self, b: f64, z: f64) -> f64 {
         (self.kc / b + self.kphi) * z.max(0.0).powf(self.n)
     }
 
-    /// Sinkage [m] at pressure `p` [Pa] under a plate of radius `b`.
+    /// Sinkage (m) at pressure `p` (Pa) under a plate of radius `b`.
     pub fn sinkage(&self, b: f64, p: f64) -> f64 {
         (p / (self.kc / b + self.kphi)).powf(1.0 / self.n)
     }
@@ -63,7 +63,7 @@ impl WongTerrain {
         }
     }
 
-    /// Mohr–Coulomb cohesion [Pa] and friction angle [rad] of the table.
+    /// Mohr–Coulomb cohesion (Pa) and friction angle (rad) of the table.
     pub fn cohesion_friction(self) -> (f64, f64) {
         match self {
             WongTerrain::DrySand => (1.04e3, 28f64.to_radians()),

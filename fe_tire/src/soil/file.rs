@@ -87,22 +87,22 @@ pub struct Soil {
     pub file: String,
     pub default_model: SoilModel,
     pub bekker_reference: WongTerrain,
-    /// Bulk modulus K [Pa].
+    /// Bulk modulus K (Pa).
     pub bulk: f64,
-    /// Shear modulus G [Pa].
+    /// Shear modulus G (Pa).
     pub shear: f64,
-    /// Young's modulus as printed in Table 3.1 [Pa] (informative).
+    /// Young's modulus as printed in Table 3.1 (Pa) (informative).
     pub young_printed: f64,
     /// Density [kg/m³].
     pub density: f64,
-    /// J2 yield stress σy [Pa].
+    /// J2 yield stress σy (Pa).
     pub yield_stress: f64,
     pub j2_source: String,
-    /// Drucker–Prager cohesion c [Pa].
+    /// Drucker–Prager cohesion c (Pa).
     pub cohesion: f64,
-    /// Drucker–Prager friction angle φ [rad].
+    /// Drucker–Prager friction angle φ (rad).
     pub friction_angle: f64,
-    /// Drucker–Prager dilatancy angle ψ [rad] (the plastic potential's; ψ = φ: associative).
+    /// Drucker–Prager dilatancy angle ψ (rad) (the plastic potential's; ψ = φ: associative).
     pub dilatancy_angle: f64,
     /// Dilatancy cut-off, the plastic volumetric strain `ln((1 + e_cs)/(1 + e₀))` at which the
     /// soil, loosened from its void ratio e₀ to the critical one e_cs, stops dilating
@@ -123,7 +123,7 @@ pub struct CamClaySoil {
     pub kappa: f64,
     /// Specific volume v = 1 + e.
     pub specific_volume: f64,
-    /// Initial preconsolidation pressure P_c0 [Pa].
+    /// Initial preconsolidation pressure P_c0 (Pa).
     pub preconsolidation: f64,
     pub source: String,
 }

@@ -4,7 +4,7 @@
 //! the soil block, and the 15 cm plate pressure–sinkage test (axisymmetric). No tire here: the
 //! tire on soil is [`crate::on_soil`].
 //!
-//! - [`file`]: soil files and the material of each soil model;
+//! - [`file`](mod@file): soil files and the material of each soil model;
 //! - [`bekker`]: Bekker's pressure–sinkage law, Wong's terrains, the fit of n, kc, kφ;
 //! - [`block`]: the soil block mesh, its support and gravity;
 //! - [`plate`]: the plate test.

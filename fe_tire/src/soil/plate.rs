@@ -117,9 +117,9 @@ pub fn solve_adaptive(
 /// Mesh and load settings of the plate test.
 #[derive(Clone, Debug)]
 pub struct PlateOptions {
-    /// Plate radii [m]; the first is the one compared with Bekker (15 cm plate: 0.075).
+    /// Plate radii (m); the first is the one compared with Bekker (15 cm plate: 0.075).
     pub radii: Vec<f64>,
-    /// Final sinkage [m].
+    /// Final sinkage (m).
     pub max_sinkage: f64,
     /// Block radius and depth as multiples of the first plate radius.
     pub block_radius_factor: f64,

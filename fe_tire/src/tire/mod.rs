@@ -40,7 +40,7 @@
 //! The virtual tests ([`load_deflection`], [`tread_only`], [`drop_test`], [`tread_drop`],
 //! [`rotation`], [`lateral`], [`tilt`], [`spindle_lateral`], [`drum_slip`], [`steering`],
 //! [`modes`], [`masses`]) each return a [`VirtualTestResult`]; [`RoadTest`] names them and runs
-//! one by name ([`run_test`]); [`calibrate`] adjusts the
+//! one by name ([`run_test`]); [`calibrate()`] adjusts the
 //! quantities the thesis names so that ktot at 18.911 kN is 765.85 kN/m.
 
 pub mod calibrate;

@@ -16,7 +16,7 @@
 //! after the resume factorizes and the path then differs within the solver's tolerance (with
 //! `lu-every-solve` it is the same to the bit, `tests/engine.rs`).
 //!
-//! Format: [`postcard`] (binary, every `f64` exact, NaN included) of a [`Header`] and then the
+//! Format: [`postcard`] (binary, every `f64` exact, NaN included) of a `Header` and then the
 //! payload; written to a temporary file and renamed, so a file is whole or absent.
 
 use fe_engine::error::{FeError, Result};

@@ -170,7 +170,7 @@ pub struct TestOptions {
     pub soil_rig: RigOptions,
     /// Linear solver of the soil rigs' non-symmetric tangents (Cam-clay, non-associative
     /// Drucker–Prager; `regenerate --nonsymmetric`); `None`: the test's own default, the reused
-    /// LU for the static tests and [`crate::soil::ROLLING_NONSYMMETRIC`] for the rolling ones.
+    /// LU for the static tests and [`crate::on_soil::ROLLING_NONSYMMETRIC`] for the rolling ones.
     /// The solvers agree to 1e-6 per solve, but a plastic roll's increment path (where it cuts
     /// back) and hence where it may stall depend on the solver (SOIL.md, "Where a roll's
     /// iterations go").
