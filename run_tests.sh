@@ -26,10 +26,11 @@ done
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 # the API docs render: no broken or ambiguous links, no HTML-like text (units in brackets would be links)
-RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+# (--release: the dependencies' metadata are clippy's, not built again)
+RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --quiet
 
 echo "== Rust: build and test the workspace (release)"
-cargo build --release --workspace --all-targets
+# (the tests, examples and binaries; clippy has already compiled every target, benches included)
 cargo test --release --workspace
 
 if [ -x fmu/build_and_test.sh ]; then

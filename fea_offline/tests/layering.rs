@@ -203,6 +203,38 @@ fn crates_depend_only_downward() {
     assert_eq!(find_cycle(&graph), None);
 }
 
+/// Each crate uses only the crates ARCHITECTURE.md's layering allows it, and every member is
+/// in that table (a new crate must be placed in it).
+#[test]
+fn crates_use_only_what_the_architecture_allows() {
+    let allowed: BTreeMap<&str, &[&str]> = [
+        ("ring_model", &[][..]),
+        ("fe_engine", &[]),
+        ("outfiles", &[]),
+        ("fmi2_shell", &[]),
+        ("ringsim", &["ring_model", "outfiles"]),
+        ("ring_fmu", &["ring_model", "fmi2_shell"]),
+        ("passthrough_fmu", &["fmi2_shell"]),
+        ("fe_tire", &["fe_engine", "ring_model", "outfiles"]),
+        ("fea_offline", &["fe_engine", "fe_tire", "ring_model", "outfiles"]),
+    ]
+    .into_iter()
+    .collect();
+    let members = members();
+    let names: BTreeSet<String> = members.keys().cloned().collect();
+    for (name, manifest) in &members {
+        let may = allowed
+            .get(name.as_str())
+            .unwrap_or_else(|| panic!("crate {name} is not in the layering table"));
+        for d in workspace_deps(manifest, &names) {
+            assert!(
+                may.contains(&d.as_str()),
+                "{name} depends on {d}, which the layering does not allow"
+            );
+        }
+    }
+}
+
 #[test]
 fn fe_tire_layers_use_only_the_layers_below() {
     let g = module_graph(&root().join("fe_tire/src"));
