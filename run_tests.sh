@@ -30,8 +30,10 @@ cargo clippy --workspace --all-targets --release -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --quiet
 
 echo "== Rust: build and test the workspace (release)"
-# (the tests, examples and binaries; clippy has already compiled every target, benches included)
-cargo test --release --workspace
+# (the libraries' and binaries' unit tests, the integration tests and the doc tests; clippy has
+# already compiled every target, the examples and benches included)
+cargo test --release --workspace --lib --bins --tests
+cargo test --release --workspace --doc
 
 if [ -x fmu/build_and_test.sh ]; then
     echo "== FMU: package, load from Rust, fmpy tests"

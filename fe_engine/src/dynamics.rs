@@ -12,7 +12,7 @@
 
 use crate::error::{FeError, Result};
 use crate::simulation::{Coeffs, DofKind, Simulation};
-use crate::solver::{IncrementReport, Newmark, NewtonControl};
+use crate::solver::{CutBack, IncrementReport, Newmark, NewtonControl};
 use std::ops::ControlFlow;
 
 /// Dynamic step control.
@@ -123,36 +123,15 @@ impl Simulation {
                     }
                 }
                 Err(f) => {
-                    if f.fatal {
-                        return Err(FeError::OutOfMemory(f.reason));
-                    }
-                    if crate::log::enabled() {
-                        crate::log::line(
-                            "hht",
-                            format_args!(
-                                "t = {:.6e}: step failed after {} iterations ({}), halved",
-                                t0 + h,
-                                f.iterations,
-                                f.reason
-                            ),
-                        );
-                    }
-                    self.stats.cutbacks += 1;
-                    self.stats.failed_iterations += f.iterations;
-                    self.reset_trial();
-                    let nh = h * 0.5;
-                    if nh < step.dt_min {
-                        return Err(FeError::NonConvergence {
-                            increment: inc,
-                            time: t0 + h,
-                            dt: h,
-                            iterations: f.iterations,
-                            residual: f.residual,
-                            tolerance: step.tolerance,
-                            reason: format!("{}{}", f.reason, self.indefinite_note()),
-                        });
-                    }
-                    dt = nh;
+                    let cut = CutBack {
+                        topic: "hht",
+                        action: "step failed",
+                        then: "halved",
+                        factor: 0.5,
+                        dt_min: step.dt_min,
+                        tolerance: step.tolerance,
+                    };
+                    dt = self.cut_back(f, &cut, inc, t0, h)?;
                 }
             }
         }

@@ -88,6 +88,57 @@ pub(crate) struct IncFail {
     pub fatal: bool,
 }
 
+/// How a solver shortens its step after a failed increment: the log line's topic and words,
+/// the factor on the step, and the step and tolerance of the error if it gets too short.
+pub(crate) struct CutBack {
+    pub topic: &'static str,
+    pub action: &'static str,
+    pub then: &'static str,
+    pub factor: f64,
+    pub dt_min: f64,
+    pub tolerance: f64,
+}
+
+impl Simulation {
+    /// After increment `inc` (from `t0`, of length `h`) failed with `f`: the failure counted,
+    /// the trial state reset, and the shorter step `cut.factor · h` returned; the error of the
+    /// step instead if the failure is fatal or the shorter step is below `cut.dt_min`.
+    pub(crate) fn cut_back(&mut self, f: IncFail, cut: &CutBack, inc: usize, t0: f64, h: f64) -> Result<f64> {
+        if f.fatal {
+            return Err(FeError::OutOfMemory(f.reason));
+        }
+        if crate::log::enabled() {
+            crate::log::line(
+                cut.topic,
+                format_args!(
+                    "t = {:.6e}: {} after {} iterations ({}), {}",
+                    t0 + h,
+                    cut.action,
+                    f.iterations,
+                    f.reason,
+                    cut.then
+                ),
+            );
+        }
+        self.stats.cutbacks += 1;
+        self.stats.failed_iterations += f.iterations;
+        self.reset_trial();
+        let nh = h * cut.factor;
+        if nh < cut.dt_min {
+            return Err(FeError::NonConvergence {
+                increment: inc,
+                time: t0 + h,
+                dt: h,
+                iterations: f.iterations,
+                residual: f.residual,
+                tolerance: cut.tolerance,
+                reason: format!("{}{}", f.reason, self.indefinite_note()),
+            });
+        }
+        Ok(nh)
+    }
+}
+
 /// Newmark data for the dynamic kinematic update.
 #[derive(Clone, Copy)]
 pub(crate) struct Newmark {
@@ -545,36 +596,15 @@ impl Simulation {
                     on_increment(self)?;
                 }
                 Err(f) => {
-                    if f.fatal {
-                        return Err(FeError::OutOfMemory(f.reason));
-                    }
-                    if crate::log::enabled() {
-                        crate::log::line(
-                            "static",
-                            format_args!(
-                                "t = {:.6e}: increment failed after {} iterations ({}), cut back",
-                                t0 + h,
-                                f.iterations,
-                                f.reason
-                            ),
-                        );
-                    }
-                    self.stats.cutbacks += 1;
-                    self.stats.failed_iterations += f.iterations;
-                    self.reset_trial();
-                    let nh = h * 0.25;
-                    if nh < step.dt_min {
-                        return Err(FeError::NonConvergence {
-                            increment: inc,
-                            time: t0 + h,
-                            dt: h,
-                            iterations: f.iterations,
-                            residual: f.residual,
-                            tolerance: step.tolerance,
-                            reason: format!("{}{}", f.reason, self.indefinite_note()),
-                        });
-                    }
-                    dt = nh;
+                    let cut = CutBack {
+                        topic: "static",
+                        action: "increment failed",
+                        then: "cut back",
+                        factor: 0.25,
+                        dt_min: step.dt_min,
+                        tolerance: step.tolerance,
+                    };
+                    dt = self.cut_back(f, &cut, inc, t0, h)?;
                 }
             }
         }
