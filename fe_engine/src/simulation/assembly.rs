@@ -58,6 +58,20 @@ struct Sums {
     new_pairs: Vec<(usize, usize)>,
 }
 
+impl Sums {
+    /// Scatters the matrix `kel` of the DOFs `ed` (a spring, point mass, pressure or contact
+    /// term) through the links, into the tangent and/or `K_fp Δu_p` as the assembly asks;
+    /// returns whether an entry was missing from the pattern (also recorded in `missing`).
+    fn add_matrix(&mut self, rq: Request, links: &[Links], kmat: &mut SymMatrix, ed: &[usize], kel: &[f64]) -> bool {
+        if !rq.any_matrix() {
+            return false;
+        }
+        let missing = scatter(links, kmat, rq.need_k, ed, kel, self.kp.as_deref_mut(), rq.du_p);
+        self.missing |= missing;
+        missing
+    }
+}
+
 impl Simulation {
     /// Assembles the residual (and the tangent into `self.kmat` if `need_k`) at state `st`.
     /// `du_p`: prescribed increments for the predictor product `K_fp Δu_p`; `g_old`: the last
@@ -388,7 +402,7 @@ impl Simulation {
 
     /// The springs (node to ground or node to node, per DOF, with their dampers).
     fn add_springs(&mut self, st: &State, rq: Request, sums: &mut Sums) {
-        let Request { co, need_k, du_p } = rq;
+        let Request { co, .. } = rq;
         let (ndf, dynamic) = (self.ndf, co.dynamic);
         for s in &self.model.springs {
             let mut ed = vec![];
@@ -420,23 +434,13 @@ impl Simulation {
                 }
                 sums.fscale = sums.fscale.max(f.abs());
             }
-            if rq.any_matrix() {
-                sums.missing |= scatter(
-                    &self.links,
-                    &mut self.kmat,
-                    need_k,
-                    &ed,
-                    &kel,
-                    sums.kp.as_deref_mut(),
-                    du_p,
-                );
-            }
+            sums.add_matrix(rq, &self.links, &mut self.kmat, &ed, &kel);
         }
     }
 
     /// The point masses' inertia and mass-proportional damping.
     fn add_point_masses(&mut self, st: &State, rq: Request, sums: &mut Sums) {
-        let Request { co, need_k, du_p } = rq;
+        let Request { co, .. } = rq;
         let ndf = self.ndf;
         let alpha_m = self.model.alpha_damping;
         for pm in &self.model.point_masses {
@@ -451,24 +455,14 @@ impl Simulation {
                 sums.g_node[ed[c]] += cv;
                 kel[c * ndf + c] = co.cm * pm.mass + co.ck * co.cc * alpha_m * pm.mass;
             }
-            if rq.any_matrix() {
-                sums.missing |= scatter(
-                    &self.links,
-                    &mut self.kmat,
-                    need_k,
-                    ed,
-                    kel,
-                    sums.kp.as_deref_mut(),
-                    du_p,
-                );
-            }
+            sums.add_matrix(rq, &self.links, &mut self.kmat, ed, kel);
         }
     }
 
     /// The external loads at the trial time: nodal forces, gravity on the element and point
     /// masses, follower pressure on faces (with the symmetric part of its stiffness).
     fn add_loads(&mut self, st: &State, rq: Request, sums: &mut Sums) {
-        let Request { co, need_k, du_p } = rq;
+        let Request { co, .. } = rq;
         let (ndf, t) = (self.ndf, st.time);
         let axi = self.model.mesh.dim == Dim::Axisymmetric;
         for load in &self.model.loads {
@@ -557,15 +551,7 @@ impl Simulation {
                                     ks[i * nd + j] = -0.5 * co.ck * (ke[i * nd + j] + ke[j * nd + i]);
                                 }
                             }
-                            sums.missing |= scatter(
-                                &self.links,
-                                &mut self.kmat,
-                                need_k,
-                                &ed,
-                                &ks,
-                                sums.kp.as_deref_mut(),
-                                du_p,
-                            );
+                            sums.add_matrix(rq, &self.links, &mut self.kmat, &ed, &ks);
                         }
                     }
                 }
@@ -632,7 +618,7 @@ impl Simulation {
     /// iteration matrix the slip coupling of chattering nodes and the transport's couplings.
     fn add_rigid_contact(&mut self, ci: usize, st: &State, rq: Request, sums: &mut Sums) {
         let (evaluated, couplings) = self.evaluate_rigid_contact(ci, st);
-        let Request { co, need_k, du_p } = rq;
+        let Request { co, need_k, .. } = rq;
         let ndf = self.ndf;
         let c = &self.model.contacts[ci];
         let states = &self.contact_state[ci];
@@ -659,17 +645,7 @@ impl Simulation {
                     kel[i * ndf + j] = co.ck * nc.k[(i, j)];
                 }
             }
-            if rq.any_matrix() {
-                sums.missing |= scatter(
-                    &self.links,
-                    &mut self.kmat,
-                    need_k,
-                    ed,
-                    kel,
-                    sums.kp.as_deref_mut(),
-                    du_p,
-                );
-            }
+            sums.add_matrix(rq, &self.links, &mut self.kmat, ed, kel);
             if let Some((a, nv)) = nc.slip_coupling
                 && need_k
                 && states[k].switches >= CHATTER_SWITCHES
@@ -699,7 +675,7 @@ impl Simulation {
     /// A node-to-segment contact's terms; the equation pairs it needs beyond the pattern are
     /// collected for the pattern's rebuild.
     fn add_deformable_contact(&mut self, ci: usize, st: &State, rq: Request, sums: &mut Sums) {
-        let Request { co, need_k, du_p } = rq;
+        let Request { co, .. } = rq;
         let c = &self.model.contacts[ci];
         let ContactTarget::Deformable(master) = &c.target else {
             return;
@@ -745,18 +721,7 @@ impl Simulation {
                         kel[i * 12 + j] = co.ck * sc.k[i * 12 + j];
                     }
                 }
-                if rq.any_matrix()
-                    && scatter(
-                        &self.links,
-                        &mut self.kmat,
-                        need_k,
-                        &ed,
-                        &kel,
-                        sums.kp.as_deref_mut(),
-                        du_p,
-                    )
-                {
-                    sums.missing = true;
+                if sums.add_matrix(rq, &self.links, &mut self.kmat, &ed, &kel) {
                     for &a in &ed {
                         for &bb in &ed {
                             let la = self.links[a];
