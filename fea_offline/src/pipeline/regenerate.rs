@@ -266,9 +266,8 @@ impl SoilInput {
     fn read(name_or_path: &str, model: Option<fe_tire::soil::SoilModel>, in_table: bool) -> Result<Self, String> {
         let soil = fe_tire::soil::load(name_or_path).map_err(|e| e.to_string())?;
         let fingerprint = super::provenance::file_fingerprint(Path::new(&soil.file))?;
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(""));
         let file = Path::new(&soil.file)
-            .strip_prefix(root)
+            .strip_prefix(fe_tire::workspace_dir())
             .map(|p| p.display().to_string())
             .unwrap_or_else(|_| soil.file.clone());
         let material = soil.material_summary(model.unwrap_or(soil.default_model));
