@@ -43,10 +43,11 @@
 //!
 //! `examples/cleat.rs` rolls the same tire over a cleat.
 
+use crate::deformable::{DeformableTerrain, NoSoil, PatchSource, SoilPatch, WheelOnTerrain};
 use crate::equilibrium::Targets;
 use crate::integrate::{DEFAULT_INTERNAL_STEP, Drive, rk4_with_k1, substeps};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput};
-use crate::terrain::Plane;
+use crate::terrain::{Plane, WithPatch};
 
 /// Wheel-centre kinematics in the global frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -298,6 +299,7 @@ pub struct Tire {
     pub internal_step: f64,
     state: Snapshot,
     from: Option<TireModel>,
+    soil_patch: SoilPatch,
 }
 
 impl Tire {
@@ -317,6 +319,7 @@ impl Tire {
                 blend: 1.0,
             },
             from: None,
+            soil_patch: SoilPatch::default(),
         }
     }
 
@@ -405,6 +408,37 @@ impl Tire {
 
     /// Advance by `dt` with the rim moving as `k` says (held over the step).
     pub fn step(&mut self, k: &WheelKinematics, t: &TerrainInput, dt: f64) -> Result<HostOutput, StepError> {
+        self.step_with(k, t, dt, |_| NoSoil)
+    }
+
+    /// [`Tire::step`] on a deformable terrain (global frame; the model built with
+    /// [`TireModel::for_terrain`]): each internal step presses the terrain's cells under the
+    /// patch and keeps their plastic sinkage. `t` is then only what the wheel meets where the
+    /// model is not on the terrain (a transition from a rigid surface).
+    pub fn step_on(
+        &mut self,
+        k: &WheelKinematics,
+        t: &TerrainInput,
+        dt: f64,
+        terrain: &mut DeformableTerrain,
+    ) -> Result<HostOutput, StepError> {
+        let origin = [k.position[0], k.position[1]];
+        self.step_with(k, t, dt, |frame| WheelOnTerrain::new(terrain, origin, frame.heading))
+    }
+
+    /// The soil patch of the last internal step on a deformable terrain (sinkage, rut depth,
+    /// contact length, pressures), or the default when the last step was not on one.
+    pub fn soil_patch(&self) -> SoilPatch {
+        self.soil_patch
+    }
+
+    fn step_with<P: PatchSource>(
+        &mut self,
+        k: &WheelKinematics,
+        t: &TerrainInput,
+        dt: f64,
+        soil: impl FnOnce(&WheelFrame) -> P,
+    ) -> Result<HostOutput, StepError> {
         Self::check(k, t)?;
         if !(dt.is_finite() && dt > 0.0) {
             return Err(StepError::BadStep(dt));
@@ -421,6 +455,7 @@ impl Tire {
         }
         let rim = frame.rim_state(k);
         let terrain = Self::terrain(&frame, t);
+        let mut soil = soil(&frame);
         let (out, blend) = match self.from {
             Some(from) if self.state.blend < 1.0 => {
                 // w grows with the distance rolled over one transition length
@@ -430,11 +465,20 @@ impl Tire {
                     w0: self.state.blend,
                     rate,
                 };
-                let out = advance_blended(&blend, &self.model, &mut belt, &rim, &terrain, dt, self.internal_step);
+                let out = advance_blended(
+                    &blend,
+                    &self.model,
+                    &mut belt,
+                    &rim,
+                    &terrain,
+                    &mut soil,
+                    dt,
+                    self.internal_step,
+                );
                 (out, (self.state.blend + rate * dt).min(1.0))
             }
             _ => (
-                self.model.advance(
+                self.model.advance_on(
                     &mut belt,
                     &Drive {
                         rim: &rim,
@@ -442,12 +486,14 @@ impl Tire {
                         ext: &BeltLoads::default(),
                         cons: &Constraints::FREE,
                     },
+                    &mut soil,
                     dt,
                     self.internal_step,
                 ),
                 1.0,
             ),
         };
+        self.soil_patch = soil.last_patch().unwrap_or_default();
         if !belt.to_array().iter().all(|v| v.is_finite()) {
             return Err(StepError::Diverged);
         }
@@ -486,29 +532,37 @@ struct Blend<'a> {
 
 /// [`TireModel::advance`] with the contact on two surfaces at once: rates and outputs are
 /// `(1 − w)` those of `blend.from` plus `w` those of `to`, `w = min(1, w0 + rate·t)`.
-fn advance_blended(
+/// On a deformable terrain the patch of each sub-step is the one of whichever model runs on it.
+fn advance_blended<P: PatchSource>(
     blend: &Blend<'_>,
     to: &TireModel,
     s: &mut BeltState,
     rim: &RimState,
-    terrain: &Plane,
+    plane: &Plane,
+    soil: &mut P,
     dt: f64,
     max_step: f64,
 ) -> TireOutput {
     let Blend { from, w0, rate } = *blend;
+    let mut ground = WithPatch {
+        base: plane,
+        patch: None,
+    };
     let (ext, cons) = (BeltLoads::default(), Constraints::FREE);
     let w = |t: f64| (w0 + rate * t).min(1.0);
-    let f = |t: f64, x: &BeltState| {
-        let r = rim.advanced(t);
-        from.stage_rates(x, &r, terrain, &ext, &cons)
-            .0
-            .lerp(&to.stage_rates(x, &r, terrain, &ext, &cons).0, w(t))
-    };
     let n = substeps(dt, max_step);
     let h = dt / n as f64;
     for i in 0..n {
         let t0 = i as f64 * h;
         let r0 = rim.advanced(t0);
+        ground.patch = soil.begin_step(to, s, &r0).or_else(|| soil.begin_step(from, s, &r0));
+        let terrain = &ground;
+        let f = |t: f64, x: &BeltState| {
+            let r = rim.advanced(t);
+            from.stage_rates(x, &r, terrain, &ext, &cons)
+                .0
+                .lerp(&to.stage_rates(x, &r, terrain, &ext, &cons).0, w(t))
+        };
         let (ka, _) = from.stage_rates(s, &r0, terrain, &ext, &cons);
         let (kb, ob) = to.stage_rates(s, &r0, terrain, &ext, &cons);
         let k1 = ka.lerp(&kb, w(t0));
@@ -517,7 +571,7 @@ fn advance_blended(
         *s = next;
     }
     let r = rim.advanced(dt);
-    from.output(s, &r, terrain).lerp(&to.output(s, &r, terrain), w(dt))
+    from.output(s, &r, &ground).lerp(&to.output(s, &r, &ground), w(dt))
 }
 
 #[cfg(test)]

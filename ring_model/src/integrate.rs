@@ -8,8 +8,9 @@
 //! loss, friction limit) lower the local order but not the stability. Everything is evaluated in
 //! a fixed order, so runs are bit-for-bit deterministic.
 
+use crate::deformable::{NoSoil, PatchSource};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput};
-use crate::terrain::Terrain;
+use crate::terrain::{Terrain, WithPatch};
 
 /// Default internal step, s.
 pub const DEFAULT_INTERNAL_STEP: f64 = 5e-4;
@@ -79,6 +80,20 @@ impl TireModel {
         dt: f64,
         max_step: f64,
     ) -> TireOutput {
+        self.advance_on(s, drive, &mut NoSoil, dt, max_step)
+    }
+
+    /// [`TireModel::advance`] with a source of soil patches (a deformable terrain,
+    /// [`crate::deformable::WheelOnTerrain`]): at the start of each sub-step the patch under the
+    /// belt is solved, its plastic sinkage committed, and the sub-step integrated on it.
+    pub fn advance_on<T: Terrain + ?Sized, P: PatchSource>(
+        &self,
+        s: &mut BeltState,
+        drive: &Drive<'_, T>,
+        soil: &mut P,
+        dt: f64,
+        max_step: f64,
+    ) -> TireOutput {
         let Drive {
             rim,
             terrain,
@@ -87,16 +102,24 @@ impl TireModel {
         } = *drive;
         let n = substeps(dt, max_step);
         let h = dt / n as f64;
+        let mut ground = WithPatch {
+            base: terrain,
+            patch: None,
+        };
         for i in 0..n {
             let t0 = i as f64 * h;
-            let (k1, o1) = self.stage_rates(s, &rim.advanced(t0), terrain, ext, cons);
+            let rim0 = rim.advanced(t0);
+            if cons.contact {
+                ground.patch = soil.begin_step(self, s, &rim0);
+            }
+            let (k1, o1) = self.stage_rates(s, &rim0, &ground, ext, cons);
             let mut next = rk4_with_k1(t0, s, h, &k1, |t, x| {
-                self.stage_rates(x, &rim.advanced(t), terrain, ext, cons).0
+                self.stage_rates(x, &rim.advanced(t), &ground, ext, cons).0
             });
             self.post_step(&mut next, &o1, h);
             *s = next;
         }
-        self.rates(s, &rim.advanced(dt), terrain, ext, cons).1
+        self.rates(s, &rim.advanced(dt), &ground, ext, cons).1
     }
 
     /// Outputs for the current state (no time advance).

@@ -16,10 +16,14 @@
 //!   on the model (used by `ringsim`); [`fit`]: fitting a set's parameters to target results.
 //!   These four need the cargo feature `rigs` (on by default; a host such as the FMU turns it
 //!   off with `default-features = false` and builds without FFT, linear algebra or random roads).
+//! - [`deformable`]: a terrain of cells that remembers (Bekker–Wong plastic sinkage with
+//!   unloading, Mohr–Coulomb / Janosi–Hanamoto shear, compaction resistance), pressed by each
+//!   wheel's contact patch and shared by a vehicle's wheels; soils in [`deformable::library`].
 //!
 //! SI units and ISO 8855 axes throughout (x forward, y left, z up).
 
 pub mod curves;
+pub mod deformable;
 pub mod equilibrium;
 #[cfg(feature = "rigs")]
 pub mod fit;

@@ -37,9 +37,10 @@
 //! Outputs on the rim at the wheel centre: `F = −F_s`, `M_x = −M_sγ`, `M_y = −M_sθ`, `M_z` of the contact.
 
 use crate::curves::{MfShape, trail_factor};
+use crate::deformable::{SoilPatch, TireOnSoil};
 use crate::paramfile::{Resolved, SoilModel, SurfaceParams};
 use crate::params::{BekkerParams, GRAVITY, TireParams};
-use crate::slip::{SlipShape, mf_shape, soil_shape};
+use crate::slip::{SlipShape, janosi_shape, mf_shape, soil_shape};
 use crate::terrain::Terrain;
 
 /// Errors of building a model from a parameter set.
@@ -379,6 +380,9 @@ enum Vertical {
         ksoil: f64,
         csoil: f64,
     },
+    /// On a deformable terrain ([`crate::deformable`]): the patch of each step gives the normal
+    /// force (without one, as on the rigid road).
+    Deformable,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -465,8 +469,7 @@ pub struct ContactConstants {
 
 /// The contact seen from the belt at one evaluation: the surface normal `n`, the contact
 /// frame (`tx` along the heading in the surface plane, `ty` = n × tx), the normal force, the
-/// moment arm R_l, the forward speed (signed and absolute), the slip velocities and the
-/// surface's friction scale.
+/// moment arm R_l, the forward speed (signed and absolute) and the slip velocities.
 #[derive(Clone, Copy)]
 struct ContactKinematics {
     n: [f64; 3],
@@ -478,7 +481,55 @@ struct ContactKinematics {
     vabs: f64,
     vsx: f64,
     vsy: f64,
+}
+
+/// What supports the belt at one evaluation: the contact frame (normal `n`, `tx` along the
+/// heading, `ty` = n × tx), the surface's velocity and friction scale, the normal force, the
+/// tread deflection, the soil sinkage, the total deflection ρ, the loaded radius, and on a
+/// deformable terrain the step's patch.
+#[derive(Clone, Copy)]
+struct Support {
+    n: [f64; 3],
+    tx: [f64; 3],
+    ty: [f64; 3],
+    surface_velocity: [f64; 3],
     mu_scale: f64,
+    normal_force: f64,
+    tread: f64,
+    sinkage: f64,
+    rho: f64,
+    loaded_radius: f64,
+    patch: Option<SoilPatch>,
+}
+
+/// The tread's grip at one evaluation: the friction cap, the slip stiffnesses (and their
+/// reciprocals), the pneumatic trail at zero slip and a force along the heading through the
+/// belt centre (a deformable terrain's compaction resistance).
+#[derive(Clone, Copy)]
+struct Grip {
+    cap: f64,
+    kk: f64,
+    kf: f64,
+    inv_kk: f64,
+    inv_kf: f64,
+    trail0: f64,
+    centre_force: f64,
+}
+
+impl Grip {
+    /// The set's slip stiffnesses and trail under the friction cap `cap`.
+    #[inline(always)]
+    fn of_set(m: &TireModel, cap: f64) -> Self {
+        Self {
+            cap,
+            kk: m.contact.kk,
+            kf: m.contact.kf,
+            inv_kk: m.inv_kk,
+            inv_kf: m.inv_kf,
+            trail0: m.trail0,
+            centre_force: 0.0,
+        }
+    }
 }
 
 /// What the contact gives the belt's equations: the force on the belt, its moments about the
@@ -717,16 +768,52 @@ impl TireModel {
         })
     }
 
-    /// Whether the model runs on soil.
+    /// Whether the model runs on one of the set's soil surfaces (the thesis's soil springs).
     pub fn on_soil(&self) -> bool {
         self.soil.is_some()
+    }
+
+    /// The model of the set's tire on a deformable terrain ([`crate::deformable`]): the tire's
+    /// parameters and the tread's contact springs of its rigid-road surface `set` (kcx, and
+    /// k_cy from kl), its rolling resistance fr (the rubber's), with the normal force, the shear
+    /// cap, the slip stiffness, the trail and the compaction resistance from each step's soil
+    /// patch, and the Janosi–Hanamoto characteristic ([`crate::slip::janosi_shape`]).
+    pub fn for_terrain(set: &Resolved, options: ModelOptions) -> Result<Self, ModelError> {
+        if !matches!(set.surface, SurfaceParams::Rigid(_)) {
+            return Err(ModelError::Inconsistent(format!(
+                "a deformable terrain takes the tire's values from a rigid-road surface, not from soil surface `{}`",
+                set.surface_name
+            )));
+        }
+        let mut m = Self::new(set, options)?;
+        m.vertical = Vertical::Deformable;
+        if options.saturation {
+            m.shape_x = janosi_shape();
+            m.shape_y = m.shape_x;
+        }
+        Ok(m)
+    }
+
+    /// Whether the model runs on a deformable terrain.
+    pub fn is_deformable(&self) -> bool {
+        self.vertical == Vertical::Deformable
+    }
+
+    /// What a deformable terrain's patch needs of this tire (`None` unless [`TireModel::for_terrain`]).
+    pub fn on_soil_tire(&self) -> Option<TireOnSoil> {
+        self.is_deformable().then_some(TireOnSoil {
+            r0: self.tire.r0,
+            b: self.tire.b,
+            kvr: self.tire.kvr,
+            cvr: self.tire.cvr,
+        })
     }
 
     /// Quasi-static vertical stiffness of the contact under the belt (kvr, or kvr with ksoil in
     /// series), N/m, ignoring the Bekker nonlinearity.
     pub fn contact_vertical_stiffness(&self) -> f64 {
         match self.vertical {
-            Vertical::Rigid => self.tire.kvr,
+            Vertical::Rigid | Vertical::Deformable => self.tire.kvr,
             Vertical::SoilLinear { k_c, .. } => k_c,
             Vertical::SoilBekker { ksoil, .. } => self.tire.kvr * ksoil / (self.tire.kvr + ksoil),
         }
@@ -741,7 +828,7 @@ impl TireModel {
         }
         let t = &self.tire;
         match self.vertical {
-            Vertical::Rigid => ((t.kvr * rho + t.cvr * rho_dot).max(0.0), rho, 0.0),
+            Vertical::Rigid | Vertical::Deformable => ((t.kvr * rho + t.cvr * rho_dot).max(0.0), rho, 0.0),
             Vertical::SoilLinear { k_c, c_c, split } => {
                 ((k_c * rho + c_c * rho_dot).max(0.0), rho * split, rho * (1.0 - split))
             }
@@ -837,9 +924,10 @@ impl TireModel {
         (d, out)
     }
 
-    /// The contact at one evaluation: the surface under the belt centre, the contact frame, the
-    /// slip velocities and the normal force, then the tread's forces in contact or its
-    /// relaxation in the air; the contact outputs are written into `out`.
+    /// The contact at one evaluation: what supports the belt (the surface plane under the belt
+    /// centre, or on a deformable terrain the step's soil patch), the slip velocities, then the
+    /// tread's forces in contact or its relaxation in the air; the contact outputs are written
+    /// into `out`.
     #[inline(always)]
     fn contact<const ANGLES: bool, T: Terrain + ?Sized>(
         &self,
@@ -848,27 +936,14 @@ impl TireModel {
         terrain: &T,
         out: &mut TireOutput,
     ) -> ContactLoads {
-        let t = &self.tire;
         let c = &self.contact;
-        let (xb, yb, zb) = (rim.x + s.dx, rim.y + s.dy, rim.z + s.dz);
-        let ts = terrain.sample(xb, yb);
-        let inv_n = 1.0 / (1.0 + ts.slope_x * ts.slope_x + ts.slope_y * ts.slope_y).sqrt();
-        let n = [-ts.slope_x * inv_n, -ts.slope_y * inv_n, inv_n];
-        let h = (zb - ts.height) * n[2];
-        let hdot = (s.vz - ts.slope_x * s.vx - ts.slope_y * s.vy) * n[2];
-        let rho = t.r0 - h;
-        let (fn_, tread, sinkage) = self.normal_force(rho, -hdot, s.soil_zmax);
-        let arm = t.r0 - tread;
-        // contact frame: tangent along the heading projected on the plane, lateral = n × t_x
-        let txr = [1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]];
-        let inv_t = 1.0 / (txr[0] * txr[0] + txr[1] * txr[1] + txr[2] * txr[2]).sqrt();
-        let tx = [txr[0] * inv_t, txr[1] * inv_t, txr[2] * inv_t];
-        let ty = [
-            n[1] * tx[2] - n[2] * tx[1],
-            n[2] * tx[0] - n[0] * tx[2],
-            n[0] * tx[1] - n[1] * tx[0],
-        ];
-        let sv = ts.surface_velocity;
+        let sup = match (self.vertical, terrain.patch()) {
+            (Vertical::Deformable, Some(p)) => self.on_patch(s, rim, p),
+            _ => self.on_plane(s, rim, terrain),
+        };
+        let Support { n, tx, ty, .. } = sup;
+        let sv = sup.surface_velocity;
+        let arm = self.tire.r0 - sup.tread;
         let vrel = [s.vx - sv[0], s.vy - sv[1], s.vz - sv[2]];
         let vrim = [rim.vx - sv[0], rim.vy - sv[1], rim.vz - sv[2]];
         let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -882,8 +957,9 @@ impl TireModel {
             out.alpha = (-vsy / vfloor).atan();
         }
         out.forward_speed = v_x;
-        out.rho = rho.max(0.0);
+        out.rho = sup.rho.max(0.0);
 
+        let fn_ = sup.normal_force;
         let in_contact = fn_ > 0.0;
         let loads = if in_contact {
             let k = ContactKinematics {
@@ -896,9 +972,8 @@ impl TireModel {
                 vabs,
                 vsx,
                 vsy,
-                mu_scale: ts.mu_scale,
             };
-            self.tread_forces::<ANGLES>(s, rim, &k, out)
+            self.tread_forces::<ANGLES>(s, rim, &k, &self.grip(&sup), out)
         } else {
             // airborne: the tread springs back
             let relax = vabs / c.sigma_kappa + 1.0 / AIR_RELAX_TIME;
@@ -910,22 +985,121 @@ impl TireModel {
         };
         out.fz_contact = fn_;
         out.in_contact = in_contact;
-        out.sinkage = sinkage;
-        out.tread_deflection = tread;
+        out.sinkage = sup.sinkage;
+        out.tread_deflection = sup.tread;
         out.belt_radius = arm;
-        out.loaded_radius = (rim.z - ts.height) * n[2] + sinkage;
+        out.loaded_radius = sup.loaded_radius;
         loads
     }
 
-    /// The tread in contact: the friction available, the slip dampers' sliding slips (see
-    /// [`crate::slip`]), the tread forces capped by the friction, the aligning and rolling
-    /// resistance moments, and the resulting force and moment on the belt.
+    /// The surface plane under the belt centre: its normal and contact frame, the deflection
+    /// ρ = R0 − h and the normal force of the set's vertical law.
+    #[inline(always)]
+    fn on_plane<T: Terrain + ?Sized>(&self, s: &BeltState, rim: &RimState, terrain: &T) -> Support {
+        let t = &self.tire;
+        let (xb, yb, zb) = (rim.x + s.dx, rim.y + s.dy, rim.z + s.dz);
+        let ts = terrain.sample(xb, yb);
+        let inv_n = 1.0 / (1.0 + ts.slope_x * ts.slope_x + ts.slope_y * ts.slope_y).sqrt();
+        let n = [-ts.slope_x * inv_n, -ts.slope_y * inv_n, inv_n];
+        let h = (zb - ts.height) * n[2];
+        let hdot = (s.vz - ts.slope_x * s.vx - ts.slope_y * s.vy) * n[2];
+        let rho = t.r0 - h;
+        let (fn_, tread, sinkage) = self.normal_force(rho, -hdot, s.soil_zmax);
+        // contact frame: tangent along the heading projected on the plane, lateral = n × t_x
+        let txr = [1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]];
+        let inv_t = 1.0 / (txr[0] * txr[0] + txr[1] * txr[1] + txr[2] * txr[2]).sqrt();
+        let tx = [txr[0] * inv_t, txr[1] * inv_t, txr[2] * inv_t];
+        let ty = [
+            n[1] * tx[2] - n[2] * tx[1],
+            n[2] * tx[0] - n[0] * tx[2],
+            n[0] * tx[1] - n[1] * tx[0],
+        ];
+        Support {
+            n,
+            tx,
+            ty,
+            surface_velocity: ts.surface_velocity,
+            mu_scale: ts.mu_scale,
+            normal_force: fn_,
+            tread,
+            sinkage,
+            rho,
+            loaded_radius: (rim.z - ts.height) * n[2] + sinkage,
+            patch: None,
+        }
+    }
+
+    /// The step's soil patch on a deformable terrain: the normal force linearised in the belt
+    /// height about the height the patch was solved at (`crate::deformable`), the ground level.
+    #[inline(always)]
+    fn on_patch(&self, s: &BeltState, rim: &RimState, p: &SoilPatch) -> Support {
+        let t = &self.tire;
+        let zb = rim.z + s.dz;
+        let fn_ = if p.force > 0.0 {
+            (p.force - p.stiffness * (zb - p.belt_height) - p.damping * s.vz).max(0.0)
+        } else {
+            0.0
+        };
+        let tread = fn_ / t.kvr;
+        Support {
+            n: [0.0, 0.0, 1.0],
+            tx: [1.0, 0.0, 0.0],
+            ty: [0.0, 1.0, 0.0],
+            surface_velocity: [0.0; 3],
+            mu_scale: 1.0,
+            normal_force: fn_,
+            tread,
+            sinkage: p.sinkage,
+            rho: tread + p.sinkage,
+            loaded_radius: rim.z - zb + t.r0 - tread,
+            patch: Some(*p),
+        }
+    }
+
+    /// The friction cap, the slip stiffnesses, the trail and any force through the belt centre
+    /// for this evaluation: the set's (μ F_z, or the soil's shear limit on a soil surface), or
+    /// the soil patch's, scaled with the normal force over the step.
+    #[inline(always)]
+    fn grip(&self, sup: &Support) -> Grip {
+        let c = &self.contact;
+        let fn_ = sup.normal_force;
+        let mu_cap = c.mu * sup.mu_scale * fn_;
+        match (&sup.patch, self.options.saturation) {
+            (Some(p), sat) => {
+                let scale = if p.force > 0.0 { fn_ / p.force } else { 0.0 };
+                let kk = (p.slip_stiffness * scale).max(f64::MIN_POSITIVE);
+                Grip {
+                    cap: if sat {
+                        mu_cap.min(p.shear_cap * scale)
+                    } else {
+                        f64::INFINITY
+                    },
+                    inv_kk: 1.0 / kk,
+                    inv_kf: 1.0 / kk,
+                    kk,
+                    kf: kk,
+                    trail0: p.trail,
+                    centre_force: p.resistance * scale,
+                }
+            }
+            (None, false) => Grip::of_set(self, f64::INFINITY),
+            (None, true) => match self.soil {
+                Some(sh) => Grip::of_set(self, mu_cap.min(sh.area * sh.cohesion + fn_ * sh.tan_phi)),
+                None => Grip::of_set(self, mu_cap),
+            },
+        }
+    }
+
+    /// The tread in contact: the slip dampers' sliding slips (see [`crate::slip`]) under the
+    /// grip's cap, the tread forces capped by it, the aligning and rolling resistance moments,
+    /// and the resulting force and moment on the belt.
     #[inline(always)]
     fn tread_forces<const ANGLES: bool>(
         &self,
         s: &BeltState,
         rim: &RimState,
         k: &ContactKinematics,
+        g: &Grip,
         out: &mut TireOutput,
     ) -> ContactLoads {
         let c = &self.contact;
@@ -939,24 +1113,16 @@ impl TireModel {
             vabs,
             vsx,
             vsy,
-            mu_scale,
         } = *k;
         let sat = self.options.saturation;
         let fade = (1.0 - vabs * self.inv_low_speed).max(0.0);
-        // friction available: μ F_n on the road, the soil's shear limit on soil
-        let cap0 = if !sat {
-            f64::INFINITY
-        } else if let Some(sh) = self.soil {
-            (c.mu * mu_scale * fn_).min(sh.area * sh.cohesion + fn_ * sh.tan_phi)
-        } else {
-            c.mu * mu_scale * fn_
-        };
+        let cap0 = g.cap;
         // beyond the peak the force stays at the cap (see crate::slip)
         let fex = c.kcx * s.u;
         let fey = c.k_cy * s.v;
         // sliding slips of the contact's slip dampers (crate::slip)
         let (sx, sy) = if !sat {
-            (fex / c.kk, fey / c.kf)
+            (fex / g.kk, fey / g.kf)
         } else {
             let inv_cap = 1.0 / cap0;
             let (nx, ny) = (fex * inv_cap, fey * inv_cap);
@@ -964,8 +1130,8 @@ impl TireModel {
             if y > 0.0 {
                 let q = cap0 / y;
                 (
-                    q * self.inv_kk * self.shape_x.psi(y) * nx,
-                    q * self.inv_kf * self.shape_y.psi(y) * ny,
+                    q * g.inv_kk * self.shape_x.psi(y) * nx,
+                    q * g.inv_kf * self.shape_y.psi(y) * ny,
                 )
             } else {
                 (0.0, 0.0)
@@ -981,18 +1147,19 @@ impl TireModel {
             fx *= r;
             fy *= r;
         }
-        let mz = -self.trail0 * trail_factor(sy, c.alpha_peak) * fy;
+        let mz = -g.trail0 * trail_factor(sy, c.alpha_peak) * fy;
         let spin_sign = (s.spin * c.rr * self.inv_rr_speed).tanh();
         let (m_rr, f_rr) = match c.resistance {
             Resistance::Moment => (-c.fr * fn_ * arm * spin_sign, 0.0),
             Resistance::CentreForce => (0.0, -c.fr * fn_ * (v_x * self.inv_rr_speed).tanh()),
         };
+        let f_centre = f_rr + g.centre_force;
         // contact force on the belt and its moment about the belt centre (r = −R_l n)
         let mut fc = [0.0; 3];
         for i in 0..3 {
-            fc[i] = fn_ * n[i] + fx * tx[i] + fy * ty[i] + f_rr * tx[i];
+            fc[i] = fn_ * n[i] + fx * tx[i] + fy * ty[i] + f_centre * tx[i];
         }
-        out.fx_contact = fx + f_rr;
+        out.fx_contact = fx + f_centre;
         out.fy_contact = fy;
         out.mz_contact = mz;
         out.moment[2] = mz;

@@ -547,6 +547,8 @@ pub fn display_unit(dim: Dim) -> (&'static str, f64) {
         Dim::Angle => ("deg", std::f64::consts::PI / 180.0),
         Dim::BekkerKc => ("kN/m^(n+1)", 1e3),
         Dim::BekkerKphi => ("kN/m^(n+2)", 1e3),
+        Dim::PressurePerLength => ("kN/m^3", 1e3),
+        Dim::PressurePerArea => ("kN/m^4", 1e3),
         d => (d.si_unit(), 1.0),
     }
 }
@@ -593,6 +595,33 @@ fn bare_key(k: &str) -> String {
 
 struct Parser<'a> {
     file: &'a str,
+}
+
+/// One parameter group's scalar values from a TOML table (`{ value = x, unit = "…", note = "…" }`
+/// entries, checked like a parameter set's: unit, range, unknown and missing keys), for files
+/// other than parameter sets (the soil library, [`crate::deformable::library`]). `extra_keys` are
+/// the table's other keys, read by the caller.
+pub(crate) fn read_group<const N: usize>(
+    file: &str,
+    table: &toml::Table,
+    section: &str,
+    specs: &[ParamSpec; N],
+    extra_keys: &[&str],
+) -> Result<[f64; N], ParamError> {
+    let p = Parser { file };
+    let cols = p.group(table, section, specs, 1, extra_keys)?;
+    Ok(cols[0])
+}
+
+/// A required or optional string of a TOML table, with the error naming file, section and key.
+pub(crate) fn read_string(
+    file: &str,
+    table: &toml::Table,
+    section: &str,
+    key: &str,
+    required: bool,
+) -> Result<String, ParamError> {
+    Parser { file }.string(table, section, key, required)
 }
 
 fn describe(v: &toml::Value) -> String {

@@ -99,6 +99,8 @@ pub enum Scope {
     Soil,
     /// `[surface.NAME]` with `type = "soil"` and `soil_model = "bekker"`
     Bekker,
+    /// `[terrain.NAME]` of a soil library (the deformable terrain, [`crate::deformable`])
+    Terrain,
 }
 
 /// The definition of one parameter.
@@ -291,6 +293,17 @@ param_group! {
     }
 }
 
+param_group! {
+    /// What the deformable terrain ([`crate::deformable`]) needs beyond Bekker's n, kc, kφ and
+    /// the Mohr–Coulomb c, φ: the Janosi–Hanamoto shear deformation modulus and Wong's
+    /// unloading–reloading stiffness `k_u = k0 + Au z_u` (z_u the sinkage where unloading began).
+    TerrainParams, Terrain {
+        shear_k / SHEAR_K: "K", Length, Model, Between(1e-4, 1.0), None, "Janosi–Hanamoto shear deformation modulus: τ = τmax (1 − exp(−j/K))";
+        k0 / K0: "k0", PressurePerLength, Model, NonNegative, None, "unloading–reloading stiffness at zero sinkage (Wong: k_u = k0 + Au z_u)";
+        au / AU: "Au", PressurePerArea, Model, NonNegative, None, "growth of the unloading–reloading stiffness with the sinkage where unloading began";
+    }
+}
+
 /// Every parameter definition, all groups.
 pub fn all_specs() -> impl Iterator<Item = &'static ParamSpec> {
     TireParams::SPECS
@@ -298,6 +311,7 @@ pub fn all_specs() -> impl Iterator<Item = &'static ParamSpec> {
         .chain(RigidParams::SPECS.iter())
         .chain(SoilParams::SPECS.iter())
         .chain(BekkerParams::SPECS.iter())
+        .chain(TerrainParams::SPECS.iter())
 }
 
 /// Standard gravity, m/s².

@@ -12,10 +12,11 @@
 //! - rim spin `I_a Ω̇_a = M_y,tire + T_ext`;
 //! - drum `(I_d / R_d²) V̇_d = F_x,contact` (the tire drives the drum surface).
 
+use crate::deformable::{NoSoil, PatchSource, SoilPatch};
 use crate::integrate::{OdeState, rk4_with_k1, substeps};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput, state_struct};
 use crate::params::GRAVITY;
-use crate::terrain::{Drum, Terrain, TerrainSample};
+use crate::terrain::{Drum, Terrain, TerrainSample, WithPatch};
 
 /// How a rim translation is driven.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -227,15 +228,21 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
     /// Rates of the whole rig, the tire outputs and the sprung-mass acceleration.
     #[inline]
     pub fn rates(&self, s: &RigState, loads: &RigLoads) -> (RigState, TireOutput, f64) {
-        self.rates_impl::<true>(s, loads)
+        self.rates_impl::<true>(s, loads, None)
     }
 
     #[inline(always)]
-    fn rates_impl<const FULL: bool>(&self, s: &RigState, loads: &RigLoads) -> (RigState, TireOutput, f64) {
+    fn rates_impl<const FULL: bool>(
+        &self,
+        s: &RigState,
+        loads: &RigLoads,
+        patch: Option<SoilPatch>,
+    ) -> (RigState, TireOutput, f64) {
         let c = &self.config;
         let r = &s.rim;
         let rim = self.rim_state(r);
-        let ground = self.ground(r);
+        let base = self.ground(r);
+        let ground = WithPatch { base: &base, patch };
         let (db, out) = if FULL {
             self.model.rates(&s.belt, &rim, &ground, &loads.belt, &c.constraints)
         } else {
@@ -290,16 +297,36 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         max_step: f64,
         loads: &impl Fn(f64, &RigState) -> RigLoads,
     ) -> (TireOutput, f64) {
+        self.step_on(s, t, dt, max_step, loads, &mut NoSoil)
+    }
+
+    /// [`Rig::step`] on a deformable terrain (a [`crate::deformable::WheelOnTerrain`] whose C frame is
+    /// the rig's): the soil patch is solved and committed at the start of each sub-step.
+    pub fn step_on<P: PatchSource>(
+        &self,
+        s: &mut RigState,
+        t: f64,
+        dt: f64,
+        max_step: f64,
+        loads: &impl Fn(f64, &RigState) -> RigLoads,
+        soil: &mut P,
+    ) -> (TireOutput, f64) {
         let n = substeps(dt, max_step);
         let h = dt / n as f64;
+        let mut patch = None;
         for i in 0..n {
             let t0 = t + i as f64 * h;
             let l0 = loads(t0, s);
             if let Spin::Prescribed = self.config.spin {
                 s.rim.spin = l0.spin_target;
             }
-            let (k1, o1, _) = self.rates_impl::<false>(s, &l0);
-            let mut next = rk4_with_k1(t0, s, h, &k1, |tt, x| self.rates_impl::<false>(x, &loads(tt, x)).0);
+            if self.config.constraints.contact {
+                patch = soil.begin_step(self.model, &s.belt, &self.rim_state(&s.rim));
+            }
+            let (k1, o1, _) = self.rates_impl::<false>(s, &l0, patch);
+            let mut next = rk4_with_k1(t0, s, h, &k1, |tt, x| {
+                self.rates_impl::<false>(x, &loads(tt, x), patch).0
+            });
             self.model.post_step(&mut next.belt, &o1, h);
             *s = next;
         }
@@ -307,7 +334,7 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         if let Spin::Prescribed = self.config.spin {
             s.rim.spin = l.spin_target;
         }
-        let (_, out, a) = self.rates(s, &l);
+        let (_, out, a) = self.rates_impl::<true>(s, &l, patch);
         (out, a)
     }
 
@@ -319,6 +346,20 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         dt: f64,
         max_step: f64,
         loads: impl Fn(f64, &RigState) -> RigLoads,
+        record: impl FnMut(&RigSample),
+    ) {
+        self.run_on(s, t_end, dt, max_step, loads, &mut NoSoil, record)
+    }
+
+    /// [`Rig::run`] on a deformable terrain ([`Rig::step_on`]).
+    pub fn run_on<P: PatchSource>(
+        &self,
+        s: &mut RigState,
+        t_end: f64,
+        dt: f64,
+        max_step: f64,
+        loads: impl Fn(f64, &RigState) -> RigLoads,
+        soil: &mut P,
         mut record: impl FnMut(&RigSample),
     ) {
         let l0 = loads(0.0, s);
@@ -335,7 +376,7 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         let n = (t_end / dt).round() as usize;
         for i in 0..n {
             let t = i as f64 * dt;
-            let (out, a) = self.step(s, t, dt, max_step, &loads);
+            let (out, a) = self.step_on(s, t, dt, max_step, &loads, soil);
             record(&RigSample {
                 t: t + dt,
                 state: *s,

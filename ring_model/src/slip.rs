@@ -172,10 +172,50 @@ pub fn soil_shape() -> SlipShape {
     )
 }
 
+/// φ of a Janosi–Hanamoto patch (the deformable terrain, [`crate::deformable`]): a patch of
+/// length L whose shear `τmax (1 − e^(−j/K))` grows with the shear displacement j = s x from
+/// its leading edge carries `F/F_cap = G(x) = 1 − (1 − e^(−x))/x` at slip s, x = s L/K (Wong,
+/// *Theory of Ground Vehicles*, 2008, §2.5). Its slope at zero is `F_cap L/(2K)`, so with
+/// z = k0 s/F_cap the normalised curve is `φ(z) = G(2z)`; it rises toward the Mohr–Coulomb limit
+/// without a peak.
+pub fn janosi_shape() -> SlipShape {
+    // G and G′ by their series below x = 1e-3, where the closed forms lose digits
+    let g = |x: f64| {
+        if x < 1e-3 {
+            x / 2.0 - x * x / 6.0 + x * x * x / 24.0
+        } else {
+            1.0 - (-(-x).exp_m1()) / x
+        }
+    };
+    let dg = |x: f64| {
+        if x < 1e-3 {
+            0.5 - x / 3.0 + x * x / 8.0
+        } else {
+            let e = (-x).exp();
+            (-(-x).exp_m1() - x * e) / (x * x)
+        }
+    };
+    SlipShape::from_curve(move |z| g(2.0 * z), move |z| 2.0 * dg(2.0 * z), f64::INFINITY)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::curves::MfShape;
+
+    #[test]
+    fn psi_inverts_the_janosi_patch() {
+        let shape = janosi_shape();
+        for i in 1..400 {
+            let z = i as f64 * 0.01;
+            let x = 2.0 * z;
+            let y = 1.0 - (1.0 - (-x).exp()) / x;
+            if y < shape.y_max {
+                assert!((shape.psi(y) / z - 1.0).abs() < 1e-5, "z {z}: ψ {}", shape.psi(y));
+            }
+        }
+        assert!(shape.y_max > 0.75, "{}", shape.y_max);
+    }
 
     #[test]
     fn psi_inverts_the_mf_curve() {

@@ -10,6 +10,8 @@
 //! Hann-weighted mean of the raw profile over ±L, which gives a smooth effective height and slope
 //! (basic functions of Zegelaar/Schmeitz, simplified to one window).
 
+use crate::deformable::SoilPatch;
+
 /// The terrain seen at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TerrainSample {
@@ -42,6 +44,35 @@ impl TerrainSample {
 pub trait Terrain {
     /// The surface at `(x, y)`.
     fn sample(&self, x: f64, y: f64) -> TerrainSample;
+
+    /// On a deformable terrain, the soil patch of the current integrator step
+    /// ([`crate::deformable`]); a model built for a deformable terrain takes its normal force and
+    /// grip from it.
+    #[inline(always)]
+    fn patch(&self) -> Option<&SoilPatch> {
+        None
+    }
+}
+
+/// A terrain with the soil patch of the current step on top (the integrators build it at the
+/// start of each step on a deformable terrain).
+pub struct WithPatch<'a, T: ?Sized> {
+    /// The surface without the patch.
+    pub base: &'a T,
+    /// The patch, if the model runs on a deformable terrain.
+    pub patch: Option<SoilPatch>,
+}
+
+impl<T: Terrain + ?Sized> Terrain for WithPatch<'_, T> {
+    #[inline(always)]
+    fn sample(&self, x: f64, y: f64) -> TerrainSample {
+        self.base.sample(x, y)
+    }
+
+    #[inline(always)]
+    fn patch(&self) -> Option<&SoilPatch> {
+        self.patch.as_ref().or_else(|| self.base.patch())
+    }
 }
 
 /// A level road at a fixed height.

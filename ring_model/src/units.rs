@@ -37,6 +37,10 @@ pub enum Dim {
     BekkerKc,
     /// Bekker frictional modulus k_φ, N/m^(n+2)
     BekkerKphi,
+    /// Pressure per unit sinkage (a soil's unloading stiffness per unit area), N/m³
+    PressurePerLength,
+    /// Pressure per unit sinkage per unit sinkage (growth of the unloading stiffness with depth), N/m⁴
+    PressurePerArea,
 }
 
 impl Dim {
@@ -58,6 +62,8 @@ impl Dim {
             Dim::Ratio => "-",
             Dim::BekkerKc => "N/m^(n+1)",
             Dim::BekkerKphi => "N/m^(n+2)",
+            Dim::PressurePerLength => "N/m^3",
+            Dim::PressurePerArea => "N/m^4",
         }
     }
 
@@ -85,6 +91,14 @@ impl Dim {
             Dim::Ratio => &[("-", 1.0), ("1", 1.0), ("%", 0.01)],
             Dim::BekkerKc => &[("N/m^(n+1)", 1.0), ("kN/m^(n+1)", 1e3)],
             Dim::BekkerKphi => &[("N/m^(n+2)", 1.0), ("kN/m^(n+2)", 1e3)],
+            Dim::PressurePerLength => &[
+                ("N/m^3", 1.0),
+                ("kN/m^3", 1e3),
+                ("MN/m^3", 1e6),
+                ("Pa/m", 1.0),
+                ("kPa/m", 1e3),
+            ],
+            Dim::PressurePerArea => &[("N/m^4", 1.0), ("kN/m^4", 1e3), ("MN/m^4", 1e6)],
         }
     }
 

@@ -302,6 +302,7 @@ pub fn print_params() {
             Scope::Rigid => "rigid",
             Scope::Soil => "soil",
             Scope::Bekker => "bekker",
+            Scope::Terrain => "terrain",
         };
         let role = match s.role {
             Role::Model => "model",

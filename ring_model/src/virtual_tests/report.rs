@@ -111,6 +111,8 @@ pub fn json_suffix(dim: Dim) -> &'static str {
         Dim::Ratio => "",
         Dim::BekkerKc => "N_per_m_n1",
         Dim::BekkerKphi => "N_per_m_n2",
+        Dim::PressurePerLength => "N_per_m3",
+        Dim::PressurePerArea => "N_per_m4",
     }
 }
 

@@ -1,0 +1,1 @@
+//! The deformable terrain against closed forms.
