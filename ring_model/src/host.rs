@@ -464,17 +464,10 @@ impl Tire {
                     from: &from,
                     w0: self.state.blend,
                     rate,
+                    rim: &rim,
+                    plane: &terrain,
                 };
-                let out = advance_blended(
-                    &blend,
-                    &self.model,
-                    &mut belt,
-                    &rim,
-                    &terrain,
-                    &mut soil,
-                    dt,
-                    self.internal_step,
-                );
+                let out = advance_blended(&blend, &self.model, &mut belt, &mut soil, dt, self.internal_step);
                 (out, (self.state.blend + rate * dt).min(1.0))
             }
             _ => (
@@ -528,6 +521,10 @@ struct Blend<'a> {
     w0: f64,
     /// Growth of the weight, 1/s.
     rate: f64,
+    /// The rim at the start of the step (it moves at constant velocity).
+    rim: &'a RimState,
+    /// The surface plane the host reports.
+    plane: &'a Plane,
 }
 
 /// [`TireModel::advance`] with the contact on two surfaces at once: rates and outputs are
@@ -537,13 +534,17 @@ fn advance_blended<P: PatchSource>(
     blend: &Blend<'_>,
     to: &TireModel,
     s: &mut BeltState,
-    rim: &RimState,
-    plane: &Plane,
     soil: &mut P,
     dt: f64,
     max_step: f64,
 ) -> TireOutput {
-    let Blend { from, w0, rate } = *blend;
+    let Blend {
+        from,
+        w0,
+        rate,
+        rim,
+        plane,
+    } = *blend;
     let mut ground = WithPatch {
         base: plane,
         patch: None,

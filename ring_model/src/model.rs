@@ -1030,13 +1030,21 @@ impl TireModel {
     }
 
     /// The step's soil patch on a deformable terrain: the normal force linearised in the belt
-    /// height about the height the patch was solved at (`crate::deformable`), the ground level.
+    /// height about the height the patch was solved at (`crate::deformable`), with the loading
+    /// stiffness below it and the unloading stiffness above; the ground level.
     #[inline(always)]
     fn on_patch(&self, s: &BeltState, rim: &RimState, p: &SoilPatch) -> Support {
         let t = &self.tire;
         let zb = rim.z + s.dz;
+        // the soil loads along its virgin curve and unloads along its stiffer unloading line
+        let dz = zb - p.belt_height;
+        let (k, c) = if dz <= 0.0 {
+            (p.stiffness, p.damping)
+        } else {
+            (p.unloading_stiffness, p.unloading_damping)
+        };
         let fn_ = if p.force > 0.0 {
-            (p.force - p.stiffness * (zb - p.belt_height) - p.damping * s.vz).max(0.0)
+            (p.force - k * dz - c * s.vz).max(0.0)
         } else {
             0.0
         };

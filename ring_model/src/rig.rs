@@ -182,6 +182,17 @@ impl<T: Terrain + ?Sized> Terrain for Ground<'_, T> {
     }
 }
 
+/// How long a run lasts, its output step and the largest internal step, s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunPlan {
+    /// End time, s.
+    pub t_end: f64,
+    /// Output step, s.
+    pub dt: f64,
+    /// Largest internal step, s.
+    pub max_step: f64,
+}
+
 /// A tire on a rig over a terrain.
 pub struct Rig<'a, T: ?Sized> {
     /// The tire.
@@ -348,20 +359,20 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         loads: impl Fn(f64, &RigState) -> RigLoads,
         record: impl FnMut(&RigSample),
     ) {
-        self.run_on(s, t_end, dt, max_step, loads, &mut NoSoil, record)
+        let plan = RunPlan { t_end, dt, max_step };
+        self.run_on(s, plan, loads, &mut NoSoil, record)
     }
 
     /// [`Rig::run`] on a deformable terrain ([`Rig::step_on`]).
     pub fn run_on<P: PatchSource>(
         &self,
         s: &mut RigState,
-        t_end: f64,
-        dt: f64,
-        max_step: f64,
+        plan: RunPlan,
         loads: impl Fn(f64, &RigState) -> RigLoads,
         soil: &mut P,
         mut record: impl FnMut(&RigSample),
     ) {
+        let RunPlan { t_end, dt, max_step } = plan;
         let l0 = loads(0.0, s);
         if let Spin::Prescribed = self.config.spin {
             s.rim.spin = l0.spin_target;

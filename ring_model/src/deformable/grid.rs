@@ -42,7 +42,7 @@ impl HeightMap {
     /// A map from its node heights, row by row (`ny` rows of `nx` heights, row `j` at
     /// `y0 + j spacing`), m.
     pub fn new(x0: f64, y0: f64, spacing: f64, nx: usize, ny: usize, z: Vec<f64>) -> Result<Self, TerrainError> {
-        if !(spacing.is_finite() && spacing > 0.0) || !x0.is_finite() || !y0.is_finite() {
+        if !(spacing.is_finite() && spacing > 0.0 && x0.is_finite() && y0.is_finite()) {
             return Err(TerrainError::HeightMap(format!(
                 "origin ({x0}, {y0}) m and spacing {spacing} m must be finite, the spacing > 0"
             )));

@@ -170,7 +170,12 @@ mod tests {
         // the rebounded surface carries nothing, and most of the sinkage is plastic
         let rest = s.rest_sinkage(&cell);
         assert!(s.pressure(&cell, rest - 1e-6, k).0 == 0.0);
-        assert!(rest > 0.9 * z_u, "elastic rebound {:.4} of {z_u}", z_u - rest);
+        // LETE sand's Au: 15 % of the sinkage comes back
+        assert!(
+            rest > 0.8 * z_u && rest < z_u,
+            "elastic rebound {:.4} of {z_u}",
+            z_u - rest
+        );
         // beyond z_max the virgin curve again
         let (p2, _, v2) = s.pressure(&cell, 0.06, k);
         assert!(v2 && p2 == k * 0.06f64.powf(0.7));

@@ -199,3 +199,52 @@ fn read_soil(origin: &str, name: &str, v: &toml::Value) -> Result<NamedSoil, Par
         },
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_builtin_library_has_the_thesis_soils_and_the_standard_terrains() {
+        let lib = SoilLibrary::builtin();
+        for name in [
+            "dense_sand",
+            "loose_sand",
+            "silty_sand",
+            "sand_and_gravel",
+            "dry_sand",
+            "sandy_loam",
+            "clayey_soil",
+            "heavy_clay",
+            "snow",
+        ] {
+            let s = lib.get(name).unwrap();
+            assert!(!s.source.is_empty(), "{name} has no source");
+        }
+        let d = lib.get("dense_sand").unwrap().law;
+        assert_eq!(d.bekker.kphi, 1515.04e3);
+        assert!((d.friction_angle - 29f64.to_radians()).abs() < 1e-15 && d.terrain.shear_k == 0.01);
+    }
+
+    #[test]
+    fn a_bad_soil_names_the_file_section_key_and_value() {
+        let good = "[terrain.s]\nsource = \"x\"\nn = { value = 0.7, unit = \"-\" }\nkc = { value = 5, unit = \"kN/m^(n+1)\" }\nkphi = { value = 1500, unit = \"kN/m^(n+2)\" }\ncohesion = { value = 1, unit = \"kPa\" }\nfriction_angle = { value = 29, unit = \"deg\" }\nshear_k = { value = 1, unit = \"cm\" }\nk0 = { value = 0, unit = \"kN/m^3\" }\nau = { value = 5e5, unit = \"kN/m^4\" }\n";
+        assert!(SoilLibrary::from_toml_str(good, "s.toml").is_ok());
+        let missing = good.replace("kphi = { value = 1500, unit = \"kN/m^(n+2)\" }\n", "");
+        let e = SoilLibrary::from_toml_str(&missing, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("s.toml") && e.contains("terrain.s") && e.contains("kphi"),
+            "{e}"
+        );
+        let negative = good.replace("n = { value = 0.7", "n = { value = -0.7");
+        let e = SoilLibrary::from_toml_str(&negative, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("`n`") && e.contains("-0.7"), "{e}");
+        let no_unloading = good.replace("value = 5e5", "value = 0");
+        let e = SoilLibrary::from_toml_str(&no_unloading, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("k_u"), "{e}");
+        let e = SoilLibrary::builtin().get("quicksand").unwrap_err().to_string();
+        assert!(e.contains("quicksand") && e.contains("dense_sand"), "{e}");
+    }
+}

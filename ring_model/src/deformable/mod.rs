@@ -89,6 +89,11 @@ impl DeformableTerrain {
     pub fn press(&mut self, tire: &TireOnSoil, pose: &BeltPose) -> SoilPatch {
         patch::solve(&mut self.grid, tire, pose, &mut self.scratch)
     }
+
+    /// What the soil would answer at `pose`, nothing committed ([`patch::probe`]).
+    pub fn probe(&mut self, tire: &TireOnSoil, pose: &BeltPose) -> SoilPatch {
+        patch::probe(&mut self.grid, tire, pose, &mut self.scratch)
+    }
 }
 
 impl PartialEq for DeformableTerrain {

@@ -37,10 +37,15 @@ pub struct SoilPatch {
     pub belt_height: f64,
     /// Normal force, N.
     pub force: f64,
-    /// −dF/dz of the belt height: the soil in series with the tread, N/m.
+    /// −dF/dz of the belt height as the belt goes down (the cells on the virgin curve load
+    /// along it): the soil in series with the tread, N/m.
     pub stiffness: f64,
-    /// Damping of the tread's residual damper seen through the series, N s/m.
+    /// −dF/dz as the belt goes up (every cell unloads along its unloading line), N/m.
+    pub unloading_stiffness: f64,
+    /// Damping of the tread's residual damper seen through the series as the belt goes down, N s/m.
     pub damping: f64,
+    /// … as it goes up, N s/m.
+    pub unloading_damping: f64,
     /// Tread (residual spring) compression, m.
     pub tread: f64,
     /// Deepest sinkage of the tire surface below the undisturbed ground, m.
@@ -93,6 +98,22 @@ const MAX_ITERATIONS: usize = 60;
 /// Solve the patch of `tire` at `pose` on `grid` and commit the plastic sinkage (see the module
 /// documentation of [`crate::deformable`] for the equations).
 pub fn solve(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut PatchScratch) -> SoilPatch {
+    solve_with(grid, tire, pose, scratch, true)
+}
+
+/// [`solve`] without committing: what the soil would answer at `pose` (cells reached are
+/// created, their state is not changed).
+pub fn probe(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut PatchScratch) -> SoilPatch {
+    solve_with(grid, tire, pose, scratch, false)
+}
+
+fn solve_with(
+    grid: &mut Grid,
+    tire: &TireOnSoil,
+    pose: &BeltPose,
+    scratch: &mut PatchScratch,
+    keep: bool,
+) -> SoilPatch {
     let law = *grid.law();
     let k = law.modulus(tire.b);
     gather(grid, tire, pose, scratch);
@@ -104,7 +125,9 @@ pub fn solve(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut 
     }
     let tread = tread_compression(&law, k, tire.kvr, &scratch.cells);
     let patch = integrate(grid, &law, k, tire, pose, tread, &scratch.cells);
-    commit(grid, &law, k, tread, &scratch.cells);
+    if keep {
+        commit(grid, &law, k, tread, &scratch.cells);
+    }
     patch
 }
 
@@ -214,15 +237,18 @@ fn integrate(
     let d = grid.cell_size();
     let tan_phi = law.friction_angle.tan();
     let forward = pose.forward_speed >= 0.0;
-    let (mut k_soil, mut area, mut resistance, mut sinkage, mut p_max) = (0.0, 0.0, 0.0, 0.0f64, 0.0f64);
+    let (mut k_soil, mut k_up, mut area, mut resistance) = (0.0, 0.0, 0.0, 0.0);
+    let (mut sinkage, mut p_max) = (0.0f64, 0.0f64);
     let (mut xi_lo, mut xi_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for c in cells {
         let z = c.depth - tread;
-        let (p, dp, _) = law.pressure(&c.cell, z, k);
+        let (p, dp, virgin) = law.pressure(&c.cell, z, k);
         if p <= 0.0 {
             continue;
         }
         k_soil += dp * c.area;
+        // a cell on the virgin curve unloads along the line from where it is
+        k_up += if virgin { law.unloading_stiffness(z) } else { dp } * c.area;
         area += c.area;
         resistance -= p * c.area * c.slope;
         sinkage = sinkage.max(z);
@@ -252,11 +278,14 @@ fn integrate(
         moment += tau * dist * c.xi;
     }
     let split = k_soil / (tire.kvr + k_soil);
+    let split_up = k_up / (tire.kvr + k_up);
     SoilPatch {
         belt_height: pose.centre[2],
         force,
         stiffness: tire.kvr * split,
+        unloading_stiffness: tire.kvr * split_up,
         damping: tire.cvr * split * split,
+        unloading_damping: tire.cvr * split_up * split_up,
         tread,
         sinkage,
         shear_cap: cap,
