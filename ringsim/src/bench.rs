@@ -3,8 +3,12 @@
 //! A tire rolling at 20 m/s on the chosen surface, its rim moving vertically (2 mm at 10 Hz) so
 //! that nothing is at rest, stepped through the host API ([`ring_model::host::Tire::step`]) with
 //! 1 ms communication steps at the default internal step; best of five runs of 100 000 steps.
+//! With `--soil`, the tire on a deformable terrain instead ([`run_on_soil`]).
 
+use crate::Failure;
 use crate::output::Meta;
+use crate::soil::{Drive, SoilChoice, SoilRig, Track};
+use ring_model::deformable::DeformableTerrain;
 use ring_model::host::{TerrainInput, Tire, WheelKinematics};
 use ring_model::integrate::substeps;
 use ring_model::virtual_tests::Context;
@@ -88,6 +92,124 @@ pub fn print_json(meta: &Meta, r: &BenchResult) {
         "ns_per_1ms_step": r.ns_per_1ms_step,
         "ns_per_substep": r.ns_per_substep,
         "real_time_factor": r.real_time_factor,
+    });
+    println!("{v}");
+}
+
+/// `ringsim bench --soil NAME`: the cost of a step on a deformable terrain and the terrain's
+/// memory per metre of track.
+pub struct SoilBenchResult {
+    /// Per 1 ms host step on soil no wheel has touched (cells created as the wheel reaches them), ns.
+    pub ns_per_1ms_step: f64,
+    /// Per 1 ms host step over the cells of the first run (a second pass, nothing allocated), ns.
+    pub ns_per_1ms_step_existing_cells: f64,
+    /// The terrain's memory over the distance rolled, bytes per metre.
+    pub bytes_per_m: f64,
+    /// Distance of each run, m.
+    pub distance: f64,
+    /// Steps of each run.
+    pub steps: usize,
+    /// Mean wheel load over the first run, N (the rim height is the towed rig's steady one).
+    pub mean_fz: f64,
+}
+
+/// Rim speed of the soil benchmark, m/s.
+const SOIL_SPEED: f64 = 10.0;
+
+/// Steps of each soil run (200 m at 10 m/s).
+const SOIL_STEPS: usize = 20_000;
+
+/// The tire of `ctx` on the soil of `choice` through the host API ([`Tire::step_on`]): rolling
+/// at 10 m/s with 1 ms host steps at the rim height and spin of the towed rig's steady run
+/// ([`crate::soil::SoilRig`]), over fresh soil, then again over the same cells; best of three
+/// runs each.
+pub fn run_on_soil(ctx: &Context, choice: &SoilChoice) -> Result<SoilBenchResult, Failure> {
+    let track = Track {
+        speed: SOIL_SPEED,
+        length: 8.0,
+        settle: 5.0,
+    };
+    let rig = SoilRig::new(ctx, track)?;
+    let steady = rig.roll(&mut choice.terrain()?, Drive::Towed)?;
+    let dt = 1e-3;
+    let kin = |i: usize| {
+        let x = SOIL_SPEED * i as f64 * dt;
+        WheelKinematics::from_heading(
+            [x, 0.0, steady.rim_z],
+            [SOIL_SPEED, 0.0, 0.0],
+            0.0,
+            0.0,
+            steady.spin,
+            0.0,
+            0.0,
+        )
+    };
+    // the belt starts in its static state on a road at the rut's bottom
+    let road = TerrainInput::level(-steady.sinkage);
+    let inputs: Vec<WheelKinematics> = (0..SOIL_STEPS).map(kin).collect();
+    let pass = |terrain: &mut DeformableTerrain| -> Result<(f64, f64), Failure> {
+        let mut tire = Tire::new(rig.model, ctx.max_step);
+        tire.initialize(&inputs[0], &road)?;
+        let mut fz = 0.0;
+        let start = Instant::now();
+        for (i, k) in inputs.iter().enumerate() {
+            let out = tire.step_on(black_box(k), black_box(&road), dt, terrain).map_err(|e| {
+                Failure(format!(
+                    "the soil benchmark stopped at x = {:.3} m: {e}",
+                    SOIL_SPEED * dt * i as f64
+                ))
+            })?;
+            fz += out.force[2];
+        }
+        Ok((start.elapsed().as_secs_f64(), fz / SOIL_STEPS as f64))
+    };
+    let (mut fresh, mut again, mut mean_fz, mut bytes) = (f64::INFINITY, f64::INFINITY, 0.0, 0);
+    for _ in 0..3 {
+        let mut terrain = choice.terrain()?;
+        let (t, fz) = pass(&mut terrain)?;
+        fresh = fresh.min(t);
+        mean_fz = fz;
+        bytes = terrain.grid.memory_bytes();
+        again = again.min(pass(&mut terrain)?.0);
+    }
+    let distance = SOIL_SPEED * dt * SOIL_STEPS as f64;
+    Ok(SoilBenchResult {
+        ns_per_1ms_step: fresh / SOIL_STEPS as f64 * 1e9,
+        ns_per_1ms_step_existing_cells: again / SOIL_STEPS as f64 * 1e9,
+        bytes_per_m: bytes as f64 / distance,
+        distance,
+        steps: SOIL_STEPS,
+        mean_fz,
+    })
+}
+
+pub fn print_soil(meta: &Meta, choice: &SoilChoice, r: &SoilBenchResult) {
+    println!(
+        "ringsim bench: set {}, soil {} (cells {} m), load {} N, rolling at {} m/s over {} m, {} steps (best of 3)",
+        meta.set.name, choice.soil.name, choice.cell_size, meta.load, SOIL_SPEED, r.distance, r.steps
+    );
+    println!(
+        "  per simulated 1 ms     {:.1} ns on fresh soil, {:.1} ns over existing cells  (host API Tire::step_on)",
+        r.ns_per_1ms_step, r.ns_per_1ms_step_existing_cells
+    );
+    println!("  real-time factor       {:.0}x", 1e6 / r.ns_per_1ms_step);
+    println!("  terrain memory         {:.0} bytes per metre of track", r.bytes_per_m);
+    println!("  mean wheel load        {:.1} N", r.mean_fz);
+}
+
+pub fn print_soil_json(meta: &Meta, choice: &SoilChoice, r: &SoilBenchResult) {
+    let v = serde_json::json!({
+        "scenario": "bench",
+        "parameter_set": meta.set.name,
+        "surface": choice.soil.name,
+        "load_N": meta.load,
+        "speed_m_per_s": SOIL_SPEED,
+        "cell_size_m": choice.cell_size,
+        "ns_per_1ms_step": r.ns_per_1ms_step,
+        "ns_per_1ms_step_existing_cells": r.ns_per_1ms_step_existing_cells,
+        "real_time_factor": 1e6 / r.ns_per_1ms_step,
+        "terrain_bytes_per_m": r.bytes_per_m,
+        "mean_fz_N": r.mean_fz,
     });
     println!("{v}");
 }

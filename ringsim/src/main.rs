@@ -2,8 +2,12 @@
 //! and traction runs, on the rigid ring tire model. CSV out, summaries, JSON, plots.
 
 mod bench;
+mod drawbar;
 mod fit;
+mod multipass;
 mod output;
+mod rut;
+mod soil;
 
 use clap::{Parser, ValueEnum};
 use ring_model::model::{ModelOptions, Resistance};
@@ -40,6 +44,10 @@ enum Scenario {
     Road,
     /// Quarter car, brake-torque step (Fx(t), κ(t), peak)
     Brake,
+    /// Deformable soil: the towed wheel over the same track N times (sinkage, motion resistance, rut per pass)
+    Multipass,
+    /// Deformable soil: drawbar pull and sinkage against slip, fresh soil per case, against the Mohr–Coulomb limit
+    Drawbar,
     /// Every virtual test: parameter / set value / identified value / relative difference
     Identify,
     /// Benchmark of the model step (ns per step, per simulated 1 ms, real-time factor)
@@ -65,6 +73,8 @@ impl Scenario {
             Scenario::Cleat => "cleat",
             Scenario::Road => "road",
             Scenario::Brake => "brake",
+            Scenario::Multipass => "multipass",
+            Scenario::Drawbar => "drawbar",
             Scenario::Identify => "identify",
             Scenario::Bench => "bench",
             Scenario::Params => "params",
@@ -102,7 +112,7 @@ enum SoilResistance {
     name = "ringsim",
     version,
     allow_negative_numbers = true,
-    after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis"
+    after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis\n  ringsim multipass --soil dense_sand --rut-plot rut.svg\n  ringsim drawbar --soil dense_sand --json"
 )]
 struct Cli {
     /// What to run.
@@ -165,6 +175,36 @@ struct Cli {
     /// How motion resistance acts on soil.
     #[arg(long, value_enum, default_value_t = SoilResistance::Force)]
     soil_resistance: SoilResistance,
+    /// multipass, drawbar, bench: soil of the deformable terrain (a soil of the library).
+    #[arg(long, value_name = "NAME")]
+    soil: Option<String>,
+    /// multipass, drawbar, bench --soil: soil library file [default: the built-in param_sets/terrains/soils.toml].
+    #[arg(long, value_name = "LIBRARY.toml")]
+    terrain_file: Option<String>,
+    /// multipass, drawbar, bench --soil: side of the terrain's cells, m [default: 0.025].
+    #[arg(long, value_name = "M")]
+    cell_size: Option<f64>,
+    /// multipass, drawbar: distance the rim travels on each run, m [default: multipass 6, drawbar 3].
+    #[arg(long, value_name = "M")]
+    track_length: Option<f64>,
+    /// multipass, drawbar: where the steady part of each run begins, m [default: multipass 2, drawbar 1.5].
+    #[arg(long, value_name = "M")]
+    steady_from: Option<f64>,
+    /// multipass: passes over the track [default: 5].
+    #[arg(long, value_name = "N")]
+    passes: Option<usize>,
+    /// drawbar: the slips i = 1 − V/(Ω Re), comma-separated [default: 0,0.05,0.1,0.2,…,0.8].
+    #[arg(long, value_name = "I,I,…", value_delimiter = ',')]
+    slips: Option<Vec<f64>>,
+    /// multipass: write the height map of the terrain after the last pass (SVG).
+    #[arg(long, value_name = "FILE.svg")]
+    rut_plot: Option<PathBuf>,
+    /// multipass: write the rut's depth along the track's centre line after each pass (SVG).
+    #[arg(long, value_name = "FILE.svg")]
+    rut_profile: Option<PathBuf>,
+    /// multipass: write the rut's depth across the track at mid-track after each pass (SVG).
+    #[arg(long, value_name = "FILE.svg")]
+    rut_section: Option<PathBuf>,
 }
 
 /// A failure, printed as one line.
@@ -246,6 +286,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         None => ScenarioConfig::default(),
     };
     apply_overrides(cli, &mut config)?;
+    check_soil_options(cli)?;
     config.validate("command line")?;
     let load = cli.load.unwrap_or_else(|| set.nominal_load());
     if !(load.is_finite() && load > 0.0) {
@@ -322,6 +363,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 }
             }
         }
+        Scenario::Multipass | Scenario::Drawbar => {
+            let ctx = context(&surface)?;
+            run_on_soil(cli, &ctx, &meta)?;
+        }
+        Scenario::Bench if cli.soil.is_some() => {
+            let ctx = context(&surface)?;
+            let choice = soil_choice(cli)?;
+            let result = bench::run_on_soil(&ctx, &choice)?;
+            if cli.json {
+                bench::print_soil_json(&meta, &choice, &result);
+            } else {
+                bench::print_soil(&meta, &choice, &result);
+            }
+        }
         Scenario::Bench => {
             let ctx = context(&surface)?;
             let result = bench::run(&ctx);
@@ -348,17 +403,118 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 Scenario::Brake => vt::brake(&ctx)?,
                 _ => unreachable!("handled above"),
             };
-            if let Some(path) = &cli.out {
-                output::write_csv(path, &report)?;
-            }
-            if let Some(path) = &cli.plot {
-                output::write_plot(path, &report)?;
-            }
+            write_files(cli, &report)?;
             if cli.json {
                 output::print_json(&meta, std::slice::from_ref(&report));
             } else {
                 output::print_report(&meta, &report);
             }
+        }
+    }
+    Ok(())
+}
+
+/// `multipass` and `drawbar`: the soil, the track, the run and its outputs.
+fn run_on_soil(cli: &Cli, ctx: &Context, meta: &output::Meta) -> Result<(), Failure> {
+    let choice = soil_choice(cli)?;
+    let soil_name = choice.soil.name.as_str();
+    let meta = output::Meta {
+        surface: &choice.soil.name,
+        ..*meta
+    };
+    let report = if cli.scenario == Scenario::Multipass {
+        let rig = soil::SoilRig::new(ctx, track(cli, multipass::TRACK)?)?;
+        let m = multipass::run(&rig, &choice, cli.passes.unwrap_or(5))?;
+        if let Some(p) = &cli.rut_plot {
+            rut::write_map(p, &m, &rig, soil_name)?;
+        }
+        if let Some(p) = &cli.rut_profile {
+            rut::write_profile(p, &m, soil_name)?;
+        }
+        if let Some(p) = &cli.rut_section {
+            rut::write_section(p, &m, soil_name)?;
+        }
+        if !cli.json {
+            multipass::print(&meta, &m, &rig, &choice);
+        }
+        multipass::report(&m, &rig, &choice)
+    } else {
+        let rig = soil::SoilRig::new(ctx, track(cli, drawbar::TRACK)?)?;
+        let slips = cli.slips.clone().unwrap_or_else(|| drawbar::SLIPS.to_vec());
+        let cases = drawbar::run(&rig, &choice, &slips)?;
+        if !cli.json {
+            drawbar::print(&meta, &cases, &rig, &choice);
+        }
+        drawbar::report(&cases, &rig, &choice)
+    };
+    write_files(cli, &report)?;
+    if cli.json {
+        output::print_json(&meta, std::slice::from_ref(&report));
+    }
+    Ok(())
+}
+
+/// `--out` (the report's history as CSV) and `--plot` (its main curve).
+fn write_files(cli: &Cli, report: &Report) -> Result<(), Failure> {
+    if let Some(path) = &cli.out {
+        output::write_csv(path, report)?;
+    }
+    if let Some(path) = &cli.plot {
+        output::write_plot(path, report)?;
+    }
+    Ok(())
+}
+
+/// The track of `defaults` with `--speed`, `--track-length`, `--steady-from`.
+fn track(cli: &Cli, defaults: soil::Track) -> Result<soil::Track, Failure> {
+    defaults.with(cli.speed, cli.track_length, cli.steady_from)
+}
+
+/// The soil of `--soil` (default dense_sand) from `--terrain-file`, cells of `--cell-size`.
+fn soil_choice(cli: &Cli) -> Result<soil::SoilChoice, Failure> {
+    let name = cli.soil.as_deref().unwrap_or("dense_sand");
+    soil::SoilChoice::load(name, cli.terrain_file.as_deref(), cli.cell_size.unwrap_or(0.025))
+}
+
+/// The options of the runs on a deformable terrain are refused elsewhere.
+fn check_soil_options(cli: &Cli) -> Result<(), Failure> {
+    let name = cli.scenario.name();
+    let multipass_only = [
+        ("--passes", cli.passes.is_some()),
+        ("--rut-plot", cli.rut_plot.is_some()),
+        ("--rut-profile", cli.rut_profile.is_some()),
+        ("--rut-section", cli.rut_section.is_some()),
+    ];
+    for (flag, given) in multipass_only {
+        if given && cli.scenario != Scenario::Multipass {
+            return Err(Failure(format!("{flag} applies to `multipass`, not to `{name}`")));
+        }
+    }
+    if cli.slips.is_some() && cli.scenario != Scenario::Drawbar {
+        return Err(Failure(format!("--slips applies to `drawbar`, not to `{name}`")));
+    }
+    let track_flags = [
+        ("--track-length", cli.track_length.is_some()),
+        ("--steady-from", cli.steady_from.is_some()),
+    ];
+    for (flag, given) in track_flags {
+        if given && !matches!(cli.scenario, Scenario::Multipass | Scenario::Drawbar) {
+            return Err(Failure(format!(
+                "{flag} applies to `multipass` and `drawbar`, not to `{name}`"
+            )));
+        }
+    }
+    let on_soil = matches!(cli.scenario, Scenario::Multipass | Scenario::Drawbar | Scenario::Bench);
+    let soil_flags = [
+        ("--soil", cli.soil.is_some()),
+        ("--terrain-file", cli.terrain_file.is_some()),
+        ("--cell-size", cli.cell_size.is_some()),
+    ];
+    for (flag, given) in soil_flags {
+        if given && !on_soil {
+            return Err(Failure(format!(
+                "{flag} applies to `multipass`, `drawbar` and `bench`, not to `{name}`"
+            )));
         }
     }
     Ok(())
@@ -378,6 +534,8 @@ fn apply_overrides(cli: &Cli, c: &mut ScenarioConfig) -> Result<(), Failure> {
             Scenario::Steering => c.steering.speed = v,
             Scenario::DrumSlip => c.drum.speed = v,
             Scenario::Traction => c.traction.speed = v,
+            // the runs on a deformable terrain take their track's speed (`soil::Track`)
+            Scenario::Multipass | Scenario::Drawbar => {}
             _ => return Err(Failure(format!("--speed does not apply to `{name}`"))),
         }
     }

@@ -8,6 +8,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// What every output names.
+#[derive(Clone, Copy)]
 pub struct Meta<'a> {
     pub scenario: &'a str,
     pub set: &'a ParamSet,
@@ -175,7 +176,7 @@ pub fn print_json_with(meta: &Meta, reports: &[Report], extra: Vec<(String, f64)
 
 /// An output file named on the command line goes into an existing directory: a mistyped
 /// directory is an error rather than a new folder ([`write_atomic`] would create it).
-fn check_directory(path: &Path) -> Result<(), String> {
+pub fn check_directory(path: &Path) -> Result<(), String> {
     match path.parent().filter(|d| !d.as_os_str().is_empty()) {
         Some(d) if !d.is_dir() => Err(format!(
             "{}: cannot write: no directory {}",
@@ -214,7 +215,7 @@ pub fn write_csv(path: &Path, r: &Report) -> Result<(), String> {
 }
 
 /// The look of ringsim's figures (SVG pixels).
-const STYLE: Style = Style {
+pub const STYLE: Style = Style {
     size: (960, 580),
     title_size: 20,
     margin: 15,

@@ -250,3 +250,131 @@ fn steer_is_an_alias_of_steering() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Coarse settings of the runs on a deformable terrain (a fraction of a second each).
+const COARSE: [&str; 6] = ["--track-length", "2", "--steady-from", "1", "--cell-size", "0.05"];
+
+fn with_coarse<'a>(args: &[&'a str]) -> Vec<&'a str> {
+    args.iter().copied().chain(COARSE).collect()
+}
+
+fn list(v: &serde_json::Value, k: &str) -> Vec<f64> {
+    v[k].as_array()
+        .unwrap_or_else(|| panic!("no list `{k}` in {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap_or(f64::NAN))
+        .collect()
+}
+
+/// Two passes over dense sand: the second sinks less below the surface it meets and resists
+/// less; the rut deepens; the files have their units and the figures their curves.
+#[test]
+fn multipass_second_pass_sinks_and_resists_less() {
+    let dir = std::env::temp_dir().join(format!("ringsim-multipass-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = |n: &str| dir.join(n).to_str().unwrap().to_string();
+    let (csv, plot, map, profile, section) = (
+        file("m.csv"),
+        file("m.svg"),
+        file("rut.svg"),
+        file("profile.svg"),
+        file("section.svg"),
+    );
+    let args = with_coarse(&[
+        "multipass",
+        "--json",
+        "--passes",
+        "2",
+        "--out",
+        &csv,
+        "--plot",
+        &plot,
+        "--rut-plot",
+        &map,
+        "--rut-profile",
+        &profile,
+        "--rut-section",
+        &section,
+    ]);
+    let v = json(&args);
+    assert_eq!(v["scenario"], "multipass");
+    assert_eq!(v["surface"], "dense_sand");
+    let below = list(&v, "pass_sinkage_below_met_surface_m");
+    let total = list(&v, "pass_sinkage_m");
+    let resistance = list(&v, "pass_motion_resistance");
+    let rut = list(&v, "pass_rut_depth_m");
+    assert_eq!(below.len(), 2);
+    assert!(below[1] < below[0] && below[0] == total[0], "{below:?} {total:?}");
+    assert!(resistance[1] < resistance[0] && resistance[1] > 0.0, "{resistance:?}");
+    assert!(rut[0] > 0.0 && rut[1] > rut[0] && rut[0] < total[0], "{rut:?}");
+    for k in [
+        "pass_compaction_resistance_N",
+        "pass_fx_N",
+        "pass_fz_N",
+        "pass_contact_length_m",
+        "pass_contact_area_m2",
+        "pass_max_pressure_Pa",
+    ] {
+        assert_eq!(list(&v, k).len(), 2, "{k}");
+    }
+    for k in [
+        "speed_m_per_s",
+        "track_length_m",
+        "steady_from_m",
+        "cell_size_m",
+        "sinkage_ratio_pass2_to_pass1",
+        "motion_resistance_ratio_pass2_to_pass1",
+        "terrain_memory_bytes_per_m",
+    ] {
+        assert!(num(&v, k).is_finite(), "{k}");
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("pass,sinkage_m,sinkage_below_met_surface_m,rut_depth_m,motion_resistance,"));
+    assert_eq!(text.lines().count(), 3);
+    for (f, needle) in [
+        (&plot, "motion_resistance"),
+        (&map, "surface_height_m"),
+        (&profile, "after pass 2"),
+        (&section, "after pass 2"),
+    ] {
+        let svg = std::fs::read_to_string(f).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains(needle), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Drawbar pull against slip on fresh dense sand: it rises case after case toward, and stays
+/// below, the Mohr–Coulomb limit A c + W tan φ.
+#[test]
+fn drawbar_rises_toward_the_mohr_coulomb_limit() {
+    let v = json(&with_coarse(&["drawbar", "--json", "--slips", "0,0.1,0.2,0.4"]));
+    assert_eq!(v["scenario"], "drawbar");
+    let pull = list(&v, "drawbar_pull_N");
+    let limit = list(&v, "drawbar_mohr_coulomb_limit_N");
+    assert_eq!(list(&v, "drawbar_slip"), [0.0, 0.1, 0.2, 0.4]);
+    assert!(pull.windows(2).all(|w| w[1] > w[0]), "{pull:?}");
+    assert!(
+        pull[0] < 0.0,
+        "a wheel at its road rolling speed is held back by the rut: {pull:?}"
+    );
+    assert!(pull.iter().zip(&limit).all(|(p, l)| p < l), "{pull:?} {limit:?}");
+    assert!(pull[3] > 0.5 * limit[3], "{pull:?} {limit:?}");
+    assert!(list(&v, "drawbar_sinkage_m").iter().all(|z| *z > 0.0));
+    assert_eq!(num(&v, "drawbar_rises_with_slip"), 1.0);
+    assert_eq!(num(&v, "failed_cases"), 0.0);
+}
+
+#[test]
+fn bad_soil_input_is_one_readable_line() {
+    fails_with_one_line(&["multipass", "--soil", "mud"], "mud");
+    fails_with_one_line(&["drawbar", "--terrain-file", "missing.toml"], "missing.toml");
+    fails_with_one_line(&["multipass", "--passes", "0"], "--passes");
+    fails_with_one_line(&["multipass", "--cell-size", "1"], "--cell-size");
+    fails_with_one_line(
+        &["multipass", "--track-length", "1", "--steady-from", "2"],
+        "--steady-from",
+    );
+    fails_with_one_line(&["drawbar", "--slips", "0.99"], "--slips");
+    fails_with_one_line(&["drop", "--soil", "dense_sand"], "--soil");
+    fails_with_one_line(&["drawbar", "--rut-plot", "x.svg"], "--rut-plot");
+}
