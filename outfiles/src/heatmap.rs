@@ -107,7 +107,7 @@ impl HeatMap<'_> {
         let root = backend.into_drawing_area();
         root.fill(&WHITE)?;
         let (w, _) = root.dim_in_pixel();
-        let (map_area, bar_area) = root.split_horizontally(w.saturating_sub(110));
+        let (map_area, bar_area) = root.split_horizontally(w.saturating_sub(130));
         let span = self.span();
         let (x0, y0) = self.origin;
         let (x1, y1) = (x0 + self.nx as f64 * self.cell.0, y0 + self.ny as f64 * self.cell.1);
@@ -158,12 +158,14 @@ impl HeatMap<'_> {
             .margin_top(45)
             .margin_bottom(60)
             .margin_right(10)
-            .y_label_area_size(70)
+            .y_label_area_size(90)
             .build_cartesian_2d(0.0..1.0, lo..hi)?;
         bar.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
             .y_desc(self.value_label)
+            .y_label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 14))
             .draw()?;
         let step = (hi - lo) / LEVELS as f64;
         bar.draw_series((0..LEVELS).map(|l| {

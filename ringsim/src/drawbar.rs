@@ -154,7 +154,7 @@ pub fn report(cases: &[Case], rig: &SoilRig, choice: &SoilChoice) -> Report {
             title: format!("Drawbar pull against slip on {}", choice.soil.name),
             x: "slip".into(),
             ys: vec!["drawbar_pull_N".into(), "mohr_coulomb_limit_N".into()],
-            ys_right: vec!["sinkage_m".into()],
+            ys_right: Vec::new(),
             points: true,
         },
         notes,
