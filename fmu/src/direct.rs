@@ -10,7 +10,7 @@
 
 use crate::{VARIABLES, vr};
 use fmi2_shell::{Start, Var};
-use ring_model::host::{HostOutput, TerrainInput, Tire, WheelKinematics};
+use ring_model::host::{TerrainInput, Tire, WheelKinematics};
 use ring_model::model::{ModelOptions, TireModel};
 use ring_model::paramfile::ParamSet;
 use std::path::Path;
@@ -92,34 +92,8 @@ pub struct InputRow {
     pub values: [f64; N_INPUTS],
 }
 
-/// The output values of a host output, in [`OUTPUT_COLUMNS`] order (each placed by its
-/// variable's value reference).
-pub fn outputs(o: &HostOutput) -> [f64; N_OUTPUTS] {
-    let t = &o.tire;
-    let mut v = [0.0; N_OUTPUTS];
-    for (r, x) in [
-        (vr::FORCE_X, o.force[0]),
-        (vr::FORCE_Y, o.force[1]),
-        (vr::FORCE_Z, o.force[2]),
-        (vr::MOMENT_X, o.moment[0]),
-        (vr::MOMENT_Y, o.moment[1]),
-        (vr::MOMENT_Z, o.moment[2]),
-        (vr::CONTACT_FZ, t.fz_contact),
-        (vr::CONTACT_FX, t.fx_contact),
-        (vr::CONTACT_FY, t.fy_contact),
-        (vr::CONTACT_MZ, t.mz_contact),
-        (vr::KAPPA, t.kappa),
-        (vr::ALPHA, t.alpha),
-        (vr::SINKAGE, t.sinkage),
-        (vr::LOADED_RADIUS, t.loaded_radius),
-        (vr::ROLLING_RADIUS, t.rolling_radius),
-        (vr::HEADING, o.heading),
-        (vr::CAMBER, o.camber),
-    ] {
-        v[(r - FIRST_OUTPUT) as usize] = x;
-    }
-    v
-}
+/// The output values of a host output, in [`OUTPUT_COLUMNS`] order.
+pub use crate::wheel::outputs;
 
 /// Run settings.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,33 +113,15 @@ pub struct Settings {
 /// Read an input CSV (a `time` column and any of [`INPUT_COLUMNS`]; missing ones take their
 /// defaults).
 pub fn read_inputs(path: &Path) -> Result<Vec<InputRow>, String> {
-    let mut rd = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let headers = rd.headers().map_err(|e| e.to_string())?.clone();
-    let col = |name: &str| headers.iter().position(|h| h.trim() == name);
-    let t_col = col("time").ok_or_else(|| format!("{}: no `time` column", path.display()))?;
-    let cols: Vec<Option<usize>> = INPUT_COLUMNS.iter().map(|n| col(n)).collect();
-    let mut rows = Vec::new();
-    for rec in rd.records() {
-        let rec = rec.map_err(|e| e.to_string())?;
-        let num = |i: usize| {
-            rec.get(i)
-                .unwrap_or("")
-                .trim()
-                .parse::<f64>()
-                .map_err(|e| format!("{}: {e} in `{}`", path.display(), rec.get(i).unwrap_or("")))
-        };
-        let mut values = INPUT_DEFAULTS;
-        for (k, c) in cols.iter().enumerate() {
-            if let Some(c) = c {
-                values[k] = num(*c)?;
-            }
-        }
-        rows.push(InputRow {
-            time: num(t_col)?,
-            values,
-        });
-    }
-    Ok(rows)
+    let rows = crate::wheel::read_table(path, &INPUT_COLUMNS, &INPUT_DEFAULTS)?;
+    Ok(rows
+        .into_iter()
+        .map(|(time, v)| {
+            let mut values = INPUT_DEFAULTS;
+            values.copy_from_slice(&v);
+            InputRow { time, values }
+        })
+        .collect())
 }
 
 fn kinematics(v: &[f64; N_INPUTS]) -> (WheelKinematics, TerrainInput, i32) {
@@ -228,6 +184,7 @@ pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; N_OUTPUTS]>, Str
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ring_model::host::HostOutput;
 
     /// The columns are the table's Real inputs (then `terrain.surface`) and Real outputs, with
     /// their start values; every output column is written.

@@ -690,3 +690,61 @@ fn logging_respects_logging_on_and_categories() {
     assert_eq!(inst.set_debug_logging(true, &["logNonsense"]), ERROR);
     assert!(inst.messages().iter().any(|m| m.text.contains("logNonsense")));
 }
+
+/// With `terrain_soil` the tire has a deformable terrain of its own (the surface after the
+/// set's, `deformable`): rolling on it sinks and leaves a rut, the rut is part of the FMU state
+/// (a rollback reproduces it bit for bit), and the wheel rolls back onto the rigid road.
+#[test]
+fn single_tire_on_its_own_deformable_terrain() {
+    let f = fmu();
+    let inst = f.instance("soil");
+    assert_eq!(inst.set_string(vr::TERRAIN_SOIL, "dense_sand"), OK);
+    assert_eq!(inst.set_string(vr::SURFACE, "deformable"), OK);
+    assert_eq!(inst.set_debug_logging(true, &["logEvents"]), OK);
+    let inputs = |t: f64| {
+        let mut v = direct::INPUT_DEFAULTS;
+        v[direct::input_column(vr::POS_X)] = 5.0 * t;
+        v[direct::input_column(vr::POS_Z)] = static_height(18911.0) - 0.03;
+        v[direct::input_column(vr::VEL_X)] = 5.0;
+        v[direct::input_column(vr::OMEGA_Y)] = 5.0 / 0.502;
+        v[direct::input_column(vr::TERRAIN_SURFACE)] = if t < 0.4 { -1.0 } else { 0.0 };
+        v
+    };
+    init(&inst, 0.0, &inputs(0.0));
+    assert!(
+        inst.messages()
+            .iter()
+            .any(|m| m.text.contains("surfaces [0 rigid_road, 1 dense_sand, 2 deformable]")),
+        "the deformable terrain is surface 2"
+    );
+    let soil = |r: u32| inst.get_real(&[r]).1[0];
+    let head = run(&inst, 0, 1e-3, 200, inputs);
+    let (sinkage, rut, fz) = (soil(vr::SINKAGE), soil(vr::RUT_DEPTH), soil(vr::FORCE_Z));
+    println!(
+        "single tire on its own dense sand: sinkage {:.1} mm, rut {:.1} mm, contact length {:.3} m, Fz {fz:.0} N",
+        sinkage * 1e3,
+        rut * 1e3,
+        soil(vr::CONTACT_LENGTH)
+    );
+    assert!(sinkage > 0.01 && rut > 0.005 && fz > 1000.0, "{sinkage} {rut} {fz}");
+    assert!(head.iter().all(|r| r.iter().all(|x| x.is_finite())));
+    let (_, saved) = inst.get_state();
+    let tail = run(&inst, 200, 1e-3, 100, inputs);
+    let (_, st) = inst.get_state();
+    let (_, bytes) = inst.serialize(st);
+    assert_eq!(inst.set_state(saved), OK);
+    assert_same(&run(&inst, 200, 1e-3, 100, inputs), &tail, "after a rollback on soil");
+    let (_, st2) = inst.get_state();
+    assert_eq!(
+        inst.serialize(st2).1,
+        bytes,
+        "the rut after the rollback is the same to the bit"
+    );
+    // on to the rigid road at t = 0.4 s: no soil under the wheel any more
+    run(&inst, 300, 1e-3, 300, inputs);
+    assert_eq!(inst.get_integer(&[vr::SURFACE_ACTIVE]).1[0], 0);
+    assert_eq!((soil(vr::SINKAGE), soil(vr::RUT_DEPTH)), (0.0, 0.0));
+    for s in [saved, st, st2] {
+        assert_eq!(inst.free_state(s), OK);
+    }
+}

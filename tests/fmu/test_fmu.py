@@ -103,7 +103,8 @@ def test_model_description_matches_the_interface(md):
     assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
     assert not md.coSimulation.canBeInstantiatedOnlyOncePerProcess
     assert [x.name for x in md.modelVariables if x.causality == "input"] == INPUTS + ["terrain.surface"]
-    assert [u.variable.name for u in md.outputs] == OUTPUTS + ["contact.in_contact", "surface.active"]
+    assert [u.variable.name for u in md.outputs] == OUTPUTS + ["contact.in_contact", "surface.active",
+                                                      "contact.rut_depth", "contact.length", "contact.max_pressure"]
     assert v["force.z"].unit == "N" and v["moment.y"].unit == "N.m" and v["wheel.lin_vel.x"].unit == "m/s"
     assert v["internal_step"].start == "0.0005" and v["parameter_set"].start == SET
     assert {u.name for u in md.unitDefinitions} >= {"m", "s", "N", "N.m", "rad", "rad/s", "m/s"}

@@ -90,3 +90,29 @@ pub fn write_fmu<M: Model>(out: &Path, so: &Path, resources: &[(String, Vec<u8>)
     zip.finish().map_err(|e| format!("{}: {e}", out.display()))?;
     Ok(())
 }
+
+/// The `main` of a packaging binary: `<bin> [OUT.fmu]` (default `<target>/fmu/<fmu_name>`)
+/// packages the cdylib of crate `crate_name` found next to the running executable with
+/// `package`; prints the FMU's path, or the error and exits with status 1.
+pub fn package_main(crate_name: &str, fmu_name: &str, package: impl Fn(&Path, &Path) -> Result<(), String>) {
+    let so_name = cdylib_file_name(crate_name);
+    let Some(so) = find_artifact(&so_name) else {
+        eprintln!(
+            "error: {so_name} not found next to this executable; build with `cargo build --release -p {crate_name}`"
+        );
+        std::process::exit(1);
+    };
+    let out = std::env::args_os().nth(1).map(PathBuf::from).unwrap_or_else(|| {
+        target_dir()
+            .unwrap_or_else(|| "target".into())
+            .join("fmu")
+            .join(fmu_name)
+    });
+    match package(&out, &so) {
+        Ok(()) => println!("{}", out.display()),
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    }
+}
