@@ -160,12 +160,18 @@ pub struct Grid {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CellRef {
     tile: u32,
-    cell: u16,
+    cell: u32,
 }
 
 impl Grid {
     /// Smallest and largest cell sizes accepted, m.
     pub const CELL_RANGE: (f64, f64) = (0.002, 0.25);
+
+    /// The cell size the tools use unless told otherwise, m. For the truck tire of the corrected
+    /// set towed on dense sand (`cargo run -p ring_model --example terrain_cells`) the steady
+    /// sinkage at 4 cm is within 0.15 % and the motion resistance within 0.05 % of their values
+    /// at 5 mm, at a twentieth of the cost; a patch some 0.3 m long spans eight cells.
+    pub const DEFAULT_CELL: f64 = 0.04;
 
     /// An untouched terrain of soil `law` on `base`, cells of side `cell` m.
     pub fn new(law: SoilLaw, cell: f64, base: Base) -> Result<Self, TerrainError> {
@@ -223,7 +229,29 @@ impl Grid {
         };
         CellRef {
             tile,
-            cell: (lj * TILE + li) as u16,
+            cell: (lj * TILE + li) as u32,
+        }
+    }
+
+    /// [`Grid::cell_ref`] that remembers the last tile looked up in `last`, so that a row of
+    /// cells costs one tile lookup per [`TILE`] cells.
+    #[inline]
+    pub fn cell_ref_after(&mut self, i: i64, j: i64, last: &mut Option<((i32, i32), u32)>) -> CellRef {
+        let ((ti, li), (tj, lj)) = (Self::split(i), Self::split(j));
+        let tile = match *last {
+            Some((key, t)) if key == (ti, tj) => t,
+            _ => {
+                let t = match self.index.get(&(ti, tj)) {
+                    Some(&t) => t,
+                    None => self.create_tile(ti, tj),
+                };
+                *last = Some(((ti, tj), t));
+                t
+            }
+        };
+        CellRef {
+            tile,
+            cell: (lj * TILE + li) as u32,
         }
     }
 

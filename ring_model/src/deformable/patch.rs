@@ -2,7 +2,7 @@
 //! tread, its linearisation for the integrator's step, the shear the patch can carry and its
 //! slip stiffness, the compaction resistance, and the plastic sinkage the cells keep.
 
-use super::grid::{CellRef, Grid};
+use super::grid::{Base, CellRef, Grid};
 use super::law::{Cell, SoilLaw};
 
 /// What the patch needs of the tire: the ring's radius and width, the tread's residual spring.
@@ -83,6 +83,10 @@ struct PatchCell {
     xi: f64,
     /// Slope of the tire surface along the heading, dz/dξ.
     slope: f64,
+    /// Pressure, its slope and whether on the virgin curve, at the last tread compression tried.
+    p: f64,
+    dp: f64,
+    virgin: bool,
 }
 
 /// Scratch space of the patch solve, reused from step to step (no allocation once it has grown
@@ -92,7 +96,7 @@ pub struct PatchScratch {
     cells: Vec<PatchCell>,
 }
 
-/// Largest Newton iterations of the tread compression (it converges in 3–5).
+/// Largest Newton iterations of the tread compression (it converges in 3).
 const MAX_ITERATIONS: usize = 60;
 
 /// Solve the patch of `tire` at `pose` on `grid` and commit the plastic sinkage (see the module
@@ -123,10 +127,10 @@ fn solve_with(
             ..SoilPatch::default()
         };
     }
-    let tread = tread_compression(&law, k, tire.kvr, &scratch.cells);
-    let patch = integrate(grid, &law, k, tire, pose, tread, &scratch.cells);
+    let tread = tread_compression(&law, k, tire.kvr, &mut scratch.cells);
+    let patch = integrate(grid, &law, tire, pose, tread, &scratch.cells);
     if keep {
-        commit(grid, &law, k, tread, &scratch.cells);
+        commit(grid, tread, &scratch.cells);
     }
     patch
 }
@@ -140,7 +144,11 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
     let half_b = 0.5 * tire.b;
     // the circle is below the ground near the wheel only within ±ξmax (cells are never raised
     // above the base: no heave)
-    let reach = zb - (grid.base().height(xc, yc) + SEARCH_MARGIN);
+    let margin = match grid.base() {
+        Base::Flat(_) => 0.0,
+        Base::Map(_) => SEARCH_MARGIN,
+    };
+    let reach = zb - (grid.base().height(xc, yc) + margin);
     if reach >= tire.r0 {
         return;
     }
@@ -153,10 +161,13 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
     let (i0, i1) = (grid.index_of(xc - ex), grid.index_of(xc + ex));
     let (j0, j1) = (grid.index_of(yc - ey), grid.index_of(yc + ey));
     let r2 = tire.r0 * tire.r0;
-    for j in j0..=j1 {
-        let dy = grid.centre_of(j) - yc;
-        for i in i0..=i1 {
-            let dx = grid.centre_of(i) - xc;
+    let mut tile = None;
+    // along x outer, across y inner: for a wheel heading along x the cells of one inner run
+    // share their depth (see `tread_compression`)
+    for i in i0..=i1 {
+        let dx = grid.centre_of(i) - xc;
+        for j in j0..=j1 {
+            let dy = grid.centre_of(j) - yc;
             let xi = dx * cx + dy * cy;
             let eta = -dx * cy + dy * cx;
             let overlap = ((eta + 0.5 * d).min(half_b) - (eta - 0.5 * d).max(-half_b)).max(0.0);
@@ -165,7 +176,7 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
                 continue;
             }
             let root = h2.sqrt();
-            let at = grid.cell_ref(i, j);
+            let at = grid.cell_ref_after(i, j, &mut tile);
             let cell = grid.cell(at);
             let depth = cell.h0 + root - zb;
             if depth <= grid.law().rest_sinkage(cell) {
@@ -178,57 +189,67 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
                 area: overlap * d,
                 xi,
                 slope: xi / root,
+                p: 0.0,
+                dp: 0.0,
+                virgin: false,
             });
         }
     }
 }
 
-/// How far above the base height at the wheel the search for cells reaches, m (covers a base
-/// that rises within the patch).
+/// How far above a height map's height at the wheel the search for cells reaches, m (covers a
+/// base that rises within the patch; a flat base needs none).
 const SEARCH_MARGIN: f64 = 0.05;
 
 /// The tread compression ρ_t with `kvr ρ_t = F_soil(ρ_t)`: the circle lifted by ρ_t presses
 /// the cells to `z = depth − ρ_t`. The left side rises and `F_soil` falls with ρ_t, so the root
-/// in `[0, max depth]` is unique; safeguarded Newton from ρ_t = 0.
-fn tread_compression(law: &SoilLaw, k: f64, kvr: f64, cells: &[PatchCell]) -> f64 {
-    let soil = |rho: f64| -> (f64, f64) {
-        let (mut f, mut df) = (0.0, 0.0);
-        for c in cells {
-            let (p, dp, _) = law.pressure(&c.cell, c.depth - rho, k);
-            f += p * c.area;
-            df += dp * c.area;
-        }
-        (f, df)
-    };
+/// in `[0, max depth]` is unique; safeguarded Newton from ρ_t = 0, to a force balance within
+/// [`FORCE_TOLERANCE`]. Each cell's pressure at the root is left in `cells`.
+fn tread_compression(law: &SoilLaw, k: f64, kvr: f64, cells: &mut [PatchCell]) -> f64 {
     let mut hi = cells.iter().fold(0.0f64, |m, c| m.max(c.depth));
     let (mut lo, mut rho) = (0.0, 0.0);
     for _ in 0..MAX_ITERATIONS {
-        let (f, df) = soil(rho);
+        let (mut f, mut df) = (0.0, 0.0);
+        // cells across the tread of a wheel running along the grid have the same depth and
+        // state: their pressure is computed once (the same operations, so the same bits)
+        let (mut last_z, mut last_cell) = (f64::NAN, Cell::default());
+        let (mut p, mut dp, mut virgin) = (0.0, 0.0, false);
+        for c in cells.iter_mut() {
+            let z = c.depth - rho;
+            if !(z == last_z && c.cell == last_cell) {
+                (p, dp, virgin) = law.pressure(&c.cell, z, k);
+                (last_z, last_cell) = (z, c.cell);
+            }
+            (c.p, c.dp, c.virgin) = (p, dp, virgin);
+            f += p * c.area;
+            df += dp * c.area;
+        }
         let g = kvr * rho - f;
+        if g.abs() <= FORCE_TOLERANCE * f.max(1.0) || hi - lo <= TOLERANCE {
+            break;
+        }
         if g < 0.0 {
             lo = rho;
         } else {
             hi = rho;
         }
-        let mut next = rho - g / (kvr + df);
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        // 1e-14 m: far below anything the cells resolve, reached in a few Newton steps
-        let done = (next - rho).abs() <= 1e-14;
-        rho = next;
-        if done {
-            break;
-        }
+        let next = rho - g / (kvr + df);
+        // near a cell's change of branch Newton may alternate: the bracket then closes on the root
+        rho = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
     }
     rho
 }
 
-/// Sums over the patch at the solved tread compression.
+/// Relative force balance of the tread compression (a millinewton in ten kilonewtons).
+const FORCE_TOLERANCE: f64 = 1e-7;
+
+/// Smallest bracket of the tread compression, m.
+const TOLERANCE: f64 = 1e-13;
+
+/// Sums over the patch at the solved tread compression (the cells hold their pressures there).
 fn integrate(
     grid: &Grid,
     law: &SoilLaw,
-    k: f64,
     tire: &TireOnSoil,
     pose: &BeltPose,
     tread: f64,
@@ -240,23 +261,18 @@ fn integrate(
     let (mut k_soil, mut k_up, mut area, mut resistance) = (0.0, 0.0, 0.0, 0.0);
     let (mut sinkage, mut p_max) = (0.0f64, 0.0f64);
     let (mut xi_lo, mut xi_hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for c in cells {
+    for c in cells.iter().filter(|c| c.p > 0.0) {
         let z = c.depth - tread;
-        let (p, dp, virgin) = law.pressure(&c.cell, z, k);
-        if p <= 0.0 {
-            continue;
-        }
-        k_soil += dp * c.area;
+        k_soil += c.dp * c.area;
         // a cell on the virgin curve unloads along the line from where it is
-        k_up += if virgin { law.unloading_stiffness(z) } else { dp } * c.area;
+        k_up += if c.virgin { law.unloading_stiffness(z) } else { c.dp } * c.area;
         area += c.area;
-        resistance -= p * c.area * c.slope;
+        resistance -= c.p * c.area * c.slope;
         sinkage = sinkage.max(z);
-        p_max = p_max.max(p);
+        p_max = p_max.max(c.p);
         xi_lo = xi_lo.min(c.xi - 0.5 * d);
         xi_hi = xi_hi.max(c.xi + 0.5 * d);
     }
-    let force = tire.kvr * tread;
     if area <= 0.0 {
         return SoilPatch {
             belt_height: pose.centre[2],
@@ -266,12 +282,8 @@ fn integrate(
     // Janosi–Hanamoto along the patch: the shear displacement grows from the leading edge
     let lead = if forward { xi_hi } else { xi_lo };
     let (mut cap, mut first, mut moment) = (0.0, 0.0, 0.0);
-    for c in cells {
-        let (p, _, _) = law.pressure(&c.cell, c.depth - tread, k);
-        if p <= 0.0 {
-            continue;
-        }
-        let tau = law.shear_strength(p, tan_phi) * c.area;
+    for c in cells.iter().filter(|c| c.p > 0.0) {
+        let tau = law.shear_strength(c.p, tan_phi) * c.area;
         let dist = (lead - c.xi).abs();
         cap += tau;
         first += tau * dist;
@@ -281,7 +293,7 @@ fn integrate(
     let split_up = k_up / (tire.kvr + k_up);
     SoilPatch {
         belt_height: pose.centre[2],
-        force,
+        force: tire.kvr * tread,
         stiffness: tire.kvr * split,
         unloading_stiffness: tire.kvr * split_up,
         damping: tire.cvr * split * split,
@@ -308,12 +320,8 @@ fn rut_behind(grid: &Grid, pose: &BeltPose, trailing: f64) -> f64 {
 }
 
 /// The cells pressed beyond their deepest sinkage keep it.
-fn commit(grid: &mut Grid, law: &SoilLaw, k: f64, tread: f64, cells: &[PatchCell]) {
-    for c in cells {
-        let z = c.depth - tread;
-        let (p, _, virgin) = law.pressure(&c.cell, z, k);
-        if virgin {
-            grid.cell_mut(c.at).commit(z, p);
-        }
+fn commit(grid: &mut Grid, tread: f64, cells: &[PatchCell]) {
+    for c in cells.iter().filter(|c| c.virgin) {
+        grid.cell_mut(c.at).commit(c.depth - tread, c.p);
     }
 }
