@@ -4,6 +4,8 @@ Paths (environment variables override the defaults, relative to the repository r
   RING_FMU         target/fmu/RigidRingTire.fmu   the packaged tire FMU
   PASSTHROUGH_FMU  target/fmu/PassThrough.fmu     the pass-through FMU (benchmark floor)
   RING_DIRECT      target/release/ring_direct     ring_model run directly (no FMI)
+  TIRE_SET_FMU     target/fmu/RigidRingTireSet.fmu  the packaged tire-set FMU
+  TIRE_SET_DIRECT  target/release/tire_set_direct   its wheels run directly on one terrain
 """
 import ctypes
 import os
@@ -33,19 +35,45 @@ def direct_exe():
     return _path("RING_DIRECT", "target/release/ring_direct")
 
 
-@pytest.fixture(scope="session")
-def unzipdir(fmu_path):
+def _extracted(path, prefix):
+    """Unpack an FMU into a fresh folder, yield it, remove it."""
     import fmpy
-    d = tempfile.mkdtemp(prefix="ring_fmu_pytest_")
-    fmpy.extract(str(fmu_path), d)
+    d = tempfile.mkdtemp(prefix=prefix)
+    fmpy.extract(str(path), d)
     yield d
     shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def unzipdir(fmu_path):
+    yield from _extracted(fmu_path, "ring_fmu_pytest_")
 
 
 @pytest.fixture(scope="session")
 def md(unzipdir):
     import fmpy
     return fmpy.read_model_description(unzipdir)
+
+
+@pytest.fixture(scope="session")
+def set_fmu_path():
+    return _path("TIRE_SET_FMU", "target/fmu/RigidRingTireSet.fmu")
+
+
+@pytest.fixture(scope="session")
+def set_direct_exe():
+    return _path("TIRE_SET_DIRECT", "target/release/tire_set_direct")
+
+
+@pytest.fixture(scope="session")
+def set_unzipdir(set_fmu_path):
+    yield from _extracted(set_fmu_path, "tire_set_pytest_")
+
+
+@pytest.fixture(scope="session")
+def set_md(set_unzipdir):
+    import fmpy
+    return fmpy.read_model_description(set_unzipdir)
 
 
 class Log:
