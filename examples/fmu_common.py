@@ -1,4 +1,5 @@
-"""Helpers shared by the FMU examples: find and open the RigidRingTire FMU with fmpy's FMU2Slave."""
+"""Helpers shared by the FMU examples: find and open the RigidRingTire and RigidRingTireSet FMUs
+with fmpy's FMU2Slave."""
 import os
 import pathlib
 import shutil
@@ -25,21 +26,44 @@ def fmu_path():
     return p
 
 
-class Tire:
+def instantiate(unzipdir, md, model, name, parameters):
+    """An instance of `model` with its parameters set (each by its declared type), in
+    initialization mode; the slave and the value references by name."""
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    kind = {v.name: v.type for v in md.modelVariables}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=model, instanceName=name)
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    for k, v in (parameters or {}).items():
+        if kind[k] == "String":
+            s.setString([vr[k]], [v])
+        elif kind[k] == "Integer":
+            s.setInteger([vr[k]], [int(v)])
+        else:
+            s.setReal([vr[k]], [float(v)])
+    s.enterInitializationMode()
+    return s, vr
+
+
+class Stepped:
+    """An instance stepped by hand: `set` the inputs, step, `get` the outputs."""
+
+    def step(self, t, h, inputs):
+        self.set(inputs)
+        self.s.doStep(t, h)
+        return self.get()
+
+    def close(self):
+        self.s.terminate()
+        self.s.freeInstance()
+
+
+class Tire(Stepped):
     """One RigidRingTire instance stepped by hand: inputs as a dict, outputs as a dict."""
 
     def __init__(self, unzipdir, md, name, parameters=None, inputs=None):
         self.md = md
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="RigidRingTire", instanceName=name)
-        self.s.instantiate()
-        self.s.setupExperiment(startTime=0.0)
-        for k, v in (parameters or {}).items():
-            if isinstance(v, str):
-                self.s.setString([self.vr[k]], [v])
-            else:
-                self.s.setReal([self.vr[k]], [float(v)])
-        self.s.enterInitializationMode()
+        self.s, self.vr = instantiate(unzipdir, md, "RigidRingTire", name, parameters)
         self.set(inputs or {})
         self.s.exitInitializationMode()
         self._out = [self.vr[n] for n in OUTPUTS]
@@ -57,20 +81,15 @@ class Tire:
     def real(self, name):
         return self.s.getReal([self.vr[name]])[0]
 
-    def step(self, t, h, inputs):
-        self.set(inputs)
-        self.s.doStep(t, h)
-        return self.get()
 
-    def close(self):
-        self.s.terminate()
-        self.s.freeInstance()
+def _open(path, prefix):
+    d = tempfile.mkdtemp(prefix=prefix)
+    fmpy.extract(str(path), d)
+    return d, fmpy.read_model_description(d)
 
 
 def open_fmu():
-    d = tempfile.mkdtemp(prefix="ring_fmu_example_")
-    fmpy.extract(str(fmu_path()), d)
-    return d, fmpy.read_model_description(d)
+    return _open(fmu_path(), "ring_fmu_example_")
 
 
 def cleanup(d):
@@ -89,3 +108,46 @@ def write_csv(path, rows):
         f.write(",".join(names) + "\n")
         for r in rows:
             f.write(",".join(f"{r[n]:.9g}" for n in names) + "\n")
+
+
+def set_fmu_path():
+    p = pathlib.Path(os.environ.get("TIRE_SET_FMU", ROOT / "target/fmu/RigidRingTireSet.fmu"))
+    if not p.exists():
+        raise SystemExit(f"{p} not found: package it first (bash fmu/build_and_test.sh, or "
+                         "cargo build --release -p tire_set_fmu && target/release/package_tire_set), or set TIRE_SET_FMU")
+    return p
+
+
+class TireSet(Stepped):
+    """One RigidRingTireSet instance (wheels on one deformable terrain) stepped by hand: inputs
+    and outputs per wheel as dicts of the single tire's names (`pos.x`, `force.z`,
+    `contact.sinkage`, `contact.rut_depth`, `terrain.surface`, ...)."""
+
+    OUTPUTS = ["force.x", "force.z", "moment.y", "contact.sinkage", "contact.rut_depth", "contact.length",
+               "contact.max_pressure", "slip.kappa"]
+
+    def __init__(self, unzipdir, md, name, wheels, parameters=None, inputs=None):
+        self.s, self.vr = instantiate(unzipdir, md, "RigidRingTireSet", name, dict(parameters or {}, wheel_count=wheels))
+        self.set(inputs or [{}] * wheels)
+        self.s.exitInitializationMode()
+        self._out = [self.vr[f"wheel[{i}].{n}"] for i in range(wheels) for n in self.OUTPUTS]
+        self.wheels = wheels
+
+    def set(self, inputs):
+        reals, ints = {}, {}
+        for i, w in enumerate(inputs):
+            for k, v in w.items():
+                (ints if k == "terrain.surface" else reals)[self.vr[f"wheel[{i}].{k}"]] = v
+        if reals:
+            self.s.setReal(list(reals), [float(v) for v in reals.values()])
+        if ints:
+            self.s.setInteger(list(ints), [int(v) for v in ints.values()])
+
+    def get(self):
+        o = self.s.getReal(self._out)
+        k = len(self.OUTPUTS)
+        return [dict(zip(self.OUTPUTS, o[i * k:(i + 1) * k])) for i in range(self.wheels)]
+
+
+def open_set_fmu():
+    return _open(set_fmu_path(), "tire_set_example_")
