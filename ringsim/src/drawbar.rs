@@ -6,9 +6,9 @@ use crate::Failure;
 use crate::soil::{Drive, SoilChoice, SoilRig, Steady, Track, info, settings};
 use ring_model::virtual_tests::{History, Plot, Report};
 
-/// The default track of each slip case: 1 m/s over 3 m, steady beyond 1.5 m.
+/// The default track of each slip case: 2 m/s over 3 m, steady beyond 1.5 m.
 pub const TRACK: Track = Track {
-    speed: 1.0,
+    speed: 2.0,
     length: 3.0,
     settle: 1.5,
 };
@@ -30,6 +30,12 @@ pub struct Case {
 }
 
 impl Case {
+    /// The drawbar pull with the compaction resistance added back: what the tread's shear
+    /// carries, less the tire's own rolling resistance, N.
+    pub fn gross_traction(&self) -> f64 {
+        self.steady.fx - self.steady.compaction
+    }
+
     fn failed(slip: f64, why: String) -> Self {
         Self {
             slip,
@@ -72,11 +78,13 @@ pub fn run(rig: &SoilRig, choice: &SoilChoice, slips: &[f64]) -> Result<Vec<Case
 /// The per-case columns: (CSV key, value of a case).
 type Column = (&'static str, fn(&Case) -> f64);
 
-const COLUMNS: [Column; 10] = [
+const COLUMNS: [Column; 12] = [
     ("slip", |c| c.slip),
     ("kappa", |c| c.steady.kappa),
     ("drawbar_pull_N", |c| c.steady.fx),
+    ("gross_traction_N", Case::gross_traction),
     ("mohr_coulomb_limit_N", |c| c.limit),
+    ("patch_shear_limit_N", |c| c.steady.shear_cap),
     ("drawbar_coefficient", |c| c.steady.fx / c.steady.fz),
     ("sinkage_m", |c| c.steady.sinkage),
     ("fz_N", |c| c.steady.fz),
@@ -85,12 +93,19 @@ const COLUMNS: [Column; 10] = [
     ("spin_rad_per_s", |c| c.steady.spin),
 ];
 
-/// Whether the drawbar pull rises with slip case after case (the slips ascending; the cases
-/// that ran).
+/// How far the pull may fall from one slip case to the next and still count as rising to
+/// its limit: a share of the Mohr–Coulomb limit (the tread's slip states ring a little at the
+/// cap; a tire on a road falls by a fifth or more past its peak).
+pub const FALL_TOLERANCE: f64 = 0.01;
+
+/// Whether the drawbar pull rises with slip toward its limit, case after case (the slips
+/// ascending; the cases that ran): it never falls by more than [`FALL_TOLERANCE`] of the limit.
 pub fn rises(cases: &[Case]) -> bool {
     let mut sorted: Vec<&Case> = cases.iter().filter(|c| c.failed.is_none()).collect();
     sorted.sort_by(|a, b| a.slip.total_cmp(&b.slip));
-    sorted.windows(2).all(|w| w[1].steady.fx > w[0].steady.fx)
+    sorted
+        .windows(2)
+        .all(|w| w[1].steady.fx > w[0].steady.fx - FALL_TOLERANCE * w[0].limit)
 }
 
 /// The curve as a [`Report`]: one history row per case (CSV, plot), the columns as JSON lists
@@ -130,7 +145,7 @@ pub fn report(cases: &[Case], rig: &SoilRig, choice: &SoilChoice) -> Report {
             "-",
             "-",
             if rises(cases) { 1.0 } else { 0.0 },
-            "1 if the pull rises from each slip case to the next",
+            "1 if the pull never falls from one slip case to the next by more than 1 % of the limit",
         ),
         info(
             "failed_cases",
@@ -153,7 +168,12 @@ pub fn report(cases: &[Case], rig: &SoilRig, choice: &SoilChoice) -> Report {
         plot: Plot {
             title: format!("Drawbar pull against slip on {}", choice.soil.name),
             x: "slip".into(),
-            ys: vec!["drawbar_pull_N".into(), "mohr_coulomb_limit_N".into()],
+            ys: vec![
+                "drawbar_pull_N".into(),
+                "gross_traction_N".into(),
+                "patch_shear_limit_N".into(),
+                "mohr_coulomb_limit_N".into(),
+            ],
             ys_right: Vec::new(),
             points: true,
         },
@@ -165,8 +185,8 @@ pub fn report(cases: &[Case], rig: &SoilRig, choice: &SoilChoice) -> Report {
 pub fn print(meta: &crate::output::Meta, cases: &[Case], rig: &SoilRig, choice: &SoilChoice) {
     rig.print_header(meta, choice, "spin prescribed per slip case, fresh soil per case");
     println!(
-        "  {:>6} {:>8} {:>14} {:>14} {:>8} {:>11} {:>10}",
-        "slip", "κ", "pull N", "A c+W tanφ N", "pull/Fz", "sinkage mm", "Fz N"
+        "  {:>6} {:>8} {:>10} {:>12} {:>12} {:>14} {:>8} {:>11} {:>10}",
+        "slip", "κ", "pull N", "pull+Rc N", "Σ τmax A N", "A c+W tanφ N", "pull/Fz", "sinkage mm", "Fz N"
     );
     for c in cases {
         if let Some(why) = &c.failed {
@@ -174,10 +194,12 @@ pub fn print(meta: &crate::output::Meta, cases: &[Case], rig: &SoilRig, choice: 
             continue;
         }
         println!(
-            "  {:>6.3} {:>8.4} {:>14.1} {:>14.1} {:>8.4} {:>11.2} {:>10.1}",
+            "  {:>6.3} {:>8.4} {:>10.1} {:>12.1} {:>12.1} {:>14.1} {:>8.4} {:>11.2} {:>10.1}",
             c.slip,
             c.steady.kappa,
             c.steady.fx,
+            c.gross_traction(),
+            c.steady.shear_cap,
             c.limit,
             c.steady.fx / c.steady.fz,
             1e3 * c.steady.sinkage,
@@ -185,14 +207,14 @@ pub fn print(meta: &crate::output::Meta, cases: &[Case], rig: &SoilRig, choice: 
         );
     }
     println!(
-        "  the pull {} with slip",
+        "  the pull {} with slip; pull+Rc: the pull with the compaction resistance added back",
         if rises(cases) {
-            "rises case after case"
+            "rises toward its limit (no fall beyond 1 % of the limit)"
         } else {
-            "does not rise case after case"
+            "falls from one case to the next by more than 1 % of the limit"
         }
     );
     if !rises(cases) || cases.iter().any(|c| c.failed.is_some()) {
-        println!("  (see the cases above: a failed case or a fall is the model's, not the soil's)");
+        println!("  (a failed case or a fall is the tire model's: the soil's shear only rises with slip)");
     }
 }

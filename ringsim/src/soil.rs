@@ -118,6 +118,8 @@ pub struct Steady {
     pub area: f64,
     /// Largest soil pressure, Pa.
     pub max_pressure: f64,
+    /// Shear the patch can carry, Σ (c + p tan φ) A, N.
+    pub shear_cap: f64,
     /// Kinematic slip ratio of the model, −V_sx/|V_x|.
     pub kappa: f64,
     /// Rim spin, rad/s.
@@ -146,6 +148,7 @@ impl Steady {
         self.length += o.length;
         self.area += o.area;
         self.max_pressure += o.max_pressure;
+        self.shear_cap += o.shear_cap;
         self.kappa += o.kappa;
         self.spin += o.spin;
         self.rim_z += o.rim_z;
@@ -160,6 +163,7 @@ impl Steady {
             length: self.length * f,
             area: self.area * f,
             max_pressure: self.max_pressure * f,
+            shear_cap: self.shear_cap * f,
             kappa: self.kappa * f,
             spin: self.spin * f,
             rim_z: self.rim_z * f,
@@ -299,6 +303,7 @@ impl<'a> SoilRig<'a> {
                     length: p.length,
                     area: p.area,
                     max_pressure: p.max_pressure,
+                    shear_cap: p.shear_cap,
                     kappa: out.kappa,
                     spin: s.rim.spin,
                     rim_z: s.rim.z,

@@ -343,22 +343,39 @@ fn multipass_second_pass_sinks_and_resists_less() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Drawbar pull against slip on fresh dense sand: it rises case after case toward, and stays
-/// below, the Mohr–Coulomb limit A c + W tan φ.
+/// Drawbar pull against slip on fresh dense sand: it rises toward, and stays below, the
+/// Mohr–Coulomb limit A c + W tan φ without a peak and a fall; the shear the tread carries (the
+/// pull with the compaction resistance added back) reaches the patch's Σ (c + p tan φ) A.
 #[test]
 fn drawbar_rises_toward_the_mohr_coulomb_limit() {
-    let v = json(&with_coarse(&["drawbar", "--json", "--slips", "0,0.1,0.2,0.4"]));
+    // the default track (the slip states settle over 1.5 m at the largest slips), coarse cells
+    let v = json(&[
+        "drawbar",
+        "--json",
+        "--slips",
+        "0,0.1,0.2,0.4,0.8",
+        "--cell-size",
+        "0.05",
+    ]);
     assert_eq!(v["scenario"], "drawbar");
     let pull = list(&v, "drawbar_pull_N");
     let limit = list(&v, "drawbar_mohr_coulomb_limit_N");
-    assert_eq!(list(&v, "drawbar_slip"), [0.0, 0.1, 0.2, 0.4]);
-    assert!(pull.windows(2).all(|w| w[1] > w[0]), "{pull:?}");
+    let gross = list(&v, "drawbar_gross_traction_N");
+    let cap = list(&v, "drawbar_patch_shear_limit_N");
+    assert_eq!(list(&v, "drawbar_slip"), [0.0, 0.1, 0.2, 0.4, 0.8]);
     assert!(
         pull[0] < 0.0,
         "a wheel at its road rolling speed is held back by the rut: {pull:?}"
     );
+    assert!(pull[0] < pull[1] && pull[1] < pull[2], "{pull:?}");
+    // beyond the cap a plateau: no fall beyond 1 % of the limit
+    assert!(
+        pull.windows(2).zip(&limit).all(|(w, l)| w[1] > w[0] - 0.01 * l),
+        "{pull:?}"
+    );
     assert!(pull.iter().zip(&limit).all(|(p, l)| p < l), "{pull:?} {limit:?}");
-    assert!(pull[3] > 0.5 * limit[3], "{pull:?} {limit:?}");
+    assert!(pull[4] > 0.5 * limit[4], "{pull:?} {limit:?}");
+    assert!((gross[4] / cap[4] - 1.0).abs() < 0.02, "{gross:?} {cap:?}");
     assert!(list(&v, "drawbar_sinkage_m").iter().all(|z| *z > 0.0));
     assert_eq!(num(&v, "drawbar_rises_with_slip"), 1.0);
     assert_eq!(num(&v, "failed_cases"), 0.0);
