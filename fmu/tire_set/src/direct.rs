@@ -108,7 +108,7 @@ impl Settings {
             mu_scale: 1.0,
             soil: "dense_sand".into(),
             library: None,
-            cell_size: 0.025,
+            cell_size: Grid::DEFAULT_CELL,
             height: 0.0,
             height_map: None,
         }
