@@ -86,7 +86,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let set = ParamSet::default_set();
     let model = TireModel::for_terrain(&set.resolve("rigid_road", LOAD)?, ModelOptions::default())?;
     let soil = SoilLibrary::builtin().get("dense_sand")?.law;
-    let mut terrain = DeformableTerrain::new(Grid::new(soil, 0.025, Base::Flat(0.0))?);
+    let mut terrain = DeformableTerrain::new(Grid::new(soil, Grid::DEFAULT_CELL, Base::Flat(0.0))?);
     let mut tire = Tire::new(model, DEFAULT_INTERNAL_STEP);
     println!("dense sand, load {LOAD} N, {SPEED} m/s over {TRACK} m, means beyond {STEADY_FROM} m");
     println!(

@@ -181,7 +181,7 @@ struct Cli {
     /// multipass, drawbar, bench --soil: soil library file [default: the built-in param_sets/terrains/soils.toml].
     #[arg(long, value_name = "LIBRARY.toml")]
     terrain_file: Option<String>,
-    /// multipass, drawbar, bench --soil: side of the terrain's cells, m [default: 0.025].
+    /// multipass, drawbar, bench --soil: side of the terrain's cells, m [default: 0.04, the terrain's default].
     #[arg(long, value_name = "M")]
     cell_size: Option<f64>,
     /// multipass, drawbar: distance the rim travels on each run, m [default: multipass 6, drawbar 3].
@@ -473,7 +473,11 @@ fn track(cli: &Cli, defaults: soil::Track) -> Result<soil::Track, Failure> {
 /// The soil of `--soil` (default dense_sand) from `--terrain-file`, cells of `--cell-size`.
 fn soil_choice(cli: &Cli) -> Result<soil::SoilChoice, Failure> {
     let name = cli.soil.as_deref().unwrap_or("dense_sand");
-    soil::SoilChoice::load(name, cli.terrain_file.as_deref(), cli.cell_size.unwrap_or(0.025))
+    soil::SoilChoice::load(
+        name,
+        cli.terrain_file.as_deref(),
+        cli.cell_size.unwrap_or(ring_model::deformable::Grid::DEFAULT_CELL),
+    )
 }
 
 /// The options of the runs on a deformable terrain are refused elsewhere.
