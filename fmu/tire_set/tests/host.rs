@@ -349,3 +349,42 @@ fn bad_wheel_indices_height_maps_and_soils_are_errors_with_a_reason() {
     start(&inst, 2, &towed);
     assert_eq!(inst.do_step(0.0, H), OK);
 }
+
+/// A height map in `resources/` (named relative to it) is the undisturbed surface: a level map
+/// at 0.1 m gives the same run, bit for bit, as a flat terrain at `terrain_height` 0.1 m.
+#[test]
+fn a_height_map_in_resources_is_the_undisturbed_surface() {
+    let f = fmu();
+    let name = format!("level_{}.csv", std::process::id());
+    let path = f.dir.join("resources").join(&name);
+    let row = format!("{}\n", vec!["0.1"; 30].join(","));
+    let map = format!(
+        "# level at 0.1 m\nx0_m,y0_m,spacing_m,nx,ny\n-5,-5,1,30,11\n{}",
+        row.repeat(11)
+    );
+    std::fs::write(&path, map).unwrap();
+    let runs: Vec<Vec<Vec<f64>>> = [
+        (gvr::TERRAIN_HEIGHT_MAP, Some(name.as_str())),
+        (gvr::TERRAIN_HEIGHT, None),
+    ]
+    .into_iter()
+    .map(|(r, map)| {
+        let inst = f.instance("map");
+        match map {
+            Some(m) => assert_eq!(inst.set_string(r, m), OK),
+            None => assert_eq!(inst.set_real(&[r], &[0.1]), OK),
+        }
+        let mut towed = Towed::new(1, 0.0);
+        towed.z[0] += 0.1;
+        start(&inst, 1, &towed);
+        run(&inst, &mut towed, 0, 300, None)
+    })
+    .collect();
+    let _ = std::fs::remove_file(&path);
+    assert_same(&runs[0], &runs[1], "level height map vs flat terrain");
+    let sinkage = runs[0].last().unwrap()[direct::output_columns(1)
+        .iter()
+        .position(|c| *c == "wheel[0].contact.sinkage")
+        .unwrap()];
+    assert!(sinkage > 0.02, "the wheel sinks into the mapped terrain: {sinkage}");
+}
