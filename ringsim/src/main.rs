@@ -127,7 +127,7 @@ struct Cli {
     /// Static vertical load, N [default: the set's nominal load].
     #[arg(long, value_name = "N")]
     load: Option<f64>,
-    /// Speed of the scenario, m/s (cleat, road, brake, steering, drum-slip, traction).
+    /// Speed of the scenario, m/s (cleat, road, brake, steering, drum-slip, traction, multipass, drawbar).
     #[arg(long, value_name = "M/S")]
     speed: Option<f64>,
     /// Output (host) time step, s.
@@ -175,7 +175,8 @@ struct Cli {
     /// How motion resistance acts on soil.
     #[arg(long, value_enum, default_value_t = SoilResistance::Force)]
     soil_resistance: SoilResistance,
-    /// multipass, drawbar, bench: soil of the deformable terrain (a soil of the library).
+    /// multipass, drawbar: soil of the deformable terrain, a soil of the library [default:
+    /// dense_sand]; bench: step the tire on this soil's deformable terrain.
     #[arg(long, value_name = "NAME")]
     soil: Option<String>,
     /// multipass, drawbar, bench --soil: soil library file [default: the built-in param_sets/terrains/soils.toml].
