@@ -73,6 +73,8 @@ class DeformableSoil:
         return [dict(o[2 * a], **{k: o[2 * a][k] + o[2 * a + 1][k] for k in summed}) for a in range(len(inputs))]
 
     def close(self):
+        tiles = self.set.s.getInteger([self.set.vr["terrain.tiles"]])[0]
+        print(f"  terrain: {tiles} tiles of 16 x 16 cells touched ({tiles * 256 * 3 * 8 / 1e6:.1f} MB of cell state)")
         self.set.close()
         cleanup(self.d)
 
