@@ -261,7 +261,8 @@ impl<'a> SoilRig<'a> {
     /// load before the rim moves: a wheel set rolling onto virgin soil meets a patch of a few
     /// cells whose slip stiffness (Σ τmax A d / K) is so small that the tread's relaxation time
     /// falls below the integrator's step, and its slip state diverges. A run whose tread
-    /// deflection leaves the tire's size (|u| > R0) or whose forces are not finite is an error.
+    /// deflection leaves the tire's size (|u| > R0) or whose forces are not finite is an error,
+    /// and so is a steady sinkage beyond R0 (the ring's circle then lies wholly in the soil).
     pub fn roll(&self, terrain: &mut DeformableTerrain, drive: Drive) -> Result<Steady, Failure> {
         let rig = Rig::new(&self.model, self.config(drive), &Flat::GROUND);
         let mut s = self.start(terrain)?;
@@ -317,7 +318,14 @@ impl<'a> SoilRig<'a> {
                 self.track.length, self.track.settle
             )));
         }
-        Ok(sum.scaled(1.0 / count as f64))
+        let steady = sum.scaled(1.0 / count as f64);
+        if steady.sinkage > self.model.tire.r0 {
+            return Err(Failure(format!(
+                "the wheel sinks {:.3} m, beyond the tire's radius R0 = {} m: the soil cannot carry the load (it has no firmer layer below)",
+                steady.sinkage, self.model.tire.r0
+            )));
+        }
+        Ok(steady)
     }
 }
 
