@@ -100,13 +100,7 @@ impl Built {
             None
         };
         let internal_step = v.r(vr::INTERNAL_STEP);
-        env.event(&format!(
-            "parameter set `{}` from {}: surfaces [{}], starting on {surface}, static load {} N, internal step {internal_step} s",
-            set.name,
-            set.origin,
-            models.listing(),
-            models.load
-        ));
+        env.event(&models.describe(&set, &format!(", starting on {surface}"), internal_step));
         Ok(Self {
             key,
             models,
@@ -128,12 +122,7 @@ pub struct TireFmu {
 impl TireFmu {
     fn ensure_built(&mut self, v: &Values, env: &Env) -> Result<&Built, String> {
         let key = Key::of(v);
-        if self.built.as_ref().is_none_or(|b| b.key != key) {
-            self.built = Some(Built::new(v, env)?);
-        }
-        self.built
-            .as_ref()
-            .ok_or_else(|| "internal: model not built".to_string())
+        wheel::rebuilt(&mut self.built, |b| b.key == key, || Built::new(v, env))
     }
 }
 

@@ -474,6 +474,18 @@ impl TireModels {
         })
     }
 
+    /// The log line of a built FMU: the set, its surfaces, `start` (what the wheels start on,
+    /// if anything is said about it), the static load and the internal step.
+    pub fn describe(&self, set: &ParamSet, start: &str, internal_step: f64) -> String {
+        format!(
+            "parameter set `{}` from {}: surfaces [{}]{start}, static load {} N, internal step {internal_step} s",
+            set.name,
+            set.origin,
+            self.listing(),
+            self.load
+        )
+    }
+
     /// `index: name` of every surface, for messages.
     pub fn listing(&self) -> String {
         let list: Vec<String> = self
@@ -503,6 +515,19 @@ impl TireModels {
             self.listing()
         ))
     }
+}
+
+/// The models built for the current parameters: `slot`'s if `current` says they still are,
+/// else newly built by `build`.
+pub fn rebuilt<B>(
+    slot: &mut Option<B>,
+    current: impl Fn(&B) -> bool,
+    build: impl FnOnce() -> Result<B, String>,
+) -> Result<&B, String> {
+    if slot.as_ref().is_none_or(|b| !current(b)) {
+        *slot = Some(build()?);
+    }
+    slot.as_ref().ok_or_else(|| "internal: model not built".to_string())
 }
 
 /// What a deformable terrain is made of: the parameters `terrain_soil`, `soil_library`,

@@ -263,11 +263,8 @@ impl Built {
         let terrain = key.terrain.build(env)?;
         let internal_step = v.r(gvr::INTERNAL_STEP);
         env.event(&format!(
-            "{count} wheels of parameter set `{}` from {}: surfaces [{}], static load {} N, internal step {internal_step} s",
-            set.name,
-            set.origin,
-            models.listing(),
-            models.load
+            "{count} wheels of {}",
+            models.describe(&set, "", internal_step)
         ));
         Ok(Self {
             key,
@@ -311,12 +308,7 @@ pub struct TireSetFmu {
 impl TireSetFmu {
     fn ensure_built(&mut self, v: &Values, env: &Env) -> Result<&Built, String> {
         let key = Key::of(v);
-        if self.built.as_ref().is_none_or(|b| b.key != key) {
-            self.built = Some(Built::new(v, env)?);
-        }
-        self.built
-            .as_ref()
-            .ok_or_else(|| "internal: model not built".to_string())
+        wheel::rebuilt(&mut self.built, |b| b.key == key, || Built::new(v, env))
     }
 }
 
