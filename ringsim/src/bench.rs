@@ -11,6 +11,7 @@ use crate::soil::{Drive, SoilChoice, SoilRig, Track};
 use ring_model::deformable::DeformableTerrain;
 use ring_model::host::{TerrainInput, Tire, WheelKinematics};
 use ring_model::integrate::substeps;
+use ring_model::params::GRAVITY;
 use ring_model::virtual_tests::Context;
 use std::hint::black_box;
 use std::time::Instant;
@@ -101,7 +102,8 @@ pub fn print_json(meta: &Meta, r: &BenchResult) {
 pub struct SoilBenchResult {
     /// Per 1 ms host step on soil no wheel has touched (cells created as the wheel reaches them), ns.
     pub ns_per_1ms_step: f64,
-    /// Per 1 ms host step over the cells of the first run (a second pass, nothing allocated), ns.
+    /// Per 1 ms host step over the cells of the first run (a second pass in its rut, no cell
+    /// created), ns.
     pub ns_per_1ms_step_existing_cells: f64,
     /// The terrain's memory over the distance rolled, bytes per metre.
     pub bytes_per_m: f64,
@@ -109,7 +111,7 @@ pub struct SoilBenchResult {
     pub distance: f64,
     /// Steps of each run.
     pub steps: usize,
-    /// Mean wheel load over the first run, N (the rim height is the towed rig's steady one).
+    /// Mean wheel load over the first run, N.
     pub mean_fz: f64,
 }
 
@@ -120,9 +122,10 @@ const SOIL_SPEED: f64 = 10.0;
 const SOIL_STEPS: usize = 20_000;
 
 /// The tire of `ctx` on the soil of `choice` through the host API ([`Tire::step_on`]): rolling
-/// at 10 m/s with 1 ms host steps at the rim height and spin of the towed rig's steady run
-/// ([`crate::soil::SoilRig`]), over fresh soil, then again over the same cells; best of three
-/// runs each.
+/// at 10 m/s with 1 ms host steps at the spin of the towed rig's steady run
+/// ([`crate::soil::SoilRig`]), the host carrying the wheel (a mass W/g under its load W, its
+/// height integrated from the tire's force, starting at the rig's steady height) over fresh
+/// soil, then again over the same cells (in the first run's rut); best of three runs each.
 pub fn run_on_soil(ctx: &Context, choice: &SoilChoice) -> Result<SoilBenchResult, Failure> {
     let track = Track {
         speed: SOIL_SPEED,
@@ -132,11 +135,10 @@ pub fn run_on_soil(ctx: &Context, choice: &SoilChoice) -> Result<SoilBenchResult
     let rig = SoilRig::new(ctx, track)?;
     let steady = rig.roll(&mut choice.terrain()?, Drive::Towed)?;
     let dt = 1e-3;
-    let kin = |i: usize| {
-        let x = SOIL_SPEED * i as f64 * dt;
+    let kin = |i: usize, z: f64, vz: f64| {
         WheelKinematics::from_heading(
-            [x, 0.0, steady.rim_z],
-            [SOIL_SPEED, 0.0, 0.0],
+            [SOIL_SPEED * i as f64 * dt, 0.0, z],
+            [SOIL_SPEED, 0.0, vz],
             0.0,
             0.0,
             steady.spin,
@@ -146,19 +148,25 @@ pub fn run_on_soil(ctx: &Context, choice: &SoilChoice) -> Result<SoilBenchResult
     };
     // the belt starts in its static state on a road at the rut's bottom
     let road = TerrainInput::level(-steady.sinkage);
-    let inputs: Vec<WheelKinematics> = (0..SOIL_STEPS).map(kin).collect();
+    let (load, mass) = (ctx.test_load(), ctx.test_load() / GRAVITY);
     let pass = |terrain: &mut DeformableTerrain| -> Result<(f64, f64), Failure> {
         let mut tire = Tire::new(rig.model, ctx.max_step);
-        tire.initialize(&inputs[0], &road)?;
-        let mut fz = 0.0;
+        let (mut z, mut vz, mut fz) = (steady.rim_z, 0.0, 0.0);
+        tire.initialize(&kin(0, z, vz), &road)?;
         let start = Instant::now();
-        for (i, k) in inputs.iter().enumerate() {
-            let out = tire.step_on(black_box(k), black_box(&road), dt, terrain).map_err(|e| {
-                Failure(format!(
-                    "the soil benchmark stopped at x = {:.3} m: {e}",
-                    SOIL_SPEED * dt * i as f64
-                ))
-            })?;
+        for i in 0..SOIL_STEPS {
+            let k = kin(i, z, vz);
+            let out = tire
+                .step_on(black_box(&k), black_box(&road), dt, terrain)
+                .map_err(|e| {
+                    Failure(format!(
+                        "the soil benchmark stopped at x = {:.3} m: {e}",
+                        SOIL_SPEED * dt * i as f64
+                    ))
+                })?;
+            // the host's wheel carries its load (semi-implicit Euler)
+            vz += (out.force[2] - load) / mass * dt;
+            z += vz * dt;
             fz += out.force[2];
         }
         Ok((start.elapsed().as_secs_f64(), fz / SOIL_STEPS as f64))
@@ -189,7 +197,7 @@ pub fn print_soil(meta: &Meta, choice: &SoilChoice, r: &SoilBenchResult) {
         meta.set.name, choice.soil.name, choice.cell_size, meta.load, SOIL_SPEED, r.distance, r.steps
     );
     println!(
-        "  per simulated 1 ms     {:.1} ns on fresh soil, {:.1} ns over existing cells  (host API Tire::step_on)",
+        "  per simulated 1 ms     {:.1} ns on fresh soil, {:.1} ns over its cells again  (host API Tire::step_on)",
         r.ns_per_1ms_step, r.ns_per_1ms_step_existing_cells
     );
     println!("  real-time factor       {:.0}x", 1e6 / r.ns_per_1ms_step);
