@@ -1075,7 +1075,7 @@ impl TireModel {
         match (&sup.patch, self.options.saturation) {
             (Some(p), sat) => {
                 let scale = if p.force > 0.0 { fn_ / p.force } else { 0.0 };
-                let kk = (p.slip_stiffness * scale).max(f64::MIN_POSITIVE);
+                let kk = (p.slip_stiffness * scale).max(SOIL_SLIP_STIFFNESS_FLOOR * c.kk);
                 Grip {
                     cap: if sat {
                         mu_cap.min(p.shear_cap * scale)
@@ -1207,6 +1207,13 @@ impl TireModel {
         }
     }
 }
+
+/// Least slip stiffness of a deformable terrain's patch, as a share of the tire's on the road:
+/// a patch just touching the soil would otherwise give the tread a relaxation length near zero
+/// (σ = kk/kcx), which no real tread has and the fixed-step integration cannot follow (with the
+/// slip damper's slope cap, relaxation rates of 10 |V|/σ); at half the road's σκ it stays
+/// stable to ≈ 30 m/s. A loaded patch on sand has more than the road's (≈ 1.5×, dense sand).
+pub const SOIL_SLIP_STIFFNESS_FLOOR: f64 = 0.5;
 
 /// Time constant with which the tread deflections relax when the tire leaves the ground, s.
 pub const AIR_RELAX_TIME: f64 = 0.005;

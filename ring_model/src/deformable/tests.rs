@@ -216,7 +216,7 @@ mod on_the_ring_model {
     use crate::model::{Constraints, ModelOptions, TireModel};
     use crate::paramfile::ParamSet;
     use crate::params::GRAVITY;
-    use crate::rig::{Dof, Rig, RigConfig, RigLoads, RigSample, RigState, RunPlan, Spin};
+    use crate::rig::{Dof, Rig, RigConfig, RigLoads, RigSample, RigState, RunPlan, Spin, Suspension};
     use crate::terrain::Flat;
 
     fn tire_on_dense_sand() -> (TireModel, DeformableTerrain) {
@@ -234,23 +234,61 @@ mod on_the_ring_model {
 
     /// The loaded wheel set down on dense sand from just above it, rim free vertically.
     fn set_down(speed: f64, duration: f64) -> (Vec<RigSample>, DeformableTerrain, TireModel) {
+        load_on_sand(speed, duration, 0.0, 0.0, false)
+    }
+
+    /// The wheel on dense sand at `speed`, the load applied to the rim (rising over `ramp` s;
+    /// 0: at once), or under the quarter car of the scenario settings (`quarter_car`, carrying
+    /// the load as its weight); the spin prescribed at slip `slip` (0: free).
+    fn load_on_sand(
+        speed: f64,
+        duration: f64,
+        ramp: f64,
+        slip: f64,
+        quarter_car: bool,
+    ) -> (Vec<RigSample>, DeformableTerrain, TireModel) {
         let (m, mut terrain) = tire_on_dense_sand();
         let t = m.tire;
         let load = m.static_load;
+        let q = crate::virtual_tests::ScenarioConfig::default().quarter_car;
         let config = RigConfig {
             x: Dof::Velocity(speed),
-            z: Dof::Free(t.ma),
-            spin: Spin::Free(t.iay),
+            z: Dof::Free(if quarter_car { q.unsprung_mass } else { t.ma }),
+            spin: if slip == 0.0 {
+                Spin::Free(t.iay)
+            } else {
+                Spin::Prescribed
+            },
+            suspension: quarter_car.then_some(Suspension {
+                sprung_mass: load / GRAVITY - q.unsprung_mass,
+                stiffness: q.suspension_stiffness,
+                damping: q.suspension_damping,
+            }),
             ..RigConfig::fixed(Constraints::FREE)
         };
+        let spin = speed / m.contact.rr / (1.0 - slip);
         let rig = Rig::new(&m, config, &Flat::GROUND);
         let mut s = RigState::default();
-        s.rim.z = t.r0 + 0.005;
+        // set down from 5 mm; a slowly loaded wheel starts touching
+        s.rim.z = t.r0 + if ramp > 0.0 { 0.0 } else { 0.005 };
         s.rim.vx = speed;
-        s.rim.spin = speed / m.contact.rr;
+        s.rim.spin = spin;
         s.belt.vx = speed;
         s.belt.spin = s.rim.spin;
-        let applied = -(load - t.ma * GRAVITY);
+        let rim_weight = if quarter_car { q.unsprung_mass } else { t.ma } * GRAVITY;
+        // a smooth step over the ramp (no jerk at its ends); the belt's own weight ramps too
+        let share = move |time: f64| {
+            let x = if ramp > 0.0 { (time / ramp).min(1.0) } else { 1.0 };
+            x * x * (3.0 - 2.0 * x)
+        };
+        let applied = move |time: f64| {
+            if quarter_car {
+                0.0
+            } else {
+                -(share(time) * load - rim_weight)
+            }
+        };
+        let belt_weight = t.mb * GRAVITY;
         let mut wheel = WheelOnTerrain::new(&mut terrain, [0.0, 0.0], 0.0);
         let mut h = Vec::new();
         let plan = RunPlan {
@@ -261,8 +299,13 @@ mod on_the_ring_model {
         rig.run_on(
             &mut s,
             plan,
-            |_, _| RigLoads {
-                rim_force: [0.0, 0.0, applied],
+            |time, _| RigLoads {
+                rim_force: [0.0, 0.0, applied(time)],
+                spin_target: spin,
+                belt: crate::model::BeltLoads {
+                    fz: (1.0 - share(time)) * belt_weight,
+                    ..Default::default()
+                },
                 ..RigLoads::default()
             },
             &mut wheel,
@@ -302,6 +345,53 @@ mod on_the_ring_model {
         eprintln!("Fz over 0-0.2 s: {lo0:.0} … {hi0:.0} N; over 1.5-2 s: {lo:.0} … {hi:.0} N (static {load:.0} N)");
         assert!(hi - lo < 0.03 * load && hi - lo < 0.1 * (hi0 - lo0));
         assert!((0.5 * (lo + hi) / load - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn under_a_slowly_applied_load_the_sinkage_rises_monotonically_to_its_plastic_value() {
+        let (h, terrain, _) = load_on_sand(0.0, 2.5, 1.5, 0.0, false);
+        let sink: Vec<f64> = h.iter().map(|p| p.tire.sinkage).collect();
+        // never back from the deepest value so far by more than part of the elastic rebound the
+        // unloading line allows (the light rim rings a little on the sidewall as the soil yields)
+        let mut deepest = 0.0f64;
+        let mut worst = 0.0f64;
+        for &z in &sink {
+            deepest = deepest.max(z);
+            worst = worst.max(deepest - z);
+        }
+        let last = *sink.last().unwrap();
+        let rebound = 250e3 / terrain.grid.law().unloading_stiffness(deepest);
+        eprintln!("ramped load: final sinkage {last:.4} m, deepest {deepest:.4} m, largest fall back {worst:.6} m");
+        assert!(worst < 0.05 * rebound, "fell back {worst} m (rebound {rebound} m)");
+        // the static sinkage of Bekker's soil under the ring's circle at the static load
+        assert!(last > 0.03 && last < 0.15, "{last}");
+    }
+
+    #[test]
+    fn drawbar_pull_rises_with_slip_toward_the_mohr_coulomb_limit() {
+        // a driven wheel under the quarter car (a light rim alone hops at high slip: the soil's
+        // unloading line has no damping of its own)
+        let mut previous = f64::NEG_INFINITY;
+        for slip in [0.05, 0.1, 0.2, 0.4, 0.7] {
+            let (h, terrain, m) = load_on_sand(2.0, 3.0, 0.0, slip, true);
+            let tail: Vec<&RigSample> = h.iter().filter(|p| p.t > 2.0).collect();
+            let mean = |f: &dyn Fn(&RigSample) -> f64| tail.iter().map(|p| f(p)).sum::<f64>() / tail.len() as f64;
+            let fz = mean(&|p| p.tire.force[2]);
+            let pull = mean(&|p| p.tire.force[0]);
+            let p = tail.last().unwrap();
+            let law = terrain.grid.law();
+            let limit = m.contact.mu.min(law.friction_angle.tan()) * fz + law.cohesion * 0.3 * 0.5;
+            eprintln!(
+                "slip {slip}: drawbar pull / Fz {:+.4}, sinkage {:.4} m, shear limit / Fz ≈ {:.3}",
+                pull / fz,
+                p.tire.sinkage,
+                limit / fz
+            );
+            // rising, or level within 1 % once the patch's shear is used up
+            assert!(pull > previous - 0.01 * fz, "slip {slip}: {pull} after {previous}");
+            assert!(pull < limit);
+            previous = pull;
+        }
     }
 
     #[test]
