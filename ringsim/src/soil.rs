@@ -258,9 +258,10 @@ impl<'a> SoilRig<'a> {
 
     /// Roll the track once on `terrain` (which keeps what the wheel did to it) and return the
     /// means over the steady part. The wheel starts at rest at x = 0 and sinks in under the
-    /// load before the rim moves: a wheel set rolling onto virgin soil meets a patch of a few
-    /// cells whose slip stiffness (Σ τmax A d / K) is so small that the tread's relaxation time
-    /// falls below the integrator's step, and its slip state diverges. A run whose tread
+    /// load before the rim moves, so that every run begins from the same static state and the
+    /// slip builds up with the speed: a wheel set rolling onto virgin soil at a large slip
+    /// starts the tread's slip states ringing, and they dig the wheel in (at 50 % slip on dense
+    /// sand 3.8 kN of pull and 98 mm of sinkage instead of 8.0 kN and 72 mm). A run whose tread
     /// deflection leaves the tire's size (|u| > R0) or whose forces are not finite is an error,
     /// and so is a steady sinkage beyond R0 (the ring's circle then lies wholly in the soil).
     pub fn roll(&self, terrain: &mut DeformableTerrain, drive: Drive) -> Result<Steady, Failure> {
