@@ -394,4 +394,16 @@ fn bad_soil_input_is_one_readable_line() {
     fails_with_one_line(&["drawbar", "--slips", "0.99"], "--slips");
     fails_with_one_line(&["drop", "--soil", "dense_sand"], "--soil");
     fails_with_one_line(&["drawbar", "--rut-plot", "x.svg"], "--rut-plot");
+    // a library missing a soil's kφ names the file, the soil and the key
+    let dir = std::env::temp_dir().join(format!("ringsim-bad-soil-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let lib = dir.join("soils.toml");
+    let text: String = ring_model::deformable::library::BUILTIN
+        .lines()
+        .filter(|l| !l.starts_with("kphi"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&lib, text).unwrap();
+    fails_with_one_line(&["multipass", "--terrain-file", lib.to_str().unwrap()], "kphi");
+    std::fs::remove_dir_all(&dir).ok();
 }
