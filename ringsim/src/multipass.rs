@@ -186,7 +186,8 @@ pub fn report(m: &Multipass, rig: &SoilRig, choice: &SoilChoice) -> Report {
 
 /// The summary: the run's settings and one line per pass.
 pub fn print(meta: &crate::output::Meta, m: &Multipass, rig: &SoilRig, choice: &SoilChoice) {
-    let what = format!("towed, {} passes", m.passes.len());
+    let n = m.passes.len();
+    let what = format!("towed, {n} pass{}", if n == 1 { "" } else { "es" });
     rig.print_header(meta, choice, &what);
     println!(
         "  {:>4} {:>11} {:>15} {:>11} {:>10} {:>15} {:>11} {:>11}",
