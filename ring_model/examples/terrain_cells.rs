@@ -6,7 +6,7 @@
 //! towed at constant speed with its spin free, on fresh dense sand (the built-in soil library);
 //! steady values are the means over the last metre of 4 m.
 //!
-//! `cargo run --release -p ring_model --example terrain_cells [-- SPEED_M_PER_S [CELL_M,…]]`
+//! `cargo run --release -p ring_model --example terrain_cells [-- SPEED_M_PER_S [CELL_M,… [SOIL]]]`
 
 use ring_model::deformable::library::SoilLibrary;
 use ring_model::deformable::{Base, DeformableTerrain, Grid, WheelOnTerrain};
@@ -29,9 +29,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let set = ParamSet::default_set();
     let load = set.nominal_load();
     let model = TireModel::for_terrain(&set.resolve("rigid_road", load)?, ModelOptions::default())?;
-    let soil = SoilLibrary::builtin().get("dense_sand")?.law;
+    let soil_name = std::env::args().nth(3).unwrap_or_else(|| "dense_sand".into());
+    let soil = SoilLibrary::builtin().get(&soil_name)?.law;
     println!(
-        "{} at {:.3} kN towed at {speed} m/s on dense sand",
+        "{} at {:.3} kN towed at {speed} m/s on {soil_name}",
         set.name,
         load / 1e3
     );

@@ -49,7 +49,10 @@ impl SoilLaw {
     ///   Ground Vehicles*, 4th ed., 2008, Eq. 2.44);
     /// - above it, the unloading–reloading line `p = p_max − k_u (z_max − z)`, `k_u = k0 + Au z_max`
     ///   (Wong 2008, §2.4.3, Eq. 2.53), down to zero pressure at the rebounded surface
-    ///   `z_max − p_max/k_u`; reloading follows the same line back to the virgin curve.
+    ///   `z_max − p_max/k_u`; reloading follows the same line back to the virgin curve. The
+    ///   line never lies above the virgin curve: where Wong's k_u is softer than the curve's
+    ///   secant `p_max/z_max` (k0 = 0 and a small sinkage on a soil with n < 1, heavy clay) the
+    ///   soil unloads along the virgin curve itself and keeps no sinkage.
     ///
     /// Returns whether the point is on the virgin curve (the cell then remembers it when the
     /// step is committed, [`Cell::commit`]).
@@ -64,7 +67,15 @@ impl SoilLaw {
         }
         let k_u = self.unloading_stiffness(cell.z_max);
         let p = cell.p_max - k_u * (cell.z_max - z);
-        if p > 0.0 { (p, k_u, false) } else { (0.0, 0.0, false) }
+        if p <= 0.0 || z <= 0.0 {
+            return (0.0, 0.0, false);
+        }
+        let virgin = k * z.powf(self.bekker.n);
+        if virgin < p {
+            (virgin, self.bekker.n * virgin / z, false)
+        } else {
+            (p, k_u, false)
+        }
     }
 
     /// Mohr–Coulomb shear strength `τmax = c + p tan φ` at normal pressure `p`, Pa.
@@ -79,9 +90,10 @@ impl SoilLaw {
         if cell.z_max <= 0.0 {
             return 0.0;
         }
+        // the line reaches zero pressure above the undisturbed surface when k_u is below the secant
         let k_u = self.unloading_stiffness(cell.z_max);
-        if k_u > 0.0 {
-            (cell.z_max - cell.p_max / k_u).max(0.0)
+        if k_u * cell.z_max > cell.p_max {
+            cell.z_max - cell.p_max / k_u
         } else {
             0.0
         }

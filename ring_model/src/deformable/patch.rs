@@ -265,7 +265,11 @@ fn integrate(
         let z = c.depth - tread;
         k_soil += c.dp * c.area;
         // a cell on the virgin curve unloads along the line from where it is
-        k_up += if c.virgin { law.unloading_stiffness(z) } else { c.dp } * c.area;
+        k_up += if c.virgin {
+            law.unloading_stiffness(z).max(c.dp)
+        } else {
+            c.dp
+        } * c.area;
         area += c.area;
         resistance -= c.p * c.area * c.slope;
         sinkage = sinkage.max(z);
