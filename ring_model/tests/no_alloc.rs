@@ -60,3 +60,40 @@ fn stepping_allocates_nothing() {
         );
     }
 }
+
+/// On a deformable terrain the cells are created where a wheel first goes (tiles of 16 × 16
+/// cells): the first pass over a track allocates them, a second pass over the same cells
+/// allocates nothing.
+#[test]
+fn stepping_over_existing_cells_allocates_nothing() {
+    use ring_model::deformable::library::SoilLibrary;
+    use ring_model::deformable::{Base, DeformableTerrain, Grid};
+    let set = ParamSet::default_set();
+    let m = TireModel::for_terrain(&set.resolve("rigid_road", 18911.0).unwrap(), ModelOptions::default()).unwrap();
+    let soil = SoilLibrary::builtin().get("dense_sand").unwrap().law;
+    let mut terrain = DeformableTerrain::new(Grid::new(soil, Grid::DEFAULT_CELL, Base::Flat(0.0)).unwrap());
+    let level = TerrainInput::level(0.0);
+    let kin =
+        |t: f64| WheelKinematics::from_heading([10.0 * t, 0.0, 0.45], [10.0, 0.0, 0.0], 0.0, 0.0, 10.0 / 0.5, 0.0, 0.0);
+    let mut counts = Vec::new();
+    for _pass in 0..2 {
+        let mut tire = Tire::new(m, 5e-4);
+        tire.initialize(&kin(0.0), &level).unwrap();
+        let before = ALLOCATIONS.with(Cell::get);
+        let mut sum = 0.0;
+        for i in 0..1000 {
+            sum += tire
+                .step_on(&kin(i as f64 * 1e-3), &level, 1e-3, &mut terrain)
+                .unwrap()
+                .force[2];
+        }
+        assert!(sum.is_finite() && sum > 0.0);
+        counts.push(ALLOCATIONS.with(Cell::get) - before);
+    }
+    assert!(counts[0] > 0, "the first pass creates the cells");
+    assert_eq!(
+        counts[1], 0,
+        "{} allocations over existing cells in 1000 steps",
+        counts[1]
+    );
+}
