@@ -156,6 +156,23 @@ pub struct Grid {
     tiles: Vec<Tile>,
 }
 
+/// The last few tiles [`Grid::cell_ref_cached`] looked up (a patch's cells span two to four).
+#[derive(Debug, Clone, Copy)]
+pub struct TileCache {
+    entries: [((i32, i32), u32); 4],
+    next: usize,
+}
+
+impl Default for TileCache {
+    fn default() -> Self {
+        // a key no tile of a grid within ±10⁶ km has
+        Self {
+            entries: [((i32::MIN, i32::MIN), 0); 4],
+            next: 0,
+        }
+    }
+}
+
 /// Where a cell is stored: its tile and its place in the tile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CellRef {
@@ -233,19 +250,21 @@ impl Grid {
         }
     }
 
-    /// [`Grid::cell_ref`] that remembers the last tile looked up in `last`, so that a row of
-    /// cells costs one tile lookup per [`TILE`] cells.
+    /// [`Grid::cell_ref`] through a small cache of the tiles looked up last, so that a patch's
+    /// cells (which span two or three tiles) cost almost no tile lookups.
     #[inline]
-    pub fn cell_ref_after(&mut self, i: i64, j: i64, last: &mut Option<((i32, i32), u32)>) -> CellRef {
+    pub fn cell_ref_cached(&mut self, i: i64, j: i64, cache: &mut TileCache) -> CellRef {
         let ((ti, li), (tj, lj)) = (Self::split(i), Self::split(j));
-        let tile = match *last {
-            Some((key, t)) if key == (ti, tj) => t,
-            _ => {
-                let t = match self.index.get(&(ti, tj)) {
+        let key = (ti, tj);
+        let tile = match cache.entries.iter().find(|e| e.0 == key) {
+            Some(&(_, t)) => t,
+            None => {
+                let t = match self.index.get(&key) {
                     Some(&t) => t,
                     None => self.create_tile(ti, tj),
                 };
-                *last = Some(((ti, tj), t));
+                cache.entries[cache.next] = (key, t);
+                cache.next = (cache.next + 1) % cache.entries.len();
                 t
             }
         };

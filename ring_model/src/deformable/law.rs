@@ -84,6 +84,16 @@ impl SoilLaw {
         self.cohesion + p * tan_phi
     }
 
+    /// Whether a surface pressed to sinkage `z` meets the cell's soil, i.e. lies below where its
+    /// surface rests ([`SoilLaw::rest_sinkage`], compared without its division).
+    #[inline]
+    pub fn can_press(&self, cell: &Cell, z: f64) -> bool {
+        if z <= 0.0 {
+            return false;
+        }
+        z >= cell.z_max || self.unloading_stiffness(cell.z_max) * (cell.z_max - z) < cell.p_max
+    }
+
     /// The sinkage where the cell's surface rests after unloading, m (0 for an untouched cell).
     #[inline]
     pub fn rest_sinkage(&self, cell: &Cell) -> f64 {

@@ -2,7 +2,7 @@
 //! tread, its linearisation for the integrator's step, the shear the patch can carry and its
 //! slip stiffness, the compaction resistance, and the plastic sinkage the cells keep.
 
-use super::grid::{Base, CellRef, Grid};
+use super::grid::{Base, CellRef, Grid, TileCache};
 use super::law::{Cell, SoilLaw};
 
 /// What the patch needs of the tire: the ring's radius and width, the tread's residual spring.
@@ -153,7 +153,8 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
         return;
     }
     let xi_max = (tire.r0 * tire.r0 - reach * reach).max(0.0).sqrt() + d;
-    let eta_max = half_b + d;
+    // a cell overlaps the tread when its centre is within half a cell of it
+    let eta_max = half_b + 0.5 * d;
     let (ex, ey) = (
         xi_max * cx.abs() + eta_max * cy.abs(),
         xi_max * cy.abs() + eta_max * cx.abs(),
@@ -161,7 +162,8 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
     let (i0, i1) = (grid.index_of(xc - ex), grid.index_of(xc + ex));
     let (j0, j1) = (grid.index_of(yc - ey), grid.index_of(yc + ey));
     let r2 = tire.r0 * tire.r0;
-    let mut tile = None;
+    let mut tiles = TileCache::default();
+    let (mut last_xi, mut root) = (f64::NAN, 0.0);
     // along x outer, across y inner: for a wheel heading along x the cells of one inner run
     // share their depth (see `tread_compression`)
     for i in i0..=i1 {
@@ -175,11 +177,14 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
             if overlap <= 0.0 || h2 <= 0.0 {
                 continue;
             }
-            let root = h2.sqrt();
-            let at = grid.cell_ref_after(i, j, &mut tile);
+            // the cells of one run across the tread share ξ when the wheel heads along x
+            if xi != last_xi {
+                (last_xi, root) = (xi, h2.sqrt());
+            }
+            let at = grid.cell_ref_cached(i, j, &mut tiles);
             let cell = grid.cell(at);
             let depth = cell.h0 + root - zb;
-            if depth <= grid.law().rest_sinkage(cell) {
+            if !grid.law().can_press(cell, depth) {
                 continue;
             }
             scratch.cells.push(PatchCell {
