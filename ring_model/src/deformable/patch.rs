@@ -69,15 +69,20 @@ pub struct SoilPatch {
     pub rut_depth: f64,
 }
 
-/// One cell under the patch during a solve.
+/// A run of cells under the patch during a solve: cells next to each other across the tread
+/// that share their position along the heading, depth and state (for a wheel heading along the
+/// grid, a row across the tread is one run until a rut's cross-section differs), so that the
+/// Newton iteration visits each run once.
 #[derive(Debug, Clone, Copy)]
 struct PatchCell {
-    at: CellRef,
-    /// The cell's state at the start of the step.
+    /// The run's cells: `refs[first..first + count]` of the scratch space.
+    first: u32,
+    count: u32,
+    /// The cells' state at the start of the step.
     cell: Cell,
-    /// Depth of the ring's circle below the cell's undisturbed surface, before the tread lifts it, m.
+    /// Depth of the ring's circle below the cells' undisturbed surface, before the tread lifts it, m.
     depth: f64,
-    /// Area of the cell under the tire (lateral overlap with the tread width), m².
+    /// Area of the run under the tire (each cell's lateral overlap with the tread width), m².
     area: f64,
     /// Position along the heading from the belt centre, m.
     xi: f64,
@@ -94,6 +99,7 @@ struct PatchCell {
 #[derive(Debug, Clone, Default)]
 pub struct PatchScratch {
     cells: Vec<PatchCell>,
+    refs: Vec<CellRef>,
 }
 
 /// Largest Newton iterations of the tread compression (it converges in 3).
@@ -130,7 +136,7 @@ fn solve_with(
     let tread = tread_compression(&law, k, tire.kvr, &mut scratch.cells);
     let patch = integrate(grid, &law, tire, pose, tread, &scratch.cells);
     if keep {
-        commit(grid, tread, &scratch.cells);
+        commit(grid, tread, scratch);
     }
     patch
 }
@@ -138,6 +144,7 @@ fn solve_with(
 /// The cells the ring's circle reaches: those whose undisturbed surface lies above it.
 fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut PatchScratch) {
     scratch.cells.clear();
+    scratch.refs.clear();
     let [xc, yc, zb] = pose.centre;
     let [cx, cy] = pose.heading;
     let d = grid.cell_size();
@@ -165,7 +172,7 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
     let mut tiles = TileCache::default();
     let (mut last_xi, mut root) = (f64::NAN, 0.0);
     // along x outer, across y inner: for a wheel heading along x the cells of one inner run
-    // share their depth (see `tread_compression`)
+    // share their depth and, off a rut's edges, their state (one `PatchCell` run)
     for i in i0..=i1 {
         let dx = grid.centre_of(i) - xc;
         for j in j0..=j1 {
@@ -187,17 +194,26 @@ fn gather(grid: &mut Grid, tire: &TireOnSoil, pose: &BeltPose, scratch: &mut Pat
             if !grid.law().can_press(cell, depth) {
                 continue;
             }
-            scratch.cells.push(PatchCell {
-                at,
-                cell: *cell,
-                depth,
-                area: overlap * d,
-                xi,
-                slope: xi / root,
-                p: 0.0,
-                dp: 0.0,
-                virgin: false,
-            });
+            scratch.refs.push(at);
+            let area = overlap * d;
+            match scratch.cells.last_mut() {
+                Some(run) if run.xi == xi && run.depth == depth && run.cell == *cell => {
+                    run.count += 1;
+                    run.area += area;
+                }
+                _ => scratch.cells.push(PatchCell {
+                    first: (scratch.refs.len() - 1) as u32,
+                    count: 1,
+                    cell: *cell,
+                    depth,
+                    area,
+                    xi,
+                    slope: xi / root,
+                    p: 0.0,
+                    dp: 0.0,
+                    virgin: false,
+                }),
+            }
         }
     }
 }
@@ -209,25 +225,16 @@ const SEARCH_MARGIN: f64 = 0.05;
 /// The tread compression ρ_t with `kvr ρ_t = F_soil(ρ_t)`: the circle lifted by ρ_t presses
 /// the cells to `z = depth − ρ_t`. The left side rises and `F_soil` falls with ρ_t, so the root
 /// in `[0, max depth]` is unique; safeguarded Newton from ρ_t = 0, to a force balance within
-/// [`FORCE_TOLERANCE`]. Each cell's pressure at the root is left in `cells`.
+/// [`FORCE_TOLERANCE`]. Each run's pressure at the root is left in `cells`.
 fn tread_compression(law: &SoilLaw, k: f64, kvr: f64, cells: &mut [PatchCell]) -> f64 {
     let mut hi = cells.iter().fold(0.0f64, |m, c| m.max(c.depth));
     let (mut lo, mut rho) = (0.0, 0.0);
     for _ in 0..MAX_ITERATIONS {
         let (mut f, mut df) = (0.0, 0.0);
-        // cells across the tread of a wheel running along the grid have the same depth and
-        // state: their pressure is computed once (the same operations, so the same bits)
-        let (mut last_z, mut last_cell) = (f64::NAN, Cell::default());
-        let (mut p, mut dp, mut virgin) = (0.0, 0.0, false);
         for c in cells.iter_mut() {
-            let z = c.depth - rho;
-            if !(z == last_z && c.cell == last_cell) {
-                (p, dp, virgin) = law.pressure(&c.cell, z, k);
-                (last_z, last_cell) = (z, c.cell);
-            }
-            (c.p, c.dp, c.virgin) = (p, dp, virgin);
-            f += p * c.area;
-            df += dp * c.area;
+            (c.p, c.dp, c.virgin) = law.pressure(&c.cell, c.depth - rho, k);
+            f += c.p * c.area;
+            df += c.dp * c.area;
         }
         let g = kvr * rho - f;
         if g.abs() <= FORCE_TOLERANCE * f.max(1.0) || hi - lo <= TOLERANCE {
@@ -329,8 +336,11 @@ fn rut_behind(grid: &Grid, pose: &BeltPose, trailing: f64) -> f64 {
 }
 
 /// The cells pressed beyond their deepest sinkage keep it.
-fn commit(grid: &mut Grid, tread: f64, cells: &[PatchCell]) {
-    for c in cells.iter().filter(|c| c.virgin) {
-        grid.cell_mut(c.at).commit(c.depth - tread, c.p);
+fn commit(grid: &mut Grid, tread: f64, scratch: &PatchScratch) {
+    for c in scratch.cells.iter().filter(|c| c.virgin) {
+        let run = c.first as usize..(c.first + c.count) as usize;
+        for &at in &scratch.refs[run] {
+            grid.cell_mut(at).commit(c.depth - tread, c.p);
+        }
     }
 }
