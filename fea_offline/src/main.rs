@@ -1,11 +1,13 @@
 //! `fea_offline` command line. The engine: `verify` (the verification table), `bench`
 //! (Newton-iteration cost and memory), `check` (validate mesh and material files). The tire
 //! and soils: `test`, `calibrate`, `tire-info` ([`fea_offline::cli::tire`]). The tables:
-//! `regenerate`, `report` ([`fea_offline::pipeline`]). `provenance`: the source, the engine
+//! `regenerate`, `report`, and a regeneration as a sweep of independent cases: `plan`,
+//! `run-case`, `collect`, `submit`, `status` ([`fea_offline::pipeline`]). `provenance`: the source, the engine
 //! fingerprint and files' content fingerprints that regenerated results are keyed on.
 
 use clap::{Parser, Subcommand};
 use fe_engine::bench;
+use fea_offline::pipeline::sweep_cli;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -57,6 +59,19 @@ enum Cmd {
     Regenerate(fea_offline::pipeline::cli::RegenerateArgs),
     /// Writes the Markdown report (FE vs thesis vs corrected, figures) of a regeneration.
     Report(fea_offline::pipeline::cli::ReportArgs),
+    /// Writes a sweep's manifest: regenerate's tests for each tire and pressure as independent
+    /// cases, with their inputs and fingerprints (fea_offline/SWEEPS.md).
+    Plan(fea_offline::pipeline::sweep_cli::PlanArgs),
+    /// Runs one case of a sweep and writes its result (again: nothing to do).
+    RunCase(fea_offline::pipeline::sweep_cli::RunCaseArgs),
+    /// Writes a sweep's tables, results.json and report from its finished cases (nothing if
+    /// one is missing or failed).
+    Collect(fea_offline::pipeline::sweep_cli::CollectArgs),
+    /// Runs a sweep's unfinished cases here (`--local`) or submits them as Slurm job arrays and
+    /// a dependent collect job (`--slurm`).
+    Submit(fea_offline::pipeline::sweep_cli::SubmitArgs),
+    /// Each case of a sweep: done, missing (running or not started), stale or failed.
+    Status(fea_offline::pipeline::sweep_cli::SweepArgs),
     // ---- FE tire (tire engineer): `test`, `calibrate`, `tire-info` — see fea_offline::cli::tire
     #[command(flatten)]
     Tire(fea_offline::cli::tire::TireCmd),
@@ -86,6 +101,15 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             fea_offline::pipeline::cli::run_report(&a)?;
             Ok(ExitCode::SUCCESS)
         }
+        Cmd::Plan(a) => sweep_cli::run_plan(&a).map(|_| ExitCode::SUCCESS).map_err(Into::into),
+        Cmd::RunCase(a) => sweep_cli::run_run_case(&a)
+            .map(|_| ExitCode::SUCCESS)
+            .map_err(Into::into),
+        Cmd::Collect(a) => sweep_cli::run_collect(&a)
+            .map(|_| ExitCode::SUCCESS)
+            .map_err(Into::into),
+        Cmd::Submit(a) => sweep_cli::run_submit(&a).map(|_| ExitCode::SUCCESS).map_err(Into::into),
+        Cmd::Status(a) => sweep_cli::run_status(&a).map(|_| ExitCode::SUCCESS).map_err(Into::into),
         // ---- end FE tire
         Cmd::Verify { only } => {
             let names = fe_engine::verify::case_names();

@@ -49,6 +49,7 @@ fn options(dir: &std::path::Path) -> Options {
         tire: tire_file(),
         surfaces: vec!["rigid_road".into(), "dense_sand".into()],
         loads: vec![LOAD],
+        pressure: None,
         fidelity: Fidelity::Quick,
         method: Method::Fit,
         out: dir.join("tables").join("fe_quick.toml"),

@@ -1,16 +1,45 @@
-//! The `regenerate` and `report` subcommands.
+//! The `regenerate` and `report` subcommands, and the table arguments `plan` shares.
 
 use super::regenerate::{self, Method, Options, Progress};
 use fe_tire::tire::Fidelity;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `fea_offline regenerate`.
 #[derive(Debug, clap::Args)]
 pub struct RegenerateArgs {
-    /// Tire file.
-    #[arg(long, default_value = "fea_offline/tires/rhd_315_80r22_5_calibrated.toml")]
-    pub tire: PathBuf,
+    #[command(flatten)]
+    pub table: TableArgs,
+    /// The table to write (the other method's table is written next to it).
+    #[arg(long, default_value = "param_sets/rhd_315_80r22_5_fe.toml")]
+    pub out: PathBuf,
+    /// Results directory (results.json, target histories, VTK files).
+    #[arg(long, default_value = "out/fe")]
+    pub results: PathBuf,
+    /// Tests run at once.
+    #[arg(long, default_value_t = 2)]
+    pub jobs: usize,
+    /// Also write the report into the results directory.
+    #[arg(long)]
+    pub report: bool,
+}
+
+/// What a table is made of and how its tests run: the arguments of `regenerate` and of `plan`
+/// (a sweep: several tires and pressures, one table each).
+#[derive(Debug, clap::Args)]
+pub struct TableArgs {
+    /// Tire file (`plan`: one or more, comma-separated).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "fea_offline/tires/rhd_315_80r22_5_calibrated.toml"
+    )]
+    pub tire: Vec<PathBuf>,
+    /// Inflation pressures, kPa, instead of the tire file's (`plan`: one table per tire and
+    /// pressure): the tire as its file describes it (mould and calibration at the file's
+    /// pressure, the same moduli) inflated to this pressure.
+    #[arg(long, value_delimiter = ',')]
+    pub pressures: Vec<f64>,
     /// Surfaces (rigid_road and soils of fea_offline/soils/).
     #[arg(long, value_delimiter = ',', default_value = "rigid_road,dense_sand")]
     pub surfaces: Vec<String>,
@@ -23,15 +52,6 @@ pub struct RegenerateArgs {
     /// Identification of the dampers: the thesis's single-mass formulas or the model-based fit.
     #[arg(long, value_parser = ["thesis", "fit"], default_value = "fit")]
     pub identify: String,
-    /// The table to write (the other method's table is written next to it).
-    #[arg(long, default_value = "param_sets/rhd_315_80r22_5_fe.toml")]
-    pub out: PathBuf,
-    /// Results directory (results.json, target histories, VTK files).
-    #[arg(long, default_value = "out/fe")]
-    pub results: PathBuf,
-    /// Tests run at once.
-    #[arg(long, default_value_t = 2)]
-    pub jobs: usize,
     /// Set name [default: the output file's name].
     #[arg(long)]
     pub name: Option<String>,
@@ -75,9 +95,66 @@ pub struct RegenerateArgs {
     /// The tests' own progress lines (stages, Newton iterations) on stderr.
     #[arg(long)]
     pub verbose: bool,
-    /// Also write the report into the results directory.
-    #[arg(long)]
-    pub report: bool,
+}
+
+impl TableArgs {
+    /// The options of the table of `tire` at `pressure` (Pa; `None`: the tire file's), written
+    /// to `out` with its results in `results`, `jobs` tests at a time.
+    pub fn options(
+        &self,
+        tire: &Path,
+        pressure: Option<f64>,
+        out: &Path,
+        results: &Path,
+        jobs: usize,
+    ) -> Result<Options, String> {
+        Ok(Options {
+            tire: tire.to_path_buf(),
+            surfaces: self.surfaces.clone(),
+            loads: self.loads.iter().map(|l| l * 1e3).collect(),
+            pressure,
+            fidelity: if self.quick { Fidelity::Quick } else { Fidelity::Full },
+            method: if self.identify == "thesis" {
+                Method::Thesis
+            } else {
+                Method::Fit
+            },
+            out: out.to_path_buf(),
+            results: results.to_path_buf(),
+            jobs,
+            name: self.name.clone(),
+            reuse: self.reuse.clone(),
+            verbose: self.verbose,
+            survey: self.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
+            soil_rolling: self
+                .soil_rolling
+                .iter()
+                .map(|t| regenerate::RollingTest::parse(t))
+                .collect::<Result<_, _>>()?,
+            soil_model: match self.soil_model.as_str() {
+                "file" => None,
+                m => Some(fe_tire::soil::SoilModel::from_name(m).ok_or_else(|| {
+                    format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay")
+                })?),
+            },
+            nonsymmetric: self.nonsymmetric,
+        })
+    }
+
+    /// The pressures, Pa, each a positive number of kPa (`None`: the tire file's when none is given).
+    pub fn pressures_pa(&self) -> Result<Vec<Option<f64>>, String> {
+        if self.pressures.is_empty() {
+            return Ok(vec![None]);
+        }
+        self.pressures
+            .iter()
+            .map(|p| {
+                (p.is_finite() && *p > 0.0)
+                    .then_some(Some(p * 1e3))
+                    .ok_or_else(|| format!("--pressures {p}: give positive pressures in kPa"))
+            })
+            .collect()
+    }
 }
 
 /// `fea_offline report`.
@@ -134,37 +211,17 @@ fn nonsymmetric_solve(s: &str) -> Result<fe_engine::NonsymmetricSolve, String> {
 
 /// Run `regenerate`.
 pub fn run_regenerate(a: &RegenerateArgs) -> Result<(), String> {
-    let opts =
-        Options {
-            tire: a.tire.clone(),
-            surfaces: a.surfaces.clone(),
-            loads: a.loads.iter().map(|l| l * 1e3).collect(),
-            fidelity: if a.quick { Fidelity::Quick } else { Fidelity::Full },
-            method: if a.identify == "thesis" {
-                Method::Thesis
-            } else {
-                Method::Fit
-            },
-            out: a.out.clone(),
-            results: a.results.clone(),
-            jobs: a.jobs,
-            name: a.name.clone(),
-            reuse: a.reuse.clone(),
-            verbose: a.verbose,
-            survey: a.survey.iter().filter(|s| s.as_str() != "none").cloned().collect(),
-            soil_rolling: a
-                .soil_rolling
-                .iter()
-                .map(|t| regenerate::RollingTest::parse(t))
-                .collect::<Result<_, _>>()?,
-            soil_model: match a.soil_model.as_str() {
-                "file" => None,
-                m => Some(fe_tire::soil::SoilModel::from_name(m).ok_or_else(|| {
-                    format!("--soil-model {m}: use file, j2, drucker_prager, mohr_coulomb or cam_clay")
-                })?),
-            },
-            nonsymmetric: a.nonsymmetric,
-        };
+    let pressures = a.table.pressures_pa()?;
+    let (tire, pressure) = match (&a.table.tire[..], &pressures[..]) {
+        ([tire], [p]) => (tire, *p),
+        _ => {
+            return Err(
+                "regenerate makes one table: give one --tire and at most one --pressures (`plan` makes a sweep of several)"
+                    .into(),
+            );
+        }
+    };
+    let opts = a.table.options(tire, pressure, &a.out, &a.results, a.jobs)?;
     let bar = Bar(ProgressBar::new(0));
     let outcome = regenerate::run(&opts, &bar)?;
     bar.0.finish_and_clear();

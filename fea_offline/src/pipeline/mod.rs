@@ -12,13 +12,19 @@
 //!            table::* ──► ring_model SetBuilder (validated like a file) ──► param_sets/*.toml
 //!            results.json, targets/*.csv, vtk/*.vtu ──► report
 //! ```
+//!
+//! A sweep is the same tests as independent cases (`sweep`: `plan`, `run-case`, `collect`),
+//! run by a back-end (`backend`: local processes or Slurm job arrays).
 
+pub mod backend;
 pub mod cli;
 pub mod provenance;
 pub mod regenerate;
 pub mod report;
 pub mod reuse;
 pub mod soil_link;
+pub mod sweep;
+pub mod sweep_cli;
 pub mod table;
 
 use std::collections::BTreeMap;

@@ -47,6 +47,10 @@ pub struct Options {
     pub surfaces: Vec<String>,
     /// Static loads, N.
     pub loads: Vec<f64>,
+    /// Inflation pressure, Pa, when not the tire file's: the tire is built as the file
+    /// describes it (mould fitted and calibrated at the file's pressure, the same moduli) and
+    /// inflated to this pressure instead. Recorded in the table's provenance.
+    pub pressure: Option<f64>,
     /// Mesh and time presets.
     pub fidelity: Fidelity,
     /// Identification of the dampers.
@@ -128,11 +132,18 @@ impl RollingTest {
 }
 
 /// One virtual test to run.
-struct Job {
-    test: TestSpec,
-    surface: String,
-    load: f64,
+pub(crate) struct Job {
+    pub(crate) test: TestSpec,
+    pub(crate) surface: String,
+    pub(crate) load: f64,
     run: super::soil_link::JobFn,
+}
+
+impl Job {
+    /// Whether this job is the test `test` on `surface` at `load` (N).
+    pub(crate) fn is(&self, test: &str, surface: &str, load: f64) -> bool {
+        self.test.name == test && self.surface == surface && (self.load - load).abs() < 1e-6
+    }
 }
 
 /// The rigid-surface tests of the tire the table needs, in the thesis's order.
@@ -252,14 +263,14 @@ pub struct Outcome {
 /// A soil of the run as the provenance names it: its file (relative to the workspace when
 /// shipped), the file's content fingerprint and the material the tests use.
 #[derive(Clone, Debug)]
-struct SoilInput {
+pub(crate) struct SoilInput {
     /// The soil, read once; its own `name` labels its jobs, results and table surface.
     soil: std::sync::Arc<fe_tire::soil::Soil>,
     /// A table surface (`--surfaces`), not only a survey soil.
     in_table: bool,
-    file: String,
-    fingerprint: String,
-    material: String,
+    pub(crate) file: String,
+    pub(crate) fingerprint: String,
+    pub(crate) material: String,
 }
 
 impl SoilInput {
@@ -280,7 +291,7 @@ impl SoilInput {
         })
     }
 
-    fn name(&self) -> &str {
+    pub(crate) fn name(&self) -> &str {
         &self.soil.name
     }
 }
@@ -302,24 +313,24 @@ pub trait Progress: Sync {
 
 /// The inputs of a regeneration, read and checked before any FE runs: a bad load, tire or
 /// soil stops it before the hours of FE start.
-struct Inputs {
+pub(crate) struct Inputs {
     /// The loads, N, ascending, each once.
-    loads: Vec<f64>,
-    desc: TireDescription,
-    tire_fingerprint: String,
+    pub(crate) loads: Vec<f64>,
+    pub(crate) desc: TireDescription,
+    pub(crate) tire_fingerprint: String,
     /// The fingerprint of the engine of this binary (`fe_engine::fingerprint`).
-    engine: &'static str,
+    pub(crate) engine: &'static str,
     /// The table's soils (`--surfaces` other than the rigid road), in their order.
     table_soils: Vec<SoilInput>,
     /// The survey's soils (`--survey`).
     survey_soils: Vec<SoilInput>,
     /// Every soil once, by name (the table's first, in the `--surfaces` order): the table's
     /// surfaces, the provenance and the reuse check.
-    soils: Vec<SoilInput>,
+    pub(crate) soils: Vec<SoilInput>,
 }
 
 impl Inputs {
-    fn read(opts: &Options) -> Result<Inputs, String> {
+    pub(crate) fn read(opts: &Options) -> Result<Inputs, String> {
         let loads = checked_loads(opts)?;
         if !opts.surfaces.iter().any(|s| s == "rigid_road") {
             return Err(
@@ -366,8 +377,13 @@ impl Inputs {
     }
 
     /// The soil of a job's surface, if it is one.
-    fn soil(&self, surface: &str) -> Option<&SoilInput> {
+    pub(crate) fn soil(&self, surface: &str) -> Option<&SoilInput> {
         self.soils.iter().find(|s| s.name() == surface)
+    }
+
+    /// The pressure the tire is inflated to, Pa: `opts.pressure` or the tire file's.
+    pub(crate) fn pressure(&self, opts: &Options) -> f64 {
+        opts.pressure.unwrap_or(self.desc.inflation_pressure)
     }
 }
 
@@ -392,8 +408,9 @@ fn checked_loads(opts: &Options) -> Result<Vec<f64>, String> {
 }
 
 /// Every job of the run: the road tests at each load (a load-independent one at the first
-/// only), the table soils' tests at each load, the survey once.
-fn all_jobs(opts: &Options, inp: &Inputs) -> Vec<Job> {
+/// only), the table soils' tests at each load, the survey once. The one list of what a
+/// regeneration runs: `regenerate` runs it, `plan` writes it as a sweep's cases.
+pub(crate) fn all_jobs(opts: &Options, inp: &Inputs) -> Vec<Job> {
     let mut jobs = Vec::new();
     for (i, &l) in inp.loads.iter().enumerate() {
         jobs.extend(road_jobs(l).into_iter().filter(|j| i == 0 || !j.test.load_independent));
@@ -408,9 +425,9 @@ fn all_jobs(opts: &Options, inp: &Inputs) -> Vec<Job> {
     jobs
 }
 
-/// The earlier runs' results that stand in for this run's jobs (`--reuse`): removed from
-/// `jobs` and returned.
-fn take_reused(opts: &Options, inp: &Inputs, jobs: &mut Vec<Job>) -> Result<Vec<VirtualTestResult>, String> {
+/// The results of the earlier runs (`--reuse`) that may stand in for this run's tests, the
+/// directories' in their order (the first that has a test gives it: [`reused_position`]).
+pub(crate) fn reusable(opts: &Options, inp: &Inputs) -> Result<Vec<VirtualTestResult>, String> {
     let soil_fingerprints: Vec<(String, String)> = inp
         .soils
         .iter()
@@ -423,27 +440,49 @@ fn take_reused(opts: &Options, inp: &Inputs, jobs: &mut Vec<Job>) -> Result<Vec<
             inp.engine,
             &inp.tire_fingerprint,
             opts.fidelity.name(),
+            opts.pressure,
             opts.soil_model.map_or("file", |m| m.name()),
             &soil_fingerprints,
         )?);
     }
-    // (kept in the reused files' order: a regeneration from stored results merges them, and
-    // writes them, in the order of the run that made them)
+    Ok(reused)
+}
+
+/// Where job `j`'s result is among the reusable ones, if it is.
+pub(crate) fn reused_position(reused: &[VirtualTestResult], j: &Job) -> Option<usize> {
+    reused.iter().position(|r| j.is(&r.test, &r.surface, r.load))
+}
+
+/// The results of a run in the order it keeps them: the reused ones first, in the reused
+/// files' order (`kept`: each with its [`reused_position`]; a regeneration from stored results
+/// merges them, and writes them, in the order of the run that made them), then the ones that
+/// ran in the jobs' order, then the load-independent tests' copies for the other loads.
+pub(crate) fn in_run_order(
+    mut kept: Vec<(usize, VirtualTestResult)>,
+    ran: Vec<VirtualTestResult>,
+    loads: &[f64],
+) -> Vec<VirtualTestResult> {
+    kept.sort_by_key(|(i, _)| *i);
+    let mut results: Vec<VirtualTestResult> = kept.into_iter().map(|(_, r)| r).collect();
+    results.extend(ran);
+    add_load_independent_copies(&mut results, loads);
+    results
+}
+
+/// The earlier runs' results that stand in for this run's jobs (`--reuse`): removed from
+/// `jobs` and returned with their [`reused_position`].
+fn take_reused(opts: &Options, inp: &Inputs, jobs: &mut Vec<Job>) -> Result<Vec<(usize, VirtualTestResult)>, String> {
+    let reused = reusable(opts, inp)?;
     let mut kept: Vec<(usize, VirtualTestResult)> = Vec::new();
-    jobs.retain(|j| {
-        match reused
-            .iter()
-            .position(|r| r.test == j.test.name && r.surface == j.surface && (r.load - j.load).abs() < 1e-6)
-        {
-            Some(i) => {
-                kept.push((i, reused[i].clone()));
-                false
-            }
-            None => true,
+    jobs.retain(|j| match reused_position(&reused, j) {
+        Some(i) => {
+            kept.push((i, reused[i].clone()));
+            false
         }
+        None => true,
     });
     kept.sort_by_key(|(i, _)| *i);
-    Ok(kept.into_iter().map(|(_, r)| r).collect())
+    Ok(kept)
 }
 
 /// Run everything and write the tables.
@@ -451,15 +490,9 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     let start = Instant::now();
     let inp = Inputs::read(opts)?;
     let mut jobs = all_jobs(opts, &inp);
-    let kept_results = take_reused(opts, &inp, &mut jobs)?;
-    progress.message(&format!(
-        "building the {} tire ({} fidelity): section, inflation to {:.0} kPa",
-        inp.desc.name,
-        opts.fidelity.name(),
-        inp.desc.inflation_pressure / 1e3
-    ));
-    let tire = FeTire::build(&inp.desc, inp.desc.inflation_pressure, opts.fidelity)
-        .map_err(|e| format!("tire {}: {e}", opts.tire.display()))?;
+    let kept = take_reused(opts, &inp, &mut jobs)?;
+    let kept_results: Vec<VirtualTestResult> = kept.iter().map(|(_, r)| r.clone()).collect();
+    let tire = build_tire(opts, &inp, progress)?;
     if !kept_results.is_empty() {
         progress.message(&format!(
             "{} test(s) reused from {}",
@@ -488,11 +521,10 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
         tire: &tire,
         progress,
     }
-    .run_all(&jobs, kept_results.clone())?;
+    .run_all(&jobs, kept_results)?;
     let failures: Vec<String> = outcomes.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
-    let mut results: Vec<VirtualTestResult> = kept_results;
-    results.extend(outcomes.into_iter().filter_map(Result::ok));
-    add_load_independent_copies(&mut results, &inp.loads);
+    let ran: Vec<VirtualTestResult> = outcomes.into_iter().filter_map(Result::ok).collect();
+    let results = in_run_order(kept, ran, &inp.loads);
     // on any failure the tests that did run are kept (results, not a table) so that `--reuse`
     // resumes: a failed test, or a table that cannot be built or written from finished ones
     let keep = |results: &[VirtualTestResult]| {
@@ -531,6 +563,19 @@ pub fn run(opts: &Options, progress: &dyn Progress) -> Result<Outcome, String> {
     }
 }
 
+/// The tire of the run: built from its description at the run's fidelity and inflated to
+/// the run's pressure.
+pub(crate) fn build_tire(opts: &Options, inp: &Inputs, progress: &dyn Progress) -> Result<FeTire, String> {
+    let pressure = inp.pressure(opts);
+    progress.message(&format!(
+        "building the {} tire ({} fidelity): section, inflation to {:.0} kPa",
+        inp.desc.name,
+        opts.fidelity.name(),
+        pressure / 1e3
+    ));
+    FeTire::build(&inp.desc, pressure, opts.fidelity).map_err(|e| format!("tire {}: {e}", opts.tire.display()))
+}
+
 /// The load-independent tests' results, run at the first load, stand for the other loads.
 fn add_load_independent_copies(results: &mut Vec<VirtualTestResult>, loads: &[f64]) {
     let mut copies: Vec<VirtualTestResult> = Vec::new();
@@ -560,11 +605,11 @@ fn add_load_independent_copies(results: &mut Vec<VirtualTestResult>, loads: &[f6
 
 /// The jobs' runner: each test on the built tire with this run's options, checkpoints and
 /// provenance, results.json rewritten as each one finishes.
-struct Runner<'a> {
-    opts: &'a Options,
-    inp: &'a Inputs,
-    tire: &'a FeTire,
-    progress: &'a dyn Progress,
+pub(crate) struct Runner<'a> {
+    pub(crate) opts: &'a Options,
+    pub(crate) inp: &'a Inputs,
+    pub(crate) tire: &'a FeTire,
+    pub(crate) progress: &'a dyn Progress,
 }
 
 impl Runner<'_> {
@@ -593,7 +638,7 @@ impl Runner<'_> {
     }
 
     /// Runs job `j`, its result stamped with the source and the engine that ran it.
-    fn run_one(&self, j: &Job) -> Result<VirtualTestResult, String> {
+    pub(crate) fn run_one(&self, j: &Job) -> Result<VirtualTestResult, String> {
         (j.run)(self.tire, &self.test_options(j))
             .map(|mut r| {
                 r.commit = Some(super::provenance::source().to_string());
@@ -616,24 +661,27 @@ impl Runner<'_> {
 
     /// Keeps a finished result: results.json rewritten with it, its checkpoints removed.
     fn keep(&self, j: &Job, finished: &[VirtualTestResult]) {
-        let checkpoint_dir = self.opts.results.join(CHECKPOINTS);
         match write_results(self.opts, self.inp, finished, &[]) {
             Err(e) => self.progress.message(&format!(
                 "warning: the finished tests could not be kept as they finished: {e}"
             )),
             // the result is kept: its checkpoints are no longer needed
-            Ok(_) => {
-                if let Err(e) = fe_tire::vtest::checkpoint::remove(
-                    &checkpoint_dir,
-                    &fe_tire::vtest::checkpoint::test_prefix(j.test.name, &j.surface, j.load),
-                ) {
-                    self.progress.message(&format!(
-                        "warning: the checkpoints of {} in {} could not be removed: {e}",
-                        j.test.name,
-                        checkpoint_dir.display()
-                    ));
-                }
-            }
+            Ok(_) => self.remove_checkpoints(j),
+        }
+    }
+
+    /// Removes job `j`'s checkpoints (its result is kept), a warning if they cannot be.
+    pub(crate) fn remove_checkpoints(&self, j: &Job) {
+        let checkpoint_dir = self.opts.results.join(CHECKPOINTS);
+        if let Err(e) = fe_tire::vtest::checkpoint::remove(
+            &checkpoint_dir,
+            &fe_tire::vtest::checkpoint::test_prefix(j.test.name, &j.surface, j.load),
+        ) {
+            self.progress.message(&format!(
+                "warning: the checkpoints of {} in {} could not be removed: {e}",
+                j.test.name,
+                checkpoint_dir.display()
+            ));
         }
     }
 
@@ -703,11 +751,11 @@ impl Runner<'_> {
 }
 
 /// The main and the other method's set, the fits and the files written.
-type Written = (ParamSet, ParamSet, Vec<FitOutcome>, Vec<PathBuf>);
+pub(crate) type Written = (ParamSet, ParamSet, Vec<FitOutcome>, Vec<PathBuf>);
 
 /// The tables (both methods) identified from the finished tests, checked (every model
-/// builds) and written whole, with results.json.
-fn write_tables(
+/// builds) and written whole, with results.json (`regenerate`'s and `collect`'s last step).
+pub(crate) fn write_tables(
     opts: &Options,
     inp: &Inputs,
     results: &[VirtualTestResult],
@@ -1049,6 +1097,15 @@ fn provenance(
     if let Some(c) = &desc.calibration {
         p.push(("calibration".into(), format!("{c:?}")));
     }
+    if let Some(pa) = opts.pressure {
+        p.push((
+            "inflation_pressure".into(),
+            format!(
+                "{pa} Pa (the tire file's {} Pa: mould and calibration at the file's pressure, the same moduli)",
+                desc.inflation_pressure
+            ),
+        ));
+    }
     for s in &inp.soils {
         p.push((
             format!("soil_{}", s.name()),
@@ -1159,8 +1216,12 @@ fn write_results(
         .iter()
         .map(|s| (s.name().to_string(), json!(s.fingerprint)))
         .collect();
-    let doc = json!({"tire": opts.tire.display().to_string(), "tire_fingerprint": inp.tire_fingerprint, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_fingerprints": soil_fingerprints, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
+    let mut doc = json!({"tire": opts.tire.display().to_string(), "tire_fingerprint": inp.tire_fingerprint, "soil_model": opts.soil_model.map_or("file", |m| m.name()), "soil_fingerprints": soil_fingerprints, "fidelity": opts.fidelity.name(), "method": opts.method.name(),
         "loads_N": opts.loads, "surfaces": opts.surfaces, "table": opts.out.display().to_string(), "results": list, "fits": fit_list});
+    // (only when it is not the tire file's: `--reuse` takes results of the same pressure only)
+    if let Some(p) = opts.pressure {
+        doc["pressure_Pa"] = json!(p);
+    }
     let p = opts.results.join("results.json");
     write_atomic(&p, &serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)?;
     written.push(p);

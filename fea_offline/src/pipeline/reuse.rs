@@ -30,8 +30,9 @@ pub fn method_revision(test: &str) -> u64 {
     fe_tire::on_soil::spec_by_name(test).map_or(0, |s| s.method_revision)
 }
 
-/// The results of the run in `dir` that match `tire_fingerprint` and `fidelity` (else an error:
-/// reusing it would mix two tires in one table); its results on a soil only if its soil
+/// The results of the run in `dir` that match `tire_fingerprint`, `fidelity` and the inflation
+/// `pressure` (Pa; `None`: the tire file's) (else an error: reusing it would mix two tires in
+/// one table); its results on a soil only if its soil
 /// material is `soil_model` and that soil's file had the same content fingerprint
 /// (`soil_fingerprints`: name, fingerprint); a result only if it was made by this `engine`
 /// (`fe_engine::fingerprint`) with the current method revision of its test, so that an edited soil file's tests run again.
@@ -40,6 +41,7 @@ pub fn load(
     engine: &str,
     tire_fingerprint: &str,
     fidelity: &str,
+    pressure: Option<f64>,
     soil_model: &str,
     soil_fingerprints: &[(String, String)],
 ) -> Result<Vec<VirtualTestResult>, String> {
@@ -56,6 +58,16 @@ pub fn load(
             ));
         }
     }
+    let recorded = doc["pressure_Pa"].as_f64();
+    if recorded != pressure {
+        let text = |p: Option<f64>| p.map_or("the tire file's".to_string(), |p| format!("{p} Pa"));
+        return Err(format!(
+            "--reuse {}: its inflation pressure is {}, this run's is {}: the results are not of the same tire",
+            file.display(),
+            text(recorded),
+            text(pressure)
+        ));
+    }
     // the soil material matters to the soil tests only
     let same_soil = doc["soil_model"].as_str() == Some(soil_model);
     let mut out = Vec::new();
@@ -70,74 +82,82 @@ pub fn load(
                 continue;
             }
         }
-        let s = |k: &str| r[k].as_str().unwrap_or("").to_string();
         // a result of another test method or of another engine (changed element, material,
         // contact or solver code, or none recorded) runs again
-        if r["method_revision"].as_u64().unwrap_or(0) != method_revision(&s("test"))
+        if r["method_revision"].as_u64().unwrap_or(0) != method_revision(r["test"].as_str().unwrap_or(""))
             || r["engine_fingerprint"].as_str() != Some(engine)
         {
             continue;
         }
-        let mut v = VirtualTestResult::new(&s("test"), &s("surface"), r["load_N"].as_f64().unwrap_or(f64::NAN));
-        v.values = pairs(&r["values"]);
-        v.thesis_method = pairs(&r["thesis_method"]);
-        v.info = pairs(&r["info"]);
-        v.curves = r["curves"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .map(|c| {
-                Curve::new(
-                    c["name"].as_str().unwrap_or(""),
-                    c["x_label"].as_str().unwrap_or(""),
-                    c["y_label"].as_str().unwrap_or(""),
-                    floats(&c["x"]),
-                    floats(&c["y"]),
-                )
-            })
-            .collect();
-        v.vtk = r["vtk"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter_map(|p| p.as_str().map(Into::into))
-            .collect();
-        let m = &r["mesh"];
-        v.mesh = MeshStats {
-            fidelity: m["fidelity"].as_str().unwrap_or("").into(),
-            nodes: m["nodes"].as_u64().unwrap_or(0) as usize,
-            elements: m["elements"].as_u64().unwrap_or(0) as usize,
-            equations: m["equations"].as_u64().unwrap_or(0) as usize,
-            ..MeshStats::default()
-        };
-        v.solver = s("solver");
-        v.wall_time_s = r["wall_time_s"].as_f64().unwrap_or(f64::NAN);
+        let mut v = from_json(r, dir).map_err(|e| format!("--reuse {}: {e}", file.display()))?;
         // an earlier reuse's note is replaced by this one
-        v.notes = r["notes"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter_map(|n| n.as_str())
-            .filter(|n| !n.starts_with("reused from"))
-            .map(Into::into)
-            .collect();
-        v.commit = r["commit"].as_str().map(Into::into);
+        v.notes.retain(|n| !n.starts_with("reused from"));
         v.engine_fingerprint = Some(engine.to_string());
         v.notes
             .push("reused from an earlier run (regenerate --reuse; its commit is the test's)".into());
-        for t in r["targets"].as_array().into_iter().flatten() {
-            let (Some(name), Some(f)) = (t["test"].as_str(), t["file"].as_str()) else {
-                continue;
-            };
-            let test = FitTest::from_name(name)
-                .ok_or_else(|| format!("--reuse {}: unknown target test `{name}`", file.display()))?;
-            let surface = t["surface"].as_str().unwrap_or(&v.surface).to_string();
-            v.targets
-                .push(Target::read_csv(&dir.join(f), test, &surface).map_err(|e| format!("--reuse: {e}"))?);
-        }
         out.push(v);
     }
     Ok(out)
+}
+
+/// One test's result from its entry of a results file ([`super::regenerate::result_json`]'s
+/// form), its target histories read from the files it names relative to `dir`: the values as
+/// they were written (JSON and the targets' CSV keep every f64 exactly).
+pub fn from_json(r: &Value, dir: &Path) -> Result<VirtualTestResult, String> {
+    let s = |k: &str| r[k].as_str().unwrap_or("").to_string();
+    let mut v = VirtualTestResult::new(&s("test"), &s("surface"), r["load_N"].as_f64().unwrap_or(f64::NAN));
+    v.values = pairs(&r["values"]);
+    v.thesis_method = pairs(&r["thesis_method"]);
+    v.info = pairs(&r["info"]);
+    v.curves = r["curves"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|c| {
+            Curve::new(
+                c["name"].as_str().unwrap_or(""),
+                c["x_label"].as_str().unwrap_or(""),
+                c["y_label"].as_str().unwrap_or(""),
+                floats(&c["x"]),
+                floats(&c["y"]),
+            )
+        })
+        .collect();
+    v.vtk = r["vtk"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|p| p.as_str().map(Into::into))
+        .collect();
+    let m = &r["mesh"];
+    v.mesh = MeshStats {
+        fidelity: m["fidelity"].as_str().unwrap_or("").into(),
+        nodes: m["nodes"].as_u64().unwrap_or(0) as usize,
+        elements: m["elements"].as_u64().unwrap_or(0) as usize,
+        equations: m["equations"].as_u64().unwrap_or(0) as usize,
+        ..MeshStats::default()
+    };
+    v.solver = s("solver");
+    v.wall_time_s = r["wall_time_s"].as_f64().unwrap_or(f64::NAN);
+    v.notes = r["notes"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|n| n.as_str())
+        .map(Into::into)
+        .collect();
+    v.commit = r["commit"].as_str().map(Into::into);
+    v.engine_fingerprint = r["engine_fingerprint"].as_str().map(Into::into);
+    for t in r["targets"].as_array().into_iter().flatten() {
+        let (Some(name), Some(f)) = (t["test"].as_str(), t["file"].as_str()) else {
+            continue;
+        };
+        let test = FitTest::from_name(name).ok_or_else(|| format!("unknown target test `{name}`"))?;
+        let surface = t["surface"].as_str().unwrap_or(&v.surface).to_string();
+        v.targets
+            .push(Target::read_csv(&dir.join(f), test, &surface).map_err(|e| e.to_string())?);
+    }
+    Ok(v)
 }
 
 #[cfg(test)]
@@ -164,7 +184,7 @@ mod tests {
                 .iter()
                 .map(|(a, b)| (a.to_string(), b.to_string()))
                 .collect();
-            load(&dir, "e1", "t1", "quick", model, &d)
+            load(&dir, "e1", "t1", "quick", None, model, &d)
                 .unwrap()
                 .iter()
                 .map(|r| format!("{}/{}", r.test, r.surface))
@@ -196,17 +216,20 @@ mod tests {
             ["masses/rigid_road", "load-sinkage/dense_sand"]
         );
         // the reused results carry this engine's fingerprint into the new results file
-        let masses = load(&dir, "e1", "t1", "quick", "file", &[]).unwrap();
+        let masses = load(&dir, "e1", "t1", "quick", None, "file", &[]).unwrap();
         assert_eq!(masses[0].engine_fingerprint.as_deref(), Some("e1"));
         assert!(
-            load(&dir, "e9", "t1", "quick", "file", &[]).unwrap().is_empty(),
+            load(&dir, "e9", "t1", "quick", None, "file", &[]).unwrap().is_empty(),
             "another engine reuses nothing"
         );
-        let e = load(&dir, "e1", "t2", "quick", "file", &[]).unwrap_err();
+        let e = load(&dir, "e1", "t2", "quick", None, "file", &[]).unwrap_err();
         assert!(
             e.contains("tire_fingerprint") && e.contains("t1") && e.contains("t2"),
             "{e}"
         );
+        // results at the tire file's pressure do not stand for another pressure's
+        let e = load(&dir, "e1", "t1", "quick", Some(550e3), "file", &[]).unwrap_err();
+        assert!(e.contains("550000 Pa") && e.contains("the tire file's"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }
 }
