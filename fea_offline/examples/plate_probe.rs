@@ -3,7 +3,10 @@
 //! `cargo run --release -p fea_offline --example plate_probe -- [options]`: one rigid circular
 //! plate pressed into a soil block, the pressure–sinkage curve printed (sinkage m, pressure Pa).
 //! `--survey dense_sand,loose_sand` instead runs the survey's 15 cm plate (Quick) per soil and
-//! writes `results.json` into `--out` (for `fea_offline report --results DIR`).
+//! writes `results.json` into `--out` (for `fea_offline report --results DIR`). `--fit
+//! dense_sand,loose_sand` runs the plate test of two sizes (Quick: the 15 cm and 10 cm plates to
+//! 150 mm) per soil and prints Bekker's n, kc and kφ fitted to both curves, the constants of the
+//! soil library's Slade Table 3.1 soils (`param_sets/terrains/soils.toml`).
 
 use clap::Parser;
 use fe_tire::soil::{self, SoilModel, plate::PlateOptions};
@@ -38,6 +41,9 @@ struct Args {
     /// Run the survey's plate on these soils (comma-separated) and write results.json.
     #[arg(long, value_delimiter = ',')]
     survey: Vec<String>,
+    /// Fit Bekker's constants to the plate test of two sizes on these soils (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    fit: Vec<String>,
     /// Directory of the survey's results.json.
     #[arg(long, default_value = "plate_results")]
     out: PathBuf,
@@ -54,6 +60,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     if !a.survey.is_empty() {
         return survey(&a.survey, model, &a.out);
+    }
+    if !a.fit.is_empty() {
+        return fit(&a.fit, model);
     }
     let s = soil::load(&a.soil)?;
     let q = if a.full {
@@ -97,5 +106,28 @@ fn survey(soils: &[String], model: Option<SoilModel>, out: &std::path::Path) -> 
     }
     let doc = serde_json::json!({"fidelity": "quick", "results": results, "fits": []});
     outfiles::write_atomic(&out.join("results.json"), serde_json::to_string_pretty(&doc)?)?;
+    Ok(())
+}
+
+/// The plate test of two sizes per soil and the Bekker constants fitted to both curves.
+fn fit(soils: &[String], model: Option<SoilModel>) -> Result<(), Box<dyn std::error::Error>> {
+    for name in soils {
+        let s = soil::load(name)?;
+        let m = model.unwrap_or(s.default_model);
+        let o = PlateOptions::quick();
+        let r = soil::plate::plate_test(&s, m, &o, "quick")?;
+        println!(
+            "{name} ({}), plates b = {:?} m: {:.1} s",
+            m.name(),
+            o.radii,
+            r.wall_time_s
+        );
+        for (k, v) in r.values.iter().chain(&r.info) {
+            println!("  {k} = {v:.6e}");
+        }
+        for n in &r.notes {
+            println!("  {n}");
+        }
+    }
     Ok(())
 }

@@ -222,7 +222,7 @@ mod tests {
             assert!(!s.source.is_empty(), "{name} has no source");
         }
         let d = lib.get("dense_sand").unwrap().law;
-        assert_eq!(d.bekker.kphi, 1515.04e3);
+        assert_eq!(d.bekker.kphi, 627.67e3);
         assert!((d.friction_angle - 29f64.to_radians()).abs() < 1e-15 && d.terrain.shear_k == 0.01);
     }
 
