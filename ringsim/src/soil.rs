@@ -261,7 +261,7 @@ impl<'a> SoilRig<'a> {
     /// load before the rim moves, so that every run begins from the same static state and the
     /// slip builds up with the speed: a wheel set rolling onto virgin soil at a large slip
     /// starts the tread's slip states ringing, and they dig the wheel in (at 50 % slip on dense
-    /// sand 3.8 kN of pull and 98 mm of sinkage instead of 8.0 kN and 72 mm). A run whose tread
+    /// sand about half the pull and a third more sinkage than from a standing start). A run whose tread
     /// deflection leaves the tire's size (|u| > R0) or whose forces are not finite is an error,
     /// and so is a steady sinkage beyond R0 (the ring's circle then lies wholly in the soil).
     pub fn roll(&self, terrain: &mut DeformableTerrain, drive: Drive) -> Result<Steady, Failure> {

@@ -186,8 +186,8 @@ impl Grid {
 
     /// The cell size the tools use unless told otherwise, m. For the truck tire of the corrected
     /// set towed on dense sand (`cargo run -p ring_model --example terrain_cells`) the steady
-    /// sinkage at 4 cm is within 0.15 % and the motion resistance within 0.05 % of their values
-    /// at 5 mm, at a twentieth of the cost; a patch some 0.3 m long spans eight cells.
+    /// sinkage and the motion resistance at 4 cm are within 0.1 % of their values at 5 mm, at a
+    /// small fraction of the cost (64 times fewer cells); a patch some 0.4 m long spans ten cells.
     pub const DEFAULT_CELL: f64 = 0.04;
 
     /// An untouched terrain of soil `law` on `base`, cells of side `cell` m.
