@@ -29,9 +29,14 @@ fn rust_files(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// A file's code without comments and without its test part (from the first `#[cfg(test)]` on).
+/// A file's code without comments and without its test part (from the first `#[cfg(test)]` on;
+/// none of a file of tests, `#![cfg(test)]`).
 fn code(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap();
+    // a file of tests (`#![cfg(test)]`, a `mod tests;` of its module) is test code throughout
+    if text.contains("#![cfg(test)]") {
+        return String::new();
+    }
     let text = text.split("#[cfg(test)]").next().unwrap_or("");
     text.lines()
         .map(|l| l.split("//").next().unwrap_or(""))

@@ -9,7 +9,8 @@
 //! `cargo run --release -p ring_model --example terrain_cells [-- SPEED_M_PER_S [CELL_M,… [SOIL]]]`
 
 use ring_model::deformable::library::SoilLibrary;
-use ring_model::deformable::{Base, DeformableTerrain, Grid, WheelOnTerrain};
+use ring_model::deformable::{Base, DeformableTerrain, Grid};
+use ring_model::on_terrain::WheelOnTerrain;
 use ring_model::params::GRAVITY;
 use ring_model::rig::{Dof, Rig, RigConfig, RigLoads, RigState, Spin};
 use ring_model::terrain::Flat;

@@ -43,10 +43,11 @@
 //!
 //! `examples/cleat.rs` rolls the same tire over a cleat.
 
-use crate::deformable::{DeformableTerrain, NoSoil, PatchSource, SoilPatch, WheelOnTerrain};
+use crate::deformable::{DeformableTerrain, SoilPatch};
 use crate::equilibrium::Targets;
 use crate::integrate::{DEFAULT_INTERNAL_STEP, Drive, rk4_with_k1, substeps};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput};
+use crate::on_terrain::{NoSoil, PatchSource, WheelOnTerrain};
 use crate::terrain::{Plane, WithPatch};
 
 /// Wheel-centre kinematics in the global frame.

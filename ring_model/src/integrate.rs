@@ -8,8 +8,8 @@
 //! loss, friction limit) lower the local order but not the stability. Everything is evaluated in
 //! a fixed order, so runs are bit-for-bit deterministic.
 
-use crate::deformable::{NoSoil, PatchSource};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput};
+use crate::on_terrain::{NoSoil, PatchSource};
 use crate::terrain::{Terrain, WithPatch};
 
 /// Default internal step, s.
@@ -84,7 +84,7 @@ impl TireModel {
     }
 
     /// [`TireModel::advance`] with a source of soil patches (a deformable terrain,
-    /// [`crate::deformable::WheelOnTerrain`]): at the start of each sub-step the patch under the
+    /// [`crate::on_terrain::WheelOnTerrain`]): at the start of each sub-step the patch under the
     /// belt is solved, its plastic sinkage committed, and the sub-step integrated on it.
     pub fn advance_on<T: Terrain + ?Sized, P: PatchSource>(
         &self,

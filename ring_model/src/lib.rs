@@ -32,6 +32,7 @@ pub mod host;
 pub mod identify;
 pub mod integrate;
 pub mod model;
+pub mod on_terrain;
 pub mod paramfile;
 pub mod params;
 #[cfg(feature = "rigs")]

@@ -12,9 +12,10 @@
 //! - rim spin `I_a Ω̇_a = M_y,tire + T_ext`;
 //! - drum `(I_d / R_d²) V̇_d = F_x,contact` (the tire drives the drum surface).
 
-use crate::deformable::{NoSoil, PatchSource, SoilPatch};
+use crate::deformable::SoilPatch;
 use crate::integrate::{OdeState, rk4_with_k1, substeps};
 use crate::model::{BeltLoads, BeltState, Constraints, RimState, TireModel, TireOutput, state_struct};
+use crate::on_terrain::{NoSoil, PatchSource};
 use crate::params::GRAVITY;
 use crate::terrain::{Drum, Terrain, TerrainSample, WithPatch};
 
@@ -311,7 +312,7 @@ impl<'a, T: Terrain + ?Sized> Rig<'a, T> {
         self.step_on(s, t, dt, max_step, loads, &mut NoSoil)
     }
 
-    /// [`Rig::step`] on a deformable terrain (a [`crate::deformable::WheelOnTerrain`] whose C frame is
+    /// [`Rig::step`] on a deformable terrain (a [`crate::on_terrain::WheelOnTerrain`] whose C frame is
     /// the rig's): the soil patch is solved and committed at the start of each sub-step.
     pub fn step_on<P: PatchSource>(
         &self,

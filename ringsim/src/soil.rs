@@ -20,8 +20,9 @@
 
 use crate::Failure;
 use ring_model::deformable::library::{NamedSoil, SoilLibrary};
-use ring_model::deformable::{Base, DeformableTerrain, Grid, WheelOnTerrain};
+use ring_model::deformable::{Base, DeformableTerrain, Grid};
 use ring_model::model::{Constraints, RimState, TireModel};
+use ring_model::on_terrain::WheelOnTerrain;
 use ring_model::params::GRAVITY;
 use ring_model::rig::{Dof, Rig, RigConfig, RigLoads, RigState, RimDofs, Spin};
 use ring_model::terrain::Flat;

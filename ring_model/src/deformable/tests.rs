@@ -1,7 +1,10 @@
 //! The deformable terrain against closed forms: a rigid wheel (a very stiff tread) standing and
 //! rolling on a Bekker soil, and the rigid ring model on it.
 
+#![cfg(test)]
+
 use super::*;
+use crate::on_terrain::WheelOnTerrain;
 use crate::params::{BekkerParams, TerrainParams};
 
 fn soil(n: f64, au: f64) -> SoilLaw {
