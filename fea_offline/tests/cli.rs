@@ -326,3 +326,77 @@ fn a_killed_regenerate_keeps_each_finished_test() {
     assert!(!table.exists(), "no table from a killed run");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `new-tire` writes a file that reads back, whose FE tire builds and inflates to the file's
+/// diameter (the mould is fitted to it: within 0.5 mm), for a metric size with the maker's
+/// figures and an inch-coded one; bad input is one line and writes nothing.
+#[test]
+fn new_tire_writes_a_tire_that_builds_and_refuses_bad_sizes() {
+    let dir = std::env::temp_dir().join(format!("fea_new_tire_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases: [(&str, &[&str]); 2] = [
+        (
+            "335/65R22.5",
+            &[
+                "--rim-width-in",
+                "9",
+                "--tread",
+                "mixed",
+                "--load-index",
+                "160",
+                "--outer-diameter",
+                "0.998",
+                "--ktot",
+                "848550",
+                "--ktot-load",
+                "29912",
+                "--ktot-pressure",
+                "650000",
+            ],
+        ),
+        (
+            "12R22.5",
+            &["--load-index", "152", "--tread", "rib", "--pressure", "760000"],
+        ),
+    ];
+    for (size, args) in cases {
+        let out_file = dir.join(format!("{}.toml", size.replace('/', "_")));
+        let out = bin()
+            .args(["new-tire", size])
+            .args(args)
+            .arg("--out")
+            .arg(&out_file)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{size}: {}", String::from_utf8_lossy(&out.stderr));
+        let desc = fe_tire::tire::TireDescription::from_file(&out_file).unwrap();
+        let t = fe_tire::tire::FeTire::build(&desc, desc.inflation_pressure, fe_tire::vtest::Fidelity::Quick).unwrap();
+        assert!(
+            (t.r0 - 0.5 * desc.geometry.outer_diameter).abs() < 5e-4,
+            "{size}: {text}"
+        );
+        assert!(t.masses.total > 40.0 && t.masses.total < 150.0, "{size}: {text}");
+    }
+    let bad = dir.join("bad.toml");
+    for args in [
+        vec![
+            "new-tire",
+            "385/65R22.5",
+            "--rim-width-in",
+            "5",
+            "--load-index",
+            "160",
+            "--pressure",
+            "8e5",
+        ],
+        vec!["new-tire", "315/85Q22.5", "--load-index", "156", "--pressure", "8e5"],
+        vec!["new-tire", "315/80R22.5", "--load-index", "156", "--pressure=-5e5"],
+    ] {
+        let out = bin().args(&args).arg("--out").arg(&bad).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(!bad.exists(), "{args:?} wrote a file");
+    }
+}

@@ -181,6 +181,9 @@ pub struct TireDescription {
     pub calibration: Option<CalibrationRecord>,
 }
 
+/// Comments for keys of a tire file, by `section.key` ([`TireDescription::to_toml_string_with`]).
+pub type KeyNotes = std::collections::BTreeMap<String, String>;
+
 // ------------------------------------------------------------------------------- raw file
 
 #[derive(Deserialize)]
@@ -722,10 +725,30 @@ impl TireDescription {
 
     /// The complete, commented TOML file (reads back to `self`), section by section.
     pub fn to_toml_string(&self) -> String {
+        self.to_toml_string_with(&KeyNotes::new())
+    }
+
+    /// [`TireDescription::to_toml_string`] with the comments of the keys in `notes` (`geometry.*`,
+    /// `inflation.pressure_Pa`, `rim.*`, `tread_pattern`) replaced by the notes: a tire whose values
+    /// come from other sources than the thesis's (`sizing`) says so key by key. With notes the
+    /// header comment is left to the caller.
+    pub fn to_toml_string_with(&self, notes: &KeyNotes) -> String {
         let mut s = String::new();
-        self.write_header(&mut s);
-        self.write_geometry(&mut s);
-        self.write_pattern_inflation_rim(&mut s);
+        if notes.is_empty() {
+            s.push_str("# FE truck tire description for fea_offline (read by `fea_offline::tire::TireDescription`).\n");
+            s.push_str(
+                "# SI units, written in the key names. Source: J. Slade, MS thesis, Penn State 2009 (Slade 2009,\n",
+            );
+            s.push_str(
+                "# Table 2.1 geometry, Table 2.2 Mooney-Rivlin solids, Table 2.3 layered membranes); every value\n",
+            );
+            s.push_str("# the thesis does not give is a documented choice (see TIRE.md).\n\n");
+        }
+        s.push_str("[tire]\n");
+        s.push_str(&format!("name = {:?}\n", self.name));
+        s.push_str(&format!("description = {:?}\n\n", self.description));
+        self.write_geometry(&mut s, notes);
+        self.write_pattern_inflation_rim(&mut s, notes);
         self.write_solids(&mut s);
         self.write_membranes(&mut s);
         self.write_damping_contact(&mut s);
@@ -734,103 +757,164 @@ impl TireDescription {
         s
     }
 
-    /// The header comment and `[tire]`.
-    fn write_header(&self, s: &mut String) {
-        s.push_str("# FE truck tire description for fea_offline (read by `fea_offline::tire::TireDescription`).\n");
-        s.push_str("# SI units, written in the key names. Source: J. Slade, MS thesis, Penn State 2009 (Slade 2009,\n");
-        s.push_str("# Table 2.1 geometry, Table 2.2 Mooney-Rivlin solids, Table 2.3 layered membranes); every value\n");
-        s.push_str("# the thesis does not give is a documented choice (see TIRE.md).\n\n");
-        s.push_str("[tire]\n");
-        s.push_str(&format!("name = {:?}\n", self.name));
-        s.push_str(&format!("description = {:?}\n\n", self.description));
-    }
-
     /// `[geometry]`: Table 2.1's dimensions and the shape choices.
-    fn write_geometry(&self, s: &mut String) {
+    fn write_geometry(&self, s: &mut String, notes: &KeyNotes) {
         let g = &self.geometry;
         s.push_str("[geometry]\n");
-        s.push_str("# Table 2.1 (inflated dimensions; the mould is corrected so that the inflated FE tire has them)\n");
-        s.push_str(&format!(
-            "outer_diameter_m = {}          # Table 2.1 overall diameter (R0 = 0.546 m)\n",
-            num(g.outer_diameter)
-        ));
-        s.push_str(&format!(
-            "section_width_m = {}           # Table 2.1 overall width (sidewall outer surface)\n",
-            num(g.section_width)
-        ));
-        s.push_str(&format!(
-            "bead_seat_diameter_m = {}      # 22.5 in rim bead-seat diameter (published tire-design figure)\n",
-            num(g.bead_seat_diameter)
-        ));
-        s.push_str(&format!(
-            "rim_width_m = {}               # Table 2.1 (9.00 in)\n",
-            num(g.rim_width)
-        ));
-        s.push_str(&format!(
-            "tread_width_m = {}             # published tread width of this tire class\n",
-            num(g.tread_width)
-        ));
-        s.push_str(&format!(
-            "tread_depth_m = {}             # Table 2.1; the grooves are full depth\n",
-            num(g.tread_depth)
-        ));
+        if notes.is_empty() {
+            s.push_str(
+                "# Table 2.1 (inflated dimensions; the mould is corrected so that the inflated FE tire has them)\n",
+            );
+        } else {
+            s.push_str("# inflated dimensions (the mould is corrected so that the inflated FE tire has them)\n");
+        }
+        // `key = value`, the comment aligned as `key = {}` padded to `col` characters
+        let line_at = |s: &mut String, col: usize, key: &str, value: String, comment: &str| {
+            let c = notes
+                .get(&format!("geometry.{key}"))
+                .map(String::as_str)
+                .unwrap_or(comment);
+            let pad = " ".repeat(col.saturating_sub(key.len() + 5).max(1));
+            s.push_str(&format!("{key} = {value}{pad}# {c}\n"));
+        };
+        let line = |s: &mut String, key: &str, value: String, comment: &str| line_at(s, 31, key, value, comment);
+        line(
+            s,
+            "outer_diameter_m",
+            num(g.outer_diameter),
+            "Table 2.1 overall diameter (R0 = 0.546 m)",
+        );
+        line(
+            s,
+            "section_width_m",
+            num(g.section_width),
+            "Table 2.1 overall width (sidewall outer surface)",
+        );
+        line(
+            s,
+            "bead_seat_diameter_m",
+            num(g.bead_seat_diameter),
+            "22.5 in rim bead-seat diameter (published tire-design figure)",
+        );
+        line(s, "rim_width_m", num(g.rim_width), "Table 2.1 (9.00 in)");
+        line(
+            s,
+            "tread_width_m",
+            num(g.tread_width),
+            "published tread width of this tire class",
+        );
+        line(
+            s,
+            "tread_depth_m",
+            num(g.tread_depth),
+            "Table 2.1; the grooves are full depth",
+        );
         s.push_str("# choices (no thesis figure), see TIRE.md\n");
-        s.push_str(&format!(
-            "crown_transverse_radius_m = {} # transverse radius of the tread profile (truck drive tires 0.6-1.0 m)\n",
-            num(g.crown_transverse_radius)
-        ));
-        s.push_str(&format!("belt_spacing_m = {}            # radial distance inner belt level (carcass, belts 11-12) -> outer level (belts 13-14)\n", num(g.belt_spacing)));
-        s.push_str(&format!(
-            "undertread_thickness_m = {}    # outer belt level -> tread base\n",
-            num(g.undertread_thickness)
-        ));
-        s.push_str(&format!(
-            "shoulder_axial_m = {}          # half-width of the tread-shoulder block at the tread base\n",
-            num(g.shoulder_axial)
-        ));
-        s.push_str(&format!(
-            "shoulder_drop_m = {}           # rounding of the shoulder's outer corner\n",
-            num(g.shoulder_drop)
-        ));
-        s.push_str(&format!(
-            "carcass_shoulder_axial_m = {}  # where the sidewall ply leaves the crown (half-width)\n",
-            num(g.carcass_shoulder_axial)
-        ));
-        s.push_str(&format!("max_width_height_fraction = {} # height of the maximum section width above the bead seat / section height\n", num(g.max_width_height_fraction)));
-        s.push_str(&format!(
-            "bead_axial_inset_m = {}        # bead (rim contact) inside the rim flange\n",
-            num(g.bead_axial_inset)
-        ));
-        s.push_str(&format!(
-            "bead_height_m = {}             # bead point above the bead seat\n",
-            num(g.bead_height)
-        ));
-        s.push_str(&format!(
-            "bead_filler_thickness_m = {}   # bead filler (apex) thickness at the bead\n",
-            num(g.bead_filler_thickness)
-        ));
-        s.push_str(&format!(
-            "bead_filler_top_thickness_m = {} # ... at its top\n",
-            num(g.bead_filler_top_thickness)
-        ));
-        s.push_str(&format!(
-            "bead_filler_span = {}          # bead filler height as a fraction of the sidewall meridian\n",
-            num(g.bead_filler_span)
-        ));
-        s.push_str(&format!("sidewall_parent_as_solid = {} # sidewall parts: parent sheet (E, nu, rho, thickness of Table 2.3) as a solid layer\n", g.sidewall_parent_as_solid));
+        line(
+            s,
+            "crown_transverse_radius_m",
+            num(g.crown_transverse_radius),
+            "transverse radius of the tread profile (truck drive tires 0.6-1.0 m)",
+        );
+        line(
+            s,
+            "belt_spacing_m",
+            num(g.belt_spacing),
+            "radial distance inner belt level (carcass, belts 11-12) -> outer level (belts 13-14)",
+        );
+        line(
+            s,
+            "undertread_thickness_m",
+            num(g.undertread_thickness),
+            "outer belt level -> tread base",
+        );
+        line(
+            s,
+            "shoulder_axial_m",
+            num(g.shoulder_axial),
+            "half-width of the tread-shoulder block at the tread base",
+        );
+        line(
+            s,
+            "shoulder_drop_m",
+            num(g.shoulder_drop),
+            "rounding of the shoulder's outer corner",
+        );
+        line(
+            s,
+            "carcass_shoulder_axial_m",
+            num(g.carcass_shoulder_axial),
+            "where the sidewall ply leaves the crown (half-width)",
+        );
+        line(
+            s,
+            "max_width_height_fraction",
+            num(g.max_width_height_fraction),
+            "height of the maximum section width above the bead seat / section height",
+        );
+        line(
+            s,
+            "bead_axial_inset_m",
+            num(g.bead_axial_inset),
+            "bead (rim contact) inside the rim flange",
+        );
+        line(s, "bead_height_m", num(g.bead_height), "bead point above the bead seat");
+        line(
+            s,
+            "bead_filler_thickness_m",
+            num(g.bead_filler_thickness),
+            "bead filler (apex) thickness at the bead",
+        );
+        line(
+            s,
+            "bead_filler_top_thickness_m",
+            num(g.bead_filler_top_thickness),
+            "... at its top",
+        );
+        line(
+            s,
+            "bead_filler_span",
+            num(g.bead_filler_span),
+            "bead filler height as a fraction of the sidewall meridian",
+        );
+        line_at(
+            s,
+            30,
+            "sidewall_parent_as_solid",
+            g.sidewall_parent_as_solid.to_string(),
+            "sidewall parts: parent sheet (E, nu, rho, thickness of Table 2.3) as a solid layer",
+        );
         s.push_str("                                 # outside the carcass line, cords as membranes on it (bending stiffness: no wrinkling)\n");
-        s.push_str(&format!("fit_inflated_diameter = {}     # correct the mould's crown radius so that the inflated outer diameter is outer_diameter_m\n", g.fit_inflated_diameter));
-        s.push_str(&format!("fit_inflated_width = {}       # correct the sidewall bulge for section_width_m (false: the nominal section is the\n", g.fit_inflated_width));
+        line(
+            s,
+            "fit_inflated_diameter",
+            g.fit_inflated_diameter.to_string(),
+            "correct the mould's crown radius so that the inflated outer diameter is outer_diameter_m",
+        );
+        line_at(
+            s,
+            30,
+            "fit_inflated_width",
+            g.fit_inflated_width.to_string(),
+            "correct the sidewall bulge for section_width_m (false: the nominal section is the",
+        );
         s.push_str("                                 # stress-free shape; with Table 2.3's carcass moduli the sidewall stretches ~10 % at 85 psi)\n\n");
     }
 
     /// `[tread_pattern]`, `[inflation]` and `[rim]`.
-    fn write_pattern_inflation_rim(&self, s: &mut String) {
+    fn write_pattern_inflation_rim(&self, s: &mut String, notes: &KeyNotes) {
         s.push_str("[tread_pattern]\n");
-        s.push_str(
-            "# The thesis's lug pattern (rectangular lugs, V grooves) simplified to full-depth circumferential\n",
-        );
-        s.push_str("# grooves (mirrored about the mid-plane): about 20 % void, as drive treads; no lateral grooves.\n");
+        match notes.get("tread_pattern") {
+            Some(n) => s.push_str(&format!("# {n}\n")),
+            None => {
+                s.push_str(
+                    "# The thesis's lug pattern (rectangular lugs, V grooves) simplified to full-depth circumferential\n",
+                );
+                s.push_str(
+                    "# grooves (mirrored about the mid-plane): about 20 % void, as drive treads; no lateral grooves.\n",
+                );
+            }
+        }
         s.push_str(&format!(
             "groove_centers_m = {:?}\n",
             self.grooves.iter().map(|g| g.center).collect::<Vec<_>>()
@@ -839,16 +923,33 @@ impl TireDescription {
             "groove_widths_m = {:?}\n\n",
             self.grooves.iter().map(|g| g.width).collect::<Vec<_>>()
         ));
+        let note = |key: &str, default: &str| notes.get(key).cloned().unwrap_or_else(|| default.to_string());
         s.push_str("[inflation]\n");
         s.push_str(&format!(
-            "pressure_Pa = {}   # 85 psi, every rigid-ring test of the thesis (follower pressure on the cavity)\n\n",
-            num(self.inflation_pressure)
+            "pressure_Pa = {}   # {}\n\n",
+            num(self.inflation_pressure),
+            note(
+                "inflation.pressure_Pa",
+                "85 psi, every rigid-ring test of the thesis (follower pressure on the cavity)"
+            )
         ));
         s.push_str("[rim]\n");
-        s.push_str("# rigid and not modelled (the beads are fixed to it); values of Slade 2009, Table 5.4\n");
-        s.push_str(&format!("mass_kg = {}\n", num(self.rim_mass)));
-        s.push_str(&format!("spin_inertia_kg_m2 = {}\n", num(self.rim_spin_inertia)));
-        s.push_str(&format!("tilt_inertia_kg_m2 = {}\n\n", num(self.rim_tilt_inertia)));
+        if notes.is_empty() {
+            s.push_str("# rigid and not modelled (the beads are fixed to it); values of Slade 2009, Table 5.4\n");
+            s.push_str(&format!("mass_kg = {}\n", num(self.rim_mass)));
+            s.push_str(&format!("spin_inertia_kg_m2 = {}\n", num(self.rim_spin_inertia)));
+            s.push_str(&format!("tilt_inertia_kg_m2 = {}\n\n", num(self.rim_tilt_inertia)));
+            return;
+        }
+        s.push_str("# rigid and not modelled (the beads are fixed to it)\n");
+        for (key, v) in [
+            ("mass_kg", self.rim_mass),
+            ("spin_inertia_kg_m2", self.rim_spin_inertia),
+            ("tilt_inertia_kg_m2", self.rim_tilt_inertia),
+        ] {
+            s.push_str(&format!("{key} = {} # {}\n", num(v), note(&format!("rim.{key}"), "")));
+        }
+        s.push('\n');
     }
 
     /// The Mooney–Rivlin solids `[solid.*]` (Table 2.2).

@@ -50,6 +50,7 @@ pub mod dynamic;
 pub mod road_test;
 pub mod rolling;
 pub mod section;
+pub mod sizing;
 pub mod statics;
 
 pub use crate::vtest::{Curve, Fidelity, MeshStats, RATED_LOAD, TestOptions, VirtualTestResult};

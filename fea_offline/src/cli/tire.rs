@@ -1,5 +1,5 @@
 //! The tire's subcommands of the `fea_offline` binary (flattened into its command list):
-//! `test NAME`, `calibrate`, `tire-info`. Also the test dispatcher the pipeline uses.
+//! `test NAME`, `calibrate`, `tire-info`, `new-tire`. Also the test dispatcher the pipeline uses.
 
 use fe_engine::error::FeError;
 use fe_tire::tire::*;
@@ -78,6 +78,56 @@ pub enum TireCmd {
         #[arg(long)]
         pressure: Option<f64>,
     },
+    /// Writes a tire file for a radial truck tire of any size: the template's construction (the
+    /// RHD 315/80R22.5 of Slade 2009) scaled to the size by stated rules, written in the file
+    /// (`fe_tire::tire::sizing`); the FE tire is built from it (Quick) before it is written.
+    NewTire(NewTireArgs),
+}
+
+/// `fea_offline new-tire`.
+#[derive(clap::Args)]
+pub struct NewTireArgs {
+    /// Size designation: `315/80R22.5` (metric) or `12R22.5` (inch-coded).
+    pub designation: String,
+    /// Output tire file.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Rim width, inches (default: the standard rim nearest 0.74 x the section width).
+    #[arg(long)]
+    pub rim_width_in: Option<f64>,
+    /// Load index (100–180), single fitment.
+    #[arg(long, conflicts_with = "rated_load")]
+    pub load_index: Option<u32>,
+    /// Rated load, N (instead of the load index).
+    #[arg(long)]
+    pub rated_load: Option<f64>,
+    /// Tread: rib, lug or mixed.
+    #[arg(long, default_value = "lug")]
+    pub tread: String,
+    /// New tread depth, m (default: typical of the tread).
+    #[arg(long)]
+    pub tread_depth: Option<f64>,
+    /// Reference inflation pressure, Pa (default: --ktot-pressure).
+    #[arg(long)]
+    pub pressure: Option<f64>,
+    /// The maker's vertical stiffness, N/m (with --ktot-load and --ktot-pressure).
+    #[arg(long, requires_all = ["ktot_load", "ktot_pressure"])]
+    pub ktot: Option<f64>,
+    /// Load of --ktot, N.
+    #[arg(long, requires = "ktot")]
+    pub ktot_load: Option<f64>,
+    /// Inflation pressure of --ktot, Pa.
+    #[arg(long, requires = "ktot")]
+    pub ktot_pressure: Option<f64>,
+    /// The tire's weighed mass, kg.
+    #[arg(long)]
+    pub mass: Option<f64>,
+    /// The maker's unloaded outer diameter, m (default: the designation's nominal).
+    #[arg(long)]
+    pub outer_diameter: Option<f64>,
+    /// Template tire file (default: fea_offline/tires/rhd_315_80r22_5.toml).
+    #[arg(long)]
+    pub template: Option<PathBuf>,
 }
 
 fn fmt_row(key: &str, v: f64, published: Option<f64>, corrected: Option<f64>) -> String {
@@ -239,7 +289,65 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             load,
         } => calibrate_tire(&tire, out, quick, target, load),
         TireCmd::TireInfo { tire, quick, pressure } => tire_info(&tire, quick, pressure),
+        TireCmd::NewTire(a) => new_tire(&a),
     }
+}
+
+/// `new-tire`: the sized description, checked by building its FE tire, then written.
+fn new_tire(a: &NewTireArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    use fe_tire::tire::sizing::{Designation, INCH, LoadRating, MakerData, TireSpec, TreadKind};
+    let rating = match (a.load_index, a.rated_load) {
+        (Some(i), _) => LoadRating::Index(i),
+        (None, Some(l)) => LoadRating::Load(l),
+        (None, None) => return Err("give --load-index or --rated-load".into()),
+    };
+    let tread = TreadKind::from_name(&a.tread).ok_or_else(|| format!("--tread {}: use rib, lug or mixed", a.tread))?;
+    let spec = TireSpec {
+        designation: Designation::parse(&a.designation)?,
+        rim_width: a.rim_width_in.map(|w| w * INCH),
+        rating,
+        tread,
+        tread_depth: a.tread_depth,
+        pressure: a.pressure,
+        maker: MakerData {
+            ktot: a
+                .ktot
+                .zip(a.ktot_load)
+                .zip(a.ktot_pressure)
+                .map(|((k, l), p)| (k, l, p)),
+            mass: a.mass,
+            outer_diameter: a.outer_diameter,
+        },
+    };
+    let template = a
+        .template
+        .clone()
+        .unwrap_or_else(|| tires_dir().join("rhd_315_80r22_5.toml"));
+    let sized = spec.size(&TireDescription::from_file(&template)?)?;
+    let text = sized.to_toml_string();
+    let desc = TireDescription::from_toml_str(&text, &a.out.display().to_string())?;
+    let t = FeTire::build(&desc, desc.inflation_pressure, Fidelity::Quick)?;
+    outfiles::write_atomic(&a.out, text)?;
+    println!("{} -> {}", desc.name, a.out.display());
+    println!(
+        "  inflated at {:.1} kPa (Quick): outer radius {:.4} m (designation {:.4}), overall width {:.4} m",
+        t.pressure / 1e3,
+        t.r0,
+        0.5 * desc.geometry.outer_diameter,
+        t.section_width
+    );
+    let maker = a
+        .mass
+        .map(|m| format!(", maker {m} kg ({:+.1} %)", 100.0 * (t.masses.total / m - 1.0)));
+    println!("  FE tire mass {:.2} kg{}", t.masses.total, maker.unwrap_or_default());
+    println!("  rated load {:.0} N", sized.rated_load);
+    if let Some((k, l, _)) = spec.maker.ktot {
+        println!(
+            "  next: fea_offline calibrate --tire {} --target {k} --load {l}",
+            a.out.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The soil of `--surface` and its material (`--soil-model`, else the file's default), checked
