@@ -4,8 +4,9 @@
 # slurmctld and slurmd on localhost (its own slurm.conf and state in a temporary directory, no
 # cgroups), plans a small Quick sweep, submits it with `fea_offline submit --slurm`, requeues
 # one array task while it runs (as Slurm does when a node fails: `--requeue`), cancels another
-# (scancel), submits again (only the missing case runs), waits for the collect job and checks the collected tables against a local run of the same manifest
-# (`submit --local`). Usage: tests/slurm/run_slurm_test.sh [path/to/fea_offline]
+# (scancel), submits again (only the missing case runs), waits for the collect job and checks
+# the collected tables against a local run of the same manifest (`submit --local`).
+# Usage: tests/slurm/run_slurm_test.sh [path/to/fea_offline]   (KEEP=1: keep its directory)
 #
 # The sweep: the rigid-road table at 10 and 18.911 kN at Quick. Its cheap cases (masses,
 # load-deflection, tread-only: ≈ 1–10 s each) run as FE tests on the cluster; the
@@ -20,15 +21,21 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$(pwd)
-BIN=${1:-$ROOT/target/release/fea_offline}
-BIN=$(realpath "$BIN")
 T0=$(date +%s)
 say() { echo "[slurm test +$(($(date +%s) - T0)) s] $*"; }
-
 if [ "$(id -u)" != 0 ]; then
     echo "run as root (it installs packages and starts the Slurm daemons)" >&2
     exit 2
 fi
+if [ $# -ge 1 ]; then
+    BIN=$(realpath "$1")
+else
+    # (a fresh clone: the release binary is built first; cargo does nothing if it is up to date)
+    say "building fea_offline (release)"
+    cargo build --release -q -p fea_offline
+    BIN=$ROOT/target/release/fea_offline
+fi
+
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     say "installing slurm-wlm and munge"
     export DEBIAN_FRONTEND=noninteractive
@@ -36,6 +43,7 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
         (apt-get update -q >/dev/null && apt-get install -y -q slurm-wlm munge >/dev/null)
 fi
 
+T_CLUSTER=$(date +%s) # (the binary built and the packages installed)
 W=$(mktemp -d /tmp/fea_slurm.XXXXXX)
 chmod 755 "$W" # munged runs as the munge user
 export SLURM_CONF=$W/etc/slurm.conf
@@ -197,7 +205,7 @@ echo "$SUB"
 echo "$SUB" | grep -q "^cases .* (1 tasks: $VICTIM)" || { echo "the second submission is not the one missing case" >&2; exit 1; }
 wait_gone "$(echo "$SUB" | awk '/^collect/ {print $2}')"
 [ -s "$W/slurm_tables/table.toml" ] || { echo "no table collected:" >&2; cat "$W/slurm_results/slurm/collect.out" >&2; exit 1; }
-T_SLURM=$(($(date +%s) - T0))
+T_SLURM=$(($(date +%s) - T_CLUSTER))
 say "collected through Slurm"
 
 wait "$LOCAL" || { cat "$W/local.log" >&2; exit 1; }
@@ -211,4 +219,4 @@ for f in table.toml table_thesis_method.toml; do
 done
 cmp <(mask "$W/slurm_results/results.json") <(mask "$W/local_results/results.json")
 diff -r "$W/slurm_results/targets" "$W/local_results/targets"
-say "equal: the tables, results.json and targets of Slurm and of the local run ($N cases; Slurm part ${T_SLURM} s)"
+say "equal: the tables, results.json and targets of Slurm and of the local run ($N cases; ${T_SLURM} s from starting the cluster to the tables collected through it)"
