@@ -6,22 +6,15 @@
 //! across the C boundary) and checks the state mask before doing anything.
 
 use crate::ffi::*;
-use crate::instance::{INSTANCE_MAGIC, Instance, STATE_MAGIC, Saved};
+use crate::handle;
+use crate::instance::{Instance, Saved};
 use crate::log::Logger;
 use crate::model::Model;
 use crate::uri::resource_path;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic payload".to_string()
-    }
-}
+pub use crate::handle::panic_text;
 
 /// Run `f` on the instance behind `c`; NULL or foreign pointers give `fmi2Error` (nothing can
 /// be logged without an instance), panics are caught.
@@ -33,29 +26,20 @@ pub unsafe fn with_instance<M: Model>(
     function: &str,
     f: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
 ) -> Fmi2Status {
-    if c.is_null() {
-        return Fmi2Status::Error;
-    }
-    let p = c as *mut Instance<M>;
-    // SAFETY: the caller guarantees `c` came from `instantiate`; the magic check catches the
-    // common mistake of passing another FMU's or a freed instance.
-    if unsafe { (*p).magic } != INSTANCE_MAGIC {
-        return Fmi2Status::Error;
-    }
-    match catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *p }))) {
-        Ok(s) => s,
-        Err(payload) => {
-            // SAFETY: as above; the closure's borrow ended with the unwind.
-            let inst = unsafe { &mut *p };
-            let text = panic_text(payload.as_ref());
+    unsafe {
+        handle::guard(c, Fmi2Status::Error, f, |inst: &mut Instance<M>, text| {
             inst.fail(&format!(
                 "{function}: internal error (caught panic: {text}); the instance must be reset"
             ))
-        }
+        })
     }
 }
 
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+/// `n` elements at `p` (any `p` when `n` is 0); `None` for NULL.
+///
+/// # Safety
+/// A non-NULL `p` points to `n` elements.
+pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
@@ -66,7 +50,11 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+/// [`slice`], mutable.
+///
+/// # Safety
+/// A non-NULL `p` points to `n` elements.
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
@@ -77,7 +65,11 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-unsafe fn cstr(p: *const c_char) -> Option<String> {
+/// A C string as text (lossy UTF-8); `None` for NULL.
+///
+/// # Safety
+/// A non-NULL `p` is NUL-terminated.
+pub unsafe fn cstr(p: *const c_char) -> Option<String> {
     if p.is_null() {
         None
     } else {
@@ -202,22 +194,7 @@ pub unsafe fn instantiate<M: Model>(
 /// # Safety
 /// `c` from [`instantiate`] (or NULL); not used afterwards.
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    let p = c as *mut Instance<M>;
-    // SAFETY: see `with_instance`.
-    if unsafe { (*p).magic } != INSTANCE_MAGIC {
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `p` came from `Box::into_raw` in `instantiate`; the magic is cleared so that a
-        // second free of the same pointer is caught while the memory is still mapped.
-        unsafe {
-            (*p).magic = 0;
-            drop(Box::from_raw(p));
-        }
-    }));
+    unsafe { handle::free::<Instance<M>>(c) }
 }
 
 /// `fmi2SetDebugLogging`.
@@ -471,16 +448,7 @@ pub unsafe fn set_string<M: Model>(
 }
 
 unsafe fn saved_ref<'a, M: Model>(p: Fmi2FmuState) -> Option<&'a mut Saved<M>> {
-    if p.is_null() {
-        return None;
-    }
-    let s = p as *mut Saved<M>;
-    // SAFETY: FMU states are pointers this module returned; the magic catches foreign ones.
-    if unsafe { (*s).magic } != STATE_MAGIC {
-        None
-    } else {
-        Some(unsafe { &mut *s })
-    }
+    unsafe { handle::recover::<Saved<M>>(p) }
 }
 
 /// `fmi2GetFMUstate`: reuses `*state` when it is one of ours, else allocates.
@@ -496,10 +464,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
             let Some(saved) = i.get_state() else {
                 return Fmi2Status::Error;
             };
-            match saved_ref::<M>(*state) {
-                Some(existing) => *existing = saved,
-                None => *state = Box::into_raw(Box::new(saved)) as Fmi2FmuState,
-            }
+            handle::store(state, saved);
             Fmi2Status::Ok
         })
     }
@@ -524,19 +489,9 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> 
 /// FMI pointers.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
-        with_instance::<M>(c, "fmi2FreeFMUstate", |i| {
-            if state.is_null() || (*state).is_null() {
-                return Fmi2Status::Ok; // nothing to free
-            }
-            match saved_ref::<M>(*state) {
-                Some(s) => {
-                    s.magic = 0;
-                    drop(Box::from_raw(s as *mut Saved<M>));
-                    *state = std::ptr::null_mut();
-                    Fmi2Status::Ok
-                }
-                None => i.fail("fmi2FreeFMUstate: not an FMU state of this FMU"),
-            }
+        with_instance::<M>(c, "fmi2FreeFMUstate", |i| match handle::release::<Saved<M>>(state) {
+            true => Fmi2Status::Ok,
+            false => i.fail("fmi2FreeFMUstate: not an FMU state of this FMU"),
         })
     }
 }
@@ -582,17 +537,10 @@ pub unsafe fn serialize_fmu_state<M: Model>(
                 return i.fail("fmi2SerializeFMUstate: FMUstate is NULL or not an FMU state of this FMU");
             };
             let bytes = i.serialize(s);
-            if bytes.len() != size {
-                return i.fail(&format!(
-                    "fmi2SerializeFMUstate: size = {size}, but fmi2SerializedFMUstateSize is {}",
-                    bytes.len()
-                ));
+            match handle::copy_serialized(&bytes, buf as *mut u8, size, "fmi2SerializedFMUstateSize") {
+                Ok(()) => Fmi2Status::Ok,
+                Err(e) => i.fail(&format!("fmi2SerializeFMUstate: {e}")),
             }
-            let Some(out) = slice_mut(buf as *mut u8, size) else {
-                return i.fail("fmi2SerializeFMUstate: serializedState is NULL");
-            };
-            out.copy_from_slice(&bytes);
-            Fmi2Status::Ok
         })
     }
 }
@@ -617,10 +565,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             };
             match i.deserialize(data) {
                 Ok(saved) => {
-                    match saved_ref::<M>(*state) {
-                        Some(existing) => *existing = saved,
-                        None => *state = Box::into_raw(Box::new(saved)) as Fmi2FmuState,
-                    }
+                    handle::store(state, saved);
                     Fmi2Status::Ok
                 }
                 Err(e) => i.fail(&format!("fmi2DeSerializeFMUstate: {e}")),

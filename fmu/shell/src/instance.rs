@@ -11,7 +11,7 @@ use crate::ffi::Fmi2Status;
 use crate::log::Logger;
 use crate::model::{Env, Model, StepFailure};
 use crate::ser::{Put, Reader};
-use crate::vars::{Causality, Kind, Values, Var, Variability};
+use crate::vars::{Kind, Values, Var};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -158,6 +158,20 @@ pub struct Instance<M: Model> {
     pub(crate) log: Logger,
     pub(crate) resources: Option<PathBuf>,
     pub(crate) core: Core<M>,
+}
+
+impl<M: Model> crate::handle::Handle for Instance<M> {
+    const MAGIC: u64 = INSTANCE_MAGIC;
+    fn magic_mut(&mut self) -> &mut u64 {
+        &mut self.magic
+    }
+}
+
+impl<M: Model> crate::handle::Handle for Saved<M> {
+    const MAGIC: u64 = STATE_MAGIC;
+    fn magic_mut(&mut self) -> &mut u64 {
+        &mut self.magic
+    }
 }
 
 /// 64-bit FNV-1a.
@@ -372,43 +386,7 @@ impl<M: Model> Instance<M> {
     /// Whether `v` may be set in the current state (FMI 2.0, table in section 4.2.4).
     fn settable(&self, v: &Var) -> Result<(), String> {
         let st = self.core.state;
-        let ok = match (v.causality, v.variability) {
-            (Causality::Input, _) => true,
-            (Causality::Parameter, Variability::Tunable) => true,
-            (Causality::Parameter, _) => matches!(st, State::Instantiated | State::InitializationMode),
-            _ => false,
-        };
-        if ok {
-            Ok(())
-        } else if matches!(v.causality, Causality::Parameter) {
-            Err(format!(
-                "{} is a fixed parameter and cannot be set in state '{}'",
-                v.name,
-                st.name()
-            ))
-        } else {
-            Err(format!(
-                "{} has causality {} and cannot be set",
-                v.name,
-                v.causality.xml()
-            ))
-        }
-    }
-
-    fn check_range(v: &Var, x: f64) -> Result<(), String> {
-        if v.causality != Causality::Parameter {
-            return Ok(()); // inputs are checked by the model at the step, where a discard is possible
-        }
-        if !x.is_finite() {
-            return Err(format!("parameter {} = {x} must be a finite number", v.name));
-        }
-        if let Some(lo) = v.min.filter(|lo| x < *lo) {
-            return Err(format!("parameter {} = {x} is below its minimum {lo}", v.name));
-        }
-        if let Some(hi) = v.max.filter(|hi| x > *hi) {
-            return Err(format!("parameter {} = {x} is above its maximum {hi}", v.name));
-        }
-        Ok(())
+        v.settable(matches!(st, State::Instantiated | State::InitializationMode), st.name())
     }
 
     /// Check a setter's arguments, then apply `write` to each (vr, index) — all or nothing.
@@ -459,7 +437,7 @@ impl<M: Model> Instance<M> {
             "fmi2SetReal",
             vrs,
             Kind::Real,
-            |v, i| Self::check_range(v, values[i]),
+            |v, i| v.check_value(values[i]),
             |vals, vr, i| vals.real[vr] = values[i],
         )
     }
@@ -470,7 +448,7 @@ impl<M: Model> Instance<M> {
             "fmi2SetInteger",
             vrs,
             Kind::Integer,
-            |v, i| Self::check_range(v, values[i] as f64),
+            |v, i| v.check_value(values[i] as f64),
             |vals, vr, i| vals.int[vr] = values[i],
         )
     }
@@ -671,19 +649,7 @@ impl<M: Model> Instance<M> {
         out.put_u8(c.stop_time.is_some() as u8);
         out.put_f64(c.stop_time.unwrap_or(0.0));
         out.put_u8(c.dirty as u8);
-        let vars = M::variables();
-        out.put_u32(vars.len() as u32);
-        for (i, v) in vars.iter().enumerate() {
-            match v.kind {
-                Kind::Real => out.put_f64(c.values.real[i]),
-                Kind::Integer => out.put_u32(c.values.int[i] as u32),
-                Kind::Boolean => out.put_u8(c.values.boolean[i] as u8),
-                Kind::String => out.put_bytes(c.values.string[i].as_bytes()),
-            }
-        }
-        let mut model = Vec::new();
-        c.model.write_state(&mut model);
-        out.put_bytes(&model);
+        crate::ser::put_values_and_model(&mut out, M::variables(), &c.values, &c.model);
         out
     }
 
@@ -710,35 +676,11 @@ impl<M: Model> Instance<M> {
         let has_stop = r.u8()? != 0;
         let stop = r.f64()?;
         let dirty = r.u8()? != 0;
-        let vars = M::variables();
-        let n = r.u32()? as usize;
-        if n != vars.len() {
-            return Err(format!("serialized state has {n} variables, this FMU {}", vars.len()));
-        }
-        let mut values = Values::start(vars);
-        for (i, v) in vars.iter().enumerate() {
-            match v.kind {
-                Kind::Real => values.real[i] = r.f64()?,
-                Kind::Integer => values.int[i] = r.u32()? as i32,
-                Kind::Boolean => values.boolean[i] = r.u8()? != 0,
-                Kind::String => {
-                    values.string[i] =
-                        CString::new(r.bytes()?.to_vec()).map_err(|_| format!("string {} contains NUL", v.name))?
-                }
-            }
-        }
-        let blob = r.bytes()?;
-        r.finish()?;
-        let mut model = self.core.model.clone();
-        let mut mr = Reader::new(blob);
-        {
-            let env = Env {
-                resources: self.resources.as_deref(),
-                log: &self.log,
-            };
-            model.read_state(&mut mr, &values, &env)?;
-        }
-        mr.finish()?;
+        let env = Env {
+            resources: self.resources.as_deref(),
+            log: &self.log,
+        };
+        let (values, model) = crate::ser::read_values_and_model(&mut r, M::variables(), &self.core.model, &env)?;
         Ok(Saved {
             magic: STATE_MAGIC,
             guid_hash,

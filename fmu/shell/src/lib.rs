@@ -11,6 +11,7 @@
 
 pub mod api;
 pub mod ffi;
+pub mod handle;
 pub mod instance;
 pub mod log;
 pub mod model;

@@ -2,7 +2,7 @@
 //! categories.
 
 use crate::ffi::{Fmi2CallbackFunctions, Fmi2Status};
-use std::ffi::{CString, c_int};
+use std::ffi::{CString, c_char, c_int, c_void};
 
 /// The log categories declared in `modelDescription.xml` (name, description).
 pub const CATEGORIES: [(&str, &str); 5] = [
@@ -10,14 +10,14 @@ pub const CATEGORIES: [(&str, &str); 5] = [
         "logEvents",
         "Initialization, parameter set loading, surface switches and other events (off unless loggingOn)",
     ),
-    ("logStatusWarning", "Messages with status fmi2Warning"),
+    ("logStatusWarning", "Messages with status Warning"),
     (
         "logStatusDiscard",
-        "Messages with status fmi2Discard: a rejected communication step",
+        "Messages with status Discard: a rejected communication step",
     ),
     (
         "logStatusError",
-        "Messages with status fmi2Error: illegal calls, invalid arguments, parameter errors",
+        "Messages with status Error: illegal calls, invalid arguments, parameter errors",
     ),
     ("logAll", "All of the above"),
 ];
@@ -56,6 +56,27 @@ impl Category {
     }
 }
 
+/// A logger taking the message as plain text: `void log(environment, status, category, message)`
+/// (FMI 3.0's `fmi3LogMessageCallback`; the status is passed as an `int`, whose values 0..4
+/// are the same in both standards).
+pub type PlainLogger = Option<unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char)>;
+
+/// Where log messages go.
+#[derive(Debug, Clone, Copy)]
+pub enum Sink {
+    /// FMI 2.0: the master's callbacks; the logger is variadic and reads the message as a
+    /// printf format (so '%' is escaped).
+    Fmi2(Fmi2CallbackFunctions),
+    /// A plain-text logger and its environment pointer (FMI 3.0); the instance name is not
+    /// passed, the environment identifies the instance to the importer.
+    Plain {
+        /// The callback.
+        callback: PlainLogger,
+        /// The importer's `instanceEnvironment`.
+        environment: *mut c_void,
+    },
+}
+
 /// The master's logger and what it wants to hear.
 ///
 /// Defaults: events are logged when `loggingOn` is true; warnings, discards and errors are
@@ -63,16 +84,21 @@ impl Category {
 /// switches their category off.
 #[derive(Debug, Clone)]
 pub struct Logger {
-    callbacks: Fmi2CallbackFunctions,
+    sink: Sink,
     instance_name: CString,
     enabled: [bool; 4],
 }
 
 impl Logger {
-    /// A logger for an instance.
+    /// A logger for an instance of an FMI 2.0 FMU.
     pub fn new(callbacks: Fmi2CallbackFunctions, instance_name: CString, logging_on: bool) -> Self {
+        Self::with_sink(Sink::Fmi2(callbacks), instance_name, logging_on)
+    }
+
+    /// A logger for an instance, writing to `sink`.
+    pub fn with_sink(sink: Sink, instance_name: CString, logging_on: bool) -> Self {
         Self {
-            callbacks,
+            sink,
             instance_name,
             enabled: [logging_on, true, true, true],
         }
@@ -113,22 +139,36 @@ impl Logger {
         if !self.enabled(status) {
             return;
         }
-        let Some(logger) = self.callbacks.logger else { return };
-        // The message is a printf format for the master: escape '%' and drop NULs.
-        let text = message.replace('\0', " ").replace('%', "%%");
-        let Ok(text) = CString::new(text) else { return };
         let category = Category::of(status).name();
-        // SAFETY: the logger is the master's callback with the FMI signature; every string
-        // passed is a valid NUL-terminated C string that outlives the call, and the format has
-        // no conversion specifications (all '%' are escaped), so no variadic arguments are read.
-        unsafe {
-            logger(
-                self.callbacks.component_environment,
-                self.instance_name.as_ptr(),
-                status as c_int,
-                category.as_ptr(),
-                text.as_ptr(),
-            );
+        match self.sink {
+            Sink::Fmi2(callbacks) => {
+                let Some(logger) = callbacks.logger else { return };
+                // The message is a printf format for the master: escape '%' and drop NULs.
+                let text = message.replace('\0', " ").replace('%', "%%");
+                let Ok(text) = CString::new(text) else { return };
+                // SAFETY: the logger is the master's callback with the FMI signature; every
+                // string passed is a valid NUL-terminated C string that outlives the call, and
+                // the format has no conversion specifications (all '%' are escaped), so no
+                // variadic arguments are read.
+                unsafe {
+                    logger(
+                        callbacks.component_environment,
+                        self.instance_name.as_ptr(),
+                        status as c_int,
+                        category.as_ptr(),
+                        text.as_ptr(),
+                    );
+                }
+            }
+            Sink::Plain { callback, environment } => {
+                let Some(logger) = callback else { return };
+                let Ok(text) = CString::new(message.replace('\0', " ")) else {
+                    return;
+                };
+                // SAFETY: the importer's callback with the plain signature; the strings are
+                // valid NUL-terminated C strings that outlive the call.
+                unsafe { logger(environment, status as c_int, category.as_ptr(), text.as_ptr()) };
+            }
         }
     }
 }

@@ -52,10 +52,23 @@ pub fn target_dir() -> Option<PathBuf> {
     Some(dir.parent()?.to_path_buf())
 }
 
-/// Write `<out>` as an FMU of model `M` from the shared library `so` and resource files
+/// Write `<out>` as an FMI 2.0 FMU of model `M` from the shared library `so` and resource files
 /// (path inside `resources/`, contents).
 pub fn write_fmu<M: Model>(out: &Path, so: &Path, resources: &[(String, Vec<u8>)]) -> Result<(), String> {
-    let info = M::info();
+    let description = crate::xml::model_description::<M>(&crate::xml::generation_time());
+    write_archive(out, so, &description, platform(), M::info().model_identifier, resources)
+}
+
+/// Write the `.fmu` zip `<out>`: `modelDescription.xml` (`description`),
+/// `binaries/<binary_dir>/<identifier><DLL suffix>` (the shared library `so`) and `resources/`.
+pub fn write_archive(
+    out: &Path,
+    so: &Path,
+    description: &str,
+    binary_dir: &str,
+    identifier: &str,
+    resources: &[(String, Vec<u8>)],
+) -> Result<(), String> {
     let binary = std::fs::read(so).map_err(|e| format!("{}: cannot read the FMU binary: {e}", so.display()))?;
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -70,18 +83,8 @@ pub fn write_fmu<M: Model>(out: &Path, so: &Path, resources: &[(String, Vec<u8>)
             .map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(data).map_err(|e| format!("{name}: {e}"))
     };
-    add(
-        &mut zip,
-        "modelDescription.xml",
-        crate::xml::model_description::<M>(&crate::xml::generation_time()).as_bytes(),
-        0o644,
-    )?;
-    let so_name = format!(
-        "binaries/{}/{}{}",
-        platform(),
-        info.model_identifier,
-        std::env::consts::DLL_SUFFIX
-    );
+    add(&mut zip, "modelDescription.xml", description.as_bytes(), 0o644)?;
+    let so_name = format!("binaries/{binary_dir}/{identifier}{}", std::env::consts::DLL_SUFFIX);
     add(&mut zip, &so_name, &binary, 0o755)?;
     zip.add_directory("resources/", opts).map_err(|e| e.to_string())?;
     for (name, data) in resources {

@@ -1,4 +1,9 @@
-//! Little-endian byte writer and bounds-checked reader for serialized FMU states.
+//! Little-endian byte writer and bounds-checked reader for serialized FMU states, and the part
+//! of a serialized state both standards share (the variable values and the model's own state).
+
+use crate::model::{Env, Model};
+use crate::vars::{Kind, Values, Var};
+use std::ffi::CString;
 
 /// Append values to a byte vector.
 pub trait Put {
@@ -100,4 +105,53 @@ impl<'a> Reader<'a> {
             ))
         }
     }
+}
+
+/// Append the variable values of table `vars` and the model's own state.
+pub fn put_values_and_model<M: Model>(out: &mut Vec<u8>, vars: &[Var], values: &Values, model: &M) {
+    out.put_u32(vars.len() as u32);
+    for (i, v) in vars.iter().enumerate() {
+        match v.kind {
+            Kind::Real => out.put_f64(values.real[i]),
+            Kind::Integer => out.put_u32(values.int[i] as u32),
+            Kind::Boolean => out.put_u8(values.boolean[i] as u8),
+            Kind::String => out.put_bytes(values.string[i].as_bytes()),
+        }
+    }
+    let mut blob = Vec::new();
+    model.write_state(&mut blob);
+    out.put_bytes(&blob);
+}
+
+/// Read what [`put_values_and_model`] wrote; the model starts as a copy of `current` and reads
+/// its state with the values read (so it may rebuild itself from their parameters).
+pub fn read_values_and_model<M: Model>(
+    r: &mut Reader,
+    vars: &[Var],
+    current: &M,
+    env: &Env,
+) -> Result<(Values, M), String> {
+    let n = r.u32()? as usize;
+    if n != vars.len() {
+        return Err(format!("serialized state has {n} variables, this FMU {}", vars.len()));
+    }
+    let mut values = Values::start(vars);
+    for (i, v) in vars.iter().enumerate() {
+        match v.kind {
+            Kind::Real => values.real[i] = r.f64()?,
+            Kind::Integer => values.int[i] = r.u32()? as i32,
+            Kind::Boolean => values.boolean[i] = r.u8()? != 0,
+            Kind::String => {
+                values.string[i] =
+                    CString::new(r.bytes()?.to_vec()).map_err(|_| format!("string {} contains NUL", v.name))?
+            }
+        }
+    }
+    let blob = r.bytes()?;
+    r.finish()?;
+    let mut model = current.clone();
+    let mut mr = Reader::new(blob);
+    model.read_state(&mut mr, &values, env)?;
+    mr.finish()?;
+    Ok((values, model))
 }

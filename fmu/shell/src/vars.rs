@@ -251,6 +251,52 @@ impl Var {
     }
 }
 
+impl Var {
+    /// Whether the variable may be set now: inputs and tunable parameters always (in the states
+    /// where setters are allowed at all), fixed parameters only when `before_step` (instantiated
+    /// or initialization mode), nothing else. `state` names the state for the message.
+    pub fn settable(&self, before_step: bool, state: &str) -> Result<(), String> {
+        let ok = match (self.causality, self.variability) {
+            (Causality::Input, _) => true,
+            (Causality::Parameter, Variability::Tunable) => true,
+            (Causality::Parameter, _) => before_step,
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else if matches!(self.causality, Causality::Parameter) {
+            Err(format!(
+                "{} is a fixed parameter and cannot be set in state '{state}'",
+                self.name
+            ))
+        } else {
+            Err(format!(
+                "{} has causality {} and cannot be set",
+                self.name,
+                self.causality.xml()
+            ))
+        }
+    }
+
+    /// Check a value about to be set: a parameter must be finite and within its range; inputs
+    /// are checked by the model at the step, where a discard is possible.
+    pub fn check_value(&self, x: f64) -> Result<(), String> {
+        if self.causality != Causality::Parameter {
+            return Ok(());
+        }
+        if !x.is_finite() {
+            return Err(format!("parameter {} = {x} must be a finite number", self.name));
+        }
+        if let Some(lo) = self.min.filter(|lo| x < *lo) {
+            return Err(format!("parameter {} = {x} is below its minimum {lo}", self.name));
+        }
+        if let Some(hi) = self.max.filter(|hi| x > *hi) {
+            return Err(format!("parameter {} = {x} is above its maximum {hi}", self.name));
+        }
+        Ok(())
+    }
+}
+
 const fn str_eq(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {

@@ -45,7 +45,12 @@ fn fnv128(data: &[u8]) -> u128 {
 
 /// The GUID of model `M`: `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` from the description.
 pub fn guid<M: Model>() -> String {
-    let h = fnv128(render::<M>("", "").as_bytes());
+    guid_of(&render::<M>("", ""))
+}
+
+/// A GUID-formatted 128-bit hash of `text` (a description rendered without GUID and date).
+pub fn guid_of(text: &str) -> String {
+    let h = fnv128(text.as_bytes());
     let x = format!("{h:032x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -135,32 +140,7 @@ fn render<M: Model>(guid: &str, date: &str) -> String {
         "  <CoSimulation modelIdentifier=\"{}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>",
         esc(info.model_identifier)
     );
-    if !info.units.is_empty() {
-        o.push_str("  <UnitDefinitions>\n");
-        for u in info.units {
-            let _ = write!(o, "    <Unit name=\"{}\">\n      <BaseUnit", esc(u.name));
-            for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-                if e != 0 {
-                    let _ = write!(o, " {k}=\"{e}\"");
-                }
-            }
-            o.push_str("/>\n    </Unit>\n");
-        }
-        o.push_str("  </UnitDefinitions>\n");
-    }
-    o.push_str("  <LogCategories>\n");
-    for (name, desc) in CATEGORIES {
-        let _ = writeln!(o, "    <Category name=\"{name}\" description=\"{}\"/>", esc(desc));
-    }
-    o.push_str("  </LogCategories>\n");
-    let (t0, t1, h) = info.default_experiment;
-    let _ = writeln!(
-        o,
-        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        num(t0),
-        num(t1),
-        num(h)
-    );
+    common_elements(&mut o, info);
     o.push_str("  <ModelVariables>\n");
     for (i, v) in vars.iter().enumerate() {
         variable(&mut o, i, v);
@@ -194,6 +174,37 @@ fn render<M: Model>(guid: &str, date: &str) -> String {
     }
     o.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
     o
+}
+
+/// The elements both standards write alike between the interface element and the variables:
+/// `UnitDefinitions`, `LogCategories`, `DefaultExperiment`.
+pub fn common_elements(o: &mut String, info: &crate::model::ModelInfo) {
+    if !info.units.is_empty() {
+        o.push_str("  <UnitDefinitions>\n");
+        for u in info.units {
+            let _ = write!(o, "    <Unit name=\"{}\">\n      <BaseUnit", esc(u.name));
+            for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
+                if e != 0 {
+                    let _ = write!(o, " {k}=\"{e}\"");
+                }
+            }
+            o.push_str("/>\n    </Unit>\n");
+        }
+        o.push_str("  </UnitDefinitions>\n");
+    }
+    o.push_str("  <LogCategories>\n");
+    for (name, desc) in CATEGORIES {
+        let _ = writeln!(o, "    <Category name=\"{name}\" description=\"{}\"/>", esc(desc));
+    }
+    o.push_str("  </LogCategories>\n");
+    let (t0, t1, h) = info.default_experiment;
+    let _ = writeln!(
+        o,
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        num(t0),
+        num(t1),
+        num(h)
+    );
 }
 
 /// `seconds` since the Unix epoch as `YYYY-MM-DDThh:mm:ssZ`.
