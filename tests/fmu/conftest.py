@@ -2,6 +2,7 @@
 
 Paths (environment variables override the defaults, relative to the repository root):
   RING_FMU         target/fmu/RigidRingTire.fmu   the packaged tire FMU
+  RING_FMU3        target/fmu/RigidRingTire3.fmu  the same tire as an FMI 3.0 FMU
   PASSTHROUGH_FMU  target/fmu/PassThrough.fmu     the pass-through FMU (benchmark floor)
   RING_DIRECT      target/release/ring_direct     ring_model run directly (no FMI)
   TIRE_SET_FMU     target/fmu/RigidRingTireSet.fmu  the packaged tire-set FMU
@@ -28,6 +29,22 @@ def _path(var, default):
 @pytest.fixture(scope="session")
 def fmu_path():
     return _path("RING_FMU", "target/fmu/RigidRingTire.fmu")
+
+
+@pytest.fixture(scope="session")
+def fmu3_path():
+    return _path("RING_FMU3", "target/fmu/RigidRingTire3.fmu")
+
+
+@pytest.fixture(scope="session")
+def unzipdir3(fmu3_path):
+    yield from _extracted(fmu3_path, "ring_fmu3_pytest_")
+
+
+@pytest.fixture(scope="session")
+def md3(unzipdir3):
+    import fmpy
+    return fmpy.read_model_description(unzipdir3)
 
 
 @pytest.fixture(scope="session")
