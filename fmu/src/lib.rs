@@ -158,6 +158,7 @@ impl Model for TireFmu {
         let (Some(b), Some(run)) = (self.built.as_ref(), self.wheel.as_mut()) else {
             return Err(StepFailure::Error("internal: stepping before initialization".into()));
         };
+        wheel::check_step_size(h, b.internal_step)?;
         let inp = wheel::read_inputs(v, VARIABLES, &WheelVrs::TIRE, v.r(vr::MU_SCALE)).map_err(StepFailure::Discard)?;
         let k = b
             .models

@@ -805,6 +805,23 @@ pub fn write_outputs(v: &mut Values, w: &WheelVrs, o: &HostOutput, patch: &SoilP
     v.int[w.active as usize] = active as i32;
 }
 
+/// The most internal RK4 steps one communication step may take: 10⁶ (500 s at the default
+/// internal step, about a second of computing). A longer step is refused (`fmi2Discard`,
+/// state unchanged) instead of running for hours, or, for a huge size, for ever.
+pub const MAX_INTERNAL_STEPS: f64 = 1e6;
+
+/// Refuse a communication step of `h` that would take more than [`MAX_INTERNAL_STEPS`]
+/// internal steps of `internal_step`.
+pub fn check_step_size(h: f64, internal_step: f64) -> Result<(), StepFailure> {
+    let n = h / internal_step;
+    if n <= MAX_INTERNAL_STEPS {
+        return Ok(());
+    }
+    Err(StepFailure::Discard(format!(
+        "communicationStepSize = {h} s is {n:.3e} internal steps of internal_step = {internal_step} s; at most {MAX_INTERNAL_STEPS:.0e} per communication step (the inputs are held over a step: take shorter ones)"
+    )))
+}
+
 /// A step error's message with what may help.
 pub fn step_error_text(e: &StepError) -> String {
     match e {

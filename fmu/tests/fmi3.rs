@@ -13,10 +13,9 @@ mod master3;
 mod support;
 
 use fmi3_shell::ffi::Fmi3Status;
-use fmi3_shell::vars::{Kind3, table3};
 use master3::*;
 use ring_fmu::direct::{self, N_INPUTS};
-use ring_fmu::{VARIABLES, vr};
+use ring_fmu::vr;
 use std::sync::OnceLock;
 use support::*;
 
@@ -34,41 +33,7 @@ fn fmu2() -> &'static Fmu {
 
 fn fmu3() -> &'static Fmu3 {
     static FMU: OnceLock<Fmu3> = OnceLock::new();
-    FMU.get_or_init(|| {
-        let path = packaged_fmu(
-            "RING_FMU3",
-            "RigidRingTire3",
-            &ring_fmu::cdylib_name(),
-            ring_fmu::package3,
-        );
-        let dir = unpack(&path, "fmi3_v3");
-        if is_temporary_for("RING_FMU3", &path) {
-            let _ = std::fs::remove_file(&path);
-        }
-        Fmu3::load(&dir, "RigidRingTire")
-    })
-}
-
-/// The 3.0 value references covering the table slots `slots` (each variable wholly inside),
-/// and their element count.
-fn vrs3(slots: std::ops::RangeInclusive<u32>) -> (Vec<u32>, usize) {
-    let t = table3(VARIABLES);
-    let (lo, hi) = (*slots.start() as usize, *slots.end() as usize);
-    let vrs: Vec<u32> = t
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.kind != Kind3::Time && v.first >= lo && v.first + v.len - 1 <= hi)
-        .map(|(i, _)| i as u32)
-        .collect();
-    let n = vrs.iter().map(|&i| t[i as usize].len).sum();
-    assert_eq!(n, hi - lo + 1, "the slots {lo}..={hi} split a 3.0 array");
-    (vrs, n)
-}
-
-fn vr3(slot: u32) -> u32 {
-    fmi3_shell::vars::vr3_of_slot(&table3(VARIABLES), slot as usize)
-        .unwrap()
-        .0
+    FMU.get_or_init(|| load_tire_fmu3("fmi3_v3"))
 }
 
 fn apply3(inst: &Inst3, inp: &[f64; N_INPUTS]) -> Fmi3Status {

@@ -244,8 +244,9 @@ pub enum StepError {
     /// The step size is not a positive finite number.
     #[error("step size {0} s must be a positive finite number")]
     BadStep(f64),
-    /// The state became non-finite (the inputs drove the model outside its range).
-    #[error("the tire state became non-finite at the end of the step")]
+    /// The state or the wheel loads became non-finite (the inputs drove the model outside its
+    /// range).
+    #[error("the tire state or its loads became non-finite at the end of the step")]
     Diverged,
 }
 
@@ -487,10 +488,12 @@ impl Tire {
                 1.0,
             ),
         };
-        self.soil_patch = soil.last_patch().unwrap_or_default();
-        if !belt.to_array().iter().all(|v| v.is_finite()) {
+        let global = Self::global(&frame, &rim.advanced(dt), out);
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !(finite(&belt.to_array()) && finite(&global.force) && finite(&global.moment)) {
             return Err(StepError::Diverged);
         }
+        self.soil_patch = soil.last_patch().unwrap_or_default();
         self.state = Snapshot {
             belt,
             heading: frame.heading,
@@ -499,7 +502,7 @@ impl Tire {
         if blend >= 1.0 {
             self.from = None;
         }
-        Ok(Self::global(&frame, &rim.advanced(dt), out))
+        Ok(global)
     }
 
     fn global(frame: &WheelFrame, rim: &RimState, out: TireOutput) -> HostOutput {

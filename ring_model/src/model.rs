@@ -1135,7 +1135,15 @@ impl TireModel {
             let inv_cap = 1.0 / cap0;
             let (nx, ny) = (fex * inv_cap, fey * inv_cap);
             let y = (nx * nx + ny * ny).sqrt();
-            if y > 0.0 {
+            if !y.is_finite() {
+                // no grip to speak of (μ = 0, or a cap too small for 1/cap): the limit of the
+                // expression below as the cap goes to zero, q ψ(y) n = (F_e / y) ψ(y) → F_e ψ'(∞);
+                // the tread forces are then capped to (next to) nothing
+                (
+                    g.inv_kk * self.shape_x.final_slope() * fex,
+                    g.inv_kf * self.shape_y.final_slope() * fey,
+                )
+            } else if y > 0.0 {
                 let q = cap0 / y;
                 (
                     q * g.inv_kk * self.shape_x.psi(y) * nx,

@@ -113,6 +113,13 @@ impl SlipShape {
         (2.0 * t3 - 3.0 * t2 + 1.0) * p0 + (t3 - 2.0 * t2 + t) * m0 + (-2.0 * t3 + 3.0 * t2) * p1 + (t3 - t2) * m1
     }
 
+    /// The slope of ψ at large y (1 for the linear damper, [`SLOPE_MAX`] for the others): the
+    /// limit of the sliding slip per unit of force as the friction cap goes to zero.
+    #[inline]
+    pub fn final_slope(&self) -> f64 {
+        if self.linear { 1.0 } else { SLOPE_MAX }
+    }
+
     /// Whether this is the thesis's linear damper.
     pub fn is_linear(&self) -> bool {
         self.linear

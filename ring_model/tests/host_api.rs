@@ -152,3 +152,45 @@ fn rolling_onto_sand_blends_over_one_contact_length() {
     let mid = blended[100 + 32];
     assert!(mid < blended[99] && mid > instant[100 + 32], "{mid}");
 }
+
+#[test]
+fn without_friction_the_tread_carries_no_tangential_force() {
+    // μ scale 0 (ice at its limit), or so small that 1/cap overflows: the slip dampers' sliding
+    // slips take their limit as the cap goes to zero, so a braking, slipping wheel gets the
+    // normal load and no friction (on sand the compaction resistance still pushes back: it is
+    // not friction)
+    for (surface, mu) in [
+        ("rigid_road", 0.0),
+        ("dense_sand", 0.0),
+        ("rigid_road", 5e-324),
+        ("rigid_road", 1e-300),
+    ] {
+        let mut t = tire(surface);
+        let p = t.model.tire;
+        let z = p.r0 - 18911.0 / p.kbz - (18911.0 + p.mb * GRAVITY) / p.kvr;
+        let ice = TerrainInput {
+            mu_scale: mu,
+            ..TerrainInput::level(0.0)
+        };
+        let braking = |i: usize| {
+            let mut k = kin(i as f64 * 1e-3, z, 10.0, 0.05);
+            k.angular_velocity[0] *= 0.8;
+            k.angular_velocity[1] *= 0.8;
+            k
+        };
+        t.initialize(&braking(0), &ice).unwrap();
+        for i in 0..300 {
+            let out = t.step(&braking(i), &ice, 1e-3).unwrap();
+            assert!(
+                out.force.iter().chain(&out.moment).all(|x| x.is_finite()),
+                "{surface}: {out:?}"
+            );
+            // the cap: μ F_z, below 1e-290 N here
+            assert!(out.tire.fy_contact.abs() < 1e-290, "{surface}, μ scale {mu}: {out:?}");
+            if surface == "rigid_road" {
+                assert!(out.tire.fx_contact.abs() < 1e-290, "{surface}, μ scale {mu}: {out:?}");
+            }
+            assert!(out.force[2] > 1e3, "{surface}: Fz {}", out.force[2]);
+        }
+    }
+}

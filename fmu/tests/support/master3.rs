@@ -312,3 +312,46 @@ impl Drop for Inst3<'_> {
         unsafe { (self.fmu.free_instance)(self.c) }
     }
 }
+
+// ---- the tire FMU's 3.0 view -----------------------------------------------------------
+
+use fmi3_shell::vars::{Kind3, table3, vr3_of_slot};
+use ring_fmu::VARIABLES;
+
+/// The packaged tire FMU for FMI 3.0 (`$RING_FMU3`, else packaged now), unpacked under `tag`
+/// and loaded.
+pub fn load_tire_fmu3(tag: &str) -> Fmu3 {
+    use crate::support::{is_temporary_for, packaged_fmu, unpack};
+    let path = packaged_fmu(
+        "RING_FMU3",
+        "RigidRingTire3",
+        &ring_fmu::cdylib_name(),
+        ring_fmu::package3,
+    );
+    let dir = unpack(&path, tag);
+    if is_temporary_for("RING_FMU3", &path) {
+        let _ = std::fs::remove_file(&path);
+    }
+    Fmu3::load(&dir, "RigidRingTire")
+}
+
+/// The 3.0 value references covering the table slots `slots` (each variable wholly inside),
+/// and their element count.
+pub fn vrs3(slots: std::ops::RangeInclusive<u32>) -> (Vec<u32>, usize) {
+    let t = table3(VARIABLES);
+    let (lo, hi) = (*slots.start() as usize, *slots.end() as usize);
+    let vrs: Vec<u32> = t
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.kind != Kind3::Time && v.first >= lo && v.first + v.len - 1 <= hi)
+        .map(|(i, _)| i as u32)
+        .collect();
+    let n = vrs.iter().map(|&i| t[i as usize].len).sum();
+    assert_eq!(n, hi - lo + 1, "the slots {lo}..={hi} split a 3.0 array");
+    (vrs, n)
+}
+
+/// The 3.0 value reference of the variable holding table slot `slot`.
+pub fn vr3(slot: u32) -> u32 {
+    vr3_of_slot(&table3(VARIABLES), slot as usize).unwrap().0
+}

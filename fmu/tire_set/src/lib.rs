@@ -353,6 +353,7 @@ impl Model for TireSetFmu {
         let (Some(b), Some(terrain)) = (self.built.as_ref(), self.terrain.as_mut()) else {
             return Err(StepFailure::Error("internal: stepping before initialization".into()));
         };
+        wheel::check_step_size(h, b.internal_step)?;
         b.read_all(v, &mut self.scratch).map_err(StepFailure::Discard)?;
         for (i, (run, (inp, k))) in self.wheels.iter_mut().zip(&self.scratch).enumerate() {
             let out = run.step(&b.models, *k, inp, h, Some(terrain), env).map_err(|e| {
