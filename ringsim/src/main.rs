@@ -287,6 +287,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         None => ScenarioConfig::default(),
     };
     apply_overrides(cli, &mut config)?;
+    check_run_length(cli)?;
     check_soil_options(cli)?;
     config.validate("command line")?;
     let load = cli.load.unwrap_or_else(|| set.nominal_load());
@@ -525,12 +526,56 @@ fn check_soil_options(cli: &Cli) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The most internal steps one run of a test may take when its length is given (about a
+/// minute of computing), and the number above which ringsim says the run will take a while.
+const MAX_RUN_STEPS: f64 = 1e8;
+/// The fastest scenario speed ringsim runs, m/s.
+const MAX_SPEED: f64 = 100.0;
+const LONG_RUN_STEPS: f64 = 1e6;
+
+/// Refuse a --duration, --dt or --internal-step that would run for hours (or for ever), and say
+/// so on stderr when a run will take a while.
+fn check_run_length(cli: &Cli) -> Result<(), Failure> {
+    if !(cli.internal_step.is_finite() && cli.internal_step >= 1e-6) {
+        return Err(Failure(format!(
+            "--internal-step {:e}: must be at least 1e-6 s (the model needs no finer steps; the FMU's range is the same)",
+            cli.internal_step
+        )));
+    }
+    if !(cli.dt.is_finite() && cli.dt >= 1e-6) {
+        return Err(Failure(format!(
+            "--dt {:e}: the time step must be at least 1e-6 s (every step of the history is recorded)",
+            cli.dt
+        )));
+    }
+    let Some(d) = cli.duration.filter(|d| d.is_finite() && *d > 0.0) else {
+        return Ok(());
+    };
+    let steps = d / cli.internal_step.min(cli.dt);
+    let name = cli.scenario.name();
+    if steps > MAX_RUN_STEPS {
+        return Err(Failure(format!(
+            "--duration {d}: {steps:.1e} steps of {} s per run, more than {MAX_RUN_STEPS:.0e} (about a minute of computing); the tests settle within seconds",
+            cli.internal_step.min(cli.dt)
+        )));
+    }
+    if steps > LONG_RUN_STEPS {
+        eprintln!("ringsim {name}: --duration {d} s is {steps:.1e} steps per run; this takes a while");
+    }
+    Ok(())
+}
+
 /// Apply --speed and --duration to the scenario's settings.
 fn apply_overrides(cli: &Cli, c: &mut ScenarioConfig) -> Result<(), Failure> {
     let name = cli.scenario.name();
     if let Some(v) = cli.speed {
         if !(v.is_finite() && v > 0.0) {
             return Err(Failure(format!("--speed {v}: must be a positive number of m/s")));
+        }
+        if v > MAX_SPEED {
+            return Err(Failure(format!(
+                "--speed {v:e}: at most {MAX_SPEED} m/s (the contact's equations stay non-stiff for the internal step up to about 60 m/s, and a road's profile is laid out for the whole run)"
+            )));
         }
         match cli.scenario {
             Scenario::Cleat => c.cleat.speed = v,

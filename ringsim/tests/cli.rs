@@ -135,6 +135,22 @@ fn bad_input_is_one_readable_line() {
 }
 
 #[test]
+fn absurd_lengths_and_speeds_are_refused_or_announced() {
+    // a run that would take years is refused at once, with the numbers
+    fails_with_one_line(&["steering", "--duration", "1e12"], "steps of 0.0005 s per run");
+    fails_with_one_line(&["cleat", "--duration", "1e12"], "more than 1e8");
+    fails_with_one_line(&["cleat", "--dt", "1e-300"], "at least 1e-6 s");
+    fails_with_one_line(&["cleat", "--internal-step", "1e-12"], "at least 1e-6 s");
+    // a speed whose road profile would not fit in memory
+    fails_with_one_line(&["cleat", "--speed", "1e12"], "at most 100 m/s");
+    // a long but finite run says so before it starts
+    let o = ringsim(&["drop", "--duration", "600"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("1.2e6 steps per run; this takes a while"), "{err}");
+}
+
+#[test]
 fn params_lists_every_parameter_once() {
     let o = ringsim(&["params"]);
     assert!(o.status.success());
