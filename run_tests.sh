@@ -40,4 +40,13 @@ if [ -x fmu/build_and_test.sh ]; then
     fmu/build_and_test.sh
 fi
 
+echo "== Python package ringtire: the wheel (maturin, on the workspace's build), installed into the venv, pytest"
+# the FMUs go into the wheel (ringtire.fmu_path)
+mkdir -p python/pysrc/ringtire/fmu
+cp target/fmu/RigidRingTire.fmu target/fmu/RigidRingTire3.fmu python/pysrc/ringtire/fmu/
+CARGO_TARGET_DIR="$PWD/target" .venv/bin/maturin build --release -m python/Cargo.toml -i .venv/bin/python
+WHEEL="$(ls -t target/wheels/ringtire-*.whl | head -1)"
+.venv/bin/python -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps "$WHEEL"
+.venv/bin/python -m pytest python/tests -q
+
 echo "== all tests passed"

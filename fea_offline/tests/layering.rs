@@ -219,6 +219,7 @@ fn crates_use_only_what_the_architecture_allows() {
         ("fmi2_shell", &[]),
         ("fmi3_shell", &["fmi2_shell"]),
         ("ringsim", &["ring_model", "outfiles"]),
+        ("ringtire", &["ring_model"]),
         ("ring_fmu", &["ring_model", "fmi2_shell", "fmi3_shell"]),
         ("tire_set_fmu", &["ring_model", "fmi2_shell"]),
         ("passthrough_fmu", &["fmi2_shell"]),

@@ -113,32 +113,6 @@ pub fn print_identify(meta: &Meta, reports: &[Report]) {
     }
 }
 
-/// The JSON key of a quantity: the plain key where it is free; a second surface's repeat of a
-/// key gets the surface as prefix (`dense_sand_xi_tot`), a repeat on the same surface the test
-/// (`traction_kk_N`: kk comes first from the drum).
-fn unique_key(
-    map: &serde_json::Map<String, serde_json::Value>,
-    key: &str,
-    test: &str,
-    surface: &str,
-    first_surface: &str,
-) -> String {
-    if !map.contains_key(key) {
-        return key.to_string();
-    }
-    let test = test.replace('-', "_");
-    let candidates = if surface != first_surface {
-        [format!("{surface}_{key}"), format!("{surface}_{test}_{key}")]
-    } else {
-        [format!("{test}_{key}"), format!("{surface}_{test}_{key}")]
-    };
-    candidates
-        .iter()
-        .find(|k| !map.contains_key(k.as_str()))
-        .cloned()
-        .unwrap_or_else(|| candidates[1].clone())
-}
-
 /// One flat JSON object: identified values under their keys, set values under `set_<key>`.
 pub fn print_json(meta: &Meta, reports: &[Report]) {
     print_json_with(meta, reports, Vec::new());
@@ -146,6 +120,7 @@ pub fn print_json(meta: &Meta, reports: &[Report]) {
 
 /// [`print_json`] with extra entries appended.
 pub fn print_json_with(meta: &Meta, reports: &[Report], extra: Vec<(String, f64)>) {
+    use ring_model::virtual_tests::Flat;
     use serde_json::{Map, Value, json};
     let mut m = Map::new();
     m.insert("scenario".into(), json!(meta.scenario));
@@ -154,19 +129,13 @@ pub fn print_json_with(meta: &Meta, reports: &[Report], extra: Vec<(String, f64)
     m.insert("load_N".into(), json!(meta.load));
     m.insert("dt_s".into(), json!(meta.dt));
     let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
-    let first = reports.first().map(|r| r.surface.clone()).unwrap_or_default();
-    for r in reports {
-        for q in &r.quantities {
-            let key = unique_key(&m, &q.key, &r.test, &r.surface, &first);
-            m.insert(key.clone(), num(q.value));
-            if let Some(s) = q.set_value {
-                m.insert(format!("set_{key}"), num(s));
-            }
-        }
-        for (k, v) in &r.lists {
-            let key = unique_key(&m, k, &r.test, &r.surface, &first);
-            m.insert(key, Value::Array(v.iter().map(|x| num(*x)).collect()));
-        }
+    let taken: Vec<&str> = m.keys().map(String::as_str).collect();
+    for (k, v) in ring_model::virtual_tests::flat_record(reports, &taken) {
+        let v = match v {
+            Flat::Number(x) => num(x),
+            Flat::List(l) => Value::Array(l.iter().map(|x| num(*x)).collect()),
+        };
+        m.insert(k, v);
     }
     for (k, v) in extra {
         m.insert(k, num(v));

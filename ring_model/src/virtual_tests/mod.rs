@@ -33,7 +33,7 @@ mod report;
 mod run;
 
 pub use config::ScenarioConfig;
-pub use report::{History, Kind, Plot, Quantity, Report, find_spec, json_suffix, set_value};
+pub use report::{Flat, History, Kind, Plot, Quantity, Report, find_spec, flat_record, json_suffix, set_value};
 pub use run::*;
 
 use crate::equilibrium::EquilibriumError;

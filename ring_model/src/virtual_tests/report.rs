@@ -217,3 +217,67 @@ impl Report {
         self.quantities.iter().find(|q| q.name == name)
     }
 }
+
+/// A value of the flat record of a set of reports.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Flat {
+    /// A number (identified, or the set's under `set_<key>`).
+    Number(f64),
+    /// A list (`peak_frequencies_Hz`, …).
+    List(Vec<f64>),
+}
+
+/// The reports as one flat record, in order: each quantity under its key and the set's value
+/// under `set_<key>`, each list under its key. A key is the quantity's own where it is free; a
+/// second surface's repeat of a key gets the surface as prefix (`dense_sand_xi_tot`), a repeat
+/// on the same surface the test (`traction_kk_N`: kk comes first from the drum). ringsim's
+/// `--json` object and the Python package's dictionaries are this record. `taken` are keys
+/// already used (ringsim's run description).
+pub fn flat_record(reports: &[Report], taken: &[&str]) -> Vec<(String, Flat)> {
+    let mut keys: std::collections::HashSet<String> = taken.iter().map(|k| k.to_string()).collect();
+    let mut out = Vec::new();
+    let first = reports.first().map(|r| r.surface.as_str()).unwrap_or_default();
+    for r in reports {
+        for q in &r.quantities {
+            let key = unique_key(&mut keys, &q.key, &r.test, &r.surface, first);
+            out.push((key.clone(), Flat::Number(q.value)));
+            if let Some(s) = q.set_value {
+                let set_key = format!("set_{key}");
+                keys.insert(set_key.clone());
+                out.push((set_key, Flat::Number(s)));
+            }
+        }
+        for (k, v) in &r.lists {
+            let key = unique_key(&mut keys, k, &r.test, &r.surface, first);
+            out.push((key, Flat::List(v.clone())));
+        }
+    }
+    out
+}
+
+/// [`flat_record`]'s key for `key` of `test` on `surface`, taken into `keys`.
+fn unique_key(
+    keys: &mut std::collections::HashSet<String>,
+    key: &str,
+    test: &str,
+    surface: &str,
+    first_surface: &str,
+) -> String {
+    let k = if !keys.contains(key) {
+        key.to_string()
+    } else {
+        let test = test.replace('-', "_");
+        let candidates = if surface != first_surface {
+            [format!("{surface}_{key}"), format!("{surface}_{test}_{key}")]
+        } else {
+            [format!("{test}_{key}"), format!("{surface}_{test}_{key}")]
+        };
+        candidates
+            .iter()
+            .find(|k| !keys.contains(k.as_str()))
+            .cloned()
+            .unwrap_or_else(|| candidates[1].clone())
+    };
+    keys.insert(k.clone());
+    k
+}
