@@ -321,14 +321,28 @@ pub fn iso8608_profile(
     dn: f64,
 ) -> Option<Vec<f64>> {
     use rand::{RngExt, SeedableRng};
-    let gd0 = iso8608_gd0(class)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    iso8608_profile_with(class, || rng.random::<f64>(), count, dx, n_min, n_max, dn)
+}
+
+/// [`iso8608_profile`] with the phases `φᵢ = 2π u()` from the caller's uniform numbers `u()` in
+/// [0, 1), one per line in order of frequency.
+pub fn iso8608_profile_with(
+    class: char,
+    mut u: impl FnMut() -> f64,
+    count: usize,
+    dx: f64,
+    n_min: f64,
+    n_max: f64,
+    dn: f64,
+) -> Option<Vec<f64>> {
+    let gd0 = iso8608_gd0(class)?;
     let mut z = vec![0.0; count];
     let lines = ((n_max - n_min) / dn).floor() as usize + 1;
     for i in 0..lines {
         let n = n_min + i as f64 * dn;
         let amp = (2.0 * gd0 * (n / 0.1).powi(-2) * dn).sqrt();
-        let phase: f64 = rng.random::<f64>() * std::f64::consts::TAU;
+        let phase: f64 = u() * std::f64::consts::TAU;
         // rotating phasor: cos(φ + k ω dx) by complex multiplication, re-anchored every 1024 points
         let w = std::f64::consts::TAU * n * dx;
         let (sw, cw) = w.sin_cos();
