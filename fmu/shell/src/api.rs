@@ -50,7 +50,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-/// [`slice`], mutable.
+/// [`slice()`], mutable.
 ///
 /// # Safety
 /// A non-NULL `p` points to `n` elements.
