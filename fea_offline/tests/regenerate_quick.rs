@@ -320,6 +320,40 @@ fn bad_inputs_fail_before_any_fe_and_write_nothing() {
     );
 }
 
+// ---- the soil tests' physical facts (on the regeneration's results)
+
+/// Load–sinkage on dense sand (Drucker–Prager, Quick): ksoil and ktot,soil positive with
+/// ktot,soil below ksoil (in series with the tire), the sinkage rising with the load, the test
+/// reaching beyond its load, the load balance within 1 %; the motion-resistance case (1.5 bar,
+/// 6 kN) sinks less than the 85 psi tire at 18.9 kN and has a positive compaction resistance
+/// with a coefficient well below 1.
+#[test]
+fn load_sinkage_and_motion_resistance_on_dense_sand() {
+    let r = result("load-sinkage", "dense_sand");
+    let k = r.value("ksoil").unwrap();
+    let kt = r.value("ktot_soil").unwrap();
+    assert!(k > 0.0 && kt > 0.0 && kt < k, "ksoil {k}, ktot_soil {kt}");
+    let c = &r.curves[0];
+    for w in c.x.windows(2) {
+        assert!(w[1] >= w[0] - 1e-4, "sinkage not increasing: {:?}", c.x);
+    }
+    assert!(c.y.last().unwrap() > &LOAD);
+    let res = r.info_value("load_balance_residual_N").unwrap();
+    assert!(res.abs() < 0.01 * LOAD, "load balance residual {res} N");
+    let z_85 = r.info_value("sinkage_at_load_m").unwrap();
+    let (_, out) = run();
+    let m = out
+        .results
+        .iter()
+        .find(|r| r.test == "motion-resistance" && r.surface == "dense_sand")
+        .expect("no motion-resistance on dense_sand");
+    let mr = m.value("motion_resistance").unwrap();
+    let cf = m.value("motion_resistance_coefficient").unwrap();
+    assert!(mr > 0.0 && cf > 0.0 && cf < 1.0, "{mr} {cf}");
+    let z0 = m.info_value("sinkage_z0_m").unwrap();
+    assert!(z0 > 0.0 && z0 < z_85, "z0 {z0} vs {z_85}");
+}
+
 // ---- the road tests' physical facts (on the regeneration's results)
 
 #[test]
