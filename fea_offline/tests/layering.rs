@@ -221,7 +221,7 @@ fn crates_use_only_what_the_architecture_allows() {
         ("ringsim", &["ring_model", "outfiles"]),
         ("ringtire", &["ring_model"]),
         ("ring_fmu", &["ring_model", "fmi2_shell", "fmi3_shell"]),
-        ("tire_set_fmu", &["ring_model", "fmi2_shell"]),
+        ("tire_set_fmu", &["ring_model", "fmi2_shell", "fmi3_shell"]),
         ("passthrough_fmu", &["fmi2_shell"]),
         ("fe_tire", &["fe_engine", "ring_model", "outfiles"]),
         ("fea_offline", &["fe_engine", "fe_tire", "ring_model", "outfiles"]),

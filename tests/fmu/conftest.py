@@ -78,6 +78,22 @@ def set_fmu_path():
 
 
 @pytest.fixture(scope="session")
+def set3_fmu_path():
+    return _path("TIRE_SET_FMU3", "target/fmu/RigidRingTireSet3.fmu")
+
+
+@pytest.fixture(scope="session")
+def set3_unzipdir(set3_fmu_path):
+    yield from _extracted(set3_fmu_path, "tire_set3_pytest_")
+
+
+@pytest.fixture(scope="session")
+def set3_md(set3_unzipdir):
+    import fmpy
+    return fmpy.read_model_description(set3_unzipdir)
+
+
+@pytest.fixture(scope="session")
 def set_direct_exe():
     return _path("TIRE_SET_DIRECT", "target/release/tire_set_direct")
 

@@ -112,6 +112,60 @@ def test_two_wheels_in_line_equal_ring_model_bit_for_bit(set_unzipdir, set_md, s
     assert rear - rut0 < 0.7 * front and rut1 > rut0 and r1 < 0.9 * r0
 
 
+def test_fmi3_set_validates_and_equals_the_fmi2_set_bit_for_bit(set_unzipdir, set_md, set3_fmu_path, set3_unzipdir, set3_md):
+    """RigidRingTireSet3.fmu (the same binary through FMI 3.0, the x/y/z runs as Float64 arrays):
+    fmpy validation clean, and the two wheels in line give the 2.0 FMU's outputs to the bit."""
+    from fmpy.validation import validate_fmu
+    from fmpy.fmi3 import FMU3Slave
+    assert validate_fmu(str(set3_fmu_path)) == []
+    assert set3_md.fmiVersion == "3.0"
+    s, v = slave(set_unzipdir, set_md, "set2")
+    towed = Towed(v, 2, 3.5)
+    s.enterInitializationMode()
+    s.setReal(towed.vin, towed.inputs(0.0))
+    s.exitInitializationMode()
+    two = [s.getReal(towed.vout)] + towed.run(s, 0, 600)
+    s.terminate()
+    s.freeInstance()
+
+    v3 = {x.name: x for x in set3_md.modelVariables}
+    size = lambda name: int(np.prod(v3[name].shape)) if v3[name].shape else 1
+    s3 = FMU3Slave(guid=set3_md.guid, unzipDirectory=set3_unzipdir, modelIdentifier="RigidRingTireSet", instanceName="set3")
+    s3.instantiate()
+    s3.setInt32([v3["wheel_count"].valueReference], [2])
+    ins = [f"wheel[{i}].{a}" for i in range(2) for a in ("pos", "lin_vel", "ang_vel")]
+    outs = [f"wheel[{i}].{a}" for i in range(2) for a in ["force", "moment"] + OUT[6:]]
+    vin, vout = [v3[n].valueReference for n in ins], [v3[n].valueReference for n in outs]
+    n_out = sum(size(n) for n in outs)
+    z, vz, spin = [Z0] * 2, [0.0] * 2, [V / 0.502] * 2
+    x0 = [3.5, 0.0]
+
+    def arrays(t):
+        return [x for i in range(2) for x in (x0[i] + V * t, 0.0, z[i], V, 0.0, vz[i], 0.0, spin[i], 0.0)]
+
+    s3.enterInitializationMode(startTime=0.0)
+    s3.setFloat64(vin, arrays(0.0))
+    s3.exitInitializationMode()
+    three = [s3.getFloat64(vout, nValues=n_out)]
+    for k in range(600):
+        t, t1 = k * H, (k + 1) * H
+        s3.setFloat64(vin, arrays(t))
+        s3.doStep(t, t1 - t)
+        o = s3.getFloat64(vout, nValues=n_out)
+        three.append(o)
+        per = n_out // 2
+        for i in range(2):
+            fz, my = o[i * per + 2], o[i * per + 4]
+            vz[i] += H * (fz - W - C * vz[i]) / (W / G)
+            z[i] += H * vz[i]
+            spin[i] += H * my / I_W
+    s3.terminate()
+    s3.freeInstance()
+    two, three = np.array(two), np.array(three)
+    assert two.shape == three.shape == (601, 2 * len(OUT))
+    assert np.array_equal(two.view(np.uint64), three.view(np.uint64))
+
+
 def test_rollback_reproduces_the_rut_bit_for_bit(set_unzipdir, set_md):
     s, v = slave(set_unzipdir, set_md, "rollback")
     towed = Towed(v, 2, 3.0)

@@ -419,6 +419,13 @@ pub fn cdylib_name() -> String {
 }
 
 fmi2_shell::export_fmi2!(TireSetFmu);
+fmi3_shell::export_fmi3!(TireSetFmu);
+
+/// Build the FMI 3.0 `RigidRingTireSet3.fmu` at `out` from the shared library `so` (the same
+/// binary as the 2.0 FMU's: it exports both standards' functions).
+pub fn package3(out: &std::path::Path, so: &std::path::Path) -> Result<(), String> {
+    fmi3_shell::write_fmu::<TireSetFmu>(out, so, &wheel::resource_files()?)
+}
 
 #[cfg(test)]
 mod tests {
