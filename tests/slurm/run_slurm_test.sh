@@ -44,7 +44,7 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
 fi
 
 T_CLUSTER=$(date +%s) # (the binary built and the packages installed)
-W=$(mktemp -d /tmp/fea_slurm.XXXXXX)
+W=$(mktemp -d -t fea_slurm.XXXXXX)
 chmod 755 "$W" # munged runs as the munge user
 export SLURM_CONF=$W/etc/slurm.conf
 HOST=$(hostname -s)
