@@ -77,6 +77,37 @@ fn out_dict<'py>(py: Python<'py>, o: &HostOutput, active: &str) -> PyResult<Boun
     Ok(d)
 }
 
+impl Tire_ {
+    /// The wheel's kinematics and terrain from `initialize`'s and `step`'s arguments, the
+    /// surface switched first when one is given.
+    #[allow(clippy::too_many_arguments)]
+    fn prepare(
+        &mut self,
+        position: Vec<f64>,
+        velocity: Vec<f64>,
+        quaternion: Vec<f64>,
+        angular_velocity: Vec<f64>,
+        terrain_height: f64,
+        terrain_normal: Vec<f64>,
+        mu_scale: f64,
+        surface: Option<String>,
+    ) -> PyResult<(WheelKinematics, TerrainInput)> {
+        let kt = inputs(
+            position,
+            velocity,
+            quaternion,
+            angular_velocity,
+            terrain_height,
+            terrain_normal,
+            mu_scale,
+        )?;
+        if let Some(s) = surface {
+            self.s.switch(&s).map_err(err)?;
+        }
+        Ok(kt)
+    }
+}
+
 #[pymethods]
 impl Tire_ {
     #[new]
@@ -113,7 +144,7 @@ impl Tire_ {
         mu_scale: f64,
         surface: Option<String>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (k, t) = inputs(
+        let (k, t) = self.prepare(
             position,
             velocity,
             quaternion,
@@ -121,10 +152,8 @@ impl Tire_ {
             terrain_height,
             terrain_normal,
             mu_scale,
+            surface,
         )?;
-        if let Some(s) = surface {
-            self.s.switch(&s).map_err(err)?;
-        }
         let o = self.s.initialize(&k, &t).map_err(err)?;
         out_dict(py, &o, &self.s.surfaces[self.s.active])
     }
@@ -144,7 +173,7 @@ impl Tire_ {
         mu_scale: f64,
         surface: Option<String>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (k, t) = inputs(
+        let (k, t) = self.prepare(
             position,
             velocity,
             quaternion,
@@ -152,10 +181,8 @@ impl Tire_ {
             terrain_height,
             terrain_normal,
             mu_scale,
+            surface,
         )?;
-        if let Some(s) = surface {
-            self.s.switch(&s).map_err(err)?;
-        }
         let o = self.s.step(dt, &k, &t).map_err(err)?;
         out_dict(py, &o, &self.s.surfaces[self.s.active])
     }
