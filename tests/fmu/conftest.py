@@ -6,6 +6,7 @@ Paths (environment variables override the defaults, relative to the repository r
   PASSTHROUGH_FMU  target/fmu/PassThrough.fmu     the pass-through FMU (benchmark floor)
   RING_DIRECT      target/release/ring_direct     ring_model run directly (no FMI)
   TIRE_SET_FMU     target/fmu/RigidRingTireSet.fmu  the packaged tire-set FMU
+  TIRE_SET_FMU3    target/fmu/RigidRingTireSet3.fmu the same tire set as an FMI 3.0 FMU
   TIRE_SET_DIRECT  target/release/tire_set_direct   its wheels run directly on one terrain
 """
 import ctypes
@@ -26,32 +27,6 @@ def _path(var, default):
     return p
 
 
-@pytest.fixture(scope="session")
-def fmu_path():
-    return _path("RING_FMU", "target/fmu/RigidRingTire.fmu")
-
-
-@pytest.fixture(scope="session")
-def fmu3_path():
-    return _path("RING_FMU3", "target/fmu/RigidRingTire3.fmu")
-
-
-@pytest.fixture(scope="session")
-def unzipdir3(fmu3_path):
-    yield from _extracted(fmu3_path, "ring_fmu3_pytest_")
-
-
-@pytest.fixture(scope="session")
-def md3(unzipdir3):
-    import fmpy
-    return fmpy.read_model_description(unzipdir3)
-
-
-@pytest.fixture(scope="session")
-def direct_exe():
-    return _path("RING_DIRECT", "target/release/ring_direct")
-
-
 def _extracted(path, prefix):
     """Unpack an FMU into a fresh folder, yield it, remove it."""
     import fmpy
@@ -61,52 +36,44 @@ def _extracted(path, prefix):
     shutil.rmtree(d, ignore_errors=True)
 
 
-@pytest.fixture(scope="session")
-def unzipdir(fmu_path):
-    yield from _extracted(fmu_path, "ring_fmu_pytest_")
+def _fmu_fixtures(path_name, unzip_name, md_name, var, default):
+    """The session fixtures of one packaged FMU: its path, the folder it is unpacked into and
+    its model description, under the names the tests use."""
+
+    @pytest.fixture(scope="session", name=path_name)
+    def path():
+        return _path(var, default)
+
+    @pytest.fixture(scope="session", name=unzip_name)
+    def unzipdir(request):
+        yield from _extracted(request.getfixturevalue(path_name), f"{unzip_name}_pytest_")
+
+    @pytest.fixture(scope="session", name=md_name)
+    def md(request):
+        import fmpy
+        return fmpy.read_model_description(request.getfixturevalue(unzip_name))
+
+    return path, unzipdir, md
+
+
+fmu_fixtures = _fmu_fixtures("fmu_path", "unzipdir", "md", "RING_FMU", "target/fmu/RigidRingTire.fmu")
+fmu3_fixtures = _fmu_fixtures("fmu3_path", "unzipdir3", "md3", "RING_FMU3", "target/fmu/RigidRingTire3.fmu")
+set_fixtures = _fmu_fixtures("set_fmu_path", "set_unzipdir", "set_md", "TIRE_SET_FMU", "target/fmu/RigidRingTireSet.fmu")
+set3_fixtures = _fmu_fixtures("set3_fmu_path", "set3_unzipdir", "set3_md", "TIRE_SET_FMU3",
+                              "target/fmu/RigidRingTireSet3.fmu")
+# pytest finds fixtures among the module's names
+(fmu_path, unzipdir, md), (fmu3_path, unzipdir3, md3) = fmu_fixtures, fmu3_fixtures
+(set_fmu_path, set_unzipdir, set_md), (set3_fmu_path, set3_unzipdir, set3_md) = set_fixtures, set3_fixtures
 
 
 @pytest.fixture(scope="session")
-def md(unzipdir):
-    import fmpy
-    return fmpy.read_model_description(unzipdir)
-
-
-@pytest.fixture(scope="session")
-def set_fmu_path():
-    return _path("TIRE_SET_FMU", "target/fmu/RigidRingTireSet.fmu")
-
-
-@pytest.fixture(scope="session")
-def set3_fmu_path():
-    return _path("TIRE_SET_FMU3", "target/fmu/RigidRingTireSet3.fmu")
-
-
-@pytest.fixture(scope="session")
-def set3_unzipdir(set3_fmu_path):
-    yield from _extracted(set3_fmu_path, "tire_set3_pytest_")
-
-
-@pytest.fixture(scope="session")
-def set3_md(set3_unzipdir):
-    import fmpy
-    return fmpy.read_model_description(set3_unzipdir)
+def direct_exe():
+    return _path("RING_DIRECT", "target/release/ring_direct")
 
 
 @pytest.fixture(scope="session")
 def set_direct_exe():
     return _path("TIRE_SET_DIRECT", "target/release/tire_set_direct")
-
-
-@pytest.fixture(scope="session")
-def set_unzipdir(set_fmu_path):
-    yield from _extracted(set_fmu_path, "tire_set_pytest_")
-
-
-@pytest.fixture(scope="session")
-def set_md(set_unzipdir):
-    import fmpy
-    return fmpy.read_model_description(set_unzipdir)
 
 
 class Log:
