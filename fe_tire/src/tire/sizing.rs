@@ -169,13 +169,17 @@ impl TreadKind {
     }
 }
 
-/// The load rating: an ISO 4209 load index or a rated load.
+/// The load rating: an ISO 4209 load index or a rated load. It is recorded in the tire file's
+/// header, not used by the FE tire (the virtual tests' loads are the table's), so a tire whose
+/// rating is not known is still sized.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LoadRating {
     /// Load index (single fitment).
     Index(u32),
     /// Rated load, N.
     Load(f64),
+    /// Not known.
+    NotGiven,
 }
 
 /// Load per tire of the load indices 100–180, kg (ISO 4209-1 / ETRTO; the series rises about
@@ -257,8 +261,8 @@ pub struct SizedTire {
     pub spec: TireSpec,
     pub desc: TireDescription,
     pub rules: Vec<Rule>,
-    /// Rated load, N.
-    pub rated_load: f64,
+    /// Rated load, N (`None`: not given).
+    pub rated_load: Option<f64>,
 }
 
 fn input(key: &'static str, value: f64, reason: &str) -> SizingError {
@@ -281,7 +285,7 @@ pub fn standard_rim_width(section_width: f64) -> f64 {
 }
 
 /// Checks the inputs that do not depend on the template.
-fn check(spec: &TireSpec) -> Result<(f64, f64, f64), SizingError> {
+fn check(spec: &TireSpec) -> Result<(f64, Option<f64>, f64), SizingError> {
     let s = spec.designation.section_width;
     let rim = spec.rim_width.unwrap_or_else(|| standard_rim_width(s));
     let (lo, hi) = RIM_FIT;
@@ -298,9 +302,10 @@ fn check(spec: &TireSpec) -> Result<(f64, f64, f64), SizingError> {
         ));
     }
     let rated = match spec.rating {
-        LoadRating::Index(i) => load_index_load(i)?,
-        LoadRating::Load(l) if l.is_finite() && l > 0.0 => l,
+        LoadRating::Index(i) => Some(load_index_load(i)?),
+        LoadRating::Load(l) if l.is_finite() && l > 0.0 => Some(l),
         LoadRating::Load(l) => return Err(input("rated_load_N", l, "must be positive")),
+        LoadRating::NotGiven => None,
     };
     let pressure = match (spec.pressure, spec.maker.ktot) {
         (Some(p), Some((_, _, pk))) if p != pk => {
@@ -523,11 +528,11 @@ impl SizedTire {
             d.rim_code,
             self.spec.tread.name()
         ));
-        let rating = match self.spec.rating {
-            LoadRating::Index(i) => format!("load index {i}"),
-            LoadRating::Load(_) => "given".into(),
-        };
-        s.push_str(&format!("# rated load: {:.0} N ({rating})\n", self.rated_load));
+        match (self.spec.rating, self.rated_load) {
+            (LoadRating::Index(i), Some(l)) => s.push_str(&format!("# rated load: {l:.0} N (load index {i})\n")),
+            (_, Some(l)) => s.push_str(&format!("# rated load: {l:.0} N (given)\n")),
+            (_, None) => s.push_str("# rated load: not given\n"),
+        }
         if let Some((k, load, p)) = self.spec.maker.ktot {
             s.push_str(&format!(
                 "# maker: ktot = {k} N/m at {load} N and {p} Pa; calibrate to it (one factor on the sidewall\n#   parent-sheet E and the undertread, as the thesis did):\n#   fea_offline calibrate --tire <this file> --target {k} --load {load}\n"

@@ -95,7 +95,7 @@ pub struct NewTireArgs {
     /// Rim width, inches (default: the standard rim nearest 0.74 x the section width).
     #[arg(long)]
     pub rim_width_in: Option<f64>,
-    /// Load index (100–180), single fitment.
+    /// Load index (100–180), single fitment (recorded in the file; optional).
     #[arg(long, conflicts_with = "rated_load")]
     pub load_index: Option<u32>,
     /// Rated load, N (instead of the load index).
@@ -299,7 +299,7 @@ fn new_tire(a: &NewTireArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let rating = match (a.load_index, a.rated_load) {
         (Some(i), _) => LoadRating::Index(i),
         (None, Some(l)) => LoadRating::Load(l),
-        (None, None) => return Err("give --load-index or --rated-load".into()),
+        (None, None) => LoadRating::NotGiven,
     };
     let tread = TreadKind::from_name(&a.tread).ok_or_else(|| format!("--tread {}: use rib, lug or mixed", a.tread))?;
     let spec = TireSpec {
@@ -340,7 +340,10 @@ fn new_tire(a: &NewTireArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         .mass
         .map(|m| format!(", maker {m} kg ({:+.1} %)", 100.0 * (t.masses.total / m - 1.0)));
     println!("  FE tire mass {:.2} kg{}", t.masses.total, maker.unwrap_or_default());
-    println!("  rated load {:.0} N", sized.rated_load);
+    match sized.rated_load {
+        Some(l) => println!("  rated load {l:.0} N"),
+        None => println!("  rated load not given"),
+    }
     if let Some((k, l, _)) = spec.maker.ktot {
         println!(
             "  next: fea_offline calibrate --tire {} --target {k} --load {l}",
