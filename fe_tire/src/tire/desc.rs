@@ -757,6 +757,27 @@ impl TireDescription {
         s
     }
 
+    /// The description written again over a file it was read from, keeping that file's own
+    /// words: for a file `new-tire` wrote (its header and each sized key's comment say where the
+    /// value came from), the header and the per-key comments are carried over, so that a tool
+    /// rewriting the file (`fea_offline calibrate`) does not put the template's sources on
+    /// another tire's values. Any other file is written as [`Self::to_toml_string`] writes it.
+    pub fn to_toml_string_over(&self, original: &str) -> String {
+        if !original
+            .lines()
+            .next()
+            .is_some_and(|l| l.starts_with('#') && l.contains("written by `fea_offline new-tire`"))
+        {
+            return self.to_toml_string();
+        }
+        let header: String = original
+            .lines()
+            .take_while(|l| l.starts_with('#') || l.trim().is_empty())
+            .map(|l| format!("{l}\n"))
+            .collect();
+        header + &self.to_toml_string_with(&key_notes_of(original))
+    }
+
     /// `[geometry]`: Table 2.1's dimensions and the shape choices.
     fn write_geometry(&self, s: &mut String, notes: &KeyNotes) {
         let g = &self.geometry;
@@ -1088,6 +1109,39 @@ impl TireDescription {
             ));
         }
     }
+}
+
+/// The per-key comments of a tire file, as [`TireDescription::to_toml_string_with`] takes them:
+/// `section.key` → the comment after `key = value`, and `tread_pattern` → the first comment line
+/// of that section.
+fn key_notes_of(text: &str) -> KeyNotes {
+    let mut notes = KeyNotes::new();
+    let mut section = "";
+    let mut first_in_section = false;
+    for line in text.lines() {
+        let t = line.trim();
+        if let Some(name) = t.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            section = name;
+            first_in_section = true;
+            continue;
+        }
+        if let Some(comment) = t.strip_prefix("# ") {
+            if first_in_section && section == "tread_pattern" {
+                notes.insert(section.to_string(), comment.to_string());
+            }
+            first_in_section = false;
+            continue;
+        }
+        first_in_section = false;
+        if let (Some((key, _)), Some((_, comment)), true) = (
+            t.split_once(" = "),
+            t.split_once(" # "),
+            matches!(section, "geometry" | "inflation" | "rim"),
+        ) {
+            notes.insert(format!("{section}.{}", key.trim()), comment.trim().to_string());
+        }
+    }
+    notes
 }
 
 /// A number as the file writes it (`{:?}`: the shortest text that reads back to the same value).

@@ -713,6 +713,10 @@ mod tests {
             assert!(text.contains(&format!("#   {key}: ")), "{key} not in the rules");
         }
         assert!(text.contains("--target 848550 --load 29912"), "{text}");
+        // rewritten over itself (as `calibrate` writes a sized file), every word is kept
+        assert_eq!(back.to_toml_string_over(&text), text);
+        // and a file that is not `new-tire`'s is written as usual
+        assert_eq!(back.to_toml_string_over("[tire]\n"), back.to_toml_string());
     }
 
     #[test]

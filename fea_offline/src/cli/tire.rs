@@ -489,6 +489,7 @@ fn calibrate_tire(
     load: f64,
 ) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let desc = TireDescription::from_file(tire)?;
+    let original = std::fs::read_to_string(tire)?;
     let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
     let res = calibrate(
         &desc,
@@ -507,7 +508,7 @@ fn calibrate_tire(
             .unwrap_or_else(|| "tire".into());
         tire.with_file_name(format!("{stem}_calibrated.toml"))
     });
-    outfiles::write_atomic(&out, res.desc.to_toml_string())?;
+    outfiles::write_atomic(&out, res.desc.to_toml_string_over(&original))?;
     println!(
         "calibrated: factor {:.5} on {}; ktot {:.2} -> {:.2} kN/m (target {:.2}, {:+.2} %), {} evaluations, {:.0} s; wrote {}",
         res.factor,
