@@ -104,6 +104,8 @@ pub struct Settings {
     pub surface: String,
     /// Static load, N (0: nominal).
     pub static_load: f64,
+    /// Inflation pressure, Pa (0: the set's nominal), for a set tabulated over pressure.
+    pub inflation_pressure: f64,
     /// Internal step, s.
     pub internal_step: f64,
     /// Tire-wide friction scale.
@@ -154,7 +156,8 @@ pub fn run(s: &Settings, rows: &[InputRow]) -> Result<Vec<[f64; N_OUTPUTS]>, Str
     };
     let mut models = Vec::new();
     for n in &names {
-        let r = set.resolve(n, load).map_err(|e| e.to_string())?;
+        let pressure = (s.inflation_pressure > 0.0).then_some(s.inflation_pressure);
+        let r = set.resolve_at(n, load, pressure).map_err(|e| e.to_string())?;
         models.push(TireModel::new(&r, ModelOptions::default()).map_err(|e| e.to_string())?);
     }
     let start = names

@@ -6,7 +6,8 @@
 //! finds parameter sets in the FMU's `resources/`.
 //!
 //! Interface (the table is [`VARIABLES`]; value reference = position in it): parameters
-//! `parameter_set` / `parameter_file`, `surface`, `static_load`, `internal_step`, `mu_scale`,
+//! `parameter_set` / `parameter_file`, `surface`, `static_load`, `inflation_pressure`,
+//! `internal_step`, `mu_scale`,
 //! and for a deformable terrain of the wheel's own `terrain_soil`, `soil_library`,
 //! `terrain_cell_size`, `terrain_height`, `terrain_height_map`;
 //! inputs `wheel.pos.*`, `wheel.rot.e0..e3` (orientation quaternion, body y = spin axis),
@@ -50,6 +51,7 @@ struct Key {
     file: String,
     surface: String,
     static_load: u64,
+    inflation_pressure: u64,
     internal_step: u64,
     terrain: TerrainSpec,
 }
@@ -61,6 +63,7 @@ impl Key {
             file: v.s(vr::PARAMETER_FILE),
             surface: v.s(vr::SURFACE),
             static_load: v.r(vr::STATIC_LOAD).to_bits(),
+            inflation_pressure: v.r(vr::INFLATION_PRESSURE).to_bits(),
             internal_step: v.r(vr::INTERNAL_STEP).to_bits(),
             terrain: TerrainSpec::of(v, &TerrainVrs::TIRE),
         }
@@ -84,7 +87,13 @@ impl Built {
         let key = Key::of(v);
         let set = wheel::load_set(&key.set, &key.file, env)?;
         let with_terrain = !key.terrain.soil.is_empty();
-        let models = TireModels::new(&set, v.r(vr::STATIC_LOAD), with_terrain, env)?;
+        let models = TireModels::new(
+            &set,
+            v.r(vr::STATIC_LOAD),
+            v.r(vr::INFLATION_PRESSURE),
+            with_terrain,
+            env,
+        )?;
         let surface = &key.surface;
         let start_surface = models.surfaces.iter().position(|s| s == surface).ok_or_else(|| {
             format!(
@@ -147,6 +156,7 @@ impl Model for TireFmu {
             .surface_index("terrain.surface", inp.surface, b.start_surface)?;
         let (run, out) = WheelRun::start(&b.models, k, b.internal_step, &inp)?;
         v.set_r(vr::TIRE_STATIC_LOAD, b.models.load);
+        v.set_r(vr::TIRE_PRESSURE, b.models.pressure);
         v.set_r(vr::TIRE_R0, b.models.r0);
         wheel::write_outputs(v, &WheelVrs::TIRE, &out, &run.tire.soil_patch(), k);
         self.terrain = b.terrain.clone();

@@ -48,6 +48,15 @@ pub static VARIABLES: &[Var] = &[
         "Static vertical load the set's tables are interpolated at; 0: the set's nominal load",
     ),
     Var::real_parameter(
+        "inflation_pressure",
+        "Pa",
+        Variability::Fixed,
+        0.0,
+        Some(0.0),
+        Some(2e6),
+        "Inflation pressure the set's tables are interpolated at (bilinear in load and pressure), for a set tabulated over pressure; refused outside the set's table; 0: the set's nominal pressure",
+    ),
+    Var::real_parameter(
         "internal_step",
         "s",
         Variability::Fixed,
@@ -70,6 +79,11 @@ pub static VARIABLES: &[Var] = &[
         "tire.static_load",
         "N",
         "Static load the set was resolved at (static_load, or the nominal load, clamped to the set's table)",
+    ),
+    Var::real_calculated(
+        "tire.inflation_pressure",
+        "Pa",
+        "Inflation pressure the set was resolved at (inflation_pressure, or the nominal one; 0 for a set tabulated at one pressure)",
     ),
     Var::real_calculated("tire.unloaded_radius", "m", "Unloaded radius R0 of the tire"),
     // ---- inputs: wheel centre (rim) in the global frame (ISO 8855: x forward, y left, z up)
@@ -235,8 +249,10 @@ pub mod vr {
     use super::*;
     vr! {
         PARAMETER_SET = "parameter_set", PARAMETER_FILE = "parameter_file", SURFACE = "surface",
-        STATIC_LOAD = "static_load", INTERNAL_STEP = "internal_step", MU_SCALE = "mu_scale",
-        TIRE_STATIC_LOAD = "tire.static_load", TIRE_R0 = "tire.unloaded_radius",
+        STATIC_LOAD = "static_load", INFLATION_PRESSURE = "inflation_pressure",
+        INTERNAL_STEP = "internal_step", MU_SCALE = "mu_scale",
+        TIRE_STATIC_LOAD = "tire.static_load", TIRE_PRESSURE = "tire.inflation_pressure",
+        TIRE_R0 = "tire.unloaded_radius",
         POS_X = "wheel.pos.x", POS_Y = "wheel.pos.y", POS_Z = "wheel.pos.z",
         ROT_E0 = "wheel.rot.e0", ROT_E1 = "wheel.rot.e1", ROT_E2 = "wheel.rot.e2", ROT_E3 = "wheel.rot.e3",
         VEL_X = "wheel.lin_vel.x", VEL_Y = "wheel.lin_vel.y", VEL_Z = "wheel.lin_vel.z",
@@ -425,14 +441,27 @@ pub struct TireModels {
     pub models: Vec<TireModel>,
     /// Static load the set was resolved at, N.
     pub load: f64,
+    /// Inflation pressure the set was resolved at, Pa (0: a set tabulated at one pressure).
+    pub pressure: f64,
     /// Unloaded radius, m.
     pub r0: f64,
 }
 
 impl TireModels {
-    /// The models of `set` at `requested` load (0: the set's nominal load), with the tire on a
-    /// deformable terrain if `deformable`.
-    pub fn new(set: &ParamSet, requested: f64, deformable: bool, env: &Env) -> Result<Self, String> {
+    /// The models of `set` at `requested` load (0: the set's nominal load) and `pressure` (0: the
+    /// set's nominal pressure; another pressure must lie in the set's table), with the tire on
+    /// a deformable terrain if `deformable`.
+    pub fn new(set: &ParamSet, requested: f64, pressure: f64, deformable: bool, env: &Env) -> Result<Self, String> {
+        let pressure = if pressure != 0.0 {
+            Some(
+                set.check_pressure(pressure)
+                    .map_err(|e| format!("inflation_pressure: {e}"))?,
+            )
+        } else {
+            None
+        };
+        let used_pressure = pressure.or(set.nominal_pressure).unwrap_or(0.0);
+        let set = &set.at_pressure(pressure);
         let surfaces = surface_order(set);
         let load = if requested > 0.0 { requested } else { set.nominal_load() };
         let mut models = Vec::with_capacity(surfaces.len() + 1);
@@ -470,15 +499,21 @@ impl TireModels {
             surfaces,
             models,
             load: used_load,
+            pressure: used_pressure,
             r0,
         })
     }
 
     /// The log line of a built FMU: the set, its surfaces, `start` (what the wheels start on,
-    /// if anything is said about it), the static load and the internal step.
+    /// if anything is said about it), the static load, the pressure and the internal step.
     pub fn describe(&self, set: &ParamSet, start: &str, internal_step: f64) -> String {
+        let pressure = if self.pressure > 0.0 {
+            format!(", inflation pressure {} Pa", self.pressure)
+        } else {
+            String::new()
+        };
         format!(
-            "parameter set `{}` from {}: surfaces [{}]{start}, static load {} N, internal step {internal_step} s",
+            "parameter set `{}` from {}: surfaces [{}]{start}, static load {} N{pressure}, internal step {internal_step} s",
             set.name,
             set.origin,
             self.listing(),

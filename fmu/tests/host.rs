@@ -103,6 +103,7 @@ fn fmu_equals_ring_model_run_directly() {
         set_file: f.dir.join("resources/param_sets/rhd_315_80r22_5_corrected.toml"),
         surface: "rigid_road".into(),
         static_load: 0.0,
+        inflation_pressure: 0.0,
         internal_step: 5e-4,
         mu_scale: 1.0,
     };
@@ -747,4 +748,95 @@ fn single_tire_on_its_own_deformable_terrain() {
     for s in [saved, st, st2] {
         assert_eq!(inst.free_state(s), OK);
     }
+}
+
+/// A set tabulated over inflation pressure: `inflation_pressure` picks the set's tables at that
+/// pressure (the FMU equals ring_model resolved there), 0 the nominal one; a pressure outside the
+/// table, or any pressure for a set at one pressure, fails initialization with the reason.
+#[test]
+fn inflation_pressure_interpolates_the_set_and_is_refused_outside_it() {
+    let f = fmu();
+    let corrected = f.dir.join("resources/param_sets/rhd_315_80r22_5_corrected.toml");
+    let text = std::fs::read_to_string(&corrected).unwrap();
+    // the sidewall's vertical stiffness at 500 and 700 kPa (a carcass stiffening with pressure)
+    let two_pressures = text
+        .replace(
+            "loads = { value = [18.911], unit = \"kN\" }",
+            "loads = { value = [18.911], unit = \"kN\" }\npressures = { value = [500, 700], unit = \"kPa\" }\nnominal_pressure = { value = 600, unit = \"kPa\" }",
+        )
+        .replace(
+            "kbz = { value = 802.1806, unit = \"kN/m\" }",
+            "kbz = { value = [[700.0], [900.0]], unit = \"kN/m\" }",
+        );
+    assert_ne!(two_pressures, text);
+    let tmp = std::env::temp_dir().join(format!("ring_fmu_pressures_{}.toml", std::process::id()));
+    std::fs::write(&tmp, &two_pressures).unwrap();
+    let (h, n) = (1e-3, 300);
+    let rows = direct_rows(h, n, 0);
+    let run_at = |pressure: f64| {
+        let inst = f.instance("pressure");
+        assert_eq!(inst.set_string(vr::PARAMETER_FILE, &tmp.display().to_string()), OK);
+        assert_eq!(inst.set_real(&[vr::INFLATION_PRESSURE], &[pressure]), OK);
+        let mut hist = vec![init(&inst, 0.0, &rows[0].values)];
+        hist.extend(run(&inst, 0, h, n, |t| rolling_inputs(t, 0)));
+        let (_, used) = inst.get_real(&[vr::TIRE_PRESSURE]);
+        (hist, used[0])
+    };
+    let direct_at = |pressure: f64| -> Vec<Vec<f64>> {
+        let settings = Settings {
+            set_file: tmp.clone(),
+            surface: "rigid_road".into(),
+            static_load: 0.0,
+            inflation_pressure: pressure,
+            internal_step: ring_model::integrate::DEFAULT_INTERNAL_STEP,
+            mu_scale: 1.0,
+        };
+        direct::run(&settings, &rows)
+            .unwrap()
+            .into_iter()
+            .map(|o| o.to_vec())
+            .collect()
+    };
+    let (at_650, used) = run_at(650e3);
+    assert_eq!(used, 650e3);
+    let (e, ch) = max_rel(&at_650, &direct_at(650e3), 1e-9);
+    assert!(
+        e <= 1e-9,
+        "FMU at 650 kPa differs from ring_model by {e} in {}",
+        direct::OUTPUT_COLUMNS[ch]
+    );
+    let (nominal, used) = run_at(0.0);
+    assert_eq!(used, 600e3);
+    let (e, _) = max_rel(&nominal, &direct_at(600e3), 1e-9);
+    assert!(
+        e <= 1e-9,
+        "FMU at the nominal pressure differs from ring_model at 600 kPa by {e}"
+    );
+    // the stiffer carcass carries more of the bouncing load at the same wheel-centre motion
+    let peak = |h: &[Vec<f64>]| h.iter().map(|r| r[2]).fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        peak(&at_650) > peak(&nominal),
+        "Fz peak {} at 650 kPa, {} at 600",
+        peak(&at_650),
+        peak(&nominal)
+    );
+    // refused: outside the table; any pressure for a set at one pressure
+    for (file, pressure, expect) in [
+        (&tmp, 800e3, "outside the set's table, 500.0–700.0 kPa"),
+        (&corrected, 600e3, "tabulated at one pressure"),
+    ] {
+        let inst = f.instance("pressure_refused");
+        assert_eq!(inst.set_string(vr::PARAMETER_FILE, &file.display().to_string()), OK);
+        assert_eq!(inst.set_real(&[vr::INFLATION_PRESSURE], &[pressure]), OK);
+        assert_eq!(inst.setup(0.0), OK);
+        assert_eq!(inst.enter_init(), OK);
+        assert_eq!(inst.exit_init(), ERROR);
+        let m = inst.messages();
+        assert!(
+            m.iter()
+                .any(|m| m.status == ERROR && m.text.contains("inflation_pressure") && m.text.contains(expect)),
+            "expected `{expect}` in {m:?}"
+        );
+    }
+    let _ = std::fs::remove_file(&tmp);
 }

@@ -1,4 +1,5 @@
-//! Parameter files: reading, validating, writing, built-in sets and interpolation over load.
+//! Parameter files: reading, validating, writing, built-in sets and interpolation over load and
+//! inflation pressure.
 //!
 //! Format (TOML, documented in the README):
 //!
@@ -14,6 +15,21 @@
 //! [tire]                                       # TireParams
 //! kbz = { value = 802.18, unit = "kN/m" }      # a scalar applies at every load,
 //! kvr = { value = [16910], unit = "kN/m" }     # an array gives one value per load
+//! …
+//! ```
+//!
+//! A set may also tabulate over inflation pressure: `[set] pressures` beside `loads`, and a
+//! value is then a scalar (every node), an array of one value per load (the same at every
+//! pressure) or an array of one row per pressure, each row an array of one value per load:
+//!
+//! ```toml
+//! [set]
+//! loads = { value = [10.0, 18.911, 30.0], unit = "kN" }
+//! pressures = { value = [482.6, 586.1], unit = "kPa" }
+//! nominal_pressure = { value = 586.1, unit = "kPa" }   # what the set is used at by default
+//! [tire]
+//! kvr = { value = [[14100, 15300, 16900], [15800, 16900, 18500]], unit = "kN/m" }
+//! cvr = { value = [0.2, 0.25, 0.3], unit = "kN s/m" }  # per load, at every pressure
 //!
 //! [surface.rigid_road]
 //! type = "rigid"                               # RigidParams
@@ -96,6 +112,17 @@ pub enum ParamError {
     /// A value that fails its range (includes NaN and inf); boxed, it is the largest variant.
     #[error(transparent)]
     OutOfRange(Box<OutOfRange>),
+    /// An inflation pressure the set cannot be used at, or sets that cannot be stacked over
+    /// pressure.
+    #[error("parameter set `{set}`: inflation pressure {:.1} kPa: {rule}", .pressure / 1e3)]
+    Pressure {
+        /// The set's name.
+        set: String,
+        /// The pressure asked for, Pa.
+        pressure: f64,
+        /// Why it is refused.
+        rule: String,
+    },
     /// A set or surface name that does not exist.
     #[error("unknown {what} `{name}`; available: {available}")]
     UnknownName {
@@ -151,6 +178,83 @@ pub enum SurfaceTable {
     },
 }
 
+impl SurfaceTable {
+    /// The table of the nodes in `range`.
+    fn nodes(&self, range: std::ops::Range<usize>) -> Self {
+        match self {
+            Self::Rigid(v) => Self::Rigid(v[range].to_vec()),
+            Self::Soil { params, model, bekker } => Self::Soil {
+                params: params[range.clone()].to_vec(),
+                model: *model,
+                bekker: bekker.as_ref().map(|b| b[range].to_vec()),
+            },
+        }
+    }
+
+    /// Each entry moved the fraction `t` toward `other`'s (a table of the same kind and length).
+    fn lerp_with(&mut self, other: &Self, t: f64) {
+        fn mix<T: Copy>(a: &mut [T], b: &[T], f: impl Fn(&T, &T) -> T) {
+            for (x, y) in a.iter_mut().zip(b) {
+                *x = f(x, y);
+            }
+        }
+        match (self, other) {
+            (Self::Rigid(a), Self::Rigid(b)) => mix(a, b, |x, y| x.lerp(y, t)),
+            (
+                Self::Soil { params, bekker, .. },
+                Self::Soil {
+                    params: p2, bekker: b2, ..
+                },
+            ) => {
+                mix(params, p2, |x, y| x.lerp(y, t));
+                if let (Some(a), Some(b)) = (bekker, b2) {
+                    mix(a, b, |x, y| x.lerp(y, t));
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Appends another table's entries; it must be of the same kind and soil law.
+    fn append(&mut self, other: &Self) -> Result<(), String> {
+        match (self, other) {
+            (Self::Rigid(a), Self::Rigid(b)) => a.extend_from_slice(b),
+            (
+                Self::Soil { params, model, bekker },
+                Self::Soil {
+                    params: p2,
+                    model: m2,
+                    bekker: b2,
+                },
+            ) if model == m2 && bekker.is_some() == b2.is_some() => {
+                params.extend_from_slice(p2);
+                if let (Some(a), Some(b)) = (bekker, b2) {
+                    a.extend_from_slice(b);
+                }
+            }
+            _ => return Err("a surface of another kind or soil law".into()),
+        }
+        Ok(())
+    }
+
+    /// The entries as value arrays, one per node.
+    fn columns(&self) -> Vec<(&'static [ParamSpec], Vec<Vec<f64>>)> {
+        fn cols<const N: usize, T>(v: &[T], f: impl Fn(&T) -> [f64; N]) -> Vec<Vec<f64>> {
+            v.iter().map(|p| f(p).to_vec()).collect()
+        }
+        match self {
+            Self::Rigid(v) => vec![(&RigidParams::SPECS[..], cols(v, RigidParams::to_array))],
+            Self::Soil { params, bekker, .. } => {
+                let mut out = vec![(&SoilParams::SPECS[..], cols(params, SoilParams::to_array))];
+                if let Some(b) = bekker {
+                    out.push((&BekkerParams::SPECS[..], cols(b, BekkerParams::to_array)));
+                }
+                out
+            }
+        }
+    }
+}
+
 /// One named surface of a set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Surface {
@@ -160,7 +264,13 @@ pub struct Surface {
     pub table: SurfaceTable,
 }
 
-/// A parameter set: tire and surfaces, as tables over static vertical load.
+/// A parameter set: tire and surfaces, as tables over static vertical load and, optionally,
+/// inflation pressure.
+///
+/// Every table (`tire`, each surface's) holds one entry per node of the grid `loads` ×
+/// `pressures`, pressure-major: the entry of load `i` at pressure `k` is at
+/// `k * loads.len() + i` ([`ParamSet::node`]). A set without a pressure dimension has one entry
+/// per load.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamSet {
     /// Set name.
@@ -173,7 +283,13 @@ pub struct ParamSet {
     pub provenance: Vec<(String, String)>,
     /// Static loads the tables refer to, N, strictly ascending.
     pub loads: Vec<f64>,
-    /// Tire parameters, one per load.
+    /// Inflation pressures the tables refer to, Pa, strictly ascending; empty when the set is
+    /// tabulated at one (unstated) pressure.
+    pub pressures: Vec<f64>,
+    /// The pressure the set is used at when none is asked for, Pa (one of the table's range;
+    /// `None` when `pressures` is empty).
+    pub nominal_pressure: Option<f64>,
+    /// Tire parameters, one per node.
     pub tire: Vec<TireParams>,
     /// Surfaces.
     pub surfaces: Vec<Surface>,
@@ -203,6 +319,9 @@ pub struct Resolved {
     pub load: f64,
     /// The static load the user asked for, N.
     pub requested_load: f64,
+    /// Inflation pressure the set was interpolated at (clamped to the table), Pa; `None` for a
+    /// set without a pressure dimension.
+    pub pressure: Option<f64>,
 }
 
 /// Built-in sets: (name, file name, TOML text). The first one is the default.
@@ -330,8 +449,33 @@ impl ParamSet {
         self.loads[self.loads.len() / 2]
     }
 
-    /// Interpolate the tables linearly in static load (clamped to the table's range).
+    /// Interpolate the tables linearly in static load (clamped to the table's range), at the
+    /// nominal pressure for a set tabulated over pressure.
     pub fn resolve(&self, surface: &str, load: f64) -> Result<Resolved, ParamError> {
+        self.resolve_at(surface, load, None)
+    }
+
+    /// Interpolate the tables bilinearly in static load and inflation pressure, each clamped to
+    /// the table's range (`pressure` `None`: the nominal one). With loads $F_i \le F \le F_j$,
+    /// $t = (F - F_i)/(F_j - F_i)$, and pressures $p_k \le p \le p_l$,
+    /// $u = (p - p_k)/(p_l - p_k)$, every parameter is
+    /// $$P(F, p) = (1-u)\,[(1-t) P_{ik} + t P_{jk}] + u\,[(1-t) P_{il} + t P_{jl}].$$
+    /// It is [`ParamSet::at_pressure`] resolved in load: the same numbers in the same order.
+    /// Clamping keeps the model defined anywhere; [`ParamSet::check_pressure`] is what a user
+    /// interface calls to refuse a pressure outside the table. A pressure given to a set without
+    /// a pressure dimension is ignored here and refused by `check_pressure`.
+    pub fn resolve_at(&self, surface: &str, load: f64, pressure: Option<f64>) -> Result<Resolved, ParamError> {
+        let Some(nominal) = self.nominal_pressure else {
+            return self.resolve_in_load(surface, load);
+        };
+        let (_, _, _, used) = bracket(&self.pressures, pressure.unwrap_or(nominal));
+        let mut r = self.at_pressure(Some(used)).resolve_in_load(surface, load)?;
+        r.pressure = Some(used);
+        Ok(r)
+    }
+
+    /// Linear interpolation in load of a set without a pressure dimension.
+    fn resolve_in_load(&self, surface: &str, load: f64) -> Result<Resolved, ParamError> {
         let s = self.surface(surface)?;
         let (i, j, t, clamped) = bracket(&self.loads, load);
         let tire = self.tire[i].lerp(&self.tire[j], t);
@@ -349,7 +493,129 @@ impl ParamSet {
             surface_name: s.name.clone(),
             load: clamped,
             requested_load: load,
+            pressure: None,
         })
+    }
+
+    /// The index of the node at load index `load` and pressure index `pressure` in every table.
+    pub fn node(&self, load: usize, pressure: usize) -> usize {
+        pressure * self.loads.len() + load
+    }
+
+    /// Refuses an inflation pressure the set cannot be used at: one outside its table's range, or
+    /// any pressure for a set that is not tabulated over pressure. Returns the pressure, Pa.
+    pub fn check_pressure(&self, pressure: f64) -> Result<f64, ParamError> {
+        let error = |rule: String| ParamError::Pressure {
+            set: self.name.clone(),
+            pressure,
+            rule,
+        };
+        let (Some(lo), Some(hi)) = (self.pressures.first(), self.pressures.last()) else {
+            return Err(error(
+                "the set is tabulated at one pressure (no `pressures` in [set]): use a set tabulated over inflation pressure".into(),
+            ));
+        };
+        if !(pressure.is_finite() && pressure >= lo * (1.0 - 1e-9) && pressure <= hi * (1.0 + 1e-9)) {
+            return Err(error(format!(
+                "outside the set's table, {:.1}–{:.1} kPa (the model does not extrapolate in pressure)",
+                lo / 1e3,
+                hi / 1e3
+            )));
+        }
+        Ok(pressure)
+    }
+
+    /// The set at one inflation pressure (`None`: the nominal one), clamped to the table like
+    /// [`ParamSet::resolve_at`]: a set without a pressure dimension whose tables are interpolated
+    /// linearly in pressure at each load. Resolving it at a load gives the bilinear value of
+    /// `resolve_at` (interpolating in pressure, then in load, is the same product of two
+    /// linear interpolations). Its name gets the pressure (`<name>_<kPa>kPa`) and its provenance
+    /// an `inflation_pressure` entry. A set without a pressure dimension is returned as it is.
+    pub fn at_pressure(&self, pressure: Option<f64>) -> Self {
+        let Some(nominal) = self.nominal_pressure else {
+            return self.clone();
+        };
+        let (k, l, u, p) = bracket(&self.pressures, pressure.unwrap_or(nominal));
+        let n = self.loads.len();
+        let mut out = self.nodes(k * n..(k + 1) * n);
+        let upper = self.nodes(l * n..(l + 1) * n);
+        for (a, b) in out.tire.iter_mut().zip(&upper.tire) {
+            *a = a.lerp(b, u);
+        }
+        for (s, b) in out.surfaces.iter_mut().zip(&upper.surfaces) {
+            s.table.lerp_with(&b.table, u);
+        }
+        out.name = format!("{}_{}kPa", self.name, fmt_num(p / 1e3));
+        out.provenance
+            .push(("inflation_pressure".into(), format!("{} kPa", fmt_num(p / 1e3))));
+        out
+    }
+
+    /// The tables of the nodes in `range`, as a set without a pressure dimension.
+    fn nodes(&self, range: std::ops::Range<usize>) -> Self {
+        let mut out = self.clone();
+        out.pressures.clear();
+        out.nominal_pressure = None;
+        out.tire = self.tire[range.clone()].to_vec();
+        for s in &mut out.surfaces {
+            s.table = s.table.nodes(range.clone());
+        }
+        out
+    }
+
+    /// One set over load and pressure from sets at one pressure each (`(pressure in Pa, set)`,
+    /// any order): the same loads, surfaces and soil laws in each; the tables stacked by
+    /// ascending pressure. Name, tire, description and provenance are the caller's.
+    pub fn stack_pressures(name: &str, slices: &[(f64, ParamSet)], nominal_pressure: f64) -> Result<Self, ParamError> {
+        let mut order: Vec<&(f64, ParamSet)> = slices.iter().collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let refuse = |pressure: f64, rule: String| ParamError::Pressure {
+            set: name.to_string(),
+            pressure,
+            rule,
+        };
+        let Some((_, first)) = order.first().copied() else {
+            return Err(refuse(nominal_pressure, "no set to stack".into()));
+        };
+        if order.windows(2).any(|w| w[1].0 <= w[0].0) || order.iter().any(|(p, _)| !(p.is_finite() && *p > 0.0)) {
+            return Err(refuse(
+                nominal_pressure,
+                "the pressures must be positive and distinct".into(),
+            ));
+        }
+        let pressures: Vec<f64> = order.iter().map(|(p, _)| *p).collect();
+        if !(nominal_pressure >= pressures[0] && nominal_pressure <= pressures[pressures.len() - 1]) {
+            return Err(refuse(
+                nominal_pressure,
+                "the nominal pressure must lie in the table".into(),
+            ));
+        }
+        let mut out = first.clone();
+        out.name = name.to_string();
+        out.tire.clear();
+        for s in &mut out.surfaces {
+            s.table = s.table.nodes(0..0);
+        }
+        for (p, set) in &order {
+            if !set.pressures.is_empty() {
+                return Err(refuse(*p, format!("{} is already tabulated over pressure", set.origin)));
+            }
+            if set.loads != first.loads || set.surface_names() != first.surface_names() {
+                return Err(refuse(
+                    *p,
+                    format!("{} has other loads or surfaces than {}", set.origin, first.origin),
+                ));
+            }
+            out.tire.extend_from_slice(&set.tire);
+            for (dst, src) in out.surfaces.iter_mut().zip(&set.surfaces) {
+                dst.table
+                    .append(&src.table)
+                    .map_err(|rule| refuse(*p, format!("{}: {rule}", set.origin)))?;
+            }
+        }
+        out.pressures = pressures;
+        out.nominal_pressure = Some(nominal_pressure);
+        Ok(out)
     }
 
     /// Write the set as TOML in the documented format (values in the display units of the
@@ -366,6 +632,15 @@ impl ParamSet {
         let _ = writeln!(out, "description = {}", toml_str(&self.description));
         let loads: Vec<String> = self.loads.iter().map(|l| fmt_num(l / 1e3)).collect();
         let _ = writeln!(out, "loads = {{ value = [{}], unit = \"kN\" }}", loads.join(", "));
+        if let Some(nominal) = self.nominal_pressure {
+            let kpa: Vec<String> = self.pressures.iter().map(|p| fmt_num(p / 1e3)).collect();
+            let _ = writeln!(out, "pressures = {{ value = [{}], unit = \"kPa\" }}", kpa.join(", "));
+            let _ = writeln!(
+                out,
+                "nominal_pressure = {{ value = {}, unit = \"kPa\" }}",
+                fmt_num(nominal / 1e3)
+            );
+        }
         if !self.provenance.is_empty() {
             let _ = writeln!(out, "\n[set.provenance]");
             for (k, v) in &self.provenance {
@@ -373,42 +648,30 @@ impl ParamSet {
             }
         }
         let _ = writeln!(out, "\n[tire]");
+        let n_loads = self.loads.len();
         write_group(
             &mut out,
             &TireParams::SPECS,
             &self.tire.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
+            n_loads,
         );
         for s in &self.surfaces {
             let _ = writeln!(out, "\n[surface.{}]", bare_key(&s.name));
             match &s.table {
-                SurfaceTable::Rigid(v) => {
+                SurfaceTable::Rigid(_) => {
                     let _ = writeln!(out, "type = \"rigid\"");
-                    write_group(
-                        &mut out,
-                        &RigidParams::SPECS,
-                        &v.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
-                    );
                 }
-                SurfaceTable::Soil { params, model, bekker } => {
+                SurfaceTable::Soil { model, .. } => {
                     let _ = writeln!(out, "type = \"soil\"");
                     let m = match model {
                         SoilModel::Linear => "linear",
                         SoilModel::Bekker => "bekker",
                     };
                     let _ = writeln!(out, "soil_model = \"{m}\"");
-                    write_group(
-                        &mut out,
-                        &SoilParams::SPECS,
-                        &params.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
-                    );
-                    if let Some(b) = bekker {
-                        write_group(
-                            &mut out,
-                            &BekkerParams::SPECS,
-                            &b.iter().map(|p| p.to_array().to_vec()).collect::<Vec<_>>(),
-                        );
-                    }
                 }
+            }
+            for (specs, columns) in s.table.columns() {
+                write_group(&mut out, specs, &columns, n_loads);
             }
         }
         out
@@ -553,15 +816,21 @@ pub fn display_unit(dim: Dim) -> (&'static str, f64) {
     }
 }
 
-fn write_group(out: &mut String, specs: &[ParamSpec], columns: &[Vec<f64>]) {
+/// Writes one group's keys: a value per node of `columns` (pressure-major rows of `n_loads`),
+/// in the shortest form that reads back to them: a scalar when every node has the same, one
+/// array over the loads when every pressure's row is the same, else one row per pressure.
+fn write_group(out: &mut String, specs: &[ParamSpec], columns: &[Vec<f64>], n_loads: usize) {
+    let array = |vals: &[f64]| format!("[{}]", vals.iter().map(|v| fmt_num(*v)).collect::<Vec<_>>().join(", "));
     for (k, spec) in specs.iter().enumerate() {
         let (unit, f) = display_unit(spec.dim);
         let vals: Vec<f64> = columns.iter().map(|c| c[k] / f).collect();
-        let all_same = vals.iter().all(|v| *v == vals[0]);
-        let value = if all_same {
+        let rows: Vec<&[f64]> = vals.chunks(n_loads.max(1)).collect();
+        let value = if vals.iter().all(|v| *v == vals[0]) {
             fmt_num(vals[0])
+        } else if rows.iter().all(|r| *r == rows[0]) {
+            array(rows[0])
         } else {
-            format!("[{}]", vals.iter().map(|v| fmt_num(*v)).collect::<Vec<_>>().join(", "))
+            format!("[{}]", rows.iter().map(|r| array(r)).collect::<Vec<_>>().join(", "))
         };
         let _ = writeln!(
             out,
@@ -597,6 +866,22 @@ struct Parser<'a> {
     file: &'a str,
 }
 
+/// The grid a set's tables are over: the number of loads and of pressures (1 without a pressure
+/// dimension).
+#[derive(Debug, Clone, Copy)]
+struct Shape {
+    loads: usize,
+    pressures: usize,
+}
+
+impl Shape {
+    const ONE: Shape = Shape { loads: 1, pressures: 1 };
+
+    fn nodes(self) -> usize {
+        self.loads * self.pressures
+    }
+}
+
 /// One parameter group's scalar values from a TOML table (`{ value = x, unit = "…", note = "…" }`
 /// entries, checked like a parameter set's: unit, range, unknown and missing keys), for files
 /// other than parameter sets (the soil library, [`crate::deformable::library`]). `extra_keys` are
@@ -609,7 +894,7 @@ pub(crate) fn read_group<const N: usize>(
     extra_keys: &[&str],
 ) -> Result<[f64; N], ParamError> {
     let p = Parser { file };
-    let cols = p.group(table, section, specs, 1, extra_keys)?;
+    let cols = p.group(table, section, specs, Shape::ONE, extra_keys)?;
     Ok(cols[0])
 }
 
@@ -681,17 +966,24 @@ impl Parser<'_> {
         }
     }
 
-    /// A `{ value = x | [x, …], unit = "…" }` entry, converted to SI, one value per load.
+    /// A `{ value = x | [x, …] | [[x, …], …], unit = "…" }` entry, converted to SI, one value
+    /// per node of `shape` (pressure-major).
     fn quantity(
         &self,
         section: &str,
         key: &str,
         v: &toml::Value,
         dim: Dim,
-        n_loads: usize,
+        shape: Shape,
     ) -> Result<Vec<f64>, ParamError> {
+        let n_loads = shape.loads;
+        let rows = if shape.pressures > 1 {
+            format!(" or {} rows of {n_loads}", shape.pressures)
+        } else {
+            String::new()
+        };
         let expected = format!(
-            "expected {{ value = <number or array of {n_loads}>, unit = \"{}\" }} (accepted units: {})",
+            "expected {{ value = <number or array of {n_loads}{rows}>, unit = \"{}\" }} (accepted units: {})",
             dim.si_unit(),
             dim.accepted()
         );
@@ -726,24 +1018,47 @@ impl Parser<'_> {
         let raw = t
             .get("value")
             .ok_or_else(|| self.wrong(section, key, v, &format!("the value is missing: {expected}")))?;
+        let per_load = |a: &[toml::Value], what: &str| -> Result<Vec<f64>, ParamError> {
+            let vals: Option<Vec<f64>> = a.iter().map(num).collect();
+            let vals = vals.ok_or_else(|| self.wrong(section, key, raw, "expected an array of numbers"))?;
+            if vals.len() != n_loads {
+                return Err(self.wrong(
+                    section,
+                    key,
+                    raw,
+                    &format!(
+                        "expected one value per load{what}: {n_loads} values (set.loads), found {}",
+                        vals.len()
+                    ),
+                ));
+            }
+            Ok(vals)
+        };
         let values: Vec<f64> = match raw {
-            toml::Value::Array(a) => {
-                let vals: Option<Vec<f64>> = a.iter().map(num).collect();
-                let vals = vals.ok_or_else(|| self.wrong(section, key, raw, "expected an array of numbers"))?;
-                if vals.len() != n_loads {
+            toml::Value::Array(a) if shape.pressures > 1 && a.iter().any(toml::Value::is_array) => {
+                if a.len() != shape.pressures {
                     return Err(self.wrong(
                         section,
                         key,
                         raw,
                         &format!(
-                            "expected one value per load: {n_loads} values (set.loads), found {}",
-                            vals.len()
+                            "expected one row per pressure: {} rows (set.pressures), found {}",
+                            shape.pressures,
+                            a.len()
                         ),
                     ));
                 }
+                let mut vals = Vec::with_capacity(shape.nodes());
+                for row in a {
+                    let row = row
+                        .as_array()
+                        .ok_or_else(|| self.wrong(section, key, raw, "expected every row to be an array"))?;
+                    vals.extend(per_load(row, " in each row")?);
+                }
                 vals
             }
-            x => vec![num(x).ok_or_else(|| self.wrong(section, key, x, &expected))?; n_loads],
+            toml::Value::Array(a) => per_load(a, "")?.repeat(shape.pressures),
+            x => vec![num(x).ok_or_else(|| self.wrong(section, key, x, &expected))?; shape.nodes()],
         };
         for &x in &values {
             if !x.is_finite() {
@@ -766,7 +1081,7 @@ impl Parser<'_> {
         t: &toml::Table,
         section: &str,
         specs: &[ParamSpec; N],
-        n_loads: usize,
+        shape: Shape,
         extra_keys: &[&str],
     ) -> Result<Vec<[f64; N]>, ParamError> {
         let known: Vec<&str> = specs.iter().map(|s| s.key).chain(extra_keys.iter().copied()).collect();
@@ -775,12 +1090,12 @@ impl Parser<'_> {
                 return Err(self.unknown(section, k, &known));
             }
         }
-        let mut cols = vec![[0.0; N]; n_loads];
+        let mut cols = vec![[0.0; N]; shape.nodes()];
         for (i, spec) in specs.iter().enumerate() {
             let values = match t.get(spec.key) {
-                Some(v) => self.quantity(section, spec.key, v, spec.dim, n_loads)?,
+                Some(v) => self.quantity(section, spec.key, v, spec.dim, shape)?,
                 None => match spec.default {
-                    Some(d) => vec![d; n_loads],
+                    Some(d) => vec![d; shape.nodes()],
                     None => {
                         return Err(ParamError::MissingKey {
                             file: self.file.to_string(),
@@ -818,19 +1133,32 @@ impl Parser<'_> {
         }
         let set = self.table(root, "top level", "set")?;
         for k in set.keys() {
-            if !matches!(k.as_str(), "name" | "tire" | "description" | "loads" | "provenance") {
-                return Err(self.unknown("set", k, &["name", "tire", "description", "loads", "provenance"]));
+            const KEYS: [&str; 7] = [
+                "name",
+                "tire",
+                "description",
+                "loads",
+                "pressures",
+                "nominal_pressure",
+                "provenance",
+            ];
+            if !KEYS.contains(&k.as_str()) {
+                return Err(self.unknown("set", k, &KEYS));
             }
         }
         let name = self.string(set, "set", "name", true)?;
         let tire_name = self.string(set, "set", "tire", false)?;
         let description = self.string(set, "set", "description", false)?;
-        let loads = self.loads(set)?;
-        let n_loads = loads.len();
+        let loads = self.axis(set, "loads", Dim::Force, "static loads the tables refer to")?;
+        let (pressures, nominal_pressure) = self.pressures(set)?;
+        let shape = Shape {
+            loads: loads.len(),
+            pressures: pressures.len().max(1),
+        };
         let provenance = self.provenance(set)?;
         let tire_t = self.table(root, "top level", "tire")?;
         let tire = self
-            .group(tire_t, "tire", &TireParams::SPECS, n_loads, &[])?
+            .group(tire_t, "tire", &TireParams::SPECS, shape, &[])?
             .into_iter()
             .map(TireParams::from_array)
             .collect();
@@ -845,7 +1173,7 @@ impl Parser<'_> {
         }
         let mut surfaces = Vec::new();
         for (sname, sv) in surf_t {
-            surfaces.push(self.surface(sname, sv, n_loads)?);
+            surfaces.push(self.surface(sname, sv, shape)?);
         }
         Ok(ParamSet {
             name,
@@ -853,46 +1181,86 @@ impl Parser<'_> {
             description,
             provenance,
             loads,
+            pressures,
+            nominal_pressure,
             tire,
             surfaces,
             origin: self.file.to_string(),
         })
     }
 
-    /// `[set] loads`: the static loads the tables refer to, N, positive and strictly ascending.
-    fn loads(&self, set: &toml::Table) -> Result<Vec<f64>, ParamError> {
-        let loads_v = set.get("loads").ok_or_else(|| ParamError::MissingKey {
+    /// An axis of the tables (`[set] loads`, `pressures`): positive and strictly ascending.
+    fn axis(&self, set: &toml::Table, key: &str, dim: Dim, meaning: &str) -> Result<Vec<f64>, ParamError> {
+        let v = set.get(key).ok_or_else(|| ParamError::MissingKey {
             file: self.file.to_string(),
             section: "set".to_string(),
-            key: "loads".to_string(),
-            meaning: "static loads the tables refer to".to_string(),
-            unit: "N".to_string(),
+            key: key.to_string(),
+            meaning: meaning.to_string(),
+            unit: dim.si_unit().to_string(),
         })?;
-        let n_loads = match loads_v.get("value") {
+        let n = match v.get("value") {
             Some(toml::Value::Array(a)) => a.len(),
             Some(_) => 1,
             None => 0,
         };
-        if n_loads == 0 {
+        if n == 0 {
             return Err(self.wrong(
                 "set",
-                "loads",
-                loads_v,
-                "expected { value = [at least one load], unit = \"kN\" }",
+                key,
+                v,
+                &format!(
+                    "expected {{ value = [at least one value], unit = \"{}\" }}",
+                    dim.si_unit()
+                ),
             ));
         }
-        let loads = self.quantity("set", "loads", loads_v, Dim::Force, n_loads)?;
-        if loads.iter().any(|&l| l <= 0.0) || loads.windows(2).any(|w| w[1] <= w[0]) {
+        let shape = Shape { loads: n, pressures: 1 };
+        let values = self.quantity("set", key, v, dim, shape)?;
+        if values.iter().any(|&l| l <= 0.0) || values.windows(2).any(|w| w[1] <= w[0]) {
             return Err(ParamError::OutOfRange(Box::new(OutOfRange {
                 file: self.file.to_string(),
                 section: "set".to_string(),
-                key: "loads".to_string(),
-                value: describe(loads_v),
+                key: key.to_string(),
+                value: describe(v),
                 unit: String::new(),
-                rule: "loads must be positive and strictly ascending".to_string(),
+                rule: format!("{key} must be positive and strictly ascending"),
             })));
         }
-        Ok(loads)
+        Ok(values)
+    }
+
+    /// `[set] pressures` and `nominal_pressure` (default: the middle pressure), Pa; none when the
+    /// set has no pressure dimension.
+    fn pressures(&self, set: &toml::Table) -> Result<(Vec<f64>, Option<f64>), ParamError> {
+        let nominal_v = set.get("nominal_pressure");
+        if !set.contains_key("pressures") {
+            if let Some(v) = nominal_v {
+                return Err(self.wrong("set", "nominal_pressure", v, "given without `pressures`"));
+            }
+            return Ok((Vec::new(), None));
+        }
+        let pressures = self.axis(
+            set,
+            "pressures",
+            Dim::Pressure,
+            "inflation pressures the tables refer to",
+        )?;
+        let nominal = match nominal_v {
+            Some(v) => self.quantity("set", "nominal_pressure", v, Dim::Pressure, Shape::ONE)?[0],
+            None => pressures[pressures.len() / 2],
+        };
+        let (lo, hi) = (pressures[0], pressures[pressures.len() - 1]);
+        if !(nominal >= lo && nominal <= hi) {
+            return Err(ParamError::OutOfRange(Box::new(OutOfRange {
+                file: self.file.to_string(),
+                section: "set".to_string(),
+                key: "nominal_pressure".to_string(),
+                value: format!("{}", nominal / 1e3),
+                unit: "kPa".to_string(),
+                rule: format!("must lie in the table's pressures, {}–{} kPa", lo / 1e3, hi / 1e3),
+            })));
+        }
+        Ok((pressures, Some(nominal)))
     }
 
     /// `[set.provenance]`: free-form entries in file order (non-strings as their TOML text).
@@ -914,7 +1282,7 @@ impl Parser<'_> {
     }
 
     /// One `[surface.NAME]`: rigid or soil by its `type`.
-    fn surface(&self, sname: &str, sv: &toml::Value, n_loads: usize) -> Result<Surface, ParamError> {
+    fn surface(&self, sname: &str, sv: &toml::Value, shape: Shape) -> Result<Surface, ParamError> {
         let section = format!("surface.{sname}");
         let st = sv
             .as_table()
@@ -922,12 +1290,12 @@ impl Parser<'_> {
         let kind = self.string(st, &section, "type", true)?;
         let table = match kind.as_str() {
             "rigid" => SurfaceTable::Rigid(
-                self.group(st, &section, &RigidParams::SPECS, n_loads, &["type"])?
+                self.group(st, &section, &RigidParams::SPECS, shape, &["type"])?
                     .into_iter()
                     .map(RigidParams::from_array)
                     .collect(),
             ),
-            "soil" => self.soil(st, &section, n_loads)?,
+            "soil" => self.soil(st, &section, shape)?,
             other => {
                 return Err(self.wrong(
                     &section,
@@ -945,7 +1313,7 @@ impl Parser<'_> {
 
     /// A soil surface's tables: its law (`soil_model`), the soil parameters and, for Bekker or
     /// when any Bekker key is given, the Bekker constants.
-    fn soil(&self, st: &toml::Table, section: &str, n_loads: usize) -> Result<SurfaceTable, ParamError> {
+    fn soil(&self, st: &toml::Table, section: &str, shape: Shape) -> Result<SurfaceTable, ParamError> {
         let model = match self.string(st, section, "soil_model", false)?.as_str() {
             "" | "linear" => SoilModel::Linear,
             "bekker" => SoilModel::Bekker,
@@ -965,7 +1333,7 @@ impl Parser<'_> {
             extra.extend(bekker_keys.iter().copied());
         }
         let params = self
-            .group(st, section, &SoilParams::SPECS, n_loads, &extra)?
+            .group(st, section, &SoilParams::SPECS, shape, &extra)?
             .into_iter()
             .map(SoilParams::from_array)
             .collect();
@@ -977,7 +1345,7 @@ impl Parser<'_> {
                 }
             }
             Some(
-                self.group(&sub, section, &BekkerParams::SPECS, n_loads, &[])?
+                self.group(&sub, section, &BekkerParams::SPECS, shape, &[])?
                     .into_iter()
                     .map(BekkerParams::from_array)
                     .collect(),

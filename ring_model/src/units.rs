@@ -108,6 +108,34 @@ impl Dim {
         self.units().iter().find(|(name, _)| *name == u).map(|&(_, f)| f)
     }
 
+    /// A value written as a number in SI (`586054`) or a number and one of the dimension's units
+    /// (`85psi`, `586 kPa`, `5.86bar`), in SI. The error says what was expected.
+    pub fn parse_value(self, text: &str) -> Result<f64, String> {
+        let t = text.trim();
+        let split = t
+            .find(|c: char| c.is_ascii_alphabetic() && c != 'e' && c != 'E')
+            .unwrap_or(t.len());
+        let (number, unit) = t.split_at(split);
+        let value: f64 = number.trim().parse().map_err(|_| {
+            format!(
+                "`{text}`: expected a number, optionally with a unit ({})",
+                self.accepted()
+            )
+        })?;
+        let factor = if unit.trim().is_empty() {
+            1.0
+        } else {
+            self.factor(unit.trim()).ok_or_else(|| {
+                format!(
+                    "`{text}`: unknown unit `{}` (accepted: {})",
+                    unit.trim(),
+                    self.accepted()
+                )
+            })?
+        };
+        Ok(value * factor)
+    }
+
     /// The accepted spellings, for error messages.
     pub fn accepted(self) -> String {
         self.units()
@@ -135,6 +163,23 @@ mod tests {
         assert_eq!(Dim::Inertia.factor("kg m²"), Some(1.0));
         assert!((Dim::Angle.factor("deg").unwrap() - 0.017453292519943295).abs() < 1e-18);
         assert!((Dim::Pressure.factor("psi").unwrap() * 85.0 - 586_054.4).abs() < 1.0);
+    }
+
+    #[test]
+    fn values_are_read_with_or_without_a_unit() {
+        assert_eq!(Dim::Pressure.parse_value("586054"), Ok(586_054.0));
+        assert_eq!(Dim::Pressure.parse_value("5.5e5"), Ok(550_000.0));
+        assert_eq!(Dim::Pressure.parse_value("586 kPa"), Ok(586_000.0));
+        assert_eq!(Dim::Pressure.parse_value("6.5bar"), Ok(650_000.0));
+        assert!((Dim::Pressure.parse_value("85psi").unwrap() - 586_054.4).abs() < 1.0);
+        let e = Dim::Pressure.parse_value("85 psig").unwrap_err();
+        assert!(e.contains("unknown unit `psig`") && e.contains("\"kPa\""), "{e}");
+        assert!(
+            Dim::Pressure
+                .parse_value("high")
+                .unwrap_err()
+                .contains("expected a number")
+        );
     }
 
     #[test]

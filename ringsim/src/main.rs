@@ -112,7 +112,7 @@ enum SoilResistance {
     name = "ringsim",
     version,
     allow_negative_numbers = true,
-    after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis\n  ringsim multipass --soil dense_sand --rut-plot rut.svg\n  ringsim drawbar --soil dense_sand --json"
+    after_help = "Examples:\n  ringsim identify\n  ringsim cleat --speed 15 --out cleat.csv --plot cleat.svg\n  ringsim traction --surface dense_sand --json\n  ringsim identify --params rhd_315_80r22_5_thesis\n  ringsim multipass --soil dense_sand --rut-plot rut.svg\n  ringsim drawbar --soil dense_sand --json\n  ringsim identify --params param_sets/rhd_315_80r22_5_fe_pressures.toml --pressure 100psi"
 )]
 struct Cli {
     /// What to run.
@@ -127,6 +127,10 @@ struct Cli {
     /// Static vertical load, N [default: the set's nominal load].
     #[arg(long, value_name = "N")]
     load: Option<f64>,
+    /// Inflation pressure, Pa, or with a unit (`85psi`, `586kPa`, `5.86bar`), for a set tabulated
+    /// over pressure (refused outside its table) [default: the set's nominal pressure].
+    #[arg(long, value_name = "PA", value_parser = parse_pressure)]
+    pressure: Option<f64>,
     /// Speed of the scenario, m/s (cleat, road, brake, steering, drum-slip, traction, multipass, drawbar).
     #[arg(long, value_name = "M/S")]
     speed: Option<f64>,
@@ -208,6 +212,10 @@ struct Cli {
     rut_section: Option<PathBuf>,
 }
 
+fn parse_pressure(text: &str) -> Result<f64, String> {
+    ring_model::units::Dim::Pressure.parse_value(text)
+}
+
 /// A failure, printed as one line.
 struct Failure(String);
 
@@ -282,6 +290,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         Some(p) => ParamSet::load(p)?,
         None => ParamSet::default_set(),
     };
+    if let Some(p) = cli.pressure {
+        set.check_pressure(p)?;
+    }
+    // every scenario runs on the set at one pressure (bilinear in load and pressure, see
+    // `ParamSet::at_pressure`)
+    let set = set.at_pressure(cli.pressure);
     let mut config = match &cli.scenario_file {
         Some(f) => ScenarioConfig::from_file(f)?,
         None => ScenarioConfig::default(),

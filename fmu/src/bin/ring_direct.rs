@@ -1,6 +1,6 @@
 //! Run `ring_model` directly (no FMI) on an input CSV, for comparison with the FMU:
 //!
-//! `ring_direct SET.toml INPUT.csv OUTPUT.csv [--surface S] [--static-load N] [--internal-step H] [--mu-scale M]`
+//! `ring_direct SET.toml INPUT.csv OUTPUT.csv [--surface S] [--static-load N] [--inflation-pressure PA] [--internal-step H] [--mu-scale M]`
 //!
 //! The input CSV has a `time` column and any of the FMU's input columns; the step from row k
 //! to row k+1 holds row k's inputs. The output CSV has `time` and the FMU's Real output names.
@@ -22,6 +22,7 @@ fn real_main() -> Result<(), String> {
         set_file: Default::default(),
         surface: "rigid_road".into(),
         static_load: 0.0,
+        inflation_pressure: 0.0,
         internal_step: ring_model::integrate::DEFAULT_INTERNAL_STEP,
         mu_scale: 1.0,
     };
@@ -31,11 +32,14 @@ fn real_main() -> Result<(), String> {
         match a.as_str() {
             "--surface" => s.surface = val()?,
             "--static-load" => s.static_load = val()?.parse().map_err(|e| format!("--static-load: {e}"))?,
+            "--inflation-pressure" => {
+                s.inflation_pressure = val()?.parse().map_err(|e| format!("--inflation-pressure: {e}"))?
+            }
             "--internal-step" => s.internal_step = val()?.parse().map_err(|e| format!("--internal-step: {e}"))?,
             "--mu-scale" => s.mu_scale = val()?.parse().map_err(|e| format!("--mu-scale: {e}"))?,
             "-h" | "--help" => {
                 println!(
-                    "usage: ring_direct SET.toml INPUT.csv OUTPUT.csv [--surface S] [--static-load N] [--internal-step H] [--mu-scale M]"
+                    "usage: ring_direct SET.toml INPUT.csv OUTPUT.csv [--surface S] [--static-load N] [--inflation-pressure PA] [--internal-step H] [--mu-scale M]"
                 );
                 return Ok(());
             }

@@ -69,10 +69,11 @@ const WHEEL_TEMPLATE: [u32; WHEEL_BLOCK] = {
 pub const WHEEL_BLOCK: usize = wheel::N_REAL_INPUTS + 1 + wheel::N_REAL_OUTPUTS + 5;
 
 /// The single tire's parameters and calculated parameters this FMU has too, in table order.
-const SHARED_GLOBALS: [u32; 12] = [
+const SHARED_GLOBALS: [u32; 14] = [
     vr::PARAMETER_SET,
     vr::PARAMETER_FILE,
     vr::STATIC_LOAD,
+    vr::INFLATION_PRESSURE,
     vr::INTERNAL_STEP,
     vr::MU_SCALE,
     vr::TERRAIN_SOIL,
@@ -81,6 +82,7 @@ const SHARED_GLOBALS: [u32; 12] = [
     vr::TERRAIN_BASE_HEIGHT,
     vr::TERRAIN_HEIGHT_MAP,
     vr::TIRE_STATIC_LOAD,
+    vr::TIRE_PRESSURE,
     vr::TIRE_R0,
 ];
 
@@ -92,30 +94,34 @@ pub mod gvr {
     pub const PARAMETER_FILE: u32 = 1;
     /// `static_load`.
     pub const STATIC_LOAD: u32 = 2;
+    /// `inflation_pressure`.
+    pub const INFLATION_PRESSURE: u32 = 3;
     /// `internal_step`.
-    pub const INTERNAL_STEP: u32 = 3;
+    pub const INTERNAL_STEP: u32 = 4;
     /// `mu_scale`.
-    pub const MU_SCALE: u32 = 4;
+    pub const MU_SCALE: u32 = 5;
     /// `terrain_soil`.
-    pub const TERRAIN_SOIL: u32 = 5;
+    pub const TERRAIN_SOIL: u32 = 6;
     /// `soil_library`.
-    pub const SOIL_LIBRARY: u32 = 6;
+    pub const SOIL_LIBRARY: u32 = 7;
     /// `terrain_cell_size`.
-    pub const TERRAIN_CELL_SIZE: u32 = 7;
+    pub const TERRAIN_CELL_SIZE: u32 = 8;
     /// `terrain_height`.
-    pub const TERRAIN_HEIGHT: u32 = 8;
+    pub const TERRAIN_HEIGHT: u32 = 9;
     /// `terrain_height_map`.
-    pub const TERRAIN_HEIGHT_MAP: u32 = 9;
+    pub const TERRAIN_HEIGHT_MAP: u32 = 10;
     /// `tire.static_load`.
-    pub const TIRE_STATIC_LOAD: u32 = 10;
+    pub const TIRE_STATIC_LOAD: u32 = 11;
+    /// `tire.inflation_pressure`.
+    pub const TIRE_PRESSURE: u32 = 12;
     /// `tire.unloaded_radius`.
-    pub const TIRE_R0: u32 = 11;
+    pub const TIRE_R0: u32 = 13;
     /// `wheel_count`.
-    pub const WHEEL_COUNT: u32 = 12;
+    pub const WHEEL_COUNT: u32 = 14;
     /// `terrain.tiles`.
-    pub const TERRAIN_TILES: u32 = 13;
+    pub const TERRAIN_TILES: u32 = 15;
     /// The first wheel's first variable.
-    pub const FIRST_WHEEL: u32 = 14;
+    pub const FIRST_WHEEL: u32 = 16;
 }
 
 /// The value reference of the variable of wheel `i` that is the single tire's `single_vr`.
@@ -220,6 +226,7 @@ struct Key {
     set: String,
     file: String,
     static_load: u64,
+    inflation_pressure: u64,
     internal_step: u64,
     terrain: TerrainSpec,
     count: i32,
@@ -231,6 +238,7 @@ impl Key {
             set: v.s(gvr::PARAMETER_SET),
             file: v.s(gvr::PARAMETER_FILE),
             static_load: v.r(gvr::STATIC_LOAD).to_bits(),
+            inflation_pressure: v.r(gvr::INFLATION_PRESSURE).to_bits(),
             internal_step: v.r(gvr::INTERNAL_STEP).to_bits(),
             terrain: TerrainSpec::of(v, &TERRAIN_VRS),
             count: v.int[gvr::WHEEL_COUNT as usize],
@@ -259,7 +267,7 @@ impl Built {
             return Err("terrain_soil is empty: name a soil of the library (dense_sand, loose_sand, ...)".into());
         }
         let set = wheel::load_set(&key.set, &key.file, env)?;
-        let models = TireModels::new(&set, v.r(gvr::STATIC_LOAD), true, env)?;
+        let models = TireModels::new(&set, v.r(gvr::STATIC_LOAD), v.r(gvr::INFLATION_PRESSURE), true, env)?;
         let terrain = key.terrain.build(env)?;
         let internal_step = v.r(gvr::INTERNAL_STEP);
         env.event(&format!(
@@ -341,6 +349,7 @@ impl Model for TireSetFmu {
             wheels.push(run);
         }
         v.set_r(gvr::TIRE_STATIC_LOAD, b.models.load);
+        v.set_r(gvr::TIRE_PRESSURE, b.models.pressure);
         v.set_r(gvr::TIRE_R0, b.models.r0);
         write_tiles(v, &b.terrain);
         self.terrain = Some(b.terrain.clone());
