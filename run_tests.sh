@@ -31,8 +31,10 @@ RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --quiet
 
 echo "== Rust: build and test the workspace (release)"
 # (the libraries' and binaries' unit tests, the integration tests and the doc tests; clippy has
-# already compiled every target, the examples and benches included)
-cargo test --release --workspace --lib --bins --tests
+# already compiled every target, the examples and benches included). The FMU crates' tests run
+# once, in fmu/build_and_test.sh, on the packaged FMUs.
+cargo test --release --workspace --lib --bins --tests \
+    --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu
 cargo test --release --workspace --doc
 
 if [ -x fmu/build_and_test.sh ]; then

@@ -96,6 +96,17 @@ def cleanup(d):
     shutil.rmtree(d, ignore_errors=True)
 
 
+def set_surfaces(unzipdir, name):
+    """The surfaces of the shipped set `name`, in file order (the `terrain.surface` indices)."""
+    import tomllib
+    path = pathlib.Path(unzipdir) / "resources" / "param_sets" / f"{name}.toml"
+    if not path.is_file():
+        shipped = sorted(p.stem for p in path.parent.glob("*.toml"))
+        raise SystemExit(f"the FMU ships no set {name} (it has {', '.join(shipped)})")
+    with open(path, "rb") as f:
+        return list(tomllib.load(f)["surface"])
+
+
 def static_tire_height(load, r0=0.546, kbz=802.1806e3, kvr=16910e3, mb=72.0):
     """Wheel-centre height of the corrected set's tire at rest on rigid road under `load`."""
     return r0 - load / kbz - (load + mb * G) / kvr

@@ -10,7 +10,15 @@ FMU2Slave at a 1 ms communication step, on either of two soils:
   shared terrain, each wheel's `terrain.surface` switching from 0 (rigid_road) to -1 (the
   deformable terrain) at the edge; the rear wheels run in the front wheels' ruts.
 
-    .venv/bin/python examples/fmu_truck_pitch.py [--soil springs|deformable] [--out out/fmu_examples] [--t-end 14]
+    .venv/bin/python examples/fmu_truck_pitch.py [--soil springs|deformable] [--params NAME] [--pressure PA]
+                                                  [--out out/fmu_examples] [--t-end 14]
+
+`--params` names any set the FMU ships (resources/param_sets/<name>.toml; default the corrected
+thesis set) and `--pressure` the inflation pressure of a set tabulated over pressure (Pa; 0: its
+nominal one), e.g. `--params rhd_315_80r22_5_fe_pressures --pressure 482633 --soil deformable`
+(70 psi). The springs soil needs a set with a `dense_sand` surface; the deformable one takes the
+tire of the set's rigid road. The wheels start at the corrected set's static height: another
+tire settles within the first second, before the sand.
 
 Vehicle (integrated here, symplectic Euler at the communication step): body heave and pitch
 (ISO 8855: pitch about +y, nose down positive), forward motion, two axles with suspension
@@ -25,9 +33,10 @@ import argparse
 import math
 import pathlib
 
-from fmu_common import G, Tire, TireSet, cleanup, open_fmu, open_set_fmu, static_tire_height, write_csv
+from fmu_common import G, Tire, TireSet, cleanup, open_fmu, open_set_fmu, set_surfaces, static_tire_height, write_csv
 
 RIGID, SAND = 0, 1  # indices of the shipped set's surfaces (file order)
+PARAMETERS = {}     # the FMUs' parameter_set and inflation_pressure (main sets them)
 DEFORMABLE = -1     # RigidRingTireSet: the wheel on the shared deformable terrain
 TRACK = 1.0         # half the track width, m (the deformable soil's wheels at y = +-TRACK)
 
@@ -37,7 +46,13 @@ class SpringSoil:
 
     def __init__(self, axles, inputs):
         self.d, md = open_fmu()
-        self.tires = [Tire(self.d, md, ax["name"], inputs=dict(i, **{"terrain.surface": RIGID}))
+        surfaces = set_surfaces(self.d, PARAMETERS["parameter_set"])
+        if list(surfaces[:2]) != ["rigid_road", "dense_sand"]:
+            cleanup(self.d)
+            raise SystemExit(f"set {PARAMETERS['parameter_set']} has surfaces {surfaces}: the springs soil needs "
+                             "rigid_road and dense_sand (use --soil deformable)")
+        self.tires = [Tire(self.d, md, ax["name"], parameters=PARAMETERS,
+                           inputs=dict(i, **{"terrain.surface": RIGID}))
                       for ax, i in zip(axles, inputs)]
 
     def step(self, t, h, inputs, on_sand):
@@ -59,7 +74,7 @@ class DeformableSoil:
 
     def __init__(self, axles, inputs):
         self.d, md = open_set_fmu()
-        self.set = TireSet(self.d, md, "truck", 4, parameters={"terrain_soil": "dense_sand"},
+        self.set = TireSet(self.d, md, "truck", 4, parameters=dict(PARAMETERS, terrain_soil="dense_sand"),
                            inputs=self.wheels(inputs, [False] * len(axles)))
 
     @staticmethod
@@ -82,10 +97,13 @@ class DeformableSoil:
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--soil", choices=["springs", "deformable"], default="springs")
+    ap.add_argument("--params", default="rhd_315_80r22_5_corrected", help="a set the FMU ships")
+    ap.add_argument("--pressure", type=float, default=0.0, help="inflation pressure, Pa (0: the set's nominal)")
     ap.add_argument("--out", default="out/fmu_examples")
     ap.add_argument("--t-end", type=float, default=14.0)
     ap.add_argument("--no-plot", action="store_true")
     args = ap.parse_args()
+    PARAMETERS.update(parameter_set=args.params, inflation_pressure=args.pressure)
 
     # vehicle
     M_s, I_y = 6500.0, 20000.0            # sprung mass, kg; pitch inertia, kg m^2
@@ -158,7 +176,7 @@ def main():
     out = pathlib.Path(args.out)
     write_csv(out / f"{name}.csv", rows)
     n_fmu = "1 tire-set FMU of 4 wheels" if deformable else "2 tire FMUs"
-    print(f"truck on {args.soil} dense sand, {len(rows)} steps of {h * 1e3:g} ms, {n_fmu} -> {out / (name + '.csv')}")
+    print(f"truck ({args.params}, pressure {args.pressure or 'nominal'}) on {args.soil} dense sand, {len(rows)} steps of {h * 1e3:g} ms, {n_fmu} -> {out / (name + '.csv')}")
     summary(rows, x_sand)
     if not args.no_plot:
         plot(rows, out, name, args.soil, x_sand)

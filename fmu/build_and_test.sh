@@ -33,9 +33,8 @@ export TIRE_SET_FMU="$TARGET/fmu/RigidRingTireSet.fmu"
 export TIRE_SET_FMU3="$TARGET/fmu/RigidRingTireSet3.fmu"
 export TIRE_SET_DIRECT="$TARGET/release/tire_set_direct"
 
-echo "== Rust: shell unit tests and the host tests (libloading) on the packaged FMUs"
-# (the boundary fuzz, fmu/tests/fuzz.rs, has run in the workspace's tests: not again here)
-cargo test --release -p fmi2_shell -p fmi3_shell -p ring_fmu -p tire_set_fmu -- --skip random_call_sequences
+echo "== Rust: shell unit tests, the host tests (libloading) and the boundary fuzz on the packaged FMUs"
+cargo test --release -p fmi2_shell -p fmi3_shell -p ring_fmu -p tire_set_fmu
 
 echo "== Python: fmpy tests"
 "$PYTHON" -m pytest tests/fmu -q

@@ -2,7 +2,7 @@
 //! (Newton-iteration cost and memory), `check` (validate mesh and material files). The tire
 //! and soils: `test`, `calibrate`, `tire-info` ([`fea_offline::cli::tire`]). The tables:
 //! `regenerate`, `report`, and a regeneration as a sweep of independent cases: `plan`,
-//! `run-case`, `collect`, `submit`, `status` ([`fea_offline::pipeline`]). `provenance`: the source, the engine
+//! `run-case`, `collect`, `submit`, `status`, `stack-pressures` ([`fea_offline::pipeline`]). `provenance`: the source, the engine
 //! fingerprint and files' content fingerprints that regenerated results are keyed on.
 
 use clap::{Parser, Subcommand};
@@ -72,6 +72,22 @@ enum Cmd {
     Submit(fea_offline::pipeline::sweep_cli::SubmitArgs),
     /// Each case of a sweep: done, missing (running or not started), stale or failed.
     Status(fea_offline::pipeline::sweep_cli::SweepArgs),
+    /// Writes one table over load and inflation pressure from tables regenerated at one
+    /// pressure each of the same tire file and calibration (`regenerate --pressures P`, or a
+    /// sweep's per-pressure tables); its nominal pressure is the tire file's.
+    StackPressures {
+        /// The table to write.
+        #[arg(long)]
+        out: std::path::PathBuf,
+        /// Set name [default: the output file's name].
+        #[arg(long)]
+        name: Option<String>,
+        /// Also write the pressure report (`pressure_report.md`, figures) into this directory.
+        #[arg(long)]
+        report: Option<std::path::PathBuf>,
+        /// The tables, one per pressure (any order).
+        tables: Vec<std::path::PathBuf>,
+    },
     // ---- FE tire (tire engineer): `test`, `calibrate`, `tire-info` — see fea_offline::cli::tire
     #[command(flatten)]
     Tire(fea_offline::cli::tire::TireCmd),
@@ -110,6 +126,33 @@ fn run(cmd: Cmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             .map_err(Into::into),
         Cmd::Submit(a) => sweep_cli::run_submit(&a).map(|_| ExitCode::SUCCESS).map_err(Into::into),
         Cmd::Status(a) => sweep_cli::run_status(&a).map(|_| ExitCode::SUCCESS).map_err(Into::into),
+        Cmd::StackPressures {
+            out,
+            name,
+            report,
+            tables,
+        } => {
+            let name = name.unwrap_or_else(|| {
+                out.file_stem()
+                    .map_or_else(|| "set".into(), |s| s.to_string_lossy().to_string())
+            });
+            let set = fea_offline::pipeline::pressure::stack(&tables, &name)?;
+            fea_offline::pipeline::write_atomic(&out, &set.to_toml_string())?;
+            let kpa: Vec<String> = set.pressures.iter().map(|p| format!("{}", p / 1e3)).collect();
+            println!(
+                "wrote {}: {} loads x {} pressures ({} kPa), nominal {} kPa",
+                out.display(),
+                set.loads.len(),
+                set.pressures.len(),
+                kpa.join(", "),
+                set.nominal_pressure.unwrap_or(f64::NAN) / 1e3
+            );
+            if let Some(dir) = report {
+                let files = fea_offline::pipeline::pressure_report::write(&set, &dir)?;
+                println!("wrote the pressure report: {} files in {}", files.len(), dir.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         // ---- end FE tire
         Cmd::Verify { only } => {
             let names = fe_engine::verify::case_names();

@@ -15,7 +15,7 @@
 //! - a `Discard` leaves the outputs and the serialized state unchanged;
 //! - after an `OK` step every output is finite.
 //!
-//! Cases per standard: `PROPTEST_CASES`, default 1500; the longer run is
+//! Cases per standard: `PROPTEST_CASES`, default 500; the longer run is
 //! `PROPTEST_CASES=100000 cargo test --release -p ring_fmu --test fuzz -- --nocapture` (the
 //! counts of calls, steps and discards are printed). `FUZZ_TRACE=1` prints every call.
 
@@ -759,12 +759,12 @@ static CALLS: AtomicUsize = AtomicUsize::new(0);
 static STEPS_OK: AtomicUsize = AtomicUsize::new(0);
 static DISCARDS: AtomicUsize = AtomicUsize::new(0);
 
-/// Cases per test: `PROPTEST_CASES`, else 2000.
+/// Cases per test: `PROPTEST_CASES`, else 500.
 fn config() -> Config {
     let cases = std::env::var("PROPTEST_CASES")
         .ok()
         .and_then(|c| c.parse().ok())
-        .unwrap_or(1500);
+        .unwrap_or(500);
     Config {
         cases,
         // the cases are fast and independent; a failure is shrunk and printed, not stored

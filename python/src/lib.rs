@@ -15,11 +15,16 @@ use ring_model::virtual_tests::{self as vt, Context, Report, ScenarioConfig};
 mod py;
 
 /// A set by built-in name or file path (errors name the file, section, key and value).
-pub fn load_set(params: &str) -> Result<ParamSet, String> {
-    if params.is_empty() {
-        return Ok(ParamSet::default_set());
+pub fn load_set(params: &str, pressure: Option<f64>) -> Result<ParamSet, String> {
+    let set = if params.is_empty() {
+        ParamSet::default_set()
+    } else {
+        ParamSet::load(params).map_err(|e| e.to_string())?
+    };
+    if let Some(p) = pressure {
+        set.check_pressure(p).map_err(|e| e.to_string())?;
     }
-    ParamSet::load(params).map_err(|e| e.to_string())
+    Ok(set.at_pressure(pressure))
 }
 
 /// One tire on the surfaces of a set, stepped by the host.
@@ -39,10 +44,17 @@ pub struct Session {
 }
 
 impl Session {
-    /// The set `params` (name or file) resolved at `load` (the nominal load if `None`) on each
-    /// of its surfaces, the tire starting on `surface`.
-    pub fn new(params: &str, surface: &str, load: Option<f64>, internal_step: f64) -> Result<Self, String> {
-        let set = load_set(params)?;
+    /// The set `params` (name or file) resolved at `load` (the nominal load if `None`) and
+    /// inflation `pressure` (Pa; the nominal one if `None`; a set tabulated over pressure only)
+    /// on each of its surfaces, the tire starting on `surface`.
+    pub fn new(
+        params: &str,
+        surface: &str,
+        load: Option<f64>,
+        pressure: Option<f64>,
+        internal_step: f64,
+    ) -> Result<Self, String> {
+        let set = load_set(params, pressure)?;
         let load = load.unwrap_or_else(|| set.nominal_load());
         if !(load.is_finite() && load > 0.0) {
             return Err(format!("load = {load} N must be a positive number"));
@@ -152,6 +164,8 @@ pub struct TestSettings {
     pub surface: Option<String>,
     /// Static load, N (`None`: nominal).
     pub load: Option<f64>,
+    /// Inflation pressure, Pa (`None`: nominal; a set tabulated over pressure only).
+    pub pressure: Option<f64>,
     /// Host time step, s.
     pub dt: f64,
     /// Speed, m/s, for the tests that have one.
@@ -159,7 +173,7 @@ pub struct TestSettings {
 }
 
 fn contexts(s: &TestSettings, all_soils: bool) -> Result<(ParamSet, Vec<Context>), String> {
-    let set = load_set(&s.params)?;
+    let set = load_set(&s.params, s.pressure)?;
     let rigid = set
         .surfaces
         .iter()
@@ -249,7 +263,7 @@ mod tests {
 
     #[test]
     fn a_session_steps_like_the_host_tire() {
-        let mut s = Session::new("", "rigid_road", None, 5e-4).unwrap();
+        let mut s = Session::new("", "rigid_road", None, None, 5e-4).unwrap();
         let k = WheelKinematics::from_heading([0.0, 0.0, 0.5], [10.0, 0.0, 0.0], 0.0, 0.0, 19.9, 0.0, 0.0);
         let t = TerrainInput::level(0.0);
         let mut tire = s.tire;
@@ -257,7 +271,7 @@ mod tests {
         assert_eq!(a, tire.initialize(&k, &t).unwrap());
         assert_eq!(s.step(1e-3, &k, &t).unwrap(), tire.step(&k, &t, 1e-3).unwrap());
         assert!(
-            Session::new("", "mud", None, 5e-4)
+            Session::new("", "mud", None, None, 5e-4)
                 .unwrap_err()
                 .contains("available: rigid_road")
         );

@@ -111,10 +111,16 @@ impl Tire_ {
 #[pymethods]
 impl Tire_ {
     #[new]
-    #[pyo3(signature = (params = String::new(), surface = "rigid_road".to_string(), load = None, internal_step = ring_model::integrate::DEFAULT_INTERNAL_STEP))]
-    fn new(params: String, surface: String, load: Option<f64>, internal_step: f64) -> PyResult<Self> {
+    #[pyo3(signature = (params = String::new(), surface = "rigid_road".to_string(), load = None, internal_step = ring_model::integrate::DEFAULT_INTERNAL_STEP, pressure = None))]
+    fn new(
+        params: String,
+        surface: String,
+        load: Option<f64>,
+        internal_step: f64,
+        pressure: Option<f64>,
+    ) -> PyResult<Self> {
         Ok(Self {
-            s: Session::new(&params, &surface, load, internal_step).map_err(err)?,
+            s: Session::new(&params, &surface, load, pressure, internal_step).map_err(err)?,
         })
     }
 
@@ -234,11 +240,19 @@ fn record<'py>(py: Python<'py>, reports: &[Report]) -> PyResult<Bound<'py, PyDic
     Ok(d)
 }
 
-fn settings(params: String, surface: Option<String>, load: Option<f64>, dt: f64, speed: Option<f64>) -> TestSettings {
+fn settings(
+    params: String,
+    surface: Option<String>,
+    load: Option<f64>,
+    pressure: Option<f64>,
+    dt: f64,
+    speed: Option<f64>,
+) -> TestSettings {
     TestSettings {
         params,
         surface,
         load,
+        pressure,
         dt,
         speed,
     }
@@ -246,7 +260,8 @@ fn settings(params: String, surface: Option<String>, load: Option<f64>, dt: f64,
 
 /// One virtual test: (values with ringsim's JSON keys, history columns by name).
 #[pyfunction]
-#[pyo3(signature = (name, params = String::new(), surface = None, load = None, dt = 1e-3, speed = None))]
+#[pyo3(signature = (name, params = String::new(), surface = None, load = None, dt = 1e-3, speed = None, pressure = None))]
+#[allow(clippy::too_many_arguments)]
 fn run_test<'py>(
     py: Python<'py>,
     name: String,
@@ -255,8 +270,9 @@ fn run_test<'py>(
     load: Option<f64>,
     dt: f64,
     speed: Option<f64>,
+    pressure: Option<f64>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let s = settings(params, surface, load, dt, speed);
+    let s = settings(params, surface, load, pressure, dt, speed);
     let r = py.allow_threads(|| crate::run_test(&name, &s)).map_err(err)?;
     let h = PyDict::new(py);
     for (n, c) in r.history.names.iter().zip(&r.history.columns) {
@@ -268,15 +284,16 @@ fn run_test<'py>(
 /// The thesis's identification on the rigid road and every soil (or `surface`): ringsim's
 /// `identify --json` values.
 #[pyfunction]
-#[pyo3(signature = (params = String::new(), surface = None, load = None, dt = 1e-3))]
+#[pyo3(signature = (params = String::new(), surface = None, load = None, dt = 1e-3, pressure = None))]
 fn identify<'py>(
     py: Python<'py>,
     params: String,
     surface: Option<String>,
     load: Option<f64>,
     dt: f64,
+    pressure: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = settings(params, surface, load, dt, None);
+    let s = settings(params, surface, load, pressure, dt, None);
     let r = py.allow_threads(|| crate::identify(&s)).map_err(err)?;
     record(py, &r)
 }

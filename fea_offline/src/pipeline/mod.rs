@@ -13,11 +13,14 @@
 //!            results.json, targets/*.csv, vtk/*.vtu ──► report
 //! ```
 //!
-//! A sweep is the same tests as independent cases (`sweep`: `plan`, `run-case`, `collect`),
+//! Tables of one tire at several pressures stack into one table over load and pressure
+//! (`pressure`), with the report of every parameter against pressure (`pressure_report`). A sweep is the same tests as independent cases (`sweep`: `plan`, `run-case`, `collect`),
 //! run by a back-end (`backend`: local processes or Slurm job arrays).
 
 pub mod backend;
 pub mod cli;
+pub mod pressure;
+pub mod pressure_report;
 pub mod provenance;
 pub mod regenerate;
 pub mod report;

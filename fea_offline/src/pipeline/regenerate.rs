@@ -440,7 +440,10 @@ pub(crate) fn reusable(opts: &Options, inp: &Inputs) -> Result<Vec<VirtualTestRe
             inp.engine,
             &inp.tire_fingerprint,
             opts.fidelity.name(),
-            opts.pressure,
+            super::reuse::Inflation {
+                given: opts.pressure,
+                tire_file: inp.desc.inflation_pressure,
+            },
             opts.soil_model.map_or("file", |m| m.name()),
             &soil_fingerprints,
         )?);

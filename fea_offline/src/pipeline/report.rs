@@ -650,7 +650,7 @@ fn plot(path: &Path, title: &str, x_label: &str, curves: &[&Value]) -> Result<()
 
 /// The report's figures: 900 × 540, a curve's colour in turn blue, red, green, magenta, cyan,
 /// black.
-const FIGURE: Style = Style {
+pub(crate) const FIGURE: Style = Style {
     size: (900, 540),
     title_size: 18,
     margin: 12,

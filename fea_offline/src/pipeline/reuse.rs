@@ -30,9 +30,26 @@ pub fn method_revision(test: &str) -> u64 {
     fe_tire::on_soil::spec_by_name(test).map_or(0, |s| s.method_revision)
 }
 
-/// The results of the run in `dir` that match `tire_fingerprint`, `fidelity` and the inflation
-/// `pressure` (Pa; `None`: the tire file's) (else an error: reusing it would mix two tires in
-/// one table); its results on a soil only if its soil
+/// The inflation pressure of a run: given (`regenerate --pressures`), or the tire file's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inflation {
+    /// The pressure given, Pa.
+    pub given: Option<f64>,
+    /// The tire file's, Pa.
+    pub tire_file: f64,
+}
+
+impl Inflation {
+    /// The pressure the run's tire is inflated to, Pa.
+    pub fn run(self) -> f64 {
+        self.given.unwrap_or(self.tire_file)
+    }
+}
+
+/// The results of the run in `dir` that match `tire_fingerprint` and `fidelity` (else an
+/// error: reusing it would mix two tires in one table), none if it was run at another inflation
+/// pressure than `pressure`'s — a sweep over
+/// pressures may name every pressure's results, each table takes its own; its results on a soil only if its soil
 /// material is `soil_model` and that soil's file had the same content fingerprint
 /// (`soil_fingerprints`: name, fingerprint); a result only if it was made by this `engine`
 /// (`fe_engine::fingerprint`) with the current method revision of its test, so that an edited soil file's tests run again.
@@ -41,7 +58,7 @@ pub fn load(
     engine: &str,
     tire_fingerprint: &str,
     fidelity: &str,
-    pressure: Option<f64>,
+    pressure: Inflation,
     soil_model: &str,
     soil_fingerprints: &[(String, String)],
 ) -> Result<Vec<VirtualTestResult>, String> {
@@ -58,15 +75,8 @@ pub fn load(
             ));
         }
     }
-    let recorded = doc["pressure_Pa"].as_f64();
-    if recorded != pressure {
-        let text = |p: Option<f64>| p.map_or("the tire file's".to_string(), |p| format!("{p} Pa"));
-        return Err(format!(
-            "--reuse {}: its inflation pressure is {}, this run's is {}: the results are not of the same tire",
-            file.display(),
-            text(recorded),
-            text(pressure)
-        ));
+    if doc["pressure_Pa"].as_f64().unwrap_or(pressure.tire_file) != pressure.run() {
+        return Ok(Vec::new());
     }
     // the soil material matters to the soil tests only
     let same_soil = doc["soil_model"].as_str() == Some(soil_model);
@@ -164,6 +174,11 @@ pub fn from_json(r: &Value, dir: &Path) -> Result<VirtualTestResult, String> {
 mod tests {
     use super::*;
 
+    const AT_FILE: Inflation = Inflation {
+        given: None,
+        tire_file: 586e3,
+    };
+
     /// A soil's results are reused only with the same soil file content (and material); the
     /// road's regardless; only results of the same engine; a different tire is an error.
     #[test]
@@ -184,7 +199,7 @@ mod tests {
                 .iter()
                 .map(|(a, b)| (a.to_string(), b.to_string()))
                 .collect();
-            load(&dir, "e1", "t1", "quick", None, model, &d)
+            load(&dir, "e1", "t1", "quick", AT_FILE, model, &d)
                 .unwrap()
                 .iter()
                 .map(|r| format!("{}/{}", r.test, r.surface))
@@ -216,20 +231,29 @@ mod tests {
             ["masses/rigid_road", "load-sinkage/dense_sand"]
         );
         // the reused results carry this engine's fingerprint into the new results file
-        let masses = load(&dir, "e1", "t1", "quick", None, "file", &[]).unwrap();
+        let masses = load(&dir, "e1", "t1", "quick", AT_FILE, "file", &[]).unwrap();
         assert_eq!(masses[0].engine_fingerprint.as_deref(), Some("e1"));
         assert!(
-            load(&dir, "e9", "t1", "quick", None, "file", &[]).unwrap().is_empty(),
+            load(&dir, "e9", "t1", "quick", AT_FILE, "file", &[])
+                .unwrap()
+                .is_empty(),
             "another engine reuses nothing"
         );
-        let e = load(&dir, "e1", "t2", "quick", None, "file", &[]).unwrap_err();
+        let e = load(&dir, "e1", "t2", "quick", AT_FILE, "file", &[]).unwrap_err();
         assert!(
             e.contains("tire_fingerprint") && e.contains("t1") && e.contains("t2"),
             "{e}"
         );
-        // results at the tire file's pressure do not stand for another pressure's
-        let e = load(&dir, "e1", "t1", "quick", Some(550e3), "file", &[]).unwrap_err();
-        assert!(e.contains("550000 Pa") && e.contains("the tire file's"), "{e}");
+        // results at the tire file's pressure do not stand for another pressure's, and do for
+        // the file's pressure given as a number
+        let at = |given: f64| {
+            let p = Inflation {
+                given: Some(given),
+                tire_file: 586e3,
+            };
+            load(&dir, "e1", "t1", "quick", p, "file", &[]).unwrap().len()
+        };
+        assert_eq!((at(550e3), at(586e3)), (0, 1));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -654,6 +654,8 @@ pub fn collect(
     }
     let mut states: Vec<Option<CaseState>> = states.into_iter().map(Some).collect();
     let mut written = Vec::new();
+    // per tire file, the tables of its pressures (both methods'), to stack
+    let mut by_tire: Vec<(PathBuf, Vec<[PathBuf; 2]>)> = Vec::new();
     for t in &m.tables {
         let o = m.options(t, root, out);
         let inp = m.inputs(t, &o)?;
@@ -668,6 +670,13 @@ pub fn collect(
         }
         let results = regenerate::in_run_order(kept, ran, &inp.loads);
         let (.., files) = regenerate::write_tables(&o, &inp, &results, progress)?;
+        if t.pressure.is_some() {
+            let tables = [files[0].clone(), files[1].clone()];
+            match by_tire.iter_mut().find(|(tire, _)| *tire == t.tire) {
+                Some((_, v)) => v.push(tables),
+                None => by_tire.push((t.tire.clone(), vec![tables])),
+            }
+        }
         written.extend(files);
         if report {
             written.extend(super::report::write_report(
@@ -677,5 +686,50 @@ pub fn collect(
             )?);
         }
     }
+    written.extend(stack_pressure_tables(&by_tire, out, report.then_some(root))?);
     Ok(written)
+}
+
+/// For each tire swept at two or more pressures, its tables stacked over pressure
+/// ([`super::pressure::stack`]): `<out stem>_<tire stem>.toml` and the other method's beside it;
+/// with `report` (the results root), the pressure report of the first in
+/// `<root>/<its stem>/` ([`super::pressure_report`]).
+fn stack_pressure_tables(
+    by_tire: &[(PathBuf, Vec<[PathBuf; 2]>)],
+    out: &Path,
+    report: Option<&Path>,
+) -> Result<Vec<PathBuf>, String> {
+    let mut written = Vec::new();
+    for (tire, tables) in by_tire.iter().filter(|(_, t)| t.len() >= 2) {
+        let out_stem = out
+            .file_stem()
+            .map_or_else(|| "table".into(), |s| s.to_string_lossy().to_string());
+        let tire_stem = tire
+            .file_stem()
+            .map_or_else(|| "tire".into(), |s| s.to_string_lossy().to_string());
+        for (k, suffix) in [(0, String::new()), (1, other_suffix(&tables[0]))] {
+            let files: Vec<PathBuf> = tables.iter().map(|t| t[k].clone()).collect();
+            let path = out.with_file_name(format!("{out_stem}_{tire_stem}{suffix}.toml"));
+            let name = path
+                .file_stem()
+                .map_or_else(String::new, |s| s.to_string_lossy().to_string());
+            let set = super::pressure::stack(&files, &name)?;
+            super::write_atomic(&path, &set.to_toml_string())?;
+            written.push(path);
+            if let (0, Some(root)) = (k, report) {
+                written.extend(super::pressure_report::write(&set, &root.join(&name))?);
+            }
+        }
+    }
+    Ok(written)
+}
+
+/// The other method's suffix (`_thesis_method` or `_fit`), as its table's name ends.
+fn other_suffix(tables: &[PathBuf; 2]) -> String {
+    let stem = |p: &PathBuf| {
+        p.file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().to_string())
+    };
+    let (main, other) = (stem(&tables[0]), stem(&tables[1]));
+    other.strip_prefix(&main).unwrap_or("_other").to_string()
 }
