@@ -481,3 +481,27 @@ fn a_brake_torque_beyond_friction_locks_the_wheel() {
         fx[n - 1] / fz[n - 1]
     );
 }
+
+/// At 10 kN the sliding contact (μ Fz = 8 kN) needs 167 s to bring the 480 t drum to speed, past
+/// the configured 160 s: the drum test lengthens its run, says so, and reads kk within 2 %.
+#[test]
+fn the_drum_test_lengthens_its_run_at_a_light_load() {
+    let set = ParamSet::default_set();
+    let c = Context::new(
+        &set,
+        "rigid_road",
+        10_000.0,
+        ModelOptions::default(),
+        ScenarioConfig::default(),
+        1e-3,
+        ring_model::integrate::DEFAULT_INTERNAL_STEP,
+    )
+    .unwrap();
+    let r = vt::drum_slip(&c).unwrap();
+    let kk = r.quantities.iter().find(|q| q.name == "kk").unwrap();
+    let e = kk.value / kk.set_value.unwrap() - 1.0;
+    assert!(e.abs() < 0.02, "kk {:+.2} %", 100.0 * e);
+    assert!(r.notes.iter().any(|n| n.contains("run lengthened from 160 s")), "{:?}", r.notes);
+    // at the thesis's load the configured run is long enough
+    assert!(vt::drum_slip(&ctx(&set, "rigid_road", 1e-3)).unwrap().notes.is_empty());
+}

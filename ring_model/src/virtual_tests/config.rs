@@ -184,7 +184,9 @@ section! {
         equivalent_mass: f64 = 480e3, "equivalent_mass_kg";
         /// Spin-up time, s.
         spin_up: f64 = 0.05, "spin_up_s";
-        /// Run length, s.
+        /// Run length, s: at least this, and at least the time the saturated contact (μ Fz) takes
+        /// to bring the drum to speed, m V / (μ Fz), plus five slip time constants m V / kk (at
+        /// 10 kN with μ 0.8 the first alone is 167 s).
         duration: f64 = 160.0, "duration_s";
         /// Slip band for the slope at zero (quadratic least squares over 0 < κ ≤ band).
         slip_band: f64 = 0.01, "slip_band";

@@ -785,6 +785,19 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     )?;
     let spin = cfg.speed / rr;
     let applied = -(ctx.test_load() - t.ma * GRAVITY);
+    // the drum starts at rest under a spinning tire: the contact slides at μ Fz until the drum
+    // is nearly up to speed, then the slip decays with the time constant m V / kk
+    let momentum = cfg.equivalent_mass * cfg.speed;
+    let needed = momentum / (m.contact.mu * ctx.test_load()) + 5.0 * momentum / m.contact.kk;
+    let duration = cfg.duration.max(needed);
+    let mut notes = Vec::new();
+    if duration > cfg.duration {
+        notes.push(format!(
+            "run lengthened from {} s to {duration:.0} s: the sliding contact needs {:.0} s to bring the drum to speed at this load, and the slip five time constants more to sweep through zero",
+            cfg.duration,
+            momentum / (m.contact.mu * ctx.test_load())
+        ));
+    }
     let mut h = History::new(&[
         "time_s",
         "kappa",
@@ -796,7 +809,7 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     ]);
     rig.run(
         &mut s,
-        cfg.duration,
+        duration,
         ctx.dt,
         ctx.max_step,
         |tt, _| RigLoads {
@@ -856,7 +869,7 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
             ys: vec!["fx_N".into()],
             ..Plot::default()
         },
-        Vec::new(),
+        notes,
     ))
 }
 
