@@ -135,6 +135,23 @@ def test_errors_raise_and_name_the_key(tmp_path):
         t.step(-1.0, position=[0, 0, 0.5], velocity=[0, 0, 0])
 
 
+def test_a_set_over_pressure_is_ringsims_at_a_pressure_and_refuses_outside_it():
+    ringsim = str(_exe("RINGSIM", "target/release/ringsim"))
+    table = str(ROOT / "param_sets" / "rhd_315_80r22_5_fe_pressures.toml")
+    ident = ringtire.identify(params=table, surface="rigid_road", pressure=650e3)
+    theirs = json.loads(subprocess.run([ringsim, "identify", "--params", table, "--surface", "rigid_road",
+                                        "--pressure", "650kPa", "--json"], check=True, capture_output=True).stdout)
+    for k, v in ident.items():
+        if not isinstance(v, np.ndarray):
+            assert v == theirs[k] or (theirs[k] is None and not np.isfinite(v)), k
+    # the pressure matters: the carcass is stiffer at 650 kPa than at the nominal 85 psi
+    assert ident["ktot_N_per_m"] > ringtire.identify(params=table, surface="rigid_road")["ktot_N_per_m"]
+    with pytest.raises(ringtire.RingTireError, match="outside the set's table"):
+        ringtire.Tire(table, pressure=1.5e6)
+    with pytest.raises(ringtire.RingTireError, match="tabulated at one pressure"):
+        ringtire.Tire(pressure=600e3)
+
+
 def test_the_fmu_path_helper():
     for v in (2, 3):
         p = ringtire.fmu_path(v)

@@ -423,3 +423,76 @@ fn bad_soil_input_is_one_readable_line() {
     fails_with_one_line(&["multipass", "--terrain-file", lib.to_str().unwrap()], "kphi");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The shipped tables over inflation pressure: `identify --pressure` gives every stiffness back
+/// within 3 % at the corner and nominal nodes of each, the cornering stiffness within 4 % (the
+/// thesis's 0 → 1° secant reads the ring model's kf 1.7–3.5 % high on these tables: Fy/α rises
+/// with α, and the rolling-resistance moment adds about one point), the whole-tire stiffness
+/// rises with pressure at every load, and a pressure outside the table or for a set at one
+/// pressure is one readable line.
+#[test]
+fn pressure_tables_round_trip_through_identify_and_refuse_outside_them() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../param_sets/");
+    let stiffnesses = [
+        "ktot_N_per_m",
+        "kbtheta_Nm_per_rad",
+        "kby_N_per_m",
+        "kbgamma_Nm_per_rad",
+        "kl_N_per_m",
+        "kk_N",
+        "kf_N_per_rad",
+        "km_Nm_per_rad",
+    ];
+    for name in ["rhd_315_80r22_5_fe_pressures", "truck_335_65r22_5_fe_pressures"] {
+        let file = format!("{root}{name}.toml");
+        let set = ring_model::ParamSet::from_file(std::path::Path::new(&file)).unwrap();
+        let (p, l) = (&set.pressures, &set.loads);
+        let nominal = set.nominal_pressure.unwrap();
+        let mut ktot = Vec::new();
+        for (pressure, load) in [
+            (p[0], l[0]),
+            (nominal, set.nominal_load()),
+            (p[p.len() - 1], l[l.len() - 1]),
+        ] {
+            let (ps, ls) = (format!("{pressure}"), format!("{load}"));
+            let v = json(&[
+                "identify",
+                "--params",
+                &file,
+                "--surface",
+                "rigid_road",
+                "--pressure",
+                &ps,
+                "--load",
+                &ls,
+                "--json",
+            ]);
+            for k in stiffnesses {
+                let e = num(&v, k) / num(&v, &format!("set_{k}")) - 1.0;
+                let bound = if k == "kf_N_per_rad" { 0.04 } else { 0.03 };
+                assert!(e.abs() < bound, "{name} at {ps} Pa, {ls} N: {k} {:+.2} %", 100.0 * e);
+            }
+        }
+        for &load in l {
+            ktot.clear();
+            for &pressure in p {
+                let r = set.resolve_at("rigid_road", load, Some(pressure)).unwrap();
+                let ring_model::paramfile::SurfaceParams::Rigid(road) = r.surface else {
+                    panic!("rigid")
+                };
+                ktot.push(road.ktot);
+            }
+            assert!(
+                ktot.windows(2).all(|w| w[1] > w[0]),
+                "{name} at {load} N: ktot {ktot:?} over {p:?} Pa"
+            );
+        }
+        let above = format!("{}", p[p.len() - 1] * 1.01);
+        fails_with_one_line(
+            &["drop", "--params", &file, "--pressure", &above],
+            "outside the set's table",
+        );
+    }
+    fails_with_one_line(&["drop", "--pressure", "85psi"], "tabulated at one pressure");
+    fails_with_one_line(&["drop", "--pressure", "85 psig"], "unknown unit `psig`");
+}

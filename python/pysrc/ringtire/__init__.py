@@ -27,9 +27,11 @@ def _arrays(d):
 class Tire:
     """One tire on the surfaces of a parameter set.
 
-    ``Tire(params="", surface="rigid_road", load=None, internal_step=5e-4)``: ``params`` is a
-    built-in set's name or a ``.toml`` file ("" for the default set), ``load`` the static load
-    the set's tables are interpolated at, N (None: the nominal load).
+    ``Tire(params="", surface="rigid_road", load=None, internal_step=5e-4, pressure=None)``:
+    ``params`` is a built-in set's name or a ``.toml`` file ("" for the default set), ``load``
+    the static load the set's tables are interpolated at, N (None: the nominal load),
+    ``pressure`` the inflation pressure of a set tabulated over pressure, Pa (None: its nominal
+    pressure; outside the table, or for a set at one pressure: RingTireError).
 
     ``initialize(...)`` puts the belt in its steady state; ``step(dt, ...)`` advances by dt s
     with the inputs held. Both take the wheel centre's ``position`` (m), ``velocity`` (m/s),
@@ -40,8 +42,8 @@ class Tire:
     C frame, slips, sinkage, radii, heading, camber).
     """
 
-    def __init__(self, params="", surface="rigid_road", load=None, internal_step=5e-4):
-        self._t = _Tire(str(params), surface, load, internal_step)
+    def __init__(self, params="", surface="rigid_road", load=None, internal_step=5e-4, pressure=None):
+        self._t = _Tire(str(params), surface, load, internal_step, pressure)
 
     def info(self):
         return self._t.info()
@@ -73,17 +75,17 @@ def parameters():
     return _parameters()
 
 
-def identify(params="", surface=None, load=None, dt=1e-3):
-    """The thesis's identification on the rigid road and every soil of the set (or ``surface``):
-    a dictionary with ringsim's ``identify --json`` keys (identified values, ``set_<key>`` the
-    set's, lists as NumPy arrays)."""
-    return _arrays(_identify(str(params), surface, load, dt))
+def identify(params="", surface=None, load=None, dt=1e-3, pressure=None):
+    """The thesis's identification on the rigid road and every soil of the set (or ``surface``),
+    at ``pressure`` (Pa) for a set over pressure: a dictionary with ringsim's ``identify --json``
+    keys (identified values, ``set_<key>`` the set's, lists as NumPy arrays)."""
+    return _arrays(_identify(str(params), surface, load, dt, pressure))
 
 
-def run_test(name, params="", surface=None, load=None, dt=1e-3, speed=None):
+def run_test(name, params="", surface=None, load=None, dt=1e-3, speed=None, pressure=None):
     """One virtual test by its ringsim name (``TESTS``): ``(values, history)``, the values under
     ringsim's ``--json`` keys, the history's columns (names with units) as NumPy arrays."""
-    values, history = _run_test(name, str(params), surface, load, dt, speed)
+    values, history = _run_test(name, str(params), surface, load, dt, speed, pressure)
     return _arrays(values), {k: np.asarray(v, dtype=float) for k, v in history.items()}
 
 
