@@ -501,7 +501,11 @@ fn the_drum_test_lengthens_its_run_at_a_light_load() {
     let kk = r.quantities.iter().find(|q| q.name == "kk").unwrap();
     let e = kk.value / kk.set_value.unwrap() - 1.0;
     assert!(e.abs() < 0.02, "kk {:+.2} %", 100.0 * e);
-    assert!(r.notes.iter().any(|n| n.contains("run lengthened from 160 s")), "{:?}", r.notes);
+    assert!(
+        r.notes.iter().any(|n| n.contains("run lengthened from 160 s")),
+        "{:?}",
+        r.notes
+    );
     // at the thesis's load the configured run is long enough
     assert!(vt::drum_slip(&ctx(&set, "rigid_road", 1e-3)).unwrap().notes.is_empty());
 }

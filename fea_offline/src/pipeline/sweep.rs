@@ -449,6 +449,13 @@ impl Manifest {
         out.with_file_name(format!("{stem}_{}.toml", t.id))
     }
 
+    /// `path` relative to the manifest's `workdir` when it lies below it (the current directory
+    /// of the commands that read a manifest), else as it is.
+    pub fn relative(&self, path: &Path) -> PathBuf {
+        path.strip_prefix(&self.workdir)
+            .map_or_else(|_| path.to_path_buf(), Path::to_path_buf)
+    }
+
     /// The options of table `t` (its results below `root`, its table at [`Manifest::table_out`]).
     pub fn options(&self, t: &Table, root: &Path, out: &Path) -> Options {
         let mut o = self.template.clone();
@@ -654,6 +661,9 @@ pub fn collect(
     }
     let mut states: Vec<Option<CaseState>> = states.into_iter().map(Some).collect();
     let mut written = Vec::new();
+    // the tables and results.json record their paths relative to the directory the sweep was
+    // planned in (the repository), as `regenerate` run there does, not this machine's
+    let (root, out) = (&m.relative(root), &m.relative(out));
     // per tire file, the tables of its pressures (both methods'), to stack
     let mut by_tire: Vec<(PathBuf, Vec<[PathBuf; 2]>)> = Vec::new();
     for t in &m.tables {
