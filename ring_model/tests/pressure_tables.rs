@@ -168,3 +168,44 @@ fn slices_stack_back_into_the_grid() {
         .to_string();
     assert!(e.contains("other loads"), "{e}");
 }
+
+/// The shipped RHD table over pressure (70, 85, 110 psi): its two outer pressures stacked alone
+/// and interpolated at 85 psi give the FE's own 85 psi node within 2 % for the stiffnesses of the
+/// inflated carcass (ktot, kbx, kbθ, kby, kbγ, kl; a power law p^e with |e| ≤ 1 misses by at most
+/// 0.6 % over this span, the rest is the FE's scatter). The contact's quantities (a, kk, kf, kM)
+/// are not smooth in pressure on the Quick mesh (its contact length moves in whole elements) and
+/// are left out.
+#[test]
+fn the_shipped_rhd_table_interpolates_its_middle_pressure() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../param_sets/rhd_315_80r22_5_fe_pressures.toml"
+    );
+    let set = ParamSet::from_file(std::path::Path::new(path)).unwrap();
+    let p = set.pressures.clone();
+    assert_eq!(p.len(), 3, "{p:?}");
+    let outer = [(p[0], set.at_pressure(Some(p[0]))), (p[2], set.at_pressure(Some(p[2])))];
+    let two = ParamSet::stack_pressures("outer", &outer, p[0]).unwrap();
+    for &load in &set.loads {
+        let fe = set.resolve_at("rigid_road", load, Some(p[1])).unwrap();
+        let between = two.resolve_at("rigid_road", load, Some(p[1])).unwrap();
+        let (SurfaceParams::Rigid(a), SurfaceParams::Rigid(b)) = (fe.surface, between.surface) else {
+            panic!("rigid")
+        };
+        for (name, x, y) in [
+            ("ktot", a.ktot, b.ktot),
+            ("kl", a.kl, b.kl),
+            ("kbx", fe.tire.kbx, between.tire.kbx),
+            ("kbtheta", fe.tire.kbtheta, between.tire.kbtheta),
+            ("kby", fe.tire.kby, between.tire.kby),
+            ("kbgamma", fe.tire.kbgamma, between.tire.kbgamma),
+        ] {
+            let e = y / x - 1.0;
+            assert!(
+                e.abs() < 0.02,
+                "{name} at {load} N: interpolated {:+.2} % off the FE node",
+                100.0 * e
+            );
+        }
+    }
+}

@@ -83,8 +83,8 @@ pub fn stack(files: &[PathBuf], name: &str) -> Result<ParamSet, String> {
     let pairs: Vec<(f64, ParamSet)> = slices.iter().map(|(p, _, _, s)| (*p, s.clone())).collect();
     let mut out = ParamSet::stack_pressures(name, &pairs, nominal).map_err(|e| e.to_string())?;
     out.description = format!(
-        "{} Tabulated over inflation pressure: one FE table per pressure of the same tire file and calibration (pressure_tables).",
-        first.description
+        "{}. Tabulated over inflation pressure: one FE table per pressure of the same tire file and calibration (pressure_tables).",
+        first.description.trim_end_matches('.')
     );
     out.provenance = first
         .provenance

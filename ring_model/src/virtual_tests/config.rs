@@ -180,7 +180,9 @@ section! {
         /// Drum inertia over radius², kg: large, so the slip sweeps slowly through zero and the
         /// contact's relaxation (σκ/V) does not bias the slope.
         /// (480 t: a stiff contact, kk/kbθ ≈ 1 as on the FE tire, needs a sweep this slow for
-        /// the slope to be within 2 %; 120 t biased it by 8 %.)
+        /// the slope to be within 2 %; 120 t biased it by 8 %.) At least this; a stiffer contact
+        /// gets a heavier drum, so that the slip's time constant m V / kk stays 150 contact
+        /// relaxation times σκ / V.
         equivalent_mass: f64 = 480e3, "equivalent_mass_kg";
         /// Spin-up time, s.
         spin_up: f64 = 0.05, "spin_up_s";

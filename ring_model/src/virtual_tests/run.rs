@@ -754,6 +754,10 @@ fn practical_slip(rr: f64, spin: f64, v: f64) -> f64 {
 
 /// Drum slip test: the tire at the test load on a 3.4 m drum, spun up quickly to 10 km/h; the
 /// drum lags, so the slip sweeps from 100 % down to 0. kk = slope of Fx(κ) at zero slip.
+/// Slowest allowed slip sweep of the drum test: its time constant m V / kk over the contact's
+/// relaxation time σκ / V.
+const SWEEP_TO_RELAXATION: f64 = 150.0;
+
 pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "drum-slip";
     let m = &ctx.model;
@@ -761,9 +765,16 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.drum;
     let k = keys(ctx);
     let rr = m.contact.rr;
+    // the slip must sweep slowly against the contact's relaxation: the slip time constant
+    // m V / kk at least 150 relaxation times σκ / V (σκ = kk / kcx), else the slope reads high
+    // (2.6 % at 74, 1.7 % at 148 on a contact with kk 583 kN, kcx 3401 kN/m)
+    let (kk_set, kcx_set) = (m.contact.kk, m.contact.kcx);
+    let equivalent_mass = cfg
+        .equivalent_mass
+        .max(SWEEP_TO_RELAXATION * kk_set * kk_set / (cfg.speed * cfg.speed * kcx_set));
     let drum = DrumSpec {
         radius: cfg.radius,
-        inertia: cfg.equivalent_mass * cfg.radius * cfg.radius,
+        inertia: equivalent_mass * cfg.radius * cfg.radius,
     };
     let config = RigConfig {
         z: Dof::Free(t.ma),
@@ -787,10 +798,17 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     let applied = -(ctx.test_load() - t.ma * GRAVITY);
     // the drum starts at rest under a spinning tire: the contact slides at μ Fz until the drum
     // is nearly up to speed, then the slip decays with the time constant m V / kk
-    let momentum = cfg.equivalent_mass * cfg.speed;
-    let needed = momentum / (m.contact.mu * ctx.test_load()) + 5.0 * momentum / m.contact.kk;
+    let momentum = equivalent_mass * cfg.speed;
+    let needed = momentum / (m.contact.mu * ctx.test_load()) + 5.0 * momentum / kk_set;
     let duration = cfg.duration.max(needed);
     let mut notes = Vec::new();
+    if equivalent_mass > cfg.equivalent_mass {
+        notes.push(format!(
+            "drum equivalent mass raised from {:.0} t to {:.0} t: the slip sweeps 150 contact relaxation times σκ/V per time constant m V/kk",
+            cfg.equivalent_mass / 1e3,
+            equivalent_mass / 1e3
+        ));
+    }
     if duration > cfg.duration {
         notes.push(format!(
             "run lengthened from {} s to {duration:.0} s: the sliding contact needs {:.0} s to bring the drum to speed at this load, and the slip five time constants more to sweep through zero",
