@@ -96,15 +96,33 @@ def cleanup(d):
     shutil.rmtree(d, ignore_errors=True)
 
 
-def set_surfaces(unzipdir, name):
-    """The surfaces of the shipped set `name`, in file order (the `terrain.surface` indices)."""
+def _shipped_set(unzipdir, name):
     import tomllib
     path = pathlib.Path(unzipdir) / "resources" / "param_sets" / f"{name}.toml"
     if not path.is_file():
         shipped = sorted(p.stem for p in path.parent.glob("*.toml"))
         raise SystemExit(f"the FMU ships no set {name} (it has {', '.join(shipped)})")
     with open(path, "rb") as f:
-        return list(tomllib.load(f)["surface"])
+        return tomllib.load(f)
+
+
+def set_surfaces(unzipdir, name):
+    """The surfaces of the shipped set `name`, in file order (the `terrain.surface` indices)."""
+    return list(_shipped_set(unzipdir, name)["surface"])
+
+
+def check_pressure(unzipdir, name, pressure):
+    """Refuses, as the FMU would at initialization, an inflation pressure (Pa; 0: the nominal)
+    outside the shipped set's table or for a set tabulated at one pressure."""
+    if not pressure:
+        return
+    table = _shipped_set(unzipdir, name)["set"].get("pressures")
+    if table is None:
+        raise SystemExit(f"set {name} is tabulated at one pressure: give no --pressure")
+    unit = {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "bar": 1e5, "psi": 6894.757293168}[table["unit"]]
+    lo, hi = min(table["value"]) * unit, max(table["value"]) * unit
+    if not lo <= pressure <= hi:
+        raise SystemExit(f"--pressure {pressure:g} Pa is outside set {name}'s table, {lo / 1e3:.1f}-{hi / 1e3:.1f} kPa")
 
 
 def static_tire_height(load, r0=0.546, kbz=802.1806e3, kvr=16910e3, mb=72.0):

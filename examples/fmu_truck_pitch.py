@@ -33,7 +33,8 @@ import argparse
 import math
 import pathlib
 
-from fmu_common import G, Tire, TireSet, cleanup, open_fmu, open_set_fmu, set_surfaces, static_tire_height, write_csv
+from fmu_common import (G, Tire, TireSet, check_pressure, cleanup, open_fmu, open_set_fmu, set_surfaces,
+                        static_tire_height, write_csv)
 
 RIGID, SAND = 0, 1  # indices of the shipped set's surfaces (file order)
 PARAMETERS = {}     # the FMUs' parameter_set and inflation_pressure (main sets them)
@@ -46,6 +47,7 @@ class SpringSoil:
 
     def __init__(self, axles, inputs):
         self.d, md = open_fmu()
+        check_pressure(self.d, PARAMETERS["parameter_set"], PARAMETERS["inflation_pressure"])
         surfaces = set_surfaces(self.d, PARAMETERS["parameter_set"])
         if list(surfaces[:2]) != ["rigid_road", "dense_sand"]:
             cleanup(self.d)
@@ -74,6 +76,7 @@ class DeformableSoil:
 
     def __init__(self, axles, inputs):
         self.d, md = open_set_fmu()
+        check_pressure(self.d, PARAMETERS["parameter_set"], PARAMETERS["inflation_pressure"])
         self.set = TireSet(self.d, md, "truck", 4, parameters=dict(PARAMETERS, terrain_soil="dense_sand"),
                            inputs=self.wheels(inputs, [False] * len(axles)))
 
