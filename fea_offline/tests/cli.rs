@@ -141,61 +141,42 @@ fn soil_test_arguments_are_checked_before_any_fe() {
     }
 }
 
-/// `test load-sinkage --surface dense_sand` runs the soil test, prints the thesis's dense-sand
-/// values beside the FE's, and writes the loaded state as VTK: the file has the mesh's nodes
-/// and the soil under the tire has yielded (plastic strain > 0 at 6 kN: the Drucker–Prager
-/// sand's surface under a 0.1 MPa patch is beyond its elastic range). ≈ 15 s.
+/// `test load-deflection` runs one virtual test through the command line, prints the thesis's
+/// published and corrected values beside the FE's, and writes the loaded state as VTK with the
+/// mesh's nodes (the loaded soil's VTK and its plastic strain are checked on the regeneration's
+/// results, regenerate_quick.rs). ≈ 9 s.
 #[test]
-fn soil_load_sinkage_through_the_cli_writes_its_deformed_state() {
+fn one_test_through_the_cli_prints_the_thesis_values_and_writes_its_state() {
     let tire = concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml");
-    let dir = std::env::temp_dir().join(format!("fea_cli_soil_{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("fea_cli_test_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let out = bin()
-        .args([
-            "test",
-            "load-sinkage",
-            "--surface",
-            "dense_sand",
-            "--quick",
-            "--load",
-            "6000",
-            "--tire",
-            tire,
-            "--out",
-        ])
+        .args(["test", "load-deflection", "--quick", "--tire", tire, "--out"])
         .arg(&dir)
         .output()
         .unwrap();
     let s = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(s.contains("== load-sinkage on dense_sand at 6.000 kN"), "{s}");
-    // ksoil: FE, the thesis's published and the corrected dense-sand values (321.624 kN/m)
+    // ktot: FE, the thesis's published and the corrected values (765.85 kN/m, the calibration's target)
     let row = s
         .lines()
-        .find(|l| l.trim_start().starts_with("ksoil "))
-        .expect("ksoil row");
+        .find(|l| l.trim_start().starts_with("ktot "))
+        .expect("ktot row");
     let cols: Vec<&str> = row.split_whitespace().collect();
-    assert_eq!((cols[1], cols[3], cols[4]), ("kN/m", "321.62400", "321.62400"), "{row}");
+    assert_eq!((cols[1], cols[3], cols[4]), ("kN/m", "765.85000", "765.85000"), "{row}");
+    let fe: f64 = cols[2].parse().unwrap();
+    assert!(
+        (fe / 765.85 - 1.0).abs() < 0.06,
+        "Quick ktot {fe} kN/m: the calibration's within the ladder's 4 %"
+    );
     let nodes: usize = s
         .lines()
         .find_map(|l| l.trim().strip_prefix("mesh: quick (")?.split(' ').next()?.parse().ok())
         .expect("mesh line");
-    let vtu = std::fs::read_to_string(dir.join("load_sinkage_loaded.vtu")).unwrap();
-    assert!(vtu.contains(&format!("NumberOfPoints=\"{nodes}\"")), "{nodes} nodes");
-    let ep = vtu
-        .split("Name=\"eq_plastic_strain\"")
-        .nth(1)
-        .expect("plastic strain field");
-    let ep = &ep[ep.find('>').unwrap() + 1..ep.find("</DataArray>").unwrap()];
-    let max = ep
-        .split_whitespace()
-        .map(|v| v.parse::<f64>().unwrap())
-        .fold(0.0, f64::max);
-    assert!(max > 1e-4, "largest plastic strain {max}");
-    assert!(
-        s.contains(&format!("vtk: {}", dir.join("load_sinkage_loaded.vtu").display())),
-        "{s}"
-    );
+    let vtu = dir.join("load_deflection_at_load.vtu");
+    let text = std::fs::read_to_string(&vtu).unwrap();
+    assert!(text.contains(&format!("NumberOfPoints=\"{nodes}\"")), "{nodes} nodes");
+    assert!(s.contains(&format!("vtk: {}", vtu.display())), "{s}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -354,6 +354,35 @@ fn load_sinkage_and_motion_resistance_on_dense_sand() {
     assert!(z0 > 0.0 && z0 < z_85, "z0 {z0} vs {z_85}");
 }
 
+/// The load–sinkage test's loaded state (VTK) has the mesh's nodes and the sand under the tire
+/// has yielded: the Drucker–Prager sand's surface under the loaded patch is beyond its elastic
+/// range (plastic strain > 1e-4).
+#[test]
+fn the_loaded_sand_has_yielded_in_its_vtk_state() {
+    let r = result("load-sinkage", "dense_sand");
+    let file = r
+        .vtk
+        .iter()
+        .find(|p| p.ends_with("load_sinkage_loaded.vtu"))
+        .unwrap_or_else(|| panic!("no loaded state in {:?}", r.vtk));
+    let vtu = std::fs::read_to_string(file).unwrap();
+    assert!(
+        vtu.contains(&format!("NumberOfPoints=\"{}\"", r.mesh.nodes)),
+        "{} nodes",
+        r.mesh.nodes
+    );
+    let ep = vtu
+        .split("Name=\"eq_plastic_strain\"")
+        .nth(1)
+        .expect("plastic strain field");
+    let ep = &ep[ep.find('>').unwrap() + 1..ep.find("</DataArray>").unwrap()];
+    let max = ep
+        .split_whitespace()
+        .map(|v| v.parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!(max > 1e-4, "largest plastic strain {max}");
+}
+
 // ---- the road tests' physical facts (on the regeneration's results)
 
 #[test]
