@@ -162,6 +162,10 @@ enum Start {
     Pressed,
     /// From another case's steady state: the kinematics ramped (one increment unless cut back).
     Steady,
+    /// From the pressed state with the friction coefficient at its value throughout (increments
+    /// from a quarter): the fall-back when [`Start::Pressed`] does not converge, whose first
+    /// increments release the press's stick tractions almost at once.
+    PressedInStick,
 }
 
 /// One steady rolling case: from the displacement `start` (see [`Start`]), the kinematics
@@ -209,7 +213,7 @@ fn steady(
     })?;
     let mut sim = Simulation::new(m, SolverOptions::default())?;
     sim.state.u = start.to_vec();
-    let dt = if how == Start::Pressed { 0.25 } else { 1.0 };
+    let dt = if how == Start::Steady { 1.0 } else { 0.25 };
     let step = StaticStep {
         t_end: 1.0,
         dt,
@@ -350,7 +354,11 @@ fn spin_cases(
         spin: v / r_ref * (1.0 + s),
     };
     let k0 = kin(0.0);
-    let (c0, f0) = steady(set, &set.u, Start::Pressed, &k0, &k0, vtk_out)
+    let (c0, f0) = steady(set, &set.u, Start::Pressed, &k0, &k0, vtk_out.clone())
+        .or_else(|first| {
+            steady(set, &set.u, Start::PressedInStick, &k0, &k0, vtk_out)
+                .map_err(|second| format!("{first}; with the friction at its value from the start: {second}"))
+        })
         .map_err(|e| FeError::InvalidModel(format!("{what}: spin offset 0: {e}")))?;
     let others: Vec<Result<(Steady, Option<std::path::PathBuf>), FeError>> = spins
         .par_iter()
@@ -746,6 +754,41 @@ mod tests {
     /// pressed tire (friction ramped up from 0) and continued from free rolling (spin ramped)
     /// give the same forces, to the Newton tolerance; and the wheel driven faster than the
     /// drum pulls itself forward (Fx rises with the spin).
+    /// The fall-back start reaches the same free rolling as the ramped one where both converge
+    /// (the drum at 30 kN, 85 psi), to the Newton tolerance. ≈ 70 s, so run by hand:
+    /// `cargo test --release -p fe_tire --lib the_fall_back_start -- --ignored`.
+    #[test]
+    #[ignore = "≈ 70 s; run by hand"]
+    fn the_fall_back_start_reaches_the_same_free_rolling() {
+        let file = crate::tire::tires_dir().join("rhd_315_80r22_5_calibrated.toml");
+        let d = TireDescription::from_file(&file).unwrap();
+        let tire = FeTire::build(&d, d.inflation_pressure, Fidelity::Quick).unwrap();
+        let opts = TestOptions::new(30_000.0, Fidelity::Quick);
+        let (rd, v) = (1.7, 10.0 / 3.6);
+        let surf = Surface::Drum {
+            radius: rd,
+            omega: -v / rd,
+        };
+        let set = setup(&tire, &surf, &opts).unwrap();
+        let r_ref = set.t3.r0 - set.delta / 3.0;
+        let kin = Kinematics {
+            surface: surf.clone(),
+            spin: v / r_ref,
+        };
+        let (ramped, _) = steady(&set, &set.u, Start::Pressed, &kin, &kin, None).unwrap();
+        let (stick, _) = steady(&set, &set.u, Start::PressedInStick, &kin, &kin, None).unwrap();
+        for (a, b, what) in [
+            (stick.fx, ramped.fx, "Fx"),
+            (stick.fz, ramped.fz, "Fz"),
+            (stick.mz, ramped.mz, "Mz"),
+        ] {
+            assert!(
+                (a - b).abs() <= 1e-4 * ramped.fz.abs(),
+                "{what}: in stick {a} vs ramped {b}"
+            );
+        }
+    }
+
     #[test]
     fn steady_rolling_does_not_depend_on_the_path() {
         let file = crate::tire::tires_dir().join("rhd_315_80r22_5_calibrated.toml");
