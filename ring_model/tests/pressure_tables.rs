@@ -169,43 +169,49 @@ fn slices_stack_back_into_the_grid() {
     assert!(e.contains("other loads"), "{e}");
 }
 
-/// The shipped RHD table over pressure (70, 85, 110 psi): its two outer pressures stacked alone
-/// and interpolated at 85 psi give the FE's own 85 psi node within 2 % for the stiffnesses of the
-/// inflated carcass (ktot, kbx, kbθ, kby, kbγ, kl; a power law p^e with |e| ≤ 1 misses by at most
-/// 0.6 % over this span, the rest is the FE's scatter). The contact's quantities (a, kk, kf, kM)
-/// are not smooth in pressure on the Quick mesh (its contact length moves in whole elements) and
-/// are left out.
+/// The shipped RHD table over pressure (70, 85, 100, 110 psi): each interior pressure computed
+/// from its two neighbours stacked alone gives the FE's own node within 2 % for the stiffnesses
+/// of the inflated carcass (ktot, kbx, kbθ, kby, kbγ, kl; a power law p^e with |e| ≤ 1 misses by
+/// at most 0.6 % over these spans, the rest is the FE's scatter). The contact's quantities (a,
+/// kk, kf, kM) are not smooth in pressure on the Quick mesh (its contact length moves in whole
+/// elements) and are left out.
 #[test]
-fn the_shipped_rhd_table_interpolates_its_middle_pressure() {
+fn the_shipped_rhd_table_interpolates_its_interior_pressures() {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../param_sets/rhd_315_80r22_5_fe_pressures.toml"
     );
     let set = ParamSet::from_file(std::path::Path::new(path)).unwrap();
     let p = set.pressures.clone();
-    assert_eq!(p.len(), 3, "{p:?}");
-    let outer = [(p[0], set.at_pressure(Some(p[0]))), (p[2], set.at_pressure(Some(p[2])))];
-    let two = ParamSet::stack_pressures("outer", &outer, p[0]).unwrap();
-    for &load in &set.loads {
-        let fe = set.resolve_at("rigid_road", load, Some(p[1])).unwrap();
-        let between = two.resolve_at("rigid_road", load, Some(p[1])).unwrap();
-        let (SurfaceParams::Rigid(a), SurfaceParams::Rigid(b)) = (fe.surface, between.surface) else {
-            panic!("rigid")
-        };
-        for (name, x, y) in [
-            ("ktot", a.ktot, b.ktot),
-            ("kl", a.kl, b.kl),
-            ("kbx", fe.tire.kbx, between.tire.kbx),
-            ("kbtheta", fe.tire.kbtheta, between.tire.kbtheta),
-            ("kby", fe.tire.kby, between.tire.kby),
-            ("kbgamma", fe.tire.kbgamma, between.tire.kbgamma),
-        ] {
-            let e = y / x - 1.0;
-            assert!(
-                e.abs() < 0.02,
-                "{name} at {load} N: interpolated {:+.2} % off the FE node",
-                100.0 * e
-            );
+    assert!(p.len() >= 3, "{p:?}");
+    for k in 1..p.len() - 1 {
+        let outer = [
+            (p[k - 1], set.at_pressure(Some(p[k - 1]))),
+            (p[k + 1], set.at_pressure(Some(p[k + 1]))),
+        ];
+        let two = ParamSet::stack_pressures("outer", &outer, p[k - 1]).unwrap();
+        for &load in &set.loads {
+            let fe = set.resolve_at("rigid_road", load, Some(p[k])).unwrap();
+            let between = two.resolve_at("rigid_road", load, Some(p[k])).unwrap();
+            let (SurfaceParams::Rigid(a), SurfaceParams::Rigid(b)) = (fe.surface, between.surface) else {
+                panic!("rigid")
+            };
+            for (name, x, y) in [
+                ("ktot", a.ktot, b.ktot),
+                ("kl", a.kl, b.kl),
+                ("kbx", fe.tire.kbx, between.tire.kbx),
+                ("kbtheta", fe.tire.kbtheta, between.tire.kbtheta),
+                ("kby", fe.tire.kby, between.tire.kby),
+                ("kbgamma", fe.tire.kbgamma, between.tire.kbgamma),
+            ] {
+                let e = y / x - 1.0;
+                assert!(
+                    e.abs() < 0.02,
+                    "{name} at {load} N, {} Pa: interpolated {:+.2} % off the FE node",
+                    p[k],
+                    100.0 * e
+                );
+            }
         }
     }
 }
