@@ -452,16 +452,11 @@ impl TireModels {
     /// set's nominal pressure; another pressure must lie in the set's table), with the tire on
     /// a deformable terrain if `deformable`.
     pub fn new(set: &ParamSet, requested: f64, pressure: f64, deformable: bool, env: &Env) -> Result<Self, String> {
-        let pressure = if pressure != 0.0 {
-            Some(
-                set.check_pressure(pressure)
-                    .map_err(|e| format!("inflation_pressure: {e}"))?,
-            )
-        } else {
-            None
-        };
+        let pressure = (pressure != 0.0).then_some(pressure);
         let used_pressure = pressure.or(set.nominal_pressure).unwrap_or(0.0);
-        let set = &set.at_pressure(pressure);
+        let set = &set
+            .for_pressure(pressure)
+            .map_err(|e| format!("inflation_pressure: {e}"))?;
         let surfaces = surface_order(set);
         let load = if requested > 0.0 { requested } else { set.nominal_load() };
         let mut models = Vec::with_capacity(surfaces.len() + 1);

@@ -21,10 +21,7 @@ pub fn load_set(params: &str, pressure: Option<f64>) -> Result<ParamSet, String>
     } else {
         ParamSet::load(params).map_err(|e| e.to_string())?
     };
-    if let Some(p) = pressure {
-        set.check_pressure(p).map_err(|e| e.to_string())?;
-    }
-    Ok(set.at_pressure(pressure))
+    set.for_pressure(pressure).map_err(|e| e.to_string())
 }
 
 /// One tire on the surfaces of a set, stepped by the host.

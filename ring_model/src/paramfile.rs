@@ -551,6 +551,17 @@ impl ParamSet {
         out
     }
 
+    /// The set at the inflation pressure a user asked for (`None`: the nominal one): a given
+    /// pressure is first checked ([`ParamSet::check_pressure`]: refused outside the table, or for a
+    /// set at one pressure), then [`ParamSet::at_pressure`]. What ringsim, the FMUs and ringtire
+    /// build their models from.
+    pub fn for_pressure(&self, pressure: Option<f64>) -> Result<Self, ParamError> {
+        if let Some(p) = pressure {
+            self.check_pressure(p)?;
+        }
+        Ok(self.at_pressure(pressure))
+    }
+
     /// The tables of the nodes in `range`, as a set without a pressure dimension.
     fn nodes(&self, range: std::ops::Range<usize>) -> Self {
         let mut out = self.clone();

@@ -290,12 +290,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         Some(p) => ParamSet::load(p)?,
         None => ParamSet::default_set(),
     };
-    if let Some(p) = cli.pressure {
-        set.check_pressure(p)?;
-    }
     // every scenario runs on the set at one pressure (bilinear in load and pressure, see
     // `ParamSet::at_pressure`)
-    let set = set.at_pressure(cli.pressure);
+    let set = set.for_pressure(cli.pressure)?;
     let mut config = match &cli.scenario_file {
         Some(f) => ScenarioConfig::from_file(f)?,
         None => ScenarioConfig::default(),

@@ -25,9 +25,10 @@ struct Row {
     values: Vec<Vec<f64>>,
 }
 
-/// The tire's and the first rigid surface's parameters of `set`, over its grid.
+/// The tire's and the first rigid surface's parameters of `set`, over its grid (one pressure
+/// row for a set without a pressure dimension).
 fn rows(set: &ParamSet) -> Result<Vec<Row>, String> {
-    let (nl, np) = (set.loads.len(), set.pressures.len());
+    let (nl, np) = (set.loads.len(), set.pressures.len().max(1));
     let grid = |f: &dyn Fn(usize) -> f64| -> Vec<Vec<f64>> {
         (0..np).map(|k| (0..nl).map(|i| f(set.node(i, k))).collect()).collect()
     };
@@ -78,17 +79,25 @@ fn reading(e: f64, constant: bool) -> &'static str {
     }
 }
 
-/// The largest relative error, over the loads, of interpolating each interior pressure node
-/// linearly from its two neighbours.
-fn interpolation_error(set: &ParamSet, row: &Row, k: usize) -> f64 {
+/// The parameters at interior pressure node `k` as the table interpolates them from its two
+/// neighbours alone ([`ParamSet::stack_pressures`] of the two, [`ParamSet::at_pressure`]).
+fn interpolated_at(set: &ParamSet, k: usize) -> Result<Vec<Row>, String> {
     let p = &set.pressures;
-    let u = (p[k] - p[k - 1]) / (p[k + 1] - p[k - 1]);
-    (0..set.loads.len())
-        .map(|i| {
-            let (a, b, v) = (row.values[k - 1][i], row.values[k + 1][i], row.values[k][i]);
-            let interpolated = a + u * (b - a);
-            if v != 0.0 { ((interpolated - v) / v).abs() } else { 0.0 }
-        })
+    let outer = [
+        (p[k - 1], set.at_pressure(Some(p[k - 1]))),
+        (p[k + 1], set.at_pressure(Some(p[k + 1]))),
+    ];
+    let two = ParamSet::stack_pressures(&set.name, &outer, p[k - 1]).map_err(|e| e.to_string())?;
+    rows(&two.at_pressure(Some(p[k])))
+}
+
+/// The largest relative difference, over the loads, between a row's values at pressure node `k`
+/// and `between`'s (one pressure row).
+fn interpolation_error(row: &Row, k: usize, between: &Row) -> f64 {
+    row.values[k]
+        .iter()
+        .zip(&between.values[0])
+        .map(|(v, b)| if *v != 0.0 { ((b - v) / v).abs() } else { 0.0 })
         .fold(0.0, f64::max)
 }
 
@@ -113,6 +122,7 @@ pub fn write(set: &ParamSet, dir: &Path) -> Result<Vec<PathBuf>, String> {
         return Err(format!("{}: not tabulated over two or more pressures", set.origin));
     }
     std::fs::create_dir_all(dir.join("figures")).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let nominal = rows(&set.at_pressure(None))?;
     let rows = rows(set)?;
     let kpa: Vec<String> = set.pressures.iter().map(|p| format!("{:.1}", p / 1e3)).collect();
     let mut md = String::new();
@@ -164,7 +174,8 @@ pub fn write(set: &ParamSet, dir: &Path) -> Result<Vec<PathBuf>, String> {
         }
         for (stem, title, keys) in FIGURES {
             let file = dir.join(format!("figures/pressure_{stem}_{:.0}N.svg", load));
-            figure(set, &rows, i, keys, &format!("{title} at {} kN", load / 1e3), &file)?;
+            let heading = format!("{title} at {} kN", load / 1e3);
+            figure(set, &rows, &nominal, i, keys, &heading, &file)?;
             let rel = file.strip_prefix(dir).unwrap_or(&file).display().to_string();
             let _ = writeln!(md, "\n![{title}]({rel})");
             written.push(file);
@@ -180,10 +191,19 @@ pub fn write(set: &ParamSet, dir: &Path) -> Result<Vec<PathBuf>, String> {
         let head: Vec<String> = interior.iter().map(|&k| format!("{} kPa", kpa[k])).collect();
         let _ = writeln!(md, "| parameter | {} |", head.join(" | "));
         let _ = writeln!(md, "|---|{}", "---:|".repeat(interior.len()));
-        for row in rows.iter().filter(|r| r.values.iter().any(|v| v != &r.values[0])) {
+        let between = interior
+            .iter()
+            .map(|&k| interpolated_at(set, k))
+            .collect::<Result<Vec<_>, _>>()?;
+        for (j, row) in rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.values.iter().any(|v| v != &r.values[0]))
+        {
             let errs: Vec<String> = interior
                 .iter()
-                .map(|&k| format!("{:.2} %", 100.0 * interpolation_error(set, row, k)))
+                .zip(&between)
+                .map(|(&k, b)| format!("{:.2} %", 100.0 * interpolation_error(row, k, &b[j])))
                 .collect();
             let _ = writeln!(md, "| {} ({}) | {} |", row.spec.symbol, row.spec.key, errs.join(" | "));
         }
@@ -195,14 +215,22 @@ pub fn write(set: &ParamSet, dir: &Path) -> Result<Vec<PathBuf>, String> {
 }
 
 /// One figure: each parameter of `keys` at load index `i` divided by its value at the nominal
-/// pressure, against the pressure.
-fn figure(set: &ParamSet, rows: &[Row], i: usize, keys: &[&str], title: &str, file: &Path) -> Result<(), String> {
+/// pressure (`nominal`), against the pressure.
+fn figure(
+    set: &ParamSet,
+    rows: &[Row],
+    nominal: &[Row],
+    i: usize,
+    keys: &[&str],
+    title: &str,
+    file: &Path,
+) -> Result<(), String> {
     let series: Vec<Series> = keys
         .iter()
-        .filter_map(|k| rows.iter().find(|r| r.spec.key == *k))
-        .map(|r| {
-            let at_nominal = interpolate(set, &r.values, i, nominal_pressure(set));
-            Series {
+        .filter_map(|k| {
+            let j = rows.iter().position(|r| r.spec.key == *k)?;
+            let (r, at_nominal) = (&rows[j], nominal[j].values[0][i]);
+            Some(Series {
                 name: format!("{} ({})", r.spec.symbol, r.spec.key),
                 points: set
                     .pressures
@@ -211,7 +239,7 @@ fn figure(set: &ParamSet, rows: &[Row], i: usize, keys: &[&str], title: &str, fi
                     .map(|(p, v)| (p / 1e3, v[i] / at_nominal))
                     .filter(|(_, y)| y.is_finite())
                     .collect(),
-            }
+            })
         })
         .collect();
     LinePlot {
@@ -223,18 +251,6 @@ fn figure(set: &ParamSet, rows: &[Row], i: usize, keys: &[&str], title: &str, fi
         ..Default::default()
     }
     .write_svg(file, &FIGURE)
-}
-
-fn nominal_pressure(set: &ParamSet) -> f64 {
-    set.nominal_pressure.unwrap_or(set.pressures[0])
-}
-
-/// A row's value at load index `i`, linear in pressure between the nodes.
-fn interpolate(set: &ParamSet, values: &[Vec<f64>], i: usize, p: f64) -> f64 {
-    let ps = &set.pressures;
-    let k = ps.windows(2).position(|w| p <= w[1]).unwrap_or(ps.len() - 2);
-    let u = ((p - ps[k]) / (ps[k + 1] - ps[k])).clamp(0.0, 1.0);
-    values[k][i] + u * (values[k + 1][i] - values[k][i])
 }
 
 #[cfg(test)]
