@@ -273,7 +273,9 @@ fn soil_against_road() {
     assert!((2.5..=3.5).contains(&kf_ratio), "kf ratio {kf_ratio}");
     let fr_ratio = v("dense_sand", "traction", "fr_soil") / v("rigid_road", "traction", "fr");
     assert!((3.0..=5.0).contains(&fr_ratio), "motion resistance ratio {fr_ratio}");
-    // steady traction: on soil still rising at 50 % slip; on road it has peaked by ~20 %
+    // steady traction: on soil still rising at 50 % slip; on road it levels out after a peak
+    // near 20 % (κ = 0.215: the thesis's kk is below the reach of a curve concave at zero
+    // peaking at 0.2, crate::curves)
     let road = model(&set, "rigid_road");
     let soil = model(&set, "dense_sand");
     let f = |m: &TireModel, k: f64| steady_fx(m, 5.0, k).0;
@@ -282,16 +284,16 @@ fn soil_against_road() {
         s50 > s35 && s35 > s20 && (s50 - s35) > 0.02 * s50,
         "soil Fx(κ): {s20} {s35} {s50}"
     );
-    let (r10, r20, r50) = (f(&road, 0.1), f(&road, 0.2), f(&road, 0.5));
+    let (r10, r20, r25, r50) = (f(&road, 0.1), f(&road, 0.2), f(&road, 0.25), f(&road, 0.5));
     let (_, fz, _) = steady_fx(&road, 5.0, 0.2);
+    let peak = 0.8 * fz;
     assert!(
-        r20 > r10 && (r20 / (0.8 * fz) - 1.0).abs() < 0.02,
-        "road Fx(0.2) {r20} vs μFz {}",
-        0.8 * fz
+        r20 > r10 && (r20 / peak - 1.0).abs() < 0.02,
+        "road Fx(0.2) {r20} vs μFz {peak}"
     );
     assert!(
-        r50 <= r20 * 1.0001,
-        "road Fx(0.5) {r50} should not exceed the peak {r20}"
+        (r25 / peak - 1.0).abs() < 1e-3 && (r50 / peak - 1.0).abs() < 1e-3,
+        "road Fx(0.25) {r25}, Fx(0.5) {r50}: should stay at the peak {peak}"
     );
 }
 

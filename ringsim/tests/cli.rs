@@ -425,11 +425,9 @@ fn bad_soil_input_is_one_readable_line() {
 }
 
 /// The shipped tables over inflation pressure: `identify --pressure` gives every stiffness back
-/// within 3 % at the corner and nominal nodes of each, the cornering stiffness within 4 % (the
-/// thesis's 0 → 1° secant reads the ring model's kf 1.7–3.5 % high on these tables: Fy/α rises
-/// with α, and the rolling-resistance moment adds about one point), the whole-tire stiffness
-/// rises with pressure at every load, and a pressure outside the table or for a set at one
-/// pressure is one readable line.
+/// within 3 % at every (pressure, load) node of each (the drum's and the traction test's kk
+/// included), the whole-tire stiffness rises with pressure at every load, and a pressure outside
+/// the table or for a set at one pressure is one readable line.
 #[test]
 fn pressure_tables_round_trip_through_identify_and_refuse_outside_them() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../param_sets/");
@@ -440,6 +438,7 @@ fn pressure_tables_round_trip_through_identify_and_refuse_outside_them() {
         "kbgamma_Nm_per_rad",
         "kl_N_per_m",
         "kk_N",
+        "traction_kk_N",
         "kf_N_per_rad",
         "km_Nm_per_rad",
     ];
@@ -447,32 +446,44 @@ fn pressure_tables_round_trip_through_identify_and_refuse_outside_them() {
         let file = format!("{root}{name}.toml");
         let set = ring_model::ParamSet::from_file(std::path::Path::new(&file)).unwrap();
         let (p, l) = (&set.pressures, &set.loads);
-        let nominal = set.nominal_pressure.unwrap();
+        let nodes: Vec<(f64, f64)> = p.iter().flat_map(|&pr| l.iter().map(move |&ld| (pr, ld))).collect();
+        // two at a time (one identify runs on one core)
+        let errors: Vec<String> = std::thread::scope(|scope| {
+            let workers: Vec<_> = nodes
+                .chunks(nodes.len().div_ceil(2))
+                .map(|chunk| {
+                    let file = &file;
+                    scope.spawn(move || {
+                        let mut errors = Vec::new();
+                        for &(pressure, load) in chunk {
+                            let (ps, ls) = (format!("{pressure}"), format!("{load}"));
+                            let v = json(&[
+                                "identify",
+                                "--params",
+                                file,
+                                "--surface",
+                                "rigid_road",
+                                "--pressure",
+                                &ps,
+                                "--load",
+                                &ls,
+                                "--json",
+                            ]);
+                            for k in stiffnesses {
+                                let e = num(&v, k) / num(&v, &format!("set_{k}")) - 1.0;
+                                if e.abs() >= 0.03 {
+                                    errors.push(format!("{name} at {ps} Pa, {ls} N: {k} {:+.2} %", 100.0 * e));
+                                }
+                            }
+                        }
+                        errors
+                    })
+                })
+                .collect();
+            workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
+        });
+        assert!(errors.is_empty(), "{}", errors.join("\n"));
         let mut ktot = Vec::new();
-        for (pressure, load) in [
-            (p[0], l[0]),
-            (nominal, set.nominal_load()),
-            (p[p.len() - 1], l[l.len() - 1]),
-        ] {
-            let (ps, ls) = (format!("{pressure}"), format!("{load}"));
-            let v = json(&[
-                "identify",
-                "--params",
-                &file,
-                "--surface",
-                "rigid_road",
-                "--pressure",
-                &ps,
-                "--load",
-                &ls,
-                "--json",
-            ]);
-            for k in stiffnesses {
-                let e = num(&v, k) / num(&v, &format!("set_{k}")) - 1.0;
-                let bound = if k == "kf_N_per_rad" { 0.04 } else { 0.03 };
-                assert!(e.abs() < bound, "{name} at {ps} Pa, {ls} N: {k} {:+.2} %", 100.0 * e);
-            }
-        }
         for &load in l {
             ktot.clear();
             for &pressure in p {

@@ -906,7 +906,9 @@ fn fit_points(h: &History, speed: &str, v_min: f64) -> (Vec<f64>, Vec<f64>) {
 /// Traction test: the tire spun up to 20 km/h at standstill and released (free to spin on a
 /// flywheel) while its axle is towed from rest to 10 km/h: the slip sweeps from 100 % through
 /// zero to free rolling. kk on the surface = slope of Fx(κ) at zero; motion resistance
-/// fr = −Fx/Fz rolling freely at the end.
+/// fr = −Fx/Fz rolling freely at the end. The flywheel is made heavier, and the run longer,
+/// where the slip would otherwise sweep through zero too fast against the contact's
+/// relaxation (the drum test's rule, at the tow speed).
 pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "traction";
     let m = &ctx.model;
@@ -914,10 +916,38 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.traction;
     let k = keys(ctx);
     let rr = m.contact.rr;
+    // as on the drum: the slip passes zero at the tow speed, where its time constant
+    // m V / kk (m = I / Rr², the flywheel's equivalent mass) must be at least 150 contact
+    // relaxation times σκ / V, else the slope reads high (+4.3 % at 32 on a contact with
+    // kk 583 kN, kcx 3401 kN/m)
+    let (kk_set, kcx_set, v0) = (m.contact.kk, m.contact.kcx, cfg.tow_speed);
+    let equivalent_mass =
+        ((cfg.flywheel_inertia + t.iay) / (rr * rr)).max(SWEEP_TO_RELAXATION * kk_set * kk_set / (v0 * v0 * kcx_set));
+    let inertia = equivalent_mass * rr * rr;
+    // the contact slides at up to μ Fz until the wheel is down to the tow speed, then the slip
+    // decays with the time constant m V / kk
+    let needed = equivalent_mass * (cfg.speed - v0).abs() / (m.contact.mu * ctx.test_load())
+        + 5.0 * equivalent_mass * v0 / kk_set;
+    let duration = cfg.duration.max(needed);
+    let mut notes = Vec::new();
+    if inertia > cfg.flywheel_inertia + t.iay {
+        notes.push(format!(
+            "flywheel raised from {:.0} to {:.0} kg m²: the slip sweeps 150 contact relaxation times σκ/V per time constant m V/kk at the tow speed",
+            cfg.flywheel_inertia,
+            inertia - t.iay
+        ));
+    }
+    if duration > cfg.duration {
+        notes.push(format!(
+            "run lengthened from {} s to {duration:.0} s: the sliding contact needs {:.0} s to bring the wheel down to the tow speed at this load, and the slip five time constants more to sweep through zero",
+            cfg.duration,
+            equivalent_mass * (cfg.speed - v0).abs() / (m.contact.mu * ctx.test_load())
+        ));
+    }
     let config = RigConfig {
         x: Dof::Velocity(0.0),
         z: Dof::Free(t.ma),
-        spin: Spin::Free(cfg.flywheel_inertia + t.iay),
+        spin: Spin::Free(inertia),
         ..RigConfig::fixed(Constraints::FREE)
     };
     let rig = Rig::new(m, config, &Flat::GROUND);
@@ -945,7 +975,7 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     ]);
     rig.run(
         &mut s,
-        cfg.duration,
+        duration,
         ctx.dt,
         ctx.max_step,
         |tt, _| RigLoads {
@@ -1050,7 +1080,7 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
             ys: vec!["fx_N".into()],
             ..Plot::default()
         },
-        Vec::new(),
+        notes,
     ))
 }
 
