@@ -4,11 +4,14 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-echo "== toolchain"
+# each section's header says how long the suite has run so far (the whole suite's aim: 15 min)
+section() { echo "== [$(date -u -d @"$SECONDS" +%M:%S)] $*"; }
+
+section "toolchain"
 cargo --version
 python3 --version
 
-echo "== Python environment for the FMU tests (.venv: fmpy, pytest, numpy, matplotlib)"
+section "Python environment for the FMU tests (.venv: fmpy, pytest, numpy, matplotlib)"
 if [ ! -x .venv/bin/python ]; then
     if ! python3 -m venv .venv; then
         # Debian's python3 splits venv out into its own package
@@ -19,7 +22,7 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
 
-echo "== style: rustfmt, clippy and rustdoc (warnings are errors)"
+section "style: rustfmt, clippy and rustdoc (warnings are errors)"
 for c in rustfmt clippy; do
     cargo "${c/rustfmt/fmt}" --version >/dev/null 2>&1 || rustup component add "$c"
 done
@@ -29,20 +32,23 @@ cargo clippy --workspace --all-targets --release -- -D warnings
 # (--release: the dependencies' metadata are clippy's, not built again)
 RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --quiet
 
-echo "== Rust: build and test the workspace (release)"
+section "Rust: build and test the workspace (release)"
 # (the libraries' and binaries' unit tests, the integration tests and the doc tests; clippy has
 # already compiled every target, the examples and benches included). The FMU crates' tests run
 # once, in fmu/build_and_test.sh, on the packaged FMUs.
-cargo test --release --workspace --lib --bins --tests \
-    --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu
+TESTS=(--release --workspace --lib --bins --tests
+    --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu)
+cargo test "${TESTS[@]}" --no-run
+section "Rust: run the tests"
+cargo test "${TESTS[@]}"
 cargo test --release --workspace --doc
 
 if [ -x fmu/build_and_test.sh ]; then
-    echo "== FMU: package, load from Rust, fmpy tests"
+    section "FMU: package, load from Rust, fmpy tests"
     fmu/build_and_test.sh
 fi
 
-echo "== Python package ringtire: the wheel (maturin, on the workspace's build), installed into the venv, pytest"
+section "Python package ringtire: the wheel (maturin, on the workspace's build), installed into the venv, pytest"
 # the FMUs go into the wheel (ringtire.fmu_path)
 mkdir -p python/pysrc/ringtire/fmu
 cp target/fmu/RigidRingTire.fmu target/fmu/RigidRingTire3.fmu python/pysrc/ringtire/fmu/
@@ -51,4 +57,4 @@ WHEEL="$(ls -t target/wheels/ringtire-*.whl | head -1)"
 .venv/bin/python -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps "$WHEEL"
 .venv/bin/python -m pytest python/tests -q
 
-echo "== all tests passed"
+section "all tests passed"
