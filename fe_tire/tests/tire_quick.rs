@@ -122,3 +122,53 @@ fn description_round_trips_and_bad_values_name_the_key() {
         .to_string();
     assert!(e.contains("bad.toml") && e.contains("tread_deep_m"), "{e}");
 }
+
+/// The mass calibration: one factor on every density but the steel's puts the FE tire at the
+/// weighed mass (the thesis's mb = 72 kg, Table 5.4) exactly (the mass is linear in the
+/// densities); every part but the steel scales by the factor, the steel is kept, the crown's
+/// inertias and the tread band scale with it (they hold no steel), the record reads back, and a
+/// mass the steel alone exceeds or a bad record value is one clear error.
+#[test]
+fn the_mass_calibration_scales_the_densities_to_the_weighed_mass() {
+    let d = TireDescription::from_file(&tire_file()).unwrap();
+    let r = calibrate_mass(&d, 72.0, Fidelity::Quick).unwrap();
+    let (b, a) = (&r.before, &r.after);
+    assert!(rel(a.total, 72.0) < 1e-12, "after {} kg", a.total);
+    assert!(r.factor > 0.0 && r.factor < 1.0, "factor {}", r.factor);
+    assert!(
+        d.membranes.iter().any(|m| m.density >= calibrate::STEEL_DENSITY),
+        "the template has a steel part"
+    );
+    let mut kept = 0;
+    for ((name, m0), (_, m1)) in b.parts.iter().zip(&a.parts) {
+        if *m0 == 0.0 {
+            // the membranes' fibre layers: their mass is the membrane's
+            assert_eq!(*m1, 0.0, "{name}");
+        } else if rel(*m1, *m0) < 1e-12 {
+            kept += 1;
+        } else {
+            assert!(rel(*m1, r.factor * m0) < 1e-12, "{name}: {m0} -> {m1} kg");
+        }
+    }
+    assert!(kept >= 1, "the steel parts keep their mass");
+    for (x0, x1) in [
+        (b.tread_band, a.tread_band),
+        (b.crown_iby, a.crown_iby),
+        (b.crown_ibx, a.crown_ibx),
+    ] {
+        assert!(rel(x1, r.factor * x0) < 1e-12, "{x0} -> {x1}");
+    }
+    // the record reads back and names what it scaled
+    let text = r.desc.to_toml_string();
+    assert!(text.contains("[mass_calibration]\n") && text.contains("weighed_mass_kg = 72"));
+    assert_eq!(TireDescription::from_toml_str(&text, "m.toml").unwrap(), r.desc);
+    let bad = text.replacen("weighed_mass_kg = 72", "weighed_mass_kg = -72", 1);
+    let e = TireDescription::from_toml_str(&bad, "m.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("m.toml") && e.contains("weighed_mass_kg") && e.contains("-72"),
+        "{e}"
+    );
+    // below the steel's mass: refused, naming it
+    let e = calibrate_mass(&d, 1.0, Fidelity::Quick).unwrap_err().to_string();
+    assert!(e.contains("steel"), "{e}");
+}

@@ -381,3 +381,48 @@ fn new_tire_writes_a_tire_that_builds_and_refuses_bad_sizes() {
         assert!(!bad.exists(), "{args:?} wrote a file");
     }
 }
+
+/// `calibrate --mass` alone: the densities to the weighed mass (the ktot record of the input
+/// kept, no ktot calibration run), the record written; a mass that is not positive, or that
+/// the steel parts alone exceed, is one readable line and writes nothing.
+#[test]
+fn calibrate_to_a_weighed_mass_writes_its_record_and_refuses_a_bad_mass() {
+    let tire = concat!(env!("CARGO_MANIFEST_DIR"), "/tires/rhd_315_80r22_5_calibrated.toml");
+    let dir = std::env::temp_dir().join(format!("fea_calibrate_mass_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out_file = dir.join("weighed.toml");
+    let out = bin()
+        .args(["calibrate", "--tire", tire, "--mass", "72", "--quick", "--out"])
+        .arg(&out_file)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("mass calibrated") && !text.contains("ktot"), "{text}");
+    let d = fe_tire::tire::TireDescription::from_file(&out_file).unwrap();
+    let m = d.mass_calibration.as_ref().expect("the mass record");
+    assert!((m.mass_after - 72.0).abs() < 1e-9 && m.factor < 1.0, "{m:?}");
+    let original = fe_tire::tire::TireDescription::from_file(tire.as_ref()).unwrap();
+    assert_eq!(d.calibration, original.calibration);
+    for (mass, says) in [("-5", "positive"), ("1", "steel")] {
+        let bad = dir.join(format!("bad{mass}.toml"));
+        let out = bin()
+            .args([
+                "calibrate",
+                "--tire",
+                tire,
+                "--quick",
+                &format!("--mass={mass}"),
+                "--out",
+            ])
+            .arg(&bad)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "--mass {mass}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(says), "{err}");
+        assert!(!bad.exists(), "--mass {mass} wrote a file");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -5,6 +5,11 @@
 //! the undertread (its "E") — found by a secant iteration on `ln ktot(ln λ)` so that the
 //! load–deflection slope at the test load is the target (765.85 kN/m at 18.911 kN). Nothing
 //! else changes; the mould is re-fitted to the Table 2.1 diameter at every λ.
+//!
+//! A tire's weighed mass may calibrate one more factor, on the densities
+//! ([`calibrate_mass`]): the compounds' and the cord–rubber composites' densities are the
+//! uncertain ones (the steel's is kept), and the mass, the belt's inertias and the tread band's
+//! mass all follow from them.
 
 use super::desc::{CalibrationRecord, MembraneLocation};
 use super::{FeTire, Fidelity, TestOptions, TireDescription, load_deflection};
@@ -137,5 +142,90 @@ pub fn calibrate(base: &TireDescription, opts: &CalibrateOptions) -> Result<Cali
         ktot_after: k,
         history: hist,
         wall_time_s: timer.elapsed().as_secs_f64(),
+    })
+}
+
+/// Densities at or above this are steel's (the bead wire bundle, 8730 kg/m³ in Table 2.3's part
+/// 10), known figures the mass calibration keeps.
+pub const STEEL_DENSITY: f64 = 7000.0;
+
+/// What the mass calibration scales, as written in its record.
+pub const MASS_SCALED: &str = "every solid's and membrane's density below 7000 kg/m^3 (the compounds and the cord-rubber composites; the steel kept)";
+
+/// Outcome of a mass calibration.
+#[derive(Clone, Debug)]
+pub struct MassCalibrationResult {
+    /// The calibrated description (with its mass calibration record).
+    pub desc: TireDescription,
+    pub factor: f64,
+    /// The FE tire's masses before and after.
+    pub before: super::TireMasses,
+    pub after: super::TireMasses,
+}
+
+/// The description with every density but the steel's multiplied by `factor`.
+pub fn density_scaled(base: &TireDescription, factor: f64) -> TireDescription {
+    let mut d = base.clone();
+    for p in [
+        &mut d.tread,
+        &mut d.tread_shoulder,
+        &mut d.undertread,
+        &mut d.bead_filler,
+    ] {
+        if p.density < STEEL_DENSITY {
+            p.density *= factor;
+        }
+    }
+    for m in d.membranes.iter_mut() {
+        if m.density < STEEL_DENSITY {
+            m.density *= factor;
+        }
+    }
+    d
+}
+
+/// Calibrates one factor λ on the densities ([`density_scaled`]) so that the FE tire without
+/// its rim weighs `weighed` kg: its mass is linear in the densities, `m(λ) = m_steel + λ m_rest`,
+/// so two builds (λ = 1, 2) give `λ = (weighed − m_steel) / m_rest` exactly. Nothing else
+/// changes (the mould and the inflated shape do not depend on the densities). The ktot
+/// calibration's record, if any, is kept.
+pub fn calibrate_mass(
+    base: &TireDescription,
+    weighed: f64,
+    fidelity: Fidelity,
+) -> Result<MassCalibrationResult, FeError> {
+    if !(weighed.is_finite() && weighed > 0.0) {
+        return Err(FeError::InvalidModel(format!(
+            "mass calibration: the weighed mass must be positive (got {weighed} kg)"
+        )));
+    }
+    let mass = |d: &TireDescription| -> Result<super::TireMasses, FeError> {
+        Ok(FeTire::build(d, d.inflation_pressure, fidelity)?.masses)
+    };
+    let before = mass(base)?;
+    let doubled = mass(&density_scaled(base, 2.0))?.total;
+    let rest = doubled - before.total;
+    let steel = before.total - rest;
+    if weighed <= steel {
+        return Err(FeError::InvalidModel(format!(
+            "mass calibration: the weighed mass {weighed} kg is not above the steel parts' {steel:.3} kg, which are kept"
+        )));
+    }
+    let factor = (weighed - steel) / rest;
+    let mut desc = density_scaled(base, factor);
+    let after = mass(&desc)?;
+    desc.mass_calibration = Some(super::desc::MassCalibrationRecord {
+        weighed_mass: weighed,
+        fidelity: fidelity.name().into(),
+        factor,
+        scaled: MASS_SCALED.into(),
+        mass_before: before.total,
+        mass_after: after.total,
+    });
+    Ok(MassCalibrationResult {
+        desc,
+        factor,
+        before,
+        after,
     })
 }

@@ -157,6 +157,21 @@ pub struct CalibrationRecord {
     pub iterations: usize,
 }
 
+/// The record `fea_offline calibrate --mass` writes: one factor on the densities so that the FE
+/// tire weighs what the tire does.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MassCalibrationRecord {
+    /// The tire's weighed mass without its rim, kg.
+    pub weighed_mass: f64,
+    pub fidelity: String,
+    pub factor: f64,
+    /// What was scaled.
+    pub scaled: String,
+    /// The FE tire's mass before and after, kg.
+    pub mass_before: f64,
+    pub mass_after: f64,
+}
+
 /// The complete tire description.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TireDescription {
@@ -179,6 +194,7 @@ pub struct TireDescription {
     pub mesh_quick: MeshSettings,
     pub mesh_full: MeshSettings,
     pub calibration: Option<CalibrationRecord>,
+    pub mass_calibration: Option<MassCalibrationRecord>,
 }
 
 /// Comments for keys of a tire file, by `section.key` ([`TireDescription::to_toml_string_with`]).
@@ -200,6 +216,7 @@ struct RawFile {
     contact: RawContact,
     mesh: RawMeshes,
     calibration: Option<RawCalibration>,
+    mass_calibration: Option<RawMassCalibration>,
 }
 
 #[derive(Deserialize)]
@@ -337,6 +354,17 @@ struct RawCalibration {
     ktot_before_N_per_m: f64,
     ktot_after_N_per_m: f64,
     iterations: usize,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMassCalibration {
+    weighed_mass_kg: f64,
+    fidelity: String,
+    factor: f64,
+    scaled: String,
+    mass_before_kg: f64,
+    mass_after_kg: f64,
 }
 
 struct Checker<'a> {
@@ -626,6 +654,22 @@ impl Checker<'_> {
         Ok(membranes)
     }
 
+    /// `[mass_calibration]`, when present.
+    fn mass_calibration(&self, raw: Option<RawMassCalibration>) -> Result<Option<MassCalibrationRecord>, FeError> {
+        const S: &str = "mass_calibration";
+        Ok(match raw {
+            None => None,
+            Some(r) => Some(MassCalibrationRecord {
+                weighed_mass: self.pos(S, "weighed_mass_kg", r.weighed_mass_kg)?,
+                fidelity: r.fidelity,
+                factor: self.pos(S, "factor", r.factor)?,
+                scaled: r.scaled,
+                mass_before: self.pos(S, "mass_before_kg", r.mass_before_kg)?,
+                mass_after: self.pos(S, "mass_after_kg", r.mass_after_kg)?,
+            }),
+        })
+    }
+
     /// `[calibration]`, when present.
     fn calibration(&self, raw: Option<RawCalibration>) -> Result<Option<CalibrationRecord>, FeError> {
         Ok(match raw {
@@ -688,6 +732,7 @@ impl TireDescription {
         let mesh_quick = c.mesh("quick", &raw.mesh.quick)?;
         let mesh_full = c.mesh("full", &raw.mesh.full)?;
         let calibration = c.calibration(raw.calibration)?;
+        let mass_calibration = c.mass_calibration(raw.mass_calibration)?;
         Ok(TireDescription {
             name: raw.tire.name,
             description: raw.tire.description,
@@ -707,6 +752,7 @@ impl TireDescription {
             mesh_quick,
             mesh_full,
             calibration,
+            mass_calibration,
         })
     }
 
@@ -754,6 +800,7 @@ impl TireDescription {
         self.write_damping_contact(&mut s);
         self.write_meshes(&mut s);
         self.write_calibration(&mut s);
+        self.write_mass_calibration(&mut s);
         s
     }
 
@@ -1106,6 +1153,28 @@ impl TireDescription {
                 num(c.ktot_before),
                 num(c.ktot_after),
                 c.iterations
+            ));
+        }
+    }
+}
+
+impl TireDescription {
+    /// `[mass_calibration]`, when the densities were calibrated to a weighed mass.
+    fn write_mass_calibration(&self, s: &mut String) {
+        if let Some(c) = &self.mass_calibration {
+            s.push_str("\n[mass_calibration]\n");
+            s.push_str(
+                "# written by `fea_offline calibrate --mass`: the densities named in `scaled` were multiplied by\n",
+            );
+            s.push_str("# `factor` so that the FE tire (no rim) weighs weighed_mass_kg; nothing else was tuned\n");
+            s.push_str(&format!(
+                "weighed_mass_kg = {}\nfidelity = {:?}\nfactor = {}\nscaled = {:?}\nmass_before_kg = {}\nmass_after_kg = {}\n",
+                num(c.weighed_mass),
+                c.fidelity,
+                num(c.factor),
+                c.scaled,
+                num(c.mass_before),
+                num(c.mass_after)
             ));
         }
     }

@@ -54,7 +54,7 @@ pub mod sizing;
 pub mod statics;
 
 pub use crate::vtest::{Curve, Fidelity, MeshStats, RATED_LOAD, TestOptions, VirtualTestResult};
-pub use calibrate::{CalibrateOptions, CalibrationResult, calibrate};
+pub use calibrate::{CalibrateOptions, CalibrationResult, MassCalibrationResult, calibrate, calibrate_mass};
 pub use desc::TireDescription;
 pub use dynamic::{drop_test, lateral, rotation, spindle_lateral, tilt, tread_drop};
 pub use road_test::{RoadTest, run_test};

@@ -7,8 +7,8 @@
 //! writes, with its reason. Lengths scale with one of two ratios: the section width `S/S₀`
 //! (what the sidewall and the crown's curvature follow) and the tread width `T/T₀` (what the
 //! belts, the shoulders and the grooves follow); thicknesses and materials are the template's,
-//! since the construction is the same. The maker's vertical stiffness is a calibration target
-//! (`fea_offline calibrate`), the maker's mass a check: neither changes a rule.
+//! since the construction is the same. The maker's vertical stiffness and weighed mass are
+//! calibration targets (`fea_offline calibrate --target`, `--mass`): neither changes a rule.
 
 use super::desc::{KeyNotes, MembraneLocation, TireDescription};
 use std::fmt;
@@ -495,6 +495,7 @@ impl TireSpec {
             template.name
         );
         desc.calibration = None;
+        desc.mass_calibration = None;
         Ok(SizedTire {
             spec: self.clone(),
             desc,
@@ -540,7 +541,7 @@ impl SizedTire {
         }
         if let Some(m) = self.spec.maker.mass {
             s.push_str(&format!(
-                "# maker: weighed mass {m} kg (a check: `fea_offline tire-info --tire <this file>` prints the FE tire's)\n"
+                "# maker: weighed mass {m} kg; calibrate to it (one factor on the densities but the steel's):\n#   fea_offline calibrate --tire <this file> --mass {m}\n"
             ));
         }
         s.push_str("#\n# rules (key: value, why); each is also the comment of its key below:\n");

@@ -265,6 +265,12 @@ pub fn masses(tire: &FeTire, _opts: &TestOptions) -> Result<VirtualTestResult, F
     r.mesh.elements = tire.section.mesh.n_elements();
     r.solver = "integration over the axisymmetric section (full rings, 2-point Gauss per direction)".into();
     r.notes.push("mb: every part (Σ ρ V); mtread: the tread band of the tread-only test (solids above the outer belt level); Iby, Ibx: the crown (the rigid tread of the sidewall tests) about the axle and a diameter; ma, Iay, Iax: thesis Table 5.4 (rim not modelled)".into());
+    if let Some(c) = &tire.desc.mass_calibration {
+        r.notes.push(format!(
+            "densities calibrated to the weighed mass {} kg (factor {:.5} on {}; {:.3} kg before)",
+            c.weighed_mass, c.factor, c.scaled, c.mass_before
+        ));
+    }
     r.wall_time_s = timer.secs();
     Ok(r)
 }

@@ -52,8 +52,9 @@ pub enum TireCmd {
         checkpoints: Option<PathBuf>,
     },
     /// Calibrates the tire as the thesis did (one factor on the sidewall parent-sheet E and the
-    /// undertread C10/C01) to the load–deflection slope at the test load, and writes the
-    /// calibrated tire file.
+    /// undertread C10/C01) to the load–deflection slope at the test load, and/or one factor on
+    /// the densities (but the steel's) to the tire's weighed mass, and writes the calibrated
+    /// tire file. With neither --target nor --mass: the thesis's 765.85 kN/m.
     Calibrate {
         #[arg(long)]
         tire: PathBuf,
@@ -63,10 +64,13 @@ pub enum TireCmd {
         #[arg(long)]
         quick: bool,
         /// Target slope, N/m.
-        #[arg(long, default_value_t = 765.85e3)]
-        target: f64,
+        #[arg(long)]
+        target: Option<f64>,
         #[arg(long, default_value_t = fe_tire::tire::RATED_LOAD)]
         load: f64,
+        /// The tire's weighed mass without its rim, kg (calibrated first, when given).
+        #[arg(long)]
+        mass: Option<f64>,
     },
     /// Builds the inflated FE tire and prints its section, masses and 3D mesh.
     TireInfo {
@@ -287,7 +291,8 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             quick,
             target,
             load,
-        } => calibrate_tire(&tire, out, quick, target, load),
+            mass,
+        } => calibrate_tire(&tire, out, quick, (target, load), mass),
         TireCmd::TireInfo { tire, quick, pressure } => tire_info(&tire, quick, pressure),
         TireCmd::NewTire(a) => new_tire(&a),
     }
@@ -344,10 +349,14 @@ fn new_tire(a: &NewTireArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         Some(l) => println!("  rated load {l:.0} N"),
         None => println!("  rated load not given"),
     }
-    if let Some((k, l, _)) = spec.maker.ktot {
+    let ktot = spec.maker.ktot.map(|(k, l, _)| format!(" --target {k} --load {l}"));
+    let mass = spec.maker.mass.map(|m| format!(" --mass {m}"));
+    if ktot.is_some() || mass.is_some() {
         println!(
-            "  next: fea_offline calibrate --tire {} --target {k} --load {l}",
-            a.out.display()
+            "  next: fea_offline calibrate --tire {}{}{}",
+            a.out.display(),
+            mass.unwrap_or_default(),
+            ktot.unwrap_or_default()
         );
     }
     Ok(ExitCode::SUCCESS)
@@ -480,27 +489,67 @@ fn run_tests(
 }
 
 /// `fea_offline calibrate`: the tire file with its scaled quantities written next to it (or
-/// to `out`).
+/// to `out`): the densities to the weighed mass `mass` when given, then the moduli to the slope
+/// `ktot.0` at the load `ktot.1` when a slope is given or no mass is (the thesis's 765.85 kN/m).
 fn calibrate_tire(
     tire: &Path,
     out: Option<PathBuf>,
     quick: bool,
-    target: f64,
-    load: f64,
+    ktot: (Option<f64>, f64),
+    mass: Option<f64>,
 ) -> Result<ExitCode, Box<dyn std::error::Error>> {
-    let desc = TireDescription::from_file(tire)?;
+    let mut desc = TireDescription::from_file(tire)?;
     let original = std::fs::read_to_string(tire)?;
     let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
-    let res = calibrate(
-        &desc,
-        &CalibrateOptions {
-            target_ktot: target,
-            load,
-            fidelity: fid,
-            verbose: true,
-            ..Default::default()
-        },
-    )?;
+    if let Some(m) = mass {
+        let t0 = std::time::Instant::now();
+        let res = calibrate_mass(&desc, m, fid)?;
+        let (b, a) = (&res.before, &res.after);
+        println!(
+            "mass calibrated: factor {:.5} on {}; mb {:.3} -> {:.3} kg (weighed {m} kg), mtread {:.3} -> {:.3} kg, Iby {:.4} -> {:.4}, Ibx {:.4} -> {:.4} kg m^2, {:.0} s",
+            res.factor,
+            calibrate::MASS_SCALED,
+            b.total,
+            a.total,
+            b.tread_band,
+            a.tread_band,
+            b.crown_iby,
+            a.crown_iby,
+            b.crown_ibx,
+            a.crown_ibx,
+            t0.elapsed().as_secs_f64()
+        );
+        desc = res.desc;
+    }
+    let target = match ktot.0 {
+        Some(t) => Some(t),
+        None if mass.is_none() => Some(765.85e3),
+        None => None,
+    };
+    if let Some(target) = target {
+        let res = calibrate(
+            &desc,
+            &CalibrateOptions {
+                target_ktot: target,
+                load: ktot.1,
+                fidelity: fid,
+                verbose: true,
+                ..Default::default()
+            },
+        )?;
+        println!(
+            "calibrated: factor {:.5} on {}; ktot {:.2} -> {:.2} kN/m (target {:.2}, {:+.2} %), {} evaluations, {:.0} s",
+            res.factor,
+            calibrate::SCALED.join(" and "),
+            res.ktot_before / 1e3,
+            res.ktot_after / 1e3,
+            target / 1e3,
+            100.0 * (res.ktot_after / target - 1.0),
+            res.history.len(),
+            res.wall_time_s,
+        );
+        desc = res.desc;
+    }
     let out = out.unwrap_or_else(|| {
         let stem = tire
             .file_stem()
@@ -508,19 +557,8 @@ fn calibrate_tire(
             .unwrap_or_else(|| "tire".into());
         tire.with_file_name(format!("{stem}_calibrated.toml"))
     });
-    outfiles::write_atomic(&out, res.desc.to_toml_string_over(&original))?;
-    println!(
-        "calibrated: factor {:.5} on {}; ktot {:.2} -> {:.2} kN/m (target {:.2}, {:+.2} %), {} evaluations, {:.0} s; wrote {}",
-        res.factor,
-        calibrate::SCALED.join(" and "),
-        res.ktot_before / 1e3,
-        res.ktot_after / 1e3,
-        target / 1e3,
-        100.0 * (res.ktot_after / target - 1.0),
-        res.history.len(),
-        res.wall_time_s,
-        out.display()
-    );
+    outfiles::write_atomic(&out, desc.to_toml_string_over(&original))?;
+    println!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -542,6 +580,12 @@ fn tire_info(tire: &Path, quick: bool, pressure: Option<f64>) -> Result<ExitCode
         if *m > 0.0 {
             println!("    {b:<22} {m:>8.3} kg");
         }
+    }
+    if let Some(c) = &desc.mass_calibration {
+        println!(
+            "  densities calibrated to the weighed {} kg: factor {:.5} on {} ({} fidelity; {:.3} kg before)",
+            c.weighed_mass, c.factor, c.scaled, c.fidelity, c.mass_before
+        );
     }
     for n in &t.notes {
         println!("  {n}");

@@ -13,9 +13,10 @@ use ring_model::ParamSet;
 use std::path::PathBuf;
 
 /// Provenance entries every stacked table must share: one tire, one calibration, one method.
-const SHARED: [&str; 5] = [
+const SHARED: [&str; 6] = [
     "tire_file",
     "calibration",
+    "mass_calibration",
     "fidelity",
     "identification",
     "engine_fingerprint",

@@ -1100,6 +1100,9 @@ fn provenance(
     if let Some(c) = &desc.calibration {
         p.push(("calibration".into(), format!("{c:?}")));
     }
+    if let Some(c) = &desc.mass_calibration {
+        p.push(("mass_calibration".into(), format!("{c:?}")));
+    }
     if let Some(pa) = opts.pressure {
         p.push((
             "inflation_pressure".into(),
