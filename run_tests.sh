@@ -33,10 +33,11 @@ cargo clippy --workspace --all-targets --release -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --quiet
 
 section "Rust: build and test the workspace (release)"
-# (the libraries' and binaries' unit tests, the integration tests and the doc tests; clippy has
-# already compiled every target, the examples and benches included). The FMU crates' tests run
-# once, in fmu/build_and_test.sh, on the packaged FMUs.
-TESTS=(--release --workspace --lib --bins --tests
+# (the libraries' unit tests, the integration tests and the doc tests; clippy has already
+# compiled every target, the examples and benches included; the binaries hold no unit tests, which
+# fea_offline/tests/layering.rs checks, so their test harnesses are not built). The FMU crates'
+# tests run once, in fmu/build_and_test.sh, on the packaged FMUs.
+TESTS=(--release --workspace --lib --tests
     --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu)
 cargo test "${TESTS[@]}" --no-run
 section "Rust: run the tests"

@@ -286,3 +286,35 @@ fn the_cycle_finder_finds_a_cycle() {
         Some(vec!["a".into(), "b".into(), "c".into(), "a".into()])
     );
 }
+
+/// The binaries hold no unit tests: the test suite (`run_tests.sh`) builds the libraries' and the
+/// integration tests' harnesses, not the binaries' (`--bins` would compile every binary a second
+/// time to run nothing). A binary's test belongs in its crate's library or in `tests/`.
+#[test]
+fn binaries_hold_no_unit_tests() {
+    let (mut found, mut scanned) = (Vec::new(), 0);
+    for manifest in members().values() {
+        let src = manifest.parent().unwrap().join("src");
+        let mut files: Vec<PathBuf> = Vec::new();
+        if src.join("main.rs").exists() {
+            if src.join("lib.rs").exists() {
+                files.push(src.join("main.rs"));
+            } else {
+                files.extend(rust_files(&src));
+            }
+        }
+        if src.join("bin").is_dir() {
+            files.extend(rust_files(&src.join("bin")));
+        }
+        for f in files {
+            scanned += 1;
+            let text = std::fs::read_to_string(&f).unwrap();
+            if text.contains("#[test]") || text.contains("#[cfg(test)]") {
+                found.push(f.display().to_string());
+            }
+        }
+    }
+    // ringsim's modules, fea_offline's main and the FMU crates' bins at least
+    assert!(scanned > 10, "only {scanned} binary sources found");
+    assert!(found.is_empty(), "unit tests in binaries (move them to the library or tests/): {found:?}");
+}
