@@ -66,3 +66,42 @@ fn quick_tire_is_built_to_the_table_dimensions() {
     );
     assert!(s.hoop_fine_deg < s.hoop_coarse_deg);
 }
+
+/// The Fine preset: without `[mesh.fine]` Full's mesh 1.5× finer (hoop spacings and the axial
+/// element divided, the element counts through the tread, the sidewall parts and the bead
+/// filler multiplied and rounded up, the window and grading kept), written back only when the
+/// file gives it; a file's own `[mesh.fine]` is read, written and checked like the others.
+#[test]
+fn the_fine_preset_is_full_refined_unless_the_file_gives_one() {
+    let text = std::fs::read_to_string(tire_file()).unwrap();
+    let d = TireDescription::from_toml_str(&text, "t.toml").unwrap();
+    let (full, fine) = (d.mesh(Fidelity::Full), d.mesh(Fidelity::Fine));
+    assert!(d.mesh_fine.is_none() && !d.to_toml_string().contains("[mesh.fine]"));
+    assert!((fine.hoop_fine_deg * 1.5 - full.hoop_fine_deg).abs() < 1e-12);
+    assert!((fine.hoop_coarse_deg * 1.5 - full.hoop_coarse_deg).abs() < 1e-12);
+    assert!((fine.axial_element * 1.5 - full.axial_element).abs() < 1e-12);
+    assert_eq!(fine.tread_layers, (full.tread_layers as f64 * 1.5).ceil() as usize);
+    assert!(fine.sidewall_elements_per_part as f64 >= 1.5 * full.sidewall_elements_per_part as f64);
+    assert_eq!(
+        (fine.window_half_deg, fine.grading),
+        (full.window_half_deg, full.grading)
+    );
+    for f in [Fidelity::Quick, Fidelity::Full, Fidelity::Fine] {
+        assert_eq!(Fidelity::from_name(f.name()), Some(f));
+    }
+    let given = format!(
+        "{text}\n[mesh.fine]\nhoop_fine_deg = 1.0\nhoop_coarse_deg = 4.0\nwindow_half_deg = 36.0\ngrading = 1.2\ntread_layers = 4\naxial_element_m = 0.01\nsidewall_elements_per_part = 3\nbead_filler_elements = 2\n"
+    );
+    let g = TireDescription::from_toml_str(&given, "t.toml").unwrap();
+    assert_eq!(g.mesh(Fidelity::Fine).tread_layers, 4);
+    assert_eq!(
+        TireDescription::from_toml_str(&g.to_toml_string(), "back.toml").unwrap(),
+        g
+    );
+    let bad = given.replacen("hoop_fine_deg = 1.0", "hoop_fine_deg = -1.0", 1);
+    let e = TireDescription::from_toml_str(&bad, "t.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("fine") && e.contains("hoop_fine_deg") && e.contains("-1"),
+        "{e}"
+    );
+}

@@ -316,5 +316,8 @@ fn binaries_hold_no_unit_tests() {
     }
     // ringsim's modules, fea_offline's main and the FMU crates' bins at least
     assert!(scanned > 10, "only {scanned} binary sources found");
-    assert!(found.is_empty(), "unit tests in binaries (move them to the library or tests/): {found:?}");
+    assert!(
+        found.is_empty(),
+        "unit tests in binaries (move them to the library or tests/): {found:?}"
+    );
 }

@@ -231,7 +231,7 @@ fn release(
     }
     let spp = match opts.fidelity {
         Fidelity::Quick => 14.0,
-        Fidelity::Full => 28.0,
+        Fidelity::Full | Fidelity::Fine => 28.0,
     };
     let dt = opts.dt.unwrap_or(1.0 / (f_est * spp));
     // two troughs: at ≈ T/2 and 3T/2 (the soil's moving mass lowers the frequency: margin)

@@ -103,7 +103,7 @@ pub fn motion_resistance(
     // the plate pressed to 1.5 z0 (at least 30 mm), increments as the fidelity's 15 cm run per mm
     let base = match opts.fidelity {
         Fidelity::Quick => PlateOptions::quick(),
-        Fidelity::Full => PlateOptions::full(),
+        Fidelity::Full | Fidelity::Fine => PlateOptions::full(),
     };
     let zmax = (1.5 * z0).max(0.03);
     let po = PlateOptions {

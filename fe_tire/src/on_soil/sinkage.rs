@@ -67,7 +67,7 @@ pub const FINE_HALF_WIDTH: f64 = 0.22;
 pub fn block_spec(fidelity: Fidelity, x: [f64; 2], x_fine: [f64; 2], half: bool) -> BlockSpec {
     let (h, growth) = match fidelity {
         Fidelity::Quick => (0.04, 1.35),
-        Fidelity::Full => (0.02, 1.25),
+        Fidelity::Full | Fidelity::Fine => (0.02, 1.25),
     };
     BlockSpec {
         x,
@@ -77,7 +77,7 @@ pub fn block_spec(fidelity: Fidelity, x: [f64; 2], x_fine: [f64; 2], half: bool)
         depth: 0.7,
         depth_fine: match fidelity {
             Fidelity::Quick => 0.16,
-            Fidelity::Full => 0.2,
+            Fidelity::Full | Fidelity::Fine => 0.2,
         },
         h_fine: h,
         growth,
@@ -107,7 +107,7 @@ pub const Z_STIFFNESS: f64 = 2e7;
 pub fn travel_step(f: Fidelity) -> f64 {
     match f {
         Fidelity::Quick => 0.015,
-        Fidelity::Full => 0.0075,
+        Fidelity::Full | Fidelity::Fine => 0.0075,
     }
 }
 
@@ -118,7 +118,7 @@ pub fn travel_step(f: Fidelity) -> f64 {
 pub fn tolerance(f: Fidelity) -> f64 {
     match f {
         Fidelity::Quick => 1e-3,
-        Fidelity::Full => 2e-4,
+        Fidelity::Full | Fidelity::Fine => 2e-4,
     }
 }
 
@@ -352,7 +352,7 @@ pub fn load_sinkage(
         .collect();
     let n_down = match opts.fidelity {
         Fidelity::Quick => 0,
-        Fidelity::Full => 3,
+        Fidelity::Full | Fidelity::Fine => 3,
     };
     let down = unload(&mut r, drv, n_down, tol)?;
     let rut_after = info.rut_profile(&r.sim);

@@ -115,7 +115,7 @@ impl SoilTest {
 fn plate(_tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOptions) -> Result<VirtualTestResult> {
     let base = match opts.fidelity {
         Fidelity::Quick => crate::soil::plate::PlateOptions::quick(),
-        Fidelity::Full => crate::soil::plate::PlateOptions::full(),
+        Fidelity::Full | Fidelity::Fine => crate::soil::plate::PlateOptions::full(),
     };
     let base = crate::soil::plate::PlateOptions {
         out_dir: opts.out_dir.clone(),

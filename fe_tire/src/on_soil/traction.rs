@@ -85,7 +85,7 @@ pub fn roll_plan(opts: &TestOptions) -> (f64, usize) {
     // 102.5 mm from 0.30 m on, SOIL.md): the steady window, the last 40 %, must lie beyond it
     match opts.fidelity {
         Fidelity::Quick => (0.48, 32),
-        Fidelity::Full => (0.60, 60),
+        Fidelity::Full | Fidelity::Fine => (0.60, 60),
     }
 }
 
@@ -114,7 +114,7 @@ pub fn torque_fractions(opts: &TestOptions) -> Vec<f64> {
     }
     match opts.fidelity {
         Fidelity::Quick => vec![0.0, 0.1],
-        Fidelity::Full => vec![0.0, 0.05, 0.1],
+        Fidelity::Full | Fidelity::Fine => vec![0.0, 0.05, 0.1],
     }
 }
 
@@ -1952,7 +1952,7 @@ pub fn steering_soil(tire: &FeTire, soil: &Soil, model: SoilModel, opts: &TestOp
     // each angle rolled at −α and +α (see `steered`)
     let angles: Vec<f64> = match opts.fidelity {
         Fidelity::Quick => vec![1.0],
-        Fidelity::Full => vec![1.0, 4.0],
+        Fidelity::Full | Fidelity::Fine => vec![1.0, 4.0],
     };
     let signed: Vec<f64> = angles.iter().flat_map(|&a| [-a, a]).collect();
     // the rolls below read their plan from the rig options

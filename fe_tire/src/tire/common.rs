@@ -114,7 +114,7 @@ pub(crate) fn pressed_model(
 pub(crate) fn deflection_step(opts: &TestOptions) -> f64 {
     match opts.fidelity {
         super::Fidelity::Quick => 0.004,
-        super::Fidelity::Full => 0.003,
+        super::Fidelity::Full | super::Fidelity::Fine => 0.003,
     }
 }
 

@@ -131,6 +131,9 @@ pub struct ContactSettings {
     pub penalty_tangent: f64,
 }
 
+/// How much finer the Fine preset is than Full's when a tire file does not give `[mesh.fine]`.
+pub const FINE_REFINEMENT: f64 = 1.5;
+
 /// Mesh preset of one fidelity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeshSettings {
@@ -142,6 +145,25 @@ pub struct MeshSettings {
     pub axial_element: f64,
     pub sidewall_elements_per_part: usize,
     pub bead_filler_elements: usize,
+}
+
+impl MeshSettings {
+    /// This preset `f` times finer: the hoop spacings and the axial element divided by `f`, the
+    /// element counts through the tread, along each sidewall part and in the bead filler
+    /// multiplied by `f` and rounded up; the contact window and the grading kept.
+    pub fn refined(&self, f: f64) -> Self {
+        let count = |n: usize| (n as f64 * f).ceil() as usize;
+        MeshSettings {
+            hoop_fine_deg: self.hoop_fine_deg / f,
+            hoop_coarse_deg: self.hoop_coarse_deg / f,
+            window_half_deg: self.window_half_deg,
+            grading: self.grading,
+            tread_layers: count(self.tread_layers),
+            axial_element: self.axial_element / f,
+            sidewall_elements_per_part: count(self.sidewall_elements_per_part),
+            bead_filler_elements: count(self.bead_filler_elements),
+        }
+    }
 }
 
 /// The record the `calibrate` command writes.
@@ -193,6 +215,9 @@ pub struct TireDescription {
     pub contact: ContactSettings,
     pub mesh_quick: MeshSettings,
     pub mesh_full: MeshSettings,
+    /// `[mesh.fine]` when the file gives it; else [`MeshSettings::refined`] of Full's by
+    /// [`FINE_REFINEMENT`].
+    pub mesh_fine: Option<MeshSettings>,
     pub calibration: Option<CalibrationRecord>,
     pub mass_calibration: Option<MassCalibrationRecord>,
 }
@@ -341,6 +366,7 @@ struct RawMesh {
 struct RawMeshes {
     quick: RawMesh,
     full: RawMesh,
+    fine: Option<RawMesh>,
 }
 
 #[derive(Deserialize)]
@@ -731,6 +757,7 @@ impl TireDescription {
         };
         let mesh_quick = c.mesh("quick", &raw.mesh.quick)?;
         let mesh_full = c.mesh("full", &raw.mesh.full)?;
+        let mesh_fine = raw.mesh.fine.as_ref().map(|m| c.mesh("fine", m)).transpose()?;
         let calibration = c.calibration(raw.calibration)?;
         let mass_calibration = c.mass_calibration(raw.mass_calibration)?;
         Ok(TireDescription {
@@ -751,16 +778,21 @@ impl TireDescription {
             contact,
             mesh_quick,
             mesh_full,
+            mesh_fine,
             calibration,
             mass_calibration,
         })
     }
 
     /// The mesh preset of a fidelity.
-    pub fn mesh(&self, fidelity: super::Fidelity) -> &MeshSettings {
+    pub fn mesh(&self, fidelity: super::Fidelity) -> MeshSettings {
         match fidelity {
-            super::Fidelity::Quick => &self.mesh_quick,
-            super::Fidelity::Full => &self.mesh_full,
+            super::Fidelity::Quick => self.mesh_quick.clone(),
+            super::Fidelity::Full => self.mesh_full.clone(),
+            super::Fidelity::Fine => self
+                .mesh_fine
+                .clone()
+                .unwrap_or_else(|| self.mesh_full.refined(FINE_REFINEMENT)),
         }
     }
 
@@ -1117,7 +1149,12 @@ impl TireDescription {
     fn write_meshes(&self, s: &mut String) {
         s.push_str("# Mesh presets. Hoop: fine spacing over the contact window (centred at the bottom), graded to the coarse\n");
         s.push_str("# spacing elsewhere; the rolling tests extend the window forward by the rolled angle.\n");
-        for (name, m) in [("quick", &self.mesh_quick), ("full", &self.mesh_full)] {
+        let meshes = [
+            ("quick", Some(&self.mesh_quick)),
+            ("full", Some(&self.mesh_full)),
+            ("fine", self.mesh_fine.as_ref()),
+        ];
+        for (name, m) in meshes.iter().filter_map(|(n, m)| m.map(|m| (*n, m))) {
             s.push_str(&format!("[mesh.{name}]\n"));
             s.push_str(&format!(
                 "hoop_fine_deg = {}\nhoop_coarse_deg = {}\nwindow_half_deg = {}\ngrading = {}\ntread_layers = {}\naxial_element_m = {}\nsidewall_elements_per_part = {}\nbead_filler_elements = {}\n\n",

@@ -23,7 +23,7 @@ pub const HHT_ALPHA: f64 = -0.02;
 fn steps_per_period(f: Fidelity) -> f64 {
     match f {
         Fidelity::Quick => 16.0,
-        Fidelity::Full => 40.0,
+        Fidelity::Full | Fidelity::Fine => 40.0,
     }
 }
 
@@ -32,7 +32,7 @@ fn steps_per_period(f: Fidelity) -> f64 {
 fn release_steps_per_period(f: Fidelity) -> f64 {
     match f {
         Fidelity::Quick => 16.0,
-        Fidelity::Full => 32.0,
+        Fidelity::Full | Fidelity::Fine => 32.0,
     }
 }
 
@@ -42,7 +42,7 @@ fn release_steps_per_period(f: Fidelity) -> f64 {
 pub(crate) fn dyn_tolerance(f: Fidelity) -> f64 {
     match f {
         Fidelity::Quick => 1e-4,
-        Fidelity::Full => 1e-6,
+        Fidelity::Full | Fidelity::Fine => 1e-6,
     }
 }
 
@@ -325,7 +325,7 @@ pub fn drop_test(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     sim.state.u = t3.u0.clone();
     let dt = opts.dt.unwrap_or(match opts.fidelity {
         Fidelity::Quick => 3e-3,
-        Fidelity::Full => 1e-3,
+        Fidelity::Full | Fidelity::Fine => 1e-3,
     });
     let t_fall = (2.0 * height / (opts.load / mtot + GRAVITY)).sqrt();
     let t_end = t_fall + 2.6 / f_est;
@@ -528,7 +528,7 @@ fn sidewall_static(t3: &Tire3d, case: &SidewallCase, opts: &TestOptions) -> Resu
     let mut stat = vec![(0.0, 0.0)];
     let nstat = match opts.fidelity {
         Fidelity::Quick => 4,
-        Fidelity::Full => 6,
+        Fidelity::Full | Fidelity::Fine => 6,
     };
     sim.solve_static(
         &StaticStep {
@@ -755,7 +755,7 @@ fn spindle_ramp(
     let mut stat = vec![(0.0, 0.0)];
     let nstat = match opts.fidelity {
         Fidelity::Quick => 3,
-        Fidelity::Full => 5,
+        Fidelity::Full | Fidelity::Fine => 5,
     };
     const RAMP_TOLERANCE: f64 = 1e-7;
     let ramp = sim.solve_static(

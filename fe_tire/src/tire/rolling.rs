@@ -408,7 +408,7 @@ pub fn drum_slip(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult,
     let r_ref = t3.r0 - delta / 3.0;
     let slips: Vec<f64> = match opts.fidelity {
         Fidelity::Quick => vec![-0.01, 0.0, 0.01],
-        Fidelity::Full => vec![-0.01, -0.005, 0.0, 0.005, 0.01],
+        Fidelity::Full | Fidelity::Fine => vec![-0.01, -0.005, 0.0, 0.005, 0.01],
     };
     progress(
         opts,
@@ -676,7 +676,7 @@ pub fn steering(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, 
     } = road_free_rolling(&set, &road0, v, r_ref, opts)?;
     let angles: Vec<f64> = match opts.fidelity {
         Fidelity::Quick => vec![1.0, 4.0],
-        Fidelity::Full => cfg.angles_deg.iter().copied().filter(|a| *a > 0.0).collect(),
+        Fidelity::Full | Fidelity::Fine => cfg.angles_deg.iter().copied().filter(|a| *a > 0.0).collect(),
     };
     let base = &fr[spins.iter().position(|s| *s == 0.0).expect("a spin offset of 0")].u;
     let SlipAngles {

@@ -442,7 +442,7 @@ pub fn tread_only(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult
     };
     let step = match opts.fidelity {
         super::Fidelity::Quick => 2.5e-4,
-        super::Fidelity::Full => 1.5e-4,
+        super::Fidelity::Full | super::Fidelity::Fine => 1.5e-4,
     };
     while p.fz < 1.1 * hi {
         p.stage(p.delta + step, 1e-7)?;
@@ -520,7 +520,7 @@ pub fn modes(tire: &FeTire, opts: &TestOptions) -> Result<VirtualTestResult, FeE
     let mut p = loaded(tire, &t3, t3.road_plane(0.0), opts)?;
     let n_modes = match opts.fidelity {
         super::Fidelity::Quick => 16,
-        super::Fidelity::Full => 24,
+        super::Fidelity::Full | super::Fidelity::Fine => 24,
     };
     let m = p.sim.eigen(&fe_engine::EigenOptions {
         n_modes,

@@ -19,11 +19,14 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Mesh and time-step presets: `Quick` keeps every test together in CI under a few minutes,
-/// `Full` is the reference (≈ 25k DOFs).
+/// `Full` is the reference (≈ 25k DOFs), `Fine` the mesh-convergence check above it: its own
+/// mesh (at least 1.5× finer than Full's in the contact window, through the tread and along the
+/// sidewall), every test and solver setting Full's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Fidelity {
     Quick,
     Full,
+    Fine,
 }
 
 impl Fidelity {
@@ -31,6 +34,23 @@ impl Fidelity {
         match self {
             Fidelity::Quick => "quick",
             Fidelity::Full => "full",
+            Fidelity::Fine => "fine",
+        }
+    }
+
+    /// The fidelity of a name of [`Fidelity::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Fidelity::Quick, Fidelity::Full, Fidelity::Fine]
+            .into_iter()
+            .find(|f| f.name() == name)
+    }
+
+    /// The fidelity of the command lines' `--quick` and `--fine` flags (neither: Full).
+    pub fn from_flags(quick: bool, fine: bool) -> Self {
+        match (quick, fine) {
+            (true, _) => Fidelity::Quick,
+            (false, true) => Fidelity::Fine,
+            (false, false) => Fidelity::Full,
         }
     }
 }

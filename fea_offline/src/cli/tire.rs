@@ -23,8 +23,11 @@ pub enum TireCmd {
         #[arg(long)]
         tire: PathBuf,
         /// Coarse meshes and steps (CI).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "fine")]
         quick: bool,
+        /// The mesh-convergence check above Full: a 1.5× finer mesh, Full's steps.
+        #[arg(long)]
+        fine: bool,
         /// Static load, N.
         #[arg(long, default_value_t = fe_tire::tire::RATED_LOAD)]
         load: f64,
@@ -76,8 +79,11 @@ pub enum TireCmd {
     TireInfo {
         #[arg(long)]
         tire: PathBuf,
-        #[arg(long)]
+        #[arg(long, conflicts_with = "fine")]
         quick: bool,
+        /// The Fine mesh (the mesh-convergence check above Full).
+        #[arg(long)]
+        fine: bool,
         /// Inflation pressure, Pa (default: the tire file's).
         #[arg(long)]
         pressure: Option<f64>,
@@ -242,6 +248,7 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             name,
             tire,
             quick,
+            fine,
             load,
             surface,
             soil_model,
@@ -256,7 +263,7 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             // the surface, its material and the test names are checked before the tire is built
             let soil = soil_of(&surface, soil_model.as_deref())?;
             let names = test_names(&name, &surface, soil.is_some())?;
-            let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
+            let fid = Fidelity::from_flags(quick, fine);
             let desc = TireDescription::from_file(&tire)?;
             let pressure = pressure.unwrap_or(desc.inflation_pressure);
             let tag = checkpoint_tag(checkpoints.as_deref(), soil.as_ref().map(|(s, _)| s), &tire, pressure)?;
@@ -293,7 +300,12 @@ pub fn run(cmd: TireCmd) -> Result<ExitCode, Box<dyn std::error::Error>> {
             load,
             mass,
         } => calibrate_tire(&tire, out, quick, (target, load), mass),
-        TireCmd::TireInfo { tire, quick, pressure } => tire_info(&tire, quick, pressure),
+        TireCmd::TireInfo {
+            tire,
+            quick,
+            fine,
+            pressure,
+        } => tire_info(&tire, Fidelity::from_flags(quick, fine), pressure),
         TireCmd::NewTire(a) => new_tire(&a),
     }
 }
@@ -563,8 +575,7 @@ fn calibrate_tire(
 }
 
 /// `fea_offline tire-info`: the built tire's dimensions, masses and mesh.
-fn tire_info(tire: &Path, quick: bool, pressure: Option<f64>) -> Result<ExitCode, Box<dyn std::error::Error>> {
-    let fid = if quick { Fidelity::Quick } else { Fidelity::Full };
+fn tire_info(tire: &Path, fid: Fidelity, pressure: Option<f64>) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let desc = TireDescription::from_file(tire)?;
     let t = FeTire::build(&desc, pressure.unwrap_or(desc.inflation_pressure), fid)?;
     println!("{} at {:.1} kPa, {} fidelity", desc.name, t.pressure / 1e3, fid.name());

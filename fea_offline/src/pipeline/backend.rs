@@ -121,16 +121,18 @@ pub struct SlurmOptions {
 const CASE_OVERHEAD_S: f64 = 30.0;
 
 /// `TestSpec::cost_s` is measured at Quick; Full's meshes and steps cost this many times more
-/// (an upper estimate: the Full tables' tests took 5–15× their Quick time).
+/// (an upper estimate: the Full tables' tests took 5–15× their Quick time), Fine's four times
+/// Full's (its 3D meshes have ≈ 3.4× Full's equations).
 const FULL_COST_FACTOR: f64 = 20.0;
+const FINE_COST_FACTOR: f64 = 80.0;
 
 /// The time limit of a case, s: four times its expected time (`TestSpec::cost_s`, measured
 /// with two jobs on two cores, and `CASE_OVERHEAD_S`), at least 10 min, in whole minutes.
 pub fn case_time_limit_s(cost_s: f64, fidelity: Fidelity) -> u64 {
-    let f = if fidelity == Fidelity::Full {
-        FULL_COST_FACTOR
-    } else {
-        1.0
+    let f = match fidelity {
+        Fidelity::Quick => 1.0,
+        Fidelity::Full => FULL_COST_FACTOR,
+        Fidelity::Fine => FINE_COST_FACTOR,
     };
     let s = 4.0 * (cost_s * f + CASE_OVERHEAD_S);
     (s.max(600.0) / 60.0).ceil() as u64 * 60
@@ -138,10 +140,14 @@ pub fn case_time_limit_s(cost_s: f64, fidelity: Fidelity) -> u64 {
 
 /// The memory of a case, MB: a tire on the road ≈ 0.5 GB at Quick, on a soil block ≈ 1.5 GB
 /// (the peak of each finished case is in its result file, `peak_memory_MB`), with a margin of
-/// two; Full four times that.
+/// two; Full four times that, Fine twelve.
 pub fn case_memory_mb(surface: &str, fidelity: Fidelity) -> u64 {
     let quick = if surface == "rigid_road" { 1000 } else { 3000 };
-    if fidelity == Fidelity::Full { 4 * quick } else { quick }
+    match fidelity {
+        Fidelity::Quick => quick,
+        Fidelity::Full => 4 * quick,
+        Fidelity::Fine => 12 * quick,
+    }
 }
 
 /// `HH:MM:SS`.

@@ -47,8 +47,11 @@ pub struct TableArgs {
     #[arg(long, value_delimiter = ',', default_value = "18.911")]
     pub loads: Vec<f64>,
     /// Coarse meshes and few steps (CI).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "fine")]
     pub quick: bool,
+    /// The mesh-convergence check above Full: a 1.5× finer mesh, Full's steps.
+    #[arg(long)]
+    pub fine: bool,
     /// Identification of the dampers: the thesis's single-mass formulas or the model-based fit.
     #[arg(long, value_parser = ["thesis", "fit"], default_value = "fit")]
     pub identify: String,
@@ -113,7 +116,7 @@ impl TableArgs {
             surfaces: self.surfaces.clone(),
             loads: self.loads.iter().map(|l| l * 1e3).collect(),
             pressure,
-            fidelity: if self.quick { Fidelity::Quick } else { Fidelity::Full },
+            fidelity: Fidelity::from_flags(self.quick, self.fine),
             method: if self.identify == "thesis" {
                 Method::Thesis
             } else {

@@ -267,10 +267,9 @@ fn options_from_json(v: &Value) -> Result<Options, String> {
         surfaces: texts(v, "surfaces")?,
         loads: numbers(v, "loads_N")?,
         pressure: None,
-        fidelity: match text(v, "fidelity")?.as_str() {
-            "quick" => Fidelity::Quick,
-            "full" => Fidelity::Full,
-            f => return Err(format!("fidelity `{f}`")),
+        fidelity: {
+            let f = text(v, "fidelity")?;
+            Fidelity::from_name(&f).ok_or_else(|| format!("fidelity `{f}`"))?
         },
         method: match text(v, "identify")?.as_str() {
             "thesis" => Method::Thesis,
