@@ -48,8 +48,14 @@ impl Pressed {
     }
 
     /// Presses further until the vertical force reaches `load` (within `rel`): steps of
-    /// `step` in deflection while far, then secant steps on the measured stiffness.
+    /// `step` in deflection while far, then secant steps on the measured stiffness. A stage that
+    /// does not converge is taken again from the state before it with the step halved (at most
+    /// [`PRESS_HALVINGS`] times): on the Fine mesh at 18.911 kN a 6 mm stage with the patch in
+    /// stick meets a non-positive pivot at 27 mm however far it cuts back, and 3 mm stages pass
+    /// it. A press that converges at its first step is not changed by this.
     pub fn press_to_load(&mut self, load: f64, step: f64, rel: f64, tol: f64) -> Result<(), FeError> {
+        let mut step = step;
+        let mut halvings = 0;
         let mut k_est: Option<f64> = None;
         for _ in 0..200 {
             if (self.fz - load).abs() <= rel * load {
@@ -63,7 +69,21 @@ impl Pressed {
                 _ => self.delta + step,
             };
             let (d0, f0) = (self.delta, self.fz);
-            self.stage(next, tol)?;
+            let before = (
+                self.sim.checkpoint(),
+                self.sim.model.motions[self.motion].translation_amplitude.clone(),
+            );
+            match self.stage(next, tol) {
+                Ok(()) => {}
+                Err(FeError::NonConvergence { .. }) if halvings < PRESS_HALVINGS => {
+                    self.sim.restore(&before.0)?;
+                    self.sim.model.motions[self.motion].translation_amplitude = before.1;
+                    step *= 0.5;
+                    halvings += 1;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            }
             if self.fz > 0.0 && f0 > 0.0 && (self.delta - d0).abs() > 1e-12 {
                 k_est = Some((self.fz - f0) / (self.delta - d0));
             } else if self.fz > 0.0 {
@@ -76,6 +96,9 @@ impl Pressed {
         )))
     }
 }
+
+/// How often a press halves its step after a stage that does not converge.
+pub(crate) const PRESS_HALVINGS: usize = 2;
 
 /// Builds the pressing simulation: the 3D tire with the rim on a table-driven translation
 /// along −z and `surface` as contact pair 0 (tire file's law). `extra` may add to the model.
