@@ -562,6 +562,26 @@ impl ParamSet {
         Ok(self.at_pressure(pressure))
     }
 
+    /// The set at interior pressure node `k` as its two neighbouring nodes alone give it (the
+    /// two stacked, then [`ParamSet::at_pressure`] at node `k`'s pressure): what the table's
+    /// interpolation makes of a pressure between two nodes, to compare with the node itself.
+    /// Refused for a `k` without a node on either side.
+    pub fn between_neighbours(&self, k: usize) -> Result<Self, ParamError> {
+        let p = &self.pressures;
+        if k == 0 || k + 1 >= p.len() {
+            return Err(ParamError::Pressure {
+                set: self.name.clone(),
+                pressure: p.get(k).copied().unwrap_or(f64::NAN),
+                rule: format!("node {k} is not an interior node of the {} pressures", p.len()),
+            });
+        }
+        let outer = [
+            (p[k - 1], self.at_pressure(Some(p[k - 1]))),
+            (p[k + 1], self.at_pressure(Some(p[k + 1]))),
+        ];
+        Ok(Self::stack_pressures(&self.name, &outer, p[k - 1])?.at_pressure(Some(p[k])))
+    }
+
     /// The tables of the nodes in `range`, as a set without a pressure dimension.
     fn nodes(&self, range: std::ops::Range<usize>) -> Self {
         let mut out = self.clone();

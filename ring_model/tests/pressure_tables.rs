@@ -184,15 +184,12 @@ fn the_shipped_rhd_table_interpolates_its_interior_pressures() {
     let set = ParamSet::from_file(std::path::Path::new(path)).unwrap();
     let p = set.pressures.clone();
     assert!(p.len() >= 3, "{p:?}");
-    for k in 1..p.len() - 1 {
-        let outer = [
-            (p[k - 1], set.at_pressure(Some(p[k - 1]))),
-            (p[k + 1], set.at_pressure(Some(p[k + 1]))),
-        ];
-        let two = ParamSet::stack_pressures("outer", &outer, p[k - 1]).unwrap();
+    assert!(set.between_neighbours(0).is_err() && set.between_neighbours(p.len() - 1).is_err());
+    for (k, &pk) in p.iter().enumerate().take(p.len() - 1).skip(1) {
+        let two = set.between_neighbours(k).unwrap();
         for &load in &set.loads {
-            let fe = set.resolve_at("rigid_road", load, Some(p[k])).unwrap();
-            let between = two.resolve_at("rigid_road", load, Some(p[k])).unwrap();
+            let fe = set.resolve_at("rigid_road", load, Some(pk)).unwrap();
+            let between = two.resolve_at("rigid_road", load, None).unwrap();
             let (SurfaceParams::Rigid(a), SurfaceParams::Rigid(b)) = (fe.surface, between.surface) else {
                 panic!("rigid")
             };
@@ -207,8 +204,7 @@ fn the_shipped_rhd_table_interpolates_its_interior_pressures() {
                 let e = y / x - 1.0;
                 assert!(
                     e.abs() < 0.02,
-                    "{name} at {load} N, {} Pa: interpolated {:+.2} % off the FE node",
-                    p[k],
+                    "{name} at {load} N, {pk} Pa: interpolated {:+.2} % off the FE node",
                     100.0 * e
                 );
             }

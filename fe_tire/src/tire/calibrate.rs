@@ -150,7 +150,11 @@ pub fn calibrate(base: &TireDescription, opts: &CalibrateOptions) -> Result<Cali
 pub const STEEL_DENSITY: f64 = 7000.0;
 
 /// What the mass calibration scales, as written in its record.
-pub const MASS_SCALED: &str = "every solid's and membrane's density below 7000 kg/m^3 (the compounds and the cord-rubber composites; the steel kept)";
+fn mass_scaled() -> String {
+    format!(
+        "every solid's and membrane's density below {STEEL_DENSITY:.0} kg/m^3 (the compounds and the cord-rubber composites; the steel kept)"
+    )
+}
 
 /// Outcome of a mass calibration.
 #[derive(Clone, Debug)]
@@ -218,7 +222,7 @@ pub fn calibrate_mass(
         weighed_mass: weighed,
         fidelity: fidelity.name().into(),
         factor,
-        scaled: MASS_SCALED.into(),
+        scaled: mass_scaled(),
         mass_before: before.total,
         mass_after: after.total,
     });

@@ -1170,6 +1170,26 @@ impl TireDescription {
         }
     }
 
+    /// `[mass_calibration]`, when the densities were calibrated to a weighed mass.
+    fn write_mass_calibration(&self, s: &mut String) {
+        if let Some(c) = &self.mass_calibration {
+            s.push_str("\n[mass_calibration]\n");
+            s.push_str(
+                "# written by `fea_offline calibrate --mass`: the densities named in `scaled` were multiplied by\n",
+            );
+            s.push_str("# `factor` so that the FE tire (no rim) weighs weighed_mass_kg; nothing else was tuned\n");
+            s.push_str(&format!(
+                "weighed_mass_kg = {}\nfidelity = {:?}\nfactor = {}\nscaled = {:?}\nmass_before_kg = {}\nmass_after_kg = {}\n",
+                num(c.weighed_mass),
+                c.fidelity,
+                num(c.factor),
+                c.scaled,
+                num(c.mass_before),
+                num(c.mass_after)
+            ));
+        }
+    }
+
     /// `[calibration]`, when the tire was calibrated.
     fn write_calibration(&self, s: &mut String) {
         if let Some(c) = &self.calibration {
@@ -1190,28 +1210,6 @@ impl TireDescription {
                 num(c.ktot_before),
                 num(c.ktot_after),
                 c.iterations
-            ));
-        }
-    }
-}
-
-impl TireDescription {
-    /// `[mass_calibration]`, when the densities were calibrated to a weighed mass.
-    fn write_mass_calibration(&self, s: &mut String) {
-        if let Some(c) = &self.mass_calibration {
-            s.push_str("\n[mass_calibration]\n");
-            s.push_str(
-                "# written by `fea_offline calibrate --mass`: the densities named in `scaled` were multiplied by\n",
-            );
-            s.push_str("# `factor` so that the FE tire (no rim) weighs weighed_mass_kg; nothing else was tuned\n");
-            s.push_str(&format!(
-                "weighed_mass_kg = {}\nfidelity = {:?}\nfactor = {}\nscaled = {:?}\nmass_before_kg = {}\nmass_after_kg = {}\n",
-                num(c.weighed_mass),
-                c.fidelity,
-                num(c.factor),
-                c.scaled,
-                num(c.mass_before),
-                num(c.mass_after)
             ));
         }
     }

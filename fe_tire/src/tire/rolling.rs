@@ -750,75 +750,56 @@ mod tests {
     use super::*;
     use crate::tire::desc::TireDescription;
 
-    /// The steady state is a state, not a history: the +1 % drum case solved straight from the
-    /// pressed tire (friction ramped up from 0) and continued from free rolling (spin ramped)
-    /// give the same forces, to the Newton tolerance; and the wheel driven faster than the
-    /// drum pulls itself forward (Fx rises with the spin).
+    /// The calibrated tire pressed at `load` on the 3.4 m drum at 10 km/h (Quick), and the
+    /// kinematics at spin offset `s` from the reference radius's free rolling.
+    fn drum_case(load: f64) -> (RollSetup, impl Fn(f64) -> Kinematics) {
+        let file = crate::tire::tires_dir().join("rhd_315_80r22_5_calibrated.toml");
+        let d = TireDescription::from_file(&file).unwrap();
+        let tire = FeTire::build(&d, d.inflation_pressure, Fidelity::Quick).unwrap();
+        let (rd, v) = (1.7, 10.0 / 3.6);
+        let surf = Surface::Drum {
+            radius: rd,
+            omega: -v / rd,
+        };
+        let set = setup(&tire, &surf, &TestOptions::new(load, Fidelity::Quick)).unwrap();
+        let r_ref = set.t3.r0 - set.delta / 3.0;
+        let kin = move |s: f64| Kinematics {
+            surface: surf.clone(),
+            spin: v / r_ref * (1.0 + s),
+        };
+        (set, kin)
+    }
+
+    /// Fx, Fz and Mz of `a` and `b` agree to 1e-4 of `b`'s Fz.
+    fn same_forces(a: &Steady, b: &Steady, what: &str) {
+        for (x, y, f) in [(a.fx, b.fx, "Fx"), (a.fz, b.fz, "Fz"), (a.mz, b.mz, "Mz")] {
+            assert!((x - y).abs() <= 1e-4 * b.fz.abs(), "{f}: {what} {x} vs {y}");
+        }
+    }
+
     /// The fall-back start reaches the same free rolling as the ramped one where both converge
     /// (the drum at 30 kN, 85 psi), to the Newton tolerance. ≈ 70 s, so run by hand:
     /// `cargo test --release -p fe_tire --lib the_fall_back_start -- --ignored`.
     #[test]
     #[ignore = "≈ 70 s; run by hand"]
     fn the_fall_back_start_reaches_the_same_free_rolling() {
-        let file = crate::tire::tires_dir().join("rhd_315_80r22_5_calibrated.toml");
-        let d = TireDescription::from_file(&file).unwrap();
-        let tire = FeTire::build(&d, d.inflation_pressure, Fidelity::Quick).unwrap();
-        let opts = TestOptions::new(30_000.0, Fidelity::Quick);
-        let (rd, v) = (1.7, 10.0 / 3.6);
-        let surf = Surface::Drum {
-            radius: rd,
-            omega: -v / rd,
-        };
-        let set = setup(&tire, &surf, &opts).unwrap();
-        let r_ref = set.t3.r0 - set.delta / 3.0;
-        let kin = Kinematics {
-            surface: surf.clone(),
-            spin: v / r_ref,
-        };
-        let (ramped, _) = steady(&set, &set.u, Start::Pressed, &kin, &kin, None).unwrap();
-        let (stick, _) = steady(&set, &set.u, Start::PressedInStick, &kin, &kin, None).unwrap();
-        for (a, b, what) in [
-            (stick.fx, ramped.fx, "Fx"),
-            (stick.fz, ramped.fz, "Fz"),
-            (stick.mz, ramped.mz, "Mz"),
-        ] {
-            assert!(
-                (a - b).abs() <= 1e-4 * ramped.fz.abs(),
-                "{what}: in stick {a} vs ramped {b}"
-            );
-        }
+        let (set, kin) = drum_case(30_000.0);
+        let (ramped, _) = steady(&set, &set.u, Start::Pressed, &kin(0.0), &kin(0.0), None).unwrap();
+        let (stick, _) = steady(&set, &set.u, Start::PressedInStick, &kin(0.0), &kin(0.0), None).unwrap();
+        same_forces(&stick, &ramped, "in stick vs ramped");
     }
 
+    /// The steady state is a state, not a history: the +1 % drum case solved straight from the
+    /// pressed tire (friction ramped up from 0) and continued from free rolling (spin ramped)
+    /// give the same forces, to the Newton tolerance; and the wheel driven faster than the
+    /// drum pulls itself forward (Fx rises with the spin).
     #[test]
     fn steady_rolling_does_not_depend_on_the_path() {
-        let file = crate::tire::tires_dir().join("rhd_315_80r22_5_calibrated.toml");
-        let d = TireDescription::from_file(&file).unwrap();
-        let tire = FeTire::build(&d, d.inflation_pressure, Fidelity::Quick).unwrap();
-        let opts = TestOptions::new(18_911.0, Fidelity::Quick);
-        let (rd, v) = (1.7, 10.0 / 3.6);
-        let surf = Surface::Drum {
-            radius: rd,
-            omega: -v / rd,
-        };
-        let set = setup(&tire, &surf, &opts).unwrap();
-        let r_ref = set.t3.r0 - set.delta / 3.0;
-        let kin = |s: f64| Kinematics {
-            surface: surf.clone(),
-            spin: v / r_ref * (1.0 + s),
-        };
+        let (set, kin) = drum_case(18_911.0);
         let (free, _) = steady(&set, &set.u, Start::Pressed, &kin(0.0), &kin(0.0), None).unwrap();
         let (cont, _) = steady(&set, &free.u, Start::Steady, &kin(0.0), &kin(0.01), None).unwrap();
         let (direct, _) = steady(&set, &set.u, Start::Pressed, &kin(0.01), &kin(0.01), None).unwrap();
         assert!(cont.fx > free.fx + 500.0, "Fx {} at +1 % vs {} free", cont.fx, free.fx);
-        for (a, b, what) in [
-            (cont.fx, direct.fx, "Fx"),
-            (cont.fz, direct.fz, "Fz"),
-            (cont.mz, direct.mz, "Mz"),
-        ] {
-            assert!(
-                (a - b).abs() <= 1e-4 * cont.fz.abs(),
-                "{what}: continued {a} vs direct {b}"
-            );
-        }
+        same_forces(&cont, &direct, "continued vs direct");
     }
 }

@@ -517,10 +517,11 @@ fn calibrate_tire(
         let t0 = std::time::Instant::now();
         let res = calibrate_mass(&desc, m, fid)?;
         let (b, a) = (&res.before, &res.after);
+        let scaled = res.desc.mass_calibration.as_ref().map_or("", |c| c.scaled.as_str());
         println!(
             "mass calibrated: factor {:.5} on {}; mb {:.3} -> {:.3} kg (weighed {m} kg), mtread {:.3} -> {:.3} kg, Iby {:.4} -> {:.4}, Ibx {:.4} -> {:.4} kg m^2, {:.0} s",
             res.factor,
-            calibrate::MASS_SCALED,
+            scaled,
             b.total,
             a.total,
             b.tread_band,

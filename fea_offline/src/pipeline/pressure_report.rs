@@ -80,15 +80,9 @@ fn reading(e: f64, constant: bool) -> &'static str {
 }
 
 /// The parameters at interior pressure node `k` as the table interpolates them from its two
-/// neighbours alone ([`ParamSet::stack_pressures`] of the two, [`ParamSet::at_pressure`]).
+/// neighbours alone ([`ParamSet::between_neighbours`]).
 fn interpolated_at(set: &ParamSet, k: usize) -> Result<Vec<Row>, String> {
-    let p = &set.pressures;
-    let outer = [
-        (p[k - 1], set.at_pressure(Some(p[k - 1]))),
-        (p[k + 1], set.at_pressure(Some(p[k + 1]))),
-    ];
-    let two = ParamSet::stack_pressures(&set.name, &outer, p[k - 1]).map_err(|e| e.to_string())?;
-    rows(&two.at_pressure(Some(p[k])))
+    rows(&set.between_neighbours(k).map_err(|e| e.to_string())?)
 }
 
 /// The largest relative difference, over the loads, between a row's values at pressure node `k`

@@ -752,12 +752,56 @@ fn practical_slip(rr: f64, spin: f64, v: f64) -> f64 {
     if d > 0.0 { (w - v) / d } else { 0.0 }
 }
 
-/// Drum slip test: the tire at the test load on a 3.4 m drum, spun up quickly to 10 km/h; the
-/// drum lags, so the slip sweeps from 100 % down to 0. kk = slope of Fx(κ) at zero slip.
-/// Slowest allowed slip sweep of the drum test: its time constant m V / kk over the contact's
-/// relaxation time σκ / V.
+/// Slowest allowed slip sweep of the drum and traction tests: its time constant m V / kk over
+/// the contact's relaxation time σκ / V.
 const SWEEP_TO_RELAXATION: f64 = 150.0;
 
+/// The equivalent mass and run length of a slip sweep that is slow against the contact's
+/// relaxation (the drum and traction tests). The slip passes zero at speed `v0` and decays
+/// there with the time constant m v0 / kk, which must be at least [`SWEEP_TO_RELAXATION`]
+/// relaxation times σκ / v0 (σκ = kk / kcx), else the slope reads high (on a contact with kk
+/// 583 kN, kcx 3401 kN/m: +2.6 % at 74, +1.7 % at 148 on the drum, +4.3 % at 32 in traction).
+/// Before that the contact slides at up to μ Fz until it has taken `slide` (m/s) out of the
+/// mass's speed; the run lasts that and five time constants more, at least the configured one.
+struct SlowSweep {
+    mass: f64,
+    duration: f64,
+    notes: Vec<String>,
+}
+
+impl SlowSweep {
+    /// `what` names the mass in the notes ("the drum's"), `reaching` what the sliding achieves
+    /// ("bring the drum to speed").
+    fn new(ctx: &Context, (what, reaching): (&str, &str), mass: f64, v0: f64, slide: f64, duration: f64) -> Self {
+        let c = &ctx.model.contact;
+        let needed_mass = SWEEP_TO_RELAXATION * c.kk * c.kk / (v0 * v0 * c.kcx);
+        let m = mass.max(needed_mass);
+        let sliding = m * slide.abs() / (c.mu * ctx.test_load());
+        let needed = sliding + 5.0 * m * v0 / c.kk;
+        let mut notes = Vec::new();
+        if m > mass {
+            notes.push(format!(
+                "{what} equivalent mass raised from {:.0} t to {:.0} t: the slip sweeps {SWEEP_TO_RELAXATION:.0} contact relaxation times σκ/V per time constant m V/kk",
+                mass / 1e3,
+                m / 1e3
+            ));
+        }
+        if needed > duration {
+            notes.push(format!(
+                "run lengthened from {duration} s to {needed:.0} s: the sliding contact needs {sliding:.0} s to {reaching} at this load, and the slip five time constants more to sweep through zero"
+            ));
+        }
+        SlowSweep {
+            mass: m,
+            duration: duration.max(needed),
+            notes,
+        }
+    }
+}
+
+/// Drum slip test: the tire at the test load on a 3.4 m drum, spun up quickly to 10 km/h; the
+/// drum lags, so the slip sweeps from 100 % down to 0. kk = slope of Fx(κ) at zero slip. The
+/// drum is made heavier, and the run longer, where the sweep would be too fast ([`SlowSweep`]).
 pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "drum-slip";
     let m = &ctx.model;
@@ -765,16 +809,19 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.drum;
     let k = keys(ctx);
     let rr = m.contact.rr;
-    // the slip must sweep slowly against the contact's relaxation: the slip time constant
-    // m V / kk at least 150 relaxation times σκ / V (σκ = kk / kcx), else the slope reads high
-    // (2.6 % at 74, 1.7 % at 148 on a contact with kk 583 kN, kcx 3401 kN/m)
-    let (kk_set, kcx_set) = (m.contact.kk, m.contact.kcx);
-    let equivalent_mass = cfg
-        .equivalent_mass
-        .max(SWEEP_TO_RELAXATION * kk_set * kk_set / (cfg.speed * cfg.speed * kcx_set));
+    // the drum starts at rest under the spinning tire: the contact brings it to speed, then the
+    // slip decays
+    let sweep = SlowSweep::new(
+        ctx,
+        ("the drum's", "bring the drum to speed"),
+        cfg.equivalent_mass,
+        cfg.speed,
+        cfg.speed,
+        cfg.duration,
+    );
     let drum = DrumSpec {
         radius: cfg.radius,
-        inertia: equivalent_mass * cfg.radius * cfg.radius,
+        inertia: sweep.mass * cfg.radius * cfg.radius,
     };
     let config = RigConfig {
         z: Dof::Free(t.ma),
@@ -796,26 +843,7 @@ pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     )?;
     let spin = cfg.speed / rr;
     let applied = -(ctx.test_load() - t.ma * GRAVITY);
-    // the drum starts at rest under a spinning tire: the contact slides at μ Fz until the drum
-    // is nearly up to speed, then the slip decays with the time constant m V / kk
-    let momentum = equivalent_mass * cfg.speed;
-    let needed = momentum / (m.contact.mu * ctx.test_load()) + 5.0 * momentum / kk_set;
-    let duration = cfg.duration.max(needed);
-    let mut notes = Vec::new();
-    if equivalent_mass > cfg.equivalent_mass {
-        notes.push(format!(
-            "drum equivalent mass raised from {:.0} t to {:.0} t: the slip sweeps 150 contact relaxation times σκ/V per time constant m V/kk",
-            cfg.equivalent_mass / 1e3,
-            equivalent_mass / 1e3
-        ));
-    }
-    if duration > cfg.duration {
-        notes.push(format!(
-            "run lengthened from {} s to {duration:.0} s: the sliding contact needs {:.0} s to bring the drum to speed at this load, and the slip five time constants more to sweep through zero",
-            cfg.duration,
-            momentum / (m.contact.mu * ctx.test_load())
-        ));
-    }
+    let SlowSweep { duration, notes, .. } = sweep;
     let mut h = History::new(&[
         "time_s",
         "kappa",
@@ -907,8 +935,7 @@ fn fit_points(h: &History, speed: &str, v_min: f64) -> (Vec<f64>, Vec<f64>) {
 /// flywheel) while its axle is towed from rest to 10 km/h: the slip sweeps from 100 % through
 /// zero to free rolling. kk on the surface = slope of Fx(κ) at zero; motion resistance
 /// fr = −Fx/Fz rolling freely at the end. The flywheel is made heavier, and the run longer,
-/// where the slip would otherwise sweep through zero too fast against the contact's
-/// relaxation (the drum test's rule, at the tow speed).
+/// where the sweep would be too fast ([`SlowSweep`], at the tow speed).
 pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "traction";
     let m = &ctx.model;
@@ -916,34 +943,16 @@ pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     let cfg = &ctx.config.traction;
     let k = keys(ctx);
     let rr = m.contact.rr;
-    // as on the drum: the slip passes zero at the tow speed, where its time constant
-    // m V / kk (m = I / Rr², the flywheel's equivalent mass) must be at least 150 contact
-    // relaxation times σκ / V, else the slope reads high (+4.3 % at 32 on a contact with
-    // kk 583 kN, kcx 3401 kN/m)
-    let (kk_set, kcx_set, v0) = (m.contact.kk, m.contact.kcx, cfg.tow_speed);
-    let equivalent_mass =
-        ((cfg.flywheel_inertia + t.iay) / (rr * rr)).max(SWEEP_TO_RELAXATION * kk_set * kk_set / (v0 * v0 * kcx_set));
-    let inertia = equivalent_mass * rr * rr;
-    // the contact slides at up to μ Fz until the wheel is down to the tow speed, then the slip
-    // decays with the time constant m V / kk
-    let needed = equivalent_mass * (cfg.speed - v0).abs() / (m.contact.mu * ctx.test_load())
-        + 5.0 * equivalent_mass * v0 / kk_set;
-    let duration = cfg.duration.max(needed);
-    let mut notes = Vec::new();
-    if inertia > cfg.flywheel_inertia + t.iay {
-        notes.push(format!(
-            "flywheel raised from {:.0} to {:.0} kg m²: the slip sweeps 150 contact relaxation times σκ/V per time constant m V/kk at the tow speed",
-            cfg.flywheel_inertia,
-            inertia - t.iay
-        ));
-    }
-    if duration > cfg.duration {
-        notes.push(format!(
-            "run lengthened from {} s to {duration:.0} s: the sliding contact needs {:.0} s to bring the wheel down to the tow speed at this load, and the slip five time constants more to sweep through zero",
-            cfg.duration,
-            equivalent_mass * (cfg.speed - v0).abs() / (m.contact.mu * ctx.test_load())
-        ));
-    }
+    // the slip passes zero at the tow speed; the flywheel's equivalent mass is I / Rr²
+    let SlowSweep { mass, duration, notes } = SlowSweep::new(
+        ctx,
+        ("the flywheel's", "bring the wheel down to the tow speed"),
+        (cfg.flywheel_inertia + t.iay) / (rr * rr),
+        cfg.tow_speed,
+        cfg.speed - cfg.tow_speed,
+        cfg.duration,
+    );
+    let inertia = mass * rr * rr;
     let config = RigConfig {
         x: Dof::Velocity(0.0),
         z: Dof::Free(t.ma),
