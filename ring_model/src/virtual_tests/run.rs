@@ -801,7 +801,7 @@ impl SlowSweep {
 
 /// Drum slip test: the tire at the test load on a 3.4 m drum, spun up quickly to 10 km/h; the
 /// drum lags, so the slip sweeps from 100 % down to 0. kk = slope of Fx(κ) at zero slip. The
-/// drum is made heavier, and the run longer, where the sweep would be too fast ([`SlowSweep`]).
+/// drum is made heavier, and the run longer, where the sweep would be too fast (`SlowSweep`).
 pub fn drum_slip(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "drum-slip";
     let m = &ctx.model;
@@ -935,7 +935,7 @@ fn fit_points(h: &History, speed: &str, v_min: f64) -> (Vec<f64>, Vec<f64>) {
 /// flywheel) while its axle is towed from rest to 10 km/h: the slip sweeps from 100 % through
 /// zero to free rolling. kk on the surface = slope of Fx(κ) at zero; motion resistance
 /// fr = −Fx/Fz rolling freely at the end. The flywheel is made heavier, and the run longer,
-/// where the sweep would be too fast ([`SlowSweep`], at the tow speed).
+/// where the sweep would be too fast (`SlowSweep`, at the tow speed).
 pub fn traction(ctx: &Context) -> Result<Report, TestError> {
     const TEST: &str = "traction";
     let m = &ctx.model;
