@@ -39,9 +39,40 @@ section "Rust: build and test the workspace (release)"
 # tests run once, in fmu/build_and_test.sh, on the packaged FMUs.
 TESTS=(--release --workspace --lib --tests
     --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu)
-cargo test "${TESTS[@]}" --no-run
+# the JSON messages name each test binary (the diagnostics are rendered on stderr as usual)
+cargo test "${TESTS[@]}" --no-run --message-format=json-render-diagnostics > target/test_build.json
+
 section "Rust: run the tests"
-cargo test "${TESTS[@]}"
+# The FE regeneration (fea_offline/tests/regenerate_quick.rs, ≈ 5 min on 2 cores) runs beside
+# everything after it, from its binary (a second cargo would wait for the first's lock), in its
+# package's directory as cargo test runs it; its output is shown, and its failure fails the
+# suite, at the end.
+REGEN_BIN="$(python3 -c '
+import json, sys
+for line in open(sys.argv[1]):
+    m = json.loads(line)
+    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "regenerate_quick" and m.get("executable"):
+        print(m["executable"])
+' target/test_build.json)"
+[ -x "$REGEN_BIN" ] || { echo "run_tests.sh: no regenerate_quick test binary in the build" >&2; exit 1; }
+rm -f target/regenerate_quick.rc
+(cd fea_offline && "$REGEN_BIN" > ../target/regenerate_quick.log 2>&1; echo $? > ../target/regenerate_quick.rc) &
+REGEN_PID=$!
+trap 'kill "$REGEN_PID" 2>/dev/null || true' EXIT
+# every other test target of the same packages (cargo metadata lists them, so a new test file runs too)
+mapfile -t OTHER_TESTS < <(cargo metadata --format-version 1 --no-deps | python3 -c '
+import json, sys
+excluded = {"fmi2_shell", "fmi3_shell", "ring_fmu", "tire_set_fmu"}
+names = set()
+for p in json.load(sys.stdin)["packages"]:
+    if p["name"] in excluded:
+        continue
+    names.update(t["name"] for t in p["targets"] if "test" in t["kind"] and t["name"] != "regenerate_quick")
+for n in sorted(names):
+    print("--test"); print(n)
+')
+cargo test --release --workspace --lib "${OTHER_TESTS[@]}" \
+    --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu
 cargo test --release --workspace --doc
 
 if [ -x fmu/build_and_test.sh ]; then
@@ -57,5 +88,10 @@ CARGO_TARGET_DIR="$PWD/target" .venv/bin/maturin build --release -m python/Cargo
 WHEEL="$(ls -t target/wheels/ringtire-*.whl | head -1)"
 .venv/bin/python -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps "$WHEEL"
 .venv/bin/python -m pytest python/tests -q
+
+section "Rust: the FE regeneration test (run beside the sections above)"
+wait "$REGEN_PID" || true
+cat target/regenerate_quick.log
+[ "$(cat target/regenerate_quick.rc 2>/dev/null)" = "0" ] || { echo "run_tests.sh: fea_offline/tests/regenerate_quick.rs failed" >&2; exit 1; }
 
 section "all tests passed"
