@@ -6,7 +6,7 @@ pub(crate) use crate::vtest::{Timer, one_increment, progress, vtk};
 use fe_engine::contact::RigidSurface;
 use fe_engine::error::FeError;
 use fe_engine::model::{Amplitude, PrescribedMotion};
-use fe_engine::{Simulation, SolverOptions};
+use fe_engine::{Simulation, SolverOptions, StaticStep};
 
 /// Mesh statistics of a simulation on a revolved tire.
 pub(crate) fn stats(t3: &Tire3d, sim: &Simulation) -> MeshStats {
@@ -100,6 +100,31 @@ impl Pressed {
 /// How often a press halves its step after a stage that does not converge.
 pub(crate) const PRESS_HALVINGS: usize = 2;
 
+/// One static solve whose failure to converge within `step.max_iterations` is taken once
+/// more from the state before it with [`STAGE_RETRY_ITERATIONS`] times the iterations. Why:
+/// on the Fine mesh the stick stiffness stages of the rolling tests (the rim turned by 2 mrad
+/// with the patch in stick) wander for ≈ 25 iterations while patch nodes switch between stick
+/// and slip, then converge quadratically (relative residual 4.8e-5 → 1.0e-7 at the 30th
+/// iteration, 18.911 kN), however far the increment is cut back. A stage that converges at its
+/// first attempt is not changed by this.
+pub(crate) fn solve_stage(sim: &mut Simulation, step: &StaticStep) -> Result<(), FeError> {
+    let before = sim.checkpoint();
+    match sim.solve_static(step, |_| Ok(())) {
+        Err(FeError::NonConvergence { .. }) => {
+            sim.restore(&before)?;
+            let longer = StaticStep {
+                max_iterations: step.max_iterations * STAGE_RETRY_ITERATIONS,
+                ..step.clone()
+            };
+            sim.solve_static(&longer, |_| Ok(())).map(|_| ())
+        }
+        other => other.map(|_| ()),
+    }
+}
+
+/// The factor on a retried stage's iterations ([`solve_stage`]).
+pub(crate) const STAGE_RETRY_ITERATIONS: usize = 3;
+
 /// Builds the pressing simulation: the 3D tire with the rim on a table-driven translation
 /// along −z and `surface` as contact pair 0 (tire file's law). `extra` may add to the model.
 pub(crate) fn pressed_model(
@@ -167,5 +192,61 @@ pub(crate) fn set_loss_frequency(m: &mut fe_engine::Model, desc: &super::TireDes
             desc.damping.loss_factor
         };
         s.beta = eta / w;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fe_engine::material::{MooneyRivlin, SolidMaterial};
+    use fe_engine::mesh::{Mesh, linspace};
+    use fe_engine::model::{Model, Section};
+
+    /// A rubber cube stretched by 30 % in one increment with no cut-back allowed: Newton needs
+    /// more than two iterations.
+    fn stretched_cube() -> (Simulation, StaticStep) {
+        let l = linspace(0.0, 0.1, 2);
+        let mesh = Mesh::hex_grid(&l, &l, &l, "b");
+        let mut m = Model::new(mesh);
+        m.add_section(Section::solid(
+            "b",
+            SolidMaterial::MooneyRivlin(MooneyRivlin::from_poisson(4e5, 1e5, 0.45, 1100.0)),
+        ));
+        m.fix("xmin", &[0]).unwrap();
+        m.fix("ymin", &[1]).unwrap();
+        m.fix("zmin", &[2]).unwrap();
+        m.prescribe("xmax", 0, 0.03, Amplitude::ramp()).unwrap();
+        let sim = Simulation::new(m, SolverOptions::default()).unwrap();
+        let step = StaticStep {
+            t_end: 1.0,
+            dt: 1.0,
+            dt_min: 1.0,
+            dt_max: 1.0,
+            max_iterations: 2,
+            tolerance: 1e-10,
+            line_search: true,
+        };
+        (sim, step)
+    }
+
+    #[test]
+    fn a_stage_that_runs_out_of_iterations_is_taken_again_with_more() {
+        let (mut direct, step) = stretched_cube();
+        assert!(matches!(
+            direct.solve_static(&step, |_| Ok(())),
+            Err(FeError::NonConvergence { .. })
+        ));
+        // the retry starts from the state before the stage: the same state as one solve with
+        // the retry's iterations from the start
+        let (mut retried, _) = stretched_cube();
+        solve_stage(&mut retried, &step).unwrap();
+        let (mut longer, _) = stretched_cube();
+        let more = StaticStep {
+            max_iterations: step.max_iterations * STAGE_RETRY_ITERATIONS,
+            ..step.clone()
+        };
+        longer.solve_static(&more, |_| Ok(())).unwrap();
+        assert_eq!(retried.state.u, longer.state.u);
+        assert_eq!(retried.state.time, 1.0);
     }
 }

@@ -280,8 +280,8 @@ fn setup(tire: &FeTire, surface: &Surface, opts: &TestOptions) -> Result<RollSet
             tab.push((t0 + 1.0, delta));
         }
     }
-    p.sim
-        .solve_static(&super::common::one_increment(&p.sim, t0 + 1.0, 1e-7), |_| Ok(()))?;
+    let stage = super::common::one_increment(&p.sim, t0 + 1.0, 1e-7);
+    super::common::solve_stage(&mut p.sim, &stage)?;
     let k_rot = (p.sim.contact_force(0)[0] - f0[0]) / th;
     {
         let mo = &mut p.sim.model.motions[p.motion];
@@ -290,8 +290,8 @@ fn setup(tire: &FeTire, surface: &Surface, opts: &TestOptions) -> Result<RollSet
             tab.push((t0 + 2.0, delta));
         }
     }
-    p.sim
-        .solve_static(&super::common::one_increment(&p.sim, t0 + 2.0, 1e-7), |_| Ok(()))?;
+    let stage = super::common::one_increment(&p.sim, t0 + 2.0, 1e-7);
+    super::common::solve_stage(&mut p.sim, &stage)?;
     let k_lat = (p.sim.contact_force(0)[1] - f0[1]) / y;
     // the contact pair's slave order: the one `Model::contact_rigid` gives the cases' pair
     let (slave_nodes, _) = t3.model.slave_areas(&t3.sets.tread_surface)?;
