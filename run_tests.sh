@@ -44,9 +44,9 @@ cargo test "${TESTS[@]}" --no-run --message-format=json-render-diagnostics > tar
 
 section "Rust: run the tests"
 # The FE regeneration (fea_offline/tests/regenerate_quick.rs, ≈ 5 min on 2 cores) runs beside
-# everything after it, from its binary (a second cargo would wait for the first's lock), in its
-# package's directory as cargo test runs it; its output is shown, and its failure fails the
-# suite, at the end.
+# everything after it, from the binary the build above made (so that the cargo test below can
+# run every other target without it), in its package's directory as cargo test runs it; its
+# output is shown, and its failure fails the suite, at the end.
 REGEN_BIN="$(python3 -c '
 import json, sys
 for line in open(sys.argv[1]):
