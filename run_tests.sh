@@ -37,8 +37,10 @@ section "Rust: build and test the workspace (release)"
 # compiled every target, the examples and benches included; the binaries hold no unit tests, which
 # fea_offline/tests/layering.rs checks, so their test harnesses are not built). The FMU crates'
 # tests run once, in fmu/build_and_test.sh, on the packaged FMUs.
-TESTS=(--release --workspace --lib --tests
-    --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu)
+FMU_CRATES=(fmi2_shell fmi3_shell ring_fmu tire_set_fmu)
+EXCLUDE=()
+for c in "${FMU_CRATES[@]}"; do EXCLUDE+=(--exclude "$c"); done
+TESTS=(--release --workspace --lib --tests "${EXCLUDE[@]}")
 # the JSON messages name each test binary (the diagnostics are rendered on stderr as usual)
 cargo test "${TESTS[@]}" --no-run --message-format=json-render-diagnostics > target/test_build.json
 
@@ -62,7 +64,7 @@ trap 'kill "$REGEN_PID" 2>/dev/null || true' EXIT
 # every other test target of the same packages (cargo metadata lists them, so a new test file runs too)
 mapfile -t OTHER_TESTS < <(cargo metadata --format-version 1 --no-deps | python3 -c '
 import json, sys
-excluded = {"fmi2_shell", "fmi3_shell", "ring_fmu", "tire_set_fmu"}
+excluded = set(sys.argv[1:])
 names = set()
 for p in json.load(sys.stdin)["packages"]:
     if p["name"] in excluded:
@@ -70,9 +72,8 @@ for p in json.load(sys.stdin)["packages"]:
     names.update(t["name"] for t in p["targets"] if "test" in t["kind"] and t["name"] != "regenerate_quick")
 for n in sorted(names):
     print("--test"); print(n)
-')
-cargo test --release --workspace --lib "${OTHER_TESTS[@]}" \
-    --exclude fmi2_shell --exclude fmi3_shell --exclude ring_fmu --exclude tire_set_fmu
+' "${FMU_CRATES[@]}")
+cargo test --release --workspace --lib "${OTHER_TESTS[@]}" "${EXCLUDE[@]}"
 cargo test --release --workspace --doc
 
 if [ -x fmu/build_and_test.sh ]; then
